@@ -1,0 +1,72 @@
+"""``/api/files``: upload a file into the blob store, read its metadata, download it."""
+
+from __future__ import annotations
+
+from flask import request, send_file
+from flask_smorest import Blueprint
+
+from ..errors import NotFound, PayloadTooLarge
+from ..store.blobs import BlobTooLarge
+from ..store.database import iso_utc
+from ..store.models import BlobRecord
+from .context import runtime
+from .schemas import FileSchema, ProblemSchema
+from .uploads import accepted_upload
+
+__all__ = ["bp"]
+
+bp = Blueprint("files", __name__, url_prefix="/api/files", description="Uploaded files (content-addressed)")
+
+
+def _view(blob: BlobRecord) -> dict:
+    return {"id": blob.id, "filename": blob.filename, "media_type": blob.media_type, "size": blob.size,
+            "sha256": blob.sha256, "owner": blob.owner, "created_at": iso_utc(blob.created_at)}
+
+
+@bp.route("", methods=["POST"])
+@bp.doc(requestBody={"required": True, "content": {"multipart/form-data": {
+    "schema": {"type": "object", "required": ["file"],
+               "properties": {"file": {"type": "string", "format": "binary"}}}}}})
+@bp.response(201, FileSchema)
+@bp.alt_response(413, schema=ProblemSchema)
+@bp.alt_response(415, schema=ProblemSchema)
+@bp.alt_response(422, schema=ProblemSchema)
+def upload_file():
+    """Store an uploaded file (multipart field ``file``) and return its id."""
+    rt = runtime()
+    upload, name, media_type = accepted_upload(request.files)
+    try:
+        with rt.db.session() as s:
+            blob = rt.blobs.put(s, upload.stream, filename=name, media_type=media_type,
+                                limit=rt.settings.max_upload_bytes)
+    except BlobTooLarge as exc:
+        raise PayloadTooLarge(f"{name} is larger than the {exc.limit / 1e6:.0f} MB this server accepts",
+                              file=name) from None
+    return _view(blob), 201, {"Location": f"/api/files/{blob.id}"}
+
+
+def _get(file_id: str) -> BlobRecord:
+    rt = runtime()
+    with rt.db.session() as s:
+        blob = s.get(BlobRecord, file_id)
+    if blob is None:
+        raise NotFound(f"there is no file with id {file_id!r}")
+    return blob
+
+
+@bp.route("/<string:file_id>")
+@bp.response(200, FileSchema)
+@bp.alt_response(404, schema=ProblemSchema)
+def file_info(file_id: str) -> dict:
+    """A stored file's metadata."""
+    return _view(_get(file_id))
+
+
+@bp.route("/<string:file_id>/content")
+@bp.response(200, content_type="application/octet-stream")
+@bp.alt_response(404, schema=ProblemSchema)
+def file_content(file_id: str):
+    """A stored file's bytes."""
+    blob = _get(file_id)
+    return send_file(runtime().blobs.path_for(blob.sha256), mimetype=blob.media_type,
+                     download_name=blob.filename)

@@ -1,0 +1,96 @@
+"""One error path: every error leaves the API as ``application/problem+json`` (RFC 9457)."""
+
+from __future__ import annotations
+
+import logging
+from typing import Any
+
+from flask import Flask, Response, current_app, json
+from flask_smorest import Api
+from werkzeug.exceptions import HTTPException, InternalServerError
+
+from ..errors import ApiError
+
+__all__ = ["EcofabApi", "problem_response"]
+
+log = logging.getLogger(__name__)
+
+PROBLEM_JSON = "application/problem+json"
+
+_HINTS = {
+    404: "Check the address; ids come from the answers that created them.",
+    405: "See /api/docs for the methods each address accepts.",
+    413: "The upload is larger than this server accepts (ECOFAB_MAX_UPLOAD_BYTES).",
+}
+
+
+def problem_response(body: dict[str, Any], headers: dict[str, str] | None = None) -> Response:
+    resp = Response(json.dumps(body), status=body["status"], mimetype=PROBLEM_JSON)
+    for key, value in (headers or {}).items():
+        resp.headers[key] = value
+    return resp
+
+
+def _field_errors(messages: Any) -> dict[str, Any]:
+    # webargs nests messages by location ({"json": {"kind": [...]}}); a person wants the fields
+    if isinstance(messages, dict) and set(messages) <= {"json", "query", "form", "files", "headers", "path"}:
+        flat: dict[str, Any] = {}
+        for where, errs in messages.items():
+            if isinstance(errs, dict):
+                flat.update(errs)
+            else:
+                flat[where] = errs
+        return flat
+    return messages if isinstance(messages, dict) else {"_": messages}
+
+
+class EcofabApi(Api):
+    """flask-smorest's Api, rendering its (and werkzeug's) HTTP errors as problem+json."""
+
+    def _register_error_handlers(self) -> None:
+        super()._register_error_handlers()
+        self._app.register_error_handler(ApiError, _handle_api_error)
+        self._app.register_error_handler(Exception, _handle_unexpected)
+
+    def handle_http_exception(self, error: HTTPException) -> Response:
+        status = error.code or 500
+        body: dict[str, Any] = {"type": "about:blank", "title": error.name, "status": status,
+                                "detail": error.description or _HINTS.get(status, ""),
+                                "code": error.name.lower().replace(" ", "_")}
+        data = getattr(error, "data", None) or {}
+        if "messages" in data:
+            body["errors"] = _field_errors(data["messages"])
+            body["detail"] = "The request is not valid; see errors for each field."
+            body["code"] = "validation_failed"
+        elif data.get("message"):
+            body["detail"] = data["message"]
+        if status == 413:
+            limit = current_app.config.get("MAX_CONTENT_LENGTH")
+            body["detail"] = (f"The upload is larger than the {limit / 1e6:.0f} MB this server accepts. "
+                              "Send a smaller file, or raise ECOFAB_MAX_UPLOAD_BYTES.")
+        headers = {}
+        # werkzeug puts Allow on 405; keep it, as HTTP requires
+        for key, value in error.get_headers():
+            if key.lower() == "allow":
+                headers["Allow"] = value
+        return problem_response(body, headers)
+
+
+def _handle_api_error(error: ApiError) -> Response:
+    return problem_response(error.to_problem())
+
+
+def _handle_unexpected(error: Exception) -> Response:
+    if isinstance(error, HTTPException):
+        return current_app.extensions["ecofab_api"].handle_http_exception(error)
+    log.exception("unhandled error")
+    wrapped = InternalServerError()
+    return problem_response({"type": "about:blank", "title": wrapped.name, "status": 500, "code": "internal_error",
+                             "detail": "Something went wrong on the server. It has been logged; try again, "
+                                       "and report it if it keeps happening."})
+
+
+def init_app(app: Flask) -> EcofabApi:
+    api = EcofabApi(app)
+    app.extensions["ecofab_api"] = api
+    return api

@@ -1,0 +1,93 @@
+"""marshmallow schemas of the shared endpoints: they validate requests and generate the OpenAPI document."""
+
+from __future__ import annotations
+
+from marshmallow import Schema, fields, validate
+
+from ..store.models import JOB_STATUSES
+
+__all__ = ["FileSchema", "HealthSchema", "JobErrorSchema", "JobListQuery", "JobSchema", "JobWaitQuery",
+           "ProblemSchema", "SubmitJobSchema", "ToolHealthSchema"]
+
+
+class ProblemSchema(Schema):
+    type = fields.String()
+    title = fields.String()
+    status = fields.Integer()
+    detail = fields.String()
+    code = fields.String()
+    errors = fields.Dict()
+
+
+class JobErrorSchema(Schema):
+    code = fields.String()
+    message = fields.String()
+    detail = fields.String(allow_none=True)
+
+
+class JobSchema(Schema):
+    id = fields.String()
+    tool = fields.String()
+    kind = fields.String()
+    owner = fields.String()
+    params = fields.Dict()
+    status = fields.String(validate=validate.OneOf(JOB_STATUSES))
+    progress = fields.Float(metadata={"description": "fraction done, 0..1"})
+    message = fields.String()
+    error = fields.Nested(JobErrorSchema, allow_none=True)
+    attempts = fields.Integer()
+    max_attempts = fields.Integer()
+    time_limit_s = fields.Float()
+    cancel_requested = fields.Boolean()
+    worker_id = fields.String(allow_none=True)
+    version = fields.Integer(metadata={"description": "bumped on every change; use with ?after_version="})
+    created_at = fields.String()
+    started_at = fields.String(allow_none=True)
+    finished_at = fields.String(allow_none=True)
+    heartbeat_at = fields.String(allow_none=True)
+    has_result = fields.Boolean()
+
+
+class SubmitJobSchema(Schema):
+    kind = fields.String(required=True, validate=validate.Length(min=1, max=64),
+                         metadata={"description": "a job kind of this tool, e.g. demo"})
+    params = fields.Dict(load_default=dict, metadata={"description": "the kind's parameters"})
+    time_limit_s = fields.Float(load_default=None, allow_none=True, validate=validate.Range(min=0.1, max=86400),
+                                metadata={"description": "shorten the kind's time limit, seconds"})
+
+
+class JobWaitQuery(Schema):
+    wait = fields.Float(load_default=0.0, validate=validate.Range(min=0, max=30),
+                        metadata={"description": "long-poll: wait up to this many seconds for a change"})
+    after_version = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=0),
+                                   metadata={"description": "answer once the job's version is above this"})
+
+
+class JobListQuery(Schema):
+    status = fields.String(load_default=None, allow_none=True, validate=validate.OneOf(JOB_STATUSES))
+    limit = fields.Integer(load_default=50, validate=validate.Range(min=1, max=500))
+
+
+class HealthSchema(Schema):
+    status = fields.String(metadata={"description": "ok when database and queue answer"})
+    version = fields.String()
+    database = fields.Dict()
+    queue = fields.Dict()
+    workers = fields.Integer(metadata={"description": "live worker processes (fresh heartbeats)"})
+    jobs = fields.Dict(metadata={"description": "job counts by status"})
+
+
+class ToolHealthSchema(Schema):
+    tool = fields.String()
+    status = fields.String()
+    job_kinds = fields.List(fields.String())
+
+
+class FileSchema(Schema):
+    id = fields.String()
+    filename = fields.String()
+    media_type = fields.String()
+    size = fields.Integer()
+    sha256 = fields.String()
+    owner = fields.String()
+    created_at = fields.String()

@@ -1,0 +1,79 @@
+"""Checking uploaded files before anything stores or parses them: presence, type, signature, size."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import PurePosixPath
+
+from werkzeug.datastructures import FileStorage
+
+from ..errors import FileRejected, UnsupportedMediaType, ValidationFailed
+
+__all__ = ["FileType", "KNOWN_TYPES", "accepted_upload"]
+
+
+@dataclass(frozen=True)
+class FileType:
+    media_type: str
+    #: the bytes a file of this type starts with; None when the format has no fixed signature
+    signature: bytes | None = None
+    label: str = ""
+
+
+KNOWN_TYPES: Mapping[str, FileType] = {
+    ".png": FileType("image/png", b"\x89PNG\r\n\x1a\n", "PNG image"),
+    ".jpg": FileType("image/jpeg", b"\xff\xd8\xff", "JPEG image"),
+    ".jpeg": FileType("image/jpeg", b"\xff\xd8\xff", "JPEG image"),
+    ".csv": FileType("text/csv", None, "CSV table"),
+    ".json": FileType("application/json", None, "JSON"),
+    ".obj": FileType("model/obj", None, "OBJ mesh"),
+    ".off": FileType("model/off", None, "OFF mesh"),
+    ".stl": FileType("model/stl", None, "STL mesh"),
+    ".ply": FileType("model/ply", None, "PLY mesh"),
+    ".brd": FileType("application/xml", None, "EAGLE board"),
+    ".kicad_pcb": FileType("application/x-kicad-pcb", None, "KiCad board"),
+    ".pdf": FileType("application/pdf", b"%PDF", "PDF"),
+}
+
+
+def accepted_upload(files: Mapping[str, FileStorage], field: str = "file",
+                    allowed: Mapping[str, FileType] = KNOWN_TYPES) -> tuple[FileStorage, str, str]:
+    """Return ``(file, safe filename, media type)`` for the upload in ``field``, or raise.
+
+    Raises
+    ------
+    ValidationFailed
+        no file in ``field`` (422)
+    UnsupportedMediaType
+        the file's extension is not one of ``allowed`` (415)
+    FileRejected
+        the content does not start like its extension says (422)
+    """
+    upload = files.get(field)
+    if upload is None or not upload.filename:
+        raise ValidationFailed(f"send the file as multipart/form-data in the field {field!r}",
+                               errors={field: ["a file is required"]})
+    name = PurePosixPath(upload.filename.replace("\\", "/")).name[:255] or "upload"
+    ext = _extension(name, allowed)
+    if ext is None:
+        kinds = ", ".join(sorted(allowed))
+        raise UnsupportedMediaType(f"{name}: files of this type are not accepted here; use one of {kinds}",
+                                   file=name)
+    ftype = allowed[ext]
+    if ftype.signature is not None:
+        head = upload.stream.read(len(ftype.signature))
+        upload.stream.seek(0)
+        if head != ftype.signature:
+            raise FileRejected(f"{name}: the name says {ftype.label or ext} but the content is not one; "
+                               "re-export or re-save the file and upload it again", file=name)
+    return upload, name, ftype.media_type
+
+
+def _extension(name: str, allowed: Mapping[str, FileType]) -> str | None:
+    lower = name.lower()
+    # longest first, so ".kicad_pcb" wins over a shorter suffix
+    for ext in sorted(allowed, key=len, reverse=True):
+        if lower.endswith(ext):
+            return ext
+    return None

@@ -1,0 +1,52 @@
+"""The Flask application factory."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from typing import Any
+
+from flask import Flask
+
+from . import __version__
+from .api import files, frontend, health, jobs
+from .api.openapi import OPENAPI_CONFIG, docs_assets
+from .api.problems import init_app as init_problems
+from .config import load_settings
+from .hacks.api import bp as hacks_bp
+from .knit.api import bp as knit_bp
+from .lca.api import bp as lca_bp
+from .runtime import Runtime, build_runtime
+from .scraps.api import bp as scraps_bp
+
+__all__ = ["create_app"]
+
+# multipart framing around an upload of exactly the cap must still fit under MAX_CONTENT_LENGTH
+_MULTIPART_OVERHEAD = 64 * 1024
+
+
+def create_app(config: Mapping[str, Any] | None = None, runtime: Runtime | None = None) -> Flask:
+    """Build the ecofab web app.
+
+    Parameters
+    ----------
+    config
+        Overrides of :class:`ecofab.config.Settings` fields (tests pass ``data_dir``,
+        ``database_url``, ``queue_url="memory://"`` …); everything else comes from the environment.
+    runtime
+        An already built runtime to share (tests); by default one is built from the settings.
+    """
+    settings = runtime.settings if runtime is not None else load_settings(config)
+    app = Flask(__name__, static_folder=None)
+    app.config.from_mapping(OPENAPI_CONFIG, API_VERSION=__version__, TESTING=settings.testing,
+                            MAX_CONTENT_LENGTH=settings.max_upload_bytes + _MULTIPART_OVERHEAD)
+    app.extensions["ecofab"] = runtime or build_runtime(settings)
+    if not app.debug and not logging.getLogger().handlers:
+        logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+
+    api = init_problems(app)
+    for bp in (health.bp, jobs.bp, files.bp, lca_bp, knit_bp, hacks_bp, scraps_bp):
+        api.register_blueprint(bp)
+    app.register_blueprint(docs_assets)
+    app.register_blueprint(frontend.bp)  # last: its catch-all route must not shadow the API
+    return app

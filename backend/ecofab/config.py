@@ -1,0 +1,102 @@
+"""Settings, read in one place from environment variables with local defaults.
+
+Every setting can be overridden by a mapping passed to :func:`load_settings` (tests do this), so
+nothing connects or reads the environment at import time.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields, replace
+from pathlib import Path
+from typing import Any
+
+__all__ = ["Settings", "load_settings", "repo_root"]
+
+
+def repo_root() -> Path:
+    """The checkout this package was installed from (``backend/ecofab`` → repository root)."""
+    return Path(__file__).resolve().parents[2]
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Runtime configuration of the web app, the workers and the CLI.
+
+    Durations are seconds, sizes bytes.
+    """
+
+    data_dir: Path
+    database_url: str
+    queue_url: str
+    frontend_dir: Path
+    max_upload_bytes: int = 50 * 1024 * 1024
+    #: how often a worker process writes its heartbeat (and that of its running job)
+    heartbeat_interval_s: float = 2.0
+    #: a running job whose heartbeat is older than this is taken as lost with its worker
+    stale_after_s: float = 15.0
+    #: at most one progress write per job this often (the last write of a job always lands)
+    progress_throttle_s: float = 0.25
+    #: the longest idle wait of a worker between two polls of the queue
+    queue_max_delay_s: float = 0.5
+    testing: bool = False
+    extra: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def blob_dir(self) -> Path:
+        return self.data_dir / "blobs"
+
+
+_ENV = {
+    "data_dir": "ECOFAB_DATA_DIR",
+    "database_url": "ECOFAB_DATABASE_URL",
+    "queue_url": "ECOFAB_QUEUE_URL",
+    "frontend_dir": "ECOFAB_FRONTEND_DIR",
+    "max_upload_bytes": "ECOFAB_MAX_UPLOAD_BYTES",
+    "heartbeat_interval_s": "ECOFAB_HEARTBEAT_INTERVAL",
+    "stale_after_s": "ECOFAB_STALE_AFTER",
+}
+
+
+def load_settings(overrides: Mapping[str, Any] | None = None, environ: Mapping[str, str] | None = None) -> Settings:
+    """Build :class:`Settings` from defaults, then the environment, then ``overrides``.
+
+    Parameters
+    ----------
+    overrides
+        Keys are :class:`Settings` field names (``database_url``, ``testing`` …). Unknown keys are
+        kept in ``Settings.extra`` so a tool can read its own options.
+    environ
+        The environment to read (``os.environ`` by default).
+    """
+    env = os.environ if environ is None else environ
+    overrides = dict(overrides or {})
+    known = {f.name for f in fields(Settings)}
+    extra = {k: v for k, v in overrides.items() if k not in known}
+    overrides = {k: v for k, v in overrides.items() if k in known}
+
+    data_dir = Path(overrides.get("data_dir") or env.get(_ENV["data_dir"]) or "var").expanduser().resolve()
+    settings = Settings(
+        data_dir=data_dir,
+        database_url=env.get(_ENV["database_url"]) or f"sqlite:///{data_dir / 'ecofab.db'}",
+        queue_url=env.get(_ENV["queue_url"]) or f"sqlite:///{data_dir / 'queue.db'}",
+        frontend_dir=Path(env.get(_ENV["frontend_dir"]) or repo_root() / "frontend" / "dist"),
+        extra=extra,
+    )
+    from_env: dict[str, Any] = {}
+    for name in ("max_upload_bytes",):
+        if env.get(_ENV[name]):
+            from_env[name] = int(env[_ENV[name]])
+    for name in ("heartbeat_interval_s", "stale_after_s"):
+        if env.get(_ENV[name]):
+            from_env[name] = float(env[_ENV[name]])
+    settings = replace(settings, **from_env)
+    if "data_dir" in overrides:
+        overrides["data_dir"] = data_dir
+        # derived defaults follow an overridden data dir unless they are overridden themselves
+        overrides.setdefault("database_url", env.get(_ENV["database_url"]) or f"sqlite:///{data_dir / 'ecofab.db'}")
+        overrides.setdefault("queue_url", env.get(_ENV["queue_url"]) or f"sqlite:///{data_dir / 'queue.db'}")
+    if "frontend_dir" in overrides:
+        overrides["frontend_dir"] = Path(overrides["frontend_dir"])
+    return replace(settings, **overrides)

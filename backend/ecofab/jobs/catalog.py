@@ -1,0 +1,17 @@
+"""The one place where every tool's job kinds are collected."""
+
+from __future__ import annotations
+
+from .. import TOOLS
+from . import demo
+from .registry import JobRegistry
+
+__all__ = ["build_registry"]
+
+
+def build_registry() -> JobRegistry:
+    registry = JobRegistry()
+    for tool in TOOLS:
+        demo.register(registry, tool)
+    # the tool issues add their own kinds here: e.g. ``scraps.tasks.register(registry)``
+    return registry

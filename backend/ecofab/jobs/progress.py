@@ -1,0 +1,51 @@
+"""The ``progress(fraction, message)`` callback handed to every job function."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+from ..store.database import Database
+from ..store.job_repository import JobRepository
+from .errors import JobCancelled, JobTimeLimitExceeded
+
+__all__ = ["ProgressReporter"]
+
+
+class ProgressReporter:
+    """Writes throttled progress to the job row, and is where cancellation and time limits bite.
+
+    Calls closer together than ``throttle_s`` only keep the newest value in memory, so a job may
+    report on every iteration without flooding the database. Every write also reads the job's
+    cancel flag; a cancelled job gets :class:`JobCancelled` raised from its own ``progress()`` call.
+    """
+
+    def __init__(self, db: Database, job_id: str, worker_id: str, *, deadline: float, time_limit_s: float,
+                 throttle_s: float = 0.25, clock: Callable[[], float] = time.monotonic) -> None:
+        self.db, self.job_id, self.worker_id = db, job_id, worker_id
+        self.deadline, self.time_limit_s = deadline, time_limit_s
+        self.throttle_s, self.clock = throttle_s, clock
+        self._last_write = -math.inf
+        self.writes = 0
+
+    def __call__(self, fraction: float, message: str = "") -> None:
+        fraction = float(fraction)
+        if not 0.0 <= fraction <= 1.0:
+            raise ValueError(f"progress fraction must be within 0..1, got {fraction!r}")
+        now = self.clock()
+        if now > self.deadline:
+            raise JobTimeLimitExceeded(f"ran past its time limit of {self.time_limit_s:g} s")
+        if now - self._last_write < self.throttle_s:
+            return
+        self._last_write = now
+        with self.db.session() as s:
+            repo = JobRepository(s)
+            still_ours = repo.record_progress(self.job_id, self.worker_id, fraction, str(message)[:500])
+            cancelled = repo.cancel_requested(self.job_id)
+        self.writes += 1
+        if cancelled:
+            raise JobCancelled("cancelled on request")
+        if not still_ours:
+            # the reaper judged this worker dead and handed the job on; stop doing the work twice
+            raise JobCancelled("this job was taken over by another worker")

@@ -1,0 +1,150 @@
+"""Running one job in a worker: claim it, call its kind's function, record how it ended."""
+
+from __future__ import annotations
+
+import json
+import logging
+import signal
+import threading
+import time
+import traceback
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from ..store.job_repository import JobRepository
+from .errors import JobCancelled, JobError, JobInputError, JobTimeLimitExceeded, RetryableJobError
+from .progress import ProgressReporter
+from .registry import JobOutput, UnknownJobKind
+
+if TYPE_CHECKING:
+    from ..runtime import Runtime
+
+__all__ = ["RunningJob", "execute_job"]
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class RunningJob:
+    """What the worker's heartbeat thread needs to know about the job in hand."""
+
+    job_id: str
+    deadline: float  # time.monotonic() seconds
+    time_limit_s: float
+
+
+@contextmanager
+def _alarm(seconds: float) -> Iterator[None]:
+    """Interrupt Python code that overruns ``seconds`` (main thread only; elsewhere a no-op).
+
+    Code stuck inside a C call is not interrupted by this; the heartbeat thread's hard limit
+    ends such a worker process instead.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def _on_alarm(signum: int, frame: Any) -> None:
+        raise JobTimeLimitExceeded(f"ran past its time limit of {seconds:g} s")
+
+    previous = signal.signal(signal.SIGALRM, _on_alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def _error(code: str, message: str, detail: str | None = None) -> dict[str, Any]:
+    return {"code": code, "message": message, "detail": detail}
+
+
+def _split_output(out: Mapping[str, Any] | JobOutput | None) -> tuple[dict[str, Any], Mapping[str, tuple[bytes, str]]]:
+    if out is None:
+        return {}, {}
+    if isinstance(out, JobOutput):
+        return dict(out.data), out.files
+    if isinstance(out, Mapping):
+        return dict(out), {}
+    raise TypeError(f"a job function must return a dict or JobOutput, not {type(out).__name__}")
+
+
+def execute_job(rt: Runtime, job_id: str) -> None:
+    """Run job ``job_id`` to its end, unless it is no longer queued (cancelled, or taken).
+
+    Idempotent against duplicate delivery: the claim is a conditional UPDATE, so a second
+    delivery of the same id finds the job not queued and returns.
+    """
+    worker_id = rt.worker_id
+    with rt.db.session() as s:
+        repo = JobRepository(s)
+        if not repo.claim(job_id, worker_id):
+            log.info("job %s is not queued any more; skipped", job_id)
+            return
+        job = repo.get(job_id)
+        tool, kind_name, params = job.tool, job.kind, dict(job.params or {})
+        attempts, max_attempts, time_limit = job.attempts, job.max_attempts, job.time_limit_s
+
+    def finish(status: str, **fields: Any) -> None:
+        with rt.db.session() as s:
+            if not JobRepository(s).finish(job_id, worker_id, status, **fields):
+                log.warning("job %s was taken from this worker before it ended (%s not recorded)", job_id, status)
+
+    try:
+        kind = rt.registry.get(tool, kind_name)
+    except UnknownJobKind as exc:
+        finish("failed", error=_error("unknown_kind", f"{exc}. Is this worker running an older ecofab?"))
+        return
+
+    deadline = time.monotonic() + time_limit
+    progress = ProgressReporter(rt.db, job_id, worker_id, deadline=deadline, time_limit_s=time_limit,
+                                throttle_s=rt.settings.progress_throttle_s)
+    rt.running = RunningJob(job_id, deadline, time_limit)
+    try:
+        with _alarm(time_limit):
+            out = kind.run(params, progress)
+        data, files = _split_output(out)
+        json.dumps(data)  # fail here, clearly, rather than at the database driver
+        with rt.db.session() as s:
+            repo = JobRepository(s)
+            names = {}
+            for name, (content, media_type) in files.items():
+                blob = rt.blobs.put(s, content, filename=name, media_type=media_type)
+                repo.add_file(job_id, name, blob)
+                names[name] = {"size": blob.size, "media_type": media_type}
+            if names:
+                data = {**data, "files": names}
+            if not repo.finish(job_id, worker_id, "succeeded", result=data, message="done", progress=1.0):
+                raise JobCancelled("taken over before it could be recorded")
+    except JobCancelled as exc:
+        finish("cancelled", message=str(exc))
+    except JobTimeLimitExceeded:
+        finish("failed", error=_error(
+            "time_limit", f"The job ran longer than its limit of {time_limit:g} s and was stopped. "
+            "Try a smaller input or looser settings."))
+    except RetryableJobError as exc:
+        if attempts < max_attempts:
+            with rt.db.session() as s:
+                requeued = JobRepository(s).requeue(job_id, worker_id, f"retrying after: {exc}")
+            if requeued:
+                rt.queue.enqueue(job_id)
+        else:
+            finish("failed", error=_error(exc.code, f"{exc} (gave up after {attempts} attempts)"))
+    except (JobInputError, JobError) as exc:
+        finish("failed", error=_error(exc.code, str(exc)))
+    except KeyboardInterrupt:
+        # the worker is being stopped hard (SIGTERM): hand the job back rather than lose it
+        with rt.db.session() as s:
+            requeued = JobRepository(s).requeue(job_id, worker_id, "re-queued: its worker was stopped")
+        if requeued:
+            rt.queue.enqueue(job_id)
+        raise
+    except Exception as exc:
+        log.exception("job %s (%s/%s) raised", job_id, tool, kind_name)
+        detail = "".join(traceback.format_exception(exc)[-3:])[-2000:]
+        finish("failed", error=_error("job_raised", f"{type(exc).__name__}: {exc}", detail))
+    finally:
+        rt.running = None

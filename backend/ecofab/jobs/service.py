@@ -1,0 +1,107 @@
+"""Use cases of the job system, shared by the REST API and the CLI."""
+
+from __future__ import annotations
+
+import logging
+import uuid
+from typing import TYPE_CHECKING, Any
+
+from marshmallow import ValidationError
+
+from ..errors import Conflict, NotFound, ServiceUnavailable, ValidationFailed
+from ..store.database import iso_utc
+from ..store.job_repository import JobRepository
+from ..store.models import DEFAULT_OWNER, TERMINAL_STATUSES, BlobRecord, JobRecord
+from .registry import UnknownJobKind
+
+if TYPE_CHECKING:
+    from ..runtime import Runtime
+
+__all__ = ["cancel_job", "get_job", "job_file", "job_view", "list_jobs", "submit_job"]
+
+log = logging.getLogger(__name__)
+
+
+def submit_job(rt: Runtime, tool: str, kind_name: str, params: dict[str, Any] | None = None, *,
+               time_limit_s: float | None = None, owner: str = DEFAULT_OWNER) -> JobRecord:
+    """Validate ``params`` against the kind's schema, record the job as queued and enqueue it.
+
+    ``time_limit_s`` may shorten (never lengthen) the kind's own limit.
+    """
+    try:
+        kind = rt.registry.get(tool, kind_name)
+    except UnknownJobKind as exc:
+        raise ValidationFailed(str(exc), errors={"kind": [f"must be one of: {', '.join(exc.known)}"]}) from None
+    params = dict(params or {})
+    if kind.params_schema is not None:
+        try:
+            params = kind.params_schema().load(params)
+        except ValidationError as exc:
+            raise ValidationFailed(f"the parameters of a {tool}/{kind_name} job are not valid",
+                                   errors={"params": exc.messages}) from None
+    limit = kind.time_limit_s if time_limit_s is None else min(float(time_limit_s), kind.time_limit_s)
+    job = JobRecord(id=uuid.uuid4().hex, tool=tool, kind=kind_name, owner=owner, params=params,
+                    status="queued", progress=0.0, message="waiting for a worker", attempts=0,
+                    max_attempts=kind.max_attempts, time_limit_s=limit, cancel_requested=False, version=1)
+    with rt.db.session() as s:
+        JobRepository(s).add(job)
+    try:
+        rt.queue.enqueue(job.id)
+    except Exception as exc:  # the queue's server is down: say so, and leave no orphan "queued" row
+        log.exception("could not enqueue job %s", job.id)
+        with rt.db.session() as s:
+            stored = JobRepository(s).get(job.id)
+            if stored is not None and stored.status == "queued":
+                stored.status, stored.message = "failed", "could not be queued"
+                stored.error = {"code": "queue_unavailable", "message": str(exc), "detail": None}
+        raise ServiceUnavailable(f"The job queue ({rt.queue.url.split('?')[0]}) cannot be reached: {exc}. "
+                                 "Check that it is running, then submit again.") from exc
+    return get_job(rt, job.id)
+
+
+def get_job(rt: Runtime, job_id: str) -> JobRecord:
+    with rt.db.session() as s:
+        job = JobRepository(s).get(job_id)
+    if job is None:
+        raise NotFound(f"there is no job with id {job_id!r}")
+    return job
+
+
+def list_jobs(rt: Runtime, *, tool: str | None = None, status: str | None = None, limit: int = 50) -> list[JobRecord]:
+    with rt.db.session() as s:
+        return JobRepository(s).list(tool=tool, status=status, limit=limit)
+
+
+def cancel_job(rt: Runtime, job_id: str) -> JobRecord:
+    """Cancel a queued job at once, or ask a running one to stop at its next progress report."""
+    with rt.db.session() as s:
+        repo = JobRepository(s)
+        job = repo.get(job_id)
+        if job is None:
+            raise NotFound(f"there is no job with id {job_id!r}")
+        if job.status in TERMINAL_STATUSES:
+            raise Conflict(f"job {job_id} has already ended ({job.status}); there is nothing to cancel")
+        if not repo.cancel_queued(job_id) and not repo.request_cancel(job_id):
+            raise Conflict(f"job {job_id} ended while it was being cancelled")
+    return get_job(rt, job_id)
+
+
+def job_file(rt: Runtime, job_id: str, name: str) -> BlobRecord:
+    with rt.db.session() as s:
+        files = JobRepository(s).files(job_id)
+    if name not in files:
+        raise NotFound(f"job {job_id} has no file named {name!r}; it has: {', '.join(files) or 'none'}")
+    return files[name]
+
+
+def job_view(job: JobRecord) -> dict[str, Any]:
+    """The JSON shape of a job in API answers and ``--json`` CLI output."""
+    return {
+        "id": job.id, "tool": job.tool, "kind": job.kind, "owner": job.owner, "params": job.params,
+        "status": job.status, "progress": job.progress, "message": job.message, "error": job.error,
+        "attempts": job.attempts, "max_attempts": job.max_attempts, "time_limit_s": job.time_limit_s,
+        "cancel_requested": job.cancel_requested, "worker_id": job.worker_id, "version": job.version,
+        "created_at": iso_utc(job.created_at), "started_at": iso_utc(job.started_at),
+        "finished_at": iso_utc(job.finished_at), "heartbeat_at": iso_utc(job.heartbeat_at),
+        "has_result": job.status == "succeeded",
+    }

@@ -1,0 +1,125 @@
+"""Worker processes: the huey consumer, per-process heartbeats, the reaper and the hard time limit."""
+
+from __future__ import annotations
+
+import logging
+import os
+import socket
+import threading
+import time
+import uuid
+from dataclasses import dataclass, field
+from datetime import datetime
+from typing import TYPE_CHECKING
+
+from ..store.job_repository import JobRepository, WorkerRepository
+from ..store.models import WorkerRecord, utcnow
+from .reaper import reap_stale_jobs
+
+if TYPE_CHECKING:
+    from ..runtime import Runtime
+
+__all__ = ["WorkerIdentity", "run_consumer", "start_worker_process"]
+
+log = logging.getLogger(__name__)
+
+#: exit code of a worker process that ended itself because its job overran the hard limit
+HARD_LIMIT_EXIT = 70
+
+
+@dataclass(frozen=True)
+class WorkerIdentity:
+    id: str
+    hostname: str
+    pid: int
+    queue: str
+    started_at: datetime = field(default_factory=utcnow)
+
+    @classmethod
+    def new(cls, queue: str) -> WorkerIdentity:
+        host, pid = socket.gethostname(), os.getpid()
+        return cls(id=f"{host}:{pid}:{uuid.uuid4().hex[:6]}", hostname=host, pid=pid, queue=queue)
+
+    def record(self) -> WorkerRecord:
+        return WorkerRecord(id=self.id, hostname=self.hostname, pid=self.pid, queue=self.queue,
+                            started_at=self.started_at)
+
+
+class _Heartbeat(threading.Thread):
+    """Keeps this worker (and its running job) visibly alive; reaps jobs of workers that are not."""
+
+    def __init__(self, rt: Runtime, identity: WorkerIdentity, hard_kill: bool) -> None:
+        super().__init__(name="ecofab-heartbeat", daemon=True)
+        self.rt, self.identity, self.hard_kill = rt, identity, hard_kill
+        self.stopped = threading.Event()
+
+    def run(self) -> None:
+        interval = self.rt.settings.heartbeat_interval_s
+        while not self.stopped.wait(interval):
+            try:
+                self.beat()
+            except Exception:  # a database hiccup must not kill the heartbeat for good
+                log.exception("heartbeat failed; trying again in %.1f s", interval)
+
+    def beat(self) -> None:
+        running = self.rt.running
+        with self.rt.db.session() as s:
+            WorkerRepository(s).beat(self.identity.record(), running.job_id if running else None)
+            if running:
+                JobRepository(s).touch(running.job_id, self.identity.id)
+        if running and self.hard_kill:
+            self._enforce_hard_limit(running)
+        reap_stale_jobs(self.rt)
+        with self.rt.db.session() as s:
+            WorkerRepository(s).forget_dead(older_than_s=max(60.0, 20 * self.rt.settings.stale_after_s))
+
+    def _enforce_hard_limit(self, running) -> None:  # noqa: ANN001
+        grace = max(5.0, 0.1 * running.time_limit_s)
+        if time.monotonic() < running.deadline + grace:
+            return
+        # the job is stuck where the alarm cannot reach (inside C code): record the failure and
+        # end this process; the consumer starts a fresh worker in its place
+        error = {"code": "time_limit", "message": (
+            f"The job ran longer than its limit of {running.time_limit_s:g} s and did not stop, so its "
+            "worker process was ended. Try a smaller input or looser settings."), "detail": None}
+        with self.rt.db.session() as s:
+            JobRepository(s).finish(running.job_id, self.identity.id, "failed", error=error, message="stopped")
+        log.error("job %s overran its hard limit; ending worker process %d", running.job_id, os.getpid())
+        os._exit(HARD_LIMIT_EXIT)
+
+
+def start_worker_process(rt: Runtime, hard_kill: bool = True) -> _Heartbeat:
+    """Set up a freshly forked worker process: own DB connections, an identity, a heartbeat."""
+    rt.db.engine.dispose(close=False)  # never share the parent's pooled connections after fork
+    identity = WorkerIdentity.new(rt.queue.url.split("?", 1)[0])
+    rt.worker_id = identity.id
+    beat = _Heartbeat(rt, identity, hard_kill)
+    beat.beat()
+    beat.start()
+    rt.heartbeat = beat
+    return beat
+
+
+def stop_worker_process(rt: Runtime) -> None:
+    beat = getattr(rt, "heartbeat", None)
+    if beat is None:
+        return
+    beat.stopped.set()
+    with rt.db.session() as s:
+        WorkerRepository(s).remove(beat.identity.id)
+
+
+def run_consumer(rt: Runtime, processes: int = 1) -> None:
+    """Run the huey consumer with ``processes`` worker processes until SIGINT / SIGTERM.
+
+    SIGINT lets running jobs finish; SIGTERM interrupts them, and they are re-queued.
+    """
+    huey = rt.queue.huey
+    huey.on_startup("ecofab-worker")(lambda: start_worker_process(rt))
+    huey.on_shutdown("ecofab-worker")(lambda: stop_worker_process(rt))
+    consumer = huey.create_consumer(
+        workers=processes, worker_type="process", periodic=False,
+        initial_delay=0.02, backoff=1.3, max_delay=rt.settings.queue_max_delay_s,
+        check_worker_health=True, health_check_interval=2)
+    reap_stale_jobs(rt)  # jobs lost while no worker was up are picked up at once
+    consumer.run()

@@ -1,0 +1,44 @@
+"""The wired-up platform for one process: settings, database, blob store, job kinds and queue."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+from .config import Settings
+from .jobs.catalog import build_registry
+from .jobs.queue import JobQueue
+from .jobs.registry import JobRegistry
+from .jobs.runner import execute_job
+from .store.blobs import BlobStore
+from .store.database import Database
+
+if TYPE_CHECKING:
+    from .jobs.runner import RunningJob
+
+__all__ = ["Runtime", "build_runtime"]
+
+
+@dataclass
+class Runtime:
+    settings: Settings
+    db: Database
+    blobs: BlobStore
+    registry: JobRegistry
+    queue: JobQueue
+    #: set in a worker process at start; an inline id when jobs run in the submitting process
+    worker_id: str = field(default_factory=lambda: f"inline:{os.getpid()}")
+    running: RunningJob | None = None
+
+    def close(self) -> None:
+        self.db.dispose()
+
+
+def build_runtime(settings: Settings, registry: JobRegistry | None = None) -> Runtime:
+    """Build everything a web or worker process needs. Connects lazily, on first use."""
+    settings.data_dir.mkdir(parents=True, exist_ok=True)
+    rt = Runtime(settings=settings, db=Database(settings.database_url), blobs=BlobStore(settings.blob_dir),
+                 registry=registry or build_registry(), queue=JobQueue(settings.queue_url))
+    rt.queue.bind(lambda job_id: execute_job(rt, job_id))
+    return rt

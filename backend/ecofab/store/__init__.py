@@ -1,0 +1,1 @@
+"""Storage: the SQL database (jobs, blobs, workers) and the content-addressed blob store."""

@@ -1,0 +1,86 @@
+"""Content-addressed blob storage on the filesystem.
+
+Bytes are stored once per SHA-256 under ``<root>/<aa>/<bb>/<hash>``; each upload gets its own
+metadata row (:class:`~ecofab.store.models.BlobRecord`) with its filename, type and owner.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import os
+import tempfile
+import uuid
+from collections.abc import Iterable
+from pathlib import Path
+from typing import BinaryIO
+
+from sqlalchemy.orm import Session
+
+from .models import DEFAULT_OWNER, BlobRecord
+
+__all__ = ["BlobStore", "BlobTooLarge"]
+
+_CHUNK = 1 << 16
+
+
+class BlobTooLarge(Exception):
+    """The stream went past the size cap; nothing was kept."""
+
+    def __init__(self, limit: int) -> None:
+        super().__init__(f"file is larger than the limit of {limit} bytes")
+        self.limit = limit
+
+
+class BlobStore:
+    def __init__(self, root: Path) -> None:
+        self.root = Path(root)
+
+    def path_for(self, sha256: str) -> Path:
+        return self.root / sha256[:2] / sha256[2:4] / sha256
+
+    def write_stream(self, stream: BinaryIO | Iterable[bytes], limit: int | None = None) -> tuple[str, int]:
+        """Copy ``stream`` into the store; return ``(sha256 hex, size in bytes)``.
+
+        The bytes go to a temporary file first and are renamed into place, so a reader never
+        sees a partial blob and concurrent writers of the same content cannot clash.
+        """
+        self.root.mkdir(parents=True, exist_ok=True)
+        digest = hashlib.sha256()
+        size = 0
+        fd, tmp = tempfile.mkstemp(dir=self.root, prefix=".upload-")
+        try:
+            with os.fdopen(fd, "wb") as out:
+                chunks = iter(lambda: stream.read(_CHUNK), b"") if hasattr(stream, "read") else stream
+                for chunk in chunks:
+                    size += len(chunk)
+                    if limit is not None and size > limit:
+                        raise BlobTooLarge(limit)
+                    digest.update(chunk)
+                    out.write(chunk)
+            sha = digest.hexdigest()
+            final = self.path_for(sha)
+            final.parent.mkdir(parents=True, exist_ok=True)
+            os.replace(tmp, final)
+            return sha, size
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+
+    def put(self, session: Session, data: bytes | BinaryIO, *, filename: str, media_type: str,
+            owner: str = DEFAULT_OWNER, limit: int | None = None) -> BlobRecord:
+        """Store bytes (or a stream) and add its metadata row to ``session``."""
+        stream = io.BytesIO(data) if isinstance(data, bytes | bytearray) else data
+        sha, size = self.write_stream(stream, limit=limit)
+        record = BlobRecord(id=uuid.uuid4().hex, sha256=sha, size=size, media_type=media_type,
+                            filename=filename[:255] or "file", owner=owner)
+        session.add(record)
+        session.flush()
+        return record
+
+    def open(self, record: BlobRecord) -> BinaryIO:
+        return open(self.path_for(record.sha256), "rb")
+
+    def read(self, record: BlobRecord) -> bytes:
+        return self.path_for(record.sha256).read_bytes()
+
