@@ -1,0 +1,124 @@
+/** The one HTTP client of the apps: JSON in and out, problem+json errors, retries for safe requests. */
+
+export interface Problem {
+  type?: string
+  title: string
+  status: number
+  detail?: string
+  code?: string
+  errors?: Record<string, unknown>
+  [extra: string]: unknown
+}
+
+export class ApiError extends Error {
+  readonly problem: Problem
+  constructor(problem: Problem) {
+    super(problem.detail || problem.title)
+    this.name = 'ApiError'
+    this.problem = problem
+  }
+  get status(): number {
+    return this.problem.status
+  }
+}
+
+/** Turn any failed response into a Problem, whether or not the server sent problem+json. */
+export async function problemFrom(res: Response): Promise<Problem> {
+  const text = await res.text()
+  try {
+    const body = JSON.parse(text) as Partial<Problem>
+    if (body && typeof body === 'object' && (body.title || body.detail)) {
+      return { title: body.title ?? res.statusText, status: body.status ?? res.status, ...body } as Problem
+    }
+  } catch {
+    // not JSON: a proxy's HTML error page, say; fall through to a generic problem
+  }
+  return { title: res.statusText || 'Request failed', status: res.status, detail: text.slice(0, 300) || undefined }
+}
+
+export function networkProblem(err: unknown): Problem {
+  const why = err instanceof Error ? err.message : String(err)
+  return {
+    title: 'Cannot reach the ecofab server',
+    status: 0,
+    code: 'network',
+    detail: `${why}. Check that the server is running and your connection is up, then try again.`,
+  }
+}
+
+export interface RequestOptions {
+  method?: string
+  body?: unknown
+  signal?: AbortSignal
+  /** retries after a network error or a 502/503/504; defaults to 2 for GET and DELETE, 0 otherwise */
+  retries?: number
+  fetchImpl?: typeof fetch
+  sleep?: (ms: number) => Promise<void>
+}
+
+const RETRYABLE = new Set([502, 503, 504])
+const defaultSleep = (ms: number) => new Promise<void>((r) => setTimeout(r, ms))
+
+export async function request<T>(path: string, opts: RequestOptions = {}): Promise<T> {
+  const method = opts.method ?? 'GET'
+  const retries = opts.retries ?? (method === 'GET' || method === 'DELETE' ? 2 : 0)
+  const doFetch = opts.fetchImpl ?? fetch
+  const sleep = opts.sleep ?? defaultSleep
+  const init: RequestInit = { method, signal: opts.signal, headers: { Accept: 'application/json' } }
+  if (opts.body !== undefined) {
+    init.body = JSON.stringify(opts.body)
+    init.headers = { ...init.headers, 'Content-Type': 'application/json' }
+  }
+  for (let attempt = 0; ; attempt++) {
+    let res: Response
+    try {
+      res = await doFetch(path, init)
+    } catch (err) {
+      if (opts.signal?.aborted) throw err
+      if (attempt < retries) {
+        await sleep(300 * 2 ** attempt)
+        continue
+      }
+      throw new ApiError(networkProblem(err))
+    }
+    if (res.ok) {
+      return (res.status === 204 ? undefined : await res.json()) as T
+    }
+    if (RETRYABLE.has(res.status) && attempt < retries) {
+      await sleep(300 * 2 ** attempt)
+      continue
+    }
+    throw new ApiError(await problemFrom(res))
+  }
+}
+
+export const api = {
+  get: <T>(path: string, opts?: RequestOptions) => request<T>(path, { ...opts, method: 'GET' }),
+  post: <T>(path: string, body: unknown, opts?: RequestOptions) => request<T>(path, { ...opts, method: 'POST', body }),
+  del: <T>(path: string, opts?: RequestOptions) => request<T>(path, { ...opts, method: 'DELETE' }),
+}
+
+/** Upload one file as multipart/form-data, reporting the fraction sent (XHR: fetch has no upload progress). */
+export function uploadFile<T>(path: string, file: File, onProgress: (fraction: number) => void, field = 'file'): Promise<T> {
+  return new Promise<T>((resolve, reject) => {
+    const xhr = new XMLHttpRequest()
+    xhr.open('POST', path)
+    xhr.setRequestHeader('Accept', 'application/json')
+    xhr.upload.onprogress = (e) => {
+      if (e.lengthComputable) onProgress(e.loaded / e.total)
+    }
+    xhr.onerror = () => reject(new ApiError(networkProblem(new Error(`upload of ${file.name} failed`))))
+    xhr.onload = () => {
+      const res = new Response(xhr.responseText, { status: xhr.status, statusText: xhr.statusText })
+      if (xhr.status >= 200 && xhr.status < 300) {
+        onProgress(1)
+        resolve(JSON.parse(xhr.responseText) as T)
+      } else {
+        problemFrom(res).then((p) => reject(new ApiError(p)))
+      }
+    }
+    const form = new FormData()
+    form.append(field, file)
+    xhr.send(form)
+  })
+}

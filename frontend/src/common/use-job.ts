@@ -1,0 +1,100 @@
+import { useCallback, useEffect, useReducer, useRef, useState } from 'react'
+import { ApiError, api } from './api-client'
+import { type JobView, TERMINAL, initialJobState, jobReducer } from './job-state'
+
+/**
+ * Submit a job to a tool and follow it: Server-Sent Events while they work, long-polling when the
+ * stream breaks (a proxy that buffers, a network blip), and the result once it has succeeded.
+ */
+export function useJob(tool: string) {
+  const [state, dispatch] = useReducer(jobReducer, initialJobState)
+  const [error, setError] = useState<ApiError | null>(null)
+  const stop = useRef<() => void>(() => {})
+
+  useEffect(() => () => stop.current(), [])
+
+  const follow = useCallback((first: JobView) => {
+    let closed = false
+    let source: EventSource | null = null
+    const finish = async (job: JobView) => {
+      if (job.status === 'succeeded') {
+        try {
+          const body = await api.get<{ result: unknown }>(`/api/jobs/${job.id}/result`)
+          dispatch({ type: 'result', result: body.result })
+        } catch (e) {
+          setError(e as ApiError)
+        }
+      }
+    }
+    const poll = async (version: number) => {
+      while (!closed) {
+        try {
+          const job = await api.get<JobView>(`/api/jobs/${first.id}?wait=10&after_version=${version}`)
+          dispatch({ type: 'update', job })
+          version = job.version
+          if (TERMINAL.has(job.status)) return finish(job)
+        } catch (e) {
+          setError(e as ApiError)
+          await new Promise((r) => setTimeout(r, 2000))
+        }
+      }
+    }
+    let lastVersion = first.version
+    if (typeof EventSource !== 'undefined') {
+      source = new EventSource(`/api/jobs/${first.id}/events`)
+      const onEvent = (ev: MessageEvent<string>) => {
+        const job = JSON.parse(ev.data) as JobView
+        lastVersion = job.version
+        dispatch({ type: 'update', job })
+        if (TERMINAL.has(job.status)) {
+          source?.close()
+          void finish(job)
+        }
+      }
+      source.addEventListener('progress', onEvent as EventListener)
+      source.addEventListener('end', onEvent as EventListener)
+      source.onerror = () => {
+        // the stream also ends normally after STREAM_MAX_S; either way, carry on by polling
+        if (source && source.readyState !== EventSource.OPEN) {
+          source.close()
+          if (!closed) void poll(lastVersion)
+        }
+      }
+    } else {
+      void poll(lastVersion)
+    }
+    stop.current = () => {
+      closed = true
+      source?.close()
+    }
+  }, [])
+
+  const submit = useCallback(
+    async (kind: string, params: Record<string, unknown> = {}) => {
+      stop.current()
+      setError(null)
+      dispatch({ type: 'submit' })
+      try {
+        const job = await api.post<JobView>(`/api/${tool}/jobs`, { kind, params })
+        dispatch({ type: 'update', job })
+        follow(job)
+      } catch (e) {
+        dispatch({ type: 'reset' })
+        setError(e as ApiError)
+      }
+    },
+    [tool, follow],
+  )
+
+  const cancel = useCallback(async () => {
+    if (!state.job) return
+    try {
+      const job = await api.del<JobView>(`/api/jobs/${state.job.id}`)
+      dispatch({ type: 'update', job })
+    } catch (e) {
+      setError(e as ApiError)
+    }
+  }, [state.job])
+
+  return { ...state, error, clearError: () => setError(null), submit, cancel }
+}

@@ -1,0 +1,4 @@
+import { mount } from '@/common/mount'
+import { ToolPlaceholder } from '@/common/tool-placeholder'
+
+mount(<ToolPlaceholder tool="lca" />)
