@@ -1,0 +1,174 @@
+"""Shared fixtures: an app on a temporary SQLite database, real worker processes, service URLs.
+
+Service-backed tests (PostgreSQL + Redis) run when ECOFAB_TEST_DATABASE_URL and ECOFAB_TEST_REDIS_URL
+are set (``.ci/run`` sets them); with ECOFAB_REQUIRE_SERVICES=1 a missing service fails instead of skipping.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+import uuid
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from ecofab.app import create_app
+from ecofab.config import Settings, load_settings
+from ecofab.runtime import Runtime, build_runtime
+from ecofab.store.migrate import upgrade
+
+REPO = Path(__file__).resolve().parents[1]
+FIXTURES = Path(__file__).with_name("fixtures")
+
+
+def require_or_skip(reason: str, env_flag: str) -> None:
+    """Skip, unless CI said this must run (then fail loudly: a skipped check is not a passed one)."""
+    if os.environ.get(env_flag) == "1":
+        pytest.fail(f"{reason} (and {env_flag}=1 forbids skipping)")
+    pytest.skip(reason)
+
+
+# --- backends ----------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Backend:
+    name: str
+    database_url: str
+    queue_url: str
+
+
+def _postgres_database(base_url: str) -> Iterator[str]:
+    """A fresh, empty PostgreSQL database for one test session, dropped afterwards."""
+    import psycopg
+
+    plain = base_url.replace("postgresql+psycopg://", "postgresql://")
+    name = f"ecofab_test_{uuid.uuid4().hex[:10]}"
+    with psycopg.connect(plain, autocommit=True) as conn:
+        conn.execute(f'CREATE DATABASE "{name}"')
+    head, _, _ = plain.rpartition("/")
+    try:
+        yield f"{head}/{name}"
+    finally:
+        with psycopg.connect(plain, autocommit=True) as conn:
+            conn.execute(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)')
+
+
+@pytest.fixture(scope="session")
+def services_backend() -> Iterator[Backend]:
+    db_url, redis_url = os.environ.get("ECOFAB_TEST_DATABASE_URL"), os.environ.get("ECOFAB_TEST_REDIS_URL")
+    if not (db_url and redis_url):
+        require_or_skip("ECOFAB_TEST_DATABASE_URL / ECOFAB_TEST_REDIS_URL not set", "ECOFAB_REQUIRE_SERVICES")
+    for url in _postgres_database(db_url):
+        yield Backend("services", url, f"{redis_url}?name=ecofab-test-{uuid.uuid4().hex[:8]}")
+
+
+@pytest.fixture(params=["sqlite", "services"])
+def backend(request: pytest.FixtureRequest, tmp_path: Path) -> Backend:
+    if request.param == "sqlite":
+        return Backend("sqlite", f"sqlite:///{tmp_path / 'ecofab.db'}", f"sqlite:///{tmp_path / 'queue.db'}")
+    base: Backend = request.getfixturevalue("services_backend")
+    # one Redis queue name per test, so a test never sees another's leftovers
+    return Backend("services", base.database_url,
+                   base.queue_url.split("?")[0] + f"?name=ecofab-test-{uuid.uuid4().hex[:8]}")
+
+
+# --- in-process app ------------------------------------------------------------------------------------
+
+def make_settings(tmp_path: Path, **overrides) -> Settings:
+    return load_settings({"data_dir": tmp_path / "var", "testing": True, **overrides}, environ={})
+
+
+@pytest.fixture
+def rt(tmp_path: Path) -> Iterator[Runtime]:
+    """A runtime whose jobs run inline, at submission (huey immediate mode)."""
+    runtime = build_runtime(make_settings(tmp_path, queue_url="memory://", progress_throttle_s=0.0))
+    upgrade(runtime.db)
+    yield runtime
+    runtime.close()
+
+
+@pytest.fixture
+def app(rt: Runtime):
+    return create_app(runtime=rt)
+
+
+@pytest.fixture
+def client(app):
+    return app.test_client()
+
+
+# --- real worker processes ------------------------------------------------------------------------------
+
+class WorkerProcess:
+    """``ecofab worker`` as a real child process (its own process group, so it can be killed whole)."""
+
+    def __init__(self, env: dict[str, str], processes: int, log: Path) -> None:
+        self.log = log
+        self._out = open(log, "ab")  # noqa: SIM115 - closed in stop()
+        self.proc = subprocess.Popen([sys.executable, "-m", "ecofab.cli", "worker", "--processes", str(processes)],
+                                     env=env, stdout=self._out, stderr=subprocess.STDOUT, start_new_session=True)
+
+    def kill_group(self) -> None:
+        """SIGKILL the consumer and all its worker processes at once (an OOM kill, a lost node)."""
+        os.killpg(self.proc.pid, signal.SIGKILL)
+        self.proc.wait(10)
+
+    def stop(self) -> None:
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+            try:
+                self.proc.wait(15)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.proc.pid, signal.SIGKILL)
+                self.proc.wait(5)
+        self._out.close()
+
+    def output(self) -> str:
+        return self.log.read_text(errors="replace")
+
+
+def worker_env(tmp_path: Path, backend: Backend, **extra: str) -> dict[str, str]:
+    env = {k: v for k, v in os.environ.items() if not k.startswith("ECOFAB_")}
+    env.update(ECOFAB_DATA_DIR=str(tmp_path / "var"), ECOFAB_DATABASE_URL=backend.database_url,
+               ECOFAB_QUEUE_URL=backend.queue_url, ECOFAB_HEARTBEAT_INTERVAL="0.3", ECOFAB_STALE_AFTER="2",
+               PYTHONUNBUFFERED="1", **extra)
+    return env
+
+
+@pytest.fixture
+def worker_cluster(tmp_path: Path, backend: Backend):
+    """Start worker processes on ``backend``; returns (runtime for submitting, start function)."""
+    env = worker_env(tmp_path, backend)
+    settings = load_settings({"data_dir": tmp_path / "var", "database_url": backend.database_url,
+                              "queue_url": backend.queue_url, "heartbeat_interval_s": 0.3, "stale_after_s": 2.0},
+                             environ={})
+    runtime = build_runtime(settings)
+    upgrade(runtime.db)
+    started: list[WorkerProcess] = []
+
+    def start(processes: int = 1) -> WorkerProcess:
+        w = WorkerProcess(env, processes, tmp_path / f"worker-{len(started)}.log")
+        started.append(w)
+        return w
+
+    yield runtime, start
+    for w in started:
+        w.stop()
+    runtime.queue.flush()
+    runtime.close()
+
+
+def wait_for(predicate, timeout: float = 30.0, interval: float = 0.05, what: str = "condition"):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(interval)
+    raise AssertionError(f"timed out after {timeout:g} s waiting for {what}")
