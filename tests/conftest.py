@@ -172,3 +172,53 @@ def wait_for(predicate, timeout: float = 30.0, interval: float = 0.05, what: str
             return value
         time.sleep(interval)
     raise AssertionError(f"timed out after {timeout:g} s waiting for {what}")
+
+
+# --- a live server (``ecofab serve``) ------------------------------------------------------------------
+
+def free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class LiveServer:
+    """``ecofab serve`` on a free port with its own data dir; stopped with SIGINT like Ctrl-C."""
+
+    def __init__(self, data_dir: Path, workers: int = 1, **env: str) -> None:
+        self.port = free_port()
+        self.url = f"http://127.0.0.1:{self.port}"
+        data_dir.mkdir(parents=True, exist_ok=True)
+        self.log = data_dir.parent / f"serve-{self.port}.log"
+        full_env = {k: v for k, v in os.environ.items() if not k.startswith("ECOFAB_")}
+        full_env.update(ECOFAB_DATA_DIR=str(data_dir), ECOFAB_FRONTEND_DIR=str(REPO / "frontend" / "dist"),
+                        PYTHONUNBUFFERED="1", **env)
+        self._out = open(self.log, "ab")  # noqa: SIM115 - closed in stop()
+        self.proc = subprocess.Popen([sys.executable, "-m", "ecofab.cli", "serve", "--port", str(self.port),
+                                      "--workers", str(workers), "--web-workers", "1"],
+                                     env=full_env, stdout=self._out, stderr=subprocess.STDOUT, start_new_session=True)
+        wait_for(self._healthy, timeout=60, interval=0.2, what=f"ecofab serve on {self.url} (log: {self.log})")
+
+    def _healthy(self) -> bool:
+        import urllib.request
+
+        if self.proc.poll() is not None:
+            raise AssertionError(f"ecofab serve exited early:\n{self.log.read_text()[-3000:]}")
+        try:
+            with urllib.request.urlopen(self.url + "/api/health", timeout=2) as resp:
+                return resp.status == 200
+        except OSError:
+            return False
+
+    def stop(self, timeout: float = 30) -> int:
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+            try:
+                self.proc.wait(timeout)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.proc.pid, signal.SIGKILL)
+                self.proc.wait(5)
+        self._out.close()
+        return self.proc.returncode

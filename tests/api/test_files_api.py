@@ -5,7 +5,6 @@ import pytest
 from ecofab.app import create_app
 from ecofab.runtime import build_runtime
 from ecofab.store.migrate import upgrade
-
 from tests.conftest import FIXTURES, make_settings
 
 PNG = (FIXTURES / "tiny.png").read_bytes()

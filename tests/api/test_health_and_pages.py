@@ -4,7 +4,6 @@ from ecofab import TOOLS, __version__
 from ecofab.app import create_app
 from ecofab.runtime import build_runtime
 from ecofab.store.migrate import upgrade
-
 from tests.conftest import make_settings
 
 

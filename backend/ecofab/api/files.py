@@ -10,6 +10,7 @@ from ..store.blobs import BlobTooLarge
 from ..store.database import iso_utc
 from ..store.models import BlobRecord
 from .context import runtime
+from .problems import PROBLEM_JSON
 from .schemas import FileSchema, ProblemSchema
 from .uploads import accepted_upload
 
@@ -28,9 +29,9 @@ def _view(blob: BlobRecord) -> dict:
     "schema": {"type": "object", "required": ["file"],
                "properties": {"file": {"type": "string", "format": "binary"}}}}}})
 @bp.response(201, FileSchema)
-@bp.alt_response(413, schema=ProblemSchema)
-@bp.alt_response(415, schema=ProblemSchema)
-@bp.alt_response(422, schema=ProblemSchema)
+@bp.alt_response(413, schema=ProblemSchema, content_type=PROBLEM_JSON)
+@bp.alt_response(415, schema=ProblemSchema, content_type=PROBLEM_JSON)
+@bp.alt_response(422, schema=ProblemSchema, content_type=PROBLEM_JSON)
 def upload_file():
     """Store an uploaded file (multipart field ``file``) and return its id."""
     rt = runtime()
@@ -56,7 +57,7 @@ def _get(file_id: str) -> BlobRecord:
 
 @bp.route("/<string:file_id>")
 @bp.response(200, FileSchema)
-@bp.alt_response(404, schema=ProblemSchema)
+@bp.alt_response(404, schema=ProblemSchema, content_type=PROBLEM_JSON)
 def file_info(file_id: str) -> dict:
     """A stored file's metadata."""
     return _view(_get(file_id))
@@ -64,7 +65,7 @@ def file_info(file_id: str) -> dict:
 
 @bp.route("/<string:file_id>/content")
 @bp.response(200, content_type="application/octet-stream")
-@bp.alt_response(404, schema=ProblemSchema)
+@bp.alt_response(404, schema=ProblemSchema, content_type=PROBLEM_JSON)
 def file_content(file_id: str):
     """A stored file's bytes."""
     blob = _get(file_id)

@@ -51,10 +51,14 @@ def tool_page(tool: str) -> Response:
     return _page(f"{tool}/index.html")
 
 
-@bp.route("/<path:path>")
+@bp.route("/assets/<path:name>")
+def bundled(name: str) -> Response:
+    return asset(f"assets/{name}")
+
+
 def asset(path: str) -> Response:
-    if path.startswith("api/"):
-        raise NotFound(f"there is no API endpoint /{path}; see /api/docs")
+    if path == "api":
+        raise NotFound("there is nothing at /api itself; see /api/docs")
     dist = _dist()
     if not (dist / path).is_file():
         raise NotFound(f"there is no file /{path}")

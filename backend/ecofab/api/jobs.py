@@ -14,6 +14,7 @@ from ..errors import Conflict
 from ..jobs import service
 from ..store.models import TERMINAL_STATUSES
 from .context import runtime
+from .problems import PROBLEM_JSON
 from .schemas import JobSchema, JobWaitQuery, ProblemSchema
 
 __all__ = ["bp"]
@@ -29,7 +30,7 @@ POLL_S = 0.2
 class JobResource(MethodView):
     @bp.arguments(JobWaitQuery, location="query")
     @bp.response(200, JobSchema)
-    @bp.alt_response(404, schema=ProblemSchema)
+    @bp.alt_response(404, schema=ProblemSchema, content_type=PROBLEM_JSON)
     def get(self, query: dict, job_id: str) -> dict:
         """A job's status and progress; with ``wait`` and ``after_version``, a long-poll."""
         rt = runtime()
@@ -43,8 +44,8 @@ class JobResource(MethodView):
         return service.job_view(job)
 
     @bp.response(202, JobSchema)
-    @bp.alt_response(404, schema=ProblemSchema)
-    @bp.alt_response(409, schema=ProblemSchema)
+    @bp.alt_response(404, schema=ProblemSchema, content_type=PROBLEM_JSON)
+    @bp.alt_response(409, schema=ProblemSchema, content_type=PROBLEM_JSON)
     def delete(self, job_id: str) -> dict:
         """Cancel: a queued job is cancelled at once, a running one at its next progress report."""
         return service.job_view(service.cancel_job(runtime(), job_id))
@@ -52,8 +53,8 @@ class JobResource(MethodView):
 
 @bp.route("/<string:job_id>/result")
 @bp.response(200)
-@bp.alt_response(404, schema=ProblemSchema)
-@bp.alt_response(409, schema=ProblemSchema)
+@bp.alt_response(404, schema=ProblemSchema, content_type=PROBLEM_JSON)
+@bp.alt_response(409, schema=ProblemSchema, content_type=PROBLEM_JSON)
 def job_result(job_id: str) -> dict:
     """The result of a succeeded job (409 while it runs, or if it failed or was cancelled)."""
     job = service.get_job(runtime(), job_id)
@@ -66,7 +67,7 @@ def job_result(job_id: str) -> dict:
 
 @bp.route("/<string:job_id>/files/<string:name>")
 @bp.response(200, content_type="application/octet-stream")
-@bp.alt_response(404, schema=ProblemSchema)
+@bp.alt_response(404, schema=ProblemSchema, content_type=PROBLEM_JSON)
 def job_file(job_id: str, name: str) -> Response:
     """Download a file a job produced (``result.files`` lists them)."""
     rt = runtime()
@@ -78,7 +79,7 @@ def job_file(job_id: str, name: str) -> Response:
 @bp.route("/<string:job_id>/events")
 @bp.response(200, content_type="text/event-stream",
              description="Server-Sent Events: `progress` on each change, `end` once the job has ended")
-@bp.alt_response(404, schema=ProblemSchema)
+@bp.alt_response(404, schema=ProblemSchema, content_type=PROBLEM_JSON)
 def job_events(job_id: str) -> Response:
     """Stream a job's progress as Server-Sent Events until it ends."""
     rt = runtime()

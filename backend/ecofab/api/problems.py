@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
+import http
 import logging
 from typing import Any
 
-from flask import Flask, Response, current_app, json
+from flask import Flask, Response, current_app, json, request
 from flask_smorest import Api
 from werkzeug.exceptions import HTTPException, InternalServerError
 
 from ..errors import ApiError
+from .schemas import ProblemSchema
 
-__all__ = ["EcofabApi", "problem_response"]
+__all__ = ["PROBLEM_JSON", "EcofabApi", "problem_response"]
 
 log = logging.getLogger(__name__)
 
@@ -47,6 +49,19 @@ def _field_errors(messages: Any) -> dict[str, Any]:
 class EcofabApi(Api):
     """flask-smorest's Api, rendering its (and werkzeug's) HTTP errors as problem+json."""
 
+    ERROR_SCHEMA = ProblemSchema
+
+    def _register_responses(self) -> None:
+        # the shared error responses are documented as what they are: problem+json
+        for status in http.HTTPStatus:
+            response: dict[str, Any] = {"description": status.phrase}
+            if status >= 400:
+                response["content"] = {PROBLEM_JSON: {"schema": self.ERROR_SCHEMA}}
+            self.spec.components.response(status.name, response, lazy=True)
+        self.spec.components.response("DEFAULT_ERROR", {
+            "description": "Default error response",
+            "content": {PROBLEM_JSON: {"schema": self.ERROR_SCHEMA}}}, lazy=True)
+
     def _register_error_handlers(self) -> None:
         super()._register_error_handlers()
         self._app.register_error_handler(ApiError, _handle_api_error)
@@ -64,6 +79,8 @@ class EcofabApi(Api):
             body["code"] = "validation_failed"
         elif data.get("message"):
             body["detail"] = data["message"]
+        if status == 404 and not data and request.path.startswith("/api/"):
+            body["detail"] = f"there is no API endpoint {request.path}; see /api/docs for the endpoints"
         if status == 413:
             limit = current_app.config.get("MAX_CONTENT_LENGTH")
             body["detail"] = (f"The upload is larger than the {limit / 1e6:.0f} MB this server accepts. "

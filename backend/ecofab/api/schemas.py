@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from marshmallow import Schema, fields, validate
+from marshmallow import INCLUDE, Schema, fields, validate
 
 from ..store.models import JOB_STATUSES
 
@@ -11,12 +11,19 @@ __all__ = ["FileSchema", "HealthSchema", "JobErrorSchema", "JobListQuery", "JobS
 
 
 class ProblemSchema(Schema):
+    """RFC 9457 problem details; extension members (``file``, ``line`` …) may be added."""
+
+    class Meta:
+        unknown = INCLUDE
+
     type = fields.String()
     title = fields.String()
     status = fields.Integer()
     detail = fields.String()
     code = fields.String()
-    errors = fields.Dict()
+    errors = fields.Dict(metadata={"description": "per-field messages, for validation errors"})
+    file = fields.String(metadata={"description": "the uploaded file the problem is about"})
+    line = fields.Integer(metadata={"description": "the line of that file, where known"})
 
 
 class JobErrorSchema(Schema):

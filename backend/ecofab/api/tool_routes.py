@@ -8,12 +8,30 @@ from __future__ import annotations
 from flask import url_for
 from flask.views import MethodView
 from flask_smorest import Blueprint
+from marshmallow import Schema, fields, validate
 
 from ..jobs import service
+from ..jobs.catalog import build_registry
 from .context import runtime
+from .problems import PROBLEM_JSON
 from .schemas import JobListQuery, JobSchema, ProblemSchema, SubmitJobSchema, ToolHealthSchema
 
 __all__ = ["make_tool_blueprint"]
+
+
+def submit_schema_for(tool: str) -> type[Schema]:
+    """The request body of ``POST /api/<tool>/jobs``, naming the tool's kinds (and, for a tool with
+    one kind, its parameters), so the OpenAPI document says exactly what is accepted."""
+    kinds = build_registry().kinds(tool)
+    base = SubmitJobSchema._declared_fields
+    declared = {
+        "kind": fields.String(required=True, validate=validate.OneOf([k.name for k in kinds]),
+                              metadata=base["kind"].metadata),
+        "time_limit_s": base["time_limit_s"],
+        "params": (fields.Nested(kinds[0].params_schema, load_default=dict, metadata=base["params"].metadata)
+                   if len(kinds) == 1 and kinds[0].params_schema else base["params"]),
+    }
+    return Schema.from_dict(declared, name=f"{tool.title()}SubmitJob")
 
 
 def make_tool_blueprint(tool: str, import_name: str, description: str) -> Blueprint:
@@ -27,10 +45,10 @@ def make_tool_blueprint(tool: str, import_name: str, description: str) -> Bluepr
 
     @bp.route("/jobs")
     class ToolJobs(MethodView):
-        @bp.arguments(SubmitJobSchema)
+        @bp.arguments(submit_schema_for(tool))
         @bp.response(202, JobSchema)
-        @bp.alt_response(422, schema=ProblemSchema)
-        @bp.alt_response(503, schema=ProblemSchema)
+        @bp.alt_response(422, schema=ProblemSchema, content_type=PROBLEM_JSON)
+        @bp.alt_response(503, schema=ProblemSchema, content_type=PROBLEM_JSON)
         def post(self, body: dict):
             """Submit a job; answers 202 with the job and its address in ``Location``."""
             job = service.submit_job(runtime(), tool, body["kind"], body["params"],

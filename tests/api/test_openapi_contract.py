@@ -1,0 +1,30 @@
+"""Property-based contract test: schemathesis feeds generated input to every operation of the live
+server's /api/openapi.json and checks each answer against the document (status codes, schemas,
+content types, no 500s)."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import LiveServer
+
+
+@pytest.fixture(scope="module")
+def contract_server(tmp_path_factory):
+    # no workers: submitted jobs stay queued, so generated inputs never start a solve
+    server = LiveServer(tmp_path_factory.mktemp("contract") / "var", workers=0, ECOFAB_MAX_UPLOAD_BYTES="100000")
+    yield server
+    server.stop()
+
+
+def test_api_matches_its_openapi_document(contract_server, tmp_path):
+    exe = shutil.which("schemathesis", path=str(Path(sys.executable).parent))
+    assert exe, "schemathesis is a dev dependency: make setup installs it"
+    config = Path(__file__).with_name("schemathesis.toml")
+    proc = subprocess.run([exe, "--config-file", str(config), "run", f"{contract_server.url}/api/openapi.json",
+                           "--max-examples", "15", "--request-timeout", "30", "--report-dir", str(tmp_path),
+                           "--no-color"], capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stdout[-6000:] + proc.stderr[-2000:]
