@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest'
-import { ApiError, problemFrom, request } from './api-client'
+import { ApiError, flattenErrors, problemFrom, request } from './api-client'
 
 const json = (status: number, body: unknown, type = 'application/problem+json') =>
   new Response(JSON.stringify(body), { status, headers: { 'Content-Type': type } })
@@ -66,5 +66,15 @@ describe('request', () => {
     await request('/api/lca/jobs', { method: 'POST', body: { kind: 'demo' }, fetchImpl })
     expect(seen?.body).toBe('{"kind":"demo"}')
     expect((seen?.headers as Record<string, string>)['Content-Type']).toBe('application/json')
+  })
+})
+
+describe('flattenErrors', () => {
+  it('turns nested field errors into readable lines', () => {
+    expect(flattenErrors({ params: { limit: ['Must be at least 2.'] }, kind: ['Missing data.'] })).toEqual([
+      'params.limit: Must be at least 2.',
+      'kind: Missing data.',
+    ])
+    expect(flattenErrors(undefined)).toEqual([])
   })
 })

@@ -122,3 +122,14 @@ export function uploadFile<T>(path: string, file: File, onProgress: (fraction: n
     xhr.send(form)
   })
 }
+
+/** Field errors as readable lines: {"params": {"limit": ["too big"]}} → ["params.limit: too big"]. */
+export function flattenErrors(errors: Record<string, unknown> | undefined, prefix = ''): string[] {
+  if (!errors) return []
+  return Object.entries(errors).flatMap(([key, value]) => {
+    const path = prefix ? `${prefix}.${key}` : key
+    if (Array.isArray(value) && value.every((v) => typeof v === 'string')) return [`${path}: ${value.join(' ')}`]
+    if (value && typeof value === 'object' && !Array.isArray(value)) return flattenErrors(value as Record<string, unknown>, path)
+    return [`${path}: ${typeof value === 'string' ? value : JSON.stringify(value)}`]
+  })
+}

@@ -23,6 +23,7 @@ export function DemoJobPanel({ tool }: { tool: string }) {
         prime numbers, reporting its progress.
       </p>
       <form
+        noValidate
         onSubmit={(e) => {
           e.preventDefault()
           void submit('demo', { limit, steps: 20, step_delay_s: 0.05 })

@@ -1,4 +1,4 @@
-import type { ApiError } from './api-client'
+import { type ApiError, flattenErrors } from './api-client'
 
 /** Shows what went wrong and what to do, from the server's problem+json (never a stack trace). */
 export function ErrorBanner({ error, onDismiss }: { error: ApiError | null; onDismiss?: () => void }) {
@@ -10,10 +10,8 @@ export function ErrorBanner({ error, onDismiss }: { error: ApiError | null; onDi
       {detail && <p>{detail}</p>}
       {errors && (
         <ul>
-          {Object.entries(errors).map(([field, msg]) => (
-            <li key={field}>
-              <code>{field}</code>: {typeof msg === 'string' ? msg : JSON.stringify(msg)}
-            </li>
+          {flattenErrors(errors).map((line) => (
+            <li key={line}>{line}</li>
           ))}
         </ul>
       )}

@@ -1,0 +1,45 @@
+"""Headless Chromium (Debian's /usr/bin/chromium) driven by Playwright against a live ``ecofab serve``."""
+
+import os
+import shutil
+
+import pytest
+
+from tests.conftest import REPO, LiveServer, require_or_skip
+
+CHROMIUM = os.environ.get("ECOFAB_CHROMIUM", "/usr/bin/chromium")
+ARGS = ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--disable-background-networking",
+        "--disable-component-update", "--no-first-run", "--disable-sync", "--disable-quic"]
+
+
+@pytest.fixture(scope="session")
+def browser():
+    if not shutil.which(CHROMIUM):
+        require_or_skip(f"no Chromium at {CHROMIUM}: apt-get install -y chromium (make test does this as root)",
+                        "ECOFAB_REQUIRE_BROWSER")
+    if not (REPO / "frontend" / "dist" / "index.html").is_file():
+        require_or_skip("the frontend is not built: run make build", "ECOFAB_REQUIRE_BROWSER")
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=ARGS)
+        yield b
+        b.close()
+
+
+@pytest.fixture(scope="session")
+def server(tmp_path_factory):
+    s = LiveServer(tmp_path_factory.mktemp("browser") / "var", workers=2)
+    yield s
+    s.stop()
+
+
+@pytest.fixture
+def page(browser, server):
+    context = browser.new_context(base_url=server.url, viewport={"width": 1200, "height": 900})
+    pg = context.new_page()
+    errors: list[str] = []
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+    yield pg
+    context.close()
+    assert errors == [], f"JavaScript errors on the page: {errors}"
