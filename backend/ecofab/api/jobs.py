@@ -23,7 +23,7 @@ bp = Blueprint("jobs", __name__, url_prefix="/api/jobs", description="Background
 
 #: an event stream ends after this long; EventSource reconnects by itself
 STREAM_MAX_S = 300.0
-POLL_S = 0.2
+POLL_S = 0.05  # a primary-key read per open stream; cheap, and it keeps progress bars live
 
 
 @bp.route("/<string:job_id>")

@@ -1,0 +1,94 @@
+# ecofab — `make run` starts the app at http://127.0.0.1:8000, `make test` runs every check.
+# Both install what is missing first (`make setup`), so they work on a fresh clone.
+
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+PY_STAMP := $(VENV)/.installed
+NPM_STAMP := frontend/node_modules/.installed
+COMPOSE_STAMP := .venv-compose/.installed
+DIST := frontend/dist/index.html
+FRONTEND_SOURCES := $(shell find frontend/src -type f 2>/dev/null) $(wildcard frontend/*.html frontend/*/index.html) \
+	frontend/vite.config.ts frontend/tsconfig.json
+CHROMIUM ?= /usr/bin/chromium
+HOST ?= 127.0.0.1
+PORT ?= 8000
+WORKERS ?= 2
+
+.PHONY: setup run test lint test-backend test-frontend test-browser bench build browser-deps compose-validator clean
+
+## setup: install everything (Python venv, npm packages, frontend build); starts nothing
+setup: $(PY_STAMP) $(NPM_STAMP) $(DIST)
+
+$(PY_STAMP): backend/pyproject.toml backend/constraints.txt
+	@command -v $(PYTHON) >/dev/null || { echo "Python 3.11 is needed ($(PYTHON) not found)"; exit 1; }
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade "pip==26.3" || $(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q -c backend/constraints.txt -e 'backend[dev]'
+	@touch $@
+
+$(NPM_STAMP): frontend/package.json frontend/package-lock.json
+	@command -v npm >/dev/null || { echo "Node.js 20 with npm is needed (apt-get install nodejs npm)"; exit 1; }
+	cd frontend && npm ci --no-audit --no-fund
+	@touch $@
+
+## build: build the single-page apps into frontend/dist
+build: $(DIST)
+$(DIST): $(NPM_STAMP) $(FRONTEND_SOURCES)
+	cd frontend && npm run build
+
+## run: migrate the database and serve app + workers (embedded SQLite default); Ctrl-C stops all
+run: setup
+	$(BIN)/ecofab db upgrade
+	exec $(BIN)/ecofab serve --host $(HOST) --port $(PORT) --workers $(WORKERS)
+
+## test: lint, backend tests, frontend tests, browser tests
+test: setup browser-deps compose-validator
+	$(MAKE) --no-print-directory lint
+	$(MAKE) --no-print-directory test-backend
+	$(MAKE) --no-print-directory test-frontend
+	$(MAKE) --no-print-directory test-browser
+
+lint: $(PY_STAMP) $(NPM_STAMP)
+	$(BIN)/ruff check backend tests bench
+	cd frontend && npx tsc --noEmit
+
+test-backend: $(PY_STAMP)
+	$(BIN)/pytest --ignore=tests/browser $(PYTEST_ARGS)
+
+test-frontend: $(NPM_STAMP)
+	cd frontend && npm test
+
+test-browser: $(PY_STAMP) $(DIST)
+	$(BIN)/pytest tests/browser $(PYTEST_ARGS)
+
+## browser-deps: Debian's Chromium for the browser tests (installed when running as root)
+browser-deps:
+	@if [ -x "$(CHROMIUM)" ]; then exit 0; fi; \
+	if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+		echo "installing chromium for the browser tests"; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
+	else \
+		echo "The browser tests need Chromium at $(CHROMIUM): run 'sudo apt-get install chromium'"; \
+		echo "(or set CHROMIUM=/path/to/chromium and ECOFAB_CHROMIUM the same). They are skipped until then."; \
+	fi
+
+## compose-validator: docker-compose v1 in its own venv, to check docker-compose.yml where the
+## docker client has no compose plugin (v1 needs PyYAML 5.4.1, which must be built with Cython < 3)
+compose-validator:
+	@if ! command -v docker >/dev/null || docker compose version >/dev/null 2>&1 || [ -f $(COMPOSE_STAMP) ]; then exit 0; fi; \
+	echo "installing a docker-compose validator in .venv-compose"; \
+	$(PYTHON) -m venv .venv-compose && \
+	.venv-compose/bin/pip install -q "cython<3" wheel setuptools && \
+	.venv-compose/bin/pip install -q --no-build-isolation "pyyaml==5.4.1" && \
+	.venv-compose/bin/pip install -q "docker-compose==1.29.2" && touch $(COMPOSE_STAMP)
+
+## bench: job-system benchmarks (needs Redis for the Redis rows: ECOFAB_BENCH_REDIS_URL)
+bench: setup
+	ECOFAB_BENCH_DATABASE_URL=$${ECOFAB_BENCH_DATABASE_URL:-postgresql://postgres@127.0.0.1:5432/test} \
+	ECOFAB_BENCH_REDIS_URL=$${ECOFAB_BENCH_REDIS_URL:-redis://127.0.0.1:6379/0} \
+	$(BIN)/python bench/bench_jobs.py
+
+clean:
+	rm -rf $(VENV) .venv-compose frontend/node_modules frontend/dist
