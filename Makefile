@@ -9,7 +9,8 @@ PY_STAMP := $(VENV)/.installed
 NPM_STAMP := frontend/node_modules/.installed
 COMPOSE_STAMP := .venv-compose/.installed
 DIST := frontend/dist/index.html
-FRONTEND_SOURCES := $(shell find frontend/src -type f 2>/dev/null) $(wildcard frontend/*.html frontend/*/index.html) \
+FRONTEND_SOURCES := $(shell find frontend/src -type f 2>/dev/null) frontend/index.html \
+	$(foreach t,lca knit hacks scraps,frontend/$(t)/index.html) \
 	frontend/vite.config.ts frontend/tsconfig.json
 CHROMIUM ?= /usr/bin/chromium
 HOST ?= 127.0.0.1

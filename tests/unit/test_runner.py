@@ -1,0 +1,81 @@
+"""The runner's end states for kinds the demo does not cover: retries, hard limits, odd results."""
+
+import pytest
+
+from ecofab.jobs import service
+from ecofab.jobs.errors import RetryableJobError
+from ecofab.jobs.registry import JobKind, JobOutput, JobRegistry
+from ecofab.jobs.worker import HARD_LIMIT_EXIT, WorkerIdentity, _Heartbeat
+from ecofab.runtime import build_runtime
+from ecofab.store.job_repository import JobRepository
+from ecofab.store.migrate import upgrade
+from tests.conftest import make_settings
+
+
+@pytest.fixture
+def custom_rt(tmp_path):
+    registry = JobRegistry()
+    calls = {"flaky": 0}
+
+    def flaky(params, progress):
+        calls["flaky"] += 1
+        if calls["flaky"] < params["fail_times"] + 1:
+            raise RetryableJobError("database was locked")
+        return {"calls": calls["flaky"]}
+
+    def with_file(params, progress):
+        return JobOutput(data={"pages": 1}, files={"instructions.pdf": (b"%PDF-1.4 fake", "application/pdf")})
+
+    def not_json(params, progress):
+        return {"when": object()}
+
+    registry.register(JobKind("scraps", "flaky", flaky, max_attempts=3))
+    registry.register(JobKind("scraps", "pdf", with_file))
+    registry.register(JobKind("scraps", "bad", not_json))
+    rt = build_runtime(make_settings(tmp_path, queue_url="memory://"), registry=registry)
+    upgrade(rt.db)
+    yield rt
+    rt.close()
+
+
+def test_a_passing_failure_is_retried_until_it_succeeds(custom_rt):
+    job = service.submit_job(custom_rt, "scraps", "flaky", {"fail_times": 2})
+    job = service.get_job(custom_rt, job.id)
+    assert (job.status, job.attempts, job.result) == ("succeeded", 3, {"calls": 3})
+
+
+def test_retries_stop_at_max_attempts(custom_rt):
+    job = service.submit_job(custom_rt, "scraps", "flaky", {"fail_times": 5})
+    job = service.get_job(custom_rt, job.id)
+    assert job.status == "failed" and job.attempts == 3
+    assert "gave up after 3 attempts" in job.error["message"]
+
+
+def test_files_a_job_returns_are_stored_and_listed(custom_rt):
+    job = service.submit_job(custom_rt, "scraps", "pdf", {})
+    job = service.get_job(custom_rt, job.id)
+    assert job.result == {"pages": 1, "files": {"instructions.pdf": {"size": 13, "media_type": "application/pdf"}}}
+    blob = service.job_file(custom_rt, job.id, "instructions.pdf")
+    assert custom_rt.blobs.read(blob) == b"%PDF-1.4 fake"
+
+
+def test_a_result_that_is_not_json_fails_clearly(custom_rt):
+    job = service.get_job(custom_rt, service.submit_job(custom_rt, "scraps", "bad", {}).id)
+    assert job.status == "failed" and "not JSON serializable" in job.error["message"]
+
+
+def test_heartbeat_ends_a_worker_whose_job_overran_the_hard_limit(custom_rt, monkeypatch):
+    from ecofab.jobs.runner import RunningJob
+
+    job = service.submit_job(custom_rt, "scraps", "flaky", {"fail_times": 0})
+    with custom_rt.db.session() as s:  # put it back in a running state owned by this heartbeat's worker
+        repo = JobRepository(s)
+        stored = repo.get(job.id)
+        stored.status, stored.worker_id = "running", "w-hard"
+    exits = []
+    monkeypatch.setattr("ecofab.jobs.worker.os._exit", exits.append)
+    beat = _Heartbeat(custom_rt, WorkerIdentity("w-hard", "host", 1, "memory"), hard_kill=True)
+    beat._enforce_hard_limit(RunningJob(job.id, deadline=0.0, time_limit_s=1.0))  # long past
+    assert exits == [HARD_LIMIT_EXIT]
+    job = service.get_job(custom_rt, job.id)
+    assert job.status == "failed" and job.error["code"] == "time_limit" and "did not stop" in job.error["message"]
