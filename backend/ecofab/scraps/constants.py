@@ -1,0 +1,13 @@
+"""Constants of the ScrapPack method (seed ch. 5; merlinyx/patchup ``PackingConfig``). Lengths in inches."""
+
+#: seam allowance on each sewn edge (1/4 inch, the quilting standard)
+SEAM_ALLOWANCE_IN = 0.25
+#: a strip may overshoot its target length by up to this much (THRESH in section 5.4.3)
+LENGTH_THRESHOLD_IN = 1.0
+#: a cut-off piece is kept as a new scrap when both of its sides are at least this long
+MIN_LEFTOVER_IN = 1.0
+#: lengths are compared at this resolution, so float noise never decides feasibility
+LENGTH_EPS_IN = 1e-6
+#: defaults of one option request
+DEFAULT_MAX_OPTIONS = 50
+DEFAULT_TIME_BUDGET_S = 2.0

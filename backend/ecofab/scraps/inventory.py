@@ -1,0 +1,125 @@
+"""Reading scrap sets: folders of cropped scrap images at a known pixels-per-inch, or CSV size lists."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import re
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from .colours import dominant_colour
+from .model import Scrap
+
+__all__ = ["ScrapSetError", "load_image_folder", "parse_size_csv", "read_ppi", "scrap_from_image"]
+
+IMAGE_SUFFIXES = {".png", ".jpg", ".jpeg"}
+#: colours are measured on a thumbnail this many pixels on its longer side
+COLOUR_SAMPLE_PX = 96
+MAX_IMAGE_PIXELS = 60_000_000
+
+
+class ScrapSetError(ValueError):
+    """A scrap set cannot be read; the message says which file (and line) and what to fix."""
+
+    def __init__(self, message: str, *, file: str | None = None, line: int | None = None) -> None:
+        super().__init__(message)
+        self.file, self.line = file, line
+
+
+def read_ppi(folder: Path) -> float | None:
+    """Pixels per inch of a folder of scrap images, from ``scraps.json`` or a README line, if given."""
+    meta = folder / "scraps.json"
+    if meta.is_file():
+        value = json.loads(meta.read_text()).get("pixels_per_inch")
+        if value:
+            return float(value)
+    for name in ("README.md", "README"):
+        readme = folder / name
+        if readme.is_file():
+            m = re.search(r"(\d+(?:\.\d+)?)\s*(?:pixels per inch|px/in|ppi)", readme.read_text(), re.I)
+            if m:
+                return float(m.group(1))
+    return None
+
+
+def _colours(img: Image.Image) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    thumb = img.convert("RGBA")
+    thumb.thumbnail((COLOUR_SAMPLE_PX, COLOUR_SAMPLE_PX))
+    px = np.asarray(thumb, dtype=np.float64) / 255.0
+    opaque = px[..., 3] > 0.5
+    rgb = px[..., :3][opaque] if opaque.any() else px[..., :3].reshape(-1, 3)
+    avg = tuple(float(c) for c in rgb.mean(axis=0))
+    dom = tuple(float(c) for c in dominant_colour(rgb))
+    return avg, dom
+
+
+def scrap_from_image(data: bytes | Path, ppi: float, *, scrap_id: str, name: str) -> Scrap:
+    """A scrap from an already-cropped rectangular image at ``ppi`` pixels per inch."""
+    if ppi <= 0:
+        raise ScrapSetError("pixels per inch must be positive", file=name)
+    try:
+        img = Image.open(io.BytesIO(data) if isinstance(data, bytes) else data)
+        if img.width * img.height > MAX_IMAGE_PIXELS:
+            raise ScrapSetError(f"{name}: {img.width}×{img.height} px is too large; scale it down", file=name)
+        img.load()
+    except (OSError, Image.DecompressionBombError) as exc:
+        raise ScrapSetError(f"{name}: not a readable image ({exc})", file=name) from None
+    avg, dom = _colours(img)
+    return Scrap(id=scrap_id, name=name, width_in=round(img.width / ppi, 4), height_in=round(img.height / ppi, 4),
+                 avg_rgb=avg, dominant_rgb=dom, image=name)
+
+
+def _natural(path: Path) -> tuple:
+    return tuple(int(t) if t.isdigit() else t for t in re.split(r"(\d+)", path.stem)), path.suffix
+
+
+def load_image_folder(folder: Path, ppi: float | None = None) -> list[Scrap]:
+    """Every image in ``folder`` as a scrap; ``ppi`` defaults to what :func:`read_ppi` finds."""
+    folder = Path(folder)
+    ppi = ppi or read_ppi(folder)
+    if ppi is None:
+        raise ScrapSetError(f"{folder}: say its pixels per inch (--ppi, or scraps.json with pixels_per_inch)")
+    files = sorted((p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES), key=_natural)
+    if not files:
+        raise ScrapSetError(f"{folder}: no .png or .jpg scrap images found")
+    return [scrap_from_image(p, ppi, scrap_id=f"s{i}", name=p.name) for i, p in enumerate(files)]
+
+
+def _hex_colour(text: str, where: str, line: int) -> tuple[float, float, float]:
+    m = re.fullmatch(r"#?([0-9a-fA-F]{6})", text.strip())
+    if not m:
+        raise ScrapSetError(f"{where} line {line}: colour {text!r} is not a hex colour like #c5132c", file=where,
+                            line=line)
+    h = m.group(1)
+    return tuple(int(h[i:i + 2], 16) / 255.0 for i in (0, 2, 4))
+
+
+def parse_size_csv(text: str | Iterable[str], where: str = "sizes.csv") -> list[Scrap]:
+    """Scraps measured by hand: CSV with columns ``name, width_in, height_in, colour`` (header required)."""
+    rows = csv.DictReader(io.StringIO(text) if isinstance(text, str) else text)
+    need = {"name", "width_in", "height_in"}
+    if rows.fieldnames is None or not need <= {f.strip().lower() for f in rows.fieldnames}:
+        raise ScrapSetError(f"{where} line 1: the header must name the columns name, width_in, height_in "
+                            "(and optionally colour)", file=where, line=1)
+    scraps = []
+    for i, raw in enumerate(rows):
+        row = {k.strip().lower(): (v or "").strip() for k, v in raw.items() if k}
+        line = i + 2
+        try:
+            w, h = float(row["width_in"]), float(row["height_in"])
+        except ValueError:
+            raise ScrapSetError(f"{where} line {line}: width_in and height_in must be numbers of inches",
+                                file=where, line=line) from None
+        if not (0 < w <= 200 and 0 < h <= 200):
+            raise ScrapSetError(f"{where} line {line}: sizes must be between 0 and 200 inches", file=where, line=line)
+        rgb = _hex_colour(row["colour"], where, line) if row.get("colour") else (0.5, 0.5, 0.5)
+        scraps.append(Scrap(id=f"s{i}", name=row["name"] or f"scrap {i + 1}", width_in=w, height_in=h,
+                            avg_rgb=rgb, dominant_rgb=rgb))
+    if not scraps:
+        raise ScrapSetError(f"{where}: no rows after the header", file=where)
+    return scraps

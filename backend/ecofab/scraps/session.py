@@ -1,0 +1,375 @@
+"""A packing session: the growing patchwork, the inventory and its leftovers, with undo/redo.
+
+Every step produces a new immutable :class:`PackingState`; undo and redo move along that list, so an
+undone state is restored exactly. Areas are in², lengths inches, all sizes of placed pieces finished.
+
+Accounting (a ledger, so it always closes): ``total`` is the area of the scraps the session started
+with. A piece taken for a strip leaves the inventory whole; the part sewn in (cut to the strip's width,
+seam allowances included) is *reused*, cut-offs with both sides ≥ 1 in return to the inventory as new
+scraps linked to their parent, smaller ones are *wasted*, and what is still in the inventory is *unused*:
+reused + wasted + unused = total.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, replace
+from typing import Any
+
+from .blocks import RAIL_FENCE_STRIPS, STRATEGIES, Side, Strategy, next_side
+from .constants import LENGTH_EPS_IN, LENGTH_THRESHOLD_IN, MIN_LEFTOVER_IN, SEAM_ALLOWANCE_IN
+from .model import Piece, PlacedPiece, Scrap, StripOption
+from .strip_options import OptionRequest, OptionResult, option_waste, strip_options
+
+__all__ = ["PackingError", "PackingSession", "PackingState", "PlacedStrip", "SessionSettings"]
+
+
+class PackingError(ValueError):
+    """A request the current state cannot satisfy (nothing to undo, an order that does not fit …)."""
+
+
+@dataclass(frozen=True)
+class SessionSettings:
+    strategy: Strategy = "log-cabin"
+    seam_allowance_in: float = SEAM_ALLOWANCE_IN
+    threshold_in: float = LENGTH_THRESHOLD_IN
+    min_leftover_in: float = MIN_LEFTOVER_IN
+    #: Rail Fence: finished length of the first three strips (L_S)
+    start_length_in: float = 8.0
+
+    def __post_init__(self) -> None:
+        if self.strategy not in STRATEGIES:
+            raise PackingError(f"strategy must be one of {', '.join(STRATEGIES)}, not {self.strategy!r}")
+        if not 0 <= self.seam_allowance_in <= 1:
+            raise PackingError("seam allowance must be between 0 and 1 inch")
+        if self.start_length_in <= 0:
+            raise PackingError("the Rail Fence start length must be positive")
+
+
+@dataclass(frozen=True)
+class PlacedStrip:
+    """One sewn strip, for instructions: where it went, what was in it, what it cut off."""
+
+    step: int
+    side: str
+    target_in: float
+    thickness_in: float
+    cut_width_in: float  # full width every piece is cut to (thickness + 2 sa)
+    pieces: tuple[Piece, ...]
+    leftover_ids: tuple[str, ...]
+    wasted_in2: float
+    overhang_in: float
+
+
+@dataclass(frozen=True)
+class PackingState:
+    step: int
+    placed: tuple[PlacedPiece, ...]
+    inventory: tuple[Scrap, ...]
+    strips: tuple[PlacedStrip, ...] = ()
+    reused_in2: float = 0.0
+    wasted_in2: float = 0.0
+    #: bounding box of the finished patchwork (x0, y0, x1, y1), inches
+    bbox: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    rail_sizes: tuple[float, ...] = ()
+    finished: bool = False
+    note: str = ""
+
+    @property
+    def width_in(self) -> float:
+        return self.bbox[2] - self.bbox[0]
+
+    @property
+    def height_in(self) -> float:
+        return self.bbox[3] - self.bbox[1]
+
+
+def _centre_piece(scraps: Sequence[Scrap], sa: float) -> Scrap:
+    usable = [s for s in scraps if min(s.width_in, s.height_in) > 2 * sa + LENGTH_EPS_IN]
+    if not usable:
+        raise PackingError("no scrap is larger than its seam allowances; nothing can be sewn")
+    return max(usable, key=lambda s: (min(s.width_in, s.height_in), s.area_in2, s.id))
+
+
+class PackingSession:
+    """The design of one patchwork block from one inventory of scraps."""
+
+    def __init__(self, scraps: Sequence[Scrap], settings: SessionSettings | None = None,
+                 bins: dict[str, list[str]] | None = None) -> None:
+        self.settings = settings or SessionSettings()
+        self.scraps = tuple(scraps)
+        if len({s.id for s in self.scraps}) != len(self.scraps):
+            raise PackingError("scrap ids must be unique")
+        self.total_in2 = sum(s.area_in2 for s in self.scraps)
+        self.bins = {name: list(ids) for name, ids in (bins or {}).items()}
+        self.states: list[PackingState] = [self._initial_state()]
+        self.cursor = 0
+
+    # --- state ------------------------------------------------------------------------------------
+
+    def _initial_state(self) -> PackingState:
+        sa = self.settings.seam_allowance_in
+        if self.settings.strategy == "rail-fence":
+            return PackingState(step=0, placed=(), inventory=self.scraps)
+        centre = _centre_piece(self.scraps, sa)
+        w, h = centre.width_in - 2 * sa, centre.height_in - 2 * sa
+        piece = PlacedPiece(centre.id, -1, 0.0, 0.0, w, h, False)
+        return PackingState(step=0, placed=(piece,), inventory=tuple(s for s in self.scraps if s.id != centre.id),
+                            reused_in2=centre.area_in2, bbox=(0.0, 0.0, w, h),
+                            note=f"centre piece {centre.name}")
+
+    @property
+    def state(self) -> PackingState:
+        return self.states[self.cursor]
+
+    def next_side(self) -> Side | None:
+        st = self.state
+        if st.finished:
+            return None
+        return next_side(self.settings.strategy, st.step, st.width_in, st.height_in,
+                         start_length_in=self.settings.start_length_in, rail_sizes=st.rail_sizes)
+
+    # --- options ----------------------------------------------------------------------------------
+
+    def available(self, bins: Sequence[str] | None = None) -> list[Scrap]:
+        """Inventory scraps, optionally only those in the named bins (leftovers follow their parent)."""
+        inv = list(self.state.inventory)
+        if not bins:
+            return inv
+        unknown = [b for b in bins if b not in self.bins]
+        if unknown:
+            raise PackingError(f"no bin named {', '.join(unknown)}; bins are: {', '.join(self.bins) or 'none'}")
+        members = {sid for b in bins for sid in self.bins[b]}
+        return [s for s in inv if self._root(s) in members or s.id in members]
+
+    def _root(self, scrap: Scrap) -> str:
+        parents = {s.id: s.parent_id for s in self.state.inventory}
+        sid = scrap.id
+        while parents.get(sid):
+            sid = parents[sid]
+        return sid.split("~", 1)[0]
+
+    def options(self, *, bins: Sequence[str] | None = None, thickness_min_in: float | None = None,
+                thickness_max_in: float | None = None, fabric_count_min: int | None = None,
+                fabric_count_max: int | None = None, required_scrap_ids: Sequence[str] = (),
+                max_options: int = 50, time_budget_s: float = 2.0) -> OptionResult:
+        """Strip options for the next side (see :func:`~ecofab.scraps.strip_options.strip_options`)."""
+        side = self.next_side()
+        if side is None:
+            return OptionResult([], 0, False, 0.0, "none", ["the block is complete"])
+        cap = side.thickness_max_in
+        if cap is not None and cap <= LENGTH_EPS_IN:
+            return OptionResult([], 0, False, 0.0, "none", ["the last sub-block is already as wide as the first"])
+        t_max = thickness_max_in if cap is None else (cap if thickness_max_in is None else min(cap, thickness_max_in))
+        req = OptionRequest(target_in=round(side.target_in, 6), seam_allowance_in=self.settings.seam_allowance_in,
+                            threshold_in=self.settings.threshold_in, thickness_min_in=thickness_min_in,
+                            thickness_max_in=t_max, fabric_count_min=fabric_count_min,
+                            fabric_count_max=fabric_count_max, required_scrap_ids=tuple(required_scrap_ids),
+                            max_options=max_options, time_budget_s=time_budget_s)
+        return strip_options(self.available(bins), req)
+
+    # --- placing ----------------------------------------------------------------------------------
+
+    def place(self, option: StripOption, order: Sequence[str] | None = None) -> PackingState:
+        """Sew ``option`` to the next side; ``order`` (scrap ids) may permute its pieces first."""
+        side = self.next_side()
+        if side is None:
+            raise PackingError("the block is complete; nothing more can be attached")
+        sa = self.settings.seam_allowance_in
+        st = self.state
+        inv = {s.id: s for s in st.inventory}
+        missing = [p.scrap_id for p in option.pieces if p.scrap_id not in inv]
+        if missing:
+            raise PackingError(f"scrap(s) {', '.join(missing)} are no longer in the inventory; request new options")
+        if abs(option.target_in - side.target_in) > 1e-4:
+            raise PackingError(f"this option was made for a {option.target_in:.2f} in side, "
+                               f"but the next side is {side.target_in:.2f} in; request new options")
+        pieces = _reorder(option.pieces, order)
+        lengths = [p.along_in - 2 * sa for p in pieces]
+        overhang = sum(lengths) - side.target_in
+        if overhang < -LENGTH_EPS_IN:
+            raise PackingError("the pieces do not reach the side")
+        if overhang > lengths[-1] + LENGTH_EPS_IN:
+            raise PackingError("the last piece is too short to take the trimmed overhang; put a longer piece last")
+        cut_width = min(p.across_in for p in pieces)
+        thickness = cut_width - 2 * sa
+        waste, cutoffs = option_waste(pieces, side.target_in, sa, self.settings.min_leftover_in)
+        leftovers = []
+        for k, (parent, a, b) in enumerate(cutoffs):
+            src = inv[parent]
+            leftovers.append(Scrap(id=f"{parent}~{st.step}.{k}", name=f"{src.name} (leftover)", width_in=round(a, 6),
+                                   height_in=round(b, 6), avg_rgb=src.avg_rgb, dominant_rgb=src.dominant_rgb,
+                                   parent_id=parent, directional=src.directional, image=src.image))
+        reused = sum(p.along_in for p in pieces) * cut_width - max(0.0, overhang) * cut_width
+        placed, bbox, rail = self._lay_out(side, pieces, lengths, thickness)
+        used = {p.scrap_id for p in pieces}
+        strip = PlacedStrip(step=st.step, side=side.side, target_in=side.target_in, thickness_in=thickness,
+                            cut_width_in=cut_width, pieces=pieces, leftover_ids=tuple(s.id for s in leftovers),
+                            wasted_in2=waste, overhang_in=max(0.0, overhang))
+        new = replace(st, step=st.step + 1, placed=st.placed + placed,
+                      inventory=tuple(s for s in st.inventory if s.id not in used) + tuple(leftovers),
+                      strips=st.strips + (strip,), reused_in2=st.reused_in2 + reused, wasted_in2=st.wasted_in2 + waste,
+                      bbox=bbox, rail_sizes=rail, note="")
+        if self.settings.strategy == "rail-fence" and new.step == RAIL_FENCE_STRIPS:
+            new = self._compose_rail_fence(new)
+        self.states = self.states[: self.cursor + 1] + [new]
+        self.cursor += 1
+        return new
+
+    def _lay_out(self, side: Side, pieces: Sequence[Piece], lengths: Sequence[float],
+                 t: float) -> tuple[tuple[PlacedPiece, ...], tuple[float, float, float, float], tuple[float, ...]]:
+        st = self.state
+        x0, y0, x1, y1 = st.bbox
+        rail = st.rail_sizes
+        if self.settings.strategy == "rail-fence":
+            origin, horizontal = _rail_origin(side, rail, self.settings.start_length_in, t)
+            rail = rail + (t,)
+        elif side.side in ("left", "right"):
+            origin, horizontal = ((x0 - t, y0) if side.side == "left" else (x1, y0)), False
+        else:
+            origin, horizontal = ((x0, y0 - t) if side.side == "top" else (x0, y1)), True
+        placed, pos = [], 0.0
+        for p, ln in zip(pieces, lengths, strict=True):
+            ln = min(ln, side.target_in - pos)
+            if horizontal:
+                rect = (origin[0] + pos, origin[1], ln, t)
+            else:
+                rect = (origin[0], origin[1] + pos, t, ln)
+            placed.append(PlacedPiece(p.scrap_id, st.step, *(round(v, 6) for v in rect), p.rotated))
+            pos += ln
+        xs = [v for q in placed for v in (q.x_in, q.x_in + q.width_in)] + ([x0, x1] if st.placed else [])
+        ys = [v for q in placed for v in (q.y_in, q.y_in + q.height_in)] + ([y0, y1] if st.placed else [])
+        return tuple(placed), (min(xs), min(ys), max(xs), max(ys)), rail
+
+    def _compose_rail_fence(self, st: PackingState) -> PackingState:
+        """Crop the top half to the bottom half's width (the two halves of the pinwheel must match)."""
+        t = st.rail_sizes
+        ls = self.settings.start_length_in
+        crop = ls - sum(t[9:12])
+        if crop <= LENGTH_EPS_IN:
+            return replace(st, finished=True)
+        h1 = sum(t[0:3])
+        kept = []
+        for q in st.placed:
+            if q.step <= 2 and q.x_in < crop:  # block 1 pieces lose their part left of the crop line
+                right = q.x_in + q.width_in
+                if right - crop > LENGTH_EPS_IN:
+                    kept.append(replace(q, x_in=round(crop, 6), width_in=round(right - crop, 6)))
+                continue
+            kept.append(q)
+        lost = crop * h1
+        x0, y0, x1, y1 = st.bbox
+        return replace(st, placed=tuple(kept), bbox=(crop, y0, x1, y1), reused_in2=st.reused_in2 - lost,
+                       wasted_in2=st.wasted_in2 + lost, finished=True,
+                       note=f"top half trimmed by {crop:.2f} in to match the bottom half")
+
+    # --- undo / redo ------------------------------------------------------------------------------
+
+    def undo(self) -> PackingState:
+        if self.cursor == 0:
+            raise PackingError("nothing to undo")
+        self.cursor -= 1
+        return self.state
+
+    def redo(self) -> PackingState:
+        if self.cursor >= len(self.states) - 1:
+            raise PackingError("nothing to redo")
+        self.cursor += 1
+        return self.state
+
+    # --- metrics and automatic mode ---------------------------------------------------------------
+
+    def metrics(self) -> dict[str, float]:
+        st = self.state
+        sa = self.settings.seam_allowance_in
+        unused = sum(s.area_in2 for s in st.inventory)
+        total = self.total_in2 or 1.0
+        return {
+            "width_in": round(st.width_in + 2 * sa, 4) if st.placed else 0.0,
+            "height_in": round(st.height_in + 2 * sa, 4) if st.placed else 0.0,
+            "finished_width_in": round(st.width_in, 4), "finished_height_in": round(st.height_in, 4),
+            "strips": len(st.strips), "total_in2": round(self.total_in2, 4),
+            "reused_in2": round(st.reused_in2, 4), "wasted_in2": round(st.wasted_in2, 4),
+            "unused_in2": round(unused, 4),
+            "reused_pct": round(100 * st.reused_in2 / total, 3), "wasted_pct": round(100 * st.wasted_in2 / total, 3),
+            "unused_pct": round(100 * unused / total, 3), "pieces_left": len(st.inventory),
+        }
+
+    def auto_complete(self, progress: Callable[[float, str], None] | None = None, *, max_steps: int = 200,
+                      time_budget_s: float = 2.0, max_options: int = 20) -> PackingState:
+        """Take the least-waste option at every step until none remains (the paper's evaluation protocol)."""
+        for _ in range(max_steps):
+            result = self.options(max_options=max_options, time_budget_s=time_budget_s)
+            if not result.options:
+                break
+            best = min(result.options, key=lambda o: (o.wasted_in2, o.objective, o.key))
+            self.place(best)
+            if progress:
+                m = self.metrics()
+                rail = self.settings.strategy == "rail-fence"
+                expected = RAIL_FENCE_STRIPS if rail else max(12, len(self.scraps) // 2)
+                progress(min(0.99, self.state.step / expected),
+                         f"strip {self.state.step}: {m['width_in']:.1f} × {m['height_in']:.1f} in, "
+                         f"{m['reused_pct']:.1f}% reused")
+        return self.state
+
+    # --- persistence ------------------------------------------------------------------------------
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"settings": asdict(self.settings), "scraps": [asdict(s) for s in self.scraps], "bins": self.bins,
+                "states": [_state_dict(s) for s in self.states], "cursor": self.cursor}
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> PackingSession:
+        self = cls.__new__(cls)
+        self.settings = SessionSettings(**data["settings"])
+        self.scraps = tuple(_scrap(s) for s in data["scraps"])
+        self.total_in2 = sum(s.area_in2 for s in self.scraps)
+        self.bins = {k: list(v) for k, v in data.get("bins", {}).items()}
+        self.states = [_state(s) for s in data["states"]]
+        self.cursor = int(data["cursor"])
+        return self
+
+
+def _reorder(pieces: tuple[Piece, ...], order: Sequence[str] | None) -> tuple[Piece, ...]:
+    if order is None:
+        return pieces
+    by_id = {p.scrap_id: p for p in pieces}
+    if sorted(order) != sorted(by_id):
+        raise PackingError("the order must name each scrap of the option exactly once")
+    return tuple(by_id[sid] for sid in order)
+
+
+def _rail_origin(side: Side, rail: tuple[float, ...], ls: float, t: float) -> tuple[tuple[float, float], bool]:
+    k = side.step
+    if side.sub_block == 0:
+        return (0.0, sum(rail[0:k])), True
+    h1 = sum(rail[0:3])
+    if side.sub_block == 1:
+        return (ls + sum(rail[3:k]), 0.0), False
+    if side.sub_block == 2:
+        return (ls, h1 + sum(rail[6:k])), True
+    return (ls - sum(rail[9:k]) - t, h1), False
+
+
+def _scrap(d: dict[str, Any]) -> Scrap:
+    return Scrap(**{**d, "avg_rgb": tuple(d["avg_rgb"]), "dominant_rgb": tuple(d["dominant_rgb"])})
+
+
+def _piece(d: dict[str, Any]) -> Piece:
+    return Piece(**d)
+
+
+def _state_dict(s: PackingState) -> dict[str, Any]:
+    return asdict(s)
+
+
+def _state(d: dict[str, Any]) -> PackingState:
+    strips = tuple(PlacedStrip(**{**x, "pieces": tuple(_piece(p) for p in x["pieces"]),
+                                  "leftover_ids": tuple(x["leftover_ids"])}) for x in d["strips"])
+    return PackingState(step=d["step"], placed=tuple(PlacedPiece(**p) for p in d["placed"]),
+                        inventory=tuple(_scrap(s) for s in d["inventory"]), strips=strips,
+                        reused_in2=d["reused_in2"], wasted_in2=d["wasted_in2"], bbox=tuple(d["bbox"]),
+                        rail_sizes=tuple(d["rail_sizes"]), finished=d["finished"], note=d["note"])
+
+
