@@ -121,7 +121,8 @@ def bin_scraps(rgb: Sequence[Sequence[float]], criterion: Criterion,
     dist = distance_matrix(rgb, criterion)
     k = suggest_bin_count(dist) if n_bins is None else max(1, min(int(n_bins), n))
     labels = np.zeros(n, dtype=int) if k == 1 else _clusters(dist, k)
-    key = {"tone": rgb_to_hsv(rgb)[:, 0], "brightness": rgb_to_hsv(rgb)[:, 2], "colour": rgb_to_lab(rgb)[:, 0]}[criterion]
+    hsv = rgb_to_hsv(rgb)
+    key = {"tone": hsv[:, 0], "brightness": hsv[:, 2], "colour": rgb_to_lab(rgb)[:, 0]}[criterion]
     order = sorted(np.unique(labels), key=lambda c: key[labels == c].mean())
     remap = {old: new for new, old in enumerate(order)}
     return [remap[c] for c in labels], len(order)
