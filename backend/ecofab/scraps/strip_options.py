@@ -16,10 +16,14 @@ from __future__ import annotations
 import heapq
 import itertools
 import time
+import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
 import pulp
+
+# PuLP 3.3 announces its 4.0 API on every variable; the pinned 3.3 API is what this module uses
+warnings.filterwarnings("ignore", category=DeprecationWarning, module=r"pulp(\..*)?")
 
 from .constants import (
     DEFAULT_MAX_OPTIONS,

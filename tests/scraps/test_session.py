@@ -1,0 +1,128 @@
+import pytest
+
+from ecofab.scraps.inventory import load_image_folder, parse_size_csv
+from ecofab.scraps.session import PackingError, PackingSession, SessionSettings
+from tests.scraps.helpers import FABSCRAP, validate_hole_free
+
+
+def _ledger_closes(session):
+    m = session.metrics()
+    assert m["reused_in2"] + m["wasted_in2"] + m["unused_in2"] == pytest.approx(m["total_in2"], abs=1e-6)
+    assert m["reused_pct"] + m["wasted_pct"] + m["unused_pct"] == pytest.approx(100, abs=0.01)
+
+
+@pytest.fixture(scope="module")
+def fabscrap():
+    return load_image_folder(FABSCRAP)
+
+
+@pytest.mark.parametrize("strategy", ["log-cabin", "courthouse-steps"])
+def test_automatic_mode_builds_a_hole_free_block_and_the_ledger_closes_at_every_step(fabscrap, strategy):
+    session = PackingSession(fabscrap, SessionSettings(strategy=strategy))
+    _ledger_closes(session)
+    for _ in range(30):
+        options = session.options(max_options=10, time_budget_s=1.0).options
+        if not options:
+            break
+        session.place(min(options, key=lambda o: o.wasted_in2))
+        _ledger_closes(session)
+        validate_hole_free(session.state)
+    m = session.metrics()
+    assert m["strips"] >= 4
+    assert m["reused_pct"] > 50
+    assert m["width_in"] == pytest.approx(session.state.width_in + 0.5)
+
+
+def test_sides_follow_the_log_cabin_spiral(fabscrap):
+    session = PackingSession(fabscrap, SessionSettings(strategy="log-cabin"))
+    sides = []
+    for _ in range(4):
+        side = session.next_side()
+        sides.append(side.side)
+        expected = session.state.height_in if side.side in ("left", "right") else session.state.width_in
+        assert side.target_in == pytest.approx(expected)
+        session.place(session.options(max_options=1).options[0])
+    assert sides == ["left", "top", "right", "bottom"]
+
+
+def test_leftovers_return_to_the_inventory_linked_to_their_parent():
+    scraps = parse_size_csv("name,width_in,height_in\ncentre,6,6\nwide,3.25,4\nnarrow,3.25,2\n")
+    session = PackingSession(scraps, SessionSettings(strategy="log-cabin"))
+    side = session.next_side()
+    assert side.target_in == pytest.approx(5.5)
+    option = next(o for o in session.options().options
+                  if {(p.scrap_id, p.rotated) for p in o.pieces} == {("s1", False), ("s2", False)})
+    state = session.place(option)
+    leftover = [s for s in state.inventory if s.parent_id]
+    # "wide" (4 in across) is cut to "narrow"'s 2 in: a 3.25 x 2 in cut-off, both sides >= 1 in, comes back
+    assert len(leftover) == 1 and leftover[0].parent_id == "s1"
+    assert sorted((leftover[0].width_in, leftover[0].height_in)) == [2.0, 3.25]
+    _ledger_closes(session)
+
+
+def test_undo_restores_the_state_exactly_and_redo_reapplies_it(fabscrap):
+    session = PackingSession(fabscrap, SessionSettings(strategy="courthouse-steps"))
+    before = session.to_dict()["states"][0]
+    session.place(session.options(max_options=1).options[0])
+    after = session.state
+    session.undo()
+    assert session.to_dict()["states"][session.cursor] == before
+    assert session.redo() == after
+    with pytest.raises(PackingError, match="nothing to redo"):
+        session.redo()
+    session.undo()
+    session.place(session.options(max_options=3).options[-1])  # a new step drops the redo branch
+    with pytest.raises(PackingError):
+        session.redo()
+
+
+def test_reordering_an_option_changes_the_piece_order_and_is_checked(fabscrap):
+    session = PackingSession(fabscrap, SessionSettings(strategy="log-cabin"))
+    option = next(o for o in session.options(max_options=30).options if len(o.pieces) >= 2)
+    ids = [p.scrap_id for p in option.pieces]
+    with pytest.raises(PackingError, match="exactly once"):
+        session.place(option, order=ids[:-1])
+    longest_last = sorted(ids, key=lambda i: next(p.along_in for p in option.pieces if p.scrap_id == i))
+    state = session.place(option, order=list(reversed(longest_last[:-1])) + [longest_last[-1]])
+    placed_ids = [p.scrap_id for p in state.placed if p.step == 0]
+    assert placed_ids == list(reversed(longest_last[:-1])) + [longest_last[-1]]
+
+
+def test_a_session_survives_a_round_trip_through_json(fabscrap):
+    import json
+
+    session = PackingSession(fabscrap, SessionSettings(strategy="log-cabin"), bins={"reds": ["s0", "s1"]})
+    session.place(session.options(max_options=1).options[0])
+    again = PackingSession.from_dict(json.loads(json.dumps(session.to_dict())))
+    assert again.state == session.state and again.metrics() == session.metrics()
+    assert again.bins == {"reds": ["s0", "s1"]}
+
+
+def test_bin_filter_limits_the_pieces(fabscrap):
+    session = PackingSession(fabscrap, SessionSettings(strategy="log-cabin"),
+                             bins={"some": [s.id for s in fabscrap[:8]]})
+    allowed = {s.id for s in fabscrap[:8]}
+    for option in session.options(bins=["some"]).options:
+        assert {p.scrap_id for p in option.pieces} <= allowed
+    with pytest.raises(PackingError, match="no bin named"):
+        session.options(bins=["nope"])
+
+
+def test_rail_fence_places_twelve_strips_into_a_rectangle():
+    rows = ["name,width_in,height_in"] + [f"r{i},{4.5 + (i % 3) * 0.5},{2.5 + (i % 4) * 0.25}" for i in range(60)]
+    session = PackingSession(parse_size_csv("\n".join(rows) + "\n"),
+                             SessionSettings(strategy="rail-fence", start_length_in=8.0))
+    state = session.auto_complete(time_budget_s=1.0)
+    assert len(state.strips) == 12 and state.finished
+    assert session.next_side() is None
+    validate_hole_free(state)
+    _ledger_closes(session)
+    # block 4's strips together never exceed the start length (steps 10-12 constraints)
+    assert sum(state.rail_sizes[9:12]) <= 8.0 + 1e-6
+
+
+def test_bad_settings_are_refused():
+    with pytest.raises(PackingError, match="strategy"):
+        SessionSettings(strategy="crazy-quilt")
+    with pytest.raises(PackingError, match="nothing can be sewn"):
+        PackingSession(parse_size_csv("name,width_in,height_in\ntiny,0.4,0.4\n"))

@@ -1,0 +1,70 @@
+import pulp
+import pytest
+
+from ecofab.scraps.inventory import load_image_folder, parse_size_csv
+from ecofab.scraps.model import Piece
+from ecofab.scraps.strip_options import OptionRequest, build_model, edges_of, option_waste, strip_options
+from tests.scraps.helpers import FABSCRAP, validate_option
+
+
+@pytest.fixture(scope="module")
+def fabscrap():
+    return load_image_folder(FABSCRAP)
+
+
+@pytest.mark.parametrize("req", [
+    OptionRequest(target_in=4.0),
+    OptionRequest(target_in=6.5, thickness_min_in=1.2),
+    OptionRequest(target_in=5.0, thickness_max_in=1.3, fabric_count_min=3),
+    OptionRequest(target_in=3.0, fabric_count_max=2, seam_allowance_in=0.0),
+    OptionRequest(target_in=4.0, required_scrap_ids=("s5",)),
+], ids=["plain", "thickness-min", "thickness-max+count-min", "count-max+no-seams", "required"])
+def test_every_option_satisfies_every_constraint(fabscrap, req):
+    result = strip_options(fabscrap, req)
+    assert result.options, result.notes
+    for option in result.options:
+        validate_option(option, fabscrap, req)
+    keys = [o.key for o in result.options]
+    assert len(keys) == len(set(keys)), "options repeat"
+    assert result.found >= len(result.options)
+
+
+def test_options_come_best_first_and_the_first_is_the_mip_optimum(fabscrap):
+    req = OptionRequest(target_in=4.0, max_options=10, time_budget_s=10)
+    result = strip_options(fabscrap, req)
+    objectives = [o.objective for o in result.options]
+    assert objectives == sorted(objectives)
+    # the full model of section 5.4.3, solved in one piece, agrees on the optimum
+    prob, _, _ = build_model(edges_of(fabscrap, req.seam_allowance_in), req)
+    assert pulp.LpStatus[prob.solve(pulp.PULP_CBC_CMD(msg=False))] == "Optimal"
+    assert objectives[0] == pytest.approx(pulp.value(prob.objective), abs=1e-4)
+
+
+def test_the_budget_and_the_count_are_reported(fabscrap):
+    few = strip_options(fabscrap, OptionRequest(target_in=6.0, max_options=3))
+    assert len(few.options) == 3 and not few.budget_exhausted
+    rushed = strip_options(fabscrap, OptionRequest(target_in=6.0, max_options=500, time_budget_s=0.05))
+    assert rushed.budget_exhausted
+
+
+def test_an_unreachable_side_returns_nothing_and_says_why():
+    scraps = parse_size_csv("name,width_in,height_in\na,2,2\nb,2,3\n")
+    result = strip_options(scraps, OptionRequest(target_in=30))
+    assert result.options == [] and "short of" in result.notes[0]
+
+
+def test_a_directional_scrap_is_never_rotated():
+    scraps = [s.__class__(**{**s.__dict__, "directional": True}) for s in
+              parse_size_csv("name,width_in,height_in\na,3,5.5\nb,3,5.5\nc,5.5,3\n")]
+    result = strip_options(scraps, OptionRequest(target_in=5.0))
+    assert result.options
+    assert all(not p.rotated for o in result.options for p in o.pieces)
+
+
+def test_waste_follows_the_leftover_rule():
+    # thinnest piece 3 in across; a 5 in piece leaves a 2 x 4 in cut-off (kept), a 3.5 in one 0.5 x 4 (waste)
+    pieces = (Piece("a", 4.0, 3.0, False), Piece("b", 4.0, 5.0, False), Piece("c", 4.0, 3.5, False))
+    waste, leftovers = option_waste(pieces, target_in=10.0, sa=0.25)
+    assert leftovers == [("b", 4.0, 2.0)]
+    # 0.5 x 4 trimmed from c, plus the overhang (10.5 - 10) x 3 at the end
+    assert waste == pytest.approx(0.5 * 4 + 0.5 * 3)
