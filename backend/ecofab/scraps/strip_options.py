@@ -22,9 +22,6 @@ from dataclasses import dataclass, field
 
 import pulp
 
-# PuLP 3.3 announces its 4.0 API on every variable; the pinned 3.3 API is what this module uses
-warnings.filterwarnings("ignore", category=DeprecationWarning, module=r"pulp(\..*)?")
-
 from .constants import (
     DEFAULT_MAX_OPTIONS,
     DEFAULT_TIME_BUDGET_S,
@@ -34,6 +31,9 @@ from .constants import (
     SEAM_ALLOWANCE_IN,
 )
 from .model import Piece, Scrap, StripOption
+
+# PuLP 3.3 announces its 4.0 API on every variable; the pinned 3.3 API is what this module uses
+warnings.filterwarnings("ignore", category=DeprecationWarning, module=r"pulp(\..*)?")
 
 __all__ = ["Edge", "OptionRequest", "OptionResult", "edges_of", "option_waste", "solver", "strip_options"]
 
