@@ -38,7 +38,7 @@ def test_submitting_while_the_queue_is_down_is_503_and_leaves_no_queued_job(tmp_
 @pytest.mark.parametrize("tool", TOOLS)
 def test_each_tool_has_a_health_endpoint(client, tool):
     body = client.get(f"/api/{tool}/health").get_json()
-    assert body == {"tool": tool, "status": "ok", "job_kinds": ["demo"]}
+    assert body["tool"] == tool and body["status"] == "ok" and "demo" in body["job_kinds"]
 
 
 def test_openapi_document_and_docs_are_served(client):

@@ -3,6 +3,7 @@ import os
 import subprocess
 import sys
 
+from ecofab.store.migrate import head_revision
 from tests.conftest import LiveServer, wait_for
 
 
@@ -22,7 +23,7 @@ def test_help_lists_the_commands_and_the_tools(tmp_path):
 
 def test_db_upgrade_then_a_job_from_the_command_line_as_json(tmp_path):
     up = ecofab(tmp_path, "db", "upgrade", "--json")
-    assert up.returncode == 0 and json.loads(up.stdout)["revision"] == "0001"
+    assert up.returncode == 0 and json.loads(up.stdout)["revision"] == head_revision()
     run = ecofab(tmp_path, "jobs", "submit", "scraps", "demo", "--params", '{"limit": 1000}', "--wait", "--json",
                  ECOFAB_QUEUE_URL="memory://")
     body = json.loads(run.stdout)

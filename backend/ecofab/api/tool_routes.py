@@ -20,18 +20,31 @@ __all__ = ["make_tool_blueprint"]
 
 
 def submit_schema_for(tool: str) -> type[Schema]:
-    """The request body of ``POST /api/<tool>/jobs``, naming the tool's kinds (and, for a tool with
-    one kind, its parameters), so the OpenAPI document says exactly what is accepted."""
-    kinds = build_registry().kinds(tool)
+    """The request body of ``POST /api/<tool>/jobs`` as validated: the tool's kinds, and parameters that
+    each kind's own schema checks in the service (a 422 names the field)."""
     base = SubmitJobSchema._declared_fields
     declared = {
-        "kind": fields.String(required=True, validate=validate.OneOf([k.name for k in kinds]),
+        "kind": fields.String(required=True, validate=validate.OneOf(build_registry().names(tool)),
                               metadata=base["kind"].metadata),
         "time_limit_s": base["time_limit_s"],
-        "params": (fields.Nested(kinds[0].params_schema, load_default=dict, metadata=base["params"].metadata)
-                   if len(kinds) == 1 and kinds[0].params_schema else base["params"]),
+        "params": base["params"],
     }
     return Schema.from_dict(declared, name=f"{tool.title()}SubmitJob")
+
+
+def submit_body_doc(tool: str) -> dict:
+    """The same body as documented: one alternative per kind, with that kind's parameter schema."""
+    base = SubmitJobSchema._declared_fields
+    alternatives = []
+    for kind in build_registry().kinds(tool):
+        declared = {"kind": fields.String(required=True, validate=validate.OneOf([kind.name]),
+                                          metadata={"description": kind.description}),
+                    "time_limit_s": base["time_limit_s"]}
+        if kind.params_schema is not None:
+            declared["params"] = fields.Nested(kind.params_schema, required=True)
+        name = f"{tool.title()}{kind.name.title().replace('-', '').replace('_', '')}Job"
+        alternatives.append(Schema.from_dict(declared, name=name))
+    return {"required": True, "content": {"application/json": {"schema": {"oneOf": alternatives}}}}
 
 
 def make_tool_blueprint(tool: str, import_name: str, description: str) -> Blueprint:
@@ -46,6 +59,7 @@ def make_tool_blueprint(tool: str, import_name: str, description: str) -> Bluepr
     @bp.route("/jobs")
     class ToolJobs(MethodView):
         @bp.arguments(submit_schema_for(tool))
+        @bp.doc(requestBody=submit_body_doc(tool))
         @bp.response(202, JobSchema)
         @bp.alt_response(422, schema=ProblemSchema, content_type=PROBLEM_JSON)
         @bp.alt_response(503, schema=ProblemSchema, content_type=PROBLEM_JSON)

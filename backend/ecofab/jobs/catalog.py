@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from .. import TOOLS
+from ..scraps import tasks as scraps_tasks
 from . import demo
 from .registry import JobRegistry
 
@@ -13,5 +14,5 @@ def build_registry() -> JobRegistry:
     registry = JobRegistry()
     for tool in TOOLS:
         demo.register(registry, tool)
-    # the tool issues add their own kinds here: e.g. ``scraps.tasks.register(registry)``
+    scraps_tasks.register(registry)
     return registry

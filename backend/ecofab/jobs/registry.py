@@ -8,7 +8,7 @@ from typing import Any, Protocol
 
 from marshmallow import Schema
 
-__all__ = ["JobKind", "JobOutput", "JobRegistry", "Progress", "UnknownJobKind"]
+__all__ = ["JobContext", "JobKind", "JobOutput", "JobRegistry", "Progress", "UnknownJobKind"]
 
 
 class Progress(Protocol):
@@ -25,6 +25,15 @@ class JobOutput:
 
     data: Mapping[str, Any] = field(default_factory=dict)
     files: Mapping[str, tuple[bytes, str]] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class JobContext:
+    """Storage a job may need (kinds registered with ``with_context=True`` get it as a third argument)."""
+
+    job_id: str
+    db: Any
+    blobs: Any
 
 
 JobFunction = Callable[[dict[str, Any], Progress], "Mapping[str, Any] | JobOutput | None"]
@@ -56,6 +65,8 @@ class JobKind:
     time_limit_s: float = 600.0
     max_attempts: int = 2
     description: str = ""
+    #: call ``run(params, progress, JobContext)``: for jobs that read or write stored documents
+    with_context: bool = False
 
 
 class UnknownJobKind(LookupError):

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 from ..store.job_repository import JobRepository
 from .errors import JobCancelled, JobError, JobInputError, JobTimeLimitExceeded, RetryableJobError
 from .progress import ProgressReporter
-from .registry import JobOutput, UnknownJobKind
+from .registry import JobContext, JobOutput, UnknownJobKind
 
 if TYPE_CHECKING:
     from ..runtime import Runtime
@@ -105,7 +105,10 @@ def execute_job(rt: Runtime, job_id: str) -> None:
     rt.running = RunningJob(job_id, deadline, time_limit)
     try:
         with _alarm(time_limit):
-            out = kind.run(params, progress)
+            if kind.with_context:
+                out = kind.run(params, progress, JobContext(job_id, rt.db, rt.blobs))
+            else:
+                out = kind.run(params, progress)
         data, files = _split_output(out)
         json.dumps(data)  # fail here, clearly, rather than at the database driver
         with rt.db.session() as s:

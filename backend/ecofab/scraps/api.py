@@ -1,9 +1,404 @@
-"""REST resource of the scraps tool, under ``/api/scraps/``."""
+"""REST resource of ScrapPack, under ``/api/scraps/``: scrap sets, bins, packing sessions, renders, PDF.
+
+Thin: each view validates with a schema, calls ``services`` and shapes the answer.
+"""
 
 from __future__ import annotations
 
+import io
+
+from flask import Response, request, send_file, url_for
+from marshmallow import Schema, fields, validate
+
+from ..api.context import runtime
+from ..api.problems import PROBLEM_JSON
+from ..api.schemas import JobSchema, ProblemSchema
 from ..api.tool_routes import make_tool_blueprint
+from ..api.uploads import KNOWN_TYPES, accepted_upload
+from ..errors import ValidationFailed
+from ..jobs import service as jobs
+from . import services
+from .blocks import STRATEGIES
+from .colours import Criterion  # noqa: F401 - documents the criteria below
+from .tasks import AutoParams, OptionsParams
 
 __all__ = ["bp"]
 
 bp = make_tool_blueprint("scraps", __name__, description="ScrapPack: patchwork from fabric scraps")
+
+PHOTO_TYPES = {k: KNOWN_TYPES[k] for k in (".jpg", ".jpeg", ".png")}
+CSV_TYPES = {".csv": KNOWN_TYPES[".csv"]}
+_MULTIPART_FILE = {"required": True, "content": {"multipart/form-data": {"schema": {
+    "type": "object", "required": ["file"], "properties": {"file": {"type": "string", "format": "binary"}}}}}}
+_MULTIPART_IMAGES = {"required": True, "content": {"multipart/form-data": {"schema": {
+    "type": "object", "required": ["file", "pixels_per_inch"],
+    "properties": {"file": {"type": "array", "items": {"type": "string", "format": "binary"}},
+                   "pixels_per_inch": {"type": "number", "minimum": 1, "maximum": 2000}}}}}}
+
+
+def _problems(*codes: int):
+    def deco(f):
+        for code in codes:
+            f = bp.alt_response(code, schema=ProblemSchema, content_type=PROBLEM_JSON)(f)
+        return f
+    return deco
+
+
+class SetCreate(Schema):
+    name = fields.String(required=True, validate=validate.Length(min=1, max=200))
+
+
+class SetSchema(Schema):
+    id = fields.String()
+    version = fields.Integer()
+    name = fields.String()
+    scraps = fields.List(fields.Dict())
+    bins = fields.Dict()
+    meta_bins = fields.Dict()
+    count = fields.Integer()
+    total_area_in2 = fields.Float()
+
+
+class SetSummary(Schema):
+    id = fields.String()
+    name = fields.String()
+    scraps = fields.Integer()
+    updated_at = fields.String()
+
+
+class AddResult(Schema):
+    set = fields.Nested(SetSchema)
+    added = fields.List(fields.String())
+    photo = fields.Dict()
+
+
+class ScrapEdit(Schema):
+    name = fields.String(validate=validate.Length(min=1, max=200))
+    directional = fields.Boolean()
+    polygon = fields.List(fields.List(fields.Float(), validate=validate.Length(equal=2)),
+                          validate=validate.Length(min=3, max=2000),
+                          metadata={"description": "corrected outline, [[x, y], …] in photo pixels"})
+
+
+class AutoBin(Schema):
+    criterion = fields.String(load_default="colour", validate=validate.OneOf(["tone", "brightness", "colour"]))
+    colour_mode = fields.String(load_default="dominant", validate=validate.OneOf(["dominant", "average"]))
+    n_bins = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1, max=50),
+                            metadata={"description": "null: suggest (best silhouette width of 2–10 bins)"})
+
+
+class BinsEdit(Schema):
+    bins = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), required=True)
+    meta_bins = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), load_default=None,
+                            allow_none=True)
+
+
+class SessionCreate(Schema):
+    set_id = fields.String(required=True)
+    strategy = fields.String(load_default="log-cabin", validate=validate.OneOf(STRATEGIES))
+    seam_allowance_in = fields.Float(load_default=0.25, validate=validate.Range(min=0, max=1))
+    threshold_in = fields.Float(load_default=1.0, validate=validate.Range(min=0, max=6))
+    start_length_in = fields.Float(load_default=8.0, validate=validate.Range(min=1, max=100))
+
+
+class SessionSchema(Schema):
+    id = fields.String()
+    version = fields.Integer()
+    settings = fields.Dict()
+    step = fields.Integer()
+    next_side = fields.Dict(allow_none=True)
+    finished = fields.Boolean()
+    metrics = fields.Dict()
+    bbox = fields.List(fields.Float())
+    placed = fields.List(fields.Dict())
+    inventory = fields.List(fields.Dict())
+    strips = fields.List(fields.Dict())
+    bins = fields.Dict()
+    note = fields.String()
+    can_undo = fields.Boolean()
+    can_redo = fields.Boolean()
+
+
+class PieceSchema(Schema):
+    scrap_id = fields.String(required=True)
+    along_in = fields.Float(required=True)
+    across_in = fields.Float(required=True)
+    rotated = fields.Boolean(required=True)
+
+
+class PlaceBody(Schema):
+    option = fields.Dict(required=True, metadata={"description": "an option from an options job result"})
+    order = fields.List(fields.String(), load_default=None, allow_none=True,
+                        metadata={"description": "scrap ids in sewing order (a permutation of the option's)"})
+    version = fields.Integer(load_default=None, allow_none=True,
+                             metadata={"description": "the session version the option was made for"})
+
+
+class OptionsBody(OptionsParams):
+    class Meta:
+        exclude = ("session_id",)
+
+
+class AutoBody(AutoParams):
+    class Meta:
+        exclude = ("session_id",)
+
+
+# --- scrap sets ---------------------------------------------------------------------------------------
+
+@bp.route("/sets", methods=["GET"])
+@bp.response(200, SetSummary(many=True))
+def list_sets():
+    """The scrap sets, newest first."""
+    return services.list_sets(runtime().db)
+
+
+@bp.route("/sets", methods=["POST"])
+@bp.arguments(SetCreate)
+@bp.response(201, SetSchema)
+def create_set(body):
+    """Create an empty scrap set."""
+    return services.create_set(runtime().db, body["name"])
+
+
+@bp.route("/sets/<string:set_id>")
+@bp.response(200, SetSchema)
+@_problems(404)
+def get_set(set_id):
+    """A scrap set: its scraps (sizes in inches, colours, source outline), bins and meta-bins."""
+    ss, version = services.get_set(runtime().db, set_id)
+    return services.set_view(set_id, version, ss)
+
+
+@bp.route("/sets/<string:set_id>/photos", methods=["POST"])
+@bp.doc(requestBody=_MULTIPART_FILE)
+@bp.response(201, AddResult)
+@_problems(404, 409, 413, 415, 422)
+def add_photo(set_id):
+    """Add the scraps found in a photo (1-inch square in the top-left corner); 422 says what to fix."""
+    upload, name, _ = accepted_upload(request.files, allowed=PHOTO_TYPES)
+    rt = runtime()
+    return services.add_photo(rt.db, rt.blobs, set_id, upload.read(), name)
+
+
+@bp.route("/sets/<string:set_id>/images", methods=["POST"])
+@bp.doc(requestBody=_MULTIPART_IMAGES)
+@bp.response(201, AddResult)
+@_problems(404, 409, 413, 415, 422)
+def add_images(set_id):
+    """Add already-cropped scrap images (one or more ``file`` parts) at ``pixels_per_inch``."""
+    try:
+        ppi = float(request.form.get("pixels_per_inch", ""))
+        if not 1 <= ppi <= 2000:
+            raise ValueError
+    except ValueError:
+        raise ValidationFailed("say the images' scale: pixels_per_inch between 1 and 2000",
+                               errors={"pixels_per_inch": ["a number between 1 and 2000 is required"]}) from None
+    files = []
+    for part in request.files.getlist("file"):
+        upload, name, _ = accepted_upload({"file": part}, allowed=PHOTO_TYPES)
+        files.append((name, upload.read()))
+    if not files:
+        raise ValidationFailed("send the images as multipart parts named file", errors={"file": ["required"]})
+    rt = runtime()
+    return services.add_images(rt.db, rt.blobs, set_id, files, ppi)
+
+
+@bp.route("/sets/<string:set_id>/csv", methods=["POST"])
+@bp.doc(requestBody=_MULTIPART_FILE)
+@bp.response(201, AddResult)
+@_problems(404, 409, 413, 415, 422)
+def add_csv(set_id):
+    """Add scraps measured by hand: a CSV with name, width_in, height_in and optional colour (#rrggbb)."""
+    upload, name, _ = accepted_upload(request.files, allowed=CSV_TYPES)
+    try:
+        text = upload.read().decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise ValidationFailed(f"{name} is not UTF-8 text; save it as CSV UTF-8 and upload again") from None
+    return services.add_csv(runtime().db, set_id, text, name)
+
+
+@bp.route("/sets/<string:set_id>/scraps/<string:scrap_id>", methods=["PATCH"])
+@bp.arguments(ScrapEdit)
+@bp.response(200, SetSchema)
+@_problems(404, 409, 422)
+def edit_scrap(body, set_id, scrap_id):
+    """Rename a scrap, mark it directional, or correct its outline (its rectangle is recomputed)."""
+    rt = runtime()
+    return services.edit_scrap(rt.db, rt.blobs, set_id, scrap_id, body)
+
+
+@bp.route("/sets/<string:set_id>/scraps/<string:scrap_id>", methods=["DELETE"])
+@bp.response(200, SetSchema)
+@_problems(404, 409)
+def delete_scrap(set_id, scrap_id):
+    """Remove a scrap (a false detection, a piece given away)."""
+    return services.delete_scrap(runtime().db, set_id, scrap_id)
+
+
+@bp.route("/sets/<string:set_id>/scraps/<string:scrap_id>/image")
+@bp.response(200, content_type="image/png")
+@_problems(404)
+def scrap_image(set_id, scrap_id):
+    """The scrap's cropped image (its inscribed rectangle)."""
+    from ..errors import NotFound
+    from ..store.models import BlobRecord
+
+    rt = runtime()
+    ss, _ = services.get_set(rt.db, set_id)
+    scrap = next((s for s in ss.scraps if s.id == scrap_id), None)
+    if scrap is None or not scrap.image:
+        raise NotFound(f"scrap {scrap_id!r} has no image in set {set_id!r}")
+    with rt.db.session() as s:
+        blob = s.get(BlobRecord, scrap.image)
+    return send_file(rt.blobs.path_for(blob.sha256), mimetype="image/png")
+
+
+@bp.route("/sets/<string:set_id>/bins/auto", methods=["POST"])
+@bp.arguments(AutoBin)
+@bp.response(200, SetSchema)
+@_problems(404, 409)
+def auto_bin(body, set_id):
+    """Sort the scraps into colour bins by hierarchical clustering (CIE94 textile ΔE for colour)."""
+    return services.auto_bin(runtime().db, set_id, body["criterion"], body["colour_mode"], body["n_bins"])
+
+
+@bp.route("/sets/<string:set_id>/bins", methods=["PUT"])
+@bp.arguments(BinsEdit)
+@bp.response(200, SetSchema)
+@_problems(404, 409, 422)
+def put_bins(body, set_id):
+    """Replace the bins and meta-bins (move scraps, rename, add, remove)."""
+    return services.set_bins(runtime().db, set_id, body["bins"], body["meta_bins"])
+
+
+# --- sessions -----------------------------------------------------------------------------------------
+
+@bp.route("/sessions", methods=["POST"])
+@bp.arguments(SessionCreate)
+@bp.response(201, SessionSchema)
+@_problems(404, 422)
+def create_session(body):
+    """Start a packing session on a scrap set with a block strategy."""
+    settings = {k: body[k] for k in ("strategy", "seam_allowance_in", "threshold_in", "start_length_in")}
+    return services.create_session(runtime().db, body["set_id"], settings)
+
+
+@bp.route("/sessions/<string:session_id>")
+@bp.response(200, SessionSchema)
+@_problems(404)
+def get_session(session_id):
+    """The session: patchwork pieces, inventory with leftovers, strips, metrics and the next side."""
+    session, version, _ = services.load_session(runtime().db, session_id)
+    return services.session_view(session_id, version, session)
+
+
+def _submit(kind: str, params: dict):
+    job = jobs.submit_job(runtime(), "scraps", kind, params)
+    return jobs.job_view(job), 202, {"Location": url_for("jobs.JobResource", job_id=job.id)}
+
+
+@bp.route("/sessions/<string:session_id>/options", methods=["POST"])
+@bp.arguments(OptionsBody)
+@bp.response(202, JobSchema)
+@_problems(404, 422)
+def request_options(body, session_id):
+    """Generate strip options for the next side as a job (its result lists the ranked options)."""
+    services.load_session(runtime().db, session_id)
+    return _submit("options", {**body, "session_id": session_id})
+
+
+@bp.route("/sessions/<string:session_id>/auto", methods=["POST"])
+@bp.arguments(AutoBody)
+@bp.response(202, JobSchema)
+@_problems(404, 422)
+def request_auto(body, session_id):
+    """Finish the block automatically (least waste at every step) as a job with progress."""
+    services.load_session(runtime().db, session_id)
+    return _submit("auto", {**body, "session_id": session_id})
+
+
+@bp.route("/sessions/<string:session_id>/place", methods=["POST"])
+@bp.arguments(PlaceBody)
+@bp.response(200, SessionSchema)
+@_problems(404, 409, 422)
+def place(body, session_id):
+    """Sew an option (optionally reordered) to the next side."""
+    return services.place_option(runtime().db, session_id, body["option"], body["order"], body["version"])
+
+
+@bp.route("/sessions/<string:session_id>/undo", methods=["POST"])
+@bp.response(200, SessionSchema)
+@_problems(404, 409)
+def undo(session_id):
+    """Take back the last step."""
+    return services.undo_redo(runtime().db, session_id, "undo")
+
+
+@bp.route("/sessions/<string:session_id>/redo", methods=["POST"])
+@bp.response(200, SessionSchema)
+@_problems(404, 409)
+def redo(session_id):
+    """Put back the step last taken back."""
+    return services.undo_redo(runtime().db, session_id, "redo")
+
+
+def _image_loader(rt):
+    from PIL import Image
+
+    from ..store.models import BlobRecord
+
+    def image_for(scrap):
+        if not scrap.image:
+            return None
+        with rt.db.session() as s:
+            blob = s.get(BlobRecord, scrap.image)
+        return Image.open(rt.blobs.path_for(blob.sha256)) if blob else None
+    return image_for
+
+
+def _known(session):
+    known = {s.id: s for s in session.scraps}
+    for st in session.states:
+        known.update({s.id: s for s in st.inventory})
+    return known
+
+
+@bp.route("/sessions/<string:session_id>/instructions.pdf")
+@bp.response(200, content_type="application/pdf")
+@_problems(404)
+def instructions(session_id):
+    """Sewing instructions: supplies, one section per strip, final size."""
+    from .instructions import instructions_pdf
+
+    rt = runtime()
+    session, _, _ = services.load_session(rt.db, session_id)
+    pdf = instructions_pdf(session, image_for=_image_loader(rt))
+    return send_file(io.BytesIO(pdf), mimetype="application/pdf", download_name="patchwork-instructions.pdf")
+
+
+@bp.route("/sessions/<string:session_id>/render.svg")
+@bp.response(200, content_type="image/svg+xml")
+@_problems(404)
+def render_svg(session_id):
+    """The patchwork so far as SVG (one rectangle per piece, in its fabric's colour)."""
+    from .render import patchwork_svg
+
+    session, _, _ = services.load_session(runtime().db, session_id)
+    return Response(patchwork_svg(session.state, _known(session)), mimetype="image/svg+xml")
+
+
+@bp.route("/sessions/<string:session_id>/render.png")
+@bp.response(200, content_type="image/png")
+@_problems(404)
+def render_png(session_id):
+    """The patchwork so far as PNG, with the fabrics' photos where the set has them."""
+    from .render import patchwork_png
+
+    rt = runtime()
+    session, _, _ = services.load_session(rt.db, session_id)
+    img = patchwork_png(session.state, _known(session), px_per_in=24, image_for=_image_loader(rt))
+    buf = io.BytesIO()
+    img.save(buf, format="PNG")
+    buf.seek(0)
+    return send_file(buf, mimetype="image/png")

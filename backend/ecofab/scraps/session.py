@@ -181,6 +181,13 @@ class PackingSession:
         missing = [p.scrap_id for p in option.pieces if p.scrap_id not in inv]
         if missing:
             raise PackingError(f"scrap(s) {', '.join(missing)} are no longer in the inventory; request new options")
+        for p in option.pieces:
+            src = inv[p.scrap_id]
+            expect = (src.height_in, src.width_in) if p.rotated else (src.width_in, src.height_in)
+            if abs(p.along_in - expect[0]) > 1e-4 or abs(p.across_in - expect[1]) > 1e-4:
+                raise PackingError(f"piece {p.scrap_id} does not match its scrap's size; request new options")
+            if p.rotated and src.directional:
+                raise PackingError(f"{src.name} is directional and cannot be turned")
         if abs(option.target_in - side.target_in) > 1e-4:
             raise PackingError(f"this option was made for a {option.target_in:.2f} in side, "
                                f"but the next side is {side.target_in:.2f} in; request new options")

@@ -12,7 +12,8 @@ from typing import Any
 from sqlalchemy import JSON, Boolean, DateTime, Float, ForeignKey, Index, Integer, String, Text
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 
-__all__ = ["Base", "BlobRecord", "JobFile", "JobRecord", "WorkerRecord", "utcnow", "JOB_STATUSES",
+__all__ = ["Base", "BlobRecord", "JobFile", "JobRecord", "PackingSessionRecord", "ScrapSetRecord", "WorkerRecord",
+           "utcnow", "JOB_STATUSES",
            "TERMINAL_STATUSES", "DEFAULT_OWNER"]
 
 DEFAULT_OWNER = "local"
@@ -96,3 +97,31 @@ class WorkerRecord(Base):
     started_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
     heartbeat_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
     current_job_id: Mapped[str | None] = mapped_column(String(32), nullable=True)
+
+
+class ScrapSetRecord(Base):
+    """A ScrapPack scrap set (``ecofab.scraps.scrap_set.ScrapSet`` as JSON)."""
+
+    __tablename__ = "scrap_sets"
+
+    id: Mapped[str] = mapped_column(String(32), primary_key=True)
+    owner: Mapped[str] = mapped_column(String(64), default=DEFAULT_OWNER)
+    name: Mapped[str] = mapped_column(String(200))
+    data: Mapped[dict[str, Any]] = mapped_column(JSON)
+    version: Mapped[int] = mapped_column(Integer, default=1)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class PackingSessionRecord(Base):
+    """A ScrapPack packing session (``ecofab.scraps.session.PackingSession`` as JSON, undo history included)."""
+
+    __tablename__ = "packing_sessions"
+
+    id: Mapped[str] = mapped_column(String(32), primary_key=True)
+    owner: Mapped[str] = mapped_column(String(64), default=DEFAULT_OWNER)
+    scrap_set_id: Mapped[str] = mapped_column(ForeignKey("scrap_sets.id", ondelete="CASCADE"), index=True)
+    data: Mapped[dict[str, Any]] = mapped_column(JSON)
+    version: Mapped[int] = mapped_column(Integer, default=1)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)

@@ -1,0 +1,148 @@
+"""``ecofab scraps …``: extract scraps from a photo, pack a set automatically, write instructions."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+from .blocks import STRATEGIES
+
+__all__ = ["register"]
+
+
+@contextmanager
+def _stdout_to_stderr():
+    """Native solver banners (HiGHS prints one) must not mix with ``--json`` output on stdout."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    os.dup2(2, 1)
+    try:
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def _load_set(path: Path, ppi: float | None):
+    from .inventory import load_image_folder, parse_size_csv
+
+    if path.is_dir():
+        return load_image_folder(path, ppi)
+    if path.suffix.lower() == ".csv":
+        return parse_size_csv(path.read_text(), where=path.name)
+    raise SystemExit(f"ecofab scraps: {path} is neither a folder of scrap images nor a .csv of sizes")
+
+
+def cmd_auto(args: argparse.Namespace) -> int:
+    from .session import PackingSession, SessionSettings
+
+    started = time.monotonic()
+    with _stdout_to_stderr():
+        scraps = _load_set(Path(args.set), args.ppi)
+        settings = SessionSettings(strategy=args.strategy, seam_allowance_in=args.seam_allowance,
+                                   start_length_in=args.start_length)
+        session = PackingSession(scraps, settings)
+        session.auto_complete(time_budget_s=args.time_budget)
+        if args.save:
+            Path(args.save).write_text(json.dumps(session.to_dict()))
+    m = session.metrics()
+    out: dict[str, Any] = {"set": str(args.set), "strategy": args.strategy, "scraps": len(scraps), **m,
+                           "seconds": round(time.monotonic() - started, 2)}
+    if args.json:
+        print(json.dumps(out))
+    else:
+        print(f"{args.strategy} on {len(scraps)} scraps: {m['strips']} strips, {m['width_in']:.2f} × "
+              f"{m['height_in']:.2f} in; reused {m['reused_pct']:.1f}%, wasted {m['wasted_pct']:.2f}%, "
+              f"unused {m['unused_pct']:.1f}% ({out['seconds']} s)" + (f"; saved to {args.save}" if args.save else ""))
+    return 0
+
+
+def cmd_extract(args: argparse.Namespace) -> int:
+    from .extract import ExtractionError, extract_photo
+
+    photo = Path(args.photo)
+    try:
+        result = extract_photo(photo.read_bytes())
+    except ExtractionError as exc:
+        print(json.dumps({"error": str(exc)}) if args.json else f"ecofab scraps extract: {exc}",
+              file=sys.stdout if args.json else sys.stderr)
+        return 2
+    out_dir = Path(args.out or photo.with_name(photo.stem + "_scraps"))
+    out_dir.mkdir(parents=True, exist_ok=True)
+    scraps = []
+    for i, s in enumerate(result.scraps):
+        crop = out_dir / f"{i}.png"
+        crop.write_bytes(s.crop_png)
+        scraps.append({"file": str(crop), "x_in": s.x_in, "y_in": s.y_in, "width_in": s.width_in,
+                       "height_in": s.height_in, "outline_area_in2": s.outline_area_in2,
+                       "avg_rgb": list(s.avg_rgb), "dominant_rgb": list(s.dominant_rgb)})
+    (out_dir / "scraps.json").write_text(json.dumps({"pixels_per_inch": result.calibration.pixels_per_inch,
+                                                     "source": photo.name}))
+    if args.json:
+        print(json.dumps({"pixels_per_inch": result.calibration.pixels_per_inch, "scraps": scraps,
+                          "out": str(out_dir)}))
+    else:
+        ppi = result.calibration.pixels_per_inch
+        print(f"{photo.name}: {ppi:.1f} pixels per inch, {len(scraps)} scraps → {out_dir}")
+        for i, s in enumerate(scraps):
+            print(f"  {i}: {s['width_in']:.2f} × {s['height_in']:.2f} in at ({s['x_in']:.2f}, {s['y_in']:.2f}) in")
+    return 0
+
+
+def cmd_pdf(args: argparse.Namespace) -> int:
+    from PIL import Image
+
+    from .instructions import instructions_pdf
+    from .session import PackingSession
+
+    source = Path(args.session)
+    if not source.is_file():
+        raise SystemExit(f"ecofab scraps pdf: {source} is not a session file (write one with scraps auto --save)")
+    session = PackingSession.from_dict(json.loads(source.read_text()))
+    images = Path(args.images) if args.images else None
+
+    def image_for(scrap):
+        if images is None or not scrap.image or not (images / scrap.image).is_file():
+            return None
+        return Image.open(images / scrap.image)
+
+    out = Path(args.out or source.with_suffix(".pdf"))
+    out.write_bytes(instructions_pdf(session, image_for=image_for))
+    print(json.dumps({"pdf": str(out), "steps": len(session.state.strips)}) if args.json else f"wrote {out}")
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("scraps", help="ScrapPack: patchwork from fabric scraps")
+    ssub = p.add_subparsers(dest="scraps_command", required=True, metavar="ACTION")
+
+    a = ssub.add_parser("auto", help="pack a scrap set automatically (least waste at every step)")
+    a.add_argument("--set", required=True, help="folder of cropped scrap images, or a CSV of sizes")
+    a.add_argument("--strategy", choices=STRATEGIES, default="log-cabin")
+    a.add_argument("--ppi", type=float, default=None, help="pixels per inch of the images (default: scraps.json)")
+    a.add_argument("--seam-allowance", type=float, default=0.25, help="inches per seam (default 1/4)")
+    a.add_argument("--start-length", type=float, default=8.0, help="Rail Fence start length, inches")
+    a.add_argument("--time-budget", type=float, default=2.0, help="seconds per option request")
+    a.add_argument("--save", help="write the session to this JSON file (for scraps pdf)")
+    a.add_argument("--json", action="store_true")
+    a.set_defaults(func=cmd_auto)
+
+    e = ssub.add_parser("extract", help="find the calibration square and the scraps in a photo")
+    e.add_argument("photo")
+    e.add_argument("--out", help="folder for the crops (default: <photo>_scraps)")
+    e.add_argument("--json", action="store_true")
+    e.set_defaults(func=cmd_extract)
+
+    d = ssub.add_parser("pdf", help="write the sewing instructions of a saved session")
+    d.add_argument("session", help="a session file written by scraps auto --save")
+    d.add_argument("--images", help="folder holding the scrap images, for thumbnails")
+    d.add_argument("--out")
+    d.add_argument("--json", action="store_true")
+    d.set_defaults(func=cmd_pdf)

@@ -1,0 +1,118 @@
+"""Sewing instructions as a PDF (reportlab): supplies, one section per strip, the final size.
+
+Dimensions are cut sizes (seam allowance included) in inches, rounded to the 1/8 inch a sewist measures.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Callable
+
+from PIL import Image
+from reportlab.lib import colors
+from reportlab.lib.pagesizes import letter
+from reportlab.lib.styles import getSampleStyleSheet
+from reportlab.lib.units import inch
+from reportlab.platypus import Image as RLImage
+from reportlab.platypus import PageBreak, Paragraph, SimpleDocTemplate, Spacer, Table, TableStyle
+
+from .model import Scrap
+from .render import fraction_in, hex_colour, patchwork_png
+from .session import PackingSession, PackingState
+
+__all__ = ["instructions_pdf"]
+
+_SIDE_WORDS = {"left": "left", "right": "right", "top": "top", "bottom": "bottom"}
+
+
+def _png_flowable(img: Image.Image, max_w: float, max_h: float) -> RLImage:
+    buf = io.BytesIO()
+    img.save(buf, format="PNG")
+    buf.seek(0)
+    scale = min(max_w / img.width, max_h / img.height)
+    return RLImage(buf, width=img.width * scale, height=img.height * scale)
+
+
+def _swatch(scrap: Scrap, image_for: Callable[[Scrap], Image.Image | None] | None) -> RLImage:
+    photo = image_for(scrap) if image_for else None
+    img = photo.convert("RGB") if photo is not None else Image.new("RGB", (32, 32), hex_colour(scrap.dominant_rgb))
+    img.thumbnail((96, 96))
+    return _png_flowable(img, 0.5 * inch, 0.5 * inch)
+
+
+def _state_after(session: PackingSession, step: int) -> PackingState:
+    return next(s for s in session.states[: session.cursor + 1] if s.step == step + 1)
+
+
+def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
+                     image_for: Callable[[Scrap], Image.Image | None] | None = None) -> bytes:
+    """The instructions for the session's current state, as PDF bytes."""
+    styles = getSampleStyleSheet()
+    state = session.state
+    sa = session.settings.seam_allowance_in
+    known: dict[str, Scrap] = {s.id: s for s in session.scraps}
+    for st in session.states[: session.cursor + 1]:
+        known.update({s.id: s for s in st.inventory})
+    m = session.metrics()
+    story = [Paragraph(title, styles["Title"]),
+             Paragraph(f"{session.settings.strategy.replace('-', ' ').title()} block, {m['strips']} strips. "
+                       f"Finished size {fraction_in(state.width_in)} × {fraction_in(state.height_in)} "
+                       f"({fraction_in(m['width_in'])} × {fraction_in(m['height_in'])} with its outer seam allowance).",
+                       styles["Normal"]),
+             Paragraph(f"Reused {m['reused_pct']:.1f}% of your scraps, wasted {m['wasted_pct']:.1f}%, "
+                       f"{m['unused_pct']:.1f}% left over for another project.", styles["Normal"]),
+             Spacer(1, 8),
+             Paragraph("You will need: a sewing machine or needle, thread, scissors or a rotary cutter and mat, "
+                       "a ruler, an iron and ironing board, pins or clips. Sew every seam with a "
+                       f"{fraction_in(sa)} seam allowance and press seams open.", styles["Normal"]),
+             Spacer(1, 8), Paragraph("Supplies: pieces to cut", styles["Heading2"])]
+    rows = [["", "fabric", "cut size", "used in"]]
+    first = session.states[0]
+    if first.placed:
+        c = known[first.placed[0].scrap_id]
+        rows.append([_swatch(c, image_for), c.name, f"{fraction_in(c.width_in)} × {fraction_in(c.height_in)}",
+                     "centre"])
+    for strip in state.strips:
+        for p in strip.pieces:
+            s = known[p.scrap_id]
+            size = f"{fraction_in(p.along_in)} × {fraction_in(strip.cut_width_in)}"
+            rows.append([_swatch(s, image_for), s.name, size, f"step {strip.step + 1}"])
+    table = Table(rows, colWidths=[0.7 * inch, 2.8 * inch, 1.6 * inch, 1.0 * inch], repeatRows=1)
+    table.setStyle(TableStyle([("GRID", (0, 0), (-1, -1), 0.3, colors.grey), ("VALIGN", (0, 0), (-1, -1), "MIDDLE"),
+                               ("BACKGROUND", (0, 0), (-1, 0), colors.whitesmoke)]))
+    story += [table]
+
+    for strip in state.strips:
+        after = _state_after(session, strip.step)
+        story += [PageBreak(), Paragraph(f"Step {strip.step + 1}: a strip for the {_SIDE_WORDS[strip.side]} side",
+                                         styles["Heading1"])]
+        lines = [f"Cut each piece {fraction_in(strip.cut_width_in)} wide and sew them end to end, in this order "
+                 f"(a strip {fraction_in(strip.target_in + 2 * sa)} long once trimmed):"]
+        for k, p in enumerate(strip.pieces, 1):
+            s = known[p.scrap_id]
+            trim = p.across_in - strip.cut_width_in
+            how = f" — trim {fraction_in(trim)} off its side first" if trim > 1e-6 else ""
+            turn = " (turned 90°)" if p.rotated else ""
+            lines.append(f"{k}. {s.name}{turn}: {fraction_in(p.along_in)} × {fraction_in(strip.cut_width_in)}{how}")
+        if strip.overhang_in > 1e-6:
+            lines.append(f"Trim {fraction_in(strip.overhang_in)} off the end of the last piece so the strip matches "
+                         "the side.")
+        kept = [known[i] for i in strip.leftover_ids if i in known]
+        if kept:
+            lines.append("Keep these cut-offs for later: " + "; ".join(
+                f"{s.name} {fraction_in(s.width_in)} × {fraction_in(s.height_in)}" for s in kept) + ".")
+        lines.append(f"Sew the strip to the {_SIDE_WORDS[strip.side]} side of the patchwork and press the seam. "
+                     f"It now measures {fraction_in(after.width_in)} × {fraction_in(after.height_in)} finished.")
+        story += [Paragraph(line, styles["Normal"]) for line in lines]
+        story += [Spacer(1, 10), _png_flowable(patchwork_png(after, known, px_per_in=24, image_for=image_for,
+                                                             highlight_step=strip.step), 6.5 * inch, 5.5 * inch)]
+    story += [PageBreak(), Paragraph("Finished", styles["Heading1"]),
+              Paragraph(f"Your patchwork measures {fraction_in(m['width_in'])} × {fraction_in(m['height_in'])} "
+                        f"including the outer {fraction_in(sa)} seam allowance ({fraction_in(state.width_in)} × "
+                        f"{fraction_in(state.height_in)} once sewn into a project).", styles["Normal"])]
+    if state.note:
+        story.append(Paragraph(state.note.capitalize() + ".", styles["Normal"]))
+    buf = io.BytesIO()
+    SimpleDocTemplate(buf, pagesize=letter, title=title, author="ecofab ScrapPack",
+                      leftMargin=0.75 * inch, rightMargin=0.75 * inch).build(story)
+    return buf.getvalue()

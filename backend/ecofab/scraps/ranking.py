@@ -1,0 +1,46 @@
+"""Ranking and filtering strip options (seed section 5.4.3, "Ranking Criteria").
+
+Contrast scores sum a pairwise colour distance over every pair of fabrics in an option: CIE94 (textile)
+ΔE on Lab for colour, circular hue difference for tone, |ΔV| for brightness.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Mapping, Sequence
+from typing import Literal
+
+import numpy as np
+
+from .colours import distance_matrix
+from .model import Scrap, StripOption
+
+__all__ = ["RANK_CRITERIA", "rank_options", "score_option"]
+
+RankCriterion = Literal["waste", "colour", "tone", "brightness"]
+RANK_CRITERIA: tuple[str, ...] = ("waste", "colour", "tone", "brightness")
+_DISTANCE = {"colour": "colour", "tone": "tone", "brightness": "brightness"}
+
+
+def score_option(option: StripOption, scraps: Mapping[str, Scrap], colour_mode: str = "dominant") -> dict[str, float]:
+    """All ranking scores of one option: ``waste`` (in²) and the three contrast sums."""
+    ids = [p.scrap_id for p in option.pieces]
+    rgb = np.array([getattr(scraps[i], f"{colour_mode}_rgb") for i in ids], dtype=np.float64)
+    scores = {"waste": option.wasted_in2}
+    for name, criterion in _DISTANCE.items():
+        d = distance_matrix(rgb, criterion) if len(ids) > 1 else np.zeros((1, 1))
+        scores[name] = float(sum(d[a, b] for a, b in itertools.combinations(range(len(ids)), 2)))
+    return scores
+
+
+def rank_options(options: Sequence[StripOption], scraps: Mapping[str, Scrap], *, by: RankCriterion = "waste",
+                 descending: bool = False, colour_mode: str = "dominant") -> list[StripOption]:
+    """Options ordered by ``by`` (ties: less waste first), each with its ``scores`` filled in."""
+    if by not in RANK_CRITERIA:
+        raise ValueError(f"rank by one of {', '.join(RANK_CRITERIA)}, not {by!r}")
+    scored = []
+    for o in options:
+        o.scores.update(score_option(o, scraps, colour_mode))
+        scored.append(o)
+    sign = -1.0 if descending else 1.0
+    return sorted(scored, key=lambda o: (sign * o.scores[by], o.scores["waste"], o.objective, o.key))

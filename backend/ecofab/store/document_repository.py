@@ -1,0 +1,62 @@
+"""JSON documents with optimistic concurrency: scrap sets and packing sessions.
+
+``save`` is a conditional UPDATE on the version it loaded, so two tabs (or a tab and an automatic-run job)
+cannot silently overwrite each other: the loser gets :class:`StaleDocument` and reloads.
+"""
+
+from __future__ import annotations
+
+import uuid
+from typing import Any, Generic, TypeVar
+
+from sqlalchemy import delete, select, update
+from sqlalchemy.orm import Session
+
+from .models import DEFAULT_OWNER, PackingSessionRecord, ScrapSetRecord, utcnow
+
+__all__ = ["DocumentRepository", "StaleDocument", "packing_sessions", "scrap_sets"]
+
+R = TypeVar("R", ScrapSetRecord, PackingSessionRecord)
+
+
+class StaleDocument(Exception):
+    """The document changed since it was loaded."""
+
+
+class DocumentRepository(Generic[R]):
+    def __init__(self, session: Session, model: type[R]) -> None:
+        self.session, self.model = session, model
+
+    def add(self, data: dict[str, Any], owner: str = DEFAULT_OWNER, **columns: Any) -> R:
+        record = self.model(id=uuid.uuid4().hex, owner=owner, data=data, version=1, **columns)
+        self.session.add(record)
+        self.session.flush()
+        return record
+
+    def get(self, doc_id: str) -> R | None:
+        return self.session.get(self.model, doc_id)
+
+    def list(self, limit: int = 100, **where: Any) -> list[R]:
+        q = select(self.model).order_by(self.model.updated_at.desc()).limit(limit)
+        for key, value in where.items():
+            q = q.where(getattr(self.model, key) == value)
+        return list(self.session.scalars(q))
+
+    def save(self, doc_id: str, version: int, data: dict[str, Any], **columns: Any) -> int:
+        """Store ``data`` if the document is still at ``version``; returns the new version."""
+        stmt = (update(self.model).where(self.model.id == doc_id, self.model.version == version)
+                .values(data=data, version=version + 1, updated_at=utcnow(), **columns))
+        if self.session.execute(stmt).rowcount != 1:
+            raise StaleDocument(doc_id)
+        return version + 1
+
+    def delete(self, doc_id: str) -> bool:
+        return self.session.execute(delete(self.model).where(self.model.id == doc_id)).rowcount == 1
+
+
+def scrap_sets(session: Session) -> DocumentRepository[ScrapSetRecord]:
+    return DocumentRepository(session, ScrapSetRecord)
+
+
+def packing_sessions(session: Session) -> DocumentRepository[PackingSessionRecord]:
+    return DocumentRepository(session, PackingSessionRecord)

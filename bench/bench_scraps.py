@@ -1,0 +1,176 @@
+"""ScrapPack benchmarks: automatic packing of every real set with all three blocks, strip-option latency,
+and the RectPack baseline (largest gap-free rectangle). Reads ../shared/data/scraps; run by `make bench`.
+
+Figures to beat (seed ch. 5; shared/reference/scrappack.md): average waste 3.63 % (0.75 % on real sets),
+Log Cabin / Courthouse Steps 70–95 % reuse, FABSCRAP Log Cabin 789 in² vs RectPack 485 in²; the published
+code needs 448 s for FABSCRAP Courthouse Steps.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+REPO = Path(__file__).resolve().parents[1]
+DATA = Path(os.environ.get("ECOFAB_SCRAP_DATA", REPO.parent / "shared" / "data" / "scraps"))
+
+
+def photo_sets() -> dict[str, list]:
+    from ecofab.scraps.extract import extract_photo, largest_inscribed_rectangle
+    from ecofab.scraps.model import Scrap
+
+    sets = {}
+    photo = DATA / "photos" / "fabric_scraps.jpg"
+    if photo.is_file():
+        res = extract_photo(photo.read_bytes())
+        sets["photo (extracted)"] = [Scrap(f"p{i}", f"photo {i}", s.width_in, s.height_in, s.avg_rgb, s.dominant_rgb)
+                                     for i, s in enumerate(res.scraps)]
+    calib = DATA / "photos" / "scrap1_calib.png"
+    if calib.is_file():
+        ppi = max(Image.open(calib).size)  # the published segmenter's convention: the crop's longer side
+        scraps = []
+        for i, p in enumerate(sorted((DATA / "photos").glob("scrap1_polygon-*.png"))):
+            alpha = np.asarray(Image.open(p).convert("RGBA"))[..., 3] > 0
+            x, y, w, h = largest_inscribed_rectangle(alpha[::4, ::4])  # 1/4 resolution is plenty here
+            rgb = np.asarray(Image.open(p).convert("RGB"))[alpha].mean(axis=0) / 255
+            scraps.append(Scrap(f"q{i}", p.name, 4 * w / ppi, 4 * h / ppi, tuple(rgb), tuple(rgb)))
+        sets["scrap1 polygons"] = scraps
+    return sets
+
+
+def load_sets() -> dict[str, list]:
+    from ecofab.scraps.inventory import load_image_folder
+
+    sets = {}
+    for name in ("fabscrap", "etsy-bag"):
+        if (DATA / name).is_dir():
+            sets[name] = load_image_folder(DATA / name, ppi=100)
+    sets.update(photo_sets())
+    return sets
+
+
+def largest_gap_free(rects: list[tuple[float, float, float, float]]) -> float:
+    """Area of the largest axis-aligned rectangle covered entirely by ``rects`` (x, y, w, h)."""
+    xs = sorted({v for x, _, w, _ in rects for v in (x, x + w)})
+    ys = sorted({v for _, y, _, h in rects for v in (y, y + h)})
+    cx = (np.array(xs[:-1]) + np.array(xs[1:])) / 2
+    cy = (np.array(ys[:-1]) + np.array(ys[1:])) / 2
+    covered = np.zeros((len(cy), len(cx)), bool)
+    for x, y, w, h in rects:
+        covered[np.ix_((cy > y) & (cy < y + h), (cx > x) & (cx < x + w))] = True
+    widths, heights = np.diff(xs), np.diff(ys)
+    best = 0.0
+    for top in range(len(cy)):
+        cols = np.ones(len(cx), bool)
+        height = 0.0
+        for bottom in range(top, len(cy)):
+            cols &= covered[bottom]
+            if not cols.any():
+                break
+            height += heights[bottom]
+            run = 0.0
+            for ok, w in zip(cols, widths, strict=True):
+                run = run + w if ok else 0.0
+                best = max(best, run * height)
+    return best
+
+
+def rectpack_baseline(scraps) -> dict:
+    """Smallest single bin (aspect 1–2, area grown 1 % a step) holding every full-size scrap."""
+    import rectpack
+
+    total = sum(s.area_in2 for s in scraps)
+    k = 100  # 1/100 inch integer units
+    for grow in range(0, 200):
+        area = total * (1.01 ** grow)
+        for aspect in (1.0, 1.25, 1.5, 1.75, 2.0):
+            w, h = (area * aspect) ** 0.5, (area / aspect) ** 0.5
+            packer = rectpack.newPacker(rotation=True, pack_algo=rectpack.MaxRectsBssf,
+                                        sort_algo=rectpack.SORT_AREA)
+            for i, s in enumerate(scraps):
+                packer.add_rect(round(s.width_in * k), round(s.height_in * k), rid=i)
+            packer.add_bin(round(w * k), round(h * k))
+            packer.pack()
+            placed = packer.rect_list()
+            if len(placed) == len(scraps):
+                rects = [(x / k, y / k, rw / k, rh / k) for _, x, y, rw, rh, _ in placed]
+                return {"bin_in2": round(w * h, 1), "gap_free_in2": round(largest_gap_free(rects), 1)}
+    return {"bin_in2": None, "gap_free_in2": None}
+
+
+def auto_runs(sets: dict[str, list]) -> list[dict]:
+    from ecofab.scraps.session import PackingSession, SessionSettings
+
+    rows = []
+    for name, scraps in sets.items():
+        for strategy in ("log-cabin", "courthouse-steps", "rail-fence"):
+            t0 = time.perf_counter()
+            session = PackingSession(scraps, SessionSettings(strategy=strategy))
+            session.auto_complete(time_budget_s=2.0)
+            m = session.metrics()
+            rows.append({"set": name, "strategy": strategy, "scraps": len(scraps), **m,
+                         "finished_area_in2": round(m["finished_width_in"] * m["finished_height_in"], 1),
+                         "seconds": round(time.perf_counter() - t0, 1)})
+            print(f"  {name:18} {strategy:17} {m['strips']:3d} strips  reused {m['reused_pct']:5.1f}%  "
+                  f"wasted {m['wasted_pct']:4.2f}%  unused {m['unused_pct']:5.1f}%  {m['width_in']:6.2f} × "
+                  f"{m['height_in']:6.2f} in  {rows[-1]['seconds']:6.1f} s", flush=True)
+    return rows
+
+
+def option_latency(scraps, n: int = 20) -> dict:
+    from ecofab.scraps.strip_options import OptionRequest, strip_options
+
+    times, counts, cut = [], [], 0
+    targets = np.linspace(4.0, 30.0, n)
+    for t in targets:
+        t0 = time.perf_counter()
+        res = strip_options(scraps, OptionRequest(target_in=float(t), max_options=50, time_budget_s=2.0))
+        times.append(time.perf_counter() - t0)
+        counts.append(len(res.options))
+        cut += res.budget_exhausted
+    q = statistics.quantiles(times, n=20, method="inclusive")
+    return {"fabrics": len(scraps), "requests": n, "p50_s": round(statistics.median(times), 3),
+            "p95_s": round(q[18], 3), "mean_options": round(float(np.mean(counts)), 1), "budget_cut": cut}
+
+
+def main() -> int:
+    if not DATA.is_dir():
+        print(f"no scrap data at {DATA}; set ECOFAB_SCRAP_DATA")
+        return 0
+    sys.stdout.flush()
+    sets = load_sets()
+    print("ScrapPack automatic mode (least-waste option at every step; 2 s option budget):")
+    rows = auto_runs(sets)
+    real = [r for r in rows if r["set"] in ("fabscrap", "etsy-bag")]
+    print(f"  average waste over the real-set runs: {np.mean([r['wasted_pct'] for r in real]):.2f}%")
+    lat = {}
+    if "etsy-bag" in sets:
+        lat = option_latency(sets["etsy-bag"])
+        print(f"strip options, 50 requested, {lat['fabrics']} fabrics, {lat['requests']} targets 4–30 in: "
+              f"p50 {lat['p50_s']} s, p95 {lat['p95_s']} s, {lat['mean_options']} options on average, "
+              f"budget cut {lat['budget_cut']} of {lat['requests']}")
+    print("RectPack baseline (smallest single bin holding every full-size scrap) vs our hole-free block:")
+    base = {}
+    for name in ("fabscrap", "etsy-bag"):
+        if name not in sets:
+            continue
+        base[name] = rectpack_baseline(sets[name])
+        ours = max((r for r in rows if r["set"] == name), key=lambda r: r["reused_in2"])
+        print(f"  {name:10} RectPack bin {base[name]['bin_in2']} in², largest gap-free rectangle "
+              f"{base[name]['gap_free_in2']} in²; ours ({ours['strategy']}) {ours['reused_in2']:.1f} in² of fabric "
+              f"sewn hole-free ({ours['finished_area_in2']} in² finished top)")
+    out = REPO / "bench" / "results"
+    out.mkdir(exist_ok=True)
+    (out / "scraps.json").write_text(json.dumps({"auto": rows, "option_latency": lat, "rectpack": base}, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
