@@ -72,7 +72,8 @@ def cmd_serve(args: argparse.Namespace) -> int:
     env = dict(os.environ, ECOFAB_DATA_DIR=str(rt.settings.data_dir))
     web = [sys.executable, "-m", "gunicorn", "--bind", f"{args.host}:{args.port}", "--workers",
            str(args.web_workers), "--worker-class", "gthread", "--threads", "8", "--timeout", "120",
-           "--graceful-timeout", "10", "--access-logfile", "-", "ecofab.app:create_app()"]
+           "--graceful-timeout", "10", "--limit-request-line", "8190", "--access-logfile", "-",
+           "ecofab.app:create_app()"]
     children: list[subprocess.Popen] = [subprocess.Popen(web, env=env)]
     if args.workers > 0:
         children.append(subprocess.Popen([sys.executable, "-m", "ecofab.cli", "worker", "--processes",

@@ -41,7 +41,7 @@ def submit_body_doc(tool: str) -> dict:
                                           metadata={"description": kind.description}),
                     "time_limit_s": base["time_limit_s"]}
         if kind.params_schema is not None:
-            declared["params"] = fields.Nested(kind.params_schema, required=True)
+            declared["params"] = fields.Nested(kind.params_schema)
         name = f"{tool.title()}{kind.name.title().replace('-', '').replace('_', '')}Job"
         alternatives.append(Schema.from_dict(declared, name=name))
     return {"required": True, "content": {"application/json": {"schema": {"oneOf": alternatives}}}}

@@ -11,6 +11,7 @@ from flask import Response, request, send_file, url_for
 from marshmallow import Schema, fields, validate
 
 from ..api.context import runtime
+from ..api.fields import StrictBoolean
 from ..api.problems import PROBLEM_JSON
 from ..api.schemas import JobSchema, ProblemSchema
 from ..api.tool_routes import make_tool_blueprint
@@ -74,7 +75,7 @@ class AddResult(Schema):
 
 class ScrapEdit(Schema):
     name = fields.String(validate=validate.Length(min=1, max=200))
-    directional = fields.Boolean()
+    directional = StrictBoolean()
     polygon = fields.List(fields.List(fields.Float(), validate=validate.Length(equal=2)),
                           validate=validate.Length(min=3, max=2000),
                           metadata={"description": "corrected outline, [[x, y], …] in photo pixels"})
@@ -123,7 +124,7 @@ class PieceSchema(Schema):
     scrap_id = fields.String(required=True)
     along_in = fields.Float(required=True)
     across_in = fields.Float(required=True)
-    rotated = fields.Boolean(required=True)
+    rotated = StrictBoolean(required=True)
 
 
 class PlaceBody(Schema):
@@ -299,7 +300,7 @@ def _submit(kind: str, params: dict):
 
 
 @bp.route("/sessions/<string:session_id>/options", methods=["POST"])
-@bp.arguments(OptionsBody)
+@bp.arguments(OptionsBody, required=False)
 @bp.response(202, JobSchema)
 @_problems(404, 422)
 def request_options(body, session_id):
@@ -309,7 +310,7 @@ def request_options(body, session_id):
 
 
 @bp.route("/sessions/<string:session_id>/auto", methods=["POST"])
-@bp.arguments(AutoBody)
+@bp.arguments(AutoBody, required=False)
 @bp.response(202, JobSchema)
 @_problems(404, 422)
 def request_auto(body, session_id):

@@ -15,11 +15,13 @@ from __future__ import annotations
 
 import heapq
 import itertools
+import math
 import time
 import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
+import numpy as np
 import pulp
 
 from .constants import (
@@ -101,12 +103,16 @@ def edges_of(scraps: Iterable[Scrap], sa: float) -> list[Edge]:
     return out
 
 
+#: options whose objectives differ by less than this (in²) are equally good; solves stop there
+OBJECTIVE_TOLERANCE_IN2 = 0.01
+
+
 def solver(time_limit_s: float) -> pulp.LpSolver:
     """HiGHS (in-process, via highspy) when it is installed, else PuLP's bundled CBC."""
-    highs = pulp.HiGHS(msg=False, timeLimit=max(0.05, time_limit_s))
+    highs = pulp.HiGHS(msg=False, timeLimit=max(0.05, time_limit_s), gapAbs=OBJECTIVE_TOLERANCE_IN2)
     if highs.available():
         return highs
-    return pulp.PULP_CBC_CMD(msg=False, timeLimit=max(1, int(time_limit_s + 0.999)))
+    return pulp.PULP_CBC_CMD(msg=False, timeLimit=max(1, int(time_limit_s + 0.999)), gapAbs=OBJECTIVE_TOLERANCE_IN2)
 
 
 def build_model(edges: Sequence[Edge], req: OptionRequest) -> tuple[pulp.LpProblem, dict[str, pulp.LpVariable],
@@ -246,12 +252,64 @@ def _sub_model(i: int, edges: Sequence[Edge],
     return prob, x
 
 
+#: resolution of the bounding DP (lengths off this grid get a rounding slack, so it stays a bound)
+_DP_UNITS_PER_IN = 100
+
+
+def _branch_bound(i: int, edges: Sequence[Edge], req: OptionRequest) -> float:
+    """A lower bound on branch ``i``'s objective, nearly tight: a subset-sum DP at 1/100 in.
+
+    With t = τ_i fixed the objective reads Σ_j ℓ_j (τ_j − τ_i) x_j + τ_i (S − L), S the strip length: a
+    multiple-choice knapsack covering the missing length with at most one edge per scrap. Lengths are
+    rounded to 1/100 in; when they are not already on that grid the window is widened by the largest
+    rounding error a strip can carry, and the overhang is charged only beyond it. So the DP relaxes the
+    branch and bounds it from below (exactly tight on grid data such as 100 px/in images).
+    ``inf`` when the branch is empty or cannot reach the target.
+    """
+    e_i = edges[i]
+    tau = e_i.thickness
+    if req.thickness_min_in is not None and tau < req.thickness_min_in - LENGTH_EPS_IN:
+        return math.inf
+    if req.thickness_max_in is not None and tau > req.thickness_max_in + LENGTH_EPS_IN:
+        return math.inf
+    k = _DP_UNITS_PER_IN
+    off_grid = any(abs(e.length * k - round(e.length * k)) > 1e-6 for e in edges)
+    shortest = min(e.length for e in edges)
+    slack = math.ceil(0.5 * ((req.target_in + req.threshold_in) / shortest + 1)) if off_grid else 0
+    need = req.target_in - e_i.length
+    lo = math.floor(need * k + 1e-6) - slack
+    hi = math.ceil((need + req.threshold_in) * k - 1e-6) + slack
+    if hi < 0:
+        return math.inf
+    if lo <= 0:
+        return 0.0
+    best = np.full(hi + 1, np.inf)
+    best[0] = 0.0
+    groups: dict[str, list[Edge]] = {}
+    for j, e in enumerate(edges):
+        if e.scrap_id != e_i.scrap_id and (e.thickness > tau + LENGTH_EPS_IN
+                                           or (abs(e.thickness - tau) <= LENGTH_EPS_IN and j > i)):
+            groups.setdefault(e.scrap_id, []).append(e)
+    for group in groups.values():
+        new = best.copy()
+        for e in group:
+            d = max(1, round(e.length * k))
+            if d <= hi:
+                np.minimum(new[d:], best[: hi + 1 - d] + e.length * (e.thickness - tau), out=new[d:])
+        best = new
+    units = np.arange(max(lo, 0), hi + 1)
+    overhang = np.maximum(0.0, units / k - need - slack / k)
+    reach = best[max(lo, 0):] + tau * overhang
+    return float(reach.min()) if np.isfinite(reach).any() else math.inf
+
+
 def strip_options(scraps: Sequence[Scrap], req: OptionRequest) -> OptionResult:
     """Up to ``req.max_options`` distinct options within ``req.time_budget_s``, best objective first.
 
-    The MIP is solved branch by branch on which edge sets the thickness (:func:`_sub_model`); a heap
-    keeps each branch's best remaining solution, and a taken solution is cut off its branch by a no-good
-    cut, so the options come out as the true top-k of the MIP objective when the budget allows.
+    The MIP is solved branch by branch on which edge sets the thickness (:func:`_sub_model`), best first:
+    a branch is solved only when its lower bound (:func:`_branch_bound`) could beat the best solution in
+    hand; each branch's best remaining solution waits in a heap, and a taken one is cut off its branch by
+    a no-good cut. So the options come out as the true top-k of the MIP objective when the budget allows.
     """
     started = time.monotonic()
     deadline = started + req.time_budget_s
@@ -264,46 +322,58 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest) -> OptionResult:
                             [f"all scraps together reach {reach:.2f} in, short of the {req.target_in:.2f} in side"])
     by_name = {e.name: e for e in edges}
     name = solver(1.0).name
-    heap: list[tuple[float, int, int, list[Edge]]] = []
-    branches: dict[int, tuple[pulp.LpProblem, dict[str, pulp.LpVariable]]] = {}
-    cuts = itertools.count()
-    budget_exhausted = False
-
-    def solve_branch(i: int) -> None:
-        prob, x = branches[i]
-        remaining = deadline - time.monotonic()
-        status = prob.solve(solver(remaining))
-        if pulp.LpStatus[status] != "Optimal":
-            return
-        chosen = [edges[i]] + [by_name[n] for n, v in x.items() if (v.value() or 0) > 0.5]
-        heapq.heappush(heap, (round(pulp.value(prob.objective), 9), next(cuts), i, chosen))
-
-    # thicker minimum edges first: their branches hold the thick, low-waste strips people pick most
-    order = sorted(range(len(edges)), key=lambda i: -edges[i].thickness)
-    for i in order:
+    branches: dict[int, tuple[pulp.LpProblem, dict[str, pulp.LpVariable]] | None] = {}
+    ticket = itertools.count()
+    # one best-first heap over two kinds of entry, both keyed by objective value:
+    #   (value, 0, _, i, edges)  a solved option of branch i, ready to hand out
+    #   (value, 1, _, i, None)   branch i still to (re)solve; its next solution is worth at least value
+    # so a branch is solved only when its bound could beat every option in hand: exact top-k, fewest solves
+    heap: list[tuple[float, int, int, int, list[Edge] | None]] = []
+    for i in range(len(edges)):
+        bound = _branch_bound(i, edges, req)
+        if bound < math.inf:
+            heap.append((bound, 1, next(ticket), i, None))
+    heapq.heapify(heap)
+    options: list[StripOption] = []
+    found, budget_exhausted = 0, False
+    while heap and len(options) < req.max_options:
+        value, kind, _, i, chosen = heapq.heappop(heap)
+        if kind == 0:
+            found += 1
+            option = _option(chosen, req, value)
+            if option is not None:
+                options.append(option)
+            prob, x = branches[i]
+            picked = {e.name for e in chosen[1:]}
+            # no-good cut: the branch's next solution differs in at least one edge
+            prob += (pulp.lpSum(1 - x[n] for n in picked) + pulp.lpSum(v for n, v in x.items() if n not in picked)
+                     >= 1, f"no_good_{next(ticket)}")
+            heapq.heappush(heap, (value, 1, next(ticket), i, None))
+            continue
         if time.monotonic() > deadline:
             budget_exhausted = True
             break
-        sub = _sub_model(i, edges, req)
-        if sub is not None:
-            branches[i] = sub
-            solve_branch(i)
-    options: list[StripOption] = []
-    found = 0
-    while heap and len(options) < req.max_options:
-        objective, _, i, chosen = heapq.heappop(heap)
-        found += 1
-        option = _option(chosen, req, objective)
-        if option is not None:
-            options.append(option)
-        if time.monotonic() > deadline:
-            budget_exhausted = True
-            continue  # hand out what was already solved, but solve nothing more
+        if i not in branches:
+            branches[i] = _sub_model(i, edges, req)
+        if branches[i] is None:
+            continue
         prob, x = branches[i]
-        picked = {e.name for e in chosen[1:]}
-        prob += (pulp.lpSum(1 - x[n] for n in picked) + pulp.lpSum(v for n, v in x.items() if n not in picked) >= 1,
-                 f"no_good_{next(cuts)}")
-        solve_branch(i)
+        status = prob.solve(solver(deadline - time.monotonic()))
+        if pulp.LpStatus[status] != "Optimal":
+            if time.monotonic() > deadline:
+                budget_exhausted = True
+                break
+            continue
+        picked_edges = [edges[i]] + [by_name[n] for n, v in x.items() if (v.value() or 0) > 0.5]
+        heapq.heappush(heap, (round(pulp.value(prob.objective), 9), 0, next(ticket), i, picked_edges))
+    # after the budget, options already solved are still handed out, best first
+    while budget_exhausted and heap and len(options) < req.max_options:
+        value, kind, _, i, chosen = heapq.heappop(heap)
+        if kind == 0:
+            found += 1
+            option = _option(chosen, req, value)
+            if option is not None:
+                options.append(option)
     notes = []
     if found > len(options):
         notes.append(f"{found - len(options)} solution(s) left out: a piece in them was not needed to reach the side")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from marshmallow import Schema, fields, validate
 
+from ..api.fields import StrictBoolean
 from ..jobs.registry import JobContext, JobKind, JobRegistry, Progress
 from . import services
 from .ranking import RANK_CRITERIA
@@ -20,7 +21,7 @@ class OptionsParams(Schema):
     fabric_count_max = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1))
     required_scrap_ids = fields.List(fields.String(), load_default=list)
     rank_by = fields.String(load_default="waste", validate=validate.OneOf(RANK_CRITERIA))
-    descending = fields.Boolean(load_default=False)
+    descending = StrictBoolean(load_default=False)
     colour_mode = fields.String(load_default="dominant", validate=validate.OneOf(["dominant", "average"]))
     max_options = fields.Integer(load_default=50, validate=validate.Range(min=1, max=200))
     time_budget_s = fields.Float(load_default=2.0, validate=validate.Range(min=0.1, max=30))
