@@ -85,11 +85,13 @@ compose-validator:
 	.venv-compose/bin/pip install -q --no-build-isolation "pyyaml==5.4.1" && \
 	.venv-compose/bin/pip install -q "docker-compose==1.29.2" && touch $(COMPOSE_STAMP)
 
-## bench: job-system benchmarks (needs Redis for the Redis rows: ECOFAB_BENCH_REDIS_URL)
+## bench: job-system and ScrapPack benchmarks (scale-out rows when PostgreSQL + Redis answer;
+## ScrapPack reads ../shared/data/scraps or ECOFAB_SCRAP_DATA)
 bench: setup
 	ECOFAB_BENCH_DATABASE_URL=$${ECOFAB_BENCH_DATABASE_URL:-postgresql://postgres@127.0.0.1:5432/test} \
 	ECOFAB_BENCH_REDIS_URL=$${ECOFAB_BENCH_REDIS_URL:-redis://127.0.0.1:6379/0} \
 	$(BIN)/python bench/bench_jobs.py
+	$(BIN)/python bench/bench_scraps.py
 
 clean:
 	rm -rf $(VENV) .venv-compose frontend/node_modules frontend/dist

@@ -12,6 +12,7 @@ from tests.conftest import FIXTURES
 
 FABSCRAP = FIXTURES / "scraps" / "fabscrap"
 PHOTO = FIXTURES / "scraps" / "fabric_scraps_half.jpg"
+POLYGONS = FIXTURES / "scraps" / "polygons"
 EPS = 1e-6
 
 

@@ -3,7 +3,7 @@ import pytest
 
 from ecofab.scraps.colours import bin_scraps, distance_matrix, rgb_to_lab, suggest_bin_count
 from ecofab.scraps.inventory import ScrapSetError, load_image_folder, parse_size_csv, read_ppi
-from tests.scraps.helpers import FABSCRAP
+from tests.scraps.helpers import FABSCRAP, POLYGONS
 
 
 def test_cropped_images_are_read_at_their_pixels_per_inch():
@@ -68,3 +68,16 @@ def test_fabscrap_fixture_bins_by_brightness_in_ascending_order():
     values = [max(s.avg_rgb) for s in scraps]
     means = [np.mean([v for v, lab in zip(values, labels, strict=True) if lab == b]) for b in range(k)]
     assert means == sorted(means)
+
+
+def test_segmenter_polygons_give_their_inscribed_rectangle_at_the_calibration_scale():
+    from PIL import Image
+
+    assert read_ppi(POLYGONS) == 114  # scrap1_calib.png is 114 x 111 px: its longer side is one inch
+    scraps = load_image_folder(POLYGONS)
+    assert [s.name for s in scraps] == ["scrap1_polygon-01.png", "scrap1_polygon-04.png"]  # the square is not a scrap
+    for s in scraps:
+        w_px, h_px = Image.open(POLYGONS / s.name).size
+        # the rectangle lies inside the polygon, so inside its bounding box, and keeps most of it
+        assert s.width_in < w_px / 114 and s.height_in < h_px / 114
+        assert s.width_in * s.height_in > 0.6 * (w_px / 114) * (h_px / 114)

@@ -31,8 +31,14 @@ class ScrapSetError(ValueError):
         self.file, self.line = file, line
 
 
+def _calibration_images(folder: Path) -> list[Path]:
+    return sorted(p for p in folder.iterdir()
+                  if p.stem.lower().endswith("_calib") and p.suffix.lower() in IMAGE_SUFFIXES)
+
+
 def read_ppi(folder: Path) -> float | None:
-    """Pixels per inch of a folder of scrap images, from ``scraps.json`` or a README line, if given."""
+    """Pixels per inch of a folder of scrap images: ``scraps.json``, a README line, or a ``*_calib`` image
+    (the crop of the 1-inch square, as the published segmenter writes it: its longer side is one inch)."""
     meta = folder / "scraps.json"
     if meta.is_file():
         value = json.loads(meta.read_text()).get("pixels_per_inch")
@@ -44,6 +50,10 @@ def read_ppi(folder: Path) -> float | None:
             m = re.search(r"(\d+(?:\.\d+)?)\s*(?:pixels per inch|px/in|ppi)", readme.read_text(), re.I)
             if m:
                 return float(m.group(1))
+    calib = _calibration_images(folder)
+    if calib:
+        with Image.open(calib[0]) as img:
+            return float(max(img.size))
     return None
 
 
@@ -69,9 +79,31 @@ def scrap_from_image(data: bytes | Path, ppi: float, *, scrap_id: str, name: str
         img.load()
     except (OSError, Image.DecompressionBombError) as exc:
         raise ScrapSetError(f"{name}: not a readable image ({exc})", file=name) from None
+    img = _usable_rectangle(img)
     avg, dom = _colours(img)
     return Scrap(id=scrap_id, name=name, width_in=round(img.width / ppi, 4), height_in=round(img.height / ppi, 4),
                  avg_rgb=avg, dominant_rgb=dom, image=name)
+
+
+def _usable_rectangle(img: Image.Image) -> Image.Image:
+    """An image cut to a polygon (transparent outside) gives its largest inscribed rectangle; an opaque
+    rectangle is returned as it is. The few transparent pixels at the edge of a straight crop are tolerated."""
+    if img.mode not in ("RGBA", "LA", "PA") and "transparency" not in img.info:
+        return img
+    alpha = np.asarray(img.convert("RGBA"))[..., 3] > 127
+    if alpha.mean() > 0.99:
+        return img
+    from .extract import largest_inscribed_rectangle
+
+    scale = min(1.0, 400.0 / max(alpha.shape))
+    small = alpha[:: max(1, round(1 / scale)), :: max(1, round(1 / scale))] if scale < 1 else alpha
+    step = alpha.shape[0] / small.shape[0], alpha.shape[1] / small.shape[1]
+    x, y, w, h = largest_inscribed_rectangle(small)
+    if w == 0 or h == 0:
+        raise ScrapSetError("the image is fully transparent")
+    # inwards by one sample, so the crop holds no transparent pixel from the coarse grid
+    box = (int((x + 1) * step[1]), int((y + 1) * step[0]), int((x + w - 1) * step[1]), int((y + h - 1) * step[0]))
+    return img.crop(box)
 
 
 def _natural(path: Path) -> tuple:
@@ -84,7 +116,8 @@ def load_image_folder(folder: Path, ppi: float | None = None) -> list[Scrap]:
     ppi = ppi or read_ppi(folder)
     if ppi is None:
         raise ScrapSetError(f"{folder}: say its pixels per inch (--ppi, or scraps.json with pixels_per_inch)")
-    files = sorted((p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES), key=_natural)
+    skip = set(_calibration_images(folder))
+    files = sorted((p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES and p not in skip), key=_natural)
     if not files:
         raise ScrapSetError(f"{folder}: no .png or .jpg scrap images found")
     return [scrap_from_image(p, ppi, scrap_id=f"s{i}", name=p.name) for i, p in enumerate(files)]
