@@ -103,9 +103,21 @@ def cmd_pdf(args: argparse.Namespace) -> int:
     from .session import PackingSession
 
     source = Path(args.session)
-    if not source.is_file():
-        raise SystemExit(f"ecofab scraps pdf: {source} is not a session file (write one with scraps auto --save)")
-    session = PackingSession.from_dict(json.loads(source.read_text()))
+    if source.is_file():
+        session = PackingSession.from_dict(json.loads(source.read_text()))
+    else:  # a session id of the web app, in the configured database
+        from ..config import load_settings
+        from ..errors import ApiError
+        from ..store.database import Database
+        from .services import load_session
+
+        db = Database(load_settings().database_url)
+        try:
+            session = load_session(db, args.session)[0]
+        except ApiError:
+            raise SystemExit(f"ecofab scraps pdf: {args.session} is neither a session file (scraps auto --save) "
+                             "nor a session id in the database") from None
+        source = Path(f"session-{args.session[:8]}.json")
     images = Path(args.images) if args.images else None
 
     def image_for(scrap):
@@ -141,7 +153,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     e.set_defaults(func=cmd_extract)
 
     d = ssub.add_parser("pdf", help="write the sewing instructions of a saved session")
-    d.add_argument("session", help="a session file written by scraps auto --save")
+    d.add_argument("session", help="a session id (web app) or a file written by scraps auto --save")
     d.add_argument("--images", help="folder holding the scrap images, for thumbnails")
     d.add_argument("--out")
     d.add_argument("--json", action="store_true")

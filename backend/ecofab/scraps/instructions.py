@@ -9,6 +9,7 @@ import io
 from collections.abc import Callable
 
 from PIL import Image
+from reportlab.graphics.shapes import Drawing, Line, Rect, String
 from reportlab.lib import colors
 from reportlab.lib.pagesizes import letter
 from reportlab.lib.styles import getSampleStyleSheet
@@ -38,6 +39,28 @@ def _swatch(scrap: Scrap, image_for: Callable[[Scrap], Image.Image | None] | Non
     img = photo.convert("RGB") if photo is not None else Image.new("RGB", (32, 32), hex_colour(scrap.dominant_rgb))
     img.thumbnail((96, 96))
     return _png_flowable(img, 0.5 * inch, 0.5 * inch)
+
+
+def _strip_diagram(strip, known: dict[str, Scrap], max_width: float = 6.5 * inch) -> Drawing:
+    """The strip before trimming: each piece at its cut size, the red dashed line where it is cut to width,
+    and the dashed end line where the overhang comes off."""
+    total = sum(p.along_in for p in strip.pieces)
+    tallest = max(p.across_in for p in strip.pieces)
+    k = min(max_width / max(total, 1e-6), 1.6 * inch / max(tallest, 1e-6))
+    d = Drawing(total * k + 4, tallest * k + 16)
+    x = 2.0
+    for p in strip.pieces:
+        s = known.get(p.scrap_id)
+        fill = colors.HexColor(hex_colour(s.dominant_rgb)) if s else colors.lightgrey
+        d.add(Rect(x, 12, p.along_in * k, p.across_in * k, fillColor=fill, strokeColor=colors.white))
+        x += p.along_in * k
+    cut = 12 + strip.cut_width_in * k
+    d.add(Line(2, cut, x, cut, strokeColor=colors.red, strokeDashArray=[4, 3], strokeWidth=1.2))
+    if strip.overhang_in > 1e-6:
+        end = x - strip.overhang_in * k
+        d.add(Line(end, 12, end, cut, strokeColor=colors.red, strokeDashArray=[4, 3], strokeWidth=1.2))
+    d.add(String(2, 0, f"cut everything below the red line: {fraction_in(strip.cut_width_in)} wide", fontSize=8))
+    return d
 
 
 def _state_after(session: PackingSession, step: int) -> PackingState:
@@ -104,8 +127,9 @@ def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
         lines.append(f"Sew the strip to the {_SIDE_WORDS[strip.side]} side of the patchwork and press the seam. "
                      f"It now measures {fraction_in(after.width_in)} × {fraction_in(after.height_in)} finished.")
         story += [Paragraph(line, styles["Normal"]) for line in lines]
-        story += [Spacer(1, 10), _png_flowable(patchwork_png(after, known, px_per_in=24, image_for=image_for,
-                                                             highlight_step=strip.step), 6.5 * inch, 5.5 * inch)]
+        picture = patchwork_png(after, known, px_per_in=24, image_for=image_for, highlight_step=strip.step)
+        story += [Spacer(1, 8), _strip_diagram(strip, known), Spacer(1, 8),
+                  _png_flowable(picture, 6.5 * inch, 5.5 * inch)]
     story += [PageBreak(), Paragraph("Finished", styles["Heading1"]),
               Paragraph(f"Your patchwork measures {fraction_in(m['width_in'])} × {fraction_in(m['height_in'])} "
                         f"including the outer {fraction_in(sa)} seam allowance ({fraction_in(state.width_in)} × "
