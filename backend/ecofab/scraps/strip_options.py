@@ -109,7 +109,8 @@ OBJECTIVE_TOLERANCE_IN2 = 0.01
 
 def solver(time_limit_s: float) -> pulp.LpSolver:
     """HiGHS (in-process, via highspy) when it is installed, else PuLP's bundled CBC."""
-    highs = pulp.HiGHS(msg=False, timeLimit=max(0.05, time_limit_s), gapAbs=OBJECTIVE_TOLERANCE_IN2)
+    # presolve costs more than it saves on these small knapsacks (measured: solves take half the time without)
+    highs = pulp.HiGHS(msg=False, timeLimit=max(0.05, time_limit_s), gapAbs=OBJECTIVE_TOLERANCE_IN2, presolve="off")
     if highs.available():
         return highs
     return pulp.PULP_CBC_CMD(msg=False, timeLimit=max(1, int(time_limit_s + 0.999)), gapAbs=OBJECTIVE_TOLERANCE_IN2)
@@ -281,8 +282,8 @@ def _branch_bound(i: int, edges: Sequence[Edge], req: OptionRequest) -> float:
     hi = math.ceil((need + req.threshold_in) * k - 1e-6) + slack
     if hi < 0:
         return math.inf
-    if lo <= 0:
-        return 0.0
+    if lo <= 0:  # edge i reaches the side alone: adding pieces only lengthens the overhang
+        return tau * max(0.0, -need - slack / k)
     best = np.full(hi + 1, np.inf)
     best[0] = 0.0
     groups: dict[str, list[Edge]] = {}
