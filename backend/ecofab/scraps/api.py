@@ -8,7 +8,7 @@ from __future__ import annotations
 import io
 
 from flask import Response, request, send_file, url_for
-from marshmallow import Schema, fields, validate
+from marshmallow import EXCLUDE, Schema, fields, validate
 
 from ..api.context import runtime
 from ..api.fields import StrictBoolean
@@ -20,7 +20,6 @@ from ..errors import ValidationFailed
 from ..jobs import service as jobs
 from . import services
 from .blocks import STRATEGIES
-from .colours import Criterion  # noqa: F401 - documents the criteria below
 from .tasks import AutoParams, OptionsParams
 
 __all__ = ["bp"]
@@ -127,8 +126,18 @@ class PieceSchema(Schema):
     rotated = StrictBoolean(required=True)
 
 
+class OptionIn(Schema):
+    """An option as an options job returned it; only its pieces and side are needed back."""
+
+    class Meta:
+        unknown = EXCLUDE
+
+    pieces = fields.List(fields.Nested(PieceSchema), required=True, validate=validate.Length(min=1, max=200))
+    target_in = fields.Float(required=True, validate=validate.Range(min=0))
+
+
 class PlaceBody(Schema):
-    option = fields.Dict(required=True, metadata={"description": "an option from an options job result"})
+    option = fields.Nested(OptionIn, required=True, metadata={"description": "an option from an options job"})
     order = fields.List(fields.String(), load_default=None, allow_none=True,
                         metadata={"description": "scrap ids in sewing order (a permutation of the option's)"})
     version = fields.Integer(load_default=None, allow_none=True,

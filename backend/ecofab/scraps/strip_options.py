@@ -337,13 +337,18 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest) -> OptionResult:
     heapq.heapify(heap)
     options: list[StripOption] = []
     found, budget_exhausted = 0, False
+
+    def hand_out(chosen: list[Edge], value: float) -> None:
+        nonlocal found
+        found += 1
+        option = _option(chosen, req, value)
+        if option is not None:
+            options.append(option)
+
     while heap and len(options) < req.max_options:
         value, kind, _, i, chosen = heapq.heappop(heap)
         if kind == 0:
-            found += 1
-            option = _option(chosen, req, value)
-            if option is not None:
-                options.append(option)
+            hand_out(chosen, value)
             prob, x = branches[i]
             picked = {e.name for e in chosen[1:]}
             # no-good cut: the branch's next solution differs in at least one edge
@@ -371,10 +376,7 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest) -> OptionResult:
     while budget_exhausted and heap and len(options) < req.max_options:
         value, kind, _, i, chosen = heapq.heappop(heap)
         if kind == 0:
-            found += 1
-            option = _option(chosen, req, value)
-            if option is not None:
-                options.append(option)
+            hand_out(chosen, value)
     notes = []
     if found > len(options):
         notes.append(f"{found - len(options)} solution(s) left out: a piece in them was not needed to reach the side")
