@@ -106,21 +106,26 @@ def rectpack_baseline(scraps) -> dict:
 
 
 def auto_runs(sets: dict[str, list]) -> list[dict]:
-    from ecofab.scraps.session import PackingSession, SessionSettings
+    from ecofab.scraps.session import PackingSession, SessionSettings, best_rail_fence
 
     rows = []
     for name, scraps in sets.items():
-        for strategy in ("log-cabin", "courthouse-steps", "rail-fence"):
+        for strategy in ("log-cabin", "courthouse-steps", "rail-fence", "rail-fence (searched start)"):
             t0 = time.perf_counter()
-            session = PackingSession(scraps, SessionSettings(strategy=strategy))
-            session.auto_complete(time_budget_s=2.0)
+            if strategy.startswith("rail-fence ("):
+                session = best_rail_fence(scraps, SessionSettings(strategy="rail-fence"), time_budget_s=2.0)
+            else:
+                session = PackingSession(scraps, SessionSettings(strategy=strategy))
+                session.auto_complete(time_budget_s=2.0)
             m = session.metrics()
             rows.append({"set": name, "strategy": strategy, "scraps": len(scraps), **m,
+                         "start_length_in": session.settings.start_length_in,
                          "finished_area_in2": round(m["finished_width_in"] * m["finished_height_in"], 1),
                          "seconds": round(time.perf_counter() - t0, 1)})
-            print(f"  {name:18} {strategy:17} {m['strips']:3d} strips  reused {m['reused_pct']:5.1f}%  "
+            print(f"  {name:18} {strategy:28} {m['strips']:3d} strips  reused {m['reused_pct']:5.1f}%  "
                   f"wasted {m['wasted_pct']:4.2f}%  unused {m['unused_pct']:5.1f}%  {m['width_in']:6.2f} × "
-                  f"{m['height_in']:6.2f} in  {rows[-1]['seconds']:6.1f} s", flush=True)
+                  f"{m['height_in']:6.2f} in  {rows[-1]['seconds']:6.1f} s"
+                  + (f"  (start {session.settings.start_length_in:g} in)" if "rail" in strategy else ""), flush=True)
     return rows
 
 

@@ -126,3 +126,15 @@ def test_bad_settings_are_refused():
         SessionSettings(strategy="crazy-quilt")
     with pytest.raises(PackingError, match="nothing can be sewn"):
         PackingSession(parse_size_csv("name,width_in,height_in\ntiny,0.4,0.4\n"))
+
+
+def test_rail_fence_start_length_search_returns_a_complete_block():
+    from ecofab.scraps.session import best_rail_fence, rail_fence_start_lengths
+
+    rows = ["name,width_in,height_in"] + [f"r{i},{4.5 + (i % 3) * 0.5},{2.5 + (i % 4) * 0.25}" for i in range(60)]
+    scraps = parse_size_csv("\n".join(rows) + "\n")
+    lengths = rail_fence_start_lengths(scraps)
+    assert 4.0 in lengths and all(v > 0 for v in lengths)
+    session = best_rail_fence(scraps, SessionSettings(strategy="rail-fence"), time_budget_s=0.5, lengths=[6.0, 9.0])
+    assert session.state.finished and session.settings.start_length_in in (6.0, 9.0)
+    _ledger_closes(session)

@@ -41,19 +41,24 @@ def _load_set(path: Path, ppi: float | None):
 
 
 def cmd_auto(args: argparse.Namespace) -> int:
-    from .session import PackingSession, SessionSettings
+    from .session import PackingSession, SessionSettings, best_rail_fence
 
     started = time.monotonic()
+    search = args.start_length == "auto"
     with _stdout_to_stderr():
         scraps = _load_set(Path(args.set), args.ppi)
         settings = SessionSettings(strategy=args.strategy, seam_allowance_in=args.seam_allowance,
-                                   start_length_in=args.start_length)
-        session = PackingSession(scraps, settings)
-        session.auto_complete(time_budget_s=args.time_budget)
+                                   start_length_in=8.0 if search else float(args.start_length))
+        if search and args.strategy == "rail-fence":
+            session = best_rail_fence(scraps, settings, time_budget_s=args.time_budget)
+        else:
+            session = PackingSession(scraps, settings)
+            session.auto_complete(time_budget_s=args.time_budget)
         if args.save:
             Path(args.save).write_text(json.dumps(session.to_dict()))
     m = session.metrics()
     out: dict[str, Any] = {"set": str(args.set), "strategy": args.strategy, "scraps": len(scraps), **m,
+                           "start_length_in": session.settings.start_length_in,
                            "seconds": round(time.monotonic() - started, 2)}
     if args.json:
         print(json.dumps(out))
@@ -140,7 +145,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     a.add_argument("--strategy", choices=STRATEGIES, default="log-cabin")
     a.add_argument("--ppi", type=float, default=None, help="pixels per inch of the images (default: scraps.json)")
     a.add_argument("--seam-allowance", type=float, default=0.25, help="inches per seam (default 1/4)")
-    a.add_argument("--start-length", type=float, default=8.0, help="Rail Fence start length, inches")
+    a.add_argument("--start-length", default="8", help="Rail Fence start length, inches, or 'auto' to try "
+                   "several and keep the best complete block (default 8)")
     a.add_argument("--time-budget", type=float, default=2.0, help="seconds per option request")
     a.add_argument("--save", help="write the session to this JSON file (for scraps pdf)")
     a.add_argument("--json", action="store_true")

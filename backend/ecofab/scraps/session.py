@@ -380,3 +380,31 @@ def _state(d: dict[str, Any]) -> PackingState:
                         rail_sizes=tuple(d["rail_sizes"]), finished=d["finished"], note=d["note"])
 
 
+
+
+def rail_fence_start_lengths(scraps: Sequence[Scrap], sa: float = SEAM_ALLOWANCE_IN) -> list[float]:
+    """Start lengths worth trying for a Rail Fence: the published fallback (1.2 × the mean short side, at
+    least the shortest long side) and a 4–12 in grid, as finished inches."""
+    shorts = [min(s.width_in, s.height_in) - 2 * sa for s in scraps]
+    longs = [max(s.width_in, s.height_in) - 2 * sa for s in scraps]
+    fallback = max(1.2 * sum(shorts) / max(len(shorts), 1), min(longs, default=0.0))
+    return sorted({round(v, 2) for v in [fallback, 4.0, 6.0, 8.0, 10.0, 12.0] if v > 0})
+
+
+def best_rail_fence(scraps: Sequence[Scrap], settings: SessionSettings, *, time_budget_s: float = 2.0,
+                    lengths: Sequence[float] | None = None,
+                    progress: Callable[[float, str], None] | None = None) -> PackingSession:
+    """Automatic Rail Fence over several start lengths; the complete block (12 strips) that reuses most
+    wins, else the most complete one. The published code tried one length and left 4 of 6 blocks unfinished."""
+    lengths = list(lengths or rail_fence_start_lengths(scraps, settings.seam_allowance_in))
+    best: PackingSession | None = None
+    for k, length in enumerate(lengths):
+        session = PackingSession(scraps, replace(settings, strategy="rail-fence", start_length_in=length))
+        session.auto_complete(time_budget_s=time_budget_s)
+        if progress:
+            progress((k + 1) / len(lengths), f"start length {length:g} in: {len(session.state.strips)} strips")
+        key = (session.state.finished, session.state.reused_in2)
+        if best is None or key > (best.state.finished, best.state.reused_in2):
+            best = session
+    assert best is not None
+    return best
