@@ -135,6 +135,6 @@ def test_rail_fence_start_length_search_returns_a_complete_block():
     scraps = parse_size_csv("\n".join(rows) + "\n")
     lengths = rail_fence_start_lengths(scraps)
     assert 4.0 in lengths and all(v > 0 for v in lengths)
-    session = best_rail_fence(scraps, SessionSettings(strategy="rail-fence"), time_budget_s=0.5, lengths=[6.0, 9.0])
-    assert session.state.finished and session.settings.start_length_in in (6.0, 9.0)
+    session = best_rail_fence(scraps, SessionSettings(strategy="rail-fence"), time_budget_s=0.5, lengths=[6.0, 8.0])
+    assert session.state.finished and session.settings.start_length_in in (6.0, 8.0)
     _ledger_closes(session)
