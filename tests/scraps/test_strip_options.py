@@ -68,3 +68,41 @@ def test_waste_follows_the_leftover_rule():
     assert leftovers == [("b", 4.0, 2.0)]
     # 0.5 x 4 trimmed from c, plus the overhang (10.5 - 10) x 3 at the end
     assert waste == pytest.approx(0.5 * 4 + 0.5 * 3)
+
+
+def _brute_force_objectives(scraps, req):
+    """Every feasible option's MIP objective, by depth-first search over each scrap's three choices."""
+    edges = edges_of(scraps, req.seam_allowance_in)
+    by_scrap = {}
+    for e in edges:
+        by_scrap.setdefault(e.scrap_id, []).append(e)
+    groups = list(by_scrap.values())
+    values = []
+
+    def dfs(k, chosen, length):
+        if length > req.target_in + req.threshold_in + 1e-9:
+            return
+        if k == len(groups):
+            if chosen and length >= req.target_in - 1e-9:
+                t = min(e.thickness for e in chosen)
+                if t - 1e-9 <= (req.thickness_max_in or 1e9) and t + 1e-9 >= (req.thickness_min_in or 0):
+                    # superfluous pieces are never handed out (see _option)
+                    if length - req.target_in <= max(e.length for e in chosen) + 1e-9:
+                        values.append(sum(e.length * e.thickness for e in chosen) - req.target_in * t)
+            return
+        dfs(k + 1, chosen, length)
+        for e in groups[k]:
+            dfs(k + 1, chosen + [e], length + e.length)
+
+    dfs(0, [], 0.0)
+    return sorted(values)
+
+
+@pytest.mark.parametrize("target,tmax", [(3.0, None), (5.0, None), (4.0, 1.4)])
+def test_the_options_are_exactly_the_top_k_of_the_mip_objective(target, tmax):
+    scraps = load_image_folder(FABSCRAP)[:9]
+    req = OptionRequest(target_in=target, thickness_max_in=tmax, max_options=15, time_budget_s=20)
+    result = strip_options(scraps, req)
+    expected = _brute_force_objectives(scraps, req)[: req.max_options]
+    assert [o.objective for o in result.options] == pytest.approx(expected, abs=1e-4)
+    assert len({o.key for o in result.options}) == len(result.options)

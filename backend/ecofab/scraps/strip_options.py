@@ -257,40 +257,88 @@ def _sub_model(i: int, edges: Sequence[Edge],
 _DP_UNITS_PER_IN = 100
 
 
-def _branch_bound(i: int, edges: Sequence[Edge], req: OptionRequest) -> float:
-    """A lower bound on branch ``i``'s objective, nearly tight: a subset-sum DP at 1/100 in.
+@dataclass(frozen=True)
+class _Part:
+    """A part of branch ``branch``'s solution space: edges forced in, edges forced out, and for the
+    "supersets" part, at least one more edge than those forced in."""
 
-    With t = τ_i fixed the objective reads Σ_j ℓ_j (τ_j − τ_i) x_j + τ_i (S − L), S the strip length: a
-    multiple-choice knapsack covering the missing length with at most one edge per scrap. Lengths are
-    rounded to 1/100 in; when they are not already on that grid the window is widened by the largest
-    rounding error a strip can carry, and the overhang is charged only beyond it. So the DP relaxes the
-    branch and bounds it from below (exactly tight on grid data such as 100 px/in images).
-    ``inf`` when the branch is empty or cannot reach the target.
+    branch: int
+    fixed_in: frozenset[str] = frozenset()
+    fixed_out: frozenset[str] = frozenset()
+    one_more: bool = False
+
+
+class _Branches:
+    """Candidate edges of each branch, the DP bound of a part, and its MIP (the branch model with the
+    part's fixings as variable bounds)."""
+
+    def __init__(self, edges: Sequence[Edge], req: OptionRequest) -> None:
+        self.edges, self.req = edges, req
+        self.by_name = {e.name: e for e in edges}
+        k = _DP_UNITS_PER_IN
+        off_grid = any(abs(e.length * k - round(e.length * k)) > 1e-6 for e in edges)
+        shortest = min(e.length for e in edges)
+        # the most rounding error a strip can carry, in DP units (0 on 1/100-inch data: the DP is exact)
+        self.slack = math.ceil(0.5 * ((req.target_in + req.threshold_in) / shortest + 1)) if off_grid else 0
+        self._cands: dict[int, list[Edge]] = {}
+
+    def candidates(self, i: int) -> list[Edge]:
+        if i not in self._cands:
+            e_i, tau = self.edges[i], self.edges[i].thickness
+            self._cands[i] = [e for j, e in enumerate(self.edges) if e.scrap_id != e_i.scrap_id and (
+                e.thickness > tau + LENGTH_EPS_IN or (abs(e.thickness - tau) <= LENGTH_EPS_IN and j > i))]
+        return self._cands[i]
+
+    def bound(self, part: _Part) -> float:
+        """Lower bound of the part's objective by a subset-sum DP at 1/100 in (see :func:`_dp_bound`)."""
+        e_i = self.edges[part.branch]
+        tau = e_i.thickness
+        req = self.req
+        if req.thickness_min_in is not None and tau < req.thickness_min_in - LENGTH_EPS_IN:
+            return math.inf
+        if req.thickness_max_in is not None and tau > req.thickness_max_in + LENGTH_EPS_IN:
+            return math.inf
+        forced = [self.by_name[n] for n in part.fixed_in]
+        taken = {e.scrap_id for e in forced}
+        free = [e for e in self.candidates(part.branch) if e.name not in part.fixed_out and e.scrap_id not in taken]
+        offset = sum(e.length * (e.thickness - tau) for e in forced)
+        need = req.target_in - e_i.length - sum(e.length for e in forced)
+        return offset + _dp_bound(tau, need, req.threshold_in, free, self.slack)
+
+    def model(self, part: _Part) -> tuple[pulp.LpProblem, dict[str, pulp.LpVariable]] | None:
+        sub = _sub_model(part.branch, self.edges, self.req)
+        if sub is None:
+            return None
+        prob, x = sub
+        for n in part.fixed_in:
+            x[n].lowBound = 1
+        for n in part.fixed_out:
+            x[n].upBound = 0
+        if part.one_more:
+            prob += pulp.lpSum(v for n, v in x.items() if n not in part.fixed_in) >= 1, "one_more_piece"
+        return prob, x
+
+
+def _dp_bound(tau: float, need: float, threshold: float, free: Sequence[Edge], slack: int) -> float:
+    """Least Σ ℓ_j (τ_j − τ) x_j + τ·overhang over the ``free`` edges covering ``need`` inches.
+
+    With the thickness t = τ fixed, the MIP's objective is Σ_j ℓ_j (τ_j − τ) x_j + τ (S − L), S the strip
+    length: a multiple-choice knapsack (at most one edge per scrap). Lengths are rounded to 1/100 in; off
+    that grid the window is widened by ``slack`` units and the overhang charged only beyond it, so the DP
+    relaxes the MIP and bounds it from below — exactly, on grid data such as 100 px/in images.
     """
-    e_i = edges[i]
-    tau = e_i.thickness
-    if req.thickness_min_in is not None and tau < req.thickness_min_in - LENGTH_EPS_IN:
-        return math.inf
-    if req.thickness_max_in is not None and tau > req.thickness_max_in + LENGTH_EPS_IN:
-        return math.inf
     k = _DP_UNITS_PER_IN
-    off_grid = any(abs(e.length * k - round(e.length * k)) > 1e-6 for e in edges)
-    shortest = min(e.length for e in edges)
-    slack = math.ceil(0.5 * ((req.target_in + req.threshold_in) / shortest + 1)) if off_grid else 0
-    need = req.target_in - e_i.length
     lo = math.floor(need * k + 1e-6) - slack
-    hi = math.ceil((need + req.threshold_in) * k - 1e-6) + slack
+    hi = math.ceil((need + threshold) * k - 1e-6) + slack
     if hi < 0:
         return math.inf
-    if lo <= 0:  # edge i reaches the side alone: adding pieces only lengthens the overhang
+    if lo <= 0:  # already long enough: adding pieces only lengthens the overhang
         return tau * max(0.0, -need - slack / k)
     best = np.full(hi + 1, np.inf)
     best[0] = 0.0
     groups: dict[str, list[Edge]] = {}
-    for j, e in enumerate(edges):
-        if e.scrap_id != e_i.scrap_id and (e.thickness > tau + LENGTH_EPS_IN
-                                           or (abs(e.thickness - tau) <= LENGTH_EPS_IN and j > i)):
-            groups.setdefault(e.scrap_id, []).append(e)
+    for e in free:
+        groups.setdefault(e.scrap_id, []).append(e)
     for group in groups.values():
         new = best.copy()
         for e in group:
@@ -298,19 +346,35 @@ def _branch_bound(i: int, edges: Sequence[Edge], req: OptionRequest) -> float:
             if d <= hi:
                 np.minimum(new[d:], best[: hi + 1 - d] + e.length * (e.thickness - tau), out=new[d:])
         best = new
-    units = np.arange(max(lo, 0), hi + 1)
-    overhang = np.maximum(0.0, units / k - need - slack / k)
-    reach = best[max(lo, 0):] + tau * overhang
+    units = np.arange(lo, hi + 1)
+    reach = best[lo:] + tau * np.maximum(0.0, units / k - need - slack / k)
     return float(reach.min()) if np.isfinite(reach).any() else math.inf
+
+
+def _children(part: _Part, picked: Sequence[str]) -> list[_Part]:
+    """Split the part, minus its solution ``picked``, into disjoint parts (Lawler–Murty): for each picked
+    edge r, the earlier ones forced in and r forced out; and one part with all of them plus at least one
+    more edge. Fixings keep the LP as tight as the original, unlike a no-good row."""
+    out, forced = [], set(part.fixed_in)
+    for name in picked:
+        if name in part.fixed_in:
+            continue
+        # the parent's "one more edge" still binds only while nothing new is forced in
+        still_one_more = part.one_more and not (forced - part.fixed_in)
+        out.append(_Part(part.branch, frozenset(forced), part.fixed_out | {name}, still_one_more))
+        forced.add(name)
+    out.append(_Part(part.branch, frozenset(forced), part.fixed_out, True))
+    return out
 
 
 def strip_options(scraps: Sequence[Scrap], req: OptionRequest) -> OptionResult:
     """Up to ``req.max_options`` distinct options within ``req.time_budget_s``, best objective first.
 
-    The MIP is solved branch by branch on which edge sets the thickness (:func:`_sub_model`), best first:
-    a branch is solved only when its lower bound (:func:`_branch_bound`) could beat the best solution in
-    hand; each branch's best remaining solution waits in a heap, and a taken one is cut off its branch by
-    a no-good cut. So the options come out as the true top-k of the MIP objective when the budget allows.
+    The MIP is split by which edge sets the thickness (branch i: m_i = 1, :func:`_sub_model`), and each
+    branch's space is partitioned further after every solution taken from it (:func:`_children`). Parts
+    wait in one best-first heap keyed by a lower bound (:meth:`_Branches.bound`); a part is solved with
+    HiGHS only when its bound is the least, so the options come out as the true top-k of the MIP
+    objective, each distinct from all others, when the budget allows.
     """
     started = time.monotonic()
     deadline = started + req.time_budget_s
@@ -321,19 +385,17 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest) -> OptionResult:
     if reach < req.target_in - LENGTH_EPS_IN:
         return OptionResult([], 0, False, time.monotonic() - started, "none",
                             [f"all scraps together reach {reach:.2f} in, short of the {req.target_in:.2f} in side"])
-    by_name = {e.name: e for e in edges}
+    branches = _Branches(edges, req)
     name = solver(1.0).name
-    branches: dict[int, tuple[pulp.LpProblem, dict[str, pulp.LpVariable]] | None] = {}
     ticket = itertools.count()
-    # one best-first heap over two kinds of entry, both keyed by objective value:
-    #   (value, 0, _, i, edges)  a solved option of branch i, ready to hand out
-    #   (value, 1, _, i, None)   branch i still to (re)solve; its next solution is worth at least value
-    # so a branch is solved only when its bound could beat every option in hand: exact top-k, fewest solves
-    heap: list[tuple[float, int, int, int, list[Edge] | None]] = []
+    # entries: (value, 0, _, part, edges) a solved option; (value, 1, _, part, None) a part to solve,
+    # value a lower bound of everything in it
+    heap: list[tuple[float, int, int, _Part, list[Edge] | None]] = []
     for i in range(len(edges)):
-        bound = _branch_bound(i, edges, req)
+        part = _Part(i)
+        bound = branches.bound(part)
         if bound < math.inf:
-            heap.append((bound, 1, next(ticket), i, None))
+            heap.append((bound, 1, next(ticket), part, None))
     heapq.heapify(heap)
     options: list[StripOption] = []
     found, budget_exhausted = 0, False
@@ -346,35 +408,32 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest) -> OptionResult:
             options.append(option)
 
     while heap and len(options) < req.max_options:
-        value, kind, _, i, chosen = heapq.heappop(heap)
+        value, kind, _, part, chosen = heapq.heappop(heap)
         if kind == 0:
             hand_out(chosen, value)
-            prob, x = branches[i]
-            picked = {e.name for e in chosen[1:]}
-            # no-good cut: the branch's next solution differs in at least one edge
-            prob += (pulp.lpSum(1 - x[n] for n in picked) + pulp.lpSum(v for n, v in x.items() if n not in picked)
-                     >= 1, f"no_good_{next(ticket)}")
-            heapq.heappush(heap, (value, 1, next(ticket), i, None))
+            for child in _children(part, [e.name for e in chosen[1:]]):
+                bound = max(value, branches.bound(child)) if not child.one_more else value
+                if bound < math.inf:
+                    heapq.heappush(heap, (bound, 1, next(ticket), child, None))
             continue
         if time.monotonic() > deadline:
             budget_exhausted = True
             break
-        if i not in branches:
-            branches[i] = _sub_model(i, edges, req)
-        if branches[i] is None:
+        sub = branches.model(part)
+        if sub is None:
             continue
-        prob, x = branches[i]
+        prob, x = sub
         status = prob.solve(solver(deadline - time.monotonic()))
         if pulp.LpStatus[status] != "Optimal":
             if time.monotonic() > deadline:
                 budget_exhausted = True
                 break
             continue
-        picked_edges = [edges[i]] + [by_name[n] for n, v in x.items() if (v.value() or 0) > 0.5]
-        heapq.heappush(heap, (round(pulp.value(prob.objective), 9), 0, next(ticket), i, picked_edges))
+        picked = [edges[part.branch]] + [branches.by_name[n] for n, v in x.items() if (v.value() or 0) > 0.5]
+        heapq.heappush(heap, (round(pulp.value(prob.objective), 9), 0, next(ticket), part, picked))
     # after the budget, options already solved are still handed out, best first
     while budget_exhausted and heap and len(options) < req.max_options:
-        value, kind, _, i, chosen = heapq.heappop(heap)
+        value, kind, _, part, chosen = heapq.heappop(heap)
         if kind == 0:
             hand_out(chosen, value)
     notes = []
