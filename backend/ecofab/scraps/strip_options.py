@@ -210,13 +210,16 @@ def _option(chosen: Sequence[Edge], req: OptionRequest, objective: float) -> Str
                        objective=round(objective, 6))
 
 
-def _sub_model(i: int, edges: Sequence[Edge],
-               req: OptionRequest) -> tuple[pulp.LpProblem, dict[str, pulp.LpVariable]] | None:
+def _sub_model(i: int, edges: Sequence[Edge], req: OptionRequest, *, forced: Sequence[Edge] = (),
+               free: Sequence[Edge] | None = None, one_more: bool = False,
+               ) -> tuple[pulp.LpProblem, dict[str, pulp.LpVariable]] | None:
     """The MIP of :func:`build_model` with ``m_i = 1``: edge ``i`` is the thinnest, so t = τ_i.
 
     Fixing m turns the big-M rows into bounds: edges thinner than τ_i (the W matrix's zeros) and the
     other edge of scrap i drop out, and the thickness filter decides whether branch i exists at all.
     Ties in thickness go to the lower index, so every solution of the full MIP is in exactly one branch.
+    A part of the branch passes its ``forced`` edges (constants here) and the ``free`` ones left to
+    choose; ``one_more`` asks for at least one free edge.
     """
     e_i = edges[i]
     tau = e_i.thickness
@@ -224,32 +227,38 @@ def _sub_model(i: int, edges: Sequence[Edge],
         return None
     if req.thickness_max_in is not None and tau > req.thickness_max_in + LENGTH_EPS_IN:
         return None
-    cand = [e for j, e in enumerate(edges) if e.scrap_id != e_i.scrap_id
-            and (e.thickness > tau + LENGTH_EPS_IN or (abs(e.thickness - tau) <= LENGTH_EPS_IN and j > i))]
+    if free is None:
+        free = [e for j, e in enumerate(edges) if e.scrap_id != e_i.scrap_id
+                and (e.thickness > tau + LENGTH_EPS_IN or (abs(e.thickness - tau) <= LENGTH_EPS_IN and j > i))]
+    fixed = [e_i, *forced]
     L = req.target_in
     prob = pulp.LpProblem(f"strip_option_min_{e_i.name}", pulp.LpMinimize)
-    x = {e.name: pulp.LpVariable(f"x_{e.name}", cat="Binary") for e in cand}
-    prob += (pulp.lpSum(e.length * e.thickness * x[e.name] for e in cand)
-             + e_i.length * e_i.thickness - L * tau), "wasted_area"
-    total = pulp.lpSum(e.length * x[e.name] for e in cand) + e_i.length
+    x = {e.name: pulp.LpVariable(f"x_{e.name}", cat="Binary") for e in free}
+    prob += (pulp.lpSum(e.length * e.thickness * x[e.name] for e in free)
+             + sum(e.length * e.thickness for e in fixed) - L * tau), "wasted_area"
+    total = pulp.lpSum(e.length * x[e.name] for e in free) + sum(e.length for e in fixed)
     prob += total >= L, "target_length_min"
     prob += total <= L + req.threshold_in, "target_length_max"
-    for sid, group in itertools.groupby(cand, key=lambda e: e.scrap_id):
+    for sid, group in itertools.groupby(free, key=lambda e: e.scrap_id):
         group = list(group)
         if len(group) > 1:
             prob += pulp.lpSum(x[e.name] for e in group) <= 1, f"same_fabric_{sid}"
-    count = pulp.lpSum(x.values()) + 1
+    count = pulp.lpSum(x.values()) + len(fixed)
     if req.fabric_count_min is not None:
         prob += count >= req.fabric_count_min, "fabric_count_min"
     if req.fabric_count_max is not None:
         prob += count <= req.fabric_count_max, "fabric_count_max"
     for sid in req.required_scrap_ids:
-        if sid == e_i.scrap_id:
+        if any(e.scrap_id == sid for e in fixed):
             continue
-        names = [e.name for e in cand if e.scrap_id == sid]
+        names = [e.name for e in free if e.scrap_id == sid]
         if not names:
             return None
         prob += pulp.lpSum(x[n] for n in names) == 1, f"required_{sid}"
+    if one_more:
+        if not x:
+            return None
+        prob += pulp.lpSum(x.values()) >= 1, "one_more_piece"
     return prob, x
 
 
@@ -305,18 +314,18 @@ class _Branches:
         need = req.target_in - e_i.length - sum(e.length for e in forced)
         return offset + _dp_bound(tau, need, req.threshold_in, free, self.slack)
 
-    def model(self, part: _Part) -> tuple[pulp.LpProblem, dict[str, pulp.LpVariable]] | None:
-        sub = _sub_model(part.branch, self.edges, self.req)
-        if sub is None:
-            return None
-        prob, x = sub
-        for n in part.fixed_in:
-            x[n].lowBound = 1
-        for n in part.fixed_out:
-            x[n].upBound = 0
-        if part.one_more:
-            prob += pulp.lpSum(v for n, v in x.items() if n not in part.fixed_in) >= 1, "one_more_piece"
-        return prob, x
+    def model(self, part: _Part, bound: float) -> tuple[pulp.LpProblem, dict[str, pulp.LpVariable]] | None:
+        """The part's MIP. When the DP bound is exact (lengths on the 1/100-inch grid) the part's optimum
+        equals it, and as every term of the objective is ≥ 0, no edge costing more than it alone can be in
+        that optimum: those edges are left out, which makes most solves a few milliseconds."""
+        forced = [self.by_name[n] for n in part.fixed_in]
+        taken = {e.scrap_id for e in forced}
+        tau = self.edges[part.branch].thickness
+        free = [e for e in self.candidates(part.branch) if e.name not in part.fixed_out and e.scrap_id not in taken]
+        if self.slack == 0 and bound < math.inf and not part.one_more:
+            base = sum(e.length * (e.thickness - tau) for e in forced)
+            free = [e for e in free if base + e.length * (e.thickness - tau) <= bound + 1e-7]
+        return _sub_model(part.branch, self.edges, self.req, forced=forced, free=free, one_more=part.one_more)
 
 
 def _dp_bound(tau: float, need: float, threshold: float, free: Sequence[Edge], slack: int) -> float:
@@ -419,7 +428,7 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest) -> OptionResult:
         if time.monotonic() > deadline:
             budget_exhausted = True
             break
-        sub = branches.model(part)
+        sub = branches.model(part, value)
         if sub is None:
             continue
         prob, x = sub
@@ -429,7 +438,8 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest) -> OptionResult:
                 budget_exhausted = True
                 break
             continue
-        picked = [edges[part.branch]] + [branches.by_name[n] for n, v in x.items() if (v.value() or 0) > 0.5]
+        fixed = [edges[part.branch]] + [branches.by_name[n] for n in sorted(part.fixed_in)]
+        picked = fixed + [branches.by_name[n] for n, v in x.items() if (v.value() or 0) > 0.5]
         heapq.heappush(heap, (round(pulp.value(prob.objective), 9), 0, next(ticket), part, picked))
     # after the budget, options already solved are still handed out, best first
     while budget_exhausted and heap and len(options) < req.max_options:
