@@ -1,4 +1,4 @@
-"""Strip options: the mixed-integer program of seed section 5.4.3, enumerated with no-good cuts.
+"""Strip options: the mixed-integer program of seed section 5.4.3, and the enumeration of its best solutions.
 
 All lengths are inches. A scrap has two edges; choosing edge ``e`` of scrap ``f`` lays it along the strip
 with finished length ℓ_e = (that side − 2·sa) and finished thickness τ_e = (other side − 2·sa). An option is
@@ -7,8 +7,11 @@ The strip is cut to its thinnest piece, so its finished thickness is t = min τ 
 
 Differences from the published code, on purpose (see ``shared/reference/scrappack.md``):
 the W matrix compares *thicknesses* (the published rows compared lengths, forcing the thinnest piece to
-also be the shortest), aggregated to one row per edge; big-M is the thickness range, not 1e6; and the
-objective is the exact linear form Σ ℓ_e τ_e x_e − L·t of the paper's Σ ℓ_e (τ_e − t) x_e + (S − L)·t.
+also be the shortest); big-M is the thickness range, not 1e6; the objective is the exact linear form
+Σ ℓ_e τ_e x_e − L·t of the paper's Σ ℓ_e (τ_e − t) x_e + (S − L)·t; and each solution found is excluded from
+the rest of the search, as a no-good cut would exclude it, but by splitting its part of the solution space
+into sub-parts with fixed variables (Lawler–Murty), which keeps every MIP as easy as the first and makes
+the options the true best k rather than the first k found.
 """
 
 from __future__ import annotations
