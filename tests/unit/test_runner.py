@@ -79,3 +79,19 @@ def test_heartbeat_ends_a_worker_whose_job_overran_the_hard_limit(custom_rt, mon
     assert exits == [HARD_LIMIT_EXIT]
     job = service.get_job(custom_rt, job.id)
     assert job.status == "failed" and job.error["code"] == "time_limit" and "did not stop" in job.error["message"]
+
+
+def test_a_refused_use_case_fails_the_job_with_its_own_message(tmp_path):
+    from ecofab.errors import NotFound
+
+    registry = JobRegistry()
+
+    def gone(params, progress):
+        raise NotFound("there is no packing session with id 'abc'")
+
+    registry.register(JobKind("scraps", "gone", gone))
+    rt = build_runtime(make_settings(tmp_path, queue_url="memory://"), registry=registry)
+    upgrade(rt.db)
+    job = service.get_job(rt, service.submit_job(rt, "scraps", "gone", {}).id)
+    assert job.status == "failed" and job.error["code"] == "not_found" and "abc" in job.error["message"]
+    rt.close()

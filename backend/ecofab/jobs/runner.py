@@ -13,6 +13,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from ..errors import ApiError
 from ..store.job_repository import JobRepository
 from .errors import JobCancelled, JobError, JobInputError, JobTimeLimitExceeded, RetryableJobError
 from .progress import ProgressReporter
@@ -138,6 +139,8 @@ def execute_job(rt: Runtime, job_id: str) -> None:
             finish("failed", error=_error(exc.code, f"{exc} (gave up after {attempts} attempts)"))
     except (JobInputError, JobError) as exc:
         finish("failed", error=_error(exc.code, str(exc)))
+    except ApiError as exc:  # a use case refused (a session deleted meanwhile …): its message is for people
+        finish("failed", error=_error(exc.code, exc.detail))
     except KeyboardInterrupt:
         # the worker is being stopped hard (SIGTERM): hand the job back rather than lose it
         with rt.db.session() as s:
