@@ -315,7 +315,7 @@ class _Branches:
         free = [e for e in self.candidates(part.branch) if e.name not in part.fixed_out and e.scrap_id not in taken]
         offset = sum(e.length * (e.thickness - tau) for e in forced)
         need = req.target_in - e_i.length - sum(e.length for e in forced)
-        return offset + _dp_bound(tau, need, req.threshold_in, free, self.slack)
+        return offset + _dp_bound(tau, need, req.threshold_in, free, self.slack, at_least_one=part.one_more)
 
     def model(self, part: _Part, bound: float) -> tuple[pulp.LpProblem, dict[str, pulp.LpVariable]] | None:
         """The part's MIP. When the DP bound is exact (lengths on the 1/100-inch grid) the part's optimum
@@ -325,14 +325,16 @@ class _Branches:
         taken = {e.scrap_id for e in forced}
         tau = self.edges[part.branch].thickness
         free = [e for e in self.candidates(part.branch) if e.name not in part.fixed_out and e.scrap_id not in taken]
-        if self.slack == 0 and bound < math.inf and not part.one_more:
+        if self.slack == 0 and bound < math.inf:
             base = sum(e.length * (e.thickness - tau) for e in forced)
             free = [e for e in free if base + e.length * (e.thickness - tau) <= bound + 1e-7]
         return _sub_model(part.branch, self.edges, self.req, forced=forced, free=free, one_more=part.one_more)
 
 
-def _dp_bound(tau: float, need: float, threshold: float, free: Sequence[Edge], slack: int) -> float:
-    """Least Σ ℓ_j (τ_j − τ) x_j + τ·overhang over the ``free`` edges covering ``need`` inches.
+def _dp_bound(tau: float, need: float, threshold: float, free: Sequence[Edge], slack: int,
+              at_least_one: bool = False) -> float:
+    """Least Σ ℓ_j (τ_j − τ) x_j + τ·overhang over the ``free`` edges covering ``need`` inches
+    (with ``at_least_one``, choosing no free edge does not count).
 
     With the thickness t = τ fixed, the MIP's objective is Σ_j ℓ_j (τ_j − τ) x_j + τ (S − L), S the strip
     length: a multiple-choice knapsack (at most one edge per scrap). Lengths are rounded to 1/100 in; off
@@ -342,10 +344,12 @@ def _dp_bound(tau: float, need: float, threshold: float, free: Sequence[Edge], s
     k = _DP_UNITS_PER_IN
     lo = math.floor(need * k + 1e-6) - slack
     hi = math.ceil((need + threshold) * k - 1e-6) + slack
-    if hi < 0:
+    if lo <= 0 and not at_least_one:  # already long enough: adding pieces only lengthens the overhang
+        return tau * max(0.0, -need - slack / k) if hi >= 0 else math.inf
+    # every edge is at least one unit long, so "at least one edge" is "a sum of at least one unit"
+    start = max(lo, 1 if at_least_one else 0)
+    if hi < start:
         return math.inf
-    if lo <= 0:  # already long enough: adding pieces only lengthens the overhang
-        return tau * max(0.0, -need - slack / k)
     best = np.full(hi + 1, np.inf)
     best[0] = 0.0
     groups: dict[str, list[Edge]] = {}
@@ -358,8 +362,8 @@ def _dp_bound(tau: float, need: float, threshold: float, free: Sequence[Edge], s
             if d <= hi:
                 np.minimum(new[d:], best[: hi + 1 - d] + e.length * (e.thickness - tau), out=new[d:])
         best = new
-    units = np.arange(lo, hi + 1)
-    reach = best[lo:] + tau * np.maximum(0.0, units / k - need - slack / k)
+    units = np.arange(start, hi + 1)
+    reach = best[start:] + tau * np.maximum(0.0, units / k - need - slack / k)
     return float(reach.min()) if np.isfinite(reach).any() else math.inf
 
 
@@ -424,7 +428,7 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest) -> OptionResult:
         if kind == 0:
             hand_out(chosen, value)
             for child in _children(part, [e.name for e in chosen[1:]]):
-                bound = max(value, branches.bound(child)) if not child.one_more else value
+                bound = max(value, branches.bound(child))
                 if bound < math.inf:
                     heapq.heappush(heap, (bound, 1, next(ticket), child, None))
             continue
