@@ -99,7 +99,13 @@ export const api = {
 }
 
 /** Upload one file as multipart/form-data, reporting the fraction sent (XHR: fetch has no upload progress). */
-export function uploadFile<T>(path: string, file: File, onProgress: (fraction: number) => void, field = 'file'): Promise<T> {
+export function uploadFile<T>(
+  path: string,
+  file: File,
+  onProgress: (fraction: number) => void,
+  field = 'file',
+  extra: Record<string, string> = {},
+): Promise<T> {
   return new Promise<T>((resolve, reject) => {
     const xhr = new XMLHttpRequest()
     xhr.open('POST', path)
@@ -119,6 +125,7 @@ export function uploadFile<T>(path: string, file: File, onProgress: (fraction: n
     }
     const form = new FormData()
     form.append(field, file)
+    for (const [key, value] of Object.entries(extra)) form.append(key, value)
     xhr.send(form)
   })
 }

@@ -1,3 +1,4 @@
+import type { ReactNode } from 'react'
 import { DemoJobPanel } from './demo-job-panel'
 import { ErrorBanner } from './error-banner'
 import { Layout } from './layout'
@@ -11,8 +12,9 @@ interface ToolHealth {
   job_kinds: string[]
 }
 
-/** The page of a tool whose app has not landed yet: what it will do, its health, and the job check. */
-export function ToolPlaceholder({ tool }: { tool: ToolId }) {
+/** The page of a tool whose app has not fully landed: what it does, its health, what has landed of its
+ * app (``children``), and the job check. */
+export function ToolPlaceholder({ tool, children }: { tool: ToolId; children?: ReactNode }) {
   const info = toolById(tool)!
   const { data, error } = useHealth<ToolHealth>(`/api/${tool}/health`)
   return (
@@ -31,6 +33,7 @@ export function ToolPlaceholder({ tool }: { tool: ToolId }) {
           !error && <p>Checking the service…</p>
         )}
       </section>
+      {children}
       <DemoJobPanel tool={tool} />
       <section className="card" aria-label="File upload check">
         <h2>Upload check</h2>

@@ -1,0 +1,78 @@
+import { api, uploadFile } from '@/common/api-client'
+
+export interface ScrapSource {
+  photo: string
+  ppi: number
+  polygon: [number, number][]
+  rect_px: [number, number, number, number]
+}
+
+export interface Scrap {
+  id: string
+  name: string
+  width_in: number
+  height_in: number
+  avg_rgb: [number, number, number]
+  dominant_rgb: [number, number, number]
+  image: string | null
+  directional: boolean
+  source: ScrapSource | null
+}
+
+export interface ScrapSet {
+  id: string
+  version: number
+  name: string
+  scraps: Scrap[]
+  bins: Record<string, string[]>
+  meta_bins: Record<string, string[]>
+  count: number
+  total_area_in2: number
+}
+
+export interface SetSummary {
+  id: string
+  name: string
+  scraps: number
+  updated_at: string
+}
+
+export interface PhotoResult {
+  set: ScrapSet
+  added: string[]
+  photo: { id: string; width_px: number; height_px: number; pixels_per_inch: number; square: [number, number][] }
+}
+
+export const listSets = () => api.get<SetSummary[]>('/api/scraps/sets')
+export const getSet = (id: string) => api.get<ScrapSet>(`/api/scraps/sets/${id}`)
+export const createSet = (name: string) => api.post<ScrapSet>('/api/scraps/sets', { name })
+export const deleteScrap = (setId: string, scrapId: string) =>
+  api.del<ScrapSet>(`/api/scraps/sets/${setId}/scraps/${scrapId}`)
+
+export const uploadPhoto = (setId: string, file: File, onProgress: (f: number) => void) =>
+  uploadFile<PhotoResult>(`/api/scraps/sets/${setId}/photos`, file, onProgress)
+export const uploadCsv = (setId: string, file: File, onProgress: (f: number) => void) =>
+  uploadFile<{ set: ScrapSet; added: string[] }>(`/api/scraps/sets/${setId}/csv`, file, onProgress)
+export const uploadImage = (setId: string, file: File, ppi: number, onProgress: (f: number) => void) =>
+  uploadFile<{ set: ScrapSet; added: string[] }>(`/api/scraps/sets/${setId}/images`, file, onProgress, 'file', {
+    pixels_per_inch: String(ppi),
+  })
+
+export const scrapImageUrl = (setId: string, scrapId: string) => `/api/scraps/sets/${setId}/scraps/${scrapId}/image`
+
+/** Inches as a sewist reads them, to the nearest 1/8: 3 3/8". */
+export function inches(value: number): string {
+  const eighths = Math.round(value * 8)
+  const whole = Math.floor(eighths / 8)
+  let num = eighths % 8
+  let den = 8
+  while (num && num % 2 === 0) {
+    num /= 2
+    den /= 2
+  }
+  if (!num) return `${whole}"`
+  return whole ? `${whole} ${num}/${den}"` : `${num}/${den}"`
+}
+
+export const rgbCss = ([r, g, b]: [number, number, number]) =>
+  `rgb(${Math.round(r * 255)}, ${Math.round(g * 255)}, ${Math.round(b * 255)})`

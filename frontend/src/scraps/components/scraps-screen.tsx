@@ -1,0 +1,191 @@
+import { useEffect, useState } from 'react'
+import type { ApiError } from '@/common/api-client'
+import { ErrorBanner } from '@/common/error-banner'
+import {
+  type PhotoResult,
+  type ScrapSet,
+  type SetSummary,
+  createSet,
+  deleteScrap,
+  getSet,
+  inches,
+  listSets,
+  rgbCss,
+  scrapImageUrl,
+  uploadCsv,
+  uploadImage,
+  uploadPhoto,
+} from '../api/sets'
+import { PhotoOverlay } from './photo-overlay'
+
+const CURRENT_SET = 'ecofab.scraps.set'
+
+interface Upload {
+  key: string
+  name: string
+  fraction: number
+  error?: string
+  photo?: { src: string; result: PhotoResult }
+}
+
+/** Screen 1: scrap sets, photo / image / CSV uploads with a progress bar each, and the scrap library. */
+export function ScrapsScreen() {
+  const [sets, setSets] = useState<SetSummary[]>([])
+  const [current, setCurrent] = useState<ScrapSet | null>(null)
+  const [error, setError] = useState<ApiError | null>(null)
+  const [uploads, setUploads] = useState<Upload[]>([])
+  const [newName, setNewName] = useState('My scraps')
+  const [ppi, setPpi] = useState(100)
+
+  const open = (id: string) =>
+    getSet(id)
+      .then((s) => {
+        setCurrent(s)
+        localStorage.setItem(CURRENT_SET, s.id)
+      })
+      .catch((e: ApiError) => setError(e))
+
+  useEffect(() => {
+    listSets()
+      .then((all) => {
+        setSets(all)
+        const remembered = localStorage.getItem(CURRENT_SET)
+        if (remembered && all.some((s) => s.id === remembered)) void open(remembered)
+      })
+      .catch((e: ApiError) => setError(e))
+  }, [])
+
+  const create = async () => {
+    try {
+      const s = await createSet(newName.trim() || 'My scraps')
+      setSets((all) => [{ id: s.id, name: s.name, scraps: 0, updated_at: '' }, ...all])
+      setCurrent(s)
+      localStorage.setItem(CURRENT_SET, s.id)
+    } catch (e) {
+      setError(e as ApiError)
+    }
+  }
+
+  const send = (files: FileList | null, kind: 'photo' | 'image' | 'csv') => {
+    if (!files || !current) return
+    Array.from(files).forEach((file, n) => {
+      const key = `${Date.now()}-${n}-${file.name}`
+      setUploads((u) => [{ key, name: file.name, fraction: 0 }, ...u])
+      const patch = (p: Partial<Upload>) => setUploads((u) => u.map((x) => (x.key === key ? { ...x, ...p } : x)))
+      const progress = (fraction: number) => patch({ fraction })
+      const request =
+        kind === 'photo'
+          ? uploadPhoto(current.id, file, progress).then((r) => {
+              patch({ photo: { src: URL.createObjectURL(file), result: r } })
+              return r.set
+            })
+          : kind === 'csv'
+            ? uploadCsv(current.id, file, progress).then((r) => r.set)
+            : uploadImage(current.id, file, ppi, progress).then((r) => r.set)
+      request
+        .then((s) => {
+          patch({ fraction: 1 })
+          setCurrent(s)
+        })
+        .catch((e: ApiError) => patch({ error: e.problem?.detail ?? e.message }))
+    })
+  }
+
+  const remove = async (scrapId: string) => {
+    if (!current) return
+    try {
+      setCurrent(await deleteScrap(current.id, scrapId))
+    } catch (e) {
+      setError(e as ApiError)
+    }
+  }
+
+  return (
+    <section className="card" aria-labelledby="scraps-title">
+      <h2 id="scraps-title">Your scraps</h2>
+      <ErrorBanner error={error} onDismiss={() => setError(null)} />
+      <div className="set-picker">
+        <label>
+          Scrap set{' '}
+          <select value={current?.id ?? ''} onChange={(e) => e.target.value && void open(e.target.value)}>
+            <option value="">— choose —</option>
+            {sets.map((s) => (
+              <option key={s.id} value={s.id}>
+                {s.name}
+              </option>
+            ))}
+          </select>
+        </label>{' '}
+        <label>
+          New set name <input value={newName} onChange={(e) => setNewName(e.target.value)} />
+        </label>{' '}
+        <button type="button" onClick={() => void create()}>
+          Create set
+        </button>
+      </div>
+      {current && (
+        <>
+          <div className="upload-row">
+            <label className="upload">
+              Photos of scraps (a 1-inch paper square in the top-left corner)
+              <input type="file" accept=".jpg,.jpeg,.png" multiple onChange={(e) => send(e.target.files, 'photo')} />
+            </label>
+            <label className="upload">
+              Cropped scrap images
+              <input type="file" accept=".png,.jpg,.jpeg" multiple onChange={(e) => send(e.target.files, 'image')} />
+            </label>
+            <label>
+              at pixels per inch{' '}
+              <input type="number" min={1} max={2000} value={ppi} onChange={(e) => setPpi(Number(e.target.value))} />
+            </label>
+            <label className="upload">
+              Sizes measured by hand (CSV: name, width_in, height_in, colour)
+              <input type="file" accept=".csv" onChange={(e) => send(e.target.files, 'csv')} />
+            </label>
+          </div>
+          <ul className="upload-rows" aria-label="Uploads">
+            {uploads.map((u) => (
+              <li key={u.key}>
+                <span>{u.name}</span>
+                {u.error ? (
+                  <span role="alert" className="upload-error">
+                    {u.error}
+                  </span>
+                ) : (
+                  <progress aria-label={`Upload of ${u.name}`} max={1} value={u.fraction} />
+                )}
+              </li>
+            ))}
+          </ul>
+          {uploads
+            .filter((u) => u.photo)
+            .map((u) => (
+              <PhotoOverlay key={u.key} src={u.photo!.src} result={u.photo!.result} name={u.name} />
+            ))}
+          <h3>Library</h3>
+          <p aria-live="polite" className="library-summary">
+            {current.count} scraps, {current.total_area_in2.toFixed(1)} in² in all
+          </p>
+          <ul className="library" aria-label="Scrap library">
+            {current.scraps.map((s) => (
+              <li key={s.id} className="scrap-card">
+                {s.image ? (
+                  <img src={scrapImageUrl(current.id, s.id)} alt={s.name} width={72} height={72} />
+                ) : (
+                  <span className="swatch" style={{ background: rgbCss(s.dominant_rgb) }} aria-hidden="true" />
+                )}
+                <span className="scrap-name">{s.name}</span>
+                <span className="scrap-size">
+                  {inches(s.width_in)} × {inches(s.height_in)}
+                </span>
+                <button type="button" aria-label={`Delete ${s.name}`} onClick={() => void remove(s.id)}>
+                  Delete
+                </button>
+              </li>
+            ))}
+          </ul>
+        </>
+      )}
+    </section>
+  )
+}
