@@ -47,3 +47,44 @@ def test_a_photo_without_a_square_says_what_to_fix(page, tmp_path):
     page.get_by_role("button", name="Create set").click()
     page.get_by_label(re.compile("Photos of scraps")).set_input_files(str(tmp_path / "dark.png"))
     expect(page.get_by_role("alert")).to_contain_text("1-inch", timeout=20_000)
+
+
+def test_bins_sort_move_rename_and_meta_bins_persist(page, tmp_path):
+    csv = tmp_path / "colours.csv"
+    csv.write_text("name,width_in,height_in,colour\n"
+                   "red a,4,5,#d02020\nred b,4,6,#c81818\nred c,3,5,#e02828\n"
+                   "blue a,4,5,#2030d0\nblue b,5,5,#1828c8\nblue c,3,4,#2838e0\n")
+    page.goto("/scraps/")
+    page.get_by_role("button", name="Create set").click()
+    page.get_by_label(re.compile("Sizes measured by hand")).set_input_files(str(csv))
+    expect(page.get_by_role("list", name="Scrap library").get_by_role("listitem")).to_have_count(6)
+
+    page.get_by_label("Number of bins").fill("2")
+    page.get_by_role("button", name="Sort into bins").click()
+    first, second = page.get_by_role("group", name="Bin bin 1"), page.get_by_role("group", name="Bin bin 2")
+    expect(first.get_by_role("listitem")).to_have_count(3)
+    expect(second.get_by_role("listitem")).to_have_count(3)
+    reds = "bin 1" if first.get_by_text("red a").count() else "bin 2"
+    blues = "bin 2" if reds == "bin 1" else "bin 1"
+
+    page.get_by_label(f"Name of bin {reds}").fill("reds")
+    page.get_by_label(f"Name of bin {reds}").press("Enter")
+    expect(page.get_by_role("group", name="Bin reds")).to_be_visible()
+    page.get_by_label("Move blue c to").select_option("reds")
+    expect(page.get_by_role("group", name="Bin reds").get_by_role("listitem")).to_have_count(4)
+    # drag and drop works too: red a back into the other bin
+    target = page.get_by_role("group", name=f"Bin {blues}")
+    page.get_by_role("group", name="Bin reds").get_by_text("red a").drag_to(target)
+    expect(page.get_by_role("group", name=f"Bin {blues}").get_by_role("listitem")).to_have_count(3)
+
+    page.get_by_label("Meta-bin name").fill("everything")
+    page.get_by_role("checkbox", name="reds").check()
+    page.get_by_role("checkbox", name=blues).check()
+    page.get_by_role("button", name="Add meta-bin").click()
+    expect(page.get_by_role("list", name="Meta-bins")).to_contain_text("everything")
+
+    page.reload()
+    expect(page.get_by_role("group", name="Bin reds").get_by_role("listitem")).to_have_count(3)
+    expect(page.get_by_role("list", name="Meta-bins")).to_contain_text("everything")
+    page.get_by_role("button", name="Remove bin reds").click()
+    expect(page.get_by_role("group", name="Bin not in a bin").get_by_role("listitem")).to_have_count(3)

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest'
-import { inches, rgbCss } from './sets'
+import { inches, moveScrap, renameBin, rgbCss } from './sets'
 
 describe('inches', () => {
   it('rounds to the eighth a sewist measures, reduced', () => {
@@ -10,5 +10,19 @@ describe('inches', () => {
   })
   it('writes colours for CSS', () => {
     expect(rgbCss([1, 0.5, 0])).toBe('rgb(255, 128, 0)')
+  })
+})
+
+
+describe('bin edits', () => {
+  it('moves a scrap out of its bin into another, or out of all', () => {
+    const bins = { reds: ['a', 'b'], blues: ['c'] }
+    expect(moveScrap(bins, 'b', 'blues')).toEqual({ reds: ['a'], blues: ['c', 'b'] })
+    expect(moveScrap(bins, 'a', null)).toEqual({ reds: ['b'], blues: ['c'] })
+  })
+  it('renames a bin and the meta-bins that name it', () => {
+    const [b, m] = renameBin({ r: ['a'], s: ['b'] }, { warm: ['r', 's'] }, 'r', 'reds')
+    expect(Object.keys(b)).toEqual(['reds', 's'])
+    expect(m).toEqual({ warm: ['reds', 's'] })
   })
 })

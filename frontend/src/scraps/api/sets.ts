@@ -1,4 +1,4 @@
-import { api, uploadFile } from '@/common/api-client'
+import { api, request, uploadFile } from '@/common/api-client'
 
 export interface ScrapSource {
   photo: string
@@ -76,3 +76,35 @@ export function inches(value: number): string {
 
 export const rgbCss = ([r, g, b]: [number, number, number]) =>
   `rgb(${Math.round(r * 255)}, ${Math.round(g * 255)}, ${Math.round(b * 255)})`
+
+export interface AutoBinRequest {
+  criterion: 'tone' | 'brightness' | 'colour'
+  colour_mode: 'dominant' | 'average'
+  n_bins: number | null
+}
+
+export const autoBin = (setId: string, body: AutoBinRequest) =>
+  api.post<ScrapSet>(`/api/scraps/sets/${setId}/bins/auto`, body)
+
+export const putBins = (setId: string, bins: Record<string, string[]>, metaBins: Record<string, string[]>) =>
+  request<ScrapSet>(`/api/scraps/sets/${setId}/bins`, { method: 'PUT', body: { bins, meta_bins: metaBins } })
+
+/** Move one scrap into ``target`` (or out of every bin when ``target`` is null). */
+export function moveScrap(bins: Record<string, string[]>, scrapId: string, target: string | null) {
+  const out: Record<string, string[]> = {}
+  for (const [name, ids] of Object.entries(bins)) out[name] = ids.filter((id) => id !== scrapId)
+  if (target !== null) out[target] = [...(out[target] ?? []), scrapId]
+  return out
+}
+
+/** Rename a bin, keeping its place, and follow the rename in the meta-bins. */
+export function renameBin(
+  bins: Record<string, string[]>,
+  metaBins: Record<string, string[]>,
+  from: string,
+  to: string,
+): [Record<string, string[]>, Record<string, string[]>] {
+  const nb = Object.fromEntries(Object.entries(bins).map(([k, v]) => [k === from ? to : k, v]))
+  const nm = Object.fromEntries(Object.entries(metaBins).map(([k, v]) => [k, v.map((b) => (b === from ? to : b))]))
+  return [nb, nm]
+}

@@ -16,6 +16,7 @@ import {
   uploadImage,
   uploadPhoto,
 } from '../api/sets'
+import { BinsScreen } from './bins-screen'
 import { PhotoOverlay } from './photo-overlay'
 
 const CURRENT_SET = 'ecofab.scraps.set'
@@ -101,6 +102,7 @@ export function ScrapsScreen() {
   }
 
   return (
+    <>
     <section className="card" aria-labelledby="scraps-title">
       <h2 id="scraps-title">Your scraps</h2>
       <ErrorBanner error={error} onDismiss={() => setError(null)} />
@@ -187,5 +189,7 @@ export function ScrapsScreen() {
         </>
       )}
     </section>
+    {current && <BinsScreen key={current.id} set={current} onChange={setCurrent} />}
+    </>
   )
 }
