@@ -88,3 +88,30 @@ def test_bins_sort_move_rename_and_meta_bins_persist(page, tmp_path):
     expect(page.get_by_role("list", name="Meta-bins")).to_contain_text("everything")
     page.get_by_role("button", name="Remove bin reds").click()
     expect(page.get_by_role("group", name="Bin not in a bin").get_by_role("listitem")).to_have_count(3)
+
+
+def test_an_outline_is_corrected_by_dragging_a_corner(page):
+    page.goto("/scraps/")
+    page.get_by_role("button", name="Create set").click()
+    page.get_by_label(re.compile("Photos of scraps")).set_input_files(str(PHOTO))
+    overlay = page.get_by_role("img", name=re.compile("4 scraps found"))
+    expect(overlay.locator("polygon.scrap-outline")).to_have_count(4, timeout=30_000)
+    first = overlay.locator("g[data-scrap]").first
+    width_before = float(first.locator("rect.scrap-rect").get_attribute("width"))
+
+    first.locator("polygon.scrap-outline").click()
+    handles = first.locator("circle.vertex")
+    expect(handles.first).to_be_visible()
+    xs = handles.evaluate_all("els => els.map(e => Number(e.getAttribute('cx')))")
+    rightmost = handles.nth(xs.index(max(xs)))
+    box, outline = rightmost.bounding_box(), first.locator("polygon.scrap-outline").bounding_box()
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.mouse.down()
+    page.mouse.move(outline["x"] + outline["width"] * 0.5, box["y"] + box["height"] / 2, steps=8)
+    page.mouse.up()
+    page.get_by_role("button", name="Save outline").click()
+
+    expect(handles).to_have_count(0)
+    rect = first.locator("rect.scrap-rect")
+    expect(rect).not_to_have_attribute("width", str(int(width_before)))
+    assert float(rect.get_attribute("width")) < width_before

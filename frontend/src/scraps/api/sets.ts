@@ -108,3 +108,9 @@ export function renameBin(
   const nm = Object.fromEntries(Object.entries(metaBins).map(([k, v]) => [k, v.map((b) => (b === from ? to : b))]))
   return [nb, nm]
 }
+
+export const editScrap = (
+  setId: string,
+  scrapId: string,
+  changes: { name?: string; directional?: boolean; polygon?: [number, number][] },
+) => request<ScrapSet>(`/api/scraps/sets/${setId}/scraps/${scrapId}`, { method: 'PATCH', body: changes })

@@ -1,17 +1,66 @@
-import type { PhotoResult } from '../api/sets'
-import { inches } from '../api/sets'
+import { type PointerEvent, useRef, useState } from 'react'
+import type { ApiError } from '@/common/api-client'
+import { ErrorBanner } from '@/common/error-banner'
+import { type PhotoResult, type ScrapSet, editScrap, inches } from '../api/sets'
 
-/** The photo with what extraction found drawn over it: outlines, inscribed rectangles, the 1-inch square. */
-export function PhotoOverlay({ src, result, name }: { src: string; result: PhotoResult; name: string }) {
-  const { photo, set, added } = result
+type Point = [number, number]
+
+/**
+ * The photo with what extraction found drawn over it: outlines, inscribed rectangles, the 1-inch square.
+ * Click an outline to correct it: drag its corner handles, then save; the server recomputes the scrap.
+ */
+export function PhotoOverlay({
+  src,
+  result,
+  name,
+  set,
+  onChange,
+}: {
+  src: string
+  result: PhotoResult
+  name: string
+  set: ScrapSet
+  onChange: (s: ScrapSet) => void
+}) {
+  const { photo, added } = result
   const found = set.scraps.filter((s) => added.includes(s.id))
   const stroke = Math.max(2, photo.width_px / 300)
+  const svg = useRef<SVGSVGElement>(null)
+  const [editing, setEditing] = useState<{ id: string; points: Point[] } | null>(null)
+  const [dragging, setDragging] = useState<number | null>(null)
+  const [error, setError] = useState<ApiError | null>(null)
+
+  const toPhoto = (e: PointerEvent): Point => {
+    const m = svg.current!.getScreenCTM()!.inverse()
+    const p = new DOMPoint(e.clientX, e.clientY).matrixTransform(m)
+    return [Math.round(p.x), Math.round(p.y)]
+  }
+  const save = async () => {
+    if (!editing) return
+    try {
+      onChange(await editScrap(set.id, editing.id, { polygon: editing.points }))
+      setEditing(null)
+    } catch (e) {
+      setError(e as ApiError)
+    }
+  }
+
   return (
     <figure className="photo-overlay">
+      <ErrorBanner error={error} onDismiss={() => setError(null)} />
       <svg
+        ref={svg}
         viewBox={`0 0 ${photo.width_px} ${photo.height_px}`}
         role="img"
         aria-label={`${name}: ${found.length} scraps found, ${photo.pixels_per_inch.toFixed(0)} pixels per inch`}
+        onPointerMove={(e) => {
+          if (editing && dragging !== null) {
+            const points = editing.points.slice()
+            points[dragging] = toPhoto(e)
+            setEditing({ ...editing, points })
+          }
+        }}
+        onPointerUp={() => setDragging(null)}
       >
         <image href={src} width={photo.width_px} height={photo.height_px} />
         <polygon
@@ -22,18 +71,20 @@ export function PhotoOverlay({ src, result, name }: { src: string; result: Photo
         >
           <title>1-inch calibration square</title>
         </polygon>
-        {found.map((s) => (
-          <g key={s.id} data-scrap={s.id}>
-            {s.source && (
+        {found.map((s) =>
+          s.source ? (
+            <g key={s.id} data-scrap={s.id}>
               <polygon
                 className="scrap-outline"
-                points={s.source.polygon.map((p) => p.join(',')).join(' ')}
-                fill="none"
-                stroke="#3ddc84"
+                points={(editing?.id === s.id ? editing.points : s.source.polygon).map((p) => p.join(',')).join(' ')}
+                fill="rgba(0,0,0,0.01)"
+                stroke={editing?.id === s.id ? '#ffd000' : '#3ddc84'}
                 strokeWidth={stroke}
-              />
-            )}
-            {s.source && (
+                style={{ cursor: 'pointer' }}
+                onClick={() => editing?.id !== s.id && setEditing({ id: s.id, points: s.source!.polygon })}
+              >
+                <title>{`${s.name}: click to correct its outline`}</title>
+              </polygon>
               <rect
                 className="scrap-rect"
                 x={s.source.rect_px[0]}
@@ -44,26 +95,55 @@ export function PhotoOverlay({ src, result, name }: { src: string; result: Photo
                 stroke="#ffffff"
                 strokeDasharray={`${stroke * 4} ${stroke * 2}`}
                 strokeWidth={stroke}
+                pointerEvents="none"
               />
-            )}
-            {s.source && (
               <text
                 x={s.source.rect_px[0] + stroke * 4}
-                y={s.source.rect_px[1] + stroke * 16}
-                fontSize={stroke * 14}
+                y={s.source.rect_px[1] + stroke * 12}
+                fontSize={stroke * 10}
                 fill="#ffffff"
                 stroke="#000000"
-                strokeWidth={stroke / 2}
+                strokeWidth={stroke / 3}
+                pointerEvents="none"
               >
                 {`${inches(s.width_in)} × ${inches(s.height_in)}`}
               </text>
-            )}
-          </g>
-        ))}
+              {editing?.id === s.id &&
+                editing.points.map((p, k) => (
+                  <circle
+                    key={k}
+                    className="vertex"
+                    cx={p[0]}
+                    cy={p[1]}
+                    r={stroke * 4}
+                    fill="#ffd000"
+                    stroke="#000"
+                    strokeWidth={stroke / 2}
+                    style={{ cursor: 'move', touchAction: 'none' }}
+                    onPointerDown={(e) => {
+                      e.preventDefault()
+                      setDragging(k)
+                    }}
+                  />
+                ))}
+            </g>
+          ) : null,
+        )}
       </svg>
+      {editing && (
+        <div className="outline-actions">
+          <button type="button" onClick={() => void save()}>
+            Save outline
+          </button>{' '}
+          <button type="button" onClick={() => setEditing(null)}>
+            Cancel
+          </button>{' '}
+          <span>Drag the yellow points to the scrap's real edges.</span>
+        </div>
+      )}
       <figcaption>
-        {name}: {found.length} scraps found at {photo.pixels_per_inch.toFixed(1)} pixels per inch. Green: outline;
-        dashed white: the rectangle that will be cut; blue: the 1-inch square.
+        {name}: {found.length} scraps found at {photo.pixels_per_inch.toFixed(1)} pixels per inch. Green: outline
+        (click to correct it); dashed white: the rectangle that will be cut; blue: the 1-inch square.
       </figcaption>
     </figure>
   )

@@ -162,7 +162,14 @@ export function ScrapsScreen() {
           {uploads
             .filter((u) => u.photo)
             .map((u) => (
-              <PhotoOverlay key={u.key} src={u.photo!.src} result={u.photo!.result} name={u.name} />
+              <PhotoOverlay
+                key={u.key}
+                src={u.photo!.src}
+                result={u.photo!.result}
+                name={u.name}
+                set={current}
+                onChange={setCurrent}
+              />
             ))}
           <h3>Library</h3>
           <p aria-live="polite" className="library-summary">
