@@ -13,6 +13,7 @@ import numpy as np
 from PIL import Image
 
 from .colours import dominant_colour
+from .extract import largest_inscribed_rectangle
 from .model import Scrap
 
 __all__ = ["ScrapSetError", "load_image_folder", "parse_size_csv", "read_ppi", "scrap_from_image"]
@@ -93,8 +94,6 @@ def _usable_rectangle(img: Image.Image) -> Image.Image:
     alpha = np.asarray(img.convert("RGBA"))[..., 3] > 127
     if alpha.mean() > 0.99:
         return img
-    from .extract import largest_inscribed_rectangle
-
     scale = min(1.0, 400.0 / max(alpha.shape))
     small = alpha[:: max(1, round(1 / scale)), :: max(1, round(1 / scale))] if scale < 1 else alpha
     step = alpha.shape[0] / small.shape[0], alpha.shape[1] / small.shape[1]

@@ -142,12 +142,11 @@ class PackingSession:
         members = {sid for b in bins for sid in self.bins[b]}
         return [s for s in inv if self._root(s) in members or s.id in members]
 
-    def _root(self, scrap: Scrap) -> str:
-        parents = {s.id: s.parent_id for s in self.state.inventory}
-        sid = scrap.id
-        while parents.get(sid):
-            sid = parents[sid]
-        return sid.split("~", 1)[0]
+    @staticmethod
+    def _root(scrap: Scrap) -> str:
+        # a leftover's id is "<parent id>~<step>.<k>", so the original scrap is what precedes the first "~"
+        # (the parent itself has left the inventory by then, so its chain cannot be walked)
+        return scrap.id.split("~", 1)[0]
 
     def options(self, *, bins: Sequence[str] | None = None, thickness_min_in: float | None = None,
                 thickness_max_in: float | None = None, fabric_count_min: int | None = None,
