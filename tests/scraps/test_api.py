@@ -152,3 +152,118 @@ def test_unknown_sets_and_sessions_are_404(client, path, method):
 def test_a_session_needs_a_known_strategy(client, scrap_set):
     resp = client.post("/api/scraps/sessions", json={"set_id": scrap_set, "strategy": "crazy"})
     assert resp.status_code == 422 and "strategy" in resp.get_json()["errors"]
+
+
+def _session_with_options(client, set_id, strategy="log-cabin", **body):
+    sid = client.post("/api/scraps/sessions", json={"set_id": set_id, "strategy": strategy}).get_json()["id"]
+    return sid, _options(client, sid, **body)
+
+
+def test_options_stream_while_the_job_runs_and_each_carries_its_preview(client, scrap_set):
+    sid = client.post("/api/scraps/sessions", json={"set_id": scrap_set}).get_json()["id"]
+    job = client.post(f"/api/scraps/sessions/{sid}/options", json={"max_options": 8})
+    view = client.get(job.headers["Location"]).get_json()
+    result = client.get(job.headers["Location"] + "/result").get_json()["result"]
+    # the last partial list written while the job ran is the list it ended with, ranked the same way
+    assert [o["key"] for o in view["partial"]["options"]] == [o["key"] for o in result["options"]]
+    session = client.get(f"/api/scraps/sessions/{sid}").get_json()
+    side = session["next_side"]
+    for o in result["options"]:
+        placed = o["preview"]["placed"]
+        assert [p["scrap_id"] for p in placed] == [p["scrap_id"] for p in o["pieces"]]
+        assert sum(p["height_in"] for p in placed) == pytest.approx(side["target_in"])  # log cabin: left side
+        assert all(p["x_in"] + p["width_in"] == pytest.approx(session["bbox"][0]) for p in placed)
+
+
+def test_revise_reorders_turns_and_swaps_and_refuses_what_cannot_be_sewn(client, scrap_set):
+    sid, res = _session_with_options(client, scrap_set, max_options=10, fabric_count_min=2)
+    option = res["options"][0]
+    ids = [p["scrap_id"] for p in option["pieces"]]
+    url = f"/api/scraps/sessions/{sid}"
+    reordered = client.post(f"{url}/revise", json={"option": option, "order": ids[::-1]})
+    if reordered.status_code == 200:
+        assert [p["scrap_id"] for p in reordered.get_json()["pieces"]] == ids[::-1]
+    else:  # the new last piece cannot take the overhang: the reason is given
+        assert reordered.status_code == 422 and "last piece" in reordered.get_json()["detail"]
+
+    swaps = client.post(f"{url}/swaps", json={"option": option, "scrap_id": ids[0]}).get_json()
+    assert swaps["candidates"], "the CSV set has replacements"
+    first = swaps["candidates"][0]
+    wastes = [c["option"]["wasted_in2"] for c in swaps["candidates"]]
+    assert wastes == sorted(wastes)
+    swapped = client.post(f"{url}/revise", json={"option": option, "swap": {"out": ids[0], "in": first["scrap"]["id"]},
+                                                  "version": res["session_version"]}).get_json()
+    assert first["scrap"]["id"] in [p["scrap_id"] for p in swapped["pieces"]] and ids[0] not in swapped["key"]
+    assert swapped["wasted_in2"] == pytest.approx(first["option"]["wasted_in2"])
+    placed = client.post(f"{url}/place", json={"option": swapped, "version": res["session_version"]})
+    assert placed.status_code == 200, placed.get_json()
+    assert first["scrap"]["id"] in [p["scrap_id"] for p in placed.get_json()["placed"]]
+
+    bad = client.post(f"{url}/revise", json={"option": option, "swap": {"out": ids[0], "in": "nope"}})
+    assert bad.status_code == 409  # the option was made for the session before the place
+
+
+def test_turning_a_piece_past_the_side_is_a_422_with_the_reason(client, scrap_set):
+    sid, res = _session_with_options(client, scrap_set, max_options=20)
+    url = f"/api/scraps/sessions/{sid}/revise"
+    outcomes = set()
+    for o in res["options"]:
+        for p in o["pieces"]:
+            r = client.post(url, json={"option": o, "turn": p["scrap_id"]})
+            outcomes.add(r.status_code)
+            if r.status_code == 200:
+                q = next(q for q in r.get_json()["pieces"] if q["scrap_id"] == p["scrap_id"])
+                assert (q["along_in"], q["across_in"], q["rotated"]) == (p["across_in"], p["along_in"], not p["rotated"])
+            else:
+                assert r.status_code == 422 and r.get_json()["detail"].startswith("this strip cannot be sewn")
+    assert outcomes <= {200, 422}
+
+
+def test_target_instructions_and_step_renders(client, scrap_set):
+    sid, res = _session_with_options(client, scrap_set, max_options=3)
+    url = f"/api/scraps/sessions/{sid}"
+    with_target = client.put(f"{url}/target", json={"label": "cushion", "width_in": 16, "height_in": 16}).get_json()
+    assert with_target["target"] == {"label": "cushion", "width_in": 16.0, "height_in": 16.0}
+    assert client.get(url).get_json()["target"]["label"] == "cushion"
+    assert client.put(f"{url}/target", json={"width_in": 0, "height_in": 5}).status_code == 422
+    client.post(f"{url}/place", json={"option": res["options"][0]})
+    client.post(f"{url}/auto", json={"time_budget_s": 0.3})
+    steps = client.get(f"{url}/instructions").get_json()
+    session = client.get(url).get_json()
+    assert len(steps["steps"]) == session["metrics"]["strips"] and steps["supplies"][0]["used_in"] == "centre"
+    assert steps["steps"][0]["title"].startswith("Step 1: a strip for the left side")
+    pdf = client.get(f"{url}/instructions.pdf")
+    text = "\n".join(page.extract_text() for page in pypdf.PdfReader(io.BytesIO(pdf.data)).pages)
+    for step in steps["steps"]:
+        assert step["title"] in text
+    png = client.get(f"{url}/render.png?step=0")
+    assert png.status_code == 200 and png.mimetype == "image/png"
+    assert client.get(f"{url}/render.png?step=999").status_code == 404
+    assert client.delete(f"{url}/target").get_json()["target"] is None
+    listed = client.get(f"/api/scraps/sessions?set_id={scrap_set}").get_json()
+    assert listed[0]["id"] == sid and listed[0]["step"] == session["step"]
+    left = session["bins_left"]
+    assert sum(left.values()) == session["metrics"]["pieces_left"]
+
+
+def test_rapid_repeated_requests_apply_once(app, client, scrap_set):
+    """Ten undo clicks sent at once for the same version: one is applied, the rest are refused, none is lost."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    sid, res = _session_with_options(client, scrap_set, max_options=3)
+    url = f"/api/scraps/sessions/{sid}"
+    for _ in range(3):
+        opts = _options(client, sid, max_options=1)
+        assert client.post(f"{url}/place", json={"option": opts["options"][0],
+                                                 "version": opts["session_version"]}).status_code == 200
+    before = client.get(url).get_json()
+    assert before["step"] == 3
+
+    def undo(_):
+        return app.test_client().post(f"{url}/undo", json={"version": before["version"]}).status_code
+
+    with ThreadPoolExecutor(max_workers=10) as pool:
+        codes = list(pool.map(undo, range(10)))
+    assert codes.count(200) == 1 and codes.count(409) == 9, codes
+    after = client.get(url).get_json()
+    assert after["step"] == 2 and after["version"] == before["version"] + 1 and after["can_redo"]

@@ -138,3 +138,27 @@ def test_rail_fence_start_length_search_returns_a_complete_block():
     session = best_rail_fence(scraps, SessionSettings(strategy="rail-fence"), time_budget_s=0.5, lengths=[6.0, 8.0])
     assert session.state.finished and session.settings.start_length_in in (6.0, 8.0)
     _ledger_closes(session)
+
+
+@pytest.mark.parametrize("strategy", ["log-cabin", "courthouse-steps", "rail-fence"])
+def test_each_strip_is_sewn_along_the_edge_announced_before_it(fabscrap, strategy):
+    session = PackingSession(fabscrap, SessionSettings(strategy=strategy, start_length_in=6.0))
+    for _ in range(12):
+        edge = session.next_edge()
+        options = session.options(max_options=3, time_budget_s=1.0).options
+        if edge is None or not options:
+            break
+        x0, y0, x1, y1 = edge
+        assert (x1 - x0) + (y1 - y0) == pytest.approx(session.next_side().target_in)
+        session.place(options[0])
+        strip = [p for p in session.state.placed if p.step == session.state.step - 1]
+        if session.state.finished and strategy == "rail-fence":
+            break  # the final crop may trim block 1 pieces
+        if y0 == y1:  # horizontal edge: pieces sit on it from above or below and cover x0..x1
+            assert all(p.y_in == pytest.approx(y0) or p.y_in + p.height_in == pytest.approx(y0) for p in strip)
+            assert min(p.x_in for p in strip) == pytest.approx(x0)
+            assert max(p.x_in + p.width_in for p in strip) == pytest.approx(x1)
+        else:
+            assert all(p.x_in == pytest.approx(x0) or p.x_in + p.width_in == pytest.approx(x0) for p in strip)
+            assert min(p.y_in for p in strip) == pytest.approx(y0)
+            assert max(p.y_in + p.height_in for p in strip) == pytest.approx(y1)

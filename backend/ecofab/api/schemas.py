@@ -53,6 +53,7 @@ class JobSchema(Schema):
     finished_at = fields.String(allow_none=True)
     heartbeat_at = fields.String(allow_none=True)
     has_result = fields.Boolean()
+    partial = fields.Dict(allow_none=True, metadata={"description": "results so far, for jobs that stream them"})
 
 
 class SubmitJobSchema(Schema):

@@ -27,21 +27,26 @@ class ProgressReporter:
         self.deadline, self.time_limit_s = deadline, time_limit_s
         self.throttle_s, self.clock = throttle_s, clock
         self._last_write = -math.inf
+        # the newest partial result not yet written (a throttled call must not lose it)
+        self._partial: dict | None = None
         self.writes = 0
 
-    def __call__(self, fraction: float, message: str = "") -> None:
+    def __call__(self, fraction: float, message: str = "", partial: dict | None = None) -> None:
         fraction = float(fraction)
         if not 0.0 <= fraction <= 1.0:
             raise ValueError(f"progress fraction must be within 0..1, got {fraction!r}")
         now = self.clock()
         if now > self.deadline:
             raise JobTimeLimitExceeded(f"ran past its time limit of {self.time_limit_s:g} s")
+        if partial is not None:
+            self._partial = partial
         if now - self._last_write < self.throttle_s:
             return
         self._last_write = now
+        partial, self._partial = self._partial, None
         with self.db.session() as s:
             repo = JobRepository(s)
-            still_ours = repo.record_progress(self.job_id, self.worker_id, fraction, str(message)[:500])
+            still_ours = repo.record_progress(self.job_id, self.worker_id, fraction, str(message)[:500], partial)
             cancelled = repo.cancel_requested(self.job_id)
         self.writes += 1
         if cancelled:

@@ -12,8 +12,9 @@ __all__ = ["JobContext", "JobKind", "JobOutput", "JobRegistry", "Progress", "Unk
 
 
 class Progress(Protocol):
-    def __call__(self, fraction: float, message: str = "") -> None:
-        """Report ``fraction`` (0..1) done; raises ``JobCancelled`` / ``JobTimeLimitExceeded``."""
+    def __call__(self, fraction: float, message: str = "", partial: dict | None = None) -> None:
+        """Report ``fraction`` (0..1) done, optionally with results so far (``partial``, JSON);
+        raises ``JobCancelled`` / ``JobTimeLimitExceeded``."""
 
 
 @dataclass(frozen=True)

@@ -103,5 +103,5 @@ def job_view(job: JobRecord) -> dict[str, Any]:
         "cancel_requested": job.cancel_requested, "worker_id": job.worker_id, "version": job.version,
         "created_at": iso_utc(job.created_at), "started_at": iso_utc(job.started_at),
         "finished_at": iso_utc(job.finished_at), "heartbeat_at": iso_utc(job.heartbeat_at),
-        "has_result": job.status == "succeeded",
+        "has_result": job.status == "succeeded", "partial": job.partial,
     }

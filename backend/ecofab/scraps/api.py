@@ -16,7 +16,7 @@ from ..api.problems import PROBLEM_JSON
 from ..api.schemas import JobSchema, ProblemSchema
 from ..api.tool_routes import make_tool_blueprint
 from ..api.uploads import KNOWN_TYPES, accepted_upload
-from ..errors import ValidationFailed
+from ..errors import NotFound, ValidationFailed
 from ..jobs import service as jobs
 from . import services
 from .blocks import STRATEGIES
@@ -115,8 +115,36 @@ class SessionSchema(Schema):
     strips = fields.List(fields.Dict())
     bins = fields.Dict()
     note = fields.String()
+    next_edge = fields.List(fields.Float(), allow_none=True,
+                            metadata={"description": "[x0, y0, x1, y1] in inches: where the next strip is sewn"})
+    bins_left = fields.Dict(metadata={"description": "inventory pieces still in each bin"})
+    target = fields.Dict(allow_none=True)
+    originals = fields.List(fields.Dict(), metadata={"description": "the scraps the session started with"})
     can_undo = fields.Boolean()
     can_redo = fields.Boolean()
+
+
+class SessionSummary(Schema):
+    id = fields.String()
+    strategy = fields.String()
+    step = fields.Integer()
+    updated_at = fields.String()
+    version = fields.Integer()
+
+
+class SessionQuery(Schema):
+    set_id = fields.String(required=True, metadata={"description": "the scrap set whose sessions to list"})
+
+
+class TargetSchema(Schema):
+    label = fields.String(load_default="target", validate=validate.Length(max=80))
+    width_in = fields.Float(required=True, validate=validate.Range(min=1, max=200))
+    height_in = fields.Float(required=True, validate=validate.Range(min=1, max=200))
+
+
+class VersionBody(Schema):
+    version = fields.Integer(load_default=None, allow_none=True,
+                             metadata={"description": "the session version this request was made for"})
 
 
 class PieceSchema(Schema):
@@ -142,6 +170,58 @@ class PlaceBody(Schema):
                         metadata={"description": "scrap ids in sewing order (a permutation of the option's)"})
     version = fields.Integer(load_default=None, allow_none=True,
                              metadata={"description": "the session version the option was made for"})
+
+
+class SwapSchema(Schema):
+    out = fields.String(required=True, data_key="out", metadata={"description": "scrap id to take out"})
+    in_ = fields.String(required=True, data_key="in", metadata={"description": "scrap id to put in"})
+
+
+class ReviseBody(Schema):
+    option = fields.Nested(OptionIn, required=True)
+    order = fields.List(fields.String(), load_default=None, allow_none=True)
+    turn = fields.String(load_default=None, allow_none=True, metadata={"description": "scrap id to turn 90°"})
+    swap = fields.Nested(SwapSchema, load_default=None, allow_none=True)
+    version = fields.Integer(load_default=None, allow_none=True)
+
+
+class SwapsBody(Schema):
+    option = fields.Nested(OptionIn, required=True)
+    scrap_id = fields.String(required=True, metadata={"description": "the fabric to replace"})
+    bins = fields.List(fields.String(), load_default=list, metadata={"description": "only from these bins"})
+    version = fields.Integer(load_default=None, allow_none=True)
+
+
+class OptionView(Schema):
+    key = fields.String()
+    pieces = fields.List(fields.Dict())
+    thickness_in = fields.Float()
+    length_in = fields.Float()
+    target_in = fields.Float()
+    wasted_in2 = fields.Float()
+    fabric_count = fields.Integer()
+    objective = fields.Float()
+    scores = fields.Dict()
+    preview = fields.Dict()
+
+
+class SwapsView(Schema):
+    scrap_id = fields.String()
+    candidates = fields.List(fields.Dict())
+
+
+class InstructionsView(Schema):
+    session_id = fields.String()
+    version = fields.Integer()
+    summary = fields.List(fields.String())
+    supplies = fields.List(fields.Dict())
+    steps = fields.List(fields.Dict())
+    finished = fields.List(fields.String())
+
+
+class RenderQuery(Schema):
+    step = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=0, max=10_000),
+                          metadata={"description": "the patchwork after this step (0-based), that strip highlighted"})
 
 
 class OptionsBody(OptionsParams):
@@ -284,6 +364,15 @@ def put_bins(body, set_id):
 
 # --- sessions -----------------------------------------------------------------------------------------
 
+@bp.route("/sessions", methods=["GET"])
+@bp.arguments(SessionQuery, location="query")
+@bp.response(200, SessionSummary(many=True))
+@_problems(404, 422)
+def list_sessions(query):
+    """A scrap set's packing sessions, most recent first."""
+    return services.list_sessions(runtime().db, query["set_id"])
+
+
 @bp.route("/sessions", methods=["POST"])
 @bp.arguments(SessionCreate)
 @bp.response(201, SessionSchema)
@@ -301,6 +390,23 @@ def get_session(session_id):
     """The session: patchwork pieces, inventory with leftovers, strips, metrics and the next side."""
     session, version, _ = services.load_session(runtime().db, session_id)
     return services.session_view(session_id, version, session)
+
+
+@bp.route("/sessions/<string:session_id>/target", methods=["PUT"])
+@bp.arguments(TargetSchema)
+@bp.response(200, SessionSchema)
+@_problems(404, 409, 422)
+def put_target(body, session_id):
+    """Set the size the patchwork should reach (a tote bag panel, a cushion), drawn over the design."""
+    return services.set_target(runtime().db, session_id, body)
+
+
+@bp.route("/sessions/<string:session_id>/target", methods=["DELETE"])
+@bp.response(200, SessionSchema)
+@_problems(404, 409)
+def delete_target(session_id):
+    """Clear the target size."""
+    return services.set_target(runtime().db, session_id, None)
 
 
 def _submit(kind: str, params: dict):
@@ -338,19 +444,50 @@ def place(body, session_id):
 
 
 @bp.route("/sessions/<string:session_id>/undo", methods=["POST"])
+@bp.arguments(VersionBody, required=False)
 @bp.response(200, SessionSchema)
-@_problems(404, 409)
-def undo(session_id):
-    """Take back the last step."""
-    return services.undo_redo(runtime().db, session_id, "undo")
+@_problems(404, 409, 422)
+def undo(body, session_id):
+    """Take back the last step (with ``version``, only if the session is still at it: safe to retry)."""
+    return services.undo_redo(runtime().db, session_id, "undo", (body or {}).get("version"))
 
 
 @bp.route("/sessions/<string:session_id>/redo", methods=["POST"])
+@bp.arguments(VersionBody, required=False)
 @bp.response(200, SessionSchema)
-@_problems(404, 409)
-def redo(session_id):
-    """Put back the step last taken back."""
-    return services.undo_redo(runtime().db, session_id, "redo")
+@_problems(404, 409, 422)
+def redo(body, session_id):
+    """Put back the step last taken back (``version`` as for undo)."""
+    return services.undo_redo(runtime().db, session_id, "redo", (body or {}).get("version"))
+
+
+@bp.route("/sessions/<string:session_id>/revise", methods=["POST"])
+@bp.arguments(ReviseBody)
+@bp.response(200, OptionView)
+@_problems(404, 409, 422)
+def revise(body, session_id):
+    """An option after a hand edit (new order, a piece turned, a fabric swapped), re-evaluated."""
+    swap = body["swap"] and {"out": body["swap"]["out"], "in": body["swap"]["in_"]}
+    return services.revise_option(runtime().db, session_id, body["option"], order=body["order"], turn=body["turn"],
+                                  swap=swap, expected_version=body["version"])
+
+
+@bp.route("/sessions/<string:session_id>/swaps", methods=["POST"])
+@bp.arguments(SwapsBody)
+@bp.response(200, SwapsView)
+@_problems(404, 409, 422)
+def swaps(body, session_id):
+    """Scraps that could replace one fabric of an option, least waste first."""
+    return services.list_swaps(runtime().db, session_id, body["option"], body["scrap_id"], body["bins"],
+                               body["version"])
+
+
+@bp.route("/sessions/<string:session_id>/instructions")
+@bp.response(200, InstructionsView)
+@_problems(404)
+def instructions_json(session_id):
+    """The sewing instructions as data (the in-app preview; the PDF has the same steps)."""
+    return services.instructions_view(runtime().db, session_id)
 
 
 def _image_loader(rt):
@@ -400,14 +537,22 @@ def render_svg(session_id):
 
 @bp.route("/sessions/<string:session_id>/render.png")
 @bp.response(200, content_type="image/png")
-@_problems(404)
-def render_png(session_id):
-    """The patchwork so far as PNG, with the fabrics' photos where the set has them."""
+@bp.arguments(RenderQuery, location="query")
+@_problems(404, 422)
+def render_png(query, session_id):
+    """The patchwork so far as PNG, with the fabrics' photos where the set has them (``step``: as it was
+    after that step, the strip highlighted)."""
     from .render import patchwork_png
 
     rt = runtime()
     session, _, _ = services.load_session(rt.db, session_id)
-    img = patchwork_png(session.state, _known(session), px_per_in=24, image_for=_image_loader(rt))
+    state, highlight = session.state, None
+    if query["step"] is not None:
+        done = [s for s in session.states[: session.cursor + 1] if s.step == query["step"] + 1]
+        if not done:
+            raise NotFound(f"the design has no step {query['step']} yet; it has {session.state.step} strips")
+        state, highlight = done[0], query["step"]
+    img = patchwork_png(state, _known(session), px_per_in=24, image_for=_image_loader(rt), highlight_step=highlight)
     buf = io.BytesIO()
     img.save(buf, format="PNG")
     buf.seek(0)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Callable
+from typing import Any
 
 from PIL import Image
 from reportlab.graphics.shapes import Drawing, Line, Rect, String
@@ -21,7 +22,7 @@ from .model import Scrap
 from .render import fraction_in, hex_colour, patchwork_png
 from .session import PackingSession, PackingState
 
-__all__ = ["instructions_pdf"]
+__all__ = ["instruction_steps", "instructions_pdf"]
 
 _SIDE_WORDS = {"left": "left", "right": "right", "top": "top", "bottom": "bottom"}
 
@@ -67,48 +68,46 @@ def _state_after(session: PackingSession, step: int) -> PackingState:
     return next(s for s in session.states[: session.cursor + 1] if s.step == step + 1)
 
 
-def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
-                     image_for: Callable[[Scrap], Image.Image | None] | None = None) -> bytes:
-    """The instructions for the session's current state, as PDF bytes."""
-    styles = getSampleStyleSheet()
-    state = session.state
-    sa = session.settings.seam_allowance_in
+def _known_scraps(session: PackingSession) -> dict[str, Scrap]:
     known: dict[str, Scrap] = {s.id: s for s in session.scraps}
     for st in session.states[: session.cursor + 1]:
         known.update({s.id: s for s in st.inventory})
+    return known
+
+
+def instruction_steps(session: PackingSession) -> dict[str, Any]:
+    """The instructions for the session's current state as data: what the PDF prints and the app previews.
+
+    Returns ``{"summary": [str], "supplies": [{scrap_id, name, cut_size, used_in}], "steps": [{step, side,
+    title, lines, size_after, pieces}], "finished": [str]}``; sizes are written as a sewist measures them.
+    """
+    state = session.state
+    sa = session.settings.seam_allowance_in
+    known = _known_scraps(session)
     m = session.metrics()
-    story = [Paragraph(title, styles["Title"]),
-             Paragraph(f"{session.settings.strategy.replace('-', ' ').title()} block, {m['strips']} strips. "
-                       f"Finished size {fraction_in(state.width_in)} × {fraction_in(state.height_in)} "
-                       f"({fraction_in(m['width_in'])} × {fraction_in(m['height_in'])} with its outer seam allowance).",
-                       styles["Normal"]),
-             Paragraph(f"Reused {m['reused_pct']:.1f}% of your scraps, wasted {m['wasted_pct']:.1f}%, "
-                       f"{m['unused_pct']:.1f}% left over for another project.", styles["Normal"]),
-             Spacer(1, 8),
-             Paragraph("You will need: a sewing machine or needle, thread, scissors or a rotary cutter and mat, "
-                       "a ruler, an iron and ironing board, pins or clips. Sew every seam with a "
-                       f"{fraction_in(sa)} seam allowance and press seams open.", styles["Normal"]),
-             Spacer(1, 8), Paragraph("Supplies: pieces to cut", styles["Heading2"])]
-    rows = [["", "fabric", "cut size", "used in"]]
+    summary = [f"{session.settings.strategy.replace('-', ' ').title()} block, {m['strips']} strips. "
+               f"Finished size {fraction_in(state.width_in)} × {fraction_in(state.height_in)} "
+               f"({fraction_in(m['width_in'])} × {fraction_in(m['height_in'])} with its outer seam allowance).",
+               f"Reused {m['reused_pct']:.1f}% of your scraps, wasted {m['wasted_pct']:.1f}%, "
+               f"{m['unused_pct']:.1f}% left over for another project.",
+               "You will need: a sewing machine or needle, thread, scissors or a rotary cutter and mat, "
+               "a ruler, an iron and ironing board, pins or clips. Sew every seam with a "
+               f"{fraction_in(sa)} seam allowance and press seams open."]
+    supplies = []
     first = session.states[0]
     if first.placed:
         c = known[first.placed[0].scrap_id]
-        rows.append([_swatch(c, image_for), c.name, f"{fraction_in(c.width_in)} × {fraction_in(c.height_in)}",
-                     "centre"])
+        supplies.append({"scrap_id": c.id, "name": c.name,
+                         "cut_size": f"{fraction_in(c.width_in)} × {fraction_in(c.height_in)}", "used_in": "centre"})
     for strip in state.strips:
         for p in strip.pieces:
             s = known[p.scrap_id]
-            size = f"{fraction_in(p.along_in)} × {fraction_in(strip.cut_width_in)}"
-            rows.append([_swatch(s, image_for), s.name, size, f"step {strip.step + 1}"])
-    table = Table(rows, colWidths=[0.7 * inch, 2.8 * inch, 1.6 * inch, 1.0 * inch], repeatRows=1)
-    table.setStyle(TableStyle([("GRID", (0, 0), (-1, -1), 0.3, colors.grey), ("VALIGN", (0, 0), (-1, -1), "MIDDLE"),
-                               ("BACKGROUND", (0, 0), (-1, 0), colors.whitesmoke)]))
-    story += [table]
-
+            supplies.append({"scrap_id": s.id, "name": s.name,
+                             "cut_size": f"{fraction_in(p.along_in)} × {fraction_in(strip.cut_width_in)}",
+                             "used_in": f"step {strip.step + 1}"})
+    steps = []
     for strip in state.strips:
         after = _state_after(session, strip.step)
-        story += [PageBreak(), Paragraph(f"Step {strip.step + 1}: a strip for the {_SIDE_WORDS[strip.side]} side",
-                                         styles["Heading1"])]
         lines = [f"Cut each piece {fraction_in(strip.cut_width_in)} wide and sew them end to end, in this order "
                  f"(a strip {fraction_in(strip.target_in + 2 * sa)} long once trimmed):"]
         for k, p in enumerate(strip.pieces, 1):
@@ -126,16 +125,46 @@ def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
                 f"{s.name} {fraction_in(s.width_in)} × {fraction_in(s.height_in)}" for s in kept) + ".")
         lines.append(f"Sew the strip to the {_SIDE_WORDS[strip.side]} side of the patchwork and press the seam. "
                      f"It now measures {fraction_in(after.width_in)} × {fraction_in(after.height_in)} finished.")
-        story += [Paragraph(line, styles["Normal"]) for line in lines]
+        steps.append({"step": strip.step, "side": strip.side,
+                      "title": f"Step {strip.step + 1}: a strip for the {_SIDE_WORDS[strip.side]} side",
+                      "lines": lines, "size_after": [round(after.width_in, 4), round(after.height_in, 4)],
+                      "pieces": [p.scrap_id for p in strip.pieces]})
+    finished = [f"Your patchwork measures {fraction_in(m['width_in'])} × {fraction_in(m['height_in'])} "
+                f"including the outer {fraction_in(sa)} seam allowance ({fraction_in(state.width_in)} × "
+                f"{fraction_in(state.height_in)} once sewn into a project)."]
+    if state.note:
+        finished.append(state.note.capitalize() + ".")
+    return {"summary": summary, "supplies": supplies, "steps": steps, "finished": finished}
+
+
+def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
+                     image_for: Callable[[Scrap], Image.Image | None] | None = None) -> bytes:
+    """The instructions for the session's current state, as PDF bytes (one page per step)."""
+    styles = getSampleStyleSheet()
+    data = instruction_steps(session)
+    known = _known_scraps(session)
+    story = [Paragraph(title, styles["Title"])]
+    for k, line in enumerate(data["summary"]):
+        story += ([Spacer(1, 8)] if k == 2 else []) + [Paragraph(line, styles["Normal"])]
+    story += [Spacer(1, 8), Paragraph("Supplies: pieces to cut", styles["Heading2"])]
+    rows = [["", "fabric", "cut size", "used in"]]
+    for row in data["supplies"]:
+        rows.append([_swatch(known[row["scrap_id"]], image_for), row["name"], row["cut_size"], row["used_in"]])
+    table = Table(rows, colWidths=[0.7 * inch, 2.8 * inch, 1.6 * inch, 1.0 * inch], repeatRows=1)
+    table.setStyle(TableStyle([("GRID", (0, 0), (-1, -1), 0.3, colors.grey), ("VALIGN", (0, 0), (-1, -1), "MIDDLE"),
+                               ("BACKGROUND", (0, 0), (-1, 0), colors.whitesmoke)]))
+    story += [table]
+    strips = {x.step: x for x in session.state.strips}
+    for step in data["steps"]:
+        strip = strips[step["step"]]
+        after = _state_after(session, strip.step)
+        story += [PageBreak(), Paragraph(step["title"], styles["Heading1"])]
+        story += [Paragraph(line, styles["Normal"]) for line in step["lines"]]
         picture = patchwork_png(after, known, px_per_in=24, image_for=image_for, highlight_step=strip.step)
         story += [Spacer(1, 8), _strip_diagram(strip, known), Spacer(1, 8),
                   _png_flowable(picture, 6.5 * inch, 5.5 * inch)]
-    story += [PageBreak(), Paragraph("Finished", styles["Heading1"]),
-              Paragraph(f"Your patchwork measures {fraction_in(m['width_in'])} × {fraction_in(m['height_in'])} "
-                        f"including the outer {fraction_in(sa)} seam allowance ({fraction_in(state.width_in)} × "
-                        f"{fraction_in(state.height_in)} once sewn into a project).", styles["Normal"])]
-    if state.note:
-        story.append(Paragraph(state.note.capitalize() + ".", styles["Normal"]))
+    story += [PageBreak(), Paragraph("Finished", styles["Heading1"])]
+    story += [Paragraph(line, styles["Normal"]) for line in data["finished"]]
     buf = io.BytesIO()
     SimpleDocTemplate(buf, pagesize=letter, title=title, author="ecofab ScrapPack",
                       leftMargin=0.75 * inch, rightMargin=0.75 * inch).build(story)

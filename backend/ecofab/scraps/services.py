@@ -21,13 +21,15 @@ from ..store.models import BlobRecord
 from .extract import ExtractionError, extract_photo, scrap_from_polygon
 from .inventory import ScrapSetError, parse_size_csv, scrap_from_image
 from .model import Piece, Scrap, StripOption
+from .option_edits import OptionEditError, evaluate_strip, reorder_option, swap_candidates, turn_piece
 from .ranking import rank_options
 from .scrap_set import ScrapSet, ScrapSetEditError
 from .session import PackingError, PackingSession, SessionSettings
 
 __all__ = ["add_csv", "add_images", "add_photo", "auto_bin", "create_session", "create_set", "delete_scrap",
-           "edit_scrap", "get_set", "load_session", "place_option", "run_auto", "run_options", "session_view",
-           "set_bins", "set_view", "undo_redo"]
+           "edit_scrap", "get_set", "instructions_view", "list_sessions", "list_swaps", "load_session", "place_option",
+           "revise_option", "run_auto", "run_options", "session_view", "set_bins", "set_target", "set_view",
+           "undo_redo"]
 
 
 # --- scrap sets ---------------------------------------------------------------------------------------
@@ -196,6 +198,19 @@ def create_session(db: Database, set_id: str, settings: dict[str, Any]) -> dict:
     return session_view(rec.id, rec.version, session)
 
 
+def list_sessions(db: Database, set_id: str) -> list[dict[str, Any]]:
+    """A set's packing sessions, most recently changed first (so another browser finds the design)."""
+    get_set(db, set_id)
+    with db.session() as s:
+        recs = packing_sessions(s).list(scrap_set_id=set_id)
+    out = []
+    for r in recs:
+        st = r.data["states"][r.data["cursor"]]
+        out.append({"id": r.id, "strategy": r.data["settings"]["strategy"], "step": st["step"],
+                    "updated_at": iso_utc(r.updated_at), "version": r.version})
+    return out
+
+
 def load_session(db: Database, session_id: str) -> tuple[PackingSession, int, str]:
     with db.session() as s:
         rec = packing_sessions(s).get(session_id)
@@ -213,10 +228,21 @@ def _save_session(db: Database, session_id: str, version: int, session: PackingS
                        "reload it and try again") from None
 
 
-def _option_view(o: StripOption) -> dict[str, Any]:
-    return {"key": o.key, "pieces": [asdict(p) for p in o.pieces], "thickness_in": o.thickness_in,
+def _option_view(o: StripOption, session: PackingSession | None = None) -> dict[str, Any]:
+    """An option as the API shows it; with ``session``, also where its pieces would go (``preview``:
+    finished rectangles in patchwork inches) and the leftovers it would return to the library."""
+    view = {"key": o.key, "pieces": [asdict(p) for p in o.pieces], "thickness_in": o.thickness_in,
             "length_in": o.length_in, "target_in": o.target_in, "wasted_in2": o.wasted_in2,
             "fabric_count": o.fabric_count, "objective": o.objective, "scores": o.scores}
+    if session is not None:
+        try:
+            after = session.preview(o)
+        except PackingError:
+            return view
+        step, before = session.state.step, {s.id for s in session.state.inventory}
+        view["preview"] = {"placed": [asdict(p) for p in after.placed if p.step == step], "bbox": list(after.bbox),
+                           "leftovers": [asdict(s) for s in after.inventory if s.id not in before]}
+    return view
 
 
 def session_view(session_id: str, version: int, session: PackingSession) -> dict[str, Any]:
@@ -227,6 +253,8 @@ def session_view(session_id: str, version: int, session: PackingSession) -> dict
             "metrics": session.metrics(), "bbox": list(st.bbox),
             "placed": [asdict(p) for p in st.placed], "inventory": [asdict(s) for s in st.inventory],
             "strips": [asdict(x) for x in st.strips], "bins": session.bins, "note": st.note,
+            "next_edge": list(session.next_edge() or []) or None, "bins_left": session.pieces_left_by_bin(), "target": session.target,
+            "originals": [asdict(s) for s in session.scraps],
             "can_undo": session.cursor > 0, "can_redo": session.cursor < len(session.states) - 1}
 
 
@@ -256,8 +284,11 @@ def place_option(db: Database, session_id: str, option: dict[str, Any], order: l
     return session_view(session_id, _save_session(db, session_id, version, session), session)
 
 
-def undo_redo(db: Database, session_id: str, action: str) -> dict:
+def undo_redo(db: Database, session_id: str, action: str, expected_version: int | None = None) -> dict:
     session, version, _ = load_session(db, session_id)
+    if expected_version is not None and expected_version != version:
+        raise Conflict(f"the session is at version {version}, not {expected_version}: it changed meanwhile "
+                       "(another tab, or this request was already applied); reload it")
     try:
         session.undo() if action == "undo" else session.redo()
     except PackingError as exc:
@@ -270,8 +301,21 @@ def run_options(db: Database, params: dict[str, Any], progress) -> dict[str, Any
     session, version, _ = load_session(db, params["session_id"])
     progress(0.05, "building the strip model")
     bins = params.get("bins") or None
+    known = {s.id: s for s in session.state.inventory}
+    rank = {"by": params.get("rank_by", "waste"), "descending": params.get("descending", False),
+            "colour_mode": params.get("colour_mode", "dominant")}
+    wanted = params.get("max_options", 50)
+    so_far: list[StripOption] = []
+
+    def found(option: StripOption) -> None:
+        # options come best-waste first; the list shown meanwhile is ranked as the final one will be
+        so_far.append(option)
+        ranked = rank_options(list(so_far), known, **rank)
+        progress(0.05 + 0.85 * len(so_far) / wanted, f"{len(so_far)} option(s) found",
+                 partial={"options": [_option_view(o, session) for o in ranked]})
+
     try:
-        result = session.options(bins=bins, thickness_min_in=params.get("thickness_min_in"),
+        result = session.options(on_option=found, bins=bins, thickness_min_in=params.get("thickness_min_in"),
                                  thickness_max_in=params.get("thickness_max_in"),
                                  fabric_count_min=params.get("fabric_count_min"),
                                  fabric_count_max=params.get("fabric_count_max"),
@@ -283,12 +327,10 @@ def run_options(db: Database, params: dict[str, Any], progress) -> dict[str, Any
 
         raise JobInputError(str(exc)) from None
     progress(0.9, f"ranking {len(result.options)} options")
-    known = {s.id: s for s in session.state.inventory}
-    ranked = rank_options(result.options, known, by=params.get("rank_by", "waste"),
-                          descending=params.get("descending", False), colour_mode=params.get("colour_mode", "dominant"))
+    ranked = rank_options(result.options, known, **rank)
     side = session.next_side()
     return {"session_id": params["session_id"], "session_version": version, "step": session.state.step,
-            "side": asdict(side) if side else None, "options": [_option_view(o) for o in ranked],
+            "side": asdict(side) if side else None, "options": [_option_view(o, session) for o in ranked],
             "found": result.found, "budget_exhausted": result.budget_exhausted,
             "seconds": round(result.seconds, 3), "solver": result.solver, "notes": result.notes}
 
@@ -300,3 +342,85 @@ def run_auto(db: Database, params: dict[str, Any], progress) -> dict[str, Any]: 
     session.auto_complete(progress, time_budget_s=params.get("time_budget_s", 2.0))
     _save_session(db, params["session_id"], version, session)
     return {"session_id": params["session_id"], "metrics": session.metrics()}
+
+
+# --- hand edits of an option, target, instructions ---------------------------------------------------
+
+def _strip(option: dict[str, Any]) -> StripOption:
+    pieces = tuple(_piece(p) for p in option.get("pieces", []))
+    if not pieces:
+        raise ValidationFailed("the option has no pieces", errors={"option": ["pieces is empty"]})
+    return StripOption(pieces=pieces, thickness_in=0.0, length_in=0.0,
+                       target_in=float(option.get("target_in", 0.0)), wasted_in2=0.0)
+
+
+def _check_current(session: PackingSession, version: int, expected: int | None, strip: StripOption) -> None:
+    if expected is not None and expected != version:
+        raise Conflict("the session changed since these options were made; request new options")
+    inv = {s.id for s in session.state.inventory}
+    gone = [p.scrap_id for p in strip.pieces if p.scrap_id not in inv]
+    if gone:
+        raise Conflict(f"scrap(s) {', '.join(gone)} are no longer in the inventory; request new options")
+
+
+def revise_option(db: Database, session_id: str, option: dict[str, Any], *, order: list[str] | None = None,
+                  turn: str | None = None, swap: dict[str, Any] | None = None,
+                  expected_version: int | None = None) -> dict[str, Any]:
+    """An option after a hand edit — a new sewing ``order``, one piece turned 90° (``turn``: its scrap
+    id), or one fabric swapped (``swap``: ``{"out": id, "in": id}``) — re-evaluated with its preview."""
+    session, version, _ = load_session(db, session_id)
+    strip = _strip(option)
+    _check_current(session, version, expected_version, strip)
+    try:
+        rules = session.strip_rules()
+        if order is not None:
+            strip = reorder_option(strip, order, rules)
+        if turn is not None:
+            strip = turn_piece(strip, turn, rules)
+        if swap is not None:
+            choices = swap_candidates(strip, swap["out"], session.state.inventory, rules, limit=10_000)
+            match = [o for s, o in choices if s.id == swap["in"]]
+            if not match:
+                raise OptionEditError(f"scrap {swap['in']} cannot replace {swap['out']} in this strip "
+                                      "(too short, too thin, or already in it)")
+            strip = match[0]
+        if order is None and turn is None and swap is None:
+            strip = evaluate_strip(strip.pieces, rules)
+    except (OptionEditError, PackingError) as exc:
+        raise ValidationFailed(f"this strip cannot be sewn: {exc}", errors={"option": [str(exc)]}) from None
+    known = {s.id: s for s in session.state.inventory}
+    return _option_view(rank_options([strip], known)[0], session)
+
+
+def list_swaps(db: Database, session_id: str, option: dict[str, Any], scrap_id: str,
+               bins: list[str] | None = None, expected_version: int | None = None) -> dict[str, Any]:
+    """Scraps that can replace ``scrap_id`` in the option (optionally only from ``bins``), least waste first."""
+    session, version, _ = load_session(db, session_id)
+    strip = _strip(option)
+    _check_current(session, version, expected_version, strip)
+    try:
+        rules = session.strip_rules()
+        pool = session.available(bins or None)
+        choices = swap_candidates(strip, scrap_id, pool, rules)
+    except (OptionEditError, PackingError) as exc:
+        raise ValidationFailed(str(exc), errors={"scrap_id": [str(exc)]}) from None
+    known = {s.id: s for s in session.state.inventory}
+    return {"scrap_id": scrap_id, "candidates": [
+        {"scrap": asdict(s), "option": _option_view(rank_options([o], known)[0], session)} for s, o in choices]}
+
+
+def set_target(db: Database, session_id: str, target: dict[str, Any] | None) -> dict[str, Any]:
+    """Set (or clear, with None) the size the patchwork is meant to reach, e.g. a cushion front."""
+    session, version, _ = load_session(db, session_id)
+    session.target = None if target is None else {
+        "label": str(target.get("label") or "target")[:80], "width_in": float(target["width_in"]),
+        "height_in": float(target["height_in"])}
+    return session_view(session_id, _save_session(db, session_id, version, session), session)
+
+
+def instructions_view(db: Database, session_id: str) -> dict[str, Any]:
+    """The sewing instructions as data, for the in-app preview (the PDF has the same steps)."""
+    from .instructions import instruction_steps
+
+    session, version, _ = load_session(db, session_id)
+    return {"session_id": session_id, "version": version, **instruction_steps(session)}

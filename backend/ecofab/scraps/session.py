@@ -19,6 +19,7 @@ from typing import Any
 from .blocks import RAIL_FENCE_STRIPS, STRATEGIES, Side, Strategy, next_side
 from .constants import LENGTH_EPS_IN, LENGTH_THRESHOLD_IN, MIN_LEFTOVER_IN, SEAM_ALLOWANCE_IN
 from .model import Piece, PlacedPiece, Scrap, StripOption
+from .option_edits import OptionEditError, StripRules, evaluate_strip
 from .strip_options import OptionRequest, OptionResult, option_waste, strip_options
 
 __all__ = ["PackingError", "PackingSession", "PackingState", "PlacedStrip", "SessionSettings"]
@@ -104,6 +105,8 @@ class PackingSession:
         self.bins = {name: list(ids) for name, ids in (bins or {}).items()}
         self.states: list[PackingState] = [self._initial_state()]
         self.cursor = 0
+        #: what the patchwork is for, e.g. {"label": "tote bag panel", "width_in": 14, "height_in": 16}
+        self.target: dict[str, Any] | None = None
 
     # --- state ------------------------------------------------------------------------------------
 
@@ -129,6 +132,21 @@ class PackingSession:
         return next_side(self.settings.strategy, st.step, st.width_in, st.height_in,
                          start_length_in=self.settings.start_length_in, rail_sizes=st.rail_sizes)
 
+    def next_edge(self) -> tuple[float, float, float, float] | None:
+        """The segment (x0, y0, x1, y1), patchwork inches, the next strip is sewn along; None when complete."""
+        side = self.next_side()
+        if side is None:
+            return None
+        if self.settings.strategy == "rail-fence":
+            # with zero thickness the strip's origin is the line it is sewn along (block 4 grows leftwards)
+            (x, y), horizontal = _rail_origin(side, self.state.rail_sizes, self.settings.start_length_in, 0.0)
+        else:
+            x0, y0, x1, y1 = self.state.bbox
+            x, y = {"left": (x0, y0), "right": (x1, y0), "top": (x0, y0), "bottom": (x0, y1)}[side.side]
+            horizontal = side.side in ("top", "bottom")
+        t = side.target_in
+        return (x, y, x + t, y) if horizontal else (x, y, x, y + t)
+
     # --- options ----------------------------------------------------------------------------------
 
     def available(self, bins: Sequence[str] | None = None) -> list[Scrap]:
@@ -151,7 +169,8 @@ class PackingSession:
     def options(self, *, bins: Sequence[str] | None = None, thickness_min_in: float | None = None,
                 thickness_max_in: float | None = None, fabric_count_min: int | None = None,
                 fabric_count_max: int | None = None, required_scrap_ids: Sequence[str] = (),
-                max_options: int = 50, time_budget_s: float = 2.0) -> OptionResult:
+                max_options: int = 50, time_budget_s: float = 2.0,
+                on_option: Callable[[StripOption], None] | None = None) -> OptionResult:
         """Strip options for the next side (see :func:`~ecofab.scraps.strip_options.strip_options`)."""
         side = self.next_side()
         if side is None:
@@ -165,12 +184,28 @@ class PackingSession:
                             thickness_max_in=t_max, fabric_count_min=fabric_count_min,
                             fabric_count_max=fabric_count_max, required_scrap_ids=tuple(required_scrap_ids),
                             max_options=max_options, time_budget_s=time_budget_s)
-        return strip_options(self.available(bins), req)
+        return strip_options(self.available(bins), req, on_option)
 
     # --- placing ----------------------------------------------------------------------------------
 
+    def strip_rules(self) -> StripRules:
+        """What a strip for the next side must satisfy (for hand edits of an option)."""
+        side = self.next_side()
+        if side is None:
+            raise PackingError("the block is complete; nothing more can be attached")
+        return StripRules(target_in=side.target_in, seam_allowance_in=self.settings.seam_allowance_in,
+                          threshold_in=self.settings.threshold_in, thickness_max_in=side.thickness_max_in,
+                          min_leftover_in=self.settings.min_leftover_in)
+
     def place(self, option: StripOption, order: Sequence[str] | None = None) -> PackingState:
         """Sew ``option`` to the next side; ``order`` (scrap ids) may permute its pieces first."""
+        new = self.preview(option, order)
+        self.states = self.states[: self.cursor + 1] + [new]
+        self.cursor += 1
+        return new
+
+    def preview(self, option: StripOption, order: Sequence[str] | None = None) -> PackingState:
+        """The state ``place`` would make, without making it (for previews on the canvas)."""
         side = self.next_side()
         if side is None:
             raise PackingError("the block is complete; nothing more can be attached")
@@ -182,21 +217,20 @@ class PackingSession:
             raise PackingError(f"scrap(s) {', '.join(missing)} are no longer in the inventory; request new options")
         for p in option.pieces:
             src = inv[p.scrap_id]
+            # a directional print may be turned by hand (the generator never turns one)
             expect = (src.height_in, src.width_in) if p.rotated else (src.width_in, src.height_in)
             if abs(p.along_in - expect[0]) > 1e-4 or abs(p.across_in - expect[1]) > 1e-4:
                 raise PackingError(f"piece {p.scrap_id} does not match its scrap's size; request new options")
-            if p.rotated and src.directional:
-                raise PackingError(f"{src.name} is directional and cannot be turned")
         if abs(option.target_in - side.target_in) > 1e-4:
             raise PackingError(f"this option was made for a {option.target_in:.2f} in side, "
                                f"but the next side is {side.target_in:.2f} in; request new options")
         pieces = _reorder(option.pieces, order)
+        try:
+            evaluate_strip(pieces, self.strip_rules())
+        except OptionEditError as exc:
+            raise PackingError(str(exc)) from None
         lengths = [p.along_in - 2 * sa for p in pieces]
         overhang = sum(lengths) - side.target_in
-        if overhang < -LENGTH_EPS_IN:
-            raise PackingError("the pieces do not reach the side")
-        if overhang > lengths[-1] + LENGTH_EPS_IN:
-            raise PackingError("the last piece is too short to take the trimmed overhang; put a longer piece last")
         cut_width = min(p.across_in for p in pieces)
         thickness = cut_width - 2 * sa
         waste, cutoffs = option_waste(pieces, side.target_in, sa, self.settings.min_leftover_in)
@@ -218,8 +252,6 @@ class PackingSession:
                       bbox=bbox, rail_sizes=rail, note="")
         if self.settings.strategy == "rail-fence" and new.step == RAIL_FENCE_STRIPS:
             new = self._compose_rail_fence(new)
-        self.states = self.states[: self.cursor + 1] + [new]
-        self.cursor += 1
         return new
 
     def _lay_out(self, side: Side, pieces: Sequence[Piece], lengths: Sequence[float],
@@ -301,6 +333,18 @@ class PackingSession:
             "unused_pct": round(100 * unused / total, 3), "pieces_left": len(st.inventory),
         }
 
+    def pieces_left_by_bin(self) -> dict[str, int]:
+        """Inventory pieces (leftovers included) still in each bin; "(no bin)" counts the rest."""
+        counts = {name: 0 for name in self.bins}
+        member_of = {sid: name for name, ids in self.bins.items() for sid in ids}
+        for scrap in self.state.inventory:
+            name = member_of.get(self._root(scrap)) or member_of.get(scrap.id)
+            if name is None:
+                counts["(no bin)"] = counts.get("(no bin)", 0) + 1
+            else:
+                counts[name] += 1
+        return counts
+
     def auto_complete(self, progress: Callable[[float, str], None] | None = None, *, max_steps: int = 200,
                       time_budget_s: float = 2.0, max_options: int = 20) -> PackingState:
         """Take the least-waste option at every step until none remains (the paper's evaluation protocol)."""
@@ -323,7 +367,7 @@ class PackingSession:
 
     def to_dict(self) -> dict[str, Any]:
         return {"settings": asdict(self.settings), "scraps": [asdict(s) for s in self.scraps], "bins": self.bins,
-                "states": [_state_dict(s) for s in self.states], "cursor": self.cursor}
+                "states": [_state_dict(s) for s in self.states], "cursor": self.cursor, "target": self.target}
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PackingSession:
@@ -334,6 +378,7 @@ class PackingSession:
         self.bins = {k: list(v) for k, v in data.get("bins", {}).items()}
         self.states = [_state(s) for s in data["states"]]
         self.cursor = int(data["cursor"])
+        self.target = data.get("target")
         return self
 
 

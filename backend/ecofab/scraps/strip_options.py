@@ -21,7 +21,7 @@ import itertools
 import math
 import time
 import warnings
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -383,8 +383,12 @@ def _children(part: _Part, picked: Sequence[str]) -> list[_Part]:
     return out
 
 
-def strip_options(scraps: Sequence[Scrap], req: OptionRequest) -> OptionResult:
+def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
+                  on_option: Callable[[StripOption], None] | None = None) -> OptionResult:
     """Up to ``req.max_options`` distinct options within ``req.time_budget_s``, best objective first.
+
+    ``on_option`` is called with each option as it is found (best first), so a caller can show the list
+    growing while the search goes on.
 
     The MIP is split by which edge sets the thickness (branch i: m_i = 1, :func:`_sub_model`), and each
     branch's space is partitioned further after every solution taken from it (:func:`_children`). Parts
@@ -422,6 +426,8 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest) -> OptionResult:
         option = _option(chosen, req, value)
         if option is not None:
             options.append(option)
+            if on_option is not None:
+                on_option(option)
 
     while heap and len(options) < req.max_options:
         value, kind, _, part, chosen = heapq.heappop(heap)

@@ -51,9 +51,12 @@ class JobRepository:
                             started_at=now, heartbeat_at=now, attempts=JobRecord.attempts + 1,
                             message="started")
 
-    def record_progress(self, job_id: str, worker_id: str, fraction: float, message: str) -> bool:
-        return self._update(job_id, [JobRecord.status == "running", JobRecord.worker_id == worker_id],
-                            progress=fraction, message=message, heartbeat_at=utcnow())
+    def record_progress(self, job_id: str, worker_id: str, fraction: float, message: str,
+                        partial: dict | None = None) -> bool:
+        values: dict[str, Any] = {"progress": fraction, "message": message, "heartbeat_at": utcnow()}
+        if partial is not None:
+            values["partial"] = partial
+        return self._update(job_id, [JobRecord.status == "running", JobRecord.worker_id == worker_id], **values)
 
     def cancel_requested(self, job_id: str) -> bool:
         return bool(self.session.scalar(select(JobRecord.cancel_requested).where(JobRecord.id == job_id)))
