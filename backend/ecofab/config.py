@@ -38,8 +38,9 @@ class Settings:
     stale_after_s: float = 15.0
     #: at most one progress write per job this often (the last write of a job always lands)
     progress_throttle_s: float = 0.25
-    #: the longest idle wait of a worker between two polls of the queue
-    queue_max_delay_s: float = 0.5
+    #: the longest idle wait of a worker between two polls of the queue (SQLite queue; Redis blocks instead).
+    #: 0.1 s: an interactive job (strip options) is picked up at once, for one small read per poll
+    queue_max_delay_s: float = 0.1
     testing: bool = False
     extra: Mapping[str, Any] = field(default_factory=dict)
 

@@ -1,4 +1,4 @@
-"""ScrapPack, screen 1 (issue 4, in progress): a scrap set from a photo, a CSV and cropped images."""
+"""ScrapPack, screens 1 and 2: a scrap set from a photo, a CSV and cropped images; colour bins."""
 
 import re
 
@@ -58,6 +58,7 @@ def test_bins_sort_move_rename_and_meta_bins_persist(page, tmp_path):
     page.get_by_role("button", name="Create set").click()
     page.get_by_label(re.compile("Sizes measured by hand")).set_input_files(str(csv))
     expect(page.get_by_role("list", name="Scrap library").get_by_role("listitem")).to_have_count(6)
+    page.get_by_role("tab", name="2. Bins").click()
 
     page.get_by_label("Number of bins").fill("2")
     page.get_by_role("button", name="Sort into bins").click()

@@ -213,7 +213,8 @@ def test_turning_a_piece_past_the_side_is_a_422_with_the_reason(client, scrap_se
             outcomes.add(r.status_code)
             if r.status_code == 200:
                 q = next(q for q in r.get_json()["pieces"] if q["scrap_id"] == p["scrap_id"])
-                assert (q["along_in"], q["across_in"], q["rotated"]) == (p["across_in"], p["along_in"], not p["rotated"])
+                turned = (p["across_in"], p["along_in"], not p["rotated"])
+                assert (q["along_in"], q["across_in"], q["rotated"]) == turned
             else:
                 assert r.status_code == 422 and r.get_json()["detail"].startswith("this strip cannot be sewn")
     assert outcomes <= {200, 422}
@@ -267,3 +268,20 @@ def test_rapid_repeated_requests_apply_once(app, client, scrap_set):
     assert codes.count(200) == 1 and codes.count(409) == 9, codes
     after = client.get(url).get_json()
     assert after["step"] == 2 and after["version"] == before["version"] + 1 and after["can_redo"]
+
+
+def test_files_uploaded_at_once_are_all_kept(app, scrap_set):
+    """Dropping several images together sends them in parallel; every one must land in the set."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    images = sorted(FABSCRAP.glob("*.png"))[:8]
+
+    def send(path):
+        return upload(app.test_client(), f"/api/scraps/sets/{scrap_set}/images", path.name, path.read_bytes(),
+                      pixels_per_inch="100").status_code
+
+    with ThreadPoolExecutor(max_workers=8) as pool:
+        codes = list(pool.map(send, images))
+    assert codes == [201] * len(images)
+    names = {s["name"] for s in app.test_client().get(f"/api/scraps/sets/{scrap_set}").get_json()["scraps"]}
+    assert {p.name for p in images} <= names

@@ -4,8 +4,14 @@ import pytest
 
 from ecofab.scraps.inventory import load_image_folder
 from ecofab.scraps.model import Piece, Scrap
-from ecofab.scraps.option_edits import (OptionEditError, StripRules, evaluate_strip, reorder_option,
-                                        swap_candidates, turn_piece)
+from ecofab.scraps.option_edits import (
+    OptionEditError,
+    StripRules,
+    evaluate_strip,
+    reorder_option,
+    swap_candidates,
+    turn_piece,
+)
 from ecofab.scraps.session import PackingSession, SessionSettings
 from ecofab.scraps.strip_options import OptionRequest, option_waste
 from tests.scraps.helpers import FABSCRAP, validate_option

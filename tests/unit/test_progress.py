@@ -44,6 +44,21 @@ def test_writes_are_throttled_but_the_first_lands(rt, running_job):
     assert (job.progress, job.message, p.writes) == (0.3, "c", 2)
 
 
+def test_the_first_partial_result_is_written_at_once_and_a_throttled_one_is_kept(rt, running_job):
+    clock = Clock()
+    p = ProgressReporter(rt.db, running_job, "w1", deadline=1e9, time_limit_s=60, throttle_s=1.0, clock=clock)
+    p(0.05, "building")
+    clock.now += 0.1
+    p(0.2, "1 found", partial={"options": [1]})  # inside the window, but the first partial: written
+    assert _job(rt, running_job).partial == {"options": [1]}
+    clock.now += 0.1
+    p(0.3, "2 found", partial={"options": [1, 2]})  # throttled: held back, not lost
+    assert _job(rt, running_job).partial == {"options": [1]}
+    clock.now += 1.0
+    p(0.4, "still searching")  # the next write carries the held-back partial
+    assert _job(rt, running_job).partial == {"options": [1, 2]}
+
+
 @pytest.mark.parametrize("bad", [-0.1, 1.5, float("nan")])
 def test_fraction_must_be_within_0_and_1(rt, running_job, bad):
     p = ProgressReporter(rt.db, running_job, "w1", deadline=1e9, time_limit_s=60)

@@ -29,6 +29,7 @@ class ProgressReporter:
         self._last_write = -math.inf
         # the newest partial result not yet written (a throttled call must not lose it)
         self._partial: dict | None = None
+        self._partial_written = False
         self.writes = 0
 
     def __call__(self, fraction: float, message: str = "", partial: dict | None = None) -> None:
@@ -38,10 +39,13 @@ class ProgressReporter:
         now = self.clock()
         if now > self.deadline:
             raise JobTimeLimitExceeded(f"ran past its time limit of {self.time_limit_s:g} s")
+        first_partial = partial is not None and not self._partial_written
         if partial is not None:
             self._partial = partial
-        if now - self._last_write < self.throttle_s:
+        # the first partial result goes out at once: it is what a waiting user sees first
+        if now - self._last_write < self.throttle_s and not first_partial:
             return
+        self._partial_written = self._partial_written or self._partial is not None
         self._last_write = now
         partial, self._partial = self._partial, None
         with self.db.session() as s:

@@ -34,13 +34,17 @@ def score_option(option: StripOption, scraps: Mapping[str, Scrap], colour_mode: 
 
 
 def rank_options(options: Sequence[StripOption], scraps: Mapping[str, Scrap], *, by: RankCriterion = "waste",
-                 descending: bool = False, colour_mode: str = "dominant") -> list[StripOption]:
-    """Options ordered by ``by`` (ties: less waste first), each with its ``scores`` filled in."""
+                 descending: bool = False, colour_mode: str = "dominant", rescore: bool = True) -> list[StripOption]:
+    """Options ordered by ``by`` (ties: less waste first), each with its ``scores`` filled in.
+
+    ``rescore=False`` keeps scores already on an option (re-ranking a growing list costs no colour work).
+    """
     if by not in RANK_CRITERIA:
         raise ValueError(f"rank by one of {', '.join(RANK_CRITERIA)}, not {by!r}")
     scored = []
     for o in options:
-        o.scores.update(score_option(o, scraps, colour_mode))
+        if rescore or not set(RANK_CRITERIA) <= o.scores.keys():
+            o.scores.update(score_option(o, scraps, colour_mode))
         scored.append(o)
     sign = -1.0 if descending else 1.0
     return sorted(scored, key=lambda o: (sign * o.scores[by], o.scores["waste"], o.objective, o.key))

@@ -63,6 +63,22 @@ def _save_set(db: Database, set_id: str, version: int, scrap_set: ScrapSet) -> i
         raise Conflict("the scrap set was changed elsewhere meanwhile; reload it and try again") from None
 
 
+def _append(db: Database, set_id: str, scraps: list[Scrap],
+            sources: list[dict[str, Any] | None] | None = None) -> tuple[ScrapSet, int, list[Scrap]]:
+    """Add scraps to the stored set. Appends commute, so when another upload saved first (several photos
+    dropped at once) this reloads and appends again instead of refusing: no upload is lost."""
+    for _ in range(20):
+        ss, version = get_set(db, set_id)
+        added = ss.add(scraps, sources)
+        try:
+            with db.session() as s:
+                version = scrap_sets(s).save(set_id, version, ss.to_dict(), name=ss.name)
+            return ss, version, added
+        except StaleDocument:
+            continue
+    raise Conflict("the scrap set is being changed by many uploads at once; try this file again")
+
+
 def set_view(set_id: str, version: int, ss: ScrapSet) -> dict[str, Any]:
     return {"id": set_id, "version": version, "name": ss.name,
             "scraps": [{**asdict(s), "source": ss.sources.get(s.id)} for s in ss.scraps],
@@ -77,7 +93,7 @@ def _store_png(db: Database, blobs: BlobStore, data: bytes, name: str) -> str:
 
 def add_photo(db: Database, blobs: BlobStore, set_id: str, data: bytes, filename: str) -> dict[str, Any]:
     """Extract the scraps of a photo into the set; the photo is kept so outlines can be corrected later."""
-    ss, version = get_set(db, set_id)
+    get_set(db, set_id)  # 404 before the work
     try:
         result = extract_photo(data)
     except ExtractionError as exc:
@@ -91,15 +107,14 @@ def add_photo(db: Database, blobs: BlobStore, set_id: str, data: bytes, filename
                             avg_rgb=e.avg_rgb, dominant_rgb=e.dominant_rgb, image=crop))
         sources.append({"photo": photo_id, "ppi": result.calibration.pixels_per_inch,
                         "polygon": [list(p) for p in e.polygon], "rect_px": list(e.rect_px)})
-    added = ss.add(scraps, sources)
-    version = _save_set(db, set_id, version, ss)
+    ss, version, added = _append(db, set_id, scraps, sources)
     return {"set": set_view(set_id, version, ss), "photo": {"id": photo_id, "width_px": result.width_px,
             "height_px": result.height_px, "pixels_per_inch": result.calibration.pixels_per_inch,
             "square": [list(c) for c in result.calibration.corners]}, "added": [s.id for s in added]}
 
 
 def add_images(db: Database, blobs: BlobStore, set_id: str, files: list[tuple[str, bytes]], ppi: float) -> dict:
-    ss, version = get_set(db, set_id)
+    get_set(db, set_id)
     scraps = []
     for name, data in files:
         try:
@@ -107,8 +122,8 @@ def add_images(db: Database, blobs: BlobStore, set_id: str, files: list[tuple[st
         except ScrapSetError as exc:
             raise FileRejected(str(exc), file=name) from None
         scraps.append(replace(scrap, image=_store_png(db, blobs, _as_png(data), name)))
-    added = ss.add(scraps)
-    return {"set": set_view(set_id, _save_set(db, set_id, version, ss), ss), "added": [s.id for s in added]}
+    ss, version, added = _append(db, set_id, scraps)
+    return {"set": set_view(set_id, version, ss), "added": [s.id for s in added]}
 
 
 def _as_png(data: bytes) -> bytes:
@@ -121,13 +136,13 @@ def _as_png(data: bytes) -> bytes:
 
 
 def add_csv(db: Database, set_id: str, text: str, filename: str) -> dict:
-    ss, version = get_set(db, set_id)
+    get_set(db, set_id)
     try:
         scraps = parse_size_csv(text, where=filename)
     except ScrapSetError as exc:
         raise FileRejected(str(exc), file=filename, line=exc.line) from None
-    added = ss.add(scraps)
-    return {"set": set_view(set_id, _save_set(db, set_id, version, ss), ss), "added": [s.id for s in added]}
+    ss, version, added = _append(db, set_id, scraps)
+    return {"set": set_view(set_id, version, ss), "added": [s.id for s in added]}
 
 
 def edit_scrap(db: Database, blobs: BlobStore, set_id: str, scrap_id: str, changes: dict[str, Any]) -> dict:
@@ -253,7 +268,8 @@ def session_view(session_id: str, version: int, session: PackingSession) -> dict
             "metrics": session.metrics(), "bbox": list(st.bbox),
             "placed": [asdict(p) for p in st.placed], "inventory": [asdict(s) for s in st.inventory],
             "strips": [asdict(x) for x in st.strips], "bins": session.bins, "note": st.note,
-            "next_edge": list(session.next_edge() or []) or None, "bins_left": session.pieces_left_by_bin(), "target": session.target,
+            "next_edge": list(session.next_edge() or []) or None, "bins_left": session.pieces_left_by_bin(),
+            "target": session.target,
             "originals": [asdict(s) for s in session.scraps],
             "can_undo": session.cursor > 0, "can_redo": session.cursor < len(session.states) - 1}
 
@@ -305,14 +321,21 @@ def run_options(db: Database, params: dict[str, Any], progress) -> dict[str, Any
     rank = {"by": params.get("rank_by", "waste"), "descending": params.get("descending", False),
             "colour_mode": params.get("colour_mode", "dominant")}
     wanted = params.get("max_options", 50)
+    views: dict[str, dict[str, Any]] = {}  # each option is scored and previewed once, when found
     so_far: list[StripOption] = []
 
+    def view_of(o: StripOption) -> dict[str, Any]:
+        if o.key not in views:
+            views[o.key] = _option_view(rank_options([o], known, **rank)[0], session)
+        return views[o.key]
+
     def found(option: StripOption) -> None:
-        # options come best-waste first; the list shown meanwhile is ranked as the final one will be
+        # the list shown meanwhile is ranked as the final one will be
         so_far.append(option)
-        ranked = rank_options(list(so_far), known, **rank)
+        view_of(option)
+        ranked = rank_options(list(so_far), known, **rank, rescore=False)
         progress(0.05 + 0.85 * len(so_far) / wanted, f"{len(so_far)} option(s) found",
-                 partial={"options": [_option_view(o, session) for o in ranked]})
+                 partial={"options": [views[o.key] for o in ranked]})
 
     try:
         result = session.options(on_option=found, bins=bins, thickness_min_in=params.get("thickness_min_in"),
@@ -327,10 +350,10 @@ def run_options(db: Database, params: dict[str, Any], progress) -> dict[str, Any
 
         raise JobInputError(str(exc)) from None
     progress(0.9, f"ranking {len(result.options)} options")
-    ranked = rank_options(result.options, known, **rank)
+    ranked = rank_options(result.options, known, **rank, rescore=False)
     side = session.next_side()
     return {"session_id": params["session_id"], "session_version": version, "step": session.state.step,
-            "side": asdict(side) if side else None, "options": [_option_view(o, session) for o in ranked],
+            "side": asdict(side) if side else None, "options": [view_of(o) for o in ranked],
             "found": result.found, "budget_exhausted": result.budget_exhausted,
             "seconds": round(result.seconds, 3), "solver": result.solver, "notes": result.notes}
 

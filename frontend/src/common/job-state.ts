@@ -15,6 +15,8 @@ export interface JobView {
   max_attempts: number
   cancel_requested: boolean
   has_result: boolean
+  /** results so far, for jobs that stream them (strip options found yet) */
+  partial?: Record<string, unknown> | null
 }
 
 export const TERMINAL: ReadonlySet<JobStatus> = new Set(['succeeded', 'failed', 'cancelled'])

@@ -7,6 +7,7 @@ import {
   type SetSummary,
   createSet,
   deleteScrap,
+  editScrap,
   getSet,
   inches,
   listSets,
@@ -17,9 +18,21 @@ import {
   uploadPhoto,
 } from '../api/sets'
 import { BinsScreen } from './bins-screen'
+import { DesignScreen } from './design-screen'
 import { PhotoOverlay } from './photo-overlay'
 
 const CURRENT_SET = 'ecofab.scraps.set'
+
+type Tab = 'scraps' | 'bins' | 'design'
+const TABS: [Tab, string][] = [
+  ['scraps', '1. Scraps'],
+  ['bins', '2. Bins'],
+  ['design', '3. Design & instructions'],
+]
+const tabFromHash = (): Tab => {
+  const h = window.location.hash.slice(1)
+  return h === 'bins' || h === 'design' ? h : 'scraps'
+}
 
 interface Upload {
   key: string
@@ -86,10 +99,20 @@ export function ScrapsScreen() {
       request
         .then((s) => {
           patch({ fraction: 1 })
-          setCurrent(s)
+          // uploads finish in any order: keep the newest version of the set
+          setCurrent((cur) => (cur && cur.id === s.id && cur.version > s.version ? cur : s))
         })
         .catch((e: ApiError) => patch({ error: e.problem?.detail ?? e.message }))
     })
+  }
+
+  const markDirectional = async (scrapId: string, directional: boolean) => {
+    if (!current) return
+    try {
+      setCurrent(await editScrap(current.id, scrapId, { directional }))
+    } catch (e) {
+      setError(e as ApiError)
+    }
   }
 
   const remove = async (scrapId: string) => {
@@ -101,32 +124,63 @@ export function ScrapsScreen() {
     }
   }
 
+  const [tab, setTab] = useState<Tab>(() => tabFromHash())
+  useEffect(() => {
+    const onHash = () => setTab(tabFromHash())
+    window.addEventListener('hashchange', onHash)
+    return () => window.removeEventListener('hashchange', onHash)
+  }, [])
+  const go = (t: Tab) => {
+    window.location.hash = t
+    setTab(t)
+  }
+
   return (
     <>
-    <section className="card" aria-labelledby="scraps-title">
-      <h2 id="scraps-title">Your scraps</h2>
-      <ErrorBanner error={error} onDismiss={() => setError(null)} />
-      <div className="set-picker">
-        <label>
-          Scrap set{' '}
-          <select value={current?.id ?? ''} onChange={(e) => e.target.value && void open(e.target.value)}>
-            <option value="">— choose —</option>
-            {sets.map((s) => (
-              <option key={s.id} value={s.id}>
-                {s.name}
-              </option>
-            ))}
-          </select>
-        </label>{' '}
-        <label>
-          New set name <input value={newName} onChange={(e) => setNewName(e.target.value)} />
-        </label>{' '}
-        <button type="button" onClick={() => void create()}>
-          Create set
-        </button>
-      </div>
+      <section className="card" aria-label="Scrap set">
+        <ErrorBanner error={error} onDismiss={() => setError(null)} />
+        <div className="set-picker">
+          <label>
+            Scrap set{' '}
+            <select value={current?.id ?? ''} onChange={(e) => e.target.value && void open(e.target.value)}>
+              <option value="">— choose —</option>
+              {sets.map((s) => (
+                <option key={s.id} value={s.id}>
+                  {s.name}
+                </option>
+              ))}
+            </select>
+          </label>{' '}
+          <label>
+            New set name <input value={newName} onChange={(e) => setNewName(e.target.value)} />
+          </label>{' '}
+          <button type="button" onClick={() => void create()}>
+            Create set
+          </button>
+        </div>
+      </section>
       {current && (
-        <>
+        <nav className="tabs" role="tablist" aria-label="Steps">
+          {TABS.map(([id, label]) => (
+            <button
+              key={id}
+              type="button"
+              role="tab"
+              id={`tab-${id}`}
+              aria-selected={tab === id}
+              aria-controls={`panel-${id}`}
+              className={tab === id ? 'tab active' : 'tab'}
+              disabled={id === 'design' && current.count === 0}
+              onClick={() => go(id)}
+            >
+              {label}
+            </button>
+          ))}
+        </nav>
+      )}
+      {current && tab === 'scraps' && (
+        <section className="card" aria-labelledby="scraps-title" role="tabpanel" id="panel-scraps">
+          <h2 id="scraps-title">Your scraps</h2>
           <div className="upload-row">
             <label className="upload">
               Photos of scraps (a 1-inch paper square in the top-left corner)
@@ -187,16 +241,40 @@ export function ScrapsScreen() {
                 <span className="scrap-size">
                   {inches(s.width_in)} × {inches(s.height_in)}
                 </span>
+                <label className="directional">
+                  <input
+                    type="checkbox"
+                    checked={s.directional}
+                    onChange={(e) => void markDirectional(s.id, e.target.checked)}
+                  />{' '}
+                  directional print
+                </label>
                 <button type="button" aria-label={`Delete ${s.name}`} onClick={() => void remove(s.id)}>
                   Delete
                 </button>
               </li>
             ))}
           </ul>
-        </>
+          {current.count > 0 && (
+            <button type="button" onClick={() => go('bins')}>
+              Next: sort into bins
+            </button>
+          )}
+        </section>
       )}
-    </section>
-    {current && <BinsScreen key={current.id} set={current} onChange={setCurrent} />}
+      {current && tab === 'bins' && (
+        <div role="tabpanel" id="panel-bins" aria-labelledby="tab-bins">
+          <BinsScreen key={current.id} set={current} onChange={setCurrent} />
+          <button type="button" disabled={current.count === 0} onClick={() => go('design')}>
+            Next: design a block
+          </button>
+        </div>
+      )}
+      {current && tab === 'design' && current.count > 0 && (
+        <div role="tabpanel" id="panel-design" aria-labelledby="tab-design">
+          <DesignScreen key={`design-${current.id}`} set={current} />
+        </div>
+      )}
     </>
   )
 }

@@ -1,0 +1,219 @@
+import { request } from '@/common/api-client'
+import type { Scrap } from './sets'
+
+/** Sizes are inches throughout; areas in². */
+
+export type Strategy = 'log-cabin' | 'courthouse-steps' | 'rail-fence'
+
+export interface Piece {
+  scrap_id: string
+  along_in: number
+  across_in: number
+  rotated: boolean
+}
+
+export interface PlacedPiece {
+  scrap_id: string
+  step: number
+  x_in: number
+  y_in: number
+  width_in: number
+  height_in: number
+  rotated: boolean
+}
+
+export interface InventoryScrap extends Omit<Scrap, 'source'> {
+  parent_id: string | null
+}
+
+export interface Metrics {
+  width_in: number
+  height_in: number
+  finished_width_in: number
+  finished_height_in: number
+  strips: number
+  total_in2: number
+  reused_in2: number
+  wasted_in2: number
+  unused_in2: number
+  reused_pct: number
+  wasted_pct: number
+  unused_pct: number
+  pieces_left: number
+}
+
+export interface Target {
+  label: string
+  width_in: number
+  height_in: number
+}
+
+export interface Session {
+  id: string
+  version: number
+  settings: { strategy: Strategy; seam_allowance_in: number; threshold_in: number; start_length_in: number }
+  step: number
+  next_side: { step: number; side: 'left' | 'top' | 'right' | 'bottom'; target_in: number; thickness_max_in: number | null } | null
+  next_edge: [number, number, number, number] | null
+  finished: boolean
+  metrics: Metrics
+  bbox: [number, number, number, number]
+  placed: PlacedPiece[]
+  inventory: InventoryScrap[]
+  originals: InventoryScrap[]
+  strips: { step: number; side: string; pieces: Piece[]; leftover_ids: string[]; wasted_in2: number }[]
+  bins: Record<string, string[]>
+  bins_left: Record<string, number>
+  target: Target | null
+  note: string
+  can_undo: boolean
+  can_redo: boolean
+}
+
+export interface SessionSummary {
+  id: string
+  strategy: Strategy
+  step: number
+  updated_at: string
+  version: number
+}
+
+export interface StripOption {
+  key: string
+  pieces: Piece[]
+  thickness_in: number
+  length_in: number
+  target_in: number
+  wasted_in2: number
+  fabric_count: number
+  objective: number
+  scores: Record<string, number>
+  preview?: { placed: PlacedPiece[]; bbox: [number, number, number, number]; leftovers: InventoryScrap[] }
+}
+
+export interface OptionsResult {
+  session_id: string
+  session_version: number
+  step: number
+  options: StripOption[]
+  found: number
+  budget_exhausted: boolean
+  seconds: number
+  notes: string[]
+}
+
+export interface OptionFilters {
+  thickness_min_in: number | null
+  thickness_max_in: number | null
+  fabric_count_min: number | null
+  fabric_count_max: number | null
+  bins: string[]
+  required_scrap_ids: string[]
+  rank_by: 'waste' | 'colour' | 'tone' | 'brightness'
+  descending: boolean
+}
+
+export const defaultFilters: OptionFilters = {
+  thickness_min_in: null,
+  thickness_max_in: null,
+  fabric_count_min: null,
+  fabric_count_max: null,
+  bins: [],
+  required_scrap_ids: [],
+  rank_by: 'waste',
+  descending: false,
+}
+
+const base = (id: string) => `/api/scraps/sessions/${id}`
+
+export const listSessions = (setId: string) =>
+  request<SessionSummary[]>(`/api/scraps/sessions?set_id=${encodeURIComponent(setId)}`)
+export const createSession = (setId: string, strategy: Strategy, startLengthIn: number) =>
+  request<Session>('/api/scraps/sessions', {
+    method: 'POST',
+    body: { set_id: setId, strategy, start_length_in: startLengthIn },
+  })
+export const getSession = (id: string) => request<Session>(base(id))
+
+// every change names the version it was made for: a retried request that had already been applied
+// gets a 409 instead of being applied twice
+export const placeOption = (s: Session, option: StripOption, order: string[]) =>
+  request<Session>(`${base(s.id)}/place`, { method: 'POST', body: { option, order, version: s.version } })
+export const undo = (s: Session) => request<Session>(`${base(s.id)}/undo`, { method: 'POST', body: { version: s.version } })
+export const redo = (s: Session) => request<Session>(`${base(s.id)}/redo`, { method: 'POST', body: { version: s.version } })
+export const putTarget = (s: Session, target: Target) =>
+  request<Session>(`${base(s.id)}/target`, { method: 'PUT', body: target })
+export const clearTarget = (s: Session) => request<Session>(`${base(s.id)}/target`, { method: 'DELETE' })
+
+export interface Revision {
+  order?: string[]
+  turn?: string
+  swap?: { out: string; in: string }
+}
+export const reviseOption = (s: Session, option: StripOption, change: Revision) =>
+  request<StripOption>(`${base(s.id)}/revise`, {
+    method: 'POST',
+    body: { option, ...change, version: s.version },
+    retries: 2, // a pure computation: safe to repeat
+  })
+export const listSwaps = (s: Session, option: StripOption, scrapId: string, bins: string[]) =>
+  request<{ scrap_id: string; candidates: { scrap: InventoryScrap; option: StripOption }[] }>(`${base(s.id)}/swaps`, {
+    method: 'POST',
+    body: { option, scrap_id: scrapId, bins, version: s.version },
+    retries: 2,
+  })
+
+export interface Instructions {
+  summary: string[]
+  supplies: { scrap_id: string; name: string; cut_size: string; used_in: string }[]
+  steps: { step: number; side: string; title: string; lines: string[]; size_after: [number, number]; pieces: string[] }[]
+  finished: string[]
+}
+export const getInstructions = (id: string) => request<Instructions>(`${base(id)}/instructions`)
+export const instructionsPdfUrl = (id: string) => `${base(id)}/instructions.pdf`
+export const stepPngUrl = (id: string, step: number, version: number) => `${base(id)}/render.png?step=${step}&v=${version}`
+
+/** Job parameters of an options request from the filter controls (empty values left out). */
+export function optionParams(sessionId: string, f: OptionFilters): Record<string, unknown> {
+  // 30 options within a 0.8 s search budget: the list is complete within a second of asking
+  const params: Record<string, unknown> = {
+    session_id: sessionId,
+    rank_by: f.rank_by,
+    descending: f.descending,
+    max_options: 30,
+    time_budget_s: 0.8,
+  }
+  for (const key of ['thickness_min_in', 'thickness_max_in', 'fabric_count_min', 'fabric_count_max'] as const) {
+    if (f[key] !== null && !Number.isNaN(f[key])) params[key] = f[key]
+  }
+  if (f.bins.length) params.bins = f.bins
+  if (f.required_scrap_ids.length) params.required_scrap_ids = f.required_scrap_ids
+  return params
+}
+
+/** The scrap an inventory piece was cut from: leftovers are "<original id>~<step>.<k>". */
+export const rootScrapId = (id: string) => id.split('~', 1)[0]
+
+/** Move the item at ``from`` to index ``to`` (drag-and-drop reorder). */
+export function moveItem<T>(items: readonly T[], from: number, to: number): T[] {
+  const out = [...items]
+  const [it] = out.splice(from, 1)
+  out.splice(Math.max(0, Math.min(out.length, to)), 0, it)
+  return out
+}
+
+/** Ruler ticks for ``length`` inches: every inch, labelled every ``labelEvery``. */
+export function rulerTicks(length: number, pxPerIn: number): { at: number; label: string | null }[] {
+  const labelEvery = pxPerIn >= 30 ? 1 : pxPerIn >= 12 ? 2 : 5
+  const ticks = []
+  for (let i = 0; i <= Math.floor(length + 1e-9); i++) ticks.push({ at: i, label: i % labelEvery === 0 ? `${i}` : null })
+  return ticks
+}
+
+export const TARGET_PRESETS: Target[] = [
+  { label: 'Pot holder', width_in: 8, height_in: 8 },
+  { label: 'Cushion front', width_in: 16, height_in: 16 },
+  { label: 'Tote bag panel', width_in: 14, height_in: 16 },
+  { label: 'Placemat', width_in: 18, height_in: 12 },
+  { label: 'Quilt block', width_in: 12.5, height_in: 12.5 },
+]

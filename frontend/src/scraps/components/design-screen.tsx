@@ -1,0 +1,360 @@
+import { useCallback, useEffect, useRef, useState } from 'react'
+import { type ApiError, request } from '@/common/api-client'
+import { ErrorBanner } from '@/common/error-banner'
+import { JobProgress } from '@/common/job-progress'
+import { RetryBanner } from '@/common/retry-banner'
+import { useJob } from '@/common/use-job'
+import { type ScrapSet, inches } from '../api/sets'
+import {
+  type OptionFilters,
+  type OptionsResult,
+  type SessionSummary,
+  type Strategy,
+  type StripOption,
+  TARGET_PRESETS,
+  clearTarget,
+  createSession,
+  defaultFilters,
+  listSessions,
+  optionParams,
+  placeOption,
+  putTarget,
+  redo,
+  undo,
+} from '../api/sessions'
+import { useSession } from '../hooks/use-session'
+import { InstructionsPanel } from './instructions-panel'
+import { MetricsPanel } from './metrics-panel'
+import { OptionEditor } from './option-editor'
+import { OptionFilterControls, OptionList } from './option-list'
+import { PatchworkCanvas, scrapLookup } from './patchwork-canvas'
+
+const STRATEGY_NAMES: Record<Strategy, string> = {
+  'log-cabin': 'Log Cabin',
+  'courthouse-steps': 'Courthouse Steps',
+  'rail-fence': 'Rail Fence',
+}
+const sessionKey = (setId: string) => `ecofab.scraps.session.${setId}`
+
+/** Screen 3 (with 4 and 5): choose a block, build it strip by strip, see the target, get instructions. */
+export function DesignScreen({ set }: { set: ScrapSet }) {
+  const [sessions, setSessions] = useState<SessionSummary[]>([])
+  const [sessionId, setSessionId] = useState<string | null>(null)
+  const [strategy, setStrategy] = useState<Strategy>('log-cabin')
+  const [startLength, setStartLength] = useState(8)
+  const [startError, setStartError] = useState<ApiError | null>(null)
+
+  useEffect(() => {
+    listSessions(set.id)
+      .then((all) => {
+        setSessions(all)
+        const remembered = localStorage.getItem(sessionKey(set.id))
+        // another browser has no memory of this design: open the set's most recent one
+        const pick = all.find((s) => s.id === remembered) ?? all[0]
+        if (pick) setSessionId(pick.id)
+      })
+      .catch((e: ApiError) => setStartError(e))
+  }, [set.id])
+
+  const open = (id: string) => {
+    localStorage.setItem(sessionKey(set.id), id)
+    setSessionId(id)
+  }
+
+  const start = async () => {
+    setStartError(null)
+    try {
+      const s = await createSession(set.id, strategy, startLength)
+      setSessions((all) => [{ id: s.id, strategy, step: 0, updated_at: '', version: s.version }, ...all])
+      open(s.id)
+    } catch (e) {
+      setStartError(e as ApiError)
+    }
+  }
+
+  return (
+    <section className="card design" aria-labelledby="design-title">
+      <h2 id="design-title">Design a block</h2>
+      <ErrorBanner error={startError} onDismiss={() => setStartError(null)} />
+      <div className="set-picker">
+        <label>
+          Block{' '}
+          <select aria-label="Block strategy" value={strategy} onChange={(e) => setStrategy(e.target.value as Strategy)}>
+            {Object.entries(STRATEGY_NAMES).map(([k, v]) => (
+              <option key={k} value={k}>
+                {v}
+              </option>
+            ))}
+          </select>
+        </label>
+        {strategy === 'rail-fence' && (
+          <label>
+            start length{' '}
+            <input
+              type="number"
+              min={1}
+              max={100}
+              step={0.5}
+              aria-label="Rail Fence start length (inches)"
+              value={startLength}
+              onChange={(e) => setStartLength(Number(e.target.value))}
+            />{' '}
+            in
+          </label>
+        )}
+        <button type="button" onClick={() => void start()}>
+          Start a new design
+        </button>
+        {sessions.length > 0 && (
+          <label>
+            or open{' '}
+            <select aria-label="Open a design" value={sessionId ?? ''} onChange={(e) => e.target.value && open(e.target.value)}>
+              {sessions.map((s) => (
+                <option key={s.id} value={s.id}>
+                  {STRATEGY_NAMES[s.strategy]} · {s.step} strips {s.updated_at ? `· ${s.updated_at.slice(0, 16).replace('T', ' ')}` : ''}
+                </option>
+              ))}
+            </select>
+          </label>
+        )}
+      </div>
+      {sessionId && <Workbench key={sessionId} sessionId={sessionId} set={set} />}
+    </section>
+  )
+}
+
+function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
+  const { session, busy, act, reload, failed, dismissFailed, error, setError, notice, clearNotice } =
+    useSession(sessionId)
+  const options = useJob('scraps')
+  const auto = useJob('scraps')
+  const [filters, setFilters] = useState<OptionFilters>(defaultFilters)
+  const [hovered, setHovered] = useState<StripOption | null>(null)
+  const [chosen, setChosen] = useState<StripOption | null>(null)
+  const [timing, setTiming] = useState<{ asked: number; first?: number; all?: number } | null>(null)
+  const [customTarget, setCustomTarget] = useState({ width_in: 16, height_in: 16 })
+  const askedFor = useRef<number | null>(null)
+
+  const runningJob = useRef<string | null>(null)
+  runningJob.current = options.job && !['succeeded', 'failed', 'cancelled'].includes(options.job.status) ? options.job.id : null
+  const ask = useCallback(
+    (version: number, f: OptionFilters) => {
+      // a search for a design state or filters no longer wanted only takes CPU from the new one
+      if (runningJob.current) void request(`/api/jobs/${runningJob.current}`, { method: 'DELETE' }).catch(() => {})
+      askedFor.current = version
+      setChosen(null)
+      setHovered(null)
+      setTiming({ asked: performance.now() })
+      void options.submit('options', optionParams(sessionId, f))
+    },
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+    [sessionId, options.submit],
+  )
+
+  // fresh options for every new state of the design (after a place, undo or redo)
+  useEffect(() => {
+    if (session && !session.finished && askedFor.current !== session.version) ask(session.version, filters)
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+  }, [session?.version, session?.finished])
+
+  const result = options.result as OptionsResult | undefined
+  const partial = (options.job?.partial as { options?: StripOption[] } | null | undefined)?.options
+  const stale = result && session && result.session_version !== session.version
+  const shown: StripOption[] = stale ? [] : (result?.options ?? partial ?? [])
+
+  useEffect(() => {
+    if (!timing) return
+    const now = performance.now()
+    if (shown.length && timing.first === undefined) setTiming((t) => t && { ...t, first: now - t.asked })
+    if (result && timing.all === undefined) setTiming((t) => t && { ...t, all: now - t.asked })
+  }, [shown.length, result, timing])
+
+  // an automatic run changes the session on the server: load it when the run ends
+  useEffect(() => {
+    if (auto.job?.status === 'succeeded' || auto.job?.status === 'failed') void reload()
+  }, [auto.job?.status, reload])
+
+  // Ctrl+Z / Ctrl+Shift+Z (or Ctrl+Y), unless typing in a field
+  useEffect(() => {
+    const onKey = (e: KeyboardEvent) => {
+      const el = e.target as HTMLElement
+      if (el && ['INPUT', 'SELECT', 'TEXTAREA'].includes(el.tagName)) return
+      if (!(e.ctrlKey || e.metaKey)) return
+      const key = e.key.toLowerCase()
+      if (key === 'z' && !e.shiftKey) {
+        e.preventDefault()
+        void act('undo the last strip', (s) => undo(s))
+      } else if ((key === 'z' && e.shiftKey) || key === 'y') {
+        e.preventDefault()
+        void act('redo the strip', (s) => redo(s))
+      }
+    }
+    window.addEventListener('keydown', onKey)
+    return () => window.removeEventListener('keydown', onKey)
+  }, [act])
+
+  if (!session) return <ErrorBanner error={error} />
+  const lookup = scrapLookup(session)
+  const sa = session.settings.seam_allowance_in
+  const running = options.job && !['succeeded', 'failed', 'cancelled'].includes(options.job.status)
+  const previewed = hovered ?? chosen
+
+  return (
+    <div className="workbench">
+      <RetryBanner failed={failed} onDismiss={dismissFailed} />
+      <ErrorBanner error={error} onDismiss={() => setError(null)} />
+      {notice && (
+        <div role="status" className="notice">
+          {notice}{' '}
+          <button type="button" className="secondary" onClick={clearNotice}>
+            OK
+          </button>
+        </div>
+      )}
+      <div className="toolbar" role="toolbar" aria-label="Design actions">
+        <button
+          type="button"
+          aria-keyshortcuts="Control+Z"
+          disabled={!session.can_undo}
+          onClick={() => void act('undo the last strip', (s) => undo(s))}
+        >
+          Undo
+        </button>
+        <button
+          type="button"
+          aria-keyshortcuts="Control+Shift+Z"
+          disabled={!session.can_redo}
+          onClick={() => void act('redo the strip', (s) => redo(s))}
+        >
+          Redo
+        </button>
+        <button
+          type="button"
+          disabled={session.finished || !!(auto.job && !['succeeded', 'failed', 'cancelled'].includes(auto.job.status))}
+          onClick={() => void auto.submit('auto', { session_id: session.id })}
+        >
+          Auto-complete (least waste)
+        </button>
+        <span className="busy" aria-live="polite">
+          {busy ? 'Saving…' : `Saved · step ${session.step}`}
+        </span>
+      </div>
+      <JobProgress job={auto.job} onCancel={auto.cancel} />
+      <ErrorBanner error={auto.error} onDismiss={auto.clearError} />
+      <div className="design-grid">
+        <div className="design-left">
+          <PatchworkCanvas session={session} setId={set.id} preview={previewed} />
+          <fieldset className="target-controls">
+            <legend>Target size</legend>
+            <select
+              aria-label="Target preset"
+              value={session.target?.label ?? ''}
+              onChange={(e) => {
+                const preset = TARGET_PRESETS.find((t) => t.label === e.target.value)
+                if (preset) void act('set the target size', (s) => putTarget(s, preset))
+                else if (!e.target.value) void act('clear the target size', (s) => clearTarget(s))
+              }}
+            >
+              <option value="">no target</option>
+              {TARGET_PRESETS.map((t) => (
+                <option key={t.label} value={t.label}>
+                  {t.label} ({inches(t.width_in)} × {inches(t.height_in)})
+                </option>
+              ))}
+              {session.target && !TARGET_PRESETS.some((t) => t.label === session.target!.label) && (
+                <option value={session.target.label}>{session.target.label}</option>
+              )}
+            </select>{' '}
+            <label>
+              or{' '}
+              <input
+                type="number"
+                min={1}
+                max={200}
+                aria-label="Target width (inches)"
+                value={customTarget.width_in}
+                onChange={(e) => setCustomTarget((c) => ({ ...c, width_in: Number(e.target.value) }))}
+              />
+            </label>{' '}
+            ×{' '}
+            <input
+              type="number"
+              min={1}
+              max={200}
+              aria-label="Target height (inches)"
+              value={customTarget.height_in}
+              onChange={(e) => setCustomTarget((c) => ({ ...c, height_in: Number(e.target.value) }))}
+            />{' '}
+            in{' '}
+            <button
+              type="button"
+              className="secondary"
+              onClick={() => void act('set the target size', (s) => putTarget(s, { label: 'Custom', ...customTarget }))}
+            >
+              Set target
+            </button>
+          </fieldset>
+          <MetricsPanel session={session} setId={set.id} lookup={lookup} />
+        </div>
+        <div className="design-right">
+          {session.finished ? (
+            <p role="status" className="good">
+              The block is complete{session.note ? ` (${session.note})` : ''}. Download the instructions below.
+            </p>
+          ) : (
+            <>
+              <OptionFilterControls filters={filters} onChange={setFilters} session={session} lookup={lookup} />
+              <button type="button" onClick={() => ask(session.version, filters)} disabled={!!running}>
+                Find strips
+              </button>
+              <p className="option-status" aria-live="polite" data-testid="option-status">
+                {running && `Searching… ${shown.length} option${shown.length === 1 ? '' : 's'} so far`}
+                {result && !stale && `${result.options.length} options for the ${session.next_side?.side} side`}
+                {timing?.first !== undefined && ` · first in ${(timing.first / 1000).toFixed(2)} s`}
+                {timing?.all !== undefined && result && ` · all in ${(timing.all / 1000).toFixed(2)} s`}
+                {result && !stale && result.options.length === 0 && ` — ${result.notes.join(' ') || 'try wider filters'}`}
+              </p>
+              <ErrorBanner error={options.error} onDismiss={options.clearError} />
+              {options.job?.status === 'failed' && (
+                <p role="alert" className="upload-error">
+                  {options.job.error?.message}
+                </p>
+              )}
+              {chosen && (
+                <OptionEditor
+                  session={session}
+                  option={chosen}
+                  lookup={lookup}
+                  setId={set.id}
+                  bins={filters.bins}
+                  onChange={setChosen}
+                  onPreview={setHovered}
+                  busy={busy}
+                  onPlace={(o) =>
+                    void act('sew the strip on', (s) =>
+                      placeOption(
+                        s,
+                        o,
+                        o.pieces.map((p) => p.scrap_id),
+                      ),
+                    )
+                  }
+                />
+              )}
+              <OptionList
+                options={shown}
+                lookup={lookup}
+                setId={set.id}
+                sa={sa}
+                selectedKey={chosen?.key ?? null}
+                onHover={setHovered}
+                onSelect={setChosen}
+              />
+            </>
+          )}
+        </div>
+      </div>
+      <InstructionsPanel session={session} />
+    </div>
+  )
+}

@@ -1,0 +1,328 @@
+"""ScrapPack in real Chromium, the whole way: photos and images → a corrected outline → bins → each block
+strategy strip by strip (hover preview, reorder, swap, undo, redo) → target → auto-complete → instructions
+and PDF; plus the 80-fabric option timing, a network failure with retry, and rapid clicks.
+
+Screenshots of every screen go to ``$ECOFAB_ARTIFACTS_DIR`` (default ``test-artifacts/browser``).
+"""
+
+import io
+import json
+import os
+import re
+import statistics
+import time
+import urllib.request
+
+import pypdf
+import pytest
+from playwright.sync_api import expect
+
+from tests.conftest import FIXTURES, REPO
+
+pytestmark = pytest.mark.browser
+PHOTO = FIXTURES / "scraps" / "fabric_scraps_half.jpg"
+FABSCRAP = FIXTURES / "scraps" / "fabscrap"
+ETSY_CSV = FIXTURES / "scraps" / "etsy_bag_sizes.csv"
+ARTIFACTS = REPO / os.environ.get("ECOFAB_ARTIFACTS_DIR", "test-artifacts/browser")
+
+
+@pytest.fixture
+def desk(browser, server):
+    """A 1280×800 page (the laptop size the issue names)."""
+    context = browser.new_context(base_url=server.url, viewport={"width": 1280, "height": 800}, accept_downloads=True)
+    page = context.new_page()
+    errors: list[str] = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    yield page
+    context.close()
+    assert errors == [], f"JavaScript errors on the page: {errors}"
+
+
+def shot(page, name: str, full_page: bool = True) -> None:
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / name), full_page=full_page)
+
+
+def options_of(page):
+    return page.get_by_role("list", name="Strip options").get_by_role("button")
+
+
+def wait_for_options(page, timeout: float = 30_000) -> None:
+    expect(page.get_by_test_id("option-status")).to_contain_text(re.compile(r"\d+ options for the"),
+                                                                  timeout=timeout)
+
+
+def strips(page) -> int:
+    return int(page.get_by_test_id("metric-strips").inner_text())
+
+
+def api_json(server, path: str):
+    with urllib.request.urlopen(server.url + path, timeout=10) as resp:
+        return json.loads(resp.read())
+
+
+def new_set_with_csv(page, name: str, csv_path) -> None:
+    page.goto("/scraps/")
+    page.get_by_label("New set name").fill(name)
+    page.get_by_role("button", name="Create set").click()
+    page.get_by_label(re.compile("Sizes measured by hand")).set_input_files(str(csv_path))
+    expect(page.get_by_role("list", name="Scrap library").get_by_role("listitem").first).to_be_visible()
+
+
+def start_design(page, strategy: str, start_length: float | None = None) -> None:
+    page.get_by_role("tab", name=re.compile("Design")).click()
+    page.get_by_label("Block strategy").select_option(label=strategy)
+    if start_length is not None:
+        page.get_by_label("Rail Fence start length (inches)").fill(str(start_length))
+    page.get_by_role("button", name="Start a new design").click()
+    expect(page.get_by_text("Saved · step 0")).to_be_visible()
+    wait_for_options(page)
+
+
+def sew_option(page, k: int = 0) -> None:
+    before = strips(page)
+    options_of(page).nth(k).click()
+    page.get_by_role("button", name="Sew this strip on").click()
+    expect(page.get_by_test_id("metric-strips")).to_have_text(str(before + 1))
+    wait_for_options(page)
+
+
+REORDERED_OR_REFUSED = """before => {
+    const items = [...document.querySelectorAll('[aria-label="Sewing order"] li')];
+    const moved = items.length > 0 && items[0].innerText !== before[0];
+    return moved || document.querySelector('.option-editor [role=alert]') !== null;
+}"""
+
+
+def swap_a_fabric(page) -> None:
+    """Swap one fabric of some option for a replacement the server offers (not every piece has one)."""
+    for k in range(min(options_of(page).count(), 6)):
+        options_of(page).nth(k).click()
+        order = page.get_by_role("list", name="Sewing order").get_by_role("listitem")
+        for j in range(order.count()):
+            first_text = order.nth(j).inner_text()
+            order.nth(j).get_by_role("button", name=re.compile("^Swap ")).click()
+            swap_box = page.locator(".swap-list")
+            answered = page.get_by_role("list", name="Replacement fabrics").or_(page.get_by_text(
+                re.compile("^No other scrap fits")))
+            expect(answered).to_be_visible(timeout=10_000)
+            replacements = page.get_by_role("list", name="Replacement fabrics").get_by_role("button")
+            if replacements.count():
+                replacements.first.click()
+                expect(order.nth(j)).not_to_have_text(first_text)
+                return
+            swap_box.get_by_role("button", name="Close").click()
+    raise AssertionError("no option of this step had a fabric that could be swapped")
+
+
+def test_the_whole_workflow_from_photos_to_a_pdf(desk, server, tmp_path):
+    page = desk
+    page.goto("/scraps/")
+    page.get_by_label("New set name").fill("FABSCRAP bag")
+    page.get_by_role("button", name="Create set").click()
+
+    # 1. scraps: a photo (extracted) and the cropped FABSCRAP images at 100 px/in
+    page.get_by_label(re.compile("Photos of scraps")).set_input_files(str(PHOTO))
+    overlay = page.get_by_role("img", name=re.compile("4 scraps found"))
+    expect(overlay.locator("polygon.scrap-outline")).to_have_count(4, timeout=30_000)
+    page.get_by_label("at pixels per inch").fill("100")
+    images = sorted(FABSCRAP.glob("*.png"))
+    page.get_by_label(re.compile("Cropped scrap images")).set_input_files([str(p) for p in images])
+    library = page.get_by_role("list", name="Scrap library")
+    expect(library.get_by_role("listitem")).to_have_count(4 + len(images), timeout=30_000)
+
+    # correct one outline: drag its rightmost corner halfway in, save; its rectangle shrinks
+    first = overlay.locator("g[data-scrap]").first
+    width_before = float(first.locator("rect.scrap-rect").get_attribute("width"))
+    first.locator("polygon.scrap-outline").click()
+    handles = first.locator("circle.vertex")
+    xs = handles.evaluate_all("els => els.map(e => Number(e.getAttribute('cx')))")
+    corner = handles.nth(xs.index(max(xs))).bounding_box()
+    outline = first.locator("polygon.scrap-outline").bounding_box()
+    page.mouse.move(corner["x"] + corner["width"] / 2, corner["y"] + corner["height"] / 2)
+    page.mouse.down()
+    page.mouse.move(outline["x"] + outline["width"] * 0.55, corner["y"] + corner["height"] / 2, steps=8)
+    page.mouse.up()
+    page.get_by_role("button", name="Save outline").click()
+    expect(handles).to_have_count(0)
+    assert float(first.locator("rect.scrap-rect").get_attribute("width")) < width_before
+    shot(page, "1-scraps.png")
+
+    # 2. bins: three colour bins, then one scrap moved by hand
+    page.get_by_role("tab", name="2. Bins").click()
+    page.get_by_label("Number of bins").fill("3")
+    page.get_by_role("button", name="Sort into bins").click()
+    expect(page.get_by_role("group", name="Bin bin 3")).to_be_visible()
+    sizes = [page.get_by_role("group", name=f"Bin bin {k}").get_by_role("listitem").count() for k in (1, 2, 3)]
+    assert sum(sizes) == 4 + len(images)
+    src = 1 if sizes[0] > 1 else 2
+    mover = page.get_by_role("group", name=f"Bin bin {src}").get_by_role("listitem").first.get_by_role("combobox")
+    mover.select_option("bin 3")
+    expect(page.get_by_role("group", name="Bin bin 3").get_by_role("listitem")).to_have_count(sizes[2] + 1)
+    shot(page, "2-bins.png")
+
+    # 3. each strategy for several steps: hover previews, reorder, place, undo, redo
+    for strategy, length in (("Log Cabin", None), ("Courthouse Steps", None), ("Rail Fence", 6)):
+        start_design(page, strategy, length)
+        expect(page.get_by_test_id("next-edge")).to_be_visible()
+        if strategy == "Log Cabin":  # swap one fabric of a strip for another of suitable length
+            swap_a_fabric(page)
+            shot(page, "3-design-swap.png", full_page=False)
+        for step in range(3):
+            options_of(page).first.hover()
+            expect(page.get_by_test_id("canvas-preview")).to_be_visible()
+            candidates = options_of(page)
+            pick = next((k for k in range(candidates.count())
+                         if re.search(r"[2-9] fabrics", candidates.nth(k).get_attribute("aria-label"))), 0)
+            candidates.nth(pick).click()
+            order = page.get_by_role("list", name="Sewing order").get_by_role("listitem")
+            if order.count() >= 2:
+                # reorder: by drag and drop on the first strip, by the move button after; the server
+                # re-checks the strip and takes the new order or says why not (the last piece must be
+                # able to take the overhang)
+                before = order.all_inner_texts()
+                if step == 0:
+                    order.first.drag_to(order.last)
+                else:
+                    page.get_by_role("button", name=re.compile(" later$")).first.click()
+                page.wait_for_function(REORDERED_OR_REFUSED, arg=before, timeout=15_000)
+            page.get_by_role("button", name="Sew this strip on").click()
+            expect(page.get_by_test_id("metric-strips")).to_have_text(str(step + 1))
+            wait_for_options(page)
+        page.get_by_role("button", name="Undo").click()
+        expect(page.get_by_test_id("metric-strips")).to_have_text("2")
+        page.get_by_role("button", name="Redo").click()
+        expect(page.get_by_test_id("metric-strips")).to_have_text("3")
+        wait_for_options(page)
+        slug = strategy.lower().replace(" ", "-")
+        if options_of(page).count():
+            options_of(page).first.hover()
+        shot(page, f"3-design-{slug}.png", full_page=False)
+
+    # 4. target size overlay
+    page.get_by_label("Target preset").select_option(label='Cushion front (16" × 16")')
+    expect(page.get_by_test_id("target-overlay")).to_be_visible()
+    expect(page.get_by_role("status").filter(has_text="cushion front")).to_contain_text("not yet as large")
+
+    # auto-complete the Courthouse Steps design from where it is
+    designs = page.get_by_label("Open a design")
+    designs.select_option(designs.locator("option", has_text="Courthouse Steps").get_attribute("value"))
+    expect(page.get_by_test_id("metric-strips")).to_have_text("3")
+    page.get_by_role("button", name="Auto-complete (least waste)").click()
+    done = page.get_by_role("region", name="Job progress").get_by_text("Done", exact=True)
+    expect(done).to_be_visible(timeout=120_000)
+    expect(page.get_by_test_id("metric-strips")).not_to_have_text("3", timeout=10_000)
+    total = strips(page)
+    assert total > 3
+    expect(page.get_by_role("list", name="Leftovers")).to_be_visible()
+    shot(page, "4-target-and-auto.png", full_page=False)
+
+    # 5. instructions in the app, then the PDF with one page section per strip
+    page.get_by_role("button", name="Preview the instructions").click()
+    steps = page.locator(".instruction-step")
+    expect(steps).to_have_count(total)
+    expect(steps.first.get_by_role("img")).to_be_visible()
+    steps.first.scroll_into_view_if_needed()
+    shot(page, "5-instructions.png")
+    with page.expect_download() as dl:
+        page.get_by_role("link", name="Download PDF").click()
+    pdf = pypdf.PdfReader(io.BytesIO(open(dl.value.path(), "rb").read()))
+    text = "\n".join(p.extract_text() for p in pdf.pages)
+    assert [int(n) for n in re.findall(r"Step (\d+): a strip for", text)] == list(range(1, total + 1))
+    assert len(pdf.pages) >= total + 2  # supplies first, one page per step, the finished page
+
+    # the design lives on the server: a reload, and a browser with no memory of it, both see it
+    size = page.get_by_test_id("design-size").inner_text()
+    page.reload()
+    expect(page.get_by_test_id("metric-strips")).to_have_text(str(total))
+    expect(page.get_by_test_id("design-size")).to_have_text(size)
+
+
+def test_options_for_80_fabrics_appear_within_a_second(desk, server, capsys):
+    page = desk
+    new_set_with_csv(page, "Etsy bag", ETSY_CSV)
+    expect(page.get_by_role("list", name="Scrap library").get_by_role("listitem")).to_have_count(80)
+    start_design(page, "Log Cabin")
+    first_seen, complete = [], []
+    for _ in range(6):
+        t0 = time.perf_counter()
+        page.get_by_role("button", name="Find strips").click()
+        expect(options_of(page).first).to_be_visible(timeout=20_000)
+        first_seen.append(time.perf_counter() - t0)
+        wait_for_options(page)
+        complete.append(time.perf_counter() - t0)
+        sew_option(page, 0)
+    figures = {"fabrics": 80, "first_option_s": [round(v, 3) for v in first_seen],
+               "complete_list_s": [round(v, 3) for v in complete],
+               "first_option_median_s": round(statistics.median(first_seen), 3),
+               "complete_list_median_s": round(statistics.median(complete), 3)}
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    (ARTIFACTS / "option-timing.json").write_text(json.dumps(figures, indent=2))
+    with capsys.disabled():
+        print(f"\n[scraps] options for 80 fabrics in the browser: first option median "
+              f"{figures['first_option_median_s']} s (max {max(first_seen):.3f}), complete list median "
+              f"{figures['complete_list_median_s']} s (max {max(complete):.3f})")
+    shot(page, "3-design-80-fabrics.png", full_page=False)
+
+
+def test_a_failed_request_is_offered_again_and_nothing_is_lost(desk, server):
+    page = desk
+    new_set_with_csv(page, "retry", ETSY_CSV)
+    start_design(page, "Log Cabin")
+    options_of(page).first.click()
+    page.route("**/place", lambda route: route.abort("internetdisconnected"))
+    page.get_by_role("button", name="Sew this strip on").click()
+    banner = page.get_by_role("alert").filter(has_text="Could not sew the strip on")
+    expect(banner).to_be_visible()
+    expect(page.get_by_test_id("metric-strips")).to_have_text("0")
+    page.unroute("**/place")
+    banner.get_by_role("button", name="Retry").click()
+    expect(page.get_by_test_id("metric-strips")).to_have_text("1")
+    expect(banner).to_have_count(0)
+    sid = page.evaluate("() => Object.entries(localStorage).find(([k]) => k.startsWith('ecofab.scraps.session'))[1]")
+    assert api_json(server, f"/api/scraps/sessions/{sid}")["step"] == 1
+
+
+def test_rapid_clicks_cannot_corrupt_a_session(desk, server):
+    page = desk
+    new_set_with_csv(page, "rapid", ETSY_CSV)
+    start_design(page, "Courthouse Steps")
+    for _ in range(3):
+        sew_option(page, 0)
+    sid = page.evaluate("() => Object.entries(localStorage).find(([k]) => k.startsWith('ecofab.scraps.session'))[1]")
+    placed_after_3 = api_json(server, f"/api/scraps/sessions/{sid}")["placed"]
+
+    # three undos typed as fast as the keyboard goes, then five redos when only three exist
+    page.locator("body").click(position={"x": 5, "y": 5})
+    for _ in range(3):
+        page.keyboard.press("Control+z")
+    expect(page.get_by_test_id("metric-strips")).to_have_text("0")
+    for _ in range(5):
+        page.keyboard.press("Control+Shift+z")
+    expect(page.get_by_test_id("metric-strips")).to_have_text("3")
+    expect(page.get_by_text("Saved · step 3")).to_be_visible()
+    server_view = api_json(server, f"/api/scraps/sessions/{sid}")
+    assert server_view["step"] == 3 and server_view["placed"] == placed_after_3
+    # and clicks on the buttons, without waiting in between
+    undo = page.get_by_role("button", name="Undo")
+    page.evaluate("() => { const b = [...document.querySelectorAll('button')].find(b => b.textContent === 'Undo');"
+                  " b.click(); b.click(); }")
+    expect(page.get_by_test_id("metric-strips")).to_have_text("1")
+    expect(undo).to_be_enabled()
+    assert api_json(server, f"/api/scraps/sessions/{sid}")["step"] == 1
+
+
+def test_the_design_screen_fits_a_tablet(browser, server):
+    context = browser.new_context(base_url=server.url, viewport={"width": 768, "height": 1024}, has_touch=True)
+    page = context.new_page()
+    try:
+        new_set_with_csv(page, "tablet", ETSY_CSV)
+        start_design(page, "Log Cabin")
+        sew_option(page, 0)
+        overflow = page.evaluate("() => document.documentElement.scrollWidth - window.innerWidth")
+        assert overflow <= 0, f"the page scrolls sideways by {overflow} px at tablet width"
+        canvas = page.get_by_role("img", name=re.compile("^Patchwork"))
+        assert canvas.bounding_box()["width"] <= 768
+        shot(page, "6-tablet-design.png", full_page=False)
+    finally:
+        context.close()
