@@ -116,3 +116,32 @@ def test_an_outline_is_corrected_by_dragging_a_corner(page):
     rect = first.locator("rect.scrap-rect")
     expect(rect).not_to_have_attribute("width", str(int(width_before)))
     assert float(rect.get_attribute("width")) < width_before
+
+
+def test_outline_points_are_added_and_removed_and_a_false_detection_is_deleted(page):
+    page.goto("/scraps/")
+    page.get_by_role("button", name="Create set").click()
+    page.get_by_label(re.compile("Photos of scraps")).set_input_files(str(PHOTO))
+    overlay = page.get_by_role("img", name=re.compile("4 scraps found"))
+    expect(overlay.locator("polygon.scrap-outline")).to_have_count(4, timeout=30_000)
+    first = overlay.locator("g[data-scrap]").first
+    first.locator("polygon.scrap-outline").click()
+    vertices = first.locator("circle.vertex")
+    n = vertices.count()
+    assert n >= 3
+    add = first.locator("circle.vertex-add").first.bounding_box()
+    page.mouse.move(add["x"] + add["width"] / 2, add["y"] + add["height"] / 2)
+    page.mouse.down()
+    page.mouse.move(add["x"] + add["width"] / 2 - 6, add["y"] + add["height"] / 2 - 6, steps=4)
+    page.mouse.up()
+    expect(vertices).to_have_count(n + 1)
+    vertices.nth(1).dblclick()
+    expect(vertices).to_have_count(n)
+    page.get_by_role("button", name="Save outline").click()
+    expect(vertices).to_have_count(0)
+
+    overlay.locator("g[data-scrap]").nth(1).locator("polygon.scrap-outline").click()
+    page.get_by_role("button", name="Not a scrap: delete it").click()
+    after = page.get_by_role("img", name=re.compile("3 scraps found"))
+    expect(after.locator("polygon.scrap-outline")).to_have_count(3)
+    expect(page.get_by_role("list", name="Scrap library").get_by_role("listitem")).to_have_count(3)

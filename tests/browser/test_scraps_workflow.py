@@ -203,6 +203,8 @@ def test_the_whole_workflow_from_photos_to_a_pdf(desk, server, tmp_path):
     page.get_by_label("Target preset").select_option(label='Cushion front (16" × 16")')
     expect(page.get_by_test_id("target-overlay")).to_be_visible()
     expect(page.get_by_role("status").filter(has_text="cushion front")).to_contain_text("not yet as large")
+    page.get_by_test_id("target-overlay").scroll_into_view_if_needed()
+    shot(page, "4-target.png", full_page=False)
 
     # auto-complete the Courthouse Steps design from where it is
     designs = page.get_by_label("Open a design")
@@ -215,7 +217,7 @@ def test_the_whole_workflow_from_photos_to_a_pdf(desk, server, tmp_path):
     total = strips(page)
     assert total > 3
     expect(page.get_by_role("list", name="Leftovers")).to_be_visible()
-    shot(page, "4-target-and-auto.png", full_page=False)
+    shot(page, "4-auto-complete.png", full_page=False)
 
     # 5. instructions in the app, then the PDF with one page section per strip
     page.get_by_role("button", name="Preview the instructions").click()

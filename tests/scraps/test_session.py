@@ -162,3 +162,20 @@ def test_each_strip_is_sewn_along_the_edge_announced_before_it(fabscrap, strateg
             assert all(p.x_in == pytest.approx(x0) or p.x_in + p.width_in == pytest.approx(x0) for p in strip)
             assert min(p.y_in for p in strip) == pytest.approx(y0)
             assert max(p.y_in + p.height_in for p in strip) == pytest.approx(y1)
+
+
+def test_a_cut_off_of_a_cut_off_is_named_once_as_a_leftover():
+    from ecofab.scraps.model import Piece, Scrap, StripOption
+
+    session = PackingSession([Scrap("c", "centre", 4.5, 4.5), Scrap("x", "stripe", 12.5, 3.0)])
+
+    def sew(scrap_id):
+        src = next(s for s in session.state.inventory if s.id == scrap_id)
+        side = session.next_side()
+        session.place(StripOption((Piece(src.id, src.width_in, src.height_in, False),), 0, 0, side.target_in, 0))
+        return [s for s in session.state.inventory if s.parent_id]
+
+    child = sew("x")  # 12 in finished on a 4 in side: an 8 × 3 in cut-off
+    assert [s.name for s in child] == ["stripe (leftover)"]
+    grandchild = sew(child[0].id)  # 7.5 in on the 6.5 in top side: another 1 in cut-off
+    assert grandchild and grandchild[0].id.count("~") == 2 and grandchild[0].name == "stripe (leftover)"

@@ -116,7 +116,7 @@ def instruction_steps(session: PackingSession) -> dict[str, Any]:
             how = f" — trim {fraction_in(trim)} off its side first" if trim > 1e-6 else ""
             turn = " (turned 90°)" if p.rotated else ""
             lines.append(f"{k}. {s.name}{turn}: {fraction_in(p.along_in)} × {fraction_in(strip.cut_width_in)}{how}")
-        if strip.overhang_in > 1e-6:
+        if strip.overhang_in >= 1 / 16:  # less rounds to 0" at the 1/8 inch a sewist measures
             lines.append(f"Trim {fraction_in(strip.overhang_in)} off the end of the last piece so the strip matches "
                          "the side.")
         kept = [known[i] for i in strip.leftover_ids if i in known]

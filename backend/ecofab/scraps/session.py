@@ -237,7 +237,9 @@ class PackingSession:
         leftovers = []
         for k, (parent, a, b) in enumerate(cutoffs):
             src = inv[parent]
-            leftovers.append(Scrap(id=f"{parent}~{st.step}.{k}", name=f"{src.name} (leftover)", width_in=round(a, 6),
+            # a cut-off of a cut-off keeps one "(leftover)" in its name, not one per generation
+            name = src.name if src.parent_id else f"{src.name} (leftover)"
+            leftovers.append(Scrap(id=f"{parent}~{st.step}.{k}", name=name, width_in=round(a, 6),
                                    height_in=round(b, 6), avg_rgb=src.avg_rgb, dominant_rgb=src.dominant_rgb,
                                    parent_id=parent, directional=src.directional, image=src.image))
         reused = sum(p.along_in for p in pieces) * cut_width - max(0.0, overhang) * cut_width

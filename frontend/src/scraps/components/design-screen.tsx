@@ -108,7 +108,13 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
         {sessions.length > 0 && (
           <label>
             or open{' '}
-            <select aria-label="Open a design" value={sessionId ?? ''} onChange={(e) => e.target.value && open(e.target.value)}>
+            <select
+              aria-label="Open a design"
+              value={sessionId ?? ''}
+              // step counts change as the user works: refresh them when the list is opened
+              onFocus={() => void listSessions(set.id).then(setSessions).catch(() => {})}
+              onChange={(e) => e.target.value && open(e.target.value)}
+            >
               {sessions.map((s) => (
                 <option key={s.id} value={s.id}>
                   {STRATEGY_NAMES[s.strategy]} · {s.step} strips {s.updated_at ? `· ${s.updated_at.slice(0, 16).replace('T', ' ')}` : ''}

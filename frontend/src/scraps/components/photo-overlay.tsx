@@ -1,7 +1,7 @@
 import { type PointerEvent, useRef, useState } from 'react'
 import type { ApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
-import { type PhotoResult, type ScrapSet, editScrap, inches } from '../api/sets'
+import { type PhotoResult, type ScrapSet, deleteScrap, editScrap, inches } from '../api/sets'
 
 type Point = [number, number]
 
@@ -39,6 +39,16 @@ export function PhotoOverlay({
     if (!editing) return
     try {
       onChange(await editScrap(set.id, editing.id, { polygon: editing.points }))
+      setEditing(null)
+    } catch (e) {
+      setError(e as ApiError)
+    }
+  }
+
+  const remove = async () => {
+    if (!editing) return
+    try {
+      onChange(await deleteScrap(set.id, editing.id))
       setEditing(null)
     } catch (e) {
       setError(e as ApiError)
@@ -124,8 +134,43 @@ export function PhotoOverlay({
                       e.preventDefault()
                       setDragging(k)
                     }}
-                  />
+                    onDoubleClick={() =>
+                      // a triangle is the least an outline can be
+                      editing.points.length > 3 &&
+                      setEditing({ ...editing, points: editing.points.filter((_, j) => j !== k) })
+                    }
+                  >
+                    <title>Drag to move; double-click to remove this point</title>
+                  </circle>
                 ))}
+              {editing?.id === s.id &&
+                editing.points.map((p, k) => {
+                  const q = editing.points[(k + 1) % editing.points.length]
+                  const mid: Point = [Math.round((p[0] + q[0]) / 2), Math.round((p[1] + q[1]) / 2)]
+                  return (
+                    <circle
+                      key={`m${k}`}
+                      className="vertex-add"
+                      cx={mid[0]}
+                      cy={mid[1]}
+                      r={stroke * 2.5}
+                      fill="#ffffff"
+                      stroke="#000"
+                      strokeWidth={stroke / 2}
+                      style={{ cursor: 'copy', touchAction: 'none' }}
+                      onPointerDown={(e) => {
+                        // a new point on this edge, dragged at once
+                        e.preventDefault()
+                        const points = editing.points.slice()
+                        points.splice(k + 1, 0, mid)
+                        setEditing({ ...editing, points })
+                        setDragging(k + 1)
+                      }}
+                    >
+                      <title>Drag to add a point here</title>
+                    </circle>
+                  )
+                })}
             </g>
           ) : null,
         )}
@@ -138,7 +183,13 @@ export function PhotoOverlay({
           <button type="button" onClick={() => setEditing(null)}>
             Cancel
           </button>{' '}
-          <span>Drag the yellow points to the scrap's real edges.</span>
+          <button type="button" className="secondary" onClick={() => void remove()}>
+            Not a scrap: delete it
+          </button>{' '}
+          <span>
+            Drag the yellow points to the scrap's real edges; drag a white point to add a corner, double-click a
+            yellow one to remove it.
+          </span>
         </div>
       )}
       <figcaption>
