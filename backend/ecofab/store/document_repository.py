@@ -12,11 +12,20 @@ from typing import Any, Generic, TypeVar
 from sqlalchemy import delete, select, update
 from sqlalchemy.orm import Session
 
-from .models import DEFAULT_OWNER, PackingSessionRecord, ScrapSetRecord, utcnow
+from .models import (
+    DEFAULT_OWNER,
+    LcaComparisonRecord,
+    LcaDesignRecord,
+    LcaFactorOverridesRecord,
+    PackingSessionRecord,
+    ScrapSetRecord,
+    utcnow,
+)
 
-__all__ = ["DocumentRepository", "StaleDocument", "packing_sessions", "scrap_sets"]
+__all__ = ["DocumentRepository", "StaleDocument", "lca_comparisons", "lca_designs", "lca_factor_overrides",
+           "packing_sessions", "scrap_sets"]
 
-R = TypeVar("R", ScrapSetRecord, PackingSessionRecord)
+R = TypeVar("R", ScrapSetRecord, PackingSessionRecord, LcaDesignRecord, LcaComparisonRecord, LcaFactorOverridesRecord)
 
 
 class StaleDocument(Exception):
@@ -60,3 +69,15 @@ def scrap_sets(session: Session) -> DocumentRepository[ScrapSetRecord]:
 
 def packing_sessions(session: Session) -> DocumentRepository[PackingSessionRecord]:
     return DocumentRepository(session, PackingSessionRecord)
+
+
+def lca_designs(session: Session) -> DocumentRepository[LcaDesignRecord]:
+    return DocumentRepository(session, LcaDesignRecord)
+
+
+def lca_comparisons(session: Session) -> DocumentRepository[LcaComparisonRecord]:
+    return DocumentRepository(session, LcaComparisonRecord)
+
+
+def lca_factor_overrides(session: Session) -> DocumentRepository[LcaFactorOverridesRecord]:
+    return DocumentRepository(session, LcaFactorOverridesRecord)

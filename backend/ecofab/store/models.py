@@ -127,3 +127,45 @@ class PackingSessionRecord(Base):
     version: Mapped[int] = mapped_column(Integer, default=1)
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
     updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class LcaDesignRecord(Base):
+    """A DeltaLCA design (``ecofab.lca.model.Design`` as JSON, with the user's attribute edits)."""
+
+    __tablename__ = "lca_designs"
+
+    id: Mapped[str] = mapped_column(String(32), primary_key=True)
+    owner: Mapped[str] = mapped_column(String(64), default=DEFAULT_OWNER)
+    name: Mapped[str] = mapped_column(String(200))
+    data: Mapped[dict[str, Any]] = mapped_column(JSON)
+    version: Mapped[int] = mapped_column(Integer, default=1)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class LcaComparisonRecord(Base):
+    """A DeltaLCA comparison: two designs, the claim, the user's rules and the last result."""
+
+    __tablename__ = "lca_comparisons"
+
+    id: Mapped[str] = mapped_column(String(32), primary_key=True)
+    owner: Mapped[str] = mapped_column(String(64), default=DEFAULT_OWNER)
+    design_a_id: Mapped[str] = mapped_column(ForeignKey("lca_designs.id", ondelete="CASCADE"), index=True)
+    design_b_id: Mapped[str] = mapped_column(ForeignKey("lca_designs.id", ondelete="CASCADE"), index=True)
+    data: Mapped[dict[str, Any]] = mapped_column(JSON)
+    version: Mapped[int] = mapped_column(Integer, default=1)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class LcaFactorOverridesRecord(Base):
+    """The user's overrides of the DeltaLCA factor database (one document per owner)."""
+
+    __tablename__ = "lca_factor_overrides"
+
+    id: Mapped[str] = mapped_column(String(32), primary_key=True)
+    owner: Mapped[str] = mapped_column(String(64), default=DEFAULT_OWNER)
+    data: Mapped[dict[str, Any]] = mapped_column(JSON)
+    version: Mapped[int] = mapped_column(Integer, default=1)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)

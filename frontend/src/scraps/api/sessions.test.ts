@@ -40,5 +40,7 @@ describe('helpers of the design screen', () => {
     const far = rulerTicks(12, 10)
     expect(far).toHaveLength(13)
     expect(far.filter((t) => t.label).map((t) => t.label)).toEqual(['0', '5', '10'])
+    // a target overlay larger than the patchwork: the ruler starts before the corner, at a negative inch
+    expect(rulerTicks(2, 40, -2.5).map((t) => t.at)).toEqual([-2, -1, 0, 1, 2])
   })
 })

@@ -202,11 +202,13 @@ export function moveItem<T>(items: readonly T[], from: number, to: number): T[] 
   return out
 }
 
-/** Ruler ticks for ``length`` inches: every inch, labelled every ``labelEvery``. */
-export function rulerTicks(length: number, pxPerIn: number): { at: number; label: string | null }[] {
+/** Ruler ticks every inch from ``from`` to ``to`` inches (0 is the patchwork's corner; the drawing may
+ * start before it when a target overlay is larger), labelled every 1, 2 or 5 in by zoom. */
+export function rulerTicks(to: number, pxPerIn: number, from = 0): { at: number; label: string | null }[] {
   const labelEvery = pxPerIn >= 30 ? 1 : pxPerIn >= 12 ? 2 : 5
   const ticks = []
-  for (let i = 0; i <= Math.floor(length + 1e-9); i++) ticks.push({ at: i, label: i % labelEvery === 0 ? `${i}` : null })
+  for (let i = Math.ceil(from - 1e-9); i <= Math.floor(to + 1e-9); i++)
+    ticks.push({ at: i, label: i % labelEvery === 0 ? `${i}` : null })
   return ticks
 }
 

@@ -7,6 +7,7 @@ import { useJob } from '@/common/use-job'
 import { type ScrapSet, inches } from '../api/sets'
 import {
   type OptionFilters,
+  type Session,
   type OptionsResult,
   type SessionSummary,
   type Strategy,
@@ -35,6 +36,9 @@ const STRATEGY_NAMES: Record<Strategy, string> = {
   'rail-fence': 'Rail Fence',
 }
 const sessionKey = (setId: string) => `ecofab.scraps.session.${setId}`
+/** What options depend on: the patchwork and the inventory, not the target size. */
+const designKey = (s: Session) =>
+  `${s.id}|${s.step}|${s.bbox.join(',')}|${s.inventory.map((x) => x.id).join(',')}`
 
 /** Screen 3 (with 4 and 5): choose a block, build it strip by strip, see the target, get instructions. */
 export function DesignScreen({ set }: { set: ScrapSet }) {
@@ -139,15 +143,15 @@ function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
   const [chosen, setChosen] = useState<StripOption | null>(null)
   const [timing, setTiming] = useState<{ asked: number; first?: number; all?: number } | null>(null)
   const [customTarget, setCustomTarget] = useState({ width_in: 16, height_in: 16 })
-  const askedFor = useRef<number | null>(null)
+  const askedFor = useRef<string | null>(null)
 
   const runningJob = useRef<string | null>(null)
   runningJob.current = options.job && !['succeeded', 'failed', 'cancelled'].includes(options.job.status) ? options.job.id : null
   const ask = useCallback(
-    (version: number, f: OptionFilters) => {
+    (key: string, f: OptionFilters) => {
       // a search for a design state or filters no longer wanted only takes CPU from the new one
       if (runningJob.current) void request(`/api/jobs/${runningJob.current}`, { method: 'DELETE' }).catch(() => {})
-      askedFor.current = version
+      askedFor.current = key
       setChosen(null)
       setHovered(null)
       setTiming({ asked: performance.now() })
@@ -157,15 +161,16 @@ function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
     [sessionId, options.submit],
   )
 
-  // fresh options for every new state of the design (after a place, undo or redo)
+  // fresh options for every new state of the patchwork (after a place, undo or redo; not a new target)
+  const key = session ? designKey(session) : ''
   useEffect(() => {
-    if (session && !session.finished && askedFor.current !== session.version) ask(session.version, filters)
+    if (session && !session.finished && askedFor.current !== key) ask(key, filters)
     // eslint-disable-next-line react-hooks/exhaustive-deps
-  }, [session?.version, session?.finished])
+  }, [key, session?.finished])
 
   const result = options.result as OptionsResult | undefined
   const partial = (options.job?.partial as { options?: StripOption[] } | null | undefined)?.options
-  const stale = result && session && result.session_version !== session.version
+  const stale = result !== undefined && askedFor.current !== key
   const shown: StripOption[] = stale ? [] : (result?.options ?? partial ?? [])
 
   useEffect(() => {
@@ -310,11 +315,11 @@ function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
           ) : (
             <>
               <OptionFilterControls filters={filters} onChange={setFilters} session={session} lookup={lookup} />
-              <button type="button" onClick={() => ask(session.version, filters)} disabled={!!running}>
+              <button type="button" onClick={() => ask(key, filters)} disabled={!!running}>
                 Find strips
               </button>
               <p className="option-status" aria-live="polite" data-testid="option-status">
-                {running && `Searching… ${shown.length} option${shown.length === 1 ? '' : 's'} so far`}
+                {(running || options.submitting) && `Searching… ${shown.length} option${shown.length === 1 ? '' : 's'} so far`}
                 {result && !stale && `${result.options.length} options for the ${session.next_side?.side} side`}
                 {timing?.first !== undefined && ` · first in ${(timing.first / 1000).toFixed(2)} s`}
                 {timing?.all !== undefined && result && ` · all in ${(timing.all / 1000).toFixed(2)} s`}

@@ -136,23 +136,23 @@ export function PatchworkCanvas({
         data-px-per-in={pxPerIn.toFixed(3)}
       >
         <rect x={vb[0]} y={vb[1]} width={vb[2]} height={vb[3]} fill="#f4f2ec" />
-        {/* rulers along the top and left, inches from the patchwork's corner */}
+        {/* rulers along the top and left, in inches from the patchwork's corner */}
         <g className="ruler" fontSize={0.32} fill="#555">
-          {rulerTicks(w, pxPerIn).map(({ at, label }) => (
+          {rulerTicks(x1 - bx0, pxPerIn, x0 - bx0).map(({ at, label }) => (
             <g key={`x${at}`}>
-              <line x1={x0 + at} x2={x0 + at} y1={y0 - 0.35} y2={y0 - (label ? 0.6 : 0.48)} stroke="#777" strokeWidth={0.03} />
+              <line x1={bx0 + at} x2={bx0 + at} y1={y0 - 0.35} y2={y0 - (label ? 0.6 : 0.48)} stroke="#777" strokeWidth={0.03} />
               {label && (
-                <text x={x0 + at} y={y0 - 0.7} textAnchor="middle">
+                <text x={bx0 + at} y={y0 - 0.7} textAnchor="middle">
                   {label}
                 </text>
               )}
             </g>
           ))}
-          {rulerTicks(h, pxPerIn).map(({ at, label }) => (
+          {rulerTicks(y1 - by0, pxPerIn, y0 - by0).map(({ at, label }) => (
             <g key={`y${at}`}>
-              <line y1={y0 + at} y2={y0 + at} x1={x0 - 0.35} x2={x0 - (label ? 0.6 : 0.48)} stroke="#777" strokeWidth={0.03} />
+              <line y1={by0 + at} y2={by0 + at} x1={x0 - 0.35} x2={x0 - (label ? 0.6 : 0.48)} stroke="#777" strokeWidth={0.03} />
               {label && (
-                <text x={x0 - 0.7} y={y0 + at + 0.11} textAnchor="end">
+                <text x={x0 - 0.7} y={by0 + at + 0.11} textAnchor="end">
                   {label}
                 </text>
               )}

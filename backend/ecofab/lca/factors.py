@@ -1,0 +1,165 @@
+"""The embedded emission-factor database and the known-IC table, with user overrides.
+
+Both ship as JSON beside this module (``data/factors.json``, ``data/known_ics.json``), versioned, every
+number with its source. Overrides are a dict ``{"factors": {"dotted.path": value}, "known_ics": [entry]}``;
+they are applied on top of the shipped data and reported, never written into it.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import re
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+__all__ = ["FactorError", "Interval", "apply_overrides", "board_cf", "die_ratio", "ic_cf", "known_ic",
+           "load_factors", "other_cf", "passive_cf"]
+
+DATA = Path(__file__).with_name("data")
+
+
+class FactorError(ValueError):
+    """An override that names no factor, or gives a value of the wrong kind."""
+
+
+Interval = tuple[float, float, float]  # (low, central, high), kg CO2e
+
+
+@lru_cache(maxsize=1)
+def _shipped() -> tuple[dict[str, Any], dict[str, Any]]:
+    return (json.loads((DATA / "factors.json").read_text()), json.loads((DATA / "known_ics.json").read_text()))
+
+
+def load_factors(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The factor database as ``{"factors": …, "known_ics": …, "overrides": …}`` with overrides applied."""
+    factors, known = copy.deepcopy(_shipped()[0]), copy.deepcopy(_shipped()[1])
+    return apply_overrides({"factors": factors, "known_ics": known, "overrides": {}}, overrides or {})
+
+
+def apply_overrides(db: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    for path, value in (overrides.get("factors") or {}).items():
+        node = db["factors"]
+        keys = path.split(".")
+        for k in keys[:-1]:
+            if not isinstance(node, dict) or k not in node:
+                raise FactorError(f"no factor {path!r}: {k!r} is not in the database")
+            node = node[k]
+        if not isinstance(node, dict) or keys[-1] not in node:
+            raise FactorError(f"no factor {path!r}")
+        old = node[keys[-1]]
+        if isinstance(old, (int, float)) and not isinstance(value, (int, float)):
+            raise FactorError(f"factor {path!r} is a number; got {value!r}")
+        if isinstance(value, (int, float)) and (not math.isfinite(value) or value < 0):
+            raise FactorError(f"factor {path!r} must be a finite, non-negative number")
+        node[keys[-1]] = value
+    extra = list(overrides.get("known_ics") or [])
+    for entry in extra:
+        if not isinstance(entry, dict) or not str(entry.get("match", "")).strip():
+            raise FactorError("a known-IC entry needs a non-empty 'match' (an MPN or value prefix)")
+    # user entries come first so they win over the shipped ones
+    db["known_ics"]["parts"] = extra + db["known_ics"]["parts"]
+    db["overrides"] = {"factors": dict(overrides.get("factors") or {}), "known_ics": extra}
+    return db
+
+
+def known_ic(db: dict[str, Any], *names: str) -> dict[str, Any] | None:
+    """The first known-IC entry whose ``match`` prefixes one of ``names`` (MPN, value), case-insensitive."""
+    keys = [re.sub(r"\s+", "", n).upper() for n in names if n]
+    for entry in db["known_ics"]["parts"]:
+        m = re.sub(r"\s+", "", str(entry["match"])).upper()
+        if any(k.startswith(m) for k in keys):
+            return entry
+    return None
+
+
+def die_ratio(db: dict[str, Any], package_norm: str) -> tuple[float, str]:
+    """(linear die/package ratio r, family) for a normalised package name."""
+    table = db["factors"]["die_ratio"]
+    family = re.split(r"[-\s]", package_norm.upper(), maxsplit=1)[0] if package_norm else ""
+    return float(table["r"].get(family, table["default_r"])), family or "unknown family"
+
+
+def _node_values(ic: dict[str, Any], node_nm: float) -> tuple[dict[str, float], float, str]:
+    """ACT's per-node values at the nearest tabulated node ≤ 28 nm; legacy nodes use 28 nm and a scale."""
+    nodes = sorted(int(n) for n in ic["epa_kwh_per_cm2"])
+    if node_nm > max(nodes):
+        return {k: ic[k][str(max(nodes))] for k in ("epa_kwh_per_cm2", "gpa95_g_per_cm2", "gpa99_g_per_cm2")}, 1.0, \
+            f"{node_nm:g} nm is older than ACT's data: bounded by its 28 nm values"
+    nearest = min(nodes, key=lambda n: abs(n - node_nm))
+    return {k: ic[k][str(nearest)] for k in ("epa_kwh_per_cm2", "gpa95_g_per_cm2", "gpa99_g_per_cm2")}, 0.0, \
+        f"ACT values at {nearest} nm"
+
+
+def ic_cf(db: dict[str, Any], die_area_mm2: float, node_nm: float | None) -> tuple[Interval, str]:
+    """Carbon footprint of one packaged IC, kg CO2e (low, central, high), with its derivation.
+
+    An unknown node takes the whole legacy range (28 nm high end, half of it low): a bound, not a guess.
+    """
+    ic = db["factors"]["ic"]
+    cm2 = die_area_mm2 / 100.0
+    if node_nm is None:
+        values, legacy, where = _node_values(ic, 1000.0)
+        where = "node unknown: the legacy-node range"
+    else:
+        values, legacy, where = _node_values(ic, float(node_nm))
+    scale = ic["legacy_scale"] if legacy else {"low": 1.0, "central": 1.0, "high": 1.0}
+    out = []
+    for level, gpa in (("low", values["gpa99_g_per_cm2"]),
+                       ("central", (values["gpa95_g_per_cm2"] + values["gpa99_g_per_cm2"]) / 2),
+                       ("high", values["gpa95_g_per_cm2"])):
+        per_cm2 = (ic["ci_fab_g_per_kwh"][level] * values["epa_kwh_per_cm2"] + gpa + ic["mpa_g_per_cm2"]) \
+            / ic["yield"][level]
+        out.append(per_cm2 * cm2 * scale[level] / 1000.0 + ic["package_kg"][level])
+    derivation = (f"ACT logic model: {die_area_mm2:.2f} mm² die × (CI_fab × EPA + GPA + MPA) / yield ({where})"
+                  f" + {ic['package_kg']['central'] * 1000:g} g package")
+    return (out[0], out[1], out[2]), derivation
+
+
+def _passive_grams(table: dict[str, float], size: str, body_mm: tuple[float, float] | None) -> tuple[float, str]:
+    from .classify import CHIP_BODY_MM
+
+    if size in table:
+        return table[size], f"{size} factor"
+    area = (CHIP_BODY_MM[size][0] * CHIP_BODY_MM[size][1]) if size in CHIP_BODY_MM else (
+        body_mm[0] * body_mm[1] if body_mm else None)
+    if area is None:
+        return table["0805"], "size unknown: the 0805 factor"
+    ref = min(table, key=lambda s: abs(CHIP_BODY_MM[s][0] * CHIP_BODY_MM[s][1] - area))
+    ref_area = CHIP_BODY_MM[ref][0] * CHIP_BODY_MM[ref][1]
+    return table[ref] * area / ref_area, f"scaled from the {ref} factor by body area ({area:.2f} mm²)"
+
+
+def passive_cf(db: dict[str, Any], cls: str, size: str,
+               body_mm: tuple[float, float] | None = None) -> tuple[Interval, str]:
+    """One resistor / capacitor / inductor / ferrite, kg CO2e."""
+    p = db["factors"]["passive_g_per_piece"]
+    grams, how = _passive_grams(p[cls], size, body_mm)
+    kg = grams / 1000.0
+    return (kg * p["range"]["low"], kg, kg * p["range"]["high"]), f"{cls} {how}"
+
+
+def board_cf(db: dict[str, Any], area_mm2: float, layers: int) -> tuple[Interval, str]:
+    """The bare board, kg CO2e: ACT's per-m² table (low), DeltaLCA's per-layer factor (high), their
+    geometric mean (central)."""
+    b = db["factors"]["board"]
+    m2 = area_mm2 / 1e6
+    table = {int(k): v for k, v in b["low_kg_per_m2"].items()}
+    if layers in table:
+        low = table[layers]
+    elif layers > max(table):
+        low = table[max(table)] + b["low_per_extra_layer_kg_per_m2"] * (layers - max(table))
+    else:
+        low = table[min((k for k in table if k >= layers), default=max(table))]
+    high = b["high_kg_per_m2_per_layer"] * layers
+    return (low * m2, math.sqrt(low * high) * m2, high * m2), \
+        f"{area_mm2:.0f} mm², {layers} copper layers: {low:g}–{high:g} kg/m² (ACT table to DeltaLCA factor)"
+
+
+def other_cf(db: dict[str, Any], cls: str) -> tuple[Interval, str]:
+    """A discrete, crystal, connector or electromechanical part (absolute estimate only), kg CO2e."""
+    table = db["factors"]["other_kg_per_piece"]
+    v = table.get(cls, table["unknown"])
+    return (v["low"], v["central"], v["high"]), f"{cls}: a wide per-piece range (assumption)"

@@ -1,0 +1,249 @@
+"""Heuristics of seed section 3.2.3: cancelling identical parts, then edges "a has the larger footprint".
+
+Cancellation (heuristics 1–3): same-type passives of the same size (counted out of both NonICs parts),
+chips with the same core (differing only in package), the same MPN, and non-IC parts of the same class and
+package with bodies within the tolerance ("equivalent process"). Edges: die size (4), process node (5),
+diode size (6), package size of same-type passives (1, as dominance of what is left of NonICs), plus the
+bare boards by area × layers and other same-class parts by package size. Two edges between the same pair
+that disagree are both removed (the paper's conflict rule); the conflict is kept for explanations.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass
+from typing import Any
+
+from .inventory import LciPart, nonics_cf
+
+__all__ = ["Cancelled", "Conflict", "Edge", "cancel_identical", "heuristic_edges", "passives_dominate"]
+
+#: relative difference below which two sizes count as equal (no edge; "equivalent" for cancellation)
+TOLERANCE = 0.10
+
+
+@dataclass(frozen=True)
+class Edge:
+    """``a`` (design A) and ``b`` (design B); ``direction`` +1: a's footprint is larger, -1: b's."""
+
+    a: str
+    b: str
+    direction: int
+    heuristic: str
+    reason: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"a": self.a, "b": self.b, "direction": "A>B" if self.direction > 0 else "B>A",
+                "heuristic": self.heuristic, "reason": self.reason}
+
+
+@dataclass(frozen=True)
+class Cancelled:
+    a: str
+    b: str
+    heuristic: str
+    reason: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"a": self.a, "b": self.b, "heuristic": self.heuristic, "reason": self.reason}
+
+
+@dataclass(frozen=True)
+class Conflict:
+    a: str
+    b: str
+    edges: tuple[Edge, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"a": self.a, "b": self.b, "edges": [e.to_dict() for e in self.edges]}
+
+
+def _bigger(x: float, y: float, tol: float) -> bool:
+    return x > y * (1 + tol)
+
+
+def _same(x: float | None, y: float | None, tol: float) -> bool:
+    return x is not None and y is not None and abs(x - y) <= tol * max(x, y)
+
+
+def _norm(s: str) -> str:
+    return "".join(ch for ch in s.upper() if ch.isalnum())
+
+
+def _identical(a: LciPart, b: LciPart, tol: float) -> tuple[str, str] | None:
+    if a.kind != "component" or b.kind != "component" or a.cls != b.cls:
+        return None
+    if a.cls == "ic":
+        ca, cb = a.attrs.get("core"), b.attrs.get("core")
+        if ca and cb and _norm(str(ca)) == _norm(str(cb)):
+            return "same core", (f"both are {ca} (the same silicon in {a.package_norm or '?'} and "
+                                 f"{b.package_norm or '?'})")
+        if _norm(a.name) and _norm(a.name) == _norm(b.name) and a.package_norm == b.package_norm:
+            return "same part", f"both are {a.name} in {a.package_norm or 'the same package'}"
+        na, nb = a.attrs.get("node_nm"), b.attrs.get("node_nm")
+        if na is not None and na == nb and _same(a.attrs.get("die_area_mm2"), b.attrs.get("die_area_mm2"), tol):
+            return "equivalent process", (f"same {na:g} nm node and the same die size "
+                                          f"({a.attrs['die_area_mm2']:.2f} / {b.attrs['die_area_mm2']:.2f} mm²)")
+        return None
+    if _norm(a.name) and _norm(a.name) == _norm(b.name) and a.package_norm == b.package_norm:
+        return "same part", f"both are {a.name} in {a.package_norm or 'the same package'}"
+    same_pkg = a.package_norm and a.package_norm == b.package_norm
+    if (same_pkg or (a.pads == b.pads and a.pads > 0)) and _same(a.body_area_mm2, b.body_area_mm2, tol):
+        return "equivalent process", (f"both are {a.cls}s in {a.package_norm or f'{a.pads}-pad packages'} of the "
+                                      f"same size ({a.body_area_mm2:.1f} / {b.body_area_mm2:.1f} mm²)")
+    return None
+
+
+def cancel_identical(parts_a: list[LciPart], parts_b: list[LciPart], tol: float = TOLERANCE
+                     ) -> tuple[list[LciPart], list[LciPart], list[Cancelled]]:
+    """Remove the parts both designs have; returns what is left of A and of B and the cancelled pairs.
+
+    Passives cancel piece by piece (type and size); a NonICs part left empty on one side is cancelled.
+    """
+    left_a, left_b, cancelled = list(parts_a), list(parts_b), []
+    na = next((p for p in left_a if p.kind == "nonics"), None)
+    nb = next((p for p in left_b if p.kind == "nonics"), None)
+    if na and nb:
+        ca, cb = Counter(na.passives), Counter(nb.passives)
+        common = ca & cb
+        if common:
+            ra, rb = ca - common, cb - common
+            n = sum(common.values())
+            kinds = ", ".join(f"{v} × {k}" for k, v in sorted(common.items()))
+            cancelled.append(Cancelled("NonICs", "NonICs", "same-size passives", f"{n} passives on both: {kinds}"))
+            for side, part, rest in (("a", na, ra), ("b", nb, rb)):
+                target = left_a if side == "a" else left_b
+                idx = target.index(part)
+                if rest:
+                    residual = dict(sorted(rest.items()))
+                    target[idx] = LciPart(part.id, "nonics", "NonICs (not cancelled)", "passives",
+                                          passives=residual, unit_cf=part.unit_cf,
+                                          cf=nonics_cf(residual, part.unit_cf),
+                                          derivation=f"{sum(rest.values())} passives left after cancelling {n}")
+                else:
+                    target.pop(idx)
+    used_a: set[str] = set()
+    for b in list(left_b):
+        for a in left_a:
+            if a.id in used_a:
+                continue
+            why = _identical(a, b, tol)
+            if why:
+                cancelled.append(Cancelled(a.id, b.id, *why))
+                used_a.add(a.id)
+                left_b.remove(b)
+                break
+    left_a = [a for a in left_a if a.id not in used_a]
+    return left_a, left_b, cancelled
+
+
+def passives_dominate(x: dict[str, int], y: dict[str, int]) -> bool:
+    """Can every passive of ``y`` be matched to a distinct passive of ``x`` of the same type and at least
+    its size? (Heuristic 1 extended from equal to larger sizes.) Sizes compare by chip body area."""
+    from .classify import CHIP_BODY_MM
+
+    def area(key: str) -> float | None:
+        size = key.split(" ", 1)[1]
+        if size in CHIP_BODY_MM:
+            return CHIP_BODY_MM[size][0] * CHIP_BODY_MM[size][1]
+        if size.endswith("mm") and "x" in size:
+            w, h = size[:-2].split("x")
+            return float(w) * float(h)
+        return None
+
+    if not y:
+        return False
+    by_type: dict[str, list[tuple[float, int]]] = {}
+    for key, n in x.items():
+        a = area(key)
+        if a is None:
+            continue
+        by_type.setdefault(key.split(" ", 1)[0], []).append((a, n))
+    for kind in {k.split(" ", 1)[0] for k in y}:
+        need = sorted(((area(k), n) for k, n in y.items() if k.startswith(kind + " ")), reverse=True)
+        if any(a is None for a, _ in need):
+            return False
+        have = sorted(by_type.get(kind, []), reverse=True)
+        # greedy from the largest: a B passive takes the largest free A passive (optimal for this order)
+        supply = [[a, n] for a, n in have]
+        for a_need, n_need in need:
+            while n_need:
+                big = next((s for s in supply if s[1] > 0 and s[0] >= a_need - 1e-9), None)
+                if big is None:
+                    return False
+                take = min(big[1], n_need)
+                big[1] -= take
+                n_need -= take
+    return True
+
+
+def _pair_edges(a: LciPart, b: LciPart, tol: float) -> list[Edge]:
+    out = []
+
+    def edge(direction: int, name: str, reason: str) -> None:
+        out.append(Edge(a.id, b.id, direction, name, reason))
+
+    if a.kind == "board" and b.kind == "board":
+        ka = a.attrs.get("area_mm2", 0) * a.attrs.get("copper_layers", 0)
+        kb = b.attrs.get("area_mm2", 0) * b.attrs.get("copper_layers", 0)
+        if ka and kb and _bigger(ka, kb, tol):
+            edge(+1, "board size", f"board A {a.attrs['area_mm2']:.0f} mm² × {a.attrs['copper_layers']} layers > "
+                                   f"board B {b.attrs['area_mm2']:.0f} mm² × {b.attrs['copper_layers']}")
+        elif ka and kb and _bigger(kb, ka, tol):
+            edge(-1, "board size", f"board B {b.attrs['area_mm2']:.0f} mm² × {b.attrs['copper_layers']} layers > "
+                                   f"board A {a.attrs['area_mm2']:.0f} mm² × {a.attrs['copper_layers']}")
+        return out
+    if a.kind == "nonics" and b.kind == "nonics":
+        if passives_dominate(a.passives, b.passives):
+            edge(+1, "passive package size", "every passive left in B has one of its type at least as large in A")
+        if passives_dominate(b.passives, a.passives):
+            edge(-1, "passive package size", "every passive left in A has one of its type at least as large in B")
+        return out
+    if a.kind != "component" or b.kind != "component":
+        return out
+    if a.cls == "ic" and b.cls == "ic":
+        da, db_ = a.attrs.get("die_area_mm2"), b.attrs.get("die_area_mm2")
+        if da is not None and db_ is not None:
+            if _bigger(da, db_, tol):
+                edge(+1, "die size", f"die {da:.2f} mm² > {db_:.2f} mm²")
+            elif _bigger(db_, da, tol):
+                edge(-1, "die size", f"die {db_:.2f} mm² (B) > {da:.2f} mm² (A)")
+        na, nb = a.attrs.get("node_nm"), b.attrs.get("node_nm")
+        if na is not None and nb is not None and na != nb:
+            # a more advanced (smaller) node takes more process steps per area
+            edge(+1 if na < nb else -1, "process node",
+                 f"{min(na, nb):g} nm ({'A' if na < nb else 'B'}) is more advanced than {max(na, nb):g} nm")
+        return out
+    sa, sb = a.body_area_mm2, b.body_area_mm2
+    if sa is None or sb is None:
+        return out
+    if a.cls in ("diode", "led") and b.cls in ("diode", "led"):
+        name = "diode size"
+    elif a.cls == b.cls and a.cls in ("transistor", "crystal", "connector", "electromechanical"):
+        name = f"{a.cls} package size"
+    else:
+        return out
+    if _bigger(sa, sb, tol):
+        edge(+1, name, f"{a.cls} body {sa:.2f} mm² > {sb:.2f} mm²")
+    elif _bigger(sb, sa, tol):
+        edge(-1, name, f"{b.cls} body {sb:.2f} mm² (B) > {sa:.2f} mm² (A)")
+    return out
+
+
+def heuristic_edges(parts_a: list[LciPart], parts_b: list[LciPart], tol: float = TOLERANCE
+                    ) -> tuple[list[Edge], list[Conflict]]:
+    """All heuristic edges between the remaining parts, with conflicting pairs removed."""
+    edges, conflicts = [], []
+    for a in parts_a:
+        for b in parts_b:
+            pair = _pair_edges(a, b, tol)
+            if {e.direction for e in pair} == {1, -1}:
+                conflicts.append(Conflict(a.id, b.id, tuple(pair)))
+                continue
+            # one edge per direction and pair is enough; keep the first reason (die size before node)
+            seen = set()
+            for e in pair:
+                if e.direction not in seen:
+                    edges.append(e)
+                    seen.add(e.direction)
+    return edges, conflicts

@@ -1,0 +1,177 @@
+"""Automated partial life-cycle inventory (seed section 3.2.2) of a parsed design.
+
+``enrich`` fills LCA attributes: core and node from the known-IC table (read), die area from the package
+body and the family ratio (inferred, marked so), never overwriting what the user gave. ``partial_lci``
+makes the comparison's parts: ``Board`` (one part), ``NonICs`` (all passives, one part with their summed
+footprint) and every other component, each with a carbon footprint interval where its information is
+complete, else the attributes there are. ``footprint_estimate`` is the absolute estimate beside the
+comparison, with a low–high range and a breakdown by category.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Any
+
+from .classify import CHIP_BODY_MM, passive_size
+from .factors import Interval, board_cf, die_ratio, ic_cf, known_ic, other_cf, passive_cf
+from .model import PASSIVE_CLASSES, Component, Design
+
+__all__ = ["LciPart", "PartialLci", "enrich", "footprint_estimate", "nonics_cf", "partial_lci"]
+
+USER = "user"
+
+
+def enrich(design: Design, db: dict[str, Any]) -> Design:
+    """Fill ``attrs`` of the design's parts in place (user-given values are kept) and return the design."""
+    for c in design.parts:
+        if c.cls != "ic":
+            continue
+        entry = known_ic(db, c.mpn, c.value)
+        if entry:
+            for key in ("core", "node_nm", "die_area_mm2"):
+                if key in entry and c.sources.get(key) != USER:
+                    c.attrs[key] = entry[key]
+                    c.sources[key] = f"known-IC table: {entry['source']}"
+                    c.inferred.discard(key)
+        if c.sources.get("die_area_mm2") != USER and "die_area_mm2" not in c.attrs and c.body_mm:
+            r, family = die_ratio(db, c.package_norm)
+            c.attrs["die_area_mm2"] = round(c.body_mm[0] * c.body_mm[1] * r * r, 4)
+            c.inferred.add("die_area_mm2")
+            c.sources["die_area_mm2"] = (f"inferred: body {c.body_mm[0]:g} × {c.body_mm[1]:g} mm × r² "
+                                         f"(r = {r:g} for {family})")
+    return design
+
+
+@dataclass
+class LciPart:
+    """A part of the comparison. ``cf`` (kg CO2e low, central, high) is set when its information is complete."""
+
+    id: str
+    kind: str  # "board", "nonics", "component"
+    name: str
+    cls: str
+    attrs: dict[str, Any] = field(default_factory=dict)
+    inferred: list[str] = field(default_factory=list)
+    cf: Interval | None = None
+    derivation: str = ""
+    package_norm: str = ""
+    body_area_mm2: float | None = None
+    passives: dict[str, int] = field(default_factory=dict)  # NonICs: "resistor 0402" → count
+    unit_cf: dict[str, Interval] = field(default_factory=dict)  # NonICs: footprint of one piece of each kind
+    missing: list[str] = field(default_factory=list)
+    pads: int = 0
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"id": self.id, "kind": self.kind, "name": self.name, "cls": self.cls, "attrs": self.attrs,
+                "inferred": self.inferred, "cf_kg": list(self.cf) if self.cf else None,
+                "derivation": self.derivation, "package_norm": self.package_norm,
+                "body_area_mm2": self.body_area_mm2, "passives": self.passives, "missing": self.missing,
+                "pads": self.pads}
+
+
+@dataclass
+class PartialLci:
+    design: str
+    parts: list[LciPart]
+
+    def get(self, part_id: str) -> LciPart:
+        for p in self.parts:
+            if p.id == part_id:
+                return p
+        raise KeyError(part_id)
+
+
+def _passive_key(c: Component) -> str:
+    size = passive_size(c.package) or (c.package_norm if c.package_norm in CHIP_BODY_MM else "")
+    if not size and c.body_mm:
+        size = f"{c.body_mm[0]:g}x{c.body_mm[1]:g}mm"
+    return f"{c.cls} {size or 'unknown size'}"
+
+
+def _unit_cfs(db: dict[str, Any], comps: list[Component]) -> dict[str, Interval]:
+    out: dict[str, Interval] = {}
+    for c in comps:
+        out.setdefault(_passive_key(c), passive_cf(db, c.cls, passive_size(c.package), c.body_mm)[0])
+    return out
+
+
+def nonics_cf(passives: dict[str, int], unit_cf: dict[str, Interval]) -> Interval:
+    """Footprint of a multiset of passives, kg CO2e (low, central, high)."""
+    return tuple(sum(n * unit_cf[k][i] for k, n in passives.items()) for i in range(3))  # type: ignore[return-value]
+
+
+def partial_lci(design: Design, db: dict[str, Any]) -> PartialLci:
+    """The comparison's parts of a design (call :func:`enrich` first)."""
+    parts: list[LciPart] = []
+    b = design.board
+    if b.area_mm2 > 0:
+        cf, how = board_cf(db, b.area_mm2, b.copper_layers)
+        parts.append(LciPart("Board", "board", "Board", "board", attrs={"area_mm2": round(b.area_mm2, 2),
+                             "copper_layers": b.copper_layers}, cf=cf, derivation=how))
+    else:
+        parts.append(LciPart("Board", "board", "Board", "board", attrs={"copper_layers": b.copper_layers},
+                             missing=["area_mm2"]))
+    passives = [c for c in design.parts if c.cls in PASSIVE_CLASSES]
+    if passives:
+        counts = dict(sorted(Counter(_passive_key(c) for c in passives).items()))
+        units = _unit_cfs(db, passives)
+        parts.append(LciPart("NonICs", "nonics", "NonICs", "passives", passives=counts, unit_cf=units,
+                             cf=nonics_cf(counts, units),
+                             derivation=f"{len(passives)} passives summed by type and size (DeltaLCA-code factors)"))
+    for c in design.parts:
+        if c.cls in PASSIVE_CLASSES:
+            continue
+        part = LciPart(c.ref, "component", c.mpn or c.value or c.package, c.cls, attrs=dict(c.attrs),
+                       inferred=sorted(c.inferred), package_norm=c.package_norm, body_area_mm2=c.body_area_mm2,
+                       pads=c.pad_count)
+        if c.cls == "ic":
+            die, node = c.attrs.get("die_area_mm2"), c.attrs.get("node_nm")
+            if die is not None and node is not None:
+                part.cf, part.derivation = ic_cf(db, float(die), float(node))
+            part.missing = [k for k in ("die_area_mm2", "node_nm") if c.attrs.get(k) is None]
+        elif c.cls in ("diode", "led") and part.body_area_mm2 is None:
+            part.missing = ["body size"]
+        parts.append(part)
+    return PartialLci(design.name, parts)
+
+
+def footprint_estimate(design: Design, db: dict[str, Any]) -> dict[str, Any]:
+    """Absolute carbon footprint, kg CO2e (low, central, high), in total and by category.
+
+    Parts without complete information still count: an IC without a node takes the legacy-node range,
+    one without a die area its package-only value; discretes and connectors take wide per-piece ranges.
+    """
+    cats = {k: [0.0, 0.0, 0.0] for k in ("board", "ics", "passives", "other")}
+    partial = []
+
+    def add(cat: str, iv: Interval) -> None:
+        for k in range(3):
+            cats[cat][k] += iv[k]
+
+    b = design.board
+    if b.area_mm2 > 0:
+        add("board", board_cf(db, b.area_mm2, b.copper_layers)[0])
+    else:
+        partial.append("Board (no outline)")
+    for c in design.parts:
+        if c.cls in PASSIVE_CLASSES:
+            add("passives", passive_cf(db, c.cls, passive_size(c.package), c.body_mm)[0])
+        elif c.cls == "ic":
+            die = c.attrs.get("die_area_mm2")
+            node = c.attrs.get("node_nm")
+            if die is None:
+                partial.append(f"{c.ref} (no die area: package only)")
+                ic = db["factors"]["ic"]["package_kg"]
+                add("ics", (ic["low"], ic["central"], ic["high"]))
+            else:
+                if node is None or "die_area_mm2" in c.inferred:
+                    partial.append(f"{c.ref} ({'node unknown' if node is None else 'die area inferred'})")
+                add("ics", ic_cf(db, float(die), None if node is None else float(node))[0])
+        else:
+            add("other", other_cf(db, c.cls)[0])
+    total = [sum(cats[k][i] for k in cats) for i in range(3)]
+    return {"total_kg": [round(v, 4) for v in total],
+            "by_category_kg": {k: [round(x, 4) for x in v] for k, v in cats.items()},
+            "partial": partial, "factors_version": db["factors"]["version"]}
