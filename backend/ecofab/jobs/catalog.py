@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from .. import TOOLS
+from ..lca import tasks as lca_tasks
 from ..scraps import tasks as scraps_tasks
 from . import demo
 from .registry import JobRegistry
@@ -15,4 +16,5 @@ def build_registry() -> JobRegistry:
     for tool in TOOLS:
         demo.register(registry, tool)
     scraps_tasks.register(registry)
+    lca_tasks.register(registry)
     return registry

@@ -1,9 +1,288 @@
-"""REST resource of the lca tool, under ``/api/lca/``."""
+"""REST resource of DeltaLCA, under ``/api/lca/``: designs, part edits, factors, comparisons and rules.
+
+Thin: each view validates with a schema, calls ``services`` and shapes the answer.
+"""
 
 from __future__ import annotations
 
+from flask import request, url_for
+from marshmallow import Schema, ValidationError, fields, validate, validates_schema
+
+from ..api.context import runtime
+from ..api.problems import PROBLEM_JSON
+from ..api.schemas import JobSchema, ProblemSchema
 from ..api.tool_routes import make_tool_blueprint
+from ..api.uploads import KNOWN_TYPES, accepted_upload
+from ..errors import ValidationFailed
+from ..jobs import service as jobs
+from . import services
+from .compare import RULE_OPS
 
 __all__ = ["bp"]
 
 bp = make_tool_blueprint("lca", __name__, description="DeltaLCA: compare the carbon footprint of two PCB designs")
+
+DESIGN_TYPES = {k: KNOWN_TYPES[k] for k in (".brd", ".kicad_pcb", ".csv")}
+_MULTIPART_DESIGN = {"required": True, "content": {"multipart/form-data": {"schema": {
+    "type": "object", "required": ["file"],
+    "properties": {"file": {"type": "string", "format": "binary"},
+                   "board_width_mm": {"type": "number", "minimum": 1, "maximum": 2000},
+                   "board_height_mm": {"type": "number", "minimum": 1, "maximum": 2000},
+                   "layers": {"type": "integer", "minimum": 1, "maximum": 64}}}}}}
+
+
+def _problems(*codes: int):
+    def deco(f):
+        for code in codes:
+            f = bp.alt_response(code, schema=ProblemSchema, content_type=PROBLEM_JSON)(f)
+        return f
+    return deco
+
+
+class DesignSchema(Schema):
+    id = fields.String()
+    version = fields.Integer()
+    name = fields.String()
+    source_format = fields.String()
+    board = fields.Dict()
+    components = fields.List(fields.Dict())
+    warnings = fields.List(fields.String())
+    counts_by_class = fields.Dict()
+    lci = fields.List(fields.Dict(), metadata={"description": "the comparison's parts: Board, NonICs, the rest"})
+    footprint = fields.Dict(metadata={"description": "absolute estimate, kg CO2e [low, central, high]"})
+
+
+class DesignSummary(Schema):
+    id = fields.String()
+    name = fields.String()
+    format = fields.String()
+    parts = fields.Integer()
+    updated_at = fields.String()
+
+
+class PartEdit(Schema):
+    die_area_mm2 = fields.Float(allow_none=True, validate=validate.Range(min=0, max=10_000))
+    node_nm = fields.Float(allow_none=True, validate=validate.Range(min=1, max=10_000))
+    mass_g = fields.Float(allow_none=True, validate=validate.Range(min=0, max=100_000))
+    carbon_kg = fields.Float(allow_none=True, validate=validate.Range(min=0, max=10_000),
+                             metadata={"description": "a known carbon footprint for this part, kg CO2e"})
+    core = fields.String(allow_none=True, validate=validate.Length(max=120))
+
+
+class RuleEntry(Schema):
+    part = fields.String(metadata={"description": "a part id of the inventory (Board, NonICs, a reference)"})
+    name = fields.String(metadata={"description": "or: parts by name …"})
+    quantity = fields.Integer(load_default=1, validate=validate.Range(min=1, max=1000),
+                              metadata={"description": "… and how many"})
+
+    @validates_schema
+    def _one_of(self, data, **kwargs):
+        if ("part" in data) == ("name" in data):
+            raise ValidationError("give either part (an id) or name (with quantity)")
+
+
+class RuleSchema(Schema):
+    id = fields.String(validate=validate.Length(min=1, max=40))
+    a = fields.List(fields.Nested(RuleEntry), required=True, validate=validate.Length(min=1, max=200))
+    b = fields.List(fields.Nested(RuleEntry), required=True, validate=validate.Length(min=1, max=200))
+    op = fields.String(load_default=">=", validate=validate.OneOf(RULE_OPS))
+    note = fields.String(load_default="", validate=validate.Length(max=500))
+
+
+class ComparisonCreate(Schema):
+    design_a = fields.String(required=True)
+    design_b = fields.String(required=True)
+    claim = fields.String(load_default="both", validate=validate.OneOf(["A>B", "B>A", "both"]),
+                          metadata={"description": "the claim to test; both: decide"})
+    rules = fields.List(fields.Nested(RuleSchema), load_default=list)
+
+
+class ComparisonEdit(Schema):
+    claim = fields.String(required=True, validate=validate.OneOf(["A>B", "B>A", "both"]))
+
+
+class ComparisonSchema(Schema):
+    id = fields.String()
+    version = fields.Integer()
+    design_a = fields.String()
+    design_b = fields.String()
+    claim = fields.String()
+    rules = fields.List(fields.Dict())
+    result = fields.Dict(allow_none=True)
+    stale = fields.Boolean()
+    last_job = fields.String(allow_none=True)
+    job = fields.Nested(JobSchema, metadata={"description": "the job started for it (on create and run)"})
+
+
+class FactorsSchema(Schema):
+    factors = fields.Dict()
+    known_ics = fields.Dict()
+    overrides = fields.Dict()
+
+
+class OverridesSchema(Schema):
+    factors = fields.Dict(keys=fields.String(), values=fields.Raw(), required=True,
+                          metadata={"description": "dotted factor path → value, e.g. board.high_kg_per_m2_per_layer "
+                                                   "({} for none)"})
+    known_ics = fields.List(fields.Dict(), load_default=list,
+                            metadata={"description": "entries {match, core, node_nm, die_area_mm2, source}"})
+
+
+# --- designs ------------------------------------------------------------------------------------------
+
+@bp.route("/designs", methods=["GET"])
+@bp.response(200, DesignSummary(many=True))
+def list_designs():
+    """Uploaded designs, most recent first."""
+    return services.list_designs(runtime().db)
+
+
+def _board_fields() -> dict | None:
+    form = request.form
+    if not any(form.get(k) for k in ("board_width_mm", "board_height_mm", "layers")):
+        return None
+    try:
+        w, h = float(form["board_width_mm"]), float(form["board_height_mm"])
+        layers = int(form.get("layers") or 2)
+        if not (1 <= w <= 2000 and 1 <= h <= 2000 and 1 <= layers <= 64):
+            raise ValueError
+    except (KeyError, ValueError):
+        raise ValidationFailed("give the board as board_width_mm and board_height_mm (1–2000) and layers (1–64)",
+                               errors={"board_width_mm": ["required with a board"]}) from None
+    return {"width_mm": w, "height_mm": h, "layers": layers}
+
+
+@bp.route("/designs", methods=["POST"])
+@bp.doc(requestBody=_MULTIPART_DESIGN)
+@bp.response(201, DesignSchema)
+@_problems(413, 415, 422)
+def upload_design():
+    """Upload an EAGLE .brd, a KiCad .kicad_pcb or a BOM .csv (with the board size as form fields); returns the
+    parsed inventory with classifications, the partial LCI and the absolute footprint estimate."""
+    upload, name, _ = accepted_upload(request.files, allowed=DESIGN_TYPES)
+    return services.create_design(runtime().db, upload.read(), name, _board_fields())
+
+
+@bp.route("/designs/<string:design_id>")
+@bp.response(200, DesignSchema)
+@_problems(404)
+def get_design(design_id):
+    """A design with its inventory, partial LCI and footprint estimate."""
+    return services.get_design(runtime().db, design_id)
+
+
+@bp.route("/designs/<string:design_id>", methods=["DELETE"])
+@bp.response(204)
+@_problems(404)
+def delete_design(design_id):
+    """Delete a design (and the comparisons that use it)."""
+    services.delete_design(runtime().db, design_id)
+    return ""
+
+
+@bp.route("/designs/<string:design_id>/parts/<string:ref>", methods=["PATCH"])
+@bp.arguments(PartEdit)
+@bp.response(200, DesignSchema)
+@_problems(404, 409, 422)
+def edit_part(body, design_id, ref):
+    """Set (or, with null, clear) a part's LCA attributes; comparisons using the design become stale."""
+    return services.edit_part(runtime().db, design_id, ref, body)
+
+
+# --- factors ------------------------------------------------------------------------------------------
+
+@bp.route("/factors", methods=["GET"])
+@bp.response(200, FactorsSchema)
+def get_factors():
+    """The emission-factor database and known-IC table (versioned, sourced) with the overrides applied."""
+    return services.get_factors(runtime().db)
+
+
+@bp.route("/factors", methods=["PUT"])
+@bp.arguments(OverridesSchema)
+@bp.response(200, FactorsSchema)
+@_problems(422)
+def put_overrides(body):
+    """Replace the user's overrides; every comparison becomes stale."""
+    return services.set_overrides(runtime().db, body)
+
+
+# --- comparisons --------------------------------------------------------------------------------------
+
+def _start(cid: str) -> dict:
+    job = jobs.submit_job(runtime(), "lca", "compare", {"comparison_id": cid})
+    return jobs.job_view(job)
+
+
+@bp.route("/comparisons", methods=["POST"])
+@bp.arguments(ComparisonCreate)
+@bp.response(201, ComparisonSchema)
+@_problems(404, 422)
+def create_comparison(body):
+    """Compare two designs: stores the comparison (with any rules) and starts its job (see ``job``)."""
+    db = runtime().db
+    comp = services.create_comparison(db, body["design_a"], body["design_b"], body["claim"])
+    for rule in body["rules"]:
+        comp = services.add_rule(db, comp["id"], rule)
+    return {**comp, "job": _start(comp["id"])}, 201, {"Location": url_for("lca.get_comparison", cid=comp["id"])}
+
+
+@bp.route("/comparisons/<string:cid>")
+@bp.response(200, ComparisonSchema)
+@_problems(404)
+def get_comparison(cid):
+    """A comparison: claim, rules, the last result (verdict, coverage, matched / unmatched, edges), stale flag."""
+    return services.get_comparison(runtime().db, cid)
+
+
+@bp.route("/comparisons/<string:cid>", methods=["PATCH"])
+@bp.arguments(ComparisonEdit)
+@bp.response(200, ComparisonSchema)
+@_problems(404, 409, 422)
+def edit_comparison(body, cid):
+    """Change the claim to test (A>B, B>A, or both = decide)."""
+    return services.set_claim(runtime().db, cid, body["claim"])
+
+
+@bp.route("/comparisons/<string:cid>/run", methods=["POST"])
+@bp.response(202, JobSchema)
+@_problems(404)
+def run_comparison(cid):
+    """Re-run the comparison with the current designs, factors and rules, as a job."""
+    services.get_comparison(runtime().db, cid)
+    job = _start(cid)
+    return job, 202, {"Location": url_for("jobs.JobResource", job_id=job["id"])}
+
+
+@bp.route("/comparisons/<string:cid>/rules", methods=["GET"])
+@bp.response(200, RuleSchema(many=True))
+@_problems(404)
+def list_rules(cid):
+    """The comparison's user rules."""
+    return services.get_comparison(runtime().db, cid)["rules"]
+
+
+@bp.route("/comparisons/<string:cid>/rules", methods=["POST"])
+@bp.arguments(RuleSchema)
+@bp.response(201, ComparisonSchema)
+@_problems(404, 409, 422)
+def add_rule(body, cid):
+    """Add a rule: parts of A (with quantities) ≥, ≤ or = parts of B; checked against the designs."""
+    return services.add_rule(runtime().db, cid, body)
+
+
+@bp.route("/comparisons/<string:cid>/rules/<string:rule_id>", methods=["PUT"])
+@bp.arguments(RuleSchema)
+@bp.response(200, ComparisonSchema)
+@_problems(404, 409, 422)
+def update_rule(body, cid, rule_id):
+    """Replace a rule."""
+    return services.update_rule(runtime().db, cid, rule_id, body)
+
+
+@bp.route("/comparisons/<string:cid>/rules/<string:rule_id>", methods=["DELETE"])
+@bp.response(200, ComparisonSchema)
+@_problems(404, 409)
+def delete_rule(cid, rule_id):
+    """Delete a rule."""
+    return services.delete_rule(runtime().db, cid, rule_id)

@@ -26,7 +26,7 @@ CHIP_BODY_MM = {"01005": (0.4, 0.2), "0201": (0.6, 0.3), "0402": (1.0, 0.5), "06
 
 _MECHANICAL_REF = re.compile(r"^(TP|FD|FID|FIDUCIAL|FRAME|LOGO|MH|HOLE|MTG|MOUNT|REF\*\*|GRAPH)\d*$", re.I)
 _MECHANICAL_PKG = re.compile(r"(FIDUCIAL|JUMPER|^SJ(_|$|\d)|SOLDER_?JUMPER|\bFD-|TEST[-_ ]?POINT|\bTP[-_]|^TP\d|"
-                             r"MOUNTING|MOUNTHOLE|\bMH_|HOLE|"
+                             r"MOUNTING|MOUNTHOLE|\bMH_|(^|[-_])HOLE($|[-_\d])|"
                              r"LOGO|FRAME|^BLANK$|CREATIVE_COMMONS|ORDERING|OSHW|SFE_|QWIIC_\dMM|PAD\.\d)", re.I)
 
 

@@ -215,18 +215,21 @@ def _explain(pid: str, side: str, ys: list[LciPart], xs: list[LciPart], edges: l
         if (c.b if side == "b" else c.a) == pid:
             lines.append(f"against {c.a if side == 'b' else c.b} the heuristics disagree ("
                          + "; ".join(f"{e.heuristic}: {e.reason}" for e in c.edges) + ") so both were dropped")
-    if part.missing:
-        lines.append(f"missing: {', '.join(part.missing)}")
+    missing = list(part.missing)
+    if part.kind == "component" and part.cls == "ic" and part.cf is None:
+        missing = [k for k in ("die_area_mm2", "node_nm") if part.attrs.get(k) is None]
+    if missing:
+        lines.append(f"missing: {', '.join(missing)}")
     if part.kind == "component" and part.cls == "ic":
         free_x = [p for p in xs if p.cls == "ic" and p.id not in busy]
         dies = [p.attrs["die_area_mm2"] for p in free_x if p.attrs.get("die_area_mm2") is not None]
-        if dies and "die_area_mm2" in part.missing:
+        if dies and "die_area_mm2" in missing:
             settle.append(f"a die area below {max(dies) / (1 + TOLERANCE):.2f} mm² (then {x_side}'s free IC with a "
                           f"{max(dies):.2f} mm² die covers it)")
         elif dies and part.attrs.get("die_area_mm2") is not None:
             settle.append(f"its die area is {part.attrs['die_area_mm2']:.2f} mm²; no free IC of {x_side} is larger "
                           f"by {TOLERANCE:.0%}: a rule comparing it with a larger part of {x_side}, or known nodes")
-        if "node_nm" in part.missing:
+        if "node_nm" in missing:
             settle.append("its process node (with the die area it gives a carbon footprint)")
     elif part.cf is not None:
         settle.append(f"{x_side}'s free parts with a footprint total too little: it needs {part.cf[2]:.4f} kg CO2e "

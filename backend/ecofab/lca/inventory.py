@@ -28,6 +28,11 @@ def enrich(design: Design, db: dict[str, Any]) -> Design:
     for c in design.parts:
         if c.cls != "ic":
             continue
+        # inferred values follow the current factors: drop the old ones and infer again
+        for key in list(c.inferred):
+            c.attrs.pop(key, None)
+            c.sources.pop(key, None)
+        c.inferred.clear()
         entry = known_ic(db, c.mpn, c.value)
         if entry:
             for key in ("core", "node_nm", "die_area_mm2"):
@@ -126,10 +131,14 @@ def partial_lci(design: Design, db: dict[str, Any]) -> PartialLci:
         part = LciPart(c.ref, "component", c.mpn or c.value or c.package, c.cls, attrs=dict(c.attrs),
                        inferred=sorted(c.inferred), package_norm=c.package_norm, body_area_mm2=c.body_area_mm2,
                        pads=c.pad_count)
-        if c.cls == "ic":
+        if c.attrs.get("carbon_kg") is not None:
+            v = float(c.attrs["carbon_kg"])
+            part.cf, part.derivation = (v, v, v), "carbon footprint given by the user"
+        elif c.cls == "ic":
             die, node = c.attrs.get("die_area_mm2"), c.attrs.get("node_nm")
             if die is not None and node is not None:
                 part.cf, part.derivation = ic_cf(db, float(die), float(node))
+        if c.cls == "ic" and part.cf is None:
             part.missing = [k for k in ("die_area_mm2", "node_nm") if c.attrs.get(k) is None]
         elif c.cls in ("diode", "led") and part.body_area_mm2 is None:
             part.missing = ["body size"]

@@ -35,9 +35,20 @@ def _f(el: Element, key: str, default: float = 0.0) -> float:
         return default
 
 
+def _bbox(xs: list[float], ys: list[float]) -> tuple[float, float] | None:
+    if len(xs) < 2 or max(xs) - min(xs) <= 0.1 or max(ys) - min(ys) <= 0.1:
+        return None
+    return (round(max(xs) - min(xs), 3), round(max(ys) - min(ys), 3))
+
+
 def _package_geometry(pkg: Element) -> tuple[int, tuple[float, float] | None]:
-    """(pad count, body width × height in mm) of a library package."""
+    """(pad count, body width × height in mm) of a library package.
+
+    The body is the larger of the drawing on the documentation / placement layers and the pads' extent:
+    some libraries draw only a marker on tDocu, and the pads alone miss a connector's overhang.
+    """
     pads = len(pkg.findall("smd")) + len(pkg.findall("pad"))
+    drawn = None
     for layer in BODY_LAYERS:
         xs, ys = [], []
         for w in pkg.findall(f"wire[@layer='{layer}']"):
@@ -50,8 +61,9 @@ def _package_geometry(pkg: Element) -> tuple[int, tuple[float, float] | None]:
             rad = _f(c, "radius")
             xs += [_f(c, "x") - rad, _f(c, "x") + rad]
             ys += [_f(c, "y") - rad, _f(c, "y") + rad]
-        if len(xs) >= 2 and (max(xs) - min(xs)) > 0.1 and (max(ys) - min(ys)) > 0.1:
-            return pads, (round(max(xs) - min(xs), 3), round(max(ys) - min(ys), 3))
+        drawn = _bbox(xs, ys)
+        if drawn:
+            break
     xs, ys = [], []
     for s in pkg.findall("smd"):
         dx, dy = _f(s, "dx") / 2, _f(s, "dy") / 2
@@ -61,9 +73,9 @@ def _package_geometry(pkg: Element) -> tuple[int, tuple[float, float] | None]:
         d = _f(p, "diameter", _f(p, "drill") * 1.6) / 2
         xs += [_f(p, "x") - d, _f(p, "x") + d]
         ys += [_f(p, "y") - d, _f(p, "y") + d]
-    if len(xs) >= 2:
-        return pads, (round(max(xs) - min(xs), 3), round(max(ys) - min(ys), 3))
-    return pads, None
+    padded = _bbox(xs, ys)
+    options = [b for b in (drawn, padded) if b]
+    return pads, max(options, key=lambda b: b[0] * b[1]) if options else None
 
 
 def _copper_layers(root: Element, notes: list[str]) -> int:

@@ -4,30 +4,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 import time
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from ..console import stdout_to_stderr
 from .blocks import STRATEGIES
 
 __all__ = ["register"]
-
-
-@contextmanager
-def _stdout_to_stderr():
-    """Native solver banners (HiGHS prints one) must not mix with ``--json`` output on stdout."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    os.dup2(2, 1)
-    try:
-        yield
-    finally:
-        sys.stdout.flush()
-        os.dup2(saved, 1)
-        os.close(saved)
 
 
 def _load_set(path: Path, ppi: float | None):
@@ -45,7 +30,7 @@ def cmd_auto(args: argparse.Namespace) -> int:
 
     started = time.monotonic()
     search = args.start_length == "auto"
-    with _stdout_to_stderr():
+    with stdout_to_stderr():
         scraps = _load_set(Path(args.set), args.ppi)
         settings = SessionSettings(strategy=args.strategy, seam_allowance_in=args.seam_allowance,
                                    start_length_in=8.0 if search else float(args.start_length))

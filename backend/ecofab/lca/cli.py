@@ -1,0 +1,138 @@
+"""``ecofab lca …``: the inventory of a design file, and the comparison of two."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from ..console import stdout_to_stderr
+
+__all__ = ["register"]
+
+
+def _board(text: str | None) -> Any:
+    if not text:
+        return None
+    from .model import Board
+
+    try:
+        w, h, layers = (text.lower().split("x") + ["2"])[:3]
+        w_mm, h_mm, n = float(w), float(h), int(layers)
+    except ValueError:
+        raise SystemExit(f"ecofab lca: --board {text!r}: give WIDTHxHEIGHT[xLAYERS] in mm, e.g. 68.6x53.3x2") from None
+    return Board(width_mm=w_mm, height_mm=h_mm, area_mm2=w_mm * h_mm, copper_layers=n)
+
+
+def _load(path: str, board: str | None, overrides: str | None):  # noqa: ANN202
+    from .designs import parse_design
+    from .factors import load_factors
+    from .inventory import enrich
+    from .model import DesignFileError
+
+    p = Path(path)
+    if not p.is_file():
+        raise SystemExit(f"ecofab lca: {path}: no such file")
+    fdb = load_factors(json.loads(Path(overrides).read_text()) if overrides else None)
+    try:
+        design = parse_design(p.read_bytes(), p.name, _board(board))
+    except DesignFileError as exc:
+        raise SystemExit(f"ecofab lca: {exc}") from None
+    return enrich(design, fdb), fdb
+
+
+def inventory_json(design, fdb) -> dict[str, Any]:  # noqa: ANN001
+    from .inventory import footprint_estimate, partial_lci
+
+    b = design.board
+    return {"name": design.name, "format": design.source_format,
+            "board": {"width_mm": round(b.width_mm, 3), "height_mm": round(b.height_mm, 3),
+                      "area_mm2": round(b.area_mm2, 3), "copper_layers": b.copper_layers,
+                      "thickness_mm": b.thickness_mm},
+            "components": [c.to_dict() for c in design.components], "counts_by_class": design.counts_by_class(),
+            "lci": [p.to_dict() for p in partial_lci(design, fdb).parts],
+            "footprint": footprint_estimate(design, fdb), "warnings": design.warnings}
+
+
+def cmd_inventory(args: argparse.Namespace) -> int:
+    started = time.perf_counter()
+    design, fdb = _load(args.board_file, args.board, args.factors)
+    out = inventory_json(design, fdb)
+    out["seconds"] = round(time.perf_counter() - started, 3)
+    if args.json:
+        json.dump(out, sys.stdout, indent=2)
+        print()
+        return 0
+    b = out["board"]
+    print(f"{design.name} ({design.source_format}): board {b['width_mm']:.2f} × {b['height_mm']:.2f} mm, "
+          f"{b['area_mm2']:.0f} mm², {b['copper_layers']} copper layers")
+    print("counts: " + ", ".join(f"{k} {v}" for k, v in out["counts_by_class"].items() if v))
+    print(f"{'ref':<10} {'class':<18} {'package':<16} {'value / MPN':<28} attributes")
+    for c in design.components:
+        if c.excluded:
+            continue
+        attrs = ", ".join(f"{k}={v}{'*' if k in c.inferred else ''}" for k, v in c.attrs.items())
+        print(f"{c.ref:<10} {c.cls:<18} {c.package_norm or c.package[:16]:<16} {(c.mpn or c.value)[:28]:<28} {attrs}")
+    f = out["footprint"]
+    lo, mid, hi = f["total_kg"]
+    print(f"footprint estimate: {mid:.3f} kg CO2e ({lo:.3f}–{hi:.3f}); * = inferred")
+    return 0
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from .compare import RuleError, compare
+    from .inventory import partial_lci
+
+    started = time.perf_counter()
+    a, fdb = _load(args.a, args.board_a, args.factors)
+    b, _ = _load(args.b, args.board_b, args.factors)
+    rules = json.loads(Path(args.rules).read_text()) if args.rules else []
+    try:
+        with stdout_to_stderr():
+            result = compare(partial_lci(a, fdb), partial_lci(b, fdb), rules, claim=args.claim, solver=args.solver)
+    except RuleError as exc:
+        raise SystemExit(f"ecofab lca: {args.rules}: {exc}") from None
+    out = result.to_dict()
+    out["seconds"] = round(time.perf_counter() - started, 3)
+    if args.json:
+        json.dump(out, sys.stdout, indent=2)
+        print()
+        return 0
+    print(f"A = {a.name}, B = {b.name}")
+    print(out["sentence"])
+    print(f"coverage of B (A > B): {out['coverage_b']:.0%}; of A (B > A): {out['coverage_a']:.0%}; "
+          f"{out['seconds']:.3f} s with {out['solver']}")
+    print(f"cancelled as identical: {len(out['cancelled'])}; heuristic edges: {len(out['edges'])}; "
+          f"conflicts removed: {len(out['conflicts'])}")
+    for key, title in (("a_over_b", "A > B"), ("b_over_a", "B > A")):
+        d = out[key]
+        if d:
+            print(f"{title}: unmatched {', '.join(d['unmatched_y']) or 'none'}")
+            for e in out["explanations"][key]:
+                print(f"  {e['part']} ({e['name']}): {'; '.join(e['why'])} → {'; '.join(e['what_would_settle_it'])}")
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("lca", help="DeltaLCA: inventories and comparisons of PCB designs")
+    s = p.add_subparsers(dest="lca_command", required=True)
+    inv = s.add_parser("inventory", help="parse a design file and print its inventory")
+    inv.add_argument("board_file", metavar="BOARD", help=".brd, .kicad_pcb or BOM .csv")
+    inv.add_argument("--board", help="for a BOM: the board as WIDTHxHEIGHT[xLAYERS] in mm")
+    inv.add_argument("--factors", help="a JSON file of factor overrides")
+    inv.add_argument("--json", action="store_true")
+    inv.set_defaults(func=cmd_inventory)
+    cmp_ = s.add_parser("compare", help="which of two designs has the larger carbon footprint")
+    cmp_.add_argument("a", metavar="A")
+    cmp_.add_argument("b", metavar="B")
+    cmp_.add_argument("--rules", help="a JSON file: a list of rules {a: [...], b: [...], op: '>=|<=|='}")
+    cmp_.add_argument("--claim", default="both", choices=["A>B", "B>A", "both"])
+    cmp_.add_argument("--solver", default="auto", choices=["auto", "highs", "cbc"])
+    cmp_.add_argument("--board-a", help="for a BOM A: WIDTHxHEIGHT[xLAYERS]")
+    cmp_.add_argument("--board-b", help="for a BOM B: WIDTHxHEIGHT[xLAYERS]")
+    cmp_.add_argument("--factors", help="a JSON file of factor overrides")
+    cmp_.add_argument("--json", action="store_true")
+    cmp_.set_defaults(func=cmd_compare)

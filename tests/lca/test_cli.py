@@ -1,0 +1,53 @@
+"""``ecofab lca inventory`` and ``ecofab lca compare`` as a user runs them."""
+
+import json
+import subprocess
+import sys
+
+from tests.lca.helpers import IOT, LEONARDO, UNO_WIFI, board_bytes
+from tests.lca.test_case_study import UNO_OVER_LEONARDO
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "ecofab.cli", "lca", *args], capture_output=True, text=True,
+                          timeout=120)
+
+
+def write(tmp_path, name):
+    path = tmp_path / name
+    path.write_bytes(board_bytes(name))
+    return str(path)
+
+
+def test_inventory_json_has_the_documented_keys(tmp_path):
+    proc = run("inventory", write(tmp_path, IOT), "--json")
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["board"] == {"width_mm": 25.0, "height_mm": 25.0, "area_mm2": 625.0, "copper_layers": 2,
+                            "thickness_mm": None}
+    assert len([c for c in out["components"] if not c["excluded"]]) == 16
+    assert out["counts_by_class"]["ic"] == 2 and out["counts_by_class"]["capacitor"] == 9
+
+
+def test_inventory_prints_a_table(tmp_path):
+    proc = run("inventory", write(tmp_path, IOT))
+    assert proc.returncode == 0 and "NRF52832" in proc.stdout and "footprint estimate" in proc.stdout
+
+
+def test_compare_with_rules_proves_the_case_study_pair(tmp_path):
+    rules = tmp_path / "rules.json"
+    rules.write_text(json.dumps(UNO_OVER_LEONARDO))
+    proc = run("compare", write(tmp_path, UNO_WIFI), write(tmp_path, LEONARDO), "--rules", str(rules), "--json")
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)  # the solver's banner went to stderr, not into the JSON
+    assert out["verdict"] == "A>B" and out["coverage_b"] == 1.0 and out["unmatched_b"] == []
+    assert {"edges", "seconds", "unmatched_a"} <= set(out)
+    text = run("compare", write(tmp_path, UNO_WIFI), write(tmp_path, LEONARDO))
+    assert text.returncode == 0 and "Undecided" in text.stdout and "→" in text.stdout
+
+
+def test_a_bad_file_is_a_clear_error(tmp_path):
+    bad = tmp_path / "broken.brd"
+    bad.write_text("<eagle><drawing>")
+    proc = run("inventory", str(bad))
+    assert proc.returncode != 0 and "broken.brd" in proc.stderr and "broken at line" in proc.stderr

@@ -1,0 +1,114 @@
+"""The comparison program on hand-made inventories: the paper's toy problem (Figure 3.7 / Table 3.1),
+cancellation, conflicts, conservative footprint sums, both directions, rules and explanations."""
+
+import pytest
+
+from ecofab.lca.compare import RuleError, compare, solve_direction
+from ecofab.lca.inventory import LciPart, PartialLci
+
+
+def part(pid, cls="ic", cf=None, **attrs):
+    return LciPart(pid, "component", pid, cls, attrs=attrs, cf=cf,
+                   body_area_mm2=attrs.pop("body", None) if "body" in attrs else None)
+
+
+def test_the_toy_problem_of_table_3_1_covers_three_of_four():
+    ten = (10.0, 10.0, 10.0)
+    xs = [part("a1"), part("a2"), part("a3", cf=ten), part("a4", cf=ten), part("a5", cf=ten)]
+    ys = [part("b1"), part("b2"), part("b3", cf=ten), part("b4", cf=ten)]
+    links = [("h22", ["a2"], ["b2"], ""), ("h23", ["a2"], ["b3"], ""), ("h34", ["a3"], ["b4"], ""),
+             ("h44", ["a4"], ["b4"], "")]
+    r = solve_direction(xs, ys, links, "A")
+    assert sorted(r.covered) == ["b2", "b3", "b4"] and r.unmatched_y == ["b1"] and not r.proven
+    # each part of A is used once: by one edge or in the footprint sum, never both (eq. 3.3)
+    used = [p for e in r.chosen_edges for p in e["x"]] + r.cf_x
+    assert len(used) == len(set(used))
+    assert r.cf_sums[0] >= r.cf_sums[1]  # eq. 3.4
+    assert "b3" in r.cf_y or any("b3" in e["y"] for e in r.chosen_edges)
+
+
+def test_the_footprint_sum_is_conservative_over_the_factor_ranges():
+    # A's 1.0–3.0 kg cannot pay for B's 0.8–1.2 kg: at the ends of their ranges B could be larger
+    r = solve_direction([part("a", cf=(1.0, 2.0, 3.0))], [part("b", cf=(0.8, 1.0, 1.2))], [], "A")
+    assert not r.proven
+    r = solve_direction([part("a", cf=(1.3, 2.0, 3.0))], [part("b", cf=(0.8, 1.0, 1.2))], [], "A")
+    assert r.proven and r.cf_x == ["a"] and r.cf_y == ["b"]
+
+
+def inv(name, *parts):
+    return PartialLci(name, list(parts))
+
+
+def test_same_core_chips_cancel_and_conflicting_heuristics_are_dropped():
+    a = inv("A", part("U1", die_area_mm2=12.25, node_nm=90, core="AVR8 ATmega32U4"),
+            part("U2", die_area_mm2=20.0, node_nm=180))
+    b = inv("B", part("U7", die_area_mm2=23.0, node_nm=90, core="AVR8 ATmega32U4"),
+            part("U8", die_area_mm2=5.0, node_nm=65))
+    r = compare(a, b)
+    assert [(c.a, c.b, c.heuristic) for c in r.cancelled] == [("U1", "U7", "same core")]
+    # U2 has the larger die but U8 the more advanced node: the two edges conflict and are both removed
+    assert [(c.a, c.b) for c in r.conflicts] == [("U2", "U8")]
+    assert r.verdict == "undecided" and r.a_over_b.unmatched_y == ["U8"]
+    why = r.explanations["a_over_b"][0]
+    assert why["part"] == "U8" and any("disagree" in line for line in why["why"])
+
+
+def test_a_clear_case_is_proven_in_one_direction_only():
+    a = inv("A", part("U1", die_area_mm2=30.0, node_nm=40), part("D1", "diode", body=8.0))
+    b = inv("B", part("U9", die_area_mm2=10.0, node_nm=40), part("D9", "diode", body=2.0))
+    r = compare(a, b)
+    assert r.verdict == "A>B" and r.coverage_b == 1.0
+    assert {e["reason"].split(" ")[0] for e in r.to_dict()["a_over_b"]["chosen_edges"]} == {"die", "diode"}
+    assert not r.b_over_a.proven and sorted(r.b_over_a.unmatched_y) == ["D1", "U1"]
+    reverse = compare(b, a)
+    assert reverse.verdict == "B>A"
+
+
+def test_missing_attributes_are_named_with_the_value_that_would_settle_them():
+    a = inv("A", part("U1", die_area_mm2=30.0))
+    b = inv("B", part("U9"))
+    r = compare(a, b)
+    assert r.verdict == "undecided"
+    why = r.explanations["a_over_b"][0]
+    assert "missing: die_area_mm2, node_nm" in why["why"]
+    assert any("die area below 27.27" in s for s in why["what_would_settle_it"])
+
+
+def test_user_rules_cover_parts_and_are_checked():
+    a = inv("A", part("J1", "connector"), part("J2", "connector"))
+    b = inv("B", part("Q1", "transistor"), part("Q2", "transistor"), part("Q3", "transistor"))
+    assert compare(a, b).verdict == "undecided"
+    rules = [{"id": "usb", "a": [{"part": "J1"}], "b": [{"part": "Q1"}, {"part": "Q2"}], "op": ">="},
+             {"id": "hdr", "a": [{"part": "J2"}], "b": [{"name": "Q3", "quantity": 1}], "op": ">="}]
+    r = compare(a, b, rules)
+    assert r.verdict == "A>B" and {c["label"] for c in r.to_dict()["a_over_b"]["chosen_edges"]} == {
+        "user rule usb", "user rule hdr"}
+    # a "<=" rule is evidence for the other direction only
+    r = compare(a, b, [{"id": "x", "a": [{"part": "J1"}, {"part": "J2"}], "b": [{"part": "Q1"}, {"part": "Q2"},
+                                                                              {"part": "Q3"}], "op": "<="}])
+    assert r.verdict == "B>A"
+    with pytest.raises(RuleError, match="has no part 'U5'"):
+        compare(a, b, [{"a": [{"part": "U5"}], "b": [{"part": "Q1"}]}])
+    with pytest.raises(RuleError, match="free part"):
+        compare(a, b, [{"a": [{"name": "J1", "quantity": 2}], "b": [{"part": "Q1"}]}])
+
+
+def test_an_a_part_in_two_rules_is_used_once_not_an_infeasible_program():
+    a = inv("A", part("J1", "connector"))
+    b = inv("B", part("Q1", "transistor"), part("Q2", "transistor"))
+    rules = [{"id": "r1", "a": [{"part": "J1"}], "b": [{"part": "Q1"}]},
+             {"id": "r2", "a": [{"part": "J1"}], "b": [{"part": "Q2"}]}]
+    r = compare(a, b, rules)
+    assert len(r.a_over_b.covered) == 1 and r.verdict == "undecided"
+
+
+def test_same_size_passives_cancel_piece_by_piece_and_the_rest_is_compared_by_size():
+    na = LciPart("NonICs", "nonics", "NonICs", "passives", passives={"resistor 0402": 10, "capacitor 0603": 2},
+                 unit_cf={"resistor 0402": (1e-5, 4e-5, 8e-5), "capacitor 0603": (3e-4, 6e-4, 1.2e-3)})
+    nb = LciPart("NonICs", "nonics", "NonICs", "passives", passives={"resistor 0402": 4, "capacitor 0402": 2},
+                 unit_cf={"resistor 0402": (1e-5, 4e-5, 8e-5), "capacitor 0402": (7e-5, 1.5e-4, 3e-4)})
+    r = compare(inv("A", na), inv("B", nb))
+    assert r.cancelled[0].heuristic == "same-size passives" and "4 passives" in r.cancelled[0].reason
+    # B keeps two 0402 capacitors, A six 0402 resistors and two 0603 capacitors: A dominates
+    assert r.verdict == "A>B"
+    assert any(e.heuristic == "passive package size" for e in r.edges)

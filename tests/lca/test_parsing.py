@@ -1,0 +1,99 @@
+"""Every fixture board parses; counts, areas and layers checked by hand (see tests/fixtures/README.md)."""
+
+import pytest
+
+from ecofab.lca.classify import normalise_package, passive_size
+from ecofab.lca.designs import parse_design
+from ecofab.lca.model import COMPONENT_CLASSES, DesignFileError
+from tests.lca.helpers import IOT, LEONARDO, MKR_FOX, OLIMEX_A, PRO_MICRO, UNO_WIFI, design
+
+# (file, parts in the inventory, excluded elements, width mm, height mm, area mm², copper layers)
+HAND_CHECKED = [
+    (IOT, 16, 0, 25.0, 25.0, 625.0, 2),
+    (MKR_FOX, 72, 29, 67.63, 25.0, 1686.41, 4),
+    (UNO_WIFI, 120, 25, 68.58, 53.34, 3610.45, 2),
+    (LEONARDO, 47, 10, 68.58, 53.34, None, 2),
+    (OLIMEX_A, None, None, 27.94, 38.10, 1064.51, 2),
+    (PRO_MICRO, 26, 7, 17.78, 33.02, None, 2),
+]
+
+
+@pytest.mark.parametrize("name,parts,excluded,w,h,area,layers", HAND_CHECKED)
+def test_boards_parse_to_the_hand_checked_figures(name, parts, excluded, w, h, area, layers):
+    d = design(name)
+    b = d.board
+    assert b.copper_layers == layers
+    assert b.width_mm == pytest.approx(w, rel=0.01) and b.height_mm == pytest.approx(h, rel=0.01)
+    if area is not None:
+        assert b.area_mm2 == pytest.approx(area, rel=0.01)
+    assert 0 < b.area_mm2 <= b.width_mm * b.height_mm + 1e-6
+    if parts is not None:
+        assert len(d.parts) == parts
+        assert sum(1 for c in d.components if c.excluded) == excluded
+    counts = d.counts_by_class()
+    assert set(counts) == set(COMPONENT_CLASSES) | {"excluded"}
+    assert sum(v for k, v in counts.items() if k != "excluded") == len(d.parts)
+    assert all(c.cls in COMPONENT_CLASSES for c in d.components)
+
+
+def test_what_is_not_a_part_is_left_out_with_its_reason():
+    mkr = design(MKR_FOX)
+    why = {c.ref: c.excluded for c in mkr.components if c.excluded}
+    assert "fiducial" in why["FD1"] and "DNP" in why["J5"] and "no pads" in why["U$5"]
+    assert "test point" in why["VUSB"]
+    assert not mkr.get("PB1").excluded  # a push button whose package name says NO_HOLES is still a part
+    leo = design(LEONARDO)
+    assert leo.get("U2").excluded.startswith("marked DNP")  # KiCad's (attr ... dnp)
+
+
+def test_classes_and_packages_of_known_parts():
+    uno = design(UNO_WIFI)
+    assert uno.get("U901").cls == "ic" and uno.get("U901").package_norm.startswith("TQFP-48")
+    assert uno.get("L801").cls == "ferrite"  # BLM18PG471: a bead, although its prefix says inductor
+    assert uno.get("DL301").cls == "led" and uno.get("X801").cls == "crystal"
+    assert uno.get("Q301").cls == "transistor" and uno.get("USB801").cls == "connector"
+    assert uno.get("C901").package_norm == "0402" and uno.get("C901").cls == "capacitor"
+    leo = design(LEONARDO)
+    assert leo.get("FB1").cls == "ferrite" and leo.get("Z1").cls == "diode"  # 1kΩ@100MHz is not a crystal
+    assert leo.get("U1").mpn == "" and leo.get("U1").value.startswith("ATMEGA32U4")
+
+
+@pytest.mark.parametrize("package,size", [("0402-1005X55N", "0402"), ("RESC1608X55", "0603"),
+                                          ("C_0805_2012Metric", "0805"), ("R0402", "0402"), ("SOT23", "")])
+def test_passive_sizes(package, size):
+    assert passive_size(package) == size
+
+
+@pytest.mark.parametrize("package,norm", [("SOT23-5", "SOT-23-5"), ("SOT223", "SOT-223"),
+                                          ("QFN50P700X700X90-49XN", "QFN-49 7x7"), ("TSSOP24", "TSSOP-24"),
+                                          ("0603-1608X90N", "0603")])
+def test_package_names_are_normalised(package, norm):
+    assert normalise_package(package) == norm
+
+
+@pytest.mark.parametrize("data,name,fragment", [
+    (b"<?xml version='1.0'?><eagle><drawing><board><plain></plain>", "cut.brd", "broken at line"),
+    (b"""<?xml version="1.0"?><!DOCTYPE lolz [<!ENTITY lol "lol"><!ENTITY lol2 "&lol;&lol;&lol;">]>
+<eagle>&lol2;</eagle>""", "bomb.brd", "unsafe XML"),
+    (b"<html><body>not a board</body></html>", "page.brd", "not an EAGLE board"),
+    (b"\x00\x01binary", "old.brd", "EAGLE 6 or later"),
+    (b"(kicad_pcb (version 20221018) (footprint", "cut.kicad_pcb", "broken"),
+    (b"(kicad_sch (version 1))", "sheet.kicad_pcb", "KiCad board"),
+    (b"reference;value\nR1;10k\n", "bom.csv", "line 1"),
+    (b"", "empty.brd", "empty"),
+    (b"x", "board.gbr", "unknown kind"),
+])
+def test_bad_files_name_the_file_and_the_problem(data, name, fragment):
+    with pytest.raises(DesignFileError) as exc:
+        parse_design(data, name)
+    assert name in str(exc.value) and fragment in str(exc.value)
+
+
+def test_a_bom_csv_is_an_inventory_without_a_board():
+    csv = (b"Reference,Value,Footprint,MPN,Quantity\n"
+           b"\"R1,R2\",10k,Resistor_SMD:R_0402_1005Metric,,\n"
+           b"C1,100n,C_0603,,3\nU1,ATSAMD21G18A,QFN-48,ATSAMD21G18A-AU,1\n")
+    d = parse_design(csv, "bom.csv")
+    assert [c.ref for c in d.parts] == ["R1", "R2", "C1.1", "C1.2", "C1.3", "U1"]
+    assert d.get("R1").package_norm == "0402" and d.get("U1").cls == "ic" and d.get("U1").mpn == "ATSAMD21G18A-AU"
+    assert d.board.area_mm2 == 0 and "no board outline" in d.warnings[0]
