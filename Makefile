@@ -92,6 +92,7 @@ bench: setup
 	ECOFAB_BENCH_REDIS_URL=$${ECOFAB_BENCH_REDIS_URL:-redis://127.0.0.1:6379/0} \
 	$(BIN)/python bench/bench_jobs.py
 	$(BIN)/python bench/bench_scraps.py
+	$(BIN)/python bench/bench_lca.py
 
 clean:
 	rm -rf $(VENV) .venv-compose frontend/node_modules frontend/dist

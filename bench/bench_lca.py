@@ -1,0 +1,120 @@
+"""DeltaLCA benchmarks: parse time per board, inventory time, the comparison program's solve time against
+the number of parts (synthetic inventories up to 600 parts), and automatic coverage for every board pair.
+Reads ../shared/data/pcb; run by `make bench`.
+
+Figures to beat (seed 3.2.3 / shared/reference/deltalca.md): about 0.5 s for 40–50 parts (the published
+tool: 0.7–1.6 s to build the model in Python, 30–75 s for the as-shipped CP-SAT on 2 cores); the paper's
+automatic coverage 88 % of parts overall and 94 % of design B on the case study.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import itertools
+import os
+import random
+import statistics
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+DATA = Path(os.environ.get("ECOFAB_PCB_DATA", REPO.parent / "shared" / "data" / "pcb"))
+
+
+def timed(fn, repeat: int = 3):  # noqa: ANN001, ANN201
+    best, out = float("inf"), None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t)
+    return best, out
+
+
+def synthetic(n: int, seed: int, name: str):  # noqa: ANN201
+    """A partial LCI of n parts: Board, NonICs, and n - 2 ICs / discretes with random attributes."""
+    from ecofab.lca.inventory import LciPart, PartialLci
+
+    rng = random.Random(seed)
+    parts = [LciPart("Board", "board", "Board", "board", attrs={"area_mm2": rng.uniform(500, 5000),
+                                                                "copper_layers": rng.choice([2, 4])},
+                     cf=(0.001, 0.01, 0.05)),
+             LciPart("NonICs", "nonics", "NonICs", "passives", passives={"resistor 0402": rng.randint(5, 80)},
+                     unit_cf={"resistor 0402": (2e-5, 4e-5, 8e-5)}, cf=(0.001, 0.002, 0.004))]
+    for k in range(n - 2):
+        cls = rng.choice(["ic", "ic", "diode", "transistor", "connector", "led"])
+        attrs = {}
+        cf = None
+        if cls == "ic":
+            if rng.random() < 0.8:
+                attrs["die_area_mm2"] = round(rng.uniform(0.5, 40), 2)
+            if rng.random() < 0.5:
+                attrs["node_nm"] = rng.choice([28, 40, 55, 90, 130, 180])
+            if rng.random() < 0.2:
+                v = rng.uniform(0.05, 1.0)
+                cf = (0.5 * v, v, 2 * v)
+        parts.append(LciPart(f"{name}{k}", "component", f"part{rng.randint(0, n)}", cls, attrs=attrs, cf=cf,
+                             body_area_mm2=round(rng.uniform(0.5, 80), 2)))
+    return PartialLci(name, parts)
+
+
+def main() -> int:
+    from ecofab.console import stdout_to_stderr
+    from ecofab.lca.compare import compare
+    from ecofab.lca.designs import parse_design
+    from ecofab.lca.factors import load_factors
+    from ecofab.lca.inventory import enrich, partial_lci
+
+    boards = sorted(DATA.glob("eagle/*.brd")) + sorted(DATA.glob("kicad/*.kicad_pcb"))
+    if not boards:
+        print(f"bench_lca: no boards under {DATA} (set ECOFAB_PCB_DATA)")
+        return 0
+    db = load_factors()
+    print("DeltaLCA: parse and inventory, per board (best of 3)")
+    print(f"{'board':<48} {'parts':>5} {'excl':>5} {'area mm²':>9} {'L':>2} {'parse s':>8} {'LCI s':>7}")
+    lcis = {}
+    for path in boards:
+        data = path.read_bytes()
+        t_parse, d = timed(lambda data=data, path=path: parse_design(data, path.name))
+        t_lci, lci = timed(lambda d=d: partial_lci(enrich(d, db), db))
+        lcis[path.stem] = lci
+        print(f"{path.name:<48} {len(d.parts):>5} {len(d.components) - len(d.parts):>5} {d.board.area_mm2:>9.0f} "
+              f"{d.board.copper_layers:>2} {t_parse:>8.3f} {t_lci:>7.3f}")
+
+    print("\nComparison program: solve time against parts (synthetic; A and B of n parts each, median of 5)")
+    print(f"{'parts/side':>10} {'edges':>7} {'HiGHS s':>8} {'CBC s':>8}")
+    for n in (10, 25, 50, 100, 200, 400, 600):
+        row = {}
+        for solver in ("highs", "cbc"):
+            times, edges = [], 0
+            for seed in range(5):
+                a, b = synthetic(n, seed, "a"), synthetic(n, 100 + seed, "b")
+                with stdout_to_stderr(), contextlib.redirect_stdout(sys.stderr):
+                    t = time.perf_counter()
+                    r = compare(a, b, claim="A>B", solver=solver)
+                    times.append(time.perf_counter() - t)
+                edges = len(r.edges)
+            row[solver] = (statistics.median(times), edges)
+        print(f"{n:>10} {row['highs'][1]:>7} {row['highs'][0]:>8.3f} {row['cbc'][0]:>8.3f}")
+
+    print("\nAutomatic coverage (no rules): the case-study boards, then the mean over every ordered pair")
+    print(f"{'A':<36} {'B':<36} {'verdict':>9} {'cov B':>6} {'overall':>8} {'s':>6}")
+    study = ("arduino_UNOWiFiREV2V4.0", "sabogalc_Arduino_Leonardo", "arduino_MKRFox1200V2.0")
+    covs, overall = [], []
+    for (na, la), (nb, lb) in itertools.permutations(lcis.items(), 2):
+        with stdout_to_stderr():
+            r = compare(la, lb, claim="A>B")
+        # overall: parts of A used in the proof (or cancelled) and parts of B covered, over all parts
+        used_a = len(la.parts) - len(r.a_over_b.unmatched_x)
+        share = (used_a + r.coverage_b * len(lb.parts)) / (len(la.parts) + len(lb.parts))
+        covs.append(r.coverage_b)
+        overall.append(share)
+        if na in study and nb in study:
+            print(f"{na[:36]:<36} {nb[:36]:<36} {r.verdict:>9} {r.coverage_b:>6.0%} {share:>8.0%} {r.seconds:>6.3f}")
+    print(f"all {len(covs)} ordered pairs: mean coverage of B {statistics.mean(covs):.0%}, overall "
+          f"{statistics.mean(overall):.0%} (paper: 94 % of B and 88 % overall on its three boards)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
