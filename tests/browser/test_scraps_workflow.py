@@ -10,7 +10,6 @@ import json
 import os
 import re
 import statistics
-import time
 import urllib.request
 
 import pypdf
@@ -247,12 +246,14 @@ def test_options_for_80_fabrics_appear_within_a_second(desk, server, capsys):
     start_design(page, "Log Cabin")
     first_seen, complete = [], []
     for _ in range(6):
-        t0 = time.perf_counter()
         page.get_by_role("button", name="Find strips").click()
-        expect(options_of(page).first).to_be_visible(timeout=20_000)
-        first_seen.append(time.perf_counter() - t0)
+        expect(page.get_by_test_id("option-status")).to_contain_text("Searching")
         wait_for_options(page)
-        complete.append(time.perf_counter() - t0)
+        # the page measures itself (performance.now() from the click to the rendered list); Playwright's
+        # expect() backs off to 1 s between checks and would quantise the figure
+        status = page.get_by_test_id("option-status").inner_text()
+        first_seen.append(float(re.search(r"first in ([\d.]+) s", status).group(1)))
+        complete.append(float(re.search(r"all in ([\d.]+) s", status).group(1)))
         sew_option(page, 0)
     figures = {"fabrics": 80, "first_option_s": [round(v, 3) for v in first_seen],
                "complete_list_s": [round(v, 3) for v in complete],

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import http
 import logging
+from collections.abc import Callable
 from typing import Any
 
 from flask import Flask, Response, current_app, json, request
@@ -13,7 +14,7 @@ from werkzeug.exceptions import HTTPException, InternalServerError
 from ..errors import ApiError
 from .schemas import ProblemSchema
 
-__all__ = ["PROBLEM_JSON", "EcofabApi", "problem_response"]
+__all__ = ["PROBLEM_JSON", "EcofabApi", "documents_problems", "problem_response"]
 
 log = logging.getLogger(__name__)
 
@@ -111,3 +112,13 @@ def init_app(app: Flask) -> EcofabApi:
     api = EcofabApi(app)
     app.extensions["ecofab_api"] = api
     return api
+
+
+def documents_problems(bp: Any, *codes: int) -> Callable[[Callable], Callable]:
+    """Decorator: declare that a view of blueprint ``bp`` answers these problem+json statuses (OpenAPI)."""
+
+    def deco(f: Callable) -> Callable:
+        for code in codes:
+            f = bp.alt_response(code, schema=ProblemSchema, content_type=PROBLEM_JSON)(f)
+        return f
+    return deco

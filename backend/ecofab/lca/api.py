@@ -9,8 +9,8 @@ from flask import request, url_for
 from marshmallow import Schema, ValidationError, fields, validate, validates_schema
 
 from ..api.context import runtime
-from ..api.problems import PROBLEM_JSON
-from ..api.schemas import JobSchema, ProblemSchema
+from ..api.problems import documents_problems
+from ..api.schemas import JobSchema
 from ..api.tool_routes import make_tool_blueprint
 from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import ValidationFailed
@@ -32,11 +32,7 @@ _MULTIPART_DESIGN = {"required": True, "content": {"multipart/form-data": {"sche
 
 
 def _problems(*codes: int):
-    def deco(f):
-        for code in codes:
-            f = bp.alt_response(code, schema=ProblemSchema, content_type=PROBLEM_JSON)(f)
-        return f
-    return deco
+    return documents_problems(bp, *codes)
 
 
 class DesignSchema(Schema):

@@ -12,8 +12,8 @@ from marshmallow import EXCLUDE, Schema, fields, validate
 
 from ..api.context import runtime
 from ..api.fields import StrictBoolean
-from ..api.problems import PROBLEM_JSON
-from ..api.schemas import JobSchema, ProblemSchema
+from ..api.problems import documents_problems
+from ..api.schemas import JobSchema
 from ..api.tool_routes import make_tool_blueprint
 from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import NotFound, ValidationFailed
@@ -37,11 +37,7 @@ _MULTIPART_IMAGES = {"required": True, "content": {"multipart/form-data": {"sche
 
 
 def _problems(*codes: int):
-    def deco(f):
-        for code in codes:
-            f = bp.alt_response(code, schema=ProblemSchema, content_type=PROBLEM_JSON)(f)
-        return f
-    return deco
+    return documents_problems(bp, *codes)
 
 
 class SetCreate(Schema):

@@ -101,71 +101,51 @@ class WorkerRecord(Base):
     current_job_id: Mapped[str | None] = mapped_column(String(32), nullable=True)
 
 
-class ScrapSetRecord(Base):
+class _Document:
+    """The columns of every JSON document with optimistic versions (see ``document_repository``)."""
+
+    id: Mapped[str] = mapped_column(String(32), primary_key=True)
+    owner: Mapped[str] = mapped_column(String(64), default=DEFAULT_OWNER)
+    data: Mapped[dict[str, Any]] = mapped_column(JSON)
+    version: Mapped[int] = mapped_column(Integer, default=1)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class ScrapSetRecord(_Document, Base):
     """A ScrapPack scrap set (``ecofab.scraps.scrap_set.ScrapSet`` as JSON)."""
 
     __tablename__ = "scrap_sets"
 
-    id: Mapped[str] = mapped_column(String(32), primary_key=True)
-    owner: Mapped[str] = mapped_column(String(64), default=DEFAULT_OWNER)
     name: Mapped[str] = mapped_column(String(200))
-    data: Mapped[dict[str, Any]] = mapped_column(JSON)
-    version: Mapped[int] = mapped_column(Integer, default=1)
-    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
-    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
 
 
-class PackingSessionRecord(Base):
+class PackingSessionRecord(_Document, Base):
     """A ScrapPack packing session (``ecofab.scraps.session.PackingSession`` as JSON, undo history included)."""
 
     __tablename__ = "packing_sessions"
 
-    id: Mapped[str] = mapped_column(String(32), primary_key=True)
-    owner: Mapped[str] = mapped_column(String(64), default=DEFAULT_OWNER)
     scrap_set_id: Mapped[str] = mapped_column(ForeignKey("scrap_sets.id", ondelete="CASCADE"), index=True)
-    data: Mapped[dict[str, Any]] = mapped_column(JSON)
-    version: Mapped[int] = mapped_column(Integer, default=1)
-    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
-    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
 
 
-class LcaDesignRecord(Base):
+class LcaDesignRecord(_Document, Base):
     """A DeltaLCA design (``ecofab.lca.model.Design`` as JSON, with the user's attribute edits)."""
 
     __tablename__ = "lca_designs"
 
-    id: Mapped[str] = mapped_column(String(32), primary_key=True)
-    owner: Mapped[str] = mapped_column(String(64), default=DEFAULT_OWNER)
     name: Mapped[str] = mapped_column(String(200))
-    data: Mapped[dict[str, Any]] = mapped_column(JSON)
-    version: Mapped[int] = mapped_column(Integer, default=1)
-    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
-    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
 
 
-class LcaComparisonRecord(Base):
+class LcaComparisonRecord(_Document, Base):
     """A DeltaLCA comparison: two designs, the claim, the user's rules and the last result."""
 
     __tablename__ = "lca_comparisons"
 
-    id: Mapped[str] = mapped_column(String(32), primary_key=True)
-    owner: Mapped[str] = mapped_column(String(64), default=DEFAULT_OWNER)
     design_a_id: Mapped[str] = mapped_column(ForeignKey("lca_designs.id", ondelete="CASCADE"), index=True)
     design_b_id: Mapped[str] = mapped_column(ForeignKey("lca_designs.id", ondelete="CASCADE"), index=True)
-    data: Mapped[dict[str, Any]] = mapped_column(JSON)
-    version: Mapped[int] = mapped_column(Integer, default=1)
-    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
-    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
 
 
-class LcaFactorOverridesRecord(Base):
+class LcaFactorOverridesRecord(_Document, Base):
     """The user's overrides of the DeltaLCA factor database (one document per owner)."""
 
     __tablename__ = "lca_factor_overrides"
-
-    id: Mapped[str] = mapped_column(String(32), primary_key=True)
-    owner: Mapped[str] = mapped_column(String(64), default=DEFAULT_OWNER)
-    data: Mapped[dict[str, Any]] = mapped_column(JSON)
-    version: Mapped[int] = mapped_column(Integer, default=1)
-    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
-    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
