@@ -114,3 +114,23 @@ def test_a_comparison_needs_two_known_designs(client, designs):
     resp = client.post("/api/lca/comparisons", json={"design_a": designs[UNO_WIFI], "design_b": "nope"})
     assert resp.status_code == 404
     assert upload(client, MKR_FOX).status_code == 201
+
+
+def test_a_comparison_exports_as_json_and_a_one_page_pdf(client, designs):
+    import pypdf
+
+    cid = client.post("/api/lca/comparisons", json={"design_a": designs[UNO_WIFI], "design_b": designs[LEONARDO],
+                                                    "rules": [{"a": [{"part": "SPI1"}], "b": [{"part": "J6"}],
+                                                               "op": "=", "note": "ICSP headers"}]}).get_json()["id"]
+    exported = client.get(f"/api/lca/comparisons/{cid}/export.json")
+    assert exported.status_code == 200 and "attachment" in exported.headers["Content-Disposition"]
+    body = exported.get_json()
+    assert body["comparison"]["result"]["verdict"] and body["design_a"]["lci"] and body["design_b"]["footprint"]
+    assert body["comparison"]["rules"][0]["note"] == "ICSP headers"
+    pdf = client.get(f"/api/lca/comparisons/{cid}/report.pdf")
+    reader = pypdf.PdfReader(io.BytesIO(pdf.data))
+    text = reader.pages[0].extract_text()
+    assert len(reader.pages) == 1 and "DeltaLCA comparison" in text and "ICSP headers" in text
+    assert "Unmatched parts" in text
+    placed = [c for c in body["design_a"]["components"] if c["x_mm"] is not None]
+    assert len(placed) == len(body["design_a"]["components"])  # every part has a position to draw

@@ -5,7 +5,9 @@ Thin: each view validates with a schema, calls ``services`` and shapes the answe
 
 from __future__ import annotations
 
-from flask import request, url_for
+import io
+
+from flask import jsonify, request, send_file, url_for
 from marshmallow import Schema, ValidationError, fields, validate, validates_schema
 
 from ..api.context import runtime
@@ -210,6 +212,23 @@ def _start(cid: str) -> dict:
     return jobs.job_view(job)
 
 
+class ComparisonSummary(Schema):
+    id = fields.String()
+    design_a = fields.String()
+    design_b = fields.String()
+    claim = fields.String()
+    verdict = fields.String(allow_none=True)
+    stale = fields.Boolean()
+    updated_at = fields.String()
+
+
+@bp.route("/comparisons", methods=["GET"])
+@bp.response(200, ComparisonSummary(many=True))
+def list_comparisons():
+    """Comparisons, most recent first."""
+    return services.list_comparisons(runtime().db)
+
+
 @bp.route("/comparisons", methods=["POST"])
 @bp.arguments(ComparisonCreate)
 @bp.response(201, ComparisonSchema)
@@ -282,3 +301,25 @@ def update_rule(body, cid, rule_id):
 def delete_rule(cid, rule_id):
     """Delete a rule."""
     return services.delete_rule(runtime().db, cid, rule_id)
+
+
+@bp.route("/comparisons/<string:cid>/export.json")
+@bp.response(200, content_type="application/json")
+@_problems(404)
+def export_json(cid):
+    """The comparison with both inventories, rules, edges and verdict, as one JSON file."""
+    body = services.export_comparison(runtime().db, cid)
+    resp = jsonify(body)
+    resp.headers["Content-Disposition"] = f'attachment; filename="deltalca-{cid}.json"'
+    return resp
+
+
+@bp.route("/comparisons/<string:cid>/report.pdf")
+@bp.response(200, content_type="application/pdf")
+@_problems(404)
+def report_pdf(cid):
+    """A one-page PDF report: verdict, designs, footprints, rules, unmatched parts."""
+    from .report import comparison_pdf
+
+    pdf = comparison_pdf(services.export_comparison(runtime().db, cid))
+    return send_file(io.BytesIO(pdf), mimetype="application/pdf", download_name=f"deltalca-{cid}.pdf")

@@ -60,6 +60,10 @@ class Component:
     mpn: str = ""
     manufacturer: str = ""
     layer: str = "top"
+    #: placement on the board (mm, y up, as the outline), for drawing the board
+    x_mm: float | None = None
+    y_mm: float | None = None
+    rotation_deg: float = 0.0
     cls: str = "unknown"
     excluded: str = ""  # why the part is not in the inventory ("" when it is)
     attrs: dict[str, Any] = field(default_factory=dict)
@@ -73,7 +77,8 @@ class Component:
     def to_dict(self) -> dict[str, Any]:
         return {"ref": self.ref, "value": self.value, "package": self.package, "package_norm": self.package_norm,
                 "pad_count": self.pad_count, "body_mm": list(self.body_mm) if self.body_mm else None,
-                "mpn": self.mpn, "manufacturer": self.manufacturer, "layer": self.layer, "cls": self.cls,
+                "mpn": self.mpn, "manufacturer": self.manufacturer, "layer": self.layer, "x_mm": self.x_mm,
+                "y_mm": self.y_mm, "rotation_deg": self.rotation_deg, "cls": self.cls,
                 "excluded": self.excluded, "attrs": dict(self.attrs), "inferred": sorted(self.inferred),
                 "sources": dict(self.sources)}
 
@@ -82,7 +87,8 @@ class Component:
         return cls(ref=d["ref"], value=d.get("value", ""), package=d.get("package", ""),
                    package_norm=d.get("package_norm", ""), pad_count=int(d.get("pad_count", 0)),
                    body_mm=tuple(d["body_mm"]) if d.get("body_mm") else None, mpn=d.get("mpn", ""),
-                   manufacturer=d.get("manufacturer", ""), layer=d.get("layer", "top"), cls=d.get("cls", "unknown"),
+                   manufacturer=d.get("manufacturer", ""), layer=d.get("layer", "top"), x_mm=d.get("x_mm"),
+                   y_mm=d.get("y_mm"), rotation_deg=float(d.get("rotation_deg", 0.0)), cls=d.get("cls", "unknown"),
                    excluded=d.get("excluded", ""), attrs=dict(d.get("attrs", {})),
                    inferred=set(d.get("inferred", [])), sources=dict(d.get("sources", {})))
 

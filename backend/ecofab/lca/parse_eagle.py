@@ -160,7 +160,8 @@ def parse_eagle(data: bytes, filename: str = "board.brd") -> Design:
         c = Component(ref=el.get("name", ""), value=el.get("value", "").strip(), package=pkg_name, pad_count=pads,
                       body_mm=body, mpn="" if mpn.upper() == "DNP" else mpn,
                       manufacturer="" if manufacturer.upper() == "DNP" else manufacturer,
-                      layer="bottom" if rot.startswith("M") else "top")
+                      layer="bottom" if rot.startswith("M") else "top", x_mm=_f(el, "x"), y_mm=_f(el, "y"),
+                      rotation_deg=float(re.sub(r"[^\d.]", "", rot) or 0))
         if c.body_mm is None and passive_size(pkg_name) in CHIP_BODY_MM:
             c.body_mm = CHIP_BODY_MM[passive_size(pkg_name)]
         c.cls, c.excluded = classify(c, library=lib_name)

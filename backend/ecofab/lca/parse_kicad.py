@@ -180,7 +180,8 @@ def parse_kicad(data: bytes, filename: str = "board.kicad_pcb") -> Design:
                             "")
         c = Component(ref=props.get("REFERENCE", "?"), value=props.get("VALUE", "").strip(), package=package,
                       pad_count=len({_s(p[1]) for p in pads if _s(p[1])}) or len(pads), body_mm=_body(fp, pads),
-                      mpn=mpn, manufacturer=manufacturer, layer="bottom" if _layer(fp) == "B.Cu" else "top")
+                      mpn=mpn, manufacturer=manufacturer, layer="bottom" if _layer(fp) == "B.Cu" else "top",
+                      x_mm=at[0], y_mm=-at[1], rotation_deg=at[2])
         if c.body_mm is None and passive_size(package) in CHIP_BODY_MM:
             c.body_mm = CHIP_BODY_MM[passive_size(package)]
         c.cls, c.excluded = classify(c, library=lib_name)

@@ -177,6 +177,15 @@ def comparison_view(rec_id: str, version: int, a_id: str, b_id: str, data: dict[
     return {"id": rec_id, "version": version, "design_a": a_id, "design_b": b_id, **data}
 
 
+def list_comparisons(db: Database) -> list[dict[str, Any]]:
+    """Comparisons, most recently changed first (another browser opens the newest)."""
+    with db.session() as s:
+        recs = lca_comparisons(s).list()
+        return [{"id": r.id, "design_a": r.design_a_id, "design_b": r.design_b_id, "claim": r.data["claim"],
+                 "verdict": (r.data.get("result") or {}).get("verdict"), "stale": r.data.get("stale", True),
+                 "updated_at": iso_utc(r.updated_at)} for r in recs]
+
+
 def create_comparison(db: Database, a_id: str, b_id: str, claim: str = "both") -> dict[str, Any]:
     _load(db, a_id)
     _load(db, b_id)
@@ -282,3 +291,13 @@ def run_comparison(db: Database, cid: str, progress, job_id: str | None = None) 
         except Conflict:
             continue
     return {"comparison_id": cid, **result.to_dict()}
+
+
+def export_comparison(db: Database, cid: str) -> dict[str, Any]:
+    """Everything of a comparison in one JSON document: both designs (inventories, LCI, footprints), the rules,
+    the last result and the factor database version."""
+    comp = get_comparison(db, cid)
+    fdb = factor_db(db)
+    return {"comparison": comp, "design_a": get_design(db, comp["design_a"]),
+            "design_b": get_design(db, comp["design_b"]), "factors_version": fdb["factors"]["version"],
+            "overrides": fdb["overrides"]}
