@@ -96,5 +96,17 @@ export function useJob(tool: string) {
     }
   }, [state.job])
 
-  return { ...state, error, clearError: () => setError(null), submit, cancel }
+  /** Follow a job someone else started (an endpoint that answers with the job it queued). */
+  const track = useCallback(
+    (job: JobView) => {
+      stop.current()
+      setError(null)
+      dispatch({ type: 'submit' })
+      dispatch({ type: 'update', job })
+      follow(job)
+    },
+    [follow],
+  )
+
+  return { ...state, error, clearError: () => setError(null), submit, cancel, track }
 }

@@ -1,4 +1,9 @@
 import { mount } from '@/common/mount'
 import { ToolPlaceholder } from '@/common/tool-placeholder'
+import { LcaApp } from './components/lca-app'
 
-mount(<ToolPlaceholder tool="lca" />)
+mount(
+  <ToolPlaceholder tool="lca">
+    <LcaApp />
+  </ToolPlaceholder>,
+)

@@ -1,0 +1,255 @@
+import { useState } from 'react'
+import type { ApiError } from '@/common/api-client'
+import { type Design, editPart, kg, uploadDesign } from '../api/lca'
+
+const CLASS_COLOURS: Record<string, string> = {
+  ic: '#3b5bdb',
+  resistor: '#c2a05a',
+  capacitor: '#d9b36c',
+  inductor: '#a07040',
+  ferrite: '#705030',
+  diode: '#d6336c',
+  led: '#f08c00',
+  transistor: '#ae3ec9',
+  connector: '#2b8a3e',
+  crystal: '#1098ad',
+  electromechanical: '#5c940d',
+  unknown: '#868e96',
+}
+
+/** The board outline (mm, y up) with every part drawn at its placement and body size, coloured by class. */
+export function BoardDrawing({ design, label }: { design: Design; label: string }) {
+  const loops = design.board.outline
+  const pts = loops.flat()
+  const placed = design.components.filter((c) => !c.excluded && c.x_mm !== null && c.y_mm !== null)
+  const xs = [...pts.map((p) => p[0]), ...placed.map((c) => c.x_mm as number)]
+  const ys = [...pts.map((p) => p[1]), ...placed.map((c) => c.y_mm as number)]
+  if (!xs.length) return <p className="notice">No outline or placements to draw (a BOM has none).</p>
+  const x0 = Math.min(...xs) - 2
+  const x1 = Math.max(...xs) + 2
+  const y0 = Math.min(...ys) - 2
+  const y1 = Math.max(...ys) + 2
+  return (
+    <svg
+      className="board-drawing"
+      role="img"
+      aria-label={`Board of design ${label}: ${design.board.width_mm.toFixed(1)} × ${design.board.height_mm.toFixed(1)} mm with ${placed.length} parts`}
+      viewBox={`${x0} ${-y1} ${x1 - x0} ${y1 - y0}`}
+    >
+      {loops.map((loop, k) => (
+        <polygon
+          key={k}
+          points={loop.map(([x, y]) => `${x},${-y}`).join(' ')}
+          fill={k === 0 ? '#1e5631' : '#f4f2ec'}
+          stroke="#0b2e13"
+          strokeWidth={0.3}
+        />
+      ))}
+      {placed.map((c) => {
+        const [w, h] = c.body_mm ?? [1, 1]
+        const x = c.x_mm as number
+        const y = -(c.y_mm as number)
+        return (
+          <rect
+            key={c.ref}
+            data-ref={c.ref}
+            x={x - w / 2}
+            y={y - h / 2}
+            width={w}
+            height={h}
+            fill={CLASS_COLOURS[c.cls] ?? '#868e96'}
+            opacity={c.layer === 'bottom' ? 0.45 : 0.9}
+            transform={`rotate(${-c.rotation_deg} ${x} ${y})`}
+          >
+            <title>{`${c.ref} ${c.cls} ${c.mpn || c.value} (${c.package_norm || c.package})`}</title>
+          </rect>
+        )
+      })}
+    </svg>
+  )
+}
+
+const EDITABLE = [
+  ['die_area_mm2', 'die area (mm²)'],
+  ['node_nm', 'process node (nm)'],
+  ['core', 'core'],
+  ['mass_g', 'mass (g)'],
+  ['carbon_kg', 'known footprint (kg CO2e)'],
+] as const
+
+/** Design A or B: upload (EAGLE, KiCad, BOM), board summary and drawing, the inventory with part editing. */
+export function DesignSlot({
+  label,
+  design,
+  onChange,
+  onStart,
+}: {
+  label: 'A' | 'B'
+  design: Design | null
+  onChange: (d: Design) => void
+  onStart?: () => void
+}) {
+  const [progress, setProgress] = useState<number | null>(null)
+  const [error, setError] = useState<string | null>(null)
+  const [editing, setEditing] = useState<string | null>(null)
+  const [draft, setDraft] = useState<Record<string, string>>({})
+  const [over, setOver] = useState(false)
+
+  const send = async (file: File | undefined) => {
+    if (!file) return
+    onStart?.()
+    setError(null)
+    setProgress(0)
+    try {
+      onChange(await uploadDesign(file, setProgress))
+    } catch (e) {
+      setError((e as ApiError).problem.detail ?? (e as ApiError).message)
+    } finally {
+      setProgress(null)
+    }
+  }
+
+  const save = async (ref: string) => {
+    if (!design) return
+    const changes: Record<string, number | string | null> = {}
+    for (const [key] of EDITABLE) {
+      const v = (draft[key] ?? '').trim()
+      changes[key] = v === '' ? null : key === 'core' ? v : Number(v)
+    }
+    try {
+      onChange(await editPart(design.id, ref, changes))
+      setEditing(null)
+    } catch (e) {
+      setError((e as ApiError).problem.detail ?? (e as ApiError).message)
+    }
+  }
+
+  const lci = new Map(design?.lci.map((p) => [p.id, p]) ?? [])
+  return (
+    <section className="card design-slot" aria-label={`Design ${label}`}>
+      <h2>Design {label}{design ? `: ${design.name}` : ''}</h2>
+      <label
+        className={`upload${over ? ' upload-over' : ''}`}
+        onDragOver={(e) => {
+          e.preventDefault()
+          setOver(true)
+        }}
+        onDragLeave={() => setOver(false)}
+        onDrop={(e) => {
+          e.preventDefault()
+          setOver(false)
+          void send(e.dataTransfer.files[0])
+        }}
+      >
+        Drop or choose design {label} (EAGLE .brd, KiCad .kicad_pcb or BOM .csv)
+        <input type="file" accept=".brd,.kicad_pcb,.csv" onChange={(e) => void send(e.target.files?.[0])} />
+      </label>
+      {progress !== null && <progress aria-label={`Upload of design ${label}`} max={1} value={progress} />}
+      {error && (
+        <p role="alert" className="upload-error">
+          {error}
+        </p>
+      )}
+      {design && (
+        <>
+          <div className="design-summary">
+            <BoardDrawing design={design} label={label} />
+            <dl>
+              <dt>Board</dt>
+              <dd data-testid={`board-${label}`}>
+                {design.board.width_mm.toFixed(1)} × {design.board.height_mm.toFixed(1)} mm, {design.board.area_mm2.toFixed(0)}{' '}
+                mm², {design.board.copper_layers} copper layers
+              </dd>
+              <dt>Parts</dt>
+              <dd>
+                {Object.entries(design.counts_by_class)
+                  .filter(([k, v]) => v && k !== 'excluded')
+                  .map(([k, v]) => `${v} ${k}`)
+                  .join(', ')}
+                {design.counts_by_class.excluded ? ` (${design.counts_by_class.excluded} left out: test points, fiducials, DNP…)` : ''}
+              </dd>
+              <dt>Footprint</dt>
+              <dd>
+                {kg(design.footprint.total_kg[1])} ({kg(design.footprint.total_kg[0])}–{kg(design.footprint.total_kg[2])})
+              </dd>
+            </dl>
+          </div>
+          {design.warnings.map((w) => (
+            <p key={w} className="notice">
+              {w}
+            </p>
+          ))}
+          <div className="table-scroll">
+            <table className="inventory" aria-label={`Inventory of design ${label}`}>
+              <thead>
+                <tr>
+                  <th>ref</th>
+                  <th>class</th>
+                  <th>package</th>
+                  <th>value / MPN</th>
+                  <th>attributes (* inferred)</th>
+                  <th>footprint</th>
+                </tr>
+              </thead>
+              <tbody>
+                {design.components
+                  .filter((c) => !c.excluded)
+                  .map((c) => {
+                    const part = lci.get(c.ref)
+                    const attrs = Object.entries(c.attrs)
+                      .map(([k, v]) => `${k}=${v}${c.inferred.includes(k) ? '*' : ''}`)
+                      .join(', ')
+                    return (
+                      <tr key={c.ref} className={editing === c.ref ? 'editing' : ''}>
+                        <td>
+                          <button
+                            type="button"
+                            className="linklike"
+                            aria-label={`Edit ${c.ref} of design ${label}`}
+                            onClick={() => {
+                              setEditing(c.ref)
+                              setDraft(Object.fromEntries(EDITABLE.map(([k]) => [k, c.attrs[k] === undefined ? '' : String(c.attrs[k])])))
+                            }}
+                          >
+                            {c.ref}
+                          </button>
+                        </td>
+                        <td>{c.cls}</td>
+                        <td>{c.package_norm || c.package}</td>
+                        <td>{c.mpn || c.value}</td>
+                        <td>
+                          {editing === c.ref ? (
+                            <span className="part-editor">
+                              {EDITABLE.map(([k, name]) => (
+                                <label key={k}>
+                                  {name}{' '}
+                                  <input
+                                    aria-label={`${name} of ${c.ref}`}
+                                    value={draft[k] ?? ''}
+                                    onChange={(e) => setDraft((d) => ({ ...d, [k]: e.target.value }))}
+                                  />
+                                </label>
+                              ))}
+                              <button type="button" onClick={() => void save(c.ref)}>
+                                Save {c.ref}
+                              </button>
+                              <button type="button" className="secondary" onClick={() => setEditing(null)}>
+                                Cancel
+                              </button>
+                            </span>
+                          ) : (
+                            attrs
+                          )}
+                        </td>
+                        <td>{part?.cf_kg ? kg(part.cf_kg[1]) : c.cls.match(/resistor|capacitor|inductor|ferrite/) ? 'in NonICs' : 'partial'}</td>
+                      </tr>
+                    )
+                  })}
+              </tbody>
+            </table>
+          </div>
+        </>
+      )}
+    </section>
+  )
+}

@@ -1,0 +1,136 @@
+import { useEffect, useRef, useState } from 'react'
+import type { ApiError } from '@/common/api-client'
+import { ErrorBanner } from '@/common/error-banner'
+import { JobProgress } from '@/common/job-progress'
+import { useJob } from '@/common/use-job'
+import {
+  type Comparison,
+  type Design,
+  createComparison,
+  exportJsonUrl,
+  getComparison,
+  getDesign,
+  listComparisons,
+  reportPdfUrl,
+  runComparison,
+  setClaim,
+} from '../api/lca'
+import { ComparisonResult, FootprintChart, RulesPanel } from './comparison-panel'
+import { DesignSlot } from './design-slot'
+
+const CURRENT = 'ecofab.lca.comparison'
+
+/** DeltaLCA: two designs, their comparison as a job, the rules, the footprint estimate and the exports. */
+export function LcaApp() {
+  const [a, setA] = useState<Design | null>(null)
+  const [b, setB] = useState<Design | null>(null)
+  const [comparison, setComparison] = useState<Comparison | null>(null)
+  const [claim, setClaimState] = useState<'A>B' | 'B>A' | 'both'>('both')
+  const [error, setError] = useState<ApiError | null>(null)
+  const job = useJob('lca')
+  // once the user uploads, a slower restore of the last session must not overwrite their designs
+  const touched = useRef(false)
+
+  // reload, or another browser: reopen the remembered comparison, else the newest one
+  useEffect(() => {
+    listComparisons()
+      .then(async (all) => {
+        const id = localStorage.getItem(CURRENT)
+        const pick = all.find((c) => c.id === id) ?? all[0]
+        if (!pick) return
+        const [c, da, db] = await Promise.all([getComparison(pick.id), getDesign(pick.design_a), getDesign(pick.design_b)])
+        if (touched.current) return
+        setComparison(c)
+        setClaimState(c.claim)
+        setA(da)
+        setB(db)
+      })
+      .catch((e: ApiError) => setError(e))
+  }, [])
+
+  // when a run ends, load its result
+  useEffect(() => {
+    if (comparison && job.job && ['succeeded', 'failed'].includes(job.job.status)) {
+      void getComparison(comparison.id).then(setComparison)
+    }
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+  }, [job.job?.status])
+
+  const designChanged = (side: 'a' | 'b', d: Design) => {
+    touched.current = true
+    if (side === 'a') setA(d)
+    else setB(d)
+    // a new design (not an edit of the one compared) needs a new comparison; functional updates, because an
+    // upload's callback may be older than the comparison now shown
+    const key = side === 'a' ? 'design_a' : 'design_b'
+    setComparison((c) => (c && c[key] === d.id ? c : null))
+    if (comparison && comparison[key] === d.id) void getComparison(comparison.id).then(setComparison)
+  }
+
+  const compare = async () => {
+    if (!a || !b) return
+    setError(null)
+    try {
+      if (!comparison) {
+        const c = await createComparison(a.id, b.id, claim)
+        localStorage.setItem(CURRENT, c.id)
+        setComparison(c)
+        if (c.job) job.track(c.job)
+      } else {
+        if (comparison.claim !== claim) setComparison(await setClaim(comparison.id, claim))
+        job.track(await runComparison(comparison.id))
+      }
+    } catch (e) {
+      setError(e as ApiError)
+    }
+  }
+
+  const running = job.job && !['succeeded', 'failed', 'cancelled'].includes(job.job.status)
+  return (
+    <>
+      <ErrorBanner error={error} onDismiss={() => setError(null)} />
+      <div className="design-pair">
+        <DesignSlot label="A" design={a} onStart={() => (touched.current = true)} onChange={(d) => designChanged('a', d)} />
+        <DesignSlot label="B" design={b} onStart={() => (touched.current = true)} onChange={(d) => designChanged('b', d)} />
+      </div>
+      {a && b && (
+        <section className="card" aria-labelledby="comparison-title">
+          <h2 id="comparison-title">Comparison</h2>
+          <div className="toolbar">
+            <label>
+              Claim to test{' '}
+              <select aria-label="Claim to test" value={claim} onChange={(e) => setClaimState(e.target.value as typeof claim)}>
+                <option value="both">decide for me (both directions)</option>
+                <option value="A>B">A has the larger footprint</option>
+                <option value="B>A">B has the larger footprint</option>
+              </select>
+            </label>
+            <button type="button" onClick={() => void compare()} disabled={!!running}>
+              {comparison ? 'Update' : 'Compare'}
+            </button>
+            {comparison?.stale && comparison.result && (
+              <span className="notice" role="status">
+                The designs, rules or factors changed: press Update.
+              </span>
+            )}
+            {comparison && (
+              <>
+                <a className="button-link" href={exportJsonUrl(comparison.id)} download>
+                  Export JSON
+                </a>
+                <a className="button-link" href={reportPdfUrl(comparison.id)} download>
+                  PDF report
+                </a>
+              </>
+            )}
+          </div>
+          <JobProgress job={job.job} />
+          <ErrorBanner error={job.error} onDismiss={job.clearError} />
+          {comparison?.result && <ComparisonResult result={comparison.result} designA={a} designB={b} />}
+        </section>
+      )}
+      {a && b && comparison && <RulesPanel comparison={comparison} designA={a} designB={b} onChange={setComparison} />}
+      {a && b && <FootprintChart designA={a} designB={b} />}
+    </>
+  )
+}

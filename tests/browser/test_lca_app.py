@@ -1,0 +1,148 @@
+"""DeltaLCA in real Chromium: upload an EAGLE and a KiCad board, see the inventories, compare, add a rule that
+changes the verdict and delete it, edit a part, export JSON and PDF; the case-study pair UNO WiFi vs Leonardo
+reaching its verdict through the UI with the designer's rules. Screenshots go to test-artifacts/browser/."""
+
+import gzip
+import io
+import json
+import re
+import time
+
+import pypdf
+import pytest
+from playwright.sync_api import expect
+
+from tests.browser.test_scraps_workflow import shot
+from tests.conftest import FIXTURES
+
+pytestmark = pytest.mark.browser
+PCB = FIXTURES / "pcb"
+
+
+@pytest.fixture
+def boards(tmp_path):
+    out = {}
+    for name in ("arduino_UNOWiFiREV2V4.0.brd", "sabogalc_Arduino_Leonardo.kicad_pcb", "arduino_MKRFox1200V2.0.brd"):
+        path = tmp_path / name
+        path.write_bytes(gzip.decompress((PCB / f"{name}.gz").read_bytes()))
+        out[name.split("_")[1].split(".")[0].lower()] = str(path)
+    return out  # keys: unowifirev2v4, arduino (Leonardo), mkrfox1200v2
+
+
+@pytest.fixture
+def lca_page(browser, server):
+    context = browser.new_context(base_url=server.url, viewport={"width": 1280, "height": 800}, accept_downloads=True)
+    page = context.new_page()
+    errors: list[str] = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    yield page
+    context.close()
+    assert errors == [], f"JavaScript errors on the page: {errors}"
+
+
+def upload_pair(page, a: str, b: str) -> float:
+    t0 = time.perf_counter()
+    page.goto("/lca/")
+    page.get_by_label(re.compile("Drop or choose design A")).set_input_files(a)
+    page.get_by_label(re.compile("Drop or choose design B")).set_input_files(b)
+    expect(page.get_by_role("table", name="Inventory of design A")).to_be_visible(timeout=30_000)
+    expect(page.get_by_role("table", name="Inventory of design B")).to_be_visible(timeout=30_000)
+    return t0
+
+
+def run(page, button: str, verdict: str) -> None:
+    """Press Compare / Update and wait for the job and for the verdict that should follow."""
+    page.get_by_role("button", name=button).click()
+    done = page.get_by_role("region", name="Job progress").get_by_text("Done", exact=True)
+    expect(done).to_be_visible(timeout=30_000)
+    expect(page.get_by_test_id("verdict")).to_have_text(re.compile(verdict), timeout=10_000)
+
+
+def add_rule(page, a_refs, b_refs, op=">=", note=""):
+    """Tick the parts (by reference) on each side; parts grouped under one part number get a quantity."""
+    for side, refs in (("A", a_refs), ("B", b_refs)):
+        counts: dict[str, int] = {}
+        for ref in refs:
+            box = page.get_by_role("checkbox", name=re.compile(
+                rf"^{side}: (.*\(.*\b{re.escape(ref)}\b.*\)|{re.escape(ref)})$"))
+            if not box.count():
+                shot(page, "lca-debug.png")
+                labels = page.locator("input[type=checkbox]").evaluate_all("els => els.map(e => e.ariaLabel)")
+                raise AssertionError(f"no checkbox for {side} {ref}; there are {labels}")
+            label = box.get_attribute("aria-label")
+            counts[label] = counts.get(label, 0) + 1
+        for label, qty in counts.items():
+            page.get_by_role("checkbox", name=label, exact=True).check()
+            if qty > 1:
+                group = label.split(": ", 1)[1]
+                page.get_by_label(f"quantity of {group.rsplit(' (', 1)[0]} ({side})").select_option(str(qty))
+    page.get_by_label("Comparator").select_option(op)
+    page.get_by_label("Rule note").fill(note)
+    page.get_by_role("button", name="Add rule").click()
+
+
+def test_compare_two_boards_with_rules_edits_and_exports(lca_page, server, boards, capsys):
+    page = lca_page
+    t0 = upload_pair(page, boards["unowifirev2v4"], boards["mkrfox1200v2"])
+    expect(page.get_by_test_id("board-A")).to_contain_text("3610 mm², 2 copper layers")
+    expect(page.get_by_test_id("board-B")).to_contain_text("4 copper layers")
+    expect(page.get_by_role("img", name=re.compile("^Board of design A"))).to_be_visible()
+    run(page, "Compare", "^Undecided")
+    seconds = time.perf_counter() - t0
+    with capsys.disabled():
+        print(f"\n[lca] two boards (120 and 72 parts), upload to verdict in the browser: {seconds:.2f} s")
+    shot(page, "lca-1-designs.png")
+
+    # a rule that changes the verdict: the radio modules, and the transistors
+    add_rule(page, ["U301"], ["M1"], ">=", "Wi-Fi module against Sigfox module")
+    add_rule(page, ["Q301", "Q105", "IC1", "IC2"], ["Q3", "Q4", "Q5", "Q6", "Q7", "Q8"], ">=", "FETs")
+    rules = page.get_by_role("table", name="Rule table")
+    expect(rules.get_by_role("row")).to_have_count(2)
+    expect(page.get_by_text("changed: press Update")).to_be_visible()
+    run(page, "Update", "^A has the larger footprint")
+    expect(page.get_by_role("table", name="Parts of design B").locator("tr.unmatched")).to_have_count(0)
+    shot(page, "lca-2-comparison.png")
+
+    # delete one rule: the verdict goes back
+    rule_id = rules.get_by_role("row").first.locator("td").first.inner_text()
+    page.get_by_role("button", name=f"Delete rule {rule_id}").click()
+    expect(rules.get_by_role("row")).to_have_count(1)
+    run(page, "Update", "^Undecided")
+
+    # edit a part attribute: it persists and the comparison is marked stale
+    page.get_by_role("button", name="Edit U701 of design A").click()
+    page.get_by_label("process node (nm) of U701").fill("130")
+    page.get_by_role("button", name="Save U701").click()
+    inventory = page.get_by_role("table", name="Inventory of design A")
+    expect(inventory.get_by_role("row", name=re.compile(r"U701"))).to_contain_text("node_nm=130")
+    expect(page.get_by_text("changed: press Update")).to_be_visible()
+
+    # export: JSON with everything, and a one-page PDF
+    with page.expect_download() as dl:
+        page.get_by_role("link", name="Export JSON").click()
+    body = json.loads(open(dl.value.path()).read())
+    assert body["comparison"]["rules"] and body["design_a"]["lci"] and body["comparison"]["result"]["verdict"]
+    with page.expect_download() as dl:
+        page.get_by_role("link", name="PDF report").click()
+    pdf = pypdf.PdfReader(io.BytesIO(open(dl.value.path(), "rb").read()))
+    assert len(pdf.pages) == 1 and "DeltaLCA comparison" in pdf.pages[0].extract_text()
+
+    # the state lives on the server: a reload shows the same comparison
+    page.reload()
+    expect(page.get_by_role("table", name="Rule table").get_by_role("row")).to_have_count(1)
+    expect(page.get_by_test_id("verdict")).to_contain_text("Undecided")
+    page.get_by_role("heading", name="Absolute footprint estimate").scroll_into_view_if_needed()
+    shot(page, "lca-3-footprint.png", full_page=False)
+
+
+def test_the_case_study_pair_reaches_its_verdict_through_the_ui(lca_page, boards):
+    page = lca_page
+    upload_pair(page, boards["unowifirev2v4"], boards["arduino"])
+    run(page, "Compare", "^Undecided")
+    add_rule(page, ["JDIGITAL", "JANALOG"], ["J2", "J3", "J4", "J5"], "=", "32 pins against 32")
+    add_rule(page, ["SPI1"], ["J6"], "=", "ICSP headers")
+    add_rule(page, ["Q101", "Q102", "IC101"], ["Q1", "D2"], ">=", "two P-FETs and an LDO")
+    add_rule(page, ["PB901", "F801"], ["S1", "F1"], ">=", "button and fuse")
+    expect(page.get_by_role("table", name="Rule table").get_by_role("row")).to_have_count(4)
+    run(page, "Update", "^A has the larger footprint — all 25 parts of B are covered.$")
+    shot(page, "lca-4-case-study.png")
