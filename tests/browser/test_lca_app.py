@@ -22,11 +22,12 @@ PCB = FIXTURES / "pcb"
 @pytest.fixture
 def boards(tmp_path):
     out = {}
-    for name in ("arduino_UNOWiFiREV2V4.0.brd", "sabogalc_Arduino_Leonardo.kicad_pcb", "arduino_MKRFox1200V2.0.brd"):
+    for name in ("arduino_UNOWiFiREV2V4.0.brd", "sabogalc_Arduino_Leonardo.kicad_pcb",
+                 "olimex_ESP32-C3-DevKit-Lipo_Rev_A.kicad_pcb"):
         path = tmp_path / name
         path.write_bytes(gzip.decompress((PCB / f"{name}.gz").read_bytes()))
         out[name.split("_")[1].split(".")[0].lower()] = str(path)
-    return out  # keys: unowifirev2v4, arduino (Leonardo), mkrfox1200v2
+    return out  # keys: unowifirev2v4 (EAGLE), arduino (Leonardo, KiCad 8), esp32-c3-devkit-lipo (KiCad 5)
 
 
 @pytest.fixture
@@ -83,27 +84,32 @@ def add_rule(page, a_refs, b_refs, op=">=", note=""):
 
 def test_compare_two_boards_with_rules_edits_and_exports(lca_page, server, boards, capsys):
     page = lca_page
-    t0 = upload_pair(page, boards["unowifirev2v4"], boards["mkrfox1200v2"])
+    t0 = upload_pair(page, boards["unowifirev2v4"], boards["esp32-c3-devkit-lipo"])
     expect(page.get_by_test_id("board-A")).to_contain_text("3610 mm², 2 copper layers")
-    expect(page.get_by_test_id("board-B")).to_contain_text("4 copper layers")
+    expect(page.get_by_test_id("board-B")).to_contain_text("27.9 × 38.1 mm, 1065 mm², 2 copper layers")
     expect(page.get_by_role("img", name=re.compile("^Board of design A"))).to_be_visible()
+    expect(page.get_by_role("table", name="Inventory of design A")).to_contain_text("ATMEGA4809")
     run(page, "Compare", "^Undecided")
     seconds = time.perf_counter() - t0
     with capsys.disabled():
-        print(f"\n[lca] two boards (120 and 72 parts), upload to verdict in the browser: {seconds:.2f} s")
+        print(f"\n[lca] two boards (120 and 37 parts), upload to verdict in the browser: {seconds:.2f} s")
+    parts_b = page.get_by_role("table", name="Parts of design B")
+    expect(parts_b.locator("tr.unmatched")).to_have_count(1)
+    expect(parts_b.locator("tr.unmatched")).to_contain_text("FET1")
+    expect(page.get_by_role("region", name="What is missing")).to_contain_text("FET1")
     shot(page, "lca-1-designs.png")
 
-    # a rule that changes the verdict: the radio modules, and the transistors
-    add_rule(page, ["U301"], ["M1"], ">=", "Wi-Fi module against Sigfox module")
-    add_rule(page, ["Q301", "Q105", "IC1", "IC2"], ["Q3", "Q4", "Q5", "Q6", "Q7", "Q8"], ">=", "FETs")
+    # a rule that changes the verdict: a P-MOSFET of A against the P-MOSFET of B
+    add_rule(page, ["Q101"], ["FET1"], ">=", "a P-MOSFET in SC-70 against a P-MOSFET in SOT-23")
+    add_rule(page, ["U901"], ["U2"], ">=", "an MCU against a buck converter (not needed for the verdict)")
     rules = page.get_by_role("table", name="Rule table")
     expect(rules.get_by_role("row")).to_have_count(2)
     expect(page.get_by_text("changed: press Update")).to_be_visible()
     run(page, "Update", "^A has the larger footprint")
-    expect(page.get_by_role("table", name="Parts of design B").locator("tr.unmatched")).to_have_count(0)
+    expect(parts_b.locator("tr.unmatched")).to_have_count(0)
     shot(page, "lca-2-comparison.png")
 
-    # delete one rule: the verdict goes back
+    # delete the rule that mattered: the verdict goes back
     rule_id = rules.get_by_role("row").first.locator("td").first.inner_text()
     page.get_by_role("button", name=f"Delete rule {rule_id}").click()
     expect(rules.get_by_role("row")).to_have_count(1)
@@ -146,3 +152,20 @@ def test_the_case_study_pair_reaches_its_verdict_through_the_ui(lca_page, boards
     expect(page.get_by_role("table", name="Rule table").get_by_role("row")).to_have_count(4)
     run(page, "Update", "^A has the larger footprint — all 25 parts of B are covered.$")
     shot(page, "lca-4-case-study.png")
+
+
+def test_a_bom_takes_the_board_size_and_a_bad_file_is_reported_in_place(lca_page, tmp_path):
+    page = lca_page
+    page.goto("/lca/")
+    bom = tmp_path / "sensor-bom.csv"
+    bom.write_text("Reference,Value,Footprint,MPN\nR1,10k,R_0402,\nR2,10k,R_0402,\nU1,BME280,LGA-8,BME280\n")
+    page.get_by_label("Board width (mm) of design A").fill("25")
+    page.get_by_label("Board height (mm) of design A").fill("20")
+    page.get_by_label(re.compile("Drop or choose design A")).set_input_files(str(bom))
+    expect(page.get_by_test_id("board-A")).to_contain_text("500 mm², 2 copper layers")
+    bad = tmp_path / "truncated.brd"
+    bad.write_text("<?xml version='1.0'?><eagle><drawing><board>")
+    page.get_by_label(re.compile("Drop or choose design B")).set_input_files(str(bad))
+    alert = page.get_by_role("region", name="Design B").get_by_role("alert")
+    expect(alert).to_contain_text("truncated.brd")
+    expect(alert).to_contain_text("broken at line")

@@ -94,6 +94,7 @@ export function DesignSlot({
   const [editing, setEditing] = useState<string | null>(null)
   const [draft, setDraft] = useState<Record<string, string>>({})
   const [over, setOver] = useState(false)
+  const [bom, setBom] = useState({ board_width_mm: '', board_height_mm: '', layers: '2' })
 
   const send = async (file: File | undefined) => {
     if (!file) return
@@ -101,7 +102,9 @@ export function DesignSlot({
     setError(null)
     setProgress(0)
     try {
-      onChange(await uploadDesign(file, setProgress))
+      // a BOM has no outline: send the board size when the user gave one
+      const board = file.name.toLowerCase().endsWith('.csv') && bom.board_width_mm && bom.board_height_mm ? bom : undefined
+      onChange(await uploadDesign(file, setProgress, board))
     } catch (e) {
       setError((e as ApiError).problem.detail ?? (e as ApiError).message)
     } finally {
@@ -144,6 +147,29 @@ export function DesignSlot({
         Drop or choose design {label} (EAGLE .brd, KiCad .kicad_pcb or BOM .csv)
         <input type="file" accept=".brd,.kicad_pcb,.csv" onChange={(e) => void send(e.target.files?.[0])} />
       </label>
+      <p className="bom-board">
+        For a BOM CSV, the board:{' '}
+        <input
+          aria-label={`Board width (mm) of design ${label}`}
+          placeholder="width mm"
+          value={bom.board_width_mm}
+          onChange={(e) => setBom((b) => ({ ...b, board_width_mm: e.target.value }))}
+        />{' '}
+        ×{' '}
+        <input
+          aria-label={`Board height (mm) of design ${label}`}
+          placeholder="height mm"
+          value={bom.board_height_mm}
+          onChange={(e) => setBom((b) => ({ ...b, board_height_mm: e.target.value }))}
+        />{' '}
+        mm,{' '}
+        <input
+          aria-label={`Copper layers of design ${label}`}
+          value={bom.layers}
+          onChange={(e) => setBom((b) => ({ ...b, layers: e.target.value }))}
+        />{' '}
+        layers
+      </p>
       {progress !== null && <progress aria-label={`Upload of design ${label}`} max={1} value={progress} />}
       {error && (
         <p role="alert" className="upload-error">
