@@ -26,7 +26,8 @@ def test_each_tool_page_runs_the_demo_job_to_100_percent(page, tool, name):
     page.get_by_role("main").get_by_role("link", name=name).click()
     expect(page).to_have_url(re.compile(f"/{tool}/$"))
     expect(page.get_by_role("heading", level=1)).to_have_text(name)
-    expect(page.get_by_role("status")).to_contain_text("service is up")
+    # the tool's own app may show statuses too (a restored verdict): the service status is in its region
+    expect(page.get_by_role("region", name="Tool status").get_by_role("status")).to_contain_text("service is up")
 
     page.get_by_role("button", name="Run demo job").click()
     bar = page.get_by_role("progressbar", name="Job progress")

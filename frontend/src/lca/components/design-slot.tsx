@@ -83,11 +83,13 @@ export function DesignSlot({
   design,
   onChange,
   onStart,
+  onDone,
 }: {
   label: 'A' | 'B'
   design: Design | null
   onChange: (d: Design) => void
   onStart?: () => void
+  onDone?: () => void
 }) {
   const [progress, setProgress] = useState<number | null>(null)
   const [error, setError] = useState<string | null>(null)
@@ -109,6 +111,7 @@ export function DesignSlot({
       setError((e as ApiError).problem.detail ?? (e as ApiError).message)
     } finally {
       setProgress(null)
+      onDone?.()
     }
   }
 

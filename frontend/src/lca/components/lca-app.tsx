@@ -30,6 +30,12 @@ export function LcaApp() {
   const job = useJob('lca')
   // once the user uploads, a slower restore of the last session must not overwrite their designs
   const touched = useRef(false)
+  const [uploading, setUploading] = useState(0)
+  const started = () => {
+    touched.current = true
+    setUploading((n) => n + 1)
+  }
+  const done = () => setUploading((n) => n - 1)
 
   // reload, or another browser: reopen the remembered comparison, else the newest one
   useEffect(() => {
@@ -90,8 +96,8 @@ export function LcaApp() {
     <>
       <ErrorBanner error={error} onDismiss={() => setError(null)} />
       <div className="design-pair">
-        <DesignSlot label="A" design={a} onStart={() => (touched.current = true)} onChange={(d) => designChanged('a', d)} />
-        <DesignSlot label="B" design={b} onStart={() => (touched.current = true)} onChange={(d) => designChanged('b', d)} />
+        <DesignSlot label="A" design={a} onStart={started} onDone={done} onChange={(d) => designChanged('a', d)} />
+        <DesignSlot label="B" design={b} onStart={started} onDone={done} onChange={(d) => designChanged('b', d)} />
       </div>
       {a && b && (
         <section className="card" aria-labelledby="comparison-title">
@@ -105,7 +111,8 @@ export function LcaApp() {
                 <option value="B>A">B has the larger footprint</option>
               </select>
             </label>
-            <button type="button" onClick={() => void compare()} disabled={!!running}>
+            {/* a design still uploading would replace the one compared: wait for it */}
+            <button type="button" onClick={() => void compare()} disabled={!!running || uploading > 0}>
               {comparison ? 'Update' : 'Compare'}
             </button>
             {comparison?.stale && comparison.result && (
