@@ -1,0 +1,233 @@
+"""The eight connector primitives of FabHacks (seed 4.2.2, appendix table A.4) and their variants.
+
+A primitive sits on its part at a base frame B; connecting it creates connection parameters q (its
+degrees of freedom), and its connector frame in the part frame is B·C(q). ``connector(q)`` returns C(q)
+and dC/dq (analytic, by the product rule through elementary factors), so solvers get exact derivatives
+of the kinematic chain. Formulas follow shared/reference/fabhacks.md §4. Lengths mm, angles degrees.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from .transforms import DEG, Chain
+
+__all__ = ["PRIMITIVE_TYPES", "Dof", "DofKind", "Primitive", "PrimitiveError", "make_primitive"]
+
+DofKind = Literal["unbounded", "clamped", "open"]
+PRIMITIVE_TYPES = ("Rod", "Hook", "Ring", "Clip", "Tube", "Edge", "Surface", "Hemisphere")
+_VARIANTS = {"Rod": ("", "Ctl"), "Hook": ("", "Flex"), "Ring": ("", "Flex", "Ctl"), "Tube": ("", "Ctl"),
+             "Clip": ("",), "Edge": ("",), "Surface": ("",), "Hemisphere": ("",)}
+_SHAPE = {"Rod": ("length", "radius"), "Hook": ("arc_radius", "arc_angle", "thickness"),
+          "Ring": ("arc_radius", "thickness"), "Clip": ("width", "height", "thickness", "dist", "open_gap"),
+          "Tube": ("inner_radius", "thickness", "length"), "Edge": ("width", "length", "height"),
+          "Surface": ("width", "length"), "Hemisphere": ("radius",)}
+
+
+class PrimitiveError(ValueError):
+    """A primitive with missing or impossible shape parameters."""
+
+
+@dataclass(frozen=True)
+class Dof:
+    """One connection degree of freedom: its range, default and what its bounds mean.
+
+    ``kind``: "unbounded" (a periodic angle), "clamped" (a physical stop the part may rest against) or
+    "open" (leaving the range means falling off). ``spacing``: a position along the primitive, used to keep
+    several connections on one host apart.
+    """
+
+    name: str
+    lo: float
+    hi: float
+    default: float
+    kind: DofKind
+    spacing: bool = False
+
+
+@dataclass
+class Primitive:
+    """A connector primitive of a part: type, variant ("", "Ctl" centreline, "Flex" with a tilt), shape
+    parameters (mm / degrees), open flags, and its base frame B in the part frame (4×4)."""
+
+    type: str
+    shape: dict[str, float]
+    variant: str = ""
+    is_open: bool = True
+    is_open_for_connect: bool = True
+    base: np.ndarray = field(default_factory=lambda: np.eye(4))
+    name: str = ""
+    ranges: tuple[float, float] | None = None  # hook θ range
+    phi_ranges: tuple[float, float] | None = None  # flex hook φ range
+
+    def __post_init__(self) -> None:
+        if self.type not in PRIMITIVE_TYPES:
+            raise PrimitiveError(f"unknown primitive type {self.type!r}; the types are {', '.join(PRIMITIVE_TYPES)}")
+        if self.variant not in _VARIANTS[self.type]:
+            raise PrimitiveError(f"{self.type} has no {self.variant!r} variant")
+        missing = [k for k in _SHAPE[self.type] if k not in self.shape]
+        if missing:
+            who = f"{self.type} {self.name}".strip()
+            raise PrimitiveError(f"{who} needs {', '.join(missing)} (mm)")
+        for k, v in self.shape.items():
+            if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
+                raise PrimitiveError(f"{self.type} {self.name}: {k} must be a non-negative number, not {v!r}")
+
+    # --- classification ------------------------------------------------------------------------------
+
+    @property
+    def kind_name(self) -> str:
+        return self.type + self.variant
+
+    @property
+    def single_connection(self) -> bool:
+        """Clips and hemispheres take part in one connection only."""
+        return self.type in ("Clip", "Hemisphere")
+
+    @property
+    def closed(self) -> bool:
+        return not self.is_open
+
+    def _bounded(self) -> DofKind:
+        # a bounded parameter of a closed hook / rod / tube / surface rests on its stop; otherwise it can fall off
+        if self.type in ("Hook", "Rod", "Tube", "Surface") and not self.is_open:
+            return "clamped"
+        return "open"
+
+    # --- degrees of freedom --------------------------------------------------------------------------
+
+    def dofs(self) -> list[Dof]:
+        s, t = self.shape, self.type
+        b = self._bounded()
+        if t == "Rod":
+            out = [Dof("t", 0.0, 1.0, 0.5, b, spacing=True)]
+            return out if self.variant == "Ctl" else out + [Dof("phi", 45.0, 135.0, 90.0, b)]
+        if t == "Hook":
+            lo, hi = self.ranges or (0.0, s["arc_angle"])
+            kind: DofKind = "unbounded" if s["arc_angle"] >= 360 else b
+            out = [Dof("theta", lo, hi, (lo + hi) / 2, kind)]
+            if self.variant == "Flex":
+                plo, phi = self.phi_ranges or (45.0, 135.0)
+                out.append(Dof("phi", plo, phi, (plo + phi) / 2, b))
+            return out
+        if t == "Ring":
+            if self.variant == "Ctl":
+                return [Dof("a", 0.0, 360.0, 0.0, "unbounded"), Dof("b", 0.0, 360.0, 180.0, "unbounded")]
+            out = [Dof("theta", 0.0, 360.0, 180.0, "unbounded")]
+            return out + [Dof("phi", 30.0, 150.0, 90.0, "open")] if self.variant == "Flex" else out
+        if t == "Clip":
+            return [Dof("t", 0.0, 1.0, 0.5, "open")]
+        if t == "Tube":
+            return [Dof("t", 0.0, 1.0, 0.5, b, spacing=True), Dof("theta", 0.0, 360.0, 180.0, "unbounded")]
+        if t == "Edge":
+            return [Dof("t", 0.0, 1.0, 0.5, "open", spacing=True)]
+        if t == "Surface":
+            return [Dof("t1", 0.0, 1.0, 0.5, b, spacing=True), Dof("t2", 0.0, 1.0, 0.5, b, spacing=True),
+                    Dof("spin", 0.0, 360.0, 0.0, "unbounded")]
+        return [Dof("theta", 90.0, 270.0, 180.0, "open"), Dof("phi", 90.0, 270.0, 180.0, "open"),
+                Dof("spin", 0.0, 360.0, 0.0, "unbounded")]
+
+    def default_params(self) -> np.ndarray:
+        return np.array([d.default for d in self.dofs()])
+
+    # --- dimensions ----------------------------------------------------------------------------------
+
+    @property
+    def critical_dim(self) -> float | None:
+        """How much of the host a connection may use up (mm): rod / tube / edge length; None if unlimited."""
+        if self.type in ("Rod", "Tube", "Edge"):
+            return float(self.shape["length"])
+        return None
+
+    @property
+    def connector_dim(self) -> float:
+        """How much of a host this primitive takes when it connects (mm)."""
+        s = self.shape
+        return {"Rod": 2 * s.get("radius", 0.0), "Hook": 2 * s.get("thickness", 0.0),
+                "Ring": 2 * s.get("thickness", 0.0), "Clip": s.get("width", 0.0),
+                "Tube": s.get("length", 0.0), "Edge": 0.0, "Surface": 0.0,
+                "Hemisphere": 2 * s.get("radius", 0.0)}[self.type]
+
+    # --- the connector frame -------------------------------------------------------------------------
+
+    def connector(self, q: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(C(q), dC/dq) in the primitive's base frame: a 4×4 and an (n, 4, 4) array."""
+        q = self.default_params() if q is None else np.asarray(q, dtype=float)
+        n = len(self.dofs())
+        if len(q) != n:
+            raise PrimitiveError(f"{self.kind_name} has {n} connection parameters, got {len(q)}")
+        s, t, c = self.shape, self.type, Chain(n)
+        if t == "Rod":
+            L, r = s["length"], s["radius"]
+            if self.variant == "Ctl":
+                return c.trans((0, 0, (q[0] - 0.5) * L), {0: (0, 0, L)}).rot(0, -90).m, c.d
+            c.trans((0, r, (q[0] - 0.5) * L), {0: (0, 0, L)}).rot(0, q[1] - 180.0, {1: 1.0})
+            return c.m, c.d
+        if t in ("Hook", "Ring") and self.variant != "Ctl":
+            rho = s["arc_radius"] - s["thickness"]
+            th = q[0] * DEG
+            c.trans((0, -rho * math.sin(th), -rho * math.cos(th)),
+                    {0: (0, -rho * math.cos(th) * DEG, rho * math.sin(th) * DEG)})
+            c.rot(0, -q[0], {0: -1.0})
+            if self.variant == "Flex":
+                c.rot(2, q[1] - 90.0, {1: 1.0})
+            return c.m, c.d
+        if t == "Ring":  # centreline: a rotation about the ring centre
+            return c.rot(2, 0.0).rot(1, q[1], {1: 1.0}).rot(0, q[0], {0: 1.0}).m, c.d
+        if t == "Clip":
+            h = s["height"]
+            return c.trans((0, 0, (q[0] - 0.5) * h), {0: (0, 0, h)}).m, c.d
+        if t == "Tube":
+            L = s["length"]
+            rho = s["inner_radius"] + (0.0 if self.variant == "Ctl" else s["thickness"])
+            th = q[1] * DEG
+            c.trans((0, 0, (q[0] - 0.5) * L), {0: (0, 0, L)}).rot(0, -90)
+            c.trans((-rho * math.sin(th), 0, -rho * math.cos(th)),
+                    {1: (-rho * math.cos(th) * DEG, 0, rho * math.sin(th) * DEG)})
+            return c.rot(1, q[1], {1: 1.0}).m, c.d
+        if t == "Edge":
+            L = s["length"]
+            return c.trans(((q[0] - 0.5) * L, s["width"] / 2, 0), {0: (L, 0, 0)}).m, c.d
+        if t == "Surface":
+            w, L = s["width"], s["length"]
+            c.trans(((q[1] - 0.5) * L, (0.5 - q[0]) * w, 0.05), {0: (0, -w, 0), 1: (L, 0, 0)})
+            return c.rot(2, q[2], {2: 1.0}).m, c.d
+        R = s["radius"]
+        th, ph = q[0] * DEG, q[1] * DEG
+        pos = (R * math.sin(ph), R * math.cos(ph) * math.sin(th), -R * math.cos(ph) * math.cos(th))
+        dpos = {0: (0, R * math.cos(ph) * math.cos(th) * DEG, R * math.cos(ph) * math.sin(th) * DEG),
+                1: (R * math.cos(ph) * DEG, -R * math.sin(ph) * math.sin(th) * DEG,
+                    R * math.sin(ph) * math.cos(th) * DEG)}
+        c.trans(pos, dpos).rot(2, 0.0).rot(1, q[1], {1: 1.0}).rot(0, -q[0], {0: -1.0})
+        return c.rot(2, q[2], {2: 1.0}).m, c.d
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"type": self.kind_name, "name": self.name, "shape": dict(self.shape), "is_open": self.is_open,
+                "is_open_for_connect": self.is_open_for_connect, "base": self.base.tolist(),
+                "dofs": [d.__dict__ for d in self.dofs()]}
+
+
+def make_primitive(kind: str, shape: dict[str, float] | str, *, name: str = "", base: np.ndarray | None = None,
+                   is_open: bool | None = None, is_open_for_connect: bool | None = None,
+                   ranges: tuple[float, float] | None = None,
+                   phi_ranges: tuple[float, float] | None = None) -> Primitive:
+    """A primitive from a kind name ("Rod", "RodCtl", "HookFlex", …) and shape parameters (dict or JSON).
+
+    Surfaces are closed unless said otherwise; everything else is open; "open for connect" follows "open".
+    """
+    if isinstance(shape, str):
+        shape = json.loads(shape)
+    base_type = next((t for t in PRIMITIVE_TYPES if kind.startswith(t)), None)
+    if base_type is None:
+        raise PrimitiveError(f"unknown primitive type {kind!r}; the types are {', '.join(PRIMITIVE_TYPES)}")
+    variant = kind[len(base_type):]
+    open_ = (base_type != "Surface") if is_open is None else bool(is_open)
+    return Primitive(base_type, {k: float(v) for k, v in shape.items()}, variant=variant, is_open=open_,
+                     is_open_for_connect=open_ if is_open_for_connect is None else bool(is_open_for_connect),
+                     base=np.eye(4) if base is None else base, name=name,
+                     ranges=tuple(ranges) if ranges else None, phi_ranges=tuple(phi_ranges) if phi_ranges else None)
