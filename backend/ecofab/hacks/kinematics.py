@@ -1,0 +1,251 @@
+"""An assembly as a kinematic tree with loop closures: part poses from connector parameters, and the
+residuals (target pose, loop closure) with their exact Jacobians.
+
+Built from a parsed :class:`~ecofab.hacks.fabhal.AssemblyProgram`: start environments are fixed; every
+``connect`` that brings in a new part is a tree edge (the new part hangs from the placed one), every
+``connect`` between two placed parts closes a loop. For a tree edge with the placed primitive p (on part
+P) and the new one c (on part Q): Q = P·B_p·C_p(q_p)·A·C_c(q_c)⁻¹·B_c⁻¹ (A: the pair's alignment). A loop
+edge (first, second) asks P1·B1·C1·A = P2·B2·C2. Lengths mm, angles degrees.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .connectivity import alignment
+from .fabhal import AssemblyProgram
+from .library import PartSpec, load_library
+from .primitives import Dof, Primitive
+from .transforms import frame
+
+__all__ = ["Kinematics", "KinematicsError", "ROTATION_SCALE_MM"]
+
+#: rotation differences are weighed as displacements at this distance (mm) from the connector
+ROTATION_SCALE_MM = 20.0
+
+
+class KinematicsError(ValueError):
+    """An assembly that cannot be made into a tree from its fixed environments (a part hangs from nothing)."""
+
+
+@dataclass
+class _Node:
+    id: str
+    prims: dict[str, Primitive]
+    mass: float
+    com: np.ndarray
+    fixed: bool = False
+    pose: np.ndarray = field(default_factory=lambda: np.eye(4))
+
+
+@dataclass
+class _Edge:
+    first: tuple[str, str]  # (part id, primitive name): the placed / first-named primitive
+    second: tuple[str, str]
+    flip: bool
+    fixed_joint: bool
+    loop: bool
+    sl_first: slice = field(default_factory=lambda: slice(0, 0))
+    sl_second: slice = field(default_factory=lambda: slice(0, 0))
+    line: int | None = None
+
+
+def _inv(m: np.ndarray) -> np.ndarray:
+    out = np.eye(4)
+    r = m[:3, :3].T
+    out[:3, :3] = r
+    out[:3, 3] = -r @ m[:3, 3]
+    return out
+
+
+def _dinv(m: np.ndarray, dm: np.ndarray) -> np.ndarray:
+    """d(M⁻¹) = −M⁻¹·dM·M⁻¹ for a rigid M."""
+    mi = _inv(m)
+    return -mi @ dm @ mi
+
+
+class Kinematics:
+    """Poses and residuals of an assembly as functions of the stacked connector parameters x."""
+
+    def __init__(self, program: AssemblyProgram, library: dict[str, PartSpec] | None = None) -> None:
+        lib = library or load_library()
+        self.nodes: dict[str, _Node] = {}
+        for p in program.parts:
+            if "type" in p:
+                spec = lib[p["type"]]
+                self.nodes[p["id"]] = _Node(p["id"], dict(spec.primitives), spec.mass, np.array(spec.com))
+        # lone primitives (a rod as the "door") are parts of their own, massless
+        from .primitives import make_primitive
+
+        for p in program.parts:
+            if "primitive" in p:
+                shape = {k: v for k, v in p["shape"].items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
+                flags = {k: p["shape"][k] for k in ("is_open", "is_open_for_connect") if k in p["shape"]}
+                self.nodes[p["id"]] = _Node(p["id"], {p["id"]: make_primitive(p["primitive"], shape, name=p["id"],
+                                                                             **flags)}, 0.0, np.zeros(3))
+        self.env_members = {e["id"]: e["members"] for e in program.environments}
+        for s in program.starts:
+            self._fix(s)
+        self.edges: list[_Edge] = []
+        placed = {n for n, node in self.nodes.items() if node.fixed}
+        for c in program.connections:
+            a, b = self._resolve(c["a"]), self._resolve(c["b"])
+            if a[0] in placed and b[0] in placed:
+                self.edges.append(_Edge(a, b, c["alignment"] == "flip", c["is_fixed"], True, line=c.get("line")))
+            elif a[0] in placed or b[0] in placed:
+                first, second = (a, b) if a[0] in placed else (b, a)
+                self.edges.append(_Edge(first, second, c["alignment"] == "flip", c["is_fixed"], False,
+                                        line=c.get("line")))
+                placed.add(second[0])
+            else:
+                raise KinematicsError(f"line {c.get('line')}: connect({c['a']}, {c['b']}) joins two parts that hang "
+                                      "from nothing yet; connect one of them to the assembly first")
+        self.end = self._resolve_target(program.end) if program.end else None
+        # end_with(ENV) targets the frame of the environment's first primitive, as end_with(ENV.prim) does:
+        # fitting the part frame instead put the soap bottle 138 mm off (1.6 mm this way)
+        self.end_is_part = False
+        self.target = frame(program.end["frame"]["pos"], program.end["frame"]["rot"]) if program.end and \
+            program.end.get("frame") else None
+        dofs: list[Dof] = []
+        for e in self.edges:
+            for side in ("first", "second"):
+                pid, pname = getattr(e, side)
+                d = self.nodes[pid].prims[pname].dofs()
+                setattr(e, f"sl_{side}", slice(len(dofs), len(dofs) + len(d)))
+                dofs += d
+        self.dofs = dofs
+        self.lo = np.array([d.lo for d in dofs])
+        self.hi = np.array([d.hi for d in dofs])
+        self.x0 = np.array([d.default for d in dofs])
+        self.unbounded = np.array([d.kind == "unbounded" for d in dofs])
+
+    # --- building ------------------------------------------------------------------------------------
+
+    def _resolve(self, ref: str) -> tuple[str, str]:
+        head, _, tail = ref.partition(".")
+        if head in self.env_members:
+            members = self.env_members[head]
+            if tail in members and members[tail] in self.nodes and tail not in self.nodes[members[tail]].prims:
+                pid = members[tail]
+                return pid, next(iter(self.nodes[pid].prims))  # a lone primitive in the environment
+            for pid in members.values():
+                if tail in self.nodes[pid].prims:
+                    return pid, tail
+            raise KinematicsError(f"{ref}: environment {head} has no primitive {tail!r}")
+        if head in self.nodes:
+            node = self.nodes[head]
+            name = tail or next(iter(node.prims))
+            if name not in node.prims:
+                raise KinematicsError(f"{ref}: {head} has no primitive {name!r}")
+            return head, name
+        raise KinematicsError(f"{ref}: no such part")
+
+    def _resolve_target(self, entry: dict[str, Any]) -> tuple[str, str]:
+        ref = entry["ref"]
+        if ref in self.env_members:  # a whole environment: its (first) part's first primitive
+            pid = next(iter(self.env_members[ref].values()))
+            return pid, next(iter(self.nodes[pid].prims))
+        return self._resolve(ref)
+
+    def _fix(self, start: dict[str, Any]) -> None:
+        ref = start["ref"]
+        pose = frame(start["frame"]["pos"], start["frame"]["rot"]) if start.get("frame") else np.eye(4)
+        head, _, tail = ref.partition(".")
+        members = self.env_members.get(head, {})
+        for pid in members.values():
+            self.nodes[pid].fixed = True
+            self.nodes[pid].mass = 0.0
+        if tail and members:
+            pid, pname = self._resolve(ref)
+            node = self.nodes[pid]
+            if len(node.prims) == 1:
+                node.pose = pose
+            else:  # one primitive of a multi-primitive environment is placed: the part follows
+                node.pose = pose @ _inv(node.prims[pname].base)
+            return
+        for pid in members.values() or [head]:
+            self.nodes[pid].fixed = True
+            self.nodes[pid].pose = pose
+
+    # --- forward kinematics ----------------------------------------------------------------------------
+
+    def _connector(self, end: tuple[str, str], q: np.ndarray) -> tuple[Primitive, np.ndarray, np.ndarray]:
+        prim = self.nodes[end[0]].prims[end[1]]
+        c, dc = prim.connector(q)
+        return prim, prim.base @ c, np.einsum("ij,kjl->kil", prim.base, dc)
+
+    def poses(self, x: np.ndarray, with_jacobian: bool = False) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+        """World pose of every part; with ``with_jacobian``, d pose / dx as (n, 4, 4) per part."""
+        n = len(x)
+        pose = {k: v.pose.copy() for k, v in self.nodes.items() if v.fixed}
+        jac = {k: np.zeros((n, 4, 4)) for k in pose}
+        for e in self.edges:
+            if e.loop:
+                continue
+            pf, mf, dmf = self._connector(e.first, x[e.sl_first])
+            ps, ms, dms = self._connector(e.second, x[e.sl_second])
+            a = alignment(pf, ps, e.flip)
+            ms_inv = _inv(ms)
+            parent = e.first[0]
+            right = mf @ a @ ms_inv
+            pose[e.second[0]] = pose[parent] @ right
+            if with_jacobian:
+                j = jac[parent] @ right  # (n,4,4) through the parent
+                for k, dm in zip(range(e.sl_first.start, e.sl_first.stop), dmf, strict=True):
+                    j[k] += pose[parent] @ dm @ a @ ms_inv
+                for k, dm in zip(range(e.sl_second.start, e.sl_second.stop), dms, strict=True):
+                    j[k] += pose[parent] @ mf @ a @ _dinv(ms, dm)
+                jac[e.second[0]] = j
+        return pose, jac
+
+    # --- residuals ----------------------------------------------------------------------------------
+
+    @staticmethod
+    def _frame_residual(m1: np.ndarray, m2: np.ndarray) -> np.ndarray:
+        """12 numbers: position difference (mm) and rotation difference scaled to mm."""
+        return np.concatenate([m1[:3, 3] - m2[:3, 3], ROTATION_SCALE_MM * (m1[:3, :3] - m2[:3, :3]).ravel()])
+
+    def loop_residual(self, x: np.ndarray, with_jacobian: bool = False) -> tuple[np.ndarray, np.ndarray | None]:
+        """Stacked loop-closure residuals (12 per loop edge) and their Jacobian (12·loops × n)."""
+        pose, jac = self.poses(x, with_jacobian)
+        res, rows = [], []
+        n = len(x)
+        for e in self.edges:
+            if not e.loop:
+                continue
+            pf, mf, dmf = self._connector(e.first, x[e.sl_first])
+            ps, ms, dms = self._connector(e.second, x[e.sl_second])
+            a = alignment(pf, ps, e.flip)
+            w1 = pose[e.first[0]] @ mf @ a
+            w2 = pose[e.second[0]] @ ms
+            res.append(self._frame_residual(w1, w2))
+            if with_jacobian:
+                d1 = jac[e.first[0]] @ mf @ a
+                d2 = jac[e.second[0]] @ ms
+                for k, dm in zip(range(e.sl_first.start, e.sl_first.stop), dmf, strict=True):
+                    d1[k] += pose[e.first[0]] @ dm @ a
+                for k, dm in zip(range(e.sl_second.start, e.sl_second.stop), dms, strict=True):
+                    d2[k] += pose[e.second[0]] @ dm
+                rows.append(np.stack([self._frame_residual(d1[k], d2[k]) for k in range(n)], axis=1))
+        r = np.concatenate(res) if res else np.zeros(0)
+        if not with_jacobian:
+            return r, None
+        return r, (np.vstack(rows) if rows else np.zeros((0, n)))
+
+    def target_residual(self, x: np.ndarray, with_jacobian: bool = False) -> tuple[np.ndarray, np.ndarray | None]:
+        """The end primitive's frame against the target (12 numbers), and its Jacobian."""
+        if self.end is None or self.target is None:
+            return np.zeros(0), (np.zeros((0, len(x))) if with_jacobian else None)
+        pose, jac = self.poses(x, with_jacobian)
+        pid, pname = self.end
+        base = np.eye(4) if self.end_is_part else self.nodes[pid].prims[pname].base
+        w = pose[pid] @ base
+        r = self._frame_residual(w, self.target)
+        if not with_jacobian:
+            return r, None
+        dw = jac[pid] @ base
+        zero = np.zeros((4, 4))
+        return r, np.stack([self._frame_residual(dw[k], zero) for k in range(len(x))], axis=1)
