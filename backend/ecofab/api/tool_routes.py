@@ -61,6 +61,7 @@ def make_tool_blueprint(tool: str, import_name: str, description: str) -> Bluepr
         @bp.arguments(submit_schema_for(tool))
         @bp.doc(requestBody=submit_body_doc(tool))
         @bp.response(202, JobSchema)
+        @bp.alt_response(413, schema=ProblemSchema, content_type=PROBLEM_JSON)
         @bp.alt_response(422, schema=ProblemSchema, content_type=PROBLEM_JSON)
         @bp.alt_response(503, schema=ProblemSchema, content_type=PROBLEM_JSON)
         def post(self, body: dict):

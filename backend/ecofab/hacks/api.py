@@ -1,9 +1,76 @@
-"""REST resource of the hacks tool, under ``/api/hacks/``."""
+"""REST resource of FabHacks, under ``/api/hacks/``: the part library, program checks, solves (jobs)."""
 
 from __future__ import annotations
 
+from flask import url_for
+from marshmallow import Schema, fields, validate
+
+from ..api.context import runtime
+from ..api.problems import documents_problems
+from ..api.schemas import JobSchema
 from ..api.tool_routes import make_tool_blueprint
+from ..jobs import service as jobs
+from . import services
+from .fabhal import MAX_PROGRAM_CHARS
+from .tasks import SolveParams
 
 __all__ = ["bp"]
 
 bp = make_tool_blueprint("hacks", __name__, description="FabHacks: fixtures from everyday objects")
+
+
+def _problems(*codes: int):
+    return documents_problems(bp, *codes)
+
+
+class PartSchema(Schema):
+    name = fields.String()
+    mass_mm3 = fields.Float()
+    com_mm = fields.List(fields.Float())
+    attach_length_mm = fields.Float()
+    primitives = fields.List(fields.Dict())
+
+
+class ProgramBody(Schema):
+    program = fields.String(required=True, validate=validate.Length(min=1, max=MAX_PROGRAM_CHARS),
+                            metadata={"description": "FabHaL program text"})
+
+
+class ProgramCheck(Schema):
+    ok = fields.Boolean()
+    assembly = fields.String()
+    parts = fields.List(fields.Dict())
+    environments = fields.List(fields.Dict())
+    starts = fields.List(fields.Dict())
+    connections = fields.List(fields.Dict())
+    end = fields.Dict(allow_none=True)
+    diagnostics = fields.List(fields.Dict(), metadata={"description": "pre-check results with line and column"})
+    dofs = fields.Integer()
+    loops = fields.Integer()
+
+
+@bp.route("/parts", methods=["GET"])
+@bp.response(200, PartSchema(many=True))
+def parts():
+    """The part library: primitives (type, shape, base frame, connection DoFs), mass, centre of mass."""
+    return services.library_view()
+
+
+@bp.route("/programs", methods=["POST"])
+@bp.arguments(ProgramBody)
+@bp.response(200, ProgramCheck)
+@_problems(413, 422)
+def check_program(body):
+    """Read and pre-check a FabHaL program: its JSON form and the diagnostics, each with line and column."""
+    return services.check_program(body["program"])
+
+
+@bp.route("/solves", methods=["POST"])
+@bp.arguments(SolveParams)
+@bp.response(202, JobSchema)
+@_problems(413, 422)
+def start_solve(body):
+    """Solve a program as a job: per-part world frames, residuals, fell-off report, timing in its result."""
+    services.check_program(body["program"])  # a program that is not FabHaL is a 422 now, not a failed job
+    job = jobs.submit_job(runtime(), "hacks", "solve", body)
+    return jobs.job_view(job), 202, {"Location": url_for("jobs.JobResource", job_id=job.id)}

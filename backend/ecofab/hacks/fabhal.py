@@ -20,7 +20,10 @@ from .connectivity import check_connection
 from .library import PartSpec, load_library
 from .primitives import PRIMITIVE_TYPES, Primitive, PrimitiveError, make_primitive
 
-__all__ = ["AssemblyProgram", "FabHalError", "parse_program", "program_from_dict", "to_text"]
+__all__ = ["MAX_PROGRAM_CHARS", "AssemblyProgram", "FabHalError", "parse_program", "program_from_dict", "to_text"]
+
+#: the longest program text accepted (the largest gallery program is about 3 000 characters)
+MAX_PROGRAM_CHARS = 60_000
 
 MAX_STATEMENTS = 10_000  # loops unrolled; a program is a few dozen statements
 _PRIMITIVE_KINDS = {t + v for t in PRIMITIVE_TYPES for v in ("", "Ctl", "Flex")}
@@ -376,12 +379,14 @@ def _vec3(v: Any) -> bool:
 def parse_program(text: str, library: dict[str, PartSpec] | None = None) -> AssemblyProgram:
     """Read a FabHaL program; raises :class:`FabHalError` for what is not FabHaL, and lists connection
     problems (pre-checks) in ``diagnostics``."""
-    if len(text) > 200_000:
-        raise FabHalError("the program is longer than 200 000 characters")
+    if len(text) > MAX_PROGRAM_CHARS:
+        raise FabHalError(f"the program is longer than {MAX_PROGRAM_CHARS} characters")
     try:
         tree = ast.parse(text, mode="exec")
     except SyntaxError as exc:
         raise FabHalError(f"syntax error: {exc.msg}", exc.lineno, exc.offset) from None
+    except ValueError as exc:  # e.g. a NUL character in the text
+        raise FabHalError(f"the program text cannot be read: {exc}") from None
     return _Interpreter(library or load_library()).run(tree)
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from .. import TOOLS
+from ..hacks import tasks as hacks_tasks
 from ..lca import tasks as lca_tasks
 from ..scraps import tasks as scraps_tasks
 from . import demo
@@ -17,4 +18,5 @@ def build_registry() -> JobRegistry:
         demo.register(registry, tool)
     scraps_tasks.register(registry)
     lca_tasks.register(registry)
+    hacks_tasks.register(registry)
     return registry

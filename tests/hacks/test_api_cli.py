@@ -1,0 +1,38 @@
+"""The FabHacks REST resource and CLI."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "hacks"
+
+
+def test_parts_programs_and_solves(client):
+    parts = client.get("/api/hacks/parts").get_json()
+    assert len(parts) == 56 and any(p["name"] == "Hanger" for p in parts)
+    hanger = next(p for p in parts if p["name"] == "Hanger")
+    assert [q["name"] for q in hanger["primitives"]] == ["hook1", "rod", "hook2", "hook3"]
+    text = (EXAMPLES / "charger_holder.fabhal").read_text()
+    check = client.post("/api/hacks/programs", json={"program": text}).get_json()
+    assert check["ok"] and check["loops"] == 1 and check["dofs"] == 8
+    bad = client.post("/api/hacks/programs", json={"program": "import os\n"})
+    assert bad.status_code == 422 and bad.get_json()["line"] == 1 and "Import" in bad.get_json()["detail"]
+    job = client.post("/api/hacks/solves", json={"program": text, "relax": False})
+    assert job.status_code == 202
+    result = client.get(job.headers["Location"] + "/result").get_json()["result"]
+    assert result["success"] and result["max_residual_mm"] < 1e-6 and result["target_error_mm"] < 1e-3
+    assert set(result["parts"]) >= {"PART_binderclip", "cable", "edge"}
+
+
+def test_cli_check_and_solve_json():
+    run = [sys.executable, "-m", "ecofab.cli", "hacks"]
+    check = subprocess.run([*run, "check", str(EXAMPLES / "mug_hanger.fabhal"), "--json"], capture_output=True,
+                           text=True, timeout=120)
+    assert check.returncode == 0 and json.loads(check.stdout)["ok"]
+    solve = subprocess.run([*run, "solve", str(EXAMPLES / "demo.fabhal"), "--no-relax", "--json"],
+                           capture_output=True, text=True, timeout=120)
+    assert solve.returncode == 0, solve.stderr
+    out = json.loads(solve.stdout)
+    assert out["success"] and out["target_error_mm"] < 1e-3
+    assert {"max_residual_mm", "fell_off", "parts", "seconds"} <= set(out)
