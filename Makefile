@@ -93,6 +93,7 @@ bench: setup
 	$(BIN)/python bench/bench_jobs.py
 	$(BIN)/python bench/bench_scraps.py
 	$(BIN)/python bench/bench_lca.py
+	$(BIN)/python bench/bench_hacks.py
 
 clean:
 	rm -rf $(VENV) .venv-compose frontend/node_modules frontend/dist
