@@ -42,6 +42,14 @@ def test_the_charger_holder_closes_its_loop_and_reaches_the_target():
     assert r.success and r.max_residual_mm < LOOP_TOLERANCE_MM and r.target_error_mm < 1e-3
 
 
+@pytest.mark.parametrize("name,mm,deg", [("toothbrush_holder", 1.0, 2.0), ("soap_bottle_holder", 2.0, 3.0)])
+def test_loop_examples_reach_their_targets_before_relaxation(name, mm, deg):
+    r = solve(kin(name), relax=False)
+    assert r.success and r.max_residual_mm < LOOP_TOLERANCE_MM
+    # the reference's step-1 figures: toothbrush 0.02 connector residual, soap bottle close to its target
+    assert r.target_error_mm < mm and r.target_error_deg < deg
+
+
 @pytest.mark.parametrize("name", ["toothbrush_holder", "soap_bottle_holder"])
 def test_loops_are_closed_to_tolerance_whatever_the_target(name):
     r = solve(kin(name), relax=False, starts=4)

@@ -236,16 +236,42 @@ class Kinematics:
         return r, (np.vstack(rows) if rows else np.zeros((0, n)))
 
     def target_residual(self, x: np.ndarray, with_jacobian: bool = False) -> tuple[np.ndarray, np.ndarray | None]:
-        """The end primitive's frame against the target (12 numbers), and its Jacobian."""
+        """The end primitive's frame against the target, and its Jacobian.
+
+        Position (mm) always; orientation only up to the primitive's own symmetry (reference §5.4, done on
+        axes rather than Euler components): a rod, tube or ring only fixes its axis up to sign, a hemisphere its
+        axis, a surface or clip its frame up to a half turn about its normal, an edge up to a half turn about y.
+        """
         if self.end is None or self.target is None:
             return np.zeros(0), (np.zeros((0, len(x))) if with_jacobian else None)
         pose, jac = self.poses(x, with_jacobian)
         pid, pname = self.end
-        base = np.eye(4) if self.end_is_part else self.nodes[pid].prims[pname].base
+        prim = self.nodes[pid].prims[pname]
+        base = np.eye(4) if self.end_is_part else prim.base
         w = pose[pid] @ base
-        r = self._frame_residual(w, self.target)
+        t = self.target
+        s = ROTATION_SCALE_MM
+        kind = prim.type
+
+        def rot_part(m: np.ndarray, tr: np.ndarray) -> np.ndarray:
+            return s * (m[:3, :3] - tr).ravel()
+
+        if kind in ("Rod", "Tube", "Ring", "Hemisphere"):
+            axis = 0 if kind == "Ring" else 2
+            sign = 1.0 if kind == "Hemisphere" or w[:3, axis] @ t[:3, axis] >= 0 else -1.0
+            r = np.concatenate([w[:3, 3] - t[:3, 3], s * (w[:3, axis] - sign * t[:3, axis])])
+            if not with_jacobian:
+                return r, None
+            dw = jac[pid] @ base
+            return r, np.stack([np.concatenate([dw[k][:3, 3], s * dw[k][:3, axis]]) for k in range(len(x))], axis=1)
+        copies = [np.eye(3)]
+        if kind in ("Surface", "Clip"):
+            copies.append(np.diag([-1.0, -1.0, 1.0]))  # half turn about z
+        elif kind == "Edge":
+            copies.append(np.diag([-1.0, 1.0, -1.0]))  # half turn about y
+        tr = min((t[:3, :3] @ c for c in copies), key=lambda m: np.linalg.norm(w[:3, :3] - m))
+        r = np.concatenate([w[:3, 3] - t[:3, 3], rot_part(w, tr)])
         if not with_jacobian:
             return r, None
         dw = jac[pid] @ base
-        zero = np.zeros((4, 4))
-        return r, np.stack([self._frame_residual(dw[k], zero) for k in range(len(x))], axis=1)
+        return r, np.stack([np.concatenate([dw[k][:3, 3], s * dw[k][:3, :3].ravel()]) for k in range(len(x))], axis=1)

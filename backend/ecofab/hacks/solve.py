@@ -73,9 +73,13 @@ def _errors(k: Kinematics, x: np.ndarray) -> tuple[float, float, float]:
     if not len(t):
         return max(max_res, rot), 0.0, 0.0
     pos_err = float(np.linalg.norm(t[:3]))
-    # the rotation part is ROTATION_SCALE·(R1 − R2): recover the angle from the Frobenius norm
-    fro = np.linalg.norm(t[3:]) / 20.0
-    ang = float(np.degrees(2 * np.arcsin(min(1.0, fro / (2 * np.sqrt(2))))))
+    # the rotation part is ROTATION_SCALE·(R1 − R2) (9 numbers) or ROTATION_SCALE·(a1 − a2) for an axis (3):
+    # recover the angle from the chord
+    chord = np.linalg.norm(t[3:]) / 20.0
+    if len(t) == 6:
+        ang = float(np.degrees(2 * np.arcsin(min(1.0, chord / 2))))
+    else:
+        ang = float(np.degrees(2 * np.arcsin(min(1.0, chord / (2 * np.sqrt(2))))))
     return max(max_res, rot), pos_err, ang
 
 
