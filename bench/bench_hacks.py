@@ -37,6 +37,23 @@ def main() -> int:
         print(f"{path.stem:<22} {len(program.parts):>5} {loops:>5} {len(k.dofs):>5} {statistics.median(times):>7.2f} "
               f"{PAPER_S.get(path.stem, float('nan')):>8.1f} {'yes' if result.success else 'no':>3} "
               f"{result.max_residual_mm:>9.1e} {result.target_error_mm:>10.2f} {result.target_error_deg:>7.2f}")
+    from ecofab.hacks.quick_reject import quick_reject
+
+    bridge = """a = Assembly()
+env = Environment({"feeder": BirdFeederEnv()})
+a.start_with(env, Frame([0, 0, 0], [0, 0, 0]))
+d1 = DoubleHook()
+a.connect(d1.hook1, env.hook1)
+a.connect(d1.hook2, env.hook2)
+"""
+    k = Kinematics(parse_program(bridge))
+    times = []
+    for _ in range(5):
+        t = time.perf_counter()
+        rejected = quick_reject(k)
+        times.append(time.perf_counter() - t)
+    print(f"quick reject of a loop that cannot close (a double hook across 605 mm): "
+          f"{'rejected' if rejected else 'NOT rejected'} in {1000 * statistics.median(times):.1f} ms (goal < 50 ms)")
     return 0
 
 

@@ -68,3 +68,22 @@ a.connect(d.hook1, h.rod)
 """
     with pytest.raises(KinematicsError, match="line 7"):
         Kinematics(parse_program(text))
+
+
+def test_the_quick_reject_refuses_a_loop_that_cannot_close_and_passes_the_gallery():
+    from ecofab.hacks.quick_reject import quick_reject
+    from ecofab.hacks.services import check_program
+
+    bridge = """a = Assembly()
+env = Environment({"feeder": BirdFeederEnv()})
+a.start_with(env, Frame([0, 0, 0], [0, 0, 0]))
+d1 = DoubleHook()
+a.connect(d1.hook1, env.hook1)
+a.connect(d1.hook2, env.hook2)
+"""
+    problems = quick_reject(Kinematics(parse_program(bridge)))
+    assert len(problems) == 1 and problems[0].startswith("line 6:") and "605" in problems[0]
+    view = check_program(bridge)
+    assert not view["ok"] and view["diagnostics"][-1]["line"] == 6
+    for name in ("toothbrush_holder", "charger_holder", "soap_bottle_holder"):
+        assert quick_reject(kin(name)) == []

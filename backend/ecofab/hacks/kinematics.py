@@ -39,6 +39,7 @@ class _Node:
     com: np.ndarray
     fixed: bool = False
     pose: np.ndarray = field(default_factory=lambda: np.eye(4))
+    spec: PartSpec | None = None
 
 
 @dataclass
@@ -76,7 +77,7 @@ class Kinematics:
         for p in program.parts:
             if "type" in p:
                 spec = lib[p["type"]]
-                self.nodes[p["id"]] = _Node(p["id"], dict(spec.primitives), spec.mass, np.array(spec.com))
+                self.nodes[p["id"]] = _Node(p["id"], dict(spec.primitives), spec.mass, np.array(spec.com), spec=spec)
         # lone primitives (a rod as the "door") are parts of their own, massless
         from .primitives import make_primitive
 

@@ -8,6 +8,7 @@ from ..errors import ValidationFailed
 from .fabhal import FabHalError, parse_program
 from .kinematics import Kinematics, KinematicsError
 from .library import load_library
+from .quick_reject import quick_reject
 from .solve import solve
 
 __all__ = ["check_program", "library_view", "solve_program"]
@@ -38,6 +39,10 @@ def check_program(text: str) -> dict[str, Any]:
             k = Kinematics(program)
             view["dofs"] = len(k.dofs)
             view["loops"] = sum(1 for e in k.edges if e.loop)
+            for message in quick_reject(k):
+                line = int(message.split(":", 1)[0].removeprefix("line ")) if message.startswith("line ") else None
+                view["ok"] = False
+                view["diagnostics"].append({"severity": "error", "message": message, "line": line, "col": None})
         except KinematicsError as exc:
             view["ok"] = False
             view["diagnostics"].append({"severity": "error", "message": str(exc), "line": None, "col": None})

@@ -1,0 +1,114 @@
+"""The geometric quick reject (seed 4.2.4; reference §7.5): can a loop close at all?
+
+Each loop edge closes a cycle through the kinematic tree. Walking the cycle, every part contributes a segment
+between the two connectors it uses on the cycle, with a length interval: the library's precomputed
+[min, max] distance between two of its primitives, [0, attach length] when it enters and leaves by the same
+primitive, and for a fixed environment the distance its connectors can span (from the positions at their
+parameter bounds). A polygon with those sides exists only if no side is longer than the sum of the others;
+with one variable per side, that is a small linear feasibility problem (HiGHS via SciPy). The published check
+skipped the cycle's first and last parts and counted environment spans one way only, and so rejected the
+working paper-towel holder; here every part of the cycle is counted.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import linprog
+
+from .kinematics import Kinematics
+
+__all__ = ["quick_reject"]
+
+SLACK_MM = 1e-3
+
+
+def _tree_path(k: Kinematics, part: str) -> list[tuple[str, str | None, str | None]]:
+    """From ``part`` up to its fixed root: (part, primitive it hangs by, primitive of the parent it hangs from)."""
+    parent_edge = {e.second[0]: e for e in k.edges if not e.loop}
+    out, cur = [], part
+    while cur in parent_edge:
+        e = parent_edge[cur]
+        out.append((cur, e.second[1], e.first[1]))
+        cur = e.first[0]
+    out.append((cur, None, None))
+    return out
+
+
+def _span(k: Kinematics, part: str, a: str, b: str) -> tuple[float, float]:
+    node = k.nodes[part]
+    if node.fixed:  # fixed: how far apart its connectors can be, over their parameter ranges
+        def points(name: str) -> list[np.ndarray]:
+            prim = node.prims[name]
+            dofs = prim.dofs()
+            out = []
+            for q in (np.array([d.lo for d in dofs]), np.array([d.hi for d in dofs]), prim.default_params()):
+                c, _ = prim.connector(q)
+                out.append((node.pose @ prim.base @ c)[:3, 3])
+            return out
+        pa, pb = points(a), points(b)
+        dists = [float(np.linalg.norm(p - r)) for p in pa for r in pb]
+        if a == b:
+            return 0.0, max(dists)
+        # the primitives' own extent (a hook's arc, a rod's length) widens the sampled distances
+        reach = sum(k_ for k_ in (node.prims[a].critical_dim or 0.0, node.prims[b].critical_dim or 0.0))
+        return max(0.0, min(dists) - reach), max(dists) + reach
+    if a == b or node.spec is None:
+        return 0.0, float(node.spec.attach_length if node.spec else 0.0)
+    ranges = node.spec.pairwise_ranges
+    lo_hi = ranges.get((a, b)) or ranges.get((b, a))
+    if lo_hi is None:
+        return 0.0, float(node.spec.attach_length * 2)
+    return lo_hi
+
+
+def quick_reject(k: Kinematics) -> list[str]:
+    """Messages for loops that cannot close; empty when every loop may close."""
+    problems = []
+    for e in k.edges:
+        if not e.loop:
+            continue
+        pa, pb = _tree_path(k, e.first[0]), _tree_path(k, e.second[0])
+        ancestors_b = {p for p, _, _ in pb}
+        # climb from the first part to the common ancestor, then down to the second part
+        up = []
+        for step in pa:
+            up.append(step)
+            if step[0] in ancestors_b:
+                break
+        common = up[-1][0]
+        down = []
+        for step in pb:
+            if step[0] == common:
+                break
+            down.append(step)
+        # the primitive each part uses to enter and leave the cycle
+        uses: dict[str, list[str]] = {}
+        uses.setdefault(e.first[0], []).append(e.first[1])
+        uses.setdefault(e.second[0], []).append(e.second[1])
+        for path, is_up in ((up, True), (down, False)):
+            for idx, (part, own, _) in enumerate(path):
+                if is_up and idx == len(path) - 1:
+                    continue  # the common ancestor: its own link to its parent is not on the cycle
+                if own is not None:
+                    uses.setdefault(part, []).append(own)
+            for (_, _, parent_prim), (parent, _, _) in zip(path, path[1:], strict=False):
+                if parent_prim is not None:
+                    uses.setdefault(parent, []).append(parent_prim)
+        sides = []
+        for part, prims in uses.items():
+            a, b = (prims + prims)[:2]
+            lo, hi = _span(k, part, a, b)
+            sides.append((part, lo - SLACK_MM, hi + SLACK_MM))
+        n = len(sides)
+        if n < 2:
+            continue
+        # d_i − Σ_{j≠i} d_j ≤ 0 for every i, d_i within its interval
+        a_ub = np.ones((n, n)) * -1.0
+        np.fill_diagonal(a_ub, 1.0)
+        res = linprog(np.ones(n), A_ub=a_ub, b_ub=np.zeros(n), bounds=[(max(lo, 0.0), hi) for _, lo, hi in sides],
+                      method="highs")
+        if res.status != 0:
+            detail = ", ".join(f"{p} {max(lo, 0):.0f}–{hi:.0f} mm" for p, lo, hi in sides)
+            problems.append(f"line {e.line}: connect({e.first[0]}.{e.first[1]}, {e.second[0]}.{e.second[1]}) "
+                            f"cannot close: no side lengths fit ({detail})")
+    return problems
