@@ -2,6 +2,7 @@
 
 import os
 import shutil
+from contextlib import contextmanager
 
 import pytest
 
@@ -34,12 +35,37 @@ def server(tmp_path_factory):
     s.stop()
 
 
-@pytest.fixture
-def page(browser, server):
-    context = browser.new_context(base_url=server.url, viewport={"width": 1200, "height": 900})
+@contextmanager
+def _page(browser, server, **options):
+    """A page in a fresh browser context; any JavaScript error on it fails the test."""
+    context = browser.new_context(base_url=server.url, **options)
     pg = context.new_page()
     errors: list[str] = []
     pg.on("pageerror", lambda e: errors.append(str(e)))
-    yield pg
-    context.close()
+    try:
+        yield pg
+    finally:
+        context.close()
     assert errors == [], f"JavaScript errors on the page: {errors}"
+
+
+@pytest.fixture
+def page(browser, server):
+    with _page(browser, server, viewport={"width": 1200, "height": 900}) as pg:
+        yield pg
+
+
+@pytest.fixture
+def desk(browser, server):
+    """A 1280×800 page (the laptop size the issues name) that accepts downloads."""
+    with _page(browser, server, viewport={"width": 1280, "height": 800}, accept_downloads=True) as pg:
+        yield pg
+
+
+ARTIFACTS = REPO / os.environ.get("ECOFAB_ARTIFACTS_DIR", "test-artifacts/browser")
+
+
+def shot(page, name: str, full_page: bool = True) -> None:
+    """Save a screenshot for reviewers under ``ARTIFACTS``."""
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / name), full_page=full_page)

@@ -12,7 +12,7 @@ import pypdf
 import pytest
 from playwright.sync_api import expect
 
-from tests.browser.test_scraps_workflow import shot
+from tests.browser.conftest import shot
 from tests.conftest import FIXTURES
 
 pytestmark = pytest.mark.browser
@@ -28,17 +28,6 @@ def boards(tmp_path):
         path.write_bytes(gzip.decompress((PCB / f"{name}.gz").read_bytes()))
         out[name.split("_")[1].split(".")[0].lower()] = str(path)
     return out  # keys: unowifirev2v4 (EAGLE), arduino (Leonardo, KiCad 8), esp32-c3-devkit-lipo (KiCad 5)
-
-
-@pytest.fixture
-def lca_page(browser, server):
-    context = browser.new_context(base_url=server.url, viewport={"width": 1280, "height": 800}, accept_downloads=True)
-    page = context.new_page()
-    errors: list[str] = []
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    yield page
-    context.close()
-    assert errors == [], f"JavaScript errors on the page: {errors}"
 
 
 def upload_pair(page, a: str, b: str) -> float:
@@ -82,8 +71,8 @@ def add_rule(page, a_refs, b_refs, op=">=", note=""):
     page.get_by_role("button", name="Add rule").click()
 
 
-def test_compare_two_boards_with_rules_edits_and_exports(lca_page, server, boards, capsys):
-    page = lca_page
+def test_compare_two_boards_with_rules_edits_and_exports(desk, server, boards, capsys):
+    page = desk
     t0 = upload_pair(page, boards["unowifirev2v4"], boards["esp32-c3-devkit-lipo"])
     expect(page.get_by_test_id("board-A")).to_contain_text("3610 mm², 2 copper layers")
     expect(page.get_by_test_id("board-B")).to_contain_text("27.9 × 38.1 mm, 1065 mm², 2 copper layers")
@@ -141,8 +130,8 @@ def test_compare_two_boards_with_rules_edits_and_exports(lca_page, server, board
     shot(page, "lca-3-footprint.png", full_page=False)
 
 
-def test_the_case_study_pair_reaches_its_verdict_through_the_ui(lca_page, boards):
-    page = lca_page
+def test_the_case_study_pair_reaches_its_verdict_through_the_ui(desk, boards):
+    page = desk
     upload_pair(page, boards["unowifirev2v4"], boards["arduino"])
     run(page, "Compare", "^Undecided")
     add_rule(page, ["JDIGITAL", "JANALOG"], ["J2", "J3", "J4", "J5"], "=", "32 pins against 32")
@@ -154,8 +143,8 @@ def test_the_case_study_pair_reaches_its_verdict_through_the_ui(lca_page, boards
     shot(page, "lca-4-case-study.png")
 
 
-def test_a_bom_takes_the_board_size_and_a_bad_file_is_reported_in_place(lca_page, tmp_path):
-    page = lca_page
+def test_a_bom_takes_the_board_size_and_a_bad_file_is_reported_in_place(desk, tmp_path):
+    page = desk
     page.goto("/lca/")
     bom = tmp_path / "sensor-bom.csv"
     bom.write_text("Reference,Value,Footprint,MPN\nR1,10k,R_0402,\nR2,10k,R_0402,\nU1,BME280,LGA-8,BME280\n")

@@ -7,7 +7,6 @@ Screenshots of every screen go to ``$ECOFAB_ARTIFACTS_DIR`` (default ``test-arti
 
 import io
 import json
-import os
 import re
 import statistics
 import urllib.request
@@ -16,32 +15,13 @@ import pypdf
 import pytest
 from playwright.sync_api import expect
 
-from tests.conftest import FIXTURES, REPO
+from tests.browser.conftest import ARTIFACTS, shot
+from tests.conftest import FIXTURES
 
 pytestmark = pytest.mark.browser
 PHOTO = FIXTURES / "scraps" / "fabric_scraps_half.jpg"
 FABSCRAP = FIXTURES / "scraps" / "fabscrap"
 ETSY_CSV = FIXTURES / "scraps" / "etsy_bag_sizes.csv"
-ARTIFACTS = REPO / os.environ.get("ECOFAB_ARTIFACTS_DIR", "test-artifacts/browser")
-
-
-@pytest.fixture
-def desk(browser, server):
-    """A 1280×800 page (the laptop size the issue names)."""
-    context = browser.new_context(base_url=server.url, viewport={"width": 1280, "height": 800}, accept_downloads=True)
-    page = context.new_page()
-    errors: list[str] = []
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    yield page
-    context.close()
-    assert errors == [], f"JavaScript errors on the page: {errors}"
-
-
-def shot(page, name: str, full_page: bool = True) -> None:
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-    page.screenshot(path=str(ARTIFACTS / name), full_page=full_page)
-
-
 def options_of(page):
     return page.get_by_role("list", name="Strip options").get_by_role("button")
 

@@ -6,18 +6,18 @@ import json
 import time
 from collections.abc import Iterator
 
-from flask import Response, send_file
+from flask import Response, send_file, url_for
 from flask.views import MethodView
 from flask_smorest import Blueprint
 
 from ..errors import Conflict
 from ..jobs import service
-from ..store.models import TERMINAL_STATUSES
+from ..store.models import TERMINAL_STATUSES, JobRecord
 from .context import runtime
 from .problems import PROBLEM_JSON
 from .schemas import JobSchema, JobWaitQuery, ProblemSchema
 
-__all__ = ["bp"]
+__all__ = ["bp", "job_accepted"]
 
 bp = Blueprint("jobs", __name__, url_prefix="/api/jobs", description="Background jobs of every tool")
 
@@ -106,3 +106,8 @@ def job_events(job_id: str) -> Response:
 
     return Response(stream(), mimetype="text/event-stream",
                     headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"})
+
+
+def job_accepted(job: JobRecord) -> tuple[dict, int, dict[str, str]]:
+    """The answer to a request that queued a job: its view, 202, and where to follow it."""
+    return service.job_view(job), 202, {"Location": url_for("jobs.JobResource", job_id=job.id)}

@@ -5,7 +5,6 @@ A tool's ``api.py`` builds its blueprint with :func:`make_tool_blueprint` and ad
 
 from __future__ import annotations
 
-from flask import url_for
 from flask.views import MethodView
 from flask_smorest import Blueprint
 from marshmallow import Schema, fields, validate
@@ -13,6 +12,7 @@ from marshmallow import Schema, fields, validate
 from ..jobs import service
 from ..jobs.catalog import build_registry
 from .context import runtime
+from .jobs import job_accepted
 from .problems import PROBLEM_JSON
 from .schemas import JobListQuery, JobSchema, ProblemSchema, SubmitJobSchema, ToolHealthSchema
 
@@ -68,7 +68,7 @@ def make_tool_blueprint(tool: str, import_name: str, description: str) -> Bluepr
             """Submit a job; answers 202 with the job and its address in ``Location``."""
             job = service.submit_job(runtime(), tool, body["kind"], body["params"],
                                      time_limit_s=body["time_limit_s"])
-            return service.job_view(job), 202, {"Location": url_for("jobs.JobResource", job_id=job.id)}
+            return job_accepted(job)
 
         @bp.arguments(JobListQuery, location="query")
         @bp.response(200, JobSchema(many=True))

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from flask import url_for
 from marshmallow import Schema, fields, validate
 
 from ..api.context import runtime
+from ..api.jobs import job_accepted
 from ..api.problems import documents_problems
 from ..api.schemas import JobSchema
 from ..api.tool_routes import make_tool_blueprint
@@ -73,4 +73,4 @@ def start_solve(body):
     """Solve a program as a job: per-part world frames, residuals, fell-off report, timing in its result."""
     services.check_program(body["program"])  # a program that is not FabHaL is a 422 now, not a failed job
     job = jobs.submit_job(runtime(), "hacks", "solve", body)
-    return jobs.job_view(job), 202, {"Location": url_for("jobs.JobResource", job_id=job.id)}
+    return job_accepted(job)

@@ -105,3 +105,4 @@ def job_view(job: JobRecord) -> dict[str, Any]:
         "finished_at": iso_utc(job.finished_at), "heartbeat_at": iso_utc(job.heartbeat_at),
         "has_result": job.status == "succeeded", "partial": job.partial,
     }
+

@@ -11,6 +11,7 @@ from flask import jsonify, request, send_file, url_for
 from marshmallow import Schema, ValidationError, fields, validate, validates_schema
 
 from ..api.context import runtime
+from ..api.jobs import job_accepted
 from ..api.problems import documents_problems
 from ..api.schemas import JobSchema
 from ..api.tool_routes import make_tool_blueprint
@@ -265,8 +266,7 @@ def edit_comparison(body, cid):
 def run_comparison(cid):
     """Re-run the comparison with the current designs, factors and rules, as a job."""
     services.get_comparison(runtime().db, cid)
-    job = _start(cid)
-    return job, 202, {"Location": url_for("jobs.JobResource", job_id=job["id"])}
+    return job_accepted(jobs.submit_job(runtime(), "lca", "compare", {"comparison_id": cid}))
 
 
 @bp.route("/comparisons/<string:cid>/rules", methods=["GET"])

@@ -7,11 +7,12 @@ from __future__ import annotations
 
 import io
 
-from flask import Response, request, send_file, url_for
+from flask import Response, request, send_file
 from marshmallow import EXCLUDE, Schema, fields, validate
 
 from ..api.context import runtime
 from ..api.fields import StrictBoolean
+from ..api.jobs import job_accepted
 from ..api.problems import documents_problems
 from ..api.schemas import JobSchema
 from ..api.tool_routes import make_tool_blueprint
@@ -407,7 +408,7 @@ def delete_target(session_id):
 
 def _submit(kind: str, params: dict):
     job = jobs.submit_job(runtime(), "scraps", kind, params)
-    return jobs.job_view(job), 202, {"Location": url_for("jobs.JobResource", job_id=job.id)}
+    return job_accepted(job)
 
 
 @bp.route("/sessions/<string:session_id>/options", methods=["POST"])
