@@ -60,7 +60,10 @@ def test_dofs_carry_their_bounds_and_kinds():
     assert [d.kind for d in closed_rod.dofs()] == ["clamped", "clamped"]
     assert closed_rod.dofs()[0].spacing
     ring = make_primitive("RingFlex", {"arc_radius": 10, "thickness": 1})
-    assert [(d.name, d.kind) for d in ring.dofs()] == [("theta", "unbounded"), ("phi", "open")]
+    # a tilt ends on a stop, it never slides off (the published code's "fell off" for tilts, ref §8 item 10)
+    assert [(d.name, d.kind) for d in ring.dofs()] == [("theta", "unbounded"), ("phi", "clamped")]
+    open_rod = make_primitive("Rod", {"length": 500, "radius": 5})
+    assert [d.kind for d in open_rod.dofs()] == ["open", "open"]
     full = make_primitive("Hook", {"arc_radius": 5, "arc_angle": 360, "thickness": 1})
     assert full.dofs()[0].kind == "unbounded"
     assert make_primitive("Surface", {"width": 1, "length": 1}).closed

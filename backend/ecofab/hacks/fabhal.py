@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .connectivity import check_connection
-from .library import PartSpec, load_library
+from .library import PARAMETRIC_PARTS, LibraryError, PartSpec, load_library, resolve_part
 from .primitives import PRIMITIVE_TYPES, Primitive, PrimitiveError, make_primitive
 
 __all__ = ["MAX_PROGRAM_CHARS", "AssemblyProgram", "FabHalError", "parse_program", "program_from_dict", "to_text"]
@@ -279,6 +279,19 @@ class _Interpreter:
             self.parts[part.id] = part
             self.program.parts.append({"id": part.id, "primitive": fname, "shape": args[0]})
             return part
+        if fname in PARAMETRIC_PARTS:
+            if kwargs or len(args) > 1 or (args and not isinstance(args[0], dict)):
+                example = _fmt(PARAMETRIC_PARTS[fname][1])
+                raise self.err(node, f"{fname}({example}) takes one dict of its parameters (mm)")
+            params = dict(args[0]) if args else {}
+            try:
+                spec = resolve_part(self.lib, fname, params)
+            except LibraryError as exc:
+                raise self.err(node, str(exc)) from None
+            part = _Part(self.new_id(hint), fname, spec=spec, params=params)
+            self.parts[part.id] = part
+            self.program.parts.append({"id": part.id, "type": fname, "params": params})
+            return part
         if fname in self.lib:
             if args or kwargs:
                 raise self.err(node, f"{fname}() takes no arguments")
@@ -431,7 +444,8 @@ def to_text(program: AssemblyProgram | dict[str, Any]) -> str:
 def _part_line(part: dict[str, Any]) -> str:
     if "primitive" in part:
         return f"{part['id']} = {part['primitive']}({_fmt(part['shape'])})"
-    return f"{part['id']} = {part['type']}()"
+    args = _fmt(part["params"]) if part.get("params") else ""
+    return f"{part['id']} = {part['type']}({args})"
 
 
 def program_from_dict(data: dict[str, Any], library: dict[str, PartSpec] | None = None) -> AssemblyProgram:

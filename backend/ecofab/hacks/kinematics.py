@@ -17,7 +17,7 @@ import numpy as np
 
 from .connectivity import alignment
 from .fabhal import AssemblyProgram
-from .library import PartSpec, load_library
+from .library import PartSpec, load_library, resolve_part
 from .primitives import Dof, Primitive
 from .transforms import frame
 
@@ -76,7 +76,7 @@ class Kinematics:
         self.nodes: dict[str, _Node] = {}
         for p in program.parts:
             if "type" in p:
-                spec = lib[p["type"]]
+                spec = resolve_part(lib, p["type"], p.get("params"))
                 self.nodes[p["id"]] = _Node(p["id"], dict(spec.primitives), spec.mass, np.array(spec.com), spec=spec)
         # lone primitives (a rod as the "door") are parts of their own, massless
         from .primitives import make_primitive
@@ -179,7 +179,20 @@ class Kinematics:
         return prim, prim.base @ c, np.einsum("ij,kjl->kil", prim.base, dc)
 
     def poses(self, x: np.ndarray, with_jacobian: bool = False) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
-        """World pose of every part; with ``with_jacobian``, d pose / dx as (n, 4, 4) per part."""
+        """World pose of every part; with ``with_jacobian``, d pose / dx as (n, 4, 4) per part.
+
+        The last answer is kept: a solver asks for the target and the loop residuals (and their Jacobians) at
+        the same x, and the chain is the expensive part. Callers must not modify what is returned.
+        """
+        key = np.asarray(x, dtype=float).tobytes()
+        cached = getattr(self, "_last_poses", None)
+        if cached is not None and cached[0] == key and (cached[1] or not with_jacobian):
+            return cached[2], cached[3]
+        out = self._poses(np.asarray(x, dtype=float), with_jacobian)
+        self._last_poses = (key, with_jacobian, *out)
+        return out
+
+    def _poses(self, x: np.ndarray, with_jacobian: bool) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
         n = len(x)
         pose = {k: v.pose.copy() for k, v in self.nodes.items() if v.fixed}
         jac = {k: np.zeros((n, 4, 4)) for k in pose}
@@ -230,7 +243,8 @@ class Kinematics:
                     d1[k] += pose[e.first[0]] @ dm @ a
                 for k, dm in zip(range(e.sl_second.start, e.sl_second.stop), dms, strict=True):
                     d2[k] += pose[e.second[0]] @ dm
-                rows.append(np.stack([self._frame_residual(d1[k], d2[k]) for k in range(n)], axis=1))
+                dd = d1 - d2
+                rows.append(np.hstack([dd[:, :3, 3], ROTATION_SCALE_MM * dd[:, :3, :3].reshape(n, 9)]).T)
         r = np.concatenate(res) if res else np.zeros(0)
         if not with_jacobian:
             return r, None
@@ -264,7 +278,7 @@ class Kinematics:
             if not with_jacobian:
                 return r, None
             dw = jac[pid] @ base
-            return r, np.stack([np.concatenate([dw[k][:3, 3], s * dw[k][:3, axis]]) for k in range(len(x))], axis=1)
+            return r, np.hstack([dw[:, :3, 3], s * dw[:, :3, axis]]).T
         copies = [np.eye(3)]
         if kind in ("Surface", "Clip"):
             copies.append(np.diag([-1.0, -1.0, 1.0]))  # half turn about z
@@ -275,4 +289,4 @@ class Kinematics:
         if not with_jacobian:
             return r, None
         dw = jac[pid] @ base
-        return r, np.stack([np.concatenate([dw[k][:3, 3], s * dw[k][:3, :3].ravel()]) for k in range(len(x))], axis=1)
+        return r, np.hstack([dw[:, :3, 3], s * dw[:, :3, :3].reshape(len(x), 9)]).T

@@ -14,7 +14,8 @@ from typing import Any
 from .primitives import Primitive, PrimitiveError, make_primitive
 from .transforms import frame
 
-__all__ = ["LibraryError", "PartSpec", "load_library", "part_from_dict"]
+__all__ = ["PARAMETRIC_PARTS", "LibraryError", "PartSpec", "load_library", "param_turnbuckle", "part_from_dict",
+           "resolve_part"]
 
 DATA = Path(__file__).with_name("data") / "parts.json"
 
@@ -72,3 +73,50 @@ def _raw() -> list[dict[str, Any]]:
 def load_library() -> dict[str, PartSpec]:
     """Every shipped part by class name (Hanger, DoubleHook, …)."""
     return {d["name"]: part_from_dict(d) for d in _raw()}
+
+
+def param_turnbuckle(extended_length: float) -> PartSpec:
+    """An M4 turnbuckle opened to ``extended_length`` mm (0–80): a hook at each end, the second one can tilt.
+
+    Geometry from the published parametric part (reference fabhacks.md, "Parametric parts"): hooks of arc radius
+    5.75 mm, arc 220°, wire 1.5 mm at (±2, ±(43.5 + e/2), 0) turned [175, 90, 0] and [−5, 90, 0]. Mass and centre
+    of mass as recorded for the generated mesh (1 700 mm³, at the middle); the hook-to-hook distance range is the
+    recorded one shifted with the extension (81.9 + e … 95.5 + e mm).
+    """
+    e = float(extended_length)
+    if not 0.0 <= e <= 80.0:
+        raise LibraryError(f"ParamTurnbuckle: extended_length {e:g} mm is outside 0–80 mm (an M4 turnbuckle)")
+    half = 43.5 + e / 2
+    hook = {"arc_radius": 5.75, "arc_angle": 220, "thickness": 1.5}
+    return part_from_dict({
+        "name": "ParamTurnbuckle", "mass_mm3": 1699.8, "com": [0.0, 0.0, 0.0], "attach_length": half + 8.0,
+        "prims": [
+            {"var": "hook1", "type": "Hook", "params": hook, "pos": [2.0, half, 0.0], "rot": [175.0, 90.0, 0.0],
+             "is_open": True, "is_open_for_connect": True, "ranges": [0, 220]},
+            {"var": "hook2", "type": "HookFlex", "params": hook, "pos": [-2.0, -half, 0.0], "rot": [-5.0, 90.0, 0.0],
+             "is_open": True, "is_open_for_connect": True, "ranges": [0, 220], "phi_ranges": [45, 135]}],
+        "pairwise_ranges": {"hook1-hook2": [81.9 + e, 95.5 + e]}})
+
+
+#: parts built from parameters: FabHaL ``ParamTurnbuckle({"extended_length": 25})``; name → (builder, defaults)
+PARAMETRIC_PARTS: dict[str, tuple[Any, dict[str, float]]] = {
+    "ParamTurnbuckle": (param_turnbuckle, {"extended_length": 40.0}),
+}
+
+
+def resolve_part(library: dict[str, PartSpec], kind: str, params: dict[str, Any] | None = None) -> PartSpec:
+    """The spec of a part as a program names it: a library part, or a parametric part with its parameters."""
+    if kind in PARAMETRIC_PARTS:
+        build, defaults = PARAMETRIC_PARTS[kind]
+        given = dict(params or {})
+        unknown = set(given) - set(defaults)
+        if unknown:
+            raise LibraryError(f"{kind} has no parameter {', '.join(sorted(unknown))}; it takes "
+                               f"{', '.join(defaults)}")
+        values = {**defaults, **given}
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values.values()):
+            raise LibraryError(f"{kind}: parameters are numbers (mm)")
+        return build(**values)
+    if kind not in library:
+        raise LibraryError(f"{kind!r} is not a part of the library")
+    return library[kind]

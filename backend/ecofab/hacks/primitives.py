@@ -112,14 +112,16 @@ class Primitive:
             kind: DofKind = "unbounded" if s["arc_angle"] >= 360 else b
             out = [Dof("theta", lo, hi, (lo + hi) / 2, kind)]
             if self.variant == "Flex":
+                # the tilt ends on the wire, it does not slide off: a stop (the published code marks it OPEN and
+                # reports "fell off" for a tilt limit, reference §8 item 10)
                 plo, phi = self.phi_ranges or (45.0, 135.0)
-                out.append(Dof("phi", plo, phi, (plo + phi) / 2, b))
+                out.append(Dof("phi", plo, phi, (plo + phi) / 2, "clamped"))
             return out
         if t == "Ring":
             if self.variant == "Ctl":
                 return [Dof("a", 0.0, 360.0, 0.0, "unbounded"), Dof("b", 0.0, 360.0, 180.0, "unbounded")]
             out = [Dof("theta", 0.0, 360.0, 180.0, "unbounded")]
-            return out + [Dof("phi", 30.0, 150.0, 90.0, "open")] if self.variant == "Flex" else out
+            return out + [Dof("phi", 30.0, 150.0, 90.0, "clamped")] if self.variant == "Flex" else out  # a stop
         if t == "Clip":
             return [Dof("t", 0.0, 1.0, 0.5, "open")]
         if t == "Tube":
@@ -131,6 +133,13 @@ class Primitive:
                     Dof("spin", 0.0, 360.0, 0.0, "unbounded")]
         return [Dof("theta", 90.0, 270.0, 180.0, "open"), Dof("phi", 90.0, 270.0, 180.0, "open"),
                 Dof("spin", 0.0, 360.0, 0.0, "unbounded")]
+
+    @property
+    def n_dofs(self) -> int:
+        n = self.__dict__.get("_n_dofs")
+        if n is None:  # the connector frame asks on every evaluation
+            n = self.__dict__["_n_dofs"] = len(self.dofs())
+        return n
 
     def default_params(self) -> np.ndarray:
         return np.array([d.default for d in self.dofs()])
@@ -158,7 +167,7 @@ class Primitive:
     def connector(self, q: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(C(q), dC/dq) in the primitive's base frame: a 4×4 and an (n, 4, 4) array."""
         q = self.default_params() if q is None else np.asarray(q, dtype=float)
-        n = len(self.dofs())
+        n = self.n_dofs
         if len(q) != n:
             raise PrimitiveError(f"{self.kind_name} has {n} connection parameters, got {len(q)}")
         s, t, c = self.shape, self.type, Chain(n)

@@ -21,12 +21,17 @@ from scipy.optimize import least_squares, minimize
 from scipy.stats import qmc
 
 from .kinematics import Kinematics
-from .transforms import matrix_to_euler_xyz
+from .primitives import Dof, Primitive
+from .transforms import DEG, matrix_to_euler_xyz
 
 __all__ = ["LOOP_TOLERANCE_MM", "SolveResult", "solve"]
 
 LOOP_TOLERANCE_MM = 1e-6
 LOOP_WEIGHT = 100.0
+#: a start that meets the target this closely ends step 1 (far below what a hand-made fixture can tell apart)
+TARGET_EXACT_MM, TARGET_EXACT_DEG = 0.01, 0.01
+#: evaluations per start, then for polishing the best one
+SCREEN_NFEV, POLISH_NFEV = 400, 800
 
 
 @dataclass
@@ -65,6 +70,96 @@ def _starts(k: Kinematics, n: int, seed: int) -> list[np.ndarray]:
     return out
 
 
+class _BoxMap:
+    """Bounded parameters as x = lo + (hi − lo)·(1 + sin z)/2, so an unconstrained method sees no bounds.
+
+    Levenberg–Marquardt on z reached the clip-light targets to 1e-7 mm where the bounded trust-region method
+    stalled at 1–50 mm after 200 evaluations (bounds active on many hook angles at once).
+    """
+
+    def __init__(self, k: Kinematics) -> None:
+        self.lo, self.span = k.lo, k.hi - k.lo
+        self.free = k.unbounded | (self.span <= 0)
+
+    def x(self, z: np.ndarray) -> np.ndarray:
+        return np.where(self.free, z, self.lo + self.span * (1 + np.sin(z)) / 2)
+
+    def dx_dz(self, z: np.ndarray) -> np.ndarray:
+        return np.where(self.free, 1.0, self.span * np.cos(z) / 2)
+
+    def z(self, x: np.ndarray) -> np.ndarray:
+        u = 2 * (x - self.lo) / np.where(self.span > 0, self.span, 1.0) - 1
+        # a start exactly on a bound would have a zero derivative there: nudge it inside
+        return np.where(self.free, x, np.arcsin(np.clip(u, -1 + 1e-9, 1 - 1e-9)))
+
+
+def _fit_target(k: Kinematics, x0: np.ndarray, max_nfev: int = 400) -> np.ndarray:
+    """Step 1 from one start: Levenberg–Marquardt on [target residual, w·loop residuals], bounds via _BoxMap."""
+    box = _BoxMap(k)
+    n = len(x0)
+    last: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+
+    def both(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        # LM asks for the Jacobian at the point it just evaluated: one chain pass serves both
+        key = z.tobytes()
+        if key not in last:
+            x = box.x(z)
+            (t, jt), (lp, jl) = k.target_residual(x, True), k.loop_residual(x, True)
+            r = np.concatenate([t, LOOP_WEIGHT * lp])
+            j = np.vstack([jt, LOOP_WEIGHT * jl]) * box.dx_dz(z)
+            # MINPACK's LM wants at least as many residuals as unknowns; zero rows change nothing
+            pad = max(0, n - len(r))
+            last.clear()
+            last[key] = (np.concatenate([r, np.zeros(pad)]), np.vstack([j, np.zeros((pad, n))]))
+        return last[key]
+
+    r = least_squares(lambda z: both(z)[0], box.z(np.asarray(x0, dtype=float)), jac=lambda z: both(z)[1],
+                      method="lm", x_scale="jac", max_nfev=max_nfev)
+    return _wrap(k, box.x(r.x))
+
+
+def _close_loops(k: Kinematics, x: np.ndarray, movable: np.ndarray | None = None) -> np.ndarray:
+    """Project x onto the loop-closure manifold (loop residuals alone, from x), moving only ``movable``
+    parameters (all by default); bounds via _BoxMap.
+
+    The bounded trust-region method stopped the paper-towel holder's fixed tube loop at 1.4e-6 mm; LM on the
+    mapped parameters closes it in three evaluations.
+    """
+    box = _BoxMap(k)
+    free = np.ones(len(x), dtype=bool) if movable is None else movable
+    n = int(free.sum())
+    if not n:
+        return x
+
+    def full(z: np.ndarray) -> np.ndarray:
+        out = x.copy()
+        out[free] = box.x(_expand(z, free, box.z(x)))[free]
+        return out
+
+    def fun(z: np.ndarray) -> np.ndarray:
+        r = k.loop_residual(full(z))[0]
+        return np.concatenate([r, np.zeros(max(0, n - len(r)))])
+
+    def jac(z: np.ndarray) -> np.ndarray:
+        zz = _expand(z, free, box.z(x))
+        j = (k.loop_residual(full(z), True)[1] * box.dx_dz(zz))[:, free]
+        return np.vstack([j, np.zeros((max(0, n - len(j)), n))])
+
+    r = least_squares(fun, box.z(x)[free], jac=jac, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=400)
+    return _wrap(k, full(r.x))
+
+
+def _expand(z_free: np.ndarray, free: np.ndarray, z_all: np.ndarray) -> np.ndarray:
+    out = z_all.copy()
+    out[free] = z_free
+    return out
+
+
+def _wrap(k: Kinematics, x: np.ndarray) -> np.ndarray:
+    """Periodic angles back into [0°, 360°) (a direction the residuals do not see can drift far), the rest clipped."""
+    return np.where(k.unbounded, np.mod(x, 360.0), np.clip(x, k.lo, k.hi))
+
+
 def _errors(k: Kinematics, x: np.ndarray) -> tuple[float, float, float]:
     loop, _ = k.loop_residual(x)
     max_res = float(np.abs(loop[: len(loop)]).reshape(-1, 12)[:, :3].max()) if len(loop) else 0.0
@@ -90,39 +185,40 @@ def solve(k: Kinematics, *, starts: int = 8, seed: int = 0, relax: bool = True,
     lo, hi = _bounds(k)
     has_loops = any(e.loop for e in k.edges)
 
-    def fun(x: np.ndarray) -> np.ndarray:
-        t, _ = k.target_residual(x)
-        loop, _ = k.loop_residual(x)
-        return np.concatenate([t, LOOP_WEIGHT * loop])
-
-    def jac(x: np.ndarray) -> np.ndarray:
-        _, jt = k.target_residual(x, True)
-        _, jl = k.loop_residual(x, True)
-        return np.vstack([jt, LOOP_WEIGHT * jl])
-
     best, best_cost, history = None, np.inf, []
     candidates = _starts(k, starts, seed)
+    if len(k.x0) and not has_loops:
+        # hanging the defaults under gravity first is the best start for chains (the clip lights reach their
+        # targets to 1e-6 mm from it, and from none of 8 box samples); the paper's chain initialiser does the same
+        candidates.insert(0, _relax(k, candidates[0])[0])
     for i, x0 in enumerate(candidates):
         if progress:
             progress(0.8 * i / len(candidates), f"start {i + 1} of {len(candidates)}")
         if not len(x0):
             best = x0
             break
-        r = least_squares(fun, x0, jac=jac, bounds=(lo, hi), method="trf", x_scale="jac", max_nfev=200)
-        x = r.x
+        x = _fit_target(k, x0, max_nfev=SCREEN_NFEV)
         if has_loops:  # close the loops exactly from there
-            r2 = least_squares(lambda y: k.loop_residual(y)[0], x, jac=lambda y: k.loop_residual(y, True)[1],
-                               bounds=(lo, hi), method="trf", xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=200)
-            x = r2.x
+            x = _close_loops(k, x)
         res, pos, ang = _errors(k, x)
         cost = pos + ang + (1e6 if res > LOOP_TOLERANCE_MM else 0.0)
         history.append(f"start {i + 1}: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
+        # the same best minimum from two starts is taken as the answer (targets often cannot be met exactly)
+        again = i >= 3 and abs(cost - best_cost) <= 1e-2 * max(1.0, best_cost)
         if cost < best_cost:
             best, best_cost = x, cost
-        if res <= LOOP_TOLERANCE_MM and pos < 1e-3 and ang < 1e-3:
+        if res <= LOOP_TOLERANCE_MM and ((pos < TARGET_EXACT_MM and ang < TARGET_EXACT_DEG) or again):
             break
     assert best is not None
     x = best
+    if len(x) and best_cost > TARGET_EXACT_MM + TARGET_EXACT_DEG:  # polish the best start (loops stay closed)
+        y = _fit_target(k, x, max_nfev=POLISH_NFEV)
+        if has_loops:
+            y = _close_loops(k, y)
+        res, pos, ang = _errors(k, y)
+        if res <= LOOP_TOLERANCE_MM and pos + ang < best_cost:
+            x = y
+            history.append(f"polished: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
     fell_off: list[str] = []
     relaxed = False
     if relax and len(x):
@@ -146,8 +242,25 @@ def solve(k: Kinematics, *, starts: int = 8, seed: int = 0, relax: bool = True,
                        len(history), relaxed, history)
 
 
+#: step-2 loop penalty weights (per mm² of loop residual, against the mean height in mm), tightened in turn
+RELAX_SIGMAS = (10.0, 1e3)
+#: static friction coefficient: a connector at the end of its range slides off only on a steeper slope than this
+#: (wood, steel, cardboard on each other: 0.2–0.6; the low end, so a design that needs grip is still flagged).
+#: The published solver has no friction: a paper roll on a rod 0.1° off level "falls off" there.
+FRICTION = 0.2
+
+
 def _relax(k: Kinematics, x: np.ndarray) -> tuple[np.ndarray, list[str]]:
-    """Minimise gravitational energy with loops held closed; report OPEN parameters pushed off their ends."""
+    """Minimise gravitational energy with loops held closed; report OPEN parameters pushed off their ends.
+
+    Energy: Σ mass × height of each part's centre of mass, over the total mass (a mean height, mm). Loops are
+    a quadratic penalty tightened over RELAX_SIGMAS (L-BFGS-B on the parameter boxes; redundant loop rows, as
+    rotation entries are, do not matter to a penalty — SLSQP refused them as a singular constraint system and
+    left loop assemblies where step 1 put them), then the loops are closed exactly by moving the free
+    parameters only. Static friction: a connector that slid to the end of its range down a slope gentler than
+    FRICTION would not have started sliding, so it is held where step 1 put it and the relaxation runs again.
+    A part falls off when an OPEN parameter rests on its bound and the slope there is steeper (seed 4.2.4).
+    """
     movable = [n for n, node in k.nodes.items() if not node.fixed and node.mass > 0]
     if not movable:
         return x, []
@@ -155,19 +268,39 @@ def _relax(k: Kinematics, x: np.ndarray) -> tuple[np.ndarray, list[str]]:
     for e in k.edges:
         if e.fixed_joint:
             frozen[e.sl_first] = frozen[e.sl_second] = True
-        for side in ("first", "second"):
-            prim = k.nodes[getattr(e, side)[0]].prims[getattr(e, side)[1]]
-            if prim.type == "Clip":
-                frozen[getattr(e, f"sl_{side}")] = True
+        # a clip holds by friction: its position and its partner's stay where step 1 put them
+        if any(k.nodes[end[0]].prims[end[1]].type == "Clip" for end in (e.first, e.second)):
+            frozen[e.sl_first] = frozen[e.sl_second] = True
+    for _ in range(4):
+        z, slopes = _relax_once(k, x, frozen, movable)
+        held = [i for i, (slope, _) in slopes.items() if slope <= FRICTION]
+        if not held:
+            break
+        frozen[held] = True
+    fell = [name for slope, name in slopes.values() if slope > FRICTION and k.dofs[_index(slopes, name)].kind == "open"]
+    return z, fell
+
+
+def _index(slopes: dict[int, tuple[float, str]], name: str) -> int:
+    return next(i for i, (_, n) in slopes.items() if n == name)
+
+
+def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray,
+                movable: list[str]) -> tuple[np.ndarray, dict[int, tuple[float, str]]]:
+    """One relaxation with ``frozen`` parameters held; the slope (height lost per mm of travel, outward) of
+    every free bounded sliding parameter that ended on a bound, by parameter index, with its name."""
     free = ~frozen
+    if not free.any():
+        return x, {}
     scale = max(sum(k.nodes[n].mass for n in movable), 1.0)
+    has_loops = any(e.loop for e in k.edges)
 
     def full(y: np.ndarray) -> np.ndarray:
         z = x.copy()
         z[free] = y
         return z
 
-    def energy(y: np.ndarray) -> tuple[float, np.ndarray]:
+    def energy(y: np.ndarray, sigma: float) -> tuple[float, np.ndarray]:
         z = full(y)
         pose, jac = k.poses(z, True)
         e, g = 0.0, np.zeros(len(z))
@@ -176,37 +309,51 @@ def _relax(k: Kinematics, x: np.ndarray) -> tuple[np.ndarray, list[str]]:
             p, d = pose[n], jac[n]
             e += node.mass * (p[2, :3] @ node.com + p[2, 3])
             g += node.mass * (d[:, 2, :3] @ node.com + d[:, 2, 3])
-        return e / scale, g[free] / scale
+        e, g = e / scale, g / scale
+        if has_loops:
+            r, j = k.loop_residual(z, True)
+            e += 0.5 * sigma * float(r @ r)
+            g = g + sigma * (j.T @ r)
+        return e, g[free]
 
-    cons = []
-    if any(e.loop for e in k.edges):
-        cons = [{"type": "eq", "fun": lambda y: k.loop_residual(full(y))[0],
-                 "jac": lambda y: k.loop_residual(full(y), True)[1][:, free]}]
     lo, hi = _bounds(k)
-    bounds = [(None if not np.isfinite(a) else a, None if not np.isfinite(b) else b) for a, b in zip(lo[free], hi[free],
-                                                                                                    strict=True)]
-    r = minimize(energy, x[free], jac=True, method="SLSQP", bounds=bounds, constraints=cons,
-                 options={"maxiter": 500, "ftol": 1e-12})
-    z = full(r.x)
-    if cons and np.abs(k.loop_residual(z)[0]).max() > LOOP_TOLERANCE_MM:
-        # SLSQP stops at its tolerance: finish the closure without moving what gravity chose more than needed
-        fixr = least_squares(lambda y: k.loop_residual(full(y))[0], r.x,
-                             jac=lambda y: k.loop_residual(full(y), True)[1][:, free],
-                             bounds=(lo[free], hi[free]), method="trf", xtol=1e-14, ftol=1e-14, gtol=1e-14)
-        z = full(fixr.x)
-    _, grad = energy(z[free])
-    fell = []
-    free_idx = np.flatnonzero(free)
-    for j, i in enumerate(free_idx):
+    bounds = [(None if not np.isfinite(a) else a, None if not np.isfinite(b) else b)
+              for a, b in zip(lo[free], hi[free], strict=True)]
+    y = x[free]
+    for sigma in RELAX_SIGMAS if has_loops else (0.0,):
+        y = minimize(energy, y, args=(sigma,), jac=True, method="L-BFGS-B", bounds=bounds,
+                     options={"maxiter": 1000, "ftol": 1e-12, "gtol": 1e-8}).x
+    _, grad = energy(y, RELAX_SIGMAS[-1] if has_loops else 0.0)
+    z = full(y)
+    if has_loops:
+        z = _close_loops(k, z, free)
+    _, jac = k.poses(z, True)
+    slopes: dict[int, tuple[float, str]] = {}
+    for j, i in enumerate(np.flatnonzero(free)):
         d = k.dofs[i]
-        if d.kind != "open":
+        if d.kind == "unbounded" or d.name == "phi":  # a tilt rests on its stop, it does not slide
             continue
-        at_lo = z[i] <= d.lo + 1e-6
-        at_hi = z[i] >= d.hi - 1e-6
-        # energy still falls outward (negative gradient points out of the range): it slides off
-        if (at_lo and grad[j] > 1e-9) or (at_hi and grad[j] < -1e-9):
-            owner = next(e for e in k.edges if e.sl_first.start <= i < e.sl_first.stop or
-                         e.sl_second.start <= i < e.sl_second.stop)
-            side = owner.first if owner.sl_first.start <= i < owner.sl_first.stop else owner.second
-            fell.append(f"{side[0]}.{side[1]} ({d.name})")
-    return z, fell
+        at_lo = z[i] <= d.lo + 1e-6 * max(1.0, d.hi - d.lo)
+        at_hi = z[i] >= d.hi - 1e-6 * max(1.0, d.hi - d.lo)
+        outward = grad[j] if at_lo else -grad[j] if at_hi else 0.0
+        if outward <= 0 or abs(x[i] - z[i]) < 1e-9:
+            continue
+        owner = next(e for e in k.edges if e.sl_first.start <= i < e.sl_first.stop or
+                     e.sl_second.start <= i < e.sl_second.stop)
+        side = owner.first if owner.sl_first.start <= i < owner.sl_first.stop else owner.second
+        carried = sum(k.nodes[n].mass for n in movable if np.abs(jac[n][i]).max() > 1e-12) / scale
+        if carried > 0:
+            slopes[int(i)] = (outward / (carried * _travel_mm(k.nodes[side[0]].prims[side[1]], d)),
+                              f"{side[0]}.{side[1]} ({d.name})")
+    return z, slopes
+
+
+def _travel_mm(prim: Primitive, dof: Dof) -> float:
+    """How far (mm) a connector moves along its primitive per unit of the parameter."""
+    s = prim.shape
+    if dof.name == "t":
+        return float(s.get("length", s.get("height", 1.0)))
+    if dof.name in ("t1", "t2"):
+        return float(s["width"] if dof.name == "t1" else s["length"])
+    radius = s.get("arc_radius", s.get("radius", 1.0)) - s.get("thickness", 0.0)
+    return max(float(radius), 1.0) * DEG
