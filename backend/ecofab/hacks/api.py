@@ -71,6 +71,6 @@ def check_program(body):
 @_problems(413, 422)
 def start_solve(body):
     """Solve a program as a job: per-part world frames, residuals, fell-off report, timing in its result."""
-    services.check_program(body["program"])  # a program that is not FabHaL is a 422 now, not a failed job
+    services.check_program(body["program"], closure=False)  # not FabHaL: a 422 now, not a failed job
     job = jobs.submit_job(runtime(), "hacks", "solve", body)
     return job_accepted(job)

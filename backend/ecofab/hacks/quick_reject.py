@@ -78,16 +78,16 @@ def quick_reject(k: Kinematics) -> list[str]:
         common = up[-1][0]
         down = []
         for step in pb:
+            down.append(step)  # down to and with the common ancestor: the primitive it is held by counts
             if step[0] == common:
                 break
-            down.append(step)
         # the primitive each part uses to enter and leave the cycle
         uses: dict[str, list[str]] = {}
         uses.setdefault(e.first[0], []).append(e.first[1])
         uses.setdefault(e.second[0], []).append(e.second[1])
-        for path, is_up in ((up, True), (down, False)):
+        for path in (up, down):
             for idx, (part, own, _) in enumerate(path):
-                if is_up and idx == len(path) - 1:
+                if idx == len(path) - 1:
                     continue  # the common ancestor: its own link to its parent is not on the cycle
                 if own is not None:
                     uses.setdefault(part, []).append(own)

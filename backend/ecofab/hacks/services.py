@@ -9,7 +9,7 @@ from .fabhal import FabHalError, parse_program
 from .kinematics import Kinematics, KinematicsError
 from .library import load_library
 from .quick_reject import quick_reject
-from .solve import solve
+from .solve import loop_feasibility, solve
 
 __all__ = ["check_program", "library_view", "solve_program"]
 
@@ -24,7 +24,7 @@ def library_view() -> list[dict[str, Any]]:
     return out
 
 
-def check_program(text: str) -> dict[str, Any]:
+def check_program(text: str, closure: bool = True) -> dict[str, Any]:
     """Parse and pre-check a FabHaL program: the JSON form with diagnostics (never raises for a bad
     connection; a program that is not FabHaL is a 422 with line and column)."""
     try:
@@ -39,7 +39,11 @@ def check_program(text: str) -> dict[str, Any]:
             k = Kinematics(program)
             view["dofs"] = len(k.dofs)
             view["loops"] = sum(1 for e in k.edges if e.loop)
-            for message in quick_reject(k):
+            # the quick reject first (milliseconds); the closure check only when it passes (a solve per loop set)
+            messages = quick_reject(k)
+            if not messages and closure:
+                messages = loop_feasibility(k)
+            for message in messages:
                 line = int(message.split(":", 1)[0].removeprefix("line ")) if message.startswith("line ") else None
                 view["ok"] = False
                 view["diagnostics"].append({"severity": "error", "message": message, "line": line, "col": None})
@@ -52,7 +56,7 @@ def check_program(text: str) -> dict[str, Any]:
 def solve_program(text: str, starts: int, relax: bool, progress) -> dict[str, Any]:  # noqa: ANN001
     """The ``solve`` job: check, build the kinematics, solve; the result has per-part world frames."""
     progress(0.02, "reading the program")
-    view = check_program(text)
+    view = check_program(text, closure=False)  # the solve closes the loops itself and says so if it cannot
     if not view["ok"]:
         from ..jobs.errors import JobInputError
 

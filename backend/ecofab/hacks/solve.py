@@ -1,12 +1,13 @@
 """Solving an assembly: step 1 reaches the target with every loop closed, step 2 relaxes it under gravity.
 
-Step 1 is bounded nonlinear least squares (SciPy's trust-region reflective method) on [target residual,
-w·loop residuals] with the exact Jacobian of the kinematic chain, from several starting points (the defaults
-first, then a scrambled Sobol sample of the parameter box); the best start is then projected onto the loop
-manifold (loop residuals alone), so a reported success always has its loops closed to tolerance. Step 2
-minimises the potential energy (mass × height of each centre of mass) with the loops as equality constraints
-(SLSQP) and the parameter boxes as bounds; an OPEN parameter that ends on its bound with the energy
-falling outward means that part falls off. Millimetres, degrees; masses are the library's volume units.
+Step 1: least squares on [target residual, w·loop residuals] with the exact Jacobian of the kinematic chain,
+Levenberg–Marquardt on sine-mapped bounded parameters, from several starts (the defaults hung under gravity
+first, then the defaults, then a scrambled Sobol sample of the parameter box); every start is projected onto
+the loop manifold (loop residuals alone), so a reported success always has its loops closed to tolerance.
+Step 2 minimises the potential energy (mass × height of each centre of mass) with the loops as a tightened
+penalty and the parameter boxes as bounds, then closes the loops exactly; static friction holds connectors on
+gentle slopes; an OPEN parameter that ends on its bound down a steeper slope means that part falls off.
+Millimetres, degrees; masses are the library's volume units.
 """
 
 from __future__ import annotations
@@ -48,10 +49,15 @@ class SolveResult:
     starts_tried: int
     relaxed: bool
     history: list[str] = field(default_factory=list)
+    #: the target error at the end of step 1 (the designed pose, before gravity moves it) and that state
+    designed_error_mm: float = 0.0
+    designed_error_deg: float = 0.0
+    x_designed: np.ndarray | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return {"success": self.success, "message": self.message, "max_residual_mm": self.max_residual_mm,
                 "target_error_mm": self.target_error_mm, "target_error_deg": self.target_error_deg,
+                "designed_error_mm": self.designed_error_mm, "designed_error_deg": self.designed_error_deg,
                 "fell_off": self.fell_off, "parts": self.parts, "seconds": round(self.seconds, 4),
                 "starts_tried": self.starts_tried, "relaxed": self.relaxed, "parameters": self.x.tolist()}
 
@@ -187,7 +193,7 @@ def solve(k: Kinematics, *, starts: int = 8, seed: int = 0, relax: bool = True,
 
     best, best_cost, history = None, np.inf, []
     candidates = _starts(k, starts, seed)
-    if len(k.x0) and not has_loops:
+    if len(k.x0):
         # hanging the defaults under gravity first is the best start for chains (the clip lights reach their
         # targets to 1e-6 mm from it, and from none of 8 box samples); the paper's chain initialiser does the same
         candidates.insert(0, _relax(k, candidates[0])[0])
@@ -221,6 +227,8 @@ def solve(k: Kinematics, *, starts: int = 8, seed: int = 0, relax: bool = True,
             history.append(f"polished: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
     fell_off: list[str] = []
     relaxed = False
+    _, designed_mm, designed_deg = _errors(k, x)
+    x_designed = x
     if relax and len(x):
         if progress:
             progress(0.85, "relaxing under gravity")
@@ -239,7 +247,7 @@ def solve(k: Kinematics, *, starts: int = 8, seed: int = 0, relax: bool = True,
     else:
         message = "solved: loops closed" if has_loops else "solved"
     return SolveResult(ok, message, x, res, pos, ang, fell_off, parts, time.perf_counter() - t0,
-                       len(history), relaxed, history)
+                       len(history), relaxed, history, designed_mm, designed_deg, x_designed)
 
 
 #: step-2 loop penalty weights (per mm² of loop residual, against the mean height in mm), tightened in turn
@@ -357,3 +365,31 @@ def _travel_mm(prim: Primitive, dof: Dof) -> float:
         return float(s["width"] if dof.name == "t1" else s["length"])
     radius = s.get("arc_radius", s.get("radius", 1.0)) - s.get("thickness", 0.0)
     return max(float(radius), 1.0) * DEG
+
+
+def loop_feasibility(k: Kinematics, tries: int = 4, seed: int = 0) -> list[str]:
+    """The cycle-closure pre-check: can every loop close (target ignored)? Messages naming the loops that
+    stayed open from ``tries`` starts (defaults, then Sobol samples); empty when all loops closed."""
+    loops = [e for e in k.edges if e.loop]
+    if not loops or not len(k.x0):
+        return []
+    best, best_res = None, np.inf
+    for x0 in _starts(k, tries, seed):
+        x = _close_loops(k, x0)
+        r = np.abs(k.loop_residual(x)[0]).reshape(-1, 12)
+        worst = float(r.max())
+        if worst < best_res:
+            best, best_res = r, worst
+        if worst <= LOOP_TOLERANCE_MM:
+            return []
+    assert best is not None
+    out = []
+    for e, row in zip(loops, best, strict=True):
+        gap = float(np.linalg.norm(row[:3]))
+        turn = float(np.abs(row[3:]).max()) / 20.0
+        if max(gap, turn) > LOOP_TOLERANCE_MM:
+            out.append(f"line {e.line}: connect({e.first[0]}.{e.first[1]}, {e.second[0]}.{e.second[1]}) closes a loop "
+                       f"that stayed open from {tries} starts: {gap:.1f} mm apart"
+                       + (f", frames {np.degrees(2 * np.arcsin(min(1.0, turn / 2))):.0f}° apart" if turn > 1e-3 else "")
+                       + "; try alignment=\"flip\", other primitives, or parts that reach further")
+    return out
