@@ -281,7 +281,9 @@ def _relax(k: Kinematics, x: np.ndarray) -> tuple[np.ndarray, list[str]]:
             frozen[e.sl_first] = frozen[e.sl_second] = True
     for _ in range(4):
         z, slopes = _relax_once(k, x, frozen, movable)
-        held = [i for i, (slope, _) in slopes.items() if slope <= FRICTION]
+        # only what slid there: a connector that started on its stop simply rests on it
+        held = [i for i, (slope, _) in slopes.items() if slope <= FRICTION and abs(x[i] - z[i]) > 1e-9
+                and not frozen[i]]
         if not held:
             break
         frozen[held] = True
@@ -344,7 +346,7 @@ def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray,
         at_lo = z[i] <= d.lo + 1e-6 * max(1.0, d.hi - d.lo)
         at_hi = z[i] >= d.hi - 1e-6 * max(1.0, d.hi - d.lo)
         outward = grad[j] if at_lo else -grad[j] if at_hi else 0.0
-        if outward <= 0 or abs(x[i] - z[i]) < 1e-9:
+        if outward <= 0:
             continue
         owner = next(e for e in k.edges if e.sl_first.start <= i < e.sl_first.stop or
                      e.sl_second.start <= i < e.sl_second.stop)

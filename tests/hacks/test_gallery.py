@@ -1,0 +1,97 @@
+"""The fourteen gallery programs of the seed (Table A.5) solve: loops closed to 1e-6 mm, nothing falls, the
+designed pose (step 1) within each program's tolerance; and the fall-off verdicts of seed 4.2.4."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ecofab.hacks.fabhal import parse_program
+from ecofab.hacks.kinematics import Kinematics
+from ecofab.hacks.solve import LOOP_TOLERANCE_MM, loop_feasibility, solve
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "hacks"
+
+# (mm, degrees) the designed pose must reach. Exact where the target is reachable; elsewhere the least-squares
+# optimum we measured, with margin (e.g. clip light 3's fixed clip leaves 0.86 mm / 5.8°).
+TOLERANCE = {
+    "demo": (1e-3, 1e-3), "toothbrush_holder": (1.0, 2.0), "charger_holder": (1e-3, 1e-3),
+    "soap_bottle_holder": (2.0, 1.0), "mug_hanger": (0.5, 0.1), "bird_feeder": (1.0, 0.5),
+    "paper_towel_holder": (0.5, 0.5), "diaper_caddy": (0.01, 0.01), "bathroom_basket": (0.5, 1.0),
+    "clip_light_1": (0.01, 0.01), "clip_light_2": (1.5, 4.0), "clip_light_3": (1.5, 8.0),
+    "clip_light_4": (0.01, 0.01), "reading_nook": (1.0, 5.0),
+}
+
+
+def kin_of(text):
+    return Kinematics(parse_program(text))
+
+
+def test_the_gallery_is_complete():
+    assert {p.stem for p in EXAMPLES.glob("*.fabhal")} == set(TOLERANCE)
+
+
+@pytest.mark.parametrize("name", sorted(TOLERANCE))
+def test_each_gallery_program_solves(name):
+    k = kin_of((EXAMPLES / f"{name}.fabhal").read_text())
+    r = solve(k)
+    mm, deg = TOLERANCE[name]
+    assert r.success, r.message
+    assert r.max_residual_mm < LOOP_TOLERANCE_MM and r.fell_off == []
+    assert r.designed_error_mm < mm and r.designed_error_deg < deg, r.history
+    # the relaxed state is the designed one moved by gravity: its loops are closed too
+    loop, _ = k.loop_residual(r.x)
+    assert not len(loop) or np.abs(loop).max() < 20 * LOOP_TOLERANCE_MM
+
+
+def _soap(one_eyehook: bool) -> str:
+    lines = (EXAMPLES / "soap_bottle_holder.fabhal").read_text().splitlines()
+    return "\n".join(x for x in lines if not (one_eyehook and "hookeye2" in x)) + "\n"
+
+
+def test_one_eye_hook_lets_the_basket_fall_figure_4_23():
+    def tilt_and_drop(text):
+        k = kin_of(text)
+        r = solve(k)
+        before, _ = k.poses(r.x_designed)
+        after, _ = k.poses(r.x)
+        up = np.clip(before["soapbottle"][:3, 2] @ after["soapbottle"][:3, 2], -1, 1)
+        return np.degrees(np.arccos(up)), before["soapbottle"][2, 3] - after["soapbottle"][2, 3]
+
+    tilt_two, drop_two = tilt_and_drop(_soap(False))
+    tilt_one, drop_one = tilt_and_drop(_soap(True))
+    # both start at the same designed pose; under gravity the single hook lets the basket swing much further
+    assert tilt_one > tilt_two + 10 and drop_one > 2 * drop_two
+
+
+RING_ON_ROD = """a = Assembly()
+rod = Rod({{"length": 300, "radius": 5, "is_open": {open}}})
+env = Environment({{"rod": rod}})
+a.start_with(env.rod, Frame([0, 0, 500], [{tilt}, 0, 0]))
+ring = RingL()
+a.connect(ring.ring, env.rod)
+"""
+
+
+@pytest.mark.parametrize("tilt,is_open,falls", [(60, True, True), (60, False, False), (85, True, False)])
+def test_a_ring_slides_off_an_open_rod_only_when_the_slope_beats_friction(tilt, is_open, falls):
+    # the rod's axis is its local z: tilted 60° from vertical it slopes 30°, at 85° it slopes 5° (friction holds)
+    k = kin_of(RING_ON_ROD.format(open=is_open, tilt=tilt))
+    r = solve(k)
+    assert (r.fell_off == ["ring.ring (theta)"] or r.fell_off == ["rod.rod (t)"]) if falls else r.fell_off == []
+    assert r.success == (not falls)
+    if falls:
+        assert "would fall off under gravity" in r.message
+
+
+def test_the_cycle_closure_check_names_the_loop_that_stays_open():
+    text = """a = Assembly()
+env = Environment({"feeder": BirdFeederEnv()})
+a.start_with(env, Frame([0, 0, 0], [0, 0, 0]))
+d1 = DoubleHook()
+a.connect(d1.hook1, env.hook1)
+a.connect(d1.hook2, env.hook2)
+"""
+    problems = loop_feasibility(kin_of(text))
+    assert len(problems) == 1 and problems[0].startswith("line 6:") and "mm apart" in problems[0]
+    assert loop_feasibility(kin_of((EXAMPLES / "bathroom_basket.fabhal").read_text())) == []
