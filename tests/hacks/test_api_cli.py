@@ -36,3 +36,30 @@ def test_cli_check_and_solve_json():
     out = json.loads(solve.stdout)
     assert out["success"] and out["target_error_mm"] < 1e-3
     assert {"max_residual_mm", "fell_off", "parts", "seconds"} <= set(out)
+
+
+def test_program_search_ranks_the_variants_and_refuses_bad_parameters(client):
+    text = (EXAMPLES / "search" / "clip_lights.fabhal").read_text()
+    body = {"program": text, "parameters": {"N": [4], "EXT": [4.57, 25.135], "RING": ["RingXS"]}, "starts": 2}
+    job = client.post("/api/hacks/searches", json=body)
+    assert job.status_code == 202
+    done = client.get(job.headers["Location"] + "/result").get_json()
+    result = done["result"]
+    assert result["count"] == 2 and [v["parameters"]["EXT"] for v in result["variants"]][0] == 25.135
+    best, worst = result["variants"]
+    # clip light 1 (four turnbuckles at 25.135 mm with XS rings) reaches the light's target exactly
+    assert best["success"] and best["designed_error_mm"] < 0.01
+    assert worst["designed_error_mm"] + worst["designed_error_deg"] > best["designed_error_mm"] + best["designed_error_deg"]
+    too_many = client.post("/api/hacks/searches", json={**body, "parameters": {"EXT": list(range(50)), "N": list(range(5))}})
+    assert too_many.status_code == 422 and "250 here" in too_many.get_json()["detail"]
+    not_a_part = client.post("/api/hacks/searches", json={**body, "parameters": {"N": [4], "EXT": [5], "RING": ["Donut"]}})
+    assert not_a_part.status_code == 422 and "Donut" in not_a_part.get_json()["detail"]
+
+
+def test_cli_search_prints_the_ranking():
+    run = [sys.executable, "-m", "ecofab.cli", "hacks", "search", str(EXAMPLES / "search" / "clip_lights.fabhal"),
+           "--param", "N=4", "--param", "EXT=25.135", "--param", "RING=RingXS,RingL", "--starts", "2", "--json"]
+    out = subprocess.run(run, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert data["count"] == 2 and data["variants"][0]["parameters"]["RING"] == "RingXS"

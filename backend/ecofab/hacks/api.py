@@ -12,7 +12,7 @@ from ..api.tool_routes import make_tool_blueprint
 from ..jobs import service as jobs
 from . import services
 from .fabhal import MAX_PROGRAM_CHARS
-from .tasks import SolveParams
+from .tasks import SearchParams, SolveParams
 
 __all__ = ["bp"]
 
@@ -73,4 +73,15 @@ def start_solve(body):
     """Solve a program as a job: per-part world frames, residuals, fell-off report, timing in its result."""
     services.check_program(body["program"], closure=False)  # not FabHaL: a 422 now, not a failed job
     job = jobs.submit_job(runtime(), "hacks", "solve", body)
+    return job_accepted(job)
+
+
+@bp.route("/searches", methods=["POST"])
+@bp.arguments(SearchParams)
+@bp.response(202, JobSchema)
+@_problems(413, 422)
+def start_search(body):
+    """Program search as a job: every combination of the parameter values solved, variants ranked by target error."""
+    services.validate_search(body["program"], body["parameters"])
+    job = jobs.submit_job(runtime(), "hacks", "search", body)
     return job_accepted(job)

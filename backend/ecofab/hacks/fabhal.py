@@ -237,6 +237,8 @@ class _Interpreter:
         if not isinstance(func, ast.Name):
             raise self.err(node, "call a constructor by its name")
         fname = func.id
+        if isinstance(self.env.get(fname), str) and (self.env[fname] in self.lib or self.env[fname] in PARAMETRIC_PARTS):
+            fname = self.env[fname]  # a search parameter naming a part class: RING() with RING = "RingS"
         args = [self.expr(a) for a in node.args]
         kwargs = {k.arg: self.expr(k.value) for k in node.keywords if k.arg}
         if fname == "Assembly":
@@ -389,9 +391,11 @@ def _vec3(v: Any) -> bool:
                                                        for x in v)
 
 
-def parse_program(text: str, library: dict[str, PartSpec] | None = None) -> AssemblyProgram:
+def parse_program(text: str, library: dict[str, PartSpec] | None = None,
+                  bindings: dict[str, float | str] | None = None) -> AssemblyProgram:
     """Read a FabHaL program; raises :class:`FabHalError` for what is not FabHaL, and lists connection
-    problems (pre-checks) in ``diagnostics``."""
+    problems (pre-checks) in ``diagnostics``. ``bindings`` pre-define names (numbers, or part class names to
+    call) for program search: one text, many variants."""
     if len(text) > MAX_PROGRAM_CHARS:
         raise FabHalError(f"the program is longer than {MAX_PROGRAM_CHARS} characters")
     try:
@@ -400,7 +404,12 @@ def parse_program(text: str, library: dict[str, PartSpec] | None = None) -> Asse
         raise FabHalError(f"syntax error: {exc.msg}", exc.lineno, exc.offset) from None
     except ValueError as exc:  # e.g. a NUL character in the text
         raise FabHalError(f"the program text cannot be read: {exc}") from None
-    return _Interpreter(library or load_library()).run(tree)
+    interpreter = _Interpreter(library or load_library())
+    for name, value in (bindings or {}).items():
+        if not name.isidentifier() or isinstance(value, bool) or not isinstance(value, (int, float, str)):
+            raise FabHalError(f"search parameter {name!r}: a name bound to a number or a part class name")
+        interpreter.env[name] = value
+    return interpreter.run(tree)
 
 
 def _fmt(v: Any) -> str:

@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import itertools
+import time
 from typing import Any
+
+import numpy as np
 
 from ..errors import ValidationFailed
 from .fabhal import FabHalError, parse_program
@@ -11,7 +15,7 @@ from .library import load_library
 from .quick_reject import quick_reject
 from .solve import loop_feasibility, solve
 
-__all__ = ["check_program", "library_view", "solve_program"]
+__all__ = ["MAX_VARIANTS", "check_program", "library_view", "search_programs", "solve_program", "validate_search"]
 
 
 def library_view() -> list[dict[str, Any]]:
@@ -66,3 +70,72 @@ def solve_program(text: str, starts: int, relax: bool, progress) -> dict[str, An
     k = Kinematics(parse_program(text))
     result = solve(k, starts=starts, relax=relax, progress=lambda f, m: progress(0.05 + 0.9 * f, m))
     return {"dofs": len(k.dofs), "loops": view["loops"], **result.to_dict(), "history": result.history}
+
+
+#: a search solves every combination of its parameter values; more than this is refused (ask for fewer values)
+MAX_VARIANTS = 200
+
+
+def search_programs(text: str, parameters: dict[str, list[float | str]], starts: int, progress) -> dict[str, Any]:  # noqa: ANN001
+    """The ``search`` job (seed 4.2.6): solve one program for every combination of ``parameters`` (names the
+    program uses but does not define: numbers such as a turnbuckle extension, or part class names such as a
+    ring size) and rank the variants — solved ones first, by designed target error (mm + degrees)."""
+    names, combos = validate_search(text, parameters)
+    variants = []
+    t0 = time.perf_counter()
+    for i, combo in enumerate(combos):
+        bindings = dict(zip(names, combo, strict=True))
+        progress(0.02 + 0.96 * i / len(combos), f"variant {i + 1} of {len(combos)}: "
+                 + ", ".join(f"{k}={v}" for k, v in bindings.items()))
+        entry: dict[str, Any] = {"parameters": bindings}
+        try:
+            program = parse_program(text, bindings=bindings)
+        except FabHalError as exc:
+            entry.update(success=False, message=str(exc))
+            variants.append(entry)
+            continue
+        problems = [d["message"] for d in program.diagnostics if d["severity"] == "error"]
+        k = None
+        if not problems:
+            try:
+                k = Kinematics(program)
+                problems = quick_reject(k)
+            except KinematicsError as exc:
+                problems = [str(exc)]
+        if problems or k is None:
+            entry.update(success=False, message=problems[0])
+            variants.append(entry)
+            continue
+        r = solve(k, starts=starts)
+        entry.update(success=r.success, message=r.message, designed_error_mm=r.designed_error_mm,
+                     designed_error_deg=r.designed_error_deg, target_error_mm=r.target_error_mm,
+                     max_residual_mm=r.max_residual_mm, fell_off=r.fell_off, parts=len(k.nodes), dofs=len(k.dofs),
+                     seconds=round(r.seconds, 3))
+        variants.append(entry)
+    variants.sort(key=lambda v: (not v["success"], v.get("designed_error_mm", np.inf) + v.get("designed_error_deg", np.inf)))
+    return {"variants": variants, "count": len(variants), "solved": sum(v["success"] for v in variants),
+            "seconds": round(time.perf_counter() - t0, 3)}
+
+
+def validate_search(text: str, parameters: dict[str, list[Any]]) -> tuple[list[str], list[tuple[Any, ...]]]:
+    """The parameter names and every combination of their values; a 422 when there are too many, when a value
+    is neither a number nor a part class, or when the first variant is not FabHaL."""
+    names = list(parameters)
+    count = int(np.prod([len(parameters[n]) for n in names])) if names else 0
+    if not count or count > MAX_VARIANTS:
+        raise ValidationFailed(f"a search solves every combination: {count} here, 1–{MAX_VARIANTS} allowed; "
+                               "give fewer values", errors={"parameters": ["too many or no combinations"]})
+    lib = load_library()
+    for n in names:
+        for v in parameters[n]:
+            ok = (isinstance(v, (int, float)) and not isinstance(v, bool)) or (isinstance(v, str) and v in lib)
+            if not ok:
+                raise ValidationFailed(f"search parameter {n}: {v!r} is neither a number nor a part of the library",
+                                       errors={"parameters": [f"{n}: {v!r}"]})
+    combos = list(itertools.product(*(parameters[n] for n in names)))
+    try:
+        parse_program(text, bindings=dict(zip(names, combos[0], strict=True)))
+    except FabHalError as exc:
+        where = {k: v for k, v in (("line", exc.line), ("column", exc.col)) if v is not None}
+        raise ValidationFailed(f"first variant: {exc}", errors={"program": [str(exc)]}, **where) from None
+    return names, combos

@@ -9,7 +9,7 @@ from ..jobs.registry import JobKind, JobRegistry, Progress
 from . import services
 from .fabhal import MAX_PROGRAM_CHARS
 
-__all__ = ["SolveParams", "register"]
+__all__ = ["SearchParams", "SolveParams", "register"]
 
 
 class SolveParams(Schema):
@@ -20,6 +20,21 @@ class SolveParams(Schema):
     relax = StrictBoolean(load_default=True, metadata={"description": "step 2: relax under gravity"})
 
 
+class SearchParams(Schema):
+    program = fields.String(required=True, validate=validate.Length(min=1, max=MAX_PROGRAM_CHARS),
+                            metadata={"description": "FabHaL program text using the parameter names"})
+    parameters = fields.Dict(keys=fields.String(validate=validate.Regexp(r"^[A-Za-z_][A-Za-z0-9_]*$")),
+                             values=fields.List(fields.Raw(), validate=validate.Length(min=1, max=50)),
+                             required=True, validate=validate.Length(min=1, max=6),
+                             metadata={"description": "name → values (numbers or part class names); every "
+                                                      "combination is solved"})
+    starts = fields.Integer(load_default=4, strict=True, validate=validate.Range(min=1, max=32))
+
+
+def _search(params: dict, progress: Progress) -> dict:
+    return services.search_programs(params["program"], params["parameters"], params["starts"], progress)
+
+
 def _solve(params: dict, progress: Progress) -> dict:
     return services.solve_program(params["program"], params["starts"], params["relax"], progress)
 
@@ -28,3 +43,5 @@ def register(registry: JobRegistry) -> None:
     # a solve has no effects outside its result: safe to retry after a lost worker
     registry.register(JobKind("hacks", "solve", _solve, SolveParams, time_limit_s=300, max_attempts=2,
                               description="Solve a FabHaL program (target pose, loops, gravity)"))
+    registry.register(JobKind("hacks", "search", _search, SearchParams, time_limit_s=1800, max_attempts=2,
+                              description="Solve every variant of a FabHaL program family, ranked by target error"))
