@@ -49,10 +49,15 @@ def test_program_search_ranks_the_variants_and_refuses_bad_parameters(client):
     best, worst = result["variants"]
     # clip light 1 (four turnbuckles at 25.135 mm with XS rings) reaches the light's target exactly
     assert best["success"] and best["designed_error_mm"] < 0.01
-    assert worst["designed_error_mm"] + worst["designed_error_deg"] > best["designed_error_mm"] + best["designed_error_deg"]
-    too_many = client.post("/api/hacks/searches", json={**body, "parameters": {"EXT": list(range(50)), "N": list(range(5))}})
+    def error(v):
+        return v["designed_error_mm"] + v["designed_error_deg"]
+
+    assert error(worst) > error(best)
+    too_many = client.post("/api/hacks/searches",
+                           json={**body, "parameters": {"EXT": list(range(50)), "N": list(range(5))}})
     assert too_many.status_code == 422 and "250 here" in too_many.get_json()["detail"]
-    not_a_part = client.post("/api/hacks/searches", json={**body, "parameters": {"N": [4], "EXT": [5], "RING": ["Donut"]}})
+    not_a_part = client.post("/api/hacks/searches",
+                             json={**body, "parameters": {"N": [4], "EXT": [5], "RING": ["Donut"]}})
     assert not_a_part.status_code == 422 and "Donut" in not_a_part.get_json()["detail"]
 
 

@@ -237,8 +237,9 @@ class _Interpreter:
         if not isinstance(func, ast.Name):
             raise self.err(node, "call a constructor by its name")
         fname = func.id
-        if isinstance(self.env.get(fname), str) and (self.env[fname] in self.lib or self.env[fname] in PARAMETRIC_PARTS):
-            fname = self.env[fname]  # a search parameter naming a part class: RING() with RING = "RingS"
+        bound = self.env.get(fname)
+        if isinstance(bound, str) and (bound in self.lib or bound in PARAMETRIC_PARTS):
+            fname = bound  # a search parameter naming a part class: RING() with RING = "RingS"
         args = [self.expr(a) for a in node.args]
         kwargs = {k.arg: self.expr(k.value) for k in node.keywords if k.arg}
         if fname == "Assembly":

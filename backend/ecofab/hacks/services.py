@@ -112,7 +112,8 @@ def search_programs(text: str, parameters: dict[str, list[float | str]], starts:
                      max_residual_mm=r.max_residual_mm, fell_off=r.fell_off, parts=len(k.nodes), dofs=len(k.dofs),
                      seconds=round(r.seconds, 3))
         variants.append(entry)
-    variants.sort(key=lambda v: (not v["success"], v.get("designed_error_mm", np.inf) + v.get("designed_error_deg", np.inf)))
+    variants.sort(key=lambda v: (not v["success"],
+                                 v.get("designed_error_mm", np.inf) + v.get("designed_error_deg", np.inf)))
     return {"variants": variants, "count": len(variants), "solved": sum(v["success"] for v in variants),
             "seconds": round(time.perf_counter() - t0, 3)}
 
