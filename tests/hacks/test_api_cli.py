@@ -68,3 +68,71 @@ def test_cli_search_prints_the_ranking():
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     assert data["count"] == 2 and data["variants"][0]["parameters"]["RING"] == "RingXS"
+
+
+def test_part_meshes_as_arrays_and_gltf(client):
+    import io
+
+    import trimesh
+
+    part = client.get("/api/hacks/parts/Hanger").get_json()
+    verts = part["mesh"]["vertices"]
+    assert len(verts) > 100 and max(f for face in part["mesh"]["faces"] for f in face) < len(verts)
+    # the bar is 390 mm long along the part's y axis (its rod primitive turned from z)
+    ys = [v[1] for v in verts]
+    assert 380 < max(ys) - min(ys) < 420
+    glb = client.get("/api/hacks/parts/DoubleHook/mesh.glb")
+    assert glb.status_code == 200 and glb.data[:4] == b"glTF"
+    scene = trimesh.load(io.BytesIO(glb.data), file_type="glb")
+    assert len(scene.geometry) == 1
+    missing = client.get("/api/hacks/parts/Noodle")
+    assert missing.status_code == 404 and "GET /api/hacks/parts" in missing.get_json()["detail"]
+
+
+def test_a_solved_assembly_exports_as_a_gltf_scene_at_its_solved_frames(client):
+    import io
+
+    import numpy as np
+    import trimesh
+
+    job = client.post("/api/hacks/solves", json={"program": (EXAMPLES / "demo.fabhal").read_text(), "starts": 2})
+    result = client.get(job.headers["Location"] + "/result").get_json()["result"]
+    job_id = job.headers["Location"].rsplit("/", 1)[-1]
+    glb = client.get(f"/api/hacks/solves/{job_id}/scene.glb")
+    assert glb.status_code == 200 and glb.data[:4] == b"glTF"
+    scene = trimesh.load(io.BytesIO(glb.data), file_type="glb")
+    assert set(scene.graph.nodes_geometry) == set(result["parts"])
+    # glTF is metres and y up: the hanger's solved position (mm, z up) comes back through that change
+    pose, _ = scene.graph.get("PART_hanger")
+    x, y, z = np.array(result["parts"]["PART_hanger"]["position_mm"]) / 1000
+    assert np.allclose(pose[:3, 3], [x, z, -y], atol=1e-6)
+    assert client.get("/api/hacks/solves/nope/scene.glb").status_code == 404
+
+
+USER_HOOK = {"name": "BigHook", "prims": [{"var": "hook", "type": "Hook",
+                                          "params": {"arc_radius": 30, "arc_angle": 200, "thickness": 3},
+                                          "pos": [0, 0, 0], "rot": [0, 0, 0]}]}
+
+
+def test_user_defined_parts_get_a_mass_from_their_mesh_and_can_be_used(client):
+    from ecofab.hacks.library import load_library
+
+    spec = load_library([USER_HOOK])["BigHook"]
+    # a wire of radius 3 along 200° of a 30 mm arc: π·3²·(30·200°) ≈ 2 960 mm³ (the mesh is slightly inside)
+    assert 2700 < spec.mass < 3000
+    text = """a = Assembly()
+rod = Rod({"length": 500, "radius": 10})
+env = Environment({"rod": rod})
+a.start_with(env.rod, Frame([0, 0, 400], [90, 0, 90]))
+h = BigHook()
+a.connect(h.hook, env.rod)
+"""
+    ok = client.post("/api/hacks/programs", json={"program": text, "parts": [USER_HOOK]}).get_json()
+    assert ok["ok"] and ok["parts"][-1]["type"] == "BigHook"
+    unknown = client.post("/api/hacks/programs", json={"program": text})
+    assert unknown.status_code == 422 and "'BigHook' is not a FabHaL constructor" in unknown.get_json()["detail"]
+    clash = client.post("/api/hacks/programs", json={"program": text, "parts": [{**USER_HOOK, "name": "Hanger"}]})
+    assert clash.status_code == 422 and "already has a part" in clash.get_json()["detail"]
+    bad = client.post("/api/hacks/programs", json={"program": text, "parts": [{"name": "X", "prims": [
+        {"var": "r", "type": "Rod", "params": {"length": 5}, "pos": [0, 0, 0], "rot": [0, 0, 0]}]}]})
+    assert bad.status_code == 422 and "needs radius" in bad.get_json()["detail"]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from flask import Response
 from marshmallow import Schema, fields, validate
 
 from ..api.context import runtime
@@ -34,6 +35,8 @@ class PartSchema(Schema):
 class ProgramBody(Schema):
     program = fields.String(required=True, validate=validate.Length(min=1, max=MAX_PROGRAM_CHARS),
                             metadata={"description": "FabHaL program text"})
+    parts = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
+                        metadata={"description": "user-defined parts (the library's JSON shape)"})
 
 
 class ProgramCheck(Schema):
@@ -56,13 +59,48 @@ def parts():
     return services.library_view()
 
 
+class MeshSchema(Schema):
+    vertices = fields.List(fields.List(fields.Float()), metadata={"description": "(n, 3) mm, part frame"})
+    faces = fields.List(fields.List(fields.Integer()), metadata={"description": "(m, 3) vertex indices"})
+
+
+class PartDetailSchema(PartSchema):
+    mesh = fields.Nested(MeshSchema)
+
+
+@bp.route("/parts/<string:name>", methods=["GET"])
+@bp.response(200, PartDetailSchema)
+@_problems(404)
+def part(name: str):
+    """One part with its display mesh as JSON arrays (generated from its primitives, mm, part frame)."""
+    return services.part_view(name)
+
+
+@bp.route("/parts/<string:name>/mesh.glb", methods=["GET"])
+@bp.response(200, content_type="model/gltf-binary")
+@_problems(404)
+def part_glb(name: str):
+    """The part's display mesh as binary glTF (metres, y up)."""
+    return Response(services.part_glb(name), mimetype="model/gltf-binary",
+                    headers={"Content-Disposition": f'attachment; filename="{name}.glb"'})
+
+
+@bp.route("/solves/<string:job_id>/scene.glb", methods=["GET"])
+@bp.response(200, content_type="model/gltf-binary")
+@_problems(404, 409)
+def solve_scene(job_id: str):
+    """Export of a solved assembly: every part's display mesh at its solved world frame, binary glTF."""
+    return Response(services.solve_scene_glb(runtime(), job_id), mimetype="model/gltf-binary",
+                    headers={"Content-Disposition": f'attachment; filename="hack-{job_id}.glb"'})
+
+
 @bp.route("/programs", methods=["POST"])
 @bp.arguments(ProgramBody)
 @bp.response(200, ProgramCheck)
 @_problems(413, 422)
 def check_program(body):
     """Read and pre-check a FabHaL program: its JSON form and the diagnostics, each with line and column."""
-    return services.check_program(body["program"])
+    return services.check_program(body["program"], parts=body["parts"])
 
 
 @bp.route("/solves", methods=["POST"])
@@ -71,7 +109,7 @@ def check_program(body):
 @_problems(413, 422)
 def start_solve(body):
     """Solve a program as a job: per-part world frames, residuals, fell-off report, timing in its result."""
-    services.check_program(body["program"], closure=False)  # not FabHaL: a 422 now, not a failed job
+    services.check_program(body["program"], closure=False, parts=body["parts"])  # not FabHaL: a 422 now
     job = jobs.submit_job(runtime(), "hacks", "solve", body)
     return job_accepted(job)
 

@@ -11,7 +11,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from .primitives import Primitive, PrimitiveError, make_primitive
+from .primitives import Primitive, make_primitive
 from .transforms import frame
 
 __all__ = ["PARAMETRIC_PARTS", "LibraryError", "PartSpec", "load_library", "param_turnbuckle", "part_from_dict",
@@ -52,7 +52,7 @@ def part_from_dict(d: dict[str, Any]) -> PartSpec:
                                              ranges=p.get("ranges"), phi_ranges=p.get("phi_ranges"))
     except (KeyError, TypeError) as exc:
         raise LibraryError(f"part description is missing {exc}") from None
-    except PrimitiveError as exc:
+    except ValueError as exc:  # a PrimitiveError, or shape parameters that are not JSON
         raise LibraryError(f"part {d.get('name', '?')}: {exc}") from None
     names = list(prims)
     ranges: dict[tuple[str, str], tuple[float, float]] = {}
@@ -60,9 +60,17 @@ def part_from_dict(d: dict[str, Any]) -> PartSpec:
     pairs = [(names[i], names[j]) for i in range(len(names)) for j in range(i + 1, len(names))]
     for (a, b), value in zip(pairs, (d.get("pairwise_ranges") or {}).values(), strict=False):
         ranges[(a, b)] = (float(value[0]), float(value[1]))
-    com = tuple(float(v) for v in d.get("com", (0.0, 0.0, 0.0)))
-    return PartSpec(name, prims, float(d.get("mass_mm3", 0.0)), com,  # type: ignore[arg-type]
-                    float(d.get("attach_length", 0.0)), ranges)
+    if not prims:
+        raise LibraryError(f"part {name} has no primitives: list at least one under \"prims\"")
+    if "mass_mm3" in d:
+        mass = float(d["mass_mm3"])
+        com = tuple(float(v) for v in d.get("com", (0.0, 0.0, 0.0)))
+    else:  # a user part without a weighed mass: the display mesh's volume at density 1 (the library's unit)
+        from .display_mesh import mass_properties
+
+        mass, com = mass_properties(prims, float(d.get("density", 1.0)))
+        com = tuple(float(v) for v in d.get("com", com))
+    return PartSpec(name, prims, mass, com, float(d.get("attach_length", 0.0)), ranges)  # type: ignore[arg-type]
 
 
 @lru_cache(maxsize=1)
@@ -70,9 +78,24 @@ def _raw() -> list[dict[str, Any]]:
     return json.loads(DATA.read_text())
 
 
-def load_library() -> dict[str, PartSpec]:
-    """Every shipped part by class name (Hanger, DoubleHook, …)."""
+@lru_cache(maxsize=1)
+def _shipped() -> dict[str, PartSpec]:
     return {d["name"]: part_from_dict(d) for d in _raw()}
+
+
+def load_library(user_parts: list[dict[str, Any]] | None = None) -> dict[str, PartSpec]:
+    """Every shipped part by class name (Hanger, DoubleHook, …), plus ``user_parts`` (JSON descriptions in the
+    library's shape; mass and centre of mass default to the display mesh's) — a user part may not reuse a
+    shipped name."""
+    lib = dict(_shipped())
+    for i, d in enumerate(user_parts or []):
+        name = d.get("name") if isinstance(d, dict) else None
+        if not isinstance(name, str) or not name.isidentifier():
+            raise LibraryError(f"user part {i + 1}: \"name\" must be a name a program can call (letters, digits, _)")
+        if name in lib or name in PARAMETRIC_PARTS:
+            raise LibraryError(f"user part {name}: the library already has a part of that name; choose another")
+        lib[name] = part_from_dict(d)
+    return lib
 
 
 def param_turnbuckle(extended_length: float) -> PartSpec:

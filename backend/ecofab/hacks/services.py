@@ -8,14 +8,17 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ValidationFailed
+from ..errors import Conflict, NotFound, ValidationFailed
+from .display_mesh import mesh_arrays, part_mesh, scene_glb
 from .fabhal import FabHalError, parse_program
 from .kinematics import Kinematics, KinematicsError
-from .library import load_library
+from .library import LibraryError, PartSpec, load_library
 from .quick_reject import quick_reject
 from .solve import loop_feasibility, solve
 
-__all__ = ["MAX_VARIANTS", "check_program", "library_view", "search_programs", "solve_program", "validate_search"]
+__all__ = ["MAX_VARIANTS", "check_program", "library_view", "part_glb", "part_view",
+           "solve_scene_glb", "search_programs", "solve_program", "user_library",
+           "validate_search"]
 
 
 def library_view() -> list[dict[str, Any]]:
@@ -28,11 +31,20 @@ def library_view() -> list[dict[str, Any]]:
     return out
 
 
-def check_program(text: str, closure: bool = True) -> dict[str, Any]:
-    """Parse and pre-check a FabHaL program: the JSON form with diagnostics (never raises for a bad
-    connection; a program that is not FabHaL is a 422 with line and column)."""
+def user_library(parts: list[dict[str, Any]] | None) -> dict[str, PartSpec]:
+    """The library with the request's own parts added; a bad part description is a 422 naming it."""
     try:
-        program = parse_program(text)
+        return load_library(parts)
+    except LibraryError as exc:
+        raise ValidationFailed(str(exc), errors={"parts": [str(exc)]}) from None
+
+
+def check_program(text: str, closure: bool = True, parts: list[dict[str, Any]] | None = None) -> dict[str, Any]:
+    """Parse and pre-check a FabHaL program: the JSON form with diagnostics (never raises for a bad
+    connection; a program that is not FabHaL is a 422 with line and column). ``parts``: user-defined parts."""
+    lib = user_library(parts)
+    try:
+        program = parse_program(text, lib)
     except FabHalError as exc:
         where = {k: v for k, v in (("line", exc.line), ("column", exc.col)) if v is not None}
         raise ValidationFailed(str(exc), errors={"program": [str(exc)]}, **where) from None
@@ -40,7 +52,7 @@ def check_program(text: str, closure: bool = True) -> dict[str, Any]:
     view["ok"] = program.ok
     if program.ok:
         try:
-            k = Kinematics(program)
+            k = Kinematics(program, lib)
             view["dofs"] = len(k.dofs)
             view["loops"] = sum(1 for e in k.edges if e.loop)
             # the quick reject first (milliseconds); the closure check only when it passes (a solve per loop set)
@@ -57,17 +69,19 @@ def check_program(text: str, closure: bool = True) -> dict[str, Any]:
     return view
 
 
-def solve_program(text: str, starts: int, relax: bool, progress) -> dict[str, Any]:  # noqa: ANN001
+def solve_program(text: str, starts: int, relax: bool, progress,  # noqa: ANN001
+                  parts: list[dict[str, Any]] | None = None) -> dict[str, Any]:
     """The ``solve`` job: check, build the kinematics, solve; the result has per-part world frames."""
     progress(0.02, "reading the program")
-    view = check_program(text, closure=False)  # the solve closes the loops itself and says so if it cannot
+    view = check_program(text, closure=False, parts=parts)  # the solve closes the loops itself and says so if it cannot
     if not view["ok"]:
         from ..jobs.errors import JobInputError
 
         first = next(d for d in view["diagnostics"] if d["severity"] == "error")
         where = f"line {first['line']}: " if first.get("line") else ""
         raise JobInputError(f"{where}{first['message']}")
-    k = Kinematics(parse_program(text))
+    lib = user_library(parts)
+    k = Kinematics(parse_program(text, lib), lib)
     result = solve(k, starts=starts, relax=relax, progress=lambda f, m: progress(0.05 + 0.9 * f, m))
     return {"dofs": len(k.dofs), "loops": view["loops"], **result.to_dict(), "history": result.history}
 
@@ -140,3 +154,42 @@ def validate_search(text: str, parameters: dict[str, list[Any]]) -> tuple[list[s
         where = {k: v for k, v in (("line", exc.line), ("column", exc.col)) if v is not None}
         raise ValidationFailed(f"first variant: {exc}", errors={"program": [str(exc)]}, **where) from None
     return names, combos
+
+
+def part_view(name: str) -> dict[str, Any]:
+    """One library part (as in the listing) with its display mesh as JSON arrays."""
+    spec = _shipped_part(name)
+    view = next(v for v in library_view() if v["name"] == name)
+    return {**view, "mesh": mesh_arrays(part_mesh(spec.primitives))}
+
+
+def part_glb(name: str) -> bytes:
+    spec = _shipped_part(name)
+    return scene_glb([(name, part_mesh(spec.primitives), np.eye(4))])
+
+
+def _shipped_part(name: str) -> PartSpec:
+    lib = load_library()
+    if name not in lib:
+        raise NotFound(f"the library has no part {name!r}; GET /api/hacks/parts lists them")
+    return lib[name]
+
+
+def solve_scene_glb(rt, job_id: str) -> bytes:  # noqa: ANN001
+    """The glTF scene of a succeeded solve job: each part's display mesh at its solved world frame."""
+    from ..jobs import service as jobs
+
+    job = jobs.get_job(rt, job_id)
+    if job.tool != "hacks" or job.kind != "solve":
+        raise NotFound(f"job {job_id} is not a FabHacks solve")
+    if job.status != "succeeded" or not job.result:
+        raise Conflict(f"job {job_id} has no solved assembly yet: it is {job.status}", job_status=job.status)
+    lib = user_library(job.params.get("parts") or [])
+    k = Kinematics(parse_program(job.params["program"], lib), lib)
+    placed = []
+    for pid, frame_ in job.result["parts"].items():
+        node = k.nodes.get(pid)
+        if node is None:
+            continue
+        placed.append((pid, part_mesh(node.prims), np.array(frame_["matrix"], dtype=float)))
+    return scene_glb(placed)

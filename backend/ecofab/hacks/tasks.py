@@ -18,6 +18,8 @@ class SolveParams(Schema):
     starts = fields.Integer(load_default=8, strict=True, validate=validate.Range(min=1, max=64),
                             metadata={"description": "starting points of step 1"})
     relax = StrictBoolean(load_default=True, metadata={"description": "step 2: relax under gravity"})
+    parts = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
+                        metadata={"description": "user-defined parts (the library's JSON shape)"})
 
 
 class SearchParams(Schema):
@@ -36,7 +38,8 @@ def _search(params: dict, progress: Progress) -> dict:
 
 
 def _solve(params: dict, progress: Progress) -> dict:
-    return services.solve_program(params["program"], params["starts"], params["relax"], progress)
+    return services.solve_program(params["program"], params["starts"], params["relax"], progress,
+                                  params.get("parts") or [])
 
 
 def register(registry: JobRegistry) -> None:
