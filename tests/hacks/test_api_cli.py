@@ -67,7 +67,10 @@ def test_cli_search_prints_the_ranking():
     out = subprocess.run(run, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
-    assert data["count"] == 2 and data["variants"][0]["parameters"]["RING"] == "RingXS"
+    assert data["count"] == 2 and {v["parameters"]["RING"] for v in data["variants"]} == {"RingXS", "RingL"}
+    keys = [(not v["success"], round(v["designed_error_mm"] + v["designed_error_deg"], 2), v["target_error_mm"])
+            for v in data["variants"]]
+    assert keys == sorted(keys)  # solved first, then designed error, then how far gravity moves it
 
 
 def test_part_meshes_as_arrays_and_gltf(client):

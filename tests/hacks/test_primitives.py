@@ -86,3 +86,18 @@ def test_frames_and_euler_angles_round_trip():
         assert np.allclose(matrix_to_euler_xyz(euler_xyz(a, b, c)), (a, b, c), atol=1e-9)
     m = frame([1, 2, 3], [90, 0, 90])
     assert np.allclose(m[:3, 3], [1, 2, 3]) and np.allclose(m[:3, :3] @ [0, 0, 1], [1, 0, 0], atol=1e-12)
+
+
+@pytest.mark.parametrize("kind,shape", [("Rod", {"length": 300, "radius": 5}),
+                                        ("Hook", {"arc_radius": 20, "arc_angle": 200, "thickness": 2}),
+                                        ("HookFlex", {"arc_radius": 20, "arc_angle": 200, "thickness": 2}),
+                                        ("Ring", {"arc_radius": 20, "thickness": 2}),
+                                        ("RingFlex", {"arc_radius": 20, "thickness": 2})])
+def test_closed_form_connectors_equal_the_product_rule_chain(kind, shape):
+    prim = make_primitive(kind, shape)
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        q = np.array([d.lo + (d.hi - d.lo) * rng.random() for d in prim.dofs()])
+        fast, dfast = prim.connector(q)
+        slow, dslow = prim.chain_connector(q)
+        assert np.allclose(fast, slow, atol=1e-12) and np.allclose(dfast, dslow, atol=1e-12)

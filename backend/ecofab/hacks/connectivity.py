@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 
@@ -171,10 +172,17 @@ def _flip(angles: tuple[float, float, float], axes: str) -> tuple[float, float, 
 
 def alignment(first: Primitive, second: Primitive, flip: bool = False) -> np.ndarray:
     """A in P1·C1·A = P2·C2 (4×4). Pairs without an entry align with the identity; "flip" on a pair with no
-    flip axis is an error rather than the original's silent no-op."""
-    angles, axes = _OFFSETS.get((first.kind_name, second.kind_name), ((0.0, 0.0, 0.0), ""))
+    flip axis is an error rather than the original's silent no-op. Constant per pair: cached."""
+    return _alignment(first.kind_name, second.kind_name, flip)
+
+
+@cache
+def _alignment(first_kind: str, second_kind: str, flip: bool) -> np.ndarray:
+    angles, axes = _OFFSETS.get((first_kind, second_kind), ((0.0, 0.0, 0.0), ""))
     if flip:
         if not axes:
-            raise ValueError(f"alignment='flip' has no meaning for {first.kind_name}–{second.kind_name}")
+            raise ValueError(f"alignment='flip' has no meaning for {first_kind}–{second_kind}")
         angles = _flip(angles, axes)
-    return euler_xyz(*angles)
+    m = euler_xyz(*angles)
+    m.flags.writeable = False  # shared by every caller
+    return m

@@ -123,6 +123,15 @@ class Kinematics:
         self.x0 = np.array([d.default for d in dofs])
         self.unbounded = np.array([d.kind == "unbounded" for d in dofs])
 
+    def dof_owner(self, i: int) -> tuple[str, str]:
+        """(part id, primitive name) whose connection parameter x[i] is."""
+        for e in self.edges:
+            if e.sl_first.start <= i < e.sl_first.stop:
+                return e.first
+            if e.sl_second.start <= i < e.sl_second.stop:
+                return e.second
+        raise IndexError(f"no connection parameter {i}")
+
     # --- building ------------------------------------------------------------------------------------
 
     def _resolve(self, ref: str) -> tuple[str, str]:

@@ -170,7 +170,13 @@ class Primitive:
         n = self.n_dofs
         if len(q) != n:
             raise PrimitiveError(f"{self.kind_name} has {n} connection parameters, got {len(q)}")
-        s, t, c = self.shape, self.type, Chain(n)
+        if self.type in ("Hook", "Ring", "Rod") and self.variant != "Ctl":
+            return self._arc_or_rod_connector(q)
+        return self.chain_connector(q)
+
+    def chain_connector(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(C(q), dC/dq) by the product rule over elementary factors: every primitive (the reference form)."""
+        s, t, c = self.shape, self.type, Chain(self.n_dofs)
         if t == "Rod":
             L, r = s["length"], s["radius"]
             if self.variant == "Ctl":
@@ -214,6 +220,45 @@ class Primitive:
                     R * math.sin(ph) * math.cos(th) * DEG)}
         c.trans(pos, dpos).rot(2, 0.0).rot(1, q[1], {1: 1.0}).rot(0, -q[0], {0: -1.0})
         return c.rot(2, q[2], {2: 1.0}).m, c.d
+
+    def _arc_or_rod_connector(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Closed forms of the three commonest connectors (most of a solve's time is spent here).
+
+        Hook / ring: T(0, −ρ·sinθ, −ρ·cosθ)·Rx(−θ) [·Rz(φ − 90) when it flexes], ρ = arc radius − thickness.
+        Rod: T(0, r, (t − ½)·L)·Rx(φ − 180). The general product-rule chain below gives the same (tested).
+        """
+        s = self.shape
+        c_ = np.zeros((4, 4))
+        d = np.zeros((len(q), 4, 4))
+        c_[3, 3] = 1.0
+        if self.type == "Rod":
+            L, r = s["length"], s["radius"]
+            a = (q[1] - 180.0) * DEG
+            ca, sa = math.cos(a), math.sin(a)
+            c_[:3, :3] = ((1, 0, 0), (0, ca, -sa), (0, sa, ca))
+            c_[:3, 3] = (0.0, r, (q[0] - 0.5) * L)
+            d[0, 2, 3] = L
+            d[1, :3, :3] = ((0, 0, 0), (0, -sa * DEG, -ca * DEG), (0, ca * DEG, -sa * DEG))
+            return c_, d
+        rho = s["arc_radius"] - s["thickness"]
+        th = q[0] * DEG
+        ct, st = math.cos(th), math.sin(th)
+        rot = np.array(((1.0, 0, 0), (0, ct, st), (0, -st, ct)))  # Rx(−θ)
+        drot = np.array(((0.0, 0, 0), (0, -st, ct), (0, -ct, -st))) * DEG
+        c_[:3, 3] = (0.0, -rho * st, -rho * ct)
+        d[0, :3, 3] = (0.0, -rho * ct * DEG, rho * st * DEG)
+        if self.variant == "Flex":
+            p_ = (q[1] - 90.0) * DEG
+            cp, sp = math.cos(p_), math.sin(p_)
+            rz = np.array(((cp, -sp, 0), (sp, cp, 0), (0, 0, 1.0)))
+            drz = np.array(((-sp, -cp, 0), (cp, -sp, 0), (0, 0, 0.0))) * DEG
+            c_[:3, :3] = rot @ rz
+            d[0, :3, :3] = drot @ rz
+            d[1, :3, :3] = rot @ drz
+        else:
+            c_[:3, :3] = rot
+            d[0, :3, :3] = drot
+        return c_, d
 
     def to_dict(self) -> dict[str, Any]:
         return {"type": self.kind_name, "name": self.name, "shape": dict(self.shape), "is_open": self.is_open,

@@ -93,7 +93,8 @@ MAX_VARIANTS = 200
 def search_programs(text: str, parameters: dict[str, list[float | str]], starts: int, progress) -> dict[str, Any]:  # noqa: ANN001
     """The ``search`` job (seed 4.2.6): solve one program for every combination of ``parameters`` (names the
     program uses but does not define: numbers such as a turnbuckle extension, or part class names such as a
-    ring size) and rank the variants — solved ones first, by designed target error (mm + degrees)."""
+    ring size) and rank the variants — solved ones first, by designed target error (mm + degrees), then by
+    how far gravity moves the target from there (mm)."""
     names, combos = validate_search(text, parameters)
     variants = []
     t0 = time.perf_counter()
@@ -126,8 +127,10 @@ def search_programs(text: str, parameters: dict[str, list[float | str]], starts:
                      max_residual_mm=r.max_residual_mm, fell_off=r.fell_off, parts=len(k.nodes), dofs=len(k.dofs),
                      seconds=round(r.seconds, 3))
         variants.append(entry)
+    # solved first; then the designed target error (to 0.01, so ties are ties); then how far gravity moves it
     variants.sort(key=lambda v: (not v["success"],
-                                 v.get("designed_error_mm", np.inf) + v.get("designed_error_deg", np.inf)))
+                                 round(v.get("designed_error_mm", np.inf) + v.get("designed_error_deg", np.inf), 2),
+                                 v.get("target_error_mm", np.inf)))
     return {"variants": variants, "count": len(variants), "solved": sum(v["success"] for v in variants),
             "seconds": round(time.perf_counter() - t0, 3)}
 

@@ -4,9 +4,10 @@ Step 1: least squares on [target residual, w·loop residuals] with the exact Jac
 Levenberg–Marquardt on sine-mapped bounded parameters, from several starts (the defaults hung under gravity
 first, then the defaults, then a scrambled Sobol sample of the parameter box); every start is projected onto
 the loop manifold (loop residuals alone), so a reported success always has its loops closed to tolerance.
-Step 2 minimises the potential energy (mass × height of each centre of mass) with the loops as a tightened
-penalty and the parameter boxes as bounds, then closes the loops exactly; static friction holds connectors on
-gentle slopes; an OPEN parameter that ends on its bound down a steeper slope means that part falls off.
+Step 2 minimises the potential energy (mass × height of each centre of mass) with independent loop rows as
+equality constraints (SLSQP) and the parameter boxes as bounds, then closes the loops exactly; static
+friction holds connectors on gentle slopes; an OPEN parameter that ends on its bound down a steeper slope
+means that part falls off.
 Millimetres, degrees; masses are the library's volume units.
 """
 
@@ -18,6 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from scipy.linalg import qr
 from scipy.optimize import least_squares, minimize
 from scipy.stats import qmc
 
@@ -31,8 +33,12 @@ LOOP_TOLERANCE_MM = 1e-6
 LOOP_WEIGHT = 100.0
 #: a start that meets the target this closely ends step 1 (far below what a hand-made fixture can tell apart)
 TARGET_EXACT_MM, TARGET_EXACT_DEG = 0.01, 0.01
-#: evaluations per start, then for polishing the best one
-SCREEN_NFEV, POLISH_NFEV = 400, 800
+#: a start this close ends the search for starts (a hand-placed target frame is not more exact than this)
+TARGET_GOOD_MM, TARGET_GOOD_DEG = 0.5, 0.5
+#: rounds of "hang the best under gravity, fit again" after the starts, while that improves it
+HANG_AND_REFIT = 1
+#: evaluations: a start screened, a start run in full, the best one polished
+SCREEN_NFEV, FULL_NFEV, POLISH_NFEV = 40, 400, 800
 
 
 @dataclass
@@ -151,7 +157,7 @@ def _close_loops(k: Kinematics, x: np.ndarray, movable: np.ndarray | None = None
         j = (k.loop_residual(full(z), True)[1] * box.dx_dz(zz))[:, free]
         return np.vstack([j, np.zeros((max(0, n - len(j)), n))])
 
-    r = least_squares(fun, box.z(x)[free], jac=jac, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=400)
+    r = least_squares(fun, box.z(x)[free], jac=jac, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=150)
     return _wrap(k, full(r.x))
 
 
@@ -184,7 +190,7 @@ def _errors(k: Kinematics, x: np.ndarray) -> tuple[float, float, float]:
     return max(max_res, rot), pos_err, ang
 
 
-def solve(k: Kinematics, *, starts: int = 8, seed: int = 0, relax: bool = True,
+def solve(k: Kinematics, *, starts: int = 24, seed: int = 0, relax: bool = True,
           progress: Callable[[float, str], None] | None = None) -> SolveResult:
     """Solve the assembly: see the module docstring. ``progress(fraction, message)`` is called per start."""
     t0 = time.perf_counter()
@@ -196,26 +202,51 @@ def solve(k: Kinematics, *, starts: int = 8, seed: int = 0, relax: bool = True,
     if len(k.x0):
         # hanging the defaults under gravity first is the best start for chains (the clip lights reach their
         # targets to 1e-6 mm from it, and from none of 8 box samples); the paper's chain initialiser does the same
-        candidates.insert(0, _relax(k, candidates[0])[0])
+        # (each chain hung on its own, loops open; with loops, also hung with them closed)
+        hung = [_relax(k, candidates[0], with_loops=False)[0]]
+        closed = _close_loops(k, candidates[0]) if has_loops else None
+        if closed is not None and np.abs(k.loop_residual(closed)[0]).max() <= LOOP_TOLERANCE_MM:
+            hung.insert(0, _relax(k, closed)[0])
+        candidates[:0] = hung
     for i, x0 in enumerate(candidates):
-        if progress:
-            progress(0.8 * i / len(candidates), f"start {i + 1} of {len(candidates)}")
         if not len(x0):
             best = x0
             break
-        x = _fit_target(k, x0, max_nfev=SCREEN_NFEV)
+        # the first start (hung under gravity) runs in full; the others are screened with a few evaluations
+        # and continued only when they are already doing better than the best so far
+        x = _fit_target(k, x0, max_nfev=FULL_NFEV if i < len(hung) else SCREEN_NFEV)
+        if i >= len(hung):
+            _, pos, ang = _errors(k, x)
+            if pos + ang >= best_cost:
+                history.append(f"start {i + 1}: screened out at {pos:.1f} mm / {ang:.1f}°")
+                continue
+            x = _fit_target(k, x, max_nfev=FULL_NFEV)
         if has_loops:  # close the loops exactly from there
             x = _close_loops(k, x)
         res, pos, ang = _errors(k, x)
         cost = pos + ang + (1e6 if res > LOOP_TOLERANCE_MM else 0.0)
         history.append(f"start {i + 1}: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
-        # the same best minimum from two starts is taken as the answer (targets often cannot be met exactly)
-        again = i >= 3 and abs(cost - best_cost) <= 1e-2 * max(1.0, best_cost)
+        if progress:
+            progress(0.8 * (i + 1) / len(candidates), f"start {i + 1} of {len(candidates)}: loops within {res:.1e} mm, "
+                     f"target {pos:.2f} mm / {ang:.2f}° off (best {min(cost, best_cost):.2f})")
         if cost < best_cost:
             best, best_cost = x, cost
-        if res <= LOOP_TOLERANCE_MM and ((pos < TARGET_EXACT_MM and ang < TARGET_EXACT_DEG) or again):
+        if res <= LOOP_TOLERANCE_MM and pos < TARGET_GOOD_MM and ang < TARGET_GOOD_DEG:
             break
     assert best is not None
+    for _ in range(HANG_AND_REFIT):
+        if not len(best) or best_cost <= TARGET_GOOD_MM + TARGET_GOOD_DEG:
+            break
+        # hang the best configuration under gravity and fit again from there (step 2 then step 1, as the
+        # paper's chain initialiser): a target placed where the object hangs — the bird feeder — is found so
+        y = _fit_target(k, _relax(k, best)[0], max_nfev=FULL_NFEV)
+        if has_loops:
+            y = _close_loops(k, y)
+        res, pos, ang = _errors(k, y)
+        history.append(f"hung and refitted: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
+        if res > LOOP_TOLERANCE_MM or pos + ang >= best_cost - 1e-6:
+            break
+        best, best_cost = y, pos + ang
     x = best
     if len(x) and best_cost > TARGET_EXACT_MM + TARGET_EXACT_DEG:  # polish the best start (loops stay closed)
         y = _fit_target(k, x, max_nfev=POLISH_NFEV)
@@ -250,22 +281,22 @@ def solve(k: Kinematics, *, starts: int = 8, seed: int = 0, relax: bool = True,
                        len(history), relaxed, history, designed_mm, designed_deg, x_designed)
 
 
-#: step-2 loop penalty weights (per mm² of loop residual, against the mean height in mm), tightened in turn
-RELAX_SIGMAS = (10.0, 1e3)
+#: SLSQP iterations of one relaxation
+RELAX_MAXITER = 500
 #: static friction coefficient: a connector at the end of its range slides off only on a steeper slope than this
 #: (wood, steel, cardboard on each other: 0.2–0.6; the low end, so a design that needs grip is still flagged).
 #: The published solver has no friction: a paper roll on a rod 0.1° off level "falls off" there.
 FRICTION = 0.2
 
 
-def _relax(k: Kinematics, x: np.ndarray) -> tuple[np.ndarray, list[str]]:
+def _relax(k: Kinematics, x: np.ndarray, with_loops: bool = True) -> tuple[np.ndarray, list[str]]:
     """Minimise gravitational energy with loops held closed; report OPEN parameters pushed off their ends.
 
-    Energy: Σ mass × height of each part's centre of mass, over the total mass (a mean height, mm). Loops are
-    a quadratic penalty tightened over RELAX_SIGMAS (L-BFGS-B on the parameter boxes; redundant loop rows, as
-    rotation entries are, do not matter to a penalty — SLSQP refused them as a singular constraint system and
-    left loop assemblies where step 1 put them), then the loops are closed exactly by moving the free
-    parameters only. Static friction: a connector that slid to the end of its range down a slope gentler than
+    Energy: Σ mass × height of each part's centre of mass, over the total mass (a mean height, mm). SLSQP on
+    the parameter boxes with the loops as equality constraints — only an independent subset of the loop rows
+    (see _independent_loop_rows: with all twelve rows per loop SLSQP stopped at once as singular and left loop
+    assemblies where step 1 put them) — then the loops are closed exactly by moving the free parameters
+    only. Static friction: a connector that slid to the end of its range down a slope gentler than
     FRICTION would not have started sliding, so it is held where step 1 put it and the relaxation runs again.
     A part falls off when an OPEN parameter rests on its bound and the slope there is steeper (seed 4.2.4).
     """
@@ -280,37 +311,33 @@ def _relax(k: Kinematics, x: np.ndarray) -> tuple[np.ndarray, list[str]]:
         if any(k.nodes[end[0]].prims[end[1]].type == "Clip" for end in (e.first, e.second)):
             frozen[e.sl_first] = frozen[e.sl_second] = True
     for _ in range(4):
-        z, slopes = _relax_once(k, x, frozen, movable)
+        z, slopes = _relax_once(k, x, frozen, movable, with_loops)
         # only what slid there: a connector that started on its stop simply rests on it
         held = [i for i, (slope, _) in slopes.items() if slope <= FRICTION and abs(x[i] - z[i]) > 1e-9
                 and not frozen[i]]
         if not held:
             break
         frozen[held] = True
-    fell = [name for slope, name in slopes.values() if slope > FRICTION and k.dofs[_index(slopes, name)].kind == "open"]
+    fell = [name for i, (slope, name) in slopes.items() if slope > FRICTION and k.dofs[i].kind == "open"]
     return z, fell
 
 
-def _index(slopes: dict[int, tuple[float, str]], name: str) -> int:
-    return next(i for i, (_, n) in slopes.items() if n == name)
-
-
-def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray,
-                movable: list[str]) -> tuple[np.ndarray, dict[int, tuple[float, str]]]:
+def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray, movable: list[str],
+                with_loops: bool = True) -> tuple[np.ndarray, dict[int, tuple[float, str]]]:
     """One relaxation with ``frozen`` parameters held; the slope (height lost per mm of travel, outward) of
     every free bounded sliding parameter that ended on a bound, by parameter index, with its name."""
     free = ~frozen
     if not free.any():
         return x, {}
     scale = max(sum(k.nodes[n].mass for n in movable), 1.0)
-    has_loops = any(e.loop for e in k.edges)
+    has_loops = with_loops and any(e.loop for e in k.edges)
 
     def full(y: np.ndarray) -> np.ndarray:
         z = x.copy()
         z[free] = y
         return z
 
-    def energy(y: np.ndarray, sigma: float) -> tuple[float, np.ndarray]:
+    def energy(y: np.ndarray) -> tuple[float, np.ndarray]:
         z = full(y)
         pose, jac = k.poses(z, True)
         e, g = 0.0, np.zeros(len(z))
@@ -319,24 +346,36 @@ def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray,
             p, d = pose[n], jac[n]
             e += node.mass * (p[2, :3] @ node.com + p[2, 3])
             g += node.mass * (d[:, 2, :3] @ node.com + d[:, 2, 3])
-        e, g = e / scale, g / scale
-        if has_loops:
-            r, j = k.loop_residual(z, True)
-            e += 0.5 * sigma * float(r @ r)
-            g = g + sigma * (j.T @ r)
-        return e, g[free]
+        return e / scale, g[free] / scale
 
     lo, hi = _bounds(k)
     bounds = [(None if not np.isfinite(a) else a, None if not np.isfinite(b) else b)
               for a, b in zip(lo[free], hi[free], strict=True)]
-    y = x[free]
-    for sigma in RELAX_SIGMAS if has_loops else (0.0,):
-        y = minimize(energy, y, args=(sigma,), jac=True, method="L-BFGS-B", bounds=bounds,
-                     options={"maxiter": 1000, "ftol": 1e-12, "gtol": 1e-8}).x
-    _, grad = energy(y, RELAX_SIGMAS[-1] if has_loops else 0.0)
+    rows = _independent_loop_rows(k, x, free) if has_loops else np.zeros(0, dtype=int)
+    cons = []
+    if len(rows):
+        cons = [{"type": "eq", "fun": lambda y: k.loop_residual(full(y))[0][rows],
+                 "jac": lambda y: k.loop_residual(full(y), True)[1][rows][:, free]}]
+    r = minimize(energy, x[free], jac=True, method="SLSQP", bounds=bounds, constraints=cons,
+                 options={"maxiter": RELAX_MAXITER, "ftol": 1e-10})
+    y = np.clip(r.x, lo[free], hi[free])
     z = full(y)
     if has_loops:
-        z = _close_loops(k, z, free)
+        # the rows left out follow to first order; close every row exactly, from nearer the start if need be
+        start_closed = np.abs(k.loop_residual(x)[0]).max() <= LOOP_TOLERANCE_MM
+        for f in (1.0, 0.75, 0.5, 0.25, 0.0) if start_closed else (1.0,):
+            z = _close_loops(k, full(x[free] + f * (y - x[free])), free)
+            if np.abs(k.loop_residual(z)[0]).max() <= LOOP_TOLERANCE_MM:
+                break
+    y = z[free]
+    _, grad = energy(y)
+    if len(rows):
+        # the force on each parameter after the loops take their share: ∇E − Jᵀλ with λ fitted on the
+        # parameters that are off their bounds (KKT); what is left on a bound is what pushes against it
+        jl = k.loop_residual(z, True)[1][rows][:, free]
+        inside = (y > lo[free] + 1e-6) & (y < hi[free] - 1e-6)
+        lam = np.linalg.lstsq(jl[:, inside].T, grad[inside], rcond=None)[0] if inside.any() else np.zeros(len(rows))
+        grad = grad - jl.T @ lam
     _, jac = k.poses(z, True)
     slopes: dict[int, tuple[float, str]] = {}
     for j, i in enumerate(np.flatnonzero(free)):
@@ -348,14 +387,25 @@ def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray,
         outward = grad[j] if at_lo else -grad[j] if at_hi else 0.0
         if outward <= 0:
             continue
-        owner = next(e for e in k.edges if e.sl_first.start <= i < e.sl_first.stop or
-                     e.sl_second.start <= i < e.sl_second.stop)
-        side = owner.first if owner.sl_first.start <= i < owner.sl_first.stop else owner.second
+        side = k.dof_owner(i)
         carried = sum(k.nodes[n].mass for n in movable if np.abs(jac[n][i]).max() > 1e-12) / scale
         if carried > 0:
             slopes[int(i)] = (outward / (carried * _travel_mm(k.nodes[side[0]].prims[side[1]], d)),
                               f"{side[0]}.{side[1]} ({d.name})")
     return z, slopes
+
+
+def _independent_loop_rows(k: Kinematics, x: np.ndarray, free: np.ndarray) -> np.ndarray:
+    """Indices of loop-residual rows that are independent at x over the free parameters (QR with column
+    pivoting of Jᵀ). The 12 rows per loop repeat themselves (9 rotation entries hold 3 angles; a fixed joint
+    leaves fewer freedoms than equations): SLSQP refuses such a set as singular, a subset it accepts."""
+    j = k.loop_residual(x, True)[1][:, free]
+    if not j.size:
+        return np.zeros(0, dtype=int)
+    _, r, piv = qr(j.T, pivoting=True, mode="economic")
+    d = np.abs(np.diag(r))
+    rank = int((d > 1e-8 * d[0]).sum()) if len(d) and d[0] > 0 else 0
+    return np.sort(piv[:rank])
 
 
 def _travel_mm(prim: Primitive, dof: Dof) -> float:
