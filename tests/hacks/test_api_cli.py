@@ -139,3 +139,25 @@ a.connect(h.hook, env.rod)
     bad = client.post("/api/hacks/programs", json={"program": text, "parts": [{"name": "X", "prims": [
         {"var": "r", "type": "Rod", "params": {"length": 5}, "pos": [0, 0, 0], "rot": [0, 0, 0]}]}]})
     assert bad.status_code == 422 and "needs radius" in bad.get_json()["detail"]
+
+
+def test_a_solve_reports_each_start_with_its_residual_and_stops_when_cancelled():
+    from ecofab.hacks.services import solve_program
+    from ecofab.jobs.errors import JobCancelled
+
+    text = (EXAMPLES / "reading_nook.fabhal").read_text()
+    seen = []
+
+    def progress(fraction, message):
+        seen.append((fraction, message))
+        if len(seen) == 3:  # the job system raises this from progress() once a user cancels
+            raise JobCancelled("cancelled on request")
+
+    try:
+        solve_program(text, 24, True, progress)
+    except JobCancelled:
+        pass
+    else:
+        raise AssertionError("the solve ran on after it was cancelled")
+    assert len(seen) == 3 and "start 1 of" in seen[1][1] and "loops within" in seen[1][1] and "mm" in seen[1][1]
+    assert seen[0][0] < seen[1][0] < seen[2][0]

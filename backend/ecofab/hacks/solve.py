@@ -214,7 +214,7 @@ def solve(k: Kinematics, *, starts: int = 24, seed: int = 0, relax: bool = True,
             break
         # the first start (hung under gravity) runs in full; the others are screened with a few evaluations
         # and continued only when they are already doing better than the best so far
-        x = _fit_target(k, x0, max_nfev=FULL_NFEV if i < len(hung) else SCREEN_NFEV)
+        x = _fit_target(k, x0, max_nfev=POLISH_NFEV if i < len(hung) else SCREEN_NFEV)
         if i >= len(hung):
             _, pos, ang = _errors(k, x)
             if pos + ang >= best_cost:
