@@ -1,0 +1,344 @@
+"""A cross field with exactly the prescribed singularities: trivial connections (Crane, Desbrun, Schröder 2010).
+
+Unknowns: one rotation x_e (radians) per interior edge, added to the discrete Levi-Civita transport between the
+two faces of the edge. Around every interior vertex v the modified holonomy must be 2π·index(v): the rows
+Σ_{e around v} ±x_e = 2π·index(v) − d(v), d the angle defect. Around every boundary loop the fans of its
+vertices together must turn with the boundary — index 0, defect Σ(π − Σ angles) — so the field follows the
+boundary and knitting rows run along the brim. On a surface of genus g, 2g generator cycles (tree–cotree) get
+the holonomy nearest to their Levi-Civita one that a cross field allows (a multiple of π/2). One row per
+surface is implied by the others (Gauss–Bonnet; it holds exactly when the indices sum to χ): it is dropped,
+and the smallest x is taken (x = Aᵀ(AAᵀ)⁻¹b). The field is then carried face to face over a spanning tree
+of the dual graph; the free global rotation is chosen to align it with the boundary.
+
+Arrays: per-face frames (m, 3) e1, e2, n; the field is one angle θ_f per face in its frame (radians, mod π/2);
+``field_vectors`` gives the two directions (m, 3) each (course and wale).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.linalg import splu
+
+from .rules import Singularity
+from .surface import Surface
+
+__all__ = ["CrossField", "FieldError", "field_index", "field_singularities", "trivial_connection_field"]
+
+
+class FieldError(ValueError):
+    """A field that cannot be built as asked (indices that do not sum to χ, unsupported topology)."""
+
+
+@dataclass
+class CrossField:
+    theta: np.ndarray  # (m,) radians in each face's frame
+    e1: np.ndarray
+    e2: np.ndarray
+    normal: np.ndarray
+    rotation: np.ndarray  # (E,) the trivial connection's x_e (0 on boundary edges)
+    residual: float  # max |A x − b|
+
+    def field_vectors(self) -> tuple[np.ndarray, np.ndarray]:
+        """Unit course and wale directions per face (m, 3) each."""
+        c, s = np.cos(self.theta)[:, None], np.sin(self.theta)[:, None]
+        u = c * self.e1 + s * self.e2
+        return u, np.cross(self.normal, u)
+
+
+def _frames(surface: Surface) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    V, F = surface.V, surface.F
+    a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+    n = np.cross(b - a, c - a)
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    e1 = (b - a) / np.linalg.norm(b - a, axis=1, keepdims=True)
+    return e1, np.cross(n, e1), n
+
+
+def _corner_angles(surface: Surface) -> np.ndarray:
+    V, F = surface.V, surface.F
+    out = np.zeros(F.shape)
+    for i in range(3):
+        p, q, r = V[F[:, i]], V[F[:, (i + 1) % 3]], V[F[:, (i + 2) % 3]]
+        u, w = q - p, r - p
+        out[:, i] = np.arctan2(np.linalg.norm(np.cross(u, w), axis=1), (u * w).sum(axis=1))
+    return out
+
+
+def _transport(surface: Surface, e1: np.ndarray, e2: np.ndarray) -> np.ndarray:
+    """ρ_e: a direction at angle φ in the edge's side-0 face is at φ + ρ_e in its side-1 face (interior edges)."""
+    E = surface.edges
+    d = surface.V[E[:, 1]] - surface.V[E[:, 0]]
+    rho = np.zeros(len(E))
+    inner = (surface.edge_faces >= 0).all(axis=1)
+    f, g = surface.edge_faces[inner, 0], surface.edge_faces[inner, 1]
+    dd = d[inner]
+    af = np.arctan2((dd * e2[f]).sum(1), (dd * e1[f]).sum(1))
+    ag = np.arctan2((dd * e2[g]).sum(1), (dd * e1[g]).sum(1))
+    rho[inner] = ag - af
+    return rho
+
+
+def _vertex_fans(surface: Surface) -> list[list[tuple[int, int]]]:
+    """For each vertex, the interior edges crossed going counter-clockwise round it, each with the sign of the
+    crossing (+1 from side 0 to side 1). For a boundary vertex the open fan from one boundary edge to the other."""
+    F, fe, ef = surface.F, surface.face_edges, surface.edge_faces
+    # next face round v counter-clockwise from face f (v at corner i): across the edge {v, F[f, i+2]}
+    corner = {}
+    for f in range(len(F)):
+        for i in range(3):
+            corner[(f, int(F[f, i]))] = i
+    fans: list[list[tuple[int, int]]] = [[] for _ in range(len(surface.V))]
+    vert_faces: list[list[int]] = [[] for _ in range(len(surface.V))]
+    for f in range(len(F)):
+        for v in F[f]:
+            vert_faces[v].append(f)
+    boundary = surface.is_boundary_vertex
+    for v in range(len(surface.V)):
+        faces = vert_faces[v]
+        if not faces:
+            continue
+        start = faces[0]
+        if boundary[v]:  # start at the face whose clockwise neighbour round v is missing
+            for f in faces:
+                i = corner[(f, v)]
+                e_prev = fe[f, i]  # halfedge v → F[f, i+1]: the edge clockwise of f round v
+                if (ef[e_prev] < 0).any():
+                    start = f
+                    break
+        f, seen = start, 0
+        while seen <= len(faces):
+            i = corner[(f, v)]
+            e = fe[f, (i + 2) % 3]  # halfedge F[f, i+2] → v
+            a, b = ef[e]
+            if a < 0 or b < 0:
+                break  # reached the other boundary edge
+            sign, g = (1, b) if a == f else (-1, a)
+            fans[v].append((int(e), sign))
+            f = int(g)
+            seen += 1
+            if f == start:
+                break
+    return fans
+
+
+def _generator_cycles(surface: Surface) -> list[list[tuple[int, int]]]:
+    """2g dual cycles not bounding anything (tree–cotree), as signed interior-edge crossings."""
+    E, ef = surface.edges, surface.edge_faces
+    n_v = len(surface.V)
+    # primal spanning tree (BFS over edges)
+    adj: list[list[tuple[int, int]]] = [[] for _ in range(n_v)]
+    for e, (a, b) in enumerate(E):
+        adj[a].append((int(b), e))
+        adj[b].append((int(a), e))
+    in_tree = np.zeros(len(E), dtype=bool)
+    seen = np.zeros(n_v, dtype=bool)
+    seen[0] = True
+    q = deque([0])
+    while q:
+        v = q.popleft()
+        for w, e in adj[v]:
+            if not seen[w]:
+                seen[w] = True
+                in_tree[e] = True
+                q.append(w)
+    # dual spanning tree over the edges not in the primal tree
+    n_f = len(surface.F)
+    dadj: list[list[tuple[int, int]]] = [[] for _ in range(n_f)]
+    for e in np.flatnonzero(~in_tree & (ef >= 0).all(axis=1)):
+        a, b = ef[e]
+        dadj[a].append((int(b), int(e)))
+        dadj[b].append((int(a), int(e)))
+    parent = -np.ones(n_f, dtype=int)
+    parent_edge = -np.ones(n_f, dtype=int)
+    in_cotree = np.zeros(len(E), dtype=bool)
+    seen_f = np.zeros(n_f, dtype=bool)
+    seen_f[0] = True
+    q = deque([0])
+    while q:
+        f = q.popleft()
+        for g, e in dadj[f]:
+            if not seen_f[g]:
+                seen_f[g] = True
+                in_cotree[e] = True
+                parent[g], parent_edge[g] = f, e
+                q.append(g)
+
+    def path_to_root(f: int) -> list[int]:
+        out = [f]
+        while parent[out[-1]] >= 0:
+            out.append(int(parent[out[-1]]))
+        return out
+
+    cycles = []
+    for e in np.flatnonzero(~in_tree & ~in_cotree & (ef >= 0).all(axis=1)):
+        a, b = (int(x) for x in ef[e])
+        pa, pb = path_to_root(a), path_to_root(b)
+        common = set(pa) & set(pb)
+        # a → … → common, crossing each tree edge from child to parent; then common → … → b; then b → a over e
+        cyc: list[tuple[int, int]] = []
+        for f in pa:
+            if f in common:
+                break
+            pe = int(parent_edge[f])
+            cyc.append((pe, 1 if ef[pe, 0] == f else -1))
+        down = []
+        for f in pb:
+            if f in common:
+                break
+            pe = int(parent_edge[f])
+            down.append((pe, 1 if ef[pe, 0] == parent[f] else -1))
+        cyc += down[::-1]
+        cyc.append((int(e), 1 if ef[e, 0] == b else -1))
+        cycles.append(cyc)
+    return cycles
+
+
+def trivial_connection_field(surface: Surface, singularities: list[Singularity]) -> CrossField:
+    """The cross field with exactly ``singularities`` (vertex, index) and no others, aligned to the boundary."""
+    chi = surface.euler_characteristic
+    total = sum((s.index for s in singularities), Fraction(0))
+    if total != chi:
+        raise FieldError(f"the singularity indices add up to {total}, the surface's χ is {chi}")
+    if surface.genus > 0 and surface.boundary_loops:
+        raise FieldError("surfaces with both handles and boundaries are not supported yet: cut the handle with a seam")
+    e1, e2, n = _frames(surface)
+    angles = _corner_angles(surface)
+    angle_sum = np.zeros(len(surface.V))
+    for i in range(3):
+        np.add.at(angle_sum, surface.F[:, i], angles[:, i])
+    boundary = surface.is_boundary_vertex
+    defect = np.where(boundary, np.pi - angle_sum, 2 * np.pi - angle_sum)
+    index = np.zeros(len(surface.V))
+    for s in singularities:
+        index[s.vertex] += float(s.index)
+    rho = _transport(surface, e1, e2)
+    fans = _vertex_fans(surface)
+    target = 2 * np.pi * index - defect
+    rows, cols, vals, b = [], [], [], []
+    for v, fan in enumerate(fans):
+        if not fan or boundary[v]:
+            continue
+        for e, sign in fan:
+            rows.append(len(b))
+            cols.append(e)
+            vals.append(sign)
+        b.append(target[v])
+    # each boundary loop as a whole turns with its boundary (index 0): one row, the fans of all its vertices.
+    # Row by row per boundary vertex forced every zigzag of a cut rim into single edges and made spurious
+    # quarter singularities one ring inside it
+    for loop in surface.boundary_loops:
+        crossing: dict[int, int] = {}
+        for v in loop:
+            for e, sign in fans[v]:
+                crossing[e] = crossing.get(e, 0) + sign  # a chord between two loop vertices cancels
+        for e, sign in crossing.items():
+            if sign:
+                rows.append(len(b))
+                cols.append(e)
+                vals.append(sign)
+        b.append(float(target[loop].sum()))
+    # with boundaries (genus 0 here) the boundary fans already fix the holonomy round every loop
+    for cyc in _generator_cycles(surface) if surface.genus > 0 else []:
+        lc = sum(sign * rho[e] for e, sign in cyc)
+        target = np.round(lc / (np.pi / 2)) * (np.pi / 2)  # the nearest holonomy a cross field allows
+        for e, sign in cyc:
+            rows.append(len(b))
+            cols.append(e)
+            vals.append(sign)
+        b.append(target - lc)
+    A = csr_matrix((vals, (rows, cols)), shape=(len(b), len(surface.edges)))
+    bvec = np.array(b)
+    keep = np.arange(1, len(b))  # Gauss–Bonnet: the first row follows from the rest
+    Ak = A[keep]
+    lu = splu((Ak @ Ak.T).tocsc())
+    x = Ak.T @ lu.solve(bvec[keep])
+    residual = float(np.abs(A @ x - bvec).max())
+    theta = _propagate(surface, rho + x)
+    theta = _align_to_boundary(surface, theta, e1, e2)
+    return CrossField(theta, e1, e2, n, x, residual)
+
+
+def _propagate(surface: Surface, connection: np.ndarray) -> np.ndarray:
+    """θ over a dual spanning tree: θ_g = θ_f + connection_e going from side 0 to side 1."""
+    ef = surface.edge_faces
+    n_f = len(surface.F)
+    adj: list[list[tuple[int, int, int]]] = [[] for _ in range(n_f)]
+    for e in np.flatnonzero((ef >= 0).all(axis=1)):
+        a, b = ef[e]
+        adj[a].append((int(b), int(e), 1))
+        adj[b].append((int(a), int(e), -1))
+    theta = np.full(n_f, np.nan)
+    theta[0] = 0.0
+    q = deque([0])
+    while q:
+        f = q.popleft()
+        for g, e, sign in adj[f]:
+            if np.isnan(theta[g]):
+                theta[g] = theta[f] + sign * connection[e]
+                q.append(g)
+    return theta
+
+
+def _align_to_boundary(surface: Surface, theta: np.ndarray, e1: np.ndarray, e2: np.ndarray) -> np.ndarray:
+    """Turn the whole field (the one freedom left) so that it lines up with the boundary edges, by the
+    circular mean of the 4-fold angle between them."""
+    be = np.flatnonzero(surface.is_boundary_edge)
+    if not len(be):
+        return theta
+    E = surface.edges[be]
+    f = surface.edge_faces[be].max(axis=1)
+    d = surface.V[E[:, 1]] - surface.V[E[:, 0]]
+    alpha = np.arctan2((d * e2[f]).sum(1), (d * e1[f]).sum(1))
+    w = np.exp(4j * (alpha - theta[f]))
+    return theta + np.angle(w.mean()) / 4
+
+
+def field_singularities(surface: Surface, field: CrossField) -> dict[int, Fraction]:
+    """Singular interior vertices of the field and their indices, as libigl finds them (comb, mismatch,
+    singularities): an independent check of the construction."""
+    import igl
+
+    u, w = field.field_vectors()
+    V, F = surface.V.astype(np.float64), surface.F.astype(np.int64)
+    c1, c2 = igl.comb_cross_field(V, F, u, w)
+    mismatch = igl.cross_field_mismatch(V, F, c1, c2, True)
+    is_singular, index = igl.find_cross_field_singularities(V, F, mismatch)
+    out = {}
+    boundary = surface.is_boundary_vertex  # libigl's index of an open fan says nothing: interior vertices only
+    for v in np.flatnonzero(np.asarray(is_singular).ravel() & ~boundary):
+        k = int(np.asarray(index).ravel()[v]) % 4
+        out[int(v)] = Fraction(k if k <= 2 else k - 4, 4)
+    return out
+
+
+def field_index(surface: Surface, field: CrossField) -> dict[int, Fraction]:
+    """Index of the field at every interior vertex where it is not 0: (Σ δ_e + d(v)) / 2π round the vertex, δ_e
+    the field's turn across each edge relative to transport, reduced to (−π/4, π/4]. Unlike a count of
+    mismatches modulo 4 (libigl's), it sees whole turns — the −1 of a seamless split (E1)."""
+    e1, e2, _ = field.e1, field.e2, field.normal
+    rho = _transport(surface, e1, e2)
+    angles = _corner_angles(surface)
+    angle_sum = np.zeros(len(surface.V))
+    for i in range(3):
+        np.add.at(angle_sum, surface.F[:, i], angles[:, i])
+    ef, th = surface.edge_faces, field.theta
+    out: dict[int, Fraction] = {}
+    boundary = surface.is_boundary_vertex
+    quarter = np.pi / 2
+    for v, fan in enumerate(_vertex_fans(surface)):
+        if boundary[v] or not fan:
+            continue
+        total = 2 * np.pi - angle_sum[v]
+        for e, sign in fan:
+            a, b = ef[e]
+            step = (th[b] - th[a] - rho[e]) if sign > 0 else (th[a] - th[b] + rho[e])
+            total += step - quarter * np.round(step / quarter)
+        k = int(np.round(total / quarter))
+        if k:
+            out[v] = Fraction(k, 4)
+    return out

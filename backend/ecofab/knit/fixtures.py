@@ -1,0 +1,85 @@
+"""Generated test surfaces, one per topology a knitter meets, each with a composition from the paper's vocabulary.
+
+| name | what | χ | rules |
+|---|---|---|---|
+| tube | an open sleeve, 10 cm across, 20 cm long | 0 | none: knit in the round end to end |
+| hat | a hemisphere of radius 10 cm, open at the brim | 1 | C3 at the crown (a flat patch closes it) |
+| capsule | a closed pill, radius 5 cm, 10 cm of tube between the caps | 2 | C3 at each end |
+| pants | a sphere of radius 10 cm with three openings (a waist and two legs) | −1 | E1 where the legs split |
+| torus | a ring, 10 cm from the centre to the tube's axis, tube radius 4 cm | 0 | none |
+
+Centimetres. Deterministic (no random numbers).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import trimesh
+
+__all__ = ["FIXTURES", "fixture"]
+
+
+def _tube(radius: float = 5.0, length: float = 20.0, sections: int = 32,
+          rings: int = 33) -> tuple[np.ndarray, np.ndarray]:
+    a = np.linspace(0, 2 * np.pi, sections, endpoint=False)
+    z = np.linspace(0, length, rings)
+    V = np.array([[radius * np.cos(t), radius * np.sin(t), h] for h in z for t in a])
+    F = []
+    for r in range(rings - 1):
+        for s in range(sections):
+            p, q = r * sections + s, r * sections + (s + 1) % sections
+            F += [(p, q, q + sections), (p, q + sections, p + sections)]
+    return V, np.array(F)
+
+
+def _cut_sphere(radius: float, subdivisions: int, keep) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN001
+    s = trimesh.creation.icosphere(subdivisions=subdivisions, radius=radius)
+    centres = s.triangles_center
+    mask = keep(centres / radius)
+    m = trimesh.Trimesh(s.vertices, s.faces[mask], process=False)
+    m.remove_unreferenced_vertices()
+    return np.asarray(m.vertices), np.asarray(m.faces)
+
+
+def _hat() -> tuple[np.ndarray, np.ndarray]:
+    return _cut_sphere(10.0, 4, lambda c: c[:, 2] > 0.0)
+
+
+def _pants() -> tuple[np.ndarray, np.ndarray]:
+    # openings round the waist (+z) and two legs (−z, tilted out in ±x)
+    dirs = np.array([[0, 0, 1.0], [0.6, 0, -0.8], [-0.6, 0, -0.8]])
+    return _cut_sphere(10.0, 4, lambda c: (c @ dirs.T).max(axis=1) < 0.85)
+
+
+def _capsule() -> tuple[np.ndarray, np.ndarray]:
+    m = trimesh.creation.capsule(height=10.0, radius=5.0, count=[32, 32])
+    m.merge_vertices()
+    return np.asarray(m.vertices), np.asarray(m.faces)
+
+
+def _torus() -> tuple[np.ndarray, np.ndarray]:
+    m = trimesh.creation.torus(major_radius=10.0, minor_radius=4.0, major_sections=48, minor_sections=20)
+    m.merge_vertices()
+    return np.asarray(m.vertices), np.asarray(m.faces)
+
+
+#: name → (builder, rules document)
+FIXTURES: dict[str, tuple[Any, dict[str, Any]]] = {
+    "tube": (_tube, {"grid_cm": 2.0, "rules": []}),
+    "hat": (_hat, {"grid_cm": 2.0, "rules": [{"rule": "C3", "at": [0, 0, 10], "spread_cm": 3.0}]}),
+    "capsule": (_capsule, {"grid_cm": 2.0, "rules": [{"rule": "C3", "at": [0, 0, 10], "spread_cm": 2.5},
+                                                     {"rule": "C3", "at": [0, 0, -10], "spread_cm": 2.5}]}),
+    "pants": (_pants, {"grid_cm": 2.0, "rules": [{"rule": "E1", "at": [0, 0, -10]}]}),
+    "torus": (_torus, {"grid_cm": 2.0, "rules": []}),
+}
+
+
+def fixture(name: str) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
+    """(V cm, F, rules document) of a generated fixture."""
+    if name not in FIXTURES:
+        raise KeyError(f"no fixture {name!r}; there are {', '.join(FIXTURES)}")
+    build, rules = FIXTURES[name]
+    V, F = build()
+    return V, F, rules

@@ -1,0 +1,161 @@
+"""Knitting composition rules (seed 4.1.5, Figure 4.5) as groups of cross-field singularities, placed on a mesh.
+
+Contractions sum to +1: C1 a line seam (2 × +1/2), C2 a flap (4 × +1/4), C3 a flat patch (4 × +1/4). Expansions
+sum to −1: E1 a split without seams (1 × −1), E2 a split with a seam (2 × −1/2), E3 and E4 a split with a change of
+direction (2 × −1/2, 4 × −1/4), E5 and E6 a hole (2 × −1/2, 4 × −1/4). The indices of all singularities must add
+up to the Euler characteristic χ = 2 − 2g − b (Poincaré–Hopf), which is what :func:`check_composition` explains in
+knitter's terms. Rules file (JSON): ``{"grid_cm": 2.0, "rules": [{"rule": "C3", "at": [x, y, z], "spread_cm": 3}]}``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+
+from .surface import Surface
+
+__all__ = ["RULES", "RuleError", "RulePlacement", "Singularity", "check_composition", "parse_rules",
+           "place_singularities"]
+
+#: rule → (indices of its singularities, what it makes)
+RULES: dict[str, tuple[tuple[Fraction, ...], str]] = {
+    "C1": ((Fraction(1, 2),) * 2, "close a tube with a line seam"),
+    "C2": ((Fraction(1, 4),) * 4, "close a tube with a flap knitted as a sheet"),
+    "C3": ((Fraction(1, 4),) * 4, "a flat patch"),
+    "E1": ((Fraction(-1),), "split a tube in two without seams"),
+    "E2": ((Fraction(-1, 2),) * 2, "split a tube in two with a seam"),
+    "E3": ((Fraction(-1, 2),) * 2, "join tubes with a change of knitting direction (two corners)"),
+    "E4": ((Fraction(-1, 4),) * 4, "join tubes with a change of knitting direction (four corners)"),
+    "E5": ((Fraction(-1, 2),) * 2, "a hole (two corners)"),
+    "E6": ((Fraction(-1, 4),) * 4, "a hole (four corners)"),
+}
+MAX_RULES = 200
+
+
+class RuleError(ValueError):
+    """Rules that cannot be used as given; ``rule`` is the index of the rule in the file when one is to blame."""
+
+    def __init__(self, message: str, rule: int | None = None) -> None:
+        super().__init__(message)
+        self.rule = rule
+
+
+@dataclass(frozen=True)
+class RulePlacement:
+    rule: str
+    at: tuple[float, float, float]  # cm, a point on (or next to) the surface
+    spread_cm: float = 0.0  # radius of the ring its singularities sit on (0: the mesh's own scale)
+
+
+@dataclass(frozen=True)
+class Singularity:
+    vertex: int
+    index: Fraction
+    rule: int  # which placement it comes from
+
+    def to_dict(self, V: np.ndarray) -> dict[str, Any]:
+        return {"vertex": self.vertex, "index": float(self.index), "index_fraction": str(self.index),
+                "position_cm": V[self.vertex].round(4).tolist(), "rule": self.rule}
+
+
+def parse_rules(data: dict[str, Any]) -> tuple[list[RulePlacement], float | None]:
+    """The placements and grid size (cm) of a rules document; :class:`RuleError` names the bad entry."""
+    if not isinstance(data, dict):
+        raise RuleError('a rules file is a JSON object: {"grid_cm": 2.0, "rules": [...]}')
+    grid = data.get("grid_cm")
+    if grid is not None and (isinstance(grid, bool) or not isinstance(grid, (int, float)) or not 0 < grid <= 1000):
+        raise RuleError("grid_cm is the quad size in centimetres, a number above 0")
+    items = data.get("rules", [])
+    if not isinstance(items, list) or len(items) > MAX_RULES:
+        raise RuleError(f"rules is a list of at most {MAX_RULES} placements")
+    out = []
+    for i, item in enumerate(items):
+        where = f"rule {i + 1}"
+        if not isinstance(item, dict) or item.get("rule") not in RULES:
+            raise RuleError(f"{where}: \"rule\" is one of {', '.join(RULES)}", i)
+        at = item.get("at")
+        if not (isinstance(at, list) and len(at) == 3 and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                                              and np.isfinite(v) for v in at)):
+            raise RuleError(f"{where} ({item['rule']}): \"at\" is a point [x, y, z] in cm", i)
+        spread = item.get("spread_cm", 0.0)
+        if isinstance(spread, bool) or not isinstance(spread, (int, float)) or spread < 0:
+            raise RuleError(f"{where} ({item['rule']}): spread_cm is a distance ≥ 0 in cm", i)
+        out.append(RulePlacement(item["rule"], (float(at[0]), float(at[1]), float(at[2])), float(spread)))
+    return out, (float(grid) if grid is not None else None)
+
+
+def check_composition(surface: Surface, placements: list[RulePlacement]) -> list[str]:
+    """Problems with the composition as a whole, in knitter's terms (empty when the indices sum to χ)."""
+    total = sum((sum(RULES[p.rule][0]) for p in placements), Fraction(0))
+    chi = surface.euler_characteristic
+    if total == chi:
+        return []
+    gap = chi - total
+    kind = "contraction (C1–C3, +1 each)" if gap > 0 else "expansion (E1–E6, −1 each)"
+    count = abs(gap)
+    shape = (f"genus {surface.genus}, {len(surface.boundary_loops)} boundar"
+             f"{'y' if len(surface.boundary_loops) == 1 else 'ies'}")
+    return [f"the rules add up to {_fmt(total)} but this surface ({shape}) has Euler characteristic χ = {chi}: "
+            f"add {_fmt(count)} more {kind} rule{'s' if count != 1 else ''}"
+            + (" or remove that many of the other kind" if placements else "")]
+
+
+def _fmt(x: Fraction) -> str:
+    return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
+
+
+def place_singularities(surface: Surface, placements: list[RulePlacement]) -> list[Singularity]:
+    """Each rule's singularities on mesh vertices: one at the nearest vertex, or n evenly round a ring of radius
+    ``spread_cm`` (default three mean edge lengths) in the tangent plane there. Refuses points off the surface,
+    singularities on the boundary, and rules so close that two singularities would share a vertex."""
+    V = surface.V
+    h = surface.mean_edge_length()
+    normals = _vertex_normals(surface)
+    boundary = surface.is_boundary_vertex
+    taken: dict[int, int] = {}
+    out = []
+    for i, p in enumerate(placements):
+        indices, _ = RULES[p.rule]
+        at = np.array(p.at)
+        d = np.linalg.norm(V - at, axis=1)
+        centre = int(d.argmin())
+        if d[centre] > 3 * h:
+            raise RuleError(f"rule {i + 1} ({p.rule}) at {list(p.at)} cm is {d[centre]:.2f} cm from the surface "
+                            f"(the mesh's edges are {h:.2f} cm): place it on the mesh", i)
+        if len(indices) == 1:
+            verts = [centre]
+        else:
+            radius = p.spread_cm or 3 * h
+            n = normals[centre]
+            t1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
+            t1 /= np.linalg.norm(t1)
+            t2 = np.cross(n, t1)
+            verts = []
+            for k in range(len(indices)):
+                a = 2 * np.pi * (k + 0.5) / len(indices)
+                target = V[centre] + radius * (np.cos(a) * t1 + np.sin(a) * t2)
+                verts.append(int(np.linalg.norm(V - target, axis=1).argmin()))
+        for v, idx in zip(verts, indices, strict=True):
+            if boundary[v]:
+                raise RuleError(f"rule {i + 1} ({p.rule}) puts a singularity on the boundary at "
+                                f"{V[v].round(2).tolist()} cm; move it inside or make spread_cm smaller", i)
+            if v in taken:
+                other = taken[v]
+                who = "its own singularities" if other == i else f"rule {other + 1}"
+                raise RuleError(f"rule {i + 1} ({p.rule}) is too close to {who}: two singularities would meet at "
+                                f"{V[v].round(2).tolist()} cm; spread them (spread_cm) or move the rule", i)
+            taken[v] = i
+            out.append(Singularity(v, idx, i))
+    return out
+
+
+def _vertex_normals(surface: Surface) -> np.ndarray:
+    V, F = surface.V, surface.F
+    fn = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    vn = np.zeros_like(V)
+    for c in range(3):
+        np.add.at(vn, F[:, c], fn)
+    return vn / np.maximum(np.linalg.norm(vn, axis=1, keepdims=True), 1e-300)

@@ -1,0 +1,200 @@
+"""Triangle meshes for knitting: loading with clean-up, topology (edges, faces per edge, boundary loops), and the
+numbers a knitter's composition is checked against (χ, genus, boundaries). Centimetres.
+
+Arrays in, arrays out: V is (n, 3) float, F is (m, 3) int, counter-clockwise seen from outside.
+"""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import trimesh
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
+__all__ = ["MAX_MESH_BYTES", "MAX_MESH_FACES", "MeshError", "Surface", "load_surface", "split_faces_around",
+           "surface_from_arrays"]
+
+#: uploads above these are refused (a knit template is a few thousand faces; 200 000 is a scan)
+MAX_MESH_BYTES = 50 * 1024 * 1024
+MAX_MESH_FACES = 200_000
+FORMATS = ("obj", "ply", "stl", "off")
+
+
+class MeshError(ValueError):
+    """A mesh that cannot be used, with what to do about it; ``where`` locates the problem (cm) when known."""
+
+    def __init__(self, message: str, where: list[list[float]] | None = None) -> None:
+        super().__init__(message)
+        self.where = where or []
+
+
+@dataclass
+class Surface:
+    """A cleaned, edge-manifold, consistently oriented triangle mesh and its topology."""
+
+    V: np.ndarray
+    F: np.ndarray
+    edges: np.ndarray  # (E, 2) vertex pairs, lower index first
+    face_edges: np.ndarray  # (m, 3) edge of halfedge F[f, i] → F[f, (i+1) % 3]
+    edge_faces: np.ndarray  # (E, 2) face traversing the edge low→high, face traversing it high→low; −1: none
+    boundary_loops: list[np.ndarray]
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def euler_characteristic(self) -> int:
+        return int(len(self.V) - len(self.edges) + len(self.F))
+
+    @property
+    def genus(self) -> int:
+        return int((2 - self.euler_characteristic - len(self.boundary_loops)) // 2)
+
+    @property
+    def is_boundary_edge(self) -> np.ndarray:
+        return (self.edge_faces < 0).any(axis=1)
+
+    @property
+    def is_boundary_vertex(self) -> np.ndarray:
+        out = np.zeros(len(self.V), dtype=bool)
+        out[self.edges[self.is_boundary_edge].ravel()] = True
+        return out
+
+    def mean_edge_length(self) -> float:
+        return float(np.linalg.norm(self.V[self.edges[:, 0]] - self.V[self.edges[:, 1]], axis=1).mean())
+
+    def summary(self) -> dict[str, Any]:
+        lo, hi = self.V.min(axis=0), self.V.max(axis=0)
+        return {"vertices": len(self.V), "faces": len(self.F), "euler_characteristic": self.euler_characteristic,
+                "genus": self.genus, "boundaries": len(self.boundary_loops),
+                "bounding_box_cm": {"min": lo.round(4).tolist(), "max": hi.round(4).tolist(),
+                                    "size": (hi - lo).round(4).tolist()},
+                "mean_edge_cm": round(self.mean_edge_length(), 4), "notes": self.notes}
+
+
+def load_surface(data: bytes, filename: str, scale: float = 1.0) -> Surface:
+    """Read an OBJ / PLY / STL / OFF upload, clean it and build its topology; ``scale`` multiplies the
+    coordinates (to centimetres). Raises :class:`MeshError` saying what is wrong and what to do."""
+    ext = filename.rsplit(".", 1)[-1].lower() if "." in filename else ""
+    if ext not in FORMATS:
+        raise MeshError(f"{filename}: a mesh is an .obj, .ply, .stl or .off file")
+    if len(data) > MAX_MESH_BYTES:
+        raise MeshError(f"{filename}: {len(data) / 2**20:.0f} MB is more than the {MAX_MESH_BYTES // 2**20} MB "
+                        "accepted; decimate the mesh first")
+    try:
+        loaded = trimesh.load(io.BytesIO(data), file_type=ext, process=False, force="mesh")
+    except Exception as exc:  # noqa: BLE001 - trimesh raises many kinds for a bad file
+        raise MeshError(f"{filename}: could not be read as {ext.upper()} ({type(exc).__name__}: {exc})") from None
+    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
+        raise MeshError(f"{filename}: no triangles found")
+    if len(loaded.faces) > MAX_MESH_FACES:
+        raise MeshError(f"{filename}: {len(loaded.faces)} faces is more than {MAX_MESH_FACES}; decimate the mesh")
+    return surface_from_arrays(np.asarray(loaded.vertices, float) * scale, np.asarray(loaded.faces, int),
+                               name=filename)
+
+
+def surface_from_arrays(V: np.ndarray, F: np.ndarray, name: str = "mesh") -> Surface:
+    """Clean (merge coincident vertices — UV seams split them —, drop degenerate and repeated faces and
+    unreferenced vertices, keep the largest connected piece), check edge-manifoldness and orientation."""
+    notes = []
+    if not np.isfinite(V).all():
+        raise MeshError(f"{name}: some vertex coordinates are not numbers")
+    m = trimesh.Trimesh(V, F, process=False)
+    before_v = len(m.vertices)
+    m.merge_vertices(merge_tex=True, merge_norm=True)
+    if len(m.vertices) < before_v:
+        notes.append(f"merged {before_v - len(m.vertices)} duplicate vertices")
+    good = m.nondegenerate_faces() & m.unique_faces()
+    if not good.all():
+        notes.append(f"removed {int((~good).sum())} degenerate or repeated faces")
+        m.update_faces(good)
+    m.remove_unreferenced_vertices()
+    V, F = np.asarray(m.vertices, float), np.asarray(m.faces, int)
+    # connected pieces through shared vertices (scipy; trimesh's split needs networkx)
+    n = len(V)
+    rows = np.concatenate([F[:, 0], F[:, 1], F[:, 2]])
+    cols = np.concatenate([F[:, 1], F[:, 2], F[:, 0]])
+    count, label = connected_components(coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n)), directed=False)
+    if count > 1:
+        face_label = label[F[:, 0]]
+        sizes = np.bincount(face_label, minlength=count)
+        keep = int(sizes.argmax())
+        notes.append(f"kept the largest of {count} connected pieces ({sizes[keep]} faces); dropped {count - 1} "
+                     f"smaller pieces with {int(sizes.sum() - sizes[keep])} faces")
+        m = trimesh.Trimesh(V, F[face_label == keep], process=False)
+        m.remove_unreferenced_vertices()
+        V, F = np.asarray(m.vertices, float), np.asarray(m.faces, int)
+    return _with_topology(V, F, name, notes)
+
+
+def _with_topology(V: np.ndarray, F: np.ndarray, name: str, notes: list[str]) -> Surface:
+    half = np.stack([F, np.roll(F, -1, axis=1)], axis=2).reshape(-1, 2)  # halfedge f*3+i: F[f,i] → F[f,i+1]
+    lo_hi = np.sort(half, axis=1)
+    edges, inverse, counts = np.unique(lo_hi, axis=0, return_inverse=True, return_counts=True)
+    inverse = inverse.ravel()
+    if (counts > 2).any():
+        bad = edges[counts > 2]
+        where = [((V[a] + V[b]) / 2).round(4).tolist() for a, b in bad[:20]]
+        raise MeshError(f"{name}: {len(bad)} non-manifold edges (more than two faces meet), e.g. the edge between "
+                        f"vertices {bad[0][0]} and {bad[0][1]} at {where[0]} cm; split or remove the extra faces",
+                        where)
+    edge_faces = -np.ones((len(edges), 2), dtype=int)
+    forward = half[:, 0] < half[:, 1]
+    faces_of_half = np.repeat(np.arange(len(F)), 3)
+    for side, mask in ((0, forward), (1, ~forward)):
+        e = inverse[mask]
+        taken = edge_faces[e, side] >= 0
+        if taken.any():  # two faces traverse the edge the same way: they disagree about which side is out
+            a, b = edges[e[taken][0]]
+            raise MeshError(f"{name}: faces on both sides of the edge {a}–{b} at "
+                            f"{((V[a] + V[b]) / 2).round(4).tolist()} cm are oriented oppositely (or the surface is "
+                            "non-orientable, like a Möbius strip); fix the face winding",
+                            [((V[a] + V[b]) / 2).round(4).tolist()])
+        edge_faces[e, side] = faces_of_half[mask]
+    face_edges = inverse.reshape(-1, 3)
+    loops = _boundary_loops(edges, edge_faces, V, name)
+    return Surface(V, F, edges, face_edges, edge_faces, loops, notes)
+
+
+def _boundary_loops(edges: np.ndarray, edge_faces: np.ndarray, V: np.ndarray, name: str) -> list[np.ndarray]:
+    """Boundary vertex loops, each in the order the boundary runs (interior on the left)."""
+    nxt: dict[int, int] = {}
+    for e in np.flatnonzero((edge_faces < 0).any(axis=1)):
+        a, b = edges[e]
+        # the face present traverses a→b (side 0) or b→a (side 1); the boundary runs the same way
+        start, end = (a, b) if edge_faces[e, 0] >= 0 else (b, a)
+        if start in nxt:
+            raise MeshError(f"{name}: vertex {start} at {V[start].round(4).tolist()} cm is where two boundary "
+                            "pieces touch (a non-manifold vertex); separate them", [V[start].round(4).tolist()])
+        nxt[int(start)] = int(end)
+    loops, seen = [], set()
+    for s in nxt:
+        if s in seen:
+            continue
+        loop, v = [], s
+        while v not in seen:
+            seen.add(v)
+            loop.append(v)
+            v = nxt[v]
+        loops.append(np.array(loop))
+    return loops
+
+
+def split_faces_around(surface: Surface, vertices: list[int]) -> Surface:
+    """Each face touching one of ``vertices`` split in three at its centroid, which doubles those vertices'
+    valence. A −1 singularity (E1) turns the field a full turn round its vertex; over six faces that is 60° per
+    edge, more than a cross field can tell from a quarter turn (45°), so it needs the finer fan. Vertex
+    numbering is kept; the centroids are appended."""
+    V, F = surface.V, surface.F
+    hit = np.isin(F, vertices).any(axis=1)
+    if not hit.any():
+        return surface
+    centres = V[F[hit]].mean(axis=1)
+    idx = len(V) + np.arange(hit.sum())
+    a, b, c = F[hit, 0], F[hit, 1], F[hit, 2]
+    new = np.concatenate([np.stack([a, b, idx], 1), np.stack([b, c, idx], 1), np.stack([c, a, idx], 1)])
+    out = _with_topology(np.vstack([V, centres]), np.vstack([F[~hit], new]), "mesh", list(surface.notes))
+    out.notes.append(f"split {int(hit.sum())} faces round {len(vertices)} vertices of index −1 or lower")
+    return out
