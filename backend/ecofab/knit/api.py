@@ -1,9 +1,122 @@
-"""REST resource of the knit tool, under ``/api/knit/``."""
+"""REST resource of the knit tool, under ``/api/knit/``: meshes (upload, validate), composition checks, fields."""
 
 from __future__ import annotations
 
+from flask import request
+from marshmallow import Schema, fields, validate
+
+from ..api.context import runtime
+from ..api.problems import documents_problems
 from ..api.tool_routes import make_tool_blueprint
+from ..api.uploads import KNOWN_TYPES, accepted_upload
+from ..errors import ValidationFailed
+from . import services
 
 __all__ = ["bp"]
 
 bp = make_tool_blueprint("knit", __name__, description="Knit templates: mesh to knittable pattern")
+
+MESH_TYPES = {k: KNOWN_TYPES[k] for k in (".obj", ".ply", ".stl", ".off")}
+_MULTIPART_MESH = {"required": True, "content": {"multipart/form-data": {"schema": {
+    "type": "object", "required": ["file"],
+    "properties": {"file": {"type": "string", "format": "binary"},
+                   "scale": {"type": "number", "minimum": 0.001, "maximum": 1000,
+                             "description": "multiply coordinates by this to get centimetres (default 1)"}}}}}}
+
+
+def _problems(*codes: int):
+    return documents_problems(bp, *codes)
+
+
+class MeshSummary(Schema):
+    id = fields.String()
+    name = fields.String()
+    vertices = fields.Integer()
+    faces = fields.Integer()
+    euler_characteristic = fields.Integer()
+    genus = fields.Integer()
+    boundaries = fields.Integer()
+    bounding_box_cm = fields.Dict()
+    mean_edge_cm = fields.Float()
+    notes = fields.List(fields.String(), metadata={"description": "what the clean-up did"})
+
+
+class RulesBody(Schema):
+    grid_cm = fields.Float(allow_none=True, validate=validate.Range(min=0.01, max=1000))
+    rules = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=200),
+                        metadata={"description": '[{"rule": "C1"…"E6", "at": [x, y, z] cm, "spread_cm": 3}]'})
+
+
+class RulesCheck(Schema):
+    ok = fields.Boolean()
+    problems = fields.List(fields.String())
+    grid_cm = fields.Float(allow_none=True)
+    euler_characteristic = fields.Integer()
+    singularities = fields.List(fields.Dict())
+
+
+class FieldResult(Schema):
+    euler_characteristic = fields.Integer()
+    genus = fields.Integer()
+    boundaries = fields.Integer()
+    singularities = fields.List(fields.Dict(), metadata={"description": "prescribed, where the rules put them"})
+    found = fields.List(fields.Dict(), metadata={"description": "the field's singular vertices and indices"})
+    exact = fields.Boolean(metadata={"description": "found equals prescribed (our index and libigl's)"})
+    residual = fields.Float()
+    faces = fields.Integer()
+    vertices = fields.List(fields.List(fields.Float()), metadata={"description": "(n, 3) cm"})
+    triangles = fields.List(fields.List(fields.Integer()))
+    course = fields.List(fields.List(fields.Float()), metadata={"description": "(m, 3) unit course direction"})
+    wale = fields.List(fields.List(fields.Float()))
+    seconds = fields.Float()
+
+
+def _scale() -> float:
+    raw = request.form.get("scale")
+    if raw in (None, ""):
+        return 1.0
+    try:
+        value = float(raw)
+    except ValueError:
+        raise ValidationFailed("scale is a number (coordinates × scale = cm)", errors={"scale": ["not a number"]}) \
+            from None
+    if not 0.001 <= value <= 1000:
+        raise ValidationFailed("scale is 0.001–1000 (coordinates × scale = cm)", errors={"scale": ["out of range"]})
+    return value
+
+
+@bp.route("/meshes", methods=["POST"])
+@bp.doc(requestBody=_MULTIPART_MESH)
+@bp.response(201, MeshSummary)
+@_problems(413, 415, 422)
+def upload_mesh():
+    """Upload a triangle mesh (.obj, .ply, .stl, .off): cleaned and checked; χ, genus, boundaries, bounding box."""
+    upload, name, _ = accepted_upload(request.files, allowed=MESH_TYPES)
+    return services.create_mesh(runtime().db, upload.read(), name, _scale())
+
+
+@bp.route("/meshes/<string:mesh_id>", methods=["GET"])
+@bp.response(200, MeshSummary)
+@_problems(404)
+def get_mesh(mesh_id: str):
+    """A stored mesh's summary."""
+    return services.get_mesh(runtime().db, mesh_id)
+
+
+@bp.route("/meshes/<string:mesh_id>/rules/check", methods=["POST"])
+@bp.arguments(RulesBody)
+@bp.response(200, RulesCheck)
+@_problems(404, 422)
+def check_rules(body, mesh_id: str):
+    """Check a composition on a mesh: the indices against χ (what to add if they do not match), placement."""
+    return services.check_rules(services.mesh_surface(runtime().db, mesh_id), body)
+
+
+@bp.route("/meshes/<string:mesh_id>/field", methods=["POST"])
+@bp.arguments(RulesBody)
+@bp.response(200, FieldResult)
+@_problems(404, 422)
+def field(body, mesh_id: str):
+    """The cross field with exactly the composition's singularities (stage 1 of meshing), verified, with its
+    course and wale directions per face for drawing."""
+    return services.build_field(services.mesh_surface(runtime().db, mesh_id), body)

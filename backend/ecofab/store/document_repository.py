@@ -14,6 +14,7 @@ from sqlalchemy.orm import Session
 
 from .models import (
     DEFAULT_OWNER,
+    KnitMeshRecord,
     LcaComparisonRecord,
     LcaDesignRecord,
     LcaFactorOverridesRecord,
@@ -22,10 +23,11 @@ from .models import (
     utcnow,
 )
 
-__all__ = ["DocumentRepository", "StaleDocument", "lca_comparisons", "lca_designs", "lca_factor_overrides",
-           "packing_sessions", "scrap_sets"]
+__all__ = ["DocumentRepository", "StaleDocument", "knit_meshes", "lca_comparisons", "lca_designs",
+           "lca_factor_overrides", "packing_sessions", "scrap_sets"]
 
-R = TypeVar("R", ScrapSetRecord, PackingSessionRecord, LcaDesignRecord, LcaComparisonRecord, LcaFactorOverridesRecord)
+R = TypeVar("R", ScrapSetRecord, PackingSessionRecord, LcaDesignRecord, LcaComparisonRecord, LcaFactorOverridesRecord,
+            KnitMeshRecord)
 
 
 class StaleDocument(Exception):
@@ -81,3 +83,7 @@ def lca_comparisons(session: Session) -> DocumentRepository[LcaComparisonRecord]
 
 def lca_factor_overrides(session: Session) -> DocumentRepository[LcaFactorOverridesRecord]:
     return DocumentRepository(session, LcaFactorOverridesRecord)
+
+
+def knit_meshes(session: Session) -> DocumentRepository[KnitMeshRecord]:
+    return DocumentRepository(session, KnitMeshRecord)

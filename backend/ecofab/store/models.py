@@ -149,3 +149,11 @@ class LcaFactorOverridesRecord(_Document, Base):
     """The user's overrides of the DeltaLCA factor database (one document per owner)."""
 
     __tablename__ = "lca_factor_overrides"
+
+
+class KnitMeshRecord(_Document, Base):
+    """A knit-tool mesh upload, cleaned (``ecofab.knit.surface.Surface``: V in cm, F, and its summary)."""
+
+    __tablename__ = "knit_meshes"
+
+    name: Mapped[str] = mapped_column(String(200))

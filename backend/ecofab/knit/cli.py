@@ -1,0 +1,71 @@
+"""``ecofab knit …``: generated fixtures, and the cross field of a mesh with a composition."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+__all__ = ["register"]
+
+
+def cmd_fixture(args: argparse.Namespace) -> int:
+    import trimesh
+
+    from .fixtures import FIXTURES, fixture
+
+    if args.name not in FIXTURES:
+        raise SystemExit(f"ecofab knit: no fixture {args.name!r}; there are {', '.join(FIXTURES)}")
+    V, F, rules = fixture(args.name)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    trimesh.Trimesh(V, F, process=False).export(out / f"{args.name}.obj")
+    (out / f"{args.name}.rules.json").write_text(json.dumps(rules, indent=2) + "\n")
+    print(f"wrote {out / (args.name + '.obj')} ({len(F)} faces, cm) and {out / (args.name + '.rules.json')}")
+    return 0
+
+
+def cmd_field(args: argparse.Namespace) -> int:
+    from ..errors import ApiError
+    from .services import build_field
+    from .surface import MeshError, load_surface
+
+    path = Path(args.mesh)
+    if not path.is_file():
+        raise SystemExit(f"ecofab knit: {args.mesh}: no such file")
+    t0 = time.perf_counter()
+    try:
+        surface = load_surface(path.read_bytes(), path.name, args.scale)
+        rules = json.loads(Path(args.rules).read_text()) if args.rules else {"rules": []}
+        out = build_field(surface, rules)
+    except (MeshError, ApiError, json.JSONDecodeError, OSError) as exc:
+        raise SystemExit(f"ecofab knit: {exc}") from None
+    summary = {"euler_characteristic": out["euler_characteristic"], "genus": out["genus"],
+               "boundaries": out["boundaries"], "singularities": [
+                   {"index": s["index"], "position_cm": s["position_cm"]} for s in out["singularities"]],
+               "exact": out["exact"], "faces": out["faces"], "seconds": round(time.perf_counter() - t0, 3)}
+    if args.json:
+        json.dump(summary, sys.stdout, indent=2)
+        print()
+    else:
+        print(f"{path.name}: χ = {summary['euler_characteristic']}, {len(summary['singularities'])} singularities, "
+              f"field {'has exactly those' if summary['exact'] else 'DOES NOT match them'}; "
+              f"{summary['faces']} faces, {summary['seconds']:.2f} s")
+    return 0 if out["exact"] else 1
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("knit", help="knit templates: fixtures and cross fields")
+    s = p.add_subparsers(dest="knit_command", required=True)
+    f = s.add_parser("fixture", help="write a generated fixture mesh (OBJ, cm) and its rule set")
+    f.add_argument("name", help="tube, hat, capsule, pants or torus")
+    f.add_argument("--out", required=True, help="directory to write NAME.obj and NAME.rules.json into")
+    f.set_defaults(func=cmd_fixture)
+    c = s.add_parser("field", help="check a composition on a mesh and build its cross field")
+    c.add_argument("mesh", help="an .obj, .ply, .stl or .off file")
+    c.add_argument("--rules", help="a rules JSON file (as written by ecofab knit fixture)")
+    c.add_argument("--scale", type=float, default=1.0, help="multiply coordinates by this to get centimetres")
+    c.add_argument("--json", action="store_true")
+    c.set_defaults(func=cmd_field)

@@ -1,0 +1,93 @@
+"""Knit-tool use cases: storing an uploaded mesh, checking a composition on it, building its cross field."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from ..errors import FileRejected, NotFound, ValidationFailed
+from ..store.database import Database
+from ..store.document_repository import knit_meshes
+from .cross_field import FieldError, field_index, field_singularities, trivial_connection_field
+from .rules import RuleError, check_composition, parse_rules, place_singularities
+from .surface import MeshError, Surface, load_surface, split_faces_around, surface_from_arrays
+
+__all__ = ["build_field", "check_rules", "create_mesh", "get_mesh", "mesh_surface"]
+
+
+def create_mesh(db: Database, data: bytes, filename: str, scale: float = 1.0) -> dict[str, Any]:
+    """Read, clean and store an upload; its summary (χ, genus, boundaries, bounding box) with an id."""
+    try:
+        surface = load_surface(data, filename, scale)
+    except MeshError as exc:
+        raise FileRejected(str(exc), file=filename, where_cm=exc.where) from None
+    with db.session() as s:
+        rec = knit_meshes(s).add({"name": filename, "scale": scale, "V": surface.V.round(6).tolist(),
+                                  "F": surface.F.tolist(), "summary": surface.summary()}, name=filename[:200])
+        return {"id": rec.id, "name": filename, **rec.data["summary"]}
+
+
+def get_mesh(db: Database, mesh_id: str) -> dict[str, Any]:
+    with db.session() as s:
+        rec = knit_meshes(s).get(mesh_id)
+    if rec is None:
+        raise NotFound(f"there is no mesh with id {mesh_id!r}; upload it with POST /api/knit/meshes")
+    return {"id": rec.id, "name": rec.data["name"], **rec.data["summary"]}
+
+
+def mesh_surface(db: Database, mesh_id: str) -> Surface:
+    with db.session() as s:
+        rec = knit_meshes(s).get(mesh_id)
+    if rec is None:
+        raise NotFound(f"there is no mesh with id {mesh_id!r}; upload it with POST /api/knit/meshes")
+    return surface_from_arrays(np.array(rec.data["V"], float), np.array(rec.data["F"], int), rec.data["name"])
+
+
+def check_rules(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
+    """The composition's problems (index sum against χ, placement) in knitter's terms; 422 for a bad file."""
+    try:
+        placements, grid = parse_rules(rules)
+    except RuleError as exc:
+        raise ValidationFailed(str(exc), errors={"rules": [str(exc)]}, rule=exc.rule) from None
+    problems = check_composition(surface, placements)
+    singular = []
+    if not problems:
+        try:
+            singular = place_singularities(surface, placements)
+        except RuleError as exc:
+            problems.append(str(exc))
+    return {"ok": not problems, "problems": problems, "grid_cm": grid,
+            "euler_characteristic": surface.euler_characteristic,
+            "singularities": [s.to_dict(surface.V) for s in singular]}
+
+
+def build_field(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
+    """Stage 1 of the pipeline: the cross field with the composition's singularities, verified, and its course
+    and wale directions per face (for drawing). A composition that does not add up is a 422 saying what to add."""
+    t0 = time.perf_counter()
+    check = check_rules(surface, rules)
+    if not check["ok"]:
+        raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
+    placements, _ = parse_rules(rules)
+    singular = place_singularities(surface, placements)
+    surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
+    try:
+        field = trivial_connection_field(surface, singular)
+    except FieldError as exc:
+        raise ValidationFailed(str(exc), errors={"mesh": [str(exc)]}) from None
+    found = field_index(surface, field)
+    libigl = field_singularities(surface, field)
+    wanted = {s.vertex: s.index for s in singular}
+    course, wale = field.field_vectors()
+    return {"euler_characteristic": surface.euler_characteristic, "genus": surface.genus,
+            "boundaries": len(surface.boundary_loops),
+            "singularities": [s.to_dict(surface.V) for s in singular],
+            "exact": found == wanted and libigl == {v: i for v, i in wanted.items() if i.denominator > 1},
+            "found": [{"vertex": v, "index": float(i), "position_cm": surface.V[v].round(4).tolist()}
+                      for v, i in sorted(found.items())],
+            "residual": field.residual, "faces": len(surface.F),
+            "vertices": surface.V.round(4).tolist(), "triangles": surface.F.tolist(),
+            "course": course.round(5).tolist(), "wale": wale.round(5).tolist(),
+            "seconds": round(time.perf_counter() - t0, 4)}

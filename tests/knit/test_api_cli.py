@@ -1,0 +1,80 @@
+"""The knit REST resource (meshes, composition checks, fields) and CLI (fixture, field)."""
+
+import gzip
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import trimesh
+
+from ecofab.knit.fixtures import fixture
+
+FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "meshes"
+
+
+def _obj(name):
+    V, F, rules = fixture(name)
+    return trimesh.Trimesh(V, F, process=False).export(file_type="obj").encode(), rules
+
+
+def _upload(client, data, filename, **form):
+    return client.post("/api/knit/meshes", data={"file": (io.BytesIO(data), filename), **form},
+                       content_type="multipart/form-data")
+
+
+def test_upload_a_mesh_check_its_composition_and_build_its_field(client):
+    data, rules = _obj("capsule")
+    r = _upload(client, data, "capsule.obj")
+    assert r.status_code == 201, r.get_json()
+    mesh = r.get_json()
+    assert (mesh["euler_characteristic"], mesh["genus"], mesh["boundaries"]) == (2, 0, 0)
+    assert mesh["bounding_box_cm"]["size"][2] > 19  # 10 cm of tube and two 5 cm caps
+    assert client.get(f"/api/knit/meshes/{mesh['id']}").get_json()["faces"] == mesh["faces"]
+    # one flat patch only: the check says what is missing, in knitter's terms
+    half = {"rules": rules["rules"][:1]}
+    check = client.post(f"/api/knit/meshes/{mesh['id']}/rules/check", json=half).get_json()
+    assert not check["ok"] and "add 1 more contraction" in check["problems"][0]
+    refused = client.post(f"/api/knit/meshes/{mesh['id']}/field", json=half)
+    assert refused.status_code == 422 and "χ = 2" in refused.get_json()["detail"]
+    field = client.post(f"/api/knit/meshes/{mesh['id']}/field", json=rules).get_json()
+    assert field["exact"] and len(field["singularities"]) == 8 and len(field["found"]) == 8
+    assert len(field["course"]) == field["faces"] == len(field["triangles"])
+
+
+def test_real_meshes_are_cleaned_and_a_non_manifold_one_is_refused_naming_the_edge(client):
+    spot = _upload(client, gzip.decompress((FIXTURES / "spot.obj.gz").read_bytes()), "spot.obj").get_json()
+    assert (spot["euler_characteristic"], spot["boundaries"]) == (2, 0) and "merged" in spot["notes"][0]
+    # a flat patch at the muzzle and one at the rump (the extreme points along the body axis)
+    cow_rules = {"rules": [{"rule": "C3", "at": [0.0, -0.081, 1.049], "spread_cm": 0.1},
+                           {"rule": "C3", "at": [0.0, 0.301, -0.669], "spread_cm": 0.1}]}
+    field = client.post(f"/api/knit/meshes/{spot['id']}/field", json=cow_rules).get_json()
+    assert field["exact"], field.get("found")
+    tube = _upload(client, (FIXTURES / "tube.obj").read_bytes(), "tube.obj", scale="10").get_json()
+    assert (tube["euler_characteristic"], tube["genus"]) == (0, 1)  # a thick-walled tube is a torus
+    fin = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n"
+    bad = _upload(client, fin, "fin.obj")
+    body = bad.get_json()
+    assert bad.status_code == 422 and "non-manifold" in body["detail"] and body["where_cm"] == [[0.5, 0.0, 0.0]]
+    assert _upload(client, b"solid x", "x.dxf").status_code == 415
+    assert _upload(client, fin, "fin.obj", scale="-2").status_code == 422
+    assert client.get("/api/knit/meshes/nope").status_code == 404
+
+
+def test_cli_writes_fixtures_and_checks_their_field(tmp_path):
+    run = [sys.executable, "-m", "ecofab.cli", "knit"]
+    out = subprocess.run([*run, "fixture", "pants", "--out", str(tmp_path)], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    rules = json.loads((tmp_path / "pants.rules.json").read_text())
+    assert rules["rules"][0]["rule"] == "E1"
+    field = subprocess.run([*run, "field", str(tmp_path / "pants.obj"), "--rules", str(tmp_path / "pants.rules.json"),
+                            "--json"], capture_output=True, text=True, timeout=120)
+    assert field.returncode == 0, field.stderr
+    data = json.loads(field.stdout)
+    assert data["euler_characteristic"] == -1 and data["exact"] and [s["index"] for s in data["singularities"]] == [-1]
+    (tmp_path / "none.json").write_text('{"rules": []}')
+    wrong = subprocess.run([*run, "field", str(tmp_path / "pants.obj"), "--rules", str(tmp_path / "none.json")],
+                           capture_output=True, text=True, timeout=120)
+    assert wrong.returncode != 0 and "add 1 more expansion" in wrong.stderr
