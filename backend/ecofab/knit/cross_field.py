@@ -289,13 +289,29 @@ def _align_to_boundary(surface: Surface, theta: np.ndarray, e1: np.ndarray, e2: 
     circular mean of the 4-fold angle between them."""
     be = np.flatnonzero(surface.is_boundary_edge)
     if not len(be):
-        return theta
+        return _align_to_curvature(surface, theta, e1, e2)
     E = surface.edges[be]
     f = surface.edge_faces[be].max(axis=1)
     d = surface.V[E[:, 1]] - surface.V[E[:, 0]]
     alpha = np.arctan2((d * e2[f]).sum(1), (d * e1[f]).sum(1))
     w = np.exp(4j * (alpha - theta[f]))
     return theta + np.angle(w.mean()) / 4
+
+
+def _align_to_curvature(surface: Surface, theta: np.ndarray, e1: np.ndarray, e2: np.ndarray) -> np.ndarray:
+    """A closed surface has no boundary to follow: turn the whole field towards the principal curvature
+    directions (libigl), weighted by how distinct the two curvatures are."""
+    import igl
+
+    try:
+        pd1, _, k1, k2 = igl.principal_curvature(surface.V.astype(np.float64), surface.F.astype(np.int64))[:4]
+    except Exception:  # noqa: BLE001 - libigl refuses some meshes (too few neighbours); keep the field as is
+        return theta
+    d = pd1[surface.F].mean(axis=1)
+    weight = np.abs(k1 - k2)[surface.F].mean(axis=1)
+    alpha = np.arctan2((d * e2).sum(1), (d * e1).sum(1))
+    w = (weight * np.exp(4j * (alpha - theta))).sum()
+    return theta + np.angle(w) / 4 if abs(w) > 0 else theta
 
 
 def field_singularities(surface: Surface, field: CrossField) -> dict[int, Fraction]:

@@ -34,23 +34,34 @@ def _tube(radius: float = 5.0, length: float = 20.0, sections: int = 32,
     return V, np.array(F)
 
 
-def _cut_sphere(radius: float, subdivisions: int, keep) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN001
+def _cut_sphere(radius: float, subdivisions: int, openings: np.ndarray, level: float) -> tuple[np.ndarray, np.ndarray]:
+    """An icosphere with a round opening about each of ``openings`` (unit vectors): faces whose centre is past
+    ``level`` along one are removed, and the rim vertices are snapped onto the cutting plane and the sphere, so
+    each rim is a clean circle (a zigzag rim would fold the boundary iso-lines)."""
     s = trimesh.creation.icosphere(subdivisions=subdivisions, radius=radius)
-    centres = s.triangles_center
-    mask = keep(centres / radius)
-    m = trimesh.Trimesh(s.vertices, s.faces[mask], process=False)
+    along = (s.triangles_center / radius) @ openings.T
+    m = trimesh.Trimesh(s.vertices, s.faces[along.max(axis=1) < level], process=False)
     m.remove_unreferenced_vertices()
-    return np.asarray(m.vertices), np.asarray(m.faces)
+    V = np.asarray(m.vertices).copy()
+    rim = np.zeros(len(V), dtype=bool)
+    edges = np.sort(m.edges, axis=1)
+    uniq, counts = np.unique(edges, axis=0, return_counts=True)
+    rim[uniq[counts == 1].ravel()] = True
+    for v in np.flatnonzero(rim):
+        d = openings[np.argmax(V[v] @ openings.T)]
+        tangential = V[v] - (V[v] @ d) * d
+        V[v] = level * radius * d + np.sqrt(1 - level**2) * radius * tangential / np.linalg.norm(tangential)
+    return V, np.asarray(m.faces)
 
 
 def _hat() -> tuple[np.ndarray, np.ndarray]:
-    return _cut_sphere(10.0, 4, lambda c: c[:, 2] > 0.0)
+    return _cut_sphere(10.0, 4, np.array([[0, 0, -1.0]]), 0.0)
 
 
 def _pants() -> tuple[np.ndarray, np.ndarray]:
     # openings round the waist (+z) and two legs (−z, tilted out in ±x)
     dirs = np.array([[0, 0, 1.0], [0.6, 0, -0.8], [-0.6, 0, -0.8]])
-    return _cut_sphere(10.0, 4, lambda c: (c @ dirs.T).max(axis=1) < 0.85)
+    return _cut_sphere(10.0, 4, dirs, 0.85)
 
 
 def _capsule() -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,53 @@
+"""The seamless integer-grid map (MIQ-style) and the helix check on the fixtures."""
+
+import numpy as np
+import pytest
+
+from ecofab.knit.cross_field import trivial_connection_field
+from ecofab.knit.fixtures import fixture
+from ecofab.knit.grid_map import _ROT, find_helices, integer_grid_map
+from ecofab.knit.rules import parse_rules, place_singularities
+from ecofab.knit.surface import split_faces_around, surface_from_arrays
+
+
+def grid(name, grid_cm=None):
+    V, F, rules = fixture(name)
+    surface = surface_from_arrays(V, F, name)
+    placements, g = parse_rules(rules)
+    singular = place_singularities(surface, placements)
+    surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
+    field = trivial_connection_field(surface, singular)
+    return surface, singular, integer_grid_map(surface, field, singular, grid_cm or g)
+
+
+@pytest.mark.parametrize("name", ["tube", "hat", "capsule", "pants", "torus"])
+def test_the_map_is_seamless_with_integer_seams_and_singularities(name):
+    surface, singular, gm = grid(name)
+    assert gm.residual < 1e-6 and gm.integer_error < 1e-6
+    # across every seam the two sides' coordinates agree up to the quarter turn and the (integer) translation
+    corner = {(f, int(surface.F[f, i])): int(gm.cut_faces[f, i]) for f in range(len(surface.F)) for i in range(3)}
+    for s in gm.seams:
+        f, g = surface.edge_faces[s.edge]
+        R = np.linalg.matrix_power(_ROT, s.rotation % 4)
+        assert np.allclose(s.translation, np.round(s.translation), atol=1e-6)
+        for v in surface.edges[s.edge]:
+            assert np.allclose(gm.uv[corner[(g, int(v))]], R @ gm.uv[corner[(f, int(v))]] + s.translation, atol=1e-6)
+    singular_uv = gm.uv[np.isin(gm.to_original, [s.vertex for s in singular])]
+    assert np.allclose(singular_uv, np.round(singular_uv), atol=1e-6)
+
+
+def test_the_tube_gets_its_stitch_count_and_no_helix():
+    surface, _, gm = grid("tube")  # 10 cm across, 2 cm stitches: 2π·5/2 ≈ 15.7 → 16 round
+    assert gm.flipped == 0
+    assert {(abs(round(s.translation[0])), abs(round(s.translation[1]))) for s in gm.seams} == {(16, 0)}
+    assert find_helices(surface, gm) == []
+    _, _, finer = grid("tube", 1.0)
+    assert {(abs(round(s.translation[0])), abs(round(s.translation[1]))) for s in finer.seams} == {(31, 0)}
+
+
+def test_a_spiral_is_reported_as_a_helix_with_where_and_what_to_do():
+    surface, _, gm = grid("torus")
+    helices = find_helices(surface, gm)
+    # the trivial-connection field on the torus runs round the ring but not closely enough: rows spiral
+    assert helices and helices[0].rows > 0 and helices[0].stitches > 0
+    assert len(helices[0].polyline_cm) == len(helices[0].seam_edges) and "add a seam" in helices[0].suggestion
