@@ -78,3 +78,14 @@ def test_cli_writes_fixtures_and_checks_their_field(tmp_path):
     wrong = subprocess.run([*run, "field", str(tmp_path / "pants.obj"), "--rules", str(tmp_path / "none.json")],
                            capture_output=True, text=True, timeout=120)
     assert wrong.returncode != 0 and "add 1 more expansion" in wrong.stderr
+
+
+def test_the_grid_endpoint_gives_the_map_seams_and_helices(client):
+    data, rules = _obj("tube")
+    mesh = _upload(client, data, "tube.obj").get_json()
+    out = client.post(f"/api/knit/meshes/{mesh['id']}/grid", json=rules).get_json()
+    assert out["grid_cm"] == 2.0 and out["helices"] == [] and out["flipped_triangles"] == 0
+    assert [t["translation"] for t in out["seam_transitions"]] in ([[-16, 0]], [[16, 0]])
+    assert len(out["uv"]) == len(out["cut_to_vertex"]) and set(out["stage_seconds"]) == {"prepare", "field", "grid_map"}
+    missing = client.post(f"/api/knit/meshes/{mesh['id']}/grid", json={"rules": []})
+    assert missing.status_code == 422 and "grid_cm" in missing.get_json()["detail"]

@@ -61,7 +61,8 @@ class FieldResult(Schema):
     boundaries = fields.Integer()
     singularities = fields.List(fields.Dict(), metadata={"description": "prescribed, where the rules put them"})
     found = fields.List(fields.Dict(), metadata={"description": "the field's singular vertices and indices"})
-    exact = fields.Boolean(metadata={"description": "found equals prescribed (our index and libigl's)"})
+    exact = fields.Boolean(metadata={"description": "found equals prescribed (the field's index at every vertex)"})
+    libigl_agrees = fields.Boolean(metadata={"description": "libigl's mismatch count finds the same fractional ones"})
     residual = fields.Float()
     faces = fields.Integer()
     vertices = fields.List(fields.List(fields.Float()), metadata={"description": "(n, 3) cm"})
@@ -120,3 +121,35 @@ def field(body, mesh_id: str):
     """The cross field with exactly the composition's singularities (stage 1 of meshing), verified, with its
     course and wale directions per face for drawing."""
     return services.build_field(services.mesh_surface(runtime().db, mesh_id), body)
+
+
+class GridBody(RulesBody):
+    pass
+
+
+class GridResult(Schema):
+    euler_characteristic = fields.Integer()
+    grid_cm = fields.Float()
+    singularities = fields.List(fields.Dict())
+    seams = fields.Integer()
+    seam_transitions = fields.List(fields.Dict(), metadata={"description": "quarter turns and integer translation"})
+    flipped_triangles = fields.Integer()
+    integer_error = fields.Float()
+    rounding = fields.String()
+    solves = fields.Integer()
+    helices = fields.List(fields.Dict(), metadata={"description": "spirals: stitches, rows, polyline, suggestion"})
+    uv = fields.List(fields.List(fields.Float()), metadata={"description": "(n_cut, 2) grid units"})
+    cut_faces = fields.List(fields.List(fields.Integer()))
+    cut_to_vertex = fields.List(fields.Integer())
+    vertices = fields.List(fields.List(fields.Float()))
+    stage_seconds = fields.Dict()
+    seconds = fields.Float()
+
+
+@bp.route("/meshes/<string:mesh_id>/grid", methods=["POST"])
+@bp.arguments(GridBody)
+@bp.response(200, GridResult)
+@_problems(404, 422)
+def grid(body, mesh_id: str):
+    """Stages 1–2: the field and the seamless integer-grid map at grid_cm, with seams, fold-overs and helices."""
+    return services.build_grid_map(services.mesh_surface(runtime().db, mesh_id), body, body.get("grid_cm"))

@@ -29,7 +29,7 @@ def cmd_fixture(args: argparse.Namespace) -> int:
 
 def cmd_field(args: argparse.Namespace) -> int:
     from ..errors import ApiError
-    from .services import build_field
+    from .services import build_field, build_grid_map
     from .surface import MeshError, load_surface
 
     path = Path(args.mesh)
@@ -40,12 +40,18 @@ def cmd_field(args: argparse.Namespace) -> int:
         surface = load_surface(path.read_bytes(), path.name, args.scale)
         rules = json.loads(Path(args.rules).read_text()) if args.rules else {"rules": []}
         out = build_field(surface, rules)
+        grid = build_grid_map(surface, rules, args.grid) if (args.grid or rules.get("grid_cm")) else None
     except (MeshError, ApiError, json.JSONDecodeError, OSError) as exc:
         raise SystemExit(f"ecofab knit: {exc}") from None
     summary = {"euler_characteristic": out["euler_characteristic"], "genus": out["genus"],
                "boundaries": out["boundaries"], "singularities": [
                    {"index": s["index"], "position_cm": s["position_cm"]} for s in out["singularities"]],
-               "exact": out["exact"], "faces": out["faces"], "seconds": round(time.perf_counter() - t0, 3)}
+               "exact": out["exact"], "libigl_agrees": out["libigl_agrees"], "faces": out["faces"],
+               "seconds": round(time.perf_counter() - t0, 3)}
+    if grid:
+        summary["grid"] = {k: grid[k] for k in ("grid_cm", "seams", "seam_transitions", "flipped_triangles",
+                                                "integer_error", "rounding", "stage_seconds")}
+        summary["helices"] = [{k: h[k] for k in ("stitches", "rows", "suggestion")} for h in grid["helices"]]
     if args.json:
         json.dump(summary, sys.stdout, indent=2)
         print()
@@ -53,6 +59,13 @@ def cmd_field(args: argparse.Namespace) -> int:
         print(f"{path.name}: χ = {summary['euler_characteristic']}, {len(summary['singularities'])} singularities, "
               f"field {'has exactly those' if summary['exact'] else 'DOES NOT match them'}; "
               f"{summary['faces']} faces, {summary['seconds']:.2f} s")
+        if grid:
+            g = summary["grid"]
+            print(f"  grid {g['grid_cm']:g} cm: {g['seams']} seam edges, transitions "
+                  f"{[(t['quarter_turns'], *t['translation']) for t in g['seam_transitions']][:6]}, "
+                  f"{g['flipped_triangles']} flipped triangles, {len(summary['helices'])} helices")
+            for h in summary["helices"]:
+                print(f"  helix: {h['suggestion']}")
     return 0 if out["exact"] else 1
 
 
@@ -63,9 +76,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     f.add_argument("name", help="tube, hat, capsule, pants or torus")
     f.add_argument("--out", required=True, help="directory to write NAME.obj and NAME.rules.json into")
     f.set_defaults(func=cmd_fixture)
-    c = s.add_parser("field", help="check a composition on a mesh and build its cross field")
+    c = s.add_parser("field", help="check a composition on a mesh, build its cross field and integer-grid map")
     c.add_argument("mesh", help="an .obj, .ply, .stl or .off file")
     c.add_argument("--rules", help="a rules JSON file (as written by ecofab knit fixture)")
     c.add_argument("--scale", type=float, default=1.0, help="multiply coordinates by this to get centimetres")
+    c.add_argument("--grid", type=float, help="quad size in cm (default: the rules file's grid_cm); adds the "
+                                               "integer-grid map and the helix check")
     c.add_argument("--json", action="store_true")
     c.set_defaults(func=cmd_field)

@@ -11,10 +11,11 @@ from ..errors import FileRejected, NotFound, ValidationFailed
 from ..store.database import Database
 from ..store.document_repository import knit_meshes
 from .cross_field import FieldError, field_index, field_singularities, trivial_connection_field
+from .grid_map import GridMapError, find_helices, integer_grid_map
 from .rules import RuleError, check_composition, parse_rules, place_singularities
 from .surface import MeshError, Surface, load_surface, split_faces_around, surface_from_arrays
 
-__all__ = ["build_field", "check_rules", "create_mesh", "get_mesh", "mesh_surface"]
+__all__ = ["build_field", "build_grid_map", "check_rules", "create_mesh", "get_mesh", "mesh_surface"]
 
 
 def create_mesh(db: Database, data: bytes, filename: str, scale: float = 1.0) -> dict[str, Any]:
@@ -84,10 +85,49 @@ def build_field(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
     return {"euler_characteristic": surface.euler_characteristic, "genus": surface.genus,
             "boundaries": len(surface.boundary_loops),
             "singularities": [s.to_dict(surface.V) for s in singular],
-            "exact": found == wanted and libigl == {v: i for v, i in wanted.items() if i.denominator > 1},
+            "exact": found == wanted,
+            # libigl's count of mismatches modulo 4 as a second opinion (it cannot see whole turns)
+            "libigl_agrees": libigl == {v: i for v, i in wanted.items() if i.denominator > 1},
             "found": [{"vertex": v, "index": float(i), "position_cm": surface.V[v].round(4).tolist()}
                       for v, i in sorted(found.items())],
             "residual": field.residual, "faces": len(surface.F),
             "vertices": surface.V.round(4).tolist(), "triangles": surface.F.tolist(),
             "course": course.round(5).tolist(), "wale": wale.round(5).tolist(),
+            "seconds": round(time.perf_counter() - t0, 4)}
+
+
+def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | None = None) -> dict[str, Any]:
+    """Stages 1–2 and the helix check: the field, then the seamless integer-grid map at ``grid_cm`` (or the
+    rules file's ``grid_cm``), its seams (quarter turns, integer translations), fold-overs and helices."""
+    t0 = time.perf_counter()
+    check = check_rules(surface, rules)
+    if not check["ok"]:
+        raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
+    placements, grid_from_rules = parse_rules(rules)
+    h = grid_cm or grid_from_rules
+    if not h:
+        raise ValidationFailed("give the quad size: grid_cm (cm per stitch-grid unit)", errors={"grid_cm": ["missing"]})
+    singular = place_singularities(surface, placements)
+    surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
+    t1 = time.perf_counter()
+    try:
+        field = trivial_connection_field(surface, singular)
+        t2 = time.perf_counter()
+        gm = integer_grid_map(surface, field, singular, h)
+    except (FieldError, GridMapError) as exc:
+        raise ValidationFailed(str(exc), errors={"mesh": [str(exc)]}) from None
+    helices = find_helices(surface, gm)
+    translations = sorted({(s.rotation, int(round(s.translation[0])), int(round(s.translation[1]))) for s in gm.seams})
+    return {"euler_characteristic": surface.euler_characteristic, "grid_cm": h,
+            "singularities": [s.to_dict(surface.V) for s in singular],
+            "seams": len(gm.seams), "seam_transitions": [{"quarter_turns": r, "translation": [tu, tv]}
+                                                          for r, tu, tv in translations],
+            "flipped_triangles": gm.flipped, "integer_error": gm.integer_error, "rounding": gm.rounding,
+            "solves": gm.solves,
+            "helices": [{"stitches": x.stitches, "rows": x.rows, "polyline_cm": x.polyline_cm,
+                         "suggestion": x.suggestion} for x in helices],
+            "uv": gm.uv.round(5).tolist(), "cut_faces": gm.cut_faces.tolist(),
+            "cut_to_vertex": gm.to_original.tolist(), "vertices": surface.V.round(4).tolist(),
+            "stage_seconds": {"prepare": round(t1 - t0, 4), "field": round(t2 - t1, 4),
+                              "grid_map": round(gm.seconds, 4)},
             "seconds": round(time.perf_counter() - t0, 4)}
