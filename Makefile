@@ -94,6 +94,7 @@ bench: setup
 	$(BIN)/python bench/bench_scraps.py
 	$(BIN)/python bench/bench_lca.py
 	$(BIN)/python bench/bench_hacks.py
+	$(BIN)/python bench/bench_knit.py
 
 clean:
 	rm -rf $(VENV) .venv-compose frontend/node_modules frontend/dist

@@ -253,6 +253,12 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
         fixed = {}
         y = x
         for grp in groups:
+            # the whole group at once first (one solve); one at a time only when that is not feasible
+            trial = {**fixed, **{i: float(np.round(y[i])) for i in grp}}
+            z, r = solve(trial)
+            if r <= 1e-6:
+                fixed, y = trial, z
+                continue
             remaining = [i for i in grp if abs(y[i] - np.round(y[i])) > 1e-9 or i not in fixed]
             while remaining:
                 remaining.sort(key=lambda i: abs(y[i] - np.round(y[i])))
