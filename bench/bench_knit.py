@@ -17,6 +17,7 @@ SHARED = REPO.parent / "shared" / "data" / "meshes"
 def run(name: str, V, F, rules) -> None:  # noqa: ANN001
     from ecofab.knit.cross_field import field_index, trivial_connection_field
     from ecofab.knit.grid_map import find_helices, integer_grid_map
+    from ecofab.knit.quad_extraction import extract_quads
     from ecofab.knit.rules import check_composition, parse_rules, place_singularities
     from ecofab.knit.surface import split_faces_around, surface_from_arrays
 
@@ -34,9 +35,12 @@ def run(name: str, V, F, rules) -> None:  # noqa: ANN001
     gm = integer_grid_map(surface, field, singular, grid or 2.0)
     t4 = time.perf_counter()
     helices = find_helices(surface, gm)
+    qm = extract_quads(surface, gm)
+    t5 = time.perf_counter()
     print(f"{name:<14} {len(surface.F):>6} {surface.euler_characteristic:>3} {len(singular):>4} "
           f"{'yes' if exact else 'NO':>5} {t1 - t0:>7.2f} {t2 - t1:>7.2f} {t3 - t2:>7.2f} {t4 - t3:>7.2f} "
-          f"{gm.rounding:>7} {gm.flipped:>5} {len(helices):>7} {t4 - t0:>7.2f}", flush=True)
+          f"{gm.rounding:>7} {gm.flipped:>5} {len(helices):>7} {t5 - t4:>7.2f} {len(qm.quads):>6} "
+          f"{qm.euler_characteristic:>5} {len(qm.irregular):>5} {t5 - t0:>7.2f}", flush=True)
 
 
 def main() -> int:
@@ -45,9 +49,10 @@ def main() -> int:
 
     from ecofab.knit.fixtures import FIXTURES, fixture
 
-    print("knit meshing, stages so far (s): clean = load + topology, rules = check + place, field, grid map")
+    print("knit meshing, stages so far (s): clean = load + topology, rules = check + place, field, grid map, quads")
     print(f"{'mesh':<14} {'faces':>6} {'χ':>3} {'sing':>4} {'exact':>5} {'clean':>7} {'rules':>7} {'field':>7} "
-          f"{'grid':>7} {'round':>7} {'flips':>5} {'helices':>7} {'total':>7}")
+          f"{'grid':>7} {'round':>7} {'flips':>5} {'helices':>7} {'quads s':>7} {'quads':>6} {'qχ':>5} {'irreg':>5} "
+          f"{'total':>7}")
     for name in FIXTURES:
         V, F, rules = fixture(name)
         run(name, V, F, rules)

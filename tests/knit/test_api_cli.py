@@ -86,6 +86,24 @@ def test_the_grid_endpoint_gives_the_map_seams_and_helices(client):
     out = client.post(f"/api/knit/meshes/{mesh['id']}/grid", json=rules).get_json()
     assert out["grid_cm"] == 2.0 and out["helices"] == [] and out["flipped_triangles"] == 0
     assert [t["translation"] for t in out["seam_transitions"]] in ([[-16, 0]], [[16, 0]])
-    assert len(out["uv"]) == len(out["cut_to_vertex"]) and set(out["stage_seconds"]) == {"prepare", "field", "grid_map"}
+    assert len(out["uv"]) == len(out["cut_to_vertex"])
+    assert set(out["stage_seconds"]) == {"prepare", "field", "grid_map", "quads"}
+    assert len(out["quad_mesh"]["quads"]) == 160 and out["quad_mesh"]["euler_characteristic"] == 0
     missing = client.post(f"/api/knit/meshes/{mesh['id']}/grid", json={"rules": []})
     assert missing.status_code == 422 and "grid_cm" in missing.get_json()["detail"]
+
+
+def test_cli_layout_writes_the_quads_and_reports_them(tmp_path):
+    run = [sys.executable, "-m", "ecofab.cli", "knit"]
+    assert subprocess.run([*run, "fixture", "tube", "--out", str(tmp_path)], capture_output=True,
+                          timeout=120).returncode == 0
+    out = subprocess.run([*run, "layout", str(tmp_path / "tube.obj"), "--rules", str(tmp_path / "tube.rules.json"),
+                          "--grid", "2.0", "--json"], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert data["euler_characteristic"] == 0 and data["quads"] == 160 and data["helices"] == []
+    assert data["singularities"] == [] and data["irregular_vertices"] == [] and data["seconds"] > 0
+    obj = (tmp_path / "tube.quads.obj").read_text().splitlines()
+    assert sum(1 for line in obj if line.startswith("f ")) == 160
+    assert all(len(line.split()) == 5 for line in obj if line.startswith("f "))  # quads, not triangles
+    assert json.loads((tmp_path / "tube.layout.json").read_text())["quad_mesh"]["quads"]

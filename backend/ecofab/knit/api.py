@@ -142,6 +142,7 @@ class GridResult(Schema):
     cut_faces = fields.List(fields.List(fields.Integer()))
     cut_to_vertex = fields.List(fields.Integer())
     vertices = fields.List(fields.List(fields.Float()))
+    quad_mesh = fields.Dict(metadata={"description": "vertices (cm), quads, euler_characteristic, irregular"})
     stage_seconds = fields.Dict()
     seconds = fields.Float()
 
@@ -151,5 +152,6 @@ class GridResult(Schema):
 @bp.response(200, GridResult)
 @_problems(404, 422)
 def grid(body, mesh_id: str):
-    """Stages 1–2: the field and the seamless integer-grid map at grid_cm, with seams, fold-overs and helices."""
+    """Stages 1–3: the field, the seamless integer-grid map at grid_cm (seams, fold-overs, helices) and the quad
+    mesh extracted from it."""
     return services.build_grid_map(services.mesh_surface(runtime().db, mesh_id), body, body.get("grid_cm"))

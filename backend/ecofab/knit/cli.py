@@ -69,8 +69,49 @@ def cmd_field(args: argparse.Namespace) -> int:
     return 0 if out["exact"] else 1
 
 
+def cmd_layout(args: argparse.Namespace) -> int:
+    from ..errors import ApiError
+    from .services import build_grid_map
+    from .surface import MeshError, load_surface
+
+    path = Path(args.mesh)
+    if not path.is_file():
+        raise SystemExit(f"ecofab knit: {args.mesh}: no such file")
+    t0 = time.perf_counter()
+    try:
+        surface = load_surface(path.read_bytes(), path.name, args.scale)
+        rules = json.loads(Path(args.rules).read_text()) if args.rules else {"rules": []}
+        out = build_grid_map(surface, rules, args.grid)
+    except (MeshError, ApiError, json.JSONDecodeError, OSError) as exc:
+        raise SystemExit(f"ecofab knit: {exc}") from None
+    qm = out["quad_mesh"]
+    stem = Path(args.out) if args.out else path.with_suffix("")
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    layout = {"euler_characteristic": qm["euler_characteristic"], "surface_euler_characteristic":
+              out["euler_characteristic"], "grid_cm": out["grid_cm"],
+              "singularities": [{"index": s["index"], "position_cm": s["position_cm"]} for s in out["singularities"]],
+              "quads": len(qm["quads"]), "irregular_vertices": qm["irregular"],
+              "helices": [{k: h[k] for k in ("stitches", "rows", "polyline_cm", "suggestion")} for h in out["helices"]],
+              "flipped_triangles": out["flipped_triangles"], "seam_transitions": out["seam_transitions"],
+              "stage_seconds": out["stage_seconds"], "seconds": round(time.perf_counter() - t0, 3),
+              "quad_mesh": {"vertices": qm["vertices"], "quads": qm["quads"]}}
+    Path(f"{stem}.layout.json").write_text(json.dumps(layout) + "\n")
+    lines = [f"v {x} {y} {z}" for x, y, z in qm["vertices"]] + \
+        [f"f {a + 1} {b + 1} {c + 1} {d + 1}" for a, b, c, d in qm["quads"]]
+    Path(f"{stem}.quads.obj").write_text("# ecofab knit layout: quads, cm\n" + "\n".join(lines) + "\n")
+    if args.json:
+        json.dump({k: v for k, v in layout.items() if k != "quad_mesh"}, sys.stdout, indent=2)
+        print()
+    else:
+        print(f"{path.name}: {layout['quads']} quads at {out['grid_cm']:g} cm, χ {qm['euler_characteristic']} "
+              f"(surface {out['euler_characteristic']}), {len(qm['irregular'])} irregular vertices, "
+              f"{len(layout['helices'])} helices, {layout['seconds']:.2f} s; wrote {stem}.layout.json and "
+              f"{stem}.quads.obj")
+    return 0 if not layout["helices"] and qm["euler_characteristic"] == out["euler_characteristic"] else 1
+
+
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("knit", help="knit templates: fixtures and cross fields")
+    p = sub.add_parser("knit", help="knit templates: fixtures, cross fields, quad layouts")
     s = p.add_subparsers(dest="knit_command", required=True)
     f = s.add_parser("fixture", help="write a generated fixture mesh (OBJ, cm) and its rule set")
     f.add_argument("name", help="tube, hat, capsule, pants or torus")
@@ -84,3 +125,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                                                "integer-grid map and the helix check")
     c.add_argument("--json", action="store_true")
     c.set_defaults(func=cmd_field)
+    lay = s.add_parser("layout", help="mesh a surface into quads: field, integer-grid map, quads, helix check")
+    lay.add_argument("mesh", help="an .obj, .ply, .stl or .off file")
+    lay.add_argument("--rules", help="a rules JSON file")
+    lay.add_argument("--grid", type=float, help="quad size in cm (default: the rules file's grid_cm)")
+    lay.add_argument("--scale", type=float, default=1.0, help="multiply coordinates by this to get centimetres")
+    lay.add_argument("--out", help="output path without extension (default: next to the mesh)")
+    lay.add_argument("--json", action="store_true")
+    lay.set_defaults(func=cmd_layout)

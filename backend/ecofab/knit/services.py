@@ -12,6 +12,7 @@ from ..store.database import Database
 from ..store.document_repository import knit_meshes
 from .cross_field import FieldError, field_index, field_singularities, trivial_connection_field
 from .grid_map import GridMapError, find_helices, integer_grid_map
+from .quad_extraction import extract_quads
 from .rules import RuleError, check_composition, parse_rules, place_singularities
 from .surface import MeshError, Surface, load_surface, split_faces_around, surface_from_arrays
 
@@ -97,8 +98,9 @@ def build_field(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
 
 
 def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | None = None) -> dict[str, Any]:
-    """Stages 1–2 and the helix check: the field, then the seamless integer-grid map at ``grid_cm`` (or the
-    rules file's ``grid_cm``), its seams (quarter turns, integer translations), fold-overs and helices."""
+    """Stages 1–3 and the helix check: the field, the seamless integer-grid map at ``grid_cm`` (or the rules
+    file's ``grid_cm``) with its seams (quarter turns, integer translations), fold-overs and helices, and the quad
+    mesh extracted from it (vertices, quads, irregular vertices, χ)."""
     t0 = time.perf_counter()
     check = check_rules(surface, rules)
     if not check["ok"]:
@@ -117,6 +119,9 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
     except (FieldError, GridMapError) as exc:
         raise ValidationFailed(str(exc), errors={"mesh": [str(exc)]}) from None
     helices = find_helices(surface, gm)
+    t3 = time.perf_counter()
+    qm = extract_quads(surface, gm)
+    t4 = time.perf_counter()
     translations = sorted({(s.rotation, int(round(s.translation[0])), int(round(s.translation[1]))) for s in gm.seams})
     return {"euler_characteristic": surface.euler_characteristic, "grid_cm": h,
             "singularities": [s.to_dict(surface.V) for s in singular],
@@ -128,6 +133,11 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
                          "suggestion": x.suggestion} for x in helices],
             "uv": gm.uv.round(5).tolist(), "cut_faces": gm.cut_faces.tolist(),
             "cut_to_vertex": gm.to_original.tolist(), "vertices": surface.V.round(4).tolist(),
+            "quad_mesh": {"vertices": qm.vertices.round(4).tolist(), "quads": qm.quads.tolist(),
+                          "euler_characteristic": qm.euler_characteristic,
+                          "irregular": [{"vertex": v, "valence": int(qm.valence[v]),
+                                         "position_cm": qm.vertices[v].round(4).tolist()} for v in qm.irregular],
+                          "boundary_vertices": int(qm.boundary_vertices.sum()), "notes": qm.notes},
             "stage_seconds": {"prepare": round(t1 - t0, 4), "field": round(t2 - t1, 4),
-                              "grid_map": round(gm.seconds, 4)},
+                              "grid_map": round(gm.seconds, 4), "quads": round(t4 - t3, 4)},
             "seconds": round(time.perf_counter() - t0, 4)}

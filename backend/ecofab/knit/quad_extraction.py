@@ -1,0 +1,207 @@
+"""Quad mesh from an integer-grid map (in the spirit of Ebke et al. 2013, by local tracing): vertices at the
+integer points of the map, edges along its unit steps, faces the closed four-step walks turning left.
+
+Every integer point of every (cut) triangle is a candidate vertex; candidates are merged by their position on
+the surface, so a point on an edge, a vertex or a seam is one vertex. An edge from a vertex is found by walking
+the unit step through the triangles in parameter space, carrying the point and the direction across seams with
+the seam's transition; the walk is nudged a little to one side so that it does not run exactly through mesh
+vertices, and tried on the other side at a boundary. Millimetre-exactness is not claimed: the quad corners are
+interpolated on the triangles. Arrays: ``vertices`` (k, 3) cm, ``quads`` (q, 4) counter-clockwise.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .grid_map import _ROT, GridMap
+from .surface import Surface
+
+__all__ = ["QuadMesh", "extract_quads"]
+
+_EPS = 1e-9
+_NUDGE = 1e-4  # grid units
+_MAX_FACES_PER_STEP = 200
+
+
+@dataclass
+class QuadMesh:
+    vertices: np.ndarray
+    quads: np.ndarray
+    boundary_vertices: np.ndarray  # bool per vertex
+    valence: np.ndarray
+    irregular: list[int]  # interior vertices of valence ≠ 4
+    euler_characteristic: int
+    failed_steps: int
+    notes: list[str] = field(default_factory=list)
+
+
+def _barycentric(tri: np.ndarray, p: np.ndarray) -> np.ndarray:
+    a, b, c = tri
+    m = np.array([[b[0] - a[0], c[0] - a[0]], [b[1] - a[1], c[1] - a[1]]])
+    det = m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]
+    if abs(det) < 1e-300:
+        return np.array([-1.0, -1.0, -1.0])
+    l1, l2 = np.linalg.solve(m, p - a)
+    return np.array([1 - l1 - l2, l1, l2])
+
+
+class _Walker:
+    def __init__(self, surface: Surface, gm: GridMap) -> None:
+        self.s, self.gm = surface, gm
+        self.uv = gm.uv
+        self.Fc = gm.cut_faces
+        self.P = surface.V[gm.to_original]
+        seam = {s.edge: s for s in gm.seams}
+        self.cross: dict[tuple[int, int], tuple[int, np.ndarray, np.ndarray] | None] = {}
+        for f in range(len(surface.F)):
+            for i in range(3):
+                e = int(surface.face_edges[f, i])
+                a, b = surface.edge_faces[e]
+                g = int(b if a == f else a)
+                if g < 0:
+                    self.cross[(f, i)] = None
+                    continue
+                if e in seam:
+                    R = np.linalg.matrix_power(_ROT, seam[e].rotation % 4)
+                    t = np.array(seam[e].translation)
+                    if a == f:  # X_g = R X_f + t
+                        self.cross[(f, i)] = (g, R, t)
+                    else:  # X_f = R X_g + t  →  X_g = Rᵀ (X_f − t)
+                        self.cross[(f, i)] = (g, R.T, -R.T @ t)
+                else:
+                    self.cross[(f, i)] = (g, np.eye(2), np.zeros(2))
+
+    def tri(self, f: int) -> np.ndarray:
+        return self.uv[self.Fc[f]]
+
+    def point3d(self, f: int, p: np.ndarray) -> np.ndarray:
+        return _barycentric(self.tri(f), p) @ self.P[self.Fc[f]]
+
+    def step(self, f: int, p: np.ndarray, d: np.ndarray, side: float) -> tuple[int, np.ndarray, np.ndarray] | None:
+        """Walk from p (in f's chart) to p + d; returns (face, target in its chart, d in its chart)."""
+        perp = side * _NUDGE * np.array([-d[1], d[0]])
+        a, q, cur, dd = p + perp, p + d + perp, f, d.astype(float)
+        for _ in range(_MAX_FACES_PER_STEP):
+            tri = self.tri(cur)
+            if (_barycentric(tri, q) >= -_EPS).all():
+                return cur, q - perp, dd
+            best, best_s = None, -1.0
+            for i in range(3):
+                u, v = tri[i], tri[(i + 1) % 3]
+                s_, r_ = _intersect(a, q, u, v)
+                if s_ is not None and s_ > best_s and -_EPS <= r_ <= 1 + _EPS:
+                    best, best_s = i, s_
+            if best is None or best_s <= _EPS:
+                return None
+            nxt = self.cross[(cur, best)]
+            if nxt is None:
+                return None  # left the surface over its boundary
+            g, R, t = nxt
+            exit_pt = a + best_s * (q - a)
+            a, q, dd = R @ exit_pt + t, R @ q + t, R @ dd
+            perp = R @ perp
+            cur = g
+        return None
+
+
+def _intersect(a: np.ndarray, b: np.ndarray, u: np.ndarray, v: np.ndarray) -> tuple[float | None, float]:
+    """Segment a→b against u→v: (s along a→b, r along u→v), or (None, 0) when parallel."""
+    d1, d2 = b - a, v - u
+    den = d1[0] * d2[1] - d1[1] * d2[0]
+    if abs(den) < 1e-300:
+        return None, 0.0
+    w = u - a
+    s = (w[0] * d2[1] - w[1] * d2[0]) / den
+    r = (w[0] * d1[1] - w[1] * d1[0]) / den
+    if s < -_EPS or s > 1 + _EPS:
+        return None, 0.0
+    return s, r
+
+
+def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
+    """Quads of the integer-grid map: see the module docstring."""
+    w = _Walker(surface, gm)
+    scale = max(gm.grid_cm, 1e-9)
+    key_of: dict[tuple[int, int, int], int] = {}
+    positions: list[np.ndarray] = []
+    occurrences: list[tuple[int, np.ndarray, int]] = []
+
+    def vertex_id(pos: np.ndarray) -> int:
+        # positions hashed on a 1/1000-grid-unit lattice; a point near a cell border finds its twin next door
+        k = tuple(np.round(pos / (1e-3 * scale)).astype(int))
+        if k in key_of:
+            return key_of[k]
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                for dz in (-1, 0, 1):
+                    kk = (k[0] + dx, k[1] + dy, k[2] + dz)
+                    if kk in key_of:
+                        key_of[k] = key_of[kk]
+                        return key_of[kk]
+        key_of[k] = len(positions)
+        positions.append(pos)
+        return key_of[k]
+
+    for f in range(len(gm.cut_faces)):
+        tri = w.tri(f)
+        lo, hi = np.floor(tri.min(axis=0) - _EPS).astype(int), np.ceil(tri.max(axis=0) + _EPS).astype(int)
+        for i in range(lo[0], hi[0] + 1):
+            for j in range(lo[1], hi[1] + 1):
+                p = np.array([i, j], dtype=float)
+                if (_barycentric(tri, p) >= -1e-7).all():
+                    occurrences.append((f, p, vertex_id(w.point3d(f, p))))
+    quads: set[tuple[int, ...]] = set()
+    failed = 0
+    units = [np.array(v, dtype=float) for v in ((1, 0), (0, 1), (-1, 0), (0, -1))]
+    for f, p, vid in occurrences:
+        for d in units:
+            ids = [vid]
+            cur_f, cur_p, cur_d = f, p, d
+            ok = True
+            for _k in range(4):
+                res = None
+                for side in (1.0, -1.0):
+                    res = w.step(cur_f, cur_p, cur_d, side)
+                    if res is not None:
+                        break
+                if res is None:
+                    ok = False
+                    break
+                cur_f, cur_p, cur_d = res
+                cur_p = np.round(cur_p)  # an integer point of the new chart
+                ids.append(vertex_id(w.point3d(cur_f, cur_p)))
+                cur_d = np.array([-cur_d[1], cur_d[0]])  # turn left
+            if not ok:
+                failed += 1
+                continue
+            if ids[4] != ids[0] or len(set(ids[:4])) != 4:
+                failed += 1
+                continue
+            q = ids[:4]
+            m = q.index(min(q))
+            quads.add(tuple(q[m:] + q[:m]))
+    V = np.array(positions) if positions else np.zeros((0, 3))
+    Q = np.array(sorted(quads), dtype=int) if quads else np.zeros((0, 4), dtype=int)
+    return _finish(V, Q, failed)
+
+
+def _finish(V: np.ndarray, Q: np.ndarray, failed: int) -> QuadMesh:
+    used = np.unique(Q) if len(Q) else np.zeros(0, dtype=int)
+    remap = -np.ones(len(V), dtype=int)
+    remap[used] = np.arange(len(used))
+    V, Q = V[used], remap[Q] if len(Q) else Q
+    edges = np.sort(np.stack([Q, np.roll(Q, -1, axis=1)], axis=2).reshape(-1, 2), axis=1) if len(Q) else \
+        np.zeros((0, 2), dtype=int)
+    uniq, counts = np.unique(edges, axis=0, return_counts=True) if len(edges) else (edges, np.zeros(0))
+    boundary = np.zeros(len(V), dtype=bool)
+    if len(uniq):
+        boundary[uniq[counts == 1].ravel()] = True
+    valence = np.bincount(uniq.ravel(), minlength=len(V)) if len(uniq) else np.zeros(len(V), dtype=int)
+    irregular = [int(v) for v in np.flatnonzero(~boundary & (valence != 4))]
+    chi = int(len(V) - len(uniq) + len(Q))
+    notes = []
+    if len(uniq) and (counts > 2).any():
+        notes.append(f"{int((counts > 2).sum())} quad edges are shared by more than two quads (fold-overs)")
+    return QuadMesh(V, Q, boundary, valence, irregular, chi, failed, notes)

@@ -1,0 +1,46 @@
+"""Quad extraction from the integer-grid map: closed quad meshes with the surface's χ and exactly the prescribed
+irregular vertices."""
+
+import numpy as np
+
+from ecofab.knit.cross_field import trivial_connection_field
+from ecofab.knit.fixtures import fixture
+from ecofab.knit.grid_map import integer_grid_map
+from ecofab.knit.quad_extraction import extract_quads
+from ecofab.knit.rules import parse_rules, place_singularities
+from ecofab.knit.surface import split_faces_around, surface_from_arrays
+
+
+def quads(name):
+    V, F, rules = fixture(name)
+    surface = surface_from_arrays(V, F, name)
+    placements, g = parse_rules(rules)
+    singular = place_singularities(surface, placements)
+    surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
+    gm = integer_grid_map(surface, trivial_connection_field(surface, singular), singular, g)
+    return surface, singular, extract_quads(surface, gm)
+
+
+def test_the_tube_is_a_grid_of_16_stitches_by_10_rows():
+    surface, _, qm = quads("tube")
+    assert len(qm.quads) == 16 * 10 and qm.euler_characteristic == 0 and qm.irregular == []
+    assert qm.boundary_vertices.sum() == 2 * 16  # two rims of 16 stitches
+    # quads are about the grid size (2 cm) on a side
+    sides = np.linalg.norm(qm.vertices[qm.quads] - qm.vertices[np.roll(qm.quads, -1, axis=1)], axis=2)
+    assert 1.5 < np.median(sides) < 2.5
+
+
+def test_the_hat_closes_with_the_four_corners_of_its_flat_patch():
+    surface, singular, qm = quads("hat")
+    assert qm.euler_characteristic == 1 and len(qm.irregular) == 4
+    assert (qm.valence[qm.irregular] == 3).all()  # four +1/4: valence 3
+    # and they sit where the rule put its singularities
+    want = surface.V[[s.vertex for s in singular]]
+    got = qm.vertices[qm.irregular]
+    assert max(np.linalg.norm(want - g, axis=1).min() for g in got) < 2.0
+
+
+def test_the_torus_is_all_regular():
+    _, _, qm = quads("torus")
+    assert qm.euler_characteristic == 0 and qm.irregular == [] and not qm.boundary_vertices.any()
+    assert len(qm.quads) == 28 * 12
