@@ -27,22 +27,29 @@ def cmd_fixture(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_field(args: argparse.Namespace) -> int:
+def _run(args: argparse.Namespace, *steps):  # noqa: ANN002, ANN202
+    """Load the mesh and rules named on the command line and apply each ``step(surface, rules)``; a problem
+    with the files or the composition ends the command with its message."""
     from ..errors import ApiError
-    from .services import build_field, build_grid_map
     from .surface import MeshError, load_surface
 
     path = Path(args.mesh)
     if not path.is_file():
         raise SystemExit(f"ecofab knit: {args.mesh}: no such file")
-    t0 = time.perf_counter()
     try:
         surface = load_surface(path.read_bytes(), path.name, args.scale)
         rules = json.loads(Path(args.rules).read_text()) if args.rules else {"rules": []}
-        out = build_field(surface, rules)
-        grid = build_grid_map(surface, rules, args.grid) if (args.grid or rules.get("grid_cm")) else None
+        return path, [step(surface, rules) for step in steps]
     except (MeshError, ApiError, json.JSONDecodeError, OSError) as exc:
         raise SystemExit(f"ecofab knit: {exc}") from None
+
+
+def cmd_field(args: argparse.Namespace) -> int:
+    from .services import build_field, build_grid_map
+
+    t0 = time.perf_counter()
+    path, (out, grid) = _run(args, build_field, lambda s, r: build_grid_map(s, r, args.grid)
+                             if (args.grid or r.get("grid_cm")) else None)
     summary = {"euler_characteristic": out["euler_characteristic"], "genus": out["genus"],
                "boundaries": out["boundaries"], "singularities": [
                    {"index": s["index"], "position_cm": s["position_cm"]} for s in out["singularities"]],
@@ -70,20 +77,10 @@ def cmd_field(args: argparse.Namespace) -> int:
 
 
 def cmd_layout(args: argparse.Namespace) -> int:
-    from ..errors import ApiError
     from .services import build_grid_map
-    from .surface import MeshError, load_surface
 
-    path = Path(args.mesh)
-    if not path.is_file():
-        raise SystemExit(f"ecofab knit: {args.mesh}: no such file")
     t0 = time.perf_counter()
-    try:
-        surface = load_surface(path.read_bytes(), path.name, args.scale)
-        rules = json.loads(Path(args.rules).read_text()) if args.rules else {"rules": []}
-        out = build_grid_map(surface, rules, args.grid)
-    except (MeshError, ApiError, json.JSONDecodeError, OSError) as exc:
-        raise SystemExit(f"ecofab knit: {exc}") from None
+    path, (out,) = _run(args, lambda s, r: build_grid_map(s, r, args.grid))
     qm = out["quad_mesh"]
     stem = Path(args.out) if args.out else path.with_suffix("")
     stem.parent.mkdir(parents=True, exist_ok=True)
