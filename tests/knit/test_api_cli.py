@@ -107,3 +107,33 @@ def test_cli_layout_writes_the_quads_and_reports_them(tmp_path):
     assert sum(1 for line in obj if line.startswith("f ")) == 160
     assert all(len(line.split()) == 5 for line in obj if line.startswith("f "))  # quads, not triangles
     assert json.loads((tmp_path / "tube.layout.json").read_text())["quad_mesh"]["quads"]
+
+
+def test_a_layout_job_reports_its_stages_and_returns_the_quads(client):
+    data, rules = _obj("hat")
+    mesh = _upload(client, data, "hat.obj").get_json()
+    job = client.post("/api/knit/layouts", json={"mesh_id": mesh["id"], "grid_cm": 2.0, "rules": rules["rules"]})
+    assert job.status_code == 202
+    view = client.get(job.headers["Location"]).get_json()
+    assert view["status"] == "succeeded"
+    assert view["progress"] == 1.0
+    # the stages it went through, as the job's progress reported them
+    from ecofab.knit.services import build_grid_map, mesh_surface
+
+    seen = []
+    build_grid_map(mesh_surface(_db(client), mesh["id"]),
+                   rules, 2.0, lambda f, m: seen.append((f, m)))
+    assert [m.split()[0] for _, m in seen] == ["checking", "cross", "integer-grid", "helix", "128"]
+    assert [f for f, _ in seen] == sorted(f for f, _ in seen)
+    result = client.get(job.headers["Location"] + "/result").get_json()["result"]
+    assert result["quad_mesh"]["euler_characteristic"] == 1 and len(result["quad_mesh"]["irregular"]) == 4
+    wrong = client.post("/api/knit/layouts", json={"mesh_id": mesh["id"], "grid_cm": 2.0, "rules": []})
+    assert wrong.status_code == 422 and "add 1 more contraction" in wrong.get_json()["detail"]
+    assert client.post("/api/knit/layouts", json={"mesh_id": "nope", "grid_cm": 2.0}).status_code == 404
+
+
+def _db(client):
+    from ecofab.api.context import runtime
+
+    with client.application.app_context():
+        return runtime().db

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from .. import TOOLS
 from ..hacks import tasks as hacks_tasks
+from ..knit import tasks as knit_tasks
 from ..lca import tasks as lca_tasks
 from ..scraps import tasks as scraps_tasks
 from . import demo
@@ -19,4 +20,5 @@ def build_registry() -> JobRegistry:
     scraps_tasks.register(registry)
     lca_tasks.register(registry)
     hacks_tasks.register(registry)
+    knit_tasks.register(registry)
     return registry

@@ -6,11 +6,15 @@ from flask import request
 from marshmallow import Schema, fields, validate
 
 from ..api.context import runtime
+from ..api.jobs import job_accepted
 from ..api.problems import documents_problems
+from ..api.schemas import JobSchema
 from ..api.tool_routes import make_tool_blueprint
 from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import ValidationFailed
+from ..jobs import service as jobs
 from . import services
+from .tasks import LayoutParams
 
 __all__ = ["bp"]
 
@@ -155,3 +159,17 @@ def grid(body, mesh_id: str):
     """Stages 1–3: the field, the seamless integer-grid map at grid_cm (seams, fold-overs, helices) and the quad
     mesh extracted from it."""
     return services.build_grid_map(services.mesh_surface(runtime().db, mesh_id), body, body.get("grid_cm"))
+
+
+@bp.route("/layouts", methods=["POST"])
+@bp.arguments(LayoutParams)
+@bp.response(202, JobSchema)
+@_problems(404, 413, 422)
+def start_layout(body):
+    """Mesh a stored surface as a job (``knit.layout``): progress through the stages; the result is the grid
+    endpoint's answer (field, integer-grid map, seams, helices, quad mesh, stage times)."""
+    check = services.check_rules(services.mesh_surface(runtime().db, body["mesh_id"]), {"rules": body["rules"]})
+    if not check["ok"]:  # a composition that cannot work is a 422 now, not a failed job
+        raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
+    job = jobs.submit_job(runtime(), "knit", "layout", body)
+    return job_accepted(job)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -97,11 +98,14 @@ def build_field(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
             "seconds": round(time.perf_counter() - t0, 4)}
 
 
-def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | None = None) -> dict[str, Any]:
+def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | None = None,
+                   progress: Callable[[float, str], None] | None = None) -> dict[str, Any]:
     """Stages 1–3 and the helix check: the field, the seamless integer-grid map at ``grid_cm`` (or the rules
     file's ``grid_cm``) with its seams (quarter turns, integer translations), fold-overs and helices, and the quad
-    mesh extracted from it (vertices, quads, irregular vertices, χ)."""
+    mesh extracted from it (vertices, quads, irregular vertices, χ). ``progress(fraction, message)`` per stage."""
+    report = progress or (lambda f, m: None)
     t0 = time.perf_counter()
+    report(0.02, "checking the composition")
     check = check_rules(surface, rules)
     if not check["ok"]:
         raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
@@ -113,14 +117,18 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
     surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
     t1 = time.perf_counter()
     try:
+        report(0.1, f"cross field with {len(singular)} singularities")
         field = trivial_connection_field(surface, singular)
         t2 = time.perf_counter()
+        report(0.3, f"integer-grid map at {h:g} cm")
         gm = integer_grid_map(surface, field, singular, h)
     except (FieldError, GridMapError) as exc:
         raise ValidationFailed(str(exc), errors={"mesh": [str(exc)]}) from None
+    report(0.6, f"helix check and quads ({len(gm.seams)} seam edges, {gm.flipped} fold-overs)")
     helices = find_helices(surface, gm)
     t3 = time.perf_counter()
     qm = extract_quads(surface, gm)
+    report(0.98, f"{len(qm.quads)} quads")
     t4 = time.perf_counter()
     translations = sorted({(s.rotation, int(round(s.translation[0])), int(round(s.translation[1]))) for s in gm.seams})
     return {"euler_characteristic": surface.euler_characteristic, "grid_cm": h,
