@@ -63,15 +63,29 @@ class GridMap:
     notes: list[str] = field(default_factory=list)
 
 
-def _comb(surface: Surface, fld: CrossField) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _fit_terms(Vc: np.ndarray, Fc: np.ndarray, course: np.ndarray, wale: np.ndarray,
+               grid_cm: float) -> tuple[csc_matrix, np.ndarray, np.ndarray]:
+    """Normal equations of Σ_f area_f (|∇u − course/h|² + |∇v − wale/h|²) on the cut mesh (libigl's gradient)."""
+    import igl
+
+    G = igl.grad(np.ascontiguousarray(Vc, dtype=np.float64), np.ascontiguousarray(Fc, dtype=np.int64))
+    area = 0.5 * np.linalg.norm(np.cross(Vc[Fc[:, 1]] - Vc[Fc[:, 0]], Vc[Fc[:, 2]] - Vc[Fc[:, 0]]), axis=1)
+    M = diags(np.tile(area, 3))
+    return ((G.T @ M @ G).tocsc(), G.T @ M @ (course.T.ravel() / grid_cm),
+            G.T @ M @ (wale.T.ravel() / grid_cm))
+
+
+def _comb(surface: Surface, fld: CrossField,
+          tree: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Combed angles (each face's representative turned by quarters to match its dual-tree parent), the dual
-    tree's edges, and the quarter-turn mismatch on every interior edge (side 0 → side 1)."""
+    tree's edges, and the quarter-turn mismatch on every interior edge (side 0 → side 1). ``tree``: comb along
+    these dual-tree edges (another variation's) instead of a fresh breadth-first tree."""
     ef = surface.edge_faces
     rho = _transport(surface, fld.e1, fld.e2)
     theta = fld.theta.copy()
     adj: list[list[tuple[int, int, int]]] = [[] for _ in range(len(surface.F))]
     inner = np.flatnonzero((ef >= 0).all(axis=1))
-    for e in inner:
+    for e in inner if tree is None else np.flatnonzero(tree):
         a, b = ef[e]
         adj[a].append((int(b), int(e), 1))
         adj[b].append((int(a), int(e), -1))
@@ -149,9 +163,15 @@ def _cut_vertices(surface: Surface, cut: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Singularity],
-                     grid_cm: float) -> GridMap:
-    """The seamless integer-grid map: see the module docstring. ``grid_cm`` is the quad size."""
-    import igl
+                     grid_cm: float, variations: list[tuple[Surface, CrossField]] = ()) -> GridMap:
+    """The seamless integer-grid map: see the module docstring. ``grid_cm`` is the quad size.
+
+    ``variations``: other shapes of a parametric template (same triangles, vertex by vertex in correspondence),
+    each with its field (same singular vertices). They are mapped jointly (seed 4.1.5, equation E): one (u, v)
+    per vertex for all of them — the correspondence as equality constraints, solved by sharing the unknowns — and
+    one integer assignment, the energy summed over the variations; so every variation gets the same quad
+    combinatorics.
+    """
 
     t0 = time.perf_counter()
     theta, in_tree, mismatch = _comb(surface, fld)
@@ -166,12 +186,17 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
     Fc = corner
     course = np.cos(theta)[:, None] * fld.e1 + np.sin(theta)[:, None] * fld.e2
     wale = np.cross(fld.normal, course)
-    G = igl.grad(np.ascontiguousarray(Vc, dtype=np.float64), np.ascontiguousarray(Fc, dtype=np.int64))
-    area = 0.5 * np.linalg.norm(np.cross(Vc[Fc[:, 1]] - Vc[Fc[:, 0]], Vc[Fc[:, 2]] - Vc[Fc[:, 0]]), axis=1)
-    M = diags(np.tile(area, 3))
-    L = (G.T @ M @ G).tocsc()
-    bu = G.T @ M @ (course.T.ravel() / grid_cm)
-    bv = G.T @ M @ (wale.T.ravel() / grid_cm)
+    L, bu, bv = _fit_terms(Vc, Fc, course, wale, grid_cm)
+    for other, ofld in variations:
+        if other.F.shape != surface.F.shape or not np.array_equal(other.F, surface.F):
+            raise GridMapError("template variations must have the same triangles, vertex for vertex")
+        otheta, _, omismatch = _comb(other, ofld, in_tree)
+        if (omismatch[cut] != mismatch[cut]).any():
+            raise GridMapError("a variation's field turns differently across the seams: its singularities or "
+                               "directions do not correspond to the first shape's")
+        ocourse = np.cos(otheta)[:, None] * ofld.e1 + np.sin(otheta)[:, None] * ofld.e2
+        dl, du, dv = _fit_terms(other.V[to_orig], Fc, ocourse, np.cross(ofld.normal, ocourse), grid_cm)
+        L, bu, bv = L + dl, bu + du, bv + dv
     # unknowns: u (n), v (n), then t (2 per seam edge)
     seam_edges = np.flatnonzero(cut)
     seams = [Seam(int(e), int(mismatch[e])) for e in seam_edges]

@@ -34,7 +34,17 @@ class QuadMesh:
     irregular: list[int]  # interior vertices of valence ≠ 4
     euler_characteristic: int
     failed_steps: int
+    #: per vertex: the cut face and the (u, v) it was found at, to place the same quads on another variation
+    anchors: list[tuple[int, float, float]] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+
+    def placed_on(self, surface: Surface, gm: GridMap) -> np.ndarray:
+        """The quad vertices on another shape of the template (same triangles), cm."""
+        P = surface.V[gm.to_original]
+        out = np.zeros((len(self.anchors), 3))
+        for k, (f, u, v) in enumerate(self.anchors):
+            out[k] = _barycentric(gm.uv[gm.cut_faces[f]], np.array([u, v])) @ P[gm.cut_faces[f]]
+        return out
 
 
 def _barycentric(tri: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -126,9 +136,10 @@ def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
     scale = max(gm.grid_cm, 1e-9)
     key_of: dict[tuple[int, int, int], int] = {}
     positions: list[np.ndarray] = []
+    anchors: list[tuple[int, float, float]] = []
     occurrences: list[tuple[int, np.ndarray, int]] = []
 
-    def vertex_id(pos: np.ndarray) -> int:
+    def vertex_id(pos: np.ndarray, f: int = -1, p: np.ndarray | None = None) -> int:
         # positions hashed on a 1/1000-grid-unit lattice; a point near a cell border finds its twin next door
         k = tuple(np.round(pos / (1e-3 * scale)).astype(int))
         if k in key_of:
@@ -142,6 +153,7 @@ def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
                         return key_of[kk]
         key_of[k] = len(positions)
         positions.append(pos)
+        anchors.append((f, float(p[0]), float(p[1])) if p is not None else (-1, 0.0, 0.0))
         return key_of[k]
 
     for f in range(len(gm.cut_faces)):
@@ -151,7 +163,7 @@ def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
             for j in range(lo[1], hi[1] + 1):
                 p = np.array([i, j], dtype=float)
                 if (_barycentric(tri, p) >= -1e-7).all():
-                    occurrences.append((f, p, vertex_id(w.point3d(f, p))))
+                    occurrences.append((f, p, vertex_id(w.point3d(f, p), f, p)))
     quads: set[tuple[int, ...]] = set()
     failed = 0
     units = [np.array(v, dtype=float) for v in ((1, 0), (0, 1), (-1, 0), (0, -1))]
@@ -171,7 +183,7 @@ def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
                     break
                 cur_f, cur_p, cur_d = res
                 cur_p = np.round(cur_p)  # an integer point of the new chart
-                ids.append(vertex_id(w.point3d(cur_f, cur_p)))
+                ids.append(vertex_id(w.point3d(cur_f, cur_p), cur_f, cur_p))
                 cur_d = np.array([-cur_d[1], cur_d[0]])  # turn left
             if not ok:
                 failed += 1
@@ -184,11 +196,12 @@ def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
             quads.add(tuple(q[m:] + q[:m]))
     V = np.array(positions) if positions else np.zeros((0, 3))
     Q = np.array(sorted(quads), dtype=int) if quads else np.zeros((0, 4), dtype=int)
-    return _finish(V, Q, failed)
+    return _finish(V, Q, failed, anchors)
 
 
-def _finish(V: np.ndarray, Q: np.ndarray, failed: int) -> QuadMesh:
+def _finish(V: np.ndarray, Q: np.ndarray, failed: int, anchors: list[tuple[int, float, float]]) -> QuadMesh:
     used = np.unique(Q) if len(Q) else np.zeros(0, dtype=int)
+    anchors = [anchors[i] for i in used]
     remap = -np.ones(len(V), dtype=int)
     remap[used] = np.arange(len(used))
     V, Q = V[used], remap[Q] if len(Q) else Q
@@ -204,4 +217,4 @@ def _finish(V: np.ndarray, Q: np.ndarray, failed: int) -> QuadMesh:
     notes = []
     if len(uniq) and (counts > 2).any():
         notes.append(f"{int((counts > 2).sum())} quad edges are shared by more than two quads (fold-overs)")
-    return QuadMesh(V, Q, boundary, valence, irregular, chi, failed, notes)
+    return QuadMesh(V, Q, boundary, valence, irregular, chi, failed, anchors, notes)

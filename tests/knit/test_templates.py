@@ -1,0 +1,49 @@
+"""Template variations share one quad layout (seed 4.1.5, equation E)."""
+
+import numpy as np
+import pytest
+
+from ecofab.knit.cross_field import trivial_connection_field
+from ecofab.knit.fixtures import fixture
+from ecofab.knit.grid_map import integer_grid_map
+from ecofab.knit.quad_extraction import extract_quads
+from ecofab.knit.rules import parse_rules, place_singularities
+from ecofab.knit.surface import surface_from_arrays
+from ecofab.knit.templates import TemplateError, template_layout
+
+
+def hats(scales):
+    V, F, rules = fixture("hat")
+    placements, grid = parse_rules(rules)
+    # head sizes: the hat widened or narrowed round the head, the same height
+    return [surface_from_arrays(V * [s, s, 1.0], F, f"hat x{s}") for s in scales], placements, grid
+
+
+def test_three_head_sizes_get_the_same_quads_on_their_own_geometry():
+    shapes, placements, grid = hats([0.85, 1.0, 1.2])
+    layout = template_layout(shapes, placements, grid)
+    qm = layout.quads
+    assert qm.euler_characteristic == 1 and len(qm.irregular) == 4
+    assert layout.grid.integer_error < 1e-6 and len(layout.positions) == 3
+    # the same quads (one list) on three geometries: round the brim the small hat's quads are narrower
+    brim = np.flatnonzero(qm.boundary_vertices)
+    radius = [np.linalg.norm(p[brim][:, :2], axis=1).mean() for p in layout.positions]
+    assert radius[0] < radius[1] < radius[2]
+    assert np.allclose(np.array(radius) / radius[1], [0.85, 1.0, 1.2], atol=0.02)
+
+
+def test_meshed_one_by_one_the_sizes_would_not_share_their_stitch_counts():
+    shapes, placements, grid = hats([0.85, 1.2])
+    counts = []
+    for s in shapes:
+        singular = place_singularities(s, placements)
+        gm = integer_grid_map(s, trivial_connection_field(s, singular), singular, grid)
+        counts.append(len(extract_quads(s, gm).quads))
+    assert counts[0] != counts[1]  # why the template is solved jointly
+
+
+def test_variations_must_be_one_template():
+    shapes, placements, grid = hats([1.0])
+    V, F, _ = fixture("tube")
+    with pytest.raises(TemplateError, match="same triangles"):
+        template_layout([shapes[0], surface_from_arrays(V, F)], placements, grid)
