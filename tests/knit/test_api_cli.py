@@ -137,3 +137,17 @@ def _db(client):
 
     with client.application.app_context():
         return runtime().db
+
+
+def test_a_template_of_three_sizes_is_meshed_with_one_layout(client):
+    V, F, rules = fixture("hat")
+    ids = []
+    for s in (0.9, 1.0, 1.1):
+        data = trimesh.Trimesh(V * [s, s, 1.0], F, process=False).export(file_type="obj").encode()
+        ids.append(_upload(client, data, f"hat-{s}.obj").get_json()["id"])
+    out = client.post("/api/knit/templates", json={"mesh_ids": ids, **rules}).get_json()
+    assert out["variations"] == 3 and len(out["positions_cm"]) == 3 and out["euler_characteristic"] == 1
+    assert len({len(p) for p in out["positions_cm"]}) == 1 and len(out["irregular"]) == 4
+    tube = _upload(client, _obj("tube")[0], "tube.obj").get_json()["id"]
+    mixed = client.post("/api/knit/templates", json={"mesh_ids": [ids[0], tube], **rules})
+    assert mixed.status_code == 422 and "same triangles" in mixed.get_json()["detail"]

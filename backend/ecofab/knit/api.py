@@ -173,3 +173,32 @@ def start_layout(body):
         raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
     job = jobs.submit_job(runtime(), "knit", "layout", body)
     return job_accepted(job)
+
+
+class TemplateBody(RulesBody):
+    mesh_ids = fields.List(fields.String(), required=True, validate=validate.Length(min=1, max=12),
+                           metadata={"description": "the variations: stored meshes with the same triangles"})
+
+
+class TemplateResult(Schema):
+    variations = fields.Integer()
+    grid_cm = fields.Float()
+    quads = fields.List(fields.List(fields.Integer()), metadata={"description": "shared by every variation"})
+    euler_characteristic = fields.Integer()
+    irregular = fields.List(fields.Dict())
+    positions_cm = fields.List(fields.List(fields.List(fields.Float())),
+                               metadata={"description": "per variation, the quad vertices (k, 3)"})
+    helices = fields.Integer()
+    seconds = fields.Float()
+
+
+@bp.route("/templates", methods=["POST"])
+@bp.arguments(TemplateBody)
+@bp.response(200, TemplateResult)
+@_problems(404, 422)
+def template(body):
+    """Mesh a parametric template — several stored meshes with the same triangles, vertex for vertex — with one
+    quad layout: the composition placed on the first, the grid map solved jointly, the same quads on each."""
+    if not body.get("grid_cm"):
+        raise ValidationFailed("give the quad size grid_cm", errors={"grid_cm": ["missing"]})
+    return services.template_layout_view(runtime().db, body["mesh_ids"], body, body["grid_cm"])

@@ -17,7 +17,8 @@ from .quad_extraction import extract_quads
 from .rules import RuleError, check_composition, parse_rules, place_singularities
 from .surface import MeshError, Surface, load_surface, split_faces_around, surface_from_arrays
 
-__all__ = ["build_field", "build_grid_map", "check_rules", "create_mesh", "get_mesh", "mesh_surface"]
+__all__ = ["build_field", "build_grid_map", "check_rules", "create_mesh", "get_mesh", "mesh_surface",
+           "template_layout_view"]
 
 
 def create_mesh(db: Database, data: bytes, filename: str, scale: float = 1.0) -> dict[str, Any]:
@@ -148,4 +149,30 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
                           "boundary_vertices": int(qm.boundary_vertices.sum()), "notes": qm.notes},
             "stage_seconds": {"prepare": round(t1 - t0, 4), "field": round(t2 - t1, 4),
                               "grid_map": round(gm.seconds, 4), "quads": round(t4 - t3, 4)},
+            "seconds": round(time.perf_counter() - t0, 4)}
+
+
+def template_layout_view(db: Database, mesh_ids: list[str], rules: dict[str, Any], grid_cm: float) -> dict[str, Any]:
+    """A parametric template (stored meshes with the same triangles) meshed with one quad layout: the shared
+    quads and irregular vertices, and each variation's quad vertex positions."""
+    from .templates import TemplateError, template_layout
+
+    t0 = time.perf_counter()
+    shapes = [mesh_surface(db, m) for m in mesh_ids]
+    try:
+        placements, _ = parse_rules(rules)
+    except RuleError as exc:
+        raise ValidationFailed(str(exc), errors={"rules": [str(exc)]}, rule=exc.rule) from None
+    problems = check_composition(shapes[0], placements)
+    if problems:
+        raise ValidationFailed(problems[0], errors={"rules": problems})
+    try:
+        layout = template_layout(shapes, placements, grid_cm)
+    except (TemplateError, RuleError, FieldError, GridMapError) as exc:
+        raise ValidationFailed(str(exc), errors={"mesh_ids": [str(exc)]}) from None
+    qm = layout.quads
+    return {"variations": len(shapes), "grid_cm": grid_cm, "quads": qm.quads.tolist(),
+            "euler_characteristic": qm.euler_characteristic,
+            "irregular": [{"vertex": v, "valence": int(qm.valence[v])} for v in qm.irregular],
+            "positions_cm": [p.round(4).tolist() for p in layout.positions], "helices": layout.helices,
             "seconds": round(time.perf_counter() - t0, 4)}
