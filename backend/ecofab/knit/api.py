@@ -147,6 +147,8 @@ class GridResult(Schema):
     cut_to_vertex = fields.List(fields.Integer())
     vertices = fields.List(fields.List(fields.Float()))
     quad_mesh = fields.Dict(metadata={"description": "vertices (cm), quads, euler_characteristic, irregular"})
+    coarse_mesh = fields.Dict(metadata={"description": "patches (quads, sides with quads along each, directions), "
+                                                       "separatrices, patch_graph"})
     stage_seconds = fields.Dict()
     seconds = fields.Float()
 

@@ -87,20 +87,23 @@ def cmd_layout(args: argparse.Namespace) -> int:
     layout = {"euler_characteristic": qm["euler_characteristic"], "surface_euler_characteristic":
               out["euler_characteristic"], "grid_cm": out["grid_cm"],
               "singularities": [{"index": s["index"], "position_cm": s["position_cm"]} for s in out["singularities"]],
-              "quads": len(qm["quads"]), "irregular_vertices": qm["irregular"],
+              "quads": len(qm["quads"]), "patches": len(out["coarse_mesh"]["patches"]),
+              "irregular_vertices": qm["irregular"],
               "helices": [{k: h[k] for k in ("stitches", "rows", "polyline_cm", "suggestion")} for h in out["helices"]],
               "flipped_triangles": out["flipped_triangles"], "seam_transitions": out["seam_transitions"],
               "stage_seconds": out["stage_seconds"], "seconds": round(time.perf_counter() - t0, 3),
-              "quad_mesh": {"vertices": qm["vertices"], "quads": qm["quads"]}}
+              "quad_mesh": {"vertices": qm["vertices"], "quads": qm["quads"], "on_triangle": qm["on_triangle"]},
+              "coarse_mesh": out["coarse_mesh"]}
     Path(f"{stem}.layout.json").write_text(json.dumps(layout) + "\n")
     lines = [f"v {x} {y} {z}" for x, y, z in qm["vertices"]] + \
         [f"f {a + 1} {b + 1} {c + 1} {d + 1}" for a, b, c, d in qm["quads"]]
     Path(f"{stem}.quads.obj").write_text("# ecofab knit layout: quads, cm\n" + "\n".join(lines) + "\n")
     if args.json:
-        json.dump({k: v for k, v in layout.items() if k != "quad_mesh"}, sys.stdout, indent=2)
+        json.dump({k: v for k, v in layout.items() if k not in ("quad_mesh", "coarse_mesh")}, sys.stdout, indent=2)
         print()
     else:
-        print(f"{path.name}: {layout['quads']} quads at {out['grid_cm']:g} cm, χ {qm['euler_characteristic']} "
+        print(f"{path.name}: {layout['quads']} quads in {layout['patches']} patches at {out['grid_cm']:g} cm, "
+              f"χ {qm['euler_characteristic']} "
               f"(surface {out['euler_characteristic']}), {len(qm['irregular'])} irregular vertices, "
               f"{len(layout['helices'])} helices, {layout['seconds']:.2f} s; wrote {stem}.layout.json and "
               f"{stem}.quads.obj")

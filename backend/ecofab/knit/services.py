@@ -11,6 +11,7 @@ import numpy as np
 from ..errors import FileRejected, NotFound, ValidationFailed
 from ..store.database import Database
 from ..store.document_repository import knit_meshes
+from .coarse_layout import coarse_layout
 from .cross_field import FieldError, field_index, field_singularities, trivial_connection_field
 from .grid_map import GridMapError, find_helices, integer_grid_map
 from .quad_extraction import extract_quads
@@ -129,7 +130,8 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
     helices = find_helices(surface, gm)
     t3 = time.perf_counter()
     qm = extract_quads(surface, gm)
-    report(0.98, f"{len(qm.quads)} quads")
+    report(0.95, f"{len(qm.quads)} quads; patch layout")
+    coarse = coarse_layout(qm, [s.to_dict(surface.V) for s in singular]).to_dict()
     t4 = time.perf_counter()
     translations = sorted({(s.rotation, int(round(s.translation[0])), int(round(s.translation[1]))) for s in gm.seams})
     return {"euler_characteristic": surface.euler_characteristic, "grid_cm": h,
@@ -146,7 +148,11 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
                           "euler_characteristic": qm.euler_characteristic,
                           "irregular": [{"vertex": v, "valence": int(qm.valence[v]),
                                          "position_cm": qm.vertices[v].round(4).tolist()} for v in qm.irregular],
-                          "boundary_vertices": int(qm.boundary_vertices.sum()), "notes": qm.notes},
+                          "boundary_vertices": int(qm.boundary_vertices.sum()), "notes": qm.notes,
+                          # where each quad vertex lies on the triangle mesh: (triangle, u, v) of the grid map
+                          "on_triangle": [[f, round(u, 6), round(v, 6)] for f, u, v in qm.anchors]},
+            "coarse_mesh": {k: coarse[k] for k in ("patches", "separatrices", "patch_graph", "singularities",
+                                                   "euler_characteristic")},
             "stage_seconds": {"prepare": round(t1 - t0, 4), "field": round(t2 - t1, 4),
                               "grid_map": round(gm.seconds, 4), "quads": round(t4 - t3, 4)},
             "seconds": round(time.perf_counter() - t0, 4)}
