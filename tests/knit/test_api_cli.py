@@ -107,6 +107,9 @@ def test_cli_layout_writes_the_quads_and_reports_them(tmp_path):
     assert sum(1 for line in obj if line.startswith("f ")) == 160
     assert all(len(line.split()) == 5 for line in obj if line.startswith("f "))  # quads, not triangles
     assert json.loads((tmp_path / "tube.layout.json").read_text())["quad_mesh"]["quads"]
+    scene = trimesh.load(tmp_path / "tube.layout.glb")
+    assert (tmp_path / "tube.layout.glb").read_bytes()[:4] == b"glTF" and len(scene.geometry) == 1
+    assert sum(len(g.faces) for g in scene.geometry.values()) == 2 * 160
 
 
 def test_a_layout_job_reports_its_stages_and_returns_the_quads(client):

@@ -77,7 +77,7 @@ def cmd_field(args: argparse.Namespace) -> int:
 
 
 def cmd_layout(args: argparse.Namespace) -> int:
-    from .services import build_grid_map
+    from .services import build_grid_map, layout_glb
 
     t0 = time.perf_counter()
     path, (out,) = _run(args, lambda s, r: build_grid_map(s, r, args.grid))
@@ -98,6 +98,7 @@ def cmd_layout(args: argparse.Namespace) -> int:
     lines = [f"v {x} {y} {z}" for x, y, z in qm["vertices"]] + \
         [f"f {a + 1} {b + 1} {c + 1} {d + 1}" for a, b, c, d in qm["quads"]]
     Path(f"{stem}.quads.obj").write_text("# ecofab knit layout: quads, cm\n" + "\n".join(lines) + "\n")
+    Path(f"{stem}.layout.glb").write_bytes(layout_glb(qm, out["coarse_mesh"]))
     if args.json:
         json.dump({k: v for k, v in layout.items() if k not in ("quad_mesh", "coarse_mesh")}, sys.stdout, indent=2)
         print()
@@ -105,8 +106,8 @@ def cmd_layout(args: argparse.Namespace) -> int:
         print(f"{path.name}: {layout['quads']} quads in {layout['patches']} patches at {out['grid_cm']:g} cm, "
               f"χ {qm['euler_characteristic']} "
               f"(surface {out['euler_characteristic']}), {len(qm['irregular'])} irregular vertices, "
-              f"{len(layout['helices'])} helices, {layout['seconds']:.2f} s; wrote {stem}.layout.json and "
-              f"{stem}.quads.obj")
+              f"{len(layout['helices'])} helices, {layout['seconds']:.2f} s; wrote {stem}.layout.json, "
+              f"{stem}.quads.obj and {stem}.layout.glb")
     return 0 if not layout["helices"] and qm["euler_characteristic"] == out["euler_characteristic"] else 1
 
 

@@ -18,8 +18,8 @@ from .quad_extraction import extract_quads
 from .rules import RuleError, check_composition, parse_rules, place_singularities
 from .surface import MeshError, Surface, load_surface, split_faces_around, surface_from_arrays
 
-__all__ = ["build_field", "build_grid_map", "check_rules", "create_mesh", "get_mesh", "mesh_surface",
-           "template_layout_view"]
+__all__ = ["build_field", "build_grid_map", "check_rules", "create_mesh", "get_mesh", "layout_glb",
+           "mesh_surface", "template_layout_view"]
 
 
 def create_mesh(db: Database, data: bytes, filename: str, scale: float = 1.0) -> dict[str, Any]:
@@ -182,3 +182,29 @@ def template_layout_view(db: Database, mesh_ids: list[str], rules: dict[str, Any
             "irregular": [{"vertex": v, "valence": int(qm.valence[v])} for v in qm.irregular],
             "positions_cm": [p.round(4).tolist() for p in layout.positions], "helices": layout.helices,
             "seconds": round(time.perf_counter() - t0, 4)}
+
+
+#: patch colours for viewing (glTF): a qualitative palette, cycled
+_PATCH_RGBA = [(228, 26, 28), (55, 126, 184), (77, 175, 74), (152, 78, 163), (255, 127, 0), (166, 86, 40),
+               (247, 129, 191), (153, 153, 153)]
+
+
+def layout_glb(quad_mesh: dict[str, Any], coarse_mesh: dict[str, Any]) -> bytes:
+    """A binary glTF of the layout for viewing: each patch's quads (two triangles each) in its own colour, in
+    metres with y up (glTF's convention; our frames are cm, z up)."""
+    import trimesh
+
+    V = np.array(quad_mesh["vertices"], float)
+    Q = np.array(quad_mesh["quads"], int).reshape(-1, 4)
+    scene = trimesh.Scene()
+    to_gltf = np.diag([1e-2, 1e-2, 1e-2, 1.0]) @ trimesh.transformations.rotation_matrix(-np.pi / 2, [1, 0, 0])
+    for k, patch in enumerate(coarse_mesh["patches"] or [{"quads": list(range(len(Q)))}]):
+        quads = Q[patch["quads"]]
+        if not len(quads):
+            continue
+        tris = np.vstack([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
+        mesh = trimesh.Trimesh(V, tris, process=False)
+        mesh.remove_unreferenced_vertices()
+        mesh.visual.face_colors = [*_PATCH_RGBA[k % len(_PATCH_RGBA)], 255]
+        scene.add_geometry(mesh, node_name=f"patch{k}", geom_name=f"patch{k}", transform=to_gltf)
+    return scene.export(file_type="glb")
