@@ -350,8 +350,12 @@ class _Interpreter:
             else:
                 self.program.end = entry
             return
+        if method == "solve":  # the seed's programs end with it; here solving is asked of the service or CLI
+            if node.args or node.keywords:
+                raise self.err(node, "solve() takes no arguments here: give starts / relax to the solve request")
+            return
         if method != "connect":
-            raise self.err(node, f"an Assembly has start_with, connect and end_with, not {method}")
+            raise self.err(node, f"an Assembly has start_with, connect, end_with and solve, not {method}")
         if len(node.args) != 2:
             raise self.err(node, "connect(part1.primitive, part2.primitive, alignment=…, is_fixed=…)")
         (ra, pa), (rb, pb) = self._ref(node.args[0], "connect"), self._ref(node.args[1], "connect")
