@@ -16,9 +16,10 @@ SHARED = REPO.parent / "shared" / "data" / "meshes"
 
 def run(name: str, V, F, rules) -> None:  # noqa: ANN001
     from ecofab.knit.cross_field import field_index, trivial_connection_field
-    from ecofab.knit.grid_map import find_helices, integer_grid_map
+    from ecofab.knit.grid_map import integer_grid_map
     from ecofab.knit.quad_extraction import extract_quads
     from ecofab.knit.rules import check_composition, parse_rules, place_singularities
+    from ecofab.knit.strips import quad_helices
     from ecofab.knit.surface import split_faces_around, surface_from_arrays
 
     t0 = time.perf_counter()
@@ -34,8 +35,8 @@ def run(name: str, V, F, rules) -> None:  # noqa: ANN001
     exact = field_index(surface, field) == {s.vertex: s.index for s in singular}
     gm = integer_grid_map(surface, field, singular, grid or 2.0)
     t4 = time.perf_counter()
-    helices = find_helices(surface, gm)
     qm = extract_quads(surface, gm)
+    helices = quad_helices(qm.vertices, qm.quads)
     t5 = time.perf_counter()
     print(f"{name:<14} {len(surface.F):>6} {surface.euler_characteristic:>3} {len(singular):>4} "
           f"{'yes' if exact else 'NO':>5} {t1 - t0:>7.2f} {t2 - t1:>7.2f} {t3 - t2:>7.2f} {t4 - t3:>7.2f} "

@@ -5,7 +5,7 @@ import pytest
 
 from ecofab.knit.cross_field import trivial_connection_field
 from ecofab.knit.fixtures import fixture
-from ecofab.knit.grid_map import _ROT, find_helices, integer_grid_map
+from ecofab.knit.grid_map import _ROT, integer_grid_map
 from ecofab.knit.rules import parse_rules, place_singularities
 from ecofab.knit.surface import split_faces_around, surface_from_arrays
 
@@ -40,14 +40,5 @@ def test_the_tube_gets_its_stitch_count_and_no_helix():
     surface, _, gm = grid("tube")  # 10 cm across, 2 cm stitches: 2π·5/2 ≈ 15.7 → 16 round
     assert gm.flipped == 0
     assert {(abs(round(s.translation[0])), abs(round(s.translation[1]))) for s in gm.seams} == {(16, 0)}
-    assert find_helices(surface, gm) == []
     _, _, finer = grid("tube", 1.0)
     assert {(abs(round(s.translation[0])), abs(round(s.translation[1]))) for s in finer.seams} == {(31, 0)}
-
-
-def test_a_spiral_is_reported_as_a_helix_with_where_and_what_to_do():
-    surface, _, gm = grid("torus")
-    helices = find_helices(surface, gm)
-    # the trivial-connection field on the torus runs round the ring but not closely enough: rows spiral
-    assert helices and helices[0].rows > 0 and helices[0].stitches > 0
-    assert len(helices[0].polyline_cm) == len(helices[0].seam_edges) and "add a seam" in helices[0].suggestion

@@ -44,3 +44,20 @@ def test_the_torus_is_all_regular():
     _, _, qm = quads("torus")
     assert qm.euler_characteristic == 0 and qm.irregular == [] and not qm.boundary_vertices.any()
     assert len(qm.quads) == 28 * 12
+
+
+def test_rows_and_columns_are_traced_and_a_spiral_is_a_helix():
+    from ecofab.knit.strips import quad_helices, strips
+
+    _, _, tube = quads("tube")
+    rows_cols, _ = strips(tube.vertices, tube.quads)
+    # 10 closed rows of 16 stitches round the tube, 16 open columns of 10 along it, no helix
+    assert sorted((len(s.quads), s.closed) for s in rows_cols) == [(10, False)] * 16 + [(16, True)] * 10
+    assert quad_helices(tube.vertices, tube.quads) == []
+    _, _, hat = quads("hat")
+    assert quad_helices(hat.vertices, hat.quads) == []
+    # the torus: its field follows the ring only to a few degrees, so one row winds round all 12 rows
+    _, _, torus = quads("torus")
+    helices = quad_helices(torus.vertices, torus.quads)
+    assert len(helices) == 1 and len(helices[0].quads) == 336 and len(helices[0].polyline_cm) == 336
+    assert "add a seam" in helices[0].suggestion(2.0)

@@ -58,7 +58,7 @@ def cmd_field(args: argparse.Namespace) -> int:
     if grid:
         summary["grid"] = {k: grid[k] for k in ("grid_cm", "seams", "seam_transitions", "flipped_triangles",
                                                 "integer_error", "rounding", "stage_seconds")}
-        summary["helices"] = [{k: h[k] for k in ("stitches", "rows", "suggestion")} for h in grid["helices"]]
+        summary["helices"] = [{k: h[k] for k in ("quads", "closed", "suggestion")} for h in grid["helices"]]
     if args.json:
         json.dump(summary, sys.stdout, indent=2)
         print()
@@ -89,7 +89,7 @@ def cmd_layout(args: argparse.Namespace) -> int:
               "singularities": [{"index": s["index"], "position_cm": s["position_cm"]} for s in out["singularities"]],
               "quads": len(qm["quads"]), "patches": len(out["coarse_mesh"]["patches"]),
               "irregular_vertices": qm["irregular"],
-              "helices": [{k: h[k] for k in ("stitches", "rows", "polyline_cm", "suggestion")} for h in out["helices"]],
+              "helices": [{k: h[k] for k in ("quads", "closed", "polyline_cm", "suggestion")} for h in out["helices"]],
               "flipped_triangles": out["flipped_triangles"], "seam_transitions": out["seam_transitions"],
               "stage_seconds": out["stage_seconds"], "seconds": round(time.perf_counter() - t0, 3),
               "quad_mesh": {"vertices": qm["vertices"], "quads": qm["quads"], "on_triangle": qm["on_triangle"]},

@@ -30,7 +30,7 @@ from .cross_field import CrossField, _transport
 from .rules import Singularity
 from .surface import Surface
 
-__all__ = ["GridMap", "GridMapError", "Helix", "cut_graph", "find_helices", "integer_grid_map"]
+__all__ = ["GridMap", "GridMapError", "cut_graph", "integer_grid_map"]
 
 QUARTER = np.pi / 2
 _ROT = np.array([[0.0, 1.0], [-1.0, 0.0]])  # (u, v) in the next chart when the frame turns a quarter
@@ -320,39 +320,3 @@ def _sparse_rows(rows: list[dict[int, float]], ncols: int) -> csc_matrix:
 
 def _stack(a: csc_matrix, b: csc_matrix) -> csc_matrix:
     return bmat([[a], [b]]).tocsc()
-
-
-@dataclass
-class Helix:
-    """A seam across which rows do not meet themselves: going round the surface along the courses (u) comes
-    back ``rows`` rows higher, a spiral a knitting machine cannot make."""
-
-    seam_edges: list[int]
-    stitches: int  # u period (courses' length in stitches)
-    rows: int  # v offset
-    polyline_cm: list[list[float]]
-    suggestion: str
-
-
-def find_helices(surface: Surface, gm: GridMap) -> list[Helix]:
-    """Seams with no rotation whose translation moves both coordinates: each a helix (seed 4.1.5, helix check
-    in parametrisation terms — a non-zero row offset round a closed course). Grouped by translation; the seam's
-    edges are given as a polyline to draw."""
-    groups: dict[tuple[int, int], list[int]] = {}
-    for s in gm.seams:
-        if s.rotation % 4:
-            continue
-        tu, tv = (int(round(abs(c))) for c in s.translation)
-        if tu and tv:
-            key = (int(round(s.translation[0])), int(round(s.translation[1])))
-            if (-key[0], -key[1]) in groups:
-                key = (-key[0], -key[1])
-            groups.setdefault(key, []).append(s.edge)
-    out = []
-    for (tu, tv), edges in groups.items():
-        pts = [((surface.V[a] + surface.V[b]) / 2).round(4).tolist() for a, b in surface.edges[edges]]
-        out.append(Helix(edges, abs(tu), abs(tv), pts,
-                         f"rows spiral by {abs(tv)} round {abs(tu)} stitches: try another grid size (now "
-                         f"{gm.grid_cm:g} cm) or a direction stroke along the courses, or add a seam along this "
-                         "line and knit the piece flat"))
-    return out

@@ -13,9 +13,10 @@ from ..store.database import Database
 from ..store.document_repository import knit_meshes
 from .coarse_layout import coarse_layout
 from .cross_field import FieldError, field_index, field_singularities, trivial_connection_field
-from .grid_map import GridMapError, find_helices, integer_grid_map
+from .grid_map import GridMapError, integer_grid_map
 from .quad_extraction import extract_quads
 from .rules import RuleError, check_composition, parse_rules, place_singularities
+from .strips import quad_helices
 from .surface import MeshError, Surface, load_surface, split_faces_around, surface_from_arrays
 
 __all__ = ["build_field", "build_grid_map", "check_rules", "create_mesh", "get_mesh", "layout_glb",
@@ -126,11 +127,11 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
         gm = integer_grid_map(surface, field, singular, h)
     except (FieldError, GridMapError) as exc:
         raise ValidationFailed(str(exc), errors={"mesh": [str(exc)]}) from None
-    report(0.6, f"helix check and quads ({len(gm.seams)} seam edges, {gm.flipped} fold-overs)")
-    helices = find_helices(surface, gm)
+    report(0.6, f"quads ({len(gm.seams)} seam edges, {gm.flipped} fold-overs)")
     t3 = time.perf_counter()
     qm = extract_quads(surface, gm)
-    report(0.95, f"{len(qm.quads)} quads; patch layout")
+    report(0.95, f"{len(qm.quads)} quads; helix check and patch layout")
+    helices = quad_helices(qm.vertices, qm.quads)
     coarse = coarse_layout(qm, [s.to_dict(surface.V) for s in singular]).to_dict()
     t4 = time.perf_counter()
     translations = sorted({(s.rotation, int(round(s.translation[0])), int(round(s.translation[1]))) for s in gm.seams})
@@ -140,8 +141,8 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
                                                           for r, tu, tv in translations],
             "flipped_triangles": gm.flipped, "integer_error": gm.integer_error, "rounding": gm.rounding,
             "solves": gm.solves,
-            "helices": [{"stitches": x.stitches, "rows": x.rows, "polyline_cm": x.polyline_cm,
-                         "suggestion": x.suggestion} for x in helices],
+            "helices": [{"quads": len(x.quads), "closed": x.closed, "polyline_cm": x.polyline_cm,
+                         "suggestion": x.suggestion(h)} for x in helices],
             "uv": gm.uv.round(5).tolist(), "cut_faces": gm.cut_faces.tolist(),
             "cut_to_vertex": gm.to_original.tolist(), "vertices": surface.V.round(4).tolist(),
             "quad_mesh": {"vertices": qm.vertices.round(4).tolist(), "quads": qm.quads.tolist(),

@@ -15,9 +15,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .cross_field import trivial_connection_field
-from .grid_map import GridMap, find_helices, integer_grid_map
+from .grid_map import GridMap, integer_grid_map
 from .quad_extraction import QuadMesh, extract_quads
 from .rules import RulePlacement, place_singularities
+from .strips import quad_helices
 from .surface import Surface, split_faces_around
 
 __all__ = ["TemplateLayout", "TemplateError", "template_layout"]
@@ -53,4 +54,4 @@ def template_layout(variations: list[Surface], placements: list[RulePlacement], 
     gm = integer_grid_map(shapes[0], fields[0], singular, grid_cm, list(zip(shapes[1:], fields[1:], strict=True)))
     qm = extract_quads(shapes[0], gm)
     positions = [qm.vertices] + [qm.placed_on(s, gm) for s in shapes[1:]]
-    return TemplateLayout(gm, qm, positions, len(find_helices(shapes[0], gm)))
+    return TemplateLayout(gm, qm, positions, len(quad_helices(qm.vertices, qm.quads)))
