@@ -154,3 +154,16 @@ def test_a_template_of_three_sizes_is_meshed_with_one_layout(client):
     tube = _upload(client, _obj("tube")[0], "tube.obj").get_json()["id"]
     mixed = client.post("/api/knit/templates", json={"mesh_ids": [ids[0], tube], **rules})
     assert mixed.status_code == 422 and "same triangles" in mixed.get_json()["detail"]
+
+
+def test_a_seam_round_the_torus_makes_it_knittable_without_a_helix(client):
+    data, rules = _obj("torus")
+    mesh = _upload(client, data, "torus.obj").get_json()
+    assert (mesh["euler_characteristic"], mesh["genus"]) == (0, 1)
+    out = client.post(f"/api/knit/meshes/{mesh['id']}/grid", json=rules).get_json()
+    assert out["helices"] == [] and len(out["quad_mesh"]["quads"]) == 336
+    seamless = client.post(f"/api/knit/meshes/{mesh['id']}/grid", json={**rules, "seams": []}).get_json()
+    assert len(seamless["helices"]) == 1 and "add a seam" in seamless["helices"][0]["suggestion"]
+    off = client.post(f"/api/knit/meshes/{mesh['id']}/grid",
+                      json={**rules, "seams": [{"points": [[0, 0, 50], [10, 0, 4]]}]})
+    assert off.status_code == 422 and "from the surface" in off.get_json()["detail"]

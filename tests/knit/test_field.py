@@ -8,14 +8,16 @@ import pytest
 from ecofab.knit.cross_field import FieldError, field_index, field_singularities, trivial_connection_field
 from ecofab.knit.fixtures import FIXTURES, fixture
 from ecofab.knit.rules import RuleError, Singularity, check_composition, parse_rules, place_singularities
+from ecofab.knit.seams import apply_seams
 from ecofab.knit.surface import MeshError, load_surface, split_faces_around, surface_from_arrays
 
-TOPOLOGY = {"tube": (0, 0, 2), "hat": (1, 0, 1), "capsule": (2, 0, 0), "pants": (-1, 0, 3), "torus": (0, 1, 0)}
+# χ, genus, boundaries once the fixture's seams are cut (the torus's seam round its tube makes it a tube)
+TOPOLOGY = {"tube": (0, 0, 2), "hat": (1, 0, 1), "capsule": (2, 0, 0), "pants": (-1, 0, 3), "torus": (0, 0, 2)}
 
 
 def build(name):
     V, F, rules = fixture(name)
-    surface = surface_from_arrays(V, F, name)
+    surface = apply_seams(surface_from_arrays(V, F, name), rules)
     placements, _ = parse_rules(rules)
     return surface, placements
 
@@ -94,3 +96,11 @@ def test_uploads_are_cleaned_and_bad_files_refused():
         load_surface(b"this is not a mesh", "x.ply")
     with pytest.raises(MeshError, match=r"\.obj, \.ply, \.stl or \.off"):
         load_surface(b"", "x.dxf")
+
+
+def test_the_uncut_torus_field_uses_its_handle_generators():
+    V, F, _ = fixture("torus")
+    surface = surface_from_arrays(V, F, "torus")
+    assert (surface.euler_characteristic, surface.genus) == (0, 1)
+    field = trivial_connection_field(surface, [])
+    assert field.residual < 1e-9 and field_index(surface, field) == {}

@@ -7,12 +7,13 @@ from ecofab.knit.cross_field import trivial_connection_field
 from ecofab.knit.fixtures import fixture
 from ecofab.knit.grid_map import _ROT, integer_grid_map
 from ecofab.knit.rules import parse_rules, place_singularities
+from ecofab.knit.seams import apply_seams
 from ecofab.knit.surface import split_faces_around, surface_from_arrays
 
 
 def grid(name, grid_cm=None):
     V, F, rules = fixture(name)
-    surface = surface_from_arrays(V, F, name)
+    surface = apply_seams(surface_from_arrays(V, F, name), rules)
     placements, g = parse_rules(rules)
     singular = place_singularities(surface, placements)
     surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])

@@ -8,12 +8,13 @@ from ecofab.knit.fixtures import fixture
 from ecofab.knit.grid_map import integer_grid_map
 from ecofab.knit.quad_extraction import extract_quads
 from ecofab.knit.rules import parse_rules, place_singularities
+from ecofab.knit.seams import apply_seams
 from ecofab.knit.surface import split_faces_around, surface_from_arrays
 
 
 def quads(name):
     V, F, rules = fixture(name)
-    surface = surface_from_arrays(V, F, name)
+    surface = apply_seams(surface_from_arrays(V, F, name), rules)
     placements, g = parse_rules(rules)
     singular = place_singularities(surface, placements)
     surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
@@ -40,10 +41,13 @@ def test_the_hat_closes_with_the_four_corners_of_its_flat_patch():
     assert max(np.linalg.norm(want - g, axis=1).min() for g in got) < 2.0
 
 
-def test_the_torus_is_all_regular():
+def test_the_torus_with_its_seam_is_a_regular_helix_free_tube_of_quads():
+    from ecofab.knit.strips import quad_helices
+
     _, _, qm = quads("torus")
-    assert qm.euler_characteristic == 0 and qm.irregular == [] and not qm.boundary_vertices.any()
-    assert len(qm.quads) == 28 * 12
+    assert qm.euler_characteristic == 0 and qm.irregular == [] and len(qm.quads) == 28 * 12
+    assert qm.boundary_vertices.sum() == 2 * 12  # the seam's two sides, 12 stitches round the tube each
+    assert quad_helices(qm.vertices, qm.quads) == []
 
 
 def test_rows_and_columns_are_traced_and_a_spiral_is_a_helix():
@@ -56,8 +60,12 @@ def test_rows_and_columns_are_traced_and_a_spiral_is_a_helix():
     assert quad_helices(tube.vertices, tube.quads) == []
     _, _, hat = quads("hat")
     assert quad_helices(hat.vertices, hat.quads) == []
-    # the torus: its field follows the ring only to a few degrees, so one row winds round all 12 rows
-    _, _, torus = quads("torus")
+    # the torus without its seam: the field follows the ring only to a few degrees, so one row winds round all
+    # 12 rows — the helix the seam removes
+    V, F, _ = fixture("torus")
+    uncut = surface_from_arrays(V, F, "torus")
+    gm = integer_grid_map(uncut, trivial_connection_field(uncut, []), [], 2.0)
+    torus = extract_quads(uncut, gm)
     helices = quad_helices(torus.vertices, torus.quads)
     assert len(helices) == 1 and len(helices[0].quads) == 336 and len(helices[0].polyline_cm) == 336
     assert "add a seam" in helices[0].suggestion(2.0)

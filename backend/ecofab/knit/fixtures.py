@@ -6,7 +6,7 @@
 | hat | a hemisphere of radius 10 cm, open at the brim | 1 | C3 at the crown (a flat patch closes it) |
 | capsule | a closed pill, radius 5 cm, 10 cm of tube between the caps | 2 | C3 at each end |
 | pants | a sphere of radius 10 cm with three openings (a waist and two legs) | −1 | E1 where the legs split |
-| torus | a ring, 10 cm from the centre to the tube's axis, tube radius 4 cm | 0 | none |
+| torus | a ring, 10 cm from the centre to the tube's axis, tube radius 4 cm | 0 | none; a seam round the tube |
 
 Centimetres. Deterministic (no random numbers).
 """
@@ -83,7 +83,10 @@ FIXTURES: dict[str, tuple[Any, dict[str, Any]]] = {
     "capsule": (_capsule, {"grid_cm": 2.0, "rules": [{"rule": "C3", "at": [0, 0, 10], "spread_cm": 2.5},
                                                      {"rule": "C3", "at": [0, 0, -10], "spread_cm": 2.5}]}),
     "pants": (_pants, {"grid_cm": 2.0, "rules": [{"rule": "E1", "at": [0, 0, -10]}]}),
-    "torus": (_torus, {"grid_cm": 2.0, "rules": []}),
+    # a ring cannot be knit in rounds without a seam to start and end them (seed 4.1.5): one round the tube
+    "torus": (_torus, {"grid_cm": 2.0, "rules": [], "seams": [{"closed": True, "points": [
+        [round(10 + 4 * np.cos(t), 4), 0.0, round(4 * np.sin(t), 4)] for t in np.linspace(0, 2 * np.pi, 24,
+                                                                                        endpoint=False)]}]}),
 }
 
 

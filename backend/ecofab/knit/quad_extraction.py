@@ -12,6 +12,7 @@ interpolated on the triangles. Arrays: ``vertices`` (k, 3) cm, ``quads`` (q, 4) 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -134,20 +135,40 @@ def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
     """Quads of the integer-grid map: see the module docstring."""
     w = _Walker(surface, gm)
     scale = max(gm.grid_cm, 1e-9)
-    key_of: dict[tuple[int, int, int], int] = {}
+    key_of: dict[tuple[Any, ...], int] = {}
     positions: list[np.ndarray] = []
     anchors: list[tuple[int, float, float]] = []
     occurrences: list[tuple[int, np.ndarray, int]] = []
 
+    bverts = surface.is_boundary_vertex
+    bedges = {(int(a), int(b)) for a, b in surface.edges[surface.is_boundary_edge]}
+
+    def side_tag(f: int, p: np.ndarray) -> tuple[int, ...]:
+        """Which side of a seam a point on the boundary is on: the boundary vertex or edge of the (cut) mesh it
+        lies on — the two sides of a seam are at the same place but are different vertices and edges."""
+        if f < 0:
+            return ()
+        bary = _barycentric(w.tri(f), p)
+        corners = surface.F[f]
+        at = [int(corners[i]) for i in range(3) if bary[i] > 1 - 1e-6]
+        if at:
+            return (at[0],) if bverts[at[0]] else ()
+        for i in range(3):
+            if abs(bary[i]) < 1e-6:  # on the edge opposite corner i
+                a, b = sorted((int(corners[(i + 1) % 3]), int(corners[(i + 2) % 3])))
+                return (a, b) if (a, b) in bedges else ()
+        return ()
+
     def vertex_id(pos: np.ndarray, f: int = -1, p: np.ndarray | None = None) -> int:
         # positions hashed on a 1/1000-grid-unit lattice; a point near a cell border finds its twin next door
-        k = tuple(np.round(pos / (1e-3 * scale)).astype(int))
+        tag = side_tag(f, p) if p is not None else ()
+        k = (*np.round(pos / (1e-3 * scale)).astype(int), tag)
         if k in key_of:
             return key_of[k]
         for dx in (-1, 0, 1):
             for dy in (-1, 0, 1):
                 for dz in (-1, 0, 1):
-                    kk = (k[0] + dx, k[1] + dy, k[2] + dz)
+                    kk = (k[0] + dx, k[1] + dy, k[2] + dz, tag)
                     if kk in key_of:
                         key_of[k] = key_of[kk]
                         return key_of[kk]

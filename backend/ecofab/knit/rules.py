@@ -4,7 +4,8 @@ Contractions sum to +1: C1 a line seam (2 × +1/2), C2 a flap (4 × +1/4), C3 a 
 sum to −1: E1 a split without seams (1 × −1), E2 a split with a seam (2 × −1/2), E3 and E4 a split with a change of
 direction (2 × −1/2, 4 × −1/4), E5 and E6 a hole (2 × −1/2, 4 × −1/4). The indices of all singularities must add
 up to the Euler characteristic χ = 2 − 2g − b (Poincaré–Hopf), which is what :func:`check_composition` explains in
-knitter's terms. Rules file (JSON): ``{"grid_cm": 2.0, "rules": [{"rule": "C3", "at": [x, y, z], "spread_cm": 3}]}``.
+knitter's terms. Rules file (JSON): ``{"grid_cm": 2.0, "rules": [{"rule": "C3", "at": [x, y, z], "spread_cm": 3}],
+"seams": [{"points": [[x, y, z], …], "closed": false}]}`` (seams: see ``seams.py``).
 """
 
 from __future__ import annotations

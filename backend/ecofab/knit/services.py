@@ -16,6 +16,7 @@ from .cross_field import FieldError, field_index, field_singularities, trivial_c
 from .grid_map import GridMapError, integer_grid_map
 from .quad_extraction import extract_quads
 from .rules import RuleError, check_composition, parse_rules, place_singularities
+from .seams import SeamError, apply_seams
 from .strips import quad_helices
 from .surface import MeshError, Surface, load_surface, split_faces_around, surface_from_arrays
 
@@ -57,6 +58,7 @@ def check_rules(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
         placements, grid = parse_rules(rules)
     except RuleError as exc:
         raise ValidationFailed(str(exc), errors={"rules": [str(exc)]}, rule=exc.rule) from None
+    surface = with_seams(surface, rules)
     problems = check_composition(surface, placements)
     singular = []
     if not problems:
@@ -77,6 +79,7 @@ def build_field(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
     if not check["ok"]:
         raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
     placements, _ = parse_rules(rules)
+    surface = with_seams(surface, rules)
     singular = place_singularities(surface, placements)
     surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
     try:
@@ -116,6 +119,7 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
     h = grid_cm or grid_from_rules
     if not h:
         raise ValidationFailed("give the quad size: grid_cm (cm per stitch-grid unit)", errors={"grid_cm": ["missing"]})
+    surface = with_seams(surface, rules)
     singular = place_singularities(surface, placements)
     surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
     t1 = time.perf_counter()
@@ -209,3 +213,11 @@ def layout_glb(quad_mesh: dict[str, Any], coarse_mesh: dict[str, Any]) -> bytes:
         mesh.visual.face_colors = [*_PATCH_RGBA[k % len(_PATCH_RGBA)], 255]
         scene.add_geometry(mesh, node_name=f"patch{k}", geom_name=f"patch{k}", transform=to_gltf)
     return scene.export(file_type="glb")
+
+
+def with_seams(surface: Surface, rules: dict[str, Any]) -> Surface:
+    """The surface cut along the rules' seams; a seam that cannot be drawn is a 422 saying why."""
+    try:
+        return apply_seams(surface, rules)
+    except SeamError as exc:
+        raise ValidationFailed(str(exc), errors={"seams": [str(exc)]}) from None

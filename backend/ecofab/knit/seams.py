@@ -1,0 +1,111 @@
+"""Seams (seed 4.1.5: feature lines used as seams): a line drawn on the surface along which the knitted pieces
+are sewn. The mesh is cut there, so the field and the grid map treat both sides as boundaries — rows run along
+the seam and can end there. That is how a torus (a ring) gets knit without a helix: cut once round the tube it
+is a tube. Points in cm; the line follows mesh edges (shortest paths between the vertices nearest to them).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from .surface import MeshError, Surface, _with_topology
+
+__all__ = ["MAX_SEAM_POINTS", "SeamError", "apply_seams", "cut_along", "parse_seams", "seam_edges"]
+
+MAX_SEAM_POINTS = 2000
+
+
+class SeamError(ValueError):
+    """A seam that cannot be drawn (points off the surface, a line that would cut the piece apart)."""
+
+
+def parse_seams(data: dict[str, Any]) -> list[tuple[np.ndarray, bool]]:
+    """``{"seams": [{"points": [[x, y, z], …], "closed": false}]}`` → (points (k, 3), closed) per seam."""
+    out = []
+    for i, item in enumerate(data.get("seams") or []):
+        pts = item.get("points") if isinstance(item, dict) else None
+        if not (isinstance(pts, list) and 2 <= len(pts) <= MAX_SEAM_POINTS and all(
+                isinstance(p, list) and len(p) == 3 and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                                           for v in p) for p in pts)):
+            raise SeamError(f"seam {i + 1}: \"points\" is a list of 2–{MAX_SEAM_POINTS} points [x, y, z] in cm")
+        out.append((np.array(pts, float), bool(item.get("closed", False))))
+    return out
+
+
+def seam_edges(surface: Surface, points: np.ndarray, closed: bool, which: int = 0) -> np.ndarray:
+    """Edge indices of the mesh path through the vertices nearest to ``points`` (shortest paths between them)."""
+    V, E = surface.V, surface.edges
+    h = surface.mean_edge_length()
+    near = []
+    for p in points:
+        d = np.linalg.norm(V - p, axis=1)
+        v = int(d.argmin())
+        if d[v] > 3 * h:
+            raise SeamError(f"seam {which + 1}: the point {np.round(p, 2).tolist()} cm is {d[v]:.2f} cm from the "
+                            "surface; draw seams on the mesh")
+        if not near or near[-1] != v:
+            near.append(v)
+    if closed and near[0] != near[-1]:
+        near.append(near[0])
+    length = np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1)
+    graph = coo_matrix((np.r_[length, length], (np.r_[E[:, 0], E[:, 1]], np.r_[E[:, 1], E[:, 0]])),
+                       shape=(len(V), len(V))).tocsr()
+    index = {(int(a), int(b)): e for e, (a, b) in enumerate(E)}
+    out: list[int] = []
+    for a, b in zip(near, near[1:], strict=False):
+        _, pred = dijkstra(graph, indices=a, return_predecessors=True)
+        if pred[b] < 0 and a != b:
+            raise SeamError(f"seam {which + 1}: no path on the surface between {V[a].round(2).tolist()} and "
+                            f"{V[b].round(2).tolist()} cm")
+        v = b
+        while v != a:
+            u = int(pred[v])
+            out.append(index[(min(u, v), max(u, v))])
+            v = u
+    return np.unique(np.array(out, dtype=int))
+
+
+def cut_along(surface: Surface, edges: np.ndarray) -> Surface:
+    """The surface cut open along ``edges`` (interior edges become two boundary edges; vertices on the cut are
+    duplicated per side)."""
+    if not len(edges):
+        return surface
+    cut = np.zeros(len(surface.edges), dtype=bool)
+    cut[edges] = True
+    cut &= (surface.edge_faces >= 0).all(axis=1)
+    F, ef, E = surface.F, surface.edge_faces, surface.edges
+    parent = np.arange(3 * len(F))
+
+    def find(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    corner = {(f, int(F[f, i])): 3 * f + i for f in range(len(F)) for i in range(3)}
+    for e in np.flatnonzero((ef >= 0).all(axis=1) & ~cut):
+        f, g = ef[e]
+        for v in E[e]:
+            a, b = find(corner[(int(f), int(v))]), find(corner[(int(g), int(v))])
+            if a != b:
+                parent[a] = b
+    roots = np.array([find(i) for i in range(3 * len(F))])
+    uniq, ids = np.unique(roots, return_inverse=True)
+    to_orig = np.zeros(len(uniq), dtype=int)
+    to_orig[ids] = F.ravel()
+    try:
+        out = _with_topology(surface.V[to_orig], ids.reshape(-1, 3), "mesh", list(surface.notes))
+    except MeshError as exc:
+        raise SeamError(f"the seams leave the surface in a shape that cannot be knit: {exc}") from None
+    out.notes.append(f"cut along {int(cut.sum())} seam edges")
+    return out
+
+
+def apply_seams(surface: Surface, rules: dict[str, Any]) -> Surface:
+    """The surface cut along the seams of a rules document (unchanged when it has none)."""
+    edges = [seam_edges(surface, pts, closed, i) for i, (pts, closed) in enumerate(parse_seams(rules))]
+    return cut_along(surface, np.unique(np.concatenate(edges))) if edges else surface
