@@ -85,6 +85,7 @@ def test_the_grid_endpoint_gives_the_map_seams_and_helices(client):
     mesh = _upload(client, data, "tube.obj").get_json()
     out = client.post(f"/api/knit/meshes/{mesh['id']}/grid", json=rules).get_json()
     assert out["grid_cm"] == 2.0 and out["helices"] == [] and out["flipped_triangles"] == 0
+    assert out["fold_overs_cm"] == []
     assert [t["translation"] for t in out["seam_transitions"]] in ([[-16, 0]], [[16, 0]])
     assert len(out["uv"]) == len(out["cut_to_vertex"])
     assert set(out["stage_seconds"]) == {"prepare", "field", "grid_map", "quads"}

@@ -43,3 +43,12 @@ def test_the_tube_gets_its_stitch_count_and_no_helix():
     assert {(abs(round(s.translation[0])), abs(round(s.translation[1]))) for s in gm.seams} == {(16, 0)}
     _, _, finer = grid("tube", 1.0)
     assert {(abs(round(s.translation[0])), abs(round(s.translation[1]))) for s in finer.seams} == {(31, 0)}
+
+
+def test_fold_overs_are_located_for_the_user():
+    surface, singular, gm = grid("pants")
+    # the seamless E1 needs a double-covered chart that this map does not make yet: it folds next to the split
+    assert gm.flipped == len(gm.flipped_faces) > 0
+    centres = surface.V[surface.F[gm.flipped_faces]].mean(axis=1)
+    split = surface.V[singular[0].vertex]
+    assert np.linalg.norm(centres - split, axis=1).min() < 2.0

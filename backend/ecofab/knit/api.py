@@ -140,6 +140,7 @@ class GridResult(Schema):
     seams = fields.Integer()
     seam_transitions = fields.List(fields.Dict(), metadata={"description": "quarter turns and integer translation"})
     flipped_triangles = fields.Integer()
+    fold_overs_cm = fields.List(fields.List(fields.Float()), metadata={"description": "where the map folds over"})
     integer_error = fields.Float()
     rounding = fields.String()
     solves = fields.Integer()

@@ -61,6 +61,8 @@ class GridMap:
     solves: int
     seconds: float
     notes: list[str] = field(default_factory=list)
+    #: triangles whose (u, v) image is turned over: where the quads will have holes (to highlight)
+    flipped_faces: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
 
 
 def _fit_terms(Vc: np.ndarray, Fc: np.ndarray, course: np.ndarray, wale: np.ndarray,
@@ -303,9 +305,9 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
     int_err = float(np.abs(ints - np.round(ints)).max()) if len(ints) else 0.0
     p0, p1, p2 = uv[Fc[:, 0]], uv[Fc[:, 1]], uv[Fc[:, 2]]
     signed = (p1[:, 0] - p0[:, 0]) * (p2[:, 1] - p0[:, 1]) - (p1[:, 1] - p0[:, 1]) * (p2[:, 0] - p0[:, 0])
-    flipped = int((signed <= 0).sum())
-    return GridMap(uv, Fc, to_orig, seams, grid_cm, flipped, int_err, res, rounding, solves,
-                   time.perf_counter() - t0)
+    flipped_faces = np.flatnonzero(signed <= 0)
+    return GridMap(uv, Fc, to_orig, seams, grid_cm, len(flipped_faces), int_err, res, rounding, solves,
+                   time.perf_counter() - t0, flipped_faces=flipped_faces)
 
 
 def _sparse_rows(rows: list[dict[int, float]], ncols: int) -> csc_matrix:

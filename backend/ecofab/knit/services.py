@@ -144,6 +144,8 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
             "seams": len(gm.seams), "seam_transitions": [{"quarter_turns": r, "translation": [tu, tv]}
                                                           for r, tu, tv in translations],
             "flipped_triangles": gm.flipped, "integer_error": gm.integer_error, "rounding": gm.rounding,
+            # where the map folds over (triangle centres, cm): the region to fix (move a rule, change the grid)
+            "fold_overs_cm": surface.V[surface.F[gm.flipped_faces]].mean(axis=1).round(4).tolist(),
             "solves": gm.solves,
             "helices": [{"quads": len(x.quads), "closed": x.closed, "polyline_cm": x.polyline_cm,
                          "suggestion": x.suggestion(h)} for x in helices],
