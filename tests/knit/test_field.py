@@ -104,3 +104,26 @@ def test_the_uncut_torus_field_uses_its_handle_generators():
     assert (surface.euler_characteristic, surface.genus) == (0, 1)
     field = trivial_connection_field(surface, [])
     assert field.residual < 1e-9 and field_index(surface, field) == {}
+
+
+def test_a_soft_stroke_turns_the_field_and_keeps_the_singularities():
+    from ecofab.knit.seams import parse_strokes
+
+    surface, placements = build("capsule")
+    singular = place_singularities(surface, placements)
+    # a stroke slanting 30° round the capsule's middle
+    t = np.linspace(0, 1.0, 12)
+    pts = np.stack([5 * np.cos(t), 5 * np.sin(t), 5 * t * np.tan(np.radians(30))], axis=1).tolist()
+    strokes = parse_strokes(surface, {"strokes": [{"points": pts, "direction": "course"}]})
+    field = trivial_connection_field(surface, singular, strokes)
+    assert field_index(surface, field) == {s.vertex: s.index for s in singular}
+    faces, wanted = strokes[0]
+
+    def off_stroke(f):
+        course, _ = f.field_vectors()
+        c = np.abs((course[faces] * wanted).sum(1))
+        # the angle to the stroke up to the cross's quarter-turn symmetry, degrees
+        return np.degrees(np.arccos(np.clip(np.maximum(c, np.sqrt(1 - c**2)), -1, 1))).mean()
+
+    assert off_stroke(field) < 6
+    assert off_stroke(trivial_connection_field(surface, singular)) > 15  # without it the field goes its own way

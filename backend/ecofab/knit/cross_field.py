@@ -198,8 +198,11 @@ def _generator_cycles(surface: Surface) -> list[list[tuple[int, int]]]:
     return cycles
 
 
-def trivial_connection_field(surface: Surface, singularities: list[Singularity]) -> CrossField:
-    """The cross field with exactly ``singularities`` (vertex, index) and no others, aligned to the boundary."""
+def trivial_connection_field(surface: Surface, singularities: list[Singularity],
+                             strokes: list[tuple[np.ndarray, np.ndarray]] | None = None) -> CrossField:
+    """The cross field with exactly ``singularities`` (vertex, index) and no others, aligned to the boundary —
+    or, given soft ``strokes`` (face indices, wanted course directions (k, 3) on them), turned as a whole to
+    follow the strokes: they respect the composition (the singularities stay), unlike hard constraints."""
     chi = surface.euler_characteristic
     total = sum((s.index for s in singularities), Fraction(0))
     if total != chi:
@@ -259,7 +262,8 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity])
     x = Ak.T @ lu.solve(bvec[keep])
     residual = float(np.abs(A @ x - bvec).max())
     theta = _propagate(surface, rho + x)
-    theta = _align_to_boundary(surface, theta, e1, e2)
+    theta = (_align_to_strokes(theta, e1, e2, strokes) if strokes
+             else _align_to_boundary(surface, theta, e1, e2))
     return CrossField(theta, e1, e2, n, x, residual)
 
 
@@ -296,6 +300,16 @@ def _align_to_boundary(surface: Surface, theta: np.ndarray, e1: np.ndarray, e2: 
     alpha = np.arctan2((d * e2[f]).sum(1), (d * e1[f]).sum(1))
     w = np.exp(4j * (alpha - theta[f]))
     return theta + np.angle(w.mean()) / 4
+
+
+def _align_to_strokes(theta: np.ndarray, e1: np.ndarray, e2: np.ndarray,
+                      strokes: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
+    """The global turn that best lines the courses up with the strokes (circular mean of the 4-fold angle)."""
+    w = 0j
+    for faces, dirs in strokes:
+        alpha = np.arctan2((dirs * e2[faces]).sum(1), (dirs * e1[faces]).sum(1))
+        w += np.exp(4j * (alpha - theta[faces])).sum()
+    return theta + np.angle(w) / 4 if abs(w) > 0 else theta
 
 
 def _align_to_curvature(surface: Surface, theta: np.ndarray, e1: np.ndarray, e2: np.ndarray) -> np.ndarray:

@@ -14,7 +14,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from .surface import MeshError, Surface, _with_topology
 
-__all__ = ["MAX_SEAM_POINTS", "SeamError", "apply_seams", "cut_along", "parse_seams", "seam_edges"]
+__all__ = ["MAX_SEAM_POINTS", "SeamError", "apply_seams", "cut_along", "parse_seams", "parse_strokes", "seam_edges"]
 
 MAX_SEAM_POINTS = 2000
 
@@ -109,3 +109,34 @@ def apply_seams(surface: Surface, rules: dict[str, Any]) -> Surface:
     """The surface cut along the seams of a rules document (unchanged when it has none)."""
     edges = [seam_edges(surface, pts, closed, i) for i, (pts, closed) in enumerate(parse_seams(rules))]
     return cut_along(surface, np.unique(np.concatenate(edges))) if edges else surface
+
+
+def parse_strokes(surface: Surface, rules: dict[str, Any]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Soft direction strokes of a rules document, ``{"strokes": [{"points": [...], "direction": "course" |
+    "wale"}]}``: per stroke the faces under it and the course direction wanted there (unit, (k, 3))."""
+    out = []
+    centres = surface.V[surface.F].mean(axis=1)
+    h = surface.mean_edge_length()
+    for i, item in enumerate(rules.get("strokes") or []):
+        pts = item.get("points") if isinstance(item, dict) else None
+        kind = item.get("direction", "course") if isinstance(item, dict) else None
+        if kind not in ("course", "wale") or not (isinstance(pts, list) and 2 <= len(pts) <= MAX_SEAM_POINTS):
+            raise SeamError(f"stroke {i + 1}: {{\"points\": [[x, y, z], …], \"direction\": \"course\" or \"wale\"}}")
+        P = np.array(pts, float)
+        faces, dirs = [], []
+        for a, b in zip(P, P[1:], strict=False):
+            f = int(np.linalg.norm(centres - (a + b) / 2, axis=1).argmin())
+            if np.linalg.norm(centres[f] - (a + b) / 2) > 3 * h:
+                raise SeamError(f"stroke {i + 1}: the point {np.round((a + b) / 2, 2).tolist()} cm is off the surface")
+            n = np.cross(surface.V[surface.F[f, 1]] - surface.V[surface.F[f, 0]],
+                         surface.V[surface.F[f, 2]] - surface.V[surface.F[f, 0]])
+            n /= np.linalg.norm(n)
+            t = (b - a) - ((b - a) @ n) * n  # the stroke's direction in the face's plane
+            if kind == "wale":
+                t = np.cross(n, t)  # courses run across the wales
+            if np.linalg.norm(t) > 1e-12:
+                faces.append(f)
+                dirs.append(t / np.linalg.norm(t))
+        if faces:
+            out.append((np.array(faces), np.array(dirs)))
+    return out

@@ -16,7 +16,7 @@ from .cross_field import FieldError, field_index, field_singularities, trivial_c
 from .grid_map import GridMapError, integer_grid_map
 from .quad_extraction import extract_quads
 from .rules import RuleError, check_composition, parse_rules, place_singularities
-from .seams import SeamError, apply_seams
+from .seams import SeamError, apply_seams, parse_strokes
 from .strips import quad_helices
 from .surface import MeshError, Surface, load_surface, split_faces_around, surface_from_arrays
 
@@ -83,7 +83,7 @@ def build_field(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
     singular = place_singularities(surface, placements)
     surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
     try:
-        field = trivial_connection_field(surface, singular)
+        field = trivial_connection_field(surface, singular, _strokes(surface, rules))
     except FieldError as exc:
         raise ValidationFailed(str(exc), errors={"mesh": [str(exc)]}) from None
     found = field_index(surface, field)
@@ -125,7 +125,7 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
     t1 = time.perf_counter()
     try:
         report(0.1, f"cross field with {len(singular)} singularities")
-        field = trivial_connection_field(surface, singular)
+        field = trivial_connection_field(surface, singular, _strokes(surface, rules))
         t2 = time.perf_counter()
         report(0.3, f"integer-grid map at {h:g} cm")
         gm = integer_grid_map(surface, field, singular, h)
@@ -223,3 +223,10 @@ def with_seams(surface: Surface, rules: dict[str, Any]) -> Surface:
         return apply_seams(surface, rules)
     except SeamError as exc:
         raise ValidationFailed(str(exc), errors={"seams": [str(exc)]}) from None
+
+
+def _strokes(surface: Surface, rules: dict[str, Any]) -> list[tuple[np.ndarray, np.ndarray]]:
+    try:
+        return parse_strokes(surface, rules)
+    except SeamError as exc:
+        raise ValidationFailed(str(exc), errors={"strokes": [str(exc)]}) from None

@@ -16,13 +16,16 @@ class LayoutParams(Schema):
                            metadata={"description": "quad size, cm"})
     rules = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=200),
                         metadata={"description": '[{"rule": "C1"…"E6", "at": [x, y, z] cm, "spread_cm": 3}]'})
+    strokes = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
+                          metadata={"description": '[{"points": [[x, y, z], …] cm, "direction": "course"}]: soft'})
     seams = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
                         metadata={"description": '[{"points": [[x, y, z], …] cm, "closed": false}]'})
 
 
 def _layout(params: dict, progress: Progress, ctx: JobContext) -> dict:
     surface = services.mesh_surface(ctx.db, params["mesh_id"])
-    return services.build_grid_map(surface, {"rules": params["rules"], "seams": params["seams"]}, params["grid_cm"],
+    return services.build_grid_map(surface, {"rules": params["rules"], "seams": params["seams"],
+                                                "strokes": params["strokes"]}, params["grid_cm"],
                                    progress)
 
 
