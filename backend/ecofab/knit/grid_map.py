@@ -28,7 +28,7 @@ from scipy.sparse.linalg import splu
 
 from .cross_field import CrossField, _transport
 from .rules import Singularity
-from .surface import Surface
+from .surface import Surface, split_corners
 
 __all__ = ["GridMap", "GridMapError", "cut_graph", "integer_grid_map"]
 
@@ -136,34 +136,6 @@ def cut_graph(surface: Surface, in_tree: np.ndarray, terminals: set[int]) -> np.
     return keep & ~surface.is_boundary_edge
 
 
-def _cut_vertices(surface: Surface, cut: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Corner → cut-vertex ids (m, 3) joining corners across uncut interior edges, and cut vertex → original."""
-    F, ef, E = surface.F, surface.edge_faces, surface.edges
-    parent = np.arange(3 * len(F))
-
-    def find(i: int) -> int:
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    corner_of = {}
-    for f in range(len(F)):
-        for i in range(3):
-            corner_of[(f, int(F[f, i]))] = 3 * f + i
-    for e in np.flatnonzero((ef >= 0).all(axis=1) & ~cut):
-        f, g = ef[e]
-        for v in E[e]:
-            a, b = find(corner_of[(int(f), int(v))]), find(corner_of[(int(g), int(v))])
-            if a != b:
-                parent[a] = b
-    roots = np.array([find(i) for i in range(3 * len(F))])
-    uniq, ids = np.unique(roots, return_inverse=True)
-    to_original = np.zeros(len(uniq), dtype=int)
-    to_original[ids] = F.ravel()
-    return ids.reshape(-1, 3), to_original
-
-
 def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Singularity],
                      grid_cm: float, variations: list[tuple[Surface, CrossField]] = ()) -> GridMap:
     """The seamless integer-grid map: see the module docstring. ``grid_cm`` is the quad size.
@@ -182,7 +154,7 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
     stray = np.flatnonzero(~cut & ~in_tree & (mismatch != 0) & ~surface.is_boundary_edge)
     if len(stray):
         raise GridMapError(f"{len(stray)} edges off the cut still turn the field: the field is not consistent")
-    corner, to_orig = _cut_vertices(surface, cut)
+    corner, to_orig = split_corners(surface, cut)
     n = len(to_orig)
     Vc = surface.V[to_orig]
     Fc = corner

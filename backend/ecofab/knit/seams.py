@@ -12,7 +12,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from .surface import MeshError, Surface, _with_topology
+from .surface import MeshError, Surface, _with_topology, split_corners
 
 __all__ = ["MAX_SEAM_POINTS", "SeamError", "apply_seams", "cut_along", "parse_seams", "parse_strokes", "seam_edges"]
 
@@ -77,28 +77,9 @@ def cut_along(surface: Surface, edges: np.ndarray) -> Surface:
     cut = np.zeros(len(surface.edges), dtype=bool)
     cut[edges] = True
     cut &= (surface.edge_faces >= 0).all(axis=1)
-    F, ef, E = surface.F, surface.edge_faces, surface.edges
-    parent = np.arange(3 * len(F))
-
-    def find(i: int) -> int:
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    corner = {(f, int(F[f, i])): 3 * f + i for f in range(len(F)) for i in range(3)}
-    for e in np.flatnonzero((ef >= 0).all(axis=1) & ~cut):
-        f, g = ef[e]
-        for v in E[e]:
-            a, b = find(corner[(int(f), int(v))]), find(corner[(int(g), int(v))])
-            if a != b:
-                parent[a] = b
-    roots = np.array([find(i) for i in range(3 * len(F))])
-    uniq, ids = np.unique(roots, return_inverse=True)
-    to_orig = np.zeros(len(uniq), dtype=int)
-    to_orig[ids] = F.ravel()
+    ids, to_orig = split_corners(surface, cut)
     try:
-        out = _with_topology(surface.V[to_orig], ids.reshape(-1, 3), "mesh", list(surface.notes))
+        out = _with_topology(surface.V[to_orig], ids, "mesh", list(surface.notes))
     except MeshError as exc:
         raise SeamError(f"the seams leave the surface in a shape that cannot be knit: {exc}") from None
     out.notes.append(f"cut along {int(cut.sum())} seam edges")

@@ -15,8 +15,8 @@ import trimesh
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-__all__ = ["MAX_MESH_BYTES", "MAX_MESH_FACES", "MeshError", "Surface", "load_surface", "split_faces_around",
-           "surface_from_arrays"]
+__all__ = ["MAX_MESH_BYTES", "MAX_MESH_FACES", "MeshError", "Surface", "load_surface", "split_corners",
+           "split_faces_around", "surface_from_arrays"]
 
 #: uploads above these are refused (a knit template is a few thousand faces; 200 000 is a scan)
 MAX_MESH_BYTES = 50 * 1024 * 1024
@@ -198,3 +198,32 @@ def split_faces_around(surface: Surface, vertices: list[int]) -> Surface:
     out = _with_topology(np.vstack([V, centres]), np.vstack([F[~hit], new]), "mesh", list(surface.notes))
     out.notes.append(f"split {int(hit.sum())} faces round {len(vertices)} vertices of index −1 or lower")
     return out
+
+
+def split_corners(surface: Surface, cut: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The mesh opened along the edges where ``cut`` (per edge) is true: corner → new vertex ids (m, 3), the
+    corners joined across every uncut interior edge, and new vertex → original vertex."""
+    F, ef, E = surface.F, surface.edge_faces, surface.edges
+    parent = np.arange(3 * len(F))
+
+    def find(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    corner_of = {}
+    for f in range(len(F)):
+        for i in range(3):
+            corner_of[(f, int(F[f, i]))] = 3 * f + i
+    for e in np.flatnonzero((ef >= 0).all(axis=1) & ~cut):
+        f, g = ef[e]
+        for v in E[e]:
+            a, b = find(corner_of[(int(f), int(v))]), find(corner_of[(int(g), int(v))])
+            if a != b:
+                parent[a] = b
+    roots = np.array([find(i) for i in range(3 * len(F))])
+    uniq, ids = np.unique(roots, return_inverse=True)
+    to_original = np.zeros(len(uniq), dtype=int)
+    to_original[ids] = F.ravel()
+    return ids.reshape(-1, 3), to_original
