@@ -126,17 +126,18 @@ def _vertex_fans(surface: Surface) -> list[list[tuple[int, int]]]:
     return fans
 
 
-def _generator_cycles(surface: Surface) -> list[list[tuple[int, int]]]:
-    """2g dual cycles not bounding anything (tree–cotree), as signed interior-edge crossings."""
-    E, ef = surface.edges, surface.edge_faces
-    n_v = len(surface.V)
-    # primal spanning tree (BFS over edges)
-    adj: list[list[tuple[int, int]]] = [[] for _ in range(n_v)]
-    for e, (a, b) in enumerate(E):
-        adj[a].append((int(b), e))
-        adj[b].append((int(a), e))
-    in_tree = np.zeros(len(E), dtype=bool)
-    seen = np.zeros(n_v, dtype=bool)
+def _bfs_tree(n: int, links: list[tuple[int, int, int]],
+              n_links: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Breadth-first spanning tree from node 0 over ``links`` (node, node, link id): which links are in it, and
+    each node's parent and the link to it (−1 at the root and for nodes not reached)."""
+    adj: list[list[tuple[int, int]]] = [[] for _ in range(n)]
+    for a, b, e in links:
+        adj[a].append((b, e))
+        adj[b].append((a, e))
+    in_tree = np.zeros(n_links, dtype=bool)
+    parent = -np.ones(n, dtype=int)
+    parent_link = -np.ones(n, dtype=int)
+    seen = np.zeros(n, dtype=bool)
     seen[0] = True
     q = deque([0])
     while q:
@@ -145,28 +146,18 @@ def _generator_cycles(surface: Surface) -> list[list[tuple[int, int]]]:
             if not seen[w]:
                 seen[w] = True
                 in_tree[e] = True
+                parent[w], parent_link[w] = v, e
                 q.append(w)
-    # dual spanning tree over the edges not in the primal tree
-    n_f = len(surface.F)
-    dadj: list[list[tuple[int, int]]] = [[] for _ in range(n_f)]
-    for e in np.flatnonzero(~in_tree & (ef >= 0).all(axis=1)):
-        a, b = ef[e]
-        dadj[a].append((int(b), int(e)))
-        dadj[b].append((int(a), int(e)))
-    parent = -np.ones(n_f, dtype=int)
-    parent_edge = -np.ones(n_f, dtype=int)
-    in_cotree = np.zeros(len(E), dtype=bool)
-    seen_f = np.zeros(n_f, dtype=bool)
-    seen_f[0] = True
-    q = deque([0])
-    while q:
-        f = q.popleft()
-        for g, e in dadj[f]:
-            if not seen_f[g]:
-                seen_f[g] = True
-                in_cotree[e] = True
-                parent[g], parent_edge[g] = f, e
-                q.append(g)
+    return in_tree, parent, parent_link
+
+
+def _generator_cycles(surface: Surface) -> list[list[tuple[int, int]]]:
+    """2g dual cycles not bounding anything (tree–cotree), as signed interior-edge crossings."""
+    E, ef = surface.edges, surface.edge_faces
+    # primal spanning tree over all edges, then a dual spanning tree over the interior edges not in it
+    in_tree, _, _ = _bfs_tree(len(surface.V), [(int(a), int(b), e) for e, (a, b) in enumerate(E)], len(E))
+    dual = [(int(ef[e, 0]), int(ef[e, 1]), int(e)) for e in np.flatnonzero(~in_tree & (ef >= 0).all(axis=1))]
+    in_cotree, parent, parent_edge = _bfs_tree(len(surface.F), dual, len(E))
 
     def path_to_root(f: int) -> list[int]:
         out = [f]
