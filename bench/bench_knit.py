@@ -19,11 +19,12 @@ def run(name: str, V, F, rules) -> None:  # noqa: ANN001
     from ecofab.knit.grid_map import integer_grid_map
     from ecofab.knit.quad_extraction import extract_quads
     from ecofab.knit.rules import check_composition, parse_rules, place_singularities
+    from ecofab.knit.seams import apply_seams
     from ecofab.knit.strips import quad_helices
     from ecofab.knit.surface import split_faces_around, surface_from_arrays
 
     t0 = time.perf_counter()
-    surface = surface_from_arrays(V, F, name)
+    surface = apply_seams(surface_from_arrays(V, F, name), rules)
     t1 = time.perf_counter()
     placements, grid = parse_rules(rules)
     assert not check_composition(surface, placements), check_composition(surface, placements)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ecofab.knit.cross_field import trivial_connection_field
-from ecofab.knit.fixtures import fixture
+from ecofab.knit.fixtures import _cut_sphere, fixture
 from ecofab.knit.grid_map import _ROT, integer_grid_map
 from ecofab.knit.rules import parse_rules, place_singularities
 from ecofab.knit.seams import apply_seams
@@ -46,9 +46,32 @@ def test_the_tube_gets_its_stitch_count_and_no_helix():
 
 
 def test_fold_overs_are_located_for_the_user():
-    surface, singular, gm = grid("pants")
-    # the seamless E1 needs a double-covered chart that this map does not make yet: it folds next to the split
+    # legs 37° off the axis: the leg openings come within 0.9 cm of the E1 between them, too tight for 2 cm
+    # stitches; the map folds there and says where
+    V, F = _cut_sphere(10.0, 4, np.array([[0, 0, 1.0], [0.6, 0, -0.8], [-0.6, 0, -0.8]]), 0.85)
+    surface = surface_from_arrays(V, F, "narrow pants")
+    placements, _ = parse_rules({"rules": [{"rule": "E1", "at": [0, 0, -10]}]})
+    singular = place_singularities(surface, placements)
+    surface = split_faces_around(surface, [s.vertex for s in singular])
+    gm = integer_grid_map(surface, trivial_connection_field(surface, singular), singular, 2.0)
     assert gm.flipped == len(gm.flipped_faces) > 0
     centres = surface.V[surface.F[gm.flipped_faces]].mean(axis=1)
-    split = surface.V[singular[0].vertex]
-    assert np.linalg.norm(centres - split, axis=1).min() < 2.0
+    assert np.linalg.norm(centres - surface.V[singular[0].vertex], axis=1).min() < 2.0
+
+
+@pytest.mark.parametrize("name", ["tube", "hat", "capsule", "pants", "torus"])
+def test_fixture_maps_do_not_fold(name):
+    _, _, gm = grid(name)
+    assert gm.flipped == 0
+
+
+def test_the_pants_field_keeps_one_angle_to_every_opening():
+    # without the loop-to-loop paths the legs' rows ran 45° off their openings (and the map folded 30 times)
+    from ecofab.knit.cross_field import _loop_offsets
+
+    V, F, rules = fixture("pants")
+    surface = surface_from_arrays(V, F, "pants")
+    singular = place_singularities(surface, parse_rules(rules)[0])
+    surface = split_faces_around(surface, [s.vertex for s in singular])
+    field = trivial_connection_field(surface, singular)
+    assert np.abs(np.degrees(_loop_offsets(surface, field.theta, field.e1, field.e2))).max() < 1.0

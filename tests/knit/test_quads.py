@@ -69,3 +69,58 @@ def test_rows_and_columns_are_traced_and_a_spiral_is_a_helix():
     helices = quad_helices(torus.vertices, torus.quads)
     assert len(helices) == 1 and len(helices[0].quads) == 336 and len(helices[0].polyline_cm) == 336
     assert "add a seam" in helices[0].suggestion(2.0)
+
+
+def test_the_capsule_closes_with_two_flat_patches():
+    surface, singular, qm = quads("capsule")
+    assert qm.euler_characteristic == 2 and qm.boundary_vertices.sum() == 0
+    assert len(qm.irregular) == 8 and (qm.valence[qm.irregular] == 3).all()
+
+
+def test_the_pants_split_is_one_valence_8_vertex_at_the_crotch():
+    from ecofab.knit.strips import quad_helices
+
+    surface, singular, qm = quads("pants")
+    assert qm.euler_characteristic == -1
+    assert len(qm.irregular) == 1 and qm.valence[qm.irregular[0]] == 8  # index −1: 4·(1 − (−1)) quads round it
+    assert np.linalg.norm(qm.vertices[qm.irregular[0]] - surface.V[singular[0].vertex]) < 1e-6
+    # three openings, each a closed loop of quad edges: the quad mesh has no holes of its own
+    assert _boundary_loops(qm.quads) == 3
+    assert quad_helices(qm.vertices, qm.quads) == []
+
+
+def test_the_spot_cow_is_a_closed_quad_mesh_with_exactly_its_eight_corners():
+    import gzip
+    from pathlib import Path
+
+    import trimesh
+
+    from ecofab.knit.surface import load_surface
+
+    data = gzip.decompress((Path(__file__).parents[1] / "fixtures" / "meshes" / "spot.obj.gz").read_bytes())
+    surface = load_surface(data, "spot.obj")
+    placements, _ = parse_rules({"rules": [{"rule": "C3", "at": [0.0, -0.081, 1.049], "spread_cm": 0.1},
+                                           {"rule": "C3", "at": [0.0, 0.301, -0.669], "spread_cm": 0.1}]})
+    singular = place_singularities(surface, placements)
+    gm = integer_grid_map(surface, trivial_connection_field(surface, singular), singular, 0.05)
+    qm = extract_quads(surface, gm)
+    assert gm.flipped == 0
+    assert qm.euler_characteristic == 2 and qm.boundary_vertices.sum() == 0
+    assert len(qm.irregular) == 8 and (qm.valence[qm.irregular] == 3).all()
+    assert trimesh.Trimesh(qm.vertices, np.vstack([qm.quads[:, :3], qm.quads[:, [0, 2, 3]]])).is_watertight
+
+
+def _boundary_loops(Q):
+    edges = np.sort(np.stack([Q, np.roll(Q, -1, axis=1)], axis=2).reshape(-1, 2), axis=1)
+    uniq, counts = np.unique(edges, axis=0, return_counts=True)
+    boundary = uniq[counts == 1]
+    parent = {int(v): int(v) for v in boundary.ravel()}
+
+    def find(v):
+        while parent[v] != v:
+            v = parent[v]
+        return v
+
+    for a, b in boundary:
+        parent[find(int(a))] = find(int(b))
+    return len({find(v) for v in parent})

@@ -21,13 +21,18 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-from scipy.sparse import csr_matrix
+from scipy.sparse import bmat, csr_matrix, identity
 from scipy.sparse.linalg import splu
 
 from .rules import Singularity
 from .surface import Surface
 
 __all__ = ["CrossField", "FieldError", "field_index", "field_singularities", "trivial_connection_field"]
+
+
+#: weight of the soft rows that keep the field at one angle to the boundary along each boundary loop (against the
+#: unit weight of the connection's smoothness |x|²)
+BOUNDARY_STIFFNESS = 100.0
 
 
 class FieldError(ValueError):
@@ -126,9 +131,9 @@ def _vertex_fans(surface: Surface) -> list[list[tuple[int, int]]]:
     return fans
 
 
-def _bfs_tree(n: int, links: list[tuple[int, int, int]],
-              n_links: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Breadth-first spanning tree from node 0 over ``links`` (node, node, link id): which links are in it, and
+def _bfs_tree(n: int, links: list[tuple[int, int, int]], n_links: int,
+              root: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Breadth-first spanning tree from ``root`` over ``links`` (node, node, link id): which links are in it, and
     each node's parent and the link to it (−1 at the root and for nodes not reached)."""
     adj: list[list[tuple[int, int]]] = [[] for _ in range(n)]
     for a, b, e in links:
@@ -138,8 +143,8 @@ def _bfs_tree(n: int, links: list[tuple[int, int, int]],
     parent = -np.ones(n, dtype=int)
     parent_link = -np.ones(n, dtype=int)
     seen = np.zeros(n, dtype=bool)
-    seen[0] = True
-    q = deque([0])
+    seen[root] = True
+    q = deque([root])
     while q:
         v = q.popleft()
         for w, e in adj[v]:
@@ -245,17 +250,102 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
             cols.append(e)
             vals.append(sign)
         b.append(target - lc)
-    A = csr_matrix((vals, (rows, cols)), shape=(len(b), len(surface.edges)))
-    bvec = np.array(b)
-    keep = np.arange(1, len(b))  # Gauss–Bonnet: the first row follows from the rest
-    Ak = A[keep]
-    lu = splu((Ak @ Ak.T).tocsc())
-    x = Ak.T @ lu.solve(bvec[keep])
-    residual = float(np.abs(A @ x - bvec).max())
+    # softly, each boundary vertex's fan turns with the boundary there too, so that the field keeps one angle to
+    # the boundary all along it (the loop row alone lets it wander ±45° along a leg opening); soft, because
+    # hard rows force every zigzag of a rough rim into single edges and make spurious singularities inside it
+    soft_r, soft_c, soft_v, soft_t = [], [], [], []
+    for loop in surface.boundary_loops:
+        for v in loop:
+            for e, sign in fans[v]:
+                soft_r.append(len(soft_t))
+                soft_c.append(e)
+                soft_v.append(float(sign))
+            soft_t.append(float(-defect[v]))
+    B = csr_matrix((soft_v, (soft_r, soft_c)), shape=(len(soft_t), len(surface.edges)))
+    soft_target = np.array(soft_t)
+
+    def solve(rows: list[int], cols: list[int], vals: list[float], b: list[float]) -> tuple[np.ndarray, float]:
+        """min |x|² + w |B x − t|² subject to A x = b (the first row dropped: Gauss–Bonnet implies it)."""
+        A = csr_matrix((vals, (rows, cols)), shape=(len(b), len(surface.edges)))
+        bvec = np.array(b)
+        keep = np.arange(1, len(b))
+        Ak = A[keep]
+        if not len(soft_target):
+            x = Ak.T @ splu((Ak @ Ak.T).tocsc()).solve(bvec[keep])
+        else:
+            m = len(surface.edges)
+            H = (identity(m) + BOUNDARY_STIFFNESS * (B.T @ B)).tocsc()
+            K = bmat([[H, Ak.T], [Ak, -1e-12 * identity(len(keep))]]).tocsc()
+            rhs = np.concatenate([BOUNDARY_STIFFNESS * (B.T @ soft_target), bvec[keep]])
+            x = splu(K).solve(rhs)[:m]
+        return x, float(np.abs(A @ x - bvec).max())
+
+    x, residual = solve(rows, cols, vals, b)
     theta = _propagate(surface, rho + x)
+    loops = surface.boundary_loops
+    if len(loops) > 1:
+        # the rows above make each boundary loop turn with its boundary, but leave the field's angle to each
+        # loop after the first free: the smallest x sets it at random (a leg opening 30° off its rows, which the
+        # map then folds to follow). A dual path from loop 0 to each other loop gets the holonomy that lines
+        # the loop up (its mean offset, measured on this first field, taken off)
+        offset = _loop_offsets(surface, theta, e1, e2)
+        for k, path in enumerate(_paths_between_loops(surface), start=1):
+            rows += [len(b)] * len(path)
+            cols += [e for e, _ in path]
+            vals += [float(sign) for _, sign in path]
+            b.append(sum(sign * x[e] for e, sign in path) + (offset[k] - offset[0]))
+        x, residual = solve(rows, cols, vals, b)
+        theta = _propagate(surface, rho + x)
     theta = (_align_to_strokes(theta, e1, e2, strokes) if strokes
              else _align_to_boundary(surface, theta, e1, e2))
     return CrossField(theta, e1, e2, n, x, residual)
+
+
+def _boundary_edge_angles(surface: Surface, e1: np.ndarray, e2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each boundary edge's face and its direction's angle in that face's frame (radians)."""
+    be = np.flatnonzero(surface.is_boundary_edge)
+    E = surface.edges[be]
+    f = surface.edge_faces[be].max(axis=1)
+    d = surface.V[E[:, 1]] - surface.V[E[:, 0]]
+    return f, np.arctan2((d * e2[f]).sum(1), (d * e1[f]).sum(1))
+
+
+def _loop_offsets(surface: Surface, theta: np.ndarray, e1: np.ndarray, e2: np.ndarray) -> np.ndarray:
+    """Per boundary loop: the angle (radians, in (−π/4, π/4]) to add to the field to line it up with that loop's
+    edges (circular mean of the 4-fold angle)."""
+    be = np.flatnonzero(surface.is_boundary_edge)
+    f, alpha = _boundary_edge_angles(surface, e1, e2)
+    loop_of = np.full(len(surface.V), -1)
+    for k, loop in enumerate(surface.boundary_loops):
+        loop_of[loop] = k
+    which = loop_of[surface.edges[be, 0]]
+    w = np.exp(4j * (alpha - theta[f]))
+    return np.array([np.angle(w[which == k].sum()) / 4 for k in range(len(surface.boundary_loops))])
+
+
+def _paths_between_loops(surface: Surface) -> list[list[tuple[int, int]]]:
+    """For each boundary loop after the first, a shortest dual path (signed interior-edge crossings, +1 from
+    side 0 to side 1) from a face on loop 0 to a face on it."""
+    ef = surface.edge_faces
+    on_loop = np.full(len(surface.F), -1)
+    loop_of = np.full(len(surface.V), -1)
+    for k, loop in enumerate(surface.boundary_loops):
+        loop_of[loop] = k
+    for e in np.flatnonzero(surface.is_boundary_edge):
+        on_loop[ef[e].max()] = loop_of[surface.edges[e, 0]]
+    start = int(np.flatnonzero(on_loop == 0)[0])
+    _, parent, parent_edge = _bfs_tree(len(surface.F), [(int(a), int(b), int(e)) for e, (a, b) in enumerate(ef)
+                                                        if a >= 0 and b >= 0], len(surface.edges), root=start)
+    paths = []
+    for k in range(1, len(surface.boundary_loops)):
+        f = int(np.flatnonzero(on_loop == k)[0])
+        back: list[tuple[int, int]] = []
+        while parent[f] >= 0:  # climbing to the start crosses each edge from f to its parent: reversed later
+            e = int(parent_edge[f])
+            back.append((e, 1 if ef[e, 0] == parent[f] else -1))
+            f = int(parent[f])
+        paths.append(back[::-1])
+    return paths
 
 
 def _propagate(surface: Surface, connection: np.ndarray) -> np.ndarray:

@@ -59,8 +59,9 @@ def _hat() -> tuple[np.ndarray, np.ndarray]:
 
 
 def _pants() -> tuple[np.ndarray, np.ndarray]:
-    # openings round the waist (+z) and two legs (−z, tilted out in ±x)
-    dirs = np.array([[0, 0, 1.0], [0.6, 0, -0.8], [-0.6, 0, -0.8]])
+    # openings round the waist (+z) and two legs (−z, tilted out 53° in ±x: a crotch 7 cm wide between them, room
+    # for the E1 there; at 37° it was under 2 cm and the leg openings squeezed the singularity)
+    dirs = np.array([[0, 0, 1.0], [0.8, 0, -0.6], [-0.8, 0, -0.6]])
     return _cut_sphere(10.0, 4, dirs, 0.85)
 
 

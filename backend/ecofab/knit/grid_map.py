@@ -33,6 +33,10 @@ from .surface import Surface, split_corners
 __all__ = ["GridMap", "GridMapError", "cut_graph", "integer_grid_map"]
 
 QUARTER = np.pi / 2
+STIFFENING_ROUNDS = 20  # re-solves against fold-overs, at most
+STIFFENING_STEP = 1.0  # weight growth per unit of distortion ‖J − I‖ per round
+STIFFENING_RINGS = 3  # how far round a fold-over the triangles are stiffened
+CONE_WEIGHT = 100.0  # a negative singularity's fan faces, each as heavy as this many average faces
 _ROT = np.array([[0.0, 1.0], [-1.0, 0.0]])  # (u, v) in the next chart when the frame turns a quarter
 
 
@@ -65,16 +69,39 @@ class GridMap:
     flipped_faces: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
 
 
-def _fit_terms(Vc: np.ndarray, Fc: np.ndarray, course: np.ndarray, wale: np.ndarray,
-               grid_cm: float) -> tuple[csc_matrix, np.ndarray, np.ndarray]:
-    """Normal equations of Σ_f area_f (|∇u − course/h|² + |∇v − wale/h|²) on the cut mesh (libigl's gradient)."""
-    import igl
+@dataclass
+class _FitShape:
+    """One shape's Poisson terms on the cut mesh: gradient operator (3m × n, libigl), triangle areas (cm²) and
+    the combed targets course/h, wale/h (m, 3) in grid units per cm."""
+    G: csc_matrix
+    area: np.ndarray
+    course: np.ndarray
+    wale: np.ndarray
 
-    G = igl.grad(np.ascontiguousarray(Vc, dtype=np.float64), np.ascontiguousarray(Fc, dtype=np.int64))
-    area = 0.5 * np.linalg.norm(np.cross(Vc[Fc[:, 1]] - Vc[Fc[:, 0]], Vc[Fc[:, 2]] - Vc[Fc[:, 0]]), axis=1)
-    M = diags(np.tile(area, 3))
-    return ((G.T @ M @ G).tocsc(), G.T @ M @ (course.T.ravel() / grid_cm),
-            G.T @ M @ (wale.T.ravel() / grid_cm))
+    @classmethod
+    def of(cls, Vc: np.ndarray, Fc: np.ndarray, course: np.ndarray, wale: np.ndarray, grid_cm: float) -> _FitShape:
+        import igl
+
+        G = igl.grad(np.ascontiguousarray(Vc, dtype=np.float64), np.ascontiguousarray(Fc, dtype=np.int64))
+        area = 0.5 * np.linalg.norm(np.cross(Vc[Fc[:, 1]] - Vc[Fc[:, 0]], Vc[Fc[:, 2]] - Vc[Fc[:, 0]]), axis=1)
+        return cls(G.tocsc(), area, course / grid_cm, wale / grid_cm)
+
+    def terms(self, weight: np.ndarray) -> tuple[csc_matrix, np.ndarray, np.ndarray]:
+        """Normal equations of Σ_f w_f area_f (|∇u − course/h|² + |∇v − wale/h|²)."""
+        M = diags(np.tile(self.area * weight, 3))
+        GM = self.G.T @ M
+        return (GM @ self.G).tocsc(), GM @ self.course.T.ravel(), GM @ self.wale.T.ravel()
+
+    def distortion(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Per face ‖J − I‖ (J the map's Jacobian in the combed frame, 1 = one grid unit per h): 0 where the map
+        follows the field exactly; large where it is squeezed, stretched or turned over."""
+        m = len(self.area)
+        gu, gv = (self.G @ u).reshape(3, m).T, (self.G @ v).reshape(3, m).T
+        cn = self.course / np.linalg.norm(self.course, axis=1, keepdims=True)
+        wn = self.wale / np.linalg.norm(self.wale, axis=1, keepdims=True)
+        s = np.linalg.norm(self.course, axis=1)  # 1/h
+        J = np.stack([(gu * cn).sum(1), (gu * wn).sum(1), (gv * cn).sum(1), (gv * wn).sum(1)], axis=1) / s[:, None]
+        return np.linalg.norm(J - np.array([1.0, 0.0, 0.0, 1.0]), axis=1)
 
 
 def _comb(surface: Surface, fld: CrossField,
@@ -160,7 +187,7 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
     Fc = corner
     course = np.cos(theta)[:, None] * fld.e1 + np.sin(theta)[:, None] * fld.e2
     wale = np.cross(fld.normal, course)
-    L, bu, bv = _fit_terms(Vc, Fc, course, wale, grid_cm)
+    shapes = [_FitShape.of(Vc, Fc, course, wale, grid_cm)]
     for other, ofld in variations:
         if other.F.shape != surface.F.shape or not np.array_equal(other.F, surface.F):
             raise GridMapError("template variations must have the same triangles, vertex for vertex")
@@ -169,8 +196,9 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
             raise GridMapError("a variation's field turns differently across the seams: its singularities or "
                                "directions do not correspond to the first shape's")
         ocourse = np.cos(otheta)[:, None] * ofld.e1 + np.sin(otheta)[:, None] * ofld.e2
-        dl, du, dv = _fit_terms(other.V[to_orig], Fc, ocourse, np.cross(ofld.normal, ocourse), grid_cm)
-        L, bu, bv = L + dl, bu + du, bv + dv
+        shapes.append(_FitShape.of(other.V[to_orig], Fc, ocourse, np.cross(ofld.normal, ocourse), grid_cm))
+    weight = _cone_weights(surface, shapes[0].area, [s.vertex for s in singularities if s.index < 0])
+    L, bu, bv = _summed_terms(shapes, weight)
     # unknowns: u (n), v (n), then t (2 per seam edge)
     seam_edges = np.flatnonzero(cut)
     seams = [Seam(int(e), int(mismatch[e])) for e in seam_edges]
@@ -221,9 +249,13 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
     rhs.append(0.0)
     nx = 2 * n + nt
     C = _sparse_rows(rows, nx)
-    H = bmat([[2 * L, None, None], [None, 2 * L, None], [None, None, 1e-9 * identity(max(nt, 0))]]).tocsc() \
-        if nt else bmat([[2 * L, None], [None, 2 * L]]).tocsc()
-    g = np.concatenate([2 * bu, 2 * bv, np.zeros(nt)])
+
+    def objective(L: csc_matrix, bu: np.ndarray, bv: np.ndarray) -> tuple[csc_matrix, np.ndarray]:
+        H = bmat([[2 * L, None, None], [None, 2 * L, None], [None, None, 1e-9 * identity(max(nt, 0))]]).tocsc() \
+            if nt else bmat([[2 * L, None], [None, 2 * L]]).tocsc()
+        return H, np.concatenate([2 * bu, 2 * bv, np.zeros(nt)])
+
+    H, g = objective(L, bu, bv)
     # rounded in this order: singular vertices first (a seam's translation follows from them), then each
     # boundary's constant, then the seam translations
     groups = [sorted({v for c in range(n) if to_orig[c] in singular for v in (uvar(c), vvar(c))}),
@@ -270,16 +302,70 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
                     fixed, y = trial, z
                 # otherwise the value follows from the others: left as the system implies it
         res = float(np.abs(C @ y - np.array(rhs)).max())
+    # fold-overs: stiffen the triangles that are distorted most and solve again with the integers kept
+    # (MIQ's local stiffening, Bommes et al. 2009 §5): the error spreads to the better-shaped neighbours
+    flipped_faces = _flipped(y[:n], y[n:2 * n], Fc)
+    near_cone = _rings_around(surface, np.flatnonzero(np.isin(surface.F, list(singular)).any(axis=1)), 1)
+    stiffened = 0
+    while len(flipped_faces) and stiffened < STIFFENING_ROUNDS:
+        stiffened += 1
+        dist = np.max([sh.distortion(y[:n], y[n:2 * n]) for sh in shapes], axis=0)
+        # only round the fold-overs: stiffening far away (and the cones' fans, distorted by nature) lets the
+        # fit unwind a cone of 4π instead
+        region = _rings_around(surface, flipped_faces, STIFFENING_RINGS) & ~near_cone
+        grow = np.where(region, 1.0 + STIFFENING_STEP * np.minimum(dist, 10.0), 1.0)
+        grow[near_cone] = grow.max()  # a cone's fan stays as stiff as the stiffest face round it
+        grow[flipped_faces] *= 2.0
+        weight *= grow
+        H, g = objective(*_summed_terms(shapes, weight))
+        z, r = solve(fixed)
+        if r > 1e-6:
+            break
+        y = z
+        flipped_faces = _flipped(y[:n], y[n:2 * n], Fc)
+    notes = [f"stiffened {stiffened} times against fold-overs"] if stiffened else []
     uv = np.stack([y[:n], y[n:2 * n]], axis=1)
     for k, s in enumerate(seams):
         s.translation = (float(y[2 * n + 2 * k]), float(y[2 * n + 2 * k + 1]))
     ints = np.array([y[i] for i in integers]) if integers else np.zeros(0)
     int_err = float(np.abs(ints - np.round(ints)).max()) if len(ints) else 0.0
-    p0, p1, p2 = uv[Fc[:, 0]], uv[Fc[:, 1]], uv[Fc[:, 2]]
-    signed = (p1[:, 0] - p0[:, 0]) * (p2[:, 1] - p0[:, 1]) - (p1[:, 1] - p0[:, 1]) * (p2[:, 0] - p0[:, 0])
-    flipped_faces = np.flatnonzero(signed <= 0)
     return GridMap(uv, Fc, to_orig, seams, grid_cm, len(flipped_faces), int_err, res, rounding, solves,
-                   time.perf_counter() - t0, flipped_faces=flipped_faces)
+                   time.perf_counter() - t0, notes=notes, flipped_faces=flipped_faces)
+
+
+def _cone_weights(surface: Surface, area: np.ndarray, cones: list[int], strength: float = CONE_WEIGHT) -> np.ndarray:
+    """Per-face weights of the fit: 1, except on the fans of negative singularities, where each face counts as
+    ``strength`` average faces. There the map has to wind twice round its vertex (a cone of 4π); by area alone those
+    small faces weigh nothing against the ring outside, and the fit untwists them (winding 0, folded) instead."""
+    weight = np.ones(len(surface.F))
+    if not cones:
+        return weight
+    fan = np.isin(surface.F, cones).any(axis=1)
+    weight[fan] = strength * area.mean() / np.maximum(area[fan], 1e-12)
+    return weight
+
+
+def _rings_around(surface: Surface, faces: np.ndarray, rings: int) -> np.ndarray:
+    """Faces within ``rings`` vertex-neighbourhoods of ``faces`` (bool per face)."""
+    inside = np.zeros(len(surface.F), dtype=bool)
+    inside[faces] = True
+    for _ in range(rings):
+        touched = np.zeros(len(surface.V), dtype=bool)
+        touched[surface.F[inside].ravel()] = True
+        inside = touched[surface.F].any(axis=1)
+    return inside
+
+
+def _summed_terms(shapes: list[_FitShape], weight: np.ndarray) -> tuple[csc_matrix, np.ndarray, np.ndarray]:
+    parts = [sh.terms(weight) for sh in shapes]
+    return sum(p[0] for p in parts), sum(p[1] for p in parts), sum(p[2] for p in parts)
+
+
+def _flipped(u: np.ndarray, v: np.ndarray, Fc: np.ndarray) -> np.ndarray:
+    """Triangles whose (u, v) image is turned over or degenerate (signed area ≤ 0)."""
+    a, b, c = Fc[:, 0], Fc[:, 1], Fc[:, 2]
+    signed = (u[b] - u[a]) * (v[c] - v[a]) - (v[b] - v[a]) * (u[c] - u[a])
+    return np.flatnonzero(signed <= 0)
 
 
 def _sparse_rows(rows: list[dict[int, float]], ncols: int) -> csc_matrix:

@@ -188,31 +188,38 @@ def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
     quads: set[tuple[int, ...]] = set()
     failed = 0
     units = [np.array(v, dtype=float) for v in ((1, 0), (0, 1), (-1, 0), (0, -1))]
+    def unit_step(f: int, p: np.ndarray, d: np.ndarray) -> tuple[int, np.ndarray, np.ndarray, int] | None:
+        for side in (1.0, -1.0):
+            res = w.step(f, p, d, side)
+            if res is not None:
+                g, q, dd = res
+                q = np.round(q)  # an integer point of the new chart
+                return g, q, dd, vertex_id(w.point3d(g, q), g, q)
+        return None
+
+    def left(d: np.ndarray) -> np.ndarray:
+        return np.array([-d[1], d[0]])
+
+    # a quad c→a→b→x (counter-clockwise) from its corner c: three steps turning left, and the fourth corner
+    # checked by one step from c the other way round (c→x). No walk leaves x: a singular vertex is only arrived
+    # at, never left, by the walk that finds its quad from the corner after it — leaving a singular vertex in the
+    # right sector is where tracing is fragile (a cone of 4π covers every direction twice)
     for f, p, vid in occurrences:
         for d in units:
             ids = [vid]
-            cur_f, cur_p, cur_d = f, p, d
-            ok = True
-            for _k in range(4):
-                res = None
-                for side in (1.0, -1.0):
-                    res = w.step(cur_f, cur_p, cur_d, side)
-                    if res is not None:
-                        break
+            cur = (f, p, d)
+            for _k in range(3):
+                res = unit_step(*cur)
                 if res is None:
-                    ok = False
                     break
-                cur_f, cur_p, cur_d = res
-                cur_p = np.round(cur_p)  # an integer point of the new chart
-                ids.append(vertex_id(w.point3d(cur_f, cur_p), cur_f, cur_p))
-                cur_d = np.array([-cur_d[1], cur_d[0]])  # turn left
-            if not ok:
+                g, q, dd, nid = res
+                ids.append(nid)
+                cur = (g, q, left(dd))
+            back = unit_step(f, p, left(d)) if len(ids) == 4 else None
+            if back is None or back[3] != ids[3] or len(set(ids)) != 4:
                 failed += 1
                 continue
-            if ids[4] != ids[0] or len(set(ids[:4])) != 4:
-                failed += 1
-                continue
-            q = ids[:4]
+            q = ids
             m = q.index(min(q))
             quads.add(tuple(q[m:] + q[:m]))
     V = np.array(positions) if positions else np.zeros((0, 3))

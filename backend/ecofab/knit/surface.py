@@ -183,20 +183,46 @@ def _boundary_loops(edges: np.ndarray, edge_faces: np.ndarray, V: np.ndarray, na
 
 
 def split_faces_around(surface: Surface, vertices: list[int]) -> Surface:
-    """Each face touching one of ``vertices`` split in three at its centroid, which doubles those vertices'
-    valence. A −1 singularity (E1) turns the field a full turn round its vertex; over six faces that is 60° per
-    edge, more than a cross field can tell from a quarter turn (45°), so it needs the finer fan. Vertex
-    numbering is kept; the centroids are appended."""
+    """The fan of each of ``vertices`` refined to twice its valence with well-shaped triangles. A −1
+    singularity (E1) turns the field a full turn round its vertex; over six faces that is 60° per edge, more than
+    a cross field can tell from a quarter turn (45°), so it needs the finer fan.
+
+    Each face (s, a, b) of the fan gets points on the spokes' midpoints m_a, m_b (shared with the next face) and
+    c half way from s to the outer edge's midpoint, and becomes (s, m_a, c), (s, c, m_b), (m_a, a, c),
+    (c, a, b), (c, b, m_b): the outer edge (a, b) is kept, so the rest of the mesh is untouched. (A split at the
+    centroid makes slivers outside the fan that the integer-grid map turns over.) Vertex numbering is kept; the
+    new points are appended, all on the original triangles."""
     V, F = surface.V, surface.F
-    hit = np.isin(F, vertices).any(axis=1)
+    centre_set = set(int(v) for v in vertices)
+    hit = np.isin(F, list(centre_set)).any(axis=1)
     if not hit.any():
         return surface
-    centres = V[F[hit]].mean(axis=1)
-    idx = len(V) + np.arange(hit.sum())
-    a, b, c = F[hit, 0], F[hit, 1], F[hit, 2]
-    new = np.concatenate([np.stack([a, b, idx], 1), np.stack([b, c, idx], 1), np.stack([c, a, idx], 1)])
-    out = _with_topology(np.vstack([V, centres]), np.vstack([F[~hit], new]), "mesh", list(surface.notes))
-    out.notes.append(f"split {int(hit.sum())} faces round {len(vertices)} vertices of index −1 or lower")
+    points: list[np.ndarray] = []
+    midpoint: dict[tuple[int, int], int] = {}
+
+    def new_point(p: np.ndarray) -> int:
+        points.append(p)
+        return len(V) + len(points) - 1
+
+    def spoke_mid(a: int, b: int) -> int:
+        key = (min(a, b), max(a, b))
+        if key not in midpoint:
+            midpoint[key] = new_point(0.5 * (V[a] + V[b]))
+        return midpoint[key]
+
+    kept, faces = [], []
+    for f in np.flatnonzero(hit):
+        tri = [int(x) for x in F[f]]
+        centre = next(x for x in tri if x in centre_set)
+        k = tri.index(centre)
+        s_, a, b = tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]
+        ma, mb = spoke_mid(s_, a), spoke_mid(s_, b)
+        c = new_point(0.5 * V[s_] + 0.25 * (V[a] + V[b]))
+        faces += [(s_, ma, c), (s_, c, mb), (ma, a, c), (c, a, b), (c, b, mb)]
+    kept = F[~hit]
+    out = _with_topology(np.vstack([V, np.array(points)]), np.vstack([kept, np.array(faces, dtype=F.dtype)]),
+                         "mesh", list(surface.notes))
+    out.notes.append(f"refined {int(hit.sum())} faces round {len(centre_set)} vertices of index −1 or lower")
     return out
 
 
