@@ -306,7 +306,7 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
     # (MIQ's local stiffening, Bommes et al. 2009 §5): the error spreads to the better-shaped neighbours
     flipped_faces = _flipped(y[:n], y[n:2 * n], Fc)
     near_cone = _rings_around(surface, np.flatnonzero(np.isin(surface.F, list(singular)).any(axis=1)), 1)
-    stiffened = 0
+    stiffened = stale = 0
     while len(flipped_faces) and stiffened < STIFFENING_ROUNDS:
         stiffened += 1
         dist = np.max([sh.distortion(y[:n], y[n:2 * n]) for sh in shapes], axis=0)
@@ -321,8 +321,12 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
         z, r = solve(fixed)
         if r > 1e-6:
             break
-        y = z
-        flipped_faces = _flipped(y[:n], y[n:2 * n], Fc)
+        now = _flipped(z[:n], z[n:2 * n], Fc)
+        stale = 0 if len(now) < len(flipped_faces) else stale + 1
+        if len(now) <= len(flipped_faces):
+            y, flipped_faces = z, now
+        if stale >= 5:
+            break  # not getting better: keep the best map so far
     notes = [f"stiffened {stiffened} times against fold-overs"] if stiffened else []
     uv = np.stack([y[:n], y[n:2 * n]], axis=1)
     for k, s in enumerate(seams):
