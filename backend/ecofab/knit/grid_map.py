@@ -307,6 +307,7 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
     flipped_faces = _flipped(y[:n], y[n:2 * n], Fc)
     near_cone = _rings_around(surface, np.flatnonzero(np.isin(surface.F, list(singular)).any(axis=1)), 1)
     stiffened = stale = 0
+    best = (y, flipped_faces)
     while len(flipped_faces) and stiffened < STIFFENING_ROUNDS:
         stiffened += 1
         dist = np.max([sh.distortion(y[:n], y[n:2 * n]) for sh in shapes], axis=0)
@@ -321,12 +322,14 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
         z, r = solve(fixed)
         if r > 1e-6:
             break
-        now = _flipped(z[:n], z[n:2 * n], Fc)
-        stale = 0 if len(now) < len(flipped_faces) else stale + 1
-        if len(now) <= len(flipped_faces):
-            y, flipped_faces = z, now
-        if stale >= 5:
-            break  # not getting better: keep the best map so far
+        # a round may make things worse before they get better: go on from it, but keep the best map seen
+        y, flipped_faces = z, _flipped(z[:n], z[n:2 * n], Fc)
+        stale = 0 if len(flipped_faces) < len(best[1]) else stale + 1
+        if len(flipped_faces) <= len(best[1]):
+            best = (y, flipped_faces)
+        if stale >= 6:
+            break
+    y, flipped_faces = best
     notes = [f"stiffened {stiffened} times against fold-overs"] if stiffened else []
     uv = np.stack([y[:n], y[n:2 * n]], axis=1)
     for k, s in enumerate(seams):
