@@ -114,7 +114,7 @@ def test_a_soft_stroke_turns_the_field_and_keeps_the_singularities():
     # a stroke slanting 30° round the capsule's middle
     t = np.linspace(0, 1.0, 12)
     pts = np.stack([5 * np.cos(t), 5 * np.sin(t), 5 * t * np.tan(np.radians(30))], axis=1).tolist()
-    strokes = parse_strokes(surface, {"strokes": [{"points": pts, "direction": "course"}]})
+    strokes, _ = parse_strokes(surface, {"strokes": [{"points": pts, "direction": "course"}]})
     field = trivial_connection_field(surface, singular, strokes)
     assert field_index(surface, field) == {s.vertex: s.index for s in singular}
     faces, wanted = strokes[0]

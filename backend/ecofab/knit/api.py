@@ -14,6 +14,7 @@ from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import ValidationFailed
 from ..jobs import service as jobs
 from . import services
+from .schemas import ANNOTATION_KEYS, AnnotationsSchema
 from .tasks import LayoutParams
 
 __all__ = ["bp"]
@@ -45,14 +46,8 @@ class MeshSummary(Schema):
     notes = fields.List(fields.String(), metadata={"description": "what the clean-up did"})
 
 
-class RulesBody(Schema):
-    grid_cm = fields.Float(allow_none=True, validate=validate.Range(min=0.01, max=1000))
-    rules = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=200),
-                        metadata={"description": '[{"rule": "C1"…"E6", "at": [x, y, z] cm, "spread_cm": 3}]'})
-    strokes = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
-                          metadata={"description": '[{"points": [[x, y, z], …] cm, "direction": "course"}]: soft'})
-    seams = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
-                        metadata={"description": '[{"points": [[x, y, z], …] cm, "closed": false}]: cut and sewn'})
+class RulesBody(AnnotationsSchema):
+    pass
 
 
 class RulesCheck(Schema):
@@ -176,7 +171,7 @@ def start_layout(body):
     """Mesh a stored surface as a job (``knit.layout``): progress through the stages; the result is the grid
     endpoint's answer (field, integer-grid map, seams, helices, quad mesh, stage times)."""
     check = services.check_rules(services.mesh_surface(runtime().db, body["mesh_id"]),
-                                 {"rules": body["rules"], "seams": body["seams"]})
+                                 {k: body.get(k) for k in ANNOTATION_KEYS})
     if not check["ok"]:  # a composition that cannot work is a 422 now, not a failed job
         raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
     job = jobs.submit_job(runtime(), "knit", "layout", body)

@@ -91,6 +91,7 @@ def cmd_layout(args: argparse.Namespace) -> int:
               "irregular_vertices": qm["irregular"],
               "helices": [{k: h[k] for k in ("quads", "closed", "polyline_cm", "suggestion")} for h in out["helices"]],
               "flipped_triangles": out["flipped_triangles"], "seam_transitions": out["seam_transitions"],
+              "warnings": out["warnings"],
               "stage_seconds": out["stage_seconds"], "seconds": round(time.perf_counter() - t0, 3),
               "quad_mesh": {"vertices": qm["vertices"], "quads": qm["quads"], "on_triangle": qm["on_triangle"]},
               "coarse_mesh": out["coarse_mesh"]}
@@ -108,6 +109,8 @@ def cmd_layout(args: argparse.Namespace) -> int:
               f"(surface {out['euler_characteristic']}), {len(qm['irregular'])} irregular vertices, "
               f"{len(layout['helices'])} helices, {layout['seconds']:.2f} s; wrote {stem}.layout.json, "
               f"{stem}.quads.obj and {stem}.layout.glb")
+        for w in out["warnings"]:
+            print(f"  warning: {w}")
     return 0 if not layout["helices"] and qm["euler_characteristic"] == out["euler_characteristic"] else 1
 
 

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-from scipy.sparse import bmat, csr_matrix, identity
+from scipy.sparse import bmat, csr_matrix, diags, identity
 from scipy.sparse.linalg import splu
 
 from .rules import Singularity
@@ -33,6 +33,10 @@ __all__ = ["CrossField", "FieldError", "field_index", "field_singularities", "tr
 #: weight of the soft rows that keep the field at one angle to the boundary along each boundary loop (against the
 #: unit weight of the connection's smoothness |x|²)
 BOUNDARY_STIFFNESS = 100.0
+#: weight of a soft stroke's rows (each ties one face under the stroke to the reference face)
+STROKE_STIFFNESS = 10.0
+#: faces per stroke that get a row, at most (evenly along it)
+STROKE_SAMPLES = 24
 
 
 class FieldError(ValueError):
@@ -195,10 +199,16 @@ def _generator_cycles(surface: Surface) -> list[list[tuple[int, int]]]:
 
 
 def trivial_connection_field(surface: Surface, singularities: list[Singularity],
-                             strokes: list[tuple[np.ndarray, np.ndarray]] | None = None) -> CrossField:
-    """The cross field with exactly ``singularities`` (vertex, index) and no others, aligned to the boundary —
-    or, given soft ``strokes`` (face indices, wanted course directions (k, 3) on them), turned as a whole to
-    follow the strokes: they respect the composition (the singularities stay), unlike hard constraints."""
+                             strokes: list[tuple[np.ndarray, np.ndarray]] | None = None,
+                             hard_strokes: list[tuple[np.ndarray, np.ndarray]] | None = None) -> CrossField:
+    """The cross field with exactly ``singularities`` (vertex, index) and no others, aligned to the boundary.
+
+    ``strokes`` (soft) and ``hard_strokes``: per stroke the faces under it and the course direction wanted on
+    each (unit, (k, 3)). Each constrained face is tied to a reference face (on the first boundary loop, or the
+    first stroke's) by a dual path whose holonomy must bring the field onto the stroke there — as a weighted
+    least-squares row (soft: the field bends towards the stroke as far as smoothness allows) or an exact row
+    (hard: the field runs along it). Either way the singularities stay exactly where the composition puts them;
+    on a closed surface the field's one free turn then follows the strokes."""
     chi = surface.euler_characteristic
     total = sum((s.index for s in singularities), Fraction(0))
     if total != chi:
@@ -253,7 +263,10 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
     # softly, each boundary vertex's fan turns with the boundary there too, so that the field keeps one angle to
     # the boundary all along it (the loop row alone lets it wander ±45° along a leg opening); soft, because
     # hard rows force every zigzag of a rough rim into single edges and make spurious singularities inside it
-    soft_r, soft_c, soft_v, soft_t = [], [], [], []
+    soft_r: list[int] = []
+    soft_c: list[int] = []
+    soft_v: list[float] = []
+    soft_t: list[float] = []
     for loop in surface.boundary_loops:
         for v in loop:
             for e, sign in fans[v]:
@@ -261,44 +274,108 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
                 soft_c.append(e)
                 soft_v.append(float(sign))
             soft_t.append(float(-defect[v]))
-    B = csr_matrix((soft_v, (soft_r, soft_c)), shape=(len(soft_t), len(surface.edges)))
-    soft_target = np.array(soft_t)
+    soft_w = [BOUNDARY_STIFFNESS] * len(soft_t)
 
     def solve(rows: list[int], cols: list[int], vals: list[float], b: list[float]) -> tuple[np.ndarray, float]:
-        """min |x|² + w |B x − t|² subject to A x = b (the first row dropped: Gauss–Bonnet implies it)."""
+        """min |x|² + Σ w_i (B_i x − t_i)² subject to A x = b (the first row dropped: Gauss–Bonnet implies it)."""
         A = csr_matrix((vals, (rows, cols)), shape=(len(b), len(surface.edges)))
         bvec = np.array(b)
         keep = np.arange(1, len(b))
         Ak = A[keep]
-        if not len(soft_target):
+        if not soft_t:
             x = Ak.T @ splu((Ak @ Ak.T).tocsc()).solve(bvec[keep])
         else:
             m = len(surface.edges)
-            H = (identity(m) + BOUNDARY_STIFFNESS * (B.T @ B)).tocsc()
+            B = csr_matrix((soft_v, (soft_r, soft_c)), shape=(len(soft_t), m))
+            W = diags(np.array(soft_w))
+            H = (identity(m) + B.T @ W @ B).tocsc()
             K = bmat([[H, Ak.T], [Ak, -1e-12 * identity(len(keep))]]).tocsc()
-            rhs = np.concatenate([BOUNDARY_STIFFNESS * (B.T @ soft_target), bvec[keep]])
+            rhs = np.concatenate([B.T @ (W @ np.array(soft_t)), bvec[keep]])
             x = splu(K).solve(rhs)[:m]
         return x, float(np.abs(A @ x - bvec).max())
 
     x, residual = solve(rows, cols, vals, b)
     theta = _propagate(surface, rho + x)
     loops = surface.boundary_loops
-    if len(loops) > 1:
+    strokes, hard_strokes = list(strokes or []), list(hard_strokes or [])
+    if len(loops) > 1 or strokes or hard_strokes:
+        offset = _loop_offsets(surface, theta, e1, e2) if loops else np.zeros(0)
         # the rows above make each boundary loop turn with its boundary, but leave the field's angle to each
         # loop after the first free: the smallest x sets it at random (a leg opening 30° off its rows, which the
         # map then folds to follow). A dual path from loop 0 to each other loop gets the holonomy that lines
         # the loop up (its mean offset, measured on this first field, taken off)
-        offset = _loop_offsets(surface, theta, e1, e2)
         for k, path in enumerate(_paths_between_loops(surface), start=1):
             rows += [len(b)] * len(path)
             cols += [e for e, _ in path]
             vals += [float(sign) for _, sign in path]
             b.append(sum(sign * x[e] for e, sign in path) + (offset[k] - offset[0]))
+        # each stroke face: the path from the reference face gets the holonomy that turns the field onto it
+        constrained = [(f, d, True) for faces, dirs in hard_strokes for f, d in _sampled(faces, dirs)] + \
+                      [(f, d, False) for faces, dirs in strokes for f, d in _sampled(faces, dirs)]
+        if constrained:
+            if loops:  # the reference: a face on loop 0, which the final turn lines up with its boundary
+                root, ref_turn = int(np.flatnonzero(_faces_on_loops(surface) == 0)[0]), offset[0]
+            else:  # the first stroke's first face, which the final turn lines up with it
+                f0, d0, _ = constrained[0]
+                root, ref_turn = f0, _angle_in(d0, e1, e2, f0) - theta[f0]
+            path_to = _dual_paths_from(surface, int(root))
+            for f, d, hard in constrained:
+                path = path_to(int(f))
+                if not path:
+                    continue
+                turn = _wrap_quarter(_angle_in(d, e1, e2, f) - theta[f] - ref_turn)
+                want = sum(sign * x[e] for e, sign in path) + turn
+                if hard:
+                    rows += [len(b)] * len(path)
+                    cols += [e for e, _ in path]
+                    vals += [float(sign) for _, sign in path]
+                    b.append(want)
+                else:
+                    soft_r.extend([len(soft_t)] * len(path))
+                    soft_c.extend(e for e, _ in path)
+                    soft_v.extend(float(sign) for _, sign in path)
+                    soft_t.append(want)
+                    soft_w.append(STROKE_STIFFNESS)
         x, residual = solve(rows, cols, vals, b)
         theta = _propagate(surface, rho + x)
-    theta = (_align_to_strokes(theta, e1, e2, strokes) if strokes
+    theta = (_align_to_boundary(surface, theta, e1, e2) if loops
+             else _align_to_strokes(theta, e1, e2, hard_strokes or strokes) if strokes or hard_strokes
              else _align_to_boundary(surface, theta, e1, e2))
     return CrossField(theta, e1, e2, n, x, residual)
+
+
+def _sampled(faces: np.ndarray, dirs: np.ndarray, most: int = STROKE_SAMPLES) -> list[tuple[int, np.ndarray]]:
+    """At most ``most`` of a stroke's faces, evenly along it, with their directions."""
+    pick = np.unique(np.linspace(0, len(faces) - 1, min(most, len(faces))).round().astype(int))
+    return [(int(faces[i]), dirs[i]) for i in pick]
+
+
+def _angle_in(d: np.ndarray, e1: np.ndarray, e2: np.ndarray, f: int) -> float:
+    """The angle of direction ``d`` in face ``f``'s frame (radians)."""
+    return float(np.arctan2(d @ e2[f], d @ e1[f]))
+
+
+def _wrap_quarter(a: float) -> float:
+    """An angle difference between crosses, reduced to (−π/4, π/4]."""
+    return float(a - (np.pi / 2) * np.round(a / (np.pi / 2)))
+
+
+def _dual_paths_from(surface: Surface, root: int):  # noqa: ANN202 - returns a closure
+    """A breadth-first tree of the dual graph from face ``root``; the returned function gives the path from the
+    root to a face as signed interior-edge crossings (+1 from side 0 to side 1)."""
+    ef = surface.edge_faces
+    _, parent, parent_edge = _bfs_tree(len(surface.F), [(int(a), int(b), int(e)) for e, (a, b) in enumerate(ef)
+                                                        if a >= 0 and b >= 0], len(surface.edges), root=root)
+
+    def path_to(f: int) -> list[tuple[int, int]]:
+        back: list[tuple[int, int]] = []
+        while parent[f] >= 0:  # climbing to the root crosses each edge from f to its parent: reversed below
+            e = int(parent_edge[f])
+            back.append((e, 1 if ef[e, 0] == parent[f] else -1))
+            f = int(parent[f])
+        return back[::-1]
+
+    return path_to
 
 
 def _boundary_edge_angles(surface: Surface, e1: np.ndarray, e2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -323,9 +400,8 @@ def _loop_offsets(surface: Surface, theta: np.ndarray, e1: np.ndarray, e2: np.nd
     return np.array([np.angle(w[which == k].sum()) / 4 for k in range(len(surface.boundary_loops))])
 
 
-def _paths_between_loops(surface: Surface) -> list[list[tuple[int, int]]]:
-    """For each boundary loop after the first, a shortest dual path (signed interior-edge crossings, +1 from
-    side 0 to side 1) from a face on loop 0 to a face on it."""
+def _faces_on_loops(surface: Surface) -> np.ndarray:
+    """Per face, the boundary loop one of its edges lies on (−1: none)."""
     ef = surface.edge_faces
     on_loop = np.full(len(surface.F), -1)
     loop_of = np.full(len(surface.V), -1)
@@ -333,19 +409,17 @@ def _paths_between_loops(surface: Surface) -> list[list[tuple[int, int]]]:
         loop_of[loop] = k
     for e in np.flatnonzero(surface.is_boundary_edge):
         on_loop[ef[e].max()] = loop_of[surface.edges[e, 0]]
-    start = int(np.flatnonzero(on_loop == 0)[0])
-    _, parent, parent_edge = _bfs_tree(len(surface.F), [(int(a), int(b), int(e)) for e, (a, b) in enumerate(ef)
-                                                        if a >= 0 and b >= 0], len(surface.edges), root=start)
-    paths = []
-    for k in range(1, len(surface.boundary_loops)):
-        f = int(np.flatnonzero(on_loop == k)[0])
-        back: list[tuple[int, int]] = []
-        while parent[f] >= 0:  # climbing to the start crosses each edge from f to its parent: reversed later
-            e = int(parent_edge[f])
-            back.append((e, 1 if ef[e, 0] == parent[f] else -1))
-            f = int(parent[f])
-        paths.append(back[::-1])
-    return paths
+    return on_loop
+
+
+def _paths_between_loops(surface: Surface) -> list[list[tuple[int, int]]]:
+    """For each boundary loop after the first, a dual path (signed interior-edge crossings, +1 from side 0 to
+    side 1) from a face on loop 0 to a face on it."""
+    if len(surface.boundary_loops) < 2:
+        return []
+    on_loop = _faces_on_loops(surface)
+    path_to = _dual_paths_from(surface, int(np.flatnonzero(on_loop == 0)[0]))
+    return [path_to(int(np.flatnonzero(on_loop == k)[0])) for k in range(1, len(surface.boundary_loops))]
 
 
 def _propagate(surface: Surface, connection: np.ndarray) -> np.ndarray:

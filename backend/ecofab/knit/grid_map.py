@@ -164,7 +164,8 @@ def cut_graph(surface: Surface, in_tree: np.ndarray, terminals: set[int]) -> np.
 
 
 def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Singularity],
-                     grid_cm: float, variations: list[tuple[Surface, CrossField]] = ()) -> GridMap:
+                     grid_cm: float, variations: list[tuple[Surface, CrossField]] = (),
+                     feature_edges: np.ndarray | list[int] = ()) -> GridMap:
     """The seamless integer-grid map: see the module docstring. ``grid_cm`` is the quad size.
 
     ``variations``: other shapes of a parametric template (same triangles, vertex by vertex in correspondence),
@@ -172,6 +173,9 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
     per vertex for all of them — the correspondence as equality constraints, solved by sharing the unknowns — and
     one integer assignment, the energy summed over the variations; so every variation gets the same quad
     combinatorics.
+
+    ``feature_edges``: edges of feature lines the quads must follow: each becomes an integer iso-line (a row or a
+    column boundary runs exactly along it), like the boundary.
     """
 
     t0 = time.perf_counter()
@@ -230,10 +234,15 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
                 row[2 * n + 2 * k + comp] = -1.0
                 rows.append(row)
                 rhs.append(0.0)
-    # boundary edges are iso-lines: the coordinate across them does not change along them
+    # boundary edges are iso-lines: the coordinate across them does not change along them; so are feature lines
+    # (on each side: a feature on a seam is an iso-line in both charts), and their constants become integers
     boundary_runs: list[list[int]] = []  # variables that must share one integer value
-    for e in np.flatnonzero(surface.is_boundary_edge):
-        f = int(surface.edge_faces[e].max())
+    feature = np.zeros(len(surface.edges), dtype=bool)
+    feature[np.asarray(feature_edges, dtype=int)] = True
+    iso_sides = [(int(e), int(surface.edge_faces[e].max())) for e in np.flatnonzero(surface.is_boundary_edge)]
+    iso_sides += [(int(e), int(f)) for e in np.flatnonzero(feature & ~surface.is_boundary_edge)
+                  for f in (surface.edge_faces[e] if cut[e] else surface.edge_faces[e][:1])]
+    for e, f in iso_sides:
         a, b = (int(x) for x in surface.edges[e])
         d = surface.V[b] - surface.V[a]
         along_u = abs(d @ course[f]) >= abs(d @ wale[f])

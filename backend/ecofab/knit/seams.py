@@ -14,7 +14,8 @@ from scipy.sparse.csgraph import dijkstra
 
 from .surface import MeshError, Surface, _with_topology, split_corners
 
-__all__ = ["MAX_SEAM_POINTS", "SeamError", "apply_seams", "cut_along", "parse_seams", "parse_strokes", "seam_edges"]
+__all__ = ["MAX_SEAM_POINTS", "SeamError", "apply_seams", "cut_along", "feature_lines", "parse_features", "parse_seams",
+           "parse_strokes", "seam_edges"]
 
 MAX_SEAM_POINTS = 2000
 
@@ -24,19 +25,53 @@ class SeamError(ValueError):
 
 
 def parse_seams(data: dict[str, Any]) -> list[tuple[np.ndarray, bool]]:
-    """``{"seams": [{"points": [[x, y, z], …], "closed": false}]}`` → (points (k, 3), closed) per seam."""
+    """``{"seams": [{"points": [[x, y, z], …], "closed": false}]}`` → (points (k, 3), closed) per seam; feature
+    lines marked ``"seam": true`` are seams too."""
+    return [(pts, closed) for pts, closed, _ in _parse_lines(data, "seams", "seam")] + \
+        [(pts, closed) for pts, closed, seam in parse_features(data) if seam]
+
+
+def parse_features(data: dict[str, Any]) -> list[tuple[np.ndarray, bool, bool]]:
+    """``{"features": [{"points": [[x, y, z], …], "closed": false, "seam": false}]}`` → (points, closed, seam)
+    per feature line: a line the rows or columns must follow (a neckline, a colour change), cut open when
+    ``seam``."""
+    return _parse_lines(data, "features", "feature line")
+
+
+def _parse_lines(data: dict[str, Any], key: str, label: str) -> list[tuple[np.ndarray, bool, bool]]:
     out = []
-    for i, item in enumerate(data.get("seams") or []):
+    for i, item in enumerate(data.get(key) or []):
         pts = item.get("points") if isinstance(item, dict) else None
         if not (isinstance(pts, list) and 2 <= len(pts) <= MAX_SEAM_POINTS and all(
                 isinstance(p, list) and len(p) == 3 and all(isinstance(v, (int, float)) and not isinstance(v, bool)
                                                            for v in p) for p in pts)):
-            raise SeamError(f"seam {i + 1}: \"points\" is a list of 2–{MAX_SEAM_POINTS} points [x, y, z] in cm")
-        out.append((np.array(pts, float), bool(item.get("closed", False))))
+            raise SeamError(f"{label} {i + 1}: \"points\" is a list of 2–{MAX_SEAM_POINTS} points [x, y, z] in cm")
+        out.append((np.array(pts, float), bool(item.get("closed", False)), bool(item.get("seam", False))))
     return out
 
 
-def seam_edges(surface: Surface, points: np.ndarray, closed: bool, which: int = 0) -> np.ndarray:
+def feature_lines(surface: Surface, data: dict[str, Any]) -> tuple[np.ndarray, list[tuple[np.ndarray, np.ndarray]]]:
+    """The feature lines of a rules document that are not seams, on ``surface``: their mesh edges, and per line
+    the faces beside it with the line's direction there (soft strokes, so the field runs along them)."""
+    edges, strokes = [], []
+    features = [(pts, closed) for pts, closed, seam in parse_features(data) if not seam]
+    for i, (pts, closed) in enumerate(features):
+        path = seam_edges(surface, pts, closed, i, "feature line")
+        edges.append(path)
+        faces, dirs = [], []
+        for e in path:
+            a, b = surface.edges[e]
+            for f in surface.edge_faces[e]:
+                if f >= 0:
+                    faces.append(int(f))
+                    d = surface.V[b] - surface.V[a]
+                    dirs.append(d / np.linalg.norm(d))
+        if faces:
+            strokes.append((np.array(faces), np.array(dirs)))
+    return (np.unique(np.concatenate(edges)) if edges else np.zeros(0, dtype=int)), strokes
+
+
+def seam_edges(surface: Surface, points: np.ndarray, closed: bool, which: int = 0, label: str = "seam") -> np.ndarray:
     """Edge indices of the mesh path through the vertices nearest to ``points`` (shortest paths between them)."""
     V, E = surface.V, surface.edges
     h = surface.mean_edge_length()
@@ -45,8 +80,8 @@ def seam_edges(surface: Surface, points: np.ndarray, closed: bool, which: int = 
         d = np.linalg.norm(V - p, axis=1)
         v = int(d.argmin())
         if d[v] > 3 * h:
-            raise SeamError(f"seam {which + 1}: the point {np.round(p, 2).tolist()} cm is {d[v]:.2f} cm from the "
-                            "surface; draw seams on the mesh")
+            raise SeamError(f"{label} {which + 1}: the point {np.round(p, 2).tolist()} cm is {d[v]:.2f} cm from the "
+                            "surface; draw it on the mesh")
         if not near or near[-1] != v:
             near.append(v)
     if closed and near[0] != near[-1]:
@@ -59,7 +94,7 @@ def seam_edges(surface: Surface, points: np.ndarray, closed: bool, which: int = 
     for a, b in zip(near, near[1:], strict=False):
         _, pred = dijkstra(graph, indices=a, return_predecessors=True)
         if pred[b] < 0 and a != b:
-            raise SeamError(f"seam {which + 1}: no path on the surface between {V[a].round(2).tolist()} and "
+            raise SeamError(f"{label} {which + 1}: no path on the surface between {V[a].round(2).tolist()} and "
                             f"{V[b].round(2).tolist()} cm")
         v = b
         while v != a:
@@ -82,8 +117,21 @@ def cut_along(surface: Surface, edges: np.ndarray) -> Surface:
         out = _with_topology(surface.V[to_orig], ids, "mesh", list(surface.notes))
     except MeshError as exc:
         raise SeamError(f"the seams leave the surface in a shape that cannot be knit: {exc}") from None
+    pieces = _pieces(out)
+    if pieces > 1:
+        raise SeamError(f"the seams cut the surface into {pieces} separate pieces; lay each piece out on its own "
+                        "(export it as its own mesh), or stop a seam short so the pieces stay joined")
     out.notes.append(f"cut along {int(cut.sum())} seam edges")
     return out
+
+
+def _pieces(surface: Surface) -> int:
+    """How many edge-connected pieces the surface has."""
+    from scipy.sparse.csgraph import connected_components
+
+    ef = surface.edge_faces[(surface.edge_faces >= 0).all(axis=1)]
+    graph = coo_matrix((np.ones(len(ef)), (ef[:, 0], ef[:, 1])), shape=(len(surface.F), len(surface.F)))
+    return int(connected_components(graph, directed=False)[0])
 
 
 def apply_seams(surface: Surface, rules: dict[str, Any]) -> Surface:
@@ -92,32 +140,43 @@ def apply_seams(surface: Surface, rules: dict[str, Any]) -> Surface:
     return cut_along(surface, np.unique(np.concatenate(edges))) if edges else surface
 
 
-def parse_strokes(surface: Surface, rules: dict[str, Any]) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Soft direction strokes of a rules document, ``{"strokes": [{"points": [...], "direction": "course" |
-    "wale"}]}``: per stroke the faces under it and the course direction wanted there (unit, (k, 3))."""
-    out = []
+def parse_strokes(surface: Surface, rules: dict[str, Any]) -> tuple[list[tuple[np.ndarray, np.ndarray]],
+                                                                   list[tuple[np.ndarray, np.ndarray]]]:
+    """Direction strokes of a rules document, ``{"strokes": [{"points": [...], "direction": "course" | "wale",
+    "hard": false}]}``: per stroke the faces under it (the polyline followed every half edge length) and the
+    course direction wanted on each (unit, (k, 3)); soft strokes first, then hard ones."""
+    soft, hard = [], []
     centres = surface.V[surface.F].mean(axis=1)
     h = surface.mean_edge_length()
     for i, item in enumerate(rules.get("strokes") or []):
         pts = item.get("points") if isinstance(item, dict) else None
         kind = item.get("direction", "course") if isinstance(item, dict) else None
-        if kind not in ("course", "wale") or not (isinstance(pts, list) and 2 <= len(pts) <= MAX_SEAM_POINTS):
-            raise SeamError(f"stroke {i + 1}: {{\"points\": [[x, y, z], …], \"direction\": \"course\" or \"wale\"}}")
+        if kind not in ("course", "wale") or not (isinstance(pts, list) and 2 <= len(pts) <= MAX_SEAM_POINTS) or \
+                not isinstance(item.get("hard", False), bool):
+            raise SeamError(f"stroke {i + 1}: {{\"points\": [[x, y, z], …], \"direction\": \"course\" or \"wale\", "
+                            "\"hard\": false}")
         P = np.array(pts, float)
-        faces, dirs = [], []
+        faces: list[int] = []
+        dirs: list[np.ndarray] = []
         for a, b in zip(P, P[1:], strict=False):
-            f = int(np.linalg.norm(centres - (a + b) / 2, axis=1).argmin())
-            if np.linalg.norm(centres[f] - (a + b) / 2) > 3 * h:
-                raise SeamError(f"stroke {i + 1}: the point {np.round((a + b) / 2, 2).tolist()} cm is off the surface")
-            n = np.cross(surface.V[surface.F[f, 1]] - surface.V[surface.F[f, 0]],
-                         surface.V[surface.F[f, 2]] - surface.V[surface.F[f, 0]])
-            n /= np.linalg.norm(n)
-            t = (b - a) - ((b - a) @ n) * n  # the stroke's direction in the face's plane
-            if kind == "wale":
-                t = np.cross(n, t)  # courses run across the wales
-            if np.linalg.norm(t) > 1e-12:
-                faces.append(f)
-                dirs.append(t / np.linalg.norm(t))
+            steps = max(1, min(200, int(np.ceil(np.linalg.norm(b - a) / (0.5 * h)))))
+            for t in (np.arange(steps) + 0.5) / steps:
+                q = a + t * (b - a)
+                f = int(np.linalg.norm(centres - q, axis=1).argmin())
+                if np.linalg.norm(centres[f] - q) > 3 * h:
+                    raise SeamError(f"stroke {i + 1}: the point {np.round(q, 2).tolist()} cm is off the surface; "
+                                    "draw strokes on the mesh")
+                if faces and faces[-1] == f:
+                    continue
+                n = np.cross(surface.V[surface.F[f, 1]] - surface.V[surface.F[f, 0]],
+                             surface.V[surface.F[f, 2]] - surface.V[surface.F[f, 0]])
+                n /= np.linalg.norm(n)
+                d = (b - a) - ((b - a) @ n) * n  # the stroke's direction in the face's plane
+                if kind == "wale":
+                    d = np.cross(n, d)  # courses run across the wales
+                if np.linalg.norm(d) > 1e-12:
+                    faces.append(f)
+                    dirs.append(d / np.linalg.norm(d))
         if faces:
-            out.append((np.array(faces), np.array(dirs)))
-    return out
+            (hard if item.get("hard", False) else soft).append((np.array(faces), np.array(dirs)))
+    return soft, hard

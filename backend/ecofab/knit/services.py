@@ -16,9 +16,10 @@ from .cross_field import FieldError, field_index, field_singularities, trivial_c
 from .grid_map import GridMapError, integer_grid_map
 from .quad_extraction import extract_quads
 from .rules import RuleError, check_composition, parse_rules, place_singularities
-from .seams import SeamError, apply_seams, parse_strokes
+from .seams import SeamError, apply_seams, feature_lines, parse_strokes
 from .strips import quad_helices
 from .surface import MeshError, Surface, load_surface, split_faces_around, surface_from_arrays
+from .symmetry import SymmetryError, with_symmetry
 
 __all__ = ["build_field", "build_grid_map", "check_rules", "create_mesh", "get_mesh", "layout_glb",
            "mesh_surface", "template_layout_view"]
@@ -54,6 +55,7 @@ def mesh_surface(db: Database, mesh_id: str) -> Surface:
 
 def check_rules(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
     """The composition's problems (index sum against χ, placement) in knitter's terms; 422 for a bad file."""
+    rules = with_mirror_images(surface, rules)
     try:
         placements, grid = parse_rules(rules)
     except RuleError as exc:
@@ -75,6 +77,7 @@ def build_field(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
     """Stage 1 of the pipeline: the cross field with the composition's singularities, verified, and its course
     and wale directions per face (for drawing). A composition that does not add up is a 422 saying what to add."""
     t0 = time.perf_counter()
+    rules = with_mirror_images(surface, rules)
     check = check_rules(surface, rules)
     if not check["ok"]:
         raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
@@ -83,7 +86,7 @@ def build_field(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
     singular = place_singularities(surface, placements)
     surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
     try:
-        field = trivial_connection_field(surface, singular, _strokes(surface, rules))
+        field = trivial_connection_field(surface, singular, **_strokes(surface, rules))
     except FieldError as exc:
         raise ValidationFailed(str(exc), errors={"mesh": [str(exc)]}) from None
     found = field_index(surface, field)
@@ -112,6 +115,7 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
     report = progress or (lambda f, m: None)
     t0 = time.perf_counter()
     report(0.02, "checking the composition")
+    rules = with_mirror_images(surface, rules)
     check = check_rules(surface, rules)
     if not check["ok"]:
         raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
@@ -125,10 +129,11 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
     t1 = time.perf_counter()
     try:
         report(0.1, f"cross field with {len(singular)} singularities")
-        field = trivial_connection_field(surface, singular, _strokes(surface, rules))
+        strokes = _strokes(surface, rules)
+        field = trivial_connection_field(surface, singular, **strokes)
         t2 = time.perf_counter()
         report(0.3, f"integer-grid map at {h:g} cm")
-        gm = integer_grid_map(surface, field, singular, h)
+        gm = integer_grid_map(surface, field, singular, h, feature_edges=feature_lines(surface, rules)[0])
     except (FieldError, GridMapError) as exc:
         raise ValidationFailed(str(exc), errors={"mesh": [str(exc)]}) from None
     report(0.6, f"quads ({len(gm.seams)} seam edges, {gm.flipped} fold-overs)")
@@ -139,7 +144,18 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
     coarse = coarse_layout(qm, [s.to_dict(surface.V) for s in singular]).to_dict()
     t4 = time.perf_counter()
     translations = sorted({(s.rotation, int(round(s.translation[0])), int(round(s.translation[1]))) for s in gm.seams})
-    return {"euler_characteristic": surface.euler_characteristic, "grid_cm": h,
+    warnings = []
+    if gm.flipped:
+        warnings.append(f"the map folds over at {gm.flipped} triangles (fold_overs_cm): the quads have holes there; "
+                        "move the rules nearby apart, or try a smaller grid")
+    if qm.euler_characteristic != surface.euler_characteristic:
+        warnings.append(f"the quad mesh has χ {qm.euler_characteristic}, the surface {surface.euler_characteristic}: "
+                        "it has holes (see the fold-overs)")
+    if strokes["hard_strokes"]:
+        warnings.append("hard strokes fix the direction under them and can make rows spiral: "
+                        + (f"{len(helices)} helices found; soften a stroke or add a seam" if helices else
+                           "no helix found"))
+    return {"euler_characteristic": surface.euler_characteristic, "grid_cm": h, "warnings": warnings,
             "singularities": [s.to_dict(surface.V) for s in singular],
             "seams": len(gm.seams), "seam_transitions": [{"quarter_turns": r, "translation": [tu, tv]}
                                                           for r, tu, tv in translations],
@@ -172,6 +188,7 @@ def template_layout_view(db: Database, mesh_ids: list[str], rules: dict[str, Any
 
     t0 = time.perf_counter()
     shapes = [mesh_surface(db, m) for m in mesh_ids]
+    rules = with_mirror_images(shapes[0], rules)
     try:
         placements, _ = parse_rules(rules)
     except RuleError as exc:
@@ -217,6 +234,15 @@ def layout_glb(quad_mesh: dict[str, Any], coarse_mesh: dict[str, Any]) -> bytes:
     return scene.export(file_type="glb")
 
 
+def with_mirror_images(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
+    """The rules with their symmetry plane applied (every annotation mirrored); a plane the mesh does not have is
+    a 422 naming the point without a mirror image."""
+    try:
+        return with_symmetry(surface, rules)
+    except SymmetryError as exc:
+        raise ValidationFailed(str(exc), errors={"symmetry": [str(exc)]}) from None
+
+
 def with_seams(surface: Surface, rules: dict[str, Any]) -> Surface:
     """The surface cut along the rules' seams; a seam that cannot be drawn is a 422 saying why."""
     try:
@@ -225,8 +251,11 @@ def with_seams(surface: Surface, rules: dict[str, Any]) -> Surface:
         raise ValidationFailed(str(exc), errors={"seams": [str(exc)]}) from None
 
 
-def _strokes(surface: Surface, rules: dict[str, Any]) -> list[tuple[np.ndarray, np.ndarray]]:
+def _strokes(surface: Surface, rules: dict[str, Any]) -> dict[str, list[tuple[np.ndarray, np.ndarray]]]:
+    """The rules' soft and hard strokes, as keyword arguments of the field; feature lines count as soft strokes
+    along them."""
     try:
-        return parse_strokes(surface, rules)
+        soft, hard = parse_strokes(surface, rules)
+        return {"strokes": soft + feature_lines(surface, rules)[1], "hard_strokes": hard}
     except SeamError as exc:
         raise ValidationFailed(str(exc), errors={"strokes": [str(exc)]}) from None
