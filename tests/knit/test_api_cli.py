@@ -127,7 +127,7 @@ def test_a_layout_job_reports_its_stages_and_returns_the_quads(client):
     seen = []
     build_grid_map(mesh_surface(_db(client), mesh["id"]),
                    rules, 2.0, lambda f, m: seen.append((f, m)))
-    assert [m.split()[0] for _, m in seen] == ["checking", "cross", "integer-grid", "quads", "128"]
+    assert [m.split()[0] for _, m in seen] == ["checking", "cross", "integer-grid", "quads", "128", "patch"]
     assert [f for f, _ in seen] == sorted(f for f, _ in seen)
     result = client.get(job.headers["Location"] + "/result").get_json()["result"]
     assert result["quad_mesh"]["euler_characteristic"] == 1 and len(result["quad_mesh"]["irregular"]) == 4

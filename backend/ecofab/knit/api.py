@@ -141,6 +141,8 @@ class GridResult(Schema):
     integer_error = fields.Float()
     rounding = fields.String()
     solves = fields.Integer()
+    map_notes = fields.List(fields.String(), metadata={"description": "what the map did: stiffening, turns, loops"})
+    warnings = fields.List(fields.String(), metadata={"description": "fold-overs, holes, spirals from hard strokes"})
     helices = fields.List(fields.Dict(), metadata={"description": "spirals: stitches, rows, polyline, suggestion"})
     uv = fields.List(fields.List(fields.Float()), metadata={"description": "(n_cut, 2) grid units"})
     cut_faces = fields.List(fields.List(fields.Integer()))

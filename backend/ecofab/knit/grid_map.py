@@ -27,6 +27,7 @@ from scipy.sparse import bmat, coo_matrix, csc_matrix, diags, identity
 from scipy.sparse.linalg import splu
 
 from .cross_field import CrossField, _transport
+from .loop_periods import loop_period, rule_loops
 from .rules import Singularity
 from .surface import Surface, split_corners
 
@@ -165,7 +166,8 @@ def cut_graph(surface: Surface, in_tree: np.ndarray, terminals: set[int]) -> np.
 
 def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Singularity],
                      grid_cm: float, variations: list[tuple[Surface, CrossField]] = (),
-                     feature_edges: np.ndarray | list[int] = ()) -> GridMap:
+                     feature_edges: np.ndarray | list[int] = (), close_rows: bool = True,
+                     close_loops: list[list[int]] = (), turn_free: bool = True) -> GridMap:
     """The seamless integer-grid map: see the module docstring. ``grid_cm`` is the quad size.
 
     ``variations``: other shapes of a parametric template (same triangles, vertex by vertex in correspondence),
@@ -176,6 +178,12 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
 
     ``feature_edges``: edges of feature lines the quads must follow: each becomes an integer iso-line (a row or a
     column boundary runs exactly along it), like the boundary.
+
+    ``close_rows``: hold the period of the map round each rule across the rows at 0, so rows round it close
+    (see :mod:`loop_periods`); on a closed surface the field's free turn is chosen for it too (pass False when
+    the user's strokes set the directions). ``close_loops``: more loops of faces (each next to the next) whose
+    periods are held closed the same way — a helix found in a first layout, traced on the triangles.
+    ``turn_free``: False when strokes set the field's turn (it is then not chosen for closing rows).
     """
 
     t0 = time.perf_counter()
@@ -273,18 +281,54 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
     integers = [i for grp in groups for i in grp]
     solves = 0
 
-    def solve(fixed: dict[int, float]) -> tuple[np.ndarray, float]:
+    def solve(fixed: dict[int, float], g_other: np.ndarray | None = None) -> tuple[np.ndarray, float]:
         nonlocal solves
         solves += 1
         extra = _sparse_rows([{i: 1.0} for i in fixed], nx)
         A = C if not fixed else _stack(C, extra)
         d = np.array(rhs + list(fixed.values()))
         K = bmat([[H, A.T], [A, -1e-10 * identity(A.shape[0])]]).tocsc()
-        sol = splu(K).solve(np.concatenate([g, d]))
+        sol = splu(K).solve(np.concatenate([g if g_other is None else g_other, d]))
         x = sol[:nx]
         return x, float(np.abs(A @ x - d).max()) if len(d) else 0.0
 
     x, res = solve({})
+    turn, closed_loops = 0.0, 0
+    seam_list = [(sm.edge, sm.rotation) for sm in seams]
+    loops = rule_loops(surface, singularities, seam_list, grid_cm) if close_rows and nt else []
+    loops += [lp for lp in (loop_period(surface, fl, seam_list) for fl in close_loops) if lp is not None] \
+        if close_rows and nt else []
+    loops = [lp for lp in loops if np.abs(lp.coefficients).sum() > 0]
+    if loops:
+        t_of = np.arange(2 * n, nx)
+        if not boundary_runs and turn_free:
+            # a closed surface: the field's one free turn decides whether the rows round each rule close or
+            # spiral. The continuous map is linear in it, x(φ) = cos φ x(course, wale) + sin φ x(wale, −course):
+            # one more solve gives every φ; take the one that lines the loops' periods up with a grid axis
+            turned = [_FitShape(sh.G, sh.area, sh.wale, -sh.course) for sh in shapes]
+            _, tbu, tbv = _summed_terms(turned, weight)
+            xb, _ = solve({}, np.concatenate([2 * tbu, 2 * tbv, np.zeros(nt)]))
+            Ta = np.array([lp.period(x[t_of]) for lp in loops])
+            Tb = np.array([lp.period(xb[t_of]) for lp in loops])
+            phis = np.linspace(-np.pi / 4, np.pi / 4, 721)
+            T = np.cos(phis)[:, None, None] * Ta + np.sin(phis)[:, None, None] * Tb
+            turn = float(phis[int(np.min(T ** 2, axis=2).sum(axis=1).argmin())])
+            c, s_ = np.cos(turn), np.sin(turn)
+            shapes = [_FitShape(sh.G, sh.area, c * sh.course + s_ * sh.wale, c * sh.wale - s_ * sh.course)
+                      for sh in shapes]
+            H, g = objective(*_summed_terms(shapes, weight))
+            x = c * x + s_ * xb
+        # each loop's period across the rows is held at 0: the rows round every rule close
+        for lp in loops:
+            T = lp.period(x[t_of])
+            if np.abs(T).max() < 0.5:
+                continue  # a loop with no period (it crosses no seam that moves it)
+            minor = int(np.argmin(np.abs(T)))
+            rows.append({2 * n + j: float(cf) for j, cf in enumerate(lp.coefficients[minor]) if cf})
+            rhs.append(0.0)
+            closed_loops += 1
+        C = _sparse_rows(rows, nx)
+        x, res = solve({})
     fixed = {i: float(np.round(x[i])) for i in integers}
     y, res = solve(fixed)
     rounding = "direct"
@@ -340,6 +384,10 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
             break
     y, flipped_faces = best
     notes = [f"stiffened {stiffened} times against fold-overs"] if stiffened else []
+    if turn:
+        notes.append(f"the field turned {np.degrees(turn):.1f}° so that the rows round the rules close")
+    if closed_loops:
+        notes.append(f"rows held closed round {closed_loops} loops (rules and spirals found before)")
     uv = np.stack([y[:n], y[n:2 * n]], axis=1)
     for k, s in enumerate(seams):
         s.translation = (float(y[2 * n + 2 * k]), float(y[2 * n + 2 * k + 1]))

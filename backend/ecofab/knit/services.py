@@ -13,11 +13,10 @@ from ..store.database import Database
 from ..store.document_repository import knit_meshes
 from .coarse_layout import coarse_layout
 from .cross_field import FieldError, field_index, field_singularities, trivial_connection_field
-from .grid_map import GridMapError, integer_grid_map
-from .quad_extraction import extract_quads
+from .grid_map import GridMapError
+from .helix_repair import helix_free_layout
 from .rules import RuleError, check_composition, parse_rules, place_singularities
 from .seams import SeamError, apply_seams, feature_lines, parse_strokes
-from .strips import quad_helices
 from .surface import MeshError, Surface, load_surface, split_faces_around, surface_from_arrays
 from .symmetry import SymmetryError, with_symmetry
 
@@ -133,14 +132,13 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
         field = trivial_connection_field(surface, singular, **strokes)
         t2 = time.perf_counter()
         report(0.3, f"integer-grid map at {h:g} cm")
-        gm = integer_grid_map(surface, field, singular, h, feature_edges=feature_lines(surface, rules)[0])
+        free = not (strokes["strokes"] or strokes["hard_strokes"])  # strokes set the field's turn themselves
+        gm, qm, helices = helix_free_layout(surface, field, singular, h, repair=not strokes["hard_strokes"],
+                                            progress=report, feature_edges=feature_lines(surface, rules)[0],
+                                            turn_free=free)
     except (FieldError, GridMapError) as exc:
         raise ValidationFailed(str(exc), errors={"mesh": [str(exc)]}) from None
-    report(0.6, f"quads ({len(gm.seams)} seam edges, {gm.flipped} fold-overs)")
-    t3 = time.perf_counter()
-    qm = extract_quads(surface, gm)
-    report(0.95, f"{len(qm.quads)} quads; helix check and patch layout")
-    helices = quad_helices(qm.vertices, qm.quads)
+    report(0.95, f"patch layout of {len(qm.quads)} quads, {len(helices)} helices")
     coarse = coarse_layout(qm, [s.to_dict(surface.V) for s in singular]).to_dict()
     t4 = time.perf_counter()
     translations = sorted({(s.rotation, int(round(s.translation[0])), int(round(s.translation[1]))) for s in gm.seams})
@@ -162,7 +160,7 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
             "flipped_triangles": gm.flipped, "integer_error": gm.integer_error, "rounding": gm.rounding,
             # where the map folds over (triangle centres, cm): the region to fix (move a rule, change the grid)
             "fold_overs_cm": surface.V[surface.F[gm.flipped_faces]].mean(axis=1).round(4).tolist(),
-            "solves": gm.solves,
+            "solves": gm.solves, "map_notes": gm.notes,
             "helices": [{"quads": len(x.quads), "closed": x.closed, "polyline_cm": x.polyline_cm,
                          "suggestion": x.suggestion(h)} for x in helices],
             "uv": gm.uv.round(5).tolist(), "cut_faces": gm.cut_faces.tolist(),
@@ -177,7 +175,8 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
             "coarse_mesh": {k: coarse[k] for k in ("patches", "separatrices", "patch_graph", "singularities",
                                                    "euler_characteristic")},
             "stage_seconds": {"prepare": round(t1 - t0, 4), "field": round(t2 - t1, 4),
-                              "grid_map": round(gm.seconds, 4), "quads": round(t4 - t3, 4)},
+                              # the last map's solve; quads = extraction, helix check and repair, patches
+                              "grid_map": round(gm.seconds, 4), "quads": round(t4 - t2 - gm.seconds, 4)},
             "seconds": round(time.perf_counter() - t0, 4)}
 
 

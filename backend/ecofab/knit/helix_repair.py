@@ -1,0 +1,52 @@
+"""Quad layout with its helices mended where the map allows: a first layout is traced for spiralling rows and
+columns (``strips.quad_helices``); each closed spiral's centre line becomes a loop of triangles whose period is
+then held closed (``loop_periods``) and the map is made again. Kept only when it has fewer helices and no more
+fold-overs; at most ``REPAIR_ROUNDS`` times. What cannot be mended (a spiral forced by hard strokes, or one that
+runs off the boundary) is reported as before."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from .cross_field import CrossField
+from .grid_map import GridMap, integer_grid_map
+from .loop_periods import face_loop_through
+from .quad_extraction import QuadMesh, extract_quads
+from .rules import Singularity
+from .strips import Strip, quad_helices
+from .surface import Surface
+
+__all__ = ["REPAIR_ROUNDS", "helix_free_layout"]
+
+REPAIR_ROUNDS = 2
+
+
+def helix_free_layout(surface: Surface, field: CrossField, singularities: list[Singularity], grid_cm: float,
+                      repair: bool = True, progress: Callable[[float, str], None] | None = None,
+                      **map_options: Any) -> tuple[GridMap, QuadMesh, list[Strip]]:
+    """The integer-grid map, its quads and their helices, with closed helices mended (see the module
+    docstring). ``map_options`` go to :func:`integer_grid_map` (variations, feature edges, …);
+    ``progress(fraction, message)`` is told each step, fractions 0.3–0.9."""
+    report = progress or (lambda f, m: None)
+    gm = integer_grid_map(surface, field, singularities, grid_cm, **map_options)
+    report(0.6, f"quads ({len(gm.seams)} seam edges, {gm.flipped} fold-overs)")
+    qm = extract_quads(surface, gm)
+    report(0.8, f"{len(qm.quads)} quads; helix check")
+    helices = quad_helices(qm.vertices, qm.quads)
+    loops: list[list[int]] = list(map_options.pop("close_loops", []))
+    for _ in range(REPAIR_ROUNDS if repair else 0):
+        new = [loop for loop in (face_loop_through(surface, h.polyline_cm) for h in helices if h.closed) if loop]
+        if not new:
+            break
+        loops += new
+        report(0.85, f"{len(helices)} spiralling rows: holding them closed, mapping again")
+        gm2 = integer_grid_map(surface, field, singularities, grid_cm, close_loops=loops, **map_options)
+        qm2 = extract_quads(surface, gm2)
+        helices2 = quad_helices(qm2.vertices, qm2.quads)
+        if len(helices2) >= len(helices) or gm2.flipped > gm.flipped or \
+                qm2.euler_characteristic != surface.euler_characteristic:
+            break
+        gm, qm, helices = gm2, qm2, helices2
+        gm.notes.append(f"{len(new)} spiral(s) of a first layout held closed")
+    return gm, qm, helices
