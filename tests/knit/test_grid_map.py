@@ -75,3 +75,19 @@ def test_the_pants_field_keeps_one_angle_to_every_opening():
     surface = split_faces_around(surface, [s.vertex for s in singular])
     field = trivial_connection_field(surface, singular)
     assert np.abs(np.degrees(_loop_offsets(surface, field.theta, field.e1, field.e2))).max() < 1.0
+
+
+def test_a_mesh_with_edges_far_longer_than_a_stitch_is_refined_first():
+    from ecofab.knit.surface import refine_long_edges, refined_for_grid
+
+    V, F, _ = fixture("capsule")  # its cylinder is one band of 10 cm triangles
+    surface = surface_from_arrays(V, F, "capsule")
+    (fine,) = refined_for_grid([surface], 2.0)
+    E = fine.edges
+    assert np.linalg.norm(fine.V[E[:, 1]] - fine.V[E[:, 0]], axis=1).max() <= 2.0 + 1e-9
+    assert fine.euler_characteristic == 2 and len(fine.boundary_loops) == 0 and "faces added" in fine.notes[-1]
+    assert refined_for_grid([surface], 5.0)[0] is surface  # no edge over 3 stitches: left alone
+    # variations of a template are split alike, so they keep the same triangles
+    shapes, F2 = refine_long_edges([V, V * [1.0, 1.0, 1.5]], F, 2.0)
+    assert len(shapes) == 2 and len(shapes[0]) == len(shapes[1])
+    assert np.linalg.norm(shapes[1][F2[:, 0]] - shapes[1][F2[:, 1]], axis=1).max() <= 2.0 + 1e-9

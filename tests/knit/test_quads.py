@@ -124,3 +124,25 @@ def _boundary_loops(Q):
     for a, b in boundary:
         parent[find(int(a))] = find(int(b))
     return len({find(v) for v in parent})
+
+
+def test_rows_round_each_rule_are_held_closed():
+    # a finer capsule at 1.5 cm stitches: left to rounding, the rows round the body come back one row up (a
+    # helix); with each rule's loop period held across the rows at 0 they close
+    import trimesh
+
+    from ecofab.knit.strips import quad_helices
+
+    m = trimesh.creation.capsule(height=10.0, radius=5.0, count=[48, 48])
+    m.merge_vertices()
+    surface = surface_from_arrays(np.asarray(m.vertices), np.asarray(m.faces), "capsule")
+    placements, _ = parse_rules({"rules": [{"rule": "C3", "at": [0, 0, 10], "spread_cm": 2.5},
+                                           {"rule": "C3", "at": [0, 0, -10], "spread_cm": 2.5}]})
+    singular = place_singularities(surface, placements)
+    field = trivial_connection_field(surface, singular)
+    loose = extract_quads(surface, integer_grid_map(surface, field, singular, 1.5, close_rows=False))
+    assert len(quad_helices(loose.vertices, loose.quads)) == 1
+    gm = integer_grid_map(surface, field, singular, 1.5)
+    held = extract_quads(surface, gm)
+    assert quad_helices(held.vertices, held.quads) == [] and held.euler_characteristic == 2
+    assert any("held closed round 2" in n for n in gm.notes)

@@ -9,6 +9,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
+
 from .cross_field import CrossField
 from .grid_map import GridMap, integer_grid_map
 from .loop_periods import face_loop_through
@@ -36,7 +38,8 @@ def helix_free_layout(surface: Surface, field: CrossField, singularities: list[S
     helices = quad_helices(qm.vertices, qm.quads)
     loops: list[list[int]] = list(map_options.pop("close_loops", []))
     for _ in range(REPAIR_ROUNDS if repair else 0):
-        new = [loop for loop in (face_loop_through(surface, h.polyline_cm) for h in helices if h.closed) if loop]
+        new = [loop for loop in (face_loop_through(surface, _centre_line(qm, h.quads)) for h in helices if h.closed)
+               if loop]
         if not new:
             break
         loops += new
@@ -50,3 +53,16 @@ def helix_free_layout(surface: Surface, field: CrossField, singularities: list[S
         gm, qm, helices = gm2, qm2, helices2
         gm.notes.append(f"{len(new)} spiral(s) of a first layout held closed")
     return gm, qm, helices
+
+
+def _centre_line(qm: QuadMesh, quads: list[int]) -> np.ndarray:
+    """Points along a closed strip's centre line (k, 3) cm: each quad's centre and the midpoint of the edge it
+    shares with the next, so that the traced loop passes between the quad corners, not round them."""
+    V, Q = qm.vertices, qm.quads
+    pts = []
+    for a, b in zip(quads, quads[1:] + quads[:1], strict=True):
+        pts.append(V[Q[a]].mean(axis=0))
+        shared = [v for v in Q[a] if v in set(Q[b].tolist())]
+        if len(shared) == 2:
+            pts.append(V[shared].mean(axis=0))
+    return np.array(pts)

@@ -17,7 +17,7 @@ from .grid_map import GridMapError
 from .helix_repair import helix_free_layout
 from .rules import RuleError, check_composition, parse_rules, place_singularities
 from .seams import SeamError, apply_seams, feature_lines, parse_strokes
-from .surface import MeshError, Surface, load_surface, split_faces_around, surface_from_arrays
+from .surface import MeshError, Surface, load_surface, refined_for_grid, split_faces_around, surface_from_arrays
 from .symmetry import SymmetryError, with_symmetry
 
 __all__ = ["build_field", "build_grid_map", "check_rules", "create_mesh", "get_mesh", "layout_glb",
@@ -80,8 +80,10 @@ def build_field(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
     check = check_rules(surface, rules)
     if not check["ok"]:
         raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
-    placements, _ = parse_rules(rules)
+    placements, grid = parse_rules(rules)
     surface = with_seams(surface, rules)
+    if grid:  # refined as the grid map will be, so the field drawn is the one the layout uses
+        surface = refined_for_grid([surface], grid)[0]
     singular = place_singularities(surface, placements)
     surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
     try:
@@ -122,7 +124,7 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
     h = grid_cm or grid_from_rules
     if not h:
         raise ValidationFailed("give the quad size: grid_cm (cm per stitch-grid unit)", errors={"grid_cm": ["missing"]})
-    surface = with_seams(surface, rules)
+    surface = refined_for_grid([with_seams(surface, rules)], h)[0]
     singular = place_singularities(surface, placements)
     surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
     t1 = time.perf_counter()

@@ -16,7 +16,10 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 __all__ = ["MAX_MESH_BYTES", "MAX_MESH_FACES", "MeshError", "Surface", "load_surface", "split_corners",
-           "split_faces_around", "surface_from_arrays"]
+           "refine_long_edges", "refined_for_grid", "split_faces_around", "surface_from_arrays"]
+
+#: meshes with edges longer than this many stitches are refined (see refined_for_grid)
+REFINE_ABOVE_STITCHES = 3.0
 
 #: uploads above these are refused (a knit template is a few thousand faces; 200 000 is a scan)
 MAX_MESH_BYTES = 50 * 1024 * 1024
@@ -180,6 +183,63 @@ def _boundary_loops(edges: np.ndarray, edge_faces: np.ndarray, V: np.ndarray, na
             v = nxt[v]
         loops.append(np.array(loop))
     return loops
+
+
+def refine_long_edges(shapes: list[np.ndarray], F: np.ndarray, max_edge_cm: float,
+                      max_faces: int = 400_000) -> tuple[list[np.ndarray], np.ndarray]:
+    """Split every edge longer than ``max_edge_cm`` at its midpoint (both faces beside it in two), repeatedly,
+    longest first, until none is left; the mesh stays conforming and keeps its orientation. ``shapes``: the
+    vertex arrays (n, 3) of one or more variations with the same triangles ``F`` (m, 3); an edge is split when it is
+    long in any of them, so they keep the same triangles. Returns the new vertex arrays and triangles."""
+    shapes = [np.asarray(V, dtype=float) for V in shapes]
+    F = np.asarray(F, dtype=np.int64).copy()
+    for _ in range(64):
+        half = np.stack([F, np.roll(F, -1, axis=1)], axis=2).reshape(-1, 2)
+        edges, inverse = np.unique(np.sort(half, axis=1), axis=0, return_inverse=True)
+        inverse = inverse.ravel()
+        length = np.max([np.linalg.norm(V[edges[:, 1]] - V[edges[:, 0]], axis=1) for V in shapes], axis=0)
+        long = np.flatnonzero(length > max_edge_cm)
+        if not len(long) or len(F) + 2 * len(long) > max_faces:
+            break
+        halves_of: list[list[int]] = [[] for _ in range(len(edges))]
+        for h, e in enumerate(inverse):
+            halves_of[e].append(h)  # halfedge h: face h // 3, corner h % 3
+        used = np.zeros(len(F), dtype=bool)
+        new_faces, drop, mids = [], [], []
+        n0 = len(shapes[0])
+        for e in long[np.argsort(-length[long])]:
+            hs = halves_of[e]
+            if any(used[h // 3] for h in hs):
+                continue  # one split per face per round; the rest next round
+            m = n0 + len(mids)
+            mids.append(edges[e])
+            for h in hs:
+                f, i = divmod(h, 3)
+                used[f] = True
+                x, y, z = F[f, i], F[f, (i + 1) % 3], F[f, (i + 2) % 3]
+                drop.append(f)
+                new_faces += [(x, m, z), (m, y, z)]
+        pairs = np.array(mids)
+        shapes = [np.vstack([V, 0.5 * (V[pairs[:, 0]] + V[pairs[:, 1]])]) for V in shapes]
+        keep = np.ones(len(F), dtype=bool)
+        keep[drop] = False
+        F = np.vstack([F[keep], np.array(new_faces, dtype=np.int64)])
+    return shapes, F
+
+
+def refined_for_grid(surfaces: list[Surface], grid_cm: float) -> list[Surface]:
+    """The surfaces (one, or the variations of a template) refined when they have edges longer than
+    ``REFINE_ABOVE_STITCHES`` stitches of ``grid_cm``: every edge is then split down to one stitch. The grid map is
+    linear on each triangle; a CAD tube's triangles run its whole length and cannot follow the rows. Unchanged when
+    no edge is that long."""
+    F0 = surfaces[0].F
+    E = np.unique(np.sort(np.concatenate([F0[:, [0, 1]], F0[:, [1, 2]], F0[:, [2, 0]]]), axis=1), axis=0)
+    longest = max(float(np.linalg.norm(s.V[E[:, 1]] - s.V[E[:, 0]], axis=1).max()) for s in surfaces)
+    if longest <= REFINE_ABOVE_STITCHES * grid_cm:
+        return surfaces
+    shapes, F = refine_long_edges([s.V for s in surfaces], F0, grid_cm)
+    note = f"{len(F) - len(F0)} faces added: no edge is longer than a stitch ({grid_cm:g} cm) now"
+    return [_with_topology(V, F, "mesh", [*s.notes, note]) for V, s in zip(shapes, surfaces, strict=True)]
 
 
 def split_faces_around(surface: Surface, vertices: list[int]) -> Surface:

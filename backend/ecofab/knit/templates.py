@@ -19,7 +19,7 @@ from .grid_map import GridMap, integer_grid_map
 from .quad_extraction import QuadMesh, extract_quads
 from .rules import RulePlacement, place_singularities
 from .strips import quad_helices
-from .surface import Surface, split_faces_around
+from .surface import Surface, refined_for_grid, split_faces_around
 
 __all__ = ["TemplateLayout", "TemplateError", "template_layout"]
 
@@ -47,6 +47,8 @@ def template_layout(variations: list[Surface], placements: list[RulePlacement], 
         if other.F.shape != first.F.shape or not np.array_equal(other.F, first.F):
             raise TemplateError(f"variation {i} does not have the same triangles as variation 1 (vertex for vertex); "
                                 "export every size of the template from the same mesh")
+    variations = refined_for_grid(variations, grid_cm)
+    first = variations[0]
     singular = place_singularities(first, placements)
     heavy = [s.vertex for s in singular if abs(s.index) >= 1]
     shapes = [split_faces_around(v, heavy) for v in variations]
