@@ -18,7 +18,7 @@ def run(name: str, V, F, rules) -> None:  # noqa: ANN001
     from ecofab.knit.cross_field import field_index, trivial_connection_field
     from ecofab.knit.grid_map import integer_grid_map
     from ecofab.knit.quad_extraction import extract_quads
-    from ecofab.knit.rules import check_composition, parse_rules, place_singularities
+    from ecofab.knit.rules import check_composition, fine_fan_vertices, parse_rules, place_singularities
     from ecofab.knit.seams import apply_seams
     from ecofab.knit.strips import quad_helices
     from ecofab.knit.surface import split_faces_around, surface_from_arrays
@@ -29,7 +29,7 @@ def run(name: str, V, F, rules) -> None:  # noqa: ANN001
     placements, grid = parse_rules(rules)
     assert not check_composition(surface, placements), check_composition(surface, placements)
     singular = place_singularities(surface, placements)
-    surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
+    surface = split_faces_around(surface, fine_fan_vertices(singular))
     t2 = time.perf_counter()
     field = trivial_connection_field(surface, singular)
     t3 = time.perf_counter()

@@ -109,3 +109,21 @@ def test_a_symmetry_plane_mirrors_the_rules(client):
     assert r.status_code == 422 and "not symmetric" in r.get_json()["detail"]
     bad = client.post(f"/api/knit/meshes/{mesh['id']}/rules/check", json={**top_only, "symmetry": {"point": [0]}})
     assert bad.status_code == 422 and "non-zero normal" in bad.get_json()["detail"]
+
+
+def test_a_rule_can_be_laid_along_an_axis():
+    import pytest
+
+    from ecofab.knit.rules import RuleError, parse_rules, place_singularities
+
+    V, F, _ = fixture("pants")
+    surface = surface_from_arrays(V, F, "pants")
+    for axis, along in (([0, 1, 0], 1), ([1, 0, 0], 0)):
+        placements, _ = parse_rules({"rules": [{"rule": "E2", "at": [0, 0, -10], "spread_cm": 2, "axis": axis}]})
+        a, b = (surface.V[s.vertex] for s in place_singularities(surface, placements))
+        assert abs(a[along] - b[along]) > 3 and abs(a[1 - along] - b[1 - along]) < 1  # the pair lies along it
+    with pytest.raises(RuleError, match="rule 1 .*axis"):
+        parse_rules({"rules": [{"rule": "E2", "at": [0, 0, -10], "axis": [0, 0]}]})
+    placements, _ = parse_rules({"rules": [{"rule": "E2", "at": [0, 0, -10], "axis": [0, 0, 1]}]})
+    with pytest.raises(RuleError, match="perpendicular to the surface"):
+        place_singularities(surface, placements)

@@ -7,7 +7,14 @@ import pytest
 
 from ecofab.knit.cross_field import FieldError, field_index, field_singularities, trivial_connection_field
 from ecofab.knit.fixtures import FIXTURES, fixture
-from ecofab.knit.rules import RuleError, Singularity, check_composition, parse_rules, place_singularities
+from ecofab.knit.rules import (
+    RuleError,
+    Singularity,
+    check_composition,
+    fine_fan_vertices,
+    parse_rules,
+    place_singularities,
+)
 from ecofab.knit.seams import apply_seams
 from ecofab.knit.surface import MeshError, load_surface, split_faces_around, surface_from_arrays
 
@@ -33,7 +40,7 @@ def test_fixtures_have_their_topology_and_a_valid_composition(name):
 def test_the_field_has_exactly_the_prescribed_singularities(name):
     surface, placements = build(name)
     singular = place_singularities(surface, placements)
-    surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
+    surface = split_faces_around(surface, fine_fan_vertices(singular))
     field = trivial_connection_field(surface, singular)
     assert field.residual < 1e-9
     wanted = {s.vertex: s.index for s in singular}

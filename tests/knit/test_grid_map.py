@@ -6,7 +6,7 @@ import pytest
 from ecofab.knit.cross_field import trivial_connection_field
 from ecofab.knit.fixtures import _cut_sphere, fixture
 from ecofab.knit.grid_map import _ROT, integer_grid_map
-from ecofab.knit.rules import parse_rules, place_singularities
+from ecofab.knit.rules import fine_fan_vertices, parse_rules, place_singularities
 from ecofab.knit.seams import apply_seams
 from ecofab.knit.surface import split_faces_around, surface_from_arrays
 
@@ -16,7 +16,7 @@ def grid(name, grid_cm=None):
     surface = apply_seams(surface_from_arrays(V, F, name), rules)
     placements, g = parse_rules(rules)
     singular = place_singularities(surface, placements)
-    surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
+    surface = split_faces_around(surface, fine_fan_vertices(singular))
     field = trivial_connection_field(surface, singular)
     return surface, singular, integer_grid_map(surface, field, singular, grid_cm or g)
 

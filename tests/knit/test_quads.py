@@ -2,12 +2,13 @@
 irregular vertices."""
 
 import numpy as np
+import pytest
 
 from ecofab.knit.cross_field import trivial_connection_field
 from ecofab.knit.fixtures import fixture
 from ecofab.knit.grid_map import integer_grid_map
 from ecofab.knit.quad_extraction import extract_quads
-from ecofab.knit.rules import parse_rules, place_singularities
+from ecofab.knit.rules import fine_fan_vertices, parse_rules, place_singularities
 from ecofab.knit.seams import apply_seams
 from ecofab.knit.surface import split_faces_around, surface_from_arrays
 
@@ -17,7 +18,7 @@ def quads(name):
     surface = apply_seams(surface_from_arrays(V, F, name), rules)
     placements, g = parse_rules(rules)
     singular = place_singularities(surface, placements)
-    surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
+    surface = split_faces_around(surface, fine_fan_vertices(singular))
     gm = integer_grid_map(surface, trivial_connection_field(surface, singular), singular, g)
     return surface, singular, extract_quads(surface, gm)
 
@@ -146,3 +147,29 @@ def test_rows_round_each_rule_are_held_closed():
     held = extract_quads(surface, gm)
     assert quad_helices(held.vertices, held.quads) == [] and held.euler_characteristic == 2
     assert any("held closed round 2" in n for n in gm.notes)
+
+
+@pytest.mark.parametrize(("name", "rule"), [
+    ("hat", {"rule": "C1", "at": [0, 0, 10], "spread_cm": 3}),
+    ("hat", {"rule": "C2", "at": [0, 0, 10], "spread_cm": 3}),
+    ("pants", {"rule": "E1", "at": [0, 0, -10]}),
+    ("pants", {"rule": "E2", "at": [0, 0, -10], "spread_cm": 2, "axis": [0, 1, 0]}),
+    ("pants", {"rule": "E3", "at": [0, 0, -10], "spread_cm": 2, "axis": [0, 1, 0]}),
+    ("pants", {"rule": "E4", "at": [0, 0, -10], "spread_cm": 2}),
+    ("pants", {"rule": "E5", "at": [0, 0, -10], "spread_cm": 2, "axis": [0, 1, 0]}),
+    ("pants", {"rule": "E6", "at": [0, 0, -10], "spread_cm": 2}),
+])
+def test_every_rule_of_the_vocabulary_lays_out_cleanly(name, rule):
+    # each composition rule alone closes its fixture (C on the hat's crown, E at the pants' crotch, pairs laid
+    # front to back along the crotch): a closed quad mesh with the surface's χ, one irregular vertex per
+    # singularity with valence 4·(1 − index), no fold-over, no helix
+    from ecofab.knit.rules import RULES
+    from ecofab.knit.services import build_grid_map
+
+    V, F, _ = fixture(name)
+    out = build_grid_map(surface_from_arrays(V, F, name), {"grid_cm": 2.0, "rules": [rule]})
+    qm = out["quad_mesh"]
+    assert out["flipped_triangles"] == 0 and out["helices"] == [] and out["warnings"] == []
+    assert qm["euler_characteristic"] == out["euler_characteristic"]
+    wanted = sorted(int(4 * (1 - index)) for index in RULES[rule["rule"]][0])
+    assert sorted(v["valence"] for v in qm["irregular"]) == wanted

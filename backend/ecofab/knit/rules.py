@@ -18,8 +18,8 @@ import numpy as np
 
 from .surface import Surface
 
-__all__ = ["RULES", "RuleError", "RulePlacement", "Singularity", "check_composition", "parse_rules",
-           "place_singularities"]
+__all__ = ["RULES", "RuleError", "RulePlacement", "Singularity", "check_composition", "fine_fan_vertices",
+           "parse_rules", "place_singularities"]
 
 #: rule → (indices of its singularities, what it makes)
 RULES: dict[str, tuple[tuple[Fraction, ...], str]] = {
@@ -49,6 +49,7 @@ class RulePlacement:
     rule: str
     at: tuple[float, float, float]  # cm, a point on (or next to) the surface
     spread_cm: float = 0.0  # radius of the ring its singularities sit on (0: the mesh's own scale)
+    axis: tuple[float, float, float] | None = None  # the direction a pair lies along, a patch's sides run along
 
 
 @dataclass(frozen=True)
@@ -84,7 +85,13 @@ def parse_rules(data: dict[str, Any]) -> tuple[list[RulePlacement], float | None
         spread = item.get("spread_cm", 0.0)
         if isinstance(spread, bool) or not isinstance(spread, (int, float)) or spread < 0:
             raise RuleError(f"{where} ({item['rule']}): spread_cm is a distance ≥ 0 in cm", i)
-        out.append(RulePlacement(item["rule"], (float(at[0]), float(at[1]), float(at[2])), float(spread)))
+        axis = item.get("axis")
+        if axis is not None and not (isinstance(axis, list) and len(axis) == 3 and all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v) for v in axis)
+                and any(axis)):
+            raise RuleError(f"{where} ({item['rule']}): \"axis\" is a direction [x, y, z] along the surface", i)
+        out.append(RulePlacement(item["rule"], (float(at[0]), float(at[1]), float(at[2])), float(spread),
+                                 tuple(float(v) for v in axis) if axis is not None else None))
     return out, (float(grid) if grid is not None else None)
 
 
@@ -132,11 +139,19 @@ def place_singularities(surface: Surface, placements: list[RulePlacement]) -> li
             radius = p.spread_cm or 3 * h
             n = normals[centre]
             t1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
+            half = 0.5  # by default a pair lies across t1 and a patch's corners sit on the diagonals
+            if p.axis is not None:
+                ax = np.array(p.axis, float)
+                t1 = ax - (ax @ n) * n
+                if np.linalg.norm(t1) < 1e-6 * max(np.linalg.norm(ax), 1e-300):
+                    raise RuleError(f"rule {i + 1} ({p.rule}): its axis {list(p.axis)} is perpendicular to the "
+                                    "surface there; give a direction along the surface", i)
+                half = 0.0 if len(indices) == 2 else 0.5  # a pair along the axis, a patch's sides along it
             t1 /= np.linalg.norm(t1)
             t2 = np.cross(n, t1)
             verts = []
             for k in range(len(indices)):
-                a = 2 * np.pi * (k + 0.5) / len(indices)
+                a = 2 * np.pi * (k + half) / len(indices)
                 target = V[centre] + radius * (np.cos(a) * t1 + np.sin(a) * t2)
                 verts.append(int(np.linalg.norm(V - target, axis=1).argmin()))
         for v, idx in zip(verts, indices, strict=True):
@@ -151,6 +166,13 @@ def place_singularities(surface: Surface, placements: list[RulePlacement]) -> li
             taken[v] = i
             out.append(Singularity(v, idx, i))
     return out
+
+
+def fine_fan_vertices(singularities: list[Singularity]) -> list[int]:
+    """The singular vertices whose fans are refined before the field (``surface.split_faces_around``): every
+    negative one and every half turn or more — the field turns 30° or more per edge round them on a usual fan,
+    and the map must wind 450–720° (or only 180°) round them on few triangles."""
+    return [s.vertex for s in singularities if s.index < 0 or abs(s.index) >= Fraction(1, 2)]
 
 
 def _vertex_normals(surface: Surface) -> np.ndarray:

@@ -15,7 +15,7 @@ from .coarse_layout import coarse_layout
 from .cross_field import FieldError, field_index, field_singularities, trivial_connection_field
 from .grid_map import GridMapError
 from .helix_repair import helix_free_layout
-from .rules import RuleError, check_composition, parse_rules, place_singularities
+from .rules import RuleError, check_composition, fine_fan_vertices, parse_rules, place_singularities
 from .seams import SeamError, apply_seams, feature_lines, parse_strokes
 from .surface import MeshError, Surface, load_surface, refined_for_grid, split_faces_around, surface_from_arrays
 from .symmetry import SymmetryError, with_symmetry
@@ -85,7 +85,7 @@ def build_field(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
     if grid:  # refined as the grid map will be, so the field drawn is the one the layout uses
         surface = refined_for_grid([surface], grid)[0]
     singular = place_singularities(surface, placements)
-    surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
+    surface = split_faces_around(surface, fine_fan_vertices(singular))
     try:
         field = trivial_connection_field(surface, singular, **_strokes(surface, rules))
     except FieldError as exc:
@@ -126,7 +126,7 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
         raise ValidationFailed("give the quad size: grid_cm (cm per stitch-grid unit)", errors={"grid_cm": ["missing"]})
     surface = refined_for_grid([with_seams(surface, rules)], h)[0]
     singular = place_singularities(surface, placements)
-    surface = split_faces_around(surface, [s.vertex for s in singular if abs(s.index) >= 1])
+    surface = split_faces_around(surface, fine_fan_vertices(singular))
     t1 = time.perf_counter()
     try:
         report(0.1, f"cross field with {len(singular)} singularities")

@@ -89,9 +89,19 @@ def quad_helices(V: np.ndarray, Q: np.ndarray) -> list[Strip]:
     """Strips that run into themselves (see the module docstring)."""
     all_strips, owner = strips(V, Q)
     emap = _edge_map(Q)
+    # a valence-2 vertex (a +½ singularity, the end of a line seam) folds strips back on themselves: see
+    # _line_seams
+    valence = np.zeros(int(Q.max()) + 1 if len(Q) else 0, dtype=int)
+    for (a, b) in emap:
+        valence[a] += 1
+        valence[b] += 1
+    sewn = _line_seams(Q, emap, valence)
     spiral = set()
     for (q, axis), sid in owner.items():
         for k in ((axis + 1) % 4, (axis + 3) % 4):  # the side edges of q along this strip
+            a, b = int(Q[q][k]), int(Q[q][(k + 1) % 4])
+            if valence[a] == 2 or valence[b] == 2 or (min(a, b), max(a, b)) in sewn:
+                continue
             nb = _across(Q, emap, q, k)
             if nb is None:
                 continue
@@ -99,3 +109,28 @@ def quad_helices(V: np.ndarray, Q: np.ndarray) -> list[Strip]:
             if owner.get((d, (g + 1) % 2)) == sid:  # the neighbour's strip parallel to this one
                 spiral.add(sid)
     return [all_strips[s] for s in sorted(spiral)]
+
+
+def _line_seams(Q: np.ndarray, emap: dict[tuple[int, int], list[tuple[int, int]]],
+                valence: np.ndarray) -> set[tuple[int, int]]:
+    """Quad edges on the straight lines through the valence-2 vertices (a C1's +½ singularities): between two of
+    them lies the line seam, where the row round it is grafted to itself; beyond each, the line a column folds
+    back round the seam's end on. Strips lie side by side across these lines by construction: no spiral (which
+    way the wales run there is the labelling's business)."""
+    edges_at: dict[int, set[int]] = {}
+    for a, b in emap:
+        edges_at.setdefault(a, set()).add(b)
+        edges_at.setdefault(b, set()).add(a)
+    out: set[tuple[int, int]] = set()
+    for start in np.flatnonzero(valence == 2):
+        for first in edges_at.get(int(start), ()):
+            path, u, v = [(int(start), first)], int(start), first
+            while valence[v] == 4:
+                beside = {w for q, _ in emap[(min(u, v), max(u, v))] for w in Q[q] if w != v}
+                ahead = edges_at[v] - beside - {u}
+                if len(ahead) != 1:
+                    break
+                u, v = v, int(next(iter(ahead)))
+                path.append((u, v))
+            out.update((min(a, b), max(a, b)) for a, b in path)
+    return out

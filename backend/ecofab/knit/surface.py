@@ -245,7 +245,8 @@ def refined_for_grid(surfaces: list[Surface], grid_cm: float) -> list[Surface]:
 def split_faces_around(surface: Surface, vertices: list[int]) -> Surface:
     """The fan of each of ``vertices`` refined to twice its valence with well-shaped triangles. A −1
     singularity (E1) turns the field a full turn round its vertex; over six faces that is 60° per edge, more than
-    a cross field can tell from a quarter turn (45°), so it needs the finer fan.
+    a cross field can tell from a quarter turn (45°), so it needs the finer fan; a −½ or −¼ one gets it too (the
+    map must wind 540° or 450° round it on few triangles: on the coarse fan rounding left half-integers and folds).
 
     Each face (s, a, b) of the fan gets points on the spokes' midpoints m_a, m_b (shared with the next face) and
     c half way from s to the outer edge's midpoint, and becomes (s, m_a, c), (s, c, m_b), (m_a, a, c),

@@ -17,7 +17,7 @@ import numpy as np
 from .cross_field import trivial_connection_field
 from .grid_map import GridMap, integer_grid_map
 from .quad_extraction import QuadMesh, extract_quads
-from .rules import RulePlacement, place_singularities
+from .rules import RulePlacement, fine_fan_vertices, place_singularities
 from .strips import quad_helices
 from .surface import Surface, refined_for_grid, split_faces_around
 
@@ -50,7 +50,7 @@ def template_layout(variations: list[Surface], placements: list[RulePlacement], 
     variations = refined_for_grid(variations, grid_cm)
     first = variations[0]
     singular = place_singularities(first, placements)
-    heavy = [s.vertex for s in singular if abs(s.index) >= 1]
+    heavy = fine_fan_vertices(singular)
     shapes = [split_faces_around(v, heavy) for v in variations]
     fields = [trivial_connection_field(s, singular) for s in shapes]
     gm = integer_grid_map(shapes[0], fields[0], singular, grid_cm, list(zip(shapes[1:], fields[1:], strict=True)))
