@@ -15,7 +15,8 @@ class AnnotationsSchema(Schema):
     grid_cm = fields.Float(allow_none=True, validate=validate.Range(min=0.01, max=1000),
                            metadata={"description": "quad size, cm"})
     rules = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=200),
-                        metadata={"description": '[{"rule": "C1"…"E6", "at": [x, y, z] cm, "spread_cm": 3}]'})
+                        metadata={"description": '[{"rule": "C1"…"E6", "at": [x, y, z] cm, "spread_cm": 3, '
+                                                 '"axis": [x, y, z]}]'})
     strokes = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
                           metadata={"description": '[{"points": [[x, y, z], …] cm, "direction": "course" or '
                                                    '"wale", "hard": false}]'})
