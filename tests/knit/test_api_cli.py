@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import trimesh
 
 from ecofab.knit.fixtures import fixture
@@ -90,6 +91,12 @@ def test_the_grid_endpoint_gives_the_map_seams_and_helices(client):
     assert len(out["uv"]) == len(out["cut_to_vertex"])
     assert set(out["stage_seconds"]) == {"prepare", "field", "grid_map", "quads"}
     assert len(out["quad_mesh"]["quads"]) == 160 and out["quad_mesh"]["euler_characteristic"] == 0
+    # every quad vertex maps back onto the triangle mesh: its triangle and (u, v) give its position again
+    uv, cut, V, T = (np.array(out[k]) for k in ("uv", "cut_faces", "vertices", "triangles"))
+    for (f, u, v), want in zip(out["quad_mesh"]["on_triangle"], out["quad_mesh"]["vertices"], strict=True):
+        a, b, c = uv[cut[f]]
+        l1, l2 = np.linalg.solve(np.array([b - a, c - a]).T, np.array([u, v]) - a)
+        assert np.allclose((1 - l1 - l2) * V[T[f][0]] + l1 * V[T[f][1]] + l2 * V[T[f][2]], want, atol=1e-3)
     missing = client.post(f"/api/knit/meshes/{mesh['id']}/grid", json={"rules": []})
     assert missing.status_code == 422 and "grid_cm" in missing.get_json()["detail"]
 

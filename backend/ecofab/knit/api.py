@@ -148,6 +148,7 @@ class GridResult(Schema):
     cut_faces = fields.List(fields.List(fields.Integer()))
     cut_to_vertex = fields.List(fields.Integer())
     vertices = fields.List(fields.List(fields.Float()))
+    triangles = fields.List(fields.List(fields.Integer()), metadata={"description": "the mesh the map is on"})
     quad_mesh = fields.Dict(metadata={"description": "vertices (cm), quads, euler_characteristic, irregular"})
     coarse_mesh = fields.Dict(metadata={"description": "patches (quads, sides with quads along each, directions), "
                                                        "separatrices, patch_graph"})

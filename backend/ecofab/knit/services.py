@@ -167,6 +167,8 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
                          "suggestion": x.suggestion(h)} for x in helices],
             "uv": gm.uv.round(5).tolist(), "cut_faces": gm.cut_faces.tolist(),
             "cut_to_vertex": gm.to_original.tolist(), "vertices": surface.V.round(4).tolist(),
+            # the triangles the map and `on_triangle` refer to (the upload's, cut at seams, refined where needed)
+            "triangles": surface.F.tolist(),
             "quad_mesh": {"vertices": qm.vertices.round(4).tolist(), "quads": qm.quads.tolist(),
                           "euler_characteristic": qm.euler_characteristic,
                           "irregular": [{"vertex": v, "valence": int(qm.valence[v]),
