@@ -173,3 +173,15 @@ def test_every_rule_of_the_vocabulary_lays_out_cleanly(name, rule):
     assert qm["euler_characteristic"] == out["euler_characteristic"]
     wanted = sorted(int(4 * (1 - index)) for index in RULES[rule["rule"]][0])
     assert sorted(v["valence"] for v in qm["irregular"]) == wanted
+
+
+def test_a_spiral_of_a_first_layout_is_traced_back_and_held_closed():
+    # the torus without its seam: one row winds through all 336 quads (see above); traced back onto the
+    # triangles, the loop it makes in one passage gets its period held across the rows at 0, and the rows close
+    from ecofab.knit.services import build_grid_map
+
+    V, F, _ = fixture("torus")
+    out = build_grid_map(surface_from_arrays(V, F, "torus"), {"grid_cm": 2.0, "rules": []})
+    assert out["helices"] == [] and out["quad_mesh"]["euler_characteristic"] == 0
+    assert out["quad_mesh"]["irregular"] == [] and out["flipped_triangles"] == 0
+    assert any("spiral" in n and "held closed" in n for n in out["map_notes"])

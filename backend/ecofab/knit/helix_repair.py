@@ -38,8 +38,8 @@ def helix_free_layout(surface: Surface, field: CrossField, singularities: list[S
     helices = quad_helices(qm.vertices, qm.quads)
     loops: list[list[int]] = list(map_options.pop("close_loops", []))
     for _ in range(REPAIR_ROUNDS if repair else 0):
-        new = [loop for loop in (face_loop_through(surface, _centre_line(qm, h.quads)) for h in helices if h.closed)
-               if loop]
+        new = [loop for loop in (face_loop_through(surface, _centre_line(qm, part))
+                                 for h in helices for part in _one_passage(qm, h.quads)) if loop]
         if not new:
             break
         loops += new
@@ -66,3 +66,29 @@ def _centre_line(qm: QuadMesh, quads: list[int]) -> np.ndarray:
         if len(shared) == 2:
             pts.append(V[shared].mean(axis=0))
     return np.array(pts)
+
+
+def _one_passage(qm: QuadMesh, quads: list[int]) -> list[list[int]]:
+    """The shortest run of a spiralling strip that comes back beside itself (its first and last quads share an
+    edge): a loop round which the strip moves one row over — the loop whose period must be held closed. Falls
+    back to the whole strip when it is closed and no such run is found."""
+    Q = qm.quads
+    where: dict[int, list[int]] = {}
+    for i, q in enumerate(quads):
+        where.setdefault(q, []).append(i)
+    edge_quads: dict[tuple[int, int], list[int]] = {}
+    for q in set(quads):
+        for k in range(4):
+            a, b = int(Q[q][k]), int(Q[q][(k + 1) % 4])
+            edge_quads.setdefault((min(a, b), max(a, b)), []).append(q)
+    best: tuple[int, int] | None = None
+    for i, q in enumerate(quads):
+        for k in range(4):
+            a, b = int(Q[q][k]), int(Q[q][(k + 1) % 4])
+            for d in edge_quads[(min(a, b), max(a, b))]:
+                for j in where.get(d, []):
+                    if j - i >= 3 and (best is None or j - i < best[1] - best[0]):
+                        best = (i, j)
+    if best is None:
+        return [quads] if len(quads) >= 3 else []
+    return [quads[best[0]:best[1] + 1]]
