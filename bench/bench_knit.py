@@ -15,34 +15,22 @@ SHARED = REPO.parent / "shared" / "data" / "meshes"
 
 
 def run(name: str, V, F, rules) -> None:  # noqa: ANN001
-    from ecofab.knit.cross_field import field_index, trivial_connection_field
-    from ecofab.knit.grid_map import integer_grid_map
-    from ecofab.knit.quad_extraction import extract_quads
-    from ecofab.knit.rules import check_composition, fine_fan_vertices, parse_rules, place_singularities
-    from ecofab.knit.seams import apply_seams
-    from ecofab.knit.strips import quad_helices
-    from ecofab.knit.surface import split_faces_around, surface_from_arrays
+    """One mesh through the product's pipeline (services.build_grid_map: seams, refinement, field, map with its
+    loops and stiffening, quads, helix check and repair, patches), with the stage times it reports."""
+    from ecofab.knit.services import build_field, build_grid_map
+    from ecofab.knit.surface import surface_from_arrays
 
     t0 = time.perf_counter()
-    surface = apply_seams(surface_from_arrays(V, F, name), rules)
-    t1 = time.perf_counter()
-    placements, grid = parse_rules(rules)
-    assert not check_composition(surface, placements), check_composition(surface, placements)
-    singular = place_singularities(surface, placements)
-    surface = split_faces_around(surface, fine_fan_vertices(singular))
-    t2 = time.perf_counter()
-    field = trivial_connection_field(surface, singular)
-    t3 = time.perf_counter()
-    exact = field_index(surface, field) == {s.vertex: s.index for s in singular}
-    gm = integer_grid_map(surface, field, singular, grid or 2.0)
-    t4 = time.perf_counter()
-    qm = extract_quads(surface, gm)
-    helices = quad_helices(qm.vertices, qm.quads)
-    t5 = time.perf_counter()
-    print(f"{name:<14} {len(surface.F):>6} {surface.euler_characteristic:>3} {len(singular):>4} "
-          f"{'yes' if exact else 'NO':>5} {t1 - t0:>7.2f} {t2 - t1:>7.2f} {t3 - t2:>7.2f} {t4 - t3:>7.2f} "
-          f"{gm.rounding:>7} {gm.flipped:>5} {len(helices):>7} {t5 - t4:>7.2f} {len(qm.quads):>6} "
-          f"{qm.euler_characteristic:>5} {len(qm.irregular):>5} {t5 - t0:>7.2f}", flush=True)
+    surface = surface_from_arrays(V, F, name)
+    clean = time.perf_counter() - t0
+    exact = build_field(surface, rules)["exact"]
+    out = build_grid_map(surface, rules)
+    st, qm = out["stage_seconds"], out["quad_mesh"]
+    print(f"{name:<18} {len(surface.F):>6} {out['euler_characteristic']:>3} {len(out['singularities']):>4} "
+          f"{'yes' if exact else 'NO':>5} {clean:>6.2f} {st['prepare']:>7.2f} {st['field']:>6.2f} "
+          f"{st['grid_map']:>6.2f} {out['rounding']:>7} {out['flipped_triangles']:>5} {len(out['helices']):>7} "
+          f"{st['quads']:>7.2f} {len(qm['quads']):>6} {qm['euler_characteristic']:>4} {len(qm['irregular']):>5} "
+          f"{clean + out['seconds']:>7.2f}", flush=True)
 
 
 def main() -> int:
@@ -51,13 +39,24 @@ def main() -> int:
 
     from ecofab.knit.fixtures import FIXTURES, fixture
 
-    print("knit meshing, stages so far (s): clean = load + topology, rules = check + place, field, grid map, quads")
-    print(f"{'mesh':<14} {'faces':>6} {'χ':>3} {'sing':>4} {'exact':>5} {'clean':>7} {'rules':>7} {'field':>7} "
-          f"{'grid':>7} {'round':>7} {'flips':>5} {'helices':>7} {'quads s':>7} {'quads':>6} {'qχ':>5} {'irreg':>5} "
+    print("knit meshing (s): clean = load + topology, prepare = rules, seams, refinement; grid = the last map's "
+          "solve; quads = extraction, helix check and repair, patches")
+    print(f"{'mesh':<18} {'faces':>6} {'χ':>3} {'sing':>4} {'exact':>5} {'clean':>6} {'prepare':>7} {'field':>6} "
+          f"{'grid':>6} {'round':>7} {'flips':>5} {'helices':>7} {'quads s':>7} {'quads':>6} {'qχ':>4} {'irreg':>5} "
           f"{'total':>7}")
     for name in FIXTURES:
         V, F, rules = fixture(name)
         run(name, V, F, rules)
+    # the rest of the vocabulary, one rule at a time: C1, C2 on the hat's crown, E2–E6 at the pants' crotch
+    for name, rule in (("hat", {"rule": "C1", "at": [0, 0, 10], "spread_cm": 3}),
+                       ("hat", {"rule": "C2", "at": [0, 0, 10], "spread_cm": 3}),
+                       ("pants", {"rule": "E2", "at": [0, 0, -10], "spread_cm": 2, "axis": [0, 1, 0]}),
+                       ("pants", {"rule": "E3", "at": [0, 0, -10], "spread_cm": 2, "axis": [0, 1, 0]}),
+                       ("pants", {"rule": "E4", "at": [0, 0, -10], "spread_cm": 2}),
+                       ("pants", {"rule": "E5", "at": [0, 0, -10], "spread_cm": 2, "axis": [0, 1, 0]}),
+                       ("pants", {"rule": "E6", "at": [0, 0, -10], "spread_cm": 2})):
+        V, F, _ = fixture(name)
+        run(f"{name}-{rule['rule']}", V, F, {"grid_cm": 2.0, "rules": [rule]})
     big = trimesh.creation.capsule(height=10.0, radius=5.0, count=[72, 72])
     big.merge_vertices()
     run("capsule-10k", np.asarray(big.vertices), np.asarray(big.faces),
