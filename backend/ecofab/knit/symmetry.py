@@ -65,14 +65,26 @@ def with_symmetry(surface: Surface, data: dict[str, Any]) -> dict[str, Any]:
     def on_plane(P: np.ndarray) -> bool:
         return bool((np.abs((P - point) @ normal) <= tol).all())
 
-    for i, rule in enumerate(list(out.get("rules") or [])):
-        at = np.array([rule.get("at", [])], float).reshape(-1, 3) if isinstance(rule, dict) else np.zeros((0, 3))
-        if len(at) == 1 and not on_plane(at):
+    for i, rule in enumerate(list(out["rules"]) if isinstance(out.get("rules"), list) else []):
+        at = _points(rule.get("at") if isinstance(rule, dict) else None, single=True)
+        if at is not None and not on_plane(at):
             out["rules"].append({**rule, "at": mirror_points(at, point, normal)[0].round(6).tolist(),
                                  "mirror_of": i + 1})
     for key in ("strokes", "seams", "features"):
-        for item in list(out.get(key) or []):
-            pts = np.array(item.get("points", []), float) if isinstance(item, dict) else np.zeros((0, 3))
-            if pts.ndim == 2 and pts.shape[1] == 3 and len(pts) and not on_plane(pts):
+        for item in list(out[key]) if isinstance(out.get(key), list) else []:
+            pts = _points(item.get("points") if isinstance(item, dict) else None)
+            if pts is not None and not on_plane(pts):
                 out[key].append({**item, "points": mirror_points(pts, point, normal).round(6).tolist()})
     return out
+
+
+def _points(value: Any, single: bool = False) -> np.ndarray | None:
+    """``value`` as points (k, 3) — one point when ``single`` — or None when it is not that shape (left for the
+    rules' own reader to refuse, naming the entry)."""
+    try:
+        P = np.array([value] if single else value, dtype=float)
+    except (TypeError, ValueError):
+        return None
+    if P.ndim != 2 or P.shape[1] != 3 or not len(P) or not np.isfinite(P).all():
+        return None
+    return P
