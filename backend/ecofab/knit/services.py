@@ -151,6 +151,10 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
     if qm.euler_characteristic != surface.euler_characteristic:
         warnings.append(f"the quad mesh has χ {qm.euler_characteristic}, the surface {surface.euler_characteristic}: "
                         "it has holes (see the fold-overs)")
+    if gm.integer_error > 1e-6:
+        warnings.append(f"some seams or iso-lines could not all be made whole stitches (off by up to "
+                        f"{gm.integer_error:.2f}): feature lines or rules too close together for the grid; move "
+                        "them apart or try a smaller grid")
     if strokes["hard_strokes"]:
         warnings.append("hard strokes fix the direction under them and can make rows spiral: "
                         + (f"{len(helices)} helices found; soften a stroke or add a seam" if helices else
