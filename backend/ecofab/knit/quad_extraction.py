@@ -49,13 +49,17 @@ class QuadMesh:
 
 
 def _barycentric(tri: np.ndarray, p: np.ndarray) -> np.ndarray:
-    a, b, c = tri
-    m = np.array([[b[0] - a[0], c[0] - a[0]], [b[1] - a[1], c[1] - a[1]]])
-    det = m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]
+    """Barycentric coordinates (3,) of the point ``p`` (2,) in the triangle ``tri`` (3, 2); all −1 for a degenerate
+    triangle. Cramer's rule on plain floats: this runs for every step of every walk."""
+    (ax, ay), (bx, by), (cx, cy) = tri.tolist()
+    px, py = float(p[0]) - ax, float(p[1]) - ay
+    ux, uy, vx, vy = bx - ax, by - ay, cx - ax, cy - ay
+    det = ux * vy - vx * uy
     if abs(det) < 1e-300:
         return np.array([-1.0, -1.0, -1.0])
-    l1, l2 = np.linalg.solve(m, p - a)
-    return np.array([1 - l1 - l2, l1, l2])
+    l1 = (px * vy - vx * py) / det
+    l2 = (ux * py - px * uy) / det
+    return np.array([1.0 - l1 - l2, l1, l2])
 
 
 class _Walker:
