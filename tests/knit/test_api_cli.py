@@ -171,7 +171,8 @@ def test_a_seam_round_the_torus_makes_it_knittable_without_a_helix(client):
     out = client.post(f"/api/knit/meshes/{mesh['id']}/grid", json=rules).get_json()
     assert out["helices"] == [] and len(out["quad_mesh"]["quads"]) == 336
     seamless = client.post(f"/api/knit/meshes/{mesh['id']}/grid", json={**rules, "seams": []}).get_json()
-    assert len(seamless["helices"]) == 1 and "add a seam" in seamless["helices"][0]["suggestion"]
+    # without the seam the first layout spirals; the repair holds that row's loop closed (see test_quads)
+    assert seamless["helices"] == [] and any("spiral" in n for n in seamless["map_notes"])
     off = client.post(f"/api/knit/meshes/{mesh['id']}/grid",
                       json={**rules, "seams": [{"points": [[0, 0, 50], [10, 0, 4]]}]})
     assert off.status_code == 422 and "from the surface" in off.get_json()["detail"]
