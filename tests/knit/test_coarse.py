@@ -29,8 +29,8 @@ def test_template_variations_share_the_patch_graph_and_side_counts():
 
     import numpy as np
 
-    shapes, placements, grid = hats([0.85, 1.2])
-    layout = template_layout(shapes, placements, grid)
+    shapes, rules, grid = hats([0.85, 1.2])
+    layout = template_layout(shapes, rules, grid)
     # the layout on each variation's own geometry
     per_size = [coarse_layout(dataclasses.replace(layout.quads, vertices=pos)) for pos in layout.positions]
     small, large = per_size

@@ -14,14 +14,13 @@ from ecofab.knit.templates import TemplateError, template_layout
 
 def hats(scales):
     V, F, rules = fixture("hat")
-    placements, grid = parse_rules(rules)
     # head sizes: the hat widened or narrowed round the head, the same height
-    return [surface_from_arrays(V * [s, s, 1.0], F, f"hat x{s}") for s in scales], placements, grid
+    return [surface_from_arrays(V * [s, s, 1.0], F, f"hat x{s}") for s in scales], rules, rules["grid_cm"]
 
 
 def test_three_head_sizes_get_the_same_quads_on_their_own_geometry():
-    shapes, placements, grid = hats([0.85, 1.0, 1.2])
-    layout = template_layout(shapes, placements, grid)
+    shapes, rules, grid = hats([0.85, 1.0, 1.2])
+    layout = template_layout(shapes, rules, grid)
     qm = layout.quads
     assert qm.euler_characteristic == 1 and len(qm.irregular) == 4
     assert layout.grid.integer_error < 1e-6 and len(layout.positions) == 3
@@ -33,7 +32,8 @@ def test_three_head_sizes_get_the_same_quads_on_their_own_geometry():
 
 
 def test_meshed_one_by_one_the_sizes_would_not_share_their_stitch_counts():
-    shapes, placements, grid = hats([0.85, 1.2])
+    shapes, rules, grid = hats([0.85, 1.2])
+    placements, _ = parse_rules(rules)
     counts = []
     for s in shapes:
         singular = place_singularities(s, placements)
@@ -43,7 +43,25 @@ def test_meshed_one_by_one_the_sizes_would_not_share_their_stitch_counts():
 
 
 def test_variations_must_be_one_template():
-    shapes, placements, grid = hats([1.0])
+    shapes, rules, grid = hats([1.0])
     V, F, _ = fixture("tube")
     with pytest.raises(TemplateError, match="same triangles"):
-        template_layout([shapes[0], surface_from_arrays(V, F)], placements, grid)
+        template_layout([shapes[0], surface_from_arrays(V, F)], rules, grid)
+
+
+def test_a_template_carries_its_seams_features_and_strokes_to_every_size():
+    # tubes of three lengths with a feature ring a third of the way up and a soft stroke: the feature is a row
+    # boundary on every size (at a third of each one's length), and the layout is one
+    V, F, _ = fixture("tube")  # z from 0 to 20 cm
+    shapes = [surface_from_arrays(V * [1.0, 1.0, k], F, f"tube x{k}") for k in (0.8, 1.0, 1.25)]
+    a = np.linspace(0, 2 * np.pi, 33)
+    ring = np.stack([5 * np.cos(a), 5 * np.sin(a), np.full_like(a, 6.875 * 0.8)], axis=1).tolist()
+    t = np.linspace(0, 1.0, 8)
+    stroke = np.stack([5 * np.cos(t), 5 * np.sin(t), 8 + 2 * t], axis=1).tolist()
+    rules = {"grid_cm": 2.0, "rules": [], "features": [{"points": ring, "closed": True}],
+             "strokes": [{"points": stroke}]}
+    layout = template_layout(shapes, rules, 2.0)
+    assert layout.quads.euler_characteristic == 0 and layout.helices == 0
+    for k, pos in zip((0.8, 1.0, 1.25), layout.positions, strict=True):
+        heights = np.unique(pos[:, 2].round(2))
+        assert np.abs(heights - 6.875 * k).min() < 0.01  # a row boundary on the feature line of this size

@@ -197,15 +197,12 @@ def template_layout_view(db: Database, mesh_ids: list[str], rules: dict[str, Any
     shapes = [mesh_surface(db, m) for m in mesh_ids]
     rules = with_mirror_images(shapes[0], rules)
     try:
-        placements, _ = parse_rules(rules)
+        layout = template_layout(shapes, rules, grid_cm)
     except RuleError as exc:
         raise ValidationFailed(str(exc), errors={"rules": [str(exc)]}, rule=exc.rule) from None
-    problems = check_composition(shapes[0], placements)
-    if problems:
-        raise ValidationFailed(problems[0], errors={"rules": problems})
-    try:
-        layout = template_layout(shapes, placements, grid_cm)
-    except (TemplateError, RuleError, FieldError, GridMapError) as exc:
+    except SeamError as exc:
+        raise ValidationFailed(str(exc), errors={"seams": [str(exc)]}) from None
+    except (TemplateError, FieldError, GridMapError) as exc:
         raise ValidationFailed(str(exc), errors={"mesh_ids": [str(exc)]}) from None
     qm = layout.quads
     return {"variations": len(shapes), "grid_cm": grid_cm, "quads": qm.quads.tolist(),

@@ -11,14 +11,16 @@ extracted once and placed on each shape. Centimetres.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from .cross_field import trivial_connection_field
-from .grid_map import GridMap, integer_grid_map
-from .quad_extraction import QuadMesh, extract_quads
-from .rules import RulePlacement, fine_fan_vertices, place_singularities
-from .strips import quad_helices
+from .grid_map import GridMap
+from .helix_repair import helix_free_layout
+from .quad_extraction import QuadMesh
+from .rules import RuleError, check_composition, fine_fan_vertices, parse_rules, place_singularities
+from .seams import cut_along, feature_lines, parse_seams, parse_strokes, seam_edges
 from .surface import Surface, refined_for_grid, split_faces_around
 
 __all__ = ["TemplateLayout", "TemplateError", "template_layout"]
@@ -38,8 +40,10 @@ class TemplateLayout:
     helices: int
 
 
-def template_layout(variations: list[Surface], placements: list[RulePlacement], grid_cm: float) -> TemplateLayout:
-    """Mesh all variations with one quad layout; see the module docstring."""
+def template_layout(variations: list[Surface], rules: dict[str, Any], grid_cm: float) -> TemplateLayout:
+    """Mesh all variations with one quad layout; see the module docstring. ``rules``: a rules document — its
+    rules, seams, feature lines and strokes are drawn on the first shape and carried to the others by the
+    correspondence (the same edges, the same faces; a stroke's direction re-expressed in each face's own edges)."""
     if not 1 <= len(variations) <= MAX_VARIATIONS:
         raise TemplateError(f"a template has 1–{MAX_VARIATIONS} variations")
     first = variations[0]
@@ -48,12 +52,43 @@ def template_layout(variations: list[Surface], placements: list[RulePlacement], 
             raise TemplateError(f"variation {i} does not have the same triangles as variation 1 (vertex for vertex); "
                                 "export every size of the template from the same mesh")
     variations = refined_for_grid(variations, grid_cm)
-    first = variations[0]
-    singular = place_singularities(first, placements)
+    cut = np.unique(np.concatenate([seam_edges(variations[0], pts, closed, k)
+                                    for k, (pts, closed) in enumerate(parse_seams(rules))] or [np.zeros(0, int)]))
+    variations = [cut_along(v, cut) for v in variations]
+    placements, _ = parse_rules(rules)
+    problems = check_composition(variations[0], placements)
+    if problems:
+        raise RuleError(problems[0])
+    singular = place_singularities(variations[0], placements)
     heavy = fine_fan_vertices(singular)
     shapes = [split_faces_around(v, heavy) for v in variations]
-    fields = [trivial_connection_field(s, singular) for s in shapes]
-    gm = integer_grid_map(shapes[0], fields[0], singular, grid_cm, list(zip(shapes[1:], fields[1:], strict=True)))
-    qm = extract_quads(shapes[0], gm)
-    positions = [qm.vertices] + [qm.placed_on(s, gm) for s in shapes[1:]]
-    return TemplateLayout(gm, qm, positions, len(quad_helices(qm.vertices, qm.quads)))
+    soft, hard = parse_strokes(shapes[0], rules)
+    feature_edges, along = feature_lines(shapes[0], rules)
+    soft = soft + along
+    fields = [trivial_connection_field(sh, singular, strokes=_carried(shapes[0], sh, soft),
+                                       hard_strokes=_carried(shapes[0], sh, hard)) for sh in shapes]
+    gm, qm, helices = helix_free_layout(shapes[0], fields[0], singular, grid_cm,
+                                        variations=list(zip(shapes[1:], fields[1:], strict=True)),
+                                        feature_edges=feature_edges, turn_free=not (soft or hard))
+    positions = [qm.vertices] + [qm.placed_on(sh, gm) for sh in shapes[1:]]
+    return TemplateLayout(gm, qm, positions, len(helices))
+
+
+def _carried(source: Surface, target: Surface, strokes: list[tuple[np.ndarray, np.ndarray]]
+             ) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Strokes drawn on ``source`` on the same faces of ``target``: each direction written in its face's two
+    edge vectors and rebuilt from the target's (unit, (k, 3))."""
+    if target is source:
+        return strokes
+    out = []
+    for faces, dirs in strokes:
+        a, b, c = (source.V[source.F[faces, i]] for i in range(3))
+        ta, tb, tc = (target.V[target.F[faces, i]] for i in range(3))
+        new = np.zeros_like(dirs)
+        for k in range(len(faces)):
+            basis = np.stack([b[k] - a[k], c[k] - a[k]], axis=1)  # (3, 2)
+            coef, *_ = np.linalg.lstsq(basis, dirs[k], rcond=None)
+            d = np.stack([tb[k] - ta[k], tc[k] - ta[k]], axis=1) @ coef
+            new[k] = d / max(np.linalg.norm(d), 1e-300)
+        out.append((faces, new))
+    return out
