@@ -13,7 +13,7 @@ import numpy as np
 
 from .cross_field import CrossField
 from .grid_map import GridMap, integer_grid_map
-from .loop_periods import face_loop_through
+from .loop_periods import face_loop_through, loop_period
 from .quad_extraction import QuadMesh, extract_quads
 from .rules import Singularity
 from .strips import Strip, quad_helices
@@ -38,8 +38,9 @@ def helix_free_layout(surface: Surface, field: CrossField, singularities: list[S
     helices = quad_helices(qm.vertices, qm.quads)
     loops: list[list[int]] = list(map_options.pop("close_loops", []))
     for _ in range(REPAIR_ROUNDS if repair else 0):
-        new = [loop for loop in (face_loop_through(surface, _centre_line(qm, part))
-                                 for h in helices for part in _one_passage(qm, h.quads)) if loop]
+        seams = [(sm.edge, sm.rotation) for sm in gm.seams]
+        new = [loop for loop in (_passage_loop(surface, qm, h.quads, singularities, seams) for h in helices)
+               if loop]
         if not new:
             break
         loops += new
@@ -68,10 +69,21 @@ def _centre_line(qm: QuadMesh, quads: list[int]) -> np.ndarray:
     return np.array(pts)
 
 
-def _one_passage(qm: QuadMesh, quads: list[int]) -> list[list[int]]:
-    """The shortest run of a spiralling strip that comes back beside itself (its first and last quads share an
-    edge): a loop round which the strip moves one row over — the loop whose period must be held closed. Falls
-    back to the whole strip when it is closed and no such run is found."""
+def _passage_loop(surface: Surface, qm: QuadMesh, quads: list[int], singularities: list[Singularity],
+                  seams: list[tuple[int, int]], tries: int = 24) -> list[int] | None:
+    """The loop of faces of one passage of a spiralling strip: the shortest run of it that comes back beside
+    itself and whose loop brings the chart back unturned (a run that merely wraps round a corner turns it a
+    quarter), traced on the triangles; None when there is none."""
+    cones = [s.vertex for s in singularities]
+    for part in _passages(qm, quads)[:tries]:
+        loop = face_loop_through(surface, _centre_line(qm, part), avoid=cones)
+        if loop and loop_period(surface, loop, seams) is not None:
+            return loop
+    return None
+
+
+def _passages(qm: QuadMesh, quads: list[int]) -> list[list[int]]:
+    """Runs of a strip whose first and last quads share an edge, shortest first (at least 4 quads)."""
     Q = qm.quads
     where: dict[int, list[int]] = {}
     for i, q in enumerate(quads):
@@ -81,14 +93,12 @@ def _one_passage(qm: QuadMesh, quads: list[int]) -> list[list[int]]:
         for k in range(4):
             a, b = int(Q[q][k]), int(Q[q][(k + 1) % 4])
             edge_quads.setdefault((min(a, b), max(a, b)), []).append(q)
-    best: tuple[int, int] | None = None
+    runs = set()
     for i, q in enumerate(quads):
         for k in range(4):
             a, b = int(Q[q][k]), int(Q[q][(k + 1) % 4])
             for d in edge_quads[(min(a, b), max(a, b))]:
                 for j in where.get(d, []):
-                    if j - i >= 3 and (best is None or j - i < best[1] - best[0]):
-                        best = (i, j)
-    if best is None:
-        return [quads] if len(quads) >= 3 else []
-    return [quads[best[0]:best[1] + 1]]
+                    if j - i >= 3:
+                        runs.add((i, j))
+    return [quads[i:j + 1] for i, j in sorted(runs, key=lambda r: r[1] - r[0])]

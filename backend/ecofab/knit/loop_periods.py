@@ -70,14 +70,19 @@ def loop_period(surface: Surface, faces: list[int], seams: list[tuple[int, int]]
     return LoopPeriod(-1, faces, M) if np.abs(M).sum() > 0 else None
 
 
-def face_loop_through(surface: Surface, points: np.ndarray) -> list[int] | None:
+def face_loop_through(surface: Surface, points: np.ndarray, avoid: list[int] = ()) -> list[int] | None:
     """A closed loop of faces through the faces nearest to ``points`` (k, 3) cm, in order — each next to the
-    next, joined by breadth-first dual paths — e.g. the centre line of a quad strip. None if two points cannot be
-    joined within a few rings."""
+    next, joined by breadth-first dual paths — e.g. the centre line of a quad strip. The faces round the
+    vertices ``avoid`` (singularities) are not used: a path through a singular vertex's fan could pass it on the
+    wrong side, and the loop would ring another set of singularities. None if two points cannot be joined within
+    a few rings."""
     from scipy.spatial import cKDTree
 
+    allowed = ~np.isin(surface.F, list(avoid)).any(axis=1) if len(avoid) else np.ones(len(surface.F), dtype=bool)
     centres = surface.V[surface.F].mean(axis=1)
-    _, near = cKDTree(centres).query(np.asarray(points, float))
+    pool = np.flatnonzero(allowed)
+    _, near_in_pool = cKDTree(centres[pool]).query(np.asarray(points, float))
+    near = pool[near_in_pool]
     seq = [int(f) for i, f in enumerate(near) if i == 0 or f != near[i - 1]]
     if len(seq) > 1 and seq[-1] == seq[0]:
         seq.pop()
@@ -86,16 +91,17 @@ def face_loop_through(surface: Surface, points: np.ndarray) -> list[int] | None:
     ef = surface.edge_faces
     out: list[int] = []
     for a, b in zip(seq, seq[1:] + seq[:1], strict=True):
-        path = _dual_bfs(surface, ef, a, b, limit=400)
+        path = _dual_bfs(surface, ef, a, b, limit=400, allowed=allowed)
         if path is None:
             return None
         out.extend(path[:-1])
     return out
 
 
-def _dual_bfs(surface: Surface, ef: np.ndarray, a: int, b: int, limit: int) -> list[int] | None:
-    """Faces from a to b (both included) by a breadth-first search over edge neighbours, visiting at most
-    ``limit`` faces."""
+def _dual_bfs(surface: Surface, ef: np.ndarray, a: int, b: int, limit: int,
+              allowed: np.ndarray) -> list[int] | None:
+    """Faces from a to b (both included) by a breadth-first search over edge neighbours among the ``allowed``
+    faces, visiting at most ``limit`` faces."""
     if a == b:
         return [a]
     parent = {a: -1}
@@ -106,7 +112,7 @@ def _dual_bfs(surface: Surface, ef: np.ndarray, a: int, b: int, limit: int) -> l
             for e in surface.face_edges[f]:
                 for g in ef[e]:
                     g = int(g)
-                    if g >= 0 and g not in parent:
+                    if g >= 0 and allowed[g] and g not in parent:
                         parent[g] = f
                         if g == b:
                             path = [b]
