@@ -185,3 +185,19 @@ def test_a_spiral_of_a_first_layout_is_traced_back_and_held_closed():
     assert out["helices"] == [] and out["quad_mesh"]["euler_characteristic"] == 0
     assert out["quad_mesh"]["irregular"] == [] and out["flipped_triangles"] == 0
     assert any("spiral" in n and "held closed" in n for n in out["map_notes"])
+
+
+def test_a_belt_that_drifts_round_the_capsule_is_mended():
+    # at 2.5 cm the capsule's columns over both poles drift a column per passage (one strip through 104 quads);
+    # the repair holds the period of one passage across the strip at 0 and they close
+    from ecofab.knit.helix_repair import helix_free_layout
+
+    V, F, rules = fixture("capsule")
+    surface = surface_from_arrays(V, F, "capsule")
+    singular = place_singularities(surface, parse_rules(rules)[0])
+    field = trivial_connection_field(surface, singular)
+    _, _, spiral = helix_free_layout(surface, field, singular, 2.5, repair=False)
+    assert len(spiral) == 1
+    gm, qm, helices = helix_free_layout(surface, field, singular, 2.5)
+    assert helices == [] and qm.euler_characteristic == 2 and len(qm.irregular) == 8 and gm.flipped == 0
+    assert any("spiral" in n for n in gm.notes)

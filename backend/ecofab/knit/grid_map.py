@@ -27,7 +27,7 @@ from scipy.sparse import bmat, coo_matrix, csc_matrix, diags, identity
 from scipy.sparse.linalg import splu
 
 from .cross_field import CrossField, _transport
-from .loop_periods import loop_period, rule_loops
+from .loop_periods import LoopPeriod, loop_period, rule_loops
 from .rules import Singularity
 from .surface import Surface, split_corners
 
@@ -312,18 +312,23 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
             Tb = np.array([lp.period(xb[t_of]) for lp in loops])
             phis = np.linspace(-np.pi / 4, np.pi / 4, 721)
             T = np.cos(phis)[:, None, None] * Ta + np.sin(phis)[:, None, None] * Tb
-            turn = float(phis[int(np.min(T ** 2, axis=2).sum(axis=1).argmin())])
+            across = np.array([[_across_loop(surface, lp, np.cos(p) * shapes[0].course + np.sin(p) * shapes[0].wale,
+                                             np.cos(p) * shapes[0].wale - np.sin(p) * shapes[0].course,
+                                             np.cos(p) * Ta[i] + np.sin(p) * Tb[i])
+                                for i, lp in enumerate(loops)] for p in phis[::20]]).repeat(20, axis=0)[:len(phis)]
+            miss = np.take_along_axis(T, across[:, :, None], axis=2)[:, :, 0]
+            turn = float(phis[int((miss ** 2).sum(axis=1).argmin())])
             c, s_ = np.cos(turn), np.sin(turn)
             shapes = [_FitShape(sh.G, sh.area, c * sh.course + s_ * sh.wale, c * sh.wale - s_ * sh.course)
                       for sh in shapes]
             H, g = objective(*_summed_terms(shapes, weight))
             x = c * x + s_ * xb
-        # each loop's period across the rows is held at 0: the rows round every rule close
+        # each loop's period across the strips that run along it is held at 0: those strips close
         for lp in loops:
             T = lp.period(x[t_of])
             if np.abs(T).max() < 0.5:
                 continue  # a loop with no period (it crosses no seam that moves it)
-            minor = int(np.argmin(np.abs(T)))
+            minor = _across_loop(surface, lp, shapes[0].course, shapes[0].wale, T)
             rows.append({2 * n + j: float(cf) for j, cf in enumerate(lp.coefficients[minor]) if cf})
             rhs.append(0.0)
             closed_loops += 1
@@ -407,6 +412,22 @@ def _cone_weights(surface: Surface, area: np.ndarray, cones: list[int], strength
     fan = np.isin(surface.F, cones).any(axis=1)
     weight[fan] = strength * area.mean() / np.maximum(area[fan], 1e-12)
     return weight
+
+
+def _across_loop(surface: Surface, loop: LoopPeriod, course: np.ndarray, wale: np.ndarray,
+                 period: np.ndarray | None = None) -> int:
+    """Which coordinate stays constant along the strips that follow ``loop`` at its first face: 1 (v) when the
+    loop runs along the course there (rows, iso-v), 0 (u) when along the wale; its period in that coordinate is
+    what makes those strips spiral. Where the loop runs near a diagonal (within 20°), the smaller component of
+    ``period`` is taken instead."""
+    f = loop.faces
+    k = max(1, len(f) // 24)
+    centre = surface.V[surface.F[[f[-k], f[k]]]].mean(axis=1)
+    t = centre[1] - centre[0]
+    a, b = abs(t @ course[f[0]]), abs(t @ wale[f[0]])
+    if period is not None and max(a, b) < np.cos(np.radians(20)) * np.hypot(a, b):
+        return int(np.argmin(np.abs(period)))
+    return 1 if a >= b else 0
 
 
 def _rings_around(surface: Surface, faces: np.ndarray, rings: int) -> np.ndarray:

@@ -138,16 +138,7 @@ def place_singularities(surface: Surface, placements: list[RulePlacement]) -> li
         else:
             radius = p.spread_cm or 3 * h
             n = normals[centre]
-            t1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
-            half = 0.5  # by default a pair lies across t1 and a patch's corners sit on the diagonals
-            if p.axis is not None:
-                ax = np.array(p.axis, float)
-                t1 = ax - (ax @ n) * n
-                if np.linalg.norm(t1) < 1e-6 * max(np.linalg.norm(ax), 1e-300):
-                    raise RuleError(f"rule {i + 1} ({p.rule}): its axis {list(p.axis)} is perpendicular to the "
-                                    "surface there; give a direction along the surface", i)
-                half = 0.0 if len(indices) == 2 else 0.5  # a pair along the axis, a patch's sides along it
-            t1 /= np.linalg.norm(t1)
+            t1, half = _rule_axis(p, n, i)
             t2 = np.cross(n, t1)
             verts = []
             for k in range(len(indices)):
@@ -166,6 +157,22 @@ def place_singularities(surface: Surface, placements: list[RulePlacement]) -> li
             taken[v] = i
             out.append(Singularity(v, idx, i))
     return out
+
+
+def _rule_axis(p: RulePlacement, n: np.ndarray, i: int) -> tuple[np.ndarray, float]:
+    """A rule's axis at its centre (unit, in the tangent plane of normal ``n``) and where round the ring its first
+    singularity sits (in turns of 1/len): by default a pair lies across the axis and a patch's corners on the
+    diagonals; with ``axis`` given a pair lies along it (a patch's sides still run along it)."""
+    t1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
+    half = 0.5
+    if p.axis is not None:
+        ax = np.array(p.axis, float)
+        t1 = ax - (ax @ n) * n
+        if np.linalg.norm(t1) < 1e-6 * max(np.linalg.norm(ax), 1e-300):
+            raise RuleError(f"rule {i + 1} ({p.rule}): its axis {list(p.axis)} is perpendicular to the "
+                            "surface there; give a direction along the surface", i)
+        half = 0.0 if len(RULES[p.rule][0]) == 2 else 0.5
+    return t1 / np.linalg.norm(t1), half
 
 
 def fine_fan_vertices(singularities: list[Singularity]) -> list[int]:

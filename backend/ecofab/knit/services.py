@@ -134,7 +134,7 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
         field = trivial_connection_field(surface, singular, **strokes)
         t2 = time.perf_counter()
         report(0.3, f"integer-grid map at {h:g} cm")
-        free = not (strokes["strokes"] or strokes["hard_strokes"])  # strokes set the field's turn themselves
+        free = not (parse_strokes(surface, rules)[0] or strokes["hard_strokes"])  # strokes set the turn themselves
         gm, qm, helices = helix_free_layout(surface, field, singular, h, repair=not strokes["hard_strokes"],
                                             progress=report, feature_edges=feature_lines(surface, rules)[0],
                                             turn_free=free)
