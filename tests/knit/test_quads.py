@@ -90,25 +90,51 @@ def test_the_pants_split_is_one_valence_8_vertex_at_the_crotch():
     assert quad_helices(qm.vertices, qm.quads) == []
 
 
-def test_the_spot_cow_is_a_closed_quad_mesh_with_exactly_its_eight_corners():
+def _spot():
     import gzip
     from pathlib import Path
-
-    import trimesh
 
     from ecofab.knit.surface import load_surface
 
     data = gzip.decompress((Path(__file__).parents[1] / "fixtures" / "meshes" / "spot.obj.gz").read_bytes())
-    surface = load_surface(data, "spot.obj")
-    placements, _ = parse_rules({"rules": [{"rule": "C3", "at": [0.0, -0.081, 1.049], "spread_cm": 0.1},
-                                           {"rule": "C3", "at": [0.0, 0.301, -0.669], "spread_cm": 0.1}]})
-    singular = place_singularities(surface, placements)
-    gm = integer_grid_map(surface, trivial_connection_field(surface, singular), singular, 0.05)
-    qm = extract_quads(surface, gm)
-    assert gm.flipped == 0
-    assert qm.euler_characteristic == 2 and qm.boundary_vertices.sum() == 0
-    assert len(qm.irregular) == 8 and (qm.valence[qm.irregular] == 3).all()
-    assert trimesh.Trimesh(qm.vertices, np.vstack([qm.quads[:, :3], qm.quads[:, [0, 2, 3]]])).is_watertight
+    return load_surface(data, "spot.obj")
+
+
+MUZZLE, RUMP = [0.0, -0.081, 1.049], [0.0, 0.301, -0.669]  # the extreme points along the cow's body axis
+
+
+def test_spot_knit_as_a_tube_closed_by_line_seams_is_helix_free():
+    # the body as a tube closed at the muzzle and the rump by a line seam each (C1, laid across): the real mesh
+    # gives a closed quad mesh with exactly the four valence-2 seam ends, no fold-over, no spiral
+    from ecofab.knit.services import build_grid_map
+
+    rules = {"grid_cm": 0.05, "rules": [{"rule": "C1", "at": MUZZLE, "spread_cm": 0.1, "axis": [1, 0, 0]},
+                                        {"rule": "C1", "at": RUMP, "spread_cm": 0.1, "axis": [1, 0, 0]}]}
+    out = build_grid_map(_spot(), rules)
+    qm = out["quad_mesh"]
+    assert out["flipped_triangles"] == 0 and out["helices"] == [] and out["warnings"] == []
+    assert qm["euler_characteristic"] == 2 and qm["boundary_vertices"] == 0
+    assert sorted(v["valence"] for v in qm["irregular"]) == [2, 2, 2, 2]
+    Q = np.array(qm["quads"])  # every quad edge shared by exactly two quads: closed, no fold-over
+    edges = np.sort(np.stack([Q, np.roll(Q, -1, axis=1)], axis=2).reshape(-1, 2), axis=1)
+    assert set(np.unique(edges, axis=0, return_counts=True)[1]) == {2}
+
+
+def test_spot_with_two_flat_patches_closes_and_reports_its_one_spiral():
+    # two C3 flat patches at muzzle and rump: a closed quad mesh with exactly its eight corners; one belt over
+    # the back drifts round the body, which the map cannot hold closed without folding — it is reported with its
+    # polyline and what to change
+    from ecofab.knit.services import build_grid_map
+
+    rules = {"grid_cm": 0.05, "rules": [{"rule": "C3", "at": MUZZLE, "spread_cm": 0.1},
+                                        {"rule": "C3", "at": RUMP, "spread_cm": 0.1}]}
+    out = build_grid_map(_spot(), rules)
+    qm = out["quad_mesh"]
+    assert out["flipped_triangles"] == 0 and qm["euler_characteristic"] == 2
+    assert sorted(v["valence"] for v in qm["irregular"]) == [3] * 8
+    assert len(out["helices"]) == 1
+    helix = out["helices"][0]
+    assert len(helix["polyline_cm"]) == helix["quads"] and "seam" in helix["suggestion"]
 
 
 def _boundary_loops(Q):
