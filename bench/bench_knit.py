@@ -69,6 +69,9 @@ def main() -> int:
         cow = {"grid_cm": 0.05, "rules": [{"rule": "C3", "at": [0.0, -0.081, 1.049], "spread_cm": 0.1},
                                           {"rule": "C3", "at": [0.0, 0.301, -0.669], "spread_cm": 0.1}]}
         run("spot", np.asarray(m.vertices), np.asarray(m.faces), cow)
+        # the body as a tube closed by a line seam at each end (C1), laid across
+        seams = {"grid_cm": 0.05, "rules": [{**r, "rule": "C1", "axis": [1, 0, 0]} for r in cow["rules"]]}
+        run("spot-C1", np.asarray(m.vertices), np.asarray(m.faces), seams)
         fine = m.subdivide()
         run("spot-23k", np.asarray(fine.vertices), np.asarray(fine.faces), cow)
     return 0
