@@ -227,3 +227,21 @@ def test_a_belt_that_drifts_round_the_capsule_is_mended():
     gm, qm, helices = helix_free_layout(surface, field, singular, 2.5)
     assert helices == [] and qm.euler_characteristic == 2 and len(qm.irregular) == 8 and gm.flipped == 0
     assert any("spiral" in n for n in gm.notes)
+
+
+def test_the_thick_walled_tube_mesh_lays_out_as_a_regular_torus_of_quads():
+    # the team's tube.obj: a 118 cm tube with 8.3 / 6.8 cm walls in 120 full-length slivers, a torus (genus 1).
+    # Refined to 4 cm edges, its field's handle loops rounded from the smoothest field (the loops the tree–cotree
+    # step picks cross the rims' ±24° corners), it maps to 60 stitches round its length loop and 12 round it
+    from pathlib import Path
+
+    from ecofab.knit.services import build_grid_map
+    from ecofab.knit.surface import load_surface
+
+    data = (Path(__file__).parents[1] / "fixtures" / "meshes" / "tube.obj").read_bytes()
+    out = build_grid_map(load_surface(data, "tube.obj", 10.0), {"grid_cm": 4.0, "rules": []})
+    qm = out["quad_mesh"]
+    assert out["flipped_triangles"] == 0 and out["helices"] == [] and out["warnings"] == []
+    assert qm["euler_characteristic"] == 0 and qm["irregular"] == [] and qm["boundary_vertices"] == 0
+    assert len(qm["quads"]) == 60 * 12
+    assert {abs(v) for t in out["seam_transitions"] for v in t["translation"] if v} == {12, 60}

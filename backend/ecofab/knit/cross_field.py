@@ -33,6 +33,8 @@ __all__ = ["CrossField", "FieldError", "field_index", "field_singularities", "tr
 #: weight of the soft rows that keep the field at one angle to the boundary along each boundary loop (against the
 #: unit weight of the connection's smoothness |x|²)
 BOUNDARY_STIFFNESS = 100.0
+#: the field's holonomy round a handle is a whole number of these (radians)
+HANDLE_HOLONOMY = np.pi
 #: weight of a soft stroke's rows (each ties one face under the stroke to the reference face)
 STROKE_STIFFNESS = 10.0
 #: faces per stroke that get a row, at most (evenly along it)
@@ -252,14 +254,7 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
                 vals.append(sign)
         b.append(float(target[loop].sum()))
     # with boundaries (genus 0 here) the boundary fans already fix the holonomy round every loop
-    for cyc in _generator_cycles(surface) if surface.genus > 0 else []:
-        lc = sum(sign * rho[e] for e, sign in cyc)
-        target = np.round(lc / (np.pi / 2)) * (np.pi / 2)  # the nearest holonomy a cross field allows
-        for e, sign in cyc:
-            rows.append(len(b))
-            cols.append(e)
-            vals.append(sign)
-        b.append(target - lc)
+    generators = _generator_cycles(surface) if surface.genus > 0 else []
     # softly, each boundary vertex's fan turns with the boundary there too, so that the field keeps one angle to
     # the boundary all along it (the loop row alone lets it wander ±45° along a leg opening); soft, because
     # hard rows force every zigzag of a rough rim into single edges and make spurious singularities inside it
@@ -294,6 +289,20 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
             x = splu(K).solve(rhs)[:m]
         return x, float(np.abs(A @ x - bvec).max())
 
+    if generators:
+        # round each handle loop: the field's holonomy is a whole number of half turns, the one nearest to that of
+        # the smoothest field without these rows (rows come back as rows; a quarter turn would bring them back
+        # as columns). Rounding the Levi-Civita holonomy of the loop as traced instead depends on which loop the
+        # tree–cotree step happened to pick — a thick tube's loops cross its rims' ±24° corners
+        x0, _ = solve(rows, cols, vals, b)
+        for cyc in generators:
+            lc = sum(sign * rho[e] for e, sign in cyc)
+            turn = lc + sum(sign * x0[e] for e, sign in cyc)
+            target = np.round(turn / HANDLE_HOLONOMY) * HANDLE_HOLONOMY
+            rows += [len(b)] * len(cyc)
+            cols += [e for e, _ in cyc]
+            vals += [float(sign) for _, sign in cyc]
+            b.append(target - lc)
     x, residual = solve(rows, cols, vals, b)
     theta = _propagate(surface, rho + x)
     loops = surface.boundary_loops
