@@ -87,6 +87,8 @@ class _Walker:
                         self.cross[(f, i)] = (g, R.T, -R.T @ t)
                 else:
                     self.cross[(f, i)] = (g, np.eye(2), np.zeros(2))
+        self._tris: list | None = None
+        self._hops: dict | None = None
 
     def tri(self, f: int) -> np.ndarray:
         return self.uv[self.Fc[f]]
@@ -95,44 +97,53 @@ class _Walker:
         return _barycentric(self.tri(f), p) @ self.P[self.Fc[f]]
 
     def step(self, f: int, p: np.ndarray, d: np.ndarray, side: float) -> tuple[int, np.ndarray, np.ndarray] | None:
-        """Walk from p (in f's chart) to p + d; returns (face, target in its chart, d in its chart)."""
-        perp = side * _NUDGE * np.array([-d[1], d[0]])
-        a, q, cur, dd = p + perp, p + d + perp, f, d.astype(float)
+        """Walk from p (in f's chart) to p + d; returns (face, target in its chart, d in its chart). Plain floats
+        throughout: this is the extractor's inner loop."""
+        if self._tris is None:
+            self._tris = self.uv[self.Fc].tolist()
+            self._hops = {k: None if v is None else (v[0], v[1].ravel().tolist(), v[2].tolist())
+                          for k, v in self.cross.items()}
+        dx, dy = float(d[0]), float(d[1])
+        px, py = -side * _NUDGE * dy, side * _NUDGE * dx
+        ax, ay = float(p[0]) + px, float(p[1]) + py
+        qx, qy = ax + dx, ay + dy
+        cur = f
         for _ in range(_MAX_FACES_PER_STEP):
-            tri = self.tri(cur)
-            if (_barycentric(tri, q) >= -_EPS).all():
-                return cur, q - perp, dd
-            best, best_s = None, -1.0
+            (x0, y0), (x1, y1), (x2, y2) = tri = self._tris[cur]
+            ux, uy, vx, vy = x1 - x0, y1 - y0, x2 - x0, y2 - y0
+            det = ux * vy - vx * uy
+            if abs(det) >= 1e-300:
+                wx, wy = qx - x0, qy - y0
+                l1 = (wx * vy - vx * wy) / det
+                l2 = (ux * wy - wx * uy) / det
+                if l1 >= -_EPS and l2 >= -_EPS and 1.0 - l1 - l2 >= -_EPS:
+                    return cur, np.array([qx - px, qy - py]), np.array([dx, dy])
+            best, best_s = -1, -1.0
+            sx, sy = qx - ax, qy - ay
             for i in range(3):
-                u, v = tri[i], tri[(i + 1) % 3]
-                s_, r_ = _intersect(a, q, u, v)
-                if s_ is not None and s_ > best_s and -_EPS <= r_ <= 1 + _EPS:
+                (ex, ey), (fx, fy) = tri[i], tri[(i + 1) % 3]
+                tx, ty = fx - ex, fy - ey
+                den = sx * ty - sy * tx
+                if abs(den) < 1e-300:
+                    continue
+                wx, wy = ex - ax, ey - ay
+                s_ = (wx * ty - wy * tx) / den
+                r_ = (wx * sy - wy * sx) / den
+                if -_EPS <= s_ <= 1 + _EPS and s_ > best_s and -_EPS <= r_ <= 1 + _EPS:
                     best, best_s = i, s_
-            if best is None or best_s <= _EPS:
+            if best < 0 or best_s <= _EPS:
                 return None
-            nxt = self.cross[(cur, best)]
-            if nxt is None:
+            hop = self._hops[(cur, best)]
+            if hop is None:
                 return None  # left the surface over its boundary
-            g, R, t = nxt
-            exit_pt = a + best_s * (q - a)
-            a, q, dd = R @ exit_pt + t, R @ q + t, R @ dd
-            perp = R @ perp
+            g, (r00, r01, r10, r11), (t0, t1) = hop
+            ex, ey = ax + best_s * sx, ay + best_s * sy
+            ax, ay = r00 * ex + r01 * ey + t0, r10 * ex + r11 * ey + t1
+            qx, qy = r00 * qx + r01 * qy + t0, r10 * qx + r11 * qy + t1
+            dx, dy = r00 * dx + r01 * dy, r10 * dx + r11 * dy
+            px, py = r00 * px + r01 * py, r10 * px + r11 * py
             cur = g
         return None
-
-
-def _intersect(a: np.ndarray, b: np.ndarray, u: np.ndarray, v: np.ndarray) -> tuple[float | None, float]:
-    """Segment a→b against u→v: (s along a→b, r along u→v), or (None, 0) when parallel."""
-    d1, d2 = b - a, v - u
-    den = d1[0] * d2[1] - d1[1] * d2[0]
-    if abs(den) < 1e-300:
-        return None, 0.0
-    w = u - a
-    s = (w[0] * d2[1] - w[1] * d2[0]) / den
-    r = (w[0] * d1[1] - w[1] * d1[0]) / den
-    if s < -_EPS or s > 1 + _EPS:
-        return None, 0.0
-    return s, r
 
 
 def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
