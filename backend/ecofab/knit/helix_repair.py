@@ -1,8 +1,9 @@
 """Quad layout with its helices mended where the map allows: a first layout is traced for spiralling rows and
-columns (``strips.quad_helices``); each closed spiral's centre line becomes a loop of triangles whose period is
-then held closed (``loop_periods``) and the map is made again. Kept only when it has fewer helices and no more
-fold-overs; at most ``REPAIR_ROUNDS`` times. What cannot be mended (a spiral forced by hard strokes, or one that
-runs off the boundary) is reported as before."""
+columns (``strips.quad_helices``); for each spiral, the shortest run of it that comes back beside itself with the
+chart unturned (one passage) is traced back onto the triangles as a loop, whose period across the strip is then
+held at 0 (``loop_periods``), and the map is made again. Kept only when it has fewer helices, no more fold-overs
+and the right χ; at most ``REPAIR_ROUNDS`` times. What cannot be mended (a spiral forced by hard strokes, one
+whose closing would fold the map) is reported as before."""
 
 from __future__ import annotations
 
