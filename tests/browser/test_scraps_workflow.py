@@ -230,7 +230,9 @@ def test_options_for_80_fabrics_appear_within_a_second(desk, server, capsys):
         expect(page.get_by_test_id("option-status")).to_contain_text("Searching")
         wait_for_options(page)
         # the page measures itself (performance.now() from the click to the rendered list); Playwright's
-        # expect() backs off to 1 s between checks and would quantise the figure
+        # expect() backs off to 1 s between checks and would quantise the figure. The figure is written one
+        # render after the list (an effect), so wait for it before reading
+        expect(page.get_by_test_id("option-status")).to_contain_text("all in")
         status = page.get_by_test_id("option-status").inner_text()
         first_seen.append(float(re.search(r"first in ([\d.]+) s", status).group(1)))
         complete.append(float(re.search(r"all in ([\d.]+) s", status).group(1)))
