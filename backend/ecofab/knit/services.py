@@ -130,14 +130,12 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
     t1 = time.perf_counter()
     try:
         report(0.1, f"cross field with {len(singular)} singularities")
-        strokes = _strokes(surface, rules)
+        strokes, feature_edges, drawn = _directions(surface, rules)
         field = trivial_connection_field(surface, singular, **strokes)
         t2 = time.perf_counter()
         report(0.3, f"integer-grid map at {h:g} cm")
-        free = not (parse_strokes(surface, rules)[0] or strokes["hard_strokes"])  # strokes set the turn themselves
         gm, qm, helices = helix_free_layout(surface, field, singular, h, repair=not strokes["hard_strokes"],
-                                            progress=report, feature_edges=feature_lines(surface, rules)[0],
-                                            turn_free=free)
+                                            progress=report, feature_edges=feature_edges, turn_free=not drawn)
     except (FieldError, GridMapError) as exc:
         raise ValidationFailed(str(exc), errors={"mesh": [str(exc)]}) from None
     report(0.95, f"patch layout of {len(qm.quads)} quads, {len(helices)} helices")
@@ -258,8 +256,16 @@ def with_seams(surface: Surface, rules: dict[str, Any]) -> Surface:
 def _strokes(surface: Surface, rules: dict[str, Any]) -> dict[str, list[tuple[np.ndarray, np.ndarray]]]:
     """The rules' soft and hard strokes, as keyword arguments of the field; feature lines count as soft strokes
     along them."""
+    return _directions(surface, rules)[0]
+
+
+def _directions(surface: Surface, rules: dict[str, Any]
+                ) -> tuple[dict[str, list[tuple[np.ndarray, np.ndarray]]], np.ndarray, bool]:
+    """The field's stroke arguments (see :func:`_strokes`), the feature lines' edges, and whether the user drew
+    strokes (they, not the map, then set the field's turn)."""
     try:
         soft, hard = parse_strokes(surface, rules)
-        return {"strokes": soft + feature_lines(surface, rules)[1], "hard_strokes": hard}
+        feature_edges, along = feature_lines(surface, rules)
     except SeamError as exc:
         raise ValidationFailed(str(exc), errors={"strokes": [str(exc)]}) from None
+    return {"strokes": soft + along, "hard_strokes": hard}, feature_edges, bool(soft or hard)
