@@ -238,9 +238,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if getattr(args, "json", False):
             print(json.dumps(exc.to_problem()))
         else:
+            # one line that says what and where; the per-field list is in the --json problem
             print(f"ecofab: {exc.detail}", file=sys.stderr)
-            for field_name, msgs in (exc.errors or {}).items():
-                print(f"  {field_name}: {msgs}", file=sys.stderr)
         return 2
 
 

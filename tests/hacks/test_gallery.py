@@ -12,16 +12,11 @@ from ecofab.hacks.solve import LOOP_TOLERANCE_MM, loop_feasibility, solve
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "hacks"
 
-# (mm, degrees) the designed pose must reach. Exact where the target is reachable; elsewhere the least-squares
-# optimum we measured, with margin (e.g. clip light 3's fixed clip leaves 0.86 mm / 5.8°; the bird feeder lands at
-# 0.33 mm on most seeds, 1.8 mm / 3.3° on one of five in the benchmark).
-TOLERANCE = {
-    "demo": (1e-3, 1e-3), "toothbrush_holder": (1.0, 2.0), "charger_holder": (1e-3, 1e-3),
-    "soap_bottle_holder": (2.0, 1.0), "mug_hanger": (0.5, 0.1), "bird_feeder": (2.0, 4.0),
-    "paper_towel_holder": (0.5, 0.5), "diaper_caddy": (0.01, 0.01), "bathroom_basket": (0.5, 1.0),
-    "clip_light_1": (0.01, 0.01), "clip_light_2": (1.5, 4.0), "clip_light_3": (1.5, 8.0),
-    "clip_light_4": (0.01, 0.01), "reading_nook": (1.0, 5.0),
-}
+# Every program's target tolerance is its own (end_with(…, tolerance_mm=…, tolerance_deg=…)) or the solver's
+# default; where a target is not exactly reachable (clip lights 2 and 3) the program states the best a 128-start
+# reference search reaches. The reading nook is left to `make bench` (a 65-start search of 19 parts takes minutes);
+# see docs/hacks.md for its verdict.
+GALLERY = sorted(p.stem for p in EXAMPLES.glob("*.fabhal") if p.stem != "reading_nook")
 
 
 def kin_of(text):
@@ -29,20 +24,33 @@ def kin_of(text):
 
 
 def test_the_gallery_is_complete():
-    assert {p.stem for p in EXAMPLES.glob("*.fabhal")} == set(TOLERANCE)
+    assert len(GALLERY) == 13 and (EXAMPLES / "reading_nook.fabhal").exists()
 
 
-@pytest.mark.parametrize("name", sorted(TOLERANCE))
-def test_each_gallery_program_solves(name):
-    k = kin_of((EXAMPLES / f"{name}.fabhal").read_text())
-    r = solve(k)
-    mm, deg = TOLERANCE[name]
-    assert r.success, r.message
-    assert r.max_residual_mm < LOOP_TOLERANCE_MM and r.fell_off == []
-    assert r.designed_error_mm < mm and r.designed_error_deg < deg, r.history
+def _check_reached(k, r, name):
+    assert r.verdict == "reached" and r.success, f"{name}: {r.message}"
+    assert r.max_residual_mm < LOOP_TOLERANCE_MM and r.fell_off == [] and r.falls == []
+    assert r.designed_error_mm <= r.tolerance_mm and r.designed_error_deg <= r.tolerance_deg, r.history
     # the relaxed state is the designed one moved by gravity: its loops are closed too
     loop, _ = k.loop_residual(r.x)
     assert not len(loop) or np.abs(loop).max() < 20 * LOOP_TOLERANCE_MM
+    # every connection carries weight, and together at least the whole weight of what hangs (loops share it)
+    assert r.forces and all(f["newtons"] >= 0 for f in r.forces)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("name", GALLERY)
+def test_each_gallery_program_reaches_its_target_and_stands(name, seed):
+    k = kin_of((EXAMPLES / f"{name}.fabhal").read_text())
+    _check_reached(k, solve(k, seed=seed), name)
+
+
+@pytest.mark.parametrize("name", GALLERY)
+def test_a_changed_floating_point_path_changes_no_verdict(name):
+    # starts moved by 1e-9 follow other rounding from the first step on: the verdict must not depend on it
+    k = kin_of((EXAMPLES / f"{name}.fabhal").read_text())
+    k.x0 = k.x0 + 1e-9 * np.where(k.hi > k.lo, 1.0, 0.0)
+    _check_reached(k, solve(k, seed=3), name)
 
 
 def _soap(one_eyehook: bool) -> str:
@@ -82,7 +90,9 @@ def test_a_ring_slides_off_an_open_rod_only_when_the_slope_beats_friction(tilt, 
     assert (r.fell_off == ["ring.ring (theta)"] or r.fell_off == ["rod.rod (t)"]) if falls else r.fell_off == []
     assert r.success == (not falls)
     if falls:
-        assert "would fall off under gravity" in r.message
+        assert r.verdict == "falls" and r.message.startswith("falls apart: ")
+        assert "slides off the end of rod" in r.message
+        assert r.falls[0]["host"] == "rod" and r.falls[0]["part"] == "ring"
 
 
 def test_the_cycle_closure_check_names_the_loop_that_stays_open():

@@ -7,24 +7,50 @@ import json
 import sys
 from pathlib import Path
 
+from .limits import DEFAULT_SEARCH_STARTS, DEFAULT_STARTS, ESCALATED_STARTS
+
 __all__ = ["register"]
 
 
 def _text(path: str) -> str:
+    from ..errors import ValidationFailed
+    from .fabhal import MAX_PROGRAM_CHARS
+
     p = Path(path)
     if not p.is_file():
-        raise SystemExit(f"ecofab hacks: {path}: no such file")
-    return p.read_text()
+        raise ValidationFailed(f"{path}: no such file; give the path of a .fabhal program", file=path)
+    if p.stat().st_size > 4 * MAX_PROGRAM_CHARS:
+        raise ValidationFailed(f"{path}: {p.stat().st_size} bytes is too long for a FabHaL program "
+                               f"(at most {MAX_PROGRAM_CHARS} characters)", file=path)
+    try:
+        return p.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise ValidationFailed(f"{path}: not a text file (UTF-8); give a .fabhal program", file=path) from None
+
+
+def _in_file(path: str, exc):  # noqa: ANN001, ANN202
+    """The same problem, saying which file (the message keeps its own line prefix)."""
+    from ..errors import ValidationFailed
+
+    extra = {k: v for k, v in exc.extra.items() if k != "file"}
+    return ValidationFailed(f"{path}: {exc.detail}", errors=exc.errors, file=path, **extra)
 
 
 def cmd_check(args: argparse.Namespace) -> int:
-    from ..errors import ApiError
+    from ..errors import ApiError, ValidationFailed
     from .services import check_program
 
     try:
         view = check_program(_text(args.program))
     except ApiError as exc:
-        raise SystemExit(f"ecofab hacks: {args.program}: {exc.detail}") from None
+        raise _in_file(args.program, exc) from None
+    errors = [d for d in view["diagnostics"] if d["severity"] == "error"]
+    if errors:  # a refusal: exit 2, one line, problem+json with --json
+        first = errors[0]
+        where = {"line": first["line"]} if first.get("line") else {}
+        prefix = f"line {first['line']}: " if first.get("line") else ""
+        raise ValidationFailed(f"{args.program}: {prefix}{first['message']}", file=args.program,
+                               errors={"diagnostics": [d["message"] for d in errors]}, **where)
     if args.json:
         json.dump(view, sys.stdout, indent=2)
         print()
@@ -34,31 +60,60 @@ def cmd_check(args: argparse.Namespace) -> int:
         for d in view["diagnostics"]:
             where = f"line {d['line']}: " if d.get("line") else ""
             print(f"  {d['severity']}: {where}{d['message']}")
-        print("ok" if view["ok"] else "not ok")
-    return 0 if view["ok"] else 1
+        print("ok")
+    return 0
+
+
+#: what ``solve --json`` prints (the full result minus the raw parameter vector and the search history)
+SOLVE_KEYS = ("success", "verdict", "shortfall", "message", "max_residual_mm", "target_error_mm",
+              "target_error_deg", "designed_error_mm", "designed_error_deg", "tolerance_mm", "tolerance_deg",
+              "fell_off", "falls", "forces", "total_mass_g", "parts", "starts_tried", "seconds", "dofs", "loops")
 
 
 def cmd_solve(args: argparse.Namespace) -> int:
     from ..console import stdout_to_stderr
-    from ..jobs.errors import JobInputError
+    from ..errors import ApiError
     from .services import solve_program
 
+    text = _text(args.program)
     try:
         with stdout_to_stderr():
-            out = solve_program(_text(args.program), args.starts, not args.no_relax, lambda f, m: None)
-    except JobInputError as exc:
-        raise SystemExit(f"ecofab hacks: {args.program}: {exc}") from None
+            out = solve_program(text, args.starts, not args.no_relax, None, seed=args.seed, load_g=args.load_g)
+    except ApiError as exc:
+        raise _in_file(args.program, exc) from None
     if args.json:
-        json.dump({k: out[k] for k in ("success", "message", "max_residual_mm", "target_error_mm",
-                                        "target_error_deg", "designed_error_mm", "designed_error_deg", "fell_off",
-                                        "parts", "seconds", "dofs", "loops")},
-                  sys.stdout, indent=2)
+        json.dump({k: out[k] for k in SOLVE_KEYS}, sys.stdout, indent=2)
         print()
     else:
-        print(f"{args.program}: {out['message']}; largest loop residual {out['max_residual_mm']:.2e} mm; target off "
-              f"by {out['designed_error_mm']:.3f} mm / {out['designed_error_deg']:.3f}° as designed, "
-              f"{out['target_error_mm']:.3f} mm / {out['target_error_deg']:.3f}° under gravity; {out['seconds']:.2f} s")
+        print(f"{args.program}: {out['message']}")
+        print(f"  designed pose: {out['designed_error_mm']:.3f} mm / {out['designed_error_deg']:.3f}° from the "
+              f"target; under gravity {out['target_error_mm']:.1f} mm / {out['target_error_deg']:.1f}°; loops "
+              f"within {out['max_residual_mm']:.1e} mm; {out['total_mass_g']:.0f} g; {out['seconds']:.2f} s")
+        for f in out["forces"]:
+            print(f"  {f['a']} – {f['b']}: {f['newtons']:.2f} N")
     return 0 if out["success"] else 1
+
+
+def _positive_int(text: str) -> int:
+    from .limits import MAX_STARTS
+
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not 1 <= v <= MAX_STARTS:
+        raise argparse.ArgumentTypeError(f"{v}: give 1 to {MAX_STARTS}")
+    return v
+
+
+def _grams(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a weight in grams") from None
+    if not 0 <= v <= 100_000:
+        raise argparse.ArgumentTypeError(f"{v:g} g: give 0 to 100000 grams")
+    return v
 
 
 def _values(text: str) -> tuple[str, list[float | str]]:
@@ -78,14 +133,15 @@ def _values(text: str) -> tuple[str, list[float | str]]:
 
 def cmd_search(args: argparse.Namespace) -> int:
     from ..console import stdout_to_stderr
-    from ..errors import ValidationFailed
+    from ..errors import ApiError
     from .services import search_programs
 
+    text = _text(args.program)
     try:
         with stdout_to_stderr():
-            out = search_programs(_text(args.program), dict(args.param), args.starts, lambda f, m: None)
-    except ValidationFailed as exc:
-        raise SystemExit(f"ecofab hacks: {args.program}: {exc}") from None
+            out = search_programs(text, dict(args.param), args.starts, lambda f, m: None)
+    except ApiError as exc:
+        raise _in_file(args.program, exc) from None
     if args.json:
         json.dump(out, sys.stdout, indent=2)
         print()
@@ -110,7 +166,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     c.set_defaults(func=cmd_check)
     v = s.add_parser("solve", help="solve a program")
     v.add_argument("program", help="a .fabhal file")
-    v.add_argument("--starts", type=int, default=8)
+    v.add_argument("--starts", type=_positive_int, default=DEFAULT_STARTS,
+                   help=f"starts of step 1 (default {DEFAULT_STARTS}; up to {ESCALATED_STARTS} are tried before a "
+                        "failure is reported)")
+    v.add_argument("--seed", type=int, default=0, help="seed of the start sample (one seed, one answer)")
+    v.add_argument("--load-g", type=_grams, default=None, metavar="GRAMS",
+                   help="what the target object weighs (default: the library's weight)")
     v.add_argument("--no-relax", action="store_true", help="skip the gravity relaxation (step 2)")
     v.add_argument("--json", action="store_true")
     v.set_defaults(func=cmd_solve)
@@ -118,6 +179,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     f.add_argument("program", help="a .fabhal file that uses the parameter names without defining them")
     f.add_argument("--param", action="append", type=_values, required=True, metavar="NAME=v1,v2",
                    help="values of one parameter (repeat for each); every combination is solved")
-    f.add_argument("--starts", type=int, default=4)
+    f.add_argument("--starts", type=_positive_int, default=DEFAULT_SEARCH_STARTS)
     f.add_argument("--json", action="store_true")
     f.set_defaults(func=cmd_search)

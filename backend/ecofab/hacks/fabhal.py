@@ -20,10 +20,17 @@ from .connectivity import check_connection
 from .library import PARAMETRIC_PARTS, LibraryError, PartSpec, load_library, resolve_part
 from .primitives import PRIMITIVE_TYPES, Primitive, PrimitiveError, make_primitive
 
-__all__ = ["MAX_PROGRAM_CHARS", "AssemblyProgram", "FabHalError", "parse_program", "program_from_dict", "to_text"]
+__all__ = ["END_OPTIONS", "MAX_PROGRAM_CHARS", "AssemblyProgram", "FabHalError", "parse_program", "program_from_dict",
+           "to_text"]
 
 #: the longest program text accepted (the largest gallery program is about 3 000 characters)
 MAX_PROGRAM_CHARS = 60_000
+
+#: end_with(…, tolerance_mm=…, tolerance_deg=…, load_g=…): how close the target must be reached, and what the
+#: target object weighs when it is not the library part's own weight (a full mug, a bag of pegs)
+END_OPTIONS = {"tolerance_mm": (0.0, 1000.0, "how far from the target position counts as reached (mm)"),
+               "tolerance_deg": (0.0, 180.0, "how far from the target orientation counts as reached (degrees)"),
+               "load_g": (0.0, 100_000.0, "the target object's weight in grams")}
 
 MAX_STATEMENTS = 10_000  # loops unrolled; a program is a few dozen statements
 _PRIMITIVE_KINDS = {t + v for t in PRIMITIVE_TYPES for v in ("", "Ctl", "Flex")}
@@ -341,6 +348,17 @@ class _Interpreter:
             if fr is not None and not isinstance(fr, _Frame):
                 raise self.err(node, f"{method}: the second argument is a Frame(…)")
             entry = {"ref": ref, "frame": {"pos": fr.pos, "rot": fr.rot} if fr else None, **self._where(node)}
+            allowed = {"frame"} | (set(END_OPTIONS) if method == "end_with" else set())
+            unknown = set(kw) - allowed
+            if unknown:
+                raise self.err(node, f"{method} has no option {', '.join(sorted(unknown))}"
+                               + (f" (it takes {', '.join(END_OPTIONS)})" if method == "end_with" else ""))
+            for name, (lo, hi, what) in END_OPTIONS.items():
+                if name in kw:
+                    v = self.expr(kw[name])
+                    if isinstance(v, bool) or not isinstance(v, (int, float)) or not lo <= v <= hi:
+                        raise self.err(kw[name], f"{name} is {what}: a number from {lo:g} to {hi:g}")
+                    entry[name] = float(v)
             if method == "start_with":
                 self.program.starts.append(entry)
                 self.placed.add(ref.split(".")[0])
@@ -451,7 +469,8 @@ def to_text(program: AssemblyProgram | dict[str, Any]) -> str:
                 fr = item["frame"]
                 frame = f", Frame({_fmt(fr['pos'])}, {_fmt(fr['rot'])})" if fr else ""
                 verb = "start_with" if key == "starts" else "end_with"
-                lines.append(f"{a}.{verb}({item['ref']}{frame})")
+                opts = "".join(f", {name}={_fmt(item[name])}" for name in END_OPTIONS if item.get(name) is not None)
+                lines.append(f"{a}.{verb}({item['ref']}{frame}{opts})")
     return "\n".join(lines) + "\n"
 
 

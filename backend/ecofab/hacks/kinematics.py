@@ -35,7 +35,7 @@ class KinematicsError(ValueError):
 class _Node:
     id: str
     prims: dict[str, Primitive]
-    mass: float
+    mass: float  # grams
     com: np.ndarray
     fixed: bool = False
     pose: np.ndarray = field(default_factory=lambda: np.eye(4))
@@ -77,7 +77,7 @@ class Kinematics:
         for p in program.parts:
             if "type" in p:
                 spec = resolve_part(lib, p["type"], p.get("params"))
-                self.nodes[p["id"]] = _Node(p["id"], dict(spec.primitives), spec.mass, np.array(spec.com), spec=spec)
+                self.nodes[p["id"]] = _Node(p["id"], dict(spec.primitives), spec.mass_g, np.array(spec.com), spec=spec)
         # lone primitives (a rod as the "door") are parts of their own, massless
         from .primitives import make_primitive
 
@@ -108,6 +108,14 @@ class Kinematics:
         # end_with(ENV) targets the frame of the environment's first primitive, as end_with(ENV.prim) does:
         # fitting the part frame instead put the soap bottle 138 mm off (1.6 mm this way)
         self.end_is_part = False
+        end = program.end or {}
+        #: the program's own target tolerance (None: the solver's default) and the target object's weight
+        self.tolerance_mm: float | None = end.get("tolerance_mm")
+        self.tolerance_deg: float | None = end.get("tolerance_deg")
+        self.load_g: float | None = None
+        if end.get("load_g") is not None:
+            self.set_load(end["load_g"])
+
         self.target = frame(program.end["frame"]["pos"], program.end["frame"]["rot"]) if program.end and \
             program.end.get("frame") else None
         dofs: list[Dof] = []
@@ -122,6 +130,12 @@ class Kinematics:
         self.hi = np.array([d.hi for d in dofs])
         self.x0 = np.array([d.default for d in dofs])
         self.unbounded = np.array([d.kind == "unbounded" for d in dofs])
+
+    def set_load(self, grams: float) -> None:
+        """The target object weighs ``grams`` (a full mug rather than the library's empty one)."""
+        self.load_g = float(grams)
+        if self.end is not None and not self.nodes[self.end[0]].fixed:
+            self.nodes[self.end[0]].mass = self.load_g
 
     def dof_owner(self, i: int) -> tuple[str, str]:
         """(part id, primitive name) whose connection parameter x[i] is."""
@@ -185,7 +199,7 @@ class Kinematics:
     def _connector(self, end: tuple[str, str], q: np.ndarray) -> tuple[Primitive, np.ndarray, np.ndarray]:
         prim = self.nodes[end[0]].prims[end[1]]
         c, dc = prim.connector(q)
-        return prim, prim.base @ c, np.einsum("ij,kjl->kil", prim.base, dc)
+        return prim, prim.base @ c, prim.base @ dc
 
     def poses(self, x: np.ndarray, with_jacobian: bool = False) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
         """World pose of every part; with ``with_jacobian``, d pose / dx as (n, 4, 4) per part.
@@ -201,27 +215,52 @@ class Kinematics:
         self._last_poses = (key, with_jacobian, *out)
         return out
 
+    def _tree_structure(self) -> tuple[list[_Edge], dict[str, np.ndarray]]:
+        """The tree edges in placement order, and per part the indices of the parameters that move it (those
+        of every tree edge on its path to a fixed root). Built once: the assembly does not change."""
+        cached = self.__dict__.get("_tree")
+        if cached is None:
+            tree = [e for e in self.edges if not e.loop]
+            moved_by: dict[str, list[int]] = {pid: [] for pid in self.nodes}
+            for e in tree:  # placement order: a parent's list is complete before its children copy it
+                own = list(range(e.sl_first.start, e.sl_first.stop)) + list(range(e.sl_second.start, e.sl_second.stop))
+                moved_by[e.second[0]] = moved_by[e.first[0]] + own
+            cached = self.__dict__["_tree"] = (tree, {p: np.array(sorted(v), dtype=int) for p, v in moved_by.items()})
+        return cached
+
     def _poses(self, x: np.ndarray, with_jacobian: bool) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+        """Forward kinematics over the tree; the Jacobian through world twists.
+
+        A parameter q_k of a tree edge moves the child part and everything below it rigidly: for any part D
+        below, dD/dq_k = W_k·D with the world twist W_k = (dChild/dq_k)·Child⁻¹. So one 4×4 per parameter
+        serves every part downstream (the product-rule chain per part cost 10× more on the reading nook).
+        """
         n = len(x)
+        tree, moved_by = self._tree_structure()
         pose = {k: v.pose.copy() for k, v in self.nodes.items() if v.fixed}
-        jac = {k: np.zeros((n, 4, 4)) for k in pose}
-        for e in self.edges:
-            if e.loop:
-                continue
+        twist = np.zeros((n, 4, 4)) if with_jacobian else None
+        for e in tree:
             pf, mf, dmf = self._connector(e.first, x[e.sl_first])
             ps, ms, dms = self._connector(e.second, x[e.sl_second])
             a = alignment(pf, ps, e.flip)
-            ms_inv = _inv(ms)
-            parent = e.first[0]
-            right = mf @ a @ ms_inv
-            pose[e.second[0]] = pose[parent] @ right
-            if with_jacobian:
-                j = jac[parent] @ right  # (n,4,4) through the parent
-                for k, dm in zip(range(e.sl_first.start, e.sl_first.stop), dmf, strict=True):
-                    j[k] += pose[parent] @ dm @ a @ ms_inv
-                for k, dm in zip(range(e.sl_second.start, e.sl_second.stop), dms, strict=True):
-                    j[k] += pose[parent] @ mf @ a @ _dinv(ms, dm)
-                jac[e.second[0]] = j
+            parent = pose[e.first[0]]
+            child = parent @ mf @ a @ _inv(ms)
+            pose[e.second[0]] = child
+            if twist is not None:
+                if len(dmf):
+                    # parent·dMf·A·Ms⁻¹·Child⁻¹ = parent·dMf·Mf⁻¹·parent⁻¹
+                    twist[e.sl_first] = parent @ dmf @ (_inv(mf) @ _inv(parent))
+                if len(dms):
+                    # parent·Mf·A·d(Ms⁻¹)·Child⁻¹ = −Child·dMs·Ms⁻¹·Child⁻¹
+                    twist[e.sl_second] = -(child @ dms @ (_inv(ms) @ _inv(child)))
+        jac: dict[str, np.ndarray] = {}
+        if twist is not None:
+            for pid, p in pose.items():
+                j = np.zeros((n, 4, 4))
+                rows = moved_by[pid]
+                if len(rows):
+                    j[rows] = twist[rows] @ p
+                jac[pid] = j
         return pose, jac
 
     # --- residuals ----------------------------------------------------------------------------------

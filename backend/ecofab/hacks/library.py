@@ -26,14 +26,17 @@ class LibraryError(ValueError):
 
 @dataclass(frozen=True)
 class PartSpec:
-    """A kind of part: its primitives (by name, base frame set), mass (mm³ of volume × density 1) and COM (mm)."""
+    """A kind of part: its primitives (by name, base frame set), mesh volume (mm³), weight (g) and COM (mm)."""
 
     name: str
     primitives: dict[str, Primitive]
-    mass: float
+    mass: float  # the mesh volume, mm³ (the published library's "mass")
     com: tuple[float, float, float]
     attach_length: float
     pairwise_ranges: dict[tuple[str, str], tuple[float, float]] = field(default_factory=dict)
+    #: weight in grams (data/masses.json: solid parts by volume × density, hollow objects by a typical weight)
+    mass_g: float = 0.0
+    mass_basis: str = ""
 
     def primitive(self, name: str) -> Primitive:
         if name not in self.primitives:
@@ -49,7 +52,8 @@ def part_from_dict(d: dict[str, Any]) -> PartSpec:
         for p in d["prims"]:
             prims[p["var"]] = make_primitive(p["type"], p["params"], name=p["var"], base=frame(p["pos"], p["rot"]),
                                              is_open=p.get("is_open"), is_open_for_connect=p.get("is_open_for_connect"),
-                                             ranges=p.get("ranges"), phi_ranges=p.get("phi_ranges"))
+                                             ranges=p.get("ranges"), phi_ranges=p.get("phi_ranges"),
+                                             closed_end=p.get("closed_end"))
     except (KeyError, TypeError) as exc:
         raise LibraryError(f"part description is missing {exc}") from None
     except ValueError as exc:  # a PrimitiveError, or shape parameters that are not JSON
@@ -62,15 +66,35 @@ def part_from_dict(d: dict[str, Any]) -> PartSpec:
         ranges[(a, b)] = (float(value[0]), float(value[1]))
     if not prims:
         raise LibraryError(f"part {name} has no primitives: list at least one under \"prims\"")
+    try:
+        density = float(d.get("density", 1.0))  # g/cm³
+        given = None if d.get("mass_g") is None else float(d["mass_g"])
+    except (TypeError, ValueError):
+        raise LibraryError(f"part {name}: density (g/cm³) and mass_g (grams) are numbers") from None
     if "mass_mm3" in d:
         mass = float(d["mass_mm3"])
         com = tuple(float(v) for v in d.get("com", (0.0, 0.0, 0.0)))
-    else:  # a user part without a weighed mass: the display mesh's volume at density 1 (the library's unit)
+    else:  # a user part without a recorded volume: its display mesh's
         from .display_mesh import mass_properties
 
-        mass, com = mass_properties(prims, float(d.get("density", 1.0)))
+        mass, com = mass_properties(prims, 1.0)
         com = tuple(float(v) for v in d.get("com", com))
-    return PartSpec(name, prims, mass, com, float(d.get("attach_length", 0.0)), ranges)  # type: ignore[arg-type]
+    known = _masses().get(name)
+    if given is not None:
+        grams, basis = given, "given"
+    elif known is not None:
+        grams, basis = float(known["grams"]), str(known["basis"])
+    else:
+        grams, basis = mass * density / 1000.0, f"volume at {density:g} g/cm³"
+    if not (grams >= 0 and grams < 1e9):
+        raise LibraryError(f"part {name}: mass_g must be a weight in grams (0 or more), not {grams!r}")
+    return PartSpec(name, prims, mass, com, float(d.get("attach_length", 0.0)), ranges,  # type: ignore[arg-type]
+                    grams, basis)
+
+
+@lru_cache(maxsize=1)
+def _masses() -> dict[str, dict[str, Any]]:
+    return json.loads(DATA.with_name("masses.json").read_text())["parts"]
 
 
 @lru_cache(maxsize=1)
@@ -112,7 +136,9 @@ def param_turnbuckle(extended_length: float) -> PartSpec:
     half = 43.5 + e / 2
     hook = {"arc_radius": 5.75, "arc_angle": 220, "thickness": 1.5}
     return part_from_dict({
-        "name": "ParamTurnbuckle", "mass_mm3": 1699.8, "com": [0.0, 0.0, 0.0], "attach_length": half + 8.0,
+        # steel, 7.85 g/cm³ (data/masses.json)
+        "name": "ParamTurnbuckle", "mass_mm3": 1699.8, "mass_g": round(1699.8 * 7.85 / 1000, 1),
+        "com": [0.0, 0.0, 0.0], "attach_length": half + 8.0,
         "prims": [
             {"var": "hook1", "type": "Hook", "params": hook, "pos": [2.0, half, 0.0], "rot": [175.0, 90.0, 0.0],
              "is_open": True, "is_open_for_connect": True, "ranges": [0, 220]},

@@ -48,6 +48,8 @@ class Dof:
     default: float
     kind: DofKind
     spacing: bool = False
+    #: an "open" range closed at one end ("lo" or "hi"): a wall hook's rod ends in the wall
+    closed_at: str | None = None
 
 
 @dataclass
@@ -64,6 +66,8 @@ class Primitive:
     name: str = ""
     ranges: tuple[float, float] | None = None  # hook θ range
     phi_ranges: tuple[float, float] | None = None  # flex hook φ range
+    #: a rod open at one end only: "start" (t = 0 is closed, e.g. fixed to a wall) or "end" (t = 1)
+    closed_end: str | None = None
 
     def __post_init__(self) -> None:
         if self.type not in PRIMITIVE_TYPES:
@@ -74,6 +78,9 @@ class Primitive:
         if missing:
             who = f"{self.type} {self.name}".strip()
             raise PrimitiveError(f"{who} needs {', '.join(missing)} (mm)")
+        if self.closed_end not in (None, "start", "end"):
+            raise PrimitiveError(f"{self.type} {self.name}: closed_end is \"start\" or \"end\", "
+                                 f"not {self.closed_end!r}")
         for k, v in self.shape.items():
             if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
                 raise PrimitiveError(f"{self.type} {self.name}: {k} must be a non-negative number, not {v!r}")
@@ -105,7 +112,8 @@ class Primitive:
         s, t = self.shape, self.type
         b = self._bounded()
         if t == "Rod":
-            out = [Dof("t", 0.0, 1.0, 0.5, b, spacing=True)]
+            closed_at = {"start": "lo", "end": "hi"}.get(self.closed_end or "")
+            out = [Dof("t", 0.0, 1.0, 0.5, b, spacing=True, closed_at=closed_at)]
             return out if self.variant == "Ctl" else out + [Dof("phi", 45.0, 135.0, 90.0, b)]
         if t == "Hook":
             lo, hi = self.ranges or (0.0, s["arc_angle"])
@@ -269,7 +277,7 @@ class Primitive:
 def make_primitive(kind: str, shape: dict[str, float] | str, *, name: str = "", base: np.ndarray | None = None,
                    is_open: bool | None = None, is_open_for_connect: bool | None = None,
                    ranges: tuple[float, float] | None = None,
-                   phi_ranges: tuple[float, float] | None = None) -> Primitive:
+                   phi_ranges: tuple[float, float] | None = None, closed_end: str | None = None) -> Primitive:
     """A primitive from a kind name ("Rod", "RodCtl", "HookFlex", …) and shape parameters (dict or JSON).
 
     Surfaces are closed unless said otherwise; everything else is open; "open for connect" follows "open".
@@ -284,4 +292,5 @@ def make_primitive(kind: str, shape: dict[str, float] | str, *, name: str = "", 
     return Primitive(base_type, {k: float(v) for k, v in shape.items()}, variant=variant, is_open=open_,
                      is_open_for_connect=open_ if is_open_for_connect is None else bool(is_open_for_connect),
                      base=np.eye(4) if base is None else base, name=name,
-                     ranges=tuple(ranges) if ranges else None, phi_ranges=tuple(phi_ranges) if phi_ranges else None)
+                     ranges=tuple(ranges) if ranges else None, phi_ranges=tuple(phi_ranges) if phi_ranges else None,
+                     closed_end=closed_end)

@@ -13,7 +13,6 @@ working paper-towel holder; here every part of the cycle is counted.
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import linprog
 
 from .kinematics import Kinematics
 
@@ -105,6 +104,8 @@ def quick_reject(k: Kinematics) -> list[str]:
         # d_i − Σ_{j≠i} d_j ≤ 0 for every i, d_i within its interval
         a_ub = np.ones((n, n)) * -1.0
         np.fill_diagonal(a_ub, 1.0)
+        from scipy.optimize import linprog  # lazily: SciPy's optimize costs start-up
+
         res = linprog(np.ones(n), A_ub=a_ub, b_ub=np.zeros(n), bounds=[(max(lo, 0.0), hi) for _, lo, hi in sides],
                       method="highs")
         if res.status != 0:

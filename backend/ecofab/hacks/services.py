@@ -9,14 +9,14 @@ from typing import Any
 import numpy as np
 
 from ..errors import Conflict, NotFound, ValidationFailed
-from .display_mesh import mesh_arrays, part_mesh, scene_glb
 from .fabhal import FabHalError, parse_program
 from .kinematics import Kinematics, KinematicsError
 from .library import LibraryError, PartSpec, load_library
+from .limits import DEFAULT_STARTS
 from .quick_reject import quick_reject
 from .solve import loop_feasibility, solve
 
-__all__ = ["MAX_VARIANTS", "check_program", "library_view", "part_glb", "part_view",
+__all__ = ["MAX_VARIANTS", "ProgramRefused", "check_program", "library_view", "part_glb", "part_view",
            "solve_scene_glb", "search_programs", "solve_program", "user_library",
            "validate_search"]
 
@@ -56,33 +56,47 @@ def check_program(text: str, closure: bool = True, parts: list[dict[str, Any]] |
             view["dofs"] = len(k.dofs)
             view["loops"] = sum(1 for e in k.edges if e.loop)
             # the quick reject first (milliseconds); the closure check only when it passes (a solve per loop set)
-            messages = quick_reject(k)
-            if not messages and closure:
-                messages = loop_feasibility(k)
-            for message in messages:
+            # the quick reject is a necessary condition (no side of a loop longer than the rest): it refuses;
+            # the closure attempt from a few starts is not (the solve tries many more, and target-guided ones,
+            # and closed a loop this check left 2.8 mm open), so what it finds is a warning
+            found = [("error", m) for m in quick_reject(k)]
+            if not found and closure:
+                found = [("warning", m + "; the solve tries more starts") for m in loop_feasibility(k)]
+            for severity, message in found:
                 line = int(message.split(":", 1)[0].removeprefix("line ")) if message.startswith("line ") else None
-                view["ok"] = False
-                view["diagnostics"].append({"severity": "error", "message": message, "line": line, "col": None})
+                if line is not None:  # the line is its own field: the message says it once
+                    message = message.split(":", 1)[1].strip()
+                view["ok"] = view["ok"] and severity != "error"
+                view["diagnostics"].append({"severity": severity, "message": message, "line": line, "col": None})
         except KinematicsError as exc:
             view["ok"] = False
             view["diagnostics"].append({"severity": "error", "message": str(exc), "line": None, "col": None})
     return view
 
 
-def solve_program(text: str, starts: int, relax: bool, progress,  # noqa: ANN001
-                  parts: list[dict[str, Any]] | None = None) -> dict[str, Any]:
-    """The ``solve`` job: check, build the kinematics, solve; the result has per-part world frames."""
+class ProgramRefused(ValidationFailed):
+    """A program the pre-check refuses (its first error, with the line), before any solving."""
+
+
+def solve_program(text: str, starts: int = DEFAULT_STARTS, relax: bool = True, progress=None,  # noqa: ANN001
+                  parts: list[dict[str, Any]] | None = None, seed: int = 0,
+                  load_g: float | None = None) -> dict[str, Any]:
+    """The ``solve`` job: check, build the kinematics, solve; the result has the verdict, per-part world frames
+    and weights, and the force on every connection. ``load_g`` (grams) overrides the target object's weight.
+    A refused program raises :class:`ProgramRefused` (the job turns it into a JobInputError)."""
+    progress = progress or (lambda f, m: None)
     progress(0.02, "reading the program")
     view = check_program(text, closure=False, parts=parts)  # the solve closes the loops itself and says so if it cannot
     if not view["ok"]:
-        from ..jobs.errors import JobInputError
-
         first = next(d for d in view["diagnostics"] if d["severity"] == "error")
-        where = f"line {first['line']}: " if first.get("line") else ""
-        raise JobInputError(f"{where}{first['message']}")
+        where = {"line": first["line"]} if first.get("line") else {}
+        prefix = f"line {first['line']}: " if first.get("line") else ""
+        raise ProgramRefused(prefix + first["message"], errors={"program": [first["message"]]}, **where)
     lib = user_library(parts)
     k = Kinematics(parse_program(text, lib), lib)
-    result = solve(k, starts=starts, relax=relax, progress=lambda f, m: progress(0.05 + 0.9 * f, m))
+    if load_g is not None:
+        k.set_load(load_g)
+    result = solve(k, starts=starts, seed=seed, relax=relax, progress=lambda f, m: progress(0.05 + 0.9 * f, m))
     return {"dofs": len(k.dofs), "loops": view["loops"], **result.to_dict(), "history": result.history}
 
 
@@ -161,12 +175,16 @@ def validate_search(text: str, parameters: dict[str, list[Any]]) -> tuple[list[s
 
 def part_view(name: str) -> dict[str, Any]:
     """One library part (as in the listing) with its display mesh as JSON arrays."""
+    from .display_mesh import mesh_arrays, part_mesh  # trimesh: only when a mesh is asked for
+
     spec = _shipped_part(name)
     view = next(v for v in library_view() if v["name"] == name)
     return {**view, "mesh": mesh_arrays(part_mesh(spec.primitives))}
 
 
 def part_glb(name: str) -> bytes:
+    from .display_mesh import part_mesh, scene_glb
+
     spec = _shipped_part(name)
     return scene_glb([(name, part_mesh(spec.primitives), np.eye(4))])
 
@@ -179,6 +197,7 @@ def _shipped_part(name: str) -> PartSpec:
 
 
 def solve_scene_glb(rt, job_id: str) -> bytes:  # noqa: ANN001
+    from .display_mesh import part_mesh, scene_glb
     """The glTF scene of a succeeded solve job: each part's display mesh at its solved world frame."""
     from ..jobs import service as jobs
 

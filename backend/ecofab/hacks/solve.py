@@ -19,15 +19,14 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.linalg import qr
-from scipy.optimize import least_squares, minimize
-from scipy.stats import qmc
 
 from .kinematics import Kinematics
+from .limits import DEFAULT_STARTS, DEFAULT_TOLERANCE_DEG, DEFAULT_TOLERANCE_MM, ESCALATED_STARTS
 from .primitives import Dof, Primitive
 from .transforms import DEG, matrix_to_euler_xyz
 
-__all__ = ["LOOP_TOLERANCE_MM", "SolveResult", "solve"]
+__all__ = ["DEFAULT_STARTS", "DEFAULT_TOLERANCE_DEG", "DEFAULT_TOLERANCE_MM", "ESCALATED_STARTS",
+           "LOOP_TOLERANCE_MM", "VERDICTS", "SolveResult", "connection_forces", "halton", "solve"]
 
 LOOP_TOLERANCE_MM = 1e-6
 LOOP_WEIGHT = 100.0
@@ -39,6 +38,15 @@ TARGET_GOOD_MM, TARGET_GOOD_DEG = 0.5, 0.5
 HANG_AND_REFIT = 1
 #: evaluations: a start screened, a start run in full, the best one polished
 SCREEN_NFEV, FULL_NFEV, POLISH_NFEV = 40, 400, 800
+
+
+#: designed poses within tolerance relaxed under gravity per round before the search for starts goes on
+MAX_RELAXED = 8
+#: standard gravity, N per gram
+NEWTONS_PER_GRAM = 9.80665e-3
+
+#: the named outcomes of a solve; ``success`` is true for the first two only
+VERDICTS = ("reached", "stands", "short", "falls", "open")
 
 
 @dataclass
@@ -59,12 +67,26 @@ class SolveResult:
     designed_error_mm: float = 0.0
     designed_error_deg: float = 0.0
     x_designed: np.ndarray | None = None
+    #: reached | stands (no target given) | short | falls | open — see VERDICTS
+    verdict: str = "reached"
+    #: why a target was missed: too_short | too_long | blocked | turned (None when reached)
+    shortfall: str | None = None
+    tolerance_mm: float = DEFAULT_TOLERANCE_MM
+    tolerance_deg: float = DEFAULT_TOLERANCE_DEG
+    #: what falls: [{part, primitive, host, host_primitive, parameter, where_mm, advice}]
+    falls: list[dict[str, Any]] = field(default_factory=list)
+    #: the force each connection carries in the relaxed pose: [{a, b, newtons, loop}]
+    forces: list[dict[str, Any]] = field(default_factory=list)
+    total_mass_g: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
-        return {"success": self.success, "message": self.message, "max_residual_mm": self.max_residual_mm,
+        return {"success": self.success, "verdict": self.verdict, "shortfall": self.shortfall,
+                "message": self.message, "max_residual_mm": self.max_residual_mm,
                 "target_error_mm": self.target_error_mm, "target_error_deg": self.target_error_deg,
                 "designed_error_mm": self.designed_error_mm, "designed_error_deg": self.designed_error_deg,
-                "fell_off": self.fell_off, "parts": self.parts, "seconds": round(self.seconds, 4),
+                "tolerance_mm": self.tolerance_mm, "tolerance_deg": self.tolerance_deg,
+                "fell_off": self.fell_off, "falls": self.falls, "forces": self.forces,
+                "total_mass_g": self.total_mass_g, "parts": self.parts, "seconds": round(self.seconds, 4),
                 "starts_tried": self.starts_tried, "relaxed": self.relaxed, "parameters": self.x.tolist()}
 
 
@@ -74,12 +96,108 @@ def _bounds(k: Kinematics) -> tuple[np.ndarray, np.ndarray]:
     return lo, hi
 
 
+_PRIMES = (2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89, 97)
+
+
+def _primes(n: int) -> list[int]:
+    out = list(_PRIMES[:n])
+    c = out[-1] + 2 if out else 2
+    while len(out) < n:
+        if all(c % p for p in out if p * p <= c):
+            out.append(c)
+        c += 2
+    return out
+
+
+#: the sample is prefix-stable up to this many points: 64 starts extend the 24 rather than replace them
+_MAX_SAMPLE = 4096
+
+
+def halton(n: int, d: int, seed: int) -> np.ndarray:
+    """n points of a scrambled Halton sequence in [0, 1)^d (random digit permutations per base and digit,
+    seeded): a low-discrepancy sample of the parameter box without importing scipy.stats (a third of SciPy's
+    import time). The first n points do not depend on how many are asked for later."""
+    rng = np.random.default_rng(seed)
+    out = np.zeros((n, d))
+    idx = np.arange(1, n + 1)
+    for j, p in enumerate(_primes(d)):
+        levels = max(1, int(np.ceil(np.log(_MAX_SAMPLE) / np.log(p))))
+        perms = [rng.permutation(p) for _ in range(levels)]
+        i, f, x = idx.copy(), 1.0 / p, np.zeros(n)
+        for perm in perms:
+            x += perm[i % p] * f
+            i //= p
+            f /= p
+        out[:, j] = x
+    return out
+
+
 def _starts(k: Kinematics, n: int, seed: int) -> list[np.ndarray]:
     out = [np.clip(k.x0, k.lo, k.hi)]
     if n > 1 and len(k.x0):
-        sample = qmc.Sobol(d=len(k.x0), scramble=True, seed=seed).random_base2(int(np.ceil(np.log2(n - 1))))[: n - 1]
-        out += [k.lo + s * (k.hi - k.lo) for s in sample]
+        out += [k.lo + s * (k.hi - k.lo) for s in halton(n - 1, len(k.x0), seed)]
     return out
+
+
+def _lm(fun: Callable[[np.ndarray], np.ndarray], jac: Callable[[np.ndarray], np.ndarray], z0: np.ndarray,
+        max_nfev: int = 400, xtol: float = 1e-8, ftol: float = 1e-8, gtol: float = 1e-8) -> np.ndarray:
+    """Levenberg–Marquardt with Nielsen's damping update and MINPACK's column scaling, in numpy.
+
+    Why not SciPy's (MINPACK's lmder): with SciPy 1.17.1 it took different steps from identical residuals and
+    Jacobians in one run in eight (a 4 160-unit jump at the 13th evaluation of the paper-towel holder, the
+    same start), so one seed gave different answers between runs and processes — our Jacobians are rank
+    deficient (a loop's 12 rows hold 6 freedoms), the path where it misbehaves. Here every step is a damped
+    normal-equation solve, repeatable bit for bit.
+    """
+    z = np.array(z0, dtype=float)
+    r = np.asarray(fun(z), dtype=float)
+    cost = float(r @ r)
+    nfev = 1
+    if not len(z):
+        return z
+    j = np.asarray(jac(z), dtype=float)
+    scale = np.maximum(np.linalg.norm(j, axis=0), 1e-12)
+    g = j.T @ r
+    jtj = j.T @ j
+    mu = 1e-3 * float(np.max(np.diag(jtj) / scale**2, initial=1e-12))
+    nu = 2.0
+    while nfev < max_nfev:
+        if np.max(np.abs(g) / scale, initial=0.0) <= gtol * max(np.sqrt(cost), 1e-300) or cost == 0.0:
+            break
+        a = jtj + mu * np.diag(scale**2)
+        try:
+            step = -np.linalg.solve(a, g)
+        except np.linalg.LinAlgError:
+            mu *= nu
+            nu *= 2
+            continue
+        if not np.all(np.isfinite(step)):
+            mu *= nu
+            nu *= 2
+            continue
+        z_new = z + step
+        r_new = np.asarray(fun(z_new), dtype=float)
+        nfev += 1
+        cost_new = float(r_new @ r_new)
+        predicted = cost - float(np.sum((r + j @ step) ** 2))
+        rho = (cost - cost_new) / predicted if predicted > 0 else -1.0
+        small_step = np.linalg.norm(scale * step) <= xtol * (np.linalg.norm(scale * z) + xtol)
+        if rho > 1e-4 and np.isfinite(cost_new):
+            small_gain = cost - cost_new <= ftol * cost
+            z, r, cost = z_new, r_new, cost_new
+            j = np.asarray(jac(z), dtype=float)
+            scale = np.maximum(scale, np.linalg.norm(j, axis=0))
+            g, jtj = j.T @ r, j.T @ j
+            mu *= max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3)
+            nu = 2.0
+            if small_gain or small_step:
+                break
+        else:
+            if small_step and mu > 1e12:
+                break
+            mu *= nu
+            nu *= 2.0
+    return z
 
 
 class _BoxMap:
@@ -119,15 +237,14 @@ def _fit_target(k: Kinematics, x0: np.ndarray, max_nfev: int = 400) -> np.ndarra
             (t, jt), (lp, jl) = k.target_residual(x, True), k.loop_residual(x, True)
             r = np.concatenate([t, LOOP_WEIGHT * lp])
             j = np.vstack([jt, LOOP_WEIGHT * jl]) * box.dx_dz(z)
-            # MINPACK's LM wants at least as many residuals as unknowns; zero rows change nothing
+            # (zero rows for short residuals, kept from MINPACK days: they change nothing)
             pad = max(0, n - len(r))
             last.clear()
             last[key] = (np.concatenate([r, np.zeros(pad)]), np.vstack([j, np.zeros((pad, n))]))
         return last[key]
 
-    r = least_squares(lambda z: both(z)[0], box.z(np.asarray(x0, dtype=float)), jac=lambda z: both(z)[1],
-                      method="lm", x_scale="jac", max_nfev=max_nfev)
-    return _wrap(k, box.x(r.x))
+    z = _lm(lambda z: both(z)[0], lambda z: both(z)[1], box.z(np.asarray(x0, dtype=float)), max_nfev=max_nfev)
+    return _wrap(k, box.x(z))
 
 
 def _close_loops(k: Kinematics, x: np.ndarray, movable: np.ndarray | None = None) -> np.ndarray:
@@ -157,8 +274,8 @@ def _close_loops(k: Kinematics, x: np.ndarray, movable: np.ndarray | None = None
         j = (k.loop_residual(full(z), True)[1] * box.dx_dz(zz))[:, free]
         return np.vstack([j, np.zeros((max(0, n - len(j)), n))])
 
-    r = least_squares(fun, box.z(x)[free], jac=jac, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=150)
-    return _wrap(k, full(r.x))
+    z = _lm(fun, jac, box.z(x)[free], xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=150)
+    return _wrap(k, full(z))
 
 
 def _expand(z_free: np.ndarray, free: np.ndarray, z_all: np.ndarray) -> np.ndarray:
@@ -190,95 +307,322 @@ def _errors(k: Kinematics, x: np.ndarray) -> tuple[float, float, float]:
     return max(max_res, rot), pos_err, ang
 
 
-def solve(k: Kinematics, *, starts: int = 24, seed: int = 0, relax: bool = True,
-          progress: Callable[[float, str], None] | None = None) -> SolveResult:
-    """Solve the assembly: see the module docstring. ``progress(fraction, message)`` is called per start."""
-    t0 = time.perf_counter()
-    lo, hi = _bounds(k)
-    has_loops = any(e.loop for e in k.edges)
+def _fitted(k: Kinematics, x: np.ndarray, has_loops: bool) -> tuple[np.ndarray, float, float, float]:
+    if has_loops:  # close the loops exactly from there
+        x = _close_loops(k, x)
+    res, pos, ang = _errors(k, x)
+    return x, res, pos, ang
 
-    best, best_cost, history = None, np.inf, []
-    candidates = _starts(k, starts, seed)
+
+@dataclass
+class _Candidate:
+    x: np.ndarray
+    pos: float
+    ang: float
+    order: int  # the start it came from: ties are broken by it, never by arrival or hashing
+
+    @property
+    def cost(self) -> float:
+        return self.pos + self.ang
+
+
+def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: bool = True,
+          escalate_to: int = ESCALATED_STARTS, tolerance_mm: float | None = None, tolerance_deg: float | None = None,
+          progress: Callable[[float, str], None] | None = None) -> SolveResult:
+    """Solve the assembly: see the module docstring. ``progress(fraction, message)`` is called per start.
+
+    The search runs ``starts`` starts; every designed pose within tolerance of the target (loops closed) is
+    relaxed under gravity, best first, until one stands. When none stands — or none reaches the target —
+    the search goes on to ``escalate_to`` starts before it reports a verdict other than "reached".
+    """
+    t0 = time.perf_counter()
+    tol_mm = tolerance_mm if tolerance_mm is not None else (k.tolerance_mm if k.tolerance_mm is not None
+                                                             else DEFAULT_TOLERANCE_MM)
+    tol_deg = tolerance_deg if tolerance_deg is not None else (k.tolerance_deg if k.tolerance_deg is not None
+                                                               else DEFAULT_TOLERANCE_DEG)
+    good_mm, good_deg = min(tol_mm, TARGET_GOOD_MM), min(tol_deg, TARGET_GOOD_DEG)
+    has_loops = any(e.loop for e in k.edges)
+    has_target = k.target is not None and k.end is not None
+    history: list[str] = []
+    pool: list[_Candidate] = []  # designed poses with their loops closed
+    relaxed_of: dict[int, tuple[np.ndarray, list[str], list[int]]] = {}
+    standing: _Candidate | None = None
+    best_open: tuple[float, np.ndarray] | None = None
+    budget = max(1, starts)
+    final_budget = max(budget, escalate_to)
+    done = 0  # starts of the sample used so far
+    hung: list[np.ndarray] = []
     if len(k.x0):
         # hanging the defaults under gravity first is the best start for chains (the clip lights reach their
         # targets to 1e-6 mm from it, and from none of 8 box samples); the paper's chain initialiser does the same
         # (each chain hung on its own, loops open; with loops, also hung with them closed)
-        hung = [_relax(k, candidates[0], with_loops=False)[0]]
-        closed = _close_loops(k, candidates[0]) if has_loops else None
+        x_default = np.clip(k.x0, k.lo, k.hi)
+        hung = [_relax(k, x_default, with_loops=False)[0]]
+        closed = _close_loops(k, x_default) if has_loops else None
         if closed is not None and np.abs(k.loop_residual(closed)[0]).max() <= LOOP_TOLERANCE_MM:
             hung.insert(0, _relax(k, closed)[0])
-        candidates[:0] = hung
-    for i, x0 in enumerate(candidates):
-        if not len(x0):
-            best = x0
-            break
-        # the first start (hung under gravity) runs in full; the others are screened with a few evaluations
-        # and continued only when they are already doing better than the best so far
-        x = _fit_target(k, x0, max_nfev=POLISH_NFEV if i < len(hung) else SCREEN_NFEV)
-        if i >= len(hung):
-            _, pos, ang = _errors(k, x)
-            if pos + ang >= best_cost:
-                history.append(f"start {i + 1}: screened out at {pos:.1f} mm / {ang:.1f}°")
+    else:
+        budget = final_budget = 0
+
+    def within(c: _Candidate) -> bool:
+        return not has_target or (c.pos <= tol_mm and c.ang <= tol_deg)
+
+    def try_standing(c: _Candidate) -> bool:
+        """Relax a designed pose within tolerance; true when it stands (and it is the best standing so far)."""
+        nonlocal standing
+        if not relax:
+            ok = True
+        else:
+            if c.order not in relaxed_of:
+                z, fell = _relax(k, c.x)
+                closed_after = np.abs(k.loop_residual(z)[0]).max() <= 20 * LOOP_TOLERANCE_MM if has_loops else True
+                relaxed_of[c.order] = (z, fell, [] if closed_after else [1])
+            z, fell, open_ = relaxed_of[c.order]
+            ok = not fell and not open_
+            history.append(f"start {c.order + 1}: relaxed — " + ("stands" if ok else f"{', '.join(fell)} fall"
+                                                                    if fell else "a loop opens"))
+        if ok and (standing is None or c.cost < standing.cost):
+            standing = c
+        return ok
+
+    round_no = 0
+    tried = 0
+    while True:
+        round_no += 1
+        sample = _starts(k, budget, seed) if budget else []
+        candidates = (hung + sample) if round_no == 1 else sample[done:]
+        offset = 0 if round_no == 1 else len(hung) + done
+        done = len(sample)
+        stop = False
+        for j, x0 in enumerate(candidates):
+            i = offset + j
+            tried = i + 1
+            # the hung starts run in full; the others are screened with a few evaluations and continued only
+            # when they are already doing better than the best so far
+            first = i < len(hung)
+            x = _fit_target(k, x0, max_nfev=POLISH_NFEV if first else SCREEN_NFEV)
+            if not first:
+                _, pos, ang = _errors(k, x)
+                best_cost = min((c.cost for c in pool), default=np.inf)
+                if has_target and pos + ang >= best_cost and standing is not None:
+                    history.append(f"start {i + 1}: screened out at {pos:.1f} mm / {ang:.1f}°")
+                    continue
+                x = _fit_target(k, x, max_nfev=FULL_NFEV)
+            x, res, pos, ang = _fitted(k, x, has_loops)
+            history.append(f"start {i + 1}: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
+            if progress:
+                progress(0.9 * (i + 1) / (len(hung) + final_budget),
+                         f"start {i + 1} of {len(hung) + budget}: loops within {res:.1e} mm, "
+                         f"target {pos:.2f} mm / {ang:.2f}° off")
+            if res > LOOP_TOLERANCE_MM:
+                if best_open is None or res < best_open[0]:
+                    best_open = (res, x)
                 continue
-            x = _fit_target(k, x, max_nfev=FULL_NFEV)
-        if has_loops:  # close the loops exactly from there
-            x = _close_loops(k, x)
-        res, pos, ang = _errors(k, x)
-        cost = pos + ang + (1e6 if res > LOOP_TOLERANCE_MM else 0.0)
-        history.append(f"start {i + 1}: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
-        if progress:
-            progress(0.8 * (i + 1) / len(candidates), f"start {i + 1} of {len(candidates)}: loops within {res:.1e} mm, "
-                     f"target {pos:.2f} mm / {ang:.2f}° off (best {min(cost, best_cost):.2f})")
-        if cost < best_cost:
-            best, best_cost = x, cost
-        if res <= LOOP_TOLERANCE_MM and pos < TARGET_GOOD_MM and ang < TARGET_GOOD_DEG:
+            c = _Candidate(x, pos, ang, i)
+            if has_target and not within(c) and c.cost > TARGET_EXACT_MM + TARGET_EXACT_DEG:
+                # a near miss may polish into tolerance (loops stay closed)
+                y, res2, pos2, ang2 = _fitted(k, _fit_target(k, x, max_nfev=POLISH_NFEV), has_loops)
+                if res2 <= LOOP_TOLERANCE_MM and pos2 + ang2 < c.cost:
+                    c = _Candidate(y, pos2, ang2, i)
+            pool.append(c)
+            if within(c) and sum(1 for o in relaxed_of) < MAX_RELAXED * round_no and try_standing(c):
+                if c.pos <= good_mm and c.ang <= good_deg or not has_target:
+                    stop = True
+                    break
+        if not stop and pool and (standing is None or standing.cost > good_mm + good_deg):
+            # hang the best designed pose under gravity and fit again from there (step 2 then step 1, as the
+            # paper's chain initialiser): a target placed where the object hangs — the bird feeder — is found so
+            best = min(pool, key=lambda c: (c.cost, c.order))
+            for step in range(HANG_AND_REFIT):
+                y = _fit_target(k, _relax(k, best.x)[0], max_nfev=FULL_NFEV)
+                y, res, pos, ang = _fitted(k, y, has_loops)
+                history.append(f"hung and refitted: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
+                if res > LOOP_TOLERANCE_MM or pos + ang >= best.cost - 1e-6:
+                    break
+                c = _Candidate(y, pos, ang, 10_000 * round_no + step)
+                pool.append(c)
+                if within(c):
+                    try_standing(c)
+            # every other designed pose within tolerance, best first, before more starts
+            for c in sorted(pool, key=lambda c: (c.cost, c.order)):
+                if len(relaxed_of) >= MAX_RELAXED * round_no:
+                    break
+                if within(c) and c.order not in relaxed_of:
+                    try_standing(c)
+        if standing is not None or budget >= final_budget:
             break
-    assert best is not None
-    for _ in range(HANG_AND_REFIT):
-        if not len(best) or best_cost <= TARGET_GOOD_MM + TARGET_GOOD_DEG:
-            break
-        # hang the best configuration under gravity and fit again from there (step 2 then step 1, as the
-        # paper's chain initialiser): a target placed where the object hangs — the bird feeder — is found so
-        y = _fit_target(k, _relax(k, best)[0], max_nfev=FULL_NFEV)
-        if has_loops:
-            y = _close_loops(k, y)
-        res, pos, ang = _errors(k, y)
-        history.append(f"hung and refitted: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
-        if res > LOOP_TOLERANCE_MM or pos + ang >= best_cost - 1e-6:
-            break
-        best, best_cost = y, pos + ang
-    x = best
-    if len(x) and best_cost > TARGET_EXACT_MM + TARGET_EXACT_DEG:  # polish the best start (loops stay closed)
-        y = _fit_target(k, x, max_nfev=POLISH_NFEV)
-        if has_loops:
-            y = _close_loops(k, y)
-        res, pos, ang = _errors(k, y)
-        if res <= LOOP_TOLERANCE_MM and pos + ang < best_cost:
-            x = y
-            history.append(f"polished: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
+        history.append(f"no designed pose stands on the target after {budget} starts: trying {final_budget}")
+        budget = final_budget
+    return _verdict(k, t0, history, pool, standing, relaxed_of, best_open, relax, has_target, has_loops,
+                    tol_mm, tol_deg, tried)
+
+
+def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate], standing: _Candidate | None,
+             relaxed_of: dict[int, tuple[np.ndarray, list[str], list[int]]], best_open: tuple[float, np.ndarray] | None,
+             relax: bool, has_target: bool, has_loops: bool, tol_mm: float, tol_deg: float,
+             tried: int) -> SolveResult:
+    """The named outcome of a search: reached / stands, else short, falls or open (see VERDICTS)."""
+    falls: list[dict[str, Any]] = []
+    shortfall = None
+    if not len(k.x0):
+        x_designed = x = k.x0
+        verdict = "reached" if has_target else "stands"
+    elif standing is not None:
+        x_designed = standing.x
+        x = relaxed_of[standing.order][0] if relax else standing.x
+        within = not has_target or (standing.pos <= tol_mm and standing.ang <= tol_deg)
+        verdict = ("reached" if has_target else "stands") if within else "short"
+    elif pool:
+        # nothing within tolerance stood: the best designed pose says why (it falls, or it misses)
+        best = min(pool, key=lambda c: (c.cost, c.order))
+        reached = not has_target or (best.pos <= tol_mm and best.ang <= tol_deg)
+        if best.order not in relaxed_of and relax:
+            z, fell = _relax(k, best.x)
+            relaxed_of[best.order] = (z, fell, [])
+        x_designed = best.x
+        x, fell_names, _ = relaxed_of[best.order] if relax else (best.x, [], [])
+        if fell_names:
+            verdict = "falls"
+        else:
+            verdict = "short" if not reached else ("reached" if has_target else "stands")
+    else:
+        x_designed = x = best_open[1] if best_open is not None else np.clip(k.x0, k.lo, k.hi)
+        verdict = "open"
     fell_off: list[str] = []
-    relaxed = False
-    _, designed_mm, designed_deg = _errors(k, x)
-    x_designed = x
-    if relax and len(x):
-        if progress:
-            progress(0.85, "relaxing under gravity")
-        x, fell_off = _relax(k, x)
-        relaxed = True
+    if relax and verdict == "falls":
+        fell_off = relaxed_of[min(pool, key=lambda c: (c.cost, c.order)).order][1]
+        falls = [_fall_report(k, x, name) for name in fell_off]
     res, pos, ang = _errors(k, x)
-    ok = res <= LOOP_TOLERANCE_MM and not fell_off
+    _, d_mm, d_deg = _errors(k, x_designed)
+    if verdict == "short":
+        shortfall, why = _shortfall(k, x_designed, d_mm, d_deg, tol_mm, tol_deg)
+    if verdict == "reached":
+        message = (f"reached: the target within {d_mm:.2f} mm / {d_deg:.2f}° (tolerance {tol_mm:g} mm / "
+                   f"{tol_deg:g}°)" + (", loops closed" if has_loops else "")
+                   + (f"; under gravity it settles {pos:.1f} mm / {ang:.1f}° from it" if relax else ""))
+    elif verdict == "stands":
+        message = "assembled: it stands under gravity" + (", loops closed" if has_loops else "")
+    elif verdict == "short":
+        message = f"short of the target by {d_mm:.1f} mm / {d_deg:.1f}° (tolerance {tol_mm:g} mm / {tol_deg:g}°): {why}"
+    elif verdict == "falls":
+        message = "falls apart: " + "; ".join(f["message"] for f in falls)
+    else:
+        gap = best_open[0] if best_open is not None else float("nan")
+        message = (f"cannot close: a loop stays {gap:.1f} mm open from {tried} starts; try alignment=\"flip\", "
+                   "other primitives, or parts that reach further")
     pose, _ = k.poses(x)
     parts = {pid: {"position_mm": p[:3, 3].round(6).tolist(),
-                   "rotation_deg": [round(v, 6) for v in matrix_to_euler_xyz(p)], "matrix": p.round(9).tolist()}
+                   "rotation_deg": [round(v, 6) for v in matrix_to_euler_xyz(p)], "matrix": p.round(9).tolist(),
+                   "mass_g": round(k.nodes[pid].mass, 3)}
              for pid, p in pose.items()}
-    if fell_off:
-        message = f"{', '.join(fell_off)} would fall off under gravity"
-    elif res > LOOP_TOLERANCE_MM:
-        message = f"the loops do not close (largest residual {res:.3g} mm)"
-    else:
-        message = "solved: loops closed" if has_loops else "solved"
-    return SolveResult(ok, message, x, res, pos, ang, fell_off, parts, time.perf_counter() - t0,
-                       len(history), relaxed, history, designed_mm, designed_deg, x_designed)
+    success = verdict in ("reached", "stands")
+    return SolveResult(success, message, x, res, pos, ang, fell_off, parts, time.perf_counter() - t0,
+                       tried, relax and len(k.x0) > 0, history, d_mm, d_deg, x_designed, verdict, shortfall,
+                       tol_mm, tol_deg, falls, connection_forces(k, x) if verdict != "open" else [],
+                       round(sum(n.mass for n in k.nodes.values() if not n.fixed), 3))
+
+
+def _shortfall(k: Kinematics, x: np.ndarray, pos: float, ang: float, tol_mm: float,
+               tol_deg: float) -> tuple[str, str]:
+    """Why a designed pose misses its target: turned, too short, too long, or blocked (in words)."""
+    if pos <= tol_mm:
+        return "turned", (f"it gets there but turned {ang:.0f}° from the target's orientation; try "
+                          "alignment=\"flip\", connect another primitive of the part, or loosen tolerance_deg")
+    assert k.end is not None and k.target is not None
+    pose, _ = k.poses(x)
+    end_pid, end_prim = k.end
+    reached_at = (pose[end_pid] @ k.nodes[end_pid].prims[end_prim].base)[:3, 3]
+    wanted = k.target[:3, 3]
+    # the fixed connection the target's chain hangs from
+    parent = {e.second[0]: e for e in k.edges if not e.loop}
+    cur = end_pid
+    while cur in parent and not k.nodes[parent[cur].first[0]].fixed:
+        cur = parent[cur].first[0]
+    if cur not in parent:
+        return "blocked", "the target part is not connected to anything fixed"
+    root = parent[cur]
+    anchor = (pose[root.first[0]] @ k.nodes[root.first[0]].prims[root.first[1]].base)[:3, 3]
+    need, got = float(np.linalg.norm(wanted - anchor)), float(np.linalg.norm(reached_at - anchor))
+    where = f"{root.first[0]}.{root.first[1]}"
+    if need > got + tol_mm:
+        return "too_short", (f"the target is {need:.0f} mm from {where} and the chain reaches {got:.0f} mm, "
+                             f"{need - got:.0f} mm short: add a part or use longer ones")
+    if need < got - tol_mm:
+        return "too_long", (f"the target is {need:.0f} mm from {where} and the chain cannot come nearer than "
+                            f"{got:.0f} mm: use fewer or shorter parts")
+    return "blocked", (f"a connection's range or a loop holds it {pos:.0f} mm away (at {reached_at.round(0).tolist()} "
+                       f"mm, wanted {wanted.round(0).tolist()} mm): try other primitives or alignment=\"flip\"")
+
+
+_SLIDES_OFF = {"t": "slides off the end of", "theta": "slips off the tip of", "t1": "slides off the edge of",
+               "t2": "slides off the edge of", "phi": "rolls off", "a": "slips off", "b": "slips off"}
+
+
+def _name(part: str, prim: str) -> str:
+    """part.primitive, or the name once for a lone primitive (a rod that is its own part)."""
+    return part if part == prim else f"{part}.{prim}"
+
+
+def _fall_report(k: Kinematics, x: np.ndarray, name: str) -> dict[str, Any]:
+    """A fall-off by parameter name ("part.prim (param)") in words: what slides off what, where, what to do."""
+    ref, _, rest = name.partition(" (")
+    param = rest.rstrip(")")
+    host_part, host_prim = ref.split(".", 1)
+    other = None
+    for e in k.edges:
+        for a, b in ((e.first, e.second), (e.second, e.first)):
+            if a == (host_part, host_prim) and k.dofs and any(
+                    k.dofs[i].name == param for i in range(*(e.sl_first if a is e.first else e.sl_second).indices(
+                        len(k.dofs)))):
+                other = b
+    pose, _ = k.poses(x)
+    host = k.nodes[host_part].prims[host_prim]
+    where = (pose[host_part] @ host.base)[:3, 3]
+    what = _name(*other) if other else "what hangs there"
+    verb = _SLIDES_OFF.get(param, "slips off")
+    kind = host.type.lower()
+    advice = {"rod": "add a stop at its end, turn the rod level, or use a closed rod",
+              "hook": "turn the hook, use a hook with a longer arc, or a closed ring",
+              "surface": "put it nearer the middle or level the surface",
+              "edge": "clip it nearer the middle of the edge"}.get(kind, "add a stop, turn it, or use a closed ring")
+    return {"part": other[0] if other else None, "primitive": other[1] if other else None, "host": host_part,
+            "host_primitive": host_prim, "parameter": param, "where_mm": where.round(1).tolist(),
+            "message": f"{what} {verb} {_name(host_part, host_prim)} (a {host.type.lower()}, near "
+                       f"{', '.join(f'{v:.0f}' for v in where)} mm): {advice}"}
+
+
+def connection_forces(k: Kinematics, x: np.ndarray) -> list[dict[str, Any]]:
+    """The force (N) each connection carries in pose x: point forces at the connectors that balance every
+    movable part's weight (forces and moments about its centre of mass), least squares with the smallest
+    forces where the balance leaves a choice (two hooks sharing a load). Gravity is −z."""
+    conns = [e for e in k.edges if not (k.nodes[e.first[0]].fixed and k.nodes[e.second[0]].fixed)]
+    movable = [n for n, node in k.nodes.items() if not node.fixed]
+    if not conns or not movable:
+        return []
+    pose, _ = k.poses(x)
+    row = {n: i for i, n in enumerate(movable)}
+    a = np.zeros((6 * len(movable), 3 * len(conns)))
+    b = np.zeros(6 * len(movable))
+    for j, e in enumerate(conns):
+        pf = k.nodes[e.first[0]].prims[e.first[1]]
+        q = x[e.sl_first]
+        point = (pose[e.first[0]] @ pf.base @ pf.connector(q)[0])[:3, 3]
+        for part, sign in ((e.first[0], -1.0), (e.second[0], 1.0)):
+            if part not in row:
+                continue
+            r = 6 * row[part]
+            com = (pose[part] @ np.append(k.nodes[part].com, 1.0))[:3]
+            lever = point - com
+            a[r:r + 3, 3 * j:3 * j + 3] += sign * np.eye(3)
+            # moments in N·m so they weigh like forces at a 1 m lever
+            a[r + 3:r + 6, 3 * j:3 * j + 3] += sign * np.array([[0, -lever[2], lever[1]], [lever[2], 0, -lever[0]],
+                                                                 [-lever[1], lever[0], 0]]) / 1000.0
+    for n in movable:
+        b[6 * row[n] + 2] = k.nodes[n].mass * NEWTONS_PER_GRAM  # the connections hold the weight up
+    f = np.linalg.lstsq(a, b, rcond=None)[0].reshape(-1, 3)
+    return [{"a": f"{e.first[0]}.{e.first[1]}", "b": f"{e.second[0]}.{e.second[1]}", "loop": e.loop,
+             "newtons": round(float(np.linalg.norm(fv)), 3), "line": e.line}
+            for e, fv in zip(conns, f, strict=True)]
 
 
 #: SLSQP iterations of one relaxation
@@ -356,9 +700,24 @@ def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray, movable: list[
     if len(rows):
         cons = [{"type": "eq", "fun": lambda y: k.loop_residual(full(y))[0][rows],
                  "jac": lambda y: k.loop_residual(full(y), True)[1][rows][:, free]}]
-    r = minimize(energy, x[free], jac=True, method="SLSQP", bounds=bounds, constraints=cons,
-                 options={"maxiter": RELAX_MAXITER, "ftol": 1e-10})
-    y = np.clip(r.x, lo[free], hi[free])
+    # SLSQP starts from an identity Hessian: in raw units a rod's t (one unit = the rod's length, up to 1.5 m)
+    # and an angle (one degree = a few tenths of a mm) differ by 10⁴, and it stalled or ran out of iterations
+    # (the reading nook, the bird feeder); in millimetres of travel every parameter weighs alike
+    mm = _mm_per_unit(k)[free]
+    scaled_bounds = [(None if a is None else a * m, None if b is None else b * m)
+                     for (a, b), m in zip(bounds, mm, strict=True)]
+    scaled_cons = [{"type": "eq", "fun": (lambda u, c=c: c["fun"](u / mm)),
+                    "jac": (lambda u, c=c: c["jac"](u / mm) / mm)} for c in cons]
+
+    def scaled_energy(u: np.ndarray) -> tuple[float, np.ndarray]:
+        e, g = energy(u / mm)
+        return e, g / mm
+
+    from scipy.optimize import minimize  # lazily: the command line starts in a fraction of a second
+
+    r = minimize(scaled_energy, x[free] * mm, jac=True, method="SLSQP", bounds=scaled_bounds,
+                 constraints=scaled_cons, options={"maxiter": RELAX_MAXITER, "ftol": 1e-10})
+    y = np.clip(r.x / mm, lo[free], hi[free])
     z = full(y)
     if has_loops:
         # the rows left out follow to first order; close every row exactly, from nearer the start if need be
@@ -385,14 +744,24 @@ def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray, movable: list[
         at_lo = z[i] <= d.lo + 1e-6 * max(1.0, d.hi - d.lo)
         at_hi = z[i] >= d.hi - 1e-6 * max(1.0, d.hi - d.lo)
         outward = grad[j] if at_lo else -grad[j] if at_hi else 0.0
-        if outward <= 0:
-            continue
+        if outward <= 0 or d.closed_at == ("lo" if at_lo else "hi"):
+            continue  # pushed inward, or against an end that is closed (a wall hook's rod ends in the wall)
         side = k.dof_owner(i)
         carried = sum(k.nodes[n].mass for n in movable if np.abs(jac[n][i]).max() > 1e-12) / scale
         if carried > 0:
             slopes[int(i)] = (outward / (carried * _travel_mm(k.nodes[side[0]].prims[side[1]], d)),
                               f"{side[0]}.{side[1]} ({d.name})")
     return z, slopes
+
+
+def _mm_per_unit(k: Kinematics) -> np.ndarray:
+    """How far (mm) each connection parameter moves its connector per unit: the solver's variable scale."""
+    cached = k.__dict__.get("_mm_per_unit")
+    if cached is None:
+        cached = np.array([max(_travel_mm(k.nodes[p].prims[n], d), 1e-3)
+                           for d, (p, n) in ((d, k.dof_owner(i)) for i, d in enumerate(k.dofs))])
+        k.__dict__["_mm_per_unit"] = cached
+    return cached
 
 
 def _independent_loop_rows(k: Kinematics, x: np.ndarray, free: np.ndarray) -> np.ndarray:
@@ -402,6 +771,8 @@ def _independent_loop_rows(k: Kinematics, x: np.ndarray, free: np.ndarray) -> np
     j = k.loop_residual(x, True)[1][:, free]
     if not j.size:
         return np.zeros(0, dtype=int)
+    from scipy.linalg import qr
+
     _, r, piv = qr(j.T, pivoting=True, mode="economic")
     d = np.abs(np.diag(r))
     rank = int((d > 1e-8 * d[0]).sum()) if len(d) and d[0] > 0 else 0

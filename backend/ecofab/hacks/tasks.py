@@ -8,6 +8,7 @@ from ..api.fields import StrictBoolean
 from ..jobs.registry import JobKind, JobRegistry, Progress
 from . import services
 from .fabhal import MAX_PROGRAM_CHARS
+from .limits import DEFAULT_SEARCH_STARTS, DEFAULT_STARTS, MAX_STARTS
 
 __all__ = ["SearchParams", "SolveParams", "register"]
 
@@ -15,9 +16,14 @@ __all__ = ["SearchParams", "SolveParams", "register"]
 class SolveParams(Schema):
     program = fields.String(required=True, validate=validate.Length(min=1, max=MAX_PROGRAM_CHARS),
                             metadata={"description": "FabHaL program text"})
-    starts = fields.Integer(load_default=8, strict=True, validate=validate.Range(min=1, max=64),
-                            metadata={"description": "starting points of step 1"})
+    starts = fields.Integer(load_default=DEFAULT_STARTS, strict=True, validate=validate.Range(min=1, max=MAX_STARTS),
+                            metadata={"description": "starting points of step 1 (more are tried before a failure "
+                                                     "is reported)"})
     relax = StrictBoolean(load_default=True, metadata={"description": "step 2: relax under gravity"})
+    seed = fields.Integer(load_default=0, strict=True, validate=validate.Range(min=0, max=2**31 - 1),
+                          metadata={"description": "seed of the start sample (one seed, one answer)"})
+    load_g = fields.Float(load_default=None, allow_none=True, validate=validate.Range(min=0, max=100_000),
+                          metadata={"description": "the target object's weight in grams (default: the library's)"})
     parts = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
                         metadata={"description": "user-defined parts (the library's JSON shape)"})
 
@@ -30,7 +36,8 @@ class SearchParams(Schema):
                              required=True, validate=validate.Length(min=1, max=6),
                              metadata={"description": "name → values (numbers or part class names); every "
                                                       "combination is solved"})
-    starts = fields.Integer(load_default=4, strict=True, validate=validate.Range(min=1, max=32))
+    starts = fields.Integer(load_default=DEFAULT_SEARCH_STARTS, strict=True,
+                            validate=validate.Range(min=1, max=MAX_STARTS))
 
 
 def _search(params: dict, progress: Progress) -> dict:
@@ -38,8 +45,14 @@ def _search(params: dict, progress: Progress) -> dict:
 
 
 def _solve(params: dict, progress: Progress) -> dict:
-    return services.solve_program(params["program"], params["starts"], params["relax"], progress,
-                                  params.get("parts") or [])
+    from ..jobs.errors import JobInputError
+
+    try:
+        return services.solve_program(params["program"], params["starts"], params["relax"], progress,
+                                      params.get("parts") or [], seed=params.get("seed", 0),
+                                      load_g=params.get("load_g"))
+    except services.ProgramRefused as exc:
+        raise JobInputError(exc.detail) from None
 
 
 def register(registry: JobRegistry) -> None:
