@@ -28,6 +28,8 @@ class PartSchema(Schema):
     name = fields.String()
     mass_mm3 = fields.Float()
     com_mm = fields.List(fields.Float())
+    mass_g = fields.Float(metadata={"description": "weight in grams (data/masses.json)"})
+    mass_basis = fields.String(metadata={"description": "how the weight was found: solid <material>, typical, given"})
     attach_length_mm = fields.Float()
     primitives = fields.List(fields.Dict())
 

@@ -25,7 +25,8 @@ def library_view() -> list[dict[str, Any]]:
     """Every part with its primitives (type, shape, base frame, connection DoFs), mass and centre of mass."""
     out = []
     for spec in load_library().values():
-        out.append({"name": spec.name, "mass_mm3": spec.mass, "com_mm": list(spec.com),
+        out.append({"name": spec.name, "mass_mm3": spec.mass, "mass_g": spec.mass_g, "mass_basis": spec.mass_basis,
+                    "com_mm": list(spec.com),
                     "attach_length_mm": spec.attach_length,
                     "primitives": [p.to_dict() for p in spec.primitives.values()]})
     return out
