@@ -13,10 +13,9 @@ from ecofab.hacks.solve import LOOP_TOLERANCE_MM, loop_feasibility, solve
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "hacks"
 
 # Every program's target tolerance is its own (end_with(…, tolerance_mm=…, tolerance_deg=…)) or the solver's
-# default; where a target is not exactly reachable (clip lights 2 and 3) the program states the best a 128-start
-# reference search reaches. The reading nook is left to `make bench` (a 65-start search of 19 parts takes minutes);
-# see docs/hacks.md for its verdict.
-GALLERY = sorted(p.stem for p in EXAMPLES.glob("*.fabhal") if p.stem != "reading_nook")
+# default; where a target is not exactly reachable (toothbrush, clip lights 2 and 3, reading nook) the program
+# states what a 128-start reference search reaches and sets its tolerance above it.
+GALLERY = sorted(p.stem for p in EXAMPLES.glob("*.fabhal"))
 
 
 def kin_of(text):
@@ -24,7 +23,7 @@ def kin_of(text):
 
 
 def test_the_gallery_is_complete():
-    assert len(GALLERY) == 13 and (EXAMPLES / "reading_nook.fabhal").exists()
+    assert len(GALLERY) == 14 and "reading_nook" in GALLERY
 
 
 def _check_reached(k, r, name):
@@ -38,7 +37,7 @@ def _check_reached(k, r, name):
     assert r.forces and all(f["newtons"] >= 0 for f in r.forces)
 
 
-@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("seed", [0, 1, 2])
 @pytest.mark.parametrize("name", GALLERY)
 def test_each_gallery_program_reaches_its_target_and_stands(name, seed):
     k = kin_of((EXAMPLES / f"{name}.fabhal").read_text())

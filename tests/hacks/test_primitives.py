@@ -92,7 +92,16 @@ def test_frames_and_euler_angles_round_trip():
                                         ("Hook", {"arc_radius": 20, "arc_angle": 200, "thickness": 2}),
                                         ("HookFlex", {"arc_radius": 20, "arc_angle": 200, "thickness": 2}),
                                         ("Ring", {"arc_radius": 20, "thickness": 2}),
-                                        ("RingFlex", {"arc_radius": 20, "thickness": 2})])
+                                        ("RingFlex", {"arc_radius": 20, "thickness": 2}),
+                                        ("RodCtl", {"length": 300, "radius": 5}),
+                                        ("RingCtl", {"arc_radius": 20, "thickness": 2}),
+                                        ("Clip", {"width": 19, "height": 11, "thickness": 0.1, "dist": 8.2,
+                                                  "open_gap": 3.5}),
+                                        ("Tube", {"inner_radius": 8.5, "thickness": 1.5, "length": 387}),
+                                        ("TubeCtl", {"inner_radius": 21, "thickness": 29, "length": 279}),
+                                        ("Edge", {"width": 100, "length": 200, "height": 1.5}),
+                                        ("Surface", {"width": 400, "length": 300}),
+                                        ("Hemisphere", {"radius": 8.5})])
 def test_closed_form_connectors_equal_the_product_rule_chain(kind, shape):
     prim = make_primitive(kind, shape)
     rng = np.random.default_rng(3)

@@ -52,8 +52,7 @@ def part_from_dict(d: dict[str, Any]) -> PartSpec:
         for p in d["prims"]:
             prims[p["var"]] = make_primitive(p["type"], p["params"], name=p["var"], base=frame(p["pos"], p["rot"]),
                                              is_open=p.get("is_open"), is_open_for_connect=p.get("is_open_for_connect"),
-                                             ranges=p.get("ranges"), phi_ranges=p.get("phi_ranges"),
-                                             closed_end=p.get("closed_end"))
+                                             ranges=p.get("ranges"), phi_ranges=p.get("phi_ranges"))
     except (KeyError, TypeError) as exc:
         raise LibraryError(f"part description is missing {exc}") from None
     except ValueError as exc:  # a PrimitiveError, or shape parameters that are not JSON

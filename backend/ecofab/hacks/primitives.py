@@ -48,8 +48,6 @@ class Dof:
     default: float
     kind: DofKind
     spacing: bool = False
-    #: an "open" range closed at one end ("lo" or "hi"): a wall hook's rod ends in the wall
-    closed_at: str | None = None
 
 
 @dataclass
@@ -66,8 +64,6 @@ class Primitive:
     name: str = ""
     ranges: tuple[float, float] | None = None  # hook θ range
     phi_ranges: tuple[float, float] | None = None  # flex hook φ range
-    #: a rod open at one end only: "start" (t = 0 is closed, e.g. fixed to a wall) or "end" (t = 1)
-    closed_end: str | None = None
 
     def __post_init__(self) -> None:
         if self.type not in PRIMITIVE_TYPES:
@@ -78,9 +74,6 @@ class Primitive:
         if missing:
             who = f"{self.type} {self.name}".strip()
             raise PrimitiveError(f"{who} needs {', '.join(missing)} (mm)")
-        if self.closed_end not in (None, "start", "end"):
-            raise PrimitiveError(f"{self.type} {self.name}: closed_end is \"start\" or \"end\", "
-                                 f"not {self.closed_end!r}")
         for k, v in self.shape.items():
             if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
                 raise PrimitiveError(f"{self.type} {self.name}: {k} must be a non-negative number, not {v!r}")
@@ -112,8 +105,7 @@ class Primitive:
         s, t = self.shape, self.type
         b = self._bounded()
         if t == "Rod":
-            closed_at = {"start": "lo", "end": "hi"}.get(self.closed_end or "")
-            out = [Dof("t", 0.0, 1.0, 0.5, b, spacing=True, closed_at=closed_at)]
+            out = [Dof("t", 0.0, 1.0, 0.5, b, spacing=True)]
             return out if self.variant == "Ctl" else out + [Dof("phi", 45.0, 135.0, 90.0, b)]
         if t == "Hook":
             lo, hi = self.ranges or (0.0, s["arc_angle"])
@@ -180,7 +172,7 @@ class Primitive:
             raise PrimitiveError(f"{self.kind_name} has {n} connection parameters, got {len(q)}")
         if self.type in ("Hook", "Ring", "Rod") and self.variant != "Ctl":
             return self._arc_or_rod_connector(q)
-        return self.chain_connector(q)
+        return self._other_connector(q)
 
     def chain_connector(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(C(q), dC/dq) by the product rule over elementary factors: every primitive (the reference form)."""
@@ -268,16 +260,101 @@ class Primitive:
             d[0, :3, :3] = drot
         return c_, d
 
+    def _other_connector(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Closed forms of the other connectors, the same products as :meth:`chain_connector` (tested): the
+        generic chain cost 0.3 ms a call and was most of a toothbrush-holder solve."""
+        s, t = self.shape, self.type
+        c = np.eye(4)
+        d = np.zeros((len(q), 4, 4))
+        if t == "Rod":  # centreline: T(0, 0, (t − ½)·L)·Rx(−90)
+            c[:3, :3] = _rx(-90.0)
+            c[2, 3] = (q[0] - 0.5) * s["length"]
+            d[0, 2, 3] = s["length"]
+        elif t == "Clip":  # T(0, 0, (t − ½)·h)
+            c[2, 3] = (q[0] - 0.5) * s["height"]
+            d[0, 2, 3] = s["height"]
+        elif t == "Edge":  # T((t − ½)·L, w/2, 0)
+            c[:3, 3] = ((q[0] - 0.5) * s["length"], s["width"] / 2, 0.0)
+            d[0, 0, 3] = s["length"]
+        elif t == "Surface":  # T((t2 − ½)·L, (½ − t1)·w, 0.05)·Rz(spin)
+            c[:3, 3] = ((q[1] - 0.5) * s["length"], (0.5 - q[0]) * s["width"], 0.05)
+            c[:3, :3] = _rz(q[2])
+            d[0, 1, 3] = -s["width"]
+            d[1, 0, 3] = s["length"]
+            d[2, :3, :3] = _drz(q[2])
+        elif t == "Ring":  # centreline: Ry(b)·Rx(a)
+            ry, rx = _ry(q[1]), _rx(q[0])
+            c[:3, :3] = ry @ rx
+            d[0, :3, :3] = ry @ _drx(q[0])
+            d[1, :3, :3] = _dry(q[1]) @ rx
+        elif t == "Tube":  # T(0, 0, (t − ½)·L)·Rx(−90)·T(−ρ·sinθ, 0, −ρ·cosθ)·Ry(θ)
+            rho = s["inner_radius"] + (0.0 if self.variant == "Ctl" else s["thickness"])
+            th = q[1] * DEG
+            ra = _rx(-90.0)
+            b = np.array((-rho * math.sin(th), 0.0, -rho * math.cos(th)))
+            db = np.array((-rho * math.cos(th), 0.0, rho * math.sin(th))) * DEG
+            c[:3, :3] = ra @ _ry(q[1])
+            c[:3, 3] = np.array((0.0, 0.0, (q[0] - 0.5) * s["length"])) + ra @ b
+            d[0, 2, 3] = s["length"]
+            d[1, :3, :3] = ra @ _dry(q[1])
+            d[1, :3, 3] = ra @ db
+        elif t == "Hemisphere":  # T(p(θ, φ))·Ry(φ)·Rx(−θ)·Rz(spin)
+            r_ = s["radius"]
+            th, ph = q[0] * DEG, q[1] * DEG
+            c[:3, 3] = (r_ * math.sin(ph), r_ * math.cos(ph) * math.sin(th), -r_ * math.cos(ph) * math.cos(th))
+            d[0, :3, 3] = (0.0, r_ * math.cos(ph) * math.cos(th) * DEG, r_ * math.cos(ph) * math.sin(th) * DEG)
+            d[1, :3, 3] = (r_ * math.cos(ph) * DEG, -r_ * math.sin(ph) * math.sin(th) * DEG,
+                           r_ * math.sin(ph) * math.cos(th) * DEG)
+            ry, rx, rz = _ry(q[1]), _rx(-q[0]), _rz(q[2])
+            c[:3, :3] = ry @ rx @ rz
+            d[0, :3, :3] = -(ry @ _drx(-q[0]) @ rz)
+            d[1, :3, :3] = _dry(q[1]) @ rx @ rz
+            d[2, :3, :3] = ry @ rx @ _drz(q[2])
+        else:
+            return self.chain_connector(q)
+        return c, d
+
     def to_dict(self) -> dict[str, Any]:
         return {"type": self.kind_name, "name": self.name, "shape": dict(self.shape), "is_open": self.is_open,
                 "is_open_for_connect": self.is_open_for_connect, "base": self.base.tolist(),
                 "dofs": [d.__dict__ for d in self.dofs()]}
 
 
+def _rx(deg: float) -> np.ndarray:
+    c, s = math.cos(deg * DEG), math.sin(deg * DEG)
+    return np.array(((1.0, 0.0, 0.0), (0.0, c, -s), (0.0, s, c)))
+
+
+def _ry(deg: float) -> np.ndarray:
+    c, s = math.cos(deg * DEG), math.sin(deg * DEG)
+    return np.array(((c, 0.0, s), (0.0, 1.0, 0.0), (-s, 0.0, c)))
+
+
+def _rz(deg: float) -> np.ndarray:
+    c, s = math.cos(deg * DEG), math.sin(deg * DEG)
+    return np.array(((c, -s, 0.0), (s, c, 0.0), (0.0, 0.0, 1.0)))
+
+
+def _drx(deg: float) -> np.ndarray:
+    """d Rx / d deg (the radian factor included); likewise _dry, _drz."""
+    c, s = math.cos(deg * DEG) * DEG, math.sin(deg * DEG) * DEG
+    return np.array(((0.0, 0.0, 0.0), (0.0, -s, -c), (0.0, c, -s)))
+
+
+def _dry(deg: float) -> np.ndarray:
+    c, s = math.cos(deg * DEG) * DEG, math.sin(deg * DEG) * DEG
+    return np.array(((-s, 0.0, c), (0.0, 0.0, 0.0), (-c, 0.0, -s)))
+
+
+def _drz(deg: float) -> np.ndarray:
+    c, s = math.cos(deg * DEG) * DEG, math.sin(deg * DEG) * DEG
+    return np.array(((-s, -c, 0.0), (c, -s, 0.0), (0.0, 0.0, 0.0)))
+
+
 def make_primitive(kind: str, shape: dict[str, float] | str, *, name: str = "", base: np.ndarray | None = None,
                    is_open: bool | None = None, is_open_for_connect: bool | None = None,
                    ranges: tuple[float, float] | None = None,
-                   phi_ranges: tuple[float, float] | None = None, closed_end: str | None = None) -> Primitive:
+                   phi_ranges: tuple[float, float] | None = None) -> Primitive:
     """A primitive from a kind name ("Rod", "RodCtl", "HookFlex", …) and shape parameters (dict or JSON).
 
     Surfaces are closed unless said otherwise; everything else is open; "open for connect" follows "open".
@@ -292,5 +369,4 @@ def make_primitive(kind: str, shape: dict[str, float] | str, *, name: str = "", 
     return Primitive(base_type, {k: float(v) for k, v in shape.items()}, variant=variant, is_open=open_,
                      is_open_for_connect=open_ if is_open_for_connect is None else bool(is_open_for_connect),
                      base=np.eye(4) if base is None else base, name=name,
-                     ranges=tuple(ranges) if ranges else None, phi_ranges=tuple(phi_ranges) if phi_ranges else None,
-                     closed_end=closed_end)
+                     ranges=tuple(ranges) if ranges else None, phi_ranges=tuple(phi_ranges) if phi_ranges else None)

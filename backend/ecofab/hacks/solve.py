@@ -32,8 +32,6 @@ LOOP_TOLERANCE_MM = 1e-6
 LOOP_WEIGHT = 100.0
 #: a start that meets the target this closely ends step 1 (far below what a hand-made fixture can tell apart)
 TARGET_EXACT_MM, TARGET_EXACT_DEG = 0.01, 0.01
-#: a start this close ends the search for starts (a hand-placed target frame is not more exact than this)
-TARGET_GOOD_MM, TARGET_GOOD_DEG = 0.5, 0.5
 #: rounds of "hang the best under gravity, fit again" after the starts, while that improves it
 HANG_AND_REFIT = 1
 #: evaluations: a start screened, a start run in full, the best one polished
@@ -340,7 +338,6 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
                                                              else DEFAULT_TOLERANCE_MM)
     tol_deg = tolerance_deg if tolerance_deg is not None else (k.tolerance_deg if k.tolerance_deg is not None
                                                                else DEFAULT_TOLERANCE_DEG)
-    good_mm, good_deg = min(tol_mm, TARGET_GOOD_MM), min(tol_deg, TARGET_GOOD_DEG)
     has_loops = any(e.loop for e in k.edges)
     has_target = k.target is not None and k.end is not None
     history: list[str] = []
@@ -367,6 +364,10 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
     def within(c: _Candidate) -> bool:
         return not has_target or (c.pos <= tol_mm and c.ang <= tol_deg)
 
+    def falls(c: _Candidate) -> bool:
+        relaxed = relaxed_of.get(c.order)
+        return relaxed is not None and bool(relaxed[1] or relaxed[2])
+
     def try_standing(c: _Candidate) -> bool:
         """Relax a designed pose within tolerance; true when it stands (and it is the best standing so far)."""
         nonlocal standing
@@ -385,6 +386,25 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
             standing = c
         return ok
 
+    def hang_and_refit(tag: int) -> bool:
+        """Hang the best designed pose under gravity and fit again from there (step 2 then step 1, as the
+        paper's chain initialiser): a target placed where the object hangs — the bird feeder, the clip lights
+        — is found so. True when the refitted pose is within tolerance and stands."""
+        if not pool:
+            return False
+        best = min(pool, key=lambda c: (c.cost, c.order))
+        for step in range(HANG_AND_REFIT):
+            y = _fit_target(k, _relax(k, best.x)[0], max_nfev=FULL_NFEV)
+            y, res, pos, ang = _fitted(k, y, has_loops)
+            history.append(f"hung and refitted: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
+            if res > LOOP_TOLERANCE_MM or pos + ang >= best.cost - 1e-6:
+                break
+            c = _Candidate(y, pos, ang, tag + step)
+            pool.append(c)
+            if within(c) and try_standing(c):
+                return True
+        return False
+
     round_no = 0
     tried = 0
     while True:
@@ -401,10 +421,11 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
             # when they are already doing better than the best so far
             first = i < len(hung)
             x = _fit_target(k, x0, max_nfev=POLISH_NFEV if first else SCREEN_NFEV)
+            # the best so far that is not known to fall: a start that cannot beat it is dropped early
+            best_cost = min((c.cost for c in pool if not falls(c)), default=np.inf)
             if not first:
                 _, pos, ang = _errors(k, x)
-                best_cost = min((c.cost for c in pool), default=np.inf)
-                if has_target and pos + ang >= best_cost and standing is not None:
+                if has_target and pos + ang >= best_cost:
                     history.append(f"start {i + 1}: screened out at {pos:.1f} mm / {ang:.1f}°")
                     continue
                 x = _fit_target(k, x, max_nfev=FULL_NFEV)
@@ -419,30 +440,22 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
                     best_open = (res, x)
                 continue
             c = _Candidate(x, pos, ang, i)
-            if has_target and not within(c) and c.cost > TARGET_EXACT_MM + TARGET_EXACT_DEG:
-                # a near miss may polish into tolerance (loops stay closed)
+            if has_target and c.cost > TARGET_EXACT_MM + TARGET_EXACT_DEG and (within(c) or c.cost < best_cost):
+                # polish a pose about to be relaxed (it reaches its local optimum first), or a new best that
+                # misses (it may polish into tolerance); loops stay closed
                 y, res2, pos2, ang2 = _fitted(k, _fit_target(k, x, max_nfev=POLISH_NFEV), has_loops)
                 if res2 <= LOOP_TOLERANCE_MM and pos2 + ang2 < c.cost:
                     c = _Candidate(y, pos2, ang2, i)
             pool.append(c)
-            if within(c) and sum(1 for o in relaxed_of) < MAX_RELAXED * round_no and try_standing(c):
-                if c.pos <= good_mm and c.ang <= good_deg or not has_target:
-                    stop = True
-                    break
-        if not stop and pool and (standing is None or standing.cost > good_mm + good_deg):
-            # hang the best designed pose under gravity and fit again from there (step 2 then step 1, as the
-            # paper's chain initialiser): a target placed where the object hangs — the bird feeder — is found so
-            best = min(pool, key=lambda c: (c.cost, c.order))
-            for step in range(HANG_AND_REFIT):
-                y = _fit_target(k, _relax(k, best.x)[0], max_nfev=FULL_NFEV)
-                y, res, pos, ang = _fitted(k, y, has_loops)
-                history.append(f"hung and refitted: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
-                if res > LOOP_TOLERANCE_MM or pos + ang >= best.cost - 1e-6:
-                    break
-                c = _Candidate(y, pos, ang, 10_000 * round_no + step)
-                pool.append(c)
-                if within(c):
-                    try_standing(c)
+            # the first designed pose within tolerance that stands under gravity is the answer
+            if within(c) and len(relaxed_of) < MAX_RELAXED * round_no and try_standing(c):
+                stop = True
+                break
+            if round_no == 1 and i == len(hung) - 1 and standing is None and hang_and_refit(5_000):
+                stop = True  # the chain initialiser's answer, before any sampled start
+                break
+        if not stop and pool and standing is None:
+            hang_and_refit(10_000 * round_no)
             # every other designed pose within tolerance, best first, before more starts
             for c in sorted(pool, key=lambda c: (c.cost, c.order)):
                 if len(relaxed_of) >= MAX_RELAXED * round_no:
@@ -625,8 +638,10 @@ def connection_forces(k: Kinematics, x: np.ndarray) -> list[dict[str, Any]]:
             for e, fv in zip(conns, f, strict=True)]
 
 
-#: SLSQP iterations of one relaxation
-RELAX_MAXITER = 500
+#: a relaxation: rounds of SLSQP of so many iterations, until one converges or a round lowers the mean height of
+#: the parts by less than RELAX_ENERGY_TOL_MM
+RELAX_ROUNDS, RELAX_ROUND_ITER = 10, 60
+RELAX_ENERGY_TOL_MM = 1e-4
 #: static friction coefficient: a connector at the end of its range slides off only on a steeper slope than this
 #: (wood, steel, cardboard on each other: 0.2–0.6; the low end, so a design that needs grip is still flagged).
 #: The published solver has no friction: a paper roll on a rod 0.1° off level "falls off" there.
@@ -695,19 +710,12 @@ def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray, movable: list[
     lo, hi = _bounds(k)
     bounds = [(None if not np.isfinite(a) else a, None if not np.isfinite(b) else b)
               for a, b in zip(lo[free], hi[free], strict=True)]
-    rows = _independent_loop_rows(k, x, free) if has_loops else np.zeros(0, dtype=int)
-    cons = []
-    if len(rows):
-        cons = [{"type": "eq", "fun": lambda y: k.loop_residual(full(y))[0][rows],
-                 "jac": lambda y: k.loop_residual(full(y), True)[1][rows][:, free]}]
     # SLSQP starts from an identity Hessian: in raw units a rod's t (one unit = the rod's length, up to 1.5 m)
     # and an angle (one degree = a few tenths of a mm) differ by 10⁴, and it stalled or ran out of iterations
     # (the reading nook, the bird feeder); in millimetres of travel every parameter weighs alike
     mm = _mm_per_unit(k)[free]
     scaled_bounds = [(None if a is None else a * m, None if b is None else b * m)
                      for (a, b), m in zip(bounds, mm, strict=True)]
-    scaled_cons = [{"type": "eq", "fun": (lambda u, c=c: c["fun"](u / mm)),
-                    "jac": (lambda u, c=c: c["jac"](u / mm) / mm)} for c in cons]
 
     def scaled_energy(u: np.ndarray) -> tuple[float, np.ndarray]:
         e, g = energy(u / mm)
@@ -715,9 +723,31 @@ def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray, movable: list[
 
     from scipy.optimize import minimize  # lazily: the command line starts in a fraction of a second
 
-    r = minimize(scaled_energy, x[free] * mm, jac=True, method="SLSQP", bounds=scaled_bounds,
-                 constraints=scaled_cons, options={"maxiter": RELAX_MAXITER, "ftol": 1e-10})
-    y = np.clip(r.x / mm, lo[free], hi[free])
+    # Short rounds, the independent loop rows chosen again at each round's start: with one choice for the
+    # whole run SLSQP reached the bird feeder's equilibrium in 50 evaluations and then spent 2 300 more
+    # without ever stopping (the rows chosen at the start grow dependent as the assembly moves)
+    u = x[free] * mm
+    e_now = scaled_energy(u)[0]
+    rows = np.zeros(0, dtype=int)
+    for _ in range(RELAX_ROUNDS):
+        rows = _independent_loop_rows(k, full(u / mm), free) if has_loops else np.zeros(0, dtype=int)
+        cons = []
+        if len(rows):
+            cons = [{"type": "eq", "fun": (lambda v, rows=rows: k.loop_residual(full(v / mm))[0][rows]),
+                     "jac": (lambda v, rows=rows: k.loop_residual(full(v / mm), True)[1][rows][:, free] / mm)}]
+        r = minimize(scaled_energy, u, jac=True, method="SLSQP", bounds=scaled_bounds, constraints=cons,
+                     options={"maxiter": RELAX_ROUND_ITER, "ftol": 1e-8})
+        u_new = np.clip(r.x / mm, lo[free], hi[free]) * mm
+        if has_loops:  # the next round starts on the loops
+            closed = _close_loops(k, full(u_new / mm), free)
+            if np.abs(k.loop_residual(closed)[0]).max() <= LOOP_TOLERANCE_MM:
+                u_new = closed[free] * mm
+        e_new = scaled_energy(u_new)[0]
+        gain = e_now - e_new
+        u, e_now = u_new, e_new
+        if r.status == 0 or abs(gain) <= RELAX_ENERGY_TOL_MM:
+            break
+    y = np.clip(u / mm, lo[free], hi[free])
     z = full(y)
     if has_loops:
         # the rows left out follow to first order; close every row exactly, from nearer the start if need be
@@ -728,30 +758,79 @@ def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray, movable: list[
                 break
     y = z[free]
     _, grad = energy(y)
-    if len(rows):
-        # the force on each parameter after the loops take their share: ∇E − Jᵀλ with λ fitted on the
-        # parameters that are off their bounds (KKT); what is left on a bound is what pushes against it
-        jl = k.loop_residual(z, True)[1][rows][:, free]
-        inside = (y > lo[free] + 1e-6) & (y < hi[free] - 1e-6)
-        lam = np.linalg.lstsq(jl[:, inside].T, grad[inside], rcond=None)[0] if inside.any() else np.zeros(len(rows))
-        grad = grad - jl.T @ lam
     _, jac = k.poses(z, True)
-    slopes: dict[int, tuple[float, str]] = {}
+    # the parameters resting on a bound they could slide off, with the sign that makes their force outward
+    # and the weight they carry times their travel (force per unit → slope)
+    resting: list[tuple[int, int, float, float, str]] = []  # (j in free, i, sign, carried × travel, name)
+    stops = np.zeros(len(y), dtype=bool)  # on a bound that holds whatever pushes it (a stop, a closed end)
     for j, i in enumerate(np.flatnonzero(free)):
         d = k.dofs[i]
-        if d.kind == "unbounded" or d.name == "phi":  # a tilt rests on its stop, it does not slide
+        if d.kind == "unbounded":
             continue
         at_lo = z[i] <= d.lo + 1e-6 * max(1.0, d.hi - d.lo)
         at_hi = z[i] >= d.hi - 1e-6 * max(1.0, d.hi - d.lo)
-        outward = grad[j] if at_lo else -grad[j] if at_hi else 0.0
-        if outward <= 0 or d.closed_at == ("lo" if at_lo else "hi"):
-            continue  # pushed inward, or against an end that is closed (a wall hook's rod ends in the wall)
+        if not (at_lo or at_hi):
+            continue
+        if d.name == "phi":
+            stops[j] = True  # a tilt rests on its stop
+            continue
         side = k.dof_owner(i)
         carried = sum(k.nodes[n].mass for n in movable if np.abs(jac[n][i]).max() > 1e-12) / scale
         if carried > 0:
-            slopes[int(i)] = (outward / (carried * _travel_mm(k.nodes[side[0]].prims[side[1]], d)),
-                              f"{side[0]}.{side[1]} ({d.name})")
+            weight = carried * _travel_mm(k.nodes[side[0]].prims[side[1]], d)
+            resting.append((j, int(i), 1.0 if at_lo else -1.0, weight, f"{side[0]}.{side[1]} ({d.name})"))
+        else:
+            stops[j] = True
+    if len(rows):
+        # the force on each parameter after the loops take their share: ∇E − Jᵀλ. With loops the assembly is
+        # statically indeterminate (two chains on one hoop): many λ balance it, and the least-norm one let a
+        # chain pull its neighbour off. It stands if SOME λ balances every free parameter and leaves each
+        # resting one within friction — a small LP (seed 4.2.4's fall-off test, made exact for loops)
+        jl = k.loop_residual(z, True)[1][rows][:, free]
+        lam = _balancing_multipliers(jl, grad, resting, stops)
+        grad = grad - jl.T @ lam
+    slopes: dict[int, tuple[float, str]] = {}
+    for j, i, sign, weight, name in resting:
+        outward = sign * grad[j]
+        if outward > 0:
+            slopes[i] = (outward / weight, name)
     return z, slopes
+
+
+def _balancing_multipliers(jl: np.ndarray, grad: np.ndarray, resting: list[tuple[int, int, float, float, str]],
+                           stops: np.ndarray) -> np.ndarray:
+    """Loop forces λ (one per independent loop row) that balance ∇E on every parameter that is off its bounds
+    (to a tolerance: the relaxation ends near, not exactly at, equilibrium) and push each resting parameter
+    outward as little as possible beyond friction. Least squares on the free parameters when the LP fails."""
+    n_rows = jl.shape[0]
+    inside = np.ones(len(grad), dtype=bool)
+    inside[[j for j, *_ in resting]] = False
+    inside &= ~stops
+    fallback = (np.linalg.lstsq(jl[:, inside].T, grad[inside], rcond=None)[0] if inside.any()
+                else np.zeros(n_rows))
+    if not resting:
+        return fallback
+    from scipy.optimize import linprog
+
+    m = len(resting)
+    jt = jl.T  # (free params, rows)
+    for slack in (1e-3, 1e-2, 1e-1):
+        eps = 1e-6 + slack * float(np.abs(grad).max(initial=0.0))
+        a_ub, b_ub = [], []
+        for j in np.flatnonzero(inside):
+            a_ub += [np.concatenate([jt[j], np.zeros(m)]), np.concatenate([-jt[j], np.zeros(m)])]
+            b_ub += [grad[j] + eps, -grad[j] + eps]
+        for c, (j, _, sign, weight, _) in enumerate(resting):
+            row = np.concatenate([-sign * jt[j], np.zeros(m)])
+            row[n_rows + c] = -1.0
+            a_ub.append(row)
+            b_ub.append(FRICTION * weight - sign * grad[j])
+        cost = np.concatenate([np.zeros(n_rows), [1.0 / w for *_, w, _ in resting]])
+        res = linprog(cost, A_ub=np.array(a_ub), b_ub=np.array(b_ub),
+                      bounds=[(None, None)] * n_rows + [(0, None)] * m, method="highs")
+        if res.status == 0:
+            return res.x[:n_rows]
+    return fallback
 
 
 def _mm_per_unit(k: Kinematics) -> np.ndarray:
