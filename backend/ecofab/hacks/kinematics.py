@@ -19,7 +19,7 @@ from .connectivity import alignment
 from .fabhal import AssemblyProgram
 from .library import PartSpec, load_library, resolve_part
 from .primitives import Dof, Primitive
-from .transforms import frame
+from .transforms import DEG, frame
 
 __all__ = ["Kinematics", "KinematicsError", "ROTATION_SCALE_MM"]
 
@@ -59,6 +59,16 @@ def _inv(m: np.ndarray) -> np.ndarray:
     r = m[:3, :3].T
     out[:3, :3] = r
     out[:3, 3] = -r @ m[:3, 3]
+    return out
+
+
+def _inv_batch(m: np.ndarray) -> np.ndarray:
+    """Inverses of a stack of rigid transforms, (k, 4, 4)."""
+    out = np.zeros_like(m)
+    rt = np.swapaxes(m[:, :3, :3], 1, 2)
+    out[:, :3, :3] = rt
+    out[:, :3, 3] = -(rt @ m[:, :3, 3:4])[:, :, 0]
+    out[:, 3, 3] = 1.0
     return out
 
 
@@ -215,18 +225,125 @@ class Kinematics:
         self._last_poses = (key, with_jacobian, *out)
         return out
 
-    def _tree_structure(self) -> tuple[list[_Edge], dict[str, np.ndarray]]:
-        """The tree edges in placement order, and per part the indices of the parameters that move it (those
-        of every tree edge on its path to a fixed root). Built once: the assembly does not change."""
-        cached = self.__dict__.get("_tree")
-        if cached is None:
-            tree = [e for e in self.edges if not e.loop]
-            moved_by: dict[str, list[int]] = {pid: [] for pid in self.nodes}
-            for e in tree:  # placement order: a parent's list is complete before its children copy it
-                own = list(range(e.sl_first.start, e.sl_first.stop)) + list(range(e.sl_second.start, e.sl_second.stop))
-                moved_by[e.second[0]] = moved_by[e.first[0]] + own
-            cached = self.__dict__["_tree"] = (tree, {p: np.array(sorted(v), dtype=int) for p, v in moved_by.items()})
-        return cached
+    def _plan(self) -> dict[str, Any]:
+        """What forward kinematics needs, built once (the assembly does not change): every connection's two
+        sides grouped by connector kind for batched evaluation, the alignments, the tree order, and per part
+        the parameters that move it (those of every tree edge on its path to a fixed root)."""
+        plan = self.__dict__.get("_plan_cache")
+        if plan is not None:
+            return plan
+        sides = []  # (edge index, side, primitive, first parameter index)
+        for ei, e in enumerate(self.edges):
+            for side, end, sl in (("first", e.first, e.sl_first), ("second", e.second, e.sl_second)):
+                sides.append((ei, side, self.nodes[end[0]].prims[end[1]], sl.start))
+        arc = [i for i, (_, _, p, _) in enumerate(sides) if p.type in ("Hook", "Ring") and p.variant != "Ctl"]
+        rod = [i for i, (_, _, p, _) in enumerate(sides) if p.type == "Rod" and p.variant != "Ctl"]
+        other = [i for i in range(len(sides)) if i not in set(arc) | set(rod)]
+
+        def prims_of(ids: list[int]) -> list[Primitive]:
+            return [sides[i][2] for i in ids]
+
+        arc_p = prims_of(arc)
+        rod_p = prims_of(rod)
+        plan = {
+            "n_sides": len(sides),
+            "arc": np.array(arc, dtype=int), "arc_theta": np.array([sides[i][3] for i in arc], dtype=int),
+            "arc_flex": np.array([p.variant == "Flex" for p in arc_p], dtype=bool),
+            "arc_rho": np.array([p.shape["arc_radius"] - p.shape["thickness"] for p in arc_p]),
+            "arc_base": np.array([p.base for p in arc_p]).reshape(-1, 4, 4),
+            "rod": np.array(rod, dtype=int), "rod_t": np.array([sides[i][3] for i in rod], dtype=int),
+            "rod_len": np.array([p.shape["length"] for p in rod_p]),
+            "rod_r": np.array([p.shape["radius"] for p in rod_p]),
+            "rod_base": np.array([p.base for p in rod_p]).reshape(-1, 4, 4),
+            "other": [(i, sides[i][2], sides[i][3]) for i in other],
+            "align": np.array([alignment(self.nodes[e.first[0]].prims[e.first[1]],
+                                         self.nodes[e.second[0]].prims[e.second[1]], e.flip)
+                               for e in self.edges]).reshape(-1, 4, 4),
+        }
+        tree = [i for i, e in enumerate(self.edges) if not e.loop]
+        moved_by: dict[str, list[int]] = {pid: [] for pid in self.nodes}
+        for i in tree:  # placement order: a parent's list is complete before its children copy it
+            e = self.edges[i]
+            own = list(range(e.sl_first.start, e.sl_first.stop)) + list(range(e.sl_second.start, e.sl_second.stop))
+            moved_by[e.second[0]] = moved_by[e.first[0]] + own
+        plan["tree"] = tree
+        plan["moved_by"] = {p: np.array(sorted(v), dtype=int) for p, v in moved_by.items()}
+        # per parameter of a tree edge: its edge's position in the tree list and which side it is on
+        tp_param, tp_edge, tp_second = [], [], []
+        for t, i in enumerate(tree):
+            e = self.edges[i]
+            for sl, second in ((e.sl_first, False), (e.sl_second, True)):
+                for k in range(sl.start, sl.stop):
+                    tp_param.append(k)
+                    tp_edge.append(t)
+                    tp_second.append(second)
+        plan["tp_param"] = np.array(tp_param, dtype=int)
+        plan["tp_edge"] = np.array(tp_edge, dtype=int)
+        plan["tp_second"] = np.array(tp_second, dtype=bool)
+        self.__dict__["_plan_cache"] = plan
+        return plan
+
+    def _frames(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Every connection side's connector frame in its part (base·C(q)), (2·edges, 4, 4), side 2i the first
+        of edge i; and d(frame)/dx_k for every parameter k, (n, 4, 4) — each parameter belongs to one side.
+        Hooks, rings and rods (nearly every connection) are evaluated in one vectorised pass."""
+        plan = self._plan()
+        frames = np.zeros((plan["n_sides"], 4, 4))
+        dframes = np.zeros((len(x), 4, 4))
+        if len(plan["arc"]):
+            th = x[plan["arc_theta"]] * DEG
+            ct, st = np.cos(th), np.sin(th)
+            rho = plan["arc_rho"]
+            g = len(th)
+            rot = np.zeros((g, 3, 3))
+            rot[:, 0, 0] = 1.0
+            rot[:, 1, 1], rot[:, 1, 2], rot[:, 2, 1], rot[:, 2, 2] = ct, st, -st, ct  # Rx(−θ)
+            drot = np.zeros((g, 3, 3))
+            drot[:, 1, 1], drot[:, 1, 2], drot[:, 2, 1], drot[:, 2, 2] = -st * DEG, ct * DEG, -ct * DEG, -st * DEG
+            flex = plan["arc_flex"]
+            ph = np.where(flex, x[np.where(flex, plan["arc_theta"] + 1, 0)] - 90.0, 0.0) * DEG
+            cp, sp = np.cos(ph), np.sin(ph)
+            rz = np.zeros((g, 3, 3))
+            rz[:, 0, 0], rz[:, 0, 1], rz[:, 1, 0], rz[:, 1, 1], rz[:, 2, 2] = cp, -sp, sp, cp, 1.0
+            drz = np.zeros((g, 3, 3))
+            drz[:, 0, 0], drz[:, 0, 1], drz[:, 1, 0], drz[:, 1, 1] = -sp * DEG, -cp * DEG, cp * DEG, -sp * DEG
+            c = np.zeros((g, 4, 4))
+            c[:, 3, 3] = 1.0
+            c[:, :3, :3] = rot @ rz
+            c[:, 1, 3], c[:, 2, 3] = -rho * st, -rho * ct
+            d0 = np.zeros((g, 4, 4))
+            d0[:, :3, :3] = drot @ rz
+            d0[:, 1, 3], d0[:, 2, 3] = -rho * ct * DEG, rho * st * DEG
+            base = plan["arc_base"]
+            frames[plan["arc"]] = base @ c
+            dframes[plan["arc_theta"]] = base @ d0
+            if flex.any():
+                d1 = np.zeros((int(flex.sum()), 4, 4))
+                d1[:, :3, :3] = rot[flex] @ drz[flex]
+                dframes[plan["arc_theta"][flex] + 1] = base[flex] @ d1
+        if len(plan["rod"]):
+            t_idx = plan["rod_t"]
+            a = (x[t_idx + 1] - 180.0) * DEG
+            ca, sa = np.cos(a), np.sin(a)
+            g = len(a)
+            c = np.zeros((g, 4, 4))
+            c[:, 0, 0], c[:, 3, 3] = 1.0, 1.0
+            c[:, 1, 1], c[:, 1, 2], c[:, 2, 1], c[:, 2, 2] = ca, -sa, sa, ca
+            c[:, 1, 3], c[:, 2, 3] = plan["rod_r"], (x[t_idx] - 0.5) * plan["rod_len"]
+            d0 = np.zeros((g, 4, 4))
+            d0[:, 2, 3] = plan["rod_len"]
+            d1 = np.zeros((g, 4, 4))
+            d1[:, 1, 1], d1[:, 1, 2], d1[:, 2, 1], d1[:, 2, 2] = -sa * DEG, -ca * DEG, ca * DEG, -sa * DEG
+            base = plan["rod_base"]
+            frames[plan["rod"]] = base @ c
+            dframes[t_idx] = base @ d0
+            dframes[t_idx + 1] = base @ d1
+        for i, prim, start in plan["other"]:
+            c, dc = prim.connector(x[start:start + prim.n_dofs])
+            frames[i] = prim.base @ c
+            if len(dc):
+                dframes[start:start + len(dc)] = prim.base @ dc
+        return frames, dframes
 
     def _poses(self, x: np.ndarray, with_jacobian: bool) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
         """Forward kinematics over the tree; the Jacobian through world twists.
@@ -236,32 +353,47 @@ class Kinematics:
         serves every part downstream (the product-rule chain per part cost 10× more on the reading nook).
         """
         n = len(x)
-        tree, moved_by = self._tree_structure()
+        plan = self._plan()
+        frames, dframes = self._frames(x)
+        self._last_frames = (x.tobytes(), frames, dframes)
+        tree = plan["tree"]
         pose = {k: v.pose.copy() for k, v in self.nodes.items() if v.fixed}
-        twist = np.zeros((n, 4, 4)) if with_jacobian else None
-        for e in tree:
-            pf, mf, dmf = self._connector(e.first, x[e.sl_first])
-            ps, ms, dms = self._connector(e.second, x[e.sl_second])
-            a = alignment(pf, ps, e.flip)
-            parent = pose[e.first[0]]
-            child = parent @ mf @ a @ _inv(ms)
-            pose[e.second[0]] = child
-            if twist is not None:
-                if len(dmf):
-                    # parent·dMf·A·Ms⁻¹·Child⁻¹ = parent·dMf·Mf⁻¹·parent⁻¹
-                    twist[e.sl_first] = parent @ dmf @ (_inv(mf) @ _inv(parent))
-                if len(dms):
-                    # parent·Mf·A·d(Ms⁻¹)·Child⁻¹ = −Child·dMs·Ms⁻¹·Child⁻¹
-                    twist[e.sl_second] = -(child @ dms @ (_inv(ms) @ _inv(child)))
+        first = frames[[2 * i for i in tree]]
+        second = frames[[2 * i + 1 for i in tree]]
+        second_inv = _inv_batch(second)
+        relative = first @ plan["align"][tree] @ second_inv
+        parents = np.zeros((len(tree), 4, 4))
+        children = np.zeros((len(tree), 4, 4))
+        for t, i in enumerate(tree):
+            e = self.edges[i]
+            parents[t] = pose[e.first[0]]
+            children[t] = pose[e.second[0]] = parents[t] @ relative[t]
         jac: dict[str, np.ndarray] = {}
-        if twist is not None:
+        if with_jacobian:
+            twist = np.zeros((n, 4, 4))
+            k, t, on_second = plan["tp_param"], plan["tp_edge"], plan["tp_second"]
+            if len(k):
+                # first side: parent·dMf·Mf⁻¹·parent⁻¹; second side: −child·dMs·Ms⁻¹·child⁻¹
+                left = np.where(on_second[:, None, None], children[t], parents[t])
+                own = np.where(on_second[:, None, None], second[t], first[t])
+                right = _inv_batch(own) @ _inv_batch(left)
+                sign = np.where(on_second, -1.0, 1.0)[:, None, None]
+                twist[k] = sign * (left @ dframes[k] @ right)
             for pid, p in pose.items():
                 j = np.zeros((n, 4, 4))
-                rows = moved_by[pid]
+                rows = plan["moved_by"][pid]
                 if len(rows):
                     j[rows] = twist[rows] @ p
                 jac[pid] = j
         return pose, jac
+
+    def _side_frames(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        cached = getattr(self, "_last_frames", None)
+        if cached is not None and cached[0] == x.tobytes():
+            return cached[1], cached[2]
+        frames, dframes = self._frames(x)
+        self._last_frames = (x.tobytes(), frames, dframes)
+        return frames, dframes
 
     # --- residuals ----------------------------------------------------------------------------------
 
@@ -272,15 +404,17 @@ class Kinematics:
 
     def loop_residual(self, x: np.ndarray, with_jacobian: bool = False) -> tuple[np.ndarray, np.ndarray | None]:
         """Stacked loop-closure residuals (12 per loop edge) and their Jacobian (12·loops × n)."""
+        x = np.asarray(x, dtype=float)
         pose, jac = self.poses(x, with_jacobian)
+        frames, dframes = self._side_frames(x)
+        aligns = self._plan()["align"]
         res, rows = [], []
         n = len(x)
-        for e in self.edges:
+        for i, e in enumerate(self.edges):
             if not e.loop:
                 continue
-            pf, mf, dmf = self._connector(e.first, x[e.sl_first])
-            ps, ms, dms = self._connector(e.second, x[e.sl_second])
-            a = alignment(pf, ps, e.flip)
+            mf, ms, a = frames[2 * i], frames[2 * i + 1], aligns[i]
+            dmf, dms = dframes[e.sl_first], dframes[e.sl_second]
             w1 = pose[e.first[0]] @ mf @ a
             w2 = pose[e.second[0]] @ ms
             res.append(self._frame_residual(w1, w2))

@@ -1,14 +1,16 @@
 """Solving an assembly: step 1 reaches the target with every loop closed, step 2 relaxes it under gravity.
 
 Step 1: least squares on [target residual, w·loop residuals] with the exact Jacobian of the kinematic chain,
-Levenberg–Marquardt on sine-mapped bounded parameters, from several starts (the defaults hung under gravity
-first, then the defaults, then a scrambled Sobol sample of the parameter box); every start is projected onto
-the loop manifold (loop residuals alone), so a reported success always has its loops closed to tolerance.
-Step 2 minimises the potential energy (mass × height of each centre of mass) with independent loop rows as
-equality constraints (SLSQP) and the parameter boxes as bounds, then closes the loops exactly; static
-friction holds connectors on gentle slopes; an OPEN parameter that ends on its bound down a steeper slope
-means that part falls off.
-Millimetres, degrees; masses are the library's volume units.
+Levenberg–Marquardt (our own, repeatable bit for bit) on sine-mapped bounded parameters, from the defaults hung
+under gravity, then a seeded scrambled Halton sample of the parameter box; every start is projected onto the loop
+manifold (loop residuals alone), so a reported success always has its loops closed to tolerance.
+Step 2 minimises the potential energy (grams × height of each centre of mass) with independent loop rows as
+equality constraints (SLSQP, in short rounds) and the parameter boxes as bounds, then closes the loops exactly;
+static friction holds connectors on gentle slopes; an OPEN parameter that ends on its bound, pushed outward down
+a steeper slope by every balance of the loop forces, means that part falls off.
+The search: the first designed pose within the target tolerance that stands is the answer; when none does after
+DEFAULT_STARTS starts, the search goes on to ESCALATED_STARTS; then a named verdict (VERDICTS) says what happened.
+Millimetres, degrees, grams; forces in newtons.
 """
 
 from __future__ import annotations
