@@ -87,3 +87,17 @@ a.connect(d1.hook2, env.hook2)
     assert not view["ok"] and view["diagnostics"][-1]["line"] == 6
     for name in ("toothbrush_holder", "charger_holder", "soap_bottle_holder"):
         assert quick_reject(kin(name)) == []
+
+
+def test_the_gravity_gradient_through_twists_matches_finite_differences():
+    # the relaxation's gradient comes from world twists summed over the parts each parameter moves; central
+    # differences of the energy itself are the independent check
+    rng = np.random.default_rng(5)
+    for name in ("reading_nook", "bird_feeder", "toothbrush_holder"):
+        k = kin(name)
+        movable = [n for n, node in k.nodes.items() if not node.fixed and node.mass > 0]
+        x = k.lo + rng.random(len(k.x0)) * (k.hi - k.lo)
+        _, grad = k.gravity(x, movable)
+        h = 1e-6
+        fd = [(k.gravity(x + h * e, movable)[0] - k.gravity(x - h * e, movable)[0]) / (2 * h) for e in np.eye(len(x))]
+        assert np.allclose(grad, fd, rtol=1e-5, atol=1e-5 * max(1.0, float(np.abs(grad).max())))

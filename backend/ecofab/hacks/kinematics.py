@@ -78,6 +78,23 @@ def _dinv(m: np.ndarray, dm: np.ndarray) -> np.ndarray:
     return -mi @ dm @ mi
 
 
+class _PartJacobians(dict):
+    """d pose / dx per part, (n, 4, 4), computed when first asked for: a solver step needs the target's and the
+    loop parts' only, and building all of them was a third of an evaluation on the reading nook."""
+
+    def __init__(self, pose: dict[str, np.ndarray], twist: np.ndarray, moved_by: dict[str, np.ndarray]) -> None:
+        super().__init__()
+        self.pose, self.twist, self.moved_by = pose, twist, moved_by
+
+    def __missing__(self, pid: str) -> np.ndarray:
+        j = np.zeros((len(self.twist), 4, 4))
+        rows = self.moved_by[pid]
+        if len(rows):
+            j[rows] = self.twist[rows] @ self.pose[pid]
+        self[pid] = j
+        return j
+
+
 class Kinematics:
     """Poses and residuals of an assembly as functions of the stacked connector parameters x."""
 
@@ -379,13 +396,23 @@ class Kinematics:
                 right = _inv_batch(own) @ _inv_batch(left)
                 sign = np.where(on_second, -1.0, 1.0)[:, None, None]
                 twist[k] = sign * (left @ dframes[k] @ right)
-            for pid, p in pose.items():
-                j = np.zeros((n, 4, 4))
-                rows = plan["moved_by"][pid]
-                if len(rows):
-                    j[rows] = twist[rows] @ p
-                jac[pid] = j
+            jac = _PartJacobians(pose, twist, plan["moved_by"])
         return pose, jac
+
+    def gravity(self, x: np.ndarray, parts: list[str]) -> tuple[float, np.ndarray]:
+        """Σ mass × height of the centres of mass of ``parts`` (g·mm) and its gradient over x, through the
+        twists: d/dx_k = (W_k · Σ_{parts k moves} m·c)_z, with no per-part Jacobian."""
+        pose, jac = self.poses(x, True)
+        plan = self._plan()
+        weighted = {p: self.nodes[p].mass * (pose[p] @ np.append(self.nodes[p].com, 1.0)) for p in parts}
+        energy = float(sum(w[2] for w in weighted.values()))
+        sums = np.zeros((len(x), 4))
+        for p, w in weighted.items():
+            rows = plan["moved_by"][p]
+            if len(rows):
+                sums[rows] += w
+        twist = jac.twist if isinstance(jac, _PartJacobians) else np.zeros((len(x), 4, 4))
+        return energy, np.einsum("kj,kj->k", twist[:, 2, :], sums)
 
     def _side_frames(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         cached = getattr(self, "_last_frames", None)

@@ -699,14 +699,7 @@ def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray, movable: list[
         return z
 
     def energy(y: np.ndarray) -> tuple[float, np.ndarray]:
-        z = full(y)
-        pose, jac = k.poses(z, True)
-        e, g = 0.0, np.zeros(len(z))
-        for n in movable:
-            node = k.nodes[n]
-            p, d = pose[n], jac[n]
-            e += node.mass * (p[2, :3] @ node.com + p[2, 3])
-            g += node.mass * (d[:, 2, :3] @ node.com + d[:, 2, 3])
+        e, g = k.gravity(full(y), movable)
         return e / scale, g[free] / scale
 
     lo, hi = _bounds(k)
