@@ -161,3 +161,17 @@ def test_a_solve_reports_each_start_with_its_residual_and_stops_when_cancelled()
         raise AssertionError("the solve ran on after it was cancelled")
     assert len(seen) == 3 and "start 1 of" in seen[1][1] and "loops within" in seen[1][1] and "mm" in seen[1][1]
     assert seen[0][0] < seen[1][0] < seen[2][0]
+
+
+def test_a_solve_job_says_its_verdict_and_takes_the_target_weight(client):
+    far = (EXAMPLES / "demo.fabhal").read_text().replace("Frame([0, 2.1, 142], [87, 0, 0])",
+                                                          "Frame([0, 2.1, -1600], [87, 0, 0])")
+    job = client.post("/api/hacks/solves", json={"program": far, "load_g": 250})
+    assert job.status_code == 202
+    result = client.get(job.headers["Location"] + "/result").get_json()["result"]
+    # the job ran to its end; what it found is that the target is out of reach
+    assert result["success"] is False and result["verdict"] == "short" and result["shortfall"] == "too_short"
+    assert result["parts"]["curtainring"]["mass_g"] == 250
+    assert abs(result["forces"][0]["newtons"] - result["total_mass_g"] * 9.80665e-3) < 0.05
+    bad = client.post("/api/hacks/solves", json={"program": far, "load_g": -5})
+    assert bad.status_code == 422 and "load_g" in str(bad.get_json()["errors"])

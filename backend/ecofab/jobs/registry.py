@@ -68,6 +68,8 @@ class JobKind:
     description: str = ""
     #: call ``run(params, progress, JobContext)``: for jobs that read or write stored documents
     with_context: bool = False
+    #: called once in every worker process before it takes jobs: heavy imports the first job would pay for
+    preload: Callable[[], None] | None = None
 
 
 class UnknownJobKind(LookupError):
@@ -100,3 +102,6 @@ class JobRegistry:
 
     def kinds(self, tool: str) -> list[JobKind]:
         return [self._kinds[(tool, n)] for n in self.names(tool)]
+
+    def all_kinds(self) -> list[JobKind]:
+        return [self._kinds[key] for key in sorted(self._kinds)]

@@ -97,6 +97,9 @@ def start_worker_process(rt: Runtime, hard_kill: bool = True) -> _Heartbeat:
     beat.beat()
     beat.start()
     rt.heartbeat = beat
+    for kind in rt.registry.all_kinds():  # once per process, not in the first job of each kind
+        if kind.preload is not None:
+            kind.preload()
     return beat
 
 
