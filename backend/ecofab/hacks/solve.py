@@ -644,6 +644,8 @@ def connection_forces(k: Kinematics, x: np.ndarray) -> list[dict[str, Any]]:
 #: the parts by less than RELAX_ENERGY_TOL_MM
 RELAX_ROUNDS, RELAX_ROUND_ITER = 10, 60
 RELAX_ENERGY_TOL_MM = 1e-4
+#: evaluations the bounds-only quasi-Newton may take before SLSQP carries on
+BOX_MAX_EVALS = 300
 #: static friction coefficient: a connector at the end of its range slides off only on a steeper slope than this
 #: (wood, steel, cardboard on each other: 0.2–0.6; the low end, so a design that needs grip is still flagged).
 #: The published solver has no friction: a paper roll on a rod 0.1° off level "falls off" there.
@@ -716,12 +718,23 @@ def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray, movable: list[
         e, g = energy(u / mm)
         return e, g / mm
 
+    u = x[free] * mm
+    if not any(e.loop for e in k.edges):  # a loop assembly hung with its loops open keeps SLSQP's path
+        # bounds only: first our projected quasi-Newton, which settles a short chain (the demo, the mug hanger)
+        # in tens of evaluations without importing SciPy's optimize (0.75 s, most of `ecofab hacks solve
+        # demo.fabhal`); a long chain whose connectors keep meeting their bounds goes on with SLSQP from there
+        lo_u = np.array([-np.inf if a is None else a for a, _ in scaled_bounds])
+        hi_u = np.array([np.inf if b is None else b for _, b in scaled_bounds])
+        u, converged = _minimize_in_box(scaled_energy, np.clip(u, lo_u, hi_u), lo_u, hi_u)
+        if converged:
+            return _relax_outcome(k, x, free, np.clip(u / mm, lo[free], hi[free]), energy, movable, scale,
+                                  np.zeros(0, dtype=int), False)
+
     from scipy.optimize import minimize  # lazily: the command line starts in a fraction of a second
 
     # Short rounds, the independent loop rows chosen again at each round's start: with one choice for the
     # whole run SLSQP reached the bird feeder's equilibrium in 50 evaluations and then spent 2 300 more
     # without ever stopping (the rows chosen at the start grow dependent as the assembly moves)
-    u = x[free] * mm
     e_now = scaled_energy(u)[0]
     rows = np.zeros(0, dtype=int)
     for _ in range(RELAX_ROUNDS):
@@ -742,7 +755,21 @@ def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray, movable: list[
         u, e_now = u_new, e_new
         if r.status == 0 or abs(gain) <= RELAX_ENERGY_TOL_MM:
             break
-    y = np.clip(u / mm, lo[free], hi[free])
+    return _relax_outcome(k, x, free, np.clip(u / mm, lo[free], hi[free]), energy, movable, scale, rows, has_loops)
+
+
+def _relax_outcome(k: Kinematics, x: np.ndarray, free: np.ndarray, y: np.ndarray,
+                   energy: Callable[[np.ndarray], tuple[float, np.ndarray]], movable: list[str], scale: float,
+                   rows: np.ndarray, has_loops: bool) -> tuple[np.ndarray, dict[int, tuple[float, str]]]:
+    """The relaxed free parameters y: loops closed exactly again, and the outward slope of every parameter
+    that rests on a bound it could slide off (see _relax_once)."""
+    lo, hi = _bounds(k)
+
+    def full(v: np.ndarray) -> np.ndarray:
+        z = x.copy()
+        z[free] = v
+        return z
+
     z = full(y)
     if has_loops:
         # the rows left out follow to first order; close every row exactly, from nearer the start if need be
@@ -790,6 +817,56 @@ def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray, movable: list[
         if outward > 0:
             slopes[i] = (outward / weight, name)
     return z, slopes
+
+
+def _minimize_in_box(fun: Callable[[np.ndarray], tuple[float, np.ndarray]], u0: np.ndarray, lo: np.ndarray,
+                     hi: np.ndarray, max_evals: int = BOX_MAX_EVALS, gtol: float = 1e-7,
+                     ftol: float = 1e-10) -> tuple[np.ndarray, bool]:
+    """Minimise fun (value, gradient) over the box [lo, hi]: BFGS on the parameters off their bounds (the
+    active set: on a bound and pushed outward), a projected Armijo line search. Variables in mm of travel.
+    Returns the point and whether it converged within ``max_evals`` evaluations."""
+    u = np.clip(np.asarray(u0, dtype=float), lo, hi)
+    e, g = fun(u)
+    n = len(u)
+    h_inv = np.eye(n)
+    last_active = np.zeros(n, dtype=bool)
+    evals = 1
+    while evals < max_evals:
+        on_lo, on_hi = u <= lo + 1e-9, u >= hi - 1e-9
+        active = (on_lo & (g > 0)) | (on_hi & (g < 0))
+        free = ~active
+        if (active != last_active).any():  # another face of the box: the curvature model starts again
+            h_inv = np.eye(n)
+            last_active = active
+        if np.max(np.abs(g[free]), initial=0.0) <= gtol:
+            return u, True
+        d = np.zeros(n)
+        d[free] = -(h_inv[np.ix_(free, free)] @ g[free])
+        if d @ g >= 0:  # not a descent direction: start the curvature model again
+            h_inv = np.eye(n)
+            d = np.where(free, -g, 0.0)
+        step, accepted = 1.0, False
+        while step > 1e-12:
+            u_new = np.clip(u + step * d, lo, hi)
+            e_new, g_new = fun(u_new)
+            evals += 1
+            if e_new <= e + 1e-4 * float(g @ (u_new - u)):
+                accepted = True
+                break
+            step *= 0.5
+        if not accepted:
+            return u, True  # no descent left along the projected path
+        s_vec, y_vec = u_new - u, g_new - g
+        sy = float(s_vec @ y_vec)
+        gain = e - e_new
+        u, e, g = u_new, e_new, g_new
+        if sy > 1e-12:
+            rho = 1.0 / sy
+            v = np.eye(n) - rho * np.outer(s_vec, y_vec)
+            h_inv = v @ h_inv @ v.T + rho * np.outer(s_vec, s_vec)
+        if gain <= ftol * (1.0 + abs(e)):
+            return u, True
+    return u, False
 
 
 def _balancing_multipliers(jl: np.ndarray, grad: np.ndarray, resting: list[tuple[int, int, float, float, str]],
