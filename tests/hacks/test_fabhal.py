@@ -90,6 +90,18 @@ a.connect(tb.hemisphere, hanger.hook1)
     assert not program.ok
 
 
+def test_a_lone_primitive_is_named_once_in_a_refusal():
+    text = """a = Assembly()
+rod = Rod({"length": 20, "radius": 30})
+env = Environment({"rod": rod})
+a.start_with(env.rod, Frame([0, 0, 0], [0, 0, 0]))
+h = DoubleHook()
+a.connect(h.hook1, env.rod)
+"""
+    problem = next(d["message"] for d in parse_program(text).diagnostics if d["severity"] == "error")
+    assert problem.startswith("the rod (radius 30 mm) does not fit") and "rod rod" not in problem
+
+
 def test_connectivity_table_and_dimensions():
     lib = load_library()
     rod = make_primitive("Rod", {"length": 20, "radius": 2})
@@ -99,7 +111,8 @@ def test_connectivity_table_and_dimensions():
     assert "does not fit" in check_connection(fat, hook, "env", "DH1").reason
     used = [make_primitive("Hook", {"arc_radius": 5, "arc_angle": 200, "thickness": 4})] * 2
     v = check_connection(rod, hook, "Hanger 1", "HookEye 2", used_a=used)
-    assert not v.ok and "has 4 mm left" in v.reason and "needs 4 mm" in v.reason
+    # 20 mm of rod, two 8 mm hooks on it: exactly 4 mm left for a 4 mm wire, which does not slide on
+    assert not v.ok and "has only 4 mm left" in v.reason and "needs more than 4 mm" in v.reason
     closed_rod = lib["Hanger"].primitive("rod")
     ring = lib["RingS"].primitive("ring")
     assert "cannot be threaded" in check_connection(ring, closed_rod, "RingS", "Hanger").reason

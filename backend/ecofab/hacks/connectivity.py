@@ -26,7 +26,14 @@ class Verdict:
 
 
 def _label(p: Primitive, part: str) -> str:
+    if p.name and part == p.name:  # a lone primitive is its own part (no kind in its label): its name once
+        return f"the {p.type.lower()}" if p.name.lower() == p.type.lower() else f"the {p.type.lower()} {p.name}"
     return f"the {p.type.lower()} {p.name or ''} of {part}".replace("  ", " ")
+
+
+def _room(host: str, left: float, guest: str, needed: float) -> str:
+    """The remaining-length refusal; at the exact limit "10 mm left, needs 10 mm" read as if it fitted."""
+    return f"{host} has only {left:g} mm left and {guest} needs more than {needed:g} mm (its width and some play)"
 
 
 def remaining_length(host: Primitive, used: list[Primitive]) -> float:
@@ -63,8 +70,7 @@ def check_connection(a: Primitive, b: Primitive, part_a: str = "A", part_b: str 
                        f"{lx} and {ly} are both closed: neither can be slipped onto the other"),
                   need(sx["radius"] < sy["arc_radius"], f"{lx} (radius {sx['radius']:g} mm) does not fit in {ly} "
                                                         f"(arc radius {sy['arc_radius']:g} mm)"),
-                  need(left > 2 * sy["thickness"], f"{lx} has {left:g} mm left, {ly} needs "
-                                                   f"{2 * sy['thickness']:g} mm")]
+                  need(left > 2 * sy["thickness"], _room(lx, left, ly, 2 * sy["thickness"]))]
     elif key == ("Ring", "Rod"):
         checks = [need(x.is_open_for_connect, f"{lx} is closed at its ends: {ly} cannot be threaded onto it"),
                   need(sx["radius"] < sy["arc_radius"], f"{lx} (radius {sx['radius']:g} mm) does not fit through "
@@ -77,7 +83,7 @@ def check_connection(a: Primitive, b: Primitive, part_a: str = "A", part_b: str 
         checks = [need(x.is_open_for_connect, f"{lx} is closed at its ends: {ly} cannot slide onto it"),
                   need(sx["radius"] < sy["inner_radius"], f"{lx} (radius {sx['radius']:g} mm) does not fit in {ly} "
                                                           f"(inner radius {sy['inner_radius']:g} mm)"),
-                  need(left > sy["length"], f"{lx} has {left:g} mm left, {ly} needs {sy['length']:g} mm")]
+                  need(left > sy["length"], _room(lx, left, ly, sy["length"]))]
     elif key == ("Hook", "Hook"):
         checks = [need(x.is_open_for_connect or y.is_open_for_connect, f"{lx} and {ly} are both closed"),
                   need(sx["thickness"] < sy["arc_radius"] and sy["thickness"] < sx["arc_radius"],
@@ -92,7 +98,7 @@ def check_connection(a: Primitive, b: Primitive, part_a: str = "A", part_b: str 
         checks = [need(y.is_open or x.is_open_for_connect, f"{ly} and {lx} are both closed"),
                   need(sx["arc_radius"] > outer, f"{lx} (arc radius {sx['arc_radius']:g} mm) cannot go round {ly} "
                                                  f"(outer radius {outer:g} mm)"),
-                  need(left > 2 * sx["thickness"], f"{ly} has {left:g} mm left, {lx} needs {2 * sx['thickness']:g} mm")]
+                  need(left > 2 * sx["thickness"], _room(ly, left, lx, 2 * sx["thickness"]))]
     elif key == ("Ring", "Tube"):
         outer = sy["inner_radius"] + sy["thickness"]
         checks = [need(sx["arc_radius"] > outer, f"{lx} (arc radius {sx['arc_radius']:g} mm) cannot go round {ly} "
@@ -103,12 +109,12 @@ def check_connection(a: Primitive, b: Primitive, part_a: str = "A", part_b: str 
         left = remaining_length(y, uy)
         checks = [need(sx["open_gap"] > outer, f"{ly} (outer radius {outer:g} mm) does not fit in the "
                                                f"{sx['open_gap']:g} mm gap of {lx}"),
-                  need(left > sx["width"], f"{ly} has {left:g} mm left, {lx} needs {sx['width']:g} mm")]
+                  need(left > sx["width"], _room(ly, left, lx, sx["width"]))]
     elif key == ("Clip", "Edge"):
         left = remaining_length(y, uy)
         checks = [need(sx["open_gap"] > sy["height"], f"{ly} ({sy['height']:g} mm) does not fit in the "
                                                       f"{sx['open_gap']:g} mm gap of {lx}"),
-                  need(left > sx["width"], f"{ly} has {left:g} mm left, {lx} needs {sx['width']:g} mm")]
+                  need(left > sx["width"], _room(ly, left, lx, sx["width"]))]
     elif key == ("Tube", "Tube"):
         ox, oy = sx["inner_radius"] + sx["thickness"], sy["inner_radius"] + sy["thickness"]
         checks = [need(ox < sy["inner_radius"] or oy < sx["inner_radius"], f"neither of {lx} and {ly} fits inside "

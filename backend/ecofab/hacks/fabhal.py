@@ -406,6 +406,8 @@ class _Interpreter:
         return r.part.id
 
     def part_label(self, r: _PrimRef) -> str:
+        if r.part.kind.startswith("primitive:"):  # a lone primitive: its name is the part's
+            return r.part.id
         return f"{r.part.id} ({r.part.kind.split(':')[-1]})"
 
 
