@@ -10,6 +10,8 @@ from ecofab.hacks.fabhal import parse_program
 from ecofab.hacks.kinematics import Kinematics
 from ecofab.hacks.solve import LOOP_TOLERANCE_MM, loop_feasibility, solve
 
+from .programs import BRIDGE
+
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "hacks"
 
 # Every program's target tolerance is its own (end_with(…, tolerance_mm=…, tolerance_deg=…)) or the solver's
@@ -95,13 +97,7 @@ def test_a_ring_slides_off_an_open_rod_only_when_the_slope_beats_friction(tilt, 
 
 
 def test_the_cycle_closure_check_names_the_loop_that_stays_open():
-    text = """a = Assembly()
-env = Environment({"feeder": BirdFeederEnv()})
-a.start_with(env, Frame([0, 0, 0], [0, 0, 0]))
-d1 = DoubleHook()
-a.connect(d1.hook1, env.hook1)
-a.connect(d1.hook2, env.hook2)
-"""
+    text = BRIDGE
     problems = loop_feasibility(kin_of(text))
     assert len(problems) == 1 and problems[0].startswith("line 6:") and "mm apart" in problems[0]
     assert loop_feasibility(kin_of((EXAMPLES / "bathroom_basket.fabhal").read_text())) == []

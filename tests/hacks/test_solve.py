@@ -9,6 +9,8 @@ from ecofab.hacks.fabhal import parse_program
 from ecofab.hacks.kinematics import Kinematics, KinematicsError
 from ecofab.hacks.solve import LOOP_TOLERANCE_MM, solve
 
+from .programs import BRIDGE
+
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "hacks"
 
 
@@ -74,13 +76,7 @@ def test_the_quick_reject_refuses_a_loop_that_cannot_close_and_passes_the_galler
     from ecofab.hacks.quick_reject import quick_reject
     from ecofab.hacks.services import check_program
 
-    bridge = """a = Assembly()
-env = Environment({"feeder": BirdFeederEnv()})
-a.start_with(env, Frame([0, 0, 0], [0, 0, 0]))
-d1 = DoubleHook()
-a.connect(d1.hook1, env.hook1)
-a.connect(d1.hook2, env.hook2)
-"""
+    bridge = BRIDGE
     problems = quick_reject(Kinematics(parse_program(bridge)))
     assert len(problems) == 1 and problems[0].startswith("line 6:") and "605" in problems[0]
     view = check_program(bridge)

@@ -14,6 +14,8 @@ from ecofab.hacks.limits import DEFAULT_STARTS
 from ecofab.hacks.services import check_program
 from ecofab.hacks.solve import solve
 
+from .programs import BRIDGE
+
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "hacks"
 RUN = [sys.executable, "-m", "ecofab.cli", "hacks"]
 
@@ -68,13 +70,7 @@ def test_cli_refusals_are_exit_2_one_line_and_problem_json(tmp_path):
 
 def test_a_loop_that_cannot_close_is_refused_by_the_necessary_condition_only():
     # a 29 mm double hook cannot span the bird-feeder beam's two hooks 630 mm apart: the quick reject refuses
-    text = """a = Assembly()
-env = Environment({"feeder": BirdFeederEnv()})
-a.start_with(env, Frame([0, 0, 0], [0, 0, 0]))
-d1 = DoubleHook()
-a.connect(d1.hook1, env.hook1)
-a.connect(d1.hook2, env.hook2)
-"""
+    text = BRIDGE
     view = check_program(text)
     assert not view["ok"] and view["diagnostics"][-1]["line"] == 6
     assert not view["diagnostics"][-1]["message"].startswith("line ")  # the line is said once, in its field
