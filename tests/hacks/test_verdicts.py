@@ -90,3 +90,19 @@ def test_a_heavier_target_loads_every_connection_above_it():
     assert np.allclose(extra, 300 * 9.80665e-3, atol=0.05)
     top = heavy.forces[0]["newtons"]
     assert abs(top - heavy.total_mass_g * 9.80665e-3) < 0.05  # the rod holds everything
+
+
+def test_a_loop_the_short_closure_attempt_leaves_open_is_a_warning_and_the_solve_closes_it(monkeypatch):
+    # the check's closure attempt (loops alone, 4 starts) once said "stayed open … 2.8 mm apart" of a loop the
+    # solve closed to 1e-13 mm: a few starts prove nothing, so what it finds must not refuse the program
+    import ecofab.hacks.services as services
+
+    text = (EXAMPLES / "bathroom_basket.fabhal").read_text()
+    monkeypatch.setattr(services, "loop_feasibility", lambda k: ["line 9: connect(a, b) closes a loop that stayed "
+                                                                 "open from 4 starts: 2.8 mm apart"])
+    view = check_program(text)
+    assert view["ok"] and [d["severity"] for d in view["diagnostics"]] == ["warning"]
+    assert view["diagnostics"][0]["line"] == 9 and "the solve tries more starts" in view["diagnostics"][0]["message"]
+    monkeypatch.undo()
+    r = solve(Kinematics(parse_program(text)))
+    assert r.verdict == "reached" and r.max_residual_mm < 1e-6
