@@ -34,10 +34,15 @@ LOOP_TOLERANCE_MM = 1e-6
 LOOP_WEIGHT = 100.0
 #: a start that meets the target this closely ends step 1 (far below what a hand-made fixture can tell apart)
 TARGET_EXACT_MM, TARGET_EXACT_DEG = 0.01, 0.01
-#: rounds of "hang the best under gravity, fit again" after the starts, while that improves it
-HANG_AND_REFIT = 1
+#: how many of the best distinct designed poses are hung under gravity and fitted again after a round of starts
+HANG_AND_REFIT = 3
 #: evaluations: a start screened, a start run in full, the best one polished
 SCREEN_NFEV, FULL_NFEV, POLISH_NFEV = 40, 400, 800
+#: a screened start goes on while its error is below this many times the best so far: after 40 evaluations a
+#: start is often still on its way (the toothbrush holder's best basin looked 3× worse than a poorer one there)
+SCREEN_MARGIN = 3.0
+#: the last resort's starts: so many round each of the so many best designed poses
+HOP_BASES, HOP_STARTS = 3, 8
 
 
 #: designed poses within tolerance relaxed under gravity per round before the search for starts goes on
@@ -394,18 +399,44 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
         — is found so. True when the refitted pose is within tolerance and stands."""
         if not pool:
             return False
-        best = min(pool, key=lambda c: (c.cost, c.order))
-        for step in range(HANG_AND_REFIT):
+        # the few best designed poses so far (distinct ones: another basin may hang into the target's)
+        chosen: list[_Candidate] = []
+        for c in sorted(pool, key=lambda c: (c.cost, c.order)):
+            if all(np.abs(c.x - o.x).max() > 1e-3 for o in chosen):
+                chosen.append(c)
+            if len(chosen) == HANG_AND_REFIT:
+                break
+        for n, best in enumerate(chosen):
             y = _fit_target(k, _relax(k, best.x)[0], max_nfev=FULL_NFEV)
             y, res, pos, ang = _fitted(k, y, has_loops)
-            history.append(f"hung and refitted: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
+            history.append(f"start {best.order + 1} hung and refitted: loop {res:.2e} mm, target {pos:.3f} mm / "
+                           f"{ang:.3f}°")
             if res > LOOP_TOLERANCE_MM or pos + ang >= best.cost - 1e-6:
-                break
-            c = _Candidate(y, pos, ang, tag + step)
+                continue
+            c = _Candidate(y, pos, ang, tag + n)
             pool.append(c)
             if within(c) and try_standing(c):
                 return True
         return False
+
+    def hop_near_the_best() -> None:
+        """Last resort before a verdict other than reached: starts scattered round the best designed poses
+        (a tenth of each range, seeded), each fitted in full — a rare basin next to a common one (the
+        toothbrush holder's clip turns the brush 1.6° or 5.5° from its target) is found so."""
+        rng = np.random.default_rng(seed + 7919)
+        span = np.where(k.unbounded, 360.0, k.hi - k.lo)
+        for n, base in enumerate(sorted(pool, key=lambda c: (c.cost, c.order))[:HOP_BASES]):
+            for m in range(HOP_STARTS):
+                x0 = _wrap(k, base.x + 0.1 * span * rng.uniform(-1, 1, len(base.x)))
+                y, res, pos, ang = _fitted(k, _fit_target(k, x0, max_nfev=FULL_NFEV), has_loops)
+                if res > LOOP_TOLERANCE_MM:
+                    continue
+                c = _Candidate(y, pos, ang, 20_000 + HOP_STARTS * n + m)
+                pool.append(c)
+                if within(c):
+                    history.append(f"a start near start {base.order + 1}: target {pos:.3f} mm / {ang:.3f}°")
+                    if try_standing(c):
+                        return
 
     round_no = 0
     tried = 0
@@ -427,7 +458,7 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
             best_cost = min((c.cost for c in pool if not falls(c)), default=np.inf)
             if not first:
                 _, pos, ang = _errors(k, x)
-                if has_target and pos + ang >= best_cost:
+                if has_target and pos + ang >= SCREEN_MARGIN * best_cost:
                     history.append(f"start {i + 1}: screened out at {pos:.1f} mm / {ang:.1f}°")
                     continue
                 x = _fit_target(k, x, max_nfev=FULL_NFEV)
@@ -464,6 +495,8 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
                     break
                 if within(c) and c.order not in relaxed_of:
                     try_standing(c)
+        if standing is None and budget >= final_budget and pool and has_target:
+            hop_near_the_best()
         if standing is not None or budget >= final_budget:
             break
         history.append(f"no designed pose stands on the target after {budget} starts: trying {final_budget}")
