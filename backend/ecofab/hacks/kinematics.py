@@ -18,8 +18,8 @@ import numpy as np
 from .connectivity import alignment
 from .fabhal import AssemblyProgram
 from .library import PartSpec, load_library, resolve_part
-from .primitives import Dof, Primitive
-from .transforms import DEG, frame
+from .primitives import Dof, Primitive, arc_connectors, rod_connectors
+from .transforms import frame
 
 __all__ = ["Kinematics", "KinematicsError", "ROTATION_SCALE_MM"]
 
@@ -70,12 +70,6 @@ def _inv_batch(m: np.ndarray) -> np.ndarray:
     out[:, :3, 3] = -(rt @ m[:, :3, 3:4])[:, :, 0]
     out[:, 3, 3] = 1.0
     return out
-
-
-def _dinv(m: np.ndarray, dm: np.ndarray) -> np.ndarray:
-    """d(M⁻¹) = −M⁻¹·dM·M⁻¹ for a rigid M."""
-    mi = _inv(m)
-    return -mi @ dm @ mi
 
 
 class _PartJacobians(dict):
@@ -223,11 +217,6 @@ class Kinematics:
 
     # --- forward kinematics ----------------------------------------------------------------------------
 
-    def _connector(self, end: tuple[str, str], q: np.ndarray) -> tuple[Primitive, np.ndarray, np.ndarray]:
-        prim = self.nodes[end[0]].prims[end[1]]
-        c, dc = prim.connector(q)
-        return prim, prim.base @ c, prim.base @ dc
-
     def poses(self, x: np.ndarray, with_jacobian: bool = False) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
         """World pose of every part; with ``with_jacobian``, d pose / dx as (n, 4, 4) per part.
 
@@ -308,53 +297,21 @@ class Kinematics:
         frames = np.zeros((plan["n_sides"], 4, 4))
         dframes = np.zeros((len(x), 4, 4))
         if len(plan["arc"]):
-            th = x[plan["arc_theta"]] * DEG
-            ct, st = np.cos(th), np.sin(th)
-            rho = plan["arc_rho"]
-            g = len(th)
-            rot = np.zeros((g, 3, 3))
-            rot[:, 0, 0] = 1.0
-            rot[:, 1, 1], rot[:, 1, 2], rot[:, 2, 1], rot[:, 2, 2] = ct, st, -st, ct  # Rx(−θ)
-            drot = np.zeros((g, 3, 3))
-            drot[:, 1, 1], drot[:, 1, 2], drot[:, 2, 1], drot[:, 2, 2] = -st * DEG, ct * DEG, -ct * DEG, -st * DEG
-            flex = plan["arc_flex"]
-            ph = np.where(flex, x[np.where(flex, plan["arc_theta"] + 1, 0)] - 90.0, 0.0) * DEG
-            cp, sp = np.cos(ph), np.sin(ph)
-            rz = np.zeros((g, 3, 3))
-            rz[:, 0, 0], rz[:, 0, 1], rz[:, 1, 0], rz[:, 1, 1], rz[:, 2, 2] = cp, -sp, sp, cp, 1.0
-            drz = np.zeros((g, 3, 3))
-            drz[:, 0, 0], drz[:, 0, 1], drz[:, 1, 0], drz[:, 1, 1] = -sp * DEG, -cp * DEG, cp * DEG, -sp * DEG
-            c = np.zeros((g, 4, 4))
-            c[:, 3, 3] = 1.0
-            c[:, :3, :3] = rot @ rz
-            c[:, 1, 3], c[:, 2, 3] = -rho * st, -rho * ct
-            d0 = np.zeros((g, 4, 4))
-            d0[:, :3, :3] = drot @ rz
-            d0[:, 1, 3], d0[:, 2, 3] = -rho * ct * DEG, rho * st * DEG
+            theta_at, flex = plan["arc_theta"], plan["arc_flex"]
+            phi = np.where(flex, x[np.where(flex, theta_at + 1, 0)], 90.0)
+            c, d_theta, d_phi = arc_connectors(plan["arc_rho"], x[theta_at], phi)
             base = plan["arc_base"]
             frames[plan["arc"]] = base @ c
-            dframes[plan["arc_theta"]] = base @ d0
+            dframes[theta_at] = base @ d_theta
             if flex.any():
-                d1 = np.zeros((int(flex.sum()), 4, 4))
-                d1[:, :3, :3] = rot[flex] @ drz[flex]
-                dframes[plan["arc_theta"][flex] + 1] = base[flex] @ d1
+                dframes[theta_at[flex] + 1] = base[flex] @ d_phi[flex]
         if len(plan["rod"]):
-            t_idx = plan["rod_t"]
-            a = (x[t_idx + 1] - 180.0) * DEG
-            ca, sa = np.cos(a), np.sin(a)
-            g = len(a)
-            c = np.zeros((g, 4, 4))
-            c[:, 0, 0], c[:, 3, 3] = 1.0, 1.0
-            c[:, 1, 1], c[:, 1, 2], c[:, 2, 1], c[:, 2, 2] = ca, -sa, sa, ca
-            c[:, 1, 3], c[:, 2, 3] = plan["rod_r"], (x[t_idx] - 0.5) * plan["rod_len"]
-            d0 = np.zeros((g, 4, 4))
-            d0[:, 2, 3] = plan["rod_len"]
-            d1 = np.zeros((g, 4, 4))
-            d1[:, 1, 1], d1[:, 1, 2], d1[:, 2, 1], d1[:, 2, 2] = -sa * DEG, -ca * DEG, ca * DEG, -sa * DEG
+            t_at = plan["rod_t"]
+            c, d_t, d_phi = rod_connectors(plan["rod_len"], plan["rod_r"], x[t_at], x[t_at + 1])
             base = plan["rod_base"]
             frames[plan["rod"]] = base @ c
-            dframes[t_idx] = base @ d0
-            dframes[t_idx + 1] = base @ d1
+            dframes[t_at] = base @ d_t
+            dframes[t_at + 1] = base @ d_phi
         for i, prim, start in plan["other"]:
             c, dc = prim.connector(x[start:start + prim.n_dofs])
             frames[i] = prim.base @ c

@@ -17,7 +17,8 @@ import numpy as np
 
 from .transforms import DEG, Chain
 
-__all__ = ["PRIMITIVE_TYPES", "Dof", "DofKind", "Primitive", "PrimitiveError", "make_primitive"]
+__all__ = ["PRIMITIVE_TYPES", "Dof", "DofKind", "Primitive", "PrimitiveError", "arc_connectors", "make_primitive",
+           "rod_connectors"]
 
 DofKind = Literal["unbounded", "clamped", "open"]
 PRIMITIVE_TYPES = ("Rod", "Hook", "Ring", "Clip", "Tube", "Edge", "Surface", "Hemisphere")
@@ -222,43 +223,15 @@ class Primitive:
         return c.rot(2, q[2], {2: 1.0}).m, c.d
 
     def _arc_or_rod_connector(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Closed forms of the three commonest connectors (most of a solve's time is spent here).
-
-        Hook / ring: T(0, −ρ·sinθ, −ρ·cosθ)·Rx(−θ) [·Rz(φ − 90) when it flexes], ρ = arc radius − thickness.
-        Rod: T(0, r, (t − ½)·L)·Rx(φ − 180). The general product-rule chain below gives the same (tested).
-        """
+        """Hook, ring and rod: the batched closed forms (:func:`arc_connectors`, :func:`rod_connectors`) for one."""
         s = self.shape
-        c_ = np.zeros((4, 4))
-        d = np.zeros((len(q), 4, 4))
-        c_[3, 3] = 1.0
         if self.type == "Rod":
-            L, r = s["length"], s["radius"]
-            a = (q[1] - 180.0) * DEG
-            ca, sa = math.cos(a), math.sin(a)
-            c_[:3, :3] = ((1, 0, 0), (0, ca, -sa), (0, sa, ca))
-            c_[:3, 3] = (0.0, r, (q[0] - 0.5) * L)
-            d[0, 2, 3] = L
-            d[1, :3, :3] = ((0, 0, 0), (0, -sa * DEG, -ca * DEG), (0, ca * DEG, -sa * DEG))
-            return c_, d
-        rho = s["arc_radius"] - s["thickness"]
-        th = q[0] * DEG
-        ct, st = math.cos(th), math.sin(th)
-        rot = np.array(((1.0, 0, 0), (0, ct, st), (0, -st, ct)))  # Rx(−θ)
-        drot = np.array(((0.0, 0, 0), (0, -st, ct), (0, -ct, -st))) * DEG
-        c_[:3, 3] = (0.0, -rho * st, -rho * ct)
-        d[0, :3, 3] = (0.0, -rho * ct * DEG, rho * st * DEG)
-        if self.variant == "Flex":
-            p_ = (q[1] - 90.0) * DEG
-            cp, sp = math.cos(p_), math.sin(p_)
-            rz = np.array(((cp, -sp, 0), (sp, cp, 0), (0, 0, 1.0)))
-            drz = np.array(((-sp, -cp, 0), (cp, -sp, 0), (0, 0, 0.0))) * DEG
-            c_[:3, :3] = rot @ rz
-            d[0, :3, :3] = drot @ rz
-            d[1, :3, :3] = rot @ drz
-        else:
-            c_[:3, :3] = rot
-            d[0, :3, :3] = drot
-        return c_, d
+            c, d_t, d_phi = rod_connectors(np.array([s["length"]]), np.array([s["radius"]]), q[:1], q[1:2])
+            return c[0], np.stack([d_t[0], d_phi[0]])
+        flex = self.variant == "Flex"
+        c, d_theta, d_phi = arc_connectors(np.array([s["arc_radius"] - s["thickness"]]), q[:1],
+                                           q[1:2] if flex else np.array([90.0]))
+        return c[0], (np.stack([d_theta[0], d_phi[0]]) if flex else d_theta[:1])
 
     def _other_connector(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Closed forms of the other connectors, the same products as :meth:`chain_connector` (tested): the
@@ -318,6 +291,54 @@ class Primitive:
         return {"type": self.kind_name, "name": self.name, "shape": dict(self.shape), "is_open": self.is_open,
                 "is_open_for_connect": self.is_open_for_connect, "base": self.base.tolist(),
                 "dofs": [d.__dict__ for d in self.dofs()]}
+
+
+def arc_connectors(rho: np.ndarray, theta: np.ndarray, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Connector frames of k hooks / rings at once: T(0, −ρ·sinθ, −ρ·cosθ)·Rx(−θ)·Rz(φ − 90) (φ = 90 for a
+    hook that does not flex), and their derivatives by θ and by φ (per degree).
+
+    Parameters
+    ----------
+    rho : (k,) arc radius minus wire thickness, mm
+    theta, phi : (k,) degrees
+
+    Returns
+    -------
+    (k, 4, 4) frames C, dC/dθ, dC/dφ
+    """
+    th, ph = theta * DEG, (phi - 90.0) * DEG
+    ct, st, cp, sp = np.cos(th), np.sin(th), np.cos(ph), np.sin(ph)
+    k = len(th)
+    rot, drot, rz, drz = (np.zeros((k, 3, 3)) for _ in range(4))
+    rot[:, 0, 0] = 1.0
+    rot[:, 1, 1], rot[:, 1, 2], rot[:, 2, 1], rot[:, 2, 2] = ct, st, -st, ct  # Rx(−θ)
+    drot[:, 1, 1], drot[:, 1, 2], drot[:, 2, 1], drot[:, 2, 2] = -st * DEG, ct * DEG, -ct * DEG, -st * DEG
+    rz[:, 0, 0], rz[:, 0, 1], rz[:, 1, 0], rz[:, 1, 1], rz[:, 2, 2] = cp, -sp, sp, cp, 1.0
+    drz[:, 0, 0], drz[:, 0, 1], drz[:, 1, 0], drz[:, 1, 1] = -sp * DEG, -cp * DEG, cp * DEG, -sp * DEG
+    c, d_theta, d_phi = (np.zeros((k, 4, 4)) for _ in range(3))
+    c[:, 3, 3] = 1.0
+    c[:, :3, :3] = rot @ rz
+    c[:, 1, 3], c[:, 2, 3] = -rho * st, -rho * ct
+    d_theta[:, :3, :3] = drot @ rz
+    d_theta[:, 1, 3], d_theta[:, 2, 3] = -rho * ct * DEG, rho * st * DEG
+    d_phi[:, :3, :3] = rot @ drz
+    return c, d_theta, d_phi
+
+
+def rod_connectors(length: np.ndarray, radius: np.ndarray, t: np.ndarray,
+                   phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Connector frames of k rods at once: T(0, r, (t − ½)·L)·Rx(φ − 180), and their derivatives by t (per unit)
+    and by φ (per degree). Lengths mm, (k,) arrays; returns three (k, 4, 4) arrays."""
+    a = (phi - 180.0) * DEG
+    ca, sa = np.cos(a), np.sin(a)
+    k = len(a)
+    c, d_t, d_phi = (np.zeros((k, 4, 4)) for _ in range(3))
+    c[:, 0, 0], c[:, 3, 3] = 1.0, 1.0
+    c[:, 1, 1], c[:, 1, 2], c[:, 2, 1], c[:, 2, 2] = ca, -sa, sa, ca
+    c[:, 1, 3], c[:, 2, 3] = radius, (t - 0.5) * length
+    d_t[:, 2, 3] = length
+    d_phi[:, 1, 1], d_phi[:, 1, 2], d_phi[:, 2, 1], d_phi[:, 2, 2] = -sa * DEG, -ca * DEG, ca * DEG, -sa * DEG
+    return c, d_t, d_phi
 
 
 def _rx(deg: float) -> np.ndarray:

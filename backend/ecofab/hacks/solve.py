@@ -349,7 +349,7 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
     has_target = k.target is not None and k.end is not None
     history: list[str] = []
     pool: list[_Candidate] = []  # designed poses with their loops closed
-    relaxed_of: dict[int, tuple[np.ndarray, list[str], list[int]]] = {}
+    relaxed_of: dict[int, tuple[np.ndarray, list[str], bool]] = {}  # start → (relaxed x, falls, loop opened)
     standing: _Candidate | None = None
     best_open: tuple[float, np.ndarray] | None = None
     budget = max(1, starts)
@@ -384,9 +384,9 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
             if c.order not in relaxed_of:
                 z, fell = _relax(k, c.x)
                 closed_after = np.abs(k.loop_residual(z)[0]).max() <= 20 * LOOP_TOLERANCE_MM if has_loops else True
-                relaxed_of[c.order] = (z, fell, [] if closed_after else [1])
-            z, fell, open_ = relaxed_of[c.order]
-            ok = not fell and not open_
+                relaxed_of[c.order] = (z, fell, not closed_after)
+            z, fell, opened = relaxed_of[c.order]
+            ok = not fell and not opened
             history.append(f"start {c.order + 1}: relaxed — " + ("stands" if ok else f"{', '.join(fell)} fall"
                                                                     if fell else "a loop opens"))
         if ok and (standing is None or c.cost < standing.cost):
@@ -506,7 +506,7 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
 
 
 def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate], standing: _Candidate | None,
-             relaxed_of: dict[int, tuple[np.ndarray, list[str], list[int]]], best_open: tuple[float, np.ndarray] | None,
+             relaxed_of: dict[int, tuple[np.ndarray, list[str], bool]], best_open: tuple[float, np.ndarray] | None,
              relax: bool, has_target: bool, has_loops: bool, tol_mm: float, tol_deg: float,
              tried: int) -> SolveResult:
     """The named outcome of a search: reached / stands, else short, falls or open (see VERDICTS)."""
@@ -526,9 +526,9 @@ def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate
         reached = not has_target or (best.pos <= tol_mm and best.ang <= tol_deg)
         if best.order not in relaxed_of and relax:
             z, fell = _relax(k, best.x)
-            relaxed_of[best.order] = (z, fell, [])
+            relaxed_of[best.order] = (z, fell, False)
         x_designed = best.x
-        x, fell_names, _ = relaxed_of[best.order] if relax else (best.x, [], [])
+        x, fell_names, _ = relaxed_of[best.order] if relax else (best.x, [], False)
         if fell_names:
             verdict = "falls"
         else:
