@@ -150,7 +150,9 @@ def test_a_solve_reports_each_start_with_its_residual_and_stops_when_cancelled()
 
     def progress(fraction, message):
         seen.append((fraction, message))
-        if len(seen) == 3:  # the job system raises this from progress() once a user cancels
+        # the job system raises this from progress() once a user cancels; the first start's report always comes
+        # (the nook may stand from that start, so a later report need not)
+        if len(seen) == 2:
             raise JobCancelled("cancelled on request")
 
     try:
@@ -159,8 +161,8 @@ def test_a_solve_reports_each_start_with_its_residual_and_stops_when_cancelled()
         pass
     else:
         raise AssertionError("the solve ran on after it was cancelled")
-    assert len(seen) == 3 and "start 1 of" in seen[1][1] and "loops within" in seen[1][1] and "mm" in seen[1][1]
-    assert seen[0][0] < seen[1][0] < seen[2][0]
+    assert len(seen) == 2 and "start 1 of" in seen[1][1] and "loops within" in seen[1][1] and "mm" in seen[1][1]
+    assert seen[0][0] < seen[1][0]
 
 
 def test_a_solve_job_says_its_verdict_and_takes_the_target_weight(client):

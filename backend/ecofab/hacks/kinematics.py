@@ -18,7 +18,7 @@ import numpy as np
 from .connectivity import alignment
 from .fabhal import AssemblyProgram
 from .library import PartSpec, load_library, resolve_part
-from .primitives import Dof, Primitive, arc_connectors, rod_connectors
+from .primitives import Dof, Primitive, arc_connectors, batched_connectors, batched_kind, rod_connectors, shape_arrays
 from .transforms import frame
 
 __all__ = ["Kinematics", "KinematicsError", "ROTATION_SCALE_MM"]
@@ -244,7 +244,13 @@ class Kinematics:
                 sides.append((ei, side, self.nodes[end[0]].prims[end[1]], sl.start))
         arc = [i for i, (_, _, p, _) in enumerate(sides) if p.type in ("Hook", "Ring") and p.variant != "Ctl"]
         rod = [i for i, (_, _, p, _) in enumerate(sides) if p.type == "Rod" and p.variant != "Ctl"]
-        other = [i for i in range(len(sides)) if i not in set(arc) | set(rod)]
+        rest = [i for i in range(len(sides)) if i not in set(arc) | set(rod)]
+        groups: dict[str, list[int]] = {}
+        for i in rest:
+            kind = batched_kind(sides[i][2])
+            if kind is not None:
+                groups.setdefault(kind, []).append(i)
+        other = [i for i in rest if batched_kind(sides[i][2]) is None]
 
         def prims_of(ids: list[int]) -> list[Primitive]:
             return [sides[i][2] for i in ids]
@@ -261,6 +267,12 @@ class Kinematics:
             "rod_len": np.array([p.shape["length"] for p in rod_p]),
             "rod_r": np.array([p.shape["radius"] for p in rod_p]),
             "rod_base": np.array([p.base for p in rod_p]).reshape(-1, 4, 4),
+            # the other kinds, one batch per kind: (sides, their parameter indices (k, n), shapes, bases)
+            "batched": [(kind, np.array(ids, dtype=int),
+                         np.array([sides[i][3] for i in ids], dtype=int)[:, None]
+                         + np.arange(sides[ids[0]][2].n_dofs)[None, :],
+                         shape_arrays(kind, prims_of(ids)), np.array([p.base for p in prims_of(ids)]))
+                        for kind, ids in sorted(groups.items())],
             "other": [(i, sides[i][2], sides[i][3]) for i in other],
             "align": np.array([alignment(self.nodes[e.first[0]].prims[e.first[1]],
                                          self.nodes[e.second[0]].prims[e.second[1]], e.flip)
@@ -292,7 +304,8 @@ class Kinematics:
     def _frames(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Every connection side's connector frame in its part (base·C(q)), (2·edges, 4, 4), side 2i the first
         of edge i; and d(frame)/dx_k for every parameter k, (n, 4, 4) — each parameter belongs to one side.
-        Hooks, rings and rods (nearly every connection) are evaluated in one vectorised pass."""
+        Each connector kind is evaluated in one vectorised pass (a Python call per connection was most of an
+        evaluation)."""
         plan = self._plan()
         frames = np.zeros((plan["n_sides"], 4, 4))
         dframes = np.zeros((len(x), 4, 4))
@@ -312,6 +325,10 @@ class Kinematics:
             frames[plan["rod"]] = base @ c
             dframes[t_at] = base @ d_t
             dframes[t_at + 1] = base @ d_phi
+        for kind, ids, at, shape, base in plan["batched"]:
+            c, d = batched_connectors(kind, shape, x[at])
+            frames[ids] = base @ c
+            dframes[at] = base[:, None] @ d
         for i, prim, start in plan["other"]:
             c, dc = prim.connector(x[start:start + prim.n_dofs])
             frames[i] = prim.base @ c

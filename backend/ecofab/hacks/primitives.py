@@ -17,8 +17,8 @@ import numpy as np
 
 from .transforms import DEG, Chain
 
-__all__ = ["PRIMITIVE_TYPES", "Dof", "DofKind", "Primitive", "PrimitiveError", "arc_connectors", "make_primitive",
-           "rod_connectors"]
+__all__ = ["BATCHED_KINDS", "PRIMITIVE_TYPES", "Dof", "DofKind", "Primitive", "PrimitiveError", "arc_connectors",
+           "batched_connectors", "batched_kind", "make_primitive", "rod_connectors", "shape_arrays"]
 
 DofKind = Literal["unbounded", "clamped", "open"]
 PRIMITIVE_TYPES = ("Rod", "Hook", "Ring", "Clip", "Tube", "Edge", "Surface", "Hemisphere")
@@ -234,58 +234,13 @@ class Primitive:
         return c[0], (np.stack([d_theta[0], d_phi[0]]) if flex else d_theta[:1])
 
     def _other_connector(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Closed forms of the other connectors, the same products as :meth:`chain_connector` (tested): the
-        generic chain cost 0.3 ms a call and was most of a toothbrush-holder solve."""
-        s, t = self.shape, self.type
-        c = np.eye(4)
-        d = np.zeros((len(q), 4, 4))
-        if t == "Rod":  # centreline: T(0, 0, (t − ½)·L)·Rx(−90)
-            c[:3, :3] = _rx(-90.0)
-            c[2, 3] = (q[0] - 0.5) * s["length"]
-            d[0, 2, 3] = s["length"]
-        elif t == "Clip":  # T(0, 0, (t − ½)·h)
-            c[2, 3] = (q[0] - 0.5) * s["height"]
-            d[0, 2, 3] = s["height"]
-        elif t == "Edge":  # T((t − ½)·L, w/2, 0)
-            c[:3, 3] = ((q[0] - 0.5) * s["length"], s["width"] / 2, 0.0)
-            d[0, 0, 3] = s["length"]
-        elif t == "Surface":  # T((t2 − ½)·L, (½ − t1)·w, 0.05)·Rz(spin)
-            c[:3, 3] = ((q[1] - 0.5) * s["length"], (0.5 - q[0]) * s["width"], 0.05)
-            c[:3, :3] = _rz(q[2])
-            d[0, 1, 3] = -s["width"]
-            d[1, 0, 3] = s["length"]
-            d[2, :3, :3] = _drz(q[2])
-        elif t == "Ring":  # centreline: Ry(b)·Rx(a)
-            ry, rx = _ry(q[1]), _rx(q[0])
-            c[:3, :3] = ry @ rx
-            d[0, :3, :3] = ry @ _drx(q[0])
-            d[1, :3, :3] = _dry(q[1]) @ rx
-        elif t == "Tube":  # T(0, 0, (t − ½)·L)·Rx(−90)·T(−ρ·sinθ, 0, −ρ·cosθ)·Ry(θ)
-            rho = s["inner_radius"] + (0.0 if self.variant == "Ctl" else s["thickness"])
-            th = q[1] * DEG
-            ra = _rx(-90.0)
-            b = np.array((-rho * math.sin(th), 0.0, -rho * math.cos(th)))
-            db = np.array((-rho * math.cos(th), 0.0, rho * math.sin(th))) * DEG
-            c[:3, :3] = ra @ _ry(q[1])
-            c[:3, 3] = np.array((0.0, 0.0, (q[0] - 0.5) * s["length"])) + ra @ b
-            d[0, 2, 3] = s["length"]
-            d[1, :3, :3] = ra @ _dry(q[1])
-            d[1, :3, 3] = ra @ db
-        elif t == "Hemisphere":  # T(p(θ, φ))·Ry(φ)·Rx(−θ)·Rz(spin)
-            r_ = s["radius"]
-            th, ph = q[0] * DEG, q[1] * DEG
-            c[:3, 3] = (r_ * math.sin(ph), r_ * math.cos(ph) * math.sin(th), -r_ * math.cos(ph) * math.cos(th))
-            d[0, :3, 3] = (0.0, r_ * math.cos(ph) * math.cos(th) * DEG, r_ * math.cos(ph) * math.sin(th) * DEG)
-            d[1, :3, 3] = (r_ * math.cos(ph) * DEG, -r_ * math.sin(ph) * math.sin(th) * DEG,
-                           r_ * math.sin(ph) * math.cos(th) * DEG)
-            ry, rx, rz = _ry(q[1]), _rx(-q[0]), _rz(q[2])
-            c[:3, :3] = ry @ rx @ rz
-            d[0, :3, :3] = -(ry @ _drx(-q[0]) @ rz)
-            d[1, :3, :3] = _dry(q[1]) @ rx @ rz
-            d[2, :3, :3] = ry @ rx @ _drz(q[2])
-        else:
+        """The other connectors: the batched closed forms of :func:`batched_connectors` for one, else the chain
+        (the generic chain cost 0.3 ms a call and was most of a toothbrush-holder solve)."""
+        kind = batched_kind(self)
+        if kind is None:
             return self.chain_connector(q)
-        return c, d
+        c, d = batched_connectors(kind, shape_arrays(kind, [self]), np.asarray(q, dtype=float)[None, :])
+        return c[0], d[0]
 
     def to_dict(self) -> dict[str, Any]:
         return {"type": self.kind_name, "name": self.name, "shape": dict(self.shape), "is_open": self.is_open,
@@ -341,35 +296,119 @@ def rod_connectors(length: np.ndarray, radius: np.ndarray, t: np.ndarray,
     return c, d_t, d_phi
 
 
+# the connector kinds evaluated in one vectorised pass besides hooks, rings and rods, with the shape numbers each needs
+BATCHED_KINDS = ("Surface", "Hemisphere", "Clip", "Edge", "Tube")
+
+
+def batched_kind(prim: Primitive) -> str | None:
+    """The kind :func:`batched_connectors` evaluates for this primitive (its type), or None (a centreline rod or
+    ring, which go through the chain)."""
+    return prim.type if prim.type in BATCHED_KINDS else None
+
+
+def shape_arrays(kind: str, prims: list[Primitive]) -> dict[str, np.ndarray]:
+    """The shape numbers (mm) of ``prims`` (all of ``kind``) that :func:`batched_connectors` reads, as (k,) arrays."""
+    if kind == "Tube":
+        return {"length": np.array([p.shape["length"] for p in prims]),
+                "rho": np.array([p.shape["inner_radius"] + (0.0 if p.variant == "Ctl" else p.shape["thickness"])
+                                 for p in prims])}
+    names = {"Surface": ("width", "length"), "Hemisphere": ("radius",), "Clip": ("height",),
+             "Edge": ("length", "width")}[kind]
+    return {n: np.array([p.shape[n] for p in prims]) for n in names}
+
+
+def batched_connectors(kind: str, shape: dict[str, np.ndarray], q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Connector frames of k primitives of one kind at once (the products of :meth:`Primitive.chain_connector`,
+    tested against it) and their derivatives by each connection parameter.
+
+    Parameters
+    ----------
+    kind : one of BATCHED_KINDS
+    shape : (k,) arrays from :func:`shape_arrays`, mm
+    q : (k, n) connection parameters (fractions of a length, degrees)
+
+    Returns
+    -------
+    C : (k, 4, 4) frames in the primitives' base frames
+    dC : (k, n, 4, 4), dC/dq_j per unit of q_j
+    """
+    k, n = q.shape
+    c = np.zeros((k, 4, 4))
+    c[:, 0, 0] = c[:, 1, 1] = c[:, 2, 2] = c[:, 3, 3] = 1.0
+    d = np.zeros((k, n, 4, 4))
+    if kind == "Clip":  # T(0, 0, (t − ½)·h)
+        c[:, 2, 3] = (q[:, 0] - 0.5) * shape["height"]
+        d[:, 0, 2, 3] = shape["height"]
+    elif kind == "Edge":  # T((t − ½)·L, w/2, 0)
+        c[:, 0, 3] = (q[:, 0] - 0.5) * shape["length"]
+        c[:, 1, 3] = shape["width"] / 2
+        d[:, 0, 0, 3] = shape["length"]
+    elif kind == "Surface":  # T((t2 − ½)·L, (½ − t1)·w, 0.05)·Rz(spin)
+        c[:, 0, 3] = (q[:, 1] - 0.5) * shape["length"]
+        c[:, 1, 3] = (0.5 - q[:, 0]) * shape["width"]
+        c[:, 2, 3] = 0.05
+        c[:, :3, :3] = _rz_batch(q[:, 2])
+        d[:, 0, 1, 3] = -shape["width"]
+        d[:, 1, 0, 3] = shape["length"]
+        d[:, 2, :3, :3] = _rz_batch(q[:, 2], True)
+    elif kind == "Tube":  # T(0, 0, (t − ½)·L)·Rx(−90)·T(−ρ·sinθ, 0, −ρ·cosθ)·Ry(θ)
+        rho, th = shape["rho"], q[:, 1] * DEG
+        ra = _rx(-90.0)
+        b = np.stack([-rho * np.sin(th), np.zeros(k), -rho * np.cos(th)], axis=1)
+        db = np.stack([-rho * np.cos(th), np.zeros(k), rho * np.sin(th)], axis=1) * DEG
+        c[:, :3, :3] = ra @ _ry_batch(q[:, 1])
+        c[:, :3, 3] = b @ ra.T
+        c[:, 2, 3] += (q[:, 0] - 0.5) * shape["length"]
+        d[:, 0, 2, 3] = shape["length"]
+        d[:, 1, :3, :3] = ra @ _ry_batch(q[:, 1], True)
+        d[:, 1, :3, 3] = db @ ra.T
+    elif kind == "Hemisphere":  # T(p(θ, φ))·Ry(φ)·Rx(−θ)·Rz(spin)
+        r = shape["radius"]
+        th, ph = q[:, 0] * DEG, q[:, 1] * DEG
+        st, ct, sp, cp = np.sin(th), np.cos(th), np.sin(ph), np.cos(ph)
+        c[:, 0, 3], c[:, 1, 3], c[:, 2, 3] = r * sp, r * cp * st, -r * cp * ct
+        d[:, 0, 1, 3], d[:, 0, 2, 3] = r * cp * ct * DEG, r * cp * st * DEG
+        d[:, 1, 0, 3], d[:, 1, 1, 3], d[:, 1, 2, 3] = r * cp * DEG, -r * sp * st * DEG, r * sp * ct * DEG
+        ry, rx, rz = _ry_batch(q[:, 1]), _rx_batch(-q[:, 0]), _rz_batch(q[:, 2])
+        rxz = rx @ rz
+        c[:, :3, :3] = ry @ rxz
+        d[:, 0, :3, :3] = -(ry @ _rx_batch(-q[:, 0], True) @ rz)
+        d[:, 1, :3, :3] = _ry_batch(q[:, 1], True) @ rxz
+        d[:, 2, :3, :3] = ry @ rx @ _rz_batch(q[:, 2], True)
+    else:
+        raise PrimitiveError(f"no batched connector for {kind!r}")
+    return c, d
+
+
+def _rot_batch(deg: np.ndarray, axis: int, derivative: bool) -> np.ndarray:
+    """(k, 3, 3) rotations about ``axis`` by ``deg`` degrees, or their derivatives per degree."""
+    a = deg * DEG
+    c, s = np.cos(a), np.sin(a)
+    out = np.zeros((len(a), 3, 3))
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    if derivative:
+        c, s = -s * DEG, c * DEG  # d cos = −sin, d sin = cos
+    else:
+        out[:, axis, axis] = 1.0
+    out[:, i, i], out[:, i, j], out[:, j, i], out[:, j, j] = c, -s, s, c
+    return out
+
+
+def _rx_batch(deg: np.ndarray, derivative: bool = False) -> np.ndarray:
+    return _rot_batch(deg, 0, derivative)
+
+
+def _ry_batch(deg: np.ndarray, derivative: bool = False) -> np.ndarray:
+    return _rot_batch(deg, 1, derivative)
+
+
+def _rz_batch(deg: np.ndarray, derivative: bool = False) -> np.ndarray:
+    return _rot_batch(deg, 2, derivative)
+
+
 def _rx(deg: float) -> np.ndarray:
     c, s = math.cos(deg * DEG), math.sin(deg * DEG)
     return np.array(((1.0, 0.0, 0.0), (0.0, c, -s), (0.0, s, c)))
-
-
-def _ry(deg: float) -> np.ndarray:
-    c, s = math.cos(deg * DEG), math.sin(deg * DEG)
-    return np.array(((c, 0.0, s), (0.0, 1.0, 0.0), (-s, 0.0, c)))
-
-
-def _rz(deg: float) -> np.ndarray:
-    c, s = math.cos(deg * DEG), math.sin(deg * DEG)
-    return np.array(((c, -s, 0.0), (s, c, 0.0), (0.0, 0.0, 1.0)))
-
-
-def _drx(deg: float) -> np.ndarray:
-    """d Rx / d deg (the radian factor included); likewise _dry, _drz."""
-    c, s = math.cos(deg * DEG) * DEG, math.sin(deg * DEG) * DEG
-    return np.array(((0.0, 0.0, 0.0), (0.0, -s, -c), (0.0, c, -s)))
-
-
-def _dry(deg: float) -> np.ndarray:
-    c, s = math.cos(deg * DEG) * DEG, math.sin(deg * DEG) * DEG
-    return np.array(((-s, 0.0, c), (0.0, 0.0, 0.0), (-c, 0.0, -s)))
-
-
-def _drz(deg: float) -> np.ndarray:
-    c, s = math.cos(deg * DEG) * DEG, math.sin(deg * DEG) * DEG
-    return np.array(((-s, -c, 0.0), (c, -s, 0.0), (0.0, 0.0, 0.0)))
 
 
 def make_primitive(kind: str, shape: dict[str, float] | str, *, name: str = "", base: np.ndarray | None = None,

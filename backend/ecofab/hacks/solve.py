@@ -16,7 +16,7 @@ Millimetres, degrees, grams; forces in newtons.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -37,10 +37,13 @@ TARGET_EXACT_MM, TARGET_EXACT_DEG = 0.01, 0.01
 #: how many of the best distinct designed poses are hung under gravity and fitted again after a round of starts
 HANG_AND_REFIT = 3
 #: evaluations: a start screened, a start run in full, the best one polished
-SCREEN_NFEV, FULL_NFEV, POLISH_NFEV = 40, 400, 800
-#: a screened start goes on while its error is below this many times the best so far: after 40 evaluations a
+SCREEN_NFEV, FULL_NFEV, POLISH_NFEV = 12, 400, 800
+#: a screened start goes on while its error is below this many times the best so far: after the screening a
 #: start is often still on its way (the toothbrush holder's best basin looked 3× worse than a poorer one there)
 SCREEN_MARGIN = 3.0
+#: a new best designed pose that misses is polished only when it misses by less than this many times the tolerance
+#: (mm + degrees): one that missed the toothbrush holder's by 4 mm / 31° crawled on for 800 evaluations, half a solve
+POLISH_MARGIN = 3.0
 #: the last resort's starts: so many round each of the so many best designed poses
 HOP_BASES, HOP_STARTS = 3, 8
 
@@ -438,8 +441,30 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
                     if try_standing(c):
                         return
 
+    total = len(hung) + final_budget
+    # the hung starts run in full, first; then (only if they did not stand) the sampled ones are all screened
+    # with a few evaluations and continued best screened first, while they do better than the best so far:
+    # one start in ten reaches the toothbrush holder's target, and after 20 evaluations those rank near the top
+    def queue(candidates: list[np.ndarray], offset: int, budget: int) -> Iterator[tuple[int, np.ndarray, bool]]:
+        screened: list[tuple[float, int, np.ndarray]] = []
+        for j, x0 in enumerate(candidates):
+            i = offset + j
+            if i < len(hung):
+                yield i, x0, False
+                continue
+            x = _fit_target(k, x0, max_nfev=SCREEN_NFEV)
+            _, pos, ang = _errors(k, x)
+            screened.append((pos + ang if has_target else 0.0, i, x))
+            units[0] += 0.5
+            if progress:
+                progress(0.9 * units[0] / total, f"start {i + 1} of {len(hung) + budget} screened: target "
+                                                 f"{pos:.2f} mm / {ang:.2f}° off")
+        for _, i, x in sorted(screened, key=lambda e: (e[0], e[1])):
+            yield i, x, True
+
     round_no = 0
     tried = 0
+    units = [0.0]  # work done for the progress bar: a start screened counts a half, run in full one
     while True:
         round_no += 1
         sample = _starts(k, budget, seed) if budget else []
@@ -447,16 +472,14 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
         offset = 0 if round_no == 1 else len(hung) + done
         done = len(sample)
         stop = False
-        for j, x0 in enumerate(candidates):
-            i = offset + j
-            tried = i + 1
-            # the hung starts run in full; the others are screened with a few evaluations and continued only
-            # when they are already doing better than the best so far
-            first = i < len(hung)
-            x = _fit_target(k, x0, max_nfev=POLISH_NFEV if first else SCREEN_NFEV)
+        for i, x, was_screened in queue(candidates, offset, budget):
+            tried = max(tried, i + 1)
+            units[0] += 0.5 if was_screened else 1.0
+            if not was_screened:
+                x = _fit_target(k, x, max_nfev=POLISH_NFEV)
             # the best so far that is not known to fall: a start that cannot beat it is dropped early
             best_cost = min((c.cost for c in pool if not falls(c)), default=np.inf)
-            if not first:
+            if was_screened:
                 _, pos, ang = _errors(k, x)
                 if has_target and pos + ang >= SCREEN_MARGIN * best_cost:
                     history.append(f"start {i + 1}: screened out at {pos:.1f} mm / {ang:.1f}°")
@@ -465,7 +488,7 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
             x, res, pos, ang = _fitted(k, x, has_loops)
             history.append(f"start {i + 1}: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
             if progress:
-                progress(0.9 * (i + 1) / (len(hung) + final_budget),
+                progress(0.9 * units[0] / total,
                          f"start {i + 1} of {len(hung) + budget}: loops within {res:.1e} mm, "
                          f"target {pos:.2f} mm / {ang:.2f}° off")
             if res > LOOP_TOLERANCE_MM:
@@ -473,9 +496,11 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
                     best_open = (res, x)
                 continue
             c = _Candidate(x, pos, ang, i)
-            if has_target and c.cost > TARGET_EXACT_MM + TARGET_EXACT_DEG and (within(c) or c.cost < best_cost):
+            near = c.cost < POLISH_MARGIN * (tol_mm + tol_deg)
+            if (has_target and c.cost > TARGET_EXACT_MM + TARGET_EXACT_DEG
+                    and (within(c) or (near and c.cost < best_cost))):
                 # polish a pose about to be relaxed (it reaches its local optimum first), or a new best that
-                # misses (it may polish into tolerance); loops stay closed
+                # misses by little (it may polish into tolerance); loops stay closed
                 y, res2, pos2, ang2 = _fitted(k, _fit_target(k, x, max_nfev=POLISH_NFEV), has_loops)
                 if res2 <= LOOP_TOLERANCE_MM and pos2 + ang2 < c.cost:
                     c = _Candidate(y, pos2, ang2, i)
@@ -676,7 +701,9 @@ def connection_forces(k: Kinematics, x: np.ndarray) -> list[dict[str, Any]]:
 #: a relaxation: rounds of SLSQP of so many iterations, until one converges or a round lowers the mean height of
 #: the parts by less than RELAX_ENERGY_TOL_MM
 RELAX_ROUNDS, RELAX_ROUND_ITER = 10, 60
-RELAX_ENERGY_TOL_MM = 1e-4
+#: (a hundredth of a millimetre: the diaper caddy gained 45, 1, 0.4, 0.04, 0.005, … mm per round, and the rounds
+#: below this moved nothing a fixture can show, for 40 % of its solve)
+RELAX_ENERGY_TOL_MM = 1e-2
 #: evaluations the bounds-only quasi-Newton may take before SLSQP carries on
 BOX_MAX_EVALS = 300
 #: static friction coefficient: a connector at the end of its range slides off only on a steeper slope than this
