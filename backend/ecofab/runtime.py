@@ -13,6 +13,7 @@ from .jobs.registry import JobRegistry
 from .jobs.runner import execute_job
 from .store.blobs import BlobStore
 from .store.database import Database
+from .store.unit_of_work import SqlUnitOfWork
 
 if TYPE_CHECKING:
     from .jobs.runner import RunningJob
@@ -30,6 +31,10 @@ class Runtime:
     #: set in a worker process at start; an inline id when jobs run in the submitting process
     worker_id: str = field(default_factory=lambda: f"inline:{os.getpid()}")
     running: RunningJob | None = None
+
+    def uow(self) -> SqlUnitOfWork:
+        """A unit of work for one use case over this process's database and blob store."""
+        return SqlUnitOfWork(self.db, self.blobs)
 
     def close(self) -> None:
         self.db.dispose()

@@ -132,7 +132,7 @@ def test_a_layout_job_reports_its_stages_and_returns_the_quads(client):
     from ecofab.knit.services import build_grid_map, mesh_surface
 
     seen = []
-    build_grid_map(mesh_surface(_db(client), mesh["id"]),
+    build_grid_map(mesh_surface(_uow(client), mesh["id"]),
                    rules, 2.0, lambda f, m: seen.append((f, m)))
     assert [m.split()[0] for _, m in seen] == ["checking", "cross", "integer-grid", "quads", "128", "patch"]
     assert [f for f, _ in seen] == sorted(f for f, _ in seen)
@@ -143,11 +143,11 @@ def test_a_layout_job_reports_its_stages_and_returns_the_quads(client):
     assert client.post("/api/knit/layouts", json={"mesh_id": "nope", "grid_cm": 2.0}).status_code == 404
 
 
-def _db(client):
+def _uow(client):
     from ecofab.api.context import runtime
 
     with client.application.app_context():
-        return runtime().db
+        return runtime().uow()
 
 
 def test_a_template_of_three_sizes_is_meshed_with_one_layout(client):

@@ -33,3 +33,23 @@ def test_a_stream_over_the_cap_leaves_nothing_behind(store_and_db):
     with pytest.raises(BlobTooLarge), db.session() as s:
         store.put(s, b"x" * 1000, filename="big.stl", media_type="model/stl", limit=999)
     assert [p for p in store.root.rglob("*") if p.is_file()] == []
+
+
+def test_a_unit_of_work_keeps_only_what_it_committed(tmp_path):
+    from ecofab.store.database import Database
+    from ecofab.store.migrate import upgrade
+    from ecofab.store.unit_of_work import SqlUnitOfWork
+
+    db = Database(f"sqlite:///{tmp_path / 'uow.db'}")
+    upgrade(db)
+    uow = SqlUnitOfWork(db)
+    with uow:
+        kept = uow.scrap_sets.add({"scraps": []}, name="kept")
+        uow.commit()
+    with uow:
+        uow.scrap_sets.add({"scraps": []}, name="dropped")  # no commit: an error, or a refused request
+    with uow:
+        assert [r.name for r in uow.scrap_sets.list()] == ["kept"]
+        rec = uow.scrap_sets.get(kept.id)
+    assert rec.name == "kept" and rec.data == {"scraps": []}  # still readable after the block
+    db.dispose()

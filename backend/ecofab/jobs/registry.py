@@ -36,6 +36,12 @@ class JobContext:
     db: Any
     blobs: Any
 
+    def uow(self) -> Any:
+        """A unit of work over this job's database and blob store (see ``ecofab.store.unit_of_work``)."""
+        from ..store.unit_of_work import SqlUnitOfWork
+
+        return SqlUnitOfWork(self.db, self.blobs)
+
 
 JobFunction = Callable[[dict[str, Any], Progress], "Mapping[str, Any] | JobOutput | None"]
 

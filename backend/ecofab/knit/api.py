@@ -96,7 +96,7 @@ def _scale() -> float:
 def upload_mesh():
     """Upload a triangle mesh (.obj, .ply, .stl, .off): cleaned and checked; χ, genus, boundaries, bounding box."""
     upload, name, _ = accepted_upload(request.files, allowed=MESH_TYPES)
-    return services.create_mesh(runtime().db, upload.read(), name, _scale())
+    return services.create_mesh(runtime().uow(), upload.read(), name, _scale())
 
 
 @bp.route("/meshes/<string:mesh_id>", methods=["GET"])
@@ -104,7 +104,7 @@ def upload_mesh():
 @_problems(404)
 def get_mesh(mesh_id: str):
     """A stored mesh's summary."""
-    return services.get_mesh(runtime().db, mesh_id)
+    return services.get_mesh(runtime().uow(), mesh_id)
 
 
 @bp.route("/meshes/<string:mesh_id>/rules/check", methods=["POST"])
@@ -113,7 +113,7 @@ def get_mesh(mesh_id: str):
 @_problems(404, 422)
 def check_rules(body, mesh_id: str):
     """Check a composition on a mesh: the indices against χ (what to add if they do not match), placement."""
-    return services.check_rules(services.mesh_surface(runtime().db, mesh_id), body)
+    return services.check_rules(services.mesh_surface(runtime().uow(), mesh_id), body)
 
 
 @bp.route("/meshes/<string:mesh_id>/field", methods=["POST"])
@@ -123,7 +123,7 @@ def check_rules(body, mesh_id: str):
 def field(body, mesh_id: str):
     """The cross field with exactly the composition's singularities (stage 1 of meshing), verified, with its
     course and wale directions per face for drawing."""
-    return services.build_field(services.mesh_surface(runtime().db, mesh_id), body)
+    return services.build_field(services.mesh_surface(runtime().uow(), mesh_id), body)
 
 
 class GridBody(RulesBody):
@@ -163,7 +163,7 @@ class GridResult(Schema):
 def grid(body, mesh_id: str):
     """Stages 1–3: the field, the seamless integer-grid map at grid_cm (seams, fold-overs, helices) and the quad
     mesh extracted from it."""
-    return services.build_grid_map(services.mesh_surface(runtime().db, mesh_id), body, body.get("grid_cm"))
+    return services.build_grid_map(services.mesh_surface(runtime().uow(), mesh_id), body, body.get("grid_cm"))
 
 
 @bp.route("/layouts", methods=["POST"])
@@ -173,7 +173,7 @@ def grid(body, mesh_id: str):
 def start_layout(body):
     """Mesh a stored surface as a job (``knit.layout``): progress through the stages; the result is the grid
     endpoint's answer (field, integer-grid map, seams, helices, quad mesh, stage times)."""
-    check = services.check_rules(services.mesh_surface(runtime().db, body["mesh_id"]),
+    check = services.check_rules(services.mesh_surface(runtime().uow(), body["mesh_id"]),
                                  {k: body.get(k) for k in ANNOTATION_KEYS})
     if not check["ok"]:  # a composition that cannot work is a 422 now, not a failed job
         raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
@@ -207,4 +207,4 @@ def template(body):
     quad layout: the composition placed on the first, the grid map solved jointly, the same quads on each."""
     if not body.get("grid_cm"):
         raise ValidationFailed("give the quad size grid_cm", errors={"grid_cm": ["missing"]})
-    return services.template_layout_view(runtime().db, body["mesh_ids"], body, body["grid_cm"])
+    return services.template_layout_view(runtime().uow(), body["mesh_ids"], body, body["grid_cm"])

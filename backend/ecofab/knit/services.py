@@ -9,8 +9,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import FileRejected, NotFound, ValidationFailed
-from ..store.database import Database
-from ..store.document_repository import knit_meshes
+from ..store.unit_of_work import UnitOfWork
 from .coarse_layout import coarse_layout
 from .cross_field import FieldError, field_index, field_singularities, trivial_connection_field
 from .grid_map import GridMapError
@@ -21,35 +20,45 @@ from .surface import MeshError, Surface, load_surface, refined_for_grid, split_f
 from .symmetry import SymmetryError, with_symmetry
 
 __all__ = ["build_field", "build_grid_map", "check_rules", "create_mesh", "get_mesh", "layout_glb",
-           "mesh_surface", "template_layout_view"]
+           "mesh_surface", "mesh_surfaces", "template_layout_view"]
 
 
-def create_mesh(db: Database, data: bytes, filename: str, scale: float = 1.0) -> dict[str, Any]:
+def create_mesh(uow: UnitOfWork, data: bytes, filename: str, scale: float = 1.0) -> dict[str, Any]:
     """Read, clean and store an upload; its summary (χ, genus, boundaries, bounding box) with an id."""
     try:
         surface = load_surface(data, filename, scale)
     except MeshError as exc:
         raise FileRejected(str(exc), file=filename, where_cm=exc.where) from None
-    with db.session() as s:
-        rec = knit_meshes(s).add({"name": filename, "scale": scale, "V": surface.V.round(6).tolist(),
-                                  "F": surface.F.tolist(), "summary": surface.summary()}, name=filename[:200])
-        return {"id": rec.id, "name": filename, **rec.data["summary"]}
+    with uow:
+        rec = uow.knit_meshes.add({"name": filename, "scale": scale, "V": surface.V.round(6).tolist(),
+                                   "F": surface.F.tolist(), "summary": surface.summary()}, name=filename[:200])
+        view = {"id": rec.id, "name": filename, **rec.data["summary"]}
+        uow.commit()
+    return view
 
 
-def get_mesh(db: Database, mesh_id: str) -> dict[str, Any]:
-    with db.session() as s:
-        rec = knit_meshes(s).get(mesh_id)
+def _mesh(uow: UnitOfWork, mesh_id: str) -> Any:
+    rec = uow.knit_meshes.get(mesh_id)
     if rec is None:
         raise NotFound(f"there is no mesh with id {mesh_id!r}; upload it with POST /api/knit/meshes")
-    return {"id": rec.id, "name": rec.data["name"], **rec.data["summary"]}
+    return rec
 
 
-def mesh_surface(db: Database, mesh_id: str) -> Surface:
-    with db.session() as s:
-        rec = knit_meshes(s).get(mesh_id)
-    if rec is None:
-        raise NotFound(f"there is no mesh with id {mesh_id!r}; upload it with POST /api/knit/meshes")
-    return surface_from_arrays(np.array(rec.data["V"], float), np.array(rec.data["F"], int), rec.data["name"])
+def get_mesh(uow: UnitOfWork, mesh_id: str) -> dict[str, Any]:
+    with uow:
+        rec = _mesh(uow, mesh_id)
+        return {"id": rec.id, "name": rec.data["name"], **rec.data["summary"]}
+
+
+def mesh_surfaces(uow: UnitOfWork, mesh_ids: list[str]) -> list[Surface]:
+    """Stored meshes as surfaces (V in cm, F), read in one unit of work."""
+    with uow:
+        data = [_mesh(uow, m).data for m in mesh_ids]
+    return [surface_from_arrays(np.array(d["V"], float), np.array(d["F"], int), d["name"]) for d in data]
+
+
+def mesh_surface(uow: UnitOfWork, mesh_id: str) -> Surface:
+    return mesh_surfaces(uow, [mesh_id])[0]
 
 
 def check_rules(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
@@ -186,13 +195,13 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
             "seconds": round(time.perf_counter() - t0, 4)}
 
 
-def template_layout_view(db: Database, mesh_ids: list[str], rules: dict[str, Any], grid_cm: float) -> dict[str, Any]:
+def template_layout_view(uow: UnitOfWork, mesh_ids: list[str], rules: dict[str, Any], grid_cm: float) -> dict[str, Any]:
     """A parametric template (stored meshes with the same triangles) meshed with one quad layout: the shared
     quads and irregular vertices, and each variation's quad vertex positions."""
     from .templates import TemplateError, template_layout
 
     t0 = time.perf_counter()
-    shapes = [mesh_surface(db, m) for m in mesh_ids]
+    shapes = mesh_surfaces(uow, mesh_ids)
     rules = with_mirror_images(shapes[0], rules)
     try:
         layout = template_layout(shapes, rules, grid_cm)

@@ -18,7 +18,7 @@ class LayoutParams(AnnotationsSchema):
 
 
 def _layout(params: dict, progress: Progress, ctx: JobContext) -> dict:
-    surface = services.mesh_surface(ctx.db, params["mesh_id"])
+    surface = services.mesh_surface(ctx.uow(), params["mesh_id"])
     return services.build_grid_map(surface, {k: params.get(k) for k in ANNOTATION_KEYS}, params["grid_cm"],
                                    progress)
 

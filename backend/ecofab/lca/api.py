@@ -133,7 +133,7 @@ class OverridesSchema(Schema):
 @bp.response(200, DesignSummary(many=True))
 def list_designs():
     """Uploaded designs, most recent first."""
-    return services.list_designs(runtime().db)
+    return services.list_designs(runtime().uow())
 
 
 def _board_fields() -> dict | None:
@@ -159,7 +159,7 @@ def upload_design():
     """Upload an EAGLE .brd, a KiCad .kicad_pcb or a BOM .csv (with the board size as form fields); returns the
     parsed inventory with classifications, the partial LCI and the absolute footprint estimate."""
     upload, name, _ = accepted_upload(request.files, allowed=DESIGN_TYPES)
-    return services.create_design(runtime().db, upload.read(), name, _board_fields())
+    return services.create_design(runtime().uow(), upload.read(), name, _board_fields())
 
 
 @bp.route("/designs/<string:design_id>")
@@ -167,7 +167,7 @@ def upload_design():
 @_problems(404)
 def get_design(design_id):
     """A design with its inventory, partial LCI and footprint estimate."""
-    return services.get_design(runtime().db, design_id)
+    return services.get_design(runtime().uow(), design_id)
 
 
 @bp.route("/designs/<string:design_id>", methods=["DELETE"])
@@ -175,7 +175,7 @@ def get_design(design_id):
 @_problems(404)
 def delete_design(design_id):
     """Delete a design (and the comparisons that use it)."""
-    services.delete_design(runtime().db, design_id)
+    services.delete_design(runtime().uow(), design_id)
     return ""
 
 
@@ -185,7 +185,7 @@ def delete_design(design_id):
 @_problems(404, 409, 422)
 def edit_part(body, design_id, ref):
     """Set (or, with null, clear) a part's LCA attributes; comparisons using the design become stale."""
-    return services.edit_part(runtime().db, design_id, ref, body)
+    return services.edit_part(runtime().uow(), design_id, ref, body)
 
 
 # --- factors ------------------------------------------------------------------------------------------
@@ -194,7 +194,7 @@ def edit_part(body, design_id, ref):
 @bp.response(200, FactorsSchema)
 def get_factors():
     """The emission-factor database and known-IC table (versioned, sourced) with the overrides applied."""
-    return services.get_factors(runtime().db)
+    return services.get_factors(runtime().uow())
 
 
 @bp.route("/factors", methods=["PUT"])
@@ -203,7 +203,7 @@ def get_factors():
 @_problems(422)
 def put_overrides(body):
     """Replace the user's overrides; every comparison becomes stale."""
-    return services.set_overrides(runtime().db, body)
+    return services.set_overrides(runtime().uow(), body)
 
 
 # --- comparisons --------------------------------------------------------------------------------------
@@ -227,7 +227,7 @@ class ComparisonSummary(Schema):
 @bp.response(200, ComparisonSummary(many=True))
 def list_comparisons():
     """Comparisons, most recent first."""
-    return services.list_comparisons(runtime().db)
+    return services.list_comparisons(runtime().uow())
 
 
 @bp.route("/comparisons", methods=["POST"])
@@ -236,10 +236,8 @@ def list_comparisons():
 @_problems(404, 422)
 def create_comparison(body):
     """Compare two designs: stores the comparison (with any rules) and starts its job (see ``job``)."""
-    db = runtime().db
-    comp = services.create_comparison(db, body["design_a"], body["design_b"], body["claim"])
-    for rule in body["rules"]:
-        comp = services.add_rule(db, comp["id"], rule)
+    comp = services.create_comparison(runtime().uow(), body["design_a"], body["design_b"], body["claim"],
+                                      body["rules"])
     return {**comp, "job": _start(comp["id"])}, 201, {"Location": url_for("lca.get_comparison", cid=comp["id"])}
 
 
@@ -248,7 +246,7 @@ def create_comparison(body):
 @_problems(404)
 def get_comparison(cid):
     """A comparison: claim, rules, the last result (verdict, coverage, matched / unmatched, edges), stale flag."""
-    return services.get_comparison(runtime().db, cid)
+    return services.get_comparison(runtime().uow(), cid)
 
 
 @bp.route("/comparisons/<string:cid>", methods=["PATCH"])
@@ -257,7 +255,7 @@ def get_comparison(cid):
 @_problems(404, 409, 422)
 def edit_comparison(body, cid):
     """Change the claim to test (A>B, B>A, or both = decide)."""
-    return services.set_claim(runtime().db, cid, body["claim"])
+    return services.set_claim(runtime().uow(), cid, body["claim"])
 
 
 @bp.route("/comparisons/<string:cid>/run", methods=["POST"])
@@ -265,7 +263,7 @@ def edit_comparison(body, cid):
 @_problems(404)
 def run_comparison(cid):
     """Re-run the comparison with the current designs, factors and rules, as a job."""
-    services.get_comparison(runtime().db, cid)
+    services.get_comparison(runtime().uow(), cid)
     return job_accepted(jobs.submit_job(runtime(), "lca", "compare", {"comparison_id": cid}))
 
 
@@ -274,7 +272,7 @@ def run_comparison(cid):
 @_problems(404)
 def list_rules(cid):
     """The comparison's user rules."""
-    return services.get_comparison(runtime().db, cid)["rules"]
+    return services.get_comparison(runtime().uow(), cid)["rules"]
 
 
 @bp.route("/comparisons/<string:cid>/rules", methods=["POST"])
@@ -283,7 +281,7 @@ def list_rules(cid):
 @_problems(404, 409, 422)
 def add_rule(body, cid):
     """Add a rule: parts of A (with quantities) ≥, ≤ or = parts of B; checked against the designs."""
-    return services.add_rule(runtime().db, cid, body)
+    return services.add_rule(runtime().uow(), cid, body)
 
 
 @bp.route("/comparisons/<string:cid>/rules/<string:rule_id>", methods=["PUT"])
@@ -292,7 +290,7 @@ def add_rule(body, cid):
 @_problems(404, 409, 422)
 def update_rule(body, cid, rule_id):
     """Replace a rule."""
-    return services.update_rule(runtime().db, cid, rule_id, body)
+    return services.update_rule(runtime().uow(), cid, rule_id, body)
 
 
 @bp.route("/comparisons/<string:cid>/rules/<string:rule_id>", methods=["DELETE"])
@@ -300,7 +298,7 @@ def update_rule(body, cid, rule_id):
 @_problems(404, 409)
 def delete_rule(cid, rule_id):
     """Delete a rule."""
-    return services.delete_rule(runtime().db, cid, rule_id)
+    return services.delete_rule(runtime().uow(), cid, rule_id)
 
 
 @bp.route("/comparisons/<string:cid>/export.json")
@@ -308,7 +306,7 @@ def delete_rule(cid, rule_id):
 @_problems(404)
 def export_json(cid):
     """The comparison with both inventories, rules, edges and verdict, as one JSON file."""
-    body = services.export_comparison(runtime().db, cid)
+    body = services.export_comparison(runtime().uow(), cid)
     resp = jsonify(body)
     resp.headers["Content-Disposition"] = f'attachment; filename="deltalca-{cid}.json"'
     return resp
@@ -321,5 +319,5 @@ def report_pdf(cid):
     """A one-page PDF report: verdict, designs, footprints, rules, unmatched parts."""
     from .report import comparison_pdf
 
-    pdf = comparison_pdf(services.export_comparison(runtime().db, cid))
+    pdf = comparison_pdf(services.export_comparison(runtime().uow(), cid))
     return send_file(io.BytesIO(pdf), mimetype="application/pdf", download_name=f"deltalca-{cid}.pdf")

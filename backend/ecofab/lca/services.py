@@ -1,6 +1,7 @@
 """DeltaLCA use cases over storage: designs, part edits, factor overrides, comparisons and their rules.
 
-The REST adapter (``api.py``), the job adapter (``tasks.py``) and the CLI call these. They raise
+The REST adapter (``api.py``), the job adapter (``tasks.py``) and the CLI call these. Each use case runs in one
+unit of work (``with uow: …; uow.commit()``): what it refuses leaves nothing behind. They raise
 ``ecofab.errors`` exceptions whose messages say what to do.
 """
 
@@ -8,60 +9,62 @@ from __future__ import annotations
 
 import math
 import uuid
+from collections.abc import Callable
 from typing import Any
 
 from ..errors import Conflict, FileRejected, NotFound, ValidationFailed
-from ..store.database import Database, iso_utc
-from ..store.document_repository import StaleDocument, lca_comparisons, lca_designs, lca_factor_overrides
+from ..store.database import iso_utc
+from ..store.document_repository import StaleDocument
+from ..store.unit_of_work import UnitOfWork, retry_on_conflict
 from .compare import RuleError, compare, normalise_rules
 from .designs import parse_design
 from .factors import FactorError, load_factors
 from .heuristics import cancel_identical
-from .inventory import enrich, footprint_estimate, partial_lci
+from .inventory import PartialLci, enrich, footprint_estimate, partial_lci
 from .model import Board, Design, DesignFileError
 
 __all__ = ["add_rule", "create_comparison", "create_design", "delete_design", "delete_rule", "design_view",
-           "edit_part", "get_comparison", "get_design", "get_factors", "list_designs", "run_comparison",
-           "set_overrides", "update_rule"]
+           "edit_part", "export_comparison", "get_comparison", "get_design", "get_factors", "list_comparisons",
+           "list_designs", "run_comparison", "set_claim", "set_overrides", "update_rule"]
 
 EDITABLE = {"die_area_mm2": (0.0, 10_000.0), "node_nm": (1.0, 10_000.0), "mass_g": (0.0, 100_000.0),
             "carbon_kg": (0.0, 10_000.0)}
 OVERRIDES_ID = "default"
 
 
-# --- factors ------------------------------------------------------------------------------------------
+# --- factors (helpers run inside an open unit of work) ------------------------------------------------------
 
-def _overrides(db: Database) -> tuple[dict[str, Any], int | None]:
-    with db.session() as s:
-        rec = lca_factor_overrides(s).get(OVERRIDES_ID)
-    return (rec.data, rec.version) if rec else ({}, None)
-
-
-def factor_db(db: Database) -> dict[str, Any]:
-    return load_factors(_overrides(db)[0])
+def _factors(uow: UnitOfWork) -> dict[str, Any]:
+    rec = uow.lca_factor_overrides.get(OVERRIDES_ID)
+    return load_factors(rec.data if rec else {})
 
 
-def get_factors(db: Database) -> dict[str, Any]:
-    return factor_db(db)
+def get_factors(uow: UnitOfWork) -> dict[str, Any]:
+    with uow:
+        return _factors(uow)
 
 
-def set_overrides(db: Database, overrides: dict[str, Any]) -> dict[str, Any]:
-    """Replace the user's overrides (validated against the shipped database) and mark comparisons stale."""
+def set_overrides(uow: UnitOfWork, overrides: dict[str, Any]) -> dict[str, Any]:
+    """Replace the user's overrides (validated against the shipped database) and mark every comparison stale."""
     try:
         load_factors(overrides)
     except FactorError as exc:
         raise ValidationFailed(str(exc), errors={"overrides": [str(exc)]}) from None
-    _, version = _overrides(db)
-    with db.session() as s:
-        repo = lca_factor_overrides(s)
-        if version is None:
-            from ..store.models import LcaFactorOverridesRecord
 
-            s.add(LcaFactorOverridesRecord(id=OVERRIDES_ID, data=overrides, version=1))
-        else:
-            repo.save(OVERRIDES_ID, version, overrides)
-    _mark_stale(db)
-    return factor_db(db)
+    def use_case() -> dict[str, Any]:
+        with uow:
+            repo = uow.lca_factor_overrides
+            rec = repo.get(OVERRIDES_ID)
+            if rec is None:
+                repo.add(overrides, doc_id=OVERRIDES_ID)
+            else:
+                repo.save(OVERRIDES_ID, rec.version, overrides)
+            _mark_stale(uow)
+            view = _factors(uow)
+            uow.commit()
+            return view
+
+    return retry_on_conflict(use_case, "the factor overrides")
 
 
 # --- designs ------------------------------------------------------------------------------------------
@@ -73,7 +76,7 @@ def design_view(design_id: str, version: int, design: Design, fdb: dict[str, Any
             "footprint": footprint_estimate(design, fdb)}
 
 
-def create_design(db: Database, data: bytes, filename: str, board: dict[str, Any] | None = None) -> dict[str, Any]:
+def create_design(uow: UnitOfWork, data: bytes, filename: str, board: dict[str, Any] | None = None) -> dict[str, Any]:
     b = None
     if board:
         w, h, layers = board["width_mm"], board["height_mm"], board.get("layers", 2)
@@ -83,46 +86,69 @@ def create_design(db: Database, data: bytes, filename: str, board: dict[str, Any
         design = parse_design(data, filename, b)
     except DesignFileError as exc:
         raise FileRejected(str(exc), file=filename, line=exc.line) from None
-    fdb = factor_db(db)
-    enrich(design, fdb)
-    with db.session() as s:
-        rec = lca_designs(s).add(design.to_dict(), name=design.name[:200])
-        return design_view(rec.id, rec.version, design, fdb)
+    with uow:
+        fdb = _factors(uow)
+        enrich(design, fdb)
+        rec = uow.lca_designs.add(design.to_dict(), name=design.name[:200])
+        view = design_view(rec.id, rec.version, design, fdb)
+        uow.commit()
+    return view
 
 
-def _load(db: Database, design_id: str) -> tuple[Design, int]:
-    with db.session() as s:
-        rec = lca_designs(s).get(design_id)
+def _load(uow: UnitOfWork, design_id: str) -> tuple[Design, int]:
+    rec = uow.lca_designs.get(design_id)
     if rec is None:
         raise NotFound(f"there is no design with id {design_id!r}")
     return Design.from_dict(rec.data), rec.version
 
 
-def get_design(db: Database, design_id: str) -> dict[str, Any]:
+def get_design(uow: UnitOfWork, design_id: str) -> dict[str, Any]:
     """A design as the current factors see it (inferred and table values follow overrides)."""
-    design, version = _load(db, design_id)
-    fdb = factor_db(db)
+    with uow:
+        return _design(uow, design_id)
+
+
+def _design(uow: UnitOfWork, design_id: str) -> dict[str, Any]:
+    design, version = _load(uow, design_id)
+    fdb = _factors(uow)
     return design_view(design_id, version, enrich(design, fdb), fdb)
 
 
-def list_designs(db: Database) -> list[dict[str, Any]]:
-    with db.session() as s:
-        recs = lca_designs(s).list()
-    return [{"id": r.id, "name": r.name, "format": r.data["source_format"],
-             "parts": sum(1 for c in r.data["components"] if not c["excluded"]), "updated_at": iso_utc(r.updated_at)}
-            for r in recs]
+def list_designs(uow: UnitOfWork) -> list[dict[str, Any]]:
+    with uow:
+        return [{"id": r.id, "name": r.name, "format": r.data["source_format"],
+                 "parts": sum(1 for c in r.data["components"] if not c["excluded"]),
+                 "updated_at": iso_utc(r.updated_at)} for r in uow.lca_designs.list()]
 
 
-def delete_design(db: Database, design_id: str) -> None:
-    with db.session() as s:
-        if not lca_designs(s).delete(design_id):
+def delete_design(uow: UnitOfWork, design_id: str) -> None:
+    with uow:
+        if not uow.lca_designs.delete(design_id):
             raise NotFound(f"there is no design with id {design_id!r}")
+        uow.commit()
 
 
-def edit_part(db: Database, design_id: str, ref: str, changes: dict[str, Any]) -> dict[str, Any]:
+def edit_part(uow: UnitOfWork, design_id: str, ref: str, changes: dict[str, Any]) -> dict[str, Any]:
     """Set or clear LCA attributes of one component (``None`` clears); the user's values are never inferred over.
-    Comparisons using the design become stale."""
-    design, version = _load(db, design_id)
+    Comparisons using the design become stale — in the same transaction as the edit."""
+
+    def use_case() -> dict[str, Any]:
+        with uow:
+            design, version = _load(uow, design_id)
+            _apply_edit(design, ref, changes)
+            fdb = _factors(uow)
+            enrich(design, fdb)  # re-infers what the user cleared
+            version = uow.lca_designs.save(design_id, version, design.to_dict())
+            _mark_stale(uow, design_id)
+            view = design_view(design_id, version, design, fdb)
+            uow.commit()
+            return view
+
+    # the edit sets or clears values, so applying it again to a fresher design is what the user asked for
+    return retry_on_conflict(use_case, "the design")
+
+
+def _apply_edit(design: Design, ref: str, changes: dict[str, Any]) -> None:
     try:
         comp = design.get(ref)
     except KeyError:
@@ -151,81 +177,79 @@ def edit_part(db: Database, design_id: str, ref: str, changes: dict[str, Any]) -
             comp.attrs[key] = v
             comp.sources[key] = "user"
         comp.inferred.discard(key)
-    fdb = factor_db(db)
-    enrich(design, fdb)  # re-infers what the user cleared
-    try:
-        with db.session() as s:
-            version = lca_designs(s).save(design_id, version, design.to_dict())
-    except StaleDocument:
-        raise Conflict("the design was changed elsewhere meanwhile; reload it and try again") from None
-    _mark_stale(db, design_id)
-    return design_view(design_id, version, design, fdb)
 
 
 # --- comparisons --------------------------------------------------------------------------------------
 
-def _mark_stale(db: Database, design_id: str | None = None) -> None:
-    with db.session() as s:
-        repo = lca_comparisons(s)
-        for rec in repo.list(limit=10_000):
-            if design_id is None or design_id in (rec.design_a_id, rec.design_b_id):
-                if not rec.data.get("stale"):
-                    repo.save(rec.id, rec.version, {**rec.data, "stale": True})
+def _mark_stale(uow: UnitOfWork, design_id: str | None = None) -> None:
+    repo = uow.lca_comparisons
+    for rec in repo.list(limit=10_000):
+        if design_id is None or design_id in (rec.design_a_id, rec.design_b_id):
+            if not rec.data.get("stale"):
+                repo.save(rec.id, rec.version, {**rec.data, "stale": True})
 
 
 def comparison_view(rec_id: str, version: int, a_id: str, b_id: str, data: dict[str, Any]) -> dict[str, Any]:
     return {"id": rec_id, "version": version, "design_a": a_id, "design_b": b_id, **data}
 
 
-def list_comparisons(db: Database) -> list[dict[str, Any]]:
+def list_comparisons(uow: UnitOfWork) -> list[dict[str, Any]]:
     """Comparisons, most recently changed first (another browser opens the newest)."""
-    with db.session() as s:
-        recs = lca_comparisons(s).list()
+    with uow:
         return [{"id": r.id, "design_a": r.design_a_id, "design_b": r.design_b_id, "claim": r.data["claim"],
                  "verdict": (r.data.get("result") or {}).get("verdict"), "stale": r.data.get("stale", True),
-                 "updated_at": iso_utc(r.updated_at)} for r in recs]
+                 "updated_at": iso_utc(r.updated_at)} for r in uow.lca_comparisons.list()]
 
 
-def create_comparison(db: Database, a_id: str, b_id: str, claim: str = "both") -> dict[str, Any]:
-    _load(db, a_id)
-    _load(db, b_id)
-    data = {"claim": claim, "rules": [], "result": None, "stale": True, "last_job": None}
-    with db.session() as s:
-        rec = lca_comparisons(s).add(data, design_a_id=a_id, design_b_id=b_id)
-        return comparison_view(rec.id, rec.version, a_id, b_id, data)
+def create_comparison(uow: UnitOfWork, a_id: str, b_id: str, claim: str = "both",
+                      rules: list[dict[str, Any]] | None = None) -> dict[str, Any]:
+    """A comparison of two stored designs with its claim and rules, stored only if every rule fits them."""
+    with uow:
+        _load(uow, a_id)
+        _load(uow, b_id)
+        named = _with_ids(rules or [])
+        if named:
+            _check_rules(uow, a_id, b_id, named)
+        data = {"claim": claim, "rules": named, "result": None, "stale": True, "last_job": None}
+        rec = uow.lca_comparisons.add(data, design_a_id=a_id, design_b_id=b_id)
+        view = comparison_view(rec.id, rec.version, a_id, b_id, data)
+        uow.commit()
+    return view
 
 
-def _load_comparison(db: Database, cid: str):  # noqa: ANN202
-    with db.session() as s:
-        rec = lca_comparisons(s).get(cid)
-        if rec is None:
-            raise NotFound(f"there is no comparison with id {cid!r}")
-        return rec.id, rec.version, rec.design_a_id, rec.design_b_id, dict(rec.data)
+def _with_ids(rules: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    named = [{**r, "id": r.get("id") or f"r{uuid.uuid4().hex[:6]}"} for r in rules]
+    seen: set[str] = set()
+    for r in named:
+        if r["id"] in seen:
+            raise Conflict(f"the comparison already has a rule {r['id']!r}")
+        seen.add(r["id"])
+    return named
 
 
-def get_comparison(db: Database, cid: str) -> dict[str, Any]:
-    return comparison_view(*_load_comparison(db, cid))
+def _load_comparison(uow: UnitOfWork, cid: str) -> tuple[str, int, str, str, dict[str, Any]]:
+    rec = uow.lca_comparisons.get(cid)
+    if rec is None:
+        raise NotFound(f"there is no comparison with id {cid!r}")
+    return rec.id, rec.version, rec.design_a_id, rec.design_b_id, dict(rec.data)
 
 
-def _save_comparison(db: Database, cid: str, version: int, data: dict[str, Any]) -> int:
-    try:
-        with db.session() as s:
-            return lca_comparisons(s).save(cid, version, data)
-    except StaleDocument:
-        raise Conflict("the comparison was changed elsewhere meanwhile; reload it and try again") from None
+def get_comparison(uow: UnitOfWork, cid: str) -> dict[str, Any]:
+    with uow:
+        return comparison_view(*_load_comparison(uow, cid))
 
 
-def _lcis(db: Database, a_id: str, b_id: str):  # noqa: ANN202
-    fdb = factor_db(db)
-    da, _ = _load(db, a_id)
-    dbb, _ = _load(db, b_id)
+def _lcis(uow: UnitOfWork, a_id: str, b_id: str) -> tuple[PartialLci, PartialLci]:
+    fdb = _factors(uow)
+    da, _ = _load(uow, a_id)
+    dbb, _ = _load(uow, b_id)
     enrich(da, fdb)
     enrich(dbb, fdb)
     return partial_lci(da, fdb), partial_lci(dbb, fdb)
 
 
-def _check_rule(db: Database, a_id: str, b_id: str, rules: list[dict[str, Any]]) -> None:
-    la, lb = _lcis(db, a_id, b_id)
+def _check_rules(uow: UnitOfWork, a_id: str, b_id: str, rules: list[dict[str, Any]]) -> None:
+    la, lb = _lcis(uow, a_id, b_id)
     left_a, left_b, cancelled = cancel_identical(la.parts, lb.parts)
     try:
         normalise_rules(rules, left_a, left_b, cancelled)
@@ -233,46 +257,73 @@ def _check_rule(db: Database, a_id: str, b_id: str, rules: list[dict[str, Any]])
         raise ValidationFailed(str(exc), errors={"rule": [str(exc)]}) from None
 
 
-def add_rule(db: Database, cid: str, rule: dict[str, Any]) -> dict[str, Any]:
-    rid_, version, a_id, b_id, data = _load_comparison(db, cid)
-    rule = {**rule, "id": rule.get("id") or f"r{uuid.uuid4().hex[:6]}"}
-    if any(r["id"] == rule["id"] for r in data["rules"]):
-        raise Conflict(f"the comparison already has a rule {rule['id']!r}")
-    rules = data["rules"] + [rule]
-    _check_rule(db, a_id, b_id, rules)
-    data.update(rules=rules, stale=True)
-    return comparison_view(cid, _save_comparison(db, cid, version, data), a_id, b_id, data)
+def _edit_comparison(uow: UnitOfWork, cid: str, change: Callable[[dict[str, Any]], list[dict[str, Any]] | None]
+                     ) -> dict[str, Any]:
+    """One edit of a comparison in one unit of work: ``change(data)`` alters data in place and returns the rules
+    to check against the designs (None: nothing to check); the comparison becomes stale."""
+    with uow:
+        _, version, a_id, b_id, data = _load_comparison(uow, cid)
+        to_check = change(data)
+        if to_check:
+            _check_rules(uow, a_id, b_id, to_check)
+        data["stale"] = True
+        try:
+            version = uow.lca_comparisons.save(cid, version, data)
+        except StaleDocument:
+            raise Conflict("the comparison was changed elsewhere meanwhile; reload it and try again") from None
+        view = comparison_view(cid, version, a_id, b_id, data)
+        uow.commit()
+    return view
 
 
-def update_rule(db: Database, cid: str, rule_id: str, rule: dict[str, Any]) -> dict[str, Any]:
-    _, version, a_id, b_id, data = _load_comparison(db, cid)
+def add_rule(uow: UnitOfWork, cid: str, rule: dict[str, Any]) -> dict[str, Any]:
+    def change(data: dict[str, Any]) -> list[dict[str, Any]]:
+        data["rules"] = _with_ids(data["rules"] + [rule])
+        return data["rules"]
+
+    return _edit_comparison(uow, cid, change)
+
+
+def _has_rule(data: dict[str, Any], rule_id: str) -> None:
     if not any(r["id"] == rule_id for r in data["rules"]):
         raise NotFound(f"the comparison has no rule {rule_id!r}")
-    rules = [{**rule, "id": rule_id} if r["id"] == rule_id else r for r in data["rules"]]
-    _check_rule(db, a_id, b_id, rules)
-    data.update(rules=rules, stale=True)
-    return comparison_view(cid, _save_comparison(db, cid, version, data), a_id, b_id, data)
 
 
-def delete_rule(db: Database, cid: str, rule_id: str) -> dict[str, Any]:
-    _, version, a_id, b_id, data = _load_comparison(db, cid)
-    if not any(r["id"] == rule_id for r in data["rules"]):
-        raise NotFound(f"the comparison has no rule {rule_id!r}")
-    data.update(rules=[r for r in data["rules"] if r["id"] != rule_id], stale=True)
-    return comparison_view(cid, _save_comparison(db, cid, version, data), a_id, b_id, data)
+def update_rule(uow: UnitOfWork, cid: str, rule_id: str, rule: dict[str, Any]) -> dict[str, Any]:
+    def change(data: dict[str, Any]) -> list[dict[str, Any]]:
+        _has_rule(data, rule_id)
+        data["rules"] = [{**rule, "id": rule_id} if r["id"] == rule_id else r for r in data["rules"]]
+        return data["rules"]
+
+    return _edit_comparison(uow, cid, change)
 
 
-def set_claim(db: Database, cid: str, claim: str) -> dict[str, Any]:
-    _, version, a_id, b_id, data = _load_comparison(db, cid)
-    data.update(claim=claim, stale=True)
-    return comparison_view(cid, _save_comparison(db, cid, version, data), a_id, b_id, data)
+def delete_rule(uow: UnitOfWork, cid: str, rule_id: str) -> dict[str, Any]:
+    def change(data: dict[str, Any]) -> None:
+        _has_rule(data, rule_id)
+        data["rules"] = [r for r in data["rules"] if r["id"] != rule_id]
+
+    return _edit_comparison(uow, cid, change)
 
 
-def run_comparison(db: Database, cid: str, progress, job_id: str | None = None) -> dict[str, Any]:  # noqa: ANN001
-    """The ``compare`` job: rebuild both inventories with the current factors, compare, store the result."""
+def set_claim(uow: UnitOfWork, cid: str, claim: str) -> dict[str, Any]:
+    def change(data: dict[str, Any]) -> None:
+        data["claim"] = claim
+
+    return _edit_comparison(uow, cid, change)
+
+
+def run_comparison(uow: UnitOfWork, cid: str, progress: Callable[[float, str], None],
+                   job_id: str | None = None) -> dict[str, Any]:
+    """The ``compare`` job: rebuild both inventories with the current factors, compare, store the result.
+
+    Two units of work: the read, then (after the solve, which may take seconds) the write of the result onto the
+    freshest version — retried while a rule edit races it, and a :class:`Conflict` (the job fails and is retried)
+    after that, never a result dropped while the job reports success."""
     progress(0.05, "building the inventories")
-    _, _, a_id, b_id, data = _load_comparison(db, cid)
-    la, lb = _lcis(db, a_id, b_id)
+    with uow:
+        _, _, a_id, b_id, data = _load_comparison(uow, cid)
+        la, lb = _lcis(uow, a_id, b_id)
     progress(0.4, f"comparing {len(la.parts)} parts of A with {len(lb.parts)} of B")
     try:
         result = compare(la, lb, data["rules"], claim=data["claim"])
@@ -281,23 +332,26 @@ def run_comparison(db: Database, cid: str, progress, job_id: str | None = None) 
 
         raise JobInputError(f"a rule no longer fits the designs: {exc}") from None
     progress(0.95, "saving the result")
-    for _ in range(5):  # a rule edit meanwhile bumps the version: keep its rules, store this result as stale
-        _, version, _, _, fresh = _load_comparison(db, cid)
-        stale = fresh["rules"] != data["rules"] or fresh["claim"] != data["claim"]
-        fresh.update(result=result.to_dict(), stale=stale, last_job=job_id)
-        try:
-            _save_comparison(db, cid, version, fresh)
-            break
-        except Conflict:
-            continue
+
+    def store() -> None:
+        with uow:
+            _, version, _, _, fresh = _load_comparison(uow, cid)
+            # a rule or claim edited meanwhile: keep the edit, and the result is stale for it
+            stale = fresh["rules"] != data["rules"] or fresh["claim"] != data["claim"]
+            fresh.update(result=result.to_dict(), stale=stale, last_job=job_id)
+            uow.lca_comparisons.save(cid, version, fresh)
+            uow.commit()
+
+    retry_on_conflict(store, "the comparison")
     return {"comparison_id": cid, **result.to_dict()}
 
 
-def export_comparison(db: Database, cid: str) -> dict[str, Any]:
+def export_comparison(uow: UnitOfWork, cid: str) -> dict[str, Any]:
     """Everything of a comparison in one JSON document: both designs (inventories, LCI, footprints), the rules,
     the last result and the factor database version."""
-    comp = get_comparison(db, cid)
-    fdb = factor_db(db)
-    return {"comparison": comp, "design_a": get_design(db, comp["design_a"]),
-            "design_b": get_design(db, comp["design_b"]), "factors_version": fdb["factors"]["version"],
-            "overrides": fdb["overrides"]}
+    with uow:
+        comp = comparison_view(*_load_comparison(uow, cid))
+        fdb = _factors(uow)
+        return {"comparison": comp, "design_a": _design(uow, comp["design_a"]),
+                "design_b": _design(uow, comp["design_b"]), "factors_version": fdb["factors"]["version"],
+                "overrides": fdb["overrides"]}

@@ -15,7 +15,7 @@ class CompareParams(Schema):
 
 
 def _compare(params: dict, progress: Progress, ctx: JobContext) -> dict:
-    return services.run_comparison(ctx.db, params["comparison_id"], progress, job_id=ctx.job_id)
+    return services.run_comparison(ctx.uow(), params["comparison_id"], progress, job_id=ctx.job_id)
 
 
 def register(registry: JobRegistry) -> None:

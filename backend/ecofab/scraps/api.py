@@ -17,7 +17,7 @@ from ..api.problems import documents_problems
 from ..api.schemas import JobSchema
 from ..api.tool_routes import make_tool_blueprint
 from ..api.uploads import KNOWN_TYPES, accepted_upload
-from ..errors import NotFound, ValidationFailed
+from ..errors import ValidationFailed
 from ..jobs import service as jobs
 from . import services
 from .blocks import STRATEGIES
@@ -237,7 +237,7 @@ class AutoBody(AutoParams):
 @bp.response(200, SetSummary(many=True))
 def list_sets():
     """The scrap sets, newest first."""
-    return services.list_sets(runtime().db)
+    return services.list_sets(runtime().uow())
 
 
 @bp.route("/sets", methods=["POST"])
@@ -245,7 +245,7 @@ def list_sets():
 @bp.response(201, SetSchema)
 def create_set(body):
     """Create an empty scrap set."""
-    return services.create_set(runtime().db, body["name"])
+    return services.create_set(runtime().uow(), body["name"])
 
 
 @bp.route("/sets/<string:set_id>")
@@ -253,8 +253,7 @@ def create_set(body):
 @_problems(404)
 def get_set(set_id):
     """A scrap set: its scraps (sizes in inches, colours, source outline), bins and meta-bins."""
-    ss, version = services.get_set(runtime().db, set_id)
-    return services.set_view(set_id, version, ss)
+    return services.get_set(runtime().uow(), set_id)
 
 
 @bp.route("/sets/<string:set_id>/photos", methods=["POST"])
@@ -265,7 +264,7 @@ def add_photo(set_id):
     """Add the scraps found in a photo (1-inch square in the top-left corner); 422 says what to fix."""
     upload, name, _ = accepted_upload(request.files, allowed=PHOTO_TYPES)
     rt = runtime()
-    return services.add_photo(rt.db, rt.blobs, set_id, upload.read(), name)
+    return services.add_photo(rt.uow(), set_id, upload.read(), name)
 
 
 @bp.route("/sets/<string:set_id>/images", methods=["POST"])
@@ -288,7 +287,7 @@ def add_images(set_id):
     if not files:
         raise ValidationFailed("send the images as multipart parts named file", errors={"file": ["required"]})
     rt = runtime()
-    return services.add_images(rt.db, rt.blobs, set_id, files, ppi)
+    return services.add_images(rt.uow(), set_id, files, ppi)
 
 
 @bp.route("/sets/<string:set_id>/csv", methods=["POST"])
@@ -302,7 +301,7 @@ def add_csv(set_id):
         text = upload.read().decode("utf-8-sig")
     except UnicodeDecodeError:
         raise ValidationFailed(f"{name} is not UTF-8 text; save it as CSV UTF-8 and upload again") from None
-    return services.add_csv(runtime().db, set_id, text, name)
+    return services.add_csv(runtime().uow(), set_id, text, name)
 
 
 @bp.route("/sets/<string:set_id>/scraps/<string:scrap_id>", methods=["PATCH"])
@@ -312,7 +311,7 @@ def add_csv(set_id):
 def edit_scrap(body, set_id, scrap_id):
     """Rename a scrap, mark it directional, or correct its outline (its rectangle is recomputed)."""
     rt = runtime()
-    return services.edit_scrap(rt.db, rt.blobs, set_id, scrap_id, body)
+    return services.edit_scrap(rt.uow(), set_id, scrap_id, body)
 
 
 @bp.route("/sets/<string:set_id>/scraps/<string:scrap_id>", methods=["DELETE"])
@@ -320,7 +319,7 @@ def edit_scrap(body, set_id, scrap_id):
 @_problems(404, 409)
 def delete_scrap(set_id, scrap_id):
     """Remove a scrap (a false detection, a piece given away)."""
-    return services.delete_scrap(runtime().db, set_id, scrap_id)
+    return services.delete_scrap(runtime().uow(), set_id, scrap_id)
 
 
 @bp.route("/sets/<string:set_id>/scraps/<string:scrap_id>/image")
@@ -328,17 +327,8 @@ def delete_scrap(set_id, scrap_id):
 @_problems(404)
 def scrap_image(set_id, scrap_id):
     """The scrap's cropped image (its inscribed rectangle)."""
-    from ..errors import NotFound
-    from ..store.models import BlobRecord
-
-    rt = runtime()
-    ss, _ = services.get_set(rt.db, set_id)
-    scrap = next((s for s in ss.scraps if s.id == scrap_id), None)
-    if scrap is None or not scrap.image:
-        raise NotFound(f"scrap {scrap_id!r} has no image in set {set_id!r}")
-    with rt.db.session() as s:
-        blob = s.get(BlobRecord, scrap.image)
-    return send_file(rt.blobs.path_for(blob.sha256), mimetype="image/png")
+    png = services.scrap_image(runtime().uow(), set_id, scrap_id)
+    return send_file(io.BytesIO(png), mimetype="image/png")
 
 
 @bp.route("/sets/<string:set_id>/bins/auto", methods=["POST"])
@@ -347,7 +337,7 @@ def scrap_image(set_id, scrap_id):
 @_problems(404, 409)
 def auto_bin(body, set_id):
     """Sort the scraps into colour bins by hierarchical clustering (CIE94 textile ΔE for colour)."""
-    return services.auto_bin(runtime().db, set_id, body["criterion"], body["colour_mode"], body["n_bins"])
+    return services.auto_bin(runtime().uow(), set_id, body["criterion"], body["colour_mode"], body["n_bins"])
 
 
 @bp.route("/sets/<string:set_id>/bins", methods=["PUT"])
@@ -356,7 +346,7 @@ def auto_bin(body, set_id):
 @_problems(404, 409, 422)
 def put_bins(body, set_id):
     """Replace the bins and meta-bins (move scraps, rename, add, remove)."""
-    return services.set_bins(runtime().db, set_id, body["bins"], body["meta_bins"])
+    return services.set_bins(runtime().uow(), set_id, body["bins"], body["meta_bins"])
 
 
 # --- sessions -----------------------------------------------------------------------------------------
@@ -367,7 +357,7 @@ def put_bins(body, set_id):
 @_problems(404, 422)
 def list_sessions(query):
     """A scrap set's packing sessions, most recent first."""
-    return services.list_sessions(runtime().db, query["set_id"])
+    return services.list_sessions(runtime().uow(), query["set_id"])
 
 
 @bp.route("/sessions", methods=["POST"])
@@ -377,7 +367,7 @@ def list_sessions(query):
 def create_session(body):
     """Start a packing session on a scrap set with a block strategy."""
     settings = {k: body[k] for k in ("strategy", "seam_allowance_in", "threshold_in", "start_length_in")}
-    return services.create_session(runtime().db, body["set_id"], settings)
+    return services.create_session(runtime().uow(), body["set_id"], settings)
 
 
 @bp.route("/sessions/<string:session_id>")
@@ -385,8 +375,7 @@ def create_session(body):
 @_problems(404)
 def get_session(session_id):
     """The session: patchwork pieces, inventory with leftovers, strips, metrics and the next side."""
-    session, version, _ = services.load_session(runtime().db, session_id)
-    return services.session_view(session_id, version, session)
+    return services.get_session(runtime().uow(), session_id)
 
 
 @bp.route("/sessions/<string:session_id>/target", methods=["PUT"])
@@ -395,7 +384,7 @@ def get_session(session_id):
 @_problems(404, 409, 422)
 def put_target(body, session_id):
     """Set the size the patchwork should reach (a tote bag panel, a cushion), drawn over the design."""
-    return services.set_target(runtime().db, session_id, body)
+    return services.set_target(runtime().uow(), session_id, body)
 
 
 @bp.route("/sessions/<string:session_id>/target", methods=["DELETE"])
@@ -403,7 +392,7 @@ def put_target(body, session_id):
 @_problems(404, 409)
 def delete_target(session_id):
     """Clear the target size."""
-    return services.set_target(runtime().db, session_id, None)
+    return services.set_target(runtime().uow(), session_id, None)
 
 
 def _submit(kind: str, params: dict):
@@ -417,7 +406,7 @@ def _submit(kind: str, params: dict):
 @_problems(404, 422)
 def request_options(body, session_id):
     """Generate strip options for the next side as a job (its result lists the ranked options)."""
-    services.load_session(runtime().db, session_id)
+    services.load_session(runtime().uow(), session_id)
     return _submit("options", {**body, "session_id": session_id})
 
 
@@ -427,7 +416,7 @@ def request_options(body, session_id):
 @_problems(404, 422)
 def request_auto(body, session_id):
     """Finish the block automatically (least waste at every step) as a job with progress."""
-    services.load_session(runtime().db, session_id)
+    services.load_session(runtime().uow(), session_id)
     return _submit("auto", {**body, "session_id": session_id})
 
 
@@ -437,7 +426,7 @@ def request_auto(body, session_id):
 @_problems(404, 409, 422)
 def place(body, session_id):
     """Sew an option (optionally reordered) to the next side."""
-    return services.place_option(runtime().db, session_id, body["option"], body["order"], body["version"])
+    return services.place_option(runtime().uow(), session_id, body["option"], body["order"], body["version"])
 
 
 @bp.route("/sessions/<string:session_id>/undo", methods=["POST"])
@@ -446,7 +435,7 @@ def place(body, session_id):
 @_problems(404, 409, 422)
 def undo(body, session_id):
     """Take back the last step (with ``version``, only if the session is still at it: safe to retry)."""
-    return services.undo_redo(runtime().db, session_id, "undo", (body or {}).get("version"))
+    return services.undo_redo(runtime().uow(), session_id, "undo", (body or {}).get("version"))
 
 
 @bp.route("/sessions/<string:session_id>/redo", methods=["POST"])
@@ -455,7 +444,7 @@ def undo(body, session_id):
 @_problems(404, 409, 422)
 def redo(body, session_id):
     """Put back the step last taken back (``version`` as for undo)."""
-    return services.undo_redo(runtime().db, session_id, "redo", (body or {}).get("version"))
+    return services.undo_redo(runtime().uow(), session_id, "redo", (body or {}).get("version"))
 
 
 @bp.route("/sessions/<string:session_id>/revise", methods=["POST"])
@@ -465,7 +454,7 @@ def redo(body, session_id):
 def revise(body, session_id):
     """An option after a hand edit (new order, a piece turned, a fabric swapped), re-evaluated."""
     swap = body["swap"] and {"out": body["swap"]["out"], "in": body["swap"]["in_"]}
-    return services.revise_option(runtime().db, session_id, body["option"], order=body["order"], turn=body["turn"],
+    return services.revise_option(runtime().uow(), session_id, body["option"], order=body["order"], turn=body["turn"],
                                   swap=swap, expected_version=body["version"])
 
 
@@ -475,7 +464,7 @@ def revise(body, session_id):
 @_problems(404, 409, 422)
 def swaps(body, session_id):
     """Scraps that could replace one fabric of an option, least waste first."""
-    return services.list_swaps(runtime().db, session_id, body["option"], body["scrap_id"], body["bins"],
+    return services.list_swaps(runtime().uow(), session_id, body["option"], body["scrap_id"], body["bins"],
                                body["version"])
 
 
@@ -484,28 +473,7 @@ def swaps(body, session_id):
 @_problems(404)
 def instructions_json(session_id):
     """The sewing instructions as data (the in-app preview; the PDF has the same steps)."""
-    return services.instructions_view(runtime().db, session_id)
-
-
-def _image_loader(rt):
-    from PIL import Image
-
-    from ..store.models import BlobRecord
-
-    def image_for(scrap):
-        if not scrap.image:
-            return None
-        with rt.db.session() as s:
-            blob = s.get(BlobRecord, scrap.image)
-        return Image.open(rt.blobs.path_for(blob.sha256)) if blob else None
-    return image_for
-
-
-def _known(session):
-    known = {s.id: s for s in session.scraps}
-    for st in session.states:
-        known.update({s.id: s for s in st.inventory})
-    return known
+    return services.instructions_view(runtime().uow(), session_id)
 
 
 @bp.route("/sessions/<string:session_id>/instructions.pdf")
@@ -513,11 +481,7 @@ def _known(session):
 @_problems(404)
 def instructions(session_id):
     """Sewing instructions: supplies, one section per strip, final size."""
-    from .instructions import instructions_pdf
-
-    rt = runtime()
-    session, _, _ = services.load_session(rt.db, session_id)
-    pdf = instructions_pdf(session, image_for=_image_loader(rt))
+    pdf = services.instructions_pdf(runtime().uow(), session_id)
     return send_file(io.BytesIO(pdf), mimetype="application/pdf", download_name="patchwork-instructions.pdf")
 
 
@@ -526,10 +490,7 @@ def instructions(session_id):
 @_problems(404)
 def render_svg(session_id):
     """The patchwork so far as SVG (one rectangle per piece, in its fabric's colour)."""
-    from .render import patchwork_svg
-
-    session, _, _ = services.load_session(runtime().db, session_id)
-    return Response(patchwork_svg(session.state, _known(session)), mimetype="image/svg+xml")
+    return Response(services.render_svg(runtime().uow(), session_id), mimetype="image/svg+xml")
 
 
 @bp.route("/sessions/<string:session_id>/render.png")
@@ -539,18 +500,5 @@ def render_svg(session_id):
 def render_png(query, session_id):
     """The patchwork so far as PNG, with the fabrics' photos where the set has them (``step``: as it was
     after that step, the strip highlighted)."""
-    from .render import patchwork_png
-
-    rt = runtime()
-    session, _, _ = services.load_session(rt.db, session_id)
-    state, highlight = session.state, None
-    if query["step"] is not None:
-        done = [s for s in session.states[: session.cursor + 1] if s.step == query["step"] + 1]
-        if not done:
-            raise NotFound(f"the design has no step {query['step']} yet; it has {session.state.step} strips")
-        state, highlight = done[0], query["step"]
-    img = patchwork_png(state, _known(session), px_per_in=24, image_for=_image_loader(rt), highlight_step=highlight)
-    buf = io.BytesIO()
-    img.save(buf, format="PNG")
-    buf.seek(0)
-    return send_file(buf, mimetype="image/png")
+    png = services.render_png(runtime().uow(), session_id, query["step"])
+    return send_file(io.BytesIO(png), mimetype="image/png")

@@ -1,12 +1,14 @@
-"""ScrapPack use cases over storage: scrap sets, bins, packing sessions, option and auto-run jobs.
+"""ScrapPack use cases over storage: scrap sets, bins, packing sessions, option and auto-run jobs, renders.
 
-The REST adapter (``api.py``), the job adapter (``tasks.py``) and tests call these; they take the
-database and blob store as arguments and raise ``ecofab.errors`` exceptions with actionable messages.
+The REST adapter (``api.py``), the job adapter (``tasks.py``) and tests call these. Each use case runs in one unit
+of work (``with uow: …; uow.commit()``, see ``ecofab.store.unit_of_work``): a refused request stores nothing. They
+raise ``ecofab.errors`` exceptions with actionable messages.
 """
 
 from __future__ import annotations
 
 import io
+from collections.abc import Callable
 from dataclasses import asdict, replace
 from typing import Any
 
@@ -14,10 +16,9 @@ import numpy as np
 from PIL import Image
 
 from ..errors import Conflict, FileRejected, NotFound, ValidationFailed
-from ..store.blobs import BlobStore
-from ..store.database import Database, iso_utc
-from ..store.document_repository import StaleDocument, packing_sessions, scrap_sets
-from ..store.models import BlobRecord
+from ..store.database import iso_utc
+from ..store.document_repository import StaleDocument
+from ..store.unit_of_work import UnitOfWork, retry_on_conflict
 from .extract import ExtractionError, extract_photo, scrap_from_polygon
 from .inventory import ScrapSetError, parse_size_csv, scrap_from_image
 from .model import Piece, Scrap, StripOption
@@ -27,56 +28,78 @@ from .scrap_set import ScrapSet, ScrapSetEditError
 from .session import PackingError, PackingSession, SessionSettings
 
 __all__ = ["add_csv", "add_images", "add_photo", "auto_bin", "create_session", "create_set", "delete_scrap",
-           "edit_scrap", "get_set", "instructions_view", "list_sessions", "list_swaps", "load_session", "place_option",
-           "revise_option", "run_auto", "run_options", "session_view", "set_bins", "set_target", "set_view",
-           "undo_redo"]
+           "edit_scrap", "get_session", "get_set", "instructions_pdf", "instructions_view", "list_sessions",
+           "list_sets", "list_swaps", "place_option", "render_png", "render_svg", "revise_option", "run_auto",
+           "run_options", "scrap_image", "session_view", "set_bins", "set_target", "set_view", "undo_redo"]
+
+#: image types a photo or scrap image may be stored as, by the format Pillow reads in its bytes
+MEDIA_TYPES = {"JPEG": "image/jpeg", "PNG": "image/png", "WEBP": "image/webp", "TIFF": "image/tiff",
+               "BMP": "image/bmp", "MPO": "image/jpeg"}
 
 
 # --- scrap sets ---------------------------------------------------------------------------------------
 
-def create_set(db: Database, name: str) -> dict[str, Any]:
-    with db.session() as s:
-        rec = scrap_sets(s).add(ScrapSet(name=name).to_dict(), name=name)
-        return set_view(rec.id, rec.version, ScrapSet.from_dict(rec.data))
+def create_set(uow: UnitOfWork, name: str) -> dict[str, Any]:
+    with uow:
+        rec = uow.scrap_sets.add(ScrapSet(name=name).to_dict(), name=name)
+        view = set_view(rec.id, rec.version, ScrapSet.from_dict(rec.data))
+        uow.commit()
+    return view
 
 
-def get_set(db: Database, set_id: str) -> tuple[ScrapSet, int]:
-    with db.session() as s:
-        rec = scrap_sets(s).get(set_id)
+def _set(uow: UnitOfWork, set_id: str) -> tuple[ScrapSet, int]:
+    rec = uow.scrap_sets.get(set_id)
     if rec is None:
         raise NotFound(f"there is no scrap set with id {set_id!r}")
     return ScrapSet.from_dict(rec.data), rec.version
 
 
-def list_sets(db: Database) -> list[dict[str, Any]]:
-    with db.session() as s:
-        recs = scrap_sets(s).list()
-    return [{"id": r.id, "name": r.name, "scraps": len(r.data["scraps"]), "updated_at": iso_utc(r.updated_at)}
-            for r in recs]
+def get_set(uow: UnitOfWork, set_id: str) -> dict[str, Any]:
+    with uow:
+        ss, version = _set(uow, set_id)
+    return set_view(set_id, version, ss)
 
 
-def _save_set(db: Database, set_id: str, version: int, scrap_set: ScrapSet) -> int:
+def list_sets(uow: UnitOfWork) -> list[dict[str, Any]]:
+    with uow:
+        return [{"id": r.id, "name": r.name, "scraps": len(r.data["scraps"]), "updated_at": iso_utc(r.updated_at)}
+                for r in uow.scrap_sets.list()]
+
+
+def _save_set(uow: UnitOfWork, set_id: str, version: int, scrap_set: ScrapSet) -> int:
     try:
-        with db.session() as s:
-            return scrap_sets(s).save(set_id, version, scrap_set.to_dict(), name=scrap_set.name)
+        return uow.scrap_sets.save(set_id, version, scrap_set.to_dict(), name=scrap_set.name)
     except StaleDocument:
         raise Conflict("the scrap set was changed elsewhere meanwhile; reload it and try again") from None
 
 
-def _append(db: Database, set_id: str, scraps: list[Scrap],
-            sources: list[dict[str, Any] | None] | None = None) -> tuple[ScrapSet, int, list[Scrap]]:
-    """Add scraps to the stored set. Appends commute, so when another upload saved first (several photos
-    dropped at once) this reloads and appends again instead of refusing: no upload is lost."""
-    for _ in range(20):
-        ss, version = get_set(db, set_id)
-        added = ss.add(scraps, sources)
-        try:
-            with db.session() as s:
-                version = scrap_sets(s).save(set_id, version, ss.to_dict(), name=ss.name)
-            return ss, version, added
-        except StaleDocument:
-            continue
-    raise Conflict("the scrap set is being changed by many uploads at once; try this file again")
+def _edit_set(uow: UnitOfWork, set_id: str, change: Callable[[UnitOfWork, ScrapSet], None]) -> dict[str, Any]:
+    """One edit of a scrap set in one unit of work: ``change(uow, set)`` alters the set in place."""
+    with uow:
+        ss, version = _set(uow, set_id)
+        change(uow, ss)
+        view = set_view(set_id, _save_set(uow, set_id, version, ss), ss)
+        uow.commit()
+    return view
+
+
+def _append(uow: UnitOfWork, set_id: str, make: Callable[[UnitOfWork], tuple[list[Scrap], list[Any] | None]],
+            extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Store new scraps (``make`` puts their images and returns them) and add them to the set, in one unit of
+    work. Appends commute, so when another upload saved first (several photos dropped at once) the whole use case
+    runs again on the fresher set instead of refusing: no upload is lost."""
+
+    def use_case() -> dict[str, Any]:
+        with uow:
+            ss, version = _set(uow, set_id)
+            scraps, sources = make(uow)
+            added = ss.add(scraps, sources)
+            version = uow.scrap_sets.save(set_id, version, ss.to_dict(), name=ss.name)
+            view = {"set": set_view(set_id, version, ss), **(extra or {}), "added": [s.id for s in added]}
+            uow.commit()
+        return view
+
+    return retry_on_conflict(use_case, "the scrap set (many uploads at once)", attempts=20)
 
 
 def set_view(set_id: str, version: int, ss: ScrapSet) -> dict[str, Any]:
@@ -86,44 +109,57 @@ def set_view(set_id: str, version: int, ss: ScrapSet) -> dict[str, Any]:
             "total_area_in2": round(sum(s.area_in2 for s in ss.scraps), 3)}
 
 
-def _store_png(db: Database, blobs: BlobStore, data: bytes, name: str) -> str:
-    with db.session() as s:
-        return blobs.put(s, data, filename=name, media_type="image/png").id
+def _media_type(data: bytes, filename: str) -> str:
+    try:
+        fmt = Image.open(io.BytesIO(data)).format or ""
+    except Exception:  # noqa: BLE001 — extraction already read it; an unreadable one is refused there
+        raise FileRejected(f"{filename}: not an image this tool reads", file=filename) from None
+    return MEDIA_TYPES.get(fmt, "application/octet-stream")
 
 
-def add_photo(db: Database, blobs: BlobStore, set_id: str, data: bytes, filename: str) -> dict[str, Any]:
-    """Extract the scraps of a photo into the set; the photo is kept so outlines can be corrected later."""
-    get_set(db, set_id)  # 404 before the work
+def add_photo(uow: UnitOfWork, set_id: str, data: bytes, filename: str) -> dict[str, Any]:
+    """Extract the scraps of a photo into the set; the photo is kept (as the type its bytes are) so outlines can
+    be corrected later. One transaction: the photo, every crop and the set change land together or not at all."""
+    with uow:
+        _set(uow, set_id)  # 404 before the work
     try:
         result = extract_photo(data)
     except ExtractionError as exc:
         raise FileRejected(f"{filename}: {exc}", file=filename) from None
-    with db.session() as s:
-        photo_id = blobs.put(s, data, filename=filename, media_type="image/jpeg").id
-    scraps, sources = [], []
-    for k, e in enumerate(result.scraps):
-        crop = _store_png(db, blobs, e.crop_png, f"{filename}-{k}.png")
-        scraps.append(Scrap(id="", name=f"{filename} #{k + 1}", width_in=e.width_in, height_in=e.height_in,
-                            avg_rgb=e.avg_rgb, dominant_rgb=e.dominant_rgb, image=crop))
-        sources.append({"photo": photo_id, "ppi": result.calibration.pixels_per_inch,
-                        "polygon": [list(p) for p in e.polygon], "rect_px": list(e.rect_px)})
-    ss, version, added = _append(db, set_id, scraps, sources)
-    return {"set": set_view(set_id, version, ss), "photo": {"id": photo_id, "width_px": result.width_px,
-            "height_px": result.height_px, "pixels_per_inch": result.calibration.pixels_per_inch,
-            "square": [list(c) for c in result.calibration.corners]}, "added": [s.id for s in added]}
+    media_type = _media_type(data, filename)
+    photo: dict[str, Any] = {"width_px": result.width_px, "height_px": result.height_px,
+                             "pixels_per_inch": result.calibration.pixels_per_inch,
+                             "square": [list(c) for c in result.calibration.corners]}
+
+    def make(uow: UnitOfWork) -> tuple[list[Scrap], list[Any]]:
+        photo["id"] = uow.blobs.put(data, filename=filename, media_type=media_type).id
+        scraps, sources = [], []
+        for k, e in enumerate(result.scraps):
+            crop = uow.blobs.put(e.crop_png, filename=f"{filename}-{k}.png", media_type="image/png").id
+            scraps.append(Scrap(id="", name=f"{filename} #{k + 1}", width_in=e.width_in, height_in=e.height_in,
+                                avg_rgb=e.avg_rgb, dominant_rgb=e.dominant_rgb, image=crop))
+            sources.append({"photo": photo["id"], "ppi": result.calibration.pixels_per_inch,
+                            "polygon": [list(p) for p in e.polygon], "rect_px": list(e.rect_px)})
+        return scraps, sources
+
+    return _append(uow, set_id, make, {"photo": photo})
 
 
-def add_images(db: Database, blobs: BlobStore, set_id: str, files: list[tuple[str, bytes]], ppi: float) -> dict:
-    get_set(db, set_id)
+def add_images(uow: UnitOfWork, set_id: str, files: list[tuple[str, bytes]], ppi: float) -> dict[str, Any]:
+    with uow:
+        _set(uow, set_id)
     scraps = []
     for name, data in files:
         try:
-            scrap = scrap_from_image(data, ppi, scrap_id="", name=name)
+            scraps.append((scrap_from_image(data, ppi, scrap_id="", name=name), name, _as_png(data)))
         except ScrapSetError as exc:
             raise FileRejected(str(exc), file=name) from None
-        scraps.append(replace(scrap, image=_store_png(db, blobs, _as_png(data), name)))
-    ss, version, added = _append(db, set_id, scraps)
-    return {"set": set_view(set_id, version, ss), "added": [s.id for s in added]}
+
+    def make(uow: UnitOfWork) -> tuple[list[Scrap], None]:
+        return [replace(scrap, image=uow.blobs.put(png, filename=name, media_type="image/png").id)
+                for scrap, name, png in scraps], None
+
+    return _append(uow, set_id, make)
 
 
 def _as_png(data: bytes) -> bytes:
@@ -135,112 +171,150 @@ def _as_png(data: bytes) -> bytes:
     return buf.getvalue()
 
 
-def add_csv(db: Database, set_id: str, text: str, filename: str) -> dict:
-    get_set(db, set_id)
+def add_csv(uow: UnitOfWork, set_id: str, text: str, filename: str) -> dict[str, Any]:
+    with uow:
+        _set(uow, set_id)
     try:
         scraps = parse_size_csv(text, where=filename)
     except ScrapSetError as exc:
         raise FileRejected(str(exc), file=filename, line=exc.line) from None
-    ss, version, added = _append(db, set_id, scraps)
-    return {"set": set_view(set_id, version, ss), "added": [s.id for s in added]}
+    return _append(uow, set_id, lambda uow: (scraps, None))
 
 
-def edit_scrap(db: Database, blobs: BlobStore, set_id: str, scrap_id: str, changes: dict[str, Any]) -> dict:
+def edit_scrap(uow: UnitOfWork, set_id: str, scrap_id: str, changes: dict[str, Any]) -> dict[str, Any]:
     """Rename, mark directional, or give a corrected outline (recomputes rectangle, size, crop, colours)."""
-    ss, version = get_set(db, set_id)
-    try:
-        scrap = ss.get(scrap_id)
-    except ScrapSetEditError as exc:
-        raise NotFound(str(exc)) from None
-    if "polygon" in changes:
-        src = ss.sources.get(scrap_id)
-        if not src:
-            raise Conflict(f"scrap {scrap_id} did not come from a photo; only photo scraps have an outline")
-        with db.session() as s:
-            photo = s.get(BlobRecord, src["photo"])
-        img = np.asarray(Image.open(blobs.path_for(photo.sha256)).convert("RGB"))
+
+    def change(uow: UnitOfWork, ss: ScrapSet) -> None:
         try:
-            e = scrap_from_polygon(img, np.asarray(changes["polygon"], dtype=float), src["ppi"])
-        except ExtractionError as exc:
-            raise ValidationFailed(f"the outline is not usable: {exc}", errors={"polygon": [str(exc)]}) from None
-        scrap = replace(scrap, width_in=e.width_in, height_in=e.height_in, avg_rgb=e.avg_rgb,
-                        dominant_rgb=e.dominant_rgb, image=_store_png(db, blobs, e.crop_png, f"{scrap.name}.png"))
-        ss.sources[scrap_id] = {**src, "polygon": [list(p) for p in e.polygon], "rect_px": list(e.rect_px)}
-    if "name" in changes:
-        scrap = replace(scrap, name=str(changes["name"])[:200])
-    if "directional" in changes:
-        scrap = replace(scrap, directional=bool(changes["directional"]))
-    ss.replace_scrap(scrap)
-    return set_view(set_id, _save_set(db, set_id, version, ss), ss)
+            scrap = ss.get(scrap_id)
+        except ScrapSetEditError as exc:
+            raise NotFound(str(exc)) from None
+        if "polygon" in changes:
+            src = ss.sources.get(scrap_id)
+            if not src:
+                raise Conflict(f"scrap {scrap_id} did not come from a photo; only photo scraps have an outline")
+            photo = uow.blobs.get(src["photo"])
+            img = np.asarray(Image.open(io.BytesIO(uow.blobs.read(photo))).convert("RGB"))
+            try:
+                e = scrap_from_polygon(img, np.asarray(changes["polygon"], dtype=float), src["ppi"])
+            except ExtractionError as exc:
+                raise ValidationFailed(f"the outline is not usable: {exc}", errors={"polygon": [str(exc)]}) from None
+            crop = uow.blobs.put(e.crop_png, filename=f"{scrap.name}.png", media_type="image/png").id
+            scrap = replace(scrap, width_in=e.width_in, height_in=e.height_in, avg_rgb=e.avg_rgb,
+                            dominant_rgb=e.dominant_rgb, image=crop)
+            ss.sources[scrap_id] = {**src, "polygon": [list(p) for p in e.polygon], "rect_px": list(e.rect_px)}
+        if "name" in changes:
+            scrap = replace(scrap, name=str(changes["name"])[:200])
+        if "directional" in changes:
+            scrap = replace(scrap, directional=bool(changes["directional"]))
+        ss.replace_scrap(scrap)
+
+    return _edit_set(uow, set_id, change)
 
 
-def delete_scrap(db: Database, set_id: str, scrap_id: str) -> dict:
-    ss, version = get_set(db, set_id)
-    try:
-        ss.remove(scrap_id)
-    except ScrapSetEditError as exc:
-        raise NotFound(str(exc)) from None
-    return set_view(set_id, _save_set(db, set_id, version, ss), ss)
+def delete_scrap(uow: UnitOfWork, set_id: str, scrap_id: str) -> dict[str, Any]:
+    def change(uow: UnitOfWork, ss: ScrapSet) -> None:
+        try:
+            ss.remove(scrap_id)
+        except ScrapSetEditError as exc:
+            raise NotFound(str(exc)) from None
+
+    return _edit_set(uow, set_id, change)
 
 
-def auto_bin(db: Database, set_id: str, criterion: str, colour_mode: str, n_bins: int | None) -> dict:
-    ss, version = get_set(db, set_id)
-    if not ss.scraps:
-        raise Conflict("the set has no scraps to bin; add photos, images or a CSV first")
-    ss.auto_bin(criterion, colour_mode, n_bins)
-    return set_view(set_id, _save_set(db, set_id, version, ss), ss)
+def auto_bin(uow: UnitOfWork, set_id: str, criterion: str, colour_mode: str, n_bins: int | None) -> dict[str, Any]:
+    def change(uow: UnitOfWork, ss: ScrapSet) -> None:
+        if not ss.scraps:
+            raise Conflict("the set has no scraps to bin; add photos, images or a CSV first")
+        ss.auto_bin(criterion, colour_mode, n_bins)
+
+    return _edit_set(uow, set_id, change)
 
 
-def set_bins(db: Database, set_id: str, bins: dict[str, list[str]], meta_bins: dict[str, list[str]] | None) -> dict:
-    ss, version = get_set(db, set_id)
-    try:
-        ss.set_bins(bins, meta_bins)
-    except ScrapSetEditError as exc:
-        raise ValidationFailed(str(exc), errors={"bins": [str(exc)]}) from None
-    return set_view(set_id, _save_set(db, set_id, version, ss), ss)
+def set_bins(uow: UnitOfWork, set_id: str, bins: dict[str, list[str]],
+             meta_bins: dict[str, list[str]] | None) -> dict[str, Any]:
+    def change(uow: UnitOfWork, ss: ScrapSet) -> None:
+        try:
+            ss.set_bins(bins, meta_bins)
+        except ScrapSetEditError as exc:
+            raise ValidationFailed(str(exc), errors={"bins": [str(exc)]}) from None
+
+    return _edit_set(uow, set_id, change)
+
+
+def scrap_image(uow: UnitOfWork, set_id: str, scrap_id: str) -> bytes:
+    """The scrap's cropped image (PNG bytes)."""
+    with uow:
+        ss, _ = _set(uow, set_id)
+        scrap = next((s for s in ss.scraps if s.id == scrap_id), None)
+        blob = uow.blobs.get(scrap.image) if scrap is not None and scrap.image else None
+        if blob is None:
+            raise NotFound(f"scrap {scrap_id!r} has no image in set {set_id!r}")
+        return uow.blobs.read(blob)
 
 
 # --- sessions -----------------------------------------------------------------------------------------
 
-def create_session(db: Database, set_id: str, settings: dict[str, Any]) -> dict:
-    ss, _ = get_set(db, set_id)
-    try:
-        session = PackingSession(ss.scraps, SessionSettings(**settings), bins=ss.session_bins())
-    except PackingError as exc:
-        raise ValidationFailed(str(exc)) from None
-    with db.session() as s:
-        rec = packing_sessions(s).add(session.to_dict(), scrap_set_id=set_id)
-    return session_view(rec.id, rec.version, session)
+def create_session(uow: UnitOfWork, set_id: str, settings: dict[str, Any]) -> dict[str, Any]:
+    with uow:
+        ss, _ = _set(uow, set_id)
+        try:
+            session = PackingSession(ss.scraps, SessionSettings(**settings), bins=ss.session_bins())
+        except PackingError as exc:
+            raise ValidationFailed(str(exc)) from None
+        rec = uow.packing_sessions.add(session.to_dict(), scrap_set_id=set_id)
+        view = session_view(rec.id, rec.version, session)
+        uow.commit()
+    return view
 
 
-def list_sessions(db: Database, set_id: str) -> list[dict[str, Any]]:
+def list_sessions(uow: UnitOfWork, set_id: str) -> list[dict[str, Any]]:
     """A set's packing sessions, most recently changed first (so another browser finds the design)."""
-    get_set(db, set_id)
-    with db.session() as s:
-        recs = packing_sessions(s).list(scrap_set_id=set_id)
-    out = []
-    for r in recs:
-        st = r.data["states"][r.data["cursor"]]
-        out.append({"id": r.id, "strategy": r.data["settings"]["strategy"], "step": st["step"],
-                    "updated_at": iso_utc(r.updated_at), "version": r.version})
-    return out
+    with uow:
+        _set(uow, set_id)
+        out = []
+        for r in uow.packing_sessions.list(scrap_set_id=set_id):
+            st = r.data["states"][r.data["cursor"]]
+            out.append({"id": r.id, "strategy": r.data["settings"]["strategy"], "step": st["step"],
+                        "updated_at": iso_utc(r.updated_at), "version": r.version})
+        return out
 
 
-def load_session(db: Database, session_id: str) -> tuple[PackingSession, int, str]:
-    with db.session() as s:
-        rec = packing_sessions(s).get(session_id)
+def _session(uow: UnitOfWork, session_id: str) -> tuple[PackingSession, int]:
+    rec = uow.packing_sessions.get(session_id)
     if rec is None:
         raise NotFound(f"there is no packing session with id {session_id!r}")
-    return PackingSession.from_dict(rec.data), rec.version, rec.scrap_set_id
+    return PackingSession.from_dict(rec.data), rec.version
 
 
-def _save_session(db: Database, session_id: str, version: int, session: PackingSession) -> int:
+def load_session(uow: UnitOfWork, session_id: str) -> tuple[PackingSession, int]:
+    """A session and its version, read in a unit of work of its own (a job's first step; a 404 check)."""
+    with uow:
+        return _session(uow, session_id)
+
+
+def get_session(uow: UnitOfWork, session_id: str) -> dict[str, Any]:
+    session, version = load_session(uow, session_id)
+    return session_view(session_id, version, session)
+
+
+def _save_session(uow: UnitOfWork, session_id: str, version: int, session: PackingSession) -> int:
     try:
-        with db.session() as s:
-            return packing_sessions(s).save(session_id, version, session.to_dict())
+        return uow.packing_sessions.save(session_id, version, session.to_dict())
     except StaleDocument:
         raise Conflict("the session was changed elsewhere meanwhile (another tab, or an automatic run); "
                        "reload it and try again") from None
+
+
+def _edit_session(uow: UnitOfWork, session_id: str,
+                  change: Callable[[PackingSession, int], None]) -> dict[str, Any]:
+    """One edit of a packing session in one unit of work: ``change(session, version)`` alters it in place."""
+    with uow:
+        session, version = _session(uow, session_id)
+        change(session, version)
+        view = session_view(session_id, _save_session(uow, session_id, version, session), session)
+        uow.commit()
+    return view
 
 
 def _option_view(o: StripOption, session: PackingSession | None = None) -> dict[str, Any]:
@@ -283,38 +357,37 @@ def _piece(d: dict[str, Any]) -> Piece:
                                errors={"option": ["malformed piece"]}) from None
 
 
-def place_option(db: Database, session_id: str, option: dict[str, Any], order: list[str] | None,
-                 expected_version: int | None = None) -> dict:
-    session, version, _ = load_session(db, session_id)
-    if expected_version is not None and expected_version != version:
-        raise Conflict("the session changed since these options were made; request new options")
-    pieces = tuple(_piece(p) for p in option.get("pieces", []))
-    if not pieces:
-        raise ValidationFailed("the option has no pieces", errors={"option": ["pieces is empty"]})
-    strip = StripOption(pieces=pieces, thickness_in=0.0, length_in=0.0,
-                        target_in=float(option.get("target_in", 0.0)), wasted_in2=0.0)
-    try:
-        session.place(strip, order)
-    except PackingError as exc:
-        raise Conflict(str(exc)) from None
-    return session_view(session_id, _save_session(db, session_id, version, session), session)
+def place_option(uow: UnitOfWork, session_id: str, option: dict[str, Any], order: list[str] | None,
+                 expected_version: int | None = None) -> dict[str, Any]:
+    strip = _strip(option)
+
+    def change(session: PackingSession, version: int) -> None:
+        if expected_version is not None and expected_version != version:
+            raise Conflict("the session changed since these options were made; request new options")
+        try:
+            session.place(strip, order)
+        except PackingError as exc:
+            raise Conflict(str(exc)) from None
+
+    return _edit_session(uow, session_id, change)
 
 
-def undo_redo(db: Database, session_id: str, action: str, expected_version: int | None = None) -> dict:
-    session, version, _ = load_session(db, session_id)
-    if expected_version is not None and expected_version != version:
-        raise Conflict(f"the session is at version {version}, not {expected_version}: it changed meanwhile "
-                       "(another tab, or this request was already applied); reload it")
-    try:
-        session.undo() if action == "undo" else session.redo()
-    except PackingError as exc:
-        raise Conflict(str(exc)) from None
-    return session_view(session_id, _save_session(db, session_id, version, session), session)
+def undo_redo(uow: UnitOfWork, session_id: str, action: str, expected_version: int | None = None) -> dict[str, Any]:
+    def change(session: PackingSession, version: int) -> None:
+        if expected_version is not None and expected_version != version:
+            raise Conflict(f"the session is at version {version}, not {expected_version}: it changed meanwhile "
+                           "(another tab, or this request was already applied); reload it")
+        try:
+            session.undo() if action == "undo" else session.redo()
+        except PackingError as exc:
+            raise Conflict(str(exc)) from None
+
+    return _edit_session(uow, session_id, change)
 
 
-def run_options(db: Database, params: dict[str, Any], progress) -> dict[str, Any]:  # noqa: ANN001
-    """The ``options`` job: strip options for a session's next side, filtered and ranked."""
-    session, version, _ = load_session(db, params["session_id"])
+def run_options(uow: UnitOfWork, params: dict[str, Any], progress) -> dict[str, Any]:  # noqa: ANN001
+    """The ``options`` job: strip options for a session's next side, filtered and ranked (reads only)."""
+    session, version = load_session(uow, params["session_id"])
     progress(0.05, "building the strip model")
     bins = params.get("bins") or None
     known = {s.id: s for s in session.state.inventory}
@@ -358,12 +431,15 @@ def run_options(db: Database, params: dict[str, Any], progress) -> dict[str, Any
             "seconds": round(result.seconds, 3), "solver": result.solver, "notes": result.notes}
 
 
-def run_auto(db: Database, params: dict[str, Any], progress) -> dict[str, Any]:  # noqa: ANN001
-    """The ``auto`` job: least-waste option at every step from the current state, then save."""
-    session, version, _ = load_session(db, params["session_id"])
+def run_auto(uow: UnitOfWork, params: dict[str, Any], progress) -> dict[str, Any]:  # noqa: ANN001
+    """The ``auto`` job: least-waste option at every step from the current state, then save onto the version it
+    started from (an edit meanwhile is a Conflict: the job fails and says so, the user's edit is kept)."""
+    session, version = load_session(uow, params["session_id"])
     progress(0.01, "starting the automatic run")
     session.auto_complete(progress, time_budget_s=params.get("time_budget_s", 2.0))
-    _save_session(db, params["session_id"], version, session)
+    with uow:
+        _save_session(uow, params["session_id"], version, session)
+        uow.commit()
     return {"session_id": params["session_id"], "metrics": session.metrics()}
 
 
@@ -386,12 +462,12 @@ def _check_current(session: PackingSession, version: int, expected: int | None, 
         raise Conflict(f"scrap(s) {', '.join(gone)} are no longer in the inventory; request new options")
 
 
-def revise_option(db: Database, session_id: str, option: dict[str, Any], *, order: list[str] | None = None,
+def revise_option(uow: UnitOfWork, session_id: str, option: dict[str, Any], *, order: list[str] | None = None,
                   turn: str | None = None, swap: dict[str, Any] | None = None,
                   expected_version: int | None = None) -> dict[str, Any]:
     """An option after a hand edit — a new sewing ``order``, one piece turned 90° (``turn``: its scrap
     id), or one fabric swapped (``swap``: ``{"out": id, "in": id}``) — re-evaluated with its preview."""
-    session, version, _ = load_session(db, session_id)
+    session, version = load_session(uow, session_id)
     strip = _strip(option)
     _check_current(session, version, expected_version, strip)
     try:
@@ -415,10 +491,10 @@ def revise_option(db: Database, session_id: str, option: dict[str, Any], *, orde
     return _option_view(rank_options([strip], known)[0], session)
 
 
-def list_swaps(db: Database, session_id: str, option: dict[str, Any], scrap_id: str,
+def list_swaps(uow: UnitOfWork, session_id: str, option: dict[str, Any], scrap_id: str,
                bins: list[str] | None = None, expected_version: int | None = None) -> dict[str, Any]:
     """Scraps that can replace ``scrap_id`` in the option (optionally only from ``bins``), least waste first."""
-    session, version, _ = load_session(db, session_id)
+    session, version = load_session(uow, session_id)
     strip = _strip(option)
     _check_current(session, version, expected_version, strip)
     try:
@@ -432,18 +508,76 @@ def list_swaps(db: Database, session_id: str, option: dict[str, Any], scrap_id: 
         {"scrap": asdict(s), "option": _option_view(rank_options([o], known)[0], session)} for s, o in choices]}
 
 
-def set_target(db: Database, session_id: str, target: dict[str, Any] | None) -> dict[str, Any]:
+def set_target(uow: UnitOfWork, session_id: str, target: dict[str, Any] | None) -> dict[str, Any]:
     """Set (or clear, with None) the size the patchwork is meant to reach, e.g. a cushion front."""
-    session, version, _ = load_session(db, session_id)
-    session.target = None if target is None else {
-        "label": str(target.get("label") or "target")[:80], "width_in": float(target["width_in"]),
-        "height_in": float(target["height_in"])}
-    return session_view(session_id, _save_session(db, session_id, version, session), session)
+
+    def change(session: PackingSession, version: int) -> None:
+        session.target = None if target is None else {
+            "label": str(target.get("label") or "target")[:80], "width_in": float(target["width_in"]),
+            "height_in": float(target["height_in"])}
+
+    return _edit_session(uow, session_id, change)
 
 
-def instructions_view(db: Database, session_id: str) -> dict[str, Any]:
+def instructions_view(uow: UnitOfWork, session_id: str) -> dict[str, Any]:
     """The sewing instructions as data, for the in-app preview (the PDF has the same steps)."""
     from .instructions import instruction_steps
 
-    session, version, _ = load_session(db, session_id)
+    session, version = load_session(uow, session_id)
     return {"session_id": session_id, "version": version, **instruction_steps(session)}
+
+
+# --- renders and the PDF -------------------------------------------------------------------------------
+
+def _image_loader(uow: UnitOfWork) -> Callable[[Scrap], Image.Image | None]:
+    """Scrap → its photo crop, read through ``uow`` (which must be open)."""
+
+    def image_for(scrap: Scrap) -> Image.Image | None:
+        blob = uow.blobs.get(scrap.image) if scrap.image else None
+        return Image.open(io.BytesIO(uow.blobs.read(blob))) if blob else None
+
+    return image_for
+
+
+def _known(session: PackingSession) -> dict[str, Scrap]:
+    known = {s.id: s for s in session.scraps}
+    for st in session.states:
+        known.update({s.id: s for s in st.inventory})
+    return known
+
+
+def instructions_pdf(uow: UnitOfWork, session_id: str) -> bytes:
+    """Sewing instructions as PDF bytes: supplies, one section per strip, final size."""
+    from .instructions import instructions_pdf as build
+
+    with uow:
+        session, _ = _session(uow, session_id)
+        return build(session, image_for=_image_loader(uow))
+
+
+def render_svg(uow: UnitOfWork, session_id: str) -> str:
+    """The patchwork so far as SVG text (one rectangle per piece, in its fabric's colour)."""
+    from .render import patchwork_svg
+
+    session, _ = load_session(uow, session_id)
+    return patchwork_svg(session.state, _known(session))
+
+
+def render_png(uow: UnitOfWork, session_id: str, step: int | None = None) -> bytes:
+    """The patchwork so far as PNG bytes, with the fabrics' photos where the set has them (``step``: as it was
+    after that step, the strip highlighted)."""
+    from .render import patchwork_png
+
+    with uow:
+        session, _ = _session(uow, session_id)
+        state, highlight = session.state, None
+        if step is not None:
+            done = [s for s in session.states[: session.cursor + 1] if s.step == step + 1]
+            if not done:
+                raise NotFound(f"the design has no step {step} yet; it has {session.state.step} strips")
+            state, highlight = done[0], step
+        img = patchwork_png(state, _known(session), px_per_in=24, image_for=_image_loader(uow),
+                            highlight_step=highlight)
+    buf = io.BytesIO()
+    img.save(buf, format="PNG")
+    return buf.getvalue()

@@ -33,11 +33,11 @@ class AutoParams(Schema):
 
 
 def _options(params: dict, progress: Progress, ctx: JobContext) -> dict:
-    return services.run_options(ctx.db, params, progress)
+    return services.run_options(ctx.uow(), params, progress)
 
 
 def _auto(params: dict, progress: Progress, ctx: JobContext) -> dict:
-    return services.run_auto(ctx.db, params, progress)
+    return services.run_auto(ctx.uow(), params, progress)
 
 
 def register(registry: JobRegistry) -> None:

@@ -60,6 +60,10 @@ class Database:
             return engine
         return create_engine(url, pool_pre_ping=True, pool_size=5, max_overflow=10)
 
+    def new_session(self) -> Session:
+        """A session the caller commits and closes (the unit of work does)."""
+        return self._sessions()
+
     @contextmanager
     def session(self) -> Iterator[Session]:
         s = self._sessions()

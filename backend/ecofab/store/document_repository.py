@@ -38,8 +38,8 @@ class DocumentRepository(Generic[R]):
     def __init__(self, session: Session, model: type[R]) -> None:
         self.session, self.model = session, model
 
-    def add(self, data: dict[str, Any], owner: str = DEFAULT_OWNER, **columns: Any) -> R:
-        record = self.model(id=uuid.uuid4().hex, owner=owner, data=data, version=1, **columns)
+    def add(self, data: dict[str, Any], owner: str = DEFAULT_OWNER, doc_id: str | None = None, **columns: Any) -> R:
+        record = self.model(id=doc_id or uuid.uuid4().hex, owner=owner, data=data, version=1, **columns)
         self.session.add(record)
         self.session.flush()
         return record

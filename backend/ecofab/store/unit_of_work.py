@@ -1,0 +1,129 @@
+"""A unit of work per use case (Cosmic Python, ch. 6): repositories over one transaction, committed once.
+
+A service function does ``with uow: …; uow.commit()``. Leaving the block without ``commit()`` — a refused rule,
+a stale document, any error — rolls everything back, so a request answered 4xx stores nothing. The same
+instance can be entered again: each ``with`` is a new transaction (a job that computes between a read and a
+write uses two).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any, Protocol, TypeVar
+
+from sqlalchemy.orm import Session
+
+from ..errors import Conflict
+from .blobs import BlobStore
+from .database import Database
+from .document_repository import DocumentRepository, StaleDocument
+from .models import (
+    BlobRecord,
+    KnitMeshRecord,
+    LcaComparisonRecord,
+    LcaDesignRecord,
+    LcaFactorOverridesRecord,
+    PackingSessionRecord,
+    ScrapSetRecord,
+)
+
+__all__ = ["CONFLICT_ATTEMPTS", "BlobRepository", "SqlUnitOfWork", "UnitOfWork", "retry_on_conflict"]
+
+#: how often a use case that lost an optimistic-concurrency race is run again before the caller hears 409
+CONFLICT_ATTEMPTS = 5
+
+T = TypeVar("T")
+
+
+class BlobRepository:
+    """Uploaded and generated files: the bytes in the content-addressed store, the row in this transaction."""
+
+    def __init__(self, session: Session, store: BlobStore | None) -> None:
+        self.session, self.store = session, store
+
+    def put(self, data: bytes, *, filename: str, media_type: str) -> BlobRecord:
+        if self.store is None:
+            raise RuntimeError("this unit of work was built without a blob store")
+        return self.store.put(self.session, data, filename=filename, media_type=media_type)
+
+    def get(self, blob_id: str) -> BlobRecord | None:
+        return self.session.get(BlobRecord, blob_id)
+
+    def read(self, record: BlobRecord) -> bytes:
+        if self.store is None:
+            raise RuntimeError("this unit of work was built without a blob store")
+        return self.store.read(record)
+
+
+class UnitOfWork(Protocol):
+    """What a use case sees: one repository per stored resource, and commit."""
+
+    lca_designs: Any
+    lca_comparisons: Any
+    lca_factor_overrides: Any
+    scrap_sets: Any
+    packing_sessions: Any
+    knit_meshes: Any
+    blobs: Any
+
+    def __enter__(self) -> UnitOfWork: ...
+
+    def __exit__(self, *exc: object) -> None: ...
+
+    def commit(self) -> None: ...
+
+    def rollback(self) -> None: ...
+
+
+class SqlUnitOfWork:
+    """The unit of work over the SQL database (SQLite or PostgreSQL) and the blob store."""
+
+    def __init__(self, db: Database, blobs: BlobStore | None = None) -> None:
+        self.db, self.blob_store = db, blobs
+        self._session: Session | None = None
+
+    def __enter__(self) -> SqlUnitOfWork:
+        if self._session is not None:
+            raise RuntimeError("a unit of work is not re-entrant: finish the outer use case first")
+        s = self._session = self.db.new_session()
+        self.lca_designs = DocumentRepository(s, LcaDesignRecord)
+        self.lca_comparisons = DocumentRepository(s, LcaComparisonRecord)
+        self.lca_factor_overrides = DocumentRepository(s, LcaFactorOverridesRecord)
+        self.scrap_sets = DocumentRepository(s, ScrapSetRecord)
+        self.packing_sessions = DocumentRepository(s, PackingSessionRecord)
+        self.knit_meshes = DocumentRepository(s, KnitMeshRecord)
+        self.blobs = BlobRepository(s, self.blob_store)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        session, self._session = self._session, None
+        if session is not None:
+            # close() ends the transaction, dropping whatever was not committed, and detaches the objects with what
+            # they had loaded (an explicit rollback would expire them, and a view built from one would fail)
+            session.close()
+
+    @property
+    def session(self) -> Session:
+        if self._session is None:
+            raise RuntimeError("use the unit of work inside `with uow:`")
+        return self._session
+
+    def commit(self) -> None:
+        self.session.commit()
+
+    def rollback(self) -> None:
+        self.session.rollback()
+
+
+def retry_on_conflict(use_case: Callable[[], T], what: str, attempts: int = CONFLICT_ATTEMPTS) -> T:
+    """Run ``use_case`` (which opens its own unit of work) again while it loses a version race; after
+    ``attempts`` losses raise :class:`Conflict` naming ``what`` — never a silent drop."""
+    for _ in range(attempts - 1):
+        try:
+            return use_case()
+        except StaleDocument:
+            continue
+    try:
+        return use_case()
+    except StaleDocument:
+        raise Conflict(f"{what} kept changing elsewhere ({attempts} tries); reload it and try again") from None

@@ -1,0 +1,35 @@
+"""Knit use cases as units of work (in-memory unit of work)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from ecofab.errors import FileRejected, NotFound
+from ecofab.knit import services
+from tests.fake_uow import FakeUnitOfWork
+
+TUBE = Path(__file__).resolve().parents[1] / "fixtures" / "meshes" / "tube.obj"
+
+
+def test_a_mesh_is_stored_once_and_read_back_as_the_same_surface():
+    uow = FakeUnitOfWork()
+    made = services.create_mesh(uow, TUBE.read_bytes(), "tube.obj")
+    assert uow.committed == 1 and services.get_mesh(uow, made["id"])["faces"] == made["faces"]
+    surface = services.mesh_surface(uow, made["id"])
+    assert len(surface.F) == made["faces"]
+
+
+def test_a_refused_mesh_stores_nothing():
+    uow = FakeUnitOfWork()
+    with pytest.raises(FileRejected, match="broken.obj"):
+        services.create_mesh(uow, b"v 0 0 0\nv 1 0 0\nf 1 2 9\n", "broken.obj")
+    assert uow.committed == 0 and uow.tables["knit_meshes"] == {}
+
+
+def test_a_template_of_meshes_one_of_which_is_missing_is_a_404_before_any_work():
+    uow = FakeUnitOfWork()
+    made = services.create_mesh(uow, TUBE.read_bytes(), "tube.obj")
+    with pytest.raises(NotFound, match="nope"):
+        services.template_layout_view(uow, [made["id"], "nope"], {}, 2.0)
