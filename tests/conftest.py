@@ -81,7 +81,8 @@ def backend(request: pytest.FixtureRequest, tmp_path: Path) -> Backend:
 # --- in-process app ------------------------------------------------------------------------------------
 
 def make_settings(tmp_path: Path, **overrides) -> Settings:
-    return load_settings({"data_dir": tmp_path / "var", "testing": True, **overrides}, environ={})
+    # developer mode: the platform's tests drive the queue with the demo job kind
+    return load_settings({"data_dir": tmp_path / "var", "testing": True, "debug": True, **overrides}, environ={})
 
 
 @pytest.fixture
@@ -137,7 +138,7 @@ def worker_env(tmp_path: Path, backend: Backend, **extra: str) -> dict[str, str]
     env = {k: v for k, v in os.environ.items() if not k.startswith("ECOFAB_")}
     env.update(ECOFAB_DATA_DIR=str(tmp_path / "var"), ECOFAB_DATABASE_URL=backend.database_url,
                ECOFAB_QUEUE_URL=backend.queue_url, ECOFAB_HEARTBEAT_INTERVAL="0.3", ECOFAB_STALE_AFTER="2",
-               PYTHONUNBUFFERED="1", **extra)
+               ECOFAB_DEBUG="1", PYTHONUNBUFFERED="1", **extra)
     return env
 
 
@@ -193,8 +194,9 @@ class LiveServer:
         data_dir.mkdir(parents=True, exist_ok=True)
         self.log = data_dir.parent / f"serve-{self.port}.log"
         full_env = {k: v for k, v in os.environ.items() if not k.startswith("ECOFAB_")}
+        # developer mode unless a test says otherwise: the platform's checks run the demo job kind
         full_env.update(ECOFAB_DATA_DIR=str(data_dir), ECOFAB_FRONTEND_DIR=str(REPO / "frontend" / "dist"),
-                        PYTHONUNBUFFERED="1", **env)
+                        PYTHONUNBUFFERED="1", **{"ECOFAB_DEBUG": "1", **env})
         self._out = open(self.log, "ab")  # noqa: SIM115 - closed in stop()
         self.proc = subprocess.Popen([sys.executable, "-m", "ecofab.cli", "serve", "--port", str(self.port),
                                       "--workers", str(workers), "--web-workers", "1"],

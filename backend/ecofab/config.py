@@ -42,6 +42,8 @@ class Settings:
     #: 0.1 s: an interactive job (strip options) is picked up at once, for one small read per poll
     queue_max_delay_s: float = 0.1
     testing: bool = False
+    #: developer mode (ECOFAB_DEBUG=1): the demo job kind, the generic job route and the pages' developer panel
+    debug: bool = False
     extra: Mapping[str, Any] = field(default_factory=dict)
 
     @property
@@ -92,6 +94,8 @@ def load_settings(overrides: Mapping[str, Any] | None = None, environ: Mapping[s
     for name in ("heartbeat_interval_s", "stale_after_s"):
         if env.get(_ENV[name]):
             from_env[name] = float(env[_ENV[name]])
+    if env.get("ECOFAB_DEBUG"):
+        from_env["debug"] = env["ECOFAB_DEBUG"].strip().lower() in ("1", "true", "yes", "on")
     settings = replace(settings, **from_env)
     if "data_dir" in overrides:
         overrides["data_dir"] = data_dir

@@ -44,6 +44,6 @@ def build_runtime(settings: Settings, registry: JobRegistry | None = None) -> Ru
     """Build everything a web or worker process needs. Connects lazily, on first use."""
     settings.data_dir.mkdir(parents=True, exist_ok=True)
     rt = Runtime(settings=settings, db=Database(settings.database_url), blobs=BlobStore(settings.blob_dir),
-                 registry=registry or build_registry(), queue=JobQueue(settings.queue_url))
+                 registry=registry or build_registry(settings.debug), queue=JobQueue(settings.queue_url))
     rt.queue.bind(lambda job_id: execute_job(rt, job_id))
     return rt

@@ -108,3 +108,19 @@ def test_405_keeps_its_allow_header(client):
     assert resp.status_code == 405
     assert "GET" in resp.headers["Allow"]
     assert resp.mimetype == PROBLEM
+
+
+def test_without_developer_mode_there_is_no_demo_and_no_generic_job_route(tmp_path):
+    from ecofab.app import create_app
+    from ecofab.runtime import build_runtime
+    from ecofab.store.migrate import upgrade
+    from tests.conftest import make_settings
+
+    rt = build_runtime(make_settings(tmp_path, debug=False))
+    upgrade(rt.db)
+    client = create_app(runtime=rt).test_client()
+    assert client.get("/api/health").get_json()["debug"] is False
+    assert "demo" not in client.get("/api/lca/health").get_json()["job_kinds"]
+    resp = client.post("/api/lca/jobs", json={"kind": "compare", "params": {"comparison_id": "x"}})
+    assert resp.status_code == 404 and "own resources" in resp.get_json()["detail"]
+    assert client.get("/api/lca/jobs").status_code == 200  # listing a tool's jobs stays

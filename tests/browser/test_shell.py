@@ -5,6 +5,7 @@ import re
 import pytest
 from playwright.sync_api import expect
 
+from tests.browser.conftest import ARTIFACTS
 from tests.conftest import FIXTURES
 
 pytestmark = pytest.mark.browser
@@ -21,12 +22,25 @@ def test_hub_links_every_tool_and_shows_the_workers(page):
 
 
 @pytest.mark.parametrize("tool,name", TOOLS)
-def test_each_tool_page_runs_the_demo_job_to_100_percent(page, tool, name):
+def test_each_tool_page_opens_on_the_tool_without_developer_scaffolding(page, tool, name):
     page.goto("/")
     page.get_by_role("main").get_by_role("link", name=name).click()
     expect(page).to_have_url(re.compile(f"/{tool}/$"))
     expect(page.get_by_role("heading", level=1)).to_have_text(name)
-    # the tool's own app may show statuses too (a restored verdict): the service status is in its region
+    main = page.get_by_role("main")
+    expect(main).not_to_contain_text("Run demo job")
+    expect(main).not_to_contain_text("Upload check")
+    expect(main).not_to_contain_text("Until this tool")
+    expect(main).not_to_contain_text("Job kinds")
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / f"page-{tool}.png"), full_page=True)
+
+
+@pytest.mark.parametrize("tool,name", TOOLS)
+def test_in_developer_mode_each_tool_page_runs_the_demo_job_to_100_percent(page, tool, name):
+    # the browser tests' server runs with ECOFAB_DEBUG=1; the panel shows when the address asks for it
+    page.goto(f"/{tool}/?debug=1")
+    expect(page.get_by_role("heading", level=1)).to_have_text(name)
     expect(page.get_by_role("region", name="Tool status").get_by_role("status")).to_contain_text("service is up")
 
     page.get_by_role("button", name="Run demo job").click()
@@ -37,7 +51,7 @@ def test_each_tool_page_runs_the_demo_job_to_100_percent(page, tool, name):
 
 
 def test_progress_moves_through_intermediate_values(page):
-    page.goto("/knit/")
+    page.goto("/knit/?debug=1")
     page.get_by_label("Count primes below").fill("2000000")
     page.get_by_role("button", name="Run demo job").click()
     bar = page.get_by_role("progressbar", name="Job progress")
@@ -53,7 +67,7 @@ def test_progress_moves_through_intermediate_values(page):
 
 
 def test_a_running_job_can_be_cancelled_from_the_page(page):
-    page.goto("/hacks/")
+    page.goto("/hacks/?debug=1")
     page.get_by_label("Count primes below").fill("50000000")
     page.get_by_role("button", name="Run demo job").click()
     expect(page.get_by_text("Running")).to_be_visible(timeout=20_000)
@@ -62,7 +76,7 @@ def test_a_running_job_can_be_cancelled_from_the_page(page):
 
 
 def test_invalid_input_shows_the_servers_explanation(page):
-    page.goto("/scraps/")
+    page.goto("/scraps/?debug=1")
     page.get_by_label("Count primes below").fill("1")
     page.get_by_role("button", name="Run demo job").click()
     alert = page.get_by_role("alert")
@@ -71,7 +85,7 @@ def test_invalid_input_shows_the_servers_explanation(page):
 
 
 def test_upload_widget_stores_a_file_and_refuses_a_wrong_type(page, tmp_path):
-    page.goto("/lca/")
+    page.goto("/lca/?debug=1")
     page.get_by_label(re.compile("Drop a file")).set_input_files(str(FIXTURES / "tiny.png"))
     expect(page.get_by_text(re.compile(r"stored \(0\.\d KiB\)"))).to_be_visible()
     bad = tmp_path / "notes.exe"

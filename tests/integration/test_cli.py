@@ -9,7 +9,7 @@ from tests.conftest import LiveServer, wait_for
 
 def ecofab(tmp_path, *args, **env):
     full = {k: v for k, v in os.environ.items() if not k.startswith("ECOFAB_")}
-    full.update(ECOFAB_DATA_DIR=str(tmp_path / "var"), **env)
+    full.update(ECOFAB_DATA_DIR=str(tmp_path / "var"), ECOFAB_DEBUG="1", **env)
     return subprocess.run([sys.executable, "-m", "ecofab.cli", *args], capture_output=True, text=True,
                           env=full, timeout=120)
 

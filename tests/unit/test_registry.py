@@ -9,10 +9,11 @@ def _noop(params, progress):
     return {}
 
 
-def test_every_tool_offers_the_demo_job():
-    registry = build_registry()
+def test_the_demo_job_is_offered_in_developer_mode_only():
+    debug, shipped = build_registry(debug=True), build_registry()
     for tool in TOOLS:
-        assert "demo" in registry.names(tool)
+        assert "demo" in debug.names(tool) and "demo" not in shipped.names(tool)
+    assert shipped.names("lca") == ["compare"] and set(shipped.names("hacks")) == {"solve", "search"}
 
 
 def test_unknown_kind_names_the_known_ones():

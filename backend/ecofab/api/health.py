@@ -41,4 +41,4 @@ def health() -> dict:
             queue["pending"] = rt.queue.pending()
     status = "ok" if database["ok"] and queue["ok"] else "degraded"
     return {"status": status, "version": __version__, "database": database, "queue": queue,
-            "workers": workers, "jobs": jobs}
+            "workers": workers, "jobs": jobs, "debug": rt.settings.debug}

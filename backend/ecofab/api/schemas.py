@@ -83,6 +83,8 @@ class HealthSchema(Schema):
     queue = fields.Dict()
     workers = fields.Integer(metadata={"description": "live worker processes (fresh heartbeats)"})
     jobs = fields.Dict(metadata={"description": "job counts by status"})
+    debug = fields.Boolean(metadata={"description": "developer mode (ECOFAB_DEBUG=1): demo jobs and the pages' "
+                                                    "developer panel"})
 
 
 class ToolHealthSchema(Schema):

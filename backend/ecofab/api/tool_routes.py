@@ -7,44 +7,15 @@ from __future__ import annotations
 
 from flask.views import MethodView
 from flask_smorest import Blueprint
-from marshmallow import Schema, fields, validate
 
+from ..errors import NotFound
 from ..jobs import service
-from ..jobs.catalog import build_registry
 from .context import runtime
 from .jobs import job_accepted
 from .problems import PROBLEM_JSON
 from .schemas import JobListQuery, JobSchema, ProblemSchema, SubmitJobSchema, ToolHealthSchema
 
 __all__ = ["make_tool_blueprint"]
-
-
-def submit_schema_for(tool: str) -> type[Schema]:
-    """The request body of ``POST /api/<tool>/jobs`` as validated: the tool's kinds, and parameters that
-    each kind's own schema checks in the service (a 422 names the field)."""
-    base = SubmitJobSchema._declared_fields
-    declared = {
-        "kind": fields.String(required=True, validate=validate.OneOf(build_registry().names(tool)),
-                              metadata=base["kind"].metadata),
-        "time_limit_s": base["time_limit_s"],
-        "params": base["params"],
-    }
-    return Schema.from_dict(declared, name=f"{tool.title()}SubmitJob")
-
-
-def submit_body_doc(tool: str) -> dict:
-    """The same body as documented: one alternative per kind, with that kind's parameter schema."""
-    base = SubmitJobSchema._declared_fields
-    alternatives = []
-    for kind in build_registry().kinds(tool):
-        declared = {"kind": fields.String(required=True, validate=validate.OneOf([kind.name]),
-                                          metadata={"description": kind.description}),
-                    "time_limit_s": base["time_limit_s"]}
-        if kind.params_schema is not None:
-            declared["params"] = fields.Nested(kind.params_schema)
-        name = f"{tool.title()}{kind.name.title().replace('-', '').replace('_', '')}Job"
-        alternatives.append(Schema.from_dict(declared, name=name))
-    return {"required": True, "content": {"application/json": {"schema": {"oneOf": alternatives}}}}
 
 
 def make_tool_blueprint(tool: str, import_name: str, description: str) -> Blueprint:
@@ -58,14 +29,18 @@ def make_tool_blueprint(tool: str, import_name: str, description: str) -> Bluepr
 
     @bp.route("/jobs")
     class ToolJobs(MethodView):
-        @bp.arguments(submit_schema_for(tool))
-        @bp.doc(requestBody=submit_body_doc(tool))
+        @bp.arguments(SubmitJobSchema)
         @bp.response(202, JobSchema)
+        @bp.alt_response(404, schema=ProblemSchema, content_type=PROBLEM_JSON)
         @bp.alt_response(413, schema=ProblemSchema, content_type=PROBLEM_JSON)
         @bp.alt_response(422, schema=ProblemSchema, content_type=PROBLEM_JSON)
         @bp.alt_response(503, schema=ProblemSchema, content_type=PROBLEM_JSON)
         def post(self, body: dict):
-            """Submit a job; answers 202 with the job and its address in ``Location``."""
+            """Developer route (ECOFAB_DEBUG=1 only): submit a job of any of this tool's kinds; 202 with the job and
+            its address in ``Location``. The pages and scripts start jobs through each tool's own resources."""
+            if not runtime().settings.debug:
+                raise NotFound("jobs start from the tool's own resources (docs/api.md lists them); this developer "
+                               "route needs ECOFAB_DEBUG=1")
             job = service.submit_job(runtime(), tool, body["kind"], body["params"],
                                      time_limit_s=body["time_limit_s"])
             return job_accepted(job)

@@ -13,10 +13,13 @@ from .registry import JobRegistry
 __all__ = ["build_registry"]
 
 
-def build_registry() -> JobRegistry:
+def build_registry(debug: bool = False) -> JobRegistry:
+    """Every tool's job kinds; the demo kind (prime counting, for checking the queue end to end) only in
+    developer mode."""
     registry = JobRegistry()
-    for tool in TOOLS:
-        demo.register(registry, tool)
+    if debug:
+        for tool in TOOLS:
+            demo.register(registry, tool)
     scraps_tasks.register(registry)
     lca_tasks.register(registry)
     hacks_tasks.register(registry)

@@ -1,6 +1,8 @@
 import { useState } from 'react'
 import { ErrorBanner } from './error-banner'
+import { api } from './api-client'
 import { JobProgress } from './job-progress'
+import type { JobView } from './job-state'
 import { useJob } from './use-job'
 
 interface DemoResult {
@@ -9,24 +11,24 @@ interface DemoResult {
   seconds: number
 }
 
-/** Runs the platform's demo job (prime counting) through the real queue, to show jobs work end to end. */
+/** Developer mode only: runs the platform's demo job (prime counting) through the real queue, to show jobs work
+ * end to end. */
 export function DemoJobPanel({ tool }: { tool: string }) {
-  const { job, result, error, clearError, submit, cancel, submitting } = useJob(tool)
+  const { job, result, error, clearError, start, cancel, submitting } = useJob<DemoResult>()
   const [limit, setLimit] = useState(300000)
   const running = submitting || (job !== null && (job.status === 'queued' || job.status === 'running'))
-  const demo = result as DemoResult | undefined
+  const demo = result
   return (
     <section className="card" aria-labelledby={`${tool}-demo-title`}>
       <h2 id={`${tool}-demo-title`}>Background job check</h2>
-      <p>
-        Until this tool's solver lands, this runs a demonstration job on the same queue its solves will use: it counts
-        prime numbers, reporting its progress.
-      </p>
+      <p>Runs a demonstration job on the queue this tool's solves use: it counts prime numbers, reporting its progress.</p>
       <form
         noValidate
         onSubmit={(e) => {
           e.preventDefault()
-          void submit('demo', { limit, steps: 20, step_delay_s: 0.05 })
+          void start(() =>
+            api.post<JobView>(`/api/${tool}/jobs`, { kind: 'demo', params: { limit, steps: 20, step_delay_s: 0.05 } }),
+          )
         }}
       >
         <label>

@@ -18,7 +18,7 @@ export const TOOLS: readonly ToolInfo[] = [
     id: 'knit',
     name: 'Knit templates',
     tagline: 'From a 3D shape to a knittable pattern.',
-    description: 'Load a mesh, place knitting composition rules, and get machine (knitout) and hand instructions.',
+    description: 'Load a mesh, place knitting composition rules, and get the stitch-patch layout a pattern is made from (knitout and hand instructions next).',
   },
   {
     id: 'hacks',

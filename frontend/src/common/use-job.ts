@@ -3,10 +3,11 @@ import { ApiError, api } from './api-client'
 import { type JobView, TERMINAL, initialJobState, jobReducer } from './job-state'
 
 /**
- * Submit a job to a tool and follow it: Server-Sent Events while they work, long-polling when the
+ * Start a job through a tool's own resource route (``start(() => post…)``, which answers 202 with the job) or
+ * follow one a request already started (``track``): Server-Sent Events while it works, long-polling when the
  * stream breaks (a proxy that buffers, a network blip), and the result once it has succeeded.
  */
-export function useJob(tool: string) {
+export function useJob<TResult = unknown>() {
   const [state, dispatch] = useReducer(jobReducer, initialJobState)
   const [error, setError] = useState<ApiError | null>(null)
   const stop = useRef<() => void>(() => {})
@@ -19,7 +20,7 @@ export function useJob(tool: string) {
     const finish = async (job: JobView) => {
       if (job.status === 'succeeded') {
         try {
-          const body = await api.get<{ result: unknown }>(`/api/jobs/${job.id}/result`)
+          const body = await api.get<{ result: TResult }>(`/api/jobs/${job.id}/result`)
           dispatch({ type: 'result', result: body.result })
         } catch (e) {
           setError(e as ApiError)
@@ -69,13 +70,13 @@ export function useJob(tool: string) {
     }
   }, [])
 
-  const submit = useCallback(
-    async (kind: string, params: Record<string, unknown> = {}) => {
+  const start = useCallback(
+    async (post: () => Promise<JobView>) => {
       stop.current()
       setError(null)
       dispatch({ type: 'submit' })
       try {
-        const job = await api.post<JobView>(`/api/${tool}/jobs`, { kind, params })
+        const job = await post()
         dispatch({ type: 'update', job })
         follow(job)
       } catch (e) {
@@ -83,7 +84,7 @@ export function useJob(tool: string) {
         setError(e as ApiError)
       }
     },
-    [tool, follow],
+    [follow],
   )
 
   const cancel = useCallback(async () => {
@@ -108,5 +109,6 @@ export function useJob(tool: string) {
     [follow],
   )
 
-  return { ...state, error, clearError: () => setError(null), submit, cancel, track }
+  const result = state.result as TResult | undefined
+  return { ...state, result, error, clearError: () => setError(null), start, cancel, track }
 }

@@ -1,9 +1,9 @@
 import { mount } from '@/common/mount'
-import { ToolPlaceholder } from '@/common/tool-placeholder'
+import { ToolPage } from '@/common/tool-page'
 import { LcaApp } from './components/lca-app'
 
 mount(
-  <ToolPlaceholder tool="lca">
+  <ToolPage tool="lca">
     <LcaApp />
-  </ToolPlaceholder>,
+  </ToolPage>,
 )

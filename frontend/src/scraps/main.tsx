@@ -1,9 +1,9 @@
 import { mount } from '@/common/mount'
-import { ToolPlaceholder } from '@/common/tool-placeholder'
+import { ToolPage } from '@/common/tool-page'
 import { ScrapsScreen } from './components/scraps-screen'
 
 mount(
-  <ToolPlaceholder tool="scraps">
+  <ToolPage tool="scraps">
     <ScrapsScreen />
-  </ToolPlaceholder>,
+  </ToolPage>,
 )

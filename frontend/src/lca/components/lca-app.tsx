@@ -27,7 +27,7 @@ export function LcaApp() {
   const [comparison, setComparison] = useState<Comparison | null>(null)
   const [claim, setClaimState] = useState<'A>B' | 'B>A' | 'both'>('both')
   const [error, setError] = useState<ApiError | null>(null)
-  const job = useJob('lca')
+  const job = useJob()
   // once the user uploads, a slower restore of the last session must not overwrite their designs
   const touched = useRef(false)
   const [uploading, setUploading] = useState(0)

@@ -3,14 +3,13 @@ import { defaultFilters, moveItem, optionParams, rootScrapId, rulerTicks } from 
 
 describe('options request from the filter controls', () => {
   it('sends only the filters the user set', () => {
-    expect(optionParams('s1', defaultFilters)).toEqual({
-      session_id: 's1',
+    expect(optionParams(defaultFilters)).toEqual({
       rank_by: 'waste',
       descending: false,
       max_options: 30,
       time_budget_s: 0.8,
     })
-    const p = optionParams('s1', {
+    const p = optionParams({
       ...defaultFilters,
       thickness_min_in: 1.5,
       fabric_count_max: 3,

@@ -1,4 +1,5 @@
 import { request } from '@/common/api-client'
+import type { JobView } from '@/common/job-state'
 import type { Scrap } from './sets'
 
 /** Sizes are inches throughout; areas in². */
@@ -173,11 +174,16 @@ export const getInstructions = (id: string) => request<Instructions>(`${base(id)
 export const instructionsPdfUrl = (id: string) => `${base(id)}/instructions.pdf`
 export const stepPngUrl = (id: string, step: number, version: number) => `${base(id)}/render.png?step=${step}&v=${version}`
 
-/** Job parameters of an options request from the filter controls (empty values left out). */
-export function optionParams(sessionId: string, f: OptionFilters): Record<string, unknown> {
+/** Start the strip-options job for the session's next side (202 with the job). */
+export const requestOptions = (sessionId: string, f: OptionFilters) =>
+  request<JobView>(`${base(sessionId)}/options`, { method: 'POST', body: optionParams(f) })
+/** Start the automatic run (least waste at every step) from the session's current state (202 with the job). */
+export const requestAuto = (sessionId: string) => request<JobView>(`${base(sessionId)}/auto`, { method: 'POST', body: {} })
+
+/** The body of an options request from the filter controls (empty values left out). */
+export function optionParams(f: OptionFilters): Record<string, unknown> {
   // 30 options within a 0.8 s search budget: the list is complete within a second of asking
   const params: Record<string, unknown> = {
-    session_id: sessionId,
     rank_by: f.rank_by,
     descending: f.descending,
     max_options: 30,

@@ -17,10 +17,11 @@ import {
   createSession,
   defaultFilters,
   listSessions,
-  optionParams,
   placeOption,
   putTarget,
   redo,
+  requestAuto,
+  requestOptions,
   undo,
 } from '../api/sessions'
 import { useSession } from '../hooks/use-session'
@@ -136,8 +137,8 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
 function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
   const { session, busy, act, reload, failed, dismissFailed, error, setError, notice, clearNotice } =
     useSession(sessionId)
-  const options = useJob('scraps')
-  const auto = useJob('scraps')
+  const options = useJob<OptionsResult>()
+  const auto = useJob()
   const [filters, setFilters] = useState<OptionFilters>(defaultFilters)
   const [hovered, setHovered] = useState<StripOption | null>(null)
   const [chosen, setChosen] = useState<StripOption | null>(null)
@@ -155,10 +156,10 @@ function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
       setChosen(null)
       setHovered(null)
       setTiming({ asked: performance.now() })
-      void options.submit('options', optionParams(sessionId, f))
+      void options.start(() => requestOptions(sessionId, f))
     },
     // eslint-disable-next-line react-hooks/exhaustive-deps
-    [sessionId, options.submit],
+    [sessionId, options.start],
   )
 
   // fresh options for every new state of the patchwork (after a place, undo or redo; not a new target)
@@ -168,7 +169,7 @@ function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
     // eslint-disable-next-line react-hooks/exhaustive-deps
   }, [key, session?.finished])
 
-  const result = options.result as OptionsResult | undefined
+  const result = options.result
   const partial = (options.job?.partial as { options?: StripOption[] } | null | undefined)?.options
   const stale = result !== undefined && askedFor.current !== key
   const shown: StripOption[] = stale ? [] : (result?.options ?? partial ?? [])
@@ -242,7 +243,7 @@ function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
         <button
           type="button"
           disabled={session.finished || !!(auto.job && !['succeeded', 'failed', 'cancelled'].includes(auto.job.status))}
-          onClick={() => void auto.submit('auto', { session_id: session.id })}
+          onClick={() => void auto.start(() => requestAuto(session.id))}
         >
           Auto-complete (least waste)
         </button>

@@ -12,18 +12,30 @@ interface ToolHealth {
   job_kinds: string[]
 }
 
-/** The page of a tool whose app has not fully landed: what it does, its health, what has landed of its
- * app (``children``), and the job check. */
-export function ToolPlaceholder({ tool, children }: { tool: ToolId; children?: ReactNode }) {
+/** A tool's page: its name, one line of what it does, and the tool itself. The developer panel (service status,
+ * the demo job, an upload check) appears only when the server runs in developer mode (ECOFAB_DEBUG=1) and the
+ * address asks for it (``?debug``), never on the page a user opens. */
+export function ToolPage({ tool, children }: { tool: ToolId; children: ReactNode }) {
   const info = toolById(tool)!
-  const { data, error } = useHealth<ToolHealth>(`/api/${tool}/health`)
+  const { data } = useHealth<{ debug?: boolean }>('/api/health')
+  const asked = typeof window !== 'undefined' && new URLSearchParams(window.location.search).has('debug')
   return (
     <Layout current={tool}>
       <h1>{info.name}</h1>
       <p className="tagline">{info.tagline}</p>
-      <p>{info.description}</p>
+      {children}
+      {asked && data?.debug && <DeveloperPanel tool={tool} />}
+    </Layout>
+  )
+}
+
+function DeveloperPanel({ tool }: { tool: ToolId }) {
+  const info = toolById(tool)!
+  const { data, error } = useHealth<ToolHealth>(`/api/${tool}/health`)
+  return (
+    <>
       <section className="card" aria-label="Tool status">
-        <h2>Status</h2>
+        <h2>Developer: service status</h2>
         <ErrorBanner error={error} />
         {data ? (
           <p role="status">
@@ -33,12 +45,11 @@ export function ToolPlaceholder({ tool, children }: { tool: ToolId; children?: R
           !error && <p>Checking the service…</p>
         )}
       </section>
-      {children}
       <DemoJobPanel tool={tool} />
       <section className="card" aria-label="File upload check">
-        <h2>Upload check</h2>
+        <h2>Developer: upload check</h2>
         <UploadWidget label="Drop a file to store it (images, meshes, boards, CSV)" />
       </section>
-    </Layout>
+    </>
   )
 }
