@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from .config import Settings
-from .jobs.catalog import build_registry
+from .job_kinds import build_registry
 from .jobs.queue import JobQueue
 from .jobs.registry import JobRegistry
 from .jobs.runner import execute_job

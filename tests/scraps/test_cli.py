@@ -56,3 +56,27 @@ def test_extract_without_a_square_exits_2_with_advice(tmp_path):
     Image.new("RGB", (300, 200), (30, 30, 30)).save(tmp_path / "blank.png")
     run = ecofab("scraps", "extract", str(tmp_path / "blank.png"), "--json")
     assert run.returncode == 2 and "calibration square" in json.loads(run.stdout)["error"]
+
+
+def test_pdf_of_a_session_stored_by_the_web_app(tmp_path):
+    from ecofab.config import load_settings
+    from ecofab.scraps import services
+    from ecofab.store.database import Database
+    from ecofab.store.migrate import upgrade
+    from ecofab.store.unit_of_work import SqlUnitOfWork
+
+    settings = load_settings({"data_dir": tmp_path / "var"}, environ={})
+    db = Database(settings.database_url)
+    upgrade(db)
+    uow = SqlUnitOfWork(db)
+    set_id = services.create_set(uow, "sizes")["id"]
+    services.add_csv(uow, set_id, "name,width_in,height_in\n" + "".join(f"p{i},{3 + i % 3},{2 + i % 2}\n"
+                                                                         for i in range(12)), "sizes.csv")
+    session_id = services.create_session(uow, set_id, {"strategy": "log-cabin"})["id"]
+    db.dispose()
+    env = {k: v for k, v in os.environ.items() if not k.startswith("ECOFAB_")}
+    run = subprocess.run([sys.executable, "-m", "ecofab.cli", "scraps", "pdf", session_id, "--json"],
+                         capture_output=True, text=True, env={**env, "ECOFAB_DATA_DIR": str(tmp_path / "var")},
+                         cwd=tmp_path, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert (tmp_path / json.loads(run.stdout)["pdf"]).is_file()

@@ -1,7 +1,7 @@
 import pytest
 
 from ecofab import TOOLS
-from ecofab.jobs.catalog import build_registry
+from ecofab.job_kinds import build_registry
 from ecofab.jobs.registry import JobKind, JobRegistry, UnknownJobKind
 
 

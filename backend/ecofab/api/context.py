@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from flask import current_app
 
-from ..runtime import Runtime
+if TYPE_CHECKING:
+    from ..runtime import Runtime
 
 __all__ = ["runtime"]
 

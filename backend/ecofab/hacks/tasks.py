@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from marshmallow import Schema, fields, validate
 
-from ..api.fields import StrictBoolean
+from ..fields import StrictBoolean
 from ..jobs.registry import JobKind, JobRegistry, Progress
 from . import services
 from .fabhal import MAX_PROGRAM_CHARS

@@ -11,13 +11,13 @@ from flask import Response, request, send_file
 from marshmallow import EXCLUDE, Schema, fields, validate
 
 from ..api.context import runtime
-from ..api.fields import StrictBoolean
 from ..api.jobs import job_accepted
 from ..api.problems import documents_problems
 from ..api.schemas import JobSchema
 from ..api.tool_routes import make_tool_blueprint
 from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import ValidationFailed
+from ..fields import StrictBoolean
 from ..jobs import service as jobs
 from . import services
 from .blocks import STRATEGIES

@@ -99,11 +99,12 @@ def cmd_pdf(args: argparse.Namespace) -> int:
         from ..config import load_settings
         from ..errors import ApiError
         from ..store.database import Database
+        from ..store.unit_of_work import SqlUnitOfWork
         from .services import load_session
 
         db = Database(load_settings().database_url)
         try:
-            session = load_session(db, args.session)[0]
+            session = load_session(SqlUnitOfWork(db), args.session)[0]
         except ApiError:
             raise SystemExit(f"ecofab scraps pdf: {args.session} is neither a session file (scraps auto --save) "
                              "nor a session id in the database") from None

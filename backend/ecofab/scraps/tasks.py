@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from marshmallow import Schema, fields, validate
 
-from ..api.fields import StrictBoolean
+from ..fields import StrictBoolean
 from ..jobs.registry import JobContext, JobKind, JobRegistry, Progress
 from . import services
 from .ranking import RANK_CRITERIA

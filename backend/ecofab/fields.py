@@ -1,4 +1,4 @@
-"""marshmallow fields the API needs beyond the stock ones."""
+"""marshmallow fields beyond the stock ones, for the REST schemas and the job parameters alike."""
 
 from __future__ import annotations
 

@@ -1,14 +1,15 @@
-"""The one place where every tool's job kinds are collected."""
+"""The job registry, composed at the top: each tool contributes its kinds (its ``tasks.register``); the platform's
+job system (``ecofab.jobs``) knows no tool."""
 
 from __future__ import annotations
 
-from .. import TOOLS
-from ..hacks import tasks as hacks_tasks
-from ..knit import tasks as knit_tasks
-from ..lca import tasks as lca_tasks
-from ..scraps import tasks as scraps_tasks
-from . import demo
-from .registry import JobRegistry
+from . import TOOLS
+from .hacks import tasks as hacks_tasks
+from .jobs import demo
+from .jobs.registry import JobRegistry
+from .knit import tasks as knit_tasks
+from .lca import tasks as lca_tasks
+from .scraps import tasks as scraps_tasks
 
 __all__ = ["build_registry"]
 
