@@ -54,6 +54,7 @@ test: setup browser-deps compose-validator
 lint: $(PY_STAMP) $(NPM_STAMP)
 	$(BIN)/ruff check backend tests bench
 	$(BIN)/lint-imports --config .importlinter
+	$(BIN)/mypy --config-file mypy.ini
 	cd frontend && npx tsc --noEmit
 
 test-backend: $(PY_STAMP)

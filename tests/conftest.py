@@ -147,7 +147,8 @@ def worker_cluster(tmp_path: Path, backend: Backend):
     """Start worker processes on ``backend``; returns (runtime for submitting, start function)."""
     env = worker_env(tmp_path, backend)
     settings = load_settings({"data_dir": tmp_path / "var", "database_url": backend.database_url,
-                              "queue_url": backend.queue_url, "heartbeat_interval_s": 0.3, "stale_after_s": 2.0},
+                              "queue_url": backend.queue_url, "heartbeat_interval_s": 0.3, "stale_after_s": 2.0,
+                              "debug": True},
                              environ={})
     runtime = build_runtime(settings)
     upgrade(runtime.db)

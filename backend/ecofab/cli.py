@@ -92,7 +92,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
     while not stopping:
         for child in children:
             if child.poll() is not None:
-                print(f"ecofab serve: {child.args[2]} exited with {child.returncode}; stopping", file=sys.stderr)
+                print(f"ecofab serve: {child.args[2]} exited with {child.returncode}; stopping", file=sys.stderr)  # type: ignore[index, str-bytes-safe]
                 code, stopping = child.returncode or 1, True
         time.sleep(0.2)
     # workers get SIGINT (finish the job in hand), the web server SIGTERM (graceful)

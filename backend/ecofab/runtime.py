@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from .config import Settings
 from .job_kinds import build_registry
@@ -31,6 +31,8 @@ class Runtime:
     #: set in a worker process at start; an inline id when jobs run in the submitting process
     worker_id: str = field(default_factory=lambda: f"inline:{os.getpid()}")
     running: RunningJob | None = None
+    #: a worker process's heartbeat thread (set when the worker starts)
+    heartbeat: Any = None
 
     def uow(self) -> SqlUnitOfWork:
         """A unit of work for one use case over this process's database and blob store."""

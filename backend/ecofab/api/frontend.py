@@ -40,7 +40,7 @@ def hub() -> Response:
 @bp.route("/<string:tool>")
 def tool_no_slash(tool: str) -> Response:
     if tool in TOOLS:
-        return redirect(f"/{tool}/", code=308)
+        return redirect(f"/{tool}/", code=308)  # type: ignore[return-value]
     return asset(tool)
 
 

@@ -84,7 +84,7 @@ class EcofabApi(Api):
             body["detail"] = f"there is no API endpoint {request.path}; see /api/docs for the endpoints"
         if status == 413:
             limit = current_app.config.get("MAX_CONTENT_LENGTH")
-            size = f"{limit / 1e6:.3g} MB"
+            size = f"{limit / 1e6:.3g} MB"  # type: ignore[operator]
             body["detail"] = (f"The upload is larger than the {size} this server accepts. "
                               "Send a smaller file, or raise ECOFAB_MAX_UPLOAD_BYTES.")
         headers = {}

@@ -53,7 +53,9 @@ class JobSchema(Schema):
     finished_at = fields.String(allow_none=True)
     heartbeat_at = fields.String(allow_none=True)
     has_result = fields.Boolean()
-    partial = fields.Dict(allow_none=True, metadata={"description": "results so far, for jobs that stream them"})
+    # (not a class attribute named `partial`: that is marshmallow's own partial-loading switch)
+    partial_results = fields.Dict(data_key="partial", attribute="partial", allow_none=True,
+                                  metadata={"description": "results so far, for jobs that stream them"})
 
 
 class SubmitJobSchema(Schema):

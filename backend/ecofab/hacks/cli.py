@@ -58,7 +58,7 @@ def cmd_check(args: argparse.Namespace) -> int:
         print(f"{args.program}: {len(view['parts'])} parts, {len(view['connections'])} connections, "
               f"{view.get('dofs', '?')} parameters, {view.get('loops', '?')} loops")
         for d in view["diagnostics"]:
-            where = f"line {d['line']}: " if d.get("line") else ""
+            where = f"line {d['line']}: " if d.get("line") else ""  # type: ignore[assignment]
             print(f"  {d['severity']}: {where}{d['message']}")
         print("ok")
     return 0

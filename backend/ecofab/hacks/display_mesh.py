@@ -97,7 +97,7 @@ def part_mesh(primitives: dict[str, Primitive]) -> trimesh.Trimesh:
         m = primitive_mesh(prim)
         m.apply_transform(prim.base)
         meshes.append(m)
-    return trimesh.util.concatenate(meshes)
+    return trimesh.util.concatenate(meshes)  # type: ignore[return-value]
 
 
 def mass_properties(primitives: dict[str, Primitive], density: float = 1.0) -> tuple[float, tuple[float, float, float]]:

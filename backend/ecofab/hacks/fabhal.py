@@ -196,8 +196,8 @@ class _Interpreter:
                 out[k.value] = self.expr(v)
             return out
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
-            v = self.number(node.operand)
-            return -v if isinstance(node.op, ast.USub) else v
+            v = self.number(node.operand)  # type: ignore[assignment]
+            return -v if isinstance(node.op, ast.USub) else v  # type: ignore[operator]
         if isinstance(node, ast.BinOp) and type(node.op) in _ARITH:
             a, b = self.number(node.left), self.number(node.right)
             try:

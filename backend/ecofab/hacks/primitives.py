@@ -219,7 +219,7 @@ class Primitive:
         dpos = {0: (0, R * math.cos(ph) * math.cos(th) * DEG, R * math.cos(ph) * math.sin(th) * DEG),
                 1: (R * math.cos(ph) * DEG, -R * math.sin(ph) * math.sin(th) * DEG,
                     R * math.sin(ph) * math.cos(th) * DEG)}
-        c.trans(pos, dpos).rot(2, 0.0).rot(1, q[1], {1: 1.0}).rot(0, -q[0], {0: -1.0})
+        c.trans(pos, dpos).rot(2, 0.0).rot(1, q[1], {1: 1.0}).rot(0, -q[0], {0: -1.0})  # type: ignore[arg-type]
         return c.rot(2, q[2], {2: 1.0}).m, c.d
 
     def _arc_or_rod_connector(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -426,7 +426,7 @@ def make_primitive(kind: str, shape: dict[str, float] | str, *, name: str = "", 
         raise PrimitiveError(f"unknown primitive type {kind!r}; the types are {', '.join(PRIMITIVE_TYPES)}")
     variant = kind[len(base_type):]
     open_ = (base_type != "Surface") if is_open is None else bool(is_open)
-    return Primitive(base_type, {k: float(v) for k, v in shape.items()}, variant=variant, is_open=open_,
+    return Primitive(base_type, {k: float(v) for k, v in shape.items()}, variant=variant, is_open=open_,  # type: ignore[union-attr]
                      is_open_for_connect=open_ if is_open_for_connect is None else bool(is_open_for_connect),
                      base=np.eye(4) if base is None else base, name=name,
-                     ranges=tuple(ranges) if ranges else None, phi_ranges=tuple(phi_ranges) if phi_ranges else None)
+                     ranges=tuple(ranges) if ranges else None, phi_ranges=tuple(phi_ranges) if phi_ranges else None)  # type: ignore[arg-type]

@@ -24,7 +24,8 @@ SLACK_MM = 1e-3
 def _tree_path(k: Kinematics, part: str) -> list[tuple[str, str | None, str | None]]:
     """From ``part`` up to its fixed root: (part, primitive it hangs by, primitive of the parent it hangs from)."""
     parent_edge = {e.second[0]: e for e in k.edges if not e.loop}
-    out, cur = [], part
+    out: list[tuple[str, str | None, str | None]] = []
+    cur = part
     while cur in parent_edge:
         e = parent_edge[cur]
         out.append((cur, e.second[1], e.first[1]))

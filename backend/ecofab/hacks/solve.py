@@ -244,7 +244,7 @@ def _fit_target(k: Kinematics, x0: np.ndarray, max_nfev: int = 400) -> np.ndarra
             x = box.x(z)
             (t, jt), (lp, jl) = k.target_residual(x, True), k.loop_residual(x, True)
             r = np.concatenate([t, LOOP_WEIGHT * lp])
-            j = np.vstack([jt, LOOP_WEIGHT * jl]) * box.dx_dz(z)
+            j = np.vstack([jt, LOOP_WEIGHT * jl]) * box.dx_dz(z)  # type: ignore[list-item, operator]
             # (zero rows for short residuals, kept from MINPACK days: they change nothing)
             pad = max(0, n - len(r))
             last.clear()
@@ -309,7 +309,7 @@ def _errors(k: Kinematics, x: np.ndarray) -> tuple[float, float, float]:
     # recover the angle from the chord
     chord = np.linalg.norm(t[3:]) / 20.0
     if len(t) == 6:
-        ang = float(np.degrees(2 * np.arcsin(min(1.0, chord / 2))))
+        ang = float(np.degrees(2 * np.arcsin(min(1.0, chord / 2))))  # type: ignore[call-overload]
     else:
         ang = float(np.degrees(2 * np.arcsin(min(1.0, chord / (2 * np.sqrt(2))))))
     return max(max_res, rot), pos_err, ang
@@ -802,7 +802,7 @@ def _relax_once(k: Kinematics, x: np.ndarray, frozen: np.ndarray, movable: list[
         cons = []
         if len(rows):
             cons = [{"type": "eq", "fun": (lambda v, rows=rows: k.loop_residual(full(v / mm))[0][rows]),
-                     "jac": (lambda v, rows=rows: k.loop_residual(full(v / mm), True)[1][rows][:, free] / mm)}]
+                     "jac": (lambda v, rows=rows: k.loop_residual(full(v / mm), True)[1][rows][:, free] / mm)}]  # type: ignore[index]
         r = minimize(scaled_energy, u, jac=True, method="SLSQP", bounds=scaled_bounds, constraints=cons,
                      options={"maxiter": RELAX_ROUND_ITER, "ftol": 1e-8})
         u_new = np.clip(r.x / mm, lo[free], hi[free]) * mm
@@ -856,7 +856,7 @@ def _relax_outcome(k: Kinematics, x: np.ndarray, free: np.ndarray, y: np.ndarray
         if d.name == "phi":
             stops[j] = True  # a tilt rests on its stop
             continue
-        side = k.dof_owner(i)
+        side = k.dof_owner(i)  # type: ignore[arg-type]
         carried = sum(k.nodes[n].mass for n in movable if np.abs(jac[n][i]).max() > 1e-12) / scale
         if carried > 0:
             weight = carried * _travel_mm(k.nodes[side[0]].prims[side[1]], d)
@@ -868,14 +868,14 @@ def _relax_outcome(k: Kinematics, x: np.ndarray, free: np.ndarray, y: np.ndarray
         # statically indeterminate (two chains on one hoop): many λ balance it, and the least-norm one let a
         # chain pull its neighbour off. It stands if SOME λ balances every free parameter and leaves each
         # resting one within friction — a small LP (seed 4.2.4's fall-off test, made exact for loops)
-        jl = k.loop_residual(z, True)[1][rows][:, free]
+        jl = k.loop_residual(z, True)[1][rows][:, free]  # type: ignore[index]
         lam = _balancing_multipliers(jl, grad, resting, stops)
         grad = grad - jl.T @ lam
     slopes: dict[int, tuple[float, str]] = {}
-    for j, i, sign, weight, name in resting:
+    for j, i, sign, weight, name in resting:  # type: ignore[assignment]
         outward = sign * grad[j]
         if outward > 0:
-            slopes[i] = (outward / weight, name)
+            slopes[i] = (outward / weight, name)  # type: ignore[index]
     return z, slopes
 
 
@@ -952,7 +952,7 @@ def _balancing_multipliers(jl: np.ndarray, grad: np.ndarray, resting: list[tuple
         for j in np.flatnonzero(inside):
             a_ub += [np.concatenate([jt[j], np.zeros(m)]), np.concatenate([-jt[j], np.zeros(m)])]
             b_ub += [grad[j] + eps, -grad[j] + eps]
-        for c, (j, _, sign, weight, _) in enumerate(resting):
+        for c, (j, _, sign, weight, _) in enumerate(resting):  # type: ignore[assignment]
             row = np.concatenate([-sign * jt[j], np.zeros(m)])
             row[n_rows + c] = -1.0
             a_ub.append(row)
@@ -979,7 +979,7 @@ def _independent_loop_rows(k: Kinematics, x: np.ndarray, free: np.ndarray) -> np
     """Indices of loop-residual rows that are independent at x over the free parameters (QR with column
     pivoting of Jᵀ). The 12 rows per loop repeat themselves (9 rotation entries hold 3 angles; a fixed joint
     leaves fewer freedoms than equations): SLSQP refuses such a set as singular, a subset it accepts."""
-    j = k.loop_residual(x, True)[1][:, free]
+    j = k.loop_residual(x, True)[1][:, free]  # type: ignore[index]
     if not j.size:
         return np.zeros(0, dtype=int)
     from scipy.linalg import qr

@@ -43,7 +43,8 @@ class JobContext:
         return SqlUnitOfWork(self.db, self.blobs)
 
 
-JobFunction = Callable[[dict[str, Any], Progress], "Mapping[str, Any] | JobOutput | None"]
+#: ``run(params, progress)``, or ``run(params, progress, context)`` for a kind registered ``with_context``
+JobFunction = Callable[..., "Mapping[str, Any] | JobOutput | None"]
 
 
 @dataclass(frozen=True)

@@ -86,6 +86,9 @@ def execute_job(rt: Runtime, job_id: str) -> None:
             log.info("job %s is not queued any more; skipped", job_id)
             return
         job = repo.get(job_id)
+        if job is None:  # deleted between the claim and the read
+            log.info("job %s vanished after it was claimed; skipped", job_id)
+            return
         tool, kind_name, params = job.tool, job.kind, dict(job.params or {})
         attempts, max_attempts, time_limit = job.attempts, job.max_attempts, job.time_limit_s
 

@@ -65,7 +65,7 @@ class CoarseKnitMesh:
 
 def _halfedges(Q: np.ndarray) -> tuple[dict[tuple[int, int], int], dict[int, list[int]]]:
     """(a, b) → quad that has the halfedge a→b; vertex → its quads."""
-    half, around = {}, {}
+    half, around = {}, {}  # type: ignore[var-annotated]
     for qi, quad in enumerate(Q):
         for k in range(4):
             a, b = int(quad[k]), int(quad[(k + 1) % 4])
@@ -194,7 +194,7 @@ def _patch(pid: int, members: list[int], V: np.ndarray, Q: np.ndarray, edge_quad
     for q in members:
         p = V[Q[q]]
         e1, e2 = p[1] - p[0], p[3] - p[0]
-        area += 0.5 * (np.linalg.norm(np.cross(p[1] - p[0], p[2] - p[0])) + np.linalg.norm(np.cross(p[2] - p[0],
+        area += 0.5 * (np.linalg.norm(np.cross(p[1] - p[0], p[2] - p[0])) + np.linalg.norm(np.cross(p[2] - p[0],  # type: ignore[assignment]
                                                                                                    p[3] - p[0])))
         if ref1 is None:
             ref1, ref2 = e1, e2
@@ -203,5 +203,5 @@ def _patch(pid: int, members: list[int], V: np.ndarray, Q: np.ndarray, edge_quad
             e1, e2 = e2, e1
         d1 += e1 if e1 @ ref1 >= 0 else -e1
         d2 += e2 if e2 @ ref2 >= 0 else -e2
-    dirs = [(d / max(np.linalg.norm(d), 1e-300)).round(4).tolist() for d in (d1, d2)]
+    dirs = [(d / max(np.linalg.norm(d), 1e-300)).round(4).tolist() for d in (d1, d2)]  # type: ignore[operator]
     return Patch(pid, members, sides, dirs, area)

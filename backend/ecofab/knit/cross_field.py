@@ -230,7 +230,7 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
     rho = _transport(surface, e1, e2)
     fans = _vertex_fans(surface)
     target = 2 * np.pi * index - defect
-    rows, cols, vals, b = [], [], [], []
+    rows, cols, vals, b = [], [], [], []  # type: ignore[var-annotated]
     for v, fan in enumerate(fans):
         if not fan or boundary[v]:
             continue
@@ -294,16 +294,16 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
         # the smoothest field without these rows (rows come back as rows; a quarter turn would bring them back
         # as columns). Rounding the Levi-Civita holonomy of the loop as traced instead depends on which loop the
         # tree–cotree step happened to pick — a thick tube's loops cross its rims' ±24° corners
-        x0, _ = solve(rows, cols, vals, b)
+        x0, _ = solve(rows, cols, vals, b)  # type: ignore[arg-type]
         for cyc in generators:
             lc = sum(sign * rho[e] for e, sign in cyc)
             turn = lc + sum(sign * x0[e] for e, sign in cyc)
             target = np.round(turn / HANDLE_HOLONOMY) * HANDLE_HOLONOMY
             rows += [len(b)] * len(cyc)
             cols += [e for e, _ in cyc]
-            vals += [float(sign) for _, sign in cyc]
+            vals += [float(sign) for _, sign in cyc]  # type: ignore[misc]
             b.append(target - lc)
-    x, residual = solve(rows, cols, vals, b)
+    x, residual = solve(rows, cols, vals, b)  # type: ignore[arg-type]
     theta = _propagate(surface, rho + x)
     loops = surface.boundary_loops
     strokes, hard_strokes = list(strokes or []), list(hard_strokes or [])
@@ -316,7 +316,7 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
         for k, path in enumerate(_paths_between_loops(surface), start=1):
             rows += [len(b)] * len(path)
             cols += [e for e, _ in path]
-            vals += [float(sign) for _, sign in path]
+            vals += [float(sign) for _, sign in path]  # type: ignore[misc]
             b.append(sum(sign * x[e] for e, sign in path) + (offset[k] - offset[0]))
         # each stroke face: the path from the reference face gets the holonomy that turns the field onto it
         constrained = [(f, d, True) for faces, dirs in hard_strokes for f, d in _sampled(faces, dirs)] + \
@@ -337,7 +337,7 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
                 if hard:
                     rows += [len(b)] * len(path)
                     cols += [e for e, _ in path]
-                    vals += [float(sign) for _, sign in path]
+                    vals += [float(sign) for _, sign in path]  # type: ignore[misc]
                     b.append(want)
                 else:
                     soft_r.extend([len(soft_t)] * len(path))
@@ -345,7 +345,7 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
                     soft_v.extend(float(sign) for _, sign in path)
                     soft_t.append(want)
                     soft_w.append(STROKE_STIFFNESS)
-        x, residual = solve(rows, cols, vals, b)
+        x, residual = solve(rows, cols, vals, b)  # type: ignore[arg-type]
         theta = _propagate(surface, rho + x)
     theta = (_align_to_boundary(surface, theta, e1, e2) if loops
              else _align_to_strokes(theta, e1, e2, hard_strokes or strokes) if strokes or hard_strokes
@@ -445,7 +445,7 @@ def _propagate(surface: Surface, connection: np.ndarray) -> np.ndarray:
     q = deque([0])
     while q:
         f = q.popleft()
-        for g, e, sign in adj[f]:
+        for g, e, sign in adj[f]:  # type: ignore[assignment]
             if np.isnan(theta[g]):
                 theta[g] = theta[f] + sign * connection[e]
                 q.append(g)

@@ -125,7 +125,7 @@ def _comb(surface: Surface, fld: CrossField,
     q = deque([0])
     while q:
         f = q.popleft()
-        for g, e, sign in adj[f]:
+        for g, e, sign in adj[f]:  # type: ignore[assignment]
             if done[g]:
                 continue
             expected = theta[f] + sign * rho[e]
@@ -155,7 +155,7 @@ def cut_graph(surface: Surface, in_tree: np.ndarray, terminals: set[int]) -> np.
         v = stack.pop()
         if degree[v] != 1 or v in terminals:
             continue
-        e = next(x for x in incident[v] if keep[x])
+        e = next(x for x in incident[v] if keep[x])  # type: ignore[misc]
         keep[e] = False
         for w in E[e]:
             degree[w] -= 1
@@ -165,9 +165,9 @@ def cut_graph(surface: Surface, in_tree: np.ndarray, terminals: set[int]) -> np.
 
 
 def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Singularity],
-                     grid_cm: float, variations: list[tuple[Surface, CrossField]] = (),
-                     feature_edges: np.ndarray | list[int] = (), close_rows: bool = True,
-                     close_loops: list[list[int]] = (), turn_free: bool = True) -> GridMap:
+                     grid_cm: float, variations: list[tuple[Surface, CrossField]] = (),  # type: ignore[assignment]
+                     feature_edges: np.ndarray | list[int] = (), close_rows: bool = True,  # type: ignore[assignment]
+                     close_loops: list[list[int]] = (), turn_free: bool = True) -> GridMap:  # type: ignore[assignment]
     """The seamless integer-grid map: see the module docstring. ``grid_cm`` is the quad size.
 
     ``variations``: other shapes of a parametric template (same triangles, vertex by vertex in correspondence),
@@ -272,7 +272,7 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
             if nt else bmat([[2 * L, None], [None, 2 * L]]).tocsc()
         return H, np.concatenate([2 * bu, 2 * bv, np.zeros(nt)])
 
-    H, g = objective(L, bu, bv)
+    H, g = objective(L, bu, bv)  # type: ignore[assignment]
     # rounded in this order: singular vertices first (a seam's translation follows from them), then each
     # boundary's constant, then the seam translations
     groups = [sorted({v for c in range(n) if to_orig[c] in singular for v in (uvar(c), vvar(c))}),
@@ -321,7 +321,7 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
             c, s_ = np.cos(turn), np.sin(turn)
             shapes = [_FitShape(sh.G, sh.area, c * sh.course + s_ * sh.wale, c * sh.wale - s_ * sh.course)
                       for sh in shapes]
-            H, g = objective(*_summed_terms(shapes, weight))
+            H, g = objective(*_summed_terms(shapes, weight))  # type: ignore[assignment]
             x = c * x + s_ * xb
         # each loop's period across the strips that run along it is held at 0: those strips close
         for lp in loops:
@@ -376,7 +376,7 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
         grow[near_cone] = grow.max()  # a cone's fan stays as stiff as the stiffest face round it
         grow[flipped_faces] *= 2.0
         weight *= grow
-        H, g = objective(*_summed_terms(shapes, weight))
+        H, g = objective(*_summed_terms(shapes, weight))  # type: ignore[assignment]
         z, r = solve(fixed)
         if r > 1e-6:
             break
@@ -443,7 +443,7 @@ def _rings_around(surface: Surface, faces: np.ndarray, rings: int) -> np.ndarray
 
 def _summed_terms(shapes: list[_FitShape], weight: np.ndarray) -> tuple[csc_matrix, np.ndarray, np.ndarray]:
     parts = [sh.terms(weight) for sh in shapes]
-    return sum(p[0] for p in parts), sum(p[1] for p in parts), sum(p[2] for p in parts)
+    return sum(p[0] for p in parts), sum(p[1] for p in parts), sum(p[2] for p in parts)  # type: ignore[return-value]
 
 
 def _flipped(u: np.ndarray, v: np.ndarray, Fc: np.ndarray) -> np.ndarray:

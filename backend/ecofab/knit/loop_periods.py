@@ -70,7 +70,7 @@ def loop_period(surface: Surface, faces: list[int], seams: list[tuple[int, int]]
     return LoopPeriod(-1, faces, M) if np.abs(M).sum() > 0 else None
 
 
-def face_loop_through(surface: Surface, points: np.ndarray, avoid: list[int] = ()) -> list[int] | None:
+def face_loop_through(surface: Surface, points: np.ndarray, avoid: list[int] = ()) -> list[int] | None:  # type: ignore[assignment]
     """A closed loop of faces through the faces nearest to ``points`` (k, 3) cm, in order — each next to the
     next, joined by breadth-first dual paths — e.g. the centre line of a quad strip. The faces round the
     vertices ``avoid`` (singularities) are not used: a path through a singular vertex's fan could pass it on the
@@ -91,7 +91,7 @@ def face_loop_through(surface: Surface, points: np.ndarray, avoid: list[int] = (
     ef = surface.edge_faces
     out: list[int] = []
     for a, b in zip(seq, seq[1:] + seq[:1], strict=True):
-        path = _dual_bfs(surface, ef, a, b, limit=400, allowed=allowed)
+        path = _dual_bfs(surface, ef, a, b, limit=400, allowed=allowed)  # type: ignore[arg-type]
         if path is None:
             return None
         out.extend(path[:-1])
@@ -151,7 +151,7 @@ def _ring(surface: Surface, fans: list[list[tuple[int, int]]], inside: list[int]
         return None
     # rim halfedges: edges with the region on one side only, oriented with the region on their left
     nxt, face_of = {}, {}
-    for f in np.flatnonzero(keep):
+    for f in np.flatnonzero(keep):  # type: ignore[assignment]
         for i in range(3):
             e = surface.face_edges[f, i]
             a, b = ef[e]

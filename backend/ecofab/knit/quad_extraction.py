@@ -133,7 +133,7 @@ class _Walker:
                     best, best_s = i, s_
             if best < 0 or best_s <= _EPS:
                 return None
-            hop = self._hops[(cur, best)]
+            hop = self._hops[(cur, best)]  # type: ignore[index]
             if hop is None:
                 return None  # left the surface over its boundary
             g, (r00, r01, r10, r11), (t0, t1) = hop
@@ -234,8 +234,8 @@ def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
             if back is None or back[3] != ids[3] or len(set(ids)) != 4:
                 failed += 1
                 continue
-            q = ids
-            m = q.index(min(q))
+            q = ids  # type: ignore[assignment]
+            m = q.index(min(q))  # type: ignore[attr-defined]
             quads.add(tuple(q[m:] + q[:m]))
     V = np.array(positions) if positions else np.zeros((0, 3))
     Q = np.array(sorted(quads), dtype=int) if quads else np.zeros((0, 4), dtype=int)

@@ -91,7 +91,7 @@ def parse_rules(data: dict[str, Any]) -> tuple[list[RulePlacement], float | None
                 and any(axis)):
             raise RuleError(f"{where} ({item['rule']}): \"axis\" is a direction [x, y, z] along the surface", i)
         out.append(RulePlacement(item["rule"], (float(at[0]), float(at[1]), float(at[2])), float(spread),
-                                 tuple(float(v) for v in axis) if axis is not None else None))
+                                 tuple(float(v) for v in axis) if axis is not None else None))  # type: ignore[arg-type]
     return out, (float(grid) if grid is not None else None)
 
 
@@ -106,8 +106,8 @@ def check_composition(surface: Surface, placements: list[RulePlacement]) -> list
     count = abs(gap)
     shape = (f"genus {surface.genus}, {len(surface.boundary_loops)} boundar"
              f"{'y' if len(surface.boundary_loops) == 1 else 'ies'}")
-    return [f"the rules add up to {_fmt(total)} but this surface ({shape}) has Euler characteristic χ = {chi}: "
-            f"add {_fmt(count)} more {kind} rule{'s' if count != 1 else ''}"
+    return [f"the rules add up to {_fmt(total)} but this surface ({shape}) has Euler characteristic χ = {chi}: "  # type: ignore[arg-type]
+            f"add {_fmt(count)} more {kind} rule{'s' if count != 1 else ''}"  # type: ignore[arg-type]
             + (" or remove that many of the other kind" if placements else "")]
 
 
@@ -168,7 +168,7 @@ def _rule_axis(p: RulePlacement, n: np.ndarray, i: int) -> tuple[np.ndarray, flo
     if p.axis is not None:
         ax = np.array(p.axis, float)
         t1 = ax - (ax @ n) * n
-        if np.linalg.norm(t1) < 1e-6 * max(np.linalg.norm(ax), 1e-300):
+        if np.linalg.norm(t1) < 1e-6 * max(np.linalg.norm(ax), 1e-300):  # type: ignore[operator]
             raise RuleError(f"rule {i + 1} ({p.rule}): its axis {list(p.axis)} is perpendicular to the "
                             "surface there; give a direction along the surface", i)
         half = 0.0 if len(RULES[p.rule][0]) == 2 else 0.5

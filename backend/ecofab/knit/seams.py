@@ -75,7 +75,7 @@ def seam_edges(surface: Surface, points: np.ndarray, closed: bool, which: int = 
     """Edge indices of the mesh path through the vertices nearest to ``points`` (shortest paths between them)."""
     V, E = surface.V, surface.edges
     h = surface.mean_edge_length()
-    near = []
+    near = []  # type: ignore[var-annotated]
     for p in points:
         d = np.linalg.norm(V - p, axis=1)
         v = int(d.argmin())
@@ -145,7 +145,7 @@ def parse_strokes(surface: Surface, rules: dict[str, Any]) -> tuple[list[tuple[n
     """Direction strokes of a rules document, ``{"strokes": [{"points": [...], "direction": "course" | "wale",
     "hard": false}]}``: per stroke the faces under it (the polyline followed every half edge length) and the
     course direction wanted on each (unit, (k, 3)); soft strokes first, then hard ones."""
-    soft, hard = [], []
+    soft, hard = [], []  # type: ignore[var-annotated]
     centres = surface.V[surface.F].mean(axis=1)
     h = surface.mean_edge_length()
     for i, item in enumerate(rules.get("strokes") or []):

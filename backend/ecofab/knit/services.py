@@ -240,7 +240,7 @@ def layout_glb(quad_mesh: dict[str, Any], coarse_mesh: dict[str, Any]) -> bytes:
         tris = np.vstack([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
         mesh = trimesh.Trimesh(V, tris, process=False)
         mesh.remove_unreferenced_vertices()
-        mesh.visual.face_colors = [*_PATCH_RGBA[k % len(_PATCH_RGBA)], 255]
+        mesh.visual.face_colors = [*_PATCH_RGBA[k % len(_PATCH_RGBA)], 255]  # type: ignore[union-attr]
         scene.add_geometry(mesh, node_name=f"patch{k}", geom_name=f"patch{k}", transform=to_gltf)
     return scene.export(file_type="glb")
 

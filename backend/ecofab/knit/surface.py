@@ -57,7 +57,7 @@ class Surface:
 
     @property
     def is_boundary_edge(self) -> np.ndarray:
-        return (self.edge_faces < 0).any(axis=1)
+        return (self.edge_faces < 0).any(axis=1)  # type: ignore[return-value]
 
     @property
     def is_boundary_vertex(self) -> np.ndarray:
@@ -205,7 +205,7 @@ def refine_long_edges(shapes: list[np.ndarray], F: np.ndarray, max_edge_cm: floa
         for h, e in enumerate(inverse):
             halves_of[e].append(h)  # halfedge h: face h // 3, corner h % 3
         used = np.zeros(len(F), dtype=bool)
-        new_faces, drop, mids = [], [], []
+        new_faces, drop, mids = [], [], []  # type: ignore[var-annotated]
         n0 = len(shapes[0])
         for e in long[np.argsort(-length[long])]:
             hs = halves_of[e]
@@ -271,7 +271,7 @@ def split_faces_around(surface: Surface, vertices: list[int]) -> Surface:
             midpoint[key] = new_point(0.5 * (V[a] + V[b]))
         return midpoint[key]
 
-    kept, faces = [], []
+    kept, faces = [], []  # type: ignore[var-annotated]
     for f in np.flatnonzero(hit):
         tri = [int(x) for x in F[f]]
         centre = next(x for x in tri if x in centre_set)
@@ -280,7 +280,7 @@ def split_faces_around(surface: Surface, vertices: list[int]) -> Surface:
         ma, mb = spoke_mid(s_, a), spoke_mid(s_, b)
         c = new_point(0.5 * V[s_] + 0.25 * (V[a] + V[b]))
         faces += [(s_, ma, c), (s_, c, mb), (ma, a, c), (c, a, b), (c, b, mb)]
-    kept = F[~hit]
+    kept = F[~hit]  # type: ignore[assignment]
     out = _with_topology(np.vstack([V, np.array(points)]), np.vstack([kept, np.array(faces, dtype=F.dtype)]),
                          "mesh", list(surface.notes))
     out.notes.append(f"refined {int(hit.sum())} faces round {len(centre_set)} vertices of index −1 or lower")

@@ -99,7 +99,8 @@ def normalise_rules(rules: list[dict[str, Any]], parts_a: list[LciPart], parts_b
     (the first n parts of that name not taken by an earlier rule). Raises :class:`RuleError` naming the rule."""
     gone_a = {c.a: c for c in cancelled}
     gone_b = {c.b: c for c in cancelled}
-    out, taken = [], {"a": set(), "b": set()}
+    out: list[Any] = []
+    taken: dict[str, set[str]] = {"a": set(), "b": set()}
     for k, rule in enumerate(rules):
         rid = str(rule.get("id") or f"rule {k + 1}")
         op = rule.get("op", ">=")

@@ -168,12 +168,12 @@ def passives_dominate(x: dict[str, int], y: dict[str, int]) -> bool:
         supply = [[a, n] for a, n in have]
         for a_need, n_need in need:
             while n_need:
-                big = next((s for s in supply if s[1] > 0 and s[0] >= a_need - 1e-9), None)
+                big = next((s for s in supply if s[1] > 0 and s[0] >= a_need - 1e-9), None)  # type: ignore[operator]
                 if big is None:
                     return False
                 take = min(big[1], n_need)
                 big[1] -= take
-                n_need -= take
+                n_need -= take  # type: ignore[assignment]
     return True
 
 

@@ -153,7 +153,7 @@ def parse_kicad(data: bytes, filename: str = "board.kicad_pcb") -> Design:
     thickness = None
     general = _first(root, "general")
     if general is not None and _first(general, "thickness") is not None:
-        thickness = float(_first(general, "thickness")[1])
+        thickness = float(_first(general, "thickness")[1])  # type: ignore[index]
     segments = [pts for g in root[1:] if _head(g).startswith("gr_") and _layer(g) == "Edge.Cuts"
                 for pts in [_shape_points(g)] if pts]
     components = []

@@ -81,8 +81,8 @@ def cmd_extract(args: argparse.Namespace) -> int:
     else:
         ppi = result.calibration.pixels_per_inch
         print(f"{photo.name}: {ppi:.1f} pixels per inch, {len(scraps)} scraps → {out_dir}")
-        for i, s in enumerate(scraps):
-            print(f"  {i}: {s['width_in']:.2f} × {s['height_in']:.2f} in at ({s['x_in']:.2f}, {s['y_in']:.2f}) in")
+        for i, s in enumerate(scraps):  # type: ignore[assignment]
+            print(f"  {i}: {s['width_in']:.2f} × {s['height_in']:.2f} in at ({s['x_in']:.2f}, {s['y_in']:.2f}) in")  # type: ignore[index]
     return 0
 
 

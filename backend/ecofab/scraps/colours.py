@@ -114,15 +114,15 @@ def bin_scraps(rgb: Sequence[Sequence[float]], criterion: Criterion,
     ``n_bins=None`` picks the count with :func:`suggest_bin_count`. Bins are numbered by ascending mean
     hue / value / lightness, so "bin 0" is the reddest, darkest or darkest-Lab group respectively.
     """
-    rgb = np.asanyarray(rgb, dtype=np.float64).reshape(-1, 3)
+    rgb = np.asanyarray(rgb, dtype=np.float64).reshape(-1, 3)  # type: ignore[assignment]
     n = len(rgb)
     if n == 0:
         return [], 0
-    dist = distance_matrix(rgb, criterion)
+    dist = distance_matrix(rgb, criterion)  # type: ignore[arg-type]
     k = suggest_bin_count(dist) if n_bins is None else max(1, min(int(n_bins), n))
     labels = np.zeros(n, dtype=int) if k == 1 else _clusters(dist, k)
-    hsv = rgb_to_hsv(rgb)
-    key = {"tone": hsv[:, 0], "brightness": hsv[:, 2], "colour": rgb_to_lab(rgb)[:, 0]}[criterion]
+    hsv = rgb_to_hsv(rgb)  # type: ignore[arg-type]
+    key = {"tone": hsv[:, 0], "brightness": hsv[:, 2], "colour": rgb_to_lab(rgb)[:, 0]}[criterion]  # type: ignore[arg-type]
     order = sorted(np.unique(labels), key=lambda c: key[labels == c].mean())
     remap = {old: new for new, old in enumerate(order)}
     return [remap[c] for c in labels], len(order)

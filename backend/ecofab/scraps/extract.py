@@ -95,7 +95,7 @@ def _decode(data: bytes) -> np.ndarray:
         img = Image.open(io.BytesIO(data))
         if img.width * img.height > MAX_PHOTO_PIXELS:
             raise ExtractionError(f"the photo is {img.width}×{img.height} px; send one under 80 megapixels")
-        img = img.convert("RGB")
+        img = img.convert("RGB")  # type: ignore[assignment]
     except (OSError, Image.DecompressionBombError) as exc:
         raise ExtractionError(f"the file is not a readable photo ({exc}); send a JPEG or PNG") from None
     return np.asarray(img)
@@ -175,8 +175,8 @@ def scrap_from_polygon(photo: np.ndarray, polygon: np.ndarray, ppi: float) -> Ex
         x_in=round(float(fx0 / ppi), 3), y_in=round(float(fy0 / ppi), 3),
         width_in=round(float((fx1 - fx0) / ppi), 3), height_in=round(float((fy1 - fy0) / ppi), 3),
         outline_area_in2=round(float(area_px / ppi**2), 3),
-        avg_rgb=tuple(float(c) for c in px.mean(axis=0)),
-        dominant_rgb=tuple(float(c) for c in dominant_colour(px)),
+        avg_rgb=tuple(float(c) for c in px.mean(axis=0)),  # type: ignore[arg-type]
+        dominant_rgb=tuple(float(c) for c in dominant_colour(px)),  # type: ignore[arg-type]
         crop_png=buf.getvalue())
 
 

@@ -66,7 +66,7 @@ def _colours(img: Image.Image) -> tuple[tuple[float, float, float], tuple[float,
     rgb = px[..., :3][opaque] if opaque.any() else px[..., :3].reshape(-1, 3)
     avg = tuple(float(c) for c in rgb.mean(axis=0))
     dom = tuple(float(c) for c in dominant_colour(rgb))
-    return avg, dom
+    return avg, dom  # type: ignore[return-value]
 
 
 def scrap_from_image(data: bytes | Path, ppi: float, *, scrap_id: str, name: str) -> Scrap:
@@ -80,7 +80,7 @@ def scrap_from_image(data: bytes | Path, ppi: float, *, scrap_id: str, name: str
         img.load()
     except (OSError, Image.DecompressionBombError) as exc:
         raise ScrapSetError(f"{name}: not a readable image ({exc})", file=name) from None
-    img = _usable_rectangle(img)
+    img = _usable_rectangle(img)  # type: ignore[assignment]
     avg, dom = _colours(img)
     return Scrap(id=scrap_id, name=name, width_in=round(img.width / ppi, 4), height_in=round(img.height / ppi, 4),
                  avg_rgb=avg, dominant_rgb=dom, image=name)
@@ -128,7 +128,7 @@ def _hex_colour(text: str, where: str, line: int) -> tuple[float, float, float]:
         raise ScrapSetError(f"{where} line {line}: colour {text!r} is not a hex colour like #c5132c", file=where,
                             line=line)
     h = m.group(1)
-    return tuple(int(h[i:i + 2], 16) / 255.0 for i in (0, 2, 4))
+    return tuple(int(h[i:i + 2], 16) / 255.0 for i in (0, 2, 4))  # type: ignore[return-value]
 
 
 def parse_size_csv(text: str | Iterable[str], where: str = "sizes.csv") -> list[Scrap]:

@@ -28,7 +28,7 @@ def score_option(option: StripOption, scraps: Mapping[str, Scrap], colour_mode: 
     rgb = np.array([getattr(scraps[i], f"{colour_mode}_rgb") for i in ids], dtype=np.float64)
     scores = {"waste": option.wasted_in2}
     for name, criterion in _DISTANCE.items():
-        d = distance_matrix(rgb, criterion) if len(ids) > 1 else np.zeros((1, 1))
+        d = distance_matrix(rgb, criterion) if len(ids) > 1 else np.zeros((1, 1))  # type: ignore[arg-type]
         scores[name] = float(sum(d[a, b] for a, b in itertools.combinations(range(len(ids)), 2)))
     return scores
 

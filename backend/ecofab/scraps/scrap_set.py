@@ -38,7 +38,7 @@ class ScrapSet:
             stored = replace(s, id=sid)
             self.scraps.append(stored)
             if sources and sources[k]:
-                self.sources[sid] = sources[k]
+                self.sources[sid] = sources[k]  # type: ignore[assignment]
             added.append(stored)
         return added
 
@@ -61,7 +61,7 @@ class ScrapSet:
     def auto_bin(self, criterion: str, colour_mode: ColourMode = "dominant", n_bins: int | None = None) -> None:
         """Replace the bins with a clustering of the scraps' colours (meta-bins naming lost bins are dropped)."""
         rgb = [getattr(s, f"{'dominant' if colour_mode == 'dominant' else 'avg'}_rgb") for s in self.scraps]
-        labels, k = bin_scraps(rgb, criterion, n_bins)
+        labels, k = bin_scraps(rgb, criterion, n_bins)  # type: ignore[arg-type]
         self.bins = {f"bin {b + 1}": [s.id for s, lab in zip(self.scraps, labels, strict=True) if lab == b]
                      for b in range(k)}
         self.meta_bins = {m: [b for b in bs if b in self.bins] for m, bs in self.meta_bins.items()}

@@ -226,7 +226,7 @@ def auto_bin(uow: UnitOfWork, set_id: str, criterion: str, colour_mode: str, n_b
     def change(uow: UnitOfWork, ss: ScrapSet) -> None:
         if not ss.scraps:
             raise Conflict("the set has no scraps to bin; add photos, images or a CSV first")
-        ss.auto_bin(criterion, colour_mode, n_bins)
+        ss.auto_bin(criterion, colour_mode, n_bins)  # type: ignore[arg-type]
 
     return _edit_set(uow, set_id, change)
 

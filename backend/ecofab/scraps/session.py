@@ -275,7 +275,8 @@ class PackingSession:
                 rect = (origin[0] + pos, origin[1], ln, t)
             else:
                 rect = (origin[0], origin[1] + pos, t, ln)
-            placed.append(PlacedPiece(p.scrap_id, st.step, *(round(v, 6) for v in rect), p.rotated))
+            x_in, y_in, w_in, h_in = (round(v, 6) for v in rect)
+            placed.append(PlacedPiece(p.scrap_id, st.step, x_in, y_in, w_in, h_in, p.rotated))
             pos += ln
         xs = [v for q in placed for v in (q.x_in, q.x_in + q.width_in)] + ([x0, x1] if st.placed else [])
         ys = [v for q in placed for v in (q.y_in, q.y_in + q.height_in)] + ([y0, y1] if st.placed else [])

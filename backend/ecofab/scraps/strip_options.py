@@ -242,8 +242,8 @@ def _sub_model(i: int, edges: Sequence[Edge], req: OptionRequest, *, forced: Seq
     total = pulp.lpSum(e.length * x[e.name] for e in free) + sum(e.length for e in fixed)
     prob += total >= L, "target_length_min"
     prob += total <= L + req.threshold_in, "target_length_max"
-    for sid, group in itertools.groupby(free, key=lambda e: e.scrap_id):
-        group = list(group)
+    for sid, same in itertools.groupby(free, key=lambda e: e.scrap_id):
+        group = list(same)
         if len(group) > 1:
             prob += pulp.lpSum(x[e.name] for e in group) <= 1, f"same_fabric_{sid}"
     count = pulp.lpSum(x.values()) + len(fixed)
@@ -432,8 +432,8 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
     while heap and len(options) < req.max_options:
         value, kind, _, part, chosen = heapq.heappop(heap)
         if kind == 0:
-            hand_out(chosen, value)
-            for child in _children(part, [e.name for e in chosen[1:]]):
+            hand_out(chosen, value)  # type: ignore[arg-type]
+            for child in _children(part, [e.name for e in chosen[1:]]):  # type: ignore[index]
                 bound = max(value, branches.bound(child))
                 if bound < math.inf:
                     heapq.heappush(heap, (bound, 1, next(ticket), child, None))
@@ -458,7 +458,7 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
     while budget_exhausted and heap and len(options) < req.max_options:
         value, kind, _, part, chosen = heapq.heappop(heap)
         if kind == 0:
-            hand_out(chosen, value)
+            hand_out(chosen, value)  # type: ignore[arg-type]
     notes = []
     if found > len(options):
         notes.append(f"{found - len(options)} solution(s) left out: a piece in them was not needed to reach the side")

@@ -6,10 +6,11 @@ cannot silently overwrite each other: the loser gets :class:`StaleDocument` and 
 
 from __future__ import annotations
 
+import builtins
 import uuid
-from typing import Any, Generic, TypeVar
+from typing import Any, Generic, TypeVar, cast
 
-from sqlalchemy import delete, select, update
+from sqlalchemy import CursorResult, delete, select, update
 from sqlalchemy.orm import Session
 
 from .models import (
@@ -36,7 +37,8 @@ class StaleDocument(Exception):
 
 class DocumentRepository(Generic[R]):
     def __init__(self, session: Session, model: type[R]) -> None:
-        self.session, self.model = session, model
+        self.session = session
+        self.model: type[R] = model
 
     def add(self, data: dict[str, Any], owner: str = DEFAULT_OWNER, doc_id: str | None = None, **columns: Any) -> R:
         record = self.model(id=doc_id or uuid.uuid4().hex, owner=owner, data=data, version=1, **columns)
@@ -47,7 +49,7 @@ class DocumentRepository(Generic[R]):
     def get(self, doc_id: str) -> R | None:
         return self.session.get(self.model, doc_id)
 
-    def list(self, limit: int = 100, **where: Any) -> list[R]:
+    def list(self, limit: int = 100, **where: Any) -> builtins.list[R]:
         q = select(self.model).order_by(self.model.updated_at.desc()).limit(limit)
         for key, value in where.items():
             q = q.where(getattr(self.model, key) == value)
@@ -57,12 +59,12 @@ class DocumentRepository(Generic[R]):
         """Store ``data`` if the document is still at ``version``; returns the new version."""
         stmt = (update(self.model).where(self.model.id == doc_id, self.model.version == version)
                 .values(data=data, version=version + 1, updated_at=utcnow(), **columns))
-        if self.session.execute(stmt).rowcount != 1:
+        if cast(CursorResult, self.session.execute(stmt)).rowcount != 1:
             raise StaleDocument(doc_id)
         return version + 1
 
     def delete(self, doc_id: str) -> bool:
-        return self.session.execute(delete(self.model).where(self.model.id == doc_id)).rowcount == 1
+        return cast(CursorResult, self.session.execute(delete(self.model).where(self.model.id == doc_id))).rowcount == 1
 
 
 def scrap_sets(session: Session) -> DocumentRepository[ScrapSetRecord]:

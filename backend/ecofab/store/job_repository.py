@@ -7,10 +7,11 @@ overwriting each other's decision.
 
 from __future__ import annotations
 
+import builtins
 from datetime import datetime, timedelta
-from typing import Any
+from typing import Any, cast
 
-from sqlalchemy import delete, func, select, update
+from sqlalchemy import CursorResult, delete, func, select, update
 from sqlalchemy.orm import Session
 
 from .models import TERMINAL_STATUSES, BlobRecord, JobFile, JobRecord, WorkerRecord, utcnow
@@ -30,7 +31,7 @@ class JobRepository:
     def get(self, job_id: str) -> JobRecord | None:
         return self.session.get(JobRecord, job_id)
 
-    def list(self, *, tool: str | None = None, status: str | None = None, limit: int = 50) -> list[JobRecord]:
+    def list(self, *, tool: str | None = None, status: str | None = None, limit: int = 50) -> builtins.list[JobRecord]:
         q = select(JobRecord).order_by(JobRecord.created_at.desc()).limit(limit)
         if tool:
             q = q.where(JobRecord.tool == tool)
@@ -38,11 +39,11 @@ class JobRepository:
             q = q.where(JobRecord.status == status)
         return list(self.session.scalars(q))
 
-    def _update(self, job_id: str, where: list[Any], **values: Any) -> bool:
+    def _update(self, job_id: str, where: builtins.list[Any], **values: Any) -> bool:
         values.setdefault("updated_at", utcnow())
         stmt = (update(JobRecord).where(JobRecord.id == job_id, *where)
                 .values(version=JobRecord.version + 1, **values))
-        return self.session.execute(stmt).rowcount == 1
+        return cast(CursorResult, self.session.execute(stmt)).rowcount == 1
 
     def claim(self, job_id: str, worker_id: str) -> bool:
         """Move a queued job to running for ``worker_id``; False if it is not queued any more."""
@@ -94,7 +95,7 @@ class JobRepository:
         return self._update(job_id, [JobRecord.status == "running", JobRecord.heartbeat_at < cutoff],
                             status="queued", worker_id=None, heartbeat_at=None, message=message)
 
-    def stale_running(self, cutoff: datetime, limit: int = 100) -> list[JobRecord]:
+    def stale_running(self, cutoff: datetime, limit: int = 100) -> builtins.list[JobRecord]:
         q = (select(JobRecord).where(JobRecord.status == "running", JobRecord.heartbeat_at < cutoff)
              .limit(limit))
         return list(self.session.scalars(q))
@@ -124,8 +125,8 @@ class WorkerRepository:
 
     def beat(self, worker: WorkerRecord, current_job_id: str | None) -> None:
         now = utcnow()
-        found = self.session.execute(update(WorkerRecord).where(WorkerRecord.id == worker.id)
-                                     .values(heartbeat_at=now, current_job_id=current_job_id)).rowcount
+        found = cast(CursorResult, self.session.execute(update(WorkerRecord).where(WorkerRecord.id == worker.id)
+                                     .values(heartbeat_at=now, current_job_id=current_job_id))).rowcount
         if not found:
             self.session.merge(WorkerRecord(id=worker.id, hostname=worker.hostname, pid=worker.pid,
                                             queue=worker.queue, started_at=worker.started_at,
@@ -141,4 +142,5 @@ class WorkerRepository:
 
     def forget_dead(self, older_than_s: float) -> int:
         cutoff = utcnow() - timedelta(seconds=older_than_s)
-        return self.session.execute(delete(WorkerRecord).where(WorkerRecord.heartbeat_at < cutoff)).rowcount
+        stmt = delete(WorkerRecord).where(WorkerRecord.heartbeat_at < cutoff)
+        return cast(CursorResult, self.session.execute(stmt)).rowcount
