@@ -55,7 +55,7 @@ lint: $(PY_STAMP) $(NPM_STAMP)
 	$(BIN)/ruff check backend tests bench
 	$(BIN)/lint-imports --config .importlinter
 	$(BIN)/mypy --config-file mypy.ini
-	cd frontend && npx tsc --noEmit
+	cd frontend && npx tsc --noEmit && npx eslint src
 
 test-backend: $(PY_STAMP)
 	$(BIN)/pytest --ignore=tests/browser $(PYTEST_ARGS)

@@ -109,6 +109,5 @@ export function useJob<TResult = unknown>() {
     [follow],
   )
 
-  const result = state.result as TResult | undefined
-  return { ...state, result, error, clearError: () => setError(null), start, cancel, track }
+  return { ...state, result: state.result as TResult | undefined, error, clearError: () => setError(null), start, cancel, track }
 }
