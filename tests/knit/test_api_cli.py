@@ -39,7 +39,7 @@ def test_upload_a_mesh_check_its_composition_and_build_its_field(client):
     assert not check["ok"] and "add 1 more contraction" in check["problems"][0]
     refused = client.post(f"/api/knit/meshes/{mesh['id']}/field", json=half)
     assert refused.status_code == 422 and "χ = 2" in refused.get_json()["detail"]
-    field = client.post(f"/api/knit/meshes/{mesh['id']}/field", json=rules).get_json()
+    field = job_result(client, client.post(f"/api/knit/meshes/{mesh['id']}/field", json=rules))
     assert field["exact"] and len(field["singularities"]) == 8 and len(field["found"]) == 8
     assert len(field["course"]) == field["faces"] == len(field["triangles"])
 
@@ -50,7 +50,7 @@ def test_real_meshes_are_cleaned_and_a_non_manifold_one_is_refused_naming_the_ed
     # a flat patch at the muzzle and one at the rump (the extreme points along the body axis)
     cow_rules = {"rules": [{"rule": "C3", "at": [0.0, -0.081, 1.049], "spread_cm": 0.1},
                            {"rule": "C3", "at": [0.0, 0.301, -0.669], "spread_cm": 0.1}]}
-    field = client.post(f"/api/knit/meshes/{spot['id']}/field", json=cow_rules).get_json()
+    field = job_result(client, client.post(f"/api/knit/meshes/{spot['id']}/field", json=cow_rules))
     assert field["exact"], field.get("found")
     tube = _upload(client, (FIXTURES / "tube.obj").read_bytes(), "tube.obj", scale="10").get_json()
     assert (tube["euler_characteristic"], tube["genus"]) == (0, 1)  # a thick-walled tube is a torus
@@ -84,7 +84,7 @@ def test_cli_writes_fixtures_and_checks_their_field(tmp_path):
 def test_the_grid_endpoint_gives_the_map_seams_and_helices(client):
     data, rules = _obj("tube")
     mesh = _upload(client, data, "tube.obj").get_json()
-    out = client.post(f"/api/knit/meshes/{mesh['id']}/grid", json=rules).get_json()
+    out = job_result(client, client.post(f"/api/knit/meshes/{mesh['id']}/grid", json=rules))
     assert out["grid_cm"] == 2.0 and out["helices"] == [] and out["flipped_triangles"] == 0
     assert out["fold_overs_cm"] == []
     assert [t["translation"] for t in out["seam_transitions"]] in ([[-16, 0]], [[16, 0]])
@@ -143,6 +143,15 @@ def test_a_layout_job_reports_its_stages_and_returns_the_quads(client):
     assert client.post("/api/knit/layouts", json={"mesh_id": "nope", "grid_cm": 2.0}).status_code == 404
 
 
+def job_result(client, resp):
+    """The result of the job a request started (jobs run inline in these tests): heavy work is never answered on
+    the web thread, so these endpoints answer 202 with the job."""
+    assert resp.status_code == 202, resp.get_json()
+    job = client.get(resp.headers["Location"]).get_json()
+    assert job["status"] == "succeeded", job
+    return client.get(resp.headers["Location"] + "/result").get_json()["result"]
+
+
 def _uow(client):
     from ecofab.api.context import runtime
 
@@ -156,7 +165,7 @@ def test_a_template_of_three_sizes_is_meshed_with_one_layout(client):
     for s in (0.9, 1.0, 1.1):
         data = trimesh.Trimesh(V * [s, s, 1.0], F, process=False).export(file_type="obj").encode()
         ids.append(_upload(client, data, f"hat-{s}.obj").get_json()["id"])
-    out = client.post("/api/knit/templates", json={"mesh_ids": ids, **rules}).get_json()
+    out = job_result(client, client.post("/api/knit/templates", json={"mesh_ids": ids, **rules}))
     assert out["variations"] == 3 and len(out["positions_cm"]) == 3 and out["euler_characteristic"] == 1
     assert len({len(p) for p in out["positions_cm"]}) == 1 and len(out["irregular"]) == 4
     tube = _upload(client, _obj("tube")[0], "tube.obj").get_json()["id"]
@@ -168,9 +177,9 @@ def test_a_seam_round_the_torus_makes_it_knittable_without_a_helix(client):
     data, rules = _obj("torus")
     mesh = _upload(client, data, "torus.obj").get_json()
     assert (mesh["euler_characteristic"], mesh["genus"]) == (0, 1)
-    out = client.post(f"/api/knit/meshes/{mesh['id']}/grid", json=rules).get_json()
+    out = job_result(client, client.post(f"/api/knit/meshes/{mesh['id']}/grid", json=rules))
     assert out["helices"] == [] and len(out["quad_mesh"]["quads"]) == 336
-    seamless = client.post(f"/api/knit/meshes/{mesh['id']}/grid", json={**rules, "seams": []}).get_json()
+    seamless = job_result(client, client.post(f"/api/knit/meshes/{mesh['id']}/grid", json={**rules, "seams": []}))
     # without the seam the first layout spirals; the repair holds that row's loop closed (see test_quads)
     assert seamless["helices"] == [] and any("spiral" in n for n in seamless["map_notes"])
     off = client.post(f"/api/knit/meshes/{mesh['id']}/grid",

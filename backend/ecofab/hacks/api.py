@@ -101,8 +101,10 @@ def solve_scene(job_id: str):
 @bp.response(200, ProgramCheck)
 @_problems(413, 422)
 def check_program(body):
-    """Read and pre-check a FabHaL program: its JSON form and the diagnostics, each with line and column."""
-    return services.check_program(body["program"], parts=body["parts"])
+    """Read and pre-check a FabHaL program: its JSON form and the diagnostics, each with line and column. The
+    quick checks only (milliseconds): whether its loops close is the solve job's work (POST /solves), never a
+    web thread's."""
+    return services.check_program(body["program"], closure=False, parts=body["parts"])
 
 
 @bp.route("/solves", methods=["POST"])

@@ -116,14 +116,24 @@ def check_rules(body, mesh_id: str):
     return services.check_rules(services.mesh_surface(runtime().uow(), mesh_id), body)
 
 
+def _checked(mesh_id: str, body: dict) -> None:
+    """What can be refused at once is a 422 now, not a failed job: an unknown mesh (404), a composition whose
+    indices cannot work on it."""
+    check = services.check_rules(services.mesh_surface(runtime().uow(), mesh_id),
+                                 {k: body.get(k) for k in ANNOTATION_KEYS})
+    if not check["ok"]:
+        raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
+
+
 @bp.route("/meshes/<string:mesh_id>/field", methods=["POST"])
 @bp.arguments(RulesBody)
-@bp.response(200, FieldResult)
+@bp.response(202, JobSchema)
 @_problems(404, 422)
 def field(body, mesh_id: str):
     """The cross field with exactly the composition's singularities (stage 1 of meshing), verified, with its
-    course and wale directions per face for drawing."""
-    return services.build_field(services.mesh_surface(runtime().uow(), mesh_id), body)
+    course and wale directions per face for drawing — as a job (``knit.field``; its result is FieldResult)."""
+    _checked(mesh_id, body)
+    return job_accepted(jobs.submit_job(runtime(), "knit", "field", {**body, "mesh_id": mesh_id}))
 
 
 class GridBody(RulesBody):
@@ -158,12 +168,16 @@ class GridResult(Schema):
 
 @bp.route("/meshes/<string:mesh_id>/grid", methods=["POST"])
 @bp.arguments(GridBody)
-@bp.response(200, GridResult)
+@bp.response(202, JobSchema)
 @_problems(404, 422)
 def grid(body, mesh_id: str):
     """Stages 1–3: the field, the seamless integer-grid map at grid_cm (seams, fold-overs, helices) and the quad
-    mesh extracted from it."""
-    return services.build_grid_map(services.mesh_surface(runtime().uow(), mesh_id), body, body.get("grid_cm"))
+    mesh extracted from it — as a ``knit.layout`` job (its result is GridResult); the same as POST /layouts."""
+    if not body.get("grid_cm"):
+        raise ValidationFailed("give the quad size grid_cm (in the body or the rules file)",
+                               errors={"grid_cm": ["missing"]})
+    _checked(mesh_id, body)
+    return job_accepted(jobs.submit_job(runtime(), "knit", "layout", {**body, "mesh_id": mesh_id}))
 
 
 @bp.route("/layouts", methods=["POST"])
@@ -173,10 +187,7 @@ def grid(body, mesh_id: str):
 def start_layout(body):
     """Mesh a stored surface as a job (``knit.layout``): progress through the stages; the result is the grid
     endpoint's answer (field, integer-grid map, seams, helices, quad mesh, stage times)."""
-    check = services.check_rules(services.mesh_surface(runtime().uow(), body["mesh_id"]),
-                                 {k: body.get(k) for k in ANNOTATION_KEYS})
-    if not check["ok"]:  # a composition that cannot work is a 422 now, not a failed job
-        raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
+    _checked(body["mesh_id"], body)
     job = jobs.submit_job(runtime(), "knit", "layout", body)
     return job_accepted(job)
 
@@ -200,11 +211,13 @@ class TemplateResult(Schema):
 
 @bp.route("/templates", methods=["POST"])
 @bp.arguments(TemplateBody)
-@bp.response(200, TemplateResult)
+@bp.response(202, JobSchema)
 @_problems(404, 422)
 def template(body):
     """Mesh a parametric template — several stored meshes with the same triangles, vertex for vertex — with one
-    quad layout: the composition placed on the first, the grid map solved jointly, the same quads on each."""
+    quad layout: the composition placed on the first, the grid map solved jointly, the same quads on each; as a
+    ``knit.template`` job (its result is TemplateResult)."""
     if not body.get("grid_cm"):
         raise ValidationFailed("give the quad size grid_cm", errors={"grid_cm": ["missing"]})
-    return services.template_layout_view(runtime().uow(), body["mesh_ids"], body, body["grid_cm"])
+    services.check_template(runtime().uow(), body["mesh_ids"], {k: body.get(k) for k in ANNOTATION_KEYS})
+    return job_accepted(jobs.submit_job(runtime(), "knit", "template", body))

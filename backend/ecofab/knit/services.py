@@ -20,7 +20,7 @@ from .surface import MeshError, Surface, load_surface, refined_for_grid, split_f
 from .symmetry import SymmetryError, with_symmetry
 
 __all__ = ["build_field", "build_grid_map", "check_rules", "create_mesh", "get_mesh", "layout_glb",
-           "mesh_surface", "mesh_surfaces", "template_layout_view"]
+           "mesh_surface", "mesh_surfaces", "template_layout_view", "check_template"]
 
 
 def create_mesh(uow: UnitOfWork, data: bytes, filename: str, scale: float = 1.0) -> dict[str, Any]:
@@ -193,6 +193,21 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
                               # the last map's solve; quads = extraction, helix check and repair, patches
                               "grid_map": round(gm.seconds, 4), "quads": round(t4 - t2 - gm.seconds, 4)},
             "seconds": round(time.perf_counter() - t0, 4)}
+
+
+def check_template(uow: UnitOfWork, mesh_ids: list[str], rules: dict[str, Any]) -> None:
+    """What a template request can be refused for at once (before its job): an unknown mesh (404), variations
+    without the same triangles, a composition that cannot work on the first (422)."""
+    from .templates import TemplateError, check_variations
+
+    shapes = mesh_surfaces(uow, mesh_ids)
+    try:
+        check_variations(shapes)
+    except TemplateError as exc:
+        raise ValidationFailed(str(exc), errors={"mesh_ids": [str(exc)]}) from None
+    check = check_rules(shapes[0], rules)
+    if not check["ok"]:
+        raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
 
 
 def template_layout_view(uow: UnitOfWork, mesh_ids: list[str], rules: dict[str, Any], grid_cm: float) -> dict[str, Any]:

@@ -1,4 +1,5 @@
-"""Knit job kinds: meshing a stored mesh with a composition (field, integer-grid map, quads, helix check)."""
+"""Knit job kinds: the cross field of a composition, meshing a stored mesh (field, integer-grid map, quads, helix
+check), and meshing a parametric template. Each takes seconds to minutes, so none runs on a web thread."""
 
 from __future__ import annotations
 
@@ -8,13 +9,39 @@ from ..jobs.registry import JobContext, JobKind, JobRegistry, Progress
 from . import services
 from .schemas import ANNOTATION_KEYS, AnnotationsSchema
 
-__all__ = ["LayoutParams", "register"]
+__all__ = ["FieldParams", "LayoutParams", "TemplateParams", "register"]
+
+
+class FieldParams(AnnotationsSchema):
+    mesh_id = fields.String(required=True, validate=validate.Length(min=1, max=64))
 
 
 class LayoutParams(AnnotationsSchema):
     mesh_id = fields.String(required=True, validate=validate.Length(min=1, max=64))
     grid_cm = fields.Float(required=True, validate=validate.Range(min=0.01, max=1000),
                            metadata={"description": "quad size, cm"})
+
+
+class TemplateParams(AnnotationsSchema):
+    mesh_ids = fields.List(fields.String(validate=validate.Length(min=1, max=64)), required=True,
+                           validate=validate.Length(min=1, max=12),
+                           metadata={"description": "the variations: stored meshes with the same triangles"})
+    grid_cm = fields.Float(required=True, validate=validate.Range(min=0.01, max=1000),
+                           metadata={"description": "quad size, cm"})
+
+
+def _annotations(params: dict) -> dict:
+    return {k: params.get(k) for k in ANNOTATION_KEYS}
+
+
+def _field(params: dict, progress: Progress, ctx: JobContext) -> dict:
+    progress(0.05, "building the cross field")
+    return services.build_field(services.mesh_surface(ctx.uow(), params["mesh_id"]), _annotations(params))
+
+
+def _template(params: dict, progress: Progress, ctx: JobContext) -> dict:
+    progress(0.05, f"meshing {len(params['mesh_ids'])} variations with one layout")
+    return services.template_layout_view(ctx.uow(), params["mesh_ids"], _annotations(params), params["grid_cm"])
 
 
 def _layout(params: dict, progress: Progress, ctx: JobContext) -> dict:
@@ -27,3 +54,7 @@ def register(registry: JobRegistry) -> None:
     # a layout has no effects outside its result: safe to retry after a lost worker
     registry.register(JobKind("knit", "layout", _layout, LayoutParams, time_limit_s=600, max_attempts=2,
                               with_context=True, description="Mesh a surface: field, integer-grid map, quads"))
+    registry.register(JobKind("knit", "field", _field, FieldParams, time_limit_s=300, max_attempts=2,
+                              with_context=True, description="The cross field of a composition on a surface"))
+    registry.register(JobKind("knit", "template", _template, TemplateParams, time_limit_s=900, max_attempts=2,
+                              with_context=True, description="Mesh a parametric template with one quad layout"))

@@ -40,10 +40,9 @@ class TemplateLayout:
     helices: int
 
 
-def template_layout(variations: list[Surface], rules: dict[str, Any], grid_cm: float) -> TemplateLayout:
-    """Mesh all variations with one quad layout; see the module docstring. ``rules``: a rules document — its
-    rules, seams, feature lines and strokes are drawn on the first shape and carried to the others by the
-    correspondence (the same edges, the same faces; a stroke's direction re-expressed in each face's own edges)."""
+def check_variations(variations: list[Surface]) -> None:
+    """Raise :class:`TemplateError` unless the variations can share one layout: 1–MAX_VARIATIONS of them, all with
+    the same triangles vertex for vertex (a quick check, before any solve)."""
     if not 1 <= len(variations) <= MAX_VARIATIONS:
         raise TemplateError(f"a template has 1–{MAX_VARIATIONS} variations")
     first = variations[0]
@@ -51,6 +50,13 @@ def template_layout(variations: list[Surface], rules: dict[str, Any], grid_cm: f
         if other.F.shape != first.F.shape or not np.array_equal(other.F, first.F):
             raise TemplateError(f"variation {i} does not have the same triangles as variation 1 (vertex for vertex); "
                                 "export every size of the template from the same mesh")
+
+
+def template_layout(variations: list[Surface], rules: dict[str, Any], grid_cm: float) -> TemplateLayout:
+    """Mesh all variations with one quad layout; see the module docstring. ``rules``: a rules document — its
+    rules, seams, feature lines and strokes are drawn on the first shape and carried to the others by the
+    correspondence (the same edges, the same faces; a stroke's direction re-expressed in each face's own edges)."""
+    check_variations(variations)
     variations = refined_for_grid(variations, grid_cm)
     cut = np.unique(np.concatenate([seam_edges(variations[0], pts, closed, k)
                                     for k, (pts, closed) in enumerate(parse_seams(rules))] or [np.zeros(0, int)]))
