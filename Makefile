@@ -7,6 +7,8 @@ VENV := .venv
 BIN := $(VENV)/bin
 PY_STAMP := $(VENV)/.installed
 NPM_STAMP := frontend/node_modules/.installed
+API_TYPES_STAMP := frontend/tools/api-types/node_modules/.installed
+API_TYPES := frontend/src/common/api-types.ts
 COMPOSE_STAMP := .venv-compose/.installed
 DIST := frontend/dist/index.html
 FRONTEND_SOURCES := $(shell find frontend/src -type f 2>/dev/null) frontend/index.html \
@@ -17,7 +19,7 @@ HOST ?= 127.0.0.1
 PORT ?= 8000
 WORKERS ?= 2
 
-.PHONY: setup run test lint test-backend test-frontend test-browser bench build browser-deps compose-validator clean
+.PHONY: api-types setup run test lint test-backend test-frontend test-browser bench build browser-deps compose-validator clean
 
 ## setup: install everything (Python venv, npm packages, frontend build); starts nothing
 setup: $(PY_STAMP) $(NPM_STAMP) $(DIST)
@@ -33,6 +35,15 @@ $(NPM_STAMP): frontend/package.json frontend/package-lock.json
 	@command -v npm >/dev/null || { echo "Node.js 20 with npm is needed (apt-get install nodejs npm)"; exit 1; }
 	cd frontend && npm ci --no-audit --no-fund
 	@touch $@
+
+$(API_TYPES_STAMP): frontend/tools/api-types/package.json frontend/tools/api-types/package-lock.json
+	cd frontend/tools/api-types && npm ci --no-audit --no-fund
+	@touch $@
+
+## api-types: regenerate the frontend's API types from the OpenAPI document (after changing a schema)
+api-types: $(PY_STAMP) $(API_TYPES_STAMP)
+	$(BIN)/ecofab openapi > frontend/tools/api-types/openapi.json
+	cd frontend/tools/api-types && npx openapi-typescript openapi.json -o ../../src/common/api-types.ts
 
 ## build: build the single-page apps into frontend/dist
 build: $(DIST)
@@ -51,11 +62,17 @@ test: setup browser-deps compose-validator
 	$(MAKE) --no-print-directory test-frontend
 	$(MAKE) --no-print-directory test-browser
 
-lint: $(PY_STAMP) $(NPM_STAMP)
+lint: $(PY_STAMP) $(NPM_STAMP) $(API_TYPES_STAMP)
 	$(BIN)/ruff check backend tests bench
 	$(BIN)/lint-imports --config .importlinter
 	$(BIN)/mypy --config-file mypy.ini
 	cd frontend && npx tsc --noEmit && npx eslint src
+	@# the checked-in API types must be what the OpenAPI document generates now
+	@tmp=$$(mktemp -d) && $(BIN)/ecofab openapi > $$tmp/openapi.json \
+		&& (cd frontend/tools/api-types && npx openapi-typescript $$tmp/openapi.json -o $$tmp/api-types.ts >/dev/null) \
+		&& if diff -q $$tmp/api-types.ts $(API_TYPES) >/dev/null; then echo "api types: up to date"; rm -rf $$tmp; \
+		else diff -u $(API_TYPES) $$tmp/api-types.ts | head -40; rm -rf $$tmp; \
+		echo "$(API_TYPES) is out of date with the OpenAPI document: run make api-types"; exit 1; fi
 
 test-backend: $(PY_STAMP)
 	$(BIN)/pytest --ignore=tests/browser $(PYTEST_ARGS)

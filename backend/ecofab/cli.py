@@ -129,6 +129,24 @@ def _job_line(job: dict[str, Any]) -> str:
     return line
 
 
+def cmd_openapi(args: argparse.Namespace) -> int:
+    """Print the OpenAPI document the web app serves at /api/openapi.json (keys sorted, no version): the
+    frontend's TypeScript types are generated from it (make api-types)."""
+    import json
+    import tempfile
+
+    from .app import create_app
+
+    with tempfile.TemporaryDirectory() as tmp:
+        app = create_app({"data_dir": tmp, "queue_url": "memory://", "debug": False})
+        spec = app.test_client().get("/api/openapi.json").get_json()
+        app.extensions["ecofab"].close()
+    spec.get("info", {}).pop("version", None)  # the installed version would make the types drift between clones
+    json.dump(spec, sys.stdout, indent=1, sort_keys=True)
+    print()
+    return 0
+
+
 def cmd_jobs(args: argparse.Namespace) -> int:
     from .jobs import service
 
@@ -209,6 +227,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_db)
 
     with_json(sub.add_parser("health", help="database, queue and worker status")).set_defaults(func=cmd_health)
+
+    sub.add_parser("openapi", help="print the OpenAPI document (the source of the frontend's API types)"
+                   ).set_defaults(func=cmd_openapi)
 
     p = sub.add_parser("jobs", help="submit, list, show and cancel background jobs")
     jsub = p.add_subparsers(dest="jobs_command", required=True, metavar="ACTION")

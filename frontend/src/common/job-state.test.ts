@@ -14,6 +14,14 @@ const job = (over: Partial<JobView> = {}): JobView => ({
   max_attempts: 2,
   cancel_requested: false,
   has_result: false,
+  owner: 'local',
+  params: {},
+  time_limit_s: 120,
+  worker_id: 'w1',
+  created_at: '2026-12-17T10:00:00+00:00',
+  started_at: '2026-12-17T10:00:01+00:00',
+  finished_at: null,
+  heartbeat_at: null,
   ...over,
 })
 

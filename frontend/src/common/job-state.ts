@@ -1,23 +1,10 @@
 /** What the UI knows about one job, as a pure reducer (tested without a browser). */
 
-export type JobStatus = 'queued' | 'running' | 'succeeded' | 'failed' | 'cancelled'
+import type { components } from './api-types'
 
-export interface JobView {
-  id: string
-  tool: string
-  kind: string
-  status: JobStatus
-  progress: number
-  message: string
-  error: { code: string; message: string; detail?: string | null } | null
-  version: number
-  attempts: number
-  max_attempts: number
-  cancel_requested: boolean
-  has_result: boolean
-  /** results so far, for jobs that stream them (strip options found yet) */
-  partial?: Record<string, unknown> | null
-}
+/** A job as the API answers it: the type generated from the OpenAPI document (api-types.ts, make api-types). */
+export type JobView = components['schemas']['Job']
+export type JobStatus = JobView['status']
 
 export const TERMINAL: ReadonlySet<JobStatus> = new Set(['succeeded', 'failed', 'cancelled'])
 
