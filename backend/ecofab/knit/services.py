@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import time
 from collections.abc import Callable
 from typing import Any
@@ -19,6 +20,9 @@ from .seams import SeamError, apply_seams, feature_lines, parse_strokes
 from .surface import MeshError, Surface, load_surface, refined_for_grid, split_faces_around, surface_from_arrays
 from .symmetry import SymmetryError, with_symmetry
 
+#: how a stored mesh's arrays (V in cm, F) are kept in the blob store: NumPy's .npz
+MESH_ARRAYS_TYPE = "application/x-npz"
+
 __all__ = ["build_field", "build_grid_map", "check_rules", "create_mesh", "get_mesh", "layout_glb",
            "mesh_surface", "mesh_surfaces", "template_layout_view", "check_template"]
 
@@ -29,9 +33,14 @@ def create_mesh(uow: UnitOfWork, data: bytes, filename: str, scale: float = 1.0)
         surface = load_surface(data, filename, scale)
     except MeshError as exc:
         raise FileRejected(str(exc), file=filename, where_cm=exc.where) from None
+    buf = io.BytesIO()
+    np.savez_compressed(buf, V=surface.V.round(6), F=surface.F)
     with uow:
-        rec = uow.knit_meshes.add({"name": filename, "scale": scale, "V": surface.V.round(6).tolist(),
-                                   "F": surface.F.tolist(), "summary": surface.summary()}, name=filename[:200])
+        # the arrays go to the blob store (a 200 000-face mesh is megabytes of JSON in a row that every read of
+        # the row would parse); the row keeps the name, the scale, the summary and the blob's id
+        arrays = uow.blobs.put(buf.getvalue(), filename=f"{filename}.npz", media_type=MESH_ARRAYS_TYPE)
+        rec = uow.knit_meshes.add({"name": filename, "scale": scale, "arrays": arrays.id,
+                                   "summary": surface.summary()}, name=filename[:200])
         view = {"id": rec.id, "name": filename, **rec.data["summary"]}
         uow.commit()
     return view
@@ -53,8 +62,16 @@ def get_mesh(uow: UnitOfWork, mesh_id: str) -> dict[str, Any]:
 def mesh_surfaces(uow: UnitOfWork, mesh_ids: list[str]) -> list[Surface]:
     """Stored meshes as surfaces (V in cm, F), read in one unit of work."""
     with uow:
-        data = [_mesh(uow, m).data for m in mesh_ids]
-    return [surface_from_arrays(np.array(d["V"], float), np.array(d["F"], int), d["name"]) for d in data]
+        out = []
+        for m in mesh_ids:
+            d = _mesh(uow, m).data
+            if "arrays" in d:
+                with np.load(io.BytesIO(uow.blobs.read(uow.blobs.get(d["arrays"])))) as z:
+                    V, F = z["V"].astype(float), z["F"].astype(int)
+            else:  # stored before the arrays moved to the blob store
+                V, F = np.array(d["V"], float), np.array(d["F"], int)
+            out.append(surface_from_arrays(V, F, d["name"]))
+    return out
 
 
 def mesh_surface(uow: UnitOfWork, mesh_id: str) -> Surface:
