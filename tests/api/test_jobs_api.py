@@ -124,3 +124,15 @@ def test_without_developer_mode_there_is_no_demo_and_no_generic_job_route(tmp_pa
     resp = client.post("/api/lca/jobs", json={"kind": "compare", "params": {"comparison_id": "x"}})
     assert resp.status_code == 404 and "own resources" in resp.get_json()["detail"]
     assert client.get("/api/lca/jobs").status_code == 200  # listing a tool's jobs stays
+
+
+def test_events_after_the_first_carry_only_what_changed():
+    from ecofab.api.jobs import job_delta
+
+    first = {"id": "j", "version": 1, "status": "running", "progress": 0.1, "params": {"big": [1] * 100},
+             "partial": {"options": [1, 2]}, "message": "a"}
+    assert job_delta(None, first) == first
+    later = {**first, "version": 2, "progress": 0.4, "message": "b"}
+    assert job_delta(first, later) == {"id": "j", "version": 2, "status": "running", "progress": 0.4, "message": "b"}
+    # merging the deltas onto the first view, as the page does, gives the latest view
+    assert {**first, **job_delta(first, later)} == later

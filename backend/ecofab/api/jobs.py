@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Iterator
+from typing import Any
 
 from flask import Response, send_file, url_for
 from flask.views import MethodView
@@ -23,7 +24,20 @@ bp = Blueprint("jobs", __name__, url_prefix="/api/jobs", description="Background
 
 #: an event stream ends after this long; EventSource reconnects by itself
 STREAM_MAX_S = 300.0
-POLL_S = 0.05  # a primary-key read per open stream; cheap, and it keeps progress bars live
+#: how often an open stream or long-poll reads its job: every POLL_MIN_S while it changes (progress bars stay
+#: live), doubling while it does not, up to POLL_MAX_S (a queued job waiting for a worker costs one
+#: primary-key read a second per watcher, not twenty)
+POLL_MIN_S, POLL_MAX_S = 0.05, 1.0
+#: the fields every event carries, changed or not
+EVENT_KEYS = ("id", "version", "status")
+
+
+def job_delta(previous: dict[str, Any] | None, view: dict[str, Any]) -> dict[str, Any]:
+    """What an event sends: the whole view first, then only the fields that changed (a job streaming its strip
+    options would otherwise resend its parameters and every option found so far on each progress step)."""
+    if previous is None:
+        return view
+    return {k: v for k, v in view.items() if k in EVENT_KEYS or previous.get(k) != v}
 
 
 @bp.route("/<string:job_id>")
@@ -37,9 +51,11 @@ class JobResource(MethodView):
         job = service.get_job(rt, job_id)
         deadline = time.monotonic() + query["wait"]
         after = query["after_version"]
+        wait = POLL_MIN_S
         while (after is not None and job.version <= after and job.status not in TERMINAL_STATUSES
                and time.monotonic() < deadline):
-            time.sleep(POLL_S)
+            time.sleep(min(wait, max(0.0, deadline - time.monotonic())))
+            wait = min(2 * wait, POLL_MAX_S)
             job = service.get_job(rt, job_id)
         return service.job_view(job)
 
@@ -88,21 +104,25 @@ def job_events(job_id: str) -> Response:
     def stream() -> Iterator[str]:
         yield "retry: 1000\n\n"
         started = last_sent = time.monotonic()
-        version = None
+        previous: dict[str, Any] | None = None
+        wait = POLL_MIN_S
         while time.monotonic() - started < STREAM_MAX_S:
             job = service.get_job(rt, job_id)
             ended = job.status in TERMINAL_STATUSES
-            if job.version != version:
-                version = job.version
-                last_sent = time.monotonic()
-                event = "end" if ended else "progress"
-                yield f"event: {event}\nid: {version}\ndata: {json.dumps(service.job_view(job))}\n\n"
+            if previous is None or job.version != previous["version"]:
+                view = service.job_view(job)
+                # the end event is whole: a client that missed a delta still ends with the true state
+                body = view if ended else job_delta(previous, view)
+                previous, last_sent, wait = view, time.monotonic(), POLL_MIN_S
+                yield f"event: {'end' if ended else 'progress'}\nid: {job.version}\ndata: {json.dumps(body)}\n\n"
+            else:
+                wait = min(2 * wait, POLL_MAX_S)
             if ended:
                 return
             if time.monotonic() - last_sent > 15:
                 last_sent = time.monotonic()
                 yield ": keep-alive\n\n"
-            time.sleep(POLL_S)
+            time.sleep(wait)
 
     return Response(stream(), mimetype="text/event-stream",
                     headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"})

@@ -43,8 +43,11 @@ export function useJob<TResult = unknown>() {
     let lastVersion = first.version
     if (typeof EventSource !== 'undefined') {
       source = new EventSource(`/api/jobs/${first.id}/events`)
+      let current: JobView = first
       const onEvent = (ev: MessageEvent<string>) => {
-        const job = JSON.parse(ev.data) as JobView
+        // the first event of a stream (and the end event) is the whole job; the others only what changed
+        const job = { ...current, ...(JSON.parse(ev.data) as Partial<JobView>) } as JobView
+        current = job
         lastVersion = job.version
         dispatch({ type: 'update', job })
         if (TERMINAL.has(job.status)) {
