@@ -111,11 +111,15 @@ def cmd_serve(args: argparse.Namespace) -> int:
 # --- health / jobs ---------------------------------------------------------------------------------
 
 def cmd_health(args: argparse.Namespace) -> int:
-    from .app import create_app
+    from .config import load_settings
+    from .jobs.service import health
+    from .runtime import build_runtime
 
-    app = create_app()
-    with app.test_client() as client:
-        data = client.get("/api/health").get_json()
+    rt = build_runtime(load_settings())
+    try:
+        data = health(rt)
+    finally:
+        rt.close()
     text = (f"ecofab {data['version']}: {data['status']}; database {'ok' if data['database']['ok'] else 'DOWN'}, "
             f"queue {'ok' if data['queue']['ok'] else 'DOWN'}, {data['workers']} live worker(s)")
     _emit(args, data, text)

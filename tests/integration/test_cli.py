@@ -74,3 +74,11 @@ def test_serve_runs_web_and_workers_and_ctrl_c_stops_them_all(tmp_path):
         code = server.stop(timeout=40)
     assert code == 0
     assert [p for p in family if _alive(p)] == []
+
+
+def test_health_on_a_database_never_migrated_says_what_to_run(tmp_path):
+    run = ecofab(tmp_path, "health")
+    assert run.returncode == 1 and "Traceback" not in run.stderr
+    assert "DOWN" in run.stdout and "degraded" in run.stdout
+    detail = json.loads(ecofab(tmp_path, "health", "--json").stdout)["database"]["error"]
+    assert "ecofab db upgrade" in detail

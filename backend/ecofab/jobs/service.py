@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import time
 import uuid
 from typing import TYPE_CHECKING, Any
 
@@ -17,7 +18,7 @@ from .registry import UnknownJobKind
 if TYPE_CHECKING:
     from ..runtime import Runtime
 
-__all__ = ["cancel_job", "get_job", "job_file", "job_view", "list_jobs", "submit_job"]
+__all__ = ["cancel_job", "get_job", "health", "job_file", "job_view", "list_jobs", "submit_job"]
 
 log = logging.getLogger(__name__)
 
@@ -106,3 +107,40 @@ def job_view(job: JobRecord) -> dict[str, Any]:
         "has_result": job.status == "succeeded", "partial": job.partial,
     }
 
+
+
+def _probe(check: Any) -> dict[str, Any]:
+    started = time.perf_counter()
+    try:
+        check()
+    except Exception as exc:  # reachability is the question; the reason goes to the caller
+        return {"ok": False, "error": f"{type(exc).__name__}: {exc}"[:300]}
+    return {"ok": True, "latency_ms": round(1000 * (time.perf_counter() - started), 2)}
+
+
+def health(rt: Runtime) -> dict[str, Any]:
+    """Version, database and queue reachability, live workers and job counts (``/api/health`` and
+    ``ecofab health``)."""
+    from .. import __version__
+    from ..store.job_repository import WorkerRepository
+
+    database = {"backend": rt.db.engine.dialect.name, **_probe(rt.db.ping)}
+    queue = {"backend": rt.queue.url.split(":", 1)[0], **_probe(rt.queue.ping)}
+    workers, jobs = 0, {}
+    if database["ok"]:
+        from sqlalchemy.exc import SQLAlchemyError
+
+        try:
+            with rt.db.session() as s:
+                workers = WorkerRepository(s).live_count(rt.settings.stale_after_s)
+                jobs = JobRepository(s).count_by_status()
+        except SQLAlchemyError as exc:  # reachable, but not usable: most often a schema never created
+            database = {**database, "ok": False,
+                        "error": f"the database answers but its tables are not usable ({type(exc).__name__}); "
+                                 "run `ecofab db upgrade`"}
+    if database["ok"]:
+        if queue["ok"]:
+            queue["pending"] = rt.queue.pending()
+    status = "ok" if database["ok"] and queue["ok"] else "degraded"
+    return {"status": status, "version": __version__, "database": database, "queue": queue,
+            "workers": workers, "jobs": jobs, "debug": rt.settings.debug}

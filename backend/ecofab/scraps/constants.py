@@ -8,6 +8,9 @@ LENGTH_THRESHOLD_IN = 1.0
 MIN_LEFTOVER_IN = 1.0
 #: lengths are compared at this resolution, so float noise never decides feasibility
 LENGTH_EPS_IN = 1e-6
-#: defaults of one option request
+#: defaults of one option request (the REST schema, the job, the CLI and the session read these; the page asks
+#: for fewer with a shorter budget on purpose, so its list is complete within a second)
 DEFAULT_MAX_OPTIONS = 50
 DEFAULT_TIME_BUDGET_S = 2.0
+#: options a step of the automatic run considers
+AUTO_MAX_OPTIONS = 20

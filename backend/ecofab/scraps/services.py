@@ -19,6 +19,7 @@ from ..errors import Conflict, FileRejected, NotFound, ValidationFailed
 from ..store.database import iso_utc
 from ..store.document_repository import StaleDocument
 from ..store.unit_of_work import UnitOfWork, retry_on_conflict
+from .constants import DEFAULT_MAX_OPTIONS, DEFAULT_TIME_BUDGET_S
 from .extract import ExtractionError, extract_photo, scrap_from_polygon
 from .inventory import ScrapSetError, parse_size_csv, scrap_from_image
 from .model import Piece, Scrap, StripOption
@@ -393,7 +394,7 @@ def run_options(uow: UnitOfWork, params: dict[str, Any], progress) -> dict[str, 
     known = {s.id: s for s in session.state.inventory}
     rank = {"by": params.get("rank_by", "waste"), "descending": params.get("descending", False),
             "colour_mode": params.get("colour_mode", "dominant")}
-    wanted = params.get("max_options", 50)
+    wanted = params.get("max_options", DEFAULT_MAX_OPTIONS)
     views: dict[str, dict[str, Any]] = {}  # each option is scored and previewed once, when found
     so_far: list[StripOption] = []
 
@@ -416,8 +417,8 @@ def run_options(uow: UnitOfWork, params: dict[str, Any], progress) -> dict[str, 
                                  fabric_count_min=params.get("fabric_count_min"),
                                  fabric_count_max=params.get("fabric_count_max"),
                                  required_scrap_ids=params.get("required_scrap_ids") or (),
-                                 max_options=params.get("max_options", 50),
-                                 time_budget_s=params.get("time_budget_s", 2.0))
+                                 max_options=params.get("max_options", DEFAULT_MAX_OPTIONS),
+                                 time_budget_s=params.get("time_budget_s", DEFAULT_TIME_BUDGET_S))
     except PackingError as exc:
         from ..jobs.errors import JobInputError
 
@@ -436,7 +437,7 @@ def run_auto(uow: UnitOfWork, params: dict[str, Any], progress) -> dict[str, Any
     started from (an edit meanwhile is a Conflict: the job fails and says so, the user's edit is kept)."""
     session, version = load_session(uow, params["session_id"])
     progress(0.01, "starting the automatic run")
-    session.auto_complete(progress, time_budget_s=params.get("time_budget_s", 2.0))
+    session.auto_complete(progress, time_budget_s=params.get("time_budget_s", DEFAULT_TIME_BUDGET_S))
     with uow:
         _save_session(uow, params["session_id"], version, session)
         uow.commit()

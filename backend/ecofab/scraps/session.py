@@ -17,7 +17,15 @@ from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 from .blocks import RAIL_FENCE_STRIPS, STRATEGIES, Side, Strategy, next_side
-from .constants import LENGTH_EPS_IN, LENGTH_THRESHOLD_IN, MIN_LEFTOVER_IN, SEAM_ALLOWANCE_IN
+from .constants import (
+    AUTO_MAX_OPTIONS,
+    DEFAULT_MAX_OPTIONS,
+    DEFAULT_TIME_BUDGET_S,
+    LENGTH_EPS_IN,
+    LENGTH_THRESHOLD_IN,
+    MIN_LEFTOVER_IN,
+    SEAM_ALLOWANCE_IN,
+)
 from .model import Piece, PlacedPiece, Scrap, StripOption
 from .option_edits import OptionEditError, StripRules, evaluate_strip
 from .strip_options import OptionRequest, OptionResult, option_waste, strip_options
@@ -169,7 +177,7 @@ class PackingSession:
     def options(self, *, bins: Sequence[str] | None = None, thickness_min_in: float | None = None,
                 thickness_max_in: float | None = None, fabric_count_min: int | None = None,
                 fabric_count_max: int | None = None, required_scrap_ids: Sequence[str] = (),
-                max_options: int = 50, time_budget_s: float = 2.0,
+                max_options: int = DEFAULT_MAX_OPTIONS, time_budget_s: float = DEFAULT_TIME_BUDGET_S,
                 on_option: Callable[[StripOption], None] | None = None) -> OptionResult:
         """Strip options for the next side (see :func:`~ecofab.scraps.strip_options.strip_options`)."""
         side = self.next_side()
@@ -349,7 +357,8 @@ class PackingSession:
         return counts
 
     def auto_complete(self, progress: Callable[[float, str], None] | None = None, *, max_steps: int = 200,
-                      time_budget_s: float = 2.0, max_options: int = 20) -> PackingState:
+                      time_budget_s: float = DEFAULT_TIME_BUDGET_S, max_options: int = AUTO_MAX_OPTIONS
+                      ) -> PackingState:
         """Take the least-waste option at every step until none remains (the paper's evaluation protocol)."""
         for _ in range(max_steps):
             result = self.options(max_options=max_options, time_budget_s=time_budget_s)
@@ -438,7 +447,8 @@ def rail_fence_start_lengths(scraps: Sequence[Scrap], sa: float = SEAM_ALLOWANCE
     return sorted({round(v, 2) for v in [fallback, 4.0, 6.0, 8.0, 10.0, 12.0] if v > 0})
 
 
-def best_rail_fence(scraps: Sequence[Scrap], settings: SessionSettings, *, time_budget_s: float = 2.0,
+def best_rail_fence(scraps: Sequence[Scrap], settings: SessionSettings, *,
+                    time_budget_s: float = DEFAULT_TIME_BUDGET_S,
                     lengths: Sequence[float] | None = None,
                     progress: Callable[[float, str], None] | None = None) -> PackingSession:
     """Automatic Rail Fence over several start lengths; the complete block (12 strips) that reuses most

@@ -7,6 +7,7 @@ from marshmallow import Schema, fields, validate
 from ..fields import StrictBoolean
 from ..jobs.registry import JobContext, JobKind, JobRegistry, Progress
 from . import services
+from .constants import DEFAULT_MAX_OPTIONS, DEFAULT_TIME_BUDGET_S
 from .ranking import RANK_CRITERIA
 
 __all__ = ["AutoParams", "OptionsParams", "register"]
@@ -23,13 +24,13 @@ class OptionsParams(Schema):
     rank_by = fields.String(load_default="waste", validate=validate.OneOf(RANK_CRITERIA))
     descending = StrictBoolean(load_default=False)
     colour_mode = fields.String(load_default="dominant", validate=validate.OneOf(["dominant", "average"]))
-    max_options = fields.Integer(load_default=50, validate=validate.Range(min=1, max=200))
-    time_budget_s = fields.Float(load_default=2.0, validate=validate.Range(min=0.1, max=30))
+    max_options = fields.Integer(load_default=DEFAULT_MAX_OPTIONS, validate=validate.Range(min=1, max=200))
+    time_budget_s = fields.Float(load_default=DEFAULT_TIME_BUDGET_S, validate=validate.Range(min=0.1, max=30))
 
 
 class AutoParams(Schema):
     session_id = fields.String(required=True)
-    time_budget_s = fields.Float(load_default=2.0, validate=validate.Range(min=0.1, max=30))
+    time_budget_s = fields.Float(load_default=DEFAULT_TIME_BUDGET_S, validate=validate.Range(min=0.1, max=30))
 
 
 def _options(params: dict, progress: Progress, ctx: JobContext) -> dict:
