@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest'
-import { ApiError, flattenErrors, problemFrom, request } from './api-client'
+import { ApiError, errorText, flattenErrors, isApiError, problemFrom, request, toApiError } from './api-client'
 
 const json = (status: number, body: unknown, type = 'application/problem+json') =>
   new Response(JSON.stringify(body), { status, headers: { 'Content-Type': type } })
@@ -76,5 +76,19 @@ describe('flattenErrors', () => {
       'kind: Missing data.',
     ])
     expect(flattenErrors(undefined)).toEqual([])
+  })
+})
+
+describe('one guard and one text for errors', () => {
+  it('keeps the server problem and words anything else plainly', () => {
+    const server = new ApiError({ title: 'Invalid request', status: 422, detail: 'give the quad size grid_cm' })
+    expect(isApiError(server)).toBe(true)
+    expect(toApiError(server)).toBe(server)
+    expect(errorText(server)).toBe('give the quad size grid_cm')
+    const bug = toApiError(new TypeError('x is undefined'))
+    expect(isApiError(new TypeError('x'))).toBe(false)
+    expect(bug.status).toBe(0)
+    expect(errorText(bug)).toContain('x is undefined')
+    expect(errorText(new ApiError({ title: 'Not found', status: 404 }))).toBe('Not found')
   })
 })

@@ -22,6 +22,28 @@ export class ApiError extends Error {
   }
 }
 
+/** Whether a thrown value is a problem the server (or the network) reported. */
+export function isApiError(e: unknown): e is ApiError {
+  return e instanceof ApiError
+}
+
+/** Any thrown value as an ApiError: the server's problem as it is, anything else (a bug in the page) said plainly. */
+export function toApiError(e: unknown): ApiError {
+  if (isApiError(e)) return e
+  return new ApiError({
+    title: 'Something went wrong in this page',
+    status: 0,
+    code: 'client',
+    detail: `${e instanceof Error ? e.message : String(e)}. Reload the page; your saved work is on the server.`,
+  })
+}
+
+/** The one text for an error shown in a line: the server's explanation (what went wrong, what to do). */
+export function errorText(e: unknown): string {
+  const { detail, title } = toApiError(e).problem
+  return detail || title
+}
+
 /** Turn any failed response into a Problem, whether or not the server sent problem+json. */
 export async function problemFrom(res: Response): Promise<Problem> {
   const text = await res.text()

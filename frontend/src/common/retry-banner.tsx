@@ -1,3 +1,4 @@
+import { errorText } from './api-client'
 import type { ApiError } from './api-client'
 
 export interface FailedAction {
@@ -12,7 +13,7 @@ export function RetryBanner({ failed, onDismiss }: { failed: FailedAction | null
   return (
     <div role="alert" className="error-banner retry-banner">
       <strong>Could not {failed.label}.</strong>
-      <p>{failed.error.problem.detail ?? failed.error.message} Nothing was lost: your design is as it was before.</p>
+      <p>{errorText(failed.error)} Nothing was lost: your design is as it was before.</p>
       <button type="button" onClick={failed.retry}>
         Retry
       </button>{' '}

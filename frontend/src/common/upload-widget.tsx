@@ -1,5 +1,5 @@
 import { useState } from 'react'
-import { ApiError, uploadFile } from './api-client'
+import { errorText, uploadFile } from './api-client'
 
 export interface StoredFile {
   id: string
@@ -40,7 +40,7 @@ export function UploadWidget({
           update({ stored, fraction: 1 })
           onUploaded?.(stored)
         })
-        .catch((e: ApiError) => update({ error: e.problem?.detail ?? e.message }))
+        .catch((e: unknown) => update({ error: errorText(e) }))
     })
   }
 

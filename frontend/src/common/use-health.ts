@@ -1,5 +1,5 @@
 import { useEffect, useState } from 'react'
-import { ApiError, api } from './api-client'
+import { ApiError, api, toApiError } from './api-client'
 
 /** GET a health endpoint once on mount (and again every `everyMs`, if given). */
 export function useHealth<T>(path: string, everyMs?: number) {
@@ -11,7 +11,7 @@ export function useHealth<T>(path: string, everyMs?: number) {
       api
         .get<T>(path)
         .then((d) => live && (setData(d), setError(null)))
-        .catch((e: ApiError) => live && setError(e))
+        .catch((e: unknown) => live && setError(toApiError(e)))
     load()
     const timer = everyMs ? setInterval(load, everyMs) : undefined
     return () => {

@@ -1,5 +1,5 @@
 import { useCallback, useEffect, useReducer, useRef, useState } from 'react'
-import { ApiError, api } from './api-client'
+import { ApiError, api, toApiError } from './api-client'
 import { type JobView, TERMINAL, initialJobState, jobReducer } from './job-state'
 
 /**
@@ -23,7 +23,7 @@ export function useJob<TResult = unknown>() {
           const body = await api.get<{ result: TResult }>(`/api/jobs/${job.id}/result`)
           dispatch({ type: 'result', result: body.result })
         } catch (e) {
-          setError(e as ApiError)
+          setError(toApiError(e))
         }
       }
     }
@@ -35,7 +35,7 @@ export function useJob<TResult = unknown>() {
           version = job.version
           if (TERMINAL.has(job.status)) return finish(job)
         } catch (e) {
-          setError(e as ApiError)
+          setError(toApiError(e))
           await new Promise((r) => setTimeout(r, 2000))
         }
       }
@@ -84,7 +84,7 @@ export function useJob<TResult = unknown>() {
         follow(job)
       } catch (e) {
         dispatch({ type: 'reset' })
-        setError(e as ApiError)
+        setError(toApiError(e))
       }
     },
     [follow],
@@ -96,7 +96,7 @@ export function useJob<TResult = unknown>() {
       const job = await api.del<JobView>(`/api/jobs/${state.job.id}`)
       dispatch({ type: 'update', job })
     } catch (e) {
-      setError(e as ApiError)
+      setError(toApiError(e))
     }
   }, [state.job])
 

@@ -1,5 +1,5 @@
+import { errorText } from '@/common/api-client'
 import { useState } from 'react'
-import type { ApiError } from '@/common/api-client'
 import {
   type Comparison,
   type Design,
@@ -183,7 +183,7 @@ export function RulesPanel({
       setNote('')
       setEditingId(null)
     } catch (e) {
-      setError((e as ApiError).problem.detail ?? (e as ApiError).message)
+      setError(errorText(e))
     }
   }
   const edit = (r: Rule & { id: string }) => {

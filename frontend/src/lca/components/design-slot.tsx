@@ -1,5 +1,5 @@
+import { errorText } from '@/common/api-client'
 import { useState } from 'react'
-import type { ApiError } from '@/common/api-client'
 import { type Design, editPart, kg, uploadDesign } from '../api/lca'
 
 const CLASS_COLOURS: Record<string, string> = {
@@ -108,7 +108,7 @@ export function DesignSlot({
       const board = file.name.toLowerCase().endsWith('.csv') && bom.board_width_mm && bom.board_height_mm ? bom : undefined
       onChange(await uploadDesign(file, setProgress, board))
     } catch (e) {
-      setError((e as ApiError).problem.detail ?? (e as ApiError).message)
+      setError(errorText(e))
     } finally {
       setProgress(null)
       onDone?.()
@@ -126,7 +126,7 @@ export function DesignSlot({
       onChange(await editPart(design.id, ref, changes))
       setEditing(null)
     } catch (e) {
-      setError((e as ApiError).problem.detail ?? (e as ApiError).message)
+      setError(errorText(e))
     }
   }
 

@@ -1,3 +1,4 @@
+import { toApiError } from '@/common/api-client'
 import { useEffect, useRef, useState } from 'react'
 import type { ApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
@@ -51,7 +52,7 @@ export function LcaApp() {
         setA(da)
         setB(db)
       })
-      .catch((e: ApiError) => setError(e))
+      .catch((e: unknown) => setError(toApiError(e)))
   }, [])
 
   // when a run ends, load its result
@@ -87,7 +88,7 @@ export function LcaApp() {
         job.track(await runComparison(comparison.id))
       }
     } catch (e) {
-      setError(e as ApiError)
+      setError(toApiError(e))
     }
   }
 

@@ -1,3 +1,4 @@
+import { toApiError } from '@/common/api-client'
 import { useState } from 'react'
 import type { ApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
@@ -31,14 +32,14 @@ export function BinsScreen({ set, onChange }: { set: ScrapSet; onChange: (s: Scr
     try {
       onChange(await putBins(set.id, bins, metaBins))
     } catch (e) {
-      setError(e as ApiError)
+      setError(toApiError(e))
     }
   }
   const sort = async () => {
     try {
       onChange(await autoBin(set.id, { ...form, n_bins: suggest ? null : form.n_bins }))
     } catch (e) {
-      setError(e as ApiError)
+      setError(toApiError(e))
     }
   }
   const move = (scrapId: string, target: string) =>

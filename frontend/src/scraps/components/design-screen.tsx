@@ -1,5 +1,5 @@
 import { useCallback, useEffect, useRef, useState } from 'react'
-import { type ApiError, request } from '@/common/api-client'
+import { type ApiError, request, toApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
 import { JobProgress } from '@/common/job-progress'
 import { RetryBanner } from '@/common/retry-banner'
@@ -58,7 +58,7 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
         const pick = all.find((s) => s.id === remembered) ?? all[0]
         if (pick) setSessionId(pick.id)
       })
-      .catch((e: ApiError) => setStartError(e))
+      .catch((e: unknown) => setStartError(toApiError(e)))
   }, [set.id])
 
   const open = (id: string) => {
@@ -73,7 +73,7 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
       setSessions((all) => [{ id: s.id, strategy, step: 0, updated_at: '', version: s.version }, ...all])
       open(s.id)
     } catch (e) {
-      setStartError(e as ApiError)
+      setStartError(toApiError(e))
     }
   }
 

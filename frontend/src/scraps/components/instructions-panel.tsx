@@ -1,3 +1,4 @@
+import { toApiError } from '@/common/api-client'
 import { useState } from 'react'
 import type { ApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
@@ -15,7 +16,7 @@ export function InstructionsPanel({ session }: { session: Session }) {
     try {
       setData({ version: session.version, steps: await getInstructions(session.id) })
     } catch (e) {
-      setError(e as ApiError)
+      setError(toApiError(e))
     } finally {
       setLoading(false)
     }

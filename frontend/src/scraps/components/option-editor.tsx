@@ -1,5 +1,5 @@
+import { errorText } from '@/common/api-client'
 import { useState } from 'react'
-import type { ApiError } from '@/common/api-client'
 import { inches } from '../api/sets'
 import {
   type InventoryScrap,
@@ -53,7 +53,7 @@ export function OptionEditor({
       setSwapFor(null)
       setSwaps(null)
     } catch (e) {
-      setProblem((e as ApiError).problem.detail ?? (e as ApiError).message)
+      setProblem(errorText(e))
     } finally {
       setWorking(false)
     }
@@ -71,7 +71,7 @@ export function OptionEditor({
     try {
       setSwaps((await listSwaps(session, option, scrapId, bins)).candidates)
     } catch (e) {
-      setProblem((e as ApiError).problem.detail ?? (e as ApiError).message)
+      setProblem(errorText(e))
     }
   }
 

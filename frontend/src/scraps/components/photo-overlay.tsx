@@ -1,3 +1,4 @@
+import { toApiError } from '@/common/api-client'
 import { type PointerEvent, useRef, useState } from 'react'
 import type { ApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
@@ -41,7 +42,7 @@ export function PhotoOverlay({
       onChange(await editScrap(set.id, editing.id, { polygon: editing.points }))
       setEditing(null)
     } catch (e) {
-      setError(e as ApiError)
+      setError(toApiError(e))
     }
   }
 
@@ -51,7 +52,7 @@ export function PhotoOverlay({
       onChange(await deleteScrap(set.id, editing.id))
       setEditing(null)
     } catch (e) {
-      setError(e as ApiError)
+      setError(toApiError(e))
     }
   }
 

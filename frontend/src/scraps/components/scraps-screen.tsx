@@ -1,3 +1,4 @@
+import { errorText, toApiError } from '@/common/api-client'
 import { useEffect, useState } from 'react'
 import type { ApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
@@ -57,7 +58,7 @@ export function ScrapsScreen() {
         setCurrent(s)
         localStorage.setItem(CURRENT_SET, s.id)
       })
-      .catch((e: ApiError) => setError(e))
+      .catch((e: unknown) => setError(toApiError(e)))
 
   useEffect(() => {
     listSets()
@@ -66,7 +67,7 @@ export function ScrapsScreen() {
         const remembered = localStorage.getItem(CURRENT_SET)
         if (remembered && all.some((s) => s.id === remembered)) void open(remembered)
       })
-      .catch((e: ApiError) => setError(e))
+      .catch((e: unknown) => setError(toApiError(e)))
   }, [])
 
   const create = async () => {
@@ -76,7 +77,7 @@ export function ScrapsScreen() {
       setCurrent(s)
       localStorage.setItem(CURRENT_SET, s.id)
     } catch (e) {
-      setError(e as ApiError)
+      setError(toApiError(e))
     }
   }
 
@@ -102,7 +103,7 @@ export function ScrapsScreen() {
           // uploads finish in any order: keep the newest version of the set
           setCurrent((cur) => (cur && cur.id === s.id && cur.version > s.version ? cur : s))
         })
-        .catch((e: ApiError) => patch({ error: e.problem?.detail ?? e.message }))
+        .catch((e: unknown) => patch({ error: errorText(e) }))
     })
   }
 
@@ -111,7 +112,7 @@ export function ScrapsScreen() {
     try {
       setCurrent(await editScrap(current.id, scrapId, { directional }))
     } catch (e) {
-      setError(e as ApiError)
+      setError(toApiError(e))
     }
   }
 
@@ -120,7 +121,7 @@ export function ScrapsScreen() {
     try {
       setCurrent(await deleteScrap(current.id, scrapId))
     } catch (e) {
-      setError(e as ApiError)
+      setError(toApiError(e))
     }
   }
 

@@ -1,3 +1,4 @@
+import { toApiError } from '@/common/api-client'
 import { useCallback, useEffect, useRef, useState } from 'react'
 import type { ApiError } from '@/common/api-client'
 import type { FailedAction } from '@/common/retry-banner'
@@ -34,7 +35,7 @@ export function useSession(sessionId: string | null) {
       current.current = s
       setSession(s)
     } catch (e) {
-      setError(e as ApiError)
+      setError(toApiError(e))
     }
   }, [sessionId])
 
@@ -56,7 +57,7 @@ export function useSession(sessionId: string | null) {
           setFailed(null)
           return next
         } catch (err) {
-          const e = err as ApiError
+          const e = toApiError(err)
           if (isRetryable(e)) {
             setFailed({
               label,
