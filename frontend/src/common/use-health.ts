@@ -1,23 +1,12 @@
-import { useEffect, useState } from 'react'
-import { ApiError, api, toApiError } from './api-client'
+import { useQuery } from '@tanstack/react-query'
+import { api, toApiError } from './api-client'
 
-/** GET a health endpoint once on mount (and again every `everyMs`, if given). */
+/** GET a health endpoint (and again every `everyMs`, if given), as server state shared by the page. */
 export function useHealth<T>(path: string, everyMs?: number) {
-  const [data, setData] = useState<T | null>(null)
-  const [error, setError] = useState<ApiError | null>(null)
-  useEffect(() => {
-    let live = true
-    const load = () =>
-      api
-        .get<T>(path)
-        .then((d) => live && (setData(d), setError(null)))
-        .catch((e: unknown) => live && setError(toApiError(e)))
-    load()
-    const timer = everyMs ? setInterval(load, everyMs) : undefined
-    return () => {
-      live = false
-      if (timer) clearInterval(timer)
-    }
-  }, [path, everyMs])
-  return { data, error }
+  const query = useQuery({
+    queryKey: ['health', path],
+    queryFn: () => api.get<T>(path),
+    refetchInterval: everyMs,
+  })
+  return { data: query.data ?? null, error: query.error ? toApiError(query.error) : null }
 }

@@ -1,6 +1,6 @@
-import { toApiError } from '@/common/api-client'
-import { useEffect, useRef, useState } from 'react'
-import type { ApiError } from '@/common/api-client'
+import { useQuery, useQueryClient } from '@tanstack/react-query'
+import { useCallback, useEffect, useRef, useState } from 'react'
+import { type ApiError, toApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
 import { JobProgress } from '@/common/job-progress'
 import { useJob } from '@/common/use-job'
@@ -20,12 +20,29 @@ import { ComparisonResult, FootprintChart, RulesPanel } from './comparison-panel
 import { DesignSlot } from './design-slot'
 
 const CURRENT = 'ecofab.lca.comparison'
+/** Where a comparison lives in the query cache (server state: the rules panel, a run and a restore share it). */
+const comparisonKey = (id: string | null) => ['lca', 'comparison', id] as const
 
 /** DeltaLCA: two designs, their comparison as a job, the rules, the footprint estimate and the exports. */
 export function LcaApp() {
   const [a, setA] = useState<Design | null>(null)
   const [b, setB] = useState<Design | null>(null)
-  const [comparison, setComparison] = useState<Comparison | null>(null)
+  const queryClient = useQueryClient()
+  const [comparisonId, setComparisonId] = useState<string | null>(null)
+  const comparisonQuery = useQuery({
+    queryKey: comparisonKey(comparisonId),
+    queryFn: () => getComparison(comparisonId!),
+    enabled: comparisonId !== null,
+  })
+  const comparison = comparisonId === null ? null : (comparisonQuery.data ?? null)
+  /** Show this comparison (a mutation's answer goes straight into the cache), or none. */
+  const setComparison = useCallback(
+    (c: Comparison | null) => {
+      if (c) queryClient.setQueryData(comparisonKey(c.id), c)
+      setComparisonId(c ? c.id : null)
+    },
+    [queryClient],
+  )
   const [claim, setClaimState] = useState<'A>B' | 'B>A' | 'both'>('both')
   const [error, setError] = useState<ApiError | null>(null)
   const job = useJob()
@@ -53,15 +70,15 @@ export function LcaApp() {
         setB(db)
       })
       .catch((e: unknown) => setError(toApiError(e)))
-  }, [])
+  }, [setComparison])
 
-  // when a run ends, load its result
+  // when a run ends, its result is on the server: the cached comparison is out of date
+  const jobStatus = job.job?.status
   useEffect(() => {
-    if (comparison && job.job && ['succeeded', 'failed'].includes(job.job.status)) {
-      void getComparison(comparison.id).then(setComparison)
+    if (comparisonId && jobStatus && ['succeeded', 'failed'].includes(jobStatus)) {
+      void queryClient.invalidateQueries({ queryKey: comparisonKey(comparisonId) })
     }
-    // eslint-disable-next-line react-hooks/exhaustive-deps
-  }, [job.job?.status])
+  }, [jobStatus, comparisonId, queryClient])
 
   const designChanged = (side: 'a' | 'b', d: Design) => {
     touched.current = true
@@ -70,8 +87,12 @@ export function LcaApp() {
     // a new design (not an edit of the one compared) needs a new comparison; functional updates, because an
     // upload's callback may be older than the comparison now shown
     const key = side === 'a' ? 'design_a' : 'design_b'
-    setComparison((c) => (c && c[key] === d.id ? c : null))
-    if (comparison && comparison[key] === d.id) void getComparison(comparison.id).then(setComparison)
+    setComparisonId((id) => {
+      const shown = id === null ? undefined : queryClient.getQueryData<Comparison>(comparisonKey(id))
+      return shown && shown[key] === d.id ? id : null
+    })
+    // an edit of a compared design makes the comparison stale on the server: read it again
+    if (comparison && comparison[key] === d.id) void queryClient.invalidateQueries({ queryKey: comparisonKey(comparison.id) })
   }
 
   const compare = async () => {
