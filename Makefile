@@ -43,7 +43,7 @@ $(API_TYPES_STAMP): frontend/tools/api-types/package.json frontend/tools/api-typ
 ## api-types: regenerate the frontend's API types from the OpenAPI document (after changing a schema)
 api-types: $(PY_STAMP) $(API_TYPES_STAMP)
 	$(BIN)/ecofab openapi > frontend/tools/api-types/openapi.json
-	cd frontend/tools/api-types && npx openapi-typescript openapi.json -o ../../src/common/api-types.ts
+	cd frontend/tools/api-types && npx openapi-typescript openapi.json --default-non-nullable false -o ../../src/common/api-types.ts
 
 ## build: build the single-page apps into frontend/dist
 build: $(DIST)
@@ -69,7 +69,7 @@ lint: $(PY_STAMP) $(NPM_STAMP) $(API_TYPES_STAMP)
 	cd frontend && npx tsc --noEmit && npx eslint src
 	@# the checked-in API types must be what the OpenAPI document generates now
 	@tmp=$$(mktemp -d) && $(BIN)/ecofab openapi > $$tmp/openapi.json \
-		&& (cd frontend/tools/api-types && npx openapi-typescript $$tmp/openapi.json -o $$tmp/api-types.ts >/dev/null) \
+		&& (cd frontend/tools/api-types && npx openapi-typescript $$tmp/openapi.json --default-non-nullable false -o $$tmp/api-types.ts >/dev/null) \
 		&& if diff -q $$tmp/api-types.ts $(API_TYPES) >/dev/null; then echo "api types: up to date"; rm -rf $$tmp; \
 		else diff -u $(API_TYPES) $$tmp/api-types.ts | head -40; rm -rf $$tmp; \
 		echo "$(API_TYPES) is out of date with the OpenAPI document: run make api-types"; exit 1; fi

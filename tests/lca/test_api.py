@@ -134,3 +134,20 @@ def test_a_comparison_exports_as_json_and_a_one_page_pdf(client, designs):
     assert "Unmatched parts" in text
     placed = [c for c in body["design_a"]["components"] if c["x_mm"] is not None]
     assert len(placed) == len(body["design_a"]["components"])  # every part has a position to draw
+
+
+def test_answers_match_their_declared_schemas(client, designs):
+    """The schemas are the one definition of each resource (OpenAPI, the page's generated types): a real design
+    and a real comparison with a result must satisfy them — every required field there, every type right."""
+    from ecofab.lca.schemas import ComparisonSchema, ComparisonSummary, DesignSchema, DesignSummary
+
+    design = client.get(f"/api/lca/designs/{designs[UNO_WIFI]}").get_json()
+    assert DesignSchema().validate(design) == {}
+    assert DesignSummary(many=True).validate(client.get("/api/lca/designs").get_json()) == {}
+    rule = {"a": [{"part": "JDIGITAL"}], "b": [{"part": "J2"}], "op": ">="}
+    made = client.post("/api/lca/comparisons", json={"design_a": designs[UNO_WIFI], "design_b": designs[LEONARDO],
+                                                     "rules": [rule]}).get_json()
+    comp = client.get(f"/api/lca/comparisons/{made['id']}").get_json()
+    assert comp["result"] is not None and comp["result"]["a_over_b"] is not None
+    assert ComparisonSchema().validate(comp) == {}
+    assert ComparisonSummary(many=True).validate(client.get("/api/lca/comparisons").get_json()) == {}

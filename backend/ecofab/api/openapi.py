@@ -9,7 +9,7 @@ __all__ = ["OPENAPI_CONFIG", "docs_assets"]
 
 OPENAPI_CONFIG = {
     "API_TITLE": "ecofab",
-    "OPENAPI_VERSION": "3.0.3",
+    "OPENAPI_VERSION": "3.1.0",
     "OPENAPI_URL_PREFIX": "/api",
     "OPENAPI_JSON_PATH": "openapi.json",
     "OPENAPI_SWAGGER_UI_PATH": "docs",

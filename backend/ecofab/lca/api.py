@@ -8,7 +8,6 @@ from __future__ import annotations
 import io
 
 from flask import jsonify, request, send_file, url_for
-from marshmallow import Schema, ValidationError, fields, validate, validates_schema
 
 from ..api.context import runtime
 from ..api.jobs import job_accepted
@@ -19,7 +18,18 @@ from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import ValidationFailed
 from ..jobs import service as jobs
 from . import services
-from .compare import RULE_OPS
+from .schemas import (
+    ComparisonCreate,
+    ComparisonEdit,
+    ComparisonSchema,
+    ComparisonSummary,
+    DesignSchema,
+    DesignSummary,
+    FactorsSchema,
+    OverridesSchema,
+    PartEdit,
+    RuleSchema,
+)
 
 __all__ = ["bp"]
 
@@ -36,95 +46,6 @@ _MULTIPART_DESIGN = {"required": True, "content": {"multipart/form-data": {"sche
 
 def _problems(*codes: int):
     return documents_problems(bp, *codes)
-
-
-class DesignSchema(Schema):
-    id = fields.String()
-    version = fields.Integer()
-    name = fields.String()
-    source_format = fields.String()
-    board = fields.Dict()
-    components = fields.List(fields.Dict())
-    warnings = fields.List(fields.String())
-    counts_by_class = fields.Dict()
-    lci = fields.List(fields.Dict(), metadata={"description": "the comparison's parts: Board, NonICs, the rest"})
-    footprint = fields.Dict(metadata={"description": "absolute estimate, kg CO2e [low, central, high]"})
-
-
-class DesignSummary(Schema):
-    id = fields.String()
-    name = fields.String()
-    format = fields.String()
-    parts = fields.Integer()
-    updated_at = fields.String()
-
-
-class PartEdit(Schema):
-    die_area_mm2 = fields.Float(allow_none=True, validate=validate.Range(min=0, max=10_000))
-    node_nm = fields.Float(allow_none=True, validate=validate.Range(min=1, max=10_000))
-    mass_g = fields.Float(allow_none=True, validate=validate.Range(min=0, max=100_000))
-    carbon_kg = fields.Float(allow_none=True, validate=validate.Range(min=0, max=10_000),
-                             metadata={"description": "a known carbon footprint for this part, kg CO2e"})
-    core = fields.String(allow_none=True, validate=validate.Length(max=120))
-
-
-class RuleEntry(Schema):
-    part = fields.String(metadata={"description": "a part id of the inventory (Board, NonICs, a reference)"})
-    name = fields.String(metadata={"description": "or: parts by name …"})
-    quantity = fields.Integer(load_default=1, validate=validate.Range(min=1, max=1000),
-                              metadata={"description": "… and how many"})
-
-    @validates_schema
-    def _one_of(self, data, **kwargs):
-        if ("part" in data) == ("name" in data):
-            raise ValidationError("give either part (an id) or name (with quantity)")
-
-
-class RuleSchema(Schema):
-    id = fields.String(validate=validate.Length(min=1, max=40))
-    a = fields.List(fields.Nested(RuleEntry), required=True, validate=validate.Length(min=1, max=200))
-    b = fields.List(fields.Nested(RuleEntry), required=True, validate=validate.Length(min=1, max=200))
-    op = fields.String(load_default=">=", validate=validate.OneOf(RULE_OPS))
-    note = fields.String(load_default="", validate=validate.Length(max=500))
-
-
-class ComparisonCreate(Schema):
-    design_a = fields.String(required=True)
-    design_b = fields.String(required=True)
-    claim = fields.String(load_default="both", validate=validate.OneOf(["A>B", "B>A", "both"]),
-                          metadata={"description": "the claim to test; both: decide"})
-    rules = fields.List(fields.Nested(RuleSchema), load_default=list)
-
-
-class ComparisonEdit(Schema):
-    claim = fields.String(required=True, validate=validate.OneOf(["A>B", "B>A", "both"]))
-
-
-class ComparisonSchema(Schema):
-    id = fields.String()
-    version = fields.Integer()
-    design_a = fields.String()
-    design_b = fields.String()
-    claim = fields.String()
-    rules = fields.List(fields.Dict())
-    result = fields.Dict(allow_none=True)
-    stale = fields.Boolean()
-    last_job = fields.String(allow_none=True)
-    job = fields.Nested(JobSchema, metadata={"description": "the job started for it (on create and run)"})
-
-
-class FactorsSchema(Schema):
-    factors = fields.Dict()
-    known_ics = fields.Dict()
-    overrides = fields.Dict()
-
-
-class OverridesSchema(Schema):
-    factors = fields.Dict(keys=fields.String(), values=fields.Raw(), required=True,
-                          metadata={"description": "dotted factor path → value, e.g. board.high_kg_per_m2_per_layer "
-                                                   "({} for none)"})
-    known_ics = fields.List(fields.Dict(), load_default=list,
-                            metadata={"description": "entries {match, core, node_nm, die_area_mm2, source}"})
 
 
 # --- designs ------------------------------------------------------------------------------------------
@@ -211,16 +132,6 @@ def put_overrides(body):
 def _start(cid: str) -> dict:
     job = jobs.submit_job(runtime(), "lca", "compare", {"comparison_id": cid})
     return jobs.job_view(job)
-
-
-class ComparisonSummary(Schema):
-    id = fields.String()
-    design_a = fields.String()
-    design_b = fields.String()
-    claim = fields.String()
-    verdict = fields.String(allow_none=True)
-    stale = fields.Boolean()
-    updated_at = fields.String()
 
 
 @bp.route("/comparisons", methods=["GET"])

@@ -4397,47 +4397,63 @@ export interface components {
              * @default dominant
              * @enum {string}
              */
-            colour_mode: "dominant" | "average";
+            colour_mode?: "dominant" | "average";
             /**
              * @default colour
              * @enum {string}
              */
-            criterion: "tone" | "brightness" | "colour";
+            criterion?: "tone" | "brightness" | "colour";
             /**
              * @description null: suggest (best silhouette width of 2–10 bins)
              * @default null
              */
-            n_bins: number | null;
+            n_bins?: number | null;
         };
         AutoBody: {
             /** @default 2 */
-            time_budget_s: number;
+            time_budget_s?: number;
         };
         BinsEdit: {
             bins: {
                 [key: string]: string[];
             };
             /** @default null */
-            meta_bins: {
+            meta_bins?: {
                 [key: string]: string[];
             } | null;
         };
+        Board: {
+            area_mm2: number;
+            copper_layers: number;
+            height_mm: number;
+            /** @description how the board was read */
+            notes: string[];
+            /** @description closed loops of [x, y] mm */
+            outline: number[][][];
+            thickness_mm: number | null;
+            width_mm: number;
+        };
+        ChosenEdge: {
+            label: string;
+            reason: string;
+            /** @description parts of the larger side */
+            x: string[];
+            /** @description parts it covers */
+            y: string[];
+        };
         Comparison: {
-            claim?: string;
-            design_a?: string;
-            design_b?: string;
-            id?: string;
-            /** @description the job started for it (on create and run) */
+            /** @enum {string} */
+            claim: "A>B" | "B>A" | "both";
+            design_a: string;
+            design_b: string;
+            id: string;
+            /** @description the job started for it (on create) */
             job?: components["schemas"]["Job"];
-            last_job?: string | null;
-            result?: {
-                [key: string]: unknown;
-            } | null;
-            rules?: {
-                [key: string]: unknown;
-            }[];
-            stale?: boolean;
-            version?: number;
+            last_job: string | null;
+            result: components["schemas"]["Result"] | null;
+            rules: components["schemas"]["StoredRule"][];
+            stale: boolean;
+            version: number;
         };
         ComparisonCreate: {
             /**
@@ -4445,7 +4461,7 @@ export interface components {
              * @default both
              * @enum {string}
              */
-            claim: "A>B" | "B>A" | "both";
+            claim?: "A>B" | "B>A" | "both";
             design_a: string;
             design_b: string;
             rules?: components["schemas"]["Rule"][];
@@ -4455,53 +4471,119 @@ export interface components {
             claim: "A>B" | "B>A" | "both";
         };
         ComparisonSummary: {
-            claim?: string;
-            design_a?: string;
-            design_b?: string;
-            id?: string;
-            stale?: boolean;
-            updated_at?: string;
-            verdict?: string | null;
+            claim: string;
+            design_a: string;
+            design_b: string;
+            id: string;
+            stale: boolean;
+            updated_at: string;
+            verdict: string | null;
+        };
+        Component: {
+            /** @description LCA attributes: die_area_mm2, node_nm, mass_g, carbon_kg, core */
+            attrs: {
+                [key: string]: unknown;
+            };
+            /** @description [w, h] mm */
+            body_mm: number[] | null;
+            /** @description ic, resistor, capacitor, …, unknown */
+            cls: string;
+            /** @description why it is not a part ('' when it is) */
+            excluded: string;
+            /** @description attributes inferred, not given */
+            inferred: string[];
+            layer: string;
+            manufacturer: string;
+            mpn: string;
+            package: string;
+            package_norm: string;
+            pad_count: number;
+            ref: string;
+            rotation_deg: number;
+            sources: {
+                [key: string]: string;
+            };
+            value: string;
+            x_mm: number | null;
+            y_mm: number | null;
+        };
+        Conflict: {
+            a: string;
+            b: string;
+            edges: components["schemas"]["Edge"][];
         };
         Design: {
-            board?: {
-                [key: string]: unknown;
+            board: components["schemas"]["Board"];
+            components: components["schemas"]["Component"][];
+            counts_by_class: {
+                [key: string]: number;
             };
-            components?: {
-                [key: string]: unknown;
-            }[];
-            counts_by_class?: {
-                [key: string]: unknown;
-            };
-            /** @description absolute estimate, kg CO2e [low, central, high] */
-            footprint?: {
-                [key: string]: unknown;
-            };
-            id?: string;
+            /** @description absolute estimate */
+            footprint: components["schemas"]["Footprint"];
+            id: string;
             /** @description the comparison's parts: Board, NonICs, the rest */
-            lci?: {
-                [key: string]: unknown;
-            }[];
-            name?: string;
-            source_format?: string;
-            version?: number;
-            warnings?: string[];
+            lci: components["schemas"]["LciPart"][];
+            name: string;
+            source_format: string;
+            version: number;
+            warnings: string[];
         };
         DesignSummary: {
-            format?: string;
-            id?: string;
-            name?: string;
-            parts?: number;
-            updated_at?: string;
+            format: string;
+            id: string;
+            name: string;
+            parts: number;
+            updated_at: string;
+        };
+        Direction: {
+            /** @description [x, y] */
+            cf_sums_kg: number[];
+            cf_x: string[];
+            cf_y: string[];
+            chosen_edges: components["schemas"]["ChosenEdge"][];
+            constraints: number;
+            covered: string[];
+            proven: boolean;
+            seconds: number;
+            unmatched_x: string[];
+            unmatched_y: string[];
+            variables: number;
+            /**
+             * @description the larger side
+             * @enum {string}
+             */
+            x: "A" | "B";
+        };
+        Edge: {
+            a: string;
+            b: string;
+            /** @enum {string} */
+            direction: "A>B" | "B>A";
+            heuristic: string;
+            reason: string;
+        };
+        Explanation: {
+            cls: string;
+            name: string;
+            part: string;
+            what_would_settle_it: string[];
+            why: string[];
+        };
+        Explanations: {
+            a_over_b?: components["schemas"]["Explanation"][];
+            b_over_a?: components["schemas"]["Explanation"][];
         };
         Factors: {
-            factors?: {
+            /** @description the versioned, sourced emission-factor database */
+            factors: {
                 [key: string]: unknown;
             };
-            known_ics?: {
+            /** @description the known-IC table */
+            known_ics: {
                 [key: string]: unknown;
             };
-            overrides?: {
+            /** @description the user's overrides applied */
+            overrides: {
                 [key: string]: unknown;
             };
         };
@@ -4513,6 +4595,24 @@ export interface components {
             owner?: string;
             sha256?: string;
             size?: number;
+        };
+        Footprint: {
+            by_category_kg: components["schemas"]["FootprintCategories"];
+            factors_version: string;
+            /** @description what the estimate leaves out */
+            partial: string[];
+            /** @description the whole design, kg CO2e [low, central, high] */
+            total_kg: number[];
+        };
+        FootprintCategories: {
+            /** @description the board, kg CO2e [low, central, high] */
+            board: number[];
+            /** @description integrated circuits, kg CO2e [low, central, high] */
+            ics: number[];
+            /** @description everything else, kg CO2e [low, central, high] */
+            other: number[];
+            /** @description passives, kg CO2e [low, central, high] */
+            passives: number[];
         };
         GridBody: {
             /** @description [{"points": [[x, y, z], …] cm, "closed": false, "seam": false}]: lines the rows or columns follow */
@@ -4537,7 +4637,7 @@ export interface components {
              * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
              * @default null
              */
-            symmetry: {
+            symmetry?: {
                 [key: string]: unknown;
             } | null;
         };
@@ -4576,7 +4676,7 @@ export interface components {
             attempts: number;
             cancel_requested: boolean;
             created_at: string;
-            error: (Record<string, never> | null) | components["schemas"]["JobError"];
+            error: components["schemas"]["JobError"] | null;
             finished_at: string | null;
             has_result: boolean;
             heartbeat_at: string | null;
@@ -4632,9 +4732,33 @@ export interface components {
              * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
              * @default null
              */
-            symmetry: {
+            symmetry?: {
                 [key: string]: unknown;
             } | null;
+        };
+        LciPart: {
+            attrs: {
+                [key: string]: unknown;
+            };
+            body_area_mm2: number | null;
+            /** @description the part's footprint (null: unknown), kg CO2e [low, central, high] */
+            cf_kg: number[] | null;
+            cls: string;
+            derivation: string;
+            /** @description Board, NonICs, or a reference */
+            id: string;
+            inferred: string[];
+            /** @enum {string} */
+            kind: "board" | "nonics" | "component";
+            /** @description attributes it lacks for a footprint */
+            missing: string[];
+            name: string;
+            package_norm: string;
+            pads: number;
+            /** @description NonICs: passive key → count */
+            passives: {
+                [key: string]: number;
+            };
         };
         Mesh: {
             /** @description (m, 3) vertex indices */
@@ -4656,6 +4780,13 @@ export interface components {
             /** @description what the clean-up did */
             notes?: string[];
             vertices?: number;
+        };
+        NormalisedRule: {
+            a: string[];
+            b: string[];
+            id: string;
+            note: string;
+            op: string;
         };
         OptionIn: {
             pieces: components["schemas"]["Piece"][];
@@ -4686,27 +4817,27 @@ export interface components {
              * @default dominant
              * @enum {string}
              */
-            colour_mode: "dominant" | "average";
+            colour_mode?: "dominant" | "average";
             /** @default false */
-            descending: boolean;
+            descending?: boolean;
             /** @default null */
-            fabric_count_max: number | null;
+            fabric_count_max?: number | null;
             /** @default null */
-            fabric_count_min: number | null;
+            fabric_count_min?: number | null;
             /** @default 50 */
-            max_options: number;
+            max_options?: number;
             /**
              * @default waste
              * @enum {string}
              */
-            rank_by: "waste" | "colour" | "tone" | "brightness";
+            rank_by?: "waste" | "colour" | "tone" | "brightness";
             required_scrap_ids?: string[];
             /** @default null */
-            thickness_max_in: number | null;
+            thickness_max_in?: number | null;
             /** @default null */
-            thickness_min_in: number | null;
+            thickness_min_in?: number | null;
             /** @default 2 */
-            time_budget_s: number;
+            time_budget_s?: number;
         };
         Overrides: {
             /** @description dotted factor path → value, e.g. board.high_kg_per_m2_per_layer ({} for none) */
@@ -4733,6 +4864,12 @@ export interface components {
             total?: number;
             /** @description Total number of pages. */
             total_pages?: number;
+        };
+        Pair: {
+            a: string;
+            b: string;
+            heuristic: string;
+            reason: string;
         };
         Part: {
             attach_length_mm?: number;
@@ -4782,12 +4919,12 @@ export interface components {
              * @description scrap ids in sewing order (a permutation of the option's)
              * @default null
              */
-            order: string[] | null;
+            order?: string[] | null;
             /**
              * @description the session version the option was made for
              * @default null
              */
-            version: number | null;
+            version?: number | null;
         };
         Problem: {
             code?: string;
@@ -4839,31 +4976,50 @@ export interface components {
                 [key: string]: unknown;
             }[];
         };
+        Result: {
+            a_over_b: components["schemas"]["Direction"] | null;
+            b_over_a: components["schemas"]["Direction"] | null;
+            cancelled: components["schemas"]["Pair"][];
+            claim: string;
+            conflicts: components["schemas"]["Conflict"][];
+            coverage_a: number;
+            coverage_b: number;
+            edges: components["schemas"]["Edge"][];
+            explanations: components["schemas"]["Explanations"];
+            rules: components["schemas"]["NormalisedRule"][];
+            seconds: number;
+            sentence: string;
+            solver: string;
+            unmatched_a: string[];
+            unmatched_b: string[];
+            /** @enum {string} */
+            verdict: "A>B" | "B>A" | "equal" | "undecided";
+        };
         ReviseBody: {
             option: components["schemas"]["OptionIn"];
             /** @default null */
-            order: string[] | null;
+            order?: string[] | null;
             /** @default null */
-            swap: components["schemas"]["Swap"] | (Record<string, never> | null);
+            swap?: components["schemas"]["Swap"] | null;
             /**
              * @description scrap id to turn 90°
              * @default null
              */
-            turn: string | null;
+            turn?: string | null;
             /** @default null */
-            version: number | null;
+            version?: number | null;
         };
         Rule: {
             a: components["schemas"]["RuleEntry"][];
             b: components["schemas"]["RuleEntry"][];
             id?: string;
             /** @default  */
-            note: string;
+            note?: string;
             /**
              * @default >=
              * @enum {string}
              */
-            op: ">=" | "<=" | "=";
+            op?: ">=" | "<=" | "=";
         };
         RuleEntry: {
             /** @description or: parts by name … */
@@ -4874,7 +5030,7 @@ export interface components {
              * @description … and how many
              * @default 1
              */
-            quantity: number;
+            quantity?: number;
         };
         RulesBody: {
             /** @description [{"points": [[x, y, z], …] cm, "closed": false, "seam": false}]: lines the rows or columns follow */
@@ -4899,7 +5055,7 @@ export interface components {
              * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
              * @default null
              */
-            symmetry: {
+            symmetry?: {
                 [key: string]: unknown;
             } | null;
         };
@@ -4926,7 +5082,7 @@ export interface components {
             /** @description FabHaL program text using the parameter names */
             program: string;
             /** @default 8 */
-            starts: number;
+            starts?: number;
         };
         Session: {
             bbox?: number[];
@@ -4974,17 +5130,17 @@ export interface components {
         };
         SessionCreate: {
             /** @default 0.25 */
-            seam_allowance_in: number;
+            seam_allowance_in?: number;
             set_id: string;
             /** @default 8 */
-            start_length_in: number;
+            start_length_in?: number;
             /**
              * @default log-cabin
              * @enum {string}
              */
-            strategy: "log-cabin" | "courthouse-steps" | "rail-fence";
+            strategy?: "log-cabin" | "courthouse-steps" | "rail-fence";
             /** @default 1 */
-            threshold_in: number;
+            threshold_in?: number;
         };
         SessionSummary: {
             id?: string;
@@ -5023,7 +5179,7 @@ export interface components {
              * @description the target object's weight in grams (default: the library's)
              * @default null
              */
-            load_g: number | null;
+            load_g?: number | null;
             /** @description user-defined parts (the library's JSON shape) */
             parts?: {
                 [key: string]: unknown;
@@ -5034,17 +5190,25 @@ export interface components {
              * @description step 2: relax under gravity
              * @default true
              */
-            relax: boolean;
+            relax?: boolean;
             /**
              * @description seed of the start sample (one seed, one answer)
              * @default 0
              */
-            seed: number;
+            seed?: number;
             /**
              * @description starting points of step 1 (more are tried before a failure is reported)
              * @default 24
              */
-            starts: number;
+            starts?: number;
+        };
+        StoredRule: {
+            a: components["schemas"]["RuleEntry"][];
+            b: components["schemas"]["RuleEntry"][];
+            id: string;
+            note: string;
+            /** @enum {string} */
+            op: ">=" | "<=" | "=";
         };
         SubmitJob: {
             /** @description a job kind of this tool, e.g. demo */
@@ -5057,7 +5221,7 @@ export interface components {
              * @description shorten the kind's time limit, seconds
              * @default null
              */
-            time_limit_s: number | null;
+            time_limit_s?: number | null;
         };
         Swap: {
             /** @description scrap id to put in */
@@ -5072,7 +5236,7 @@ export interface components {
             /** @description the fabric to replace */
             scrap_id: string;
             /** @default null */
-            version: number | null;
+            version?: number | null;
         };
         SwapsView: {
             candidates?: {
@@ -5083,7 +5247,7 @@ export interface components {
         Target: {
             height_in: number;
             /** @default target */
-            label: string;
+            label?: string;
             width_in: number;
         };
         TemplateBody: {
@@ -5111,7 +5275,7 @@ export interface components {
              * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
              * @default null
              */
-            symmetry: {
+            symmetry?: {
                 [key: string]: unknown;
             } | null;
         };
@@ -5125,7 +5289,7 @@ export interface components {
              * @description the session version this request was made for
              * @default null
              */
-            version: number | null;
+            version?: number | null;
         };
     };
     responses: {

@@ -1,143 +1,25 @@
 import { request, uploadFile } from '@/common/api-client'
+import type { components } from '@/common/api-types'
 import type { JobView } from '@/common/job-state'
 
 /** Lengths mm, areas mm², carbon footprints kg CO2e as [low, central, high]. */
 export type Interval = [number, number, number]
 
-export interface Component {
-  ref: string
-  value: string
-  package: string
-  package_norm: string
-  pad_count: number
-  body_mm: [number, number] | null
-  mpn: string
-  manufacturer: string
-  layer: string
-  x_mm: number | null
-  y_mm: number | null
-  rotation_deg: number
-  cls: string
-  excluded: string
-  attrs: Record<string, number | string>
-  inferred: string[]
-  sources: Record<string, string>
-}
-
-export interface LciPart {
-  id: string
-  kind: 'board' | 'nonics' | 'component'
-  name: string
-  cls: string
-  attrs: Record<string, number | string>
-  inferred: string[]
-  cf_kg: Interval | null
-  derivation: string
-  package_norm: string
-  passives: Record<string, number>
-  missing: string[]
-}
-
-export interface Footprint {
-  total_kg: Interval
-  by_category_kg: Record<'board' | 'ics' | 'passives' | 'other', Interval>
-  partial: string[]
-  factors_version: string
-}
-
-export interface Design {
-  id: string
-  version: number
-  name: string
-  source_format: string
-  board: { width_mm: number; height_mm: number; area_mm2: number; copper_layers: number; thickness_mm: number | null; outline: [number, number][][]; notes: string[] }
-  components: Component[]
-  warnings: string[]
-  counts_by_class: Record<string, number>
-  lci: LciPart[]
-  footprint: Footprint
-}
-
-export interface RuleEntry {
-  part?: string
-  name?: string
-  quantity?: number
-}
-
-export interface Rule {
-  id?: string
-  a: RuleEntry[]
-  b: RuleEntry[]
-  op: '>=' | '<=' | '='
-  note?: string
-}
-
-export interface ChosenEdge {
-  label: string
-  x: string[]
-  y: string[]
-  reason: string
-}
-
-export interface Direction {
-  x: 'A' | 'B'
-  covered: string[]
-  unmatched_y: string[]
-  unmatched_x: string[]
-  chosen_edges: ChosenEdge[]
-  cf_x: string[]
-  cf_y: string[]
-  proven: boolean
-}
-
-export interface Explanation {
-  part: string
-  name: string
-  cls: string
-  why: string[]
-  what_would_settle_it: string[]
-}
-
-export interface Result {
-  verdict: 'A>B' | 'B>A' | 'equal' | 'undecided'
-  sentence: string
-  claim: string
-  a_over_b: Direction | null
-  b_over_a: Direction | null
-  cancelled: { a: string; b: string; heuristic: string; reason: string }[]
-  edges: { a: string; b: string; direction: string; heuristic: string; reason: string }[]
-  conflicts: { a: string; b: string }[]
-  explanations: { a_over_b: Explanation[]; b_over_a: Explanation[] }
-  coverage_b: number
-  coverage_a: number
-  unmatched_a: string[]
-  unmatched_b: string[]
-  seconds: number
-  solver: string
-  rules: { id: string; op: string; a: string[]; b: string[]; note: string }[]
-}
-
-export interface Comparison {
-  id: string
-  version: number
-  design_a: string
-  design_b: string
-  claim: 'A>B' | 'B>A' | 'both'
-  rules: (Rule & { id: string })[]
-  result: Result | null
-  stale: boolean
-  job?: JobView
-}
-
-export interface ComparisonSummary {
-  id: string
-  design_a: string
-  design_b: string
-  claim: string
-  verdict: string | null
-  stale: boolean
-  updated_at: string
-}
+// The resources as the API defines them (backend/ecofab/lca/schemas.py → OpenAPI → api-types.ts, make api-types)
+type Schemas = components['schemas']
+export type Component = Schemas['Component']
+export type LciPart = Schemas['LciPart']
+export type Footprint = Schemas['Footprint']
+export type Design = Schemas['Design']
+export type RuleEntry = Schemas['RuleEntry']
+/** A rule as the page sends it (the server fills in the id, the comparator and the note if left out). */
+export type Rule = Schemas['Rule']
+export type ChosenEdge = Schemas['ChosenEdge']
+export type Direction = Schemas['Direction']
+export type Explanation = Schemas['Explanation']
+export type Result = Schemas['Result']
+export type Comparison = Schemas['Comparison']
+export type ComparisonSummary = Schemas['ComparisonSummary']
 
 export const uploadDesign = (file: File, onProgress: (f: number) => void, board?: Record<string, string>) =>
   uploadFile<Design>('/api/lca/designs', file, onProgress, 'file', board ?? {})

@@ -284,11 +284,12 @@ export function ComparisonResult({ result, designA, designB }: { result: Result;
         <Bipartite lciA={designA.lci} lciB={designB.lci} result={result} />
         <PartTable side="b" lci={designB.lci} result={result} />
       </div>
-      {result.explanations[key].length > 0 && (
+      {/* a direction that was not solved has no explanations */}
+      {(result.explanations[key] ?? []).length > 0 && (
         <section aria-label="What is missing">
           <h3>Unmatched parts: what is missing, and what would settle it</h3>
           <ul className="explanations">
-            {result.explanations[key].map((e) => (
+            {(result.explanations[key] ?? []).map((e) => (
               <li key={e.part}>
                 <strong>{e.part}</strong> ({e.name}, {e.cls}): {e.why.join('; ')}. <em>Would settle it:</em>{' '}
                 {e.what_would_settle_it.join('; ')}.
