@@ -89,7 +89,9 @@ class FootprintCategories(Schema):
 class FootprintSchema(Schema):
     total_kg = _interval("the whole design")
     by_category_kg = fields.Nested(FootprintCategories, required=True)
-    partial = _strings("what the estimate leaves out")
+    # (not an attribute named `partial`: that is marshmallow's partial-loading switch)
+    partial_parts = fields.List(fields.String(), required=True, data_key="partial", attribute="partial",
+                                metadata={"description": "what the estimate leaves out"})
     factors_version = fields.String(required=True)
 
 
