@@ -18,11 +18,16 @@ from .knit.api import bp as knit_bp
 from .lca.api import bp as lca_bp
 from .runtime import Runtime, build_runtime
 from .scraps.api import bp as scraps_bp
+from .scraps.schemas import OptionsResult
 
 __all__ = ["create_app"]
 
 # multipart framing around an upload of exactly the cap must still fit under MAX_CONTENT_LENGTH
 _MULTIPART_OVERHEAD = 64 * 1024
+
+
+#: job kinds' result schemas, by component name
+JOB_RESULT_SCHEMAS = {"OptionsResult": OptionsResult}
 
 
 def create_app(config: Mapping[str, Any] | None = None, runtime: Runtime | None = None) -> Flask:
@@ -47,6 +52,10 @@ def create_app(config: Mapping[str, Any] | None = None, runtime: Runtime | None 
     api = init_problems(app)
     for bp in (health.bp, jobs.bp, files.bp, lca_bp, knit_bp, hacks_bp, scraps_bp):
         api.register_blueprint(bp)
+    # job results are read through the generic /api/jobs/<id>/result: their schemas enter the document here, so
+    # the pages' generated types have them too
+    for name, schema in JOB_RESULT_SCHEMAS.items():
+        api.spec.components.schema(name, schema=schema)
     app.register_blueprint(docs_assets)
     app.register_blueprint(frontend.bp)  # last: its catch-all route must not shadow the API
     return app

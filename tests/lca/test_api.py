@@ -137,17 +137,21 @@ def test_a_comparison_exports_as_json_and_a_one_page_pdf(client, designs):
 
 
 def test_answers_match_their_declared_schemas(client, designs):
-    """The schemas are the one definition of each resource (OpenAPI, the page's generated types): a real design
-    and a real comparison with a result must satisfy them — every required field there, every type right."""
+    """The schemas are the one definition of each resource (OpenAPI, the page's generated types): what the use
+    cases return — before serialisation, which would drop an undeclared field silently — must satisfy them
+    exactly: every required field there, none undeclared, every type right."""
+    from ecofab.lca import services
     from ecofab.lca.schemas import ComparisonSchema, ComparisonSummary, DesignSchema, DesignSummary
 
-    design = client.get(f"/api/lca/designs/{designs[UNO_WIFI]}").get_json()
-    assert DesignSchema().validate(design) == {}
-    assert DesignSummary(many=True).validate(client.get("/api/lca/designs").get_json()) == {}
+    uow = client.application.extensions["ecofab"].uow()
+    assert DesignSchema().validate(services.get_design(uow, designs[UNO_WIFI])) == {}
+    assert DesignSummary(many=True).validate(services.list_designs(uow)) == {}
     rule = {"a": [{"part": "JDIGITAL"}], "b": [{"part": "J2"}], "op": ">="}
     made = client.post("/api/lca/comparisons", json={"design_a": designs[UNO_WIFI], "design_b": designs[LEONARDO],
                                                      "rules": [rule]}).get_json()
-    comp = client.get(f"/api/lca/comparisons/{made['id']}").get_json()
+    comp = services.get_comparison(uow, made["id"])
     assert comp["result"] is not None and comp["result"]["a_over_b"] is not None
     assert ComparisonSchema().validate(comp) == {}
-    assert ComparisonSummary(many=True).validate(client.get("/api/lca/comparisons").get_json()) == {}
+    assert ComparisonSummary(many=True).validate(services.list_comparisons(uow)) == {}
+    # and what the page receives is the same document
+    assert client.get(f"/api/lca/comparisons/{made['id']}").get_json()["result"] == comp["result"]

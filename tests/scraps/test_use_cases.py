@@ -51,3 +51,36 @@ def test_concurrent_uploads_are_appended_not_refused(uow):
     uow.scrap_sets.stale_saves = 3  # three other uploads saved first
     out = services.add_csv(uow, set_id, "name,width_in,height_in\na,3,4\nb,5,6\n", "sizes.csv")
     assert len(out["added"]) == 2 and services.get_set(uow, set_id)["count"] == 2
+
+
+def test_what_the_use_cases_return_is_exactly_what_the_schemas_declare(uow):
+    """The schemas (scraps/schemas.py) are the one definition of each resource: the OpenAPI document and the
+    page's generated types come from them. Validated before serialisation (which would drop an undeclared field
+    silently): every required field present, none undeclared, every type right."""
+    from ecofab.scraps import schemas
+
+    set_id = services.create_set(uow, "table")["id"]
+    added = services.add_photo(uow, set_id, PHOTO.read_bytes(), "table.jpg")
+    assert schemas.AddResult().validate(added) == {}
+    csv = "name,width_in,height_in,colour\n" + "".join(f"p{i},{3 + i % 4},{2.5 + i % 3 * 0.5},#aa{i:02x}40\n"
+                                                       for i in range(16))
+    services.add_csv(uow, set_id, csv, "sizes.csv")
+    binned = services.auto_bin(uow, set_id, "colour", "dominant", None)
+    assert schemas.SetSchema().validate(binned) == {} and binned["bins"]
+    assert schemas.SetSummary(many=True).validate(services.list_sets(uow)) == {}
+    session = services.create_session(uow, set_id, {"strategy": "log-cabin"})
+    assert schemas.SessionSchema().validate(session) == {}
+    options = services.run_options(uow, {"session_id": session["id"], "max_options": 4, "time_budget_s": 1.0},
+                                   lambda *a, **k: None)
+    assert options["options"] and schemas.OptionsResult().validate(options) == {}
+    option = options["options"][0]
+    placed = services.place_option(uow, session["id"], option, None, session["version"])
+    assert placed["placed"] and schemas.SessionSchema().validate(placed) == {}
+    targeted = services.set_target(uow, session["id"], {"width_in": 20, "height_in": 20})
+    assert schemas.SessionSchema().validate(targeted) == {}
+    assert schemas.SessionSummary(many=True).validate(services.list_sessions(uow, set_id)) == {}
+    assert schemas.InstructionsView().validate(services.instructions_view(uow, session["id"])) == {}
+    fresh = services.run_options(uow, {"session_id": session["id"], "max_options": 3, "time_budget_s": 1.0},
+                                 lambda *a, **k: None)["options"][0]
+    swaps = services.list_swaps(uow, session["id"], fresh, fresh["pieces"][0]["scrap_id"], None, targeted["version"])
+    assert schemas.SwapsView().validate(swaps) == {}

@@ -8,7 +8,6 @@ from __future__ import annotations
 import io
 
 from flask import Response, request, send_file
-from marshmallow import EXCLUDE, Schema, fields, validate
 
 from ..api.context import runtime
 from ..api.jobs import job_accepted
@@ -17,11 +16,32 @@ from ..api.schemas import JobSchema
 from ..api.tool_routes import make_tool_blueprint
 from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import ValidationFailed
-from ..fields import StrictBoolean
 from ..jobs import service as jobs
 from . import services
-from .blocks import STRATEGIES
-from .tasks import AutoParams, OptionsParams
+from .schemas import (
+    AddResult,
+    AutoBin,
+    AutoBody,
+    BinsEdit,
+    InstructionsView,
+    OptionsBody,
+    OptionView,
+    PlaceBody,
+    RenderQuery,
+    ReviseBody,
+    ScrapEdit,
+    SessionCreate,
+    SessionQuery,
+    SessionSchema,
+    SessionSummary,
+    SetCreate,
+    SetSchema,
+    SetSummary,
+    SwapsBody,
+    SwapsView,
+    TargetSchema,
+    VersionBody,
+)
 
 __all__ = ["bp"]
 
@@ -39,196 +59,6 @@ _MULTIPART_IMAGES = {"required": True, "content": {"multipart/form-data": {"sche
 
 def _problems(*codes: int):
     return documents_problems(bp, *codes)
-
-
-class SetCreate(Schema):
-    name = fields.String(required=True, validate=validate.Length(min=1, max=200))
-
-
-class SetSchema(Schema):
-    id = fields.String()
-    version = fields.Integer()
-    name = fields.String()
-    scraps = fields.List(fields.Dict())
-    bins = fields.Dict()
-    meta_bins = fields.Dict()
-    count = fields.Integer()
-    total_area_in2 = fields.Float()
-
-
-class SetSummary(Schema):
-    id = fields.String()
-    name = fields.String()
-    scraps = fields.Integer()
-    updated_at = fields.String()
-
-
-class AddResult(Schema):
-    set = fields.Nested(SetSchema)
-    added = fields.List(fields.String())
-    photo = fields.Dict()
-
-
-class ScrapEdit(Schema):
-    name = fields.String(validate=validate.Length(min=1, max=200))
-    directional = StrictBoolean()
-    polygon = fields.List(fields.List(fields.Float(), validate=validate.Length(equal=2)),
-                          validate=validate.Length(min=3, max=2000),
-                          metadata={"description": "corrected outline, [[x, y], …] in photo pixels"})
-
-
-class AutoBin(Schema):
-    criterion = fields.String(load_default="colour", validate=validate.OneOf(["tone", "brightness", "colour"]))
-    colour_mode = fields.String(load_default="dominant", validate=validate.OneOf(["dominant", "average"]))
-    n_bins = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1, max=50),
-                            metadata={"description": "null: suggest (best silhouette width of 2–10 bins)"})
-
-
-class BinsEdit(Schema):
-    bins = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), required=True)
-    meta_bins = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), load_default=None,
-                            allow_none=True)
-
-
-class SessionCreate(Schema):
-    set_id = fields.String(required=True)
-    strategy = fields.String(load_default="log-cabin", validate=validate.OneOf(STRATEGIES))
-    seam_allowance_in = fields.Float(load_default=0.25, validate=validate.Range(min=0, max=1))
-    threshold_in = fields.Float(load_default=1.0, validate=validate.Range(min=0, max=6))
-    start_length_in = fields.Float(load_default=8.0, validate=validate.Range(min=1, max=100))
-
-
-class SessionSchema(Schema):
-    id = fields.String()
-    version = fields.Integer()
-    settings = fields.Dict()
-    step = fields.Integer()
-    next_side = fields.Dict(allow_none=True)
-    finished = fields.Boolean()
-    metrics = fields.Dict()
-    bbox = fields.List(fields.Float())
-    placed = fields.List(fields.Dict())
-    inventory = fields.List(fields.Dict())
-    strips = fields.List(fields.Dict())
-    bins = fields.Dict()
-    note = fields.String()
-    next_edge = fields.List(fields.Float(), allow_none=True,
-                            metadata={"description": "[x0, y0, x1, y1] in inches: where the next strip is sewn"})
-    bins_left = fields.Dict(metadata={"description": "inventory pieces still in each bin"})
-    target = fields.Dict(allow_none=True)
-    originals = fields.List(fields.Dict(), metadata={"description": "the scraps the session started with"})
-    can_undo = fields.Boolean()
-    can_redo = fields.Boolean()
-
-
-class SessionSummary(Schema):
-    id = fields.String()
-    strategy = fields.String()
-    step = fields.Integer()
-    updated_at = fields.String()
-    version = fields.Integer()
-
-
-class SessionQuery(Schema):
-    set_id = fields.String(required=True, metadata={"description": "the scrap set whose sessions to list"})
-
-
-class TargetSchema(Schema):
-    label = fields.String(load_default="target", validate=validate.Length(max=80))
-    width_in = fields.Float(required=True, validate=validate.Range(min=1, max=200))
-    height_in = fields.Float(required=True, validate=validate.Range(min=1, max=200))
-
-
-class VersionBody(Schema):
-    version = fields.Integer(load_default=None, allow_none=True,
-                             metadata={"description": "the session version this request was made for"})
-
-
-class PieceSchema(Schema):
-    scrap_id = fields.String(required=True)
-    along_in = fields.Float(required=True)
-    across_in = fields.Float(required=True)
-    rotated = StrictBoolean(required=True)
-
-
-class OptionIn(Schema):
-    """An option as an options job returned it; only its pieces and side are needed back."""
-
-    class Meta:
-        unknown = EXCLUDE
-
-    pieces = fields.List(fields.Nested(PieceSchema), required=True, validate=validate.Length(min=1, max=200))
-    target_in = fields.Float(required=True, validate=validate.Range(min=0))
-
-
-class PlaceBody(Schema):
-    option = fields.Nested(OptionIn, required=True, metadata={"description": "an option from an options job"})
-    order = fields.List(fields.String(), load_default=None, allow_none=True,
-                        metadata={"description": "scrap ids in sewing order (a permutation of the option's)"})
-    version = fields.Integer(load_default=None, allow_none=True,
-                             metadata={"description": "the session version the option was made for"})
-
-
-class SwapSchema(Schema):
-    out = fields.String(required=True, data_key="out", metadata={"description": "scrap id to take out"})
-    in_ = fields.String(required=True, data_key="in", metadata={"description": "scrap id to put in"})
-
-
-class ReviseBody(Schema):
-    option = fields.Nested(OptionIn, required=True)
-    order = fields.List(fields.String(), load_default=None, allow_none=True)
-    turn = fields.String(load_default=None, allow_none=True, metadata={"description": "scrap id to turn 90°"})
-    swap = fields.Nested(SwapSchema, load_default=None, allow_none=True)
-    version = fields.Integer(load_default=None, allow_none=True)
-
-
-class SwapsBody(Schema):
-    option = fields.Nested(OptionIn, required=True)
-    scrap_id = fields.String(required=True, metadata={"description": "the fabric to replace"})
-    bins = fields.List(fields.String(), load_default=list, metadata={"description": "only from these bins"})
-    version = fields.Integer(load_default=None, allow_none=True)
-
-
-class OptionView(Schema):
-    key = fields.String()
-    pieces = fields.List(fields.Dict())
-    thickness_in = fields.Float()
-    length_in = fields.Float()
-    target_in = fields.Float()
-    wasted_in2 = fields.Float()
-    fabric_count = fields.Integer()
-    objective = fields.Float()
-    scores = fields.Dict()
-    preview = fields.Dict()
-
-
-class SwapsView(Schema):
-    scrap_id = fields.String()
-    candidates = fields.List(fields.Dict())
-
-
-class InstructionsView(Schema):
-    session_id = fields.String()
-    version = fields.Integer()
-    summary = fields.List(fields.String())
-    supplies = fields.List(fields.Dict())
-    steps = fields.List(fields.Dict())
-    finished = fields.List(fields.String())
-
-
-class RenderQuery(Schema):
-    step = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=0, max=10_000),
-                          metadata={"description": "the patchwork after this step (0-based), that strip highlighted"})
-
-
-class OptionsBody(OptionsParams):
-    class Meta:
-        exclude = ("session_id",)
-
-
-class AutoBody(AutoParams):
-    class Meta:
-        exclude = ("session_id",)
 
 
 # --- scrap sets ---------------------------------------------------------------------------------------

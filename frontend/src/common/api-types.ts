@@ -4386,11 +4386,10 @@ export type webhooks = Record<string, never>;
 export interface components {
     schemas: {
         AddResult: {
-            added?: string[];
-            photo?: {
-                [key: string]: unknown;
-            };
-            set?: components["schemas"]["Set"];
+            added: string[];
+            /** @description for a photo upload */
+            photo?: components["schemas"]["PhotoView"];
+            set: components["schemas"]["Set"];
         };
         AutoBin: {
             /**
@@ -4661,16 +4660,12 @@ export interface components {
             workers?: number;
         };
         InstructionsView: {
-            finished?: string[];
-            session_id?: string;
-            steps?: {
-                [key: string]: unknown;
-            }[];
-            summary?: string[];
-            supplies?: {
-                [key: string]: unknown;
-            }[];
-            version?: number;
+            finished: string[];
+            session_id: string;
+            steps: components["schemas"]["StepView"][];
+            summary: string[];
+            supplies: components["schemas"]["SupplyView"][];
+            version: number;
         };
         Job: {
             attempts: number;
@@ -4781,6 +4776,22 @@ export interface components {
             notes?: string[];
             vertices?: number;
         };
+        MetricsView: {
+            finished_height_in: number;
+            finished_width_in: number;
+            height_in: number;
+            pieces_left: number;
+            reused_in2: number;
+            reused_pct: number;
+            strips: number;
+            total_in2: number;
+            unused_in2: number;
+            unused_pct: number;
+            wasted_in2: number;
+            wasted_pct: number;
+            /** @description cut size with the outer seam allowance */
+            width_in: number;
+        };
         NormalisedRule: {
             a: string[];
             b: string[];
@@ -4793,22 +4804,17 @@ export interface components {
             target_in: number;
         };
         OptionView: {
-            fabric_count?: number;
-            key?: string;
-            length_in?: number;
-            objective?: number;
-            pieces?: {
-                [key: string]: unknown;
-            }[];
-            preview?: {
-                [key: string]: unknown;
-            };
-            scores?: {
-                [key: string]: unknown;
-            };
-            target_in?: number;
-            thickness_in?: number;
-            wasted_in2?: number;
+            fabric_count: number;
+            key: string;
+            length_in: number;
+            objective: number;
+            pieces: components["schemas"]["Piece"][];
+            /** @description where its pieces would go */
+            preview?: components["schemas"]["PreviewView"];
+            scores: components["schemas"]["ScoresView"];
+            target_in: number;
+            thickness_in: number;
+            wasted_in2: number;
         };
         OptionsBody: {
             /** @description bin or meta-bin names */
@@ -4838,6 +4844,18 @@ export interface components {
             thickness_min_in?: number | null;
             /** @default 2 */
             time_budget_s?: number;
+        };
+        OptionsResult: {
+            budget_exhausted: boolean;
+            found: number;
+            notes: string[];
+            options: components["schemas"]["OptionView"][];
+            seconds: number;
+            session_id: string;
+            session_version: number;
+            side: components["schemas"]["SideView"] | null;
+            solver: string;
+            step: number;
         };
         Overrides: {
             /** @description dotted factor path → value, e.g. board.high_kg_per_m2_per_layer ({} for none) */
@@ -4906,6 +4924,24 @@ export interface components {
             mass_g?: number | null;
             node_nm?: number | null;
         };
+        PhotoSource: {
+            /** @description the photo's blob id */
+            photo: string;
+            /** @description [[x, y], …] px */
+            polygon: number[][];
+            /** @description pixels per inch */
+            ppi: number;
+            /** @description [x, y, w, h] cut rectangle */
+            rect_px: number[];
+        };
+        PhotoView: {
+            height_px: number;
+            id: string;
+            pixels_per_inch: number;
+            /** @description the 1-inch square's corners, px */
+            square: number[][];
+            width_px: number;
+        };
         Piece: {
             across_in: number;
             along_in: number;
@@ -4925,6 +4961,20 @@ export interface components {
              * @default null
              */
             version?: number | null;
+        };
+        PlacedView: {
+            height_in: number;
+            rotated: boolean;
+            scrap_id: string;
+            step: number;
+            width_in: number;
+            x_in: number;
+            y_in: number;
+        };
+        PreviewView: {
+            bbox: number[];
+            leftovers: components["schemas"]["Scrap"][];
+            placed: components["schemas"]["PlacedView"][];
         };
         Problem: {
             code?: string;
@@ -5068,6 +5118,29 @@ export interface components {
                 [key: string]: unknown;
             }[];
         };
+        ScoresView: {
+            brightness: number;
+            colour: number;
+            tone: number;
+            /** @description in² */
+            waste: number;
+        };
+        Scrap: {
+            /** @description mean colour, sRGB 0..1 */
+            avg_rgb: number[];
+            /** @description a directional print is not rotated */
+            directional: boolean;
+            /** @description dominant colour, sRGB 0..1 */
+            dominant_rgb: number[];
+            height_in: number;
+            id: string;
+            /** @description its crop's blob id */
+            image: string | null;
+            name: string;
+            /** @description cut from (a leftover) */
+            parent_id: string | null;
+            width_in: number;
+        };
         ScrapEdit: {
             directional?: boolean;
             name?: string;
@@ -5085,48 +5158,33 @@ export interface components {
             starts?: number;
         };
         Session: {
-            bbox?: number[];
-            bins?: {
-                [key: string]: unknown;
+            /** @description [x0, y0, x1, y1] */
+            bbox: number[];
+            bins: {
+                [key: string]: string[];
             };
             /** @description inventory pieces still in each bin */
-            bins_left?: {
-                [key: string]: unknown;
+            bins_left: {
+                [key: string]: number;
             };
-            can_redo?: boolean;
-            can_undo?: boolean;
-            finished?: boolean;
-            id?: string;
-            inventory?: {
-                [key: string]: unknown;
-            }[];
-            metrics?: {
-                [key: string]: unknown;
-            };
+            can_redo: boolean;
+            can_undo: boolean;
+            finished: boolean;
+            id: string;
+            inventory: components["schemas"]["Scrap"][];
+            metrics: components["schemas"]["MetricsView"];
             /** @description [x0, y0, x1, y1] in inches: where the next strip is sewn */
-            next_edge?: number[] | null;
-            next_side?: {
-                [key: string]: unknown;
-            } | null;
-            note?: string;
+            next_edge: number[] | null;
+            next_side: components["schemas"]["SideView"] | null;
+            note: string;
             /** @description the scraps the session started with */
-            originals?: {
-                [key: string]: unknown;
-            }[];
-            placed?: {
-                [key: string]: unknown;
-            }[];
-            settings?: {
-                [key: string]: unknown;
-            };
-            step?: number;
-            strips?: {
-                [key: string]: unknown;
-            }[];
-            target?: {
-                [key: string]: unknown;
-            } | null;
-            version?: number;
+            originals: components["schemas"]["Scrap"][];
+            placed: components["schemas"]["PlacedView"][];
+            settings: components["schemas"]["SettingsView"];
+            step: number;
+            strips: components["schemas"]["StripView"][];
+            target: components["schemas"]["TargetView"] | null;
+            version: number;
         };
         SessionCreate: {
             /** @default 0.25 */
@@ -5143,36 +5201,72 @@ export interface components {
             threshold_in?: number;
         };
         SessionSummary: {
-            id?: string;
-            step?: number;
-            strategy?: string;
-            updated_at?: string;
-            version?: number;
+            id: string;
+            step: number;
+            /** @enum {string} */
+            strategy: "log-cabin" | "courthouse-steps" | "rail-fence";
+            updated_at: string;
+            version: number;
         };
         Set: {
-            bins?: {
-                [key: string]: unknown;
+            /** @description bin name → scrap ids */
+            bins: {
+                [key: string]: string[];
             };
-            count?: number;
-            id?: string;
-            meta_bins?: {
-                [key: string]: unknown;
+            count: number;
+            id: string;
+            /** @description meta-bin name → bin names */
+            meta_bins: {
+                [key: string]: string[];
             };
-            name?: string;
-            scraps?: {
-                [key: string]: unknown;
-            }[];
-            total_area_in2?: number;
-            version?: number;
+            name: string;
+            scraps: components["schemas"]["SetScrap"][];
+            total_area_in2: number;
+            version: number;
         };
         SetCreate: {
             name: string;
         };
+        SetScrap: {
+            /** @description mean colour, sRGB 0..1 */
+            avg_rgb: number[];
+            /** @description a directional print is not rotated */
+            directional: boolean;
+            /** @description dominant colour, sRGB 0..1 */
+            dominant_rgb: number[];
+            height_in: number;
+            id: string;
+            /** @description its crop's blob id */
+            image: string | null;
+            name: string;
+            /** @description cut from (a leftover) */
+            parent_id: string | null;
+            /** @description the photo it came from (null: an image or a CSV line) */
+            source: components["schemas"]["PhotoSource"] | null;
+            width_in: number;
+        };
         SetSummary: {
-            id?: string;
-            name?: string;
-            scraps?: number;
-            updated_at?: string;
+            id: string;
+            name: string;
+            scraps: number;
+            updated_at: string;
+        };
+        SettingsView: {
+            min_leftover_in: number;
+            seam_allowance_in: number;
+            start_length_in: number;
+            /** @enum {string} */
+            strategy: "log-cabin" | "courthouse-steps" | "rail-fence";
+            threshold_in: number;
+        };
+        SideView: {
+            /** @enum {string} */
+            side: "top" | "bottom" | "left" | "right";
+            step: number;
+            /** @description Rail Fence: 0..3 */
+            sub_block: number | null;
+            target_in: number;
+            thickness_max_in: number | null;
         };
         SolveParams: {
             /**
@@ -5202,6 +5296,15 @@ export interface components {
              */
             starts?: number;
         };
+        StepView: {
+            lines: string[];
+            pieces: string[];
+            side: string;
+            /** @description [width, height] in */
+            size_after: number[];
+            step: number;
+            title: string;
+        };
         StoredRule: {
             a: components["schemas"]["RuleEntry"][];
             b: components["schemas"]["RuleEntry"][];
@@ -5209,6 +5312,18 @@ export interface components {
             note: string;
             /** @enum {string} */
             op: ">=" | "<=" | "=";
+        };
+        StripView: {
+            cut_width_in: number;
+            leftover_ids: string[];
+            overhang_in: number;
+            pieces: components["schemas"]["Piece"][];
+            /** @enum {string} */
+            side: "top" | "bottom" | "left" | "right";
+            step: number;
+            target_in: number;
+            thickness_in: number;
+            wasted_in2: number;
         };
         SubmitJob: {
             /** @description a job kind of this tool, e.g. demo */
@@ -5223,11 +5338,21 @@ export interface components {
              */
             time_limit_s?: number | null;
         };
+        SupplyView: {
+            cut_size: string;
+            name: string;
+            scrap_id: string;
+            used_in: string;
+        };
         Swap: {
             /** @description scrap id to put in */
             in: string;
             /** @description scrap id to take out */
             out: string;
+        };
+        SwapCandidate: {
+            option: components["schemas"]["OptionView"];
+            scrap: components["schemas"]["Scrap"];
         };
         SwapsBody: {
             /** @description only from these bins */
@@ -5239,15 +5364,18 @@ export interface components {
             version?: number | null;
         };
         SwapsView: {
-            candidates?: {
-                [key: string]: unknown;
-            }[];
-            scrap_id?: string;
+            candidates: components["schemas"]["SwapCandidate"][];
+            scrap_id: string;
         };
         Target: {
             height_in: number;
             /** @default target */
             label?: string;
+            width_in: number;
+        };
+        TargetView: {
+            height_in: number;
+            label: string;
             width_in: number;
         };
         TemplateBody: {

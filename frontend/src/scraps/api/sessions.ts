@@ -1,107 +1,22 @@
 import { request } from '@/common/api-client'
 import type { JobView } from '@/common/job-state'
-import type { Scrap } from './sets'
+import type { components } from '@/common/api-types'
 
 /** Sizes are inches throughout; areas in². */
 
 export type Strategy = 'log-cabin' | 'courthouse-steps' | 'rail-fence'
 
-export interface Piece {
-  scrap_id: string
-  along_in: number
-  across_in: number
-  rotated: boolean
-}
-
-export interface PlacedPiece {
-  scrap_id: string
-  step: number
-  x_in: number
-  y_in: number
-  width_in: number
-  height_in: number
-  rotated: boolean
-}
-
-export interface InventoryScrap extends Omit<Scrap, 'source'> {
-  parent_id: string | null
-}
-
-export interface Metrics {
-  width_in: number
-  height_in: number
-  finished_width_in: number
-  finished_height_in: number
-  strips: number
-  total_in2: number
-  reused_in2: number
-  wasted_in2: number
-  unused_in2: number
-  reused_pct: number
-  wasted_pct: number
-  unused_pct: number
-  pieces_left: number
-}
-
-export interface Target {
-  label: string
-  width_in: number
-  height_in: number
-}
-
-export interface Session {
-  id: string
-  version: number
-  settings: { strategy: Strategy; seam_allowance_in: number; threshold_in: number; start_length_in: number }
-  step: number
-  next_side: { step: number; side: 'left' | 'top' | 'right' | 'bottom'; target_in: number; thickness_max_in: number | null } | null
-  next_edge: [number, number, number, number] | null
-  finished: boolean
-  metrics: Metrics
-  bbox: [number, number, number, number]
-  placed: PlacedPiece[]
-  inventory: InventoryScrap[]
-  originals: InventoryScrap[]
-  strips: { step: number; side: string; pieces: Piece[]; leftover_ids: string[]; wasted_in2: number }[]
-  bins: Record<string, string[]>
-  bins_left: Record<string, number>
-  target: Target | null
-  note: string
-  can_undo: boolean
-  can_redo: boolean
-}
-
-export interface SessionSummary {
-  id: string
-  strategy: Strategy
-  step: number
-  updated_at: string
-  version: number
-}
-
-export interface StripOption {
-  key: string
-  pieces: Piece[]
-  thickness_in: number
-  length_in: number
-  target_in: number
-  wasted_in2: number
-  fabric_count: number
-  objective: number
-  scores: Record<string, number>
-  preview?: { placed: PlacedPiece[]; bbox: [number, number, number, number]; leftovers: InventoryScrap[] }
-}
-
-export interface OptionsResult {
-  session_id: string
-  session_version: number
-  step: number
-  options: StripOption[]
-  found: number
-  budget_exhausted: boolean
-  seconds: number
-  notes: string[]
-}
+// The resources as the API defines them (backend/ecofab/scraps/schemas.py → OpenAPI → api-types.ts)
+type Schemas = components['schemas']
+export type Piece = Schemas['Piece']
+export type PlacedPiece = Schemas['PlacedView']
+export type InventoryScrap = Schemas['Scrap']
+export type Metrics = Schemas['MetricsView']
+export type Target = Schemas['TargetView']
+export type Session = Schemas['Session']
+export type SessionSummary = Schemas['SessionSummary']
+export type StripOption = Schemas['OptionView']
+export type OptionsResult = Schemas['OptionsResult']
 
 export interface OptionFilters {
   thickness_min_in: number | null

@@ -1,47 +1,14 @@
 import { api, request, uploadFile } from '@/common/api-client'
+import type { components } from '@/common/api-types'
 
-export interface ScrapSource {
-  photo: string
-  ppi: number
-  polygon: [number, number][]
-  rect_px: [number, number, number, number]
-}
-
-export interface Scrap {
-  id: string
-  name: string
-  width_in: number
-  height_in: number
-  avg_rgb: [number, number, number]
-  dominant_rgb: [number, number, number]
-  image: string | null
-  directional: boolean
-  source: ScrapSource | null
-}
-
-export interface ScrapSet {
-  id: string
-  version: number
-  name: string
-  scraps: Scrap[]
-  bins: Record<string, string[]>
-  meta_bins: Record<string, string[]>
-  count: number
-  total_area_in2: number
-}
-
-export interface SetSummary {
-  id: string
-  name: string
-  scraps: number
-  updated_at: string
-}
-
-export interface PhotoResult {
-  set: ScrapSet
-  added: string[]
-  photo: { id: string; width_px: number; height_px: number; pixels_per_inch: number; square: [number, number][] }
-}
+// The resources as the API defines them (backend/ecofab/scraps/schemas.py → OpenAPI → api-types.ts)
+type Schemas = components['schemas']
+export type ScrapSource = Schemas['PhotoSource']
+export type Scrap = Schemas['SetScrap']
+export type ScrapSet = Schemas['Set']
+export type SetSummary = Schemas['SetSummary']
+/** A photo upload's answer: an add result that has its photo. */
+export type PhotoResult = Schemas['AddResult'] & { photo: Schemas['PhotoView'] }
 
 export const listSets = () => api.get<SetSummary[]>('/api/scraps/sets')
 export const getSet = (id: string) => api.get<ScrapSet>(`/api/scraps/sets/${id}`)
@@ -74,7 +41,7 @@ export function inches(value: number): string {
   return whole ? `${whole} ${num}/${den}"` : `${num}/${den}"`
 }
 
-export const rgbCss = ([r, g, b]: [number, number, number]) =>
+export const rgbCss = ([r, g, b]: readonly number[]) =>
   `rgb(${Math.round(r * 255)}, ${Math.round(g * 255)}, ${Math.round(b * 255)})`
 
 export interface AutoBinRequest {

@@ -68,7 +68,7 @@ export function FabricRect({
   )
 }
 
-function extent(boxes: [number, number, number, number][]): [number, number, number, number] {
+function extent(boxes: readonly (readonly number[])[]): [number, number, number, number] {
   const xs = boxes.flatMap((b) => [b[0], b[2]])
   const ys = boxes.flatMap((b) => [b[1], b[3]])
   return [Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys)]
@@ -89,7 +89,7 @@ export function PatchworkCanvas({
 }) {
   const lookup = scrapLookup(session)
   const [bx0, by0, bx1, by1] = session.bbox
-  const boxes: [number, number, number, number][] = [[bx0, by0, bx1, by1]]
+  const boxes: (readonly number[])[] = [[bx0, by0, bx1, by1]]
   const cx = (bx0 + bx1) / 2
   const cy = (by0 + by1) / 2
   const t = session.target

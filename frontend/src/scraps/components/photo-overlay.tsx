@@ -92,7 +92,7 @@ export function PhotoOverlay({
                 stroke={editing?.id === s.id ? '#ffd000' : '#3ddc84'}
                 strokeWidth={stroke}
                 style={{ cursor: 'pointer' }}
-                onClick={() => editing?.id !== s.id && setEditing({ id: s.id, points: s.source!.polygon })}
+                onClick={() => editing?.id !== s.id && setEditing({ id: s.id, points: s.source!.polygon as Point[] })}
               >
                 <title>{`${s.name}: click to correct its outline`}</title>
               </polygon>

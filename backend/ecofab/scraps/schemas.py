@@ -1,0 +1,386 @@
+"""ScrapPack's resources, each defined once: the REST validation, the job parameters, the OpenAPI document and
+(through it) the frontend's TypeScript types come from these schemas.
+
+Lengths are inches, areas in², colours sRGB in 0..1. Response fields every answer has are ``required`` (the
+generated types then say so); ``allow_none`` where the value may be absent.
+"""
+
+from __future__ import annotations
+
+from marshmallow import EXCLUDE, Schema, fields, validate
+
+from ..fields import StrictBoolean
+from .blocks import STRATEGIES
+from .constants import DEFAULT_MAX_OPTIONS, DEFAULT_TIME_BUDGET_S, LENGTH_THRESHOLD_IN, SEAM_ALLOWANCE_IN
+from .ranking import RANK_CRITERIA
+
+SIDES = ["top", "bottom", "left", "right"]
+
+
+def _rgb(description: str) -> fields.List:
+    return fields.List(fields.Float(), required=True, validate=validate.Length(equal=3),
+                       metadata={"description": description + ", sRGB 0..1"})
+
+
+# --- job parameters (the kinds of tasks.py) -----------------------------------------------------------------
+
+class OptionsParams(Schema):
+    session_id = fields.String(required=True)
+    bins = fields.List(fields.String(), load_default=list, metadata={"description": "bin or meta-bin names"})
+    thickness_min_in = fields.Float(load_default=None, allow_none=True, validate=validate.Range(min=0))
+    thickness_max_in = fields.Float(load_default=None, allow_none=True, validate=validate.Range(min=0))
+    fabric_count_min = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1))
+    fabric_count_max = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1))
+    required_scrap_ids = fields.List(fields.String(), load_default=list)
+    rank_by = fields.String(load_default="waste", validate=validate.OneOf(RANK_CRITERIA))
+    descending = StrictBoolean(load_default=False)
+    colour_mode = fields.String(load_default="dominant", validate=validate.OneOf(["dominant", "average"]))
+    max_options = fields.Integer(load_default=DEFAULT_MAX_OPTIONS, validate=validate.Range(min=1, max=200))
+    time_budget_s = fields.Float(load_default=DEFAULT_TIME_BUDGET_S, validate=validate.Range(min=0.1, max=30))
+
+
+class AutoParams(Schema):
+    session_id = fields.String(required=True)
+    time_budget_s = fields.Float(load_default=DEFAULT_TIME_BUDGET_S, validate=validate.Range(min=0.1, max=30))
+
+
+class OptionsBody(OptionsParams):
+    class Meta:
+        exclude = ("session_id",)
+
+
+class AutoBody(AutoParams):
+    class Meta:
+        exclude = ("session_id",)
+
+
+# --- scraps and scrap sets ----------------------------------------------------------------------------------
+
+class ScrapSchema(Schema):
+    id = fields.String(required=True)
+    name = fields.String(required=True)
+    width_in = fields.Float(required=True)
+    height_in = fields.Float(required=True)
+    avg_rgb = _rgb("mean colour")
+    dominant_rgb = _rgb("dominant colour")
+    image = fields.String(required=True, allow_none=True, metadata={"description": "its crop's blob id"})
+    parent_id = fields.String(required=True, allow_none=True, metadata={"description": "cut from (a leftover)"})
+    directional = fields.Boolean(required=True, metadata={"description": "a directional print is not rotated"})
+
+
+class PhotoSource(Schema):
+    photo = fields.String(required=True, metadata={"description": "the photo's blob id"})
+    ppi = fields.Float(required=True, metadata={"description": "pixels per inch"})
+    polygon = fields.List(fields.List(fields.Float()), required=True, metadata={"description": "[[x, y], …] px"})
+    rect_px = fields.List(fields.Integer(), required=True, metadata={"description": "[x, y, w, h] cut rectangle"})
+
+
+class SetScrap(ScrapSchema):
+    source = fields.Nested(PhotoSource, required=True, allow_none=True,
+                           metadata={"description": "the photo it came from (null: an image or a CSV line)"})
+
+
+class SetCreate(Schema):
+    name = fields.String(required=True, validate=validate.Length(min=1, max=200))
+
+
+class SetSchema(Schema):
+    id = fields.String(required=True)
+    version = fields.Integer(required=True)
+    name = fields.String(required=True)
+    scraps = fields.List(fields.Nested(SetScrap), required=True)
+    bins = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), required=True,
+                       metadata={"description": "bin name → scrap ids"})
+    meta_bins = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), required=True,
+                            metadata={"description": "meta-bin name → bin names"})
+    count = fields.Integer(required=True)
+    total_area_in2 = fields.Float(required=True)
+
+
+class SetSummary(Schema):
+    id = fields.String(required=True)
+    name = fields.String(required=True)
+    scraps = fields.Integer(required=True)
+    updated_at = fields.String(required=True)
+
+
+class PhotoView(Schema):
+    id = fields.String(required=True)
+    width_px = fields.Integer(required=True)
+    height_px = fields.Integer(required=True)
+    pixels_per_inch = fields.Float(required=True)
+    square = fields.List(fields.List(fields.Float()), required=True,
+                         metadata={"description": "the 1-inch square's corners, px"})
+
+
+class AddResult(Schema):
+    set = fields.Nested(SetSchema, required=True)
+    added = fields.List(fields.String(), required=True)
+    photo = fields.Nested(PhotoView, metadata={"description": "for a photo upload"})
+
+
+class ScrapEdit(Schema):
+    name = fields.String(validate=validate.Length(min=1, max=200))
+    directional = StrictBoolean()
+    polygon = fields.List(fields.List(fields.Float(), validate=validate.Length(equal=2)),
+                          validate=validate.Length(min=3, max=2000),
+                          metadata={"description": "corrected outline, [[x, y], …] in photo pixels"})
+
+
+class AutoBin(Schema):
+    criterion = fields.String(load_default="colour", validate=validate.OneOf(["tone", "brightness", "colour"]))
+    colour_mode = fields.String(load_default="dominant", validate=validate.OneOf(["dominant", "average"]))
+    n_bins = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1, max=50),
+                            metadata={"description": "null: suggest (best silhouette width of 2–10 bins)"})
+
+
+class BinsEdit(Schema):
+    bins = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), required=True)
+    meta_bins = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), load_default=None,
+                            allow_none=True)
+
+
+# --- packing sessions ---------------------------------------------------------------------------------------
+
+class SessionCreate(Schema):
+    set_id = fields.String(required=True)
+    strategy = fields.String(load_default="log-cabin", validate=validate.OneOf(STRATEGIES))
+    seam_allowance_in = fields.Float(load_default=SEAM_ALLOWANCE_IN, validate=validate.Range(min=0, max=1))
+    threshold_in = fields.Float(load_default=LENGTH_THRESHOLD_IN, validate=validate.Range(min=0, max=6))
+    start_length_in = fields.Float(load_default=8.0, validate=validate.Range(min=1, max=100))
+
+
+class SettingsView(Schema):
+    strategy = fields.String(required=True, validate=validate.OneOf(STRATEGIES))
+    seam_allowance_in = fields.Float(required=True)
+    threshold_in = fields.Float(required=True)
+    min_leftover_in = fields.Float(required=True)
+    start_length_in = fields.Float(required=True)
+
+
+class SideView(Schema):
+    step = fields.Integer(required=True)
+    side = fields.String(required=True, validate=validate.OneOf(SIDES))
+    target_in = fields.Float(required=True)
+    thickness_max_in = fields.Float(required=True, allow_none=True)
+    sub_block = fields.Integer(required=True, allow_none=True, metadata={"description": "Rail Fence: 0..3"})
+
+
+class MetricsView(Schema):
+    width_in = fields.Float(required=True, metadata={"description": "cut size with the outer seam allowance"})
+    height_in = fields.Float(required=True)
+    finished_width_in = fields.Float(required=True)
+    finished_height_in = fields.Float(required=True)
+    strips = fields.Integer(required=True)
+    total_in2 = fields.Float(required=True)
+    reused_in2 = fields.Float(required=True)
+    wasted_in2 = fields.Float(required=True)
+    unused_in2 = fields.Float(required=True)
+    reused_pct = fields.Float(required=True)
+    wasted_pct = fields.Float(required=True)
+    unused_pct = fields.Float(required=True)
+    pieces_left = fields.Integer(required=True)
+
+
+class PieceSchema(Schema):
+    scrap_id = fields.String(required=True)
+    along_in = fields.Float(required=True)
+    across_in = fields.Float(required=True)
+    rotated = StrictBoolean(required=True)
+
+
+class PlacedView(Schema):
+    scrap_id = fields.String(required=True)
+    step = fields.Integer(required=True)
+    x_in = fields.Float(required=True)
+    y_in = fields.Float(required=True)
+    width_in = fields.Float(required=True)
+    height_in = fields.Float(required=True)
+    rotated = fields.Boolean(required=True)
+
+
+class StripView(Schema):
+    step = fields.Integer(required=True)
+    side = fields.String(required=True, validate=validate.OneOf(SIDES))
+    target_in = fields.Float(required=True)
+    thickness_in = fields.Float(required=True)
+    pieces = fields.List(fields.Nested(PieceSchema), required=True)
+    cut_width_in = fields.Float(required=True)
+    overhang_in = fields.Float(required=True)
+    wasted_in2 = fields.Float(required=True)
+    leftover_ids = fields.List(fields.String(), required=True)
+
+
+class TargetView(Schema):
+    label = fields.String(required=True)
+    width_in = fields.Float(required=True)
+    height_in = fields.Float(required=True)
+
+
+class SessionSchema(Schema):
+    id = fields.String(required=True)
+    version = fields.Integer(required=True)
+    settings = fields.Nested(SettingsView, required=True)
+    step = fields.Integer(required=True)
+    next_side = fields.Nested(SideView, required=True, allow_none=True)
+    finished = fields.Boolean(required=True)
+    metrics = fields.Nested(MetricsView, required=True)
+    bbox = fields.List(fields.Float(), required=True, metadata={"description": "[x0, y0, x1, y1]"})
+    placed = fields.List(fields.Nested(PlacedView), required=True)
+    inventory = fields.List(fields.Nested(ScrapSchema), required=True)
+    strips = fields.List(fields.Nested(StripView), required=True)
+    bins = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), required=True)
+    note = fields.String(required=True)
+    next_edge = fields.List(fields.Float(), required=True, allow_none=True,
+                            metadata={"description": "[x0, y0, x1, y1] in inches: where the next strip is sewn"})
+    bins_left = fields.Dict(keys=fields.String(), values=fields.Integer(), required=True,
+                            metadata={"description": "inventory pieces still in each bin"})
+    target = fields.Nested(TargetView, required=True, allow_none=True)
+    originals = fields.List(fields.Nested(ScrapSchema), required=True,
+                            metadata={"description": "the scraps the session started with"})
+    can_undo = fields.Boolean(required=True)
+    can_redo = fields.Boolean(required=True)
+
+
+class SessionSummary(Schema):
+    id = fields.String(required=True)
+    strategy = fields.String(required=True, validate=validate.OneOf(STRATEGIES))
+    step = fields.Integer(required=True)
+    updated_at = fields.String(required=True)
+    version = fields.Integer(required=True)
+
+
+class SessionQuery(Schema):
+    set_id = fields.String(required=True, metadata={"description": "the scrap set whose sessions to list"})
+
+
+class TargetSchema(Schema):
+    label = fields.String(load_default="target", validate=validate.Length(max=80))
+    width_in = fields.Float(required=True, validate=validate.Range(min=1, max=200))
+    height_in = fields.Float(required=True, validate=validate.Range(min=1, max=200))
+
+
+class VersionBody(Schema):
+    version = fields.Integer(load_default=None, allow_none=True,
+                             metadata={"description": "the session version this request was made for"})
+
+
+# --- strip options and hand edits ---------------------------------------------------------------------------
+
+class OptionIn(Schema):
+    """An option as an options job returned it; only its pieces and side are needed back."""
+
+    class Meta:
+        unknown = EXCLUDE
+
+    pieces = fields.List(fields.Nested(PieceSchema), required=True, validate=validate.Length(min=1, max=200))
+    target_in = fields.Float(required=True, validate=validate.Range(min=0))
+
+
+class PlaceBody(Schema):
+    option = fields.Nested(OptionIn, required=True, metadata={"description": "an option from an options job"})
+    order = fields.List(fields.String(), load_default=None, allow_none=True,
+                        metadata={"description": "scrap ids in sewing order (a permutation of the option's)"})
+    version = fields.Integer(load_default=None, allow_none=True,
+                             metadata={"description": "the session version the option was made for"})
+
+
+class SwapSchema(Schema):
+    out = fields.String(required=True, data_key="out", metadata={"description": "scrap id to take out"})
+    in_ = fields.String(required=True, data_key="in", metadata={"description": "scrap id to put in"})
+
+
+class ReviseBody(Schema):
+    option = fields.Nested(OptionIn, required=True)
+    order = fields.List(fields.String(), load_default=None, allow_none=True)
+    turn = fields.String(load_default=None, allow_none=True, metadata={"description": "scrap id to turn 90°"})
+    swap = fields.Nested(SwapSchema, load_default=None, allow_none=True)
+    version = fields.Integer(load_default=None, allow_none=True)
+
+
+class SwapsBody(Schema):
+    option = fields.Nested(OptionIn, required=True)
+    scrap_id = fields.String(required=True, metadata={"description": "the fabric to replace"})
+    bins = fields.List(fields.String(), load_default=list, metadata={"description": "only from these bins"})
+    version = fields.Integer(load_default=None, allow_none=True)
+
+
+class ScoresView(Schema):
+    waste = fields.Float(required=True, metadata={"description": "in²"})
+    tone = fields.Float(required=True)
+    brightness = fields.Float(required=True)
+    colour = fields.Float(required=True)
+
+
+class PreviewView(Schema):
+    placed = fields.List(fields.Nested(PlacedView), required=True)
+    bbox = fields.List(fields.Float(), required=True)
+    leftovers = fields.List(fields.Nested(ScrapSchema), required=True)
+
+
+class OptionView(Schema):
+    key = fields.String(required=True)
+    pieces = fields.List(fields.Nested(PieceSchema), required=True)
+    thickness_in = fields.Float(required=True)
+    length_in = fields.Float(required=True)
+    target_in = fields.Float(required=True)
+    wasted_in2 = fields.Float(required=True)
+    fabric_count = fields.Integer(required=True)
+    objective = fields.Float(required=True)
+    scores = fields.Nested(ScoresView, required=True)
+    preview = fields.Nested(PreviewView, metadata={"description": "where its pieces would go"})
+
+
+class OptionsResult(Schema):
+    """The result of an options job (GET /api/jobs/<id>/result → result)."""
+
+    session_id = fields.String(required=True)
+    session_version = fields.Integer(required=True)
+    step = fields.Integer(required=True)
+    side = fields.Nested(SideView, required=True, allow_none=True)
+    options = fields.List(fields.Nested(OptionView), required=True)
+    found = fields.Integer(required=True)
+    budget_exhausted = fields.Boolean(required=True)
+    seconds = fields.Float(required=True)
+    solver = fields.String(required=True)
+    notes = fields.List(fields.String(), required=True)
+
+
+class SwapCandidate(Schema):
+    scrap = fields.Nested(ScrapSchema, required=True)
+    option = fields.Nested(OptionView, required=True)
+
+
+class SwapsView(Schema):
+    scrap_id = fields.String(required=True)
+    candidates = fields.List(fields.Nested(SwapCandidate), required=True)
+
+
+class SupplyView(Schema):
+    scrap_id = fields.String(required=True)
+    name = fields.String(required=True)
+    cut_size = fields.String(required=True)
+    used_in = fields.String(required=True)
+
+
+class StepView(Schema):
+    step = fields.Integer(required=True)
+    side = fields.String(required=True)
+    title = fields.String(required=True)
+    lines = fields.List(fields.String(), required=True)
+    size_after = fields.List(fields.Float(), required=True, metadata={"description": "[width, height] in"})
+    pieces = fields.List(fields.String(), required=True)
+
+
+class InstructionsView(Schema):
+    session_id = fields.String(required=True)
+    version = fields.Integer(required=True)
+    summary = fields.List(fields.String(), required=True)
+    supplies = fields.List(fields.Nested(SupplyView), required=True)
+    steps = fields.List(fields.Nested(StepView), required=True)
+    finished = fields.List(fields.String(), required=True)
+
+
+class RenderQuery(Schema):
+    step = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=0, max=10_000),
+                          metadata={"description": "the patchwork after this step (0-based), that strip highlighted"})
