@@ -14,6 +14,7 @@ from .api.openapi import OPENAPI_CONFIG, docs_assets
 from .api.problems import init_app as init_problems
 from .config import load_settings
 from .hacks.api import bp as hacks_bp
+from .hacks.schemas import SearchResult, SolveResult
 from .knit.api import bp as knit_bp
 from .lca.api import bp as lca_bp
 from .runtime import Runtime, build_runtime
@@ -27,7 +28,7 @@ _MULTIPART_OVERHEAD = 64 * 1024
 
 
 #: job kinds' result schemas, by component name
-JOB_RESULT_SCHEMAS = {"OptionsResult": OptionsResult}
+JOB_RESULT_SCHEMAS = {"OptionsResult": OptionsResult, "SolveResult": SolveResult, "SearchResult": SearchResult}
 
 
 def create_app(config: Mapping[str, Any] | None = None, runtime: Runtime | None = None) -> Flask:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from flask import Response
-from marshmallow import Schema, fields, validate
 
 from ..api.context import runtime
 from ..api.jobs import job_accepted
@@ -12,8 +11,14 @@ from ..api.schemas import JobSchema
 from ..api.tool_routes import make_tool_blueprint
 from ..jobs import service as jobs
 from . import services
-from .fabhal import MAX_PROGRAM_CHARS
-from .tasks import SearchParams, SolveParams
+from .schemas import (
+    PartDetailSchema,
+    PartSchema,
+    ProgramBody,
+    ProgramCheck,
+    SearchParams,
+    SolveParams,
+)
 
 __all__ = ["bp"]
 
@@ -24,50 +29,11 @@ def _problems(*codes: int):
     return documents_problems(bp, *codes)
 
 
-class PartSchema(Schema):
-    name = fields.String()
-    mass_mm3 = fields.Float()
-    com_mm = fields.List(fields.Float())
-    mass_g = fields.Float(metadata={"description": "weight in grams (data/masses.json)"})
-    mass_basis = fields.String(metadata={"description": "how the weight was found: solid <material>, typical, given"})
-    attach_length_mm = fields.Float()
-    primitives = fields.List(fields.Dict())
-
-
-class ProgramBody(Schema):
-    program = fields.String(required=True, validate=validate.Length(min=1, max=MAX_PROGRAM_CHARS),
-                            metadata={"description": "FabHaL program text"})
-    parts = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
-                        metadata={"description": "user-defined parts (the library's JSON shape)"})
-
-
-class ProgramCheck(Schema):
-    ok = fields.Boolean()
-    assembly = fields.String()
-    parts = fields.List(fields.Dict())
-    environments = fields.List(fields.Dict())
-    starts = fields.List(fields.Dict())
-    connections = fields.List(fields.Dict())
-    end = fields.Dict(allow_none=True)
-    diagnostics = fields.List(fields.Dict(), metadata={"description": "pre-check results with line and column"})
-    dofs = fields.Integer()
-    loops = fields.Integer()
-
-
 @bp.route("/parts", methods=["GET"])
 @bp.response(200, PartSchema(many=True))
 def parts():
     """The part library: primitives (type, shape, base frame, connection DoFs), mass, centre of mass."""
     return services.library_view()
-
-
-class MeshSchema(Schema):
-    vertices = fields.List(fields.List(fields.Float()), metadata={"description": "(n, 3) mm, part frame"})
-    faces = fields.List(fields.List(fields.Integer()), metadata={"description": "(m, 3) vertex indices"})
-
-
-class PartDetailSchema(PartSchema):
-    mesh = fields.Nested(MeshSchema)
 
 
 @bp.route("/parts/<string:name>", methods=["GET"])

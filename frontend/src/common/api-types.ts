@@ -4511,6 +4511,15 @@ export interface components {
             b: string;
             edges: components["schemas"]["Edge"][];
         };
+        Connection: {
+            a: string;
+            alignment: string;
+            b: string;
+            closes_cycle: boolean;
+            col: number | null;
+            is_fixed: boolean;
+            line: number | null;
+        };
         Design: {
             board: components["schemas"]["Board"];
             components: components["schemas"]["Component"][];
@@ -4534,6 +4543,13 @@ export interface components {
             parts: number;
             updated_at: string;
         };
+        Diagnostic: {
+            col: number | null;
+            line: number | null;
+            message: string;
+            /** @enum {string} */
+            severity: "error" | "warning";
+        };
         Direction: {
             /** @description [x, y] */
             cf_sums_kg: number[];
@@ -4553,6 +4569,18 @@ export interface components {
              */
             x: "A" | "B";
         };
+        Dof: {
+            default: number;
+            hi: number;
+            /**
+             * @description open: a connector can slide off that end
+             * @enum {string}
+             */
+            kind: "open" | "clamped" | "unbounded";
+            lo: number;
+            name: string;
+            spacing: boolean;
+        };
         Edge: {
             a: string;
             b: string;
@@ -4560,6 +4588,13 @@ export interface components {
             direction: "A>B" | "B>A";
             heuristic: string;
             reason: string;
+        };
+        Environment: {
+            id: string;
+            /** @description member name → part id */
+            members: {
+                [key: string]: string;
+            };
         };
         Explanation: {
             cls: string;
@@ -4585,6 +4620,17 @@ export interface components {
             overrides: {
                 [key: string]: unknown;
             };
+        };
+        Fall: {
+            host: string;
+            host_primitive: string;
+            /** @description what slides off what, and what to try */
+            message: string;
+            parameter: string;
+            part: string | null;
+            primitive: string | null;
+            /** @description where it slides off */
+            where_mm: number[];
         };
         File: {
             created_at?: string;
@@ -4612,6 +4658,19 @@ export interface components {
             other: number[];
             /** @description passives, kg CO2e [low, central, high] */
             passives: number[];
+        };
+        Force: {
+            a: string;
+            b: string;
+            line: number | null;
+            loop: boolean;
+            newtons: number;
+        };
+        Frame: {
+            /** @description mm */
+            pos: number[];
+            /** @description XYZ Euler, degrees */
+            rot: number[];
         };
         GridBody: {
             /** @description [{"points": [[x, y, z], …] cm, "closed": false, "seam": false}]: lines the rows or columns follow */
@@ -4757,9 +4816,9 @@ export interface components {
         };
         Mesh: {
             /** @description (m, 3) vertex indices */
-            faces?: number[][];
+            faces: number[][];
             /** @description (n, 3) mm, part frame */
-            vertices?: number[][];
+            vertices: number[][];
         };
         MeshSummary: {
             boundaries?: number;
@@ -4890,31 +4949,29 @@ export interface components {
             reason: string;
         };
         Part: {
-            attach_length_mm?: number;
-            com_mm?: number[];
+            attach_length_mm: number;
+            /** @description centre of mass, part frame */
+            com_mm: number[];
             /** @description how the weight was found: solid <material>, typical, given */
-            mass_basis?: string;
+            mass_basis: string;
             /** @description weight in grams (data/masses.json) */
-            mass_g?: number;
-            mass_mm3?: number;
-            name?: string;
-            primitives?: {
-                [key: string]: unknown;
-            }[];
+            mass_g: number;
+            mass_mm3: number;
+            name: string;
+            primitives: components["schemas"]["Primitive"][];
         };
         PartDetail: {
-            attach_length_mm?: number;
-            com_mm?: number[];
+            attach_length_mm: number;
+            /** @description centre of mass, part frame */
+            com_mm: number[];
             /** @description how the weight was found: solid <material>, typical, given */
-            mass_basis?: string;
+            mass_basis: string;
             /** @description weight in grams (data/masses.json) */
-            mass_g?: number;
-            mass_mm3?: number;
-            mesh?: components["schemas"]["Mesh"];
-            name?: string;
-            primitives?: {
-                [key: string]: unknown;
-            }[];
+            mass_g: number;
+            mass_mm3: number;
+            mesh: components["schemas"]["Mesh"];
+            name: string;
+            primitives: components["schemas"]["Primitive"][];
         };
         PartEdit: {
             /** @description a known carbon footprint for this part, kg CO2e */
@@ -4923,6 +4980,14 @@ export interface components {
             die_area_mm2?: number | null;
             mass_g?: number | null;
             node_nm?: number | null;
+        };
+        PartPose: {
+            mass_g: number;
+            /** @description 4×4 world frame */
+            matrix: number[][];
+            position_mm: number[];
+            /** @description XYZ Euler */
+            rotation_deg: number[];
         };
         PhotoSource: {
             /** @description the photo's blob id */
@@ -4962,6 +5027,12 @@ export interface components {
              */
             version?: number | null;
         };
+        PlacedRef: {
+            col: number | null;
+            frame: components["schemas"]["Frame"] | null;
+            line: number | null;
+            ref: string;
+        };
         PlacedView: {
             height_in: number;
             rotated: boolean;
@@ -4975,6 +5046,20 @@ export interface components {
             bbox: number[];
             leftovers: components["schemas"]["Scrap"][];
             placed: components["schemas"]["PlacedView"][];
+        };
+        Primitive: {
+            /** @description 4×4, part frame */
+            base: number[][];
+            dofs: components["schemas"]["Dof"][];
+            is_open: boolean;
+            is_open_for_connect: boolean;
+            name: string;
+            /** @description its dimensions, mm (length, radius, arc_radius, …) */
+            shape: {
+                [key: string]: number;
+            };
+            /** @description Rod, Hook, Ring, Clip, Tube, Edge, Surface, … */
+            type: string;
         };
         Problem: {
             code?: string;
@@ -5002,29 +5087,23 @@ export interface components {
             program: string;
         };
         ProgramCheck: {
-            assembly?: string;
-            connections?: {
-                [key: string]: unknown;
-            }[];
+            assembly: string;
+            connections: components["schemas"]["Connection"][];
             /** @description pre-check results with line and column */
-            diagnostics?: {
-                [key: string]: unknown;
-            }[];
+            diagnostics: components["schemas"]["Diagnostic"][];
+            /** @description when the program is well formed */
             dofs?: number;
-            end?: {
-                [key: string]: unknown;
-            } | null;
-            environments?: {
-                [key: string]: unknown;
-            }[];
+            end: components["schemas"]["PlacedRef"] | null;
+            environments: components["schemas"]["Environment"][];
+            /** @description when the program is well formed */
             loops?: number;
-            ok?: boolean;
-            parts?: {
-                [key: string]: unknown;
-            }[];
-            starts?: {
-                [key: string]: unknown;
-            }[];
+            ok: boolean;
+            parts: components["schemas"]["ProgramPart"][];
+            starts: components["schemas"]["PlacedRef"][];
+        };
+        ProgramPart: {
+            id: string;
+            type: string;
         };
         Result: {
             a_over_b: components["schemas"]["Direction"] | null;
@@ -5156,6 +5235,12 @@ export interface components {
             program: string;
             /** @default 8 */
             starts?: number;
+        };
+        SearchResult: {
+            count: number;
+            seconds: number;
+            solved: number;
+            variants: components["schemas"]["Variant"][];
         };
         Session: {
             /** @description [x0, y0, x1, y1] */
@@ -5296,6 +5381,38 @@ export interface components {
              */
             starts?: number;
         };
+        SolveResult: {
+            designed_error_deg: number;
+            designed_error_mm: number;
+            dofs: number;
+            falls: components["schemas"]["Fall"][];
+            fell_off: string[];
+            forces: components["schemas"]["Force"][];
+            history: string[];
+            loops: number;
+            max_residual_mm: number;
+            message: string;
+            /** @description the solved connection parameters */
+            parameters: number[];
+            parts: {
+                [key: string]: components["schemas"]["PartPose"];
+            };
+            relaxed: boolean;
+            seconds: number;
+            /** @enum {string|null} */
+            shortfall: "too_short" | "too_long" | "turned" | "blocked" | null;
+            starts_tried: number;
+            /** @description true for reached and stands only */
+            success: boolean;
+            target_error_deg: number;
+            /** @description after relaxation */
+            target_error_mm: number;
+            tolerance_deg: number;
+            tolerance_mm: number;
+            total_mass_g: number;
+            /** @enum {string} */
+            verdict: "reached" | "stands" | "short" | "falls" | "open";
+        };
         StepView: {
             lines: string[];
             pieces: string[];
@@ -5411,6 +5528,21 @@ export interface components {
             job_kinds?: string[];
             status?: string;
             tool?: string;
+        };
+        Variant: {
+            designed_error_deg: number;
+            designed_error_mm: number;
+            dofs: number;
+            fell_off: string[];
+            max_residual_mm: number;
+            message: string;
+            parameters: {
+                [key: string]: unknown;
+            };
+            parts: number;
+            seconds: number;
+            success: boolean;
+            target_error_mm: number;
         };
         VersionBody: {
             /**

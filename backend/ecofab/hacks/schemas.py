@@ -1,0 +1,234 @@
+"""FabHacks' resources, each defined once: the REST validation, the job parameters, the OpenAPI document and
+(through it) the frontend's TypeScript types come from these schemas.
+
+Lengths mm, angles degrees, masses grams, forces newtons. Response fields every answer has are ``required``;
+``allow_none`` where a value may be absent.
+"""
+
+from __future__ import annotations
+
+from marshmallow import Schema, fields, validate
+
+from ..fields import StrictBoolean
+from .fabhal import MAX_PROGRAM_CHARS
+from .limits import DEFAULT_SEARCH_STARTS, DEFAULT_STARTS, MAX_STARTS
+from .solve import VERDICTS
+
+SHORTFALLS = ["too_short", "too_long", "turned", "blocked"]
+
+
+def _floats(description: str = "") -> fields.List:
+    return fields.List(fields.Float(), required=True, metadata={"description": description} if description else {})
+
+
+# --- the part library -----------------------------------------------------------------------------------
+
+class DofSchema(Schema):
+    name = fields.String(required=True)
+    lo = fields.Float(required=True)
+    hi = fields.Float(required=True)
+    default = fields.Float(required=True)
+    kind = fields.String(required=True, validate=validate.OneOf(["open", "clamped", "unbounded"]),
+                         metadata={"description": "open: a connector can slide off that end"})
+    spacing = fields.Boolean(required=True)
+
+
+class PrimitiveSchema(Schema):
+    type = fields.String(required=True, metadata={"description": "Rod, Hook, Ring, Clip, Tube, Edge, Surface, …"})
+    name = fields.String(required=True)
+    shape = fields.Dict(keys=fields.String(), values=fields.Float(), required=True,
+                        metadata={"description": "its dimensions, mm (length, radius, arc_radius, …)"})
+    is_open = fields.Boolean(required=True)
+    is_open_for_connect = fields.Boolean(required=True)
+    base = fields.List(fields.List(fields.Float()), required=True, metadata={"description": "4×4, part frame"})
+    dofs = fields.List(fields.Nested(DofSchema), required=True)
+
+
+class PartSchema(Schema):
+    name = fields.String(required=True)
+    mass_mm3 = fields.Float(required=True)
+    com_mm = _floats("centre of mass, part frame")
+    mass_g = fields.Float(required=True, metadata={"description": "weight in grams (data/masses.json)"})
+    mass_basis = fields.String(required=True,
+                               metadata={"description": "how the weight was found: solid <material>, typical, given"})
+    attach_length_mm = fields.Float(required=True)
+    primitives = fields.List(fields.Nested(PrimitiveSchema), required=True)
+
+
+class MeshSchema(Schema):
+    vertices = fields.List(fields.List(fields.Float()), required=True,
+                           metadata={"description": "(n, 3) mm, part frame"})
+    faces = fields.List(fields.List(fields.Integer()), required=True, metadata={"description": "(m, 3) vertex indices"})
+
+
+class PartDetailSchema(PartSchema):
+    mesh = fields.Nested(MeshSchema, required=True)
+
+
+# --- programs and their pre-check --------------------------------------------------------------------------
+
+class ProgramBody(Schema):
+    program = fields.String(required=True, validate=validate.Length(min=1, max=MAX_PROGRAM_CHARS),
+                            metadata={"description": "FabHaL program text"})
+    parts = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
+                        metadata={"description": "user-defined parts (the library's JSON shape)"})
+
+
+class FrameSchema(Schema):
+    pos = _floats("mm")
+    rot = _floats("XYZ Euler, degrees")
+
+
+class PlacedRef(Schema):
+    ref = fields.String(required=True)
+    frame = fields.Nested(FrameSchema, required=True, allow_none=True)
+    line = fields.Integer(required=True, allow_none=True)
+    col = fields.Integer(required=True, allow_none=True)
+
+
+class ProgramPart(Schema):
+    id = fields.String(required=True)
+    type = fields.String(required=True)
+
+
+class EnvironmentSchema(Schema):
+    id = fields.String(required=True)
+    members = fields.Dict(keys=fields.String(), values=fields.String(), required=True,
+                          metadata={"description": "member name → part id"})
+
+
+class ConnectionSchema(Schema):
+    a = fields.String(required=True)
+    b = fields.String(required=True)
+    alignment = fields.String(required=True)
+    is_fixed = fields.Boolean(required=True)
+    closes_cycle = fields.Boolean(required=True)
+    line = fields.Integer(required=True, allow_none=True)
+    col = fields.Integer(required=True, allow_none=True)
+
+
+class DiagnosticSchema(Schema):
+    severity = fields.String(required=True, validate=validate.OneOf(["error", "warning"]))
+    message = fields.String(required=True)
+    line = fields.Integer(required=True, allow_none=True)
+    col = fields.Integer(required=True, allow_none=True)
+
+
+class ProgramCheck(Schema):
+    ok = fields.Boolean(required=True)
+    assembly = fields.String(required=True)
+    parts = fields.List(fields.Nested(ProgramPart), required=True)
+    environments = fields.List(fields.Nested(EnvironmentSchema), required=True)
+    starts = fields.List(fields.Nested(PlacedRef), required=True)
+    connections = fields.List(fields.Nested(ConnectionSchema), required=True)
+    end = fields.Nested(PlacedRef, required=True, allow_none=True)
+    diagnostics = fields.List(fields.Nested(DiagnosticSchema), required=True,
+                              metadata={"description": "pre-check results with line and column"})
+    dofs = fields.Integer(metadata={"description": "when the program is well formed"})
+    loops = fields.Integer(metadata={"description": "when the program is well formed"})
+
+
+# --- jobs: parameters and results ---------------------------------------------------------------------------
+
+class SolveParams(Schema):
+    program = fields.String(required=True, validate=validate.Length(min=1, max=MAX_PROGRAM_CHARS),
+                            metadata={"description": "FabHaL program text"})
+    starts = fields.Integer(load_default=DEFAULT_STARTS, strict=True, validate=validate.Range(min=1, max=MAX_STARTS),
+                            metadata={"description": "starting points of step 1 (more are tried before a failure "
+                                                     "is reported)"})
+    relax = StrictBoolean(load_default=True, metadata={"description": "step 2: relax under gravity"})
+    seed = fields.Integer(load_default=0, strict=True, validate=validate.Range(min=0, max=2**31 - 1),
+                          metadata={"description": "seed of the start sample (one seed, one answer)"})
+    load_g = fields.Float(load_default=None, allow_none=True, validate=validate.Range(min=0, max=100_000),
+                          metadata={"description": "the target object's weight in grams (default: the library's)"})
+    parts = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
+                        metadata={"description": "user-defined parts (the library's JSON shape)"})
+
+
+class SearchParams(Schema):
+    program = fields.String(required=True, validate=validate.Length(min=1, max=MAX_PROGRAM_CHARS),
+                            metadata={"description": "FabHaL program text using the parameter names"})
+    parameters = fields.Dict(keys=fields.String(validate=validate.Regexp(r"^[A-Za-z_][A-Za-z0-9_]*$")),
+                             values=fields.List(fields.Raw(), validate=validate.Length(min=1, max=50)),
+                             required=True, validate=validate.Length(min=1, max=6),
+                             metadata={"description": "name → values (numbers or part class names); every "
+                                                      "combination is solved"})
+    starts = fields.Integer(load_default=DEFAULT_SEARCH_STARTS, strict=True,
+                            validate=validate.Range(min=1, max=MAX_STARTS))
+
+
+
+class FallSchema(Schema):
+    part = fields.String(required=True, allow_none=True)
+    primitive = fields.String(required=True, allow_none=True)
+    host = fields.String(required=True)
+    host_primitive = fields.String(required=True)
+    parameter = fields.String(required=True)
+    where_mm = _floats("where it slides off")
+    message = fields.String(required=True, metadata={"description": "what slides off what, and what to try"})
+
+
+class ForceSchema(Schema):
+    a = fields.String(required=True)
+    b = fields.String(required=True)
+    loop = fields.Boolean(required=True)
+    newtons = fields.Float(required=True)
+    line = fields.Integer(required=True, allow_none=True)
+
+
+class PartPose(Schema):
+    position_mm = _floats()
+    rotation_deg = _floats("XYZ Euler")
+    matrix = fields.List(fields.List(fields.Float()), required=True, metadata={"description": "4×4 world frame"})
+    mass_g = fields.Float(required=True)
+
+
+class SolveResult(Schema):
+    """The result of a solve job (GET /api/jobs/<id>/result → result)."""
+
+    success = fields.Boolean(required=True, metadata={"description": "true for reached and stands only"})
+    verdict = fields.String(required=True, validate=validate.OneOf(VERDICTS))
+    shortfall = fields.String(required=True, allow_none=True, validate=validate.OneOf(SHORTFALLS))
+    message = fields.String(required=True)
+    dofs = fields.Integer(required=True)
+    loops = fields.Integer(required=True)
+    max_residual_mm = fields.Float(required=True)
+    target_error_mm = fields.Float(required=True, metadata={"description": "after relaxation"})
+    target_error_deg = fields.Float(required=True)
+    designed_error_mm = fields.Float(required=True)
+    designed_error_deg = fields.Float(required=True)
+    tolerance_mm = fields.Float(required=True)
+    tolerance_deg = fields.Float(required=True)
+    fell_off = fields.List(fields.String(), required=True)
+    falls = fields.List(fields.Nested(FallSchema), required=True)
+    forces = fields.List(fields.Nested(ForceSchema), required=True)
+    total_mass_g = fields.Float(required=True)
+    parts = fields.Dict(keys=fields.String(), values=fields.Nested(PartPose), required=True)
+    seconds = fields.Float(required=True)
+    starts_tried = fields.Integer(required=True)
+    relaxed = fields.Boolean(required=True)
+    parameters = _floats("the solved connection parameters")
+    history = fields.List(fields.String(), required=True)
+
+
+class VariantSchema(Schema):
+    parameters = fields.Dict(keys=fields.String(), values=fields.Raw(), required=True)
+    success = fields.Boolean(required=True)
+    message = fields.String(required=True)
+    designed_error_mm = fields.Float(required=True)
+    designed_error_deg = fields.Float(required=True)
+    target_error_mm = fields.Float(required=True)
+    max_residual_mm = fields.Float(required=True)
+    fell_off = fields.List(fields.String(), required=True)
+    parts = fields.Integer(required=True)
+    dofs = fields.Integer(required=True)
+    seconds = fields.Float(required=True)
+
+
+class SearchResult(Schema):
+    """The result of a search job: every variant, best first."""
+
+    variants = fields.List(fields.Nested(VariantSchema), required=True)
+    count = fields.Integer(required=True)
+    solved = fields.Integer(required=True)
+    seconds = fields.Float(required=True)
