@@ -64,7 +64,7 @@ test: setup browser-deps compose-validator
 
 lint: $(PY_STAMP) $(NPM_STAMP) $(API_TYPES_STAMP)
 	$(BIN)/ruff check backend tests bench
-	$(BIN)/lint-imports --config .importlinter
+	$(BIN)/lint-imports .importlinter
 	$(BIN)/mypy --config-file mypy.ini
 	cd frontend && npx tsc --noEmit && npx eslint src
 	@# the checked-in API types must be what the OpenAPI document generates now

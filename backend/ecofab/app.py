@@ -16,6 +16,7 @@ from .config import load_settings
 from .hacks.api import bp as hacks_bp
 from .hacks.schemas import SearchResult, SolveResult
 from .knit.api import bp as knit_bp
+from .knit.schemas import FieldResult, GridResult, TemplateResult
 from .lca.api import bp as lca_bp
 from .runtime import Runtime, build_runtime
 from .scraps.api import bp as scraps_bp
@@ -28,7 +29,8 @@ _MULTIPART_OVERHEAD = 64 * 1024
 
 
 #: job kinds' result schemas, by component name
-JOB_RESULT_SCHEMAS = {"OptionsResult": OptionsResult, "SolveResult": SolveResult, "SearchResult": SearchResult}
+JOB_RESULT_SCHEMAS = {"OptionsResult": OptionsResult, "SolveResult": SolveResult, "SearchResult": SearchResult,
+                      "FieldResult": FieldResult, "GridResult": GridResult, "TemplateResult": TemplateResult}
 
 
 def create_app(config: Mapping[str, Any] | None = None, runtime: Runtime | None = None) -> Flask:

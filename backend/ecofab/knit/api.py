@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from flask import request
-from marshmallow import Schema, fields, validate
 
 from ..api.context import runtime
 from ..api.jobs import job_accepted
@@ -14,8 +13,15 @@ from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import ValidationFailed
 from ..jobs import service as jobs
 from . import services
-from .schemas import ANNOTATION_KEYS, AnnotationsSchema
-from .tasks import LayoutParams
+from .schemas import (
+    ANNOTATION_KEYS,
+    GridBody,
+    LayoutParams,
+    MeshSummary,
+    RulesBody,
+    RulesCheck,
+    TemplateBody,
+)
 
 __all__ = ["bp"]
 
@@ -31,48 +37,6 @@ _MULTIPART_MESH = {"required": True, "content": {"multipart/form-data": {"schema
 
 def _problems(*codes: int):
     return documents_problems(bp, *codes)
-
-
-class MeshSummary(Schema):
-    id = fields.String()
-    name = fields.String()
-    vertices = fields.Integer()
-    faces = fields.Integer()
-    euler_characteristic = fields.Integer()
-    genus = fields.Integer()
-    boundaries = fields.Integer()
-    bounding_box_cm = fields.Dict()
-    mean_edge_cm = fields.Float()
-    notes = fields.List(fields.String(), metadata={"description": "what the clean-up did"})
-
-
-class RulesBody(AnnotationsSchema):
-    pass
-
-
-class RulesCheck(Schema):
-    ok = fields.Boolean()
-    problems = fields.List(fields.String())
-    grid_cm = fields.Float(allow_none=True)
-    euler_characteristic = fields.Integer()
-    singularities = fields.List(fields.Dict())
-
-
-class FieldResult(Schema):
-    euler_characteristic = fields.Integer()
-    genus = fields.Integer()
-    boundaries = fields.Integer()
-    singularities = fields.List(fields.Dict(), metadata={"description": "prescribed, where the rules put them"})
-    found = fields.List(fields.Dict(), metadata={"description": "the field's singular vertices and indices"})
-    exact = fields.Boolean(metadata={"description": "found equals prescribed (the field's index at every vertex)"})
-    libigl_agrees = fields.Boolean(metadata={"description": "libigl's mismatch count finds the same fractional ones"})
-    residual = fields.Float()
-    faces = fields.Integer()
-    vertices = fields.List(fields.List(fields.Float()), metadata={"description": "(n, 3) cm"})
-    triangles = fields.List(fields.List(fields.Integer()))
-    course = fields.List(fields.List(fields.Float()), metadata={"description": "(m, 3) unit course direction"})
-    wale = fields.List(fields.List(fields.Float()))
-    seconds = fields.Float()
 
 
 def _scale() -> float:
@@ -136,36 +100,6 @@ def field(body, mesh_id: str):
     return job_accepted(jobs.submit_job(runtime(), "knit", "field", {**body, "mesh_id": mesh_id}))
 
 
-class GridBody(RulesBody):
-    pass
-
-
-class GridResult(Schema):
-    euler_characteristic = fields.Integer()
-    grid_cm = fields.Float()
-    singularities = fields.List(fields.Dict())
-    seams = fields.Integer()
-    seam_transitions = fields.List(fields.Dict(), metadata={"description": "quarter turns and integer translation"})
-    flipped_triangles = fields.Integer()
-    fold_overs_cm = fields.List(fields.List(fields.Float()), metadata={"description": "where the map folds over"})
-    integer_error = fields.Float()
-    rounding = fields.String()
-    solves = fields.Integer()
-    map_notes = fields.List(fields.String(), metadata={"description": "what the map did: stiffening, turns, loops"})
-    warnings = fields.List(fields.String(), metadata={"description": "fold-overs, holes, spirals from hard strokes"})
-    helices = fields.List(fields.Dict(), metadata={"description": "spirals: stitches, rows, polyline, suggestion"})
-    uv = fields.List(fields.List(fields.Float()), metadata={"description": "(n_cut, 2) grid units"})
-    cut_faces = fields.List(fields.List(fields.Integer()))
-    cut_to_vertex = fields.List(fields.Integer())
-    vertices = fields.List(fields.List(fields.Float()))
-    triangles = fields.List(fields.List(fields.Integer()), metadata={"description": "the mesh the map is on"})
-    quad_mesh = fields.Dict(metadata={"description": "vertices (cm), quads, euler_characteristic, irregular"})
-    coarse_mesh = fields.Dict(metadata={"description": "patches (quads, sides with quads along each, directions), "
-                                                       "separatrices, patch_graph"})
-    stage_seconds = fields.Dict()
-    seconds = fields.Float()
-
-
 @bp.route("/meshes/<string:mesh_id>/grid", methods=["POST"])
 @bp.arguments(GridBody)
 @bp.response(202, JobSchema)
@@ -190,23 +124,6 @@ def start_layout(body):
     _checked(body["mesh_id"], body)
     job = jobs.submit_job(runtime(), "knit", "layout", body)
     return job_accepted(job)
-
-
-class TemplateBody(RulesBody):
-    mesh_ids = fields.List(fields.String(), required=True, validate=validate.Length(min=1, max=12),
-                           metadata={"description": "the variations: stored meshes with the same triangles"})
-
-
-class TemplateResult(Schema):
-    variations = fields.Integer()
-    grid_cm = fields.Float()
-    quads = fields.List(fields.List(fields.Integer()), metadata={"description": "shared by every variation"})
-    euler_characteristic = fields.Integer()
-    irregular = fields.List(fields.Dict())
-    positions_cm = fields.List(fields.List(fields.List(fields.Float())),
-                               metadata={"description": "per variation, the quad vertices (k, 3)"})
-    helices = fields.Integer()
-    seconds = fields.Float()
 
 
 @bp.route("/templates", methods=["POST"])

@@ -3,31 +3,11 @@ check), and meshing a parametric template. Each takes seconds to minutes, so non
 
 from __future__ import annotations
 
-from marshmallow import fields, validate
-
 from ..jobs.registry import JobContext, JobKind, JobRegistry, Progress
 from . import services
-from .schemas import ANNOTATION_KEYS, AnnotationsSchema
+from .schemas import ANNOTATION_KEYS, FieldParams, LayoutParams, TemplateParams
 
 __all__ = ["FieldParams", "LayoutParams", "TemplateParams", "register"]
-
-
-class FieldParams(AnnotationsSchema):
-    mesh_id = fields.String(required=True, validate=validate.Length(min=1, max=64))
-
-
-class LayoutParams(AnnotationsSchema):
-    mesh_id = fields.String(required=True, validate=validate.Length(min=1, max=64))
-    grid_cm = fields.Float(required=True, validate=validate.Range(min=0.01, max=1000),
-                           metadata={"description": "quad size, cm"})
-
-
-class TemplateParams(AnnotationsSchema):
-    mesh_ids = fields.List(fields.String(validate=validate.Length(min=1, max=64)), required=True,
-                           validate=validate.Length(min=1, max=12),
-                           metadata={"description": "the variations: stored meshes with the same triangles"})
-    grid_cm = fields.Float(required=True, validate=validate.Range(min=0.01, max=1000),
-                           metadata={"description": "quad size, cm"})
 
 
 def _annotations(params: dict) -> dict:

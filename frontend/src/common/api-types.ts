@@ -4432,6 +4432,11 @@ export interface components {
             thickness_mm: number | null;
             width_mm: number;
         };
+        BoundingBox: {
+            max: number[];
+            min: number[];
+            size: number[];
+        };
         ChosenEdge: {
             label: string;
             reason: string;
@@ -4439,6 +4444,14 @@ export interface components {
             x: string[];
             /** @description parts it covers */
             y: string[];
+        };
+        CoarseMesh: {
+            euler_characteristic: number;
+            /** @description [a, b] pairs */
+            patch_graph: number[][];
+            patches: components["schemas"]["Patch"][];
+            separatrices: number[][];
+            singularities: components["schemas"]["Singularity"][];
         };
         Comparison: {
             /** @enum {string} */
@@ -4632,6 +4645,29 @@ export interface components {
             /** @description where it slides off */
             where_mm: number[];
         };
+        FieldResult: {
+            boundaries: number;
+            /** @description (m, 3) unit course direction per face */
+            course: number[][];
+            euler_characteristic: number;
+            /** @description found equals prescribed (the field's index at every vertex) */
+            exact: boolean;
+            faces: number;
+            /** @description the field's singular vertices and indices */
+            found: components["schemas"]["FoundSingularity"][];
+            genus: number;
+            /** @description libigl's mismatch count finds the same fractional ones */
+            libigl_agrees: boolean;
+            residual: number;
+            seconds: number;
+            /** @description prescribed, where the rules put them */
+            singularities: components["schemas"]["Singularity"][];
+            triangles: number[][];
+            /** @description (n, 3) cm */
+            vertices: number[][];
+            /** @description (m, 3) unit wale direction per face */
+            wale: number[][];
+        };
         File: {
             created_at?: string;
             filename?: string;
@@ -4666,6 +4702,11 @@ export interface components {
             loop: boolean;
             newtons: number;
         };
+        FoundSingularity: {
+            index: number;
+            position_cm: number[];
+            vertex: number;
+        };
         Frame: {
             /** @description mm */
             pos: number[];
@@ -4699,6 +4740,35 @@ export interface components {
                 [key: string]: unknown;
             } | null;
         };
+        GridResult: {
+            coarse_mesh: components["schemas"]["CoarseMesh"];
+            cut_faces: number[][];
+            cut_to_vertex: number[];
+            euler_characteristic: number;
+            flipped_triangles: number;
+            /** @description where the map folds over */
+            fold_overs_cm: number[][];
+            grid_cm: number;
+            helices: components["schemas"]["Helix"][];
+            integer_error: number;
+            /** @description what the map did: stiffening, turns, loops */
+            map_notes: string[];
+            quad_mesh: components["schemas"]["QuadMesh"];
+            rounding: string;
+            seam_transitions: components["schemas"]["SeamTransition"][];
+            seams: number;
+            seconds: number;
+            singularities: components["schemas"]["Singularity"][];
+            solves: number;
+            stage_seconds: components["schemas"]["StageSeconds"];
+            triangles: number[][];
+            /** @description (n_cut, 2) grid units */
+            uv: number[][];
+            /** @description (n, 3) cm: the mesh the map is on */
+            vertices: number[][];
+            /** @description fold-overs, holes, spirals from hard strokes */
+            warnings: string[];
+        };
         Health: {
             database?: {
                 [key: string]: unknown;
@@ -4718,6 +4788,14 @@ export interface components {
             /** @description live worker processes (fresh heartbeats) */
             workers?: number;
         };
+        Helix: {
+            closed: boolean;
+            /** @description the spiral row, cm */
+            polyline_cm: number[][];
+            quads: number;
+            /** @description what to change (a seam, a rule) */
+            suggestion: string;
+        };
         InstructionsView: {
             finished: string[];
             session_id: string;
@@ -4725,6 +4803,11 @@ export interface components {
             summary: string[];
             supplies: components["schemas"]["SupplyView"][];
             version: number;
+        };
+        IrregularVertex: {
+            position_cm: number[];
+            valence: number;
+            vertex: number;
         };
         Job: {
             attempts: number;
@@ -4821,19 +4904,17 @@ export interface components {
             vertices: number[][];
         };
         MeshSummary: {
-            boundaries?: number;
-            bounding_box_cm?: {
-                [key: string]: unknown;
-            };
-            euler_characteristic?: number;
-            faces?: number;
-            genus?: number;
-            id?: string;
-            mean_edge_cm?: number;
-            name?: string;
+            boundaries: number;
+            bounding_box_cm: components["schemas"]["BoundingBox"];
+            euler_characteristic: number;
+            faces: number;
+            genus: number;
+            id: string;
+            mean_edge_cm: number;
+            name: string;
             /** @description what the clean-up did */
-            notes?: string[];
-            vertices?: number;
+            notes: string[];
+            vertices: number;
         };
         MetricsView: {
             finished_height_in: number;
@@ -4989,6 +5070,20 @@ export interface components {
             /** @description XYZ Euler */
             rotation_deg: number[];
         };
+        Patch: {
+            area_cm2: number;
+            /** @description course and wale, unit */
+            directions: number[][];
+            id: number;
+            quads: number[];
+            sides: components["schemas"]["PatchSide"][];
+        };
+        PatchSide: {
+            closed: boolean;
+            kind: string;
+            quads_along: number;
+            vertices: number[];
+        };
         PhotoSource: {
             /** @description the photo's blob id */
             photo: string;
@@ -5105,6 +5200,17 @@ export interface components {
             id: string;
             type: string;
         };
+        QuadMesh: {
+            boundary_vertices: number;
+            euler_characteristic: number;
+            irregular: components["schemas"]["IrregularVertex"][];
+            notes: string[];
+            /** @description per quad vertex: [triangle, u, v] on the map */
+            on_triangle: number[][];
+            quads: number[][];
+            /** @description (n, 3) cm */
+            vertices: number[][];
+        };
         Result: {
             a_over_b: components["schemas"]["Direction"] | null;
             b_over_a: components["schemas"]["Direction"] | null;
@@ -5189,13 +5295,12 @@ export interface components {
             } | null;
         };
         RulesCheck: {
-            euler_characteristic?: number;
-            grid_cm?: number | null;
-            ok?: boolean;
-            problems?: string[];
-            singularities?: {
-                [key: string]: unknown;
-            }[];
+            euler_characteristic: number;
+            grid_cm: number | null;
+            ok: boolean;
+            /** @description in knitter's terms */
+            problems: string[];
+            singularities: components["schemas"]["Singularity"][];
         };
         ScoresView: {
             brightness: number;
@@ -5225,6 +5330,11 @@ export interface components {
             name?: string;
             /** @description corrected outline, [[x, y], …] in photo pixels */
             polygon?: number[][];
+        };
+        SeamTransition: {
+            quarter_turns: number;
+            /** @description integer (u, v) */
+            translation: number[];
         };
         SearchParams: {
             /** @description name → values (numbers or part class names); every combination is solved */
@@ -5353,6 +5463,15 @@ export interface components {
             target_in: number;
             thickness_max_in: number | null;
         };
+        Singularity: {
+            /** @description the field's index there (±1/4: a 3- or 5-valent vertex) */
+            index: number;
+            index_fraction: string;
+            position_cm: number[];
+            /** @description the rule that placed it */
+            rule: number | null;
+            vertex: number;
+        };
         SolveParams: {
             /**
              * @description the target object's weight in grams (default: the library's)
@@ -5412,6 +5531,12 @@ export interface components {
             total_mass_g: number;
             /** @enum {string} */
             verdict: "reached" | "stands" | "short" | "falls" | "open";
+        };
+        StageSeconds: {
+            field: number;
+            grid_map: number;
+            prepare: number;
+            quads: number;
         };
         StepView: {
             lines: string[];
@@ -5523,6 +5648,23 @@ export interface components {
             symmetry?: {
                 [key: string]: unknown;
             } | null;
+        };
+        TemplateIrregular: {
+            valence: number;
+            vertex: number;
+        };
+        TemplateResult: {
+            euler_characteristic: number;
+            grid_cm: number;
+            helices: number;
+            /** @description positions differ per variation: see positions_cm */
+            irregular: components["schemas"]["TemplateIrregular"][];
+            /** @description per variation, the quad vertices (k, 3) */
+            positions_cm: number[][][];
+            /** @description shared by every variation */
+            quads: number[][];
+            seconds: number;
+            variations: number;
         };
         ToolHealth: {
             job_kinds?: string[];

@@ -1,0 +1,29 @@
+"""The knit schemas (knit/schemas.py) are the one definition of each resource — the OpenAPI document and the
+pages' generated types come from them. What the use cases return, before serialisation (which would drop an
+undeclared field silently), must satisfy them exactly."""
+
+from __future__ import annotations
+
+import trimesh
+
+from ecofab.knit import schemas, services
+from ecofab.knit.fixtures import fixture
+from tests.fake_uow import FakeUnitOfWork
+
+
+def test_mesh_check_field_layout_and_template_match_their_schemas():
+    uow = FakeUnitOfWork()
+    V, F, rules = fixture("hat")
+    ids = []
+    for s in (0.9, 1.0):
+        data = trimesh.Trimesh(V * [s, s, 1.0], F, process=False).export(file_type="obj").encode()
+        made = services.create_mesh(uow, data, f"hat-{s}.obj")
+        assert schemas.MeshSummary().validate(made) == {}
+        ids.append(made["id"])
+    surface = services.mesh_surface(uow, ids[1])
+    assert schemas.RulesCheck().validate(services.check_rules(surface, rules)) == {}
+    assert schemas.FieldResult().validate(services.build_field(surface, rules)) == {}
+    layout = services.build_grid_map(surface, rules, 2.0)
+    assert layout["coarse_mesh"]["patches"] and schemas.GridResult().validate(layout) == {}
+    template = services.template_layout_view(uow, ids, rules, 2.0)
+    assert schemas.TemplateResult().validate(template) == {}
