@@ -84,3 +84,26 @@ def test_what_the_use_cases_return_is_exactly_what_the_schemas_declare(uow):
                                  lambda *a, **k: None)["options"][0]
     swaps = services.list_swaps(uow, session["id"], fresh, fresh["pieces"][0]["scrap_id"], None, targeted["version"])
     assert schemas.SwapsView().validate(swaps) == {}
+
+
+def test_a_stored_session_keeps_each_step_as_its_change_and_reads_back_exactly():
+    import dataclasses
+    import json
+
+    from ecofab.scraps.inventory import parse_size_csv
+    from ecofab.scraps.session import PackingSession, SessionSettings
+
+    csv = "name,width_in,height_in\n" + "".join(f"p{i},{3 + i % 4},{2.5 + i % 3 * 0.5}\n" for i in range(40))
+    session = PackingSession(parse_size_csv(csv, where="sizes.csv"), SessionSettings(strategy="log-cabin"))
+    session.auto_complete(time_budget_s=0.5)
+    session.undo()
+    assert len(session.states) > 5
+    stored = json.loads(json.dumps(session.to_dict()))
+    back = PackingSession.from_dict(stored)
+    assert back.states == session.states and back.cursor == session.cursor
+    # a scrap never sewn in is stored twice (the originals and the first state), not once per step
+    unused = next(s.id for s in session.states[-1].inventory if "~" not in s.id)
+    assert json.dumps(stored).count(f'"{unused}"') == 2
+    # sessions stored before (every state whole) still read
+    legacy = {**stored, "states": [dataclasses.asdict(s) for s in session.states]}
+    assert PackingSession.from_dict(json.loads(json.dumps(legacy))).states == session.states

@@ -26,7 +26,7 @@ from .model import Piece, Scrap, StripOption
 from .option_edits import OptionEditError, evaluate_strip, reorder_option, swap_candidates, turn_piece
 from .ranking import rank_options
 from .scrap_set import ScrapSet, ScrapSetEditError
-from .session import PackingError, PackingSession, SessionSettings
+from .session import PackingError, PackingSession, SessionSettings, stored_step
 
 __all__ = ["add_csv", "add_images", "add_photo", "auto_bin", "create_session", "create_set", "delete_scrap",
            "edit_scrap", "get_session", "get_set", "instructions_pdf", "instructions_view", "list_sessions",
@@ -275,8 +275,7 @@ def list_sessions(uow: UnitOfWork, set_id: str) -> list[dict[str, Any]]:
         _set(uow, set_id)
         out = []
         for r in uow.packing_sessions.list(scrap_set_id=set_id):
-            st = r.data["states"][r.data["cursor"]]
-            out.append({"id": r.id, "strategy": r.data["settings"]["strategy"], "step": st["step"],
+            out.append({"id": r.id, "strategy": r.data["settings"]["strategy"], "step": stored_step(r.data),
                         "updated_at": iso_utc(r.updated_at), "version": r.version})
         return out
 

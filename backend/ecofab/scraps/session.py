@@ -378,8 +378,13 @@ class PackingSession:
     # --- persistence ------------------------------------------------------------------------------
 
     def to_dict(self) -> dict[str, Any]:
+        """The session as JSON: the first state whole, every later one as what changed from the one before (its
+        new pieces and strips, the scraps it used up, the leftovers it made) — a step used to repeat the whole
+        inventory and every placed piece, so a 20-strip design stored each scrap 20 times."""
+        states = [_state_dict(self.states[0])]
+        states += [_state_delta(a, b) for a, b in zip(self.states, self.states[1:], strict=False)]
         return {"settings": asdict(self.settings), "scraps": [asdict(s) for s in self.scraps], "bins": self.bins,
-                "states": [_state_dict(s) for s in self.states], "cursor": self.cursor, "target": self.target}
+                "states": states, "cursor": self.cursor, "target": self.target}
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PackingSession:
@@ -388,7 +393,9 @@ class PackingSession:
         self.scraps = tuple(_scrap(s) for s in data["scraps"])
         self.total_in2 = sum(s.area_in2 for s in self.scraps)
         self.bins = {k: list(v) for k, v in data.get("bins", {}).items()}
-        self.states = [_state(s) for s in data["states"]]
+        self.states = []
+        for d in data["states"]:  # whole states (and every state of a session stored before deltas), or deltas
+            self.states.append(_apply_delta(self.states[-1], d["delta"]) if "delta" in d else _state(d))
         self.cursor = int(data["cursor"])
         self.target = data.get("target")
         return self
@@ -425,6 +432,38 @@ def _piece(d: dict[str, Any]) -> Piece:
 
 def _state_dict(s: PackingState) -> dict[str, Any]:
     return asdict(s)
+
+
+def stored_step(data: dict[str, Any]) -> int:
+    """The current step of a stored session (``to_dict``'s form) without reading it back whole: a list of
+    sessions shows it for each."""
+    st = data["states"][data["cursor"]]
+    return int(st["delta"]["step"] if "delta" in st else st["step"])
+
+
+def _state_delta(prev: PackingState, cur: PackingState) -> dict[str, Any]:
+    """``cur`` as a change of ``prev``; the whole state when it is not one (pieces or strips taken away)."""
+    n_placed, n_strips = len(prev.placed), len(prev.strips)
+    if cur.placed[:n_placed] != prev.placed or cur.strips[:n_strips] != prev.strips:
+        return _state_dict(cur)
+    before = {x.id for x in prev.inventory}
+    now = {x.id for x in cur.inventory}
+    delta = {"placed": [asdict(x) for x in cur.placed[n_placed:]], "strips": [asdict(x) for x in cur.strips[n_strips:]],
+             "used": [x.id for x in prev.inventory if x.id not in now],
+             "leftovers": [asdict(x) for x in cur.inventory if x.id not in before],
+             **{k: v for k, v in asdict(cur).items() if k not in ("placed", "strips", "inventory")}}
+    if _apply_delta(prev, delta) != cur:  # an inventory reordered, say: keep it exact
+        return _state_dict(cur)
+    return {"delta": delta}
+
+
+def _apply_delta(prev: PackingState, d: dict[str, Any]) -> PackingState:
+    used = set(d["used"])
+    whole = {**asdict(prev), **{k: v for k, v in d.items() if k not in ("placed", "strips", "used", "leftovers")}}
+    whole["placed"] = [asdict(x) for x in prev.placed] + d["placed"]
+    whole["strips"] = [asdict(x) for x in prev.strips] + d["strips"]
+    whole["inventory"] = [asdict(x) for x in prev.inventory if x.id not in used] + d["leftovers"]
+    return _state(whole)
 
 
 def _state(d: dict[str, Any]) -> PackingState:
