@@ -67,6 +67,16 @@ class FakeDocumentRepository:
     def delete(self, doc_id: str) -> bool:
         return self.rows.pop(doc_id, None) is not None
 
+    def mark_stale(self, design_id: str | None = None) -> int:
+        """ComparisonRepository.mark_stale: every comparison (of design_id) stale, versions bumped."""
+        changed = 0
+        for rec in self.rows.values():
+            if rec.columns.get("stale") is False and design_id in (None, rec.columns.get("design_a_id"),
+                                                                  rec.columns.get("design_b_id")):
+                rec.columns["stale"], rec.version, rec.tick = True, rec.version + 1, next(_clock)
+                changed += 1
+        return changed
+
 
 @dataclass
 class FakeBlob:

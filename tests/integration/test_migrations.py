@@ -17,3 +17,26 @@ def test_upgrade_creates_a_schema_that_matches_the_models(backend):
         assert current_revision(db) == head_revision()
     finally:
         db.dispose()
+
+
+def test_the_stale_column_is_filled_from_the_documents(tmp_path):
+    import sqlalchemy as sa
+
+    db = Database(f"sqlite:///{tmp_path / 'old.db'}")
+    try:
+        upgrade(db, "0005")
+        now = "2026-12-01 10:00:00"
+        with db.engine.begin() as conn:
+            for d in ("da", "db"):
+                conn.execute(sa.text("INSERT INTO lca_designs (id, owner, data, version, created_at, updated_at, name) "
+                                     "VALUES (:id, 'local', '{}', 1, :t, :t, 'x')"), {"id": d, "t": now})
+            for cid, doc in (("fresh", '{"stale": false}'), ("old", '{"stale": true}'), ("bare", "{}")):
+                conn.execute(sa.text("INSERT INTO lca_comparisons (id, owner, data, version, created_at, updated_at, "
+                                     "design_a_id, design_b_id) VALUES (:id, 'local', :doc, 1, :t, :t, 'da', 'db')"),
+                             {"id": cid, "doc": doc, "t": now})
+        upgrade(db)
+        with db.engine.connect() as conn:
+            stale = dict(conn.execute(sa.text("SELECT id, stale FROM lca_comparisons")).all())
+        assert {k: bool(v) for k, v in stale.items()} == {"fresh": False, "old": True, "bare": True}
+    finally:
+        db.dispose()

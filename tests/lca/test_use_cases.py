@@ -39,19 +39,29 @@ def test_a_comparison_with_a_rule_that_does_not_fit_is_not_stored(uow, two):
     assert [c["id"] for c in services.list_comparisons(uow)] == [made["id"]]
 
 
-def test_a_part_edit_and_the_stale_marks_are_one_transaction(uow, two):
+def test_a_part_edit_and_the_stale_marks_are_one_transaction(uow, two, monkeypatch):
     cid = services.create_comparison(uow, *two)["id"]
     services.run_comparison(uow, cid, lambda f, m: None)
     assert not services.get_comparison(uow, cid)["stale"]
-    # every save of a comparison loses its race: the edit must not be kept without its stale mark
-    uow.lca_comparisons.stale_saves = 10 ** 6
-    with pytest.raises(Conflict):
+
+    # marking the comparisons stale fails after the design was saved: the edit must not be kept without it
+    def broken(design_id=None):
+        raise RuntimeError("the database went away")
+
+    monkeypatch.setattr(uow.lca_comparisons, "mark_stale", broken)
+    with pytest.raises(RuntimeError):
         services.edit_part(uow, two[1], "U4", {"node_nm": 250})
-    uow.lca_comparisons.stale_saves = 0
+    monkeypatch.undo()
     assert "node_nm" not in next(c for c in services.get_design(uow, two[1])["components"]
                                  if c["ref"] == "U4")["sources"]
     services.edit_part(uow, two[1], "U4", {"node_nm": 250})
     assert services.get_comparison(uow, cid)["stale"]
+    # a comparison of other designs is not marked
+    other = services.create_design(uow, board_bytes(UNO_WIFI), UNO_WIFI)["id"]
+    third = services.create_comparison(uow, two[0], other)["id"]
+    services.run_comparison(uow, third, lambda f, m: None)
+    services.edit_part(uow, two[1], "U4", {"node_nm": 180})
+    assert not services.get_comparison(uow, third)["stale"]
 
 
 def test_a_result_that_meets_a_concurrent_edit_is_retried_and_kept(uow, two):

@@ -182,11 +182,13 @@ def _apply_edit(design: Design, ref: str, changes: dict[str, Any]) -> None:
 # --- comparisons --------------------------------------------------------------------------------------
 
 def _mark_stale(uow: UnitOfWork, design_id: str | None = None) -> None:
-    repo = uow.lca_comparisons
-    for rec in repo.list(limit=10_000):
-        if design_id is None or design_id in (rec.design_a_id, rec.design_b_id):
-            if not rec.data.get("stale"):
-                repo.save(rec.id, rec.version, {**rec.data, "stale": True})
+    uow.lca_comparisons.mark_stale(design_id)
+
+
+def _save_comparison(uow: UnitOfWork, cid: str, version: int, data: dict[str, Any]) -> int:
+    """Store a comparison's document; its ``stale`` flag goes to its column."""
+    document = {k: v for k, v in data.items() if k != "stale"}
+    return uow.lca_comparisons.save(cid, version, document, stale=bool(data.get("stale", True)))
 
 
 def comparison_view(rec_id: str, version: int, a_id: str, b_id: str, data: dict[str, Any]) -> dict[str, Any]:
@@ -197,7 +199,7 @@ def list_comparisons(uow: UnitOfWork) -> list[dict[str, Any]]:
     """Comparisons, most recently changed first (another browser opens the newest)."""
     with uow:
         return [{"id": r.id, "design_a": r.design_a_id, "design_b": r.design_b_id, "claim": r.data["claim"],
-                 "verdict": (r.data.get("result") or {}).get("verdict"), "stale": r.data.get("stale", True),
+                 "verdict": (r.data.get("result") or {}).get("verdict"), "stale": r.stale,
                  "updated_at": iso_utc(r.updated_at)} for r in uow.lca_comparisons.list()]
 
 
@@ -210,9 +212,9 @@ def create_comparison(uow: UnitOfWork, a_id: str, b_id: str, claim: str = "both"
         named = _with_ids(rules or [])
         if named:
             _check_rules(uow, a_id, b_id, named)
-        data = {"claim": claim, "rules": named, "result": None, "stale": True, "last_job": None}
-        rec = uow.lca_comparisons.add(data, design_a_id=a_id, design_b_id=b_id)
-        view = comparison_view(rec.id, rec.version, a_id, b_id, data)
+        data = {"claim": claim, "rules": named, "result": None, "last_job": None}
+        rec = uow.lca_comparisons.add(data, design_a_id=a_id, design_b_id=b_id, stale=True)
+        view = comparison_view(rec.id, rec.version, a_id, b_id, {**data, "stale": True})
         uow.commit()
     return view
 
@@ -231,7 +233,8 @@ def _load_comparison(uow: UnitOfWork, cid: str) -> tuple[str, int, str, str, dic
     rec = uow.lca_comparisons.get(cid)
     if rec is None:
         raise NotFound(f"there is no comparison with id {cid!r}")
-    return rec.id, rec.version, rec.design_a_id, rec.design_b_id, dict(rec.data)
+    # (documents stored before the column may still carry a "stale" key: the column decides)
+    return rec.id, rec.version, rec.design_a_id, rec.design_b_id, {**rec.data, "stale": rec.stale}
 
 
 def get_comparison(uow: UnitOfWork, cid: str) -> dict[str, Any]:
@@ -268,7 +271,7 @@ def _edit_comparison(uow: UnitOfWork, cid: str, change: Callable[[dict[str, Any]
             _check_rules(uow, a_id, b_id, to_check)
         data["stale"] = True
         try:
-            version = uow.lca_comparisons.save(cid, version, data)
+            version = _save_comparison(uow, cid, version, data)
         except StaleDocument:
             raise Conflict("the comparison was changed elsewhere meanwhile; reload it and try again") from None
         view = comparison_view(cid, version, a_id, b_id, data)
@@ -339,7 +342,7 @@ def run_comparison(uow: UnitOfWork, cid: str, progress: Callable[[float, str], N
             # a rule or claim edited meanwhile: keep the edit, and the result is stale for it
             stale = fresh["rules"] != data["rules"] or fresh["claim"] != data["claim"]
             fresh.update(result=result.to_dict(), stale=stale, last_job=job_id)
-            uow.lca_comparisons.save(cid, version, fresh)
+            _save_comparison(uow, cid, version, fresh)
             uow.commit()
 
     retry_on_conflict(store, "the comparison")

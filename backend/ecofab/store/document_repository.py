@@ -24,8 +24,8 @@ from .models import (
     utcnow,
 )
 
-__all__ = ["DocumentRepository", "StaleDocument", "knit_meshes", "lca_comparisons", "lca_designs",
-           "lca_factor_overrides", "packing_sessions", "scrap_sets"]
+__all__ = ["ComparisonRepository", "DocumentRepository", "StaleDocument", "knit_meshes", "lca_comparisons",
+           "lca_designs", "lca_factor_overrides", "packing_sessions", "scrap_sets"]
 
 R = TypeVar("R", ScrapSetRecord, PackingSessionRecord, LcaDesignRecord, LcaComparisonRecord, LcaFactorOverridesRecord,
             KnitMeshRecord)
@@ -67,6 +67,20 @@ class DocumentRepository(Generic[R]):
         return cast(CursorResult, self.session.execute(delete(self.model).where(self.model.id == doc_id))).rowcount == 1
 
 
+class ComparisonRepository(DocumentRepository[LcaComparisonRecord]):
+    """DeltaLCA comparisons: documents with their ``stale`` flag as a column."""
+
+    def mark_stale(self, design_id: str | None = None) -> int:
+        """Mark every comparison (of ``design_id``, if given) stale in one statement, bumping the versions of those
+        that were not (an edit racing them then reloads); returns how many changed."""
+        model = LcaComparisonRecord
+        stmt = update(model).where(model.stale.is_(False))
+        if design_id is not None:
+            stmt = stmt.where((model.design_a_id == design_id) | (model.design_b_id == design_id))
+        stmt = stmt.values(stale=True, version=model.version + 1, updated_at=utcnow())
+        return cast(CursorResult, self.session.execute(stmt)).rowcount
+
+
 def scrap_sets(session: Session) -> DocumentRepository[ScrapSetRecord]:
     return DocumentRepository(session, ScrapSetRecord)
 
@@ -79,8 +93,8 @@ def lca_designs(session: Session) -> DocumentRepository[LcaDesignRecord]:
     return DocumentRepository(session, LcaDesignRecord)
 
 
-def lca_comparisons(session: Session) -> DocumentRepository[LcaComparisonRecord]:
-    return DocumentRepository(session, LcaComparisonRecord)
+def lca_comparisons(session: Session) -> ComparisonRepository:
+    return ComparisonRepository(session, LcaComparisonRecord)
 
 
 def lca_factor_overrides(session: Session) -> DocumentRepository[LcaFactorOverridesRecord]:

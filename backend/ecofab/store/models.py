@@ -9,7 +9,7 @@ from __future__ import annotations
 from datetime import UTC, datetime
 from typing import Any
 
-from sqlalchemy import JSON, Boolean, DateTime, Float, ForeignKey, Index, Integer, String, Text
+from sqlalchemy import JSON, Boolean, DateTime, Float, ForeignKey, Index, Integer, String, Text, true
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 
 __all__ = ["Base", "BlobRecord", "JobFile", "JobRecord", "PackingSessionRecord", "ScrapSetRecord", "WorkerRecord",
@@ -143,6 +143,9 @@ class LcaComparisonRecord(_Document, Base):
 
     design_a_id: Mapped[str] = mapped_column(ForeignKey("lca_designs.id", ondelete="CASCADE"), index=True)
     design_b_id: Mapped[str] = mapped_column(ForeignKey("lca_designs.id", ondelete="CASCADE"), index=True)
+    #: the designs, rules or factors changed since its result: a column, so an edit marks every comparison of a
+    #: design in one UPDATE (it read and rewrote each document) and a list shows it without parsing documents
+    stale: Mapped[bool] = mapped_column(Boolean, default=True, server_default=true())
 
 
 class LcaFactorOverridesRecord(_Document, Base):

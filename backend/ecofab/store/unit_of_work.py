@@ -16,7 +16,7 @@ from sqlalchemy.orm import Session
 from ..errors import Conflict
 from .blobs import BlobStore
 from .database import Database
-from .document_repository import DocumentRepository, StaleDocument
+from .document_repository import ComparisonRepository, DocumentRepository, StaleDocument
 from .models import (
     BlobRecord,
     KnitMeshRecord,
@@ -87,7 +87,7 @@ class SqlUnitOfWork:
             raise RuntimeError("a unit of work is not re-entrant: finish the outer use case first")
         s = self._session = self.db.new_session()
         self.lca_designs = DocumentRepository(s, LcaDesignRecord)
-        self.lca_comparisons = DocumentRepository(s, LcaComparisonRecord)
+        self.lca_comparisons = ComparisonRepository(s, LcaComparisonRecord)
         self.lca_factor_overrides = DocumentRepository(s, LcaFactorOverridesRecord)
         self.scrap_sets = DocumentRepository(s, ScrapSetRecord)
         self.packing_sessions = DocumentRepository(s, PackingSessionRecord)
