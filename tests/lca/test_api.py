@@ -144,14 +144,14 @@ def test_answers_match_their_declared_schemas(client, designs):
     from ecofab.lca.schemas import ComparisonSchema, ComparisonSummary, DesignSchema, DesignSummary
 
     uow = client.application.extensions["ecofab"].uow()
-    assert DesignSchema().validate(services.get_design(uow, designs[UNO_WIFI])) == {}
-    assert DesignSummary(many=True).validate(services.list_designs(uow)) == {}
+    assert DesignSchema().validate(services.get_design(uow, designs[UNO_WIFI]).to_dict()) == {}
+    assert DesignSummary(many=True).validate([d.to_dict() for d in services.list_designs(uow)]) == {}
     rule = {"a": [{"part": "JDIGITAL"}], "b": [{"part": "J2"}], "op": ">="}
     made = client.post("/api/lca/comparisons", json={"design_a": designs[UNO_WIFI], "design_b": designs[LEONARDO],
                                                      "rules": [rule]}).get_json()
-    comp = services.get_comparison(uow, made["id"])
+    comp = services.get_comparison(uow, made["id"]).to_dict()
     assert comp["result"] is not None and comp["result"]["a_over_b"] is not None
     assert ComparisonSchema().validate(comp) == {}
-    assert ComparisonSummary(many=True).validate(services.list_comparisons(uow)) == {}
+    assert ComparisonSummary(many=True).validate([c.to_dict() for c in services.list_comparisons(uow)]) == {}
     # and what the page receives is the same document
     assert client.get(f"/api/lca/comparisons/{made['id']}").get_json()["result"] == comp["result"]

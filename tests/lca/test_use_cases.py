@@ -24,8 +24,8 @@ def uow():
 
 @pytest.fixture
 def two(uow):
-    a = services.create_design(uow, board_bytes(UNO_WIFI), UNO_WIFI)["id"]
-    b = services.create_design(uow, board_bytes(LEONARDO), LEONARDO)["id"]
+    a = services.create_design(uow, board_bytes(UNO_WIFI), UNO_WIFI).id
+    b = services.create_design(uow, board_bytes(LEONARDO), LEONARDO).id
     return a, b
 
 
@@ -35,14 +35,14 @@ def test_a_comparison_with_a_rule_that_does_not_fit_is_not_stored(uow, two):
         services.create_comparison(uow, *two, "both", [GOOD_RULE, BAD_RULE])
     assert uow.committed == before and services.list_comparisons(uow) == []
     made = services.create_comparison(uow, *two, "both", [GOOD_RULE])
-    assert [r["note"] for r in made["rules"]] == ["headers"] and made["stale"]
-    assert [c["id"] for c in services.list_comparisons(uow)] == [made["id"]]
+    assert [r["note"] for r in made.rules] == ["headers"] and made.stale
+    assert [c.id for c in services.list_comparisons(uow)] == [made.id]
 
 
 def test_a_part_edit_and_the_stale_marks_are_one_transaction(uow, two, monkeypatch):
-    cid = services.create_comparison(uow, *two)["id"]
+    cid = services.create_comparison(uow, *two).id
     services.run_comparison(uow, cid, lambda f, m: None)
-    assert not services.get_comparison(uow, cid)["stale"]
+    assert not services.get_comparison(uow, cid).stale
 
     # marking the comparisons stale fails after the design was saved: the edit must not be kept without it
     def broken(design_id=None):
@@ -52,33 +52,33 @@ def test_a_part_edit_and_the_stale_marks_are_one_transaction(uow, two, monkeypat
     with pytest.raises(RuntimeError):
         services.edit_part(uow, two[1], "U4", {"node_nm": 250})
     monkeypatch.undo()
-    assert "node_nm" not in next(c for c in services.get_design(uow, two[1])["components"]
+    assert "node_nm" not in next(c for c in services.get_design(uow, two[1]).components
                                  if c["ref"] == "U4")["sources"]
     services.edit_part(uow, two[1], "U4", {"node_nm": 250})
-    assert services.get_comparison(uow, cid)["stale"]
+    assert services.get_comparison(uow, cid).stale
     # a comparison of other designs is not marked
-    other = services.create_design(uow, board_bytes(UNO_WIFI), UNO_WIFI)["id"]
-    third = services.create_comparison(uow, two[0], other)["id"]
+    other = services.create_design(uow, board_bytes(UNO_WIFI), UNO_WIFI).id
+    third = services.create_comparison(uow, two[0], other).id
     services.run_comparison(uow, third, lambda f, m: None)
     services.edit_part(uow, two[1], "U4", {"node_nm": 180})
-    assert not services.get_comparison(uow, third)["stale"]
+    assert not services.get_comparison(uow, third).stale
 
 
 def test_a_result_that_meets_a_concurrent_edit_is_retried_and_kept(uow, two):
-    cid = services.create_comparison(uow, *two)["id"]
+    cid = services.create_comparison(uow, *two).id
     uow.lca_comparisons.stale_saves = 2  # two writers get in first
     out = services.run_comparison(uow, cid, lambda f, m: None, job_id="j1")
     stored = services.get_comparison(uow, cid)
-    assert stored["result"]["verdict"] == out["verdict"] and stored["last_job"] == "j1"
+    assert stored.result["verdict"] == out["verdict"] and stored.last_job == "j1"
 
 
 def test_a_result_that_cannot_be_stored_fails_the_job_instead_of_vanishing(uow, two):
-    cid = services.create_comparison(uow, *two)["id"]
+    cid = services.create_comparison(uow, *two).id
     uow.lca_comparisons.stale_saves = 10 ** 6
     with pytest.raises(Conflict, match="tries"):
         services.run_comparison(uow, cid, lambda f, m: None, job_id="j1")
     uow.lca_comparisons.stale_saves = 0
-    assert services.get_comparison(uow, cid)["result"] is None
+    assert services.get_comparison(uow, cid).result is None
 
 
 def test_over_rest_a_refused_create_leaves_no_comparison(client):

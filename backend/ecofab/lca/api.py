@@ -6,6 +6,7 @@ Thin: each view validates with a schema, calls ``services`` and shapes the answe
 from __future__ import annotations
 
 import io
+from dataclasses import replace
 
 from flask import jsonify, request, send_file, url_for
 
@@ -149,7 +150,8 @@ def create_comparison(body):
     """Compare two designs: stores the comparison (with any rules) and starts its job (see ``job``)."""
     comp = services.create_comparison(runtime().uow(), body["design_a"], body["design_b"], body["claim"],
                                       body["rules"])
-    return {**comp, "job": _start(comp["id"])}, 201, {"Location": url_for("lca.get_comparison", cid=comp["id"])}
+    comp = replace(comp, job=_start(comp.id))
+    return comp, 201, {"Location": url_for("lca.get_comparison", cid=comp.id)}
 
 
 @bp.route("/comparisons/<string:cid>")
@@ -183,7 +185,7 @@ def run_comparison(cid):
 @_problems(404)
 def list_rules(cid):
     """The comparison's user rules."""
-    return services.get_comparison(runtime().uow(), cid)["rules"]
+    return services.get_comparison(runtime().uow(), cid).rules
 
 
 @bp.route("/comparisons/<string:cid>/rules", methods=["POST"])

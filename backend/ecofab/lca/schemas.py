@@ -258,7 +258,7 @@ class ComparisonSchema(Schema):
     result = fields.Nested(ResultSchema, required=True, allow_none=True)
     stale = fields.Boolean(required=True)
     last_job = fields.String(required=True, allow_none=True)
-    job = fields.Nested(JobSchema, metadata={"description": "the job started for it (on create)"})
+    job = fields.Nested(JobSchema, allow_none=True, metadata={"description": "the job started for it (on create)"})
 
 
 class ComparisonSummary(Schema):

@@ -22,6 +22,7 @@ from .factors import FactorError, load_factors
 from .heuristics import cancel_identical
 from .inventory import PartialLci, enrich, footprint_estimate, partial_lci
 from .model import Board, Design, DesignFileError
+from .views import ComparisonSummaryView, ComparisonView, DesignSummaryView, DesignView
 
 __all__ = ["add_rule", "create_comparison", "create_design", "delete_design", "delete_rule", "design_view",
            "edit_part", "export_comparison", "get_comparison", "get_design", "get_factors", "list_comparisons",
@@ -69,14 +70,13 @@ def set_overrides(uow: UnitOfWork, overrides: dict[str, Any]) -> dict[str, Any]:
 
 # --- designs ------------------------------------------------------------------------------------------
 
-def design_view(design_id: str, version: int, design: Design, fdb: dict[str, Any]) -> dict[str, Any]:
+def design_view(design_id: str, version: int, design: Design, fdb: dict[str, Any]) -> DesignView:
     lci = partial_lci(design, fdb)
-    d = design.to_dict()
-    return {"id": design_id, "version": version, **d, "lci": [p.to_dict() for p in lci.parts],
-            "footprint": footprint_estimate(design, fdb)}
+    return DesignView(id=design_id, version=version, **design.to_dict(), lci=[p.to_dict() for p in lci.parts],
+                      footprint=footprint_estimate(design, fdb))
 
 
-def create_design(uow: UnitOfWork, data: bytes, filename: str, board: dict[str, Any] | None = None) -> dict[str, Any]:
+def create_design(uow: UnitOfWork, data: bytes, filename: str, board: dict[str, Any] | None = None) -> DesignView:
     b = None
     if board:
         w, h, layers = board["width_mm"], board["height_mm"], board.get("layers", 2)
@@ -102,23 +102,23 @@ def _load(uow: UnitOfWork, design_id: str) -> tuple[Design, int]:
     return Design.from_dict(rec.data), rec.version
 
 
-def get_design(uow: UnitOfWork, design_id: str) -> dict[str, Any]:
+def get_design(uow: UnitOfWork, design_id: str) -> DesignView:
     """A design as the current factors see it (inferred and table values follow overrides)."""
     with uow:
         return _design(uow, design_id)
 
 
-def _design(uow: UnitOfWork, design_id: str) -> dict[str, Any]:
+def _design(uow: UnitOfWork, design_id: str) -> DesignView:
     design, version = _load(uow, design_id)
     fdb = _factors(uow)
     return design_view(design_id, version, enrich(design, fdb), fdb)
 
 
-def list_designs(uow: UnitOfWork) -> list[dict[str, Any]]:
+def list_designs(uow: UnitOfWork) -> list[DesignSummaryView]:
     with uow:
-        return [{"id": r.id, "name": r.name, "format": r.data["source_format"],
-                 "parts": sum(1 for c in r.data["components"] if not c["excluded"]),
-                 "updated_at": iso_utc(r.updated_at)} for r in uow.lca_designs.list()]
+        return [DesignSummaryView(id=r.id, name=r.name, format=r.data["source_format"],
+                                  parts=sum(1 for c in r.data["components"] if not c["excluded"]),
+                                  updated_at=iso_utc(r.updated_at)) for r in uow.lca_designs.list()]
 
 
 def delete_design(uow: UnitOfWork, design_id: str) -> None:
@@ -128,11 +128,11 @@ def delete_design(uow: UnitOfWork, design_id: str) -> None:
         uow.commit()
 
 
-def edit_part(uow: UnitOfWork, design_id: str, ref: str, changes: dict[str, Any]) -> dict[str, Any]:
+def edit_part(uow: UnitOfWork, design_id: str, ref: str, changes: dict[str, Any]) -> DesignView:
     """Set or clear LCA attributes of one component (``None`` clears); the user's values are never inferred over.
     Comparisons using the design become stale — in the same transaction as the edit."""
 
-    def use_case() -> dict[str, Any]:
+    def use_case() -> DesignView:
         with uow:
             design, version = _load(uow, design_id)
             _apply_edit(design, ref, changes)
@@ -191,20 +191,20 @@ def _save_comparison(uow: UnitOfWork, cid: str, version: int, data: dict[str, An
     return uow.lca_comparisons.save(cid, version, document, stale=bool(data.get("stale", True)))
 
 
-def comparison_view(rec_id: str, version: int, a_id: str, b_id: str, data: dict[str, Any]) -> dict[str, Any]:
-    return {"id": rec_id, "version": version, "design_a": a_id, "design_b": b_id, **data}
+def comparison_view(rec_id: str, version: int, a_id: str, b_id: str, data: dict[str, Any]) -> ComparisonView:
+    return ComparisonView.of(rec_id, version, a_id, b_id, data)
 
 
-def list_comparisons(uow: UnitOfWork) -> list[dict[str, Any]]:
+def list_comparisons(uow: UnitOfWork) -> list[ComparisonSummaryView]:
     """Comparisons, most recently changed first (another browser opens the newest)."""
     with uow:
-        return [{"id": r.id, "design_a": r.design_a_id, "design_b": r.design_b_id, "claim": r.data["claim"],
-                 "verdict": (r.data.get("result") or {}).get("verdict"), "stale": r.stale,
-                 "updated_at": iso_utc(r.updated_at)} for r in uow.lca_comparisons.list()]
+        return [ComparisonSummaryView(id=r.id, design_a=r.design_a_id, design_b=r.design_b_id, claim=r.data["claim"],
+                                      verdict=(r.data.get("result") or {}).get("verdict"), stale=r.stale,
+                                      updated_at=iso_utc(r.updated_at)) for r in uow.lca_comparisons.list()]
 
 
 def create_comparison(uow: UnitOfWork, a_id: str, b_id: str, claim: str = "both",
-                      rules: list[dict[str, Any]] | None = None) -> dict[str, Any]:
+                      rules: list[dict[str, Any]] | None = None) -> ComparisonView:
     """A comparison of two stored designs with its claim and rules, stored only if every rule fits them."""
     with uow:
         _load(uow, a_id)
@@ -237,7 +237,7 @@ def _load_comparison(uow: UnitOfWork, cid: str) -> tuple[str, int, str, str, dic
     return rec.id, rec.version, rec.design_a_id, rec.design_b_id, {**rec.data, "stale": rec.stale}
 
 
-def get_comparison(uow: UnitOfWork, cid: str) -> dict[str, Any]:
+def get_comparison(uow: UnitOfWork, cid: str) -> ComparisonView:
     with uow:
         return comparison_view(*_load_comparison(uow, cid))
 
@@ -261,7 +261,7 @@ def _check_rules(uow: UnitOfWork, a_id: str, b_id: str, rules: list[dict[str, An
 
 
 def _edit_comparison(uow: UnitOfWork, cid: str, change: Callable[[dict[str, Any]], list[dict[str, Any]] | None]
-                     ) -> dict[str, Any]:
+                     ) -> ComparisonView:
     """One edit of a comparison in one unit of work: ``change(data)`` alters data in place and returns the rules
     to check against the designs (None: nothing to check); the comparison becomes stale."""
     with uow:
@@ -279,7 +279,7 @@ def _edit_comparison(uow: UnitOfWork, cid: str, change: Callable[[dict[str, Any]
     return view
 
 
-def add_rule(uow: UnitOfWork, cid: str, rule: dict[str, Any]) -> dict[str, Any]:
+def add_rule(uow: UnitOfWork, cid: str, rule: dict[str, Any]) -> ComparisonView:
     def change(data: dict[str, Any]) -> list[dict[str, Any]]:
         data["rules"] = _with_ids(data["rules"] + [rule])
         return data["rules"]
@@ -292,7 +292,7 @@ def _has_rule(data: dict[str, Any], rule_id: str) -> None:
         raise NotFound(f"the comparison has no rule {rule_id!r}")
 
 
-def update_rule(uow: UnitOfWork, cid: str, rule_id: str, rule: dict[str, Any]) -> dict[str, Any]:
+def update_rule(uow: UnitOfWork, cid: str, rule_id: str, rule: dict[str, Any]) -> ComparisonView:
     def change(data: dict[str, Any]) -> list[dict[str, Any]]:
         _has_rule(data, rule_id)
         data["rules"] = [{**rule, "id": rule_id} if r["id"] == rule_id else r for r in data["rules"]]
@@ -301,7 +301,7 @@ def update_rule(uow: UnitOfWork, cid: str, rule_id: str, rule: dict[str, Any]) -
     return _edit_comparison(uow, cid, change)
 
 
-def delete_rule(uow: UnitOfWork, cid: str, rule_id: str) -> dict[str, Any]:
+def delete_rule(uow: UnitOfWork, cid: str, rule_id: str) -> ComparisonView:
     def change(data: dict[str, Any]) -> None:
         _has_rule(data, rule_id)
         data["rules"] = [r for r in data["rules"] if r["id"] != rule_id]
@@ -309,7 +309,7 @@ def delete_rule(uow: UnitOfWork, cid: str, rule_id: str) -> dict[str, Any]:
     return _edit_comparison(uow, cid, change)
 
 
-def set_claim(uow: UnitOfWork, cid: str, claim: str) -> dict[str, Any]:
+def set_claim(uow: UnitOfWork, cid: str, claim: str) -> ComparisonView:
     def change(data: dict[str, Any]) -> None:
         data["claim"] = claim
 
@@ -355,6 +355,6 @@ def export_comparison(uow: UnitOfWork, cid: str) -> dict[str, Any]:
     with uow:
         comp = comparison_view(*_load_comparison(uow, cid))
         fdb = _factors(uow)
-        return {"comparison": comp, "design_a": _design(uow, comp["design_a"]),
-                "design_b": _design(uow, comp["design_b"]), "factors_version": fdb["factors"]["version"],
+        return {"comparison": comp.to_dict(), "design_a": _design(uow, comp.design_a).to_dict(),
+                "design_b": _design(uow, comp.design_b).to_dict(), "factors_version": fdb["factors"]["version"],
                 "overrides": fdb["overrides"]}

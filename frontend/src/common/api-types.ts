@@ -4460,7 +4460,7 @@ export interface components {
             design_b: string;
             id: string;
             /** @description the job started for it (on create) */
-            job?: components["schemas"]["Job"];
+            job?: components["schemas"]["Job"] | null;
             last_job: string | null;
             result: components["schemas"]["Result"] | null;
             rules: components["schemas"]["StoredRule"][];

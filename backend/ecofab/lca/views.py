@@ -1,0 +1,84 @@
+"""What DeltaLCA's use cases return: typed views, one per resource (``schemas.py`` serialises them; the nested
+inventories and results are the core's ``to_dict`` documents, described field by field there).
+
+Units: lengths mm, areas mm², carbon footprints kg CO2e as [low, central, high].
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+__all__ = ["ComparisonSummaryView", "ComparisonView", "DesignSummaryView", "DesignView"]
+
+
+@dataclass(frozen=True)
+class DesignView:
+    id: str
+    version: int
+    name: str
+    source_format: str
+    board: dict[str, Any]
+    components: list[dict[str, Any]]
+    warnings: list[str]
+    counts_by_class: dict[str, int]
+    #: the comparison's parts: Board, NonICs, the rest
+    lci: list[dict[str, Any]]
+    #: the absolute estimate
+    footprint: dict[str, Any]
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class DesignSummaryView:
+    id: str
+    name: str
+    format: str
+    parts: int
+    updated_at: str | None
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class ComparisonView:
+    id: str
+    version: int
+    design_a: str
+    design_b: str
+    claim: str
+    rules: list[dict[str, Any]]
+    result: dict[str, Any] | None
+    stale: bool
+    last_job: str | None
+    #: the job started for it (on create)
+    job: dict[str, Any] | None = field(default=None)
+
+    @classmethod
+    def of(cls, rec_id: str, version: int, design_a: str, design_b: str, data: dict[str, Any]) -> ComparisonView:
+        return cls(id=rec_id, version=version, design_a=design_a, design_b=design_b, claim=data["claim"],
+                   rules=data["rules"], result=data.get("result"), stale=bool(data.get("stale", True)),
+                   last_job=data.get("last_job"))
+
+    def to_dict(self) -> dict[str, Any]:
+        out = asdict(self)
+        if out["job"] is None:
+            del out["job"]
+        return out
+
+
+@dataclass(frozen=True)
+class ComparisonSummaryView:
+    id: str
+    design_a: str
+    design_b: str
+    claim: str
+    verdict: str | None
+    stale: bool
+    updated_at: str | None
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
