@@ -40,3 +40,26 @@ def test_the_stale_column_is_filled_from_the_documents(tmp_path):
         assert {k: bool(v) for k, v in stale.items()} == {"fresh": False, "old": True, "bare": True}
     finally:
         db.dispose()
+
+
+def test_the_session_cursor_and_step_columns_are_filled_from_the_documents(tmp_path):
+    import json
+
+    import sqlalchemy as sa
+
+    db = Database(f"sqlite:///{tmp_path / 'old.db'}")
+    try:
+        upgrade(db, "0006")
+        now = "2026-12-01 10:00:00"
+        doc = {"cursor": 1, "states": [{"step": 0}, {"delta": {"step": 1}}, {"delta": {"step": 2}}]}
+        with db.engine.begin() as conn:
+            conn.execute(sa.text("INSERT INTO scrap_sets (id, owner, data, version, created_at, updated_at, name) "
+                                 "VALUES ('s', 'local', '{}', 1, :t, :t, 'x')"), {"t": now})
+            conn.execute(sa.text("INSERT INTO packing_sessions (id, owner, data, version, created_at, updated_at, "
+                                 "scrap_set_id) VALUES ('p', 'local', :doc, 1, :t, :t, 's')"),
+                         {"doc": json.dumps(doc), "t": now})
+        upgrade(db)
+        with db.engine.connect() as conn:
+            assert tuple(conn.execute(sa.text("SELECT cursor, step FROM packing_sessions")).one()) == (1, 1)
+    finally:
+        db.dispose()

@@ -26,7 +26,7 @@ from .model import Piece, Scrap, StripOption
 from .option_edits import OptionEditError, evaluate_strip, reorder_option, swap_candidates, turn_piece
 from .ranking import rank_options
 from .scrap_set import ScrapSet, ScrapSetEditError
-from .session import PackingError, PackingSession, SessionSettings, stored_step
+from .session import PackingError, PackingSession, SessionSettings
 
 __all__ = ["add_csv", "add_images", "add_photo", "auto_bin", "create_session", "create_set", "delete_scrap",
            "edit_scrap", "get_session", "get_set", "instructions_pdf", "instructions_view", "list_sessions",
@@ -263,7 +263,8 @@ def create_session(uow: UnitOfWork, set_id: str, settings: dict[str, Any]) -> di
             session = PackingSession(ss.scraps, SessionSettings(**settings), bins=ss.session_bins())
         except PackingError as exc:
             raise ValidationFailed(str(exc)) from None
-        rec = uow.packing_sessions.add(session.to_dict(), scrap_set_id=set_id)
+        rec = uow.packing_sessions.add(session.to_dict(), scrap_set_id=set_id, cursor=session.cursor,
+                                       step=session.state.step)
         view = session_view(rec.id, rec.version, session)
         uow.commit()
     return view
@@ -275,7 +276,7 @@ def list_sessions(uow: UnitOfWork, set_id: str) -> list[dict[str, Any]]:
         _set(uow, set_id)
         out = []
         for r in uow.packing_sessions.list(scrap_set_id=set_id):
-            out.append({"id": r.id, "strategy": r.data["settings"]["strategy"], "step": stored_step(r.data),
+            out.append({"id": r.id, "strategy": r.data["settings"]["strategy"], "step": r.step,
                         "updated_at": iso_utc(r.updated_at), "version": r.version})
         return out
 
@@ -300,7 +301,8 @@ def get_session(uow: UnitOfWork, session_id: str) -> dict[str, Any]:
 
 def _save_session(uow: UnitOfWork, session_id: str, version: int, session: PackingSession) -> int:
     try:
-        return uow.packing_sessions.save(session_id, version, session.to_dict())
+        return uow.packing_sessions.save(session_id, version, session.to_dict(), cursor=session.cursor,
+                                         step=session.state.step)
     except StaleDocument:
         raise Conflict("the session was changed elsewhere meanwhile (another tab, or an automatic run); "
                        "reload it and try again") from None

@@ -434,13 +434,6 @@ def _state_dict(s: PackingState) -> dict[str, Any]:
     return asdict(s)
 
 
-def stored_step(data: dict[str, Any]) -> int:
-    """The current step of a stored session (``to_dict``'s form) without reading it back whole: a list of
-    sessions shows it for each."""
-    st = data["states"][data["cursor"]]
-    return int(st["delta"]["step"] if "delta" in st else st["step"])
-
-
 def _state_delta(prev: PackingState, cur: PackingState) -> dict[str, Any]:
     """``cur`` as a change of ``prev``; the whole state when it is not one (pieces or strips taken away)."""
     n_placed, n_strips = len(prev.placed), len(prev.strips)

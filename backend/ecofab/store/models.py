@@ -126,6 +126,10 @@ class PackingSessionRecord(_Document, Base):
     __tablename__ = "packing_sessions"
 
     scrap_set_id: Mapped[str] = mapped_column(ForeignKey("scrap_sets.id", ondelete="CASCADE"), index=True)
+    #: where the undo history stands and the step shown there: columns, so a list of sessions (and a later
+    #: query of "sessions at step n") reads them without parsing the document
+    cursor: Mapped[int] = mapped_column(Integer, default=0, server_default="0")
+    step: Mapped[int] = mapped_column(Integer, default=0, server_default="0")
 
 
 class LcaDesignRecord(_Document, Base):
