@@ -24,8 +24,7 @@ from .models import (
     utcnow,
 )
 
-__all__ = ["ComparisonRepository", "DocumentRepository", "StaleDocument", "knit_meshes", "lca_comparisons",
-           "lca_designs", "lca_factor_overrides", "packing_sessions", "scrap_sets"]
+__all__ = ["ComparisonRepository", "DocumentRepository", "StaleDocument"]
 
 R = TypeVar("R", ScrapSetRecord, PackingSessionRecord, LcaDesignRecord, LcaComparisonRecord, LcaFactorOverridesRecord,
             KnitMeshRecord)
@@ -79,27 +78,3 @@ class ComparisonRepository(DocumentRepository[LcaComparisonRecord]):
             stmt = stmt.where((model.design_a_id == design_id) | (model.design_b_id == design_id))
         stmt = stmt.values(stale=True, version=model.version + 1, updated_at=utcnow())
         return cast(CursorResult, self.session.execute(stmt)).rowcount
-
-
-def scrap_sets(session: Session) -> DocumentRepository[ScrapSetRecord]:
-    return DocumentRepository(session, ScrapSetRecord)
-
-
-def packing_sessions(session: Session) -> DocumentRepository[PackingSessionRecord]:
-    return DocumentRepository(session, PackingSessionRecord)
-
-
-def lca_designs(session: Session) -> DocumentRepository[LcaDesignRecord]:
-    return DocumentRepository(session, LcaDesignRecord)
-
-
-def lca_comparisons(session: Session) -> ComparisonRepository:
-    return ComparisonRepository(session, LcaComparisonRecord)
-
-
-def lca_factor_overrides(session: Session) -> DocumentRepository[LcaFactorOverridesRecord]:
-    return DocumentRepository(session, LcaFactorOverridesRecord)
-
-
-def knit_meshes(session: Session) -> DocumentRepository[KnitMeshRecord]:
-    return DocumentRepository(session, KnitMeshRecord)
