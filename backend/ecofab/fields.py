@@ -6,7 +6,7 @@ from typing import Any
 
 from marshmallow import ValidationError, fields
 
-__all__ = ["StrictBoolean"]
+__all__ = ["StrictBoolean", "answer_list"]
 
 
 class StrictBoolean(fields.Boolean):
@@ -16,3 +16,9 @@ class StrictBoolean(fields.Boolean):
         if not isinstance(value, bool):
             raise ValidationError("Not a valid boolean: use true or false.")
         return value
+
+
+def answer_list(item: fields.Field, description: str = "") -> fields.List:
+    """A list every answer of a response schema has (required), of ``item`` — the one spelling of the
+    resources' many "list of numbers / names / points" fields."""
+    return fields.List(item, required=True, metadata={"description": description} if description else {})

@@ -9,16 +9,13 @@ from __future__ import annotations
 
 from marshmallow import Schema, fields, validate
 
-from ..fields import StrictBoolean
+from ..fields import StrictBoolean, answer_list
 from .fabhal import MAX_PROGRAM_CHARS
 from .limits import DEFAULT_SEARCH_STARTS, DEFAULT_STARTS, MAX_STARTS
 from .solve import VERDICTS
 
 SHORTFALLS = ["too_short", "too_long", "turned", "blocked"]
 
-
-def _floats(description: str = "") -> fields.List:
-    return fields.List(fields.Float(), required=True, metadata={"description": description} if description else {})
 
 
 # --- the part library -----------------------------------------------------------------------------------
@@ -47,7 +44,7 @@ class PrimitiveSchema(Schema):
 class PartSchema(Schema):
     name = fields.String(required=True)
     mass_mm3 = fields.Float(required=True)
-    com_mm = _floats("centre of mass, part frame")
+    com_mm = answer_list(fields.Float(), "centre of mass, part frame")
     mass_g = fields.Float(required=True, metadata={"description": "weight in grams (data/masses.json)"})
     mass_basis = fields.String(required=True,
                                metadata={"description": "how the weight was found: solid <material>, typical, given"})
@@ -75,8 +72,8 @@ class ProgramBody(Schema):
 
 
 class FrameSchema(Schema):
-    pos = _floats("mm")
-    rot = _floats("XYZ Euler, degrees")
+    pos = answer_list(fields.Float(), "mm")
+    rot = answer_list(fields.Float(), "XYZ Euler, degrees")
 
 
 class PlacedRef(Schema):
@@ -164,7 +161,7 @@ class FallSchema(Schema):
     host = fields.String(required=True)
     host_primitive = fields.String(required=True)
     parameter = fields.String(required=True)
-    where_mm = _floats("where it slides off")
+    where_mm = answer_list(fields.Float(), "where it slides off")
     message = fields.String(required=True, metadata={"description": "what slides off what, and what to try"})
 
 
@@ -177,8 +174,8 @@ class ForceSchema(Schema):
 
 
 class PartPose(Schema):
-    position_mm = _floats()
-    rotation_deg = _floats("XYZ Euler")
+    position_mm = answer_list(fields.Float())
+    rotation_deg = answer_list(fields.Float(), "XYZ Euler")
     matrix = fields.List(fields.List(fields.Float()), required=True, metadata={"description": "4×4 world frame"})
     mass_g = fields.Float(required=True)
 
@@ -207,7 +204,7 @@ class SolveResult(Schema):
     seconds = fields.Float(required=True)
     starts_tried = fields.Integer(required=True)
     relaxed = fields.Boolean(required=True)
-    parameters = _floats("the solved connection parameters")
+    parameters = answer_list(fields.Float(), "the solved connection parameters")
     history = fields.List(fields.String(), required=True)
 
 

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from marshmallow import Schema, fields, validate
 
+from ..fields import answer_list
+
 __all__ = ["ANNOTATION_KEYS", "AnnotationsSchema", "FieldParams", "FieldResult", "GridBody", "GridResult",
            "LayoutParams", "MeshSummary", "RulesBody", "RulesCheck", "TemplateBody", "TemplateParams", "TemplateResult"]
 
@@ -69,12 +71,6 @@ class TemplateBody(RulesBody):
 
 # --- responses ---------------------------------------------------------------------------------------------
 
-def _points(description: str) -> fields.List:
-    return fields.List(fields.List(fields.Float()), required=True, metadata={"description": description})
-
-
-def _ints(description: str = "") -> fields.List:
-    return fields.List(fields.Integer(), required=True, metadata={"description": description} if description else {})
 
 
 class BoundingBox(Schema):
@@ -135,22 +131,22 @@ class FieldResult(Schema):
                                    metadata={"description": "libigl's mismatch count finds the same fractional ones"})
     residual = fields.Float(required=True)
     faces = fields.Integer(required=True)
-    vertices = _points("(n, 3) cm")
+    vertices = answer_list(fields.List(fields.Float()), "(n, 3) cm")
     triangles = fields.List(fields.List(fields.Integer()), required=True)
-    course = _points("(m, 3) unit course direction per face")
-    wale = _points("(m, 3) unit wale direction per face")
+    course = answer_list(fields.List(fields.Float()), "(m, 3) unit course direction per face")
+    wale = answer_list(fields.List(fields.Float()), "(m, 3) unit wale direction per face")
     seconds = fields.Float(required=True)
 
 
 class SeamTransition(Schema):
     quarter_turns = fields.Integer(required=True)
-    translation = _ints("integer (u, v)")
+    translation = answer_list(fields.Integer(), "integer (u, v)")
 
 
 class HelixSchema(Schema):
     quads = fields.Integer(required=True)
     closed = fields.Boolean(required=True)
-    polyline_cm = _points("the spiral row, cm")
+    polyline_cm = answer_list(fields.List(fields.Float()), "the spiral row, cm")
     suggestion = fields.String(required=True, metadata={"description": "what to change (a seam, a rule)"})
 
 
@@ -161,17 +157,17 @@ class IrregularVertex(Schema):
 
 
 class QuadMeshSchema(Schema):
-    vertices = _points("(n, 3) cm")
+    vertices = answer_list(fields.List(fields.Float()), "(n, 3) cm")
     quads = fields.List(fields.List(fields.Integer()), required=True)
     euler_characteristic = fields.Integer(required=True)
     irregular = fields.List(fields.Nested(IrregularVertex), required=True)
     boundary_vertices = fields.Integer(required=True)
     notes = fields.List(fields.String(), required=True)
-    on_triangle = _points("per quad vertex: [triangle, u, v] on the map")
+    on_triangle = answer_list(fields.List(fields.Float()), "per quad vertex: [triangle, u, v] on the map")
 
 
 class PatchSide(Schema):
-    vertices = _ints()
+    vertices = answer_list(fields.Integer())
     quads_along = fields.Integer(required=True)
     kind = fields.String(required=True)
     closed = fields.Boolean(required=True)
@@ -179,9 +175,9 @@ class PatchSide(Schema):
 
 class PatchSchema(Schema):
     id = fields.Integer(required=True)
-    quads = _ints()
+    quads = answer_list(fields.Integer())
     sides = fields.List(fields.Nested(PatchSide), required=True)
-    directions = _points("course and wale, unit")
+    directions = answer_list(fields.List(fields.Float()), "course and wale, unit")
     area_cm2 = fields.Float(required=True)
 
 
@@ -213,15 +209,15 @@ class GridResult(Schema):
     flipped_triangles = fields.Integer(required=True)
     integer_error = fields.Float(required=True)
     rounding = fields.String(required=True)
-    fold_overs_cm = _points("where the map folds over")
+    fold_overs_cm = answer_list(fields.List(fields.Float()), "where the map folds over")
     solves = fields.Integer(required=True)
     map_notes = fields.List(fields.String(), required=True,
                             metadata={"description": "what the map did: stiffening, turns, loops"})
     helices = fields.List(fields.Nested(HelixSchema), required=True)
-    uv = _points("(n_cut, 2) grid units")
+    uv = answer_list(fields.List(fields.Float()), "(n_cut, 2) grid units")
     cut_faces = fields.List(fields.List(fields.Integer()), required=True)
-    cut_to_vertex = _ints()
-    vertices = _points("(n, 3) cm: the mesh the map is on")
+    cut_to_vertex = answer_list(fields.Integer())
+    vertices = answer_list(fields.List(fields.Float()), "(n, 3) cm: the mesh the map is on")
     triangles = fields.List(fields.List(fields.Integer()), required=True)
     quad_mesh = fields.Nested(QuadMeshSchema, required=True)
     coarse_mesh = fields.Nested(CoarseMeshSchema, required=True)

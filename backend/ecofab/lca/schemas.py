@@ -10,6 +10,7 @@ from __future__ import annotations
 from marshmallow import Schema, ValidationError, fields, validate, validates_schema
 
 from ..api.schemas import JobSchema
+from ..fields import answer_list
 from .compare import RULE_OPS
 
 __all__ = ["ComparisonCreate", "ComparisonEdit", "ComparisonSchema", "ComparisonSummary", "DesignSchema",
@@ -24,9 +25,6 @@ def _interval(description: str, allow_none: bool = False) -> fields.List:
                        metadata={"description": description + ", kg CO2e [low, central, high]"})
 
 
-def _strings(description: str = "") -> fields.List:
-    return fields.List(fields.String(), required=True, metadata={"description": description} if description else {})
-
 
 # --- designs ------------------------------------------------------------------------------------------
 
@@ -38,7 +36,7 @@ class BoardSchema(Schema):
     thickness_mm = fields.Float(required=True, allow_none=True)
     outline = fields.List(fields.List(fields.List(fields.Float())), required=True,
                           metadata={"description": "closed loops of [x, y] mm"})
-    notes = _strings("how the board was read")
+    notes = answer_list(fields.String(), "how the board was read")
 
 
 class ComponentSchema(Schema):
@@ -58,7 +56,7 @@ class ComponentSchema(Schema):
     excluded = fields.String(required=True, metadata={"description": "why it is not a part ('' when it is)"})
     attrs = fields.Dict(keys=fields.String(), values=fields.Raw(), required=True,
                         metadata={"description": "LCA attributes: die_area_mm2, node_nm, mass_g, carbon_kg, core"})
-    inferred = _strings("attributes inferred, not given")
+    inferred = answer_list(fields.String(), "attributes inferred, not given")
     sources = fields.Dict(keys=fields.String(), values=fields.String(), required=True)
 
 
@@ -68,14 +66,14 @@ class LciPartSchema(Schema):
     name = fields.String(required=True)
     cls = fields.String(required=True)
     attrs = fields.Dict(keys=fields.String(), values=fields.Raw(), required=True)
-    inferred = _strings()
+    inferred = answer_list(fields.String())
     cf_kg = _interval("the part's footprint (null: unknown)", allow_none=True)
     derivation = fields.String(required=True)
     package_norm = fields.String(required=True)
     body_area_mm2 = fields.Float(required=True, allow_none=True)
     passives = fields.Dict(keys=fields.String(), values=fields.Integer(), required=True,
                            metadata={"description": "NonICs: passive key → count"})
-    missing = _strings("attributes it lacks for a footprint")
+    missing = answer_list(fields.String(), "attributes it lacks for a footprint")
     pads = fields.Integer(required=True)
 
 
@@ -102,7 +100,7 @@ class DesignSchema(Schema):
     source_format = fields.String(required=True)
     board = fields.Nested(BoardSchema, required=True)
     components = fields.List(fields.Nested(ComponentSchema), required=True)
-    warnings = _strings()
+    warnings = answer_list(fields.String())
     counts_by_class = fields.Dict(keys=fields.String(), values=fields.Integer(), required=True)
     lci = fields.List(fields.Nested(LciPartSchema), required=True,
                       metadata={"description": "the comparison's parts: Board, NonICs, the rest"})
@@ -163,19 +161,19 @@ class ComparisonEdit(Schema):
 
 class ChosenEdgeSchema(Schema):
     label = fields.String(required=True)
-    x = _strings("parts of the larger side")
-    y = _strings("parts it covers")
+    x = answer_list(fields.String(), "parts of the larger side")
+    y = answer_list(fields.String(), "parts it covers")
     reason = fields.String(required=True)
 
 
 class DirectionSchema(Schema):
     x = fields.String(required=True, validate=validate.OneOf(["A", "B"]), metadata={"description": "the larger side"})
-    covered = _strings()
-    unmatched_y = _strings()
-    unmatched_x = _strings()
+    covered = answer_list(fields.String())
+    unmatched_y = answer_list(fields.String())
+    unmatched_x = answer_list(fields.String())
     chosen_edges = fields.List(fields.Nested(ChosenEdgeSchema), required=True)
-    cf_x = _strings()
-    cf_y = _strings()
+    cf_x = answer_list(fields.String())
+    cf_y = answer_list(fields.String())
     cf_sums_kg = fields.List(fields.Float(), required=True, metadata={"description": "[x, y]"})
     proven = fields.Boolean(required=True)
     seconds = fields.Float(required=True)
@@ -204,8 +202,8 @@ class ExplanationSchema(Schema):
     part = fields.String(required=True)
     name = fields.String(required=True)
     cls = fields.String(required=True)
-    why = _strings()
-    what_would_settle_it = _strings()
+    why = answer_list(fields.String())
+    what_would_settle_it = answer_list(fields.String())
 
 
 class ExplanationsSchema(Schema):
@@ -216,8 +214,8 @@ class ExplanationsSchema(Schema):
 class NormalisedRule(Schema):
     id = fields.String(required=True)
     op = fields.String(required=True)
-    a = _strings()
-    b = _strings()
+    a = answer_list(fields.String())
+    b = answer_list(fields.String())
     note = fields.String(required=True)
 
 
@@ -233,8 +231,8 @@ class ResultSchema(Schema):
     explanations = fields.Nested(ExplanationsSchema, required=True)
     coverage_b = fields.Float(required=True)
     coverage_a = fields.Float(required=True)
-    unmatched_a = _strings()
-    unmatched_b = _strings()
+    unmatched_a = answer_list(fields.String())
+    unmatched_b = answer_list(fields.String())
     seconds = fields.Float(required=True)
     solver = fields.String(required=True)
     rules = fields.List(fields.Nested(NormalisedRule), required=True)
