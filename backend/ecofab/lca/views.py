@@ -12,8 +12,15 @@ from typing import Any
 __all__ = ["ComparisonSummaryView", "ComparisonView", "DesignSummaryView", "DesignView"]
 
 
+class _View:
+    """A view as JSON (its fields, as the schema serialises them)."""
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)  # type: ignore[call-overload]
+
+
 @dataclass(frozen=True)
-class DesignView:
+class DesignView(_View):
     id: str
     version: int
     name: str
@@ -27,24 +34,18 @@ class DesignView:
     #: the absolute estimate
     footprint: dict[str, Any]
 
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
 
 @dataclass(frozen=True)
-class DesignSummaryView:
+class DesignSummaryView(_View):
     id: str
     name: str
     format: str
     parts: int
     updated_at: str | None
 
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
 
 @dataclass(frozen=True)
-class ComparisonView:
+class ComparisonView(_View):
     id: str
     version: int
     design_a: str
@@ -64,14 +65,14 @@ class ComparisonView:
                    last_job=data.get("last_job"))
 
     def to_dict(self) -> dict[str, Any]:
-        out = asdict(self)
+        out = super().to_dict()
         if out["job"] is None:
             del out["job"]
         return out
 
 
 @dataclass(frozen=True)
-class ComparisonSummaryView:
+class ComparisonSummaryView(_View):
     id: str
     design_a: str
     design_b: str
@@ -79,6 +80,3 @@ class ComparisonSummaryView:
     verdict: str | None
     stale: bool
     updated_at: str | None
-
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)

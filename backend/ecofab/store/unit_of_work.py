@@ -118,12 +118,10 @@ class SqlUnitOfWork:
 def retry_on_conflict(use_case: Callable[[], T], what: str, attempts: int = CONFLICT_ATTEMPTS) -> T:
     """Run ``use_case`` (which opens its own unit of work) again while it loses a version race; after
     ``attempts`` losses raise :class:`Conflict` naming ``what`` — never a silent drop."""
-    for _ in range(attempts - 1):
+    for attempt in range(1, attempts + 1):
         try:
             return use_case()
         except StaleDocument:
-            continue
-    try:
-        return use_case()
-    except StaleDocument:
-        raise Conflict(f"{what} kept changing elsewhere ({attempts} tries); reload it and try again") from None
+            if attempt == attempts:
+                raise Conflict(f"{what} kept changing elsewhere ({attempts} tries); reload it and try again") from None
+    raise AssertionError("unreachable: attempts must be at least 1")
