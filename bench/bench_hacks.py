@@ -79,20 +79,16 @@ def main() -> int:
           f"`ecofab --help` {help_s:.2f} (goal < 0.3)")
     from ecofab.hacks.quick_reject import quick_reject
 
-    bridge = """a = Assembly()
-env = Environment({"feeder": BirdFeederEnv()})
-a.start_with(env, Frame([0, 0, 0], [0, 0, 0]))
-d1 = DoubleHook()
-a.connect(d1.hook1, env.hook1)
-a.connect(d1.hook2, env.hook2)
-"""
-    k = Kinematics(parse_program(bridge))
+    sys.path.insert(0, str(REPO))  # the test suite's small programs: one copy of each
+    from tests.hacks.programs import BRIDGE
+
+    k = Kinematics(parse_program(BRIDGE))
     times = []
     for _ in range(5):
         t = time.perf_counter()
         rejected = quick_reject(k)
         times.append(time.perf_counter() - t)
-    print(f"quick reject of a loop that cannot close (a double hook across 605 mm): "
+    print(f"quick reject of a loop that cannot close (a 29 mm double hook across the bird-feeder beam's hooks): "
           f"{'rejected' if rejected else 'NOT rejected'} in {1000 * statistics.median(times):.1f} ms (goal < 50 ms)")
     from ecofab.hacks.limits import DEFAULT_SEARCH_STARTS
     from ecofab.hacks.services import search_programs
