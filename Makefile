@@ -52,15 +52,14 @@ $(DIST): $(NPM_STAMP) $(FRONTEND_SOURCES)
 
 ## run: migrate the database and serve app + workers (embedded SQLite default); Ctrl-C stops all
 run: setup
-	$(BIN)/ecofab db upgrade
+	@# serve migrates the database itself, and only when it is behind
 	exec $(BIN)/ecofab serve --host $(HOST) --port $(PORT) --workers $(WORKERS)
 
-## test: lint, backend tests, frontend tests, browser tests
+## test: lint, backend tests, frontend tests, browser tests, side by side (most tests wait on real worker,
+## server and browser processes, so on two cores they overlap well: 20 → 13–14.5 minutes beside two CPU-bound
+## processes); each one's output is printed whole when it ends, and any failure fails the run
 test: setup browser-deps compose-validator
-	$(MAKE) --no-print-directory lint
-	$(MAKE) --no-print-directory test-backend
-	$(MAKE) --no-print-directory test-frontend
-	$(MAKE) --no-print-directory test-browser
+	$(MAKE) --no-print-directory -j4 --output-sync=target --keep-going lint test-backend test-frontend test-browser
 
 lint: $(PY_STAMP) $(NPM_STAMP) $(API_TYPES_STAMP)
 	$(BIN)/ruff check backend tests bench
@@ -74,8 +73,10 @@ lint: $(PY_STAMP) $(NPM_STAMP) $(API_TYPES_STAMP)
 		else diff -u $(API_TYPES) $$tmp/api-types.ts | head -40; rm -rf $$tmp; \
 		echo "$(API_TYPES) is out of date with the OpenAPI document: run make api-types"; exit 1; fi
 
+# four processes (pytest-xdist), a module's tests kept together so its module-scoped fixtures are built once:
+# many tests wait on real worker and server processes (beside two CPU-bound processes: 11.5 min with two, 8.8 with four)
 test-backend: $(PY_STAMP)
-	$(BIN)/pytest --ignore=tests/browser $(PYTEST_ARGS)
+	$(BIN)/pytest --ignore=tests/browser -n 4 --dist loadscope $(PYTEST_ARGS)
 
 test-frontend: $(NPM_STAMP)
 	cd frontend && npm test
@@ -110,10 +111,12 @@ bench: setup
 	ECOFAB_BENCH_DATABASE_URL=$${ECOFAB_BENCH_DATABASE_URL:-postgresql://postgres@127.0.0.1:5432/test} \
 	ECOFAB_BENCH_REDIS_URL=$${ECOFAB_BENCH_REDIS_URL:-redis://127.0.0.1:6379/0} \
 	$(BIN)/python bench/bench_jobs.py
+	$(BIN)/python bench/bench_startup.py
 	$(BIN)/python bench/bench_scraps.py
 	$(BIN)/python bench/bench_lca.py
 	$(BIN)/python bench/bench_hacks.py
 	$(BIN)/python bench/bench_knit.py
+	$(BIN)/python bench/bench_fuzz.py
 
 clean:
 	rm -rf $(VENV) .venv-compose frontend/node_modules frontend/dist

@@ -96,7 +96,7 @@ def main() -> int:
     text = (REPO / "examples" / "hacks" / "search" / "clip_lights.fabhal").read_text()
     params = {"N": [3, 4], "EXT": [4.57, 25.135, 43.415], "RING": ["RingXS", "RingS", "RingM", "RingL"]}
     with stdout_to_stderr():
-        out = search_programs(text, params, DEFAULT_SEARCH_STARTS, lambda f, m: None)
+        out = search_programs(text, params, DEFAULT_SEARCH_STARTS, lambda f, m: None).to_dict()
     best = out["variants"][0]
     print(f"program search, clip-light family (2 chain lengths × 3 extensions × 4 rings = {out['count']} variants): "
           f"{out['seconds']:.1f} s, {out['solved']} solved; best {best['parameters']} at "

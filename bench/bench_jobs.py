@@ -16,6 +16,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import urllib.error
 import urllib.request
 import uuid
 from pathlib import Path
@@ -33,7 +34,8 @@ def _port() -> int:
 
 def _env(data_dir: Path, db_url: str, queue_url: str) -> dict[str, str]:
     env = {k: v for k, v in os.environ.items() if not k.startswith("ECOFAB_")}
-    env.update(ECOFAB_DATA_DIR=str(data_dir), ECOFAB_DATABASE_URL=db_url, ECOFAB_QUEUE_URL=queue_url)
+    env.update(ECOFAB_DATA_DIR=str(data_dir), ECOFAB_DATABASE_URL=db_url, ECOFAB_QUEUE_URL=queue_url,
+               ECOFAB_DEBUG="1")  # the demo job kind, which these figures time, is a developer kind
     return env
 
 
@@ -96,6 +98,76 @@ def end_to_end_latency(server: Server) -> dict:
         times.append(1000 * (time.perf_counter() - t0))
         time.sleep(0.05)
     return {"p50_ms": _pct(times, 50), "p95_ms": _pct(times, 95)}
+
+
+def recovery_after_kill(server: Server) -> dict:
+    """A worker process SIGKILLed mid-job: seconds until its job runs again elsewhere, and until it succeeds."""
+    job = _http("POST", server.url + "/api/scraps/jobs",
+                {"kind": "demo", "params": {"limit": 20_000, "steps": 60, "step_delay_s": 0.05}})
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        job = _http("GET", f"{server.url}/api/jobs/{job['id']}")
+        if job["status"] == "running" and job["progress"] > 0.05 and job.get("worker_id"):
+            break
+        time.sleep(0.05)
+    victim = job["worker_id"]
+    os.kill(int(victim.split(":")[1]), signal.SIGKILL)
+    t0 = time.perf_counter()
+    again = None
+    while True:
+        job = _http("GET", f"{server.url}/api/jobs/{job['id']}")
+        if again is None and job["status"] == "running" and job.get("worker_id") not in (None, victim):
+            again = time.perf_counter() - t0
+        if job["status"] in ("succeeded", "failed", "cancelled"):
+            break
+        if time.perf_counter() - t0 > 120:
+            raise RuntimeError("the killed job was not recovered")
+        time.sleep(0.05)
+    return {"rerun_s": again, "succeeded_s": time.perf_counter() - t0, "status": job["status"]}
+
+
+def api_with_open_streams(server: Server, streams: int = 500, requests: int = 300) -> dict:
+    """API p95 (GET /api/health and a job read, about 50 req/s) with no streams open, then while ``streams`` clients
+    try to hold a progress stream open each (past the watcher limit they are told to poll: 503)."""
+    import threading
+
+    job = _http("POST", server.url + "/api/lca/jobs", {"kind": "demo", "params": TRIVIAL})  # no worker: it waits
+
+    def p95() -> float:
+        times = []
+        for k in range(requests):
+            t0 = time.perf_counter()
+            _http("GET", server.url + ("/api/health" if k % 2 else f"/api/jobs/{job['id']}"))
+            times.append(1000 * (time.perf_counter() - t0))
+            time.sleep(max(0.0, 0.02 - (time.perf_counter() - t0)))
+        return _pct(times, 95)
+
+    quiet = p95()
+    stop, outcomes = threading.Event(), {"open": 0, "refused": 0}
+    lock = threading.Lock()
+
+    def watcher() -> None:
+        try:
+            with urllib.request.urlopen(f"{server.url}/api/jobs/{job['id']}/events", timeout=60) as resp:
+                with lock:
+                    outcomes["open"] += 1
+                while not stop.is_set() and resp.readline():
+                    pass
+        except urllib.error.HTTPError as exc:
+            with lock:
+                key = "refused" if exc.code == 503 else "other"
+                outcomes[key] = outcomes.get(key, 0) + 1
+        except OSError:
+            pass
+
+    threads = [threading.Thread(target=watcher, daemon=True) for _ in range(streams)]
+    for t in threads:
+        t.start()
+    time.sleep(2)
+    busy = p95()
+    stop.set()
+    return {"p95_ms_quiet": quiet, "p95_ms_streams": busy, "streams_open": outcomes["open"],
+            "streams_told_to_poll": outcomes["refused"]}
 
 
 def throughput(env: dict[str, str], db_url: str, queue_url: str, processes: int) -> dict:
@@ -199,6 +271,12 @@ def main() -> int:
             server = Server(_env(data, db_url, queue_for("e2e")), workers=1)
             row["end_to_end"] = end_to_end_latency(server)
             server.stop()
+            server = Server(_env(data, db_url, queue_for("streams")), workers=0)
+            row["streams"] = api_with_open_streams(server)
+            server.stop()
+            server = Server(_env(data, db_url, queue_for("kill")), workers=2)
+            row["recovery"] = recovery_after_kill(server)
+            server.stop()
             for n in (1, 2):
                 queue = queue_for(f"throughput{n}")
                 row[f"throughput_{n}w"] = throughput(_env(data, db_url, queue), db_url, queue, n)
@@ -213,6 +291,13 @@ def main() -> int:
         print(f"{name:16} {r['submit']['p50_ms']:8.1f} / {r['submit']['p95_ms']:7.1f} "
               f"{r['end_to_end']['p50_ms']:10.1f} / {r['end_to_end']['p95_ms']:9.1f} "
               f"{r['throughput_1w']['jobs_per_s']:12.1f} jobs/s {r['throughput_2w']['jobs_per_s']:13.1f} jobs/s")
+    print(f"\n{'configuration':16} {'API p95 ms quiet':>17} {'with 500 stream clients':>24} {'open / told to poll':>20}"
+          f" {'killed worker: rerun s':>23} {'done s':>7}")
+    for name, r in results.items():
+        st, rc = r["streams"], r["recovery"]
+        print(f"{name:16} {st['p95_ms_quiet']:17.1f} {st['p95_ms_streams']:24.1f} "
+              f"{st['streams_open']:>9} / {st['streams_told_to_poll']:<8} {rc['rerun_s'] or float('nan'):23.1f} "
+              f"{rc['succeeded_s']:7.1f}")
     out = REPO / "bench" / "results"
     out.mkdir(exist_ok=True)
     (out / "jobs.json").write_text(json.dumps(results, indent=2))

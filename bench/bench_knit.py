@@ -23,14 +23,63 @@ def run(name: str, V, F, rules) -> None:  # noqa: ANN001
     t0 = time.perf_counter()
     surface = surface_from_arrays(V, F, name)
     clean = time.perf_counter() - t0
-    exact = build_field(surface, rules)["exact"]
-    out = build_grid_map(surface, rules)
+    exact = build_field(surface, rules).exact
+    out = build_grid_map(surface, rules).to_dict()
     st, qm = out["stage_seconds"], out["quad_mesh"]
     print(f"{name:<18} {len(surface.F):>6} {out['euler_characteristic']:>3} {len(out['singularities']):>4} "
           f"{'yes' if exact else 'NO':>5} {clean:>6.2f} {st['prepare']:>7.2f} {st['field']:>6.2f} "
           f"{st['grid_map']:>6.2f} {out['rounding']:>7} {out['flipped_triangles']:>5} {len(out['helices']):>7} "
           f"{st['quads']:>7.2f} {len(qm['quads']):>6} {qm['euler_characteristic']:>4} {len(qm['irregular']):>5} "
           f"{clean + out['seconds']:>7.2f}", flush=True)
+
+
+def patterns() -> None:
+    """Labelling and pattern generation per fixture (issue 16): Z3 validate and complete latency (median of 5), a
+    re-check after one edit, stitch generation with hand text and knitout, and the virtual machine's check."""
+    import statistics
+
+    from ecofab.knit.fixtures import FIXTURES, fixture
+    from ecofab.knit.hand_pattern import hand_pattern
+    from ecofab.knit.knitout import knitout_programs, validate_knitout
+    from ecofab.knit.labelling import ORIENTATIONS, check_labelling, complete_labelling, parse_labelling
+    from ecofab.knit.patch_grid import patch_layout
+    from ecofab.knit.services import build_grid_map
+    from ecofab.knit.stitches import knit_pattern, parse_gauge
+    from ecofab.knit.surface import surface_from_arrays
+
+    def median(f) -> float:  # noqa: ANN001
+        times = []
+        for _ in range(5):
+            t = time.process_time()
+            f()
+            times.append(time.process_time() - t)
+        return statistics.median(times)
+
+    print("\nknit labelling and patterns (CPU s; median of 5 for the solver; gauge 22x30): goal < 1 s per edit")
+    print(f"{'fixture':<10} {'patches':>7} {'check':>6} {'complete':>8} {'edit':>6} {'seams':>5} {'stitches':>8} "
+          f"{'generate':>8} {'programs':>8} {'machine':>8} {'checked':>7} {'yarn m':>7}")
+    for name in FIXTURES:
+        V, F, rules = fixture(name)
+        grid = build_grid_map(surface_from_arrays(V, F, name), rules).to_dict()
+        layout = patch_layout(grid["quad_mesh"], grid["coarse_mesh"])
+        empty = parse_labelling({}, layout)
+        check = median(lambda layout=layout, empty=empty: check_labelling(layout, empty))
+        done = complete_labelling(layout, empty)
+        complete = median(lambda layout=layout, empty=empty: complete_labelling(layout, empty))
+        first = done.labelling.patches[0].orientation
+        edited = parse_labelling({"patches": [{"patch": 0, "orientation": ORIENTATIONS[(first + 1) % 4]}]}, layout)
+        edit = median(lambda layout=layout, edited=edited: complete_labelling(layout, edited))
+        t = time.process_time()
+        kp = knit_pattern(layout, done, parse_gauge("22x30"))
+        hand_pattern(kp)
+        programs = knitout_programs(kp, validate=False)
+        generate = time.process_time() - t
+        t = time.perf_counter()
+        ok = all(validate_knitout(p.text)[0] for p in programs)
+        machine = time.perf_counter() - t
+        print(f"{name:<10} {len(layout.grids):>7} {check:>6.3f} {complete:>8.3f} {edit:>6.3f} {len(done.seams):>5} "
+              f"{kp.stitches:>8} {generate:>8.2f} {len(programs):>8} {machine:>8.1f} {'yes' if ok else 'NO':>7} "
+              f"{kp.yarn()['metres']:>7.0f}", flush=True)
 
 
 def main() -> int:
@@ -74,6 +123,7 @@ def main() -> int:
         run("spot-C1", np.asarray(m.vertices), np.asarray(m.faces), seams)
         fine = m.subdivide()
         run("spot-23k", np.asarray(fine.vertices), np.asarray(fine.faces), cow)
+    patterns()
     return 0
 
 

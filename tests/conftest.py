@@ -44,7 +44,7 @@ class Backend:
 
 
 def _postgres_database(base_url: str) -> Iterator[str]:
-    """A fresh, empty PostgreSQL database for one test session, dropped afterwards."""
+    """A fresh, empty PostgreSQL database, dropped afterwards (its connections ended)."""
     import psycopg
 
     plain = base_url.replace("postgresql+psycopg://", "postgresql://")
@@ -60,22 +60,25 @@ def _postgres_database(base_url: str) -> Iterator[str]:
 
 
 @pytest.fixture(scope="session")
-def services_backend() -> Iterator[Backend]:
+def services_backend() -> Backend:
+    """The machine's PostgreSQL and Redis (skipped, or failed under ECOFAB_REQUIRE_SERVICES, when not set)."""
     db_url, redis_url = os.environ.get("ECOFAB_TEST_DATABASE_URL"), os.environ.get("ECOFAB_TEST_REDIS_URL")
     if not (db_url and redis_url):
         require_or_skip("ECOFAB_TEST_DATABASE_URL / ECOFAB_TEST_REDIS_URL not set", "ECOFAB_REQUIRE_SERVICES")
-    for url in _postgres_database(db_url):
-        yield Backend("services", url, f"{redis_url}?name=ecofab-test-{uuid.uuid4().hex[:8]}")
+    return Backend("services", db_url, redis_url)  # type: ignore[arg-type]
 
 
 @pytest.fixture(params=["sqlite", "services"])
-def backend(request: pytest.FixtureRequest, tmp_path: Path) -> Backend:
+def backend(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[Backend]:
     if request.param == "sqlite":
-        return Backend("sqlite", f"sqlite:///{tmp_path / 'ecofab.db'}", f"sqlite:///{tmp_path / 'queue.db'}")
+        yield Backend("sqlite", f"sqlite:///{tmp_path / 'ecofab.db'}", f"sqlite:///{tmp_path / 'queue.db'}")
+        return
     base: Backend = request.getfixturevalue("services_backend")
-    # one Redis queue name per test, so a test never sees another's leftovers
-    return Backend("services", base.database_url,
-                   base.queue_url.split("?")[0] + f"?name=ecofab-test-{uuid.uuid4().hex[:8]}")
+    # one database and one Redis queue name per test, as the SQLite tests have: a test never sees another's
+    # leftovers (a job an earlier test handed back as queued was once swept into a later test's queue and ran
+    # ahead of its job)
+    for url in _postgres_database(base.database_url):
+        yield Backend("services", url, f"{base.queue_url}?name=ecofab-test-{uuid.uuid4().hex[:8]}")
 
 
 # --- in-process app ------------------------------------------------------------------------------------

@@ -53,6 +53,9 @@ class FakeDocumentRepository:
         recs = [r for r in self.rows.values() if all(getattr(r, k) == v for k, v in where.items())]
         return [copy.deepcopy(r) for r in sorted(recs, key=lambda r: -r.tick)[:limit]]
 
+    def summaries(self, limit: int = 100, **where: Any) -> list[FakeRecord]:
+        return self.list(limit, **where)
+
     def save(self, doc_id: str, version: int, data: dict[str, Any], **columns: Any) -> int:
         rec = self.rows.get(doc_id)
         if self.stale_saves > 0:
@@ -104,7 +107,7 @@ class FakeBlobRepository:
 
 class FakeUnitOfWork:
     NAMES = ("lca_designs", "lca_comparisons", "lca_factor_overrides", "scrap_sets", "packing_sessions",
-             "knit_meshes")
+             "knit_meshes", "knit_designs", "hack_designs")
     TABLES = (*NAMES, "blobs")
 
     def __init__(self) -> None:

@@ -10,13 +10,14 @@ from flask import Flask
 
 from . import __version__
 from .api import files, frontend, health, jobs
+from .api.json_limits import check_request
 from .api.openapi import OPENAPI_CONFIG, docs_assets
 from .api.problems import init_app as init_problems
 from .config import load_settings
 from .hacks.api import bp as hacks_bp
 from .hacks.schemas import SearchResult, SolveResult
 from .knit.api import bp as knit_bp
-from .knit.schemas import FieldResult, GridResult, TemplateResult
+from .knit.schemas import FieldResult, GridResult, PatternResult, TemplateResult
 from .lca.api import bp as lca_bp
 from .runtime import Runtime, build_runtime
 from .scraps.api import bp as scraps_bp
@@ -30,7 +31,8 @@ _MULTIPART_OVERHEAD = 64 * 1024
 
 #: job kinds' result schemas, by component name
 JOB_RESULT_SCHEMAS = {"OptionsResult": OptionsResult, "SolveResult": SolveResult, "SearchResult": SearchResult,
-                      "FieldResult": FieldResult, "GridResult": GridResult, "TemplateResult": TemplateResult}
+                      "FieldResult": FieldResult, "GridResult": GridResult, "TemplateResult": TemplateResult,
+                      "PatternResult": PatternResult}
 
 
 def create_app(config: Mapping[str, Any] | None = None, runtime: Runtime | None = None) -> Flask:
@@ -53,6 +55,7 @@ def create_app(config: Mapping[str, Any] | None = None, runtime: Runtime | None 
         logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
 
     api = init_problems(app)
+    app.before_request(check_request)
     for bp in (health.bp, jobs.bp, files.bp, lca_bp, knit_bp, hacks_bp, scraps_bp):
         api.register_blueprint(bp)
     # job results are read through the generic /api/jobs/<id>/result: their schemas enter the document here, so

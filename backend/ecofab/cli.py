@@ -6,6 +6,7 @@ Every command that prints results takes ``--json`` (one JSON object on stdout) f
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import json
 import os
@@ -13,7 +14,8 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any
 
 from . import TOOLS, __version__
@@ -36,15 +38,16 @@ def _emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
 # --- serve / worker / db ---------------------------------------------------------------------------
 
 def cmd_db(args: argparse.Namespace) -> int:
+    from .store.database import Database
     from .store.migrate import current_revision, head_revision, upgrade
 
-    rt = _runtime()
+    db = Database(load_settings().database_url)  # the database alone: no queue, no job registry
+    where = db.engine.url.render_as_string(hide_password=True)
     if args.db_command == "upgrade":
-        rev = upgrade(rt.db)
-        _emit(args, {"database": rt.db.engine.url.render_as_string(hide_password=True), "revision": rev},
-              f"database at revision {rev} ({rt.db.engine.url.render_as_string(hide_password=True)})")
+        rev = upgrade(db)
+        _emit(args, {"database": where, "revision": rev}, f"database at revision {rev} ({where})")
     else:
-        cur, head = current_revision(rt.db), head_revision()
+        cur, head = current_revision(db), head_revision()
         _emit(args, {"revision": cur, "head": head, "up_to_date": cur == head},
               f"revision {cur} (head {head}){'' if cur == head else ' — run: ecofab db upgrade'}")
     return 0
@@ -62,22 +65,146 @@ def cmd_worker(args: argparse.Namespace) -> int:
     return 0
 
 
+def _die_with_parent() -> None:
+    """In a child before exec: get SIGTERM when the parent dies, so a killed supervisor leaves nothing running."""
+    import ctypes
+
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except OSError:  # not Linux: the supervisor's own stop still ends its children
+        pass
+
+
+def _lock_data_dir(data_dir: Path) -> Any:
+    """One ``ecofab serve`` per data directory: a second one on the same data would run every job twice."""
+    import fcntl
+
+    data_dir.mkdir(parents=True, exist_ok=True)
+    lock = open(data_dir / "serve.lock", "a+")  # noqa: SIM115 — held for the life of the process
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        lock.seek(0)
+        other = lock.read().strip() or "?"
+        print(f"ecofab serve: another ecofab serve (pid {other}) is using {data_dir}; stop it first, or give this "
+              "one another ECOFAB_DATA_DIR", file=sys.stderr)
+        raise SystemExit(2) from None
+    lock.seek(0)
+    lock.truncate()
+    lock.write(str(os.getpid()))
+    lock.flush()
+    return lock
+
+
+class _Child:
+    """A supervised child process in its own process group (so all of it can be stopped), restarted with
+    back-off when it dies."""
+
+    def __init__(self, name: str, argv: list[str], env: dict[str, str],
+                 ready: Callable[[], bool] | None = None) -> None:
+        self.name, self.argv, self.env = name, argv, env
+        #: whether it has come up (the web server: its port answers); None: every death is a crash to restart
+        self.ready = ready
+        self.backoff = 1.0
+        self.restart_at: float | None = None
+        #: it has come up at least once: a death after that is a crash to restart, one before it is a start-up
+        #: failure (a port in use, a bad setting) that restarting cannot mend
+        self.ever_up = ready is None
+        self.proc = self._start()
+
+    def _start(self) -> subprocess.Popen:
+        self.started = time.monotonic()
+        return subprocess.Popen(self.argv, env=self.env, start_new_session=True, preexec_fn=_die_with_parent)
+
+    def check(self) -> int | None:
+        """Restart a child that died (after 1, 2, 4 … 30 s; the back-off resets after a minute of running);
+        returns its exit code when it failed to start at all (the service stops then)."""
+        now = time.monotonic()
+        if self.restart_at is not None:
+            if now >= self.restart_at:
+                self.restart_at = None
+                self.proc = self._start()
+            return None
+        if self.proc.poll() is None:
+            if not self.ever_up and self.ready is not None and self.ready():
+                self.ever_up = True
+            if now - self.started > 60:
+                self.backoff = 1.0
+            return None
+        if not self.ever_up:
+            print(f"ecofab serve: the {self.name} could not start (exit {self.proc.returncode}; its message is "
+                  "above); stopping", file=sys.stderr, flush=True)
+            return self.proc.returncode or 1
+        print(f"ecofab serve: the {self.name} exited with {self.proc.returncode}; restarting it in "
+              f"{self.backoff:g} s", file=sys.stderr, flush=True)
+        self._kill_group()  # whatever it left behind
+        self.restart_at = now + self.backoff
+        self.backoff = min(30.0, self.backoff * 2)
+        return None
+
+    def signal(self, sig: int, group: bool = False) -> None:
+        """``sig`` to the child, or with ``group`` to all of it (a pool's worker processes too)."""
+        if self.proc.poll() is None:
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                if group or sig == signal.SIGKILL:
+                    os.killpg(self.proc.pid, sig)
+                else:
+                    self.proc.send_signal(sig)
+
+    def _kill_group(self) -> None:
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            os.killpg(self.proc.pid, signal.SIGKILL)
+
+    def wait(self, until: float) -> bool:
+        try:
+            self.proc.wait(timeout=max(0.05, until - time.monotonic()))
+            return True
+        except subprocess.TimeoutExpired:
+            return False
+
+
+#: threads per web process for the API; each process has Settings.max_watchers more for open progress streams and
+#: long-polls, so however many are open these stay free
+API_THREADS = 16
+
+#: on stop: how long workers may finish the job in hand (SIGINT), then how long an interrupted job has to be
+#: handed back (SIGTERM), before everything left is killed
+STOP_FINISH_S, STOP_HANDBACK_S = 10.0, 10.0
+
+
 def cmd_serve(args: argparse.Namespace) -> int:
-    """Migrate, then run gunicorn and a worker pool as child processes until Ctrl-C."""
+    """Migrate, then run gunicorn and a worker pool as supervised child processes until Ctrl-C / SIGTERM: a child
+    that dies is restarted, and when this process stops (or is killed) every child stops with it."""
     from .store.migrate import upgrade
 
     rt = _runtime()
+    lock = _lock_data_dir(rt.settings.data_dir)
     upgrade(rt.db)
     rt.close()
     env = dict(os.environ, ECOFAB_DATA_DIR=str(rt.settings.data_dir))
+    threads = API_THREADS + rt.settings.max_watchers
     web = [sys.executable, "-m", "gunicorn", "--bind", f"{args.host}:{args.port}", "--workers",
-           str(args.web_workers), "--worker-class", "gthread", "--threads", "8", "--timeout", "120",
+           str(args.web_workers), "--worker-class", "gthread", "--threads", str(threads), "--timeout", "120",
            "--graceful-timeout", "10", "--limit-request-line", "8190", "--access-logfile", "-",
+           # no control socket: its one default path per user made a second `ecofab serve` (another data
+           # directory, another port) collide with the first
+           "--no-control-socket", "-c", "python:ecofab.gunicorn_hooks",
            "ecofab.app:create_app()"]
-    children: list[subprocess.Popen] = [subprocess.Popen(web, env=env)]
+    def answering() -> bool:
+        """Our web app answers its health route (a port merely accepting could be another program's)."""
+        import urllib.request
+
+        host = "127.0.0.1" if args.host in ("0.0.0.0", "") else args.host
+        try:
+            with urllib.request.urlopen(f"http://{host}:{args.port}/api/health", timeout=0.5) as resp:
+                return resp.status == 200 and b'"version"' in resp.read(4096)
+        except (OSError, ValueError):
+            return False
+
+    children = [_Child("web server", web, env, ready=answering)]
     if args.workers > 0:
-        children.append(subprocess.Popen([sys.executable, "-m", "ecofab.cli", "worker", "--processes",
-                                          str(args.workers)], env=env))
+        children.append(_Child("worker pool", [sys.executable, "-m", "ecofab.cli", "worker", "--processes",
+                                               str(args.workers)], env))
     print(f"ecofab {__version__} serving http://{args.host}:{args.port}/ with {args.workers} worker "
           f"process(es); data in {rt.settings.data_dir}. Ctrl-C stops.", file=sys.stderr, flush=True)
     stopping = False
@@ -91,20 +218,29 @@ def cmd_serve(args: argparse.Namespace) -> int:
     code = 0
     while not stopping:
         for child in children:
-            if child.poll() is not None:
-                print(f"ecofab serve: {child.args[2]} exited with {child.returncode}; stopping", file=sys.stderr)  # type: ignore[index, str-bytes-safe]
-                code, stopping = child.returncode or 1, True
+            failed = child.check()
+            if failed is not None:
+                code, stopping = failed, True
         time.sleep(0.2)
-    # workers get SIGINT (finish the job in hand), the web server SIGTERM (graceful)
+    # workers first get SIGINT (finish the job in hand), then SIGTERM (hand it back to the queue), then SIGKILL;
+    # the web server SIGTERM (graceful), then SIGKILL
+    workers = [c for c in children if c.name == "worker pool"]
     for child in children:
-        if child.poll() is None:
-            child.send_signal(signal.SIGINT if child is not children[0] else signal.SIGTERM)
-    deadline = time.monotonic() + 30
+        child.signal(signal.SIGINT if child in workers else signal.SIGTERM)
+    # ECOFAB_STOP_GRACE: the seconds a job in hand may take to finish (tests shorten it; a deployment may lengthen it)
+    grace = float(os.environ.get("ECOFAB_STOP_GRACE") or STOP_FINISH_S)
+    deadline = time.monotonic() + grace
+    for child in workers:
+        if not child.wait(deadline):
+            # to every worker process: SIGTERM interrupts the job in hand, which is handed back to the queue
+            child.signal(signal.SIGTERM, group=True)
+    deadline = time.monotonic() + STOP_HANDBACK_S
     for child in children:
-        try:
-            child.wait(timeout=max(0.1, deadline - time.monotonic()))
-        except subprocess.TimeoutExpired:
-            child.kill()
+        if not child.wait(deadline):
+            child.signal(signal.SIGKILL)
+            child.wait(time.monotonic() + 5)
+        child._kill_group()  # grandchildren (gunicorn's and the pool's workers) never outlive the service
+    lock.close()
     return code
 
 
@@ -258,7 +394,16 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        return int(args.func(args) or 0)
+        try:
+            return int(args.func(args) or 0)
+        except SystemExit as stop:
+            if not isinstance(stop.code, str):  # argparse's usage errors (2) and plain exit codes
+                raise
+            # a tool command's one-line refusal ("no such file", "not a .csv"): exit 2 like every other input error
+            from .errors import ValidationFailed
+
+            raise ValidationFailed(stop.code.split(": ", 1)[1] if stop.code.startswith("ecofab") else stop.code) \
+                from None
     except ApiError as exc:
         if getattr(args, "json", False):
             print(json.dumps(exc.to_problem()))

@@ -36,6 +36,15 @@ class Settings:
     heartbeat_interval_s: float = 2.0
     #: a running job whose heartbeat is older than this is taken as lost with its worker
     stale_after_s: float = 15.0
+    #: a queued job unchanged for this long with no message in the queue (its submission's enqueue was lost in a
+    #: kill, or Redis restarted without persistence) is enqueued again; a second message is harmless, the claim
+    #: is a conditional update and only one run happens
+    lost_queued_after_s: float = 30.0
+    #: open progress streams and long-polls one web process serves at once; more are a 503 with Retry-After (the
+    #: pages then poll). ``ecofab serve`` gives each web process this many threads on top of its API threads,
+    #: so watchers never take a thread the API needs (16 streams used to take all 16 threads and health checks
+    #: timed out); a watcher parks on a condition and costs no reads of its own (ecofab.jobs.watch)
+    max_watchers: int = 320
     #: at most one progress write per job this often (the last write of a job always lands)
     progress_throttle_s: float = 0.25
     #: the longest idle wait of a worker between two polls of the queue (SQLite queue; Redis blocks instead).
@@ -59,6 +68,8 @@ _ENV = {
     "max_upload_bytes": "ECOFAB_MAX_UPLOAD_BYTES",
     "heartbeat_interval_s": "ECOFAB_HEARTBEAT_INTERVAL",
     "stale_after_s": "ECOFAB_STALE_AFTER",
+    "lost_queued_after_s": "ECOFAB_LOST_QUEUED_AFTER",
+    "max_watchers": "ECOFAB_MAX_WATCHERS",
 }
 
 
@@ -88,10 +99,10 @@ def load_settings(overrides: Mapping[str, Any] | None = None, environ: Mapping[s
         extra=extra,
     )
     from_env: dict[str, Any] = {}
-    for name in ("max_upload_bytes",):
+    for name in ("max_upload_bytes", "max_watchers"):
         if env.get(_ENV[name]):
             from_env[name] = int(env[_ENV[name]])
-    for name in ("heartbeat_interval_s", "stale_after_s"):
+    for name in ("heartbeat_interval_s", "stale_after_s", "lost_queued_after_s"):
         if env.get(_ENV[name]):
             from_env[name] = float(env[_ENV[name]])
     if env.get("ECOFAB_DEBUG"):

@@ -59,10 +59,23 @@ def test_too_large_upload_is_413_with_the_limit(small_cap_client):
     resp = upload(small_cap_client, "mesh.stl", b"x" * 200_000)
     assert resp.status_code == 413
     assert resp.mimetype == "application/problem+json"
-    assert "MB" in resp.get_json()["detail"]
+    assert "1000 bytes" in resp.get_json()["detail"]  # the cap in a unit a person reads (it once said "0 MB")
 
 
 def test_just_over_the_cap_is_refused_by_the_store(small_cap_client):
     resp = upload(small_cap_client, "mesh.stl", b"x" * 1001)
     assert resp.status_code == 413
     assert "mesh.stl" in resp.get_json()["detail"]
+
+
+def test_the_cap_is_exact_on_the_tool_endpoints_too(small_cap_client):
+    # the request limit leaves room for the multipart framing; a tool's upload once got 64 % past the cap
+    import io
+
+    for path, name in (("/api/knit/meshes", "mesh.obj"), ("/api/lca/designs", "bom.csv")):
+        over = small_cap_client.post(path, data={"file": (io.BytesIO(b"x" * 1001), name)},
+                                     content_type="multipart/form-data")
+        assert over.status_code == 413 and "1000 bytes" in over.get_json()["detail"], path
+    at = small_cap_client.post("/api/lca/designs", data={"file": (io.BytesIO(
+        b"reference,footprint\n" + b"R1,0603\n" * 100), "bom.csv")}, content_type="multipart/form-data")
+    assert at.status_code == 201  # 820 bytes: under the cap

@@ -5,12 +5,18 @@ import shutil
 from contextlib import contextmanager
 
 import pytest
+from playwright.sync_api import expect
 
 from tests.conftest import REPO, LiveServer, require_or_skip
 
 CHROMIUM = os.environ.get("ECOFAB_CHROMIUM", "/usr/bin/chromium")
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--disable-background-networking",
         "--disable-component-update", "--no-first-run", "--disable-sync", "--disable-quic"]
+
+
+# the pages are checked on a shared, busy machine (and beside the backend suite): a check waits for what a person
+# would see for up to 30 s instead of Playwright's 5 s; never a pass condition, only how long to keep looking
+expect.set_options(timeout=30_000)
 
 
 @pytest.fixture(scope="session")
@@ -39,6 +45,7 @@ def server(tmp_path_factory):
 def _page(browser, server, **options):
     """A page in a fresh browser context; any JavaScript error on it fails the test."""
     context = browser.new_context(base_url=server.url, **options)
+    context.set_default_timeout(60_000)  # clicks and waits on a busy machine (Playwright's own default is 30 s)
     pg = context.new_page()
     errors: list[str] = []
     pg.on("pageerror", lambda e: errors.append(str(e)))

@@ -35,8 +35,8 @@ def upload_pair(page, a: str, b: str) -> float:
     page.goto("/lca/")
     page.get_by_label(re.compile("Drop or choose design A")).set_input_files(a)
     page.get_by_label(re.compile("Drop or choose design B")).set_input_files(b)
-    expect(page.get_by_role("table", name="Inventory of design A")).to_be_visible(timeout=30_000)
-    expect(page.get_by_role("table", name="Inventory of design B")).to_be_visible(timeout=30_000)
+    expect(page.get_by_role("table", name="Inventory of design A")).to_be_visible(timeout=60_000)
+    expect(page.get_by_role("table", name="Inventory of design B")).to_be_visible(timeout=60_000)
     return t0
 
 
@@ -44,8 +44,8 @@ def run(page, button: str, verdict: str) -> None:
     """Press Compare / Update and wait for the job and for the verdict that should follow."""
     page.get_by_role("button", name=button).click()
     done = page.get_by_role("region", name="Job progress").get_by_text("Done", exact=True)
-    expect(done).to_be_visible(timeout=30_000)
-    expect(page.get_by_test_id("verdict")).to_have_text(re.compile(verdict), timeout=10_000)
+    expect(done).to_be_visible(timeout=60_000)
+    expect(page.get_by_test_id("verdict")).to_have_text(re.compile(verdict), timeout=60_000)
 
 
 def add_rule(page, a_refs, b_refs, op=">=", note=""):

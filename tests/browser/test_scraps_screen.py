@@ -18,7 +18,7 @@ def test_a_photo_is_extracted_drawn_and_added_to_the_library(page, tmp_path):
     page.get_by_label(re.compile("Photos of scraps")).set_input_files(str(PHOTO))
 
     overlay = page.get_by_role("img", name=re.compile(r"fabric_scraps_half\.jpg: 4 scraps found, 5\d pixels per inch"))
-    expect(overlay).to_be_visible(timeout=30_000)
+    expect(overlay).to_be_visible(timeout=60_000)
     expect(overlay.locator("polygon.scrap-outline")).to_have_count(4)
     expect(overlay.locator("rect.scrap-rect")).to_have_count(4)
     library = page.get_by_role("list", name="Scrap library")
@@ -46,7 +46,7 @@ def test_a_photo_without_a_square_says_what_to_fix(page, tmp_path):
     page.goto("/scraps/")
     page.get_by_role("button", name="Create set").click()
     page.get_by_label(re.compile("Photos of scraps")).set_input_files(str(tmp_path / "dark.png"))
-    expect(page.get_by_role("alert")).to_contain_text("1-inch", timeout=20_000)
+    expect(page.get_by_role("alert")).to_contain_text("1-inch", timeout=60_000)
 
 
 def test_bins_sort_move_rename_and_meta_bins_persist(page, tmp_path):
@@ -96,7 +96,7 @@ def test_an_outline_is_corrected_by_dragging_a_corner(page):
     page.get_by_role("button", name="Create set").click()
     page.get_by_label(re.compile("Photos of scraps")).set_input_files(str(PHOTO))
     overlay = page.get_by_role("img", name=re.compile("4 scraps found"))
-    expect(overlay.locator("polygon.scrap-outline")).to_have_count(4, timeout=30_000)
+    expect(overlay.locator("polygon.scrap-outline")).to_have_count(4, timeout=60_000)
     first = overlay.locator("g[data-scrap]").first
     width_before = float(first.locator("rect.scrap-rect").get_attribute("width"))
 
@@ -123,7 +123,7 @@ def test_outline_points_are_added_and_removed_and_a_false_detection_is_deleted(p
     page.get_by_role("button", name="Create set").click()
     page.get_by_label(re.compile("Photos of scraps")).set_input_files(str(PHOTO))
     overlay = page.get_by_role("img", name=re.compile("4 scraps found"))
-    expect(overlay.locator("polygon.scrap-outline")).to_have_count(4, timeout=30_000)
+    expect(overlay.locator("polygon.scrap-outline")).to_have_count(4, timeout=60_000)
     first = overlay.locator("g[data-scrap]").first
     first.locator("polygon.scrap-outline").click()
     vertices = first.locator("circle.vertex")

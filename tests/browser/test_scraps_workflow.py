@@ -84,7 +84,7 @@ def swap_a_fabric(page) -> None:
             swap_box = page.locator(".swap-list")
             answered = page.get_by_role("list", name="Replacement fabrics").or_(page.get_by_text(
                 re.compile("^No other scrap fits")))
-            expect(answered).to_be_visible(timeout=10_000)
+            expect(answered).to_be_visible(timeout=60_000)
             replacements = page.get_by_role("list", name="Replacement fabrics").get_by_role("button")
             if replacements.count():
                 replacements.first.click()
@@ -103,12 +103,12 @@ def test_the_whole_workflow_from_photos_to_a_pdf(desk, server, tmp_path):
     # 1. scraps: a photo (extracted) and the cropped FABSCRAP images at 100 px/in
     page.get_by_label(re.compile("Photos of scraps")).set_input_files(str(PHOTO))
     overlay = page.get_by_role("img", name=re.compile("4 scraps found"))
-    expect(overlay.locator("polygon.scrap-outline")).to_have_count(4, timeout=30_000)
+    expect(overlay.locator("polygon.scrap-outline")).to_have_count(4, timeout=60_000)
     page.get_by_label("at pixels per inch").fill("100")
     images = sorted(FABSCRAP.glob("*.png"))
     page.get_by_label(re.compile("Cropped scrap images")).set_input_files([str(p) for p in images])
     library = page.get_by_role("list", name="Scrap library")
-    expect(library.get_by_role("listitem")).to_have_count(4 + len(images), timeout=30_000)
+    expect(library.get_by_role("listitem")).to_have_count(4 + len(images), timeout=60_000)
 
     # correct one outline: drag its rightmost corner halfway in, save; its rectangle shrinks
     first = overlay.locator("g[data-scrap]").first
@@ -192,7 +192,7 @@ def test_the_whole_workflow_from_photos_to_a_pdf(desk, server, tmp_path):
     page.get_by_role("button", name="Auto-complete (least waste)").click()
     done = page.get_by_role("region", name="Job progress").get_by_text("Done", exact=True)
     expect(done).to_be_visible(timeout=120_000)
-    expect(page.get_by_test_id("metric-strips")).not_to_have_text("3", timeout=10_000)
+    expect(page.get_by_test_id("metric-strips")).not_to_have_text("3", timeout=60_000)
     total = strips(page)
     assert total > 3
     expect(page.get_by_role("list", name="Leftovers")).to_be_visible()

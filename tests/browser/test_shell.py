@@ -46,23 +46,38 @@ def test_in_developer_mode_each_tool_page_runs_the_demo_job_to_100_percent(page,
     page.get_by_role("button", name="Run demo job").click()
     bar = page.get_by_role("progressbar", name="Job progress")
     expect(bar).to_be_visible()
-    expect(bar).to_have_attribute("aria-valuenow", "100", timeout=30_000)
+    expect(bar).to_have_attribute("aria-valuenow", "100", timeout=60_000)
     expect(page.get_by_text(re.compile(r"There are 25,997 primes below 300,000"))).to_be_visible()
 
 
 def test_progress_moves_through_intermediate_values(page):
     page.goto("/knit/?debug=1")
     page.get_by_label("Count primes below").fill("2000000")
+    # Record every value the bar shows from inside the page (a MutationObserver sees each render), so
+    # the check does not depend on how often a busy machine lets the test poll.
+    page.evaluate(
+        """() => {
+          window.__progressSeen = [];
+          const note = (el) => {
+            const v = el.getAttribute('aria-valuenow');
+            if (v !== null) window.__progressSeen.push(Number(v));
+          };
+          new MutationObserver((records) => {
+            for (const r of records) {
+              const nodes = r.type === 'attributes' ? [r.target] : [...r.addedNodes].filter((n) => n.nodeType === 1);
+              for (const n of nodes) {
+                if (n.matches && n.matches('[role=progressbar]')) note(n);
+                if (n.querySelectorAll) n.querySelectorAll('[role=progressbar]').forEach(note);
+              }
+            }
+          }).observe(document.body,
+                     { subtree: true, childList: true, attributes: true, attributeFilter: ['aria-valuenow'] });
+        }"""
+    )
     page.get_by_role("button", name="Run demo job").click()
     bar = page.get_by_role("progressbar", name="Job progress")
-    seen = set()
-    for _ in range(400):
-        value = bar.get_attribute("aria-valuenow") if bar.count() else None
-        if value is not None:
-            seen.add(int(value))
-        if value == "100":
-            break
-        page.wait_for_timeout(25)
+    expect(bar).to_have_attribute("aria-valuenow", "100", timeout=120_000)
+    seen = set(page.evaluate("() => window.__progressSeen"))
     assert 100 in seen and any(0 < v < 100 for v in seen), sorted(seen)
 
 
@@ -70,9 +85,9 @@ def test_a_running_job_can_be_cancelled_from_the_page(page):
     page.goto("/hacks/?debug=1")
     page.get_by_label("Count primes below").fill("50000000")
     page.get_by_role("button", name="Run demo job").click()
-    expect(page.get_by_text("Running")).to_be_visible(timeout=20_000)
+    expect(page.get_by_text("Running")).to_be_visible(timeout=60_000)
     page.get_by_role("button", name="Cancel").click()
-    expect(page.get_by_text("Cancelled", exact=True)).to_be_visible(timeout=20_000)
+    expect(page.get_by_text("Cancelled", exact=True)).to_be_visible(timeout=60_000)
 
 
 def test_invalid_input_shows_the_servers_explanation(page):

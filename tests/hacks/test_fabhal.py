@@ -143,3 +143,32 @@ def test_the_library_has_every_part_with_its_primitives():
 def test_several_fixed_environments_are_kept():
     program = parse_program((EXAMPLES / "mug_hanger.fabhal").read_text())
     assert [s["ref"] for s in program.starts] == ["ENV_start.rod", "ENV_wall.wall"]
+
+
+@pytest.mark.parametrize("text,fragment", [
+    ("x = 10**10**10\n", "larger than 1e+09"),  # once froze a web worker computing a 10-billion-digit integer
+    ("x = 10**400\n", "larger than 1e+09"),
+    ("x = 1e308 * 10\n", "larger than 1e+09"),
+    ("x = 1" + "0" * 400 + "\n", "larger than 1e+09"),  # a literal too large for a float
+    ("x = (-8) ** 0.5\n", "not a real number"),
+    ("x = 1 / 0\n", "division by zero"),
+    ("x = " + "-" * 30_000 + "1\n", "nests too deeply"),
+    ("x = " + "+".join(["1"] * 20_000) + "\n", "nest"),
+    ("x = " + "[" * 150 + "1" + "]" * 150 + "\n", "nested more than 100 deep"),
+])
+def test_numbers_and_nesting_are_bounded(text, fragment):
+    with pytest.raises(FabHalError, match=fragment.replace("+", r"\+")):
+        parse_program(text)
+
+
+def test_arithmetic_stays_exact_for_ordinary_numbers():
+    program = parse_program("a = Assembly()\nx = 2**10 + 7 // 2 - 3 % 2\n")
+    assert program is not None  # 1024 + 3 - 1, as floats: nothing lost below 1e9
+    from ecofab.hacks.fabhal import _Interpreter
+    from ecofab.hacks.library import load_library
+
+    interpreter = _Interpreter(load_library())
+    import ast
+
+    interpreter.run(ast.parse("x = 2**10 + 7 // 2 - 3 % 2\ny = 999999999.0\n"))
+    assert interpreter.env["x"] == 1026.0 and interpreter.env["y"] == 999_999_999.0

@@ -79,7 +79,7 @@ def test_the_quick_reject_refuses_a_loop_that_cannot_close_and_passes_the_galler
     bridge = BRIDGE
     problems = quick_reject(Kinematics(parse_program(bridge)))
     assert len(problems) == 1 and problems[0].startswith("line 6:") and "605" in problems[0]
-    view = check_program(bridge)
+    view = check_program(bridge).to_dict()
     assert not view["ok"] and view["diagnostics"][-1]["line"] == 6
     for name in ("toothbrush_holder", "charger_holder", "soap_bottle_holder"):
         assert quick_reject(kin(name)) == []

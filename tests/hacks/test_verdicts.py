@@ -71,12 +71,12 @@ def test_cli_refusals_are_exit_2_one_line_and_problem_json(tmp_path):
 def test_a_loop_that_cannot_close_is_refused_by_the_necessary_condition_only():
     # a 29 mm double hook cannot span the bird-feeder beam's two hooks 630 mm apart: the quick reject refuses
     text = BRIDGE
-    view = check_program(text)
+    view = check_program(text).to_dict()
     assert not view["ok"] and view["diagnostics"][-1]["line"] == 6
     assert not view["diagnostics"][-1]["message"].startswith("line ")  # the line is said once, in its field
     # every gallery program passes the check, and none of their loops is refused: the solve closes them all
     for path in sorted(EXAMPLES.glob("*.fabhal")):
-        assert check_program(path.read_text())["ok"], path.name
+        assert check_program(path.read_text()).to_dict()["ok"], path.name
 
 
 def test_a_heavier_target_loads_every_connection_above_it():
@@ -100,7 +100,7 @@ def test_a_loop_the_short_closure_attempt_leaves_open_is_a_warning_and_the_solve
     text = (EXAMPLES / "bathroom_basket.fabhal").read_text()
     monkeypatch.setattr(services, "loop_feasibility", lambda k: ["line 9: connect(a, b) closes a loop that stayed "
                                                                  "open from 4 starts: 2.8 mm apart"])
-    view = check_program(text)
+    view = check_program(text).to_dict()
     assert view["ok"] and [d["severity"] for d in view["diagnostics"]] == ["warning"]
     assert view["diagnostics"][0]["line"] == 9 and "the solve tries more starts" in view["diagnostics"][0]["message"]
     monkeypatch.undo()

@@ -3,6 +3,8 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 from ecofab.store.migrate import head_revision
 from tests.conftest import LiveServer, wait_for
 
@@ -49,11 +51,13 @@ def _children(pid: int) -> list[int]:
 
 
 def _alive(pid: int) -> bool:
+    """Running (a zombie has ended: it waits only for a parent — init here, in a container — to reap it)."""
     try:
         os.kill(pid, 0)
-    except ProcessLookupError:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except (ProcessLookupError, FileNotFoundError):
         return False
-    return True
 
 
 def test_serve_runs_web_and_workers_and_ctrl_c_stops_them_all(tmp_path):
@@ -67,6 +71,10 @@ def test_serve_runs_web_and_workers_and_ctrl_c_stops_them_all(tmp_path):
 
         body = wait_for(lambda: (h := health())["workers"] == 1 and h, timeout=30, what="a live worker")
         assert body["database"]["ok"] and body["queue"]["ok"]
+        # one serve per data directory: a second one says which process holds it and exits
+        second = ecofab(tmp_path, "serve", "--port", "1", "--workers", "0")
+        assert second.returncode == 2 and "another ecofab serve" in second.stderr
+        assert str(server.proc.pid) in second.stderr
         family = _children(server.proc.pid)
         family += [g for c in family for g in _children(c)]
         assert len(family) >= 4  # gunicorn master + web worker, huey consumer + its worker process
@@ -82,3 +90,126 @@ def test_health_on_a_database_never_migrated_says_what_to_run(tmp_path):
     assert "DOWN" in run.stdout and "degraded" in run.stdout
     detail = json.loads(ecofab(tmp_path, "health", "--json").stdout)["database"]["error"]
     assert "ecofab db upgrade" in detail
+
+
+def _family(pid: int) -> list[int]:
+    out, todo = [], [pid]
+    while todo:
+        kids = _children(todo.pop())
+        out += kids
+        todo += kids
+    return out
+
+
+def _is_pool(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as fh:
+            return b"ecofab.cli\x00worker" in fh.read()
+    except FileNotFoundError:
+        return False
+
+
+def _health(url):
+    import urllib.request
+
+    with urllib.request.urlopen(url + "/api/health", timeout=5) as resp:
+        return json.load(resp)
+
+
+def test_serve_killed_leaves_nothing_running_and_starts_again(tmp_path):
+    import signal
+
+    server = LiveServer(tmp_path / "var", workers=1)
+    wait_for(lambda: _health(server.url)["workers"] == 1, timeout=30, what="a live worker")
+    family = _family(server.proc.pid)
+    assert len(family) >= 4
+    os.kill(server.proc.pid, signal.SIGKILL)  # an OOM kill of the supervisor itself
+    server.proc.wait(10)
+    wait_for(lambda: not [p for p in family if _alive(p)], timeout=30, what="every child to stop with it")
+    again = LiveServer(tmp_path / "var", workers=1)  # the data directory is free again
+    try:
+        assert _health(again.url)["database"]["ok"]
+    finally:
+        assert again.stop(timeout=40) == 0
+
+
+def test_a_killed_worker_pool_is_restarted_while_the_web_keeps_serving(tmp_path):
+    import signal
+
+    server = LiveServer(tmp_path / "var", workers=1)
+    try:
+        wait_for(lambda: _health(server.url)["workers"] == 1, timeout=30, what="a live worker")
+        pools = [p for p in _children(server.proc.pid) if _is_pool(p)]
+        assert len(pools) == 1
+        os.killpg(pools[0], signal.SIGKILL)  # the whole pool, its worker processes too
+        assert _health(server.url)["database"]["ok"]  # the web is still up
+        wait_for(lambda: [p for p in _children(server.proc.pid) if p not in pools and _is_pool(p)], timeout=30,
+                 what="a new worker pool")
+        wait_for(lambda: _health(server.url)["workers"] >= 1, timeout=60, what="its worker to be live")
+    finally:
+        assert server.stop(timeout=40) == 0
+
+
+def test_ctrl_c_during_a_long_job_stops_everything_and_hands_the_job_back(tmp_path):
+    import urllib.request
+
+    from ecofab.config import load_settings
+    from ecofab.jobs import service
+    from ecofab.runtime import build_runtime
+
+    server = LiveServer(tmp_path / "var", workers=1, ECOFAB_STOP_GRACE="1")
+    wait_for(lambda: _health(server.url)["workers"] == 1, timeout=30, what="a live worker")
+    body = json.dumps({"kind": "demo", "params": {"limit": 20_000, "steps": 600, "step_delay_s": 0.1}}).encode()
+    req = urllib.request.Request(server.url + "/api/scraps/jobs", data=body, method="POST",
+                                 headers={"Content-Type": "application/json"})
+    with urllib.request.urlopen(req, timeout=10) as resp:
+        job_id = json.load(resp)["id"]
+    rt = build_runtime(load_settings({"data_dir": tmp_path / "var"}, environ={}))
+    try:
+        wait_for(lambda: service.get_job(rt, job_id).status == "running", timeout=30, what="the job to run")
+        family = _family(server.proc.pid)
+        assert server.stop(timeout=60) == 0  # a job of a minute: it cannot finish in the 1 s grace
+        assert [p for p in family if _alive(p)] == []
+        job = service.get_job(rt, job_id)
+        assert job.status == "queued" and job.attempts == 0  # handed back, not orphaned, no attempt used
+    finally:
+        rt.close()
+
+
+def test_serve_on_a_port_in_use_says_so_and_stops(tmp_path):
+    import socket
+
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        run = ecofab(tmp_path, "serve", "--port", str(port), "--workers", "0")
+    assert run.returncode != 0 and "could not start" in run.stderr
+
+
+MISSING = [
+    ["lca", "inventory", "{missing}"],
+    ["knit", "field", "{missing}"],
+    ["knit", "layout", "{missing}"],
+    ["hacks", "check", "{missing}"],
+    ["scraps", "auto", "--set", "{missing}"],
+    ["scraps", "extract", "{missing}"],
+]
+
+
+@pytest.mark.parametrize("argv", MISSING, ids=lambda a: " ".join(a[:2]))
+def test_a_missing_input_file_is_one_line_and_exit_2_naming_it(tmp_path, argv):
+    # `scraps auto --set nothing.csv` printed a FileNotFoundError traceback; others exited 1
+    missing = str(tmp_path / "not-there.input")
+    proc = ecofab(tmp_path, *[a.format(missing=missing) for a in argv])
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and missing in lines[0] and "no such file" in lines[0], proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_a_missing_input_with_json_is_a_problem_on_stdout(tmp_path):
+    proc = ecofab(tmp_path, "knit", "field", str(tmp_path / "gone.obj"), "--json")
+    assert proc.returncode == 2
+    problem = json.loads(proc.stdout)
+    assert problem["code"] == "validation_failed" and "gone.obj" in problem["detail"]

@@ -63,3 +63,20 @@ def test_the_session_cursor_and_step_columns_are_filled_from_the_documents(tmp_p
             assert tuple(conn.execute(sa.text("SELECT cursor, step FROM packing_sessions")).one()) == (1, 1)
     finally:
         db.dispose()
+
+
+def test_the_head_read_from_the_files_is_alembics_and_an_empty_database_has_no_revision(tmp_path):
+    # head_revision reads the migration files itself so a start with nothing to do skips Alembic (issue 18)
+    from alembic.script import ScriptDirectory
+
+    from ecofab.store.migrate import alembic_config
+
+    assert head_revision() == ScriptDirectory.from_config(alembic_config("sqlite://")).get_current_head()
+    db = Database(f"sqlite:///{tmp_path / 'empty.db'}")
+    try:
+        assert current_revision(db) is None
+        upgrade(db, "0003")
+        assert current_revision(db) == "0003"  # behind the head: the next upgrade migrates
+        assert upgrade(db) == head_revision()
+    finally:
+        db.dispose()

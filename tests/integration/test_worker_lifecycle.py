@@ -7,6 +7,7 @@ lose the job (it is re-queued while attempts remain, then failed with a clear me
 
 import os
 import signal
+import time
 
 import pytest
 
@@ -142,3 +143,48 @@ def test_many_jobs_across_two_processes_each_run_once(worker_cluster, n):
     assert [f.status for f in finals] == ["succeeded"] * n
     assert all(f.attempts == 1 for f in finals)
     assert len({f.worker_id for f in finals}) >= 1
+
+
+def test_a_worker_stopped_with_sigterm_hands_its_job_back_without_using_an_attempt(worker_cluster):
+    rt, start = worker_cluster
+    first = start(processes=1)
+    j = service.submit_job(rt, "scraps", "demo", SLOW)
+    wait_for(lambda: job(rt, j.id).progress > 0.1, timeout=30, what="progress")
+    first.proc.send_signal(signal.SIGTERM)  # a stop that interrupts the job in hand
+    first.proc.wait(30)
+    handed_back = wait_for(lambda: (cur := job(rt, j.id)).status == "queued" and cur, timeout=30,
+                           what="the job to be handed back")
+    assert handed_back.attempts == 0  # the stop was not the job's fault
+    start(processes=1)
+    final = wait_for(lambda: ended(rt, j.id), timeout=60, what="the job to run again")
+    assert final.status == "succeeded" and final.attempts == 1
+
+
+def test_a_queued_job_whose_message_was_lost_is_run_and_health_says_so_meanwhile(tmp_path, backend):
+    """A submission's message lost (a kill between the commit and the enqueue; Redis restarted without
+    persistence): the job must not wait forever, and health must not read ok while it waits with no worker."""
+    from ecofab.config import load_settings
+    from ecofab.runtime import build_runtime
+    from ecofab.store.migrate import upgrade
+    from tests.conftest import WorkerProcess, worker_env
+
+    settings = load_settings({"data_dir": tmp_path / "var", "database_url": backend.database_url,
+                              "queue_url": backend.queue_url, "debug": True, "stale_after_s": 2.0}, environ={})
+    rt = build_runtime(settings)
+    upgrade(rt.db)
+    try:
+        j = service.submit_job(rt, "lca", "demo", {"limit": 100})
+        rt.queue.flush()  # the message is gone; the job row says queued
+        health = service.health(rt)
+        assert health["status"] == "degraded" and "no live worker" in health["problem"]
+        time.sleep(1.2)  # older than the bound below
+        w = WorkerProcess(worker_env(tmp_path, backend, ECOFAB_LOST_QUEUED_AFTER="1"), 1, tmp_path / "w.log")
+        try:
+            final = wait_for(lambda: ended(rt, j.id), timeout=60, what="the lost job to run")
+            assert final.status == "succeeded" and final.attempts == 1
+            assert service.health(rt)["status"] == "ok"
+        finally:
+            w.stop()
+    finally:
+        rt.queue.flush()
+        rt.close()

@@ -57,7 +57,7 @@ def test_a_hard_stroke_is_followed_exactly_and_warns_about_spirals():
     faces, wanted = hard[0]
     field = trivial_connection_field(surface, [], hard_strokes=hard)
     assert np.median(_off(field, faces, wanted)) < 1.0 and field_index(surface, field) == {}
-    out = build_grid_map(surface, {"grid_cm": 2.0, "strokes": [{"points": _slant(), "hard": True}]})
+    out = build_grid_map(surface, {"grid_cm": 2.0, "strokes": [{"points": _slant(), "hard": True}]}).to_dict()
     assert any("hard strokes" in w and "spiral" in w for w in out["warnings"])
 
 
@@ -65,8 +65,8 @@ def test_a_feature_line_becomes_a_row_boundary():
     surface = _tube()
     a = np.linspace(0, 2 * np.pi, 33)
     ring = np.stack([5 * np.cos(a), 5 * np.sin(a), np.full_like(a, 7.0)], axis=1).tolist()
-    plain = build_grid_map(surface, {"grid_cm": 2.0})
-    lined = build_grid_map(surface, {"grid_cm": 2.0, "features": [{"points": ring, "closed": True}]})
+    plain = build_grid_map(surface, {"grid_cm": 2.0}).to_dict()
+    lined = build_grid_map(surface, {"grid_cm": 2.0, "features": [{"points": ring, "closed": True}]}).to_dict()
 
     def row_heights(out):
         return np.unique(np.array(out["quad_mesh"]["vertices"])[:, 2].round(2))
@@ -95,7 +95,7 @@ def test_a_symmetry_plane_mirrors_the_rules(client):
     V, F, rules = fixture("capsule")
     surface = surface_from_arrays(V, F, "capsule")
     top_only = {"grid_cm": 2.0, "rules": rules["rules"][:1], "symmetry": {"point": [0, 0, 0], "normal": [0, 0, 1]}}
-    out = build_grid_map(surface, top_only)
+    out = build_grid_map(surface, top_only).to_dict()
     corners = np.array([x["position_cm"] for x in out["quad_mesh"]["irregular"]])
     assert len(corners) == 8 and out["quad_mesh"]["euler_characteristic"] == 2
     mirrored = corners * [1, 1, -1]

@@ -185,3 +185,13 @@ def test_a_seam_round_the_torus_makes_it_knittable_without_a_helix(client):
     off = client.post(f"/api/knit/meshes/{mesh['id']}/grid",
                       json={**rules, "seams": [{"points": [[0, 0, 50], [10, 0, 4]]}]})
     assert off.status_code == 422 and "from the surface" in off.get_json()["detail"]
+
+
+def test_meshes_without_a_surface_or_with_absurd_coordinates_are_refused(client):
+    huge = b"v 1e300 0 0\nv 0 1e300 0\nv 0 0 1e300\nv 1e300 1e300 1e300\nf 1 2 3\nf 1 3 4\n"
+    r = _upload(client, huge, "huge.obj")
+    assert r.status_code == 422 and "give the scale" in r.get_json()["detail"]
+    flat = b"solid z\n" + b"".join(b"facet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 0 0 0\nvertex 0 0 0\n"
+                                   b"endloop\nendfacet\n" for _ in range(3)) + b"endsolid z\n"
+    r = _upload(client, flat, "flat.stl")
+    assert r.status_code == 422 and "zero area" in r.get_json()["detail"]

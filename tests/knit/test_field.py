@@ -19,7 +19,8 @@ from ecofab.knit.seams import apply_seams
 from ecofab.knit.surface import MeshError, load_surface, split_faces_around, surface_from_arrays
 
 # χ, genus, boundaries once the fixture's seams are cut (the torus's seam round its tube makes it a tube)
-TOPOLOGY = {"tube": (0, 0, 2), "hat": (1, 0, 1), "capsule": (2, 0, 0), "pants": (-1, 0, 3), "torus": (0, 0, 2)}
+TOPOLOGY = {"tube": (0, 0, 2), "hat": (1, 0, 1), "capsule": (2, 0, 0), "pants": (-1, 0, 3), "torus": (0, 0, 2),
+            "elbow": (0, 0, 2)}  # a bent open tube: an annulus
 
 
 def build(name):

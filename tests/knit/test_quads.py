@@ -110,7 +110,7 @@ def test_spot_knit_as_a_tube_closed_by_line_seams_is_helix_free():
 
     rules = {"grid_cm": 0.05, "rules": [{"rule": "C1", "at": MUZZLE, "spread_cm": 0.1, "axis": [1, 0, 0]},
                                         {"rule": "C1", "at": RUMP, "spread_cm": 0.1, "axis": [1, 0, 0]}]}
-    out = build_grid_map(_spot(), rules)
+    out = build_grid_map(_spot(), rules).to_dict()
     qm = out["quad_mesh"]
     assert out["flipped_triangles"] == 0 and out["helices"] == [] and out["warnings"] == []
     assert qm["euler_characteristic"] == 2 and qm["boundary_vertices"] == 0
@@ -128,7 +128,7 @@ def test_spot_with_two_flat_patches_closes_and_reports_its_one_spiral():
 
     rules = {"grid_cm": 0.05, "rules": [{"rule": "C3", "at": MUZZLE, "spread_cm": 0.1},
                                         {"rule": "C3", "at": RUMP, "spread_cm": 0.1}]}
-    out = build_grid_map(_spot(), rules)
+    out = build_grid_map(_spot(), rules).to_dict()
     qm = out["quad_mesh"]
     assert out["flipped_triangles"] == 0 and qm["euler_characteristic"] == 2
     assert sorted(v["valence"] for v in qm["irregular"]) == [3] * 8
@@ -193,7 +193,7 @@ def test_every_rule_of_the_vocabulary_lays_out_cleanly(name, rule):
     from ecofab.knit.services import build_grid_map
 
     V, F, _ = fixture(name)
-    out = build_grid_map(surface_from_arrays(V, F, name), {"grid_cm": 2.0, "rules": [rule]})
+    out = build_grid_map(surface_from_arrays(V, F, name), {"grid_cm": 2.0, "rules": [rule]}).to_dict()
     qm = out["quad_mesh"]
     assert out["flipped_triangles"] == 0 and out["helices"] == [] and out["warnings"] == []
     assert qm["euler_characteristic"] == out["euler_characteristic"]
@@ -207,7 +207,7 @@ def test_a_spiral_of_a_first_layout_is_traced_back_and_held_closed():
     from ecofab.knit.services import build_grid_map
 
     V, F, _ = fixture("torus")
-    out = build_grid_map(surface_from_arrays(V, F, "torus"), {"grid_cm": 2.0, "rules": []})
+    out = build_grid_map(surface_from_arrays(V, F, "torus"), {"grid_cm": 2.0, "rules": []}).to_dict()
     assert out["helices"] == [] and out["quad_mesh"]["euler_characteristic"] == 0
     assert out["quad_mesh"]["irregular"] == [] and out["flipped_triangles"] == 0
     assert any("spiral" in n and "held closed" in n for n in out["map_notes"])
@@ -239,7 +239,7 @@ def test_the_thick_walled_tube_mesh_lays_out_as_a_regular_torus_of_quads():
     from ecofab.knit.surface import load_surface
 
     data = (Path(__file__).parents[1] / "fixtures" / "meshes" / "tube.obj").read_bytes()
-    out = build_grid_map(load_surface(data, "tube.obj", 10.0), {"grid_cm": 4.0, "rules": []})
+    out = build_grid_map(load_surface(data, "tube.obj", 10.0), {"grid_cm": 4.0, "rules": []}).to_dict()
     qm = out["quad_mesh"]
     assert out["flipped_triangles"] == 0 and out["helices"] == [] and out["warnings"] == []
     assert qm["euler_characteristic"] == 0 and qm["irregular"] == [] and qm["boundary_vertices"] == 0

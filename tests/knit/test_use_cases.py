@@ -15,8 +15,8 @@ TUBE = Path(__file__).resolve().parents[1] / "fixtures" / "meshes" / "tube.obj"
 
 def test_a_mesh_is_stored_once_and_read_back_as_the_same_surface():
     uow = FakeUnitOfWork()
-    made = services.create_mesh(uow, TUBE.read_bytes(), "tube.obj")
-    assert uow.committed == 1 and services.get_mesh(uow, made["id"])["faces"] == made["faces"]
+    made = services.create_mesh(uow, TUBE.read_bytes(), "tube.obj").to_dict()
+    assert uow.committed == 1 and services.get_mesh(uow, made["id"]).to_dict()["faces"] == made["faces"]
     surface = services.mesh_surface(uow, made["id"])
     assert len(surface.F) == made["faces"]
     # the arrays live in the blob store, not in the row
@@ -33,7 +33,7 @@ def test_a_refused_mesh_stores_nothing():
 
 def test_a_template_of_meshes_one_of_which_is_missing_is_a_404_before_any_work():
     uow = FakeUnitOfWork()
-    made = services.create_mesh(uow, TUBE.read_bytes(), "tube.obj")
+    made = services.create_mesh(uow, TUBE.read_bytes(), "tube.obj").to_dict()
     with pytest.raises(NotFound, match="nope"):
         services.template_layout_view(uow, [made["id"], "nope"], {}, 2.0)
 

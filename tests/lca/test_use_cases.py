@@ -39,6 +39,20 @@ def test_a_comparison_with_a_rule_that_does_not_fit_is_not_stored(uow, two):
     assert [c.id for c in services.list_comparisons(uow)] == [made.id]
 
 
+def test_a_comparison_whose_job_cannot_be_queued_is_not_left_behind(uow, two):
+    from ecofab.errors import ServiceUnavailable
+
+    def queue_down(cid):
+        assert [c.id for c in services.list_comparisons(uow)] == [cid]  # the worker will find what the job names
+        raise ServiceUnavailable("the job queue is not reachable")
+
+    with pytest.raises(ServiceUnavailable):
+        services.create_comparison(uow, *two, "both", [GOOD_RULE], start=queue_down)
+    assert services.list_comparisons(uow) == []
+    made = services.create_comparison(uow, *two, start=lambda cid: {"id": "job-1", "comparison": cid})
+    assert made.job == {"id": "job-1", "comparison": made.id}
+
+
 def test_a_part_edit_and_the_stale_marks_are_one_transaction(uow, two, monkeypatch):
     cid = services.create_comparison(uow, *two).id
     services.run_comparison(uow, cid, lambda f, m: None)

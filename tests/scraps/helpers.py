@@ -53,3 +53,8 @@ def validate_hole_free(state) -> None:
         ox = min(a.x_in + a.width_in, b.x_in + b.width_in) - max(a.x_in, b.x_in)
         oy = min(a.y_in + a.height_in, b.y_in + b.height_in) - max(a.y_in, b.y_in)
         assert ox <= 1e-6 or oy <= 1e-6, f"pieces {a.scrap_id} and {b.scrap_id} overlap"
+
+
+#: a work budget instead of a time budget: a count of MIP solves per options search, with time to spare, so what a
+#: test finds does not depend on how fast or busy the machine is
+WORK = {"time_budget_s": 600.0, "max_solves": 60}

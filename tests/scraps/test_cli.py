@@ -61,6 +61,8 @@ def test_extract_without_a_square_exits_2_with_advice(tmp_path):
 def test_pdf_of_a_session_stored_by_the_web_app(tmp_path):
     from ecofab.config import load_settings
     from ecofab.scraps import services
+    from ecofab.scraps.commands import NewSession
+    from ecofab.scraps.session import SessionSettings
     from ecofab.store.database import Database
     from ecofab.store.migrate import upgrade
     from ecofab.store.unit_of_work import SqlUnitOfWork
@@ -69,10 +71,10 @@ def test_pdf_of_a_session_stored_by_the_web_app(tmp_path):
     db = Database(settings.database_url)
     upgrade(db)
     uow = SqlUnitOfWork(db)
-    set_id = services.create_set(uow, "sizes")["id"]
+    set_id = services.create_set(uow, "sizes").id
     services.add_csv(uow, set_id, "name,width_in,height_in\n" + "".join(f"p{i},{3 + i % 3},{2 + i % 2}\n"
                                                                          for i in range(12)), "sizes.csv")
-    session_id = services.create_session(uow, set_id, {"strategy": "log-cabin"})["id"]
+    session_id = services.create_session(uow, NewSession(set_id, SessionSettings(strategy="log-cabin"))).id
     db.dispose()
     env = {k: v for k, v in os.environ.items() if not k.startswith("ECOFAB_")}
     run = subprocess.run([sys.executable, "-m", "ecofab.cli", "scraps", "pdf", session_id, "--json"],

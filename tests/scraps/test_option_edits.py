@@ -14,7 +14,7 @@ from ecofab.scraps.option_edits import (
 )
 from ecofab.scraps.session import PackingSession, SessionSettings
 from ecofab.scraps.strip_options import OptionRequest, option_waste
-from tests.scraps.helpers import FABSCRAP, validate_option
+from tests.scraps.helpers import FABSCRAP, WORK, validate_option
 
 RULES = StripRules(target_in=10.0, seam_allowance_in=0.25, threshold_in=1.0)
 
@@ -33,7 +33,8 @@ def test_a_strip_is_evaluated_with_the_generators_waste_rule():
 
 
 @pytest.mark.parametrize("pieces,why", [
-    ([_piece("a", 4.5, 3.0), _piece("b", 5.0, 2.5)], "short of the 10.00 in side"),
+    # finished 4 + 4.5 = 8.5 in: in the 1/8 inch fractions the page uses
+    ([_piece("a", 4.5, 3.0), _piece("b", 5.0, 2.5)], 'reach 8 1/2", short of the 10" side'),
     ([_piece("a", 12.5, 3.0), _piece("b", 1.0, 2.5)], "last piece is too short"),
     ([_piece("a", 12.0, 0.4)], "narrower than its two seam allowances"),
     ([_piece("a", 6.0, 3.0), _piece("a", 6.0, 3.0)], "only once"),
@@ -69,7 +70,7 @@ def fabscrap():
 def test_swap_candidates_are_every_sewable_replacement_least_waste_first(fabscrap):
     session = PackingSession(fabscrap, SessionSettings(strategy="log-cabin"))
     side = session.next_side()
-    option = min(session.options(max_options=5, time_budget_s=1.0).options, key=lambda o: o.wasted_in2)
+    option = min(session.options(max_options=5, **WORK).options, key=lambda o: o.wasted_in2)
     out = option.pieces[0].scrap_id
     rules = session.strip_rules()
     inv = list(session.state.inventory)
@@ -111,3 +112,12 @@ def test_a_directional_print_is_swapped_in_upright_only_but_may_be_turned_by_han
                                        StripRules(target_in=8.0, seam_allowance_in=0.25, threshold_in=1.0)),
                         "stripes", StripRules(target_in=10.0, seam_allowance_in=0.25, threshold_in=1.0))
     assert turned.pieces[1].rotated and turned.thickness_in == pytest.approx(2.5)
+
+
+def test_lengths_in_messages_are_sewists_fractions_that_never_read_the_same_as_the_side():
+    from ecofab.scraps.units import fine_in, fraction_in
+
+    assert fraction_in(9.125) == '9 1/8"' and fraction_in(0.25) == '1/4"' and fraction_in(12.0) == '12"'
+    # 9.07 rounds to 9 1/8 at eighths — as the 9 1/8 side does — so it is said to the sixteenth
+    assert fine_in(9.07, 9.125) == '9 1/16"'
+    assert fine_in(8.5, 9.125) == '8 1/2"'

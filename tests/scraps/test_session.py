@@ -2,7 +2,7 @@ import pytest
 
 from ecofab.scraps.inventory import load_image_folder, parse_size_csv
 from ecofab.scraps.session import PackingError, PackingSession, SessionSettings
-from tests.scraps.helpers import FABSCRAP, validate_hole_free
+from tests.scraps.helpers import FABSCRAP, WORK, validate_hole_free
 
 
 def _ledger_closes(session):
@@ -21,7 +21,7 @@ def test_automatic_mode_builds_a_hole_free_block_and_the_ledger_closes_at_every_
     session = PackingSession(fabscrap, SessionSettings(strategy=strategy))
     _ledger_closes(session)
     for _ in range(30):
-        options = session.options(max_options=10, time_budget_s=1.0).options
+        options = session.options(max_options=10, **WORK).options
         if not options:
             break
         session.place(min(options, key=lambda o: o.wasted_in2))
@@ -112,7 +112,7 @@ def test_rail_fence_places_twelve_strips_into_a_rectangle():
     rows = ["name,width_in,height_in"] + [f"r{i},{4.5 + (i % 3) * 0.5},{2.5 + (i % 4) * 0.25}" for i in range(60)]
     session = PackingSession(parse_size_csv("\n".join(rows) + "\n"),
                              SessionSettings(strategy="rail-fence", start_length_in=8.0))
-    state = session.auto_complete(time_budget_s=1.0)
+    state = session.auto_complete(**WORK)
     assert len(state.strips) == 12 and state.finished
     assert session.next_side() is None
     validate_hole_free(state)
@@ -135,7 +135,7 @@ def test_rail_fence_start_length_search_returns_a_complete_block():
     scraps = parse_size_csv("\n".join(rows) + "\n")
     lengths = rail_fence_start_lengths(scraps)
     assert 4.0 in lengths and all(v > 0 for v in lengths)
-    session = best_rail_fence(scraps, SessionSettings(strategy="rail-fence"), time_budget_s=0.5, lengths=[6.0, 8.0])
+    session = best_rail_fence(scraps, SessionSettings(strategy="rail-fence"), lengths=[6.0, 8.0], **WORK)
     assert session.state.finished and session.settings.start_length_in in (6.0, 8.0)
     _ledger_closes(session)
 
@@ -145,7 +145,7 @@ def test_each_strip_is_sewn_along_the_edge_announced_before_it(fabscrap, strateg
     session = PackingSession(fabscrap, SessionSettings(strategy=strategy, start_length_in=6.0))
     for _ in range(12):
         edge = session.next_edge()
-        options = session.options(max_options=3, time_budget_s=1.0).options
+        options = session.options(max_options=3, **WORK).options
         if edge is None or not options:
             break
         x0, y0, x1, y1 = edge
@@ -179,3 +179,20 @@ def test_a_cut_off_of_a_cut_off_is_named_once_as_a_leftover():
     assert [s.name for s in child] == ["stripe (leftover)"]
     grandchild = sew(child[0].id)  # 7.5 in on the 6.5 in top side: another 1 in cut-off
     assert grandchild and grandchild[0].id.count("~") == 2 and grandchild[0].name == "stripe (leftover)"
+
+
+def test_a_block_stops_at_the_strip_cap_and_its_stored_history_is_its_sewing_sequence(fabscrap, monkeypatch):
+    import ecofab.scraps.session as session_module
+
+    monkeypatch.setattr(session_module, "MAX_STRIPS", 3)
+    session = PackingSession(fabscrap, SessionSettings(strategy="log-cabin"))
+    session.auto_complete(max_options=5, **WORK)
+    assert session.state.step == 3  # the automatic run stops at the cap although options remain
+    assert session.options(max_options=1).options
+    with pytest.raises(PackingError, match="at most 3 strips"):
+        session.place(session.options(max_options=1).options[0])
+    stored = session.to_dict()["states"]
+    assert len(stored) == 4  # the start and one change per strip, nothing more
+    assert "inventory" in stored[0] and all("delta" in s for s in stored[1:])
+    restored = PackingSession.from_dict(session.to_dict())
+    assert restored.states == session.states

@@ -43,8 +43,9 @@ def test_options_come_best_first_and_the_first_is_the_mip_optimum(fabscrap):
 def test_the_budget_and_the_count_are_reported(fabscrap):
     few = strip_options(fabscrap, OptionRequest(target_in=6.0, max_options=3))
     assert len(few.options) == 3 and not few.budget_exhausted
-    rushed = strip_options(fabscrap, OptionRequest(target_in=6.0, max_options=500, time_budget_s=0.05))
-    assert rushed.budget_exhausted
+    # a work budget of 5 solves cannot give 500 options: it says so (a time budget would depend on the machine)
+    rushed = strip_options(fabscrap, OptionRequest(target_in=6.0, max_options=500, time_budget_s=600, max_solves=5))
+    assert rushed.budget_exhausted and 0 < len(rushed.options) <= 5
 
 
 def test_an_unreachable_side_returns_nothing_and_says_why():

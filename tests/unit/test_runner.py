@@ -95,3 +95,42 @@ def test_a_refused_use_case_fails_the_job_with_its_own_message(tmp_path):
     job = service.get_job(rt, service.submit_job(rt, "scraps", "gone", {}).id)
     assert job.status == "failed" and job.error["code"] == "not_found" and "abc" in job.error["message"]
     rt.close()
+
+
+def test_a_bug_in_a_job_shows_what_to_do_and_keeps_the_traceback_in_the_log(tmp_path, caplog):
+    registry = JobRegistry()
+
+    def buggy(params, progress):
+        raise RuntimeError("(sqlite3.OperationalError) no such column: secret [SQL: SELECT secret FROM users]")
+
+    registry.register(JobKind("scraps", "buggy", buggy))
+    rt = build_runtime(make_settings(tmp_path, queue_url="memory://"), registry=registry)
+    upgrade(rt.db)
+    try:
+        with caplog.at_level("ERROR"):
+            job = service.get_job(rt, service.submit_job(rt, "scraps", "buggy", {}).id)
+        error = job.error
+        assert job.status == "failed" and error["code"] == "internal_error"
+        shown = error["message"] + (error["detail"] or "")
+        assert "SQL" not in shown and "Traceback" not in shown and "secret" not in shown
+        reference = error["detail"].split()[-1]
+        assert reference in error["message"]
+        assert any(reference in r.getMessage() and "SELECT secret" in r.getMessage() for r in caplog.records)
+    finally:
+        rt.close()
+
+
+def test_a_stopped_worker_gives_its_job_back_without_using_an_attempt(custom_rt):
+    job = service.submit_job(custom_rt, "scraps", "pdf", {})
+    with custom_rt.db.session() as s:
+        repo = JobRepository(s)
+        rec = repo.get(job.id)
+        # as if a worker had claimed it (attempt 2 of a re-run) and was then stopped with SIGTERM
+        from ecofab.store.models import JobRecord
+
+        s.query(JobRecord).filter_by(id=job.id).update({"status": "running", "worker_id": "w1", "attempts": 2})
+    with custom_rt.db.session() as s:
+        assert JobRepository(s).requeue(job.id, "w1", "re-queued: its worker was stopped", refund_attempt=True)
+    with custom_rt.db.session() as s:
+        rec = JobRepository(s).get(job.id)
+        assert rec.status == "queued" and rec.attempts == 1

@@ -12,7 +12,7 @@ from ..store.models import BlobRecord
 from .context import runtime
 from .problems import PROBLEM_JSON
 from .schemas import FileSchema, ProblemSchema
-from .uploads import accepted_upload
+from .uploads import accepted_upload, human_size
 
 __all__ = ["bp"]
 
@@ -41,7 +41,7 @@ def upload_file():
             blob = rt.blobs.put(s, upload.stream, filename=name, media_type=media_type,
                                 limit=rt.settings.max_upload_bytes)
     except BlobTooLarge as exc:
-        raise PayloadTooLarge(f"{name} is larger than the {exc.limit / 1e6:.0f} MB this server accepts",
+        raise PayloadTooLarge(f"{name} is larger than the {human_size(exc.limit)} this server accepts",
                               file=name) from None
     return _view(blob), 201, {"Location": f"/api/files/{blob.id}"}
 

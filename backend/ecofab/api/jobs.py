@@ -3,16 +3,18 @@
 from __future__ import annotations
 
 import json
+import threading
 import time
 from collections.abc import Iterator
 from typing import Any
 
-from flask import Response, send_file, url_for
+from flask import Response, current_app, send_file, url_for
 from flask.views import MethodView
 from flask_smorest import Blueprint
 
-from ..errors import Conflict
+from ..errors import Conflict, NotFound, ServiceUnavailable
 from ..jobs import service
+from ..jobs.watch import JobWatch
 from ..store.models import TERMINAL_STATUSES, JobRecord
 from .context import runtime
 from .problems import PROBLEM_JSON
@@ -24,12 +26,47 @@ bp = Blueprint("jobs", __name__, url_prefix="/api/jobs", description="Background
 
 #: an event stream ends after this long; EventSource reconnects by itself
 STREAM_MAX_S = 300.0
-#: how often an open stream or long-poll reads its job: every POLL_MIN_S while it changes (progress bars stay
-#: live), doubling while it does not, up to POLL_MAX_S (a queued job waiting for a worker costs one
-#: primary-key read a second per watcher, not twenty)
-POLL_MIN_S, POLL_MAX_S = 0.05, 1.0
+#: an open stream with nothing to say sends a comment this often (proxies close silent connections)
+KEEP_ALIVE_S = 15.0
 #: the fields every event carries, changed or not
 EVENT_KEYS = ("id", "version", "status")
+
+
+class _Watchers:
+    """The open streams and long-polls of one app (one web process): counted, so they stay under the limit."""
+
+    def __init__(self) -> None:
+        self.lock = threading.Lock()
+        self.count = 0
+
+
+def _watchers() -> _Watchers:
+    return current_app.extensions.setdefault("ecofab_watchers", _Watchers())
+
+
+def _job_watch() -> JobWatch:
+    """This app's reader of watched jobs (one per process: see :mod:`ecofab.jobs.watch`)."""
+    watch = current_app.extensions.get("ecofab_job_watch")
+    if watch is None:
+        watch = current_app.extensions.setdefault("ecofab_job_watch", JobWatch(runtime().db))
+    return watch
+
+
+def _watch_slot() -> _Watchers:
+    """Take one of this process's watcher slots (a stream or a long-poll), or refuse with 503 and Retry-After."""
+    watchers, limit = _watchers(), runtime().settings.max_watchers
+    with watchers.lock:
+        if watchers.count >= limit:
+            raise ServiceUnavailable(f"this server is already following {limit} jobs for others; poll "
+                                     "GET /api/jobs/<id> (without wait) or try again in a few seconds",
+                                     retry_after=2)
+        watchers.count += 1
+    return watchers
+
+
+def _release_slot(watchers: _Watchers) -> None:
+    with watchers.lock:
+        watchers.count = max(0, watchers.count - 1)
 
 
 def job_delta(previous: dict[str, Any] | None, view: dict[str, Any]) -> dict[str, Any]:
@@ -49,14 +86,17 @@ class JobResource(MethodView):
         """A job's status and progress; with ``wait`` and ``after_version``, a long-poll."""
         rt = runtime()
         job = service.get_job(rt, job_id)
-        deadline = time.monotonic() + query["wait"]
         after = query["after_version"]
-        wait = POLL_MIN_S
-        while (after is not None and job.version <= after and job.status not in TERMINAL_STATUSES
-               and time.monotonic() < deadline):
-            time.sleep(min(wait, max(0.0, deadline - time.monotonic())))
-            wait = min(2 * wait, POLL_MAX_S)
-            job = service.get_job(rt, job_id)
+        if after is None or job.version > after or job.status in TERMINAL_STATUSES or not query["wait"]:
+            return service.job_view(job)
+        slot = _watch_slot()
+        try:
+            seen = _job_watch().wait(job, after, query["wait"])
+        finally:
+            _release_slot(slot)
+        if seen is None:
+            raise NotFound(f"job {job_id} was deleted while you waited")
+        job = seen
         return service.job_view(job)
 
     @bp.response(202, JobSchema)
@@ -99,33 +139,50 @@ def job_file(job_id: str, name: str) -> Response:
 def job_events(job_id: str) -> Response:
     """Stream a job's progress as Server-Sent Events until it ends."""
     rt = runtime()
-    service.get_job(rt, job_id)  # a 404 before the stream opens
+    first = service.get_job(rt, job_id)  # a 404 before the stream opens
+    watch = _job_watch()
+    slot = _watch_slot()
+    released = False
+
+    def release() -> None:
+        nonlocal released
+        if not released:
+            released = True
+            _release_slot(slot)
 
     def stream() -> Iterator[str]:
+        try:
+            yield from follow()
+        finally:
+            release()
+
+    def follow() -> Iterator[str]:
         yield "retry: 1000\n\n"
-        started = last_sent = time.monotonic()
+        started = time.monotonic()
+        job: JobRecord | None = first
         previous: dict[str, Any] | None = None
-        wait = POLL_MIN_S
-        while time.monotonic() - started < STREAM_MAX_S:
-            job = service.get_job(rt, job_id)
+        while job is not None:
+            view = service.job_view(job)
             ended = job.status in TERMINAL_STATUSES
             if previous is None or job.version != previous["version"]:
-                view = service.job_view(job)
                 # the end event is whole: a client that missed a delta still ends with the true state
                 body = view if ended else job_delta(previous, view)
-                previous, last_sent, wait = view, time.monotonic(), POLL_MIN_S
+                previous = view
                 yield f"event: {'end' if ended else 'progress'}\nid: {job.version}\ndata: {json.dumps(body)}\n\n"
-            else:
-                wait = min(2 * wait, POLL_MAX_S)
             if ended:
                 return
-            if time.monotonic() - last_sent > 15:
-                last_sent = time.monotonic()
-                yield ": keep-alive\n\n"
-            time.sleep(wait)
+            left = STREAM_MAX_S - (time.monotonic() - started)
+            if left <= 0:
+                return
+            seen = watch.wait(job, job.version, min(KEEP_ALIVE_S, left))
+            if seen is not None and seen.version == job.version:
+                yield ": keep-alive\n\n"  # proxies close a silent connection
+            job = seen  # None: the job was deleted; the stream closes and the reconnect is a 404
 
-    return Response(stream(), mimetype="text/event-stream",
-                    headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"})
+    response = Response(stream(), mimetype="text/event-stream",
+                        headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"})
+    response.call_on_close(release)  # a client gone before the first event
+    return response
 
 
 def job_accepted(job: JobRecord) -> tuple[dict, int, dict[str, str]]:

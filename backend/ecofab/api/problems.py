@@ -83,9 +83,10 @@ class EcofabApi(Api):
         if status == 404 and not data and request.path.startswith("/api/"):
             body["detail"] = f"there is no API endpoint {request.path}; see /api/docs for the endpoints"
         if status == 413:
-            limit = current_app.config.get("MAX_CONTENT_LENGTH")
-            size = f"{limit / 1e6:.3g} MB"  # type: ignore[operator]
-            body["detail"] = (f"The upload is larger than the {size} this server accepts. "
+            from .uploads import human_size
+
+            limit = current_app.extensions["ecofab"].settings.max_upload_bytes
+            body["detail"] = (f"The upload is larger than the {human_size(limit)} this server accepts. "
                               "Send a smaller file, or raise ECOFAB_MAX_UPLOAD_BYTES.")
         headers = {}
         # werkzeug puts Allow on 405; keep it, as HTTP requires
@@ -96,7 +97,8 @@ class EcofabApi(Api):
 
 
 def _handle_api_error(error: ApiError) -> Response:
-    return problem_response(error.to_problem())
+    retry = error.extra.get("retry_after")
+    return problem_response(error.to_problem(), {"Retry-After": str(retry)} if retry is not None else None)
 
 
 def _handle_unexpected(error: Exception) -> Response:

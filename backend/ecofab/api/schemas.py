@@ -81,7 +81,9 @@ class JobListQuery(Schema):
 
 
 class HealthSchema(Schema):
-    status = fields.String(metadata={"description": "ok when database and queue answer"})
+    status = fields.String(metadata={"description": "ok when database and queue answer and no job waits without "
+                                                     "a live worker; degraded otherwise (see problem)"})
+    problem = fields.String(metadata={"description": "why degraded, when jobs wait with no worker"})
     version = fields.String()
     database = fields.Dict()
     queue = fields.Dict()

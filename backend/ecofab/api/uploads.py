@@ -8,9 +8,18 @@ from pathlib import PurePosixPath
 
 from werkzeug.datastructures import FileStorage
 
-from ..errors import FileRejected, UnsupportedMediaType, ValidationFailed
+from ..errors import FileRejected, PayloadTooLarge, UnsupportedMediaType, ValidationFailed
 
-__all__ = ["FileType", "KNOWN_TYPES", "accepted_upload"]
+__all__ = ["FileType", "KNOWN_TYPES", "accepted_upload", "human_size"]
+
+
+def human_size(n: float) -> str:
+    """Bytes in the unit a person reads: "900 bytes", "12 kB", "50 MB"."""
+    if n < 1024:
+        return f"{int(n)} bytes"
+    if n < 1024 ** 2:
+        return f"{n / 1024:.3g} kB"
+    return f"{n / 1024 ** 2:.3g} MB"
 
 
 @dataclass(frozen=True)
@@ -61,6 +70,15 @@ def accepted_upload(files: Mapping[str, FileStorage], field: str = "file",
         raise UnsupportedMediaType(f"{name}: files of this type are not accepted here; use one of {kinds}",
                                    file=name)
     ftype = allowed[ext]
+    from flask import current_app
+
+    limit = current_app.extensions["ecofab"].settings.max_upload_bytes
+    upload.stream.seek(0, 2)
+    size = upload.stream.tell()
+    upload.stream.seek(0)
+    if size > limit:  # the request's own limit has room for the multipart framing: the file's is exact
+        raise PayloadTooLarge(f"{name} is {human_size(size)}, larger than the {human_size(limit)} this server "
+                              "accepts; send a smaller file", file=name)
     if ftype.signature is not None:
         head = upload.stream.read(len(ftype.signature))
         upload.stream.seek(0)

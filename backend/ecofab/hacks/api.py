@@ -2,23 +2,43 @@
 
 from __future__ import annotations
 
-from flask import Response
+from typing import TYPE_CHECKING
+
+from flask import Response, request
 
 from ..api.context import runtime
 from ..api.jobs import job_accepted
 from ..api.problems import documents_problems
 from ..api.schemas import JobSchema
 from ..api.tool_routes import make_tool_blueprint
+from ..api.uploads import KNOWN_TYPES, accepted_upload
+from ..errors import ValidationFailed
 from ..jobs import service as jobs
-from . import services
+from ..lazy import lazy_module
+from .limits import MESH_UNITS_MM
 from .schemas import (
+    ConnectivitySchema,
+    GalleryEntrySchema,
+    HackDesignBody,
+    HackDesignSchema,
+    HackDesignSummary,
+    HackDesignUpdate,
+    ObjectMeshSchema,
     PartDetailSchema,
     PartSchema,
     ProgramBody,
     ProgramCheck,
     SearchParams,
     SolveParams,
+    UserPartsBody,
 )
+
+if TYPE_CHECKING:
+    from . import design_services as designs
+    from . import services
+else:  # loaded by the first request or job that needs it (issue 18: the app builds without the tool cores)
+    services = lazy_module(f"{__package__}.services")
+    designs = lazy_module(f"{__package__}.design_services")
 
 __all__ = ["bp"]
 
@@ -33,7 +53,97 @@ def _problems(*codes: int):
 @bp.response(200, PartSchema(many=True))
 def parts():
     """The part library: primitives (type, shape, base frame, connection DoFs), mass, centre of mass."""
-    return services.library_view()
+    return [p.to_dict() for p in services.library_view()]
+
+
+@bp.route("/designs", methods=["GET"])
+@bp.response(200, HackDesignSummary(many=True))
+def list_designs():
+    """Saved designs, most recently saved first."""
+    return designs.list_designs(runtime().uow())
+
+
+@bp.route("/designs", methods=["POST"])
+@bp.arguments(HackDesignBody)
+@bp.response(201, HackDesignSchema)
+@_problems(413, 422)
+def create_design(body):
+    """Save a new design: its program, owned-part counts and own parts (validated: a bad part says which)."""
+    return designs.create_design(runtime().uow(), body["name"], body["program"], body["owned"], body["parts"])
+
+
+@bp.route("/designs/<string:design_id>", methods=["GET"])
+@bp.response(200, HackDesignSchema)
+@_problems(404)
+def get_design(design_id: str):
+    """One saved design."""
+    return designs.get_design(runtime().uow(), design_id)
+
+
+@bp.route("/designs/<string:design_id>", methods=["PUT"])
+@bp.arguments(HackDesignUpdate)
+@bp.response(200, HackDesignSchema)
+@_problems(404, 409, 413, 422)
+def save_design(body, design_id: str):
+    """Save a new version of a design, if it is still at ``version`` (else 409: it was saved elsewhere)."""
+    return designs.save_design(runtime().uow(), design_id, body["version"], body["name"], body["program"],
+                               body["owned"], body["parts"])
+
+
+@bp.route("/designs/<string:design_id>", methods=["DELETE"])
+@bp.response(204)
+@_problems(404)
+def delete_design(design_id: str):
+    """Delete a saved design."""
+    designs.delete_design(runtime().uow(), design_id)
+    return ""
+
+
+_MULTIPART_OBJECT_MESH = {"required": True, "content": {"multipart/form-data": {"schema": {
+    "type": "object", "required": ["file"],
+    "properties": {"file": {"type": "string", "format": "binary", "description": "an .obj, .stl or .ply mesh"},
+                   "unit": {"type": "string", "enum": sorted(MESH_UNITS_MM),
+                            "description": "what one unit of the file is (default mm)"}}}}}}
+OBJECT_MESH_TYPES = {k: KNOWN_TYPES[k] for k in (".obj", ".ply", ".stl")}
+
+
+@bp.route("/object-meshes", methods=["POST"])
+@bp.doc(requestBody=_MULTIPART_OBJECT_MESH)
+@bp.response(200, ObjectMeshSchema)
+@_problems(413, 415, 422)
+def object_mesh():
+    """A mesh file of the user's own object, simplified to a display mesh (at most MAX_OWN_MESH_FACES triangles,
+    mm) that its part description carries as ``mesh``; nothing is stored."""
+    upload, name, _ = accepted_upload(request.files, allowed=OBJECT_MESH_TYPES)
+    unit = request.form.get("unit") or "mm"
+    if unit not in MESH_UNITS_MM:
+        raise ValidationFailed(f"unit is one of {', '.join(sorted(MESH_UNITS_MM))}", errors={"unit": ["unknown unit"]})
+    return services.object_mesh(upload.read(), name, MESH_UNITS_MM[unit]).to_dict()
+
+
+# its own path: under /parts/<name> a GET of "check" would be read as a part of that name
+@bp.route("/user-parts", methods=["POST"])
+@bp.arguments(UserPartsBody)
+@bp.response(200, PartSchema(many=True))
+@_problems(413, 422)
+def check_user_parts(body):
+    """Validate the user's own parts (a JSON file of parts in the library's shape) and answer them as library
+    entries; a bad part is a 422 that names it and says what is wrong."""
+    return [p.to_dict() for p in services.user_parts_view(body["parts"])]
+
+
+@bp.route("/connectivity", methods=["GET"])
+@bp.response(200, ConnectivitySchema)
+def connectivity():
+    """Which kinds of primitive connect at all (seed Table 4.2); the size checks are the program check's."""
+    return {"pairs": services.connectable_pairs()}
+
+
+@bp.route("/gallery", methods=["GET"])
+@bp.response(200, GalleryEntrySchema(many=True))
+def gallery():
+    """The published gallery's programs (seed Table A.5) and the program families for search."""
+    return [g.to_dict() for g in services.gallery_view()]
 
 
 @bp.route("/parts/<string:name>", methods=["GET"])
@@ -41,7 +151,7 @@ def parts():
 @_problems(404)
 def part(name: str):
     """One part with its display mesh as JSON arrays (generated from its primitives, mm, part frame)."""
-    return services.part_view(name)
+    return services.part_view(name).to_dict()
 
 
 @bp.route("/parts/<string:name>/mesh.glb", methods=["GET"])
@@ -70,7 +180,8 @@ def check_program(body):
     """Read and pre-check a FabHaL program: its JSON form and the diagnostics, each with line and column. The
     quick checks only (milliseconds): whether its loops close is the solve job's work (POST /solves), never a
     web thread's."""
-    return services.check_program(body["program"], closure=False, parts=body["parts"])
+    return services.check_program(body["program"], closure=False, parts=body["parts"],
+                                  bindings=body["bindings"]).to_dict()
 
 
 @bp.route("/solves", methods=["POST"])
@@ -79,7 +190,8 @@ def check_program(body):
 @_problems(413, 422)
 def start_solve(body):
     """Solve a program as a job: per-part world frames, residuals, fell-off report, timing in its result."""
-    services.check_program(body["program"], closure=False, parts=body["parts"])  # not FabHaL: a 422 now
+    # not FabHaL: a 422 now
+    services.check_program(body["program"], closure=False, parts=body["parts"], bindings=body["bindings"])
     job = jobs.submit_job(runtime(), "hacks", "solve", body)
     return job_accepted(job)
 

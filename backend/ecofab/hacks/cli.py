@@ -38,10 +38,12 @@ def _in_file(path: str, exc):  # noqa: ANN001, ANN202
 
 def cmd_check(args: argparse.Namespace) -> int:
     from ..errors import ApiError, ValidationFailed
+
+    text = _text(args.program)  # read before the solver's libraries are imported (start-up, issue 18)
     from .services import check_program
 
     try:
-        view = check_program(_text(args.program))
+        view = check_program(text).to_dict()
     except ApiError as exc:
         raise _in_file(args.program, exc) from None
     errors = [d for d in view["diagnostics"] if d["severity"] == "error"]
@@ -73,12 +75,13 @@ SOLVE_KEYS = ("success", "verdict", "shortfall", "message", "max_residual_mm", "
 def cmd_solve(args: argparse.Namespace) -> int:
     from ..console import stdout_to_stderr
     from ..errors import ApiError
-    from .services import solve_program
-
     text = _text(args.program)
+    from .services import solve_program  # after reading the input (start-up, issue 18)
+
     try:
         with stdout_to_stderr():
-            out = solve_program(text, args.starts, not args.no_relax, None, seed=args.seed, load_g=args.load_g)
+            out = solve_program(text, args.starts, not args.no_relax, None, seed=args.seed,
+                                load_g=args.load_g).to_dict()
     except ApiError as exc:
         raise _in_file(args.program, exc) from None
     if args.json:
@@ -134,12 +137,12 @@ def _values(text: str) -> tuple[str, list[float | str]]:
 def cmd_search(args: argparse.Namespace) -> int:
     from ..console import stdout_to_stderr
     from ..errors import ApiError
-    from .services import search_programs
-
     text = _text(args.program)
+    from .services import search_programs  # after reading the input (start-up, issue 18)
+
     try:
         with stdout_to_stderr():
-            out = search_programs(text, dict(args.param), args.starts, lambda f, m: None)
+            out = search_programs(text, dict(args.param), args.starts, lambda f, m: None).to_dict()
     except ApiError as exc:
         raise _in_file(args.program, exc) from None
     if args.json:

@@ -16,7 +16,14 @@ import numpy as np
 from .primitives import Primitive
 from .transforms import euler_xyz
 
-__all__ = ["Verdict", "alignment", "check_connection", "remaining_length"]
+__all__ = ["CONNECTABLE", "Verdict", "alignment", "check_connection", "remaining_length"]
+
+#: the kinds of primitive that connect at all (seed Table 4.2), as sorted pairs; check_connection adds the
+#: dimension checks. The page makes only these clickable.
+CONNECTABLE: frozenset[tuple[str, str]] = frozenset({
+    ("Hook", "Rod"), ("Ring", "Rod"), ("Clip", "Rod"), ("Rod", "Tube"), ("Hook", "Hook"), ("Hook", "Ring"),
+    ("Hook", "Tube"), ("Ring", "Tube"), ("Clip", "Tube"), ("Clip", "Edge"), ("Tube", "Tube"),
+    ("Surface", "Surface"), ("Hemisphere", "Surface")})
 
 
 @dataclass(frozen=True)
@@ -64,6 +71,9 @@ def check_connection(a: Primitive, b: Primitive, part_a: str = "A", part_b: str 
         return None if cond else Verdict(False, why)
 
     checks: list[Verdict | None]
+    if key not in CONNECTABLE:
+        names = " and ".join(sorted(pair)) if len(pair) > 1 else f"two {a.type.lower()}s"
+        return Verdict(False, f"{la} cannot connect to {lb}: {names} do not connect (Table 4.2)")
     if key == ("Hook", "Rod"):
         left = remaining_length(x, ux)
         checks = [need(x.is_open_for_connect or y.is_open_for_connect,
@@ -127,9 +137,8 @@ def check_connection(a: Primitive, b: Primitive, part_a: str = "A", part_b: str 
         R = sy["radius"]
         checks = [need(sx["width"] > math.pi * R and sx["length"] > math.pi * R,
                        f"{lx} ({sx['width']:g} × {sx['length']:g} mm) is too small for {ly} (radius {R:g} mm)")]
-    else:
-        names = " and ".join(sorted(pair)) if len(pair) > 1 else f"two {a.type.lower()}s"
-        return Verdict(False, f"{la} cannot connect to {lb}: {names} do not connect (Table 4.2)")
+    else:  # unreachable: every pair of CONNECTABLE has its checks above
+        raise AssertionError(f"no checks for {key}")
     for c in checks:
         if c is not None:
             return c

@@ -10,7 +10,10 @@ size and in the right place, which is what a user checks a hack against. Millime
 
 from __future__ import annotations
 
+import functools
+import io
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -18,7 +21,98 @@ import trimesh
 
 from .primitives import Primitive
 
-__all__ = ["mass_properties", "mesh_arrays", "part_mesh", "primitive_mesh", "scene_glb"]
+__all__ = ["ObjectMeshError", "display_mesh", "has_shipped_mesh", "mass_properties", "mesh_arrays", "part_mesh",
+           "primitive_mesh", "scene_glb", "shipped_mesh", "simplified_object_mesh"]
+
+#: the published parts' own meshes, decimated (ecofab.hacks.build_meshes; merlinyx/fabhacks, MIT)
+SHIPPED_MESHES = Path(__file__).with_name("data") / "display_meshes.npz"
+
+
+@functools.cache
+def _shipped_arrays() -> dict[str, np.ndarray]:
+    with np.load(SHIPPED_MESHES) as z:
+        return {k: z[k] for k in z.files}
+
+
+def has_shipped_mesh(part: str) -> bool:
+    return f"{part}.vertices" in _shipped_arrays()
+
+
+def shipped_mesh(part: str) -> trimesh.Trimesh | None:
+    """The real object's mesh of a library part (mm, part frame), or None for parts without one (user parts,
+    parametric parts)."""
+    arrays = _shipped_arrays()
+    if f"{part}.vertices" not in arrays:
+        return None
+    return trimesh.Trimesh(arrays[f"{part}.vertices"].astype(np.float64), arrays[f"{part}.faces"].astype(np.int64),
+                           process=False)
+
+
+def display_mesh(part: str | None, primitives: dict[str, Primitive],
+                 own: tuple[np.ndarray, np.ndarray] | None = None) -> trimesh.Trimesh:
+    """What a part looks like: a user part's own mesh (``PartSpec.own_mesh``: vertices (n, 3) mm, faces (m, 3)),
+    else the real object's mesh where the library ships one, else its primitives."""
+    if own is not None:
+        return trimesh.Trimesh(own[0], own[1], process=False)
+    mesh = shipped_mesh(part) if part else None
+    return mesh if mesh is not None else part_mesh(primitives)
+
+
+class ObjectMeshError(ValueError):
+    """A mesh file that cannot be one of the user's own objects (unreadable, empty, too large)."""
+
+
+def simplified_object_mesh(data: bytes, file_type: str, mm_per_unit: float,
+                           max_faces: int | None = None) -> tuple[np.ndarray, np.ndarray, int]:
+    """An uploaded mesh of the user's own object as a display mesh of at most ``max_faces`` triangles.
+
+    Parameters
+    ----------
+    data : the file's bytes (OBJ, STL or PLY)
+    file_type : ``"obj"``, ``"stl"`` or ``"ply"``
+    mm_per_unit : what one unit of the file is in millimetres (a mesh file carries no unit)
+    max_faces : default ``limits.MAX_OWN_MESH_FACES``
+
+    Returns
+    -------
+    vertices : (n, 3) float, mm, the file's own axes (the frame its primitives are tagged in)
+    faces : (m, 3) int, m ≤ max_faces
+    faces_read : the triangles the file had
+    """
+    from .limits import MAX_OWN_MESH_FACES, OWN_MESH_READ_FACES
+
+    max_faces = MAX_OWN_MESH_FACES if max_faces is None else max_faces
+    try:
+        mesh = trimesh.load(io.BytesIO(data), file_type=file_type, force="mesh", process=False)
+    except Exception as exc:  # noqa: BLE001 — trimesh's readers raise anything from a malformed file
+        raise ObjectMeshError(f"it could not be read as {file_type.upper()}: {str(exc)[:160]}") from None
+    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise ObjectMeshError("it has no triangles")
+    faces_read = len(mesh.faces)
+    if faces_read > OWN_MESH_READ_FACES:
+        raise ObjectMeshError(f"it has {faces_read} triangles; at most {OWN_MESH_READ_FACES} are read")
+    v = np.asarray(mesh.vertices, dtype=np.float64) * mm_per_unit
+    if not np.isfinite(v).all() or np.abs(v).max() > 1e5:
+        raise ObjectMeshError("its coordinates are not finite or lie beyond 100 m; check the unit")
+    # only now merged (an STL repeats each corner per face), once the coordinates are known to be sane
+    merged = trimesh.Trimesh(v, np.asarray(mesh.faces, dtype=np.int64), process=True)
+    v, f = np.asarray(merged.vertices, dtype=np.float64), np.asarray(merged.faces, dtype=np.int64)
+    if len(f) == 0:
+        raise ObjectMeshError("it has no triangles with three distinct corners")
+    if len(f) > max_faces:
+        # quadric edge collapse (fast-simplification, the same as the shipped meshes were decimated with)
+        import fast_simplification
+
+        v, f = fast_simplification.simplify(v.astype(np.float32), f.astype(np.int32),
+                                            target_reduction=1.0 - max_faces / len(f))
+        v, f = np.asarray(v, dtype=np.float64), np.asarray(f, dtype=np.int64)
+        if len(f) > max_faces:  # the collapse stops a little short now and then: drop the smallest faces
+            area = np.linalg.norm(np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]]), axis=1)
+            f = f[np.sort(np.argsort(-area)[:max_faces])]
+    used = np.unique(f)  # vertices no face uses are left out, and the faces renumbered
+    remap = np.full(len(v), -1, dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    return np.round(v[used], 2), remap[f], faces_read
 
 #: segments around a wire or a cylinder, and per 360° along an arc
 _AROUND, _ALONG = 12, 48

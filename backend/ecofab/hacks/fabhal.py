@@ -12,6 +12,7 @@ length) with a message that names the parts and primitives.
 from __future__ import annotations
 
 import ast
+import math
 import operator
 from dataclasses import dataclass, field
 from typing import Any
@@ -33,6 +34,11 @@ END_OPTIONS = {"tolerance_mm": (0.0, 1000.0, "how far from the target position c
                "load_g": (0.0, 100_000.0, "the target object's weight in grams")}
 
 MAX_STATEMENTS = 10_000  # loops unrolled; a program is a few dozen statements
+#: numbers are lengths (mm), angles (degrees), weights (g) and counts: floats, at most this large in size — a
+#: kilometre of rod is no hack, and `10**10**10` must fail at once instead of computing a 10-billion-digit integer
+MAX_MAGNITUDE = 1e9
+#: how deeply expressions may nest (a gallery program nests three or four deep)
+MAX_EXPRESSION_DEPTH = 100
 _PRIMITIVE_KINDS = {t + v for t in PRIMITIVE_TYPES for v in ("", "Ctl", "Flex")}
 _ARITH = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv,
           ast.FloorDiv: operator.floordiv, ast.Mod: operator.mod, ast.Pow: operator.pow}
@@ -106,6 +112,7 @@ class AssemblyProgram:
 class _Interpreter:
     def __init__(self, library: dict[str, PartSpec]) -> None:
         self.lib = library
+        self.depth = 0
         self.env: dict[str, Any] = {}
         self.program = AssemblyProgram()
         self.parts: dict[str, _Part] = {}
@@ -181,9 +188,34 @@ class _Interpreter:
             raise self.err(node, "a literal value (number, text, list or dict) is expected here")
         return v
 
+    def _bounded(self, node: ast.AST, v: Any) -> Any:
+        """Numbers as floats within ±MAX_MAGNITUDE (arithmetic on floats cannot grow without bound)."""
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            return v
+        try:
+            f = float(v)
+        except OverflowError:
+            raise self.err(node, f"a number larger than {MAX_MAGNITUDE:g}; FabHaL numbers are mm, degrees and "
+                                 "grams") from None
+        if not math.isfinite(f) or abs(f) > MAX_MAGNITUDE:
+            raise self.err(node, f"a number larger than {MAX_MAGNITUDE:g} ({f:.3g}); FabHaL numbers are mm, "
+                                 "degrees and grams")
+        return f
+
     def expr(self, node: ast.expr, name_hint: str = "") -> Any:
+        self.depth += 1
+        try:
+            if self.depth > MAX_EXPRESSION_DEPTH:
+                raise self.err(node, f"an expression nested more than {MAX_EXPRESSION_DEPTH} deep")
+            return self._expr(node, name_hint)
+        finally:
+            self.depth -= 1
+
+    def _expr(self, node: ast.expr, name_hint: str = "") -> Any:
         if isinstance(node, ast.Constant):
-            if isinstance(node.value, (int, float, str, bool)) or node.value is None:
+            if isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
+                return self._bounded(node, node.value)
+            if isinstance(node.value, (str, bool)) or node.value is None:
                 return node.value
             raise self.err(node, "only numbers, text, True/False and None are literal values")
         if isinstance(node, (ast.List, ast.Tuple)):
@@ -201,9 +233,15 @@ class _Interpreter:
         if isinstance(node, ast.BinOp) and type(node.op) in _ARITH:
             a, b = self.number(node.left), self.number(node.right)
             try:
-                return _ARITH[type(node.op)](a, b)
-            except (ZeroDivisionError, OverflowError) as exc:
-                raise self.err(node, f"arithmetic error: {exc}") from None
+                value = _ARITH[type(node.op)](float(a), float(b))
+            except ZeroDivisionError:
+                raise self.err(node, "arithmetic error: division by zero") from None
+            except OverflowError:
+                raise self.err(node, f"arithmetic error: the result is larger than {MAX_MAGNITUDE:g}; FabHaL numbers "
+                                     "are mm, degrees and grams") from None
+            if isinstance(value, complex):  # a negative number to a fractional power
+                raise self.err(node, "arithmetic error: the result is not a real number")
+            return self._bounded(node, value)
         if isinstance(node, ast.Name):
             if node.id not in self.env:
                 raise self.err(node, f"{node.id!r} is not defined here")
@@ -425,6 +463,9 @@ def parse_program(text: str, library: dict[str, PartSpec] | None = None,
         raise FabHalError(f"the program is longer than {MAX_PROGRAM_CHARS} characters")
     try:
         tree = ast.parse(text, mode="exec")
+    except (RecursionError, MemoryError):
+        raise FabHalError(f"the program nests too deeply to read (expressions at most {MAX_EXPRESSION_DEPTH} "
+                          "deep)") from None
     except SyntaxError as exc:
         raise FabHalError(f"syntax error: {exc.msg}", exc.lineno, exc.offset) from None
     except ValueError as exc:  # e.g. a NUL character in the text

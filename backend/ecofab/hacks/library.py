@@ -11,11 +11,13 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .primitives import Primitive, make_primitive
 from .transforms import frame
 
-__all__ = ["PARAMETRIC_PARTS", "LibraryError", "PartSpec", "load_library", "param_turnbuckle", "part_from_dict",
-           "resolve_part"]
+__all__ = ["PARAMETRIC_PARTS", "PART_GROUPS", "LibraryError", "PartSpec", "load_library", "param_turnbuckle",
+           "part_from_dict", "part_group", "resolve_part"]
 
 DATA = Path(__file__).with_name("data") / "parts.json"
 
@@ -37,6 +39,9 @@ class PartSpec:
     #: weight in grams (data/masses.json: solid parts by volume × density, hollow objects by a typical weight)
     mass_g: float = 0.0
     mass_basis: str = ""
+    #: a user part's own display mesh: vertices (n, 3) mm and faces (m, 3), in the part frame (None: drawn from
+    #: the library's shipped mesh, or from its primitives)
+    own_mesh: tuple[np.ndarray, np.ndarray] | None = field(default=None, compare=False, repr=False)
 
     def primitive(self, name: str) -> Primitive:
         if name not in self.primitives:
@@ -87,8 +92,37 @@ def part_from_dict(d: dict[str, Any]) -> PartSpec:
         grams, basis = mass * density / 1000.0, f"volume at {density:g} g/cm³"
     if not (grams >= 0 and grams < 1e9):
         raise LibraryError(f"part {name}: mass_g must be a weight in grams (0 or more), not {grams!r}")
+    own = None if d.get("mesh") is None else own_mesh_from_dict(name, d["mesh"])
     return PartSpec(name, prims, mass, com, float(d.get("attach_length", 0.0)), ranges,  # type: ignore[arg-type]
-                    grams, basis)
+                    grams, basis, own)
+
+
+def own_mesh_from_dict(name: str, mesh: Any) -> tuple[np.ndarray, np.ndarray]:
+    """A user part's ``"mesh": {"vertices": [[x, y, z], …] (mm), "faces": [[i, j, k], …]}``, checked: finite
+    coordinates, indices in range, at most MAX_OWN_MESH_VERTICES / MAX_OWN_MESH_FACES (POST
+    /api/hacks/object-meshes makes one from a mesh file)."""
+    from .limits import MAX_OWN_MESH_FACES, MAX_OWN_MESH_VERTICES
+
+    if not isinstance(mesh, dict) or not isinstance(mesh.get("vertices"), list) or not isinstance(mesh.get("faces"),
+                                                                                                list):
+        raise LibraryError(f"part {name}: mesh is {{\"vertices\": [[x, y, z], …], \"faces\": [[i, j, k], …]}}")
+    nv, nf = len(mesh["vertices"]), len(mesh["faces"])
+    if nv > MAX_OWN_MESH_VERTICES or nf > MAX_OWN_MESH_FACES:
+        raise LibraryError(f"part {name}: its mesh has {nv} vertices and {nf} faces; at most "
+                           f"{MAX_OWN_MESH_VERTICES} and {MAX_OWN_MESH_FACES} (POST /api/hacks/object-meshes "
+                           "simplifies a mesh file to that)")
+    try:
+        v = np.asarray(mesh["vertices"], dtype=np.float64).reshape(nv, 3)
+        f = np.asarray(mesh["faces"], dtype=np.int64).reshape(nf, 3)
+    except (TypeError, ValueError, OverflowError):
+        raise LibraryError(f"part {name}: mesh vertices are [x, y, z] numbers (mm) and faces [i, j, k] "
+                           "vertex indices") from None
+    if nf == 0 or not np.isfinite(v).all() or np.abs(v).max(initial=0.0) > 1e5:
+        raise LibraryError(f"part {name}: its mesh needs faces and finite coordinates within 100 m (mm)")
+    if f.min() < 0 or f.max() >= nv:
+        raise LibraryError(f"part {name}: a mesh face names vertex {int(f.max() if f.max() >= nv else f.min())}; "
+                           f"vertices are numbered 0–{nv - 1}")
+    return v, f
 
 
 @lru_cache(maxsize=1)
@@ -168,3 +202,30 @@ def resolve_part(library: dict[str, PartSpec], kind: str, params: dict[str, Any]
     if kind not in library:
         raise LibraryError(f"{kind!r} is not a part of the library")
     return library[kind]
+
+
+#: how the library is browsed: each shipped part in one group. Environments are what a hack starts from (a room,
+#: a car's seats, a closet); targets are the things a hack holds. Assigned by hand from each object's use in
+#: the published gallery (seed 4.2.5, Table A.5), not guessed from names.
+PART_GROUPS: dict[str, tuple[str, ...]] = {
+    "hooks": ("CeilingHook", "DoubleHook", "DoubleHookMedium", "FabricHanger", "Hanger", "HookEyeConnector",
+              "HookEyeLeft", "HookEyeLeftS", "HookEyeRight", "Tack", "Turnbuckle", "WallHook"),
+    "rods": ("BroomRod", "FlagRod", "LongTensionRod", "ShowerCurtainRod"),
+    "rings": ("CurtainRing", "HulaHoop", "ObstacleRingL", "ObstacleRingM", "RingL", "RingLink", "RingM", "RingS",
+              "RingXS", "SodaCanTab"),
+    "clips": ("BinderClip", "ClothesClip", "PlasticClip"),
+    "baskets": ("Basket", "BasketBase", "BasketHandle", "HandleBasket", "OpenHandleBasket", "RoundHandleBasket",
+                "TwoholeBasket"),
+    "environments": ("BackSeats", "BirdFeederEnv", "CarSeat", "ClosetRods", "ReadingRoom", "SmallBirdFeederEnv",
+                     "TowelHangingEnv"),
+    "targets": ("BirdFeeder", "Board", "Cable", "ClipLight", "DiaperCaddy", "Mug", "PaperTowelRoll", "Pen", "Phone",
+                "SoapBottle", "Toothbrush"),
+}
+_GROUP_OF = {name: group for group, names in PART_GROUPS.items() for name in names}
+
+
+def part_group(name: str) -> str:
+    """The library group of a part by name; parametric turnbuckles are hooks, user parts are "my objects"."""
+    if name.startswith("ParamTurnbuckle"):
+        return "hooks"
+    return _GROUP_OF.get(name, "my objects")

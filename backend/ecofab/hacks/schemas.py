@@ -11,7 +11,7 @@ from marshmallow import Schema, fields, validate
 
 from ..fields import StrictBoolean, answer_list
 from .fabhal import MAX_PROGRAM_CHARS
-from .limits import DEFAULT_SEARCH_STARTS, DEFAULT_STARTS, MAX_STARTS
+from .limits import DEFAULT_SEARCH_STARTS, DEFAULT_STARTS, MAX_OWN_MESH_FACES, MAX_OWNED, MAX_STARTS
 from .solve import VERDICTS
 
 SHORTFALLS = ["too_short", "too_long", "turned", "blocked"]
@@ -43,6 +43,11 @@ class PrimitiveSchema(Schema):
 
 class PartSchema(Schema):
     name = fields.String(required=True)
+    group = fields.String(required=True, validate=validate.OneOf(
+        ["hooks", "rods", "rings", "clips", "baskets", "environments", "targets", "my objects"]),
+        metadata={"description": "where the library lists the part"})
+    has_mesh = fields.Boolean(required=True,
+                              metadata={"description": "the object's own mesh is shipped (else drawn from primitives)"})
     mass_mm3 = fields.Float(required=True)
     com_mm = answer_list(fields.Float(), "centre of mass, part frame")
     mass_g = fields.Float(required=True, metadata={"description": "weight in grams (data/masses.json)"})
@@ -62,13 +67,58 @@ class PartDetailSchema(PartSchema):
     mesh = fields.Nested(MeshSchema, required=True)
 
 
+class ObjectMeshSchema(Schema):
+    """A user's own object's display mesh (POST /api/hacks/object-meshes): put it in the part's ``mesh``."""
+
+    vertices = fields.List(fields.List(fields.Float()), required=True, metadata={"description": "(n, 3) mm"})
+    faces = fields.List(fields.List(fields.Integer()), required=True,
+                        metadata={"description": f"(m, 3) vertex indices, m ≤ {MAX_OWN_MESH_FACES}"})
+    faces_read = fields.Integer(required=True, metadata={"description": "triangles in the file"})
+    size_mm = answer_list(fields.Float(), "bounding box size")
+
+
+class UserPartsBody(Schema):
+    parts = fields.List(fields.Dict(), required=True, validate=validate.Length(min=1, max=50),
+                        metadata={"description": "parts in the library's JSON shape (name, mass_mm3, com, prims…)"})
+
+
+class ConnectivitySchema(Schema):
+    pairs = fields.List(fields.List(fields.String()), required=True,
+                        metadata={"description": "kinds of primitive that connect, each pair sorted by name"})
+
+
+class GalleryEntrySchema(Schema):
+    name = fields.String(required=True)
+    title = fields.String(required=True)
+    description = fields.String(required=True)
+    program = fields.String(required=True, metadata={"description": "FabHaL program text"})
+    parameters = fields.Dict(keys=fields.String(), values=fields.List(fields.Raw()), required=True,
+                             metadata={"description": "a search family's free parameters and suggested values"})
+
+
 # --- programs and their pre-check --------------------------------------------------------------------------
+
+def _owned(description: str) -> fields.Dict:
+    """How many of each part the user owns (part name → 0 … MAX_OWNED)."""
+    return fields.Dict(keys=fields.String(validate=validate.Length(max=100)),
+                       values=fields.Integer(strict=True, validate=validate.Range(min=0, max=MAX_OWNED)),
+                       load_default=dict, validate=validate.Length(max=200), metadata={"description": description})
+
+
+def _bindings() -> fields.Dict:
+    return fields.Dict(keys=fields.String(validate=validate.Regexp(r"^[A-Za-z_][A-Za-z0-9_]*$")),
+                       values=fields.Raw(validate=lambda v: isinstance(v, (int, float, str)) and not isinstance(
+                           v, bool)), load_default=dict, validate=validate.Length(max=6),
+                       metadata={"description": "values of a program family's free names (one search variant: "
+                                                "numbers or part class names)"})
+
 
 class ProgramBody(Schema):
     program = fields.String(required=True, validate=validate.Length(min=1, max=MAX_PROGRAM_CHARS),
                             metadata={"description": "FabHaL program text"})
     parts = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
                         metadata={"description": "user-defined parts (the library's JSON shape)"})
+    bindings = _bindings()
 
 
 class FrameSchema(Schema):
@@ -84,8 +134,13 @@ class PlacedRef(Schema):
 
 
 class ProgramPart(Schema):
+    """A part of the program: a library part (``type``, its class) or a lone primitive (``primitive`` and its
+    ``shape``, e.g. a rod declared with its length and radius)."""
+
     id = fields.String(required=True)
-    type = fields.String(required=True)
+    type = fields.String(metadata={"description": "the library class, for a library part"})
+    primitive = fields.String(metadata={"description": "the primitive kind, for a lone primitive"})
+    shape = fields.Dict(keys=fields.String(), values=fields.Float(), metadata={"description": "mm, a lone primitive's"})
 
 
 class EnvironmentSchema(Schema):
@@ -136,6 +191,7 @@ class SolveParams(Schema):
     relax = StrictBoolean(load_default=True, metadata={"description": "step 2: relax under gravity"})
     seed = fields.Integer(load_default=0, strict=True, validate=validate.Range(min=0, max=2**31 - 1),
                           metadata={"description": "seed of the start sample (one seed, one answer)"})
+    bindings = _bindings()
     load_g = fields.Float(load_default=None, allow_none=True, validate=validate.Range(min=0, max=100_000),
                           metadata={"description": "the target object's weight in grams (default: the library's)"})
     parts = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
@@ -152,6 +208,7 @@ class SearchParams(Schema):
                                                       "combination is solved"})
     starts = fields.Integer(load_default=DEFAULT_SEARCH_STARTS, strict=True,
                             validate=validate.Range(min=1, max=MAX_STARTS))
+    owned = _owned("how many of each part the user owns: a variant needing more is reported, not solved")
 
 
 
@@ -176,7 +233,10 @@ class ForceSchema(Schema):
 class PartPose(Schema):
     position_mm = answer_list(fields.Float())
     rotation_deg = answer_list(fields.Float(), "XYZ Euler")
-    matrix = fields.List(fields.List(fields.Float()), required=True, metadata={"description": "4×4 world frame"})
+    matrix = fields.List(fields.List(fields.Float()), required=True,
+                         metadata={"description": "4×4 world frame, after relaxing under gravity"})
+    designed_matrix = fields.List(fields.List(fields.Float()), required=True,
+                                  metadata={"description": "4×4 world frame of the designed pose (step 1)"})
     mass_g = fields.Float(required=True)
 
 
@@ -209,17 +269,20 @@ class SolveResult(Schema):
 
 
 class VariantSchema(Schema):
+    """One variant of a search: its bindings and verdict; the figures only for a variant that was solved (one
+    refused before solving — not FabHaL, a quick reject, more parts than owned — has its message only)."""
+
     parameters = fields.Dict(keys=fields.String(), values=fields.Raw(), required=True)
     success = fields.Boolean(required=True)
     message = fields.String(required=True)
-    designed_error_mm = fields.Float(required=True)
-    designed_error_deg = fields.Float(required=True)
-    target_error_mm = fields.Float(required=True)
-    max_residual_mm = fields.Float(required=True)
-    fell_off = fields.List(fields.String(), required=True)
-    parts = fields.Integer(required=True)
-    dofs = fields.Integer(required=True)
-    seconds = fields.Float(required=True)
+    designed_error_mm = fields.Float()
+    designed_error_deg = fields.Float()
+    target_error_mm = fields.Float()
+    max_residual_mm = fields.Float()
+    fell_off = fields.List(fields.String())
+    parts = fields.Integer()
+    dofs = fields.Integer()
+    seconds = fields.Float()
 
 
 class SearchResult(Schema):
@@ -229,3 +292,37 @@ class SearchResult(Schema):
     count = fields.Integer(required=True)
     solved = fields.Integer(required=True)
     seconds = fields.Float(required=True)
+
+
+# --- saved designs ------------------------------------------------------------------------------------------
+
+class HackDesignBody(Schema):
+    name = fields.String(load_default="My hack", validate=validate.Length(min=1, max=200))
+    program = fields.String(load_default="", validate=validate.Length(max=MAX_PROGRAM_CHARS),
+                            metadata={"description": "FabHaL program text (empty for a design not begun)"})
+    owned = _owned("how many of each part the user owns: search uses no more")
+    parts = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
+                        metadata={"description": "the user's own parts (the library's JSON shape)"})
+
+
+class HackDesignUpdate(HackDesignBody):
+    version = fields.Integer(required=True, strict=True,
+                             metadata={"description": "the version it was loaded at (409 if saved elsewhere since)"})
+
+
+class HackDesignSchema(Schema):
+    id = fields.String(required=True)
+    version = fields.Integer(required=True)
+    name = fields.String(required=True)
+    program = fields.String(required=True)
+    owned = fields.Dict(keys=fields.String(), values=fields.Integer(), required=True)
+    parts = fields.List(fields.Dict(), required=True)
+    created_at = fields.String(required=True, allow_none=True)
+    updated_at = fields.String(required=True, allow_none=True)
+
+
+class HackDesignSummary(Schema):
+    id = fields.String(required=True)
+    name = fields.String(required=True)
+    version = fields.Integer(required=True)
+    updated_at = fields.String(required=True, allow_none=True)

@@ -4,32 +4,77 @@ from __future__ import annotations
 
 import itertools
 import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ..errors import Conflict, NotFound, ValidationFailed
+from ..errors import Conflict, FileRejected, NotFound, ValidationFailed
 from .fabhal import FabHalError, parse_program
 from .kinematics import Kinematics, KinematicsError
 from .library import LibraryError, PartSpec, load_library
 from .limits import DEFAULT_STARTS
 from .quick_reject import quick_reject
 from .solve import loop_feasibility, solve
+from .views import GalleryView, ObjectMeshView, PartView, ProgramCheckView, SearchView, SolveView
 
-__all__ = ["MAX_VARIANTS", "ProgramRefused", "check_program", "library_view", "part_glb", "part_view",
+__all__ = ["MAX_VARIANTS", "ProgramRefused", "check_program", "library_view", "object_mesh", "part_glb", "part_view",
            "solve_scene_glb", "search_programs", "solve_program", "user_library",
            "validate_search"]
 
 
-def library_view() -> list[dict[str, Any]]:
+def library_view() -> list[PartView]:
     """Every part with its primitives (type, shape, base frame, connection DoFs), mass and centre of mass."""
-    out = []
-    for spec in load_library().values():
-        out.append({"name": spec.name, "mass_mm3": spec.mass, "mass_g": spec.mass_g, "mass_basis": spec.mass_basis,
-                    "com_mm": list(spec.com),
-                    "attach_length_mm": spec.attach_length,
-                    "primitives": [p.to_dict() for p in spec.primitives.values()]})
-    return out
+    from .display_mesh import has_shipped_mesh
+
+    return [PartView.of(spec, has_shipped_mesh(spec.name)) for spec in load_library().values()]
+
+
+#: the gallery programs (also the repository's examples/hacks) and the search family's suggested values (from
+#: its README: the turnbuckle extensions and ring sizes of seed Figure 4.24)
+GALLERY = Path(__file__).with_name("gallery")
+SEARCH_SUGGESTIONS: dict[str, dict[str, list[Any]]] = {
+    "clip_lights": {"N": [3, 4], "EXT": [4.57, 25.135], "RING": ["RingXS", "RingL"]}}
+
+
+def connectable_pairs() -> list[list[str]]:
+    from .connectivity import CONNECTABLE
+
+    return [list(pair) for pair in sorted(CONNECTABLE)]
+
+
+def gallery_view() -> list[GalleryView]:
+    """The fourteen gallery programs, then the program families for search."""
+    def entry(path: Path, parameters: dict[str, list[Any]]) -> GalleryView:
+        text = path.read_text(encoding="utf-8")
+        first = text.splitlines()[0].lstrip("# ").strip() if text.startswith("#") else path.stem
+        title, _, rest = first.partition(" (")
+        description = rest.partition("): ")[2] or first
+        return GalleryView(name=path.stem, title=title.strip(), description=description.strip(), program=text,
+                           parameters=parameters)
+
+    plain = sorted(GALLERY.glob("*.fabhal"), key=lambda p: (p.stem != "demo", p.stem))
+    return [entry(p, {}) for p in plain] + [entry(GALLERY / "search" / f"{name}.fabhal", values)
+                                            for name, values in SEARCH_SUGGESTIONS.items()]
+
+
+def user_parts_view(parts: list[dict[str, Any]]) -> list[PartView]:
+    """The user's own parts as library entries (group "my objects"), validated: a bad one is a 422 naming it."""
+    lib = user_library(parts)
+    return [PartView.of(lib[p["name"]], lib[p["name"]].own_mesh is not None) for p in parts]
+
+
+def object_mesh(data: bytes, filename: str, mm_per_unit: float) -> ObjectMeshView:
+    """A mesh file of the user's own object, simplified to a display mesh its part description can carry."""
+    from .display_mesh import ObjectMeshError, simplified_object_mesh
+
+    ext = filename.rsplit(".", 1)[-1].lower()
+    try:
+        v, f, read = simplified_object_mesh(data, ext, mm_per_unit)
+    except ObjectMeshError as exc:
+        raise FileRejected(f"{filename}: {exc}", file=filename) from None
+    return ObjectMeshView(vertices=v.tolist(), faces=f.tolist(), faces_read=read,
+                          size_mm=[round(float(x), 1) for x in (v.max(axis=0) - v.min(axis=0))])
 
 
 def user_library(parts: list[dict[str, Any]] | None) -> dict[str, PartSpec]:
@@ -40,22 +85,23 @@ def user_library(parts: list[dict[str, Any]] | None) -> dict[str, PartSpec]:
         raise ValidationFailed(str(exc), errors={"parts": [str(exc)]}) from None
 
 
-def check_program(text: str, closure: bool = True, parts: list[dict[str, Any]] | None = None) -> dict[str, Any]:
+def check_program(text: str, closure: bool = True, parts: list[dict[str, Any]] | None = None,
+                  bindings: dict[str, float | str] | None = None) -> ProgramCheckView:
     """Parse and pre-check a FabHaL program: the JSON form with diagnostics (never raises for a bad
-    connection; a program that is not FabHaL is a 422 with line and column). ``parts``: user-defined parts."""
+    connection; a program that is not FabHaL is a 422 with line and column). ``parts``: user-defined parts;
+    ``bindings``: values of a program family's free names (one variant of a search)."""
     lib = user_library(parts)
     try:
-        program = parse_program(text, lib)
+        program = parse_program(text, lib, bindings=bindings or None)
     except FabHalError as exc:
         where = {k: v for k, v in (("line", exc.line), ("column", exc.col)) if v is not None}
         raise ValidationFailed(str(exc), errors={"program": [str(exc)]}, **where) from None
-    view = program.to_dict()
-    view["ok"] = program.ok
+    view = ProgramCheckView(ok=program.ok, **program.to_dict())
     if program.ok:
         try:
             k = Kinematics(program, lib)
-            view["dofs"] = len(k.dofs)
-            view["loops"] = sum(1 for e in k.edges if e.loop)
+            view.dofs = len(k.dofs)
+            view.loops = sum(1 for e in k.edges if e.loop)
             # the quick reject first (milliseconds); the closure check only when it passes (a solve per loop set)
             # the quick reject is a necessary condition (no side of a loop longer than the rest): it refuses;
             # the closure attempt from a few starts is not (the solve tries many more, and target-guided ones,
@@ -67,11 +113,11 @@ def check_program(text: str, closure: bool = True, parts: list[dict[str, Any]] |
                 line = int(message.split(":", 1)[0].removeprefix("line ")) if message.startswith("line ") else None
                 if line is not None:  # the line is its own field: the message says it once
                     message = message.split(":", 1)[1].strip()
-                view["ok"] = view["ok"] and severity != "error"
-                view["diagnostics"].append({"severity": severity, "message": message, "line": line, "col": None})
+                view.ok = view.ok and severity != "error"
+                view.diagnostics.append({"severity": severity, "message": message, "line": line, "col": None})
         except KinematicsError as exc:
-            view["ok"] = False
-            view["diagnostics"].append({"severity": "error", "message": str(exc), "line": None, "col": None})
+            view.ok = False
+            view.diagnostics.append({"severity": "error", "message": str(exc), "line": None, "col": None})
     return view
 
 
@@ -81,35 +127,52 @@ class ProgramRefused(ValidationFailed):
 
 def solve_program(text: str, starts: int = DEFAULT_STARTS, relax: bool = True, progress=None,  # noqa: ANN001
                   parts: list[dict[str, Any]] | None = None, seed: int = 0,
-                  load_g: float | None = None) -> dict[str, Any]:
+                  load_g: float | None = None, bindings: dict[str, float | str] | None = None) -> SolveView:
     """The ``solve`` job: check, build the kinematics, solve; the result has the verdict, per-part world frames
     and weights, and the force on every connection. ``load_g`` (grams) overrides the target object's weight.
     A refused program raises :class:`ProgramRefused` (the job turns it into a JobInputError)."""
     progress = progress or (lambda f, m: None)
     progress(0.02, "reading the program")
-    view = check_program(text, closure=False, parts=parts)  # the solve closes the loops itself and says so if it cannot
-    if not view["ok"]:
-        first = next(d for d in view["diagnostics"] if d["severity"] == "error")
+    # the solve closes the loops itself and says so if it cannot
+    view = check_program(text, closure=False, parts=parts, bindings=bindings)
+    first = view.first_error()
+    if first is not None:
         where = {"line": first["line"]} if first.get("line") else {}
         prefix = f"line {first['line']}: " if first.get("line") else ""
         raise ProgramRefused(prefix + first["message"], errors={"program": [first["message"]]}, **where)
     lib = user_library(parts)
-    k = Kinematics(parse_program(text, lib), lib)
+    k = Kinematics(parse_program(text, lib, bindings=bindings or None), lib)
     if load_g is not None:
         k.set_load(load_g)
     result = solve(k, starts=starts, seed=seed, relax=relax, progress=lambda f, m: progress(0.05 + 0.9 * f, m))
-    return {"dofs": len(k.dofs), "loops": view["loops"], **result.to_dict(), "history": result.history}
+    return SolveView(dofs=len(k.dofs), loops=view.loops or 0, result=result, history=result.history)
 
 
 #: a search solves every combination of its parameter values; more than this is refused (ask for fewer values)
 MAX_VARIANTS = 200
 
 
-def search_programs(text: str, parameters: dict[str, list[float | str]], starts: int, progress) -> dict[str, Any]:  # noqa: ANN001
+def owned_shortfall(k: Kinematics, owned: dict[str, int]) -> str | None:
+    """What a program needs beyond the parts the user owns ("needs 3 × RingL; you own 2"), or None. Parts are
+    counted by class (a parametric turnbuckle of any length is a ParamTurnbuckle); classes not in ``owned`` are
+    not limited."""
+    from collections import Counter
+
+    used = Counter(n.spec.name.split("(")[0] for n in k.nodes.values() if n.spec is not None)
+    short = [f"{n} × {name}" for name, n in sorted(used.items()) if name in owned and n > owned[name]]
+    if not short:
+        return None
+    have = ", ".join(f"{owned[name]} × {name}" for name, n in sorted(used.items()) if name in owned and n > owned[name])
+    return f"needs {', '.join(short)}; you own {have}"
+
+
+def search_programs(text: str, parameters: dict[str, list[float | str]], starts: int,
+                    progress, owned: dict[str, int] | None = None) -> SearchView:  # noqa: ANN001
     """The ``search`` job (seed 4.2.6): solve one program for every combination of ``parameters`` (names the
     program uses but does not define: numbers such as a turnbuckle extension, or part class names such as a
     ring size) and rank the variants — solved ones first, by designed target error (mm + degrees), then by
-    how far gravity moves the target from there (mm)."""
+    how far gravity moves the target from there (mm). A variant that needs more of a part than ``owned`` says
+    so and is not solved."""
     names, combos = validate_search(text, parameters)
     variants = []
     t0 = time.perf_counter()
@@ -129,7 +192,8 @@ def search_programs(text: str, parameters: dict[str, list[float | str]], starts:
         if not problems:
             try:
                 k = Kinematics(program)
-                problems = quick_reject(k)
+                short = owned_shortfall(k, owned or {})
+                problems = [short] if short else quick_reject(k)
             except KinematicsError as exc:
                 problems = [str(exc)]
         if problems or k is None:
@@ -146,8 +210,8 @@ def search_programs(text: str, parameters: dict[str, list[float | str]], starts:
     variants.sort(key=lambda v: (not v["success"],
                                  round(v.get("designed_error_mm", np.inf) + v.get("designed_error_deg", np.inf), 2),
                                  v.get("target_error_mm", np.inf)))
-    return {"variants": variants, "count": len(variants), "solved": sum(v["success"] for v in variants),
-            "seconds": round(time.perf_counter() - t0, 3)}
+    return SearchView(variants=variants, count=len(variants), solved=sum(v["success"] for v in variants),
+                      seconds=round(time.perf_counter() - t0, 3))
 
 
 def validate_search(text: str, parameters: dict[str, list[Any]]) -> tuple[list[str], list[tuple[Any, ...]]]:
@@ -174,20 +238,19 @@ def validate_search(text: str, parameters: dict[str, list[Any]]) -> tuple[list[s
     return names, combos
 
 
-def part_view(name: str) -> dict[str, Any]:
+def part_view(name: str) -> PartView:
     """One library part (as in the listing) with its display mesh as JSON arrays."""
-    from .display_mesh import mesh_arrays, part_mesh  # trimesh: only when a mesh is asked for
+    from .display_mesh import display_mesh, has_shipped_mesh, mesh_arrays  # trimesh: only when a mesh is asked for
 
     spec = _shipped_part(name)
-    view = next(v for v in library_view() if v["name"] == name)
-    return {**view, "mesh": mesh_arrays(part_mesh(spec.primitives))}
+    return PartView.of(spec, has_shipped_mesh(name), mesh=mesh_arrays(display_mesh(name, spec.primitives)))
 
 
 def part_glb(name: str) -> bytes:
-    from .display_mesh import part_mesh, scene_glb
+    from .display_mesh import display_mesh, scene_glb
 
     spec = _shipped_part(name)
-    return scene_glb([(name, part_mesh(spec.primitives), np.eye(4))])
+    return scene_glb([(name, display_mesh(name, spec.primitives), np.eye(4))])
 
 
 def _shipped_part(name: str) -> PartSpec:
@@ -198,9 +261,9 @@ def _shipped_part(name: str) -> PartSpec:
 
 
 def solve_scene_glb(rt, job_id: str) -> bytes:  # noqa: ANN001
-    from .display_mesh import part_mesh, scene_glb
     """The glTF scene of a succeeded solve job: each part's display mesh at its solved world frame."""
     from ..jobs import service as jobs
+    from .display_mesh import display_mesh, scene_glb
 
     job = jobs.get_job(rt, job_id)
     if job.tool != "hacks" or job.kind != "solve":
@@ -208,11 +271,13 @@ def solve_scene_glb(rt, job_id: str) -> bytes:  # noqa: ANN001
     if job.status != "succeeded" or not job.result:
         raise Conflict(f"job {job_id} has no solved assembly yet: it is {job.status}", job_status=job.status)
     lib = user_library(job.params.get("parts") or [])
-    k = Kinematics(parse_program(job.params["program"], lib), lib)
+    k = Kinematics(parse_program(job.params["program"], lib, bindings=job.params.get("bindings") or None), lib)
     placed = []
     for pid, frame_ in job.result["parts"].items():
         node = k.nodes.get(pid)
         if node is None:
             continue
-        placed.append((pid, part_mesh(node.prims), np.array(frame_["matrix"], dtype=float)))
+        placed.append((pid, display_mesh(node.spec.name if node.spec else None, node.prims,
+                                         node.spec.own_mesh if node.spec else None),
+                       np.array(frame_["matrix"], dtype=float)))
     return scene_glb(placed)

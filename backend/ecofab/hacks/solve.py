@@ -122,7 +122,7 @@ _MAX_SAMPLE = 4096
 
 
 def halton(n: int, d: int, seed: int) -> np.ndarray:
-    """n points of a scrambled Halton sequence in [0, 1)^d (random digit permutations per base and digit,
+    """``(n, d)``: n points of a scrambled Halton sequence in [0, 1)^d (random digit permutations per base and digit,
     seeded): a low-discrepancy sample of the parameter box without importing scipy.stats (a third of SciPy's
     import time). The first n points do not depend on how many are asked for later."""
     rng = np.random.default_rng(seed)
@@ -584,9 +584,11 @@ def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate
         message = (f"cannot close: a loop stays {gap:.1f} mm open from {tried} starts; try alignment=\"flip\", "
                    "other primitives, or parts that reach further")
     pose, _ = k.poses(x)
+    designed_pose, _ = k.poses(x_designed) if x_designed is not None else (pose, None)
+    # the page animates each part from its designed frame (step 1) to where gravity leaves it (step 2)
     parts = {pid: {"position_mm": p[:3, 3].round(6).tolist(),
                    "rotation_deg": [round(v, 6) for v in matrix_to_euler_xyz(p)], "matrix": p.round(9).tolist(),
-                   "mass_g": round(k.nodes[pid].mass, 3)}
+                   "designed_matrix": designed_pose[pid].round(9).tolist(), "mass_g": round(k.nodes[pid].mass, 3)}
              for pid, p in pose.items()}
     success = verdict in ("reached", "stands")
     return SolveResult(success, message, x, res, pos, ang, fell_off, parts, time.perf_counter() - t0,

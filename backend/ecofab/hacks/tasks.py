@@ -2,15 +2,23 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from ..jobs.registry import JobKind, JobRegistry, Progress
-from . import services
+from ..lazy import lazy_module
 from .schemas import SearchParams, SolveParams
+
+if TYPE_CHECKING:
+    from . import services
+else:  # loaded by the first request or job that needs it (issue 18: the app builds without the tool cores)
+    services = lazy_module(f"{__package__}.services")
 
 __all__ = ["SearchParams", "SolveParams", "register"]
 
 
 def _search(params: dict, progress: Progress) -> dict:
-    return services.search_programs(params["program"], params["parameters"], params["starts"], progress)
+    return services.search_programs(params["program"], params["parameters"], params["starts"], progress,
+                                    owned=params.get("owned") or {}).to_dict()
 
 
 def _solve(params: dict, progress: Progress) -> dict:
@@ -19,24 +27,14 @@ def _solve(params: dict, progress: Progress) -> dict:
     try:
         return services.solve_program(params["program"], params["starts"], params["relax"], progress,
                                       params.get("parts") or [], seed=params.get("seed", 0),
-                                      load_g=params.get("load_g"))
+                                      load_g=params.get("load_g"), bindings=params.get("bindings")).to_dict()
     except services.ProgramRefused as exc:
         raise JobInputError(exc.detail) from None
-
-
-def _preload() -> None:
-    """What a solve imports lazily (SciPy's optimize and linalg: most of a short solve's cost), and the library."""
-    import scipy.linalg  # noqa: F401
-    import scipy.optimize  # noqa: F401
-
-    from .library import load_library
-
-    load_library()
 
 
 def register(registry: JobRegistry) -> None:
     # a solve has no effects outside its result: safe to retry after a lost worker
     registry.register(JobKind("hacks", "solve", _solve, SolveParams, time_limit_s=300, max_attempts=2,
-                              description="Solve a FabHaL program (target pose, loops, gravity)", preload=_preload))
+                              description="Solve a FabHaL program (target pose, loops, gravity)"))
     registry.register(JobKind("hacks", "search", _search, SearchParams, time_limit_s=1800, max_attempts=2,
                               description="Solve every variant of a FabHaL program family, ranked by target error"))

@@ -18,6 +18,7 @@ DEG = math.pi / 180.0
 
 
 def translation(x: float, y: float, z: float) -> np.ndarray:
+    """The 4×4 homogeneous translation by (x, y, z) mm."""
     m = np.eye(4)
     m[:3, 3] = (x, y, z)
     return m
@@ -41,19 +42,22 @@ def _drot(axis: int, deg: float) -> np.ndarray:
 
 
 def rot_x(deg: float) -> np.ndarray:
+    """The 4×4 rotation by ``deg`` degrees about x."""
     return _rot(0, deg)
 
 
 def rot_y(deg: float) -> np.ndarray:
+    """The 4×4 rotation by ``deg`` degrees about y."""
     return _rot(1, deg)
 
 
 def rot_z(deg: float) -> np.ndarray:
+    """The 4×4 rotation by ``deg`` degrees about z."""
     return _rot(2, deg)
 
 
 def euler_xyz(a: float, b: float, c: float) -> np.ndarray:
-    """R = Rz(c)·Ry(b)·Rx(a), degrees."""
+    """R = Rz(c)·Ry(b)·Rx(a) as a 4×4 transform; angles in degrees."""
     return rot_z(c) @ rot_y(b) @ rot_x(a)
 
 
@@ -65,7 +69,8 @@ def frame(pos: Sequence[float], rot: Sequence[float]) -> np.ndarray:
 
 
 def matrix_to_euler_xyz(m: np.ndarray) -> tuple[float, float, float]:
-    """XYZ Euler angles (degrees) of a rotation, the inverse of :func:`euler_xyz` (b in [-90, 90])."""
+    """XYZ Euler angles (degrees) of the rotation in ``m`` (4×4 or 3×3), the inverse of :func:`euler_xyz`
+    (b in [-90, 90])."""
     r = m[:3, :3]
     b = math.degrees(math.asin(max(-1.0, min(1.0, -r[2, 0]))))
     if abs(r[2, 0]) < 1 - 1e-9:

@@ -59,6 +59,14 @@ class JobQueue:
     def pending(self) -> int:
         return self.huey.pending_count()
 
+    def pending_job_ids(self, limit: int = 10_000) -> set[str]:
+        """The job ids of the messages waiting in the queue (read, not taken)."""
+        out = set()
+        for task in self.huey.pending(limit=limit):
+            if task.args:
+                out.add(str(task.args[0]))
+        return out
+
     def ping(self) -> None:
         """Raise if the queue's storage cannot be reached."""
         self.huey.pending_count()

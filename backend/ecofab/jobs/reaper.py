@@ -12,7 +12,7 @@ from ..store.models import utcnow
 if TYPE_CHECKING:
     from ..runtime import Runtime
 
-__all__ = ["reap_stale_jobs"]
+__all__ = ["reap_stale_jobs", "requeue_lost_jobs", "sweep_storage"]
 
 log = logging.getLogger(__name__)
 
@@ -58,3 +58,41 @@ def reap_stale_jobs(rt: Runtime) -> dict[str, list[str]]:
     if any(outcome.values()):
         log.warning("stale jobs: %s", outcome)
     return outcome
+
+
+def sweep_storage(rt: Runtime) -> dict[str, int]:
+    """Left-over temporary uploads and unreferenced stored files deleted (a killed upload left 11 files, 239 MB);
+    run when the workers start and every few minutes by their heartbeat."""
+    try:
+        with rt.db.session() as s:
+            out = rt.blobs.sweep(s)
+    except Exception:  # noqa: BLE001 — housekeeping must never stop the service
+        log.exception("storage sweep failed")
+        return {}
+    if out.get("temporary") or out.get("orphans"):
+        log.warning("storage sweep: %s", out)
+    return out
+
+
+def requeue_lost_jobs(rt: Runtime) -> list[str]:
+    """Enqueue again every job that has waited as ``queued`` for longer than ``lost_queued_after_s`` with no message
+    in the queue: its submission's message was lost (a kill between the commit and the enqueue, a Redis restart
+    without persistence) and no worker would ever take it. Returns their ids."""
+    cutoff = utcnow() - timedelta(seconds=rt.settings.lost_queued_after_s)
+    try:
+        with rt.db.session() as s:
+            waiting = [j.id for j in JobRepository(s).queued_before(cutoff)]
+        if not waiting:
+            return []
+        in_queue = rt.queue.pending_job_ids()
+    except Exception:  # noqa: BLE001 — the queue down: health says so; try again at the next beat
+        log.exception("could not look for lost queued jobs")
+        return []
+    lost = [job_id for job_id in waiting if job_id not in in_queue]
+    for job_id in lost:
+        rt.queue.enqueue(job_id)
+        with rt.db.session() as s:  # mark it, so the next look waits another period before trying again
+            JobRepository(s).note_requeued(job_id, "re-queued: its queue message was lost")
+    if lost:
+        log.warning("re-enqueued %d queued jobs whose messages were lost: %s", len(lost), lost)
+    return lost

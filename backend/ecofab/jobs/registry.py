@@ -75,8 +75,6 @@ class JobKind:
     description: str = ""
     #: call ``run(params, progress, JobContext)``: for jobs that read or write stored documents
     with_context: bool = False
-    #: called once in every worker process before it takes jobs: heavy imports the first job would pay for
-    preload: Callable[[], None] | None = None
 
 
 class UnknownJobKind(LookupError):

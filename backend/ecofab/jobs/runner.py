@@ -8,6 +8,7 @@ import signal
 import threading
 import time
 import traceback
+import uuid
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -114,7 +115,10 @@ def execute_job(rt: Runtime, job_id: str) -> None:
             else:
                 out = kind.run(params, progress)
         data, files = _split_output(out)
-        json.dumps(data)  # fail here, clearly, rather than at the database driver
+        try:
+            json.dumps(data)  # fail here, clearly, rather than at the database driver
+        except (TypeError, ValueError) as exc:
+            raise JobError(f"the job's result could not be stored: it is not JSON ({exc})") from None
         with rt.db.session() as s:
             repo = JobRepository(s)
             names = {}
@@ -146,14 +150,21 @@ def execute_job(rt: Runtime, job_id: str) -> None:
         finish("failed", error=_error(exc.code, exc.detail))
     except KeyboardInterrupt:
         # the worker is being stopped hard (SIGTERM): hand the job back rather than lose it
-        with rt.db.session() as s:
-            requeued = JobRepository(s).requeue(job_id, worker_id, "re-queued: its worker was stopped")
+        with rt.db.session() as s:  # the stop is not the job's fault: the attempt is given back
+            requeued = JobRepository(s).requeue(job_id, worker_id, "re-queued: its worker was stopped",
+                                                refund_attempt=True)
         if requeued:
             rt.queue.enqueue(job_id)
         raise
     except Exception as exc:
-        log.exception("job %s (%s/%s) raised", job_id, tool, kind_name)
-        detail = "".join(traceback.format_exception(exc)[-3:])[-2000:]
-        finish("failed", error=_error("job_raised", f"{type(exc).__name__}: {exc}", detail))
+        # a bug, not the input: the traceback (which may hold SQL or paths) goes to the log under a reference,
+        # the person gets what happened and what to do
+        reference = uuid.uuid4().hex[:10]
+        log.error("job %s (%s/%s) raised [ref %s]\n%s", job_id, tool, kind_name, reference,
+                  "".join(traceback.format_exception(exc)))
+        finish("failed", error=_error(
+            "internal_error", "The job stopped on an error in ecofab itself, not in your input. It was logged; try "
+                              f"again, and if it happens again report it with the reference {reference}.",
+            f"reference {reference}"))
     finally:
         rt.running = None

@@ -18,7 +18,7 @@ from .registry import UnknownJobKind
 if TYPE_CHECKING:
     from ..runtime import Runtime
 
-__all__ = ["cancel_job", "get_job", "health", "job_file", "job_view", "list_jobs", "submit_job"]
+__all__ = ["cancel_job", "get_job", "health", "job_file", "job_view", "kept_job_file", "list_jobs", "submit_job"]
 
 log = logging.getLogger(__name__)
 
@@ -68,6 +68,27 @@ def get_job(rt: Runtime, job_id: str) -> JobRecord:
     return job
 
 
+def finished_result(db: Any, job_id: str, tool: str, kind: str, what: str) -> dict[str, Any]:
+    """The result of a succeeded job of one kind (a layout another use case builds on): 404 for no such job of that
+    kind, 409 while it has no result. ``db``: the runtime's or a job context's database."""
+    with db.session() as s:
+        job = JobRepository(s).get(job_id)
+    if job is None or job.tool != tool or job.kind != kind:
+        raise NotFound(f"there is no {what} job with id {job_id!r} (a {tool}.{kind} job)")
+    if job.status != "succeeded" or not job.result:
+        raise Conflict(f"{what} job {job_id} has no result: it is {job.status}", job_status=job.status)
+    return dict(job.result)
+
+
+def job_params(db: Any, job_id: str) -> dict[str, Any]:
+    """The parameters a job was submitted with (404 for no such job)."""
+    with db.session() as s:
+        job = JobRepository(s).get(job_id)
+    if job is None:
+        raise NotFound(f"there is no job with id {job_id!r}")
+    return dict(job.params or {})
+
+
 def list_jobs(rt: Runtime, *, tool: str | None = None, status: str | None = None, limit: int = 50) -> list[JobRecord]:
     with rt.db.session() as s:
         return JobRepository(s).list(tool=tool, status=status, limit=limit)
@@ -93,6 +114,13 @@ def job_file(rt: Runtime, job_id: str, name: str) -> BlobRecord:
     if name not in files:
         raise NotFound(f"job {job_id} has no file named {name!r}; it has: {', '.join(files) or 'none'}")
     return files[name]
+
+
+def kept_job_file(rt: Runtime, job_id: str, name: str) -> bytes | None:
+    """The bytes of a file a job produced, or None when it has none of that name."""
+    with rt.db.session() as s:
+        blob = JobRepository(s).files(job_id).get(name)
+    return None if blob is None else rt.blobs.path_for(blob.sha256).read_bytes()
 
 
 def job_view(job: JobRecord) -> dict[str, Any]:
@@ -142,5 +170,11 @@ def health(rt: Runtime) -> dict[str, Any]:
         if queue["ok"]:
             queue["pending"] = rt.queue.pending()
     status = "ok" if database["ok"] and queue["ok"] else "degraded"
-    return {"status": status, "version": __version__, "database": database, "queue": queue,
-            "workers": workers, "jobs": jobs, "debug": rt.settings.debug}
+    out = {"status": status, "version": __version__, "database": database, "queue": queue,
+           "workers": workers, "jobs": jobs, "debug": rt.settings.debug}
+    if database["ok"] and jobs.get("queued") and not workers:
+        # jobs wait and nothing can take them: say so (an operator's probe should not read "ok")
+        out["status"] = "degraded"
+        out["problem"] = (f"{jobs['queued']} job(s) waiting and no live worker: start one (ecofab worker, or "
+                          "ecofab serve)")
+    return out

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import os
+import signal
 import socket
 import threading
 import time
@@ -14,7 +15,7 @@ from typing import TYPE_CHECKING
 
 from ..store.job_repository import JobRepository, WorkerRepository
 from ..store.models import WorkerRecord, utcnow
-from .reaper import reap_stale_jobs
+from .reaper import reap_stale_jobs, requeue_lost_jobs, sweep_storage
 
 if TYPE_CHECKING:
     from ..runtime import Runtime
@@ -25,6 +26,8 @@ log = logging.getLogger(__name__)
 
 #: exit code of a worker process that ended itself because its job overran the hard limit
 HARD_LIMIT_EXIT = 70
+#: how often a worker's heartbeat sweeps left-over uploads (each worker; the sweep is idempotent)
+SWEEP_EVERY_S = 600.0
 
 
 @dataclass(frozen=True)
@@ -52,6 +55,8 @@ class _Heartbeat(threading.Thread):
         super().__init__(name="ecofab-heartbeat", daemon=True)
         self.rt, self.identity, self.hard_kill = rt, identity, hard_kill
         self.stopped = threading.Event()
+        self.swept = time.monotonic()  # the consumer swept as it started
+        self.looked = time.monotonic()
 
     def run(self) -> None:
         interval = self.rt.settings.heartbeat_interval_s
@@ -70,8 +75,14 @@ class _Heartbeat(threading.Thread):
         if running and self.hard_kill:
             self._enforce_hard_limit(running)
         reap_stale_jobs(self.rt)
+        if time.monotonic() - self.looked > self.rt.settings.lost_queued_after_s / 2:
+            self.looked = time.monotonic()
+            requeue_lost_jobs(self.rt)
         with self.rt.db.session() as s:
             WorkerRepository(s).forget_dead(older_than_s=max(60.0, 20 * self.rt.settings.stale_after_s))
+        if time.monotonic() - self.swept > SWEEP_EVERY_S:
+            self.swept = time.monotonic()
+            sweep_storage(self.rt)
 
     def _enforce_hard_limit(self, running) -> None:  # noqa: ANN001
         grace = max(5.0, 0.1 * running.time_limit_s)
@@ -88,18 +99,29 @@ class _Heartbeat(threading.Thread):
         os._exit(HARD_LIMIT_EXIT)
 
 
+def _die_with_parent() -> None:
+    """A worker process ends (SIGTERM: its job is handed back) when its consumer dies, even by SIGKILL: no orphan
+    worker keeps running a job into a database its service no longer holds."""
+    import ctypes
+
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
 def start_worker_process(rt: Runtime, hard_kill: bool = True) -> _Heartbeat:
     """Set up a freshly forked worker process: own DB connections, an identity, a heartbeat."""
     rt.db.engine.dispose(close=False)  # never share the parent's pooled connections after fork
+    _die_with_parent()
     identity = WorkerIdentity.new(rt.queue.url.split("?", 1)[0])
     rt.worker_id = identity.id
     beat = _Heartbeat(rt, identity, hard_kill)
     beat.beat()
     beat.start()
     rt.heartbeat = beat
-    for kind in rt.registry.all_kinds():  # once per process, not in the first job of each kind
-        if kind.preload is not None:
-            kind.preload()
+    # no tool core is imported here: each is imported by the first job that needs it, once per process
+    # (ecofab.lazy), so a worker is ready in a fraction of a second instead of after every tool's libraries
     return beat
 
 
@@ -125,4 +147,6 @@ def run_consumer(rt: Runtime, processes: int = 1) -> None:
         initial_delay=0.02, backoff=1.3, max_delay=rt.settings.queue_max_delay_s,
         check_worker_health=True, health_check_interval=2)
     reap_stale_jobs(rt)  # jobs lost while no worker was up are picked up at once
+    requeue_lost_jobs(rt)
+    sweep_storage(rt)
     consumer.run()

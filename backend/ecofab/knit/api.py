@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from flask import request
+from typing import TYPE_CHECKING
+
+from flask import Response, request
 
 from ..api.context import runtime
 from ..api.jobs import job_accepted
@@ -12,16 +14,33 @@ from ..api.tool_routes import make_tool_blueprint
 from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import ValidationFailed
 from ..jobs import service as jobs
-from . import services
+from ..lazy import lazy_module
 from .schemas import (
     ANNOTATION_KEYS,
+    DesignBody,
+    DesignResult,
+    FixtureMeshBody,
+    FixtureMeshResult,
     GridBody,
+    KnitDesignBody,
+    KnitDesignSchema,
+    KnitDesignSummary,
+    KnitDesignUpdate,
     LayoutParams,
+    MeshGeometry,
     MeshSummary,
+    PatternParams,
     RulesBody,
     RulesCheck,
     TemplateBody,
+    VocabularySchema,
 )
+
+if TYPE_CHECKING:
+    from . import design_services, services
+else:  # loaded by the first request or job that needs it (issue 18: the app builds without the tool cores)
+    services = lazy_module(f"{__package__}.services")
+    design_services = lazy_module(f"{__package__}.design_services")
 
 __all__ = ["bp"]
 
@@ -60,7 +79,7 @@ def _scale() -> float:
 def upload_mesh():
     """Upload a triangle mesh (.obj, .ply, .stl, .off): cleaned and checked; χ, genus, boundaries, bounding box."""
     upload, name, _ = accepted_upload(request.files, allowed=MESH_TYPES)
-    return services.create_mesh(runtime().uow(), upload.read(), name, _scale())
+    return services.create_mesh(runtime().uow(), upload.read(), name, _scale()).to_dict()
 
 
 @bp.route("/meshes/<string:mesh_id>", methods=["GET"])
@@ -68,7 +87,31 @@ def upload_mesh():
 @_problems(404)
 def get_mesh(mesh_id: str):
     """A stored mesh's summary."""
-    return services.get_mesh(runtime().uow(), mesh_id)
+    return services.get_mesh(runtime().uow(), mesh_id).to_dict()
+
+
+@bp.route("/meshes/<string:mesh_id>/surface", methods=["GET"])
+@bp.response(200, MeshGeometry)
+@_problems(404)
+def mesh_geometry(mesh_id: str):
+    """A stored mesh's vertices (cm) and triangles, for drawing it and placing rules on it."""
+    return services.mesh_geometry(runtime().uow(), mesh_id).to_dict()
+
+
+@bp.route("/vocabulary", methods=["GET"])
+@bp.response(200, VocabularySchema)
+def vocabulary():
+    """The composition rules (a knitter's names, their singularities), the texture library and the fixtures."""
+    return services.vocabulary_view().to_dict()
+
+
+@bp.route("/fixture-meshes", methods=["POST"])
+@bp.arguments(FixtureMeshBody)
+@bp.response(201, FixtureMeshResult)
+@_problems(404, 422)
+def fixture_mesh(body):
+    """Store a generated fixture (a hat, a tube, …) as a mesh, with the composition it is meant for."""
+    return services.create_fixture_mesh(runtime().uow(), body["name"]).to_dict()
 
 
 @bp.route("/meshes/<string:mesh_id>/rules/check", methods=["POST"])
@@ -77,16 +120,13 @@ def get_mesh(mesh_id: str):
 @_problems(404, 422)
 def check_rules(body, mesh_id: str):
     """Check a composition on a mesh: the indices against χ (what to add if they do not match), placement."""
-    return services.check_rules(services.mesh_surface(runtime().uow(), mesh_id), body)
+    return services.check_rules(services.mesh_surface(runtime().uow(), mesh_id), body).to_dict()
 
 
 def _checked(mesh_id: str, body: dict) -> None:
     """What can be refused at once is a 422 now, not a failed job: an unknown mesh (404), a composition whose
     indices cannot work on it."""
-    check = services.check_rules(services.mesh_surface(runtime().uow(), mesh_id),
-                                 {k: body.get(k) for k in ANNOTATION_KEYS})
-    if not check["ok"]:
-        raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
+    services.require_composition(runtime().uow(), mesh_id, {k: body.get(k) for k in ANNOTATION_KEYS})
 
 
 @bp.route("/meshes/<string:mesh_id>/field", methods=["POST"])
@@ -138,3 +178,110 @@ def template(body):
         raise ValidationFailed("give the quad size grid_cm", errors={"grid_cm": ["missing"]})
     services.check_template(runtime().uow(), body["mesh_ids"], {k: body.get(k) for k in ANNOTATION_KEYS})
     return job_accepted(jobs.submit_job(runtime(), "knit", "template", body))
+
+
+# --- labelling and patterns ------------------------------------------------------------------------------------
+
+@bp.route("/designs", methods=["POST"])
+@bp.arguments(DesignBody)
+@bp.response(200, DesignResult)
+@_problems(404, 409, 422)
+def check_design(body):
+    """Check a labelling of a layout (orientations, seams, shaping, textures, equal counts): knittable, or the
+    contradicting rules in words naming patches and sides; with ``complete`` (default) finished with the fewest
+    seams. Fast (Z3 on the patch graph: well under a second for a layout of tens of patches)."""
+    from . import pattern_services as ps
+
+    return ps.design_view(ps.layout_of_job(runtime().db, body["layout_job"]), body["labels"],
+                          body["complete"]).to_dict()
+
+
+@bp.route("/patterns", methods=["POST"])
+@bp.arguments(PatternParams)
+@bp.response(202, JobSchema)
+@_problems(404, 409, 422)
+def start_pattern(body):
+    """Generate the pattern of a labelled layout as a ``knit.pattern`` job (its result is PatternResult): stitches,
+    hand instructions, knitout per part run on the virtual knitting machine, yarn. A labelling that is not
+    knittable is a 422 now, with the explanation."""
+    from . import pattern_services as ps
+
+    ps.pattern_of(ps.layout_of_job(runtime().db, body["layout_job"]), body["labels"], body["gauge"])
+    return job_accepted(jobs.submit_job(runtime(), "knit", "pattern", body))
+
+
+@bp.route("/patterns/<string:job_id>/instructions.pdf", methods=["GET"])
+@bp.response(200, content_type="application/pdf")
+@_problems(404, 409)
+def pattern_pdf(job_id: str):
+    """The hand instructions of a finished pattern job with a chart per part, as PDF."""
+    from . import pattern_services as ps
+
+    return Response(ps.pattern_pdf_of_job(runtime(), job_id), mimetype="application/pdf",
+                    headers={"Content-Disposition": f'attachment; filename="knit-pattern-{job_id}.pdf"'})
+
+
+@bp.route("/patterns/<string:job_id>/charts/<int:run>.svg", methods=["GET"])
+@bp.response(200, content_type="image/svg+xml")
+@_problems(404, 409)
+def pattern_chart(job_id: str, run: int):
+    """One part's chart as SVG: rows from the bottom, purls shaded, decreases and increases marked."""
+    from . import pattern_services as ps
+
+    return Response(ps.chart_of_job(runtime(), job_id, run), mimetype="image/svg+xml")
+
+
+@bp.route("/patterns/<string:job_id>/knitout/<int:run>.k", methods=["GET"])
+@bp.response(200, content_type="text/plain")
+@_problems(404, 409)
+def pattern_knitout(job_id: str, run: int):
+    """One part's knitout program (``;!knitout-2``) of a finished pattern job."""
+    from . import pattern_services as ps
+
+    return Response(ps.knitout_of_job(runtime().db, job_id, run), mimetype="text/plain",
+                    headers={"Content-Disposition": f'attachment; filename="knit-{job_id}-part{run}.k"'})
+
+
+# --- saved designs ---------------------------------------------------------------------------------------------
+
+@bp.route("/saved-designs", methods=["GET"])
+@bp.response(200, KnitDesignSummary(many=True))
+def list_saved_designs():
+    """Saved knit designs, newest first (names and versions only)."""
+    return [d.to_dict() for d in design_services.list_designs(runtime().uow())]
+
+
+@bp.route("/saved-designs", methods=["POST"])
+@bp.arguments(KnitDesignBody)
+@bp.response(201, KnitDesignSchema)
+@_problems(422)
+def create_saved_design(body):
+    """Save a knit design: mesh, composition, layout job, labels, pattern settings."""
+    return design_services.create_design(runtime().uow(), body.pop("name"), body).to_dict()
+
+
+@bp.route("/saved-designs/<string:design_id>", methods=["GET"])
+@bp.response(200, KnitDesignSchema)
+@_problems(404)
+def get_saved_design(design_id: str):
+    """One saved knit design."""
+    return design_services.get_design(runtime().uow(), design_id).to_dict()
+
+
+@bp.route("/saved-designs/<string:design_id>", methods=["PUT"])
+@bp.arguments(KnitDesignUpdate)
+@bp.response(200, KnitDesignSchema)
+@_problems(404, 409, 422)
+def save_saved_design(body, design_id: str):
+    """Store a new version of a design loaded at ``version`` (409 when another tab saved it meanwhile)."""
+    version, name = body.pop("version"), body.pop("name")
+    return design_services.save_design(runtime().uow(), design_id, version, name, body).to_dict()
+
+
+@bp.route("/saved-designs/<string:design_id>", methods=["DELETE"])
+@bp.response(204)
+@_problems(404)
+def delete_saved_design(design_id: str):
+    """Delete a saved knit design."""
+    design_services.delete_design(runtime().uow(), design_id)
+    return ""

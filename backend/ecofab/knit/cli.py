@@ -1,4 +1,4 @@
-"""``ecofab knit …``: generated fixtures, and the cross field of a mesh with a composition."""
+"""``ecofab knit …``: generated fixtures, the cross field and quad layout of a mesh, its labels, its pattern."""
 
 from __future__ import annotations
 
@@ -7,6 +7,8 @@ import json
 import sys
 import time
 from pathlib import Path
+
+from .defaults import DEFAULT_GAUGE, DEFAULT_METRES_PER_100G
 
 __all__ = ["register"]
 
@@ -30,25 +32,32 @@ def cmd_fixture(args: argparse.Namespace) -> int:
 def _run(args: argparse.Namespace, *steps):  # noqa: ANN002, ANN202
     """Load the mesh and rules named on the command line and apply each ``step(surface, rules)``; a problem
     with the files or the composition ends the command with its message."""
-    from ..errors import ApiError
-    from .surface import MeshError, load_surface
-
     path = Path(args.mesh)
     if not path.is_file():
         raise SystemExit(f"ecofab knit: {args.mesh}: no such file")
+    data = path.read_bytes()  # the input is read before the meshing libraries are imported (start-up, issue 18)
+    from ..errors import ApiError
+    from .surface import MeshError, load_surface
+
     try:
-        surface = load_surface(path.read_bytes(), path.name, args.scale)
+        surface = load_surface(data, path.name, args.scale)
         rules = json.loads(Path(args.rules).read_text()) if args.rules else {"rules": []}
-        return path, [step(surface, rules) for step in steps]
+        views = [step(surface, rules) for step in steps]
+        return path, [None if v is None else v.to_dict() for v in views]
     except (MeshError, ApiError, json.JSONDecodeError, OSError) as exc:
         raise SystemExit(f"ecofab knit: {exc}") from None
 
 
-def cmd_field(args: argparse.Namespace) -> int:
-    from .services import build_field, build_grid_map
+def _services():  # noqa: ANN202 — imported once _run has read the input
+    from . import services
 
+    return services
+
+
+def cmd_field(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
-    path, (out, grid) = _run(args, build_field, lambda s, r: build_grid_map(s, r, args.grid)
+    path, (out, grid) = _run(args, lambda s, r: _services().build_field(s, r),
+                             lambda s, r: _services().build_grid_map(s, r, args.grid)
                              if (args.grid or r.get("grid_cm")) else None)
     summary = {"euler_characteristic": out["euler_characteristic"], "genus": out["genus"],
                "boundaries": out["boundaries"], "singularities": [
@@ -77,10 +86,9 @@ def cmd_field(args: argparse.Namespace) -> int:
 
 
 def cmd_layout(args: argparse.Namespace) -> int:
-    from .services import build_grid_map, layout_glb
-
     t0 = time.perf_counter()
-    path, (out,) = _run(args, lambda s, r: build_grid_map(s, r, args.grid))
+    path, (out,) = _run(args, lambda s, r: _services().build_grid_map(s, r, args.grid))
+    layout_glb = _services().layout_glb
     qm = out["quad_mesh"]
     stem = Path(args.out) if args.out else path.with_suffix("")
     stem.parent.mkdir(parents=True, exist_ok=True)
@@ -114,6 +122,92 @@ def cmd_layout(args: argparse.Namespace) -> int:
     return 0 if not layout["helices"] and qm["euler_characteristic"] == out["euler_characteristic"] else 1
 
 
+def _json_file(path: str, what: str) -> dict:
+    from ..errors import FileRejected
+
+    p = Path(path)
+    if not p.is_file():
+        raise FileRejected(f"{path}: no such file ({what})", file=path)
+    if p.stat().st_size > 64 * 2**20:
+        raise FileRejected(f"{path}: larger than 64 MB; is it a {what}?", file=path)
+    try:
+        doc = json.loads(p.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise FileRejected(f"{path}: not JSON ({exc})", file=path) from None
+    if not isinstance(doc, dict):
+        raise FileRejected(f"{path}: a {what} is a JSON object", file=path)
+    return doc
+
+
+def cmd_label(args: argparse.Namespace) -> int:
+    layout = _json_file(args.layout, "layout (written by ecofab knit layout)")
+    labels = _json_file(args.labels, "labels file") if args.labels else {}
+    from .pattern_services import design_view  # after reading the input (start-up, issue 18)
+
+    view = design_view(layout, labels, complete=args.complete).to_dict()
+    r = view["result"]
+    if args.json:
+        json.dump(view, sys.stdout, indent=2)
+        print()
+    elif r["knittable"]:
+        print(f"{args.layout}: knittable; {len(r['pieces'])} piece(s), seams on sides {r['seams'] or 'none'} "
+              f"({r['seconds']:.2f} s)")
+        for p in r["labels"]["patches"]:
+            print(f"  patch {p['patch']}: rows towards {p['orientation']}, {p['shaping']}"
+                  f"{' leaning ' + p['lean'] if p['lean'] != 'even' else ''}, {p['texture']}")
+    else:
+        print(f"{args.layout}: not knittable:")
+        for line in r["explanation"]:
+            print(f"  {line}")
+    return 0 if r["knittable"] else 1
+
+
+def cmd_pattern(args: argparse.Namespace) -> int:
+    from ..errors import FileRejected
+
+    design = _json_file(args.design, "design: {\"layout\": LAYOUT.json or a layout, \"labels\": {…}}")
+    layout = design.get("layout")
+    if isinstance(layout, str):
+        layout = _json_file(str(Path(args.design).parent / layout), "layout")
+    if not isinstance(layout, dict):
+        raise FileRejected(f"{args.design}: \"layout\" must name a .layout.json or hold a layout", file=args.design)
+    labels = design.get("labels") or {}
+    from .pattern_pdf import pattern_pdf  # after reading the input (start-up, issue 18)
+    from .pattern_services import pattern_of, pattern_view
+
+    view = pattern_view(layout, labels, args.gauge, args.metres_per_100g, validate=not args.no_validate).to_dict()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "pattern.txt").write_text(view["hand"]["text"])
+    from .hand_pattern import hand_pattern
+
+    kp = pattern_of(layout, labels, args.gauge)
+    (out / "pattern.pdf").write_bytes(pattern_pdf(kp, hand_pattern(kp)))
+    from .charts import chart_svg
+
+    for prog in view["knitout"]:
+        (out / f"part-{prog['run'] + 1}.k").write_text(prog["text"])
+        (out / f"part-{prog['run'] + 1}.chart.svg").write_text(chart_svg(kp, prog["run"]))
+    report = {k: v for k, v in view.items() if k not in ("hand",)}
+    report["knitout"] = [{k: v for k, v in p.items() if k != "text"} for p in view["knitout"]]
+    (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
+    if args.json:
+        json.dump(report, sys.stdout, indent=2)
+        print()
+    else:
+        y = view["yarn"]
+        print(f"{args.design}: {view['stitches']} stitches in {len(view['runs'])} part(s) at {args.gauge}; "
+              f"about {y['metres']:.0f} m / {y['grams']:.0f} g of yarn; knitout "
+              + ("checked on the virtual machine" if view["validated"] else
+                 "not checked" if args.no_validate else "REFUSED by the virtual machine")
+              + f"; wrote pattern.txt, pattern.pdf, {len(view['knitout'])} .k and chart .svg file(s) and report.json "
+              f"to {out}")
+        for p in view["knitout"]:
+            if p["error"]:
+                print(f"  part {p['run'] + 1}: {' '.join(p['error'].split())[:300]}")
+    return 0 if view["validated"] or args.no_validate else 1
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("knit", help="knit templates: fixtures, cross fields, quad layouts")
     s = p.add_subparsers(dest="knit_command", required=True)
@@ -137,3 +231,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     lay.add_argument("--out", help="output path without extension (default: next to the mesh)")
     lay.add_argument("--json", action="store_true")
     lay.set_defaults(func=cmd_layout)
+    lab = s.add_parser("label", help="check or complete the knitting labels of a layout (Z3)")
+    lab.add_argument("layout", help="a .layout.json written by ecofab knit layout")
+    lab.add_argument("--labels", help="a labels JSON file (patches, seams, equal_counts, textures)")
+    lab.add_argument("--complete", action="store_true", help="finish the labelling with the fewest seams")
+    lab.add_argument("--json", action="store_true")
+    lab.set_defaults(func=cmd_label)
+    pat = s.add_parser("pattern", help="stitches, hand instructions (text, PDF), knitout checked on the virtual "
+                                       "knitting machine, yarn estimate")
+    pat.add_argument("design", help='a JSON file {"layout": "NAME.layout.json", "labels": {…}}')
+    pat.add_argument("--gauge", default=DEFAULT_GAUGE, help=f"stitches x rows per 10 cm (default {DEFAULT_GAUGE})")
+    pat.add_argument("--metres-per-100g", type=float, default=DEFAULT_METRES_PER_100G,
+                     help=f"the yarn's length per 100 g (default {DEFAULT_METRES_PER_100G:g})")
+    pat.add_argument("--out", required=True, help="directory for pattern.txt, pattern.pdf, part-N.k, report.json")
+    pat.add_argument("--no-validate", action="store_true", help="skip the virtual machine")
+    pat.add_argument("--json", action="store_true")
+    pat.set_defaults(func=cmd_pattern)

@@ -6,6 +6,7 @@
 | hat | a hemisphere of radius 10 cm, open at the brim | 1 | C3 at the crown (a flat patch closes it) |
 | capsule | a closed pill, radius 5 cm, 10 cm of tube between the caps | 2 | C3 at each end |
 | pants | a sphere of radius 10 cm with three openings (a waist and two legs) | −1 | E1 where the legs split |
+| elbow | a sleeve bent through 90°: radius 4 cm, bend 12 cm | 0 | none: rounds, short rows outside the bend |
 | torus | a ring, 10 cm from the centre to the tube's axis, tube radius 4 cm | 0 | none; a seam round the tube |
 
 Centimetres. Deterministic (no random numbers).
@@ -18,7 +19,17 @@ from typing import Any
 import numpy as np
 import trimesh
 
-__all__ = ["FIXTURES", "fixture"]
+__all__ = ["FIXTURES", "FIXTURE_TITLES", "fixture"]
+
+#: what each fixture is, for a menu (the table above)
+FIXTURE_TITLES: dict[str, str] = {
+    "hat": "a hat: a hemisphere 20 cm across, open at the brim (C3 at the crown)",
+    "tube": "a sleeve: a tube 10 cm across and 20 cm long",
+    "capsule": "a closed pill, 10 cm across (C3 at each end)",
+    "pants": "pants: a sphere with a waist and two legs (E1 at the crotch)",
+    "elbow": "an elbow: a sleeve bent through 90°",
+    "torus": "a ring (a seam round the tube)",
+}
 
 
 def _tube(radius: float = 5.0, length: float = 20.0, sections: int = 32,
@@ -71,6 +82,21 @@ def _capsule() -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(m.vertices), np.asarray(m.faces)
 
 
+def _elbow(radius: float = 4.0, bend: float = 12.0, along: int = 24, around: int = 24) -> tuple[np.ndarray, np.ndarray]:
+    u = np.linspace(0, np.pi / 2, along + 1)
+    v = np.linspace(0, 2 * np.pi, around, endpoint=False)
+    uu, vv = np.meshgrid(u, v, indexing="ij")
+    V = np.stack([(bend + radius * np.cos(vv)) * np.cos(uu), (bend + radius * np.cos(vv)) * np.sin(uu),
+                  radius * np.sin(vv)], axis=-1).reshape(-1, 3)
+    F = []
+    for i in range(along):
+        for j in range(around):
+            a, b = i * around + j, i * around + (j + 1) % around
+            c, d = a + around, b + around
+            F += [[a, b, d], [a, d, c]]
+    return V, np.array(F)
+
+
 def _torus() -> tuple[np.ndarray, np.ndarray]:
     m = trimesh.creation.torus(major_radius=10.0, minor_radius=4.0, major_sections=48, minor_sections=20)
     m.merge_vertices()
@@ -83,6 +109,7 @@ FIXTURES: dict[str, tuple[Any, dict[str, Any]]] = {
     "hat": (_hat, {"grid_cm": 2.0, "rules": [{"rule": "C3", "at": [0, 0, 10], "spread_cm": 3.0}]}),
     "capsule": (_capsule, {"grid_cm": 2.0, "rules": [{"rule": "C3", "at": [0, 0, 10], "spread_cm": 2.5},
                                                      {"rule": "C3", "at": [0, 0, -10], "spread_cm": 2.5}]}),
+    "elbow": (_elbow, {"grid_cm": 2.0, "rules": []}),
     "pants": (_pants, {"grid_cm": 2.0, "rules": [{"rule": "E1", "at": [0, 0, -10]}]}),
     # a ring cannot be knit in rounds without a seam to start and end them (seed 4.1.5): one round the tube
     "torus": (_torus, {"grid_cm": 2.0, "rules": [], "seams": [{"closed": True, "points": [

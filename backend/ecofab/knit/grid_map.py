@@ -141,7 +141,10 @@ def _comb(surface: Surface, fld: CrossField,
 
 def cut_graph(surface: Surface, in_tree: np.ndarray, terminals: set[int]) -> np.ndarray:
     """Interior edges to cut along: those not in the dual tree, with dangling branches pruned away (a branch
-    ending at a vertex that is not a singularity carries no mismatch)."""
+    ending at a vertex that is not a singularity carries no mismatch).
+
+    ``in_tree``: ``(E,)`` bool over ``surface.edges``; ``terminals``: vertex ids (singularities) a branch may end
+    at. Returns an ``(E,)`` bool mask of the cut edges."""
     keep = ~in_tree.copy()
     E = surface.edges
     degree = np.zeros(len(surface.V), dtype=int)

@@ -18,7 +18,8 @@ import numpy as np
 
 from .surface import Surface
 
-__all__ = ["RULES", "RuleError", "RulePlacement", "Singularity", "check_composition", "fine_fan_vertices",
+__all__ = ["RULES", "RULE_TITLES", "RuleError", "RulePlacement", "Singularity", "check_composition",
+           "fine_fan_vertices",
            "parse_rules", "place_singularities"]
 
 #: rule → (indices of its singularities, what it makes)
@@ -34,6 +35,18 @@ RULES: dict[str, tuple[tuple[Fraction, ...], str]] = {
     "E6": ((Fraction(-1, 4),) * 4, "a hole (four corners)"),
 }
 MAX_RULES = 200
+#: what the menu calls each rule, in a knitter's words (seed Fig. 4.5); RULES says what it makes
+RULE_TITLES: dict[str, str] = {
+    "C1": "Close a tube with a slit seam",
+    "C2": "Close a tube with a flap",
+    "C3": "Close with a flat patch (a crown)",
+    "E1": "Split into two legs",
+    "E2": "Split into two legs with a seam",
+    "E3": "Branch, turning the rows (two corners)",
+    "E4": "Branch, turning the rows (four corners)",
+    "E5": "Knit a hole (two corners)",
+    "E6": "Knit a hole (four corners)",
+}
 
 
 class RuleError(ValueError):

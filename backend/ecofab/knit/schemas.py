@@ -8,10 +8,14 @@ from __future__ import annotations
 
 from marshmallow import Schema, fields, validate
 
-from ..fields import answer_list
+from ..fields import StrictBoolean, answer_list
+from .defaults import DEFAULT_GAUGE, DEFAULT_METRES_PER_100G
 
-__all__ = ["ANNOTATION_KEYS", "AnnotationsSchema", "FieldParams", "FieldResult", "GridBody", "GridResult",
-           "LayoutParams", "MeshSummary", "RulesBody", "RulesCheck", "TemplateBody", "TemplateParams", "TemplateResult"]
+__all__ = ["ANNOTATION_KEYS", "AnnotationsSchema", "DesignBody", "DesignResult", "FieldParams", "FieldResult",
+           "GridBody", "GridResult", "LayoutParams", "MeshSummary", "PatternParams", "PatternResult", "RulesBody",
+           "RulesCheck", "TemplateBody", "TemplateParams", "TemplateResult", "FixtureMeshBody", "FixtureMeshResult",
+           "KnitDesignBody", "KnitDesignSchema", "KnitDesignSummary", "KnitDesignUpdate", "MeshGeometry",
+           "VocabularySchema"]
 
 #: the keys of a rules document that reach the core
 ANNOTATION_KEYS = ("grid_cm", "rules", "strokes", "seams", "features", "symmetry")
@@ -244,3 +248,240 @@ class TemplateResult(Schema):
                                metadata={"description": "per variation, the quad vertices (k, 3)"})
     helices = fields.Integer(required=True)
     seconds = fields.Float(required=True)
+
+
+# --- labelling and patterns ---------------------------------------------------------------------------------
+
+_LABELS_DOC = ('{"patches": [{"patch": id, "orientation": "N"|"E"|"S"|"W", "shaping": "none"|"incdec"|'
+               '"short-rows", "lean": "even"|"left"|"right", "texture": name}], "seams": [{"side": id, "seam": '
+               'true|false}], "equal_counts": [[side, side]], "textures": {name: ["kp…", …]}}; every label optional')
+
+
+class DesignBody(Schema):
+    layout_job = fields.String(required=True, validate=validate.Length(min=1, max=64),
+                               metadata={"description": "a succeeded knit.layout job: the layout to label"})
+    labels = fields.Dict(load_default=dict, metadata={"description": _LABELS_DOC})
+    complete = StrictBoolean(load_default=True,
+                             metadata={"description": "finish the labelling with the fewest seams (else: check)"})
+
+
+class PatternParams(Schema):
+    layout_job = fields.String(required=True, validate=validate.Length(min=1, max=64),
+                               metadata={"description": "a succeeded knit.layout job"})
+    labels = fields.Dict(load_default=dict, metadata={"description": _LABELS_DOC})
+    gauge = fields.String(load_default=DEFAULT_GAUGE, validate=validate.Length(max=20),
+                          metadata={"description": "stitches x rows per 10 cm, e.g. 22x30"})
+    metres_per_100g = fields.Float(load_default=DEFAULT_METRES_PER_100G, validate=validate.Range(min=10, max=5000),
+                                   metadata={"description": "the yarn's length per 100 g"})
+    machine_check = StrictBoolean(load_default=True,
+                                  metadata={"description": "run every program on the virtual knitting machine"})
+
+
+class PatchLabelView(Schema):
+    patch = fields.Integer(required=True)
+    orientation = fields.String(required=True, allow_none=True)
+    shaping = fields.String(required=True, allow_none=True)
+    lean = fields.String(required=True, allow_none=True)
+    texture = fields.String(required=True, allow_none=True)
+
+
+class SeamLabelView(Schema):
+    side = fields.Integer(required=True)
+    seam = fields.Boolean(required=True)
+
+
+class LabelsView(Schema):
+    patches = fields.List(fields.Nested(PatchLabelView), required=True)
+    seams = fields.List(fields.Nested(SeamLabelView), required=True)
+    equal_counts = fields.List(fields.List(fields.Integer()), required=True)
+    textures = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), required=True)
+
+
+class StartRow(Schema):
+    patch = fields.Integer(required=True)
+    row = fields.Integer(required=True)
+
+
+class LabelResultView(Schema):
+    knittable = fields.Boolean(required=True)
+    labels = fields.Nested(LabelsView, required=True, allow_none=True,
+                           metadata={"description": "the complete labelling (when knittable)"})
+    seams = fields.List(fields.Integer(), required=True, metadata={"description": "side ids sewn"})
+    pieces = fields.List(fields.List(fields.Integer()), required=True, metadata={"description": "patch ids"})
+    start_rows = fields.List(fields.Nested(StartRow), required=True)
+    explanation = fields.List(fields.String(), required=True, metadata={"description": "why not, when not"})
+    patches_named = fields.List(fields.Integer(), required=True)
+    seconds = fields.Float(required=True)
+
+
+class LayoutSide(Schema):
+    id = fields.Integer(required=True)
+    patch = fields.Integer(required=True)
+    facing = fields.String(required=True, validate=validate.OneOf(["S", "E", "N", "W"]))
+    other = fields.Integer(required=True, allow_none=True, metadata={"description": "the patch across; null: edge"})
+    twin = fields.Integer(required=True, allow_none=True, metadata={"description": "the same edges seen from there"})
+    quads_along = fields.Integer(required=True)
+    length_cm = fields.Float(required=True)
+
+
+class PatchView(Schema):
+    id = fields.Integer(required=True)
+    quads = fields.Integer(required=True)
+    tube = fields.Boolean(required=True)
+
+
+class DesignResult(Schema):
+    result = fields.Nested(LabelResultView, required=True)
+    sides = fields.List(fields.Nested(LayoutSide), required=True)
+    patches = fields.List(fields.Nested(PatchView), required=True)
+
+
+class RunStart(Schema):
+    patch = fields.Integer(required=True)
+    cast_on = fields.Boolean(required=True)
+    from_runs = fields.List(fields.Integer(), required=True)
+
+
+class RunView(Schema):
+    id = fields.Integer(required=True)
+    piece = fields.Integer(required=True)
+    patches = fields.List(fields.Integer(), required=True)
+    closed = fields.Boolean(required=True, metadata={"description": "worked in the round"})
+    levels = fields.List(fields.Integer(), required=True)
+    starts = fields.List(fields.Nested(RunStart), required=True)
+    rows = fields.Integer(required=True)
+    short_rows = fields.Integer(required=True)
+    first_count = fields.Integer(required=True)
+    last_count = fields.Integer(required=True)
+    counts = fields.List(fields.Integer(), required=True, metadata={"description": "stitches per full row"})
+    height_cm = fields.Float(required=True)
+
+
+class HandView(Schema):
+    text = fields.String(required=True)
+    sections = fields.List(fields.Dict(), required=True)
+
+
+class KnitoutView(Schema):
+    run = fields.Integer(required=True)
+    lines = fields.Integer(required=True)
+    validated = fields.Boolean(required=True)
+    error = fields.String(required=True, allow_none=True, metadata={"description": "what the machine refused"})
+    loops = fields.Integer(required=True)
+    seconds = fields.Float(required=True)
+    notes = fields.List(fields.String(), required=True)
+    text = fields.String(required=True, metadata={"description": "the ;!knitout-2 program"})
+
+
+class MachineSeam(Schema):
+    run = fields.Integer(required=True)
+    continues = fields.List(fields.Integer(), required=True)
+
+
+class YarnPiece(Schema):
+    piece = fields.Integer(required=True)
+    stitches = fields.Integer(required=True)
+    metres = fields.Float(required=True)
+    grams = fields.Float(required=True)
+
+
+class YarnView(Schema):
+    pieces = fields.List(fields.Nested(YarnPiece), required=True)
+    stitches = fields.Integer(required=True)
+    metres = fields.Float(required=True)
+    grams = fields.Float(required=True)
+    loop_length_cm = fields.Float(required=True)
+    metres_per_100g = fields.Float(required=True)
+    assumption = fields.String(required=True)
+
+
+class PatternResult(Schema):
+    """The result of a pattern job (knit.pattern)."""
+
+    labels = fields.Nested(LabelResultView, required=True)
+    gauge = fields.String(required=True)
+    stitches = fields.Integer(required=True)
+    runs = fields.List(fields.Nested(RunView), required=True)
+    hand = fields.Nested(HandView, required=True)
+    knitout = fields.List(fields.Nested(KnitoutView), required=True)
+    validated = fields.Boolean(required=True, metadata={"description": "every program passed the virtual machine"})
+    machine_seams = fields.List(fields.Nested(MachineSeam), required=True)
+    yarn = fields.Nested(YarnView, required=True)
+    notes = fields.List(fields.String(), required=True)
+    seconds = fields.Float(required=True)
+
+
+# --- the knit page: vocabulary, fixtures, geometry, saved designs ----------------------------------------------
+
+class KnitRuleEntry(Schema):
+    code = fields.String(required=True, metadata={"description": "C1–C3 (contractions), E1–E6 (expansions)"})
+    title = fields.String(required=True, metadata={"description": "the menu's name, in a knitter's words"})
+    makes = fields.String(required=True)
+    kind = fields.String(required=True, validate=validate.OneOf(["contraction", "expansion"]))
+    singularities = fields.List(fields.String(), required=True, metadata={"description": "indices, e.g. 1/4"})
+    index_sum = fields.String(required=True, metadata={"description": "+1 for a contraction, −1 for an expansion"})
+
+
+class KnitFixtureEntry(Schema):
+    name = fields.String(required=True)
+    title = fields.String(required=True)
+
+
+class VocabularySchema(Schema):
+    rules = fields.List(fields.Nested(KnitRuleEntry), required=True)
+    textures = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), required=True,
+                           metadata={"description": "name → chart rows (k / p, right-side view, bottom row first)"})
+    fixtures = fields.List(fields.Nested(KnitFixtureEntry), required=True)
+
+
+class FixtureMeshBody(Schema):
+    name = fields.String(required=True, validate=validate.Length(min=1, max=40),
+                         metadata={"description": "a generated fixture: hat, tube, capsule, pants, elbow, torus"})
+
+
+class FixtureMeshResult(Schema):
+    mesh = fields.Nested(MeshSummary, required=True)
+    annotations = fields.Dict(required=True, metadata={"description": "the composition the fixture is meant for"})
+
+
+class MeshGeometry(Schema):
+    id = fields.String(required=True)
+    vertices = answer_list(fields.List(fields.Float()), "(n, 3) cm")
+    triangles = answer_list(fields.List(fields.Integer()), "(m, 3) vertex indices")
+
+
+class KnitDesignBody(Schema):
+    name = fields.String(load_default="My knit", validate=validate.Length(min=1, max=200))
+    mesh_id = fields.String(load_default=None, allow_none=True, validate=validate.Length(min=1, max=64))
+    annotations = fields.Dict(load_default=dict, metadata={"description": "the rules document (grid_cm, rules, …)"})
+    layout_job = fields.String(load_default=None, allow_none=True, validate=validate.Length(min=1, max=64),
+                               metadata={"description": "the knit.layout job meshed from it"})
+    labels = fields.Dict(load_default=dict, metadata={"description": _LABELS_DOC})
+    gauge = fields.String(load_default=DEFAULT_GAUGE, validate=validate.Length(max=20))
+    metres_per_100g = fields.Float(load_default=DEFAULT_METRES_PER_100G, validate=validate.Range(min=10, max=5000))
+
+
+class KnitDesignUpdate(KnitDesignBody):
+    version = fields.Integer(required=True, strict=True,
+                             metadata={"description": "the version it was loaded at (409 if saved elsewhere since)"})
+
+
+class KnitDesignSchema(Schema):
+    id = fields.String(required=True)
+    version = fields.Integer(required=True)
+    name = fields.String(required=True)
+    mesh_id = fields.String(required=True, allow_none=True)
+    annotations = fields.Dict(required=True)
+    layout_job = fields.String(required=True, allow_none=True)
+    labels = fields.Dict(required=True)
+    gauge = fields.String(required=True)
+    metres_per_100g = fields.Float(required=True)
+    created_at = fields.String(required=True, allow_none=True)
+    updated_at = fields.String(required=True, allow_none=True)
+
+
+class KnitDesignSummary(Schema):
+    id = fields.String(required=True)
+    name = fields.String(required=True)
+    version = fields.Integer(required=True)
+    updated_at = fields.String(required=True, allow_none=True)

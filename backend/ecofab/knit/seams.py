@@ -52,7 +52,9 @@ def _parse_lines(data: dict[str, Any], key: str, label: str) -> list[tuple[np.nd
 
 def feature_lines(surface: Surface, data: dict[str, Any]) -> tuple[np.ndarray, list[tuple[np.ndarray, np.ndarray]]]:
     """The feature lines of a rules document that are not seams, on ``surface``: their mesh edges, and per line
-    the faces beside it with the line's direction there (soft strokes, so the field runs along them)."""
+    the faces beside it with the line's direction there (soft strokes, so the field runs along them).
+
+    Returns ``(edges (k,), [(faces (f,), directions (f, 3)), …])``."""
     edges, strokes = [], []
     features = [(pts, closed) for pts, closed, seam in parse_features(data) if not seam]
     for i, (pts, closed) in enumerate(features):
@@ -72,7 +74,8 @@ def feature_lines(surface: Surface, data: dict[str, Any]) -> tuple[np.ndarray, l
 
 
 def seam_edges(surface: Surface, points: np.ndarray, closed: bool, which: int = 0, label: str = "seam") -> np.ndarray:
-    """Edge indices of the mesh path through the vertices nearest to ``points`` (shortest paths between them)."""
+    """Edge indices ``(k,)`` into ``surface.edges`` of the mesh path through the vertices nearest to ``points``
+    (``(p, 3)`` cm; shortest paths between consecutive ones, back to the first when ``closed``)."""
     V, E = surface.V, surface.edges
     h = surface.mean_edge_length()
     near = []  # type: ignore[var-annotated]
@@ -105,8 +108,8 @@ def seam_edges(surface: Surface, points: np.ndarray, closed: bool, which: int = 
 
 
 def cut_along(surface: Surface, edges: np.ndarray) -> Surface:
-    """The surface cut open along ``edges`` (interior edges become two boundary edges; vertices on the cut are
-    duplicated per side)."""
+    """The surface cut open along ``edges`` (``(k,)`` indices into ``surface.edges``): interior edges become two
+    boundary edges; vertices on the cut are duplicated per side."""
     if not len(edges):
         return surface
     cut = np.zeros(len(surface.edges), dtype=bool)

@@ -19,20 +19,35 @@ from .rules import RuleError, check_composition, fine_fan_vertices, parse_rules,
 from .seams import SeamError, apply_seams, feature_lines, parse_strokes
 from .surface import MeshError, Surface, load_surface, refined_for_grid, split_faces_around, surface_from_arrays
 from .symmetry import SymmetryError, with_symmetry
+from .views import (
+    FieldView,
+    FixtureMeshView,
+    GridMapView,
+    MeshGeometryView,
+    MeshView,
+    RulesCheckView,
+    TemplateLayoutView,
+    VocabularyView,
+)
 
 #: how a stored mesh's arrays (V in cm, F) are kept in the blob store: NumPy's .npz
 MESH_ARRAYS_TYPE = "application/x-npz"
 
-__all__ = ["build_field", "build_grid_map", "check_rules", "create_mesh", "get_mesh", "layout_glb",
-           "mesh_surface", "mesh_surfaces", "template_layout_view", "check_template"]
+__all__ = ["build_field", "build_grid_map", "check_rules", "create_fixture_mesh", "create_mesh", "get_mesh",
+           "layout_glb", "mesh_geometry", "vocabulary_view",
+           "mesh_surface", "mesh_surfaces", "require_composition", "template_layout_view", "check_template"]
 
 
-def create_mesh(uow: UnitOfWork, data: bytes, filename: str, scale: float = 1.0) -> dict[str, Any]:
+def create_mesh(uow: UnitOfWork, data: bytes, filename: str, scale: float = 1.0) -> MeshView:
     """Read, clean and store an upload; its summary (χ, genus, boundaries, bounding box) with an id."""
     try:
         surface = load_surface(data, filename, scale)
     except MeshError as exc:
         raise FileRejected(str(exc), file=filename, where_cm=exc.where) from None
+    return _store_surface(uow, surface, filename, scale)
+
+
+def _store_surface(uow: UnitOfWork, surface: Surface, filename: str, scale: float) -> MeshView:
     buf = io.BytesIO()
     np.savez_compressed(buf, V=surface.V.round(6), F=surface.F)
     with uow:
@@ -41,9 +56,40 @@ def create_mesh(uow: UnitOfWork, data: bytes, filename: str, scale: float = 1.0)
         arrays = uow.blobs.put(buf.getvalue(), filename=f"{filename}.npz", media_type=MESH_ARRAYS_TYPE)
         rec = uow.knit_meshes.add({"name": filename, "scale": scale, "arrays": arrays.id,
                                    "summary": surface.summary()}, name=filename[:200])
-        view = {"id": rec.id, "name": filename, **rec.data["summary"]}
+        view = MeshView(id=rec.id, name=filename, summary=rec.data["summary"])
         uow.commit()
     return view
+
+
+def create_fixture_mesh(uow: UnitOfWork, name: str) -> FixtureMeshView:
+    """Store a generated fixture (``fixtures.FIXTURES``) as a mesh; with it, the composition it is meant for."""
+    from .fixtures import FIXTURES, fixture
+
+    if name not in FIXTURES:
+        raise NotFound(f"there is no fixture {name!r}; there are {', '.join(FIXTURES)}")
+    V, F, rules = fixture(name)
+    view = _store_surface(uow, surface_from_arrays(V, F, f"{name}.obj"), f"{name}.obj", 1.0)
+    return FixtureMeshView(mesh=view.to_dict(), annotations=rules)
+
+
+def mesh_geometry(uow: UnitOfWork, mesh_id: str) -> MeshGeometryView:
+    """A stored mesh's vertices (cm) and triangles, for drawing and for placing rules by clicking on it."""
+    surface = mesh_surface(uow, mesh_id)
+    return MeshGeometryView(id=mesh_id, vertices=np.round(surface.V, 4).tolist(), triangles=surface.F.tolist())
+
+
+def vocabulary_view() -> VocabularyView:
+    """The composition rules with their knitter's names and singularities, the texture library, the fixtures."""
+    from .fixtures import FIXTURE_TITLES
+    from .rules import RULE_TITLES, RULES
+    from .textures import TEXTURES
+
+    rules = [{"code": code, "title": RULE_TITLES[code], "makes": makes,
+              "kind": "contraction" if code.startswith("C") else "expansion",
+              "singularities": [str(i) for i in indices], "index_sum": str(sum(indices))}
+             for code, (indices, makes) in RULES.items()]
+    return VocabularyView(rules=rules, textures={k: list(v) for k, v in TEXTURES.items()},
+                          fixtures=[{"name": k, "title": v} for k, v in FIXTURE_TITLES.items()])
 
 
 def _mesh(uow: UnitOfWork, mesh_id: str) -> Any:
@@ -53,10 +99,10 @@ def _mesh(uow: UnitOfWork, mesh_id: str) -> Any:
     return rec
 
 
-def get_mesh(uow: UnitOfWork, mesh_id: str) -> dict[str, Any]:
+def get_mesh(uow: UnitOfWork, mesh_id: str) -> MeshView:
     with uow:
         rec = _mesh(uow, mesh_id)
-        return {"id": rec.id, "name": rec.data["name"], **rec.data["summary"]}
+        return MeshView(id=rec.id, name=rec.data["name"], summary=rec.data["summary"])
 
 
 def mesh_surfaces(uow: UnitOfWork, mesh_ids: list[str]) -> list[Surface]:
@@ -78,7 +124,7 @@ def mesh_surface(uow: UnitOfWork, mesh_id: str) -> Surface:
     return mesh_surfaces(uow, [mesh_id])[0]
 
 
-def check_rules(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
+def check_rules(surface: Surface, rules: dict[str, Any]) -> RulesCheckView:
     """The composition's problems (index sum against χ, placement) in knitter's terms; 422 for a bad file."""
     rules = with_mirror_images(surface, rules)
     try:
@@ -93,19 +139,19 @@ def check_rules(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
             singular = place_singularities(surface, placements)
         except RuleError as exc:
             problems.append(str(exc))
-    return {"ok": not problems, "problems": problems, "grid_cm": grid,
-            "euler_characteristic": surface.euler_characteristic,
-            "singularities": [s.to_dict(surface.V) for s in singular]}
+    return RulesCheckView(ok=not problems, problems=problems, grid_cm=grid,
+                          euler_characteristic=surface.euler_characteristic,
+                          singularities=[s.to_dict(surface.V) for s in singular])
 
 
-def build_field(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
+def build_field(surface: Surface, rules: dict[str, Any]) -> FieldView:
     """Stage 1 of the pipeline: the cross field with the composition's singularities, verified, and its course
     and wale directions per face (for drawing). A composition that does not add up is a 422 saying what to add."""
     t0 = time.perf_counter()
     rules = with_mirror_images(surface, rules)
     check = check_rules(surface, rules)
-    if not check["ok"]:
-        raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
+    if not check.ok:
+        raise ValidationFailed(check.problems[0], errors={"rules": check.problems})
     placements, grid = parse_rules(rules)
     surface = with_seams(surface, rules)
     if grid:  # refined as the grid map will be, so the field drawn is the one the layout uses
@@ -120,22 +166,19 @@ def build_field(surface: Surface, rules: dict[str, Any]) -> dict[str, Any]:
     libigl = field_singularities(surface, field)
     wanted = {s.vertex: s.index for s in singular}
     course, wale = field.field_vectors()
-    return {"euler_characteristic": surface.euler_characteristic, "genus": surface.genus,
-            "boundaries": len(surface.boundary_loops),
-            "singularities": [s.to_dict(surface.V) for s in singular],
-            "exact": found == wanted,
-            # libigl's count of mismatches modulo 4 as a second opinion (it cannot see whole turns)
-            "libigl_agrees": libigl == {v: i for v, i in wanted.items() if i.denominator > 1},
-            "found": [{"vertex": v, "index": float(i), "position_cm": surface.V[v].round(4).tolist()}
-                      for v, i in sorted(found.items())],
-            "residual": field.residual, "faces": len(surface.F),
-            "vertices": surface.V.round(4).tolist(), "triangles": surface.F.tolist(),
-            "course": course.round(5).tolist(), "wale": wale.round(5).tolist(),
-            "seconds": round(time.perf_counter() - t0, 4)}
+    return FieldView(
+        euler_characteristic=surface.euler_characteristic, genus=surface.genus,
+        boundaries=len(surface.boundary_loops), singularities=[s.to_dict(surface.V) for s in singular],
+        exact=found == wanted, libigl_agrees=libigl == {v: i for v, i in wanted.items() if i.denominator > 1},
+        found=[{"vertex": v, "index": float(i), "position_cm": surface.V[v].round(4).tolist()}
+               for v, i in sorted(found.items())],
+        residual=field.residual, faces=len(surface.F), vertices=surface.V.round(4).tolist(),
+        triangles=surface.F.tolist(), course=course.round(5).tolist(), wale=wale.round(5).tolist(),
+        seconds=round(time.perf_counter() - t0, 4))
 
 
 def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | None = None,
-                   progress: Callable[[float, str], None] | None = None) -> dict[str, Any]:
+                   progress: Callable[[float, str], None] | None = None) -> GridMapView:
     """Stages 1–3 and the helix check: the field, the seamless integer-grid map at ``grid_cm`` (or the rules
     file's ``grid_cm``) with its seams (quarter turns, integer translations), fold-overs and helices, and the quad
     mesh extracted from it (vertices, quads, irregular vertices, χ). ``progress(fraction, message)`` per stage."""
@@ -144,8 +187,8 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
     report(0.02, "checking the composition")
     rules = with_mirror_images(surface, rules)
     check = check_rules(surface, rules)
-    if not check["ok"]:
-        raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
+    if not check.ok:
+        raise ValidationFailed(check.problems[0], errors={"rules": check.problems})
     placements, grid_from_rules = parse_rules(rules)
     h = grid_cm or grid_from_rules
     if not h:
@@ -183,33 +226,38 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
         warnings.append("hard strokes fix the direction under them and can make rows spiral: "
                         + (f"{len(helices)} helices found; soften a stroke or add a seam" if helices else
                            "no helix found"))
-    return {"euler_characteristic": surface.euler_characteristic, "grid_cm": h, "warnings": warnings,
-            "singularities": [s.to_dict(surface.V) for s in singular],
-            "seams": len(gm.seams), "seam_transitions": [{"quarter_turns": r, "translation": [tu, tv]}
-                                                          for r, tu, tv in translations],
-            "flipped_triangles": gm.flipped, "integer_error": gm.integer_error, "rounding": gm.rounding,
-            # where the map folds over (triangle centres, cm): the region to fix (move a rule, change the grid)
-            "fold_overs_cm": surface.V[surface.F[gm.flipped_faces]].mean(axis=1).round(4).tolist(),
-            "solves": gm.solves, "map_notes": gm.notes,
-            "helices": [{"quads": len(x.quads), "closed": x.closed, "polyline_cm": x.polyline_cm,
-                         "suggestion": x.suggestion(h)} for x in helices],
-            "uv": gm.uv.round(5).tolist(), "cut_faces": gm.cut_faces.tolist(),
-            "cut_to_vertex": gm.to_original.tolist(), "vertices": surface.V.round(4).tolist(),
-            # the triangles the map and `on_triangle` refer to (the upload's, cut at seams, refined where needed)
-            "triangles": surface.F.tolist(),
-            "quad_mesh": {"vertices": qm.vertices.round(4).tolist(), "quads": qm.quads.tolist(),
-                          "euler_characteristic": qm.euler_characteristic,
-                          "irregular": [{"vertex": v, "valence": int(qm.valence[v]),
-                                         "position_cm": qm.vertices[v].round(4).tolist()} for v in qm.irregular],
-                          "boundary_vertices": int(qm.boundary_vertices.sum()), "notes": qm.notes,
-                          # where each quad vertex lies on the triangle mesh: (triangle, u, v) of the grid map
-                          "on_triangle": [[f, round(u, 6), round(v, 6)] for f, u, v in qm.anchors]},
-            "coarse_mesh": {k: coarse[k] for k in ("patches", "separatrices", "patch_graph", "singularities",
-                                                   "euler_characteristic")},
-            "stage_seconds": {"prepare": round(t1 - t0, 4), "field": round(t2 - t1, 4),
-                              # the last map's solve; quads = extraction, helix check and repair, patches
-                              "grid_map": round(gm.seconds, 4), "quads": round(t4 - t2 - gm.seconds, 4)},
-            "seconds": round(time.perf_counter() - t0, 4)}
+    return GridMapView(
+        euler_characteristic=surface.euler_characteristic, grid_cm=h, warnings=warnings,
+        singularities=[s.to_dict(surface.V) for s in singular], seams=len(gm.seams),
+        seam_transitions=[{"quarter_turns": r, "translation": [tu, tv]} for r, tu, tv in translations],
+        flipped_triangles=gm.flipped, integer_error=gm.integer_error, rounding=gm.rounding,
+        fold_overs_cm=surface.V[surface.F[gm.flipped_faces]].mean(axis=1).round(4).tolist(),
+        solves=gm.solves, map_notes=gm.notes,
+        helices=[{"quads": len(x.quads), "closed": x.closed, "polyline_cm": x.polyline_cm,
+                  "suggestion": x.suggestion(h)} for x in helices],
+        uv=gm.uv.round(5).tolist(), cut_faces=gm.cut_faces.tolist(), cut_to_vertex=gm.to_original.tolist(),
+        vertices=surface.V.round(4).tolist(), triangles=surface.F.tolist(),
+        quad_mesh={"vertices": qm.vertices.round(4).tolist(), "quads": qm.quads.tolist(),
+             "euler_characteristic": qm.euler_characteristic,
+             "irregular": [{"vertex": v, "valence": int(qm.valence[v]),
+                            "position_cm": qm.vertices[v].round(4).tolist()} for v in qm.irregular],
+             "boundary_vertices": int(qm.boundary_vertices.sum()), "notes": qm.notes,
+             # where each quad vertex lies on the triangle mesh: (triangle, u, v) of the grid map
+             "on_triangle": [[f, round(u, 6), round(v, 6)] for f, u, v in qm.anchors]},
+        coarse_mesh={k: coarse[k] for k in ("patches", "separatrices", "patch_graph", "singularities",
+                                            "euler_characteristic")},
+        # grid_map: the last map's solve; quads: extraction, helix check and repair, patches
+        stage_seconds={"prepare": round(t1 - t0, 4), "field": round(t2 - t1, 4),
+                       "grid_map": round(gm.seconds, 4), "quads": round(t4 - t2 - gm.seconds, 4)},
+        seconds=round(time.perf_counter() - t0, 4))
+
+
+def require_composition(uow: UnitOfWork, mesh_id: str, rules: dict[str, Any]) -> None:
+    """What a field or layout request can be refused for at once (before its job): an unknown mesh (404), a
+    composition whose indices cannot work on it (422, saying what to add)."""
+    check = check_rules(mesh_surface(uow, mesh_id), rules)
+    if not check.ok:
+        raise ValidationFailed(check.problems[0], errors={"rules": check.problems})
 
 
 def check_template(uow: UnitOfWork, mesh_ids: list[str], rules: dict[str, Any]) -> None:
@@ -223,11 +271,12 @@ def check_template(uow: UnitOfWork, mesh_ids: list[str], rules: dict[str, Any]) 
     except TemplateError as exc:
         raise ValidationFailed(str(exc), errors={"mesh_ids": [str(exc)]}) from None
     check = check_rules(shapes[0], rules)
-    if not check["ok"]:
-        raise ValidationFailed(check["problems"][0], errors={"rules": check["problems"]})
+    if not check.ok:
+        raise ValidationFailed(check.problems[0], errors={"rules": check.problems})
 
 
-def template_layout_view(uow: UnitOfWork, mesh_ids: list[str], rules: dict[str, Any], grid_cm: float) -> dict[str, Any]:
+def template_layout_view(uow: UnitOfWork, mesh_ids: list[str], rules: dict[str, Any],
+                         grid_cm: float) -> TemplateLayoutView:
     """A parametric template (stored meshes with the same triangles) meshed with one quad layout: the shared
     quads and irregular vertices, and each variation's quad vertex positions."""
     from .templates import TemplateError, template_layout
@@ -244,11 +293,11 @@ def template_layout_view(uow: UnitOfWork, mesh_ids: list[str], rules: dict[str, 
     except (TemplateError, FieldError, GridMapError) as exc:
         raise ValidationFailed(str(exc), errors={"mesh_ids": [str(exc)]}) from None
     qm = layout.quads
-    return {"variations": len(shapes), "grid_cm": grid_cm, "quads": qm.quads.tolist(),
-            "euler_characteristic": qm.euler_characteristic,
-            "irregular": [{"vertex": v, "valence": int(qm.valence[v])} for v in qm.irregular],
-            "positions_cm": [p.round(4).tolist() for p in layout.positions], "helices": layout.helices,
-            "seconds": round(time.perf_counter() - t0, 4)}
+    return TemplateLayoutView(
+        variations=len(shapes), grid_cm=grid_cm, quads=qm.quads.tolist(), euler_characteristic=qm.euler_characteristic,
+        irregular=[{"vertex": v, "valence": int(qm.valence[v])} for v in qm.irregular],
+        positions_cm=[p.round(4).tolist() for p in layout.positions], helices=layout.helices,
+        seconds=round(time.perf_counter() - t0, 4))
 
 
 #: patch colours for viewing (glTF): a qualitative palette, cycled

@@ -86,7 +86,8 @@ def strips(V: np.ndarray, Q: np.ndarray) -> tuple[list[Strip], dict[tuple[int, i
 
 
 def quad_helices(V: np.ndarray, Q: np.ndarray) -> list[Strip]:
-    """Strips that run into themselves (see the module docstring)."""
+    """Strips that run into themselves (see the module docstring). ``V``: ``(n, 3)`` quad vertices, ``Q``:
+    ``(q, 4)`` quads."""
     all_strips, owner = strips(V, Q)
     emap = _edge_map(Q)
     # a valence-2 vertex (a +½ singularity, the end of a line seam) folds strips back on themselves: see

@@ -24,6 +24,9 @@ REFINE_ABOVE_STITCHES = 3.0
 #: uploads above these are refused (a knit template is a few thousand faces; 200 000 is a scan)
 MAX_MESH_BYTES = 50 * 1024 * 1024
 MAX_MESH_FACES = 200_000
+#: coordinates beyond this (cm; ten metres) are not a garment or a toy: a wrong scale, or a broken file (1e300
+#: coordinates overflowed every area and length to inf)
+MAX_COORDINATE_CM = 1000.0
 FORMATS = ("obj", "ply", "stl", "off")
 
 
@@ -104,12 +107,17 @@ def surface_from_arrays(V: np.ndarray, F: np.ndarray, name: str = "mesh") -> Sur
     notes = []
     if not np.isfinite(V).all():
         raise MeshError(f"{name}: some vertex coordinates are not numbers")
+    if len(V) and np.abs(V).max() > MAX_COORDINATE_CM:
+        raise MeshError(f"{name}: coordinates reach {np.abs(V).max():.3g} cm, beyond ±{MAX_COORDINATE_CM:g} cm: "
+                        "give the scale that turns the file's units into centimetres")
     m = trimesh.Trimesh(V, F, process=False)
     before_v = len(m.vertices)
     m.merge_vertices(merge_tex=True, merge_norm=True)
     if len(m.vertices) < before_v:
         notes.append(f"merged {before_v - len(m.vertices)} duplicate vertices")
     good = m.nondegenerate_faces() & m.unique_faces()
+    if not good.any():
+        raise MeshError(f"{name}: every face has zero area (or repeats another): there is no surface to knit")
     if not good.all():
         notes.append(f"removed {int((~good).sum())} degenerate or repeated faces")
         m.update_faces(good)

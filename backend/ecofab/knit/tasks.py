@@ -3,11 +3,18 @@ check), and meshing a parametric template. Each takes seconds to minutes, so non
 
 from __future__ import annotations
 
-from ..jobs.registry import JobContext, JobKind, JobRegistry, Progress
-from . import services
-from .schemas import ANNOTATION_KEYS, FieldParams, LayoutParams, TemplateParams
+from typing import TYPE_CHECKING
 
-__all__ = ["FieldParams", "LayoutParams", "TemplateParams", "register"]
+from ..jobs.registry import JobContext, JobKind, JobOutput, JobRegistry, Progress
+from ..lazy import lazy_module
+from .schemas import ANNOTATION_KEYS, FieldParams, LayoutParams, PatternParams, TemplateParams
+
+if TYPE_CHECKING:
+    from . import services
+else:  # loaded by the first request or job that needs it (issue 18: the app builds without the tool cores)
+    services = lazy_module(f"{__package__}.services")
+
+__all__ = ["FieldParams", "LayoutParams", "PatternParams", "TemplateParams", "register"]
 
 
 def _annotations(params: dict) -> dict:
@@ -16,18 +23,34 @@ def _annotations(params: dict) -> dict:
 
 def _field(params: dict, progress: Progress, ctx: JobContext) -> dict:
     progress(0.05, "building the cross field")
-    return services.build_field(services.mesh_surface(ctx.uow(), params["mesh_id"]), _annotations(params))
+    return services.build_field(services.mesh_surface(ctx.uow(), params["mesh_id"]), _annotations(params)).to_dict()
 
 
 def _template(params: dict, progress: Progress, ctx: JobContext) -> dict:
     progress(0.05, f"meshing {len(params['mesh_ids'])} variations with one layout")
-    return services.template_layout_view(ctx.uow(), params["mesh_ids"], _annotations(params), params["grid_cm"])
+    return services.template_layout_view(ctx.uow(), params["mesh_ids"], _annotations(params),
+                                         params["grid_cm"]).to_dict()
 
 
 def _layout(params: dict, progress: Progress, ctx: JobContext) -> dict:
     surface = services.mesh_surface(ctx.uow(), params["mesh_id"])
     return services.build_grid_map(surface, {k: params.get(k) for k in ANNOTATION_KEYS}, params["grid_cm"],
-                                   progress)
+                                   progress).to_dict()
+
+
+def _pattern(params: dict, progress: Progress, ctx: JobContext) -> JobOutput:
+    from ..errors import ValidationFailed
+    from ..jobs.errors import JobInputError
+    from . import pattern_services
+
+    layout = pattern_services.layout_of_job(ctx.db, params["layout_job"])
+    files: dict[str, tuple[bytes, str]] = {}  # the charts and the PDF, kept with the job (served as they are)
+    try:
+        view = pattern_services.pattern_view(layout, params.get("labels"), params["gauge"], params["metres_per_100g"],
+                                             params["machine_check"], progress, files)
+    except ValidationFailed as exc:
+        raise JobInputError(exc.detail) from None
+    return JobOutput(data=view.to_dict(), files=files)
 
 
 def register(registry: JobRegistry) -> None:
@@ -36,5 +59,7 @@ def register(registry: JobRegistry) -> None:
                               with_context=True, description="Mesh a surface: field, integer-grid map, quads"))
     registry.register(JobKind("knit", "field", _field, FieldParams, time_limit_s=300, max_attempts=2,
                               with_context=True, description="The cross field of a composition on a surface"))
+    registry.register(JobKind("knit", "pattern", _pattern, PatternParams, time_limit_s=900, max_attempts=2,
+                              with_context=True, description="Stitches, hand instructions and checked knitout"))
     registry.register(JobKind("knit", "template", _template, TemplateParams, time_limit_s=900, max_attempts=2,
                               with_context=True, description="Mesh a parametric template with one quad layout"))

@@ -6,7 +6,7 @@ Thin: each view validates with a schema, calls ``services`` and shapes the answe
 from __future__ import annotations
 
 import io
-from dataclasses import replace
+from typing import TYPE_CHECKING
 
 from flask import jsonify, request, send_file, url_for
 
@@ -18,7 +18,7 @@ from ..api.tool_routes import make_tool_blueprint
 from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import ValidationFailed
 from ..jobs import service as jobs
-from . import services
+from ..lazy import lazy_module
 from .schemas import (
     ComparisonCreate,
     ComparisonEdit,
@@ -31,6 +31,11 @@ from .schemas import (
     PartEdit,
     RuleSchema,
 )
+
+if TYPE_CHECKING:
+    from . import services
+else:  # loaded by the first request or job that needs it (issue 18: the app builds without the tool cores)
+    services = lazy_module(f"{__package__}.services")
 
 __all__ = ["bp"]
 
@@ -149,8 +154,7 @@ def list_comparisons():
 def create_comparison(body):
     """Compare two designs: stores the comparison (with any rules) and starts its job (see ``job``)."""
     comp = services.create_comparison(runtime().uow(), body["design_a"], body["design_b"], body["claim"],
-                                      body["rules"])
-    comp = replace(comp, job=_start(comp.id))
+                                      body["rules"], start=_start)
     return comp, 201, {"Location": url_for("lca.get_comparison", cid=comp.id)}
 
 

@@ -23,6 +23,8 @@ from .inventory import LciPart, PartialLci
 __all__ = ["ComparisonResult", "DirectionResult", "RuleError", "compare", "normalise_rules", "solve_direction"]
 
 RULE_OPS = (">=", "<=", "=")
+#: rules a comparison may have (each is a constraint of the model; a case study has a handful)
+MAX_RULES = 200
 
 
 class RuleError(ValueError):

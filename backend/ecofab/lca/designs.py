@@ -17,9 +17,12 @@ from .model import Board, Component, Design, DesignFileError
 from .parse_eagle import parse_eagle
 from .parse_kicad import parse_kicad
 
-__all__ = ["MAX_DESIGN_BYTES", "parse_bom", "parse_design"]
+__all__ = ["MAX_DESIGN_BYTES", "MAX_PARTS", "parse_bom", "parse_design"]
 
 MAX_DESIGN_BYTES = 25 * 1024 * 1024
+#: parts a design may have (a dense server board has about 10 000): a BOM line's quantity is expanded into parts,
+#: so a 47-byte BOM with a quantity of 10⁸ once grew a web worker to 5.6 GB
+MAX_PARTS = 20_000
 _REF = ("reference", "references", "designator", "designators", "refdes", "ref")
 _FOOT = ("footprint", "package", "case", "pcb footprint")
 _QTY = ("quantity", "qty", "count")
@@ -38,7 +41,12 @@ def parse_bom(data: bytes, filename: str = "bom.csv", board: Board | None = None
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError:
         raise DesignFileError(f"{filename}: not UTF-8 text; save the BOM as CSV (UTF-8)", file=filename) from None
-    rows = list(csv.reader(io.StringIO(text)))
+    reader = csv.reader(io.StringIO(text))
+    try:
+        rows = list(reader)
+    except csv.Error as exc:  # a stray carriage return, an unclosed quote
+        raise DesignFileError(f"{filename}, line {reader.line_num}: not CSV the way it is written ({exc}); save the "
+                              "BOM again as CSV", file=filename, line=reader.line_num) from None
     if not rows:
         raise DesignFileError(f"{filename}: the file is empty", file=filename)
     header = rows[0]
@@ -56,22 +64,32 @@ def parse_bom(data: bytes, filename: str = "bom.csv", board: Board | None = None
             raise DesignFileError(f"{filename}, line {line}: {len(row)} columns, the header has {len(header)}",
                                   file=filename, line=line)
         refs = [r for r in re.split(r"[,\s;]+", row[ref_col].strip()) if r]
+
+        def cell(col: int | None, row: list[str] = row) -> str:  # a short row leaves its last columns empty
+            return row[col].strip() if col is not None and col < len(row) else ""
+
         qty = 1
-        if qty_col is not None and row[qty_col].strip():
+        if cell(qty_col):
             try:
-                qty = int(float(row[qty_col]))
+                q = float(cell(qty_col))
             except ValueError:
-                raise DesignFileError(f"{filename}, line {line}: quantity {row[qty_col]!r} is not a number",
+                raise DesignFileError(f"{filename}, line {line}: quantity {cell(qty_col)!r} is not a number",
                                       file=filename, line=line) from None
+            if not (q >= 1 and q.is_integer() and q <= MAX_PARTS):
+                raise DesignFileError(f"{filename}, line {line}: quantity {cell(qty_col)!r} must be a whole "
+                                      f"number from 1 to {MAX_PARTS} (the most parts a design may have)",
+                                      file=filename, line=line)
+            qty = int(q)
+        if len(comps) + max(qty, len(refs)) > MAX_PARTS:
+            raise DesignFileError(f"{filename}, line {line}: more than {MAX_PARTS} parts; a design may have at most "
+                                  f"{MAX_PARTS}", file=filename, line=line)
         if len(refs) == 1 and qty > 1:
             refs = [f"{refs[0]}.{k + 1}" for k in range(qty)]
         if not refs:
             raise DesignFileError(f"{filename}, line {line}: no reference designator", file=filename, line=line)
         for ref in refs:
             pkg = row[foot_col].strip().split(":")[-1]
-            c = Component(ref=ref, value=row[val_col].strip() if val_col is not None else "", package=pkg,
-                          mpn=row[mpn_col].strip() if mpn_col is not None else "",
-                          manufacturer=row[man_col].strip() if man_col is not None else "")
+            c = Component(ref=ref, value=cell(val_col), package=pkg, mpn=cell(mpn_col), manufacturer=cell(man_col))
             size = passive_size(pkg)
             if size in CHIP_BODY_MM:
                 c.body_mm = CHIP_BODY_MM[size]
@@ -96,10 +114,12 @@ def parse_design(data: bytes, filename: str, board: Board | None = None) -> Desi
     if not data.strip():
         raise DesignFileError(f"{filename}: the file is empty", file=filename)
     lower = filename.lower()
-    if lower.endswith(".brd"):
-        return parse_eagle(data, filename)
-    if lower.endswith(".kicad_pcb"):
-        return parse_kicad(data, filename)
+    if lower.endswith((".brd", ".kicad_pcb")):
+        design = parse_eagle(data, filename) if lower.endswith(".brd") else parse_kicad(data, filename)
+        if len(design.components) > MAX_PARTS:
+            raise DesignFileError(f"{filename}: {len(design.components)} parts; a design may have at most "
+                                  f"{MAX_PARTS}", file=filename)
+        return design
     if lower.endswith(".csv"):
         return parse_bom(data, filename, board)
     raise DesignFileError(f"{filename}: unknown kind of design file; upload an EAGLE .brd, a KiCad .kicad_pcb or a "

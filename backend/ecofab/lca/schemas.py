@@ -11,7 +11,7 @@ from marshmallow import Schema, ValidationError, fields, validate, validates_sch
 
 from ..api.schemas import JobSchema
 from ..fields import answer_list
-from .compare import RULE_OPS
+from .compare import MAX_RULES, RULE_OPS
 
 __all__ = ["ComparisonCreate", "ComparisonEdit", "ComparisonSchema", "ComparisonSummary", "DesignSchema",
            "DesignSummary", "FactorsSchema", "OverridesSchema", "PartEdit", "RuleSchema"]
@@ -152,7 +152,7 @@ class ComparisonCreate(Schema):
     design_b = fields.String(required=True)
     claim = fields.String(load_default="both", validate=validate.OneOf(CLAIMS),
                           metadata={"description": "the claim to test; both: decide"})
-    rules = fields.List(fields.Nested(RuleSchema), load_default=list)
+    rules = fields.List(fields.Nested(RuleSchema), load_default=list, validate=validate.Length(max=MAX_RULES))
 
 
 class ComparisonEdit(Schema):

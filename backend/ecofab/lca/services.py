@@ -10,13 +10,14 @@ from __future__ import annotations
 import math
 import uuid
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 from ..errors import Conflict, FileRejected, NotFound, ValidationFailed
 from ..store.database import iso_utc
 from ..store.document_repository import StaleDocument
 from ..store.unit_of_work import UnitOfWork, retry_on_conflict
-from .compare import RuleError, compare, normalise_rules
+from .compare import MAX_RULES, RuleError, compare, normalise_rules
 from .designs import parse_design
 from .factors import FactorError, load_factors
 from .heuristics import cancel_identical
@@ -89,7 +90,7 @@ def create_design(uow: UnitOfWork, data: bytes, filename: str, board: dict[str, 
     with uow:
         fdb = _factors(uow)
         enrich(design, fdb)
-        rec = uow.lca_designs.add(design.to_dict(), name=design.name[:200])
+        rec = uow.lca_designs.add(design.to_dict(), **_design_columns(design))
         view = design_view(rec.id, rec.version, design, fdb)
         uow.commit()
     return view
@@ -116,9 +117,14 @@ def _design(uow: UnitOfWork, design_id: str) -> DesignView:
 
 def list_designs(uow: UnitOfWork) -> list[DesignSummaryView]:
     with uow:
-        return [DesignSummaryView(id=r.id, name=r.name, format=r.data["source_format"],
-                                  parts=sum(1 for c in r.data["components"] if not c["excluded"]),
-                                  updated_at=iso_utc(r.updated_at)) for r in uow.lca_designs.list()]
+        return [DesignSummaryView(id=r.id, name=r.name, format=r.source_format, parts=r.parts,
+                                  updated_at=iso_utc(r.updated_at)) for r in uow.lca_designs.summaries()]
+
+
+def _design_columns(design: Design) -> dict[str, Any]:
+    """What the list of designs shows, stored beside the document."""
+    return {"name": design.name[:200], "parts": sum(1 for c in design.components if not c.excluded),
+            "source_format": design.source_format[:20]}
 
 
 def delete_design(uow: UnitOfWork, design_id: str) -> None:
@@ -138,7 +144,7 @@ def edit_part(uow: UnitOfWork, design_id: str, ref: str, changes: dict[str, Any]
             _apply_edit(design, ref, changes)
             fdb = _factors(uow)
             enrich(design, fdb)  # re-infers what the user cleared
-            version = uow.lca_designs.save(design_id, version, design.to_dict())
+            version = uow.lca_designs.save(design_id, version, design.to_dict(), **_design_columns(design))
             _mark_stale(uow, design_id)
             view = design_view(design_id, version, design, fdb)
             uow.commit()
@@ -204,8 +210,13 @@ def list_comparisons(uow: UnitOfWork) -> list[ComparisonSummaryView]:
 
 
 def create_comparison(uow: UnitOfWork, a_id: str, b_id: str, claim: str = "both",
-                      rules: list[dict[str, Any]] | None = None) -> ComparisonView:
-    """A comparison of two stored designs with its claim and rules, stored only if every rule fits them."""
+                      rules: list[dict[str, Any]] | None = None,
+                      start: Callable[[str], dict[str, Any]] | None = None) -> ComparisonView:
+    """A comparison of two stored designs with its claim and rules, stored only if every rule fits them.
+
+    ``start(comparison_id)`` submits its job and returns the job's view. It runs after the commit — a worker must
+    find the comparison the job names — and when it fails (the queue down: 503) the comparison is deleted again,
+    so a failed create leaves nothing behind."""
     with uow:
         _load(uow, a_id)
         _load(uow, b_id)
@@ -216,10 +227,22 @@ def create_comparison(uow: UnitOfWork, a_id: str, b_id: str, claim: str = "both"
         rec = uow.lca_comparisons.add(data, design_a_id=a_id, design_b_id=b_id, stale=True)
         view = comparison_view(rec.id, rec.version, a_id, b_id, {**data, "stale": True})
         uow.commit()
-    return view
+    if start is None:
+        return view
+    try:
+        job = start(view.id)
+    except BaseException:
+        with uow:
+            uow.lca_comparisons.delete(view.id)
+            uow.commit()
+        raise
+    return replace(view, job=job)
 
 
 def _with_ids(rules: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    if len(rules) > MAX_RULES:
+        raise ValidationFailed(f"a comparison may have at most {MAX_RULES} rules; this one would have {len(rules)}",
+                               errors={"rules": [f"at most {MAX_RULES}"]})
     named = [{**r, "id": r.get("id") or f"r{uuid.uuid4().hex[:6]}"} for r in rules]
     seen: set[str] = set()
     for r in named:

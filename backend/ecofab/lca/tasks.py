@@ -2,10 +2,17 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from marshmallow import Schema, fields
 
 from ..jobs.registry import JobContext, JobKind, JobRegistry, Progress
-from . import services
+from ..lazy import lazy_module
+
+if TYPE_CHECKING:
+    from . import services
+else:  # loaded by the first request or job that needs it (issue 18: the app builds without the tool cores)
+    services = lazy_module(f"{__package__}.services")
 
 __all__ = ["CompareParams", "register"]
 

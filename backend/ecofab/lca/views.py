@@ -6,21 +6,18 @@ Units: lengths mm, areas mm², carbon footprints kg CO2e as [low, central, high]
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from typing import Any
+
+from ..views import View
 
 __all__ = ["ComparisonSummaryView", "ComparisonView", "DesignSummaryView", "DesignView"]
 
 
-class _View:
-    """A view as JSON (its fields, as the schema serialises them)."""
-
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)  # type: ignore[call-overload]
 
 
 @dataclass(frozen=True)
-class DesignView(_View):
+class DesignView(View):
     id: str
     version: int
     name: str
@@ -36,7 +33,7 @@ class DesignView(_View):
 
 
 @dataclass(frozen=True)
-class DesignSummaryView(_View):
+class DesignSummaryView(View):
     id: str
     name: str
     format: str
@@ -45,7 +42,7 @@ class DesignSummaryView(_View):
 
 
 @dataclass(frozen=True)
-class ComparisonView(_View):
+class ComparisonView(View):
     id: str
     version: int
     design_a: str
@@ -72,7 +69,7 @@ class ComparisonView(_View):
 
 
 @dataclass(frozen=True)
-class ComparisonSummaryView(_View):
+class ComparisonSummaryView(View):
     id: str
     design_a: str
     design_b: str

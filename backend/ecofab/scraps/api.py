@@ -6,6 +6,7 @@ Thin: each view validates with a schema, calls ``services`` and shapes the answe
 from __future__ import annotations
 
 import io
+from typing import TYPE_CHECKING, Any
 
 from flask import Response, request, send_file
 
@@ -17,7 +18,7 @@ from ..api.tool_routes import make_tool_blueprint
 from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import ValidationFailed
 from ..jobs import service as jobs
-from . import services
+from ..lazy import lazy_module
 from .schemas import (
     AddResult,
     AutoBin,
@@ -43,6 +44,11 @@ from .schemas import (
     VersionBody,
 )
 
+if TYPE_CHECKING:
+    from . import services
+else:  # loaded by the first request or job that needs it (issue 18: the app builds without the tool cores)
+    services = lazy_module(f"{__package__}.services")
+
 __all__ = ["bp"]
 
 bp = make_tool_blueprint("scraps", __name__, description="ScrapPack: patchwork from fabric scraps")
@@ -63,11 +69,16 @@ def _problems(*codes: int):
 
 # --- scrap sets ---------------------------------------------------------------------------------------
 
+def _json(view: Any) -> Any:
+    """A use case's typed view (or list of them) as the JSON its response schema declares."""
+    return [v.to_dict() for v in view] if isinstance(view, list) else view.to_dict()
+
+
 @bp.route("/sets", methods=["GET"])
 @bp.response(200, SetSummary(many=True))
 def list_sets():
     """The scrap sets, newest first."""
-    return services.list_sets(runtime().uow())
+    return _json(services.list_sets(runtime().uow()))
 
 
 @bp.route("/sets", methods=["POST"])
@@ -75,7 +86,7 @@ def list_sets():
 @bp.response(201, SetSchema)
 def create_set(body):
     """Create an empty scrap set."""
-    return services.create_set(runtime().uow(), body["name"])
+    return _json(services.create_set(runtime().uow(), body["name"]))
 
 
 @bp.route("/sets/<string:set_id>")
@@ -83,7 +94,7 @@ def create_set(body):
 @_problems(404)
 def get_set(set_id):
     """A scrap set: its scraps (sizes in inches, colours, source outline), bins and meta-bins."""
-    return services.get_set(runtime().uow(), set_id)
+    return _json(services.get_set(runtime().uow(), set_id))
 
 
 @bp.route("/sets/<string:set_id>/photos", methods=["POST"])
@@ -94,7 +105,7 @@ def add_photo(set_id):
     """Add the scraps found in a photo (1-inch square in the top-left corner); 422 says what to fix."""
     upload, name, _ = accepted_upload(request.files, allowed=PHOTO_TYPES)
     rt = runtime()
-    return services.add_photo(rt.uow(), set_id, upload.read(), name)
+    return _json(services.add_photo(rt.uow(), set_id, upload.read(), name))
 
 
 @bp.route("/sets/<string:set_id>/images", methods=["POST"])
@@ -117,7 +128,7 @@ def add_images(set_id):
     if not files:
         raise ValidationFailed("send the images as multipart parts named file", errors={"file": ["required"]})
     rt = runtime()
-    return services.add_images(rt.uow(), set_id, files, ppi)
+    return _json(services.add_images(rt.uow(), set_id, files, ppi))
 
 
 @bp.route("/sets/<string:set_id>/csv", methods=["POST"])
@@ -131,7 +142,7 @@ def add_csv(set_id):
         text = upload.read().decode("utf-8-sig")
     except UnicodeDecodeError:
         raise ValidationFailed(f"{name} is not UTF-8 text; save it as CSV UTF-8 and upload again") from None
-    return services.add_csv(runtime().uow(), set_id, text, name)
+    return _json(services.add_csv(runtime().uow(), set_id, text, name))
 
 
 @bp.route("/sets/<string:set_id>/scraps/<string:scrap_id>", methods=["PATCH"])
@@ -141,7 +152,7 @@ def add_csv(set_id):
 def edit_scrap(body, set_id, scrap_id):
     """Rename a scrap, mark it directional, or correct its outline (its rectangle is recomputed)."""
     rt = runtime()
-    return services.edit_scrap(rt.uow(), set_id, scrap_id, body)
+    return _json(services.edit_scrap(rt.uow(), set_id, scrap_id, body))
 
 
 @bp.route("/sets/<string:set_id>/scraps/<string:scrap_id>", methods=["DELETE"])
@@ -149,7 +160,7 @@ def edit_scrap(body, set_id, scrap_id):
 @_problems(404, 409)
 def delete_scrap(set_id, scrap_id):
     """Remove a scrap (a false detection, a piece given away)."""
-    return services.delete_scrap(runtime().uow(), set_id, scrap_id)
+    return _json(services.delete_scrap(runtime().uow(), set_id, scrap_id))
 
 
 @bp.route("/sets/<string:set_id>/scraps/<string:scrap_id>/image")
@@ -167,7 +178,7 @@ def scrap_image(set_id, scrap_id):
 @_problems(404, 409)
 def auto_bin(body, set_id):
     """Sort the scraps into colour bins by hierarchical clustering (CIE94 textile ΔE for colour)."""
-    return services.auto_bin(runtime().uow(), set_id, body["criterion"], body["colour_mode"], body["n_bins"])
+    return _json(services.auto_bin(runtime().uow(), set_id, body["criterion"], body["colour_mode"], body["n_bins"]))
 
 
 @bp.route("/sets/<string:set_id>/bins", methods=["PUT"])
@@ -176,7 +187,7 @@ def auto_bin(body, set_id):
 @_problems(404, 409, 422)
 def put_bins(body, set_id):
     """Replace the bins and meta-bins (move scraps, rename, add, remove)."""
-    return services.set_bins(runtime().uow(), set_id, body["bins"], body["meta_bins"])
+    return _json(services.set_bins(runtime().uow(), set_id, body["bins"], body["meta_bins"]))
 
 
 # --- sessions -----------------------------------------------------------------------------------------
@@ -187,7 +198,7 @@ def put_bins(body, set_id):
 @_problems(404, 422)
 def list_sessions(query):
     """A scrap set's packing sessions, most recent first."""
-    return services.list_sessions(runtime().uow(), query["set_id"])
+    return _json(services.list_sessions(runtime().uow(), query["set_id"]))
 
 
 @bp.route("/sessions", methods=["POST"])
@@ -196,8 +207,7 @@ def list_sessions(query):
 @_problems(404, 422)
 def create_session(body):
     """Start a packing session on a scrap set with a block strategy."""
-    settings = {k: body[k] for k in ("strategy", "seam_allowance_in", "threshold_in", "start_length_in")}
-    return services.create_session(runtime().uow(), body["set_id"], settings)
+    return _json(services.create_session(runtime().uow(), body))
 
 
 @bp.route("/sessions/<string:session_id>")
@@ -205,7 +215,7 @@ def create_session(body):
 @_problems(404)
 def get_session(session_id):
     """The session: patchwork pieces, inventory with leftovers, strips, metrics and the next side."""
-    return services.get_session(runtime().uow(), session_id)
+    return _json(services.get_session(runtime().uow(), session_id))
 
 
 @bp.route("/sessions/<string:session_id>/target", methods=["PUT"])
@@ -214,7 +224,7 @@ def get_session(session_id):
 @_problems(404, 409, 422)
 def put_target(body, session_id):
     """Set the size the patchwork should reach (a tote bag panel, a cushion), drawn over the design."""
-    return services.set_target(runtime().uow(), session_id, body)
+    return _json(services.set_target(runtime().uow(), session_id, body))
 
 
 @bp.route("/sessions/<string:session_id>/target", methods=["DELETE"])
@@ -222,7 +232,7 @@ def put_target(body, session_id):
 @_problems(404, 409)
 def delete_target(session_id):
     """Clear the target size."""
-    return services.set_target(runtime().uow(), session_id, None)
+    return _json(services.set_target(runtime().uow(), session_id, None))
 
 
 def _submit(kind: str, params: dict):
@@ -256,7 +266,7 @@ def request_auto(body, session_id):
 @_problems(404, 409, 422)
 def place(body, session_id):
     """Sew an option (optionally reordered) to the next side."""
-    return services.place_option(runtime().uow(), session_id, body["option"], body["order"], body["version"])
+    return _json(services.place_option(runtime().uow(), session_id, body))
 
 
 @bp.route("/sessions/<string:session_id>/undo", methods=["POST"])
@@ -265,7 +275,7 @@ def place(body, session_id):
 @_problems(404, 409, 422)
 def undo(body, session_id):
     """Take back the last step (with ``version``, only if the session is still at it: safe to retry)."""
-    return services.undo_redo(runtime().uow(), session_id, "undo", (body or {}).get("version"))
+    return _json(services.undo_redo(runtime().uow(), session_id, "undo", (body or {}).get("version")))
 
 
 @bp.route("/sessions/<string:session_id>/redo", methods=["POST"])
@@ -274,7 +284,7 @@ def undo(body, session_id):
 @_problems(404, 409, 422)
 def redo(body, session_id):
     """Put back the step last taken back (``version`` as for undo)."""
-    return services.undo_redo(runtime().uow(), session_id, "redo", (body or {}).get("version"))
+    return _json(services.undo_redo(runtime().uow(), session_id, "redo", (body or {}).get("version")))
 
 
 @bp.route("/sessions/<string:session_id>/revise", methods=["POST"])
@@ -283,9 +293,7 @@ def redo(body, session_id):
 @_problems(404, 409, 422)
 def revise(body, session_id):
     """An option after a hand edit (new order, a piece turned, a fabric swapped), re-evaluated."""
-    swap = body["swap"] and {"out": body["swap"]["out"], "in": body["swap"]["in_"]}
-    return services.revise_option(runtime().uow(), session_id, body["option"], order=body["order"], turn=body["turn"],
-                                  swap=swap, expected_version=body["version"])
+    return _json(services.revise_option(runtime().uow(), session_id, body))
 
 
 @bp.route("/sessions/<string:session_id>/swaps", methods=["POST"])
@@ -294,8 +302,7 @@ def revise(body, session_id):
 @_problems(404, 409, 422)
 def swaps(body, session_id):
     """Scraps that could replace one fabric of an option, least waste first."""
-    return services.list_swaps(runtime().uow(), session_id, body["option"], body["scrap_id"], body["bins"],
-                               body["version"])
+    return _json(services.list_swaps(runtime().uow(), session_id, body))
 
 
 @bp.route("/sessions/<string:session_id>/instructions")
@@ -303,7 +310,7 @@ def swaps(body, session_id):
 @_problems(404)
 def instructions_json(session_id):
     """The sewing instructions as data (the in-app preview; the PDF has the same steps)."""
-    return services.instructions_view(runtime().uow(), session_id)
+    return _json(services.instructions_view(runtime().uow(), session_id))
 
 
 @bp.route("/sessions/<string:session_id>/instructions.pdf")

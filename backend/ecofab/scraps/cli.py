@@ -17,29 +17,50 @@ __all__ = ["register"]
 
 
 def _load_set(path: Path, ppi: float | None):
-    from .inventory import load_image_folder, parse_size_csv
+    from .inventory import ScrapSetError
 
+    try:
+        return _read_set(path, ppi)
+    except ScrapSetError as exc:  # which file, which line, what to fix: one line, exit 2
+        raise SystemExit(f"ecofab scraps: {exc}") from None
+
+
+def _read_set(path: Path, ppi: float | None):
+    if not path.exists():
+        raise SystemExit(f"ecofab scraps: {path}: no such file or folder; give a folder of scrap images or a .csv "
+                         "of sizes")
     if path.is_dir():
+        from .inventory import load_image_folder
+
         return load_image_folder(path, ppi)
     if path.suffix.lower() == ".csv":
-        return parse_size_csv(path.read_text(), where=path.name)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise SystemExit(f"ecofab scraps: {path}: cannot be read as text ({exc})") from None
+        from .inventory import parse_size_csv
+
+        return parse_size_csv(text, where=path.name)
     raise SystemExit(f"ecofab scraps: {path} is neither a folder of scrap images nor a .csv of sizes")
 
 
 def cmd_auto(args: argparse.Namespace) -> int:
-    from .session import PackingSession, SessionSettings, best_rail_fence
-
     started = time.monotonic()
     search = args.start_length == "auto"
     with stdout_to_stderr():
         scraps = _load_set(Path(args.set), args.ppi)
+        from .session import PackingError, PackingSession, SessionSettings, best_rail_fence
+
         settings = SessionSettings(strategy=args.strategy, seam_allowance_in=args.seam_allowance,
                                    start_length_in=8.0 if search else float(args.start_length))
-        if search and args.strategy == "rail-fence":
-            session = best_rail_fence(scraps, settings, time_budget_s=args.time_budget)
-        else:
-            session = PackingSession(scraps, settings)
-            session.auto_complete(time_budget_s=args.time_budget)
+        try:
+            if search and args.strategy == "rail-fence":
+                session = best_rail_fence(scraps, settings, time_budget_s=args.time_budget)
+            else:
+                session = PackingSession(scraps, settings)
+                session.auto_complete(time_budget_s=args.time_budget)
+        except PackingError as exc:  # e.g. every scrap smaller than its seam allowances (a 1 × 1 px image)
+            raise SystemExit(f"ecofab scraps: {args.set}: {exc}") from None
         if args.save:
             Path(args.save).write_text(json.dumps(session.to_dict()))
     m = session.metrics()
@@ -56,11 +77,15 @@ def cmd_auto(args: argparse.Namespace) -> int:
 
 
 def cmd_extract(args: argparse.Namespace) -> int:
+    photo = Path(args.photo)
+    if not photo.is_file():
+        raise SystemExit(f"ecofab scraps: {photo}: no such file; give a photo (JPEG or PNG) of scraps on a "
+                         "calibration square")
+    data = photo.read_bytes()  # read before OpenCV is imported (start-up, issue 18)
     from .extract import ExtractionError, extract_photo
 
-    photo = Path(args.photo)
     try:
-        result = extract_photo(photo.read_bytes())
+        result = extract_photo(data)
     except ExtractionError as exc:
         print(json.dumps({"error": str(exc)}) if args.json else f"ecofab scraps extract: {exc}",
               file=sys.stdout if args.json else sys.stderr)
@@ -95,8 +120,17 @@ def cmd_pdf(args: argparse.Namespace) -> int:
 
     source = Path(args.session)
     if source.is_file():
-        session = PackingSession.from_dict(json.loads(source.read_text()))
+        try:
+            session = PackingSession.from_dict(json.loads(source.read_text()))
+        except (ValueError, KeyError, TypeError, AttributeError):
+            # JSON that is not a saved session, or not JSON at all (a CSV, a photo)
+            raise SystemExit(f"ecofab scraps pdf: {source}: not a saved session; write one with "
+                             "`ecofab scraps auto --save FILE`, or give a session id of the web app") from None
+    elif "/" in args.session or "." in args.session:  # a path, not an id: say so instead of asking the database
+        raise SystemExit(f"ecofab scraps pdf: {source}: no such file")
     else:  # a session id of the web app, in the configured database
+        from sqlalchemy.exc import SQLAlchemyError
+
         from ..config import load_settings
         from ..errors import ApiError
         from ..store.database import Database
@@ -106,7 +140,7 @@ def cmd_pdf(args: argparse.Namespace) -> int:
         db = Database(load_settings().database_url)
         try:
             session = load_session(SqlUnitOfWork(db), args.session)[0]
-        except ApiError:
+        except (ApiError, SQLAlchemyError):  # no such id, or no database with sessions (never migrated)
             raise SystemExit(f"ecofab scraps pdf: {args.session} is neither a session file (scraps auto --save) "
                              "nor a session id in the database") from None
         source = Path(f"session-{args.session[:8]}.json")

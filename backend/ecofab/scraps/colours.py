@@ -99,7 +99,8 @@ def silhouette(dist: np.ndarray, labels: np.ndarray) -> float:
 
 
 def suggest_bin_count(dist: np.ndarray, k_max: int = 10) -> int:
-    """The number of bins (2..k_max) whose average-linkage clustering has the best silhouette width."""
+    """The number of bins (2..k_max) whose average-linkage clustering has the best silhouette width; ``dist`` is
+    the ``(n, n)`` symmetric matrix of colour distances between the n scraps."""
     n = len(dist)
     if n <= 2:
         return 1

@@ -14,3 +14,10 @@ DEFAULT_MAX_OPTIONS = 50
 DEFAULT_TIME_BUDGET_S = 2.0
 #: options a step of the automatic run considers
 AUTO_MAX_OPTIONS = 20
+#: strips one block may have. A session's history is its sewing sequence (every state up to the current one is a
+#: step of the instructions, stored as what changed), so this also bounds the stored history: at most this many
+#: steps, plus the redo branch, which placing a strip drops. A real block has 4–40 strips.
+MAX_STRIPS = 200
+
+#: what strip options can be ranked by (ecofab.scraps.ranking); here so the API schemas need no colour science
+RANK_CRITERIA: tuple[str, ...] = ("waste", "colour", "tone", "brightness")

@@ -19,8 +19,9 @@ from reportlab.platypus import Image as RLImage
 from reportlab.platypus import PageBreak, Paragraph, SimpleDocTemplate, Spacer, Table, TableStyle
 
 from .model import Scrap
-from .render import fraction_in, hex_colour, patchwork_png
+from .render import hex_colour, patchwork_png
 from .session import PackingSession, PackingState
+from .units import fraction_in
 
 __all__ = ["instruction_steps", "instructions_pdf"]
 

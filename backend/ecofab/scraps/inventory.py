@@ -78,8 +78,11 @@ def scrap_from_image(data: bytes | Path, ppi: float, *, scrap_id: str, name: str
         if img.width * img.height > MAX_IMAGE_PIXELS:
             raise ScrapSetError(f"{name}: {img.width}×{img.height} px is too large; scale it down", file=name)
         img.load()
-    except (OSError, Image.DecompressionBombError) as exc:
-        raise ScrapSetError(f"{name}: not a readable image ({exc})", file=name) from None
+    except ScrapSetError:
+        raise
+    except Exception:  # noqa: BLE001 — Pillow raises OSError, SyntaxError, ValueError … for a broken file
+        # (its message names the in-memory buffer, "<_io.BytesIO object at 0x…>", which says nothing to a person)
+        raise ScrapSetError(f"{name}: not a readable image; give a PNG or JPEG photo of the scrap", file=name) from None
     img = _usable_rectangle(img)  # type: ignore[assignment]
     avg, dom = _colours(img)
     return Scrap(id=scrap_id, name=name, width_in=round(img.width / ppi, 4), height_in=round(img.height / ppi, 4),
@@ -112,13 +115,13 @@ def _natural(path: Path) -> tuple:
 def load_image_folder(folder: Path, ppi: float | None = None) -> list[Scrap]:
     """Every image in ``folder`` as a scrap; ``ppi`` defaults to what :func:`read_ppi` finds."""
     folder = Path(folder)
+    skip = set(_calibration_images(folder))
+    files = sorted((p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES and p not in skip), key=_natural)
+    if not files:  # said before the scale is asked for: there is nothing to scale
+        raise ScrapSetError(f"{folder}: no .png or .jpg scrap images found")
     ppi = ppi or read_ppi(folder)
     if ppi is None:
         raise ScrapSetError(f"{folder}: say its pixels per inch (--ppi, or scraps.json with pixels_per_inch)")
-    skip = set(_calibration_images(folder))
-    files = sorted((p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES and p not in skip), key=_natural)
-    if not files:
-        raise ScrapSetError(f"{folder}: no .png or .jpg scrap images found")
     return [scrap_from_image(p, ppi, scrap_id=f"s{i}", name=p.name) for i, p in enumerate(files)]
 
 
@@ -134,14 +137,30 @@ def _hex_colour(text: str, where: str, line: int) -> tuple[float, float, float]:
 def parse_size_csv(text: str | Iterable[str], where: str = "sizes.csv") -> list[Scrap]:
     """Scraps measured by hand: CSV with columns ``name, width_in, height_in, colour`` (header required)."""
     rows = csv.DictReader(io.StringIO(text) if isinstance(text, str) else text)
+    try:
+        scraps = _size_rows(rows, where)
+    except csv.Error as exc:  # a stray carriage return, an unclosed quote
+        raise ScrapSetError(f"{where} line {rows.line_num}: not CSV the way it is written ({exc}); save it again as "
+                            "CSV", file=where, line=rows.line_num) from None
+    if not scraps:
+        raise ScrapSetError(f"{where}: no rows after the header", file=where)
+    return scraps
+
+
+def _size_rows(rows: csv.DictReader, where: str) -> list[Scrap]:
+    from .scrap_set import MAX_SCRAPS
+
     need = {"name", "width_in", "height_in"}
     if rows.fieldnames is None or not need <= {f.strip().lower() for f in rows.fieldnames}:
         raise ScrapSetError(f"{where} line 1: the header must name the columns name, width_in, height_in "
                             "(and optionally colour)", file=where, line=1)
     scraps = []
     for i, raw in enumerate(rows):
-        row = {k.strip().lower(): (v or "").strip() for k, v in raw.items() if k}
+        row = {k.strip().lower(): (v or "").strip() for k, v in raw.items() if isinstance(k, str)}
         line = i + 2
+        if i >= MAX_SCRAPS:
+            raise ScrapSetError(f"{where} line {line}: more than {MAX_SCRAPS} scraps; a set holds at most "
+                                f"{MAX_SCRAPS}", file=where, line=line)
         try:
             w, h = float(row["width_in"]), float(row["height_in"])
         except ValueError:
@@ -152,6 +171,4 @@ def parse_size_csv(text: str | Iterable[str], where: str = "sizes.csv") -> list[
         rgb = _hex_colour(row["colour"], where, line) if row.get("colour") else (0.5, 0.5, 0.5)
         scraps.append(Scrap(id=f"s{i}", name=row["name"] or f"scrap {i + 1}", width_in=w, height_in=h,
                             avg_rgb=rgb, dominant_rgb=rgb))
-    if not scraps:
-        raise ScrapSetError(f"{where}: no rows after the header", file=where)
     return scraps

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from .constants import LENGTH_EPS_IN, MIN_LEFTOVER_IN
 from .model import Piece, Scrap, StripOption
 from .strip_options import option_waste
+from .units import fine_in, fraction_in
 
 __all__ = ["OptionEditError", "StripRules", "evaluate_strip", "reorder_option", "swap_candidates", "turn_piece"]
 
@@ -54,12 +55,13 @@ def evaluate_strip(pieces: Sequence[Piece], rules: StripRules) -> StripOption:
     if thickness <= LENGTH_EPS_IN:
         raise OptionEditError("a piece is narrower than its two seam allowances across the strip")
     if rules.thickness_max_in is not None and thickness > rules.thickness_max_in + LENGTH_EPS_IN:
-        raise OptionEditError(f"the strip would be {thickness:.2f} in thick; this side allows at most "
-                              f"{rules.thickness_max_in:.2f} in")
+        raise OptionEditError(f"the strip would be {fine_in(thickness, rules.thickness_max_in)} thick; this side "
+                              f"allows at most {fraction_in(rules.thickness_max_in)}")
     length = sum(lengths)
     overhang = length - rules.target_in
     if overhang < -LENGTH_EPS_IN:
-        raise OptionEditError(f"the pieces reach {length:.2f} in, short of the {rules.target_in:.2f} in side")
+        raise OptionEditError(f"the pieces reach {fine_in(length, rules.target_in)}, short of the "
+                              f"{fraction_in(rules.target_in)} side")
     if overhang > lengths[-1] + LENGTH_EPS_IN:
         raise OptionEditError("the last piece is too short to take the trimmed overhang; put a longer piece last")
     waste, _ = option_waste(pieces, rules.target_in, sa, rules.min_leftover_in)

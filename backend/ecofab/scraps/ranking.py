@@ -13,12 +13,12 @@ from typing import Literal
 import numpy as np
 
 from .colours import distance_matrix
+from .constants import RANK_CRITERIA
 from .model import Scrap, StripOption
 
 __all__ = ["RANK_CRITERIA", "rank_options", "score_option"]
 
 RankCriterion = Literal["waste", "colour", "tone", "brightness"]
-RANK_CRITERIA: tuple[str, ...] = ("waste", "colour", "tone", "brightness")
 _DISTANCE = {"colour": "colour", "tone": "tone", "brightness": "brightness"}
 
 

@@ -10,23 +10,11 @@ from PIL import Image, ImageDraw
 from .model import PlacedPiece, Scrap
 from .session import PackingState
 
-__all__ = ["fraction_in", "hex_colour", "patchwork_png", "patchwork_svg"]
+__all__ = ["hex_colour", "patchwork_png", "patchwork_svg"]
 
 
 def hex_colour(rgb: tuple[float, float, float]) -> str:
     return "#" + "".join(f"{max(0, min(255, round(c * 255))):02x}" for c in rgb)
-
-
-def fraction_in(value: float, denominator: int = 8) -> str:
-    """Inches to the nearest 1/8 the way a sewist writes them: ``3 3/8"``, ``1/4"``, ``12"``."""
-    eighths = round(value * denominator)
-    whole, rest = divmod(eighths, denominator)
-    if rest == 0:
-        return f'{whole}"'
-    num, den = rest, denominator
-    while num % 2 == 0:
-        num, den = num // 2, den // 2
-    return f'{whole} {num}/{den}"' if whole else f'{num}/{den}"'
 
 
 def _origin(state: PackingState) -> tuple[float, float]:

@@ -7,12 +7,22 @@ generated types then say so); ``allow_none`` where the value may be absent.
 
 from __future__ import annotations
 
-from marshmallow import EXCLUDE, Schema, fields, validate
+from typing import Any
+
+from marshmallow import EXCLUDE, Schema, ValidationError, fields, post_load, validate
 
 from ..fields import StrictBoolean
+from . import commands
 from .blocks import STRATEGIES
-from .constants import DEFAULT_MAX_OPTIONS, DEFAULT_TIME_BUDGET_S, LENGTH_THRESHOLD_IN, SEAM_ALLOWANCE_IN
-from .ranking import RANK_CRITERIA
+from .constants import (
+    DEFAULT_MAX_OPTIONS,
+    DEFAULT_TIME_BUDGET_S,
+    LENGTH_THRESHOLD_IN,
+    RANK_CRITERIA,
+    SEAM_ALLOWANCE_IN,
+)
+from .model import Piece
+from .session import PackingError, SessionSettings
 
 SIDES = ["top", "bottom", "left", "right"]
 
@@ -126,6 +136,10 @@ class ScrapEdit(Schema):
                           validate=validate.Length(min=3, max=2000),
                           metadata={"description": "corrected outline, [[x, y], …] in photo pixels"})
 
+    @post_load
+    def command(self, data: dict[str, Any], **_: Any) -> commands.EditScrap:
+        return commands.EditScrap(**data)
+
 
 class AutoBin(Schema):
     criterion = fields.String(load_default="colour", validate=validate.OneOf(["tone", "brightness", "colour"]))
@@ -148,6 +162,14 @@ class SessionCreate(Schema):
     seam_allowance_in = fields.Float(load_default=SEAM_ALLOWANCE_IN, validate=validate.Range(min=0, max=1))
     threshold_in = fields.Float(load_default=LENGTH_THRESHOLD_IN, validate=validate.Range(min=0, max=6))
     start_length_in = fields.Float(load_default=8.0, validate=validate.Range(min=1, max=100))
+
+    @post_load
+    def command(self, data: dict[str, Any], **_: Any) -> commands.NewSession:
+        set_id = data.pop("set_id")
+        try:
+            return commands.NewSession(set_id=set_id, settings=SessionSettings(**data))
+        except PackingError as exc:
+            raise ValidationError(str(exc)) from None
 
 
 class SettingsView(Schema):
@@ -259,6 +281,11 @@ class TargetSchema(Schema):
     width_in = fields.Float(required=True, validate=validate.Range(min=1, max=200))
     height_in = fields.Float(required=True, validate=validate.Range(min=1, max=200))
 
+    @post_load
+    def command(self, data: dict[str, Any], **_: Any) -> commands.Target:
+        return commands.Target(label=data["label"] or "target", width_in=data["width_in"],
+                               height_in=data["height_in"])
+
 
 class VersionBody(Schema):
     version = fields.Integer(load_default=None, allow_none=True,
@@ -276,6 +303,10 @@ class OptionIn(Schema):
     pieces = fields.List(fields.Nested(PieceSchema), required=True, validate=validate.Length(min=1, max=200))
     target_in = fields.Float(required=True, validate=validate.Range(min=0))
 
+    @post_load
+    def command(self, data: dict[str, Any], **_: Any) -> commands.ChosenStrip:
+        return commands.ChosenStrip(pieces=tuple(Piece(**p) for p in data["pieces"]), target_in=data["target_in"])
+
 
 class PlaceBody(Schema):
     option = fields.Nested(OptionIn, required=True, metadata={"description": "an option from an options job"})
@@ -283,6 +314,10 @@ class PlaceBody(Schema):
                         metadata={"description": "scrap ids in sewing order (a permutation of the option's)"})
     version = fields.Integer(load_default=None, allow_none=True,
                              metadata={"description": "the session version the option was made for"})
+
+    @post_load
+    def command(self, data: dict[str, Any], **_: Any) -> commands.PlaceStrip:
+        return commands.PlaceStrip(option=data["option"], order=data["order"], expected_version=data["version"])
 
 
 class SwapSchema(Schema):
@@ -297,12 +332,23 @@ class ReviseBody(Schema):
     swap = fields.Nested(SwapSchema, load_default=None, allow_none=True)
     version = fields.Integer(load_default=None, allow_none=True)
 
+    @post_load
+    def command(self, data: dict[str, Any], **_: Any) -> commands.ReviseStrip:
+        swap = data["swap"] and (data["swap"]["out"], data["swap"]["in_"])
+        return commands.ReviseStrip(option=data["option"], order=data["order"], turn=data["turn"], swap=swap,
+                                    expected_version=data["version"])
+
 
 class SwapsBody(Schema):
     option = fields.Nested(OptionIn, required=True)
     scrap_id = fields.String(required=True, metadata={"description": "the fabric to replace"})
     bins = fields.List(fields.String(), load_default=list, metadata={"description": "only from these bins"})
     version = fields.Integer(load_default=None, allow_none=True)
+
+    @post_load
+    def command(self, data: dict[str, Any], **_: Any) -> commands.FindSwaps:
+        return commands.FindSwaps(option=data["option"], scrap_id=data["scrap_id"], bins=data["bins"] or None,
+                                  expected_version=data["version"])
 
 
 class ScoresView(Schema):

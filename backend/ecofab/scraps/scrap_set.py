@@ -8,7 +8,10 @@ from typing import Any, Literal
 from .colours import bin_scraps
 from .model import Scrap
 
-__all__ = ["ScrapSet", "ScrapSetEditError"]
+__all__ = ["MAX_SCRAPS", "ScrapSet", "ScrapSetEditError"]
+
+#: scraps a set may hold (a quilter's whole stash photographed is a few hundred; the options search grows with it)
+MAX_SCRAPS = 2000
 
 ColourMode = Literal["dominant", "average"]
 
@@ -30,7 +33,10 @@ class ScrapSet:
     next_id: int = 0
 
     def add(self, scraps: list[Scrap], sources: list[dict[str, Any] | None] | None = None) -> list[Scrap]:
-        """Add scraps, giving each a fresh id of this set; returns them as stored."""
+        """Add scraps, giving each a fresh id of this set; returns them as stored. At most MAX_SCRAPS in a set."""
+        if len(self.scraps) + len(scraps) > MAX_SCRAPS:
+            raise ScrapSetEditError(f"a scrap set holds at most {MAX_SCRAPS} scraps; it has {len(self.scraps)} and "
+                                    f"this adds {len(scraps)}: start another set")
         added = []
         for k, s in enumerate(scraps):
             sid = f"s{self.next_id}"

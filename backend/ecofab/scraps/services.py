@@ -19,19 +19,32 @@ from ..errors import Conflict, FileRejected, NotFound, ValidationFailed
 from ..store.database import iso_utc
 from ..store.document_repository import StaleDocument
 from ..store.unit_of_work import UnitOfWork, retry_on_conflict
+from .commands import EditScrap, FindSwaps, NewSession, PlaceStrip, ReviseStrip, Target
 from .constants import DEFAULT_MAX_OPTIONS, DEFAULT_TIME_BUDGET_S
 from .extract import ExtractionError, extract_photo, scrap_from_polygon
 from .inventory import ScrapSetError, parse_size_csv, scrap_from_image
-from .model import Piece, Scrap, StripOption
+from .model import Scrap, StripOption
 from .option_edits import OptionEditError, evaluate_strip, reorder_option, swap_candidates, turn_piece
 from .ranking import rank_options
 from .scrap_set import ScrapSet, ScrapSetEditError
-from .session import PackingError, PackingSession, SessionSettings
+from .session import PackingError, PackingSession
+from .views import (
+    AddedView,
+    AutoRunView,
+    InstructionsView,
+    OptionsView,
+    OptionView,
+    SessionSummaryView,
+    SessionView,
+    SetSummaryView,
+    SetView,
+    SwapsView,
+)
 
 __all__ = ["add_csv", "add_images", "add_photo", "auto_bin", "create_session", "create_set", "delete_scrap",
            "edit_scrap", "get_session", "get_set", "instructions_pdf", "instructions_view", "list_sessions",
            "list_sets", "list_swaps", "place_option", "render_png", "render_svg", "revise_option", "run_auto",
-           "run_options", "scrap_image", "session_view", "set_bins", "set_target", "set_view", "undo_redo"]
+           "run_options", "scrap_image", "set_bins", "set_target", "undo_redo"]
 
 #: image types a photo or scrap image may be stored as, by the format Pillow reads in its bytes
 MEDIA_TYPES = {"JPEG": "image/jpeg", "PNG": "image/png", "WEBP": "image/webp", "TIFF": "image/tiff",
@@ -40,10 +53,10 @@ MEDIA_TYPES = {"JPEG": "image/jpeg", "PNG": "image/png", "WEBP": "image/webp", "
 
 # --- scrap sets ---------------------------------------------------------------------------------------
 
-def create_set(uow: UnitOfWork, name: str) -> dict[str, Any]:
+def create_set(uow: UnitOfWork, name: str) -> SetView:
     with uow:
-        rec = uow.scrap_sets.add(ScrapSet(name=name).to_dict(), name=name)
-        view = set_view(rec.id, rec.version, ScrapSet.from_dict(rec.data))
+        rec = uow.scrap_sets.add(ScrapSet(name=name).to_dict(), name=name, scraps=0)
+        view = SetView.of(rec.id, rec.version, ScrapSet.from_dict(rec.data))
         uow.commit()
     return view
 
@@ -55,59 +68,57 @@ def _set(uow: UnitOfWork, set_id: str) -> tuple[ScrapSet, int]:
     return ScrapSet.from_dict(rec.data), rec.version
 
 
-def get_set(uow: UnitOfWork, set_id: str) -> dict[str, Any]:
+def get_set(uow: UnitOfWork, set_id: str) -> SetView:
     with uow:
         ss, version = _set(uow, set_id)
-    return set_view(set_id, version, ss)
+    return SetView.of(set_id, version, ss)
 
 
-def list_sets(uow: UnitOfWork) -> list[dict[str, Any]]:
+def list_sets(uow: UnitOfWork) -> list[SetSummaryView]:
     with uow:
-        return [{"id": r.id, "name": r.name, "scraps": len(r.data["scraps"]), "updated_at": iso_utc(r.updated_at)}
-                for r in uow.scrap_sets.list()]
+        return [SetSummaryView(id=r.id, name=r.name, scraps=r.scraps, updated_at=iso_utc(r.updated_at))
+                for r in uow.scrap_sets.summaries()]
 
 
 def _save_set(uow: UnitOfWork, set_id: str, version: int, scrap_set: ScrapSet) -> int:
     try:
-        return uow.scrap_sets.save(set_id, version, scrap_set.to_dict(), name=scrap_set.name)
+        return uow.scrap_sets.save(set_id, version, scrap_set.to_dict(), name=scrap_set.name,
+                                   scraps=len(scrap_set.scraps))
     except StaleDocument:
         raise Conflict("the scrap set was changed elsewhere meanwhile; reload it and try again") from None
 
 
-def _edit_set(uow: UnitOfWork, set_id: str, change: Callable[[UnitOfWork, ScrapSet], None]) -> dict[str, Any]:
+def _edit_set(uow: UnitOfWork, set_id: str, change: Callable[[UnitOfWork, ScrapSet], None]) -> SetView:
     """One edit of a scrap set in one unit of work: ``change(uow, set)`` alters the set in place."""
     with uow:
         ss, version = _set(uow, set_id)
         change(uow, ss)
-        view = set_view(set_id, _save_set(uow, set_id, version, ss), ss)
+        view = SetView.of(set_id, _save_set(uow, set_id, version, ss), ss)
         uow.commit()
     return view
 
 
 def _append(uow: UnitOfWork, set_id: str, make: Callable[[UnitOfWork], tuple[list[Scrap], list[Any] | None]],
-            extra: dict[str, Any] | None = None) -> dict[str, Any]:
+            photo: dict[str, Any] | None = None) -> AddedView:
     """Store new scraps (``make`` puts their images and returns them) and add them to the set, in one unit of
     work. Appends commute, so when another upload saved first (several photos dropped at once) the whole use case
     runs again on the fresher set instead of refusing: no upload is lost."""
 
-    def use_case() -> dict[str, Any]:
+    def use_case() -> AddedView:
         with uow:
             ss, version = _set(uow, set_id)
             scraps, sources = make(uow)
-            added = ss.add(scraps, sources)
-            version = uow.scrap_sets.save(set_id, version, ss.to_dict(), name=ss.name)
-            view = {"set": set_view(set_id, version, ss), **(extra or {}), "added": [s.id for s in added]}
+            try:
+                added = ss.add(scraps, sources)
+            except ScrapSetEditError as exc:  # the set is full
+                raise ValidationFailed(str(exc), errors={"scraps": [str(exc)]}) from None
+            version = uow.scrap_sets.save(set_id, version, ss.to_dict(), name=ss.name, scraps=len(ss.scraps))
+            view = AddedView(set=SetView.of(set_id, version, ss), added=[s.id for s in added], photo=photo)
             uow.commit()
         return view
 
     return retry_on_conflict(use_case, "the scrap set (many uploads at once)", attempts=20)
 
-
-def set_view(set_id: str, version: int, ss: ScrapSet) -> dict[str, Any]:
-    return {"id": set_id, "version": version, "name": ss.name,
-            "scraps": [{**asdict(s), "source": ss.sources.get(s.id)} for s in ss.scraps],
-            "bins": ss.bins, "meta_bins": ss.meta_bins, "count": len(ss.scraps),
-            "total_area_in2": round(sum(s.area_in2 for s in ss.scraps), 3)}
 
 
 def _media_type(data: bytes, filename: str) -> str:
@@ -118,7 +129,7 @@ def _media_type(data: bytes, filename: str) -> str:
     return MEDIA_TYPES.get(fmt, "application/octet-stream")
 
 
-def add_photo(uow: UnitOfWork, set_id: str, data: bytes, filename: str) -> dict[str, Any]:
+def add_photo(uow: UnitOfWork, set_id: str, data: bytes, filename: str) -> AddedView:
     """Extract the scraps of a photo into the set; the photo is kept (as the type its bytes are) so outlines can
     be corrected later. One transaction: the photo, every crop and the set change land together or not at all."""
     with uow:
@@ -143,10 +154,10 @@ def add_photo(uow: UnitOfWork, set_id: str, data: bytes, filename: str) -> dict[
                             "polygon": [list(p) for p in e.polygon], "rect_px": list(e.rect_px)})
         return scraps, sources
 
-    return _append(uow, set_id, make, {"photo": photo})
+    return _append(uow, set_id, make, photo)
 
 
-def add_images(uow: UnitOfWork, set_id: str, files: list[tuple[str, bytes]], ppi: float) -> dict[str, Any]:
+def add_images(uow: UnitOfWork, set_id: str, files: list[tuple[str, bytes]], ppi: float) -> AddedView:
     with uow:
         _set(uow, set_id)
     scraps = []
@@ -172,7 +183,7 @@ def _as_png(data: bytes) -> bytes:
     return buf.getvalue()
 
 
-def add_csv(uow: UnitOfWork, set_id: str, text: str, filename: str) -> dict[str, Any]:
+def add_csv(uow: UnitOfWork, set_id: str, text: str, filename: str) -> AddedView:
     with uow:
         _set(uow, set_id)
     try:
@@ -182,7 +193,7 @@ def add_csv(uow: UnitOfWork, set_id: str, text: str, filename: str) -> dict[str,
     return _append(uow, set_id, lambda uow: (scraps, None))
 
 
-def edit_scrap(uow: UnitOfWork, set_id: str, scrap_id: str, changes: dict[str, Any]) -> dict[str, Any]:
+def edit_scrap(uow: UnitOfWork, set_id: str, scrap_id: str, changes: EditScrap) -> SetView:
     """Rename, mark directional, or give a corrected outline (recomputes rectangle, size, crop, colours)."""
 
     def change(uow: UnitOfWork, ss: ScrapSet) -> None:
@@ -190,30 +201,30 @@ def edit_scrap(uow: UnitOfWork, set_id: str, scrap_id: str, changes: dict[str, A
             scrap = ss.get(scrap_id)
         except ScrapSetEditError as exc:
             raise NotFound(str(exc)) from None
-        if "polygon" in changes:
+        if changes.polygon is not None:
             src = ss.sources.get(scrap_id)
             if not src:
                 raise Conflict(f"scrap {scrap_id} did not come from a photo; only photo scraps have an outline")
             photo = uow.blobs.get(src["photo"])
             img = np.asarray(Image.open(io.BytesIO(uow.blobs.read(photo))).convert("RGB"))
             try:
-                e = scrap_from_polygon(img, np.asarray(changes["polygon"], dtype=float), src["ppi"])
+                e = scrap_from_polygon(img, np.asarray(changes.polygon, dtype=float), src["ppi"])
             except ExtractionError as exc:
                 raise ValidationFailed(f"the outline is not usable: {exc}", errors={"polygon": [str(exc)]}) from None
             crop = uow.blobs.put(e.crop_png, filename=f"{scrap.name}.png", media_type="image/png").id
             scrap = replace(scrap, width_in=e.width_in, height_in=e.height_in, avg_rgb=e.avg_rgb,
                             dominant_rgb=e.dominant_rgb, image=crop)
             ss.sources[scrap_id] = {**src, "polygon": [list(p) for p in e.polygon], "rect_px": list(e.rect_px)}
-        if "name" in changes:
-            scrap = replace(scrap, name=str(changes["name"])[:200])
-        if "directional" in changes:
-            scrap = replace(scrap, directional=bool(changes["directional"]))
+        if changes.name is not None:
+            scrap = replace(scrap, name=changes.name[:200])
+        if changes.directional is not None:
+            scrap = replace(scrap, directional=changes.directional)
         ss.replace_scrap(scrap)
 
     return _edit_set(uow, set_id, change)
 
 
-def delete_scrap(uow: UnitOfWork, set_id: str, scrap_id: str) -> dict[str, Any]:
+def delete_scrap(uow: UnitOfWork, set_id: str, scrap_id: str) -> SetView:
     def change(uow: UnitOfWork, ss: ScrapSet) -> None:
         try:
             ss.remove(scrap_id)
@@ -223,7 +234,7 @@ def delete_scrap(uow: UnitOfWork, set_id: str, scrap_id: str) -> dict[str, Any]:
     return _edit_set(uow, set_id, change)
 
 
-def auto_bin(uow: UnitOfWork, set_id: str, criterion: str, colour_mode: str, n_bins: int | None) -> dict[str, Any]:
+def auto_bin(uow: UnitOfWork, set_id: str, criterion: str, colour_mode: str, n_bins: int | None) -> SetView:
     def change(uow: UnitOfWork, ss: ScrapSet) -> None:
         if not ss.scraps:
             raise Conflict("the set has no scraps to bin; add photos, images or a CSV first")
@@ -233,7 +244,7 @@ def auto_bin(uow: UnitOfWork, set_id: str, criterion: str, colour_mode: str, n_b
 
 
 def set_bins(uow: UnitOfWork, set_id: str, bins: dict[str, list[str]],
-             meta_bins: dict[str, list[str]] | None) -> dict[str, Any]:
+             meta_bins: dict[str, list[str]] | None) -> SetView:
     def change(uow: UnitOfWork, ss: ScrapSet) -> None:
         try:
             ss.set_bins(bins, meta_bins)
@@ -256,28 +267,29 @@ def scrap_image(uow: UnitOfWork, set_id: str, scrap_id: str) -> bytes:
 
 # --- sessions -----------------------------------------------------------------------------------------
 
-def create_session(uow: UnitOfWork, set_id: str, settings: dict[str, Any]) -> dict[str, Any]:
+def create_session(uow: UnitOfWork, command: NewSession) -> SessionView:
+    set_id = command.set_id
     with uow:
         ss, _ = _set(uow, set_id)
         try:
-            session = PackingSession(ss.scraps, SessionSettings(**settings), bins=ss.session_bins())
+            session = PackingSession(ss.scraps, command.settings, bins=ss.session_bins())
         except PackingError as exc:
             raise ValidationFailed(str(exc)) from None
         rec = uow.packing_sessions.add(session.to_dict(), scrap_set_id=set_id, cursor=session.cursor,
-                                       step=session.state.step)
-        view = session_view(rec.id, rec.version, session)
+                                       step=session.state.step, strategy=session.settings.strategy)
+        view = SessionView.of(rec.id, rec.version, session)
         uow.commit()
     return view
 
 
-def list_sessions(uow: UnitOfWork, set_id: str) -> list[dict[str, Any]]:
+def list_sessions(uow: UnitOfWork, set_id: str) -> list[SessionSummaryView]:
     """A set's packing sessions, most recently changed first (so another browser finds the design)."""
     with uow:
         _set(uow, set_id)
         out = []
-        for r in uow.packing_sessions.list(scrap_set_id=set_id):
-            out.append({"id": r.id, "strategy": r.data["settings"]["strategy"], "step": r.step,
-                        "updated_at": iso_utc(r.updated_at), "version": r.version})
+        for r in uow.packing_sessions.summaries(scrap_set_id=set_id):
+            out.append(SessionSummaryView(id=r.id, strategy=r.strategy, step=r.step,
+                                          updated_at=iso_utc(r.updated_at), version=r.version))
         return out
 
 
@@ -294,9 +306,9 @@ def load_session(uow: UnitOfWork, session_id: str) -> tuple[PackingSession, int]
         return _session(uow, session_id)
 
 
-def get_session(uow: UnitOfWork, session_id: str) -> dict[str, Any]:
+def get_session(uow: UnitOfWork, session_id: str) -> SessionView:
     session, version = load_session(uow, session_id)
-    return session_view(session_id, version, session)
+    return SessionView.of(session_id, version, session)
 
 
 def _save_session(uow: UnitOfWork, session_id: str, version: int, session: PackingSession) -> int:
@@ -309,72 +321,34 @@ def _save_session(uow: UnitOfWork, session_id: str, version: int, session: Packi
 
 
 def _edit_session(uow: UnitOfWork, session_id: str,
-                  change: Callable[[PackingSession, int], None]) -> dict[str, Any]:
+                  change: Callable[[PackingSession, int], None]) -> SessionView:
     """One edit of a packing session in one unit of work: ``change(session, version)`` alters it in place."""
     with uow:
         session, version = _session(uow, session_id)
         change(session, version)
-        view = session_view(session_id, _save_session(uow, session_id, version, session), session)
+        view = SessionView.of(session_id, _save_session(uow, session_id, version, session), session)
         uow.commit()
     return view
 
 
-def _option_view(o: StripOption, session: PackingSession | None = None) -> dict[str, Any]:
-    """An option as the API shows it; with ``session``, also where its pieces would go (``preview``:
-    finished rectangles in patchwork inches) and the leftovers it would return to the library."""
-    view = {"key": o.key, "pieces": [asdict(p) for p in o.pieces], "thickness_in": o.thickness_in,
-            "length_in": o.length_in, "target_in": o.target_in, "wasted_in2": o.wasted_in2,
-            "fabric_count": o.fabric_count, "objective": o.objective, "scores": o.scores}
-    if session is not None:
-        try:
-            after = session.preview(o)
-        except PackingError:
-            return view
-        step, before = session.state.step, {s.id for s in session.state.inventory}
-        view["preview"] = {"placed": [asdict(p) for p in after.placed if p.step == step], "bbox": list(after.bbox),
-                           "leftovers": [asdict(s) for s in after.inventory if s.id not in before]}
-    return view
 
 
-def session_view(session_id: str, version: int, session: PackingSession) -> dict[str, Any]:
-    st = session.state
-    side = session.next_side()
-    return {"id": session_id, "version": version, "settings": asdict(session.settings), "step": st.step,
-            "next_side": asdict(side) if side else None, "finished": st.finished or side is None,
-            "metrics": session.metrics(), "bbox": list(st.bbox),
-            "placed": [asdict(p) for p in st.placed], "inventory": [asdict(s) for s in st.inventory],
-            "strips": [asdict(x) for x in st.strips], "bins": session.bins, "note": st.note,
-            "next_edge": list(session.next_edge() or []) or None, "bins_left": session.pieces_left_by_bin(),
-            "target": session.target,
-            "originals": [asdict(s) for s in session.scraps],
-            "can_undo": session.cursor > 0, "can_redo": session.cursor < len(session.states) - 1}
 
-
-def _piece(d: dict[str, Any]) -> Piece:
-    try:
-        return Piece(scrap_id=str(d["scrap_id"]), along_in=float(d["along_in"]), across_in=float(d["across_in"]),
-                     rotated=bool(d["rotated"]))
-    except (KeyError, TypeError, ValueError):
-        raise ValidationFailed("each piece needs scrap_id, along_in, across_in and rotated",
-                               errors={"option": ["malformed piece"]}) from None
-
-
-def place_option(uow: UnitOfWork, session_id: str, option: dict[str, Any], order: list[str] | None,
-                 expected_version: int | None = None) -> dict[str, Any]:
-    strip = _strip(option)
+def place_option(uow: UnitOfWork, session_id: str, command: PlaceStrip) -> SessionView:
+    strip = command.option.strip()
 
     def change(session: PackingSession, version: int) -> None:
-        if expected_version is not None and expected_version != version:
+        if command.expected_version is not None and command.expected_version != version:
             raise Conflict("the session changed since these options were made; request new options")
         try:
-            session.place(strip, order)
+            session.place(strip, command.order)
         except PackingError as exc:
             raise Conflict(str(exc)) from None
 
     return _edit_session(uow, session_id, change)
 
 
-def undo_redo(uow: UnitOfWork, session_id: str, action: str, expected_version: int | None = None) -> dict[str, Any]:
+def undo_redo(uow: UnitOfWork, session_id: str, action: str, expected_version: int | None = None) -> SessionView:
     def change(session: PackingSession, version: int) -> None:
         if expected_version is not None and expected_version != version:
             raise Conflict(f"the session is at version {version}, not {expected_version}: it changed meanwhile "
@@ -387,7 +361,7 @@ def undo_redo(uow: UnitOfWork, session_id: str, action: str, expected_version: i
     return _edit_session(uow, session_id, change)
 
 
-def run_options(uow: UnitOfWork, params: dict[str, Any], progress) -> dict[str, Any]:  # noqa: ANN001
+def run_options(uow: UnitOfWork, params: dict[str, Any], progress) -> OptionsView:  # noqa: ANN001
     """The ``options`` job: strip options for a session's next side, filtered and ranked (reads only)."""
     session, version = load_session(uow, params["session_id"])
     progress(0.05, "building the strip model")
@@ -396,12 +370,12 @@ def run_options(uow: UnitOfWork, params: dict[str, Any], progress) -> dict[str, 
     rank = {"by": params.get("rank_by", "waste"), "descending": params.get("descending", False),
             "colour_mode": params.get("colour_mode", "dominant")}
     wanted = params.get("max_options", DEFAULT_MAX_OPTIONS)
-    views: dict[str, dict[str, Any]] = {}  # each option is scored and previewed once, when found
+    views: dict[str, OptionView] = {}  # each option is scored and previewed once, when found
     so_far: list[StripOption] = []
 
-    def view_of(o: StripOption) -> dict[str, Any]:
+    def view_of(o: StripOption) -> OptionView:
         if o.key not in views:
-            views[o.key] = _option_view(rank_options([o], known, **rank)[0], session)
+            views[o.key] = OptionView.of(rank_options([o], known, **rank)[0], session)
         return views[o.key]
 
     def found(option: StripOption) -> None:
@@ -410,7 +384,7 @@ def run_options(uow: UnitOfWork, params: dict[str, Any], progress) -> dict[str, 
         view_of(option)
         ranked = rank_options(list(so_far), known, **rank, rescore=False)
         progress(0.05 + 0.85 * len(so_far) / wanted, f"{len(so_far)} option(s) found",
-                 partial={"options": [views[o.key] for o in ranked]})
+                 partial={"options": [views[o.key].to_dict() for o in ranked]})
 
     try:
         result = session.options(on_option=found, bins=bins, thickness_min_in=params.get("thickness_min_in"),
@@ -427,13 +401,13 @@ def run_options(uow: UnitOfWork, params: dict[str, Any], progress) -> dict[str, 
     progress(0.9, f"ranking {len(result.options)} options")
     ranked = rank_options(result.options, known, **rank, rescore=False)
     side = session.next_side()
-    return {"session_id": params["session_id"], "session_version": version, "step": session.state.step,
-            "side": asdict(side) if side else None, "options": [view_of(o) for o in ranked],
-            "found": result.found, "budget_exhausted": result.budget_exhausted,
-            "seconds": round(result.seconds, 3), "solver": result.solver, "notes": result.notes}
+    return OptionsView(session_id=params["session_id"], session_version=version, step=session.state.step,
+                       side=asdict(side) if side else None, options=[view_of(o) for o in ranked],
+                       found=result.found, budget_exhausted=result.budget_exhausted,
+                       seconds=round(result.seconds, 3), solver=result.solver, notes=list(result.notes))
 
 
-def run_auto(uow: UnitOfWork, params: dict[str, Any], progress) -> dict[str, Any]:  # noqa: ANN001
+def run_auto(uow: UnitOfWork, params: dict[str, Any], progress) -> AutoRunView:  # noqa: ANN001
     """The ``auto`` job: least-waste option at every step from the current state, then save onto the version it
     started from (an edit meanwhile is a Conflict: the job fails and says so, the user's edit is kept)."""
     session, version = load_session(uow, params["session_id"])
@@ -442,17 +416,10 @@ def run_auto(uow: UnitOfWork, params: dict[str, Any], progress) -> dict[str, Any
     with uow:
         _save_session(uow, params["session_id"], version, session)
         uow.commit()
-    return {"session_id": params["session_id"], "metrics": session.metrics()}
+    return AutoRunView(session_id=params["session_id"], metrics=session.metrics())
 
 
 # --- hand edits of an option, target, instructions ---------------------------------------------------
-
-def _strip(option: dict[str, Any]) -> StripOption:
-    pieces = tuple(_piece(p) for p in option.get("pieces", []))
-    if not pieces:
-        raise ValidationFailed("the option has no pieces", errors={"option": ["pieces is empty"]})
-    return StripOption(pieces=pieces, thickness_in=0.0, length_in=0.0,
-                       target_in=float(option.get("target_in", 0.0)), wasted_in2=0.0)
 
 
 def _check_current(session: PackingSession, version: int, expected: int | None, strip: StripOption) -> None:
@@ -464,14 +431,13 @@ def _check_current(session: PackingSession, version: int, expected: int | None, 
         raise Conflict(f"scrap(s) {', '.join(gone)} are no longer in the inventory; request new options")
 
 
-def revise_option(uow: UnitOfWork, session_id: str, option: dict[str, Any], *, order: list[str] | None = None,
-                  turn: str | None = None, swap: dict[str, Any] | None = None,
-                  expected_version: int | None = None) -> dict[str, Any]:
+def revise_option(uow: UnitOfWork, session_id: str, command: ReviseStrip) -> OptionView:
     """An option after a hand edit — a new sewing ``order``, one piece turned 90° (``turn``: its scrap
-    id), or one fabric swapped (``swap``: ``{"out": id, "in": id}``) — re-evaluated with its preview."""
+    id), or one fabric swapped (``swap``: (out, in) scrap ids) — re-evaluated with its preview."""
     session, version = load_session(uow, session_id)
-    strip = _strip(option)
-    _check_current(session, version, expected_version, strip)
+    strip = command.option.strip()
+    order, turn, swap = command.order, command.turn, command.swap
+    _check_current(session, version, command.expected_version, strip)
     try:
         rules = session.strip_rules()
         if order is not None:
@@ -479,10 +445,11 @@ def revise_option(uow: UnitOfWork, session_id: str, option: dict[str, Any], *, o
         if turn is not None:
             strip = turn_piece(strip, turn, rules)
         if swap is not None:
-            choices = swap_candidates(strip, swap["out"], session.state.inventory, rules, limit=10_000)
-            match = [o for s, o in choices if s.id == swap["in"]]
+            out, in_ = swap
+            choices = swap_candidates(strip, out, session.state.inventory, rules, limit=10_000)
+            match = [o for s, o in choices if s.id == in_]
             if not match:
-                raise OptionEditError(f"scrap {swap['in']} cannot replace {swap['out']} in this strip "
+                raise OptionEditError(f"scrap {in_} cannot replace {out} in this strip "
                                       "(too short, too thin, or already in it)")
             strip = match[0]
         if order is None and turn is None and swap is None:
@@ -490,15 +457,15 @@ def revise_option(uow: UnitOfWork, session_id: str, option: dict[str, Any], *, o
     except (OptionEditError, PackingError) as exc:
         raise ValidationFailed(f"this strip cannot be sewn: {exc}", errors={"option": [str(exc)]}) from None
     known = {s.id: s for s in session.state.inventory}
-    return _option_view(rank_options([strip], known)[0], session)
+    return OptionView.of(rank_options([strip], known)[0], session)
 
 
-def list_swaps(uow: UnitOfWork, session_id: str, option: dict[str, Any], scrap_id: str,
-               bins: list[str] | None = None, expected_version: int | None = None) -> dict[str, Any]:
+def list_swaps(uow: UnitOfWork, session_id: str, command: FindSwaps) -> SwapsView:
     """Scraps that can replace ``scrap_id`` in the option (optionally only from ``bins``), least waste first."""
     session, version = load_session(uow, session_id)
-    strip = _strip(option)
-    _check_current(session, version, expected_version, strip)
+    strip = command.option.strip()
+    scrap_id, bins = command.scrap_id, command.bins
+    _check_current(session, version, command.expected_version, strip)
     try:
         rules = session.strip_rules()
         pool = session.available(bins or None)
@@ -506,27 +473,26 @@ def list_swaps(uow: UnitOfWork, session_id: str, option: dict[str, Any], scrap_i
     except (OptionEditError, PackingError) as exc:
         raise ValidationFailed(str(exc), errors={"scrap_id": [str(exc)]}) from None
     known = {s.id: s for s in session.state.inventory}
-    return {"scrap_id": scrap_id, "candidates": [
-        {"scrap": asdict(s), "option": _option_view(rank_options([o], known)[0], session)} for s, o in choices]}
+    return SwapsView(scrap_id=scrap_id, candidates=[
+        {"scrap": asdict(s), "option": OptionView.of(rank_options([o], known)[0], session)} for s, o in choices])
 
 
-def set_target(uow: UnitOfWork, session_id: str, target: dict[str, Any] | None) -> dict[str, Any]:
+def set_target(uow: UnitOfWork, session_id: str, target: Target | None) -> SessionView:
     """Set (or clear, with None) the size the patchwork is meant to reach, e.g. a cushion front."""
 
     def change(session: PackingSession, version: int) -> None:
         session.target = None if target is None else {
-            "label": str(target.get("label") or "target")[:80], "width_in": float(target["width_in"]),
-            "height_in": float(target["height_in"])}
+            "label": target.label[:80], "width_in": target.width_in, "height_in": target.height_in}
 
     return _edit_session(uow, session_id, change)
 
 
-def instructions_view(uow: UnitOfWork, session_id: str) -> dict[str, Any]:
+def instructions_view(uow: UnitOfWork, session_id: str) -> InstructionsView:
     """The sewing instructions as data, for the in-app preview (the PDF has the same steps)."""
     from .instructions import instruction_steps
 
     session, version = load_session(uow, session_id)
-    return {"session_id": session_id, "version": version, **instruction_steps(session)}
+    return InstructionsView(session_id=session_id, version=version, **instruction_steps(session))
 
 
 # --- renders and the PDF -------------------------------------------------------------------------------

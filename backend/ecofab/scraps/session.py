@@ -23,12 +23,14 @@ from .constants import (
     DEFAULT_TIME_BUDGET_S,
     LENGTH_EPS_IN,
     LENGTH_THRESHOLD_IN,
+    MAX_STRIPS,
     MIN_LEFTOVER_IN,
     SEAM_ALLOWANCE_IN,
 )
 from .model import Piece, PlacedPiece, Scrap, StripOption
 from .option_edits import OptionEditError, StripRules, evaluate_strip
 from .strip_options import OptionRequest, OptionResult, option_waste, strip_options
+from .units import fine_in
 
 __all__ = ["PackingError", "PackingSession", "PackingState", "PlacedStrip", "SessionSettings"]
 
@@ -178,7 +180,8 @@ class PackingSession:
                 thickness_max_in: float | None = None, fabric_count_min: int | None = None,
                 fabric_count_max: int | None = None, required_scrap_ids: Sequence[str] = (),
                 max_options: int = DEFAULT_MAX_OPTIONS, time_budget_s: float = DEFAULT_TIME_BUDGET_S,
-                on_option: Callable[[StripOption], None] | None = None) -> OptionResult:
+                on_option: Callable[[StripOption], None] | None = None,
+                max_solves: int | None = None) -> OptionResult:
         """Strip options for the next side (see :func:`~ecofab.scraps.strip_options.strip_options`)."""
         side = self.next_side()
         if side is None:
@@ -191,7 +194,7 @@ class PackingSession:
                             threshold_in=self.settings.threshold_in, thickness_min_in=thickness_min_in,
                             thickness_max_in=t_max, fabric_count_min=fabric_count_min,
                             fabric_count_max=fabric_count_max, required_scrap_ids=tuple(required_scrap_ids),
-                            max_options=max_options, time_budget_s=time_budget_s)
+                            max_options=max_options, time_budget_s=time_budget_s, max_solves=max_solves)
         return strip_options(self.available(bins), req, on_option)
 
     # --- placing ----------------------------------------------------------------------------------
@@ -207,6 +210,8 @@ class PackingSession:
 
     def place(self, option: StripOption, order: Sequence[str] | None = None) -> PackingState:
         """Sew ``option`` to the next side; ``order`` (scrap ids) may permute its pieces first."""
+        if self.state.step >= MAX_STRIPS:
+            raise PackingError(f"a block has at most {MAX_STRIPS} strips; this one is complete")
         new = self.preview(option, order)
         self.states = self.states[: self.cursor + 1] + [new]
         self.cursor += 1
@@ -230,8 +235,8 @@ class PackingSession:
             if abs(p.along_in - expect[0]) > 1e-4 or abs(p.across_in - expect[1]) > 1e-4:
                 raise PackingError(f"piece {p.scrap_id} does not match its scrap's size; request new options")
         if abs(option.target_in - side.target_in) > 1e-4:
-            raise PackingError(f"this option was made for a {option.target_in:.2f} in side, "
-                               f"but the next side is {side.target_in:.2f} in; request new options")
+            raise PackingError(f"this option was made for a {fine_in(option.target_in, side.target_in)} side, "
+                               f"but the next side is {fine_in(side.target_in, option.target_in)}; request new options")
         pieces = _reorder(option.pieces, order)
         try:
             evaluate_strip(pieces, self.strip_rules())
@@ -356,12 +361,12 @@ class PackingSession:
                 counts[name] += 1
         return counts
 
-    def auto_complete(self, progress: Callable[[float, str], None] | None = None, *, max_steps: int = 200,
-                      time_budget_s: float = DEFAULT_TIME_BUDGET_S, max_options: int = AUTO_MAX_OPTIONS
-                      ) -> PackingState:
+    def auto_complete(self, progress: Callable[[float, str], None] | None = None, *, max_steps: int = MAX_STRIPS,
+                      time_budget_s: float = DEFAULT_TIME_BUDGET_S, max_options: int = AUTO_MAX_OPTIONS,
+                      max_solves: int | None = None) -> PackingState:
         """Take the least-waste option at every step until none remains (the paper's evaluation protocol)."""
-        for _ in range(max_steps):
-            result = self.options(max_options=max_options, time_budget_s=time_budget_s)
+        while self.state.step < min(max_steps, MAX_STRIPS):
+            result = self.options(max_options=max_options, time_budget_s=time_budget_s, max_solves=max_solves)
             if not result.options:
                 break
             best = min(result.options, key=lambda o: (o.wasted_in2, o.objective, o.key))
@@ -482,14 +487,15 @@ def rail_fence_start_lengths(scraps: Sequence[Scrap], sa: float = SEAM_ALLOWANCE
 def best_rail_fence(scraps: Sequence[Scrap], settings: SessionSettings, *,
                     time_budget_s: float = DEFAULT_TIME_BUDGET_S,
                     lengths: Sequence[float] | None = None,
-                    progress: Callable[[float, str], None] | None = None) -> PackingSession:
+                    progress: Callable[[float, str], None] | None = None,
+                    max_solves: int | None = None) -> PackingSession:
     """Automatic Rail Fence over several start lengths; the complete block (12 strips) that reuses most
     wins, else the most complete one. The published code tried one length and left 4 of 6 blocks unfinished."""
     lengths = list(lengths or rail_fence_start_lengths(scraps, settings.seam_allowance_in))
     best: PackingSession | None = None
     for k, length in enumerate(lengths):
         session = PackingSession(scraps, replace(settings, strategy="rail-fence", start_length_in=length))
-        session.auto_complete(time_budget_s=time_budget_s)
+        session.auto_complete(time_budget_s=time_budget_s, max_solves=max_solves)
         if progress:
             progress((k + 1) / len(lengths), f"start length {length:g} in: {len(session.state.strips)} strips")
         key = (session.state.finished, session.state.reused_in2)

@@ -36,6 +36,7 @@ from .constants import (
     SEAM_ALLOWANCE_IN,
 )
 from .model import Piece, Scrap, StripOption
+from .units import fine_in, fraction_in
 
 # PuLP 3.3 announces its 4.0 API on every variable; the pinned 3.3 API is what this module uses
 warnings.filterwarnings("ignore", category=DeprecationWarning, module=r"pulp(\..*)?")
@@ -80,6 +81,9 @@ class OptionRequest:
     required_scrap_ids: tuple[str, ...] = ()
     max_options: int = DEFAULT_MAX_OPTIONS
     time_budget_s: float = DEFAULT_TIME_BUDGET_S
+    #: a work budget: at most this many MIP solves (a count, the same on every machine: what tests and benchmarks
+    #: give, with a generous time budget, so their results do not depend on how busy the machine is)
+    max_solves: int | None = None
 
 
 @dataclass
@@ -404,7 +408,8 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
     reach = sum(max(e.length for e in es) for _, es in itertools.groupby(edges, key=lambda e: e.scrap_id))
     if reach < req.target_in - LENGTH_EPS_IN:
         return OptionResult([], 0, False, time.monotonic() - started, "none",
-                            [f"all scraps together reach {reach:.2f} in, short of the {req.target_in:.2f} in side"])
+                            [f"all scraps together reach {fine_in(reach, req.target_in)}, short of the "
+                             f"{fraction_in(req.target_in)} side"])
     branches = _Branches(edges, req)
     name = solver(1.0).name
     ticket = itertools.count()
@@ -419,6 +424,7 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
     heapq.heapify(heap)
     options: list[StripOption] = []
     found, budget_exhausted = 0, False
+    solves = 0
 
     def hand_out(chosen: list[Edge], value: float) -> None:
         nonlocal found
@@ -438,13 +444,14 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
                 if bound < math.inf:
                     heapq.heappush(heap, (bound, 1, next(ticket), child, None))
             continue
-        if time.monotonic() > deadline:
+        if time.monotonic() > deadline or (req.max_solves is not None and solves >= req.max_solves):
             budget_exhausted = True
             break
         sub = branches.model(part, value)
         if sub is None:
             continue
         prob, x = sub
+        solves += 1
         status = prob.solve(solver(deadline - time.monotonic()))
         if pulp.LpStatus[status] != "Optimal":
             if time.monotonic() > deadline:

@@ -2,19 +2,26 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from ..jobs.registry import JobContext, JobKind, JobRegistry, Progress
-from . import services
+from ..lazy import lazy_module
 from .schemas import AutoParams, OptionsParams
+
+if TYPE_CHECKING:
+    from . import services
+else:  # loaded by the first request or job that needs it (issue 18: the app builds without the tool cores)
+    services = lazy_module(f"{__package__}.services")
 
 __all__ = ["AutoParams", "OptionsParams", "register"]
 
 
 def _options(params: dict, progress: Progress, ctx: JobContext) -> dict:
-    return services.run_options(ctx.uow(), params, progress)
+    return services.run_options(ctx.uow(), params, progress).to_dict()
 
 
 def _auto(params: dict, progress: Progress, ctx: JobContext) -> dict:
-    return services.run_auto(ctx.uow(), params, progress)
+    return services.run_auto(ctx.uow(), params, progress).to_dict()
 
 
 def register(registry: JobRegistry) -> None:

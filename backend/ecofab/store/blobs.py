@@ -10,6 +10,7 @@ import hashlib
 import io
 import os
 import tempfile
+import time
 import uuid
 from collections.abc import Iterable
 from pathlib import Path
@@ -19,9 +20,12 @@ from sqlalchemy.orm import Session
 
 from .models import DEFAULT_OWNER, BlobRecord
 
-__all__ = ["BlobStore", "BlobTooLarge"]
+__all__ = ["ORPHAN_AGE_S", "BlobStore", "BlobTooLarge"]
 
 _CHUNK = 1 << 16
+#: a temporary upload file or a stored file without a metadata row older than this is left over (a killed upload,
+#: a use case rolled back after writing its bytes); younger ones may belong to an upload still in flight
+ORPHAN_AGE_S = 3600.0
 
 
 class BlobTooLarge(Exception):
@@ -78,9 +82,45 @@ class BlobStore:
         session.flush()
         return record
 
+    def sweep(self, session: Session, older_than_s: float = ORPHAN_AGE_S, now: float | None = None) -> dict[str, int]:
+        """Delete left-over temporary uploads and stored files no metadata row names, older than
+        ``older_than_s``; returns how many of each and the bytes freed."""
+        from sqlalchemy import select
+
+        if not self.root.is_dir():
+            return {"temporary": 0, "orphans": 0, "bytes": 0}
+        cutoff = (now if now is not None else time.time()) - older_than_s
+        known = set(session.scalars(select(BlobRecord.sha256).distinct()))
+        out = {"temporary": 0, "orphans": 0, "bytes": 0}
+        for path in self.root.glob(".upload-*"):
+            if _older(path, cutoff):
+                out["bytes"] += _unlink(path)
+                out["temporary"] += 1
+        for path in self.root.glob("??/??/*"):
+            if len(path.name) == 64 and path.name not in known and _older(path, cutoff):
+                out["bytes"] += _unlink(path)
+                out["orphans"] += 1
+        return out
+
     def open(self, record: BlobRecord) -> BinaryIO:
         return open(self.path_for(record.sha256), "rb")
 
     def read(self, record: BlobRecord) -> bytes:
         return self.path_for(record.sha256).read_bytes()
 
+
+
+def _older(path: Path, cutoff: float) -> bool:
+    try:
+        return path.stat().st_mtime < cutoff
+    except FileNotFoundError:  # another sweeper was first
+        return False
+
+
+def _unlink(path: Path) -> int:
+    try:
+        size = path.stat().st_size
+        path.unlink()
+        return size
+    except FileNotFoundError:
+        return 0

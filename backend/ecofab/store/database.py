@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import weakref
 from collections.abc import Iterator
 from contextlib import contextmanager
 from datetime import UTC, datetime
@@ -37,6 +39,17 @@ class Database:
         self.url = _normalise_url(url)
         self.engine: Engine = self._make_engine(self.url)
         self._sessions = sessionmaker(self.engine, expire_on_commit=False)
+        # a forked process (gunicorn --preload, the worker pool) must never use a connection its parent opened:
+        # two processes on one socket or one SQLite handle corrupt each other's state. close=False leaves the
+        # parent's connections alone; the child opens its own.
+        ref = weakref.ref(self)
+
+        def forget_parents_connections() -> None:
+            db = ref()
+            if db is not None:
+                db.engine.dispose(close=False)
+
+        os.register_at_fork(after_in_child=forget_parents_connections)
 
     @staticmethod
     def _make_engine(url: str) -> Engine:

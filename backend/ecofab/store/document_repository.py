@@ -11,10 +11,12 @@ import uuid
 from typing import Any, Generic, TypeVar, cast
 
 from sqlalchemy import CursorResult, delete, select, update
-from sqlalchemy.orm import Session
+from sqlalchemy.orm import Session, defer
 
 from .models import (
     DEFAULT_OWNER,
+    HackDesignRecord,
+    KnitDesignRecord,
     KnitMeshRecord,
     LcaComparisonRecord,
     LcaDesignRecord,
@@ -27,7 +29,7 @@ from .models import (
 __all__ = ["ComparisonRepository", "DocumentRepository", "StaleDocument"]
 
 R = TypeVar("R", ScrapSetRecord, PackingSessionRecord, LcaDesignRecord, LcaComparisonRecord, LcaFactorOverridesRecord,
-            KnitMeshRecord)
+            KnitMeshRecord, KnitDesignRecord, HackDesignRecord)
 
 
 class StaleDocument(Exception):
@@ -50,6 +52,14 @@ class DocumentRepository(Generic[R]):
 
     def list(self, limit: int = 100, **where: Any) -> builtins.list[R]:
         q = select(self.model).order_by(self.model.updated_at.desc()).limit(limit)
+        for key, value in where.items():
+            q = q.where(getattr(self.model, key) == value)
+        return list(self.session.scalars(q))
+
+    def summaries(self, limit: int = 100, **where: Any) -> builtins.list[R]:
+        """Like :meth:`list`, without loading the documents: for lists that show columns only (reading ``data``
+        of what this returns would load each document one by one)."""
+        q = select(self.model).options(defer(self.model.data)).order_by(self.model.updated_at.desc()).limit(limit)
         for key, value in where.items():
             q = q.where(getattr(self.model, key) == value)
         return list(self.session.scalars(q))

@@ -72,12 +72,14 @@ class JobRepository:
             values["progress"] = progress
         return self._update(job_id, [JobRecord.status == "running", JobRecord.worker_id == worker_id], **values)
 
-    def requeue(self, job_id: str, worker_id: str | None, message: str) -> bool:
+    def requeue(self, job_id: str, worker_id: str | None, message: str, refund_attempt: bool = False) -> bool:
+        """Back to the queue; ``refund_attempt``: the attempt does not count (its worker was stopped)."""
         where = [JobRecord.status == "running"]
         if worker_id is not None:
             where.append(JobRecord.worker_id == worker_id)
+        extra = {"attempts": JobRecord.attempts - 1} if refund_attempt else {}
         return self._update(job_id, where, status="queued", worker_id=None, heartbeat_at=None,
-                            message=message)
+                            message=message, **extra)
 
     def cancel_queued(self, job_id: str) -> bool:
         return self._update(job_id, [JobRecord.status == "queued"], status="cancelled",
@@ -98,6 +100,15 @@ class JobRepository:
     def stale_running(self, cutoff: datetime, limit: int = 100) -> builtins.list[JobRecord]:
         q = (select(JobRecord).where(JobRecord.status == "running", JobRecord.heartbeat_at < cutoff)
              .limit(limit))
+        return list(self.session.scalars(q))
+
+    def note_requeued(self, job_id: str, message: str) -> bool:
+        return self._update(job_id, [JobRecord.status == "queued"], message=message)
+
+    def queued_before(self, cutoff: datetime, limit: int = 1000) -> builtins.list[JobRecord]:
+        """Jobs waiting in the queue since before ``cutoff`` (unchanged since)."""
+        q = (select(JobRecord).where(JobRecord.status == "queued", JobRecord.updated_at < cutoff)
+             .order_by(JobRecord.created_at).limit(limit))
         return list(self.session.scalars(q))
 
     def touch(self, job_id: str, worker_id: str) -> None:

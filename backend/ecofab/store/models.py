@@ -118,6 +118,8 @@ class ScrapSetRecord(_Document, Base):
     __tablename__ = "scrap_sets"
 
     name: Mapped[str] = mapped_column(String(200))
+    #: how many scraps it holds: a column, so a list of sets does not read every set's scraps
+    scraps: Mapped[int] = mapped_column(Integer, default=0, server_default="0")
 
 
 class PackingSessionRecord(_Document, Base):
@@ -130,6 +132,8 @@ class PackingSessionRecord(_Document, Base):
     #: query of "sessions at step n") reads them without parsing the document
     cursor: Mapped[int] = mapped_column(Integer, default=0, server_default="0")
     step: Mapped[int] = mapped_column(Integer, default=0, server_default="0")
+    #: the block strategy, for the list of a set's sessions (which reads no document: one holds its history)
+    strategy: Mapped[str] = mapped_column(String(20), default="", server_default="")
 
 
 class LcaDesignRecord(_Document, Base):
@@ -138,6 +142,9 @@ class LcaDesignRecord(_Document, Base):
     __tablename__ = "lca_designs"
 
     name: Mapped[str] = mapped_column(String(200))
+    #: what the list of designs shows, as columns: it reads no document (one can hold 20 000 parts)
+    parts: Mapped[int] = mapped_column(Integer, default=0, server_default="0")
+    source_format: Mapped[str] = mapped_column(String(20), default="", server_default="")
 
 
 class LcaComparisonRecord(_Document, Base):
@@ -162,5 +169,21 @@ class KnitMeshRecord(_Document, Base):
     """A knit-tool mesh upload, cleaned (``ecofab.knit.surface.Surface``: V in cm, F, and its summary)."""
 
     __tablename__ = "knit_meshes"
+
+    name: Mapped[str] = mapped_column(String(200))
+
+
+class KnitDesignRecord(_Document, Base):
+    """A knit design: the mesh, its composition, the layout meshed from it, the labels and the pattern settings."""
+
+    __tablename__ = "knit_designs"
+
+    name: Mapped[str] = mapped_column(String(200))
+
+
+class HackDesignRecord(_Document, Base):
+    """A FabHacks design: its FabHaL program, the parts the user owns, and the user's own parts."""
+
+    __tablename__ = "hack_designs"
 
     name: Mapped[str] = mapped_column(String(200))

@@ -19,6 +19,8 @@ from .database import Database
 from .document_repository import ComparisonRepository, DocumentRepository, StaleDocument
 from .models import (
     BlobRecord,
+    HackDesignRecord,
+    KnitDesignRecord,
     KnitMeshRecord,
     LcaComparisonRecord,
     LcaDesignRecord,
@@ -64,6 +66,8 @@ class UnitOfWork(Protocol):
     scrap_sets: Any
     packing_sessions: Any
     knit_meshes: Any
+    knit_designs: Any
+    hack_designs: Any
     blobs: Any
 
     def __enter__(self) -> UnitOfWork: ...
@@ -92,6 +96,8 @@ class SqlUnitOfWork:
         self.scrap_sets = DocumentRepository(s, ScrapSetRecord)
         self.packing_sessions = DocumentRepository(s, PackingSessionRecord)
         self.knit_meshes = DocumentRepository(s, KnitMeshRecord)
+        self.knit_designs = DocumentRepository(s, KnitDesignRecord)
+        self.hack_designs = DocumentRepository(s, HackDesignRecord)
         self.blobs = BlobRepository(s, self.blob_store)
         return self
 

@@ -173,6 +173,303 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/hacks/connectivity": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /** Which kinds of primitive connect at all (seed Table 4.2); the size checks are the program check's. */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["Connectivity"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/hacks/designs": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /** Saved designs, most recently saved first. */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["HackDesignSummary"][];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        /** Save a new design: its program, owned-part counts and own parts (validated: a bad part says which). */
+        post: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "application/json": components["schemas"]["HackDesignBody"];
+                };
+            };
+            responses: {
+                /** @description Created */
+                201: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["HackDesign"];
+                    };
+                };
+                /** @description Request Entity Too Large */
+                413: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/hacks/designs/{design_id}": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                design_id: string;
+            };
+            cookie?: never;
+        };
+        /** One saved design. */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    design_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["HackDesign"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        /** Save a new version of a design, if it is still at ``version`` (else 409: it was saved elsewhere). */
+        put: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    design_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "application/json": components["schemas"]["HackDesignUpdate"];
+                };
+            };
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["HackDesign"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Request Entity Too Large */
+                413: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        post?: never;
+        /** Delete a saved design. */
+        delete: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    design_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description No Content */
+                204: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content?: never;
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/hacks/gallery": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /** The published gallery's programs (seed Table A.5) and the program families for search. */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["GalleryEntry"][];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/hacks/health": {
         parameters: {
             query?: never;
@@ -299,6 +596,88 @@ export interface paths {
                 };
                 /** @description Service Unavailable */
                 503: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/hacks/object-meshes": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * A mesh file of the user's own object, simplified to a display mesh (at most MAX_OWN_MESH_FACES triangles,
+         *     mm) that its part description carries as ``mesh``; nothing is stored.
+         */
+        post: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "multipart/form-data": {
+                        /**
+                         * Format: binary
+                         * @description an .obj, .stl or .ply mesh
+                         */
+                        file: string;
+                        /**
+                         * @description what one unit of the file is (default mm)
+                         * @enum {string}
+                         */
+                        unit?: "cm" | "in" | "m" | "mm";
+                    };
+                };
+            };
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["ObjectMesh"];
+                    };
+                };
+                /** @description Request Entity Too Large */
+                413: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unsupported Media Type */
+                415: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
                     headers: {
                         [name: string]: unknown;
                     };
@@ -688,6 +1067,68 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/hacks/user-parts": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Validate the user's own parts (a JSON file of parts in the library's shape) and answer them as library
+         *     entries; a bad part is a 422 that names it and says what is wrong.
+         */
+        post: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "application/json": components["schemas"]["UserPartsBody"];
+                };
+            };
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["Part"][];
+                    };
+                };
+                /** @description Request Entity Too Large */
+                413: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/health": {
         parameters: {
             query?: never;
@@ -971,6 +1412,137 @@ export interface paths {
         };
         put?: never;
         post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/knit/designs": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Check a labelling of a layout (orientations, seams, shaping, textures, equal counts): knittable, or the
+         *     contradicting rules in words naming patches and sides; with ``complete`` (default) finished with the fewest
+         *     seams. Fast (Z3 on the patch graph: well under a second for a layout of tens of patches).
+         */
+        post: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "application/json": components["schemas"]["DesignBody"];
+                };
+            };
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["DesignResult"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/knit/fixture-meshes": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /** Store a generated fixture (a hat, a tube, …) as a mesh, with the composition it is meant for. */
+        post: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "application/json": components["schemas"]["FixtureMeshBody"];
+                };
+            };
+            responses: {
+                /** @description Created */
+                201: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["FixtureMeshResult"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
         delete?: never;
         options?: never;
         head?: never;
@@ -1508,6 +2080,508 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/knit/meshes/{mesh_id}/surface": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                mesh_id: string;
+            };
+            cookie?: never;
+        };
+        /** A stored mesh's vertices (cm) and triangles, for drawing it and placing rules on it. */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    mesh_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["MeshGeometry"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/knit/patterns": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Generate the pattern of a labelled layout as a ``knit.pattern`` job (its result is PatternResult): stitches,
+         *     hand instructions, knitout per part run on the virtual knitting machine, yarn. A labelling that is not
+         *     knittable is a 422 now, with the explanation.
+         */
+        post: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "application/json": components["schemas"]["PatternParams"];
+                };
+            };
+            responses: {
+                /** @description Accepted */
+                202: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["Job"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/knit/patterns/{job_id}/charts/{run}.svg": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                job_id: string;
+                run: number;
+            };
+            cookie?: never;
+        };
+        /** One part's chart as SVG: rows from the bottom, purls shaded, decreases and increases marked. */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    job_id: string;
+                    run: number;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content?: never;
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/knit/patterns/{job_id}/instructions.pdf": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                job_id: string;
+            };
+            cookie?: never;
+        };
+        /** The hand instructions of a finished pattern job with a chart per part, as PDF. */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    job_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content?: never;
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/knit/patterns/{job_id}/knitout/{run}.k": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                job_id: string;
+                run: number;
+            };
+            cookie?: never;
+        };
+        /** One part's knitout program (``;!knitout-2``) of a finished pattern job. */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    job_id: string;
+                    run: number;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content?: never;
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/knit/saved-designs": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /** Saved knit designs, newest first (names and versions only). */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["KnitDesignSummary"][];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        /** Save a knit design: mesh, composition, layout job, labels, pattern settings. */
+        post: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "application/json": components["schemas"]["KnitDesignBody"];
+                };
+            };
+            responses: {
+                /** @description Created */
+                201: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["KnitDesign"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/knit/saved-designs/{design_id}": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                design_id: string;
+            };
+            cookie?: never;
+        };
+        /** One saved knit design. */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    design_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["KnitDesign"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        /** Store a new version of a design loaded at ``version`` (409 when another tab saved it meanwhile). */
+        put: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    design_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "application/json": components["schemas"]["KnitDesignUpdate"];
+                };
+            };
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["KnitDesign"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        post?: never;
+        /** Delete a saved knit design. */
+        delete: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    design_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description No Content */
+                204: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content?: never;
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/knit/templates": {
         parameters: {
             query?: never;
@@ -1565,6 +2639,43 @@ export interface paths {
                 default: components["responses"]["DEFAULT_ERROR"];
             };
         };
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/knit/vocabulary": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /** The composition rules (a knitter's names, their singularities), the texture library and the fixtures. */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["Vocabulary"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        post?: never;
         delete?: never;
         options?: never;
         head?: never;
@@ -4533,6 +5644,10 @@ export interface components {
             is_fixed: boolean;
             line: number | null;
         };
+        Connectivity: {
+            /** @description kinds of primitive that connect, each pair sorted by name */
+            pairs: string[][];
+        };
         Design: {
             board: components["schemas"]["Board"];
             components: components["schemas"]["Component"][];
@@ -4548,6 +5663,24 @@ export interface components {
             source_format: string;
             version: number;
             warnings: string[];
+        };
+        DesignBody: {
+            /**
+             * @description finish the labelling with the fewest seams (else: check)
+             * @default true
+             */
+            complete?: boolean;
+            /** @description {"patches": [{"patch": id, "orientation": "N"|"E"|"S"|"W", "shaping": "none"|"incdec"|"short-rows", "lean": "even"|"left"|"right", "texture": name}], "seams": [{"side": id, "seam": true|false}], "equal_counts": [[side, side]], "textures": {name: ["kp…", …]}}; every label optional */
+            labels?: {
+                [key: string]: unknown;
+            };
+            /** @description a succeeded knit.layout job: the layout to label */
+            layout_job: string;
+        };
+        DesignResult: {
+            patches: components["schemas"]["PatchView"][];
+            result: components["schemas"]["LabelResultView"];
+            sides: components["schemas"]["LayoutSide"][];
         };
         DesignSummary: {
             format: string;
@@ -4677,6 +5810,17 @@ export interface components {
             sha256?: string;
             size?: number;
         };
+        FixtureMeshBody: {
+            /** @description a generated fixture: hat, tube, capsule, pants, elbow, torus */
+            name: string;
+        };
+        FixtureMeshResult: {
+            /** @description the composition the fixture is meant for */
+            annotations: {
+                [key: string]: unknown;
+            };
+            mesh: components["schemas"]["MeshSummary"];
+        };
         Footprint: {
             by_category_kg: components["schemas"]["FootprintCategories"];
             factors_version: string;
@@ -4712,6 +5856,17 @@ export interface components {
             pos: number[];
             /** @description XYZ Euler, degrees */
             rot: number[];
+        };
+        GalleryEntry: {
+            description: string;
+            name: string;
+            /** @description a search family's free parameters and suggested values */
+            parameters: {
+                [key: string]: unknown[];
+            };
+            /** @description FabHaL program text */
+            program: string;
+            title: string;
         };
         GridBody: {
             /** @description [{"points": [[x, y, z], …] cm, "closed": false, "seam": false}]: lines the rows or columns follow */
@@ -4769,6 +5924,68 @@ export interface components {
             /** @description fold-overs, holes, spirals from hard strokes */
             warnings: string[];
         };
+        HackDesign: {
+            created_at: string | null;
+            id: string;
+            name: string;
+            owned: {
+                [key: string]: number;
+            };
+            parts: {
+                [key: string]: unknown;
+            }[];
+            program: string;
+            updated_at: string | null;
+            version: number;
+        };
+        HackDesignBody: {
+            /** @default My hack */
+            name?: string;
+            /** @description how many of each part the user owns: search uses no more */
+            owned?: {
+                [key: string]: number;
+            };
+            /** @description the user's own parts (the library's JSON shape) */
+            parts?: {
+                [key: string]: unknown;
+            }[];
+            /**
+             * @description FabHaL program text (empty for a design not begun)
+             * @default
+             */
+            program?: string;
+        };
+        HackDesignSummary: {
+            id: string;
+            name: string;
+            updated_at: string | null;
+            version: number;
+        };
+        HackDesignUpdate: {
+            /** @default My hack */
+            name?: string;
+            /** @description how many of each part the user owns: search uses no more */
+            owned?: {
+                [key: string]: number;
+            };
+            /** @description the user's own parts (the library's JSON shape) */
+            parts?: {
+                [key: string]: unknown;
+            }[];
+            /**
+             * @description FabHaL program text (empty for a design not begun)
+             * @default
+             */
+            program?: string;
+            /** @description the version it was loaded at (409 if saved elsewhere since) */
+            version: number;
+        };
+        HandView: {
+            sections: {
+                [key: string]: unknown;
+            }[];
+            text: string;
+        };
         Health: {
             database?: {
                 [key: string]: unknown;
@@ -4779,10 +5996,12 @@ export interface components {
             jobs?: {
                 [key: string]: unknown;
             };
+            /** @description why degraded, when jobs wait with no worker */
+            problem?: string;
             queue?: {
                 [key: string]: unknown;
             };
-            /** @description ok when database and queue answer */
+            /** @description ok when database and queue answer and no job waits without a live worker; degraded otherwise (see problem) */
             status?: string;
             version?: string;
             /** @description live worker processes (fresh heartbeats) */
@@ -4845,6 +6064,128 @@ export interface components {
             detail?: string | null;
             message: string;
         };
+        KnitDesign: {
+            annotations: {
+                [key: string]: unknown;
+            };
+            created_at: string | null;
+            gauge: string;
+            id: string;
+            labels: {
+                [key: string]: unknown;
+            };
+            layout_job: string | null;
+            mesh_id: string | null;
+            metres_per_100g: number;
+            name: string;
+            updated_at: string | null;
+            version: number;
+        };
+        KnitDesignBody: {
+            /** @description the rules document (grid_cm, rules, …) */
+            annotations?: {
+                [key: string]: unknown;
+            };
+            /** @default 22x30 */
+            gauge?: string;
+            /** @description {"patches": [{"patch": id, "orientation": "N"|"E"|"S"|"W", "shaping": "none"|"incdec"|"short-rows", "lean": "even"|"left"|"right", "texture": name}], "seams": [{"side": id, "seam": true|false}], "equal_counts": [[side, side]], "textures": {name: ["kp…", …]}}; every label optional */
+            labels?: {
+                [key: string]: unknown;
+            };
+            /**
+             * @description the knit.layout job meshed from it
+             * @default null
+             */
+            layout_job?: string | null;
+            /** @default null */
+            mesh_id?: string | null;
+            /** @default 200 */
+            metres_per_100g?: number;
+            /** @default My knit */
+            name?: string;
+        };
+        KnitDesignSummary: {
+            id: string;
+            name: string;
+            updated_at: string | null;
+            version: number;
+        };
+        KnitDesignUpdate: {
+            /** @description the rules document (grid_cm, rules, …) */
+            annotations?: {
+                [key: string]: unknown;
+            };
+            /** @default 22x30 */
+            gauge?: string;
+            /** @description {"patches": [{"patch": id, "orientation": "N"|"E"|"S"|"W", "shaping": "none"|"incdec"|"short-rows", "lean": "even"|"left"|"right", "texture": name}], "seams": [{"side": id, "seam": true|false}], "equal_counts": [[side, side]], "textures": {name: ["kp…", …]}}; every label optional */
+            labels?: {
+                [key: string]: unknown;
+            };
+            /**
+             * @description the knit.layout job meshed from it
+             * @default null
+             */
+            layout_job?: string | null;
+            /** @default null */
+            mesh_id?: string | null;
+            /** @default 200 */
+            metres_per_100g?: number;
+            /** @default My knit */
+            name?: string;
+            /** @description the version it was loaded at (409 if saved elsewhere since) */
+            version: number;
+        };
+        KnitFixtureEntry: {
+            name: string;
+            title: string;
+        };
+        KnitRuleEntry: {
+            /** @description C1–C3 (contractions), E1–E6 (expansions) */
+            code: string;
+            /** @description +1 for a contraction, −1 for an expansion */
+            index_sum: string;
+            /** @enum {string} */
+            kind: "contraction" | "expansion";
+            makes: string;
+            /** @description indices, e.g. 1/4 */
+            singularities: string[];
+            /** @description the menu's name, in a knitter's words */
+            title: string;
+        };
+        KnitoutView: {
+            /** @description what the machine refused */
+            error: string | null;
+            lines: number;
+            loops: number;
+            notes: string[];
+            run: number;
+            seconds: number;
+            /** @description the ;!knitout-2 program */
+            text: string;
+            validated: boolean;
+        };
+        LabelResultView: {
+            /** @description why not, when not */
+            explanation: string[];
+            knittable: boolean;
+            /** @description the complete labelling (when knittable) */
+            labels: components["schemas"]["LabelsView"] | null;
+            patches_named: number[];
+            /** @description patch ids */
+            pieces: number[][];
+            /** @description side ids sewn */
+            seams: number[];
+            seconds: number;
+            start_rows: components["schemas"]["StartRow"][];
+        };
+        LabelsView: {
+            equal_counts: number[][];
+            patches: components["schemas"]["PatchLabelView"][];
+            seams: components["schemas"]["SeamLabelView"][];
+            textures: {
+                [key: string]: string[];
+            };
+        };
         LayoutParams: {
             /** @description [{"points": [[x, y, z], …] cm, "closed": false, "seam": false}]: lines the rows or columns follow */
             features?: {
@@ -4873,6 +6214,18 @@ export interface components {
                 [key: string]: unknown;
             } | null;
         };
+        LayoutSide: {
+            /** @enum {string} */
+            facing: "S" | "E" | "N" | "W";
+            id: number;
+            length_cm: number;
+            /** @description the patch across; null: edge */
+            other: number | null;
+            patch: number;
+            quads_along: number;
+            /** @description the same edges seen from there */
+            twin: number | null;
+        };
         LciPart: {
             attrs: {
                 [key: string]: unknown;
@@ -4897,10 +6250,21 @@ export interface components {
                 [key: string]: number;
             };
         };
+        MachineSeam: {
+            continues: number[];
+            run: number;
+        };
         Mesh: {
             /** @description (m, 3) vertex indices */
             faces: number[][];
             /** @description (n, 3) mm, part frame */
+            vertices: number[][];
+        };
+        MeshGeometry: {
+            id: string;
+            /** @description (m, 3) vertex indices */
+            triangles: number[][];
+            /** @description (n, 3) cm */
             vertices: number[][];
         };
         MeshSummary: {
@@ -4938,6 +6302,16 @@ export interface components {
             id: string;
             note: string;
             op: string;
+        };
+        ObjectMesh: {
+            /** @description (m, 3) vertex indices, m ≤ 4000 */
+            faces: number[][];
+            /** @description triangles in the file */
+            faces_read: number;
+            /** @description bounding box size */
+            size_mm: number[];
+            /** @description (n, 3) mm */
+            vertices: number[][];
         };
         OptionIn: {
             pieces: components["schemas"]["Piece"][];
@@ -5033,6 +6407,13 @@ export interface components {
             attach_length_mm: number;
             /** @description centre of mass, part frame */
             com_mm: number[];
+            /**
+             * @description where the library lists the part
+             * @enum {string}
+             */
+            group: "hooks" | "rods" | "rings" | "clips" | "baskets" | "environments" | "targets" | "my objects";
+            /** @description the object's own mesh is shipped (else drawn from primitives) */
+            has_mesh: boolean;
             /** @description how the weight was found: solid <material>, typical, given */
             mass_basis: string;
             /** @description weight in grams (data/masses.json) */
@@ -5045,6 +6426,13 @@ export interface components {
             attach_length_mm: number;
             /** @description centre of mass, part frame */
             com_mm: number[];
+            /**
+             * @description where the library lists the part
+             * @enum {string}
+             */
+            group: "hooks" | "rods" | "rings" | "clips" | "baskets" | "environments" | "targets" | "my objects";
+            /** @description the object's own mesh is shipped (else drawn from primitives) */
+            has_mesh: boolean;
             /** @description how the weight was found: solid <material>, typical, given */
             mass_basis: string;
             /** @description weight in grams (data/masses.json) */
@@ -5063,8 +6451,10 @@ export interface components {
             node_nm?: number | null;
         };
         PartPose: {
+            /** @description 4×4 world frame of the designed pose (step 1) */
+            designed_matrix: number[][];
             mass_g: number;
-            /** @description 4×4 world frame */
+            /** @description 4×4 world frame, after relaxing under gravity */
             matrix: number[][];
             position_mm: number[];
             /** @description XYZ Euler */
@@ -5078,11 +6468,60 @@ export interface components {
             quads: number[];
             sides: components["schemas"]["PatchSide"][];
         };
+        PatchLabelView: {
+            lean: string | null;
+            orientation: string | null;
+            patch: number;
+            shaping: string | null;
+            texture: string | null;
+        };
         PatchSide: {
             closed: boolean;
             kind: string;
             quads_along: number;
             vertices: number[];
+        };
+        PatchView: {
+            id: number;
+            quads: number;
+            tube: boolean;
+        };
+        PatternParams: {
+            /**
+             * @description stitches x rows per 10 cm, e.g. 22x30
+             * @default 22x30
+             */
+            gauge?: string;
+            /** @description {"patches": [{"patch": id, "orientation": "N"|"E"|"S"|"W", "shaping": "none"|"incdec"|"short-rows", "lean": "even"|"left"|"right", "texture": name}], "seams": [{"side": id, "seam": true|false}], "equal_counts": [[side, side]], "textures": {name: ["kp…", …]}}; every label optional */
+            labels?: {
+                [key: string]: unknown;
+            };
+            /** @description a succeeded knit.layout job */
+            layout_job: string;
+            /**
+             * @description run every program on the virtual knitting machine
+             * @default true
+             */
+            machine_check?: boolean;
+            /**
+             * @description the yarn's length per 100 g
+             * @default 200
+             */
+            metres_per_100g?: number;
+        };
+        PatternResult: {
+            gauge: string;
+            hand: components["schemas"]["HandView"];
+            knitout: components["schemas"]["KnitoutView"][];
+            labels: components["schemas"]["LabelResultView"];
+            machine_seams: components["schemas"]["MachineSeam"][];
+            notes: string[];
+            runs: components["schemas"]["RunView"][];
+            seconds: number;
+            stitches: number;
+            /** @description every program passed the virtual machine */
+            validated: boolean;
+            yarn: components["schemas"]["YarnView"];
         };
         PhotoSource: {
             /** @description the photo's blob id */
@@ -5174,6 +6613,10 @@ export interface components {
             [key: string]: unknown;
         };
         ProgramBody: {
+            /** @description values of a program family's free names (one search variant: numbers or part class names) */
+            bindings?: {
+                [key: string]: unknown;
+            };
             /** @description user-defined parts (the library's JSON shape) */
             parts?: {
                 [key: string]: unknown;
@@ -5198,7 +6641,14 @@ export interface components {
         };
         ProgramPart: {
             id: string;
-            type: string;
+            /** @description the primitive kind, for a lone primitive */
+            primitive?: string;
+            /** @description mm, a lone primitive's */
+            shape?: {
+                [key: string]: number;
+            };
+            /** @description the library class, for a library part */
+            type?: string;
         };
         QuadMesh: {
             boundary_vertices: number;
@@ -5302,6 +6752,27 @@ export interface components {
             problems: string[];
             singularities: components["schemas"]["Singularity"][];
         };
+        RunStart: {
+            cast_on: boolean;
+            from_runs: number[];
+            patch: number;
+        };
+        RunView: {
+            /** @description worked in the round */
+            closed: boolean;
+            /** @description stitches per full row */
+            counts: number[];
+            first_count: number;
+            height_cm: number;
+            id: number;
+            last_count: number;
+            levels: number[];
+            patches: number[];
+            piece: number;
+            rows: number;
+            short_rows: number;
+            starts: components["schemas"]["RunStart"][];
+        };
         ScoresView: {
             brightness: number;
             colour: number;
@@ -5331,12 +6802,20 @@ export interface components {
             /** @description corrected outline, [[x, y], …] in photo pixels */
             polygon?: number[][];
         };
+        SeamLabelView: {
+            seam: boolean;
+            side: number;
+        };
         SeamTransition: {
             quarter_turns: number;
             /** @description integer (u, v) */
             translation: number[];
         };
         SearchParams: {
+            /** @description how many of each part the user owns: a variant needing more is reported, not solved */
+            owned?: {
+                [key: string]: number;
+            };
             /** @description name → values (numbers or part class names); every combination is solved */
             parameters: {
                 [key: string]: unknown[];
@@ -5473,6 +6952,10 @@ export interface components {
             vertex: number;
         };
         SolveParams: {
+            /** @description values of a program family's free names (one search variant: numbers or part class names) */
+            bindings?: {
+                [key: string]: unknown;
+            };
             /**
              * @description the target object's weight in grams (default: the library's)
              * @default null
@@ -5537,6 +7020,10 @@ export interface components {
             grid_map: number;
             prepare: number;
             quads: number;
+        };
+        StartRow: {
+            patch: number;
+            row: number;
         };
         StepView: {
             lines: string[];
@@ -5671,20 +7158,26 @@ export interface components {
             status?: string;
             tool?: string;
         };
+        UserPartsBody: {
+            /** @description parts in the library's JSON shape (name, mass_mm3, com, prims…) */
+            parts: {
+                [key: string]: unknown;
+            }[];
+        };
         Variant: {
-            designed_error_deg: number;
-            designed_error_mm: number;
-            dofs: number;
-            fell_off: string[];
-            max_residual_mm: number;
+            designed_error_deg?: number;
+            designed_error_mm?: number;
+            dofs?: number;
+            fell_off?: string[];
+            max_residual_mm?: number;
             message: string;
             parameters: {
                 [key: string]: unknown;
             };
-            parts: number;
-            seconds: number;
+            parts?: number;
+            seconds?: number;
             success: boolean;
-            target_error_mm: number;
+            target_error_mm?: number;
         };
         VersionBody: {
             /**
@@ -5692,6 +7185,29 @@ export interface components {
              * @default null
              */
             version?: number | null;
+        };
+        Vocabulary: {
+            fixtures: components["schemas"]["KnitFixtureEntry"][];
+            rules: components["schemas"]["KnitRuleEntry"][];
+            /** @description name → chart rows (k / p, right-side view, bottom row first) */
+            textures: {
+                [key: string]: string[];
+            };
+        };
+        YarnPiece: {
+            grams: number;
+            metres: number;
+            piece: number;
+            stitches: number;
+        };
+        YarnView: {
+            assumption: string;
+            grams: number;
+            loop_length_cm: number;
+            metres: number;
+            metres_per_100g: number;
+            pieces: components["schemas"]["YarnPiece"][];
+            stitches: number;
         };
     };
     responses: {

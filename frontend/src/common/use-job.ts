@@ -112,5 +112,13 @@ export function useJob<TResult = unknown>() {
     [follow],
   )
 
-  return { ...state, result: state.result as TResult | undefined, error, clearError: () => setError(null), start, cancel, track }
+  /** Forget the job (a new input makes its result stale): the stream is closed and nothing is shown. */
+  const reset = useCallback(() => {
+    stop.current()
+    setError(null)
+    dispatch({ type: 'reset' })
+  }, [])
+
+  return { ...state, result: state.result as TResult | undefined, error, clearError: () => setError(null), start, cancel,
+    track, reset }
 }

@@ -1,4 +1,5 @@
 import { errorText } from '@/common/api-client'
+import { useMutation } from '@tanstack/react-query'
 import { useState } from 'react'
 import { type Design, editPart, kg, uploadDesign } from '../api/lca'
 
@@ -115,19 +116,26 @@ export function DesignSlot({
     }
   }
 
-  const save = async (ref: string) => {
+  // a part edit is a mutation of the design on the server: its answer replaces the design shown (the page then
+  // drops the cached comparison, which the edit made stale)
+  const partEdit = useMutation({
+    mutationFn: ({ id, ref, changes }: { id: string; ref: string; changes: Record<string, number | string | null> }) =>
+      editPart(id, ref, changes),
+    onSuccess: (d) => {
+      onChange(d)
+      setEditing(null)
+    },
+    onError: (e) => setError(errorText(e)),
+  })
+
+  const save = (ref: string) => {
     if (!design) return
     const changes: Record<string, number | string | null> = {}
     for (const [key] of EDITABLE) {
       const v = (draft[key] ?? '').trim()
       changes[key] = v === '' ? null : key === 'core' ? v : Number(v)
     }
-    try {
-      onChange(await editPart(design.id, ref, changes))
-      setEditing(null)
-    } catch (e) {
-      setError(errorText(e))
-    }
+    partEdit.mutate({ id: design.id, ref, changes })
   }
 
   const lci = new Map(design?.lci.map((p) => [p.id, p]) ?? [])

@@ -22,11 +22,26 @@ import { DesignSlot } from './design-slot'
 const CURRENT = 'ecofab.lca.comparison'
 /** Where a comparison lives in the query cache (server state: the rules panel, a run and a restore share it). */
 const comparisonKey = (id: string | null) => ['lca', 'comparison', id] as const
+/** Where a design lives in the query cache: an upload's or an edit's answer goes straight in. */
+const designKey = (id: string | null) => ['lca', 'design', id] as const
+
+/** A design shown in a slot: server state, read once and then replaced only by what the server answers. */
+function useDesign(id: string | null): Design | null {
+  const query = useQuery({
+    queryKey: designKey(id),
+    queryFn: () => getDesign(id!),
+    enabled: id !== null,
+    staleTime: Infinity,
+  })
+  return id === null ? null : (query.data ?? null)
+}
 
 /** DeltaLCA: two designs, their comparison as a job, the rules, the footprint estimate and the exports. */
 export function LcaApp() {
-  const [a, setA] = useState<Design | null>(null)
-  const [b, setB] = useState<Design | null>(null)
+  const [aId, setAId] = useState<string | null>(null)
+  const [bId, setBId] = useState<string | null>(null)
+  const a = useDesign(aId)
+  const b = useDesign(bId)
   const queryClient = useQueryClient()
   const [comparisonId, setComparisonId] = useState<string | null>(null)
   const comparisonQuery = useQuery({
@@ -66,11 +81,13 @@ export function LcaApp() {
         if (touched.current) return
         setComparison(c)
         setClaimState(c.claim)
-        setA(da)
-        setB(db)
+        queryClient.setQueryData(designKey(da.id), da)
+        queryClient.setQueryData(designKey(db.id), db)
+        setAId(da.id)
+        setBId(db.id)
       })
       .catch((e: unknown) => setError(toApiError(e)))
-  }, [setComparison])
+  }, [setComparison, queryClient])
 
   // when a run ends, its result is on the server: the cached comparison is out of date
   const jobStatus = job.job?.status
@@ -82,8 +99,9 @@ export function LcaApp() {
 
   const designChanged = (side: 'a' | 'b', d: Design) => {
     touched.current = true
-    if (side === 'a') setA(d)
-    else setB(d)
+    queryClient.setQueryData(designKey(d.id), d)
+    if (side === 'a') setAId(d.id)
+    else setBId(d.id)
     // a new design (not an edit of the one compared) needs a new comparison; functional updates, because an
     // upload's callback may be older than the comparison now shown
     const key = side === 'a' ? 'design_a' : 'design_b'

@@ -1,0 +1,406 @@
+"""The knitter's labels on a patch layout and the knittability model that checks and completes them (seed 4.1.4:
+"a patch-level knittability solver built on top of Z3 that not only validates the user's design but also assists
+in the design process by automatically finishing partial designs with knittable completions", Fig. 4.4).
+
+Labels, per patch: an orientation (the side of the patch's own grid its rows progress towards, see
+``patch_grid``), a shaping (``none``, ``incdec``: increases and decreases, ``short-rows``), a lean for increases
+and decreases (``even``: spread along the row, ``left``/``right``: stacked at one end, an apparent seam) and a
+texture; per interior side: seam (enforced, forbidden, or free); and equal-count pairs of sides (symmetry).
+
+Knittability, each rule a tracked assertion so an unsatisfiable labelling is explained by the rules in its unsat
+core (the patches and sides they name):
+
+* **sides** — where two patches meet without a seam, either one continues the other (its first row is worked
+  into the other's last: the one is knit after the other), or both are worked side by side in the same rows, with
+  their rows progressing the same way and lining up along the side. Anything else (two first rows, two last
+  rows, a row end against a row) needs a seam: there is no way to make those loops from one yarn path.
+* **order** — every patch has a start row ``t`` (in rows of quads), and a patch that continues another starts
+  after the other's last row: the stitch dependency graph is acyclic exactly when such starts exist, so a loop
+  of patches each continuing the next (a helix across patches) is unsatisfiable unless a seam cuts it.
+* **tubes** — a patch whose grid wraps round (a tube) is worked in rounds: its rows go round it; rows along its
+  length would come back to the first row.
+* **short rows** — short rows turn inside the patch's rows; patches worked side by side with it share those rows,
+  so they are short-rowed too (or the side between them is a seam).
+* **equal counts** — two sides with equal stitch counts (or row counts) must both run along rows (or both along
+  the row ends) so that the count means the same thing on both.
+* **lean** — a lean places increases and decreases, so it needs ``incdec`` shaping.
+
+Where stitch counts must agree across a shared side after shaping is handled by generation (``stitches.py``),
+which counts a shared side once for both patches; the 2-loops-per-stitch machine limit is checked there too.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import z3
+
+from .patch_grid import ORIENTATIONS, PatchLayout, Side
+from .textures import TEXTURES, TextureError, parse_chart
+
+__all__ = ["LEANS", "SHAPINGS", "LabelError", "LabelResult", "Labelling", "PatchLabel", "check_labelling",
+           "complete_labelling", "parse_labelling", "side_role"]
+
+SHAPINGS = ("none", "incdec", "short-rows")
+LEANS = ("even", "left", "right")
+_SHORT = SHAPINGS.index("short-rows")
+_INCDEC = SHAPINGS.index("incdec")
+#: most labels a request may carry (patches, sides, equal-count pairs): a layout has tens of patches
+MAX_LABELS = 2000
+
+
+class LabelError(ValueError):
+    """A labels document that does not fit the layout (an unknown patch or side, a bad value)."""
+
+
+@dataclass
+class PatchLabel:
+    orientation: int | None = None
+    shaping: int | None = None
+    lean: int | None = None
+    texture: str | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"orientation": None if self.orientation is None else ORIENTATIONS[self.orientation],
+                "shaping": None if self.shaping is None else SHAPINGS[self.shaping],
+                "lean": None if self.lean is None else LEANS[self.lean], "texture": self.texture}
+
+
+@dataclass
+class Labelling:
+    """Labels on a layout's patches and sides; None is "not decided" (the completion chooses)."""
+
+    patches: dict[int, PatchLabel]
+    #: interior side id (either of the pair) → seam enforced (True) or forbidden (False)
+    seams: dict[int, bool] = field(default_factory=dict)
+    #: pairs of side ids with equal stitch (or row) counts
+    equal_counts: list[tuple[int, int]] = field(default_factory=list)
+    #: the user's own textures, name → chart
+    textures: dict[str, tuple[str, ...]] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"patches": [{"patch": p, **lab.to_dict()} for p, lab in sorted(self.patches.items())],
+                "seams": [{"side": s, "seam": v} for s, v in sorted(self.seams.items())],
+                "equal_counts": [list(p) for p in self.equal_counts],
+                "textures": {k: list(v) for k, v in self.textures.items()}}
+
+
+def _pick(value: Any, allowed: tuple[str, ...], what: str) -> int | None:
+    if value is None:
+        return None
+    if value not in allowed:
+        raise LabelError(f"{what}: {value!r} is not one of {', '.join(allowed)}")
+    return allowed.index(value)
+
+
+def parse_labelling(doc: dict[str, Any] | None, layout: PatchLayout) -> Labelling:
+    """A labels document (``{"patches": [{"patch", "orientation", "shaping", "lean", "texture"}], "seams":
+    [{"side", "seam"}], "equal_counts": [[side, side]], "textures": {name: [rows]}}``) checked against ``layout``."""
+    doc = doc or {}
+    if not isinstance(doc, dict):
+        raise LabelError("the labels must be a JSON object")
+    for key in ("patches", "seams", "equal_counts"):
+        if not isinstance(doc.get(key) or [], list):
+            raise LabelError(f"{key} must be a list")
+    if not isinstance(doc.get("textures") or {}, dict):
+        raise LabelError('textures must be an object: {"name": ["kp…", …]}')
+    n_labels = sum(len(doc.get(k) or []) for k in ("patches", "seams", "equal_counts"))
+    if n_labels > MAX_LABELS:
+        raise LabelError(f"{n_labels} labels; at most {MAX_LABELS}")
+    textures: dict[str, tuple[str, ...]] = {}
+    for name, rows in (doc.get("textures") or {}).items():
+        try:
+            textures[str(name)[:40]] = parse_chart(list(rows), f"texture {name}")
+        except (TextureError, TypeError) as exc:
+            raise LabelError(str(exc)) from None
+    n_patches = len(layout.grids)
+    patches = {g.id: PatchLabel() for g in layout.grids}
+    for k, item in enumerate(doc.get("patches") or []):
+        where = f"patches[{k}]"
+        pid = item.get("patch") if isinstance(item, dict) else None
+        if not isinstance(pid, int) or isinstance(pid, bool) or not 0 <= pid < n_patches:
+            raise LabelError(f"{where}: patch must be a patch id 0–{n_patches - 1}")
+        texture = item.get("texture")
+        if texture is not None and not isinstance(texture, str):
+            raise LabelError(f"{where}: texture is a name")
+        if texture is not None and texture not in TEXTURES and texture not in textures:
+            raise LabelError(f"{where}: no texture {texture!r}; there are {', '.join(sorted({*TEXTURES, *textures}))}")
+        patches[pid] = PatchLabel(_pick(item.get("orientation"), ORIENTATIONS, f"{where}.orientation"),
+                                  _pick(item.get("shaping"), SHAPINGS, f"{where}.shaping"),
+                                  _pick(item.get("lean"), LEANS, f"{where}.lean"), texture)
+    seams: dict[int, bool] = {}
+    for k, item in enumerate(doc.get("seams") or []):
+        sid = item.get("side") if isinstance(item, dict) else None
+        if (not isinstance(sid, int) or isinstance(sid, bool) or not 0 <= sid < len(layout.sides)
+                or layout.sides[sid].twin is None):
+            raise LabelError(f"seams[{k}]: side must be the id of a side between two patches")
+        if not isinstance(item.get("seam"), bool):
+            raise LabelError(f"seams[{k}]: seam must be true (enforce) or false (forbid)")
+        twin = layout.sides[sid].twin
+        assert twin is not None
+        seams[min(sid, twin)] = item["seam"]
+    pairs = []
+    for k, pair in enumerate(doc.get("equal_counts") or []):
+        if (not isinstance(pair, list) or len(pair) != 2
+                or not all(isinstance(s, int) and not isinstance(s, bool) and 0 <= s < len(layout.sides)
+                           for s in pair)):
+            raise LabelError(f"equal_counts[{k}]: give two side ids")
+        pairs.append((pair[0], pair[1]))
+    return Labelling(patches, seams, pairs, textures)
+
+
+def side_role(label: int, orientation: int) -> str:
+    """What a side facing ``label`` is for a patch whose rows progress towards ``orientation``: its first row
+    (``bottom``), its last (``top``), or a row end (``wale``)."""
+    if label == orientation:
+        return "top"
+    if label == (orientation + 2) % 4:
+        return "bottom"
+    return "wale"
+
+
+def _progress_sign(label: int, orientation: int) -> int:
+    """+1 when rows progress the way the patch's boundary runs (counter-clockwise) along a row-end side."""
+    along = (label + 1) % 4  # the counter-clockwise direction of an edge facing `label`
+    return 1 if along == orientation else -1
+
+
+@dataclass
+class LabelResult:
+    """Whether a labelling is knittable; when it is, a complete knittable labelling (the completion) with the seams,
+    pieces and each patch's start row; when not, the rules that contradict each other, in words."""
+
+    sat: bool
+    labelling: Labelling | None
+    seams: list[int]
+    pieces: list[list[int]]
+    start_rows: dict[int, int]
+    explanation: list[str]
+    patches_named: list[int]
+    seconds: float
+
+    def orientations(self) -> dict[int, int]:
+        """Each patch's orientation in a complete labelling."""
+        assert self.labelling is not None
+        out = {}
+        for p, lab in self.labelling.patches.items():
+            if lab.orientation is None:
+                raise ValueError(f"patch {p} has no orientation: complete the labelling first")
+            out[p] = lab.orientation
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"knittable": self.sat, "labels": self.labelling.to_dict() if self.labelling else None,
+                "seams": self.seams, "pieces": self.pieces,
+                "start_rows": [{"patch": p, "row": r} for p, r in sorted(self.start_rows.items())],
+                "explanation": self.explanation, "patches_named": self.patches_named,
+                "seconds": round(self.seconds, 4)}
+
+
+class _Model:
+    """The Z3 encoding of one layout (see the module docstring): variables, tracked rules, the user's labels."""
+
+    def __init__(self, layout: PatchLayout, labels: Labelling) -> None:
+        self.layout, self.labels = layout, labels
+        self.o = {g.id: z3.Int(f"o{g.id}") for g in layout.grids}
+        self.t = {g.id: z3.Int(f"t{g.id}") for g in layout.grids}
+        self.sh = {g.id: z3.Int(f"sh{g.id}") for g in layout.grids}
+        self.lean = {g.id: z3.Int(f"lean{g.id}") for g in layout.grids}
+        self.pairs = layout.interior_pairs()
+        self.seam = {a.id: z3.Bool(f"seam{a.id}") for a, _ in self.pairs}
+        self.rules: dict[str, z3.BoolRef] = {}  # name → rule
+        self.said: dict[str, str] = {}  # name → what it says, for explanations
+        self.named: dict[str, list[int]] = {}
+        self._build()
+
+    def _rule(self, name: str, expr: z3.BoolRef, said: str, patches: list[int]) -> None:
+        self.rules[name] = expr
+        self.said[name] = said
+        self.named[name] = patches
+
+    def _allowed(self, pid: int) -> list[int]:
+        g = self.layout.grids[pid]
+        return [o for o in range(4) if not g.wraps_along_wale(o)]
+
+    def _build(self) -> None:
+        L = self.layout
+        self.domain = []
+        for g in L.grids:
+            p = g.id
+            allowed = self._allowed(p)
+            self.domain += [z3.Or([self.o[p] == o for o in range(4)]), self.t[p] >= 0,
+                            z3.And(self.sh[p] >= 0, self.sh[p] < len(SHAPINGS)),
+                            z3.And(self.lean[p] >= 0, self.lean[p] < len(LEANS))]
+            if len(allowed) < 4:
+                self._rule(f"tube:{p}", z3.Or([self.o[p] == o for o in allowed]),
+                           f"patch {p} is a tube: its rows must go round it (rows along its length would come back "
+                           "to the first row)", [p])
+            self._rule(f"lean:{p}", z3.Implies(self.lean[p] != 0, self.sh[p] == _INCDEC),
+                       f"a lean on patch {p} places increases and decreases: it needs increase/decrease shaping", [p])
+        for a, b in self.pairs:
+            self._side_rules(a, b)
+        for k, (s1, s2) in enumerate(self.labels.equal_counts):
+            x, y = L.sides[s1], L.sides[s2]
+            along = [z3.Or([self.o[side.patch] == o for o in range(4) if (side.label - o) % 2 == 0])
+                     for side in (x, y)]
+            self._rule(f"equal:{k}", along[0] == along[1],
+                       f"sides {s1} and {s2} have equal counts: both must run along rows, or both along row ends",
+                       sorted({x.patch, y.patch}))
+        # the user's labels, tracked one by one so a contradiction names them
+        self.user: dict[str, z3.BoolRef] = {}
+        for p, lab in self.labels.patches.items():
+            if lab.orientation is not None:
+                self.user[f"orientation:{p}"] = self.o[p] == lab.orientation
+                self.said[f"orientation:{p}"] = f"you set patch {p} to progress towards {ORIENTATIONS[lab.orientation]}"
+                self.named[f"orientation:{p}"] = [p]
+            if lab.shaping is not None:
+                self.user[f"shaping:{p}"] = self.sh[p] == lab.shaping
+                self.said[f"shaping:{p}"] = f"you set patch {p}'s shaping to {SHAPINGS[lab.shaping]}"
+                self.named[f"shaping:{p}"] = [p]
+            if lab.lean is not None:
+                self.user[f"leanset:{p}"] = self.lean[p] == lab.lean
+                self.said[f"leanset:{p}"] = f"you set patch {p}'s decreases to lean {LEANS[lab.lean]}"
+                self.named[f"leanset:{p}"] = [p]
+        for sid, seam in self.labels.seams.items():
+            self.user[f"seam:{sid}"] = self.seam[sid] if seam else z3.Not(self.seam[sid])
+            side = L.sides[sid]
+            self.said[f"seam:{sid}"] = (f"you {'enforced' if seam else 'forbade'} a seam on side {sid} "
+                                        f"(patches {side.patch}–{side.other})")
+            self.named[f"seam:{sid}"] = sorted({side.patch, side.other or side.patch})
+
+    def _side_rules(self, a: Side, b: Side) -> None:
+        L = self.layout
+        A, B = a.patch, b.patch
+        ga, gb = L.grids[A], L.grids[B]
+        ka = {int(q): k for k, q in enumerate(ga.quads)}
+        kb = {int(q): k for k, q in enumerate(gb.quads)}
+        cases, side_by_side = [], []
+        for oa in self._allowed(A):
+            for ob in (self._allowed(B) if A != B else [oa]):
+                ra, rb = side_role(a.label, oa), side_role(b.label, ob)
+                cond = z3.And(self.o[A] == oa, self.o[B] == ob) if A != B else self.o[A] == oa
+                if ra == "top" and rb == "bottom":
+                    ok = self.t[B] >= self.t[A] + ga.height(oa)
+                elif ra == "bottom" and rb == "top":
+                    ok = self.t[A] >= self.t[B] + gb.height(ob)
+                elif ra == rb == "wale" and _progress_sign(a.label, oa) == -_progress_sign(b.label, ob):
+                    rows_a, rows_b = ga.rows(oa), gb.rows(ob)
+                    offsets = {int(rows_a[ka[q]]) - int(rows_b[kb[q2]]) for q, _, q2, _ in a.edges}
+                    if len(offsets) == 1:
+                        d = offsets.pop()
+                        ok = self.t[B] - self.t[A] == d if A != B else z3.BoolVal(d == 0)
+                        side_by_side.append(cond)
+                    else:
+                        ok = z3.BoolVal(False)
+                else:
+                    ok = z3.BoolVal(False)
+                cases.append(z3.Implies(cond, ok))
+        not_seamed = z3.Not(self.seam[a.id])
+        self._rule(f"side:{a.id}", z3.Implies(not_seamed, z3.And(cases)),
+                   f"patches {A} and {B} meet along side {a.id}: unless it is a seam, one must continue the "
+                   "other's last row (and start after it), or both be worked side by side with their rows lined up",
+                   sorted({A, B}))
+        if side_by_side and A != B:
+            self._rule(f"short:{a.id}", z3.Implies(z3.And(not_seamed, z3.Or(side_by_side)),
+                                                   (self.sh[A] == _SHORT) == (self.sh[B] == _SHORT)),
+                       f"patches {A} and {B} are worked side by side across side {a.id}: short rows in one need "
+                       "short rows in the other (or a seam between them)", [A, B])
+
+    def seam_cost(self) -> z3.ArithRef:
+        return z3.Sum([z3.If(self.seam[a.id], len(a.edges), 0) for a, _ in self.pairs] or [z3.IntVal(0)])
+
+    def result(self, m: z3.ModelRef, seconds: float) -> LabelResult:
+        L = self.layout
+        seams = sorted(a.id for a, _ in self.pairs if z3.is_true(m.eval(self.seam[a.id], model_completion=True)))
+        patches = {}
+        for g in L.grids:
+            given = self.labels.patches.get(g.id) or PatchLabel()
+            patches[g.id] = PatchLabel(m.eval(self.o[g.id], model_completion=True).as_long(),
+                                       m.eval(self.sh[g.id], model_completion=True).as_long(),
+                                       m.eval(self.lean[g.id], model_completion=True).as_long(),
+                                       given.texture or "stockinette")
+        # pieces: patches joined by sides that are not seams
+        parent = {g.id: g.id for g in L.grids}
+
+        def root(x: int) -> int:
+            while parent[x] != x:
+                parent[x] = parent[parent[x]]
+                x = parent[x]
+            return x
+
+        for a, b in self.pairs:
+            if a.id not in seams:
+                parent[root(a.patch)] = root(b.patch)
+        groups: dict[int, list[int]] = {}
+        for g in L.grids:
+            groups.setdefault(root(g.id), []).append(g.id)
+        pieces = sorted(sorted(v) for v in groups.values())
+        starts = {g.id: m.eval(self.t[g.id], model_completion=True).as_long() for g in L.grids}
+        for piece in pieces:  # each piece's first row is row 0
+            low = min(starts[p] for p in piece)
+            for p in piece:
+                starts[p] -= low
+        done = Labelling(patches, {s: True for s in seams} | {a.id: False for a, _ in self.pairs if a.id not in seams},
+                         list(self.labels.equal_counts), dict(self.labels.textures))
+        return LabelResult(True, done, seams, pieces, starts, [], [], seconds)
+
+    def unsat(self, core: list[str], seconds: float) -> LabelResult:
+        names = sorted(core, key=lambda n: (n.split(":")[0] not in ("orientation", "seam", "shaping", "leanset"), n))
+        patches = sorted({p for n in names for p in self.named.get(n, [])})
+        return LabelResult(False, None, [], [], {}, [self.said[n] for n in names], patches, seconds)
+
+
+#: Z3's Python API builds every term in one global context, which is not safe to use from two threads at once:
+#: two labelling checks answered side by side by the web server's threads failed with "not a valid ast" (and could
+#: crash the process). One model at a time per process; a check takes tens of milliseconds.
+_Z3_LOCK = threading.RLock()
+
+
+def check_labelling(layout: PatchLayout, labels: Labelling) -> LabelResult:
+    """Whether ``labels`` can be completed to a knittable labelling: sat with one completion (not the fewest
+    seams: see :func:`complete_labelling`), or unsat with the contradicting rules and labels (an unsat core)."""
+    with _Z3_LOCK:
+        return _check(layout, labels)
+
+
+def _check(layout: PatchLayout, labels: Labelling) -> LabelResult:
+    t0 = time.perf_counter()
+    model = _Model(layout, labels)
+    s = z3.Solver()
+    s.add(*model.domain)
+    marks = {}
+    for name, expr in {**model.rules, **model.user}.items():
+        mark = z3.Bool(f"@{name}")
+        marks[mark] = name
+        s.add(z3.Implies(mark, expr))
+    if s.check(list(marks)) == z3.sat:
+        return model.result(s.model(), time.perf_counter() - t0)
+    core = [marks[c] for c in s.unsat_core()]
+    return model.unsat(core, time.perf_counter() - t0)
+
+
+def complete_labelling(layout: PatchLayout, labels: Labelling) -> LabelResult:
+    """A knittable completion of ``labels`` with the fewest seams (in quads of seam length), then the fewest
+    short-rowed patches, then no lean; or, when there is none, the explanation of :func:`check_labelling`."""
+    with _Z3_LOCK:
+        return _complete(layout, labels)
+
+
+def _complete(layout: PatchLayout, labels: Labelling) -> LabelResult:
+    t0 = time.perf_counter()
+    checked = _check(layout, labels)
+    if not checked.sat:
+        return checked
+    model = _Model(layout, labels)
+    opt = z3.Optimize()
+    opt.add(*model.domain, *model.rules.values(), *model.user.values())
+    opt.minimize(model.seam_cost())
+    opt.minimize(z3.Sum([z3.If(model.sh[g.id] == _INCDEC, 0, 1) for g in layout.grids]))
+    opt.minimize(z3.Sum([z3.If(model.lean[g.id] == 0, 0, 1) for g in layout.grids]))
+    opt.minimize(z3.Sum(list(model.t.values())))  # compact start rows (they only order the patches)
+    if opt.check() != z3.sat:  # cannot happen after a sat check; said rather than assumed
+        raise RuntimeError("the completion found no labelling although the check did")
+    return model.result(opt.model(), time.perf_counter() - t0)

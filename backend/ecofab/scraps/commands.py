@@ -1,0 +1,80 @@
+"""What ScrapPack's use cases are asked to do: typed commands (``schemas.py`` validates a request body and loads
+it into one of these; the services take them, so nothing below the API reads an untyped dict). Lengths in inches.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .model import Piece, StripOption
+from .session import SessionSettings
+
+__all__ = ["ChosenStrip", "EditScrap", "FindSwaps", "NewSession", "PlaceStrip", "ReviseStrip", "Target"]
+
+
+@dataclass(frozen=True)
+class ChosenStrip:
+    """An option as an options job returned it: its pieces (in sewing order) and the side length it was for."""
+
+    pieces: tuple[Piece, ...]
+    target_in: float
+
+    def strip(self) -> StripOption:
+        """As the core's option: thickness, length and waste are re-evaluated from the pieces when it is used."""
+        return StripOption(pieces=self.pieces, thickness_in=0.0, length_in=0.0, target_in=self.target_in,
+                           wasted_in2=0.0)
+
+
+@dataclass(frozen=True)
+class NewSession:
+    set_id: str
+    settings: SessionSettings
+
+
+@dataclass(frozen=True)
+class Target:
+    """The size the patchwork is meant to reach, e.g. a cushion front."""
+
+    label: str
+    width_in: float
+    height_in: float
+
+
+@dataclass(frozen=True)
+class PlaceStrip:
+    option: ChosenStrip
+    #: scrap ids in sewing order (a permutation of the option's)
+    order: list[str] | None = None
+    #: the session version the option was made for (a 409 when it moved on)
+    expected_version: int | None = None
+
+
+@dataclass(frozen=True)
+class ReviseStrip:
+    """A hand edit of an option: a new sewing order, one piece turned 90°, or one fabric swapped for another."""
+
+    option: ChosenStrip
+    order: list[str] | None = None
+    turn: str | None = None
+    #: (out, in) scrap ids
+    swap: tuple[str, str] | None = None
+    expected_version: int | None = None
+
+
+@dataclass(frozen=True)
+class FindSwaps:
+    option: ChosenStrip
+    scrap_id: str
+    #: only from these bins (none: any)
+    bins: list[str] | None = None
+    expected_version: int | None = None
+
+
+@dataclass(frozen=True)
+class EditScrap:
+    """What to change of one scrap; None leaves it as it is."""
+
+    name: str | None = None
+    directional: bool | None = None
+    #: a corrected outline, [[x, y], …] in photo pixels
+    polygon: list[list[float]] | None = None

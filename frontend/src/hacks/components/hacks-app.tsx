@@ -1,0 +1,643 @@
+import { useQuery, useQueryClient } from '@tanstack/react-query'
+import { useCallback, useEffect, useMemo, useRef, useState } from 'react'
+import { Vector3 } from 'three'
+import { errorText, isApiError, toApiError } from '@/common/api-client'
+import { ErrorBanner } from '@/common/error-banner'
+import { JobProgress } from '@/common/job-progress'
+import { useJob } from '@/common/use-job'
+import {
+  type Diagnostic,
+  type GalleryEntry,
+  type Part,
+  type ProgramCheck,
+  type SearchResult,
+  type SolveResult,
+  type Bindings,
+  type HackDesign,
+  type UserPart,
+  checkProgram,
+  checkUserParts,
+  createDesign,
+  getConnectivity,
+  getDesign,
+  listDesigns,
+  listGallery,
+  listParts,
+  saveDesign,
+  sceneUrl,
+  startSearch,
+  startSolve,
+} from '../api/hacks'
+import { frameRows, primitiveWorld, timesInverse } from '../model/frames'
+
+const IDENTITY = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
+import {
+  type History,
+  type PrimRef,
+  addConnectedPart,
+  addConnection,
+  historyOf,
+  primRef,
+  pushHistory,
+  redo,
+  removePart,
+  setConnectionOptions,
+  setFrame,
+  undo,
+} from '../model/program'
+import { ConnectionTree } from './connection-tree'
+import { FrameFields } from './frame-fields'
+import { LibraryPanel } from './library-panel'
+import { ObjectTagger } from './object-tagger'
+import { ProgramEditor } from './program-editor'
+import { SearchPanel } from './search-panel'
+import type { OwnMesh } from './thumbnails'
+import { type GizmoFrame, type Handle, Workspace } from './workspace'
+
+const DRAFT_KEY = 'ecofab.hacks.draft'
+
+/** What the person is doing with a click in the scene. */
+type Pending =
+  | { kind: 'attach'; part: Part; prim: string; primType: string } // a library part waits for where it goes
+  | { kind: 'join'; from: Handle } // a primitive in the scene waits for the one it connects to
+  | null
+
+/** The answer of the pre-check for a program text: the check, or the problem that says where it is not FabHaL. */
+interface Checked {
+  text: string
+  check: ProgramCheck | null
+  problem: Diagnostic | null
+}
+
+async function checkText(text: string, parts: UserPart[], signal?: AbortSignal, bindings: Bindings = {}): Promise<Checked> {
+  try {
+    return { text, check: await checkProgram(text, parts, signal, bindings), problem: null }
+  } catch (e) {
+    if (isApiError(e) && e.status === 422) {
+      const p = e.problem
+      return {
+        text,
+        check: null,
+        problem: { message: (p.detail ?? p.title).replace(/^line \d+(, column \d+)?: /, ''), line: (p.line as number) ?? null, col: (p.column as number) ?? null, severity: 'error' },
+      }
+    }
+    throw e
+  }
+}
+
+export function HacksApp() {
+  const parts = useQuery({ queryKey: ['hacks', 'parts'], queryFn: listParts, staleTime: Infinity })
+  const gallery = useQuery({ queryKey: ['hacks', 'gallery'], queryFn: listGallery, staleTime: Infinity })
+  const connectivity = useQuery({ queryKey: ['hacks', 'connectivity'], queryFn: getConnectivity, staleTime: Infinity })
+  const [history, setHistory] = useState<History>(() => historyOf(localStorage.getItem(DRAFT_KEY) ?? ''))
+  const text = history.present
+  const [checked, setChecked] = useState<Checked | null>(null)
+  const [checkError, setCheckError] = useState<unknown>(null)
+  const [pending, setPending] = useState<Pending>(null)
+  const [refusal, setRefusal] = useState<string | null>(null)
+  const [selectedPart, setSelectedPart] = useState<string | null>(null)
+  const [fitSignal, setFitSignal] = useState(0)
+  const [timings, setTimings] = useState<Record<string, number>>({})
+  // the saved design this page edits (null until first saved), its owned-part counts and the user's own parts
+  const [saved, setSaved] = useState<HackDesign | null>(null)
+  const [name, setName] = useState('My hack')
+  const [owned, setOwned] = useState<Record<string, number>>({})
+  const [userParts, setUserParts] = useState<UserPart[]>([])
+  const [userPartViews, setUserPartViews] = useState<Part[]>([])
+  // a search variant shown in the scene: the family's free names bound to its values (cleared by any edit)
+  const [preview, setPreview] = useState<Bindings>({})
+  const [tagging, setTagging] = useState(false)
+  // which frame the gizmo is on, and whether it moves or turns it
+  const [gizmoOn, setGizmoOn] = useState<'start' | 'target' | null>(null)
+  const [gizmoMode, setGizmoMode] = useState<'translate' | 'rotate'>('translate')
+  const [saveState, setSaveState] = useState<{ ok: boolean; text: string } | null>(null)
+  const queryClient = useQueryClient()
+  const designs = useQuery({ queryKey: ['hacks', 'designs'], queryFn: listDesigns })
+  const solve = useJob<SolveResult>()
+  const search = useJob<SearchResult>()
+  const solvedText = useRef<string | null>(null)
+  const clickedAt = useRef<number | null>(null)
+
+  const ownMeshes = useMemo(
+    () => Object.fromEntries(userParts.filter((p) => p.mesh).map((p) => [p.name as string, p.mesh as OwnMesh])),
+    [userParts],
+  )
+  const allParts = useMemo(() => [...(parts.data ?? []), ...userPartViews], [parts.data, userPartViews])
+  const byClass = useMemo(() => new Map(allParts.map((p) => [p.name, p])), [allParts])
+  const connectable = useMemo(
+    () => new Set((connectivity.data?.pairs ?? []).map((p) => [...p].sort().join('|'))),
+    [connectivity.data],
+  )
+  // a primitive's type names its variant too (HookFlex, RodCtl): Table 4.2 is about the base kind
+  const connects = useCallback(
+    (a: string, b: string) => connectable.has([baseKind(a), baseKind(b)].sort().join('|')),
+    [connectable],
+  )
+
+  useEffect(() => {
+    if (text) localStorage.setItem(DRAFT_KEY, text)
+  }, [text])
+
+  // every version of the text is pre-checked (milliseconds); a clean one is solved as a job
+  useEffect(() => {
+    if (!text.trim()) {
+      setChecked(null)
+      return
+    }
+    const ctl = new AbortController()
+    const timer = setTimeout(() => {
+      checkText(text, userParts, ctl.signal, preview).then(
+        (c) => {
+          setChecked(c)
+          setCheckError(null)
+        },
+        (e) => !ctl.signal.aborted && setCheckError(e),
+      )
+    }, 250)
+    return () => {
+      clearTimeout(timer)
+      ctl.abort()
+    }
+  }, [text, userParts, preview])
+
+  const ok = checked?.text === text && checked.check?.ok === true
+  const solveKey = `${text}\u0000${JSON.stringify(preview)}`
+  useEffect(() => {
+    if (!ok || solvedText.current === solveKey) return
+    solvedText.current = solveKey
+    void solve.start(() => startSolve(text, userParts, preview))
+  }, [ok, text, solve, userParts, preview, solveKey])
+
+  // a saved design named in the address opens here, in any browser
+  const openDesign = useCallback(async (id: string) => {
+    try {
+      const d = await getDesign(id)
+      setSaved(d)
+      setName(d.name)
+      setOwned(d.owned)
+      setUserParts(d.parts)
+      setUserPartViews(d.parts.length ? await checkUserParts(d.parts) : [])
+      setHistory(historyOf(d.program))
+      const url = new URL(window.location.href)
+      url.searchParams.set('design', id)
+      window.history.replaceState(null, '', url)
+    } catch (e) {
+      setSaveState({ ok: false, text: errorText(e) })
+    }
+  }, [])
+  useEffect(() => {
+    const id = new URLSearchParams(window.location.search).get('design')
+    if (id) void openDesign(id)
+  }, [openDesign])
+
+  const save = async () => {
+    const body = { name, program: text, owned, parts: userParts }
+    try {
+      const d = saved ? await saveDesign(saved.id, { ...body, version: saved.version }) : await createDesign(body)
+      setSaved(d)
+      setSaveState({ ok: true, text: `Saved (version ${d.version})` })
+      const url = new URL(window.location.href)
+      url.searchParams.set('design', d.id)
+      window.history.replaceState(null, '', url)
+      void queryClient.invalidateQueries({ queryKey: ['hacks', 'designs'] })
+    } catch (e) {
+      setSaveState({ ok: false, text: errorText(e) })
+    }
+  }
+
+  const addUserParts = async (file: File) => {
+    try {
+      let parsed: unknown
+      try {
+        parsed = JSON.parse(await file.text())
+      } catch (e) {
+        throw new Error(`${file.name} is not JSON (${e instanceof Error ? e.message : String(e)})`)
+      }
+      const list = (Array.isArray(parsed) ? parsed : [parsed]) as UserPart[]
+      const next = [...userParts.filter((p) => !list.some((q) => q.name === p.name)), ...list]
+      setUserPartViews(await checkUserParts(next))
+      setUserParts(next)
+      setRefusal(null)
+    } catch (e) {
+      setRefusal(`${file.name} refused: ${errorText(e)}`)
+    }
+  }
+
+  const edit = (next: string) => {
+    setRefusal(null)
+    setPreview({})
+    setHistory((h) => pushHistory(h, next))
+  }
+
+  /** A click-built change: checked before it is kept, so a refused connection says why and changes nothing. */
+  const tryEdit = async (next: string, what: string) => {
+    clickedAt.current = performance.now()
+    const c = await checkText(next, userParts)
+    const error = c.problem ?? c.check?.diagnostics.find((d) => d.severity === 'error') ?? null
+    if (error) {
+      setRefusal(`${what} refused: ${error.message}`)
+      return false
+    }
+    setTimings((t) => ({ ...t, 'connect → validated (ms)': Math.round(performance.now() - clickedAt.current!) }))
+    setRefusal(null)
+    setHistory((h) => pushHistory(h, next))
+    return true
+  }
+
+  const result = solve.job?.status === 'succeeded' ? (solve.result ?? null) : null
+  const check = checked?.check ?? null
+  const handles: Handle[] = useMemo(() => {
+    if (!result || !check) return []
+    const out: Handle[] = []
+    for (const p of check.parts) {
+      const pose = result.parts[p.id]
+      if (!pose) continue
+      const prims = p.primitive
+        ? [{ name: p.id, type: p.primitive, base: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]] }]
+        : (byClass.get(p.type ?? '')?.primitives ?? [])
+      for (const prim of prims) {
+        const world: Vector3 = primitiveWorld(pose.matrix, prim.base)
+        const ref = primRef(check, p.id, prim.name)
+        let clickable = true
+        if (pending?.kind === 'attach') clickable = connects(pending.primType, prim.type)
+        if (pending?.kind === 'join') clickable = p.id !== pending.from.partId && connects(pending.from.type, prim.type)
+        out.push({
+          key: `${p.id}.${prim.name}`,
+          partId: p.id,
+          prim: prim.name,
+          type: prim.type,
+          label: `${ref.ref}.${ref.prim} · ${prim.type}`,
+          world,
+          clickable,
+          selected: pending?.kind === 'join' && pending.from.key === `${p.id}.${prim.name}`,
+        })
+      }
+    }
+    return out
+  }, [result, check, byClass, pending, connects])
+
+  // the target part where it is wanted: the frame that puts its target primitive at the end frame, position and
+  // turn (the solver matches the turn only up to the primitive's symmetry, so this is one of the wanted poses)
+  const ghost = useMemo(() => {
+    if (!result || !check?.end?.frame) return null
+    const [head, primName] = check.end.ref.split('.')
+    const env = check.environments.find((e) => e.id === head)
+    const partId = env ? Object.values(env.members)[0] : head
+    const pose = result.parts[partId]
+    const cls = check.parts.find((p) => p.id === partId)?.type
+    // the end is a primitive of a part, or the part itself (its own frame: no base)
+    const base = primName ? byClass.get(cls ?? '')?.primitives.find((p) => p.name === primName)?.base : IDENTITY
+    if (!pose || !base) return null
+    const at = primitiveMm(pose.designed_matrix, base)
+    const { pos, rot } = check.end.frame
+    if (Math.hypot(...pos.map((v, i) => v - at[i])) < 1) return null // it is there already: no ghost over the part
+    return { partId, rows: timesInverse(frameRows(pos, rot), base) }
+  }, [result, check, byClass])
+
+  // the gizmo edits the same Frame(…) line as the fields beside the program
+  const gizmoPlaced = gizmoOn === 'start' ? check?.starts[0] : gizmoOn === 'target' ? check?.end : null
+  const gizmo = useMemo<GizmoFrame | null>(() => {
+    if (!gizmoPlaced?.frame || !gizmoPlaced.line) return null
+    const line = gizmoPlaced.line
+    return {
+      key: gizmoOn!,
+      pos: gizmoPlaced.frame.pos,
+      rot: gizmoPlaced.frame.rot,
+      mode: gizmoMode,
+      onMove: (pos, rot) => edit(setFrame(text, line, pos, rot)),
+    }
+  }, [gizmoPlaced, gizmoOn, gizmoMode, text])
+
+  const pick = async (h: Handle) => {
+    if (!check) return
+    const to: PrimRef = primRef(check, h.partId, h.prim)
+    if (pending?.kind === 'attach') {
+      try {
+        const { text: next } = addConnectedPart(text, pending.part.name, pending.prim, to)
+        if (await tryEdit(next, `Connecting ${pending.part.name}.${pending.prim} to ${to.ref}.${to.prim}`)) setPending(null)
+      } catch (e) {
+        setRefusal(errorText(e))
+      }
+    } else if (pending?.kind === 'join') {
+      const from = primRef(check, pending.from.partId, pending.from.prim)
+      if (await tryEdit(addConnection(text, from, to), `Connecting ${from.ref}.${from.prim} to ${to.ref}.${to.prim}`))
+        setPending(null)
+    } else {
+      setSelectedPart(h.partId)
+      setPending({ kind: 'join', from: h })
+    }
+  }
+
+  const openGallery = (g: GalleryEntry) => {
+    setPending(null)
+    setSelectedPart(null)
+    edit(g.program)
+  }
+  const startFrom = (env: Part) => {
+    setPending(null)
+    clickedAt.current = performance.now()
+    edit(
+      `ASSEMBLY = Assembly()\nENV_start = Environment({"${env.name.toLowerCase()}": ${env.name}()})\n` +
+        `ASSEMBLY.start_with(ENV_start, Frame([0, 0, 0], [0, 0, 0]))\n`,
+    )
+  }
+  const drawn = useCallback(() => {
+    if (clickedAt.current != null) {
+      const ms = Math.round(performance.now() - clickedAt.current)
+      setTimings((t) => ({ ...t, 'click → scene updated (ms)': ms }))
+      clickedAt.current = null
+    }
+  }, [])
+
+  const diagnostics: Diagnostic[] = checked?.text === text ? (checked.problem ? [checked.problem] : (checked.check?.diagnostics ?? [])) : []
+  const familyEntry = gallery.data?.find((g) => g.program === text && Object.keys(g.parameters).length > 0) ?? null
+  const usedParts = check ? check.parts.map((p) => p.type ?? p.primitive ?? p.id) : []
+  const usedCount = count(usedParts.map((p) => p.split('(')[0]))
+  const overOwned = Object.entries(usedCount).filter(([k, n]) => owned[k] !== undefined && n > owned[k])
+
+  return (
+    <div className="hacks-app">
+      <section className="hacks-scene card" aria-label="Workspace">
+        <div className="hacks-toolbar">
+          <select
+            aria-label="Open from the gallery"
+            value=""
+            onChange={(e) => {
+              const g = gallery.data?.find((x) => x.name === e.target.value)
+              if (g) openGallery(g)
+            }}
+          >
+            <option value="">Open from the gallery…</option>
+            {(gallery.data ?? []).map((g) => (
+              <option key={g.name} value={g.name}>
+                {g.title}
+                {Object.keys(g.parameters).length ? ' (program search)' : ''}
+              </option>
+            ))}
+          </select>
+          <button type="button" onClick={() => setHistory(undo)} disabled={!history.past.length}>
+            Undo
+          </button>
+          <button type="button" onClick={() => setHistory(redo)} disabled={!history.future.length}>
+            Redo
+          </button>
+          <button type="button" onClick={() => setFitSignal((n) => n + 1)}>
+            Fit to view
+          </button>
+          <select aria-label="Gizmo" value={gizmoOn ?? ''}
+            onChange={(e) => setGizmoOn((e.target.value || null) as 'start' | 'target' | null)}>
+            <option value="">No gizmo</option>
+            <option value="start" disabled={!check?.starts[0]?.frame}>Gizmo on the start</option>
+            <option value="target" disabled={!check?.end?.frame}>Gizmo on the target</option>
+          </select>
+          {gizmoOn && (
+            <span className="segmented" role="group" aria-label="Gizmo mode">
+              <button type="button" aria-pressed={gizmoMode === 'translate'} onClick={() => setGizmoMode('translate')}>
+                Move
+              </button>
+              <button type="button" aria-pressed={gizmoMode === 'rotate'} onClick={() => setGizmoMode('rotate')}>
+                Turn
+              </button>
+            </span>
+          )}
+        </div>
+        <div className="hacks-toolbar">
+          <input aria-label="Design name" value={name} onChange={(e) => setName(e.target.value)} />
+          <button type="button" onClick={() => void save()} disabled={!text.trim()}>
+            Save
+          </button>
+          <select aria-label="My designs" value="" onChange={(e) => e.target.value && void openDesign(e.target.value)}>
+            <option value="">My designs…</option>
+            {(designs.data ?? []).map((d) => (
+              <option key={d.id} value={d.id}>
+                {d.name} (v{d.version})
+              </option>
+            ))}
+          </select>
+          {saveState && (
+            <span className={saveState.ok ? 'saved' : 'refusal'} role="status">
+              {saveState.text}
+            </span>
+          )}
+        </div>
+        {tagging && (
+          <ObjectTagger
+            onClose={() => setTagging(false)}
+            onSave={async (part) => {
+              const next = [...userParts.filter((p) => p.name !== part.name), part]
+              try {
+                setUserPartViews(await checkUserParts(next))
+                setUserParts(next)
+                return null
+              } catch (e) {
+                return errorText(e)
+              }
+            }}
+          />
+        )}
+        <Workspace
+          jobId={result ? solve.job!.id : null}
+          result={result}
+          handles={handles}
+          selectedPart={selectedPart}
+          onPick={(h) => void pick(h)}
+          fitSignal={fitSignal}
+          onDrawn={drawn}
+          target={check?.end?.frame ? targetWorld(check.end.frame.pos) : null}
+          ghost={ghost}
+          gizmo={gizmo}
+        />
+        <p className="hacks-hint" role="status">
+          {pending?.kind === 'attach'
+            ? `Click where ${pending.part.name}.${pending.prim} (${pending.primType}) should connect — only primitives it can connect to are lit.`
+            : pending?.kind === 'join'
+              ? `Selected ${pending.from.label}: click the primitive to connect it to.`
+              : result
+                ? 'Click a primitive to connect it, or pick a part from the library.'
+                : text
+                  ? 'Checking and solving…'
+                  : 'Open a program from the gallery, or start from an environment in the library.'}
+          {pending && (
+            <button type="button" className="link" onClick={() => setPending(null)}>
+              Cancel
+            </button>
+          )}
+        </p>
+        {result && solvedText.current !== solveKey && !ok && (
+          <p className="muted" role="status">
+            The scene shows the last version that checked; fix the problems in the program to see this one.
+          </p>
+        )}
+        {refusal && (
+          <p className="refusal" role="alert">
+            {refusal}
+          </p>
+        )}
+        <SolveSummary solve={solve} result={result} timings={timings} />
+      </section>
+
+      <LibraryPanel
+        parts={allParts}
+        owned={owned}
+        onOwned={(part, n) =>
+          setOwned((o) => {
+            const next = { ...o }
+            if (n === null) delete next[part]
+            else next[part] = n
+            return next
+          })
+        }
+        onUserParts={(f) => void addUserParts(f)}
+        onTagOwnObject={() => setTagging(true)}
+        ownMeshes={ownMeshes}
+        error={parts.error}
+        connects={connects}
+        sceneTypes={new Set(handles.map((h) => h.type))}
+        hasDesign={!!check}
+        onAttach={(part, prim, primType) => {
+          setRefusal(null)
+          setPending({ kind: 'attach', part, prim, primType })
+        }}
+        onStartFrom={startFrom}
+        onStartFromRod={(length, radius, height) => {
+          setPending(null)
+          setSelectedPart(null)
+          clickedAt.current = performance.now()
+          edit(
+            `ASSEMBLY = Assembly()\nrod = Rod({"length": ${length}, "radius": ${radius}})\n` +
+              `ENV_start = Environment({"rod": rod})\n` +
+              `ASSEMBLY.start_with(ENV_start.rod, Frame([0, 0, ${height}], [90, 0, 90]))\n`,
+          )
+        }}
+      />
+
+      <section className="card hacks-program" aria-label="Program">
+        <h2>Program</h2>
+        <ErrorBanner error={checkError ? toApiError(checkError) : null} />
+        <ProgramEditor text={text} diagnostics={diagnostics} onChange={edit} />
+        {check?.starts[0]?.frame && (
+          <FrameFields key={`start ${JSON.stringify(check.starts[0].frame)}`} label="Start" placed={check.starts[0]}
+            onChange={(line, pos, rot) => edit(setFrame(text, line, pos, rot))} />
+        )}
+        {check?.end?.frame && (
+          <FrameFields key={`end ${JSON.stringify(check.end.frame)}`} label="Target" placed={check.end}
+            onChange={(line, pos, rot) => edit(setFrame(text, line, pos, rot))} />
+        )}
+        {check && (
+          <ConnectionTree
+            check={check}
+            selected={selectedPart}
+            onSelect={setSelectedPart}
+            onDelete={(id) => {
+              setSelectedPart(null)
+              edit(removePart(text, id))
+            }}
+            onOptions={(line, opts) => {
+              try {
+                edit(setConnectionOptions(text, line, opts))
+              } catch (e) {
+                setRefusal(errorText(e))
+              }
+            }}
+          />
+        )}
+        {overOwned.length > 0 && (
+          <p className="refusal" role="status">
+            You own fewer than this design uses: {overOwned.map(([k, n]) => `${n} × ${k} (you own ${owned[k]})`).join(', ')}
+          </p>
+        )}
+        {familyEntry && (
+          <SearchPanel entry={familyEntry} search={search} owned={owned} previewing={preview}
+            onPreview={setPreview}
+            onSearch={(p) => void search.start(() => startSearch(text, p, owned))} />
+        )}
+        <div className="hacks-exports">
+          {result && (
+            <a href={sceneUrl(solve.job!.id)} download>
+              Download the scene (glTF)
+            </a>
+          )}
+          {text && (
+            <a href={`data:text/plain;charset=utf-8,${encodeURIComponent(text)}`} download="hack.fabhal">
+              Download the program
+            </a>
+          )}
+        </div>
+        {usedParts.length > 0 && (
+          <p className="hacks-used">
+            Parts used: {Object.entries(count(usedParts)).map(([k, n]) => `${n} × ${k}`).join(', ')}
+          </p>
+        )}
+      </section>
+    </div>
+  )
+}
+
+/** A primitive's position (mm, solver frame): the part's frame times the primitive's base frame. */
+function primitiveMm(part: number[][], base: number[][]): number[] {
+  return [0, 1, 2].map((i) => part[i][0] * base[0][3] + part[i][1] * base[1][3] + part[i][2] * base[2][3] + part[i][3])
+}
+
+/** Where the target primitive should end, in the scene (the marker drawn where the design is wanted to reach). */
+function targetWorld(pos: number[]): Vector3 {
+  return primitiveWorld([[1, 0, 0, pos[0]], [0, 1, 0, pos[1]], [0, 0, 1, pos[2]], [0, 0, 0, 1]],
+    [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+}
+
+/** The kind of primitive a type is a variant of: HookFlex → Hook, RodCtl → Rod (backend primitives._VARIANTS). */
+export const baseKind = (type: string) => type.replace(/(Flex|Ctl)$/, '')
+
+function count(xs: string[]): Record<string, number> {
+  const out: Record<string, number> = {}
+  for (const x of xs) out[x] = (out[x] ?? 0) + 1
+  return out
+}
+
+function SolveSummary({
+  solve,
+  result,
+  timings,
+}: {
+  solve: ReturnType<typeof useJob<SolveResult>>
+  result: SolveResult | null
+  timings: Record<string, number>
+}) {
+  return (
+    <div className="hacks-solve" aria-label="Solve">
+      <ErrorBanner error={solve.error} />
+      {solve.job && solve.job.status !== 'succeeded' && <JobProgress job={solve.job} onCancel={solve.cancel} />}
+      {solve.job?.status === 'failed' && <p className="refusal">{solve.job.error?.message ?? 'the solve failed'}</p>}
+      {result && (
+        <div className={`verdict verdict-${result.verdict}`} data-testid="verdict">
+          <strong>{result.message}</strong>
+          <dl>
+            <dt>loops closed to</dt>
+            <dd>{result.max_residual_mm.toFixed(3)} mm</dd>
+            <dt>target error (designed)</dt>
+            <dd>
+              {result.designed_error_mm.toFixed(1)} mm / {result.designed_error_deg.toFixed(1)}°
+            </dd>
+            <dt>after gravity</dt>
+            <dd>
+              {result.target_error_mm.toFixed(1)} mm / {result.target_error_deg.toFixed(1)}°
+            </dd>
+          </dl>
+          {result.falls.length > 0 && (
+            <ul className="falls">
+              {result.falls.map((f, i) => (
+                <li key={i}>{f.message}</li>
+              ))}
+            </ul>
+          )}
+        </div>
+      )}
+      {Object.keys(timings).length > 0 && (
+        <p className="timings" data-testid="timings">
+          {Object.entries(timings)
+            .map(([k, v]) => `${k}: ${v}`)
+            .join(' · ')}
+        </p>
+      )}
+    </div>
+  )
+}
