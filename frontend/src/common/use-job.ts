@@ -11,13 +11,26 @@ export function useJob<TResult = unknown>() {
   const [state, dispatch] = useReducer(jobReducer, initialJobState)
   const [error, setError] = useState<ApiError | null>(null)
   const stop = useRef<() => void>(() => {})
+  // the job this hook follows while it is not finished: a new start (or a reset) supersedes it, and as its answer
+  // can no longer be shown it is cancelled, so that stale solves do not hold the workers the new one waits for
+  const live = useRef<string | null>(null)
+  // which start() is the latest: a slower earlier post must not take over from a later one when it answers
+  const generation = useRef(0)
 
   useEffect(() => () => stop.current(), [])
+
+  const supersede = useCallback((next?: string) => {
+    const old = live.current
+    live.current = null
+    if (old && old !== next) void api.del(`/api/jobs/${old}`).catch(() => undefined)
+  }, [])
 
   const follow = useCallback((first: JobView) => {
     let closed = false
     let source: EventSource | null = null
+    live.current = TERMINAL.has(first.status) ? null : first.id
     const finish = async (job: JobView) => {
+      if (live.current === job.id) live.current = null
       if (job.status === 'succeeded') {
         try {
           const body = await api.get<{ result: TResult }>(`/api/jobs/${job.id}/result`)
@@ -76,18 +89,26 @@ export function useJob<TResult = unknown>() {
   const start = useCallback(
     async (post: () => Promise<JobView>) => {
       stop.current()
+      supersede()
+      const mine = ++generation.current
       setError(null)
       dispatch({ type: 'submit' })
       try {
         const job = await post()
+        if (mine !== generation.current) {
+          // a later start (or a reset) came while this one was posted: its job is stale before it is shown
+          if (!TERMINAL.has(job.status)) void api.del(`/api/jobs/${job.id}`).catch(() => undefined)
+          return
+        }
         dispatch({ type: 'update', job })
         follow(job)
       } catch (e) {
+        if (mine !== generation.current) return
         dispatch({ type: 'reset' })
         setError(toApiError(e))
       }
     },
-    [follow],
+    [follow, supersede],
   )
 
   const cancel = useCallback(async () => {
@@ -104,20 +125,24 @@ export function useJob<TResult = unknown>() {
   const track = useCallback(
     (job: JobView) => {
       stop.current()
+      supersede(job.id)
+      generation.current++
       setError(null)
       dispatch({ type: 'submit' })
       dispatch({ type: 'update', job })
       follow(job)
     },
-    [follow],
+    [follow, supersede],
   )
 
-  /** Forget the job (a new input makes its result stale): the stream is closed and nothing is shown. */
+  /** Forget the job (a new input makes its result stale): the stream is closed, the job cancelled, nothing shown. */
   const reset = useCallback(() => {
     stop.current()
+    supersede()
+    generation.current++
     setError(null)
     dispatch({ type: 'reset' })
-  }, [])
+  }, [supersede])
 
   return { ...state, result: state.result as TResult | undefined, error, clearError: () => setError(null), start, cancel,
     track, reset }

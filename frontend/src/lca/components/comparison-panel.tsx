@@ -172,9 +172,13 @@ export function RulesPanel({
   const [note, setNote] = useState('')
   const [editingId, setEditingId] = useState<string | null>(null)
   const [error, setError] = useState<string | null>(null)
+  // While a rule is being saved the builder is locked: the form is cleared when the answer comes, and ticks made
+  // for the next rule in the meantime would be wiped (or sent half-made) otherwise.
+  const [saving, setSaving] = useState(false)
 
   const submit = async () => {
     setError(null)
+    setSaving(true)
     const rule: Rule = { a: entriesFor(groupsA, pa), b: entriesFor(groupsB, pb), op, note }
     try {
       onChange(editingId ? await updateRule(comparison.id, editingId, rule) : await addRule(comparison.id, rule))
@@ -184,6 +188,8 @@ export function RulesPanel({
       setEditingId(null)
     } catch (e) {
       setError(errorText(e))
+    } finally {
+      setSaving(false)
     }
   }
   const edit = (r: Rule & { id: string }) => {
@@ -205,7 +211,7 @@ export function RulesPanel({
         Tick parts of A and of B that you know how to compare (for example a big connector against two small ones), choose
         the comparator, and add the rule. Press Update to run the comparison with your rules.
       </p>
-      <div className="rule-builder">
+      <fieldset className="rule-builder" disabled={saving} aria-busy={saving}>
         <RuleSide side="A" groups={groupsA} picked={pa} setPicked={setPa} />
         <div className="rule-op">
           <label>
@@ -221,7 +227,7 @@ export function RulesPanel({
             Why <input aria-label="Rule note" value={note} onChange={(e) => setNote(e.target.value)} />
           </label>
           <button type="button" onClick={() => void submit()}>
-            {editingId ? `Save rule ${editingId}` : 'Add rule'}
+            {saving ? 'Saving the rule…' : editingId ? `Save rule ${editingId}` : 'Add rule'}
           </button>
           {error && (
             <p role="alert" className="upload-error">
@@ -230,7 +236,7 @@ export function RulesPanel({
           )}
         </div>
         <RuleSide side="B" groups={groupsB} picked={pb} setPicked={setPb} />
-      </div>
+      </fieldset>
       <table className="rule-table" aria-label="Rule table">
         <tbody>
           {comparison.rules.map((r) => (
