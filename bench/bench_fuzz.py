@@ -1,5 +1,6 @@
-"""The readers' fuzzing (tests/fuzz) with many more examples than `make test` runs: every reader of a user's file
-or text must answer or refuse with its own error. Prints the examples run and the time; exit 1 on a finding."""
+"""The readers' fuzzing (tests/fuzz) and the API's contract test (tests/api/test_openapi_contract.py) with many more
+examples than `make test` runs: every reader of a user's file or text must answer or refuse with its own error, and
+every operation answer as its OpenAPI document says. Prints the examples run and the time; exit 1 on a finding."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 EXAMPLES = 2000
+CONTRACT_EXAMPLES = 50
 
 
 def main() -> int:
@@ -23,7 +25,17 @@ def main() -> int:
           f"{time.perf_counter() - t0:.0f} s")
     if run.returncode:
         print(run.stdout[-4000:])
-    return run.returncode
+    t0 = time.perf_counter()
+    contract = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                               str(REPO / "tests" / "api" / "test_openapi_contract.py")], cwd=REPO,
+                              env={**os.environ, "ECOFAB_CONTRACT_EXAMPLES": str(CONTRACT_EXAMPLES)},
+                              capture_output=True, text=True)
+    tail = (contract.stdout.strip().splitlines() or ["?"])[-1]
+    print(f"the API against its OpenAPI document, {CONTRACT_EXAMPLES} examples per operation: {tail} in "
+          f"{time.perf_counter() - t0:.0f} s")
+    if contract.returncode:
+        print(contract.stdout[-4000:])
+    return run.returncode or contract.returncode
 
 
 if __name__ == "__main__":

@@ -2,6 +2,7 @@
 server's /api/openapi.json and checks each answer against the document (status codes, schemas,
 content types, no 500s)."""
 
+import os
 import shutil
 import subprocess
 import sys
@@ -10,6 +11,10 @@ from pathlib import Path
 import pytest
 
 from tests.conftest import LiveServer
+
+# examples per operation: a few in `make test` (every operation, each check, ~70 s on a slow 2-core machine);
+# `make bench` (bench/bench_fuzz.py) runs many more
+EXAMPLES = int(os.environ.get("ECOFAB_CONTRACT_EXAMPLES", "6"))
 
 
 @pytest.fixture(scope="module")
@@ -25,6 +30,6 @@ def test_api_matches_its_openapi_document(contract_server, tmp_path):
     assert exe, "schemathesis is a dev dependency: make setup installs it"
     config = Path(__file__).with_name("schemathesis.toml")
     proc = subprocess.run([exe, "--config-file", str(config), "run", f"{contract_server.url}/api/openapi.json",
-                           "--max-examples", "15", "--request-timeout", "30", "--report-dir", str(tmp_path),
+                           "--max-examples", str(EXAMPLES), "--request-timeout", "30", "--report-dir", str(tmp_path),
                            "--no-color"], capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stdout[-6000:] + proc.stderr[-2000:]

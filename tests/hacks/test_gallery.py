@@ -39,7 +39,9 @@ def _check_reached(k, r, name):
     assert r.forces and all(f["newtons"] >= 0 for f in r.forces)
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2])
+# two seeds each here (a verdict that held for one seed only fails); `make bench` solves seeds 0–4 of every program
+# and counts the verdicts
+@pytest.mark.parametrize("seed", [0, 1])
 @pytest.mark.parametrize("name", GALLERY)
 def test_each_gallery_program_reaches_its_target_and_stands(name, seed):
     k = kin_of((EXAMPLES / f"{name}.fabhal").read_text())

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from ecofab.hacks.fabhal import parse_program
 from ecofab.hacks.kinematics import Kinematics
@@ -30,6 +31,21 @@ def test_a_target_two_metres_out_of_reach_is_short_not_solved():
     assert not r.success and r.verdict == "short" and r.shortfall == "too_short"
     # the chain hangs at most its own length below the rod: the miss is at least 2000 − 300 mm
     assert r.designed_error_mm > 1600 and "short of the target by" in r.message and "mm short" in r.message
+    # so far out that the bound says it before any search: no escalation to more starts (a work budget)
+    assert r.starts_tried <= 3 < DEFAULT_STARTS
+
+
+@pytest.mark.parametrize("z", [-200, 0, 400, 600])
+def test_the_reach_bound_never_gives_up_on_a_target_the_chain_can_reach(z):
+    # the demo chain spans about 300 mm below the rod at z = 400 (hand-measured above): targets from the rod down
+    # to 600 mm below it are within twice that, so the solver must still search them in full
+    from ecofab.hacks.quick_reject import target_out_of_reach
+
+    near = (EXAMPLES / "demo.fabhal").read_text().replace("Frame([0, 2.1, 142], [87, 0, 0])",
+                                                           f"Frame([0, 2.1, {z}], [87, 0, 0])")
+    assert target_out_of_reach(Kinematics(parse_program(near))) is None
+    for path in sorted(EXAMPLES.glob("*.fabhal")):  # and every gallery design, all reachable, is searched
+        assert target_out_of_reach(Kinematics(parse_program(path.read_text()))) is None, path.name
 
 
 def test_the_cli_exit_code_follows_the_verdict(tmp_path):

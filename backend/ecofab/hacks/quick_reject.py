@@ -16,7 +16,7 @@ import numpy as np
 
 from .kinematics import Kinematics
 
-__all__ = ["quick_reject"]
+__all__ = ["quick_reject", "target_out_of_reach"]
 
 SLACK_MM = 1e-3
 
@@ -114,3 +114,51 @@ def quick_reject(k: Kinematics) -> list[str]:
             problems.append(f"line {e.line}: connect({e.first[0]}.{e.first[1]}, {e.second[0]}.{e.second[1]}) "
                             f"cannot close: no side lengths fit ({detail})")
     return problems
+
+
+#: how far beyond the chain's longest possible reach a target must be before the solver stops searching for it: the
+#: bound is from the library's precomputed spans, so it is given twice over plus a margin, and only a hopeless
+#: target (a typo of a coordinate, metres away) skips the search — a near miss is always searched in full
+OUT_OF_REACH_FACTOR = 2.0
+OUT_OF_REACH_MARGIN_MM = 100.0
+
+
+def target_out_of_reach(k: Kinematics) -> str | None:
+    """Why no pose can bring the end primitive to the target, or None when it may (or when there is no bound).
+
+    The end part hangs by a chain of parts from a fixed one; each moving part spans at most its library span
+    between the primitive it hangs by and the one the next part (or the target) uses, and the fixed part's
+    connector is no nearer the target than its sampled positions less the primitive's own extent. When the target
+    is further than ``OUT_OF_REACH_FACTOR`` × the summed spans + ``OUT_OF_REACH_MARGIN_MM``, it is out of reach.
+    """
+    if k.end is None or k.target is None:
+        return None
+    end_pid, end_prim = k.end
+    path = _tree_path(k, end_pid)
+    root, _, _ = path[-1]
+    if len(path) < 2 or not k.nodes[root].fixed:
+        return None
+    reach = 0.0
+    for i, (part, own, _) in enumerate(path[:-1]):
+        if k.nodes[part].fixed or own is None:
+            return None
+        towards = end_prim if i == 0 else path[i - 1][2]
+        if towards is None:
+            return None
+        reach += _span(k, part, own, towards)[1]
+        if i == 0:  # the target is the end primitive's frame, not its connector: its own extent on top
+            reach += k.nodes[part].prims[end_prim].critical_dim or 0.0
+    hang_from = path[-2][2]
+    if hang_from is None:
+        return None
+    node = k.nodes[root]
+    prim = node.prims[hang_from]
+    dofs = prim.dofs()
+    wanted = k.target[:3, 3]
+    nearest = min(float(np.linalg.norm((node.pose @ prim.base @ prim.connector(q)[0])[:3, 3] - wanted))
+                  for q in (np.array([d.lo for d in dofs]), np.array([d.hi for d in dofs]), prim.default_params()))
+    need = nearest - (prim.critical_dim or 0.0)
+    if need <= OUT_OF_REACH_FACTOR * reach + OUT_OF_REACH_MARGIN_MM:
+        return None
+    return (f"the target is at least {need:.0f} mm from {root}.{hang_from} and the chain of {len(path) - 1} parts "
+            f"reaches at most {reach:.0f} mm")

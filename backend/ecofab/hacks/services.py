@@ -200,7 +200,10 @@ def search_programs(text: str, parameters: dict[str, list[float | str]], starts:
             entry.update(success=False, message=problems[0])
             variants.append(entry)
             continue
-        r = solve(k, starts=starts)
+        # a search screens variants: each gets its ``starts`` and no escalation to ESCALATED_STARTS (a variant
+        # that misses would cost 65 starts, 20–35 s, where its ranking is settled by the first few); the variant
+        # a person picks is solved in full when they open it
+        r = solve(k, starts=starts, escalate_to=starts)
         entry.update(success=r.success, message=r.message, designed_error_mm=r.designed_error_mm,
                      designed_error_deg=r.designed_error_deg, target_error_mm=r.target_error_mm,
                      max_residual_mm=r.max_residual_mm, fell_off=r.fell_off, parts=len(k.nodes), dofs=len(k.dofs),

@@ -25,6 +25,7 @@ import numpy as np
 from .kinematics import Kinematics
 from .limits import DEFAULT_STARTS, DEFAULT_TOLERANCE_DEG, DEFAULT_TOLERANCE_MM, ESCALATED_STARTS
 from .primitives import Dof, Primitive
+from .quick_reject import target_out_of_reach
 from .transforms import DEG, matrix_to_euler_xyz
 
 __all__ = ["DEFAULT_STARTS", "DEFAULT_TOLERANCE_DEG", "DEFAULT_TOLERANCE_MM", "ESCALATED_STARTS",
@@ -46,6 +47,10 @@ SCREEN_MARGIN = 3.0
 POLISH_MARGIN = 3.0
 #: the last resort's starts: so many round each of the so many best designed poses
 HOP_BASES, HOP_STARTS = 3, 8
+#: ... and only when the best designed pose misses by less than this many times the tolerance (mm + degrees): the
+#: hops find a rare basin next to a near miss (the toothbrush holder's 1.6° or 5.5°); round a pose 190 mm / 60°
+#: short (a clip-light variant with too few links) they are 24 full fits that cannot help, 60 % of its solve
+HOP_MARGIN = 10.0
 
 
 #: designed poses within tolerance relaxed under gravity per round before the search for starts goes on
@@ -357,6 +362,12 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
     best_open: tuple[float, np.ndarray] | None = None
     budget = max(1, starts)
     final_budget = max(budget, escalate_to)
+    # a target metres beyond what the chain can span is a verdict, not a search: one start finds the pose that
+    # says by how much it misses (the demo 2 m out of reach: 30 CPU s over 64 starts and the hops, 0.4 s so)
+    hopeless = target_out_of_reach(k) if has_target else None
+    if hopeless:
+        history.append(f"{hopeless}: one start, no escalation")
+        budget = final_budget = 1
     done = 0  # starts of the sample used so far
     hung: list[np.ndarray] = []
     if len(k.x0):
@@ -520,7 +531,8 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
                     break
                 if within(c) and c.order not in relaxed_of:
                     try_standing(c)
-        if standing is None and budget >= final_budget and pool and has_target:
+        if (standing is None and budget >= final_budget and pool and has_target and not hopeless
+                and min(c.cost for c in pool) < HOP_MARGIN * (tol_mm + tol_deg)):
             hop_near_the_best()
         if standing is not None or budget >= final_budget:
             break
