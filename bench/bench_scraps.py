@@ -145,6 +145,37 @@ def option_latency(scraps, n: int = 20) -> dict:
             "p95_s": round(q[18], 3), "mean_options": round(float(np.mean(counts)), 1), "budget_cut": cut}
 
 
+def pdf_rows() -> list[dict]:
+    """Issue 21 item 2: the sewing-instructions PDF of a 20-strip Log Cabin with the set's own scrap photos
+    (20 strips by a work budget), its size and build time (the build before the change: 21 strips, 29.6 MB,
+    116 s on a loaded machine, 38 s idle for a 10-strip one)."""
+    from ecofab.scraps.instructions import instructions_pdf
+    from ecofab.scraps.inventory import load_image_folder
+    from ecofab.scraps.session import PackingSession, SessionSettings
+
+    rows = []
+    for name in ("fabscrap", "etsy-bag"):
+        folder = DATA / name
+        if not folder.is_dir():
+            continue
+        scraps = load_image_folder(folder, ppi=100)
+        session = PackingSession(scraps, SessionSettings(strategy="log-cabin"))
+        session.auto_complete(max_steps=20, time_budget_s=3600, max_options=5, max_solves=50)
+        files = {p.name: p for p in folder.iterdir()}
+
+        def image_for(scrap, files=files):
+            return Image.open(files[scrap.name]) if scrap.name in files else None
+
+        t0, c0 = time.perf_counter(), time.process_time()
+        pdf = instructions_pdf(session, image_for=image_for)
+        row = {"set": name, "strips": session.state.step, "mb": round(len(pdf) / 1e6, 2),
+               "seconds": round(time.perf_counter() - t0, 2), "cpu_s": round(time.process_time() - c0, 2)}
+        rows.append(row)
+        print(f"  {name:10} {row['strips']} strips: {row['mb']} MB in {row['seconds']} s ({row['cpu_s']} CPU s) "
+              "(goal ≤ 2 MB, ≤ 3 s for 20 strips)", flush=True)
+    return rows
+
+
 def main() -> int:
     if not DATA.is_dir():
         print(f"no scrap data at {DATA}; set ECOFAB_SCRAP_DATA")
@@ -171,9 +202,12 @@ def main() -> int:
         print(f"  {name:10} RectPack bin {base[name]['bin_in2']} in², largest gap-free rectangle "
               f"{base[name]['gap_free_in2']} in²; ours ({ours['strategy']}) {ours['reused_in2']:.1f} in² of fabric "
               f"sewn hole-free ({ours['finished_area_in2']} in² finished top)")
+    print("Sewing-instructions PDF with the scrap photos:")
+    pdfs = pdf_rows()
     out = REPO / "bench" / "results"
     out.mkdir(exist_ok=True)
-    (out / "scraps.json").write_text(json.dumps({"auto": rows, "option_latency": lat, "rectpack": base}, indent=2))
+    (out / "scraps.json").write_text(json.dumps({"auto": rows, "option_latency": lat, "rectpack": base,
+                                                 "pdf": pdfs}, indent=2))
     return 0
 
 

@@ -206,7 +206,7 @@ def test_the_whole_workflow_from_photos_to_a_pdf(desk, server, tmp_path):
     steps.first.scroll_into_view_if_needed()
     shot(page, "5-instructions.png")
     with page.expect_download() as dl:
-        page.get_by_role("link", name="Download PDF").click()
+        page.get_by_role("button", name="Download PDF").click()
     pdf = pypdf.PdfReader(io.BytesIO(open(dl.value.path(), "rb").read()))
     text = "\n".join(p.extract_text() for p in pdf.pages)
     assert [int(n) for n in re.findall(r"Step (\d+): a strip for", text)] == list(range(1, total + 1))

@@ -31,7 +31,18 @@ def custom_rt(tmp_path):
 
     registry.register(JobKind("scraps", "flaky", flaky, max_attempts=3))
     registry.register(JobKind("scraps", "pdf", with_file))
+    def wrapped_alarm(params, progress):
+        # what a database driver does when the time-limit alarm goes off inside it: it cleans up and raises an
+        # error of its own, with the alarm as its context
+        from ecofab.jobs.errors import JobTimeLimitExceeded
+
+        try:
+            raise JobTimeLimitExceeded("ran past its time limit")
+        except JobTimeLimitExceeded:
+            raise RuntimeError("connection was closed in the middle of operation") from None
+
     registry.register(JobKind("scraps", "bad", not_json))
+    registry.register(JobKind("scraps", "alarm", wrapped_alarm))
     rt = build_runtime(make_settings(tmp_path, queue_url="memory://"), registry=registry)
     upgrade(rt.db)
     yield rt
@@ -134,3 +145,9 @@ def test_a_stopped_worker_gives_its_job_back_without_using_an_attempt(custom_rt)
     with custom_rt.db.session() as s:
         rec = JobRepository(s).get(job.id)
         assert rec.status == "queued" and rec.attempts == 1
+
+
+def test_a_time_limit_turned_into_another_error_by_a_library_is_still_the_time_limit(custom_rt):
+    job = service.submit_job(custom_rt, "scraps", "alarm", {})
+    job = service.get_job(custom_rt, job.id)
+    assert job.status == "failed" and job.error["code"] == "time_limit"

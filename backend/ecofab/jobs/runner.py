@@ -74,6 +74,23 @@ def _split_output(out: Mapping[str, Any] | JobOutput | None) -> tuple[dict[str, 
     raise TypeError(f"a job function must return a dict or JobOutput, not {type(out).__name__}")
 
 
+def _time_limit_error(time_limit: float) -> dict[str, Any]:
+    return _error("time_limit", f"The job ran longer than its limit of {time_limit:g} s and was stopped. "
+                                "Try a smaller input or looser settings.")
+
+
+def _raised_by(exc: BaseException, kind: type[BaseException]) -> bool:
+    """Whether ``exc`` is ``kind`` or was raised while handling one, or because of one (its context chain)."""
+    seen: set[int] = set()
+    cur: BaseException | None = exc
+    while cur is not None and id(cur) not in seen:
+        if isinstance(cur, kind):
+            return True
+        seen.add(id(cur))
+        cur = cur.__cause__ or cur.__context__
+    return False
+
+
 def execute_job(rt: Runtime, job_id: str) -> None:
     """Run job ``job_id`` to its end, unless it is no longer queued (cancelled, or taken).
 
@@ -133,9 +150,7 @@ def execute_job(rt: Runtime, job_id: str) -> None:
     except JobCancelled as exc:
         finish("cancelled", message=str(exc))
     except JobTimeLimitExceeded:
-        finish("failed", error=_error(
-            "time_limit", f"The job ran longer than its limit of {time_limit:g} s and was stopped. "
-            "Try a smaller input or looser settings."))
+        finish("failed", error=_time_limit_error(time_limit))
     except RetryableJobError as exc:
         if attempts < max_attempts:
             with rt.db.session() as s:
@@ -157,6 +172,11 @@ def execute_job(rt: Runtime, job_id: str) -> None:
             rt.queue.enqueue(job_id)
         raise
     except Exception as exc:
+        if _raised_by(exc, JobTimeLimitExceeded):
+            # the alarm went off inside a library (a database write of a progress report, say) that turned it
+            # into an error of its own while it cleaned up: it is still the time limit, not a bug
+            finish("failed", error=_time_limit_error(time_limit))
+            return
         # a bug, not the input: the traceback (which may hold SQL or paths) goes to the log under a reference,
         # the person gets what happened and what to do
         reference = uuid.uuid4().hex[:10]

@@ -41,6 +41,7 @@ from .schemas import (
     SwapsBody,
     SwapsView,
     TargetSchema,
+    TrimAllowanceSchema,
     VersionBody,
 )
 
@@ -227,6 +228,16 @@ def put_target(body, session_id):
     return _json(services.set_target(runtime().uow(), session_id, body))
 
 
+@bp.route("/sessions/<string:session_id>/trim-allowance", methods=["PUT"])
+@bp.arguments(TrimAllowanceSchema)
+@bp.response(200, SessionSchema)
+@_problems(404, 409, 422)
+def put_trim_allowance(body, session_id):
+    """How much longer than its side the next strips may be before they are trimmed (the fix offered when no
+    strip fits a side)."""
+    return _json(services.set_trim_allowance(runtime().uow(), session_id, body))
+
+
 @bp.route("/sessions/<string:session_id>/target", methods=["DELETE"])
 @bp.response(200, SessionSchema)
 @_problems(404, 409)
@@ -318,8 +329,10 @@ def instructions_json(session_id):
 @_problems(404)
 def instructions(session_id):
     """Sewing instructions: supplies, one section per strip, final size."""
-    pdf = services.instructions_pdf(runtime().uow(), session_id)
-    return send_file(io.BytesIO(pdf), mimetype="application/pdf", download_name="patchwork-instructions.pdf")
+    pdf, version = services.instructions_pdf(runtime().uow(), session_id)
+    # one ETag per design version: a browser asking again for an unchanged design gets a 304
+    return send_file(io.BytesIO(pdf), mimetype="application/pdf", download_name="patchwork-instructions.pdf",
+                     etag=f"{session_id}-v{version}", conditional=True, max_age=0)
 
 
 @bp.route("/sessions/<string:session_id>/render.svg")

@@ -32,6 +32,14 @@ class NewSession:
 
 
 @dataclass(frozen=True)
+class TrimAllowance:
+    """How much longer than its side a strip may be before it is trimmed (inches): the one-click fix the options
+    offer when no strip fits."""
+
+    threshold_in: float
+
+
+@dataclass(frozen=True)
 class Target:
     """The size the patchwork is meant to reach, e.g. a cushion front."""
 

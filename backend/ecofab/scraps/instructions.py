@@ -10,6 +10,7 @@ from collections.abc import Callable
 from typing import Any
 
 from PIL import Image
+from reportlab import rl_config
 from reportlab.graphics.shapes import Drawing, Line, Rect, String
 from reportlab.lib import colors
 from reportlab.lib.pagesizes import letter
@@ -25,22 +26,63 @@ from .units import fraction_in
 
 __all__ = ["instruction_steps", "instructions_pdf"]
 
+# image streams go into the PDF as binary: reportlab's default ASCII85 text form is a quarter larger and, without its
+# C accelerator (not in the wheels), encoded in pure Python — 17 of a 27-second build of 110 pictures
+rl_config.useA85 = 0
+
 _SIDE_WORDS = {"left": "left", "right": "right", "top": "top", "bottom": "bottom"}
 
 
-def _png_flowable(img: Image.Image, max_w: float, max_h: float) -> RLImage:
-    buf = io.BytesIO()
-    img.save(buf, format="PNG")
-    buf.seek(0)
+#: pictures are embedded at this resolution at their printed size: a sewist's printer needs no more, and a photo
+#: page at 24 px per inch of the quilt encoded losslessly was 1.4 MB (a 21-strip design: 22 pages, 30 MB, 116 s)
+PRINT_DPI = 150
+JPEG_QUALITY = 82
+#: the patchwork pictures' largest printed size (inches) and their resolution cap (pixels per inch of the quilt)
+PICTURE_W_IN, PICTURE_H_IN = 6.5, 5.5
+PICTURE_MAX_PX_PER_IN = 24.0
+
+
+def _jpeg_flowable(img: Image.Image, max_w: float, max_h: float) -> RLImage:
+    """``img`` fitted into ``max_w`` × ``max_h`` points, resampled to PRINT_DPI at that size, as an embedded JPEG
+    (reportlab copies JPEG bytes into the PDF as they are, where a PNG is decoded and deflated again)."""
     scale = min(max_w / img.width, max_h / img.height)
-    return RLImage(buf, width=img.width * scale, height=img.height * scale)
+    w_pt, h_pt = img.width * scale, img.height * scale
+    px = (max(1, round(w_pt / 72 * PRINT_DPI)), max(1, round(h_pt / 72 * PRINT_DPI)))
+    if px[0] < img.width:
+        img = img.resize(px, Image.Resampling.LANCZOS)
+    buf = io.BytesIO()
+    img.convert("RGB").save(buf, format="JPEG", quality=JPEG_QUALITY, optimize=True)
+    buf.seek(0)
+    return RLImage(buf, width=w_pt, height=h_pt)
+
+
+def _shrunk_photos(image_for: Callable[[Scrap], Image.Image | None] | None,
+                   px_per_in: float) -> Callable[[Scrap], Image.Image | None] | None:
+    """``image_for`` read once per scrap and reduced to what ``px_per_in`` draws of it: every page of a design
+    shows most of its scraps again, and a full photo crop was decoded and resized for each of them."""
+    if image_for is None:
+        return None
+    memo: dict[str, Image.Image | None] = {}
+
+    def shrunk(scrap: Scrap) -> Image.Image | None:
+        if scrap.id not in memo:
+            photo = image_for(scrap)
+            if photo is not None:
+                photo = photo.convert("RGB")
+                # 2×: headroom for the resize; at least the supplies table's 96 px swatch
+                side = max(96, round(2 * px_per_in * max(scrap.width_in, scrap.height_in)))
+                photo.thumbnail((side, side), Image.Resampling.LANCZOS)
+            memo[scrap.id] = photo
+        return memo[scrap.id]
+
+    return shrunk
 
 
 def _swatch(scrap: Scrap, image_for: Callable[[Scrap], Image.Image | None] | None) -> RLImage:
     photo = image_for(scrap) if image_for else None
     img = photo.convert("RGB") if photo is not None else Image.new("RGB", (32, 32), hex_colour(scrap.dominant_rgb))
     img.thumbnail((96, 96))
-    return _png_flowable(img, 0.5 * inch, 0.5 * inch)
+    return _jpeg_flowable(img, 0.5 * inch, 0.5 * inch)
 
 
 def _strip_diagram(strip, known: dict[str, Scrap], max_width: float = 6.5 * inch) -> Drawing:
@@ -144,6 +186,11 @@ def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
     styles = getSampleStyleSheet()
     data = instruction_steps(session)
     known = _known_scraps(session)
+    final = session.state
+    # the final patchwork is the largest picture: every step's is drawn at the scale that prints it at PRINT_DPI
+    px_per_in = min(PICTURE_MAX_PX_PER_IN, PRINT_DPI * min(PICTURE_W_IN / max(final.width_in, 1e-6),
+                                                            PICTURE_H_IN / max(final.height_in, 1e-6)))
+    image_for = _shrunk_photos(image_for, px_per_in)  # the swatches of the supplies table read these too
     story = [Paragraph(title, styles["Title"])]
     for k, line in enumerate(data["summary"]):
         story += ([Spacer(1, 8)] if k == 2 else []) + [Paragraph(line, styles["Normal"])]
@@ -161,9 +208,9 @@ def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
         after = _state_after(session, strip.step)
         story += [PageBreak(), Paragraph(step["title"], styles["Heading1"])]
         story += [Paragraph(line, styles["Normal"]) for line in step["lines"]]
-        picture = patchwork_png(after, known, px_per_in=24, image_for=image_for, highlight_step=strip.step)
+        picture = patchwork_png(after, known, px_per_in=px_per_in, image_for=image_for, highlight_step=strip.step)
         story += [Spacer(1, 8), _strip_diagram(strip, known), Spacer(1, 8),
-                  _png_flowable(picture, 6.5 * inch, 5.5 * inch)]
+                  _jpeg_flowable(picture, PICTURE_W_IN * inch, PICTURE_H_IN * inch)]
     story += [PageBreak(), Paragraph("Finished", styles["Heading1"])]
     story += [Paragraph(line, styles["Normal"]) for line in data["finished"]]
     buf = io.BytesIO()

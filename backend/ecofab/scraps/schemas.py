@@ -18,6 +18,7 @@ from .constants import (
     DEFAULT_MAX_OPTIONS,
     DEFAULT_TIME_BUDGET_S,
     LENGTH_THRESHOLD_IN,
+    MAX_THRESHOLD_IN,
     RANK_CRITERIA,
     SEAM_ALLOWANCE_IN,
 )
@@ -160,7 +161,7 @@ class SessionCreate(Schema):
     set_id = fields.String(required=True)
     strategy = fields.String(load_default="log-cabin", validate=validate.OneOf(STRATEGIES))
     seam_allowance_in = fields.Float(load_default=SEAM_ALLOWANCE_IN, validate=validate.Range(min=0, max=1))
-    threshold_in = fields.Float(load_default=LENGTH_THRESHOLD_IN, validate=validate.Range(min=0, max=6))
+    threshold_in = fields.Float(load_default=LENGTH_THRESHOLD_IN, validate=validate.Range(min=0, max=MAX_THRESHOLD_IN))
     start_length_in = fields.Float(load_default=8.0, validate=validate.Range(min=1, max=100))
 
     @post_load
@@ -287,6 +288,15 @@ class TargetSchema(Schema):
                                height_in=data["height_in"])
 
 
+class TrimAllowanceSchema(Schema):
+    threshold_in = fields.Float(required=True, validate=validate.Range(min=0, max=MAX_THRESHOLD_IN),
+                                metadata={"description": "how much longer than its side a strip may be, inches"})
+
+    @post_load
+    def command(self, data: dict[str, Any], **_: Any) -> commands.TrimAllowance:
+        return commands.TrimAllowance(threshold_in=data["threshold_in"])
+
+
 class VersionBody(Schema):
     version = fields.Integer(load_default=None, allow_none=True,
                              metadata={"description": "the session version this request was made for"})
@@ -377,6 +387,30 @@ class OptionView(Schema):
     preview = fields.Nested(PreviewView, metadata={"description": "where its pieces would go"})
 
 
+class NearMissScrap(Schema):
+    id = fields.String(required=True)
+    name = fields.String(required=True)
+
+
+class NearMiss(Schema):
+    """Scraps sewn end to end that come nearest to the side (finished inches)."""
+
+    scraps = fields.List(fields.Nested(NearMissScrap), required=True)
+    length_in = fields.Float(required=True)
+    by_in = fields.Float(required=True, metadata={"description": "how far short of the side, or over it"})
+
+
+class NoOptionAdvice(Schema):
+    """Why no strip fits the side, in numbers, and the trim allowance that would give one."""
+
+    target_in = fields.Float(required=True)
+    threshold_in = fields.Float(required=True)
+    short = fields.Nested(NearMiss, required=True, allow_none=True)
+    over = fields.Nested(NearMiss, required=True, allow_none=True)
+    suggested_threshold_in = fields.Float(required=True, allow_none=True)
+    message = fields.String(required=True)
+
+
 class OptionsResult(Schema):
     """The result of an options job (GET /api/jobs/<id>/result → result)."""
 
@@ -390,6 +424,7 @@ class OptionsResult(Schema):
     seconds = fields.Float(required=True)
     solver = fields.String(required=True)
     notes = fields.List(fields.String(), required=True)
+    advice = fields.Nested(NoOptionAdvice, required=True, allow_none=True)
 
 
 class SwapCandidate(Schema):

@@ -8,6 +8,8 @@ raise ``ecofab.errors`` exceptions with actionable messages.
 from __future__ import annotations
 
 import io
+import threading
+from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import asdict, replace
 from typing import Any
@@ -19,7 +21,7 @@ from ..errors import Conflict, FileRejected, NotFound, ValidationFailed
 from ..store.database import iso_utc
 from ..store.document_repository import StaleDocument
 from ..store.unit_of_work import UnitOfWork, retry_on_conflict
-from .commands import EditScrap, FindSwaps, NewSession, PlaceStrip, ReviseStrip, Target
+from .commands import EditScrap, FindSwaps, NewSession, PlaceStrip, ReviseStrip, Target, TrimAllowance
 from .constants import DEFAULT_MAX_OPTIONS, DEFAULT_TIME_BUDGET_S
 from .extract import ExtractionError, extract_photo, scrap_from_polygon
 from .inventory import ScrapSetError, parse_size_csv, scrap_from_image
@@ -44,7 +46,7 @@ from .views import (
 __all__ = ["add_csv", "add_images", "add_photo", "auto_bin", "create_session", "create_set", "delete_scrap",
            "edit_scrap", "get_session", "get_set", "instructions_pdf", "instructions_view", "list_sessions",
            "list_sets", "list_swaps", "place_option", "render_png", "render_svg", "revise_option", "run_auto",
-           "run_options", "scrap_image", "set_bins", "set_target", "undo_redo"]
+           "run_options", "scrap_image", "set_bins", "set_target", "set_trim_allowance", "undo_redo"]
 
 #: image types a photo or scrap image may be stored as, by the format Pillow reads in its bytes
 MEDIA_TYPES = {"JPEG": "image/jpeg", "PNG": "image/png", "WEBP": "image/webp", "TIFF": "image/tiff",
@@ -404,7 +406,23 @@ def run_options(uow: UnitOfWork, params: dict[str, Any], progress) -> OptionsVie
     return OptionsView(session_id=params["session_id"], session_version=version, step=session.state.step,
                        side=asdict(side) if side else None, options=[view_of(o) for o in ranked],
                        found=result.found, budget_exhausted=result.budget_exhausted,
-                       seconds=round(result.seconds, 3), solver=result.solver, notes=list(result.notes))
+                       seconds=round(result.seconds, 3), solver=result.solver, notes=list(result.notes),
+                       advice=_advice_view(result.advice, known))
+
+
+def _advice_view(advice: Any, known: dict[str, Scrap]) -> dict[str, Any] | None:  # noqa: ANN401
+    if advice is None:
+        return None
+
+    def miss(m: Any) -> dict[str, Any] | None:  # noqa: ANN401
+        if m is None:
+            return None
+        return {"scraps": [{"id": i, "name": known[i].name if i in known else i} for i in m.scrap_ids],
+                "length_in": m.length_in, "by_in": m.by_in}
+
+    return {"target_in": advice.target_in, "threshold_in": advice.threshold_in, "short": miss(advice.short),
+            "over": miss(advice.over), "suggested_threshold_in": advice.suggested_threshold_in,
+            "message": advice.message}
 
 
 def run_auto(uow: UnitOfWork, params: dict[str, Any], progress) -> AutoRunView:  # noqa: ANN001
@@ -487,6 +505,15 @@ def set_target(uow: UnitOfWork, session_id: str, target: Target | None) -> Sessi
     return _edit_session(uow, session_id, change)
 
 
+def set_trim_allowance(uow: UnitOfWork, session_id: str, command: TrimAllowance) -> SessionView:
+    """Change how much longer than its side the next strips may be (the strips already sewn keep theirs)."""
+
+    def change(session: PackingSession, version: int) -> None:
+        session.settings = replace(session.settings, threshold_in=command.threshold_in)
+
+    return _edit_session(uow, session_id, change)
+
+
 def instructions_view(uow: UnitOfWork, session_id: str) -> InstructionsView:
     """The sewing instructions as data, for the in-app preview (the PDF has the same steps)."""
     from .instructions import instruction_steps
@@ -514,13 +541,31 @@ def _known(session: PackingSession) -> dict[str, Scrap]:
     return known
 
 
-def instructions_pdf(uow: UnitOfWork, session_id: str) -> bytes:
-    """Sewing instructions as PDF bytes: supplies, one section per strip, final size."""
+#: PDFs built lately, per (session id, version): a design's PDF is asked for again (a second click, another
+#: device, the page after a reload) far more often than the design changes, and a new version is a new key
+_PDF_CACHE: OrderedDict[tuple[str, int], bytes] = OrderedDict()
+_PDF_CACHE_ENTRIES = 8
+_PDF_CACHE_LOCK = threading.Lock()
+
+
+def instructions_pdf(uow: UnitOfWork, session_id: str) -> tuple[bytes, int]:
+    """Sewing instructions as PDF bytes (supplies, one section per strip, final size) and the session version they
+    are of; kept per version in this process, so only the first request after a change builds them."""
     from .instructions import instructions_pdf as build
 
     with uow:
-        session, _ = _session(uow, session_id)
-        return build(session, image_for=_image_loader(uow))
+        session, version = _session(uow, session_id)
+        key = (session_id, version)
+        with _PDF_CACHE_LOCK:
+            if key in _PDF_CACHE:
+                _PDF_CACHE.move_to_end(key)
+                return _PDF_CACHE[key], version
+        pdf = build(session, image_for=_image_loader(uow))
+    with _PDF_CACHE_LOCK:
+        _PDF_CACHE[key] = pdf
+        while len(_PDF_CACHE) > _PDF_CACHE_ENTRIES:
+            _PDF_CACHE.popitem(last=False)
+    return pdf, version
 
 
 def render_svg(uow: UnitOfWork, session_id: str) -> str:

@@ -22,7 +22,7 @@ import math
 import time
 import warnings
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pulp
@@ -32,6 +32,7 @@ from .constants import (
     DEFAULT_TIME_BUDGET_S,
     LENGTH_EPS_IN,
     LENGTH_THRESHOLD_IN,
+    MAX_THRESHOLD_IN,
     MIN_LEFTOVER_IN,
     SEAM_ALLOWANCE_IN,
 )
@@ -41,7 +42,8 @@ from .units import fine_in, fraction_in
 # PuLP 3.3 announces its 4.0 API on every variable; the pinned 3.3 API is what this module uses
 warnings.filterwarnings("ignore", category=DeprecationWarning, module=r"pulp(\..*)?")
 
-__all__ = ["Edge", "OptionRequest", "OptionResult", "edges_of", "option_waste", "solver", "strip_options"]
+__all__ = ["Edge", "NearMiss", "NoOptionAdvice", "OptionRequest", "OptionResult", "edges_of", "near_misses",
+           "option_waste", "solver", "strip_options"]
 
 
 @dataclass(frozen=True)
@@ -94,6 +96,30 @@ class OptionResult:
     seconds: float
     solver: str
     notes: list[str] = field(default_factory=list)
+    #: when no strip fits: the nearest misses in numbers and the trim allowance that would give options
+    advice: NoOptionAdvice | None = None
+
+
+@dataclass(frozen=True)
+class NearMiss:
+    """Scraps sewn end to end that come nearest to the side from below or above (finished inches)."""
+
+    scrap_ids: tuple[str, ...]
+    length_in: float
+    by_in: float  # how far short of the side, or how far over it
+
+
+@dataclass(frozen=True)
+class NoOptionAdvice:
+    """Why no strip fits a side by length alone, and the change that gives one."""
+
+    target_in: float
+    threshold_in: float
+    short: NearMiss | None  # the longest strip that stays short of the side
+    over: NearMiss | None  # the shortest strip past the side plus the trim allowance
+    #: the trim allowance (to the 1/8 inch, up to MAX_THRESHOLD_IN) that lets ``over`` be trimmed to the side
+    suggested_threshold_in: float | None
+    message: str
 
 
 def edges_of(scraps: Iterable[Scrap], sa: float) -> list[Edge]:
@@ -387,6 +413,65 @@ def _children(part: _Part, picked: Sequence[str]) -> list[_Part]:
     return out
 
 
+#: near misses are looked for among strips of at most this many pieces (more pieces: one of them is not needed)
+NEAR_MISS_PIECES = 3
+
+
+def near_misses(edges: Sequence[Edge], target_in: float, threshold_in: float,
+                names: dict[str, str] | None = None) -> NoOptionAdvice:
+    """The strips of up to NEAR_MISS_PIECES distinct scraps nearest to ``[target_in, target_in + threshold_in]``
+    by finished length: the longest one short of it and the shortest one past it, found by enumeration (a
+    quilter's "no option" has few scraps that fit at all), and the trim allowance that admits the one past it."""
+    by_scrap: dict[str, list[float]] = {}
+    for e in edges:
+        by_scrap.setdefault(e.scrap_id, []).append(e.length)
+    ids = sorted(by_scrap)
+    # the longest scraps matter most for both misses; enumeration of triples is kept to a few thousand sums
+    ids = sorted(ids, key=lambda i: -max(by_scrap[i]))[:40]
+    best_short: tuple[float, tuple[str, ...]] | None = None
+    best_over: tuple[float, tuple[str, ...]] | None = None
+    top = target_in + threshold_in + LENGTH_EPS_IN
+    for k in range(1, NEAR_MISS_PIECES + 1):
+        for combo in itertools.combinations(ids, k):
+            for lengths in itertools.product(*(sorted(set(by_scrap[i])) for i in combo)):
+                total = sum(lengths)
+                if total < target_in - LENGTH_EPS_IN:
+                    if best_short is None or total > best_short[0] + 1e-9:
+                        best_short = (total, combo)
+                elif total > top:
+                    # a piece that could be dropped with the strip still past the side is never sewn
+                    if total - min(lengths) >= target_in - LENGTH_EPS_IN:
+                        continue
+                    if best_over is None or total < best_over[0] - 1e-9:
+                        best_over = (total, combo)
+    name = (names or {}).get
+    short = NearMiss(best_short[1], round(best_short[0], 6), round(target_in - best_short[0], 6)) if best_short \
+        else None
+    over = NearMiss(best_over[1], round(best_over[0], 6), round(best_over[0] - target_in, 6)) if best_over else None
+    suggested = None
+    if over is not None:
+        eighths = math.ceil(over.by_in * 8 - 1e-6) / 8
+        suggested = eighths if eighths <= MAX_THRESHOLD_IN else None
+
+    def said(m: NearMiss) -> str:
+        return " + ".join(name(i) or i for i in m.scrap_ids) + f" ({fine_in(m.length_in, target_in)})"
+
+    parts = [f"No strip fits the {fraction_in(target_in)} side within the {fraction_in(threshold_in)} trim allowance"]
+    near = []
+    if short is not None:
+        near.append(f"{said(short)} is {fine_in(short.by_in, 0)} short")
+    if over is not None:  # rounded up to the 1/8 inch, as the trim allowance it needs
+        near.append(f"{said(over)} is {fraction_in(math.ceil(over.by_in * 8 - 1e-6) / 8)} over")
+    message = parts[0] + (": the nearest, " + "; ".join(near) if near else "") + "."
+    if suggested is not None:
+        message += f" A trim allowance of {fraction_in(suggested)} gives a strip."
+    elif over is not None:
+        message += " Even the nearest strip past the side is more than 6\" over: choose another block or add scraps."
+    else:
+        message += " Add longer scraps or choose another block."
+    return NoOptionAdvice(target_in, threshold_in, short, over, suggested, message)
+
+
 def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
                   on_option: Callable[[StripOption], None] | None = None) -> OptionResult:
     """Up to ``req.max_options`` distinct options within ``req.time_budget_s``, best objective first.
@@ -469,4 +554,16 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
     notes = []
     if found > len(options):
         notes.append(f"{found - len(options)} solution(s) left out: a piece in them was not needed to reach the side")
-    return OptionResult(options, found, budget_exhausted, time.monotonic() - started, name, notes)
+    advice = None
+    if not options and not budget_exhausted:
+        # the search is complete and nothing fits: say by how much the nearest strips miss, in numbers
+        advice = near_misses(edges, req.target_in, req.threshold_in, {s.id: s.name for s in scraps})
+        if _filtered(req):
+            advice = replace(advice, message=advice.message + " Or widen the filters set for this side.")
+        notes.append(advice.message)
+    return OptionResult(options, found, budget_exhausted, time.monotonic() - started, name, notes, advice)
+
+
+def _filtered(req: OptionRequest) -> bool:
+    return (req.thickness_min_in is not None or req.thickness_max_in is not None or req.fabric_count_min is not None
+            or req.fabric_count_max is not None or bool(req.required_scrap_ids))

@@ -155,6 +155,8 @@ class OptionsView(View):
     seconds: float
     solver: str
     notes: list[str]
+    #: when no strip fits: the nearest misses and the trim allowance that gives one (strip_options.NoOptionAdvice)
+    advice: dict[str, Any] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return {**super().to_dict(), "options": [o.to_dict() for o in self.options]}

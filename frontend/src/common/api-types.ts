@@ -4726,6 +4726,81 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/scraps/sessions/{session_id}/trim-allowance": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                session_id: string;
+            };
+            cookie?: never;
+        };
+        get?: never;
+        /**
+         * How much longer than its side the next strips may be before they are trimmed (the fix offered when no
+         *     strip fits a side).
+         */
+        put: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    session_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "application/json": components["schemas"]["TrimAllowance"];
+                };
+            };
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["Session"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/scraps/sessions/{session_id}/undo": {
         parameters: {
             query?: never;
@@ -6296,6 +6371,24 @@ export interface components {
             /** @description cut size with the outer seam allowance */
             width_in: number;
         };
+        NearMiss: {
+            /** @description how far short of the side, or over it */
+            by_in: number;
+            length_in: number;
+            scraps: components["schemas"]["NearMissScrap"][];
+        };
+        NearMissScrap: {
+            id: string;
+            name: string;
+        };
+        NoOptionAdvice: {
+            message: string;
+            over: components["schemas"]["NearMiss"] | null;
+            short: components["schemas"]["NearMiss"] | null;
+            suggested_threshold_in: number | null;
+            target_in: number;
+            threshold_in: number;
+        };
         NormalisedRule: {
             a: string[];
             b: string[];
@@ -6360,6 +6453,7 @@ export interface components {
             time_budget_s?: number;
         };
         OptionsResult: {
+            advice: components["schemas"]["NoOptionAdvice"] | null;
             budget_exhausted: boolean;
             found: number;
             notes: string[];
@@ -7157,6 +7251,10 @@ export interface components {
             job_kinds?: string[];
             status?: string;
             tool?: string;
+        };
+        TrimAllowance: {
+            /** @description how much longer than its side a strip may be, inches */
+            threshold_in: number;
         };
         UserPartsBody: {
             /** @description parts in the library's JSON shape (name, mass_mm3, com, prims…) */

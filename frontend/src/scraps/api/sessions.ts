@@ -44,11 +44,18 @@ const base = (id: string) => `/api/scraps/sessions/${id}`
 
 export const listSessions = (setId: string) =>
   request<SessionSummary[]>(`/api/scraps/sessions?set_id=${encodeURIComponent(setId)}`)
-export const createSession = (setId: string, strategy: Strategy, startLengthIn: number) =>
+export interface Allowances {
+  seam_allowance_in: number
+  threshold_in: number
+}
+export const createSession = (setId: string, strategy: Strategy, startLengthIn: number, allowances: Allowances) =>
   request<Session>('/api/scraps/sessions', {
     method: 'POST',
-    body: { set_id: setId, strategy, start_length_in: startLengthIn },
+    body: { set_id: setId, strategy, start_length_in: startLengthIn, ...allowances },
   })
+/** The trim allowance of the strips still to come (the fix a side with no option offers). */
+export const putTrimAllowance = (s: Session, thresholdIn: number) =>
+  request<Session>(`${base(s.id)}/trim-allowance`, { method: 'PUT', body: { threshold_in: thresholdIn } })
 export const getSession = (id: string) => request<Session>(base(id))
 
 // every change names the version it was made for: a retried request that had already been applied

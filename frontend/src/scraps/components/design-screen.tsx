@@ -19,6 +19,7 @@ import {
   listSessions,
   placeOption,
   putTarget,
+  putTrimAllowance,
   redo,
   requestAuto,
   requestOptions,
@@ -47,6 +48,8 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
   const [sessionId, setSessionId] = useState<string | null>(null)
   const [strategy, setStrategy] = useState<Strategy>('log-cabin')
   const [startLength, setStartLength] = useState(8)
+  // the quilter's own allowances (the server's defaults: 1/4 in seams, 1 in a strip may run over before trimming)
+  const [allowances, setAllowances] = useState({ seam_allowance_in: 0.25, threshold_in: 1 })
   const [startError, setStartError] = useState<ApiError | null>(null)
 
   useEffect(() => {
@@ -69,7 +72,7 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
   const start = async () => {
     setStartError(null)
     try {
-      const s = await createSession(set.id, strategy, startLength)
+      const s = await createSession(set.id, strategy, startLength, allowances)
       setSessions((all) => [{ id: s.id, strategy, step: 0, updated_at: '', version: s.version }, ...all])
       open(s.id)
     } catch (e) {
@@ -107,6 +110,33 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
             in
           </label>
         )}
+        <label>
+          seam allowance{' '}
+          <input
+            type="number"
+            min={0}
+            max={1}
+            step={0.125}
+            aria-label="Seam allowance (inches)"
+            value={allowances.seam_allowance_in}
+            onChange={(e) => setAllowances((a) => ({ ...a, seam_allowance_in: Number(e.target.value) }))}
+          />{' '}
+          in
+        </label>
+        <label>
+          trim allowance{' '}
+          <input
+            type="number"
+            min={0}
+            max={6}
+            step={0.125}
+            aria-label="Trim allowance (inches)"
+            title="how much longer than its side a strip may be before it is trimmed"
+            value={allowances.threshold_in}
+            onChange={(e) => setAllowances((a) => ({ ...a, threshold_in: Number(e.target.value) }))}
+          />{' '}
+          in
+        </label>
         <button type="button" onClick={() => void start()}>
           Start a new design
         </button>
@@ -324,8 +354,30 @@ function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
                 {result && !stale && `${result.options.length} options for the ${session.next_side?.side} side`}
                 {timing?.first !== undefined && ` · first in ${(timing.first / 1000).toFixed(2)} s`}
                 {timing?.all !== undefined && result && ` · all in ${(timing.all / 1000).toFixed(2)} s`}
-                {result && !stale && result.options.length === 0 && ` — ${result.notes.join(' ') || 'try wider filters'}`}
+                {result && !stale && result.options.length === 0 && !result.advice &&
+                  ` — ${result.notes.join(' ') || 'no strip fits this side'}`}
               </p>
+              <p className="muted allowances" data-testid="allowances">
+                Seam allowance {inches(sa)} · trim allowance {inches(session.settings.threshold_in)}
+              </p>
+              {result && !stale && result.options.length === 0 && result.advice && (
+                <div className="notice no-option" role="status" aria-label="Why no strip fits">
+                  <p>{result.advice.message}</p>
+                  {result.advice.suggested_threshold_in != null && (
+                    <button
+                      type="button"
+                      onClick={() => {
+                        const allow = result.advice!.suggested_threshold_in!
+                        void act('change the trim allowance', (s) => putTrimAllowance(s, allow)).then(
+                          (s) => s && ask(key, filters),
+                        )
+                      }}
+                    >
+                      Allow {inches(result.advice.suggested_threshold_in)} to trim and search again
+                    </button>
+                  )}
+                </div>
+              )}
               <ErrorBanner error={options.error} onDismiss={options.clearError} />
               {options.job?.status === 'failed' && (
                 <p role="alert" className="upload-error">

@@ -1,6 +1,5 @@
-import { toApiError } from '@/common/api-client'
+import { ApiError, networkProblem, problemFrom, toApiError } from '@/common/api-client'
 import { useState } from 'react'
-import type { ApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
 import { inches } from '../api/sets'
 import { type Instructions, type Session, getInstructions, instructionsPdfUrl, stepPngUrl } from '../api/sessions'
@@ -21,6 +20,34 @@ export function InstructionsPanel({ session }: { session: Session }) {
       setLoading(false)
     }
   }
+  // the PDF is built on the server (a few seconds for a big design, then kept per version): a button that says it is
+  // being prepared and saves the file when it arrives, where a plain link gave no sign of life for the whole build
+  const [preparing, setPreparing] = useState(false)
+  const download = async () => {
+    setPreparing(true)
+    setError(null)
+    try {
+      let res: Response
+      try {
+        res = await fetch(instructionsPdfUrl(session.id))
+      } catch (e) {
+        throw new ApiError(networkProblem(e))
+      }
+      if (!res.ok) throw new ApiError(await problemFrom(res))
+      const url = URL.createObjectURL(await res.blob())
+      const a = document.createElement('a')
+      a.href = url
+      a.download = 'patchwork-instructions.pdf'
+      document.body.appendChild(a)
+      a.click()
+      a.remove()
+      setTimeout(() => URL.revokeObjectURL(url), 60_000)
+    } catch (e) {
+      setError(toApiError(e))
+    } finally {
+      setPreparing(false)
+    }
+  }
   const outdated = data && data.version !== session.version
   return (
     <section className="instructions" aria-labelledby="instructions-title">
@@ -28,9 +55,10 @@ export function InstructionsPanel({ session }: { session: Session }) {
       <button type="button" onClick={() => void load()} disabled={loading || session.step === 0}>
         {data ? 'Refresh the preview' : 'Preview the instructions'}
       </button>{' '}
-      <a className="button-link" href={instructionsPdfUrl(session.id)} download="patchwork-instructions.pdf">
-        Download PDF
-      </a>
+      <button type="button" onClick={() => void download()} disabled={preparing || session.step === 0}
+        aria-busy={preparing}>
+        {preparing ? 'Preparing the PDF…' : 'Download PDF'}
+      </button>
       {session.step === 0 && <p>Sew at least one strip to get instructions.</p>}
       {outdated && <p className="notice">The design changed since this preview; refresh it.</p>}
       <ErrorBanner error={error} onDismiss={() => setError(null)} />
