@@ -27,7 +27,7 @@ def options_of(page):
 
 
 def wait_for_options(page, timeout: float = 30_000) -> None:
-    expect(page.get_by_test_id("option-status")).to_contain_text(re.compile(r"\d+ options for the"),
+    expect(page.get_by_test_id("option-status")).to_contain_text(re.compile(r"\d+ options? for the"),
                                                                   timeout=timeout)
 
 
@@ -311,3 +311,50 @@ def test_the_design_screen_fits_a_tablet(browser, server):
         shot(page, "6-tablet-design.png", full_page=False)
     finally:
         context.close()
+
+
+def test_the_sample_photo_alone_says_why_no_strip_fits_and_one_click_gives_one(desk):
+    # issue 21 item 1: the 4 scraps of the sample photo give Log Cabin no strip for its first side within the
+    # default 1" trim allowance; the page says by how much the nearest strips miss and offers the allowance
+    page = desk
+    page.goto("/scraps/")
+    page.get_by_label("New set name").fill("Just the sample photo")
+    page.get_by_role("button", name="Create set").click()
+    page.get_by_label(re.compile("Photos of scraps")).set_input_files(str(PHOTO))
+    expect(page.get_by_role("list", name="Scrap library").get_by_role("listitem")).to_have_count(4, timeout=60_000)
+    start_design(page, "Log Cabin")
+    expect(page.get_by_test_id("option-status")).to_contain_text("0 options for the")
+    why = page.get_by_role("status", name="Why no strip fits")
+    expect(why).to_contain_text(re.compile(r'is [\d /]+" short'))
+    expect(why).to_contain_text(re.compile(r'is [\d /]+" over'))
+    allowances = page.get_by_test_id("allowances")
+    expect(allowances).to_have_text('Seam allowance 1/4" · trim allowance 1"')
+    shot(page, "3-design-photo-only-why.png", full_page=False)
+    fix = why.get_by_role("button", name=re.compile(r'^Allow [\d /]+" to trim and search again$'))
+    offered = re.search(r'Allow ([\d /]+)"', fix.inner_text()).group(1)
+    fix.click()
+    expect(allowances).to_have_text(f'Seam allowance 1/4" · trim allowance {offered}"')
+    wait_for_options(page)
+    expect(options_of(page).first).to_be_visible()
+    expect(page.get_by_role("status", name="Why no strip fits")).to_have_count(0)
+    shot(page, "3-design-photo-only-fixed.png", full_page=False)
+
+
+def test_bins_sorted_after_a_design_started_reach_it_when_asked(desk):
+    # issue 21 item 4: the design took the set's bins (none) when it started; the set is sorted into two bins
+    # later, and the design offers to take them, after which its "From bin" filter lists them
+    page = desk
+    new_set_with_csv(page, "Re-binned", ETSY_CSV)
+    start_design(page, "Log Cabin")
+    expect(page.get_by_role("status", name="The set's bins changed")).to_have_count(0)
+    page.get_by_role("tab", name="2. Bins").click()
+    page.get_by_label("Number of bins").fill("2")
+    page.get_by_role("button", name="Sort into bins").click()
+    expect(page.get_by_role("group", name="Bin bin 2")).to_be_visible()
+    page.get_by_role("tab", name=re.compile("Design")).click()
+    changed = page.get_by_role("status", name="The set's bins changed")
+    expect(changed).to_be_visible()
+    changed.get_by_role("button", name="Use the set's bins").click()
+    expect(page.get_by_role("status", name="The set's bins changed")).to_have_count(0)
+    wait_for_options(page)
+    expect(page.get_by_label("Bin or meta-bin").locator("option", has_text="bin 2")).to_have_count(1)

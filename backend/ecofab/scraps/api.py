@@ -31,6 +31,7 @@ from .schemas import (
     RenderQuery,
     ReviseBody,
     ScrapEdit,
+    SessionBinsEdit,
     SessionCreate,
     SessionQuery,
     SessionSchema,
@@ -226,6 +227,15 @@ def get_session(session_id):
 def put_target(body, session_id):
     """Set the size the patchwork should reach (a tote bag panel, a cushion), drawn over the design."""
     return _json(services.set_target(runtime().uow(), session_id, body))
+
+
+@bp.route("/sessions/<string:session_id>/bins", methods=["PUT"])
+@bp.arguments(SessionBinsEdit)
+@bp.response(200, SessionSchema)
+@_problems(404, 409, 422)
+def put_session_bins(body, session_id):
+    """Re-bin an open design: the set's bins as they are now (``from_set``), or bins and meta-bins for it."""
+    return _json(services.set_session_bins(runtime().uow(), session_id, body))
 
 
 @bp.route("/sessions/<string:session_id>/trim-allowance", methods=["PUT"])

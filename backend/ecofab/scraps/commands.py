@@ -32,6 +32,15 @@ class NewSession:
 
 
 @dataclass(frozen=True)
+class SessionBins:
+    """New bins for an open design: the set's bins as they are now (``from_set``), or bins and meta-bins given."""
+
+    from_set: bool
+    bins: dict[str, list[str]] | None = None
+    meta_bins: dict[str, list[str]] | None = None
+
+
+@dataclass(frozen=True)
 class TrimAllowance:
     """How much longer than its side a strip may be before it is trimmed (inches): the one-click fix the options
     offer when no strip fits."""

@@ -157,6 +157,21 @@ class BinsEdit(Schema):
 
 # --- packing sessions ---------------------------------------------------------------------------------------
 
+class SessionBinsEdit(Schema):
+    """Re-bin an open design: ``from_set`` takes the set's bins as they are now; else ``bins`` (and meta-bins)."""
+
+    from_set = StrictBoolean(load_default=False)
+    bins = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), load_default=None, allow_none=True)
+    meta_bins = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), load_default=None,
+                            allow_none=True)
+
+    @post_load
+    def command(self, data: dict[str, Any], **_: Any) -> commands.SessionBins:
+        if not data["from_set"] and data["bins"] is None:
+            raise ValidationError("give the bins, or from_set: true for the set's bins as they are now", "bins")
+        return commands.SessionBins(from_set=data["from_set"], bins=data["bins"], meta_bins=data["meta_bins"])
+
+
 class SessionCreate(Schema):
     set_id = fields.String(required=True)
     strategy = fields.String(load_default="log-cabin", validate=validate.OneOf(STRATEGIES))

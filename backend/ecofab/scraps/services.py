@@ -21,7 +21,16 @@ from ..errors import Conflict, FileRejected, NotFound, ValidationFailed
 from ..store.database import iso_utc
 from ..store.document_repository import StaleDocument
 from ..store.unit_of_work import UnitOfWork, retry_on_conflict
-from .commands import EditScrap, FindSwaps, NewSession, PlaceStrip, ReviseStrip, Target, TrimAllowance
+from .commands import (
+    EditScrap,
+    FindSwaps,
+    NewSession,
+    PlaceStrip,
+    ReviseStrip,
+    SessionBins,
+    Target,
+    TrimAllowance,
+)
 from .constants import DEFAULT_MAX_OPTIONS, DEFAULT_TIME_BUDGET_S
 from .extract import ExtractionError, extract_photo, scrap_from_polygon
 from .inventory import ScrapSetError, parse_size_csv, scrap_from_image
@@ -46,7 +55,8 @@ from .views import (
 __all__ = ["add_csv", "add_images", "add_photo", "auto_bin", "create_session", "create_set", "delete_scrap",
            "edit_scrap", "get_session", "get_set", "instructions_pdf", "instructions_view", "list_sessions",
            "list_sets", "list_swaps", "place_option", "render_png", "render_svg", "revise_option", "run_auto",
-           "run_options", "scrap_image", "set_bins", "set_target", "set_trim_allowance", "undo_redo"]
+           "run_options", "scrap_image", "set_bins", "set_session_bins", "set_target", "set_trim_allowance",
+           "undo_redo"]
 
 #: image types a photo or scrap image may be stored as, by the format Pillow reads in its bytes
 MEDIA_TYPES = {"JPEG": "image/jpeg", "PNG": "image/png", "WEBP": "image/webp", "TIFF": "image/tiff",
@@ -501,6 +511,26 @@ def set_target(uow: UnitOfWork, session_id: str, target: Target | None) -> Sessi
     def change(session: PackingSession, version: int) -> None:
         session.target = None if target is None else {
             "label": target.label[:80], "width_in": target.width_in, "height_in": target.height_in}
+
+    return _edit_session(uow, session_id, change)
+
+
+def set_session_bins(uow: UnitOfWork, session_id: str, command: SessionBins) -> SessionView:
+    """Re-bin an open design (a design copies its set's bins when it starts): the set's bins as they are now, or
+    bins given for the design; leftovers follow their original scrap, and the next options read the new bins."""
+
+    def change(session: PackingSession, version: int) -> None:
+        if command.from_set:
+            rec = uow.packing_sessions.get(session_id)
+            ss, _ = _set(uow, rec.scrap_set_id)
+            session.bins = ss.session_bins()
+            return
+        check = ScrapSet(name="design", scraps=list(session.scraps))
+        try:
+            check.set_bins(command.bins or {}, command.meta_bins or {})
+        except ScrapSetEditError as exc:
+            raise ValidationFailed(str(exc), errors={"bins": [str(exc)]}) from None
+        session.bins = check.session_bins()
 
     return _edit_session(uow, session_id, change)
 

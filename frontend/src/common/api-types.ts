@@ -4053,6 +4053,78 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/scraps/sessions/{session_id}/bins": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                session_id: string;
+            };
+            cookie?: never;
+        };
+        get?: never;
+        /** Re-bin an open design: the set's bins as they are now (``from_set``), or bins and meta-bins for it. */
+        put: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    session_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "application/json": components["schemas"]["SessionBinsEdit"];
+                };
+            };
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["Session"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/scraps/sessions/{session_id}/instructions": {
         parameters: {
             query?: never;
@@ -6953,6 +7025,18 @@ export interface components {
             strips: components["schemas"]["StripView"][];
             target: components["schemas"]["TargetView"] | null;
             version: number;
+        };
+        SessionBinsEdit: {
+            /** @default null */
+            bins?: {
+                [key: string]: string[];
+            } | null;
+            /** @default false */
+            from_set?: boolean;
+            /** @default null */
+            meta_bins?: {
+                [key: string]: string[];
+            } | null;
         };
         SessionCreate: {
             /** @default 0.25 */

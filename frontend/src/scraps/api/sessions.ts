@@ -53,6 +53,25 @@ export const createSession = (setId: string, strategy: Strategy, startLengthIn: 
     method: 'POST',
     body: { set_id: setId, strategy, start_length_in: startLengthIn, ...allowances },
   })
+/** Re-bin an open design: the set's bins as they are now, or bins of its own. */
+export const putSessionBins = (
+  s: Session,
+  body: { from_set: true } | { bins: Record<string, string[]>; meta_bins?: Record<string, string[]> },
+) => request<Session>(`${base(s.id)}/bins`, { method: 'PUT', body })
+
+/** A set's bins and meta-bins flattened to scrap ids, as a design keeps them (``ScrapSet.session_bins``). */
+export function flatBins(bins: Record<string, string[]>, metaBins: Record<string, string[]>): Record<string, string[]> {
+  const flat: Record<string, string[]> = { ...bins }
+  for (const [name, members] of Object.entries(metaBins)) flat[name] = members.flatMap((b) => bins[b] ?? [])
+  return flat
+}
+
+export function sameBins(a: Record<string, string[]>, b: Record<string, string[]>): boolean {
+  const key = (x: Record<string, string[]>) =>
+    JSON.stringify(Object.keys(x).sort().map((k) => [k, [...x[k]].sort()]))
+  return key(a) === key(b)
+}
+
 /** The trim allowance of the strips still to come (the fix a side with no option offers). */
 export const putTrimAllowance = (s: Session, thresholdIn: number) =>
   request<Session>(`${base(s.id)}/trim-allowance`, { method: 'PUT', body: { threshold_in: thresholdIn } })

@@ -19,7 +19,10 @@ import {
   listSessions,
   placeOption,
   putTarget,
+  putSessionBins,
   putTrimAllowance,
+  flatBins,
+  sameBins,
   redo,
   requestAuto,
   requestOptions,
@@ -253,6 +256,25 @@ function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
           </button>
         </div>
       )}
+      {!sameBins(flatBins(set.bins, set.meta_bins), session.bins) && (
+        // a design copies the set's bins when it starts: re-binning the set later reaches it only when asked
+        <div role="status" className="notice" aria-label="The set's bins changed">
+          The set&apos;s bins changed since this design took them.{' '}
+          <button
+            type="button"
+            onClick={() =>
+              void act("use the set's bins", (s) => putSessionBins(s, { from_set: true })).then((s) => {
+                if (!s) return
+                const kept = { ...filters, bins: filters.bins.filter((b) => b in s.bins) }
+                setFilters(kept)
+                ask(designKey(s), kept)
+              })
+            }
+          >
+            Use the set&apos;s bins
+          </button>
+        </div>
+      )}
       <div className="toolbar" role="toolbar" aria-label="Design actions">
         <button
           type="button"
@@ -351,7 +373,8 @@ function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
               </button>
               <p className="option-status" aria-live="polite" data-testid="option-status">
                 {(running || options.submitting) && `Searching… ${shown.length} option${shown.length === 1 ? '' : 's'} so far`}
-                {result && !stale && `${result.options.length} options for the ${session.next_side?.side} side`}
+                {result && !stale &&
+                  `${result.options.length} option${result.options.length === 1 ? '' : 's'} for the ${session.next_side?.side} side`}
                 {timing?.first !== undefined && ` · first in ${(timing.first / 1000).toFixed(2)} s`}
                 {timing?.all !== undefined && result && ` · all in ${(timing.all / 1000).toFixed(2)} s`}
                 {result && !stale && result.options.length === 0 && !result.advice &&
