@@ -34,9 +34,11 @@ export function useJob<TResult = unknown>() {
       if (job.status === 'succeeded') {
         try {
           const body = await api.get<{ result: TResult }>(`/api/jobs/${job.id}/result`)
-          dispatch({ type: 'result', result: body.result })
+          // a later start may have superseded this job while its result was fetched: showing it then would
+          // put the old job's answer beside the new job (a design's options for the state before an undo)
+          if (!closed) dispatch({ type: 'result', result: body.result })
         } catch (e) {
-          setError(toApiError(e))
+          if (!closed) setError(toApiError(e))
         }
       }
     }
@@ -44,10 +46,12 @@ export function useJob<TResult = unknown>() {
       while (!closed) {
         try {
           const job = await api.get<JobView>(`/api/jobs/${first.id}?wait=10&after_version=${version}`)
+          if (closed) return
           dispatch({ type: 'update', job })
           version = job.version
           if (TERMINAL.has(job.status)) return finish(job)
         } catch (e) {
+          if (closed) return
           setError(toApiError(e))
           await new Promise((r) => setTimeout(r, 2000))
         }
