@@ -76,13 +76,13 @@ lint: $(PY_STAMP) $(NPM_STAMP) $(API_TYPES_STAMP)
 # four processes (pytest-xdist), a module's tests kept together so its module-scoped fixtures are built once:
 # many tests wait on real worker and server processes (beside two CPU-bound processes: 11.5 min with two, 8.8 with four)
 test-backend: $(PY_STAMP)
-	$(BIN)/pytest --ignore=tests/browser -n 4 --dist loadscope $(PYTEST_ARGS)
+	$(BIN)/pytest --ignore=tests/browser -n 4 --dist loadscope --durations=25 $(PYTEST_ARGS)
 
 test-frontend: $(NPM_STAMP)
 	cd frontend && npm test
 
 test-browser: $(PY_STAMP) $(DIST)
-	$(BIN)/pytest tests/browser $(PYTEST_ARGS)
+	$(BIN)/pytest tests/browser --durations=15 $(PYTEST_ARGS)
 
 ## browser-deps: Debian's Chromium for the browser tests (installed when running as root)
 browser-deps:

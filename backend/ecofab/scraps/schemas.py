@@ -218,6 +218,9 @@ class MetricsView(Schema):
     wasted_pct = fields.Float(required=True)
     unused_pct = fields.Float(required=True)
     pieces_left = fields.Integer(required=True)
+    complete = StrictBoolean(required=True, metadata={
+        "description": "the block is whole: Rail Fence's 12 strips, a Log Cabin round of 4, a Courthouse pair"})
+    incomplete_reason = fields.String(required=True, allow_none=True)
 
 
 class PieceSchema(Schema):

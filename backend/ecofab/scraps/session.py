@@ -333,11 +333,32 @@ class PackingSession:
 
     # --- metrics and automatic mode ---------------------------------------------------------------
 
-    def metrics(self) -> dict[str, float]:
+    def completeness(self) -> tuple[bool, str | None]:
+        """Whether the block is whole, and if not why: a Rail Fence needs its RAIL_FENCE_STRIPS strips; a Log
+        Cabin is whole after each round of its four sides, Courthouse Steps after each pair of opposite sides.
+        A block that stopped in between says so (the JSON of an automatic run used to look finished)."""
+        st = self.state
+        n = len(st.strips)
+        side = self.next_side()
+        waiting = f"; the {side.side} side is next" if side is not None else ""
+        if self.settings.strategy == "rail-fence":
+            if st.finished or side is None:
+                return True, None
+            return False, f"the Rail Fence has {n} of its {RAIL_FENCE_STRIPS} strips{waiting}"
+        per_round = 4 if self.settings.strategy == "log-cabin" else 2
+        if n and n % per_round == 0:
+            return True, None
+        if not n:
+            return False, "no strip yet"
+        kind = "round of four sides" if per_round == 4 else "pair of opposite sides"
+        return False, f"the last {kind} has {n % per_round} of its {per_round} strips{waiting}"
+
+    def metrics(self) -> dict[str, Any]:
         st = self.state
         sa = self.settings.seam_allowance_in
         unused = sum(s.area_in2 for s in st.inventory)
         total = self.total_in2 or 1.0
+        complete, why = self.completeness()
         return {
             "width_in": round(st.width_in + 2 * sa, 4) if st.placed else 0.0,
             "height_in": round(st.height_in + 2 * sa, 4) if st.placed else 0.0,
@@ -347,6 +368,7 @@ class PackingSession:
             "unused_in2": round(unused, 4),
             "reused_pct": round(100 * st.reused_in2 / total, 3), "wasted_pct": round(100 * st.wasted_in2 / total, 3),
             "unused_pct": round(100 * unused / total, 3), "pieces_left": len(st.inventory),
+            "complete": complete, "incomplete_reason": why,
         }
 
     def pieces_left_by_bin(self) -> dict[str, int]:

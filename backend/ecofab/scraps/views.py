@@ -76,7 +76,7 @@ class SessionView(View):
     step: int
     next_side: dict[str, Any] | None
     finished: bool
-    metrics: dict[str, float]
+    metrics: dict[str, Any]
     #: [x0, y0, x1, y1] of the finished patchwork
     bbox: list[float]
     placed: list[dict[str, Any]]
@@ -178,7 +178,7 @@ class AutoRunView(View):
     """The ``auto`` job's result."""
 
     session_id: str
-    metrics: dict[str, float]
+    metrics: dict[str, Any]
 
 
 @dataclass(frozen=True)

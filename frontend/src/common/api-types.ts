@@ -6428,9 +6428,12 @@ export interface components {
             vertices: number;
         };
         MetricsView: {
+            /** @description the block is whole: Rail Fence's 12 strips, a Log Cabin round of 4, a Courthouse pair */
+            complete: boolean;
             finished_height_in: number;
             finished_width_in: number;
             height_in: number;
+            incomplete_reason: string | null;
             pieces_left: number;
             reused_in2: number;
             reused_pct: number;

@@ -47,6 +47,11 @@ export function MetricsPanel({
           </tr>
         </tbody>
       </table>
+      {m.strips > 0 && (
+        <p className={m.complete ? 'good' : 'muted'} data-testid="block-complete">
+          {m.complete ? 'A whole block.' : `Not a whole block yet: ${m.incomplete_reason}.`}
+        </p>
+      )}
       <h4>Pieces left</h4>
       <ul className="bins-left" aria-label="Pieces left per bin">
         {Object.entries(session.bins_left).map(([bin, n]) => (
