@@ -45,6 +45,27 @@ const sessionKey = (setId: string) => `ecofab.scraps.session.${setId}`
 const designKey = (s: Session) =>
   `${s.id}|${s.step}|${s.bbox.join(',')}|${s.inventory.map((x) => x.id).join(',')}`
 
+/** A number of inches in the design form, labelled in words and named for assistive technology. */
+function InchesField(props: {
+  label: string
+  name: string
+  min: number
+  max: number
+  step: number
+  value: number
+  onChange: (v: number) => void
+  title?: string
+}) {
+  return (
+    <label>
+      {props.label}{' '}
+      <input type="number" min={props.min} max={props.max} step={props.step} aria-label={props.name} title={props.title}
+        value={props.value} onChange={(e) => props.onChange(Number(e.target.value))} />{' '}
+      in
+    </label>
+  )
+}
+
 /** Screen 3 (with 4 and 5): choose a block, build it strip by strip, see the target, get instructions. */
 export function DesignScreen({ set }: { set: ScrapSet }) {
   const [sessions, setSessions] = useState<SessionSummary[]>([])
@@ -99,47 +120,14 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
           </select>
         </label>
         {strategy === 'rail-fence' && (
-          <label>
-            start length{' '}
-            <input
-              type="number"
-              min={1}
-              max={100}
-              step={0.5}
-              aria-label="Rail Fence start length (inches)"
-              value={startLength}
-              onChange={(e) => setStartLength(Number(e.target.value))}
-            />{' '}
-            in
-          </label>
+          <InchesField label="start length" name="Rail Fence start length (inches)" min={1} max={100} step={0.5}
+            value={startLength} onChange={setStartLength} />
         )}
-        <label>
-          seam allowance{' '}
-          <input
-            type="number"
-            min={0}
-            max={1}
-            step={0.125}
-            aria-label="Seam allowance (inches)"
-            value={allowances.seam_allowance_in}
-            onChange={(e) => setAllowances((a) => ({ ...a, seam_allowance_in: Number(e.target.value) }))}
-          />{' '}
-          in
-        </label>
-        <label>
-          trim allowance{' '}
-          <input
-            type="number"
-            min={0}
-            max={6}
-            step={0.125}
-            aria-label="Trim allowance (inches)"
-            title="how much longer than its side a strip may be before it is trimmed"
-            value={allowances.threshold_in}
-            onChange={(e) => setAllowances((a) => ({ ...a, threshold_in: Number(e.target.value) }))}
-          />{' '}
-          in
-        </label>
+        <InchesField label="seam allowance" name="Seam allowance (inches)" min={0} max={1} step={0.125}
+          value={allowances.seam_allowance_in} onChange={(v) => setAllowances((a) => ({ ...a, seam_allowance_in: v }))} />
+        <InchesField label="trim allowance" name="Trim allowance (inches)" min={0} max={6} step={0.125}
+          title="how much longer than its side a strip may be before it is trimmed"
+          value={allowances.threshold_in} onChange={(v) => setAllowances((a) => ({ ...a, threshold_in: v }))} />
         <button type="button" onClick={() => void start()}>
           Start a new design
         </button>
