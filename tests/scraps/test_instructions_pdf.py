@@ -90,3 +90,23 @@ def test_the_pdf_is_built_once_per_design_version_and_answers_304_when_unchanged
     assert client.post(f"/api/scraps/sessions/{sid}/undo").status_code == 200
     changed = client.get(url, headers={"If-None-Match": tag})
     assert changed.status_code == 200 and changed.headers["ETag"] != tag and len(built) == 2
+
+
+def test_a_narrow_strip_is_flagged_and_no_trim_of_nothing_is_printed():
+    # issue 21 item 3 (in part): a centre 8 × 8 in and 4 1/2 in scraps 1 1/4 or 1.28 in wide; the first strip must
+    # use the 1 1/4 in one, so it is 3/4" wide once sewn (1 1/4" cut), under the 1" a sewist handles comfortably,
+    # and its 1.28 in piece loses 0.03 in off its side — which rounds to nothing and must not print as 'trim 0"'
+    from ecofab.scraps.model import Scrap
+
+    grey = (0.5, 0.5, 0.5)
+    scraps = [Scrap("c", "centre", 8.0, 8.0, grey, grey), Scrap("n0", "narrow 0", 4.5, 1.25, grey, grey)] + [
+        Scrap(f"n{i}", f"narrow {i}", 4.5, 1.28, grey, grey) for i in range(1, 4)]
+    session = PackingSession(scraps, SessionSettings(strategy="log-cabin"))
+    option = session.options(max_options=1, time_budget_s=600, required_scrap_ids=["n0"]).options[0]
+    assert option.thickness_in < 1.0 and len(option.pieces) == 2
+    assert {p.across_in for p in option.pieces} == {1.25, 1.28}
+    session.place(option)
+    lines = instructions.instruction_steps(session)["steps"][0]["lines"]
+    narrow = [line for line in lines if line.startswith("A narrow strip")]
+    assert narrow == ['A narrow strip: 3/4" wide once sewn (1 1/4" cut) — sew it slowly and press with care.']
+    assert not any('trim 0"' in line for line in lines)

@@ -4,6 +4,8 @@
 SEAM_ALLOWANCE_IN = 0.25
 #: a strip may overshoot its target length by up to this much (THRESH in section 5.4.3)
 LENGTH_THRESHOLD_IN = 1.0
+#: a strip narrower than this once sewn (finished inches) is flagged in the instructions: fiddly to sew and press
+NARROW_STRIP_IN = 1.0
 #: the largest trim allowance a session takes (and the no-option advice suggests), inches
 MAX_THRESHOLD_IN = 6.0
 #: a cut-off piece is kept as a new scrap when both of its sides are at least this long

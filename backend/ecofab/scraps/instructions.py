@@ -19,6 +19,7 @@ from reportlab.lib.units import inch
 from reportlab.platypus import Image as RLImage
 from reportlab.platypus import PageBreak, Paragraph, SimpleDocTemplate, Spacer, Table, TableStyle
 
+from .constants import NARROW_STRIP_IN
 from .model import Scrap
 from .render import hex_colour, patchwork_png
 from .session import PackingSession, PackingState
@@ -156,9 +157,13 @@ def instruction_steps(session: PackingSession) -> dict[str, Any]:
         for k, p in enumerate(strip.pieces, 1):
             s = known[p.scrap_id]
             trim = p.across_in - strip.cut_width_in
-            how = f" — trim {fraction_in(trim)} off its side first" if trim > 1e-6 else ""
+            # less than 1/16 rounds to 0" at the 1/8 inch a sewist measures: no "trim 0" off its side" line
+            how = f" — trim {fraction_in(trim)} off its side first" if trim >= 1 / 16 else ""
             turn = " (turned 90°)" if p.rotated else ""
             lines.append(f"{k}. {s.name}{turn}: {fraction_in(p.along_in)} × {fraction_in(strip.cut_width_in)}{how}")
+        if strip.thickness_in < NARROW_STRIP_IN:
+            lines.append(f"A narrow strip: {fraction_in(strip.thickness_in)} wide once sewn "
+                         f"({fraction_in(strip.cut_width_in)} cut) — sew it slowly and press with care.")
         if strip.overhang_in >= 1 / 16:  # less rounds to 0" at the 1/8 inch a sewist measures
             lines.append(f"Trim {fraction_in(strip.overhang_in)} off the end of the last piece so the strip matches "
                          "the side.")
