@@ -17,6 +17,9 @@ from .registry import JobKind, JobRegistry, Progress
 
 __all__ = ["DemoParams", "count_primes", "register"]
 
+#: numbers tested between two progress reports inside a chunk
+SUB_CHUNK = 20_000
+
 
 class DemoParams(Schema):
     limit = fields.Integer(load_default=200_000, validate=validate.Range(min=2, max=50_000_000),
@@ -40,7 +43,13 @@ def count_primes(params: dict[str, Any], progress: Progress) -> dict[str, Any]:
     for i in range(steps):
         if fail_at is not None and i / steps >= fail_at:
             raise JobInputError(f"demo failure requested at {fail_at:.0%}")
-        count += sum(1 for n in range(bounds[i], bounds[i + 1]) if _is_prime(n))
+        # a running job is cancelled at its next progress report: report within a chunk too (the reporter throttles
+        # its writes), or a chunk of 2.5 million numbers kept a cancel waiting for a minute on a busy machine
+        for lo in range(bounds[i], bounds[i + 1], SUB_CHUNK):
+            if lo > bounds[i]:
+                progress((i + (lo - bounds[i]) / (bounds[i + 1] - bounds[i])) / steps,
+                         f"chunk {i + 1} of {steps}: {count:,} primes so far")
+            count += sum(1 for n in range(lo, min(lo + SUB_CHUNK, bounds[i + 1])) if _is_prime(n))
         if delay:
             time.sleep(delay)
         progress((i + 1) / steps, f"chunk {i + 1} of {steps}: {count:,} primes so far")
