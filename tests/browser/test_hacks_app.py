@@ -13,12 +13,16 @@ import time
 import pytest
 from playwright.sync_api import expect
 
+from ecofab.hacks.limits import SOLVE_TIME_LIMIT_S
+
 from .conftest import _page, shot
 
 MY_HOOK = {"name": "MyHook", "mass_mm3": 2000.0, "com": [0, 0, 0], "attach_length": 40.0,
            "prims": [{"var": "hook", "type": "Hook", "params": {"arc_radius": 15, "arc_angle": 200, "thickness": 2},
                       "pos": [0, 0, 0], "rot": [0, 0, 0], "is_open": True, "is_open_for_connect": True}]}
-SOLVE_WAIT_MS = 120_000  # a solve is a job on a shared 2-core machine: generous, and never a pass condition
+# a wait for a solve is bounded by the solve job's own time limit, not by a guess at how fast a shared machine is:
+# an escalating solve is 12 s idle and was over 120 s on a loaded CI machine (test_gallery_… failed there)
+SOLVE_WAIT_MS = (SOLVE_TIME_LIMIT_S + 30) * 1000
 
 
 @pytest.fixture

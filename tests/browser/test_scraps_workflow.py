@@ -191,11 +191,16 @@ def test_the_whole_workflow_from_photos_to_a_pdf(desk, server, tmp_path):
     expect(page.get_by_test_id("metric-strips")).to_have_text("3")
     page.get_by_role("button", name="Auto-complete (least waste)").click()
     done = page.get_by_role("region", name="Job progress").get_by_text("Done", exact=True)
-    expect(done).to_be_visible(timeout=120_000)
+    # the run is a work budget of solves per step (the same block on any machine); minutes only on a loaded one
+    expect(done).to_be_visible(timeout=600_000)
     expect(page.get_by_test_id("metric-strips")).not_to_have_text("3", timeout=60_000)
     total = strips(page)
     assert total > 3
-    expect(page.get_by_role("list", name="Leftovers")).to_be_visible()
+    # the cut-offs the run made are back in the library, as the server has them (which ones depends on the
+    # strips picked above from a list the page searched for 0.8 s, so the count comes from the server)
+    saved = api_json(server, f"/api/scraps/sessions/{designs.input_value()}")
+    cut_offs = [s for s in saved["inventory"] if s.get("parent_id")]
+    expect(page.get_by_role("list", name="Leftovers").get_by_role("listitem")).to_have_count(len(cut_offs))
     shot(page, "4-auto-complete.png", full_page=False)
 
     # 5. instructions in the app, then the PDF with one page section per strip

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 __all__ = ["DEFAULT_SEARCH_STARTS", "DEFAULT_STARTS", "DEFAULT_TOLERANCE_DEG", "DEFAULT_TOLERANCE_MM",
            "ESCALATED_STARTS", "MAX_OWN_MESH_FACES", "MAX_OWN_MESH_VERTICES", "MAX_STARTS", "MESH_UNITS_MM",
-           "OWN_MESH_READ_FACES"]
+           "OWN_MESH_READ_FACES", "SEARCH_TIME_LIMIT_S", "SOLVE_TIME_LIMIT_S"]
 
 #: starts of step 1 by default; when no designed pose within tolerance stands under gravity, the solve goes on
 #: to ESCALATED_STARTS before it reports a verdict other than "reached"
@@ -19,6 +19,11 @@ DEFAULT_SEARCH_STARTS = 8
 #: tolerance_deg=…)): hand-made fixtures are not placed more exactly than a millimetre or two
 DEFAULT_TOLERANCE_MM = 2.0
 DEFAULT_TOLERANCE_DEG = 2.0
+
+#: the time limits of the solve and search jobs (a solve that escalates to ESCALATED_STARTS takes 10–35 s on an
+#: idle 2-core machine; a search is up to MAX_VARIANTS screening solves)
+SOLVE_TIME_LIMIT_S = 300
+SEARCH_TIME_LIMIT_S = 1800
 
 #: the most of one part a saved design may say the user owns (a limit on what a search may combine)
 MAX_OWNED = 1000

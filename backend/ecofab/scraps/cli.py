@@ -11,7 +11,7 @@ from typing import Any
 
 from ..console import stdout_to_stderr
 from .blocks import STRATEGIES
-from .constants import DEFAULT_TIME_BUDGET_S
+from .constants import AUTO_MAX_SOLVES, AUTO_STEP_TIME_CEILING_S
 
 __all__ = ["register"]
 
@@ -168,7 +168,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     a.add_argument("--seam-allowance", type=float, default=0.25, help="inches per seam (default 1/4)")
     a.add_argument("--start-length", default="8", help="Rail Fence start length, inches, or 'auto' to try "
                    "several and keep the best complete block (default 8)")
-    a.add_argument("--time-budget", type=float, default=DEFAULT_TIME_BUDGET_S, help="seconds per option request")
+    a.add_argument("--time-budget", type=float, default=AUTO_STEP_TIME_CEILING_S,
+                   help=f"ceiling in seconds per step (each step first stops after {AUTO_MAX_SOLVES} solves, "
+                   f"so the block is the same on any machine; default {AUTO_STEP_TIME_CEILING_S:g})")
     a.add_argument("--save", help="write the session to this JSON file (for scraps pdf)")
     a.add_argument("--json", action="store_true")
     a.set_defaults(func=cmd_auto)

@@ -18,6 +18,12 @@ DEFAULT_MAX_OPTIONS = 50
 DEFAULT_TIME_BUDGET_S = 2.0
 #: options a step of the automatic run considers
 AUTO_MAX_OPTIONS = 20
+#: the automatic run's work budget: MIP solves per step (a count, the same on every machine, so one click gives
+#: the same block on an idle laptop and a busy server; 20 options never needed more than 20 solves on the
+#: shipped sets). Its time budget is only a ceiling against a pathological step, generous enough never to bind
+#: before the count does on a busy 2-core machine
+AUTO_MAX_SOLVES = 40
+AUTO_STEP_TIME_CEILING_S = 30.0
 #: strips one block may have. A session's history is its sewing sequence (every state up to the current one is a
 #: step of the instructions, stored as what changed), so this also bounds the stored history: at most this many
 #: steps, plus the redo branch, which placing a strip drops. A real block has 4–40 strips.

@@ -15,6 +15,8 @@ from ..fields import StrictBoolean
 from . import commands
 from .blocks import STRATEGIES
 from .constants import (
+    AUTO_MAX_SOLVES,
+    AUTO_STEP_TIME_CEILING_S,
     DEFAULT_MAX_OPTIONS,
     DEFAULT_TIME_BUDGET_S,
     LENGTH_THRESHOLD_IN,
@@ -52,7 +54,9 @@ class OptionsParams(Schema):
 
 class AutoParams(Schema):
     session_id = fields.String(required=True)
-    time_budget_s = fields.Float(load_default=DEFAULT_TIME_BUDGET_S, validate=validate.Range(min=0.1, max=30))
+    time_budget_s = fields.Float(load_default=AUTO_STEP_TIME_CEILING_S, validate=validate.Range(min=0.1, max=30),
+                                 metadata={"description": "a ceiling per step, seconds: each step first stops after "
+                                           f"{AUTO_MAX_SOLVES} solves, so the block is the same on any machine"})
 
 
 class OptionsBody(OptionsParams):

@@ -31,7 +31,7 @@ from .commands import (
     Target,
     TrimAllowance,
 )
-from .constants import DEFAULT_MAX_OPTIONS, DEFAULT_TIME_BUDGET_S
+from .constants import AUTO_STEP_TIME_CEILING_S, DEFAULT_MAX_OPTIONS, DEFAULT_TIME_BUDGET_S
 from .extract import ExtractionError, extract_photo, scrap_from_polygon
 from .inventory import ScrapSetError, parse_size_csv, scrap_from_image
 from .model import Scrap, StripOption
@@ -440,7 +440,7 @@ def run_auto(uow: UnitOfWork, params: dict[str, Any], progress) -> AutoRunView: 
     started from (an edit meanwhile is a Conflict: the job fails and says so, the user's edit is kept)."""
     session, version = load_session(uow, params["session_id"])
     progress(0.01, "starting the automatic run")
-    session.auto_complete(progress, time_budget_s=params.get("time_budget_s", DEFAULT_TIME_BUDGET_S))
+    session.auto_complete(progress, time_budget_s=params.get("time_budget_s", AUTO_STEP_TIME_CEILING_S))
     with uow:
         _save_session(uow, params["session_id"], version, session)
         uow.commit()

@@ -19,6 +19,8 @@ from typing import Any
 from .blocks import RAIL_FENCE_STRIPS, STRATEGIES, Side, Strategy, next_side
 from .constants import (
     AUTO_MAX_OPTIONS,
+    AUTO_MAX_SOLVES,
+    AUTO_STEP_TIME_CEILING_S,
     DEFAULT_MAX_OPTIONS,
     DEFAULT_TIME_BUDGET_S,
     LENGTH_EPS_IN,
@@ -384,9 +386,12 @@ class PackingSession:
         return counts
 
     def auto_complete(self, progress: Callable[[float, str], None] | None = None, *, max_steps: int = MAX_STRIPS,
-                      time_budget_s: float = DEFAULT_TIME_BUDGET_S, max_options: int = AUTO_MAX_OPTIONS,
-                      max_solves: int | None = None) -> PackingState:
-        """Take the least-waste option at every step until none remains (the paper's evaluation protocol)."""
+                      time_budget_s: float = AUTO_STEP_TIME_CEILING_S, max_options: int = AUTO_MAX_OPTIONS,
+                      max_solves: int | None = AUTO_MAX_SOLVES) -> PackingState:
+        """Take the least-waste option at every step until none remains (the paper's evaluation protocol).
+
+        Each step's search is bounded by ``max_solves`` (work) first; ``time_budget_s`` is a ceiling per step, so
+        the block does not depend on how busy the machine is."""
         while self.state.step < min(max_steps, MAX_STRIPS):
             result = self.options(max_options=max_options, time_budget_s=time_budget_s, max_solves=max_solves)
             if not result.options:
@@ -507,10 +512,10 @@ def rail_fence_start_lengths(scraps: Sequence[Scrap], sa: float = SEAM_ALLOWANCE
 
 
 def best_rail_fence(scraps: Sequence[Scrap], settings: SessionSettings, *,
-                    time_budget_s: float = DEFAULT_TIME_BUDGET_S,
+                    time_budget_s: float = AUTO_STEP_TIME_CEILING_S,
                     lengths: Sequence[float] | None = None,
                     progress: Callable[[float, str], None] | None = None,
-                    max_solves: int | None = None) -> PackingSession:
+                    max_solves: int | None = AUTO_MAX_SOLVES) -> PackingSession:
     """Automatic Rail Fence over several start lengths; the complete block (12 strips) that reuses most
     wins, else the most complete one. The published code tried one length and left 4 of 6 blocks unfinished."""
     lengths = list(lengths or rail_fence_start_lengths(scraps, settings.seam_allowance_in))

@@ -5667,7 +5667,10 @@ export interface components {
             n_bins?: number | null;
         };
         AutoBody: {
-            /** @default 2 */
+            /**
+             * @description a ceiling per step, seconds: each step first stops after 40 solves, so the block is the same on any machine
+             * @default 30
+             */
             time_budget_s?: number;
         };
         BinsEdit: {

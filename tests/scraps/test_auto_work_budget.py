@@ -1,0 +1,41 @@
+"""The automatic run gives the same block on a busy machine as on an idle one: each step stops after a count of
+MIP solves (``AUTO_MAX_SOLVES``), not after seconds. It used a 2-second budget per step, so under load a step saw
+fewer options and the block changed (a browser test found a different design on a loaded CI machine)."""
+
+import types
+
+import pulp
+
+from ecofab.scraps import strip_options
+from ecofab.scraps.inventory import parse_size_csv
+from ecofab.scraps.session import PackingSession, SessionSettings
+from tests.conftest import FIXTURES
+
+SCRAPS = parse_size_csv((FIXTURES / "scraps" / "etsy_bag_sizes.csv").read_text())[:40]
+
+
+def _block(strategy: str) -> list[tuple[str, ...]]:
+    session = PackingSession(SCRAPS, SessionSettings(strategy=strategy))
+    session.auto_complete(max_steps=5)  # the product's defaults: what the page's "Auto-complete" runs
+    return [tuple(p.scrap_id for p in strip.pieces) for strip in session.state.strips]
+
+
+def test_a_slow_machine_gets_the_same_block(monkeypatch):
+    for strategy in ("log-cabin", "rail-fence"):
+        idle = _block(strategy)
+        assert len(idle) == 5
+        # a machine where every MIP solve takes half a second: a step of ~20 solves takes 10 s, five times the
+        # old 2-second budget, but within the per-step ceiling
+        clock = [0.0]
+        solve = pulp.LpProblem.solve
+
+        def slow_solve(self, *args, **kwargs):
+            clock[0] += 0.5
+            return solve(self, *args, **kwargs)
+
+        with monkeypatch.context() as m:
+            m.setattr(strip_options, "time", types.SimpleNamespace(monotonic=lambda: clock[0]))
+            m.setattr(pulp.LpProblem, "solve", slow_solve)
+            busy = _block(strategy)
+        assert clock[0] > 5 * 2.0  # the slow clock did run past the old per-step budget over the five steps
+        assert busy == idle, strategy
