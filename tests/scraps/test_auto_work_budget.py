@@ -20,22 +20,27 @@ def _block(strategy: str) -> list[tuple[str, ...]]:
     return [tuple(p.scrap_id for p in strip.pieces) for strip in session.state.strips]
 
 
+def _slow_block(strategy: str, monkeypatch, seconds_per_solve: float) -> tuple[list[tuple[str, ...]], float]:
+    """The block on a machine where every MIP solve takes ``seconds_per_solve`` (a fake clock), and that time."""
+    clock = [0.0]
+    solve = pulp.LpProblem.solve
+
+    def slow_solve(self, *args, **kwargs):
+        clock[0] += seconds_per_solve
+        return solve(self, *args, **kwargs)
+
+    with monkeypatch.context() as m:
+        m.setattr(strip_options, "time", types.SimpleNamespace(monotonic=lambda: clock[0]))
+        m.setattr(pulp.LpProblem, "solve", slow_solve)
+        return _block(strategy), clock[0]
+
+
 def test_a_slow_machine_gets_the_same_block(monkeypatch):
     for strategy in ("log-cabin", "rail-fence"):
         idle = _block(strategy)
         assert len(idle) == 5
-        # a machine where every MIP solve takes half a second: a step of ~20 solves takes 10 s, five times the
-        # old 2-second budget, but within the per-step ceiling
-        clock = [0.0]
-        solve = pulp.LpProblem.solve
-
-        def slow_solve(self, *args, **kwargs):
-            clock[0] += 0.5
-            return solve(self, *args, **kwargs)
-
-        with monkeypatch.context() as m:
-            m.setattr(strip_options, "time", types.SimpleNamespace(monotonic=lambda: clock[0]))
-            m.setattr(pulp.LpProblem, "solve", slow_solve)
-            busy = _block(strategy)
-        assert clock[0] > 5 * 2.0  # the slow clock did run past the old per-step budget over the five steps
+        # every solve half a second: a step of ~20 solves takes 10 s, five times the old 2-second budget, but
+        # within the per-step ceiling
+        busy, seconds = _slow_block(strategy, monkeypatch, 0.5)
+        assert seconds > 5 * 2.0  # the slow clock did run past the old per-step budget over the five steps
         assert busy == idle, strategy

@@ -6,8 +6,8 @@ from typing import TYPE_CHECKING
 
 from ..jobs.registry import JobKind, JobRegistry, Progress
 from ..lazy import lazy_module
-from .schemas import SearchParams, SolveParams
 from .limits import SEARCH_TIME_LIMIT_S, SOLVE_TIME_LIMIT_S
+from .schemas import SearchParams, SolveParams
 
 if TYPE_CHECKING:
     from . import services
@@ -37,5 +37,6 @@ def register(registry: JobRegistry) -> None:
     # a solve has no effects outside its result: safe to retry after a lost worker
     registry.register(JobKind("hacks", "solve", _solve, SolveParams, time_limit_s=SOLVE_TIME_LIMIT_S, max_attempts=2,
                               description="Solve a FabHaL program (target pose, loops, gravity)"))
-    registry.register(JobKind("hacks", "search", _search, SearchParams, time_limit_s=SEARCH_TIME_LIMIT_S, max_attempts=2,
+    registry.register(JobKind("hacks", "search", _search, SearchParams, time_limit_s=SEARCH_TIME_LIMIT_S,
+                              max_attempts=2,
                               description="Solve every variant of a FabHaL program family, ranked by target error"))
