@@ -73,10 +73,11 @@ lint: $(PY_STAMP) $(NPM_STAMP) $(API_TYPES_STAMP)
 		else diff -u $(API_TYPES) $$tmp/api-types.ts | head -40; rm -rf $$tmp; \
 		echo "$(API_TYPES) is out of date with the OpenAPI document: run make api-types"; exit 1; fi
 
-# four processes (pytest-xdist), a module's tests kept together so its module-scoped fixtures are built once:
-# many tests wait on real worker and server processes (beside two CPU-bound processes: 11.5 min with two, 8.8 with four)
+# four processes (pytest-xdist): many tests wait on real worker and server processes. loadgroup: a module whose
+# tests share a module-scoped fixture stays on one worker (tests/conftest.py marks it), every other test goes to
+# whichever worker is free
 test-backend: $(PY_STAMP)
-	$(BIN)/pytest --ignore=tests/browser -n 4 --dist loadscope --durations=25 $(PYTEST_ARGS)
+	$(BIN)/pytest --ignore=tests/browser -n 4 --dist loadgroup --durations=25 $(PYTEST_ARGS)
 
 test-frontend: $(NPM_STAMP)
 	cd frontend && npm test

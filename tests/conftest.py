@@ -34,6 +34,24 @@ def require_or_skip(reason: str, env_flag: str) -> None:
     pytest.skip(reason)
 
 
+# --- distribution over xdist workers -----------------------------------------------------------------
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Under ``--dist loadgroup`` (make test-backend): the tests of a module that share a module-scoped fixture
+    stay on one worker, so the fixture (a knit layout, a 20-strip design) is built once; every other test goes to
+    whichever worker is free. Whole modules on one worker each (loadscope) left the 14 gallery solves, ~400 s,
+    on one worker while the others idled."""
+    for item in items:
+        info = getattr(item, "_fixtureinfo", None)
+        if info is None:
+            continue
+        shared = any(d.scope in ("module", "package", "class")
+                     for defs in info.name2fixturedefs.values() for d in defs)
+        if shared and item.get_closest_marker("xdist_group") is None:
+            item.add_marker(pytest.mark.xdist_group(item.module.__name__ if item.module else item.nodeid))
+
+
 # --- backends ----------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
