@@ -110,3 +110,38 @@ def test_a_narrow_strip_is_flagged_and_no_trim_of_nothing_is_printed():
     narrow = [line for line in lines if line.startswith("A narrow strip")]
     assert narrow == ['A narrow strip: 3/4" wide once sewn (1 1/4" cut) — sew it slowly and press with care.']
     assert not any('trim 0"' in line for line in lines)
+    # the options list says so too (issue 21 item 3): the view of this option is flagged narrow, a 2" one is not
+    from ecofab.scraps.views import OptionView
+
+    assert OptionView.of(option).narrow is True
+    wide = [Scrap("c", "centre", 8.0, 8.0, grey, grey), Scrap("w", "wide", 9.0, 2.5, grey, grey)]
+    wide_option = PackingSession(wide, SessionSettings(strategy="log-cabin")).options(
+        max_options=1, time_budget_s=600).options[0]
+    assert wide_option.thickness_in == pytest.approx(2.0) and OptionView.of(wide_option).narrow is False
+
+
+def test_pieces_have_one_label_in_the_cut_list_the_steps_and_the_diagrams(big_design):
+    # issue 21 item 3: the cut list, a step's lines and its strip diagram name a piece the same way ("3b")
+    data = instructions.instruction_steps(big_design)
+    labels = [row["label"] for row in data["supplies"]]
+    assert labels[0] == "centre" and len(set(labels)) == len(labels)  # one label per piece, none twice
+    letters = "abcdefghijklmnopqrstuvwxyz"
+    for step in data["steps"]:
+        n = step["step"] + 1
+        expected = [f"{n}{letters[k]}" for k in range(len(step["pieces"]))]
+        assert step["labels"] == expected
+        # each piece's line starts with its label, in sewing order
+        piece_lines = [line for line in step["lines"] if line[:1].isdigit() and ". " in line]
+        assert [line.split(". ", 1)[0] for line in piece_lines] == expected
+        rows = [row for row in data["supplies"] if row["used_in"] == f"step {n}"]
+        assert [row["label"] for row in rows] == expected and [row["scrap_id"] for row in rows] == step["pieces"]
+    reader = pypdf.PdfReader(io.BytesIO(instructions.instructions_pdf(big_design)))
+    pages = [p.extract_text() for p in reader.pages]
+    step_three = next(t for t in pages if "Step 3: a strip for" in t)
+    for label in data["steps"][2]["labels"]:  # in its lines and again on its diagram
+        assert step_three.count(label) >= 2, label
+    # the cut line says which side is kept; the last page shows the finished top
+    assert "Keep the part below the red dashed line" in step_three
+    assert "Finished" in pages[-1]
+    xobjects = reader.pages[-1]["/Resources"].get("/XObject") or {}
+    assert any(ref.get_object().get("/Subtype") == "/Image" for ref in xobjects.values())

@@ -30,4 +30,4 @@ AUTO_STEP_TIME_CEILING_S = 30.0
 MAX_STRIPS = 200
 
 #: what strip options can be ranked by (ecofab.scraps.ranking); here so the API schemas need no colour science
-RANK_CRITERIA: tuple[str, ...] = ("waste", "colour", "tone", "brightness")
+RANK_CRITERIA: tuple[str, ...] = ("waste", "colour", "tone", "brightness", "target")

@@ -25,7 +25,7 @@ from .render import hex_colour, patchwork_png
 from .session import PackingSession, PackingState
 from .units import fraction_in
 
-__all__ = ["instruction_steps", "instructions_pdf"]
+__all__ = ["instruction_steps", "instructions_pdf", "piece_label"]
 
 # image streams go into the PDF as binary: reportlab's default ASCII85 text form is a quarter larger and, without its
 # C accelerator (not in the wheels), encoded in pure Python — 17 of a 27-second build of 110 pictures
@@ -79,6 +79,13 @@ def _shrunk_photos(image_for: Callable[[Scrap], Image.Image | None] | None,
     return shrunk
 
 
+def piece_label(step: int, k: int) -> str:
+    """The label a piece has in the cut list, its step's lines and its strip diagram: the step's number and the
+    piece's letter in sewing order ("3b": step 3, second piece). ``step`` is 0-based, ``k`` 0-based."""
+    letters = "abcdefghijklmnopqrstuvwxyz"
+    return f"{step + 1}{letters[k] if k < len(letters) else f'-{k + 1}'}"
+
+
 def _swatch(scrap: Scrap, image_for: Callable[[Scrap], Image.Image | None] | None) -> RLImage:
     photo = image_for(scrap) if image_for else None
     img = photo.convert("RGB") if photo is not None else Image.new("RGB", (32, 32), hex_colour(scrap.dominant_rgb))
@@ -87,24 +94,33 @@ def _swatch(scrap: Scrap, image_for: Callable[[Scrap], Image.Image | None] | Non
 
 
 def _strip_diagram(strip, known: dict[str, Scrap], max_width: float = 6.5 * inch) -> Drawing:
-    """The strip before trimming: each piece at its cut size, the red dashed line where it is cut to width,
-    and the dashed end line where the overhang comes off."""
+    """The strip before trimming: each piece at its cut size with its label, the red dashed line it is cut along
+    (the part below is kept), and the dashed end line where the overhang comes off."""
     total = sum(p.along_in for p in strip.pieces)
     tallest = max(p.across_in for p in strip.pieces)
     k = min(max_width / max(total, 1e-6), 1.6 * inch / max(tallest, 1e-6))
-    d = Drawing(total * k + 4, tallest * k + 16)
+    base = 14.0  # room under the pieces for the caption, descenders included
+    d = Drawing(total * k + 4, tallest * k + base + 4)
     x = 2.0
-    for p in strip.pieces:
+    for n, p in enumerate(strip.pieces):
         s = known.get(p.scrap_id)
-        fill = colors.HexColor(hex_colour(s.dominant_rgb)) if s else colors.lightgrey
-        d.add(Rect(x, 12, p.along_in * k, p.across_in * k, fillColor=fill, strokeColor=colors.white))
+        rgb = s.dominant_rgb if s else (0.8, 0.8, 0.8)
+        d.add(Rect(x, base, p.along_in * k, p.across_in * k, fillColor=colors.HexColor(hex_colour(rgb)),
+                   strokeColor=colors.white))
+        # the label in black or white, whichever reads on the fabric's colour (relative luminance)
+        light = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2] > 0.5
+        d.add(String(x + p.along_in * k / 2, base + min(p.across_in, strip.cut_width_in) * k / 2 - 4,
+                     piece_label(strip.step, n), fontSize=9, textAnchor="middle",
+                     fillColor=colors.black if light else colors.white))
         x += p.along_in * k
-    cut = 12 + strip.cut_width_in * k
+    cut = base + strip.cut_width_in * k
     d.add(Line(2, cut, x, cut, strokeColor=colors.red, strokeDashArray=[4, 3], strokeWidth=1.2))
     if strip.overhang_in > 1e-6:
         end = x - strip.overhang_in * k
-        d.add(Line(end, 12, end, cut, strokeColor=colors.red, strokeDashArray=[4, 3], strokeWidth=1.2))
-    d.add(String(2, 0, f"cut everything below the red line: {fraction_in(strip.cut_width_in)} wide", fontSize=8))
+        d.add(Line(end, base, end, cut, strokeColor=colors.red, strokeDashArray=[4, 3], strokeWidth=1.2))
+    tail = "; cut off the end beyond the upright dashed line" if strip.overhang_in >= 1 / 16 else ""
+    d.add(String(2, 3, f"Keep the part below the red dashed line ({fraction_in(strip.cut_width_in)} wide) and "
+                       f"trim off what is above it{tail}.", fontSize=8))
     return d
 
 
@@ -122,8 +138,9 @@ def _known_scraps(session: PackingSession) -> dict[str, Scrap]:
 def instruction_steps(session: PackingSession) -> dict[str, Any]:
     """The instructions for the session's current state as data: what the PDF prints and the app previews.
 
-    Returns ``{"summary": [str], "supplies": [{scrap_id, name, cut_size, used_in}], "steps": [{step, side,
-    title, lines, size_after, pieces}], "finished": [str]}``; sizes are written as a sewist measures them.
+    Returns ``{"summary": [str], "supplies": [{scrap_id, name, cut_size, used_in, label}], "steps": [{step, side,
+    title, lines, size_after, pieces, labels}], "finished": [str]}``; sizes are written as a sewist measures them.
+    A piece has one label (:func:`piece_label`) in the cut list, its step's lines and its strip diagram.
     """
     state = session.state
     sa = session.settings.seam_allowance_in
@@ -142,25 +159,27 @@ def instruction_steps(session: PackingSession) -> dict[str, Any]:
     if first.placed:
         c = known[first.placed[0].scrap_id]
         supplies.append({"scrap_id": c.id, "name": c.name,
-                         "cut_size": f"{fraction_in(c.width_in)} × {fraction_in(c.height_in)}", "used_in": "centre"})
+                         "cut_size": f"{fraction_in(c.width_in)} × {fraction_in(c.height_in)}", "used_in": "centre",
+                         "label": "centre"})
     for strip in state.strips:
-        for p in strip.pieces:
+        for k, p in enumerate(strip.pieces):
             s = known[p.scrap_id]
             supplies.append({"scrap_id": s.id, "name": s.name,
                              "cut_size": f"{fraction_in(p.along_in)} × {fraction_in(strip.cut_width_in)}",
-                             "used_in": f"step {strip.step + 1}"})
+                             "used_in": f"step {strip.step + 1}", "label": piece_label(strip.step, k)})
     steps = []
     for strip in state.strips:
         after = _state_after(session, strip.step)
         lines = [f"Cut each piece {fraction_in(strip.cut_width_in)} wide and sew them end to end, in this order "
                  f"(a strip {fraction_in(strip.target_in + 2 * sa)} long once trimmed):"]
-        for k, p in enumerate(strip.pieces, 1):
+        for k, p in enumerate(strip.pieces):
             s = known[p.scrap_id]
             trim = p.across_in - strip.cut_width_in
             # less than 1/16 rounds to 0" at the 1/8 inch a sewist measures: no "trim 0" off its side" line
             how = f" — trim {fraction_in(trim)} off its side first" if trim >= 1 / 16 else ""
             turn = " (turned 90°)" if p.rotated else ""
-            lines.append(f"{k}. {s.name}{turn}: {fraction_in(p.along_in)} × {fraction_in(strip.cut_width_in)}{how}")
+            lines.append(f"{piece_label(strip.step, k)}. {s.name}{turn}: {fraction_in(p.along_in)} × "
+                         f"{fraction_in(strip.cut_width_in)}{how}")
         if strip.thickness_in < NARROW_STRIP_IN:
             lines.append(f"A narrow strip: {fraction_in(strip.thickness_in)} wide once sewn "
                          f"({fraction_in(strip.cut_width_in)} cut) — sew it slowly and press with care.")
@@ -176,7 +195,8 @@ def instruction_steps(session: PackingSession) -> dict[str, Any]:
         steps.append({"step": strip.step, "side": strip.side,
                       "title": f"Step {strip.step + 1}: a strip for the {_SIDE_WORDS[strip.side]} side",
                       "lines": lines, "size_after": [round(after.width_in, 4), round(after.height_in, 4)],
-                      "pieces": [p.scrap_id for p in strip.pieces]})
+                      "pieces": [p.scrap_id for p in strip.pieces],
+                      "labels": [piece_label(strip.step, k) for k in range(len(strip.pieces))]})
     finished = [f"Your patchwork measures {fraction_in(m['width_in'])} × {fraction_in(m['height_in'])} "
                 f"including the outer {fraction_in(sa)} seam allowance ({fraction_in(state.width_in)} × "
                 f"{fraction_in(state.height_in)} once sewn into a project)."]
@@ -200,10 +220,11 @@ def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
     for k, line in enumerate(data["summary"]):
         story += ([Spacer(1, 8)] if k == 2 else []) + [Paragraph(line, styles["Normal"])]
     story += [Spacer(1, 8), Paragraph("Supplies: pieces to cut", styles["Heading2"])]
-    rows = [["", "fabric", "cut size", "used in"]]
+    rows = [["", "piece", "fabric", "cut size", "used in"]]
     for row in data["supplies"]:
-        rows.append([_swatch(known[row["scrap_id"]], image_for), row["name"], row["cut_size"], row["used_in"]])
-    table = Table(rows, colWidths=[0.7 * inch, 2.8 * inch, 1.6 * inch, 1.0 * inch], repeatRows=1)
+        rows.append([_swatch(known[row["scrap_id"]], image_for), row["label"], row["name"], row["cut_size"],
+                     row["used_in"]])
+    table = Table(rows, colWidths=[0.7 * inch, 0.6 * inch, 2.4 * inch, 1.4 * inch, 0.9 * inch], repeatRows=1)
     table.setStyle(TableStyle([("GRID", (0, 0), (-1, -1), 0.3, colors.grey), ("VALIGN", (0, 0), (-1, -1), "MIDDLE"),
                                ("BACKGROUND", (0, 0), (-1, 0), colors.whitesmoke)]))
     story += [table]
@@ -218,6 +239,9 @@ def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
                   _jpeg_flowable(picture, PICTURE_W_IN * inch, PICTURE_H_IN * inch)]
     story += [PageBreak(), Paragraph("Finished", styles["Heading1"])]
     story += [Paragraph(line, styles["Normal"]) for line in data["finished"]]
+    if final.placed:  # the finished top, every strip in place
+        top = patchwork_png(final, known, px_per_in=px_per_in, image_for=image_for)
+        story += [Spacer(1, 8), _jpeg_flowable(top, PICTURE_W_IN * inch, PICTURE_H_IN * inch)]
     buf = io.BytesIO()
     SimpleDocTemplate(buf, pagesize=letter, title=title, author="ecofab ScrapPack",
                       leftMargin=0.75 * inch, rightMargin=0.75 * inch).build(story)

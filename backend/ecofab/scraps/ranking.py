@@ -7,7 +7,7 @@ Contrast scores sum a pairwise colour distance over every pair of fabrics in an 
 from __future__ import annotations
 
 import itertools
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Literal
 
 import numpy as np
@@ -18,7 +18,7 @@ from .model import Scrap, StripOption
 
 __all__ = ["RANK_CRITERIA", "rank_options", "score_option"]
 
-RankCriterion = Literal["waste", "colour", "tone", "brightness"]
+RankCriterion = Literal["waste", "colour", "tone", "brightness", "target"]
 _DISTANCE = {"colour": "colour", "tone": "tone", "brightness": "brightness"}
 
 
@@ -34,17 +34,24 @@ def score_option(option: StripOption, scraps: Mapping[str, Scrap], colour_mode: 
 
 
 def rank_options(options: Sequence[StripOption], scraps: Mapping[str, Scrap], *, by: RankCriterion = "waste",
-                 descending: bool = False, colour_mode: str = "dominant", rescore: bool = True) -> list[StripOption]:
+                 descending: bool = False, colour_mode: str = "dominant", rescore: bool = True,
+                 target_gap: Callable[[StripOption], float] | None = None) -> list[StripOption]:
     """Options ordered by ``by`` (ties: less waste first), each with its ``scores`` filled in.
 
     ``rescore=False`` keeps scores already on an option (re-ranking a growing list costs no colour work).
+    ``target_gap`` (the session's :meth:`~ecofab.scraps.session.PackingSession.target_gap_in`, when the design has a
+    target size) adds the ``target`` score: how far the block would be from the target after the option, inches.
     """
     if by not in RANK_CRITERIA:
         raise ValueError(f"rank by one of {', '.join(RANK_CRITERIA)}, not {by!r}")
+    if by == "target" and target_gap is None:
+        raise ValueError("ranking by closeness to the target size needs a target size: set one first")
     scored = []
     for o in options:
-        if rescore or not set(RANK_CRITERIA) <= o.scores.keys():
+        if rescore or not {"waste", "colour", "tone", "brightness"} <= o.scores.keys():
             o.scores.update(score_option(o, scraps, colour_mode))
+        if target_gap is not None and "target" not in o.scores:
+            o.scores["target"] = round(target_gap(o), 6)
         scored.append(o)
     sign = -1.0 if descending else 1.0
     return sorted(scored, key=lambda o: (sign * o.scores[by], o.scores["waste"], o.objective, o.key))

@@ -388,6 +388,8 @@ class ScoresView(Schema):
     tone = fields.Float(required=True)
     brightness = fields.Float(required=True)
     colour = fields.Float(required=True)
+    target = fields.Float(metadata={"description": "inches the block would be from the target size after this "
+                                                   "strip (|w − W| + |h − H|); only when the design has a target"})
 
 
 class PreviewView(Schema):
@@ -404,6 +406,8 @@ class OptionView(Schema):
     target_in = fields.Float(required=True)
     wasted_in2 = fields.Float(required=True)
     fabric_count = fields.Integer(required=True)
+    narrow = fields.Boolean(required=True, metadata={"description": "thinner once sewn than NARROW_STRIP_IN (1 in): "
+                                                                    "fiddly to sew and press"})
     objective = fields.Float(required=True)
     scores = fields.Nested(ScoresView, required=True)
     preview = fields.Nested(PreviewView, metadata={"description": "where its pieces would go"})
@@ -464,6 +468,7 @@ class SupplyView(Schema):
     name = fields.String(required=True)
     cut_size = fields.String(required=True)
     used_in = fields.String(required=True)
+    label = fields.String(required=True, metadata={"description": "the piece's label in its step and diagram ('3b')"})
 
 
 class StepView(Schema):
@@ -473,6 +478,7 @@ class StepView(Schema):
     lines = fields.List(fields.String(), required=True)
     size_after = fields.List(fields.Float(), required=True, metadata={"description": "[width, height] in"})
     pieces = fields.List(fields.String(), required=True)
+    labels = fields.List(fields.String(), required=True, metadata={"description": "the pieces' labels, in order"})
 
 
 class InstructionsView(Schema):

@@ -380,7 +380,12 @@ def run_options(uow: UnitOfWork, params: dict[str, Any], progress) -> OptionsVie
     bins = params.get("bins") or None
     known = {s.id: s for s in session.state.inventory}
     rank = {"by": params.get("rank_by", "waste"), "descending": params.get("descending", False),
-            "colour_mode": params.get("colour_mode", "dominant")}
+            "colour_mode": params.get("colour_mode", "dominant"),
+            "target_gap": session.target_gap_in if session.target else None}
+    if rank["by"] == "target" and not session.target:
+        from ..jobs.errors import JobInputError
+
+        raise JobInputError("ranking by closeness to the target size needs a target size: choose one first")
     wanted = params.get("max_options", DEFAULT_MAX_OPTIONS)
     views: dict[str, OptionView] = {}  # each option is scored and previewed once, when found
     so_far: list[StripOption] = []

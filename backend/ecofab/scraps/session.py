@@ -388,15 +388,25 @@ class PackingSession:
     def auto_complete(self, progress: Callable[[float, str], None] | None = None, *, max_steps: int = MAX_STRIPS,
                       time_budget_s: float = AUTO_STEP_TIME_CEILING_S, max_options: int = AUTO_MAX_OPTIONS,
                       max_solves: int | None = AUTO_MAX_SOLVES) -> PackingState:
-        """Take the least-waste option at every step until none remains (the paper's evaluation protocol).
+        """Take the least-waste option at every step until none remains (the paper's evaluation protocol). With a
+        target size, stop once the block reaches it, and prefer strips that do not grow it past the target.
 
         Each step's search is bounded by ``max_solves`` (work) first; ``time_budget_s`` is a ceiling per step, so
         the block does not depend on how busy the machine is."""
         while self.state.step < min(max_steps, MAX_STRIPS):
+            if self.target_reached():
+                break
             result = self.options(max_options=max_options, time_budget_s=time_budget_s, max_solves=max_solves)
             if not result.options:
                 break
-            best = min(result.options, key=lambda o: (o.wasted_in2, o.objective, o.key))
+            if self.target:
+                # towards the target: least waste among the strips that take the block no further past it (to
+                # 1/1000 in), else the one that overshoots least
+                before = self._past_target(self.state)
+                best = min(result.options, key=lambda o: (round(self._past_target(self.preview(o)) - before, 3),
+                                                          o.wasted_in2, o.objective, o.key))
+            else:
+                best = min(result.options, key=lambda o: (o.wasted_in2, o.objective, o.key))
             self.place(best)
             if progress:
                 m = self.metrics()
@@ -406,6 +416,36 @@ class PackingSession:
                          f"strip {self.state.step}: {m['width_in']:.1f} × {m['height_in']:.1f} in, "
                          f"{m['reused_pct']:.1f}% reused")
         return self.state
+
+    # --- target size ------------------------------------------------------------------------------
+
+    def _target_size(self) -> tuple[float, float] | None:
+        if not self.target:
+            return None
+        return float(self.target["width_in"]), float(self.target["height_in"])
+
+    def _past_target(self, state: PackingState) -> float:
+        """How far ``state``'s finished size is past the target, summed over width and height (inches)."""
+        size = self._target_size()
+        if size is None:
+            return 0.0
+        return max(0.0, state.width_in - size[0]) + max(0.0, state.height_in - size[1])
+
+    def target_reached(self) -> bool:
+        """The design has a target size and the block is at least that large both ways (finished)."""
+        size = self._target_size()
+        return size is not None and self.state.width_in >= size[0] - LENGTH_EPS_IN \
+            and self.state.height_in >= size[1] - LENGTH_EPS_IN
+
+    def target_gap_in(self, option: StripOption) -> float:
+        """|w − W| + |h − H|: how far the block would be from the target size W × H after sewing ``option``
+        (finished sizes, inches). Lower approaches the target; a strip that grows the block past it scores worse
+        again. Without a target, 0."""
+        size = self._target_size()
+        if size is None:
+            return 0.0
+        after = self.preview(option)
+        return abs(after.width_in - size[0]) + abs(after.height_in - size[1])
 
     # --- persistence ------------------------------------------------------------------------------
 

@@ -10,6 +10,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from ..views import View
+from .constants import NARROW_STRIP_IN
 from .scrap_set import ScrapSet
 from .session import PackingSession
 from .strip_options import StripOption
@@ -115,6 +116,8 @@ class OptionView(View):
     target_in: float
     wasted_in2: float
     fabric_count: int
+    #: thinner once sewn than NARROW_STRIP_IN: fiddly to sew and press (flagged in the list and the instructions)
+    narrow: bool
     objective: float
     scores: dict[str, float]
     #: where its pieces would go (finished rectangles in patchwork inches) and the leftovers it would make
@@ -138,7 +141,8 @@ class OptionView(View):
                            "leftovers": [asdict(s) for s in after.inventory if s.id not in before]}
         return cls(key=o.key, pieces=[asdict(p) for p in o.pieces], thickness_in=o.thickness_in,
                    length_in=o.length_in, target_in=o.target_in, wasted_in2=o.wasted_in2,
-                   fabric_count=o.fabric_count, objective=o.objective, scores=o.scores, preview=preview)
+                   fabric_count=o.fabric_count, narrow=o.thickness_in < NARROW_STRIP_IN, objective=o.objective,
+                   scores=o.scores, preview=preview)
 
 
 @dataclass(frozen=True)

@@ -6492,6 +6492,8 @@ export interface components {
             fabric_count: number;
             key: string;
             length_in: number;
+            /** @description thinner once sewn than NARROW_STRIP_IN (1 in): fiddly to sew and press */
+            narrow: boolean;
             objective: number;
             pieces: components["schemas"]["Piece"][];
             /** @description where its pieces would go */
@@ -6521,7 +6523,7 @@ export interface components {
              * @default waste
              * @enum {string}
              */
-            rank_by?: "waste" | "colour" | "tone" | "brightness";
+            rank_by?: "waste" | "colour" | "tone" | "brightness" | "target";
             required_scrap_ids?: string[];
             /** @default null */
             thickness_max_in?: number | null;
@@ -6948,6 +6950,8 @@ export interface components {
         ScoresView: {
             brightness: number;
             colour: number;
+            /** @description inches the block would be from the target size after this strip (|w − W| + |h − H|); only when the design has a target */
+            target?: number;
             tone: number;
             /** @description in² */
             waste: number;
@@ -7210,6 +7214,8 @@ export interface components {
             row: number;
         };
         StepView: {
+            /** @description the pieces' labels, in order */
+            labels: string[];
             lines: string[];
             pieces: string[];
             side: string;
@@ -7253,6 +7259,8 @@ export interface components {
         };
         SupplyView: {
             cut_size: string;
+            /** @description the piece's label in its step and diagram ('3b') */
+            label: string;
             name: string;
             scrap_id: string;
             used_in: string;

@@ -105,12 +105,8 @@ export const listSwaps = (s: Session, option: StripOption, scrapId: string, bins
     retries: 2,
   })
 
-export interface Instructions {
-  summary: string[]
-  supplies: { scrap_id: string; name: string; cut_size: string; used_in: string }[]
-  steps: { step: number; side: string; title: string; lines: string[]; size_after: [number, number]; pieces: string[] }[]
-  finished: string[]
-}
+/** The sewing instructions as data (generated from the InstructionsView schema, as every response type). */
+export type Instructions = Schemas['InstructionsView']
 export const getInstructions = (id: string) => request<Instructions>(`${base(id)}/instructions`)
 export const instructionsPdfUrl = (id: string) => `${base(id)}/instructions.pdf`
 export const stepPngUrl = (id: string, step: number, version: number) => `${base(id)}/render.png?step=${step}&v=${version}`

@@ -284,9 +284,11 @@ function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
           type="button"
           disabled={session.finished || !!(auto.job && !['succeeded', 'failed', 'cancelled'].includes(auto.job.status))}
           onClick={() => void auto.start(() => requestAuto(session.id))}
+          title={session.target ? `stops once the block is as large as the ${session.target.label}` : undefined}
         >
           Auto-complete (least waste)
         </button>
+        {session.target && <span className="muted"> up to the {session.target.label}</span>}
         <span className="busy" aria-live="polite">
           {busy ? 'Saving…' : `Saved · step ${session.step}`}
         </span>

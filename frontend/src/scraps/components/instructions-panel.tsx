@@ -71,6 +71,7 @@ export function InstructionsPanel({ session }: { session: Session }) {
           <table className="supplies">
             <thead>
               <tr>
+                <th>piece</th>
                 <th>fabric</th>
                 <th>cut size</th>
                 <th>used in</th>
@@ -79,6 +80,7 @@ export function InstructionsPanel({ session }: { session: Session }) {
             <tbody>
               {data.steps.supplies.map((r, k) => (
                 <tr key={`${r.scrap_id}-${k}`}>
+                  <td>{r.label}</td>
                   <td>{r.name}</td>
                   <td>{r.cut_size}</td>
                   <td>{r.used_in}</td>

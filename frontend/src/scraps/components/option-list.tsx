@@ -55,7 +55,7 @@ export function StripThumb({
 }
 
 export function optionLabel(o: StripOption, k: number): string {
-  return `Option ${k + 1}: ${o.fabric_count} fabric${o.fabric_count === 1 ? '' : 's'}, ${inches(o.thickness_in)} thick, ${o.wasted_in2.toFixed(1)} in² wasted`
+  return `Option ${k + 1}: ${o.fabric_count} fabric${o.fabric_count === 1 ? '' : 's'}, ${inches(o.thickness_in)} thick${o.narrow ? ' (narrow)' : ''}, ${o.wasted_in2.toFixed(1)} in² wasted`
 }
 
 /** Filter and ranking controls of an options request. */
@@ -159,6 +159,9 @@ export function OptionFilterControls({
           <option value="colour">colour contrast</option>
           <option value="tone">tone contrast</option>
           <option value="brightness">brightness contrast</option>
+          <option value="target" disabled={!session.target}>
+            {session.target ? `closeness to the ${session.target.label}` : 'closeness to a target size (choose one)'}
+          </option>
         </select>
       </label>
       <label>
@@ -213,6 +216,12 @@ export function OptionList({
             <span className="option-facts">
               {inches(o.thickness_in)} thick · {o.fabric_count} fabric{o.fabric_count === 1 ? '' : 's'} ·{' '}
               {o.wasted_in2.toFixed(1)} in² wasted
+              {o.narrow && (
+                <span className="narrow-flag" title="thin once sewn: fiddly to sew and press">
+                  {' '}
+                  · narrow
+                </span>
+              )}
             </span>
           </button>
         </li>
