@@ -363,3 +363,37 @@ def test_bins_sorted_after_a_design_started_reach_it_when_asked(desk):
     expect(page.get_by_role("status", name="The set's bins changed")).to_have_count(0)
     wait_for_options(page)
     expect(page.get_by_label("Bin or meta-bin").locator("option", has_text="bin 2")).to_have_count(1)
+
+
+def test_a_target_size_ranks_the_options_and_stops_the_automatic_run(desk, server):
+    # issue 21 item 9: the target steers the design, not only a rectangle drawn over it
+    page = desk
+    new_set_with_csv(page, "Etsy bag for a quilt block", ETSY_CSV)
+    start_design(page, "Courthouse Steps")
+    rank = page.get_by_label("Rank by")
+    expect(rank.locator("option[value=target]")).to_be_disabled()  # nothing to be close to yet
+    page.get_by_label("Target preset").select_option("Quilt block")  # 12 1/2 × 12 1/2 in
+    expect(rank.locator("option[value=target]")).to_be_enabled()
+    rank.select_option("target")
+    page.get_by_role("button", name="Find strips").click()
+    wait_for_options(page)
+    expect(options_of(page).first).to_be_visible()
+    page.get_by_role("button", name="Auto-complete (least waste)").click()
+    expect(page.get_by_role("region", name="Job progress").get_by_text("Done", exact=True)).to_be_visible(
+        timeout=600_000)
+    designs = page.get_by_label("Open a design")
+    sid = designs.input_value()
+
+    def size():
+        m = api_json(server, f"/api/scraps/sessions/{sid}")["metrics"]
+        return m["finished_width_in"], m["finished_height_in"], m["strips"]
+
+    expect(page.get_by_test_id("metric-strips")).not_to_have_text("0", timeout=60_000)
+    expect(page.get_by_test_id("auto-stopped")).to_contain_text("the target size is reached")
+    w, h, n = size()
+    assert w >= 12.5 - 1e-6 and h >= 12.5 - 1e-6 and n > 0  # it reached the target…
+    shot(page, "4-target-auto.png", full_page=False)
+    page.get_by_role("button", name="Undo").click()
+    expect(page.get_by_test_id("metric-strips")).to_have_text(str(n - 1))
+    w, h, _ = size()
+    assert w < 12.5 or h < 12.5  # …and stopped at the first strip that did

@@ -90,3 +90,24 @@ def test_the_trim_allowance_of_an_open_design_changes_and_is_bounded(client):
     result = client.get(job.headers["Location"] + "/result").get_json()["result"]
     assert result["options"] and result["advice"] is None
     assert client.put("/api/scraps/sessions/nope/trim-allowance", json={"threshold_in": 2}).status_code == 404
+
+
+def test_the_automatic_run_and_the_cli_say_why_nothing_was_sewn(photo_scraps, tmp_path, capsys):
+    # issue 21 item 1: `ecofab scraps auto` says what the page says — the nearest strips and the allowance to try
+    import json
+
+    from ecofab.cli import main
+
+    session = PackingSession(photo_scraps, SessionSettings(strategy="log-cabin"))
+    advice = session.options(max_options=5, time_budget_s=600).advice
+    session.auto_complete()
+    assert session.state.strips == () and session.stopped_because == advice.message
+    csv = tmp_path / "photo.csv"
+    csv.write_text("name,width_in,height_in\n" + "".join(f"{s.name},{s.width_in},{s.height_in}\n"
+                                                          for s in photo_scraps))
+    assert main(["scraps", "auto", "--set", str(csv), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["strips"] == 0 and "trim allowance of" in out["stopped_because"]
+    assert main(["scraps", "auto", "--set", str(csv)]) == 0
+    text = capsys.readouterr().out
+    assert "0 strips" in text and "stopped: " in text and "trim allowance of" in text

@@ -66,6 +66,7 @@ def cmd_auto(args: argparse.Namespace) -> int:
     m = session.metrics()
     out: dict[str, Any] = {"set": str(args.set), "strategy": args.strategy, "scraps": len(scraps), **m,
                            "start_length_in": session.settings.start_length_in,
+                           "stopped_because": session.stopped_because,
                            "seconds": round(time.monotonic() - started, 2)}
     if args.json:
         print(json.dumps(out))
@@ -73,6 +74,8 @@ def cmd_auto(args: argparse.Namespace) -> int:
         print(f"{args.strategy} on {len(scraps)} scraps: {m['strips']} strips, {m['width_in']:.2f} × "
               f"{m['height_in']:.2f} in; reused {m['reused_pct']:.1f}%, wasted {m['wasted_pct']:.2f}%, "
               f"unused {m['unused_pct']:.1f}% ({out['seconds']} s)" + (f"; saved to {args.save}" if args.save else ""))
+        if session.stopped_because:
+            print(f"stopped: {session.stopped_because}")
     return 0
 
 

@@ -119,6 +119,8 @@ class PackingSession:
         self.cursor = 0
         #: what the patchwork is for, e.g. {"label": "tote bag panel", "width_in": 14, "height_in": 16}
         self.target: dict[str, Any] | None = None
+        #: why the last automatic run stopped, in words (not stored: it describes a run, not the design)
+        self.stopped_because: str | None = None
 
     # --- state ------------------------------------------------------------------------------------
 
@@ -390,14 +392,21 @@ class PackingSession:
                       max_solves: int | None = AUTO_MAX_SOLVES) -> PackingState:
         """Take the least-waste option at every step until none remains (the paper's evaluation protocol). With a
         target size, stop once the block reaches it, and prefer strips that do not grow it past the target.
+        ``stopped_because`` says afterwards why it stopped, in words.
 
         Each step's search is bounded by ``max_solves`` (work) first; ``time_budget_s`` is a ceiling per step, so
         the block does not depend on how busy the machine is."""
+        self.stopped_because = f"{min(max_steps, MAX_STRIPS)} strips, the most asked for"
         while self.state.step < min(max_steps, MAX_STRIPS):
             if self.target_reached():
+                self.stopped_because = "the target size is reached"
                 break
             result = self.options(max_options=max_options, time_budget_s=time_budget_s, max_solves=max_solves)
             if not result.options:
+                # the search's own words: the block is complete, or by how much the nearest strips miss and what
+                # would give one (a larger trim allowance, longer scraps)
+                self.stopped_because = (result.advice.message if result.advice else
+                                        "; ".join(result.notes) or "no strip fits the next side")
                 break
             if self.target:
                 # towards the target: least waste among the strips that take the block no further past it (to
@@ -461,6 +470,7 @@ class PackingSession:
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PackingSession:
         self = cls.__new__(cls)
+        self.stopped_because = None
         self.settings = SessionSettings(**data["settings"])
         self.scraps = tuple(_scrap(s) for s in data["scraps"])
         self.total_in2 = sum(s.area_in2 for s in self.scraps)

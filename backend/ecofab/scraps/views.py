@@ -183,6 +183,8 @@ class AutoRunView(View):
 
     session_id: str
     metrics: dict[str, Any]
+    #: why the run stopped, in words ("the target size is reached", the search's advice when no strip fits)
+    stopped_because: str | None = None
 
 
 @dataclass(frozen=True)

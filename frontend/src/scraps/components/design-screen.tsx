@@ -150,16 +150,37 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
           </label>
         )}
       </div>
-      {sessionId && <Workbench key={sessionId} sessionId={sessionId} set={set} />}
+      {sessionId && (
+        <Workbench
+          key={sessionId}
+          sessionId={sessionId}
+          set={set}
+          // the "open a design" list names each design's strips: keep this one's count current as it changes
+          onStep={(id, step) => setSessions((all) => all.map((x) => (x.id === id && x.step !== step ? { ...x, step } : x)))}
+        />
+      )}
     </section>
   )
 }
 
-function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
+function Workbench({
+  sessionId,
+  set,
+  onStep,
+}: {
+  sessionId: string
+  set: ScrapSet
+  onStep: (id: string, step: number) => void
+}) {
   const { session, busy, act, reload, failed, dismissFailed, error, setError, notice, clearNotice } =
     useSession(sessionId)
+  const step = session?.step
+  useEffect(() => {
+    if (step !== undefined) onStep(sessionId, step)
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+  }, [sessionId, step])
   const options = useJob<OptionsResult>()
-  const auto = useJob()
+  const auto = useJob<{ session_id: string; stopped_because?: string | null }>()
   const [filters, setFilters] = useState<OptionFilters>(defaultFilters)
   const [hovered, setHovered] = useState<StripOption | null>(null)
   const [chosen, setChosen] = useState<StripOption | null>(null)
@@ -294,6 +315,11 @@ function Workbench({ sessionId, set }: { sessionId: string; set: ScrapSet }) {
         </span>
       </div>
       <JobProgress job={auto.job} onCancel={auto.cancel} />
+      {auto.job?.status === 'succeeded' && auto.result?.stopped_because && (
+        <p className="muted" data-testid="auto-stopped">
+          Auto-complete stopped: {auto.result.stopped_because}.
+        </p>
+      )}
       <ErrorBanner error={auto.error} onDismiss={auto.clearError} />
       <div className="design-grid">
         <div className="design-left">
