@@ -449,7 +449,8 @@ def run_auto(uow: UnitOfWork, params: dict[str, Any], progress) -> AutoRunView: 
     with uow:
         _save_session(uow, params["session_id"], version, session)
         uow.commit()
-    return AutoRunView(session_id=params["session_id"], metrics=session.metrics(), stopped_because=session.stopped_because)
+    return AutoRunView(session_id=params["session_id"], metrics=session.metrics(),
+                       stopped_because=session.stopped_because)
 
 
 # --- hand edits of an option, target, instructions ---------------------------------------------------
