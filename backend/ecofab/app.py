@@ -21,7 +21,7 @@ from .knit.schemas import FieldResult, GridResult, PatternResult, TemplateResult
 from .lca.api import bp as lca_bp
 from .runtime import Runtime, build_runtime
 from .scraps.api import bp as scraps_bp
-from .scraps.schemas import OptionsResult
+from .scraps.schemas import AutoRunResult, OptionsResult, RailFenceLengthsResult
 
 __all__ = ["create_app"]
 
@@ -32,7 +32,8 @@ _MULTIPART_OVERHEAD = 64 * 1024
 #: job kinds' result schemas, by component name
 JOB_RESULT_SCHEMAS = {"OptionsResult": OptionsResult, "SolveResult": SolveResult, "SearchResult": SearchResult,
                       "FieldResult": FieldResult, "GridResult": GridResult, "TemplateResult": TemplateResult,
-                      "PatternResult": PatternResult}
+                      "PatternResult": PatternResult, "AutoRunResult": AutoRunResult,
+                      "RailFenceLengthsResult": RailFenceLengthsResult}
 
 
 def create_app(config: Mapping[str, Any] | None = None, runtime: Runtime | None = None) -> Flask:

@@ -397,3 +397,31 @@ def test_a_target_size_ranks_the_options_and_stops_the_automatic_run(desk, serve
     expect(page.get_by_test_id("metric-strips")).to_have_text(str(n - 1))
     w, h, _ = size()
     assert w < 12.5 or h < 12.5  # …and stopped at the first strip that did
+
+
+def test_rail_fence_starts_from_a_length_that_completes_the_block(desk, server, tmp_path):
+    # issue 21 item 6: choosing Rail Fence tries start lengths on the set; the form takes the best one, and the
+    # design started from it is a whole block after auto-complete
+    page = desk
+    csv = tmp_path / "strips.csv"
+    csv.write_text("name,width_in,height_in\n" + "".join(
+        f"r{i},{4.5 + (i % 3) * 0.5},{2.5 + (i % 4) * 0.25}\n" for i in range(24)))
+    new_set_with_csv(page, "Strips", csv)
+    expect(page.get_by_role("list", name="Scrap library").get_by_role("listitem")).to_have_count(24)
+    page.get_by_role("tab", name=re.compile("Design")).click()
+    page.get_by_label("Block strategy").select_option(label="Rail Fence")
+    tried = page.get_by_role("list", name="Rail Fence start lengths tried")
+    expect(tried).to_be_visible(timeout=600_000)
+    best = tried.get_by_role("listitem").filter(has_text="best")
+    expect(best).to_have_count(1)
+    expect(best).to_contain_text("a whole block")
+    chosen = best.get_by_role("button")
+    expect(chosen).to_have_attribute("aria-pressed", "true")  # the form's start length is the best one
+    shot(page, "3-rail-fence-lengths.png", full_page=False)
+    page.get_by_role("button", name="Start a new design").click()
+    expect(page.get_by_text("Saved · step 0")).to_be_visible()
+    page.get_by_role("button", name="Auto-complete (least waste)").click()
+    expect(page.get_by_role("region", name="Job progress").get_by_text("Done", exact=True).last).to_be_visible(
+        timeout=600_000)
+    expect(page.get_by_test_id("metric-strips")).to_have_text("12", timeout=60_000)
+    expect(page.get_by_test_id("block-complete")).to_have_text("A whole block.")

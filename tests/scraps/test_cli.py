@@ -17,7 +17,7 @@ def ecofab(*args, cwd=None):
 def test_auto_prints_the_final_metrics_as_one_json_object_then_pdf(tmp_path):
     session = tmp_path / "session.json"
     run = ecofab("scraps", "auto", "--set", str(FABSCRAP), "--strategy", "courthouse-steps", "--json",
-                 "--time-budget", "0.5", "--save", str(session))
+                 "--save", str(session))
     assert run.returncode == 0, run.stderr
     out = json.loads(run.stdout)  # nothing but the JSON object on stdout (solver banners go to stderr)
     for key in ("reused_pct", "wasted_pct", "unused_pct", "width_in", "height_in", "strips", "seconds"):
@@ -33,7 +33,7 @@ def test_auto_prints_the_final_metrics_as_one_json_object_then_pdf(tmp_path):
 def test_auto_reads_a_csv_of_sizes(tmp_path):
     csv = tmp_path / "sizes.csv"
     csv.write_text("name,width_in,height_in\n" + "".join(f"p{i},{3 + i % 3},{4 + i % 2}\n" for i in range(12)))
-    run = ecofab("scraps", "auto", "--set", str(csv), "--strategy", "log-cabin", "--json", "--time-budget", "0.5")
+    run = ecofab("scraps", "auto", "--set", str(csv), "--strategy", "log-cabin", "--json")
     assert run.returncode == 0, run.stderr
     assert json.loads(run.stdout)["strips"] >= 2
 
@@ -46,7 +46,7 @@ def test_extract_prints_the_calibration_and_writes_the_crops(tmp_path):
     for s in out["scraps"]:
         assert {"width_in", "height_in", "x_in", "y_in"} <= set(s)
         assert (tmp_path / "crops" / os.path.basename(s["file"])).is_file()
-    again = ecofab("scraps", "auto", "--set", str(tmp_path / "crops"), "--json", "--time-budget", "0.5")
+    again = ecofab("scraps", "auto", "--set", str(tmp_path / "crops"), "--json")
     assert again.returncode == 0, again.stderr  # the crops folder is a scrap set (its scraps.json has the ppi)
 
 

@@ -45,3 +45,20 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv, says):
     out, err = capsys.readouterr()
     problem = json.loads(out)
     assert problem["status"] == 422 and says in problem["detail"]
+
+
+@pytest.mark.parametrize("flag, value, says", [
+    ("--start-length", "abc", "'abc' is not a number of inches"),
+    ("--start-length", "0.5", "give a start length from 1 to 100"),
+    ("--seam-allowance", "3", "give a seam allowance from 0 to 1"),
+    ("--time-budget", "nan", "give a time budget from 0.1 to 3600"),
+    ("--ppi", "-1", "give pixels per inch from 1 to 10000"),
+])
+def test_out_of_range_numbers_are_refused_before_any_work(tmp_path, capsys, flag, value, says):
+    # `--start-length abc` was a ValueError traceback
+    _files(tmp_path)
+    with pytest.raises(SystemExit) as stop:
+        main(["scraps", "auto", "--set", str(tmp_path / "negative.csv"), "--strategy", "rail-fence", flag, value])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert says in err and "Traceback" not in err

@@ -28,6 +28,7 @@ from .schemas import (
     OptionsBody,
     OptionView,
     PlaceBody,
+    RailFenceLengthsBody,
     RenderQuery,
     ReviseBody,
     ScrapEdit,
@@ -279,6 +280,17 @@ def request_auto(body, session_id):
     """Finish the block automatically (least waste at every step) as a job with progress."""
     services.load_session(runtime().uow(), session_id)
     return _submit("auto", {**body, "session_id": session_id})
+
+
+@bp.route("/sets/<string:set_id>/rail-fence-lengths", methods=["POST"])
+@bp.arguments(RailFenceLengthsBody, required=False)
+@bp.response(202, JobSchema)
+@_problems(404, 422)
+def request_rail_fence_lengths(body, set_id):
+    """Try the automatic Rail Fence from several start lengths as a job (its result says which complete the block
+    and how much each reuses; the design form starts from the best)."""
+    services.get_set(runtime().uow(), set_id)
+    return _submit("rail_fence_lengths", {**body, "set_id": set_id})
 
 
 @bp.route("/sessions/<string:session_id>/place", methods=["POST"])

@@ -16,6 +16,26 @@ from .constants import AUTO_MAX_SOLVES, AUTO_STEP_TIME_CEILING_S
 __all__ = ["register"]
 
 
+def _number(what: str, lo: float, hi: float, unit: str):
+    """An argparse type: a number from ``lo`` to ``hi`` (the one-line refusal names the argument's unit)."""
+    def parse(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number of {unit}") from None
+        if not lo <= v <= hi:  # also refuses nan
+            raise argparse.ArgumentTypeError(f"{text} {unit}: give {what} from {lo:g} to {hi:g}")
+        return v
+    return parse
+
+
+def _start_length(text: str) -> str:
+    """``auto`` or a Rail Fence start length in inches (1 to 100, as the REST schema)."""
+    if text == "auto":
+        return text
+    return str(_number("a start length", 1, 100, "inches")(text))
+
+
 def _load_set(path: Path, ppi: float | None):
     from .inventory import ScrapSetError
 
@@ -167,11 +187,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     a = ssub.add_parser("auto", help="pack a scrap set automatically (least waste at every step)")
     a.add_argument("--set", required=True, help="folder of cropped scrap images, or a CSV of sizes")
     a.add_argument("--strategy", choices=STRATEGIES, default="log-cabin")
-    a.add_argument("--ppi", type=float, default=None, help="pixels per inch of the images (default: scraps.json)")
-    a.add_argument("--seam-allowance", type=float, default=0.25, help="inches per seam (default 1/4)")
-    a.add_argument("--start-length", default="8", help="Rail Fence start length, inches, or 'auto' to try "
-                   "several and keep the best complete block (default 8)")
-    a.add_argument("--time-budget", type=float, default=AUTO_STEP_TIME_CEILING_S,
+    a.add_argument("--ppi", type=_number("pixels per inch", 1, 10_000, "px/in"), default=None,
+                   help="pixels per inch of the images (default: scraps.json)")
+    a.add_argument("--seam-allowance", type=_number("a seam allowance", 0, 1, "inches"), default=0.25,
+                   help="inches per seam (default 1/4)")
+    a.add_argument("--start-length", type=_start_length, default="auto",
+                   help="Rail Fence start length, inches, or 'auto' to try "
+                   "several and keep the best complete block (default auto: a fixed 8 in left some sets' blocks "
+                   "unfinished)")
+    a.add_argument("--time-budget", type=_number("a time budget", 0.1, 3600, "seconds"),
+                   default=AUTO_STEP_TIME_CEILING_S,
                    help=f"ceiling in seconds per step (each step first stops after {AUTO_MAX_SOLVES} solves, "
                    f"so the block is the same on any machine; default {AUTO_STEP_TIME_CEILING_S:g})")
     a.add_argument("--save", help="write the session to this JSON file (for scraps pdf)")

@@ -59,6 +59,38 @@ class AutoParams(Schema):
                                            f"{AUTO_MAX_SOLVES} solves, so the block is the same on any machine"})
 
 
+class RailFenceLengthsParams(Schema):
+    """A survey of Rail Fence start lengths on a set (the lengths that complete a block, and how much each reuses)."""
+
+    set_id = fields.String(required=True)
+    seam_allowance_in = fields.Float(load_default=SEAM_ALLOWANCE_IN, validate=validate.Range(min=0, max=1))
+    threshold_in = fields.Float(load_default=LENGTH_THRESHOLD_IN, validate=validate.Range(min=0, max=MAX_THRESHOLD_IN))
+    lengths = fields.List(fields.Float(validate=validate.Range(min=1, max=100)), load_default=None, allow_none=True,
+                          validate=validate.Length(min=1, max=8),
+                          metadata={"description": "start lengths to try, inches (default: some from the sizes)"})
+
+
+class RailFenceLengthsBody(RailFenceLengthsParams):
+    class Meta:
+        exclude = ("set_id",)
+
+
+class RailFenceTryView(Schema):
+    start_length_in = fields.Float(required=True)
+    strips = fields.Integer(required=True, metadata={"description": "strips the automatic run sewed (12 is whole)"})
+    complete = fields.Boolean(required=True)
+    reused_pct = fields.Float(required=True)
+    wasted_pct = fields.Float(required=True)
+
+
+class RailFenceLengthsResult(Schema):
+    """The ``rail_fence_lengths`` job's result: every length tried, and the best (a whole block that reuses most,
+    else the one that got furthest)."""
+
+    tries = fields.List(fields.Nested(RailFenceTryView), required=True)
+    best_in = fields.Float(required=True)
+
+
 class OptionsBody(OptionsParams):
     class Meta:
         exclude = ("session_id",)
@@ -435,6 +467,14 @@ class NoOptionAdvice(Schema):
     over = fields.Nested(NearMiss, required=True, allow_none=True)
     suggested_threshold_in = fields.Float(required=True, allow_none=True)
     message = fields.String(required=True)
+
+
+class AutoRunResult(Schema):
+    """The result of an automatic run (an ``auto`` job)."""
+
+    session_id = fields.String(required=True)
+    metrics = fields.Nested(MetricsView, required=True)
+    stopped_because = fields.String(allow_none=True, metadata={"description": "why the run stopped, in words"})
 
 
 class OptionsResult(Schema):

@@ -31,20 +31,27 @@ from .commands import (
     Target,
     TrimAllowance,
 )
-from .constants import AUTO_STEP_TIME_CEILING_S, DEFAULT_MAX_OPTIONS, DEFAULT_TIME_BUDGET_S
+from .constants import (
+    AUTO_STEP_TIME_CEILING_S,
+    DEFAULT_MAX_OPTIONS,
+    DEFAULT_TIME_BUDGET_S,
+    LENGTH_THRESHOLD_IN,
+    SEAM_ALLOWANCE_IN,
+)
 from .extract import ExtractionError, extract_photo, scrap_from_polygon
 from .inventory import ScrapSetError, parse_size_csv, scrap_from_image
 from .model import Scrap, StripOption
 from .option_edits import OptionEditError, evaluate_strip, reorder_option, swap_candidates, turn_piece
 from .ranking import rank_options
 from .scrap_set import ScrapSet, ScrapSetEditError
-from .session import PackingError, PackingSession
+from .session import PackingError, PackingSession, SessionSettings
 from .views import (
     AddedView,
     AutoRunView,
     InstructionsView,
     OptionsView,
     OptionView,
+    RailFenceLengthsView,
     SessionSummaryView,
     SessionView,
     SetSummaryView,
@@ -55,8 +62,8 @@ from .views import (
 __all__ = ["add_csv", "add_images", "add_photo", "auto_bin", "create_session", "create_set", "delete_scrap",
            "edit_scrap", "get_session", "get_set", "instructions_pdf", "instructions_view", "list_sessions",
            "list_sets", "list_swaps", "place_option", "render_png", "render_svg", "revise_option", "run_auto",
-           "run_options", "scrap_image", "set_bins", "set_session_bins", "set_target", "set_trim_allowance",
-           "undo_redo"]
+           "run_options", "run_rail_fence_lengths", "scrap_image", "set_bins", "set_session_bins", "set_target",
+           "set_trim_allowance", "undo_redo"]
 
 #: image types a photo or scrap image may be stored as, by the format Pillow reads in its bytes
 MEDIA_TYPES = {"JPEG": "image/jpeg", "PNG": "image/png", "WEBP": "image/webp", "TIFF": "image/tiff",
@@ -454,6 +461,26 @@ def run_auto(uow: UnitOfWork, params: dict[str, Any], progress) -> AutoRunView: 
 
 
 # --- hand edits of an option, target, instructions ---------------------------------------------------
+
+
+def run_rail_fence_lengths(uow: UnitOfWork, params: dict[str, Any], progress) -> RailFenceLengthsView:  # noqa: ANN001
+    """The ``rail_fence_lengths`` job: the automatic Rail Fence of the set's scraps from each candidate start length
+    (reads only), so the design form can start from one that completes the block."""
+    from .session import rail_fence_survey
+
+    with uow:
+        ss, _ = _set(uow, params["set_id"])
+    settings = SessionSettings(strategy="rail-fence",
+                               seam_allowance_in=params.get("seam_allowance_in", SEAM_ALLOWANCE_IN),
+                               threshold_in=params.get("threshold_in", LENGTH_THRESHOLD_IN))
+    try:
+        tries, best = rail_fence_survey(ss.scraps, settings, lengths=params.get("lengths"),
+                                        progress=lambda f, m: progress(0.02 + 0.96 * f, m))
+    except PackingError as exc:
+        from ..jobs.errors import JobInputError
+
+        raise JobInputError(str(exc)) from None
+    return RailFenceLengthsView(tries=[asdict(t) for t in tries], best_in=best.settings.start_length_in)
 
 
 def _check_current(session: PackingSession, version: int, expected: int | None, strip: StripOption) -> None:

@@ -561,22 +561,49 @@ def rail_fence_start_lengths(scraps: Sequence[Scrap], sa: float = SEAM_ALLOWANCE
     return sorted({round(v, 2) for v in [fallback, 4.0, 6.0, 8.0, 10.0, 12.0] if v > 0})
 
 
+@dataclass(frozen=True)
+class RailFenceTry:
+    """One start length tried by :func:`rail_fence_survey`: how far the automatic run got from it."""
+
+    start_length_in: float
+    strips: int
+    complete: bool
+    reused_pct: float
+    wasted_pct: float
+
+
+def rail_fence_survey(scraps: Sequence[Scrap], settings: SessionSettings, *,
+                      time_budget_s: float = AUTO_STEP_TIME_CEILING_S,
+                      lengths: Sequence[float] | None = None,
+                      progress: Callable[[float, str], None] | None = None,
+                      max_solves: int | None = AUTO_MAX_SOLVES) -> tuple[list[RailFenceTry], PackingSession]:
+    """The automatic Rail Fence from each start length (by default :func:`rail_fence_start_lengths`), and the best
+    session: a complete block (12 strips) that reuses most wins, else the one that got furthest. A fixed 8 in start
+    left FABSCRAP's block at 11 of 12 strips; the published code tried one length and left 4 of 6 blocks
+    unfinished."""
+    lengths = list(lengths or rail_fence_start_lengths(scraps, settings.seam_allowance_in))
+    best: PackingSession | None = None
+    tries = []
+    for k, length in enumerate(lengths):
+        session = PackingSession(scraps, replace(settings, strategy="rail-fence", start_length_in=length))
+        session.auto_complete(time_budget_s=time_budget_s, max_solves=max_solves)
+        m = session.metrics()
+        tries.append(RailFenceTry(length, len(session.state.strips), bool(session.state.finished),
+                                  round(m["reused_pct"], 2), round(m["wasted_pct"], 2)))
+        if progress:
+            progress((k + 1) / len(lengths), f"start length {length:g} in: {len(session.state.strips)} strips")
+        key = (session.state.finished, len(session.state.strips), session.state.reused_in2)
+        if best is None or key > (best.state.finished, len(best.state.strips), best.state.reused_in2):
+            best = session
+    assert best is not None
+    return tries, best
+
+
 def best_rail_fence(scraps: Sequence[Scrap], settings: SessionSettings, *,
                     time_budget_s: float = AUTO_STEP_TIME_CEILING_S,
                     lengths: Sequence[float] | None = None,
                     progress: Callable[[float, str], None] | None = None,
                     max_solves: int | None = AUTO_MAX_SOLVES) -> PackingSession:
-    """Automatic Rail Fence over several start lengths; the complete block (12 strips) that reuses most
-    wins, else the most complete one. The published code tried one length and left 4 of 6 blocks unfinished."""
-    lengths = list(lengths or rail_fence_start_lengths(scraps, settings.seam_allowance_in))
-    best: PackingSession | None = None
-    for k, length in enumerate(lengths):
-        session = PackingSession(scraps, replace(settings, strategy="rail-fence", start_length_in=length))
-        session.auto_complete(time_budget_s=time_budget_s, max_solves=max_solves)
-        if progress:
-            progress((k + 1) / len(lengths), f"start length {length:g} in: {len(session.state.strips)} strips")
-        key = (session.state.finished, session.state.reused_in2)
-        if best is None or key > (best.state.finished, best.state.reused_in2):
-            best = session
-    assert best is not None
-    return best
+    """The best session of :func:`rail_fence_survey`."""
+    return rail_fence_survey(scraps, settings, time_budget_s=time_budget_s, lengths=lengths, progress=progress,
+                             max_solves=max_solves)[1]

@@ -15,8 +15,8 @@ from .scrap_set import ScrapSet
 from .session import PackingSession
 from .strip_options import StripOption
 
-__all__ = ["AddedView", "AutoRunView", "InstructionsView", "OptionView", "OptionsView", "SessionSummaryView",
-           "SessionView", "SetSummaryView", "SetView", "SwapsView"]
+__all__ = ["AddedView", "AutoRunView", "InstructionsView", "OptionView", "OptionsView", "RailFenceLengthsView",
+           "SessionSummaryView", "SessionView", "SetSummaryView", "SetView", "SwapsView"]
 
 
 
@@ -175,6 +175,14 @@ class SwapsView(View):
     def to_dict(self) -> dict[str, Any]:
         return {"scrap_id": self.scrap_id, "candidates": [
             {"scrap": c["scrap"], "option": c["option"].to_dict()} for c in self.candidates]}
+
+
+@dataclass(frozen=True)
+class RailFenceLengthsView(View):
+    """The ``rail_fence_lengths`` job's result (schema ``RailFenceLengthsResult``)."""
+
+    tries: list[dict[str, Any]]
+    best_in: float
 
 
 @dataclass(frozen=True)

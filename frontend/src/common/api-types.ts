@@ -5473,6 +5473,72 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/scraps/sets/{set_id}/rail-fence-lengths": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                set_id: string;
+            };
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Try the automatic Rail Fence from several start lengths as a job (its result says which complete the block
+         *     and how much each reuses; the design form starts from the best).
+         */
+        post: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    set_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody?: {
+                content: {
+                    "application/json": components["schemas"]["RailFenceLengthsBody"];
+                };
+            };
+            responses: {
+                /** @description Accepted */
+                202: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["Job"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/scraps/sets/{set_id}/scraps/{scrap_id}": {
         parameters: {
             query?: never;
@@ -5672,6 +5738,12 @@ export interface components {
              * @default 30
              */
             time_budget_s?: number;
+        };
+        AutoRunResult: {
+            metrics: components["schemas"]["MetricsView"];
+            session_id: string;
+            /** @description why the run stopped, in words */
+            stopped_because?: string | null;
         };
         BinsEdit: {
             bins: {
@@ -6834,6 +6906,29 @@ export interface components {
             quads: number[][];
             /** @description (n, 3) cm */
             vertices: number[][];
+        };
+        RailFenceLengthsBody: {
+            /**
+             * @description start lengths to try, inches (default: some from the sizes)
+             * @default null
+             */
+            lengths?: number[] | null;
+            /** @default 0.25 */
+            seam_allowance_in?: number;
+            /** @default 1 */
+            threshold_in?: number;
+        };
+        RailFenceLengthsResult: {
+            best_in: number;
+            tries: components["schemas"]["RailFenceTryView"][];
+        };
+        RailFenceTryView: {
+            complete: boolean;
+            reused_pct: number;
+            start_length_in: number;
+            /** @description strips the automatic run sewed (12 is whole) */
+            strips: number;
+            wasted_pct: number;
         };
         Result: {
             a_over_b: components["schemas"]["Direction"] | null;

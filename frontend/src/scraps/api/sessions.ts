@@ -53,6 +53,11 @@ export const createSession = (setId: string, strategy: Strategy, startLengthIn: 
     method: 'POST',
     body: { set_id: setId, strategy, start_length_in: startLengthIn, ...allowances },
   })
+/** The automatic Rail Fence from several start lengths on a set, as a job (202): which complete the block. */
+export const requestRailFenceLengths = (setId: string, allowances: Allowances) =>
+  request<JobView>(`/api/scraps/sets/${setId}/rail-fence-lengths`, { method: 'POST', body: allowances })
+export type RailFenceLengths = Schemas['RailFenceLengthsResult']
+export type AutoRunResult = Schemas['AutoRunResult']
 /** Re-bin an open design: the set's bins as they are now, or bins of its own. */
 export const putSessionBins = (
   s: Session,

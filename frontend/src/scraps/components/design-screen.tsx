@@ -6,7 +6,9 @@ import { RetryBanner } from '@/common/retry-banner'
 import { useJob } from '@/common/use-job'
 import { type ScrapSet, inches } from '../api/sets'
 import {
+  type AutoRunResult,
   type OptionFilters,
+  type RailFenceLengths,
   type Session,
   type OptionsResult,
   type SessionSummary,
@@ -26,6 +28,7 @@ import {
   redo,
   requestAuto,
   requestOptions,
+  requestRailFenceLengths,
   undo,
 } from '../api/sessions'
 import { useSession } from '../hooks/use-session'
@@ -75,6 +78,21 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
   // the quilter's own allowances (the server's defaults: 1/4 in seams, 1 in a strip may run over before trimming)
   const [allowances, setAllowances] = useState({ seam_allowance_in: 0.25, threshold_in: 1 })
   const [startError, setStartError] = useState<ApiError | null>(null)
+  // Rail Fence: the start lengths tried on this set; the form starts from the best (a fixed 8 in left some sets'
+  // blocks unfinished)
+  const lengths = useJob<RailFenceLengths>()
+  const surveyed = useRef<string | null>(null)
+  const surveyKey = `${set.id}|${set.version}|${allowances.seam_allowance_in}|${allowances.threshold_in}`
+  useEffect(() => {
+    if (strategy !== 'rail-fence' || surveyed.current === surveyKey || !set.scraps.length) return
+    surveyed.current = surveyKey
+    void lengths.start(() => requestRailFenceLengths(set.id, allowances))
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+  }, [strategy, surveyKey])
+  const best = lengths.job?.status === 'succeeded' ? lengths.result?.best_in : undefined
+  useEffect(() => {
+    if (best !== undefined) setStartLength(best)
+  }, [best])
 
   useEffect(() => {
     listSessions(set.id)
@@ -123,6 +141,24 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
           <InchesField label="start length" name="Rail Fence start length (inches)" min={1} max={100} step={0.5}
             value={startLength} onChange={setStartLength} />
         )}
+        {strategy === 'rail-fence' && lengths.job && lengths.job.status !== 'succeeded' && (
+          <JobProgress job={lengths.job} onCancel={lengths.cancel} />
+        )}
+        {strategy === 'rail-fence' && lengths.job?.status === 'succeeded' && lengths.result && (
+          <ul className="rail-lengths" aria-label="Rail Fence start lengths tried">
+            {lengths.result.tries.map((t) => (
+              <li key={t.start_length_in}>
+                <button type="button" className="link" aria-pressed={t.start_length_in === startLength}
+                  onClick={() => setStartLength(t.start_length_in)}>
+                  {inches(t.start_length_in)}
+                </button>{' '}
+                {t.complete ? 'a whole block' : `${t.strips} of 12 strips`}, {t.reused_pct.toFixed(1)}% reused
+                {t.start_length_in === lengths.result!.best_in && <strong> · best</strong>}
+              </li>
+            ))}
+          </ul>
+        )}
+        <ErrorBanner error={lengths.error} onDismiss={lengths.clearError} />
         <InchesField label="seam allowance" name="Seam allowance (inches)" min={0} max={1} step={0.125}
           value={allowances.seam_allowance_in} onChange={(v) => setAllowances((a) => ({ ...a, seam_allowance_in: v }))} />
         <InchesField label="trim allowance" name="Trim allowance (inches)" min={0} max={6} step={0.125}
@@ -180,7 +216,7 @@ function Workbench({
     // eslint-disable-next-line react-hooks/exhaustive-deps
   }, [sessionId, step])
   const options = useJob<OptionsResult>()
-  const auto = useJob<{ session_id: string; stopped_because?: string | null }>()
+  const auto = useJob<AutoRunResult>()
   const [filters, setFilters] = useState<OptionFilters>(defaultFilters)
   const [hovered, setHovered] = useState<StripOption | null>(null)
   const [chosen, setChosen] = useState<StripOption | null>(null)
