@@ -106,25 +106,35 @@ def rectpack_baseline(scraps) -> dict:
 
 
 def auto_runs(sets: dict[str, list]) -> list[dict]:
-    from ecofab.scraps.session import PackingSession, SessionSettings, best_rail_fence
+    """The automatic mode with the product's defaults (a work budget of AUTO_MAX_SOLVES solves per step), its CPU
+    time and whether the block is whole. Issue 21 goals: an automatic Log Cabin or Courthouse run < 3 CPU s and
+    waste ≤ 2 % on every real set; Rail Fence whole by default (the searched start). The original on this machine
+    kind (../shared/reference/scrappack.md §14.1): FABSCRAP Log Cabin 81.2 % reused / 1.17 % wasted, Courthouse
+    85.6 / 0.78, Rail Fence at 8 in 11 of 12 strips 43.3 / 1.01; Etsy bag Log Cabin 89.5 / 1.79, Courthouse
+    92.6 / 1.80, Rail Fence 12 strips 9.3 / 0.07; 255–1296 s wall per run."""
+    from ecofab.scraps.session import PackingSession, SessionSettings, rail_fence_survey
 
     rows = []
     for name, scraps in sets.items():
         for strategy in ("log-cabin", "courthouse-steps", "rail-fence", "rail-fence (searched start)"):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
+            tries = None
             if strategy.startswith("rail-fence ("):
-                session = best_rail_fence(scraps, SessionSettings(strategy="rail-fence"), time_budget_s=2.0)
+                tries, session = rail_fence_survey(scraps, SessionSettings(strategy="rail-fence"))
             else:
                 session = PackingSession(scraps, SessionSettings(strategy=strategy))
-                session.auto_complete(time_budget_s=2.0)
+                session.auto_complete()
             m = session.metrics()
             rows.append({"set": name, "strategy": strategy, "scraps": len(scraps), **m,
                          "start_length_in": session.settings.start_length_in,
                          "finished_area_in2": round(m["finished_width_in"] * m["finished_height_in"], 1),
-                         "seconds": round(time.perf_counter() - t0, 1)})
-            print(f"  {name:18} {strategy:28} {m['strips']:3d} strips  reused {m['reused_pct']:5.1f}%  "
-                  f"wasted {m['wasted_pct']:4.2f}%  unused {m['unused_pct']:5.1f}%  {m['width_in']:6.2f} × "
-                  f"{m['height_in']:6.2f} in  {rows[-1]['seconds']:6.1f} s"
+                         "seconds": round(time.perf_counter() - t0, 1),
+                         "cpu_s": round(time.process_time() - c0, 1),
+                         "tries": [t.__dict__ for t in tries] if tries else None})
+            print(f"  {name:18} {strategy:28} {m['strips']:3d} strips{' (whole)' if m['complete'] else '        '}  "
+                  f"reused {m['reused_pct']:5.1f}%  wasted {m['wasted_pct']:4.2f}%  unused {m['unused_pct']:5.1f}%  "
+                  f"{m['width_in']:6.2f} × {m['height_in']:6.2f} in  {rows[-1]['seconds']:6.1f} s "
+                  f"({rows[-1]['cpu_s']:.1f} CPU s)"
                   + (f"  (start {session.settings.start_length_in:g} in)" if "rail" in strategy else ""), flush=True)
     return rows
 
@@ -160,7 +170,7 @@ def pdf_rows() -> list[dict]:
             continue
         scraps = load_image_folder(folder, ppi=100)
         session = PackingSession(scraps, SessionSettings(strategy="log-cabin"))
-        session.auto_complete(max_steps=20, time_budget_s=3600, max_options=5, max_solves=50)
+        session.auto_complete(max_steps=20)  # the product's work budget
         files = {p.name: p for p in folder.iterdir()}
 
         def image_for(scrap, files=files):
@@ -182,7 +192,7 @@ def main() -> int:
         return 0
     sys.stdout.flush()
     sets = load_sets()
-    print("ScrapPack automatic mode (least-waste option at every step; 2 s option budget):")
+    print("ScrapPack automatic mode (least-waste option at every step; the product's work budget per step):")
     rows = auto_runs(sets)
     real = [r for r in rows if r["set"] in ("fabscrap", "etsy-bag")]
     print(f"  average waste over the real-set runs: {np.mean([r['wasted_pct'] for r in real]):.2f}%")

@@ -37,7 +37,8 @@ _SIDE_WORDS = {"left": "left", "right": "right", "top": "top", "bottom": "bottom
 #: pictures are embedded at this resolution at their printed size: a sewist's printer needs no more, and a photo
 #: page at 24 px per inch of the quilt encoded losslessly was 1.4 MB (a 21-strip design: 22 pages, 30 MB, 116 s)
 PRINT_DPI = 150
-JPEG_QUALITY = 82
+#: 75: the finished-top page added a twenty-first picture and took a 20-strip design with photos past 2 MB at 82
+JPEG_QUALITY = 75
 #: the patchwork pictures' largest printed size (inches) and their resolution cap (pixels per inch of the quilt)
 PICTURE_W_IN, PICTURE_H_IN = 6.5, 5.5
 PICTURE_MAX_PX_PER_IN = 24.0

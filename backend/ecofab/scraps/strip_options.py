@@ -142,8 +142,11 @@ OBJECTIVE_TOLERANCE_IN2 = 0.01
 
 def solver(time_limit_s: float) -> pulp.LpSolver:
     """HiGHS (in-process, via highspy) when it is installed, else PuLP's bundled CBC."""
-    # presolve costs more than it saves on these small knapsacks (measured: solves take half the time without)
-    highs = pulp.HiGHS(msg=False, timeLimit=max(0.05, time_limit_s), gapAbs=OBJECTIVE_TOLERANCE_IN2, presolve="off")
+    # presolve costs more than it saves on these small knapsacks (measured: solves take half the time without);
+    # one thread: HiGHS's second thread doubled the CPU of an automatic run (Etsy bag, Log Cabin: 9.3 → 4.9 CPU s)
+    # for no gain in wall time on these small models, the same result
+    highs = pulp.HiGHS(msg=False, timeLimit=max(0.05, time_limit_s), gapAbs=OBJECTIVE_TOLERANCE_IN2, presolve="off",
+                       threads=1)
     if highs.available():
         return highs
     return pulp.PULP_CBC_CMD(msg=False, timeLimit=max(1, int(time_limit_s + 0.999)), gapAbs=OBJECTIVE_TOLERANCE_IN2)
@@ -340,7 +343,9 @@ class _Branches:
             return math.inf
         if req.thickness_max_in is not None and tau > req.thickness_max_in + LENGTH_EPS_IN:
             return math.inf
-        forced = [self.by_name[n] for n in part.fixed_in]
+        # sorted: a frozenset's order follows the process's string hashing, and the order of the forced edges
+        # (the model's rows, the sums' rounding) picked between equal options: the block changed run to run
+        forced = [self.by_name[n] for n in sorted(part.fixed_in)]
         taken = {e.scrap_id for e in forced}
         free = [e for e in self.candidates(part.branch) if e.name not in part.fixed_out and e.scrap_id not in taken]
         offset = sum(e.length * (e.thickness - tau) for e in forced)
@@ -351,7 +356,9 @@ class _Branches:
         """The part's MIP. When the DP bound is exact (lengths on the 1/100-inch grid) the part's optimum
         equals it, and as every term of the objective is ≥ 0, no edge costing more than it alone can be in
         that optimum: those edges are left out, which makes most solves a few milliseconds."""
-        forced = [self.by_name[n] for n in part.fixed_in]
+        # sorted: a frozenset's order follows the process's string hashing, and the order of the forced edges
+        # (the model's rows, the sums' rounding) picked between equal options: the block changed run to run
+        forced = [self.by_name[n] for n in sorted(part.fixed_in)]
         taken = {e.scrap_id for e in forced}
         tau = self.edges[part.branch].thickness
         free = [e for e in self.candidates(part.branch) if e.name not in part.fixed_out and e.scrap_id not in taken]
