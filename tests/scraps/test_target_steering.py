@@ -75,3 +75,23 @@ def test_options_rank_by_how_close_they_bring_the_block_to_the_target():
     gaps = [gap(o) for o in ranked]
     assert [o.scores["target"] for o in ranked] == pytest.approx(gaps, abs=1e-6)
     assert gaps == sorted(gaps) and len({round(g, 3) for g in gaps}) > 1  # ordered, and the order says something
+
+
+def test_ranking_by_the_target_without_one_is_refused_before_a_job_is_queued(client):
+    import io
+
+    set_id = client.post("/api/scraps/sets", json={"name": "bag"}).get_json()["id"]
+    csv = (FIXTURES / "scraps" / "etsy_bag_sizes.csv").read_bytes()
+    assert client.post(f"/api/scraps/sets/{set_id}/csv", data={"file": (io.BytesIO(csv), "sizes.csv")},
+                       content_type="multipart/form-data").status_code == 201
+    sid = client.post("/api/scraps/sessions", json={"set_id": set_id, "strategy": "log-cabin"}).get_json()["id"]
+    refused = client.post(f"/api/scraps/sessions/{sid}/options", json={"rank_by": "target", "max_options": 3})
+    assert refused.status_code == 422 and refused.content_type == "application/problem+json"
+    assert "choose one first" in refused.get_json()["detail"]
+    put = client.put(f"/api/scraps/sessions/{sid}/target", json={"label": "panel", "width_in": 14, "height_in": 16})
+    assert put.status_code == 200
+    job = client.post(f"/api/scraps/sessions/{sid}/options", json={"rank_by": "target", "max_options": 3})
+    assert job.status_code == 202
+    options = client.get(job.headers["Location"] + "/result").get_json()["result"]["options"]
+    gaps = [o["scores"]["target"] for o in options]
+    assert options and gaps == sorted(gaps)

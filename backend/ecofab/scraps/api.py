@@ -268,7 +268,7 @@ def _submit(kind: str, params: dict):
 @_problems(404, 422)
 def request_options(body, session_id):
     """Generate strip options for the next side as a job (its result lists the ranked options)."""
-    services.load_session(runtime().uow(), session_id)
+    services.check_options_request(runtime().uow(), session_id, body)
     return _submit("options", {**body, "session_id": session_id})
 
 

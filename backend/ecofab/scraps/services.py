@@ -59,11 +59,11 @@ from .views import (
     SwapsView,
 )
 
-__all__ = ["add_csv", "add_images", "add_photo", "auto_bin", "create_session", "create_set", "delete_scrap",
-           "edit_scrap", "get_session", "get_set", "instructions_pdf", "instructions_view", "list_sessions",
-           "list_sets", "list_swaps", "place_option", "render_png", "render_svg", "revise_option", "run_auto",
-           "run_options", "run_rail_fence_lengths", "scrap_image", "set_bins", "set_session_bins", "set_target",
-           "set_trim_allowance", "undo_redo"]
+__all__ = ["add_csv", "add_images", "add_photo", "auto_bin", "check_options_request", "create_session", "create_set",
+           "delete_scrap", "edit_scrap", "get_session", "get_set", "instructions_pdf", "instructions_view",
+           "list_sessions", "list_sets", "list_swaps", "place_option", "render_png", "render_svg", "revise_option",
+           "run_auto", "run_options", "run_rail_fence_lengths", "scrap_image", "set_bins", "set_session_bins",
+           "set_target", "set_trim_allowance", "undo_redo"]
 
 #: image types a photo or scrap image may be stored as, by the format Pillow reads in its bytes
 MEDIA_TYPES = {"JPEG": "image/jpeg", "PNG": "image/png", "WEBP": "image/webp", "TIFF": "image/tiff",
@@ -323,6 +323,15 @@ def load_session(uow: UnitOfWork, session_id: str) -> tuple[PackingSession, int]
     """A session and its version, read in a unit of work of its own (a job's first step; a 404 check)."""
     with uow:
         return _session(uow, session_id)
+
+
+def check_options_request(uow: UnitOfWork, session_id: str, params: dict[str, Any]) -> None:
+    """Before an options job is queued: the session exists (404), and a ranking by the target size has a target
+    to be close to (422, rather than a job that fails later)."""
+    session, _ = load_session(uow, session_id)
+    if params.get("rank_by") == "target" and not session.target:
+        msg = "ranking by closeness to the target size needs a target size: choose one first"
+        raise ValidationFailed(msg, errors={"rank_by": [msg]})
 
 
 def get_session(uow: UnitOfWork, session_id: str) -> SessionView:
