@@ -17,6 +17,7 @@ from typing import Any
 
 import pulp
 
+from .. import mip
 from .heuristics import TOLERANCE, Cancelled, Conflict, Edge, cancel_identical, heuristic_edges
 from .inventory import LciPart, PartialLci
 
@@ -87,7 +88,7 @@ class ComparisonResult:
 
 def _solver(name: str) -> pulp.LpSolver:
     if name in ("auto", "highs"):
-        highs = pulp.HiGHS(msg=False)
+        highs = mip.highs(msg=False)  # the process's HiGHS thread count (ecofab.mip says why)
         if highs.available():
             return highs
         if name == "highs":

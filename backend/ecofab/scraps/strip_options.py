@@ -27,6 +27,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import pulp
 
+from .. import mip
 from .constants import (
     DEFAULT_MAX_OPTIONS,
     DEFAULT_TIME_BUDGET_S,
@@ -142,11 +143,9 @@ OBJECTIVE_TOLERANCE_IN2 = 0.01
 
 def solver(time_limit_s: float) -> pulp.LpSolver:
     """HiGHS (in-process, via highspy) when it is installed, else PuLP's bundled CBC."""
-    # presolve costs more than it saves on these small knapsacks (measured: solves take half the time without);
-    # one thread: HiGHS's second thread doubled the CPU of an automatic run (Etsy bag, Log Cabin: 9.3 → 4.9 CPU s)
-    # for no gain in wall time on these small models, the same result
-    highs = pulp.HiGHS(msg=False, timeLimit=max(0.05, time_limit_s), gapAbs=OBJECTIVE_TOLERANCE_IN2, presolve="off",
-                       threads=1)
+    # presolve costs more than it saves on these small knapsacks (measured: solves take half the time without); the
+    # thread count is the process's (ecofab.mip: another count than the first solve's makes HiGHS refuse to solve)
+    highs = mip.highs(msg=False, timeLimit=max(0.05, time_limit_s), gapAbs=OBJECTIVE_TOLERANCE_IN2, presolve="off")
     if highs.available():
         return highs
     return pulp.PULP_CBC_CMD(msg=False, timeLimit=max(1, int(time_limit_s + 0.999)), gapAbs=OBJECTIVE_TOLERANCE_IN2)
