@@ -12,9 +12,9 @@ import pytest
 
 from tests.conftest import LiveServer
 
-# examples per operation: a few in `make test` (every operation, each check, ~70 s on a slow 2-core machine);
-# `make bench` (bench/bench_fuzz.py) runs many more
-EXAMPLES = int(os.environ.get("ECOFAB_CONTRACT_EXAMPLES", "6"))
+# examples per operation: a few in `make test` (every operation, each check: 4 took 44 s idle, 6 up to 270 s on a
+# loaded 2-core CI run); `make bench` (bench/bench_fuzz.py) runs 50
+EXAMPLES = int(os.environ.get("ECOFAB_CONTRACT_EXAMPLES", "4"))
 
 
 @pytest.fixture(scope="module")

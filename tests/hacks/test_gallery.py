@@ -39,9 +39,9 @@ def _check_reached(k, r, name):
     assert r.forces and all(f["newtons"] >= 0 for f in r.forces)
 
 
-# two seeds each here (a verdict that held for one seed only fails); `make bench` solves seeds 0–4 of every program
-# and counts the verdicts
-@pytest.mark.parametrize("seed", [0, 1])
+# seed 0 here and seed 3 on a perturbed floating-point path below: two seeds per program (a verdict that held for
+# one seed only fails); `make bench` solves seeds 0–4 of every program and counts the verdicts
+@pytest.mark.parametrize("seed", [0])
 @pytest.mark.parametrize("name", GALLERY)
 def test_each_gallery_program_reaches_its_target_and_stands(name, seed):
     k = kin_of((EXAMPLES / f"{name}.fabhal").read_text())

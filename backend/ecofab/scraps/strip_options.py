@@ -515,7 +515,7 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
     heapq.heapify(heap)
     options: list[StripOption] = []
     found, budget_exhausted = 0, False
-    solves = 0
+    solves = unsolved = 0
 
     def hand_out(chosen: list[Edge], value: float) -> None:
         nonlocal found
@@ -543,11 +543,14 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
             continue
         prob, x = sub
         solves += 1
-        status = prob.solve(solver(deadline - time.monotonic()))
-        if pulp.LpStatus[status] != "Optimal":
+        status = pulp.LpStatus[prob.solve(solver(deadline - time.monotonic()))]
+        if status != "Optimal":
             if time.monotonic() > deadline:
                 budget_exhausted = True
                 break
+            # "Infeasible" is an answer; anything else is the solver not answering (HiGHS refused every solve
+            # once: the search then said "no strip fits" with numbers, which was not true)
+            unsolved += status != "Infeasible"
             continue
         fixed = [edges[part.branch]] + [branches.by_name[n] for n in sorted(part.fixed_in)]
         picked = fixed + [branches.by_name[n] for n, v in x.items() if (v.value() or 0) > 0.5]
@@ -561,7 +564,10 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
     if found > len(options):
         notes.append(f"{found - len(options)} solution(s) left out: a piece in them was not needed to reach the side")
     advice = None
-    if not options and not budget_exhausted:
+    if unsolved:
+        notes.append(f"the solver gave no answer for {unsolved} of {solves} strip models, so strips may be missing "
+                     "from this list; ask again")
+    if not options and not budget_exhausted and not unsolved:
         # the search is complete and nothing fits: say by how much the nearest strips miss, in numbers
         advice = near_misses(edges, req.target_in, req.threshold_in, {s.id: s.name for s in scraps})
         if _filtered(req):
