@@ -16,10 +16,14 @@ from .colours import distance_matrix
 from .constants import RANK_CRITERIA
 from .model import Scrap, StripOption
 
-__all__ = ["RANK_CRITERIA", "rank_options", "score_option"]
+__all__ = ["NEEDS_TARGET", "RANK_CRITERIA", "rank_options", "score_option"]
 
 RankCriterion = Literal["waste", "colour", "tone", "brightness", "target"]
 _DISTANCE = {"colour": "colour", "tone": "tone", "brightness": "brightness"}
+#: the scores :func:`score_option` computes (``target`` needs the session, see :func:`rank_options`)
+_SCORED = frozenset(("waste", *_DISTANCE))
+#: the refusal of a ranking by the target size when the design has none (the API and the job say it too)
+NEEDS_TARGET = "ranking by closeness to the target size needs a target size: choose one first"
 
 
 def score_option(option: StripOption, scraps: Mapping[str, Scrap], colour_mode: str = "dominant") -> dict[str, float]:
@@ -45,10 +49,10 @@ def rank_options(options: Sequence[StripOption], scraps: Mapping[str, Scrap], *,
     if by not in RANK_CRITERIA:
         raise ValueError(f"rank by one of {', '.join(RANK_CRITERIA)}, not {by!r}")
     if by == "target" and target_gap is None:
-        raise ValueError("ranking by closeness to the target size needs a target size: set one first")
+        raise ValueError(NEEDS_TARGET)
     scored = []
     for o in options:
-        if rescore or not {"waste", "colour", "tone", "brightness"} <= o.scores.keys():
+        if rescore or not _SCORED <= o.scores.keys():
             o.scores.update(score_option(o, scraps, colour_mode))
         if target_gap is not None and "target" not in o.scores:
             o.scores["target"] = round(target_gap(o), 6)

@@ -42,7 +42,7 @@ from .extract import ExtractionError, extract_photo, scrap_from_polygon
 from .inventory import ScrapSetError, parse_size_csv, scrap_from_image
 from .model import Scrap, StripOption
 from .option_edits import OptionEditError, evaluate_strip, reorder_option, swap_candidates, turn_piece
-from .ranking import rank_options
+from .ranking import NEEDS_TARGET, rank_options
 from .scrap_set import ScrapSet, ScrapSetEditError
 from .session import PackingError, PackingSession, SessionSettings
 from .views import (
@@ -330,8 +330,7 @@ def check_options_request(uow: UnitOfWork, session_id: str, params: dict[str, An
     to be close to (422, rather than a job that fails later)."""
     session, _ = load_session(uow, session_id)
     if params.get("rank_by") == "target" and not session.target:
-        msg = "ranking by closeness to the target size needs a target size: choose one first"
-        raise ValidationFailed(msg, errors={"rank_by": [msg]})
+        raise ValidationFailed(NEEDS_TARGET, errors={"rank_by": [NEEDS_TARGET]})
 
 
 def get_session(uow: UnitOfWork, session_id: str) -> SessionView:
@@ -398,10 +397,10 @@ def run_options(uow: UnitOfWork, params: dict[str, Any], progress) -> OptionsVie
     rank = {"by": params.get("rank_by", "waste"), "descending": params.get("descending", False),
             "colour_mode": params.get("colour_mode", "dominant"),
             "target_gap": session.target_gap_in if session.target else None}
-    if rank["by"] == "target" and not session.target:
+    if rank["by"] == "target" and not session.target:  # a job submitted past the API's check (ecofab jobs submit)
         from ..jobs.errors import JobInputError
 
-        raise JobInputError("ranking by closeness to the target size needs a target size: choose one first")
+        raise JobInputError(NEEDS_TARGET)
     wanted = params.get("max_options", DEFAULT_MAX_OPTIONS)
     views: dict[str, OptionView] = {}  # each option is scored and previewed once, when found
     so_far: list[StripOption] = []
@@ -469,9 +468,6 @@ def run_auto(uow: UnitOfWork, params: dict[str, Any], progress) -> AutoRunView: 
                        stopped_because=session.stopped_because)
 
 
-# --- hand edits of an option, target, instructions ---------------------------------------------------
-
-
 def run_rail_fence_lengths(uow: UnitOfWork, params: dict[str, Any], progress) -> RailFenceLengthsView:  # noqa: ANN001
     """The ``rail_fence_lengths`` job: the automatic Rail Fence of the set's scraps from each candidate start length
     (reads only), so the design form can start from one that completes the block."""
@@ -490,6 +486,9 @@ def run_rail_fence_lengths(uow: UnitOfWork, params: dict[str, Any], progress) ->
 
         raise JobInputError(str(exc)) from None
     return RailFenceLengthsView(tries=[asdict(t) for t in tries], best_in=best.settings.start_length_in)
+
+
+# --- hand edits of an option, target, instructions ---------------------------------------------------
 
 
 def _check_current(session: PackingSession, version: int, expected: int | None, strip: StripOption) -> None:
