@@ -24,6 +24,11 @@ AUTO_MAX_OPTIONS = 20
 #: before the count does on a busy 2-core machine
 AUTO_MAX_SOLVES = 40
 AUTO_STEP_TIME_CEILING_S = 30.0
+#: the waste goal: at most this share of the fabric wasted (issue 21; the paper's real sets 0.75 % on average).
+#: Rail Fence has twelve strips whatever their width, so its automatic run takes the thickest strip whose waste is
+#: at most this share of its finished area (least waste alone picked thin strips: 18 % of FABSCRAP reused), and
+#: the start-length survey prefers a block within it
+WASTE_SHARE_GOAL = 0.02
 #: strips one block may have. A session's history is its sewing sequence (every state up to the current one is a
 #: step of the instructions, stored as what changed), so this also bounds the stored history: at most this many
 #: steps, plus the redo branch, which placing a strip drops. A real block has 4–40 strips.

@@ -27,6 +27,7 @@ from .constants import (
     LENGTH_THRESHOLD_IN,
     MAX_STRIPS,
     MIN_LEFTOVER_IN,
+    WASTE_SHARE_GOAL,
     SEAM_ALLOWANCE_IN,
 )
 from .model import Piece, PlacedPiece, Scrap, StripOption
@@ -391,11 +392,31 @@ class PackingSession:
                       time_budget_s: float = AUTO_STEP_TIME_CEILING_S, max_options: int = AUTO_MAX_OPTIONS,
                       max_solves: int | None = AUTO_MAX_SOLVES) -> PackingState:
         """Take the least-waste option at every step until none remains (the paper's evaluation protocol). With a
-        target size, stop once the block reaches it, and prefer strips that do not grow it past the target.
+        target size, stop once the block reaches it, and prefer strips that do not grow it past the target. A Rail
+        Fence takes the thickest thrifty strip (:func:`rail_fence_pick`); if that leaves the block unfinished (thick
+        strips use the scraps up sooner), it runs again from the same state with least waste and keeps the better.
         ``stopped_because`` says afterwards why it stopped, in words.
 
         Each step's search is bounded by ``max_solves`` (work) first; ``time_budget_s`` is a ceiling per step, so
         the block does not depend on how busy the machine is."""
+        args = dict(progress=progress, max_steps=max_steps, time_budget_s=time_budget_s, max_options=max_options,
+                    max_solves=max_solves)
+        if self.settings.strategy != "rail-fence" or self.target:
+            return self._auto_steps(**args)
+        start, history = self.cursor, self.states[: self.cursor + 1]
+        self._auto_steps(**args, pick=rail_fence_pick)
+        if self.state.finished:
+            return self.state
+        thick = (self.states, self.cursor, self.stopped_because)
+        self.states, self.cursor = list(history), start
+        self._auto_steps(**args)
+        if _progress_key(self.state) < _progress_key(thick[0][thick[1]]):
+            self.states, self.cursor, self.stopped_because = thick
+        return self.state
+
+    def _auto_steps(self, progress: Callable[[float, str], None] | None, *, max_steps: int, time_budget_s: float,
+                    max_options: int, max_solves: int | None,
+                    pick: Callable[[Sequence[StripOption]], StripOption] | None = None) -> PackingState:
         self.stopped_because = f"{min(max_steps, MAX_STRIPS)} strips, the most asked for"
         while self.state.step < min(max_steps, MAX_STRIPS):
             if self.target_reached():
@@ -414,6 +435,8 @@ class PackingSession:
                 before = self._past_target(self.state)
                 best = min(result.options, key=lambda o: (round(self._past_target(self.preview(o)) - before, 3),
                                                           o.wasted_in2, o.objective, o.key))
+            elif pick:
+                best = pick(result.options)
             else:
                 best = min(result.options, key=lambda o: (o.wasted_in2, o.objective, o.key))
             self.place(best)
@@ -572,13 +595,34 @@ class RailFenceTry:
     wasted_pct: float
 
 
+def rail_fence_pick(options: Sequence[StripOption]) -> StripOption:
+    """The thickest option whose waste is at most ``WASTE_SHARE_GOAL`` of its finished area (a Rail
+    Fence block has twelve strips, so thicker strips reuse more), else the thickest of all; ties by least waste."""
+    thrifty = [o for o in options
+               if o.wasted_in2 <= WASTE_SHARE_GOAL * o.thickness_in * o.target_in + LENGTH_EPS_IN]
+    return min(thrifty or options, key=lambda o: (-round(o.thickness_in, 6), o.wasted_in2, o.objective, o.key))
+
+
+def _progress_key(st: PackingState) -> tuple[bool, int, float]:
+    """How far an automatic run got: a whole block, then more strips, then more reuse."""
+    return bool(st.finished), len(st.strips), st.reused_in2
+
+
+def _survey_key(session: PackingSession) -> tuple[bool, int, bool, float]:
+    """Which Rail Fence run is best: a whole block, then more strips, then waste within the goal (the thickest
+    strips reuse most but may leave a larger crop), then reuse."""
+    st = session.state
+    thrifty = st.wasted_in2 <= WASTE_SHARE_GOAL * session.total_in2 + LENGTH_EPS_IN
+    return bool(st.finished), len(st.strips), thrifty, st.reused_in2
+
+
 def rail_fence_survey(scraps: Sequence[Scrap], settings: SessionSettings, *,
                       time_budget_s: float = AUTO_STEP_TIME_CEILING_S,
                       lengths: Sequence[float] | None = None,
                       progress: Callable[[float, str], None] | None = None,
                       max_solves: int | None = AUTO_MAX_SOLVES) -> tuple[list[RailFenceTry], PackingSession]:
     """The automatic Rail Fence from each start length (by default :func:`rail_fence_start_lengths`), and the best
-    session: a complete block (12 strips) that reuses most wins, else the one that got furthest. A fixed 8 in start
+    session: a complete block (12 strips) within the waste goal that reuses most wins, else the one that got furthest. A fixed 8 in start
     left FABSCRAP's block at 11 of 12 strips; the published code tried one length and left 4 of 6 blocks
     unfinished."""
     lengths = list(lengths or rail_fence_start_lengths(scraps, settings.seam_allowance_in))
@@ -592,8 +636,7 @@ def rail_fence_survey(scraps: Sequence[Scrap], settings: SessionSettings, *,
                                   round(m["reused_pct"], 2), round(m["wasted_pct"], 2)))
         if progress:
             progress((k + 1) / len(lengths), f"start length {length:g} in: {len(session.state.strips)} strips")
-        key = (session.state.finished, len(session.state.strips), session.state.reused_in2)
-        if best is None or key > (best.state.finished, len(best.state.strips), best.state.reused_in2):
+        if best is None or _survey_key(session) > _survey_key(best):
             best = session
     assert best is not None
     return tries, best
