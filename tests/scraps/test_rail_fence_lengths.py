@@ -7,8 +7,8 @@ import io
 import pytest
 
 from ecofab.scraps.blocks import RAIL_FENCE_STRIPS
-from ecofab.scraps.inventory import parse_size_csv
 from ecofab.scraps.constants import WASTE_SHARE_GOAL
+from ecofab.scraps.inventory import parse_size_csv
 from ecofab.scraps.model import StripOption
 from ecofab.scraps.session import PackingSession, SessionSettings, rail_fence_pick, rail_fence_survey
 

@@ -27,8 +27,8 @@ from .constants import (
     LENGTH_THRESHOLD_IN,
     MAX_STRIPS,
     MIN_LEFTOVER_IN,
-    WASTE_SHARE_GOAL,
     SEAM_ALLOWANCE_IN,
+    WASTE_SHARE_GOAL,
 )
 from .model import Piece, PlacedPiece, Scrap, StripOption
 from .option_edits import OptionEditError, StripRules, evaluate_strip
@@ -622,9 +622,9 @@ def rail_fence_survey(scraps: Sequence[Scrap], settings: SessionSettings, *,
                       progress: Callable[[float, str], None] | None = None,
                       max_solves: int | None = AUTO_MAX_SOLVES) -> tuple[list[RailFenceTry], PackingSession]:
     """The automatic Rail Fence from each start length (by default :func:`rail_fence_start_lengths`), and the best
-    session: a complete block (12 strips) within the waste goal that reuses most wins, else the one that got furthest. A fixed 8 in start
-    left FABSCRAP's block at 11 of 12 strips; the published code tried one length and left 4 of 6 blocks
-    unfinished."""
+    session (:func:`_survey_key`: a whole block within the waste goal that reuses most, else the one that got
+    furthest). A fixed 8 in start left FABSCRAP's block at 11 of 12 strips; the published code tried one length and
+    left 4 of 6 blocks unfinished."""
     lengths = list(lengths or rail_fence_start_lengths(scraps, settings.seam_allowance_in))
     best: PackingSession | None = None
     tries = []
