@@ -21,17 +21,21 @@ def _block(strategy: str) -> list[tuple[str, ...]]:
 
 
 def _slow_block(strategy: str, monkeypatch, seconds_per_solve: float) -> tuple[list[tuple[str, ...]], float]:
-    """The block on a machine where every MIP solve takes ``seconds_per_solve`` (a fake clock), and that time."""
+    """The block on a machine where every MIP solve and every knapsack (the exact solve of a part on grid data)
+    takes ``seconds_per_solve`` (a fake clock), and that time."""
     clock = [0.0]
-    solve = pulp.LpProblem.solve
+    solve, cover = pulp.LpProblem.solve, strip_options.least_cost_cover
 
-    def slow_solve(self, *args, **kwargs):
-        clock[0] += seconds_per_solve
-        return solve(self, *args, **kwargs)
+    def slow(f):
+        def run(*args, **kwargs):
+            clock[0] += seconds_per_solve
+            return f(*args, **kwargs)
+        return run
 
     with monkeypatch.context() as m:
         m.setattr(strip_options, "time", types.SimpleNamespace(monotonic=lambda: clock[0]))
-        m.setattr(pulp.LpProblem, "solve", slow_solve)
+        m.setattr(pulp.LpProblem, "solve", slow(solve))
+        m.setattr(strip_options, "least_cost_cover", slow(cover))
         return _block(strategy), clock[0]
 
 
@@ -39,8 +43,8 @@ def test_a_slow_machine_gets_the_same_block(monkeypatch):
     for strategy in ("log-cabin", "rail-fence"):
         idle = _block(strategy)
         assert len(idle) == 5
-        # every solve half a second: a step of ~20 solves takes 10 s, five times the old 2-second budget, but
-        # within the per-step ceiling
-        busy, seconds = _slow_block(strategy, monkeypatch, 0.5)
+        # every solve 20 ms: a step of ~250 knapsacks takes 5 s, more than the old 2-second budget, but within the
+        # per-step ceiling
+        busy, seconds = _slow_block(strategy, monkeypatch, 0.02)
         assert seconds > 5 * 2.0  # the slow clock did run past the old per-step budget over the five steps
         assert busy == idle, strategy

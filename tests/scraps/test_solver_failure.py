@@ -2,13 +2,17 @@
 thread counts in one process), the page told the quilter by how much her scraps missed the side, with numbers, and
 offered a larger trim allowance — all untrue."""
 
+from dataclasses import replace
+
 import pulp
 
 from ecofab.scraps.inventory import parse_size_csv
 from ecofab.scraps.session import PackingSession, SessionSettings
 from tests.conftest import FIXTURES
 
-SCRAPS = parse_size_csv((FIXTURES / "scraps" / "etsy_bag_sizes.csv").read_text())
+# 1/300 in larger than the CSV: off the knapsack's 1/100-inch grid, so every part of the search is a HiGHS MIP
+SCRAPS = [replace(s, width_in=s.width_in + 1 / 300, height_in=s.height_in + 1 / 300)
+          for s in parse_size_csv((FIXTURES / "scraps" / "etsy_bag_sizes.csv").read_text())]
 
 
 def test_unanswered_solves_are_reported_and_give_no_false_advice(monkeypatch):

@@ -1,3 +1,5 @@
+from dataclasses import replace
+
 import pulp
 import pytest
 
@@ -40,12 +42,33 @@ def test_options_come_best_first_and_the_first_is_the_mip_optimum(fabscrap):
     assert objectives[0] == pytest.approx(pulp.value(prob.objective), abs=1e-4)
 
 
+def _off_grid(scraps):
+    """The same scraps 1/300 in larger: sizes off the knapsack's 1/100-inch grid (as a photo's are), which the
+    search solves as MIPs."""
+    return [replace(s, width_in=s.width_in + 1 / 300, height_in=s.height_in + 1 / 300) for s in scraps]
+
+
 def test_the_budget_and_the_count_are_reported(fabscrap):
     few = strip_options(fabscrap, OptionRequest(target_in=6.0, max_options=3))
     assert len(few.options) == 3 and not few.budget_exhausted
-    # a work budget of 5 solves cannot give 500 options: it says so (a time budget would depend on the machine)
-    rushed = strip_options(fabscrap, OptionRequest(target_in=6.0, max_options=500, time_budget_s=600, max_solves=5))
+    # a work budget of 5 MIP solves cannot give 500 options: it says so (a time budget would depend on the machine)
+    rushed = strip_options(_off_grid(fabscrap), OptionRequest(target_in=6.0, max_options=500, time_budget_s=600,
+                                                               max_solves=5))
     assert rushed.budget_exhausted and 0 < len(rushed.options) <= 5
+
+
+@pytest.mark.parametrize("target_in", [3.0, 6.0, 9.5])
+def test_the_knapsack_finds_the_same_best_options_as_the_mip(fabscrap, target_in):
+    # on grid sizes each part of the search is solved by the compiled knapsack; a fabric-count limit that binds
+    # nothing makes the search solve every part as a HiGHS MIP instead: the best values must agree
+    by_knapsack = strip_options(fabscrap, OptionRequest(target_in=target_in, max_options=15, time_budget_s=600))
+    by_mip = strip_options(fabscrap, OptionRequest(target_in=target_in, max_options=15, time_budget_s=600,
+                                                   fabric_count_max=len(fabscrap)))
+    assert len(by_knapsack.options) == len(by_mip.options) == 15
+    assert [o.objective for o in by_knapsack.options] == pytest.approx([o.objective for o in by_mip.options],
+                                                                        abs=1e-6)
+    for option in by_knapsack.options:
+        validate_option(option, fabscrap, OptionRequest(target_in=target_in))
 
 
 def test_an_unreachable_side_returns_nothing_and_says_why():

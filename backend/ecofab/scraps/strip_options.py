@@ -37,6 +37,7 @@ from .constants import (
     MIN_LEFTOVER_IN,
     SEAM_ALLOWANCE_IN,
 )
+from .knapsack import least_cost_cover
 from .model import Piece, Scrap, StripOption
 from .units import fine_in, fraction_in
 
@@ -85,7 +86,9 @@ class OptionRequest:
     max_options: int = DEFAULT_MAX_OPTIONS
     time_budget_s: float = DEFAULT_TIME_BUDGET_S
     #: a work budget: at most this many MIP solves (a count, the same on every machine: what tests and benchmarks
-    #: give, with a generous time budget, so their results do not depend on how busy the machine is)
+    #: give, with a generous time budget, so their results do not depend on how busy the machine is). Parts the
+    #: knapsack solves exactly (grid lengths, no count or required-scrap filter) need no MIP and are not counted:
+    #: their work is bounded by the options asked for
     max_solves: int | None = None
 
 
@@ -313,94 +316,116 @@ class _Part:
 
 
 class _Branches:
-    """Candidate edges of each branch, the DP bound of a part, and its MIP (the branch model with the
-    part's fixings as variable bounds)."""
+    """Candidate edges of each branch, the DP bound of a part (exact on grid data, with the solution it
+    reaches), and its MIP (the branch model with the part's fixings as variable bounds)."""
 
     def __init__(self, edges: Sequence[Edge], req: OptionRequest) -> None:
         self.edges, self.req = edges, req
         self.by_name = {e.name: e for e in edges}
+        self.index = {e.name: j for j, e in enumerate(edges)}
         k = _DP_UNITS_PER_IN
         off_grid = any(abs(e.length * k - round(e.length * k)) > 1e-6 for e in edges)
         shortest = min(e.length for e in edges)
         # the most rounding error a strip can carry, in DP units (0 on 1/100-inch data: the DP is exact)
         self.slack = math.ceil(0.5 * ((req.target_in + req.threshold_in) / shortest + 1)) if off_grid else 0
-        self._cands: dict[int, list[Edge]] = {}
+        #: the DP alone solves a part exactly: lengths on its grid and no count or required-scrap rows (which it
+        #: does not model); else each part is a MIP
+        self.exact = self.slack == 0 and req.fabric_count_min is None and req.fabric_count_max is None \
+            and not req.required_scrap_ids
+        # per edge, as arrays for the knapsack (edges_of lists a scrap's edges together, so a mask keeps groups)
+        self.length = np.array([e.length for e in edges])
+        self.thickness = np.array([e.thickness for e in edges])
+        self.units = np.maximum(1, np.round(self.length * k)).astype(np.int64)
+        ids = [e.scrap_id for e in edges]
+        self.scrap = np.unique(ids, return_inverse=True)[1].astype(np.int64)
+        self._cands: dict[int, np.ndarray] = {}
 
-    def candidates(self, i: int) -> list[Edge]:
+    def candidate_mask(self, i: int) -> np.ndarray:
+        """Edges that may join branch i's thinnest edge: thicker ones (ties: later ones), of other scraps."""
         if i not in self._cands:
-            e_i, tau = self.edges[i], self.edges[i].thickness
-            self._cands[i] = [e for j, e in enumerate(self.edges) if e.scrap_id != e_i.scrap_id and (
-                e.thickness > tau + LENGTH_EPS_IN or (abs(e.thickness - tau) <= LENGTH_EPS_IN and j > i))]
+            tau = self.thickness[i]
+            later = np.arange(len(self.edges)) > i
+            self._cands[i] = (self.scrap != self.scrap[i]) & (
+                (self.thickness > tau + LENGTH_EPS_IN) | ((np.abs(self.thickness - tau) <= LENGTH_EPS_IN) & later))
         return self._cands[i]
 
-    def bound(self, part: _Part) -> float:
-        """Lower bound of the part's objective by a subset-sum DP at 1/100 in (see :func:`_dp_bound`)."""
-        e_i = self.edges[part.branch]
-        tau = e_i.thickness
+    def candidates(self, i: int) -> list[Edge]:
+        return [self.edges[j] for j in np.flatnonzero(self.candidate_mask(i))]
+
+    def _thickness_allowed(self, tau: float) -> bool:
         req = self.req
-        if req.thickness_min_in is not None and tau < req.thickness_min_in - LENGTH_EPS_IN:
-            return math.inf
-        if req.thickness_max_in is not None and tau > req.thickness_max_in + LENGTH_EPS_IN:
-            return math.inf
+        return not ((req.thickness_min_in is not None and tau < req.thickness_min_in - LENGTH_EPS_IN)
+                    or (req.thickness_max_in is not None and tau > req.thickness_max_in + LENGTH_EPS_IN))
+
+    def _free_mask(self, part: _Part) -> tuple[np.ndarray, list[Edge]]:
         # sorted: a frozenset's order follows the process's string hashing, and the order of the forced edges
         # (the model's rows, the sums' rounding) picked between equal options: the block changed run to run
         forced = [self.by_name[n] for n in sorted(part.fixed_in)]
-        taken = {e.scrap_id for e in forced}
-        free = [e for e in self.candidates(part.branch) if e.name not in part.fixed_out and e.scrap_id not in taken]
+        free = self.candidate_mask(part.branch).copy()
+        for n in part.fixed_out:
+            free[self.index[n]] = False
+        for e in forced:
+            free &= self.scrap != self.scrap[self.index[e.name]]
+        return free, forced
+
+    def cover(self, part: _Part, trace: bool = False) -> tuple[float, list[Edge] | None]:
+        """Least objective of the part by the multiple-choice knapsack (:func:`.knapsack.least_cost_cover`) at
+        1/100 in, and with ``trace`` every edge of a strip reaching it (the branch's thinnest edge, those forced
+        in, those chosen).
+
+        With the thickness t = τ fixed, the MIP's objective is Σ_j ℓ_j (τ_j − τ) x_j + τ (S − L), S the strip
+        length: a multiple-choice knapsack (at most one edge per scrap). Off the 1/100-inch grid the window is
+        widened by ``slack`` units and the overhang charged only beyond it, so the value relaxes the MIP and
+        bounds it from below; on grid data (100 px/in images) it is the part's optimum.
+        """
+        i = part.branch
+        tau = float(self.thickness[i])
+        if not self._thickness_allowed(tau):
+            return math.inf, None
+        free, forced = self._free_mask(part)
         offset = sum(e.length * (e.thickness - tau) for e in forced)
-        need = req.target_in - e_i.length - sum(e.length for e in forced)
-        return offset + _dp_bound(tau, need, req.threshold_in, free, self.slack, at_least_one=part.one_more)
+        need = self.req.target_in - self.edges[i].length - sum(e.length for e in forced)
+        k, slack = _DP_UNITS_PER_IN, self.slack
+        lo = math.floor(need * k + 1e-6) - slack
+        hi = math.ceil((need + self.req.threshold_in) * k - 1e-6) + slack
+        strip = [self.edges[i], *forced]
+        if lo <= 0 and not part.one_more:  # already long enough: adding pieces only lengthens the overhang
+            return (offset + tau * max(0.0, -need - slack / k), strip) if hi >= 0 else (math.inf, None)
+        # every edge is at least one unit long, so "at least one edge" is "a sum of at least one unit"
+        start = max(lo, 1 if part.one_more else 0)
+        if hi < start:
+            return math.inf, None
+        idx = np.flatnonzero(free)
+        groups = self.scrap[idx]
+        starts = np.flatnonzero(np.r_[True, groups[1:] != groups[:-1], True]).astype(np.int64)
+        costs = self.length[idx] * (self.thickness[idx] - tau)
+        overhang = tau * np.maximum(0.0, np.arange(start, hi + 1) / k - need - slack / k)
+        value, chosen = least_cost_cover(self.units[idx], costs, starts, start, hi, overhang, trace)
+        if not math.isfinite(value):
+            return math.inf, None
+        return offset + float(value), (strip + [self.edges[idx[j]] for j in chosen if j >= 0] if trace else None)
+
+    def bound(self, part: _Part) -> float:
+        """Lower bound of the part's objective (:meth:`cover`)."""
+        return self.cover(part)[0]
+
+    def solve_exact(self, part: _Part) -> tuple[float, list[Edge]] | None:
+        """The part's optimum and its strip (``exact`` parts only), or None if it has none."""
+        value, strip = self.cover(part, trace=True)
+        return None if strip is None else (value, strip)
 
     def model(self, part: _Part, bound: float) -> tuple[pulp.LpProblem, dict[str, pulp.LpVariable]] | None:
-        """The part's MIP. When the DP bound is exact (lengths on the 1/100-inch grid) the part's optimum
-        equals it, and as every term of the objective is ≥ 0, no edge costing more than it alone can be in
-        that optimum: those edges are left out, which makes most solves a few milliseconds."""
-        # sorted: a frozenset's order follows the process's string hashing, and the order of the forced edges
-        # (the model's rows, the sums' rounding) picked between equal options: the block changed run to run
-        forced = [self.by_name[n] for n in sorted(part.fixed_in)]
-        taken = {e.scrap_id for e in forced}
-        tau = self.edges[part.branch].thickness
-        free = [e for e in self.candidates(part.branch) if e.name not in part.fixed_out and e.scrap_id not in taken]
+        """The part's MIP, for parts the DP does not solve exactly (off-grid lengths, count or required-scrap
+        rows)."""
+        free_mask, forced = self._free_mask(part)
+        free = [self.edges[j] for j in np.flatnonzero(free_mask)]
         if self.slack == 0 and bound < math.inf:
+            # the bound is then the part's optimum, and as every term of the objective is ≥ 0, no edge costing
+            # more than it alone can be in that optimum: leaving those out makes most solves a few milliseconds
+            tau = self.edges[part.branch].thickness
             base = sum(e.length * (e.thickness - tau) for e in forced)
             free = [e for e in free if base + e.length * (e.thickness - tau) <= bound + 1e-7]
         return _sub_model(part.branch, self.edges, self.req, forced=forced, free=free, one_more=part.one_more)
-
-
-def _dp_bound(tau: float, need: float, threshold: float, free: Sequence[Edge], slack: int,
-              at_least_one: bool = False) -> float:
-    """Least Σ ℓ_j (τ_j − τ) x_j + τ·overhang over the ``free`` edges covering ``need`` inches
-    (with ``at_least_one``, choosing no free edge does not count).
-
-    With the thickness t = τ fixed, the MIP's objective is Σ_j ℓ_j (τ_j − τ) x_j + τ (S − L), S the strip
-    length: a multiple-choice knapsack (at most one edge per scrap). Lengths are rounded to 1/100 in; off
-    that grid the window is widened by ``slack`` units and the overhang charged only beyond it, so the DP
-    relaxes the MIP and bounds it from below — exactly, on grid data such as 100 px/in images.
-    """
-    k = _DP_UNITS_PER_IN
-    lo = math.floor(need * k + 1e-6) - slack
-    hi = math.ceil((need + threshold) * k - 1e-6) + slack
-    if lo <= 0 and not at_least_one:  # already long enough: adding pieces only lengthens the overhang
-        return tau * max(0.0, -need - slack / k) if hi >= 0 else math.inf
-    # every edge is at least one unit long, so "at least one edge" is "a sum of at least one unit"
-    start = max(lo, 1 if at_least_one else 0)
-    if hi < start:
-        return math.inf
-    best = np.full(hi + 1, np.inf)
-    best[0] = 0.0
-    groups: dict[str, list[Edge]] = {}
-    for e in free:
-        groups.setdefault(e.scrap_id, []).append(e)
-    for group in groups.values():
-        new = best.copy()
-        for e in group:
-            d = max(1, round(e.length * k))
-            if d <= hi:
-                np.minimum(new[d:], best[: hi + 1 - d] + e.length * (e.thickness - tau), out=new[d:])
-        best = new
-    units = np.arange(start, hi + 1)
-    reach = best[start:] + tau * np.maximum(0.0, units / k - need - slack / k)
-    return float(reach.min()) if np.isfinite(reach).any() else math.inf
 
 
 def _children(part: _Part, picked: Sequence[str]) -> list[_Part]:
@@ -507,14 +532,30 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
     # entries: (value, 0, _, part, edges) a solved option; (value, 1, _, part, None) a part to solve,
     # value a lower bound of everything in it
     heap: list[tuple[float, int, int, _Part, list[Edge] | None]] = []
-    for i in range(len(edges)):
-        part = _Part(i)
-        bound = branches.bound(part)
+    budget_exhausted = False
+    def push(part: _Part, floor: float = -math.inf) -> None:
+        """Queue a part: solved at once when the DP is exact (its bound is its optimum, and its traced choices a
+        solution), else with its bound, to be solved as a MIP when it comes first."""
+        nonlocal budget_exhausted
+        if branches.exact:
+            # no MIP here (``max_solves`` counts MIP solves); the work is a knapsack per part, a few hundred per
+            # request, and the time budget only a ceiling
+            if time.monotonic() > deadline:
+                budget_exhausted = True
+                return
+            solved = branches.solve_exact(part)
+            if solved is not None:
+                heap.append((round(max(floor, solved[0]), 9), 0, next(ticket), part, solved[1]))
+            return
+        bound = max(floor, branches.bound(part))
         if bound < math.inf:
             heap.append((bound, 1, next(ticket), part, None))
+
+    for i in range(len(edges)):
+        push(_Part(i))
     heapq.heapify(heap)
     options: list[StripOption] = []
-    found, budget_exhausted = 0, False
+    found = 0
     solves = unsolved = 0
 
     def hand_out(chosen: list[Edge], value: float) -> None:
@@ -531,9 +572,8 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
         if kind == 0:
             hand_out(chosen, value)  # type: ignore[arg-type]
             for child in _children(part, [e.name for e in chosen[1:]]):  # type: ignore[index]
-                bound = max(value, branches.bound(child))
-                if bound < math.inf:
-                    heapq.heappush(heap, (bound, 1, next(ticket), child, None))
+                push(child, value)
+            heapq.heapify(heap)
             continue
         if time.monotonic() > deadline or (req.max_solves is not None and solves >= req.max_solves):
             budget_exhausted = True
