@@ -24,6 +24,9 @@ AUTO_MAX_OPTIONS = 20
 #: before the count does on a busy 2-core machine
 AUTO_MAX_SOLVES = 40
 AUTO_STEP_TIME_CEILING_S = 30.0
+#: when greedy least waste ends above the waste goal, the automatic run is made again choosing among this many
+#: least-waste options by their waste plus the next strip's (Etsy bag Courthouse 2.14 % -> 1.74 % wasted)
+AUTO_LOOKAHEAD = 5
 #: the waste goal: at most this share of the fabric wasted (issue 21; the paper's real sets 0.75 % on average).
 #: Rail Fence has twelve strips whatever their width, so its automatic run takes the thickest strip whose waste is
 #: at most this share of its finished area (least waste alone picked thin strips: 18 % of FABSCRAP reused), and

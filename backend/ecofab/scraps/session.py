@@ -18,6 +18,7 @@ from typing import Any
 
 from .blocks import RAIL_FENCE_STRIPS, STRATEGIES, Side, Strategy, next_side
 from .constants import (
+    AUTO_LOOKAHEAD,
     AUTO_MAX_OPTIONS,
     AUTO_MAX_SOLVES,
     AUTO_STEP_TIME_CEILING_S,
@@ -392,31 +393,66 @@ class PackingSession:
                       time_budget_s: float = AUTO_STEP_TIME_CEILING_S, max_options: int = AUTO_MAX_OPTIONS,
                       max_solves: int | None = AUTO_MAX_SOLVES) -> PackingState:
         """Take the least-waste option at every step until none remains (the paper's evaluation protocol). With a
-        target size, stop once the block reaches it, and prefer strips that do not grow it past the target. A Rail
-        Fence takes the thickest thrifty strip (:func:`rail_fence_pick`); if that leaves the block unfinished (thick
-        strips use the scraps up sooner), it runs again from the same state with least waste and keeps the better.
-        ``stopped_because`` says afterwards why it stopped, in words.
+        target size, stop once the block reaches it, and prefer strips that do not grow it past the target.
+
+        Greedy least waste can end above the waste goal (``WASTE_SHARE_GOAL``: Etsy bag Courthouse 2.14 %): the
+        run is then made again from the same state looking one strip ahead (:meth:`_lookahead_pick`), and the
+        better block kept (within the goal, then more reuse). A Rail Fence takes the thickest thrifty strip
+        (:func:`rail_fence_pick`); if that leaves the block unfinished (thick strips use the scraps up sooner), it
+        runs again with least waste and keeps the one that got further. ``stopped_because`` says afterwards why it
+        stopped, in words.
 
         Each step's search is bounded by ``max_solves`` (work) first; ``time_budget_s`` is a ceiling per step, so
         the block does not depend on how busy the machine is."""
         args = dict(progress=progress, max_steps=max_steps, time_budget_s=time_budget_s, max_options=max_options,
                     max_solves=max_solves)
-        if self.settings.strategy != "rail-fence" or self.target:
+        if self.target:
             return self._auto_steps(**args)
+        rail = self.settings.strategy == "rail-fence"
+        if rail:
+            plans = [rail_fence_pick, None]
+            done, key = (lambda st: bool(st.finished)), _progress_key
+        else:
+            plans = [None, self._lookahead_pick]
+            done, key = self._within_waste_goal, (lambda st: (self._within_waste_goal(st), st.reused_in2))
         start, history = self.cursor, self.states[: self.cursor + 1]
-        self._auto_steps(**args, pick=rail_fence_pick)
-        if self.state.finished:
-            return self.state
-        thick = (self.states, self.cursor, self.stopped_because)
-        self.states, self.cursor = list(history), start
-        self._auto_steps(**args)
-        if _progress_key(self.state) < _progress_key(thick[0][thick[1]]):
-            self.states, self.cursor, self.stopped_because = thick
+        best: tuple[list[PackingState], int, str | None] | None = None
+        for pick in plans:
+            self.states, self.cursor = list(history), start
+            self._auto_steps(**args, pick=pick)
+            if best is None or key(self.state) > key(best[0][best[1]]):
+                best = (self.states, self.cursor, self.stopped_because)
+            if done(self.state):
+                break
+        assert best is not None
+        self.states, self.cursor, self.stopped_because = best
         return self.state
+
+    def _within_waste_goal(self, st: PackingState) -> bool:
+        return st.wasted_in2 <= WASTE_SHARE_GOAL * self.total_in2 + LENGTH_EPS_IN
+
+    def _lookahead_pick(self, options: Sequence[StripOption]) -> StripOption:
+        """Of the ``AUTO_LOOKAHEAD`` least-waste options, the one whose waste plus the next strip's least waste is
+        least (the greedy choice can leave only wasteful strips for the next, longer side)."""
+        ranked = sorted(options, key=lambda o: (o.wasted_in2, o.objective, o.key))[:AUTO_LOOKAHEAD]
+        if len(ranked) == 1:
+            return ranked[0]
+
+        def two_strips(option: StripOption) -> tuple[float, str]:
+            self.place(option)
+            try:
+                after = self.options(max_options=1, time_budget_s=self._step_budget_s, max_solves=self._step_solves)
+            finally:
+                self.undo()
+            return round(option.wasted_in2 + (after.options[0].wasted_in2 if after.options else 0.0), 6), option.key
+
+        return min(ranked, key=two_strips)
 
     def _auto_steps(self, progress: Callable[[float, str], None] | None, *, max_steps: int, time_budget_s: float,
                     max_options: int, max_solves: int | None,
                     pick: Callable[[Sequence[StripOption]], StripOption] | None = None) -> PackingState:
+        """One automatic run from the current state, ``pick`` choosing each strip (default: least waste)."""
+        self._step_budget_s, self._step_solves = time_budget_s, max_solves  # what a lookahead's search gets
         self.stopped_because = f"{min(max_steps, MAX_STRIPS)} strips, the most asked for"
         while self.state.step < min(max_steps, MAX_STRIPS):
             if self.target_reached():
