@@ -23,6 +23,8 @@ WORKERS ?= 2
 
 ## setup: install everything (Python venv, npm packages, frontend build); starts nothing
 setup: $(PY_STAMP) $(NPM_STAMP) $(DIST)
+	@# the strip search's compiled knapsack: built into numba's cache now, not on a user's first request
+	$(BIN)/python -m ecofab.scraps.knapsack
 
 $(PY_STAMP): backend/pyproject.toml backend/constraints.txt
 	@command -v $(PYTHON) >/dev/null || { echo "Python 3.11 is needed ($(PYTHON) not found)"; exit 1; }

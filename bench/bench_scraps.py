@@ -105,6 +105,16 @@ def rectpack_baseline(scraps) -> dict:
     return {"bin_in2": None, "gap_free_in2": None}
 
 
+#: the original on this machine kind (shared/reference/scrappack.md §14.1): reused %, wasted %, wall s per run;
+#: Rail Fence at its 8 in UI default (FABSCRAP 11 of 12 strips) and at the server's fallback start
+ORIGINAL = {
+    ("fabscrap", "log-cabin"): (81.24, 1.17, 477), ("fabscrap", "courthouse-steps"): (85.59, 0.78, 448),
+    ("fabscrap", "rail-fence"): (43.33, 1.01, 255), ("fabscrap", "rail-fence (searched start)"): (55.62, 1.11, 367),
+    ("etsy-bag", "log-cabin"): (89.48, 1.79, 1296), ("etsy-bag", "courthouse-steps"): (92.61, 1.80, 1078),
+    ("etsy-bag", "rail-fence"): (9.30, 0.07, 363), ("etsy-bag", "rail-fence (searched start)"): (9.88, 0.08, 295),
+}
+
+
 def auto_runs(sets: dict[str, list]) -> list[dict]:
     """The automatic mode with the product's defaults (a work budget of AUTO_MAX_SOLVES solves per step), its CPU
     time and whether the block is whole. Issue 21 goals: an automatic Log Cabin or Courthouse run < 3 CPU s and
@@ -136,6 +146,10 @@ def auto_runs(sets: dict[str, list]) -> list[dict]:
                   f"{m['width_in']:6.2f} × {m['height_in']:6.2f} in  {rows[-1]['seconds']:6.1f} s "
                   f"({rows[-1]['cpu_s']:.1f} CPU s)"
                   + (f"  (start {session.settings.start_length_in:g} in)" if "rail" in strategy else ""), flush=True)
+            if (name, strategy) in ORIGINAL:
+                reused, wasted, wall = ORIGINAL[name, strategy]
+                print(f"  {'':18} {'  the original':28} reused {reused:5.1f}%  wasted {wasted:4.2f}%  {wall} s wall",
+                      flush=True)
     return rows
 
 
@@ -146,7 +160,7 @@ def option_latency(scraps, n: int = 20) -> dict:
     targets = np.linspace(4.0, 30.0, n)
     for t in targets:
         t0 = time.perf_counter()
-        res = strip_options(scraps, OptionRequest(target_in=float(t), max_options=50, time_budget_s=2.0))
+        res = strip_options(scraps, OptionRequest(target_in=float(t), max_options=30, time_budget_s=2.0))
         times.append(time.perf_counter() - t0)
         counts.append(len(res.options))
         cut += res.budget_exhausted
@@ -199,7 +213,7 @@ def main() -> int:
     lat = {}
     if "etsy-bag" in sets:
         lat = option_latency(sets["etsy-bag"])
-        print(f"strip options, 50 requested, {lat['fabrics']} fabrics, {lat['requests']} targets 4–30 in: "
+        print(f"strip options, 30 requested (issue 21 goal p50 < 0.3 s), {lat['fabrics']} fabrics, {lat['requests']} targets 4–30 in: "
               f"p50 {lat['p50_s']} s, p95 {lat['p95_s']} s, {lat['mean_options']} options on average, "
               f"budget cut {lat['budget_cut']} of {lat['requests']}")
     print("RectPack baseline (smallest single bin holding every full-size scrap) vs our hole-free block:")

@@ -80,3 +80,15 @@ def least_cost_cover(units: np.ndarray, costs: np.ndarray, group_starts: np.ndar
                 chosen[g] = group_starts[g] + j
                 u -= units[group_starts[g] + j]
     return value, chosen
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the kernel once: ``make setup`` runs this, so the first strip search of
+    a fresh checkout does not wait seconds for the compiler."""
+    units = np.array([2, 3], dtype=np.int64)
+    costs = np.array([0.5, 0.25])
+    least_cost_cover(units, costs, np.array([0, 1, 2], dtype=np.int64), 4, 6, np.zeros(3), True)
+
+
+if __name__ == "__main__":
+    warm_up()

@@ -23,6 +23,7 @@ import time
 import warnings
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 import pulp
@@ -37,7 +38,6 @@ from .constants import (
     MIN_LEFTOVER_IN,
     SEAM_ALLOWANCE_IN,
 )
-from .knapsack import least_cost_cover
 from .model import Piece, Scrap, StripOption
 from .units import fine_in, fraction_in
 
@@ -298,6 +298,14 @@ def _sub_model(i: int, edges: Sequence[Edge], req: OptionRequest, *, forced: Seq
             return None
         prob += pulp.lpSum(x.values()) >= 1, "one_more_piece"
     return prob, x
+
+
+def least_cost_cover(*args: Any) -> tuple[float, np.ndarray]:
+    """:func:`.knapsack.least_cost_cover`, imported at first use: numba takes half a second to import, which every
+    command and web process importing this module would pay."""
+    from .knapsack import least_cost_cover as compiled
+
+    return compiled(*args)
 
 
 #: resolution of the bounding DP (lengths off this grid get a rounding slack, so it stays a bound)
