@@ -213,7 +213,8 @@ def main() -> int:
     lat = {}
     if "etsy-bag" in sets:
         lat = option_latency(sets["etsy-bag"])
-        print(f"strip options, 30 requested (issue 21 goal p50 < 0.3 s), {lat['fabrics']} fabrics, {lat['requests']} targets 4–30 in: "
+        print(f"strip options, 30 requested (issue 21 goal p50 < 0.3 s), {lat['fabrics']} fabrics, "
+              f"{lat['requests']} targets 4–30 in: "
               f"p50 {lat['p50_s']} s, p95 {lat['p95_s']} s, {lat['mean_options']} options on average, "
               f"budget cut {lat['budget_cut']} of {lat['requests']}")
     print("RectPack baseline (smallest single bin holding every full-size scrap) vs our hole-free block:")

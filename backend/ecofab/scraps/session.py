@@ -404,12 +404,15 @@ class PackingSession:
 
         Each step's search is bounded by ``max_solves`` (work) first; ``time_budget_s`` is a ceiling per step, so
         the block does not depend on how busy the machine is."""
-        args = dict(progress=progress, max_steps=max_steps, time_budget_s=time_budget_s, max_options=max_options,
-                    max_solves=max_solves)
+        def run(pick: Callable[[Sequence[StripOption]], StripOption] | None) -> PackingState:
+            return self._auto_steps(progress, max_steps=max_steps, time_budget_s=time_budget_s,
+                                    max_options=max_options, max_solves=max_solves, pick=pick)
+
         if self.target:
-            return self._auto_steps(**args)
-        rail = self.settings.strategy == "rail-fence"
-        if rail:
+            return run(None)
+        plans: list[Callable[[Sequence[StripOption]], StripOption] | None]
+        key: Callable[[PackingState], tuple[Any, ...]]
+        if self.settings.strategy == "rail-fence":
             plans = [rail_fence_pick, None]
             done, key = (lambda st: bool(st.finished)), _progress_key
         else:
@@ -419,7 +422,7 @@ class PackingSession:
         best: tuple[list[PackingState], int, str | None] | None = None
         for pick in plans:
             self.states, self.cursor = list(history), start
-            self._auto_steps(**args, pick=pick)
+            run(pick)
             if best is None or key(self.state) > key(best[0][best[1]]):
                 best = (self.states, self.cursor, self.stopped_because)
             if done(self.state):

@@ -358,7 +358,7 @@ class _Branches:
         return self._cands[i]
 
     def candidates(self, i: int) -> list[Edge]:
-        return [self.edges[j] for j in np.flatnonzero(self.candidate_mask(i))]
+        return [self.edges[int(j)] for j in np.flatnonzero(self.candidate_mask(i))]
 
     def _thickness_allowed(self, tau: float) -> bool:
         req = self.req
@@ -426,7 +426,7 @@ class _Branches:
         """The part's MIP, for parts the DP does not solve exactly (off-grid lengths, count or required-scrap
         rows)."""
         free_mask, forced = self._free_mask(part)
-        free = [self.edges[j] for j in np.flatnonzero(free_mask)]
+        free = [self.edges[int(j)] for j in np.flatnonzero(free_mask)]
         if self.slack == 0 and bound < math.inf:
             # the bound is then the part's optimum, and as every term of the objective is ≥ 0, no edge costing
             # more than it alone can be in that optimum: leaving those out makes most solves a few milliseconds
