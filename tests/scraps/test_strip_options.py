@@ -130,3 +130,18 @@ def test_the_options_are_exactly_the_top_k_of_the_mip_objective(target, tmax):
     expected = _brute_force_objectives(scraps, req)[: req.max_options]
     assert [o.objective for o in result.options] == pytest.approx(expected, abs=1e-4)
     assert len({o.key for o in result.options}) == len(result.options)
+
+
+def test_a_search_out_of_time_still_gives_the_best_strips(fabscrap, monkeypatch):
+    # a loaded CI machine: the first search of a process spent its 2 s budget before any option (numba's load), and
+    # the page got none. Now every branch (one per thinnest edge) is solved whatever the clock says
+    import types
+
+    from ecofab.scraps import strip_options as module
+
+    ticks = iter(range(0, 10**6, 10))  # every reading of the clock 10 s after the one before
+    monkeypatch.setattr(module, "time", types.SimpleNamespace(monotonic=lambda: float(next(ticks))))
+    late = strip_options(fabscrap, OptionRequest(target_in=6.0, max_options=10, time_budget_s=2.0))
+    assert late.budget_exhausted and late.options
+    best = strip_options(fabscrap, OptionRequest(target_in=6.0, max_options=1, time_budget_s=600)).options[0]
+    assert late.options[0].objective == pytest.approx(best.objective)

@@ -308,6 +308,20 @@ def least_cost_cover(*args: Any) -> tuple[float, np.ndarray]:
     return compiled(*args)
 
 
+_kernel_ready = False
+
+
+def _load_kernel() -> None:
+    """Import numba and load the compiled kernel (from its cache: ~1 s, seconds on a loaded machine) once per
+    process, before a search starts its clock — a first search of a process ran out of its 2 s budget on it."""
+    global _kernel_ready
+    if not _kernel_ready:
+        from .knapsack import warm_up
+
+        warm_up()
+        _kernel_ready = True
+
+
 #: resolution of the bounding DP (lengths off this grid get a rounding slack, so it stays a bound)
 _DP_UNITS_PER_IN = 100
 
@@ -524,6 +538,7 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
     HiGHS only when its bound is the least, so the options come out as the true top-k of the MIP
     objective, each distinct from all others, when the budget allows.
     """
+    _load_kernel()
     started = time.monotonic()
     deadline = started + req.time_budget_s
     edges = edges_of(scraps, req.seam_allowance_in)
@@ -547,8 +562,9 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
         nonlocal budget_exhausted
         if branches.exact:
             # no MIP here (``max_solves`` counts MIP solves); the work is a knapsack per part, a few hundred per
-            # request, and the time budget only a ceiling
-            if time.monotonic() > deadline:
+            # request, and the time budget only a ceiling — past it, no more sub-parts (every branch is solved,
+            # so the best option of each thickness is always there)
+            if (part.fixed_in or part.fixed_out or part.one_more) and time.monotonic() > deadline:
                 budget_exhausted = True
                 return
             solved = branches.solve_exact(part)
