@@ -1,6 +1,7 @@
 """Sewing instructions as a PDF (reportlab): supplies, one section per strip, the final size.
 
-Dimensions are cut sizes (seam allowance included) in inches, rounded to the 1/8 inch a sewist measures.
+Dimensions are cut sizes (seam allowance included) in inches on the 1/8 inch a sewist measures: the printed plan
+(:mod:`.printed`) cuts each strip on that grid and derives every later size from the printed ones, so they add up.
 """
 
 from __future__ import annotations
@@ -21,8 +22,9 @@ from reportlab.platypus import PageBreak, Paragraph, SimpleDocTemplate, Spacer, 
 
 from .constants import NARROW_STRIP_IN
 from .model import Scrap
+from .printed import PrintedStrip, printed_plan
 from .render import hex_colour, patchwork_png
-from .session import PackingSession, PackingState
+from .session import PackingSession, PackingState, PlacedStrip
 from .units import fraction_in
 
 __all__ = ["instruction_steps", "instructions_pdf", "piece_label"]
@@ -94,8 +96,14 @@ def _swatch(scrap: Scrap, image_for: Callable[[Scrap], Image.Image | None] | Non
     return _jpeg_flowable(img, 0.5 * inch, 0.5 * inch)
 
 
-def _strip_diagram(strip, known: dict[str, Scrap], max_width: float = 6.5 * inch) -> Drawing:
-    """The strip before trimming: each piece at its cut size with its label, the red dashed line it is cut along
+def _overhang_in(strip: PlacedStrip, printed: PrintedStrip, sa: float) -> float:
+    """What comes off the end of the sewn strip to bring it to the printed side (finished lengths, inches)."""
+    return max(0.0, sum(p.along_in - 2 * sa for p in strip.pieces) - printed.side_in)
+
+
+def _strip_diagram(strip: PlacedStrip, printed: PrintedStrip, known: dict[str, Scrap], sa: float,
+                   max_width: float = 6.5 * inch) -> Drawing:
+    """The strip before trimming: each piece at its size with its label, the red dashed line it is cut along
     (the part below is kept), and the dashed end line where the overhang comes off."""
     total = sum(p.along_in for p in strip.pieces)
     tallest = max(p.across_in for p in strip.pieces)
@@ -110,17 +118,18 @@ def _strip_diagram(strip, known: dict[str, Scrap], max_width: float = 6.5 * inch
                    strokeColor=colors.white))
         # the label in black or white, whichever reads on the fabric's colour (relative luminance)
         light = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2] > 0.5
-        d.add(String(x + p.along_in * k / 2, base + min(p.across_in, strip.cut_width_in) * k / 2 - 4,
+        d.add(String(x + p.along_in * k / 2, base + min(p.across_in, printed.cut_width_in) * k / 2 - 4,
                      piece_label(strip.step, n), fontSize=9, textAnchor="middle",
                      fillColor=colors.black if light else colors.white))
         x += p.along_in * k
-    cut = base + strip.cut_width_in * k
+    cut = base + printed.cut_width_in * k
     d.add(Line(2, cut, x, cut, strokeColor=colors.red, strokeDashArray=[4, 3], strokeWidth=1.2))
-    if strip.overhang_in > 1e-6:
-        end = x - strip.overhang_in * k
+    overhang = _overhang_in(strip, printed, sa)
+    if overhang > 1e-6:
+        end = x - overhang * k
         d.add(Line(end, base, end, cut, strokeColor=colors.red, strokeDashArray=[4, 3], strokeWidth=1.2))
-    tail = "; cut off the end beyond the upright dashed line" if strip.overhang_in >= 1 / 16 else ""
-    d.add(String(2, 3, f"Keep the part below the red dashed line ({fraction_in(strip.cut_width_in)} wide) and "
+    tail = "; cut off the end beyond the upright dashed line" if overhang >= 1 / 16 else ""
+    d.add(String(2, 3, f"Keep the part below the red dashed line ({fraction_in(printed.cut_width_in)} wide) and "
                        f"trim off what is above it{tail}.", fontSize=8))
     return d
 
@@ -147,62 +156,69 @@ def instruction_steps(session: PackingSession) -> dict[str, Any]:
     sa = session.settings.seam_allowance_in
     known = _known_scraps(session)
     m = session.metrics()
+    plan = printed_plan(session)
+    width, height = plan.size_in
     summary = [f"{session.settings.strategy.replace('-', ' ').title()} block, {m['strips']} strips. "
-               f"Finished size {fraction_in(state.width_in)} × {fraction_in(state.height_in)} "
-               f"({fraction_in(m['width_in'])} × {fraction_in(m['height_in'])} with its outer seam allowance).",
+               f"Finished size {fraction_in(width)} × {fraction_in(height)} "
+               f"({fraction_in(width + 2 * sa)} × {fraction_in(height + 2 * sa)} with its outer seam allowance).",
                f"Reused {m['reused_pct']:.1f}% of your scraps, wasted {m['wasted_pct']:.1f}%, "
                f"{m['unused_pct']:.1f}% left over for another project.",
                "You will need: a sewing machine or needle, thread, scissors or a rotary cutter and mat, "
                "a ruler, an iron and ironing board, pins or clips. Sew every seam with a "
-               f"{fraction_in(sa)} seam allowance and press seams open."]
+               f"{fraction_in(sa)} seam allowance and press seams open. Every size is to the 1/8 inch of your "
+               "ruler and follows from the ones before it: cut, sew and trim to the printed sizes."]
     supplies = []
     first = session.states[0]
-    if first.placed:
+    if first.placed and plan.centre_cut_in:
         c = known[first.placed[0].scrap_id]
         supplies.append({"scrap_id": c.id, "name": c.name,
-                         "cut_size": f"{fraction_in(c.width_in)} × {fraction_in(c.height_in)}", "used_in": "centre",
-                         "label": "centre"})
-    for strip in state.strips:
+                         "cut_size": f"{fraction_in(plan.centre_cut_in[0])} × {fraction_in(plan.centre_cut_in[1])}",
+                         "used_in": "centre", "label": "centre"})
+    for strip, printed in zip(state.strips, plan.strips, strict=True):
         for k, p in enumerate(strip.pieces):
             s = known[p.scrap_id]
             supplies.append({"scrap_id": s.id, "name": s.name,
-                             "cut_size": f"{fraction_in(p.along_in)} × {fraction_in(strip.cut_width_in)}",
+                             "cut_size": f"{fraction_in(p.along_in)} × {fraction_in(printed.cut_width_in)}",
                              "used_in": f"step {strip.step + 1}", "label": piece_label(strip.step, k)})
     steps = []
-    for strip in state.strips:
-        after = _state_after(session, strip.step)
-        lines = [f"Cut each piece {fraction_in(strip.cut_width_in)} wide and sew them end to end, in this order "
-                 f"(a strip {fraction_in(strip.target_in + 2 * sa)} long once trimmed):"]
+    for strip, printed in zip(state.strips, plan.strips, strict=True):
+        strip_long = fraction_in(printed.side_in + 2 * sa)
+        lines = [f"Cut each piece {fraction_in(printed.cut_width_in)} wide and sew them end to end, in this order; "
+                 f"the strip is then trimmed to {strip_long} long:"]
         for k, p in enumerate(strip.pieces):
             s = known[p.scrap_id]
-            trim = p.across_in - strip.cut_width_in
+            trim = p.across_in - printed.cut_width_in
             # less than 1/16 rounds to 0" at the 1/8 inch a sewist measures: no "trim 0" off its side" line
             how = f" — trim {fraction_in(trim)} off its side first" if trim >= 1 / 16 else ""
             turn = " (turned 90°)" if p.rotated else ""
             lines.append(f"{piece_label(strip.step, k)}. {s.name}{turn}: {fraction_in(p.along_in)} × "
-                         f"{fraction_in(strip.cut_width_in)}{how}")
-        if strip.thickness_in < NARROW_STRIP_IN:
-            lines.append(f"A narrow strip: {fraction_in(strip.thickness_in)} wide once sewn "
-                         f"({fraction_in(strip.cut_width_in)} cut) — sew it slowly and press with care.")
-        if strip.overhang_in >= 1 / 16:  # less rounds to 0" at the 1/8 inch a sewist measures
-            lines.append(f"Trim {fraction_in(strip.overhang_in)} off the end of the last piece so the strip matches "
-                         "the side.")
+                         f"{fraction_in(printed.cut_width_in)}{how}")
+        if printed.thickness_in < NARROW_STRIP_IN:
+            lines.append(f"A narrow strip: {fraction_in(printed.thickness_in)} wide once sewn "
+                         f"({fraction_in(printed.cut_width_in)} cut) — sew it slowly and press with care.")
+        if _overhang_in(strip, printed, sa) >= 1 / 16:  # less rounds to 0" at the 1/8 inch a sewist measures
+            lines.append(f"Trim the end of the last piece so that the strip is {strip_long} long, as long as the "
+                         "side it is sewn to.")
         kept = [known[i] for i in strip.leftover_ids if i in known]
         if kept:
             lines.append("Keep these cut-offs for later: " + "; ".join(
                 f"{s.name} {fraction_in(s.width_in)} × {fraction_in(s.height_in)}" for s in kept) + ".")
+        w_after, h_after = printed.size_after_in
         lines.append(f"Sew the strip to the {_SIDE_WORDS[strip.side]} side of the patchwork and press the seam. "
-                     f"It now measures {fraction_in(after.width_in)} × {fraction_in(after.height_in)} finished.")
+                     f"It now measures {fraction_in(w_after)} × {fraction_in(h_after)} finished "
+                     f"({fraction_in(w_after + 2 * sa)} × {fraction_in(h_after + 2 * sa)} with its edges).")
         steps.append({"step": strip.step, "side": strip.side,
                       "title": f"Step {strip.step + 1}: a strip for the {_SIDE_WORDS[strip.side]} side",
-                      "lines": lines, "size_after": [round(after.width_in, 4), round(after.height_in, 4)],
+                      "lines": lines, "size_after": [w_after, h_after],
                       "pieces": [p.scrap_id for p in strip.pieces],
                       "labels": [piece_label(strip.step, k) for k in range(len(strip.pieces))]})
-    finished = [f"Your patchwork measures {fraction_in(m['width_in'])} × {fraction_in(m['height_in'])} "
-                f"including the outer {fraction_in(sa)} seam allowance ({fraction_in(state.width_in)} × "
-                f"{fraction_in(state.height_in)} once sewn into a project)."]
-    if state.note:
-        finished.append(state.note.capitalize() + ".")
+    finished = []
+    if plan.crop_in >= 1 / 16:
+        finished.append(f"Trim {fraction_in(plan.crop_in)} off the left end of the first three strips, so that the "
+                        "top half is as wide as the bottom half.")
+    finished.append(f"Your patchwork measures {fraction_in(width + 2 * sa)} × {fraction_in(height + 2 * sa)} "
+                    f"including the outer {fraction_in(sa)} seam allowance ({fraction_in(width)} × "
+                    f"{fraction_in(height)} once sewn into a project).")
     return {"summary": summary, "supplies": supplies, "steps": steps, "finished": finished}
 
 
@@ -211,6 +227,8 @@ def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
     """The instructions for the session's current state, as PDF bytes (one page per step)."""
     styles = getSampleStyleSheet()
     data = instruction_steps(session)
+    plan = printed_plan(session)
+    sa = session.settings.seam_allowance_in
     known = _known_scraps(session)
     final = session.state
     # the final patchwork is the largest picture: every step's is drawn at the scale that prints it at PRINT_DPI
@@ -236,7 +254,7 @@ def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
         story += [PageBreak(), Paragraph(step["title"], styles["Heading1"])]
         story += [Paragraph(line, styles["Normal"]) for line in step["lines"]]
         picture = patchwork_png(after, known, px_per_in=px_per_in, image_for=image_for, highlight_step=strip.step)
-        story += [Spacer(1, 8), _strip_diagram(strip, known), Spacer(1, 8),
+        story += [Spacer(1, 8), _strip_diagram(strip, plan.strips[strip.step], known, sa), Spacer(1, 8),
                   _jpeg_flowable(picture, PICTURE_W_IN * inch, PICTURE_H_IN * inch)]
     story += [PageBreak(), Paragraph("Finished", styles["Heading1"])]
     story += [Paragraph(line, styles["Normal"]) for line in data["finished"]]
