@@ -27,6 +27,7 @@ from .schemas import (
     InstructionsView,
     OptionsBody,
     OptionView,
+    OutlineCreate,
     PlaceBody,
     RailFenceLengthsBody,
     RenderQuery,
@@ -109,6 +110,24 @@ def add_photo(set_id):
     upload, name, _ = accepted_upload(request.files, allowed=PHOTO_TYPES)
     rt = runtime()
     return _json(services.add_photo(rt.uow(), set_id, upload.read(), name))
+
+
+@bp.route("/sets/<string:set_id>/photos/<string:photo_id>")
+@bp.response(200, content_type="image/jpeg")
+@_problems(404)
+def photo_file(set_id, photo_id):
+    """A photo of the set as it was uploaded (JPEG or PNG), for drawing its outlines over it again."""
+    data, media_type = services.photo_file(runtime().uow(), set_id, photo_id)
+    return send_file(io.BytesIO(data), mimetype=media_type)
+
+
+@bp.route("/sets/<string:set_id>/photos/<string:photo_id>/scraps", methods=["POST"])
+@bp.arguments(OutlineCreate)
+@bp.response(201, AddResult)
+@_problems(404, 409, 422)
+def add_outline(body, set_id, photo_id):
+    """Add a scrap the extraction missed by its outline on the photo (its corners, in photo pixels)."""
+    return _json(services.add_outline(runtime().uow(), set_id, photo_id, body["polygon"], body.get("name")))
 
 
 @bp.route("/sets/<string:set_id>/images", methods=["POST"])

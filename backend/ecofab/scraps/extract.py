@@ -58,6 +58,9 @@ class PhotoExtraction:
     height_px: int
     calibration: Calibration
     scraps: tuple[ExtractedScrap, ...]
+    #: regions (x, y, width, height in full-resolution pixels) that may hold a scrap no outline covers: faint
+    #: against the background, or a faint part beside a clear scrap. The page asks the user to look there
+    uncertain: tuple[tuple[int, int, int, int], ...] = ()
 
 
 def largest_inscribed_rectangle(mask: np.ndarray) -> tuple[int, int, int, int]:
@@ -101,19 +104,106 @@ def _decode(data: bytes) -> np.ndarray:
     return np.asarray(img)
 
 
-def _foreground(work: np.ndarray) -> np.ndarray:
-    """Pixels that differ from the background colour (estimated from the photo's border), as uint8 0/255."""
+#: the least colour difference from the background (OpenCV 8-bit Lab units, ~0.4 ΔE each on L) that a
+#: low-contrast scrap must show, and the multiple of the background's own spread (the 99th percentile of the
+#: border's difference from its median: noise, weave and uneven light) it must exceed
+LOW_CONTRAST_MIN = 12.0
+LOW_CONTRAST_BORDER_K = 2.0
+
+
+@dataclass(frozen=True)
+class Segmentation:
+    """What :func:`_segment` finds on the work copy (uint8 masks 0/255 of its size)."""
+
+    strong: np.ndarray  # clearly off the background (Otsu on the colour difference)
+    faint: list[np.ndarray]  # one mask per low-contrast scrap found on its own, refined by GrabCut
+    uncertain: list[tuple[int, int, int, int]]  # work-pixel boxes of regions that may be a scrap the outlines miss
+
+
+def _segment(work: np.ndarray, min_area_px: float | None) -> Segmentation:
+    """Scraps against the background by their colour difference from it (estimated from the photo's border).
+
+    Otsu's threshold splits the difference at the contrast of the brightest scraps, so a navy scrap on a dark grey
+    table fell below it and was not found (3 of 4 on a held-back photo). A second, lower threshold — several times
+    the background's own noise — finds such scraps; each faint region that touches no clear scrap is refined by
+    GrabCut (colour models of it and its surroundings, seeded by the region) into its outline. Regions just under
+    that threshold, or faint parts beside a clear scrap, are reported as uncertain rather than guessed.
+    """
     lab = cv2.cvtColor(work, cv2.COLOR_RGB2LAB).astype(np.float32)
     border = np.concatenate([lab[:4].reshape(-1, 3), lab[-4:].reshape(-1, 3), lab[:, :4].reshape(-1, 3),
                              lab[:, -4:].reshape(-1, 3)])
     background = np.median(border, axis=0)
-    dist = np.linalg.norm(lab - background, axis=2)
-    dist8 = np.clip(dist * (255.0 / max(dist.max(), 1e-6)), 0, 255).astype(np.uint8)
-    dist8 = cv2.GaussianBlur(dist8, (5, 5), 0)
-    _, fg = cv2.threshold(dist8, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
+    dist = cv2.GaussianBlur(np.linalg.norm(lab - background, axis=2), (5, 5), 0)
+    spread = float(np.percentile(np.linalg.norm(border - background, axis=1), 99))
+    dist8 = np.clip(dist * (255.0 / max(float(dist.max()), 1e-6)), 0, 255).astype(np.uint8)
+    t_otsu, strong = cv2.threshold(dist8, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
+    t_otsu_lab = t_otsu * max(float(dist.max()), 1e-6) / 255.0
     kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
-    fg = cv2.morphologyEx(fg, cv2.MORPH_OPEN, kernel)
-    return cv2.morphologyEx(fg, cv2.MORPH_CLOSE, kernel, iterations=2)
+    strong = cv2.morphologyEx(cv2.morphologyEx(strong, cv2.MORPH_OPEN, kernel), cv2.MORPH_CLOSE, kernel, iterations=2)
+    t_low = max(LOW_CONTRAST_MIN, LOW_CONTRAST_BORDER_K * spread)
+    faint: list[np.ndarray] = []
+    uncertain: list[tuple[int, int, int, int]] = []
+    if min_area_px is None or t_low >= t_otsu_lab:  # (the clear scraps are the faint ones already)
+        return Segmentation(strong, faint, uncertain)
+    near_strong = cv2.dilate(strong, kernel, iterations=4) > 0
+    for threshold, found in ((t_low, True), (t_low / 2, False)):
+        weak = (dist > threshold).astype(np.uint8) * 255
+        weak = cv2.morphologyEx(cv2.morphologyEx(weak, cv2.MORPH_OPEN, kernel), cv2.MORPH_CLOSE, kernel,
+                                iterations=2)
+        n, labels, stats, _ = cv2.connectedComponentsWithStats(weak)
+        for k in range(1, n):
+            x, y, w, h, area = (int(v) for v in stats[k])
+            if area < min_area_px:
+                continue
+            region = labels == k
+            beside = region & near_strong
+            if beside.any():
+                # a faint part joined to a clear scrap: a scrap of its own beside it, or a shadow
+                rest = int(region.sum() - (region & (strong > 0)).sum() - beside.sum())
+                if found and rest >= min_area_px:
+                    uncertain.append((x, y, w, h))
+                continue
+            if any(_overlap((x, y, w, h), m) for m in faint):
+                continue
+            if found:
+                faint.append(_grabcut(work, region, (x, y, w, h)))
+            elif not any(_inside((x, y, w, h), u) for u in uncertain):
+                uncertain.append((x, y, w, h))
+    return Segmentation(strong, faint, uncertain)
+
+
+def _overlap(box: tuple[int, int, int, int], mask: np.ndarray) -> bool:
+    x, y, w, h = box
+    return bool(mask[y:y + h, x:x + w].any())
+
+
+def _inside(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> bool:
+    return b[0] <= a[0] and b[1] <= a[1] and a[0] + a[2] <= b[0] + b[2] and a[1] + a[3] <= b[1] + b[3]
+
+
+def _grabcut(work: np.ndarray, region: np.ndarray, box: tuple[int, int, int, int]) -> np.ndarray:
+    """The scrap in ``region`` refined by GrabCut on a window around it: the eroded region is surely the scrap,
+    the region probably, a ring around it probably background, beyond surely background."""
+    H, W = region.shape
+    x, y, w, h = box
+    pad = max(10, (w + h) // 10)
+    x0, y0, x1, y1 = max(0, x - pad), max(0, y - pad), min(W, x + w + pad), min(H, y + h + pad)
+    seed = region[y0:y1, x0:x1].astype(np.uint8)
+    kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
+    mask = np.full(seed.shape, cv2.GC_BGD, np.uint8)
+    mask[cv2.dilate(seed, kernel, iterations=3) > 0] = cv2.GC_PR_BGD
+    mask[seed > 0] = cv2.GC_PR_FGD
+    mask[cv2.erode(seed, kernel, iterations=3) > 0] = cv2.GC_FGD
+    out = np.zeros((H, W), np.uint8)
+    try:
+        bgd, fgd = np.zeros((1, 65), np.float64), np.zeros((1, 65), np.float64)
+        # (the rectangle is not read when the mask seeds the models)
+        cv2.grabCut(np.ascontiguousarray(work[y0:y1, x0:x1]), mask, (0, 0, 0, 0), bgd, fgd, 3, cv2.GC_INIT_WITH_MASK)
+        fg = np.isin(mask, (cv2.GC_FGD, cv2.GC_PR_FGD))
+    except cv2.error:  # too few pixels of one kind for its colour model: keep the seed
+        fg = seed > 0
+    out[y0:y1, x0:x1] = np.where(fg, 255, 0).astype(np.uint8)
+    return cv2.morphologyEx(out, cv2.MORPH_OPEN, kernel)
 
 
 def _find_square(contours: Sequence[np.ndarray], work: np.ndarray) -> int | None:
@@ -147,6 +237,8 @@ def scrap_from_polygon(photo: np.ndarray, polygon: np.ndarray, ppi: float) -> Ex
         raise ExtractionError("an outline needs at least 3 points")
     H, W = photo.shape[:2]
     poly = np.clip(poly, [0, 0], [W - 1, H - 1])
+    if abs(cv2.contourArea(poly.astype(np.float32))) < 1.0:
+        raise ExtractionError("the outline encloses no area: give its corners in order around the scrap")
     x0, y0 = np.floor(poly.min(axis=0)).astype(int)
     x1, y1 = np.ceil(poly.max(axis=0)).astype(int) + 1
     # the inscribed rectangle is searched on a copy at most 400 px across: ±1/40 in on a 10 in scrap
@@ -192,8 +284,8 @@ def extract_photo(data: bytes, *, min_scrap_in: float = 1.0) -> PhotoExtraction:
     H, W = photo.shape[:2]
     scale = min(1.0, WORK_PX / max(H, W))
     work = cv2.resize(photo, (int(W * scale), int(H * scale)), interpolation=cv2.INTER_AREA) if scale < 1 else photo
-    fg = _foreground(work)
-    contours, _ = cv2.findContours(fg, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    seg = _segment(work, None)  # the clear regions first: the paper square is one, and it gives the scale
+    contours, _ = cv2.findContours(seg.strong, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     contours = [c for c in contours if cv2.contourArea(c) >= 30]
     sq = _find_square(contours, work)
     if sq is None:
@@ -206,6 +298,11 @@ def extract_photo(data: bytes, *, min_scrap_in: float = 1.0) -> PhotoExtraction:
     ppi = side_work / scale
     corners = tuple((round(float(x / scale), 1), round(float(y / scale), 1)) for x, y in cv2.boxPoints(rect))
     min_area_work = (min_scrap_in * side_work) ** 2
+    seg = _segment(work, min_area_work)
+    for m in seg.faint:  # each low-contrast scrap's largest outline
+        cs, _ = cv2.findContours(m, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        if cs:
+            contours.append(max(cs, key=cv2.contourArea))
     scraps = []
     for i, c in enumerate(contours):
         if i == sq or cv2.contourArea(c) < min_area_work:
@@ -221,7 +318,14 @@ def extract_photo(data: bytes, *, min_scrap_in: float = 1.0) -> PhotoExtraction:
             f"The calibration square was found ({ppi:.0f} pixels per inch) but no scrap of at least "
             f"{min_scrap_in:g} × {min_scrap_in:g} in. Lay the scraps flat, apart from each other, on a background "
             "that contrasts with them (a dark table for light fabric, a light sheet for dark fabric).")
-    return PhotoExtraction(W, H, Calibration(round(float(ppi), 3), corners), tuple(_reading_order(scraps)))
+    # an uncertain region that an accepted outline covers for the most part is not news
+    outlined = np.zeros(work.shape[:2], np.uint8)
+    for e in scraps:
+        cv2.fillPoly(outlined, [np.round(np.asarray(e.polygon) * scale).astype(np.int32)], 255)
+    uncertain = tuple((int(x / scale), int(y / scale), int(np.ceil(w / scale)), int(np.ceil(h / scale)))
+                      for x, y, w, h in seg.uncertain if (outlined[y:y + h, x:x + w] > 0).mean() < 0.5)
+    return PhotoExtraction(W, H, Calibration(round(float(ppi), 3), corners), tuple(_reading_order(scraps)),
+                           uncertain)
 
 
 def _reading_order(scraps: list[ExtractedScrap]) -> list[ExtractedScrap]:

@@ -131,6 +131,19 @@ class SetCreate(Schema):
     name = fields.String(required=True, validate=validate.Length(min=1, max=200))
 
 
+class PhotoView(Schema):
+    id = fields.String(required=True)
+    name = fields.String(required=True, metadata={"description": "the uploaded file's name"})
+    width_px = fields.Integer(required=True)
+    height_px = fields.Integer(required=True)
+    pixels_per_inch = fields.Float(required=True)
+    square = fields.List(fields.List(fields.Float()), required=True,
+                         metadata={"description": "the 1-inch square's corners, px"})
+    uncertain = fields.List(fields.List(fields.Integer()), required=True,
+                            metadata={"description": "[x, y, w, h] px regions that may hold a scrap no outline "
+                                                     "covers (faint against the background): look there"})
+
+
 class SetSchema(Schema):
     id = fields.String(required=True)
     version = fields.Integer(required=True)
@@ -142,6 +155,8 @@ class SetSchema(Schema):
                             metadata={"description": "meta-bin name → bin names"})
     count = fields.Integer(required=True)
     total_area_in2 = fields.Float(required=True)
+    photos = fields.List(fields.Nested(PhotoView), required=True,
+                         metadata={"description": "the photos its scraps were cut from"})
 
 
 class SetSummary(Schema):
@@ -151,19 +166,18 @@ class SetSummary(Schema):
     updated_at = fields.String(required=True)
 
 
-class PhotoView(Schema):
-    id = fields.String(required=True)
-    width_px = fields.Integer(required=True)
-    height_px = fields.Integer(required=True)
-    pixels_per_inch = fields.Float(required=True)
-    square = fields.List(fields.List(fields.Float()), required=True,
-                         metadata={"description": "the 1-inch square's corners, px"})
-
-
 class AddResult(Schema):
     set = fields.Nested(SetSchema, required=True)
     added = fields.List(fields.String(), required=True)
     photo = fields.Nested(PhotoView, metadata={"description": "for a photo upload"})
+
+
+class OutlineCreate(Schema):
+    polygon = fields.List(fields.List(fields.Float(), validate=validate.Length(equal=2)), required=True,
+                          validate=validate.Length(min=3, max=2000),
+                          metadata={"description": "the scrap's outline, [[x, y], …] in photo pixels (its corners, "
+                                                   "clicked in order)"})
+    name = fields.String(validate=validate.Length(min=1, max=200))
 
 
 class ScrapEdit(Schema):

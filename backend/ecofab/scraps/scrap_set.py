@@ -31,6 +31,15 @@ class ScrapSet:
     #: scrap id -> {"photo": blob id, "ppi": float, "polygon": [[x, y], ...]} for scraps cut from photos
     sources: dict[str, dict[str, Any]] = field(default_factory=dict)
     next_id: int = 0
+    #: photos the set's scraps were cut from, in upload order: {"id": blob id, "name", "width_px", "height_px",
+    #: "pixels_per_inch", "square", "uncertain"}, so a photo and its outlines reopen after a reload
+    photos: list[dict[str, Any]] = field(default_factory=list)
+
+    def photo(self, photo_id: str) -> dict[str, Any]:
+        for p in self.photos:
+            if p["id"] == photo_id:
+                return p
+        raise ScrapSetEditError(f"the set has no photo {photo_id}")
 
     def add(self, scraps: list[Scrap], sources: list[dict[str, Any] | None] | None = None) -> list[Scrap]:
         """Add scraps, giving each a fresh id of this set; returns them as stored. At most MAX_SCRAPS in a set."""
@@ -104,11 +113,11 @@ class ScrapSet:
 
     def to_dict(self) -> dict[str, Any]:
         return {"name": self.name, "scraps": [asdict(s) for s in self.scraps], "bins": self.bins,
-                "meta_bins": self.meta_bins, "sources": self.sources, "next_id": self.next_id}
+                "meta_bins": self.meta_bins, "sources": self.sources, "next_id": self.next_id, "photos": self.photos}
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> ScrapSet:
         scraps = [Scrap(**{**s, "avg_rgb": tuple(s["avg_rgb"]), "dominant_rgb": tuple(s["dominant_rgb"])})
                   for s in d["scraps"]]
         return cls(name=d["name"], scraps=scraps, bins=d.get("bins", {}), meta_bins=d.get("meta_bins", {}),
-                   sources=d.get("sources", {}), next_id=d.get("next_id", len(scraps)))
+                   sources=d.get("sources", {}), next_id=d.get("next_id", len(scraps)), photos=d.get("photos", []))

@@ -45,6 +45,7 @@ from .option_edits import OptionEditError, evaluate_strip, reorder_option, swap_
 from .ranking import NEEDS_TARGET, rank_options
 from .scrap_set import ScrapSet, ScrapSetEditError
 from .session import PackingError, PackingSession, SessionSettings
+from .units import fraction_in
 from .views import (
     AddedView,
     AutoRunView,
@@ -127,6 +128,8 @@ def _append(uow: UnitOfWork, set_id: str, make: Callable[[UnitOfWork], tuple[lis
         with uow:
             ss, version = _set(uow, set_id)
             scraps, sources = make(uow)
+            if photo is not None and not any(p["id"] == photo["id"] for p in ss.photos):
+                ss.photos.append(photo)
             try:
                 added = ss.add(scraps, sources)
             except ScrapSetEditError as exc:  # the set is full
@@ -158,9 +161,10 @@ def add_photo(uow: UnitOfWork, set_id: str, data: bytes, filename: str) -> Added
     except ExtractionError as exc:
         raise FileRejected(f"{filename}: {exc}", file=filename) from None
     media_type = _media_type(data, filename)
-    photo: dict[str, Any] = {"width_px": result.width_px, "height_px": result.height_px,
+    photo: dict[str, Any] = {"name": filename, "width_px": result.width_px, "height_px": result.height_px,
                              "pixels_per_inch": result.calibration.pixels_per_inch,
-                             "square": [list(c) for c in result.calibration.corners]}
+                             "square": [list(c) for c in result.calibration.corners],
+                             "uncertain": [list(r) for r in result.uncertain]}
 
     def make(uow: UnitOfWork) -> tuple[list[Scrap], list[Any]]:
         photo["id"] = uow.blobs.put(data, filename=filename, media_type=media_type).id
@@ -224,8 +228,7 @@ def edit_scrap(uow: UnitOfWork, set_id: str, scrap_id: str, changes: EditScrap) 
             src = ss.sources.get(scrap_id)
             if not src:
                 raise Conflict(f"scrap {scrap_id} did not come from a photo; only photo scraps have an outline")
-            photo = uow.blobs.get(src["photo"])
-            img = np.asarray(Image.open(io.BytesIO(uow.blobs.read(photo))).convert("RGB"))
+            img = _photo_pixels(uow, src["photo"])
             try:
                 e = scrap_from_polygon(img, np.asarray(changes.polygon, dtype=float), src["ppi"])
             except ExtractionError as exc:
@@ -241,6 +244,67 @@ def edit_scrap(uow: UnitOfWork, set_id: str, scrap_id: str, changes: EditScrap) 
         ss.replace_scrap(scrap)
 
     return _edit_set(uow, set_id, change)
+
+
+def _photo_pixels(uow: UnitOfWork, photo_id: str) -> np.ndarray:
+    photo = uow.blobs.get(photo_id)
+    if photo is None:
+        raise NotFound(f"photo {photo_id} is no longer stored")
+    return np.asarray(Image.open(io.BytesIO(uow.blobs.read(photo))).convert("RGB"))
+
+
+def add_outline(uow: UnitOfWork, set_id: str, photo_id: str, polygon: list[list[float]],
+                name: str | None = None) -> AddedView:
+    """A scrap the extraction missed, from its outline clicked on the photo (corners in photo pixels): its
+    inscribed rectangle, size, crop and colours, as for a found one. One unit of work."""
+
+    def use_case() -> AddedView:
+        with uow:
+            ss, version = _set(uow, set_id)
+            try:
+                photo = ss.photo(photo_id)
+            except ScrapSetEditError as exc:
+                raise NotFound(str(exc)) from None
+            try:
+                e = scrap_from_polygon(_photo_pixels(uow, photo_id), np.asarray(polygon, dtype=float),
+                                       photo["pixels_per_inch"])
+            except ExtractionError as exc:
+                raise ValidationFailed(f"the outline is not usable: {exc}", errors={"polygon": [str(exc)]}) from None
+            if min(e.width_in, e.height_in) <= 2 * SEAM_ALLOWANCE_IN:
+                msg = (f"the outline holds a rectangle of only {fraction_in(e.width_in)} × {fraction_in(e.height_in)}; "
+                       f"a scrap needs more than {fraction_in(2 * SEAM_ALLOWANCE_IN)} each way for its seams")
+                raise ValidationFailed(msg, errors={"polygon": [msg]})
+            k = 1 + sum(1 for src in ss.sources.values() if src.get("photo") == photo_id)
+            label = name or f"{photo['name']} #{k}"
+            crop = uow.blobs.put(e.crop_png, filename=f"{label}.png", media_type="image/png").id
+            scrap = Scrap(id="", name=label[:200], width_in=e.width_in, height_in=e.height_in, avg_rgb=e.avg_rgb,
+                          dominant_rgb=e.dominant_rgb, image=crop)
+            source = {"photo": photo_id, "ppi": photo["pixels_per_inch"], "polygon": [list(p) for p in e.polygon],
+                      "rect_px": list(e.rect_px)}
+            try:
+                added = ss.add([scrap], [source])
+            except ScrapSetEditError as exc:  # the set is full
+                raise ValidationFailed(str(exc), errors={"scraps": [str(exc)]}) from None
+            version = uow.scrap_sets.save(set_id, version, ss.to_dict(), name=ss.name, scraps=len(ss.scraps))
+            view = AddedView(set=SetView.of(set_id, version, ss), added=[a.id for a in added], photo=photo)
+            uow.commit()
+        return view
+
+    return retry_on_conflict(use_case, "the scrap set (another edit saved first)", attempts=5)
+
+
+def photo_file(uow: UnitOfWork, set_id: str, photo_id: str) -> tuple[bytes, str]:
+    """A photo of the set as uploaded: its bytes and media type (an image type: extraction read it)."""
+    with uow:
+        ss, _ = _set(uow, set_id)
+        try:
+            ss.photo(photo_id)
+        except ScrapSetEditError as exc:
+            raise NotFound(str(exc)) from None
+        blob = uow.blobs.get(photo_id)
+        if blob is None:
+            raise NotFound(f"photo {photo_id} is no longer stored")
+        return uow.blobs.read(blob), blob.media_type
 
 
 def delete_scrap(uow: UnitOfWork, set_id: str, scrap_id: str) -> SetView:

@@ -32,13 +32,15 @@ class SetView(View):
     meta_bins: dict[str, list[str]]
     count: int
     total_area_in2: float
+    #: the photos its scraps were cut from (size, calibration, regions extraction was unsure of)
+    photos: list[dict[str, Any]]
 
     @classmethod
     def of(cls, set_id: str, version: int, ss: ScrapSet) -> SetView:
         return cls(id=set_id, version=version, name=ss.name,
                    scraps=[{**asdict(s), "source": ss.sources.get(s.id)} for s in ss.scraps],
                    bins=ss.bins, meta_bins=ss.meta_bins, count=len(ss.scraps),
-                   total_area_in2=round(sum(s.area_in2 for s in ss.scraps), 3))
+                   total_area_in2=round(sum(s.area_in2 for s in ss.scraps), 3), photos=list(ss.photos))
 
 
 @dataclass(frozen=True)

@@ -5473,6 +5473,130 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/scraps/sets/{set_id}/photos/{photo_id}": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                set_id: string;
+                photo_id: string;
+            };
+            cookie?: never;
+        };
+        /** A photo of the set as it was uploaded (JPEG or PNG), for drawing its outlines over it again. */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    set_id: string;
+                    photo_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content?: never;
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/scraps/sets/{set_id}/photos/{photo_id}/scraps": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                set_id: string;
+                photo_id: string;
+            };
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /** Add a scrap the extraction missed by its outline on the photo (its corners, in photo pixels). */
+        post: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    set_id: string;
+                    photo_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "application/json": components["schemas"]["OutlineCreate"];
+                };
+            };
+            responses: {
+                /** @description Created */
+                201: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["AddResult"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/scraps/sets/{set_id}/rail-fence-lengths": {
         parameters: {
             query?: never;
@@ -6617,6 +6741,11 @@ export interface components {
             solver: string;
             step: number;
         };
+        OutlineCreate: {
+            name?: string;
+            /** @description the scrap's outline, [[x, y], …] in photo pixels (its corners, clicked in order) */
+            polygon: number[][];
+        };
         Overrides: {
             /** @description dotted factor path → value, e.g. board.high_kg_per_m2_per_layer ({} for none) */
             factors: {
@@ -6782,9 +6911,13 @@ export interface components {
         PhotoView: {
             height_px: number;
             id: string;
+            /** @description the uploaded file's name */
+            name: string;
             pixels_per_inch: number;
             /** @description the 1-inch square's corners, px */
             square: number[][];
+            /** @description [x, y, w, h] px regions that may hold a scrap no outline covers (faint against the background): look there */
+            uncertain: number[][];
             width_px: number;
         };
         Piece: {
@@ -7177,6 +7310,8 @@ export interface components {
                 [key: string]: string[];
             };
             name: string;
+            /** @description the photos its scraps were cut from */
+            photos: components["schemas"]["PhotoView"][];
             scraps: components["schemas"]["SetScrap"][];
             total_area_in2: number;
             version: number;
