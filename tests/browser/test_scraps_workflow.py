@@ -425,3 +425,71 @@ def test_rail_fence_starts_from_a_length_that_completes_the_block(desk, server, 
         timeout=600_000)
     expect(page.get_by_test_id("metric-strips")).to_have_text("12", timeout=60_000)
     expect(page.get_by_test_id("block-complete")).to_have_text("A whole block.")
+
+
+def test_a_photo_and_its_outlines_reopen_after_a_reload_and_a_missed_scrap_is_added_by_its_corners(desk, server):
+    # issue 21 item 5: outlines could be corrected only right after the upload; a missed scrap could not be added
+    page = desk
+    page.goto("/scraps/")
+    page.get_by_label("New set name").fill("Photo outlines")
+    page.get_by_role("button", name="Create set").click()
+    page.get_by_label(re.compile("Photos of scraps")).set_input_files(str(PHOTO))
+    overlay = page.get_by_role("img", name=re.compile("4 scraps found"))
+    expect(overlay.locator("polygon.scrap-outline")).to_have_count(4, timeout=60_000)
+    library = page.get_by_role("list", name="Scrap library")
+
+    page.reload()  # the photo and its outlines come back from the set
+    expect(page.get_by_role("img", name=re.compile("fabric_scraps_half.jpg: 4 scraps found"))).to_be_visible()
+    overlay = page.locator("figure.photo-overlay svg")  # (its name follows the count)
+    expect(overlay.locator("polygon.scrap-outline")).to_have_count(4)
+    expect(library.get_by_role("listitem")).to_have_count(4)
+    served = page.request.get(overlay.locator("image").get_attribute("href"))  # the photo itself, from the set
+    assert served.ok and served.headers["content-type"] == "image/jpeg" and served.body() == PHOTO.read_bytes()
+    photo_px = page.evaluate("() => document.querySelector('figure.photo-overlay svg').viewBox.baseVal.width")
+
+    def click_photo(x: float, y: float) -> None:
+        box = overlay.bounding_box()
+        k = box["width"] / photo_px
+        page.mouse.click(box["x"] + x * k, box["y"] + y * k)
+
+    # a scrap the extraction "missed": a strip of the table left of the scraps, clicked corner by corner
+    page.get_by_role("button", name="Add a scrap the photo missed").click()
+    for x, y in ((20, 600), (130, 600), (130, 900), (20, 900)):
+        click_photo(x, y)
+    expect(page.locator("circle.new-corner")).to_have_count(4)
+    page.get_by_role("button", name="Save scrap").click()
+    done = page.get_by_role("status").filter(has_text="Added")
+    expect(done).to_contain_text(re.compile(r'Added fabric_scraps_half\.jpg #5: 2[\d /]*" × 5[\d /]*"'))
+    expect(overlay.locator("polygon.scrap-outline")).to_have_count(5)
+    expect(library.get_by_role("listitem")).to_have_count(5)
+    shot(page, "1-scraps-added-by-corners.png")
+    done.get_by_role("button", name="Undo").click()
+    expect(overlay.locator("polygon.scrap-outline")).to_have_count(4)
+    expect(library.get_by_role("listitem")).to_have_count(4)
+
+    # a corrected outline is confirmed, and undone
+    first = overlay.locator("g[data-scrap]").first
+    width_before = first.locator("rect.scrap-rect").get_attribute("width")
+    first.locator("polygon.scrap-outline").click()
+    handles = first.locator("circle.vertex")
+    xs = handles.evaluate_all("els => els.map(e => Number(e.getAttribute('cx')))")
+    corner = handles.nth(xs.index(max(xs))).bounding_box()
+    outline = first.locator("polygon.scrap-outline").bounding_box()
+    page.mouse.move(corner["x"] + corner["width"] / 2, corner["y"] + corner["height"] / 2)
+    page.mouse.down()
+    page.mouse.move(outline["x"] + outline["width"] * 0.6, corner["y"] + corner["height"] / 2, steps=8)
+    page.mouse.up()
+    page.get_by_role("button", name="Save outline").click()
+    saved = page.get_by_role("status").filter(has_text="Saved the outline of")
+    expect(saved).to_contain_text("it is now")
+    assert float(first.locator("rect.scrap-rect").get_attribute("width")) < float(width_before)
+    saved.get_by_role("button", name="Undo").click()
+    expect(first.locator("rect.scrap-rect")).to_have_attribute("width", width_before)
+
+    page.reload()  # and it stays as undone
+    expect(page.get_by_role("img", name=re.compile("4 scraps found"))).to_be_visible()
+    expect(overlay.locator("g[data-scrap]").first.locator("rect.scrap-rect")).to_have_attribute("width", width_before)
+    page.set_viewport_size({"width": 390, "height": 844})
+    expect(overlay).to_be_visible()
+    assert page.evaluate("() => document.documentElement.scrollWidth") <= 390
+    shot(page, "1-scraps-photo-phone.png")

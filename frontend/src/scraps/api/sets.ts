@@ -27,6 +27,16 @@ export const uploadImage = (setId: string, file: File, ppi: number, onProgress: 
 
 export const scrapImageUrl = (setId: string, scrapId: string) => `/api/scraps/sets/${setId}/scraps/${scrapId}/image`
 
+export type Photo = Schemas['PhotoView']
+export type Point = [number, number]
+export const photoUrl = (setId: string, photoId: string) => `/api/scraps/sets/${setId}/photos/${photoId}`
+/** A scrap the extraction missed, by its outline (corners in photo pixels). */
+export const addOutline = (setId: string, photoId: string, polygon: Point[], name?: string) =>
+  api.post<{ set: ScrapSet; added: string[] }>(`/api/scraps/sets/${setId}/photos/${photoId}/scraps`, {
+    polygon,
+    ...(name ? { name } : {}),
+  })
+
 /** Inches as a sewist reads them, to the nearest 1/8: 3 3/8". */
 export function inches(value: number): string {
   const eighths = Math.round(value * 8)

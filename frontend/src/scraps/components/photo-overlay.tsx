@@ -1,69 +1,120 @@
 import { toApiError } from '@/common/api-client'
-import { type PointerEvent, useRef, useState } from 'react'
+import { type PointerEvent, type MouseEvent, useRef, useState } from 'react'
 import type { ApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
-import { type PhotoResult, type ScrapSet, deleteScrap, editScrap, inches } from '../api/sets'
+import {
+  type Photo,
+  type Point,
+  type ScrapSet,
+  addOutline,
+  deleteScrap,
+  editScrap,
+  inches,
+  photoUrl,
+} from '../api/sets'
 
-type Point = [number, number]
+/** The last change, said in words, and how to take it back. */
+interface Done {
+  text: string
+  undo: () => Promise<ScrapSet>
+}
 
 /**
- * The photo with what extraction found drawn over it: outlines, inscribed rectangles, the 1-inch square.
- * Click an outline to correct it: drag its corner handles, then save; the server recomputes the scrap.
+ * A photo of the set with what extraction found drawn over it: outlines, inscribed rectangles, the 1-inch square,
+ * and (orange) regions it was unsure of. It is read from the set, so it reopens after a reload. Click an outline
+ * to correct it (drag its corner handles, then save); "Add a scrap" takes a missed one by clicking its corners.
+ * Every save, addition and deletion is confirmed in words with an Undo.
  */
 export function PhotoOverlay({
-  src,
-  result,
-  name,
   set,
+  photo,
   onChange,
 }: {
-  src: string
-  result: PhotoResult
-  name: string
   set: ScrapSet
+  photo: Photo
   onChange: (s: ScrapSet) => void
 }) {
-  const { photo, added } = result
-  const found = set.scraps.filter((s) => added.includes(s.id))
+  const found = set.scraps.filter((s) => s.source?.photo === photo.id)
   const stroke = Math.max(2, photo.width_px / 300)
   const svg = useRef<SVGSVGElement>(null)
   const [editing, setEditing] = useState<{ id: string; points: Point[] } | null>(null)
+  const [adding, setAdding] = useState<Point[] | null>(null)
   const [dragging, setDragging] = useState<number | null>(null)
   const [error, setError] = useState<ApiError | null>(null)
+  const [done, setDone] = useState<Done | null>(null)
 
-  const toPhoto = (e: PointerEvent): Point => {
+  const toPhoto = (e: PointerEvent | MouseEvent): Point => {
     const m = svg.current!.getScreenCTM()!.inverse()
     const p = new DOMPoint(e.clientX, e.clientY).matrixTransform(m)
     return [Math.round(p.x), Math.round(p.y)]
   }
-  const save = async () => {
-    if (!editing) return
+  const size = (s: ScrapSet, id: string) => {
+    const scrap = s.scraps.find((x) => x.id === id)
+    return scrap ? `${inches(scrap.width_in)} × ${inches(scrap.height_in)}` : ''
+  }
+  const run = async (change: () => Promise<void>) => {
     try {
-      onChange(await editScrap(set.id, editing.id, { polygon: editing.points }))
-      setEditing(null)
+      await change()
     } catch (e) {
       setError(toApiError(e))
     }
   }
 
-  const remove = async () => {
-    if (!editing) return
-    try {
+  const save = () =>
+    run(async () => {
+      if (!editing) return
+      const scrap = found.find((s) => s.id === editing.id)!
+      const before = scrap.source!.polygon as Point[]
+      const next = await editScrap(set.id, editing.id, { polygon: editing.points })
+      onChange(next)
+      setEditing(null)
+      setDone({
+        text: `Saved the outline of ${scrap.name}: it is now ${size(next, scrap.id)}.`,
+        undo: () => editScrap(set.id, scrap.id, { polygon: before }),
+      })
+    })
+
+  const remove = () =>
+    run(async () => {
+      if (!editing) return
+      const scrap = found.find((s) => s.id === editing.id)!
+      const outline = scrap.source!.polygon as Point[]
       onChange(await deleteScrap(set.id, editing.id))
       setEditing(null)
-    } catch (e) {
-      setError(toApiError(e))
-    }
-  }
+      setDone({
+        text: `Deleted ${scrap.name}.`,
+        undo: async () => (await addOutline(set.id, photo.id, outline, scrap.name)).set,
+      })
+    })
 
+  const add = () =>
+    run(async () => {
+      if (!adding || adding.length < 3) return
+      const r = await addOutline(set.id, photo.id, adding)
+      onChange(r.set)
+      setAdding(null)
+      const id = r.added[0]
+      const name = r.set.scraps.find((x) => x.id === id)?.name ?? 'the scrap'
+      setDone({ text: `Added ${name}: ${size(r.set, id)}.`, undo: () => deleteScrap(set.id, id) })
+    })
+
+  const undo = () =>
+    run(async () => {
+      if (!done) return
+      onChange(await done.undo())
+      setDone(null)
+    })
+
+  const label = `${photo.name}: ${found.length} scraps found, ${photo.pixels_per_inch.toFixed(0)} pixels per inch`
   return (
-    <figure className="photo-overlay">
+    <figure className="photo-overlay" data-photo={photo.id}>
       <ErrorBanner error={error} onDismiss={() => setError(null)} />
       <svg
         ref={svg}
         viewBox={`0 0 ${photo.width_px} ${photo.height_px}`}
         role="img"
-        aria-label={`${name}: ${found.length} scraps found, ${photo.pixels_per_inch.toFixed(0)} pixels per inch`}
+        aria-label={label}
+        className={adding ? 'adding' : undefined}
         onPointerMove={(e) => {
           if (editing && dragging !== null) {
             const points = editing.points.slice()
@@ -72,8 +123,9 @@ export function PhotoOverlay({
           }
         }}
         onPointerUp={() => setDragging(null)}
+        onClick={(e) => adding && setAdding([...adding, toPhoto(e)])}
       >
-        <image href={src} width={photo.width_px} height={photo.height_px} />
+        <image href={photoUrl(set.id, photo.id)} width={photo.width_px} height={photo.height_px} />
         <polygon
           points={photo.square.map((p) => p.join(',')).join(' ')}
           fill="none"
@@ -82,100 +134,145 @@ export function PhotoOverlay({
         >
           <title>1-inch calibration square</title>
         </polygon>
-        {found.map((s) =>
-          s.source ? (
-            <g key={s.id} data-scrap={s.id}>
-              <polygon
-                className="scrap-outline"
-                points={(editing?.id === s.id ? editing.points : s.source.polygon).map((p) => p.join(',')).join(' ')}
-                fill="rgba(0,0,0,0.01)"
-                stroke={editing?.id === s.id ? '#ffd000' : '#3ddc84'}
-                strokeWidth={stroke}
-                style={{ cursor: 'pointer' }}
-                onClick={() => editing?.id !== s.id && setEditing({ id: s.id, points: s.source!.polygon as Point[] })}
-              >
-                <title>{`${s.name}: click to correct its outline`}</title>
-              </polygon>
-              <rect
-                className="scrap-rect"
-                x={s.source.rect_px[0]}
-                y={s.source.rect_px[1]}
-                width={s.source.rect_px[2]}
-                height={s.source.rect_px[3]}
-                fill="none"
-                stroke="#ffffff"
-                strokeDasharray={`${stroke * 4} ${stroke * 2}`}
-                strokeWidth={stroke}
-                pointerEvents="none"
-              />
-              <text
-                x={s.source.rect_px[0] + stroke * 4}
-                y={s.source.rect_px[1] + stroke * 12}
-                fontSize={stroke * 10}
-                fill="#ffffff"
-                stroke="#000000"
-                strokeWidth={stroke / 3}
-                pointerEvents="none"
-              >
-                {`${inches(s.width_in)} × ${inches(s.height_in)}`}
-              </text>
-              {editing?.id === s.id &&
-                editing.points.map((p, k) => (
+        {photo.uncertain.map(([x, y, w, h], k) => (
+          <rect
+            key={`u${k}`}
+            className="uncertain-region"
+            x={x}
+            y={y}
+            width={w}
+            height={h}
+            fill="rgba(255,140,0,0.12)"
+            stroke="#ff8c00"
+            strokeDasharray={`${stroke * 3} ${stroke * 2}`}
+            strokeWidth={stroke}
+            pointerEvents="none"
+          >
+            <title>Extraction was unsure here: if a scrap lies here, add it by its corners</title>
+          </rect>
+        ))}
+        {found.map((s) => (
+          <g key={s.id} data-scrap={s.id}>
+            <polygon
+              className="scrap-outline"
+              points={(editing?.id === s.id ? editing.points : s.source!.polygon).map((p) => p.join(',')).join(' ')}
+              fill="rgba(0,0,0,0.01)"
+              stroke={editing?.id === s.id ? '#ffd000' : '#3ddc84'}
+              strokeWidth={stroke}
+              style={{ cursor: adding ? 'crosshair' : 'pointer' }}
+              onClick={() =>
+                !adding && editing?.id !== s.id && setEditing({ id: s.id, points: s.source!.polygon as Point[] })
+              }
+            >
+              <title>{`${s.name}: click to correct its outline`}</title>
+            </polygon>
+            <rect
+              className="scrap-rect"
+              x={s.source!.rect_px[0]}
+              y={s.source!.rect_px[1]}
+              width={s.source!.rect_px[2]}
+              height={s.source!.rect_px[3]}
+              fill="none"
+              stroke="#ffffff"
+              strokeDasharray={`${stroke * 4} ${stroke * 2}`}
+              strokeWidth={stroke}
+              pointerEvents="none"
+            />
+            <text
+              x={s.source!.rect_px[0] + stroke * 4}
+              y={s.source!.rect_px[1] + stroke * 12}
+              fontSize={stroke * 10}
+              fill="#ffffff"
+              stroke="#000000"
+              strokeWidth={stroke / 3}
+              pointerEvents="none"
+            >
+              {`${inches(s.width_in)} × ${inches(s.height_in)}`}
+            </text>
+            {editing?.id === s.id &&
+              editing.points.map((p, k) => (
+                <circle
+                  key={k}
+                  className="vertex"
+                  cx={p[0]}
+                  cy={p[1]}
+                  r={stroke * 4}
+                  fill="#ffd000"
+                  stroke="#000"
+                  strokeWidth={stroke / 2}
+                  style={{ cursor: 'move', touchAction: 'none' }}
+                  onPointerDown={(e) => {
+                    e.preventDefault()
+                    setDragging(k)
+                  }}
+                  onDoubleClick={() =>
+                    // a triangle is the least an outline can be
+                    editing.points.length > 3 &&
+                    setEditing({ ...editing, points: editing.points.filter((_, j) => j !== k) })
+                  }
+                >
+                  <title>Drag to move; double-click to remove this point</title>
+                </circle>
+              ))}
+            {editing?.id === s.id &&
+              editing.points.map((p, k) => {
+                const q = editing.points[(k + 1) % editing.points.length]
+                const mid: Point = [Math.round((p[0] + q[0]) / 2), Math.round((p[1] + q[1]) / 2)]
+                return (
                   <circle
-                    key={k}
-                    className="vertex"
-                    cx={p[0]}
-                    cy={p[1]}
-                    r={stroke * 4}
-                    fill="#ffd000"
+                    key={`m${k}`}
+                    className="vertex-add"
+                    cx={mid[0]}
+                    cy={mid[1]}
+                    r={stroke * 2.5}
+                    fill="#ffffff"
                     stroke="#000"
                     strokeWidth={stroke / 2}
-                    style={{ cursor: 'move', touchAction: 'none' }}
+                    style={{ cursor: 'copy', touchAction: 'none' }}
                     onPointerDown={(e) => {
+                      // a new point on this edge, dragged at once
                       e.preventDefault()
-                      setDragging(k)
+                      const points = editing.points.slice()
+                      points.splice(k + 1, 0, mid)
+                      setEditing({ ...editing, points })
+                      setDragging(k + 1)
                     }}
-                    onDoubleClick={() =>
-                      // a triangle is the least an outline can be
-                      editing.points.length > 3 &&
-                      setEditing({ ...editing, points: editing.points.filter((_, j) => j !== k) })
-                    }
                   >
-                    <title>Drag to move; double-click to remove this point</title>
+                    <title>Drag to add a point here</title>
                   </circle>
-                ))}
-              {editing?.id === s.id &&
-                editing.points.map((p, k) => {
-                  const q = editing.points[(k + 1) % editing.points.length]
-                  const mid: Point = [Math.round((p[0] + q[0]) / 2), Math.round((p[1] + q[1]) / 2)]
-                  return (
-                    <circle
-                      key={`m${k}`}
-                      className="vertex-add"
-                      cx={mid[0]}
-                      cy={mid[1]}
-                      r={stroke * 2.5}
-                      fill="#ffffff"
-                      stroke="#000"
-                      strokeWidth={stroke / 2}
-                      style={{ cursor: 'copy', touchAction: 'none' }}
-                      onPointerDown={(e) => {
-                        // a new point on this edge, dragged at once
-                        e.preventDefault()
-                        const points = editing.points.slice()
-                        points.splice(k + 1, 0, mid)
-                        setEditing({ ...editing, points })
-                        setDragging(k + 1)
-                      }}
-                    >
-                      <title>Drag to add a point here</title>
-                    </circle>
-                  )
-                })}
-            </g>
-          ) : null,
+                )
+              })}
+          </g>
+        ))}
+        {adding && adding.length > 0 && (
+          <g className="new-outline" pointerEvents="none">
+            <polygon
+              points={adding.map((p) => p.join(',')).join(' ')}
+              fill="rgba(255,208,0,0.15)"
+              stroke="#ffd000"
+              strokeWidth={stroke}
+            />
+            {adding.map((p, k) => (
+              <circle key={k} className="new-corner" cx={p[0]} cy={p[1]} r={stroke * 4} fill="#ffd000" stroke="#000" />
+            ))}
+          </g>
         )}
       </svg>
+      {photo.uncertain.length > 0 && (
+        <p className="photo-warning" role="alert">
+          Extraction was unsure about {photo.uncertain.length === 1 ? 'one part' : `${photo.uncertain.length} parts`}{' '}
+          of this photo (orange): a scrap there may be faint against the background. If one is, add it with “Add a
+          scrap” and click its corners.
+        </p>
+      )}
+      {done && (
+        <p className="outline-done" role="status">
+          {done.text}{' '}
+          <button type="button" className="secondary" onClick={() => void undo()}>
+            Undo
+          </button>
+        </p>
+      )}
       {editing && (
         <div className="outline-actions">
           <button type="button" onClick={() => void save()}>
@@ -193,9 +290,40 @@ export function PhotoOverlay({
           </span>
         </div>
       )}
+      {adding ? (
+        <div className="outline-actions">
+          <button type="button" disabled={adding.length < 3} onClick={() => void add()}>
+            Save scrap
+          </button>{' '}
+          <button type="button" disabled={adding.length === 0} onClick={() => setAdding(adding.slice(0, -1))}>
+            Remove last corner
+          </button>{' '}
+          <button type="button" onClick={() => setAdding(null)}>
+            Cancel
+          </button>{' '}
+          <span>
+            Click the missed scrap's corners in order around it ({adding.length} so far; at least 3), then save.
+          </span>
+        </div>
+      ) : (
+        !editing && (
+          <div className="outline-actions">
+            <button
+              type="button"
+              className="secondary"
+              onClick={() => {
+                setDone(null)
+                setAdding([])
+              }}
+            >
+              Add a scrap the photo missed
+            </button>
+          </div>
+        )
+      )}
       <figcaption>
-        {name}: {found.length} scraps found at {photo.pixels_per_inch.toFixed(1)} pixels per inch. Green: outline
-        (click to correct it); dashed white: the rectangle that will be cut; blue: the 1-inch square.
+        {photo.name}: {found.length} scraps found at {photo.pixels_per_inch.toFixed(1)} pixels per inch. Green:
+        outline (click to correct it); dashed white: the rectangle that will be cut; blue: the 1-inch square.
       </figcaption>
     </figure>
   )

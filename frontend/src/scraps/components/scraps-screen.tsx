@@ -3,7 +3,6 @@ import { useEffect, useState } from 'react'
 import type { ApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
 import {
-  type PhotoResult,
   type ScrapSet,
   type SetSummary,
   createSet,
@@ -40,7 +39,6 @@ interface Upload {
   name: string
   fraction: number
   error?: string
-  photo?: { src: string; result: PhotoResult }
 }
 
 /** Screen 1: scrap sets, photo / image / CSV uploads with a progress bar each, and the scrap library. */
@@ -90,10 +88,7 @@ export function ScrapsScreen() {
       const progress = (fraction: number) => patch({ fraction })
       const request =
         kind === 'photo'
-          ? uploadPhoto(current.id, file, progress).then((r) => {
-              patch({ photo: { src: URL.createObjectURL(file), result: r } })
-              return r.set
-            })
+          ? uploadPhoto(current.id, file, progress).then((r) => r.set)
           : kind === 'csv'
             ? uploadCsv(current.id, file, progress).then((r) => r.set)
             : uploadImage(current.id, file, ppi, progress).then((r) => r.set)
@@ -214,18 +209,10 @@ export function ScrapsScreen() {
               </li>
             ))}
           </ul>
-          {uploads
-            .filter((u) => u.photo)
-            .map((u) => (
-              <PhotoOverlay
-                key={u.key}
-                src={u.photo!.src}
-                result={u.photo!.result}
-                name={u.name}
-                set={current}
-                onChange={setCurrent}
-              />
-            ))}
+          {/* from the set itself, newest first: a photo and its outlines reopen after a reload */}
+          {[...current.photos].reverse().map((p) => (
+            <PhotoOverlay key={p.id} set={current} photo={p} onChange={setCurrent} />
+          ))}
           <h3>Library</h3>
           <p aria-live="polite" className="library-summary">
             {current.count} scraps, {current.total_area_in2.toFixed(1)} in² in all
