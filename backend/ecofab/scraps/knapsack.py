@@ -43,7 +43,7 @@ def least_cost_cover(units: np.ndarray, costs: np.ndarray, group_starts: np.ndar
     n_groups = group_starts.shape[0] - 1
     best = np.full(hi + 1, np.inf)
     best[0] = 0.0
-    pick = np.full((n_groups if trace else 0, hi + 1), -1, dtype=np.int16)
+    pick = np.full((n_groups if trace else 0, hi + 1), -1, dtype=np.int8)  # a scrap has at most two edges
     top = 0  # the longest sum reached so far: nothing beyond it is finite yet
     new = best.copy()
     for g in range(n_groups):

@@ -397,10 +397,10 @@ class PackingSession:
 
         Greedy least waste can end above the waste goal (``WASTE_SHARE_GOAL``: Etsy bag Courthouse 2.14 %): the
         run is then made again from the same state looking one strip ahead (:meth:`_lookahead_pick`), and the
-        better block kept (within the goal, then more reuse). A Rail Fence takes the thickest thrifty strip
-        (:func:`rail_fence_pick`); if that leaves the block unfinished (thick strips use the scraps up sooner), it
-        runs again with least waste and keeps the one that got further. ``stopped_because`` says afterwards why it
-        stopped, in words.
+        better block kept (within the goal with more reuse, else the less wasteful). A Rail Fence takes the
+        thickest thrifty strip (:func:`rail_fence_pick`); if that leaves the block unfinished (thick strips use the
+        scraps up sooner), it runs again with least waste and keeps the one that got further. ``stopped_because``
+        says afterwards why it stopped, in words.
 
         Each step's search is bounded by ``max_solves`` (work) first; ``time_budget_s`` is a ceiling per step, so
         the block does not depend on how busy the machine is."""
@@ -417,7 +417,9 @@ class PackingSession:
             done, key = (lambda st: bool(st.finished)), _progress_key
         else:
             plans = [None, self._lookahead_pick]
-            done, key = self._within_waste_goal, (lambda st: (self._within_waste_goal(st), st.reused_in2))
+            # within the goal: more reuse; outside it: less waste
+            done, key = self._within_waste_goal, (lambda st: (True, st.reused_in2) if self._within_waste_goal(st)
+                                                  else (False, -st.wasted_in2))
         start, history = self.cursor, self.states[: self.cursor + 1]
         best: tuple[list[PackingState], int, str | None] | None = None
         for pick in plans:

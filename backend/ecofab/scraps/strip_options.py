@@ -322,6 +322,10 @@ def _load_kernel() -> None:
         _kernel_ready = True
 
 
+#: a traced knapsack keeps one byte per scrap and length unit; beyond this many (a huge set and a very long side)
+#: each part is a MIP instead
+_TRACE_CELLS_MAX = 20_000_000
+
 #: resolution of the bounding DP (lengths off this grid get a rounding slack, so it stays a bound)
 _DP_UNITS_PER_IN = 100
 
@@ -352,8 +356,10 @@ class _Branches:
         self.slack = math.ceil(0.5 * ((req.target_in + req.threshold_in) / shortest + 1)) if off_grid else 0
         #: the DP alone solves a part exactly: lengths on its grid and no count or required-scrap rows (which it
         #: does not model); else each part is a MIP
+        n_scraps = len({e.scrap_id for e in edges})
         self.exact = self.slack == 0 and req.fabric_count_min is None and req.fabric_count_max is None \
-            and not req.required_scrap_ids
+            and not req.required_scrap_ids \
+            and n_scraps * ((req.target_in + req.threshold_in) * k + 1) <= _TRACE_CELLS_MAX
         # per edge, as arrays for the knapsack (edges_of lists a scrap's edges together, so a mask keeps groups)
         self.length = np.array([e.length for e in edges])
         self.thickness = np.array([e.thickness for e in edges])
@@ -370,9 +376,6 @@ class _Branches:
             self._cands[i] = (self.scrap != self.scrap[i]) & (
                 (self.thickness > tau + LENGTH_EPS_IN) | ((np.abs(self.thickness - tau) <= LENGTH_EPS_IN) & later))
         return self._cands[i]
-
-    def candidates(self, i: int) -> list[Edge]:
-        return [self.edges[int(j)] for j in np.flatnonzero(self.candidate_mask(i))]
 
     def _thickness_allowed(self, tau: float) -> bool:
         req = self.req
