@@ -13,6 +13,9 @@ from ..console import stdout_to_stderr
 
 __all__ = ["register"]
 
+#: the largest --rules / --factors file read (a rules file of thousands of rules is a few hundred kB)
+MAX_JSON_BYTES = 5_000_000
+
 
 def _board(text: str | None) -> Any:
     if not text:
@@ -27,16 +30,40 @@ def _board(text: str | None) -> Any:
     return Board(width_mm=w_mm, height_mm=h_mm, area_mm2=w_mm * h_mm, copper_layers=n)
 
 
+def _json_file(path: str, option: str) -> Any:
+    """A JSON file given to ``option``; each way it can fail is one line naming the file (exit 2)."""
+    p = Path(path)
+    if not p.is_file():
+        raise SystemExit(f"ecofab lca: {option} {path}: no such file")
+    if p.stat().st_size > MAX_JSON_BYTES:
+        raise SystemExit(f"ecofab lca: {option} {path}: larger than {MAX_JSON_BYTES // 1_000_000} MB; is it the "
+                         "right file?")
+    try:
+        return json.loads(p.read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise SystemExit(f"ecofab lca: {option} {path}: not UTF-8 text; save it as JSON") from None
+    except json.JSONDecodeError as exc:
+        raise SystemExit(f"ecofab lca: {option} {path}: not JSON: {exc.msg} at line {exc.lineno}, column "
+                         f"{exc.colno}") from None
+
+
 def _load(path: str, board: str | None, overrides: str | None):  # noqa: ANN202
     from .designs import parse_design
-    from .factors import load_factors
+    from .factors import FactorError, load_factors
     from .inventory import enrich
     from .model import DesignFileError
 
     p = Path(path)
     if not p.is_file():
         raise SystemExit(f"ecofab lca: {path}: no such file")
-    fdb = load_factors(json.loads(Path(overrides).read_text()) if overrides else None)
+    data = _json_file(overrides, "--factors") if overrides else None
+    if data is not None and not isinstance(data, dict):
+        raise SystemExit(f"ecofab lca: --factors {overrides}: give an object "
+                         '{"factors": {"path.to.factor": value}, "known_ics": [...]}')
+    try:
+        fdb = load_factors(data)
+    except FactorError as exc:
+        raise SystemExit(f"ecofab lca: --factors {overrides}: {exc}") from None
     try:
         design = parse_design(p.read_bytes(), p.name, _board(board))
     except DesignFileError as exc:
@@ -89,7 +116,10 @@ def cmd_compare(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     a, fdb = _load(args.a, args.board_a, args.factors)
     b, _ = _load(args.b, args.board_b, args.factors)
-    rules = json.loads(Path(args.rules).read_text()) if args.rules else []
+    rules = _json_file(args.rules, "--rules") if args.rules else []
+    if not isinstance(rules, list):
+        raise SystemExit(f"ecofab lca: --rules {args.rules}: give a list of rules "
+                         '[{"a": [...], "b": [...], "op": ">="}]')
     try:
         with stdout_to_stderr():
             result = compare(partial_lci(a, fdb), partial_lci(b, fdb), rules, claim=args.claim, solver=args.solver)
@@ -103,7 +133,10 @@ def cmd_compare(args: argparse.Namespace) -> int:
         return 0
     print(f"A = {a.name}, B = {b.name}")
     print(out["sentence"])
-    print(f"coverage of B (A > B): {out['coverage_b']:.0%}; of A (B > A): {out['coverage_a']:.0%}; "
+    def share(value: float | None) -> str:
+        return "not asked" if value is None else f"{value:.0%}"
+
+    print(f"coverage of B (A > B): {share(out['coverage_b'])}; of A (B > A): {share(out['coverage_a'])}; "
           f"{out['seconds']:.3f} s with {out['solver']}")
     print(f"cancelled as identical: {len(out['cancelled'])}; heuristic edges: {len(out['edges'])}; "
           f"conflicts removed: {len(out['conflicts'])}")

@@ -61,8 +61,10 @@ class ComparisonResult:
     edges: list[Edge]
     conflicts: list[Conflict]
     explanations: dict[str, list[dict[str, Any]]]
-    coverage_b: float
-    coverage_a: float
+    #: share of B covered when A > B is asked (None: that direction was not computed, as with ``claim="B>A"``)
+    coverage_b: float | None
+    #: share of A covered when B > A is asked (None when not computed)
+    coverage_a: float | None
     seconds: float
     solver: str
     rules: list[dict[str, Any]] = field(default_factory=list)
@@ -80,7 +82,8 @@ class ComparisonResult:
                 "a_over_b": direction(self.a_over_b), "b_over_a": direction(self.b_over_a),
                 "cancelled": [c.to_dict() for c in self.cancelled], "edges": [e.to_dict() for e in self.edges],
                 "conflicts": [c.to_dict() for c in self.conflicts], "explanations": self.explanations,
-                "coverage_b": round(self.coverage_b, 4), "coverage_a": round(self.coverage_a, 4),
+                "coverage_b": None if self.coverage_b is None else round(self.coverage_b, 4),
+                "coverage_a": None if self.coverage_a is None else round(self.coverage_a, 4),
                 "unmatched_a": (main.unmatched_x if main and main.x == "A" else main.unmatched_y if main else []),
                 "unmatched_b": (main.unmatched_y if main and main.x == "A" else main.unmatched_x if main else []),
                 "seconds": round(self.seconds, 4), "solver": self.solver, "rules": self.rules}
@@ -262,8 +265,9 @@ def compare(lci_a: PartialLci, lci_b: PartialLci, rules: list[dict[str, Any]] | 
     na, nb = len(lci_a.parts), len(lci_b.parts)
     cancelled_a = na - len(left_a)
     cancelled_b = nb - len(left_b)
-    cov_b = (cancelled_b + len(ab.covered)) / nb if ab and nb else 0.0
-    cov_a = (cancelled_a + len(ba.covered)) / na if ba and na else 0.0
+    # a direction not asked for has no coverage (0.0 read as "nothing covered", which was not computed)
+    cov_b = None if ab is None else (cancelled_b + len(ab.covered)) / nb if nb else 0.0
+    cov_a = None if ba is None else (cancelled_a + len(ba.covered)) / na if na else 0.0
     if ab and ab.proven and ba and ba.proven:
         verdict = "equal"
         sentence = "A and B have the same footprint as far as the heuristics and rules tell: each covers the other."

@@ -229,8 +229,10 @@ class ResultSchema(Schema):
     edges = fields.List(fields.Nested(EdgeSchema), required=True)
     conflicts = fields.List(fields.Nested(ConflictSchema), required=True)
     explanations = fields.Nested(ExplanationsSchema, required=True)
-    coverage_b = fields.Float(required=True)
-    coverage_a = fields.Float(required=True)
+    coverage_b = fields.Float(required=True, allow_none=True,
+                              metadata={"description": "share of B covered for A > B; null when not asked (claim B>A)"})
+    coverage_a = fields.Float(required=True, allow_none=True,
+                              metadata={"description": "share of A covered for B > A; null when not asked (claim A>B)"})
     unmatched_a = answer_list(fields.String())
     unmatched_b = answer_list(fields.String())
     seconds = fields.Float(required=True)

@@ -7069,8 +7069,10 @@ export interface components {
             cancelled: components["schemas"]["Pair"][];
             claim: string;
             conflicts: components["schemas"]["Conflict"][];
-            coverage_a: number;
-            coverage_b: number;
+            /** @description share of A covered for B > A; null when not asked (claim A>B) */
+            coverage_a: number | null;
+            /** @description share of B covered for A > B; null when not asked (claim B>A) */
+            coverage_b: number | null;
             edges: components["schemas"]["Edge"][];
             explanations: components["schemas"]["Explanations"];
             rules: components["schemas"]["NormalisedRule"][];

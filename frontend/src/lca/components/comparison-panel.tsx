@@ -15,6 +15,9 @@ import {
   updateRule,
 } from '../api/lca'
 
+/** A coverage share as a percentage; a direction that was not asked for has none. */
+const share = (value: number | null | undefined) => (value == null ? 'not asked' : `${Math.round(value * 100)}%`)
+
 function PartTable({ side, lci, result }: { side: 'a' | 'b'; lci: LciPart[]; result: Result }) {
   const reasons = matchReasons(result, side)
   const label = side.toUpperCase()
@@ -281,7 +284,7 @@ export function ComparisonResult({ result, designA, designB }: { result: Result;
         {result.sentence}
       </p>
       <p className="muted">
-        Coverage: {Math.round(result.coverage_b * 100)}% of B (A &gt; B), {Math.round(result.coverage_a * 100)}% of A (B &gt; A) ·{' '}
+        Coverage: {share(result.coverage_b)} of B (A &gt; B), {share(result.coverage_a)} of A (B &gt; A) ·{' '}
         {result.cancelled.length} identical parts cancelled · {result.edges.length} heuristic edges · {result.conflicts.length}{' '}
         conflicts removed · {result.seconds.toFixed(3)} s ({result.solver})
       </p>
