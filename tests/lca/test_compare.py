@@ -112,3 +112,32 @@ def test_same_size_passives_cancel_piece_by_piece_and_the_rest_is_compared_by_si
     # B keeps two 0402 capacitors, A six 0402 resistors and two 0603 capacitors: A dominates
     assert r.verdict == "A>B"
     assert any(e.heuristic == "passive package size" for e in r.edges)
+
+
+def board(area_mm2, layers):
+    return LciPart("Board", "board", "Board", "board", attrs={"area_mm2": area_mm2, "copper_layers": layers})
+
+
+@pytest.mark.parametrize("a, b, cancels", [
+    ((1000.0, 2), (1000.0, 2), True),    # the same board
+    ((1000.0, 2), (1090.0, 2), True),    # 9 % apart: within the 10 % tolerance
+    ((1000.0, 4), (2000.0, 2), True),    # equal area × layers
+    ((1000.0, 2), (1120.0, 2), False),   # 12 % apart: B's board is the larger
+    ((1000.0, 2), (1000.0, 4), False),   # twice the copper
+])
+def test_bare_boards_of_equal_area_times_layers_cancel(a, b, cancels):
+    # issue 22 item 1: a board compared with itself stayed unmatched, so "equal" could not be reached
+    r = compare(inv("A", board(*a)), inv("B", board(*b)))
+    assert (r.verdict == "equal") == cancels
+    assert [c.heuristic for c in r.cancelled] == (["same board size"] if cancels else [])
+    if not cancels:  # then the size edge decides, the larger board's way
+        assert r.verdict == "B>A" and [(e.heuristic, e.direction) for e in r.edges] == [("board size", -1)]
+
+
+def test_every_fixture_board_compared_with_itself_is_equal():
+    from tests.lca.helpers import IOT, LEONARDO, MKR_FOX, OLIMEX_A, PRO_MICRO, UNO_WIFI, lci
+
+    for name in (UNO_WIFI, MKR_FOX, LEONARDO, IOT, OLIMEX_A, PRO_MICRO):
+        r = compare(lci(name), lci(name))
+        assert r.verdict == "equal", (name, r.sentence)
+        assert r.coverage_a == r.coverage_b == 1.0

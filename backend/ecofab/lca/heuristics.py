@@ -71,6 +71,16 @@ def _norm(s: str) -> str:
 
 
 def _identical(a: LciPart, b: LciPart, tol: float) -> tuple[str, str] | None:
+    if a.kind == "board" and b.kind == "board":
+        # bare boards of equal area × copper layers (within the tolerance) have the same footprint: without this a
+        # board compared with itself stayed unmatched and "equal" could never be reached
+        sa, sb = _board_size(a), _board_size(b)
+        # "the same" is exactly "neither is the larger" of the board-size edge below, so no pair is both
+        if sa is not None and sb is not None and not _bigger(sa, sb, tol) and not _bigger(sb, sa, tol):
+            return "same board size", (f"board A {a.attrs['area_mm2']:.0f} mm² × {a.attrs['copper_layers']} layers "
+                                       f"and board B {b.attrs['area_mm2']:.0f} mm² × {b.attrs['copper_layers']} "
+                                       f"layers are within {tol:.0%} of each other")
+        return None
     if a.kind != "component" or b.kind != "component" or a.cls != b.cls:
         return None
     if a.cls == "ic":
@@ -92,6 +102,12 @@ def _identical(a: LciPart, b: LciPart, tol: float) -> tuple[str, str] | None:
         return "equivalent process", (f"both are {a.cls}s in {a.package_norm or f'{a.pads}-pad packages'} of the "
                                       f"same size ({a.body_area_mm2:.1f} / {b.body_area_mm2:.1f} mm²)")
     return None
+
+
+def _board_size(p: LciPart) -> float | None:
+    """Area × copper layers (mm²), or None when the area is not known."""
+    area, layers = p.attrs.get("area_mm2"), p.attrs.get("copper_layers")
+    return None if area is None or not layers else float(area) * int(layers)
 
 
 def cancel_identical(parts_a: list[LciPart], parts_b: list[LciPart], tol: float = TOLERANCE
