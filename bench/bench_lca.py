@@ -11,10 +11,13 @@ from __future__ import annotations
 
 import contextlib
 import itertools
+import json
 import os
 import random
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -96,6 +99,30 @@ def main() -> int:
                 edges = len(r.edges)
             row[solver] = (statistics.median(times), edges)
         print(f"{n:>10} {row['highs'][1]:>7} {row['highs'][0]:>8.3f} {row['cbc'][0]:>8.3f}")
+
+    print("\nThe whole `ecofab lca compare` of two KiCad boards, wall time from the shell (issue 22 goal < 0.5 s; "
+          "KiCad parsing < 100 ms a board). Cold: a fresh data directory; cached: the designs read from the cache")
+    kicad = sorted(DATA.glob("kicad/*.kicad_pcb"))
+    if len(kicad) >= 2:
+        import sexpdata
+
+        from ecofab.lca.sexp import read_sexp
+
+        for path in kicad[:3]:
+            text = path.read_text()
+            ours, _ = timed(lambda text=text: read_sexp(text))
+            theirs, _ = timed(lambda text=text: sexpdata.loads(text), repeat=1)
+            print(f"  {path.name:<44} reader {ours:.3f} s (sexpdata {theirs:.3f} s)")
+        a, b = kicad[0], kicad[1]
+        with tempfile.TemporaryDirectory() as data_dir:
+            env = {**os.environ, "ECOFAB_DATA_DIR": data_dir}
+            for label in ("cold", "cached", "cached"):
+                t = time.perf_counter()
+                proc = subprocess.run([sys.executable, "-m", "ecofab.cli", "lca", "compare", str(a), str(b), "--json"],
+                                      capture_output=True, text=True, env=env)
+                wall = time.perf_counter() - t
+                seconds = json.loads(proc.stdout)["seconds"] if proc.returncode == 0 else proc.stderr[-200:]
+                print(f"  {a.name} vs {b.name}, {label}: {wall:.2f} s wall; in the command {seconds}")
 
     print("\nAutomatic coverage (no rules): the case-study boards, then the mean over every ordered pair")
     print(f"{'A':<36} {'B':<36} {'verdict':>9} {'cov B':>6} {'overall':>8} {'s':>6}")

@@ -62,3 +62,32 @@ def test_a_one_sided_claim_has_no_coverage_for_the_other_side(tmp_path, capsys):
     assert out["coverage_a"] is None and out["b_over_a"] is None and isinstance(out["coverage_b"], float)
     assert main(["lca", "compare", board, board, "--claim", "B>A"]) == 0
     assert "of B (A > B): not asked" in capsys.readouterr().out
+
+
+def test_a_design_compared_again_is_read_from_the_cache(tmp_path, capsys, monkeypatch):
+    # issue 22 item 5: parsing is most of a whole compare; a design is kept by its content's hash
+    from ecofab.lca import designs
+
+    monkeypatch.setenv("ECOFAB_DATA_DIR", str(tmp_path / "data"))
+    _files(tmp_path)
+    board = str(tmp_path / IOT)
+    calls = []
+    real = designs.parse_design
+    monkeypatch.setattr(designs, "parse_design", lambda *a, **k: calls.append(a[1]) or real(*a, **k))
+    assert main(["lca", "compare", board, board, "--json"]) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert calls == [IOT]  # B is the same bytes: read from the cache A just wrote
+    assert set(first["seconds"]) == {"parse", "solve", "total"}
+    assert main(["lca", "compare", board, board, "--json"]) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert calls == [IOT] and again["verdict"] == first["verdict"] == "equal"
+    # a damaged cache entry is parsed again, not trusted
+    for entry in (tmp_path / "data" / "cache" / "lca-designs").glob("*.json"):
+        entry.write_text("{broken")
+    assert main(["lca", "compare", board, board, "--json"]) == 0
+    assert calls == [IOT, IOT]
+    # other bytes are another design
+    (tmp_path / IOT).write_bytes(board_bytes(IOT).replace(b"</eagle>", b"</eagle>\n"))
+    assert main(["lca", "compare", board, board, "--json"]) == 0
+    assert calls == [IOT, IOT, IOT]
+    capsys.readouterr()

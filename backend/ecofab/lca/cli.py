@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -47,8 +49,50 @@ def _json_file(path: str, option: str) -> Any:
                          f"{exc.colno}") from None
 
 
-def _load(path: str, board: str | None, overrides: str | None):  # noqa: ANN202
+#: parsed designs kept in the data directory's cache (newest first); each is a few hundred kB of JSON at most
+DESIGN_CACHE_ENTRIES = 200
+_PARSER_MODULES = ("designs", "parse_kicad", "parse_eagle", "sexp", "classify", "model", "outline")
+
+
+def _parser_stamp() -> str:
+    """A digest of the parsers' own source: a cached design is used only by the code that made it."""
+    here = Path(__file__).parent
+    h = hashlib.sha256()
+    for name in _PARSER_MODULES:
+        h.update((here / f"{name}.py").read_bytes())
+    return h.hexdigest()[:16]
+
+
+def _parse_cached(data: bytes, name: str, board: Any) -> Any:
+    """``parse_design`` with the result kept by content hash under the data directory (``cache/lca-designs``):
+    comparing a board again skips the parse (0.1–0.2 s for a KiCad board, most of a whole compare). The cache
+    is only a speed-up: an unreadable or unwritable one is ignored."""
+    from ..config import load_settings
     from .designs import parse_design
+    from .model import Design
+
+    key = hashlib.sha256(b"\0".join([data, name.encode(), repr(board).encode(), _parser_stamp().encode()]))
+    folder = load_settings().data_dir / "cache" / "lca-designs"
+    path = folder / f"{key.hexdigest()}.json"
+    try:
+        return Design.from_dict(json.loads(path.read_text()))
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
+    design = parse_design(data, name, board)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(design.to_dict()))
+        tmp.replace(path)  # atomic: a concurrent reader sees the whole file or none
+        entries = sorted(folder.glob("*.json"), key=lambda q: q.stat().st_mtime, reverse=True)
+        for old in entries[DESIGN_CACHE_ENTRIES:]:
+            old.unlink(missing_ok=True)
+    except OSError:
+        pass
+    return design
+
+
+def _load(path: str, board: str | None, overrides: str | None):  # noqa: ANN202
     from .factors import FactorError, load_factors
     from .inventory import enrich
     from .model import DesignFileError
@@ -65,7 +109,7 @@ def _load(path: str, board: str | None, overrides: str | None):  # noqa: ANN202
     except FactorError as exc:
         raise SystemExit(f"ecofab lca: --factors {overrides}: {exc}") from None
     try:
-        design = parse_design(p.read_bytes(), p.name, _board(board))
+        design = _parse_cached(p.read_bytes(), p.name, _board(board))
     except DesignFileError as exc:
         raise SystemExit(f"ecofab lca: {exc}") from None
     return enrich(design, fdb), fdb
@@ -116,6 +160,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     a, fdb = _load(args.a, args.board_a, args.factors)
     b, _ = _load(args.b, args.board_b, args.factors)
+    parsed = time.perf_counter()
     rules = _json_file(args.rules, "--rules") if args.rules else []
     if not isinstance(rules, list):
         raise SystemExit(f"ecofab lca: --rules {args.rules}: give a list of rules "
@@ -126,7 +171,10 @@ def cmd_compare(args: argparse.Namespace) -> int:
     except RuleError as exc:
         raise SystemExit(f"ecofab lca: {args.rules}: {exc}") from None
     out = result.to_dict()
-    out["seconds"] = round(time.perf_counter() - started, 3)
+    done = time.perf_counter()
+    # reading both designs (parse, or the cache) and the comparison itself (heuristics and the two programs)
+    out["seconds"] = {"parse": round(parsed - started, 3), "solve": round(done - parsed, 3),
+                      "total": round(done - started, 3)}
     if args.json:
         json.dump(out, sys.stdout, indent=2)
         print()
@@ -137,7 +185,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         return "not asked" if value is None else f"{value:.0%}"
 
     print(f"coverage of B (A > B): {share(out['coverage_b'])}; of A (B > A): {share(out['coverage_a'])}; "
-          f"{out['seconds']:.3f} s with {out['solver']}")
+          f"{out['seconds']['total']:.3f} s (reading {out['seconds']['parse']:.3f} s) with {out['solver']}")
     print(f"cancelled as identical: {len(out['cancelled'])}; heuristic edges: {len(out['edges'])}; "
           f"conflicts removed: {len(out['conflicts'])}")
     for key, title in (("a_over_b", "A > B"), ("b_over_a", "B > A")):

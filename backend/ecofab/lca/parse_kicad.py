@@ -1,7 +1,8 @@
 """KiCad ``.kicad_pcb`` (S-expressions, KiCad 5–8) → :class:`~ecofab.lca.model.Design`.
 
-sexpdata reads the S-expressions (a small, maintained, format-agnostic reader: one parser for every KiCad
-version, where KiCad-specific object models such as kiutils target one file version and fail on others).
+:mod:`.sexp` reads the S-expressions (format-agnostic: one reader for every KiCad version, where KiCad-specific
+object models such as kiutils target one file version and fail on others; it gives what sexpdata gives, ten times
+faster).
 Read: footprints (``module`` in KiCad 5, ``footprint`` later) with reference and value from ``fp_text`` or
 ``property``, MPN / manufacturer properties, ``attr`` flags (``dnp``, ``exclude_from_bom``,
 ``board_only``), pads, body size from the fab (else courtyard) layer; the Edge.Cuts outline with lines,
@@ -15,11 +16,10 @@ import math
 import re
 from typing import Any
 
-import sexpdata
-
 from .classify import CHIP_BODY_MM, classify, normalise_package, passive_size
 from .model import Board, Component, Design, DesignFileError
 from .outline import arc_from_center, arc_through, chain_loops, circle, loops_area
+from .sexp import SexpError, Symbol, read_sexp
 
 __all__ = ["parse_kicad"]
 
@@ -29,7 +29,7 @@ MANUFACTURER_KEYS = ("MANUFACTURER", "MFR", "MF", "MFG", "MANUFACTURER_NAME")
 
 
 def _head(node: Any) -> str:
-    return str(node[0]) if isinstance(node, list) and node and isinstance(node[0], sexpdata.Symbol) else ""
+    return str(node[0]) if isinstance(node, list) and node and isinstance(node[0], Symbol) else ""
 
 
 def _kids(node: list, key: str) -> list[list]:
@@ -134,10 +134,10 @@ def parse_kicad(data: bytes, filename: str = "board.kicad_pcb") -> Design:
         raise DesignFileError(f"{filename}: does not start with (kicad_pcb …); is it a KiCad board (not a "
                               "schematic, footprint or project file)?", file=filename)
     try:
-        root = sexpdata.loads(text)
-    except Exception as exc:  # sexpdata raises several kinds for broken input
-        raise DesignFileError(f"{filename}: the S-expressions are broken ({type(exc).__name__}: "
-                              f"{str(exc)[:160]}). Is the file complete (not truncated)?", file=filename) from None
+        root = read_sexp(text)
+    except SexpError as exc:
+        raise DesignFileError(f"{filename}: the S-expressions are broken ({exc}). Is the file complete (not "
+                              "truncated)?", file=filename) from None
     if _head(root) != "kicad_pcb":
         raise DesignFileError(f"{filename}: not a KiCad board", file=filename)
     notes: list[str] = []
