@@ -97,3 +97,24 @@ def test_a_bom_csv_is_an_inventory_without_a_board():
     assert [c.ref for c in d.parts] == ["R1", "R2", "C1.1", "C1.2", "C1.3", "U1"]
     assert d.get("R1").package_norm == "0402" and d.get("U1").cls == "ic" and d.get("U1").mpn == "ATSAMD21G18A-AU"
     assert d.board.area_mm2 == 0 and "no board outline" in d.warnings[0]
+
+
+@pytest.mark.parametrize("ref, value, package, pads, cls, excluded", [
+    # issue 22 item 3: each a misclassification found on the boards
+    ("X3", "VARISTOR 5.5V 3pF@1MHz", "0603", 2, "diode", ""),      # its capacitance spec read as a crystal's
+    ("RV1", "CG0603MLC-05E", "R_0603_1608Metric", 2, "diode", ""),   # a ChipGuard varistor was "unknown"
+    ("ICSP", "3x2 M", "2X03", 6, "connector", ""),                  # the programming header was an IC
+    ("J2", "", "2X18", 36, "connector", ""),                        # a 2 × 18 socket
+    ("J6", "1X09_CASTELLATED", "1X09_CASTELLATED", 18, "mechanical", "pads on the board itself"),
+    ("JP14", "USB_SOLDER_PADS", "USB-SOLDER-PADS", 4, "mechanical", "pads on the board itself"),
+    ("R5", "NA(10k)", "0402", 2, "resistor", "marked not assembled"),
+    ("C7", "N/A", "0603", 2, "capacitor", "marked not assembled"),
+    ("U7", "TPS2X1", "DFN-6 2X2MM", 6, "ic", ""),                   # a small package is not a header
+    ("Y1", "16MHz", "CRYSTAL-SMD-2.0X1.6MM", 4, "crystal", ""),
+])
+def test_parts_are_classed_by_their_evidence(ref, value, package, pads, cls, excluded):
+    from ecofab.lca.classify import classify
+    from ecofab.lca.model import Component
+
+    got_cls, got_excluded = classify(Component(ref=ref, value=value, package=package, pad_count=pads))
+    assert got_cls == cls and got_excluded.startswith(excluded) and bool(got_excluded) == bool(excluded)

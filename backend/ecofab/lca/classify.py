@@ -30,6 +30,14 @@ _MECHANICAL_PKG = re.compile(r"(FIDUCIAL|JUMPER|^SJ(_|$|\d)|SOLDER_?JUMPER|\bFD-
                              r"LOGO|FRAME|^BLANK$|CREATIVE_COMMONS|ORDERING|OSHW|SFE_|QWIIC_\dMM|PAD\.\d)", re.I)
 
 
+#: castellated edges and bare solder pads are copper of the board (the board's own footprint), not components
+_BOARD_PADS = re.compile(r"CASTELLATED|SOLDER[-_ ]?PADS", re.I)
+#: "NA(10k)", "N/A", "NA": a value some designers give a footprint left empty
+_NOT_ASSEMBLED = re.compile(r"^(NA|N/A)(\(|\s|$)", re.I)
+#: a varistor (a ceramic chip that clamps surges, the job of a TVS diode); Bourns ChipGuard MLC parts are one
+_VARISTOR = re.compile(r"VARISTOR|\bMOV\b|\bCG\d{4}MLC|^(RV|VR|VDR)\d", re.I)
+
+
 def passive_size(package: str) -> str:
     """The imperial chip code in a package name ("0402-1005X55N" → "0402", "RESC1608X55" → "0603",
     "C_0805_2012Metric" → "0805"), or ""."""
@@ -102,8 +110,12 @@ def classify(c: Component, *, library: str = "", layout: bool = True) -> tuple[s
         return "mechanical", "no pads: a label, logo, frame or drawing, not a part"
     if _MECHANICAL_REF.match(ref) or (_MECHANICAL_PKG.search(pkg) and "LED" not in pkg):
         return "mechanical", "not a part: test point, fiducial, solder jumper, frame, logo or mounting hole"
+    if _BOARD_PADS.search(pkg) or _BOARD_PADS.search(val):
+        return "mechanical", "pads on the board itself (castellated edge or solder pads), not a part"
     if val in ("DNP", "NC", "N/C", "NOPOP", "DNI") or "DO NOT POPULATE" in val:
         return _evidence_class(ref, text, pkg, val, c.pad_count), "marked DNP (do not populate)"
+    if _NOT_ASSEMBLED.match(val):
+        return _evidence_class(ref, text, pkg, val, c.pad_count), f"marked not assembled ({value[:40]})"
     return _evidence_class(ref, text, pkg, val, c.pad_count), ""
 
 
@@ -129,6 +141,11 @@ def _prefix_class(ref: str, text: str) -> str:
 
 
 def _evidence_class(ref: str, text: str, pkg: str, val: str, pads: int) -> str:
+    if ref.upper().startswith("ICSP"):  # the in-circuit programming header, not an IC
+        return "connector"
+    if _VARISTOR.search(text) or _VARISTOR.search(ref):
+        # a surge clamp: counted with the diodes it replaces (its "5pF@1MHz" value once read as a crystal's)
+        return "diode"
     p = _prefix_class(ref, text)
     if p == "ferrite" or _has(text, "FERRITE", "BLM18", "BLM15", "BEAD"):
         return "ferrite"
@@ -142,8 +159,8 @@ def _evidence_class(ref: str, text: str, pkg: str, val: str, pads: int) -> str:
             p in ("crystal", "connector", "unknown") and re.search(r"\d+(\.\d+)?\s*[KM]?HZ\b", val)):
         return "crystal"
     if _has(text, "USB", "HEADER", "PINHEAD", "PINHD", "CONN", "JST", "U.FL", "UFL", "SMA-", "1X0", "1X1", "2X0",
-            "2X1", "SCREW", "TERMINAL", "POWERSUPPLY", "DC-21", "BARREL", "JACK", "SOCKET", "CASTELLATED",
-            "SOLDER-PADS"):
+            "2X1", "SCREW", "TERMINAL", "POWERSUPPLY", "DC-21", "BARREL", "JACK", "SOCKET", "PINSOCKET") \
+            or re.search(r"(?:^|[-_ ])[12]X\d{1,2}(?:$|[-_ P])", pkg):  # a 1- or 2-row header: 2X18, 1x08_P2.54
         return "connector"
     if _has(text, "SWITCH", "TACTILE", "PUSHBUTTON", "TS42", "PTS8", "RELAY", "FUSE", "PTC", "BUZZER", "BATTERY",
             "HOLDER"):
