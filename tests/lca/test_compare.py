@@ -141,3 +141,31 @@ def test_every_fixture_board_compared_with_itself_is_equal():
         r = compare(lci(name), lci(name))
         assert r.verdict == "equal", (name, r.sentence)
         assert r.coverage_a == r.coverage_b == 1.0
+
+
+def chip(pid, labels, package="QFN-44 7.5x7", body=52.1, **attrs):
+    return LciPart(pid, "component", labels[0], "ic", attrs=attrs, package_norm=package, body_area_mm2=body,
+                   labels=tuple(labels))
+
+
+def test_one_chip_under_another_part_number_cancels_and_names_the_candidate():
+    # issue 22 item 2: SparkFun's Pro Micro v20 lists its ATmega32U4 as stock number IC-10828, value "32U4"
+    a = chip("U3", ["ATMEGA32U4"], core="AVR8 ATmega32U4", node_nm=90)
+    b = chip("U3", ["IC-10828", "32U4"])
+    r = compare(inv("A", a), inv("B", b))
+    assert [c.heuristic for c in r.cancelled] == ["same chip, other part number"]
+    reason = r.cancelled[0].reason
+    assert "A's U3 (ATMEGA32U4)" in reason and "B's U3 (IC-10828, 32U4)" in reason and "QFN-44" in reason
+    assert r.verdict == "equal"
+
+
+@pytest.mark.parametrize("b", [
+    chip("U1", ["IC-10828", "32U4"], package="TQFP-44 10x10", body=100.0),   # another package
+    chip("U1", ["IC-10828", "32U4"], body=70.0),                              # another body size
+    chip("U1", ["IC-10999", "ATMEGA16U2"]),                                   # another chip's name
+    chip("U1", ["IC-10828", "3V3"]),                                          # a value too short to name a chip
+])
+def test_no_such_cancellation_without_the_package_the_body_and_the_name(b):
+    a = chip("U3", ["ATMEGA32U4"], core="AVR8 ATmega32U4", node_nm=90)
+    r = compare(inv("A", a), inv("B", b))
+    assert not r.cancelled

@@ -90,6 +90,9 @@ def _identical(a: LciPart, b: LciPart, tol: float) -> tuple[str, str] | None:
                                  f"{b.package_norm or '?'})")
         if _norm(a.name) and _norm(a.name) == _norm(b.name) and a.package_norm == b.package_norm:
             return "same part", f"both are {a.name} in {a.package_norm or 'the same package'}"
+        same = _same_chip(a, b, tol)
+        if same:
+            return "same chip, other part number", same
         na, nb = a.attrs.get("node_nm"), b.attrs.get("node_nm")
         if na is not None and na == nb and _same(a.attrs.get("die_area_mm2"), b.attrs.get("die_area_mm2"), tol):
             return "equivalent process", (f"same {na:g} nm node and the same die size "
@@ -101,6 +104,33 @@ def _identical(a: LciPart, b: LciPart, tol: float) -> tuple[str, str] | None:
     if (same_pkg or (a.pads == b.pads and a.pads > 0)) and _same(a.body_area_mm2, b.body_area_mm2, tol):
         return "equivalent process", (f"both are {a.cls}s in {a.package_norm or f'{a.pads}-pad packages'} of the "
                                       f"same size ({a.body_area_mm2:.1f} / {b.body_area_mm2:.1f} mm²)")
+    return None
+
+
+def _identities(p: LciPart) -> list[str]:
+    """The part's names that can identify a chip: its MPN, value and known core, as letters and digits only,
+    at least 4 long with both a letter and a digit ("32U4", "ATMEGA32U4"; not "3V3", "LDO" or "0603")."""
+    out = []
+    for text in (*p.labels, p.name, str(p.attrs.get("core") or "")):
+        n = _norm(text)
+        if len(n) >= 4 and any(ch.isdigit() for ch in n) and any(ch.isalpha() for ch in n):
+            out.append(n)
+    return out
+
+
+def _same_chip(a: LciPart, b: LciPart, tol: float) -> str | None:
+    """One chip under two part numbers (a maker's stock number on one board, the vendor's on the other): the same
+    package, a body of the same size, and one's name contained in the other's ("32U4" in "ATMEGA32U4"). The
+    reason names both parts, so the user can check the candidate."""
+    if not (a.package_norm and a.package_norm == b.package_norm and _same(a.body_area_mm2, b.body_area_mm2, tol)):
+        return None
+    for x in _identities(a):
+        for y in _identities(b):
+            if x != y and (x in y or y in x):
+                short, long_ = (x, y) if len(x) < len(y) else (y, x)
+                return (f"A's {a.id} ({', '.join(a.labels) or a.name}) and B's {b.id} ({', '.join(b.labels) or b.name})"
+                        f" name one chip — {short} is in {long_} — in the same {a.package_norm} package of the same "
+                        f"size ({a.body_area_mm2:.1f} / {b.body_area_mm2:.1f} mm²)")
     return None
 
 

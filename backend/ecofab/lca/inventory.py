@@ -67,6 +67,9 @@ class LciPart:
     unit_cf: dict[str, Interval] = field(default_factory=dict)  # NonICs: footprint of one piece of each kind
     missing: list[str] = field(default_factory=list)
     pads: int = 0
+    #: what the design calls the part (its MPN and value): a stock number on one board and the maker's part
+    #: number on another can still name one chip (heuristics._same_chip)
+    labels: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         return {"id": self.id, "kind": self.kind, "name": self.name, "cls": self.cls, "attrs": self.attrs,
@@ -130,7 +133,7 @@ def partial_lci(design: Design, db: dict[str, Any]) -> PartialLci:
             continue
         part = LciPart(c.ref, "component", c.mpn or c.value or c.package, c.cls, attrs=dict(c.attrs),
                        inferred=sorted(c.inferred), package_norm=c.package_norm, body_area_mm2=c.body_area_mm2,
-                       pads=c.pad_count)
+                       pads=c.pad_count, labels=tuple(x for x in (c.mpn, c.value) if x))
         if c.attrs.get("carbon_kg") is not None:
             v = float(c.attrs["carbon_kg"])
             part.cf, part.derivation = (v, v, v), "carbon footprint given by the user"
