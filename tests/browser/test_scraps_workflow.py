@@ -94,6 +94,19 @@ def swap_a_fabric(page) -> None:
     raise AssertionError("no option of this step had a fabric that could be swapped")
 
 
+def drag_rightmost_corner(page, scrap, to_fraction: float) -> None:
+    """Open a scrap's outline for correction and drag its rightmost corner to ``to_fraction`` of its width."""
+    scrap.locator("polygon.scrap-outline").click()
+    handles = scrap.locator("circle.vertex")
+    xs = handles.evaluate_all("els => els.map(e => Number(e.getAttribute('cx')))")
+    corner = handles.nth(xs.index(max(xs))).bounding_box()
+    outline = scrap.locator("polygon.scrap-outline").bounding_box()
+    page.mouse.move(corner["x"] + corner["width"] / 2, corner["y"] + corner["height"] / 2)
+    page.mouse.down()
+    page.mouse.move(outline["x"] + outline["width"] * to_fraction, corner["y"] + corner["height"] / 2, steps=8)
+    page.mouse.up()
+
+
 def test_the_whole_workflow_from_photos_to_a_pdf(desk, server, tmp_path):
     page = desk
     page.goto("/scraps/")
@@ -113,17 +126,9 @@ def test_the_whole_workflow_from_photos_to_a_pdf(desk, server, tmp_path):
     # correct one outline: drag its rightmost corner halfway in, save; its rectangle shrinks
     first = overlay.locator("g[data-scrap]").first
     width_before = float(first.locator("rect.scrap-rect").get_attribute("width"))
-    first.locator("polygon.scrap-outline").click()
-    handles = first.locator("circle.vertex")
-    xs = handles.evaluate_all("els => els.map(e => Number(e.getAttribute('cx')))")
-    corner = handles.nth(xs.index(max(xs))).bounding_box()
-    outline = first.locator("polygon.scrap-outline").bounding_box()
-    page.mouse.move(corner["x"] + corner["width"] / 2, corner["y"] + corner["height"] / 2)
-    page.mouse.down()
-    page.mouse.move(outline["x"] + outline["width"] * 0.55, corner["y"] + corner["height"] / 2, steps=8)
-    page.mouse.up()
+    drag_rightmost_corner(page, first, 0.55)
     page.get_by_role("button", name="Save outline").click()
-    expect(handles).to_have_count(0)
+    expect(first.locator("circle.vertex")).to_have_count(0)
     assert float(first.locator("rect.scrap-rect").get_attribute("width")) < width_before
     shot(page, "1-scraps.png")
 
@@ -470,15 +475,7 @@ def test_a_photo_and_its_outlines_reopen_after_a_reload_and_a_missed_scrap_is_ad
     # a corrected outline is confirmed, and undone
     first = overlay.locator("g[data-scrap]").first
     width_before = first.locator("rect.scrap-rect").get_attribute("width")
-    first.locator("polygon.scrap-outline").click()
-    handles = first.locator("circle.vertex")
-    xs = handles.evaluate_all("els => els.map(e => Number(e.getAttribute('cx')))")
-    corner = handles.nth(xs.index(max(xs))).bounding_box()
-    outline = first.locator("polygon.scrap-outline").bounding_box()
-    page.mouse.move(corner["x"] + corner["width"] / 2, corner["y"] + corner["height"] / 2)
-    page.mouse.down()
-    page.mouse.move(outline["x"] + outline["width"] * 0.6, corner["y"] + corner["height"] / 2, steps=8)
-    page.mouse.up()
+    drag_rightmost_corner(page, first, 0.6)
     page.get_by_role("button", name="Save outline").click()
     saved = page.get_by_role("status").filter(has_text="Saved the outline of")
     expect(saved).to_contain_text("it is now")

@@ -118,16 +118,18 @@ def _edit_set(uow: UnitOfWork, set_id: str, change: Callable[[UnitOfWork, ScrapS
     return view
 
 
-def _append(uow: UnitOfWork, set_id: str, make: Callable[[UnitOfWork], tuple[list[Scrap], list[Any] | None]],
+def _append(uow: UnitOfWork, set_id: str,
+            make: Callable[[UnitOfWork, ScrapSet], tuple[list[Scrap], list[Any] | None]],
             photo: dict[str, Any] | None = None) -> AddedView:
-    """Store new scraps (``make`` puts their images and returns them) and add them to the set, in one unit of
-    work. Appends commute, so when another upload saved first (several photos dropped at once) the whole use case
-    runs again on the fresher set instead of refusing: no upload is lost."""
+    """Store new scraps (``make(uow, set)`` puts their images and returns them with their sources) and add them to
+    the set, in one unit of work. Appends commute, so when another upload saved first (several photos dropped at
+    once) the whole use case runs again on the fresher set instead of refusing: no upload is lost."""
 
     def use_case() -> AddedView:
         with uow:
             ss, version = _set(uow, set_id)
-            scraps, sources = make(uow)
+            scraps, sources = make(uow, ss)
+            photo_view = photo if photo is not None or not sources else _photo_of(ss, sources[0])
             if photo is not None and not any(p["id"] == photo["id"] for p in ss.photos):
                 ss.photos.append(photo)
             try:
@@ -135,11 +137,20 @@ def _append(uow: UnitOfWork, set_id: str, make: Callable[[UnitOfWork], tuple[lis
             except ScrapSetEditError as exc:  # the set is full
                 raise ValidationFailed(str(exc), errors={"scraps": [str(exc)]}) from None
             version = uow.scrap_sets.save(set_id, version, ss.to_dict(), name=ss.name, scraps=len(ss.scraps))
-            view = AddedView(set=SetView.of(set_id, version, ss), added=[s.id for s in added], photo=photo)
+            view = AddedView(set=SetView.of(set_id, version, ss), added=[s.id for s in added], photo=photo_view)
             uow.commit()
         return view
 
     return retry_on_conflict(use_case, "the scrap set (many uploads at once)", attempts=20)
+
+
+def _photo_of(ss: ScrapSet, source: dict[str, Any] | None) -> dict[str, Any] | None:
+    if not source or "photo" not in source:
+        return None
+    try:
+        return ss.photo(source["photo"])
+    except ScrapSetEditError:
+        return None
 
 
 
@@ -166,7 +177,7 @@ def add_photo(uow: UnitOfWork, set_id: str, data: bytes, filename: str) -> Added
                              "square": [list(c) for c in result.calibration.corners],
                              "uncertain": [list(r) for r in result.uncertain]}
 
-    def make(uow: UnitOfWork) -> tuple[list[Scrap], list[Any]]:
+    def make(uow: UnitOfWork, _: ScrapSet) -> tuple[list[Scrap], list[Any]]:
         photo["id"] = uow.blobs.put(data, filename=filename, media_type=media_type).id
         scraps, sources = [], []
         for k, e in enumerate(result.scraps):
@@ -190,7 +201,7 @@ def add_images(uow: UnitOfWork, set_id: str, files: list[tuple[str, bytes]], ppi
         except ScrapSetError as exc:
             raise FileRejected(str(exc), file=name) from None
 
-    def make(uow: UnitOfWork) -> tuple[list[Scrap], None]:
+    def make(uow: UnitOfWork, _: ScrapSet) -> tuple[list[Scrap], None]:
         return [replace(scrap, image=uow.blobs.put(png, filename=name, media_type="image/png").id)
                 for scrap, name, png in scraps], None
 
@@ -213,7 +224,7 @@ def add_csv(uow: UnitOfWork, set_id: str, text: str, filename: str) -> AddedView
         scraps = parse_size_csv(text, where=filename)
     except ScrapSetError as exc:
         raise FileRejected(str(exc), file=filename, line=exc.line) from None
-    return _append(uow, set_id, lambda uow: (scraps, None))
+    return _append(uow, set_id, lambda uow, _: (scraps, None))
 
 
 def edit_scrap(uow: UnitOfWork, set_id: str, scrap_id: str, changes: EditScrap) -> SetView:
@@ -258,39 +269,29 @@ def add_outline(uow: UnitOfWork, set_id: str, photo_id: str, polygon: list[list[
     """A scrap the extraction missed, from its outline clicked on the photo (corners in photo pixels): its
     inscribed rectangle, size, crop and colours, as for a found one. One unit of work."""
 
-    def use_case() -> AddedView:
-        with uow:
-            ss, version = _set(uow, set_id)
-            try:
-                photo = ss.photo(photo_id)
-            except ScrapSetEditError as exc:
-                raise NotFound(str(exc)) from None
-            try:
-                e = scrap_from_polygon(_photo_pixels(uow, photo_id), np.asarray(polygon, dtype=float),
-                                       photo["pixels_per_inch"])
-            except ExtractionError as exc:
-                raise ValidationFailed(f"the outline is not usable: {exc}", errors={"polygon": [str(exc)]}) from None
-            if min(e.width_in, e.height_in) <= 2 * SEAM_ALLOWANCE_IN:
-                msg = (f"the outline holds a rectangle of only {fraction_in(e.width_in)} × {fraction_in(e.height_in)}; "
-                       f"a scrap needs more than {fraction_in(2 * SEAM_ALLOWANCE_IN)} each way for its seams")
-                raise ValidationFailed(msg, errors={"polygon": [msg]})
-            k = 1 + sum(1 for src in ss.sources.values() if src.get("photo") == photo_id)
-            label = name or f"{photo['name']} #{k}"
-            crop = uow.blobs.put(e.crop_png, filename=f"{label}.png", media_type="image/png").id
-            scrap = Scrap(id="", name=label[:200], width_in=e.width_in, height_in=e.height_in, avg_rgb=e.avg_rgb,
-                          dominant_rgb=e.dominant_rgb, image=crop)
-            source = {"photo": photo_id, "ppi": photo["pixels_per_inch"], "polygon": [list(p) for p in e.polygon],
-                      "rect_px": list(e.rect_px)}
-            try:
-                added = ss.add([scrap], [source])
-            except ScrapSetEditError as exc:  # the set is full
-                raise ValidationFailed(str(exc), errors={"scraps": [str(exc)]}) from None
-            version = uow.scrap_sets.save(set_id, version, ss.to_dict(), name=ss.name, scraps=len(ss.scraps))
-            view = AddedView(set=SetView.of(set_id, version, ss), added=[a.id for a in added], photo=photo)
-            uow.commit()
-        return view
+    def make(uow: UnitOfWork, ss: ScrapSet) -> tuple[list[Scrap], list[Any]]:
+        try:
+            photo = ss.photo(photo_id)
+        except ScrapSetEditError as exc:
+            raise NotFound(str(exc)) from None
+        try:
+            e = scrap_from_polygon(_photo_pixels(uow, photo_id), np.asarray(polygon, dtype=float),
+                                   photo["pixels_per_inch"])
+        except ExtractionError as exc:
+            raise ValidationFailed(f"the outline is not usable: {exc}", errors={"polygon": [str(exc)]}) from None
+        if min(e.width_in, e.height_in) <= 2 * SEAM_ALLOWANCE_IN:
+            msg = (f"the outline holds a rectangle of only {fraction_in(e.width_in)} × {fraction_in(e.height_in)}; "
+                   f"a scrap needs more than {fraction_in(2 * SEAM_ALLOWANCE_IN)} each way for its seams")
+            raise ValidationFailed(msg, errors={"polygon": [msg]})
+        k = 1 + sum(1 for src in ss.sources.values() if src.get("photo") == photo_id)
+        label = (name or f"{photo['name']} #{k}")[:200]
+        crop = uow.blobs.put(e.crop_png, filename=f"{label}.png", media_type="image/png").id
+        scrap = Scrap(id="", name=label, width_in=e.width_in, height_in=e.height_in, avg_rgb=e.avg_rgb,
+                      dominant_rgb=e.dominant_rgb, image=crop)
+        return [scrap], [{"photo": photo_id, "ppi": photo["pixels_per_inch"],
+                          "polygon": [list(p) for p in e.polygon], "rect_px": list(e.rect_px)}]
 
-    return retry_on_conflict(use_case, "the scrap set (another edit saved first)", attempts=5)
+    return _append(uow, set_id, make)
 
 
 def photo_file(uow: UnitOfWork, set_id: str, photo_id: str) -> tuple[bytes, str]:
