@@ -86,6 +86,12 @@ def test_compare_two_boards_with_rules_edits_and_exports(desk, server, boards, c
     expect(parts_b.locator("tr.unmatched")).to_have_count(1)
     expect(parts_b.locator("tr.unmatched")).to_contain_text("FET1")
     expect(page.get_by_role("region", name="What is missing")).to_contain_text("FET1")
+    # the undecided verdict is linked to the estimates beside it: what they suggest, why that is not a proof,
+    # and the part that would settle it (issue 22 item 7)
+    caveat = page.get_by_test_id("estimate-vs-verdict")
+    expect(caveat).to_contain_text(re.compile(r"The estimates suggest A has the larger footprint \(A [\d.]+ kg CO2e"))
+    expect(caveat).to_contain_text("That is not a proof")
+    expect(caveat).to_contain_text("B's FET1 is not matched yet")
     shot(page, "lca-1-designs.png")
 
     # a rule that changes the verdict: a P-MOSFET of A against the P-MOSFET of B
@@ -128,6 +134,14 @@ def test_compare_two_boards_with_rules_edits_and_exports(desk, server, boards, c
     expect(page.get_by_test_id("verdict")).to_contain_text("Undecided")
     page.get_by_role("heading", name="Absolute footprint estimate").scroll_into_view_if_needed()
     shot(page, "lca-3-footprint.png", full_page=False)
+    # at 390 px the tables scroll inside their cards; the page itself does not scroll sideways
+    page.set_viewport_size({"width": 390, "height": 844})
+    expect(page.get_by_test_id("verdict")).to_be_visible()
+    wide = page.evaluate("""() => [...document.querySelectorAll('body, body *')].filter(e => e.scrollWidth > e.clientWidth + 1
+        && getComputedStyle(e).overflowX === 'visible').slice(0, 12)
+        .map(e => e.tagName + '.' + e.className + ' ' + e.scrollWidth + '/' + e.clientWidth)""")
+    shot(page, "lca-4-phone.png")
+    assert page.evaluate("() => document.documentElement.scrollWidth") <= 390, wide
 
 
 def test_the_case_study_pair_reaches_its_verdict_through_the_ui(desk, boards):

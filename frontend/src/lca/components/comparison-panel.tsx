@@ -1,5 +1,6 @@
 import { errorText } from '@/common/api-client'
 import { useState } from 'react'
+import { estimateSentence } from '../model/estimate'
 import {
   type Comparison,
   type Design,
@@ -240,6 +241,7 @@ export function RulesPanel({
         </div>
         <RuleSide side="B" groups={groupsB} picked={pb} setPicked={setPb} />
       </fieldset>
+      <div className="table-wide">
       <table className="rule-table" aria-label="Rule table">
         <tbody>
           {comparison.rules.map((r) => (
@@ -271,6 +273,7 @@ export function RulesPanel({
           )}
         </tbody>
       </table>
+      </div>
     </section>
   )
 }
@@ -283,12 +286,17 @@ export function ComparisonResult({ result, designA, designB }: { result: Result;
       <p className={`verdict verdict-${result.verdict.replace('>', 'gt')}`} role="status" data-testid="verdict">
         {result.sentence}
       </p>
+      {result.verdict === 'undecided' && (
+        <p className="estimate-vs-verdict" data-testid="estimate-vs-verdict">
+          {estimateSentence(result, designA.footprint.total_kg, designB.footprint.total_kg)}
+        </p>
+      )}
       <p className="muted">
         Coverage: {share(result.coverage_b)} of B (A &gt; B), {share(result.coverage_a)} of A (B &gt; A) ·{' '}
         {result.cancelled.length} identical parts cancelled · {result.edges.length} heuristic edges · {result.conflicts.length}{' '}
         conflicts removed · {result.seconds.toFixed(3)} s ({result.solver})
       </p>
-      <div className="match-grid">
+      <div className="match-grid table-wide">
         <PartTable side="a" lci={designA.lci} result={result} />
         <Bipartite lciA={designA.lci} lciB={designB.lci} result={result} />
         <PartTable side="b" lci={designB.lci} result={result} />
