@@ -137,8 +137,9 @@ def test_compare_two_boards_with_rules_edits_and_exports(desk, server, boards, c
     # at 390 px the tables scroll inside their cards; the page itself does not scroll sideways
     page.set_viewport_size({"width": 390, "height": 844})
     expect(page.get_by_test_id("verdict")).to_be_visible()
-    wide = page.evaluate("""() => [...document.querySelectorAll('body, body *')].filter(e => e.scrollWidth > e.clientWidth + 1
-        && getComputedStyle(e).overflowX === 'visible').slice(0, 12)
+    # (on failure: the elements that overflow without scrolling, widest content first)
+    wide = page.evaluate("""() => [...document.querySelectorAll('body, body *')]
+        .filter(e => e.scrollWidth > e.clientWidth + 1 && getComputedStyle(e).overflowX === 'visible').slice(0, 12)
         .map(e => e.tagName + '.' + e.className + ' ' + e.scrollWidth + '/' + e.clientWidth)""")
     shot(page, "lca-4-phone.png")
     assert page.evaluate("() => document.documentElement.scrollWidth") <= 390, wide
