@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import functools
 import hashlib
 import json
 import os
@@ -54,6 +55,7 @@ DESIGN_CACHE_ENTRIES = 200
 _PARSER_MODULES = ("designs", "parse_kicad", "parse_eagle", "sexp", "classify", "model", "outline")
 
 
+@functools.cache
 def _parser_stamp() -> str:
     """A digest of the parsers' own source: a cached design is used only by the code that made it."""
     here = Path(__file__).parent

@@ -112,44 +112,55 @@ LOW_CONTRAST_BORDER_K = 2.0
 
 
 @dataclass(frozen=True)
-class Segmentation:
-    """What :func:`_segment` finds on the work copy (uint8 masks 0/255 of its size)."""
+class Contrast:
+    """The work copy against its background (:func:`_contrast`)."""
 
-    strong: np.ndarray  # clearly off the background (Otsu on the colour difference)
-    faint: list[np.ndarray]  # one mask per low-contrast scrap found on its own, refined by GrabCut
-    uncertain: list[tuple[int, int, int, int]]  # work-pixel boxes of regions that may be a scrap the outlines miss
+    dist: np.ndarray  # each pixel's colour difference from the background (OpenCV Lab units), blurred
+    strong: np.ndarray  # uint8 0/255: clearly off the background (Otsu's threshold on ``dist``)
+    t_otsu: float  # Otsu's threshold, in ``dist`` units
+    t_low: float  # the faint-scrap threshold
 
 
-def _segment(work: np.ndarray, min_area_px: float | None) -> Segmentation:
-    """Scraps against the background by their colour difference from it (estimated from the photo's border).
+_KERNEL = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
 
-    Otsu's threshold splits the difference at the contrast of the brightest scraps, so a navy scrap on a dark grey
-    table fell below it and was not found (3 of 4 on a held-back photo). A second, lower threshold — several times
-    the background's own noise — finds such scraps; each faint region that touches no clear scrap is refined by
-    GrabCut (colour models of it and its surroundings, seeded by the region) into its outline. Regions just under
-    that threshold, or faint parts beside a clear scrap, are reported as uncertain rather than guessed.
-    """
+
+def _clean(mask: np.ndarray) -> np.ndarray:
+    return cv2.morphologyEx(cv2.morphologyEx(mask, cv2.MORPH_OPEN, _KERNEL), cv2.MORPH_CLOSE, _KERNEL, iterations=2)
+
+
+def _contrast(work: np.ndarray) -> Contrast:
+    """Scraps against the background by their colour difference from it (estimated from the photo's border)."""
     lab = cv2.cvtColor(work, cv2.COLOR_RGB2LAB).astype(np.float32)
     border = np.concatenate([lab[:4].reshape(-1, 3), lab[-4:].reshape(-1, 3), lab[:, :4].reshape(-1, 3),
                              lab[:, -4:].reshape(-1, 3)])
     background = np.median(border, axis=0)
     dist = cv2.GaussianBlur(np.linalg.norm(lab - background, axis=2), (5, 5), 0)
     spread = float(np.percentile(np.linalg.norm(border - background, axis=1), 99))
-    dist8 = np.clip(dist * (255.0 / max(float(dist.max()), 1e-6)), 0, 255).astype(np.uint8)
+    top = max(float(dist.max()), 1e-6)
+    dist8 = np.clip(dist * (255.0 / top), 0, 255).astype(np.uint8)
     t_otsu, strong = cv2.threshold(dist8, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
-    t_otsu_lab = t_otsu * max(float(dist.max()), 1e-6) / 255.0
-    kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
-    strong = cv2.morphologyEx(cv2.morphologyEx(strong, cv2.MORPH_OPEN, kernel), cv2.MORPH_CLOSE, kernel, iterations=2)
-    t_low = max(LOW_CONTRAST_MIN, LOW_CONTRAST_BORDER_K * spread)
+    return Contrast(dist, _clean(strong), t_otsu * top / 255.0, max(LOW_CONTRAST_MIN, LOW_CONTRAST_BORDER_K * spread))
+
+
+def _faint_regions(work: np.ndarray, c: Contrast, min_area_px: float
+                   ) -> tuple[list[np.ndarray], list[tuple[int, int, int, int]]]:
+    """Low-contrast scraps (one mask each, refined by GrabCut) and uncertain regions (work-pixel boxes).
+
+    Otsu's threshold splits the difference at the contrast of the brightest scraps, so a navy scrap on a dark grey
+    table fell below it and was not found (3 of 4 on a held-back photo). A second, lower threshold — several times
+    the background's own spread — finds such scraps; each faint region that touches no clear scrap is refined by
+    GrabCut (colour models of it and its surroundings, seeded by the region) into its outline. Regions just under
+    that threshold, or faint parts beside a clear scrap, are reported as uncertain rather than guessed.
+    """
     faint: list[np.ndarray] = []
     uncertain: list[tuple[int, int, int, int]] = []
-    if min_area_px is None or t_low >= t_otsu_lab:  # (the clear scraps are the faint ones already)
-        return Segmentation(strong, faint, uncertain)
+    if c.t_low >= c.t_otsu:  # the clear scraps are the faint ones already
+        return faint, uncertain
+    strong, dist, t_low = c.strong, c.dist, c.t_low
+    kernel = _KERNEL
     near_strong = cv2.dilate(strong, kernel, iterations=4) > 0
     for threshold, found in ((t_low, True), (t_low / 2, False)):
-        weak = (dist > threshold).astype(np.uint8) * 255
-        weak = cv2.morphologyEx(cv2.morphologyEx(weak, cv2.MORPH_OPEN, kernel), cv2.MORPH_CLOSE, kernel,
-                                iterations=2)
+        weak = _clean((dist > threshold).astype(np.uint8) * 255)
         n, labels, stats, _ = cv2.connectedComponentsWithStats(weak)
         for k in range(1, n):
             x, y, w, h, area = (int(v) for v in stats[k])
@@ -169,7 +180,7 @@ def _segment(work: np.ndarray, min_area_px: float | None) -> Segmentation:
                 faint.append(_grabcut(work, region, (x, y, w, h)))
             elif not any(_inside((x, y, w, h), u) for u in uncertain):
                 uncertain.append((x, y, w, h))
-    return Segmentation(strong, faint, uncertain)
+    return faint, uncertain
 
 
 def _overlap(box: tuple[int, int, int, int], mask: np.ndarray) -> bool:
@@ -189,7 +200,7 @@ def _grabcut(work: np.ndarray, region: np.ndarray, box: tuple[int, int, int, int
     pad = max(10, (w + h) // 10)
     x0, y0, x1, y1 = max(0, x - pad), max(0, y - pad), min(W, x + w + pad), min(H, y + h + pad)
     seed = region[y0:y1, x0:x1].astype(np.uint8)
-    kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
+    kernel = _KERNEL
     mask = np.full(seed.shape, cv2.GC_BGD, np.uint8)
     mask[cv2.dilate(seed, kernel, iterations=3) > 0] = cv2.GC_PR_BGD
     mask[seed > 0] = cv2.GC_PR_FGD
@@ -284,8 +295,8 @@ def extract_photo(data: bytes, *, min_scrap_in: float = 1.0) -> PhotoExtraction:
     H, W = photo.shape[:2]
     scale = min(1.0, WORK_PX / max(H, W))
     work = cv2.resize(photo, (int(W * scale), int(H * scale)), interpolation=cv2.INTER_AREA) if scale < 1 else photo
-    seg = _segment(work, None)  # the clear regions first: the paper square is one, and it gives the scale
-    contours, _ = cv2.findContours(seg.strong, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    contrast = _contrast(work)  # the clear regions first: the paper square is one, and it gives the scale
+    contours, _ = cv2.findContours(contrast.strong, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     contours = [c for c in contours if cv2.contourArea(c) >= 30]
     sq = _find_square(contours, work)
     if sq is None:
@@ -298,8 +309,8 @@ def extract_photo(data: bytes, *, min_scrap_in: float = 1.0) -> PhotoExtraction:
     ppi = side_work / scale
     corners = tuple((round(float(x / scale), 1), round(float(y / scale), 1)) for x, y in cv2.boxPoints(rect))
     min_area_work = (min_scrap_in * side_work) ** 2
-    seg = _segment(work, min_area_work)
-    for m in seg.faint:  # each low-contrast scrap's largest outline
+    faint, unsure = _faint_regions(work, contrast, min_area_work)
+    for m in faint:  # each low-contrast scrap's largest outline
         cs, _ = cv2.findContours(m, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
         if cs:
             contours.append(max(cs, key=cv2.contourArea))
@@ -323,7 +334,7 @@ def extract_photo(data: bytes, *, min_scrap_in: float = 1.0) -> PhotoExtraction:
     for e in scraps:
         cv2.fillPoly(outlined, [np.round(np.asarray(e.polygon) * scale).astype(np.int32)], 255)
     uncertain = tuple((int(x / scale), int(y / scale), int(np.ceil(w / scale)), int(np.ceil(h / scale)))
-                      for x, y, w, h in seg.uncertain if (outlined[y:y + h, x:x + w] > 0).mean() < 0.5)
+                      for x, y, w, h in unsure if (outlined[y:y + h, x:x + w] > 0).mean() < 0.5)
     return PhotoExtraction(W, H, Calibration(round(float(ppi), 3), corners), tuple(_reading_order(scraps)),
                            uncertain)
 

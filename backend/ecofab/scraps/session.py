@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, replace
+from functools import partial
 from typing import Any
 
 from .blocks import RAIL_FENCE_STRIPS, STRATEGIES, Side, Strategy, next_side
@@ -416,7 +417,7 @@ class PackingSession:
             plans = [rail_fence_pick, None]
             done, key = (lambda st: bool(st.finished)), _progress_key
         else:
-            plans = [None, self._lookahead_pick]
+            plans = [None, partial(self._lookahead_pick, time_budget_s=time_budget_s, max_solves=max_solves)]
             # within the goal: more reuse; outside it: less waste
             done, key = self._within_waste_goal, (lambda st: (True, st.reused_in2) if self._within_waste_goal(st)
                                                   else (False, -st.wasted_in2))
@@ -436,7 +437,8 @@ class PackingSession:
     def _within_waste_goal(self, st: PackingState) -> bool:
         return st.wasted_in2 <= WASTE_SHARE_GOAL * self.total_in2 + LENGTH_EPS_IN
 
-    def _lookahead_pick(self, options: Sequence[StripOption]) -> StripOption:
+    def _lookahead_pick(self, options: Sequence[StripOption], *, time_budget_s: float,
+                        max_solves: int | None) -> StripOption:
         """Of the ``AUTO_LOOKAHEAD`` least-waste options, the one whose waste plus the next strip's least waste is
         least (the greedy choice can leave only wasteful strips for the next, longer side)."""
         ranked = sorted(options, key=lambda o: (o.wasted_in2, o.objective, o.key))[:AUTO_LOOKAHEAD]
@@ -446,7 +448,7 @@ class PackingSession:
         def two_strips(option: StripOption) -> tuple[float, str]:
             self.place(option)
             try:
-                after = self.options(max_options=1, time_budget_s=self._step_budget_s, max_solves=self._step_solves)
+                after = self.options(max_options=1, time_budget_s=time_budget_s, max_solves=max_solves)
             finally:
                 self.undo()
             return round(option.wasted_in2 + (after.options[0].wasted_in2 if after.options else 0.0), 6), option.key
@@ -457,7 +459,6 @@ class PackingSession:
                     max_options: int, max_solves: int | None,
                     pick: Callable[[Sequence[StripOption]], StripOption] | None = None) -> PackingState:
         """One automatic run from the current state, ``pick`` choosing each strip (default: least waste)."""
-        self._step_budget_s, self._step_solves = time_budget_s, max_solves  # what a lookahead's search gets
         self.stopped_because = f"{min(max_steps, MAX_STRIPS)} strips, the most asked for"
         while self.state.step < min(max_steps, MAX_STRIPS):
             if self.target_reached():

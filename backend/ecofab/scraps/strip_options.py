@@ -352,7 +352,7 @@ class _Branches:
         k = _DP_UNITS_PER_IN
         off_grid = any(abs(e.length * k - round(e.length * k)) > 1e-6 for e in edges)
         shortest = min(e.length for e in edges)
-        # the most rounding error a strip can carry, in DP units (0 on 1/100-inch data: the DP is exact)
+        # the most rounding error a strip can carry, in DP units (0 on grid data: the DP is exact)
         self.slack = math.ceil(0.5 * ((req.target_in + req.threshold_in) / shortest + 1)) if off_grid else 0
         #: the DP alone solves a part exactly: lengths on its grid and no count or required-scrap rows (which it
         #: does not model); else each part is a MIP
@@ -395,11 +395,11 @@ class _Branches:
 
     def cover(self, part: _Part, trace: bool = False) -> tuple[float, list[Edge] | None]:
         """Least objective of the part by the multiple-choice knapsack (:func:`.knapsack.least_cost_cover`) at
-        1/100 in, and with ``trace`` every edge of a strip reaching it (the branch's thinnest edge, those forced
+        1/200 in, and with ``trace`` every edge of a strip reaching it (the branch's thinnest edge, those forced
         in, those chosen).
 
         With the thickness t = τ fixed, the MIP's objective is Σ_j ℓ_j (τ_j − τ) x_j + τ (S − L), S the strip
-        length: a multiple-choice knapsack (at most one edge per scrap). Off the 1/100-inch grid the window is
+        length: a multiple-choice knapsack (at most one edge per scrap). Off the 1/200-inch grid the window is
         widened by ``slack`` units and the overhang charged only beyond it, so the value relaxes the MIP and
         bounds it from below; on grid data (100 px/in images) it is the part's optimum.
         """
@@ -572,15 +572,14 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
                 return
             solved = branches.solve_exact(part)
             if solved is not None:
-                heap.append((round(max(floor, solved[0]), 9), 0, next(ticket), part, solved[1]))
+                heapq.heappush(heap, (round(max(floor, solved[0]), 9), 0, next(ticket), part, solved[1]))
             return
         bound = max(floor, branches.bound(part))
         if bound < math.inf:
-            heap.append((bound, 1, next(ticket), part, None))
+            heapq.heappush(heap, (bound, 1, next(ticket), part, None))
 
     for i in range(len(edges)):
         push(_Part(i))
-    heapq.heapify(heap)
     options: list[StripOption] = []
     found = 0
     solves = unsolved = 0
@@ -600,7 +599,6 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
             hand_out(chosen, value)  # type: ignore[arg-type]
             for child in _children(part, [e.name for e in chosen[1:]]):  # type: ignore[index]
                 push(child, value)
-            heapq.heapify(heap)
             continue
         if time.monotonic() > deadline or (req.max_solves is not None and solves >= req.max_solves):
             budget_exhausted = True
