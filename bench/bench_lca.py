@@ -124,22 +124,36 @@ def main() -> int:
                 seconds = json.loads(proc.stdout)["seconds"] if proc.returncode == 0 else proc.stderr[-200:]
                 print(f"  {a.name} vs {b.name}, {label}: {wall:.2f} s wall; in the command {seconds}")
 
-    print("\nAutomatic coverage (no rules): the case-study boards, then the mean over every ordered pair")
-    print(f"{'A':<36} {'B':<36} {'verdict':>9} {'cov B':>6} {'overall':>8} {'s':>6}")
+    print("\nAutomatic verdict and coverage (no rules) of every ordered pair, before (bench/data/"
+          "lca_coverage_before.json, commit fcafc25) and now. cov B: share of B covered when A > B is asked; "
+          "overall: parts of A used or cancelled and of B covered, over all parts")
+    before_file = REPO / "bench" / "data" / "lca_coverage_before.json"
+    before = {(r["a"], r["b"]): r for r in json.loads(before_file.read_text())["pairs"]}
+    print(f"{'A':<34} {'B':<34} {'before':>9} {'cov B':>6} {'now':>9} {'cov B':>6} {'overall':>8}")
     study = ("arduino_UNOWiFiREV2V4.0", "sabogalc_Arduino_Leonardo", "arduino_MKRFox1200V2.0")
-    covs, overall = [], []
+    covs, overall, verdicts, study_rows = [], [], [], []
     for (na, la), (nb, lb) in itertools.permutations(lcis.items(), 2):
         with stdout_to_stderr():
-            r = compare(la, lb, claim="A>B")
+            r = compare(la, lb)
         # overall: parts of A used in the proof (or cancelled) and parts of B covered, over all parts
         used_a = len(la.parts) - len(r.a_over_b.unmatched_x)
         share = (used_a + r.coverage_b * len(lb.parts)) / (len(la.parts) + len(lb.parts))
         covs.append(r.coverage_b)
         overall.append(share)
+        verdicts.append(r.verdict)
+        old = before.get((na, nb), {"verdict": "?", "coverage_b": float("nan")})
+        row = (f"{na[:34]:<34} {nb[:34]:<34} {old['verdict']:>9} {old['coverage_b']:>6.0%} {r.verdict:>9} "
+               f"{r.coverage_b:>6.0%} {share:>8.0%}")
+        print(row)
         if na in study and nb in study:
-            print(f"{na[:36]:<36} {nb[:36]:<36} {r.verdict:>9} {r.coverage_b:>6.0%} {share:>8.0%} {r.seconds:>6.3f}")
-    print(f"all {len(covs)} ordered pairs: mean coverage of B {statistics.mean(covs):.0%}, overall "
-          f"{statistics.mean(overall):.0%} (paper: 94 % of B and 88 % overall on its three boards)")
+            study_rows.append(row)
+    count = {v: verdicts.count(v) for v in ("A>B", "B>A", "equal", "undecided")}
+    old_count = {v: sum(1 for r in before.values() if r["verdict"] == v) for v in count}
+    print("\nthe case study:")
+    print("\n".join(study_rows))
+    print(f"all {len(covs)} ordered pairs: verdicts now {count} (before {old_count}); mean coverage of B "
+          f"{statistics.mean(covs):.1%} (before {statistics.mean(r['coverage_b'] for r in before.values()):.1%}), "
+          f"overall {statistics.mean(overall):.0%} (paper: 94 % of B and 88 % overall on its three boards)")
     return 0
 
 

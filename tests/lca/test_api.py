@@ -16,7 +16,7 @@ def upload(client, name, data=None, **form):
 @pytest.fixture
 def designs(client):
     ids = {}
-    for name in (UNO_WIFI, LEONARDO):
+    for name in (UNO_WIFI, LEONARDO, MKR_FOX):
         resp = upload(client, name)
         assert resp.status_code == 201, resp.get_json()
         ids[name] = resp.get_json()["id"]
@@ -55,7 +55,8 @@ def test_a_bom_upload_takes_the_board_size_from_the_form(client):
 
 
 def test_compare_with_rules_edit_a_part_and_the_result_goes_stale(client, designs):
-    made = client.post("/api/lca/comparisons", json={"design_a": designs[UNO_WIFI], "design_b": designs[LEONARDO]})
+    # the Leonardo and the MKR FOX are not separated without a rule (the case study's "=")
+    made = client.post("/api/lca/comparisons", json={"design_a": designs[LEONARDO], "design_b": designs[MKR_FOX]})
     assert made.status_code == 201, made.get_json()
     cid = made.get_json()["id"]
     assert made.get_json()["job"]["kind"] == "compare"
@@ -65,15 +66,14 @@ def test_compare_with_rules_edit_a_part_and_the_result_goes_stale(client, design
     assert set(res) >= {"verdict", "coverage_b", "unmatched_a", "unmatched_b", "edges", "seconds", "explanations"}
     before = len(res["a_over_b"]["unmatched_y"])
 
-    rule = {"a": [{"part": "JDIGITAL"}, {"part": "JANALOG"}], "b": [{"part": p} for p in ("J2", "J3", "J4", "J5")],
-            "op": "=", "note": "headers"}
+    rule = {"a": [{"part": "U1"}], "b": [{"part": "U1"}], "op": "=", "note": "two 90 nm MCUs in 7 x 7 mm QFNs"}
     added = client.post(f"/api/lca/comparisons/{cid}/rules", json=rule)
     assert added.status_code == 201 and added.get_json()["stale"]
     rid = added.get_json()["rules"][0]["id"]
     client.post(f"/api/lca/comparisons/{cid}/run")
     after = client.get(f"/api/lca/comparisons/{cid}").get_json()
     assert len(after["result"]["a_over_b"]["unmatched_y"]) <= before and not after["stale"]
-    assert after["result"]["rules"][0]["b"] == ["J2", "J3", "J4", "J5"]
+    assert after["result"]["rules"][0]["b"] == ["U1"]
 
     bad = client.post(f"/api/lca/comparisons/{cid}/rules", json={"a": [{"part": "U999"}], "b": [{"part": "J1"}]})
     assert bad.status_code == 422 and "no part 'U999'" in bad.get_json()["detail"]
@@ -119,18 +119,18 @@ def test_a_comparison_needs_two_known_designs(client, designs):
 def test_a_comparison_exports_as_json_and_a_one_page_pdf(client, designs):
     import pypdf
 
-    cid = client.post("/api/lca/comparisons", json={"design_a": designs[UNO_WIFI], "design_b": designs[LEONARDO],
-                                                    "rules": [{"a": [{"part": "SPI1"}], "b": [{"part": "J6"}],
-                                                               "op": "=", "note": "ICSP headers"}]}).get_json()["id"]
+    cid = client.post("/api/lca/comparisons", json={"design_a": designs[LEONARDO], "design_b": designs[MKR_FOX],
+                                                    "rules": [{"a": [{"part": "U1"}], "b": [{"part": "U1"}],
+                                                               "op": "=", "note": "two 90 nm MCUs"}]}).get_json()["id"]
     exported = client.get(f"/api/lca/comparisons/{cid}/export.json")
     assert exported.status_code == 200 and "attachment" in exported.headers["Content-Disposition"]
     body = exported.get_json()
     assert body["comparison"]["result"]["verdict"] and body["design_a"]["lci"] and body["design_b"]["footprint"]
-    assert body["comparison"]["rules"][0]["note"] == "ICSP headers"
+    assert body["comparison"]["rules"][0]["note"] == "two 90 nm MCUs"
     pdf = client.get(f"/api/lca/comparisons/{cid}/report.pdf")
     reader = pypdf.PdfReader(io.BytesIO(pdf.data))
     text = reader.pages[0].extract_text()
-    assert len(reader.pages) == 1 and "DeltaLCA comparison" in text and "ICSP headers" in text
+    assert len(reader.pages) == 1 and "DeltaLCA comparison" in text and "two 90 nm MCUs" in text
     assert "Unmatched parts" in text
     placed = [c for c in body["design_a"]["components"] if c["x_mm"] is not None]
     assert len(placed) == len(body["design_a"]["components"])  # every part has a position to draw

@@ -4,8 +4,8 @@ import json
 import subprocess
 import sys
 
-from tests.lca.helpers import IOT, LEONARDO, UNO_WIFI, board_bytes
-from tests.lca.test_case_study import UNO_OVER_LEONARDO
+from tests.lca.helpers import IOT, LEONARDO, MKR_FOX, UNO_WIFI, board_bytes
+from tests.lca.test_case_study import LEONARDO_VS_MKR
 
 
 def run(*args):
@@ -34,15 +34,18 @@ def test_inventory_prints_a_table(tmp_path):
     assert proc.returncode == 0 and "NRF52832" in proc.stdout and "footprint estimate" in proc.stdout
 
 
-def test_compare_with_rules_proves_the_case_study_pair(tmp_path):
-    rules = tmp_path / "rules.json"
-    rules.write_text(json.dumps(UNO_OVER_LEONARDO))
-    proc = run("compare", write(tmp_path, UNO_WIFI), write(tmp_path, LEONARDO), "--rules", str(rules), "--json")
+def test_compare_proves_the_case_study_pair_and_takes_rules(tmp_path):
+    proc = run("compare", write(tmp_path, UNO_WIFI), write(tmp_path, LEONARDO), "--json")
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)  # the solver's banner went to stderr, not into the JSON
     assert out["verdict"] == "A>B" and out["coverage_b"] == 1.0 and out["unmatched_b"] == []
     assert {"edges", "seconds", "unmatched_a"} <= set(out)
-    text = run("compare", write(tmp_path, UNO_WIFI), write(tmp_path, LEONARDO))
+    rules = tmp_path / "rules.json"
+    rules.write_text(json.dumps(LEONARDO_VS_MKR))
+    ruled = run("compare", write(tmp_path, LEONARDO), write(tmp_path, MKR_FOX), "--rules", str(rules), "--json")
+    assert ruled.returncode == 0, ruled.stderr
+    assert [r["id"] for r in json.loads(ruled.stdout)["rules"]] == ["mcu"]
+    text = run("compare", write(tmp_path, LEONARDO), write(tmp_path, MKR_FOX))
     assert text.returncode == 0 and "Undecided" in text.stdout and "→" in text.stdout
 
 

@@ -54,7 +54,8 @@ def test_same_core_chips_cancel_and_conflicting_heuristics_are_dropped():
 
 
 def test_a_clear_case_is_proven_in_one_direction_only():
-    a = inv("A", part("U1", die_area_mm2=30.0, node_nm=40), part("D1", "diode", body=8.0))
+    # D1's body (9.5 mm²) is within 10 % of U9's die, so "an IC's die larger than a discrete's body" does not apply
+    a = inv("A", part("U1", die_area_mm2=30.0, node_nm=40), part("D1", "diode", body=9.5))
     b = inv("B", part("U9", die_area_mm2=10.0, node_nm=40), part("D9", "diode", body=2.0))
     r = compare(a, b)
     assert r.verdict == "A>B" and r.coverage_b == 1.0
@@ -169,3 +170,59 @@ def test_no_such_cancellation_without_the_package_the_body_and_the_name(b):
     a = chip("U3", ["ATMEGA32U4"], core="AVR8 ATmega32U4", node_nm=90)
     r = compare(inv("A", a), inv("B", b))
     assert not r.cancelled
+
+
+def header(pid, rows, pins, pitch=2.54):
+    p = LciPart(pid, "component", pid, "connector", package_norm=f"header {rows}x{pins} P{pitch:g}",
+                body_area_mm2=rows * pins * pitch * pitch)
+    return p
+
+
+def test_pin_headers_of_one_pitch_cover_by_their_summed_pins():
+    # the case study's shield headers: 18 + 14 pins on one board, 10 + 8 + 8 + 6 on the other (32 each)
+    a = inv("A", header("JD", 1, 18), header("JA", 1, 14))
+    b = inv("B", header("J2", 1, 10), header("J3", 1, 8), header("J4", 1, 8), header("J5", 1, 6))
+    r = compare(a, b, claim="A>B")
+    assert r.verdict == "A>B"
+    pool = [e for e in r.to_dict()["a_over_b"]["chosen_edges"] if e["label"].startswith("header pins")]
+    assert pool and "32 pins" in pool[0]["reason"]  # every pin of B drawn against A's: 18 + 14 = 10 + 8 + 8 + 6
+    # two more pins on B: 34 > 32, and no other part can pay for them
+    r = compare(a, inv("B", *b.parts, header("J9", 1, 2)), claim="A>B")
+    assert not r.a_over_b.proven and len(r.a_over_b.unmatched_y) == 1
+    # another pitch is another pool: 2 mm pins do not pay for 2.54 mm ones
+    r = compare(inv("A", header("JD", 1, 40, 2.0)), inv("B", header("J2", 1, 10)), claim="A>B")
+    assert not any(e["label"].startswith("header pins") for e in r.to_dict()["a_over_b"]["chosen_edges"])
+
+
+def test_an_ic_die_larger_than_a_discrete_body_covers_it_and_never_the_reverse():
+    ic = part("U1", die_area_mm2=3.5)
+    small, big = part("Q1", "transistor", body=2.72), part("Q2", "transistor", body=40.0)
+    r = compare(inv("A", ic), inv("B", small))
+    assert r.verdict == "A>B" and r.edges[0].heuristic == "die against a discrete"  # 3.5 > 2.72 × 1.1
+    assert compare(inv("A", part("U1", die_area_mm2=2.9)), inv("B", small)).verdict == "undecided"  # < 2.99
+    # a discrete with a body 11 times the IC's die says nothing about its own die: no edge either way
+    r = compare(inv("A", big), inv("B", ic))
+    assert r.verdict == "undecided" and r.edges == []
+
+
+def test_a_module_crystal_known_by_a_bound_is_covered_only_by_a_larger_crystal():
+    bounded = LciPart("M1.crystal1", "component", "crystal", "crystal", attrs={"body_max_mm2": 8.0})
+    r = compare(inv("A", part("X1", "crystal", body=10.05)), inv("B", bounded))
+    assert r.verdict == "A>B"  # 10.05 > 8 × 1.1
+    r = compare(inv("A", part("X1", "crystal", body=8.5)), inv("B", bounded))
+    assert r.verdict == "undecided"  # 8.5 is within the tolerance of the bound
+    # on the larger side the bound proves nothing
+    assert compare(inv("A", bounded), inv("B", part("X1", "crystal", body=1.0))).verdict == "undecided"
+
+
+def test_identities_cancel_before_parts_that_are_only_of_equivalent_size():
+    # B's J1 is the same part as A's J1 and within 10 % of A's J2 (50 / 55 mm²): taken by A's J2, it would
+    # strand B's J2 (58 mm², 14 % larger than A's J1); cancelled with its twin, it leaves J2 for J2 (55 / 58)
+    a = inv("A", part("J2", "connector", body=55.0), part("J1", "connector", body=50.0))
+    b = inv("B", part("J1", "connector", body=50.0), part("J2", "connector", body=58.0))
+    a.parts[1].name = b.parts[0].name = "PJ-102AH"
+    a.parts[0].name, b.parts[1].name = "PPTC081LFBN", "M20-9980345"
+    r = compare(a, b)
+    assert sorted((c.a, c.b, c.heuristic) for c in r.cancelled) == [("J1", "J1", "same part"),
+                                                                    ("J2", "J2", "equivalent process")]
+    assert r.verdict == "equal"

@@ -71,6 +71,27 @@ def test_package_names_are_normalised(package, norm):
     assert normalise_package(package) == norm
 
 
+@pytest.mark.parametrize("package,norm,body", [
+    ("PinSocket_1x08_P2.54mm_Vertical", "header 1x8 P2.54", (20.32, 2.54)),
+    ("PinHeader_2x03_P2.54mm_Vertical", "header 2x3 P2.54", (7.62, 5.08)),
+    ("1X18_", "header 1x18 P2.54", (45.72, 2.54)),    # Eagle's pin-head library: 0.1 inch unless it says
+    ("2X03", "header 2x3 P2.54", (7.62, 5.08)),
+    ("1X04_1.25MM", "header 1x4 P1.25", (5.0, 1.25)),
+    ("DFN-6 2X2MM", "DFN-6", None),                    # a package size is not a grid of pins
+])
+def test_pin_headers_are_named_and_sized_by_their_grid(package, norm, body):
+    from ecofab.lca.classify import header_body
+
+    assert normalise_package(package, 6) == norm and header_body(package) == body
+
+
+def test_a_header_is_as_large_as_its_grid_whatever_its_library_draws():
+    # the UNO WiFi's Eagle 1X18 draws only its pads (46.1 x 1.4 mm); the Leonardo's KiCad socket its housing
+    uno, leo = design(UNO_WIFI), design(LEONARDO)
+    assert uno.get("JDIGITAL").body_mm == (45.72, 2.54) and uno.get("JDIGITAL").sources["body_mm"] == "pin header grid"
+    assert leo.get("J3").body_mm == (20.32, 2.54)
+
+
 @pytest.mark.parametrize("data,name,fragment", [
     (b"<?xml version='1.0'?><eagle><drawing><board><plain></plain>", "cut.brd", "broken at line"),
     (b"""<?xml version="1.0"?><!DOCTYPE lolz [<!ENTITY lol "lol"><!ENTITY lol2 "&lol;&lol;&lol;">]>
@@ -111,6 +132,11 @@ def test_a_bom_csv_is_an_inventory_without_a_board():
     ("C7", "N/A", "0603", 2, "capacitor", "marked not assembled"),
     ("U7", "TPS2X1", "DFN-6 2X2MM", 6, "ic", ""),                   # a small package is not a header
     ("Y1", "16MHz", "CRYSTAL-SMD-2.0X1.6MM", 4, "crystal", ""),
+    # chip fuses (resettable PTC ones too) are passive chips of their size, not switches
+    ("F1", "MF-MSMF050-2", "Fuse_1812_4532Metric_Pad1.30x3.40mm_HandSolder", 2, "fuse", ""),
+    ("F801", "0.5A", "0603-1608X90N", 2, "fuse", ""),
+    ("F2", "PTC", "0603-1608X90N", 2, "fuse", ""),
+    ("F3", "5x20mm", "FUSE_HOLDER_5X20", 2, "electromechanical", ""),  # a holder is not a chip
 ])
 def test_parts_are_classed_by_their_evidence(ref, value, package, pads, cls, excluded):
     from ecofab.lca.classify import classify

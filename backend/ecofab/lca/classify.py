@@ -12,7 +12,7 @@ import re
 
 from .model import Component
 
-__all__ = ["classify", "normalise_package", "passive_size"]
+__all__ = ["classify", "header_body", "header_grid", "normalise_package", "passive_size"]
 
 # imperial chip codes and the metric (mm) codes IPC names use for them
 _IMPERIAL = ("01005", "0201", "0402", "0603", "0805", "1206", "1210", "1812", "2010", "2512")
@@ -36,6 +36,40 @@ _BOARD_PADS = re.compile(r"CASTELLATED|SOLDER[-_ ]?PADS", re.I)
 _NOT_ASSEMBLED = re.compile(r"^(NA|N/A)(\(|\s|$)", re.I)
 #: a varistor (a ceramic chip that clamps surges, the job of a TVS diode); Bourns ChipGuard MLC parts are one
 _VARISTOR = re.compile(r"VARISTOR|\bMOV\b|\bCG\d{4}MLC|^(RV|VR|VDR)\d", re.I)
+
+
+#: a pin header or socket: KiCad's "PinSocket_1x08_P2.54mm", Eagle's "1X18", "2X03", "1X04_2MM"
+_HEADER_KICAD = re.compile(r"PIN_?(?:HEADER|SOCKET)[-_](\d{1,2})X(\d{1,2})[-_]P(\d+(?:\.\d+)?)MM", re.I)
+_HEADER_EAGLE = re.compile(r"^([12])X(\d{1,2})(?:[-_]?(\d+(?:\.\d+)?)MM)?(?:[-_].*|_)?$", re.I)
+
+
+def header_grid(package: str) -> tuple[int, int, float] | None:
+    """(rows, pins per row, pitch mm) of a pin header or socket footprint, or None.
+
+    Eagle's pin-head library names a 0.1-inch (2.54 mm) header "1X18" or "2X03" and other pitches with a
+    suffix ("1X04_2MM"); KiCad's names carry both ("PinHeader_2x03_P2.54mm"). Such a header is a strip of
+    identical pin positions, so its size — and, being cut from one strip, its material — grows with its pins.
+    """
+    m = _HEADER_KICAD.search(package)
+    if m:
+        a, b, pitch = int(m.group(1)), int(m.group(2)), float(m.group(3))
+        return (min(a, b), max(a, b), pitch) if a and b else None
+    m = _HEADER_EAGLE.match(package.strip())
+    if m:
+        rows, pins = int(m.group(1)), int(m.group(2))
+        return (rows, pins, float(m.group(3)) if m.group(3) else 2.54) if pins else None
+    return None
+
+
+def header_body(package: str) -> tuple[float, float] | None:
+    """The housing of a pin header or socket (pins × pitch by rows × pitch, mm), or None.
+
+    The footprint's own geometry of such parts is often only the pads' extent (Eagle's 1X18: 46.1 × 1.4 mm,
+    for a 45.7 × 2.5 mm strip), which would make one header look a third the size of the same header drawn
+    in another library.
+    """
+    grid = header_grid(package)
+    return None if grid is None else (round(grid[1] * grid[2], 3), round(grid[0] * grid[2], 3))
 
 
 def passive_size(package: str) -> str:
@@ -62,6 +96,9 @@ _FAMILIES = ("WLCSP", "LFCSP", "TQFP", "LQFP", "VQFN", "WQFN", "UQFN", "QFN", "D
 def normalise_package(package: str, pad_count: int = 0, body_mm: tuple[float, float] | None = None) -> str:
     """A normalised package name: "0402", "SOT-23", "SOT-23-5", "QFN-48 7x7", "TQFP-44 10x10", or ""."""
     name = package.upper().replace("_", "-")
+    grid = header_grid(package)
+    if grid:
+        return f"header {grid[0]}x{grid[1]} P{grid[2]:g}"
     size = passive_size(package)
     if size and not re.search(r"SOT|QFN|QFP|SOIC|SSOP|BGA", name):
         return size
@@ -162,6 +199,10 @@ def _evidence_class(ref: str, text: str, pkg: str, val: str, pads: int) -> str:
             "2X1", "SCREW", "TERMINAL", "POWERSUPPLY", "DC-21", "BARREL", "JACK", "SOCKET", "PINSOCKET") \
             or re.search(r"(?:^|[-_ ])[12]X\d{1,2}(?:$|[-_ P])", pkg):  # a 1- or 2-row header: 2X18, 1x08_P2.54
         return "connector"
+    if ((p == "electromechanical" and ref.upper().startswith("F")) or _has(text, "FUSE", "PTC", "POLYSWITCH")) \
+            and pads == 2 and passive_size(pkg):
+        # a chip fuse or resettable (PTC) fuse is a passive chip like a resistor of its size, not a switch
+        return "fuse"
     if _has(text, "SWITCH", "TACTILE", "PUSHBUTTON", "TS42", "PTS8", "RELAY", "FUSE", "PTC", "BUZZER", "BATTERY",
             "HOLDER"):
         return "electromechanical"

@@ -12,13 +12,14 @@ with the designs swapped, never a flipped inequality (the published code's B_MOR
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import pulp
 
 from .. import mip
-from .heuristics import TOLERANCE, Cancelled, Conflict, Edge, cancel_identical, heuristic_edges
+from .heuristics import TOLERANCE, Cancelled, Conflict, Edge, Pool, cancel_identical, heuristic_edges, heuristic_pools
 from .inventory import LciPart, PartialLci
 
 __all__ = ["ComparisonResult", "DirectionResult", "RuleError", "compare", "normalise_rules", "solve_direction"]
@@ -144,15 +145,19 @@ def normalise_rules(rules: list[dict[str, Any]], parts_a: list[LciPart], parts_b
 
 
 def solve_direction(xs: list[LciPart], ys: list[LciPart], links: list[tuple[str, list[str], list[str], str]],
-                    x_name: str, solver: str = "auto") -> DirectionResult:
-    """The program for "X's footprint ≥ Y's". ``links``: (label, X parts used, Y parts covered, reason)."""
+                    x_name: str, solver: str = "auto", pools: Sequence[Pool] = ()) -> DirectionResult:
+    """The program for "X's footprint ≥ Y's". ``links``: (label, X parts used, Y parts covered, reason).
+
+    ``pools``: parts whose sums compare (:class:`heuristics.Pool`): z_j puts X's part j into pool p, w_i
+    covers Y's part i from it, Σ m_j z_j ≥ Σ m_i w_i; a part given to a pool is used like one an edge uses."""
     started = time.perf_counter()
     prob = pulp.LpProblem("deltalca", pulp.LpMaximize)
     y = {p.id: pulp.LpVariable(f"y_{k}", cat="Binary") for k, p in enumerate(ys)}
     h = [pulp.LpVariable(f"h_{k}", cat="Binary") for k in range(len(links))]
     cx = {p.id: pulp.LpVariable(f"cx_{k}", cat="Binary") for k, p in enumerate(xs) if p.cf}
     cy = {p.id: pulp.LpVariable(f"cy_{k}", cat="Binary") for k, p in enumerate(ys) if p.cf}
-    eps = 1.0 / (2 * (len(h) + len(cx) + len(cy) + 1))
+    # every penalised variable together costs less than one covered part
+    eps = 1.0 / (2 * (len(h) + len(cx) + len(cy) + sum(len(p.a) + len(p.b) for p in pools) + 1))
     prob += pulp.lpSum(y.values()) - eps * (pulp.lpSum(h) + pulp.lpSum(cx.values()) + pulp.lpSum(cy.values()))
     covers: dict[str, list[pulp.LpVariable]] = {p.id: [] for p in ys}
     uses: dict[str, list[pulp.LpVariable]] = {p.id: [] for p in xs}
@@ -161,6 +166,22 @@ def solve_direction(xs: list[LciPart], ys: list[LciPart], links: list[tuple[str,
             covers[pid].append(var)
         for pid in used:
             uses[pid].append(var)
+    x_ids, y_ids = set(uses), set(covers)
+    pool_vars = []
+    for k, pool in enumerate(pools):
+        mx, my = (pool.a, pool.b) if x_name == "A" else (pool.b, pool.a)
+        z = {pid: pulp.LpVariable(f"z_{k}_{j}", cat="Binary") for j, pid in enumerate(mx) if pid in x_ids}
+        w = {pid: pulp.LpVariable(f"w_{k}_{i}", cat="Binary") for i, pid in enumerate(my) if pid in y_ids}
+        if not z or not w:
+            continue
+        prob += pulp.lpSum(mx[i] * v for i, v in z.items()) >= pulp.lpSum(my[i] * v for i, v in w.items()), f"pool_{k}"
+        for pid, v in z.items():
+            uses[pid].append(v)
+        for pid, v in w.items():
+            covers[pid].append(v)
+        pool_vars.append((pool, z, w))
+        # penalised like edges: a part of Y already covered by an edge is not also drawn from the pool
+        prob.objective -= eps * (pulp.lpSum(z.values()) + pulp.lpSum(w.values()))
     for pid, var in y.items():
         prob += var <= pulp.lpSum(covers[pid]) + (cy[pid] if pid in cy else 0), f"covered_{var.name}"
     for k, p in enumerate(xs):
@@ -175,10 +196,15 @@ def solve_direction(xs: list[LciPart], ys: list[LciPart], links: list[tuple[str,
         raise RuntimeError(f"the comparison program ended {pulp.LpStatus[status]}")
     on = [k for k, v in enumerate(h) if (v.value() or 0) > 0.5]
     covered = [pid for pid, v in y.items() if (v.value() or 0) > 0.5]
-    used_x = {pid for k in on for pid in links[k][1]}
     cf_x = [pid for pid, v in cx.items() if (v.value() or 0) > 0.5]
     cf_y = [pid for pid, v in cy.items() if (v.value() or 0) > 0.5]
     chosen = [{"label": links[k][0], "x": links[k][1], "y": links[k][2], "reason": links[k][3]} for k in on]
+    for pool, z, w in pool_vars:
+        zx = [pid for pid, v in z.items() if (v.value() or 0) > 0.5]
+        wy = [pid for pid, v in w.items() if (v.value() or 0) > 0.5]
+        if wy:
+            chosen.append({"label": pool.name, "x": zx, "y": wy, "reason": pool.reason(zx, wy, x_name)})
+    used_x = {pid for link in chosen for pid in link["x"]}
     return DirectionResult(
         x=x_name, covered=covered, unmatched_y=[p.id for p in ys if p.id not in set(covered)],
         unmatched_x=[p.id for p in xs if p.id not in used_x and p.id not in set(cf_x)], chosen_edges=chosen,
@@ -256,12 +282,13 @@ def compare(lci_a: PartialLci, lci_b: PartialLci, rules: list[dict[str, Any]] | 
     started = time.perf_counter()
     left_a, left_b, cancelled = cancel_identical(lci_a.parts, lci_b.parts, tolerance)
     edges, conflicts = heuristic_edges(left_a, left_b, tolerance)
+    pools = heuristic_pools(left_a, left_b)
     bound = normalise_rules(rules or [], left_a, left_b, cancelled)
     ab = ba = None
     if claim in ("A>B", "both"):
-        ab = solve_direction(left_a, left_b, _links(edges, bound, "a"), "A", solver)
+        ab = solve_direction(left_a, left_b, _links(edges, bound, "a"), "A", solver, pools)
     if claim in ("B>A", "both"):
-        ba = solve_direction(left_b, left_a, _links(edges, bound, "b"), "B", solver)
+        ba = solve_direction(left_b, left_a, _links(edges, bound, "b"), "B", solver, pools)
     na, nb = len(lci_a.parts), len(lci_b.parts)
     cancelled_a = na - len(left_a)
     cancelled_b = nb - len(left_b)

@@ -10,13 +10,15 @@ that disagree are both removed (the paper's conflict rule); the conflict is kept
 
 from __future__ import annotations
 
+import re
 from collections import Counter
 from dataclasses import dataclass
 from typing import Any
 
 from .inventory import LciPart, nonics_cf
 
-__all__ = ["Cancelled", "Conflict", "Edge", "cancel_identical", "heuristic_edges", "passives_dominate"]
+__all__ = ["Cancelled", "Conflict", "Edge", "Pool", "cancel_identical", "heuristic_edges", "heuristic_pools",
+           "passives_dominate"]
 
 #: relative difference below which two sizes count as equal (no edge; "equivalent" for cancellation)
 TOLERANCE = 0.10
@@ -35,6 +37,28 @@ class Edge:
     def to_dict(self) -> dict[str, Any]:
         return {"a": self.a, "b": self.b, "direction": "A>B" if self.direction > 0 else "B>A",
                 "heuristic": self.heuristic, "reason": self.reason}
+
+
+@dataclass(frozen=True)
+class Pool:
+    """Parts whose footprint is proportional to one measure, so sums compare: any set of A's parts whose
+    measures add up to at least those of a set of B's parts covers them (and the other way round).
+
+    ``a`` / ``b``: part id → measure, in ``unit``. Pin headers of one pitch are strips of identical pin
+    positions (material ∝ pins); bare boards of one layer count are priced per area (``factors.board_cf``).
+    """
+
+    name: str
+    unit: str
+    a: dict[str, float]
+    b: dict[str, float]
+    why: str
+
+    def reason(self, x_ids: list[str], y_ids: list[str], x: str) -> str:
+        mx, my = (self.a, self.b) if x == "A" else (self.b, self.a)
+        y = "B" if x == "A" else "A"
+        return (f"{x}'s {', '.join(x_ids)} ({sum(mx[i] for i in x_ids):g} {self.unit}) against {y}'s "
+                f"{', '.join(y_ids)} ({sum(my[i] for i in y_ids):g} {self.unit}): {self.why}")
 
 
 @dataclass(frozen=True)
@@ -70,7 +94,9 @@ def _norm(s: str) -> str:
     return "".join(ch for ch in s.upper() if ch.isalnum())
 
 
-def _identical(a: LciPart, b: LciPart, tol: float) -> tuple[str, str] | None:
+def _identical(a: LciPart, b: LciPart, tol: float, loose: bool = True) -> tuple[str, str] | None:
+    """Why ``a`` and ``b`` are the same part, or None. ``loose=False`` asks for an identity (same board size,
+    core, part or chip); ``loose=True`` also accepts parts of one class whose sizes are within the tolerance."""
     if a.kind == "board" and b.kind == "board":
         # bare boards of equal area × copper layers (within the tolerance) have the same footprint: without this a
         # board compared with itself stayed unmatched and "equal" could never be reached
@@ -93,6 +119,8 @@ def _identical(a: LciPart, b: LciPart, tol: float) -> tuple[str, str] | None:
         same = _same_chip(a, b, tol)
         if same:
             return "same chip, other part number", same
+        if not loose:
+            return None
         na, nb = a.attrs.get("node_nm"), b.attrs.get("node_nm")
         if na is not None and na == nb and _same(a.attrs.get("die_area_mm2"), b.attrs.get("die_area_mm2"), tol):
             return "equivalent process", (f"same {na:g} nm node and the same die size "
@@ -100,10 +128,15 @@ def _identical(a: LciPart, b: LciPart, tol: float) -> tuple[str, str] | None:
         return None
     if _norm(a.name) and _norm(a.name) == _norm(b.name) and a.package_norm == b.package_norm:
         return "same part", f"both are {a.name} in {a.package_norm or 'the same package'}"
-    same_pkg = a.package_norm and a.package_norm == b.package_norm
-    if (same_pkg or (a.pads == b.pads and a.pads > 0)) and _same(a.body_area_mm2, b.body_area_mm2, tol):
-        return "equivalent process", (f"both are {a.cls}s in {a.package_norm or f'{a.pads}-pad packages'} of the "
-                                      f"same size ({a.body_area_mm2:.1f} / {b.body_area_mm2:.1f} mm²)")
+    if not loose:
+        return None
+    # the package-size heuristics below draw no edge between sizes within the tolerance: such parts of one class
+    # are the same as far as the method can tell (a 9-pad and a 3-pad footprint of one barrel jack size)
+    if _same(a.body_area_mm2, b.body_area_mm2, tol):
+        pkg = (f"{a.package_norm}" if a.package_norm and a.package_norm == b.package_norm
+               else f"{a.package_norm or f'{a.pads}-pad'} and {b.package_norm or f'{b.pads}-pad'} packages")
+        return "equivalent process", (f"A's {a.id} and B's {b.id} are both {a.cls}s ({pkg}) of sizes within "
+                                      f"{tol:.0%} of each other: {a.body_area_mm2:.1f} and {b.body_area_mm2:.1f} mm²")
     return None
 
 
@@ -169,16 +202,18 @@ def cancel_identical(parts_a: list[LciPart], parts_b: list[LciPart], tol: float 
                 else:
                     target.pop(idx)
     used_a: set[str] = set()
-    for b in list(left_b):
-        for a in left_a:
-            if a.id in used_a:
-                continue
-            why = _identical(a, b, tol)
-            if why:
-                cancelled.append(Cancelled(a.id, b.id, *why))
-                used_a.add(a.id)
-                left_b.remove(b)
-                break
+    # identities first, so a part is not spent on a merely equivalent one while its twin is on the other board
+    for loose in (False, True):
+        for b in list(left_b):
+            for a in left_a:
+                if a.id in used_a:
+                    continue
+                why = _identical(a, b, tol, loose)
+                if why:
+                    cancelled.append(Cancelled(a.id, b.id, *why))
+                    used_a.add(a.id)
+                    left_b.remove(b)
+                    break
     left_a = [a for a in left_a if a.id not in used_a]
     return left_a, left_b, cancelled
 
@@ -223,6 +258,27 @@ def passives_dominate(x: dict[str, int], y: dict[str, int]) -> bool:
     return True
 
 
+_DISCRETES = frozenset({"transistor", "diode", "led"})
+_HEADER = re.compile(r"^header (\d+)x(\d+) P([\d.]+)$")
+
+
+def heuristic_pools(parts_a: list[LciPart], parts_b: list[LciPart]) -> list[Pool]:
+    """Pools of parts on both sides whose sums compare (see :class:`Pool`): pin headers by pitch."""
+    pools = []
+    pitches: dict[str, tuple[dict[str, float], dict[str, float]]] = {}
+    for side, parts in ((0, parts_a), (1, parts_b)):
+        for p in parts:
+            m = _HEADER.match(p.package_norm) if p.cls == "connector" else None
+            if m:
+                pitches.setdefault(m.group(3), ({}, {}))[side][p.id] = int(m.group(1)) * int(m.group(2))
+    for pitch, (a, b) in sorted(pitches.items()):
+        if a and b:
+            pools.append(Pool(f"header pins at {pitch} mm", "pins", a, b,
+                              f"pin headers and sockets of one {pitch} mm pitch are strips of identical pin "
+                              "positions, so their material grows with their pins"))
+    return pools
+
+
 def _pair_edges(a: LciPart, b: LciPart, tol: float) -> list[Edge]:
     out = []
 
@@ -247,6 +303,18 @@ def _pair_edges(a: LciPart, b: LciPart, tol: float) -> list[Edge]:
         return out
     if a.kind != "component" or b.kind != "component":
         return out
+    if {a.cls, b.cls} & {"ic"} and {a.cls, b.cls} & _DISCRETES:
+        # an IC against a discrete semiconductor: the discrete's die is no larger than its whole body, and its
+        # process (a diode's or transistor's few masks) takes less per area than a logic chip's. Only "IC larger"
+        # follows; a discrete with the larger body says nothing about its die.
+        ic, other, direction = (a, b, +1) if a.cls == "ic" else (b, a, -1)
+        die, body = ic.attrs.get("die_area_mm2"), other.body_area_mm2
+        if die is not None and body is not None and _bigger(die, body, tol):
+            side, oside = ("A", "B") if direction > 0 else ("B", "A")
+            edge(direction, "die against a discrete",
+                 f"{side}'s {ic.id} has a {die:.2f} mm² die, larger than the whole {body:.2f} mm² body of {oside}'s "
+                 f"{other.id} (a {other.cls}, whose die is at most its body)")
+        return out
     if a.cls == "ic" and b.cls == "ic":
         da, db_ = a.attrs.get("die_area_mm2"), b.attrs.get("die_area_mm2")
         if da is not None and db_ is not None:
@@ -261,6 +329,13 @@ def _pair_edges(a: LciPart, b: LciPart, tol: float) -> list[Edge]:
                  f"{min(na, nb):g} nm ({'A' if na < nb else 'B'}) is more advanced than {max(na, nb):g} nm")
         return out
     sa, sb = a.body_area_mm2, b.body_area_mm2
+    if a.cls == b.cls == "crystal":
+        # a crystal whose size is only bounded (a module's) is smaller than one larger than its bound
+        ma, mb = a.attrs.get("body_max_mm2"), b.attrs.get("body_max_mm2")
+        if sa is None and ma and sb is not None and _bigger(sb, ma, tol):
+            edge(-1, "crystal package size", f"B's {b.id} body {sb:.2f} mm² > A's {a.id}, at most {ma:g} mm²")
+        if sb is None and mb and sa is not None and _bigger(sa, mb, tol):
+            edge(+1, "crystal package size", f"A's {a.id} body {sa:.2f} mm² > B's {b.id}, at most {mb:g} mm²")
     if sa is None or sb is None:
         return out
     if a.cls in ("diode", "led") and b.cls in ("diode", "led"):

@@ -18,7 +18,7 @@ from .classify import CHIP_BODY_MM, passive_size
 from .factors import Interval, board_cf, die_ratio, ic_cf, known_ic, other_cf, passive_cf
 from .model import PASSIVE_CLASSES, Component, Design
 
-__all__ = ["LciPart", "PartialLci", "enrich", "footprint_estimate", "nonics_cf", "partial_lci"]
+__all__ = ["LciPart", "PartialLci", "enrich", "footprint_estimate", "module_parts", "nonics_cf", "partial_lci"]
 
 USER = "user"
 
@@ -34,6 +34,13 @@ def enrich(design: Design, db: dict[str, Any]) -> Design:
             c.sources.pop(key, None)
         c.inferred.clear()
         entry = known_ic(db, c.mpn, c.value)
+        if entry and entry.get("module") and c.sources.get("die_area_mm2") != USER:
+            # a module is a small board with chips on it (partial_lci): its body is not one die
+            for key in ("core", "node_nm"):
+                if key in entry and c.sources.get(key) != USER:
+                    c.attrs[key] = entry[key]
+                    c.sources[key] = f"known-IC table: {entry['source']}"
+            continue
         if entry:
             for key in ("core", "node_nm", "die_area_mm2"):
                 if key in entry and c.sources.get(key) != USER:
@@ -110,6 +117,70 @@ def nonics_cf(passives: dict[str, int], unit_cf: dict[str, Interval]) -> Interva
     return tuple(sum(n * unit_cf[k][i] for k, n in passives.items()) for i in range(3))  # type: ignore[return-value]
 
 
+def _module(c: Component, db: dict[str, Any]) -> dict[str, Any] | None:
+    """The known-IC table's description of a module, unless the user gave the part's footprint or die."""
+    if c.cls != "ic" or c.attrs.get("carbon_kg") is not None or c.sources.get("die_area_mm2") == USER:
+        return None
+    entry = known_ic(db, c.mpn, c.value)
+    return entry.get("module") if entry else None
+
+
+def module_parts(c: Component, module: dict[str, Any], db: dict[str, Any]) -> list[LciPart]:
+    """A module as the comparison's parts: its board (the footprint's body, the table's or the default layer
+    count), each chip the known-IC table lists (die from its package, like any IC) and the rest under its
+    shield: its crystals (of a bounded size) and its passives and shield, known only by an upper bound (a
+    footprint of (0, high/2, high)).
+
+    Ids are ``"<ref>.board"``, ``"<ref>.<chip>"``, ``"<ref>.crystal<k>"`` and ``"<ref>.rest"``.
+    """
+    f = db["factors"]["module"]
+    area = c.body_area_mm2 or 0.0
+    layers = int(module.get("layers") or f["layers"])
+    out = []
+    board = LciPart(f"{c.ref}.board", "board", f"{c.ref} module board", "board",
+                    attrs={"area_mm2": round(area, 2), "copper_layers": layers},
+                    derivation=(f"the module's board: its {area:.0f} mm² footprint, {layers} layers "
+                                f"({f['layers_source']})"))
+    if area > 0:
+        board.cf = board_cf(db, area, layers)[0]
+    else:
+        board.missing = ["area_mm2"]
+    out.append(board)
+    for chip in module.get("chips") or []:
+        body = tuple(chip["body_mm"]) if chip.get("body_mm") else None
+        attrs: dict[str, Any] = {k: chip[k] for k in ("node_nm",) if chip.get(k) is not None}
+        inferred = []
+        if body:
+            r, family = die_ratio(db, chip.get("package", ""))
+            attrs["die_area_mm2"] = round(body[0] * body[1] * r * r, 4)
+            inferred.append("die_area_mm2")
+        part = LciPart(f"{c.ref}.{chip['name']}", "component", f"{chip['name']} (in {c.ref})", "ic", attrs=attrs,
+                       inferred=inferred, package_norm=chip.get("package", ""),
+                       body_area_mm2=body[0] * body[1] if body else None, labels=(chip["name"],),
+                       derivation=f"a chip of the module ({module.get('source', 'known-IC table')})")
+        if "die_area_mm2" in attrs and "node_nm" in attrs:
+            part.cf, part.derivation = ic_cf(db, attrs["die_area_mm2"], float(attrs["node_nm"]))
+        else:
+            part.missing = [k for k in ("die_area_mm2", "node_nm") if k not in attrs]
+        out.append(part)
+    for k in range(int(module.get("crystals") or 0)):
+        # its size is not published: only a bound, so it can be shown smaller than a crystal of known size
+        out.append(LciPart(f"{c.ref}.crystal{k + 1}", "component", f"crystal (in {c.ref})", "crystal",
+                           attrs={"body_max_mm2": f["crystal_body_max_mm2"]}, missing=["body size"],
+                           derivation=f"the module's crystal: at most {f['crystal_body_max_mm2']:g} mm² "
+                                      f"({f['crystal_note']})"))
+    cap = db["factors"]["passive_g_per_piece"]
+    passive_high_kg = cap["capacitor"]["0402"] * cap["range"]["high"] / 1000.0
+    high = (area / f["passive_area_mm2"] * passive_high_kg
+            + (area / 100.0 * f["shield_kg_per_cm2_high"] if module.get("shielded") else 0.0))
+    out.append(LciPart(f"{c.ref}.rest", "component", f"the rest of {c.ref} (passives, shield)", "module rest",
+                       cf=(0.0, high / 2, high),
+                       derivation=(f"known only by a bound: at most one passive per {f['passive_area_mm2']:g} mm² of "
+                                   f"the {area:.0f} mm² module at the 0402 capacitor's high end"
+                                   + (" and the shield" if module.get("shielded") else "") + "; its low end is 0")))
+    return out
+
+
 def partial_lci(design: Design, db: dict[str, Any]) -> PartialLci:
     """The comparison's parts of a design (call :func:`enrich` first)."""
     parts: list[LciPart] = []
@@ -130,6 +201,10 @@ def partial_lci(design: Design, db: dict[str, Any]) -> PartialLci:
                              derivation=f"{len(passives)} passives summed by type and size (DeltaLCA-code factors)"))
     for c in design.parts:
         if c.cls in PASSIVE_CLASSES:
+            continue
+        module = _module(c, db)
+        if module:
+            parts += module_parts(c, module, db)
             continue
         part = LciPart(c.ref, "component", c.mpn or c.value or c.package, c.cls, attrs=dict(c.attrs),
                        inferred=sorted(c.inferred), package_norm=c.package_norm, body_area_mm2=c.body_area_mm2,
@@ -168,8 +243,17 @@ def footprint_estimate(design: Design, db: dict[str, Any]) -> dict[str, Any]:
     else:
         partial.append("Board (no outline)")
     for c in design.parts:
+        module = _module(c, db)
         if c.cls in PASSIVE_CLASSES:
             add("passives", passive_cf(db, c.cls, passive_size(c.package), c.body_mm)[0])
+        elif module:
+            for mp in module_parts(c, module, db):
+                if mp.cf:
+                    add("board" if mp.kind == "board" else "ics" if mp.cls == "ic" else "other", mp.cf)
+                else:
+                    ic = db["factors"]["ic"]["package_kg"]
+                    add("ics", (ic["low"], ic["central"], ic["high"]))
+                    partial.append(f"{mp.id} (no die area: package only)")
         elif c.cls == "ic":
             die = c.attrs.get("die_area_mm2")
             node = c.attrs.get("node_nm")

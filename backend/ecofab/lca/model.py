@@ -10,12 +10,13 @@ from typing import Any, Literal
 
 __all__ = ["COMPONENT_CLASSES", "Board", "Component", "Design", "DesignFileError"]
 
-ComponentClass = Literal["ic", "resistor", "capacitor", "inductor", "ferrite", "diode", "led", "transistor",
+ComponentClass = Literal["ic", "resistor", "capacitor", "inductor", "ferrite", "fuse", "diode", "led", "transistor",
                          "connector", "crystal", "electromechanical", "mechanical", "unknown"]
-COMPONENT_CLASSES: tuple[str, ...] = ("ic", "resistor", "capacitor", "inductor", "ferrite", "diode", "led",
+COMPONENT_CLASSES: tuple[str, ...] = ("ic", "resistor", "capacitor", "inductor", "ferrite", "fuse", "diode", "led",
                                       "transistor", "connector", "crystal", "electromechanical", "mechanical",
                                       "unknown")
-PASSIVE_CLASSES = frozenset({"resistor", "capacitor", "inductor", "ferrite"})
+#: passives are summed into one NonICs part; a chip fuse is a passive chip (a resistive element) of its size
+PASSIVE_CLASSES = frozenset({"resistor", "capacitor", "inductor", "ferrite", "fuse"})
 
 
 class DesignFileError(ValueError):

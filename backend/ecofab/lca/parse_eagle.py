@@ -15,7 +15,7 @@ from xml.etree.ElementTree import Element
 import defusedxml.ElementTree as SafeET
 from defusedxml import DefusedXmlException
 
-from .classify import CHIP_BODY_MM, classify, normalise_package, passive_size
+from .classify import CHIP_BODY_MM, classify, header_body, normalise_package, passive_size
 from .model import Board, Component, Design, DesignFileError
 from .outline import arc_with_angle, chain_loops, circle, loops_area
 
@@ -165,9 +165,12 @@ def parse_eagle(data: bytes, filename: str = "board.brd") -> Design:
         if c.body_mm is None and passive_size(pkg_name) in CHIP_BODY_MM:
             c.body_mm = CHIP_BODY_MM[passive_size(pkg_name)]
         c.cls, c.excluded = classify(c, library=lib_name)
+        grid_body = header_body(pkg_name) if c.cls == "connector" else None
+        if grid_body:
+            c.body_mm = grid_body
         c.package_norm = normalise_package(pkg_name, pads, c.body_mm)
         if c.body_mm:
-            c.sources["body_mm"] = "footprint geometry"
+            c.sources["body_mm"] = "pin header grid" if grid_body else "footprint geometry"
         components.append(c)
     if not components:
         notes.append("the board has no elements")

@@ -16,7 +16,7 @@ import math
 import re
 from typing import Any
 
-from .classify import CHIP_BODY_MM, classify, normalise_package, passive_size
+from .classify import CHIP_BODY_MM, classify, header_body, normalise_package, passive_size
 from .model import Board, Component, Design, DesignFileError
 from .outline import arc_from_center, arc_through, chain_loops, circle, loops_area
 from .sexp import SexpError, Symbol, read_sexp
@@ -185,6 +185,9 @@ def parse_kicad(data: bytes, filename: str = "board.kicad_pcb") -> Design:
         if c.body_mm is None and passive_size(package) in CHIP_BODY_MM:
             c.body_mm = CHIP_BODY_MM[passive_size(package)]
         c.cls, c.excluded = classify(c, library=lib_name)
+        grid_body = header_body(package) if c.cls == "connector" else None
+        if grid_body:
+            c.body_mm = grid_body
         if not c.excluded and "dnp" in flags:
             c.excluded = "marked DNP (do not populate)"
         elif not c.excluded and "board_only" in flags:
@@ -193,7 +196,7 @@ def parse_kicad(data: bytes, filename: str = "board.kicad_pcb") -> Design:
             c.excluded = "excluded from the BOM in the design"
         c.package_norm = normalise_package(package, c.pad_count, c.body_mm)
         if c.body_mm:
-            c.sources["body_mm"] = "footprint geometry"
+            c.sources["body_mm"] = "pin header grid" if grid_body else "footprint geometry"
         components.append(c)
     loops, open_count = chain_loops(segments)
     if open_count:
