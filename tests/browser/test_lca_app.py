@@ -1,6 +1,7 @@
-"""DeltaLCA in real Chromium: upload an EAGLE and a KiCad board, see the inventories, compare, add a rule that
-changes the verdict and delete it, edit a part, export JSON and PDF; the case-study pair UNO WiFi vs Leonardo
-reaching its verdict through the UI with the designer's rules. Screenshots go to test-artifacts/browser/."""
+"""DeltaLCA in real Chromium: upload two boards, see the inventories, compare, add a rule that changes the verdict
+and delete it, edit a part in its dialog, export JSON and PDF; the case-study pair UNO WiFi vs Leonardo proved
+with no rule; a grouped rule line and the part editor on a phone-sized page. Screenshots go to
+test-artifacts/browser/."""
 
 import gzip
 import io
@@ -23,11 +24,12 @@ PCB = FIXTURES / "pcb"
 def boards(tmp_path):
     out = {}
     for name in ("arduino_UNOWiFiREV2V4.0.brd", "sabogalc_Arduino_Leonardo.kicad_pcb",
-                 "olimex_ESP32-C3-DevKit-Lipo_Rev_A.kicad_pcb"):
+                 "olimex_ESP32-C3-DevKit-Lipo_Rev_A.kicad_pcb", "sparkfun_Pro_Micro_v13.brd"):
         path = tmp_path / name
         path.write_bytes(gzip.decompress((PCB / f"{name}.gz").read_bytes()))
         out[name.split("_")[1].split(".")[0].lower()] = str(path)
-    return out  # keys: unowifirev2v4 (EAGLE), arduino (Leonardo, KiCad 8), esp32-c3-devkit-lipo (KiCad 5)
+    # keys: unowifirev2v4 (EAGLE), arduino (Leonardo, KiCad 8), esp32-c3-devkit-lipo (KiCad 5), pro (EAGLE)
+    return out
 
 
 def upload_pair(page, a: str, b: str) -> float:
@@ -73,30 +75,33 @@ def add_rule(page, a_refs, b_refs, op=">=", note=""):
 
 def test_compare_two_boards_with_rules_edits_and_exports(desk, server, boards, capsys):
     page = desk
-    t0 = upload_pair(page, boards["unowifirev2v4"], boards["esp32-c3-devkit-lipo"])
+    t0 = upload_pair(page, boards["unowifirev2v4"], boards["pro"])
     expect(page.get_by_test_id("board-A")).to_contain_text("3610 mm², 2 copper layers")
-    expect(page.get_by_test_id("board-B")).to_contain_text("27.9 × 38.1 mm, 1065 mm², 2 copper layers")
+    expect(page.get_by_test_id("board-B")).to_contain_text("17.8 × 33.0 mm, 587 mm², 2 copper layers")
     expect(page.get_by_role("img", name=re.compile("^Board of design A"))).to_be_visible()
     expect(page.get_by_role("table", name="Inventory of design A")).to_contain_text("ATMEGA4809")
     run(page, "Compare", "^Undecided")
     seconds = time.perf_counter() - t0
     with capsys.disabled():
-        print(f"\n[lca] two boards (120 and 37 parts), upload to verdict in the browser: {seconds:.2f} s")
+        print(f"\n[lca] two boards (120 and 26 parts), upload to verdict in the browser: {seconds:.2f} s")
     parts_b = page.get_by_role("table", name="Parts of design B")
     expect(parts_b.locator("tr.unmatched")).to_have_count(1)
-    expect(parts_b.locator("tr.unmatched")).to_contain_text("FET1")
-    expect(page.get_by_role("region", name="What is missing")).to_contain_text("FET1")
+    expect(parts_b.locator("tr.unmatched")).to_contain_text("Y1")
+    # the explanation is sentences that name each design's parts (issue 22 item 7)
+    missing = page.get_by_role("region", name="What is missing")
+    expect(missing).to_contain_text("B's Y1 (16MHz, crystal) is not covered.")
+    expect(missing).to_contain_text("It is the larger part against A's X801")
     # the undecided verdict is linked to the estimates beside it: what they suggest, why that is not a proof,
-    # and the part that would settle it (issue 22 item 7)
+    # and the part that would settle it
     caveat = page.get_by_test_id("estimate-vs-verdict")
     expect(caveat).to_contain_text(re.compile(r"The estimates suggest A has the larger footprint \(A [\d.]+ kg CO2e"))
     expect(caveat).to_contain_text("That is not a proof")
-    expect(caveat).to_contain_text("B's FET1 is not matched yet")
+    expect(caveat).to_contain_text("B's Y1 is not matched yet")
     shot(page, "lca-1-designs.png")
 
-    # a rule that changes the verdict: a P-MOSFET of A against the P-MOSFET of B
-    add_rule(page, ["Q101"], ["FET1"], ">=", "a P-MOSFET in SC-70 against a P-MOSFET in SOT-23")
-    add_rule(page, ["U901"], ["U2"], ">=", "an MCU against a buck converter (not needed for the verdict)")
+    # a rule that changes the verdict: the UNO's 16 MHz crystal against the Pro Micro's
+    add_rule(page, ["X801"], ["Y1"], "=", "two 16 MHz crystals")
+    add_rule(page, ["U901"], ["U2"], ">=", "an MCU against an LDO (not needed for the verdict)")
     rules = page.get_by_role("table", name="Rule table")
     expect(rules.get_by_role("row")).to_have_count(2)
     expect(page.get_by_text("changed: press Update")).to_be_visible()
@@ -110,12 +115,19 @@ def test_compare_two_boards_with_rules_edits_and_exports(desk, server, boards, c
     expect(rules.get_by_role("row")).to_have_count(1)
     run(page, "Update", "^Undecided")
 
-    # edit a part attribute: it persists and the comparison is marked stale
+    # edit a part in its dialog: only the changed value becomes the user's; the inferred die area stays inferred
     page.get_by_role("button", name="Edit U701 of design A").click()
-    page.get_by_label("process node (nm) of U701").fill("130")
-    page.get_by_role("button", name="Save U701").click()
+    dialog = page.get_by_role("dialog", name="Edit U701 of design A")
+    expect(dialog).to_be_visible()
+    expect(dialog.get_by_label("die area (mm²) of U701")).to_have_value("1.6875")
+    dialog.get_by_label("process node (nm) of U701").fill("130")
+    shot(page, "lca-2b-part-editor.png", full_page=False)
+    dialog.get_by_role("button", name="Save U701").click()
+    expect(dialog).to_be_hidden()
     inventory = page.get_by_role("table", name="Inventory of design A")
-    expect(inventory.get_by_role("row", name=re.compile(r"U701"))).to_contain_text("node_nm=130")
+    row = inventory.get_by_role("row", name=re.compile(r"U701"))
+    expect(row).to_contain_text("node_nm=130")
+    expect(row).to_contain_text("die_area_mm2=1.6875*")
     expect(page.get_by_text("changed: press Update")).to_be_visible()
 
     # export: JSON with everything, and a one-page PDF
@@ -137,25 +149,69 @@ def test_compare_two_boards_with_rules_edits_and_exports(desk, server, boards, c
     # at 390 px the tables scroll inside their cards; the page itself does not scroll sideways
     page.set_viewport_size({"width": 390, "height": 844})
     expect(page.get_by_test_id("verdict")).to_be_visible()
+    assert_no_sideways_scroll(page, "lca-4-phone.png")
+
+
+def assert_no_sideways_scroll(page, screenshot: str) -> None:
     # (on failure: the elements that overflow without scrolling, widest content first)
     wide = page.evaluate("""() => [...document.querySelectorAll('body, body *')]
         .filter(e => e.scrollWidth > e.clientWidth + 1 && getComputedStyle(e).overflowX === 'visible').slice(0, 12)
         .map(e => e.tagName + '.' + e.className + ' ' + e.scrollWidth + '/' + e.clientWidth)""")
-    shot(page, "lca-4-phone.png")
+    shot(page, screenshot)
     assert page.evaluate("() => document.documentElement.scrollWidth") <= 390, wide
 
 
-def test_the_case_study_pair_reaches_its_verdict_through_the_ui(desk, boards):
+def test_the_case_study_pair_is_proved_through_the_ui_with_no_rule(desk, boards):
     page = desk
     upload_pair(page, boards["unowifirev2v4"], boards["arduino"])
-    run(page, "Compare", "^Undecided")
-    add_rule(page, ["JDIGITAL", "JANALOG"], ["J2", "J3", "J4", "J5"], "=", "32 pins against 32")
-    add_rule(page, ["SPI1"], ["J6"], "=", "ICSP headers")
-    add_rule(page, ["Q101", "Q102", "IC101"], ["Q1", "D2"], ">=", "two P-FETs and an LDO")
-    add_rule(page, ["PB901", "F801"], ["S1", "F1"], ">=", "button and fuse")
-    expect(page.get_by_role("table", name="Rule table").get_by_role("row")).to_have_count(4)
-    run(page, "Update", "^A has the larger footprint — all 25 parts of B are covered.$")
+    run(page, "Compare", r"^A has the larger footprint — all \d+ parts of B are covered\.$")
+    expect(page.get_by_role("table", name="Rule table")).to_contain_text("No rules yet.")
+    parts_b = page.get_by_role("table", name="Parts of design B")
+    expect(parts_b.locator("tr.unmatched")).to_have_count(0)
+    # each line says how it was matched: the Leonardo's shield sockets against the UNO's headers by their pins
+    expect(parts_b.locator("tr[data-part=J3]")).to_contain_text("header pins at 2.54 mm")
+    expect(parts_b.locator("tr[data-part=J6]")).to_contain_text("cancelled with SPI1")
     shot(page, "lca-4-case-study.png")
+
+
+def test_a_grouped_rule_takes_the_whole_group_and_the_part_editor_works_on_a_phone(desk, boards):
+    page = desk
+    page.set_viewport_size({"width": 390, "height": 844})
+    upload_pair(page, boards["esp32-c3-devkit-lipo"], boards["arduino"])
+    run(page, "Compare", "^Undecided")
+    # ticking a grouped line takes every part of it, and the page says how many
+    group = page.get_by_role("checkbox", name="B: PPTC081LFBN-RC (J3, J4)")
+    group.check()
+    quantity = page.get_by_label("quantity of PPTC081LFBN-RC (B)")
+    expect(quantity).to_have_value("2")
+    expect(quantity.locator("option:checked")).to_have_text("all 2")
+    expect(page.locator(".rule-quantity")).to_contain_text("of 2")
+    page.get_by_role("checkbox", name=re.compile(r"^A: .*\bESP-PROG1\b|^A: ESP-PROG1$")).check()
+    page.get_by_label("Comparator").select_option(">=")
+    page.get_by_label("Rule note").fill("a 2 x 5 header against two 1 x 8 sockets")
+    page.get_by_role("button", name="Add rule").click()
+    rules = page.get_by_role("table", name="Rule table")
+    expect(rules).to_contain_text("2 × PPTC081LFBN-RC")
+    run(page, "Update", "^Undecided")
+    expect(rules).to_contain_text("2 × PPTC081LFBN-RC (J3, J4)")
+    parts_b = page.get_by_role("table", name="Parts of design B")
+    for ref in ("J3", "J4"):
+        expect(parts_b.locator(f"tr[data-part={ref}]")).to_contain_text("user rule")
+
+    # the part editor is a dialog whose Save is on screen at 390 px; a class is edited like any other value
+    page.get_by_role("button", name="Edit Y1 of design B").click()
+    dialog = page.get_by_role("dialog", name="Edit Y1 of design B")
+    expect(dialog.get_by_role("button", name="Save Y1")).to_be_in_viewport()
+    dialog.get_by_label("class of Y1").select_option("mechanical")
+    shot(page, "lca-5-part-editor-phone.png", full_page=False)
+    dialog.get_by_role("button", name="Save Y1").click()
+    expect(dialog).to_be_hidden()
+    row = page.get_by_role("table", name="Inventory of design B").get_by_role("row", name=re.compile(r"\bY1\b"))
+    expect(row).to_contain_text("(left out)")
+    expect(page.get_by_text("changed: press Update")).to_be_visible()
+    run(page, "Update", "^Undecided")
+    expect(parts_b.locator("tr[data-part=Y1]")).to_have_count(0)
+    assert_no_sideways_scroll(page, "lca-6-phone-rules.png")
 
 
 def test_a_bom_takes_the_board_size_and_a_bad_file_is_reported_in_place(desk, tmp_path):

@@ -155,3 +155,18 @@ def test_answers_match_their_declared_schemas(client, designs):
     assert ComparisonSummary(many=True).validate([c.to_dict() for c in services.list_comparisons(uow)]) == {}
     # and what the page receives is the same document
     assert client.get(f"/api/lca/comparisons/{made['id']}").get_json()["result"] == comp["result"]
+
+
+def test_the_class_of_a_part_is_editable_and_mechanical_leaves_it_out(client, designs):
+    url = f"/api/lca/designs/{designs[LEONARDO]}/parts/Q1"
+    edited = client.patch(url, json={"cls": "ic"})
+    assert edited.status_code == 200
+    q1 = next(c for c in edited.get_json()["components"] if c["ref"] == "Q1")
+    assert q1["cls"] == "ic" and q1["sources"]["cls"] == "user"
+    assert next(p for p in edited.get_json()["lci"] if p["id"] == "Q1")["cls"] == "ic"
+    gone = client.patch(url, json={"cls": "mechanical"}).get_json()
+    assert "Q1" not in {p["id"] for p in gone["lci"]}
+    back = client.patch(url, json={"cls": "transistor"}).get_json()
+    assert next(p for p in back["lci"] if p["id"] == "Q1")["cls"] == "transistor"
+    bad = client.patch(url, json={"cls": "gizmo"})
+    assert bad.status_code == 422 and bad.mimetype == "application/problem+json"

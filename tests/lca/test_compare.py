@@ -59,7 +59,9 @@ def test_a_clear_case_is_proven_in_one_direction_only():
     b = inv("B", part("U9", die_area_mm2=10.0, node_nm=40), part("D9", "diode", body=2.0))
     r = compare(a, b)
     assert r.verdict == "A>B" and r.coverage_b == 1.0
-    assert {e["reason"].split(" ")[0] for e in r.to_dict()["a_over_b"]["chosen_edges"]} == {"die", "diode"}
+    reasons = {e["label"]: e["reason"] for e in r.to_dict()["a_over_b"]["chosen_edges"]}
+    assert reasons == {"die size": "A's U1's die (30.00 mm²) is more than 10% larger than B's U9's (10.00 mm²)",
+                       "diode size": "A's D1's body (9.50 mm²) is more than 10% larger than B's D9's (2.00 mm²)"}
     assert not r.b_over_a.proven and sorted(r.b_over_a.unmatched_y) == ["D1", "U1"]
     reverse = compare(b, a)
     assert reverse.verdict == "B>A"
@@ -71,7 +73,7 @@ def test_missing_attributes_are_named_with_the_value_that_would_settle_them():
     r = compare(a, b)
     assert r.verdict == "undecided"
     why = r.explanations["a_over_b"][0]
-    assert "missing: die_area_mm2, node_nm" in why["why"]
+    assert "Its die area and process node are not known." in why["why"]
     assert any("die area below 27.27" in s for s in why["what_would_settle_it"])
 
 
@@ -226,3 +228,19 @@ def test_identities_cancel_before_parts_that_are_only_of_equivalent_size():
     assert sorted((c.a, c.b, c.heuristic) for c in r.cancelled) == [("J1", "J1", "same part"),
                                                                     ("J2", "J2", "equivalent process")]
     assert r.verdict == "equal"
+
+
+def test_explanations_name_each_design_and_the_tolerance_in_sentences():
+    r = compare(inv("A", part("U1", die_area_mm2=10.0)), inv("B", part("U2", die_area_mm2=10.5)))
+    why = r.explanations["a_over_b"][0]["why"]
+    assert "A's U1 (die 10.00 mm²) and B's U2 (10.50 mm²) are within the 10% tolerance of each other, so neither " \
+           "counts as the larger." in why
+    assert "Its process node is not known." in why
+    assert all(line[0].isupper() and line.endswith(".") for line in why + r.explanations["a_over_b"][0][
+        "what_would_settle_it"])
+    # an edge used elsewhere is named with its design
+    a = inv("A", part("U1", die_area_mm2=30.0))
+    b = inv("B", part("U8", die_area_mm2=5.0), part("U9", die_area_mm2=6.0))
+    line = compare(a, b).explanations["a_over_b"][0]["why"][0]
+    assert line.startswith("A's U1 would cover it (A's U1's die (30.00 mm²) is more than 10% larger than B's")
+    assert line.endswith("but A's U1 is already used for another part.")

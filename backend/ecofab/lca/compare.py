@@ -227,11 +227,21 @@ def _links(edges: list[Edge], rules: list[dict[str, Any]], x: str) -> list[tuple
     return out
 
 
+_ATTR_NAMES = {"die_area_mm2": "die area", "node_nm": "process node", "area_mm2": "board area",
+               "body size": "body size"}
+
+
+def _size(p: LciPart) -> float | None:
+    """The size the heuristics compare a part by: an IC's die, another part's body."""
+    return p.attrs.get("die_area_mm2") if p.cls == "ic" else p.body_area_mm2
+
+
 def _explain(pid: str, side: str, ys: list[LciPart], xs: list[LciPart], edges: list[Edge],
-             conflicts: list[Conflict], result: DirectionResult) -> dict[str, Any]:
-    """Why part ``pid`` of the smaller side is not covered, and what would settle it."""
+             conflicts: list[Conflict], result: DirectionResult, tol: float = TOLERANCE) -> dict[str, Any]:
+    """Why part ``pid`` of the smaller side is not covered, and what would settle it, as plain sentences that
+    name the design of every reference ("B's J8 … A's J8")."""
     part = next(p for p in ys if p.id == pid)
-    x_side = "A" if side == "b" else "B"
+    me, x_side = (f"B's {pid}", "A") if side == "b" else (f"A's {pid}", "B")
     lines, settle = [], []
     mine = [e for e in edges if (e.b if side == "b" else e.a) == pid]
     want = +1 if side == "b" else -1
@@ -240,37 +250,49 @@ def _explain(pid: str, side: str, ys: list[LciPart], xs: list[LciPart], edges: l
     for e in usable:
         other = e.a if side == "b" else e.b
         if other in busy:
-            lines.append(f"{x_side}'s {other} would cover it ({e.heuristic}: {e.reason}) but is already used")
+            lines.append(f"{x_side}'s {other} would cover it ({e.reason}), but {x_side}'s {other} is already used "
+                         "for another part.")
     for e in mine:
         if e.direction != want:
-            lines.append(f"{e.heuristic} says {pid} is the larger against {e.a if side == 'b' else e.b}: {e.reason}")
+            other = e.a if side == "b" else e.b
+            lines.append(f"It is the larger part against {x_side}'s {other}: {e.reason}.")
     for c in conflicts:
         if (c.b if side == "b" else c.a) == pid:
-            lines.append(f"against {c.a if side == 'b' else c.b} the heuristics disagree ("
-                         + "; ".join(f"{e.heuristic}: {e.reason}" for e in c.edges) + ") so both were dropped")
+            other = c.a if side == "b" else c.b
+            lines.append(f"Against {x_side}'s {other} the heuristics disagree ("
+                         + "; ".join(f"{e.heuristic}: {e.reason}" for e in c.edges) + "), so neither counts.")
+    mine_size = _size(part)
+    if mine_size is not None:
+        close = [p for p in xs if p.id not in busy and p.cls == part.cls and _size(p) is not None
+                 and abs(_size(p) - mine_size) <= tol * max(_size(p), mine_size)]  # type: ignore[operator]
+        for p in close[:3]:
+            what = "die" if part.cls == "ic" else "body"
+            lines.append(f"{x_side}'s {p.id} ({what} {_size(p):.2f} mm²) and {me} ({mine_size:.2f} mm²) are within "
+                         f"the {tol:.0%} tolerance of each other, so neither counts as the larger.")
     missing = list(part.missing)
     if part.kind == "component" and part.cls == "ic" and part.cf is None:
         missing = [k for k in ("die_area_mm2", "node_nm") if part.attrs.get(k) is None]
     if missing:
-        lines.append(f"missing: {', '.join(missing)}")
+        names = [_ATTR_NAMES.get(k, k) for k in missing]
+        lines.append(f"Its {' and '.join(names)} {'is' if len(names) == 1 else 'are'} not known.")
     if part.kind == "component" and part.cls == "ic":
         free_x = [p for p in xs if p.cls == "ic" and p.id not in busy]
         dies = [p.attrs["die_area_mm2"] for p in free_x if p.attrs.get("die_area_mm2") is not None]
         if dies and "die_area_mm2" in missing:
-            settle.append(f"a die area below {max(dies) / (1 + TOLERANCE):.2f} mm² (then {x_side}'s free IC with a "
-                          f"{max(dies):.2f} mm² die covers it)")
+            settle.append(f"A die area below {max(dies) / (1 + tol):.2f} mm² (then {x_side}'s free IC with a "
+                          f"{max(dies):.2f} mm² die covers it).")
         elif dies and part.attrs.get("die_area_mm2") is not None:
-            settle.append(f"its die area is {part.attrs['die_area_mm2']:.2f} mm²; no free IC of {x_side} is larger "
-                          f"by {TOLERANCE:.0%}: a rule comparing it with a larger part of {x_side}, or known nodes")
+            settle.append(f"Its die is {part.attrs['die_area_mm2']:.2f} mm² and no free IC of {x_side} has one more "
+                          f"than {tol:.0%} larger: a rule comparing it with a larger part of {x_side}, or known nodes.")
         if "node_nm" in missing:
-            settle.append("its process node (with the die area it gives a carbon footprint)")
+            settle.append("Its process node (with the die area it gives a carbon footprint).")
     elif part.cf is not None:
         settle.append(f"{x_side}'s free parts with a footprint total too little: it needs {part.cf[2]:.4f} kg CO2e "
-                      f"(high end); a rule pairing it with a larger part of {x_side}")
+                      f"(its high end), or a rule pairing it with a larger part of {x_side}.")
     if not settle:
-        settle.append(f"a user rule comparing it with parts of {x_side} ({part.cls})")
+        settle.append(f"A rule comparing it with parts of {x_side} ({part.cls}).")
     if not lines:
-        lines.append(f"no heuristic applies between it and a free part of {x_side}")
+        lines.append(f"No heuristic compares it with a free part of {x_side}.")
     return {"part": pid, "name": part.name, "cls": part.cls, "why": lines, "what_would_settle_it": settle}
 
 
@@ -314,9 +336,11 @@ def compare(lci_a: PartialLci, lci_b: PartialLci, rules: list[dict[str, Any]] | 
         sentence = "Undecided: " + "; ".join(bits) + ". Give the missing attributes or add rules for the rest."
     explanations: dict[str, list[dict[str, Any]]] = {"a_over_b": [], "b_over_a": []}
     if ab:
-        explanations["a_over_b"] = [_explain(pid, "b", left_b, left_a, edges, conflicts, ab) for pid in ab.unmatched_y]
+        explanations["a_over_b"] = [_explain(pid, "b", left_b, left_a, edges, conflicts, ab, tolerance)
+                                    for pid in ab.unmatched_y]
     if ba:
-        explanations["b_over_a"] = [_explain(pid, "a", left_a, left_b, edges, conflicts, ba) for pid in ba.unmatched_y]
+        explanations["b_over_a"] = [_explain(pid, "a", left_a, left_b, edges, conflicts, ba, tolerance)
+                                    for pid in ba.unmatched_y]
     return ComparisonResult(verdict=verdict, sentence=sentence, claim=claim, a_over_b=ab, b_over_a=ba,
                             cancelled=cancelled, edges=edges, conflicts=conflicts, explanations=explanations,
                             coverage_b=cov_b, coverage_a=cov_a, seconds=time.perf_counter() - started,

@@ -285,21 +285,29 @@ def _pair_edges(a: LciPart, b: LciPart, tol: float) -> list[Edge]:
     def edge(direction: int, name: str, reason: str) -> None:
         out.append(Edge(a.id, b.id, direction, name, reason))
 
+    def larger(direction: int, name: str, what: str, va: float, vb: float, unit: str = "mm²") -> None:
+        """An edge whose reason is a sentence naming each design's part and the tolerance."""
+        (x, xv), (y, yv) = (f"A's {a.id}", va), (f"B's {b.id}", vb)
+        if direction < 0:
+            (x, xv), (y, yv) = (y, yv), (x, xv)
+        edge(direction, name,
+             f"{x}'s {what} ({xv:.2f} {unit}) is more than {tol:.0%} larger than {y}'s ({yv:.2f} {unit})")
+
     if a.kind == "board" and b.kind == "board":
         ka = a.attrs.get("area_mm2", 0) * a.attrs.get("copper_layers", 0)
         kb = b.attrs.get("area_mm2", 0) * b.attrs.get("copper_layers", 0)
-        if ka and kb and _bigger(ka, kb, tol):
-            edge(+1, "board size", f"board A {a.attrs['area_mm2']:.0f} mm² × {a.attrs['copper_layers']} layers > "
-                                   f"board B {b.attrs['area_mm2']:.0f} mm² × {b.attrs['copper_layers']}")
-        elif ka and kb and _bigger(kb, ka, tol):
-            edge(-1, "board size", f"board B {b.attrs['area_mm2']:.0f} mm² × {b.attrs['copper_layers']} layers > "
-                                   f"board A {a.attrs['area_mm2']:.0f} mm² × {a.attrs['copper_layers']}")
+        if ka and kb and (_bigger(ka, kb, tol) or _bigger(kb, ka, tol)):
+            big, small = (("A", a), ("B", b)) if ka > kb else (("B", b), ("A", a))
+            edge(+1 if ka > kb else -1, "board size",
+                 f"{big[0]}'s {big[1].id} ({big[1].attrs['area_mm2']:.0f} mm² × {big[1].attrs['copper_layers']} "
+                 f"layers) is more than {tol:.0%} larger than {small[0]}'s {small[1].id} "
+                 f"({small[1].attrs['area_mm2']:.0f} mm² × {small[1].attrs['copper_layers']} layers)")
         return out
     if a.kind == "nonics" and b.kind == "nonics":
         if passives_dominate(a.passives, b.passives):
-            edge(+1, "passive package size", "every passive left in B has one of its type at least as large in A")
+            edge(+1, "passive package size", "every passive left on B has a passive of its type at least as large on A")
         if passives_dominate(b.passives, a.passives):
-            edge(-1, "passive package size", "every passive left in A has one of its type at least as large in B")
+            edge(-1, "passive package size", "every passive left on A has a passive of its type at least as large on B")
         return out
     if a.kind != "component" or b.kind != "component":
         return out
@@ -312,30 +320,33 @@ def _pair_edges(a: LciPart, b: LciPart, tol: float) -> list[Edge]:
         if die is not None and body is not None and _bigger(die, body, tol):
             side, oside = ("A", "B") if direction > 0 else ("B", "A")
             edge(direction, "die against a discrete",
-                 f"{side}'s {ic.id} has a {die:.2f} mm² die, larger than the whole {body:.2f} mm² body of {oside}'s "
-                 f"{other.id} (a {other.cls}, whose die is at most its body)")
+                 f"{side}'s {ic.id} has a {die:.2f} mm² die, more than {tol:.0%} larger than the whole {body:.2f} mm² "
+                 f"body of {oside}'s {other.id} (a {other.cls}, whose die is at most its body)")
         return out
     if a.cls == "ic" and b.cls == "ic":
         da, db_ = a.attrs.get("die_area_mm2"), b.attrs.get("die_area_mm2")
         if da is not None and db_ is not None:
             if _bigger(da, db_, tol):
-                edge(+1, "die size", f"die {da:.2f} mm² > {db_:.2f} mm²")
+                larger(+1, "die size", "die", da, db_)
             elif _bigger(db_, da, tol):
-                edge(-1, "die size", f"die {db_:.2f} mm² (B) > {da:.2f} mm² (A)")
+                larger(-1, "die size", "die", da, db_)
         na, nb = a.attrs.get("node_nm"), b.attrs.get("node_nm")
         if na is not None and nb is not None and na != nb:
             # a more advanced (smaller) node takes more process steps per area
+            x, y = (f"A's {a.id}", f"B's {b.id}") if na < nb else (f"B's {b.id}", f"A's {a.id}")
             edge(+1 if na < nb else -1, "process node",
-                 f"{min(na, nb):g} nm ({'A' if na < nb else 'B'}) is more advanced than {max(na, nb):g} nm")
+                 f"{x} is made at {min(na, nb):g} nm, a more advanced node than {y}'s {max(na, nb):g} nm")
         return out
     sa, sb = a.body_area_mm2, b.body_area_mm2
     if a.cls == b.cls == "crystal":
         # a crystal whose size is only bounded (a module's) is smaller than one larger than its bound
         ma, mb = a.attrs.get("body_max_mm2"), b.attrs.get("body_max_mm2")
         if sa is None and ma and sb is not None and _bigger(sb, ma, tol):
-            edge(-1, "crystal package size", f"B's {b.id} body {sb:.2f} mm² > A's {a.id}, at most {ma:g} mm²")
+            edge(-1, "crystal package size", f"B's {b.id} ({sb:.2f} mm²) is more than {tol:.0%} larger than A's "
+                                             f"{a.id}, which is at most {ma:g} mm²")
         if sb is None and mb and sa is not None and _bigger(sa, mb, tol):
-            edge(+1, "crystal package size", f"A's {a.id} body {sa:.2f} mm² > B's {b.id}, at most {mb:g} mm²")
+            edge(+1, "crystal package size", f"A's {a.id} ({sa:.2f} mm²) is more than {tol:.0%} larger than B's "
+                                             f"{b.id}, which is at most {mb:g} mm²")
     if sa is None or sb is None:
         return out
     if a.cls in ("diode", "led") and b.cls in ("diode", "led"):
@@ -345,9 +356,9 @@ def _pair_edges(a: LciPart, b: LciPart, tol: float) -> list[Edge]:
     else:
         return out
     if _bigger(sa, sb, tol):
-        edge(+1, name, f"{a.cls} body {sa:.2f} mm² > {sb:.2f} mm²")
+        larger(+1, name, "body", sa, sb)
     elif _bigger(sb, sa, tol):
-        edge(-1, name, f"{b.cls} body {sb:.2f} mm² (B) > {sa:.2f} mm² (A)")
+        larger(-1, name, "body", sa, sb)
     return out
 
 

@@ -12,6 +12,7 @@ from marshmallow import Schema, ValidationError, fields, validate, validates_sch
 from ..api.schemas import JobSchema
 from ..fields import answer_list
 from .compare import MAX_RULES, RULE_OPS
+from .model import COMPONENT_CLASSES
 
 __all__ = ["ComparisonCreate", "ComparisonEdit", "ComparisonSchema", "ComparisonSummary", "DesignSchema",
            "DesignSummary", "FactorsSchema", "OverridesSchema", "PartEdit", "RuleSchema"]
@@ -123,6 +124,8 @@ class PartEdit(Schema):
     carbon_kg = fields.Float(allow_none=True, validate=validate.Range(min=0, max=10_000),
                              metadata={"description": "a known carbon footprint for this part, kg CO2e"})
     core = fields.String(allow_none=True, validate=validate.Length(max=120))
+    cls = fields.String(validate=validate.OneOf(COMPONENT_CLASSES),
+                        metadata={"description": "the part's class; 'mechanical' leaves it out of the inventory"})
 
 
 # --- rules and comparisons ------------------------------------------------------------------------------

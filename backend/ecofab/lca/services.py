@@ -170,7 +170,13 @@ def _apply_edit(design: Design, ref: str, changes: dict[str, Any]) -> None:
             comp.inferred.discard("core")
             continue
         if key == "cls":
+            # the user's class is kept like their other values; "mechanical" is how they leave a part out
             comp.cls = str(value)
+            comp.sources["cls"] = "user"
+            if comp.cls == "mechanical":
+                comp.excluded = "left out by the user (not a part)"
+            elif comp.excluded.startswith("left out by the user"):
+                comp.excluded = ""
             continue
         lo, hi = EDITABLE[key]
         if value is None:

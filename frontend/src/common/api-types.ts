@@ -6820,6 +6820,11 @@ export interface components {
         PartEdit: {
             /** @description a known carbon footprint for this part, kg CO2e */
             carbon_kg?: number | null;
+            /**
+             * @description the part's class; 'mechanical' leaves it out of the inventory
+             * @enum {string}
+             */
+            cls?: "ic" | "resistor" | "capacitor" | "inductor" | "ferrite" | "fuse" | "diode" | "led" | "transistor" | "connector" | "crystal" | "electromechanical" | "mechanical" | "unknown";
             core?: string | null;
             die_area_mm2?: number | null;
             mass_g?: number | null;

@@ -129,23 +129,28 @@ function RuleSide({
                 type="checkbox"
                 aria-label={`${side}: ${g.name === g.ids[0] ? g.name : `${g.name} (${g.ids.join(', ')})`}`}
                 checked={(picked[g.name] ?? 0) > 0}
-                onChange={(e) => setPicked({ ...picked, [g.name]: e.target.checked ? 1 : 0 })}
+                // a grouped line takes the whole group: a rule over "(J3, J4)" that silently covered one part misled
+                onChange={(e) => setPicked({ ...picked, [g.name]: e.target.checked ? g.ids.length : 0 })}
               />{' '}
               {g.name === g.ids[0] ? g.name : `${g.name} (${g.ids.join(', ')})`}{' '}
               <span className="muted">({g.cls}{g.ids.length > 1 ? ` × ${g.ids.length}` : ''})</span>
             </label>
             {g.ids.length > 1 && (picked[g.name] ?? 0) > 0 && (
-              <select
-                aria-label={`quantity of ${g.name} (${side})`}
-                value={picked[g.name]}
-                onChange={(e) => setPicked({ ...picked, [g.name]: Number(e.target.value) })}
-              >
-                {g.ids.map((_, k) => (
-                  <option key={k} value={k + 1}>
-                    {k + 1}
-                  </option>
-                ))}
-              </select>
+              <span className="rule-quantity">
+                take{' '}
+                <select
+                  aria-label={`quantity of ${g.name} (${side})`}
+                  value={picked[g.name]}
+                  onChange={(e) => setPicked({ ...picked, [g.name]: Number(e.target.value) })}
+                >
+                  {g.ids.map((_, k) => (
+                    <option key={k} value={k + 1}>
+                      {k + 1 === g.ids.length ? `all ${k + 1}` : k + 1}
+                    </option>
+                  ))}
+                </select>{' '}
+                of {g.ids.length}
+              </span>
             )}
           </li>
         ))}
@@ -207,7 +212,23 @@ export function RulesPanel({
     setNote(r.note ?? '')
     setEditingId(r.id)
   }
-  const side = (entries: RuleEntry[]) => entries.map((e) => e.part ?? `${e.quantity} × ${e.name}`).join(' + ')
+  // the parts each rule took, as the last comparison bound them ("2 × PPTC081LFBN-RC: J3, J4")
+  const bound = new Map((comparison.result?.rules ?? []).map((r) => [r.id, r]))
+  const side = (entries: RuleEntry[], ids: string[] | undefined) => {
+    let k = 0
+    return entries
+      .map((e) => {
+        if (e.part) {
+          k += 1
+          return e.part
+        }
+        const q = e.quantity ?? 1
+        const taken = ids?.slice(k, k + q)
+        k += q
+        return `${q} × ${e.name}${taken?.length ? ` (${taken.join(', ')})` : ''}`
+      })
+      .join(' + ')
+  }
   return (
     <section className="card rules" aria-labelledby="rules-title">
       <h2 id="rules-title">Rules</h2>
@@ -248,7 +269,8 @@ export function RulesPanel({
             <tr key={r.id}>
               <td>{r.id}</td>
               <td>
-                {side(r.a)} {r.op === '>=' ? '≥' : r.op === '<=' ? '≤' : '='} {side(r.b)}
+                {side(r.a, bound.get(r.id)?.a)} {r.op === '>=' ? '≥' : r.op === '<=' ? '≤' : '='}{' '}
+                {side(r.b, bound.get(r.id)?.b)}
               </td>
               <td className="muted">{r.note}</td>
               <td>
@@ -281,6 +303,8 @@ export function RulesPanel({
 /** Screen 2: the verdict, both parts tables (unmatched first), the chosen edges, and what is missing. */
 export function ComparisonResult({ result, designA, designB }: { result: Result; designA: Design; designB: Design }) {
   const key = result.verdict === 'B>A' ? 'b_over_a' : result.a_over_b ? 'a_over_b' : 'b_over_a'
+  // the explained parts are those of the side being covered: B when A > B is asked, A for B > A
+  const smaller = key === 'a_over_b' ? 'B' : 'A'
   return (
     <>
       <p className={`verdict verdict-${result.verdict.replace('>', 'gt')}`} role="status" data-testid="verdict">
@@ -308,8 +332,11 @@ export function ComparisonResult({ result, designA, designB }: { result: Result;
           <ul className="explanations">
             {(result.explanations[key] ?? []).map((e) => (
               <li key={e.part}>
-                <strong>{e.part}</strong> ({e.name}, {e.cls}): {e.why.join('; ')}. <em>Would settle it:</em>{' '}
-                {e.what_would_settle_it.join('; ')}.
+                <strong>
+                  {smaller}'s {e.part}
+                </strong>{' '}
+                ({e.name}, {e.cls}) is not covered. {e.why.join(' ')} <em>What would settle it:</em>{' '}
+                {e.what_would_settle_it.join(' ')}
               </li>
             ))}
           </ul>

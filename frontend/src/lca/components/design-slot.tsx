@@ -2,6 +2,8 @@ import { errorText } from '@/common/api-client'
 import { useMutation } from '@tanstack/react-query'
 import { useState } from 'react'
 import { type Design, editPart, kg, uploadDesign } from '../api/lca'
+import { type PartChanges } from '../model/part-changes'
+import { PartEditor } from './part-editor'
 
 const CLASS_COLOURS: Record<string, string> = {
   ic: '#3b5bdb',
@@ -9,6 +11,7 @@ const CLASS_COLOURS: Record<string, string> = {
   capacitor: '#d9b36c',
   inductor: '#a07040',
   ferrite: '#705030',
+  fuse: '#8f6a2e',
   diode: '#d6336c',
   led: '#f08c00',
   transistor: '#ae3ec9',
@@ -70,14 +73,6 @@ export function BoardDrawing({ design, label }: { design: Design; label: string 
   )
 }
 
-const EDITABLE = [
-  ['die_area_mm2', 'die area (mm²)'],
-  ['node_nm', 'process node (nm)'],
-  ['core', 'core'],
-  ['mass_g', 'mass (g)'],
-  ['carbon_kg', 'known footprint (kg CO2e)'],
-] as const
-
 /** Design A or B: upload (EAGLE, KiCad, BOM), board summary and drawing, the inventory with part editing. */
 export function DesignSlot({
   label,
@@ -95,7 +90,6 @@ export function DesignSlot({
   const [progress, setProgress] = useState<number | null>(null)
   const [error, setError] = useState<string | null>(null)
   const [editing, setEditing] = useState<string | null>(null)
-  const [draft, setDraft] = useState<Record<string, string>>({})
   const [over, setOver] = useState(false)
   const [bom, setBom] = useState({ board_width_mm: '', board_height_mm: '', layers: '2' })
 
@@ -119,26 +113,17 @@ export function DesignSlot({
   // a part edit is a mutation of the design on the server: its answer replaces the design shown (the page then
   // drops the cached comparison, which the edit made stale)
   const partEdit = useMutation({
-    mutationFn: ({ id, ref, changes }: { id: string; ref: string; changes: Record<string, number | string | null> }) =>
-      editPart(id, ref, changes),
+    mutationFn: ({ id, ref, changes }: { id: string; ref: string; changes: PartChanges }) => editPart(id, ref, changes),
     onSuccess: (d) => {
       onChange(d)
       setEditing(null)
     },
-    onError: (e) => setError(errorText(e)),
   })
 
-  const save = (ref: string) => {
-    if (!design) return
-    const changes: Record<string, number | string | null> = {}
-    for (const [key] of EDITABLE) {
-      const v = (draft[key] ?? '').trim()
-      changes[key] = v === '' ? null : key === 'core' ? v : Number(v)
-    }
-    partEdit.mutate({ id: design.id, ref, changes })
-  }
-
   const lci = new Map(design?.lci.map((p) => [p.id, p]) ?? [])
+  // a module is several parts of the comparison ("M1.board", "M1.ATA8520E", …), listed under its reference
+  const moduleParts = (ref: string) => design?.lci.filter((p) => p.id.startsWith(`${ref}.`)) ?? []
+  const editingPart = design?.components.find((c) => c.ref === editing)
   return (
     <section className="card design-slot" aria-label={`Design ${label}`}>
       <h2>Design {label}{design ? `: ${design.name}` : ''}</h2>
@@ -230,61 +215,59 @@ export function DesignSlot({
               </thead>
               <tbody>
                 {design.components
-                  .filter((c) => !c.excluded)
+                  // a part the user left out stays listed, so it can be put back
+                  .filter((c) => !c.excluded || c.excluded.startsWith('left out by the user'))
                   .map((c) => {
                     const part = lci.get(c.ref)
+                    const inModule = moduleParts(c.ref)
                     const attrs = Object.entries(c.attrs)
                       .map(([k, v]) => `${k}=${v}${c.inferred.includes(k) ? '*' : ''}`)
                       .join(', ')
                     return (
-                      <tr key={c.ref} className={editing === c.ref ? 'editing' : ''}>
+                      <tr key={c.ref} className={c.excluded ? 'left-out' : ''}>
                         <td>
                           <button
                             type="button"
                             className="linklike"
                             aria-label={`Edit ${c.ref} of design ${label}`}
                             onClick={() => {
+                              partEdit.reset()
                               setEditing(c.ref)
-                              setDraft(Object.fromEntries(EDITABLE.map(([k]) => [k, c.attrs[k] === undefined ? '' : String(c.attrs[k])])))
                             }}
                           >
                             {c.ref}
                           </button>
                         </td>
-                        <td>{c.cls}</td>
+                        <td>{c.excluded ? `${c.cls} (left out)` : c.cls}</td>
                         <td>{c.package_norm || c.package}</td>
                         <td>{c.mpn || c.value}</td>
+                        <td>{attrs}</td>
                         <td>
-                          {editing === c.ref ? (
-                            <span className="part-editor">
-                              {EDITABLE.map(([k, name]) => (
-                                <label key={k}>
-                                  {name}{' '}
-                                  <input
-                                    aria-label={`${name} of ${c.ref}`}
-                                    value={draft[k] ?? ''}
-                                    onChange={(e) => setDraft((d) => ({ ...d, [k]: e.target.value }))}
-                                  />
-                                </label>
-                              ))}
-                              <button type="button" onClick={() => void save(c.ref)}>
-                                Save {c.ref}
-                              </button>
-                              <button type="button" className="secondary" onClick={() => setEditing(null)}>
-                                Cancel
-                              </button>
-                            </span>
-                          ) : (
-                            attrs
-                          )}
+                          {part?.cf_kg
+                            ? kg(part.cf_kg[1])
+                            : inModule.length
+                              ? `module: ${inModule.map((p) => p.id.slice(c.ref.length + 1)).join(', ')}`
+                              : c.cls.match(/resistor|capacitor|inductor|ferrite|fuse/)
+                                ? 'in NonICs'
+                                : 'partial'}
                         </td>
-                        <td>{part?.cf_kg ? kg(part.cf_kg[1]) : c.cls.match(/resistor|capacitor|inductor|ferrite/) ? 'in NonICs' : 'partial'}</td>
                       </tr>
                     )
                   })}
               </tbody>
             </table>
           </div>
+          {editingPart && (
+            <PartEditor
+              key={editingPart.ref}
+              component={editingPart}
+              label={label}
+              saving={partEdit.isPending}
+              error={partEdit.error ? errorText(partEdit.error) : null}
+              onSave={(changes) => partEdit.mutate({ id: design.id, ref: editingPart.ref, changes })}
+              onClose={() => setEditing(null)}
+            />
+          )}
         </>
       )}
     </section>
