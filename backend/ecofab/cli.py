@@ -18,7 +18,9 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from . import TOOLS, __version__
+import ecofab
+
+from . import TOOLS
 from .config import load_settings
 from .errors import ApiError
 
@@ -205,7 +207,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
     if args.workers > 0:
         children.append(_Child("worker pool", [sys.executable, "-m", "ecofab.cli", "worker", "--processes",
                                                str(args.workers)], env))
-    print(f"ecofab {__version__} serving http://{args.host}:{args.port}/ with {args.workers} worker "
+    print(f"ecofab {ecofab.__version__} serving http://{args.host}:{args.port}/ with {args.workers} worker "
           f"process(es); data in {rt.settings.data_dir}. Ctrl-C stops.", file=sys.stderr, flush=True)
     stopping = False
 
@@ -334,6 +336,16 @@ def _tool_cli_modules() -> dict[str, Any]:
     return found
 
 
+class _VersionAction(argparse.Action):
+    """``--version``: the version is read only when asked (reading it costs every command ~50 ms)."""
+
+    def __init__(self, option_strings: list[str], dest: str, **kwargs: Any) -> None:
+        super().__init__(option_strings, dest, nargs=0, help="print the version and exit", **kwargs)
+
+    def __call__(self, parser: argparse.ArgumentParser, *args: Any, **kwargs: Any) -> None:
+        parser.exit(message=f"ecofab {ecofab.__version__}\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     tool_clis = _tool_cli_modules()
     pending = [t for t in TOOLS if t not in tool_clis]
@@ -342,7 +354,7 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=("tool commands: " + (", ".join(tool_clis) or "none yet")
                 + (f"; not landed yet: {', '.join(pending)}" if pending else "")
                 + ". Environment: ECOFAB_DATA_DIR, ECOFAB_DATABASE_URL, ECOFAB_QUEUE_URL (see README)."))
-    parser.add_argument("--version", action="version", version=f"ecofab {__version__}")
+    parser.add_argument("--version", action=_VersionAction)
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     def with_json(p: argparse.ArgumentParser) -> argparse.ArgumentParser:

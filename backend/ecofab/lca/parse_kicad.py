@@ -19,7 +19,7 @@ from typing import Any
 from .classify import CHIP_BODY_MM, classify, header_body, normalise_package, passive_size
 from .model import Board, Component, Design, DesignFileError
 from .outline import arc_from_center, arc_through, chain_loops, circle, loops_area
-from .sexp import SexpError, Symbol, read_sexp
+from .sexp import SexpError, Symbol, read_board
 
 __all__ = ["parse_kicad"]
 
@@ -123,6 +123,13 @@ def _body(fp: list, pads: list[list]) -> tuple[float, float] | None:
     return None
 
 
+#: top-level items of a board the inventory does not read: copper tracks, vias, zones, nets, texts and drawings
+#: other than the outline (tracks and zones are most of a board's text)
+_NOT_READ = frozenset({"segment", "via", "arc", "zone", "net", "net_class", "group", "gr_text", "gr_text_box",
+                       "dimension", "target", "image", "embedded_fonts", "embedded_files", "generated", "title_block",
+                       "setup", "property"})
+
+
 def parse_kicad(data: bytes, filename: str = "board.kicad_pcb") -> Design:
     """Parse a KiCad board file (KiCad 5 to 8)."""
     try:
@@ -134,7 +141,7 @@ def parse_kicad(data: bytes, filename: str = "board.kicad_pcb") -> Design:
         raise DesignFileError(f"{filename}: does not start with (kicad_pcb …); is it a KiCad board (not a "
                               "schematic, footprint or project file)?", file=filename)
     try:
-        root = read_sexp(text)
+        root = read_board(text, _NOT_READ)
     except SexpError as exc:
         raise DesignFileError(f"{filename}: the S-expressions are broken ({exc}). Is the file complete (not "
                               "truncated)?", file=filename) from None

@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from typing import Any
 
-__all__ = ["SexpError", "Symbol", "read_sexp"]
+__all__ = ["SexpError", "Symbol", "read_board", "read_sexp"]
 
 
 class SexpError(ValueError):
@@ -30,6 +30,7 @@ class Symbol(str):
 # one token: "(" | ")" | a quoted string (backslash escapes) | a bare atom
 _TOKEN = re.compile(r'"(?:[^"\\]|\\.)*"|[()]|[^\s()"]+', re.S)
 _ESCAPE = re.compile(r"\\(.)", re.S)
+_QUOTED = re.compile(r'"(?:[^"\\]|\\.)*"', re.S)
 _ESCAPED = {"n": "\n", "t": "\t", "r": "\r"}
 _NEVER_A_NUMBER = frozenset("abcdefghjklmopqrstuvwxyzABCDEFGHJKLMOPQRSTUVWXYZ_*:/#&@!?$%^~|<>=,;'`[]{}")
 
@@ -84,6 +85,44 @@ def read_sexp(text: str) -> list[Any]:
     if not stack[0]:
         raise SexpError("no S-expression in the file")
     return stack[0][0]
+
+
+#: a top-level item of a board: KiCad writes each on its own line, indented once (two spaces, or a tab since KiCad 7)
+_TOP_ITEM = re.compile(r"\n([ \t]+)\(([A-Za-z_]+)")
+
+
+def read_board(text: str, skip: frozenset[str]) -> list[Any]:
+    """The board's expression with the top-level items whose head is in ``skip`` left out (tracks, vias, zones:
+    most of a board's text, none of what an inventory reads), as ``read_sexp`` would give it otherwise.
+
+    The items are found by KiCad's layout (one per line at the first child's indentation); each kept item is read
+    alone, so an item cut wrongly fails to read. Anything unexpected — a file laid out otherwise, a skipped item
+    whose parentheses or quotes do not balance — falls back to reading the whole text, which is never wrong.
+    """
+    first = _TOP_ITEM.search(text)
+    end = text.rstrip().rfind(")")
+    if first is None or end < 0:
+        return read_sexp(text)
+    indent = re.escape(first.group(1))
+    starts = [m.start() + 1 for m in re.finditer(rf"\n{indent}\(", text)]
+    try:
+        root = read_sexp(text[:starts[0]] + ")")
+        for k, start in enumerate(starts):
+            stop = starts[k + 1] if k + 1 < len(starts) else end
+            span = text[start:stop]
+            head = re.match(r"[ \t]*\(([A-Za-z_]+)", span)
+            if head is not None and head.group(1) in skip:
+                # not read, but checked: its parentheses balance once its strings (escapes and all) are taken out
+                bare = _QUOTED.sub("", span)
+                if '"' in bare or bare.count("(") != bare.count(")"):
+                    return read_sexp(text)
+                continue
+            root.append(read_sexp(span))
+    except SexpError:
+        return read_sexp(text)
+    if text[end + 1:].strip():
+        return read_sexp(text)  # raises: something follows the board
+    return root
 
 
 def _line(text: str, tokens: list[str], k: int) -> int:
