@@ -66,8 +66,8 @@ def test_a_board_read_without_its_tracks_is_the_whole_read_less_those_items(name
 @pytest.mark.parametrize("text, by_items", [
     # KiCad's own layouts: tab (KiCad 7+) and two-space (KiCad 5/6) indents; a skipped text holding a quote and
     # a parenthesis that does not close
-    ('(kicad_pcb (version 3)\n\t(segment (start 0 0) (end 1 1))\n\t(footprint "R" (pad "1"))\n\t(gr_text "a\\"(b" x)\n)',
-     True),
+    ('(kicad_pcb (version 3)\n\t(segment (start 0 0) (end 1 1))\n\t(footprint "R" (pad "1"))\n'
+     '\t(gr_text "a\\"(b" x)\n)', True),
     ('(kicad_pcb (version 3)\n  (gr_text "x" (at 1 2))\n  (module R (pad 1))\n  (segment (start 0 0))\n)\n', True),
     # not KiCad's layout: all on one line, or a nested item at the top level's indent — read whole
     ('(kicad_pcb (version 3) (segment (start 0 0)) (footprint "R"))', False),

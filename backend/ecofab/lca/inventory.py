@@ -154,7 +154,8 @@ def module_parts(c: Component, module: dict[str, Any], db: dict[str, Any]) -> li
             r, family = die_ratio(db, chip.get("package", ""))
             attrs["die_area_mm2"] = round(body[0] * body[1] * r * r, 4)
             inferred.append("die_area_mm2")
-        part = LciPart(f"{c.ref}.{chip.get('id', chip['name'])}", "component", f"{chip['name']} (in {c.ref})", "ic", attrs=attrs,
+        part = LciPart(f"{c.ref}.{chip.get('id', chip['name'])}", "component", f"{chip['name']} (in {c.ref})", "ic",
+                       attrs=attrs,
                        inferred=inferred, package_norm=chip.get("package", ""),
                        body_area_mm2=body[0] * body[1] if body else None, labels=(chip["name"],),
                        derivation=f"a chip of the module ({module.get('source', 'known-IC table')})")
