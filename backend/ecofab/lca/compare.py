@@ -263,11 +263,11 @@ def _explain(pid: str, side: str, ys: list[LciPart], xs: list[LciPart], edges: l
                          + "; ".join(f"{e.heuristic}: {e.reason}" for e in c.edges) + "), so neither counts.")
     mine_size = _size(part)
     if mine_size is not None:
-        close = [p for p in xs if p.id not in busy and p.cls == part.cls and _size(p) is not None
-                 and abs(_size(p) - mine_size) <= tol * max(_size(p), mine_size)]  # type: ignore[operator]
-        for p in close[:3]:
+        sizes = {p.id: v for p in xs if p.id not in busy and p.cls == part.cls and (v := _size(p)) is not None}
+        close = [(pid, v) for pid, v in sizes.items() if abs(v - mine_size) <= tol * max(v, mine_size)]
+        for pid, v in close[:3]:
             what = "die" if part.cls == "ic" else "body"
-            lines.append(f"{x_side}'s {p.id} ({what} {_size(p):.2f} mm²) and {me} ({mine_size:.2f} mm²) are within "
+            lines.append(f"{x_side}'s {pid} ({what} {v:.2f} mm²) and {me} ({mine_size:.2f} mm²) are within "
                          f"the {tol:.0%} tolerance of each other, so neither counts as the larger.")
     missing = list(part.missing)
     if part.kind == "component" and part.cls == "ic" and part.cf is None:
