@@ -137,6 +137,11 @@ def test_a_bom_csv_is_an_inventory_without_a_board():
     ("F801", "0.5A", "0603-1608X90N", 2, "fuse", ""),
     ("F2", "PTC", "0603-1608X90N", 2, "fuse", ""),
     ("F3", "5x20mm", "FUSE_HOLDER_5X20", 2, "electromechanical", ""),  # a holder is not a chip
+    # one push button under the names boards give it (it was "unknown" on one board, a switch on another)
+    ("B1", "PUSH", "PTS645", 4, "electromechanical", ""),
+    ("KEY1", "", "SMD-4P-6X6", 4, "electromechanical", ""),
+    ("SW3", "", "SKQGABE010", 4, "electromechanical", ""),
+    ("S4", "", "B3U-1000P", 2, "electromechanical", ""),
 ])
 def test_parts_are_classed_by_their_evidence(ref, value, package, pads, cls, excluded):
     from ecofab.lca.classify import classify

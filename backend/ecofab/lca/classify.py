@@ -167,7 +167,8 @@ def _prefix_class(ref: str, text: str) -> str:
              "F": "electromechanical", "BT": "electromechanical", "BZ": "electromechanical", "LS": "electromechanical",
              "RESET": "electromechanical", "BOOT": "electromechanical", "ON": "led", "TX": "led", "RX": "led",
              "PC": "capacitor", "Z": "diode", "TVS": "diode", "FET": "transistor", "BUT": "electromechanical",
-             "BTN": "electromechanical", "RST": "electromechanical", "ZU": "ic", "EXT": "connector",
+             "BTN": "electromechanical", "RST": "electromechanical", "KEY": "electromechanical", "ZU": "ic",
+             "EXT": "connector",
              "UEXT": "connector", "BAT": "connector"}
     if p in table:
         return table[p]
@@ -203,8 +204,10 @@ def _evidence_class(ref: str, text: str, pkg: str, val: str, pads: int) -> str:
             and pads == 2 and passive_size(pkg):
         # a chip fuse or resettable (PTC) fuse is a passive chip like a resistor of its size, not a switch
         return "fuse"
-    if _has(text, "SWITCH", "TACTILE", "PUSHBUTTON", "TS42", "PTS8", "RELAY", "FUSE", "PTC", "BUZZER", "BATTERY",
-            "HOLDER"):
+    # push buttons are named many ways (a reference "B1" or "K2", a value "PUSH" or a tact-switch series); the same
+    # button read "unknown" on one board and a switch on another
+    if _has(text, "SWITCH", "TACTILE", "PUSH", "BUTTON", "TACT", "TS42", "PTS8",
+            "SKQG", "EVQ", "B3U", "KMR2", "RELAY", "FUSE", "PTC", "BUZZER", "BATTERY", "HOLDER"):
         return "electromechanical"
     if p == "unknown":
         if passive_size(pkg) and pads == 2:
