@@ -106,13 +106,16 @@ def main() -> int:
     if len(kicad) >= 2:
         import sexpdata
 
-        from ecofab.lca.sexp import read_sexp
+        from ecofab.lca.parse_kicad import _NOT_READ
+        from ecofab.lca.sexp import read_board, read_sexp
 
         for path in kicad[:3]:
             text = path.read_text()
+            items, _ = timed(lambda text=text: read_board(text, _NOT_READ))
             ours, _ = timed(lambda text=text: read_sexp(text))
             theirs, _ = timed(lambda text=text: sexpdata.loads(text), repeat=1)
-            print(f"  {path.name:<44} reader {ours:.3f} s (sexpdata {theirs:.3f} s)")
+            print(f"  {path.name:<44} read without tracks and zones {items:.3f} s, whole {ours:.3f} s "
+                  f"(sexpdata {theirs:.3f} s)")
         a, b = kicad[0], kicad[1]
         with tempfile.TemporaryDirectory() as data_dir:
             env = {**os.environ, "ECOFAB_DATA_DIR": data_dir}
