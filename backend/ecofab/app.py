@@ -13,6 +13,7 @@ from .api import files, frontend, health, jobs
 from .api.json_limits import check_request
 from .api.openapi import OPENAPI_CONFIG, docs_assets
 from .api.problems import init_app as init_problems
+from .api.security import init_app as init_security
 from .config import load_settings
 from .hacks.api import bp as hacks_bp
 from .hacks.schemas import SearchResult, SolveResult
@@ -56,6 +57,7 @@ def create_app(config: Mapping[str, Any] | None = None, runtime: Runtime | None 
         logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
 
     api = init_problems(app)
+    init_security(app)  # first: a refused Host or cross-site write is answered before anything is read
     app.before_request(check_request)
     for bp in (health.bp, jobs.bp, files.bp, lca_bp, knit_bp, hacks_bp, scraps_bp):
         api.register_blueprint(bp)

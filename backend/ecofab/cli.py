@@ -180,6 +180,11 @@ def cmd_serve(args: argparse.Namespace) -> int:
     from .store.migrate import upgrade
 
     rt = _runtime()
+    if args.host not in _LOOPBACK and rt.settings.mode == "local":
+        # local mode has no sign-in: beyond loopback only the Host check stands between the network and the data
+        print(f"warning: serving on {args.host} in local mode (no sign-in): anyone who can reach this port and "
+              f"names it {', '.join(rt.settings.allowed_hosts)} can read and change everything. Bind to 127.0.0.1 "
+              "unless a proxy in front of it signs users in.", file=sys.stderr, flush=True)
     lock = _lock_data_dir(rt.settings.data_dir)
     upgrade(rt.db)
     rt.close()
@@ -188,9 +193,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
     web = [sys.executable, "-m", "gunicorn", "--bind", f"{args.host}:{args.port}", "--workers",
            str(args.web_workers), "--worker-class", "gthread", "--threads", str(threads), "--timeout", "120",
            "--graceful-timeout", "10", "--limit-request-line", "8190", "--access-logfile", "-",
-           # no control socket: its one default path per user made a second `ecofab serve` (another data
-           # directory, another port) collide with the first
-           "--no-control-socket", "-c", "python:ecofab.gunicorn_hooks",
+           *control_socket_args(rt.settings.data_dir, args.port), "-c", "python:ecofab.gunicorn_hooks",
            "ecofab.app:create_app()"]
     def answering() -> bool:
         """Our web app answers its health route (a port merely accepting could be another program's)."""
@@ -334,6 +337,25 @@ def _tool_cli_modules() -> dict[str, Any]:
             if exc.name != f"ecofab.{tool}.cli":
                 raise
     return found
+
+
+_LOOPBACK = frozenset({"127.0.0.1", "localhost", "::1", "[::1]"})
+#: the longest path a Unix socket may have on Linux (sun_path is 108 bytes with its terminating NUL)
+_UNIX_SOCKET_PATH_MAX = 107
+
+
+def control_socket_args(data_dir: Path, port: int) -> list[str]:
+    """gunicorn's control socket for this instance: in its data directory, named by its port, owner-only.
+
+    gunicorn's default is one path per user (``~/.gunicorn/gunicorn.ctl``), shared by every instance on the host:
+    a second ``ecofab serve`` (another data directory, another port) took over the first one's. A data directory
+    too deep for a socket path gets none rather than a shared one.
+    """
+    path = Path(data_dir) / "run" / f"gunicorn-{port}.ctl"
+    if len(str(path).encode()) > _UNIX_SOCKET_PATH_MAX:
+        return ["--no-control-socket"]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return ["--control-socket", str(path), "--control-socket-mode", "384"]  # 0o600
 
 
 class _VersionAction(argparse.Action):

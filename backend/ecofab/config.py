@@ -51,6 +51,11 @@ class Settings:
     #: 0.1 s: an interactive job (strip options) is picked up at once, for one small read per poll
     queue_max_delay_s: float = 0.1
     testing: bool = False
+    #: "local" (one user, no login; the only mode so far) — see ecofab.api.security
+    mode: str = "local"
+    #: the names the server answers to (Host header, any port); "*" for any. A foreign name is refused so a web
+    #: page cannot reach a local server through DNS rebinding
+    allowed_hosts: tuple[str, ...] = ("localhost", "127.0.0.1", "::1")
     #: developer mode (ECOFAB_DEBUG=1): the demo job kind, the generic job route and the pages' developer panel
     debug: bool = False
     extra: Mapping[str, Any] = field(default_factory=dict)
@@ -105,6 +110,8 @@ def load_settings(overrides: Mapping[str, Any] | None = None, environ: Mapping[s
     for name in ("heartbeat_interval_s", "stale_after_s", "lost_queued_after_s"):
         if env.get(_ENV[name]):
             from_env[name] = float(env[_ENV[name]])
+    if env.get("ECOFAB_ALLOWED_HOSTS"):
+        from_env["allowed_hosts"] = tuple(h.strip() for h in env["ECOFAB_ALLOWED_HOSTS"].split(",") if h.strip())
     if env.get("ECOFAB_DEBUG"):
         from_env["debug"] = env["ECOFAB_DEBUG"].strip().lower() in ("1", "true", "yes", "on")
     settings = replace(settings, **from_env)

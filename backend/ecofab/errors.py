@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-__all__ = ["ApiError", "Conflict", "FileRejected", "NotFound", "PayloadTooLarge", "ServiceUnavailable",
+__all__ = ["ApiError", "Conflict", "FileRejected", "Forbidden", "NotFound", "PayloadTooLarge", "ServiceUnavailable",
            "UnsupportedMediaType", "ValidationFailed"]
 
 
@@ -35,6 +35,12 @@ class ApiError(Exception):
 
 class NotFound(ApiError):
     status, code, title = 404, "not_found", "Not found"
+
+
+class Forbidden(ApiError):
+    """A request this server will not serve whoever sends it (a foreign Host, a cross-site write)."""
+
+    status, code, title = 403, "forbidden", "Forbidden"
 
 
 class Conflict(ApiError):

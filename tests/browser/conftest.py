@@ -49,11 +49,14 @@ def _page(browser, server, **options):
     pg = context.new_page()
     errors: list[str] = []
     pg.on("pageerror", lambda e: errors.append(str(e)))
+    # the pages must keep to the server's Content-Security-Policy: a refused script, style or image is a failure
+    pg.on("console", lambda m: errors.append(m.text) if m.type == "error" and "Content Security Policy" in m.text
+          else None)
     try:
         yield pg
     finally:
         context.close()
-    assert errors == [], f"JavaScript errors on the page: {errors}"
+    assert errors == [], f"JavaScript errors or Content-Security-Policy violations on the page: {errors}"
 
 
 @pytest.fixture

@@ -19,6 +19,8 @@ def test_hub_links_every_tool_and_shows_the_workers(page):
     for _, name in TOOLS:
         expect(page.get_by_role("main").get_by_role("link", name=name)).to_be_visible()
     expect(page.get_by_role("status")).to_contain_text(re.compile(r"service ok, [12] workers? ready"))
+    # the footer of every page says who can reach what is stored (issue 23)
+    expect(page.get_by_test_id("server-mode")).to_contain_text("Local mode: one user on this computer, no sign-in")
 
 
 @pytest.mark.parametrize("tool,name", TOOLS)

@@ -37,3 +37,4 @@ def test_a_kind_cannot_be_registered_twice():
     registry.register(JobKind("knit", "mesh", _noop))
     with pytest.raises(ValueError, match="twice"):
         registry.register(JobKind("knit", "mesh", _noop))
+

@@ -12,6 +12,7 @@ from ..store.models import BlobRecord
 from .context import runtime
 from .problems import PROBLEM_JSON
 from .schemas import FileSchema, ProblemSchema
+from .security import INLINE_MEDIA_TYPES
 from .uploads import accepted_upload, human_size
 
 __all__ = ["bp"]
@@ -67,7 +68,7 @@ def file_info(file_id: str) -> dict:
 @bp.response(200, content_type="application/octet-stream")
 @bp.alt_response(404, schema=ProblemSchema, content_type=PROBLEM_JSON)
 def file_content(file_id: str):
-    """A stored file's bytes."""
+    """A stored file's bytes: raster images inline, anything else as an attachment (never rendered here)."""
     blob = _get(file_id)
     return send_file(runtime().blobs.path_for(blob.sha256), mimetype=blob.media_type,
-                     download_name=blob.filename)
+                     download_name=blob.filename, as_attachment=blob.media_type not in INLINE_MEDIA_TYPES)

@@ -91,6 +91,9 @@ class HealthSchema(Schema):
     jobs = fields.Dict(metadata={"description": "job counts by status"})
     debug = fields.Boolean(metadata={"description": "developer mode (ECOFAB_DEBUG=1): demo jobs and the pages' "
                                                     "developer panel"})
+    mode = fields.String(metadata={"description": "local: one user on this machine, no sign-in; the server answers "
+                                                  "only to allowed_hosts and refuses cross-site writes"})
+    allowed_hosts = fields.List(fields.String(), metadata={"description": "the Host names served (any port)"})
 
 
 class ToolHealthSchema(Schema):

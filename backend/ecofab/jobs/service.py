@@ -171,7 +171,8 @@ def health(rt: Runtime) -> dict[str, Any]:
             queue["pending"] = rt.queue.pending()
     status = "ok" if database["ok"] and queue["ok"] else "degraded"
     out = {"status": status, "version": __version__, "database": database, "queue": queue,
-           "workers": workers, "jobs": jobs, "debug": rt.settings.debug}
+           "workers": workers, "jobs": jobs, "debug": rt.settings.debug, "mode": rt.settings.mode,
+           "allowed_hosts": list(rt.settings.allowed_hosts)}
     if database["ok"] and jobs.get("queued") and not workers:
         # jobs wait and nothing can take them: say so (an operator's probe should not read "ok")
         out["status"] = "degraded"

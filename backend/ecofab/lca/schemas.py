@@ -126,6 +126,9 @@ class PartEdit(Schema):
     core = fields.String(allow_none=True, validate=validate.Length(max=120))
     cls = fields.String(validate=validate.OneOf(COMPONENT_CLASSES),
                         metadata={"description": "the part's class; 'mechanical' leaves it out of the inventory"})
+    version = fields.Integer(validate=validate.Range(min=1),
+                             metadata={"description": "the design's version the edit was made for (409 if it "
+                                                      "changed since); without it the edit applies to the newest"})
 
 
 # --- rules and comparisons ------------------------------------------------------------------------------

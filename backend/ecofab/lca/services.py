@@ -138,9 +138,17 @@ def edit_part(uow: UnitOfWork, design_id: str, ref: str, changes: dict[str, Any]
     """Set or clear LCA attributes of one component (``None`` clears); the user's values are never inferred over.
     Comparisons using the design become stale — in the same transaction as the edit."""
 
+    changes = dict(changes)
+    expected = changes.pop("version", None)
+
     def use_case() -> DesignView:
         with uow:
             design, version = _load(uow, design_id)
+            if expected is not None and expected != version:
+                # a stale tab: its edit was made for a design another tab has changed since
+                raise Conflict(f"design {design.name} is at version {version}, not {expected}: it was changed in "
+                               "another tab or window meanwhile; reload it and make the change again",
+                               current_version=version)
             _apply_edit(design, ref, changes)
             fdb = _factors(uow)
             enrich(design, fdb)  # re-infers what the user cleared
@@ -150,7 +158,8 @@ def edit_part(uow: UnitOfWork, design_id: str, ref: str, changes: dict[str, Any]
             uow.commit()
             return view
 
-    # the edit sets or clears values, so applying it again to a fresher design is what the user asked for
+    # the edit sets or clears values, so applying it again to a fresher design is what the user asked for (unless
+    # it named the version it was made for: then the fresher design is a conflict, raised above)
     return retry_on_conflict(use_case, "the design")
 
 

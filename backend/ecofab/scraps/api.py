@@ -209,7 +209,7 @@ def auto_bin(body, set_id):
 @_problems(404, 409, 422)
 def put_bins(body, set_id):
     """Replace the bins and meta-bins (move scraps, rename, add, remove)."""
-    return _json(services.set_bins(runtime().uow(), set_id, body["bins"], body["meta_bins"]))
+    return _json(services.set_bins(runtime().uow(), set_id, body["bins"], body["meta_bins"], body.get("version")))
 
 
 # --- sessions -----------------------------------------------------------------------------------------

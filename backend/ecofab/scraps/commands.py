@@ -55,6 +55,8 @@ class Target:
     label: str
     width_in: float
     height_in: float
+    #: the session's version the target was set on; None: whatever it is now
+    expected_version: int | None = None
 
 
 @dataclass(frozen=True)
@@ -95,3 +97,5 @@ class EditScrap:
     directional: bool | None = None
     #: a corrected outline, [[x, y], …] in photo pixels
     polygon: list[list[float]] | None = None
+    #: the scrap's version the edit was made for (SetView's ``scraps[].version``); None: whatever it is now
+    expected_version: int | None = None

@@ -125,6 +125,7 @@ class PhotoSource(Schema):
 class SetScrap(ScrapSchema):
     source = fields.Nested(PhotoSource, required=True, allow_none=True,
                            metadata={"description": "the photo it came from (null: an image or a CSV line)"})
+    version = fields.Integer(required=True, metadata={"description": "the scrap's own version: an edit names it"})
 
 
 class SetCreate(Schema):
@@ -186,10 +187,12 @@ class ScrapEdit(Schema):
     polygon = fields.List(fields.List(fields.Float(), validate=validate.Length(equal=2)),
                           validate=validate.Length(min=3, max=2000),
                           metadata={"description": "corrected outline, [[x, y], …] in photo pixels"})
+    version = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1),
+                             metadata={"description": "the scrap's version it was made for: 409 if it changed since"})
 
     @post_load
     def command(self, data: dict[str, Any], **_: Any) -> commands.EditScrap:
-        return commands.EditScrap(**data)
+        return commands.EditScrap(expected_version=data.pop("version", None), **data)
 
 
 class AutoBin(Schema):
@@ -203,6 +206,9 @@ class BinsEdit(Schema):
     bins = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), required=True)
     meta_bins = fields.Dict(keys=fields.String(), values=fields.List(fields.String()), load_default=None,
                             allow_none=True)
+    version = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1),
+                             metadata={"description": "the set's version it was made for: 409 if it changed since"})
+
 
 
 # --- packing sessions ---------------------------------------------------------------------------------------
@@ -349,11 +355,13 @@ class TargetSchema(Schema):
     label = fields.String(load_default="target", validate=validate.Length(max=80))
     width_in = fields.Float(required=True, validate=validate.Range(min=1, max=200))
     height_in = fields.Float(required=True, validate=validate.Range(min=1, max=200))
+    version = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1),
+                             metadata={"description": "the design's version it was made for (409 if not)"})
 
     @post_load
     def command(self, data: dict[str, Any], **_: Any) -> commands.Target:
         return commands.Target(label=data["label"] or "target", width_in=data["width_in"],
-                               height_in=data["height_in"])
+                               height_in=data["height_in"], expected_version=data.get("version"))
 
 
 class TrimAllowanceSchema(Schema):

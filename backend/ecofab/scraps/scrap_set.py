@@ -34,6 +34,12 @@ class ScrapSet:
     #: photos the set's scraps were cut from, in upload order: {"id": blob id, "name", "width_px", "height_px",
     #: "pixels_per_inch", "square", "uncertain"}, so a photo and its outlines reopen after a reload
     photos: list[dict[str, Any]] = field(default_factory=list)
+    #: scrap id -> how many times it was edited (absent: never). An edit names the count it was made for, so
+    #: edits of two different scraps of one set never conflict while a stale edit of one scrap does
+    scrap_versions: dict[str, int] = field(default_factory=dict)
+
+    def scrap_version(self, scrap_id: str) -> int:
+        return self.scrap_versions.get(scrap_id, 1)
 
     def photo(self, photo_id: str) -> dict[str, Any]:
         for p in self.photos:
@@ -66,12 +72,14 @@ class ScrapSet:
     def replace_scrap(self, scrap: Scrap) -> None:
         self.get(scrap.id)
         self.scraps = [scrap if s.id == scrap.id else s for s in self.scraps]
+        self.scrap_versions[scrap.id] = self.scrap_version(scrap.id) + 1
 
     def remove(self, scrap_id: str) -> None:
         self.get(scrap_id)
         self.scraps = [s for s in self.scraps if s.id != scrap_id]
         self.bins = {b: [i for i in ids if i != scrap_id] for b, ids in self.bins.items()}
         self.sources.pop(scrap_id, None)
+        self.scrap_versions.pop(scrap_id, None)
 
     def auto_bin(self, criterion: str, colour_mode: ColourMode = "dominant", n_bins: int | None = None) -> None:
         """Replace the bins with a clustering of the scraps' colours (meta-bins naming lost bins are dropped)."""
@@ -113,11 +121,13 @@ class ScrapSet:
 
     def to_dict(self) -> dict[str, Any]:
         return {"name": self.name, "scraps": [asdict(s) for s in self.scraps], "bins": self.bins,
-                "meta_bins": self.meta_bins, "sources": self.sources, "next_id": self.next_id, "photos": self.photos}
+                "meta_bins": self.meta_bins, "sources": self.sources, "next_id": self.next_id, "photos": self.photos,
+                "scrap_versions": self.scrap_versions}
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> ScrapSet:
         scraps = [Scrap(**{**s, "avg_rgb": tuple(s["avg_rgb"]), "dominant_rgb": tuple(s["dominant_rgb"])})
                   for s in d["scraps"]]
         return cls(name=d["name"], scraps=scraps, bins=d.get("bins", {}), meta_bins=d.get("meta_bins", {}),
-                   sources=d.get("sources", {}), next_id=d.get("next_id", len(scraps)), photos=d.get("photos", []))
+                   sources=d.get("sources", {}), next_id=d.get("next_id", len(scraps)), photos=d.get("photos", []),
+                   scrap_versions=d.get("scrap_versions", {}))

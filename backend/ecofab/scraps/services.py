@@ -73,6 +73,10 @@ MEDIA_TYPES = {"JPEG": "image/jpeg", "PNG": "image/png", "WEBP": "image/webp", "
 
 # --- scrap sets ---------------------------------------------------------------------------------------
 
+#: tries of one scrap edit while other edits of the same set keep saving first: those commute with it (another
+#: scrap), so it runs again on the fresher set; 40 concurrent edits of 40 scraps all land
+SCRAP_EDIT_ATTEMPTS = 60
+
 def create_set(uow: UnitOfWork, name: str) -> SetView:
     with uow:
         rec = uow.scrap_sets.add(ScrapSet(name=name).to_dict(), name=name, scraps=0)
@@ -108,10 +112,20 @@ def _save_set(uow: UnitOfWork, set_id: str, version: int, scrap_set: ScrapSet) -
         raise Conflict("the scrap set was changed elsewhere meanwhile; reload it and try again") from None
 
 
-def _edit_set(uow: UnitOfWork, set_id: str, change: Callable[[UnitOfWork, ScrapSet], None]) -> SetView:
-    """One edit of a scrap set in one unit of work: ``change(uow, set)`` alters the set in place."""
+def _check_version(what: str, version: int, expected: int | None) -> None:
+    """An edit made for an older version is refused (409), so a stale tab never overwrites a newer change."""
+    if expected is not None and expected != version:
+        raise Conflict(f"{what} is at version {version}, not {expected}: it was changed in another tab or window "
+                       "meanwhile; reload it and make the change again", current_version=version)
+
+
+def _edit_set(uow: UnitOfWork, set_id: str, change: Callable[[UnitOfWork, ScrapSet], None],
+              expected_version: int | None = None) -> SetView:
+    """One edit of a scrap set in one unit of work: ``change(uow, set)`` alters the set in place. With
+    ``expected_version``, a set changed since (another tab) is a 409 rather than overwritten."""
     with uow:
         ss, version = _set(uow, set_id)
+        _check_version("the scrap set", version, expected_version)
         change(uow, ss)
         view = SetView.of(set_id, _save_set(uow, set_id, version, ss), ss)
         uow.commit()
@@ -228,13 +242,18 @@ def add_csv(uow: UnitOfWork, set_id: str, text: str, filename: str) -> AddedView
 
 
 def edit_scrap(uow: UnitOfWork, set_id: str, scrap_id: str, changes: EditScrap) -> SetView:
-    """Rename, mark directional, or give a corrected outline (recomputes rectangle, size, crop, colours)."""
+    """Rename, mark directional, or give a corrected outline (recomputes rectangle, size, crop, colours).
+
+    The edit names the *scrap's* version (``changes.expected_version``): a stale edit of this scrap is a 409, but
+    an edit of another scrap saved meanwhile is not a conflict — edits of different scraps commute, so the edit
+    runs again on the fresher set (as uploads do) instead of refusing."""
 
     def change(uow: UnitOfWork, ss: ScrapSet) -> None:
         try:
             scrap = ss.get(scrap_id)
         except ScrapSetEditError as exc:
             raise NotFound(str(exc)) from None
+        _check_version(f"scrap {scrap_id}", ss.scrap_version(scrap_id), changes.expected_version)
         if changes.polygon is not None:
             src = ss.sources.get(scrap_id)
             if not src:
@@ -254,7 +273,15 @@ def edit_scrap(uow: UnitOfWork, set_id: str, scrap_id: str, changes: EditScrap) 
             scrap = replace(scrap, directional=changes.directional)
         ss.replace_scrap(scrap)
 
-    return _edit_set(uow, set_id, change)
+    def use_case() -> SetView:
+        with uow:
+            ss, version = _set(uow, set_id)
+            change(uow, ss)
+            saved = uow.scrap_sets.save(set_id, version, ss.to_dict(), name=ss.name, scraps=len(ss.scraps))
+            uow.commit()
+        return SetView.of(set_id, saved, ss)
+
+    return retry_on_conflict(use_case, "the scrap set", attempts=SCRAP_EDIT_ATTEMPTS)
 
 
 def _photo_pixels(uow: UnitOfWork, photo_id: str) -> np.ndarray:
@@ -328,14 +355,17 @@ def auto_bin(uow: UnitOfWork, set_id: str, criterion: str, colour_mode: str, n_b
 
 
 def set_bins(uow: UnitOfWork, set_id: str, bins: dict[str, list[str]],
-             meta_bins: dict[str, list[str]] | None) -> SetView:
+             meta_bins: dict[str, list[str]] | None, expected_version: int | None = None) -> SetView:
+    """Replace the bins; with ``expected_version`` (the set's version the page showed), a set changed since is a
+    409 — a stale tab used to overwrite another tab's bins silently."""
+
     def change(uow: UnitOfWork, ss: ScrapSet) -> None:
         try:
             ss.set_bins(bins, meta_bins)
         except ScrapSetEditError as exc:
             raise ValidationFailed(str(exc), errors={"bins": [str(exc)]}) from None
 
-    return _edit_set(uow, set_id, change)
+    return _edit_set(uow, set_id, change, expected_version)
 
 
 def scrap_image(uow: UnitOfWork, set_id: str, scrap_id: str) -> bytes:
@@ -615,6 +645,7 @@ def set_target(uow: UnitOfWork, session_id: str, target: Target | None) -> Sessi
     """Set (or clear, with None) the size the patchwork is meant to reach, e.g. a cushion front."""
 
     def change(session: PackingSession, version: int) -> None:
+        _check_version("the design", version, None if target is None else target.expected_version)
         session.target = None if target is None else {
             "label": target.label[:80], "width_in": target.width_in, "height_in": target.height_in}
 

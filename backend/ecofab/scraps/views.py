@@ -38,7 +38,8 @@ class SetView(View):
     @classmethod
     def of(cls, set_id: str, version: int, ss: ScrapSet) -> SetView:
         return cls(id=set_id, version=version, name=ss.name,
-                   scraps=[{**asdict(s), "source": ss.sources.get(s.id)} for s in ss.scraps],
+                   scraps=[{**asdict(s), "source": ss.sources.get(s.id), "version": ss.scrap_version(s.id)}
+                           for s in ss.scraps],
                    bins=ss.bins, meta_bins=ss.meta_bins, count=len(ss.scraps),
                    total_area_in2=round(sum(s.area_in2 for s in ss.scraps), 3), photos=list(ss.photos))
 

@@ -8,6 +8,8 @@ write uses two).
 
 from __future__ import annotations
 
+import random
+import time
 from collections.abc import Callable
 from typing import Any, Protocol, TypeVar
 
@@ -130,4 +132,6 @@ def retry_on_conflict(use_case: Callable[[], T], what: str, attempts: int = CONF
         except StaleDocument:
             if attempt == attempts:
                 raise Conflict(f"{what} kept changing elsewhere ({attempts} tries); reload it and try again") from None
+            # a short random pause, growing with the losses: racers that lost together do not race again in step
+            time.sleep(random.uniform(0, 0.002 * min(attempt, 10)))
     raise AssertionError("unreachable: attempts must be at least 1")

@@ -134,7 +134,7 @@ export interface paths {
             };
             cookie?: never;
         };
-        /** A stored file's bytes. */
+        /** A stored file's bytes: raster images inline, anything else as an attachment (never rendered here). */
         get: {
             parameters: {
                 query?: never;
@@ -5877,6 +5877,11 @@ export interface components {
             meta_bins?: {
                 [key: string]: string[];
             } | null;
+            /**
+             * @description the set's version it was made for: 409 if it changed since
+             * @default null
+             */
+            version?: number | null;
         };
         Board: {
             area_mm2: number;
@@ -6333,6 +6338,8 @@ export interface components {
             text: string;
         };
         Health: {
+            /** @description the Host names served (any port) */
+            allowed_hosts?: string[];
             database?: {
                 [key: string]: unknown;
             };
@@ -6342,6 +6349,8 @@ export interface components {
             jobs?: {
                 [key: string]: unknown;
             };
+            /** @description local: one user on this machine, no sign-in; the server answers only to allowed_hosts and refuses cross-site writes */
+            mode?: string;
             /** @description why degraded, when jobs wait with no worker */
             problem?: string;
             queue?: {
@@ -6829,6 +6838,8 @@ export interface components {
             die_area_mm2?: number | null;
             mass_g?: number | null;
             node_nm?: number | null;
+            /** @description the design's version the edit was made for (409 if it changed since); without it the edit applies to the newest */
+            version?: number;
         };
         PartPose: {
             /** @description 4×4 world frame of the designed pose (step 1) */
@@ -7212,6 +7223,11 @@ export interface components {
             name?: string;
             /** @description corrected outline, [[x, y], …] in photo pixels */
             polygon?: number[][];
+            /**
+             * @description the scrap's version it was made for: 409 if it changed since
+             * @default null
+             */
+            version?: number | null;
         };
         SeamLabelView: {
             seam: boolean;
@@ -7342,6 +7358,8 @@ export interface components {
             parent_id: string | null;
             /** @description the photo it came from (null: an image or a CSV line) */
             source: components["schemas"]["PhotoSource"] | null;
+            /** @description the scrap's own version: an edit names it */
+            version: number;
             width_in: number;
         };
         SetSummary: {
@@ -7529,6 +7547,11 @@ export interface components {
             height_in: number;
             /** @default target */
             label?: string;
+            /**
+             * @description the design's version it was made for (409 if not)
+             * @default null
+             */
+            version?: number | null;
             width_in: number;
         };
         TargetView: {

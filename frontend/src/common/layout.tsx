@@ -1,6 +1,20 @@
 import type { ReactNode } from 'react'
 import { TOOLS, type ToolId } from './tools'
+import { useHealth } from './use-health'
 import './styles.css'
+
+/** Which mode the server runs in, said where every page ends (issue 23): who else can use what is stored. */
+function ModeNote() {
+  const { data } = useHealth<{ mode?: string; allowed_hosts?: string[] }>('/api/health')
+  if (!data?.mode) return null
+  return (
+    <span className="mode-note" data-testid="server-mode">
+      {data.mode === 'local'
+        ? `Local mode: one user on this computer, no sign-in; served only as ${(data.allowed_hosts ?? []).join(', ')}.`
+        : `${data.mode} mode`}
+    </span>
+  )
+}
 
 /** Page frame shared by the hub and every tool: a header linking all tools, and the page. */
 export function Layout({ current, children }: { current?: ToolId; children: ReactNode }) {
@@ -20,7 +34,7 @@ export function Layout({ current, children }: { current?: ToolId; children: Reac
       </header>
       <main>{children}</main>
       <footer className="site-footer">
-        <a href="/api/docs">API documentation</a>
+        <a href="/api/docs">API documentation</a> <ModeNote />
       </footer>
     </>
   )

@@ -113,7 +113,9 @@ export function DesignSlot({
   // a part edit is a mutation of the design on the server: its answer replaces the design shown (the page then
   // drops the cached comparison, which the edit made stale)
   const partEdit = useMutation({
-    mutationFn: ({ id, ref, changes }: { id: string; ref: string; changes: PartChanges }) => editPart(id, ref, changes),
+    // the edit names the design's version it was made for: a design changed in another tab since is a 409
+    mutationFn: ({ ref, changes }: { ref: string; changes: PartChanges }) =>
+      editPart(design!.id, ref, { ...changes, version: design!.version }),
     onSuccess: (d) => {
       onChange(d)
       setEditing(null)
@@ -264,7 +266,7 @@ export function DesignSlot({
               label={label}
               saving={partEdit.isPending}
               error={partEdit.error ? errorText(partEdit.error) : null}
-              onSave={(changes) => partEdit.mutate({ id: design.id, ref: editingPart.ref, changes })}
+              onSave={(changes) => partEdit.mutate({ ref: editingPart.ref, changes })}
               onClose={() => setEditing(null)}
             />
           )}

@@ -89,7 +89,7 @@ export const placeOption = (s: Session, option: StripOption, order: string[]) =>
 export const undo = (s: Session) => request<Session>(`${base(s.id)}/undo`, { method: 'POST', body: { version: s.version } })
 export const redo = (s: Session) => request<Session>(`${base(s.id)}/redo`, { method: 'POST', body: { version: s.version } })
 export const putTarget = (s: Session, target: Target) =>
-  request<Session>(`${base(s.id)}/target`, { method: 'PUT', body: target })
+  request<Session>(`${base(s.id)}/target`, { method: 'PUT', body: { ...target, version: s.version } })
 export const clearTarget = (s: Session) => request<Session>(`${base(s.id)}/target`, { method: 'DELETE' })
 
 export interface Revision {

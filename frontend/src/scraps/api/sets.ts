@@ -63,8 +63,13 @@ export interface AutoBinRequest {
 export const autoBin = (setId: string, body: AutoBinRequest) =>
   api.post<ScrapSet>(`/api/scraps/sets/${setId}/bins/auto`, body)
 
-export const putBins = (setId: string, bins: Record<string, string[]>, metaBins: Record<string, string[]>) =>
-  request<ScrapSet>(`/api/scraps/sets/${setId}/bins`, { method: 'PUT', body: { bins, meta_bins: metaBins } })
+// an edit names the version it was made for: a set (or scrap) changed since, in another tab, is a 409 rather than
+// silently overwritten
+export const putBins = (set: ScrapSet, bins: Record<string, string[]>, metaBins: Record<string, string[]>) =>
+  request<ScrapSet>(`/api/scraps/sets/${set.id}/bins`, {
+    method: 'PUT',
+    body: { bins, meta_bins: metaBins, version: set.version },
+  })
 
 /** Move one scrap into ``target`` (or out of every bin when ``target`` is null). */
 export function moveScrap(bins: Record<string, string[]>, scrapId: string, target: string | null) {
@@ -86,8 +91,13 @@ export function renameBin(
   return [nb, nm]
 }
 
+/** Edit one scrap of ``set``, for the scrap's version in it (edits of other scraps meanwhile do not conflict). */
 export const editScrap = (
-  setId: string,
+  set: ScrapSet,
   scrapId: string,
   changes: { name?: string; directional?: boolean; polygon?: [number, number][] },
-) => request<ScrapSet>(`/api/scraps/sets/${setId}/scraps/${scrapId}`, { method: 'PATCH', body: changes })
+) =>
+  request<ScrapSet>(`/api/scraps/sets/${set.id}/scraps/${scrapId}`, {
+    method: 'PATCH',
+    body: { ...changes, version: set.scraps.find((s) => s.id === scrapId)?.version },
+  })

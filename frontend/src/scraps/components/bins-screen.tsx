@@ -30,7 +30,7 @@ export function BinsScreen({ set, onChange }: { set: ScrapSet; onChange: (s: Scr
 
   const save = async (bins: Record<string, string[]>, metaBins = set.meta_bins) => {
     try {
-      onChange(await putBins(set.id, bins, metaBins))
+      onChange(await putBins(set, bins, metaBins))
     } catch (e) {
       setError(toApiError(e))
     }

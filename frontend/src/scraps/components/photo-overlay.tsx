@@ -65,12 +65,12 @@ export function PhotoOverlay({
       if (!editing) return
       const scrap = found.find((s) => s.id === editing.id)!
       const before = scrap.source!.polygon as Point[]
-      const next = await editScrap(set.id, editing.id, { polygon: editing.points })
+      const next = await editScrap(set, editing.id, { polygon: editing.points })
       onChange(next)
       setEditing(null)
       setDone({
         text: `Saved the outline of ${scrap.name}: it is now ${size(next, scrap.id)}.`,
-        undo: () => editScrap(set.id, scrap.id, { polygon: before }),
+        undo: () => editScrap(next, scrap.id, { polygon: before }),
       })
     })
 

@@ -105,7 +105,7 @@ export function ScrapsScreen() {
   const markDirectional = async (scrapId: string, directional: boolean) => {
     if (!current) return
     try {
-      setCurrent(await editScrap(current.id, scrapId, { directional }))
+      setCurrent(await editScrap(current, scrapId, { directional }))
     } catch (e) {
       setError(toApiError(e))
     }
