@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import logging
+import os
+import secrets
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 from flask import Flask
 
 from . import __version__
-from .api import files, frontend, health, jobs
+from .api import accounts, files, frontend, health, jobs
 from .api.json_limits import check_request
 from .api.openapi import OPENAPI_CONFIG, docs_assets
 from .api.problems import init_app as init_problems
@@ -37,6 +40,27 @@ JOB_RESULT_SCHEMAS = {"OptionsResult": OptionsResult, "SolveResult": SolveResult
                       "RailFenceLengthsResult": RailFenceLengthsResult}
 
 
+def _secret_key(data_dir: Path) -> bytes:
+    """The key that signs session cookies: made once per data directory (owner-only), so every web process of an
+    instance, and a restart, accept the same cookies."""
+    path = data_dir / "secret_key"
+    if not path.exists():
+        # written whole under another name, then linked into place: two processes starting together both end up
+        # reading the one key that won, never a half-written file
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".secret_key.{os.getpid()}.{secrets.token_hex(4)}")
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+        with os.fdopen(fd, "wb") as f:
+            f.write(secrets.token_bytes(32))
+        try:
+            os.link(tmp, path)
+        except FileExistsError:
+            pass
+        finally:
+            tmp.unlink()
+    return path.read_bytes()
+
+
 def create_app(config: Mapping[str, Any] | None = None, runtime: Runtime | None = None) -> Flask:
     """Build the ecofab web app.
 
@@ -58,8 +82,9 @@ def create_app(config: Mapping[str, Any] | None = None, runtime: Runtime | None 
 
     api = init_problems(app)
     init_security(app)  # first: a refused Host or cross-site write is answered before anything is read
+    accounts.init_app(app, _secret_key(settings.data_dir), settings.secure_cookies)  # then: who is asking
     app.before_request(check_request)
-    for bp in (health.bp, jobs.bp, files.bp, lca_bp, knit_bp, hacks_bp, scraps_bp):
+    for bp in (health.bp, accounts.bp, jobs.bp, files.bp, lca_bp, knit_bp, hacks_bp, scraps_bp):
         api.register_blueprint(bp)
     # job results are read through the generic /api/jobs/<id>/result: their schemas enter the document here, so
     # the pages' generated types have them too

@@ -22,7 +22,7 @@ import ecofab
 
 from . import TOOLS
 from .config import load_settings
-from .errors import ApiError
+from .errors import ApiError, ValidationFailed
 
 __all__ = ["main"]
 
@@ -181,10 +181,11 @@ def cmd_serve(args: argparse.Namespace) -> int:
 
     rt = _runtime()
     if args.host not in _LOOPBACK and rt.settings.mode == "local":
-        # local mode has no sign-in: beyond loopback only the Host check stands between the network and the data
-        print(f"warning: serving on {args.host} in local mode (no sign-in): anyone who can reach this port and "
-              f"names it {', '.join(rt.settings.allowed_hosts)} can read and change everything. Bind to 127.0.0.1 "
-              "unless a proxy in front of it signs users in.", file=sys.stderr, flush=True)
+        # local mode has no sign-in: served beyond loopback, anyone on the network could change everything
+        rt.close()
+        raise ValidationFailed(f"serving on {args.host} needs accounts mode: local mode has no sign-in. Set "
+                               "ECOFAB_MODE=accounts (and add a user: ecofab users add NAME --admin), or bind to "
+                               "127.0.0.1")
     lock = _lock_data_dir(rt.settings.data_dir)
     upgrade(rt.db)
     rt.close()
@@ -420,9 +421,68 @@ def build_parser() -> argparse.ArgumentParser:
     with_json(jsub.add_parser("cancel", help="cancel a job")).add_argument("id")
     p.set_defaults(func=cmd_jobs)
 
+    p = sub.add_parser("users", help="accounts mode's users: add, list, remove, reset-password, token")
+    usub = p.add_subparsers(dest="users_command", required=True, metavar="ACTION")
+    add = with_json(usub.add_parser("add", help="add a user (asks the password, or reads it with --password-stdin)"))
+    add.add_argument("name")
+    add.add_argument("--admin", action="store_true", help="may change shared data (the LCA factor database)")
+    add.add_argument("--password-stdin", action="store_true", help="read the password from one line of stdin")
+    with_json(usub.add_parser("list", help="every user"))
+    with_json(usub.add_parser("remove", help="remove a user and their tokens")).add_argument("name")
+    reset = with_json(usub.add_parser("reset-password", help="set a user's password; their sessions end"))
+    reset.add_argument("name")
+    reset.add_argument("--password-stdin", action="store_true", help="read the password from one line of stdin")
+    token = with_json(usub.add_parser("token", help="make a personal API token for scripts (shown once)"))
+    token.add_argument("name")
+    token.add_argument("--label", default="", help="what the token is for")
+    p.set_defaults(func=cmd_users)
+
     for module in tool_clis.values():
         module.register(sub)
     return parser
+
+
+def _password(args: argparse.Namespace) -> str:
+    """The new password: one line of stdin with --password-stdin (scripts), else asked twice without echo."""
+    if args.password_stdin:
+        return sys.stdin.readline().rstrip("\n")
+    import getpass
+
+    first = getpass.getpass(f"password for {args.name}: ")
+    if getpass.getpass("again: ") != first:
+        raise ValidationFailed("the two passwords differ; nothing was changed")
+    return first
+
+
+def cmd_users(args: argparse.Namespace) -> int:
+    """Accounts mode's users: add, list, remove, reset a password, make a personal API token."""
+    from .api import accounts
+
+    rt = _runtime()
+    try:
+        from .store.migrate import upgrade
+
+        upgrade(rt.db)
+        if args.users_command == "add":
+            user = accounts.add_user(rt.db, args.name, _password(args), admin=args.admin)
+            out: Any = user
+            text = f"added {user['name']}{' (admin)' if user['admin'] else ''}"
+        elif args.users_command == "list":
+            out = accounts.list_users(rt.db)
+            text = "\n".join(f"{u['name']}{'  admin' if u['admin'] else ''}" for u in out) or "no users yet"
+        elif args.users_command == "remove":
+            accounts.remove_user(rt.db, args.name)
+            out, text = {"removed": args.name}, f"removed {args.name} (what they stored is kept)"
+        elif args.users_command == "reset-password":
+            accounts.reset_password(rt.db, args.name, _password(args))
+            out, text = {"reset": args.name}, f"set a new password for {args.name}; their sessions are signed out"
+        else:
+            token = accounts.create_token(rt.db, args.name, args.label)
+            out, text = {"token": token}, token
+    finally:
+        rt.close()
+    print(json.dumps(out) if args.json else text)
+    return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -12,7 +12,9 @@ from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Settings", "load_settings", "repo_root"]
+__all__ = ["MODES", "Settings", "load_settings", "repo_root"]
+
+MODES = ("local", "accounts")
 
 
 def repo_root() -> Path:
@@ -51,8 +53,12 @@ class Settings:
     #: 0.1 s: an interactive job (strip options) is picked up at once, for one small read per poll
     queue_max_delay_s: float = 0.1
     testing: bool = False
-    #: "local" (one user, no login; the only mode so far) — see ecofab.api.security
+    #: "local": one user, no sign-in, served only to the allowed names (the default, for one machine);
+    #: "accounts": users sign in and see only their own things (required when served beyond loopback) — see
+    #: ecofab.api.security and ecofab.api.accounts
     mode: str = "local"
+    #: accounts mode behind TLS: session cookies are sent over HTTPS only
+    secure_cookies: bool = False
     #: the names the server answers to (Host header, any port); "*" for any. A foreign name is refused so a web
     #: page cannot reach a local server through DNS rebinding
     allowed_hosts: tuple[str, ...] = ("localhost", "127.0.0.1", "::1")
@@ -110,6 +116,10 @@ def load_settings(overrides: Mapping[str, Any] | None = None, environ: Mapping[s
     for name in ("heartbeat_interval_s", "stale_after_s", "lost_queued_after_s"):
         if env.get(_ENV[name]):
             from_env[name] = float(env[_ENV[name]])
+    if env.get("ECOFAB_MODE"):
+        from_env["mode"] = env["ECOFAB_MODE"].strip().lower()
+    if env.get("ECOFAB_SECURE_COOKIES"):
+        from_env["secure_cookies"] = env["ECOFAB_SECURE_COOKIES"].strip().lower() in ("1", "true", "yes", "on")
     if env.get("ECOFAB_ALLOWED_HOSTS"):
         from_env["allowed_hosts"] = tuple(h.strip() for h in env["ECOFAB_ALLOWED_HOSTS"].split(",") if h.strip())
     if env.get("ECOFAB_DEBUG"):
@@ -122,4 +132,7 @@ def load_settings(overrides: Mapping[str, Any] | None = None, environ: Mapping[s
         overrides.setdefault("queue_url", env.get(_ENV["queue_url"]) or f"sqlite:///{data_dir / 'queue.db'}")
     if "frontend_dir" in overrides:
         overrides["frontend_dir"] = Path(overrides["frontend_dir"])
-    return replace(settings, **overrides)
+    settings = replace(settings, **overrides)
+    if settings.mode not in MODES:
+        raise ValueError(f"ECOFAB_MODE must be one of {', '.join(MODES)}, not {settings.mode!r}")
+    return settings

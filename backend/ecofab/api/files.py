@@ -9,6 +9,7 @@ from ..errors import NotFound, PayloadTooLarge
 from ..store.blobs import BlobTooLarge
 from ..store.database import iso_utc
 from ..store.models import BlobRecord
+from ..store.owner import visible
 from .context import runtime
 from .problems import PROBLEM_JSON
 from .schemas import FileSchema, ProblemSchema
@@ -51,7 +52,7 @@ def _get(file_id: str) -> BlobRecord:
     rt = runtime()
     with rt.db.session() as s:
         blob = s.get(BlobRecord, file_id)
-    if blob is None:
+    if blob is None or not visible(blob.owner):  # another user's file is not found
         raise NotFound(f"there is no file with id {file_id!r}")
     return blob
 

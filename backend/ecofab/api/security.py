@@ -55,7 +55,9 @@ def _guard() -> None:
 
     settings = runtime().settings
     host = request.headers.get("Host", "")
-    if not host_allowed(host, settings.allowed_hosts):
+    # local mode has no sign-in, so the name the server is asked by is what keeps other sites' pages out; accounts
+    # mode signs every request in, whatever name it came by
+    if settings.mode == "local" and not host_allowed(host, settings.allowed_hosts):
         raise Forbidden(f"this server answers to {', '.join(settings.allowed_hosts)} only, not to {host!r}: open it "
                         "by one of those names, or add this one to ECOFAB_ALLOWED_HOSTS", reason="host_not_allowed")
     if request.method not in _UNSAFE:

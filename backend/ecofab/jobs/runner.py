@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..errors import ApiError
 from ..store.job_repository import JobRepository
+from ..store.owner import acting_as
 from .errors import JobCancelled, JobError, JobInputError, JobTimeLimitExceeded, RetryableJobError
 from .progress import ProgressReporter
 from .registry import JobContext, JobOutput, UnknownJobKind
@@ -107,7 +108,7 @@ def execute_job(rt: Runtime, job_id: str) -> None:
         if job is None:  # deleted between the claim and the read
             log.info("job %s vanished after it was claimed; skipped", job_id)
             return
-        tool, kind_name, params = job.tool, job.kind, dict(job.params or {})
+        tool, kind_name, params, owner = job.tool, job.kind, dict(job.params or {}), job.owner
         attempts, max_attempts, time_limit = job.attempts, job.max_attempts, job.time_limit_s
 
     def finish(status: str, **fields: Any) -> None:
@@ -126,7 +127,8 @@ def execute_job(rt: Runtime, job_id: str) -> None:
                                 throttle_s=rt.settings.progress_throttle_s)
     rt.running = RunningJob(job_id, deadline, time_limit)
     try:
-        with _alarm(time_limit):
+        # the job runs as whoever submitted it: what it reads and stores is theirs (store.owner)
+        with _alarm(time_limit), acting_as(owner):
             if kind.with_context:
                 out = kind.run(params, progress, JobContext(job_id, rt.db, rt.blobs))
             else:

@@ -13,6 +13,7 @@ from ..errors import Conflict, NotFound, ServiceUnavailable, ValidationFailed
 from ..store.database import iso_utc
 from ..store.job_repository import JobRepository
 from ..store.models import DEFAULT_OWNER, TERMINAL_STATUSES, BlobRecord, JobRecord
+from ..store.owner import current_owner
 from .registry import UnknownJobKind
 
 if TYPE_CHECKING:
@@ -24,7 +25,7 @@ log = logging.getLogger(__name__)
 
 
 def submit_job(rt: Runtime, tool: str, kind_name: str, params: dict[str, Any] | None = None, *,
-               time_limit_s: float | None = None, owner: str = DEFAULT_OWNER) -> JobRecord:
+               time_limit_s: float | None = None, owner: str | None = None) -> JobRecord:
     """Validate ``params`` against the kind's schema, record the job as queued and enqueue it.
 
     ``time_limit_s`` may shorten (never lengthen) the kind's own limit.
@@ -41,7 +42,9 @@ def submit_job(rt: Runtime, tool: str, kind_name: str, params: dict[str, Any] | 
             raise ValidationFailed(f"the parameters of a {tool}/{kind_name} job are not valid",
                                    errors={"params": exc.messages}) from None
     limit = kind.time_limit_s if time_limit_s is None else min(float(time_limit_s), kind.time_limit_s)
-    job = JobRecord(id=uuid.uuid4().hex, tool=tool, kind=kind_name, owner=owner, params=params,
+    # a job belongs to whoever submitted it (store.owner): only they see it, and it runs as them
+    job = JobRecord(id=uuid.uuid4().hex, tool=tool, kind=kind_name, owner=owner or current_owner() or DEFAULT_OWNER,
+                    params=params,
                     status="queued", progress=0.0, message="waiting for a worker", attempts=0,
                     max_attempts=kind.max_attempts, time_limit_s=limit, cancel_requested=False, version=1)
     with rt.db.session() as s:

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 
 from flask import jsonify, request, send_file, url_for
 
+from ..api.accounts import require_admin
 from ..api.context import runtime
 from ..api.jobs import job_accepted
 from ..api.problems import documents_problems
@@ -127,9 +128,11 @@ def get_factors():
 @bp.route("/factors", methods=["PUT"])
 @bp.arguments(OverridesSchema)
 @bp.response(200, FactorsSchema)
-@_problems(422)
+@_problems(403, 422)
 def put_overrides(body):
-    """Replace the user's overrides; every comparison becomes stale."""
+    """Replace the overrides of the shared factor database (in accounts mode: admins only); every comparison
+    becomes stale."""
+    require_admin()
     return services.set_overrides(runtime().uow(), body)
 
 

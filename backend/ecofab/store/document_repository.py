@@ -25,6 +25,7 @@ from .models import (
     ScrapSetRecord,
     utcnow,
 )
+from .owner import current_owner, visible
 
 __all__ = ["ComparisonRepository", "DocumentRepository", "StaleDocument"]
 
@@ -37,21 +38,32 @@ class StaleDocument(Exception):
 
 
 class DocumentRepository(Generic[R]):
-    def __init__(self, session: Session, model: type[R]) -> None:
+    """One kind of document, as the current owner (``store.owner``) may see it: another owner's document is not
+    found, listed, changed or deleted. ``shared``: documents every user reads (the LCA factor database, which only
+    an admin changes)."""
+
+    def __init__(self, session: Session, model: type[R], shared: bool = False) -> None:
         self.session = session
         self.model: type[R] = model
+        self.shared = shared
 
-    def add(self, data: dict[str, Any], owner: str = DEFAULT_OWNER, doc_id: str | None = None, **columns: Any) -> R:
-        record = self.model(id=doc_id or uuid.uuid4().hex, owner=owner, data=data, version=1, **columns)
+    def _mine(self) -> builtins.list[Any]:
+        owner = None if self.shared else current_owner()
+        return [] if owner is None else [self.model.owner == owner]
+
+    def add(self, data: dict[str, Any], owner: str | None = None, doc_id: str | None = None, **columns: Any) -> R:
+        record = self.model(id=doc_id or uuid.uuid4().hex, owner=owner or current_owner() or DEFAULT_OWNER,
+                            data=data, version=1, **columns)
         self.session.add(record)
         self.session.flush()
         return record
 
     def get(self, doc_id: str) -> R | None:
-        return self.session.get(self.model, doc_id)
+        record = self.session.get(self.model, doc_id)
+        return record if record is not None and (self.shared or visible(record.owner)) else None
 
     def list(self, limit: int = 100, **where: Any) -> builtins.list[R]:
-        q = select(self.model).order_by(self.model.updated_at.desc()).limit(limit)
+        q = select(self.model).where(*self._mine()).order_by(self.model.updated_at.desc()).limit(limit)
         for key, value in where.items():
             q = q.where(getattr(self.model, key) == value)
         return list(self.session.scalars(q))
@@ -59,21 +71,23 @@ class DocumentRepository(Generic[R]):
     def summaries(self, limit: int = 100, **where: Any) -> builtins.list[R]:
         """Like :meth:`list`, without loading the documents: for lists that show columns only (reading ``data``
         of what this returns would load each document one by one)."""
-        q = select(self.model).options(defer(self.model.data)).order_by(self.model.updated_at.desc()).limit(limit)
+        q = (select(self.model).where(*self._mine()).options(defer(self.model.data))
+             .order_by(self.model.updated_at.desc()).limit(limit))
         for key, value in where.items():
             q = q.where(getattr(self.model, key) == value)
         return list(self.session.scalars(q))
 
     def save(self, doc_id: str, version: int, data: dict[str, Any], **columns: Any) -> int:
         """Store ``data`` if the document is still at ``version``; returns the new version."""
-        stmt = (update(self.model).where(self.model.id == doc_id, self.model.version == version)
+        stmt = (update(self.model).where(self.model.id == doc_id, self.model.version == version, *self._mine())
                 .values(data=data, version=version + 1, updated_at=utcnow(), **columns))
         if cast(CursorResult, self.session.execute(stmt)).rowcount != 1:
             raise StaleDocument(doc_id)
         return version + 1
 
     def delete(self, doc_id: str) -> bool:
-        return cast(CursorResult, self.session.execute(delete(self.model).where(self.model.id == doc_id))).rowcount == 1
+        stmt = delete(self.model).where(self.model.id == doc_id, *self._mine())
+        return cast(CursorResult, self.session.execute(stmt)).rowcount == 1
 
 
 class ComparisonRepository(DocumentRepository[LcaComparisonRecord]):

@@ -15,6 +15,7 @@ from sqlalchemy import CursorResult, delete, func, select, update
 from sqlalchemy.orm import Session
 
 from .models import TERMINAL_STATUSES, BlobRecord, JobFile, JobRecord, WorkerRecord, utcnow
+from .owner import current_owner, visible
 
 __all__ = ["JobRepository", "WorkerRepository"]
 
@@ -29,10 +30,14 @@ class JobRepository:
         return job
 
     def get(self, job_id: str) -> JobRecord | None:
-        return self.session.get(JobRecord, job_id)
+        """The job, if the current owner (``store.owner``) may see it: another user's job is not found."""
+        job = self.session.get(JobRecord, job_id)
+        return job if job is not None and visible(job.owner) else None
 
     def list(self, *, tool: str | None = None, status: str | None = None, limit: int = 50) -> builtins.list[JobRecord]:
         q = select(JobRecord).order_by(JobRecord.created_at.desc()).limit(limit)
+        if current_owner() is not None:
+            q = q.where(JobRecord.owner == current_owner())
         if tool:
             q = q.where(JobRecord.tool == tool)
         if status:

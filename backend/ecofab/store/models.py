@@ -9,10 +9,11 @@ from __future__ import annotations
 from datetime import UTC, datetime
 from typing import Any
 
-from sqlalchemy import JSON, Boolean, DateTime, Float, ForeignKey, Index, Integer, String, Text, true
+from sqlalchemy import JSON, Boolean, DateTime, Float, ForeignKey, Index, Integer, String, Text, false, true
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 
-__all__ = ["Base", "BlobRecord", "JobFile", "JobRecord", "PackingSessionRecord", "ScrapSetRecord", "WorkerRecord",
+__all__ = ["ApiTokenRecord", "Base", "BlobRecord", "JobFile", "JobRecord", "PackingSessionRecord", "ScrapSetRecord",
+           "UserRecord", "WorkerRecord",
            "utcnow", "JOB_STATUSES",
            "TERMINAL_STATUSES", "DEFAULT_OWNER"]
 
@@ -187,3 +188,28 @@ class HackDesignRecord(_Document, Base):
     __tablename__ = "hack_designs"
 
     name: Mapped[str] = mapped_column(String(200))
+
+
+class UserRecord(Base):
+    """An account (accounts mode): its name is the ``owner`` of everything it stores."""
+
+    __tablename__ = "users"
+
+    name: Mapped[str] = mapped_column(String(64), primary_key=True)
+    #: Werkzeug's scrypt hash (salted; the password itself is never stored)
+    password_hash: Mapped[str] = mapped_column(String(256))
+    is_admin: Mapped[bool] = mapped_column(Boolean, default=False, server_default=false())
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    #: a password change signs out every session made before it (sessions carry the time they were made)
+    password_changed_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class ApiTokenRecord(Base):
+    """A personal API token for scripts and the CLI: only its SHA-256 is kept."""
+
+    __tablename__ = "api_tokens"
+
+    token_sha256: Mapped[str] = mapped_column(String(64), primary_key=True)
+    user: Mapped[str] = mapped_column(ForeignKey("users.name", ondelete="CASCADE"), index=True)
+    label: Mapped[str] = mapped_column(String(100), default="")
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)

@@ -30,6 +30,7 @@ from .models import (
     PackingSessionRecord,
     ScrapSetRecord,
 )
+from .owner import visible
 
 __all__ = ["CONFLICT_ATTEMPTS", "BlobRepository", "SqlUnitOfWork", "UnitOfWork", "retry_on_conflict"]
 
@@ -51,7 +52,8 @@ class BlobRepository:
         return self.store.put(self.session, data, filename=filename, media_type=media_type)
 
     def get(self, blob_id: str) -> BlobRecord | None:
-        return self.session.get(BlobRecord, blob_id)
+        record = self.session.get(BlobRecord, blob_id)
+        return record if record is not None and visible(record.owner) else None
 
     def read(self, record: BlobRecord) -> bytes:
         if self.store is None:
@@ -94,7 +96,7 @@ class SqlUnitOfWork:
         s = self._session = self.db.new_session()
         self.lca_designs = DocumentRepository(s, LcaDesignRecord)
         self.lca_comparisons = ComparisonRepository(s, LcaComparisonRecord)
-        self.lca_factor_overrides = DocumentRepository(s, LcaFactorOverridesRecord)
+        self.lca_factor_overrides = DocumentRepository(s, LcaFactorOverridesRecord, shared=True)
         self.scrap_sets = DocumentRepository(s, ScrapSetRecord)
         self.packing_sessions = DocumentRepository(s, PackingSessionRecord)
         self.knit_meshes = DocumentRepository(s, KnitMeshRecord)

@@ -1,0 +1,385 @@
+"""Accounts mode: who is asking, sign-in, sign-out, password change, personal API tokens, and the admin role.
+
+A request is made by its **owner** (``store.owner``): in local mode always ``"local"``; in accounts mode the user
+of its session cookie (Flask's signed cookie: HttpOnly, SameSite=Lax, Secure behind TLS) or of its
+``Authorization: Bearer <token>``. Repositories then show each user only their own things, so another user's id is a
+404. A request authenticated by its cookie that changes something must also carry the session's CSRF token
+(``X-CSRF-Token``, which the pages read from the readable ``ecofab_csrf`` cookie) — on top of the cross-site checks
+of ``security``; a token request needs none (no browser sends it by itself).
+
+Passwords are hashed with Werkzeug's scrypt (salted); only a SHA-256 of each API token is stored. Failed sign-ins
+are limited per name and per address (``LOGIN_FAILURES_MAX`` in ``LOGIN_WINDOW_S``, then 429 with Retry-After).
+The use cases here are also what ``ecofab users …`` runs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import hmac
+import re
+import secrets
+import threading
+import time
+from collections import deque
+from typing import Any
+
+from flask import Flask, Response, current_app, g, jsonify, request, session
+from flask_smorest import Blueprint
+from marshmallow import Schema, fields, validate
+from werkzeug.security import check_password_hash, generate_password_hash
+
+from ..errors import ApiError, Conflict, Forbidden, NotFound, ValidationFailed
+from ..store.database import Database
+from ..store.models import DEFAULT_OWNER, UserRecord
+from ..store.owner import reset_owner, set_owner
+from ..store.users import UserRepository
+from .problems import PROBLEM_JSON, problem_response
+from .schemas import ProblemSchema
+
+__all__ = ["LOGIN_FAILURES_MAX", "LOGIN_WINDOW_S", "PASSWORD_MIN", "Unauthorized", "add_user", "bp",
+           "change_password", "create_token", "init_app", "list_users", "remove_user", "require_admin",
+           "reset_password"]
+
+#: the shortest password accepted (NIST SP 800-63B asks at least 8; we ask 10)
+PASSWORD_MIN = 10
+PASSWORD_MAX = 256
+#: failed sign-ins allowed per name, and per address, in the window; then 429 until the oldest leaves it
+LOGIN_FAILURES_MAX = 5
+LOGIN_WINDOW_S = 300.0
+CSRF_COOKIE = "ecofab_csrf"
+CSRF_HEADER = "X-CSRF-Token"
+_NAME = re.compile(r"^[a-z0-9][a-z0-9_.-]{0,63}$")
+_UNSAFE = frozenset({"POST", "PUT", "PATCH", "DELETE"})
+#: what anyone may reach in accounts mode: health, sign-in, the API description, the pages and their assets
+_OPEN = re.compile(r"^/api/(health|[a-z]+/health|auth/(login|logout|me)|openapi\.json|docs|docs-assets/.*)$")
+# a hash to check against when the name is unknown, so a wrong name takes as long as a wrong password
+_DUMMY_HASH = generate_password_hash("not a password of anyone", method="scrypt")
+
+
+class Unauthorized(ApiError):
+    status, code, title = 401, "unauthorized", "Sign-in required"
+
+
+class TooManyAttempts(ApiError):
+    status, code, title = 429, "too_many_attempts", "Too many attempts"
+
+
+# --- use cases (the CLI runs these too) ----------------------------------------------------------------------
+
+def _check_name(name: str) -> str:
+    name = name.strip().lower()
+    if not _NAME.match(name):
+        raise ValidationFailed("a user name is 1–64 lower-case letters, digits, '.', '_' or '-', starting with a "
+                               "letter or digit", errors={"name": ["not a valid user name"]})
+    if name == DEFAULT_OWNER:
+        raise ValidationFailed(f"{DEFAULT_OWNER!r} is the owner of local mode's data; choose another name",
+                               errors={"name": ["reserved"]})
+    return name
+
+
+def _check_password(password: str) -> str:
+    if not PASSWORD_MIN <= len(password) <= PASSWORD_MAX:
+        raise ValidationFailed(f"a password has {PASSWORD_MIN}–{PASSWORD_MAX} characters",
+                               errors={"password": [f"at least {PASSWORD_MIN} characters"]})
+    return password
+
+
+def _hash(password: str) -> str:
+    return generate_password_hash(_check_password(password), method="scrypt")
+
+
+def _view(user: UserRecord) -> dict[str, Any]:
+    return {"name": user.name, "admin": bool(user.is_admin)}
+
+
+def add_user(db: Database, name: str, password: str, admin: bool = False) -> dict[str, Any]:
+    name = _check_name(name)
+    with db.session() as s:
+        repo = UserRepository(s)
+        if repo.get(name) is not None:
+            raise Conflict(f"there is already a user {name!r}")
+        view = _view(repo.add(name, _hash(password), admin))
+        s.commit()
+    return view
+
+
+def list_users(db: Database) -> list[dict[str, Any]]:
+    with db.session() as s:
+        return [_view(u) for u in UserRepository(s).list()]
+
+
+def remove_user(db: Database, name: str) -> None:
+    """Remove a user and their tokens (what they stored stays, owned by the name, until an admin deletes it)."""
+    with db.session() as s:
+        if not UserRepository(s).remove(name.strip().lower()):
+            raise NotFound(f"there is no user {name!r}")
+        s.commit()
+
+
+def reset_password(db: Database, name: str, password: str) -> None:
+    """Set a user's password (an admin's reset): every session made before it is signed out."""
+    with db.session() as s:
+        repo = UserRepository(s)
+        if repo.get(name.strip().lower()) is None:
+            raise NotFound(f"there is no user {name!r}")
+        repo.set_password(name.strip().lower(), _hash(password))
+        s.commit()
+
+
+def change_password(db: Database, name: str, current: str, new: str) -> None:
+    with db.session() as s:
+        repo = UserRepository(s)
+        user = repo.get(name)
+        if user is None or not check_password_hash(user.password_hash, current):
+            raise Forbidden("the current password is not right", errors={"current": ["not right"]})
+        repo.set_password(name, _hash(new))
+        s.commit()
+
+
+def create_token(db: Database, name: str, label: str = "") -> str:
+    """A new personal API token for ``name``, shown once: only its SHA-256 is kept."""
+    token = "ecf_" + secrets.token_urlsafe(32)
+    with db.session() as s:
+        repo = UserRepository(s)
+        if repo.get(name) is None:
+            raise NotFound(f"there is no user {name!r}")
+        repo.add_token(hashlib.sha256(token.encode()).hexdigest(), name, label)
+        s.commit()
+    return token
+
+
+def _authenticate(db: Database, name: str, password: str) -> UserRecord | None:
+    with db.session() as s:
+        user = UserRepository(s).get(name.strip().lower())
+    # the same work whether or not the name exists
+    ok = check_password_hash(user.password_hash if user else _DUMMY_HASH, password)
+    return user if user is not None and ok else None
+
+
+# --- the sign-in limiter -------------------------------------------------------------------------------------
+
+class _Limiter:
+    """Failed attempts per key within a sliding window (per web process: each has its own count)."""
+
+    def __init__(self, limit: int, window_s: float) -> None:
+        self.limit, self.window_s = limit, window_s
+        self._failures: dict[str, deque[float]] = {}
+        self._lock = threading.Lock()
+
+    def _recent(self, key: str, now: float) -> deque[float]:
+        q = self._failures.setdefault(key, deque())
+        while q and q[0] <= now - self.window_s:
+            q.popleft()
+        return q
+
+    def wait_s(self, keys: list[str], now: float | None = None) -> float:
+        """Seconds until another attempt is allowed for every key (0: now)."""
+        now = time.monotonic() if now is None else now
+        with self._lock:
+            waits = [q[0] + self.window_s - now for k in keys if len(q := self._recent(k, now)) >= self.limit]
+        return max(waits, default=0.0)
+
+    def fail(self, keys: list[str], now: float | None = None) -> None:
+        now = time.monotonic() if now is None else now
+        with self._lock:
+            for k in keys:
+                self._recent(k, now).append(now)
+
+    def clear(self, key: str) -> None:
+        with self._lock:
+            self._failures.pop(key, None)
+
+
+# --- the web layer ---------------------------------------------------------------------------------------------
+
+def _runtime() -> Any:
+    from .context import runtime
+
+    return runtime()
+
+
+def _user_of_request(db: Database) -> tuple[UserRecord | None, bool]:
+    """(user, by_cookie) of this request, or (None, False)."""
+    auth = request.headers.get("Authorization", "")
+    if auth.lower().startswith("bearer "):
+        digest = hashlib.sha256(auth[7:].strip().encode()).hexdigest()
+        with db.session() as s:
+            user = UserRepository(s).user_of_token(digest)
+        if user is None:
+            raise Unauthorized("this API token is not valid (revoked, or mistyped): create one with `ecofab users "
+                               "token <name>`")
+        return user, False
+    name, since = session.get("user"), session.get("since", 0.0)
+    if not name:
+        return None, False
+    with db.session() as s:
+        user = UserRepository(s).get(name)
+    if user is None or user.password_changed_at.timestamp() > since + 1e-3:
+        session.clear()  # removed, or the password changed since this session was made
+        return None, False
+    return user, True
+
+
+def _identify() -> None:
+    rt = _runtime()
+    if rt.settings.mode != "accounts":
+        g.user = None
+        g.owner_token = set_owner(DEFAULT_OWNER)
+        return
+    user, by_cookie = _user_of_request(rt.db)
+    g.user = user
+    if user is None:
+        if _OPEN.match(request.path) or not request.path.startswith("/api/"):
+            return
+        raise Unauthorized("sign in first (POST /api/auth/login), or send an API token as 'Authorization: Bearer "
+                           "<token>'")
+    if by_cookie and request.method in _UNSAFE and request.path != "/api/auth/login":
+        sent = request.headers.get(CSRF_HEADER, "")
+        if not sent or not hmac.compare_digest(sent, session.get("csrf", "")):
+            raise Forbidden(f"this change needs the session's {CSRF_HEADER} header (the pages send it); reload "
+                            "the page", reason="csrf_token_missing")
+    g.owner_token = set_owner(user.name)
+
+
+def _forget_owner(_exc: BaseException | None) -> None:
+    token = g.pop("owner_token", None)
+    if token is not None:
+        reset_owner(token)
+
+
+def require_admin() -> None:
+    """In accounts mode only an admin may change shared data (the LCA factor database); local mode's user may."""
+    if _runtime().settings.mode == "accounts" and not (g.get("user") and g.user.is_admin):
+        raise Forbidden("only an admin may change the shared factor database; ask one, or use your own overrides "
+                        "in the CLI (--factors)", reason="admin_only")
+
+
+def _csrf_cookie(resp: Response, token: str) -> None:
+    resp.set_cookie(CSRF_COOKIE, token, httponly=False, samesite="Lax",
+                    secure=_runtime().settings.secure_cookies, path="/")
+
+
+bp = Blueprint("auth", __name__, url_prefix="/api/auth", description="Accounts: sign-in, sign-out, password, tokens")
+
+
+class LoginSchema(Schema):
+    name = fields.String(required=True, validate=validate.Length(min=1, max=64))
+    password = fields.String(required=True, validate=validate.Length(min=1, max=PASSWORD_MAX))
+
+
+class PasswordChangeSchema(Schema):
+    current = fields.String(required=True, validate=validate.Length(max=PASSWORD_MAX))
+    new = fields.String(required=True, validate=validate.Length(max=PASSWORD_MAX))
+
+
+class TokenRequestSchema(Schema):
+    label = fields.String(load_default="", validate=validate.Length(max=100))
+
+
+class MeSchema(Schema):
+    mode = fields.String(required=True, metadata={"description": "local or accounts"})
+    user = fields.String(required=True, allow_none=True, metadata={"description": "signed-in user (null: none)"})
+    admin = fields.Boolean(required=True)
+    csrf = fields.String(required=True, allow_none=True,
+                         metadata={"description": f"the value to send as {CSRF_HEADER} with changes"})
+
+
+class TokenSchema(Schema):
+    token = fields.String(required=True, metadata={"description": "shown once: keep it"})
+
+
+def _limiter() -> _Limiter:
+    return current_app.extensions["ecofab_login_limiter"]
+
+
+def _me() -> dict[str, Any]:
+    user = g.get("user")
+    mode = _runtime().settings.mode
+    return {"mode": mode, "user": user.name if user else (DEFAULT_OWNER if mode == "local" else None),
+            "admin": bool(user.is_admin) if user else mode == "local", "csrf": session.get("csrf")}
+
+
+def _accounts_only() -> None:
+    if _runtime().settings.mode != "accounts":
+        raise NotFound("this server runs in local mode: there is no sign-in (ECOFAB_MODE=accounts has one)")
+
+
+@bp.route("/me")
+@bp.response(200, MeSchema)
+def me() -> dict[str, Any]:
+    """Who is signed in (local mode: the one local user)."""
+    return _me()
+
+
+@bp.route("/login", methods=["POST"])
+@bp.arguments(LoginSchema)
+@bp.response(200, MeSchema)
+@bp.alt_response(401, schema=ProblemSchema, content_type=PROBLEM_JSON)
+@bp.alt_response(429, schema=ProblemSchema, content_type=PROBLEM_JSON)
+def login(body: dict[str, Any]) -> Any:
+    """Sign in: sets the session cookie (and the readable CSRF cookie)."""
+    _accounts_only()
+    rt = _runtime()
+    name = body["name"].strip().lower()
+    keys = [f"name:{name}", f"addr:{request.remote_addr}"]
+    wait = _limiter().wait_s(keys)
+    if wait > 0:
+        seconds = int(wait) + 1
+        return problem_response(TooManyAttempts(f"too many failed sign-ins; try again in {seconds} s",
+                                                retry_after=seconds).to_problem(), {"Retry-After": str(seconds)})
+    user = _authenticate(rt.db, name, body["password"])
+    if user is None:
+        _limiter().fail(keys)
+        raise Unauthorized("that name and password do not match")
+    _limiter().clear(f"name:{name}")
+    session.clear()
+    session.permanent = True
+    session.update(user=user.name, since=time.time(), csrf=secrets.token_urlsafe(24))
+    g.user = user
+    resp = jsonify(MeSchema().dump(_me()))
+    _csrf_cookie(resp, session["csrf"])
+    return resp
+
+
+@bp.route("/logout", methods=["POST"])
+@bp.response(204)
+def logout() -> Any:
+    """Sign out: the session cookie is cleared."""
+    session.clear()
+    resp = Response(status=204)
+    resp.delete_cookie(CSRF_COOKIE, path="/")
+    return resp
+
+
+@bp.route("/password", methods=["POST"])
+@bp.arguments(PasswordChangeSchema)
+@bp.response(204)
+@bp.alt_response(403, schema=ProblemSchema, content_type=PROBLEM_JSON)
+@bp.alt_response(422, schema=ProblemSchema, content_type=PROBLEM_JSON)
+def password(body: dict[str, Any]) -> Any:
+    """Change your password: sessions made before are signed out, this one stays."""
+    _accounts_only()
+    user = g.user
+    change_password(_runtime().db, user.name, body["current"], body["new"])
+    session["since"] = time.time() + 0.01  # this session survives its own change
+    return Response(status=204)
+
+
+@bp.route("/tokens", methods=["POST"])
+@bp.arguments(TokenRequestSchema)
+@bp.response(201, TokenSchema)
+def new_token(body: dict[str, Any]) -> dict[str, Any]:
+    """A personal API token for scripts and the CLI (shown once)."""
+    _accounts_only()
+    return {"token": create_token(_runtime().db, g.user.name, body["label"])}
+
+
+def init_app(app: Flask, secret_key: bytes, secure_cookies: bool) -> None:
+    app.secret_key = secret_key
+    app.config.update(SESSION_COOKIE_HTTPONLY=True, SESSION_COOKIE_SAMESITE="Lax",
+                      SESSION_COOKIE_SECURE=secure_cookies, SESSION_COOKIE_NAME="ecofab_session",
+                      PERMANENT_SESSION_LIFETIME=14 * 24 * 3600)
+    # one count of failed sign-ins per app (per web process)
+    app.extensions["ecofab_login_limiter"] = _Limiter(LOGIN_FAILURES_MAX, LOGIN_WINDOW_S)
+    app.before_request(_identify)
+    app.teardown_request(_forget_owner)
