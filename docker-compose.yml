@@ -2,6 +2,12 @@
 # service and any number of workers (docker compose up --scale worker=3). Files live in the shared
 # "data" volume; workers on other machines need the same directory mounted (e.g. NFS).
 x-ecofab-env: &ecofab-env
+  # served to the network: users sign in and see only their own things (issue 23). The first start makes the
+  # admin "admin" from ECOFAB_ADMIN_PASSWORD when it is set (else: docker compose exec web ecofab users add …)
+  ECOFAB_MODE: accounts
+  ECOFAB_ADMIN_PASSWORD: ${ECOFAB_ADMIN_PASSWORD:-}
+  # behind a TLS proxy, session cookies should be HTTPS-only: ECOFAB_SECURE_COOKIES=1
+  ECOFAB_SECURE_COOKIES: ${ECOFAB_SECURE_COOKIES:-0}
   ECOFAB_DATABASE_URL: postgresql://ecofab:ecofab@postgres:5432/ecofab
   ECOFAB_QUEUE_URL: redis://redis:6379/0
   ECOFAB_DATA_DIR: /data

@@ -174,6 +174,25 @@ API_THREADS = 16
 STOP_FINISH_S, STOP_HANDBACK_S = 10.0, 10.0
 
 
+def _first_admin(rt: Any) -> None:
+    """Accounts mode with no user yet: ECOFAB_ADMIN_PASSWORD (a deployment's secret) makes the first admin,
+    ECOFAB_ADMIN_NAME (default "admin"); without it, say how to add one."""
+    if rt.settings.mode != "accounts":
+        return
+    from .api import accounts
+
+    if accounts.list_users(rt.db):
+        return
+    password = os.environ.get("ECOFAB_ADMIN_PASSWORD", "")
+    name = os.environ.get("ECOFAB_ADMIN_NAME", "admin")
+    if password:
+        accounts.add_user(rt.db, name, password, admin=True)
+        print(f"accounts mode: made the first admin, {name!r} (ECOFAB_ADMIN_PASSWORD)", file=sys.stderr, flush=True)
+    else:
+        print("accounts mode and no user yet: add one with `ecofab users add NAME --admin` (or set "
+              "ECOFAB_ADMIN_PASSWORD before the first start)", file=sys.stderr, flush=True)
+
+
 def cmd_serve(args: argparse.Namespace) -> int:
     """Migrate, then run gunicorn and a worker pool as supervised child processes until Ctrl-C / SIGTERM: a child
     that dies is restarted, and when this process stops (or is killed) every child stops with it."""
@@ -188,6 +207,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
                                "127.0.0.1")
     lock = _lock_data_dir(rt.settings.data_dir)
     upgrade(rt.db)
+    _first_admin(rt)
     rt.close()
     env = dict(os.environ, ECOFAB_DATA_DIR=str(rt.settings.data_dir))
     threads = API_THREADS + rt.settings.max_watchers

@@ -40,5 +40,7 @@ def test_services_point_at_the_shared_database_and_queue():
         env = spec["services"][name]["environment"]
         assert env["ECOFAB_DATABASE_URL"].startswith("postgresql://")
         assert env["ECOFAB_QUEUE_URL"].startswith("redis://")
+        # served to a network, so users sign in (issue 23)
+        assert env["ECOFAB_MODE"] == "accounts"
     # workers must be stopped with SIGINT, which lets the job in hand finish (SIGTERM would interrupt it)
     assert spec["services"]["worker"]["stop_signal"] == "SIGINT"

@@ -46,3 +46,24 @@ def test_bad_names_passwords_and_duplicates_are_one_line_and_exit_2(tmp_path):
 def test_serving_beyond_loopback_needs_accounts_mode(tmp_path):
     run = ecofab(tmp_path, "serve", "--host", "0.0.0.0", "--port", "8999")
     assert run.returncode == 2 and "needs accounts mode" in run.stderr and "ECOFAB_MODE=accounts" in run.stderr
+
+
+
+def test_the_first_start_in_accounts_mode_makes_the_admin_from_its_secret(tmp_path, monkeypatch, capsys):
+    from ecofab.api import accounts
+    from ecofab.cli import _first_admin
+    from ecofab.runtime import build_runtime
+    from ecofab.store.migrate import upgrade
+    from tests.conftest import make_settings
+
+    rt = build_runtime(make_settings(tmp_path, mode="accounts"))
+    upgrade(rt.db)
+    try:
+        _first_admin(rt)  # no secret: nothing is made, and the operator is told how
+        assert accounts.list_users(rt.db) == [] and "ecofab users add" in capsys.readouterr().err
+        monkeypatch.setenv("ECOFAB_ADMIN_PASSWORD", "correct horse battery")
+        _first_admin(rt)
+        _first_admin(rt)  # a second start finds the user and changes nothing
+        assert accounts.list_users(rt.db) == [{"name": "admin", "admin": True}]
+    finally:
+        rt.close()

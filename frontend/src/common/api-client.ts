@@ -81,12 +81,29 @@ export interface RequestOptions {
 const RETRYABLE = new Set([502, 503, 504])
 const defaultSleep = (ms: number) => new Promise<void>((r) => setTimeout(r, ms))
 
+/** The session's CSRF token (accounts mode sets the readable ``ecofab_csrf`` cookie at sign-in), sent with every
+ * change: a page of another site cannot read it, so it cannot make changes in the user's name. */
+export function csrfToken(cookies: string = typeof document === 'undefined' ? '' : document.cookie): string | null {
+  const m = /(?:^|;\s*)ecofab_csrf=([^;]*)/.exec(cookies)
+  return m ? decodeURIComponent(m[1]) : null
+}
+
+const UNSAFE = new Set(['POST', 'PUT', 'PATCH', 'DELETE'])
+/** Fired when the server says the session is gone (401): the page shows the sign-in form again. */
+export const SIGNED_OUT_EVENT = 'ecofab:signed-out'
+
+function signedOut(status: number) {
+  if (status === 401 && typeof window !== 'undefined') window.dispatchEvent(new Event(SIGNED_OUT_EVENT))
+}
+
 export async function request<T>(path: string, opts: RequestOptions = {}): Promise<T> {
   const method = opts.method ?? 'GET'
   const retries = opts.retries ?? (method === 'GET' || method === 'DELETE' ? 2 : 0)
   const doFetch = opts.fetchImpl ?? fetch
   const sleep = opts.sleep ?? defaultSleep
   const init: RequestInit = { method, signal: opts.signal, headers: { Accept: 'application/json' } }
+  const csrf = UNSAFE.has(method) ? csrfToken() : null
+  if (csrf) init.headers = { ...init.headers, 'X-CSRF-Token': csrf }
   if (opts.body !== undefined) {
     init.body = JSON.stringify(opts.body)
     init.headers = { ...init.headers, 'Content-Type': 'application/json' }
@@ -110,6 +127,7 @@ export async function request<T>(path: string, opts: RequestOptions = {}): Promi
       await sleep(300 * 2 ** attempt)
       continue
     }
+    signedOut(res.status)
     throw new ApiError(await problemFrom(res))
   }
 }
@@ -132,6 +150,8 @@ export function uploadFile<T>(
     const xhr = new XMLHttpRequest()
     xhr.open('POST', path)
     xhr.setRequestHeader('Accept', 'application/json')
+    const csrf = csrfToken()
+    if (csrf) xhr.setRequestHeader('X-CSRF-Token', csrf)
     xhr.upload.onprogress = (e) => {
       if (e.lengthComputable) onProgress(e.loaded / e.total)
     }
@@ -142,6 +162,7 @@ export function uploadFile<T>(
         onProgress(1)
         resolve(JSON.parse(xhr.responseText) as T)
       } else {
+        signedOut(xhr.status)
         problemFrom(res).then((p) => reject(new ApiError(p)))
       }
     }

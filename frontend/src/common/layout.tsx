@@ -1,5 +1,6 @@
 import type { ReactNode } from 'react'
 import { TOOLS, type ToolId } from './tools'
+import { SignedIn } from './auth'
 import { useHealth } from './use-health'
 import './styles.css'
 
@@ -11,7 +12,7 @@ function ModeNote() {
     <span className="mode-note" data-testid="server-mode">
       {data.mode === 'local'
         ? `Local mode: one user on this computer, no sign-in; served only as ${(data.allowed_hosts ?? []).join(', ')}.`
-        : `${data.mode} mode`}
+        : 'Accounts mode: each user sees only their own designs.'}
     </span>
   )
 }
@@ -32,7 +33,9 @@ export function Layout({ current, children }: { current?: ToolId; children: Reac
           ))}
         </nav>
       </header>
-      <main>{children}</main>
+      <main>
+        <SignedIn>{children}</SignedIn>
+      </main>
       <footer className="site-footer">
         <a href="/api/docs">API documentation</a> <ModeNote />
       </footer>
