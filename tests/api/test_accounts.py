@@ -6,6 +6,7 @@ every path of the OpenAPI document."""
 import io
 import re
 import uuid
+from pathlib import Path
 
 import pytest
 
@@ -17,6 +18,7 @@ from tests.conftest import make_settings
 from tests.lca.helpers import IOT, PRO_MICRO, board_bytes
 
 PASSWORD = "correct horse battery"
+DEMO = (Path(__file__).resolve().parents[2] / "examples" / "hacks" / "demo.fabhal").read_text()
 PNG = (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00\x00\x01\x00\x00\x00\x01\x08\x06\x00\x00\x00\x1f\x15\xc4\x89"
        b"\x00\x00\x00\rIDATx\x9cc\xf8\xff\xff?\x00\x05\xfe\x02\xfe\xa7V\xbd\xfa\x00\x00\x00\x00IEND\xaeB`\x82")
 
@@ -139,7 +141,14 @@ def _a_resources(app):
              data={"file": (io.BytesIO(b"name,width_in,height_in\na,4,3\nb,5,2\n"), "s.csv")})
     session = ann.post("/api/scraps/sessions", json={"set_id": scrap_set["id"]}, headers=csrf).get_json()
     file = upload("/api/files", "a.png", PNG)
-    ids = {"design_id": d1["id"], "cid": comparison["id"], "rule_id": comparison["rules"][0]["id"],
+    mesh = ann.post("/api/knit/fixture-meshes", json={"name": "tube"}, headers=csrf).get_json()["mesh"]
+    knit = ann.post("/api/knit/saved-designs", headers=csrf, json={
+        "name": "Sleeve", "mesh_id": mesh["id"], "annotations": {"grid_cm": 2.0, "rules": []},
+        "labels": {"patches": []}, "gauge": "20x28"}).get_json()
+    hack = ann.post("/api/hacks/designs", headers=csrf, json={"name": "Demo", "program": DEMO}).get_json()
+    assert "id" in knit and "id" in hack, (knit, hack)
+    ids = {"design_id": d1["id"], "knit_design_id": knit["id"], "hack_design_id": hack["id"], "mesh_id": mesh["id"],
+           "cid": comparison["id"], "rule_id": comparison["rules"][0]["id"],
            "ref": "U1", "set_id": scrap_set["id"], "scrap_id": "s0", "session_id": session["id"],
            "file_id": file["id"], "job_id": comparison["job"]["id"]}
     return ann, csrf, ids
@@ -160,19 +169,24 @@ def test_user_b_gets_for_each_of_user_a_s_things_what_a_made_up_id_gets(site):
     swept = 0
     for path, ops in sorted(spec["paths"].items()):
         names = re.findall(r"{(\w+)}", path)
-        if not names or not set(names) <= set(ids) or path.startswith("/api/hacks/parts"):
-            continue  # the part library is shared; paths whose ids Ann has none of are checked with made-up ones
+        # "design_id" names a different thing in each tool
+        own = {**ids, "design_id": ids["hack_design_id"] if path.startswith("/api/hacks") else
+               ids["knit_design_id"] if path.startswith("/api/knit") else ids["design_id"]}
+        if not names or not set(names) <= set(own) or path.startswith("/api/hacks/parts"):
+            continue  # the part library is shared; paths of ids Ann has none of ("run", "photo_id") are left out
         for method in ("get", "post", "put", "patch", "delete"):
             if method not in ops:
                 continue
-            mine = re.sub(r"{(\w+)}", lambda m: ids[m.group(1)], path)
+            mine = re.sub(r"{(\w+)}", lambda m, own=own: own[m.group(1)], path)
             made_up = re.sub(r"{(\w+)}", lambda m: "s999" if m.group(1) == "scrap_id" else uuid.uuid4().hex, path)
             kw = {} if method == "get" else {"json": _BODIES.get(method, {}), "headers": bob_csrf}
             got = getattr(bob, method)(mine, **kw).status_code
             expected = getattr(bob, method)(made_up, **kw).status_code
             assert got == expected and got >= 400, f"{method.upper()} {path}: Ann's id {got}, a made-up one {expected}"
+            if method in ("get", "delete"):
+                assert got == 404, f"{method.upper()} {path}: {got}"  # not there, as far as Bob can tell
             swept += 1
-    assert swept >= 40
+    assert swept >= 57, swept  # every method of every path naming only ids Ann has
     # nothing of Ann's changed, and she still sees it all
     after = {k: ann.get(u).get_json()["version"] for k, u in (
         ("design", f"/api/lca/designs/{ids['design_id']}"), ("set", f"/api/scraps/sets/{ids['set_id']}"),

@@ -59,9 +59,41 @@ def _page(browser, server, **options):
     assert errors == [], f"JavaScript errors or Content-Security-Policy violations on the page: {errors}"
 
 
+#: the accounts-mode server's users (issue 23): the first admin from ECOFAB_ADMIN_PASSWORD, and one more
+ADMIN_PASSWORD = "correct horse battery"
+BOB_PASSWORD = "another long password"
+
+
+@pytest.fixture(scope="session")
+def accounts_server(tmp_path_factory):
+    """``ecofab serve`` in accounts mode: users sign in and see only their own things."""
+    import subprocess
+    import sys
+
+    data = tmp_path_factory.mktemp("accounts") / "var"
+    s = LiveServer(data, workers=1, ECOFAB_MODE="accounts", ECOFAB_ADMIN_PASSWORD=ADMIN_PASSWORD)
+    env = {k: v for k, v in os.environ.items() if not k.startswith("ECOFAB_")}
+    added = subprocess.run([sys.executable, "-m", "ecofab.cli", "users", "add", "bob", "--password-stdin"],
+                           input=BOB_PASSWORD + "\n", capture_output=True, text=True, timeout=60,
+                           env={**env, "ECOFAB_DATA_DIR": str(data)})
+    assert added.returncode == 0, added.stderr
+    yield s
+    s.stop()
+
+
 @pytest.fixture
-def page(browser, server):
-    with _page(browser, server, viewport={"width": 1200, "height": 900}) as pg:
+def page(browser, request):
+    """A 1200×900 page on the local-mode server; parametrized indirectly with "accounts", on the accounts-mode
+    server, signed in first as a person would (the form), so a test runs in both modes."""
+    mode = getattr(request, "param", "local")
+    srv = request.getfixturevalue("server" if mode == "local" else "accounts_server")
+    with _page(browser, srv, viewport={"width": 1200, "height": 900}) as pg:
+        if mode == "accounts":
+            pg.goto("/")
+            pg.get_by_label("Name").fill("bob")
+            pg.get_by_label("Password").fill(BOB_PASSWORD)
+            pg.get_by_role("button", name="Sign in").click()
+            expect(pg.get_by_test_id("account")).to_contain_text("Signed in as bob")
         yield pg
 
 

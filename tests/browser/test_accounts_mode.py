@@ -2,35 +2,15 @@
 things; wrong passwords, sign-out and a password change as they look in the page."""
 
 import gzip
-import os
 import re
-import subprocess
-import sys
 
 import pytest
 from playwright.sync_api import expect
 
-from tests.browser.conftest import shot
-from tests.conftest import FIXTURES, LiveServer
+from tests.browser.conftest import ADMIN_PASSWORD, BOB_PASSWORD, shot
+from tests.conftest import FIXTURES
 
 pytestmark = pytest.mark.browser
-ADMIN_PASSWORD = "correct horse battery"
-BOB_PASSWORD = "another long password"
-
-
-@pytest.fixture(scope="module")
-def accounts_server(tmp_path_factory):
-    data = tmp_path_factory.mktemp("accounts") / "var"
-    s = LiveServer(data, workers=1, ECOFAB_MODE="accounts", ECOFAB_ADMIN_PASSWORD=ADMIN_PASSWORD)
-    env = {k: v for k, v in os.environ.items() if not k.startswith("ECOFAB_")}
-    added = subprocess.run([sys.executable, "-m", "ecofab.cli", "users", "add", "bob", "--password-stdin"],
-                           input=BOB_PASSWORD + "\n", capture_output=True, text=True, timeout=60,
-                           env={**env, "ECOFAB_DATA_DIR": str(data)})
-    assert added.returncode == 0, added.stderr
-    yield s
-    s.stop()
-
-
 @pytest.fixture
 def visitor(browser, accounts_server):
     from tests.browser.conftest import _page

@@ -13,6 +13,10 @@ pytestmark = pytest.mark.browser
 TOOLS = [("lca", "DeltaLCA"), ("knit", "Knit templates"), ("hacks", "FabHacks"), ("scraps", "ScrapPack")]
 
 
+BOTH_MODES = pytest.mark.parametrize("page", ["local", "accounts"], indirect=True)
+
+
+@BOTH_MODES
 def test_hub_links_every_tool_and_shows_the_workers(page):
     page.goto("/")
     expect(page.get_by_role("heading", name="Make things with less waste")).to_be_visible()
@@ -20,9 +24,11 @@ def test_hub_links_every_tool_and_shows_the_workers(page):
         expect(page.get_by_role("main").get_by_role("link", name=name)).to_be_visible()
     expect(page.get_by_role("status")).to_contain_text(re.compile(r"service ok, [12] workers? ready"))
     # the footer of every page says who can reach what is stored (issue 23)
-    expect(page.get_by_test_id("server-mode")).to_contain_text("Local mode: one user on this computer, no sign-in")
+    expect(page.get_by_test_id("server-mode")).to_contain_text(re.compile(
+        "Local mode: one user on this computer, no sign-in|Accounts mode: each user sees only their own designs"))
 
 
+@BOTH_MODES
 @pytest.mark.parametrize("tool,name", TOOLS)
 def test_each_tool_page_opens_on_the_tool_without_developer_scaffolding(page, tool, name):
     page.goto("/")
@@ -38,6 +44,7 @@ def test_each_tool_page_opens_on_the_tool_without_developer_scaffolding(page, to
     page.screenshot(path=str(ARTIFACTS / f"page-{tool}.png"), full_page=True)
 
 
+@BOTH_MODES
 @pytest.mark.parametrize("tool,name", TOOLS)
 def test_in_developer_mode_each_tool_page_runs_the_demo_job_to_100_percent(page, tool, name):
     # the browser tests' server runs with ECOFAB_DEBUG=1; the panel shows when the address asks for it
