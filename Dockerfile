@@ -7,7 +7,8 @@ COPY frontend/ ./
 RUN npm run build
 
 FROM python:3.11-slim-bookworm
-ENV PYTHONUNBUFFERED=1 ECOFAB_DATA_DIR=/data ECOFAB_FRONTEND_DIR=/app/frontend/dist
+# a container serves a network: accounts mode (users sign in; the first admin from ECOFAB_ADMIN_PASSWORD)
+ENV PYTHONUNBUFFERED=1 ECOFAB_DATA_DIR=/data ECOFAB_FRONTEND_DIR=/app/frontend/dist ECOFAB_MODE=accounts
 WORKDIR /app
 COPY backend/pyproject.toml backend/constraints.txt backend/
 COPY backend/ecofab backend/ecofab
