@@ -199,3 +199,19 @@ def test_user_b_gets_for_each_of_user_a_s_things_what_a_made_up_id_gets(site):
                 "/api/hacks/designs", "/api/knit/saved-designs"):
         assert bob.get(url).get_json() == [], url
         assert ann.get(url).status_code == 200, url
+
+
+def test_a_session_holds_whatever_the_machines_time_zone(site, monkeypatch):
+    # SQLite returns the password-change time without its zone: read as local time, it moved by the zone's
+    # offset and every session west of Greenwich looked older than the password
+    import time
+
+    app, _ = site
+    monkeypatch.setenv("TZ", "America/Los_Angeles")
+    time.tzset()
+    try:
+        client, _ = signed_in(app, "bob")
+        assert client.get("/api/lca/designs").status_code == 200
+    finally:
+        monkeypatch.undo()
+        time.tzset()

@@ -21,6 +21,7 @@ import secrets
 import threading
 import time
 from collections import deque
+from datetime import UTC
 from typing import Any
 
 from flask import Flask, Response, current_app, g, jsonify, request, session
@@ -214,7 +215,10 @@ def _user_of_request(db: Database) -> tuple[UserRecord | None, bool]:
         return None, False
     with db.session() as s:
         user = UserRepository(s).get(name)
-    if user is None or user.password_changed_at.timestamp() > since + 1e-3:
+    changed = user.password_changed_at if user is not None else None
+    if changed is not None and changed.tzinfo is None:  # SQLite gives back naive datetimes: they were stored in UTC
+        changed = changed.replace(tzinfo=UTC)
+    if user is None or changed is None or changed.timestamp() > since + 1e-3:
         session.clear()  # removed, or the password changed since this session was made
         return None, False
     return user, True

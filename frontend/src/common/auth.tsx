@@ -17,7 +17,8 @@ export function useMe() {
     window.addEventListener(SIGNED_OUT_EVENT, again)
     return () => window.removeEventListener(SIGNED_OUT_EVENT, again)
   }, [client])
-  return query.data ?? null
+  // a server that cannot be reached says so in the page's own error banners: the page is shown, not withheld
+  return { me: query.data ?? null, failed: query.isError }
 }
 
 function SignIn({ onDone }: { onDone: () => void }) {
@@ -111,10 +112,10 @@ function PasswordChange({ onClose }: { onClose: () => void }) {
 /** In accounts mode: the page only for a signed-in user, with who they are and Sign out / Change password in the
  * header; local mode: the page as it is. */
 export function SignedIn({ children }: { children: ReactNode }) {
-  const me = useMe()
+  const { me, failed } = useMe()
   const client = useQueryClient()
   const [changing, setChanging] = useState(false)
-  if (!me) return null
+  if (!me) return failed ? <>{children}</> : null
   if (me.mode !== 'accounts') return <>{children}</>
   const refresh = () => void client.resetQueries()
   if (!me.user) return <SignIn onDone={refresh} />
