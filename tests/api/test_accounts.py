@@ -85,6 +85,39 @@ def test_wrong_passwords_are_refused_then_rate_limited(site):
     assert unknown.status_code in (401, 429)
 
 
+def test_the_limit_is_one_for_every_web_process_on_the_database(site, tmp_path):
+    # a second app on the same database stands for another gunicorn worker: failures through either count
+    app, _ = site
+    other_rt = build_runtime(make_settings(tmp_path, queue_url="memory://", mode="accounts"))
+    try:
+        other = create_app(runtime=other_rt)
+        for i in range(accounts.LOGIN_FAILURES_MAX):
+            client = (app if i % 2 else other).test_client()
+            assert client.post("/api/auth/login", json={"name": "bob", "password": "wrong"}).status_code == 401
+        for each in (app, other):
+            assert each.test_client().post("/api/auth/login",
+                                           json={"name": "bob", "password": PASSWORD}).status_code == 429
+    finally:
+        other_rt.close()
+
+
+def test_failures_leave_the_window_and_a_good_sign_in_clears_its_name(site):
+    _, rt = site
+    limiter = accounts._Limiter(rt.db, limit=3, window_s=100.0)
+    keys = ["name:bob", "addr:10.0.0.1"]
+    for t in (1000.0, 1010.0, 1020.0):
+        assert limiter.wait_s(keys, now=t) == 0.0
+        limiter.fail(keys, now=t)
+    # the third failure closes the door until the first of the three is 100 s old
+    assert limiter.wait_s(keys, now=1030.0) == pytest.approx(70.0)
+    assert limiter.wait_s(keys, now=1100.5) == 0.0
+    limiter.fail(keys, now=1101.0)  # 1010, 1020, 1101: closed again until 1010 leaves
+    assert limiter.wait_s(keys, now=1105.0) == pytest.approx(5.0)
+    limiter.clear("name:bob")
+    assert limiter.wait_s(["name:bob"], now=1105.0) == 0.0
+    assert limiter.wait_s(["addr:10.0.0.1"], now=1105.0) == pytest.approx(5.0)  # the address still counts
+
+
 def test_a_password_change_signs_out_other_sessions_and_tokens_serve_scripts(site):
     app, rt = site
     first, csrf1 = signed_in(app, "bob")

@@ -62,6 +62,7 @@ def _page(browser, server, **options):
 #: the accounts-mode server's users (issue 23): the first admin from ECOFAB_ADMIN_PASSWORD, and one more
 ADMIN_PASSWORD = "correct horse battery"
 BOB_PASSWORD = "another long password"
+CAROL_PASSWORD = "a third long password"  # carol's is changed by a test: the others sign in as bob
 
 
 @pytest.fixture(scope="session")
@@ -73,21 +74,30 @@ def accounts_server(tmp_path_factory):
     data = tmp_path_factory.mktemp("accounts") / "var"
     s = LiveServer(data, workers=1, ECOFAB_MODE="accounts", ECOFAB_ADMIN_PASSWORD=ADMIN_PASSWORD)
     env = {k: v for k, v in os.environ.items() if not k.startswith("ECOFAB_")}
-    added = subprocess.run([sys.executable, "-m", "ecofab.cli", "users", "add", "bob", "--password-stdin"],
-                           input=BOB_PASSWORD + "\n", capture_output=True, text=True, timeout=60,
-                           env={**env, "ECOFAB_DATA_DIR": str(data)})
-    assert added.returncode == 0, added.stderr
+    for name, password in (("bob", BOB_PASSWORD), ("carol", CAROL_PASSWORD)):
+        added = subprocess.run([sys.executable, "-m", "ecofab.cli", "users", "add", name, "--password-stdin"],
+                               input=password + "\n", capture_output=True, text=True, timeout=60,
+                               env={**env, "ECOFAB_DATA_DIR": str(data)})
+        assert added.returncode == 0, added.stderr
     yield s
     s.stop()
 
 
-@pytest.fixture
-def page(browser, request):
-    """A 1200×900 page on the local-mode server; parametrized indirectly with "accounts", on the accounts-mode
-    server, signed in first as a person would (the form), so a test runs in both modes."""
-    mode = getattr(request, "param", "local")
+def _mode_of(request) -> str:
+    """"accounts" when this fixture, or (for a second page a test opens itself) the test, runs in accounts mode."""
+    if hasattr(request, "param"):
+        return request.param
+    callspec = getattr(request.node, "callspec", None)
+    return "accounts" if callspec is not None and "accounts" in callspec.params.values() else "local"
+
+
+@contextmanager
+def mode_page(browser, request, **options):
+    """A page on the local-mode server; parametrized indirectly with "accounts", on the accounts-mode server,
+    signed in first as a person would (the form), so one test runs in both modes (issue 23)."""
+    mode = _mode_of(request)
     srv = request.getfixturevalue("server" if mode == "local" else "accounts_server")
-    with _page(browser, srv, viewport={"width": 1200, "height": 900}) as pg:
+    with _page(browser, srv, **options) as pg:
         if mode == "accounts":
             pg.goto("/")
             pg.get_by_label("Name").fill("bob")
@@ -97,10 +107,21 @@ def page(browser, request):
         yield pg
 
 
+#: run a browser test in local mode and in accounts mode: ``@both_modes("desk")`` on a test taking that fixture
+def both_modes(fixture: str = "page"):
+    return pytest.mark.parametrize(fixture, ["local", "accounts"], indirect=True)
+
+
 @pytest.fixture
-def desk(browser, server):
+def page(browser, request):
+    with mode_page(browser, request, viewport={"width": 1200, "height": 900}) as pg:
+        yield pg
+
+
+@pytest.fixture
+def desk(browser, request):
     """A 1280×800 page (the laptop size the issues name) that accepts downloads."""
-    with _page(browser, server, viewport={"width": 1280, "height": 800}, accept_downloads=True) as pg:
+    with mode_page(browser, request, viewport={"width": 1280, "height": 800}, accept_downloads=True) as pg:
         yield pg
 
 

@@ -7,7 +7,7 @@ import re
 import pytest
 from playwright.sync_api import expect
 
-from tests.browser.conftest import ADMIN_PASSWORD, BOB_PASSWORD, shot
+from tests.browser.conftest import ADMIN_PASSWORD, BOB_PASSWORD, CAROL_PASSWORD, shot
 from tests.conftest import FIXTURES
 
 pytestmark = pytest.mark.browser
@@ -54,23 +54,19 @@ def test_sign_in_first_then_work_and_see_only_your_own_designs(visitor, tmp_path
 def test_a_password_change_in_the_page(visitor):
     page = visitor
     page.goto("/scraps/")
-    sign_in(page, "bob", BOB_PASSWORD)
+    sign_in(page, "carol", CAROL_PASSWORD)
     page.get_by_test_id("account").get_by_role("button", name="Change password").click()
     form = page.get_by_role("form", name="Change your password")
-    form.get_by_label("Current password").fill(BOB_PASSWORD)
+    form.get_by_label("Current password").fill(CAROL_PASSWORD)
     form.get_by_label(re.compile("New password")).fill("short")
     form.get_by_role("button", name="Change password").click()
     expect(form.get_by_role("alert")).to_contain_text("10–256 characters")
-    form.get_by_label(re.compile("New password")).fill(BOB_PASSWORD + " 2")
+    form.get_by_label(re.compile("New password")).fill(CAROL_PASSWORD + " 2")
     form.get_by_role("button", name="Change password").click()
     expect(form.get_by_role("status")).to_contain_text("Your password is changed")
-    # the page keeps working in this session; the new password signs in next time
+    # the page keeps working in this session; after signing out the old password is refused, the new one works
     page.get_by_role("button", name="Sign out").click()
-    sign_in(page, "bob", BOB_PASSWORD + " 2")
-    expect(page.get_by_test_id("account")).to_contain_text("Signed in as bob")
-    # put it back for the other tests of this module
-    page.get_by_test_id("account").get_by_role("button", name="Change password").click()
-    form.get_by_label("Current password").fill(BOB_PASSWORD + " 2")
-    form.get_by_label(re.compile("New password")).fill(BOB_PASSWORD)
-    form.get_by_role("button", name="Change password").click()
-    expect(form.get_by_role("status")).to_contain_text("Your password is changed")
+    sign_in(page, "carol", CAROL_PASSWORD)
+    expect(page.get_by_role("alert")).to_contain_text("do not match")
+    sign_in(page, "carol", CAROL_PASSWORD + " 2")
+    expect(page.get_by_test_id("account")).to_contain_text("Signed in as carol")

@@ -15,7 +15,7 @@ from playwright.sync_api import expect
 
 from ecofab.hacks.limits import SOLVE_TIME_LIMIT_S
 
-from .conftest import _page, shot
+from .conftest import both_modes, mode_page, shot
 
 MY_HOOK = {"name": "MyHook", "mass_mm3": 2000.0, "com": [0, 0, 0], "attach_length": 40.0,
            "prims": [{"var": "hook", "type": "Hook", "params": {"arc_radius": 15, "arc_angle": 200, "thickness": 2},
@@ -26,8 +26,8 @@ SOLVE_WAIT_MS = (SOLVE_TIME_LIMIT_S + 30) * 1000
 
 
 @pytest.fixture
-def hacks(browser, server):
-    with _page(browser, server, viewport={"width": 1280, "height": 900}) as pg:
+def hacks(browser, request):
+    with mode_page(browser, request, viewport={"width": 1280, "height": 900}) as pg:
         pg.goto("/hacks/")
         pg.evaluate("localStorage.clear()")
         pg.reload()
@@ -62,7 +62,8 @@ def _attach(page, part: str, prim: str, to: str) -> float:
     return t0
 
 
-def test_build_the_demo_by_clicking_then_solve_edit_and_reload(hacks, browser, server):
+@both_modes("hacks")
+def test_build_the_demo_by_clicking_then_solve_edit_and_reload(hacks, browser, request):
     page = hacks
     shot(page, "hacks-empty-desktop.png")
     page.get_by_role("button", name="Start on this rod").click()
@@ -138,7 +139,7 @@ def test_build_the_demo_by_clicking_then_solve_edit_and_reload(hacks, browser, s
     page.get_by_text("Saved (version 1)").wait_for(timeout=60_000)
     address = page.url
     assert "design=" in address
-    with _page(browser, server, viewport={"width": 1280, "height": 900}) as other:
+    with mode_page(browser, request, viewport={"width": 1280, "height": 900}) as other:
         other.goto(address)
         other.wait_for_function("t => document.querySelector('[aria-label=\"FabHaL program\"]')?.value === t",
                                 arg=before, timeout=60_000)
@@ -249,8 +250,8 @@ def test_gallery_charger_holder_and_a_search_over_ring_sizes(hacks):
     shot(page, "hacks-search-desktop.png")
 
 
-def test_the_page_works_at_phone_width(browser, server):
-    with _page(browser, server, viewport={"width": 390, "height": 844}) as page:
+def test_the_page_works_at_phone_width(browser, request):
+    with mode_page(browser, request, viewport={"width": 390, "height": 844}) as page:
         page.goto("/hacks/")
         page.get_by_label("Open from the gallery").select_option("demo")
         _verdict(page, "reached")

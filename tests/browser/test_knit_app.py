@@ -15,15 +15,15 @@ from playwright.sync_api import expect
 
 from tests.conftest import FIXTURES
 
-from .conftest import _page, shot
+from .conftest import both_modes, mode_page, shot
 
 pytestmark = pytest.mark.browser
 JOB_WAIT_MS = 240_000  # a meshing or pattern job on a shared 2-core machine: generous, never a pass condition
 
 
 @pytest.fixture
-def knit(browser, server):
-    with _page(browser, server, viewport={"width": 1280, "height": 900}, accept_downloads=True) as pg:
+def knit(browser, request):
+    with mode_page(browser, request, viewport={"width": 1280, "height": 900}, accept_downloads=True) as pg:
         pg.goto("/knit/")
         yield pg
 
@@ -34,7 +34,8 @@ def _click_view(page, fx: float, fy: float) -> None:
     page.mouse.click(box["x"] + fx * box["width"], box["y"] + fy * box["height"])
 
 
-def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, server):
+@both_modes("knit")
+def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, request):
     page = knit
     shot(page, "knit-empty-desktop.png")
     page.get_by_label("Start from a shape").select_option("hat")
@@ -110,7 +111,7 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, s
     page.get_by_test_id("layout-summary").wait_for(timeout=JOB_WAIT_MS)
     expect(page.get_by_role("button", name=re.compile(r"^Patch 0 .*rib-2x2"))).to_be_visible()
 
-    with _page(browser, server, viewport={"width": 390, "height": 844}) as phone:
+    with mode_page(browser, request, viewport={"width": 390, "height": 844}) as phone:
         phone.goto(page.url)
         phone.get_by_test_id("layout-summary").wait_for(timeout=JOB_WAIT_MS)
         width = phone.evaluate("document.documentElement.scrollWidth")

@@ -13,7 +13,7 @@ import pypdf
 import pytest
 from playwright.sync_api import expect
 
-from tests.browser.conftest import shot
+from tests.browser.conftest import both_modes, shot
 from tests.conftest import FIXTURES
 
 pytestmark = pytest.mark.browser
@@ -73,6 +73,7 @@ def add_rule(page, a_refs, b_refs, op=">=", note=""):
     page.get_by_role("button", name="Add rule").click()
 
 
+@both_modes("desk")
 def test_compare_two_boards_with_rules_edits_and_exports(desk, server, boards, capsys):
     page = desk
     t0 = upload_pair(page, boards["unowifirev2v4"], boards["pro"])
@@ -161,6 +162,7 @@ def assert_no_sideways_scroll(page, screenshot: str) -> None:
     assert page.evaluate("() => document.documentElement.scrollWidth") <= 390, wide
 
 
+@both_modes("desk")
 def test_the_case_study_pair_is_proved_through_the_ui_with_no_rule(desk, boards):
     page = desk
     upload_pair(page, boards["unowifirev2v4"], boards["arduino"])
@@ -174,6 +176,7 @@ def test_the_case_study_pair_is_proved_through_the_ui_with_no_rule(desk, boards)
     shot(page, "lca-4-case-study.png")
 
 
+@both_modes("desk")
 def test_a_grouped_rule_takes_the_whole_group_and_the_part_editor_works_on_a_phone(desk, boards):
     page = desk
     page.set_viewport_size({"width": 390, "height": 844})

@@ -9,13 +9,12 @@ import io
 import json
 import re
 import statistics
-import urllib.request
 
 import pypdf
 import pytest
 from playwright.sync_api import expect
 
-from tests.browser.conftest import ARTIFACTS, shot
+from tests.browser.conftest import ARTIFACTS, both_modes, shot
 from tests.conftest import FIXTURES
 
 pytestmark = pytest.mark.browser
@@ -35,9 +34,11 @@ def strips(page) -> int:
     return int(page.get_by_test_id("metric-strips").inner_text())
 
 
-def api_json(server, path: str):
-    with urllib.request.urlopen(server.url + path, timeout=10) as resp:
-        return json.loads(resp.read())
+def api_json(page, path: str):
+    """What the server holds, asked with the page's own session (in accounts mode only its owner may read it)."""
+    resp = page.request.get(path, timeout=10_000)
+    assert resp.ok, f"{path}: {resp.status}"
+    return resp.json()
 
 
 def new_set_with_csv(page, name: str, csv_path) -> None:
@@ -107,7 +108,8 @@ def drag_rightmost_corner(page, scrap, to_fraction: float) -> None:
     page.mouse.up()
 
 
-def test_the_whole_workflow_from_photos_to_a_pdf(desk, server, tmp_path):
+@both_modes("desk")
+def test_the_whole_workflow_from_photos_to_a_pdf(desk, tmp_path):
     page = desk
     page.goto("/scraps/")
     page.get_by_label("New set name").fill("FABSCRAP bag")
@@ -203,7 +205,7 @@ def test_the_whole_workflow_from_photos_to_a_pdf(desk, server, tmp_path):
     assert total > 3
     # the cut-offs the run made are back in the library, as the server has them (which ones depends on the
     # strips picked above from a list the page searched for 0.8 s, so the count comes from the server)
-    saved = api_json(server, f"/api/scraps/sessions/{designs.input_value()}")
+    saved = api_json(page, f"/api/scraps/sessions/{designs.input_value()}")
     cut_offs = [s for s in saved["inventory"] if s.get("parent_id")]
     expect(page.get_by_role("list", name="Leftovers").get_by_role("listitem")).to_have_count(len(cut_offs))
     shot(page, "4-auto-complete.png", full_page=False)
@@ -229,7 +231,7 @@ def test_the_whole_workflow_from_photos_to_a_pdf(desk, server, tmp_path):
     expect(page.get_by_test_id("design-size")).to_have_text(size)
 
 
-def test_options_for_80_fabrics_appear_within_a_second(desk, server, capsys):
+def test_options_for_80_fabrics_appear_within_a_second(desk, capsys):
     page = desk
     new_set_with_csv(page, "Etsy bag", ETSY_CSV)
     expect(page.get_by_role("list", name="Scrap library").get_by_role("listitem")).to_have_count(80)
@@ -260,7 +262,7 @@ def test_options_for_80_fabrics_appear_within_a_second(desk, server, capsys):
     shot(page, "3-design-80-fabrics.png", full_page=False)
 
 
-def test_a_failed_request_is_offered_again_and_nothing_is_lost(desk, server):
+def test_a_failed_request_is_offered_again_and_nothing_is_lost(desk):
     page = desk
     new_set_with_csv(page, "retry", ETSY_CSV)
     start_design(page, "Log Cabin")
@@ -275,17 +277,17 @@ def test_a_failed_request_is_offered_again_and_nothing_is_lost(desk, server):
     expect(page.get_by_test_id("metric-strips")).to_have_text("1")
     expect(banner).to_have_count(0)
     sid = page.evaluate("() => Object.entries(localStorage).find(([k]) => k.startsWith('ecofab.scraps.session'))[1]")
-    assert api_json(server, f"/api/scraps/sessions/{sid}")["step"] == 1
+    assert api_json(page, f"/api/scraps/sessions/{sid}")["step"] == 1
 
 
-def test_rapid_clicks_cannot_corrupt_a_session(desk, server):
+def test_rapid_clicks_cannot_corrupt_a_session(desk):
     page = desk
     new_set_with_csv(page, "rapid", ETSY_CSV)
     start_design(page, "Courthouse Steps")
     for _ in range(3):
         sew_option(page, 0)
     sid = page.evaluate("() => Object.entries(localStorage).find(([k]) => k.startsWith('ecofab.scraps.session'))[1]")
-    placed_after_3 = api_json(server, f"/api/scraps/sessions/{sid}")["placed"]
+    placed_after_3 = api_json(page, f"/api/scraps/sessions/{sid}")["placed"]
 
     # three undos typed as fast as the keyboard goes, then five redos when only three exist
     page.locator("body").click(position={"x": 5, "y": 5})
@@ -296,7 +298,7 @@ def test_rapid_clicks_cannot_corrupt_a_session(desk, server):
         page.keyboard.press("Control+Shift+z")
     expect(page.get_by_test_id("metric-strips")).to_have_text("3")
     expect(page.get_by_text("Saved · step 3")).to_be_visible()
-    server_view = api_json(server, f"/api/scraps/sessions/{sid}")
+    server_view = api_json(page, f"/api/scraps/sessions/{sid}")
     assert server_view["step"] == 3 and server_view["placed"] == placed_after_3
     # and clicks on the buttons, without waiting in between
     undo = page.get_by_role("button", name="Undo")
@@ -304,7 +306,7 @@ def test_rapid_clicks_cannot_corrupt_a_session(desk, server):
                   " b.click(); b.click(); }")
     expect(page.get_by_test_id("metric-strips")).to_have_text("1")
     expect(undo).to_be_enabled()
-    assert api_json(server, f"/api/scraps/sessions/{sid}")["step"] == 1
+    assert api_json(page, f"/api/scraps/sessions/{sid}")["step"] == 1
 
 
 def test_the_design_screen_fits_a_tablet(browser, server):
@@ -370,7 +372,7 @@ def test_bins_sorted_after_a_design_started_reach_it_when_asked(desk):
     expect(page.get_by_label("Bin or meta-bin").locator("option", has_text="bin 2")).to_have_count(1)
 
 
-def test_a_target_size_ranks_the_options_and_stops_the_automatic_run(desk, server):
+def test_a_target_size_ranks_the_options_and_stops_the_automatic_run(desk):
     # issue 21 item 9: the target steers the design, not only a rectangle drawn over it
     page = desk
     new_set_with_csv(page, "Etsy bag for a quilt block", ETSY_CSV)
@@ -390,7 +392,7 @@ def test_a_target_size_ranks_the_options_and_stops_the_automatic_run(desk, serve
     sid = designs.input_value()
 
     def size():
-        m = api_json(server, f"/api/scraps/sessions/{sid}")["metrics"]
+        m = api_json(page, f"/api/scraps/sessions/{sid}")["metrics"]
         return m["finished_width_in"], m["finished_height_in"], m["strips"]
 
     expect(page.get_by_test_id("metric-strips")).not_to_have_text("0", timeout=60_000)
@@ -404,7 +406,7 @@ def test_a_target_size_ranks_the_options_and_stops_the_automatic_run(desk, serve
     assert w < 12.5 or h < 12.5  # …and stopped at the first strip that did
 
 
-def test_rail_fence_starts_from_a_length_that_completes_the_block(desk, server, tmp_path):
+def test_rail_fence_starts_from_a_length_that_completes_the_block(desk, tmp_path):
     # issue 21 item 6: choosing Rail Fence tries start lengths on the set; the form takes the best one, and the
     # design started from it is a whole block after auto-complete
     page = desk
@@ -432,7 +434,7 @@ def test_rail_fence_starts_from_a_length_that_completes_the_block(desk, server, 
     expect(page.get_by_test_id("block-complete")).to_have_text("A whole block.")
 
 
-def test_a_photo_and_its_outlines_reopen_after_a_reload_and_a_missed_scrap_is_added_by_its_corners(desk, server):
+def test_a_photo_and_its_outlines_reopen_after_a_reload_and_a_missed_scrap_is_added_by_its_corners(desk):
     # issue 21 item 5: outlines could be corrected only right after the upload; a missed scrap could not be added
     page = desk
     page.goto("/scraps/")

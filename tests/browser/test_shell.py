@@ -5,7 +5,7 @@ import re
 import pytest
 from playwright.sync_api import expect
 
-from tests.browser.conftest import ARTIFACTS
+from tests.browser.conftest import ARTIFACTS, both_modes
 from tests.conftest import FIXTURES
 
 pytestmark = pytest.mark.browser
@@ -13,7 +13,7 @@ pytestmark = pytest.mark.browser
 TOOLS = [("lca", "DeltaLCA"), ("knit", "Knit templates"), ("hacks", "FabHacks"), ("scraps", "ScrapPack")]
 
 
-BOTH_MODES = pytest.mark.parametrize("page", ["local", "accounts"], indirect=True)
+BOTH_MODES = both_modes("page")
 
 
 @BOTH_MODES

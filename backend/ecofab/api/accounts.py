@@ -8,7 +8,8 @@ of its session cookie (Flask's signed cookie: HttpOnly, SameSite=Lax, Secure beh
 of ``security``; a token request needs none (no browser sends it by itself).
 
 Passwords are hashed with Werkzeug's scrypt (salted); only a SHA-256 of each API token is stored. Failed sign-ins
-are limited per name and per address (``LOGIN_FAILURES_MAX`` in ``LOGIN_WINDOW_S``, then 429 with Retry-After).
+are limited per name and per address (``LOGIN_FAILURES_MAX`` in ``LOGIN_WINDOW_S``, then 429 with Retry-After),
+counted in the database so the limit holds across web processes.
 The use cases here are also what ``ecofab users …`` runs.
 """
 
@@ -18,13 +19,11 @@ import hashlib
 import hmac
 import re
 import secrets
-import threading
 import time
-from collections import deque
 from datetime import UTC
 from typing import Any
 
-from flask import Flask, Response, current_app, g, jsonify, request, session
+from flask import Flask, Response, g, jsonify, request, session
 from flask_smorest import Blueprint
 from marshmallow import Schema, fields, validate
 from werkzeug.security import check_password_hash, generate_password_hash
@@ -33,7 +32,7 @@ from ..errors import ApiError, Conflict, Forbidden, NotFound, ValidationFailed
 from ..store.database import Database
 from ..store.models import DEFAULT_OWNER, UserRecord
 from ..store.owner import reset_owner, set_owner
-from ..store.users import UserRepository
+from ..store.users import LoginFailureRepository, UserRepository
 from .problems import PROBLEM_JSON, problem_response
 from .schemas import ProblemSchema
 
@@ -160,35 +159,27 @@ def _authenticate(db: Database, name: str, password: str) -> UserRecord | None:
 # --- the sign-in limiter -------------------------------------------------------------------------------------
 
 class _Limiter:
-    """Failed attempts per key within a sliding window (per web process: each has its own count)."""
+    """Failed attempts per key within a sliding window, counted in the database so that every web process (and
+    every instance on one database) applies one limit rather than each its own."""
 
-    def __init__(self, limit: int, window_s: float) -> None:
-        self.limit, self.window_s = limit, window_s
-        self._failures: dict[str, deque[float]] = {}
-        self._lock = threading.Lock()
-
-    def _recent(self, key: str, now: float) -> deque[float]:
-        q = self._failures.setdefault(key, deque())
-        while q and q[0] <= now - self.window_s:
-            q.popleft()
-        return q
+    def __init__(self, db: Database, limit: int, window_s: float) -> None:
+        self.db, self.limit, self.window_s = db, limit, window_s
 
     def wait_s(self, keys: list[str], now: float | None = None) -> float:
         """Seconds until another attempt is allowed for every key (0: now)."""
-        now = time.monotonic() if now is None else now
-        with self._lock:
-            waits = [q[0] + self.window_s - now for k in keys if len(q := self._recent(k, now)) >= self.limit]
-        return max(waits, default=0.0)
+        now = time.time() if now is None else now
+        with self.db.session() as s:
+            oldest = LoginFailureRepository(s).oldest_counted(keys, now - self.window_s, self.limit)
+        return max((t + self.window_s - now for t in oldest), default=0.0)
 
     def fail(self, keys: list[str], now: float | None = None) -> None:
-        now = time.monotonic() if now is None else now
-        with self._lock:
-            for k in keys:
-                self._recent(k, now).append(now)
+        now = time.time() if now is None else now
+        with self.db.session() as s:
+            LoginFailureRepository(s).add(keys, now, forget_before=now - self.window_s)
 
     def clear(self, key: str) -> None:
-        with self._lock:
-            self._failures.pop(key, None)
+        with self.db.session() as s:
+            LoginFailureRepository(s).clear(key)
 
 
 # --- the web layer ---------------------------------------------------------------------------------------------
@@ -293,7 +284,7 @@ class TokenSchema(Schema):
 
 
 def _limiter() -> _Limiter:
-    return current_app.extensions["ecofab_login_limiter"]
+    return _Limiter(_runtime().db, LOGIN_FAILURES_MAX, LOGIN_WINDOW_S)
 
 
 def _me() -> dict[str, Any]:
@@ -383,7 +374,5 @@ def init_app(app: Flask, secret_key: bytes, secure_cookies: bool) -> None:
     app.config.update(SESSION_COOKIE_HTTPONLY=True, SESSION_COOKIE_SAMESITE="Lax",
                       SESSION_COOKIE_SECURE=secure_cookies, SESSION_COOKIE_NAME="ecofab_session",
                       PERMANENT_SESSION_LIFETIME=14 * 24 * 3600)
-    # one count of failed sign-ins per app (per web process)
-    app.extensions["ecofab_login_limiter"] = _Limiter(LOGIN_FAILURES_MAX, LOGIN_WINDOW_S)
     app.before_request(_identify)
     app.teardown_request(_forget_owner)

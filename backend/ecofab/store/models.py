@@ -13,7 +13,7 @@ from sqlalchemy import JSON, Boolean, DateTime, Float, ForeignKey, Index, Intege
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 
 __all__ = ["ApiTokenRecord", "Base", "BlobRecord", "JobFile", "JobRecord", "PackingSessionRecord", "ScrapSetRecord",
-           "UserRecord", "WorkerRecord",
+           "UserRecord", "WorkerRecord", "LoginFailureRecord",
            "utcnow", "JOB_STATUSES",
            "TERMINAL_STATUSES", "DEFAULT_OWNER"]
 
@@ -213,3 +213,14 @@ class ApiTokenRecord(Base):
     user: Mapped[str] = mapped_column(ForeignKey("users.name", ondelete="CASCADE"), index=True)
     label: Mapped[str] = mapped_column(String(100), default="")
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class LoginFailureRecord(Base):
+    """One failed sign-in, under each key it counts against (``name:<user>``, ``addr:<address>``). Kept in the
+    database, not in a web process, so every gunicorn worker and every instance counts the same attempts."""
+
+    __tablename__ = "login_failures"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
+    key: Mapped[str] = mapped_column(String(200), index=True)
+    at: Mapped[float] = mapped_column(Float)  # seconds since the epoch: compared across processes

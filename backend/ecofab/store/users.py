@@ -8,9 +8,9 @@ from datetime import datetime
 from sqlalchemy import delete, select
 from sqlalchemy.orm import Session
 
-from .models import ApiTokenRecord, UserRecord, utcnow
+from .models import ApiTokenRecord, LoginFailureRecord, UserRecord, utcnow
 
-__all__ = ["UserRepository"]
+__all__ = ["LoginFailureRepository", "UserRepository"]
 
 
 class UserRepository:
@@ -50,3 +50,30 @@ class UserRepository:
     def user_of_token(self, token_sha256: str) -> UserRecord | None:
         token = self.session.get(ApiTokenRecord, token_sha256)
         return None if token is None else self.get(token.user)
+
+
+class LoginFailureRepository:
+    """Failed sign-ins per key within a sliding window, shared by every process on the database."""
+
+    def __init__(self, session: Session) -> None:
+        self.session = session
+
+    def oldest_counted(self, keys: builtins.list[str], since: float, limit: int) -> builtins.list[float]:
+        """For each key with at least ``limit`` failures after ``since``: the time of the oldest of its last
+        ``limit`` (the attempt that frees a place when it leaves the window)."""
+        out = []
+        for key in keys:
+            times = list(self.session.scalars(
+                select(LoginFailureRecord.at).where(LoginFailureRecord.key == key, LoginFailureRecord.at > since)
+                .order_by(LoginFailureRecord.at.desc()).limit(limit)))
+            if len(times) >= limit:
+                out.append(times[-1])
+        return out
+
+    def add(self, keys: builtins.list[str], at: float, forget_before: float) -> None:
+        # old failures are dropped as new ones come: the table holds one window's worth
+        self.session.execute(delete(LoginFailureRecord).where(LoginFailureRecord.at <= forget_before))
+        self.session.add_all(LoginFailureRecord(key=k, at=at) for k in keys)
+
+    def clear(self, key: str) -> None:
+        self.session.execute(delete(LoginFailureRecord).where(LoginFailureRecord.key == key))

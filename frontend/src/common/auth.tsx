@@ -21,7 +21,17 @@ export function useMe() {
   return { me: query.data ?? null, failed: query.isError }
 }
 
-function SignIn({ onDone }: { onDone: () => void }) {
+/** Who is signed in changed: forget every other user's server state and show the new state at once. The query
+ * of who is signed in is set, not reset, so the page never blanks and a form being typed into is never remounted. */
+function useSwitchUser() {
+  const client = useQueryClient()
+  return (me: Me) => {
+    client.removeQueries({ predicate: (q) => q.queryKey[0] !== ME[0] })
+    client.setQueryData<Me>(ME, me)
+  }
+}
+
+function SignIn({ onDone }: { onDone: (me: Me) => void }) {
   const [name, setName] = useState('')
   const [password, setPassword] = useState('')
   const [error, setError] = useState<string | null>(null)
@@ -31,8 +41,7 @@ function SignIn({ onDone }: { onDone: () => void }) {
     setBusy(true)
     setError(null)
     try {
-      await api.post<Me>('/api/auth/login', { name, password })
-      onDone()
+      onDone(await api.post<Me>('/api/auth/login', { name, password }))
     } catch (err) {
       setError(errorText(err))
     } finally {
@@ -113,12 +122,12 @@ function PasswordChange({ onClose }: { onClose: () => void }) {
  * header; local mode: the page as it is. */
 export function SignedIn({ children }: { children: ReactNode }) {
   const { me, failed } = useMe()
-  const client = useQueryClient()
+  const switchUser = useSwitchUser()
   const [changing, setChanging] = useState(false)
   if (!me) return failed ? <>{children}</> : null
   if (me.mode !== 'accounts') return <>{children}</>
-  const refresh = () => void client.resetQueries()
-  if (!me.user) return <SignIn onDone={refresh} />
+  if (!me.user) return <SignIn onDone={switchUser} />
+  const signedOut: Me = { ...me, user: null, admin: false, csrf: null }
   return (
     <>
       <p className="account-bar" data-testid="account">
@@ -133,7 +142,7 @@ export function SignedIn({ children }: { children: ReactNode }) {
           className="linklike"
           onClick={() => {
             setChanging(false)
-            void request<void>('/api/auth/logout', { method: 'POST' }).finally(refresh)
+            void request<void>('/api/auth/logout', { method: 'POST' }).finally(() => switchUser(signedOut))
           }}
         >
           Sign out
