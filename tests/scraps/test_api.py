@@ -154,6 +154,36 @@ def test_a_session_needs_a_known_strategy(client, scrap_set):
     assert resp.status_code == 422 and "strategy" in resp.get_json()["errors"]
 
 
+def test_the_limits_the_page_reads_are_the_ones_the_server_enforces(client, scrap_set):
+    # the form's bounds come from GET /limits: each bound must be exactly where the server starts refusing
+    limits = client.get("/api/scraps/limits").get_json()
+    new = {"set_id": scrap_set, "strategy": "rail-fence"}
+    created = client.post("/api/scraps/sessions", json=new).get_json()
+    assert created["settings"]["start_length_in"] == limits["default_start_length_in"]
+    assert created["settings"]["seam_allowance_in"] == limits["default_seam_allowance_in"]
+    assert created["settings"]["threshold_in"] == limits["default_threshold_in"]
+    for field, lo, hi in (("start_length_in", limits["min_start_length_in"], limits["max_start_length_in"]),
+                          ("seam_allowance_in", 0, limits["max_seam_allowance_in"]),
+                          ("threshold_in", 0, limits["max_threshold_in"])):
+        for value in (lo, hi):
+            assert client.post("/api/scraps/sessions", json={**new, field: value}).status_code == 201, field
+        for value in (lo - 0.01, hi + 0.01):
+            assert client.post("/api/scraps/sessions", json={**new, field: value}).status_code == 422, field
+    sid = created["id"]
+    for side, status in ((limits["max_target_in"], 200), (limits["max_target_in"] + 0.5, 422)):
+        resp = client.put(f"/api/scraps/sessions/{sid}/target", json={"width_in": side, "height_in": 10})
+        assert resp.status_code == status, resp.get_json()
+    too_many = client.post(f"/api/scraps/sets/{scrap_set}/bins/auto", json={"n_bins": limits["max_bins"] + 1})
+    assert too_many.status_code == 422
+    # a whole Rail Fence block has the strips the page counts against
+    from ecofab.scraps.blocks import next_side
+    sides, step = [], 0
+    while (side := next_side("rail-fence", step, 0, 0, start_length_in=8.0, rail_sizes=(1.0,) * step)) is not None:
+        sides.append(side)
+        step += 1
+    assert len(sides) == limits["rail_fence_strips"]
+
+
 def _session_with_options(client, set_id, strategy="log-cabin", **body):
     sid = client.post("/api/scraps/sessions", json={"set_id": set_id, "strategy": strategy}).get_json()["id"]
     return sid, _options(client, sid, **body)

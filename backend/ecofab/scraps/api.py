@@ -25,6 +25,7 @@ from .schemas import (
     AutoBody,
     BinsEdit,
     InstructionsView,
+    LimitsView,
     OptionsBody,
     OptionView,
     OutlineCreate,
@@ -76,6 +77,14 @@ def _problems(*codes: int):
 def _json(view: Any) -> Any:
     """A use case's typed view (or list of them) as the JSON its response schema declares."""
     return [v.to_dict() for v in view] if isinstance(view, list) else view.to_dict()
+
+
+@bp.route("/limits")
+@bp.response(200, LimitsView)
+def limits():
+    """The defaults and limits of a new design (inches), as the ScrapPack core defines them: each field's value
+    is the schema's ``dump_default``, read from ``constants`` and ``blocks``."""
+    return {}
 
 
 @bp.route("/sets", methods=["GET"])

@@ -8,6 +8,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+from .constants import DEFAULT_START_LENGTH_IN
+
 __all__ = ["RAIL_FENCE_STRIPS", "STRATEGIES", "Side", "Strategy", "next_side"]
 
 Strategy = Literal["log-cabin", "courthouse-steps", "rail-fence"]
@@ -37,7 +39,7 @@ def _spiral_side(order: tuple[SideName, ...], step: int, width: float, height: f
 
 
 def next_side(strategy: Strategy, step: int, width_in: float, height_in: float, *,
-              start_length_in: float = 8.0, rail_sizes: tuple[float, ...] = ()) -> Side | None:
+              start_length_in: float = DEFAULT_START_LENGTH_IN, rail_sizes: tuple[float, ...] = ()) -> Side | None:
     """The side strip ``step`` (0-based) attaches to, or None once the block is complete.
 
     Parameters

@@ -11,7 +11,15 @@ from typing import Any
 
 from ..console import stdout_to_stderr
 from .blocks import STRATEGIES
-from .constants import AUTO_MAX_SOLVES, AUTO_STEP_TIME_CEILING_S
+from .constants import (
+    AUTO_MAX_SOLVES,
+    AUTO_STEP_TIME_CEILING_S,
+    DEFAULT_START_LENGTH_IN,
+    MAX_SEAM_ALLOWANCE_IN,
+    MAX_START_LENGTH_IN,
+    MIN_START_LENGTH_IN,
+    SEAM_ALLOWANCE_IN,
+)
 
 __all__ = ["register"]
 
@@ -30,10 +38,10 @@ def _number(what: str, lo: float, hi: float, unit: str):
 
 
 def _start_length(text: str) -> str:
-    """``auto`` or a Rail Fence start length in inches (1 to 100, as the REST schema)."""
+    """``auto`` or a Rail Fence start length in inches (the range a session takes)."""
     if text == "auto":
         return text
-    return str(_number("a start length", 1, 100, "inches")(text))
+    return str(_number("a start length", MIN_START_LENGTH_IN, MAX_START_LENGTH_IN, "inches")(text))
 
 
 def _load_set(path: Path, ppi: float | None):
@@ -72,7 +80,7 @@ def cmd_auto(args: argparse.Namespace) -> int:
         from .session import PackingError, PackingSession, SessionSettings, best_rail_fence
 
         settings = SessionSettings(strategy=args.strategy, seam_allowance_in=args.seam_allowance,
-                                   start_length_in=8.0 if search else float(args.start_length))
+                                   start_length_in=DEFAULT_START_LENGTH_IN if search else float(args.start_length))
         try:
             if search and args.strategy == "rail-fence":
                 session = best_rail_fence(scraps, settings, time_budget_s=args.time_budget)
@@ -189,7 +197,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     a.add_argument("--strategy", choices=STRATEGIES, default="log-cabin")
     a.add_argument("--ppi", type=_number("pixels per inch", 1, 10_000, "px/in"), default=None,
                    help="pixels per inch of the images (default: scraps.json)")
-    a.add_argument("--seam-allowance", type=_number("a seam allowance", 0, 1, "inches"), default=0.25,
+    a.add_argument("--seam-allowance", type=_number("a seam allowance", 0, MAX_SEAM_ALLOWANCE_IN, "inches"),
+                   default=SEAM_ALLOWANCE_IN,
                    help="inches per seam (default 1/4)")
     a.add_argument("--start-length", type=_start_length, default="auto",
                    help="Rail Fence start length, inches, or 'auto' to try "

@@ -8,6 +8,16 @@ LENGTH_THRESHOLD_IN = 1.0
 NARROW_STRIP_IN = 1.0
 #: the largest trim allowance a session takes (and the no-option advice suggests), inches
 MAX_THRESHOLD_IN = 6.0
+#: the largest seam allowance a session takes, inches
+MAX_SEAM_ALLOWANCE_IN = 1.0
+#: Rail Fence: the finished length of its first three strips (L_S), by default and the range a session takes
+DEFAULT_START_LENGTH_IN = 8.0
+MIN_START_LENGTH_IN = 1.0
+MAX_START_LENGTH_IN = 100.0
+#: a target block size (finished inches, each side) may be 1 to this
+MAX_TARGET_IN = 200.0
+#: the most bins an automatic sorting makes
+MAX_BINS = 50
 #: a cut-off piece is kept as a new scrap when both of its sides are at least this long
 MIN_LEFTOVER_IN = 1.0
 #: lengths are compared at this resolution, so float noise never decides feasibility

@@ -13,14 +13,21 @@ from marshmallow import EXCLUDE, Schema, ValidationError, fields, post_load, val
 
 from ..fields import StrictBoolean
 from . import commands
-from .blocks import STRATEGIES
+from .blocks import RAIL_FENCE_STRIPS, STRATEGIES
 from .constants import (
     AUTO_MAX_SOLVES,
     AUTO_STEP_TIME_CEILING_S,
     DEFAULT_MAX_OPTIONS,
+    DEFAULT_START_LENGTH_IN,
     DEFAULT_TIME_BUDGET_S,
     LENGTH_THRESHOLD_IN,
+    MAX_BINS,
+    MAX_SEAM_ALLOWANCE_IN,
+    MAX_START_LENGTH_IN,
+    MAX_STRIPS,
+    MAX_TARGET_IN,
     MAX_THRESHOLD_IN,
+    MIN_START_LENGTH_IN,
     RANK_CRITERIA,
     SEAM_ALLOWANCE_IN,
 )
@@ -63,10 +70,11 @@ class RailFenceLengthsParams(Schema):
     """A survey of Rail Fence start lengths on a set (the lengths that complete a block, and how much each reuses)."""
 
     set_id = fields.String(required=True)
-    seam_allowance_in = fields.Float(load_default=SEAM_ALLOWANCE_IN, validate=validate.Range(min=0, max=1))
+    seam_allowance_in = fields.Float(load_default=SEAM_ALLOWANCE_IN,
+                                     validate=validate.Range(min=0, max=MAX_SEAM_ALLOWANCE_IN))
     threshold_in = fields.Float(load_default=LENGTH_THRESHOLD_IN, validate=validate.Range(min=0, max=MAX_THRESHOLD_IN))
-    lengths = fields.List(fields.Float(validate=validate.Range(min=1, max=100)), load_default=None, allow_none=True,
-                          validate=validate.Length(min=1, max=8),
+    lengths = fields.List(fields.Float(validate=validate.Range(min=MIN_START_LENGTH_IN, max=MAX_START_LENGTH_IN)),
+                          load_default=None, allow_none=True, validate=validate.Length(min=1, max=8),
                           metadata={"description": "start lengths to try, inches (default: some from the sizes)"})
 
 
@@ -198,7 +206,7 @@ class ScrapEdit(Schema):
 class AutoBin(Schema):
     criterion = fields.String(load_default="colour", validate=validate.OneOf(["tone", "brightness", "colour"]))
     colour_mode = fields.String(load_default="dominant", validate=validate.OneOf(["dominant", "average"]))
-    n_bins = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1, max=50),
+    n_bins = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1, max=MAX_BINS),
                             metadata={"description": "null: suggest (best silhouette width of 2–10 bins)"})
 
 
@@ -231,9 +239,11 @@ class SessionBinsEdit(Schema):
 class SessionCreate(Schema):
     set_id = fields.String(required=True)
     strategy = fields.String(load_default="log-cabin", validate=validate.OneOf(STRATEGIES))
-    seam_allowance_in = fields.Float(load_default=SEAM_ALLOWANCE_IN, validate=validate.Range(min=0, max=1))
+    seam_allowance_in = fields.Float(load_default=SEAM_ALLOWANCE_IN,
+                                     validate=validate.Range(min=0, max=MAX_SEAM_ALLOWANCE_IN))
     threshold_in = fields.Float(load_default=LENGTH_THRESHOLD_IN, validate=validate.Range(min=0, max=MAX_THRESHOLD_IN))
-    start_length_in = fields.Float(load_default=8.0, validate=validate.Range(min=1, max=100))
+    start_length_in = fields.Float(load_default=DEFAULT_START_LENGTH_IN,
+                                   validate=validate.Range(min=MIN_START_LENGTH_IN, max=MAX_START_LENGTH_IN))
 
     @post_load
     def command(self, data: dict[str, Any], **_: Any) -> commands.NewSession:
@@ -242,6 +252,28 @@ class SessionCreate(Schema):
             return commands.NewSession(set_id=set_id, settings=SessionSettings(**data))
         except PackingError as exc:
             raise ValidationError(str(exc)) from None
+
+
+class LimitsView(Schema):
+    """The defaults and limits of a new design, as the core defines them (the page's form reads them here).
+    Every value is its field's ``dump_default``: the resource is these constants."""
+
+    default_seam_allowance_in = fields.Float(required=True, dump_default=SEAM_ALLOWANCE_IN)
+    max_seam_allowance_in = fields.Float(required=True, dump_default=MAX_SEAM_ALLOWANCE_IN)
+    default_threshold_in = fields.Float(required=True, dump_default=LENGTH_THRESHOLD_IN,
+                                        metadata={"description": "trim allowance: how much longer a strip may be"})
+    max_threshold_in = fields.Float(required=True, dump_default=MAX_THRESHOLD_IN)
+    default_start_length_in = fields.Float(required=True, dump_default=DEFAULT_START_LENGTH_IN)
+    min_start_length_in = fields.Float(required=True, dump_default=MIN_START_LENGTH_IN)
+    max_start_length_in = fields.Float(required=True, dump_default=MAX_START_LENGTH_IN)
+    rail_fence_strips = fields.Integer(required=True, dump_default=RAIL_FENCE_STRIPS,
+                                       metadata={"description": "strips of a whole Rail Fence block"})
+    max_strips = fields.Integer(required=True, dump_default=MAX_STRIPS,
+                                metadata={"description": "strips one block may have"})
+    max_target_in = fields.Float(required=True, dump_default=MAX_TARGET_IN,
+                                 metadata={"description": "a target size's largest side (the smallest is 1)"})
+    max_bins = fields.Integer(required=True, dump_default=MAX_BINS,
+                              metadata={"description": "the most bins an automatic sorting makes"})
 
 
 class SettingsView(Schema):
@@ -353,8 +385,8 @@ class SessionQuery(Schema):
 
 class TargetSchema(Schema):
     label = fields.String(load_default="target", validate=validate.Length(max=80))
-    width_in = fields.Float(required=True, validate=validate.Range(min=1, max=200))
-    height_in = fields.Float(required=True, validate=validate.Range(min=1, max=200))
+    width_in = fields.Float(required=True, validate=validate.Range(min=1, max=MAX_TARGET_IN))
+    height_in = fields.Float(required=True, validate=validate.Range(min=1, max=MAX_TARGET_IN))
     version = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1),
                              metadata={"description": "the design's version it was made for (409 if not)"})
 

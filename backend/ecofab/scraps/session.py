@@ -24,11 +24,15 @@ from .constants import (
     AUTO_MAX_SOLVES,
     AUTO_STEP_TIME_CEILING_S,
     DEFAULT_MAX_OPTIONS,
+    DEFAULT_START_LENGTH_IN,
     DEFAULT_TIME_BUDGET_S,
     LENGTH_EPS_IN,
     LENGTH_THRESHOLD_IN,
+    MAX_SEAM_ALLOWANCE_IN,
+    MAX_START_LENGTH_IN,
     MAX_STRIPS,
     MIN_LEFTOVER_IN,
+    MIN_START_LENGTH_IN,
     SEAM_ALLOWANCE_IN,
     WASTE_SHARE_GOAL,
 )
@@ -51,15 +55,16 @@ class SessionSettings:
     threshold_in: float = LENGTH_THRESHOLD_IN
     min_leftover_in: float = MIN_LEFTOVER_IN
     #: Rail Fence: finished length of the first three strips (L_S)
-    start_length_in: float = 8.0
+    start_length_in: float = DEFAULT_START_LENGTH_IN
 
     def __post_init__(self) -> None:
         if self.strategy not in STRATEGIES:
             raise PackingError(f"strategy must be one of {', '.join(STRATEGIES)}, not {self.strategy!r}")
-        if not 0 <= self.seam_allowance_in <= 1:
-            raise PackingError("seam allowance must be between 0 and 1 inch")
-        if self.start_length_in <= 0:
-            raise PackingError("the Rail Fence start length must be positive")
+        if not 0 <= self.seam_allowance_in <= MAX_SEAM_ALLOWANCE_IN:
+            raise PackingError(f"seam allowance must be between 0 and {MAX_SEAM_ALLOWANCE_IN:g} inch")
+        if not MIN_START_LENGTH_IN <= self.start_length_in <= MAX_START_LENGTH_IN:
+            raise PackingError(f"the Rail Fence start length must be {MIN_START_LENGTH_IN:g} to "
+                               f"{MAX_START_LENGTH_IN:g} inches")
 
 
 @dataclass(frozen=True)

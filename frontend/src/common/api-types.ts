@@ -4082,6 +4082,46 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/scraps/limits": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * The defaults and limits of a new design (inches), as the ScrapPack core defines them: each field's value
+         *     is the schema's ``dump_default``, read from ``constants`` and ``blocks``.
+         */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["LimitsView"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/scraps/sessions": {
         parameters: {
             query?: never;
@@ -6847,6 +6887,24 @@ export interface components {
             passives: {
                 [key: string]: number;
             };
+        };
+        LimitsView: {
+            default_seam_allowance_in: number;
+            default_start_length_in: number;
+            /** @description trim allowance: how much longer a strip may be */
+            default_threshold_in: number;
+            /** @description the most bins an automatic sorting makes */
+            max_bins: number;
+            max_seam_allowance_in: number;
+            max_start_length_in: number;
+            /** @description strips one block may have */
+            max_strips: number;
+            /** @description a target size's largest side (the smallest is 1) */
+            max_target_in: number;
+            max_threshold_in: number;
+            min_start_length_in: number;
+            /** @description strips of a whole Rail Fence block */
+            rail_fence_strips: number;
         };
         Login: {
             name: string;

@@ -18,6 +18,9 @@ export type SessionSummary = Schemas['SessionSummary']
 export type StripOption = Schemas['OptionView']
 export type OptionsResult = Schemas['OptionsResult']
 
+export type DesignLimits = Schemas['LimitsView']
+export const getLimits = () => request<DesignLimits>('/api/scraps/limits')
+
 export interface OptionFilters {
   thickness_min_in: number | null
   thickness_max_in: number | null

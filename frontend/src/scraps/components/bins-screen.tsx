@@ -14,6 +14,7 @@ import {
   rgbCss,
   scrapImageUrl,
 } from '../api/sets'
+import { useDesignLimits } from '../hooks/use-limits'
 
 const UNSORTED = '__unsorted__'
 
@@ -21,6 +22,7 @@ const UNSORTED = '__unsorted__'
 export function BinsScreen({ set, onChange }: { set: ScrapSet; onChange: (s: ScrapSet) => void }) {
   const [form, setForm] = useState<AutoBinRequest>({ criterion: 'colour', colour_mode: 'dominant', n_bins: 3 })
   const [suggest, setSuggest] = useState(false)
+  const limits = useDesignLimits()
   const [error, setError] = useState<ApiError | null>(null)
   const [metaName, setMetaName] = useState('')
   const [metaPick, setMetaPick] = useState<string[]>([])
@@ -146,7 +148,7 @@ export function BinsScreen({ set, onChange }: { set: ScrapSet; onChange: (s: Scr
           <input
             type="number"
             min={1}
-            max={50}
+            max={limits.data?.max_bins}
             disabled={suggest}
             value={form.n_bins ?? 3}
             onChange={(e) => setForm({ ...form, n_bins: Number(e.target.value) })}

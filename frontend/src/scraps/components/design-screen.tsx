@@ -7,6 +7,7 @@ import { useJob } from '@/common/use-job'
 import { type ScrapSet, inches } from '../api/sets'
 import {
   type AutoRunResult,
+  type DesignLimits,
   type OptionFilters,
   type RailFenceLengths,
   type Session,
@@ -31,6 +32,7 @@ import {
   requestRailFenceLengths,
   undo,
 } from '../api/sessions'
+import { useDesignLimits } from '../hooks/use-limits'
 import { useSession } from '../hooks/use-session'
 import { InstructionsPanel } from './instructions-panel'
 import { MetricsPanel } from './metrics-panel'
@@ -71,12 +73,30 @@ function InchesField(props: {
 
 /** Screen 3 (with 4 and 5): choose a block, build it strip by strip, see the target, get instructions. */
 export function DesignScreen({ set }: { set: ScrapSet }) {
+  const limits = useDesignLimits()
+  if (limits.data) return <DesignForm set={set} limits={limits.data} />
+  return (
+    <section className="card design" aria-labelledby="design-title">
+      <h2 id="design-title">Design a block</h2>
+      {limits.error ? (
+        <ErrorBanner error={toApiError(limits.error)} onDismiss={() => void limits.refetch()} />
+      ) : (
+        <p className="muted">Loading…</p>
+      )}
+    </section>
+  )
+}
+
+function DesignForm({ set, limits }: { set: ScrapSet; limits: DesignLimits }) {
   const [sessions, setSessions] = useState<SessionSummary[]>([])
   const [sessionId, setSessionId] = useState<string | null>(null)
   const [strategy, setStrategy] = useState<Strategy>('log-cabin')
-  const [startLength, setStartLength] = useState(8)
-  // the quilter's own allowances (the server's defaults: 1/4 in seams, 1 in a strip may run over before trimming)
-  const [allowances, setAllowances] = useState({ seam_allowance_in: 0.25, threshold_in: 1 })
+  const [startLength, setStartLength] = useState(limits.default_start_length_in)
+  // the quilter's own allowances, from the server's defaults (1/4 in seams, 1 in a strip may run over)
+  const [allowances, setAllowances] = useState({
+    seam_allowance_in: limits.default_seam_allowance_in,
+    threshold_in: limits.default_threshold_in,
+  })
   const [startError, setStartError] = useState<ApiError | null>(null)
   // Rail Fence: the start lengths tried on this set; the form starts from the best (a fixed 8 in left some sets'
   // blocks unfinished)
@@ -138,7 +158,8 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
           </select>
         </label>
         {strategy === 'rail-fence' && (
-          <InchesField label="start length" name="Rail Fence start length (inches)" min={1} max={100} step={0.5}
+          <InchesField label="start length" name="Rail Fence start length (inches)" min={limits.min_start_length_in}
+            max={limits.max_start_length_in} step={0.5}
             value={startLength} onChange={setStartLength} />
         )}
         {strategy === 'rail-fence' && lengths.job && lengths.job.status !== 'succeeded' && (
@@ -152,16 +173,18 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
                   onClick={() => setStartLength(t.start_length_in)}>
                   {inches(t.start_length_in)}
                 </button>{' '}
-                {t.complete ? 'a whole block' : `${t.strips} of 12 strips`}, {t.reused_pct.toFixed(1)}% reused
+                {t.complete ? 'a whole block' : `${t.strips} of ${limits.rail_fence_strips} strips`}, {t.reused_pct.toFixed(1)}% reused
                 {t.start_length_in === lengths.result!.best_in && <strong> · best</strong>}
               </li>
             ))}
           </ul>
         )}
         <ErrorBanner error={lengths.error} onDismiss={lengths.clearError} />
-        <InchesField label="seam allowance" name="Seam allowance (inches)" min={0} max={1} step={0.125}
+        <InchesField label="seam allowance" name="Seam allowance (inches)" min={0} max={limits.max_seam_allowance_in}
+          step={0.125}
           value={allowances.seam_allowance_in} onChange={(v) => setAllowances((a) => ({ ...a, seam_allowance_in: v }))} />
-        <InchesField label="trim allowance" name="Trim allowance (inches)" min={0} max={6} step={0.125}
+        <InchesField label="trim allowance" name="Trim allowance (inches)" min={0} max={limits.max_threshold_in}
+          step={0.125}
           title="how much longer than its side a strip may be before it is trimmed"
           value={allowances.threshold_in} onChange={(v) => setAllowances((a) => ({ ...a, threshold_in: v }))} />
         <button type="button" onClick={() => void start()}>
@@ -191,6 +214,7 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
           key={sessionId}
           sessionId={sessionId}
           set={set}
+          limits={limits}
           // the "open a design" list names each design's strips: keep this one's count current as it changes
           onStep={(id, step) => setSessions((all) => all.map((x) => (x.id === id && x.step !== step ? { ...x, step } : x)))}
         />
@@ -202,10 +226,12 @@ export function DesignScreen({ set }: { set: ScrapSet }) {
 function Workbench({
   sessionId,
   set,
+  limits,
   onStep,
 }: {
   sessionId: string
   set: ScrapSet
+  limits: DesignLimits
   onStep: (id: string, step: number) => void
 }) {
   const { session, busy, act, reload, failed, dismissFailed, error, setError, notice, clearNotice } =
@@ -386,7 +412,7 @@ function Workbench({
               <input
                 type="number"
                 min={1}
-                max={200}
+                max={limits.max_target_in}
                 aria-label="Target width (inches)"
                 value={customTarget.width_in}
                 onChange={(e) => setCustomTarget((c) => ({ ...c, width_in: Number(e.target.value) }))}
@@ -396,7 +422,7 @@ function Workbench({
             <input
               type="number"
               min={1}
-              max={200}
+              max={limits.max_target_in}
               aria-label="Target height (inches)"
               value={customTarget.height_in}
               onChange={(e) => setCustomTarget((c) => ({ ...c, height_in: Number(e.target.value) }))}
