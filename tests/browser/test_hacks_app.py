@@ -148,6 +148,7 @@ def test_build_the_demo_by_clicking_then_solve_edit_and_reload(hacks, browser, r
         other.get_by_label("My designs").select_option(label="Rod, hanger, double hook (v1)")
 
 
+@both_modes("hacks")
 def test_own_parts_from_a_json_file(hacks, tmp_path):
     page = hacks
     good = tmp_path / "my-parts.json"
@@ -264,6 +265,7 @@ def test_the_page_works_at_phone_width(browser, request):
         shot(page, "hacks-demo-phone.png")
 
 
+@both_modes("hacks")
 def test_tag_my_own_object_on_its_mesh_and_build_with_it(hacks, tmp_path):
     import trimesh
 

@@ -125,6 +125,7 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
         shot(phone, "knit-pattern-phone.png")
 
 
+@both_modes("knit")
 def test_upload_spot_place_two_line_seams_by_clicking_and_mesh_it(knit, tmp_path):
     page = knit
     spot = tmp_path / "spot.obj"

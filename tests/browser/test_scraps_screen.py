@@ -5,12 +5,14 @@ import re
 import pytest
 from playwright.sync_api import expect
 
+from tests.browser.conftest import both_modes
 from tests.conftest import FIXTURES
 
 pytestmark = pytest.mark.browser
 PHOTO = FIXTURES / "scraps" / "fabric_scraps_half.jpg"
 
 
+@both_modes("page")
 def test_a_photo_is_extracted_drawn_and_added_to_the_library(page, tmp_path):
     page.goto("/scraps/")
     page.get_by_label("New set name").fill("Tote bag scraps")
@@ -49,6 +51,7 @@ def test_a_photo_without_a_square_says_what_to_fix(page, tmp_path):
     expect(page.get_by_role("alert")).to_contain_text("1-inch", timeout=60_000)
 
 
+@both_modes("page")
 def test_bins_sort_move_rename_and_meta_bins_persist(page, tmp_path):
     csv = tmp_path / "colours.csv"
     csv.write_text("name,width_in,height_in,colour\n"
