@@ -7,15 +7,19 @@ import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-__all__ = ["stdout_to_stderr"]
+__all__ = ["native_stdout_silenced"]
 
 
 @contextmanager
-def stdout_to_stderr() -> Iterator[None]:
-    """Native solver banners (HiGHS prints one) must not mix with ``--json`` output on stdout."""
+def native_stdout_silenced() -> Iterator[None]:
+    """Silence what native code writes to file descriptor 1 while a CLI works: HiGHS prints its banner there
+    when a solver is made, whatever its options, and it must neither mix with ``--json`` output nor clutter the
+    terminal. Python's own ``sys.stderr`` (errors, progress) is untouched; the CLI prints its answer after."""
     sys.stdout.flush()
     saved = os.dup(1)
-    os.dup2(2, 1)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    os.close(devnull)
     try:
         yield
     finally:

@@ -37,7 +37,8 @@ def test_inventory_prints_a_table(tmp_path):
 def test_compare_proves_the_case_study_pair_and_takes_rules(tmp_path):
     proc = run("compare", write(tmp_path, UNO_WIFI), write(tmp_path, LEONARDO), "--json")
     assert proc.returncode == 0, proc.stderr
-    out = json.loads(proc.stdout)  # the solver's banner went to stderr, not into the JSON
+    out = json.loads(proc.stdout)  # nothing but the JSON: the solver's banner went nowhere
+    assert "Running HiGHS" not in proc.stdout + proc.stderr
     assert out["verdict"] == "A>B" and out["coverage_b"] == 1.0 and out["unmatched_b"] == []
     assert {"edges", "seconds", "unmatched_a"} <= set(out)
     rules = tmp_path / "rules.json"
@@ -47,6 +48,7 @@ def test_compare_proves_the_case_study_pair_and_takes_rules(tmp_path):
     assert [r["id"] for r in json.loads(ruled.stdout)["rules"]] == ["mcu"]
     text = run("compare", write(tmp_path, LEONARDO), write(tmp_path, MKR_FOX))
     assert text.returncode == 0 and "Undecided" in text.stdout and "→" in text.stdout
+    assert "Running HiGHS" not in text.stdout + text.stderr  # the terminal shows the answer, not the solver's banner
 
 
 def test_a_bad_file_is_a_clear_error(tmp_path):

@@ -19,7 +19,7 @@ def test_auto_prints_the_final_metrics_as_one_json_object_then_pdf(tmp_path):
     run = ecofab("scraps", "auto", "--set", str(FABSCRAP), "--strategy", "courthouse-steps", "--json",
                  "--save", str(session))
     assert run.returncode == 0, run.stderr
-    out = json.loads(run.stdout)  # nothing but the JSON object on stdout (solver banners go to stderr)
+    out = json.loads(run.stdout)  # nothing but the JSON object on stdout (solver banners are silenced)
     for key in ("reused_pct", "wasted_pct", "unused_pct", "width_in", "height_in", "strips", "seconds"):
         assert key in out
     assert abs(out["reused_pct"] + out["wasted_pct"] + out["unused_pct"] - 100) < 0.01

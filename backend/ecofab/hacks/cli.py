@@ -73,13 +73,13 @@ SOLVE_KEYS = ("success", "verdict", "shortfall", "message", "max_residual_mm", "
 
 
 def cmd_solve(args: argparse.Namespace) -> int:
-    from ..console import stdout_to_stderr
+    from ..console import native_stdout_silenced
     from ..errors import ApiError
     text = _text(args.program)
     from .services import solve_program  # after reading the input (start-up, issue 18)
 
     try:
-        with stdout_to_stderr():
+        with native_stdout_silenced():
             out = solve_program(text, args.starts, not args.no_relax, None, seed=args.seed,
                                 load_g=args.load_g).to_dict()
     except ApiError as exc:
@@ -135,13 +135,13 @@ def _values(text: str) -> tuple[str, list[float | str]]:
 
 
 def cmd_search(args: argparse.Namespace) -> int:
-    from ..console import stdout_to_stderr
+    from ..console import native_stdout_silenced
     from ..errors import ApiError
     text = _text(args.program)
     from .services import search_programs  # after reading the input (start-up, issue 18)
 
     try:
-        with stdout_to_stderr():
+        with native_stdout_silenced():
             out = search_programs(text, dict(args.param), args.starts, lambda f, m: None).to_dict()
     except ApiError as exc:
         raise _in_file(args.program, exc) from None

@@ -12,7 +12,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ..console import stdout_to_stderr
+from ..console import native_stdout_silenced
 
 __all__ = ["register"]
 
@@ -168,7 +168,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         raise SystemExit(f"ecofab lca: --rules {args.rules}: give a list of rules "
                          '[{"a": [...], "b": [...], "op": ">="}]')
     try:
-        with stdout_to_stderr():
+        with native_stdout_silenced():
             result = compare(partial_lci(a, fdb), partial_lci(b, fdb), rules, claim=args.claim, solver=args.solver)
     except RuleError as exc:
         raise SystemExit(f"ecofab lca: {args.rules}: {exc}") from None

@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ..console import stdout_to_stderr
+from ..console import native_stdout_silenced
 from .blocks import STRATEGIES
 from .constants import (
     AUTO_MAX_SOLVES,
@@ -75,7 +75,7 @@ def _read_set(path: Path, ppi: float | None):
 def cmd_auto(args: argparse.Namespace) -> int:
     started = time.monotonic()
     search = args.start_length == "auto"
-    with stdout_to_stderr():
+    with native_stdout_silenced():
         scraps = _load_set(Path(args.set), args.ppi)
         from .session import PackingError, PackingSession, SessionSettings, best_rail_fence
 
