@@ -70,3 +70,19 @@ def test_a_password_change_in_the_page(visitor):
     expect(page.get_by_role("alert")).to_contain_text("do not match")
     sign_in(page, "carol", CAROL_PASSWORD + " 2")
     expect(page.get_by_test_id("account")).to_contain_text("Signed in as carol")
+
+
+def test_signing_out_leaves_nothing_of_yours_for_the_next_person_in_this_browser(visitor):
+    page = visitor
+    page.goto("/hacks/")
+    sign_in(page, "bob", BOB_PASSWORD)
+    page.get_by_role("button", name="Start on this rod").click()
+    expect(page.locator('.handle[data-prim="rod.rod"]')).to_be_visible()
+    # the page keeps bob's unsaved fixture in this browser while he works
+    page.wait_for_function("() => localStorage.getItem('ecofab.hacks.draft') !== null")
+    page.get_by_role("button", name="Sign out").click()
+    assert page.evaluate("() => Object.keys(localStorage).filter(k => k.startsWith('ecofab.'))") == []
+    sign_in(page, "admin", ADMIN_PASSWORD)
+    expect(page.get_by_test_id("account")).to_contain_text("Signed in as admin")
+    expect(page.get_by_role("button", name="Start on this rod")).to_be_visible()  # an empty scene, not bob's
+    expect(page.locator('.handle[data-prim="rod.rod"]')).to_have_count(0)

@@ -21,11 +21,26 @@ export function useMe() {
   return { me: query.data ?? null, failed: query.isError }
 }
 
+/** What the pages keep in this browser for their user (a FabHacks draft, the design or set last open): keys
+ * under this prefix, plus the name of the user they belong to. */
+const PAGE_MEMORY_PREFIX = 'ecofab.'
+const PAGE_MEMORY_OWNER = 'ecofab.user'
+
+/** A browser shared by several people keeps nothing of one for the next: on sign-out, or when someone else signs
+ * in (the last one's session expired without a sign-out), the pages' memory of the last user is forgotten. */
+function keepPageMemoryFor(user: string | null) {
+  if (user === null || localStorage.getItem(PAGE_MEMORY_OWNER) !== user) {
+    for (const key of Object.keys(localStorage)) if (key.startsWith(PAGE_MEMORY_PREFIX)) localStorage.removeItem(key)
+  }
+  if (user !== null) localStorage.setItem(PAGE_MEMORY_OWNER, user)
+}
+
 /** Who is signed in changed: forget every other user's server state and show the new state at once. The query
  * of who is signed in is set, not reset, so the page never blanks and a form being typed into is never remounted. */
 function useSwitchUser() {
   const client = useQueryClient()
   return (me: Me) => {
+    keepPageMemoryFor(me.user)
     client.removeQueries({ predicate: (q) => q.queryKey[0] !== ME[0] })
     client.setQueryData<Me>(ME, me)
   }
