@@ -179,14 +179,14 @@ def _first_admin(rt: Any) -> None:
     ECOFAB_ADMIN_NAME (default "admin"); without it, say how to add one."""
     if rt.settings.mode != "accounts":
         return
-    from .api import accounts
+    from . import users
 
-    if accounts.list_users(rt.db):
+    if users.list_users(rt.db):
         return
     password = os.environ.get("ECOFAB_ADMIN_PASSWORD", "")
     name = os.environ.get("ECOFAB_ADMIN_NAME", "admin")
     if password:
-        accounts.add_user(rt.db, name, password, admin=True)
+        users.add_user(rt.db, name, password, admin=True)
         print(f"accounts mode: made the first admin, {name!r} (ECOFAB_ADMIN_PASSWORD)", file=sys.stderr, flush=True)
     else:
         print("accounts mode and no user yet: add one with `ecofab users add NAME --admin` (or set "
@@ -476,7 +476,7 @@ def _password(args: argparse.Namespace) -> str:
 
 def cmd_users(args: argparse.Namespace) -> int:
     """Accounts mode's users: add, list, remove, reset a password, make a personal API token."""
-    from .api import accounts
+    from . import users
 
     rt = _runtime()
     try:
@@ -484,20 +484,20 @@ def cmd_users(args: argparse.Namespace) -> int:
 
         upgrade(rt.db)
         if args.users_command == "add":
-            user = accounts.add_user(rt.db, args.name, _password(args), admin=args.admin)
+            user = users.add_user(rt.db, args.name, _password(args), admin=args.admin)
             out: Any = user
             text = f"added {user['name']}{' (admin)' if user['admin'] else ''}"
         elif args.users_command == "list":
-            out = accounts.list_users(rt.db)
+            out = users.list_users(rt.db)
             text = "\n".join(f"{u['name']}{'  admin' if u['admin'] else ''}" for u in out) or "no users yet"
         elif args.users_command == "remove":
-            accounts.remove_user(rt.db, args.name)
+            users.remove_user(rt.db, args.name)
             out, text = {"removed": args.name}, f"removed {args.name} (what they stored is kept)"
         elif args.users_command == "reset-password":
-            accounts.reset_password(rt.db, args.name, _password(args))
+            users.reset_password(rt.db, args.name, _password(args))
             out, text = {"reset": args.name}, f"set a new password for {args.name}; their sessions are signed out"
         else:
-            token = accounts.create_token(rt.db, args.name, args.label)
+            token = users.create_token(rt.db, args.name, args.label)
             out, text = {"token": token}, token
     finally:
         rt.close()

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from ecofab.api import accounts
+from ecofab import users
 from ecofab.app import create_app
 from ecofab.runtime import build_runtime
 from ecofab.store.migrate import upgrade
@@ -27,8 +27,8 @@ PNG = (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00\x00\x01\x00\x00\x00\x01\x08
 def site(tmp_path):
     rt = build_runtime(make_settings(tmp_path, queue_url="memory://", mode="accounts", progress_throttle_s=0.0))
     upgrade(rt.db)
-    accounts.add_user(rt.db, "ann", PASSWORD, admin=True)
-    accounts.add_user(rt.db, "bob", PASSWORD)
+    users.add_user(rt.db, "ann", PASSWORD, admin=True)
+    users.add_user(rt.db, "bob", PASSWORD)
     app = create_app(runtime=rt)
     yield app, rt
     rt.close()
@@ -75,7 +75,7 @@ def test_a_session_cookie_is_httponly_and_lax_and_a_change_needs_its_csrf_token(
 def test_wrong_passwords_are_refused_then_rate_limited(site):
     app, _ = site
     client = app.test_client()
-    for _ in range(accounts.LOGIN_FAILURES_MAX):
+    for _ in range(users.LOGIN_FAILURES_MAX):
         wrong = client.post("/api/auth/login", json={"name": "bob", "password": "not the password"})
         assert wrong.status_code == 401 and "do not match" in wrong.get_json()["detail"]
     limited = client.post("/api/auth/login", json={"name": "bob", "password": PASSWORD})
@@ -91,7 +91,7 @@ def test_the_limit_is_one_for_every_web_process_on_the_database(site, tmp_path):
     other_rt = build_runtime(make_settings(tmp_path, queue_url="memory://", mode="accounts"))
     try:
         other = create_app(runtime=other_rt)
-        for i in range(accounts.LOGIN_FAILURES_MAX):
+        for i in range(users.LOGIN_FAILURES_MAX):
             client = (app if i % 2 else other).test_client()
             assert client.post("/api/auth/login", json={"name": "bob", "password": "wrong"}).status_code == 401
         for each in (app, other):
@@ -103,7 +103,7 @@ def test_the_limit_is_one_for_every_web_process_on_the_database(site, tmp_path):
 
 def test_failures_leave_the_window_and_a_good_sign_in_clears_its_name(site):
     _, rt = site
-    limiter = accounts._Limiter(rt.db, limit=3, window_s=100.0)
+    limiter = users.LoginLimiter(rt.db, limit=3, window_s=100.0)
     keys = ["name:bob", "addr:10.0.0.1"]
     for t in (1000.0, 1010.0, 1020.0):
         assert limiter.wait_s(keys, now=t) == 0.0
@@ -137,7 +137,7 @@ def test_a_password_change_signs_out_other_sessions_and_tokens_serve_scripts(sit
     assert made.status_code == 201 and made.get_json()["owner"] == "bob"  # no CSRF token: no browser sends it
     assert script.get("/api/lca/designs", headers={"Authorization": "Bearer ecf_wrong"}).status_code == 401
     # the CLI's token is as good as one made in the page
-    cli_token = accounts.create_token(rt.db, "bob", "cli")
+    cli_token = users.create_token(rt.db, "bob", "cli")
     assert script.get("/api/lca/designs", headers={"Authorization": f"Bearer {cli_token}"}).status_code == 200
 
 

@@ -50,7 +50,7 @@ def test_serving_beyond_loopback_needs_accounts_mode(tmp_path):
 
 
 def test_the_first_start_in_accounts_mode_makes_the_admin_from_its_secret(tmp_path, monkeypatch, capsys):
-    from ecofab.api import accounts
+    from ecofab import users
     from ecofab.cli import _first_admin
     from ecofab.runtime import build_runtime
     from ecofab.store.migrate import upgrade
@@ -60,10 +60,10 @@ def test_the_first_start_in_accounts_mode_makes_the_admin_from_its_secret(tmp_pa
     upgrade(rt.db)
     try:
         _first_admin(rt)  # no secret: nothing is made, and the operator is told how
-        assert accounts.list_users(rt.db) == [] and "ecofab users add" in capsys.readouterr().err
+        assert users.list_users(rt.db) == [] and "ecofab users add" in capsys.readouterr().err
         monkeypatch.setenv("ECOFAB_ADMIN_PASSWORD", "correct horse battery")
         _first_admin(rt)
         _first_admin(rt)  # a second start finds the user and changes nothing
-        assert accounts.list_users(rt.db) == [{"name": "admin", "admin": True}]
+        assert users.list_users(rt.db) == [{"name": "admin", "admin": True}]
     finally:
         rt.close()

@@ -7,15 +7,12 @@ of its session cookie (Flask's signed cookie: HttpOnly, SameSite=Lax, Secure beh
 (``X-CSRF-Token``, which the pages read from the readable ``ecofab_csrf`` cookie) — on top of the cross-site checks
 of ``security``; a token request needs none (no browser sends it by itself).
 
-Passwords are hashed with Werkzeug's scrypt (salted); only a SHA-256 of each API token is stored. Failed sign-ins
-are limited per name and per address (``LOGIN_FAILURES_MAX`` in ``LOGIN_WINDOW_S``, then 429 with Retry-After),
-counted in the database so the limit holds across web processes.
-The use cases here are also what ``ecofab users …`` runs.
+The use cases (users, passwords, tokens, the sign-in limiter) are ``ecofab.users``, which ``ecofab users …`` runs
+too; this module only reads the request, calls them and answers.
 """
 
 from __future__ import annotations
 
-import hashlib
 import hmac
 import re
 import secrets
@@ -26,34 +23,22 @@ from typing import Any
 from flask import Flask, Response, g, jsonify, request, session
 from flask_smorest import Blueprint
 from marshmallow import Schema, fields, validate
-from werkzeug.security import check_password_hash, generate_password_hash
 
-from ..errors import ApiError, Conflict, Forbidden, NotFound, ValidationFailed
+from .. import users
+from ..errors import ApiError, Forbidden, NotFound
 from ..store.database import Database
 from ..store.models import DEFAULT_OWNER, UserRecord
 from ..store.owner import reset_owner, set_owner
-from ..store.users import LoginFailureRepository, UserRepository
 from .problems import PROBLEM_JSON, problem_response
 from .schemas import ProblemSchema
+from .security import UNSAFE_METHODS
 
-__all__ = ["LOGIN_FAILURES_MAX", "LOGIN_WINDOW_S", "PASSWORD_MIN", "Unauthorized", "add_user", "bp",
-           "change_password", "create_token", "init_app", "list_users", "remove_user", "require_admin",
-           "reset_password"]
+__all__ = ["Unauthorized", "bp", "init_app", "require_admin"]
 
-#: the shortest password accepted (NIST SP 800-63B asks at least 8; we ask 10)
-PASSWORD_MIN = 10
-PASSWORD_MAX = 256
-#: failed sign-ins allowed per name, and per address, in the window; then 429 until the oldest leaves it
-LOGIN_FAILURES_MAX = 5
-LOGIN_WINDOW_S = 300.0
 CSRF_COOKIE = "ecofab_csrf"
 CSRF_HEADER = "X-CSRF-Token"
-_NAME = re.compile(r"^[a-z0-9][a-z0-9_.-]{0,63}$")
-_UNSAFE = frozenset({"POST", "PUT", "PATCH", "DELETE"})
 #: what anyone may reach in accounts mode: health, sign-in, the API description, the pages and their assets
 _OPEN = re.compile(r"^/api/(health|[a-z]+/health|auth/(login|logout|me)|openapi\.json|docs|docs-assets/.*)$")
-# a hash to check against when the name is unknown, so a wrong name takes as long as a wrong password
-_DUMMY_HASH = generate_password_hash("not a password of anyone", method="scrypt")
 
 
 class Unauthorized(ApiError):
@@ -62,124 +47,6 @@ class Unauthorized(ApiError):
 
 class TooManyAttempts(ApiError):
     status, code, title = 429, "too_many_attempts", "Too many attempts"
-
-
-# --- use cases (the CLI runs these too) ----------------------------------------------------------------------
-
-def _check_name(name: str) -> str:
-    name = name.strip().lower()
-    if not _NAME.match(name):
-        raise ValidationFailed("a user name is 1–64 lower-case letters, digits, '.', '_' or '-', starting with a "
-                               "letter or digit", errors={"name": ["not a valid user name"]})
-    if name == DEFAULT_OWNER:
-        raise ValidationFailed(f"{DEFAULT_OWNER!r} is the owner of local mode's data; choose another name",
-                               errors={"name": ["reserved"]})
-    return name
-
-
-def _check_password(password: str) -> str:
-    if not PASSWORD_MIN <= len(password) <= PASSWORD_MAX:
-        raise ValidationFailed(f"a password has {PASSWORD_MIN}–{PASSWORD_MAX} characters",
-                               errors={"password": [f"at least {PASSWORD_MIN} characters"]})
-    return password
-
-
-def _hash(password: str) -> str:
-    return generate_password_hash(_check_password(password), method="scrypt")
-
-
-def _view(user: UserRecord) -> dict[str, Any]:
-    return {"name": user.name, "admin": bool(user.is_admin)}
-
-
-def add_user(db: Database, name: str, password: str, admin: bool = False) -> dict[str, Any]:
-    name = _check_name(name)
-    with db.session() as s:
-        repo = UserRepository(s)
-        if repo.get(name) is not None:
-            raise Conflict(f"there is already a user {name!r}")
-        view = _view(repo.add(name, _hash(password), admin))
-        s.commit()
-    return view
-
-
-def list_users(db: Database) -> list[dict[str, Any]]:
-    with db.session() as s:
-        return [_view(u) for u in UserRepository(s).list()]
-
-
-def remove_user(db: Database, name: str) -> None:
-    """Remove a user and their tokens (what they stored stays, owned by the name, until an admin deletes it)."""
-    with db.session() as s:
-        if not UserRepository(s).remove(name.strip().lower()):
-            raise NotFound(f"there is no user {name!r}")
-        s.commit()
-
-
-def reset_password(db: Database, name: str, password: str) -> None:
-    """Set a user's password (an admin's reset): every session made before it is signed out."""
-    with db.session() as s:
-        repo = UserRepository(s)
-        if repo.get(name.strip().lower()) is None:
-            raise NotFound(f"there is no user {name!r}")
-        repo.set_password(name.strip().lower(), _hash(password))
-        s.commit()
-
-
-def change_password(db: Database, name: str, current: str, new: str) -> None:
-    with db.session() as s:
-        repo = UserRepository(s)
-        user = repo.get(name)
-        if user is None or not check_password_hash(user.password_hash, current):
-            raise Forbidden("the current password is not right", errors={"current": ["not right"]})
-        repo.set_password(name, _hash(new))
-        s.commit()
-
-
-def create_token(db: Database, name: str, label: str = "") -> str:
-    """A new personal API token for ``name``, shown once: only its SHA-256 is kept."""
-    token = "ecf_" + secrets.token_urlsafe(32)
-    with db.session() as s:
-        repo = UserRepository(s)
-        if repo.get(name) is None:
-            raise NotFound(f"there is no user {name!r}")
-        repo.add_token(hashlib.sha256(token.encode()).hexdigest(), name, label)
-        s.commit()
-    return token
-
-
-def _authenticate(db: Database, name: str, password: str) -> UserRecord | None:
-    with db.session() as s:
-        user = UserRepository(s).get(name.strip().lower())
-    # the same work whether or not the name exists
-    ok = check_password_hash(user.password_hash if user else _DUMMY_HASH, password)
-    return user if user is not None and ok else None
-
-
-# --- the sign-in limiter -------------------------------------------------------------------------------------
-
-class _Limiter:
-    """Failed attempts per key within a sliding window, counted in the database so that every web process (and
-    every instance on one database) applies one limit rather than each its own."""
-
-    def __init__(self, db: Database, limit: int, window_s: float) -> None:
-        self.db, self.limit, self.window_s = db, limit, window_s
-
-    def wait_s(self, keys: list[str], now: float | None = None) -> float:
-        """Seconds until another attempt is allowed for every key (0: now)."""
-        now = time.time() if now is None else now
-        with self.db.session() as s:
-            oldest = LoginFailureRepository(s).oldest_counted(keys, now - self.window_s, self.limit)
-        return max((t + self.window_s - now for t in oldest), default=0.0)
-
-    def fail(self, keys: list[str], now: float | None = None) -> None:
-        now = time.time() if now is None else now
-        with self.db.session() as s:
-            LoginFailureRepository(s).add(keys, now, forget_before=now - self.window_s)
-
-    def clear(self, key: str) -> None:
-        with self.db.session() as s:
-            LoginFailureRepository(s).clear(key)
 
 
 # --- the web layer ---------------------------------------------------------------------------------------------
@@ -194,9 +61,7 @@ def _user_of_request(db: Database) -> tuple[UserRecord | None, bool]:
     """(user, by_cookie) of this request, or (None, False)."""
     auth = request.headers.get("Authorization", "")
     if auth.lower().startswith("bearer "):
-        digest = hashlib.sha256(auth[7:].strip().encode()).hexdigest()
-        with db.session() as s:
-            user = UserRepository(s).user_of_token(digest)
+        user = users.user_of_token(db, auth[7:].strip())
         if user is None:
             raise Unauthorized("this API token is not valid (revoked, or mistyped): create one with `ecofab users "
                                "token <name>`")
@@ -204,8 +69,7 @@ def _user_of_request(db: Database) -> tuple[UserRecord | None, bool]:
     name, since = session.get("user"), session.get("since", 0.0)
     if not name:
         return None, False
-    with db.session() as s:
-        user = UserRepository(s).get(name)
+    user = users.get_user(db, name)
     changed = user.password_changed_at if user is not None else None
     if changed is not None and changed.tzinfo is None:  # SQLite gives back naive datetimes: they were stored in UTC
         changed = changed.replace(tzinfo=UTC)
@@ -228,7 +92,7 @@ def _identify() -> None:
             return
         raise Unauthorized("sign in first (POST /api/auth/login), or send an API token as 'Authorization: Bearer "
                            "<token>'")
-    if by_cookie and request.method in _UNSAFE and request.path != "/api/auth/login":
+    if by_cookie and request.method in UNSAFE_METHODS and request.path != "/api/auth/login":
         sent = request.headers.get(CSRF_HEADER, "")
         if not sent or not hmac.compare_digest(sent, session.get("csrf", "")):
             raise Forbidden(f"this change needs the session's {CSRF_HEADER} header (the pages send it); reload "
@@ -259,12 +123,12 @@ bp = Blueprint("auth", __name__, url_prefix="/api/auth", description="Accounts: 
 
 class LoginSchema(Schema):
     name = fields.String(required=True, validate=validate.Length(min=1, max=64))
-    password = fields.String(required=True, validate=validate.Length(min=1, max=PASSWORD_MAX))
+    password = fields.String(required=True, validate=validate.Length(min=1, max=users.PASSWORD_MAX))
 
 
 class PasswordChangeSchema(Schema):
-    current = fields.String(required=True, validate=validate.Length(max=PASSWORD_MAX))
-    new = fields.String(required=True, validate=validate.Length(max=PASSWORD_MAX))
+    current = fields.String(required=True, validate=validate.Length(max=users.PASSWORD_MAX))
+    new = fields.String(required=True, validate=validate.Length(max=users.PASSWORD_MAX))
 
 
 class TokenRequestSchema(Schema):
@@ -283,8 +147,8 @@ class TokenSchema(Schema):
     token = fields.String(required=True, metadata={"description": "shown once: keep it"})
 
 
-def _limiter() -> _Limiter:
-    return _Limiter(_runtime().db, LOGIN_FAILURES_MAX, LOGIN_WINDOW_S)
+def _limiter() -> users.LoginLimiter:
+    return users.LoginLimiter(_runtime().db, users.LOGIN_FAILURES_MAX, users.LOGIN_WINDOW_S)
 
 
 def _me() -> dict[str, Any]:
@@ -322,7 +186,7 @@ def login(body: dict[str, Any]) -> Any:
         seconds = int(wait) + 1
         return problem_response(TooManyAttempts(f"too many failed sign-ins; try again in {seconds} s",
                                                 retry_after=seconds).to_problem(), {"Retry-After": str(seconds)})
-    user = _authenticate(rt.db, name, body["password"])
+    user = users.authenticate(rt.db, name, body["password"])
     if user is None:
         _limiter().fail(keys)
         raise Unauthorized("that name and password do not match")
@@ -355,7 +219,7 @@ def password(body: dict[str, Any]) -> Any:
     """Change your password: sessions made before are signed out, this one stays."""
     _accounts_only()
     user = g.user
-    change_password(_runtime().db, user.name, body["current"], body["new"])
+    users.change_password(_runtime().db, user.name, body["current"], body["new"])
     session["since"] = time.time() + 0.01  # this session survives its own change
     return Response(status=204)
 
@@ -366,7 +230,7 @@ def password(body: dict[str, Any]) -> Any:
 def new_token(body: dict[str, Any]) -> dict[str, Any]:
     """A personal API token for scripts and the CLI (shown once)."""
     _accounts_only()
-    return {"token": create_token(_runtime().db, g.user.name, body["label"])}
+    return {"token": users.create_token(_runtime().db, g.user.name, body["label"])}
 
 
 def init_app(app: Flask, secret_key: bytes, secure_cookies: bool) -> None:

@@ -26,7 +26,7 @@ from flask import Flask, Response, request
 
 from ..errors import Forbidden
 
-__all__ = ["API_CSP", "INLINE_MEDIA_TYPES", "PAGE_CSP", "host_allowed", "init_app"]
+__all__ = ["API_CSP", "INLINE_MEDIA_TYPES", "PAGE_CSP", "UNSAFE_METHODS", "host_allowed", "init_app"]
 
 PAGE_CSP = ("default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data: blob:; "
             "connect-src 'self'; worker-src 'self' blob:; font-src 'self'; object-src 'none'; base-uri 'none'; "
@@ -35,7 +35,8 @@ API_CSP = "default-src 'none'; frame-ancestors 'none'; sandbox"
 #: uploaded files the pages show as they are (raster images); every other upload is served as an attachment, so
 #: an HTML, SVG or XML file is saved, never rendered as a document of this origin
 INLINE_MEDIA_TYPES = frozenset({"image/png", "image/jpeg", "image/webp", "image/gif"})
-_UNSAFE = frozenset({"POST", "PUT", "PATCH", "DELETE"})
+#: the methods that change something: cross-site checks here, the CSRF token in accounts mode
+UNSAFE_METHODS = frozenset({"POST", "PUT", "PATCH", "DELETE"})
 _INLINE_SCRIPT = re.compile(rb"<script(?![^>]*\bsrc=)[^>]*>(.*?)</script>", re.S | re.I)
 
 
@@ -60,7 +61,7 @@ def _guard() -> None:
     if settings.mode == "local" and not host_allowed(host, settings.allowed_hosts):
         raise Forbidden(f"this server answers to {', '.join(settings.allowed_hosts)} only, not to {host!r}: open it "
                         "by one of those names, or add this one to ECOFAB_ALLOWED_HOSTS", reason="host_not_allowed")
-    if request.method not in _UNSAFE:
+    if request.method not in UNSAFE_METHODS:
         return
     site = request.headers.get("Sec-Fetch-Site")
     if site is not None and site not in ("same-origin", "none"):
