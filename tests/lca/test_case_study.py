@@ -97,3 +97,14 @@ def test_no_pair_of_fixture_boards_is_proved_both_ways_or_against_its_estimate()
             proved += 1
             assert central[a] > central[b], (a, b)
     assert proved >= 4  # the UNO WiFi over the Leonardo, the MKR FOX, the IoT board, and more
+
+
+def test_every_explanation_is_of_the_part_it_names():
+    """The page lists "why not" per unmatched part by its ``part``: each explanation is of exactly that part, in
+    the order the solver left them, for every fixture pair and both directions."""
+    lcis = {n: lci(n) for n in FIXTURE_BOARDS}
+    for a, b in itertools.permutations(FIXTURE_BOARDS, 2):
+        out = compare(lcis[a], lcis[b]).to_dict()
+        for direction in ("a_over_b", "b_over_a"):
+            named = [e["part"] for e in out["explanations"][direction]]
+            assert named == out[direction]["unmatched_y"], (a, b, direction)

@@ -264,10 +264,10 @@ def _explain(pid: str, side: str, ys: list[LciPart], xs: list[LciPart], edges: l
     mine_size = _size(part)
     if mine_size is not None:
         sizes = {p.id: v for p in xs if p.id not in busy and p.cls == part.cls and (v := _size(p)) is not None}
-        close = [(pid, v) for pid, v in sizes.items() if abs(v - mine_size) <= tol * max(v, mine_size)]
-        for pid, v in close[:3]:
+        close = [(oid, v) for oid, v in sizes.items() if abs(v - mine_size) <= tol * max(v, mine_size)]
+        for other_id, v in close[:3]:
             what = "die" if part.cls == "ic" else "body"
-            lines.append(f"{x_side}'s {pid} ({what} {v:.2f} mm²) and {me} ({mine_size:.2f} mm²) are within "
+            lines.append(f"{x_side}'s {other_id} ({what} {v:.2f} mm²) and {me} ({mine_size:.2f} mm²) are within "
                          f"the {tol:.0%} tolerance of each other, so neither counts as the larger.")
     missing = list(part.missing)
     if part.kind == "component" and part.cls == "ic" and part.cf is None:
@@ -293,7 +293,7 @@ def _explain(pid: str, side: str, ys: list[LciPart], xs: list[LciPart], edges: l
         settle.append(f"A rule comparing it with parts of {x_side} ({part.cls}).")
     if not lines:
         lines.append(f"No heuristic compares it with a free part of {x_side}.")
-    return {"part": pid, "name": part.name, "cls": part.cls, "why": lines, "what_would_settle_it": settle}
+    return {"part": part.id, "name": part.name, "cls": part.cls, "why": lines, "what_would_settle_it": settle}
 
 
 def compare(lci_a: PartialLci, lci_b: PartialLci, rules: list[dict[str, Any]] | None = None, *,
