@@ -44,8 +44,8 @@ class Pool:
     """Parts whose footprint is proportional to one measure, so sums compare: any set of A's parts whose
     measures add up to at least those of a set of B's parts covers them (and the other way round).
 
-    ``a`` / ``b``: part id → measure, in ``unit``. Pin headers of one pitch are strips of identical pin
-    positions (material ∝ pins); bare boards of one layer count are priced per area (``factors.board_cf``).
+    ``a`` / ``b``: part id → measure, in ``unit``. The one pool drawn today: pin headers of one pitch, strips
+    of identical pin positions (material ∝ pins).
     """
 
     name: str
