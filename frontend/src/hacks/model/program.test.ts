@@ -71,6 +71,42 @@ describe('start and target frames', () => {
     expect(moved.split('\n').filter((l, i) => l !== DEMO.split('\n')[i])).toHaveLength(1)
     expect(() => setFrame(DEMO, 5, [0, 0, 0], [0, 0, 0])).toThrow(/places no frame/)
   })
+
+  // the gallery's mug hanger, shortened: its frames are named on lines of their own, then used by name
+  const NAMED = `ASSEMBLY = Assembly()
+ENV_start = Environment({"rod": Rod({"length": 500, "radius": 2})})
+ENV_end = Environment({"mug": Mug()})
+start_frame = Frame([0, 0, 200], [90, 0, 90])
+ASSEMBLY.start_with(ENV_start.rod, start_frame)
+PART_doublehook1 = DoubleHook()
+ASSEMBLY.connect(PART_doublehook1.hook2, ENV_start.rod)
+ASSEMBLY.connect(ENV_end.hook, PART_doublehook1.hook1)
+# end_with(ENV_end, end_frame) in the seed
+end_frame = Frame([0, 0, 50], [-35, 0, -90])
+ASSEMBLY.end_with(ENV_end.hook, end_frame, tolerance_mm=1)
+`
+  const changed = (a: string, b: string) => b.split('\n').map((l, i) => [i + 1, l]).filter(([i]) => l0(a, i as number) !== l0(b, i as number))
+  const l0 = (t: string, i: number) => t.split('\n')[i - 1]
+
+  it('rewrites the definition of a frame the line names (the target of half the gallery)', () => {
+    const moved = setFrame(NAMED, 11, [0, 0, 550], [-35, 0, -90])
+    expect(changed(NAMED, moved)).toEqual([[10, 'end_frame = Frame([0, 0, 550], [-35, 0, -90])']])
+    const started = setFrame(NAMED, 5, [10, 0, 200], [90, 0, 90])
+    expect(changed(NAMED, started)).toEqual([[4, 'start_frame = Frame([10, 0, 200], [90, 0, 90])']])
+  })
+
+  it('gives the line its own frame when another line uses the same name', () => {
+    const shared = NAMED.replace('end_with(ENV_end.hook, end_frame', 'end_with(ENV_end.hook, start_frame')
+    const moved = setFrame(shared, 11, [0, 0, 550], [0, 0, 0])
+    expect(changed(shared, moved)).toEqual([[11, 'ASSEMBLY.end_with(ENV_end.hook, Frame([0, 0, 550], [0, 0, 0]), tolerance_mm=1)']])
+  })
+
+  it('says why when the frame cannot be rewritten', () => {
+    const computed = NAMED.replace('end_frame = Frame([0, 0, 50], [-35, 0, -90])', 'end_frame = start_frame')
+    expect(() => setFrame(computed, 11, [0, 0, 0], [0, 0, 0])).toThrow(/end_frame \(line 10\) is not written as Frame/)
+    const undefinedName = NAMED.replace('end_frame = Frame([0, 0, 50], [-35, 0, -90])\n', '')
+    expect(() => setFrame(undefinedName, 10, [0, 0, 0], [0, 0, 0])).toThrow(/no line above it defines/)
+  })
 })
 
 describe('undo and redo', () => {

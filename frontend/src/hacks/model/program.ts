@@ -67,14 +67,46 @@ const FRAME = /Frame\(\s*\[[^\]]*\]\s*,\s*\[[^\]]*\]\s*\)/
 
 const num = (v: number) => String(Math.round(v * 1000) / 1000)
 
-/** Set the frame of a start_with / end_with line (1-based): position in mm, XYZ Euler angles in degrees. */
+/** Set the frame of a start_with / end_with line (1-based): position in mm, XYZ Euler angles in degrees. The frame
+ * may be written on the line (`end_with(ENV_end.hook, Frame([…], […]))`) or named on a line of its own and used by
+ * name (`end_frame = Frame(…)` … `end_with(ENV_end.hook, end_frame)`, as half the gallery does): then its definition
+ * is rewritten, unless another line uses the same name too, when this line gets a Frame(…) of its own so that
+ * moving the target does not move the start. Anything else is an Error saying why in the person's words. */
 export function setFrame(text: string, line: number, pos: number[], rot: number[]): string {
   const all = text.split('\n')
   const at = all[line - 1] ?? ''
-  if (!/\.(start_with|end_with)\(/.test(at) || !FRAME.test(at)) throw new Error(`line ${line} places no frame`)
-  all[line - 1] = at.replace(FRAME, `Frame([${pos.map(num).join(', ')}], [${rot.map(num).join(', ')}])`)
-  return all.join('\n')
+  const written = `Frame([${pos.map(num).join(', ')}], [${rot.map(num).join(', ')}])`
+  if (!/\.(start_with|end_with)\(/.test(at)) throw new Error(`line ${line} places no frame (it is not a start_with or end_with)`)
+  if (FRAME.test(at)) {
+    all[line - 1] = at.replace(FRAME, written)
+    return all.join('\n')
+  }
+  const named = PLACED_BY_NAME.exec(at)
+  if (!named) throw new Error(`line ${line} places its frame in a way this page cannot rewrite: write Frame([x, y, z], [roll, pitch, yaw]) there`)
+  const name = named[2]
+  const uses = all.filter((l, i) => i !== line - 1 && new RegExp(`\\b${name}\\b`).test(code(l)) && !assigns(l, name))
+  if (uses.length) {
+    all[line - 1] = at.replace(PLACED_BY_NAME, (_m, head: string, _n: string, tail: string) => `${head}${written}${tail}`)
+    return all.join('\n')
+  }
+  // the definition this line sees: the last assignment of the name above it
+  for (let i = line - 2; i >= 0; i--) {
+    if (!assigns(all[i], name)) continue
+    if (!FRAME.test(all[i]))
+      throw new Error(`${name} (line ${i + 1}) is not written as Frame([x, y, z], [roll, pitch, yaw]): change it in the program`)
+    all[i] = all[i].replace(FRAME, written)
+    return all.join('\n')
+  }
+  throw new Error(`line ${line} uses the frame ${name}, which no line above it defines`)
 }
+
+/** `….start_with(<where>, <name>` or `….end_with(<where>, <name>`, then `,` or `)`: a frame used by its name. */
+const PLACED_BY_NAME = /(\.(?:start_with|end_with)\(\s*[^,()]+?\s*,\s*)([A-Za-z_]\w*)(\s*[,)])/
+
+/** A line without its comment (a comment may name the frame: the toothbrush holder's does). */
+const code = (l: string) => l.replace(/#.*$/, '')
+
+const assigns = (l: string, name: string) => new RegExp(`^\\s*${name}\\s*=(?!=)`).test(l)
 
 /** Remove one line (1-based), e.g. a connection chosen in the tree. */
 export function removeLine(text: string, line: number): string {
