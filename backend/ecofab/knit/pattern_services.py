@@ -81,7 +81,7 @@ def pattern_view(lay: Layout | dict[str, Any], labels: dict[str, Any] | None, ga
     kp = made.knit
     return PatternView(
         labels=kp.labels.to_dict(), gauge=gauge, stitches=kp.stitches, runs=[r.to_dict() for r in kp.runs],
-        hand={"text": made.hand.text, "sections": made.hand.sections},
+        hand=made.hand.to_dict(),
         knitout=[{**p.to_dict(), "text": p.text, "runs": p.runs, "machine_check": _check_view(c)}
                  for p, c in zip(made.programs, made.checks, strict=True)],
         validated=made.validated, checked=all(c.ok for c in made.checks), machine_seams=made.machine_seams,
@@ -134,7 +134,7 @@ def pattern_pdf_of_job(rt: Any, job_id: str) -> bytes:
         return kept
     with translated():
         kp = stitch_graph(_layout_of_params(rt, params), params.get("labels"), params["gauge"])
-    return pattern_pdf(kp, hand_pattern(kp))
+    return pattern_pdf(kp, hand_pattern(kp, metres_per_100g=params["metres_per_100g"]))
 
 
 def knitout_of_job(db: Any, job_id: str, run: int) -> str:

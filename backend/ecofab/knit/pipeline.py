@@ -40,6 +40,7 @@ from .layout.patch_grid import GridError, PatchLayout, patch_layout
 from .pattern.hand_pattern import HandPattern, hand_pattern
 from .pattern.knitout import KnitoutProgram, knitout_programs
 from .pattern.machine_check import ProgramCheck, check_program
+from .pattern.materials import yarn_estimate
 from .pattern.stitches import Gauge, GaugeError, KnitPattern, StitchError, knit_pattern, parse_gauge
 
 if TYPE_CHECKING:
@@ -517,7 +518,7 @@ def pattern(lay: Layout, labels: dict[str, Any] | None, gauge: str,
     report(0.05, "labelling the layout")
     kp = stitch_graph(lay, labels, gauge)
     report(0.2, f"{kp.stitches} stitches in {len(kp.runs)} parts; writing the instructions")
-    hand = hand_pattern(kp)
+    hand = hand_pattern(kp, metres_per_100g=yarn)
     report(0.3, f"running {len(kp.runs)} parts on the virtual knitting machine" if validate
            else f"writing {len(kp.runs)} knitout programs")
     try:
@@ -534,4 +535,5 @@ def pattern(lay: Layout, labels: dict[str, Any] | None, gauge: str,
             machine_seams.append({"run": r.id, "continues": sewn})
     return Pattern(gauge=gauge, knit=kp, hand=hand, programs=programs,
                    validated=bool(validate and programs and all(p.validated for p in programs)), checks=checks,
-                   machine_seams=machine_seams, yarn=kp.yarn(yarn), seconds=round(time.perf_counter() - t0, 3))
+                   machine_seams=machine_seams, yarn=yarn_estimate(kp, yarn),
+                   seconds=round(time.perf_counter() - t0, 3))

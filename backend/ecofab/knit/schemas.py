@@ -10,6 +10,7 @@ from marshmallow import Schema, fields, validate
 
 from ..fields import StrictBoolean, answer_list
 from .defaults import DEFAULT_GAUGE, DEFAULT_METRES_PER_100G
+from .pattern.sections import SECTION_KINDS
 
 __all__ = ["ANNOTATION_KEYS", "AnnotationsSchema", "DesignBody", "DesignResult", "FieldParams", "FieldResult",
            "FixtureMeshBody", "FixtureMeshResult", "GridBody", "GridResult", "KnitDesignBody", "KnitDesignSchema",
@@ -388,9 +389,37 @@ class RunView(Schema):
     height_cm = fields.Float(required=True)
 
 
+class HandSection(Schema):
+    heading = fields.String(required=True)
+    lines = fields.List(fields.String(), required=True)
+    kind = fields.String(required=True, validate=validate.OneOf(SECTION_KINDS),
+                         metadata={"description": "what the section is: " + ", ".join(SECTION_KINDS)})
+
+
+class MaterialsView(Schema):
+    """What a knitter gathers (``materials.Materials``): the one yarn estimate, the needle for the gauge."""
+
+    weight_class = fields.String(required=True, metadata={"description": "Craft Yarn Council weight class"})
+    weight_number = fields.Integer(required=True, metadata={"description": "its number, 0 (lace) – 7 (jumbo)"})
+    metres = fields.Float(required=True)
+    yards = fields.Integer(required=True, metadata={"description": "rounded up"})
+    grams = fields.Float(required=True, metadata={"description": "of the chosen yarn"})
+    metres_per_100g = fields.Float(required=True)
+    needle_mm = fields.Float(required=True)
+    needle_us = fields.String(required=True)
+    notions = fields.List(fields.String(), required=True)
+    pieces = fields.List(fields.Dict(), required=True)
+
+
 class HandView(Schema):
     text = fields.String(required=True)
-    sections = fields.List(fields.Dict(), required=True)
+    sections = fields.List(fields.Nested(HandSection), required=True)
+    materials = fields.Nested(MaterialsView, required=True)
+    seam_letters = fields.Dict(keys=fields.String(), values=fields.String(), required=True,
+                               metadata={"description": "letter → the seam or marker it names"})
+    parts = fields.List(fields.Dict(), required=True, metadata={"description": "each part, numbered from 1"})
+    abbreviations = fields.Dict(keys=fields.String(), values=fields.String(), required=True,
+                                metadata={"description": "the abbreviations the text uses"})
 
 
 class MachineCheckView(Schema):
@@ -426,17 +455,19 @@ class MachineSeam(Schema):
 
 
 class YarnPiece(Schema):
-    piece = fields.Integer(required=True)
+    piece = fields.Integer(required=True, metadata={"description": "numbered from 1, as in the text"})
     stitches = fields.Integer(required=True)
     metres = fields.Float(required=True)
     grams = fields.Float(required=True)
 
 
 class YarnView(Schema):
+    """The yarn estimate (``materials.yarn_estimate``): the same numbers as the text's and the PDF's."""
+
     pieces = fields.List(fields.Nested(YarnPiece), required=True)
     stitches = fields.Integer(required=True)
     metres = fields.Float(required=True)
-    grams = fields.Float(required=True)
+    grams = fields.Float(required=True, metadata={"description": "of the chosen yarn"})
     loop_length_cm = fields.Float(required=True)
     metres_per_100g = fields.Float(required=True)
     assumption = fields.String(required=True)

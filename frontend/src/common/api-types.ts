@@ -6620,10 +6620,30 @@ export interface components {
             /** @description the version it was loaded at (409 if saved elsewhere since) */
             version: number;
         };
+        HandSection: {
+            heading: string;
+            /**
+             * @description what the section is: materials, gauge, measurements, abbreviations, notes, piece, finishing
+             * @enum {string}
+             */
+            kind: "materials" | "gauge" | "measurements" | "abbreviations" | "notes" | "piece" | "finishing";
+            lines: string[];
+        };
         HandView: {
-            sections: {
+            /** @description the abbreviations the text uses */
+            abbreviations: {
+                [key: string]: string;
+            };
+            materials: components["schemas"]["MaterialsView"];
+            /** @description each part, numbered from 1 */
+            parts: {
                 [key: string]: unknown;
             }[];
+            /** @description letter → the seam or marker it names */
+            seam_letters: {
+                [key: string]: string;
+            };
+            sections: components["schemas"]["HandSection"][];
             text: string;
         };
         Health: {
@@ -6984,6 +7004,24 @@ export interface components {
         MachineSeam: {
             continues: number[];
             run: number;
+        };
+        MaterialsView: {
+            /** @description of the chosen yarn */
+            grams: number;
+            metres: number;
+            metres_per_100g: number;
+            needle_mm: number;
+            needle_us: string;
+            notions: string[];
+            pieces: {
+                [key: string]: unknown;
+            }[];
+            /** @description Craft Yarn Council weight class */
+            weight_class: string;
+            /** @description its number, 0 (lace) – 7 (jumbo) */
+            weight_number: number;
+            /** @description rounded up */
+            yards: number;
         };
         Me: {
             admin: boolean;
@@ -8052,11 +8090,13 @@ export interface components {
         YarnPiece: {
             grams: number;
             metres: number;
+            /** @description numbered from 1, as in the text */
             piece: number;
             stitches: number;
         };
         YarnView: {
             assumption: string;
+            /** @description of the chosen yarn */
             grams: number;
             loop_length_cm: number;
             metres: number;

@@ -10,14 +10,18 @@ text can be checked against the graph it came from.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
+from ..defaults import DEFAULT_METRES_PER_100G
 from ..layout.labelling import LEANS
+from .materials import Materials, gauge_line, materials
+from .sections import SECTION_KINDS, Section
 from .stitches import KnitPattern, Row, Run
 
-__all__ = ["ABBREVIATIONS", "HandPattern", "hand_pattern", "parse_row"]
+__all__ = ["ABBREVIATIONS", "SECTION_KINDS", "HandPattern", "Section", "hand_pattern", "letter", "parse_row",
+           "seam_letters"]
 
 ABBREVIATIONS = {
     "k": "knit", "p": "purl", "k2tog": "knit 2 together (a right-leaning decrease)",
@@ -69,11 +73,59 @@ def _cable_token(kp: KnitPattern, s: int, wrong_side: bool) -> str:
 
 @dataclass
 class HandPattern:
-    sections: list[dict[str, Any]]
+    """The pattern: its text (every section, as a knitter reads it), the sections it is made of, the materials
+    (the one yarn estimate) and the letters of its seams and markers (letter → what it is)."""
+
     text: str
+    sections: list[Section]
+    materials: Materials
+    seam_letters: dict[str, str]
+    #: the parts' sections as data (part, piece, rows …), numbered from 1 as in the text
+    parts: list[dict[str, Any]] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"sections": self.sections, "text": self.text, "abbreviations": ABBREVIATIONS}
+        return {"text": self.text, "sections": [s.to_dict() for s in self.sections],
+                "materials": self.materials.to_dict(), "seam_letters": self.seam_letters, "parts": self.parts,
+                "abbreviations": ABBREVIATIONS}
+
+
+def letter(k: int) -> str:
+    """The k-th letter name (from 0): A … Z, then AA, AB … (a seam's or a marker's name)."""
+    out = ""
+    k += 1
+    while k:
+        k, r = divmod(k - 1, 26)
+        out = chr(ord("A") + r) + out
+    return out
+
+
+def marker_keys(kp: KnitPattern) -> list[tuple[int, int, int]]:
+    """The patch boundaries inside a course that get a marker, in the order the text first meets them: (piece,
+    patch before, patch after) in knitting order. The boundary at the start of a round is the beginning-of-round
+    marker, not lettered."""
+    out: list[tuple[int, int, int]] = []
+    for run in kp.runs:
+        for row in run.full_rows:
+            pats = [p for p, _ in row.segments]
+            for a, b in zip(pats, pats[1:], strict=False):
+                if (run.piece, a, b) not in out:
+                    out.append((run.piece, a, b))
+    return out
+
+
+def seam_letters(kp: KnitPattern) -> dict[str, str]:
+    """Letter → what it names: first the seams, in ``kp.seams`` order (seam k is ``letter(k)``: the schematic
+    letters them the same way), then the markers placed at patch boundaries (``marker_keys`` order). Each
+    description starts "Seam" or "Marker"."""
+    out: dict[str, str] = {}
+    for k, seam in enumerate(kp.seams):
+        x, y = seam["joins"]
+        out[letter(k)] = (f"Seam: the {x['edge']} of part {', '.join(map(str, x['parts']))} to the {y['edge']} of "
+                          f"part {', '.join(map(str, y['parts']))} ({seam['length_cm']:g} cm)")
+    n = len(kp.seams)
+    for j, (piece, a, b) in enumerate(marker_keys(kp)):
+        out[letter(n + j)] = f"Marker: piece {piece + 1}, where patch {a} ends and patch {b} begins"
+    return out
 
 
 def _tokens(kp: KnitPattern, row: Row, prev_loops: list[int], wrong_side: bool) -> list[str]:
@@ -196,12 +248,13 @@ def parse_row(text: str, width: int) -> tuple[int, int, int | None]:
     return ht + times * ut + tt, hm + times * um + tm, int(stated.group(1)) if stated else None
 
 
-def hand_pattern(kp: KnitPattern, title: str = "Knit pattern") -> HandPattern:
+def hand_pattern(kp: KnitPattern, title: str = "Knit pattern",
+                 metres_per_100g: float = DEFAULT_METRES_PER_100G) -> HandPattern:
     """The instructions of a stitch graph: one section per run, in the order they are worked."""
     g = kp.gauge
-    lines = [title, "", f"Gauge: {g.stitches_per_10cm:g} sts and {g.rows_per_10cm:g} rows to 10 cm in stockinette.",
-             f"Yarn: about {kp.yarn()['metres']:.0f} m ({kp.yarn()['grams']:.0f} g of a yarn of "
-             f"{kp.yarn()['metres_per_100g']:.0f} m per 100 g).", ""]
+    mat = materials(kp, metres_per_100g, markers=len(marker_keys(kp)) + 1,
+                    circular=any(r.closed for r in kp.runs))
+    lines = [title, "", "MATERIALS", *mat.lines(), "", "GAUGE", gauge_line(g), ""]
     sections: list[dict[str, Any]] = []
     children: dict[int, int] = {}
     for par in kp.parents:
@@ -289,4 +342,6 @@ def hand_pattern(kp: KnitPattern, title: str = "Knit pattern") -> HandPattern:
                    for t in re.findall(r"\bC\d[FB]p?\b", row)})
     if used:
         lines.insert(4, "Cables: " + "; ".join(f"{c} = {ABBREVIATIONS[c]}" for c in used) + ".")
-    return HandPattern(sections, "\n".join(lines) + "\n")
+    out = [Section("Materials", mat.lines(), "materials"), Section("Gauge", [gauge_line(g)], "gauge")]
+    out += [Section(f"Part {sec['part']}", sec["rows"], "piece") for sec in sections]
+    return HandPattern("\n".join(lines) + "\n", out, mat, seam_letters(kp), parts=sections)

@@ -144,20 +144,10 @@ class KnitPattern:
         return len(self.kind)
 
     def yarn(self, metres_per_100g: float = DEFAULT_METRES_PER_100G) -> dict[str, Any]:
-        """Yarn length and weight per piece and in total (the seed's future work: quantify material use)."""
-        loop = self.gauge.loop_length_cm()
-        per_piece: dict[int, int] = {}
-        for run in self.runs:
-            per_piece[run.piece] = per_piece.get(run.piece, 0) + sum(r.count for r in run.rows)
-        pieces = [{"piece": p, "stitches": n, "metres": round(n * loop / 100, 2),
-                   "grams": round(n * loop / 100 / metres_per_100g * 100, 1)} for p, n in sorted(per_piece.items())]
-        total = sum(p["stitches"] for p in pieces)
-        return {"pieces": pieces, "stitches": total, "metres": round(total * loop / 100, 2),
-                "grams": round(total * loop / 100 / metres_per_100g * 100, 1),
-                "loop_length_cm": round(loop, 3), "metres_per_100g": metres_per_100g,
-                "assumption": ("yarn per stitch from the gauge by Munden's dry-relaxed plain-knit relations "
-                               f"(courses/cm × loop = {MUNDEN_KC}, wales/cm × loop = {MUNDEN_KW}; Munden 1959), "
-                               "the same for every texture; seams, tails and swatches not counted")}
+        """Yarn length and weight per piece and in total: :func:`materials.yarn_estimate` (the one estimate)."""
+        from .materials import yarn_estimate
+
+        return yarn_estimate(self, metres_per_100g)
 
 
 # --- courses and runs -----------------------------------------------------------------------------------------
