@@ -1,8 +1,10 @@
-"""The knit-template page in real Chromium, clicked as a knitter would (issue 20): load the hat, place its crown rule
-by clicking (the budget says what is missing until then), mesh it, label a texture and decreases, complete the
-labelling, generate the pattern and download its knitout and PDF; reload and find the design (its stored layout
-read by id); upload Spot, place two C1 by clicking, mesh it, forbid every seam and see why its pattern fails.
-Screenshots (desktop and 390 px) go to the test artifacts; timings are printed."""
+"""The knit-template page in real Chromium, used as a knitter would (issues 20, 33): open the hat, which comes with
+its crown rule placed (no click on the view), mesh it, label a texture and decreases, complete the labelling,
+generate the pattern, see its materials, schematic and a chart large enough to read, download its knitout and PDF;
+reload and find the design and its shape (its stored layout read by id); at 390 px the view and the controls are
+within reach; a stitch-patch size out of the server's bounds is refused at its field; a rule is placed with the
+keyboard, then by clicking and dragging; upload Spot, place two C1 by clicking, mesh it, forbid every seam and see
+why its pattern fails. Screenshots (1280×800 and 390×844) go to the test artifacts; timings are printed here."""
 
 from __future__ import annotations
 
@@ -24,7 +26,7 @@ JOB_WAIT_MS = 240_000  # a meshing or pattern job on a shared 2-core machine: ge
 
 @pytest.fixture
 def knit(browser, request):
-    with mode_page(browser, request, viewport={"width": 1280, "height": 900}, accept_downloads=True) as pg:
+    with mode_page(browser, request, viewport={"width": 1280, "height": 800}, accept_downloads=True) as pg:
         pg.goto("/knit/")
         yield pg
 
@@ -41,21 +43,16 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
     shot(page, "knit-empty-desktop.png")
     page.get_by_label("Start from a shape").select_option("hat")
     expect(page.get_by_test_id("mesh-summary")).to_contain_text("1 opening")
+    # a hat is a disc (χ 1): it needs one closing rule, and comes with it placed at the crown — nothing to click
     budget = page.get_by_test_id("budget")
-    expect(budget).to_have_text("χ = 1: add 1 more contraction")  # a hat is a disc: it needs one closing rule
-    expect(page.get_by_role("button", name="Mesh it")).to_be_disabled()
-
-    # the crown rule from the illustrated menu, placed by a click on the crown (seen from above: the middle)
-    page.get_by_role("button", name="Close with a flat patch (a crown) (C3)").click()
-    page.get_by_role("group", name="View from").get_by_role("button", name="top").click()
-    t0 = time.perf_counter()
-    _click_view(page, 0.5, 0.5)
     expect(budget).to_have_text(re.compile(r"χ = 1: the rules add up \(C3\)"))
-    print(f"\n[knit] click → rule placed and the budget updated: {time.perf_counter() - t0:.2f} s")
+    expect(page.get_by_test_id("suggested-note")).to_contain_text("suggested rules are placed (C3)")
     placed = page.get_by_role("list", name="Placed rules").inner_text()
     x, y, z = (float(v) for v in re.search(r"at \(([-\d.]+), ([-\d.]+), ([-\d.]+)\) cm", placed).groups())
     assert abs(x) < 1.5 and abs(y) < 1.5 and z > 9.5, placed  # the crown of a 10 cm hemisphere: (0, 0, 10)
-    shot(page, "knit-composition-desktop.png")
+    expect(page.get_by_label("Start from a shape")).to_have_value("hat")  # the picker says what is loaded
+    expect(page.get_by_role("button", name="Mesh it")).to_be_enabled()
+    shot(page, "knit-composition-desktop.png", full_page=False)
 
     page.get_by_role("button", name="Turn the view").click()
     t0 = time.perf_counter()
@@ -64,8 +61,9 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
     summary.wait_for(timeout=JOB_WAIT_MS)
     print(f"[knit] hat meshing job, click → layout drawn: {time.perf_counter() - t0:.1f} s")
     text = summary.inner_text()
-    patches = int(re.search(r"in (\d+) patches", text).group(1))
-    assert "χ = 1" in text and "no helix" in text and patches >= 2, text
+    patches = int(re.search(r"^(\d+) patches of [\d,]+ stitch patches", text).group(1))
+    assert "no row spirals" in text and patches >= 2, text
+    assert not re.search(r"\d s\b|\bms\b|grid_map|field \d", page.locator("main").inner_text()), "developer text"
     shot(page, "knit-layout-desktop.png")
 
     # label: a rib texture on one patch, decreases on another; the check answers at once
@@ -80,7 +78,7 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
     expect(knittable).to_contain_text("Knittable")
     # completing keeps what the knitter chose
     expect(page.get_by_role("button", name=re.compile(r"^Patch 0 .*rib-2x2"))).to_be_visible()
-    expect(page.get_by_role("button", name=re.compile(r"^Patch 1 .*incdec"))).to_be_visible()
+    expect(page.get_by_role("button", name=re.compile(r"^Patch 1 .*increases / decreases"))).to_be_visible()
     shot(page, "knit-labels-desktop.png")
 
     t0 = time.perf_counter()
@@ -95,6 +93,20 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
     # parts counted from 1, as the notes and the hand text count them
     expect(page.get_by_test_id("program")).to_contain_text("knitout of parts 1, 2")
     assert re.search(r"yarn: about \d+ m", result.inner_text())
+    # before any download: what to buy (yarn weight, metres and grams of the chosen yarn, needle size) and the
+    # schematic of the pieces
+    materials = page.get_by_test_id("materials")
+    expect(materials).to_contain_text(re.compile(r"weight \(\d\), [\d,]+ m / [\d,]+ yd = [\d,]+ g of a yarn of 200 m"))
+    expect(materials).to_contain_text(re.compile(r"Needles\s*[\d.]+ mm \(US"))
+    schematic = page.get_by_test_id("schematic").locator("img")
+    expect(schematic).to_be_visible()
+    assert schematic.evaluate("i => i.naturalWidth") > 0
+    # the chart opens at twice its drawn size (its 8 px stitches and legend 16 px), and zooms in steps
+    chart = page.get_by_role("img", name="Chart of part 1")
+    expect(page.get_by_test_id("chart-zoom").first).to_have_text("200 %")
+    assert chart.evaluate("i => i.naturalWidth > 0 && Math.abs(i.width / i.naturalWidth - 2) < 0.01")
+    page.get_by_role("button", name="Zoom into the chart of part 1").click()
+    expect(page.get_by_test_id("chart-zoom").first).to_have_text("300 %")
     with page.expect_download() as dl:
         page.get_by_role("link", name=re.compile(r"^knitout of part")).first.click()
     knitout = dl.value.path().read_text()
@@ -114,10 +126,25 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
     assert "?design=" in page.url
     page.reload()
     expect(page.get_by_label("Design name")).to_have_value("Rib hat")
+    expect(page.get_by_label("Start from a shape")).to_have_value("hat")
     page.get_by_test_id("layout-summary").wait_for(timeout=JOB_WAIT_MS)
     expect(page.get_by_role("button", name=re.compile(r"^Patch 0 .*rib-2x2"))).to_be_visible()
 
     with mode_page(browser, request, viewport={"width": 390, "height": 844}) as phone:
+        # a first visit on a phone: the view is on the first screen, and what a first mesh needs is within reach
+        phone.goto("/knit/")
+        phone.get_by_label("Start from a shape").select_option("hat")
+        expect(phone.get_by_test_id("budget")).to_contain_text("the rules add up (C3)")
+        view = phone.get_by_test_id("knit-view").bounding_box()
+        assert view["y"] < 844 * 0.6 and view["x"] >= 0 and view["x"] + view["width"] <= 390, view
+        shot(phone, "knit-hat-phone.png", full_page=False)
+        phone.get_by_role("button", name="Close with a flat patch (a crown) (C3)").click()
+        for control in (phone.get_by_role("group", name="Places for C3").get_by_role("button").first,
+                        phone.get_by_label("Stitch-patch size (cm)"), phone.get_by_role("button", name="Mesh it")):
+            control.scroll_into_view_if_needed()
+            box = control.bounding_box()
+            assert box["x"] >= 0 and box["x"] + box["width"] <= 390, box
+        expect(phone.get_by_role("button", name="Mesh it")).to_be_enabled()
         phone.goto(page.url)
         phone.get_by_test_id("layout-summary").wait_for(timeout=JOB_WAIT_MS)
         width = phone.evaluate("document.documentElement.scrollWidth")
@@ -157,7 +184,8 @@ def test_upload_spot_place_two_line_seams_by_clicking_and_mesh_it(knit, tmp_path
     for i in (1, 2):
         page.get_by_label(f"Axis of rule {i}").select_option("x")
     page.get_by_role("button", name="Turn the view").click()
-    page.get_by_label("Grid size (cm)").fill("1.5")
+    expect(page.get_by_label("Start from a shape")).to_have_value("(own mesh)")
+    page.get_by_label("Stitch-patch size (cm)").fill("1.5")
     t0 = time.perf_counter()
     page.get_by_role("button", name="Mesh it").click()
     layout = page.get_by_test_id("layout-summary")
@@ -188,8 +216,38 @@ def test_upload_spot_place_two_line_seams_by_clicking_and_mesh_it(knit, tmp_path
 def test_a_hat_in_three_sizes_is_one_template_and_its_rule_can_be_dragged(knit):
     page = knit
     page.get_by_label("Start from a shape").select_option("hat")
-    page.get_by_role("button", name=re.compile(r"^Use this shape's suggested composition")).click()
-    expect(page.get_by_test_id("budget")).to_contain_text("the rules add up (C3)")
+    budget = page.get_by_test_id("budget")
+    expect(budget).to_contain_text("the rules add up (C3)")
+    mesh_it = page.get_by_role("button", name="Mesh it")
+    # a stitch-patch size out of the server's bounds (0.01–1000 cm, its OpenAPI document) is refused at the field,
+    # in the label's words, and nothing can be meshed until it is corrected
+    size, error = page.get_by_label("Stitch-patch size (cm)"), page.get_by_test_id("grid-error")
+    for bad in ("0", "-1", "1e9"):
+        size.fill(bad)
+        expect(error).to_have_text(f"The stitch-patch size must be from 0.01 to 1,000 cm; {bad} is not.")
+        expect(size).to_have_attribute("aria-invalid", "true")
+        expect(mesh_it).to_be_disabled()
+    size.fill("")
+    expect(error).to_contain_text("The stitch-patch size must be a number")
+    size.fill("2")
+    expect(error).to_be_hidden()
+    expect(mesh_it).to_be_enabled()
+    # without a pointer: the suggested rule taken away, then the crown rule chosen and placed from the list of places
+    page.get_by_role("button", name="Remove rule 1").focus()
+    page.keyboard.press("Enter")
+    expect(budget).to_have_text("χ = 1: add 1 more contraction")
+    expect(mesh_it).to_be_disabled()
+    page.get_by_role("button", name="Close with a flat patch (a crown) (C3)").focus()
+    page.keyboard.press("Enter")
+    places = page.get_by_role("group", name="Places for C3")
+    expect(places.get_by_role("button").first).to_contain_text("where this shape suggests")
+    expect(places).to_contain_text("the top")  # the hat's top is its crown: offered once
+    places.get_by_role("button").first.focus()  # after the rules in the tab order
+    page.keyboard.press("Enter")  # the first place: the one the shape suggests
+    expect(budget).to_contain_text("the rules add up (C3)")
+    expect(page.get_by_role("list", name="Placed rules")).to_contain_text("at (0.0, 0.0, 10.0) cm")
+    shot(page, "knit-places-desktop.png", full_page=False)
+    page.get_by_role("button", name="Turn the view").click()
     # drag the placed crown rule a little: it follows the pointer over the surface
     page.get_by_role("group", name="View from").get_by_role("button", name="top").click()
     before = page.get_by_role("list", name="Placed rules").inner_text()

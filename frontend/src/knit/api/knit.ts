@@ -81,6 +81,7 @@ export const startPattern = (layoutId: string, labels: Labels, gauge: string, me
     body: { layout_id: layoutId, labels, gauge, metres_per_100g: metresPer100g },
   })
 export const pdfUrl = (job: string) => `/api/knit/patterns/${job}/instructions.pdf`
+export const schematicUrl = (job: string) => `/api/knit/patterns/${job}/schematic.svg`
 export const chartUrl = (job: string, run: number) => `/api/knit/patterns/${job}/charts/${run}.svg`
 export const knitoutUrl = (job: string, run: number) => `/api/knit/patterns/${job}/knitout/${run}.k`
 

@@ -1,6 +1,6 @@
 import { useQuery, useQueryClient } from '@tanstack/react-query'
 import { useCallback, useEffect, useMemo, useRef, useState } from 'react'
-import { errorText } from '@/common/api-client'
+import { errorText, request } from '@/common/api-client'
 import { JobProgress } from '@/common/job-progress'
 import { useJob } from '@/common/use-job'
 import {
@@ -30,6 +30,8 @@ import {
 } from '../api/knit'
 import { morphAt, sameTriangles } from '../model/morph'
 import { budgetMessage, mirrored, onPlane, thinned } from '../model/composition'
+import { boundsFrom, numberProblem, serverFieldError } from '../model/limits'
+import { rulePlaces } from '../model/places'
 import { KnitView, type Marker, type Mode, PATCH_COLOURS, type Polyline } from './knit-view'
 import { LabellingPanel } from './labelling-panel'
 import { PatternPanel } from './pattern-panel'
@@ -46,13 +48,15 @@ const DRAW_LABEL: Record<DrawKind, string> = {
 export function KnitApp() {
   const vocabulary = useQuery({ queryKey: ['knit', 'vocabulary'], queryFn: getVocabulary, staleTime: Infinity })
   const designs = useQuery({ queryKey: ['knit', 'designs'], queryFn: listSavedDesigns })
+  // the bounds the server validates the numbers with, from its OpenAPI document (the schemas' one definition)
+  const openapi = useQuery({ queryKey: ['openapi'], queryFn: () => request<unknown>('/api/openapi.json'), staleTime: Infinity })
   const queryClient = useQueryClient()
   const [mesh, setMesh] = useState<MeshSummary | null>(null)
   const [geometry, setGeometry] = useState<MeshGeometry | null>(null)
   const [source, setSource] = useState<{ file: File; scale: number } | null>(null)
   const [annotations, setAnnotations] = useState<Annotations>({ rules: [] })
   const [suggested, setSuggested] = useState<Annotations | null>(null)
-  const [gridCm, setGridCm] = useState(2)
+  const [gridText, setGridText] = useState('2')
   const [chosenRule, setChosenRule] = useState<string | null>(null)
   const [drawKind, setDrawKind] = useState<DrawKind | null>(null)
   const [symmetryAxis, setSymmetryAxis] = useState<'off' | 'x' | 'y'>('off')
@@ -60,14 +64,13 @@ export function KnitApp() {
   const [problem, setProblem] = useState<string | null>(null)
   const [labels, setLabels] = useState<Labels>({})
   const [gauge, setGauge] = useState('22x30')
-  const [metres, setMetres] = useState(200)
+  const [metresText, setMetresText] = useState('200')
   const [namedPatches, setNamedPatches] = useState<number[]>([])
   const [selectedPatch, setSelectedPatch] = useState<number | null>(null)
   const [name, setName] = useState('My knit')
   const [saved, setSaved] = useState<{ id: string; version: number } | null>(null)
   const [saveState, setSaveState] = useState<{ ok: boolean; text: string } | null>(null)
   const [height, setHeight] = useState('')
-  const [timings, setTimings] = useState<Record<string, number>>({})
   // sizes of one template (the same triangles at other scales): previewed with a slider, meshed as one layout
   const [sizes, setSizes] = useState<{ mesh: MeshSummary; geometry: MeshGeometry; sizeCm: number }[]>([])
   const [morph, setMorph] = useState(0)
@@ -79,21 +82,30 @@ export function KnitApp() {
   // outlives the job that made it)
   const [openedLayoutId, setOpenedLayoutId] = useState<string | null>(null)
   const patternJob = useJob<PatternResult>()
-  const clickedAt = useRef<number | null>(null)
   const layoutId = layoutJob.result?.layout_id ?? openedLayoutId
   const layoutQuery = useQuery({
     queryKey: ['knit', 'layout', layoutId], queryFn: () => getLayout(layoutId!), enabled: layoutId !== null, staleTime: Infinity,
   })
   const layout = layoutId !== null ? layoutQuery.data ?? null : null
 
+  // the numbers as typed, checked at their fields against the server's bounds; a request only with valid ones
+  const gridBounds = useMemo(() => boundsFrom(openapi.data, 'LayoutParams', 'grid_cm'), [openapi.data])
+  const gridProblem = numberProblem(gridText, gridBounds, 'The stitch-patch size', 'cm')
+  const gridCm = gridProblem ? null : Number(gridText)
+  const metresBounds = useMemo(() => boundsFrom(openapi.data, 'PatternParams', 'metres_per_100g'), [openapi.data])
+  const metresProblem = numberProblem(metresText, metresBounds, 'The yarn’s metres per 100 g', 'm')
+  const metres = metresProblem ? null : Number(metresText)
+
   const chi = mesh?.euler_characteristic ?? 0
   const box = mesh?.bounding_box_cm
+  // what drawing and the axis handles go by while the size field is being corrected: a twentieth of the shape
+  const drawGrid = gridCm ?? (box ? Math.max(...box.size) / 20 : 1)
   const symmetry = useMemo(() => {
     if (symmetryAxis === 'off' || !box) return null
     const centre = box.min.map((v, i) => (v + box.max[i]) / 2)
     return { point: centre, normal: symmetryAxis === 'x' ? [1, 0, 0] : [0, 1, 0] }
   }, [symmetryAxis, box])
-  const rulesDoc = useMemo<Annotations>(() => ({ ...annotations, grid_cm: gridCm, symmetry }), [annotations, gridCm, symmetry])
+  const rulesDoc = useMemo<Annotations>(() => ({ ...annotations, grid_cm: gridCm ?? undefined, symmetry }), [annotations, gridCm, symmetry])
 
   // every rule with its mirror image (the server mirrors the same way): what the budget counts
   const placedCodes = useMemo(() => {
@@ -112,11 +124,6 @@ export function KnitApp() {
         (c) => {
           if (ctl.signal.aborted) return
           setServer({ ok: c.ok, problems: c.problems })
-          if (clickedAt.current !== null) {
-            const ms = performance.now() - clickedAt.current
-            clickedAt.current = null
-            setTimings((t) => ({ ...t, 'click → rule placed and checked': ms }))
-          }
         },
         (e) => !ctl.signal.aborted && setServer({ ok: false, problems: [errorText(e)] }),
       )
@@ -155,10 +162,12 @@ export function KnitApp() {
     setProblem(null)
     try {
       const made = await createFixtureMesh(fixture)
+      const s = made.annotations as unknown as Annotations
       setSource(null)
-      setAnnotations({ rules: [] })
-      setSuggested(made.annotations as unknown as Annotations)
-      setGridCm(Number((made.annotations as { grid_cm?: number }).grid_cm ?? 2))
+      // the shape comes with the composition it is meant for, placed: a first mesh needs no click on the view
+      setAnnotations(suggestedAnnotations(s))
+      setSuggested(s)
+      setGridText(String(s.grid_cm ?? 2))
       resetDownstream()
       await showMesh(made.mesh)
     } catch (e) {
@@ -240,11 +249,10 @@ export function KnitApp() {
 
   const place = (at: number[]) => {
     if (!chosenRule) return
-    clickedAt.current = performance.now()
     setAnnotations((a) => ({ ...a, rules: [...a.rules, { rule: chosenRule, at } satisfies PlacedRule] }))
   }
   const draw = (points: number[][]) => {
-    const step = Math.max(gridCm / 2, 0.2)
+    const step = Math.max(drawGrid / 2, 0.2)
     const pts = thinned(points, step)
     if (pts.length < 2 || !drawKind) return
     setAnnotations((a) =>
@@ -270,7 +278,7 @@ export function KnitApp() {
       }),
     }))
   }
-  const axisReach = Math.max(gridCm * 1.5, box ? Math.max(...box.size) / 12 : 1)
+  const axisReach = Math.max(drawGrid * 1.5, box ? Math.max(...box.size) / 12 : 1)
 
   const mode: Mode = chosenRule ? 'place' : drawKind ? 'draw' : 'orbit'
   const markers: Marker[] = useMemo(() => {
@@ -300,29 +308,21 @@ export function KnitApp() {
   }, [annotations.strokes, annotations.seams, annotations.features, layout])
 
   const meshIt = () => {
-    if (!mesh) return
+    if (!mesh || gridCm === null) return
     resetLayout()
     setOpenedLayoutId(null)
-    layoutTimer.current = performance.now()
     void layoutJob.start(() => startLayout(mesh.id, rulesDoc, gridCm))
   }
-  const layoutTimer = useRef<number | null>(null)
-  useEffect(() => {
-    if (layout && layoutTimer.current !== null) {
-      const ms = performance.now() - layoutTimer.current
-      layoutTimer.current = null
-      setTimings((t) => ({ ...t, 'meshing job, click → layout drawn': ms }))
-    }
-  }, [layout])
 
   const generate = () => {
-    if (!layoutId) return
+    if (!layoutId || metres === null) return
     void patternJob.start(() => startPattern(layoutId, labels, gauge, metres))
   }
 
   // saved designs: the address names the design, so a reload (or another browser) opens it
   const save = async () => {
-    const body = { name, mesh_id: mesh?.id ?? null, annotations: rulesDoc, layout_id: layout ? layoutId : null, labels, gauge, metres_per_100g: metres }
+    const body = { name, mesh_id: mesh?.id ?? null, annotations: rulesDoc, layout_id: layout ? layoutId : null, labels, gauge,
+      ...(metres !== null ? { metres_per_100g: metres } : {}) }
     try {
       const d = saved ? await saveSavedDesign(saved.id, saved.version, body) : await createSavedDesign(body)
       setSaved({ id: d.id, version: d.version })
@@ -340,11 +340,13 @@ export function KnitApp() {
       setName(d.name)
       const a = d.annotations as unknown as Annotations
       setAnnotations({ rules: a.rules ?? [], strokes: a.strokes, seams: a.seams, features: a.features })
-      setGridCm(a.grid_cm ?? 2)
+      setGridText(String(a.grid_cm ?? 2))
       setSymmetryAxis(a.symmetry ? (a.symmetry.normal[0] ? 'x' : 'y') : 'off')
       setLabels(d.labels as Labels)
       setGauge(d.gauge)
-      setMetres(d.metres_per_100g)
+      setMetresText(String(d.metres_per_100g))
+      setSource(null)
+      setSuggested(null)
       history.replaceState(null, '', `?design=${d.id}`)
       if (d.mesh_id) await showMesh(await getMesh(d.mesh_id))
       layoutJob.reset()
@@ -364,16 +366,33 @@ export function KnitApp() {
   }, [open])
 
   const rules = vocabulary.data?.rules ?? []
+  const fixtures = vocabulary.data?.fixtures ?? []
   const chosenTitle = rules.find((r) => r.code === chosenRule)?.title
+  // the shape picker shows what is loaded: a shape from the list (also when a saved design brought it back), or
+  // the person's own mesh
+  const loadedFixture = mesh && !source ? fixtures.find((f) => mesh.name === `${f.name}.obj`) : undefined
+  const pickerValue = loadedFixture?.name ?? (mesh ? OWN_MESH : '')
+  const placedSuggestion = suggested !== null && suggested.rules.length > 0 &&
+    JSON.stringify(annotations.rules) === JSON.stringify(suggested.rules)
+  // where the chosen rule can go, for a keyboard (or a finger that cannot reach the view)
+  const places = useMemo(() => {
+    if (!chosenRule || !geometry) return []
+    const mine = (suggested?.rules ?? []).filter((r) => r.rule === chosenRule).map((r) => r.at)
+    return rulePlaces(geometry.vertices, geometry.triangles, mine, drawGrid)
+  }, [chosenRule, geometry, suggested, drawGrid])
+  const gridServerError = serverFieldError(layoutJob.error?.problem.errors, 'grid_cm') ??
+    serverFieldError(templateJob.error?.problem.errors, 'grid_cm')
+  const meshBlocked = !mesh || gridProblem !== null || (budget !== null && !budget.ok)
   return (
     <div className="knit-app">
       <section className="card knit-scene" aria-label="Shape">
         <div className="knit-toolbar">
-          <select aria-label="Start from a shape" value="" onChange={(e) => e.target.value && void pickFixture(e.target.value)}>
-            <option value="">Start from a shape…</option>
-            {(vocabulary.data?.fixtures ?? []).map((f) => (
+          <select aria-label="Start from a shape" value={pickerValue} onChange={(e) => e.target.value && e.target.value !== OWN_MESH && void pickFixture(e.target.value)}>
+            {!mesh && <option value="">Start from a shape…</option>}
+            {fixtures.map((f) => (
               <option key={f.name} value={f.name}>{f.title}</option>
             ))}
+            {mesh && !loadedFixture && <option value={OWN_MESH} disabled>{mesh.name} (your mesh)</option>}
           </select>
           <UploadMesh onFile={(f, unit) => void upload(f, UNITS_TO_CM[unit])} />
         </div>
@@ -386,6 +405,48 @@ export function KnitApp() {
             {mesh.notes.length ? `Clean-up: ${mesh.notes.join('; ')}.` : 'Nothing needed cleaning up.'}
           </p>
         )}
+        <KnitView geometry={shownGeometry} layout={shownLayout} markers={markers} lines={lines} mode={mode}
+          onPlace={place} onDraw={draw} onMove={move} onPickPatch={setSelectedPatch}
+          selectedPatch={selectedPatch} namedPatches={namedPatches} />
+        {sizes.length > 1 && (
+          <label className="field inline morph">
+            size {morphLabel(sizes.map((v) => v.sizeCm), morph)}
+            <input type="range" aria-label="Morph between sizes" min={0} max={sizes.length - 1} step={0.05} value={morph}
+              onChange={(e) => setMorph(Number(e.target.value))} />
+          </label>
+        )}
+        <p className="knit-hint" role="status">
+          {chosenRule
+            ? `Click on the shape where “${chosenTitle}” goes, or choose a place in the list beside the rules.`
+            : drawKind
+              ? `Drag on the shape to draw ${DRAW_LABEL[drawKind]}.`
+              : mesh
+                ? layout ? 'Click a patch to label it (or open it in the list); drag to turn the view.' : 'Choose a rule, then click on the shape or choose a place to put it; drag a placed rule to move it.'
+                : 'Start from a shape, or upload a mesh (OBJ, PLY, STL, OFF).'}
+        </p>
+        {budget && (
+          <p className={budget.ok ? 'budget ok' : 'budget missing'} data-testid="budget" role="status">{budget.text}</p>
+        )}
+        {server && !server.ok && server.problems.length > 0 && !(budget && !budget.ok && server.problems.length === 1) && (
+          <ul className="refusal" aria-label="Composition problems">{server.problems.map((p) => <li key={p}>{p}</li>)}</ul>
+        )}
+        <div className="knit-toolbar" role="group" aria-label="What a click does">
+          <button type="button" aria-pressed={mode === 'orbit'} onClick={() => { setChosenRule(null); setDrawKind(null) }}>Turn the view</button>
+          {(Object.keys(DRAW_LABEL) as DrawKind[]).map((k) => (
+            <button key={k} type="button" aria-pressed={drawKind === k} disabled={!mesh}
+              onClick={() => { setChosenRule(null); setDrawKind(drawKind === k ? null : k) }}>
+              Draw {DRAW_LABEL[k]}
+            </button>
+          ))}
+          <label className="field inline">
+            symmetry
+            <select aria-label="Symmetry" value={symmetryAxis} onChange={(e) => setSymmetryAxis(e.target.value as 'off' | 'x' | 'y')}>
+              <option value="off">off</option>
+              <option value="x">mirror left ↔ right (x)</option>
+              <option value="y">mirror front ↔ back (y)</option>
+            </select>
+          </label>
+        </div>
         {mesh && (
           <div className="knit-toolbar">
             <label className="field inline">
@@ -408,58 +469,32 @@ export function KnitApp() {
               onClick={() => { setSizes([]); setMorph(0) }}>Forget the sizes</button>
           </p>
         )}
-        <div className="knit-toolbar" role="group" aria-label="What a click does">
-          <button type="button" aria-pressed={mode === 'orbit'} onClick={() => { setChosenRule(null); setDrawKind(null) }}>Turn the view</button>
-          {(Object.keys(DRAW_LABEL) as DrawKind[]).map((k) => (
-            <button key={k} type="button" aria-pressed={drawKind === k} disabled={!mesh}
-              onClick={() => { setChosenRule(null); setDrawKind(drawKind === k ? null : k) }}>
-              Draw {DRAW_LABEL[k]}
-            </button>
-          ))}
-          <label className="field inline">
-            symmetry
-            <select aria-label="Symmetry" value={symmetryAxis} onChange={(e) => setSymmetryAxis(e.target.value as 'off' | 'x' | 'y')}>
-              <option value="off">off</option>
-              <option value="x">mirror left ↔ right (x)</option>
-              <option value="y">mirror front ↔ back (y)</option>
-            </select>
-          </label>
-        </div>
-        {sizes.length > 1 && (
-          <label className="field inline morph">
-            size {morphLabel(sizes.map((v) => v.sizeCm), morph)}
-            <input type="range" aria-label="Morph between sizes" min={0} max={sizes.length - 1} step={0.05} value={morph}
-              onChange={(e) => setMorph(Number(e.target.value))} />
-          </label>
-        )}
-        <KnitView geometry={shownGeometry} layout={shownLayout} markers={markers} lines={lines} mode={mode}
-          onPlace={place} onDraw={draw} onMove={move} onPickPatch={setSelectedPatch}
-          selectedPatch={selectedPatch} namedPatches={namedPatches} />
-        <p className="knit-hint" role="status">
-          {chosenRule
-            ? `Click on the shape where “${chosenTitle}” goes.`
-            : drawKind
-              ? `Drag on the shape to draw ${DRAW_LABEL[drawKind]}.`
-              : mesh
-                ? layout ? 'Click a patch to label it; drag to turn the view.' : 'Choose a rule below, then click on the shape to place it; drag a placed rule to move it.'
-                : 'Start from a shape, or upload a mesh (OBJ, PLY, STL, OFF).'}
-        </p>
-        {budget && (
-          <p className={budget.ok ? 'budget ok' : 'budget missing'} data-testid="budget" role="status">{budget.text}</p>
-        )}
-        {server && !server.ok && server.problems.length > 0 && !(budget && !budget.ok && server.problems.length === 1) && (
-          <ul className="refusal" aria-label="Composition problems">{server.problems.map((p) => <li key={p}>{p}</li>)}</ul>
-        )}
       </section>
 
       <section className="card knit-compose" aria-label="Composition">
         <h2>Composition</h2>
+        {placedSuggestion && (
+          <p className="muted" data-testid="suggested-note">
+            This shape’s suggested rules are placed ({suggested!.rules.map((r) => r.rule).join(', ')}): mesh it as it is,
+            or move, remove and add rules.
+          </p>
+        )}
         {suggested && suggested.rules.length > 0 && annotations.rules.length === 0 && (
-          <button type="button" className="link" onClick={() => setAnnotations({ ...suggested, rules: suggested.rules })}>
-            Use this shape's suggested composition ({suggested.rules.map((r) => r.rule).join(', ')})
+          <button type="button" onClick={() => setAnnotations(suggestedAnnotations(suggested))}>
+            Place the suggested rules ({suggested.rules.map((r) => r.rule).join(', ')})
           </button>
         )}
         <RuleMenu rules={rules} chosen={chosenRule} onChoose={(c) => { setDrawKind(null); setChosenRule(c) }} />
+        {chosenRule && places.length > 0 && (
+          <div className="places" role="group" aria-label={`Places for ${chosenRule}`}>
+            <span className="muted">Place {chosenRule} at:</span>
+            {places.map((p) => (
+              <button key={p.key} type="button" onClick={() => place(p.at)}>
+                {p.name} <span className="muted">({p.at.map((v) => v.toFixed(1)).join(', ')}) cm</span>
+              </button>
+            ))}
+          </div>
+        )}
         {annotations.rules.length > 0 && (
           <ol className="placed" aria-label="Placed rules">
             {annotations.rules.map((r, i) => (
@@ -472,7 +507,8 @@ export function KnitApp() {
                   <option value="y">along y</option>
                   <option value="z">along z</option>
                 </select>{' '}
-                <button type="button" className="link" onClick={() => setAnnotations((a) => ({ ...a, rules: a.rules.filter((_, j) => j !== i) }))}>
+                <button type="button" className="link" aria-label={`Remove rule ${i + 1}`}
+                  onClick={() => setAnnotations((a) => ({ ...a, rules: a.rules.filter((_, j) => j !== i) }))}>
                   remove
                 </button>
               </li>
@@ -502,32 +538,37 @@ export function KnitApp() {
         <div className="knit-toolbar">
           <label className="field inline">
             stitch-patch size (cm)
-            <input aria-label="Grid size (cm)" type="number" min={0.2} step={0.5} value={gridCm} onChange={(e) => setGridCm(Number(e.target.value))} />
+            <input aria-label="Stitch-patch size (cm)" type="number" step={0.5} value={gridText}
+              min={gridBounds.min} max={gridBounds.max} aria-invalid={gridProblem !== null || gridServerError !== null}
+              aria-describedby="grid-error" onChange={(e) => setGridText(e.target.value)} />
           </label>
-          <button type="button" onClick={meshIt} disabled={!mesh || (budget !== null && !budget.ok)}>Mesh it</button>
+          <button type="button" onClick={meshIt} disabled={meshBlocked}>Mesh it</button>
           {sizes.length > 1 && (
-            <button type="button" disabled={budget !== null && !budget.ok}
+            <button type="button" disabled={meshBlocked}
               onClick={() => {
                 // the composition is placed on the first mesh: the one the rules were clicked on
                 const ids = [mesh!.id, ...sizes.map((v) => v.mesh.id).filter((id) => id !== mesh!.id)]
                 templateIds.current = ids
-                void templateJob.start(() => startTemplate(ids, rulesDoc, gridCm))
+                void templateJob.start(() => startTemplate(ids, rulesDoc, gridCm!))
               }}>
               Mesh all {sizes.length} sizes as one template
             </button>
           )}
         </div>
+        <p id="grid-error" className="field-error" role="alert" data-testid="grid-error">
+          {gridProblem ?? (gridServerError ? `The stitch-patch size: ${gridServerError}` : '')}
+        </p>
         {sizes.length > 1 && <JobProgress job={templateJob.job} onCancel={() => void templateJob.cancel()} />}
-        {templateJob.error && <p className="refusal" role="alert">{errorText(templateJob.error)}</p>}
+        {templateJob.error && !gridServerError && <p className="refusal" role="alert">{errorText(templateJob.error)}</p>}
         {template && sizes.length > 1 && (
           <p className="layout-summary" data-testid="template-summary">
-            <strong>One layout for {template.variations} sizes</strong>: {template.quads.length} stitch patches in every size, χ ={' '}
-            {template.euler_characteristic}, {template.irregular.length} corners{template.helices ? `, ${template.helices} helices` : ', no helix'} —
-            the same rows and stitch counts along every side, the stitch sizes growing with the size. Move the slider to see each size.
+            <strong>One layout for {template.variations} sizes</strong>: {template.quads.length} stitch patches in every size,{' '}
+            {template.irregular.length} corners{template.helices ? `, ${template.helices} rows that spiral` : ''} —
+            the same rows and stitch counts along every side, the stitches growing with the size. Move the slider to see each size.
           </p>
         )}
         <JobProgress job={layoutJob.job} onCancel={() => void layoutJob.cancel()} />
-        {layoutJob.error && <p className="refusal" role="alert">{errorText(layoutJob.error)}</p>}
+        {layoutJob.error && !gridServerError && <p className="refusal" role="alert">{errorText(layoutJob.error)}</p>}
         {layoutId !== null && layoutQuery.error && <p className="refusal" role="alert">{errorText(layoutQuery.error)}</p>}
         {layout && <LayoutSummary layout={layout} />}
       </section>
@@ -538,11 +579,11 @@ export function KnitApp() {
             textures={vocabulary.data?.textures ?? {}} selectedPatch={selectedPatch} onSelectPatch={setSelectedPatch}
             onNamed={setNamedPatches} colours={PATCH_COLOURS} />
         ) : (
-          <p className="muted">Mesh the shape to label its patches: orientation, seams, shaping and textures.</p>
+          <p className="muted">Mesh the shape to label its patches: which way the rows go, seams, shaping and textures.</p>
         )}
         {layout && layoutId && (
-          <PatternPanel job={patternJob} gauge={gauge} onGauge={setGauge} metres={metres} onMetres={setMetres}
-            onGenerate={generate} />
+          <PatternPanel job={patternJob} gauge={gauge} onGauge={setGauge} metres={metresText} onMetres={setMetresText}
+            metresProblem={metresProblem} metresBounds={metresBounds} onGenerate={generate} />
         )}
         <div className="knit-toolbar save-row">
           <input aria-label="Design name" value={name} onChange={(e) => setName(e.target.value)} />
@@ -553,14 +594,17 @@ export function KnitApp() {
           </select>
           {saveState && <span className={saveState.ok ? 'saved' : 'refusal'} role="status">{saveState.text}</span>}
         </div>
-        {Object.keys(timings).length > 0 && (
-          <p className="timings" data-testid="timings">
-            {Object.entries(timings).map(([k, v]) => `${k}: ${Math.round(v)} ms`).join(' · ')}
-          </p>
-        )}
       </section>
     </div>
   )
+}
+
+/** The picker's entry for a mesh the person uploaded (it is not one of the shapes). */
+const OWN_MESH = '(own mesh)'
+
+/** A shape's suggested composition as the rules to place (its stitch-patch size is the size field's). */
+function suggestedAnnotations(s: Annotations): Annotations {
+  return { rules: s.rules ?? [], strokes: s.strokes, seams: s.seams, features: s.features }
 }
 
 function UploadMesh({ onFile }: { onFile: (file: File, unit: keyof typeof UNITS_TO_CM) => void }) {
@@ -582,18 +626,19 @@ function UploadMesh({ onFile }: { onFile: (file: File, unit: keyof typeof UNITS_
   )
 }
 
+/** What the meshing made, in a knitter's words: how many patches (each knit as one piece of fabric), of how many
+ * stitch patches, and anything to look at (a row that spirals, a place where the map folds over). */
 function LayoutSummary({ layout }: { layout: KnitLayout }) {
   const q = layout.quad_mesh
+  const patches = layout.coarse_mesh.patches.length
+  const folds = layout.fold_overs_cm.length
   return (
     <div className="layout-summary" data-testid="layout-summary">
       <p>
-        <strong>{q.quads.length.toLocaleString()} stitch patches</strong> in {layout.coarse_mesh.patches.length} patches,{' '}
-        {q.irregular.length} corners, χ = {q.euler_characteristic}
-        {layout.helices.length === 0 ? ', no helix' : ''}
-        {layout.fold_overs_cm.length ? `, ${layout.fold_overs_cm.length} fold-overs` : ', no fold-over'}.{' '}
-        <span className="muted">
-          ({Object.entries(layout.stage_seconds).map(([k, v]) => `${k} ${v.toFixed(1)} s`).join(', ')})
-        </span>
+        <strong>{patches} patch{patches === 1 ? '' : 'es'}</strong> of {q.quads.length.toLocaleString()} stitch patches
+        ({layout.grid_cm.toLocaleString()} cm each), {q.irregular.length} corner{q.irregular.length === 1 ? '' : 's'};{' '}
+        {layout.helices.length === 0 ? 'no row spirals' : `${layout.helices.length} row${layout.helices.length > 1 ? 's' : ''} spiral`};{' '}
+        {folds ? `the layout folds over in ${folds} place${folds > 1 ? 's' : ''} (marked !)` : 'no fold-over'}.
       </p>
       {layout.helices.map((h, i) => (
         <p key={i} className="refusal" role="alert">

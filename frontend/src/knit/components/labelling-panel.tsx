@@ -4,6 +4,10 @@ import { type DesignResult, type KnitLayout, type Labels, type PatchLabel, check
 import { Swatch } from './rule-menu'
 
 const SIDES = { N: 'north', E: 'east', S: 'south', W: 'west' } as const
+/** The shaping labels in a knitter's words (the API's codes stay in the requests). */
+const SHAPING: Record<NonNullable<PatchLabel['shaping']>, string> = {
+  none: 'no shaping', incdec: 'increases / decreases', 'short-rows': 'short rows',
+}
 
 /** Labels per patch (orientation, shaping, lean, texture) and per side (seam enforced / forbidden), equal-count
  * pairs; every edit is checked by the server (Z3, well under a second) and an unsat answer is explained in words,
@@ -89,7 +93,7 @@ export function LabellingPanel({ layoutId, layout, labels, onLabels, textures, s
         <div className={result.knittable ? 'verdict' : 'refusal'} data-testid="knittable" role="status">
           {result.knittable
             ? `Knittable${checking ? ' (checking…)' : ''}: ${result.pieces.length} piece${result.pieces.length > 1 ? 's' : ''}` +
-              (result.seams.length ? `, seams on sides ${result.seams.join(', ')}` : ', no seams') + ` (${(result.seconds * 1000).toFixed(0)} ms)`
+              (result.seams.length ? `, seams on sides ${result.seams.join(', ')}` : ', no seams')
             : 'Not knittable as labelled:'}
           {!result.knittable && <ul>{result.explanation.map((x) => <li key={x}>{x}</li>)}</ul>}
           {result.shaping_notes.length > 0 && (
@@ -108,7 +112,7 @@ export function LabellingPanel({ layoutId, layout, labels, onLabels, textures, s
               <button type="button" className="patch-head" aria-expanded={open} onClick={() => onSelectPatch(open ? null : p.id)}>
                 <span className="dot" style={{ background: colours[p.id % colours.length] }} />
                 Patch {p.id} · {p.quads} stitch patches{p.tube ? ' · a tube' : ''}
-                {l.texture ? ` · ${l.texture}` : ''}{l.shaping ? ` · ${l.shaping}` : ''}
+                {l.texture ? ` · ${l.texture}` : ''}{l.shaping ? ` · ${SHAPING[l.shaping]}` : ''}
               </button>
               {open && (
                 <div className="patch-form" aria-label={`Labels of patch ${p.id}`}>
@@ -125,9 +129,7 @@ export function LabellingPanel({ layoutId, layout, labels, onLabels, textures, s
                     <select aria-label={`Shaping of patch ${p.id}`} value={l.shaping ?? ''}
                       onChange={(e) => setPatch(p.id, { shaping: (e.target.value || undefined) as PatchLabel['shaping'] })}>
                       <option value="">(free)</option>
-                      <option value="none">none</option>
-                      <option value="incdec">increases / decreases</option>
-                      <option value="short-rows">short rows</option>
+                      {Object.entries(SHAPING).map(([k, v]) => <option key={k} value={k}>{v}</option>)}
                     </select>
                   </label>
                   <label className="field">

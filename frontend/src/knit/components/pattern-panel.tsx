@@ -1,36 +1,70 @@
+import { useState } from 'react'
 import { errorText } from '@/common/api-client'
 import { JobProgress } from '@/common/job-progress'
 import type { useJob } from '@/common/use-job'
-import { type PatternResult, chartUrl, knitoutUrl, pdfUrl } from '../api/knit'
+import { type PatternResult, chartUrl, knitoutUrl, pdfUrl, schematicUrl } from '../api/knit'
+import type { Bounds } from '../model/limits'
+import { serverFieldError } from '../model/limits'
+import { ChartView } from './chart-view'
 
-/** Gauge and yarn, the pattern generated as a job, and what comes out: a chart per part, the hand instructions
- * (text and PDF), a knitout program per part with its virtual-machine badge, the yarn estimate. */
-export function PatternPanel({ job, gauge, onGauge, metres, onMetres, onGenerate }: {
+/** What a knitter gathers before casting on, as the pattern's materials say it (hand.materials: the one yarn
+ * estimate for the chosen yarn, its weight class and the needle for the gauge from the Craft Yarn Council table). */
+interface Materials {
+  weight_class: string
+  weight_number: number
+  metres: number
+  yards: number
+  grams: number
+  metres_per_100g: number
+  needle_mm: number
+  needle_us: string
+  notions: string[]
+}
+
+/** Gauge and yarn, the pattern generated as a job, and what comes out: the materials, the schematic, a chart per
+ * part, the hand instructions (text and PDF), a knitout program per part with its machine badges. */
+export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProblem, metresBounds, onGenerate }: {
   job: ReturnType<typeof useJob<PatternResult>>
   gauge: string
   onGauge: (g: string) => void
-  metres: number
-  onMetres: (m: number) => void
+  /** as typed */
+  metres: string
+  onMetres: (m: string) => void
+  /** what is wrong with it, in the field's words (null: a valid number) */
+  metresProblem: string | null
+  metresBounds: Bounds
   onGenerate: () => void
 }) {
   const result = job.result
   const id = job.job?.status === 'succeeded' ? job.job.id : null
+  const fieldErrors = job.error?.problem.errors
+  const gaugeError = serverFieldError(fieldErrors, 'gauge')
+  const metresError = metresProblem ?? serverFieldError(fieldErrors, 'metres_per_100g')
+  const shownError = job.error && !gaugeError && !serverFieldError(fieldErrors, 'metres_per_100g')
+  // the materials once the backend gives them (hand.materials); until then nothing is shown
+  const materials = (result?.hand as { materials?: Materials } | undefined)?.materials
   return (
     <div className="pattern" aria-label="Pattern">
       <h2>Pattern</h2>
       <div className="knit-toolbar">
         <label className="field inline">
           gauge (stitches × rows per 10 cm)
-          <input aria-label="Gauge" value={gauge} onChange={(e) => onGauge(e.target.value)} />
+          <input aria-label="Gauge" value={gauge} onChange={(e) => onGauge(e.target.value)}
+            aria-invalid={gaugeError !== null} aria-describedby="gauge-error" />
         </label>
         <label className="field inline">
           yarn (m per 100 g)
-          <input aria-label="Metres per 100 g" type="number" min={10} value={metres} onChange={(e) => onMetres(Number(e.target.value))} />
+          <input aria-label="Metres per 100 g" type="number" min={metresBounds.min} max={metresBounds.max} value={metres}
+            aria-invalid={metresError !== null} aria-describedby="metres-error" onChange={(e) => onMetres(e.target.value)} />
         </label>
-        <button type="button" onClick={onGenerate}>Generate the pattern</button>
+        <button type="button" onClick={onGenerate} disabled={metresProblem !== null}>Generate the pattern</button>
       </div>
+      <p id="gauge-error" className="field-error" role="alert">{gaugeError ? `The gauge: ${gaugeError}` : ''}</p>
+      <p id="metres-error" className="field-error" role="alert">
+        {metresProblem ?? (metresError ? `The yarn’s metres per 100 g: ${metresError}` : '')}
+      </p>
       <JobProgress job={job.job} onCancel={() => void job.cancel()} />
-      {job.error && <p className="refusal" role="alert">{errorText(job.error)}</p>}
+      {shownError && <p className="refusal" role="alert">{errorText(job.error)}</p>}
       {result && id && (
         <div className="pattern-result" data-testid="pattern-result">
           <p>
@@ -44,9 +78,24 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, onGenerate
               {result.checked ? '✓ every stitch as the pattern says' : '✗ a program differs from the pattern'}
             </span>
           </p>
+          {materials && <MaterialsList m={materials} />}
+          <Schematic src={schematicUrl(id)} />
           <p>
             <a href={pdfUrl(id)} download>Download the instructions (PDF)</a>
           </p>
+          <ul className="runs">
+            {result.runs.map((r) => (
+              <li key={r.id}>
+                <h3>Part {r.id + 1} · {r.closed ? 'in the round' : 'flat'} · {r.rows} {r.closed ? 'rounds' : 'rows'}, {r.first_count} → {r.last_count} sts</h3>
+                <ChartView src={chartUrl(id, r.id)} title={`Chart of part ${r.id + 1}`} />
+              </li>
+            ))}
+          </ul>
+          <details>
+            <summary>Hand instructions</summary>
+            <pre className="hand" data-testid="hand-text">{result.hand.text}</pre>
+          </details>
+          <h3>Machine knitting</h3>
           <ul className="programs" aria-label="Machine programs">
             {result.knitout.map((k) => (
               <li key={k.run} data-testid="program">
@@ -63,20 +112,37 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, onGenerate
               Sew by hand where a machine part continues another: {result.machine_seams.map((s) => `part ${s.run + 1} onto ${s.continues.map((c) => c + 1).join(', ')}`).join('; ')}.
             </p>
           )}
-          <ul className="runs">
-            {result.runs.map((r) => (
-              <li key={r.id}>
-                <h3>Part {r.id + 1} · {r.closed ? 'in the round' : 'flat'} · {r.rows} rows, {r.first_count} → {r.last_count} sts</h3>
-                <img src={chartUrl(id, r.id)} alt={`Chart of part ${r.id + 1}`} className="chart" loading="lazy" />
-              </li>
-            ))}
-          </ul>
-          <details>
-            <summary>Hand instructions</summary>
-            <pre className="hand" data-testid="hand-text">{result.hand.text}</pre>
-          </details>
         </div>
       )}
     </div>
+  )
+}
+
+function MaterialsList({ m }: { m: Materials }) {
+  return (
+    <section className="materials" aria-label="Materials" data-testid="materials">
+      <h3>Materials</h3>
+      <dl>
+        <dt>Yarn</dt>
+        <dd>{m.weight_class} weight ({m.weight_number}), {m.metres.toLocaleString()} m / {m.yards.toLocaleString()} yd
+          = {m.grams.toLocaleString()} g of a yarn of {m.metres_per_100g.toLocaleString()} m per 100 g</dd>
+        <dt>Needles</dt>
+        <dd>{m.needle_mm.toLocaleString()} mm (US {m.needle_us}), or the size that gives the gauge</dd>
+        {m.notions.length > 0 && <><dt>Notions</dt><dd>{m.notions.join(', ')}</dd></>}
+      </dl>
+    </section>
+  )
+}
+
+/** The pieces drawn flat with their measurements (the server's SVG); nothing while the server has none. */
+function Schematic({ src }: { src: string }) {
+  const [state, setState] = useState<'loading' | 'shown' | 'none'>('loading')
+  if (state === 'none') return null
+  return (
+    <figure className="schematic" data-testid="schematic" hidden={state !== 'shown'}>
+      <figcaption>Schematic: each piece flat, measurements in cm and in</figcaption>
+      <img src={src} alt="Schematic of the pieces with their measurements" onLoad={() => setState('shown')}
+        onError={() => setState('none')} />
+    </figure>
   )
 }

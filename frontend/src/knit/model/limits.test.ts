@@ -1,0 +1,39 @@
+import { describe, expect, it } from 'vitest'
+import { boundsFrom, numberProblem, serverFieldError } from './limits'
+
+const doc = { components: { schemas: { LayoutParams: { properties: { grid_cm: { type: 'number', minimum: 0.01, maximum: 1000 } } } } } }
+
+describe('boundsFrom', () => {
+  it('reads a field’s bounds from an OpenAPI document', () => {
+    expect(boundsFrom(doc, 'LayoutParams', 'grid_cm')).toEqual({ min: 0.01, max: 1000 })
+  })
+  it('gives none for a field or document that has none', () => {
+    expect(boundsFrom(doc, 'LayoutParams', 'mesh_id')).toEqual({})
+    expect(boundsFrom(undefined, 'LayoutParams', 'grid_cm')).toEqual({})
+  })
+})
+
+describe('numberProblem', () => {
+  const b = { min: 0.01, max: 1000 }
+  it('refuses 0, −1, 1e9, an empty field and a word, in the label’s words', () => {
+    for (const raw of ['0', '-1', '1e9'])
+      expect(numberProblem(raw, b, 'The stitch-patch size', 'cm')).toBe(`The stitch-patch size must be from 0.01 to 1,000 cm; ${raw} is not.`)
+    expect(numberProblem('', b, 'The stitch-patch size', 'cm')).toBe('The stitch-patch size must be a number from 0.01 to 1,000 cm.')
+    expect(numberProblem('two', b, 'The stitch-patch size', 'cm')).toMatch(/must be a number/)
+  })
+  it('takes the bounds themselves and what lies between', () => {
+    for (const raw of ['0.01', '2', '1000']) expect(numberProblem(raw, b, 'x', 'cm')).toBeNull()
+  })
+  it('without bounds, a length must be above 0', () => {
+    expect(numberProblem('0', {}, 'The size', 'cm')).toMatch(/above 0 cm/)
+    expect(numberProblem('3', {}, 'The size', 'cm')).toBeNull()
+  })
+})
+
+describe('serverFieldError', () => {
+  it('joins the messages the server gives for a field', () => {
+    expect(serverFieldError({ grid_cm: ['Must be greater than or equal to 0.01.'] }, 'grid_cm')).toBe('Must be greater than or equal to 0.01.')
+    expect(serverFieldError({ grid_cm: ['x'] }, 'metres_per_100g')).toBeNull()
+    expect(serverFieldError(undefined, 'grid_cm')).toBeNull()
+  })
+})
