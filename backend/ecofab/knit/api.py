@@ -39,9 +39,10 @@ from .schemas import (
 )
 
 if TYPE_CHECKING:
-    from . import design_services, pattern_services, services
+    from . import design_services, document_services, pattern_services, services
 else:  # loaded by the first request or job that needs it (issue 18: the app builds without the tool cores)
     services = lazy_module(f"{__package__}.services")
+    document_services = lazy_module(f"{__package__}.document_services")
     design_services = lazy_module(f"{__package__}.design_services")
     pattern_services = lazy_module(f"{__package__}.pattern_services")
 
@@ -233,8 +234,28 @@ def pattern_pdf(job_id: str):
 @bp.response(200, content_type="image/svg+xml")
 @_problems(404, 409)
 def pattern_chart(job_id: str, run: int):
-    """One part's chart as SVG: rows from the bottom, purls shaded, decreases and increases marked."""
+    """One part's chart as SVG: a square per stitch from the bottom, row numbers as the instructions count them
+    (right-side rows at the right, wrong-side rows at the left, every round at the right), stitch numbers along the
+    bottom, texture repeats boxed, a legend of every symbol used."""
     return Response(pattern_services.chart_of_job(runtime(), job_id, run), mimetype="image/svg+xml")
+
+
+@bp.route("/patterns/<string:job_id>/schematic.svg", methods=["GET"])
+@bp.response(200, content_type="image/svg+xml")
+@_problems(404, 409)
+def pattern_schematic(job_id: str):
+    """The schematic of a finished pattern: each part drawn flat with its widths (stitches ÷ gauge) and height
+    (rows ÷ gauge) in cm and inches, cast-on and bound-off edges, the seams lettered as the instructions letter
+    them; SVG."""
+    return Response(document_services.schematic_of_job(runtime(), job_id), mimetype="image/svg+xml")
+
+
+@bp.route("/patterns/<string:job_id>/sizes/<int:size>/schematic.svg", methods=["GET"])
+@bp.response(200, content_type="image/svg+xml")
+@_problems(404, 409)
+def pattern_size_schematic(job_id: str, size: int):
+    """The schematic of one graded size (from 0) of a finished pattern, as SVG (a pattern of one size has size 0)."""
+    return Response(document_services.schematic_of_job(runtime(), job_id, size), mimetype="image/svg+xml")
 
 
 @bp.route("/patterns/<string:job_id>/knitout/<int:run>.k", methods=["GET"])

@@ -30,7 +30,7 @@ from .hand_pattern import HandPattern
 from .schematic import piece_outlines, schematic_figure, seam_letter_list
 from .stitches import KnitPattern
 
-__all__ = ["CHART_CELL_PT", "pattern_pdf"]
+__all__ = ["CHART_CELL_PT", "FRAME_HEIGHT", "FRAME_WIDTH", "chart_window_figures", "pattern_pdf"]
 
 #: a chart square's side: 4 mm, the smallest a knitter reads comfortably off a printed page
 CHART_CELL_PT = 4 * mm
@@ -286,23 +286,26 @@ def _drawing_flowable(fig: Figure, max_w: float, max_h: float) -> Any:  # noqa: 
     return d
 
 
-def _chart_story(kp: KnitPattern, frame_w: float, frame_h: float, size_name: str | None) -> list[Any]:
-    story: list[Any] = []
+def chart_window_figures(kp: KnitPattern, frame_w: float, frame_h: float,
+                         size_name: str | None = None) -> list[tuple[Figure, float]]:
+    """Every part's chart cut into windows a page of ``frame_w`` × ``frame_h`` points holds whole at squares of at
+    least :data:`CHART_CELL_PT` (a small chart: up to 6 mm), each with its caption (wrapped to the width), numbers and
+    legend: (figure, square side) in reading order."""
+    out = []
+    font = 7.0
+    num_w = 2 * 22.0
     for run in kp.runs:
         ch = chart_of(kp, run.id)
-        font = 7.0
         cell = CHART_CELL_PT
-        num_w = 2 * 22.0
         max_cols = max(8, int((frame_w - num_w) // cell))
         leg = legend_height(ch, frame_w, font)
         caption_h = 3 * 8 * 1.25 + 6
-        max_rows = max(6, int((frame_h - caption_h - leg - 2 * font - 30) // cell))
-        windows = chart_windows(ch, max_cols, max_rows)
-        # a small chart may use larger squares (at most 6 mm)
-        if len(windows) == 1:
-            cell = min(6 * mm, (frame_w - num_w) / max(ch.widest, 1),
-                       (frame_h - caption_h - leg - 2 * font - 30) / max(len(ch.rows), 1))
-            cell = max(cell, CHART_CELL_PT)
+        room = frame_h - caption_h - leg - 2 * font - 30
+        windows = chart_windows(ch, max_cols, max(6, int(room // cell)))
+        if len(windows) == 1:  # a small chart may use larger squares
+            cols, rows = windows[0]
+            cell = max(CHART_CELL_PT, min(6 * mm, (frame_w - num_w) / max(cols[1] - cols[0], 1),
+                                          room / max(rows[1] - rows[0], 1)))
         for k, (cols, rows) in enumerate(windows):
             word = "rounds" if ch.closed else "rows"
             where = (f" (chart {k + 1} of {len(windows)}: {word} from the bottom, stitches from the right)"
@@ -314,9 +317,17 @@ def _chart_story(kp: KnitPattern, frame_w: float, frame_h: float, size_name: str
                        f"{cols[0] + 1}–{cols[1]} of {ch.widest}{where}. Read each {ch.kind_of_row} from right to "
                        "left" + ("" if ch.closed else " on right-side rows (numbers at the right), from left to "
                                  "right on wrong-side rows (numbers at the left)") + ".")
-            fig = chart_figure(ch, cols, rows, cell=cell, width=frame_w, caption=caption, font=font)
-            story.append(KeepTogether([_drawing_flowable(fig, frame_w, frame_h), Spacer(1, 8)]))
-    return story
+            out.append((chart_figure(ch, cols, rows, cell=cell, width=frame_w, caption=caption, font=font), cell))
+    return out
+
+
+def _chart_story(kp: KnitPattern, frame_w: float, frame_h: float, size_name: str | None) -> list[Any]:
+    return [KeepTogether([_drawing_flowable(fig, frame_w, frame_h), Spacer(1, 8)])
+            for fig, _ in chart_window_figures(kp, frame_w, frame_h, size_name)]
+
+
+#: the page's frame (points) the PDF lays out in: A4 less the margins and the header
+FRAME_WIDTH, FRAME_HEIGHT = A4[0] - 2 * _MARGIN - 12, A4[1] - 2 * _MARGIN - _HEADER - 12
 
 
 def pattern_pdf(kp: KnitPattern, hand: HandPattern, sizes: Sequence[KnitPattern] | None = None,
@@ -348,7 +359,7 @@ def pattern_pdf(kp: KnitPattern, hand: HandPattern, sizes: Sequence[KnitPattern]
     doc = SimpleDocTemplate(buf, pagesize=A4, leftMargin=_MARGIN, rightMargin=_MARGIN,
                             topMargin=_MARGIN + _HEADER, bottomMargin=_MARGIN, title=name, author="ecofab",
                             subject="Hand-knitting pattern")
-    frame_w, frame_h = doc.width, doc.height - 12  # a little slack for platypus' frame padding
+    frame_w, frame_h = FRAME_WIDTH, FRAME_HEIGHT  # doc.width, doc.height less platypus' frame padding
     letters = [seam_letter_list(k, hand if k is kp else None) for k in kps]
     story: list[Any] = [_para(name, _H1)]
     g = kp.gauge

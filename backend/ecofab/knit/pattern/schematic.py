@@ -9,6 +9,7 @@ and short rows raise the edge where they are worked. The cast-on and bind-off ed
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -226,8 +227,30 @@ def _x_of(u: float, f: float, closed: bool) -> tuple[float, bool]:
     return -f / 2 + (u - 0.5) * 2 * f, True
 
 
+_ROW_ENDS = re.compile(r"row ends at the (right|left) edge[^)]*\)? of Part (\d+)", re.IGNORECASE)
+
+
+def _row_end_sides(kp: KnitPattern) -> dict[tuple[str, int], str]:
+    """(seam letter, part) → "right"/"left": which row ends a seam joins, as the instructions' finishing says."""
+    try:
+        from . import hand_pattern
+
+        fn = getattr(hand_pattern, "seam_letters", None)
+        said = fn(kp) if callable(fn) else None
+    except Exception:  # noqa: BLE001 — without the text's words the schematic places row-end seams by order
+        said = None
+    out: dict[tuple[str, int], str] = {}
+    if isinstance(said, dict):
+        for letter, words in said.items():
+            if isinstance(words, str):
+                for side, part in _ROW_ENDS.findall(words):
+                    out[(str(letter), int(part))] = side.lower()
+    return out
+
+
 def _place_seams(kp: KnitPattern, pieces: list[PieceOutline], letters: list[str]) -> None:
     spc = kp.gauge.stitches_per_cm
+    ends = _row_end_sides(kp) if kp.seams else {}
     row_end_count: dict[tuple[int, int], int] = {}
     for k, seam in enumerate(kp.seams):
         for join in seam["joins"]:
@@ -240,11 +263,13 @@ def _place_seams(kp: KnitPattern, pieces: list[PieceOutline], letters: list[str]
             row = run.full_rows[-1] if edge == "last row" else run.full_rows[0]
             f = row.count / spc / (2 if run.closed else 1)
             if edge == "row ends":
-                # which end is not in the stitch graph: the first such seam of a part at its right edge (stitch 1),
-                # the next at its left
+                # which end: as the instructions say it ("the row ends at the right edge (RS facing) of Part 2"),
+                # else the first such seam of a part at its right edge (stitch 1), the next at its left
                 n = row_end_count.get((run.id, patch), 0)
                 row_end_count[(run.id, patch)] = n + 1
-                x = f / 2 if n % 2 == 0 else -f / 2
+                said = ends.get((letters[k], run.id + 1))
+                right = said == "right" if said else n % 2 == 0
+                x = f / 2 if right else -f / 2
                 piece.seams.append((letters[k], edge, x, x, False))
                 continue
             pos = 0
