@@ -172,6 +172,17 @@ def solve_scene(job_id: str):
                     headers={"Content-Disposition": f'attachment; filename="hack-{job_id}.glb"'})
 
 
+@bp.route("/solves/<string:job_id>/sheet.pdf", methods=["GET"])
+@bp.response(200, content_type="application/pdf")
+@_problems(404, 409)
+def solve_sheet(job_id: str):
+    """The build sheet of a solved assembly (PDF): parts list with weights, numbered steps each with a picture of
+    the fixture at rest after it, the positions to set and the connections to fix. 409 while the solve runs, or
+    when it found nothing to build."""
+    return Response(services.solve_sheet_pdf(runtime(), job_id), mimetype="application/pdf",
+                    headers={"Content-Disposition": f'attachment; filename="hack-{job_id}-build-sheet.pdf"'})
+
+
 @bp.route("/programs", methods=["POST"])
 @bp.arguments(ProgramBody)
 @bp.response(200, ProgramCheck)

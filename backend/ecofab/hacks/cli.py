@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import TextIO
 
 from .limits import DEFAULT_SEARCH_STARTS, DEFAULT_STARTS, ESCALATED_STARTS
 
@@ -72,10 +73,30 @@ SOLVE_KEYS = ("success", "verdict", "shortfall", "message", "max_residual_mm", "
               "fell_off", "falls", "forces", "total_mass_g", "parts", "starts_tried", "seconds", "dofs", "loops")
 
 
+def _writable(path: str) -> Path:
+    """``--sheet``'s path, checked before the solve (a solve can take half a minute): a file that can be written,
+    left as it was found."""
+    from ..errors import ValidationFailed
+
+    p = Path(path)
+    if p.is_dir():
+        raise ValidationFailed(f"--sheet {path}: that is a directory; give a file name such as sheet.pdf", file=path)
+    existed = p.exists()
+    try:
+        with p.open("ab"):
+            pass
+    except OSError as exc:
+        raise ValidationFailed(f"--sheet {path}: cannot be written ({exc.strerror or exc})", file=path) from None
+    if not existed:
+        p.unlink()
+    return p
+
+
 def cmd_solve(args: argparse.Namespace) -> int:
     from ..console import native_stdout_silenced
     from ..errors import ApiError
     text = _text(args.program)
+    sheet = _writable(args.sheet) if args.sheet else None
     from .services import solve_program  # after reading the input (start-up, issue 18)
 
     try:
@@ -84,6 +105,8 @@ def cmd_solve(args: argparse.Namespace) -> int:
                                 load_g=args.load_g).to_dict()
     except ApiError as exc:
         raise _in_file(args.program, exc) from None
+    if sheet is not None:
+        _write_sheet(sheet, text, out, args.load_g, sys.stderr if args.json else sys.stdout)
     if args.json:
         json.dump({k: out[k] for k in SOLVE_KEYS}, sys.stdout, indent=2)
         print()
@@ -95,6 +118,20 @@ def cmd_solve(args: argparse.Namespace) -> int:
         for f in out["forces"]:
             print(f"  {f['a']} – {f['b']}: {f['newtons']:.2f} N")
     return 0 if out["success"] else 1
+
+
+def _write_sheet(path: Path, text: str, out: dict, load_g: float | None, report: TextIO) -> None:
+    """Write the build sheet of the answer ``out`` and say so on ``report`` (stderr under --json: stdout is the
+    JSON); without an answer say so on stderr (the solve's exit code already says it failed)."""
+    from .build_sheet import has_answer
+    from .services import build_sheet_pdf
+
+    if not has_answer(out):
+        print(f"no build sheet written to {path}: there is nothing to build ({out['verdict']})", file=sys.stderr)
+        return
+    pdf = build_sheet_pdf(text, out, load_g=load_g)
+    path.write_bytes(pdf)
+    print(f"build sheet: {path} ({len(pdf) // 1024} kB)", file=report)
 
 
 def _positive_int(text: str) -> int:
@@ -176,6 +213,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     v.add_argument("--load-g", type=_grams, default=None, metavar="GRAMS",
                    help="what the target object weighs (default: the library's weight)")
     v.add_argument("--no-relax", action="store_true", help="skip the gravity relaxation (step 2)")
+    v.add_argument("--sheet", metavar="OUT.pdf", default=None,
+                   help="write the answer's build sheet (parts, steps with pictures, positions, fixes) as a PDF")
     v.add_argument("--json", action="store_true")
     v.set_defaults(func=cmd_solve)
     f = s.add_parser("search", help="solve a family of programs and rank the variants by target error")

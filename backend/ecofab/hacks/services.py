@@ -18,9 +18,9 @@ from .quick_reject import quick_reject
 from .solve import loop_feasibility, solve
 from .views import GalleryView, ObjectMeshView, PartView, ProgramCheckView, SearchView, SolveView
 
-__all__ = ["MAX_VARIANTS", "ProgramRefused", "check_program", "library_view", "object_mesh", "part_glb", "part_view",
-           "solve_scene_glb", "search_programs", "solve_program", "user_library",
-           "validate_search"]
+__all__ = ["MAX_VARIANTS", "NoAnswer", "ProgramRefused", "build_sheet_pdf", "check_program", "library_view",
+           "object_mesh", "part_glb", "part_view", "search_programs", "solve_program", "solve_scene_glb",
+           "solve_sheet_pdf", "user_library", "validate_search"]
 
 
 def library_view() -> list[PartView]:
@@ -263,16 +263,23 @@ def _shipped_part(name: str) -> PartSpec:
     return lib[name]
 
 
-def solve_scene_glb(rt, job_id: str) -> bytes:  # noqa: ANN001
-    """The glTF scene of a succeeded solve job: each part's display mesh at its solved world frame."""
+def _finished_solve(rt, job_id: str):  # noqa: ANN001, ANN202 — the runtime and a job record
+    """A succeeded FabHacks solve job (404 when there is none by that id, 409 while it has no result)."""
     from ..jobs import service as jobs
-    from .display_mesh import display_mesh, scene_glb
 
     job = jobs.get_job(rt, job_id)
     if job.tool != "hacks" or job.kind != "solve":
         raise NotFound(f"job {job_id} is not a FabHacks solve")
     if job.status != "succeeded" or not job.result:
         raise Conflict(f"job {job_id} has no solved assembly yet: it is {job.status}", job_status=job.status)
+    return job
+
+
+def solve_scene_glb(rt, job_id: str) -> bytes:  # noqa: ANN001
+    """The glTF scene of a succeeded solve job: each part's display mesh at its solved world frame."""
+    from .display_mesh import display_mesh, scene_glb
+
+    job = _finished_solve(rt, job_id)
     lib = user_library(job.params.get("parts") or [])
     k = Kinematics(parse_program(job.params["program"], lib, bindings=job.params.get("bindings") or None), lib)
     placed = []
@@ -284,3 +291,42 @@ def solve_scene_glb(rt, job_id: str) -> bytes:  # noqa: ANN001
                                          node.spec.own_mesh if node.spec else None),
                        np.array(frame_["matrix"], dtype=float)))
     return scene_glb(placed)
+
+
+class NoAnswer(Conflict):
+    """A solve that found nothing to build (short, falls apart, cannot close): it has no build sheet."""
+
+
+def build_sheet_pdf(text: str, result: dict[str, Any], parts: list[dict[str, Any]] | None = None,
+                    bindings: dict[str, float | str] | None = None, load_g: float | None = None) -> bytes:
+    """The build sheet (PDF) of a solve's answer: ``result`` is the solve job's result (``SolveView.to_dict()``)
+    for program ``text``; its rest pose (``parameters``) is what the steps' pictures show. A result that is no
+    answer raises :class:`NoAnswer`."""
+    from .build_sheet import build_sheet, has_answer
+    from .sheet_pdf import sheet_pdf
+    from .sheet_render import render_step_pictures
+
+    if not has_answer(result):
+        raise NoAnswer(f"there is nothing to build: the solve's verdict is {result.get('verdict')!r} "
+                       f"({result.get('message', '')})", verdict=result.get("verdict"))
+    lib = user_library(parts)
+    try:
+        program = parse_program(text, lib, bindings=bindings or None)
+        k = Kinematics(program, lib)
+    except (FabHalError, KinematicsError) as exc:
+        raise ValidationFailed(f"the program no longer reads: {exc}", errors={"program": [str(exc)]}) from None
+    x = np.asarray(result.get("parameters") or [], dtype=float)
+    if x.shape != (len(k.dofs),):
+        raise Conflict(f"the solve's answer has {x.size} connection parameters where the program has "
+                       f"{len(k.dofs)}: solve it again")
+    sheet = build_sheet(program, k, x, verdict=str(result.get("verdict", "")), message=str(result.get("message", "")),
+                        fix=result.get("fix") or [], text=text, load_g=load_g)
+    poses, _ = k.poses(x)
+    return sheet_pdf(sheet, render_step_pictures(sheet, k, poses))
+
+
+def solve_sheet_pdf(rt, job_id: str) -> bytes:  # noqa: ANN001
+    """The build sheet of a succeeded solve job (404: no such solve; 409: not finished, or nothing to build)."""
+    job = _finished_solve(rt, job_id)
+    return build_sheet_pdf(job.params["program"], job.result, job.params.get("parts") or [],
+                           job.params.get("bindings") or None, job.params.get("load_g"))
