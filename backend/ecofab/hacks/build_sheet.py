@@ -102,6 +102,8 @@ class Step:
     #: the part the step moves (the one it adds; for a loop, the one brought to the other): the pictures
     #: highlight it
     highlight: str | None = None
+    #: the part it is connected to (already in place)
+    host: str | None = None
 
 
 @dataclass(frozen=True)
@@ -482,7 +484,7 @@ def build_sheet(program: AssemblyProgram, k: Kinematics, x: np.ndarray, verdict:
                                  f"turn or slide: {because}", e.first, e.second, e.line, number, because))
         at = tuple(float(v) for v in connection_point(k, poses, x, i))
         steps.append(Step(number, sentence + ".", kind, adds, tuple(present), e.line, tuple(positions),
-                          tuple(fixes), at, mover[0]))  # type: ignore[arg-type]
+                          tuple(fixes), at, mover[0], host[0]))  # type: ignore[arg-type]
 
     load = None
     if load_id is not None:

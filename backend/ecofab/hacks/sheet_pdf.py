@@ -52,7 +52,7 @@ def _styles() -> dict[str, ParagraphStyle]:
 
 
 def _grams(g: float) -> str:
-    return f"{g:,.0f} g" if g >= 10 else f"{g:.1f} g"
+    return f"{g:,.0f} g" if g >= 100 else f"{g:.1f} g"
 
 
 def _parts_table(sheet: BuildSheet, st: dict[str, ParagraphStyle]) -> Table:
