@@ -170,6 +170,24 @@ def cmd_label(args: argparse.Namespace) -> int:
     return 0 if r["knittable"] else 1
 
 
+def _sizes(text: str) -> list[float]:
+    """``--sizes 50,54,58``: each size's largest circumference in cm (checked as the API checks them)."""
+    from ..errors import ValidationFailed
+    from .pattern.grading_limits import MAX_SIZES, MIN_SIZES, SIZE_CM
+
+    try:
+        sizes = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise ValidationFailed(f"--sizes {text!r}: give each size's measurement in cm, e.g. 50,54,58",
+                               errors={"sizes": ["not numbers"]}) from None
+    lo, hi = SIZE_CM
+    if not MIN_SIZES <= len(sizes) <= MAX_SIZES or not all(lo <= x <= hi for x in sizes) \
+            or len(set(sizes)) != len(sizes):
+        raise ValidationFailed(f"--sizes {text!r}: give {MIN_SIZES}–{MAX_SIZES} different sizes, each "
+                               f"{lo:g}–{hi:g} cm", errors={"sizes": ["out of bounds"]})
+    return sizes
+
+
 def cmd_pattern(args: argparse.Namespace) -> int:
     from ..errors import FileRejected
 
@@ -180,11 +198,12 @@ def cmd_pattern(args: argparse.Namespace) -> int:
     if not isinstance(layout, dict):
         raise FileRejected(f"{args.design}: \"layout\" must name a .layout.json or hold a layout", file=args.design)
     labels = design.get("labels") or {}
+    sizes = _sizes(args.sizes) if args.sizes else None
     from .pattern_services import pattern_view  # after reading the input (start-up, issue 18)
 
     files: dict[str, tuple[bytes, str]] = {}  # the PDF and the charts, made with the pattern (once)
     view = pattern_view(layout, labels, args.gauge, args.metres_per_100g, validate=not args.no_validate,
-                        files=files).to_dict()
+                        files=files, sizes=sizes).to_dict()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "pattern.txt").write_text(view["hand"]["text"])
@@ -204,8 +223,9 @@ def cmd_pattern(args: argparse.Namespace) -> int:
         vm = ("passed the virtual machine" if view["validated"] else
               "not run on the virtual machine" if args.no_validate else "REFUSED by the virtual machine")
         ours = "passed our stitch-graph check" if view["checked"] else "REFUSED by our stitch-graph check"
+        sized = "".join(f"; size {s['name']}: {s['yarn']['grams']:g} g" for s in view.get("sizes") or [])
         print(f"{args.design}: {view['stitches']} stitches in {len(view['runs'])} part(s) at {args.gauge}; "
-              f"about {y['metres']:.0f} m / {y['grams']:.0f} g of yarn; {len(view['knitout'])} knitout program(s) "
+              f"about {y['metres']:.0f} m / {y['grams']:g} g of yarn{sized}; {len(view['knitout'])} knitout program(s) "
               f"{vm} and {ours}; wrote pattern.txt, pattern.pdf, the .k and chart .svg files and report.json to {out}")
         for p in view["knitout"]:
             parts = ", ".join(str(r + 1) for r in p["runs"])
@@ -256,6 +276,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     pat.add_argument("--metres-per-100g", type=float, default=DEFAULT_METRES_PER_100G,
                      help=f"the yarn's length per 100 g (default {DEFAULT_METRES_PER_100G:g})")
     pat.add_argument("--out", required=True, help="directory for pattern.txt, pattern.pdf, part-N.k, report.json")
+    pat.add_argument("--sizes", help="graded sizes: each size's largest circumference in cm, e.g. 50,54,58 "
+                                     "(2–5 sizes); pattern.txt and pattern.pdf give every number for every size")
     pat.add_argument("--no-validate", action="store_true", help="skip the virtual machine")
     pat.add_argument("--json", action="store_true")
     pat.set_defaults(func=cmd_pattern)

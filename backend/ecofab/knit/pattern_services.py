@@ -64,7 +64,8 @@ def check_pattern_request(uow: Any, layout_id: str, labels: dict[str, Any] | Non
 def pattern_view(lay: Layout | dict[str, Any], labels: dict[str, Any] | None, gauge: str = DEFAULT_GAUGE,
                  metres_per_100g: float = DEFAULT_METRES_PER_100G, validate: bool = True,
                  progress: Callable[[float, str], None] | None = None,
-                 files: dict[str, tuple[bytes, str]] | None = None) -> PatternView:
+                 files: dict[str, tuple[bytes, str]] | None = None, sizes: list[float] | None = None
+                 ) -> PatternView:
     """The whole pattern (:func:`pipeline.pattern`) as the pattern job's result: the completed labelling, the runs
     with their counts, hand instructions, one knitout program per run (``validated`` only when every one passed
     the virtual machine), the joins the machine leaves to sewing, the yarn. With ``files``, the documents a person
@@ -74,7 +75,7 @@ def pattern_view(lay: Layout | dict[str, Any], labels: dict[str, Any] | None, ga
     t0 = time.perf_counter()
     lay = _layout(lay)
     with translated():
-        made = pattern(lay, labels, gauge, metres_per_100g, report, validate)
+        made = pattern(lay, labels, gauge, metres_per_100g, report, validate, sizes)
     if files is not None:
         report(0.96, "drawing the charts and the PDF")
         files.update(made.documents())
@@ -85,7 +86,7 @@ def pattern_view(lay: Layout | dict[str, Any], labels: dict[str, Any] | None, ga
         knitout=[{**p.to_dict(), "text": p.text, "runs": p.runs, "machine_check": _check_view(c)}
                  for p, c in zip(made.programs, made.checks, strict=True)],
         validated=made.validated, checked=all(c.ok for c in made.checks), machine_seams=made.machine_seams,
-        yarn=made.yarn, notes=kp.notes, seconds=round(time.perf_counter() - t0, 3))
+        yarn=made.yarn, sizes=made.sizes, notes=kp.notes, seconds=round(time.perf_counter() - t0, 3))
 
 
 def _check_view(c: Any) -> dict[str, Any]:
@@ -96,10 +97,11 @@ def _check_view(c: Any) -> dict[str, Any]:
 
 
 def pattern_of_layout(uow: Any, params: dict[str, Any], progress: Callable[[float, str], None] | None = None,
-                      files: dict[str, tuple[bytes, str]] | None = None) -> PatternView:
+                      files: dict[str, tuple[bytes, str]] | None = None, sizes: list[float] | None = None
+                 ) -> PatternView:
     """The pattern job's use case: its stored layout read, the pattern made (see :func:`pattern_view`)."""
     return pattern_view(_stored(uow, params["layout_id"]), params.get("labels"), params["gauge"],
-                        params["metres_per_100g"], params["machine_check"], progress, files)
+                        params["metres_per_100g"], params["machine_check"], progress, files, params.get("sizes"))
 
 
 # --- a finished pattern's downloads ---------------------------------------------------------------------------

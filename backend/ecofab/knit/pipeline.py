@@ -449,6 +449,8 @@ class Pattern:
     machine_seams: list[dict[str, Any]]
     yarn: dict[str, Any]
     seconds: float
+    #: graded: each size's name, factor, measurement and yarn (the hand pattern gives every size's numbers)
+    sizes: list[dict[str, Any]] = field(default_factory=list)
 
     def chart_svg(self, run: int) -> str:
         from .pattern.charts import chart_svg
@@ -507,18 +509,45 @@ def stitch_graph(lay: Layout, labels: dict[str, Any] | None, gauge: str) -> Knit
         raise _refused("gauge", exc) from None
 
 
+def graded_hand_pattern(lay: Layout, kp: KnitPattern, sizes_cm: list[float], yarn: float
+                        ) -> tuple[HandPattern, list[dict[str, Any]]]:
+    """The hand pattern of every size (``grading``: the shape scaled so its largest circumference is each size's,
+    the labelling the same) and each size's figures (name, factor, measurement, yarn)."""
+    from .pattern.grading import GradingError, graded_patterns, largest_circumference_cm, size_name
+    from .pattern.hand_pattern import hand_pattern_sizes
+
+    order = sorted(sizes_cm)  # a graded pattern lists its sizes from the smallest
+    try:
+        kps = graded_patterns(lay.patches, kp.labels, kp.gauge, order)
+    except (GradingError, StitchError) as exc:
+        raise _refused("sizes", exc) from None
+    own = largest_circumference_cm(kp)
+    names = [size_name(cm) for cm in order]
+    hand = hand_pattern_sizes(kps, names, metres_per_100g=yarn)
+    figures = [{"name": n, "measurement_cm": cm, "factor": round(cm / own, 4),
+                "largest_circumference_cm": round(largest_circumference_cm(k), 1), "stitches": k.stitches,
+                "yarn": yarn_estimate(k, yarn)} for n, cm, k in zip(names, order, kps, strict=True)]
+    return hand, figures
+
+
 def pattern(lay: Layout, labels: dict[str, Any] | None, gauge: str,
             yarn: float = DEFAULT_METRES_PER_100G, progress: Progress | None = None,
-            validate: bool = True) -> Pattern:
+            validate: bool = True, sizes_cm: list[float] | None = None) -> Pattern:
     """The whole pattern of a labelled layout at ``gauge`` with a yarn of ``yarn`` metres per 100 g: the labelling
-    completed, the stitch graph, the hand instructions, a knitout program per part — each run on the virtual
-    knitting machine when ``validate`` —, the joins the machine leaves to sewing and the yarn needed."""
+    completed, the stitch graph, the hand instructions (graded over ``sizes_cm`` when given: each size's largest
+    circumference), a knitout program per part — each run on the virtual knitting machine when ``validate`` —, the
+    joins the machine leaves to sewing and the yarn needed. The machine programs, charts and yarn are of the shape
+    at its own size; a graded pattern's materials give each size's yarn."""
     report = progress or _quiet
     t0 = time.perf_counter()
     report(0.05, "labelling the layout")
     kp = stitch_graph(lay, labels, gauge)
     report(0.2, f"{kp.stitches} stitches in {len(kp.runs)} parts; writing the instructions")
-    hand = hand_pattern(kp, metres_per_100g=yarn)
+    sizes: list[dict[str, Any]] = []
+    if sizes_cm:
+        hand, sizes = graded_hand_pattern(lay, kp, sizes_cm, yarn)
+    else:
+        hand = hand_pattern(kp, metres_per_100g=yarn)
     report(0.3, f"running {len(kp.runs)} parts on the virtual knitting machine" if validate
            else f"writing {len(kp.runs)} knitout programs")
     try:
@@ -536,4 +565,4 @@ def pattern(lay: Layout, labels: dict[str, Any] | None, gauge: str,
     return Pattern(gauge=gauge, knit=kp, hand=hand, programs=programs,
                    validated=bool(validate and programs and all(p.validated for p in programs)), checks=checks,
                    machine_seams=machine_seams, yarn=yarn_estimate(kp, yarn),
-                   seconds=round(time.perf_counter() - t0, 3))
+                   seconds=round(time.perf_counter() - t0, 3), sizes=sizes)

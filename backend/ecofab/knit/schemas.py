@@ -6,10 +6,13 @@ Lengths cm; response fields every answer has are ``required``, ``allow_none`` wh
 
 from __future__ import annotations
 
-from marshmallow import Schema, fields, validate
+from typing import Any
+
+from marshmallow import Schema, ValidationError, fields, validate, validates
 
 from ..fields import StrictBoolean, answer_list
 from .defaults import DEFAULT_GAUGE, DEFAULT_METRES_PER_100G
+from .pattern.grading_limits import MAX_SIZES, MIN_SIZES, SIZE_CM
 from .pattern.sections import SECTION_KINDS
 
 __all__ = ["ANNOTATION_KEYS", "AnnotationsSchema", "DesignBody", "DesignResult", "FieldParams", "FieldResult",
@@ -303,6 +306,19 @@ class PatternParams(Schema):
                                    metadata={"description": "the yarn's length per 100 g"})
     machine_check = StrictBoolean(load_default=True,
                                   metadata={"description": "run every program on the virtual knitting machine"})
+    sizes = fields.List(
+        fields.Float(validate=validate.Range(min=SIZE_CM[0], max=SIZE_CM[1],
+                                             error=f"a size is its measurement in cm, {SIZE_CM[0]:g}–{SIZE_CM[1]:g}")),
+        load_default=None, allow_none=True,
+        validate=validate.Length(min=MIN_SIZES, max=MAX_SIZES, error=f"give {MIN_SIZES}–{MAX_SIZES} sizes"),
+        metadata={"description": "graded sizes: each size's largest circumference (the widest round; for a shape "
+                                 "knit flat, its widest row), cm, e.g. head circumferences [50, 54, 58]; the hand "
+                                 "pattern gives every number for every size"})
+
+    @validates("sizes")
+    def _distinct_sizes(self, value: list[float] | None, **_: Any) -> None:
+        if value is not None and len(set(value)) != len(value):
+            raise ValidationError("each size must be different")
 
 
 class PatchLabelView(Schema):
@@ -375,8 +391,10 @@ class RunStart(Schema):
 
 
 class RunView(Schema):
-    id = fields.Integer(required=True)
-    piece = fields.Integer(required=True)
+    id = fields.Integer(required=True, metadata={"description": "the part's index (from 0, in URLs)"})
+    part = fields.Integer(required=True, metadata={"description": "the part's number as the text, PDF and page "
+                                                                  "say it (id + 1)"})
+    piece = fields.Integer(required=True, metadata={"description": "the piece's index (from 0; 'piece 1' is 0)"})
     patches = fields.List(fields.Integer(), required=True)
     closed = fields.Boolean(required=True, metadata={"description": "worked in the round"})
     levels = fields.List(fields.Integer(), required=True)
@@ -420,6 +438,8 @@ class HandView(Schema):
     parts = fields.List(fields.Dict(), required=True, metadata={"description": "each part, numbered from 1"})
     abbreviations = fields.Dict(keys=fields.String(), values=fields.String(), required=True,
                                 metadata={"description": "the abbreviations the text uses"})
+    sizes = fields.List(fields.Dict(), load_default=list,
+                        metadata={"description": "graded: each size's name and materials, smallest first"})
 
 
 class MachineCheckView(Schema):
@@ -473,6 +493,17 @@ class YarnView(Schema):
     assumption = fields.String(required=True)
 
 
+class SizeView(Schema):
+    """One graded size: the shape scaled by ``factor`` so its largest circumference is the size's."""
+
+    name = fields.String(required=True, metadata={"description": "as the text names it, '54 cm'"})
+    measurement_cm = fields.Float(required=True)
+    factor = fields.Float(required=True, metadata={"description": "the size over the shape's own"})
+    largest_circumference_cm = fields.Float(required=True, metadata={"description": "of its stitches"})
+    stitches = fields.Integer(required=True)
+    yarn = fields.Nested(YarnView, required=True)
+
+
 class PatternResult(Schema):
     """The result of a pattern job (knit.pattern)."""
 
@@ -486,6 +517,8 @@ class PatternResult(Schema):
     checked = fields.Boolean(required=True, metadata={"description": "every program passed our own machine check"})
     machine_seams = fields.List(fields.Nested(MachineSeam), required=True)
     yarn = fields.Nested(YarnView, required=True)
+    sizes = fields.List(fields.Nested(SizeView), load_default=list,
+                        metadata={"description": "graded sizes, smallest first (empty for one size)"})
     notes = fields.List(fields.String(), required=True)
     seconds = fields.Float(required=True)
 

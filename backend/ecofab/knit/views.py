@@ -4,7 +4,7 @@ and serialises them). Lengths in cm; vertex arrays as nested lists ``(n, 3)``, f
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from ..views import View
@@ -160,6 +160,8 @@ class PatternView(View):
     yarn: dict[str, Any]
     notes: list[str]
     seconds: float
+    #: graded sizes (empty for one size): name, factor, measurement, yarn
+    sizes: list[dict[str, Any]] = field(default_factory=list)
 
 
 @dataclass(frozen=True)

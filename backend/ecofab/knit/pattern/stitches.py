@@ -108,7 +108,7 @@ class Run:
         return [r for r in self.rows if r.short is None]
 
     def to_dict(self) -> dict[str, Any]:
-        return {"id": self.id, "piece": self.piece, "patches": self.patches, "closed": self.closed,
+        return {"id": self.id, "part": self.id + 1, "piece": self.piece, "patches": self.patches, "closed": self.closed,
                 "levels": list(self.levels),
                 "starts": [{"patch": p, "cast_on": src is None, "from_runs": src or []}
                            for p, src in self.starts.items()],
@@ -252,6 +252,16 @@ def _allocate(total: float, n: int) -> list[int]:
     return [int(math.floor((i + 0.5) * total / n)) for i in range(n)] if n else []
 
 
+def _even_starts(n: int, d: int, width: int) -> list[int]:
+    """Where ``d`` shapings spread evenly over ``n`` loops start, as a designer spaces them: every ``q = n // d``
+    loops (the shaping the last ``width`` of each ``q``), the ``n − d·q`` loops left over split before the first
+    and after the last — so the row reads as one repeat ("k1, *k8, k2tog; rep from * 5 more times, k2"). Each
+    shaping is less than one repeat from where an exact spacing of n/d would put it."""
+    q = n // d
+    head = (n - d * q) // 2
+    return [head + i * q + q - width for i in range(d)]
+
+
 def _shape(prev: list[int], n_next: int, lean: str, where: str) -> list[tuple[int, ...]]:
     """Parents (loop ids from ``prev``) of each of ``n_next`` new stitches: decreases merge two neighbours,
     increases give a loop two stitches; ``lean``: spread evenly, or at the right (start) or left (end) of the row.
@@ -269,8 +279,7 @@ def _shape(prev: list[int], n_next: int, lean: str, where: str) -> list[tuple[in
         elif lean == "left":
             starts = [n - 2 * (d - i) for i in range(d)]
         else:
-            slots = _allocate(n // 2, d)
-            starts = [2 * s for s in slots]
+            starts = _even_starts(n, d, 2)
         out: list[tuple[int, ...]] = []
         i, merge = 0, set(starts)
         while i < n:
@@ -290,7 +299,7 @@ def _shape(prev: list[int], n_next: int, lean: str, where: str) -> list[tuple[in
     elif lean == "left":
         doubled = set(range(n - u, n))
     else:
-        doubled = set(_allocate(n, u))
+        doubled = set(_even_starts(n, u, 1))
     out = []
     for i, x in enumerate(prev):
         out.append((x,))
@@ -371,8 +380,12 @@ class _Builder:
             a = self.layout.sides[sid]
             b = self.layout.sides[a.twin] if a.twin is not None else a
             parts = {p: [r.id + 1 for r in self.runs if p in r.patches] for p in (a.patch, b.patch)}
+            # a row-end edge is at the end of the right-side rows (the patch's left end, where the course goes on
+            # to the next patch: see _courses_at) or at their start
             out.append({"side": sid, "length_cm": round(a.length_cm, 1), "joins": [
-                {"patch": s.patch, "parts": parts[s.patch], "edge": edge[side_role(s.label, self.orient[s.patch])]}
+                {"patch": s.patch, "parts": parts[s.patch], "edge": edge[side_role(s.label, self.orient[s.patch])],
+                 "end": ("end" if s.label == (self.orient[s.patch] + 1) % 4 else "start")
+                 if side_role(s.label, self.orient[s.patch]) == "wale" else None}
                 for s in (a, b)]})
         return out
 
