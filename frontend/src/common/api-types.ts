@@ -6829,6 +6829,10 @@ export interface components {
             stage_seconds: components["schemas"]["StageSeconds"];
             triangles: number[][];
             /** @description (n_cut, 2) grid units */
+            /** @description graded: each size's name and materials, smallest first */
+            sizes?: {
+                [key: string]: unknown;
+            }[];
             uv: number[][];
             /** @description (n, 3) cm: the mesh the map is on */
             vertices: number[][];
@@ -7511,6 +7515,11 @@ export interface components {
         Result: {
             a_over_b: components["schemas"]["Direction"] | null;
             b_over_a: components["schemas"]["Direction"] | null;
+            /**
+             * @description graded sizes: each size's largest circumference (the widest round; for a shape knit flat, its widest row), cm, e.g. head circumferences [50, 54, 58]; the hand pattern gives every number for every size
+             * @default null
+             */
+            sizes?: number[] | null;
             cancelled: components["schemas"]["Pair"][];
             claim: string;
             conflicts: components["schemas"]["Conflict"][];
@@ -7523,6 +7532,8 @@ export interface components {
             rules: components["schemas"]["NormalisedRule"][];
             seconds: number;
             sentence: string;
+            /** @description graded sizes, smallest first (empty for one size) */
+            sizes?: components["schemas"]["SizeView"][];
             solver: string;
             unmatched_a: string[];
             unmatched_b: string[];
@@ -7798,10 +7809,14 @@ export interface components {
             updated_at: string;
         };
         SettingsView: {
+            /** @description the part's index (from 0, in URLs) */
             min_leftover_in: number;
             seam_allowance_in: number;
             start_length_in: number;
+            /** @description the part's number as the text, PDF and page say it (id + 1) */
+            part: number;
             /** @enum {string} */
+            /** @description the piece's index (from 0; 'piece 1' is 0) */
             strategy: "log-cabin" | "courthouse-steps" | "rail-fence";
             threshold_in: number;
         };
@@ -8008,6 +8023,17 @@ export interface components {
             /** @description [{"points": [[x, y, z], …] cm, "direction": "course" or "wale", "hard": false}] */
             strokes?: {
                 [key: string]: unknown;
+        SizeView: {
+            /** @description the size over the shape's own */
+            factor: number;
+            /** @description of its stitches */
+            largest_circumference_cm: number;
+            measurement_cm: number;
+            /** @description as the text names it, '54 cm' */
+            name: string;
+            stitches: number;
+            yarn: components["schemas"]["YarnView"];
+        };
             }[];
             /**
              * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
