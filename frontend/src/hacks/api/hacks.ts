@@ -46,3 +46,6 @@ export const saveDesign = (id: string, d: { version: number; name: string; progr
   request<HackDesign>(`/api/hacks/designs/${id}`, { method: 'PUT', body: d })
 export const sceneUrl = (jobId: string) => `/api/hacks/solves/${jobId}/scene.glb`
 export const partMeshUrl = (name: string) => `/api/hacks/parts/${encodeURIComponent(name)}/mesh.glb`
+/** The build sheet of a solved answer: parts list, numbered assembly steps with pictures, positions to set, what to
+ * fix (PDF, drawn server-side from the same meshes). */
+export const sheetUrl = (jobId: string) => `/api/hacks/solves/${jobId}/sheet.pdf`

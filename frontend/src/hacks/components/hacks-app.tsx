@@ -3,7 +3,6 @@ import { useCallback, useEffect, useMemo, useRef, useState } from 'react'
 import { Vector3 } from 'three'
 import { errorText, isApiError, toApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
-import { JobProgress } from '@/common/job-progress'
 import { useJob } from '@/common/use-job'
 import {
   type Diagnostic,
@@ -29,8 +28,6 @@ import {
   startSolve,
 } from '../api/hacks'
 import { frameRows, primitiveWorld, timesInverse } from '../model/frames'
-
-const IDENTITY = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
 import {
   type History,
   type PrimRef,
@@ -45,15 +42,18 @@ import {
   setFrame,
   undo,
 } from '../model/program'
+import { fixesOf } from '../model/verdict'
 import { ConnectionTree } from './connection-tree'
 import { FrameFields } from './frame-fields'
 import { LibraryPanel } from './library-panel'
 import { ObjectTagger } from './object-tagger'
-import { ProgramEditor } from './program-editor'
+import { ProgramEditor, type ShowAt } from './program-editor'
 import { SearchPanel } from './search-panel'
+import { SolveDetails, SolvePanel } from './solve-panel'
 import type { OwnMesh } from './thumbnails'
-import { type GizmoFrame, type Handle, Workspace } from './workspace'
+import { type FixMark, type GizmoFrame, type Handle, Workspace } from './workspace'
 
+const IDENTITY = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
 const DRAFT_KEY = 'ecofab.hacks.draft'
 
 /** What the person is doing with a click in the scene. */
@@ -97,7 +97,12 @@ export function HacksApp() {
   const [refusal, setRefusal] = useState<string | null>(null)
   const [selectedPart, setSelectedPart] = useState<string | null>(null)
   const [fitSignal, setFitSignal] = useState(0)
-  const [timings, setTimings] = useState<Record<string, number>>({})
+  // the primitives are shown (as handles to click) only while connecting: otherwise they hide the parts
+  const [connecting, setConnecting] = useState(false)
+  const [showDesigned, setShowDesigned] = useState(true)
+  // a Start / Target change the page could not write into the program, said beside the fields
+  const [frameProblem, setFrameProblem] = useState<string | null>(null)
+  const [showAt, setShowAt] = useState<ShowAt | null>(null)
   // the saved design this page edits (null until first saved), its owned-part counts and the user's own parts
   const [saved, setSaved] = useState<HackDesign | null>(null)
   const [name, setName] = useState('My hack')
@@ -116,7 +121,6 @@ export function HacksApp() {
   const solve = useJob<SolveResult>()
   const search = useJob<SearchResult>()
   const solvedText = useRef<string | null>(null)
-  const clickedAt = useRef<number | null>(null)
 
   const ownMeshes = useMemo(
     () => Object.fromEntries(userParts.filter((p) => p.mesh).map((p) => [p.name as string, p.mesh as OwnMesh])),
@@ -225,20 +229,19 @@ export function HacksApp() {
 
   const edit = (next: string) => {
     setRefusal(null)
+    setFrameProblem(null)
     setPreview({})
     setHistory((h) => pushHistory(h, next))
   }
 
   /** A click-built change: checked before it is kept, so a refused connection says why and changes nothing. */
   const tryEdit = async (next: string, what: string) => {
-    clickedAt.current = performance.now()
     const c = await checkText(next, userParts)
     const error = c.problem ?? c.check?.diagnostics.find((d) => d.severity === 'error') ?? null
     if (error) {
       setRefusal(`${what} refused: ${error.message}`)
       return false
     }
-    setTimings((t) => ({ ...t, 'connect → validated (ms)': Math.round(performance.now() - clickedAt.current!) }))
     setRefusal(null)
     setHistory((h) => pushHistory(h, next))
     return true
@@ -294,19 +297,41 @@ export function HacksApp() {
     return { partId, rows: timesInverse(frameRows(pos, rot), base) }
   }, [result, check, byClass])
 
+  /** A Start / Target change written into the program; what cannot be written is said beside the fields. */
+  const moveFrame = (label: string, line: number, pos: number[], rot: number[]) => {
+    let next: string
+    try {
+      next = setFrame(text, line, pos, rot)
+    } catch (e) {
+      setFrameProblem(`${label} not changed: ${e instanceof Error ? e.message : String(e)}`)
+      return
+    }
+    edit(next)
+  }
+
   // the gizmo edits the same Frame(…) line as the fields beside the program
   const gizmoPlaced = gizmoOn === 'start' ? check?.starts[0] : gizmoOn === 'target' ? check?.end : null
-  const gizmo = useMemo<GizmoFrame | null>(() => {
-    if (!gizmoPlaced?.frame || !gizmoPlaced.line) return null
-    const line = gizmoPlaced.line
-    return {
-      key: gizmoOn!,
-      pos: gizmoPlaced.frame.pos,
-      rot: gizmoPlaced.frame.rot,
-      mode: gizmoMode,
-      onMove: (pos, rot) => edit(setFrame(text, line, pos, rot)),
-    }
-  }, [gizmoPlaced, gizmoOn, gizmoMode, text])
+  // (a new object each render: the workspace re-places the gizmo only when the frame it shows changes)
+  const gizmo: GizmoFrame | null =
+    gizmoOn && gizmoPlaced?.frame && gizmoPlaced.line
+      ? {
+          key: gizmoOn,
+          pos: gizmoPlaced.frame.pos,
+          rot: gizmoPlaced.frame.rot,
+          mode: gizmoMode,
+          onMove: (pos, rot) => moveFrame(gizmoOn === 'start' ? 'Start' : 'Target', gizmoPlaced.line!, pos, rot),
+        }
+      : null
+
+  // the connections the answer says to fix, numbered as in the list and marked where their primitives are at rest
+  const fixMarks = useMemo<FixMark[]>(() => {
+    if (!result || !check) return []
+    return fixesOf(result).flatMap((f, i) => {
+      const a = primitiveAtRest(check, result, byClass, f.a), b = primitiveAtRest(check, result, byClass, f.b)
+      const at = a && b ? a.clone().add(b).multiplyScalar(0.5) : (a ?? b)
+      return at ? [{ key: `${i} ${f.a} ${f.b}`, n: i + 1, label: `${f.a} ↔ ${f.b}`, world: at }] : []
+    })
+  }, [result, check, byClass])
 
   const pick = async (h: Handle) => {
     if (!check) return
@@ -320,8 +345,10 @@ export function HacksApp() {
       }
     } else if (pending?.kind === 'join') {
       const from = primRef(check, pending.from.partId, pending.from.prim)
-      if (await tryEdit(addConnection(text, from, to), `Connecting ${from.ref}.${from.prim} to ${to.ref}.${to.prim}`))
+      if (await tryEdit(addConnection(text, from, to), `Connecting ${from.ref}.${from.prim} to ${to.ref}.${to.prim}`)) {
         setPending(null)
+        setConnecting(false)
+      }
     } else {
       setSelectedPart(h.partId)
       setPending({ kind: 'join', from: h })
@@ -335,20 +362,11 @@ export function HacksApp() {
   }
   const startFrom = (env: Part) => {
     setPending(null)
-    clickedAt.current = performance.now()
     edit(
       `ASSEMBLY = Assembly()\nENV_start = Environment({"${env.name.toLowerCase()}": ${env.name}()})\n` +
         `ASSEMBLY.start_with(ENV_start, Frame([0, 0, 0], [0, 0, 0]))\n`,
     )
   }
-  const drawn = useCallback(() => {
-    if (clickedAt.current != null) {
-      const ms = Math.round(performance.now() - clickedAt.current)
-      setTimings((t) => ({ ...t, 'click → scene updated (ms)': ms }))
-      clickedAt.current = null
-    }
-  }, [])
-
   const diagnostics: Diagnostic[] = checked?.text === text ? (checked.problem ? [checked.problem] : (checked.check?.diagnostics ?? [])) : []
   const familyEntry = gallery.data?.find((g) => g.program === text && Object.keys(g.parameters).length > 0) ?? null
   const usedParts = check ? check.parts.map((p) => p.type ?? p.primitive ?? p.id) : []
@@ -384,7 +402,19 @@ export function HacksApp() {
           <button type="button" onClick={() => setFitSignal((n) => n + 1)}>
             Fit to view
           </button>
-          <select aria-label="Gizmo" value={gizmoOn ?? ''}
+          <button type="button" aria-pressed={connecting || pending !== null} disabled={!result}
+            title="Show the primitives, click one, then the one to connect it to"
+            onClick={() => {
+              setPending(null)
+              setConnecting((c) => !(c || pending !== null))
+            }}>
+            Connect primitives
+          </button>
+          <label className="check">
+            <input type="checkbox" checked={showDesigned} onChange={(e) => setShowDesigned(e.target.checked)} />
+            designed pose (grey)
+          </label>
+          <select className="narrow" aria-label="Gizmo" value={gizmoOn ?? ''}
             onChange={(e) => setGizmoOn((e.target.value || null) as 'start' | 'target' | null)}>
             <option value="">No gizmo</option>
             <option value="start" disabled={!check?.starts[0]?.frame}>Gizmo on the start</option>
@@ -398,25 +428,6 @@ export function HacksApp() {
               <button type="button" aria-pressed={gizmoMode === 'rotate'} onClick={() => setGizmoMode('rotate')}>
                 Turn
               </button>
-            </span>
-          )}
-        </div>
-        <div className="hacks-toolbar">
-          <input aria-label="Design name" value={name} onChange={(e) => setName(e.target.value)} />
-          <button type="button" onClick={() => void save()} disabled={!text.trim()}>
-            Save
-          </button>
-          <select aria-label="My designs" value="" onChange={(e) => e.target.value && void openDesign(e.target.value)}>
-            <option value="">My designs…</option>
-            {(designs.data ?? []).map((d) => (
-              <option key={d.id} value={d.id}>
-                {d.name} (v{d.version})
-              </option>
-            ))}
-          </select>
-          {saveState && (
-            <span className={saveState.ok ? 'saved' : 'refusal'} role="status">
-              {saveState.text}
             </span>
           )}
         </div>
@@ -435,6 +446,7 @@ export function HacksApp() {
             }}
           />
         )}
+        <SolvePanel solve={solve} result={result} current={solvedText.current === solveKey} />
         <Workspace
           jobId={result ? solve.job!.id : null}
           result={result}
@@ -442,7 +454,9 @@ export function HacksApp() {
           selectedPart={selectedPart}
           onPick={(h) => void pick(h)}
           fitSignal={fitSignal}
-          onDrawn={drawn}
+          showHandles={connecting || pending !== null}
+          showDesigned={showDesigned}
+          fixes={fixMarks}
           target={check?.end?.frame ? targetWorld(check.end.frame.pos) : null}
           ghost={ghost}
           gizmo={gizmo}
@@ -452,13 +466,19 @@ export function HacksApp() {
             ? `Click where ${pending.part.name}.${pending.prim} (${pending.primType}) should connect — only primitives it can connect to are lit.`
             : pending?.kind === 'join'
               ? `Selected ${pending.from.label}: click the primitive to connect it to.`
-              : result
-                ? 'Click a primitive to connect it, or pick a part from the library.'
-                : text
+              : connecting
+                ? 'Click a primitive, then the one to connect it to.'
+                : result
+                  ? 'At rest, as gravity leaves it' + (showDesigned ? ' (grey: as designed)' : '') +
+                    '. Pick a part in the library to add it, or press Connect primitives.'
+                  : text
                   ? 'Checking and solving…'
                   : 'Open a program from the gallery, or start from an environment in the library.'}
-          {pending && (
-            <button type="button" className="link" onClick={() => setPending(null)}>
+          {(pending || connecting) && (
+            <button type="button" className="link" onClick={() => {
+              setPending(null)
+              setConnecting(false)
+            }}>
               Cancel
             </button>
           )}
@@ -473,7 +493,7 @@ export function HacksApp() {
             {refusal}
           </p>
         )}
-        <SolveSummary solve={solve} result={result} timings={timings} />
+        {result && <SolveDetails result={result} onShowLine={(line) => setShowAt({ line, seq: Date.now() })} />}
       </section>
 
       <LibraryPanel
@@ -502,7 +522,6 @@ export function HacksApp() {
         onStartFromRod={(length, radius, height) => {
           setPending(null)
           setSelectedPart(null)
-          clickedAt.current = performance.now()
           edit(
             `ASSEMBLY = Assembly()\nrod = Rod({"length": ${length}, "radius": ${radius}})\n` +
               `ENV_start = Environment({"rod": rod})\n` +
@@ -513,15 +532,39 @@ export function HacksApp() {
 
       <section className="card hacks-program" aria-label="Program">
         <h2>Program</h2>
+        <div className="hacks-toolbar hacks-design-row">
+          <input aria-label="Design name" value={name} onChange={(e) => setName(e.target.value)} />
+          <button type="button" onClick={() => void save()} disabled={!text.trim()}>
+            Save
+          </button>
+          <select aria-label="My designs" value="" onChange={(e) => e.target.value && void openDesign(e.target.value)}>
+            <option value="">My designs…</option>
+            {(designs.data ?? []).map((d) => (
+              <option key={d.id} value={d.id}>
+                {d.name} (v{d.version})
+              </option>
+            ))}
+          </select>
+          {saveState && (
+            <span className={saveState.ok ? 'saved' : 'refusal'} role="status">
+              {saveState.text}
+            </span>
+          )}
+        </div>
         <ErrorBanner error={checkError ? toApiError(checkError) : null} />
-        <ProgramEditor text={text} diagnostics={diagnostics} onChange={edit} />
+        <ProgramEditor text={text} diagnostics={diagnostics} onChange={edit} showAt={showAt} />
         {check?.starts[0]?.frame && (
           <FrameFields key={`start ${JSON.stringify(check.starts[0].frame)}`} label="Start" placed={check.starts[0]}
-            onChange={(line, pos, rot) => edit(setFrame(text, line, pos, rot))} />
+            onChange={(line, pos, rot) => moveFrame('Start', line, pos, rot)} />
         )}
         {check?.end?.frame && (
           <FrameFields key={`end ${JSON.stringify(check.end.frame)}`} label="Target" placed={check.end}
-            onChange={(line, pos, rot) => edit(setFrame(text, line, pos, rot))} />
+            onChange={(line, pos, rot) => moveFrame('Target', line, pos, rot)} />
+        )}
+        {frameProblem && (
+          <p className="refusal" role="alert">
+            {frameProblem}
+          </p>
         )}
         {check && (
           <ConnectionTree
@@ -584,6 +627,30 @@ function targetWorld(pos: number[]): Vector3 {
     [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
 }
 
+/** Where a primitive the program names ("PART_hanger.hook1", "ENV_start.rod") is at rest, in the scene; null when
+ * the answer does not place it. An environment's member is named by its member name (a lone primitive) or by a
+ * primitive of its part. */
+function primitiveAtRest(check: ProgramCheck, result: SolveResult, byClass: Map<string, Part>, ref: string): Vector3 | null {
+  const [head, prim = ''] = ref.split('.')
+  const env = check.environments.find((e) => e.id === head)
+  const typeOf = (id: string) => check.parts.find((p) => p.id === id)
+  let partId = head, primName = prim
+  if (env) {
+    if (env.members[prim]) {
+      partId = env.members[prim]
+      primName = ''
+    } else {
+      const ids = Object.values(env.members)
+      partId = ids.find((id) => byClass.get(typeOf(id)?.type ?? '')?.primitives.some((p) => p.name === prim)) ?? ids[0]
+    }
+  }
+  const pose = result.parts[partId]
+  const part = typeOf(partId)
+  if (!pose || !part) return null
+  const base = !primName || part.primitive ? IDENTITY : byClass.get(part.type ?? '')?.primitives.find((p) => p.name === primName)?.base
+  return base ? primitiveWorld(pose.matrix, base) : null
+}
+
 /** The kind of primitive a type is a variant of: HookFlex → Hook, RodCtl → Rod (backend primitives._VARIANTS). */
 export const baseKind = (type: string) => type.replace(/(Flex|Ctl)$/, '')
 
@@ -591,53 +658,4 @@ function count(xs: string[]): Record<string, number> {
   const out: Record<string, number> = {}
   for (const x of xs) out[x] = (out[x] ?? 0) + 1
   return out
-}
-
-function SolveSummary({
-  solve,
-  result,
-  timings,
-}: {
-  solve: ReturnType<typeof useJob<SolveResult>>
-  result: SolveResult | null
-  timings: Record<string, number>
-}) {
-  return (
-    <div className="hacks-solve" aria-label="Solve">
-      <ErrorBanner error={solve.error} />
-      {solve.job && solve.job.status !== 'succeeded' && <JobProgress job={solve.job} onCancel={solve.cancel} />}
-      {solve.job?.status === 'failed' && <p className="refusal">{solve.job.error?.message ?? 'the solve failed'}</p>}
-      {result && (
-        <div className={`verdict verdict-${result.verdict}`} data-testid="verdict">
-          <strong>{result.message}</strong>
-          <dl>
-            <dt>loops closed to</dt>
-            <dd>{result.max_residual_mm.toFixed(3)} mm</dd>
-            <dt>target error (designed)</dt>
-            <dd>
-              {result.designed_error_mm.toFixed(1)} mm / {result.designed_error_deg.toFixed(1)}°
-            </dd>
-            <dt>after gravity</dt>
-            <dd>
-              {result.target_error_mm.toFixed(1)} mm / {result.target_error_deg.toFixed(1)}°
-            </dd>
-          </dl>
-          {result.falls.length > 0 && (
-            <ul className="falls">
-              {result.falls.map((f, i) => (
-                <li key={i}>{f.message}</li>
-              ))}
-            </ul>
-          )}
-        </div>
-      )}
-      {Object.keys(timings).length > 0 && (
-        <p className="timings" data-testid="timings">
-          {Object.entries(timings)
-            .map(([k, v]) => `${k}: ${v}`)
-            .join(' · ')}
-        </p>
-      )}
-    </div>
-  )
 }

@@ -18,7 +18,7 @@ import type { OrbitControls } from 'three/addons/controls/OrbitControls.js'
 import { TransformControls } from 'three/addons/controls/TransformControls.js'
 import { createStage, fitTo } from '@/common/three-stage'
 import { sceneUrl, type SolveResult } from '../api/hacks'
-import { between, sceneMatrix, TO_GLTF } from '../model/frames'
+import { sceneMatrix, TO_GLTF } from '../model/frames'
 
 /** A FabHaL frame the person moves with the gizmo: position (mm) and XYZ Euler angles (degrees), solver axes. */
 export interface GizmoFrame {
@@ -47,13 +47,21 @@ export const TYPE_COLOUR: Record<string, string> = {
   Rod: '#2f6db5', Hook: '#d9480f', Ring: '#2b8a3e', Clip: '#ae3ec9', Tube: '#1098ad', Edge: '#5c940d',
   Surface: '#868e96', Hemisphere: '#e67700',
 }
-const RELAX_MS = 1400
+/** A connection the answer says to fix (glue, tape, clip), marked in the scene where its two primitives meet. */
+export interface FixMark {
+  key: string
+  /** its number in the list beside the verdict */
+  n: number
+  label: string
+  world: Vector3
+}
 
 /**
- * The 3-D workspace: the solved assembly's real objects (the solve's glTF scene), animated from the designed pose
- * to where gravity leaves them, with orbit / pan / zoom and "fit to view". Primitives are HTML handles laid over
- * the canvas at their projected positions — a person clicks them (and tests click them) like any button, and
- * hovering one says what it is.
+ * The 3-D workspace: the solved assembly's real objects (the solve's glTF scene) in the pose gravity leaves them
+ * (the rest pose, which the verdict judges), the designed pose as a faint grey ghost of every part that moved, with
+ * orbit / pan / zoom and "fit to view". Primitives are small HTML handles laid over the canvas at their projected
+ * positions, shown only while connecting (they would hide the parts otherwise) — a person clicks them (and tests
+ * click them) like any button, and hovering one says what it is.
  */
 export function Workspace({
   jobId,
@@ -62,7 +70,9 @@ export function Workspace({
   selectedPart,
   onPick,
   fitSignal,
-  onDrawn,
+  showHandles,
+  showDesigned,
+  fixes = [],
   target,
   ghost,
   gizmo,
@@ -73,7 +83,12 @@ export function Workspace({
   selectedPart: string | null
   onPick: (h: Handle) => void
   fitSignal: number
-  onDrawn?: (ms: number) => void
+  /** the primitives are drawn as handles only while the person connects */
+  showHandles: boolean
+  /** the designed pose drawn as a ghost behind the rest pose */
+  showDesigned: boolean
+  /** connections to fix, marked where they meet */
+  fixes?: FixMark[]
   /** where the target primitive is wanted (scene world), drawn as a ring marker */
   target?: Vector3 | null
   /** the target part drawn as a ghost where it is wanted: its part id and solver frame (4×4 rows, mm) */
@@ -96,6 +111,10 @@ export function Workspace({
   const [hover, setHover] = useState<string | null>(null)
   const [loadError, setLoadError] = useState<string | null>(null)
   const [ghostOf, setGhostOf] = useState<string | null>(null)
+  const [drawn, setDrawn] = useState<string[]>([])
+  const designedGhost = useRef<Object3D | null>(null)
+  const showDesignedRef = useRef(showDesigned)
+  showDesignedRef.current = showDesigned
   // what a finished drag reports: read through a ref so the renderer's listener, made once, sees the latest props
   const gizmoDone = useRef<() => void>(() => {})
 
@@ -129,13 +148,12 @@ export function Workspace({
     }
   }, [])
 
-  // the solved scene: load, colour, animate designed → relaxed
+  // the solved scene: load, colour, place every part at rest; a grey ghost of the parts the designed pose has
+  // elsewhere (more than a millimetre or a degree from rest)
   useEffect(() => {
     const t = three.current
     if (!t || !jobId || !result) return
     let cancelled = false
-    let frame = 0
-    const started = performance.now()
     new GLTFLoader().load(
       sceneUrl(jobId),
       (gltf) => {
@@ -143,13 +161,16 @@ export function Workspace({
         if (t.assembly) t.scene.remove(t.assembly)
         const root = gltf.scene
         const ids = Object.keys(result.parts)
-        const poses = new Map<Object3D, { from: ReturnType<typeof sceneMatrix>; to: ReturnType<typeof sceneMatrix> }>()
+        const placed = new Set<Object3D>()
+        const designed = new Group()
+        designed.name = 'designed-ghost'
         root.traverse((o) => {
           const id = ids.find((p) => o.name === p)
-          if (!id || poses.has(o)) return
+          if (!id || placed.has(o)) return
+          placed.add(o)
           const pose = result.parts[id]
-          poses.set(o, { from: sceneMatrix(pose.designed_matrix), to: sceneMatrix(pose.matrix) })
           o.matrixAutoUpdate = false
+          o.matrix.copy(sceneMatrix(pose.matrix))
           const fell = result.fell_off.includes(id)
           const colour = fell ? '#e03131' : PALETTE[ids.indexOf(id) % PALETTE.length]
           o.traverse((m) => {
@@ -158,7 +179,23 @@ export function Workspace({
               m.userData.partId = id
             }
           })
+          if (moved(pose.designed_matrix, pose.matrix)) {
+            const copy = o.clone(true)
+            copy.name = `${id} as designed`
+            copy.matrix.copy(sceneMatrix(pose.designed_matrix))
+            copy.traverse((m) => {
+              if (m instanceof Mesh) {
+                m.material = DESIGNED_MATERIAL
+                m.userData.partId = undefined
+              }
+            })
+            designed.add(copy)
+          }
         })
+        root.updateMatrixWorld(true)
+        designed.visible = showDesignedRef.current
+        root.add(designed)
+        designedGhost.current = designed
         setGhostOf(null)
         if (ghost) {
           const original = root.getObjectByName(ghost.partId)
@@ -168,8 +205,10 @@ export function Workspace({
             copy.matrixAutoUpdate = false
             copy.matrix.copy(sceneMatrix(ghost.rows))
             copy.traverse((m) => {
-              if (m instanceof Mesh)
+              if (m instanceof Mesh) {
                 m.material = new MeshStandardMaterial({ color: '#e03131', transparent: true, opacity: 0.28, depthWrite: false })
+                m.userData.partId = undefined
+              }
             })
             root.add(copy)
             setGhostOf(ghost.partId)
@@ -177,18 +216,7 @@ export function Workspace({
         }
         t.scene.add(root)
         t.assembly = root
-        onDrawn?.(performance.now() - started)
-        const step = () => {
-          const k = Math.min(1, (performance.now() - started) / RELAX_MS)
-          const ease = k < 0.5 ? 2 * k * k : 1 - (-2 * k + 2) ** 2 / 2
-          for (const [o, p] of poses) {
-            o.matrix.copy(between(p.from, p.to, ease))
-            o.matrixWorldNeedsUpdate = true
-          }
-          t.render()
-          if (k < 1 && !cancelled) frame = requestAnimationFrame(step)
-        }
-        step()
+        setDrawn(ids)
         fit(t, root)
       },
       undefined,
@@ -196,9 +224,15 @@ export function Workspace({
     )
     return () => {
       cancelled = true
-      cancelAnimationFrame(frame)
     }
-  }, [jobId, result, onDrawn, ghost])
+  }, [jobId, result, ghost])
+
+  useEffect(() => {
+    const t = three.current
+    if (!t || !designedGhost.current) return
+    designedGhost.current.visible = showDesigned
+    t.render()
+  }, [showDesigned])
 
   // the selected part glows
   useEffect(() => {
@@ -252,7 +286,7 @@ export function Workspace({
   const size = host.current ? { w: host.current.clientWidth, h: host.current.clientHeight } : { w: 0, h: 0 }
   return (
     <div className="hacks-workspace" ref={host} data-testid="workspace" data-ghost={ghostOf ?? undefined}
-      data-gizmo={gizmo ? `${gizmo.key} ${gizmo.mode}` : undefined}>
+      data-parts={drawn.join(' ')} data-gizmo={gizmo ? `${gizmo.key} ${gizmo.mode}` : undefined}>
       {loadError && <p className="error-banner" role="alert">{loadError}</p>}
       <div className="handles" aria-label="Primitives in the scene">
         {t && target && (() => {
@@ -264,6 +298,18 @@ export function Workspace({
           )
         })()}
         {t &&
+          fixes.map((f) => {
+            const p = f.world.clone().project(t.camera)
+            if (p.z > 1) return null
+            return (
+              <span key={f.key} className="fix-marker" data-fix={f.label} title={`fix ${f.label}`}
+                style={{ left: ((p.x + 1) / 2) * size.w, top: ((1 - p.y) / 2) * size.h }}>
+                <span className="fix-n">{f.n}</span>
+              </span>
+            )
+          })}
+        {t &&
+          showHandles &&
           handles.map((h) => {
             const p = h.world.clone().project(t.camera)
             if (p.z > 1) return null
@@ -288,6 +334,19 @@ export function Workspace({
       </div>
     </div>
   )
+}
+
+// the designed pose behind the rest pose: faint, and never hiding what is in front of it
+const DESIGNED_MATERIAL = new MeshStandardMaterial({ color: '#868e96', transparent: true, opacity: 0.18, depthWrite: false })
+
+/** Whether a part's designed pose is visibly elsewhere than its rest pose: over 1 mm, or over about 1°. */
+function moved(designed: number[][], rest: number[][]): boolean {
+  const shift = Math.hypot(designed[0][3] - rest[0][3], designed[1][3] - rest[1][3], designed[2][3] - rest[2][3])
+  // trace of Rdᵀ·Rr = 1 + 2 cos θ
+  let trace = 0
+  for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) trace += designed[j][i] * rest[j][i]
+  const angle = Math.acos(Math.max(-1, Math.min(1, (trace - 1) / 2)))
+  return shift > 1 || angle > Math.PI / 180
 }
 
 function fit(t: { camera: PerspectiveCamera; controls: OrbitControls; render: () => void }, root: Object3D) {
