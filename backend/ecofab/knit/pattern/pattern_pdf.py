@@ -170,8 +170,9 @@ def _surface_figure(surface: tuple[Any, Any], width: float, height: float,
     a, e = math.radians(-35), math.radians(22)
     x = V[:, 0] * math.cos(a) - V[:, 1] * math.sin(a)
     yd = V[:, 0] * math.sin(a) + V[:, 1] * math.cos(a)
-    sx, sy = x, V[:, 2] * math.cos(e) - yd * math.sin(e)
-    depth = yd * math.cos(e) + V[:, 2] * math.sin(e)
+    # looking along +yd and down by e: the screen's up is (sin e, cos e) in (yd, z), the depth (cos e, −sin e)
+    sx, sy = x, yd * math.sin(e) + V[:, 2] * math.cos(e)
+    depth = yd * math.cos(e) - V[:, 2] * math.sin(e)
     P = np.column_stack([sx, sy])
     lo, hi = P.min(axis=0), P.max(axis=0)
     s = min((width - 10) / max(hi[0] - lo[0], 1e-9), (height - 10) / max(hi[1] - lo[1], 1e-9))
@@ -380,7 +381,7 @@ def pattern_pdf(kp: KnitPattern, hand: HandPattern, sizes: Sequence[KnitPattern]
     story += [_drawing_flowable(pic, frame_w, pic_h), _para(pic_caption, _CAPTION), Spacer(1, 6)]
     room = frame_h - pic_h - 110
     for k, (kk, lt) in enumerate(zip(kps, letters, strict=True)):
-        sch = schematic_figure(kk, width=frame_w, size_name=names[k] if names else None, letters=lt,
+        sch = schematic_figure(kk, width=frame_w, letters=lt,  # the heading above names the size
                                max_height=room if k == 0 else frame_h - 60)
         block = [_para("Schematic" + (f", size {names[k]}" if names else ""), _H2) if k == 0 or names else None,
                  _drawing_flowable(sch, frame_w, frame_h - 40)]
@@ -405,14 +406,13 @@ def pattern_pdf(kp: KnitPattern, hand: HandPattern, sizes: Sequence[KnitPattern]
     for kind, heading, lines in ordered:
         if kind == "piece" and last_kind != "piece":
             story.append(CondPageBreak(120))
-        if heading:
-            story.append(_para(heading, _H3 if kind == "piece" and heading.lower().startswith("part") else _H2))
+        head = [_para(heading, _H3 if kind == "piece" and heading.lower().startswith("part") else _H2)] \
+            if heading else []
         body = [(_row_para(ln) if kind in ("piece", "finishing") else _para(ln.strip(), _BODY)) for ln in lines
                 if ln.strip()]
-        # a section's heading and its first lines stay together
-        if body:
-            story.append(KeepTogether(body[:3]))
-            story += body[3:]
+        # a section's heading and its first lines stay together (never a heading alone at a page's foot)
+        story.append(KeepTogether(head + body[:3]))
+        story += body[3:]
         last_kind = kind
     # the charts
     story.append(CondPageBreak(200))

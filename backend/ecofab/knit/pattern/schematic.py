@@ -290,22 +290,28 @@ def schematic_figure(kp: KnitPattern, width: float = 515.0, size_name: str | Non
     its measurements, in a figure ``width`` points wide (at most ``max_height`` tall: the scale shrinks to fit)."""
     pieces = piece_outlines(kp, letters)
     font = 7.0
-    per_row = min(3, len(pieces))
-    rows = [pieces[i: i + per_row] for i in range(0, len(pieces), per_row)]
     side_w = {p.run: _side_width(p, font) for p in pieces}
-    # one scale: the widest row of pieces fills the width, the tallest piece at most 200 pt
-    scale = min((width - sum(side_w[p.run] + 14 for p in row)) / max(sum(p.drawn_width_cm for p in row), 1e-6)
-                for row in rows)
-    scale = max(0.5, min(scale, 200.0 / max(max(p.tallest_cm for p in pieces), 1e-6)))
     title_h = 16.0 if size_name else 0.0
+    tallest_cm = max(max(p.tallest_cm for p in pieces), 1e-6)
 
-    def height_at(sc: float) -> float:
+    def plan(per_row: int) -> tuple[float, list[list[PieceOutline]]]:
+        """The scale (pt per cm) with ``per_row`` parts a row: the widest row fills the width, no part taller
+        than 200 pt, and within ``max_height``."""
+        rows = [pieces[i: i + per_row] for i in range(0, len(pieces), per_row)]
+        sc = min((width - sum(side_w[p.run] + 14 for p in row)) / max(sum(p.drawn_width_cm for p in row), 1e-6)
+                 for row in rows)
+        sc = max(0.5, min(sc, 200.0 / tallest_cm))
+        if max_height is not None:
+            while height_at(sc, rows) > max_height and sc > 0.5:
+                sc *= 0.92
+        return sc, rows
+
+    def height_at(sc: float, rows: list[list[PieceOutline]]) -> float:
         return title_h + sum(_row_layout(row, sc, side_w, width, font)[1] for row in rows)
 
-    if max_height is not None:
-        while height_at(scale) > max_height and scale > 0.5:
-            scale *= 0.92
-    fig = Figure(width, height_at(scale) + 2, title="Schematic" + (f", size {size_name}" if size_name else ""))
+    # as many parts a row as keep them largest (one scale for all: the parts compare by eye)
+    scale, rows = max((plan(k) for k in range(1, min(3, len(pieces)) + 1)), key=lambda x: (x[0], -len(x[1])))
+    fig = Figure(width, height_at(scale, rows) + 2, title="Schematic" + (f", size {size_name}" if size_name else ""))
     if size_name:
         fig.text(0, 11, f"Size {size_name}", 10, bold=True)
     y = title_h
