@@ -81,6 +81,15 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
     expect(page.get_by_role("button", name=re.compile(r"^Patch 1 .*increases / decreases"))).to_be_visible()
     shot(page, "knit-labels-desktop.png")
 
+    # graded sizes are checked at their field against the server's bounds (2 to 5 sizes, each 5–300 cm)
+    graded, graded_error = page.get_by_label("Sizes (cm around)"), page.get_by_test_id("sizes-error")
+    graded.fill("54")
+    expect(graded_error).to_have_text("The sizes must be from 2 to 5 numbers (or none, for one size); 1 given.")
+    expect(page.get_by_role("button", name="Generate the pattern")).to_be_disabled()
+    graded.fill("54, 4")
+    expect(graded_error).to_have_text("Each of the sizes must be from 5 to 300 cm; 4 is not.")
+    graded.fill("")
+    expect(graded_error).to_be_hidden()
     t0 = time.perf_counter()
     page.get_by_role("button", name="Generate the pattern").click()
     result = page.get_by_test_id("pattern-result")
@@ -152,8 +161,21 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
         shot(phone, "knit-layout-phone.png")
         phone.get_by_role("button", name=re.compile(r"^Patch 0 ")).click()
         shot(phone, "knit-labels-phone.png")
+        # three graded sizes by head circumference: every size with its numbers, and a schematic each
+        phone.get_by_label("Sizes (cm around)").fill("50, 54, 58")
+        t0 = time.perf_counter()
         phone.get_by_role("button", name="Generate the pattern").click()
         phone.get_by_test_id("pattern-result").wait_for(timeout=JOB_WAIT_MS)
+        print(f"[knit] hat pattern in 3 sizes, click → pattern shown: {time.perf_counter() - t0:.1f} s")
+        rows = phone.get_by_test_id("sizes-table").locator("tbody tr")
+        expect(rows).to_have_count(3)
+        for row, asked in zip(rows.all(), (50, 54, 58), strict=True):
+            # each size as wide around as asked, to within a stitch (10 cm / 22 stitches at 22x30)
+            around = float(re.search(rf"^{asked} cm\s+([\d.]+) cm around", row.inner_text()).group(1))
+            assert abs(around - asked) <= 10 / 22, row.inner_text()
+        expect(phone.get_by_test_id("schematic").locator("img")).to_have_count(3)
+        last = phone.get_by_role("img", name="Schematic, size 58 cm: the pieces with their measurements")
+        expect(last).to_be_visible()
         assert phone.evaluate("document.documentElement.scrollWidth") <= 392
         shot(phone, "knit-pattern-phone.png")
 
@@ -191,7 +213,9 @@ def test_upload_spot_place_two_line_seams_by_clicking_and_mesh_it(knit, tmp_path
     layout = page.get_by_test_id("layout-summary")
     layout.wait_for(timeout=JOB_WAIT_MS)
     print(f"[knit] Spot meshing job, click → layout drawn: {time.perf_counter() - t0:.1f} s")
-    assert "χ = 2" in layout.inner_text()
+    # meshed at the size typed (1.5 cm), not the 2 cm the field started with
+    text = layout.inner_text()
+    assert re.search(r"^\d+ patch(es)? of [\d,]+ stitch patches \(1\.5 cm each\)", text), text
     shot(page, "knit-spot-desktop.png")
     # forbid every seam: a closed body cannot be knit without one, and the page says why, naming patches
     expect(page.get_by_test_id("knittable")).to_contain_text("Knittable")
@@ -241,7 +265,8 @@ def test_a_hat_in_three_sizes_is_one_template_and_its_rule_can_be_dragged(knit):
     page.keyboard.press("Enter")
     places = page.get_by_role("group", name="Places for C3")
     expect(places.get_by_role("button").first).to_contain_text("where this shape suggests")
-    expect(places).to_contain_text("the top")  # the hat's top is its crown: offered once
+    expect(places).to_contain_text("the left end")
+    expect(places).not_to_contain_text("the top")  # the hat's top is its crown, the suggestion: offered once
     places.get_by_role("button").first.focus()  # after the rules in the tab order
     page.keyboard.press("Enter")  # the first place: the one the shape suggests
     expect(budget).to_contain_text("the rules add up (C3)")
@@ -302,7 +327,7 @@ def test_a_hat_in_three_sizes_is_one_template_and_its_rule_can_be_dragged(knit):
     summary = page.get_by_test_id("template-summary")
     summary.wait_for(timeout=JOB_WAIT_MS)
     print(f"\n[knit] three hat sizes meshed as one template: {time.perf_counter() - t0:.1f} s")
-    assert re.search(r"One layout for 3 sizes: \d+ stitch patches in every size, χ = 1", summary.inner_text())
+    assert re.search(r"One layout for 3 sizes: \d+ stitch patches in every size, \d+ corners", summary.inner_text())
     slider.fill("2")
     expect(page.get_by_text("size 24 cm")).to_be_visible()
     shot(page, "knit-template-desktop.png")

@@ -15,6 +15,8 @@ export type LayoutJobResult = Schemas['LayoutJobResult']
 export type DesignResult = Schemas['DesignResult']
 export type LayoutSide = Schemas['LayoutSide']
 export type PatternResult = Schemas['PatternResult']
+export type Materials = Schemas['MaterialsView']
+export type SizeView = Schemas['SizeView']
 export type TemplateResult = Schemas['TemplateResult']
 export type KnitDesign = Schemas['KnitDesign']
 export type KnitDesignSummary = Schemas['KnitDesignSummary']
@@ -75,13 +77,15 @@ export const startTemplate = (meshIds: string[], a: Annotations, gridCm: number)
 export const getLayout = (id: string) => request<KnitLayout>(`/api/knit/layouts/${id}`)
 export const checkDesign = (layoutId: string, labels: Labels, complete: boolean, signal?: AbortSignal) =>
   request<DesignResult>('/api/knit/designs', { method: 'POST', body: { layout_id: layoutId, labels, complete }, signal })
-export const startPattern = (layoutId: string, labels: Labels, gauge: string, metresPer100g: number) =>
+/** ``sizes``: graded sizes, each one's largest circumference in cm (null: the shape's own size only). */
+export const startPattern = (layoutId: string, labels: Labels, gauge: string, metresPer100g: number, sizes: number[] | null) =>
   request<JobView>('/api/knit/patterns', {
     method: 'POST',
-    body: { layout_id: layoutId, labels, gauge, metres_per_100g: metresPer100g },
+    body: { layout_id: layoutId, labels, gauge, metres_per_100g: metresPer100g, ...(sizes ? { sizes } : {}) },
   })
 export const pdfUrl = (job: string) => `/api/knit/patterns/${job}/instructions.pdf`
-export const schematicUrl = (job: string) => `/api/knit/patterns/${job}/schematic.svg`
+export const schematicUrl = (job: string, size?: number) =>
+  size === undefined ? `/api/knit/patterns/${job}/schematic.svg` : `/api/knit/patterns/${job}/sizes/${size}/schematic.svg`
 export const chartUrl = (job: string, run: number) => `/api/knit/patterns/${job}/charts/${run}.svg`
 export const knitoutUrl = (job: string, run: number) => `/api/knit/patterns/${job}/knitout/${run}.k`
 

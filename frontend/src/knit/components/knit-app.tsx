@@ -30,7 +30,7 @@ import {
 } from '../api/knit'
 import { morphAt, sameTriangles } from '../model/morph'
 import { budgetMessage, mirrored, onPlane, thinned } from '../model/composition'
-import { boundsFrom, numberProblem, serverFieldError } from '../model/limits'
+import { boundsFrom, listBoundsFrom, numberListProblem, numberProblem, serverFieldError } from '../model/limits'
 import { rulePlaces } from '../model/places'
 import { KnitView, type Marker, type Mode, PATCH_COLOURS, type Polyline } from './knit-view'
 import { LabellingPanel } from './labelling-panel'
@@ -65,6 +65,7 @@ export function KnitApp() {
   const [labels, setLabels] = useState<Labels>({})
   const [gauge, setGauge] = useState('22x30')
   const [metresText, setMetresText] = useState('200')
+  const [gradedText, setGradedText] = useState('')
   const [namedPatches, setNamedPatches] = useState<number[]>([])
   const [selectedPatch, setSelectedPatch] = useState<number | null>(null)
   const [name, setName] = useState('My knit')
@@ -95,6 +96,8 @@ export function KnitApp() {
   const metresBounds = useMemo(() => boundsFrom(openapi.data, 'PatternParams', 'metres_per_100g'), [openapi.data])
   const metresProblem = numberProblem(metresText, metresBounds, 'The yarn’s metres per 100 g', 'm')
   const metres = metresProblem ? null : Number(metresText)
+  const gradedBounds = useMemo(() => listBoundsFrom(openapi.data, 'PatternParams', 'sizes'), [openapi.data])
+  const graded = numberListProblem(gradedText, gradedBounds, 'The sizes', 'cm')
 
   const chi = mesh?.euler_characteristic ?? 0
   const box = mesh?.bounding_box_cm
@@ -315,8 +318,8 @@ export function KnitApp() {
   }
 
   const generate = () => {
-    if (!layoutId || metres === null) return
-    void patternJob.start(() => startPattern(layoutId, labels, gauge, metres))
+    if (!layoutId || metres === null || graded.problem) return
+    void patternJob.start(() => startPattern(layoutId, labels, gauge, metres, graded.values))
   }
 
   // saved designs: the address names the design, so a reload (or another browser) opens it
@@ -563,7 +566,7 @@ export function KnitApp() {
         {template && sizes.length > 1 && (
           <p className="layout-summary" data-testid="template-summary">
             <strong>One layout for {template.variations} sizes</strong>: {template.quads.length} stitch patches in every size,{' '}
-            {template.irregular.length} corners{template.helices ? `, ${template.helices} rows that spiral` : ''} —
+            {template.irregular.length} corners{template.helices ? `, ${template.helices} row${template.helices > 1 ? 's' : ''} that spiral${template.helices > 1 ? '' : 's'}` : ''} —
             the same rows and stitch counts along every side, the stitches growing with the size. Move the slider to see each size.
           </p>
         )}
@@ -583,7 +586,8 @@ export function KnitApp() {
         )}
         {layout && layoutId && (
           <PatternPanel job={patternJob} gauge={gauge} onGauge={setGauge} metres={metresText} onMetres={setMetresText}
-            metresProblem={metresProblem} metresBounds={metresBounds} onGenerate={generate} />
+            metresProblem={metresProblem} metresBounds={metresBounds} sizes={gradedText} onSizes={setGradedText}
+            sizesProblem={graded.problem} onGenerate={generate} />
         )}
         <div className="knit-toolbar save-row">
           <input aria-label="Design name" value={name} onChange={(e) => setName(e.target.value)} />

@@ -2,28 +2,15 @@ import { useState } from 'react'
 import { errorText } from '@/common/api-client'
 import { JobProgress } from '@/common/job-progress'
 import type { useJob } from '@/common/use-job'
-import { type PatternResult, chartUrl, knitoutUrl, pdfUrl, schematicUrl } from '../api/knit'
+import { type Materials, type PatternResult, type SizeView, chartUrl, knitoutUrl, pdfUrl, schematicUrl } from '../api/knit'
 import type { Bounds } from '../model/limits'
 import { serverFieldError } from '../model/limits'
 import { ChartView } from './chart-view'
 
-/** What a knitter gathers before casting on, as the pattern's materials say it (hand.materials: the one yarn
- * estimate for the chosen yarn, its weight class and the needle for the gauge from the Craft Yarn Council table). */
-interface Materials {
-  weight_class: string
-  weight_number: number
-  metres: number
-  yards: number
-  grams: number
-  metres_per_100g: number
-  needle_mm: number
-  needle_us: string
-  notions: string[]
-}
-
 /** Gauge and yarn, the pattern generated as a job, and what comes out: the materials, the schematic, a chart per
  * part, the hand instructions (text and PDF), a knitout program per part with its machine badges. */
-export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProblem, metresBounds, onGenerate }: {
+export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProblem, metresBounds, sizes, onSizes,
+  sizesProblem, onGenerate }: {
   job: ReturnType<typeof useJob<PatternResult>>
   gauge: string
   onGauge: (g: string) => void
@@ -33,6 +20,10 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProb
   /** what is wrong with it, in the field's words (null: a valid number) */
   metresProblem: string | null
   metresBounds: Bounds
+  /** graded sizes as typed ("50, 54, 58"), empty for the shape's own size */
+  sizes: string
+  onSizes: (s: string) => void
+  sizesProblem: string | null
   onGenerate: () => void
 }) {
   const result = job.result
@@ -40,9 +31,13 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProb
   const fieldErrors = job.error?.problem.errors
   const gaugeError = serverFieldError(fieldErrors, 'gauge')
   const metresError = metresProblem ?? serverFieldError(fieldErrors, 'metres_per_100g')
-  const shownError = job.error && !gaugeError && !serverFieldError(fieldErrors, 'metres_per_100g')
-  // the materials once the backend gives them (hand.materials); until then nothing is shown
-  const materials = (result?.hand as { materials?: Materials } | undefined)?.materials
+  const sizesError = sizesProblem ?? serverFieldError(fieldErrors, 'sizes')
+  const shownError = job.error && !gaugeError && !serverFieldError(fieldErrors, 'metres_per_100g') &&
+    !serverFieldError(fieldErrors, 'sizes')
+  // what a knitter gathers before casting on (the one yarn estimate for the chosen yarn, its weight class, the
+  // needle for the gauge from the Craft Yarn Council table), as the text and the PDF say it
+  const materials: Materials | undefined = result?.hand.materials
+  const graded = result?.sizes ?? []
   return (
     <div className="pattern" aria-label="Pattern">
       <h2>Pattern</h2>
@@ -57,8 +52,16 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProb
           <input aria-label="Metres per 100 g" type="number" min={metresBounds.min} max={metresBounds.max} value={metres}
             aria-invalid={metresError !== null} aria-describedby="metres-error" onChange={(e) => onMetres(e.target.value)} />
         </label>
-        <button type="button" onClick={onGenerate} disabled={metresProblem !== null}>Generate the pattern</button>
+        <label className="field inline">
+          sizes: cm around the widest part, for a pattern in several sizes (optional)
+          <input aria-label="Sizes (cm around)" value={sizes} placeholder="e.g. 50, 54, 58" inputMode="decimal"
+            aria-invalid={sizesError !== null} aria-describedby="sizes-error" onChange={(e) => onSizes(e.target.value)} />
+        </label>
+        <button type="button" onClick={onGenerate} disabled={metresProblem !== null || sizesProblem !== null}>Generate the pattern</button>
       </div>
+      <p id="sizes-error" className="field-error" role="alert" data-testid="sizes-error">
+        {sizesProblem ?? (sizesError ? `The sizes: ${sizesError}` : '')}
+      </p>
       <p id="gauge-error" className="field-error" role="alert">{gaugeError ? `The gauge: ${gaugeError}` : ''}</p>
       <p id="metres-error" className="field-error" role="alert">
         {metresProblem ?? (metresError ? `The yarn’s metres per 100 g: ${metresError}` : '')}
@@ -79,7 +82,10 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProb
             </span>
           </p>
           {materials && <MaterialsList m={materials} />}
-          <Schematic src={schematicUrl(id)} />
+          {graded.length > 0 && <SizesTable sizes={graded} />}
+          {graded.length > 0
+            ? graded.map((g, i) => <Schematic key={g.name} src={schematicUrl(id, i)} caption={`Schematic, size ${g.name}`} />)
+            : <Schematic src={schematicUrl(id)} caption="Schematic" />}
           <p>
             <a href={pdfUrl(id)} download>Download the instructions (PDF)</a>
           </p>
@@ -118,6 +124,28 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProb
   )
 }
 
+/** Every graded size with its numbers: what the text gives in parentheses ("CO 110 (120, 132) sts"). */
+function SizesTable({ sizes }: { sizes: SizeView[] }) {
+  return (
+    <table className="sizes-table" data-testid="sizes-table">
+      <caption>Sizes</caption>
+      <thead>
+        <tr><th scope="col">size</th><th scope="col">widest part</th><th scope="col">stitches</th><th scope="col">yarn</th></tr>
+      </thead>
+      <tbody>
+        {sizes.map((g) => (
+          <tr key={g.name}>
+            <th scope="row">{g.name}</th>
+            <td>{g.largest_circumference_cm.toFixed(1)} cm around</td>
+            <td>{g.stitches.toLocaleString()}</td>
+            <td>{g.yarn.metres.toLocaleString()} m ({g.yarn.grams.toLocaleString()} g)</td>
+          </tr>
+        ))}
+      </tbody>
+    </table>
+  )
+}
+
 function MaterialsList({ m }: { m: Materials }) {
   return (
     <section className="materials" aria-label="Materials" data-testid="materials">
@@ -135,13 +163,13 @@ function MaterialsList({ m }: { m: Materials }) {
 }
 
 /** The pieces drawn flat with their measurements (the server's SVG); nothing while the server has none. */
-function Schematic({ src }: { src: string }) {
+function Schematic({ src, caption }: { src: string; caption: string }) {
   const [state, setState] = useState<'loading' | 'shown' | 'none'>('loading')
   if (state === 'none') return null
   return (
     <figure className="schematic" data-testid="schematic" hidden={state !== 'shown'}>
-      <figcaption>Schematic: each piece flat, measurements in cm and in</figcaption>
-      <img src={src} alt="Schematic of the pieces with their measurements" onLoad={() => setState('shown')}
+      <figcaption>{caption}: each piece flat, its measurements in cm and in</figcaption>
+      <img src={src} alt={`${caption}: the pieces with their measurements`} onLoad={() => setState('shown')}
         onError={() => setState('none')} />
     </figure>
   )

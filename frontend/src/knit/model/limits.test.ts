@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest'
-import { boundsFrom, numberProblem, serverFieldError } from './limits'
+import { boundsFrom, listBoundsFrom, numberListProblem, numberProblem, serverFieldError } from './limits'
 
 const doc = { components: { schemas: { LayoutParams: { properties: { grid_cm: { type: 'number', minimum: 0.01, maximum: 1000 } } } } } }
 
@@ -35,5 +35,21 @@ describe('serverFieldError', () => {
     expect(serverFieldError({ grid_cm: ['Must be greater than or equal to 0.01.'] }, 'grid_cm')).toBe('Must be greater than or equal to 0.01.')
     expect(serverFieldError({ grid_cm: ['x'] }, 'metres_per_100g')).toBeNull()
     expect(serverFieldError(undefined, 'grid_cm')).toBeNull()
+  })
+})
+
+describe('numberListProblem', () => {
+  const doc2 = { components: { schemas: { PatternParams: { properties: { sizes: { type: ['array', 'null'],
+    items: { type: 'number', minimum: 5, maximum: 300 }, minItems: 2, maxItems: 5 } } } } } }
+  const b = listBoundsFrom(doc2, 'PatternParams', 'sizes')
+  it('reads a list’s bounds', () => expect(b).toEqual({ min: 5, max: 300, minItems: 2, maxItems: 5 }))
+  it('takes numbers between commas or spaces, and an empty field as no list', () => {
+    expect(numberListProblem('50, 54 58', b, 'The sizes', 'cm')).toEqual({ values: [50, 54, 58], problem: null })
+    expect(numberListProblem('  ', b, 'The sizes', 'cm')).toEqual({ values: null, problem: null })
+  })
+  it('refuses an item out of bounds and a list too short or too long', () => {
+    expect(numberListProblem('50, 4', b, 'The sizes', 'cm').problem).toBe('Each of the sizes must be from 5 to 300 cm; 4 is not.')
+    expect(numberListProblem('50', b, 'The sizes', 'cm').problem).toBe('The sizes must be from 2 to 5 numbers (or none, for one size); 1 given.')
+    expect(numberListProblem('1 2 3 4 5 6'.replace(/\d/g, (d) => String(40 + Number(d))), b, 'The sizes', 'cm').problem).toMatch(/6 given/)
   })
 })

@@ -18,6 +18,46 @@ export function boundsFrom(doc: unknown, schema: string, field: string): Bounds 
   return out
 }
 
+/** The bounds of a list field: of each item (``items.minimum``/``maximum``) and of its length. */
+export interface ListBounds extends Bounds {
+  minItems?: number
+  maxItems?: number
+}
+
+/** A list field's bounds in an OpenAPI document (its items' and its length's). */
+export function listBoundsFrom(doc: unknown, schema: string, field: string): ListBounds {
+  const prop = (doc as { components?: { schemas?: Record<string, { properties?: Record<string, unknown> }> } })
+    ?.components?.schemas?.[schema]?.properties?.[field] as
+    { items?: { minimum?: unknown; maximum?: unknown }; minItems?: unknown; maxItems?: unknown } | undefined
+  const out: ListBounds = {}
+  if (typeof prop?.items?.minimum === 'number') out.min = prop.items.minimum
+  if (typeof prop?.items?.maximum === 'number') out.max = prop.items.maximum
+  if (typeof prop?.minItems === 'number') out.minItems = prop.minItems
+  if (typeof prop?.maxItems === 'number') out.maxItems = prop.maxItems
+  return out
+}
+
+/**
+ * A list of numbers as typed ("50, 54, 58": commas or spaces between), checked as ``numberProblem`` checks each
+ * and against the list's length; an empty field is no list (``values`` null) and is no problem.
+ */
+export function numberListProblem(raw: string, bounds: ListBounds, label: string, unit: string):
+  { values: number[] | null; problem: string | null } {
+  const parts = raw.split(/[\s,;]+/).filter(Boolean)
+  if (parts.length === 0) return { values: null, problem: null }
+  for (const part of parts) {
+    const p = numberProblem(part, bounds, `Each of ${label.toLowerCase()}`, unit)
+    if (p) return { values: null, problem: p }
+  }
+  const n = parts.length
+  if ((bounds.minItems !== undefined && n < bounds.minItems) || (bounds.maxItems !== undefined && n > bounds.maxItems)) {
+    const range = bounds.minItems !== undefined && bounds.maxItems !== undefined ? `from ${bounds.minItems} to ${bounds.maxItems}`
+      : bounds.minItems !== undefined ? `at least ${bounds.minItems}` : `at most ${bounds.maxItems}`
+    return { values: null, problem: `${label} must be ${range} numbers (or none, for one size); ${n} given.` }
+  }
+  return { values: parts.map(Number), problem: null }
+}
+
 /**
  * What is wrong with ``raw`` as the field ``label`` (its label's words, e.g. "The stitch-patch size"), in
  * ``unit``; null when it is a number within the bounds. Without bounds a length must still be above 0.
