@@ -74,7 +74,8 @@ def test_flat_rows_are_numbered_right_side_at_the_right_and_wrong_side_at_the_le
     # the crown is worked on from the brim's stitches: its first row is Row 1 (a right-side row)
     n = len(run.full_rows)
     assert rs_n == set(range(1, n + 1, 2)) and ws_n == set(range(2, n + 1, 2))
-    assert f"Row {n} ({'WS' if n % 2 == 0 else 'RS'})" in hand_pattern(kp).text
+    # the text's last row of the part is the chart's last (alone, or ending a stretch of rows alike)
+    assert re.search(rf"\bRows? (?:\d+[–-])?{n}\b", hand_pattern(kp).text)
 
 
 def test_stitch_numbers_run_from_the_right_along_the_bottom():

@@ -13,12 +13,20 @@ from .refusals import translated
 __all__ = ["schematic_of_job"]
 
 
-def _sizes_of(params: dict[str, Any], result: dict[str, Any]) -> list[str]:
-    """The names of a pattern's graded sizes (none for a pattern of one size): the result's, else the request's."""
+def _sizes_of(params: dict[str, Any], result: dict[str, Any]) -> list[tuple[str, float | None]]:
+    """A pattern's graded sizes, (name, measurement cm), none for a pattern of one size: the result's (each size's
+    ``name`` and ``measurement_cm``), else the request's list of measurements."""
     for where in (result, params):
-        sizes = where.get("sizes")
+        sizes = where.get("sizes") or where.get("sizes_cm")
         if isinstance(sizes, list) and sizes:
-            return [str(s.get("name", k + 1)) if isinstance(s, dict) else str(s) for k, s in enumerate(sizes)]
+            out: list[tuple[str, float | None]] = []
+            for k, s in enumerate(sizes):
+                if isinstance(s, dict):
+                    cm = s.get("measurement_cm")
+                    out.append((str(s.get("name", k + 1)), float(cm) if cm is not None else None))
+                else:
+                    out.append((f"{float(s):g} cm", float(s)))
+            return out
     return []
 
 
@@ -30,20 +38,27 @@ def schematic_of_job(rt: Any, job_id: str, size: int | None = None) -> str:
     from .pattern_services import _layout_of_params, pattern_job
 
     params, result = pattern_job(rt.db, job_id)
-    names = _sizes_of(params, result)
+    sizes = _sizes_of(params, result)
     if size is not None:
-        count = max(len(names), 1)
+        count = max(len(sizes), 1)
         if not 0 <= size < count:
             raise NotFound(f"the pattern has no size {size}; it has size"
                            f"{'s' if count > 1 else ''} 0{f'–{count - 1}' if count > 1 else ''}")
         kept = kept_job_file(rt, job_id, f"schematic-{size}.svg")
         if kept is not None:
             return kept.decode()
-        if size > 0:  # a graded size is made by the job that grades; nothing to make it again from here
-            raise NotFound(f"the pattern job {job_id} kept no schematic for size {size}")
-    kept = kept_job_file(rt, job_id, "schematic.svg")
-    if kept is not None:
+    elif (kept := kept_job_file(rt, job_id, "schematic.svg")) is not None:
         return kept.decode()
+    lay = _layout_of_params(rt, params)
     with translated():
-        kp = stitch_graph(_layout_of_params(rt, params), params.get("labels"), params["gauge"])
-    return schematic_svg(kp, size_name=names[0] if names and size is not None else None)
+        kp = stitch_graph(lay, params.get("labels"), params["gauge"])
+    if size is None or not sizes:
+        return schematic_svg(kp)
+    name, cm = sizes[size]
+    if cm is None:
+        raise NotFound(f"the pattern job {job_id} does not say the measurement of size {size}")
+    from .pattern.grading import graded_patterns  # the same sizes the job graded, made again
+
+    with translated():
+        graded = graded_patterns(lay.patches, kp.labels, kp.gauge, [c for _, c in sizes if c is not None])
+    return schematic_svg(graded[size], size_name=name)
