@@ -267,7 +267,10 @@ def _place_seams(kp: KnitPattern, pieces: list[PieceOutline], letters: list[str]
                 # else the first such seam of a part at its right edge (stitch 1), the next at its left
                 n = row_end_count.get((run.id, patch), 0)
                 row_end_count[(run.id, patch)] = n + 1
-                said = ends.get((letters[k], run.id + 1))
+                # the seam guide's "end": "start" is the start of the right-side rows (stitch 1, drawn at the
+                # right), "end" their end (the left)
+                said = {"start": "right", "end": "left"}.get(join.get("end") or "") or ends.get((letters[k],
+                                                                                                 run.id + 1))
                 right = said == "right" if said else n % 2 == 0
                 x = f / 2 if right else -f / 2
                 piece.seams.append((letters[k], edge, x, x, False))
