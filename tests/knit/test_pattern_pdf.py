@@ -14,7 +14,7 @@ from pypdf import PdfReader
 
 from ecofab.knit.layout.labelling import complete_labelling, parse_labelling
 from ecofab.knit.pattern.hand_pattern import hand_pattern
-from ecofab.knit.pattern.pattern_pdf import pattern_pdf
+from ecofab.knit.pattern.pattern_pdf import face_parts, pattern_pdf
 from ecofab.knit.pattern.stitches import Gauge, knit_pattern
 from tests.knit.test_machine_programs import _layout
 
@@ -87,6 +87,22 @@ def test_the_charts_come_after_the_pieces_and_number_their_rows(hat):
     assert not any("Part 1: Rnds" in t for t in pages[:charts_at])
     chart_text = " ".join(pages[charts_at:])
     assert "Part 1: Rnds CO–" in chart_text and "Part 2: Rows 1–" in chart_text
+
+
+def test_the_shape_is_pictured_from_the_layout_s_quads_when_given(hat):
+    kp, hand, plain = hat
+    lay = _layout("hat")
+    patch_of = [0] * len(lay.Q)
+    for g in lay.grids:
+        for q in g.quads:
+            patch_of[int(q)] = g.id
+    # each quad coloured by the part that knits its patch
+    parts = face_parts(kp, patch_of)
+    assert parts == [next(r.id for r in kp.runs if p in r.patches) for p in patch_of]
+    assert set(parts) == {r.id for r in kp.runs}
+    pdf = pattern_pdf(kp, hand, surface=(lay.V, lay.Q), face_part=parts)
+    first = _pages(pdf)[0]
+    assert "each part its own colour" in first and len(_pages(pdf)) == len(_pages(plain))
 
 
 def test_graded_sizes_get_a_schematic_each():

@@ -30,7 +30,7 @@ from .hand_pattern import HandPattern
 from .schematic import piece_outlines, schematic_figure, seam_letter_list
 from .stitches import KnitPattern
 
-__all__ = ["CHART_CELL_PT", "FRAME_HEIGHT", "FRAME_WIDTH", "chart_window_figures", "pattern_pdf"]
+__all__ = ["CHART_CELL_PT", "FRAME_HEIGHT", "FRAME_WIDTH", "chart_window_figures", "face_parts", "pattern_pdf"]
 
 #: a chart square's side: 4 mm, the smallest a knitter reads comfortably off a printed page
 CHART_CELL_PT = 4 * mm
@@ -191,6 +191,16 @@ def _surface_figure(surface: tuple[Any, Any], width: float, height: float,
         pts = [((P[i, 0] - lo[0]) * s + off[0], height - ((P[i, 1] - lo[1]) * s + off[1])) for i in idx]
         fig.poly(pts, fill=f"#{int(r * 255):02x}{int(g * 255):02x}{int(b * 255):02x}", stroke="#3a4a5c", width=0.15)
     return fig
+
+
+def face_parts(kp: KnitPattern, patch_of_face: Sequence[int]) -> list[int]:
+    """Per face of the layout's quads (``patch_of_face``: each quad's patch), the part (run id) that knits it —
+    the ``face_part`` of :func:`pattern_pdf` (a patch in several parts takes its first)."""
+    first: dict[int, int] = {}
+    for run in kp.runs:
+        for p in run.patches:
+            first.setdefault(int(p), run.id)
+    return [first.get(int(p), 0) for p in patch_of_face]
 
 
 _PART_COLOURS = ("#9fb8d6", "#e3b58c", "#a8d5ae", "#d9a7c7", "#e6d38a", "#b7b0e0", "#9fd3d0", "#e0a3a3")
