@@ -92,6 +92,41 @@ def test_short_rows_raise_the_edge_they_are_worked_at():
     assert pc.tallest_cm <= (len(body.rows)) / 3 + 1e-9  # never more than every row at one place
 
 
+def test_every_word_of_the_schematic_is_inside_it():
+    from ecofab.knit.pattern.drawing import text_width
+    from ecofab.knit.pattern.schematic import schematic_figure
+
+    for key in ("hat", "pants", "elbow"):
+        fig = schematic_figure(_kp(key), width=498.0)
+        for item in fig.items:
+            if item[0] == "text":
+                _, x, y, text, size, anchor, bold, _ = item
+                w = text_width(text, size, bold)
+                x0 = x - w if anchor == "end" else x - w / 2 if anchor == "middle" else x
+                assert -0.5 <= x0 and x0 + w <= fig.width + 0.5 and 0 < y <= fig.height, (key, text)
+
+
+def test_a_graded_pattern_has_a_schematic_per_size(client, hat_layout):  # noqa: F811
+    started = client.post("/api/knit/patterns", json={"layout_id": hat_layout, "gauge": "8x10",
+                                                      "machine_check": False, "sizes": [50, 58]})
+    pid = started.get_json()["id"]
+    pattern = job_result(client, started)
+    assert [s["name"] for s in pattern["sizes"]] == ["50 cm", "58 cm"]
+    widest = []
+    for k in (0, 1):
+        got = client.get(f"/api/knit/patterns/{pid}/sizes/{k}/schematic.svg")
+        assert got.status_code == 200 and got.mimetype == "image/svg+xml"
+        svg = got.get_data(as_text=True)
+        assert f"Size {pattern['sizes'][k]['name']}" in svg
+        # the brim's cast-on, stated as stitches ÷ 0.8 per cm: each size's largest circumference within a stitch
+        (n,) = {int(m) for m in re.findall(r"cast on: (\d+) sts", svg)}
+        assert f"{n} sts = {n / 0.8:.1f} cm" in svg
+        assert abs(n / 0.8 - pattern["sizes"][k]["measurement_cm"]) <= 1 / 0.8 + 0.1
+        widest.append(n)
+    assert widest[1] > widest[0]
+    assert client.get(f"/api/knit/patterns/{pid}/sizes/2/schematic.svg").status_code == 404
+
+
 def test_the_schematic_routes_answer_svg_and_problem_json(client, hat_layout):  # noqa: F811
     missing = client.get("/api/knit/patterns/no-such-job/schematic.svg")
     assert missing.status_code == 404 and missing.mimetype == "application/problem+json"

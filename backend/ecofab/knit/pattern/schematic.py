@@ -22,6 +22,8 @@ __all__ = ["PieceOutline", "piece_outlines", "schematic_figure", "schematic_svg"
            "with_inches"]
 
 CM_PER_INCH = 2.54
+#: room (pt) at the left of a drawn part: a seam's letter at its left edge
+_LEFT = 14.0
 #: samples across a row for the outline's top edge (short rows, a tube's two layers)
 _SAMPLES = 96
 
@@ -301,7 +303,7 @@ def schematic_figure(kp: KnitPattern, width: float = 515.0, size_name: str | Non
         """The scale (pt per cm) with ``per_row`` parts a row: the widest row fills the width, no part taller
         than 200 pt, and within ``max_height``."""
         rows = [pieces[i: i + per_row] for i in range(0, len(pieces), per_row)]
-        sc = min((width - sum(side_w[p.run] + 14 for p in row)) / max(sum(p.drawn_width_cm for p in row), 1e-6)
+        sc = min((width - sum(side_w[p.run] + _LEFT + 10 for p in row)) / max(sum(p.drawn_width_cm for p in row), 1e-6)
                  for row in rows)
         sc = max(0.5, min(sc, 200.0 / tallest_cm))
         if max_height is not None:
@@ -347,7 +349,7 @@ def _texts(pc: PieceOutline) -> tuple[str, list[str]]:
 def _row_layout(row: list[PieceOutline], scale: float, side_w: dict[int, float], width: float,
                 font: float) -> tuple[list[tuple[float, float]], float, float]:
     """The slots (x, width) of a row of parts, the row's height and where its first-row line (the base) is."""
-    need = [p.drawn_width_cm * scale + side_w[p.run] + 14 for p in row]
+    need = [p.drawn_width_cm * scale + side_w[p.run] + _LEFT + 10 for p in row]
     spare = max(0.0, width - sum(need)) / len(row)
     slots, x = [], 0.0
     for n in need:
@@ -367,7 +369,7 @@ def _draw_piece(fig: Figure, pc: PieceOutline, x0: float, sw: float, y_top: floa
     """One part in its slot: heading, the top edge's words, the outline on the base line, seams, the bottom
     edge's words, the height bar."""
     lead = font * 1.2
-    cx = x0 + 4 + pc.drawn_width_cm * scale / 2
+    cx = x0 + _LEFT + pc.drawn_width_cm * scale / 2
     fig.text(x0 + 2, y_top + font + 2, f"Part {pc.part} ({'in the round, drawn flat' if pc.closed else 'flat'})",
              font + 1, bold=True)
     top_words, bottom_words = _texts(pc)
