@@ -123,6 +123,22 @@ class Reader:
             self.taken.append(0)
             self.tokens_used.add("sm")
             return
+        m = re.fullmatch(r"([kp]) to (?:last (\d+) sts?|(\d+) sts? before m)", item)
+        if m:  # work until that many stitches are left before the end (or the next marker)
+            self.tokens_used.add(m.group(1))
+            if m.group(3):
+                self.tokens_used.add("m")
+            ahead = left.index(next(x for x in left if x.startswith("m:"))) if m.group(3) else len(left)
+            if m.group(3) and not any(x.startswith("m:") for x in left):
+                raise ReadError("worked to a marker that is not there")
+            n = int(m.group(2) or m.group(3))
+            if any(x.startswith("m:") for x in left[:ahead]) or ahead < n:
+                raise ReadError(f"{item}: {ahead} sts left")
+            for _ in range(ahead - n):
+                left.pop(0)
+                right.append("s")
+                self.taken[-1] += 1
+            return
         m = re.fullmatch(r"([kp]) to (end|m)", item)
         if m:
             self.tokens_used.add(m.group(1))

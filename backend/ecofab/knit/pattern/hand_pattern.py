@@ -18,7 +18,8 @@ letter and its edge between markers with its stitch count.
 Parts and pieces are numbered from 1 (the API's ``runs[].part``, the CLI and the page say the same). Graded sizes
 (:func:`hand_pattern_sizes`): the same writer for each size's stitch graph, then merged line by line — a line
 whose words agree in every size says each differing number as "110 (120, 132)"; where the sizes' rows cannot be
-aligned, each size's lines are given in turn, tagged "[54 cm]".
+aligned (fewer than ``ALIGNED`` of a section's lines agree), each size's lines are given as a block, every line
+tagged with its size ("[54 cm] Rnd 7: …").
 """
 
 from __future__ import annotations
@@ -298,6 +299,23 @@ def fold(tokens: list[str], to: str | None = "end") -> str:
     return ", ".join(parts)
 
 
+def _to_the_shaping(seg: list[str], last: bool) -> str | None:
+    """A section that is plain but for one shaping at an end, as a designer says it, in words that do not change
+    with the size: "k to 2 sts before m, k2tog", "k to last st, kfb", "ssk, k to m"."""
+    if len(seg) < 2:
+        return None
+    first, end = seg[0], seg[-1]
+    takes = {"k2tog": 2, "ssk": 2, "p2tog": 2, "ssp": 2, "kfb": 1, "pfb": 1}
+    plain = {"k2tog": "k", "ssk": "k", "kfb": "k", "p2tog": "p", "ssp": "p", "pfb": "p"}
+    if end in takes and all(t == plain[end] for t in seg[:-1]):
+        n = takes[end]
+        st = "st" if n == 1 else "sts"
+        return (f"{plain[end]} to last {n} {st}, {end}" if last else f"{plain[end]} to {n} {st} before m, {end}")
+    if first in takes and all(t == plain[first] for t in seg[1:]):
+        return f"{first}, {plain[first]} to {'end' if last else 'm'}"
+    return None
+
+
 def _row_body(seg_tokens: list[list[str]], markers: list[str], place: bool) -> str:
     """A row's words, segment by segment in the order worked, with the markers between (placed with their letter
     on a part's first row, slipped after). A row of plain knits (or purls) across every marker is "k to end"."""
@@ -308,7 +326,8 @@ def _row_body(seg_tokens: list[list[str]], markers: list[str], place: bool) -> s
     for i, seg in enumerate(seg_tokens):
         last = i == len(seg_tokens) - 1
         # placing the markers, the stitches up to each are counted (there is no marker yet to work to)
-        out.append(fold(seg, "end" if last else None if place else "m"))
+        said = None if place else _to_the_shaping(seg, last)
+        out.append(said or fold(seg, "end" if last else None if place else "m"))
         if not last:
             out.append(f"pm {markers[i]}" if place else "sm")
     return ", ".join(out)
@@ -742,6 +761,10 @@ def _merge_line(lines: list[str]) -> str:
     return re.sub(r"(\d+(?: \([\d, ]+\))?) more times?", plural, text)
 
 
+#: the share of a section's lines that must agree across the sizes for them to be interleaved line by line
+ALIGNED = 0.8
+
+
 def _merge_lines(per_size: list[list[str]], names: list[str]) -> list[str]:
     """The lines of one section in every size, merged: lines whose words agree in order in every size are one line
     with the numbers of each; between them, the lines only some sizes have or whose words differ are given per
@@ -759,6 +782,19 @@ def _merge_lines(per_size: list[list[str]], names: list[str]) -> list[str]:
                 m[a + t] = b + t
         maps.append(m)
     anchors = [i for i in range(len(keys[0])) if all(i in m for m in maps)]
+    if len(anchors) < ALIGNED * max(len(x) for x in per_size):
+        # too little in common to interleave: the lines that agree at the start and the end merged, each size's
+        # lines between given as a block of its own (easier to follow than sizes taking turns line by line)
+        head = 0
+        while head < min(map(len, keys)) and all(k[head] == keys[0][head] for k in keys):
+            head += 1
+        tail = 0
+        while tail < min(map(len, keys)) - head and all(k[-1 - tail] == keys[0][-1 - tail] for k in keys):
+            tail += 1
+        block = [_merge_line([lines[i] for lines in per_size]) for i in range(head)]
+        for name, lines in zip(names, per_size, strict=True):
+            block += [f"[{name}] {line}" for line in lines[head: len(lines) - tail]]
+        return block + [_merge_line([lines[len(lines) - tail + i] for lines in per_size]) for i in range(tail)]
     out: list[str] = []
     prev = [-1] * len(per_size)
     for i in [*anchors, None]:
