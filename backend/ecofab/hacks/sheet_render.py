@@ -65,9 +65,35 @@ def _part_meshes(k: Kinematics) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return out
 
 
-def _rasterize(px: np.ndarray, depth: np.ndarray, colour: np.ndarray, ident: np.ndarray, w: int, h: int,
-               zbuf: np.ndarray, cbuf: np.ndarray, ibuf: np.ndarray) -> None:
-    """Z-buffer triangles into the buffers, in place: the nearest fragment of each pixel wins.
+class _Buffers:
+    """A picture being drawn: depth (h·w,) mm, colour (h·w, 3) and which part (h·w,) per pixel."""
+
+    def __init__(self, w: int, h: int) -> None:
+        self.w, self.h = w, h
+        self.z = np.full(w * h, np.inf)
+        self.colour = np.full((w * h, 3), BACKGROUND, dtype=np.uint8)
+        self.part = np.full(w * h, -1, dtype=np.int64)
+
+    def copy(self) -> _Buffers:
+        out = _Buffers.__new__(_Buffers)
+        out.w, out.h, out.z, out.colour, out.part = self.w, self.h, self.z.copy(), self.colour.copy(), self.part.copy()
+        return out
+
+    def draw(self, fragments: tuple[np.ndarray, np.ndarray, np.ndarray], colour: np.ndarray, part: int) -> None:
+        """Z-buffer a part's fragments (:func:`_fragments`) with a colour per triangle: the nearest one wins a pixel
+        (a tie too, so a part drawn again over itself takes its new colour)."""
+        pix, d, tri = fragments
+        if not len(pix):
+            return
+        np.minimum.at(self.z, pix, d)
+        # z only decreases: a fragment that wins now and loses to a later one is overwritten then
+        win = d <= self.z[pix]
+        self.colour[pix[win]] = colour[tri[win]]
+        self.part[pix[win]] = part
+
+
+def _fragments(px: np.ndarray, depth: np.ndarray, w: int, h: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pixels triangles cover: (pixel index y·w + x, depth there, which triangle), each (f,).
 
     Scan lines, vectorised: every triangle is cut into the pixel rows it spans, every row into the pixels whose
     centres it covers, so the work is the rows plus the pixels covered (a box test per candidate pixel cost 30 s a
@@ -78,15 +104,13 @@ def _rasterize(px: np.ndarray, depth: np.ndarray, colour: np.ndarray, ident: np.
     ----------
     px : (t, 3, 2) float, pixel coordinates of the corners
     depth : (t, 3) float, their depth (mm; smaller is nearer)
-    colour : (t, 3) uint8, a flat colour per triangle
-    ident : (t,) int, which part each triangle belongs to (for outlines)
-    zbuf : (h·w,) float; cbuf : (h·w, 3) uint8; ibuf : (h·w,) int
     """
+    empty = (np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0, dtype=np.int64))
     xs, ys = px[..., 0], px[..., 1]
-    on = (xs.max(1) >= 0) & (ys.max(1) >= 0) & (xs.min(1) < w) & (ys.min(1) < h)
-    xs, ys, depth, colour, ident = xs[on], ys[on], depth[on], colour[on], ident[on]
+    on = np.flatnonzero((xs.max(1) >= 0) & (ys.max(1) >= 0) & (xs.min(1) < w) & (ys.min(1) < h))
+    xs, ys, depth = xs[on], ys[on], depth[on]
     if not len(xs):
-        return
+        return empty
     # depth as a plane over the picture: z = gx·x + gy·y + z0 (orthographic, so depth is linear in pixels)
     e1x, e1y, e1z = xs[:, 1] - xs[:, 0], ys[:, 1] - ys[:, 0], depth[:, 1] - depth[:, 0]
     e2x, e2y, e2z = xs[:, 2] - xs[:, 0], ys[:, 2] - ys[:, 0], depth[:, 2] - depth[:, 0]
@@ -129,11 +153,7 @@ def _rasterize(px: np.ndarray, depth: np.ndarray, colour: np.ndarray, ident: np.
     d = depth[f_tri, 0] + gx[f_tri] * (f_x + 0.5 - xs[f_tri, 0]) + gy[f_tri] * (f_y + 0.5 - ys[f_tri, 0])
     # a sliver's plane extrapolates wildly: keep its depth within its corners'
     d = np.clip(d, d_min[f_tri], d_max[f_tri])
-    pix = f_y * w + f_x
-    np.minimum.at(zbuf, pix, d)
-    win = d <= zbuf[pix]
-    cbuf[pix[win]] = colour[f_tri[win]]
-    ibuf[pix[win]] = ident[f_tri[win]]
+    return f_y * w + f_x, d, on[f_tri]
 
 
 def _outline(zbuf: np.ndarray, ibuf: np.ndarray, w: int, h: int, jump_mm: float) -> np.ndarray:
@@ -210,27 +230,25 @@ def render_step_pictures(sheet: BuildSheet, k: Kinematics, poses: dict[str, np.n
             colours[pid, role] = c.clip(0, 255).astype(np.uint8)
         return colours[pid, role]
 
-    env_tris = {pid: tris[pid][tris[pid][..., 2].max(axis=1) >= near] for pid in env}
-    env_shade_keep = {pid: tris[pid][..., 2].max(axis=1) >= near for pid in env}
-    # the fixed environment is in every picture, the same: drawn once
-    env_z = np.full(w * h, np.inf)
-    env_c = np.full((w * h, 3), BACKGROUND, dtype=np.uint8)
-    env_i = np.full(w * h, -1, dtype=np.int64)
-    for pid in env:
-        t = env_tris[pid]
-        if len(t):
-            _rasterize(to_pixels(t), t[..., 2], coloured(pid, "environment")[env_shade_keep[pid]],
-                       np.full(len(t), ident[pid]), w, h, env_z, env_c, env_i)
+    fragments = {}
+    for pid, t in tris.items():
+        keep = np.ones(len(t), dtype=bool) if pid not in env else t[..., 2].max(axis=1) >= near
+        pix, d, tri = _fragments(to_pixels(t[keep]), t[keep][..., 2], w, h)
+        fragments[pid] = (pix, d, np.flatnonzero(keep)[tri])
+    # each picture is the one before with the step's part added: a running picture of the parts in place
+    # (each part drawn into it once, in its placed colour), and per step a copy with the step's part orange
+    running = _Buffers(w, h)
+    for pid in env:  # the fixed environment is in every picture
+        running.draw(fragments[pid], coloured(pid, "environment"), ident[pid])
     pictures = []
     for step in sheet.steps:
-        zbuf, cbuf, ibuf = env_z.copy(), env_c.copy(), env_i.copy()
-        for pid in step.present:
-            if pid in env:
-                continue
-            role = "added" if pid == step.highlight else ("load" if pid == sheet.load_id else "placed")
-            t, c = tris[pid], coloured(pid, role)
-            if len(t):
-                _rasterize(to_pixels(t), t[..., 2], c, np.full(len(t), ident[pid]), w, h, zbuf, cbuf, ibuf)
+        picture = running.copy()
+        if step.highlight is not None and step.highlight not in env:
+            picture.draw(fragments[step.highlight], coloured(step.highlight, "added"), ident[step.highlight])
+        if step.adds is not None and step.adds not in env:
+            role = "load" if step.adds == sheet.load_id else "placed"
+            running.draw(fragments[step.adds], coloured(step.adds, role), ident[step.adds])
+        zbuf, cbuf, ibuf = picture.z, picture.colour, picture.part
         edges = _outline(zbuf, ibuf, w, h, jump_mm=3.0 * SUPERSAMPLE / scale + 2.0)
         image_array = cbuf.reshape(h, w, 3)
         image_array[edges] = (image_array[edges] * 0.45).astype(np.uint8)
@@ -240,8 +258,10 @@ def render_step_pictures(sheet: BuildSheet, k: Kinematics, poses: dict[str, np.n
         cx, cy = to_pixels(np.array(step.at_mm) @ axes.T)
         r = 16 * SUPERSAMPLE
         draw.ellipse([cx - r, cy - r, cx + r, cy + r], outline=MARK, width=3 * SUPERSAMPLE)
-        image = image.resize(size, Image.Resampling.LANCZOS)
+        # the mean of each SUPERSAMPLE² block: smooth edges (a Lanczos resize cost as much as the drawing)
+        image = image.reduce(SUPERSAMPLE)
         buf = io.BytesIO()
-        image.save(buf, format="PNG", optimize=True)
+        # quick compression: the PDF writer decodes and compresses the picture again
+        image.save(buf, format="PNG", compress_level=1)
         pictures.append(buf.getvalue())
     return pictures
