@@ -26,6 +26,7 @@ from .kinematics import Kinematics
 from .limits import DEFAULT_STARTS, DEFAULT_TOLERANCE_DEG, DEFAULT_TOLERANCE_MM, ESCALATED_STARTS
 from .primitives import Dof, Primitive
 from .quick_reject import target_out_of_reach
+from .rest import Rest, fix_set, maker_set, rest_fit, settle, stable
 from .transforms import DEG, matrix_to_euler_xyz
 
 __all__ = ["DEFAULT_STARTS", "DEFAULT_TOLERANCE_DEG", "DEFAULT_TOLERANCE_MM", "ESCALATED_STARTS",
@@ -55,11 +56,15 @@ HOP_MARGIN = 10.0
 
 #: designed poses within tolerance relaxed under gravity per round before the search for starts goes on
 MAX_RELAXED = 8
+#: designed poses whose maker's settings are fitted so the rest pose meets the target, per solve (each is up to
+#: rest.REST_FIT_SETTLES rest poses)
+REST_FITS = 3
 #: standard gravity, N per gram
 NEWTONS_PER_GRAM = 9.80665e-3
 
-#: the named outcomes of a solve; ``success`` is true for the first two only
-VERDICTS = ("reached", "stands", "short", "falls", "open")
+#: the named outcomes of a solve, judged at rest (the pose the fixture holds when let go); ``success`` is true for
+#: the first two only. held_if_fixed: the target is held at rest only with named connections glued/taped/clipped
+VERDICTS = ("reached", "stands", "held_if_fixed", "short", "falls", "open")
 
 
 @dataclass
@@ -91,6 +96,13 @@ class SolveResult:
     #: the force each connection carries in the relaxed pose: [{a, b, newtons, loop}]
     forces: list[dict[str, Any]] = field(default_factory=list)
     total_mass_g: float = 0.0
+    #: held_if_fixed: the connections to glue, tape or clip [{a, b, line}], and the rest error without them
+    fix: list[dict[str, Any]] = field(default_factory=list)
+    unfixed_error_mm: float = 0.0
+    unfixed_error_deg: float = 0.0
+    #: how the orientation error is measured up to the end primitive's symmetry (None: the whole frame)
+    symmetry: str | None = None
+    nearest_rest_x: np.ndarray | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return {"success": self.success, "verdict": self.verdict, "shortfall": self.shortfall,
@@ -99,7 +111,9 @@ class SolveResult:
                 "designed_error_mm": self.designed_error_mm, "designed_error_deg": self.designed_error_deg,
                 "tolerance_mm": self.tolerance_mm, "tolerance_deg": self.tolerance_deg,
                 "fell_off": self.fell_off, "falls": self.falls, "forces": self.forces,
-                "total_mass_g": self.total_mass_g, "parts": self.parts, "seconds": round(self.seconds, 4),
+                "total_mass_g": self.total_mass_g, "fix": self.fix, "unfixed_error_mm": self.unfixed_error_mm,
+                "unfixed_error_deg": self.unfixed_error_deg, "symmetry": self.symmetry, "parts": self.parts,
+                "seconds": round(self.seconds, 4),
                 "starts_tried": self.starts_tried, "relaxed": self.relaxed, "parameters": self.x.tolist()}
 
 
@@ -359,6 +373,9 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
     pool: list[_Candidate] = []  # designed poses with their loops closed
     relaxed_of: dict[int, tuple[np.ndarray, list[str], bool]] = {}  # start → (relaxed x, falls, loop opened)
     standing: _Candidate | None = None
+    held = maker_set(k)
+    fitted: set[int] = set()  # starts whose maker's settings were fitted at rest
+    unstable: set[int] = set()  # starts whose rest pose did not come back from a push
     best_open: tuple[float, np.ndarray] | None = None
     budget = max(1, starts)
     final_budget = max(budget, escalate_to)
@@ -389,23 +406,62 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
         relaxed = relaxed_of.get(c.order)
         return relaxed is not None and bool(relaxed[1] or relaxed[2])
 
+    def rest_within(x: np.ndarray) -> bool:
+        if not has_target:
+            return True
+        _, pos, ang = _errors(k, x)
+        return pos <= tol_mm and ang <= tol_deg
+
+    def rest_cost(c: _Candidate) -> float:
+        _, pos, ang = _errors(k, relaxed_of[c.order][0])
+        return pos + ang
+
     def try_standing(c: _Candidate) -> bool:
-        """Relax a designed pose within tolerance; true when it stands (and it is the best standing so far)."""
+        """Let a designed pose within tolerance go: true when its rest pose holds (nothing falls, loops closed),
+        is within tolerance of the target and is stable (and it is the best such so far)."""
         nonlocal standing
         if not relax:
             ok = True
         else:
             if c.order not in relaxed_of:
-                z, fell = _relax(k, c.x)
-                closed_after = np.abs(k.loop_residual(z)[0]).max() <= 20 * LOOP_TOLERANCE_MM if has_loops else True
-                relaxed_of[c.order] = (z, fell, not closed_after)
+                r = settle(k, c.x, held)
+                relaxed_of[c.order] = (r.x, r.fell, not r.closed)
             z, fell, opened = relaxed_of[c.order]
-            ok = not fell and not opened
-            history.append(f"start {c.order + 1}: relaxed — " + ("stands" if ok else f"{', '.join(fell)} fall"
-                                                                    if fell else "a loop opens"))
-        if ok and (standing is None or c.cost < standing.cost):
+            ok = not fell and not opened and rest_within(z)
+            if ok:
+                ok = stable(k, Rest(z, fell), held, tol_mm, tol_deg, seed)
+                if not ok:
+                    unstable.add(c.order)
+            _, pos, ang = _errors(k, z)
+            history.append(f"start {c.order + 1}: let go — " + (
+                f"{', '.join(fell)} fall" if fell else "a loop opens" if opened else
+                f"rests {pos:.1f} mm / {ang:.1f}° from the target" + ("" if ok or not rest_within(z) else
+                                                                      ", but a push does not return")))
+        if ok and (standing is None or (rest_cost(c) if relax else c.cost) <
+                   (rest_cost(standing) if relax else standing.cost)):
             standing = c
         return ok
+
+    def fit_rests() -> bool:
+        """The maker's settings fitted so the rest pose meets the target, from the REST_FITS designed poses
+        whose rest poses come nearest; true when one is within tolerance and stable."""
+        if not (relax and has_target):
+            return False
+        tried_fit = [o for o in relaxed_of if o in fitted]
+        fits = sorted((c for c in pool if c.order in relaxed_of and c.order not in fitted
+                       and not relaxed_of[c.order][1] and not relaxed_of[c.order][2]),
+                      key=lambda c: (rest_cost(c), c.order))[:max(0, REST_FITS - len(tried_fit))]
+        for c in fits:
+            fitted.add(c.order)
+            z, fell, opened = relaxed_of[c.order]
+            r = rest_fit(k, Rest(z, fell, closed=not opened), held, tol_mm, tol_deg)
+            _, pos, ang = _errors(k, r.x)
+            history.append(f"start {c.order + 1}: settings fitted at rest — {pos:.2f} mm / {ang:.2f}° from the target")
+            if r.holds and pos + ang < rest_cost(c):
+                relaxed_of[c.order] = (r.x, r.fell, not r.closed)
+                if rest_within(r.x) and try_standing(c):
+                    return True
+        return False
 
     def hang_and_refit(tag: int) -> bool:
         """Hang the best designed pose under gravity and fit again from there (step 2 then step 1, as the
@@ -531,6 +587,8 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
                     break
                 if within(c) and c.order not in relaxed_of:
                     try_standing(c)
+            if standing is None:
+                fit_rests()
         if (standing is None and budget >= final_budget and pool and has_target and not hopeless
                 and min(c.cost for c in pool) < HOP_MARGIN * (tol_mm + tol_deg)):
             hop_near_the_best()
@@ -539,37 +597,62 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
         history.append(f"no designed pose stands on the target after {budget} starts: trying {final_budget}")
         budget = final_budget
     return _verdict(k, t0, history, pool, standing, relaxed_of, best_open, relax, has_target, has_loops,
-                    tol_mm, tol_deg, tried)
+                    tol_mm, tol_deg, tried, held)
 
 
 def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate], standing: _Candidate | None,
              relaxed_of: dict[int, tuple[np.ndarray, list[str], bool]], best_open: tuple[float, np.ndarray] | None,
              relax: bool, has_target: bool, has_loops: bool, tol_mm: float, tol_deg: float,
-             tried: int) -> SolveResult:
-    """The named outcome of a search: reached / stands, else short, falls or open (see VERDICTS)."""
+             tried: int, held: np.ndarray | None = None) -> SolveResult:
+    """The named outcome of a search, judged at rest: reached / stands, else held if fixed, short, falls or
+    open (see VERDICTS)."""
     falls: list[dict[str, Any]] = []
     shortfall = None
+    fix: list[dict[str, Any]] = []
+    unfixed: tuple[float, float] | None = None
+    held = maker_set(k) if held is None else held
+
+    def rest_of(c: _Candidate) -> tuple[np.ndarray, list[str], bool]:
+        if c.order not in relaxed_of:
+            r = settle(k, c.x, held)
+            relaxed_of[c.order] = (r.x, r.fell, not r.closed)
+        return relaxed_of[c.order]
+
+    def within_at(x: np.ndarray) -> bool:
+        _, pos, ang = _errors(k, x)
+        return pos <= tol_mm and ang <= tol_deg
+
     if not len(k.x0):
         x_designed = x = k.x0
         verdict = "reached" if has_target else "stands"
     elif standing is not None:
         x_designed = standing.x
         x = relaxed_of[standing.order][0] if relax else standing.x
-        within = not has_target or (standing.pos <= tol_mm and standing.ang <= tol_deg)
-        verdict = ("reached" if has_target else "stands") if within else "short"
+        verdict = ("reached" if has_target else "stands") if not has_target or within_at(x) else "short"
     elif pool:
-        # nothing within tolerance stood: the best designed pose says why (it falls, or it misses)
+        # nothing held the target at rest: the best designed pose says why (it falls, it misses, or it holds the
+        # target only with some connections fixed)
         best = min(pool, key=lambda c: (c.cost, c.order))
         reached = not has_target or (best.pos <= tol_mm and best.ang <= tol_deg)
-        if best.order not in relaxed_of and relax:
-            z, fell = _relax(k, best.x)
-            relaxed_of[best.order] = (z, fell, False)
         x_designed = best.x
-        x, fell_names, _ = relaxed_of[best.order] if relax else (best.x, [], False)
+        x, fell_names, _ = rest_of(best) if relax else (best.x, [], False)
         if fell_names:
             verdict = "falls"
+        elif not reached:
+            verdict = "short"
+        elif not relax:
+            verdict = "reached" if has_target else "stands"
         else:
-            verdict = "short" if not reached else ("reached" if has_target else "stands")
+            _, p0, a0 = _errors(k, x)
+            unfixed = (p0, a0)
+            edges, answer = fix_set(k, best.x, held, within_at)
+            if answer is not None:
+                verdict, x = "held_if_fixed", answer.x
+                fix = [{"a": f"{k.edges[n].first[0]}.{k.edges[n].first[1]}",
+                        "b": f"{k.edges[n].second[0]}.{k.edges[n].second[1]}", "line": k.edges[n].line}
+                       for n in edges]
+            else:
+                verdict = "short"
     else:
         x_designed = x = best_open[1] if best_open is not None else np.clip(k.x0, k.lo, k.hi)
         verdict = "open"
@@ -579,16 +662,32 @@ def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate
         falls = [_fall_report(k, x, name) for name in fell_off]
     res, pos, ang = _errors(k, x)
     _, d_mm, d_deg = _errors(k, x_designed)
-    if verdict == "short":
+    tol = f"tolerance {tol_mm:g} mm / {tol_deg:g}°"
+    sym = _symmetry_note(k) if has_target else None
+    sym_text = f"; {sym}" if sym else ""
+    designed = f"; the designed pose is {d_mm:.1f} mm / {d_deg:.1f}° from it" if relax else ""
+    if verdict == "short" and (d_mm > tol_mm or d_deg > tol_deg or not relax):
         shortfall, why = _shortfall(k, x_designed, d_mm, d_deg, tol_mm, tol_deg)
+    elif verdict == "short":
+        shortfall, why = "sags", ("it reaches the target only while held there, and no connection fixed "
+                                  "within the search holds it: shorten the chain or set the target where it hangs")
     if verdict == "reached":
-        message = (f"reached: the target within {d_mm:.2f} mm / {d_deg:.2f}° (tolerance {tol_mm:g} mm / "
-                   f"{tol_deg:g}°)" + (", loops closed" if has_loops else "")
-                   + (f"; under gravity it settles {pos:.1f} mm / {ang:.1f}° from it" if relax else ""))
+        message = ((f"reached: at rest it hangs {pos:.1f} mm / {ang:.1f}° from the target ({tol}), and comes back "
+                    "from a push" if relax else
+                    f"reached (not let go under gravity): the target within {d_mm:.2f} mm / {d_deg:.2f}° ({tol})")
+                   + (", loops closed" if has_loops else "") + sym_text + designed)
+    elif verdict == "held_if_fixed":
+        assert unfixed is not None
+        names = ", ".join(f"{f['a']} to {f['b']}" + (f" (line {f['line']})" if f["line"] else "") for f in fix)
+        message = (f"held only if fixed: glue, tape or clip {names}, and at rest it hangs {pos:.1f} mm / {ang:.1f}° "
+                   f"from the target ({tol}); left free it settles {unfixed[0]:.1f} mm / {unfixed[1]:.1f}° away"
+                   + sym_text)
     elif verdict == "stands":
         message = "assembled: it stands under gravity" + (", loops closed" if has_loops else "")
     elif verdict == "short":
-        message = f"short of the target by {d_mm:.1f} mm / {d_deg:.1f}° (tolerance {tol_mm:g} mm / {tol_deg:g}°): {why}"
+        at_rest = f"at rest it is {pos:.1f} mm / {ang:.1f}° from the target" if relax else ""
+        message = (f"short of the target: {at_rest}{' and ' if at_rest else ''}the designed pose {d_mm:.1f} mm / "
+                   f"{d_deg:.1f}° ({tol}): {why}")
     elif verdict == "falls":
         message = "falls apart: " + "; ".join(f["message"] for f in falls)
     else:
@@ -596,17 +695,45 @@ def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate
         message = (f"cannot close: a loop stays {gap:.1f} mm open from {tried} starts; try alignment=\"flip\", "
                    "other primitives, or parts that reach further")
     pose, _ = k.poses(x)
+    pose = {n: m.copy() for n, m in pose.items()}
     designed_pose, _ = k.poses(x_designed) if x_designed is not None else (pose, None)
-    # the page animates each part from its designed frame (step 1) to where gravity leaves it (step 2)
+    # the page shows each part where gravity leaves it, with its designed frame (step 1) as a ghost
     parts = {pid: {"position_mm": p[:3, 3].round(6).tolist(),
                    "rotation_deg": [round(v, 6) for v in matrix_to_euler_xyz(p)], "matrix": p.round(9).tolist(),
                    "designed_matrix": designed_pose[pid].round(9).tolist(), "mass_g": round(k.nodes[pid].mass, 3)}
              for pid, p in pose.items()}
     success = verdict in ("reached", "stands")
-    return SolveResult(success, message, x, res, pos, ang, fell_off, parts, time.perf_counter() - t0,
-                       tried, relax and len(k.x0) > 0, history, d_mm, d_deg, x_designed, verdict, shortfall,
-                       tol_mm, tol_deg, falls, connection_forces(k, x) if verdict != "open" else [],
-                       round(sum(n.mass for n in k.nodes.values() if not n.fixed), 3))
+    result = SolveResult(success, message, x, res, pos, ang, fell_off, parts, time.perf_counter() - t0,
+                         tried, relax and len(k.x0) > 0, history, d_mm, d_deg, x_designed, verdict, shortfall,
+                         tol_mm, tol_deg, falls, connection_forces(k, x) if verdict != "open" else [],
+                         round(sum(n.mass for n in k.nodes.values() if not n.fixed), 3))
+    result.fix = fix
+    result.unfixed_error_mm, result.unfixed_error_deg = unfixed if unfixed else (pos, ang)
+    result.symmetry = sym
+    # the rest pose nearest the target among those that hold (for a program's author moving its target to a
+    # place gravity can hold; not part of the answer)
+    holding = [z for z, fell, opened in relaxed_of.values() if not fell and not opened]
+    result.nearest_rest_x = min(holding, key=lambda z: sum(_errors(k, z)[1:])) if holding else None
+    return result
+
+
+#: what the target's orientation leaves free, by the end primitive's type (kinematics.target_residual)
+_SYMMETRY = {"Ring": "a ring's turn about its own axis is not counted (turned so it is the same ring)",
+             "Rod": "a rod's turn about its axis is not counted, nor which end is which",
+             "Tube": "a tube's turn about its axis is not counted, nor which end is which",
+             "Hemisphere": "a dome's turn about its axis is not counted",
+             "Surface": "a half turn of the surface about its normal is not counted",
+             "Clip": "a half turn of the clip about its axis is not counted",
+             "Edge": "a half turn of the edge is not counted"}
+
+
+def _symmetry_note(k: Kinematics) -> str | None:
+    """How the target error is measured modulo the end primitive's symmetry, in words (None: full frame)."""
+    if k.end is None or k.end_is_part:
+        return None
+    kind = k.nodes[k.end[0]].prims[k.end[1]].type
+    note = _SYMMETRY.get(kind)
+    return f"orientation measured up to the target's symmetry: {note}" if note else None
 
 
 def _shortfall(k: Kinematics, x: np.ndarray, pos: float, ang: float, tol_mm: float,
@@ -726,7 +853,8 @@ BOX_MAX_EVALS = 300
 FRICTION = 0.2
 
 
-def _relax(k: Kinematics, x: np.ndarray, with_loops: bool = True) -> tuple[np.ndarray, list[str]]:
+def _relax(k: Kinematics, x: np.ndarray, with_loops: bool = True,
+           hold: np.ndarray | None = None) -> tuple[np.ndarray, list[str]]:
     """Minimise gravitational energy with loops held closed; report OPEN parameters pushed off their ends.
 
     Energy: Σ mass × height of each part's centre of mass, over the total mass (a mean height, mm). SLSQP on
@@ -740,7 +868,7 @@ def _relax(k: Kinematics, x: np.ndarray, with_loops: bool = True) -> tuple[np.nd
     movable = [n for n, node in k.nodes.items() if not node.fixed and node.mass > 0]
     if not movable:
         return x, []
-    frozen = np.zeros(len(x), dtype=bool)
+    frozen = np.zeros(len(x), dtype=bool) if hold is None else hold.copy()
     for e in k.edges:
         if e.fixed_joint:
             frozen[e.sl_first] = frozen[e.sl_second] = True

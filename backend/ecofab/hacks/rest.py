@@ -1,0 +1,316 @@
+"""The pose a fixture holds when it is let go: which unknowns the maker sets and which gravity decides, the
+rest pose for a choice of the first, that choice fitted so the rest pose meets the target, a push test of
+stability, and which connections must be fixed when no choice holds the target.
+
+A maker sets where a hook sits along a rod, a clip's position, where an object stands on a surface and how
+it is turned there, and every parameter of a fixed (glued, taped) connection: friction or glue keep them.
+Gravity decides the rest: a hook's swing, where a ring rolls in a hook, a tube's turn on a rod. The rest pose
+is the minimum of the potential energy over gravity's unknowns with the maker's held (``solve._relax``). A
+held position along a rod or surface stays only if the slope there is gentler than static friction
+(``solve.FRICTION``); steeper, it slides, and the rest pose is found again with it free.
+
+Millimetres, degrees, grams.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .kinematics import Kinematics
+
+__all__ = ["FIX_SEARCH_SETTLES", "PUSH_MM", "REST_FIT_ROUNDS", "Rest", "fix_set", "maker_set", "rest_fit",
+           "mean_height", "settle", "stable"]
+
+#: rounds (each one fit of the maker's settings and one rest pose) the fit at rest may take from one start: a
+#: work budget, not a time
+REST_FIT_ROUNDS = 3
+#: evaluations of one fit at equilibrium
+EQUILIBRIUM_NFEV = 400
+#: a slope (height lost per mm of travel) weighs as this many millimetres of target error in that fit
+EQUILIBRIUM_MM = 200.0
+#: the forward-difference step of the slopes' Jacobian (box-mapped parameters, radians of the sine map)
+FD_STEP = 1e-6
+#: settles the search for connections to fix may use
+FIX_SEARCH_SETTLES = 40
+#: the push of the stability test, as millimetres of travel on each of gravity's unknowns
+PUSH_MM = 1.0
+#: a pushed fixture that settles this much lower (mean height of its parts, mm) was not at rest: well above the
+#: relaxation's own stopping tolerance (solve.RELAX_ENERGY_TOL_MM)
+SETTLE_NOISE_MM = 0.1
+
+
+def maker_set(k: Kinematics) -> np.ndarray:
+    """``(n,)`` bool: the connection parameters a maker sets (held by friction or glue at rest).
+
+    Positions along a host (rod, tube, edge, surface: the ``spacing`` parameters), an object's turn on a
+    surface (``spin``), a clip's parameters and its partner's, and every parameter of a fixed joint.
+    """
+    held = np.zeros(len(k.dofs), dtype=bool)
+    for i, d in enumerate(k.dofs):
+        if d.spacing:
+            held[i] = True
+        elif d.name == "spin":
+            part, prim = k.dof_owner(i)
+            held[i] = k.nodes[part].prims[prim].type == "Surface"
+    for e in k.edges:
+        clip = any(k.nodes[end[0]].prims[end[1]].type == "Clip" for end in (e.first, e.second))
+        if e.fixed_joint or clip:
+            held[e.sl_first] = held[e.sl_second] = True
+    return held
+
+
+@dataclass
+class Rest:
+    """A rest pose: parameters ``x`` (n,), what fell off, which held settings slid, whether every loop closed."""
+
+    x: np.ndarray
+    fell: list[str]
+    slid: list[int] = field(default_factory=list)
+    closed: bool = True
+
+    @property
+    def holds(self) -> bool:
+        return not self.fell and self.closed
+
+
+def _held_slopes(k: Kinematics, x: np.ndarray, held: np.ndarray) -> dict[int, float]:
+    """Slope (height lost per mm of travel) along each held position parameter at x, after the loops take
+    their share of the load (least-squares loop forces balancing the free parameters)."""
+    from .solve import _independent_loop_rows, _mm_per_unit
+
+    movable = [n for n, node in k.nodes.items() if not node.fixed and node.mass > 0]
+    if not movable:
+        return {}
+    scale = max(sum(k.nodes[n].mass for n in movable), 1.0)
+    _, grad = k.gravity(x, movable)
+    grad = grad / scale
+    if any(e.loop for e in k.edges):
+        rows = _independent_loop_rows(k, x, np.ones(len(x), dtype=bool))
+        if len(rows):
+            jl = k.loop_residual(x, True)[1][rows]  # type: ignore[index]
+            free = ~held
+            lam = np.linalg.lstsq(jl[:, free].T, grad[free], rcond=None)[0] if free.any() else np.zeros(len(rows))
+            grad = grad - jl.T @ lam
+    mm = _mm_per_unit(k)
+    return {int(i): float(abs(grad[i]) / mm[i]) for i in np.flatnonzero(held) if k.dofs[i].spacing}
+
+
+def settle(k: Kinematics, x: np.ndarray, held: np.ndarray, glued: np.ndarray | None = None) -> Rest:
+    """The rest pose from x with the ``held`` parameters kept: gravity's unknowns at their energy minimum,
+    loops closed. A held position on a slope steeper than friction is let slide, and the pose found again,
+    unless it is ``glued`` (a connection the answer says to fix)."""
+    from .solve import FRICTION, LOOP_TOLERANCE_MM, _relax
+
+    held = held.copy()
+    slid: list[int] = []
+    has_loops = any(e.loop for e in k.edges)
+    for _ in range(3):
+        z, fell = _relax(k, x, hold=held)
+        closed = not has_loops or float(np.abs(k.loop_residual(z)[0]).max()) <= 20 * LOOP_TOLERANCE_MM
+        steep = [i for i, s in _held_slopes(k, z, held).items()
+                 if s > FRICTION and not _fixed_by_program(k, i) and not (glued is not None and glued[i])]
+        if not steep or fell:
+            return Rest(z, fell, slid, closed)
+        held[steep] = False
+        slid += steep
+        x = z
+    return Rest(z, fell, slid, closed)
+
+
+def _fixed_by_program(k: Kinematics, i: int) -> bool:
+    """Whether parameter i belongs to a fixed joint or a clip (held whatever the slope)."""
+    for e in k.edges:
+        if e.sl_first.start <= i < e.sl_first.stop or e.sl_second.start <= i < e.sl_second.stop:
+            clip = any(k.nodes[end[0]].prims[end[1]].type == "Clip" for end in (e.first, e.second))
+            return e.fixed_joint or clip
+    return False
+
+
+def _target_rows(k: Kinematics, x: np.ndarray, tol_mm: float, tol_deg: float) -> np.ndarray:
+    """The target residual scaled so that 1 is the tolerance (position rows by tol_mm, rotation rows by the
+    chord the angle tolerance makes at ROTATION_SCALE_MM)."""
+    from .kinematics import ROTATION_SCALE_MM
+
+    t, _ = k.target_residual(x)
+    chord = ROTATION_SCALE_MM * 2 * np.sin(np.radians(max(tol_deg, 1e-3)) / 2)
+    return np.concatenate([t[:3] / max(tol_mm, 1e-3), t[3:] / chord])
+
+
+def _fit_at_equilibrium(k: Kinematics, rest: Rest, held: np.ndarray, max_nfev: int = EQUILIBRIUM_NFEV
+                        ) -> np.ndarray:
+    """Step 1 with the rest condition as residuals: Levenberg–Marquardt over every parameter on [target,
+    LOOP_WEIGHT·loops, EQUILIBRIUM_MM·slopes], the slopes being the potential's gradient along each of gravity's
+    unknowns after the loops take their share (height lost per mm of travel: zero at rest). A zero residual is a
+    rest pose on the target; the maker's settings, and the directions gravity leaves neutral (a hook chain's
+    turn about the vertical), are what it moves to get there. Gravity's unknowns resting on a stop at the start
+    keep resting there. The slope rows' Jacobian by forward differences; the rest analytic."""
+    from .solve import LOOP_WEIGHT, _BoxMap, _independent_loop_rows, _lm, _mm_per_unit, _wrap
+
+    movable_parts = [n for n, node in k.nodes.items() if not node.fixed and node.mass > 0]
+    if not movable_parts:
+        return rest.x
+    scale = max(sum(k.nodes[n].mass for n in movable_parts), 1.0)
+    mm = _mm_per_unit(k)
+    box = _BoxMap(k)
+    x0 = rest.x
+    on_stop = np.array([d.kind != "unbounded" and (x0[i] <= d.lo + 1e-6 * max(1.0, d.hi - d.lo)
+                                                    or x0[i] >= d.hi - 1e-6 * max(1.0, d.hi - d.lo))
+                        for i, d in enumerate(k.dofs)], dtype=bool)
+    gravity_rows = ~held & ~on_stop
+    has_loops = any(e.loop for e in k.edges)
+    rows = _independent_loop_rows(k, x0, ~held) if has_loops else np.zeros(0, dtype=int)
+    n = len(x0)
+
+    def slopes(x: np.ndarray) -> np.ndarray:
+        _, g = k.gravity(x, movable_parts)
+        g = g / scale
+        if len(rows):
+            jl = k.loop_residual(x, True)[1][rows]  # type: ignore[index]
+            lam = np.linalg.lstsq(jl[:, gravity_rows].T, g[gravity_rows], rcond=None)[0]
+            g = g - jl.T @ lam
+        return EQUILIBRIUM_MM * (g / mm)[gravity_rows]
+
+    def fun(z: np.ndarray) -> np.ndarray:
+        x = box.x(z)
+        r = np.concatenate([k.target_residual(x)[0], LOOP_WEIGHT * k.loop_residual(x)[0], slopes(x)])
+        return np.concatenate([r, np.zeros(max(0, n - len(r)))])
+
+    def jac(z: np.ndarray) -> np.ndarray:
+        x = box.x(z)
+        d = box.dx_dz(z)
+        jt = k.target_residual(x, True)[1] * d  # type: ignore[operator]
+        jl = LOOP_WEIGHT * k.loop_residual(x, True)[1] * d  # type: ignore[operator]
+        s0 = slopes(x)
+        js = np.zeros((len(s0), n))
+        for j in range(n):
+            zj = z.copy()
+            zj[j] += FD_STEP
+            js[:, j] = (slopes(box.x(zj)) - s0) / FD_STEP
+        out = np.vstack([jt, jl, js])
+        return np.vstack([out, np.zeros((max(0, n - len(out)), n))])
+
+    z = _lm(fun, jac, box.z(x0), max_nfev=max_nfev)
+    return _wrap(k, box.x(z))
+
+
+def rest_fit(k: Kinematics, rest: Rest, held: np.ndarray, tol_mm: float, tol_deg: float,
+             rounds: int = REST_FIT_ROUNDS) -> Rest:
+    """Choose the maker's settings (and the turns gravity leaves neutral) so that the rest pose meets the target:
+    fit the target with the rest condition as residuals (``_fit_at_equilibrium``), then let go and find the rest
+    pose again from there; again from that rest pose while it improves, at most ``rounds`` times. Returns the
+    best rest pose that holds."""
+    from .solve import _errors
+
+    if k.target is None:
+        return rest
+
+    def cost(x: np.ndarray) -> float:
+        _, pos, ang = _errors(k, x)
+        return pos / tol_mm + ang / tol_deg
+
+    best, best_cost = rest, cost(rest.x)
+    cur = rest
+    for _ in range(rounds):
+        nxt = settle(k, _fit_at_equilibrium(k, cur, held), held)
+        c = cost(nxt.x)
+        if not nxt.holds or c >= best_cost - 1e-3:
+            break
+        best, best_cost, cur = nxt, c, nxt
+        if c <= 0.5:  # within half the tolerance: a further round moves nothing a maker can set
+            break
+    return best
+
+
+def mean_height(k: Kinematics, x: np.ndarray) -> float:
+    """The potential energy as the mass-weighted mean height of the movable parts' centres of mass (mm)."""
+    movable = [n for n, node in k.nodes.items() if not node.fixed and node.mass > 0]
+    if not movable:
+        return 0.0
+    return k.gravity(x, movable)[0] / max(sum(k.nodes[n].mass for n in movable), 1.0)
+
+
+def stable(k: Kinematics, rest: Rest, held: np.ndarray, tol_mm: float, tol_deg: float, seed: int = 0,
+           pushes: int = 3) -> bool:
+    """Push gravity's unknowns PUSH_MM of travel each, in ``pushes`` directions (seeded), and let the fixture
+    settle again. Stable when no push finds a lower rest: the mean height comes back to within SETTLE_NOISE_MM
+    (an equilibrium that a push lets fall lower is not an answer). A neutral direction — a hook chain turning
+    about the vertical, which gravity does not decide — stays where pushed at the same height: the maker sets
+    it, as friction keeps it (the rest pose keeps its designed value), so it does not count against stability."""
+    from .solve import _close_loops, _mm_per_unit, _wrap
+
+    free = ~held
+    if not free.any():
+        return True
+    e0 = mean_height(k, rest.x)
+    mm = _mm_per_unit(k)
+    rng = np.random.default_rng(seed + 104_729)
+    has_loops = any(e.loop for e in k.edges)
+    for _ in range(pushes):
+        d = np.where(free, rng.choice([-1.0, 1.0], len(rest.x)) * PUSH_MM / mm, 0.0)
+        x = _wrap(k, rest.x + d)
+        if has_loops:
+            x = _close_loops(k, x, free)
+        back = settle(k, x, held)
+        if not back.holds or mean_height(k, back.x) < e0 - SETTLE_NOISE_MM:
+            return False
+    return True
+
+
+def fix_set(k: Kinematics, x_designed: np.ndarray, held: np.ndarray, within: Callable[[np.ndarray], bool],
+            budget: int = FIX_SEARCH_SETTLES) -> tuple[list[int], Rest | None]:
+    """The fewest connections (edge indices) whose gravity unknowns, fixed where the designed pose has them,
+    make the rest pose meet the target: connections added in the order of how far they move on letting go,
+    until it holds, then each dropped again if it still holds without it. ([], None) beyond ``budget``."""
+    from .solve import _mm_per_unit
+
+    free_rest = settle(k, x_designed, held)
+    mm = _mm_per_unit(k)
+    moved: list[tuple[float, int]] = []
+    slid = np.zeros(len(held), dtype=bool)
+    slid[free_rest.slid] = True
+    for n, e in enumerate(k.edges):
+        if e.fixed_joint:
+            continue
+        mask = np.zeros(len(x_designed), dtype=bool)
+        mask[e.sl_first] = mask[e.sl_second] = True
+        mask &= ~held | slid  # what gravity moves, and a setting that slid
+        if mask.any():
+            travel = float(np.abs((free_rest.x - x_designed)[mask] * mm[mask]).sum())
+            moved.append((travel, n))
+    order = [n for _, n in sorted(moved, key=lambda t: (-t[0], t[1]))]
+
+    def glued_with(edges: list[int]) -> np.ndarray:
+        g = np.zeros(len(held), dtype=bool)
+        for n in edges:
+            g[k.edges[n].sl_first] = g[k.edges[n].sl_second] = True
+        return g
+
+    def held_with(edges: list[int]) -> np.ndarray:
+        return held | glued_with(edges)
+
+    used = 0
+    chosen: list[int] = []
+    answer: Rest | None = None
+    for n in order:
+        chosen.append(n)
+        used += 1
+        r = settle(k, x_designed, held_with(chosen), glued=glued_with(chosen))
+        if r.holds and within(r.x):
+            answer = r
+            break
+        if used >= budget:
+            return [], None
+    if answer is None:
+        return [], None
+    for n in list(chosen):
+        if used >= budget:
+            break
+        trial = [m for m in chosen if m != n]
+        used += 1
+        r = settle(k, x_designed, held_with(trial), glued=glued_with(trial))
+        if r.holds and within(r.x):
+            chosen, answer = trial, r
+    return sorted(chosen), answer
