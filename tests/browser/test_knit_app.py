@@ -78,7 +78,7 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
     expect(knittable).to_contain_text("Knittable")
     # completing keeps what the knitter chose
     expect(page.get_by_role("button", name=re.compile(r"^Patch 0 .*rib-2x2"))).to_be_visible()
-    expect(page.get_by_role("button", name=re.compile(r"^Patch 1 .*increases / decreases"))).to_be_visible()
+    expect(page.get_by_role("button", name=re.compile(r"^Patch 1 .*increases . decreases"))).to_be_visible()
     shot(page, "knit-labels-desktop.png")
 
     # graded sizes are checked at their field against the server's bounds (2 to 5 sizes, each 5–300 cm)
@@ -105,7 +105,8 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
     # before any download: what to buy (yarn weight, metres and grams of the chosen yarn, needle size) and the
     # schematic of the pieces
     materials = page.get_by_test_id("materials")
-    expect(materials).to_contain_text(re.compile(r"weight \(\d\), [\d,]+ m / [\d,]+ yd = [\d,]+ g of a yarn of 200 m"))
+    yarn = r"yarn weight \d: [\d,.]+ m / [\d,.]+ yd = [\d,.]+ g of a yarn of 200 m per 100 g"
+    expect(materials).to_contain_text(re.compile(yarn))
     expect(materials).to_contain_text(re.compile(r"Needles\s*[\d.]+ mm \(US"))
     schematic = page.get_by_test_id("schematic").locator("img")
     expect(schematic).to_be_visible()
@@ -170,9 +171,10 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
         rows = phone.get_by_test_id("sizes-table").locator("tbody tr")
         expect(rows).to_have_count(3)
         for row, asked in zip(rows.all(), (50, 54, 58), strict=True):
-            # each size as wide around as asked, to within a stitch (10 cm / 22 stitches at 22x30)
+            # each size as wide around as asked, to within a stitch (10 cm / 22 stitches at 22x30) and the page's
+            # rounding to 0.1 cm
             around = float(re.search(rf"^{asked} cm\s+([\d.]+) cm around", row.inner_text()).group(1))
-            assert abs(around - asked) <= 10 / 22, row.inner_text()
+            assert abs(around - asked) <= 10 / 22 + 0.05, row.inner_text()
         expect(phone.get_by_test_id("schematic").locator("img")).to_have_count(3)
         last = phone.get_by_role("img", name="Schematic, size 58 cm: the pieces with their measurements")
         expect(last).to_be_visible()

@@ -152,7 +152,7 @@ function MaterialsList({ m }: { m: Materials }) {
       <h3>Materials</h3>
       <dl>
         <dt>Yarn</dt>
-        <dd>{m.weight_class} weight ({m.weight_number}), {m.metres.toLocaleString()} m / {m.yards.toLocaleString()} yd
+        <dd>{m.weight_class}, yarn weight {m.weight_number}: {m.metres.toLocaleString()} m / {m.yards.toLocaleString()} yd
           = {m.grams.toLocaleString()} g of a yarn of {m.metres_per_100g.toLocaleString()} m per 100 g</dd>
         <dt>Needles</dt>
         <dd>{m.needle_mm.toLocaleString()} mm (US {m.needle_us}), or the size that gives the gauge</dd>
