@@ -61,6 +61,8 @@ class PartRead:
     #: stitches between markers in every full row, in right-side order (rows numbered from 1)
     segments: list[list[int]] = field(default_factory=list)
     counts: list[int] = field(default_factory=list)
+    #: the words worked in each full row (a stretch of rows alike expanded: one entry a row)
+    row_words: list[str] = field(default_factory=list)
     short_rows: list[int] = field(default_factory=list)  # stitches worked in each short row
     placed: set[str] = field(default_factory=set)
     first_row: Needle | None = None  # the needle after the first row (its markers placed), right-side order
@@ -297,6 +299,7 @@ class Reader:
                 segs.append(k)
                 part.segments.append(segs)
                 part.counts.append(stated)
+                part.row_words.append(said)
             expect = b + 1
             if m.group(7) is not None:  # the length it says is the rows worked at the gauge (checked by the caller)
                 part.__dict__.setdefault("lengths", []).append((b, float(m.group(7).rstrip("¼½¾"))))

@@ -83,6 +83,9 @@ def _check_against_graph(kp, reader: Reader) -> None:  # noqa: ANN001
         assert part.counts == [r.count for r in rows]
         assert part.segments == [[n for _, n in r.segments] for r in rows]  # each patch's count, by its markers
         assert part.short_rows == [r.count for r in run.rows if r.short is not None]
+        # a cable cross is said on exactly the rows whose stitches cross (C4F; C4Fp from the wrong side)
+        for words, row in zip(part.row_words, rows, strict=True):
+            assert bool(re.search(r"\bC\d[FB]p?\b", words)) == any(s in kp.crossing for s in row.stitches), words
         for row_n, cm in getattr(part, "lengths", []):  # "work even until the piece measures X cm"
             assert abs(cm - row_n / kp.gauge.rows_per_cm) <= 0.25 + 1e-9
 
@@ -107,6 +110,10 @@ def test_every_row_of_the_pattern_reads_back_to_the_stitch_graph(case):
     kp = _kp(case)
     hp = hand_pattern(kp)
     reader = _read(hp.text)
+    if case == "tube-cable":  # the case has crosses to say (the rows that cross are checked against the graph)
+        assert kp.crossing and re.search(r"\bC4F\b", hp.text)
+    if case == "elbow-short-rows":
+        assert any(p.short_rows for p in reader.parts.values())
     _check_against_graph(kp, reader)
     listed = _abbreviations_listed(hp.text)
     used = {t for t in reader.tokens_used if not t.startswith("C") or t == "CO"}
