@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import gzip
+import math
 import re
 
 import pytest
@@ -153,3 +154,11 @@ def test_a_pattern_graded_in_three_sizes_reads_back_for_each_size(case):
         # the size's largest circumference is its measurement, to within a stitch
         widest = max(r.count for run in kp.runs for r in run.full_rows if run.closed or case == "hat-flat")
         assert abs(widest / G.stitches_per_cm - sizes[i]) <= 1.5 / G.stitches_per_cm + 0.5
+
+
+def test_a_tube_s_rounds_are_its_circumference_at_the_gauge_to_within_a_stitch():
+    # the tube fixture: radius 5 cm at half size (2.5 cm), a 32-sided prism: its round is 2·32·r·sin(π/32) =
+    # 15.68 cm, 34.5 sts at 22 sts per 10 cm; the text's every round (read back) within one stitch of it
+    part = _read(hand_pattern(_kp("tube")).text).parts[1]
+    round_cm = 2 * 32 * 2.5 * math.sin(math.pi / 32)
+    assert part.counts and all(abs(n - round_cm * G.stitches_per_cm) < 1 for n in part.counts)
