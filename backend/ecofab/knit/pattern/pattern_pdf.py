@@ -332,11 +332,6 @@ def chart_window_figures(kp: KnitPattern, frame_w: float, frame_h: float,
     return out
 
 
-def _chart_story(kp: KnitPattern, frame_w: float, frame_h: float, size_name: str | None) -> list[Any]:
-    return [KeepTogether([_drawing_flowable(fig, frame_w, frame_h), Spacer(1, 8)])
-            for fig, _ in chart_window_figures(kp, frame_w, frame_h, size_name)]
-
-
 #: the page's frame (points) the PDF lays out in: A4 less the margins and the header
 FRAME_WIDTH, FRAME_HEIGHT = A4[0] - 2 * _MARGIN - 12, A4[1] - 2 * _MARGIN - _HEADER - 12
 
@@ -389,17 +384,23 @@ def pattern_pdf(kp: KnitPattern, hand: HandPattern, sizes: Sequence[KnitPattern]
         pic_caption = ("The parts as knitted, from the stitch counts: each round a ring of its circumference, "
                        "each part its own colour.")
     story += [_drawing_flowable(pic, frame_w, pic_h), _para(pic_caption, _CAPTION), Spacer(1, 6)]
-    room = frame_h - pic_h - 110
+    sch_caption = _para("Measurements in cm (inches); a part worked in the round is drawn flat, half its "
+                        "circumference wide. Thick edges: cast on (blue) and bound off (red); red letters: the seams "
+                        "named in the finishing (a dashed line: on the far side of the part drawn flat).", _CAPTION)
+
+    def height(f: Any) -> float:  # noqa: ANN401 — a flowable
+        return float(f.wrap(frame_w, frame_h)[1]) + f.getSpaceBefore() + f.getSpaceAfter()
+
+    # the first schematic fits what page 1 has left under the picture (the page shows the shape and the schematic)
+    first_heading = _para("Schematic" + (f", size {names[0]}" if names else ""), _H2)
+    room = frame_h - sum(height(f) for f in story) - height(first_heading) - height(sch_caption) - 8
     for k, (kk, lt) in enumerate(zip(kps, letters, strict=True)):
-        sch = schematic_figure(kk, width=frame_w, letters=lt,  # the heading above names the size
-                               max_height=room if k == 0 else frame_h - 60)
-        block = [_para("Schematic" + (f", size {names[k]}" if names else ""), _H2) if k == 0 or names else None,
-                 _drawing_flowable(sch, frame_w, frame_h - 40)]
+        limit = room if k == 0 else frame_h - 60
+        sch = schematic_figure(kk, width=frame_w, letters=lt, max_height=limit)  # the heading names the size
+        block = [first_heading if k == 0 else _para(f"Schematic, size {names[k]}", _H2) if names else None,
+                 _drawing_flowable(sch, frame_w, limit)]
         if k == 0:
-            block.append(_para("Measurements in cm (inches); a part worked in the round is drawn flat, half its "
-                               "circumference wide. Thick edges: cast on (blue) and bound off (red); red letters: the "
-                               "seams named in the finishing (a dashed line: on the far side of the part drawn flat)."
-                               , _CAPTION))
+            block.append(sch_caption)
         story.append(KeepTogether([b for b in block if b is not None]))
     # the text, in the order a pattern prints it
     sections = _sections(hand)
@@ -425,12 +426,16 @@ def pattern_pdf(kp: KnitPattern, hand: HandPattern, sizes: Sequence[KnitPattern]
         story += body[3:]
         last_kind = kind
     # the charts
-    story.append(CondPageBreak(200))
-    story.append(_para("Charts", _H2))
-    story.append(_para("One square per stitch, read from the bottom up; stitch 1 is the first worked on the right "
-                       "side, at the right. Row numbers follow the instructions.", _CAPTION))
-    for k, kk in enumerate(kps):
-        story += _chart_story(kk, frame_w, frame_h, names[k] if names else None)
+    # every window leaves room for the charts' heading (it goes with the first)
+    charts = [fig for k, kk in enumerate(kps)
+              for fig, _ in chart_window_figures(kk, frame_w, frame_h - 50, names[k] if names else None)]
+    intro = [_para("Charts", _H2),
+             _para("One square per stitch, read from the bottom up; stitch 1 is the first worked on the right "
+                   "side, at the right. Row numbers follow the instructions.", _CAPTION)]
+    for k, fig in enumerate(charts):
+        # the charts' heading goes with the first chart (never alone at a page's foot), each chart whole on a page
+        story.append(KeepTogether((intro if k == 0 else []) + [_drawing_flowable(fig, frame_w, frame_h),
+                                                                Spacer(1, 8)]))
 
     canvas_class = type("_Canvas", (_NumberedCanvas,), {"title_text": name})
     doc.build(story, canvasmaker=canvas_class)

@@ -24,6 +24,8 @@ __all__ = ["PieceOutline", "piece_outlines", "schematic_figure", "schematic_svg"
 CM_PER_INCH = 2.54
 #: room (pt) at the left of a drawn part: a seam's letter at its left edge
 _LEFT = 14.0
+#: how far (pt) a seam bracket on a tube's far layer sits off the edge (a near one: 4 pt), so their letters clear
+_BEHIND = 17.0
 #: samples across a row for the outline's top edge (short rows, a tube's two layers)
 _SAMPLES = 96
 
@@ -360,8 +362,17 @@ def _row_layout(row: list[PieceOutline], scale: float, side_w: dict[int, float],
     bottom_lines = max(sum(len(wrap_words(t, sw - 6, font)) for t in _texts(p)[1])
                        for p, (_, sw) in zip(row, slots, strict=True))
     tallest = max(p.tallest_cm for p in row) * scale
-    base = font + 6 + top_lines * lead + 22 + tallest
-    return slots, base + 6 + bottom_lines * lead + 10, base
+    base = font + 6 + top_lines * lead + 30 + tallest
+    below = max(_below_base(p, font) for p in row)
+    return slots, base + 6 + below + bottom_lines * lead + 10, base
+
+
+def _below_base(pc: PieceOutline, font: float) -> float:
+    """Room under the first row's line for the letters of seams along it (before the bottom edge's words)."""
+    first = [behind for _, edge, _, _, behind in pc.seams if edge == "first row"]
+    if not first:
+        return 0.0
+    return (_BEHIND if any(first) else 4.0) + font + 5
 
 
 def _draw_piece(fig: Figure, pc: PieceOutline, x0: float, sw: float, y_top: float, base_y: float, scale: float,
@@ -394,7 +405,7 @@ def _draw_piece(fig: Figure, pc: PieceOutline, x0: float, sw: float, y_top: floa
         n_top = len(pc.outline) - 2 * right_n
         top_pts = [pts[right_n - 1]] + pts[right_n: right_n + max(n_top, 0)] + [pts[-right_n]]
         fig.poly(top_pts, fill=None, stroke="#8a1b1b", width=2.4, closed=False)
-    ly = by + font * 1.5
+    ly = by + font * 1.5 + _below_base(pc, font)
     for t in bottom_words:
         for ln in wrap_words(t, sw - 6, font):
             fig.text(x0 + 2, ly, ln, font)
@@ -418,7 +429,7 @@ def _draw_piece(fig: Figure, pc: PieceOutline, x0: float, sw: float, y_top: floa
         y = 0.0 if edge == "first row" else pc.height.cm
         xa, ya = pt(a, y)
         xb, _ = pt(b, y)
-        dy = (4 if not behind else 12) * (1 if edge == "first row" else -1)
+        dy = (4 if not behind else _BEHIND) * (1 if edge == "first row" else -1)
         fig.line(min(xa, xb) + 1, ya + dy, max(xa, xb) - 1, ya + dy, stroke="#c0392b", width=1.4,
                  dash=(2, 1.5) if behind else None)
         fig.text((xa + xb) / 2, ya + dy + (font + 3 if dy > 0 else -2), letter, font + 3, bold=True,
