@@ -125,6 +125,13 @@ def test_a_graded_pattern_has_a_schematic_per_size(client, hat_layout):  # noqa:
         widest.append(n)
     assert widest[1] > widest[0]
     assert client.get(f"/api/knit/patterns/{pid}/sizes/2/schematic.svg").status_code == 404
+    # each size's charts: the larger size's brim chart is wider, numbered from its cast-on
+    charts = [client.get(f"/api/knit/patterns/{pid}/sizes/{k}/charts/0.svg") for k in (0, 1)]
+    assert all(c.status_code == 200 and c.mimetype == "image/svg+xml" for c in charts)
+    squares = [c.get_data(as_text=True).count("<rect") for c in charts]
+    assert squares[1] > squares[0] and all(">CO</text>" in c.get_data(as_text=True) for c in charts)
+    assert client.get(f"/api/knit/patterns/{pid}/sizes/2/charts/0.svg").status_code == 404
+    assert client.get(f"/api/knit/patterns/{pid}/sizes/0/charts/9.svg").mimetype == "application/problem+json"
 
 
 def test_the_schematic_routes_answer_svg_and_problem_json(client, hat_layout):  # noqa: F811

@@ -258,6 +258,15 @@ def pattern_size_schematic(job_id: str, size: int):
     return Response(document_services.schematic_of_job(runtime(), job_id, size), mimetype="image/svg+xml")
 
 
+@bp.route("/patterns/<string:job_id>/sizes/<int:size>/charts/<int:run>.svg", methods=["GET"])
+@bp.response(200, content_type="image/svg+xml")
+@_problems(404, 409)
+def pattern_size_chart(job_id: str, size: int, run: int):
+    """One part's chart of one graded size (from 0) of a finished pattern, as SVG, numbered and with its legend as
+    ``charts/<run>.svg`` (a pattern of one size has size 0)."""
+    return Response(document_services.size_chart_of_job(runtime(), job_id, size, run), mimetype="image/svg+xml")
+
+
 @bp.route("/patterns/<string:job_id>/knitout/<int:run>.k", methods=["GET"])
 @bp.response(200, content_type="text/plain")
 @_problems(404, 409)

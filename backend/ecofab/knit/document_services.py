@@ -1,7 +1,8 @@
 """A finished pattern's drawings as downloads: the schematic (each part drawn flat with its measurements) of the
-pattern, or of one of its graded sizes, as SVG. Read the way the pattern's other downloads are
-(:func:`pattern_services.pattern_pdf_of_job`): the file the job kept when it kept one, else made again from the
-job's stored layout, labels and gauge. 404 for no such job or size, 409 while the job is not done."""
+pattern or of one of its graded sizes, and a graded size's charts, as SVG. Read the way the pattern's other
+downloads are (:func:`pattern_services.pattern_pdf_of_job`): the file the job kept when it kept one, else made
+again from the job's stored layout, labels, gauge and sizes. 404 for no such job, size or part, 409 while the job
+is not done."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from typing import Any
 from .pipeline import stitch_graph
 from .refusals import translated
 
-__all__ = ["schematic_of_job"]
+__all__ = ["schematic_of_job", "size_chart_of_job"]
 
 
 def _sizes_of(params: dict[str, Any], result: dict[str, Any]) -> list[tuple[str, float | None]]:
@@ -30,35 +31,71 @@ def _sizes_of(params: dict[str, Any], result: dict[str, Any]) -> list[tuple[str,
     return []
 
 
-def schematic_of_job(rt: Any, job_id: str, size: int | None = None) -> str:
-    """The schematic (SVG) of a finished ``knit.pattern`` job; with ``size`` (from 0), of that graded size."""
+def _size_pattern(rt: Any, job_id: str, params: dict[str, Any], sizes: list[tuple[str, float | None]],
+                  size: int | None) -> tuple[Any, str | None]:
+    """The stitch graph of the job's pattern (``size`` None: the shape at its own size) or of one graded size, made
+    again from the job's stored layout, labels, gauge and sizes (the grading the job did), with the size's name."""
     from ..errors import NotFound
-    from ..jobs.service import kept_job_file
-    from .pattern.schematic import schematic_svg
-    from .pattern_services import _layout_of_params, pattern_job
+    from .pattern_services import _layout_of_params
 
-    params, result = pattern_job(rt.db, job_id)
-    sizes = _sizes_of(params, result)
-    if size is not None:
-        count = max(len(sizes), 1)
-        if not 0 <= size < count:
-            raise NotFound(f"the pattern has no size {size}; it has size"
-                           f"{'s' if count > 1 else ''} 0{f'–{count - 1}' if count > 1 else ''}")
-        kept = kept_job_file(rt, job_id, f"schematic-{size}.svg")
-        if kept is not None:
-            return kept.decode()
-    elif (kept := kept_job_file(rt, job_id, "schematic.svg")) is not None:
-        return kept.decode()
     lay = _layout_of_params(rt, params)
     with translated():
         kp = stitch_graph(lay, params.get("labels"), params["gauge"])
     if size is None or not sizes:
-        return schematic_svg(kp)
+        return kp, None
     name, cm = sizes[size]
     if cm is None:
         raise NotFound(f"the pattern job {job_id} does not say the measurement of size {size}")
-    from .pattern.grading import graded_patterns  # the same sizes the job graded, made again
+    from .pattern.grading import graded_patterns
 
     with translated():
         graded = graded_patterns(lay.patches, kp.labels, kp.gauge, [c for _, c in sizes if c is not None])
-    return schematic_svg(graded[size], size_name=name)
+    return graded[size], name
+
+
+def _checked_size(sizes: list[tuple[str, float | None]], size: int) -> None:
+    from ..errors import NotFound
+
+    count = max(len(sizes), 1)
+    if not 0 <= size < count:
+        raise NotFound(f"the pattern has no size {size}; it has size"
+                       f"{'s' if count > 1 else ''} 0{f'–{count - 1}' if count > 1 else ''}")
+
+
+def schematic_of_job(rt: Any, job_id: str, size: int | None = None) -> str:
+    """The schematic (SVG) of a finished ``knit.pattern`` job; with ``size`` (from 0), of that graded size."""
+    from ..jobs.service import kept_job_file
+    from .pattern.schematic import schematic_svg
+    from .pattern_services import pattern_job
+
+    params, result = pattern_job(rt.db, job_id)
+    sizes = _sizes_of(params, result)
+    if size is not None:
+        _checked_size(sizes, size)
+        kept = kept_job_file(rt, job_id, f"schematic-{size}.svg")
+    else:
+        kept = kept_job_file(rt, job_id, "schematic.svg")
+    if kept is not None:
+        return kept.decode()
+    kp, name = _size_pattern(rt, job_id, params, sizes, size)
+    return schematic_svg(kp, size_name=name)
+
+
+def size_chart_of_job(rt: Any, job_id: str, size: int, run: int) -> str:
+    """Part ``run``'s chart (SVG) of graded size ``size`` (from 0) of a finished pattern job (a pattern of one size
+    has size 0: its own charts)."""
+    from ..errors import NotFound
+    from ..jobs.service import kept_job_file
+    from .pattern.charts import chart_svg
+    from .pattern_services import pattern_job
+
+    params, result = pattern_job(rt.db, job_id)
+    sizes = _sizes_of(params, result)
+    _checked_size(sizes, size)
+    if not 0 <= run < len(result["runs"]):
+        raise NotFound(f"the pattern has no part {run}; it has parts 0–{len(result['runs']) - 1}")
+    kept = kept_job_file(rt, job_id, f"size-{size}-chart-{run}.svg" if sizes else f"chart-{run}.svg")
+    if kept is not None:
+        return kept.decode()
+    kp, _ = _size_pattern(rt, job_id, params, sizes, size)
+    return chart_svg(kp, run)
