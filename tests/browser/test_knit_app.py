@@ -101,11 +101,10 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
     expect(page.get_by_test_id("program")).to_have_count(1)
     # parts counted from 1, as the notes and the hand text count them
     expect(page.get_by_test_id("program")).to_contain_text("knitout of parts 1, 2")
-    assert re.search(r"yarn: about \d+ m", result.inner_text())
     # before any download: what to buy (yarn weight, metres and grams of the chosen yarn, needle size) and the
     # schematic of the pieces
     materials = page.get_by_test_id("materials")
-    yarn = r"yarn weight \d: [\d,.]+ m / [\d,.]+ yd = [\d,.]+ g of a yarn of 200 m per 100 g"
+    yarn = r"yarn weight \d: about [\d,]+ m / [\d,]+ yd = [\d,.]+ g of a yarn of 200 m per 100 g"
     expect(materials).to_contain_text(re.compile(yarn))
     expect(materials).to_contain_text(re.compile(r"Needles\s*[\d.]+ mm \(US"))
     schematic = page.get_by_test_id("schematic").locator("img")
@@ -113,10 +112,11 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
     assert schematic.evaluate("i => i.naturalWidth") > 0
     # the chart opens at twice its drawn size (its 8 px stitches and legend 16 px), and zooms in steps
     chart = page.get_by_role("img", name="Chart of part 1")
-    expect(page.get_by_test_id("chart-zoom").first).to_have_text("200 %")
+    zoom = page.get_by_role("group", name="Zoom of the chart of part 1").get_by_test_id("chart-zoom")
+    expect(zoom).to_have_text("200 %")
     assert chart.evaluate("i => i.naturalWidth > 0 && Math.abs(i.width / i.naturalWidth - 2) < 0.01")
     page.get_by_role("button", name="Zoom into the chart of part 1").click()
-    expect(page.get_by_test_id("chart-zoom").first).to_have_text("300 %")
+    expect(zoom).to_have_text("300 %")
     with page.expect_download() as dl:
         page.get_by_role("link", name=re.compile(r"^knitout of part")).first.click()
     knitout = dl.value.path().read_text()

@@ -71,8 +71,9 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProb
       {result && id && (
         <div className="pattern-result" data-testid="pattern-result">
           <p>
-            <strong>{result.stitches.toLocaleString()} stitches</strong> in {result.runs.length} part{result.runs.length > 1 ? 's' : ''} at {result.gauge};
-            yarn: about <strong>{Math.round(result.yarn.metres)} m</strong> ({Math.round(result.yarn.grams)} g).{' '}
+            <strong>{result.stitches.toLocaleString()} stitches</strong> in {result.runs.length} part{result.runs.length > 1 ? 's' : ''} at {result.gauge}
+            {/* the yarn is said once, in the materials, as the text says it */}
+            {materials ? '.' : <>; yarn: about <strong>{Math.round(result.yarn.metres)} m</strong> ({result.yarn.grams.toLocaleString()} g).</>}{' '}
             <span className={result.validated ? 'badge ok' : 'badge bad'} data-testid="machine-badge">
               {result.validated ? '✓ every program ran on the virtual knitting machine' : '✗ the virtual machine refused a program'}
             </span>{' '}
@@ -138,7 +139,7 @@ function SizesTable({ sizes }: { sizes: SizeView[] }) {
             <th scope="row">{g.name}</th>
             <td>{g.largest_circumference_cm.toFixed(1)} cm around</td>
             <td>{g.stitches.toLocaleString()}</td>
-            <td>{g.yarn.metres.toLocaleString()} m ({g.yarn.grams.toLocaleString()} g)</td>
+            <td>about {Math.round(g.yarn.metres).toLocaleString()} m ({g.yarn.grams.toLocaleString()} g)</td>
           </tr>
         ))}
       </tbody>
@@ -152,7 +153,7 @@ function MaterialsList({ m }: { m: Materials }) {
       <h3>Materials</h3>
       <dl>
         <dt>Yarn</dt>
-        <dd>{m.weight_class}, yarn weight {m.weight_number}: {m.metres.toLocaleString()} m / {m.yards.toLocaleString()} yd
+        <dd>{m.weight_class}, yarn weight {m.weight_number}: about {Math.round(m.metres).toLocaleString()} m / {Math.round(m.yards).toLocaleString()} yd
           = {m.grams.toLocaleString()} g of a yarn of {m.metres_per_100g.toLocaleString()} m per 100 g</dd>
         <dt>Needles</dt>
         <dd>{m.needle_mm.toLocaleString()} mm (US {m.needle_us}), or the size that gives the gauge</dd>
@@ -162,15 +163,16 @@ function MaterialsList({ m }: { m: Materials }) {
   )
 }
 
-/** The pieces drawn flat with their measurements (the server's SVG); nothing while the server has none. */
+/** The pieces drawn flat with their measurements (the server's SVG), zoomable like a chart; nothing when the server
+ * has none. */
 function Schematic({ src, caption }: { src: string; caption: string }) {
-  const [state, setState] = useState<'loading' | 'shown' | 'none'>('loading')
-  if (state === 'none') return null
+  const [missing, setMissing] = useState(false)
+  if (missing) return null
   return (
-    <figure className="schematic" data-testid="schematic" hidden={state !== 'shown'}>
-      <figcaption>{caption}: each piece flat, its measurements in cm and in</figcaption>
-      <img src={src} alt={`${caption}: the pieces with their measurements`} onLoad={() => setState('shown')}
-        onError={() => setState('none')} />
-    </figure>
+    <section className="schematic" data-testid="schematic" aria-label={caption}>
+      <h3>{caption}: each piece flat, its measurements in cm and in</h3>
+      <ChartView src={src} title={`${caption}: the pieces with their measurements`} start={1.5} from="top-left"
+        onMissing={() => setMissing(true)} />
+    </section>
   )
 }
