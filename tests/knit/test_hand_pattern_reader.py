@@ -125,7 +125,7 @@ class Reader:
             self.taken.append(0)
             self.tokens_used.add("sm")
             return
-        m = re.fullmatch(r"([kp]) to (?:last (\d+) sts?|(\d+) sts? before m)", item)
+        m = re.fullmatch(r"([kp]) to (?:last (\d+ sts|st)|(1 st|\d+ sts) before m)", item)
         if m:  # work until that many stitches are left before the end (or the next marker)
             self.tokens_used.add(m.group(1))
             if m.group(3):
@@ -133,7 +133,8 @@ class Reader:
             ahead = left.index(next(x for x in left if x.startswith("m:"))) if m.group(3) else len(left)
             if m.group(3) and not any(x.startswith("m:") for x in left):
                 raise ReadError("worked to a marker that is not there")
-            n = int(m.group(2) or m.group(3))
+            said = m.group(2) or m.group(3)
+            n = 1 if said == "st" else int(said.split()[0])
             if any(x.startswith("m:") for x in left[:ahead]) or ahead < n:
                 raise ReadError(f"{item}: {ahead} sts left")
             for _ in range(ahead - n):
@@ -475,3 +476,14 @@ def test_the_reader_refuses_a_pattern_a_knitter_could_not_follow(broken):
     assert old in _GOOD
     with pytest.raises(ReadError):
         Reader(_GOOD.replace(old, new)).read()
+
+
+def test_the_reader_works_to_the_last_stitches_and_to_a_marker():
+    text = "\n".join(["T", "", "Part 1 (piece 1, flat)", "  CO 6 sts.", "  Row 1 (RS): k3, pm D, k to end (6 sts).",
+                      "  Row 2 (WS): p to last st, pfb, sm, p to 2 sts before end (6 sts).", "  BO all 7 sts.", ""])
+    with pytest.raises(ReadError):  # "2 sts before end" is not a phrase of the list
+        Reader(text).read()
+    good = text.replace("p to last st, pfb, sm, p to 2 sts before end (6 sts)", "p to 1 st before m, pfb, sm, p to "
+                        "last st, pfb (8 sts)").replace("BO all 7 sts", "BO all 8 sts")
+    r = Reader(good).read()
+    assert r.parts[1].counts == [6, 8] and r.parts[1].segments[-1] == [4, 4]

@@ -308,9 +308,10 @@ def _to_the_shaping(seg: list[str], last: bool) -> str | None:
     takes = {"k2tog": 2, "ssk": 2, "p2tog": 2, "ssp": 2, "kfb": 1, "pfb": 1}
     plain = {"k2tog": "k", "ssk": "k", "kfb": "k", "p2tog": "p", "ssp": "p", "pfb": "p"}
     if end in takes and all(t == plain[end] for t in seg[:-1]):
-        n = takes[end]
-        st = "st" if n == 1 else "sts"
-        return (f"{plain[end]} to last {n} {st}, {end}" if last else f"{plain[end]} to {n} {st} before m, {end}")
+        n = takes[end]  # "k to last st", "k to last 2 sts", "k to 1 st before m", "k to 2 sts before m"
+        if last:
+            return f"{plain[end]} to last {'st' if n == 1 else f'{n} sts'}, {end}"
+        return f"{plain[end]} to {n} st{'s' if n > 1 else ''} before m, {end}"
     if first in takes and all(t == plain[first] for t in seg[1:]):
         return f"{first}, {plain[first]} to {'end' if last else 'm'}"
     return None
