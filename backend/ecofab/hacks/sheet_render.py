@@ -29,7 +29,7 @@ MAX_PICTURE_FACES = 1500
 MARGIN = 0.07
 
 BACKGROUND = (255, 255, 255)
-ENVIRONMENT = np.array([206, 211, 217])
+ENVIRONMENT = np.array([192, 199, 208])
 PLACED = np.array([112, 132, 158])
 LOAD = np.array([128, 160, 118])
 ADDED = np.array([236, 112, 24])
@@ -224,7 +224,7 @@ def render_step_pictures(sheet: BuildSheet, k: Kinematics, poses: dict[str, np.n
         if (pid, role) not in colours:
             s = shade[pid][:, None]
             if role == "environment":  # lighter: towards white whatever the light
-                c = 255 - (255 - ENVIRONMENT[None, :]) * s * 0.8
+                c = 255 - (255 - ENVIRONMENT[None, :]) * s
             else:
                 c = {"added": ADDED, "load": LOAD, "placed": PLACED}[role][None, :] * s
             colours[pid, role] = c.clip(0, 255).astype(np.uint8)
