@@ -1,7 +1,8 @@
-"""The FabHacks page in real Chromium, clicked as a person would (issue 19): build the demo hack by clicking,
-see a refused connection with its reason, solve and see the relaxed pose, edit the program and see the scene
-follow, open the charger holder from the gallery, search ring sizes, reload and find the design. Screenshots of
-each screen (desktop and 390 px) go to the test artifacts; the timings the page measures are printed."""
+"""The FabHacks page in real Chromium, clicked as a person would (issues 19 and 32): build the demo hack by
+clicking, see a refused connection with its reason, solve and see the rest pose, edit the program and see the scene
+follow, open the charger holder from the gallery, search ring sizes, reload and find the design; on every gallery
+program the Target z field re-solves and changes the verdict, which is in view at 1280×800. Screenshots of each
+screen (desktop and 390 px) go to the test artifacts; the times the tests measure are printed."""
 
 from __future__ import annotations
 
@@ -34,13 +35,30 @@ def hacks(browser, request):
         yield pg
 
 
-def _verdict(page, contains: str | None = None) -> str:
-    page.wait_for_selector("[data-testid=verdict]", timeout=SOLVE_WAIT_MS)
-    if contains:
-        page.wait_for_function(
-            "t => document.querySelector('[data-testid=verdict]')?.innerText.includes(t)", arg=contains,
-            timeout=SOLVE_WAIT_MS)
+def _verdict(page, contains: str | None = None, after: str | None = None) -> str:
+    """The verdict for the program on the page now (not the dimmed one of the version before an edit), once it
+    contains ``contains``; ``after`` is the job of an earlier verdict that this one must not be."""
+    page.wait_for_function(
+        """([text, before]) => {
+             const v = document.querySelector('[data-testid=verdict]')
+             return v && v.dataset.current === 'true' && v.dataset.job !== before
+               && (!text || v.innerText.includes(text))
+           }""", arg=[contains, after], timeout=SOLVE_WAIT_MS)
     return page.inner_text("[data-testid=verdict]")
+
+
+def _verdict_job(page) -> str | None:
+    return page.get_attribute("[data-testid=verdict]", "data-job")
+
+
+def _drawn(page, part: str) -> None:
+    """Wait until the scene draws ``part`` (the primitives' handles show only while connecting)."""
+    page.wait_for_selector(f'[data-testid=workspace][data-parts~="{part}"]', timeout=SOLVE_WAIT_MS)
+
+
+def _gone(page, part: str) -> None:
+    page.wait_for_function("p => !document.querySelector('[data-testid=workspace]').dataset.parts.split(' ')"
+                           ".includes(p)", arg=part, timeout=SOLVE_WAIT_MS)
 
 
 def _handle(page, prim: str):
@@ -67,14 +85,17 @@ def test_build_the_demo_by_clicking_then_solve_edit_and_reload(hacks, browser, r
     page = hacks
     shot(page, "hacks-empty-desktop.png")
     page.get_by_role("button", name="Start on this rod").click()
-    _handle(page, "rod.rod")
+    _drawn(page, "rod")
+    # the primitives are not drawn over the parts until the person connects
+    assert page.locator(".handle").count() == 0
     timings = {}
 
     t0 = _attach(page, "Hanger", "hook1", "rod.rod")
-    _handle(page, "PART_hanger.rod")
+    _drawn(page, "PART_hanger")
     timings["hanger added → on screen (s)"] = time.perf_counter() - t0
+    assert page.locator(".handle").count() == 0  # connected: the handles go again
     t0 = _attach(page, "DoubleHook", "hook1", "PART_hanger.rod")
-    _handle(page, "PART_doublehook.hook2")
+    _drawn(page, "PART_doublehook")
     timings["double hook added → on screen (s)"] = time.perf_counter() - t0
 
     # a ring cannot be threaded onto the hanger's bar: both its ends are joined to the hooks
@@ -90,10 +111,10 @@ def test_build_the_demo_by_clicking_then_solve_edit_and_reload(hacks, browser, r
     page.get_by_role("button", name="Cancel").click()
 
     t0 = _attach(page, "CurtainRing", "hook", "PART_doublehook.hook2")
-    _handle(page, "PART_curtainring.hook")
+    _drawn(page, "PART_curtainring")
     timings["curtain ring added → on screen (s)"] = time.perf_counter() - t0
-    verdict = _verdict(page, "stands")
-    assert "after gravity" in verdict and "loops closed to" in verdict
+    verdict = _verdict(page, "Stands")
+    assert page.get_attribute("[data-testid=verdict]", "data-verdict") == "stands", verdict
     program = page.get_by_label("FabHaL program").input_value()
     for line in ("PART_hanger = Hanger()", "ASSEMBLY.connect(PART_hanger.hook1, ENV_start.rod)",
                  "ASSEMBLY.connect(PART_doublehook.hook1, PART_hanger.rod)",
@@ -101,18 +122,15 @@ def test_build_the_demo_by_clicking_then_solve_edit_and_reload(hacks, browser, r
         assert line in program
     tree = page.get_by_label("Connections")
     assert "PART_curtainring" in tree.inner_text() and "PART_doublehook.hook1 ↔ PART_hanger.rod" in tree.inner_text()
-    page.wait_for_timeout(1600)  # the relax animation
     shot(page, "hacks-demo-built-desktop.png")
-    measured = page.inner_text("[data-testid=timings]")
-    assert "connect → validated" in measured and "click → scene updated" in measured
-    print("\nFabHacks page timings:", {k: round(v, 2) for k, v in timings.items()}, "| measured by the page:",
-          measured)
+    print("\nFabHacks page timings:", {k: round(v, 2) for k, v in timings.items()})
+    assert not re.search(r"\(ms\)|\bms\b", page.inner_text("body")), "developer timings on the page"
 
-    # the text drives the scene too: delete the curtain ring's two lines and its handle goes
+    # the text drives the scene too: delete the curtain ring's two lines and it goes from the scene
     kept = "\n".join(x for x in program.splitlines() if "curtainring" not in x.lower()) + "\n"
     page.get_by_label("FabHaL program").fill(kept)
-    page.wait_for_selector('.handle[data-prim="PART_curtainring.hook"]', state="detached", timeout=SOLVE_WAIT_MS)
-    _handle(page, "PART_doublehook.hook2")
+    _gone(page, "PART_curtainring")
+    _drawn(page, "PART_doublehook")
     # an error is underlined at its line and named in the engine's words
     page.get_by_label("FabHaL program").fill(kept + "ASSEMBLY.connect(PART_nothing.hook, ENV_start.rod)\n")
     problems = page.get_by_label("Problems")
@@ -124,16 +142,16 @@ def test_build_the_demo_by_clicking_then_solve_edit_and_reload(hacks, browser, r
 
     # undo / redo / delete
     page.get_by_role("button", name="Undo").click()  # back to the program with the curtain ring
-    _handle(page, "PART_curtainring.hook")
+    _drawn(page, "PART_curtainring")
     page.get_by_label("Connections").get_by_role("button", name="PART_curtainring").click()
     page.get_by_role("button", name="Delete PART_curtainring").click()
-    page.wait_for_selector('.handle[data-prim="PART_curtainring.hook"]', state="detached", timeout=SOLVE_WAIT_MS)
+    _gone(page, "PART_curtainring")
 
     # the design survives a reload, and once saved it opens in another browser
     before = page.get_by_label("FabHaL program").input_value()
     page.reload()
     assert page.get_by_label("FabHaL program").input_value() == before
-    _handle(page, "PART_doublehook.hook2")
+    _drawn(page, "PART_doublehook")
     page.get_by_label("Design name").fill("Rod, hanger, double hook")
     page.get_by_role("button", name="Save", exact=True).click()
     page.get_by_text("Saved (version 1)").wait_for(timeout=60_000)
@@ -144,7 +162,7 @@ def test_build_the_demo_by_clicking_then_solve_edit_and_reload(hacks, browser, r
         other.wait_for_function("t => document.querySelector('[aria-label=\"FabHaL program\"]')?.value === t",
                                 arg=before, timeout=60_000)
         assert other.get_by_label("Design name").input_value() == "Rod, hanger, double hook"
-        _handle(other, "PART_doublehook.hook2")
+        _drawn(other, "PART_doublehook")
         other.get_by_label("My designs").select_option(label="Rod, hanger, double hook (v1)")
 
 
@@ -163,19 +181,19 @@ def test_own_parts_from_a_json_file(hacks, tmp_path):
     assert "Sprocket" in refusal.inner_text()
     # the part built from the file connects like a library part
     page.get_by_role("button", name="Start on this rod").click()
-    _handle(page, "rod.rod")
+    _drawn(page, "rod")
     _attach(page, "MyHook", "hook", "rod.rod")
-    _handle(page, "PART_myhook.hook")
-    assert "stands" in _verdict(page, "stands")
+    _drawn(page, "PART_myhook")
+    assert "Stands" in _verdict(page, "Stands")
 
 
 def test_gallery_charger_holder_and_a_search_over_ring_sizes(hacks):
     page = hacks
     t0 = time.perf_counter()
     page.get_by_label("Open from the gallery").select_option("demo")
-    _verdict(page, "reached")
-    page.wait_for_timeout(1500)
-    print(f"\ndemo from the click to the relaxed pose on screen: {time.perf_counter() - t0:.1f} s")
+    _verdict(page)
+    _drawn(page, "PART_hanger")
+    print(f"\ndemo from the click to the rest pose on screen: {time.perf_counter() - t0:.1f} s")
     # the target is marked in the scene and placed with fields; a connection can be flipped
     assert page.get_by_test_id("target-marker").count() == 1
     page.get_by_label("Target z (mm)").fill("150")
@@ -218,7 +236,7 @@ def test_gallery_charger_holder_and_a_search_over_ring_sizes(hacks):
     verdict = _verdict(page)
     assert "mm" in verdict
     assert page.get_by_label("fixed joint PART_binderclip.clip ↔ ENV_start.edge").is_checked()
-    page.wait_for_timeout(1500)
+    _drawn(page, "PART_binderclip")
     shot(page, "hacks-charger-desktop.png")
 
     # "I own no RingXS": the search keeps to what the user owns
@@ -244,10 +262,9 @@ def test_gallery_charger_holder_and_a_search_over_ring_sizes(hacks):
     page.get_by_role("button", name="Preview EXT = 4.57, N = 2, RING = RingL").click()
     # the ceiling hook, two turnbuckles, two rings, the hanger and the light: at least one handle each
     page.wait_for_function("() => document.querySelectorAll('.handle').length >= 7", timeout=SOLVE_WAIT_MS)
-    assert "short of the target" in _verdict(page, "short")
+    assert "Short of the target" in _verdict(page, "Short of the target")
     # short by 19 cm: the light is drawn as a ghost where it should hang
     page.wait_for_selector('[data-testid=workspace][data-ghost="light"]', timeout=60_000)
-    page.wait_for_timeout(1500)
     shot(page, "hacks-search-desktop.png")
 
 
@@ -255,10 +272,13 @@ def test_the_page_works_at_phone_width(browser, request):
     with mode_page(browser, request, viewport={"width": 390, "height": 844}) as page:
         page.goto("/hacks/")
         page.get_by_label("Open from the gallery").select_option("demo")
-        _verdict(page, "reached")
-        page.wait_for_timeout(1500)
+        _verdict(page)
+        _drawn(page, "PART_hanger")
         width = page.evaluate("document.documentElement.scrollWidth")
         assert width <= 390, f"the page scrolls sideways at 390 px ({width} px wide)"
+        verdict = page.get_by_test_id("verdict").bounding_box()
+        assert verdict["x"] >= 0 and verdict["x"] + verdict["width"] <= 390  # readable without scrolling sideways
+        assert verdict["y"] + verdict["height"] <= 844, "the verdict is below the first screen at 390×844"
         box = page.get_by_test_id("workspace").bounding_box()
         library = page.get_by_label("Library").bounding_box()
         assert box["y"] < library["y"]  # the scene above, the panels below
@@ -295,15 +315,60 @@ def test_tag_my_own_object_on_its_mesh_and_build_with_it(hacks, tmp_path):
     tile.locator("img").wait_for(timeout=60_000)  # its thumbnail is drawn from its own mesh
     tile.click()
     page.get_by_role("button", name="Start a new design in MyBroom").click()
-    _handle(page, "mybroom.rod")
+    _drawn(page, "mybroom")
     _attach(page, "Hanger", "hook1", "mybroom.rod")
-    _handle(page, "PART_hanger.rod")
-    assert "stands" in _verdict(page, "stands")
+    _drawn(page, "PART_hanger")
+    assert "Stands" in _verdict(page, "Stands")
     # the broom itself (simplified by the server) travels with the part, and so is what the scene draws
     [broom_part] = [p for p in solves[-1]["parts"] if p["name"] == "MyBroom"]
     faces = broom_part["mesh"]["faces"]
     assert 0 < len(faces) <= min(len(broom.faces), 4000)
     zs = [v[2] for v in broom_part["mesh"]["vertices"]]
     assert 295 < max(zs) - min(zs) < 305  # the 300 mm handle, in millimetres, in the axes it was tagged in
-    page.wait_for_timeout(1500)  # the relax animation
     shot(page, "hacks-own-object-desktop.png")
+
+
+#: how far the gallery test moves each target up: 10 m, far beyond the reach of any gallery fixture (the reading
+#: nook's room is under 3 m high), so that the re-solve fails early instead of searching long for a near miss
+TARGET_RAISE_MM = 10_000
+
+
+def test_every_gallery_program_re_solves_when_its_target_z_changes(browser, request):
+    """Issue 32: on 7 of the 14 gallery programs (those naming their target frame on a line of its own) the Target
+    fields did nothing and the page said nothing. On every program: open it, solve, raise Target z by 10 m, and the
+    program says the new height, the page solves again and the verdict changes — with the verdict in view at
+    1280×800. One page, the programs in sequence."""
+    with mode_page(browser, request, viewport={"width": 1280, "height": 800}) as page:
+        page.goto("/hacks/")
+        gallery = page.get_by_label("Open from the gallery")
+        gallery.locator("option").nth(1).wait_for(state="attached")
+        names = [v for v in gallery.locator("option").evaluate_all("os => os.map(o => o.value)") if v]
+        assert len(names) >= 14, names
+        program = page.get_by_label("FabHaL program")
+        times = {}
+        job = None
+        for name in names:
+            t0 = time.perf_counter()
+            gallery.select_option(name)
+            before = _verdict(page, after=job)  # this program's, not the last one's
+            job, verdict = _verdict_job(page), page.get_attribute("[data-testid=verdict]", "data-verdict")
+            assert program.input_value() == page.evaluate(f"fetch('/api/hacks/gallery').then(r => r.json())"
+                                                          f".then(g => g.find(e => e.name === {name!r}).program)")
+            box = page.get_by_test_id("verdict").bounding_box()
+            assert box["y"] + box["height"] <= 800, f"{name}: the verdict is below the fold at 1280×800"
+            z = float(page.get_by_label("Target z (mm)").input_value())
+            raised = round(z + TARGET_RAISE_MM, 3)
+            page.get_by_label("Target z (mm)").fill(f"{raised:g}")
+            page.get_by_label("Target z (mm)").press("Enter")
+            # the program says the new height (on the end_with line or where it names the frame), nothing refused
+            page.wait_for_function("z => document.querySelector('[aria-label=\"FabHaL program\"]').value"
+                                   ".includes(', ' + z + '], [')", arg=f"{raised:g}", timeout=30_000)
+            assert page.get_by_role("alert").count() == 0, page.get_by_role("alert").all_inner_texts()
+            after = _verdict(page, after=job)
+            assert after != before, f"{name}: the verdict did not change when its target rose by 10 m: {after}"
+            changed = page.get_attribute("[data-testid=verdict]", "data-verdict")
+            if verdict == "reached":
+                assert changed != "reached", f"{name}: still reached with its target 10 m higher: {after}"
+            job = _verdict_job(page)
+            times[name] = round(time.perf_counter() - t0, 1)
+        print("\ngallery: open, solve, raise the target, solve again (s):", times)

@@ -40,8 +40,14 @@ export function ProgramEditor({
     ta.focus()
     ta.setSelectionRange(at, col ? at : start + (lines[line - 1] ?? '').length)
     // the line a third of the way down the box, whatever the browser's own caret scrolling did
-    const lineHeight = parseFloat(getComputedStyle(ta).lineHeight) || 18
+    const style = getComputedStyle(ta)
+    const lineHeight = parseFloat(style.lineHeight) || 18
     ta.scrollTop = Math.max(0, (line - 1) * lineHeight - ta.clientHeight / 3)
+    // and the column in view across (the text does not wrap): a monospace character's width times the column
+    const ctx = document.createElement('canvas').getContext('2d')
+    if (ctx) ctx.font = `${style.fontSize} ${style.fontFamily}`
+    const charWidth = ctx?.measureText('0').width || 8
+    ta.scrollLeft = Math.max(0, (col ?? 1) * charWidth - ta.clientWidth / 2)
     follow()
   }
 

@@ -2,7 +2,7 @@ import { ErrorBanner } from '@/common/error-banner'
 import { isFinished, percentDone } from '@/common/job-state'
 import type { useJob } from '@/common/use-job'
 import { sheetUrl, type SolveResult } from '../api/hacks'
-import { buildable, fixesOf, progressWords, verdictWords } from '../model/verdict'
+import { buildable, fixesOf, progressWords, symmetryNote, unfixedError, verdictWords } from '../model/verdict'
 
 type Solve = ReturnType<typeof useJob<SolveResult>>
 
@@ -16,6 +16,7 @@ type Solve = ReturnType<typeof useJob<SolveResult>>
 export function SolvePanel({ solve, result, current }: { solve: Solve; result: SolveResult | null; current: boolean }) {
   const job = solve.job
   const fixes = result ? fixesOf(result) : []
+  const free = result?.verdict === 'held_if_fixed' ? unfixedError(result) : null
   return (
     <div className="hacks-solve" aria-label="Solve">
       <ErrorBanner error={solve.error} />
@@ -48,8 +49,10 @@ export function SolvePanel({ solve, result, current }: { solve: Solve; result: S
               result.message
             ) : (
               <>
-                At rest {result.target_error_mm.toFixed(1)} mm / {result.target_error_deg.toFixed(1)}° from the
-                target (tolerance {result.tolerance_mm} mm / {result.tolerance_deg}°)
+                At rest {free ? 'with them fixed ' : ''}{result.target_error_mm.toFixed(1)} mm /{' '}
+                {result.target_error_deg.toFixed(1)}° from the target
+                {free && `, left free ${free.mm.toFixed(1)} mm / ${free.deg.toFixed(1)}°`} (tolerance{' '}
+                {result.tolerance_mm} mm / {result.tolerance_deg}°)
               </>
             )}
             {fixes.length > 0 && (
@@ -104,6 +107,7 @@ export function SolveDetails({ result, onShowLine }: { result: SolveResult; onSh
           ))}
         </ul>
       )}
+      {symmetryNote(result) && <p className="muted">The turn is {symmetryNote(result)!.replace(/^orientation /, '')}.</p>}
       {result.verdict !== 'stands' && (
         <p className="muted">
           As designed (grey in the scene) {result.designed_error_mm.toFixed(1)} mm /{' '}

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest'
 import type { SolveResult } from '../api/hacks'
-import { buildable, fixesOf, progressWords, verdictWords } from './verdict'
+import { buildable, fixesOf, progressWords, symmetryNote, unfixedError, verdictWords } from './verdict'
 
 describe('the verdict in words', () => {
   it('names every verdict of the solver as the issue words it', () => {
@@ -23,6 +23,17 @@ describe('the verdict in words', () => {
     expect(fixesOf(before)).toEqual([])
     const held = { verdict: 'held_if_fixed', fix: [{ a: 'PART_hanger.hook1', b: 'ENV_start.rod', line: 7 }] }
     expect(fixesOf(held as unknown as SolveResult)).toEqual([{ a: 'PART_hanger.hook1', b: 'ENV_start.rod', line: 7 }])
+  })
+})
+
+describe('what the answer says beside the verdict', () => {
+  it('reads the error left free and the symmetry note when the answer has them, and nothing otherwise', () => {
+    const bare = { verdict: 'reached' } as unknown as SolveResult
+    expect(unfixedError(bare)).toBeNull()
+    expect(symmetryNote(bare)).toBeNull()
+    const held = { verdict: 'held_if_fixed', unfixed_error_mm: 0.3, unfixed_error_deg: 35.2, symmetry: ' a ring… ' }
+    expect(unfixedError(held as unknown as SolveResult)).toEqual({ mm: 0.3, deg: 35.2 })
+    expect(symmetryNote(held as unknown as SolveResult)).toBe('a ring…')
   })
 })
 

@@ -39,6 +39,22 @@ export function fixesOf(result: SolveResult): FixConnection[] {
   return Array.isArray(fix) ? (fix as FixConnection[]).filter((f) => f && typeof f.a === 'string' && typeof f.b === 'string') : []
 }
 
+/** The rest error left free (every connection as the program has it), beside the fixed one, for an answer that holds
+ * only if fixed; null when the answer does not carry it. */
+export function unfixedError(result: SolveResult): { mm: number; deg: number } | null {
+  const r = result as { unfixed_error_mm?: unknown; unfixed_error_deg?: unknown }
+  return typeof r.unfixed_error_mm === 'number' && typeof r.unfixed_error_deg === 'number'
+    ? { mm: r.unfixed_error_mm, deg: r.unfixed_error_deg }
+    : null
+}
+
+/** How the turn was measured (up to the end part's symmetry: "a ring's turn about its axis is not counted"), when
+ * the answer says. */
+export function symmetryNote(result: SolveResult): string | null {
+  const note = (result as { symmetry?: unknown }).symmetry
+  return typeof note === 'string' && note.trim() ? note.trim() : null
+}
+
 const START = /\bstart\s+(\d+)\s+of\s+(\d+)/i
 // a measured figure the solver reports for itself: "319.50 mm", "114.51°", "1.0e-03 mm"
 const FIGURE = /\d(?:\.\d+)?(?:e[-+]?\d+)?\s*(?:mm|°|deg)/i
