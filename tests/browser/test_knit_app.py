@@ -175,6 +175,12 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
             # rounding to 0.1 cm
             around = float(re.search(rf"^{asked} cm\s+([\d.]+) cm around", row.inner_text()).group(1))
             assert abs(around - asked) <= 10 / 22 + 0.05, row.inner_text()
+        # the materials give every size's yarn, smallest first, as the table does: one estimate, growing with the size
+        materials = phone.get_by_test_id("materials")
+        expect(materials).to_contain_text("Materials for sizes 50 cm (54 cm, 58 cm)")
+        grams = re.search(r"= ([\d.]+) \(([\d.]+), ([\d.]+)\) g of a yarn", materials.inner_text()).groups()
+        table = [re.search(r"\(([\d.]+) g\)", r.inner_text()).group(1) for r in rows.all()]
+        assert list(grams) == table and float(grams[0]) < float(grams[1]) < float(grams[2]), (grams, table)
         expect(phone.get_by_test_id("schematic").locator("img")).to_have_count(3)
         last = phone.get_by_role("img", name="Schematic, size 58 cm: the pieces with their measurements")
         expect(last).to_be_visible()

@@ -38,6 +38,9 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProb
   // needle for the gauge from the Craft Yarn Council table), as the text and the PDF say it
   const materials: Materials | undefined = result?.hand.materials
   const graded = result?.sizes ?? []
+  // each graded size's materials (hand.sizes, smallest first): the text's "44 (53, 60) m"
+  const bySize = ((result?.hand.sizes ?? []) as { name?: unknown; materials?: Materials }[])
+    .filter((x): x is { name: string; materials: Materials } => typeof x.name === 'string' && !!x.materials)
   return (
     <div className="pattern" aria-label="Pattern">
       <h2>Pattern</h2>
@@ -71,7 +74,9 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProb
       {result && id && (
         <div className="pattern-result" data-testid="pattern-result">
           <p>
-            <strong>{result.stitches.toLocaleString()} stitches</strong> in {result.runs.length} part{result.runs.length > 1 ? 's' : ''} at {result.gauge}
+            {graded.length > 0
+              ? <><strong>{graded.length} sizes</strong>: {graded[0].name} ({graded.slice(1).map((g) => g.name).join(', ')}), in {result.runs.length} part{result.runs.length > 1 ? 's' : ''} at {result.gauge}</>
+              : <><strong>{result.stitches.toLocaleString()} stitches</strong> in {result.runs.length} part{result.runs.length > 1 ? 's' : ''} at {result.gauge}</>}
             {/* the yarn is said once, in the materials, as the text says it */}
             {materials ? '.' : <>; yarn: about <strong>{Math.round(result.yarn.metres)} m</strong> ({result.yarn.grams.toLocaleString()} g).</>}{' '}
             <span className={result.validated ? 'badge ok' : 'badge bad'} data-testid="machine-badge">
@@ -82,7 +87,7 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProb
               {result.checked ? '✓ every stitch as the pattern says' : '✗ a program differs from the pattern'}
             </span>
           </p>
-          {materials && <MaterialsList m={materials} />}
+          {materials && <MaterialsList sizes={bySize.length > 1 ? bySize : [{ name: '', materials }]} />}
           {graded.length > 0 && <SizesTable sizes={graded} />}
           {graded.length > 0
             ? graded.map((g, i) => <Schematic key={g.name} src={schematicUrl(id, i)} caption={`Schematic, size ${g.name}`} />)
@@ -93,7 +98,8 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProb
           <ul className="runs">
             {result.runs.map((r) => (
               <li key={r.id}>
-                <h3>Part {r.id + 1} · {r.closed ? 'in the round' : 'flat'} · {r.rows} {r.closed ? 'rounds' : 'rows'}, {r.first_count} → {r.last_count} sts</h3>
+                <h3>Part {r.id + 1} · {r.closed ? 'in the round' : 'flat'} · {r.rows} {r.closed ? 'rounds' : 'rows'}, {r.first_count} → {r.last_count} sts
+                  {graded.length > 0 ? ' · the chart of the shape at its own size' : ''}</h3>
                 <ChartView src={chartUrl(id, r.id)} title={`Chart of part ${r.id + 1}`} />
               </li>
             ))}
@@ -139,7 +145,7 @@ function SizesTable({ sizes }: { sizes: SizeView[] }) {
             <th scope="row">{g.name}</th>
             <td>{g.largest_circumference_cm.toFixed(1)} cm around</td>
             <td>{g.stitches.toLocaleString()}</td>
-            <td>about {Math.round(g.yarn.metres).toLocaleString()} m ({g.yarn.grams.toLocaleString()} g)</td>
+            <td>about {Math.round(g.yarn.metres).toLocaleString()} m ({tenths(g.yarn.grams)} g)</td>
           </tr>
         ))}
       </tbody>
@@ -147,14 +153,20 @@ function SizesTable({ sizes }: { sizes: SizeView[] }) {
   )
 }
 
-function MaterialsList({ m }: { m: Materials }) {
+/** The materials as a pattern gives them: one size, or every size's numbers as "44 (53, 60)" (smallest first). */
+function MaterialsList({ sizes }: { sizes: { name: string; materials: Materials }[] }) {
+  const m = sizes[0].materials
+  const each = (f: (x: Materials) => number) => {
+    const [first, ...rest] = sizes.map((s) => tenths(f(s.materials)))
+    return rest.length ? `${first} (${rest.join(', ')})` : first
+  }
   return (
     <section className="materials" aria-label="Materials" data-testid="materials">
-      <h3>Materials</h3>
+      <h3>Materials{sizes.length > 1 ? ` for sizes ${sizes[0].name} (${sizes.slice(1).map((s) => s.name).join(', ')})` : ''}</h3>
       <dl>
         <dt>Yarn</dt>
-        <dd>{m.weight_class}, yarn weight {m.weight_number}: about {Math.round(m.metres).toLocaleString()} m / {Math.round(m.yards).toLocaleString()} yd
-          = {m.grams.toLocaleString()} g of a yarn of {m.metres_per_100g.toLocaleString()} m per 100 g</dd>
+        <dd>{m.weight_class}, yarn weight {m.weight_number}: about {each((x) => Math.round(x.metres))} m / {each((x) => Math.round(x.yards))} yd
+          = {each((x) => x.grams)} g of a yarn of {m.metres_per_100g.toLocaleString()} m per 100 g</dd>
         <dt>Needles</dt>
         <dd>{m.needle_mm.toLocaleString()} mm (US {m.needle_us}), or the size that gives the gauge</dd>
         {m.notions.length > 0 && <><dt>Notions</dt><dd>{m.notions.join(', ')}</dd></>}
@@ -176,3 +188,6 @@ function Schematic({ src, caption }: { src: string; caption: string }) {
     </section>
   )
 }
+
+/** A number to a tenth, as the text gives grams ("35.2 g"). */
+const tenths = (v: number) => (Math.round(v * 10) / 10).toLocaleString()
