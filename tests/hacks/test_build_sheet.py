@@ -79,6 +79,14 @@ def test_the_demo_lists_a_hanger_and_a_double_hook_and_holds_the_curtain_ring():
     assert sheet.environment == ("the rod",)
 
 
+def test_scenery_nothing_connects_to_is_named_apart_and_a_turnbuckle_says_how_far_to_open_it():
+    mug, *_ = _sheet("mug_hanger")  # a wall stands behind the rod the hooks hang from
+    assert (mug.environment, mug.scenery) == (("the rod",), ("the wall",))
+    light, *_ = _sheet("clip_light_1")  # its turnbuckles are ParamTurnbuckle({"extended_length": 25.135})
+    openings = [s.text for s in light.steps if s.text.startswith("Open")]
+    assert len(openings) == 4 and all("to 25.1 mm" in t for t in openings)
+
+
 @pytest.mark.parametrize("name", PROGRAMS)
 def test_steps_bring_in_every_part_once_each_after_what_it_hangs_from(name):
     sheet, program, k, _ = _sheet(name)

@@ -115,7 +115,7 @@ class BuildSheet:
     total_mass_g: float
     #: the object the fixture holds and its weight (grams), or None
     load: tuple[str, float] | None
-    #: the fixed scenery it starts from, in words ("the rod", "the closet rods")
+    #: the fixed surroundings it is connected to, in words ("the rod", "the closet rods")
     environment: tuple[str, ...]
     steps: tuple[Step, ...]
     view: View
@@ -123,6 +123,8 @@ class BuildSheet:
     #: the environment's part ids (drawn lighter) and the held object's
     environment_ids: tuple[str, ...] = ()
     load_id: str | None = None
+    #: fixed surroundings nothing connects to (a wall behind the fixture), in words; drawn in the pictures
+    scenery: tuple[str, ...] = ()
 
     @property
     def positions(self) -> list[Position]:
@@ -171,9 +173,13 @@ KIND_WORDS = {"HookEyeLeft": "eye hook (opening left)", "HookEyeLeftS": "eye hoo
 def _kind_words(spec_name: str, params: dict[str, Any] | None) -> str:
     """The parts list's name of a kind of part."""
     if spec_name == "ParamTurnbuckle":
-        e = float((params or {}).get("extended_length", 40.0))
-        return f"turnbuckle opened to {e:g} mm"
+        return f"turnbuckle opened to {_extension_mm(params)} mm"
     return KIND_WORDS.get(spec_name) or _words(spec_name)
+
+
+def _extension_mm(params: dict[str, Any] | None) -> str:
+    """A parametric turnbuckle's opening as a maker sets it: to 0.1 mm (library.param_turnbuckle's default 40)."""
+    return f"{round(float((params or {}).get('extended_length', 40.0)), 1):g}"
 
 
 def _label_words(spec_name: str) -> str:
@@ -469,8 +475,7 @@ def build_sheet(program: AssemblyProgram, k: Kinematics, x: np.ndarray, verdict:
             sentence = _verb(k, labels, mover, host)
             p = entries.get(adds, {})
             if p.get("type") == "ParamTurnbuckle":
-                ext = float((p.get("params") or {}).get("extended_length", 40.0))
-                sentence = f"Open {_the(labels[adds])} to {ext:g} mm (between its barrel's ends), then " \
+                sentence = f"Open {_the(labels[adds])} to {_extension_mm(p.get('params'))} mm, then " \
                            + sentence[0].lower() + sentence[1:]
             present.append(adds)
         positions = _positions(k, labels, poses, x, view, i, host)
@@ -486,10 +491,13 @@ def build_sheet(program: AssemblyProgram, k: Kinematics, x: np.ndarray, verdict:
         steps.append(Step(number, sentence + ".", kind, adds, tuple(present), e.line, tuple(positions),
                           tuple(fixes), at, mover[0], host[0]))  # type: ignore[arg-type]
 
+    connected = {end[0] for e in k.edges for end in (e.first, e.second)}
     load = None
     if load_id is not None:
         grams = float(load_g) if load_g is not None else _grams(k, load_id)
         load = (labels[load_id], grams)
     return BuildSheet(title=_title(program, text), verdict=verdict, message=message, parts=tuple(parts),
-                      total_mass_g=total, load=load, environment=tuple(_the(labels[p]) for p in fixed_env),
+                      total_mass_g=total, load=load,
+                      environment=tuple(_the(labels[p]) for p in fixed_env if p in connected),
+                      scenery=tuple(_the(labels[p]) for p in fixed_env if p not in connected),
                       steps=tuple(steps), view=view, labels=labels, environment_ids=tuple(env_ids), load_id=load_id)

@@ -51,6 +51,11 @@ def _styles() -> dict[str, ParagraphStyle]:
             "bullet": ParagraphStyle("bullet", parent=body, leftIndent=10, bulletIndent=0, spaceBefore=2)}
 
 
+def _listed(items: tuple[str, ...]) -> str:
+    """"a", "a and b", "a, b and c"."""
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
 def _grams(g: float) -> str:
     return f"{g:,.0f} g" if g >= 100 else f"{g:.1f} g"
 
@@ -101,9 +106,11 @@ def sheet_pdf(sheet: BuildSheet, pictures: list[bytes]) -> bytes:
         story.append(Paragraph(_text(sheet.message), st["small"]))
     where = []
     if sheet.environment:
-        where.append("It hangs from " + ", ".join(sheet.environment) + ".")
+        where.append("Starts from " + _listed(sheet.environment) + ".")
     if sheet.load is not None:
-        where.append(f"It holds the {sheet.load[0]} ({_grams(sheet.load[1])}).")
+        where.append(f"Holds the {sheet.load[0]} ({_grams(sheet.load[1])}).")
+    if sheet.scenery:
+        where.append(f"Also in the pictures: {_listed(sheet.scenery)} (nothing connects to it).")
     if where:
         story += [Spacer(1, 4), Paragraph(_text(" ".join(where)), st["body"])]
     story += [Paragraph("Parts", st["h2"]), _parts_table(sheet, st)]
@@ -127,6 +134,8 @@ def sheet_pdf(sheet: BuildSheet, pictures: list[bytes]) -> bytes:
                         st["small"]), Spacer(1, 4)]
     for step, picture in zip(sheet.steps, pictures, strict=True):
         story.append(_step_block(step, picture, st))
+    if not sheet.steps:
+        story.append(Paragraph("Nothing to assemble: the program connects no parts.", st["body"]))
 
     title = _text(sheet.title)
 
