@@ -13,7 +13,7 @@ import functools
 import io
 
 import numpy as np
-from PIL import Image, ImageDraw
+from PIL import Image, ImageDraw, ImageFont
 
 from .build_sheet import BuildSheet
 from .kinematics import Kinematics
@@ -258,6 +258,13 @@ def render_step_pictures(sheet: BuildSheet, k: Kinematics, poses: dict[str, np.n
         cx, cy = to_pixels(np.array(step.at_mm) @ axes.T)
         r = 16 * SUPERSAMPLE
         draw.ellipse([cx - r, cy - r, cx + r, cy + r], outline=MARK, width=3 * SUPERSAMPLE)
+        if step.fixes:  # a connection to glue or tape: said beside its ring, on the side with more room
+            font = ImageFont.load_default(size=24 * SUPERSAMPLE)
+            label = "fix here"
+            tw = draw.textlength(label, font=font)
+            tx = cx + r + 4 * SUPERSAMPLE if cx + r + tw + 8 * SUPERSAMPLE < w else cx - r - tw - 4 * SUPERSAMPLE
+            draw.text((tx, cy - 13 * SUPERSAMPLE), label, fill=MARK, font=font, stroke_width=3 * SUPERSAMPLE,
+                      stroke_fill=BACKGROUND)
         # the mean of each SUPERSAMPLE² block: smooth edges (a Lanczos resize cost as much as the drawing)
         image = image.reduce(SUPERSAMPLE)
         buf = io.BytesIO()
