@@ -313,8 +313,8 @@ def build_sheet_pdf(text: str, result: dict[str, Any], parts: list[dict[str, Any
     try:
         program = parse_program(text, lib, bindings=bindings or None)
         k = Kinematics(program, lib)
-    except (FabHalError, KinematicsError) as exc:
-        raise ValidationFailed(f"the program no longer reads: {exc}", errors={"program": [str(exc)]}) from None
+    except (FabHalError, KinematicsError) as exc:  # solved once, it no longer reads (the library changed since)
+        raise Conflict(f"the solved program no longer reads: {exc}; solve it again") from None
     x = np.asarray(result.get("parameters") or [], dtype=float)
     if x.shape != (len(k.dofs),):
         raise Conflict(f"the solve's answer has {x.size} connection parameters where the program has "
