@@ -254,3 +254,16 @@ def test_a_result_that_is_no_answer_has_no_sheet():
     with pytest.raises(Conflict) as refused:
         build_sheet_pdf(text, {"success": False, "verdict": "short", "message": "short by 40 mm", "parameters": []})
     assert refused.value.status == 409 and "nothing to build" in refused.value.detail
+
+
+def test_parts_of_one_kind_are_numbered_in_the_order_the_steps_bring_them_in():
+    text = (ROD_FIXTURE % "0, 90, 0").replace("A.connect(PART_b.hook1, ENV_start.rod)",
+                                               "A.connect(PART_b.hook1, PART_a.hook2)")
+    text = text.replace("PART_a = DoubleHook()\nPART_b = DoubleHook()", "PART_b = DoubleHook()\nPART_a = DoubleHook()")
+    program = parse_program(text)
+    k = Kinematics(program)
+    sheet = build_sheet(program, k, k.x0, text=text)
+    assert [p["id"] for p in program.parts if p["id"].startswith("PART_")] == ["PART_b", "PART_a"]
+    assert [s.text for s in sheet.steps] == ["Hang double hook 1's hook 1 on the rod.",
+                                             "Hang double hook 2's hook 1 on double hook 1's hook 2."]
+    assert sheet.labels["PART_a"] == "double hook 1"

@@ -191,7 +191,7 @@ def _label_words(spec_name: str) -> str:
 
 def part_labels(program: AssemblyProgram, k: Kinematics) -> dict[str, str]:
     """What the sheet calls each part: the kind in words, numbered when there are several of one kind ("double
-    hook 2", counted in the program's order); environment parts by their name in the environment ("rod",
+    hook 2", counted in the order the steps bring them in); environment parts by their name in the environment ("rod",
     "wall"), the held object by its kind ("curtain ring")."""
     env_key = {pid: key for members in k.env_members.values() for key, pid in members.items()}
     kinds: dict[str, str] = {}
@@ -221,7 +221,8 @@ def part_labels(program: AssemblyProgram, k: Kinematics) -> dict[str, str]:
         if pid not in env_key:
             counts[labels[pid]] = counts.get(labels[pid], 0) + 1
     seen: dict[str, int] = {}
-    for pid in kinds:
+    attach = {e.second[0]: i for i, e in reversed(list(enumerate(k.edges))) if not e.loop}
+    for pid in sorted(kinds, key=lambda p: attach.get(p, len(k.edges))):
         if pid not in env_key and counts[labels[pid]] > 1:
             seen[labels[pid]] = seen.get(labels[pid], 0) + 1
             labels[pid] = f"{labels[pid]} {seen[labels[pid]]}"
