@@ -412,7 +412,8 @@ def _title(program: AssemblyProgram, text: str | None) -> str:
 
 def build_sheet(program: AssemblyProgram, k: Kinematics, x: np.ndarray, verdict: str = "reached",
                 message: str = "", fix: list[dict[str, Any]] | None = None, text: str | None = None,
-                load_g: float | None = None) -> BuildSheet:
+                load_g: float | None = None, rest_error: tuple[float, float] | None = None,
+                tolerance: tuple[float, float] | None = None) -> BuildSheet:
     """The build sheet of an answer.
 
     Parameters
@@ -421,6 +422,8 @@ def build_sheet(program: AssemblyProgram, k: Kinematics, x: np.ndarray, verdict:
     k : its kinematics (built from ``program``)
     x : (n,) the connection parameters of the pose to build (a solve's rest pose, ``SolveResult.x``)
     verdict, message : the solve's verdict and its message, printed at the top
+    rest_error, tolerance : (mm, degrees) how far the target object rests from its target, and the program's
+        tolerance; given, the sheet says it in words instead of ``message``
     fix : connections the solve says must be fixed, ``[{"a": "part.prim", "b": "part.prim", "line": int}]``;
         connections the program fixes itself (``is_fixed=True``) are always on the sheet
     text : the program text (its first comment line is the sheet's title)
@@ -497,6 +500,12 @@ def build_sheet(program: AssemblyProgram, k: Kinematics, x: np.ndarray, verdict:
     if load_id is not None:
         grams = float(load_g) if load_g is not None else _grams(k, load_id)
         load = (labels[load_id], grams)
+    if rest_error is not None and k.end is not None:
+        what = _the(labels[k.end[0]]) if k.end[0] in labels else "the target"
+        message = f"At rest {what} is {rest_error[0]:.1f} mm and {rest_error[1]:.1f}° from where the program puts it"
+        if tolerance is not None:
+            message += f" (it asks for {tolerance[0]:g} mm and {tolerance[1]:g}°)"
+        message += "; with the connections below fixed." if verdict == "held_if_fixed" else "."
     return BuildSheet(title=_title(program, text), verdict=verdict, message=message, parts=tuple(parts),
                       total_mass_g=total, load=load,
                       environment=tuple(_the(labels[p]) for p in fixed_env if p in connected),

@@ -319,8 +319,15 @@ def build_sheet_pdf(text: str, result: dict[str, Any], parts: list[dict[str, Any
     if x.shape != (len(k.dofs),):
         raise Conflict(f"the solve's answer has {x.size} connection parameters where the program has "
                        f"{len(k.dofs)}: solve it again")
+    def pair(a: str, b: str) -> tuple[float, float] | None:
+        return (float(result[a]), float(result[b])) if result.get(a) is not None and result.get(b) is not None \
+            else None
+
+    # the result's own message names parts by their program ids; the sheet says the rest error in words
     sheet = build_sheet(program, k, x, verdict=str(result.get("verdict", "")), message=str(result.get("message", "")),
-                        fix=result.get("fix") or [], text=text, load_g=load_g)
+                        fix=result.get("fix") or [], text=text, load_g=load_g,
+                        rest_error=pair("target_error_mm", "target_error_deg"),
+                        tolerance=pair("tolerance_mm", "tolerance_deg"))
     poses, _ = k.poses(x)
     return sheet_pdf(sheet, render_step_pictures(sheet, k, poses))
 
