@@ -60,14 +60,13 @@ def main() -> int:
               f"{result.designed_error_mm:>8.3f}/{result.designed_error_deg:<7.2f} "
               f"{worst.designed_error_mm:>7.3f}/{worst.designed_error_deg:<7.2f} "
               f"{result.target_error_mm:>7.1f}/{result.target_error_deg:<7.1f}", flush=True)
-    import os
     import resource
     import subprocess
 
     def whole_process(argv: list[str]) -> float:
         """CPU seconds (user + system) of a child process running the command."""
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        subprocess.run(argv, capture_output=True, check=False, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"})
+        subprocess.run(argv, capture_output=True, check=False)  # the product's own thread settings
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 

@@ -1,5 +1,6 @@
-"""The fourteen gallery programs of the seed (Table A.5) solve: loops closed to 1e-6 mm, nothing falls, the
-designed pose (step 1) within each program's tolerance; and the fall-off verdicts of seed 4.2.4."""
+"""The fourteen gallery programs of the seed (Table A.5) solve: loops closed to 1e-6 mm, nothing falls, the pose
+at rest (where the fixture hangs when let go, issue 32) within each program's tolerance, measured again here from
+the answer's poses; and the fall-off verdicts of seed 4.2.4."""
 
 from pathlib import Path
 
@@ -31,8 +32,13 @@ def test_the_gallery_is_complete():
 def _check_reached(k, r, name):
     assert r.verdict == "reached" and r.success, f"{name}: {r.message}"
     assert r.max_residual_mm < LOOP_TOLERANCE_MM and r.fell_off == [] and r.falls == []
-    assert r.designed_error_mm <= r.tolerance_mm and r.designed_error_deg <= r.tolerance_deg, r.history
-    # the relaxed state is the designed one moved by gravity: its loops are closed too
+    # at rest, measured from the answer's own poses (not the solver's figure): the end primitive on its target
+    pose, _ = k.poses(r.x)
+    pid, prim = k.end
+    end = pose[pid] @ (np.eye(4) if k.end_is_part else k.nodes[pid].prims[prim].base)
+    assert np.linalg.norm(end[:3, 3] - k.target[:3, 3]) <= r.tolerance_mm, r.message
+    assert r.target_error_mm <= r.tolerance_mm and r.target_error_deg <= r.tolerance_deg, r.history
+    # the rest pose has its loops closed too
     loop, _ = k.loop_residual(r.x)
     assert not len(loop) or np.abs(loop).max() < 20 * LOOP_TOLERANCE_MM
     # every connection carries weight, and together at least the whole weight of what hangs (loops share it)

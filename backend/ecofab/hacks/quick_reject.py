@@ -69,6 +69,11 @@ def quick_reject(k: Kinematics) -> list[str]:
             continue
         pa, pb = _tree_path(k, e.first[0]), _tree_path(k, e.second[0])
         ancestors_b = {p for p, _, _ in pb}
+        if not ancestors_b & {p for p, _, _ in pa}:
+            # the two sides hang from different fixed parts (two rods on two walls): the cycle closes through
+            # the ground, a side as long as the distance between the two fixed connectors
+            problems += _through_ground(k, e, pa, pb)
+            continue
         # climb from the first part to the common ancestor, then down to the second part
         up = []
         for step in pa:
@@ -114,6 +119,59 @@ def quick_reject(k: Kinematics) -> list[str]:
             problems.append(f"line {e.line}: connect({e.first[0]}.{e.first[1]}, {e.second[0]}.{e.second[1]}) "
                             f"cannot close: no side lengths fit ({detail})")
     return problems
+
+
+def _fixed_points(k: Kinematics, part: str, prim_name: str) -> list[np.ndarray]:
+    """World positions a fixed part's connector takes at its parameters' bounds and default (mm)."""
+    node = k.nodes[part]
+    prim = node.prims[prim_name]
+    dofs = prim.dofs()
+    return [(node.pose @ prim.base @ prim.connector(q)[0])[:3, 3]
+            for q in (np.array([d.lo for d in dofs]), np.array([d.hi for d in dofs]), prim.default_params())]
+
+
+def _extent(k: Kinematics, part: str, prim_name: str) -> float:
+    """How far a connector can lie from the sampled positions of ``_fixed_points`` (mm): the positions at the
+    parameters' bounds already span a rod's, a tube's or an edge's length; an arc (hook, ring) may be met anywhere
+    on it, within its radius; a surface anywhere on it."""
+    prim = k.nodes[part].prims[prim_name]
+    s = prim.shape
+    if prim.type in ("Hook", "Ring"):
+        return float(s.get("arc_radius", 0.0)) + float(s.get("thickness", 0.0))
+    if prim.type == "Surface":
+        return float(np.hypot(s.get("width", 0.0), s.get("length", 0.0)))
+    return float(s.get("radius", s.get("thickness", 0.0)))
+
+
+def _through_ground(k: Kinematics, e: object, pa: list[tuple[str, str | None, str | None]],
+                    pb: list[tuple[str, str | None, str | None]]) -> list[str]:
+    """A loop between chains from two different fixed parts: the chains together must span the distance between
+    the two fixed connectors they hang from. Every moving part spans at most its library span between the two
+    primitives it uses; the fixed connectors are no nearer than their sampled positions less their extents."""
+    reach = 0.0
+    ends: list[tuple[str, str]] = []
+    for path, own_end in ((pa, e.first), (pb, e.second)):  # type: ignore[attr-defined]
+        towards = own_end[1]
+        for part, own, parent_prim in path:
+            node = k.nodes[part]
+            if node.fixed:
+                ends.append((part, towards))
+                break
+            if own is None:
+                return []
+            reach += _span(k, part, own, towards)[1]
+            towards = parent_prim
+    if len(ends) != 2 or any(t is None for _, t in ends):
+        return []
+    (r1, p1), (r2, p2) = ends
+    nearest = min(float(np.linalg.norm(a - b)) for a in _fixed_points(k, r1, p1) for b in _fixed_points(k, r2, p2))
+    extent = _extent(k, r1, p1) + _extent(k, r2, p2)
+    need = nearest - extent
+    if need <= reach + SLACK_MM:
+        return []
+    return [f"line {e.line}: connect({e.first[0]}.{e.first[1]}, {e.second[0]}.{e.second[1]}) cannot close: "  # type: ignore[attr-defined]
+            f"{r1}.{p1} and {r2}.{p2} are at least {need:.0f} mm apart and the parts between them reach at most "
+            f"{reach:.0f} mm ({need - reach:.0f} mm short): add parts or longer ones, or bring the two nearer"]
 
 
 #: how far beyond the chain's longest possible reach a target must be before the solver stops searching for it: the

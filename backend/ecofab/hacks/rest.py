@@ -181,7 +181,7 @@ def _fit_at_equilibrium(k: Kinematics, rest: Rest, held: np.ndarray, max_nfev: i
     def jac(z: np.ndarray) -> np.ndarray:
         x = box.x(z)
         d = box.dx_dz(z)
-        jt = k.target_residual(x, True)[1] * d  # type: ignore[operator]
+        jt = k.target_residual(x, True)[1] * d
         jl = LOOP_WEIGHT * k.loop_residual(x, True)[1] * d  # type: ignore[operator]
         s0 = slopes(x)
         js = np.zeros((len(s0), n))
@@ -197,7 +197,7 @@ def _fit_at_equilibrium(k: Kinematics, rest: Rest, held: np.ndarray, max_nfev: i
 
 
 def rest_fit(k: Kinematics, rest: Rest, held: np.ndarray, tol_mm: float, tol_deg: float,
-             rounds: int = REST_FIT_ROUNDS) -> Rest:
+             rounds: int = REST_FIT_ROUNDS, designed: np.ndarray | None = None) -> Rest:
     """Choose the maker's settings (and the turns gravity leaves neutral) so that the rest pose meets the target:
     fit the target with the rest condition as residuals (``_fit_at_equilibrium``), then let go and find the rest
     pose again from there; again from that rest pose while it improves, at most ``rounds`` times. Returns the
@@ -213,6 +213,13 @@ def rest_fit(k: Kinematics, rest: Rest, held: np.ndarray, tol_mm: float, tol_deg
 
     best, best_cost = rest, cost(rest.x)
     cur = rest
+    if designed is not None:
+        # from the designed pose first: it is on the target, and the fit only has to bring it to rest there
+        nxt = settle(k, _fit_at_equilibrium(k, Rest(designed, []), held), held)
+        if nxt.holds and cost(nxt.x) < best_cost:
+            best, best_cost, cur = nxt, cost(nxt.x), nxt
+            if best_cost <= 0.5:
+                return best
     for _ in range(rounds):
         nxt = settle(k, _fit_at_equilibrium(k, cur, held), held)
         c = cost(nxt.x)

@@ -12,11 +12,7 @@ from marshmallow import Schema, fields, validate
 from ..fields import StrictBoolean, answer_list
 from .fabhal import MAX_PROGRAM_CHARS
 from .limits import DEFAULT_SEARCH_STARTS, DEFAULT_STARTS, MAX_OWN_MESH_FACES, MAX_OWNED, MAX_STARTS
-from .solve import VERDICTS
-
-SHORTFALLS = ["too_short", "too_long", "turned", "blocked"]
-
-
+from .solve import SHORTFALLS, VERDICTS
 
 # --- the part library -----------------------------------------------------------------------------------
 
@@ -230,11 +226,17 @@ class ForceSchema(Schema):
     line = fields.Integer(required=True, allow_none=True)
 
 
+class FixSchema(Schema):
+    a = fields.String(required=True, metadata={"description": "part.primitive"})
+    b = fields.String(required=True, metadata={"description": "part.primitive"})
+    line = fields.Integer(required=True, allow_none=True, metadata={"description": "the program line connecting them"})
+
+
 class PartPose(Schema):
     position_mm = answer_list(fields.Float())
     rotation_deg = answer_list(fields.Float(), "XYZ Euler")
     matrix = fields.List(fields.List(fields.Float()), required=True,
-                         metadata={"description": "4×4 world frame, after relaxing under gravity"})
+                         metadata={"description": "4×4 world frame at rest (let go under gravity)"})
     designed_matrix = fields.List(fields.List(fields.Float()), required=True,
                                   metadata={"description": "4×4 world frame of the designed pose (step 1)"})
     mass_g = fields.Float(required=True)
@@ -244,13 +246,16 @@ class SolveResult(Schema):
     """The result of a solve job (GET /api/jobs/<id>/result → result)."""
 
     success = fields.Boolean(required=True, metadata={"description": "true for reached and stands only"})
-    verdict = fields.String(required=True, validate=validate.OneOf(VERDICTS))
+    verdict = fields.String(required=True, validate=validate.OneOf(VERDICTS), metadata={
+        "description": "judged at rest, where the fixture hangs when let go: reached (within tolerance and stable), "
+                       "stands (no target), held_if_fixed (only with the connections in `fix` glued, taped or "
+                       "clipped), short, falls (something slides off), open (a loop cannot close)"})
     shortfall = fields.String(required=True, allow_none=True, validate=validate.OneOf(SHORTFALLS))
     message = fields.String(required=True)
     dofs = fields.Integer(required=True)
     loops = fields.Integer(required=True)
     max_residual_mm = fields.Float(required=True)
-    target_error_mm = fields.Float(required=True, metadata={"description": "after relaxation"})
+    target_error_mm = fields.Float(required=True, metadata={"description": "at rest (with `fix` fixed, if any)"})
     target_error_deg = fields.Float(required=True)
     designed_error_mm = fields.Float(required=True)
     designed_error_deg = fields.Float(required=True)
@@ -260,6 +265,13 @@ class SolveResult(Schema):
     falls = fields.List(fields.Nested(FallSchema), required=True)
     forces = fields.List(fields.Nested(ForceSchema), required=True)
     total_mass_g = fields.Float(required=True)
+    fix = fields.List(fields.Nested(FixSchema), required=True, metadata={
+        "description": "held_if_fixed: the connections to glue, tape or clip where the designed pose has them"})
+    unfixed_error_mm = fields.Float(required=True, metadata={"description": "at rest with nothing fixed"})
+    unfixed_error_deg = fields.Float(required=True)
+    symmetry = fields.String(required=True, allow_none=True, metadata={
+        "description": "how the orientation error is measured up to the end primitive's symmetry (null: the "
+                       "whole frame)"})
     parts = fields.Dict(keys=fields.String(), values=fields.Nested(PartPose), required=True)
     seconds = fields.Float(required=True)
     starts_tried = fields.Integer(required=True)

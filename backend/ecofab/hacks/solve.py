@@ -30,7 +30,7 @@ from .rest import Rest, fix_set, maker_set, rest_fit, settle, stable
 from .transforms import DEG, matrix_to_euler_xyz
 
 __all__ = ["DEFAULT_STARTS", "DEFAULT_TOLERANCE_DEG", "DEFAULT_TOLERANCE_MM", "ESCALATED_STARTS",
-           "LOOP_TOLERANCE_MM", "VERDICTS", "SolveResult", "connection_forces", "halton", "solve"]
+           "LOOP_TOLERANCE_MM", "SHORTFALLS", "VERDICTS", "SolveResult", "connection_forces", "halton", "solve"]
 
 LOOP_TOLERANCE_MM = 1e-6
 LOOP_WEIGHT = 100.0
@@ -65,6 +65,9 @@ NEWTONS_PER_GRAM = 9.80665e-3
 #: the named outcomes of a solve, judged at rest (the pose the fixture holds when let go); ``success`` is true for
 #: the first two only. held_if_fixed: the target is held at rest only with named connections glued/taped/clipped
 VERDICTS = ("reached", "stands", "held_if_fixed", "short", "falls", "open")
+#: why a target was missed: the chain too short or too long, turned, blocked by a range or loop, or it reaches the
+#: target only while held there (sags when let go)
+SHORTFALLS = ("too_short", "too_long", "turned", "blocked", "sags")
 
 
 @dataclass
@@ -87,7 +90,7 @@ class SolveResult:
     x_designed: np.ndarray | None = None
     #: reached | stands (no target given) | short | falls | open — see VERDICTS
     verdict: str = "reached"
-    #: why a target was missed: too_short | too_long | blocked | turned (None when reached)
+    #: why a target was missed: one of SHORTFALLS (None when reached)
     shortfall: str | None = None
     tolerance_mm: float = DEFAULT_TOLERANCE_MM
     tolerance_deg: float = DEFAULT_TOLERANCE_DEG
@@ -447,14 +450,22 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
         whose rest poses come nearest; true when one is within tolerance and stable."""
         if not (relax and has_target):
             return False
-        tried_fit = [o for o in relaxed_of if o in fitted]
+        # the designed poses nearest the target (a near miss too: the fit at rest moves it onto the target), and
+        # those let go that came to rest nearest it
+        nearest = sorted((c for c in pool if c.order not in fitted), key=lambda c: (c.cost, c.order))[:REST_FITS]
+        for c in nearest:
+            if c.order not in relaxed_of:
+                r0 = settle(k, c.x, held)
+                relaxed_of[c.order] = (r0.x, r0.fell, not r0.closed)
         fits = sorted((c for c in pool if c.order in relaxed_of and c.order not in fitted
                        and not relaxed_of[c.order][1] and not relaxed_of[c.order][2]),
-                      key=lambda c: (rest_cost(c), c.order))[:max(0, REST_FITS - len(tried_fit))]
+                      key=lambda c: (rest_cost(c), c.order))[:max(0, REST_FITS - len(fitted))]
         for c in fits:
             fitted.add(c.order)
+            if progress:
+                progress(0.9 * units[0] / total, "setting the hooks and clips so that it hangs on the target")
             z, fell, opened = relaxed_of[c.order]
-            r = rest_fit(k, Rest(z, fell, closed=not opened), held, tol_mm, tol_deg)
+            r = rest_fit(k, Rest(z, fell, closed=not opened), held, tol_mm, tol_deg, designed=c.x)
             _, pos, ang = _errors(k, r.x)
             history.append(f"start {c.order + 1}: settings fitted at rest — {pos:.2f} mm / {ang:.2f}° from the target")
             if r.holds and pos + ang < rest_cost(c):
@@ -524,8 +535,7 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
             screened.append((pos + ang if has_target else 0.0, i, x))
             units[0] += 0.5
             if progress:
-                progress(0.9 * units[0] / total, f"start {i + 1} of {len(hung) + budget} screened: target "
-                                                 f"{pos:.2f} mm / {ang:.2f}° off")
+                progress(0.9 * units[0] / total, f"trying start {i + 1} of {len(hung) + budget}")
         for _, i, x in sorted(screened, key=lambda e: (e[0], e[1])):
             yield i, x, True
 
@@ -555,9 +565,8 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
             x, res, pos, ang = _fitted(k, x, has_loops)
             history.append(f"start {i + 1}: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
             if progress:
-                progress(0.9 * units[0] / total,
-                         f"start {i + 1} of {len(hung) + budget}: loops within {res:.1e} mm, "
-                         f"target {pos:.2f} mm / {ang:.2f}° off")
+                far = f"; it comes within {pos:.0f} mm of the target" if has_target else ""
+                progress(0.9 * units[0] / total, f"trying start {i + 1} of {len(hung) + budget}{far}")
             if res > LOOP_TOLERANCE_MM:
                 if best_open is None or res < best_open[0]:
                     best_open = (res, x)
@@ -592,6 +601,8 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
         if (standing is None and budget >= final_budget and pool and has_target and not hopeless
                 and min(c.cost for c in pool) < HOP_MARGIN * (tol_mm + tol_deg)):
             hop_near_the_best()
+            if standing is None:
+                fit_rests()
         if standing is not None or budget >= final_budget:
             break
         history.append(f"no designed pose stands on the target after {budget} starts: trying {final_budget}")
@@ -678,7 +689,8 @@ def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate
                    + (", loops closed" if has_loops else "") + sym_text + designed)
     elif verdict == "held_if_fixed":
         assert unfixed is not None
-        names = ", ".join(f"{f['a']} to {f['b']}" + (f" (line {f['line']})" if f["line"] else "") for f in fix)
+        names = ", ".join(f"{_name(*f['a'].split('.', 1))} to {_name(*f['b'].split('.', 1))}"
+                          + (f" (line {f['line']})" if f["line"] else "") for f in fix)
         message = (f"held only if fixed: glue, tape or clip {names}, and at rest it hangs {pos:.1f} mm / {ang:.1f}° "
                    f"from the target ({tol}); left free it settles {unfixed[0]:.1f} mm / {unfixed[1]:.1f}° away"
                    + sym_text)
