@@ -1298,6 +1298,67 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/hacks/solves/{job_id}/sheet.pdf": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                job_id: string;
+            };
+            cookie?: never;
+        };
+        /**
+         * The build sheet of a solved assembly (PDF): parts list with weights, numbered steps each with a picture of
+         *     the fixture at rest after it, the positions to set and the connections to fix. 409 while the solve runs, or
+         *     when it found nothing to build.
+         */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    job_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content?: never;
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/hacks/user-parts": {
         parameters: {
             query?: never;
@@ -2478,7 +2539,11 @@ export interface paths {
             };
             cookie?: never;
         };
-        /** One part's chart as SVG: rows from the bottom, purls shaded, decreases and increases marked. */
+        /**
+         * One part's chart as SVG: a square per stitch from the bottom, row numbers as the instructions count them
+         *     (right-side rows at the right, wrong-side rows at the left, every round at the right), stitch numbers along the
+         *     bottom, texture repeats boxed, a legend of every symbol used.
+         */
         get: {
             parameters: {
                 query?: never;
@@ -2602,6 +2667,190 @@ export interface paths {
                 path: {
                     job_id: string;
                     run: number;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content?: never;
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/knit/patterns/{job_id}/schematic.svg": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                job_id: string;
+            };
+            cookie?: never;
+        };
+        /**
+         * The schematic of a finished pattern: each part drawn flat with its widths (stitches ÷ gauge) and height
+         *     (rows ÷ gauge) in cm and inches, cast-on and bound-off edges, the seams lettered as the instructions letter
+         *     them; SVG.
+         */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    job_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content?: never;
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/knit/patterns/{job_id}/sizes/{size}/charts/{run}.svg": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                job_id: string;
+                size: number;
+                run: number;
+            };
+            cookie?: never;
+        };
+        /**
+         * One part's chart of one graded size (from 0) of a finished pattern, as SVG, numbered and with its legend as
+         *     ``charts/<run>.svg`` (a pattern of one size has size 0).
+         */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    job_id: string;
+                    size: number;
+                    run: number;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content?: never;
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/knit/patterns/{job_id}/sizes/{size}/schematic.svg": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                job_id: string;
+                size: number;
+            };
+            cookie?: never;
+        };
+        /** The schematic of one graded size (from 0) of a finished pattern, as SVG (a pattern of one size has size 0). */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    job_id: string;
+                    size: number;
                 };
                 cookie?: never;
             };
@@ -6479,6 +6728,14 @@ export interface components {
             sha256?: string;
             size?: number;
         };
+        Fix: {
+            /** @description part.primitive */
+            a: string;
+            /** @description part.primitive */
+            b: string;
+            /** @description the program line connecting them */
+            line: number | null;
+        };
         FixtureMeshBody: {
             /** @description a generated fixture: hat, tube, capsule, pants, elbow, torus */
             name: string;
@@ -6644,6 +6901,10 @@ export interface components {
                 [key: string]: string;
             };
             sections: components["schemas"]["HandSection"][];
+            /** @description graded: each size's name and materials, smallest first */
+            sizes?: {
+                [key: string]: unknown;
+            }[];
             text: string;
         };
         Health: {
@@ -6829,10 +7090,6 @@ export interface components {
             stage_seconds: components["schemas"]["StageSeconds"];
             triangles: number[][];
             /** @description (n_cut, 2) grid units */
-            /** @description graded: each size's name and materials, smallest first */
-            sizes?: {
-                [key: string]: unknown;
-            }[];
             uv: number[][];
             /** @description (n, 3) cm: the mesh the map is on */
             vertices: number[][];
@@ -7272,7 +7529,7 @@ export interface components {
             /** @description 4×4 world frame of the designed pose (step 1) */
             designed_matrix: number[][];
             mass_g: number;
-            /** @description 4×4 world frame, after relaxing under gravity */
+            /** @description 4×4 world frame at rest (let go under gravity) */
             matrix: number[][];
             position_mm: number[];
             /** @description XYZ Euler */
@@ -7330,6 +7587,11 @@ export interface components {
              * @default 200
              */
             metres_per_100g?: number;
+            /**
+             * @description graded sizes: each size's largest circumference (the widest round; for a shape knit flat, its widest row), cm, e.g. head circumferences [50, 54, 58]; the hand pattern gives every number for every size
+             * @default null
+             */
+            sizes?: number[] | null;
         };
         PatternResult: {
             /** @description every program passed our own machine check */
@@ -7342,6 +7604,8 @@ export interface components {
             notes: string[];
             runs: components["schemas"]["RunView"][];
             seconds: number;
+            /** @description graded sizes, smallest first (empty for one size) */
+            sizes?: components["schemas"]["SizeView"][];
             stitches: number;
             /** @description every program passed the virtual machine */
             validated: boolean;
@@ -7515,11 +7779,6 @@ export interface components {
         Result: {
             a_over_b: components["schemas"]["Direction"] | null;
             b_over_a: components["schemas"]["Direction"] | null;
-            /**
-             * @description graded sizes: each size's largest circumference (the widest round; for a shape knit flat, its widest row), cm, e.g. head circumferences [50, 54, 58]; the hand pattern gives every number for every size
-             * @default null
-             */
-            sizes?: number[] | null;
             cancelled: components["schemas"]["Pair"][];
             claim: string;
             conflicts: components["schemas"]["Conflict"][];
@@ -7532,8 +7791,6 @@ export interface components {
             rules: components["schemas"]["NormalisedRule"][];
             seconds: number;
             sentence: string;
-            /** @description graded sizes, smallest first (empty for one size) */
-            sizes?: components["schemas"]["SizeView"][];
             solver: string;
             unmatched_a: string[];
             unmatched_b: string[];
@@ -7624,10 +7881,14 @@ export interface components {
             counts: number[];
             first_count: number;
             height_cm: number;
+            /** @description the part's index (from 0, in URLs) */
             id: number;
             last_count: number;
             levels: number[];
+            /** @description the part's number as the text, PDF and page say it (id + 1) */
+            part: number;
             patches: number[];
+            /** @description the piece's index (from 0; 'piece 1' is 0) */
             piece: number;
             rows: number;
             short_rows: number;
@@ -7809,14 +8070,10 @@ export interface components {
             updated_at: string;
         };
         SettingsView: {
-            /** @description the part's index (from 0, in URLs) */
             min_leftover_in: number;
             seam_allowance_in: number;
             start_length_in: number;
-            /** @description the part's number as the text, PDF and page say it (id + 1) */
-            part: number;
             /** @enum {string} */
-            /** @description the piece's index (from 0; 'piece 1' is 0) */
             strategy: "log-cabin" | "courthouse-steps" | "rail-fence";
             threshold_in: number;
         };
@@ -7837,6 +8094,17 @@ export interface components {
             /** @description the rule that placed it */
             rule: number | null;
             vertex: number;
+        };
+        SizeView: {
+            /** @description the size over the shape's own */
+            factor: number;
+            /** @description of its stitches */
+            largest_circumference_cm: number;
+            measurement_cm: number;
+            /** @description as the text names it, '54 cm' */
+            name: string;
+            stitches: number;
+            yarn: components["schemas"]["YarnView"];
         };
         SolveParams: {
             /** @description values of a program family's free names (one search variant: numbers or part class names) */
@@ -7876,6 +8144,8 @@ export interface components {
             dofs: number;
             falls: components["schemas"]["Fall"][];
             fell_off: string[];
+            /** @description held_if_fixed: the connections to glue, tape or clip where the designed pose has them */
+            fix: components["schemas"]["Fix"][];
             forces: components["schemas"]["Force"][];
             history: string[];
             loops: number;
@@ -7889,18 +8159,26 @@ export interface components {
             relaxed: boolean;
             seconds: number;
             /** @enum {string|null} */
-            shortfall: "too_short" | "too_long" | "turned" | "blocked" | null;
+            shortfall: "too_short" | "too_long" | "turned" | "blocked" | "sags" | null;
             starts_tried: number;
             /** @description true for reached and stands only */
             success: boolean;
+            /** @description how the orientation error is measured up to the end primitive's symmetry (null: the whole frame) */
+            symmetry: string | null;
             target_error_deg: number;
-            /** @description after relaxation */
+            /** @description at rest (with `fix` fixed, if any) */
             target_error_mm: number;
             tolerance_deg: number;
             tolerance_mm: number;
             total_mass_g: number;
-            /** @enum {string} */
-            verdict: "reached" | "stands" | "short" | "falls" | "open";
+            unfixed_error_deg: number;
+            /** @description at rest with nothing fixed */
+            unfixed_error_mm: number;
+            /**
+             * @description judged at rest, where the fixture hangs when let go: reached (within tolerance and stable), stands (no target), held_if_fixed (only with the connections in `fix` glued, taped or clipped), short, falls (something slides off), open (a loop cannot close)
+             * @enum {string}
+             */
+            verdict: "reached" | "stands" | "held_if_fixed" | "short" | "falls" | "open";
         };
         StageSeconds: {
             field: number;
@@ -8023,17 +8301,6 @@ export interface components {
             /** @description [{"points": [[x, y, z], …] cm, "direction": "course" or "wale", "hard": false}] */
             strokes?: {
                 [key: string]: unknown;
-        SizeView: {
-            /** @description the size over the shape's own */
-            factor: number;
-            /** @description of its stitches */
-            largest_circumference_cm: number;
-            measurement_cm: number;
-            /** @description as the text names it, '54 cm' */
-            name: string;
-            stitches: number;
-            yarn: components["schemas"]["YarnView"];
-        };
             }[];
             /**
              * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
