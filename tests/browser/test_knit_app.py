@@ -115,6 +115,8 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
     zoom = page.get_by_role("group", name="Zoom of the chart of part 1").get_by_test_id("chart-zoom")
     expect(zoom).to_have_text("200 %")
     assert chart.evaluate("i => i.naturalWidth > 0 && Math.abs(i.width / i.naturalWidth - 2) < 0.01")
+    materials.scroll_into_view_if_needed()
+    shot(page, "knit-materials-desktop.png", full_page=False)
     page.get_by_role("button", name="Zoom into the chart of part 1").click()
     expect(zoom).to_have_text("300 %")
     with page.expect_download() as dl:
@@ -184,6 +186,8 @@ def test_hat_from_crown_rule_to_pattern_and_back_after_a_reload(knit, browser, r
         expect(phone.get_by_test_id("schematic").locator("img")).to_have_count(3)
         last = phone.get_by_role("img", name="Schematic, size 58 cm: the pieces with their measurements")
         expect(last).to_be_visible()
+        materials.scroll_into_view_if_needed()
+        shot(phone, "knit-sizes-phone.png", full_page=False)
         assert phone.evaluate("document.documentElement.scrollWidth") <= 392
         shot(phone, "knit-pattern-phone.png")
 
@@ -259,6 +263,9 @@ def test_a_hat_in_three_sizes_is_one_template_and_its_rule_can_be_dragged(knit):
         expect(error).to_have_text(f"The stitch-patch size must be from 0.01 to 1,000 cm; {bad} is not.")
         expect(size).to_have_attribute("aria-invalid", "true")
         expect(mesh_it).to_be_disabled()
+    page.mouse.wheel(0, 300)  # the field, its error and the button on the screen together
+    expect(error).to_be_in_viewport()
+    shot(page, "knit-size-error-desktop.png", full_page=False)
     size.fill("")
     expect(error).to_contain_text("The stitch-patch size must be a number")
     size.fill("2")
