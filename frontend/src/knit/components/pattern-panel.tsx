@@ -98,9 +98,9 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProb
           <ul className="runs">
             {result.runs.map((r) => (
               <li key={r.id}>
-                <h3>Part {r.id + 1} · {r.closed ? 'in the round' : 'flat'} · {r.rows} {r.closed ? 'rounds' : 'rows'}, {r.first_count} → {r.last_count} sts
+                <h3>Part {r.part} · {r.closed ? 'in the round' : 'flat'} · {r.rows} {r.closed ? 'rounds' : 'rows'}, {r.first_count} → {r.last_count} sts
                   {graded.length > 0 ? ' · the chart of the shape at its own size' : ''}</h3>
-                <ChartView src={chartUrl(id, r.id)} title={`Chart of part ${r.id + 1}`} />
+                <ChartView src={chartUrl(id, r.id)} title={`Chart of part ${r.part}`} />
               </li>
             ))}
           </ul>
