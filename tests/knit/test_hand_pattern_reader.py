@@ -257,7 +257,8 @@ class Reader:
                 part.short_rows.append(n)
                 self.tokens_used.add("w&t")
                 continue
-            m = re.fullmatch(r"(Rnds?|Rows?) (\d+)(?:–(\d+))?(?: \((RS|WS)\))?: (.*?) \((\d+) sts\)\.(?: Work even "
+            m = re.fullmatch(r"(Rnds?|Rows?) (\d+)(?:–(\d+))?(?: \((RS|WS)\))?: (.*?) \((\d+) sts( at the end)?\)\."
+                             r"(?: Work even "
                              r"until the piece measures (" + _NUM + r") cm from (?:the cast-on edge|the start of this "
                              r"part)\.)?", line)
             if not m:
@@ -279,7 +280,8 @@ class Reader:
                     said = alt.group(2) if ws else alt.group(1)
                 before = needle.markers()
                 needle = self.work(said, needle, part)
-                if needle.stitches != stated:
+                at_end = m.group(7) is not None  # "(34 sts at the end)": the count after the last of the rows
+                if needle.stitches != stated and (not at_end or n == b):
                     raise ReadError(f"{line[:40]}: row {n} makes {needle.stitches}, says {stated}")
                 if [x for x in needle.markers() if x in before] != before:
                     raise ReadError(f"{line[:40]}: markers lost or out of order")
@@ -299,11 +301,11 @@ class Reader:
                         k += 1
                 segs.append(k)
                 part.segments.append(segs)
-                part.counts.append(stated)
+                part.counts.append(needle.stitches)
                 part.row_words.append(said)
             expect = b + 1
-            if m.group(7) is not None:  # the length it says is the rows worked at the gauge (checked by the caller)
-                part.__dict__.setdefault("lengths", []).append((b, float(m.group(7).rstrip("¼½¾"))))
+            if m.group(8) is not None:  # the length it says is the rows worked at the gauge (checked by the caller)
+                part.__dict__.setdefault("lengths", []).append((b, float(m.group(8).rstrip("¼½¾"))))
         part.rows_worked = expect - 1
         rs = needle if (closed or rs_order) else Needle(needle.items[::-1])
         part.end_needle = rs

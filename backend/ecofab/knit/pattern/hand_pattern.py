@@ -79,7 +79,7 @@ for _n in (2, 4, 6, 8):
 _USED = {a: re.compile(rf"(?<![\w&]){re.escape(a)}(?:\d+)?(?![\w&])") for a in ("k", "p")}
 _USED.update({a: re.compile(rf"(?<![\w&]){re.escape(a)}(?![\w&])") for a in ABBREVIATIONS if a not in ("k", "p")})
 _USED.update({"rnd(s)": re.compile(r"\bRnds?\b"), "st(s)": re.compile(r"\bsts?\b"),
-              "m": re.compile(r"\bto m\b"), "beg": re.compile(r"\bbeg\b")})
+              "m": re.compile(r"\b(?:to|before) m\b"), "beg": re.compile(r"\bbeg\b")})
 
 #: (taken, made) loops of each token
 _COST = {"k": (1, 1), "p": (1, 1), "k2tog": (2, 1), "ssk": (2, 1), "p2tog": (2, 1), "ssp": (2, 1), "kfb": (1, 2),
@@ -388,6 +388,11 @@ def _inches(cm: float) -> str:
     return f"{whole}{mark}" if whole or not mark else mark
 
 
+def _uncounted(words: str) -> str:
+    """A row's words without the count at its end."""
+    return re.sub(r" \(\d+ sts\)\.$", "", words)
+
+
 def _rows_worked(run: Run) -> int:
     """The full rows a part works (a cast-on part's row 0 is its cast-on)."""
     return len(run.full_rows) - (0 if any(run.starts.values()) else 1)
@@ -575,6 +580,17 @@ class _Writer:
             while e + 1 < len(body) and words(e + 1) is not None and words(e + 1) == words(e + 1 - step):
                 e += 1
             if words(i) is None or e - i + 1 < least:
+                # rounds that repeat the same shaping (their words alike but for the count): said once, with the
+                # count at the end ("Rnds 10–15: k to 2 sts before m, k2tog, … (34 sts at the end).")
+                e = i
+                while run.closed and e + 1 < len(body) and words(e + 1) is not None and words(i) is not None \
+                        and _uncounted(words(e + 1)) == _uncounted(words(i)):
+                    e += 1
+                if e > i:
+                    out.append(f"Rnds {body[i][2]}–{body[e][2]}: {_uncounted(words(i) or '')} "
+                               f"({body[e][3].count if body[e][3] else 0} sts at the end).")
+                    i = e + 1
+                    continue
                 out.append(body[i][1])
                 i += 1
                 continue

@@ -252,6 +252,57 @@ def _allocate(total: float, n: int) -> list[int]:
     return [int(math.floor((i + 0.5) * total / n)) for i in range(n)] if n else []
 
 
+#: how far a row's count may be from its length × the gauge (stitches): under one, as the pattern promises
+PACE_TOLERANCE = 0.9
+
+
+def _paced_counts(lengths: dict[int, list[float]]) -> dict[int, list[int]]:
+    """Each segment's stitch count row by row, from its length in stitches (``lengths``: per patch, per row): as a
+    designer paces shaping — the count kept while it stays within :data:`PACE_TOLERANCE` of the length, and where a
+    segment must change, every segment that may take a step the way it is going takes it on the same row, so
+    shaping falls on a few rows with plain rows between ("k to 2 sts before m, k2tog, sm, k to 2 sts before m,
+    k2tog …", then "Rnds 5–6: k to end") instead of one decrease here and one there on every row. The first and the
+    last row are the length rounded (they meet the parts and seams around them); every row is within one stitch of
+    its length, and a step never takes more than half the loops (two loops a stitch at most)."""
+    lengths = {p: [float(x) for x in g] for p, g in lengths.items()}
+    out: dict[int, list[int]] = {p: [max(1, int(round(g[0])))] for p, g in lengths.items()}
+    n_rows = len(next(iter(lengths.values()))) if lengths else 0
+
+    def allowed(c: int, g: float) -> bool:
+        return abs(c - g) <= PACE_TOLERANCE
+
+    for k in range(1, n_rows):
+        last = k == n_rows - 1
+        now = {p: out[p][-1] for p in lengths}
+        if last or not all(allowed(now[p], g[k]) for p, g in lengths.items()):
+            for p, g in lengths.items():
+                c = now[p]
+                target = max(1, int(round(g[k])))
+                if not last:
+                    # the way it goes from here to the end; a step that way if the count may take it
+                    trend = int(g[-1] > g[k] + 1e-9) - int(g[-1] < g[k] - 1e-9)
+                    if not allowed(c, g[k]):
+                        target = min((x for x in range(int(g[k] - 1), int(g[k] + 2)) if allowed(x, g[k])),
+                                     key=lambda x: (abs(x - c), -trend * x), default=target)
+                    elif trend and allowed(c + trend, g[k]):
+                        target = c + trend
+                    else:
+                        target = c
+                # never more than two loops a stitch (half the loops at most) or two stitches a loop
+                if target < c and c - target > c // 2 or target > c and target - c > c:
+                    target = max(1, int(round(g[k])))
+                out[p].append(max(1, target))
+        else:
+            for p in lengths:
+                out[p].append(now[p])
+    # a count kept to the end of its tolerance may leave too big a step for the last rows (3 → 1 at the tip of a
+    # cap): from the end back, each row brought near enough to the next for two loops a stitch, two stitches a loop
+    for c in out.values():
+        for k in range(len(c) - 1, 1, -1):
+            c[k - 1] = min(c[k - 1], 2 * c[k]) if c[k] < c[k - 1] else max(c[k - 1], (c[k] + 1) // 2)
+    return out
+
+
 def _even_starts(n: int, d: int, width: int) -> list[int]:
     """Where ``d`` shapings spread evenly over ``n`` loops start, as a designer spaces them: every ``q = n // d``
     loops (the shaping the last ``width`` of each ``q``), the ``n − d·q`` loops left over split before the first
@@ -495,11 +546,12 @@ class _Builder:
         self.chart_shift = 1 if any(self._sources(run, p) is not None for p in run.patches) else 0
         prev: dict[int, list[int]] = {}
         first: dict[int, int] = {}
+        counts = _paced_counts({p: [length(p, H * k / (n_rows - 1)) * gauge.stitches_per_cm for k in range(n_rows)]
+                                for p in run.patches})
         for k in range(n_rows):
-            y = H * k / (n_rows - 1)
             segments, ids = [], []
             for p in run.patches:
-                n = max(1, int(round(length(p, y) * gauge.stitches_per_cm)))
+                n = counts[p][k]
                 if SHAPINGS[lab[p].shaping or 0] == "none" and p in first:
                     n = first[p]
                 first.setdefault(p, n)
