@@ -297,9 +297,9 @@ def _paced_counts(lengths: dict[int, list[float]]) -> dict[int, list[int]]:
                 out[p].append(now[p])
     # a count kept to the end of its tolerance may leave too big a step for the last rows (3 → 1 at the tip of a
     # cap): from the end back, each row brought near enough to the next for two loops a stitch, two stitches a loop
-    for c in out.values():
-        for k in range(len(c) - 1, 1, -1):
-            c[k - 1] = min(c[k - 1], 2 * c[k]) if c[k] < c[k - 1] else max(c[k - 1], (c[k] + 1) // 2)
+    for seq in out.values():
+        for k in range(len(seq) - 1, 1, -1):
+            seq[k - 1] = min(seq[k - 1], 2 * seq[k]) if seq[k] < seq[k - 1] else max(seq[k - 1], (seq[k] + 1) // 2)
     return out
 
 
