@@ -583,12 +583,13 @@ class _Writer:
                 # rounds that repeat the same shaping (their words alike but for the count): said once, with the
                 # count at the end ("Rnds 10–15: k to 2 sts before m, k2tog, … (34 sts at the end).")
                 e = i
-                while run.closed and e + 1 < len(body) and words(e + 1) is not None and words(i) is not None \
-                        and _uncounted(words(e + 1)) == _uncounted(words(i)):
+                first = words(i)
+                while run.closed and first is not None and e + 1 < len(body) \
+                        and _uncounted(words(e + 1) or "") == _uncounted(first):
                     e += 1
-                if e > i:
-                    out.append(f"Rnds {body[i][2]}–{body[e][2]}: {_uncounted(words(i) or '')} "
-                               f"({body[e][3].count if body[e][3] else 0} sts at the end).")
+                end_row = body[e][3]
+                if e > i and first is not None and end_row is not None:
+                    out.append(f"Rnds {body[i][2]}–{body[e][2]}: {_uncounted(first)} ({end_row.count} sts at the end).")
                     i = e + 1
                     continue
                 out.append(body[i][1])
