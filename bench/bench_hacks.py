@@ -1,8 +1,9 @@
 """FabHacks benchmark: the fourteen gallery programs (examples/hacks/*.fabhal), each solved 5 times (seeds
 0–4): parts, loops, parameters, median in-process CPU seconds of the full solve, the verdicts of the 5 runs,
-the designed (step 1) and relaxed (step 2) target errors of the median run, beside the paper's Table A.5 times
-(mean full solve on an M1) and the published code's median CPU seconds measured on this machine kind
-(shared/reference/fabhacks.md §9.2). Then the whole-process cost of `ecofab hacks solve` and `ecofab --help`.
+the designed (step 1) and at-rest target errors of the median run (the verdict is judged at rest), beside the
+paper's Table A.5 times (mean full solve on an M1) and the published code's median CPU seconds measured on this
+machine kind (shared/reference/fabhacks.md §9.2). Then the whole-process cost of `ecofab hacks solve` and
+`ecofab --help`.
 Goals: every gallery example < 0.5 s median, the reading nook < 2 s, 5 of 5 reached; the demo command < 0.5 s,
 --help < 0.3 s. Also the quick reject time and a program search."""
 
@@ -35,7 +36,7 @@ def main() -> int:
     print("FabHacks: full solve (step 1 + gravity relaxation), 5 seeds; errors of the median-time run")
     print(f"{'program':<20} {'parts':>5} {'loops':>5} {'DoFs':>5} {'CPU s':>7} {'paper s':>8} {'orig. CPU s':>11} "
           f"{'×':>5} {'verdicts of 5':<22} {'loop mm':>8} {'designed mm/deg':>16} {'worst of 5':>15} "
-          f"{'relaxed mm/deg':>15}")
+          f"{'at rest mm/deg':>15}")
     for path in sorted((REPO / "examples" / "hacks").glob("*.fabhal")):
         program = parse_program(path.read_text())
         runs = []

@@ -47,10 +47,11 @@ def test_program_search_ranks_the_variants_and_refuses_bad_parameters(client):
     result = done["result"]
     assert result["count"] == 2 and [v["parameters"]["EXT"] for v in result["variants"]][0] == 25.135
     best, worst = result["variants"]
-    # clip light 1 (four turnbuckles at 25.135 mm with XS rings) reaches the light's target exactly
-    assert best["success"] and best["designed_error_mm"] < 0.01
+    # clip light 1 (four turnbuckles at 25.135 mm with XS rings) hangs on the light's target (where it rests)
+    assert best["success"] and best["verdict"] == "reached" and best["target_error_mm"] <= 2.0
+
     def error(v):
-        return v["designed_error_mm"] + v["designed_error_deg"]
+        return v["target_error_mm"] + v["target_error_deg"]
 
     assert error(worst) > error(best)
     too_many = client.post("/api/hacks/searches",
@@ -68,9 +69,8 @@ def test_cli_search_prints_the_ranking():
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     assert data["count"] == 2 and {v["parameters"]["RING"] for v in data["variants"]} == {"RingXS", "RingL"}
-    keys = [(not v["success"], round(v["designed_error_mm"] + v["designed_error_deg"], 2), v["target_error_mm"])
-            for v in data["variants"]]
-    assert keys == sorted(keys)  # solved first, then designed error, then how far gravity moves it
+    keys = [(not v["success"], round(v["target_error_mm"] + v["target_error_deg"], 2)) for v in data["variants"]]
+    assert keys == sorted(keys)  # solved first, then the error at rest
 
 
 def test_part_meshes_as_arrays_and_gltf(client):
@@ -141,7 +141,7 @@ a.connect(h.hook, env.rod)
     assert bad.status_code == 422 and "needs radius" in bad.get_json()["detail"]
 
 
-def test_a_solve_reports_each_start_with_its_residual_and_stops_when_cancelled():
+def test_a_solve_reports_each_start_in_words_and_stops_when_cancelled():
     from ecofab.hacks.services import solve_program
     from ecofab.jobs.errors import JobCancelled
 
@@ -161,7 +161,9 @@ def test_a_solve_reports_each_start_with_its_residual_and_stops_when_cancelled()
         pass
     else:
         raise AssertionError("the solve ran on after it was cancelled")
-    assert len(seen) == 2 and "start 1 of" in seen[1][1] and "loops within" in seen[1][1] and "mm" in seen[1][1]
+    # in a maker's words: which start, and how near the target it comes (no solver internals)
+    assert len(seen) == 2 and "trying start 1 of" in seen[1][1] and "mm of the target" in seen[1][1]
+    assert "loop" not in seen[1][1] and "e-" not in seen[1][1]
     assert seen[0][0] < seen[1][0]
 
 

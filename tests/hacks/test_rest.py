@@ -41,9 +41,11 @@ def _free(k: Kinematics, x: np.ndarray) -> np.ndarray:
     return ~held & off
 
 
-def _resettle(k: Kinematics, x: np.ndarray, push: np.ndarray | None = None) -> np.ndarray:
-    """The rest pose again from x (+ push), by L-BFGS-B over gravity's unknowns, the maker's settings held."""
-    free = ~maker_set(k)
+def _resettle(k: Kinematics, x: np.ndarray, push: np.ndarray | None = None,
+              also_held: np.ndarray | None = None) -> np.ndarray:
+    """The rest pose again from x (+ push), by L-BFGS-B over gravity's unknowns, the maker's settings held (and
+    ``also_held``)."""
+    free = ~maker_set(k) & (True if also_held is None else ~also_held)
     start = x.copy()
     if push is not None:
         start[free] += push[free]
@@ -157,18 +159,25 @@ def test_rest_poses_are_equilibria_and_stable(name):
     free = _free(k, x)
     total = sum(n.mass for n in k.nodes.values() if not n.fixed)
     assert free.any() and not any(k.dofs[i].spacing for i in np.flatnonzero(free))
-    # the slope along each of gravity's unknowns (angles here: swings, rolls): central differences of the
-    # energy, in mm of the parts' mean height per degree — a part 100 mm below its pivot moves 1.7 mm a degree
+    # the slope along each of gravity's unknowns (angles here: swings, rolls), by central differences of the
+    # energy, per mm the connector travels on its arc: below static friction (μ = 0.2, solve.FRICTION: a hook
+    # resting on a gentler slope is held there); most are at a true minimum, slope ≈ 0
+    held_by_friction = np.zeros(len(x), dtype=bool)
     for i in np.flatnonzero(free):
         up, down = x.copy(), x.copy()
         up[i] += 0.01
         down[i] -= 0.01
-        slope = (_energy(k, up) - _energy(k, down)) / 0.02 / total
-        assert abs(slope) < 0.02, (k.dof_owner(i), k.dofs[i].name, slope)
-    # pushed half a degree on every swing and let go, it comes back no lower: an equilibrium that a push lets
-    # fall lower is no answer
+        slope = (_energy(k, up) - _energy(k, down)) / 0.02 / total  # mm of mean height per degree
+        part, prim = k.dof_owner(i)
+        shape = k.nodes[part].prims[prim].shape
+        radius = shape.get("arc_radius", shape.get("radius", 10.0)) - shape.get("thickness", 0.0)
+        per_mm = abs(slope) / (np.radians(1.0) * max(radius, 1.0))
+        assert per_mm <= 0.2, (part, prim, k.dofs[i].name, per_mm)
+        held_by_friction[i] = per_mm > 1e-3
+    # pushed half a degree on every unknown at a true minimum and let go, it comes back no lower: an equilibrium
+    # that a push lets fall lower is no answer
     e0 = _energy(k, x)
     rng = np.random.default_rng(12345)
     for _ in range(2):
-        back = _resettle(k, x, rng.choice([-0.5, 0.5], len(x)))
+        back = _resettle(k, x, rng.choice([-0.5, 0.5], len(x)), also_held=held_by_friction)
         assert _energy(k, back) >= e0 - 0.05 * total

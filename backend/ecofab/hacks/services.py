@@ -204,15 +204,16 @@ def search_programs(text: str, parameters: dict[str, list[float | str]], starts:
         # that misses would cost 65 starts, 20–35 s, where its ranking is settled by the first few); the variant
         # a person picks is solved in full when they open it
         r = solve(k, starts=starts, escalate_to=starts)
-        entry.update(success=r.success, message=r.message, designed_error_mm=r.designed_error_mm,
+        entry.update(success=r.success, verdict=r.verdict, message=r.message, designed_error_mm=r.designed_error_mm,
                      designed_error_deg=r.designed_error_deg, target_error_mm=r.target_error_mm,
+                     target_error_deg=r.target_error_deg,
                      max_residual_mm=r.max_residual_mm, fell_off=r.fell_off, parts=len(k.nodes), dofs=len(k.dofs),
                      seconds=round(r.seconds, 3))
         variants.append(entry)
-    # solved first; then the designed target error (to 0.01, so ties are ties); then how far gravity moves it
+    # solved first; then the target error at rest, where it hangs (to 0.01, so ties are ties); then the designed one
     variants.sort(key=lambda v: (not v["success"],
-                                 round(v.get("designed_error_mm", np.inf) + v.get("designed_error_deg", np.inf), 2),
-                                 v.get("target_error_mm", np.inf)))
+                                 round(v.get("target_error_mm", np.inf) + v.get("target_error_deg", np.inf), 2),
+                                 v.get("designed_error_mm", np.inf) + v.get("designed_error_deg", np.inf)))
     return SearchView(variants=variants, count=len(variants), solved=sum(v["success"] for v in variants),
                       seconds=round(time.perf_counter() - t0, 3))
 

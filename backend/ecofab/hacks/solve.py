@@ -106,6 +106,8 @@ class SolveResult:
     #: how the orientation error is measured up to the end primitive's symmetry (None: the whole frame)
     symmetry: str | None = None
     nearest_rest_x: np.ndarray | None = None
+    #: the rest pose with nothing fixed (x itself unless held_if_fixed)
+    x_unfixed: np.ndarray | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return {"success": self.success, "verdict": self.verdict, "shortfall": self.shortfall,
@@ -621,6 +623,7 @@ def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate
     shortfall = None
     fix: list[dict[str, Any]] = []
     unfixed: tuple[float, float] | None = None
+    x_unfixed: np.ndarray | None = None
     held = maker_set(k) if held is None else held
 
     def rest_of(c: _Candidate) -> tuple[np.ndarray, list[str], bool]:
@@ -656,6 +659,7 @@ def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate
         else:
             _, p0, a0 = _errors(k, x)
             unfixed = (p0, a0)
+            x_unfixed = x
             edges, answer = fix_set(k, best.x, held, within_at)
             if answer is not None:
                 verdict, x = "held_if_fixed", answer.x
@@ -722,6 +726,7 @@ def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate
     result.fix = fix
     result.unfixed_error_mm, result.unfixed_error_deg = unfixed if unfixed else (pos, ang)
     result.symmetry = sym
+    result.x_unfixed = x_unfixed if x_unfixed is not None else x
     # the rest pose nearest the target among those that hold (for a program's author moving its target to a
     # place gravity can hold; not part of the answer)
     holding = [z for z, fell, opened in relaxed_of.values() if not fell and not opened]
