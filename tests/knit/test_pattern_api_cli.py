@@ -47,7 +47,7 @@ def test_label_a_layout_then_generate_its_pattern(client, hat_layout):
     (program,) = pattern["knitout"]
     assert program["runs"] == [0, 1] and pattern["machine_seams"] == []
     assert program["machine_check"]["stitches_matched"] == pattern["stitches"]
-    assert pattern["hand"]["text"].count("Part ") == len(pattern["runs"]) == 2
+    assert len(re.findall(r"^Part \d+ \(", pattern["hand"]["text"], re.M)) == len(pattern["runs"]) == 2
     assert pattern["yarn"]["stitches"] == pattern["stitches"] > 0 and "Munden" in pattern["yarn"]["assumption"]
     k = client.get(f"/api/knit/patterns/{pid}/knitout/0.k")
     assert k.status_code == 200 and k.get_data(as_text=True).startswith(";!knitout-2")

@@ -5,7 +5,6 @@ independent virtual knitting machine (strict: its warnings are errors) with the 
 from __future__ import annotations
 
 import math
-import re
 
 import pytest
 
@@ -18,6 +17,8 @@ from ecofab.knit.pattern.knitout import knitout_programs, validate_knitout
 from ecofab.knit.pattern.machine_check import check_program
 from ecofab.knit.pattern.stitches import Gauge, StitchError, _shape, knit_pattern, parse_gauge
 from ecofab.knit.services import build_grid_map
+
+from .test_hand_pattern_text import _check_against_graph, _read
 
 #: a coarse gauge keeps the machine runs short; the counts still follow the layout
 COARSE = Gauge(8, 10)
@@ -80,27 +81,11 @@ def test_short_rows_work_more_rows_outside_the_bend(patterns):
 
 @pytest.mark.parametrize("name", list(LABELS))
 def test_the_hand_instructions_say_the_counts_of_the_stitch_graph(patterns, name):
+    # at this coarse gauge (test_hand_pattern_text reads the same shapes at a finer one): the text worked stitch by
+    # stitch on a knitter's needles (markers placed and slipped, repeats expanded) reads back to each part's full
+    # rows, their counts between markers, the short rows and the seams of the stitch graph
     kp = patterns[name]
-    text = hand_pattern(kp).text
-    parts = re.split(r"\nPart \d+ ", text)[1:]
-    assert len(parts) == len(kp.runs)
-    for run, part in zip(kp.runs, parts, strict=True):
-        rows = [line.strip() for line in part.splitlines()
-                if re.match(r"\s*(Rnd|Row) \d+|\s*Short row", line)]
-        graph_rows = run.rows[1:] if not any(run.starts.values()) else run.rows
-        assert len(rows) == len(graph_rows)
-        width = run.rows[0].count if not any(run.starts.values()) else None
-        for line, row in zip(rows, graph_rows, strict=True):
-            if width is None:  # the first row of a continued part starts from the stitches left before
-                width = row.count
-                continue
-            if line.startswith("Short row"):
-                taken, made, _ = parse_row(line.split(":", 1)[1].split(", w&t")[0], row.count)
-                assert taken == made == len(row.stitches)
-                continue
-            taken, made, stated = parse_row(line, width)
-            assert taken == width and made == stated == row.count, line
-            width = row.count
+    _check_against_graph(kp, _read(hand_pattern(kp).text))
 
 
 @pytest.mark.parametrize("name", list(LABELS))

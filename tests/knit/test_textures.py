@@ -21,12 +21,13 @@ from ecofab.knit.layout.labelling import LabelError, complete_labelling, parse_l
 from ecofab.knit.layout.patch_grid import patch_layout
 from ecofab.knit.mesh.surface import surface_from_arrays
 from ecofab.knit.pattern.charts import CHART_COLOURS, chart_svg
-from ecofab.knit.pattern.hand_pattern import ABBREVIATIONS, hand_pattern, parse_row
+from ecofab.knit.pattern.hand_pattern import ABBREVIATIONS, hand_pattern
 from ecofab.knit.pattern.knitout import MachineLimitError, knitout_programs, validate_knitout
 from ecofab.knit.pattern.machine_check import check_program
 from ecofab.knit.pattern.stitches import Gauge, knit_pattern
 from ecofab.knit.pattern.textures import TEXTURES, TextureError, crosses, parse_chart
 from ecofab.knit.services import build_grid_map
+from tests.knit.test_hand_pattern_text import _read
 from tests.knit.test_machine_programs import FLAT_CROWN, _scaled
 
 # --- the charts are what the dictionaries say ------------------------------------------------------------------
@@ -221,26 +222,23 @@ def _programs_pass_both_checks(kp) -> list:  # noqa: ANN001
 
 
 def _hand_rows_say_the_crosses(kp, word: str) -> int:  # noqa: ANN001
-    """Every instruction row reads back to the counts it states, and says ``word`` (C4F / C4B, C4Fp / C4Bp on a
-    wrong-side row) exactly on the rows whose stitches cross. → rows that say it."""
+    """Every instruction row, worked on a knitter's needles (:class:`Reader`), makes the count the stitch graph
+    has, and says ``word`` (C4F / C4B, C4Fp / C4Bp on a wrong-side row) exactly on the rows whose stitches cross.
+    → rows that say it."""
     text = hand_pattern(kp).text
-    parts = re.split(r"\nPart \d+ ", text)[1:]
+    read = _read(text)
     said = 0
-    for run, part in zip(kp.runs, parts, strict=True):
-        lines = [ln.strip() for ln in part.splitlines() if re.match(r"\s*(Rnd|Row) \d+", ln)]
-        rows = run.full_rows[1:] if not any(run.starts.values()) else run.full_rows
-        assert len(lines) == len(rows)
-        width = run.full_rows[0].count if not any(run.starts.values()) else None
-        for line, row in zip(lines, rows, strict=True):
+    for run in kp.runs:
+        part = read.parts[run.id + 1]
+        rows = run.full_rows[1:] if part.cast_on else run.full_rows
+        assert part.counts == [r.count for r in rows]
+        assert len(part.row_words) == len(rows)  # one entry a full row (a stretch of rows alike expanded)
+        for n, (words, row) in enumerate(zip(part.row_words, rows, strict=True), start=1):
             crossed = any(s in kp.crossing for s in row.stitches)
-            ws = "(WS)" in line
-            assert (re.search(rf"\b{word}{'p' if ws else ''}\b", line) is not None) == crossed, line
+            ws = not run.closed and n % 2 == 0  # rows are numbered from 1, the right side first
+            assert (re.search(rf"\b{word}{'p' if ws else ''}\b", words) is not None) == crossed, (n, words)
             said += crossed
-            if width is not None:
-                taken, made, stated = parse_row(line, width)
-                assert taken == width and made == stated == row.count, line
-            width = row.count
-    assert f"Cables: {word} = {ABBREVIATIONS[word]}" in text
+    assert f"{word} = {ABBREVIATIONS[word]}" in text  # the cross is in the abbreviations
     return said
 
 

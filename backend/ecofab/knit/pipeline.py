@@ -451,6 +451,12 @@ class Pattern:
     seconds: float
     #: graded: each size's name, factor, measurement and yarn (the hand pattern gives every size's numbers)
     sizes: list[dict[str, Any]] = field(default_factory=list)
+    #: graded: each size's stitch graph, in the order of ``sizes`` (smallest first); empty for one size
+    size_patterns: list[KnitPattern] = field(default_factory=list)
+    #: the layout's quads ``(vertices (p, 3) cm, quads (q, 4))``, for the PDF's picture of the shape
+    surface: tuple[np.ndarray, np.ndarray] | None = None
+    #: per quad of ``surface``, the part (run id) that knits it (the picture colours the parts)
+    face_part: list[int] | None = None
 
     def chart_svg(self, run: int) -> str:
         from .pattern.charts import chart_svg
@@ -458,13 +464,33 @@ class Pattern:
         return chart_svg(self.knit, run)
 
     def pdf(self) -> bytes:
+        """The pattern as a PDF: the picture of the shape, every size's schematic and charts, the text."""
         from .pattern.pattern_pdf import pattern_pdf
 
-        return pattern_pdf(self.knit, self.hand)
+        kps = self.size_patterns
+        # a graded pattern's text is written from its first size's stitch graph: the PDF reads its seam letters
+        # off that one (pattern_pdf matches ``kp`` among ``sizes`` by identity)
+        return pattern_pdf(kps[0] if kps else self.knit, self.hand, sizes=kps or None,
+                           size_names=[s["name"] for s in self.sizes] or None, surface=self.surface,
+                           face_part=self.face_part)
 
     def documents(self) -> dict[str, tuple[bytes, str]]:
-        """What a person downloads, by name: ``chart-<run>.svg`` per part and ``instructions.pdf``."""
-        out = {f"chart-{r}.svg": (self.chart_svg(r).encode(), "image/svg+xml") for r in range(len(self.knit.runs))}
+        """What a person downloads, by name (the names :mod:`document_services` and :mod:`pattern_services` look
+        for before making one again): ``chart-<run>.svg`` per part, ``schematic.svg`` (the shape at its own size),
+        ``instructions.pdf``; graded, each size's ``schematic-<k>.svg`` and ``size-<k>-chart-<run>.svg`` (``k``
+        from 0, smallest first)."""
+        from .pattern.charts import chart_svg
+        from .pattern.schematic import schematic_svg
+
+        svg = "image/svg+xml"
+        out = {f"chart-{r}.svg": (self.chart_svg(r).encode(), svg) for r in range(len(self.knit.runs))}
+        out["schematic.svg"] = (schematic_svg(self.knit).encode(), svg)
+        for k, (kp, size) in enumerate(zip(self.size_patterns, self.sizes, strict=True)):
+            out[f"schematic-{k}.svg"] = (schematic_svg(kp, size_name=size["name"]).encode(), svg)
+            for r in range(len(kp.runs)):
+                out[f"size-{k}-chart-{r}.svg"] = (chart_svg(kp, r).encode(), svg)
+        if not self.size_patterns:  # one size: size 0 is the shape at its own size
+            out["schematic-0.svg"] = out["schematic.svg"]
         out["instructions.pdf"] = (self.pdf(), "application/pdf")
         return out
 
@@ -510,9 +536,10 @@ def stitch_graph(lay: Layout, labels: dict[str, Any] | None, gauge: str) -> Knit
 
 
 def graded_hand_pattern(lay: Layout, kp: KnitPattern, sizes_cm: list[float], yarn: float
-                        ) -> tuple[HandPattern, list[dict[str, Any]]]:
+                        ) -> tuple[HandPattern, list[dict[str, Any]], list[KnitPattern]]:
     """The hand pattern of every size (``grading``: the shape scaled so its largest circumference is each size's,
-    the labelling the same) and each size's figures (name, factor, measurement, yarn)."""
+    the labelling the same), each size's figures (name, factor, measurement, yarn) and each size's stitch graph,
+    smallest first."""
     from .pattern.grading import GradingError, graded_patterns, largest_circumference_cm, size_name
     from .pattern.hand_pattern import hand_pattern_sizes
 
@@ -527,7 +554,7 @@ def graded_hand_pattern(lay: Layout, kp: KnitPattern, sizes_cm: list[float], yar
     figures = [{"name": n, "measurement_cm": cm, "factor": round(cm / own, 4),
                 "largest_circumference_cm": round(largest_circumference_cm(k), 1), "stitches": k.stitches,
                 "yarn": yarn_estimate(k, yarn)} for n, cm, k in zip(names, order, kps, strict=True)]
-    return hand, figures
+    return hand, figures, kps
 
 
 def pattern(lay: Layout, labels: dict[str, Any] | None, gauge: str,
@@ -538,14 +565,17 @@ def pattern(lay: Layout, labels: dict[str, Any] | None, gauge: str,
     circumference), a knitout program per part — each run on the virtual knitting machine when ``validate`` —, the
     joins the machine leaves to sewing and the yarn needed. The machine programs, charts and yarn are of the shape
     at its own size; a graded pattern's materials give each size's yarn."""
+    from .pattern.pattern_pdf import face_parts  # reportlab with it: only once a pattern is made
+
     report = progress or _quiet
     t0 = time.perf_counter()
     report(0.05, "labelling the layout")
     kp = stitch_graph(lay, labels, gauge)
     report(0.2, f"{kp.stitches} stitches in {len(kp.runs)} parts; writing the instructions")
     sizes: list[dict[str, Any]] = []
+    size_patterns: list[KnitPattern] = []
     if sizes_cm:
-        hand, sizes = graded_hand_pattern(lay, kp, sizes_cm, yarn)
+        hand, sizes, size_patterns = graded_hand_pattern(lay, kp, sizes_cm, yarn)
     else:
         hand = hand_pattern(kp, metres_per_100g=yarn)
     report(0.3, f"running {len(kp.runs)} parts on the virtual knitting machine" if validate
@@ -565,4 +595,5 @@ def pattern(lay: Layout, labels: dict[str, Any] | None, gauge: str,
     return Pattern(gauge=gauge, knit=kp, hand=hand, programs=programs,
                    validated=bool(validate and programs and all(p.validated for p in programs)), checks=checks,
                    machine_seams=machine_seams, yarn=yarn_estimate(kp, yarn),
-                   seconds=round(time.perf_counter() - t0, 3), sizes=sizes)
+                   seconds=round(time.perf_counter() - t0, 3), sizes=sizes, size_patterns=size_patterns,
+                   surface=(lay.quad_vertices, lay.quads), face_part=face_parts(kp, lay.patch_of_quad.tolist()))
