@@ -30,7 +30,7 @@ def test_a_target_two_metres_out_of_reach_is_short_not_solved():
     r = solve(Kinematics(parse_program(FAR)))
     assert not r.success and r.verdict == "short" and r.shortfall == "too_short"
     # the chain hangs at most its own length below the rod: the miss is at least 2000 − 300 mm
-    assert r.designed_error_mm > 1600 and "short of the target by" in r.message and "mm short" in r.message
+    assert r.designed_error_mm > 1600 and "short of the target: at rest" in r.message and "mm short" in r.message
     # so far out that the bound says it before any search: no escalation to more starts (a work budget)
     assert r.starts_tried <= 3 < DEFAULT_STARTS
 

@@ -774,7 +774,7 @@ def _shortfall(k: Kinematics, x: np.ndarray, pos: float, ang: float, tol_mm: flo
     root = parent[cur]
     anchor = (pose[root.first[0]] @ k.nodes[root.first[0]].prims[root.first[1]].base)[:3, 3]
     need, got = float(np.linalg.norm(wanted - anchor)), float(np.linalg.norm(reached_at - anchor))
-    where = f"{root.first[0]}.{root.first[1]}"
+    where = _name(*root.first)
     if need > got + tol_mm:
         return "too_short", (f"the target is {need:.0f} mm from {where} and the chain reaches {got:.0f} mm, "
                              f"{need - got:.0f} mm short: add a part or use longer ones")
