@@ -70,7 +70,8 @@ def cmd_check(args: argparse.Namespace) -> int:
 #: what ``solve --json`` prints (the full result minus the raw parameter vector and the search history)
 SOLVE_KEYS = ("success", "verdict", "shortfall", "message", "max_residual_mm", "target_error_mm",
               "target_error_deg", "designed_error_mm", "designed_error_deg", "tolerance_mm", "tolerance_deg",
-              "fell_off", "falls", "forces", "total_mass_g", "parts", "starts_tried", "seconds", "dofs", "loops")
+              "fell_off", "falls", "forces", "total_mass_g", "parts", "starts_tried", "seconds", "dofs", "loops",
+              "fix", "unfixed_error_mm", "unfixed_error_deg", "symmetry")
 
 
 def _writable(path: str) -> Path:
@@ -112,9 +113,11 @@ def cmd_solve(args: argparse.Namespace) -> int:
         print()
     else:
         print(f"{args.program}: {out['message']}")
-        print(f"  designed pose: {out['designed_error_mm']:.3f} mm / {out['designed_error_deg']:.3f}° from the "
-              f"target; under gravity {out['target_error_mm']:.1f} mm / {out['target_error_deg']:.1f}°; loops "
-              f"within {out['max_residual_mm']:.1e} mm; {out['total_mass_g']:.0f} g; {out['seconds']:.2f} s")
+        print(f"  at rest {out['target_error_mm']:.1f} mm / {out['target_error_deg']:.1f}° from the target; "
+              f"designed pose {out['designed_error_mm']:.1f} mm / {out['designed_error_deg']:.1f}°; loops within "
+              f"{out['max_residual_mm']:.1e} mm; {out['total_mass_g']:.0f} g; {out['seconds']:.2f} s")
+        for f in out.get("fix", []):
+            print(f"  fix: {f['a']} to {f['b']} (line {f['line']})")
         for f in out["forces"]:
             print(f"  {f['a']} – {f['b']}: {f['newtons']:.2f} N")
     return 0 if out["success"] else 1
