@@ -33,8 +33,8 @@ EQUILIBRIUM_NFEV = 400
 EQUILIBRIUM_MM = 200.0
 #: the forward-difference step of the slopes' Jacobian (box-mapped parameters, radians of the sine map)
 FD_STEP = 1e-6
-#: settles the search for connections to fix may use
-FIX_SEARCH_SETTLES = 40
+#: settles the search for connections to fix may use; beyond it every connection that moves is named
+FIX_SEARCH_SETTLES = 16
 #: the push of the stability test, as millimetres of travel on each of gravity's unknowns
 PUSH_MM = 1.0
 #: a pushed fixture that settles this much lower (mean height of its parts, mm) was not at rest: well above the
@@ -270,7 +270,8 @@ def fix_set(k: Kinematics, x_designed: np.ndarray, held: np.ndarray, within: Cal
             budget: int = FIX_SEARCH_SETTLES) -> tuple[list[int], Rest | None]:
     """The fewest connections (edge indices) whose gravity unknowns, fixed where the designed pose has them,
     make the rest pose meet the target: connections added in the order of how far they move on letting go,
-    until it holds, then each dropped again if it still holds without it. ([], None) beyond ``budget``."""
+    until it holds, then each dropped again if it still holds without it, within ``budget`` rest poses (out of it,
+    every connection that moves is named). ([], None) when even that does not hold."""
     from .solve import _mm_per_unit
 
     free_rest = settle(k, x_designed, held)
@@ -304,6 +305,8 @@ def fix_set(k: Kinematics, x_designed: np.ndarray, held: np.ndarray, within: Cal
     for n in order:
         chosen.append(n)
         used += 1
+        if used >= budget:  # out of budget: every connection that moves, fixed (the designed pose, held rigid)
+            chosen = list(order)
         r = settle(k, x_designed, held_with(chosen), glued=glued_with(chosen))
         if r.holds and within(r.x):
             answer = r

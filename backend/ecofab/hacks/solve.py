@@ -57,8 +57,11 @@ HOP_MARGIN = 10.0
 #: designed poses within tolerance relaxed under gravity per round before the search for starts goes on
 MAX_RELAXED = 8
 #: designed poses whose maker's settings are fitted so the rest pose meets the target, per solve (each is up to
-#: rest.REST_FIT_SETTLES rest poses)
+#: rest.REST_FIT_ROUNDS + 1 rest poses)
 REST_FITS = 3
+#: designed poses let go under gravity per solve, at most: a work budget (a rest pose of the reading nook, 65
+#: unknowns and two loops, is a constrained minimisation of a second or two; the hops alone let go 24)
+MAX_LET_GO = 24
 #: standard gravity, N per gram
 NEWTONS_PER_GRAM = 9.80665e-3
 
@@ -429,6 +432,8 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
             ok = True
         else:
             if c.order not in relaxed_of:
+                if len(relaxed_of) >= MAX_LET_GO:
+                    return False  # the work budget of rest poses is spent: the verdict comes from those found
                 r = settle(k, c.x, held)
                 relaxed_of[c.order] = (r.x, r.fell, not r.closed)
             z, fell, opened = relaxed_of[c.order]
