@@ -37,13 +37,17 @@ def hacks(browser, request):
 
 def _verdict(page, contains: str | None = None, after: str | None = None) -> str:
     """The verdict for the program on the page now (not the dimmed one of the version before an edit), once it
-    contains ``contains``; ``after`` is the job of an earlier verdict that this one must not be."""
+    contains ``contains``; ``after`` is the job of an earlier verdict that this one must not be. A solve that fails
+    (its time limit, an error) fails the test with what the page says."""
     page.wait_for_function(
         """([text, before]) => {
+             if (document.querySelector('.hacks-solve [role=alert]')) return true
              const v = document.querySelector('[data-testid=verdict]')
              return v && v.dataset.current === 'true' && v.dataset.job !== before
                && (!text || v.innerText.includes(text))
            }""", arg=[contains, after], timeout=SOLVE_WAIT_MS)
+    failed = page.locator(".hacks-solve [role=alert]")
+    assert failed.count() == 0, f"the solve failed: {failed.all_inner_texts()}"
     return page.inner_text("[data-testid=verdict]")
 
 
@@ -260,8 +264,9 @@ def test_gallery_charger_holder_and_a_search_over_ring_sizes(hacks):
     assert "needs 2 × RingXS; you own 0 × RingXS" in refused
     # the solved variant is previewed in the scene
     page.get_by_role("button", name="Preview EXT = 4.57, N = 2, RING = RingL").click()
-    # the ceiling hook, two turnbuckles, two rings, the hanger and the light: at least one handle each
-    page.wait_for_function("() => document.querySelectorAll('.handle').length >= 7", timeout=SOLVE_WAIT_MS)
+    # the ceiling hook, two turnbuckles, two rings, the hanger and the light drawn
+    page.wait_for_function("() => document.querySelector('[data-testid=workspace]').dataset.parts.split(' ')"
+                           ".filter(Boolean).length >= 7", timeout=SOLVE_WAIT_MS)
     assert "Short of the target" in _verdict(page, "Short of the target")
     # short by 19 cm: the light is drawn as a ghost where it should hang
     page.wait_for_selector('[data-testid=workspace][data-ghost="light"]', timeout=60_000)
@@ -348,6 +353,7 @@ def test_every_gallery_program_re_solves_when_its_target_z_changes(browser, requ
         times = {}
         job = None
         for name in names:
+            print(f"\n{name}:", end=" ", flush=True)  # which program a failure is on
             t0 = time.perf_counter()
             gallery.select_option(name)
             before = _verdict(page, after=job)  # this program's, not the last one's
@@ -371,4 +377,5 @@ def test_every_gallery_program_re_solves_when_its_target_z_changes(browser, requ
                 assert changed != "reached", f"{name}: still reached with its target 10 m higher: {after}"
             job = _verdict_job(page)
             times[name] = round(time.perf_counter() - t0, 1)
+            print(f"{verdict} → {changed}, {times[name]} s", end="", flush=True)
         print("\ngallery: open, solve, raise the target, solve again (s):", times)

@@ -42,7 +42,7 @@ import {
   setFrame,
   undo,
 } from '../model/program'
-import { fixesOf } from '../model/verdict'
+import { fixesOf, verdictWords } from '../model/verdict'
 import { ConnectionTree } from './connection-tree'
 import { FrameFields } from './frame-fields'
 import { LibraryPanel } from './library-panel'
@@ -564,6 +564,17 @@ export function HacksApp() {
         {frameProblem && (
           <p className="refusal" role="alert">
             {frameProblem}
+          </p>
+        )}
+        {check?.end?.frame && (
+          // the answer beside the fields too: on a phone the verdict above the scene is a screen away from here
+          <p className="frame-verdict muted" role="status" aria-label="Answer for this target">
+            {result && solvedText.current === solveKey
+              ? `${verdictWords(result.verdict)}: at rest ${result.target_error_mm.toFixed(1)} mm / ` +
+                `${result.target_error_deg.toFixed(1)}° from this target`
+              : solve.job?.status === 'failed'
+                ? 'The solve failed: see above the scene.'
+                : 'Solving for this target…'}
           </p>
         )}
         {check && (
