@@ -563,8 +563,9 @@ def pattern(lay: Layout, labels: dict[str, Any] | None, gauge: str,
     """The whole pattern of a labelled layout at ``gauge`` with a yarn of ``yarn`` metres per 100 g: the labelling
     completed, the stitch graph, the hand instructions (graded over ``sizes_cm`` when given: each size's largest
     circumference), a knitout program per part — each run on the virtual knitting machine when ``validate`` —, the
-    joins the machine leaves to sewing and the yarn needed. The machine programs, charts and yarn are of the shape
-    at its own size; a graded pattern's materials give each size's yarn."""
+    joins the machine leaves to sewing and the yarn needed. The machine programs, ``chart_svg`` and yarn are of the
+    shape at its own size; a graded pattern's materials give each size's yarn, and its PDF and
+    :meth:`Pattern.documents` every size's schematic and charts."""
     from .pattern.pattern_pdf import face_parts  # reportlab with it: only once a pattern is made
 
     report = progress or _quiet
