@@ -27,8 +27,10 @@ __all__ = ["FIX_SEARCH_SETTLES", "PUSH_MM", "REST_FIT_ROUNDS", "Rest", "fix_set"
 #: rounds (each one fit of the maker's settings and one rest pose) the fit at rest may take from one start: a
 #: work budget, not a time
 REST_FIT_ROUNDS = 3
-#: evaluations of one fit at equilibrium
+#: evaluations of one fit at equilibrium, and the slope evaluations its Jacobians may take (a work budget: a
+#: Jacobian is one slope evaluation per unknown, and the reading nook's 65 spent 90 of its 125 CPU s there)
 EQUILIBRIUM_NFEV = 400
+EQUILIBRIUM_SLOPE_EVALS = 8000
 #: a slope (height lost per mm of travel) weighs as this many millimetres of target error in that fit
 EQUILIBRIUM_MM = 200.0
 #: the forward-difference step of the slopes' Jacobian (box-mapped parameters, radians of the sine map)
@@ -192,7 +194,7 @@ def _fit_at_equilibrium(k: Kinematics, rest: Rest, held: np.ndarray, max_nfev: i
         out = np.vstack([jt, jl, js])
         return np.vstack([out, np.zeros((max(0, n - len(out)), n))])
 
-    z = _lm(fun, jac, box.z(x0), max_nfev=max_nfev)
+    z = _lm(fun, jac, box.z(x0), max_nfev=max(20, min(max_nfev, EQUILIBRIUM_SLOPE_EVALS // (n + 1))))
     return _wrap(k, box.x(z))
 
 
