@@ -8363,7 +8363,12 @@ export interface components {
             parts?: number;
             seconds?: number;
             success: boolean;
+            /** @description at rest */
+            target_error_deg?: number;
+            /** @description at rest */
             target_error_mm?: number;
+            /** @enum {string} */
+            verdict?: "reached" | "stands" | "held_if_fixed" | "short" | "falls" | "open";
         };
         VersionBody: {
             /**
