@@ -319,8 +319,8 @@ def layout(surface: Surface, annotations: dict[str, Any], grid_cm: float | None 
     translations = sorted({(s.rotation, int(round(s.translation[0])), int(round(s.translation[1]))) for s in gm.seams})
     warnings = []
     if gm.flipped:
-        warnings.append(f"the map folds over at {gm.flipped} triangles (fold_overs_cm): the quads have holes there; "
-                        "move the rules nearby apart, or try a smaller grid")
+        warnings.append(f"the map folds over at {gm.flipped} triangles (marked on the shape): the quads have holes "
+                        "there; move the rules nearby apart, or try a smaller grid")
     if qm.euler_characteristic != surface.euler_characteristic:
         warnings.append(f"the quad mesh has χ {qm.euler_characteristic}, the surface {surface.euler_characteristic}: "
                         "it has holes (see the fold-overs)")

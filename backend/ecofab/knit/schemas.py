@@ -419,7 +419,7 @@ class MaterialsView(Schema):
 
     weight_class = fields.String(required=True, metadata={"description": "Craft Yarn Council weight class"})
     weight_number = fields.Integer(required=True, metadata={"description": "its number, 0 (lace) – 7 (jumbo)"})
-    metres = fields.Float(required=True)
+    metres = fields.Float(required=True, metadata={"description": "to the centimetre; the text says it to the metre"})
     yards = fields.Integer(required=True, metadata={"description": "rounded up"})
     grams = fields.Float(required=True, metadata={"description": "of the chosen yarn"})
     metres_per_100g = fields.Float(required=True)

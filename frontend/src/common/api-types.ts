@@ -7269,6 +7269,7 @@ export interface components {
         MaterialsView: {
             /** @description of the chosen yarn */
             grams: number;
+            /** @description to the centimetre; the text says it to the metre */
             metres: number;
             metres_per_100g: number;
             needle_mm: number;
