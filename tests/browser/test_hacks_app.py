@@ -347,7 +347,9 @@ def test_every_gallery_program_re_solves_when_its_target_z_changes(browser, requ
         page.goto("/hacks/")
         gallery = page.get_by_label("Open from the gallery")
         gallery.locator("option").nth(1).wait_for(state="attached")
-        names = [v for v in gallery.locator("option").evaluate_all("os => os.map(o => o.value)") if v]
+        # the published programs (backend/ecofab/hacks/gallery/*.fabhal), not the program-search families
+        names = [v for v, label in gallery.locator("option").evaluate_all("os => os.map(o => [o.value, o.text])")
+                 if v and not label.endswith("(program search)")]
         assert len(names) >= 14, names
         program = page.get_by_label("FabHaL program")
         times = {}
