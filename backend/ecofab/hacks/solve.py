@@ -455,8 +455,10 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
     def fit_rests() -> bool:
         """The maker's settings fitted so the rest pose meets the target, from the REST_FITS designed poses
         whose rest poses come nearest; true when one is within tolerance and stable."""
-        if not (relax and has_target):
+        if not (relax and has_target) or hopeless:
             return False
+        if min((c.pos for c in pool), default=np.inf) > HOP_MARGIN * tol_mm:
+            return False  # no designed pose comes near: settings cannot bring the rest pose there
         # the designed poses nearest the target (a near miss too: the fit at rest moves it onto the target), and
         # those let go that came to rest nearest it
         nearest = sorted((c for c in pool if c.order not in fitted), key=lambda c: (c.cost, c.order))[:REST_FITS]
@@ -655,10 +657,10 @@ def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate
         reached = not has_target or (best.pos <= tol_mm and best.ang <= tol_deg)
         x_designed = best.x
         x, fell_names, _ = rest_of(best) if relax else (best.x, [], False)
-        if fell_names:
-            verdict = "falls"
-        elif not reached:
+        if not reached:  # out of reach is the first thing to say, whatever a stretched pose does when let go
             verdict = "short"
+        elif fell_names:
+            verdict = "falls"
         elif not relax:
             verdict = "reached" if has_target else "stands"
         else:
@@ -666,7 +668,12 @@ def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate
             unfixed = (p0, a0)
             x_unfixed = x
             edges, answer = fix_set(k, best.x, held, within_at)
-            if answer is not None:
+            if answer is not None and not edges:
+                # it holds the target let go from this pose after all (a rest pose the search's budget did not
+                # reach): an answer if a push does not find it a lower rest
+                verdict = "reached" if stable(k, answer, held, tol_mm, tol_deg) else "short"
+                x = answer.x
+            elif answer is not None:
                 verdict, x = "held_if_fixed", answer.x
                 fix = [{"a": f"{k.edges[n].first[0]}.{k.edges[n].first[1]}",
                         "b": f"{k.edges[n].second[0]}.{k.edges[n].second[1]}", "line": k.edges[n].line}
