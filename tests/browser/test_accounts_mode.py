@@ -77,7 +77,8 @@ def test_signing_out_leaves_nothing_of_yours_for_the_next_person_in_this_browser
     page.goto("/hacks/")
     sign_in(page, "bob", BOB_PASSWORD)
     page.get_by_role("button", name="Start on this rod").click()
-    expect(page.locator('.handle[data-prim="rod.rod"]')).to_be_visible()
+    # the scene draws bob's rod (the primitives' handles show only while connecting: the drawn parts are the sign)
+    expect(page.locator('[data-testid=workspace][data-parts~="rod"]')).to_have_count(1)
     # the page keeps bob's unsaved fixture in this browser while he works
     page.wait_for_function("() => localStorage.getItem('ecofab.hacks.draft') !== null")
     page.get_by_role("button", name="Sign out").click()
@@ -85,4 +86,4 @@ def test_signing_out_leaves_nothing_of_yours_for_the_next_person_in_this_browser
     sign_in(page, "admin", ADMIN_PASSWORD)
     expect(page.get_by_test_id("account")).to_contain_text("Signed in as admin")
     expect(page.get_by_role("button", name="Start on this rod")).to_be_visible()  # an empty scene, not bob's
-    expect(page.locator('.handle[data-prim="rod.rod"]')).to_have_count(0)
+    expect(page.locator('[data-testid=workspace][data-parts~="rod"]')).to_have_count(0)
