@@ -203,7 +203,7 @@ def search_programs(text: str, parameters: dict[str, list[float | str]], starts:
         # a search screens variants: each gets its ``starts`` and no escalation to ESCALATED_STARTS (a variant
         # that misses would cost 65 starts, 20–35 s, where its ranking is settled by the first few); the variant
         # a person picks is solved in full when they open it
-        r = solve(k, starts=starts, escalate_to=starts)
+        r = solve(k, starts=starts, escalate_to=starts, screening=True)
         entry.update(success=r.success, verdict=r.verdict, message=r.message, designed_error_mm=r.designed_error_mm,
                      designed_error_deg=r.designed_error_deg, target_error_mm=r.target_error_mm,
                      target_error_deg=r.target_error_deg,

@@ -363,8 +363,10 @@ class _Candidate:
 
 def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: bool = True,
           escalate_to: int = ESCALATED_STARTS, tolerance_mm: float | None = None, tolerance_deg: float | None = None,
-          progress: Callable[[float, str], None] | None = None) -> SolveResult:
+          progress: Callable[[float, str], None] | None = None, screening: bool = False) -> SolveResult:
     """Solve the assembly: see the module docstring. ``progress(fraction, message)`` is called per start.
+    ``screening`` (a program search ranking its variants): one fit at rest and no hops round the best poses —
+    the ranking is settled by the first few; the variant a person opens is solved in full.
 
     The search runs ``starts`` starts; every designed pose within tolerance of the target (loops closed) is
     relaxed under gravity, best first, until one stands. When none stands — or none reaches the target —
@@ -382,6 +384,7 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
     relaxed_of: dict[int, tuple[np.ndarray, list[str], bool]] = {}  # start → (relaxed x, falls, loop opened)
     standing: _Candidate | None = None
     held = maker_set(k)
+    fits_allowed = 1 if screening else REST_FITS
     fitted: set[int] = set()  # starts whose maker's settings were fitted at rest
     unstable: set[int] = set()  # starts whose rest pose did not come back from a push
     best_open: tuple[float, np.ndarray] | None = None
@@ -461,14 +464,14 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
             return False  # no designed pose comes near: settings cannot bring the rest pose there
         # the designed poses nearest the target (a near miss too: the fit at rest moves it onto the target), and
         # those let go that came to rest nearest it
-        nearest = sorted((c for c in pool if c.order not in fitted), key=lambda c: (c.cost, c.order))[:REST_FITS]
+        nearest = sorted((c for c in pool if c.order not in fitted), key=lambda c: (c.cost, c.order))[:fits_allowed]
         for c in nearest:
             if c.order not in relaxed_of:
                 r0 = settle(k, c.x, held)
                 relaxed_of[c.order] = (r0.x, r0.fell, not r0.closed)
         fits = sorted((c for c in pool if c.order in relaxed_of and c.order not in fitted
                        and not relaxed_of[c.order][1] and not relaxed_of[c.order][2]),
-                      key=lambda c: (rest_cost(c), c.order))[:max(0, REST_FITS - len(fitted))]
+                      key=lambda c: (rest_cost(c), c.order))[:max(0, fits_allowed - len(fitted))]
         for c in fits:
             fitted.add(c.order)
             if progress:
@@ -607,7 +610,7 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
                     try_standing(c)
             if standing is None:
                 fit_rests()
-        if (standing is None and budget >= final_budget and pool and has_target and not hopeless
+        if (standing is None and budget >= final_budget and pool and has_target and not hopeless and not screening
                 and min(c.cost for c in pool) < HOP_MARGIN * (tol_mm + tol_deg)):
             hop_near_the_best()
             if standing is None:
