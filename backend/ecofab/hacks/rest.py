@@ -21,8 +21,8 @@ import numpy as np
 
 from .kinematics import Kinematics
 
-__all__ = ["FIX_SEARCH_SETTLES", "PUSH_MM", "REST_FIT_ROUNDS", "Rest", "fix_set", "maker_set", "rest_fit",
-           "mean_height", "settle", "stable"]
+__all__ = ["FIX_SEARCH_SETTLES", "PUSH_MM", "REST_FIT_ROUNDS", "Rest", "fix_set", "glued_by_program", "maker_set",
+           "mean_height", "rest_fit", "settle", "stable"]
 
 #: rounds (each one fit of the maker's settings and one rest pose) the fit at rest may take from one start: a
 #: work budget, not a time
@@ -57,11 +57,17 @@ def maker_set(k: Kinematics) -> np.ndarray:
         elif d.name == "spin":
             part, prim = k.dof_owner(i)
             held[i] = k.nodes[part].prims[prim].type == "Surface"
+    return held | glued_by_program(k)
+
+
+def glued_by_program(k: Kinematics) -> np.ndarray:
+    """``(n,)`` bool: the parameters the program holds whatever the slope: both sides of a fixed joint, and of a
+    clip's connection (a clip holds by its spring)."""
+    glued = np.zeros(len(k.dofs), dtype=bool)
     for e in k.edges:
-        clip = any(k.nodes[end[0]].prims[end[1]].type == "Clip" for end in (e.first, e.second))
-        if e.fixed_joint or clip:
-            held[e.sl_first] = held[e.sl_second] = True
-    return held
+        if e.fixed_joint or any(k.nodes[end[0]].prims[end[1]].type == "Clip" for end in (e.first, e.second)):
+            glued[e.sl_first] = glued[e.sl_second] = True
+    return glued
 
 
 @dataclass
@@ -107,28 +113,20 @@ def settle(k: Kinematics, x: np.ndarray, held: np.ndarray, glued: np.ndarray | N
     from .solve import FRICTION, LOOP_TOLERANCE_MM, _relax
 
     held = held.copy()
+    by_program = glued_by_program(k)
     slid: list[int] = []
     has_loops = any(e.loop for e in k.edges)
     for _ in range(3):
         z, fell = _relax(k, x, hold=held)
         closed = not has_loops or float(np.abs(k.loop_residual(z)[0]).max()) <= 20 * LOOP_TOLERANCE_MM
         steep = [i for i, s in _held_slopes(k, z, held).items()
-                 if s > FRICTION and not _fixed_by_program(k, i) and not (glued is not None and glued[i])]
+                 if s > FRICTION and not by_program[i] and not (glued is not None and glued[i])]
         if not steep or fell:
             return Rest(z, fell, slid, closed)
         held[steep] = False
         slid += steep
         x = z
     return Rest(z, fell, slid, closed)
-
-
-def _fixed_by_program(k: Kinematics, i: int) -> bool:
-    """Whether parameter i belongs to a fixed joint or a clip (held whatever the slope)."""
-    for e in k.edges:
-        if e.sl_first.start <= i < e.sl_first.stop or e.sl_second.start <= i < e.sl_second.stop:
-            clip = any(k.nodes[end[0]].prims[end[1]].type == "Clip" for end in (e.first, e.second))
-            return e.fixed_joint or clip
-    return False
 
 
 def _target_rows(k: Kinematics, x: np.ndarray, tol_mm: float, tol_deg: float) -> np.ndarray:

@@ -26,7 +26,7 @@ from .kinematics import Kinematics
 from .limits import DEFAULT_STARTS, DEFAULT_TOLERANCE_DEG, DEFAULT_TOLERANCE_MM, ESCALATED_STARTS
 from .primitives import Dof, Primitive
 from .quick_reject import target_out_of_reach
-from .rest import Rest, fix_set, maker_set, rest_fit, settle, stable
+from .rest import Rest, fix_set, glued_by_program, maker_set, rest_fit, settle, stable
 from .transforms import DEG, matrix_to_euler_xyz
 
 __all__ = ["DEFAULT_STARTS", "DEFAULT_TOLERANCE_DEG", "DEFAULT_TOLERANCE_MM", "ESCALATED_STARTS",
@@ -900,13 +900,8 @@ def _relax(k: Kinematics, x: np.ndarray, with_loops: bool = True,
     movable = [n for n, node in k.nodes.items() if not node.fixed and node.mass > 0]
     if not movable:
         return x, []
-    frozen = np.zeros(len(x), dtype=bool) if hold is None else hold.copy()
-    for e in k.edges:
-        if e.fixed_joint:
-            frozen[e.sl_first] = frozen[e.sl_second] = True
-        # a clip holds by friction: its position and its partner's stay where step 1 put them
-        if any(k.nodes[end[0]].prims[end[1]].type == "Clip" for end in (e.first, e.second)):
-            frozen[e.sl_first] = frozen[e.sl_second] = True
+    # a fixed joint, and a clip (it holds by its spring), stay where step 1 put them
+    frozen = glued_by_program(k) | (False if hold is None else hold)
     for _ in range(4):
         z, slopes = _relax_once(k, x, frozen, movable, with_loops)
         # only what slid there: a connector that started on its stop simply rests on it
