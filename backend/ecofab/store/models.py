@@ -50,6 +50,9 @@ class JobRecord(Base):
     time_limit_s: Mapped[float] = mapped_column(Float)
     cancel_requested: Mapped[bool] = mapped_column(Boolean, default=False)
     worker_id: Mapped[str | None] = mapped_column(String(128), nullable=True)
+    #: a fresh token per claim (attempt): every write of a running job names it, so a process whose attempt was
+    #: handed on (its worker stopped, then resumed) cannot record progress or a result over the new attempt's
+    attempt_id: Mapped[str | None] = mapped_column(String(32), nullable=True)
     #: bumped on every change, so pollers and event streams can ask "anything newer than v?"
     version: Mapped[int] = mapped_column(Integer, default=1)
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
