@@ -13,7 +13,7 @@ from sqlalchemy import JSON, Boolean, DateTime, Float, ForeignKey, Index, Intege
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 
 __all__ = ["ApiTokenRecord", "Base", "BlobRecord", "JobFile", "JobRecord", "PackingSessionRecord", "ScrapSetRecord",
-           "UserRecord", "WorkerRecord", "LoginFailureRecord",
+           "UserRecord", "UserSessionRecord", "WorkerRecord", "LoginFailureRecord",
            "utcnow", "JOB_STATUSES",
            "TERMINAL_STATUSES", "DEFAULT_OWNER"]
 
@@ -226,11 +226,27 @@ class ApiTokenRecord(Base):
     user: Mapped[str] = mapped_column(ForeignKey("users.name", ondelete="CASCADE"), index=True)
     label: Mapped[str] = mapped_column(String(100), default="")
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    #: when it last signed a request in (written at most every few minutes), so a user sees which are in use
+    last_used_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True), nullable=True)
+
+
+class UserSessionRecord(Base):
+    """A signed-in browser session: the cookie carries a random id, only its SHA-256 is kept. Every request looks
+    its row up, so signing out (or a password change, or removing the user) ends the session on the server: a
+    copy of the cookie stops working with it."""
+
+    __tablename__ = "user_sessions"
+
+    sid_sha256: Mapped[str] = mapped_column(String(64), primary_key=True)
+    user: Mapped[str] = mapped_column(ForeignKey("users.name", ondelete="CASCADE"), index=True)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    #: the last request it made (written at most every few minutes): an idle session expires from it
+    last_seen_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
 
 
 class LoginFailureRecord(Base):
-    """One failed sign-in, under each key it counts against (``name:<user>``, ``addr:<address>``). Kept in the
-    database, not in a web process, so every gunicorn worker and every instance counts the same attempts."""
+    """One failed sign-in, under each key it counts against (``user:<name>@<address>``, ``addr:<address>``). Kept
+    in the database, not in a web process, so every gunicorn worker and every instance counts the same attempts."""
 
     __tablename__ = "login_failures"
 
