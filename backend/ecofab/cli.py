@@ -276,10 +276,11 @@ def cmd_health(args: argparse.Namespace) -> int:
     from .config import load_settings
     from .jobs.service import health
     from .runtime import build_runtime
+    from .store.owner import SYSTEM
 
     rt = build_runtime(load_settings())
     try:
-        data = health(rt)
+        data = health(rt, SYSTEM)  # the operator on the machine: every user's counts
     finally:
         rt.close()
     text = (f"ecofab {data['version']}: {data['status']}; database {'ok' if data['database']['ok'] else 'DOWN'}, "
@@ -315,31 +316,35 @@ def cmd_openapi(args: argparse.Namespace) -> int:
 
 def cmd_jobs(args: argparse.Namespace) -> int:
     from .jobs import service
+    from .store.models import DEFAULT_OWNER
+    from .store.owner import SYSTEM
 
+    # the command line is the operator on the machine: it sees every user's jobs (SYSTEM, by name), and what it
+    # submits belongs to the machine's one user
     rt = _runtime()
     if args.jobs_command == "submit":
         try:
             params = json.loads(args.params)
         except json.JSONDecodeError as exc:
             raise ApiError(f"--params is not JSON: {exc.msg} at column {exc.colno}") from None
-        job = service.submit_job(rt, args.tool, args.kind, params, time_limit_s=args.time_limit)
+        job = service.submit_job(rt, args.tool, args.kind, params, owner=DEFAULT_OWNER, time_limit_s=args.time_limit)
         while args.wait and job.status not in ("succeeded", "failed", "cancelled"):
             time.sleep(0.2)
-            job = service.get_job(rt, job.id)
+            job = service.get_job(rt, job.id, owner=SYSTEM)
         view = service.job_view(job)
         if args.wait and job.status == "succeeded":
             view["result"] = job.result
         _emit(args, view, _job_line(view) + (f"\n  result: {json.dumps(job.result)}" if view.get("result") else ""))
         return 0 if job.status != "failed" else 1
     if args.jobs_command == "list":
-        jobs = [service.job_view(j) for j in service.list_jobs(rt, tool=args.tool, limit=args.limit)]
+        jobs = [service.job_view(j) for j in service.list_jobs(rt, owner=SYSTEM, tool=args.tool, limit=args.limit)]
         _emit(args, {"jobs": jobs}, "\n".join(_job_line(j) for j in jobs) or "no jobs")
         return 0
     if args.jobs_command == "cancel":
-        view = service.job_view(service.cancel_job(rt, args.id))
+        view = service.job_view(service.cancel_job(rt, args.id, owner=SYSTEM))
         _emit(args, view, _job_line(view))
         return 0
-    job = service.get_job(rt, args.id)
+    job = service.get_job(rt, args.id, owner=SYSTEM)
     view = service.job_view(job)
     view["result"] = job.result
     _emit(args, view, _job_line(view) + (f"\n  result: {json.dumps(job.result)}" if job.result else ""))
@@ -441,20 +446,32 @@ def build_parser() -> argparse.ArgumentParser:
     with_json(jsub.add_parser("cancel", help="cancel a job")).add_argument("id")
     p.set_defaults(func=cmd_jobs)
 
-    p = sub.add_parser("users", help="accounts mode's users: add, list, remove, reset-password, token")
+    p = sub.add_parser("users", help="accounts mode's users: add, list, remove, reset-password, token, tokens, "
+                                     "revoke")
     usub = p.add_subparsers(dest="users_command", required=True, metavar="ACTION")
     add = with_json(usub.add_parser("add", help="add a user (asks the password, or reads it with --password-stdin)"))
     add.add_argument("name")
     add.add_argument("--admin", action="store_true", help="may change shared data (the LCA factor database)")
     add.add_argument("--password-stdin", action="store_true", help="read the password from one line of stdin")
     with_json(usub.add_parser("list", help="every user"))
-    with_json(usub.add_parser("remove", help="remove a user and their tokens")).add_argument("name")
+    remove = with_json(usub.add_parser("remove", help="remove a user, their tokens and sessions, and what they "
+                                                      "stored (deleted or given to another user)"))
+    remove.add_argument("name")
+    what = remove.add_mutually_exclusive_group()
+    what.add_argument("--delete-data", action="store_true", help="delete everything the user stored")
+    what.add_argument("--reassign-to", metavar="USER", help="give everything the user stored to USER")
     reset = with_json(usub.add_parser("reset-password", help="set a user's password; their sessions end"))
     reset.add_argument("name")
     reset.add_argument("--password-stdin", action="store_true", help="read the password from one line of stdin")
     token = with_json(usub.add_parser("token", help="make a personal API token for scripts (shown once)"))
     token.add_argument("name")
     token.add_argument("--label", default="", help="what the token is for")
+    with_json(usub.add_parser("tokens", help="a user's API tokens: id, label, made, last used")).add_argument("name")
+    revoke = with_json(usub.add_parser("revoke", help="revoke a user's API tokens by id; --all: every token and "
+                                                      "every session (the user stays)"))
+    revoke.add_argument("name")
+    revoke.add_argument("ids", nargs="*", metavar="ID", help="token ids as `ecofab users tokens` lists them")
+    revoke.add_argument("--all", action="store_true", help="every token, and sign out every session")
     p.set_defaults(func=cmd_users)
 
     for module in tool_clis.values():
@@ -474,8 +491,18 @@ def _password(args: argparse.Namespace) -> str:
     return first
 
 
+def _removed_text(out: dict[str, Any]) -> str:
+    rows = out["deleted"] or out["reassigned"]
+    what = ", ".join(f"{n} {table}" for table, n in sorted(rows.items()))
+    if out["deleted"]:
+        return f"removed {out['removed']} and deleted what they stored ({what})"
+    if out["reassigned"]:
+        return f"removed {out['removed']}; what they stored is now {out['to']}'s ({what})"
+    return f"removed {out['removed']} (they had stored nothing)"
+
+
 def cmd_users(args: argparse.Namespace) -> int:
-    """Accounts mode's users: add, list, remove, reset a password, make a personal API token."""
+    """Accounts mode's users: add, list, remove, reset a password, make, list and revoke personal API tokens."""
     from . import users
 
     rt = _runtime()
@@ -491,11 +518,27 @@ def cmd_users(args: argparse.Namespace) -> int:
             out = users.list_users(rt.db)
             text = "\n".join(f"{u['name']}{'  admin' if u['admin'] else ''}" for u in out) or "no users yet"
         elif args.users_command == "remove":
-            users.remove_user(rt.db, args.name)
-            out, text = {"removed": args.name}, f"removed {args.name} (what they stored is kept)"
+            out = users.remove_user(rt.db, args.name, delete_data=args.delete_data, reassign_to=args.reassign_to)
+            text = _removed_text(out)
         elif args.users_command == "reset-password":
-            users.reset_password(rt.db, args.name, _password(args))
-            out, text = {"reset": args.name}, f"set a new password for {args.name}; their sessions are signed out"
+            ended = users.reset_password(rt.db, args.name, _password(args))
+            out = {"reset": args.name, **ended}
+            text = (f"set a new password for {args.name}; {ended['sessions']} session(s) signed out, "
+                    f"{ended['tokens']} token(s) revoked")
+        elif args.users_command == "tokens":
+            out = users.list_tokens(rt.db, args.name)
+            text = "\n".join(f"{t['id']}  {t['label'] or '-'}  made {t['created_at']}  last used "
+                             f"{t['last_used_at'] or 'never'}" for t in out) or f"{args.name} has no tokens"
+        elif args.users_command == "revoke":
+            if args.all == bool(args.ids):
+                raise ValidationFailed("name the token ids to revoke (ecofab users tokens NAME lists them), or "
+                                       "--all for every token and session")
+            if args.all:
+                out = {"revoked": args.name, **users.revoke_access(rt.db, args.name)}
+                text = f"revoked {out['tokens']} token(s) and ended {out['sessions']} session(s) of {args.name}"
+            else:
+                out = {"revoked": args.name, "tokens": users.revoke_tokens(rt.db, args.name, args.ids)}
+                text = f"revoked {out['tokens']} token(s) of {args.name}"
         else:
             token = users.create_token(rt.db, args.name, args.label)
             out, text = {"token": token}, token

@@ -62,6 +62,15 @@ class Settings:
     #: the names the server answers to (Host header, any port); "*" for any. A foreign name is refused so a web
     #: page cannot reach a local server through DNS rebinding
     allowed_hosts: tuple[str, ...] = ("localhost", "127.0.0.1", "::1")
+    #: how many proxies in front of the server set X-Forwarded-For/-Proto/-Host (ECOFAB_TRUSTED_PROXIES; 0, the
+    #: default: none, and those headers are ignored — a client could write anything in them). Behind the TLS proxy
+    #: of a deployment, 1: the client's own address then reaches the sign-in limiter (werkzeug's ProxyFix), where
+    #: without it every user shares the proxy's
+    trusted_proxies: int = 0
+    #: a temporary upload file no process holds any more, or a stored file without a metadata row, is deleted by
+    #: the storage sweep once it is this old (ECOFAB_UPLOAD_SWEEP_AGE); the sweep at a worker's start takes every
+    #: temporary file no process holds, whatever its age (store.blobs)
+    upload_sweep_age_s: float = 3600.0
     #: developer mode (ECOFAB_DEBUG=1): the demo job kind, the generic job route and the pages' developer panel
     debug: bool = False
     extra: Mapping[str, Any] = field(default_factory=dict)
@@ -81,6 +90,8 @@ _ENV = {
     "stale_after_s": "ECOFAB_STALE_AFTER",
     "lost_queued_after_s": "ECOFAB_LOST_QUEUED_AFTER",
     "max_watchers": "ECOFAB_MAX_WATCHERS",
+    "trusted_proxies": "ECOFAB_TRUSTED_PROXIES",
+    "upload_sweep_age_s": "ECOFAB_UPLOAD_SWEEP_AGE",
 }
 
 
@@ -110,10 +121,10 @@ def load_settings(overrides: Mapping[str, Any] | None = None, environ: Mapping[s
         extra=extra,
     )
     from_env: dict[str, Any] = {}
-    for name in ("max_upload_bytes", "max_watchers"):
+    for name in ("max_upload_bytes", "max_watchers", "trusted_proxies"):
         if env.get(_ENV[name]):
             from_env[name] = int(env[_ENV[name]])
-    for name in ("heartbeat_interval_s", "stale_after_s", "lost_queued_after_s"):
+    for name in ("heartbeat_interval_s", "stale_after_s", "lost_queued_after_s", "upload_sweep_age_s"):
         if env.get(_ENV[name]):
             from_env[name] = float(env[_ENV[name]])
     if env.get("ECOFAB_MODE"):
@@ -133,6 +144,9 @@ def load_settings(overrides: Mapping[str, Any] | None = None, environ: Mapping[s
     if "frontend_dir" in overrides:
         overrides["frontend_dir"] = Path(overrides["frontend_dir"])
     settings = replace(settings, **overrides)
+    if not 0 <= settings.trusted_proxies <= 10:
+        raise ValueError(f"ECOFAB_TRUSTED_PROXIES is how many proxies stand in front (0–10), not "
+                         f"{settings.trusted_proxies!r}")
     if settings.mode not in MODES:
         raise ValueError(f"ECOFAB_MODE must be one of {', '.join(MODES)}, not {settings.mode!r}")
     return settings

@@ -3,8 +3,10 @@ tokens, login rate limits, the admin role for the shared factor database, and ev
 owner — user B gets exactly what a made-up id gets (never the thing) for each of user A's resources through
 every path of the OpenAPI document."""
 
+import hashlib
 import io
 import re
+import time
 import uuid
 from pathlib import Path
 
@@ -12,6 +14,8 @@ import pytest
 
 from ecofab import users
 from ecofab.app import create_app
+from ecofab.config import load_settings
+from ecofab.errors import Conflict, NotFound
 from ecofab.runtime import build_runtime
 from ecofab.store.migrate import upgrade
 from tests.conftest import make_settings
@@ -101,21 +105,27 @@ def test_the_limit_is_one_for_every_web_process_on_the_database(site, tmp_path):
         other_rt.close()
 
 
-def test_failures_leave_the_window_and_a_good_sign_in_clears_its_name(site):
+def test_failures_count_per_name_and_address_and_an_address_has_a_far_higher_cap(site):
     _, rt = site
-    limiter = users.LoginLimiter(rt.db, limit=3, window_s=100.0)
-    keys = ["name:bob", "addr:10.0.0.1"]
+    limiter = users.LoginLimiter(rt.db, per_user=3, per_address=5, window_s=100.0)
+    a, b = "10.0.0.1", "10.0.0.2"
     for t in (1000.0, 1010.0, 1020.0):
-        assert limiter.wait_s(keys, now=t) == 0.0
-        limiter.fail(keys, now=t)
-    # the third failure closes the door until the first of the three is 100 s old
-    assert limiter.wait_s(keys, now=1030.0) == pytest.approx(70.0)
-    assert limiter.wait_s(keys, now=1100.5) == 0.0
-    limiter.fail(keys, now=1101.0)  # 1010, 1020, 1101: closed again until 1010 leaves
-    assert limiter.wait_s(keys, now=1105.0) == pytest.approx(5.0)
-    limiter.clear("name:bob")
-    assert limiter.wait_s(["name:bob"], now=1105.0) == 0.0
-    assert limiter.wait_s(["addr:10.0.0.1"], now=1105.0) == pytest.approx(5.0)  # the address still counts
+        assert limiter.wait_s("bob", a, now=t) == 0.0
+        limiter.fail("bob", a, now=t)
+    # the third failure closes the door for bob at this address until the first of the three is 100 s old …
+    assert limiter.wait_s("bob", a, now=1030.0) == pytest.approx(70.0)
+    # … and for nobody else: ann at the same address (3 < 5 there), bob elsewhere
+    assert limiter.wait_s("ann", a, now=1030.0) == 0.0 and limiter.wait_s("bob", b, now=1030.0) == 0.0
+    assert limiter.wait_s("bob", a, now=1100.5) == 0.0
+    limiter.fail("bob", a, now=1101.0)  # 1010, 1020, 1101: closed again until 1010 leaves
+    assert limiter.wait_s("bob", a, now=1105.0) == pytest.approx(5.0)
+    limiter.succeeded("bob", a)
+    assert limiter.wait_s("bob", a, now=1105.0) == 0.0
+    # the address's own count stays: 1010, 1020, 1101 and two more names make its cap of 5
+    limiter.fail("carol", a, now=1106.0)
+    limiter.fail("dave", a, now=1107.0)
+    assert limiter.wait_s("eve", a, now=1108.0) == pytest.approx(1010.0 + 100.0 - 1108.0)
+    assert limiter.wait_s("eve", b, now=1108.0) == 0.0
 
 
 def test_a_password_change_signs_out_other_sessions_and_tokens_serve_scripts(site):
@@ -248,3 +258,231 @@ def test_a_session_holds_whatever_the_machines_time_zone(site, monkeypatch):
     finally:
         monkeypatch.undo()
         time.tzset()
+
+
+# --- tokens and sessions that end (issue 34 item 3) -----------------------------------------------------------
+
+def _bearer(app, token, path="/api/lca/designs"):
+    return app.test_client().get(path, headers={"Authorization": f"Bearer {token}"}).status_code
+
+
+def test_tokens_are_listed_without_their_secret_and_revoked_one_by_one(site):
+    app, _ = site
+    bob, csrf = signed_in(app, "bob")
+    made = [bob.post("/api/auth/tokens", json={"label": label}, headers=csrf) for label in ("ci", "laptop")]
+    assert [m.status_code for m in made] == [201, 201]
+    ci, laptop = (m.get_json() for m in made)
+    # the id is the head of the token's SHA-256, worked out here from the token itself
+    assert ci["id"] == hashlib.sha256(ci["token"].encode()).hexdigest()[:users.TOKEN_ID_LENGTH]
+    listed = bob.get("/api/auth/tokens")
+    assert [(t["id"], t["label"]) for t in listed.get_json()] == [(ci["id"], "ci"), (laptop["id"], "laptop")]
+    assert ci["token"] not in listed.get_data(as_text=True) and "token" not in listed.get_json()[0]
+    assert all(t["last_used_at"] is None for t in listed.get_json())
+    assert _bearer(app, ci["token"]) == 200
+    used = {t["label"]: t["last_used_at"] for t in bob.get("/api/auth/tokens").get_json()}
+    assert used["ci"] is not None and used["laptop"] is None
+    # another user can neither see nor revoke them: the id is not found
+    ann, ann_csrf = signed_in(app, "ann")
+    assert ann.get("/api/auth/tokens").get_json() == []
+    assert ann.delete(f"/api/auth/tokens/{ci['id']}", headers=ann_csrf).status_code == 404
+    assert _bearer(app, ci["token"]) == 200
+    assert bob.delete(f"/api/auth/tokens/{ci['id']}").status_code == 403  # a cookie's change needs its CSRF token
+    assert bob.delete(f"/api/auth/tokens/{ci['id']}", headers=csrf).status_code == 204
+    assert _bearer(app, ci["token"]) == 401 and _bearer(app, laptop["token"]) == 200
+    assert [t["label"] for t in bob.get("/api/auth/tokens").get_json()] == ["laptop"]
+    gone = bob.delete(f"/api/auth/tokens/{ci['id']}", headers=csrf)
+    assert gone.status_code == 404 and gone.mimetype == "application/problem+json"
+    # a script revokes its own token with it (no browser, no CSRF token)
+    script = app.test_client()
+    assert script.delete(f"/api/auth/tokens/{laptop['id']}",
+                         headers={"Authorization": f"Bearer {laptop['token']}"}).status_code == 204
+    assert _bearer(app, laptop["token"]) == 401
+
+
+def test_a_password_change_revokes_every_token_of_the_user_and_only_theirs(site):
+    app, rt = site
+    bob, csrf = signed_in(app, "bob")
+    web = bob.post("/api/auth/tokens", json={"label": "ci"}, headers=csrf).get_json()["token"]
+    cli = users.create_token(rt.db, "bob", "laptop")
+    anns = users.create_token(rt.db, "ann", "ann's")
+    assert [_bearer(app, t) for t in (web, cli, anns)] == [200, 200, 200]
+    assert bob.post("/api/auth/password", json={"current": PASSWORD, "new": "a much longer one"},
+                    headers=csrf).status_code == 204
+    assert [_bearer(app, t) for t in (web, cli, anns)] == [401, 401, 200]
+    assert bob.get("/api/auth/tokens").get_json() == []  # the session that changed it stays
+    # an admin's reset does the same, and ends every session too
+    again = users.create_token(rt.db, "bob", "after")
+    assert users.reset_password(rt.db, "bob", "set by the admin") == {"sessions": 1, "tokens": 1}
+    assert _bearer(app, again) == 401 and bob.get("/api/lca/designs").status_code == 401
+
+
+def test_sign_out_ends_the_session_on_the_server_so_a_copied_cookie_stops_working(site):
+    app, _ = site
+    bob, csrf = signed_in(app, "bob")
+    cookie = bob.get_cookie("ecofab_session").value
+    copy = app.test_client()
+    copy.set_cookie("ecofab_session", cookie)
+    assert copy.get("/api/lca/designs").status_code == 200 and copy.get("/api/auth/me").get_json()["user"] == "bob"
+    other, _ = signed_in(app, "bob")  # bob on another device: signing out here leaves it signed in
+    assert bob.post("/api/auth/logout", headers=csrf).status_code == 204
+    assert copy.get("/api/lca/designs").status_code == 401
+    assert copy.get("/api/auth/me").get_json()["user"] is None
+    assert other.get("/api/lca/designs").status_code == 200
+    # the copy stays dead after bob signs in again: that is a new session
+    signed_in(app, "bob")
+    fresh = app.test_client()
+    fresh.set_cookie("ecofab_session", cookie)
+    assert fresh.get("/api/lca/designs").status_code == 401
+
+
+def test_a_signed_cookie_without_a_live_session_is_worth_nothing(site):
+    # what the cookie held before sessions lived on the server: the name, signed with the app's own key. Signed
+    # correctly, it is still refused — only a session row lets a cookie in
+    app, _ = site
+    forged = app.session_interface.get_signing_serializer(app).dumps(
+        {"user": "ann", "since": time.time() + 3600, "csrf": "x"})
+    client = app.test_client()
+    client.set_cookie("ecofab_session", forged)
+    assert client.get("/api/lca/designs").status_code == 401
+    made_up = app.session_interface.get_signing_serializer(app).dumps({"sid": "not a session", "csrf": "x"})
+    client.set_cookie("ecofab_session", made_up)
+    assert client.get("/api/lca/designs").status_code == 401
+
+
+# --- the sign-in limiter and proxies (issue 34 item 4) ---------------------------------------------------------
+
+def _accounts_app(tmp_path, **settings):
+    rt = build_runtime(make_settings(tmp_path, queue_url="memory://", mode="accounts", **settings))
+    upgrade(rt.db)
+    users.add_user(rt.db, "ann", PASSWORD)
+    users.add_user(rt.db, "bob", PASSWORD)
+    return create_app(runtime=rt), rt
+
+
+def _login(app, name, password, peer, forwarded=None):
+    headers = {"X-Forwarded-For": forwarded} if forwarded else {}
+    return app.test_client().post("/api/auth/login", json={"name": name, "password": password},
+                                  environ_base={"REMOTE_ADDR": peer}, headers=headers).status_code
+
+
+def _counted_keys(rt):
+    from ecofab.store.models import LoginFailureRecord
+
+    with rt.db.session() as s:
+        return {r.key for r in s.query(LoginFailureRecord)}
+
+
+def test_behind_a_declared_proxy_bad_passwords_lock_out_only_that_name_at_that_client(tmp_path):
+    app, rt = _accounts_app(tmp_path, trusted_proxies=1)
+    proxy, client, elsewhere = "172.18.0.5", "203.0.113.7", "198.51.100.9"
+    try:
+        for _ in range(users.LOGIN_FAILURES_MAX):
+            assert _login(app, "bob", "not the password", proxy, client) == 401
+        assert _login(app, "bob", PASSWORD, proxy, client) == 429
+        assert _login(app, "bob", PASSWORD, proxy, elsewhere) == 200  # bob at another client
+        assert _login(app, "ann", PASSWORD, proxy, client) == 200  # another user at the same client
+        # what was counted: the client's address (from the proxy's X-Forwarded-For), never the proxy's
+        assert _counted_keys(rt) == {f"user:bob@{client}", f"addr:{client}"}
+    finally:
+        rt.close()
+
+
+def test_without_a_declared_proxy_forwarded_addresses_are_not_believed_and_others_still_sign_in(tmp_path):
+    # the docker-compose case before ECOFAB_TRUSTED_PROXIES: everyone arrives from the proxy's one address
+    app, rt = _accounts_app(tmp_path)
+    proxy = "172.18.0.5"
+    try:
+        for i in range(users.LOGIN_FAILURES_MAX):
+            # a guesser writing a new X-Forwarded-For each time gains nothing: the header is ignored
+            assert _login(app, "bob", "not the password", proxy, f"192.0.2.{i}") == 401
+        assert _login(app, "bob", PASSWORD, proxy, "192.0.2.99") == 429
+        assert _counted_keys(rt) == {f"user:bob@{proxy}", f"addr:{proxy}"}
+        # one user's mistakes do not lock everyone behind the same address out (it was 5 for all, 5 minutes)
+        assert _login(app, "ann", PASSWORD, proxy) == 200
+    finally:
+        rt.close()
+
+
+def test_the_trusted_proxy_setting_is_off_by_default_and_read_from_the_environment(tmp_path):
+    assert make_settings(tmp_path).trusted_proxies == 0
+    read = load_settings({"data_dir": tmp_path}, environ={"ECOFAB_TRUSTED_PROXIES": "1"})
+    assert read.trusted_proxies == 1
+    with pytest.raises(ValueError, match="ECOFAB_TRUSTED_PROXIES"):
+        load_settings({"data_dir": tmp_path}, environ={"ECOFAB_TRUSTED_PROXIES": "-1"})
+
+
+# --- removing a user (issue 34 item 2: a new user of the same name inherits nothing) ----------------------------
+
+def _stores_things(app, name):
+    client, csrf = signed_in(app, name)
+    assert client.post("/api/files", data={"file": (io.BytesIO(PNG), "a.png")}, content_type="multipart/form-data",
+                       headers=csrf).status_code == 201
+    assert client.post("/api/scraps/sets", json={"name": f"{name}'s"}, headers=csrf).status_code == 201
+    bom = b"reference,footprint,quantity\nR1,0603,3\n"
+    assert client.post("/api/lca/designs", data={"file": (io.BytesIO(bom), "bom.csv")},
+                       content_type="multipart/form-data", headers=csrf).status_code == 201
+    return client
+
+
+def _owned(rt, name):
+    from ecofab.store.users import OwnedRows
+
+    with rt.db.session() as s:
+        return OwnedRows(s).count(name)
+
+
+def _lists(client):
+    return [client.get(u).get_json() for u in ("/api/scraps/sets", "/api/lca/designs")]
+
+
+def test_removing_a_user_hands_on_or_deletes_what_they_stored_and_a_new_user_of_the_name_starts_empty(site):
+    app, rt = site
+    bob = _stores_things(app, "bob")
+    had = _owned(rt, "bob")
+    assert {"blobs", "scrap_sets", "lca_designs"} <= set(had)
+    with pytest.raises(Conflict, match="--delete-data"):
+        users.remove_user(rt.db, "bob")  # neither said: nothing happens
+    assert bob.get("/api/lca/designs").status_code == 200 and _owned(rt, "bob") == had
+    ann_before = _owned(rt, "ann")
+    out = users.remove_user(rt.db, "bob", reassign_to="ann")
+    assert out["reassigned"] == had and out["to"] == "ann"
+    assert _owned(rt, "bob") == {}
+    assert _owned(rt, "ann") == {t: ann_before.get(t, 0) + had.get(t, 0) for t in set(ann_before) | set(had)}
+    assert bob.get("/api/lca/designs").status_code == 401  # the removed user's session is over
+    ann, _ = signed_in(app, "ann")
+    assert "bob's" in [s["name"] for s in ann.get("/api/scraps/sets").get_json()]
+    # a new bob: nothing of the old one's
+    users.add_user(rt.db, "bob", PASSWORD)
+    new_bob = _stores_things(app, "bob")
+    assert [len(x) for x in _lists(new_bob)] == [1, 1]
+    mine = _owned(rt, "bob")
+    out = users.remove_user(rt.db, "bob", delete_data=True)
+    assert out["deleted"] == mine and _owned(rt, "bob") == {}
+    users.add_user(rt.db, "bob", PASSWORD)
+    newest, _ = signed_in(app, "bob")
+    assert _lists(newest) == [[], []]
+    assert "bob's" in [s["name"] for s in ann.get("/api/scraps/sets").get_json()]  # the handed-on set stays ann's
+
+
+def test_a_name_with_things_left_under_it_is_not_given_to_a_new_user_until_they_are_cleared(site):
+    # rows an earlier user left (removed before removal took their data) under a name now free
+    from ecofab.store.models import JobRecord, ScrapSetRecord
+
+    app, rt = site
+    with rt.db.session() as s:
+        s.add(ScrapSetRecord(id=uuid.uuid4().hex, owner="carol", data={}, version=1, name="left over"))
+    with pytest.raises(Conflict, match="earlier user"):
+        users.add_user(rt.db, "carol", PASSWORD)
+    with rt.db.session() as s:
+        s.add(JobRecord(id=uuid.uuid4().hex, tool="scraps", kind="options", owner="carol", status="running",
+                        time_limit_s=60.0))
+    with pytest.raises(Conflict, match="queued or running"):
+        users.remove_user(rt.db, "carol", delete_data=True)  # its results would land under the name afterwards
+    with rt.db.session() as s:
+        s.query(JobRecord).filter_by(owner="carol").update({"status": "cancelled"})
+    assert users.remove_user(rt.db, "carol", delete_data=True)["deleted"] == {"jobs": 1, "scrap_sets": 1}
+    users.add_user(rt.db, "carol", PASSWORD)
+    carol, _ = signed_in(app, "carol")
+    assert _lists(carol) == [[], []]
+    with pytest.raises(NotFound):
+        users.remove_user(rt.db, "nobody", delete_data=True)

@@ -1,11 +1,13 @@
 """Accounts mode: who is asking, sign-in, sign-out, password change, personal API tokens, and the admin role.
 
 A request is made by its **owner** (``store.owner``): in local mode always ``"local"``; in accounts mode the user
-of its session cookie (Flask's signed cookie: HttpOnly, SameSite=Lax, Secure behind TLS) or of its
-``Authorization: Bearer <token>``. Repositories then show each user only their own things, so another user's id is a
-404. A request authenticated by its cookie that changes something must also carry the session's CSRF token
-(``X-CSRF-Token``, which the pages read from the readable ``ecofab_csrf`` cookie) — on top of the cross-site checks
-of ``security``; a token request needs none (no browser sends it by itself).
+of its session cookie (Flask's signed cookie: HttpOnly, SameSite=Lax, Secure behind TLS, carrying a random session
+id whose row is looked up on every request, so sign-out ends the session for every copy of the cookie) or of its
+``Authorization: Bearer <token>`` (listed and revoked at ``/api/auth/tokens``). Repositories then show each user
+only their own things, so another user's id is a 404. A request authenticated by its cookie that changes something
+must also carry the session's CSRF token (``X-CSRF-Token``, which the pages read from the readable ``ecofab_csrf``
+cookie) — on top of the cross-site checks of ``security``; a token request needs none (no browser sends it by
+itself).
 
 The use cases (users, passwords, tokens, the sign-in limiter) are ``ecofab.users``, which ``ecofab users …`` runs
 too; this module only reads the request, calls them and answers.
@@ -16,8 +18,6 @@ from __future__ import annotations
 import hmac
 import re
 import secrets
-import time
-from datetime import UTC
 from typing import Any
 
 from flask import Flask, Response, g, jsonify, request, session
@@ -64,17 +64,18 @@ def _user_of_request(db: Database) -> tuple[UserRecord | None, bool]:
         user = users.user_of_token(db, auth[7:].strip())
         if user is None:
             raise Unauthorized("this API token is not valid (revoked, or mistyped): create one with `ecofab users "
-                               "token <name>`")
+                               "token <name>` or POST /api/auth/tokens")
         return user, False
-    name, since = session.get("user"), session.get("since", 0.0)
-    if not name:
+    sid = session.get("sid")
+    if not sid:
+        if session:
+            session.clear()  # a cookie from before sessions lived on the server: signed out once
         return None, False
-    user = users.get_user(db, name)
-    changed = user.password_changed_at if user is not None else None
-    if changed is not None and changed.tzinfo is None:  # SQLite gives back naive datetimes: they were stored in UTC
-        changed = changed.replace(tzinfo=UTC)
-    if user is None or changed is None or changed.timestamp() > since + 1e-3:
-        session.clear()  # removed, or the password changed since this session was made
+    # the session's row, on every request: signed out, ended by a password change or its user removed, it is
+    # gone, and a copy of the cookie is worth nothing
+    user = users.user_of_session(db, sid)
+    if user is None:
+        session.clear()
         return None, False
     return user, True
 
@@ -143,12 +144,21 @@ class MeSchema(Schema):
                          metadata={"description": f"the value to send as {CSRF_HEADER} with changes"})
 
 
-class TokenSchema(Schema):
+class TokenInfoSchema(Schema):
+    id = fields.String(required=True, metadata={"description": "names the token in lists and revocations (the "
+                                                               "first hex digits of its SHA-256; not the token)"})
+    label = fields.String(required=True)
+    created_at = fields.String(required=True, allow_none=True)
+    last_used_at = fields.String(required=True, allow_none=True,
+                                 metadata={"description": "the last request it signed (to a few minutes)"})
+
+
+class TokenSchema(TokenInfoSchema):
     token = fields.String(required=True, metadata={"description": "shown once: keep it"})
 
 
 def _limiter() -> users.LoginLimiter:
-    return users.LoginLimiter(_runtime().db, users.LOGIN_FAILURES_MAX, users.LOGIN_WINDOW_S)
+    return users.LoginLimiter(_runtime().db)
 
 
 def _me() -> dict[str, Any]:
@@ -180,20 +190,24 @@ def login(body: dict[str, Any]) -> Any:
     _accounts_only()
     rt = _runtime()
     name = body["name"].strip().lower()
-    keys = [f"name:{name}", f"addr:{request.remote_addr}"]
-    wait = _limiter().wait_s(keys)
+    # the client's address: the peer's, or behind declared proxies (ECOFAB_TRUSTED_PROXIES) what they forward
+    address = request.remote_addr or "unknown"
+    wait = _limiter().wait_s(name, address)
     if wait > 0:
         seconds = int(wait) + 1
         return problem_response(TooManyAttempts(f"too many failed sign-ins; try again in {seconds} s",
                                                 retry_after=seconds).to_problem(), {"Retry-After": str(seconds)})
     user = users.authenticate(rt.db, name, body["password"])
     if user is None:
-        _limiter().fail(keys)
+        _limiter().fail(name, address)
         raise Unauthorized("that name and password do not match")
-    _limiter().clear(f"name:{name}")
+    _limiter().succeeded(name, address)
+    old = session.get("sid")
+    if old:
+        users.end_session(rt.db, old)  # signing in again replaces the session this browser had
     session.clear()
     session.permanent = True
-    session.update(user=user.name, since=time.time(), csrf=secrets.token_urlsafe(24))
+    session.update(sid=users.start_session(rt.db, user.name), csrf=secrets.token_urlsafe(24))
     g.user = user
     resp = jsonify(MeSchema().dump(_me()))
     _csrf_cookie(resp, session["csrf"])
@@ -203,7 +217,10 @@ def login(body: dict[str, Any]) -> Any:
 @bp.route("/logout", methods=["POST"])
 @bp.response(204)
 def logout() -> Any:
-    """Sign out: the session cookie is cleared."""
+    """Sign out: the session ends on the server (a copy of its cookie no longer works) and the cookie is cleared."""
+    sid = session.get("sid")
+    if sid and _runtime().settings.mode == "accounts":
+        users.end_session(_runtime().db, sid)
     session.clear()
     resp = Response(status=204)
     resp.delete_cookie(CSRF_COOKIE, path="/")
@@ -216,12 +233,19 @@ def logout() -> Any:
 @bp.alt_response(403, schema=ProblemSchema, content_type=PROBLEM_JSON)
 @bp.alt_response(422, schema=ProblemSchema, content_type=PROBLEM_JSON)
 def password(body: dict[str, Any]) -> Any:
-    """Change your password: sessions made before are signed out, this one stays."""
+    """Change your password: your other sessions end and every API token of yours is revoked; this session stays."""
     _accounts_only()
     user = g.user
-    users.change_password(_runtime().db, user.name, body["current"], body["new"])
-    session["since"] = time.time() + 0.01  # this session survives its own change
+    users.change_password(_runtime().db, user.name, body["current"], body["new"], keep_session=session.get("sid"))
     return Response(status=204)
+
+
+@bp.route("/tokens", methods=["GET"])
+@bp.response(200, TokenInfoSchema(many=True))
+def tokens() -> list[dict[str, Any]]:
+    """Your personal API tokens (never the tokens themselves): id, label, when made and last used."""
+    _accounts_only()
+    return users.list_tokens(_runtime().db, g.user.name)
 
 
 @bp.route("/tokens", methods=["POST"])
@@ -230,13 +254,23 @@ def password(body: dict[str, Any]) -> Any:
 def new_token(body: dict[str, Any]) -> dict[str, Any]:
     """A personal API token for scripts and the CLI (shown once)."""
     _accounts_only()
-    return {"token": users.create_token(_runtime().db, g.user.name, body["label"])}
+    return users.create_token_view(_runtime().db, g.user.name, body["label"])
+
+
+@bp.route("/tokens/<string:token_id>", methods=["DELETE"])
+@bp.response(204)
+@bp.alt_response(404, schema=ProblemSchema, content_type=PROBLEM_JSON)
+def revoke_token(token_id: str) -> Any:
+    """Revoke one of your tokens: a request signed with it is a 401 from now on."""
+    _accounts_only()
+    users.revoke_tokens(_runtime().db, g.user.name, [token_id])
+    return Response(status=204)
 
 
 def init_app(app: Flask, secret_key: bytes, secure_cookies: bool) -> None:
     app.secret_key = secret_key
     app.config.update(SESSION_COOKIE_HTTPONLY=True, SESSION_COOKIE_SAMESITE="Lax",
                       SESSION_COOKIE_SECURE=secure_cookies, SESSION_COOKIE_NAME="ecofab_session",
-                      PERMANENT_SESSION_LIFETIME=14 * 24 * 3600)
+                      PERMANENT_SESSION_LIFETIME=int(users.SESSION_IDLE_S))
     app.before_request(_identify)
     app.teardown_request(_forget_owner)
