@@ -116,7 +116,7 @@ def test_a_comparison_needs_two_known_designs(client, designs):
     assert upload(client, MKR_FOX).status_code == 201
 
 
-def test_a_comparison_exports_as_json_and_a_one_page_pdf(client, designs):
+def test_a_comparison_exports_as_json_and_a_pdf(client, designs):
     import pypdf
 
     cid = client.post("/api/lca/comparisons", json={"design_a": designs[LEONARDO], "design_b": designs[MKR_FOX],
@@ -130,8 +130,9 @@ def test_a_comparison_exports_as_json_and_a_one_page_pdf(client, designs):
     pdf = client.get(f"/api/lca/comparisons/{cid}/report.pdf")
     reader = pypdf.PdfReader(io.BytesIO(pdf.data))
     text = reader.pages[0].extract_text()
-    assert len(reader.pages) == 1 and "DeltaLCA comparison" in text and "two 90 nm MCUs" in text
-    assert "Unmatched parts" in text
+    assert "DeltaLCA comparison" in text and "two 90 nm MCUs" in text
+    text = "\n".join(page.extract_text() for page in reader.pages)
+    assert "What would settle it" in text and "Parts of A" in text
     placed = [c for c in body["design_a"]["components"] if c["x_mm"] is not None]
     assert len(placed) == len(body["design_a"]["components"])  # every part has a position to draw
 

@@ -30,6 +30,7 @@ from .schemas import (
     FactorsSchema,
     OverridesSchema,
     PartEdit,
+    RuleEdit,
     RuleSchema,
 )
 
@@ -157,7 +158,7 @@ def list_comparisons():
 def create_comparison(body):
     """Compare two designs: stores the comparison (with any rules) and starts its job (see ``job``)."""
     comp = services.create_comparison(runtime().uow(), body["design_a"], body["design_b"], body["claim"],
-                                      body["rules"], start=_start)
+                                      body["rules"], start=_start, tolerance=body["tolerance"])
     return comp, 201, {"Location": url_for("lca.get_comparison", cid=comp.id)}
 
 
@@ -174,8 +175,9 @@ def get_comparison(cid):
 @bp.response(200, ComparisonSchema)
 @_problems(404, 409, 422)
 def edit_comparison(body, cid):
-    """Change the claim to test (A>B, B>A, or both = decide)."""
-    return services.set_claim(runtime().uow(), cid, body["claim"])
+    """Change the claim to test (A>B, B>A, or both = decide) and/or the size tolerance; with ``version``, a stale
+    edit is a 409."""
+    return services.edit_comparison(runtime().uow(), cid, body)
 
 
 @bp.route("/comparisons/<string:cid>/run", methods=["POST"])
@@ -196,7 +198,7 @@ def list_rules(cid):
 
 
 @bp.route("/comparisons/<string:cid>/rules", methods=["POST"])
-@bp.arguments(RuleSchema)
+@bp.arguments(RuleEdit)
 @bp.response(201, ComparisonSchema)
 @_problems(404, 409, 422)
 def add_rule(body, cid):
@@ -205,11 +207,11 @@ def add_rule(body, cid):
 
 
 @bp.route("/comparisons/<string:cid>/rules/<string:rule_id>", methods=["PUT"])
-@bp.arguments(RuleSchema)
+@bp.arguments(RuleEdit)
 @bp.response(200, ComparisonSchema)
 @_problems(404, 409, 422)
 def update_rule(body, cid, rule_id):
-    """Replace a rule."""
+    """Replace a rule; with ``version`` (the comparison's, as the tab saw it) a stale edit is a 409."""
     return services.update_rule(runtime().uow(), cid, rule_id, body)
 
 
@@ -236,7 +238,8 @@ def export_json(cid):
 @bp.response(200, content_type="application/pdf")
 @_problems(404)
 def report_pdf(cid):
-    """A one-page PDF report: verdict, designs, footprints, rules, unmatched parts."""
+    """A PDF report for any claim and verdict: both boards, the verdict, the proof's pairs, the rules (used or
+    why not), what would settle an undecided result, where to cut, the per-part table and the sources."""
     from .report import comparison_pdf
 
     pdf = comparison_pdf(services.export_comparison(runtime().uow(), cid))

@@ -33,6 +33,18 @@ def _board(text: str | None) -> Any:
     return Board(width_mm=w_mm, height_mm=h_mm, area_mm2=w_mm * h_mm, copper_layers=n)
 
 
+def _tolerance(text: str) -> float:
+    from .heuristics import MAX_TOLERANCE
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not 0 <= value <= MAX_TOLERANCE:
+        raise argparse.ArgumentTypeError(f"{value:g} is outside 0–{MAX_TOLERANCE:g}")
+    return value
+
+
 def _json_file(path: str, option: str) -> Any:
     """A JSON file given to ``option``; each way it can fail is one line naming the file (exit 2)."""
     p = Path(path)
@@ -169,7 +181,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
                          '[{"a": [...], "b": [...], "op": ">="}]')
     try:
         with native_stdout_silenced():
-            result = compare(partial_lci(a, fdb), partial_lci(b, fdb), rules, claim=args.claim, solver=args.solver)
+            result = compare(partial_lci(a, fdb), partial_lci(b, fdb), rules, claim=args.claim, solver=args.solver,
+                             tolerance=args.tolerance, db=fdb)
     except RuleError as exc:
         raise SystemExit(f"ecofab lca: {args.rules}: {exc}") from None
     out = result.to_dict()
@@ -189,7 +202,11 @@ def cmd_compare(args: argparse.Namespace) -> int:
     print(f"coverage of B (A > B): {share(out['coverage_b'])}; of A (B > A): {share(out['coverage_a'])}; "
           f"{out['seconds']['total']:.3f} s (reading {out['seconds']['parse']:.3f} s) with {out['solver']}")
     print(f"cancelled as identical: {len(out['cancelled'])}; heuristic edges: {len(out['edges'])}; "
-          f"conflicts removed: {len(out['conflicts'])}")
+          f"conflicts removed: {len(out['conflicts'])}; tolerance {out['tolerance']:g}")
+    for side in ("a", "b"):
+        print(out["counts"][side]["sentence"])
+    for r in out["rules"]:
+        print(f"rule {r['id']}: {r['status']}" + (f" — {r['reason']}" if r["reason"] else ""))
     for key, title in (("a_over_b", "A > B"), ("b_over_a", "B > A")):
         d = out[key]
         if d:
@@ -214,6 +231,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     cmp_.add_argument("--rules", help="a JSON file: a list of rules {a: [...], b: [...], op: '>=|<=|='}")
     cmp_.add_argument("--claim", default="both", choices=["A>B", "B>A", "both"])
     cmp_.add_argument("--solver", default="auto", choices=["auto", "highs", "cbc"])
+    from .heuristics import MAX_TOLERANCE, TOLERANCE  # (plain data: no solver is imported)
+
+    cmp_.add_argument("--tolerance", type=_tolerance, default=TOLERANCE,
+                      help="relative size difference below which two parts count as the same size "
+                           f"(default {TOLERANCE:g}, at most {MAX_TOLERANCE:g})")
     cmp_.add_argument("--board-a", help="for a BOM A: WIDTHxHEIGHT[xLAYERS]")
     cmp_.add_argument("--board-b", help="for a BOM B: WIDTHxHEIGHT[xLAYERS]")
     cmp_.add_argument("--factors", help="a JSON file of factor overrides")

@@ -15,8 +15,8 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-__all__ = ["FactorError", "Interval", "apply_overrides", "board_cf", "die_ratio", "ic_cf", "known_ic",
-           "load_factors", "other_cf", "passive_cf"]
+__all__ = ["FactorError", "Interval", "apply_overrides", "board_cf", "die_bounds", "die_ratio", "ic_cf", "ic_estimate",
+           "ic_per_mm2", "known_ic", "load_factors", "other_cf", "package_body_range", "passive_cf"]
 
 DATA = Path(__file__).with_name("data")
 
@@ -29,14 +29,18 @@ Interval = tuple[float, float, float]  # (low, central, high), kg CO2e
 
 
 @lru_cache(maxsize=1)
-def _shipped() -> tuple[dict[str, Any], dict[str, Any]]:
-    return (json.loads((DATA / "factors.json").read_text()), json.loads((DATA / "known_ics.json").read_text()))
+def _shipped() -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
+    return (json.loads((DATA / "factors.json").read_text()), json.loads((DATA / "known_ics.json").read_text()),
+            json.loads((DATA / "packages.json").read_text()))
 
 
 def load_factors(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
-    """The factor database as ``{"factors": …, "known_ics": …, "overrides": …}`` with overrides applied."""
+    """The factor database as ``{"factors": …, "known_ics": …, "packages": …, "overrides": …}`` with overrides
+    applied (the package bounds are not overridable: they are bounds, not factors)."""
     factors, known = copy.deepcopy(_shipped()[0]), copy.deepcopy(_shipped()[1])
-    return apply_overrides({"factors": factors, "known_ics": known, "overrides": {}}, overrides or {})
+    db = apply_overrides({"factors": factors, "known_ics": known, "overrides": {}}, overrides or {})
+    db["packages"] = _shipped()[2]
+    return db
 
 
 def apply_overrides(db: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
@@ -116,6 +120,71 @@ def ic_cf(db: dict[str, Any], die_area_mm2: float, node_nm: float | None) -> tup
     derivation = (f"ACT logic model: {die_area_mm2:.2f} mm² die × (CI_fab × EPA + GPA + MPA) / yield ({where})"
                   f" + {ic['package_kg']['central'] * 1000:g} g package")
     return (out[0], out[1], out[2]), derivation
+
+
+def ic_per_mm2(db: dict[str, Any], node_nm: float | None) -> Interval:
+    """An IC's die footprint per mm² (kg CO2e, no package), low / central / high. An unknown node spans every node:
+    its low end the legacy range's (the oldest chips), its high end the most advanced node's in ACT's table."""
+    ic = db["factors"]["ic"]
+
+    def level(values: dict[str, float], legacy: float, name: str, gpa: float) -> float:
+        scale = ic["legacy_scale"][name] if legacy else 1.0
+        return ((ic["ci_fab_g_per_kwh"][name] * values["epa_kwh_per_cm2"] + gpa + ic["mpa_g_per_cm2"])
+                / ic["yield"][name] * scale / 100.0 / 1000.0)
+
+    def at(node: float, name: str) -> float:
+        values, legacy, _ = _node_values(ic, node)
+        gpa = {"low": values["gpa99_g_per_cm2"], "high": values["gpa95_g_per_cm2"],
+               "central": (values["gpa95_g_per_cm2"] + values["gpa99_g_per_cm2"]) / 2}[name]
+        return level(values, legacy, name, gpa)
+
+    if node_nm is None:
+        newest = float(min(int(n) for n in ic["epa_kwh_per_cm2"]))
+        return at(1000.0, "low"), at(1000.0, "central"), at(newest, "high")
+    return at(float(node_nm), "low"), at(float(node_nm), "central"), at(float(node_nm), "high")
+
+
+def package_body_range(db: dict[str, Any], package_norm: str) -> tuple[float, float, str] | None:
+    """(smallest, largest) body area (mm²) of a package named only by its family and pins ("QFN-48", "SOIC-8"),
+    from the family's pitches and edges (data/packages.json), with how; None when the name says too little."""
+    m = re.match(r"^([A-Z]+)-(\d+)$", package_norm.strip().upper())
+    if not m:
+        return None
+    fam = db["packages"]["families"].get(m.group(1))
+    pins = int(m.group(2))
+    if fam is None or pins < 3 or (m.group(1) == "SOT"):
+        return None  # (SOT-23, SOT-223: the number is a name, not pins)
+    (p_lo, p_hi), (e_lo, e_hi) = fam["pitch_mm"], fam["edge_mm"]
+    if fam.get("grid"):
+        side = math.sqrt(pins)
+        lo, hi = (side * p_lo + 2 * e_lo) ** 2, (side * p_hi + 2 * e_hi) ** 2
+    elif fam["sides"] == 4:
+        lo, hi = ((pins / 4 + 1) * p_lo + 2 * e_lo) ** 2, ((pins / 4 + 1) * p_hi + 2 * e_hi) ** 2
+    else:
+        w_lo, w_hi = fam["width_mm"]
+        lo, hi = ((pins / 2 + 1) * p_lo + 2 * e_lo) * w_lo, ((pins / 2 + 1) * p_hi + 2 * e_hi) * w_hi
+    return lo, hi, f"{package_norm}: {lo:.1f}–{hi:.1f} mm² from the family's pitches ({fam['source']})"
+
+
+def die_bounds(db: dict[str, Any], pins: int, body_mm2: float | None) -> tuple[float, float | None]:
+    """(smallest, largest) die area (mm²) an IC can have: no smaller than the bond pads its pins need along the
+    die's edge, no larger than its package body (None when that is not known)."""
+    pk = db["packages"]
+    side = max(pins, 0) * pk["pads_per_pin_min"] * pk["bond_pad_pitch_min_mm"] / 4
+    lo = side * side
+    return (min(lo, body_mm2) if body_mm2 else lo), body_mm2
+
+
+def ic_estimate(db: dict[str, Any], die_lo: float, die_hi: float, die_mid: float, node_nm: float | None
+                ) -> tuple[Interval, str]:
+    """A wide footprint interval (kg CO2e) for an IC whose die or node is not known: the die between its bounds,
+    an unknown node over every node, the package over its range."""
+    per = ic_per_mm2(db, node_nm)
+    pkg = db["factors"]["ic"]["package_kg"]
+    iv = (die_lo * per[0] + pkg["low"], die_mid * per[1] + pkg["central"], die_hi * per[2] + pkg["high"])
+    node = "node unknown: any node" if node_nm is None else f"{node_nm:g} nm"
+    return iv, (f"estimate: die {die_lo:.2f}–{die_hi:.2f} mm² (package bound), {node}, "
+                f"{pkg['low'] * 1000:g}–{pkg['high'] * 1000:g} g package")
 
 
 def _passive_grams(table: dict[str, float], size: str, body_mm: tuple[float, float] | None) -> tuple[float, str]:

@@ -10,6 +10,7 @@ that disagree are both removed (the paper's conflict rule); the conflict is kept
 
 from __future__ import annotations
 
+import math
 import re
 from collections import Counter
 from dataclasses import dataclass
@@ -17,11 +18,43 @@ from typing import Any
 
 from .inventory import LciPart, nonics_cf
 
-__all__ = ["Cancelled", "Conflict", "Edge", "Pool", "cancel_identical", "heuristic_edges", "heuristic_pools",
-           "passives_dominate"]
+__all__ = ["HEURISTICS", "MAX_TOLERANCE", "TOLERANCE", "Cancelled", "Conflict", "Edge", "Pool", "cancel_identical",
+           "heuristic_edges", "heuristic_pools", "part_stem", "passive_match", "passives_dominate"]
 
-#: relative difference below which two sizes count as equal (no edge; "equivalent" for cancellation)
+#: the default relative difference below which two sizes count as equal (no edge; "equivalent" for cancellation).
+#: The one definition: a comparison's ``tolerance`` (API, CLI, page) defaults to it.
 TOLERANCE = 0.10
+#: the largest tolerance a comparison may ask for (beyond it "equivalent" would pair parts twice each other's size)
+MAX_TOLERANCE = 0.5
+
+#: every heuristic by the name its edges and cancellations carry, with where it comes from (the PDF's sources and
+#: the page's legend). "seed" is the thesis chapter 3 (DeltaLCA, Zhang et al., IMWUT 2024, section 3.2.3).
+HEURISTICS: dict[str, str] = {
+    "same-size passives": "seed 3.2.3 heuristic 1 (identical passives cancel)",
+    "same core": "seed 3.2.3 heuristic 2 (the same silicon in another package)",
+    "same part": "seed 3.2.3 (identical parts cancel)",
+    "same chip, other part number": "ecofab: one chip named by a stock number and by its maker's part number",
+    "same family": "ecofab: ICs whose part numbers share a stem before the ordering suffix (-AU, -MU, -3.3) are one "
+                   "die in another package or grade; ACT counts a package alike whatever its size",
+    "equivalent process": "seed 3.2.3 heuristic 3 (same node and die size, or same-class parts of one size)",
+    "same board size": "ecofab: equal area x copper layers",
+    "die size": "seed 3.2.3 heuristic 4 (a larger die at the same or a more advanced node)",
+    "process node": "seed 3.2.3 heuristic 5 (a more advanced node takes more steps per area)",
+    "diode size": "seed 3.2.3 heuristic 6",
+    "passive package size": "seed 3.2.3 heuristic 1, extended to larger sizes of the same type",
+    "pooled passives": "ecofab: the passives left after same-type size matching are paid for by the footprint sum "
+                       "(A's left at their low ends, B's at their high ends)",
+    "board size": "ecofab: bare boards by area x copper layers (one per-layer board factor for both)",
+    "bare-board surplus": "ecofab: the larger board's surplus area x layers at the lowest per-layer board factor "
+                          "(ACT-PCB) pays for the other design's parts in the footprint sum",
+    "die surplus": "ecofab: a larger die at the same or a more advanced node: the die-area difference at the "
+                   "smaller chip's lowest per-area factor (ACT logic model) pays into the footprint sum",
+    "die against a discrete": "ecofab: a discrete's die is at most its body",
+    "crystal package size": "ecofab: a module crystal known by its upper bound",
+    "header pins": "ecofab: pin headers of one pitch by their summed pins",
+    "package bound": "ecofab: an IC's die is no larger than its package body, and no smaller than its pins' bond pads "
+                     "need (data/packages.json)",
+}
 
 
 @dataclass(frozen=True)
@@ -33,10 +66,14 @@ class Edge:
     direction: int
     heuristic: str
     reason: str
+    #: a lower bound (kg CO2e) on the larger part's footprint minus the smaller's, paid into the footprint sum
+    #: (eq. 3.4) when the edge is used: positive is a surplus (a larger board), negative a deficit still to pay
+    #: (passives left over on the smaller side). 0: the edge says only "at least as large".
+    balance_kg: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         return {"a": self.a, "b": self.b, "direction": "A>B" if self.direction > 0 else "B>A",
-                "heuristic": self.heuristic, "reason": self.reason}
+                "heuristic": self.heuristic, "reason": self.reason, "balance_kg": round(self.balance_kg, 6)}
 
 
 @dataclass(frozen=True)
@@ -119,6 +156,9 @@ def _identical(a: LciPart, b: LciPart, tol: float, loose: bool = True) -> tuple[
         same = _same_chip(a, b, tol)
         if same:
             return "same chip, other part number", same
+        family = _same_family(a, b)
+        if family:
+            return "same family", family
         if not loose:
             return None
         na, nb = a.attrs.get("node_nm"), b.attrs.get("node_nm")
@@ -164,6 +204,28 @@ def _same_chip(a: LciPart, b: LciPart, tol: float) -> str | None:
                 return (f"A's {a.id} ({', '.join(a.labels) or a.name}) and B's {b.id} ({', '.join(b.labels) or b.name})"
                         f" name one chip — {short} is in {long_} — in the same {a.package_norm} package of the same "
                         f"size ({a.body_area_mm2:.1f} / {b.body_area_mm2:.1f} mm²)")
+    return None
+
+
+_STEM_SPLIT = re.compile(r"[-/#,()\s.]")
+
+
+def part_stem(text: str) -> str:
+    """A part number's stem: what comes before its first separator ("ATMEGA328P" of "ATmega328P-AU", "LM1117" of
+    "LM1117-3.3"), letters and digits only, at least 5 long with both — else "" (a value like "10k" or "LDO")."""
+    head = _norm(_STEM_SPLIT.split(text.strip(), maxsplit=1)[0])
+    return head if len(head) >= 5 and any(c.isdigit() for c in head) and any(c.isalpha() for c in head) else ""
+
+
+def _same_family(a: LciPart, b: LciPart) -> str | None:
+    """Two ICs whose part numbers share a stem and differ only after it: the maker's ordering code for the package,
+    temperature grade or output voltage (ATmega328P-AU / -MU, LM1117-3.3 / -5.0) — one die. Only for ICs: ACT counts
+    an IC's package as one amount whatever its size, while a discrete in a larger package is more material."""
+    sa = {part_stem(x): x for x in (*a.labels, a.name) if part_stem(x)}
+    sb = {part_stem(x): x for x in (*b.labels, b.name) if part_stem(x)}
+    for stem in sorted(set(sa) & set(sb)):
+        return (f"A's {a.id} ({sa[stem]}) and B's {b.id} ({sb[stem]}) are one part family, {stem}: the same die in "
+                f"{a.package_norm or 'one package'} and {b.package_norm or 'another'}")
     return None
 
 
@@ -258,6 +320,63 @@ def passives_dominate(x: dict[str, int], y: dict[str, int]) -> bool:
     return True
 
 
+def _passive_area(key: str) -> float | None:
+    from .classify import CHIP_BODY_MM
+
+    size = key.split(" ", 1)[1]
+    if size in CHIP_BODY_MM:
+        return CHIP_BODY_MM[size][0] * CHIP_BODY_MM[size][1]
+    if size.endswith("mm") and "x" in size:
+        w, h = size[:-2].split("x")
+        return float(w) * float(h)
+    return None
+
+
+def passive_match(x: LciPart, y: LciPart) -> tuple[int, dict[str, int], dict[str, int], float]:
+    """Match ``y``'s passives (NonICs) to distinct passives of ``x`` of the same type and at least their size
+    (heuristic 1), largest first, each to the smallest that fits, and only where the match pays: a B piece at its
+    high end must cost more than the A piece it takes at its low end. Returns (pieces matched, x's left, y's left,
+    balance), the balance being x's left at their low ends minus y's left at their high ends (kg CO2e): a lower
+    bound on x's passives minus y's, on the heuristic's own assumption that a larger passive of a type is the
+    larger footprint."""
+    supply: list[list[Any]] = []  # [type, area, key, count]
+    for key, n in x.passives.items():
+        area = _passive_area(key)
+        if area is not None and n > 0:
+            supply.append([key.split(" ", 1)[0], area, key, n])
+    supply.sort(key=lambda s: s[1])
+    left_x, left_y = dict(x.passives), dict(y.passives)
+    matched = 0
+    need = sorted(((k, _passive_area(k), n) for k, n in y.passives.items()), key=lambda t: -(t[1] or -1.0))
+    for key, area, n in need:
+        if area is None:
+            continue
+        kind = key.split(" ", 1)[0]
+        hi = y.unit_cf[key][2] if key in y.unit_cf else 0.0
+        for s in supply:
+            if not n:
+                break
+            if s[0] != kind or s[3] <= 0 or s[1] < area - 1e-9:
+                continue
+            if x.unit_cf.get(s[2], (0.0, 0.0, 0.0))[0] > hi:
+                continue  # paying for it in the footprint sum costs less than spending this piece on it
+            take = min(s[3], n)
+            s[3] -= take
+            n -= take
+            matched += take
+            left_x[s[2]] -= take
+            left_y[key] -= take
+    left_x = {k: v for k, v in left_x.items() if v > 0}
+    left_y = {k: v for k, v in left_y.items() if v > 0}
+    balance = (sum(x.unit_cf[k][0] * v for k, v in left_x.items() if k in x.unit_cf)
+               - sum(y.unit_cf[k][2] * v if k in y.unit_cf else math.inf for k, v in left_y.items()))
+    return matched, left_x, left_y, balance
+
+
+def _count(d: dict[str, int]) -> str:
+    return ", ".join(f"{v} × {k}" for k, v in sorted(d.items())) or "none"
+
+
 _DISCRETES = frozenset({"transistor", "diode", "led"})
 _HEADER = re.compile(r"^header (\d+)x(\d+) P([\d.]+)$")
 
@@ -298,16 +417,39 @@ def _pair_edges(a: LciPart, b: LciPart, tol: float) -> list[Edge]:
         kb = b.attrs.get("area_mm2", 0) * b.attrs.get("copper_layers", 0)
         if ka and kb and (_bigger(ka, kb, tol) or _bigger(kb, ka, tol)):
             big, small = (("A", a), ("B", b)) if ka > kb else (("B", b), ("A", a))
+            # bare-board surplus: both boards at one per-layer factor (the assumption of this very edge), so the
+            # larger is the smaller plus its extra area x layers at that factor, at least the lowest of the two
+            # boards' own low ends per mm² x layer (ACT's table, which is lower per layer for 4 layers than for 2)
+            surplus = 0.0
+            if a.cf and b.cf:
+                per = min(a.cf[0] / ka, b.cf[0] / kb)
+                surplus = abs(ka - kb) * per
             edge(+1 if ka > kb else -1, "board size",
                  f"{big[0]}'s {big[1].id} ({big[1].attrs['area_mm2']:.0f} mm² × {big[1].attrs['copper_layers']} "
                  f"layers) is more than {tol:.0%} larger than {small[0]}'s {small[1].id} "
-                 f"({small[1].attrs['area_mm2']:.0f} mm² × {small[1].attrs['copper_layers']} layers)")
+                 f"({small[1].attrs['area_mm2']:.0f} mm² × {small[1].attrs['copper_layers']} layers)"
+                 + (f"; its surplus {abs(ka - kb):.0f} mm² × layer is at least {surplus * 1000:.3g} g CO2e "
+                    "(bare-board surplus)" if surplus else ""))
+            if surplus:
+                out[-1] = Edge(a.id, b.id, out[-1].direction, out[-1].heuristic, out[-1].reason, surplus)
         return out
     if a.kind == "nonics" and b.kind == "nonics":
-        if passives_dominate(a.passives, b.passives):
-            edge(+1, "passive package size", "every passive left on B has a passive of its type at least as large on A")
-        if passives_dominate(b.passives, a.passives):
-            edge(-1, "passive package size", "every passive left on A has a passive of its type at least as large on B")
+        for direction, x, y, xs, ys in ((+1, a, b, "A", "B"), (-1, b, a, "B", "A")):
+            matched, left_x, left_y, balance = passive_match(x, y)
+            if not matched or not math.isfinite(balance):
+                continue
+            if not left_y:
+                out.append(Edge(a.id, b.id, direction, "passive package size",
+                                f"every passive left on {ys} has a passive of its type at least as large on {xs}"
+                                + (f"; {xs}'s {sum(left_x.values())} passives beyond them are at least "
+                                   f"{balance * 1000:.3g} g CO2e" if left_x else ""), balance))
+            else:
+                out.append(Edge(a.id, b.id, direction, "pooled passives",
+                                f"{matched} passives of {ys} have one of their type at least as large on {xs}; "
+                                f"{ys}'s other {sum(left_y.values())} ({_count(left_y)}) at their high end, less "
+                                f"{xs}'s {sum(left_x.values())} left at their low end, make "
+                                + (f"a deficit of {-balance * 1000:.3g} g CO2e for the footprint sum" if balance < 0
+                                   else f"a surplus of {balance * 1000:.3g} g CO2e"), balance))
         return out
     if a.kind != "component" or b.kind != "component":
         return out
@@ -325,12 +467,22 @@ def _pair_edges(a: LciPart, b: LciPart, tol: float) -> list[Edge]:
         return out
     if a.cls == "ic" and b.cls == "ic":
         da, db_ = a.attrs.get("die_area_mm2"), b.attrs.get("die_area_mm2")
+        na, nb = a.attrs.get("node_nm"), b.attrs.get("node_nm")
         if da is not None and db_ is not None:
             if _bigger(da, db_, tol):
                 larger(+1, "die size", "die", da, db_)
             elif _bigger(db_, da, tol):
                 larger(-1, "die size", "die", da, db_)
-        na, nb = a.attrs.get("node_nm"), b.attrs.get("node_nm")
+            if out and na is not None and nb is not None:
+                # die surplus: the larger die at the same or a more advanced node is the smaller one's footprint
+                # plus the extra area at (at least) the smaller chip's per-area low end; packages alike (ACT)
+                big, small = (a, b) if out[-1].direction > 0 else (b, a)
+                if (big.attrs["node_nm"] <= small.attrs["node_nm"] and small.die_kg_per_mm2 is not None):
+                    extra = (big.attrs["die_area_mm2"] - small.attrs["die_area_mm2"]) * small.die_kg_per_mm2[0]
+                    e = out[-1]
+                    out[-1] = Edge(e.a, e.b, e.direction, e.heuristic,
+                                   e.reason + f"; the extra die is at least {extra * 1000:.3g} g CO2e (die surplus)",
+                                   extra)
         if na is not None and nb is not None and na != nb:
             # a more advanced (smaller) node takes more process steps per area
             x, y = (f"A's {a.id}", f"B's {b.id}") if na < nb else (f"B's {b.id}", f"A's {a.id}")
@@ -369,7 +521,8 @@ def heuristic_edges(parts_a: list[LciPart], parts_b: list[LciPart], tol: float =
     for a in parts_a:
         for b in parts_b:
             pair = _pair_edges(a, b, tol)
-            if {e.direction for e in pair} == {1, -1}:
+            # (the passives' two directions each carry their own balance: both can hold, so no conflict)
+            if {e.direction for e in pair} == {1, -1} and a.kind != "nonics":
                 conflicts.append(Conflict(a.id, b.id, tuple(pair)))
                 continue
             # one edge per direction and pair is enough; keep the first reason (die size before node)

@@ -10,12 +10,25 @@ comparison, with a low–high range and a breakdown by category.
 
 from __future__ import annotations
 
+import re
 from collections import Counter
 from dataclasses import dataclass, field
 from typing import Any
 
 from .classify import CHIP_BODY_MM, passive_size
-from .factors import Interval, board_cf, die_ratio, ic_cf, known_ic, other_cf, passive_cf
+from .factors import (
+    Interval,
+    board_cf,
+    die_bounds,
+    die_ratio,
+    ic_cf,
+    ic_estimate,
+    ic_per_mm2,
+    known_ic,
+    other_cf,
+    package_body_range,
+    passive_cf,
+)
 from .model import PASSIVE_CLASSES, Component, Design
 
 __all__ = ["LciPart", "PartialLci", "enrich", "footprint_estimate", "module_parts", "nonics_cf", "partial_lci"]
@@ -47,12 +60,18 @@ def enrich(design: Design, db: dict[str, Any]) -> Design:
                     c.attrs[key] = entry[key]
                     c.sources[key] = f"known-IC table: {entry['source']}"
                     c.inferred.discard(key)
-        if c.sources.get("die_area_mm2") != USER and "die_area_mm2" not in c.attrs and c.body_mm:
-            r, family = die_ratio(db, c.package_norm)
-            c.attrs["die_area_mm2"] = round(c.body_mm[0] * c.body_mm[1] * r * r, 4)
+        body, package = c.body_mm, c.package_norm
+        if body is None and entry and entry.get("body_mm"):
+            # a BOM row names the chip but draws no footprint: the table's package body (its data sheet's)
+            body, package = tuple(entry["body_mm"]), entry.get("package", package)
+        if c.sources.get("die_area_mm2") != USER and "die_area_mm2" not in c.attrs and body:
+            r, family = die_ratio(db, package)
+            c.attrs["die_area_mm2"] = round(body[0] * body[1] * r * r, 4)
             c.inferred.add("die_area_mm2")
-            c.sources["die_area_mm2"] = (f"inferred: body {c.body_mm[0]:g} × {c.body_mm[1]:g} mm × r² "
-                                         f"(r = {r:g} for {family})")
+            c.sources["die_area_mm2"] = (f"inferred: body {body[0]:g} × {body[1]:g} mm × r² "
+                                         f"(r = {r:g} for {family})"
+                                         + ("" if body == c.body_mm else f"; package from the known-IC table: "
+                                            f"{entry['source']}"))
     return design
 
 
@@ -77,13 +96,22 @@ class LciPart:
     #: what the design calls the part (its MPN and value): a stock number on one board and the maker's part
     #: number on another can still name one chip (heuristics._same_chip)
     labels: tuple[str, ...] = ()
+    #: ``cf`` is a wide estimate (an IC of unknown die or node, bounded by its package and pins), not a value
+    estimate: bool = False
+    #: an IC of known node: its die's footprint per mm² (kg CO2e, low and high, no package), for the die surplus
+    die_kg_per_mm2: tuple[float, float] | None = None
+
+    @property
+    def quantity(self) -> int:
+        """How many pieces the part stands for (NonICs: its passives)."""
+        return sum(self.passives.values()) if self.kind == "nonics" else 1
 
     def to_dict(self) -> dict[str, Any]:
         return {"id": self.id, "kind": self.kind, "name": self.name, "cls": self.cls, "attrs": self.attrs,
                 "inferred": self.inferred, "cf_kg": list(self.cf) if self.cf else None,
                 "derivation": self.derivation, "package_norm": self.package_norm,
                 "body_area_mm2": self.body_area_mm2, "passives": self.passives, "missing": self.missing,
-                "pads": self.pads}
+                "pads": self.pads, "estimate": self.estimate, "quantity": self.quantity}
 
 
 @dataclass
@@ -217,12 +245,46 @@ def partial_lci(design: Design, db: dict[str, Any]) -> PartialLci:
             die, node = c.attrs.get("die_area_mm2"), c.attrs.get("node_nm")
             if die is not None and node is not None:
                 part.cf, part.derivation = ic_cf(db, float(die), float(node))
+        if c.cls == "ic" and c.attrs.get("node_nm") is not None:
+            per = ic_per_mm2(db, float(c.attrs["node_nm"]))
+            part.die_kg_per_mm2 = (per[0], per[2])
         if c.cls == "ic" and part.cf is None:
             part.missing = [k for k in ("die_area_mm2", "node_nm") if c.attrs.get(k) is None]
+            est = _ic_estimate(c, db)
+            if est:
+                part.cf, part.derivation = est
+                part.estimate = True
         elif c.cls in ("diode", "led") and part.body_area_mm2 is None:
             part.missing = ["body size"]
         parts.append(part)
     return PartialLci(design.name, parts)
+
+
+def _ic_estimate(c: Component, db: dict[str, Any]) -> tuple[Interval, str] | None:
+    """The package bound (heuristics.HEURISTICS): an IC of unknown die or node gets a wide footprint interval — its
+    die no smaller than its pins' bond pads and no larger than its package body (the footprint's, or the family's
+    largest for its pins), an unknown node over every node — so it can pay (low end) or be paid for (high end) in
+    the footprint sum. None when neither a body nor the package's pins are known."""
+    body = c.body_area_mm2
+    how = ""
+    if body is None:
+        rng = package_body_range(db, c.package_norm)
+        if rng is None:
+            return None
+        body, how = rng[1], f"; {rng[2]}"
+    known_die = c.attrs.get("die_area_mm2") is not None and "die_area_mm2" not in c.inferred
+    node = c.attrs.get("node_nm")
+    if known_die:
+        die = float(c.attrs["die_area_mm2"])
+        lo = hi = mid = die
+    else:
+        pins = c.pad_count or int((c.package_norm.split("-", 1)[1].split(" ")[0]) if re.match(
+            r"^[A-Z]+-\d+", c.package_norm) else 0)
+        lo, _ = die_bounds(db, pins, body)
+        hi = body
+        mid = float(c.attrs.get("die_area_mm2") or body * 0.25)
+    iv, derivation = ic_estimate(db, lo, hi, min(max(mid, lo), hi), None if node is None else float(node))
+    return iv, derivation + how
 
 
 def footprint_estimate(design: Design, db: dict[str, Any]) -> dict[str, Any]:

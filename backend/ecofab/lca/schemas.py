@@ -11,11 +11,12 @@ from marshmallow import Schema, ValidationError, fields, validate, validates_sch
 
 from ..api.schemas import JobSchema
 from ..fields import answer_list
-from .compare import MAX_RULES, RULE_OPS
+from .compare import MAX_RULES, RULE_OPS, RULE_STATUSES
+from .heuristics import MAX_TOLERANCE, TOLERANCE
 from .model import COMPONENT_CLASSES
 
 __all__ = ["ComparisonCreate", "ComparisonEdit", "ComparisonSchema", "ComparisonSummary", "DesignSchema",
-           "DesignSummary", "FactorsSchema", "OverridesSchema", "PartEdit", "RuleSchema"]
+           "DesignSummary", "FactorsSchema", "OverridesSchema", "PartEdit", "RuleEdit", "RuleSchema"]
 
 CLAIMS = ["A>B", "B>A", "both"]
 VERDICTS = ["A>B", "B>A", "equal", "undecided"]
@@ -76,6 +77,9 @@ class LciPartSchema(Schema):
                            metadata={"description": "NonICs: passive key → count"})
     missing = answer_list(fields.String(), "attributes it lacks for a footprint")
     pads = fields.Integer(required=True)
+    estimate = fields.Boolean(required=True, metadata={
+        "description": "cf_kg is a wide estimate (an IC of unknown die or node, bounded by its package and pins)"})
+    quantity = fields.Integer(required=True, metadata={"description": "pieces it stands for (NonICs: its passives)"})
 
 
 class FootprintCategories(Schema):
@@ -145,6 +149,12 @@ class RuleEntry(Schema):
             raise ValidationError("give either part (an id) or name (with quantity)")
 
 
+def _tolerance(**kw) -> fields.Float:  # noqa: ANN003
+    return fields.Float(validate=validate.Range(min=0, max=MAX_TOLERANCE), metadata={
+        "description": f"relative size difference below which two parts count as the same size (default "
+                       f"{TOLERANCE:g}, at most {MAX_TOLERANCE:g})"}, **kw)
+
+
 class RuleSchema(Schema):
     id = fields.String(validate=validate.Length(min=1, max=40))
     a = fields.List(fields.Nested(RuleEntry), required=True, validate=validate.Length(min=1, max=200))
@@ -153,16 +163,31 @@ class RuleSchema(Schema):
     note = fields.String(load_default="", validate=validate.Length(max=500))
 
 
+class RuleEdit(RuleSchema):
+    version = fields.Integer(load_only=True, validate=validate.Range(min=1), metadata={
+        "description": "the comparison's version the edit was made for (409 if it changed since); without it the "
+                       "edit applies to the newest"})
+
+
 class ComparisonCreate(Schema):
     design_a = fields.String(required=True)
     design_b = fields.String(required=True)
     claim = fields.String(load_default="both", validate=validate.OneOf(CLAIMS),
                           metadata={"description": "the claim to test; both: decide"})
     rules = fields.List(fields.Nested(RuleSchema), load_default=list, validate=validate.Length(max=MAX_RULES))
+    tolerance = _tolerance(load_default=TOLERANCE)
 
 
 class ComparisonEdit(Schema):
-    claim = fields.String(required=True, validate=validate.OneOf(CLAIMS))
+    claim = fields.String(validate=validate.OneOf(CLAIMS))
+    tolerance = _tolerance()
+    version = fields.Integer(validate=validate.Range(min=1), metadata={
+        "description": "the comparison's version the edit was made for (409 if it changed since)"})
+
+    @validates_schema
+    def _something(self, data, **kwargs):  # noqa: ANN001, ANN003
+        if "claim" not in data and "tolerance" not in data:
+            raise ValidationError("give claim or tolerance (or both)")
 
 
 class ChosenEdgeSchema(Schema):
@@ -170,6 +195,8 @@ class ChosenEdgeSchema(Schema):
     x = answer_list(fields.String(), "parts of the larger side")
     y = answer_list(fields.String(), "parts it covers")
     reason = fields.String(required=True)
+    balance_kg = fields.Float(required=True, metadata={
+        "description": "what the link pays into the footprint sum (a surplus > 0) or takes from it (a deficit < 0)"})
 
 
 class DirectionSchema(Schema):
@@ -180,7 +207,9 @@ class DirectionSchema(Schema):
     chosen_edges = fields.List(fields.Nested(ChosenEdgeSchema), required=True)
     cf_x = answer_list(fields.String())
     cf_y = answer_list(fields.String())
-    cf_sums_kg = fields.List(fields.Float(), required=True, metadata={"description": "[x, y]"})
+    cf_sums_kg = fields.List(fields.Float(), required=True, metadata={
+        "description": "[x, y]: the larger side's footprints at their low ends plus the used links' balances, the "
+                       "other side's at their high ends"})
     proven = fields.Boolean(required=True)
     seconds = fields.Float(required=True)
     variables = fields.Integer(required=True)
@@ -196,6 +225,9 @@ class PairSchema(Schema):
 
 class EdgeSchema(PairSchema):
     direction = fields.String(required=True, validate=validate.OneOf(["A>B", "B>A"]))
+    balance_kg = fields.Float(required=True, metadata={
+        "description": "a lower bound on the larger part's footprint minus the smaller's, paid into the footprint "
+                       "sum when used (0: only 'at least as large')"})
 
 
 class ConflictSchema(Schema):
@@ -217,11 +249,115 @@ class ExplanationsSchema(Schema):
     b_over_a = fields.List(fields.Nested(ExplanationSchema))
 
 
+class RuleStateSchema(Schema):
+    used = fields.Boolean(required=True)
+    status = fields.String(required=True, validate=validate.OneOf(RULE_STATUSES))
+    reason = fields.String(required=True, allow_none=True, metadata={"description": "why not used (null: used)"})
+
+
+class RuleDirections(Schema):
+    a_over_b = fields.Nested(RuleStateSchema, required=True)
+    b_over_a = fields.Nested(RuleStateSchema, required=True)
+
+
 class NormalisedRule(Schema):
     id = fields.String(required=True)
     op = fields.String(required=True)
     a = answer_list(fields.String())
     b = answer_list(fields.String())
+    note = fields.String(required=True)
+    used = fields.Boolean(required=True, metadata={"description": "the verdict's proof used it"})
+    status = fields.String(required=True, validate=validate.OneOf(RULE_STATUSES), metadata={
+        "description": "used, or why not: already matched, outside tolerance, contradicts a heuristic, parts used "
+                       "elsewhere, other direction, not asked"})
+    reason = fields.String(required=True, allow_none=True, metadata={"description": "a sentence (null when used)"})
+    directions = fields.Nested(RuleDirections, required=True)
+
+
+class SideCountsSchema(Schema):
+    inventory = fields.Integer(required=True, metadata={"description": "parts in the design's inventory"})
+    passives = fields.Integer(required=True, metadata={"description": "passives pooled into NonICs"})
+    modules = answer_list(fields.String(), "modules split into their board, chips and rest")
+    parts = fields.Integer(required=True, metadata={"description": "parts in the comparison (the coverage's "
+                                                                   "denominator)"})
+    cancelled = fields.Integer(required=True, metadata={"description": "parts cancelled as identical"})
+    cancelled_pairs = fields.Integer(required=True)
+    passives_cancelled = fields.Integer(required=True, metadata={"description": "passives cancelled piece by piece"})
+    left = fields.Integer(required=True)
+    covered = fields.Integer(required=True, allow_none=True, metadata={
+        "description": "of the parts left, covered by the other side (null: that direction not asked)"})
+    sentence = fields.String(required=True)
+
+
+class CountsSchema(Schema):
+    a = fields.Nested(SideCountsSchema, required=True)
+    b = fields.Nested(SideCountsSchema, required=True)
+
+
+class PartRowSchema(Schema):
+    part = fields.String(required=True)
+    name = fields.String(required=True)
+    cls = fields.String(required=True)
+    kind = fields.String(required=True)
+    quantity = fields.Integer(required=True)
+    cf_kg = _interval("its footprint (null: none)", allow_none=True)
+    estimate = fields.Boolean(required=True)
+    source = fields.String(required=True)
+    status = fields.String(required=True, validate=validate.OneOf(
+        ["cancelled", "used", "covered", "not needed", "unmatched", "not compared"]))
+    by = fields.String(required=True, metadata={"description": "the heuristic, rule or sum that matched it"})
+
+
+class PartRows(Schema):
+    a = fields.List(fields.Nested(PartRowSchema), required=True)
+    b = fields.List(fields.Nested(PartRowSchema), required=True)
+
+
+class RuleTargetSchema(Schema):
+    part = fields.String(required=True)
+    name = fields.String(required=True)
+    cls = fields.String(required=True)
+    kind = fields.String(required=True)
+    quantity = fields.Integer(required=True)
+    pooled = fields.Boolean(required=True, metadata={"description": "a pool (NonICs): one part of many pieces"})
+
+
+class RuleTargets(Schema):
+    a = fields.List(fields.Nested(RuleTargetSchema), required=True)
+    b = fields.List(fields.Nested(RuleTargetSchema), required=True)
+
+
+class HeuristicUsed(Schema):
+    name = fields.String(required=True)
+    source = fields.String(required=True)
+
+
+class LcaDominantPart(Schema):
+    part = fields.String(required=True)
+    name = fields.String(required=True)
+    cls = fields.String(required=True)
+    quantity = fields.Integer(required=True)
+    cf_kg = _interval("its footprint")
+    share = fields.Float(required=True, metadata={"description": "of the design's central total"})
+    estimate = fields.Boolean(required=True)
+
+
+class LcaSwap(Schema):
+    what = fields.String(required=True)
+    parts = answer_list(fields.String())
+    saving_kg = _interval("saved")
+    cumulative_kg = fields.Float(required=True, metadata={"description": "central savings so far, this one included"})
+    closes_gap = fields.Boolean(required=True)
+
+
+class WhereToCut(Schema):
+    totals_kg = fields.Dict(keys=fields.String(), values=fields.List(fields.Float()), required=True,
+                            metadata={"description": "a and b: [low, central, high] of the parts compared"})
+    dominant = fields.Dict(keys=fields.String(), values=fields.List(fields.Nested(LcaDominantPart)), required=True,
+                           metadata={"description": "a and b: the top 5 parts by central footprint"})
+    larger = fields.String(required=True, validate=validate.OneOf(["A", "B"]))
+    gap_kg = fields.Float(required=True, metadata={"description": "the larger's central total minus the other's"})
+    swaps = fields.List(fields.Nested(LcaSwap), required=True)
     note = fields.String(required=True)
 
 
@@ -244,6 +380,16 @@ class ResultSchema(Schema):
     seconds = fields.Float(required=True)
     solver = fields.String(required=True)
     rules = fields.List(fields.Nested(NormalisedRule), required=True)
+    tolerance = fields.Float(required=True)
+    counts = fields.Nested(CountsSchema, required=True, metadata={"description": "how the inventories became the "
+                                                                               "parts the coverage counts"})
+    parts = fields.Nested(PartRows, required=True, metadata={"description": "per part: class, quantity, interval, "
+                                                                          "source and what the proof did with it"})
+    rule_targets = fields.Nested(RuleTargets, required=True, metadata={
+        "description": "the parts a rule may name (what cancellation left, pools included)"})
+    heuristics = fields.List(fields.Nested(HeuristicUsed), required=True, metadata={
+        "description": "the heuristics the result used, with their sources"})
+    where_to_cut = fields.Nested(WhereToCut, required=True, allow_none=True)
 
 
 class StoredRule(Schema):
@@ -260,6 +406,7 @@ class ComparisonSchema(Schema):
     design_a = fields.String(required=True)
     design_b = fields.String(required=True)
     claim = fields.String(required=True, validate=validate.OneOf(CLAIMS))
+    tolerance = fields.Float(required=True)
     rules = fields.List(fields.Nested(StoredRule), required=True)
     result = fields.Nested(ResultSchema, required=True, allow_none=True)
     stale = fields.Boolean(required=True)

@@ -20,14 +20,14 @@ from ..store.unit_of_work import UnitOfWork, retry_on_conflict
 from .compare import MAX_RULES, RuleError, compare, normalise_rules
 from .designs import parse_design
 from .factors import FactorError, load_factors
-from .heuristics import cancel_identical
+from .heuristics import TOLERANCE, cancel_identical
 from .inventory import PartialLci, enrich, footprint_estimate, partial_lci
 from .model import Board, Design, DesignFileError
 from .views import ComparisonSummaryView, ComparisonView, DesignSummaryView, DesignView
 
 __all__ = ["add_rule", "create_comparison", "create_design", "delete_design", "delete_rule", "design_view",
-           "edit_part", "export_comparison", "get_comparison", "get_design", "get_factors", "list_comparisons",
-           "list_designs", "run_comparison", "set_claim", "set_overrides", "update_rule"]
+           "edit_comparison", "edit_part", "export_comparison", "get_comparison", "get_design", "get_factors",
+           "list_comparisons", "list_designs", "run_comparison", "set_claim", "set_overrides", "update_rule"]
 
 EDITABLE = {"die_area_mm2": (0.0, 10_000.0), "node_nm": (1.0, 10_000.0), "mass_g": (0.0, 100_000.0),
             "carbon_kg": (0.0, 10_000.0)}
@@ -226,7 +226,8 @@ def list_comparisons(uow: UnitOfWork) -> list[ComparisonSummaryView]:
 
 def create_comparison(uow: UnitOfWork, a_id: str, b_id: str, claim: str = "both",
                       rules: list[dict[str, Any]] | None = None,
-                      start: Callable[[str], dict[str, Any]] | None = None) -> ComparisonView:
+                      start: Callable[[str], dict[str, Any]] | None = None,
+                      tolerance: float = TOLERANCE) -> ComparisonView:
     """A comparison of two stored designs with its claim and rules, stored only if every rule fits them.
 
     ``start(comparison_id)`` submits its job and returns the job's view. It runs after the commit — a worker must
@@ -237,8 +238,8 @@ def create_comparison(uow: UnitOfWork, a_id: str, b_id: str, claim: str = "both"
         _load(uow, b_id)
         named = _with_ids(rules or [])
         if named:
-            _check_rules(uow, a_id, b_id, named)
-        data = {"claim": claim, "rules": named, "result": None, "last_job": None}
+            _check_rules(uow, a_id, b_id, named, tolerance)
+        data = {"claim": claim, "tolerance": tolerance, "rules": named, "result": None, "last_job": None}
         rec = uow.lca_comparisons.add(data, design_a_id=a_id, design_b_id=b_id, stale=True)
         view = comparison_view(rec.id, rec.version, a_id, b_id, {**data, "stale": True})
         uow.commit()
@@ -289,40 +290,65 @@ def _lcis(uow: UnitOfWork, a_id: str, b_id: str) -> tuple[PartialLci, PartialLci
     return partial_lci(da, fdb), partial_lci(dbb, fdb)
 
 
-def _check_rules(uow: UnitOfWork, a_id: str, b_id: str, rules: list[dict[str, Any]]) -> None:
+def _tolerance(data: dict[str, Any]) -> float:
+    """The comparison's tolerance (comparisons stored before it was a setting have the default)."""
+    return float(data.get("tolerance", TOLERANCE))
+
+
+def _check_rules(uow: UnitOfWork, a_id: str, b_id: str, rules: list[dict[str, Any]],
+                 tolerance: float = TOLERANCE) -> None:
     la, lb = _lcis(uow, a_id, b_id)
-    left_a, left_b, cancelled = cancel_identical(la.parts, lb.parts)
+    # cancellation depends on the tolerance: a rule must name parts this comparison leaves
+    left_a, left_b, cancelled = cancel_identical(la.parts, lb.parts, tolerance)
     try:
         normalise_rules(rules, left_a, left_b, cancelled)
     except RuleError as exc:
         raise ValidationFailed(str(exc), errors={"rule": [str(exc)]}) from None
 
 
-def _edit_comparison(uow: UnitOfWork, cid: str, change: Callable[[dict[str, Any]], list[dict[str, Any]] | None]
-                     ) -> ComparisonView:
+def _edit_comparison(uow: UnitOfWork, cid: str, change: Callable[[dict[str, Any]], list[dict[str, Any]] | None],
+                     expected: int | None = None) -> ComparisonView:
     """One edit of a comparison in one unit of work: ``change(data)`` alters data in place and returns the rules
-    to check against the designs (None: nothing to check); the comparison becomes stale."""
-    with uow:
-        _, version, a_id, b_id, data = _load_comparison(uow, cid)
-        to_check = change(data)
-        if to_check:
-            _check_rules(uow, a_id, b_id, to_check)
-        data["stale"] = True
-        try:
-            version = _save_comparison(uow, cid, version, data)
-        except StaleDocument:
-            raise Conflict("the comparison was changed elsewhere meanwhile; reload it and try again") from None
-        view = comparison_view(cid, version, a_id, b_id, data)
-        uow.commit()
-    return view
+    to check against the designs (None: nothing to check); the comparison becomes stale.
+
+    ``expected``: the version the edit was made for — a stale tab's edit is a 409 naming the current version.
+    Without it the edit applies to the newest version, retried while another edit wins the race (ten tabs adding
+    different rules at once all land)."""
+
+    def use_case() -> ComparisonView:
+        with uow:
+            _, version, a_id, b_id, data = _load_comparison(uow, cid)
+            if expected is not None and expected != version:
+                raise Conflict(f"the comparison is at version {version}, not {expected}: it was changed in another "
+                               "tab or window meanwhile; reload it and make the change again",
+                               current_version=version)
+            to_check = change(data)
+            if to_check:
+                _check_rules(uow, a_id, b_id, to_check, _tolerance(data))
+            data["stale"] = True
+            try:
+                version = _save_comparison(uow, cid, version, data)
+            except StaleDocument:
+                if expected is not None:
+                    raise Conflict("the comparison was changed elsewhere meanwhile; reload it and try again",
+                                   current_version=version) from None
+                raise
+            view = comparison_view(cid, version, a_id, b_id, data)
+            uow.commit()
+        return view
+
+    return retry_on_conflict(use_case, "the comparison")
 
 
 def add_rule(uow: UnitOfWork, cid: str, rule: dict[str, Any]) -> ComparisonView:
+    rule = dict(rule)
+    expected = rule.pop("version", None)
+
     def change(data: dict[str, Any]) -> list[dict[str, Any]]:
         data["rules"] = _with_ids(data["rules"] + [rule])
         return data["rules"]
 
-    return _edit_comparison(uow, cid, change)
+    return _edit_comparison(uow, cid, change, expected)
 
 
 def _has_rule(data: dict[str, Any], rule_id: str) -> None:
@@ -331,27 +357,44 @@ def _has_rule(data: dict[str, Any], rule_id: str) -> None:
 
 
 def update_rule(uow: UnitOfWork, cid: str, rule_id: str, rule: dict[str, Any]) -> ComparisonView:
+    """Replace a rule; ``rule["version"]`` (the comparison's version the tab saw) makes a stale edit a 409."""
+    rule = dict(rule)
+    expected = rule.pop("version", None)
+
     def change(data: dict[str, Any]) -> list[dict[str, Any]]:
         _has_rule(data, rule_id)
         data["rules"] = [{**rule, "id": rule_id} if r["id"] == rule_id else r for r in data["rules"]]
         return data["rules"]
 
-    return _edit_comparison(uow, cid, change)
+    return _edit_comparison(uow, cid, change, expected)
 
 
-def delete_rule(uow: UnitOfWork, cid: str, rule_id: str) -> ComparisonView:
+def delete_rule(uow: UnitOfWork, cid: str, rule_id: str, expected: int | None = None) -> ComparisonView:
     def change(data: dict[str, Any]) -> None:
         _has_rule(data, rule_id)
         data["rules"] = [r for r in data["rules"] if r["id"] != rule_id]
 
-    return _edit_comparison(uow, cid, change)
+    return _edit_comparison(uow, cid, change, expected)
 
 
 def set_claim(uow: UnitOfWork, cid: str, claim: str) -> ComparisonView:
-    def change(data: dict[str, Any]) -> None:
-        data["claim"] = claim
+    return edit_comparison(uow, cid, {"claim": claim})
 
-    return _edit_comparison(uow, cid, change)
+
+def edit_comparison(uow: UnitOfWork, cid: str, changes: dict[str, Any]) -> ComparisonView:
+    """Change the claim and/or the tolerance (the rules are checked again: cancellation depends on it)."""
+    changes = dict(changes)
+    expected = changes.pop("version", None)
+
+    def change(data: dict[str, Any]) -> list[dict[str, Any]] | None:
+        if "claim" in changes:
+            data["claim"] = changes["claim"]
+        if "tolerance" in changes:
+            data["tolerance"] = float(changes["tolerance"])
+            return data["rules"] or None
+        return None
+
+    return _edit_comparison(uow, cid, change, expected)
 
 
 def run_comparison(uow: UnitOfWork, cid: str, progress: Callable[[float, str], None],
@@ -365,9 +408,10 @@ def run_comparison(uow: UnitOfWork, cid: str, progress: Callable[[float, str], N
     with uow:
         _, _, a_id, b_id, data = _load_comparison(uow, cid)
         la, lb = _lcis(uow, a_id, b_id)
+        fdb = _factors(uow)
     progress(0.4, f"comparing {len(la.parts)} parts of A with {len(lb.parts)} of B")
     try:
-        result = compare(la, lb, data["rules"], claim=data["claim"])
+        result = compare(la, lb, data["rules"], claim=data["claim"], tolerance=_tolerance(data), db=fdb)
     except RuleError as exc:
         from ..jobs.errors import JobInputError
 
@@ -378,7 +422,8 @@ def run_comparison(uow: UnitOfWork, cid: str, progress: Callable[[float, str], N
         with uow:
             _, version, _, _, fresh = _load_comparison(uow, cid)
             # a rule or claim edited meanwhile: keep the edit, and the result is stale for it
-            stale = fresh["rules"] != data["rules"] or fresh["claim"] != data["claim"]
+            stale = (fresh["rules"] != data["rules"] or fresh["claim"] != data["claim"]
+                     or _tolerance(fresh) != _tolerance(data))
             fresh.update(result=result.to_dict(), stale=stale, last_job=job_id)
             _save_comparison(uow, cid, version, fresh)
             uow.commit()
@@ -395,4 +440,11 @@ def export_comparison(uow: UnitOfWork, cid: str) -> dict[str, Any]:
         fdb = _factors(uow)
         return {"comparison": comp.to_dict(), "design_a": _design(uow, comp.design_a).to_dict(),
                 "design_b": _design(uow, comp.design_b).to_dict(), "factors_version": fdb["factors"]["version"],
-                "overrides": fdb["overrides"]}
+                "overrides": fdb["overrides"], "sources": _sources(fdb)}
+
+
+def _sources(fdb: dict[str, Any]) -> dict[str, str]:
+    """Every source the factor database and the package bounds cite, by key."""
+    out = dict(fdb["factors"].get("sources", {}))
+    out.update(fdb.get("packages", {}).get("sources", {}))
+    return out

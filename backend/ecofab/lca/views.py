@@ -48,6 +48,8 @@ class ComparisonView(View):
     design_a: str
     design_b: str
     claim: str
+    #: the comparison's size tolerance (heuristics.TOLERANCE unless set)
+    tolerance: float
     rules: list[dict[str, Any]]
     result: dict[str, Any] | None
     stale: bool
@@ -57,8 +59,11 @@ class ComparisonView(View):
 
     @classmethod
     def of(cls, rec_id: str, version: int, design_a: str, design_b: str, data: dict[str, Any]) -> ComparisonView:
+        from .heuristics import TOLERANCE
+
         return cls(id=rec_id, version=version, design_a=design_a, design_b=design_b, claim=data["claim"],
-                   rules=data["rules"], result=data.get("result"), stale=bool(data.get("stale", True)),
+                   tolerance=float(data.get("tolerance", TOLERANCE)), rules=data["rules"],
+                   result=data.get("result"), stale=bool(data.get("stale", True)),
                    last_job=data.get("last_job"))
 
     def to_dict(self) -> dict[str, Any]:
