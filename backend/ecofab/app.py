@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from flask import Flask
+from werkzeug.middleware.proxy_fix import ProxyFix
 
 from . import __version__
 from .api import accounts, files, frontend, health, jobs
@@ -17,6 +18,7 @@ from .api.json_limits import check_request
 from .api.openapi import OPENAPI_CONFIG, docs_assets
 from .api.problems import init_app as init_problems
 from .api.security import init_app as init_security
+from .api.uploads import ReadableBody
 from .config import load_settings
 from .hacks.api import bp as hacks_bp
 from .hacks.schemas import SearchResult, SolveResult
@@ -92,4 +94,11 @@ def create_app(config: Mapping[str, Any] | None = None, runtime: Runtime | None 
         api.spec.components.schema(name, schema=schema)
     app.register_blueprint(docs_assets)
     app.register_blueprint(frontend.bp)  # last: its catch-all route must not shadow the API
+    app.wsgi_app = ReadableBody(app.wsgi_app)  # type: ignore[method-assign]
+    if settings.trusted_proxies:
+        # only when declared: with no proxy in front, a client's own X-Forwarded-For would be believed and it could
+        # pose as any address to the sign-in limiter; n proxies: the n-th address from the right is the client's. Not
+        # X-Forwarded-Port: some proxies send 443, and a Host of name:443 would fail the Origin check of a write
+        n = settings.trusted_proxies
+        app.wsgi_app = ProxyFix(app.wsgi_app, x_for=n, x_proto=n, x_host=n)  # type: ignore[method-assign]
     return app

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import http
 import logging
+import traceback
 from collections.abc import Callable
 from typing import Any
 
@@ -83,17 +84,37 @@ class EcofabApi(Api):
         if status == 404 and not data and request.path.startswith("/api/"):
             body["detail"] = f"there is no API endpoint {request.path}; see /api/docs for the endpoints"
         if status == 413:
-            from .uploads import human_size
-
-            limit = current_app.extensions["ecofab"].settings.max_upload_bytes
-            body["detail"] = (f"The upload is larger than the {human_size(limit)} this server accepts. "
-                              "Send a smaller file, or raise ECOFAB_MAX_UPLOAD_BYTES.")
+            body["code"], body["detail"] = _too_large(error)
         headers = {}
         # werkzeug puts Allow on 405; keep it, as HTTP requires
         for key, value in error.get_headers():
             if key.lower() == "allow":
                 headers["Allow"] = value
         return problem_response(body, headers)
+
+
+def _too_large(error: HTTPException) -> tuple[str, str]:
+    """(code, detail) of a 413 that Werkzeug raised bare for one of three limits: the request's size, the number
+    of multipart parts, or the size of one form field kept in memory — each says what to change."""
+    from .uploads import human_size
+
+    # where it was raised tells which (the innermost frame): the part count is checked in the multipart decoder's
+    # next_event, a field's size where its data is buffered (the decoder's receive_data, the parser's parse); the
+    # request's size elsewhere (wsgi, the request)
+    frames = traceback.extract_tb(error.__traceback__)
+    where = frames[-1] if frames else None
+    source = where.filename.replace("\\", "/") if where else ""
+    if where is not None and where.name == "next_event" and source.endswith("sansio/multipart.py"):
+        parts = request.max_form_parts
+        return "too_many_parts", (f"The form has more than {parts} parts (fields and files); send at most "
+                                  f"{parts}, or the files in several requests.")
+    if source.endswith(("sansio/multipart.py", "/formparser.py")):
+        size = request.max_form_memory_size or 0
+        return "form_field_too_large", (f"A form field (not a file) is larger than {human_size(size)}; send large "
+                                        "content as a file part (with a filename).")
+    limit = current_app.extensions["ecofab"].settings.max_upload_bytes
+    return "request_entity_too_large", (f"The upload is larger than the {human_size(limit)} this server accepts. "
+                                        "Send a smaller file, or raise ECOFAB_MAX_UPLOAD_BYTES.")
 
 
 def _handle_api_error(error: ApiError) -> Response:

@@ -1,16 +1,19 @@
-"""Checking uploaded files before anything stores or parses them: presence, type, signature, size."""
+"""Checking uploaded files before anything stores or parses them: presence, type, signature, size; and a request
+body the server cannot read (a broken chunked encoding) answered as the client's error."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import PurePosixPath
+from typing import Any
 
 from werkzeug.datastructures import FileStorage
+from werkzeug.exceptions import BadRequest, HTTPException
 
 from ..errors import FileRejected, PayloadTooLarge, UnsupportedMediaType, ValidationFailed
 
-__all__ = ["FileType", "KNOWN_TYPES", "accepted_upload", "human_size"]
+__all__ = ["FileType", "KNOWN_TYPES", "ReadableBody", "accepted_upload", "human_size"]
 
 
 def human_size(n: float) -> str:
@@ -95,3 +98,53 @@ def _extension(name: str, allowed: Mapping[str, FileType]) -> str | None:
         if lower.endswith(ext):
             return ext
     return None
+
+
+class _GuardedInput:
+    """``wsgi.input`` whose read errors are the client's: a chunk size that is not hex, a missing terminator, a
+    body cut short. Each server raises its own exception for these (gunicorn ``InvalidChunkSize``, Werkzeug's dev
+    server ``OSError``), which reached the app as an unexpected error and a 500."""
+
+    def __init__(self, raw: Any) -> None:
+        self._raw = raw
+
+    def _guard(self, read: Callable[..., Any], *args: Any) -> Any:
+        try:
+            return read(*args)
+        except HTTPException:
+            raise
+        except Exception as exc:  # noqa: BLE001 — whatever the server's reader raises, the bytes came from the client
+            raise BadRequest(f"the request body could not be read ({exc or type(exc).__name__}): check its "
+                             "Content-Length or chunked Transfer-Encoding") from exc
+
+    def read(self, *args: Any) -> bytes:
+        return self._guard(self._raw.read, *args)
+
+    def readline(self, *args: Any) -> bytes:
+        return self._guard(self._raw.readline, *args)
+
+    def readlines(self, *args: Any) -> list[bytes]:
+        return self._guard(self._raw.readlines, *args)
+
+    def __iter__(self) -> Any:
+        return iter(lambda: self.readline(), b"")
+
+    def __getattr__(self, name: str) -> Any:
+        # what only some servers' inputs have (Werkzeug's readinto, which its LimitedStream prefers) is guarded too
+        attr = getattr(self._raw, name)
+        if name in ("readinto", "read1", "readinto1") and callable(attr):
+            return lambda *args: self._guard(attr, *args)
+        return attr
+
+
+class ReadableBody:
+    """WSGI middleware: the request body is read through :class:`_GuardedInput`, so a body the server cannot
+    decode is a 400 problem (through the app's HTTP error handler), not a 500."""
+
+    def __init__(self, app: Callable[..., Iterable[bytes]]) -> None:
+        self.app = app
+
+    def __call__(self, environ: dict[str, Any], start_response: Callable[..., Any]) -> Iterable[bytes]:
+        if "wsgi.input" in environ:
+            environ["wsgi.input"] = _GuardedInput(environ["wsgi.input"])
+        return self.app(environ, start_response)

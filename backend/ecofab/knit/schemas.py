@@ -15,7 +15,8 @@ from .defaults import DEFAULT_GAUGE, DEFAULT_METRES_PER_100G
 from .pattern.grading_limits import MAX_SIZES, MIN_SIZES, SIZE_CM
 from .pattern.sections import SECTION_KINDS
 
-__all__ = ["ANNOTATION_KEYS", "AnnotationsSchema", "DesignBody", "DesignResult", "FieldParams", "FieldResult",
+__all__ = ["ANNOTATION_KEYS", "MAX_LINE_POINTS", "AnnotationsSchema", "DesignBody", "DesignResult", "FieldParams",
+           "FieldResult", "KnitStrokeSchema",
            "FixtureMeshBody", "FixtureMeshResult", "GridBody", "GridResult", "KnitDesignBody", "KnitDesignSchema",
            "KnitDesignSummary", "KnitDesignUpdate", "KnitLayout", "LayoutJobResult", "LayoutParams", "MeshGeometry",
            "MeshSummary", "PatternParams", "PatternResult", "RulesBody", "RulesCheck", "TemplateBody",
@@ -23,6 +24,21 @@ __all__ = ["ANNOTATION_KEYS", "AnnotationsSchema", "DesignBody", "DesignResult",
 
 #: the keys of a rules document that reach the core
 ANNOTATION_KEYS = ("grid_cm", "rules", "strokes", "seams", "features", "symmetry")
+#: the most points of a drawn line: the core's ``knit.mesh.seams.MAX_SEAM_POINTS`` (not imported: it brings scipy
+#: into the web process at start; a test checks the two agree)
+MAX_LINE_POINTS = 2000
+
+
+class KnitStrokeSchema(Schema):
+    """A direction stroke drawn on the surface: its shape checked here, so ``{"points": "abc"}`` is a 422 naming
+    the field, not a check that says ok (or a job that fails later)."""
+
+    points = fields.List(fields.List(fields.Float(), validate=validate.Length(equal=3)), required=True,
+                         validate=validate.Length(min=2, max=MAX_LINE_POINTS),
+                         metadata={"description": "[[x, y, z], …] cm, on the surface"})
+    direction = fields.String(load_default="course", validate=validate.OneOf(("course", "wale")),
+                              metadata={"description": "the knitting direction along the stroke"})
+    hard = StrictBoolean(load_default=False, metadata={"description": "a constraint, not a preference"})
 
 
 class AnnotationsSchema(Schema):
@@ -31,9 +47,8 @@ class AnnotationsSchema(Schema):
     rules = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=200),
                         metadata={"description": '[{"rule": "C1"…"E6", "at": [x, y, z] cm, "spread_cm": 3, '
                                                  '"axis": [x, y, z]}]'})
-    strokes = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
-                          metadata={"description": '[{"points": [[x, y, z], …] cm, "direction": "course" or '
-                                                   '"wale", "hard": false}]'})
+    strokes = fields.List(fields.Nested(KnitStrokeSchema), load_default=list, validate=validate.Length(max=50),
+                          metadata={"description": "direction strokes"})
     seams = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
                         metadata={"description": '[{"points": [[x, y, z], …] cm, "closed": false}]: cut and sewn'})
     features = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),

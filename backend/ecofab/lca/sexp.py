@@ -11,7 +11,11 @@ from __future__ import annotations
 import re
 from typing import Any
 
-__all__ = ["SexpError", "Symbol", "read_board", "read_sexp"]
+__all__ = ["MAX_DEPTH", "SexpError", "Symbol", "read_board", "read_sexp"]
+
+#: the deepest nesting read: KiCad writes about 7 (a footprint's property's effects' font's size); a file nested
+#: 10⁶ deep took 8–15 s of a web thread before anything refused it
+MAX_DEPTH = 100
 
 
 class SexpError(ValueError):
@@ -65,6 +69,9 @@ def read_sexp(text: str) -> list[Any]:
     for k, tok in enumerate(tokens):
         c = tok[0]
         if c == "(":
+            if len(stack) > MAX_DEPTH:
+                raise SexpError(f"nested more than {MAX_DEPTH} deep at line {_line(text, tokens, k)} (a KiCad board "
+                                "is under 10 deep)")
             top = []
             stack.append(top)
         elif c == ")":
