@@ -45,7 +45,8 @@ class Runtime:
 def build_runtime(settings: Settings, registry: JobRegistry | None = None) -> Runtime:
     """Build everything a web or worker process needs. Connects lazily, on first use."""
     settings.data_dir.mkdir(parents=True, exist_ok=True)
-    rt = Runtime(settings=settings, db=Database(settings.database_url), blobs=BlobStore(settings.blob_dir),
+    rt = Runtime(settings=settings, db=Database(settings.database_url),
+                 blobs=BlobStore(settings.blob_dir, settings.upload_sweep_age_s),
                  registry=registry or build_registry(settings.debug), queue=JobQueue(settings.queue_url))
     rt.queue.bind(lambda job_id: execute_job(rt, job_id))
     return rt
