@@ -546,8 +546,8 @@ def compare(lci_a: PartialLci, lci_b: PartialLci, rules: list[dict[str, Any]] | 
                for side, left in (("a", left_a), ("b", left_b))}
     used_names = sorted({link["label"] for d in (ab, ba) if d for link in d.chosen_edges
                          if not link["label"].startswith("user rule")} | {c.heuristic for c in cancelled})
-    heuristics = [{"name": n, "source": HEURISTICS.get(n.split(" at ")[0] if n.startswith("header pins") else n,
-                                                       HEURISTICS.get("header pins", ""))} for n in used_names]
+    heuristics = [{"name": n, "source": HEURISTICS["header pins"] if n.startswith("header pins")
+                   else HEURISTICS.get(n, "")} for n in used_names]
     return ComparisonResult(verdict=verdict, sentence=sentence, claim=claim, a_over_b=ab, b_over_a=ba,
                             cancelled=cancelled, edges=edges, conflicts=conflicts, explanations=explanations,
                             coverage_b=cov_b, coverage_a=cov_a, seconds=time.perf_counter() - started,

@@ -18,7 +18,10 @@ __all__ = ["TOP_PARTS", "where_to_cut"]
 TOP_PARTS = 5
 #: the next smaller standard copper layer count
 FEWER_LAYERS = {2: 1, 4: 2, 6: 4, 8: 6, 10: 8, 12: 10}
-SMALL_PASSIVE = "0402"
+#: a chip passive one size smaller (a value made in one size is mostly made in the next smaller one; bulk and
+#: electrolytic bodies are not chip sizes and are left alone)
+SMALLER = {"2512": "2010", "2010": "1210", "1812": "1210", "1210": "1206", "1206": "0805", "0805": "0603",
+           "0603": "0402", "0402": "0201"}
 NOTE = ("ACT counts an IC's package as one amount whatever its size, and an IC's die does not shrink with its "
         "package: a smaller package of the same chip saves nothing in this model, so only the board's layers and the "
         "passives' sizes are listed as swaps.")
@@ -63,14 +66,14 @@ def _swaps(lci: PartialLci, db: dict[str, Any]) -> list[tuple[str, list[str], In
     if nonics:
         for key, n in sorted(nonics.passives.items()):
             cls, size = key.split(" ", 1)
-            table = db["factors"]["passive_g_per_piece"].get(cls, {})
-            if size == SMALL_PASSIVE or SMALL_PASSIVE not in table or key not in nonics.unit_cf:
+            smaller = SMALLER.get(size)
+            if smaller is None or key not in nonics.unit_cf or cls not in db["factors"]["passive_g_per_piece"]:
                 continue
-            small = passive_cf(db, cls, SMALL_PASSIVE)[0]
+            small = passive_cf(db, cls, smaller)[0]
             unit = nonics.unit_cf[key]
             saving = tuple(max(0.0, n * (unit[k] - small[k])) for k in range(3))
             if saving[1] > 0:
-                out.append((f"{n} × {cls} {size} as {SMALL_PASSIVE} (the same part in a smaller size)", ["NonICs"],
+                out.append((f"{n} × {cls} {size} as {smaller} (the same part one size smaller)", ["NonICs"],
                             saving))
     out.sort(key=lambda s: -s[2][1])
     return out

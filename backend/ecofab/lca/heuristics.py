@@ -50,7 +50,12 @@ HEURISTICS: dict[str, str] = {
     "die surplus": "ecofab: a larger die at the same or a more advanced node: the die-area difference at the "
                    "smaller chip's lowest per-area factor (ACT logic model) pays into the footprint sum",
     "die against a discrete": "ecofab: a discrete's die is at most its body",
-    "crystal package size": "ecofab: a module crystal known by its upper bound",
+    "crystal package size": "ecofab: same-class package size (seed heuristic 1 carried to crystals); a module crystal "
+                            "known by its upper bound",
+    "transistor package size": "ecofab: same-class package size (seed heuristic 1 carried to transistors)",
+    "connector package size": "ecofab: same-class package size (seed heuristic 1 carried to connectors)",
+    "electromechanical package size": "ecofab: same-class package size (seed heuristic 1 carried to switches and "
+                                      "relays)",
     "header pins": "ecofab: pin headers of one pitch by their summed pins",
     "package bound": "ecofab: an IC's die is no larger than its package body, and no smaller than its pins' bond pads "
                      "need (data/packages.json)",

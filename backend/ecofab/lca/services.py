@@ -32,6 +32,8 @@ __all__ = ["add_rule", "create_comparison", "create_design", "delete_design", "d
 EDITABLE = {"die_area_mm2": (0.0, 10_000.0), "node_nm": (1.0, 10_000.0), "mass_g": (0.0, 100_000.0),
             "carbon_kg": (0.0, 10_000.0)}
 OVERRIDES_ID = "default"
+#: tries of a version-less comparison edit before it is a 409 (ten concurrent adds of rules need up to ten)
+EDIT_ATTEMPTS = 40
 
 
 # --- factors (helpers run inside an open unit of work) ------------------------------------------------------
@@ -296,8 +298,15 @@ def _tolerance(data: dict[str, Any]) -> float:
 
 
 def _check_rules(uow: UnitOfWork, a_id: str, b_id: str, rules: list[dict[str, Any]],
-                 tolerance: float = TOLERANCE) -> None:
-    la, lb = _lcis(uow, a_id, b_id)
+                 tolerance: float = TOLERANCE, cache: dict[str, Any] | None = None) -> None:
+    """Raise ValidationFailed unless ``rules`` fit the designs. ``cache`` keeps the two inventories across the
+    retries of one edit (building them is most of the check's time, and they do not change with the comparison)."""
+    if cache is not None and cache.get("ids") == (a_id, b_id):
+        la, lb = cache["lcis"]
+    else:
+        la, lb = _lcis(uow, a_id, b_id)
+        if cache is not None:
+            cache.update(ids=(a_id, b_id), lcis=(la, lb))
     # cancellation depends on the tolerance: a rule must name parts this comparison leaves
     left_a, left_b, cancelled = cancel_identical(la.parts, lb.parts, tolerance)
     try:
@@ -315,6 +324,8 @@ def _edit_comparison(uow: UnitOfWork, cid: str, change: Callable[[dict[str, Any]
     Without it the edit applies to the newest version, retried while another edit wins the race (ten tabs adding
     different rules at once all land)."""
 
+    cache: dict[str, Any] = {}
+
     def use_case() -> ComparisonView:
         with uow:
             _, version, a_id, b_id, data = _load_comparison(uow, cid)
@@ -324,7 +335,7 @@ def _edit_comparison(uow: UnitOfWork, cid: str, change: Callable[[dict[str, Any]
                                current_version=version)
             to_check = change(data)
             if to_check:
-                _check_rules(uow, a_id, b_id, to_check, _tolerance(data))
+                _check_rules(uow, a_id, b_id, to_check, _tolerance(data), cache)
             data["stale"] = True
             try:
                 version = _save_comparison(uow, cid, version, data)
@@ -337,7 +348,9 @@ def _edit_comparison(uow: UnitOfWork, cid: str, change: Callable[[dict[str, Any]
             uow.commit()
         return view
 
-    return retry_on_conflict(use_case, "the comparison")
+    # each attempt after the first is a read, a check against the kept inventories and a write (milliseconds), so
+    # many racers (tabs or scripts adding rules at once) can all be given their turn
+    return retry_on_conflict(use_case, "the comparison", attempts=EDIT_ATTEMPTS)
 
 
 def add_rule(uow: UnitOfWork, cid: str, rule: dict[str, Any]) -> ComparisonView:

@@ -1,0 +1,274 @@
+"""Issue 37's reasoning, each heuristic on a hand-made inventory whose figures are worked out here: the bare-board
+surplus, pooled passives, the die surplus, the package bound for ICs of unknown die or node, the same part family
+by stem; rules that say whether the proof used them and why not; the tolerance as a setting."""
+
+import pytest
+
+from ecofab.lca.compare import compare
+from ecofab.lca.factors import load_factors
+from ecofab.lca.heuristics import HEURISTICS, TOLERANCE, part_stem
+from ecofab.lca.inventory import LciPart, PartialLci, enrich, partial_lci
+from ecofab.lca.model import Board, Component, Design
+
+
+def inv(name, *parts):
+    return PartialLci(name, list(parts))
+
+
+def board(area, layers, cf):
+    return LciPart("Board", "board", "Board", "board", attrs={"area_mm2": area, "copper_layers": layers}, cf=cf)
+
+
+def part(pid, cls="ic", cf=None, body=None, **attrs):
+    return LciPart(pid, "component", attrs.pop("name", pid), cls, attrs=attrs, cf=cf, body_area_mm2=body,
+                   package_norm=attrs.pop("package", ""))
+
+
+# --- bare-board surplus ------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("b_high, proved", [(0.0007, True), (0.0009, False)])
+def test_the_larger_bare_board_pays_for_other_parts_with_its_surplus(b_high, proved):
+    # A: 2000 mm² × 2 layers, low end 2 g (1 g per 2000 mm²·layer... 5e-7 kg per mm²·layer); B: 1000 mm² × 2,
+    # low end 0.8 g (4e-7). At the lower of the two per-layer factors A's extra 2000 mm²·layer is worth at least
+    # 2000 × 4e-7 = 0.8 g: enough for B's U1 at 0.7 g (its high end), not at 0.9 g
+    a = inv("A", board(2000.0, 2, (0.002, 0.01, 0.05)))
+    b = inv("B", board(1000.0, 2, (0.0008, 0.004, 0.02)), part("U1", cf=(0.0001, 0.0004, b_high)))
+    r = compare(a, b, claim="A>B")
+    edge = next(e for e in r.edges if e.heuristic == "board size")
+    assert edge.balance_kg == pytest.approx(0.0008)
+    assert "bare-board surplus" in edge.reason
+    assert r.a_over_b.proven is proved
+    if proved:
+        assert r.a_over_b.cf_y == ["U1"] and r.a_over_b.cf_sums[0] == pytest.approx(0.0008)
+
+
+# --- pooled passives -----------------------------------------------------------------------------------------------
+
+def nonics(passives, units):
+    return LciPart("NonICs", "nonics", "NonICs", "passives", passives=passives, unit_cf=units,
+                   cf=tuple(sum(n * units[k][i] for k, n in passives.items()) for i in range(3)))
+
+
+R0603, R0402, C0402 = (6e-5, 1.2e-4, 2.4e-4), (2e-5, 4e-5, 8e-5), (7e-5, 1.5e-4, 3e-4)
+
+
+@pytest.mark.parametrize("u1_low, proved", [(3.0e-4, True), (2.9e-4, False)])
+def test_passives_left_after_size_matching_are_paid_for_in_the_footprint_sum(u1_low, proved):
+    # B's two 0402 resistors take A's two 0603 resistors (same type, larger); B's 0402 capacitor has no partner on
+    # A: it is a deficit of its high end, 0.3 g, which A's U1 must pay (its low end). Paying for B's whole NonICs
+    # instead would need 2 × 0.08 + 0.3 = 0.46 g against A's NonICs 0.12 g + U1: not enough at 0.3 g
+    a = inv("A", nonics({"resistor 0603": 2}, {"resistor 0603": R0603}), part("U1", cf=(u1_low, 1e-3, 2e-3)))
+    b = inv("B", nonics({"resistor 0402": 2, "capacitor 0402": 1}, {"resistor 0402": R0402, "capacitor 0402": C0402}))
+    r = compare(a, b, claim="A>B")
+    pooled = next(e for e in r.edges if e.heuristic == "pooled passives" and e.direction > 0)
+    assert pooled.balance_kg == pytest.approx(-3e-4)
+    assert "1 × capacitor 0402" in pooled.reason
+    assert r.a_over_b.proven is proved
+
+
+def test_a_pool_nonics_with_nothing_left_over_is_the_papers_dominance_with_its_surplus():
+    # A's 0603 resistors cover B's 0402 ones piece by piece; A's third 0603 is a surplus of its low end
+    a = inv("A", nonics({"resistor 0603": 3}, {"resistor 0603": R0603}))
+    b = inv("B", nonics({"resistor 0402": 2}, {"resistor 0402": R0402}))
+    r = compare(a, b)
+    edge = next(e for e in r.edges if e.direction > 0)
+    assert edge.heuristic == "passive package size" and edge.balance_kg == pytest.approx(6e-5)
+    assert r.verdict == "A>B"
+
+
+# --- die surplus ---------------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("rest_high, proved", [(0.04, True), (0.041, False)])
+def test_a_larger_die_at_the_same_node_pays_its_extra_area(rest_high, proved):
+    # 20 against 10 mm² at 90 nm: the 10 mm² more are worth at least 10 × 4 g/mm² (the smaller chip's low end per
+    # mm²) = 40 g, which pays for B's module rest up to 40 g
+    u1 = part("U1", die_area_mm2=20.0, node_nm=90)
+    u9 = part("U9", die_area_mm2=10.0, node_nm=90)
+    u9.die_kg_per_mm2 = (0.004, 0.04)
+    rest = LciPart("M1.rest", "component", "rest", "module rest", cf=(0.0, rest_high / 2, rest_high))
+    r = compare(inv("A", u1), inv("B", u9, rest), claim="A>B")
+    edge = next(e for e in r.edges if e.heuristic == "die size")
+    assert edge.balance_kg == pytest.approx(0.04) and "die surplus" in edge.reason
+    assert r.a_over_b.proven is proved
+
+
+def test_no_die_surplus_when_the_larger_die_is_at_an_older_node():
+    u1 = part("U1", die_area_mm2=20.0, node_nm=180)
+    u9 = part("U9", die_area_mm2=10.0, node_nm=180)
+    u9.die_kg_per_mm2 = (0.004, 0.04)
+    u9.attrs["node_nm"] = 90  # the smaller chip is the more advanced: node and die disagree, a conflict
+    r = compare(inv("A", u1), inv("B", u9))
+    assert not any(e.balance_kg for e in r.edges) and r.conflicts
+
+
+# --- the package bound ---------------------------------------------------------------------------------------------
+
+# ACT's values from data/factors.json, written out: the legacy low end per cm² is (CI 301 × EPA 0.9 + GPA99 100 +
+# MPA 500) / yield 0.95 × 0.5; the high end of an unknown node the 3 nm one, (725 × 3.25 + 470 + 500) / 0.8
+LOW_PER_MM2 = (301 * 0.9 + 100 + 500) / 0.95 * 0.5 / 100 / 1000
+HIGH_PER_MM2 = (725 * 3.25 + 470 + 500) / 0.8 / 100 / 1000
+PKG_LOW, PKG_HIGH = 0.075, 0.3
+
+
+def lci_of(*components):
+    db = load_factors()
+    d = Design("t", "bom", Board(10, 10, 100, 2), list(components))
+    return partial_lci(enrich(d, db), db)
+
+
+def test_an_ic_of_unknown_node_gets_a_wide_footprint_bounded_by_its_package_and_pins():
+    # a 7 × 7 mm QFN-48 with its thermal pad (49 pads), no node: the die is at most the 49 mm² body and at least
+    # what half its pads need as 35 µm bond pads along the die's edge: (49 × 0.5 × 0.035 / 4)² mm²
+    u1 = Component("U1", value="XYZ123", package="QFN-48", package_norm="QFN-48 7x7", pad_count=49,
+                   body_mm=(7.0, 7.0), cls="ic")
+    p = lci_of(u1).get("U1")
+    die_lo = (49 * 0.5 * 0.035 / 4) ** 2
+    assert p.estimate and p.cf[0] == pytest.approx(die_lo * LOW_PER_MM2 + PKG_LOW)
+    assert p.cf[2] == pytest.approx(49.0 * HIGH_PER_MM2 + PKG_HIGH)
+    assert "estimate" in p.derivation and "node unknown" in p.derivation
+    assert sorted(p.missing) == ["node_nm"]
+
+
+def test_an_ic_named_only_by_its_package_takes_the_familys_largest_body():
+    # a BOM's SOIC-8: the longest SOIC-8 is (8 / 2 + 1) × 1.27 mm pitch + 2 × 1 mm edge = 8.35 mm by 7.5 mm wide
+    u2 = Component("U2", value="ABC77", package="SOIC-8", package_norm="SOIC-8", pad_count=0, cls="ic")
+    p = lci_of(u2).get("U2")
+    assert p.estimate and p.cf[2] == pytest.approx(8.35 * 7.5 * HIGH_PER_MM2 + PKG_HIGH)
+    assert p.cf[0] == pytest.approx((8 * 0.5 * 0.035 / 4) ** 2 * LOW_PER_MM2 + PKG_LOW)
+
+
+def test_a_free_ic_of_unknown_node_pays_at_its_low_end_in_the_footprint_sum():
+    # A's spare LDO pays for B's module rest (up to 70 g) with its package's low end, 75 g, and more
+    ldo = Component("U5", value="LDO9", package="SOT-23-5", package_norm="SOT-23-5", pad_count=5,
+                    body_mm=(2.9, 1.6), cls="ic")
+    a = lci_of(ldo)
+    a.parts = [p for p in a.parts if p.id != "Board"]
+    rest = LciPart("M1.rest", "component", "rest", "module rest", cf=(0.0, 0.035, 0.07))
+    r = compare(a, inv("B", rest), claim="A>B")
+    assert r.a_over_b.proven and r.a_over_b.cf_x == ["U5"]
+
+
+# --- the same part family ------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("x, y, same", [
+    ("ATMEGA328P-AU", "ATMEGA328P-MU", True),   # TQFP and QFN of one die
+    ("LM1117-3.3", "LM1117-5.0", True),         # output voltages of one regulator
+    ("ATMEGA32U4-AU", "ATMEGA328P-AU", False),  # two chips
+    ("10k", "10k", False),                      # a value is no part number
+])
+def test_ics_of_one_part_family_cancel_by_their_stem(x, y, same):
+    a = LciPart("U1", "component", x, "ic", package_norm="TQFP-32 7x7", labels=(x,))
+    b = LciPart("U7", "component", y, "ic", package_norm="QFN-32 5x5", labels=(y,))
+    r = compare(inv("A", a), inv("B", b))
+    assert ([c.heuristic for c in r.cancelled] == ["same family"]) is same
+    assert part_stem("ATmega328P-AU") == "ATMEGA328P" and part_stem("10k") == ""
+
+
+def test_discretes_of_one_family_in_other_packages_do_not_cancel():
+    a = LciPart("Q1", "component", "BSS138-7-F", "transistor", body_area_mm2=2.9, labels=("BSS138-7-F",))
+    b = LciPart("Q1", "component", "BSS138", "transistor", body_area_mm2=6.0, labels=("BSS138",))
+    assert not compare(inv("A", a), inv("B", b)).cancelled
+
+
+def test_every_heuristic_a_result_names_has_a_source():
+    from tests.lca.helpers import LEONARDO, UNO_WIFI, lci
+
+    r = compare(lci(UNO_WIFI), lci(LEONARDO))
+    assert r.heuristics and all(h["source"] for h in r.heuristics)
+    assert {h["name"] for h in r.heuristics} <= set(HEURISTICS) | {n for n in (h["name"] for h in r.heuristics)
+                                                                     if n.startswith("header pins")}
+
+
+# --- rules: used, or why not ---------------------------------------------------------------------------------------
+
+def status(r, rid, direction=None):
+    rule = next(x for x in r.rules if x["id"] == rid)
+    return (rule["directions"][direction] if direction else rule)["status"]
+
+
+def test_a_rule_the_proof_needs_is_used():
+    a = inv("A", part("J1", "connector"))
+    b = inv("B", part("Q1", "transistor"))
+    r = compare(a, b, [{"id": "r", "a": [{"part": "J1"}], "b": [{"part": "Q1"}]}])
+    assert r.verdict == "A>B" and r.rules[0]["used"] and status(r, "r") == "used" and r.rules[0]["reason"] is None
+
+
+def test_a_rule_whose_parts_the_heuristics_cover_is_already_matched():
+    # U9 is covered by U1's larger die and J9 by J1's larger body; J1 spent on U9 would strand J9
+    a = inv("A", part("U1", die_area_mm2=30.0), part("J1", "connector", body=50.0))
+    b = inv("B", part("U9", die_area_mm2=10.0), part("J9", "connector", body=20.0))
+    r = compare(a, b, [{"id": "r", "a": [{"part": "J1"}], "b": [{"part": "U9"}]}], claim="A>B")
+    assert r.verdict == "A>B" and not r.rules[0]["used"]
+    assert status(r, "r") == "already matched" and "B's U9 by die size" in r.rules[0]["reason"]
+
+
+def test_a_rule_against_a_heuristic_is_left_out_and_says_so():
+    # the rule claims A's U1 >= B's U9, but U9's die is three times U1's
+    a = inv("A", part("U1", die_area_mm2=10.0))
+    b = inv("B", part("U9", die_area_mm2=30.0))
+    r = compare(a, b, [{"id": "r", "a": [{"part": "U1"}], "b": [{"part": "U9"}], "op": ">="}])
+    assert r.verdict == "B>A"
+    assert status(r, "r", "a_over_b") == "contradicts a heuristic" and not r.rules[0]["directions"]["a_over_b"]["used"]
+    assert "B's U9's die (30.00 mm²) is more than 10% larger" in r.rules[0]["directions"]["a_over_b"]["reason"]
+    assert not r.a_over_b.proven
+
+
+def test_an_equal_rule_outside_the_tolerance_holds_only_the_other_way():
+    a = inv("A", part("U1", die_area_mm2=10.0))
+    b = inv("B", part("U9", die_area_mm2=30.0))
+    r = compare(a, b, [{"id": "r", "a": [{"part": "U1"}], "b": [{"part": "U9"}], "op": "="}])
+    assert status(r, "r", "a_over_b") == "outside tolerance"
+    assert r.verdict == "B>A"  # not "equal": the '=' did not make U1 cover U9
+
+
+def test_a_rule_of_the_other_direction_and_one_whose_part_is_spent():
+    a = inv("A", part("JH", "connector", package="header 1x20 P2.54", body=129.0))
+    b = inv("B", part("J1", "connector", package="header 1x8 P2.54", body=51.6),
+            part("J2", "connector", package="header 1x8 P2.54", body=51.6), part("Q9", "transistor", body=3.0))
+    rules = [{"id": "spent", "a": [{"part": "JH"}], "b": [{"part": "Q9"}]},
+             {"id": "back", "a": [{"part": "JH"}], "b": [{"part": "J1"}], "op": "<="}]
+    r = compare(a, b, rules, claim="A>B")
+    # the 20 header pins pay for B's 8 + 8 (two parts); JH on Q9 would cover one
+    assert status(r, "spent") == "parts used elsewhere" and "header pins at 2.54 mm" in r.rules[0]["reason"]
+    assert status(r, "back") == "other direction"
+    assert r.rules[1]["directions"]["b_over_a"]["status"] == "not asked"
+
+
+def test_a_rule_may_take_what_is_left_of_a_nonics_pool_after_cancellation():
+    # issue 37: the page's "settle this" on B's pooled non-ICs: NonICs is cancelled in part (two 0402 resistors on
+    # both), and what is left of it can be named in a rule
+    a = inv("A", nonics({"resistor 0402": 2}, {"resistor 0402": R0402}), part("U1", die_area_mm2=5.0))
+    b = inv("B", nonics({"resistor 0402": 2, "capacitor 0402": 4}, {"resistor 0402": R0402, "capacitor 0402": C0402}))
+    r0 = compare(a, b, claim="A>B")
+    assert "NonICs" in r0.a_over_b.unmatched_y
+    assert any(t["part"] == "NonICs" and t["pooled"] and t["quantity"] == 4 for t in r0.rule_targets["b"])
+    r = compare(a, b, [{"id": "pool", "a": [{"part": "U1"}], "b": [{"part": "NonICs"}]}], claim="A>B")
+    assert r.verdict == "A>B" and r.rules[0]["used"]
+
+
+# --- the tolerance -------------------------------------------------------------------------------------------------
+
+def test_a_larger_tolerance_covers_fewer_parts():
+    # A's three 10 mm² dies against B's 9.8, 9.3 and 8.5: "more than tol larger" holds for 9.3 and 8.5 at 5 %
+    # (10 > 9.765, 10 > 8.925), for 8.5 only at 10 % (9.35; not 10.23), for none at 20 % (10.2)
+    a = inv("A", *(part(f"U{k}", die_area_mm2=10.0) for k in (1, 2, 3)))
+    b = inv("B", *(part(f"V{k}", die_area_mm2=d) for k, d in ((1, 9.8), (2, 9.3), (3, 8.5))))
+    cover = {tol: compare(a, b, claim="A>B", tolerance=tol).coverage_b for tol in (0.05, 0.10, 0.20)}
+    assert cover == {0.05: pytest.approx(2 / 3), 0.10: pytest.approx(1 / 3), 0.20: 0.0}
+    assert compare(a, b).tolerance == TOLERANCE == 0.10
+    with pytest.raises(ValueError, match="tolerance"):
+        compare(a, b, tolerance=0.9)
+
+
+def test_the_counts_say_how_the_inventory_became_the_compared_parts():
+    from tests.lca.helpers import LEONARDO, UNO_WIFI, design, lci
+
+    r = compare(lci(UNO_WIFI), lci(LEONARDO))
+    b = r.counts["b"]
+    inventory = len(design(LEONARDO).parts)
+    assert b["inventory"] == inventory and b["parts"] == len(lci(LEONARDO).parts)
+    assert b["left"] == b["parts"] - b["cancelled"] and b["covered"] == len(r.a_over_b.covered)
+    assert f"{inventory} parts in the inventory" in b["sentence"] and "passives pooled" in b["sentence"]
+    # the per-part table has every compared part, each with its status
+    assert [row["part"] for row in r.parts["b"]] == [p.id for p in lci(LEONARDO).parts]
+    assert {row["status"] for row in r.parts["b"]} <= {"cancelled", "covered"}
