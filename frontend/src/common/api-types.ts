@@ -73,7 +73,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        /** Sign out: the session cookie is cleared. */
+        /** Sign out: the session ends on the server (a copy of its cookie no longer works) and the cookie is cleared. */
         post: {
             parameters: {
                 query?: never;
@@ -145,7 +145,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        /** Change your password: sessions made before are signed out, this one stays. */
+        /** Change your password: your other sessions end and every API token of yours is revoked; this session stays. */
         post: {
             parameters: {
                 query?: never;
@@ -200,7 +200,28 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get?: never;
+        /** Your personal API tokens (never the tokens themselves): id, label, when made and last used. */
+        get: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path?: never;
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["TokenInfo"][];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
         put?: never;
         /** A personal API token for scripts and the CLI (shown once). */
         post: {
@@ -230,6 +251,54 @@ export interface paths {
             };
         };
         delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/auth/tokens/{token_id}": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                token_id: string;
+            };
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        post?: never;
+        /** Revoke one of your tokens: a request signed with it is a 401 from now on. */
+        delete: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    token_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody?: never;
+            responses: {
+                /** @description No Content */
+                204: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content?: never;
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
         options?: never;
         head?: never;
         patch?: never;
@@ -1428,7 +1497,10 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        /** Version, database and queue reachability, live workers and job counts. */
+        /**
+         * Version, database and queue reachability, live workers, and job counts: the caller's own (every user's for
+         *     an admin; none before sign-in).
+         */
         get: {
             parameters: {
                 query?: never;
@@ -1508,7 +1580,10 @@ export interface paths {
         };
         put?: never;
         post?: never;
-        /** Cancel: a queued job is cancelled at once, a running one at its next progress report. */
+        /**
+         * Cancel: a queued job is cancelled at once; a running one within about a second (its worker ends the
+         *     job's process).
+         */
         delete: {
             parameters: {
                 query?: never;
@@ -3324,7 +3399,10 @@ export interface paths {
         delete?: never;
         options?: never;
         head?: never;
-        /** Change the claim to test (A>B, B>A, or both = decide). */
+        /**
+         * Change the claim to test (A>B, B>A, or both = decide) and/or the size tolerance; with ``version``, a stale
+         *     edit is a 409.
+         */
         patch: {
             parameters: {
                 query?: never;
@@ -3438,7 +3516,10 @@ export interface paths {
             };
             cookie?: never;
         };
-        /** A one-page PDF report: verdict, designs, footprints, rules, unmatched parts. */
+        /**
+         * A PDF report for any claim and verdict: both boards, the verdict, the proof's pairs, the rules (used or
+         *     why not), what would settle an undecided result, where to cut, the per-part table and the sources.
+         */
         get: {
             parameters: {
                 query?: never;
@@ -3532,7 +3613,7 @@ export interface paths {
             };
             requestBody: {
                 content: {
-                    "application/json": components["schemas"]["Rule"];
+                    "application/json": components["schemas"]["RuleEdit"];
                 };
             };
             responses: {
@@ -3592,7 +3673,7 @@ export interface paths {
             cookie?: never;
         };
         get?: never;
-        /** Replace a rule. */
+        /** Replace a rule; with ``version`` (the comparison's, as the tab saw it) a stale edit is a 409. */
         put: {
             parameters: {
                 query?: never;
@@ -3605,7 +3686,7 @@ export interface paths {
             };
             requestBody: {
                 content: {
-                    "application/json": components["schemas"]["Rule"];
+                    "application/json": components["schemas"]["RuleEdit"];
                 };
             };
             responses: {
@@ -6467,6 +6548,8 @@ export interface components {
             size: number[];
         };
         ChosenEdge: {
+            /** @description what the link pays into the footprint sum (a surplus > 0) or takes from it (a deficit < 0) */
+            balance_kg: number;
             label: string;
             reason: string;
             /** @description parts of the larger side */
@@ -6494,6 +6577,7 @@ export interface components {
             result: components["schemas"]["Result"] | null;
             rules: components["schemas"]["StoredRule"][];
             stale: boolean;
+            tolerance: number;
             version: number;
         };
         ComparisonCreate: {
@@ -6506,10 +6590,19 @@ export interface components {
             design_a: string;
             design_b: string;
             rules?: components["schemas"]["Rule"][];
+            /**
+             * @description relative size difference below which two parts count as the same size (default 0.1, at most 0.5)
+             * @default 0.1
+             */
+            tolerance?: number;
         };
         ComparisonEdit: {
             /** @enum {string} */
-            claim: "A>B" | "B>A" | "both";
+            claim?: "A>B" | "B>A" | "both";
+            /** @description relative size difference below which two parts count as the same size (default 0.1, at most 0.5) */
+            tolerance?: number;
+            /** @description the comparison's version the edit was made for (409 if it changed since) */
+            version?: number;
         };
         ComparisonSummary: {
             claim: string;
@@ -6566,6 +6659,10 @@ export interface components {
             /** @description kinds of primitive that connect, each pair sorted by name */
             pairs: string[][];
         };
+        Counts: {
+            a: components["schemas"]["SideCounts"];
+            b: components["schemas"]["SideCounts"];
+        };
         Design: {
             board: components["schemas"]["Board"];
             components: components["schemas"]["Component"][];
@@ -6615,7 +6712,7 @@ export interface components {
             severity: "error" | "warning";
         };
         Direction: {
-            /** @description [x, y] */
+            /** @description [x, y]: the larger side's footprints at their low ends plus the used links' balances, the other side's at their high ends */
             cf_sums_kg: number[];
             cf_x: string[];
             cf_y: string[];
@@ -6648,6 +6745,8 @@ export interface components {
         Edge: {
             a: string;
             b: string;
+            /** @description a lower bound on the larger part's footprint minus the smaller's, paid into the footprint sum when used (0: only 'at least as large') */
+            balance_kg: number;
             /** @enum {string} */
             direction: "A>B" | "B>A";
             heuristic: string;
@@ -6809,10 +6908,8 @@ export interface components {
             seams?: {
                 [key: string]: unknown;
             }[];
-            /** @description [{"points": [[x, y, z], …] cm, "direction": "course" or "wale", "hard": false}] */
-            strokes?: {
-                [key: string]: unknown;
-            }[];
+            /** @description direction strokes */
+            strokes?: components["schemas"]["KnitStroke"][];
             /**
              * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
              * @default null
@@ -6939,6 +7036,10 @@ export interface components {
             quads: number;
             /** @description what to change (a seam, a rule) */
             suggestion: string;
+        };
+        HeuristicUsed: {
+            name: string;
+            source: string;
         };
         InstructionsView: {
             finished: string[];
@@ -7109,6 +7210,21 @@ export interface components {
             /** @description the menu's name, in a knitter's words */
             title: string;
         };
+        KnitStroke: {
+            /**
+             * @description the knitting direction along the stroke
+             * @default course
+             * @enum {string}
+             */
+            direction?: "course" | "wale";
+            /**
+             * @description a constraint, not a preference
+             * @default false
+             */
+            hard?: boolean;
+            /** @description [[x, y, z], …] cm, on the surface */
+            points: number[][];
+        };
         KnitoutView: {
             /** @description what the machine refused */
             error: string | null;
@@ -7179,10 +7295,8 @@ export interface components {
             seams?: {
                 [key: string]: unknown;
             }[];
-            /** @description [{"points": [[x, y, z], …] cm, "direction": "course" or "wale", "hard": false}] */
-            strokes?: {
-                [key: string]: unknown;
-            }[];
+            /** @description direction strokes */
+            strokes?: components["schemas"]["KnitStroke"][];
             /**
              * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
              * @default null
@@ -7203,6 +7317,26 @@ export interface components {
             /** @description the same edges seen from there */
             twin: number | null;
         };
+        LcaDominantPart: {
+            /** @description its footprint, kg CO2e [low, central, high] */
+            cf_kg: number[];
+            cls: string;
+            estimate: boolean;
+            name: string;
+            part: string;
+            quantity: number;
+            /** @description of the design's central total */
+            share: number;
+        };
+        LcaSwap: {
+            closes_gap: boolean;
+            /** @description central savings so far, this one included */
+            cumulative_kg: number;
+            parts: string[];
+            /** @description saved, kg CO2e [low, central, high] */
+            saving_kg: number[];
+            what: string;
+        };
         LciPart: {
             attrs: {
                 [key: string]: unknown;
@@ -7212,6 +7346,8 @@ export interface components {
             cf_kg: number[] | null;
             cls: string;
             derivation: string;
+            /** @description cf_kg is a wide estimate (an IC of unknown die or node, bounded by its package and pins) */
+            estimate: boolean;
             /** @description Board, NonICs, or a reference */
             id: string;
             inferred: string[];
@@ -7226,6 +7362,8 @@ export interface components {
             passives: {
                 [key: string]: number;
             };
+            /** @description pieces it stands for (NonICs: its passives) */
+            quantity: number;
         };
         LimitsView: {
             default_seam_allowance_in: number;
@@ -7360,9 +7498,19 @@ export interface components {
         NormalisedRule: {
             a: string[];
             b: string[];
+            directions: components["schemas"]["RuleDirections"];
             id: string;
             note: string;
             op: string;
+            /** @description a sentence (null when used) */
+            reason: string | null;
+            /**
+             * @description used, or why not: already matched, outside tolerance, contradicts a heuristic, parts used elsewhere, other direction, not asked
+             * @enum {string}
+             */
+            status: "used" | "already matched" | "outside tolerance" | "contradicts a heuristic" | "parts used elsewhere" | "other direction" | "not asked";
+            /** @description the verdict's proof used it */
+            used: boolean;
         };
         ObjectMesh: {
             /** @description (m, 3) vertex indices, m ≤ 4000 */
@@ -7535,6 +7683,25 @@ export interface components {
             position_mm: number[];
             /** @description XYZ Euler */
             rotation_deg: number[];
+        };
+        PartRow: {
+            /** @description the heuristic, rule or sum that matched it */
+            by: string;
+            /** @description its footprint (null: none), kg CO2e [low, central, high] */
+            cf_kg: number[] | null;
+            cls: string;
+            estimate: boolean;
+            kind: string;
+            name: string;
+            part: string;
+            quantity: number;
+            source: string;
+            /** @enum {string} */
+            status: "cancelled" | "used" | "covered" | "not needed" | "unmatched" | "not compared";
+        };
+        PartRows: {
+            a: components["schemas"]["PartRow"][];
+            b: components["schemas"]["PartRow"][];
         };
         PasswordChange: {
             current: string;
@@ -7783,20 +7950,30 @@ export interface components {
             cancelled: components["schemas"]["Pair"][];
             claim: string;
             conflicts: components["schemas"]["Conflict"][];
+            /** @description how the inventories became the parts the coverage counts */
+            counts: components["schemas"]["Counts"];
             /** @description share of A covered for B > A; null when not asked (claim A>B) */
             coverage_a: number | null;
             /** @description share of B covered for A > B; null when not asked (claim B>A) */
             coverage_b: number | null;
             edges: components["schemas"]["Edge"][];
             explanations: components["schemas"]["Explanations"];
+            /** @description the heuristics the result used, with their sources */
+            heuristics: components["schemas"]["HeuristicUsed"][];
+            /** @description per part: class, quantity, interval, source and what the proof did with it */
+            parts: components["schemas"]["PartRows"];
+            /** @description the parts a rule may name (what cancellation left, pools included) */
+            rule_targets: components["schemas"]["RuleTargets"];
             rules: components["schemas"]["NormalisedRule"][];
             seconds: number;
             sentence: string;
             solver: string;
+            tolerance: number;
             unmatched_a: string[];
             unmatched_b: string[];
             /** @enum {string} */
             verdict: "A>B" | "B>A" | "equal" | "undecided";
+            where_to_cut: components["schemas"]["WhereToCut"] | null;
         };
         ReviseBody: {
             option: components["schemas"]["OptionIn"];
@@ -7824,6 +8001,24 @@ export interface components {
              */
             op?: ">=" | "<=" | "=";
         };
+        RuleDirections: {
+            a_over_b: components["schemas"]["RuleState"];
+            b_over_a: components["schemas"]["RuleState"];
+        };
+        RuleEdit: {
+            a: components["schemas"]["RuleEntry"][];
+            b: components["schemas"]["RuleEntry"][];
+            id?: string;
+            /** @default  */
+            note?: string;
+            /**
+             * @default >=
+             * @enum {string}
+             */
+            op?: ">=" | "<=" | "=";
+            /** @description the comparison's version the edit was made for (409 if it changed since); without it the edit applies to the newest */
+            version?: number;
+        };
         RuleEntry: {
             /** @description or: parts by name … */
             name?: string;
@@ -7834,6 +8029,26 @@ export interface components {
              * @default 1
              */
             quantity?: number;
+        };
+        RuleState: {
+            /** @description why not used (null: used) */
+            reason: string | null;
+            /** @enum {string} */
+            status: "used" | "already matched" | "outside tolerance" | "contradicts a heuristic" | "parts used elsewhere" | "other direction" | "not asked";
+            used: boolean;
+        };
+        RuleTarget: {
+            cls: string;
+            kind: string;
+            name: string;
+            part: string;
+            /** @description a pool (NonICs): one part of many pieces */
+            pooled: boolean;
+            quantity: number;
+        };
+        RuleTargets: {
+            a: components["schemas"]["RuleTarget"][];
+            b: components["schemas"]["RuleTarget"][];
         };
         RulesBody: {
             /** @description [{"points": [[x, y, z], …] cm, "closed": false, "seam": false}]: lines the rows or columns follow */
@@ -7850,10 +8065,8 @@ export interface components {
             seams?: {
                 [key: string]: unknown;
             }[];
-            /** @description [{"points": [[x, y, z], …] cm, "direction": "course" or "wale", "hard": false}] */
-            strokes?: {
-                [key: string]: unknown;
-            }[];
+            /** @description direction strokes */
+            strokes?: components["schemas"]["KnitStroke"][];
             /**
              * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
              * @default null
@@ -8078,6 +8291,25 @@ export interface components {
             strategy: "log-cabin" | "courthouse-steps" | "rail-fence";
             threshold_in: number;
         };
+        SideCounts: {
+            /** @description parts cancelled as identical */
+            cancelled: number;
+            cancelled_pairs: number;
+            /** @description of the parts left, covered by the other side (null: that direction not asked) */
+            covered: number | null;
+            /** @description parts in the design's inventory */
+            inventory: number;
+            left: number;
+            /** @description modules split into their board, chips and rest */
+            modules: string[];
+            /** @description parts in the comparison (the coverage's denominator) */
+            parts: number;
+            /** @description passives pooled into NonICs */
+            passives: number;
+            /** @description passives cancelled piece by piece */
+            passives_cancelled: number;
+            sentence: string;
+        };
         SideView: {
             /** @enum {string} */
             side: "top" | "bottom" | "left" | "right";
@@ -8299,10 +8531,8 @@ export interface components {
             seams?: {
                 [key: string]: unknown;
             }[];
-            /** @description [{"points": [[x, y, z], …] cm, "direction": "course" or "wale", "hard": false}] */
-            strokes?: {
-                [key: string]: unknown;
-            }[];
+            /** @description direction strokes */
+            strokes?: components["schemas"]["KnitStroke"][];
             /**
              * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
              * @default null
@@ -8329,8 +8559,22 @@ export interface components {
             variations: number;
         };
         Token: {
+            created_at: string | null;
+            /** @description names the token in lists and revocations (the first hex digits of its SHA-256; not the token) */
+            id: string;
+            label: string;
+            /** @description the last request it signed (to a few minutes) */
+            last_used_at: string | null;
             /** @description shown once: keep it */
             token: string;
+        };
+        TokenInfo: {
+            created_at: string | null;
+            /** @description names the token in lists and revocations (the first hex digits of its SHA-256; not the token) */
+            id: string;
+            label: string;
+            /** @description the last request it signed (to a few minutes) */
+            last_used_at: string | null;
         };
         TokenRequest: {
             /** @default  */
@@ -8384,6 +8628,22 @@ export interface components {
             /** @description name → chart rows (k / p, right-side view, bottom row first) */
             textures: {
                 [key: string]: string[];
+            };
+        };
+        WhereToCut: {
+            /** @description a and b: the top 5 parts by central footprint */
+            dominant: {
+                [key: string]: components["schemas"]["LcaDominantPart"][];
+            };
+            /** @description the larger's central total minus the other's */
+            gap_kg: number;
+            /** @enum {string} */
+            larger: "A" | "B";
+            note: string;
+            swaps: components["schemas"]["LcaSwap"][];
+            /** @description a and b: [low, central, high] of the parts compared */
+            totals_kg: {
+                [key: string]: number[];
             };
         };
         YarnPiece: {
