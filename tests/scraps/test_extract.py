@@ -18,8 +18,9 @@ def test_largest_inscribed_rectangle_of_an_l_shape():
 
 def test_the_real_photo_gives_the_square_and_four_scraps():
     result = extract_photo(PHOTO.read_bytes())
-    # the 1-inch paper square is about 52 px wide in this half-size copy of the photo
-    assert result.calibration.pixels_per_inch == pytest.approx(52.2, abs=1.5)
+    # the 1-inch paper square, measured by hand in this half-size copy of the photo where the grey levels cross
+    # halfway between table (~70) and paper (~247): row 95 from x 49.2 to 99.8, column 75 from y 70.0 to 120.8
+    assert result.calibration.pixels_per_inch == pytest.approx(50.7, abs=0.3)
     assert len(result.scraps) == 4 and not result.uncertain
     for s in result.scraps:
         assert 9.5 < s.width_in < 10.6 and 7.4 < s.height_in < 8.6
@@ -75,10 +76,11 @@ def test_a_region_barely_off_the_background_is_flagged_not_guessed():
 
 def test_an_edited_outline_is_recomputed():
     photo = np.asarray(Image.open(PHOTO).convert("RGB"))
-    first = extract_photo(PHOTO.read_bytes()).scraps[0]
+    result = extract_photo(PHOTO.read_bytes())
+    first, ppi = result.scraps[0], result.calibration.pixels_per_inch
     x, y, w, h = first.rect_px
     half = [(x, y), (x + w / 2, y), (x + w / 2, y + h), (x, y + h)]  # the user keeps only the left half
-    edited = scrap_from_polygon(photo, np.array(half), 52.2)
+    edited = scrap_from_polygon(photo, np.array(half), ppi)
     assert edited.width_in == pytest.approx(first.width_in / 2, abs=0.15)
     assert edited.height_in == pytest.approx(first.height_in, abs=0.15)
 

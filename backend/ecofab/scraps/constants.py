@@ -2,6 +2,8 @@
 
 #: seam allowance on each sewn edge (1/4 inch, the quilting standard)
 SEAM_ALLOWANCE_IN = 0.25
+#: the calibration square's side in a photo (a 1-inch paper square, seed section 5.4.1)
+CALIBRATION_SQUARE_IN = 1.0
 #: a strip may overshoot its target length by up to this much (THRESH in section 5.4.3)
 LENGTH_THRESHOLD_IN = 1.0
 #: a strip narrower than this once sewn (finished inches) is flagged in the instructions: fiddly to sew and press
