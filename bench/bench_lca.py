@@ -61,8 +61,72 @@ def synthetic(n: int, seed: int, name: str):  # noqa: ANN201
     return PartialLci(name, parts)
 
 
+def sweep(lcis: dict, db: dict, boards: list) -> None:  # noqa: C901
+    """Every ordered pair of the fixture boards with no rule: the verdict and coverage before issue 37 (bench/data/
+    lca_coverage_issue37_before.json, commit 4a0064a) and now, with a check that no decided pair contradicts the
+    two boards' absolute intervals (a proof of A > B while A's estimate is wholly below B's), and the mean coverage
+    at the tolerances 0.05 / 0.10 / 0.20."""
+    from ecofab.console import native_stdout_silenced
+    from ecofab.lca.compare import compare
+    from ecofab.lca.designs import parse_design
+    from ecofab.lca.inventory import enrich, footprint_estimate
+
+    estimates = {p.stem: footprint_estimate(enrich(parse_design(p.read_bytes(), p.name), db), db)["total_kg"]
+                 for p in boards}
+    before_file = REPO / "bench" / "data" / "lca_coverage_issue37_before.json"
+    before = {(r["a"], r["b"]): r for r in json.loads(before_file.read_text())["pairs"]}
+    print("\nAutomatic verdict and coverage (no rules) of every ordered pair, before issue 37 (commit 4a0064a) and "
+          "now. cov B: share of B covered when A > B is asked; overall: parts of A used or cancelled and of B "
+          "covered, over all parts; est: the absolute central estimates, kg")
+    print(f"{'A':<34} {'B':<34} {'before':>9} {'cov B':>6} {'now':>9} {'cov B':>6} {'overall':>8} {'est A':>6} "
+          f"{'est B':>6}")
+    study = ("arduino_UNOWiFiREV2V4.0", "sabogalc_Arduino_Leonardo", "arduino_MKRFox1200V2.0")
+    covs, overall, verdicts, study_rows, contradictions, gained, lost = [], [], [], [], [], [], []
+    for (na, la), (nb, lb) in itertools.permutations(lcis.items(), 2):
+        with native_stdout_silenced():
+            r = compare(la, lb)
+        used_a = len(la.parts) - len(r.a_over_b.unmatched_x)
+        share = (used_a + r.coverage_b * len(lb.parts)) / (len(la.parts) + len(lb.parts))
+        covs.append(r.coverage_b)
+        overall.append(share)
+        verdicts.append(r.verdict)
+        ea, eb = estimates[na], estimates[nb]
+        # a proof holds over the factors' whole range: the larger's high end below the other's low end refutes it
+        if (r.verdict == "A>B" and ea[2] < eb[0]) or (r.verdict == "B>A" and eb[2] < ea[0]):
+            contradictions.append((na, nb, r.verdict))
+        old = before.get((na, nb), {"verdict": "?", "coverage_b": float("nan")})
+        if old["verdict"] == "undecided" and r.verdict != "undecided":
+            gained.append((na, nb, r.verdict))
+        if old["verdict"] != "undecided" and r.verdict != old["verdict"]:
+            lost.append((na, nb, old["verdict"], r.verdict))
+        row = (f"{na[:34]:<34} {nb[:34]:<34} {old['verdict']:>9} {old['coverage_b']:>6.0%} {r.verdict:>9} "
+               f"{r.coverage_b:>6.0%} {share:>8.0%} {ea[1]:>6.2f} {eb[1]:>6.2f}")
+        print(row)
+        if na in study and nb in study:
+            study_rows.append(row)
+    count = {v: verdicts.count(v) for v in ("A>B", "B>A", "equal", "undecided")}
+    old_count = {v: sum(1 for r in before.values() if r["verdict"] == v) for v in count}
+    print("\nthe case study:")
+    print("\n".join(study_rows))
+    decided, old_decided = len(verdicts) - count["undecided"], len(before) - old_count["undecided"]
+    print(f"all {len(covs)} ordered pairs: decided {decided} (before {old_decided}); verdicts now {count} (before "
+          f"{old_count}); mean coverage of B {statistics.mean(covs):.1%} (before "
+          f"{statistics.mean(r['coverage_b'] for r in before.values()):.1%}), overall {statistics.mean(overall):.0%} "
+          "(paper: 94 % of B and 88 % overall on its three boards)")
+    print(f"newly decided: {len(gained)}; decided before and not now: {len(lost)} {lost if lost else ''}")
+    print(f"decided pairs contradicting the two boards' absolute intervals: {len(contradictions)} "
+          f"{contradictions if contradictions else ''}")
+    print("mean coverage of B by tolerance (no rule):", end="")
+    for tol in (0.05, 0.10, 0.20):
+        with native_stdout_silenced():
+            results = [compare(la, lb, tolerance=tol) for (_, la), (_, lb) in itertools.permutations(lcis.items(), 2)]
+        print(f"  {tol:.2f}: {statistics.mean(r.coverage_b for r in results):.1%} "
+              f"({sum(1 for r in results if r.verdict != 'undecided')} decided)", end="")
+    print()
+
+
 def main() -> int:
-    from ecofab.console import stdout_to_stderr
+    from ecofab.console import native_stdout_silenced as stdout_to_stderr
     from ecofab.lca.compare import compare
     from ecofab.lca.designs import parse_design
     from ecofab.lca.factors import load_factors
@@ -127,36 +191,7 @@ def main() -> int:
                 seconds = json.loads(proc.stdout)["seconds"] if proc.returncode == 0 else proc.stderr[-200:]
                 print(f"  {a.name} vs {b.name}, {label}: {wall:.2f} s wall; in the command {seconds}")
 
-    print("\nAutomatic verdict and coverage (no rules) of every ordered pair, before (bench/data/"
-          "lca_coverage_before.json, commit fcafc25) and now. cov B: share of B covered when A > B is asked; "
-          "overall: parts of A used or cancelled and of B covered, over all parts")
-    before_file = REPO / "bench" / "data" / "lca_coverage_before.json"
-    before = {(r["a"], r["b"]): r for r in json.loads(before_file.read_text())["pairs"]}
-    print(f"{'A':<34} {'B':<34} {'before':>9} {'cov B':>6} {'now':>9} {'cov B':>6} {'overall':>8}")
-    study = ("arduino_UNOWiFiREV2V4.0", "sabogalc_Arduino_Leonardo", "arduino_MKRFox1200V2.0")
-    covs, overall, verdicts, study_rows = [], [], [], []
-    for (na, la), (nb, lb) in itertools.permutations(lcis.items(), 2):
-        with stdout_to_stderr():
-            r = compare(la, lb)
-        # overall: parts of A used in the proof (or cancelled) and parts of B covered, over all parts
-        used_a = len(la.parts) - len(r.a_over_b.unmatched_x)
-        share = (used_a + r.coverage_b * len(lb.parts)) / (len(la.parts) + len(lb.parts))
-        covs.append(r.coverage_b)
-        overall.append(share)
-        verdicts.append(r.verdict)
-        old = before.get((na, nb), {"verdict": "?", "coverage_b": float("nan")})
-        row = (f"{na[:34]:<34} {nb[:34]:<34} {old['verdict']:>9} {old['coverage_b']:>6.0%} {r.verdict:>9} "
-               f"{r.coverage_b:>6.0%} {share:>8.0%}")
-        print(row)
-        if na in study and nb in study:
-            study_rows.append(row)
-    count = {v: verdicts.count(v) for v in ("A>B", "B>A", "equal", "undecided")}
-    old_count = {v: sum(1 for r in before.values() if r["verdict"] == v) for v in count}
-    print("\nthe case study:")
-    print("\n".join(study_rows))
-    print(f"all {len(covs)} ordered pairs: verdicts now {count} (before {old_count}); mean coverage of B "
-          f"{statistics.mean(covs):.1%} (before {statistics.mean(r['coverage_b'] for r in before.values()):.1%}), "
-          f"overall {statistics.mean(overall):.0%} (paper: 94 % of B and 88 % overall on its three boards)")
+    sweep(lcis, db, boards)
     return 0
 
 

@@ -87,7 +87,8 @@ def test_no_pair_of_fixture_boards_is_proved_both_ways_or_against_its_estimate()
     values come from the factor tables, not from the heuristics)."""
     db = load_factors()
     lcis = {n: lci(n, db) for n in FIXTURE_BOARDS}
-    central = {n: footprint_estimate(enrich(design(n), db), db)["total_kg"][1] for n in FIXTURE_BOARDS}
+    estimate = {n: footprint_estimate(enrich(design(n), db), db)["total_kg"] for n in FIXTURE_BOARDS}
+    central = {n: v[1] for n, v in estimate.items()}
     mirror = {"A>B": "B>A", "B>A": "A>B", "equal": "equal", "undecided": "undecided"}
     proved = 0
     for a, b in itertools.permutations(FIXTURE_BOARDS, 2):
@@ -96,6 +97,8 @@ def test_no_pair_of_fixture_boards_is_proved_both_ways_or_against_its_estimate()
         if ab.verdict == "A>B":
             proved += 1
             assert central[a] > central[b], (a, b)
+            # and never against the absolute intervals: A's high end below B's low end would refute it
+            assert estimate[a][2] >= estimate[b][0], (a, b)
     assert proved >= 4  # the UNO WiFi over the Leonardo, the MKR FOX, the IoT board, and more
 
 

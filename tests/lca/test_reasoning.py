@@ -272,3 +272,29 @@ def test_the_counts_say_how_the_inventory_became_the_compared_parts():
     # the per-part table has every compared part, each with its status
     assert [row["part"] for row in r.parts["b"]] == [p.id for p in lci(LEONARDO).parts]
     assert {row["status"] for row in r.parts["b"]} <= {"cancelled", "covered"}
+
+
+# --- the offline inventory -----------------------------------------------------------------------------------------
+
+def test_every_known_ic_has_a_source_and_none_is_shadowed_by_an_earlier_prefix():
+    parts = load_factors()["known_ics"]["parts"]
+    assert len(parts) >= 150
+    matches = [p["match"].upper() for p in parts]
+    for k, entry in enumerate(parts):
+        assert entry.get("source"), entry["match"]
+        # the first entry whose match prefixes a name wins: one after a prefix of itself would never be read
+        assert not any(matches[k].startswith(m) for m in matches[:k]), entry["match"]
+        for c in (entry.get("module") or {}).get("chips", []):
+            assert c["name"]
+
+
+def test_a_bom_row_naming_a_known_chip_takes_its_package_from_the_table():
+    # a BOM names an RP2040 but draws no footprint: the table's QFN-56 7 x 7 mm gives the die (× 0.5² for a QFN,
+    # 12.25 mm²) and its 40 nm node a footprint of its own, not an estimate
+    rp = Component("U1", value="RP2040", package="", cls="ic")
+    p = lci_of(rp).get("U1")
+    assert p.attrs["die_area_mm2"] == pytest.approx(12.25) and p.attrs["node_nm"] == 40
+    assert p.cf is not None and not p.estimate
+    # an ordering code fixes the package: ATmega328P-MU is the 5 x 5 mm VQFN
+    mu = lci_of(Component("U2", value="ATMEGA328P-MU", cls="ic")).get("U2")
+    assert mu.attrs["die_area_mm2"] == pytest.approx(6.25) and mu.estimate  # (no node published)

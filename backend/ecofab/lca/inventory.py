@@ -267,6 +267,10 @@ def _ic_estimate(c: Component, db: dict[str, Any]) -> tuple[Interval, str] | Non
     the footprint sum. None when neither a body nor the package's pins are known."""
     body = c.body_area_mm2
     how = ""
+    entry = known_ic(db, c.mpn, c.value) if body is None else None
+    if entry and entry.get("body_mm"):
+        body = float(entry["body_mm"][0]) * float(entry["body_mm"][1])
+        how = f"; the package from the known-IC table ({entry['source']})"
     if body is None:
         rng = package_body_range(db, c.package_norm)
         if rng is None:
