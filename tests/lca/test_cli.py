@@ -56,3 +56,14 @@ def test_a_bad_file_is_a_clear_error(tmp_path):
     bad.write_text("<eagle><drawing>")
     proc = run("inventory", str(bad))
     assert proc.returncode != 0 and "broken.brd" in proc.stderr and "broken at line" in proc.stderr
+
+
+def test_compare_takes_a_tolerance_and_says_how_the_parts_were_counted(tmp_path):
+    a, b = write(tmp_path, UNO_WIFI), write(tmp_path, LEONARDO)
+    out = json.loads(run("compare", a, b, "--json", "--tolerance", "0.2").stdout)
+    assert out["tolerance"] == 0.2
+    from ecofab.lca.heuristics import TOLERANCE
+
+    assert json.loads(run("compare", a, b, "--json").stdout)["tolerance"] == TOLERANCE
+    text = run("compare", a, b).stdout
+    assert "B: 47 parts in the inventory" in text and f"tolerance {TOLERANCE:g}" in text

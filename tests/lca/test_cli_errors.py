@@ -36,6 +36,8 @@ CASES = [
     (["inventory", BOARD, "--factors", "{t}/broken.json"], "broken.json: not JSON"),
     (["compare", "{t}/bad.brd", BOARD], "bad.brd"),
     (["inventory", "{t}/nothing.brd"], "nothing.brd: no such file"),
+    (["compare", BOARD, BOARD, "--tolerance", "2"], "--tolerance 2: give a number between 0 and 0.5"),
+    (["compare", BOARD, BOARD, "--tolerance", "ten"], "--tolerance ten: give a number"),
 ]
 
 

@@ -298,3 +298,20 @@ def test_a_bom_row_naming_a_known_chip_takes_its_package_from_the_table():
     # an ordering code fixes the package: ATmega328P-MU is the 5 x 5 mm VQFN
     mu = lci_of(Component("U2", value="ATMEGA328P-MU", cls="ic")).get("U2")
     assert mu.attrs["die_area_mm2"] == pytest.approx(6.25) and mu.estimate  # (no node published)
+
+
+def test_each_unmatched_part_says_what_settle_this_opens():
+    a = inv("A", part("J1", "connector", body=10.0))
+    b = inv("B", nonics({"capacitor 0402": 4}, {"capacitor 0402": C0402}), part("U9", die_area_mm2=4.0),
+            LciPart("M1.crystal1", "component", "crystal", "crystal", missing=["body size"]))
+    r = compare(a, b, claim="A>B")
+    acts = {e["part"]: e["settle"] for e in r.explanations["a_over_b"]}
+    # the pool: only a rule (it is no part of the design to edit), with NonICs ticked on B's side against A's
+    assert acts["NonICs"] == [{"action": "rule", "side": "b", "part": "NonICs", "fields": [], "pooled": True,
+                               "against": "a"}]
+    # an IC of unknown node: its node or a known footprint, or a rule
+    assert acts["U9"][0] == {"action": "values", "side": "b", "part": "U9", "fields": ["node_nm", "carbon_kg"],
+                             "pooled": False}
+    assert acts["U9"][1]["action"] == "rule"
+    # a module's crystal is not a part of the design: a rule only
+    assert [x["action"] for x in acts["M1.crystal1"]] == ["rule"]

@@ -33,15 +33,20 @@ def _board(text: str | None) -> Any:
     return Board(width_mm=w_mm, height_mm=h_mm, area_mm2=w_mm * h_mm, copper_layers=n)
 
 
-def _tolerance(text: str) -> float:
-    from .heuristics import MAX_TOLERANCE
+def _tolerance(text: str | None) -> float:
+    """The --tolerance value, or the core's default; a bad one is one line (exit 2)."""
+    from .heuristics import MAX_TOLERANCE, TOLERANCE
 
+    if text is None:
+        return TOLERANCE
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        raise SystemExit(f"ecofab lca: --tolerance {text}: give a number between 0 and {MAX_TOLERANCE:g}, e.g. "
+                         f"{TOLERANCE:g}") from None
     if not 0 <= value <= MAX_TOLERANCE:
-        raise argparse.ArgumentTypeError(f"{value:g} is outside 0–{MAX_TOLERANCE:g}")
+        raise SystemExit(f"ecofab lca: --tolerance {text}: give a number between 0 and {MAX_TOLERANCE:g} (a share: "
+                         f"{TOLERANCE:g} is {TOLERANCE:.0%})")
     return value
 
 
@@ -175,6 +180,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     a, fdb = _load(args.a, args.board_a, args.factors)
     b, _ = _load(args.b, args.board_b, args.factors)
     parsed = time.perf_counter()
+    tolerance = _tolerance(args.tolerance)
     rules = _json_file(args.rules, "--rules") if args.rules else []
     if not isinstance(rules, list):
         raise SystemExit(f"ecofab lca: --rules {args.rules}: give a list of rules "
@@ -182,7 +188,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     try:
         with native_stdout_silenced():
             result = compare(partial_lci(a, fdb), partial_lci(b, fdb), rules, claim=args.claim, solver=args.solver,
-                             tolerance=args.tolerance, db=fdb)
+                             tolerance=tolerance, db=fdb)
     except RuleError as exc:
         raise SystemExit(f"ecofab lca: {args.rules}: {exc}") from None
     out = result.to_dict()
@@ -233,7 +239,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     cmp_.add_argument("--solver", default="auto", choices=["auto", "highs", "cbc"])
     from .heuristics import MAX_TOLERANCE, TOLERANCE  # (plain data: no solver is imported)
 
-    cmp_.add_argument("--tolerance", type=_tolerance, default=TOLERANCE,
+    cmp_.add_argument("--tolerance", default=None,
                       help="relative size difference below which two parts count as the same size "
                            f"(default {TOLERANCE:g}, at most {MAX_TOLERANCE:g})")
     cmp_.add_argument("--board-a", help="for a BOM A: WIDTHxHEIGHT[xLAYERS]")

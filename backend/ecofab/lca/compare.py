@@ -399,14 +399,37 @@ def _explain(pid: str, side: str, ys: list[LciPart], xs: list[LciPart], edges: l
                           f"than {tol:.0%} larger: a rule comparing it with a larger part of {x_side}, or known nodes.")
         if "node_nm" in missing:
             settle.append("Its process node (with the die area it gives a carbon footprint).")
-    elif part.cf is not None:
-        settle.append(f"{x_side}'s free parts with a footprint total too little: it needs {part.cf[2]:.4f} kg CO2e "
-                      f"(its high end), or a rule pairing it with a larger part of {x_side}.")
+        if part.estimate and part.cf is not None:
+            lines.append(f"Its footprint is only estimated ({part.cf[0]:.4g}–{part.cf[2]:.4g} kg CO2e, bounded by its "
+                         "package and pins).")
+    if part.cf is not None and not settle:
+        free = sum(p.cf[0] for p in xs if p.cf and p.id not in busy)
+        settle.append(f"{x_side}'s free parts with a footprint total {free:.4g} kg CO2e at their low ends, too little "
+                      f"with what the proof spends: it needs {part.cf[2]:.4g} kg CO2e (its high end); or a rule "
+                      f"pairing it with a larger part of {x_side}.")
     if not settle:
         settle.append(f"A rule comparing it with parts of {x_side} ({part.cls}).")
     if not lines:
         lines.append(f"No heuristic compares it with a free part of {x_side}.")
-    return {"part": part.id, "name": part.name, "cls": part.cls, "why": lines, "what_would_settle_it": settle}
+    return {"part": part.id, "name": part.name, "cls": part.cls, "why": lines, "what_would_settle_it": settle,
+            "settle": _settle_actions(part, side, x_side.lower(), missing)}
+
+
+def _settle_actions(part: LciPart, side: str, other: str, missing: list[str]) -> list[dict[str, Any]]:
+    """What the page's "settle this" opens for an unmatched part: the part editor with the values that would give
+    it a footprint or a heuristic (a design's own component only: a module's chips and NonICs are not parts of the
+    design), and always the rule editor with the part ticked (NonICs too: a pool is a part a rule may name)."""
+    out: list[dict[str, Any]] = []
+    editable = part.kind == "component" and "." not in part.id and part.cls != "module rest"
+    if editable:
+        fields = [k for k in missing if k in ("die_area_mm2", "node_nm")] if part.cls == "ic" else []
+        out.append({"action": "values", "side": side, "part": part.id, "fields": fields + ["carbon_kg"],
+                    "pooled": False})
+    elif part.kind == "board" and "area_mm2" in missing:
+        out.append({"action": "values", "side": side, "part": part.id, "fields": ["area_mm2"], "pooled": False})
+    out.append({"action": "rule", "side": side, "part": part.id, "fields": [], "pooled": part.kind == "nonics",
+                "against": other})
+    return out
 
 
 def _side_counts(lci: PartialLci, left: list[LciPart], cancelled: list[Cancelled], side: str,

@@ -236,12 +236,27 @@ class ConflictSchema(Schema):
     edges = fields.List(fields.Nested(EdgeSchema), required=True)
 
 
+class SettleAction(Schema):
+    action = fields.String(required=True, validate=validate.OneOf(["values", "rule"]), metadata={
+        "description": "values: open the part editor with these fields; rule: open the rule editor with the part "
+                       "ticked on its side"})
+    side = fields.String(required=True, validate=validate.OneOf(["a", "b"]))
+    part = fields.String(required=True)
+    fields_ = fields.List(fields.String(), required=True, data_key="fields", attribute="fields",
+                          metadata={"description": "the part's values that would settle it (PartEdit names)"})
+    pooled = fields.Boolean(required=True, metadata={"description": "the part is a pool (NonICs)"})
+    against = fields.String(validate=validate.OneOf(["a", "b"]), metadata={
+        "description": "rule: the side whose parts it is compared with"})
+
+
 class ExplanationSchema(Schema):
     part = fields.String(required=True)
     name = fields.String(required=True)
     cls = fields.String(required=True)
     why = answer_list(fields.String())
     what_would_settle_it = answer_list(fields.String())
+    settle = fields.List(fields.Nested(SettleAction), required=True, metadata={
+        "description": "what 'settle this' opens: the part editor and/or the rule editor"})
 
 
 class ExplanationsSchema(Schema):
