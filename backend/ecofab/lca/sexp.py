@@ -70,8 +70,8 @@ def read_sexp(text: str) -> list[Any]:
         c = tok[0]
         if c == "(":
             if len(stack) > MAX_DEPTH:
-                raise SexpError(f"nested more than {MAX_DEPTH} deep at line {_line(text, tokens, k)} (a KiCad board "
-                                "is under 10 deep)")
+                raise SexpError(f"nested more than {MAX_DEPTH} deep at line {_line(text, tokens, k)}; a KiCad board "
+                                "is under 10 deep")
             top = []
             stack.append(top)
         elif c == ")":
