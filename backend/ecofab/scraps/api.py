@@ -6,11 +6,13 @@ Thin: each view validates with a schema, calls ``services`` and shapes the answe
 from __future__ import annotations
 
 import io
+import json
 from typing import TYPE_CHECKING, Any
 
 from flask import Response, request, send_file
+from marshmallow import ValidationError
 
-from ..api.context import runtime
+from ..api.context import caller, request_uow, runtime
 from ..api.jobs import job_accepted
 from ..api.problems import documents_problems
 from ..api.schemas import JobSchema
@@ -19,6 +21,7 @@ from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import ValidationFailed
 from ..jobs import service as jobs
 from ..lazy import lazy_module
+from .commands import PhotoCalibration
 from .schemas import (
     AddResult,
     AutoBin,
@@ -29,6 +32,8 @@ from .schemas import (
     OptionsBody,
     OptionView,
     OutlineCreate,
+    PhotoScale,
+    PhotoUploadForm,
     PlaceBody,
     RailFenceLengthsBody,
     RenderQuery,
@@ -91,7 +96,7 @@ def limits():
 @bp.response(200, SetSummary(many=True))
 def list_sets():
     """The scrap sets, newest first."""
-    return _json(services.list_sets(runtime().uow()))
+    return _json(services.list_sets(request_uow()))
 
 
 @bp.route("/sets", methods=["POST"])
@@ -99,7 +104,7 @@ def list_sets():
 @bp.response(201, SetSchema)
 def create_set(body):
     """Create an empty scrap set."""
-    return _json(services.create_set(runtime().uow(), body["name"]))
+    return _json(services.create_set(request_uow(), body["name"]))
 
 
 @bp.route("/sets/<string:set_id>")
@@ -107,7 +112,7 @@ def create_set(body):
 @_problems(404)
 def get_set(set_id):
     """A scrap set: its scraps (sizes in inches, colours, source outline), bins and meta-bins."""
-    return _json(services.get_set(runtime().uow(), set_id))
+    return _json(services.get_set(request_uow(), set_id))
 
 
 @bp.route("/sets/<string:set_id>/photos", methods=["POST"])
@@ -115,10 +120,49 @@ def get_set(set_id):
 @bp.response(201, AddResult)
 @_problems(404, 409, 413, 415, 422)
 def add_photo(set_id):
-    """Add the scraps found in a photo (1-inch square in the top-left corner); 422 says what to fix."""
+    """Add the scraps found in a photo (1-inch square in the top-left corner); 422 says what to fix.
+
+    Optional form fields: ``square_in`` (the square's side), ``pixels_per_inch`` (the scale, replacing the
+    square's), ``corners`` and ``target_in`` (JSON: four corners of a target of that size, instead of the square).
+    The answer's ``photo`` has the scale found, each uncertain region as a warning, and whether the photo was
+    rectified (then the photo kept, and its outlines, are the rectified one)."""
+    form = _photo_form(request.form)
     upload, name, _ = accepted_upload(request.files, allowed=PHOTO_TYPES)
     rt = runtime()
-    return _json(services.add_photo(rt.uow(), set_id, upload.read(), name))
+    return _json(services.add_photo(rt.uow(caller()), set_id, upload.read(), name, form))
+
+
+def _photo_form(form) -> Any:  # noqa: ANN001, ANN401
+    raw: dict[str, Any] = {}
+    for key in ("square_in", "pixels_per_inch", "corners", "target_in"):
+        text = form.get(key)
+        if text in (None, ""):
+            continue
+        try:
+            raw[key] = json.loads(text)
+        except ValueError:
+            raise ValidationFailed(f"{key}: not a number or JSON list", errors={key: ["not valid JSON"]}) from None
+    try:
+        body = PhotoUploadForm().load(raw)
+    except ValidationError as exc:
+        raise ValidationFailed("the photo's calibration fields are not valid", errors=exc.messages) from None
+    if (body["corners"] is None) != (body["target_in"] is None):
+        msg = "give corners and target_in together: four corners of a target of that width and height"
+        raise ValidationFailed(msg, errors={"corners": [msg]})
+    return PhotoCalibration(square_in=body["square_in"], pixels_per_inch=body["pixels_per_inch"],
+                            corners=[tuple(p) for p in body["corners"]] if body["corners"] else None,
+                            target_in=tuple(body["target_in"]) if body["target_in"] else None)
+
+
+@bp.route("/sets/<string:set_id>/photos/<string:photo_id>/calibration", methods=["PUT"])
+@bp.arguments(PhotoScale)
+@bp.response(200, SetSchema)
+@_problems(404, 409, 422)
+def set_photo_scale(body, set_id, photo_id):
+    """Correct a photo's scale (pixels per inch; null: back to the one its target gave): every scrap cut from it
+    is measured again at it."""
+    return _json(services.set_photo_scale(request_uow(), set_id, photo_id, body["pixels_per_inch"],
+                                          body["version"]))
 
 
 @bp.route("/sets/<string:set_id>/photos/<string:photo_id>")
@@ -126,7 +170,7 @@ def add_photo(set_id):
 @_problems(404)
 def photo_file(set_id, photo_id):
     """A photo of the set as it was uploaded (JPEG or PNG), for drawing its outlines over it again."""
-    data, media_type = services.photo_file(runtime().uow(), set_id, photo_id)
+    data, media_type = services.photo_file(request_uow(), set_id, photo_id)
     return send_file(io.BytesIO(data), mimetype=media_type)
 
 
@@ -136,7 +180,7 @@ def photo_file(set_id, photo_id):
 @_problems(404, 409, 422)
 def add_outline(body, set_id, photo_id):
     """Add a scrap the extraction missed by its outline on the photo (its corners, in photo pixels)."""
-    return _json(services.add_outline(runtime().uow(), set_id, photo_id, body["polygon"], body.get("name")))
+    return _json(services.add_outline(request_uow(), set_id, photo_id, body["polygon"], body.get("name")))
 
 
 @bp.route("/sets/<string:set_id>/images", methods=["POST"])
@@ -159,7 +203,7 @@ def add_images(set_id):
     if not files:
         raise ValidationFailed("send the images as multipart parts named file", errors={"file": ["required"]})
     rt = runtime()
-    return _json(services.add_images(rt.uow(), set_id, files, ppi))
+    return _json(services.add_images(rt.uow(caller()), set_id, files, ppi))
 
 
 @bp.route("/sets/<string:set_id>/csv", methods=["POST"])
@@ -173,7 +217,7 @@ def add_csv(set_id):
         text = upload.read().decode("utf-8-sig")
     except UnicodeDecodeError:
         raise ValidationFailed(f"{name} is not UTF-8 text; save it as CSV UTF-8 and upload again") from None
-    return _json(services.add_csv(runtime().uow(), set_id, text, name))
+    return _json(services.add_csv(request_uow(), set_id, text, name))
 
 
 @bp.route("/sets/<string:set_id>/scraps/<string:scrap_id>", methods=["PATCH"])
@@ -183,7 +227,7 @@ def add_csv(set_id):
 def edit_scrap(body, set_id, scrap_id):
     """Rename a scrap, mark it directional, or correct its outline (its rectangle is recomputed)."""
     rt = runtime()
-    return _json(services.edit_scrap(rt.uow(), set_id, scrap_id, body))
+    return _json(services.edit_scrap(rt.uow(caller()), set_id, scrap_id, body))
 
 
 @bp.route("/sets/<string:set_id>/scraps/<string:scrap_id>", methods=["DELETE"])
@@ -191,7 +235,7 @@ def edit_scrap(body, set_id, scrap_id):
 @_problems(404, 409)
 def delete_scrap(set_id, scrap_id):
     """Remove a scrap (a false detection, a piece given away)."""
-    return _json(services.delete_scrap(runtime().uow(), set_id, scrap_id))
+    return _json(services.delete_scrap(request_uow(), set_id, scrap_id))
 
 
 @bp.route("/sets/<string:set_id>/scraps/<string:scrap_id>/image")
@@ -199,7 +243,7 @@ def delete_scrap(set_id, scrap_id):
 @_problems(404)
 def scrap_image(set_id, scrap_id):
     """The scrap's cropped image (its inscribed rectangle)."""
-    png = services.scrap_image(runtime().uow(), set_id, scrap_id)
+    png = services.scrap_image(request_uow(), set_id, scrap_id)
     return send_file(io.BytesIO(png), mimetype="image/png")
 
 
@@ -209,7 +253,7 @@ def scrap_image(set_id, scrap_id):
 @_problems(404, 409)
 def auto_bin(body, set_id):
     """Sort the scraps into colour bins by hierarchical clustering (CIE94 textile ΔE for colour)."""
-    return _json(services.auto_bin(runtime().uow(), set_id, body["criterion"], body["colour_mode"], body["n_bins"]))
+    return _json(services.auto_bin(request_uow(), set_id, body["criterion"], body["colour_mode"], body["n_bins"]))
 
 
 @bp.route("/sets/<string:set_id>/bins", methods=["PUT"])
@@ -218,7 +262,7 @@ def auto_bin(body, set_id):
 @_problems(404, 409, 422)
 def put_bins(body, set_id):
     """Replace the bins and meta-bins (move scraps, rename, add, remove)."""
-    return _json(services.set_bins(runtime().uow(), set_id, body["bins"], body["meta_bins"], body.get("version")))
+    return _json(services.set_bins(request_uow(), set_id, body["bins"], body["meta_bins"], body.get("version")))
 
 
 # --- sessions -----------------------------------------------------------------------------------------
@@ -229,7 +273,7 @@ def put_bins(body, set_id):
 @_problems(404, 422)
 def list_sessions(query):
     """A scrap set's packing sessions, most recent first."""
-    return _json(services.list_sessions(runtime().uow(), query["set_id"]))
+    return _json(services.list_sessions(request_uow(), query["set_id"]))
 
 
 @bp.route("/sessions", methods=["POST"])
@@ -238,7 +282,7 @@ def list_sessions(query):
 @_problems(404, 422)
 def create_session(body):
     """Start a packing session on a scrap set with a block strategy."""
-    return _json(services.create_session(runtime().uow(), body))
+    return _json(services.create_session(request_uow(), body))
 
 
 @bp.route("/sessions/<string:session_id>")
@@ -246,7 +290,7 @@ def create_session(body):
 @_problems(404)
 def get_session(session_id):
     """The session: patchwork pieces, inventory with leftovers, strips, metrics and the next side."""
-    return _json(services.get_session(runtime().uow(), session_id))
+    return _json(services.get_session(request_uow(), session_id))
 
 
 @bp.route("/sessions/<string:session_id>/target", methods=["PUT"])
@@ -255,7 +299,7 @@ def get_session(session_id):
 @_problems(404, 409, 422)
 def put_target(body, session_id):
     """Set the size the patchwork should reach (a tote bag panel, a cushion), drawn over the design."""
-    return _json(services.set_target(runtime().uow(), session_id, body))
+    return _json(services.set_target(request_uow(), session_id, body))
 
 
 @bp.route("/sessions/<string:session_id>/bins", methods=["PUT"])
@@ -264,7 +308,7 @@ def put_target(body, session_id):
 @_problems(404, 409, 422)
 def put_session_bins(body, session_id):
     """Re-bin an open design: the set's bins as they are now (``from_set``), or bins and meta-bins for it."""
-    return _json(services.set_session_bins(runtime().uow(), session_id, body))
+    return _json(services.set_session_bins(request_uow(), session_id, body))
 
 
 @bp.route("/sessions/<string:session_id>/trim-allowance", methods=["PUT"])
@@ -274,7 +318,7 @@ def put_session_bins(body, session_id):
 def put_trim_allowance(body, session_id):
     """How much longer than its side the next strips may be before they are trimmed (the fix offered when no
     strip fits a side)."""
-    return _json(services.set_trim_allowance(runtime().uow(), session_id, body))
+    return _json(services.set_trim_allowance(request_uow(), session_id, body))
 
 
 @bp.route("/sessions/<string:session_id>/target", methods=["DELETE"])
@@ -282,11 +326,11 @@ def put_trim_allowance(body, session_id):
 @_problems(404, 409)
 def delete_target(session_id):
     """Clear the target size."""
-    return _json(services.set_target(runtime().uow(), session_id, None))
+    return _json(services.set_target(request_uow(), session_id, None))
 
 
 def _submit(kind: str, params: dict):
-    job = jobs.submit_job(runtime(), "scraps", kind, params)
+    job = jobs.submit_job(runtime(), "scraps", kind, params, owner=caller())
     return job_accepted(job)
 
 
@@ -296,7 +340,7 @@ def _submit(kind: str, params: dict):
 @_problems(404, 422)
 def request_options(body, session_id):
     """Generate strip options for the next side as a job (its result lists the ranked options)."""
-    services.check_options_request(runtime().uow(), session_id, body)
+    services.check_options_request(request_uow(), session_id, body)
     return _submit("options", {**body, "session_id": session_id})
 
 
@@ -306,7 +350,7 @@ def request_options(body, session_id):
 @_problems(404, 422)
 def request_auto(body, session_id):
     """Finish the block automatically (least waste at every step) as a job with progress."""
-    services.load_session(runtime().uow(), session_id)
+    services.load_session(request_uow(), session_id)
     return _submit("auto", {**body, "session_id": session_id})
 
 
@@ -317,7 +361,7 @@ def request_auto(body, session_id):
 def request_rail_fence_lengths(body, set_id):
     """Try the automatic Rail Fence from several start lengths as a job (its result says which complete the block
     and how much each reuses; the design form starts from the best)."""
-    services.get_set(runtime().uow(), set_id)
+    services.get_set(request_uow(), set_id)
     return _submit("rail_fence_lengths", {**body, "set_id": set_id})
 
 
@@ -327,7 +371,7 @@ def request_rail_fence_lengths(body, set_id):
 @_problems(404, 409, 422)
 def place(body, session_id):
     """Sew an option (optionally reordered) to the next side."""
-    return _json(services.place_option(runtime().uow(), session_id, body))
+    return _json(services.place_option(request_uow(), session_id, body))
 
 
 @bp.route("/sessions/<string:session_id>/undo", methods=["POST"])
@@ -336,7 +380,7 @@ def place(body, session_id):
 @_problems(404, 409, 422)
 def undo(body, session_id):
     """Take back the last step (with ``version``, only if the session is still at it: safe to retry)."""
-    return _json(services.undo_redo(runtime().uow(), session_id, "undo", (body or {}).get("version")))
+    return _json(services.undo_redo(request_uow(), session_id, "undo", (body or {}).get("version")))
 
 
 @bp.route("/sessions/<string:session_id>/redo", methods=["POST"])
@@ -345,7 +389,7 @@ def undo(body, session_id):
 @_problems(404, 409, 422)
 def redo(body, session_id):
     """Put back the step last taken back (``version`` as for undo)."""
-    return _json(services.undo_redo(runtime().uow(), session_id, "redo", (body or {}).get("version")))
+    return _json(services.undo_redo(request_uow(), session_id, "redo", (body or {}).get("version")))
 
 
 @bp.route("/sessions/<string:session_id>/revise", methods=["POST"])
@@ -354,7 +398,7 @@ def redo(body, session_id):
 @_problems(404, 409, 422)
 def revise(body, session_id):
     """An option after a hand edit (new order, a piece turned, a fabric swapped), re-evaluated."""
-    return _json(services.revise_option(runtime().uow(), session_id, body))
+    return _json(services.revise_option(request_uow(), session_id, body))
 
 
 @bp.route("/sessions/<string:session_id>/swaps", methods=["POST"])
@@ -363,7 +407,7 @@ def revise(body, session_id):
 @_problems(404, 409, 422)
 def swaps(body, session_id):
     """Scraps that could replace one fabric of an option, least waste first."""
-    return _json(services.list_swaps(runtime().uow(), session_id, body))
+    return _json(services.list_swaps(request_uow(), session_id, body))
 
 
 @bp.route("/sessions/<string:session_id>/instructions")
@@ -371,7 +415,7 @@ def swaps(body, session_id):
 @_problems(404)
 def instructions_json(session_id):
     """The sewing instructions as data (the in-app preview; the PDF has the same steps)."""
-    return _json(services.instructions_view(runtime().uow(), session_id))
+    return _json(services.instructions_view(request_uow(), session_id))
 
 
 @bp.route("/sessions/<string:session_id>/instructions.pdf")
@@ -379,7 +423,7 @@ def instructions_json(session_id):
 @_problems(404)
 def instructions(session_id):
     """Sewing instructions: supplies, one section per strip, final size."""
-    pdf, version = services.instructions_pdf(runtime().uow(), session_id)
+    pdf, version = services.instructions_pdf(request_uow(), session_id)
     # one ETag per design version: a browser asking again for an unchanged design gets a 304
     return send_file(io.BytesIO(pdf), mimetype="application/pdf", download_name="patchwork-instructions.pdf",
                      etag=f"{session_id}-v{version}", conditional=True, max_age=0)
@@ -390,7 +434,7 @@ def instructions(session_id):
 @_problems(404)
 def render_svg(session_id):
     """The patchwork so far as SVG (one rectangle per piece, in its fabric's colour)."""
-    return Response(services.render_svg(runtime().uow(), session_id), mimetype="image/svg+xml")
+    return Response(services.render_svg(request_uow(), session_id), mimetype="image/svg+xml")
 
 
 @bp.route("/sessions/<string:session_id>/render.png")
@@ -400,5 +444,5 @@ def render_svg(session_id):
 def render_png(query, session_id):
     """The patchwork so far as PNG, with the fabrics' photos where the set has them (``step``: as it was
     after that step, the strip highlighted)."""
-    png = services.render_png(runtime().uow(), session_id, query["step"])
+    png = services.render_png(request_uow(), session_id, query["step"])
     return send_file(io.BytesIO(png), mimetype="image/png")

@@ -14,6 +14,7 @@ from .blocks import STRATEGIES
 from .constants import (
     AUTO_MAX_SOLVES,
     AUTO_STEP_TIME_CEILING_S,
+    CALIBRATION_SQUARE_IN,
     DEFAULT_START_LENGTH_IN,
     MAX_SEAM_ALLOWANCE_IN,
     MAX_START_LENGTH_IN,
@@ -107,39 +108,81 @@ def cmd_auto(args: argparse.Namespace) -> int:
     return 0
 
 
+def _points(text: str) -> list[tuple[float, float]]:
+    """``x,y;x,y;x,y;x,y``: four corners in photo pixels."""
+    try:
+        pts = [tuple(float(v) for v in p.split(",")) for p in text.split(";")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: give four corners as x,y;x,y;x,y;x,y in photo pixels") from None
+    if len(pts) != 4 or any(len(p) != 2 for p in pts):
+        raise argparse.ArgumentTypeError(f"{text!r}: give four corners as x,y;x,y;x,y;x,y in photo pixels")
+    return pts  # type: ignore[return-value]
+
+
+def _size(text: str) -> tuple[float, float]:
+    """``W,H`` inches."""
+    try:
+        w, h = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: give the target's width,height in inches") from None
+    if not (0.25 <= w <= 200 and 0.25 <= h <= 200):
+        raise argparse.ArgumentTypeError(f"{text}: give a width and height from 0.25 to 200 inches")
+    return w, h
+
+
 def cmd_extract(args: argparse.Namespace) -> int:
     photo = Path(args.photo)
     if not photo.is_file():
         raise SystemExit(f"ecofab scraps: {photo}: no such file; give a photo (JPEG or PNG) of scraps on a "
                          "calibration square")
+    if (args.corners is None) != (args.target_in is None):
+        raise SystemExit("ecofab scraps extract: give --corners and --target-in together (four corners of a target "
+                         "of that width and height)")
     data = photo.read_bytes()  # read before OpenCV is imported (start-up, issue 18)
+    from PIL import Image
+
     from .extract import ExtractionError, extract_photo
 
     try:
-        result = extract_photo(data)
+        result = extract_photo(data, square_in=args.square_in, corners=args.corners, target_in=args.target_in,
+                               pixels_per_inch=args.ppi)
     except ExtractionError as exc:
         print(json.dumps({"error": str(exc)}) if args.json else f"ecofab scraps extract: {exc}",
               file=sys.stdout if args.json else sys.stderr)
         return 2
     out_dir = Path(args.out or photo.with_name(photo.stem + "_scraps"))
     out_dir.mkdir(parents=True, exist_ok=True)
+    cal = result.calibration
+    rectified = None
+    if result.rectified is not None:  # the outlines and positions refer to it
+        rectified = out_dir / "rectified.jpg"
+        Image.fromarray(result.rectified).save(rectified, quality=92)
     scraps = []
     for i, s in enumerate(result.scraps):
         crop = out_dir / f"{i}.png"
         crop.write_bytes(s.crop_png)
         scraps.append({"file": str(crop), "x_in": s.x_in, "y_in": s.y_in, "width_in": s.width_in,
                        "height_in": s.height_in, "outline_area_in2": s.outline_area_in2,
-                       "avg_rgb": list(s.avg_rgb), "dominant_rgb": list(s.dominant_rgb)})
-    (out_dir / "scraps.json").write_text(json.dumps({"pixels_per_inch": result.calibration.pixels_per_inch,
+                       "avg_rgb": list(s.avg_rgb), "dominant_rgb": list(s.dominant_rgb),
+                       "confidence": s.confidence})
+    (out_dir / "scraps.json").write_text(json.dumps({"pixels_per_inch": cal.pixels_per_inch,
                                                      "source": photo.name}))
+    calibration = {"pixels_per_inch": cal.pixels_per_inch, "method": cal.method, "target_in": list(cal.target_in),
+                   "corners": [list(c) for c in cal.corners], "rectified": str(rectified) if rectified else None}
     if args.json:
-        print(json.dumps({"pixels_per_inch": result.calibration.pixels_per_inch, "scraps": scraps,
-                          "out": str(out_dir)}))
+        print(json.dumps({"pixels_per_inch": cal.pixels_per_inch, "calibration": calibration, "scraps": scraps,
+                          "warnings": result.warnings, "out": str(out_dir)}))
     else:
-        ppi = result.calibration.pixels_per_inch
-        print(f"{photo.name}: {ppi:.1f} pixels per inch, {len(scraps)} scraps → {out_dir}")
-        for i, s in enumerate(scraps):  # type: ignore[assignment]
-            print(f"  {i}: {s['width_in']:.2f} × {s['height_in']:.2f} in at ({s['x_in']:.2f}, {s['y_in']:.2f}) in")  # type: ignore[index]
+        how = {"square": f"the {cal.target_in[0]:g}-inch square", "corners": "the marked corners",
+               "given": "given"}[cal.method]
+        print(f"{photo.name}: {cal.pixels_per_inch:.1f} pixels per inch ({how}), {len(scraps)} scraps → {out_dir}")
+        if rectified:
+            print(f"  taken at a tilt: rectified by the target's corners ({rectified}); positions refer to it")
+        for i, e in enumerate(result.scraps):
+            sure = "" if e.confidence >= 0.9 else f"  (faint: {e.confidence:.0%} of it stands out, check it)"
+            print(f"  {i}: {e.width_in:.2f} × {e.height_in:.2f} in at ({e.x_in:.2f}, {e.y_in:.2f}) in{sure}")
+        for line in result.warnings:
+            print(f"  warning: {line}")
     return 0
 
 
@@ -165,12 +208,13 @@ def cmd_pdf(args: argparse.Namespace) -> int:
         from ..config import load_settings
         from ..errors import ApiError
         from ..store.database import Database
+        from ..store.owner import SYSTEM  # the operator's command line on the machine: any session by id
         from ..store.unit_of_work import SqlUnitOfWork
         from .services import load_session
 
         db = Database(load_settings().database_url)
         try:
-            session = load_session(SqlUnitOfWork(db), args.session)[0]
+            session = load_session(SqlUnitOfWork(db, owner=SYSTEM), args.session)[0]
         except (ApiError, SQLAlchemyError):  # no such id, or no database with sessions (never migrated)
             raise SystemExit(f"ecofab scraps pdf: {args.session} is neither a session file (scraps auto --save) "
                              "nor a session id in the database") from None
@@ -215,6 +259,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     e = ssub.add_parser("extract", help="find the calibration square and the scraps in a photo")
     e.add_argument("photo")
     e.add_argument("--out", help="folder for the crops (default: <photo>_scraps)")
+    e.add_argument("--square-in", type=_number("the square's side", 0.25, 40, "inches"),
+                   default=CALIBRATION_SQUARE_IN,
+                   help="the paper square's side in inches (default 1; one a quarter of the photo across, e.g. 6, "
+                   "also rectifies a photo taken at a tilt)")
+    e.add_argument("--corners", type=_points, default=None,
+                   help="four corners of a target in photo pixels, x,y;x,y;x,y;x,y (instead of the square)")
+    e.add_argument("--target-in", type=_size, default=None, help="the marked target's width,height in inches")
+    e.add_argument("--ppi", type=_number("pixels per inch", 1, 10_000, "px/in"), default=None,
+                   help="the photo's scale, replacing the target's (the target still rectifies a tilt)")
     e.add_argument("--json", action="store_true")
     e.set_defaults(func=cmd_extract)
 

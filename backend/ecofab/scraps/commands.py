@@ -6,10 +6,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .constants import CALIBRATION_SQUARE_IN
 from .model import Piece, StripOption
 from .session import SessionSettings
 
-__all__ = ["ChosenStrip", "EditScrap", "FindSwaps", "NewSession", "PlaceStrip", "ReviseStrip", "Target"]
+__all__ = ["ChosenStrip", "EditScrap", "FindSwaps", "NewSession", "PhotoCalibration", "PlaceStrip", "ReviseStrip",
+           "Target"]
 
 
 @dataclass(frozen=True)
@@ -99,3 +101,15 @@ class EditScrap:
     polygon: list[list[float]] | None = None
     #: the scrap's version the edit was made for (SetView's ``scraps[].version``); None: whatever it is now
     expected_version: int | None = None
+
+
+@dataclass(frozen=True)
+class PhotoCalibration:
+    """How a photo is calibrated: the paper square's side (searched for), or four marked corners of a target of
+    ``target_in`` (width, height) inches; ``pixels_per_inch`` replaces the scale either gives (the user's
+    correction)."""
+
+    square_in: float = CALIBRATION_SQUARE_IN
+    corners: list[tuple[float, float]] | None = None
+    target_in: tuple[float, float] | None = None
+    pixels_per_inch: float | None = None

@@ -17,6 +17,7 @@ from .blocks import RAIL_FENCE_STRIPS, STRATEGIES
 from .constants import (
     AUTO_MAX_SOLVES,
     AUTO_STEP_TIME_CEILING_S,
+    CALIBRATION_SQUARE_IN,
     DEFAULT_MAX_OPTIONS,
     DEFAULT_START_LENGTH_IN,
     DEFAULT_TIME_BUDGET_S,
@@ -128,6 +129,8 @@ class PhotoSource(Schema):
     ppi = fields.Float(required=True, metadata={"description": "pixels per inch"})
     polygon = fields.List(fields.List(fields.Float()), required=True, metadata={"description": "[[x, y], …] px"})
     rect_px = fields.List(fields.Integer(), required=True, metadata={"description": "[x, y, w, h] cut rectangle"})
+    confidence = fields.Float(metadata={"description": "share of the outline's pixels that differ clearly from the "
+                                                       "background (1: stands out everywhere; lower: faint, check it)"})
 
 
 class SetScrap(ScrapSchema):
@@ -145,12 +148,45 @@ class PhotoView(Schema):
     name = fields.String(required=True, metadata={"description": "the uploaded file's name"})
     width_px = fields.Integer(required=True)
     height_px = fields.Integer(required=True)
-    pixels_per_inch = fields.Float(required=True)
+    pixels_per_inch = fields.Float(required=True, metadata={"description": "the scale the scraps are measured at"})
+    found_pixels_per_inch = fields.Float(metadata={"description": "the scale the calibration target gave"})
+    calibration = fields.String(metadata={"description": "square (the paper square found), corners (marked by the "
+                                                         "user) or given (pixels_per_inch set by the user)"})
+    found_calibration = fields.String(metadata={"description": "square or corners: how the found scale was found"})
+    target_in = fields.List(fields.Float(), metadata={"description": "the target's [width, height], inches"})
+    rectified = fields.Boolean(metadata={"description": "taken at a tilt: the kept photo is the rectified one"})
     square = fields.List(fields.List(fields.Float()), required=True,
-                         metadata={"description": "the 1-inch square's corners, px"})
+                         metadata={"description": "the target's corners (TL, TR, BR, BL) in the kept photo, px"})
     uncertain = fields.List(fields.List(fields.Integer()), required=True,
                             metadata={"description": "[x, y, w, h] px regions that may hold a scrap no outline "
                                                      "covers (faint against the background): look there"})
+    warnings = fields.List(fields.String(), metadata={"description": "each uncertain region in words and inches"})
+
+
+class PhotoScale(Schema):
+    pixels_per_inch = fields.Float(required=True, allow_none=True, validate=validate.Range(min=1, max=2000),
+                                   metadata={"description": "the photo's scale; null goes back to the found one"})
+    version = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1),
+                             metadata={"description": "the set's version it was made for: 409 if it changed since"})
+
+
+class PhotoUploadForm(Schema):
+    """The photo upload's optional form fields (beside its ``file``)."""
+
+    class Meta:
+        unknown = EXCLUDE
+
+    square_in = fields.Float(load_default=CALIBRATION_SQUARE_IN, validate=validate.Range(min=0.25, max=40),
+                             metadata={"description": "the paper square's side, inches (a larger one also "
+                                                      "rectifies a tilted photo)"})
+    pixels_per_inch = fields.Float(load_default=None, allow_none=True, validate=validate.Range(min=1, max=2000),
+                                   metadata={"description": "the photo's scale, replacing the square's"})
+    corners = fields.List(fields.List(fields.Float(), validate=validate.Length(equal=2)), load_default=None,
+                          validate=validate.Length(equal=4),
+                          metadata={"description": "four corners of a target, [[x, y], …] photo px (JSON text)"})
+    target_in = fields.List(fields.Float(validate=validate.Range(min=0.25, max=200)), load_default=None,
+                            validate=validate.Length(equal=2),
+                            metadata={"description": "the marked target's [width, height], inches (JSON text)"})
 
 
 class SetSchema(Schema):

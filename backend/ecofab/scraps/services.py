@@ -25,6 +25,7 @@ from .commands import (
     EditScrap,
     FindSwaps,
     NewSession,
+    PhotoCalibration,
     PlaceStrip,
     ReviseStrip,
     SessionBins,
@@ -64,7 +65,7 @@ __all__ = ["add_csv", "add_images", "add_photo", "auto_bin", "check_options_requ
            "delete_scrap", "edit_scrap", "get_session", "get_set", "instructions_pdf", "instructions_view",
            "list_sessions", "list_sets", "list_swaps", "place_option", "render_png", "render_svg", "revise_option",
            "run_auto", "run_options", "run_rail_fence_lengths", "scrap_image", "set_bins", "set_session_bins",
-           "set_target", "set_trim_allowance", "undo_redo"]
+           "set_photo_scale", "set_target", "set_trim_allowance", "undo_redo"]
 
 #: image types a photo or scrap image may be stored as, by the format Pillow reads in its bytes
 MEDIA_TYPES = {"JPEG": "image/jpeg", "PNG": "image/png", "WEBP": "image/webp", "TIFF": "image/tiff",
@@ -176,33 +177,81 @@ def _media_type(data: bytes, filename: str) -> str:
     return MEDIA_TYPES.get(fmt, "application/octet-stream")
 
 
-def add_photo(uow: UnitOfWork, set_id: str, data: bytes, filename: str) -> AddedView:
-    """Extract the scraps of a photo into the set; the photo is kept (as the type its bytes are) so outlines can
-    be corrected later. One transaction: the photo, every crop and the set change land together or not at all."""
+def add_photo(uow: UnitOfWork, set_id: str, data: bytes, filename: str,
+              calibration: PhotoCalibration | None = None) -> AddedView:
+    """Extract the scraps of a photo into the set; the photo is kept (as the type its bytes are, or as a JPEG of
+    the rectified photo when it was taken at a tilt: the outlines refer to what is kept) so outlines can be
+    corrected later. One transaction: the photo, every crop and the set change land together or not at all."""
+    cal = calibration or PhotoCalibration()
     with uow:
         _set(uow, set_id)  # 404 before the work
     try:
-        result = extract_photo(data)
+        result = extract_photo(data, square_in=cal.square_in, corners=cal.corners, target_in=cal.target_in,
+                               pixels_per_inch=cal.pixels_per_inch)
     except ExtractionError as exc:
         raise FileRejected(f"{filename}: {exc}", file=filename) from None
     media_type = _media_type(data, filename)
+    kept = data
+    if result.rectified is not None:
+        buf = io.BytesIO()
+        Image.fromarray(result.rectified).save(buf, format="JPEG", quality=92)
+        kept, media_type = buf.getvalue(), "image/jpeg"
+    c = result.calibration
     photo: dict[str, Any] = {"name": filename, "width_px": result.width_px, "height_px": result.height_px,
-                             "pixels_per_inch": result.calibration.pixels_per_inch,
-                             "square": [list(c) for c in result.calibration.corners],
-                             "uncertain": [list(r) for r in result.uncertain]}
+                             "pixels_per_inch": c.pixels_per_inch, "found_pixels_per_inch": c.pixels_per_inch,
+                             "calibration": c.method, "target_in": list(c.target_in),
+                             "found_calibration": "corners" if cal.corners else "square",
+                             "square": [list(p) for p in c.corners], "rectified": c.homography is not None,
+                             "uncertain": [list(r) for r in result.uncertain], "warnings": result.warnings}
+    if c.method == "given":  # what the target alone gives, for the page to show beside the user's figure
+        found = extract_photo(data, square_in=cal.square_in, corners=cal.corners, target_in=cal.target_in)
+        photo["found_pixels_per_inch"] = found.calibration.pixels_per_inch
 
     def make(uow: UnitOfWork, _: ScrapSet) -> tuple[list[Scrap], list[Any]]:
-        photo["id"] = uow.blobs.put(data, filename=filename, media_type=media_type).id
+        photo["id"] = uow.blobs.put(kept, filename=filename, media_type=media_type).id
         scraps, sources = [], []
         for k, e in enumerate(result.scraps):
             crop = uow.blobs.put(e.crop_png, filename=f"{filename}-{k}.png", media_type="image/png").id
             scraps.append(Scrap(id="", name=f"{filename} #{k + 1}", width_in=e.width_in, height_in=e.height_in,
                                 avg_rgb=e.avg_rgb, dominant_rgb=e.dominant_rgb, image=crop))
-            sources.append({"photo": photo["id"], "ppi": result.calibration.pixels_per_inch,
+            sources.append({"photo": photo["id"], "ppi": c.pixels_per_inch, "confidence": e.confidence,
                             "polygon": [list(p) for p in e.polygon], "rect_px": list(e.rect_px)})
         return scraps, sources
 
     return _append(uow, set_id, make, photo)
+
+
+def set_photo_scale(uow: UnitOfWork, set_id: str, photo_id: str, pixels_per_inch: float | None,
+                    expected_version: int | None = None) -> SetView:
+    """Correct a photo's scale (the quilter measured the square, or knows the photo's scale): every scrap cut from
+    it is measured again at that scale — its rectangle in pixels is the same cut, only the inches change. ``None``
+    goes back to the scale the target gave. The set's version guards it (409 if the set changed since)."""
+
+    def use_case() -> SetView:
+        with uow:
+            ss, version = _set(uow, set_id)
+            _check_version(f"set {set_id}", version, expected_version)
+            try:
+                photo = ss.photo(photo_id)
+            except ScrapSetEditError as exc:
+                raise NotFound(str(exc)) from None
+            ppi = float(pixels_per_inch if pixels_per_inch is not None
+                        else photo.get("found_pixels_per_inch", photo["pixels_per_inch"]))
+            photo["pixels_per_inch"] = round(ppi, 3)
+            photo["calibration"] = ("given" if pixels_per_inch is not None
+                                    else photo.get("found_calibration", "square"))
+            for scrap in list(ss.scraps):
+                src = ss.sources.get(scrap.id)
+                if not src or src.get("photo") != photo_id:
+                    continue
+                _, _, w, h = src["rect_px"]
+                ss.sources[scrap.id] = {**src, "ppi": ppi}
+                ss.replace_scrap(replace(scrap, width_in=round(w / ppi, 3), height_in=round(h / ppi, 3)))
+            saved = uow.scrap_sets.save(set_id, version, ss.to_dict(), name=ss.name, scraps=len(ss.scraps))
+            uow.commit()
+        return SetView.of(set_id, saved, ss)
+
+    return retry_on_conflict(use_case, "the scrap set", attempts=SCRAP_EDIT_ATTEMPTS)
 
 
 def add_images(uow: UnitOfWork, set_id: str, files: list[tuple[str, bytes]], ppi: float) -> AddedView:
