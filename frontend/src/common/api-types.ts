@@ -6763,6 +6763,8 @@ export interface components {
             cls: string;
             name: string;
             part: string;
+            /** @description what 'settle this' opens: the part editor and/or the rule editor */
+            settle: components["schemas"]["SettleAction"][];
             what_would_settle_it: string[];
             why: string[];
         };
@@ -8290,6 +8292,25 @@ export interface components {
             /** @enum {string} */
             strategy: "log-cabin" | "courthouse-steps" | "rail-fence";
             threshold_in: number;
+        };
+        SettleAction: {
+            /**
+             * @description values: open the part editor with these fields; rule: open the rule editor with the part ticked on its side
+             * @enum {string}
+             */
+            action: "values" | "rule";
+            /**
+             * @description rule: the side whose parts it is compared with
+             * @enum {string}
+             */
+            against?: "a" | "b";
+            /** @description the part's values that would settle it (PartEdit names) */
+            fields: string[];
+            part: string;
+            /** @description the part is a pool (NonICs) */
+            pooled: boolean;
+            /** @enum {string} */
+            side: "a" | "b";
         };
         SideCounts: {
             /** @description parts cancelled as identical */
