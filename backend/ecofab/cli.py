@@ -276,10 +276,11 @@ def cmd_health(args: argparse.Namespace) -> int:
     from .config import load_settings
     from .jobs.service import health
     from .runtime import build_runtime
+    from .store.owner import SYSTEM
 
     rt = build_runtime(load_settings())
     try:
-        data = health(rt)
+        data = health(rt, SYSTEM)  # the operator on the machine: every user's counts
     finally:
         rt.close()
     text = (f"ecofab {data['version']}: {data['status']}; database {'ok' if data['database']['ok'] else 'DOWN'}, "
@@ -315,31 +316,35 @@ def cmd_openapi(args: argparse.Namespace) -> int:
 
 def cmd_jobs(args: argparse.Namespace) -> int:
     from .jobs import service
+    from .store.models import DEFAULT_OWNER
+    from .store.owner import SYSTEM
 
+    # the command line is the operator on the machine: it sees every user's jobs (SYSTEM, by name), and what it
+    # submits belongs to the machine's one user
     rt = _runtime()
     if args.jobs_command == "submit":
         try:
             params = json.loads(args.params)
         except json.JSONDecodeError as exc:
             raise ApiError(f"--params is not JSON: {exc.msg} at column {exc.colno}") from None
-        job = service.submit_job(rt, args.tool, args.kind, params, time_limit_s=args.time_limit)
+        job = service.submit_job(rt, args.tool, args.kind, params, owner=DEFAULT_OWNER, time_limit_s=args.time_limit)
         while args.wait and job.status not in ("succeeded", "failed", "cancelled"):
             time.sleep(0.2)
-            job = service.get_job(rt, job.id)
+            job = service.get_job(rt, job.id, owner=SYSTEM)
         view = service.job_view(job)
         if args.wait and job.status == "succeeded":
             view["result"] = job.result
         _emit(args, view, _job_line(view) + (f"\n  result: {json.dumps(job.result)}" if view.get("result") else ""))
         return 0 if job.status != "failed" else 1
     if args.jobs_command == "list":
-        jobs = [service.job_view(j) for j in service.list_jobs(rt, tool=args.tool, limit=args.limit)]
+        jobs = [service.job_view(j) for j in service.list_jobs(rt, owner=SYSTEM, tool=args.tool, limit=args.limit)]
         _emit(args, {"jobs": jobs}, "\n".join(_job_line(j) for j in jobs) or "no jobs")
         return 0
     if args.jobs_command == "cancel":
-        view = service.job_view(service.cancel_job(rt, args.id))
+        view = service.job_view(service.cancel_job(rt, args.id, owner=SYSTEM))
         _emit(args, view, _job_line(view))
         return 0
-    job = service.get_job(rt, args.id)
+    job = service.get_job(rt, args.id, owner=SYSTEM)
     view = service.job_view(job)
     view["result"] = job.result
     _emit(args, view, _job_line(view) + (f"\n  result: {json.dumps(job.result)}" if job.result else ""))

@@ -13,6 +13,7 @@ from .jobs.registry import JobRegistry
 from .jobs.runner import execute_job
 from .store.blobs import BlobStore
 from .store.database import Database
+from .store.owner import Owner
 from .store.unit_of_work import SqlUnitOfWork
 
 if TYPE_CHECKING:
@@ -33,10 +34,13 @@ class Runtime:
     running: RunningJob | None = None
     #: a worker process's heartbeat thread (set when the worker starts)
     heartbeat: Any = None
+    #: run each job in a child process this one supervises (worker processes); else in the calling process
+    supervise: bool = False
 
-    def uow(self) -> SqlUnitOfWork:
-        """A unit of work for one use case over this process's database and blob store."""
-        return SqlUnitOfWork(self.db, self.blobs)
+    def uow(self, owner: Owner) -> SqlUnitOfWork:
+        """A unit of work for one use case over this process's database and blob store, seeing ``owner``'s rows (a
+        user name, or ``store.owner.SYSTEM`` for every row: there is no default)."""
+        return SqlUnitOfWork(self.db, self.blobs, owner=owner)
 
     def close(self) -> None:
         self.db.dispose()

@@ -17,7 +17,7 @@ def waiting(tmp_path):
     """One watcher slot, and a job that stays queued (no worker): a stream on it stays open."""
     rt = build_runtime(make_settings(tmp_path, max_watchers=1))  # the SQLite queue: nothing runs it
     upgrade(rt.db)
-    job = service.submit_job(rt, "lca", "demo", {"limit": 100})
+    job = service.submit_job(rt, "lca", "demo", {"limit": 100}, owner="local")
     yield create_app(runtime=rt).test_client(), job
     rt.queue.flush()
     rt.close()

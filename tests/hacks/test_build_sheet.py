@@ -19,6 +19,7 @@ from pypdf import PdfReader
 from ecofab.hacks.build_sheet import build_sheet, has_answer
 from ecofab.hacks.fabhal import parse_program
 from ecofab.hacks.kinematics import Kinematics
+from ecofab.store.owner import SYSTEM
 
 GALLERY = Path(__file__).resolve().parents[2] / "backend" / "ecofab" / "hacks" / "gallery"
 MASSES = Path(__file__).resolve().parents[2] / "backend" / "ecofab" / "hacks" / "data" / "masses.json"
@@ -237,7 +238,7 @@ def test_the_sheet_of_a_finished_solve_downloads_as_a_pdf_and_unknown_or_unfinis
     from ecofab.store.models import DEFAULT_OWNER, JobRecord
 
     with rt.db.session() as s:
-        JobRepository(s).add(JobRecord(id="queued-solve", tool="hacks", kind="solve", owner=DEFAULT_OWNER,
+        JobRepository(s, SYSTEM).add(JobRecord(id="queued-solve", tool="hacks", kind="solve", owner=DEFAULT_OWNER,
                                        params={"program": "x"}, status="queued", progress=0.0, message="waiting",
                                        attempts=0, max_attempts=1, time_limit_s=60, cancel_requested=False,
                                        version=1))

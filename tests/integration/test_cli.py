@@ -6,6 +6,7 @@ import sys
 import pytest
 
 from ecofab.store.migrate import head_revision
+from ecofab.store.owner import SYSTEM
 from tests.conftest import LiveServer, wait_for
 
 
@@ -166,11 +167,12 @@ def test_ctrl_c_during_a_long_job_stops_everything_and_hands_the_job_back(tmp_pa
         job_id = json.load(resp)["id"]
     rt = build_runtime(load_settings({"data_dir": tmp_path / "var"}, environ={}))
     try:
-        wait_for(lambda: service.get_job(rt, job_id).status == "running", timeout=30, what="the job to run")
+        wait_for(lambda: service.get_job(rt, job_id, owner=SYSTEM).status == "running", timeout=30,
+                 what="the job to run")
         family = _family(server.proc.pid)
         assert server.stop(timeout=60) == 0  # a job of a minute: it cannot finish in the 1 s grace
         assert [p for p in family if _alive(p)] == []
-        job = service.get_job(rt, job_id)
+        job = service.get_job(rt, job_id, owner=SYSTEM)
         assert job.status == "queued" and job.attempts == 0  # handed back, not orphaned, no attempt used
     finally:
         rt.close()

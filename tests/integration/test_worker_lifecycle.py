@@ -13,13 +13,14 @@ import pytest
 
 from ecofab.jobs import service
 from ecofab.store.job_repository import WorkerRepository
+from ecofab.store.owner import SYSTEM
 from tests.conftest import wait_for
 
 SLOW = {"limit": 20_000, "steps": 40, "step_delay_s": 0.1}  # about 4 s, 40 progress reports
 
 
 def job(rt, job_id):
-    return service.get_job(rt, job_id)
+    return service.get_job(rt, job_id, owner=SYSTEM)
 
 
 def ended(rt, job_id):
@@ -36,7 +37,7 @@ def test_submit_progress_result(worker_cluster):
     rt, start = worker_cluster
     start(processes=1)
     wait_for(lambda: live_workers(rt) == 1, what="the worker's first heartbeat")
-    j = service.submit_job(rt, "scraps", "demo", SLOW)
+    j = service.submit_job(rt, "scraps", "demo", SLOW, owner="local")
     seen = set()
 
     def watch():
@@ -54,9 +55,9 @@ def test_submit_progress_result(worker_cluster):
 def test_cancel_a_running_job(worker_cluster):
     rt, start = worker_cluster
     start()
-    j = service.submit_job(rt, "knit", "demo", {**SLOW, "steps": 200})
+    j = service.submit_job(rt, "knit", "demo", {**SLOW, "steps": 200}, owner="local")
     wait_for(lambda: job(rt, j.id).progress > 0, timeout=30, what="the job to start")
-    service.cancel_job(rt, j.id)
+    service.cancel_job(rt, j.id, owner=SYSTEM)
     final = wait_for(lambda: ended(rt, j.id), timeout=20, what="the cancel to take effect")
     assert final.status == "cancelled"
     assert final.progress < 1
@@ -64,11 +65,11 @@ def test_cancel_a_running_job(worker_cluster):
 
 def test_a_queued_job_cancelled_before_any_worker_never_runs(worker_cluster):
     rt, start = worker_cluster
-    j = service.submit_job(rt, "hacks", "demo", {"limit": 100})
-    assert service.cancel_job(rt, j.id).status == "cancelled"
+    j = service.submit_job(rt, "hacks", "demo", {"limit": 100}, owner="local")
+    assert service.cancel_job(rt, j.id, owner=SYSTEM).status == "cancelled"
     start()
     wait_for(lambda: live_workers(rt) == 1, what="the worker to come up")
-    other = service.submit_job(rt, "hacks", "demo", {"limit": 100})
+    other = service.submit_job(rt, "hacks", "demo", {"limit": 100}, owner="local")
     wait_for(lambda: job(rt, other.id).status == "succeeded", what="a later job to run")
     assert job(rt, j.id).status == "cancelled" and job(rt, j.id).attempts == 0
 
@@ -76,7 +77,7 @@ def test_a_queued_job_cancelled_before_any_worker_never_runs(worker_cluster):
 def test_a_job_that_raises_fails_with_its_reason(worker_cluster):
     rt, start = worker_cluster
     start()
-    j = service.submit_job(rt, "lca", "demo", {"limit": 1000, "steps": 4, "fail_at": 0.25})
+    j = service.submit_job(rt, "lca", "demo", {"limit": 1000, "steps": 4, "fail_at": 0.25}, owner="local")
     final = wait_for(lambda: ended(rt, j.id), what="the job to end")
     assert final.status == "failed" and final.error["code"] == "invalid_input"
 
@@ -84,11 +85,11 @@ def test_a_job_that_raises_fails_with_its_reason(worker_cluster):
 def test_a_job_over_its_time_limit_fails(worker_cluster):
     rt, start = worker_cluster
     start()
-    j = service.submit_job(rt, "lca", "demo", {**SLOW, "steps": 100}, time_limit_s=1.0)
+    j = service.submit_job(rt, "lca", "demo", {**SLOW, "steps": 100}, time_limit_s=1.0, owner="local")
     final = wait_for(lambda: ended(rt, j.id), what="the time limit")
     assert final.status == "failed" and final.error["code"] == "time_limit"
     # the worker survives its job's time-out and takes the next one
-    nxt = service.submit_job(rt, "lca", "demo", {"limit": 100})
+    nxt = service.submit_job(rt, "lca", "demo", {"limit": 100}, owner="local")
     assert wait_for(lambda: ended(rt, nxt.id)).status == "succeeded"
 
 
@@ -99,7 +100,7 @@ def _pid_of(worker_id: str) -> int:
 def test_worker_process_killed_mid_job_is_requeued_and_finishes(worker_cluster):
     rt, start = worker_cluster
     start(processes=2)
-    j = service.submit_job(rt, "scraps", "demo", SLOW)
+    j = service.submit_job(rt, "scraps", "demo", SLOW, owner="local")
     running = wait_for(lambda: (cur := job(rt, j.id)).progress > 0.1 and cur, timeout=30, what="progress")
     os.kill(_pid_of(running.worker_id), signal.SIGKILL)  # really kill the process running it
     final = wait_for(lambda: ended(rt, j.id), timeout=60, what="the re-queued job to finish")
@@ -111,7 +112,7 @@ def test_worker_process_killed_mid_job_is_requeued_and_finishes(worker_cluster):
 def test_consumer_killed_whole_then_restarted_recovers_the_job(worker_cluster):
     rt, start = worker_cluster
     first = start(processes=1)
-    j = service.submit_job(rt, "hacks", "demo", SLOW)
+    j = service.submit_job(rt, "hacks", "demo", SLOW, owner="local")
     wait_for(lambda: job(rt, j.id).progress > 0.1, timeout=30, what="progress")
     first.kill_group()  # an OOM kill or a lost machine: no process of it survives
     assert job(rt, j.id).status == "running"  # nobody has noticed yet
@@ -123,7 +124,7 @@ def test_consumer_killed_whole_then_restarted_recovers_the_job(worker_cluster):
 def test_a_job_whose_workers_keep_dying_fails_with_a_clear_message(worker_cluster):
     rt, start = worker_cluster
     start(processes=1)
-    j = service.submit_job(rt, "lca", "demo", {**SLOW, "steps": 400})
+    j = service.submit_job(rt, "lca", "demo", {**SLOW, "steps": 400}, owner="local")
     for attempt in (1, 2):
         running = wait_for(lambda a=attempt: (cur := job(rt, j.id)).status == "running" and cur.attempts == a
                            and cur.progress > 0 and cur, timeout=60, what=f"attempt {attempt} to run")
@@ -138,7 +139,7 @@ def test_a_job_whose_workers_keep_dying_fails_with_a_clear_message(worker_cluste
 def test_many_jobs_across_two_processes_each_run_once(worker_cluster, n):
     rt, start = worker_cluster
     start(processes=2)
-    ids = [service.submit_job(rt, "knit", "demo", {"limit": 5000, "steps": 2}).id for _ in range(n)]
+    ids = [service.submit_job(rt, "knit", "demo", {"limit": 5000, "steps": 2}, owner="local").id for _ in range(n)]
     finals = [wait_for(lambda i=i: ended(rt, i), timeout=60) for i in ids]
     assert [f.status for f in finals] == ["succeeded"] * n
     assert all(f.attempts == 1 for f in finals)
@@ -148,7 +149,7 @@ def test_many_jobs_across_two_processes_each_run_once(worker_cluster, n):
 def test_a_worker_stopped_with_sigterm_hands_its_job_back_without_using_an_attempt(worker_cluster):
     rt, start = worker_cluster
     first = start(processes=1)
-    j = service.submit_job(rt, "scraps", "demo", SLOW)
+    j = service.submit_job(rt, "scraps", "demo", SLOW, owner="local")
     wait_for(lambda: job(rt, j.id).progress > 0.1, timeout=30, what="progress")
     first.proc.send_signal(signal.SIGTERM)  # a stop that interrupts the job in hand
     first.proc.wait(30)
@@ -173,16 +174,16 @@ def test_a_queued_job_whose_message_was_lost_is_run_and_health_says_so_meanwhile
     rt = build_runtime(settings)
     upgrade(rt.db)
     try:
-        j = service.submit_job(rt, "lca", "demo", {"limit": 100})
+        j = service.submit_job(rt, "lca", "demo", {"limit": 100}, owner="local")
         rt.queue.flush()  # the message is gone; the job row says queued
-        health = service.health(rt)
+        health = service.health(rt, SYSTEM)
         assert health["status"] == "degraded" and "no live worker" in health["problem"]
         time.sleep(1.2)  # older than the bound below
         w = WorkerProcess(worker_env(tmp_path, backend, ECOFAB_LOST_QUEUED_AFTER="1"), 1, tmp_path / "w.log")
         try:
             final = wait_for(lambda: ended(rt, j.id), timeout=60, what="the lost job to run")
             assert final.status == "succeeded" and final.attempts == 1
-            assert service.health(rt)["status"] == "ok"
+            assert service.health(rt, SYSTEM)["status"] == "ok"
         finally:
             w.stop()
     finally:

@@ -11,6 +11,7 @@ import numpy as np
 import trimesh
 
 from ecofab.knit.mesh.fixtures import fixture
+from ecofab.store.owner import SYSTEM
 
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "meshes"
 
@@ -172,7 +173,7 @@ def _uow(client):
     from ecofab.api.context import runtime
 
     with client.application.app_context():
-        return runtime().uow()
+        return runtime().uow(SYSTEM)
 
 
 def test_a_template_of_three_sizes_is_meshed_with_one_layout(client):

@@ -16,6 +16,7 @@ import pytest
 import trimesh
 
 from ecofab.knit.mesh.fixtures import fixture
+from ecofab.store.owner import SYSTEM
 from tests.knit.test_api_cli import job_result
 
 
@@ -137,7 +138,7 @@ def test_labelling_checks_run_side_by_side_with_the_answers_they_give_alone(clie
     from ecofab.knit import pattern_services, services
 
     with client.application.app_context():
-        layout = services.load_layout(runtime().uow(), hat_layout)
+        layout = services.load_layout(runtime().uow(SYSTEM), hat_layout)
     sides = pattern_services.design_view(layout, {}, False).sides
     seamless = {"seams": [{"side": s["id"], "seam": False} for s in sides if s["twin"] is not None]}  # unsat
     asks = [({"patches": [{"patch": p, "orientation": o}]}, complete)

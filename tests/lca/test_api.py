@@ -4,6 +4,7 @@ import io
 
 import pytest
 
+from ecofab.store.owner import SYSTEM
 from tests.lca.helpers import LEONARDO, MKR_FOX, UNO_WIFI, board_bytes
 
 
@@ -144,7 +145,7 @@ def test_answers_match_their_declared_schemas(client, designs):
     from ecofab.lca import services
     from ecofab.lca.schemas import ComparisonSchema, ComparisonSummary, DesignSchema, DesignSummary
 
-    uow = client.application.extensions["ecofab"].uow()
+    uow = client.application.extensions["ecofab"].uow(SYSTEM)
     assert DesignSchema().validate(services.get_design(uow, designs[UNO_WIFI]).to_dict()) == {}
     assert DesignSummary(many=True).validate([d.to_dict() for d in services.list_designs(uow)]) == {}
     rule = {"a": [{"part": "JDIGITAL"}], "b": [{"part": "J2"}], "op": ">="}

@@ -5,6 +5,7 @@ import sys
 
 import pypdf
 
+from ecofab.store.owner import SYSTEM
 from tests.scraps.helpers import FABSCRAP, PHOTO
 
 
@@ -70,7 +71,7 @@ def test_pdf_of_a_session_stored_by_the_web_app(tmp_path):
     settings = load_settings({"data_dir": tmp_path / "var"}, environ={})
     db = Database(settings.database_url)
     upgrade(db)
-    uow = SqlUnitOfWork(db)
+    uow = SqlUnitOfWork(db, owner=SYSTEM)
     set_id = services.create_set(uow, "sizes").id
     services.add_csv(uow, set_id, "name,width_in,height_in\n" + "".join(f"p{i},{3 + i % 3},{2 + i % 2}\n"
                                                                          for i in range(12)), "sizes.csv")

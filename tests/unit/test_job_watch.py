@@ -13,6 +13,7 @@ from ecofab.runtime import build_runtime
 from ecofab.store.job_repository import JobRepository
 from ecofab.store.migrate import upgrade
 from ecofab.store.models import JobRecord
+from ecofab.store.owner import SYSTEM
 from tests.conftest import make_settings
 
 
@@ -20,7 +21,7 @@ from tests.conftest import make_settings
 def queued(tmp_path):
     rt = build_runtime(make_settings(tmp_path))  # the SQLite queue and no worker: jobs stay queued
     upgrade(rt.db)
-    yield rt, [service.submit_job(rt, "lca", "demo", {"limit": 100}) for _ in range(2)]
+    yield rt, [service.submit_job(rt, "lca", "demo", {"limit": 100}, owner="local") for _ in range(2)]
     rt.queue.flush()
     rt.close()
 
@@ -52,7 +53,7 @@ def test_every_watcher_wakes_with_the_new_row_and_reads_do_not_grow_with_watcher
     _until_watching(watch, 203)
     reads_before = watch.reads
     with rt.db.session() as s:
-        assert JobRepository(s).cancel_queued(job.id)
+        assert JobRepository(s, SYSTEM).cancel_queued(job.id)
     for t in threads:
         t.join(30)
     assert not any(t.is_alive() for t in threads)

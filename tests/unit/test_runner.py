@@ -5,10 +5,10 @@ import pytest
 from ecofab.jobs import service
 from ecofab.jobs.errors import RetryableJobError
 from ecofab.jobs.registry import JobKind, JobOutput, JobRegistry
-from ecofab.jobs.worker import HARD_LIMIT_EXIT, WorkerIdentity, _Heartbeat
 from ecofab.runtime import build_runtime
 from ecofab.store.job_repository import JobRepository
 from ecofab.store.migrate import upgrade
+from ecofab.store.owner import SYSTEM
 from tests.conftest import make_settings
 
 
@@ -41,6 +41,19 @@ def custom_rt(tmp_path):
         except JobTimeLimitExceeded:
             raise RuntimeError("connection was closed in the middle of operation") from None
 
+    def own_pid(params, progress):
+        import os
+
+        return {"pid": os.getpid()}
+
+    def killed(params, progress):
+        import os
+        import signal
+
+        os.kill(os.getpid(), signal.SIGKILL)
+
+    registry.register(JobKind("scraps", "pid", own_pid))
+    registry.register(JobKind("scraps", "die", killed, max_attempts=2))
     registry.register(JobKind("scraps", "bad", not_json))
     registry.register(JobKind("scraps", "alarm", wrapped_alarm))
     rt = build_runtime(make_settings(tmp_path, queue_url="memory://"), registry=registry)
@@ -50,46 +63,56 @@ def custom_rt(tmp_path):
 
 
 def test_a_passing_failure_is_retried_until_it_succeeds(custom_rt):
-    job = service.submit_job(custom_rt, "scraps", "flaky", {"fail_times": 2})
-    job = service.get_job(custom_rt, job.id)
+    job = service.submit_job(custom_rt, "scraps", "flaky", {"fail_times": 2}, owner="local")
+    job = service.get_job(custom_rt, job.id, owner=SYSTEM)
     assert (job.status, job.attempts, job.result) == ("succeeded", 3, {"calls": 3})
 
 
 def test_retries_stop_at_max_attempts(custom_rt):
-    job = service.submit_job(custom_rt, "scraps", "flaky", {"fail_times": 5})
-    job = service.get_job(custom_rt, job.id)
+    job = service.submit_job(custom_rt, "scraps", "flaky", {"fail_times": 5}, owner="local")
+    job = service.get_job(custom_rt, job.id, owner=SYSTEM)
     assert job.status == "failed" and job.attempts == 3
     assert "gave up after 3 attempts" in job.error["message"]
 
 
 def test_files_a_job_returns_are_stored_and_listed(custom_rt):
-    job = service.submit_job(custom_rt, "scraps", "pdf", {})
-    job = service.get_job(custom_rt, job.id)
+    job = service.submit_job(custom_rt, "scraps", "pdf", {}, owner="local")
+    job = service.get_job(custom_rt, job.id, owner=SYSTEM)
     assert job.result == {"pages": 1, "files": {"instructions.pdf": {"size": 13, "media_type": "application/pdf"}}}
-    blob = service.job_file(custom_rt, job.id, "instructions.pdf")
+    blob = service.job_file(custom_rt, job.id, "instructions.pdf", owner=SYSTEM)
     assert custom_rt.blobs.read(blob) == b"%PDF-1.4 fake"
 
 
 def test_a_result_that_is_not_json_fails_clearly(custom_rt):
-    job = service.get_job(custom_rt, service.submit_job(custom_rt, "scraps", "bad", {}).id)
+    job = service.get_job(custom_rt, service.submit_job(custom_rt, "scraps", "bad", {}, owner="local").id, owner=SYSTEM)
     assert job.status == "failed" and "not JSON serializable" in job.error["message"]
 
 
-def test_heartbeat_ends_a_worker_whose_job_overran_the_hard_limit(custom_rt, monkeypatch):
-    from ecofab.jobs.runner import RunningJob
+def test_a_supervised_job_runs_in_its_own_process_and_its_result_is_recorded(custom_rt):
+    import os
 
-    job = service.submit_job(custom_rt, "scraps", "flaky", {"fail_times": 0})
-    with custom_rt.db.session() as s:  # put it back in a running state owned by this heartbeat's worker
-        repo = JobRepository(s)
-        stored = repo.get(job.id)
-        stored.status, stored.worker_id = "running", "w-hard"
-    exits = []
-    monkeypatch.setattr("ecofab.jobs.worker.os._exit", exits.append)
-    beat = _Heartbeat(custom_rt, WorkerIdentity("w-hard", "host", 1, "memory"), hard_kill=True)
-    beat._enforce_hard_limit(RunningJob(job.id, deadline=0.0, time_limit_s=1.0))  # long past
-    assert exits == [HARD_LIMIT_EXIT]
-    job = service.get_job(custom_rt, job.id)
-    assert job.status == "failed" and job.error["code"] == "time_limit" and "did not stop" in job.error["message"]
+    custom_rt.supervise = True  # as in a worker process: each attempt in a forked child
+    job = service.get_job(custom_rt, service.submit_job(custom_rt, "scraps", "pid", {}, owner="local").id,
+                          owner=SYSTEM)
+    assert job.status == "succeeded" and job.attempts == 1
+    assert job.result["pid"] != os.getpid()  # not this process: the child's
+
+
+def test_a_supervised_job_whose_process_dies_is_tried_again_then_failed(custom_rt):
+    custom_rt.supervise = True
+    job = service.get_job(custom_rt, service.submit_job(custom_rt, "scraps", "die", {}, owner="local").id,
+                          owner=SYSTEM)
+    # killed from outside (as the out-of-memory killer does) on both of its 2 attempts
+    assert job.status == "failed" and job.attempts == 2 and job.error["code"] == "process_died"
+    assert "signal 9" in job.error["message"]
+
+
+def test_a_supervised_retry_is_re_queued_by_the_supervisor(custom_rt):
+    custom_rt.supervise = True
+    job = service.get_job(custom_rt, service.submit_job(custom_rt, "scraps", "flaky", {"fail_times": 5},
+                                                        owner="local").id, owner=SYSTEM)
+    # each child starts from the parent's count (a fresh process), so every attempt fails: 3 attempts, then failed
+    assert job.status == "failed" and job.attempts == 3 and "database was locked" in job.error["message"]
 
 
 def test_a_refused_use_case_fails_the_job_with_its_own_message(tmp_path):
@@ -103,7 +126,7 @@ def test_a_refused_use_case_fails_the_job_with_its_own_message(tmp_path):
     registry.register(JobKind("scraps", "gone", gone))
     rt = build_runtime(make_settings(tmp_path, queue_url="memory://"), registry=registry)
     upgrade(rt.db)
-    job = service.get_job(rt, service.submit_job(rt, "scraps", "gone", {}).id)
+    job = service.get_job(rt, service.submit_job(rt, "scraps", "gone", {}, owner="local").id, owner=SYSTEM)
     assert job.status == "failed" and job.error["code"] == "not_found" and "abc" in job.error["message"]
     rt.close()
 
@@ -119,7 +142,7 @@ def test_a_bug_in_a_job_shows_what_to_do_and_keeps_the_traceback_in_the_log(tmp_
     upgrade(rt.db)
     try:
         with caplog.at_level("ERROR"):
-            job = service.get_job(rt, service.submit_job(rt, "scraps", "buggy", {}).id)
+            job = service.get_job(rt, service.submit_job(rt, "scraps", "buggy", {}, owner="local").id, owner=SYSTEM)
         error = job.error
         assert job.status == "failed" and error["code"] == "internal_error"
         shown = error["message"] + (error["detail"] or "")
@@ -132,22 +155,23 @@ def test_a_bug_in_a_job_shows_what_to_do_and_keeps_the_traceback_in_the_log(tmp_
 
 
 def test_a_stopped_worker_gives_its_job_back_without_using_an_attempt(custom_rt):
-    job = service.submit_job(custom_rt, "scraps", "pdf", {})
+    job = service.submit_job(custom_rt, "scraps", "pdf", {}, owner="local")
     with custom_rt.db.session() as s:
-        repo = JobRepository(s)
+        repo = JobRepository(s, SYSTEM)
         rec = repo.get(job.id)
         # as if a worker had claimed it (attempt 2 of a re-run) and was then stopped with SIGTERM
         from ecofab.store.models import JobRecord
 
-        s.query(JobRecord).filter_by(id=job.id).update({"status": "running", "worker_id": "w1", "attempts": 2})
+        s.query(JobRecord).filter_by(id=job.id).update({"status": "running", "worker_id": "w1", "attempt_id": "a1", "attempts": 2})
     with custom_rt.db.session() as s:
-        assert JobRepository(s).requeue(job.id, "w1", "re-queued: its worker was stopped", refund_attempt=True)
+        assert JobRepository(s, SYSTEM).requeue(job.id, "a1", "re-queued: its worker was stopped",
+                                              refund_attempt=True)
     with custom_rt.db.session() as s:
-        rec = JobRepository(s).get(job.id)
+        rec = JobRepository(s, SYSTEM).get(job.id)
         assert rec.status == "queued" and rec.attempts == 1
 
 
 def test_a_time_limit_turned_into_another_error_by_a_library_is_still_the_time_limit(custom_rt):
-    job = service.submit_job(custom_rt, "scraps", "alarm", {})
-    job = service.get_job(custom_rt, job.id)
+    job = service.submit_job(custom_rt, "scraps", "alarm", {}, owner="local")
+    job = service.get_job(custom_rt, job.id, owner=SYSTEM)
     assert job.status == "failed" and job.error["code"] == "time_limit"

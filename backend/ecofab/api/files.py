@@ -9,8 +9,8 @@ from ..errors import NotFound, PayloadTooLarge
 from ..store.blobs import BlobTooLarge
 from ..store.database import iso_utc
 from ..store.models import BlobRecord
-from ..store.owner import visible
-from .context import runtime
+from ..store.owner import sees
+from .context import caller, runtime
 from .problems import PROBLEM_JSON
 from .schemas import FileSchema, ProblemSchema
 from .security import INLINE_MEDIA_TYPES
@@ -36,11 +36,11 @@ def _view(blob: BlobRecord) -> dict:
 @bp.alt_response(422, schema=ProblemSchema, content_type=PROBLEM_JSON)
 def upload_file():
     """Store an uploaded file (multipart field ``file``) and return its id."""
-    rt = runtime()
+    rt, owner = runtime(), caller()
     upload, name, media_type = accepted_upload(request.files)
     try:
         with rt.db.session() as s:
-            blob = rt.blobs.put(s, upload.stream, filename=name, media_type=media_type,
+            blob = rt.blobs.put(s, upload.stream, filename=name, media_type=media_type, owner=owner,
                                 limit=rt.settings.max_upload_bytes)
     except BlobTooLarge as exc:
         raise PayloadTooLarge(f"{name} is larger than the {human_size(exc.limit)} this server accepts",
@@ -49,10 +49,10 @@ def upload_file():
 
 
 def _get(file_id: str) -> BlobRecord:
-    rt = runtime()
+    rt, owner = runtime(), caller()
     with rt.db.session() as s:
         blob = s.get(BlobRecord, file_id)
-    if blob is None or not visible(blob.owner):  # another user's file is not found
+    if blob is None or not sees(owner, blob.owner):  # another user's file is not found
         raise NotFound(f"there is no file with id {file_id!r}")
     return blob
 

@@ -16,7 +16,7 @@ from ..errors import Conflict, NotFound, ServiceUnavailable
 from ..jobs import service
 from ..jobs.watch import JobWatch
 from ..store.models import TERMINAL_STATUSES, JobRecord
-from .context import runtime
+from .context import caller, runtime
 from .problems import PROBLEM_JSON
 from .schemas import JobSchema, JobWaitQuery, ProblemSchema
 
@@ -85,7 +85,7 @@ class JobResource(MethodView):
     def get(self, query: dict, job_id: str) -> dict:
         """A job's status and progress; with ``wait`` and ``after_version``, a long-poll."""
         rt = runtime()
-        job = service.get_job(rt, job_id)
+        job = service.get_job(rt, job_id, owner=caller())
         after = query["after_version"]
         if after is None or job.version > after or job.status in TERMINAL_STATUSES or not query["wait"]:
             return service.job_view(job)
@@ -103,8 +103,9 @@ class JobResource(MethodView):
     @bp.alt_response(404, schema=ProblemSchema, content_type=PROBLEM_JSON)
     @bp.alt_response(409, schema=ProblemSchema, content_type=PROBLEM_JSON)
     def delete(self, job_id: str) -> dict:
-        """Cancel: a queued job is cancelled at once, a running one at its next progress report."""
-        return service.job_view(service.cancel_job(runtime(), job_id))
+        """Cancel: a queued job is cancelled at once; a running one within about a second (its worker ends the
+        job's process)."""
+        return service.job_view(service.cancel_job(runtime(), job_id, owner=caller()))
 
 
 @bp.route("/<string:job_id>/result")
@@ -113,7 +114,7 @@ class JobResource(MethodView):
 @bp.alt_response(409, schema=ProblemSchema, content_type=PROBLEM_JSON)
 def job_result(job_id: str) -> dict:
     """The result of a succeeded job (409 while it runs, or if it failed or was cancelled)."""
-    job = service.get_job(runtime(), job_id)
+    job = service.get_job(runtime(), job_id, owner=caller())
     if job.status != "succeeded":
         why = (job.error or {}).get("message") if job.status == "failed" else None
         raise Conflict(f"job {job_id} has no result: it is {job.status}" + (f" ({why})" if why else ""),
@@ -127,7 +128,7 @@ def job_result(job_id: str) -> dict:
 def job_file(job_id: str, name: str) -> Response:
     """Download a file a job produced (``result.files`` lists them)."""
     rt = runtime()
-    blob = service.job_file(rt, job_id, name)
+    blob = service.job_file(rt, job_id, name, owner=caller())
     return send_file(rt.blobs.path_for(blob.sha256), mimetype=blob.media_type, download_name=blob.filename,
                      as_attachment=True)
 
@@ -139,7 +140,7 @@ def job_file(job_id: str, name: str) -> Response:
 def job_events(job_id: str) -> Response:
     """Stream a job's progress as Server-Sent Events until it ends."""
     rt = runtime()
-    first = service.get_job(rt, job_id)  # a 404 before the stream opens
+    first = service.get_job(rt, job_id, owner=caller())  # a 404 before the stream opens
     watch = _job_watch()
     slot = _watch_slot()
     released = False

@@ -10,7 +10,7 @@ from flask_smorest import Blueprint
 
 from ..errors import NotFound
 from ..jobs import service
-from .context import runtime
+from .context import caller, runtime
 from .jobs import job_accepted
 from .problems import PROBLEM_JSON
 from .schemas import JobListQuery, JobSchema, ProblemSchema, SubmitJobSchema, ToolHealthSchema
@@ -41,7 +41,7 @@ def make_tool_blueprint(tool: str, import_name: str, description: str) -> Bluepr
             if not runtime().settings.debug:
                 raise NotFound("jobs start from the tool's own resources (docs/api.md lists them); this developer "
                                "route needs ECOFAB_DEBUG=1")
-            job = service.submit_job(runtime(), tool, body["kind"], body["params"],
+            job = service.submit_job(runtime(), tool, body["kind"], body["params"], owner=caller(),
                                      time_limit_s=body["time_limit_s"])
             return job_accepted(job)
 
@@ -49,7 +49,8 @@ def make_tool_blueprint(tool: str, import_name: str, description: str) -> Bluepr
         @bp.response(200, JobSchema(many=True))
         def get(self, query: dict) -> list[dict]:
             """This tool's jobs, newest first."""
-            jobs = service.list_jobs(runtime(), tool=tool, status=query["status"], limit=query["limit"])
+            jobs = service.list_jobs(runtime(), owner=caller(), tool=tool, status=query["status"],
+                                     limit=query["limit"])
             return [service.job_view(j) for j in jobs]
 
     return bp

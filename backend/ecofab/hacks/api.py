@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 from flask import Response, request
 
-from ..api.context import runtime
+from ..api.context import caller, request_uow, runtime
 from ..api.jobs import job_accepted
 from ..api.problems import documents_problems
 from ..api.schemas import JobSchema
@@ -60,7 +60,7 @@ def parts():
 @bp.response(200, HackDesignSummary(many=True))
 def list_designs():
     """Saved designs, most recently saved first."""
-    return designs.list_designs(runtime().uow())
+    return designs.list_designs(request_uow())
 
 
 @bp.route("/designs", methods=["POST"])
@@ -69,7 +69,7 @@ def list_designs():
 @_problems(413, 422)
 def create_design(body):
     """Save a new design: its program, owned-part counts and own parts (validated: a bad part says which)."""
-    return designs.create_design(runtime().uow(), body["name"], body["program"], body["owned"], body["parts"])
+    return designs.create_design(request_uow(), body["name"], body["program"], body["owned"], body["parts"])
 
 
 @bp.route("/designs/<string:design_id>", methods=["GET"])
@@ -77,7 +77,7 @@ def create_design(body):
 @_problems(404)
 def get_design(design_id: str):
     """One saved design."""
-    return designs.get_design(runtime().uow(), design_id)
+    return designs.get_design(request_uow(), design_id)
 
 
 @bp.route("/designs/<string:design_id>", methods=["PUT"])
@@ -86,7 +86,7 @@ def get_design(design_id: str):
 @_problems(404, 409, 413, 422)
 def save_design(body, design_id: str):
     """Save a new version of a design, if it is still at ``version`` (else 409: it was saved elsewhere)."""
-    return designs.save_design(runtime().uow(), design_id, body["version"], body["name"], body["program"],
+    return designs.save_design(request_uow(), design_id, body["version"], body["name"], body["program"],
                                body["owned"], body["parts"])
 
 
@@ -95,7 +95,7 @@ def save_design(body, design_id: str):
 @_problems(404)
 def delete_design(design_id: str):
     """Delete a saved design."""
-    designs.delete_design(runtime().uow(), design_id)
+    designs.delete_design(request_uow(), design_id)
     return ""
 
 
@@ -168,7 +168,7 @@ def part_glb(name: str):
 @_problems(404, 409)
 def solve_scene(job_id: str):
     """Export of a solved assembly: every part's display mesh at its solved world frame, binary glTF."""
-    return Response(services.solve_scene_glb(runtime(), job_id), mimetype="model/gltf-binary",
+    return Response(services.solve_scene_glb(runtime(), job_id, caller()), mimetype="model/gltf-binary",
                     headers={"Content-Disposition": f'attachment; filename="hack-{job_id}.glb"'})
 
 
@@ -179,7 +179,7 @@ def solve_sheet(job_id: str):
     """The build sheet of a solved assembly (PDF): parts list with weights, numbered steps each with a picture of
     the fixture at rest after it, the positions to set and the connections to fix. 409 while the solve runs, or
     when it found nothing to build."""
-    return Response(services.solve_sheet_pdf(runtime(), job_id), mimetype="application/pdf",
+    return Response(services.solve_sheet_pdf(runtime(), job_id, caller()), mimetype="application/pdf",
                     headers={"Content-Disposition": f'attachment; filename="hack-{job_id}-build-sheet.pdf"'})
 
 
@@ -203,7 +203,7 @@ def start_solve(body):
     """Solve a program as a job: per-part world frames, residuals, fell-off report, timing in its result."""
     # not FabHaL: a 422 now
     services.check_program(body["program"], closure=False, parts=body["parts"], bindings=body["bindings"])
-    job = jobs.submit_job(runtime(), "hacks", "solve", body)
+    job = jobs.submit_job(runtime(), "hacks", "solve", body, owner=caller())
     return job_accepted(job)
 
 
@@ -214,5 +214,5 @@ def start_solve(body):
 def start_search(body):
     """Program search as a job: every combination of the parameter values solved, variants ranked by target error."""
     services.validate_search(body["program"], body["parameters"])
-    job = jobs.submit_job(runtime(), "hacks", "search", body)
+    job = jobs.submit_job(runtime(), "hacks", "search", body, owner=caller())
     return job_accepted(job)

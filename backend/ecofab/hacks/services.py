@@ -264,11 +264,11 @@ def _shipped_part(name: str) -> PartSpec:
     return lib[name]
 
 
-def _finished_solve(rt, job_id: str):  # noqa: ANN001, ANN202 — the runtime and a job record
-    """A succeeded FabHacks solve job (404 when there is none by that id, 409 while it has no result)."""
+def _finished_solve(rt, job_id: str, owner):  # noqa: ANN001, ANN202 — the runtime, a job record and its owner
+    """A succeeded FabHacks solve job of ``owner`` (404 when there is none by that id, 409 while it has no result)."""
     from ..jobs import service as jobs
 
-    job = jobs.get_job(rt, job_id)
+    job = jobs.get_job(rt, job_id, owner=owner)
     if job.tool != "hacks" or job.kind != "solve":
         raise NotFound(f"job {job_id} is not a FabHacks solve")
     if job.status != "succeeded" or not job.result:
@@ -276,11 +276,11 @@ def _finished_solve(rt, job_id: str):  # noqa: ANN001, ANN202 — the runtime an
     return job
 
 
-def solve_scene_glb(rt, job_id: str) -> bytes:  # noqa: ANN001
+def solve_scene_glb(rt, job_id: str, owner) -> bytes:  # noqa: ANN001
     """The glTF scene of a succeeded solve job: each part's display mesh at its solved world frame."""
     from .display_mesh import display_mesh, scene_glb
 
-    job = _finished_solve(rt, job_id)
+    job = _finished_solve(rt, job_id, owner)
     lib = user_library(job.params.get("parts") or [])
     k = Kinematics(parse_program(job.params["program"], lib, bindings=job.params.get("bindings") or None), lib)
     placed = []
@@ -333,8 +333,8 @@ def build_sheet_pdf(text: str, result: dict[str, Any], parts: list[dict[str, Any
     return sheet_pdf(sheet, render_step_pictures(sheet, k, poses))
 
 
-def solve_sheet_pdf(rt, job_id: str) -> bytes:  # noqa: ANN001
+def solve_sheet_pdf(rt, job_id: str, owner) -> bytes:  # noqa: ANN001
     """The build sheet of a succeeded solve job (404: no such solve; 409: not finished, or nothing to build)."""
-    job = _finished_solve(rt, job_id)
+    job = _finished_solve(rt, job_id, owner)
     return build_sheet_pdf(job.params["program"], job.result, job.params.get("parts") or [],
                            job.params.get("bindings") or None, job.params.get("load_g"))

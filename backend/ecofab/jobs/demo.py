@@ -1,7 +1,8 @@
-"""The built-in demo job: counts primes below a bound, reporting progress, cancellable.
+"""The built-in demo jobs (developer mode only): counts primes below a bound, reporting progress, cancellable; and
+``hold``, a job that never reports, the way a long native solver does not.
 
-It exists so the whole path (submit → queue → worker → progress → result, cancel, time limit)
-can be exercised from the UI and the tests before a tool's real solvers land.
+They exist so the whole path (submit → queue → worker → progress → result, cancel, time limit, a job that starves
+its process) can be exercised from the UI and the tests.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from marshmallow import Schema, fields, validate
 from .errors import JobInputError
 from .registry import JobKind, JobRegistry, Progress
 
-__all__ = ["DemoParams", "count_primes", "register"]
+__all__ = ["DemoParams", "HoldParams", "count_primes", "hold", "register"]
 
 #: numbers tested between two progress reports inside a chunk
 SUB_CHUNK = 20_000
@@ -56,6 +57,41 @@ def count_primes(params: dict[str, Any], progress: Progress) -> dict[str, Any]:
     return {"limit": limit, "primes": count, "seconds": round(time.monotonic() - started, 3)}
 
 
+class HoldParams(Schema):
+    seconds = fields.Float(load_default=1.0, validate=validate.Range(min=0, max=600),
+                           metadata={"description": "how long to hold"})
+    how = fields.String(load_default="gil", validate=validate.OneOf(["gil", "spin", "stubborn"]), metadata={
+        "description": "gil: one C call that keeps the GIL for the whole time (libc sleep through ctypes.PyDLL, "
+                       "as a native solver that never releases it); spin: a pure-Python busy loop (CPU-bound); "
+                       "stubborn: a busy loop that swallows every exception, the time-limit alarm too"})
+
+
+def hold(params: dict[str, Any], progress: Progress) -> dict[str, Any]:
+    """Hold the process for ``seconds`` without one progress report: what a long native call does to its process.
+    Only the worker that supervises it from outside can beat for it, cancel it or stop it."""
+    import ctypes
+    import os
+
+    seconds = float(params["seconds"])
+    started = time.monotonic()
+    if params["how"] == "gil":
+        # PyDLL, unlike CDLL, does not release the GIL around the call: no other thread of this process runs
+        libc = ctypes.PyDLL(None)
+        whole = int(seconds)
+        libc.sleep(whole)
+        libc.usleep(int((seconds - whole) * 1e6))
+    else:
+        n = 0
+        while time.monotonic() - started < seconds:
+            try:
+                while time.monotonic() - started < seconds:
+                    n += 1
+            except Exception:  # "stubborn": a broad except in a retry loop eats the time-limit alarm
+                if params["how"] != "stubborn":
+                    raise
+    return {"seconds": round(time.monotonic() - started, 3), "pid": os.getpid()}
+
+
 def _is_prime(n: int) -> bool:
     if n < 4:
         return n >= 2
@@ -68,3 +104,5 @@ def register(registry: JobRegistry, tool: str) -> None:
     registry.register(JobKind(tool=tool, name="demo", run=count_primes, params_schema=DemoParams,
                               time_limit_s=120.0, max_attempts=2,
                               description="Count primes below a bound (a demonstration job with progress)."))
+    registry.register(JobKind(tool=tool, name="hold", run=hold, params_schema=HoldParams, time_limit_s=600.0,
+                              max_attempts=2, description="Hold the process without reporting (a native call)."))

@@ -8,6 +8,7 @@ from collections.abc import Callable
 
 from ..store.database import Database
 from ..store.job_repository import JobRepository
+from ..store.owner import SYSTEM
 from .errors import JobCancelled, JobTimeLimitExceeded
 
 __all__ = ["ProgressReporter"]
@@ -19,11 +20,12 @@ class ProgressReporter:
     Calls closer together than ``throttle_s`` only keep the newest value in memory, so a job may
     report on every iteration without flooding the database. Every write also reads the job's
     cancel flag; a cancelled job gets :class:`JobCancelled` raised from its own ``progress()`` call.
+    Every write names the attempt (``attempt_id``): once the job was handed on, nothing more is written.
     """
 
-    def __init__(self, db: Database, job_id: str, worker_id: str, *, deadline: float, time_limit_s: float,
+    def __init__(self, db: Database, job_id: str, attempt_id: str, *, deadline: float, time_limit_s: float,
                  throttle_s: float = 0.25, clock: Callable[[], float] = time.monotonic) -> None:
-        self.db, self.job_id, self.worker_id = db, job_id, worker_id
+        self.db, self.job_id, self.attempt_id = db, job_id, attempt_id
         self.deadline, self.time_limit_s = deadline, time_limit_s
         self.throttle_s, self.clock = throttle_s, clock
         self._last_write = -math.inf
@@ -49,12 +51,13 @@ class ProgressReporter:
         self._last_write = now
         partial, self._partial = self._partial, None
         with self.db.session() as s:
-            repo = JobRepository(s)
-            still_ours = repo.record_progress(self.job_id, self.worker_id, fraction, str(message)[:500], partial)
+            repo = JobRepository(s, SYSTEM)  # the job's own row, by id: the attempt token is the fence
+            still_ours = repo.record_progress(self.job_id, self.attempt_id, fraction, str(message)[:500], partial)
             cancelled = repo.cancel_requested(self.job_id)
         self.writes += 1
         if cancelled:
             raise JobCancelled("cancelled on request")
         if not still_ours:
-            # the reaper judged this worker dead and handed the job on; stop doing the work twice
-            raise JobCancelled("this job was taken over by another worker")
+            # the reaper judged this attempt's worker dead and handed the job on: the write was refused; stop doing
+            # the work twice
+            raise JobCancelled("this attempt was handed on to another worker (its write was refused)")

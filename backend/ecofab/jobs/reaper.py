@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import logging
+import os
+import signal
 from datetime import timedelta
 from typing import TYPE_CHECKING
 
-from ..store.job_repository import JobRepository
-from ..store.models import utcnow
+from ..store.job_repository import JobRepository, WorkerRepository
+from ..store.models import JobRecord, utcnow
+from ..store.owner import SYSTEM
 
 if TYPE_CHECKING:
     from ..runtime import Runtime
@@ -21,7 +24,10 @@ def reap_stale_jobs(rt: Runtime) -> dict[str, list[str]]:
     """Re-queue (attempts left) or fail (none left) every running job with a stale heartbeat.
 
     Several workers may reap at once: each decision is a conditional UPDATE on the stale
-    heartbeat, so exactly one of them wins per job.
+    heartbeat, so exactly one of them wins per job. Before a job goes back to the queue, its old
+    worker is stopped when it runs on this host (SIGKILL: a stopped or hung process, and with it the
+    job's own process); on another host it cannot be, and the attempt fence refuses whatever it
+    still writes.
 
     Returns
     -------
@@ -32,10 +38,11 @@ def reap_stale_jobs(rt: Runtime) -> dict[str, list[str]]:
     cutoff = utcnow() - timedelta(seconds=stale_after)
     outcome: dict[str, list[str]] = {"requeued": [], "failed": [], "cancelled": []}
     with rt.db.session() as s:
-        stale = JobRepository(s).stale_running(cutoff)
+        stale = JobRepository(s, SYSTEM).stale_running(cutoff)
     for job in stale:
+        _stop_old_worker(rt, job)
         with rt.db.session() as s:
-            repo = JobRepository(s)
+            repo = JobRepository(s, SYSTEM)
             if job.cancel_requested:
                 if repo.fail_stale(job.id, cutoff, "cancelled", None, "cancelled (its worker had stopped)"):
                     outcome["cancelled"].append(job.id)
@@ -60,6 +67,28 @@ def reap_stale_jobs(rt: Runtime) -> dict[str, list[str]]:
     return outcome
 
 
+def _stop_old_worker(rt: Runtime, job: JobRecord) -> bool:
+    """SIGKILL the worker process that ran ``job`` if it is on this host and still there; True if one was."""
+    from .worker import host_name
+
+    if not job.worker_id:
+        return False
+    with rt.db.session() as s:
+        worker = WorkerRepository(s).get(job.worker_id)
+    if worker is None or worker.hostname != host_name() or worker.pid in (os.getpid(), os.getppid()):
+        return False
+    try:  # the pid is that worker's only while its command line is an ecofab one (pids are reused)
+        with open(f"/proc/{worker.pid}/cmdline", "rb") as f:
+            if b"ecofab" not in f.read():
+                return False
+        os.kill(worker.pid, signal.SIGKILL)  # its job's process dies with it (PR_SET_PDEATHSIG)
+    except OSError:
+        return False
+    log.warning("job %s: its worker %s stopped responding; its process %d was ended before the job is handed on",
+                job.id, job.worker_id, worker.pid)
+    return True
+
+
 def sweep_storage(rt: Runtime) -> dict[str, int]:
     """Left-over temporary uploads and unreferenced stored files deleted (a killed upload left 11 files, 239 MB);
     run when the workers start and every few minutes by their heartbeat."""
@@ -81,7 +110,7 @@ def requeue_lost_jobs(rt: Runtime) -> list[str]:
     cutoff = utcnow() - timedelta(seconds=rt.settings.lost_queued_after_s)
     try:
         with rt.db.session() as s:
-            waiting = [j.id for j in JobRepository(s).queued_before(cutoff)]
+            waiting = [j.id for j in JobRepository(s, SYSTEM).queued_before(cutoff)]
         if not waiting:
             return []
         in_queue = rt.queue.pending_job_ids()
@@ -92,7 +121,7 @@ def requeue_lost_jobs(rt: Runtime) -> list[str]:
     for job_id in lost:
         rt.queue.enqueue(job_id)
         with rt.db.session() as s:  # mark it, so the next look waits another period before trying again
-            JobRepository(s).note_requeued(job_id, "re-queued: its queue message was lost")
+            JobRepository(s, SYSTEM).note_requeued(job_id, "re-queued: its queue message was lost")
     if lost:
         log.warning("re-enqueued %d queued jobs whose messages were lost: %s", len(lost), lost)
     return lost

@@ -35,12 +35,14 @@ class JobContext:
     job_id: str
     db: Any
     blobs: Any
+    #: who submitted the job: what it reads and stores is theirs (``store.owner``)
+    owner: str
 
     def uow(self) -> Any:
-        """A unit of work over this job's database and blob store (see ``ecofab.store.unit_of_work``)."""
+        """A unit of work over this job's database and blob store, as its owner (``ecofab.store.unit_of_work``)."""
         from ..store.unit_of_work import SqlUnitOfWork
 
-        return SqlUnitOfWork(self.db, self.blobs)
+        return SqlUnitOfWork(self.db, self.blobs, owner=self.owner)
 
 
 #: ``run(params, progress)``, or ``run(params, progress, context)`` for a kind registered ``with_context``

@@ -12,8 +12,8 @@ from marshmallow import ValidationError
 from ..errors import Conflict, NotFound, ServiceUnavailable, ValidationFailed
 from ..store.database import iso_utc
 from ..store.job_repository import JobRepository
-from ..store.models import DEFAULT_OWNER, TERMINAL_STATUSES, BlobRecord, JobRecord
-from ..store.owner import current_owner
+from ..store.models import TERMINAL_STATUSES, BlobRecord, JobRecord
+from ..store.owner import SYSTEM, Owner, check_owner
 from .registry import UnknownJobKind
 
 if TYPE_CHECKING:
@@ -24,12 +24,14 @@ __all__ = ["cancel_job", "get_job", "health", "job_file", "job_view", "kept_job_
 log = logging.getLogger(__name__)
 
 
-def submit_job(rt: Runtime, tool: str, kind_name: str, params: dict[str, Any] | None = None, *,
-               time_limit_s: float | None = None, owner: str | None = None) -> JobRecord:
-    """Validate ``params`` against the kind's schema, record the job as queued and enqueue it.
+def submit_job(rt: Runtime, tool: str, kind_name: str, params: dict[str, Any] | None = None, *, owner: str,
+               time_limit_s: float | None = None) -> JobRecord:
+    """Validate ``params`` against the kind's schema, record the job as ``owner``'s, queued, and enqueue it.
 
     ``time_limit_s`` may shorten (never lengthen) the kind's own limit.
     """
+    if not isinstance(owner, str) or not owner:  # a job is always someone's: SYSTEM owns no job
+        raise TypeError(f"a job's owner is a user name, not {owner!r}")
     try:
         kind = rt.registry.get(tool, kind_name)
     except UnknownJobKind as exc:
@@ -43,39 +45,39 @@ def submit_job(rt: Runtime, tool: str, kind_name: str, params: dict[str, Any] | 
                                    errors={"params": exc.messages}) from None
     limit = kind.time_limit_s if time_limit_s is None else min(float(time_limit_s), kind.time_limit_s)
     # a job belongs to whoever submitted it (store.owner): only they see it, and it runs as them
-    job = JobRecord(id=uuid.uuid4().hex, tool=tool, kind=kind_name, owner=owner or current_owner() or DEFAULT_OWNER,
-                    params=params,
+    job = JobRecord(id=uuid.uuid4().hex, tool=tool, kind=kind_name, owner=owner, params=params,
                     status="queued", progress=0.0, message="waiting for a worker", attempts=0,
                     max_attempts=kind.max_attempts, time_limit_s=limit, cancel_requested=False, version=1)
     with rt.db.session() as s:
-        JobRepository(s).add(job)
+        JobRepository(s, owner).add(job)
     try:
         rt.queue.enqueue(job.id)
     except Exception as exc:  # the queue's server is down: say so, and leave no orphan "queued" row
         log.exception("could not enqueue job %s", job.id)
         with rt.db.session() as s:
-            stored = JobRepository(s).get(job.id)
+            stored = JobRepository(s, owner).get(job.id)
             if stored is not None and stored.status == "queued":
                 stored.status, stored.message = "failed", "could not be queued"
                 stored.error = {"code": "queue_unavailable", "message": str(exc), "detail": None}
         raise ServiceUnavailable(f"The job queue ({rt.queue.url.split('?')[0]}) cannot be reached: {exc}. "
                                  "Check that it is running, then submit again.") from exc
-    return get_job(rt, job.id)
+    return get_job(rt, job.id, owner=owner)
 
 
-def get_job(rt: Runtime, job_id: str) -> JobRecord:
+def get_job(rt: Runtime, job_id: str, *, owner: Owner) -> JobRecord:
+    """The job, if ``owner`` may see it (404 otherwise, another user's job as much as a missing one)."""
     with rt.db.session() as s:
-        job = JobRepository(s).get(job_id)
+        job = JobRepository(s, owner).get(job_id)
     if job is None:
         raise NotFound(f"there is no job with id {job_id!r}")
     return job
 
 
-def finished_result(db: Any, job_id: str, tool: str, kind: str, what: str) -> dict[str, Any]:
+def finished_result(db: Any, job_id: str, tool: str, kind: str, what: str, *, owner: Owner) -> dict[str, Any]:
     """The result of a succeeded job of one kind (a layout another use case builds on): 404 for no such job of that
     kind, 409 while it has no result. ``db``: the runtime's or a job context's database."""
     with db.session() as s:
-        job = JobRepository(s).get(job_id)
+        job = JobRepository(s, owner).get(job_id)
     if job is None or job.tool != tool or job.kind != kind:
         raise NotFound(f"there is no {what} job with id {job_id!r} (a {tool}.{kind} job)")
     if job.status != "succeeded" or not job.result:
@@ -83,24 +85,26 @@ def finished_result(db: Any, job_id: str, tool: str, kind: str, what: str) -> di
     return dict(job.result)
 
 
-def job_params(db: Any, job_id: str) -> dict[str, Any]:
+def job_params(db: Any, job_id: str, *, owner: Owner) -> dict[str, Any]:
     """The parameters a job was submitted with (404 for no such job)."""
     with db.session() as s:
-        job = JobRepository(s).get(job_id)
+        job = JobRepository(s, owner).get(job_id)
     if job is None:
         raise NotFound(f"there is no job with id {job_id!r}")
     return dict(job.params or {})
 
 
-def list_jobs(rt: Runtime, *, tool: str | None = None, status: str | None = None, limit: int = 50) -> list[JobRecord]:
+def list_jobs(rt: Runtime, *, owner: Owner, tool: str | None = None, status: str | None = None,
+              limit: int = 50) -> list[JobRecord]:
     with rt.db.session() as s:
-        return JobRepository(s).list(tool=tool, status=status, limit=limit)
+        return JobRepository(s, owner).list(tool=tool, status=status, limit=limit)
 
 
-def cancel_job(rt: Runtime, job_id: str) -> JobRecord:
-    """Cancel a queued job at once, or ask a running one to stop at its next progress report."""
+def cancel_job(rt: Runtime, job_id: str, *, owner: Owner) -> JobRecord:
+    """Cancel a queued job at once, or a running one within a second or so: its worker polls the flag and ends the
+    job's process (a job deep in native code never reaches its next progress report)."""
     with rt.db.session() as s:
-        repo = JobRepository(s)
+        repo = JobRepository(s, owner)
         job = repo.get(job_id)
         if job is None:
             raise NotFound(f"there is no job with id {job_id!r}")
@@ -108,21 +112,21 @@ def cancel_job(rt: Runtime, job_id: str) -> JobRecord:
             raise Conflict(f"job {job_id} has already ended ({job.status}); there is nothing to cancel")
         if not repo.cancel_queued(job_id) and not repo.request_cancel(job_id):
             raise Conflict(f"job {job_id} ended while it was being cancelled")
-    return get_job(rt, job_id)
+    return get_job(rt, job_id, owner=owner)
 
 
-def job_file(rt: Runtime, job_id: str, name: str) -> BlobRecord:
+def job_file(rt: Runtime, job_id: str, name: str, *, owner: Owner) -> BlobRecord:
     with rt.db.session() as s:
-        files = JobRepository(s).files(job_id)
+        files = JobRepository(s, owner).files(job_id)
     if name not in files:
         raise NotFound(f"job {job_id} has no file named {name!r}; it has: {', '.join(files) or 'none'}")
     return files[name]
 
 
-def kept_job_file(rt: Runtime, job_id: str, name: str) -> bytes | None:
-    """The bytes of a file a job produced, or None when it has none of that name."""
+def kept_job_file(rt: Runtime, job_id: str, name: str, *, owner: Owner) -> bytes | None:
+    """The bytes of a file a job produced, or None when it has none of that name (or is not ``owner``'s)."""
     with rt.db.session() as s:
-        blob = JobRepository(s).files(job_id).get(name)
+        blob = JobRepository(s, owner).files(job_id).get(name)
     return None if blob is None else rt.blobs.path_for(blob.sha256).read_bytes()
 
 
@@ -149,22 +153,41 @@ def _probe(check: Any) -> dict[str, Any]:
     return {"ok": True, "latency_ms": round(1000 * (time.perf_counter() - started), 2)}
 
 
-def health(rt: Runtime) -> dict[str, Any]:
+def health(rt: Runtime, viewer: Owner | None) -> dict[str, Any]:
     """Version, database and queue reachability, live workers and job counts (``/api/health`` and
-    ``ecofab health``)."""
+    ``ecofab health``).
+
+    ``viewer``: whose job counts are shown — a user's own, every user's for SYSTEM (an admin, the operator's CLI),
+    none for None (nobody signed in). The status and its problem judge the whole service, but name no count a
+    user could not see.
+    """
+    from datetime import timedelta
+
     from .. import __version__
     from ..store.job_repository import WorkerRepository
+    from ..store.models import utcnow
 
+    if viewer is not None:
+        check_owner(viewer)
     database = {"backend": rt.db.engine.dialect.name, **_probe(rt.db.ping)}
     queue = {"backend": rt.queue.url.split(":", 1)[0], **_probe(rt.queue.ping)}
-    workers, jobs = 0, {}
+    workers, idle, jobs, every, stalled = 0, 0, {}, {}, 0
+    # a job waiting this long while a worker looks idle is a queue that has stopped moving (a lost message, a
+    # worker wedged outside a job): health must not read ok (issue 34: jobs waited 98-138 s with "ok")
+    stall_after_s = max(2 * rt.settings.stale_after_s, 4 * rt.settings.heartbeat_interval_s)
     if database["ok"]:
         from sqlalchemy.exc import SQLAlchemyError
 
         try:
             with rt.db.session() as s:
                 workers = WorkerRepository(s).live_count(rt.settings.stale_after_s)
-                jobs = JobRepository(s).count_by_status()
+                idle = WorkerRepository(s).idle_count(rt.settings.stale_after_s)
+                every = JobRepository(s, SYSTEM).count_by_status()
+                if viewer is not None:
+                    jobs = every if viewer is SYSTEM else JobRepository(s, viewer).count_by_status()
+                if idle:
+                    cutoff = utcnow() - timedelta(seconds=stall_after_s)
+                    stalled = len(JobRepository(s, SYSTEM).queued_before(cutoff, limit=1000))
         except SQLAlchemyError as exc:  # reachable, but not usable: most often a schema never created
             database = {**database, "ok": False,
                         "error": f"the database answers but its tables are not usable ({type(exc).__name__}); "
@@ -176,9 +199,15 @@ def health(rt: Runtime) -> dict[str, Any]:
     out = {"status": status, "version": __version__, "database": database, "queue": queue,
            "workers": workers, "jobs": jobs, "debug": rt.settings.debug, "mode": rt.settings.mode,
            "allowed_hosts": list(rt.settings.allowed_hosts)}
-    if database["ok"] and jobs.get("queued") and not workers:
+    every_user = viewer is SYSTEM  # only the system's view may see how many jobs all users have
+    if database["ok"] and every.get("queued") and not workers:
         # jobs wait and nothing can take them: say so (an operator's probe should not read "ok")
         out["status"] = "degraded"
-        out["problem"] = (f"{jobs['queued']} job(s) waiting and no live worker: start one (ecofab worker, or "
-                          "ecofab serve)")
+        out["problem"] = ((f"{every['queued']} job(s)" if every_user else "jobs are") +
+                          " waiting and no live worker: start one (ecofab worker, or ecofab serve)")
+    elif database["ok"] and stalled:
+        out["status"] = "degraded"
+        out["problem"] = ((f"{stalled} job(s) have" if every_user else "jobs have") +
+                          f" waited over {stall_after_s:g} s while {idle} worker(s) look idle: the queue is not "
+                          "moving (check the workers' logs; restarting them re-delivers the jobs)")
     return out

@@ -18,6 +18,7 @@ from sqlalchemy import select
 
 from ..store.job_repository import JobRepository
 from ..store.models import TERMINAL_STATUSES, JobRecord
+from ..store.owner import SYSTEM
 
 __all__ = ["JobWatch", "TICK_BUSY_S", "TICK_IDLE_S"]
 
@@ -147,7 +148,7 @@ class JobWatch:
                                           .where(JobRecord.id.in_(chunk))).all())
                 self.reads += 1
                 moved = [jid for jid in chunk if versions.get(jid) != known[jid]]
-                repo = JobRepository(s)
+                repo = JobRepository(s, SYSTEM)  # rows by id, of jobs each watcher was allowed to open
                 for jid in moved:
                     changed[jid] = repo.get(jid) if jid in versions else None
         return changed

@@ -1,4 +1,8 @@
-"""Worker processes: the huey consumer, per-process heartbeats, the reaper and the hard time limit."""
+"""Worker processes: the huey consumer, per-process heartbeats and the reaper.
+
+A worker process supervises each job in a child process of its own (``runner``): the heartbeat thread here beats
+for the job whatever the job's code does, and the supervisor ends the child on cancel or past the hard limit.
+"""
 
 from __future__ import annotations
 
@@ -15,17 +19,16 @@ from typing import TYPE_CHECKING
 
 from ..store.job_repository import JobRepository, WorkerRepository
 from ..store.models import WorkerRecord, utcnow
+from ..store.owner import SYSTEM
 from .reaper import reap_stale_jobs, requeue_lost_jobs, sweep_storage
 
 if TYPE_CHECKING:
     from ..runtime import Runtime
 
-__all__ = ["WorkerIdentity", "run_consumer", "start_worker_process"]
+__all__ = ["WorkerIdentity", "host_name", "run_consumer", "start_worker_process"]
 
 log = logging.getLogger(__name__)
 
-#: exit code of a worker process that ended itself because its job overran the hard limit
-HARD_LIMIT_EXIT = 70
 #: how often a worker's heartbeat sweeps left-over uploads (each worker; the sweep is idempotent)
 SWEEP_EVERY_S = 600.0
 
@@ -40,7 +43,7 @@ class WorkerIdentity:
 
     @classmethod
     def new(cls, queue: str) -> WorkerIdentity:
-        host, pid = socket.gethostname(), os.getpid()
+        host, pid = host_name(), os.getpid()
         return cls(id=f"{host}:{pid}:{uuid.uuid4().hex[:6]}", hostname=host, pid=pid, queue=queue)
 
     def record(self) -> WorkerRecord:
@@ -48,12 +51,19 @@ class WorkerIdentity:
                             started_at=self.started_at)
 
 
+def host_name() -> str:
+    """The name this machine's workers go by: a stale job's process is stopped by a reaper on the same host only
+    (elsewhere its pid means nothing). ``ECOFAB_WORKER_HOST`` overrides it: two workers that must not signal each
+    other on one machine (a test of the fence, which is what protects jobs across machines)."""
+    return (os.environ.get("ECOFAB_WORKER_HOST") or socket.gethostname()).replace(":", "-")
+
+
 class _Heartbeat(threading.Thread):
     """Keeps this worker (and its running job) visibly alive; reaps jobs of workers that are not."""
 
-    def __init__(self, rt: Runtime, identity: WorkerIdentity, hard_kill: bool) -> None:
+    def __init__(self, rt: Runtime, identity: WorkerIdentity) -> None:
         super().__init__(name="ecofab-heartbeat", daemon=True)
-        self.rt, self.identity, self.hard_kill = rt, identity, hard_kill
+        self.rt, self.identity = rt, identity
         self.stopped = threading.Event()
         self.swept = time.monotonic()  # the consumer swept as it started
         self.looked = time.monotonic()
@@ -70,10 +80,10 @@ class _Heartbeat(threading.Thread):
         running = self.rt.running
         with self.rt.db.session() as s:
             WorkerRepository(s).beat(self.identity.record(), running.job_id if running else None)
-            if running:
-                JobRepository(s).touch(running.job_id, self.identity.id)
-        if running and self.hard_kill:
-            self._enforce_hard_limit(running)
+            if running and running.attempt_id:
+                # fenced by the attempt: a worker resumed after its job was handed on beats for nothing (its
+                # supervisor sees the hand-over and stops the job's process)
+                JobRepository(s, SYSTEM).touch(running.job_id, running.attempt_id)
         reap_stale_jobs(self.rt)
         if time.monotonic() - self.looked > self.rt.settings.lost_queued_after_s / 2:
             self.looked = time.monotonic()
@@ -83,20 +93,6 @@ class _Heartbeat(threading.Thread):
         if time.monotonic() - self.swept > SWEEP_EVERY_S:
             self.swept = time.monotonic()
             sweep_storage(self.rt)
-
-    def _enforce_hard_limit(self, running) -> None:  # noqa: ANN001
-        grace = max(5.0, 0.1 * running.time_limit_s)
-        if time.monotonic() < running.deadline + grace:
-            return
-        # the job is stuck where the alarm cannot reach (inside C code): record the failure and
-        # end this process; the consumer starts a fresh worker in its place
-        error = {"code": "time_limit", "message": (
-            f"The job ran longer than its limit of {running.time_limit_s:g} s and did not stop, so its "
-            "worker process was ended. Try a smaller input or looser settings."), "detail": None}
-        with self.rt.db.session() as s:
-            JobRepository(s).finish(running.job_id, self.identity.id, "failed", error=error, message="stopped")
-        log.error("job %s overran its hard limit; ending worker process %d", running.job_id, os.getpid())
-        os._exit(HARD_LIMIT_EXIT)
 
 
 def _die_with_parent() -> None:
@@ -110,13 +106,15 @@ def _die_with_parent() -> None:
         pass
 
 
-def start_worker_process(rt: Runtime, hard_kill: bool = True) -> _Heartbeat:
-    """Set up a freshly forked worker process: own DB connections, an identity, a heartbeat."""
+def start_worker_process(rt: Runtime) -> _Heartbeat:
+    """Set up a freshly forked worker process: own DB connections, an identity, a heartbeat; its jobs run in
+    supervised child processes."""
     rt.db.engine.dispose(close=False)  # never share the parent's pooled connections after fork
     _die_with_parent()
     identity = WorkerIdentity.new(rt.queue.url.split("?", 1)[0])
     rt.worker_id = identity.id
-    beat = _Heartbeat(rt, identity, hard_kill)
+    rt.supervise = True
+    beat = _Heartbeat(rt, identity)
     beat.beat()
     beat.start()
     rt.heartbeat = beat

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 from flask import Response, request
 
-from ..api.context import runtime
+from ..api.context import caller, request_uow, runtime
 from ..api.jobs import job_accepted
 from ..api.problems import documents_problems
 from ..api.schemas import JobSchema
@@ -83,7 +83,7 @@ def _scale() -> float:
 def upload_mesh():
     """Upload a triangle mesh (.obj, .ply, .stl, .off): cleaned and checked; χ, genus, boundaries, bounding box."""
     upload, name, _ = accepted_upload(request.files, allowed=MESH_TYPES)
-    return services.create_mesh(runtime().uow(), upload.read(), name, _scale()).to_dict()
+    return services.create_mesh(request_uow(), upload.read(), name, _scale()).to_dict()
 
 
 @bp.route("/meshes/<string:mesh_id>", methods=["GET"])
@@ -91,7 +91,7 @@ def upload_mesh():
 @_problems(404)
 def get_mesh(mesh_id: str):
     """A stored mesh's summary."""
-    return services.get_mesh(runtime().uow(), mesh_id).to_dict()
+    return services.get_mesh(request_uow(), mesh_id).to_dict()
 
 
 @bp.route("/meshes/<string:mesh_id>/surface", methods=["GET"])
@@ -99,7 +99,7 @@ def get_mesh(mesh_id: str):
 @_problems(404)
 def mesh_geometry(mesh_id: str):
     """A stored mesh's vertices (cm) and triangles, for drawing it and placing rules on it."""
-    return services.mesh_geometry(runtime().uow(), mesh_id).to_dict()
+    return services.mesh_geometry(request_uow(), mesh_id).to_dict()
 
 
 @bp.route("/vocabulary", methods=["GET"])
@@ -115,7 +115,7 @@ def vocabulary():
 @_problems(404, 422)
 def fixture_mesh(body):
     """Store a generated fixture (a hat, a tube, …) as a mesh, with the composition it is meant for."""
-    return services.create_fixture_mesh(runtime().uow(), body["name"]).to_dict()
+    return services.create_fixture_mesh(request_uow(), body["name"]).to_dict()
 
 
 @bp.route("/meshes/<string:mesh_id>/rules/check", methods=["POST"])
@@ -124,13 +124,13 @@ def fixture_mesh(body):
 @_problems(404, 422)
 def check_rules(body, mesh_id: str):
     """Check a composition on a mesh: the indices against χ (what to add if they do not match), placement."""
-    return services.check_rules(services.mesh_surface(runtime().uow(), mesh_id), body).to_dict()
+    return services.check_rules(services.mesh_surface(request_uow(), mesh_id), body).to_dict()
 
 
 def _checked(mesh_id: str, body: dict) -> None:
     """What can be refused at once is a 422 now, not a failed job: an unknown mesh (404), a composition whose
     indices cannot work on it."""
-    services.require_composition(runtime().uow(), mesh_id, {k: body.get(k) for k in ANNOTATION_KEYS})
+    services.require_composition(request_uow(), mesh_id, {k: body.get(k) for k in ANNOTATION_KEYS})
 
 
 @bp.route("/meshes/<string:mesh_id>/field", methods=["POST"])
@@ -141,7 +141,7 @@ def field(body, mesh_id: str):
     """The cross field with exactly the composition's singularities (stage 1 of meshing), verified, with its
     course and wale directions per face for drawing — as a job (``knit.field``; its result is FieldResult)."""
     _checked(mesh_id, body)
-    return job_accepted(jobs.submit_job(runtime(), "knit", "field", {**body, "mesh_id": mesh_id}))
+    return job_accepted(jobs.submit_job(runtime(), "knit", "field", {**body, "mesh_id": mesh_id}, owner=caller()))
 
 
 @bp.route("/meshes/<string:mesh_id>/grid", methods=["POST"])
@@ -156,7 +156,7 @@ def grid(body, mesh_id: str):
         raise ValidationFailed("give the quad size grid_cm (in the body or the rules file)",
                                errors={"grid_cm": ["missing"]})
     _checked(mesh_id, body)
-    return job_accepted(jobs.submit_job(runtime(), "knit", "layout", {**body, "mesh_id": mesh_id}))
+    return job_accepted(jobs.submit_job(runtime(), "knit", "layout", {**body, "mesh_id": mesh_id}, owner=caller()))
 
 
 @bp.route("/layouts", methods=["POST"])
@@ -167,7 +167,7 @@ def start_layout(body):
     """Mesh a stored surface as a job (``knit.layout``): progress through the stages; it stores the layout and its
     result (LayoutJobResult) names it: read it with GET /layouts/<layout_id>."""
     _checked(body["mesh_id"], body)
-    job = jobs.submit_job(runtime(), "knit", "layout", body)
+    job = jobs.submit_job(runtime(), "knit", "layout", body, owner=caller())
     return job_accepted(job)
 
 
@@ -176,7 +176,7 @@ def start_layout(body):
 @_problems(404)
 def get_layout(layout_id: str):
     """A stored layout: the grid map (seams, fold-overs, helices), the quad mesh and its patches, stage times."""
-    return services.get_layout(runtime().uow(), layout_id).to_dict()
+    return services.get_layout(request_uow(), layout_id).to_dict()
 
 
 @bp.route("/templates", methods=["POST"])
@@ -189,8 +189,8 @@ def template(body):
     ``knit.template`` job (its result is TemplateResult)."""
     if not body.get("grid_cm"):
         raise ValidationFailed("give the quad size grid_cm", errors={"grid_cm": ["missing"]})
-    services.check_template(runtime().uow(), body["mesh_ids"], {k: body.get(k) for k in ANNOTATION_KEYS})
-    return job_accepted(jobs.submit_job(runtime(), "knit", "template", body))
+    services.check_template(request_uow(), body["mesh_ids"], {k: body.get(k) for k in ANNOTATION_KEYS})
+    return job_accepted(jobs.submit_job(runtime(), "knit", "template", body, owner=caller()))
 
 
 # --- labelling and patterns ------------------------------------------------------------------------------------
@@ -204,7 +204,7 @@ def check_design(body):
     contradicting rules in words naming patches and sides; with ``complete`` (default) finished with the fewest
     seams. Z3 on the patch graph, within a work budget (well under a second for a layout of tens of patches; a
     422 saying it is too complex when the budget runs out)."""
-    return pattern_services.stored_design_view(runtime().uow(), body["layout_id"], body["labels"],
+    return pattern_services.stored_design_view(request_uow(), body["layout_id"], body["labels"],
                                                body["complete"]).to_dict()
 
 
@@ -217,8 +217,8 @@ def start_pattern(body):
     hand instructions, knitout per part run on the virtual knitting machine, yarn. Refused at once: no such layout
     (404), labels that do not fit it, a gauge that does not read (422); a labelling that is not knittable fails the
     job, with the explanation."""
-    pattern_services.check_pattern_request(runtime().uow(), body["layout_id"], body["labels"], body["gauge"])
-    return job_accepted(jobs.submit_job(runtime(), "knit", "pattern", body))
+    pattern_services.check_pattern_request(request_uow(), body["layout_id"], body["labels"], body["gauge"])
+    return job_accepted(jobs.submit_job(runtime(), "knit", "pattern", body, owner=caller()))
 
 
 @bp.route("/patterns/<string:job_id>/instructions.pdf", methods=["GET"])
@@ -226,7 +226,7 @@ def start_pattern(body):
 @_problems(404, 409)
 def pattern_pdf(job_id: str):
     """The hand instructions of a finished pattern job with a chart per part, as PDF."""
-    return Response(pattern_services.pattern_pdf_of_job(runtime(), job_id), mimetype="application/pdf",
+    return Response(pattern_services.pattern_pdf_of_job(runtime(), job_id, caller()), mimetype="application/pdf",
                     headers={"Content-Disposition": f'attachment; filename="knit-pattern-{job_id}.pdf"'})
 
 
@@ -237,7 +237,7 @@ def pattern_chart(job_id: str, run: int):
     """One part's chart as SVG: a square per stitch from the bottom, row numbers as the instructions count them
     (right-side rows at the right, wrong-side rows at the left, every round at the right), stitch numbers along the
     bottom, texture repeats boxed, a legend of every symbol used."""
-    return Response(pattern_services.chart_of_job(runtime(), job_id, run), mimetype="image/svg+xml")
+    return Response(pattern_services.chart_of_job(runtime(), job_id, run, caller()), mimetype="image/svg+xml")
 
 
 @bp.route("/patterns/<string:job_id>/schematic.svg", methods=["GET"])
@@ -247,7 +247,7 @@ def pattern_schematic(job_id: str):
     """The schematic of a finished pattern: each part drawn flat with its widths (stitches ÷ gauge) and height
     (rows ÷ gauge) in cm and inches, cast-on and bound-off edges, the seams lettered as the instructions letter
     them; SVG."""
-    return Response(document_services.schematic_of_job(runtime(), job_id), mimetype="image/svg+xml")
+    return Response(document_services.schematic_of_job(runtime(), job_id, owner=caller()), mimetype="image/svg+xml")
 
 
 @bp.route("/patterns/<string:job_id>/sizes/<int:size>/schematic.svg", methods=["GET"])
@@ -255,7 +255,8 @@ def pattern_schematic(job_id: str):
 @_problems(404, 409)
 def pattern_size_schematic(job_id: str, size: int):
     """The schematic of one graded size (from 0) of a finished pattern, as SVG (a pattern of one size has size 0)."""
-    return Response(document_services.schematic_of_job(runtime(), job_id, size), mimetype="image/svg+xml")
+    svg = document_services.schematic_of_job(runtime(), job_id, size, owner=caller())
+    return Response(svg, mimetype="image/svg+xml")
 
 
 @bp.route("/patterns/<string:job_id>/sizes/<int:size>/charts/<int:run>.svg", methods=["GET"])
@@ -264,7 +265,8 @@ def pattern_size_schematic(job_id: str, size: int):
 def pattern_size_chart(job_id: str, size: int, run: int):
     """One part's chart of one graded size (from 0) of a finished pattern, as SVG, numbered and with its legend as
     ``charts/<run>.svg`` (a pattern of one size has size 0)."""
-    return Response(document_services.size_chart_of_job(runtime(), job_id, size, run), mimetype="image/svg+xml")
+    svg = document_services.size_chart_of_job(runtime(), job_id, size, run, caller())
+    return Response(svg, mimetype="image/svg+xml")
 
 
 @bp.route("/patterns/<string:job_id>/knitout/<int:run>.k", methods=["GET"])
@@ -272,7 +274,7 @@ def pattern_size_chart(job_id: str, size: int, run: int):
 @_problems(404, 409)
 def pattern_knitout(job_id: str, run: int):
     """One part's knitout program (``;!knitout-2``) of a finished pattern job."""
-    return Response(pattern_services.knitout_of_job(runtime().db, job_id, run), mimetype="text/plain",
+    return Response(pattern_services.knitout_of_job(runtime().db, job_id, run, caller()), mimetype="text/plain",
                     headers={"Content-Disposition": f'attachment; filename="knit-{job_id}-part{run}.k"'})
 
 
@@ -282,7 +284,7 @@ def pattern_knitout(job_id: str, run: int):
 @bp.response(200, KnitDesignSummary(many=True))
 def list_saved_designs():
     """Saved knit designs, newest first (names and versions only)."""
-    return [d.to_dict() for d in design_services.list_designs(runtime().uow())]
+    return [d.to_dict() for d in design_services.list_designs(request_uow())]
 
 
 @bp.route("/saved-designs", methods=["POST"])
@@ -291,7 +293,7 @@ def list_saved_designs():
 @_problems(422)
 def create_saved_design(body):
     """Save a knit design: mesh, composition, layout, labels, pattern settings."""
-    return design_services.create_design(runtime().uow(), body.pop("name"), body).to_dict()
+    return design_services.create_design(request_uow(), body.pop("name"), body).to_dict()
 
 
 @bp.route("/saved-designs/<string:design_id>", methods=["GET"])
@@ -299,7 +301,7 @@ def create_saved_design(body):
 @_problems(404)
 def get_saved_design(design_id: str):
     """One saved knit design."""
-    return design_services.get_design(runtime().uow(), design_id).to_dict()
+    return design_services.get_design(request_uow(), design_id).to_dict()
 
 
 @bp.route("/saved-designs/<string:design_id>", methods=["PUT"])
@@ -309,7 +311,7 @@ def get_saved_design(design_id: str):
 def save_saved_design(body, design_id: str):
     """Store a new version of a design loaded at ``version`` (409 when another tab saved it meanwhile)."""
     version, name = body.pop("version"), body.pop("name")
-    return design_services.save_design(runtime().uow(), design_id, version, name, body).to_dict()
+    return design_services.save_design(request_uow(), design_id, version, name, body).to_dict()
 
 
 @bp.route("/saved-designs/<string:design_id>", methods=["DELETE"])
@@ -317,5 +319,5 @@ def save_saved_design(body, design_id: str):
 @_problems(404)
 def delete_saved_design(design_id: str):
     """Delete a saved knit design."""
-    design_services.delete_design(runtime().uow(), design_id)
+    design_services.delete_design(request_uow(), design_id)
     return ""

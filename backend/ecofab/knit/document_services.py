@@ -32,13 +32,13 @@ def _sizes_of(params: dict[str, Any], result: dict[str, Any]) -> list[tuple[str,
 
 
 def _size_pattern(rt: Any, job_id: str, params: dict[str, Any], sizes: list[tuple[str, float | None]],
-                  size: int | None) -> tuple[Any, str | None]:
+                  size: int | None, owner: Any) -> tuple[Any, str | None]:
     """The stitch graph of the job's pattern (``size`` None: the shape at its own size) or of one graded size, made
     again from the job's stored layout, labels, gauge and sizes (the grading the job did), with the size's name."""
     from ..errors import NotFound
     from .pattern_services import _layout_of_params
 
-    lay = _layout_of_params(rt, params)
+    lay = _layout_of_params(rt, params, owner)
     with translated():
         kp = stitch_graph(lay, params.get("labels"), params["gauge"])
     if size is None or not sizes:
@@ -62,26 +62,26 @@ def _checked_size(sizes: list[tuple[str, float | None]], size: int) -> None:
                        f"{'s' if count > 1 else ''} 0{f'–{count - 1}' if count > 1 else ''}")
 
 
-def schematic_of_job(rt: Any, job_id: str, size: int | None = None) -> str:
+def schematic_of_job(rt: Any, job_id: str, size: int | None = None, *, owner: Any) -> str:
     """The schematic (SVG) of a finished ``knit.pattern`` job; with ``size`` (from 0), of that graded size."""
     from ..jobs.service import kept_job_file
     from .pattern.schematic import schematic_svg
     from .pattern_services import pattern_job
 
-    params, result = pattern_job(rt.db, job_id)
+    params, result = pattern_job(rt.db, job_id, owner)
     sizes = _sizes_of(params, result)
     if size is not None:
         _checked_size(sizes, size)
-        kept = kept_job_file(rt, job_id, f"schematic-{size}.svg")
+        kept = kept_job_file(rt, job_id, f"schematic-{size}.svg", owner=owner)
     else:
-        kept = kept_job_file(rt, job_id, "schematic.svg")
+        kept = kept_job_file(rt, job_id, "schematic.svg", owner=owner)
     if kept is not None:
         return kept.decode()
-    kp, name = _size_pattern(rt, job_id, params, sizes, size)
+    kp, name = _size_pattern(rt, job_id, params, sizes, size, owner)
     return schematic_svg(kp, size_name=name)
 
 
-def size_chart_of_job(rt: Any, job_id: str, size: int, run: int) -> str:
+def size_chart_of_job(rt: Any, job_id: str, size: int, run: int, owner: Any) -> str:
     """Part ``run``'s chart (SVG) of graded size ``size`` (from 0) of a finished pattern job (a pattern of one size
     has size 0: its own charts)."""
     from ..errors import NotFound
@@ -89,13 +89,13 @@ def size_chart_of_job(rt: Any, job_id: str, size: int, run: int) -> str:
     from .pattern.charts import chart_svg
     from .pattern_services import pattern_job
 
-    params, result = pattern_job(rt.db, job_id)
+    params, result = pattern_job(rt.db, job_id, owner)
     sizes = _sizes_of(params, result)
     _checked_size(sizes, size)
     if not 0 <= run < len(result["runs"]):
         raise NotFound(f"the pattern has no part {run}; it has parts 0–{len(result['runs']) - 1}")
-    kept = kept_job_file(rt, job_id, f"size-{size}-chart-{run}.svg" if sizes else f"chart-{run}.svg")
+    kept = kept_job_file(rt, job_id, f"size-{size}-chart-{run}.svg" if sizes else f"chart-{run}.svg", owner=owner)
     if kept is not None:
         return kept.decode()
-    kp, _ = _size_pattern(rt, job_id, params, sizes, size)
+    kp, _ = _size_pattern(rt, job_id, params, sizes, size, owner)
     return chart_svg(kp, run)

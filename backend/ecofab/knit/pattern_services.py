@@ -106,44 +106,45 @@ def pattern_of_layout(uow: Any, params: dict[str, Any], progress: Callable[[floa
 
 # --- a finished pattern's downloads ---------------------------------------------------------------------------
 
-def pattern_job(db: Any, job_id: str) -> tuple[dict[str, Any], dict[str, Any]]:
+def pattern_job(db: Any, job_id: str, owner: Any) -> tuple[dict[str, Any], dict[str, Any]]:
     """A succeeded ``knit.pattern`` job's parameters and result (404 for no such job, 409 while it is not done)."""
     from ..jobs.service import finished_result, job_params
 
-    result = finished_result(db, job_id, "knit", "pattern", "pattern")
-    return job_params(db, job_id), result
+    result = finished_result(db, job_id, "knit", "pattern", "pattern", owner=owner)
+    return job_params(db, job_id, owner=owner), result
 
 
-def _layout_of_params(rt: Any, params: dict[str, Any]) -> Layout:
+def _layout_of_params(rt: Any, params: dict[str, Any], owner: Any) -> Layout:
     """The layout a pattern job was made from: stored (``layout_id``), or — a job from before layouts were stored —
     the result of the layout job it named (``layout_job``)."""
     if "layout_id" in params:
-        return _stored(rt.uow(), params["layout_id"])
+        return _stored(rt.uow(owner), params["layout_id"])
     from ..jobs.service import finished_result
 
-    return layout_of_document(finished_result(rt.db, params["layout_job"], "knit", "layout", "layout"))
+    return layout_of_document(finished_result(rt.db, params["layout_job"], "knit", "layout", "layout",
+                                                     owner=owner))
 
 
-def pattern_pdf_of_job(rt: Any, job_id: str) -> bytes:
+def pattern_pdf_of_job(rt: Any, job_id: str, owner: Any) -> bytes:
     """The PDF of a finished pattern job: the one the job kept (or, for an older job, made again)."""
     from ..jobs.service import kept_job_file
     from .pattern.hand_pattern import hand_pattern
     from .pattern.pattern_pdf import pattern_pdf
 
-    params, _ = pattern_job(rt.db, job_id)
-    kept = kept_job_file(rt, job_id, "instructions.pdf")  # kept by the job; older jobs kept none
+    params, _ = pattern_job(rt.db, job_id, owner)
+    kept = kept_job_file(rt, job_id, "instructions.pdf", owner=owner)  # kept by the job; older jobs kept none
     if kept is not None:
         return kept
     with translated():
-        kp = stitch_graph(_layout_of_params(rt, params), params.get("labels"), params["gauge"])
+        kp = stitch_graph(_layout_of_params(rt, params, owner), params.get("labels"), params["gauge"])
     return pattern_pdf(kp, hand_pattern(kp, metres_per_100g=params["metres_per_100g"]))
 
 
-def knitout_of_job(db: Any, job_id: str, run: int) -> str:
+def knitout_of_job(db: Any, job_id: str, run: int, owner: Any) -> str:
     """The knitout program that knits part ``run`` of a finished pattern job."""
     from ..errors import NotFound
 
-    _, result = pattern_job(db, job_id)
+    _, result = pattern_job(db, job_id, owner)
     # a program knits one piece: it is found by any of its parts (results before issue 31 list one part each)
     programs = {r: p["text"] for p in result["knitout"] for r in p.get("runs") or [p["run"]]}
     if run not in programs:
@@ -151,18 +152,18 @@ def knitout_of_job(db: Any, job_id: str, run: int) -> str:
     return programs[run]
 
 
-def chart_of_job(rt: Any, job_id: str, run: int) -> str:
+def chart_of_job(rt: Any, job_id: str, run: int, owner: Any) -> str:
     """One part's chart (SVG) of a finished pattern job: the one the job kept (or, for an older job, made again)."""
     from ..errors import NotFound
     from ..jobs.service import kept_job_file
     from .pattern.charts import chart_svg
 
-    params, result = pattern_job(rt.db, job_id)
+    params, result = pattern_job(rt.db, job_id, owner)
     if not 0 <= run < len(result["runs"]):
         raise NotFound(f"the pattern has no part {run}; it has parts 0–{len(result['runs']) - 1}")
-    kept = kept_job_file(rt, job_id, f"chart-{run}.svg")
+    kept = kept_job_file(rt, job_id, f"chart-{run}.svg", owner=owner)
     if kept is not None:
         return kept.decode()
     with translated():
-        kp = stitch_graph(_layout_of_params(rt, params), params.get("labels"), params["gauge"])
+        kp = stitch_graph(_layout_of_params(rt, params, owner), params.get("labels"), params["gauge"])
     return chart_svg(kp, run)

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 from flask import jsonify, request, send_file, url_for
 
 from ..api.accounts import require_admin
-from ..api.context import runtime
+from ..api.context import caller, request_uow, runtime
 from ..api.jobs import job_accepted
 from ..api.problems import documents_problems
 from ..api.schemas import JobSchema
@@ -62,7 +62,7 @@ def _problems(*codes: int):
 @bp.response(200, DesignSummary(many=True))
 def list_designs():
     """Uploaded designs, most recent first."""
-    return services.list_designs(runtime().uow())
+    return services.list_designs(request_uow())
 
 
 def _board_fields() -> dict | None:
@@ -88,7 +88,7 @@ def upload_design():
     """Upload an EAGLE .brd, a KiCad .kicad_pcb or a BOM .csv (with the board size as form fields); returns the
     parsed inventory with classifications, the partial LCI and the absolute footprint estimate."""
     upload, name, _ = accepted_upload(request.files, allowed=DESIGN_TYPES)
-    return services.create_design(runtime().uow(), upload.read(), name, _board_fields())
+    return services.create_design(request_uow(), upload.read(), name, _board_fields())
 
 
 @bp.route("/designs/<string:design_id>")
@@ -96,7 +96,7 @@ def upload_design():
 @_problems(404)
 def get_design(design_id):
     """A design with its inventory, partial LCI and footprint estimate."""
-    return services.get_design(runtime().uow(), design_id)
+    return services.get_design(request_uow(), design_id)
 
 
 @bp.route("/designs/<string:design_id>", methods=["DELETE"])
@@ -104,7 +104,7 @@ def get_design(design_id):
 @_problems(404)
 def delete_design(design_id):
     """Delete a design (and the comparisons that use it)."""
-    services.delete_design(runtime().uow(), design_id)
+    services.delete_design(request_uow(), design_id)
     return ""
 
 
@@ -114,7 +114,7 @@ def delete_design(design_id):
 @_problems(404, 409, 422)
 def edit_part(body, design_id, ref):
     """Set (or, with null, clear) a part's LCA attributes; comparisons using the design become stale."""
-    return services.edit_part(runtime().uow(), design_id, ref, body)
+    return services.edit_part(request_uow(), design_id, ref, body)
 
 
 # --- factors ------------------------------------------------------------------------------------------
@@ -123,7 +123,7 @@ def edit_part(body, design_id, ref):
 @bp.response(200, FactorsSchema)
 def get_factors():
     """The emission-factor database and known-IC table (versioned, sourced) with the overrides applied."""
-    return services.get_factors(runtime().uow())
+    return services.get_factors(request_uow())
 
 
 @bp.route("/factors", methods=["PUT"])
@@ -134,13 +134,13 @@ def put_overrides(body):
     """Replace the overrides of the shared factor database (in accounts mode: admins only); every comparison
     becomes stale."""
     require_admin()
-    return services.set_overrides(runtime().uow(), body)
+    return services.set_overrides(request_uow(), body)
 
 
 # --- comparisons --------------------------------------------------------------------------------------
 
 def _start(cid: str) -> dict:
-    job = jobs.submit_job(runtime(), "lca", "compare", {"comparison_id": cid})
+    job = jobs.submit_job(runtime(), "lca", "compare", {"comparison_id": cid}, owner=caller())
     return jobs.job_view(job)
 
 
@@ -148,7 +148,7 @@ def _start(cid: str) -> dict:
 @bp.response(200, ComparisonSummary(many=True))
 def list_comparisons():
     """Comparisons, most recent first."""
-    return services.list_comparisons(runtime().uow())
+    return services.list_comparisons(request_uow())
 
 
 @bp.route("/comparisons", methods=["POST"])
@@ -157,7 +157,7 @@ def list_comparisons():
 @_problems(404, 422)
 def create_comparison(body):
     """Compare two designs: stores the comparison (with any rules) and starts its job (see ``job``)."""
-    comp = services.create_comparison(runtime().uow(), body["design_a"], body["design_b"], body["claim"],
+    comp = services.create_comparison(request_uow(), body["design_a"], body["design_b"], body["claim"],
                                       body["rules"], start=_start, tolerance=body["tolerance"])
     return comp, 201, {"Location": url_for("lca.get_comparison", cid=comp.id)}
 
@@ -167,7 +167,7 @@ def create_comparison(body):
 @_problems(404)
 def get_comparison(cid):
     """A comparison: claim, rules, the last result (verdict, coverage, matched / unmatched, edges), stale flag."""
-    return services.get_comparison(runtime().uow(), cid)
+    return services.get_comparison(request_uow(), cid)
 
 
 @bp.route("/comparisons/<string:cid>", methods=["PATCH"])
@@ -177,7 +177,7 @@ def get_comparison(cid):
 def edit_comparison(body, cid):
     """Change the claim to test (A>B, B>A, or both = decide) and/or the size tolerance; with ``version``, a stale
     edit is a 409."""
-    return services.edit_comparison(runtime().uow(), cid, body)
+    return services.edit_comparison(request_uow(), cid, body)
 
 
 @bp.route("/comparisons/<string:cid>/run", methods=["POST"])
@@ -185,8 +185,8 @@ def edit_comparison(body, cid):
 @_problems(404)
 def run_comparison(cid):
     """Re-run the comparison with the current designs, factors and rules, as a job."""
-    services.get_comparison(runtime().uow(), cid)
-    return job_accepted(jobs.submit_job(runtime(), "lca", "compare", {"comparison_id": cid}))
+    services.get_comparison(request_uow(), cid)
+    return job_accepted(jobs.submit_job(runtime(), "lca", "compare", {"comparison_id": cid}, owner=caller()))
 
 
 @bp.route("/comparisons/<string:cid>/rules", methods=["GET"])
@@ -194,7 +194,7 @@ def run_comparison(cid):
 @_problems(404)
 def list_rules(cid):
     """The comparison's user rules."""
-    return services.get_comparison(runtime().uow(), cid).rules
+    return services.get_comparison(request_uow(), cid).rules
 
 
 @bp.route("/comparisons/<string:cid>/rules", methods=["POST"])
@@ -203,7 +203,7 @@ def list_rules(cid):
 @_problems(404, 409, 422)
 def add_rule(body, cid):
     """Add a rule: parts of A (with quantities) ≥, ≤ or = parts of B; checked against the designs."""
-    return services.add_rule(runtime().uow(), cid, body)
+    return services.add_rule(request_uow(), cid, body)
 
 
 @bp.route("/comparisons/<string:cid>/rules/<string:rule_id>", methods=["PUT"])
@@ -212,7 +212,7 @@ def add_rule(body, cid):
 @_problems(404, 409, 422)
 def update_rule(body, cid, rule_id):
     """Replace a rule; with ``version`` (the comparison's, as the tab saw it) a stale edit is a 409."""
-    return services.update_rule(runtime().uow(), cid, rule_id, body)
+    return services.update_rule(request_uow(), cid, rule_id, body)
 
 
 @bp.route("/comparisons/<string:cid>/rules/<string:rule_id>", methods=["DELETE"])
@@ -220,7 +220,7 @@ def update_rule(body, cid, rule_id):
 @_problems(404, 409)
 def delete_rule(cid, rule_id):
     """Delete a rule."""
-    return services.delete_rule(runtime().uow(), cid, rule_id)
+    return services.delete_rule(request_uow(), cid, rule_id)
 
 
 @bp.route("/comparisons/<string:cid>/export.json")
@@ -228,7 +228,7 @@ def delete_rule(cid, rule_id):
 @_problems(404)
 def export_json(cid):
     """The comparison with both inventories, rules, edges and verdict, as one JSON file."""
-    body = services.export_comparison(runtime().uow(), cid)
+    body = services.export_comparison(request_uow(), cid)
     resp = jsonify(body)
     resp.headers["Content-Disposition"] = f'attachment; filename="deltalca-{cid}.json"'
     return resp
@@ -242,5 +242,5 @@ def report_pdf(cid):
     why not), what would settle an undecided result, where to cut, the per-part table and the sources."""
     from .report import comparison_pdf
 
-    pdf = comparison_pdf(services.export_comparison(runtime().uow(), cid))
+    pdf = comparison_pdf(services.export_comparison(request_uow(), cid))
     return send_file(io.BytesIO(pdf), mimetype="application/pdf", download_name=f"deltalca-{cid}.pdf")

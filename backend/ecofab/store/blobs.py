@@ -19,8 +19,7 @@ from typing import BinaryIO
 
 from sqlalchemy.orm import Session
 
-from .models import DEFAULT_OWNER, BlobRecord
-from .owner import current_owner
+from .models import BlobRecord
 
 __all__ = ["ORPHAN_AGE_S", "BlobStore", "BlobTooLarge"]
 
@@ -83,13 +82,13 @@ class BlobStore:
                 os.unlink(tmp)
 
     def put(self, session: Session, data: bytes | BinaryIO, *, filename: str, media_type: str,
-            owner: str | None = None, limit: int | None = None) -> BlobRecord:
-        """Store bytes (or a stream) and add its metadata row to ``session``, owned by ``owner`` (by default the
-        current owner, ``store.owner``)."""
+            owner: str, limit: int | None = None) -> BlobRecord:
+        """Store bytes (or a stream) and add its metadata row to ``session``, owned by ``owner`` (named by the
+        caller: there is no default owner, ``store.owner``)."""
         stream = io.BytesIO(data) if isinstance(data, bytes | bytearray) else data
         sha, size = self.write_stream(stream, limit=limit)
         record = BlobRecord(id=uuid.uuid4().hex, sha256=sha, size=size, media_type=media_type,
-                            filename=filename[:255] or "file", owner=owner or current_owner() or DEFAULT_OWNER)
+                            filename=filename[:255] or "file", owner=owner)
         session.add(record)
         session.flush()
         return record

@@ -14,7 +14,6 @@ from sqlalchemy import CursorResult, delete, select, update
 from sqlalchemy.orm import Session, defer
 
 from .models import (
-    DEFAULT_OWNER,
     HackDesignRecord,
     KnitDesignRecord,
     KnitLayoutRecord,
@@ -26,7 +25,7 @@ from .models import (
     ScrapSetRecord,
     utcnow,
 )
-from .owner import current_owner, visible
+from .owner import SYSTEM, Owner, check_owner, new_row_owner, owner_filter, sees
 
 __all__ = ["ComparisonRepository", "DocumentRepository", "StaleDocument"]
 
@@ -39,21 +38,21 @@ class StaleDocument(Exception):
 
 
 class DocumentRepository(Generic[R]):
-    """One kind of document, as the current owner (``store.owner``) may see it: another owner's document is not
+    """One kind of document, as ``owner`` (a user, or SYSTEM: every row) may see it: another owner's document is not
     found, listed, changed or deleted. ``shared``: documents every user reads (the LCA factor database, which only
     an admin changes)."""
 
-    def __init__(self, session: Session, model: type[R], shared: bool = False) -> None:
+    def __init__(self, session: Session, model: type[R], owner: Owner, shared: bool = False) -> None:
         self.session = session
         self.model: type[R] = model
+        self.owner = check_owner(owner)
         self.shared = shared
 
     def _mine(self) -> builtins.list[Any]:
-        owner = None if self.shared else current_owner()
-        return [] if owner is None else [self.model.owner == owner]
+        return owner_filter(self.model.owner, SYSTEM if self.shared else self.owner)
 
     def add(self, data: dict[str, Any], owner: str | None = None, doc_id: str | None = None, **columns: Any) -> R:
-        record = self.model(id=doc_id or uuid.uuid4().hex, owner=owner or current_owner() or DEFAULT_OWNER,
+        record = self.model(id=doc_id or uuid.uuid4().hex, owner=new_row_owner(self.owner, owner),
                             data=data, version=1, **columns)
         self.session.add(record)
         self.session.flush()
@@ -61,7 +60,7 @@ class DocumentRepository(Generic[R]):
 
     def get(self, doc_id: str) -> R | None:
         record = self.session.get(self.model, doc_id)
-        return record if record is not None and (self.shared or visible(record.owner)) else None
+        return record if record is not None and (self.shared or sees(self.owner, record.owner)) else None
 
     def list(self, limit: int = 100, **where: Any) -> builtins.list[R]:
         q = select(self.model).where(*self._mine()).order_by(self.model.updated_at.desc()).limit(limit)

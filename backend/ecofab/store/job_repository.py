@@ -1,13 +1,17 @@
 """All SQL on the ``jobs``, ``job_files`` and ``workers`` tables.
 
-State changes are conditional UPDATEs (``... WHERE status = 'running' AND worker_id = :me``), so
+State changes are conditional UPDATEs (``... WHERE status = 'running' AND attempt_id = :mine``), so
 a web process, several workers and the stale-job reaper can race without double-running a job or
-overwriting each other's decision.
+overwriting each other's decision. Every write of a running job (progress, partial results, the result, the
+status, the heartbeat) names its attempt: a process whose attempt was handed on writes nothing (the fence).
+
+A repository sees the rows of the owner it was built with (``store.owner``): a user's, or every row for SYSTEM.
 """
 
 from __future__ import annotations
 
 import builtins
+import uuid
 from datetime import datetime, timedelta
 from typing import Any, cast
 
@@ -15,14 +19,14 @@ from sqlalchemy import CursorResult, delete, func, select, update
 from sqlalchemy.orm import Session
 
 from .models import TERMINAL_STATUSES, BlobRecord, JobFile, JobRecord, WorkerRecord, utcnow
-from .owner import current_owner, visible
+from .owner import Owner, check_owner, owner_filter, sees
 
 __all__ = ["JobRepository", "WorkerRepository"]
 
 
 class JobRepository:
-    def __init__(self, session: Session) -> None:
-        self.session = session
+    def __init__(self, session: Session, owner: Owner) -> None:
+        self.session, self.owner = session, check_owner(owner)
 
     def add(self, job: JobRecord) -> JobRecord:
         self.session.add(job)
@@ -30,14 +34,13 @@ class JobRepository:
         return job
 
     def get(self, job_id: str) -> JobRecord | None:
-        """The job, if the current owner (``store.owner``) may see it: another user's job is not found."""
+        """The job, if this repository's owner may see it: another user's job is not found."""
         job = self.session.get(JobRecord, job_id)
-        return job if job is not None and visible(job.owner) else None
+        return job if job is not None and sees(self.owner, job.owner) else None
 
     def list(self, *, tool: str | None = None, status: str | None = None, limit: int = 50) -> builtins.list[JobRecord]:
-        q = select(JobRecord).order_by(JobRecord.created_at.desc()).limit(limit)
-        if current_owner() is not None:
-            q = q.where(JobRecord.owner == current_owner())
+        q = (select(JobRecord).where(*owner_filter(JobRecord.owner, self.owner))
+             .order_by(JobRecord.created_at.desc()).limit(limit))
         if tool:
             q = q.where(JobRecord.tool == tool)
         if status:
@@ -46,45 +49,58 @@ class JobRepository:
 
     def _update(self, job_id: str, where: builtins.list[Any], **values: Any) -> bool:
         values.setdefault("updated_at", utcnow())
-        stmt = (update(JobRecord).where(JobRecord.id == job_id, *where)
+        stmt = (update(JobRecord).where(JobRecord.id == job_id, *owner_filter(JobRecord.owner, self.owner), *where)
                 .values(version=JobRecord.version + 1, **values))
         return cast(CursorResult, self.session.execute(stmt)).rowcount == 1
 
-    def claim(self, job_id: str, worker_id: str) -> bool:
-        """Move a queued job to running for ``worker_id``; False if it is not queued any more."""
-        now = utcnow()
-        return self._update(job_id, [JobRecord.status == "queued"], status="running", worker_id=worker_id,
-                            started_at=now, heartbeat_at=now, attempts=JobRecord.attempts + 1,
-                            message="started")
+    def claim(self, job_id: str, worker_id: str) -> str | None:
+        """Move a queued job to running for ``worker_id``; the new attempt's token (every later write of this attempt
+        names it), or None if the job is not queued any more."""
+        now, attempt_id = utcnow(), uuid.uuid4().hex
+        if self._update(job_id, [JobRecord.status == "queued"], status="running", worker_id=worker_id,
+                        attempt_id=attempt_id, started_at=now, heartbeat_at=now, attempts=JobRecord.attempts + 1,
+                        message="started"):
+            return attempt_id
+        return None
 
-    def record_progress(self, job_id: str, worker_id: str, fraction: float, message: str,
+    @staticmethod
+    def _ours(attempt_id: str) -> builtins.list[Any]:
+        """The fence: the job still runs this attempt (not ended, not handed on, not re-claimed)."""
+        return [JobRecord.status == "running", JobRecord.attempt_id == attempt_id]
+
+    def record_progress(self, job_id: str, attempt_id: str, fraction: float, message: str,
                         partial: dict | None = None) -> bool:
-        values: dict[str, Any] = {"progress": fraction, "message": message, "heartbeat_at": utcnow()}
+        # no heartbeat here: the heartbeat is the supervising worker's alone, so a worker that stopped is seen as
+        # stopped even while the job's own process still reports
+        values: dict[str, Any] = {"progress": fraction, "message": message}
         if partial is not None:
             values["partial"] = partial
-        return self._update(job_id, [JobRecord.status == "running", JobRecord.worker_id == worker_id], **values)
+        return self._update(job_id, self._ours(attempt_id), **values)
 
     def cancel_requested(self, job_id: str) -> bool:
         return bool(self.session.scalar(select(JobRecord.cancel_requested).where(JobRecord.id == job_id)))
 
-    def finish(self, job_id: str, worker_id: str, status: str, *, result: dict | None = None,
+    def attempt_state(self, job_id: str) -> tuple[str, str | None, bool] | None:
+        """(status, attempt_id, cancel_requested) of a job, or None if it is gone: what a supervisor polls."""
+        row = self.session.execute(select(JobRecord.status, JobRecord.attempt_id, JobRecord.cancel_requested)
+                                   .where(JobRecord.id == job_id)).first()
+        return None if row is None else (row[0], row[1], bool(row[2]))
+
+    def finish(self, job_id: str, attempt_id: str, status: str, *, result: dict | None = None,
                error: dict | None = None, message: str = "", progress: float | None = None) -> bool:
-        """End a running job owned by ``worker_id``; False if the reaper took it away meanwhile."""
+        """End the running attempt ``attempt_id``; False if it was handed on (or ended) meanwhile."""
         assert status in TERMINAL_STATUSES
         values: dict[str, Any] = {"status": status, "result": result, "error": error, "message": message,
                                   "finished_at": utcnow()}
         if progress is not None:
             values["progress"] = progress
-        return self._update(job_id, [JobRecord.status == "running", JobRecord.worker_id == worker_id], **values)
+        return self._update(job_id, self._ours(attempt_id), **values)
 
-    def requeue(self, job_id: str, worker_id: str | None, message: str, refund_attempt: bool = False) -> bool:
+    def requeue(self, job_id: str, attempt_id: str, message: str, refund_attempt: bool = False) -> bool:
         """Back to the queue; ``refund_attempt``: the attempt does not count (its worker was stopped)."""
-        where = [JobRecord.status == "running"]
-        if worker_id is not None:
-            where.append(JobRecord.worker_id == worker_id)
         extra = {"attempts": JobRecord.attempts - 1} if refund_attempt else {}
-        return self._update(job_id, where, status="queued", worker_id=None, heartbeat_at=None,
-                            message=message, **extra)
+        return self._update(job_id, self._ours(attempt_id), status="queued", worker_id=None, attempt_id=None,
+                            heartbeat_at=None, message=message, **extra)
 
     def cancel_queued(self, job_id: str) -> bool:
         return self._update(job_id, [JobRecord.status == "queued"], status="cancelled",
@@ -100,11 +116,11 @@ class JobRepository:
 
     def requeue_stale(self, job_id: str, cutoff: datetime, message: str) -> bool:
         return self._update(job_id, [JobRecord.status == "running", JobRecord.heartbeat_at < cutoff],
-                            status="queued", worker_id=None, heartbeat_at=None, message=message)
+                            status="queued", worker_id=None, attempt_id=None, heartbeat_at=None, message=message)
 
     def stale_running(self, cutoff: datetime, limit: int = 100) -> builtins.list[JobRecord]:
-        q = (select(JobRecord).where(JobRecord.status == "running", JobRecord.heartbeat_at < cutoff)
-             .limit(limit))
+        q = (select(JobRecord).where(JobRecord.status == "running", JobRecord.heartbeat_at < cutoff,
+                                     *owner_filter(JobRecord.owner, self.owner)).limit(limit))
         return list(self.session.scalars(q))
 
     def note_requeued(self, job_id: str, message: str) -> bool:
@@ -112,26 +128,31 @@ class JobRepository:
 
     def queued_before(self, cutoff: datetime, limit: int = 1000) -> builtins.list[JobRecord]:
         """Jobs waiting in the queue since before ``cutoff`` (unchanged since)."""
-        q = (select(JobRecord).where(JobRecord.status == "queued", JobRecord.updated_at < cutoff)
+        q = (select(JobRecord).where(JobRecord.status == "queued", JobRecord.updated_at < cutoff,
+                                     *owner_filter(JobRecord.owner, self.owner))
              .order_by(JobRecord.created_at).limit(limit))
         return list(self.session.scalars(q))
 
-    def touch(self, job_id: str, worker_id: str) -> None:
+    def touch(self, job_id: str, attempt_id: str) -> bool:
+        """The attempt's heartbeat; False once the attempt is not the job's any more (the supervisor stops it)."""
         # the heartbeat alone does not bump the version: nothing a viewer sees has changed
-        self.session.execute(update(JobRecord).where(JobRecord.id == job_id, JobRecord.worker_id == worker_id,
-                                                     JobRecord.status == "running")
-                             .values(heartbeat_at=utcnow()))
+        stmt = update(JobRecord).where(JobRecord.id == job_id, *self._ours(attempt_id)).values(heartbeat_at=utcnow())
+        return cast(CursorResult, self.session.execute(stmt)).rowcount == 1
 
     def add_file(self, job_id: str, name: str, blob: BlobRecord) -> None:
         self.session.add(JobFile(job_id=job_id, name=name, blob_id=blob.id))
 
     def files(self, job_id: str) -> dict[str, BlobRecord]:
-        q = select(JobFile.name, BlobRecord).join(BlobRecord, BlobRecord.id == JobFile.blob_id).where(
-            JobFile.job_id == job_id)
+        """The files of a job this owner may see (none of another user's job)."""
+        q = (select(JobFile.name, BlobRecord).join(BlobRecord, BlobRecord.id == JobFile.blob_id)
+             .join(JobRecord, JobRecord.id == JobFile.job_id)
+             .where(JobFile.job_id == job_id, *owner_filter(JobRecord.owner, self.owner)))
         return {name: blob for name, blob in self.session.execute(q)}
 
     def count_by_status(self) -> dict[str, int]:
-        q = select(JobRecord.status, func.count()).group_by(JobRecord.status)
+        """How many of this owner's jobs are in each status (every user's for SYSTEM)."""
+        q = (select(JobRecord.status, func.count()).where(*owner_filter(JobRecord.owner, self.owner))
+             .group_by(JobRecord.status))
         return {status: n for status, n in self.session.execute(q)}
 
 
@@ -155,6 +176,16 @@ class WorkerRepository:
         cutoff = utcnow() - timedelta(seconds=stale_after_s)
         return self.session.scalar(select(func.count()).select_from(WorkerRecord)
                                    .where(WorkerRecord.heartbeat_at >= cutoff)) or 0
+
+    def idle_count(self, stale_after_s: float) -> int:
+        """Live workers that hold no job (an idle-looking worker while jobs wait is a stalled queue)."""
+        cutoff = utcnow() - timedelta(seconds=stale_after_s)
+        return self.session.scalar(select(func.count()).select_from(WorkerRecord)
+                                   .where(WorkerRecord.heartbeat_at >= cutoff,
+                                          WorkerRecord.current_job_id.is_(None))) or 0
+
+    def get(self, worker_id: str) -> WorkerRecord | None:
+        return self.session.get(WorkerRecord, worker_id)
 
     def forget_dead(self, older_than_s: float) -> int:
         cutoff = utcnow() - timedelta(seconds=older_than_s)

@@ -31,7 +31,7 @@ from .models import (
     PackingSessionRecord,
     ScrapSetRecord,
 )
-from .owner import visible
+from .owner import Owner, check_owner, new_row_owner, sees
 
 __all__ = ["CONFLICT_ATTEMPTS", "BlobRepository", "SqlUnitOfWork", "UnitOfWork", "retry_on_conflict"]
 
@@ -44,17 +44,18 @@ T = TypeVar("T")
 class BlobRepository:
     """Uploaded and generated files: the bytes in the content-addressed store, the row in this transaction."""
 
-    def __init__(self, session: Session, store: BlobStore | None) -> None:
-        self.session, self.store = session, store
+    def __init__(self, session: Session, store: BlobStore | None, owner: Owner) -> None:
+        self.session, self.store, self.owner = session, store, check_owner(owner)
 
     def put(self, data: bytes, *, filename: str, media_type: str) -> BlobRecord:
         if self.store is None:
             raise RuntimeError("this unit of work was built without a blob store")
-        return self.store.put(self.session, data, filename=filename, media_type=media_type)
+        return self.store.put(self.session, data, filename=filename, media_type=media_type,
+                              owner=new_row_owner(self.owner))
 
     def get(self, blob_id: str) -> BlobRecord | None:
         record = self.session.get(BlobRecord, blob_id)
-        return record if record is not None and visible(record.owner) else None
+        return record if record is not None and sees(self.owner, record.owner) else None
 
     def read(self, record: BlobRecord) -> bytes:
         if self.store is None:
@@ -86,26 +87,31 @@ class UnitOfWork(Protocol):
 
 
 class SqlUnitOfWork:
-    """The unit of work over the SQL database (SQLite or PostgreSQL) and the blob store."""
+    """The unit of work over the SQL database (SQLite or PostgreSQL) and the blob store, as ``owner``.
 
-    def __init__(self, db: Database, blobs: BlobStore | None = None) -> None:
-        self.db, self.blob_store = db, blobs
+    ``owner`` is required: a user name (that user's rows only) or ``store.owner.SYSTEM`` (every row, asked for by
+    name). Nothing defaults to "everyone".
+    """
+
+    def __init__(self, db: Database, blobs: BlobStore | None = None, *, owner: Owner) -> None:
+        self.db, self.blob_store, self.owner = db, blobs, check_owner(owner)
         self._session: Session | None = None
 
     def __enter__(self) -> SqlUnitOfWork:
         if self._session is not None:
             raise RuntimeError("a unit of work is not re-entrant: finish the outer use case first")
         s = self._session = self.db.new_session()
-        self.lca_designs = DocumentRepository(s, LcaDesignRecord)
-        self.lca_comparisons = ComparisonRepository(s, LcaComparisonRecord)
-        self.lca_factor_overrides = DocumentRepository(s, LcaFactorOverridesRecord, shared=True)
-        self.scrap_sets = DocumentRepository(s, ScrapSetRecord)
-        self.packing_sessions = DocumentRepository(s, PackingSessionRecord)
-        self.knit_meshes = DocumentRepository(s, KnitMeshRecord)
-        self.knit_layouts = DocumentRepository(s, KnitLayoutRecord)
-        self.knit_designs = DocumentRepository(s, KnitDesignRecord)
-        self.hack_designs = DocumentRepository(s, HackDesignRecord)
-        self.blobs = BlobRepository(s, self.blob_store)
+        owner = self.owner
+        self.lca_designs = DocumentRepository(s, LcaDesignRecord, owner)
+        self.lca_comparisons = ComparisonRepository(s, LcaComparisonRecord, owner)
+        self.lca_factor_overrides = DocumentRepository(s, LcaFactorOverridesRecord, owner, shared=True)
+        self.scrap_sets = DocumentRepository(s, ScrapSetRecord, owner)
+        self.packing_sessions = DocumentRepository(s, PackingSessionRecord, owner)
+        self.knit_meshes = DocumentRepository(s, KnitMeshRecord, owner)
+        self.knit_layouts = DocumentRepository(s, KnitLayoutRecord, owner)
+        self.knit_designs = DocumentRepository(s, KnitDesignRecord, owner)
+        self.hack_designs = DocumentRepository(s, HackDesignRecord, owner)
+        self.blobs = BlobRepository(s, self.blob_store, owner)
         return self
 
     def __exit__(self, *exc: object) -> None:
