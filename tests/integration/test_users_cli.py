@@ -51,6 +51,19 @@ def test_tokens_are_listed_and_revoked_and_a_password_reset_revokes_the_rest(tmp
     reset = users(tmp_path, "reset-password", "bob", "--password-stdin", "--json", stdin="a new long one\n")
     assert json.loads(reset.stdout) == {"reset": "bob", "sessions": 0, "tokens": 1}
     assert "bob has no tokens" in users(tmp_path, "tokens", "bob").stdout
+    # --all: every token and every session, the user kept
+    from ecofab import users as accounts
+    from ecofab.runtime import build_runtime
+    from tests.conftest import make_settings
+
+    rt = build_runtime(make_settings(tmp_path))
+    sid = accounts.start_session(rt.db, "bob")
+    token = accounts.create_token(rt.db, "bob", "script")
+    cut = users(tmp_path, "revoke", "bob", "--all", "--json")
+    assert json.loads(cut.stdout) == {"revoked": "bob", "sessions": 1, "tokens": 1}
+    assert accounts.user_of_session(rt.db, sid) is None and accounts.user_of_token(rt.db, token) is None
+    assert accounts.get_user(rt.db, "bob") is not None
+    rt.close()
 
 
 def test_removing_a_user_who_stored_things_needs_delete_or_reassign(tmp_path, monkeypatch, capsys):
