@@ -486,3 +486,24 @@ def test_a_name_with_things_left_under_it_is_not_given_to_a_new_user_until_they_
     assert _lists(carol) == [[], []]
     with pytest.raises(NotFound):
         users.remove_user(rt.db, "nobody", delete_data=True)
+
+
+def test_a_session_unused_for_its_lifetime_ends_and_its_row_goes(site):
+    from datetime import timedelta
+
+    from ecofab.store.models import UserSessionRecord, utcnow
+    from ecofab.store.users import UserRepository
+
+    _, rt = site
+    sid = users.start_session(rt.db, "bob")
+    idle = timedelta(seconds=users.SESSION_IDLE_S)
+    with rt.db.session() as s:
+        repo = UserRepository(s)
+        assert repo.user_of_session(users.token_digest(sid), idle, now=utcnow() + idle / 2).name == "bob"
+    with rt.db.session() as s:  # used at half its life: it lives a whole one from then
+        repo = UserRepository(s)
+        assert repo.user_of_session(users.token_digest(sid), idle, now=utcnow() + idle * 1.2) is not None
+    with rt.db.session() as s:
+        assert UserRepository(s).user_of_session(users.token_digest(sid), idle, now=utcnow() + idle * 2.5) is None
+    with rt.db.session() as s:
+        assert s.get(UserSessionRecord, users.token_digest(sid)) is None
