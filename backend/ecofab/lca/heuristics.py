@@ -14,6 +14,7 @@ import math
 import re
 from collections import Counter
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 from .inventory import LciPart, nonics_cf
@@ -132,6 +133,7 @@ def _same(x: float | None, y: float | None, tol: float) -> bool:
     return x is not None and y is not None and abs(x - y) <= tol * max(x, y)
 
 
+@lru_cache(maxsize=65536)
 def _norm(s: str) -> str:
     return "".join(ch for ch in s.upper() if ch.isalnum())
 
@@ -215,6 +217,7 @@ def _same_chip(a: LciPart, b: LciPart, tol: float) -> str | None:
 _STEM_SPLIT = re.compile(r"[-/#,()\s.]")
 
 
+@lru_cache(maxsize=65536)
 def part_stem(text: str) -> str:
     """A part number's stem: what comes before its first separator ("ATMEGA328P" of "ATmega328P-AU", "LM1117" of
     "LM1117-3.3"), letters and digits only, at least 5 long with both — else "" (a value like "10k" or "LDO")."""
