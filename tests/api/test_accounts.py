@@ -38,6 +38,18 @@ def site(tmp_path):
     rt.close()
 
 
+@pytest.fixture
+def any_site(tmp_path, backend):
+    """``site`` on SQLite and on PostgreSQL (when the services are set): sessions, tokens and removal are SQL."""
+    rt = build_runtime(make_settings(tmp_path, queue_url="memory://", mode="accounts", progress_throttle_s=0.0,
+                                     database_url=backend.database_url))
+    upgrade(rt.db)
+    users.add_user(rt.db, "ann", PASSWORD, admin=True)
+    users.add_user(rt.db, "bob", PASSWORD)
+    yield create_app(runtime=rt), rt
+    rt.close()
+
+
 def signed_in(app, name):
     client = app.test_client()
     resp = client.post("/api/auth/login", json={"name": name, "password": PASSWORD})
@@ -266,8 +278,8 @@ def _bearer(app, token, path="/api/lca/designs"):
     return app.test_client().get(path, headers={"Authorization": f"Bearer {token}"}).status_code
 
 
-def test_tokens_are_listed_without_their_secret_and_revoked_one_by_one(site):
-    app, _ = site
+def test_tokens_are_listed_without_their_secret_and_revoked_one_by_one(any_site):
+    app, _ = any_site
     bob, csrf = signed_in(app, "bob")
     made = [bob.post("/api/auth/tokens", json={"label": label}, headers=csrf) for label in ("ci", "laptop")]
     assert [m.status_code for m in made] == [201, 201]
@@ -299,8 +311,8 @@ def test_tokens_are_listed_without_their_secret_and_revoked_one_by_one(site):
     assert _bearer(app, laptop["token"]) == 401
 
 
-def test_a_password_change_revokes_every_token_of_the_user_and_only_theirs(site):
-    app, rt = site
+def test_a_password_change_revokes_every_token_of_the_user_and_only_theirs(any_site):
+    app, rt = any_site
     bob, csrf = signed_in(app, "bob")
     web = bob.post("/api/auth/tokens", json={"label": "ci"}, headers=csrf).get_json()["token"]
     cli = users.create_token(rt.db, "bob", "laptop")
@@ -316,8 +328,8 @@ def test_a_password_change_revokes_every_token_of_the_user_and_only_theirs(site)
     assert _bearer(app, again) == 401 and bob.get("/api/lca/designs").status_code == 401
 
 
-def test_sign_out_ends_the_session_on_the_server_so_a_copied_cookie_stops_working(site):
-    app, _ = site
+def test_sign_out_ends_the_session_on_the_server_so_a_copied_cookie_stops_working(any_site):
+    app, _ = any_site
     bob, csrf = signed_in(app, "bob")
     cookie = bob.get_cookie("ecofab_session").value
     copy = app.test_client()
@@ -435,8 +447,8 @@ def _lists(client):
     return [client.get(u).get_json() for u in ("/api/scraps/sets", "/api/lca/designs")]
 
 
-def test_removing_a_user_hands_on_or_deletes_what_they_stored_and_a_new_user_of_the_name_starts_empty(site):
-    app, rt = site
+def test_removing_a_user_hands_on_or_deletes_what_they_stored_and_a_new_user_of_the_name_starts_empty(any_site):
+    app, rt = any_site
     bob = _stores_things(app, "bob")
     had = _owned(rt, "bob")
     assert {"blobs", "scrap_sets", "lca_designs"} <= set(had)
@@ -464,11 +476,11 @@ def test_removing_a_user_hands_on_or_deletes_what_they_stored_and_a_new_user_of_
     assert "bob's" in [s["name"] for s in ann.get("/api/scraps/sets").get_json()]  # the handed-on set stays ann's
 
 
-def test_a_name_with_things_left_under_it_is_not_given_to_a_new_user_until_they_are_cleared(site):
+def test_a_name_with_things_left_under_it_is_not_given_to_a_new_user_until_they_are_cleared(any_site):
     # rows an earlier user left (removed before removal took their data) under a name now free
     from ecofab.store.models import JobRecord, ScrapSetRecord
 
-    app, rt = site
+    app, rt = any_site
     with rt.db.session() as s:
         s.add(ScrapSetRecord(id=uuid.uuid4().hex, owner="carol", data={}, version=1, name="left over"))
     with pytest.raises(Conflict, match="earlier user"):
@@ -488,13 +500,13 @@ def test_a_name_with_things_left_under_it_is_not_given_to_a_new_user_until_they_
         users.remove_user(rt.db, "nobody", delete_data=True)
 
 
-def test_a_session_unused_for_its_lifetime_ends_and_its_row_goes(site):
+def test_a_session_unused_for_its_lifetime_ends_and_its_row_goes(any_site):
     from datetime import timedelta
 
     from ecofab.store.models import UserSessionRecord, utcnow
     from ecofab.store.users import UserRepository
 
-    _, rt = site
+    _, rt = any_site
     sid = users.start_session(rt.db, "bob")
     idle = timedelta(seconds=users.SESSION_IDLE_S)
     with rt.db.session() as s:
