@@ -190,8 +190,9 @@ def login(body: dict[str, Any]) -> Any:
     _accounts_only()
     rt = _runtime()
     name = body["name"].strip().lower()
-    # the client's address: the peer's, or behind declared proxies (ECOFAB_TRUSTED_PROXIES) what they forward
-    address = request.remote_addr or "unknown"
+    # the client's address: the peer's, or behind declared proxies (ECOFAB_TRUSTED_PROXIES) what they forward (cut
+    # to an address's length: with too many proxies declared, a client's own header text would be taken)
+    address = (request.remote_addr or "unknown")[:64]
     wait = _limiter().wait_s(name, address)
     if wait > 0:
         seconds = int(wait) + 1
