@@ -172,3 +172,28 @@ def test_the_class_of_a_part_is_editable_and_mechanical_leaves_it_out(client, de
     assert next(p for p in back["lci"] if p["id"] == "Q1")["cls"] == "transistor"
     bad = client.patch(url, json={"cls": "gizmo"})
     assert bad.status_code == 422 and bad.mimetype == "application/problem+json"
+
+
+def test_a_boms_board_size_is_editable_after_upload_and_the_comparison_goes_stale(client, designs):
+    # issue 37: editing a BOM's board size after upload changed nothing
+    csv = b"Reference,Value,Footprint\nR1,10k,R_0603\nU1,ATSAMD21G18A,QFN-48\n"
+    bom = upload(client, "bom.csv", csv, board_width_mm="50", board_height_mm="40", layers="2").get_json()
+    cid = client.post("/api/lca/comparisons", json={"design_a": bom["id"], "design_b": designs[MKR_FOX]}).get_json()[
+        "id"]
+    edited = client.patch(f"/api/lca/designs/{bom['id']}", json={"board_width_mm": 100, "board_height_mm": 40,
+                                                                 "layers": 4, "version": bom["version"]})
+    assert edited.status_code == 200, edited.get_json()
+    d = edited.get_json()
+    assert d["board"]["area_mm2"] == 4000 and d["board"]["copper_layers"] == 4
+    board = next(p for p in d["lci"] if p["id"] == "Board")
+    assert board["attrs"] == {"area_mm2": 4000, "copper_layers": 4}
+    assert client.get(f"/api/lca/comparisons/{cid}").get_json()["stale"]
+    # the version it was made for is stale now
+    again = client.patch(f"/api/lca/designs/{bom['id']}", json={"layers": 2, "version": bom["version"]})
+    assert again.status_code == 409
+    # a board file's size is its outline's; its layers can be set
+    uno = designs[UNO_WIFI]
+    sized = client.patch(f"/api/lca/designs/{uno}", json={"board_width_mm": 10, "board_height_mm": 10})
+    assert sized.status_code == 422 and "outline" in sized.get_json()["detail"]
+    assert client.patch(f"/api/lca/designs/{uno}", json={"layers": 4}).get_json()["board"]["copper_layers"] == 4
+    assert client.patch(f"/api/lca/designs/{uno}", json={"board_width_mm": 10}).status_code == 422

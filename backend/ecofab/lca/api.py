@@ -25,6 +25,7 @@ from .schemas import (
     ComparisonEdit,
     ComparisonSchema,
     ComparisonSummary,
+    DesignEdit,
     DesignSchema,
     DesignSummary,
     FactorsSchema,
@@ -106,6 +107,16 @@ def delete_design(design_id):
     """Delete a design (and the comparisons that use it)."""
     services.delete_design(request_uow(), design_id)
     return ""
+
+
+@bp.route("/designs/<string:design_id>", methods=["PATCH"])
+@bp.arguments(DesignEdit)
+@bp.response(200, DesignSchema)
+@_problems(404, 409, 422)
+def edit_design(body, design_id):
+    """Set a BOM's board size (board_width_mm, board_height_mm) or any design's copper layers; comparisons using
+    it become stale."""
+    return services.edit_board(request_uow(), design_id, body)
 
 
 @bp.route("/designs/<string:design_id>/parts/<string:ref>", methods=["PATCH"])

@@ -15,7 +15,7 @@ from .compare import MAX_RULES, RULE_OPS, RULE_STATUSES
 from .heuristics import MAX_TOLERANCE, TOLERANCE
 from .model import COMPONENT_CLASSES
 
-__all__ = ["ComparisonCreate", "ComparisonEdit", "ComparisonSchema", "ComparisonSummary", "DesignSchema",
+__all__ = ["ComparisonCreate", "ComparisonEdit", "ComparisonSchema", "ComparisonSummary", "DesignEdit", "DesignSchema",
            "DesignSummary", "FactorsSchema", "OverridesSchema", "PartEdit", "RuleEdit", "RuleSchema"]
 
 CLAIMS = ["A>B", "B>A", "both"]
@@ -111,6 +111,22 @@ class DesignSchema(Schema):
                       metadata={"description": "the comparison's parts: Board, NonICs, the rest"})
     footprint = fields.Nested(FootprintSchema, required=True,
                               metadata={"description": "absolute estimate"})
+
+
+class DesignEdit(Schema):
+    board_width_mm = fields.Float(validate=validate.Range(min=1, max=2000), metadata={
+        "description": "a BOM's board width (a board file's outline is its own)"})
+    board_height_mm = fields.Float(validate=validate.Range(min=1, max=2000))
+    layers = fields.Integer(validate=validate.Range(min=1, max=64), metadata={"description": "copper layers"})
+    version = fields.Integer(validate=validate.Range(min=1), metadata={
+        "description": "the design's version the edit was made for (409 if it changed since)"})
+
+    @validates_schema
+    def _something(self, data, **kwargs):  # noqa: ANN001, ANN003
+        if not {"board_width_mm", "board_height_mm", "layers"} & set(data):
+            raise ValidationError("give board_width_mm and board_height_mm, or layers")
+        if ("board_width_mm" in data) != ("board_height_mm" in data):
+            raise ValidationError("give board_width_mm and board_height_mm together")
 
 
 class DesignSummary(Schema):

@@ -26,8 +26,9 @@ from .model import Board, Design, DesignFileError
 from .views import ComparisonSummaryView, ComparisonView, DesignSummaryView, DesignView
 
 __all__ = ["add_rule", "create_comparison", "create_design", "delete_design", "delete_rule", "design_view",
-           "edit_comparison", "edit_part", "export_comparison", "get_comparison", "get_design", "get_factors",
-           "list_comparisons", "list_designs", "run_comparison", "set_claim", "set_overrides", "update_rule"]
+           "edit_board", "edit_comparison", "edit_part", "export_comparison", "get_comparison", "get_design",
+           "get_factors", "list_comparisons", "list_designs", "run_comparison", "set_claim", "set_overrides",
+           "update_rule"]
 
 EDITABLE = {"die_area_mm2": (0.0, 10_000.0), "node_nm": (1.0, 10_000.0), "mass_g": (0.0, 100_000.0),
             "carbon_kg": (0.0, 10_000.0)}
@@ -162,6 +163,42 @@ def edit_part(uow: UnitOfWork, design_id: str, ref: str, changes: dict[str, Any]
 
     # the edit sets or clears values, so applying it again to a fresher design is what the user asked for (unless
     # it named the version it was made for: then the fresher design is a conflict, raised above)
+    return retry_on_conflict(use_case, "the design")
+
+
+def edit_board(uow: UnitOfWork, design_id: str, changes: dict[str, Any]) -> DesignView:
+    """Set a design's copper layers, and a BOM's board size (a rectangle: a board file's outline is its own);
+    comparisons using the design become stale — in the same transaction."""
+    changes = dict(changes)
+    expected = changes.pop("version", None)
+
+    def use_case() -> DesignView:
+        with uow:
+            design, version = _load(uow, design_id)
+            if expected is not None and expected != version:
+                raise Conflict(f"design {design.name} is at version {version}, not {expected}: it was changed in "
+                               "another tab or window meanwhile; reload it and make the change again",
+                               current_version=version)
+            b = design.board
+            if "board_width_mm" in changes:
+                if design.source_format != "bom":
+                    raise ValidationFailed(f"design {design.name} is a {design.source_format} board: its size is its "
+                                           "outline's; only a BOM's board size can be set",
+                                           errors={"board_width_mm": ["not a BOM"]})
+                w, h = float(changes["board_width_mm"]), float(changes["board_height_mm"])
+                b.width_mm, b.height_mm, b.area_mm2 = w, h, w * h
+                b.outline = [[(0.0, 0.0), (w, 0.0), (w, h), (0.0, h)]]
+                b.notes = [n for n in b.notes if "given" not in n] + ["board size given by the user (a rectangle)"]
+            if "layers" in changes:
+                b.copper_layers = int(changes["layers"])
+            fdb = _factors(uow)
+            enrich(design, fdb)
+            version = uow.lca_designs.save(design_id, version, design.to_dict(), **_design_columns(design))
+            _mark_stale(uow, design_id)
+            view = design_view(design_id, version, design, fdb)
+            uow.commit()
+            return view
+
     return retry_on_conflict(use_case, "the design")
 
 
