@@ -50,7 +50,7 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv, says):
 @pytest.mark.parametrize("flag, value, says", [
     ("--start-length", "abc", "'abc' is not a number of inches"),
     ("--start-length", "0.5", "give a start length from 1 to 100"),
-    ("--seam-allowance", "3", "give a seam allowance from 0 to 1"),
+    ("--seam-allowance", "3", "give a seam allowance from 0 to 2.54"),
     ("--time-budget", "nan", "give a time budget from 0.1 to 3600"),
     ("--ppi", "-1", "give pixels per inch from 1 to 10000"),
 ])

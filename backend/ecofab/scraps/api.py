@@ -51,6 +51,7 @@ from .schemas import (
     SwapsView,
     TargetSchema,
     TrimAllowanceSchema,
+    UnitsQuery,
     VersionBody,
 )
 
@@ -411,22 +412,25 @@ def swaps(body, session_id):
 
 
 @bp.route("/sessions/<string:session_id>/instructions")
+@bp.arguments(UnitsQuery, location="query")
 @bp.response(200, InstructionsView)
-@_problems(404)
-def instructions_json(session_id):
-    """The sewing instructions as data (the in-app preview; the PDF has the same steps)."""
-    return _json(services.instructions_view(request_uow(), session_id))
+@_problems(404, 422)
+def instructions_json(query, session_id):
+    """The sewing instructions as data (the in-app preview; the PDF has the same steps); ``?units=cm``."""
+    return _json(services.instructions_view(request_uow(), session_id, query["units"]))
 
 
 @bp.route("/sessions/<string:session_id>/instructions.pdf")
+@bp.arguments(UnitsQuery, location="query")
 @bp.response(200, content_type="application/pdf")
-@_problems(404)
-def instructions(session_id):
-    """Sewing instructions: supplies, one section per strip, final size."""
-    pdf, version = services.instructions_pdf(request_uow(), session_id)
-    # one ETag per design version: a browser asking again for an unchanged design gets a 304
+@_problems(404, 422)
+def instructions(query, session_id):
+    """Sewing instructions: supplies, one section per strip, final size; ``?units=cm`` for centimetres."""
+    units = query["units"]
+    pdf, version = services.instructions_pdf(request_uow(), session_id, units)
+    # one ETag per design version and unit: a browser asking again for an unchanged design gets a 304
     return send_file(io.BytesIO(pdf), mimetype="application/pdf", download_name="patchwork-instructions.pdf",
-                     etag=f"{session_id}-v{version}", conditional=True, max_age=0)
+                     etag=f"{session_id}-v{version}-{units or 'own'}", conditional=True, max_age=0)
 
 
 @bp.route("/sessions/<string:session_id>/render.svg")

@@ -16,11 +16,12 @@ from .constants import (
     AUTO_STEP_TIME_CEILING_S,
     CALIBRATION_SQUARE_IN,
     DEFAULT_START_LENGTH_IN,
+    DEFAULT_UNITS,
     MAX_SEAM_ALLOWANCE_IN,
     MAX_START_LENGTH_IN,
     MIN_START_LENGTH_IN,
-    SEAM_ALLOWANCE_IN,
 )
+from .units import UNITS
 
 __all__ = ["register"]
 
@@ -79,8 +80,14 @@ def cmd_auto(args: argparse.Namespace) -> int:
     with native_stdout_silenced():
         scraps = _load_set(Path(args.set), args.ppi)
         from .session import PackingError, PackingSession, SessionSettings, best_rail_fence
+        from .units import CM_PER_IN, default_seam_allowance_in
 
-        settings = SessionSettings(strategy=args.strategy, seam_allowance_in=args.seam_allowance,
+        sa = (default_seam_allowance_in(args.units) if args.seam_allowance is None
+              else args.seam_allowance / (CM_PER_IN if args.units == "cm" else 1.0))
+        if sa > MAX_SEAM_ALLOWANCE_IN:
+            raise SystemExit(f"ecofab scraps: a seam allowance of {args.seam_allowance:g} {args.units} is over the "
+                             f"{MAX_SEAM_ALLOWANCE_IN:g} in a session takes")
+        settings = SessionSettings(strategy=args.strategy, seam_allowance_in=sa, units=args.units,
                                    start_length_in=DEFAULT_START_LENGTH_IN if search else float(args.start_length))
         try:
             if search and args.strategy == "rail-fence":
@@ -97,11 +104,16 @@ def cmd_auto(args: argparse.Namespace) -> int:
                            "start_length_in": session.settings.start_length_in,
                            "stopped_because": session.stopped_because,
                            "seconds": round(time.monotonic() - started, 2)}
+    from .units import length
+
     if args.json:
+        out["units"] = args.units
         print(json.dumps(out))
     else:
-        print(f"{args.strategy} on {len(scraps)} scraps: {m['strips']} strips, {m['width_in']:.2f} × "
-              f"{m['height_in']:.2f} in; reused {m['reused_pct']:.1f}%, wasted {m['wasted_pct']:.2f}%, "
+        size = (f"{m['width_in']:.2f} × {m['height_in']:.2f} in" if args.units == "in"
+                else f"{length(m['width_in'], 'cm')} × {length(m['height_in'], 'cm')}")
+        print(f"{args.strategy} on {len(scraps)} scraps: {m['strips']} strips, {size}; "
+              f"reused {m['reused_pct']:.1f}%, wasted {m['wasted_pct']:.2f}%, "
               f"unused {m['unused_pct']:.1f}% ({out['seconds']} s)" + (f"; saved to {args.save}" if args.save else ""))
         if session.stopped_because:
             print(f"stopped: {session.stopped_because}")
@@ -227,7 +239,7 @@ def cmd_pdf(args: argparse.Namespace) -> int:
         return Image.open(images / scrap.image)
 
     out = Path(args.out or source.with_suffix(".pdf"))
-    out.write_bytes(instructions_pdf(session, image_for=image_for))
+    out.write_bytes(instructions_pdf(session, image_for=image_for, units=args.units))
     print(json.dumps({"pdf": str(out), "steps": len(session.state.strips)}) if args.json else f"wrote {out}")
     return 0
 
@@ -241,9 +253,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     a.add_argument("--strategy", choices=STRATEGIES, default="log-cabin")
     a.add_argument("--ppi", type=_number("pixels per inch", 1, 10_000, "px/in"), default=None,
                    help="pixels per inch of the images (default: scraps.json)")
-    a.add_argument("--seam-allowance", type=_number("a seam allowance", 0, MAX_SEAM_ALLOWANCE_IN, "inches"),
-                   default=SEAM_ALLOWANCE_IN,
-                   help="inches per seam (default 1/4)")
+    a.add_argument("--units", choices=UNITS, default=DEFAULT_UNITS,
+                   help="in or cm: the seam allowance's unit, the sizes printed, the saved session's PDF (default in)")
+    a.add_argument("--seam-allowance", type=_number("a seam allowance", 0, MAX_SEAM_ALLOWANCE_IN * 2.54, "in or cm"),
+                   default=None,
+                   help="per seam, in --units (default 1/4 in, or 0.75 cm with --units cm)")
     a.add_argument("--start-length", type=_start_length, default="auto",
                    help="Rail Fence start length, inches, or 'auto' to try "
                    "several and keep the best complete block (default auto: a fixed 8 in left some sets' blocks "
@@ -275,5 +289,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     d.add_argument("session", help="a session id (web app) or a file written by scraps auto --save")
     d.add_argument("--images", help="folder holding the scrap images, for thumbnails")
     d.add_argument("--out")
+    d.add_argument("--units", choices=UNITS, default=None, help="in or cm (default: the session's own)")
     d.add_argument("--json", action="store_true")
     d.set_defaults(func=cmd_pdf)

@@ -2,6 +2,15 @@
 
 #: seam allowance on each sewn edge (1/4 inch, the quilting standard)
 SEAM_ALLOWANCE_IN = 0.25
+#: the unit a design is printed in unless it says otherwise ("in" or "cm": ecofab.scraps.units)
+DEFAULT_UNITS = "in"
+#: the metric seam allowance: 0.75 cm in place of 1/4 in (0.635 cm, which no metric ruler marks) — "Seam
+#: allowances in Germany are 0.75cm", from a pattern converter for a German patchwork shop (P&Q magazine forum,
+#: "Inches or centimetres?", https://www.pandqmagazine.com/forums/postings.asp?th=13; issue 39 names the same).
+#: Held as 0.295 in — 0.7493 cm, 0.007 mm short — so lengths stay on the 1/200-inch grid the strip search's
+#: knapsack is exact on
+SEAM_ALLOWANCE_CM = 0.75
+METRIC_SEAM_ALLOWANCE_IN = 0.295
 #: the calibration square's side in a photo (a 1-inch paper square, seed section 5.4.1)
 CALIBRATION_SQUARE_IN = 1.0
 #: a strip may overshoot its target length by up to this much (THRESH in section 5.4.3)

@@ -25,7 +25,7 @@ from .model import Scrap
 from .printed import PrintedStrip, printed_plan
 from .render import hex_colour, patchwork_png
 from .session import PackingSession, PackingState, PlacedStrip
-from .units import fraction_in
+from .units import grid_words, length, print_grid_in, seam_length
 
 __all__ = ["instruction_steps", "instructions_pdf", "piece_label"]
 
@@ -101,7 +101,7 @@ def _overhang_in(strip: PlacedStrip, printed: PrintedStrip, sa: float) -> float:
     return max(0.0, sum(p.along_in - 2 * sa for p in strip.pieces) - printed.side_in)
 
 
-def _strip_diagram(strip: PlacedStrip, printed: PrintedStrip, known: dict[str, Scrap], sa: float,
+def _strip_diagram(strip: PlacedStrip, printed: PrintedStrip, known: dict[str, Scrap], sa: float, units: str,
                    max_width: float = 6.5 * inch) -> Drawing:
     """The strip before trimming: each piece at its size with its label, the red dashed line it is cut along
     (the part below is kept), and the dashed end line where the overhang comes off."""
@@ -129,7 +129,7 @@ def _strip_diagram(strip: PlacedStrip, printed: PrintedStrip, known: dict[str, S
         end = x - overhang * k
         d.add(Line(end, base, end, cut, strokeColor=colors.red, strokeDashArray=[4, 3], strokeWidth=1.2))
     tail = "; cut off the end beyond the upright dashed line" if overhang >= 1 / 16 else ""
-    d.add(String(2, 3, f"Keep the part below the red dashed line ({fraction_in(printed.cut_width_in)} wide) and "
+    d.add(String(2, 3, f"Keep the part below the red dashed line ({length(printed.cut_width_in, units)} wide) and "
                        f"trim off what is above it{tail}.", fontSize=8))
     return d
 
@@ -145,7 +145,7 @@ def _known_scraps(session: PackingSession) -> dict[str, Scrap]:
     return known
 
 
-def instruction_steps(session: PackingSession) -> dict[str, Any]:
+def instruction_steps(session: PackingSession, units: str | None = None) -> dict[str, Any]:
     """The instructions for the session's current state as data: what the PDF prints and the app previews.
 
     Returns ``{"summary": [str], "supplies": [{scrap_id, name, cut_size, used_in, label}], "steps": [{step, side,
@@ -154,80 +154,87 @@ def instruction_steps(session: PackingSession) -> dict[str, Any]:
     """
     state = session.state
     sa = session.settings.seam_allowance_in
+    u = units or session.settings.units
+    half_grid = print_grid_in(u) / 2  # under it a length reads 0 on the ruler: no "trim 0" line
+
+    def ruler(value_in: float) -> str:  # a size as the unit's ruler reads it
+        return length(value_in, u)
+
     known = _known_scraps(session)
     m = session.metrics()
-    plan = printed_plan(session)
+    plan = printed_plan(session, u)
     width, height = plan.size_in
     summary = [f"{session.settings.strategy.replace('-', ' ').title()} block, {m['strips']} strips. "
-               f"Finished size {fraction_in(width)} × {fraction_in(height)} "
-               f"({fraction_in(width + 2 * sa)} × {fraction_in(height + 2 * sa)} with its outer seam allowance).",
+               f"Finished size {ruler(width)} × {ruler(height)} "
+               f"({ruler(width + 2 * sa)} × {ruler(height + 2 * sa)} with its outer seam allowance).",
                f"Reused {m['reused_pct']:.1f}% of your scraps, wasted {m['wasted_pct']:.1f}%, "
                f"{m['unused_pct']:.1f}% left over for another project.",
                "You will need: a sewing machine or needle, thread, scissors or a rotary cutter and mat, "
                "a ruler, an iron and ironing board, pins or clips. Sew every seam with a "
-               f"{fraction_in(sa)} seam allowance and press seams open. Every size is to the 1/8 inch of your "
-               "ruler and follows from the ones before it: cut, sew and trim to the printed sizes."]
+               f"{seam_length(sa, u)} seam allowance and press seams open. Every size is to the {grid_words(u)} "
+               "of your ruler and follows from the ones before it: cut, sew and trim to the printed sizes."]
     supplies = []
     first = session.states[0]
     if first.placed and plan.centre_cut_in:
         c = known[first.placed[0].scrap_id]
         supplies.append({"scrap_id": c.id, "name": c.name,
-                         "cut_size": f"{fraction_in(plan.centre_cut_in[0])} × {fraction_in(plan.centre_cut_in[1])}",
+                         "cut_size": f"{ruler(plan.centre_cut_in[0])} × {ruler(plan.centre_cut_in[1])}",
                          "used_in": "centre", "label": "centre"})
     for strip, printed in zip(state.strips, plan.strips, strict=True):
         for k, p in enumerate(strip.pieces):
             s = known[p.scrap_id]
             supplies.append({"scrap_id": s.id, "name": s.name,
-                             "cut_size": f"{fraction_in(p.along_in)} × {fraction_in(printed.cut_width_in)}",
+                             "cut_size": f"{ruler(p.along_in)} × {ruler(printed.cut_width_in)}",
                              "used_in": f"step {strip.step + 1}", "label": piece_label(strip.step, k)})
     steps = []
     for strip, printed in zip(state.strips, plan.strips, strict=True):
-        strip_long = fraction_in(printed.side_in + 2 * sa)
-        lines = [f"Cut each piece {fraction_in(printed.cut_width_in)} wide and sew them end to end, in this order; "
+        strip_long = ruler(printed.side_in + 2 * sa)
+        lines = [f"Cut each piece {ruler(printed.cut_width_in)} wide and sew them end to end, in this order; "
                  f"the strip is then trimmed to {strip_long} long:"]
         for k, p in enumerate(strip.pieces):
             s = known[p.scrap_id]
             trim = p.across_in - printed.cut_width_in
-            # less than 1/16 rounds to 0" at the 1/8 inch a sewist measures: no "trim 0" off its side" line
-            how = f" — trim {fraction_in(trim)} off its side first" if trim >= 1 / 16 else ""
+            how = f" — trim {ruler(trim)} off its side first" if trim >= half_grid else ""
             turn = " (turned 90°)" if p.rotated else ""
-            lines.append(f"{piece_label(strip.step, k)}. {s.name}{turn}: {fraction_in(p.along_in)} × "
-                         f"{fraction_in(printed.cut_width_in)}{how}")
+            lines.append(f"{piece_label(strip.step, k)}. {s.name}{turn}: {ruler(p.along_in)} × "
+                         f"{ruler(printed.cut_width_in)}{how}")
         if printed.thickness_in < NARROW_STRIP_IN:
-            lines.append(f"A narrow strip: {fraction_in(printed.thickness_in)} wide once sewn "
-                         f"({fraction_in(printed.cut_width_in)} cut) — sew it slowly and press with care.")
-        if _overhang_in(strip, printed, sa) >= 1 / 16:  # less rounds to 0" at the 1/8 inch a sewist measures
+            lines.append(f"A narrow strip: {ruler(printed.thickness_in)} wide once sewn "
+                         f"({ruler(printed.cut_width_in)} cut) — sew it slowly and press with care.")
+        if _overhang_in(strip, printed, sa) >= half_grid:
             lines.append(f"Trim the end of the last piece so that the strip is {strip_long} long, as long as the "
                          "side it is sewn to.")
         kept = [known[i] for i in strip.leftover_ids if i in known]
         if kept:
             lines.append("Keep these cut-offs for later: " + "; ".join(
-                f"{s.name} {fraction_in(s.width_in)} × {fraction_in(s.height_in)}" for s in kept) + ".")
+                f"{s.name} {ruler(s.width_in)} × {ruler(s.height_in)}" for s in kept) + ".")
         w_after, h_after = printed.size_after_in
         lines.append(f"Sew the strip to the {_SIDE_WORDS[strip.side]} side of the patchwork and press the seam. "
-                     f"It now measures {fraction_in(w_after)} × {fraction_in(h_after)} finished "
-                     f"({fraction_in(w_after + 2 * sa)} × {fraction_in(h_after + 2 * sa)} with its edges).")
+                     f"It now measures {ruler(w_after)} × {ruler(h_after)} finished "
+                     f"({ruler(w_after + 2 * sa)} × {ruler(h_after + 2 * sa)} with its edges).")
         steps.append({"step": strip.step, "side": strip.side,
                       "title": f"Step {strip.step + 1}: a strip for the {_SIDE_WORDS[strip.side]} side",
                       "lines": lines, "size_after": [w_after, h_after],
                       "pieces": [p.scrap_id for p in strip.pieces],
                       "labels": [piece_label(strip.step, k) for k in range(len(strip.pieces))]})
     finished = []
-    if plan.crop_in >= 1 / 16:
-        finished.append(f"Trim {fraction_in(plan.crop_in)} off the left end of the first three strips, so that the "
+    if plan.crop_in >= half_grid:
+        finished.append(f"Trim {ruler(plan.crop_in)} off the left end of the first three strips, so that the "
                         "top half is as wide as the bottom half.")
-    finished.append(f"Your patchwork measures {fraction_in(width + 2 * sa)} × {fraction_in(height + 2 * sa)} "
-                    f"including the outer {fraction_in(sa)} seam allowance ({fraction_in(width)} × "
-                    f"{fraction_in(height)} once sewn into a project).")
-    return {"summary": summary, "supplies": supplies, "steps": steps, "finished": finished}
+    finished.append(f"Your patchwork measures {ruler(width + 2 * sa)} × {ruler(height + 2 * sa)} "
+                    f"including the outer {seam_length(sa, u)} seam allowance ({ruler(width)} × "
+                    f"{ruler(height)} once sewn into a project).")
+    return {"summary": summary, "supplies": supplies, "steps": steps, "finished": finished, "units": u}
 
 
 def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
-                     image_for: Callable[[Scrap], Image.Image | None] | None = None) -> bytes:
-    """The instructions for the session's current state, as PDF bytes (one page per step)."""
+                     image_for: Callable[[Scrap], Image.Image | None] | None = None, units: str | None = None) -> bytes:
+    """The instructions for the session's current state, as PDF bytes (one page per step), in ``units`` (the
+    session's own by default)."""
     styles = getSampleStyleSheet()
-    data = instruction_steps(session)
-    plan = printed_plan(session)
+    u = units or session.settings.units
+    data = instruction_steps(session, u)
+    plan = printed_plan(session, u)
     sa = session.settings.seam_allowance_in
     known = _known_scraps(session)
     final = session.state
@@ -254,7 +261,7 @@ def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
         story += [PageBreak(), Paragraph(step["title"], styles["Heading1"])]
         story += [Paragraph(line, styles["Normal"]) for line in step["lines"]]
         picture = patchwork_png(after, known, px_per_in=px_per_in, image_for=image_for, highlight_step=strip.step)
-        story += [Spacer(1, 8), _strip_diagram(strip, plan.strips[strip.step], known, sa), Spacer(1, 8),
+        story += [Spacer(1, 8), _strip_diagram(strip, plan.strips[strip.step], known, sa, u), Spacer(1, 8),
                   _jpeg_flowable(picture, PICTURE_W_IN * inch, PICTURE_H_IN * inch)]
     story += [PageBreak(), Paragraph("Finished", styles["Heading1"])]
     story += [Paragraph(line, styles["Normal"]) for line in data["finished"]]

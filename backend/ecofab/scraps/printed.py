@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 from .blocks import RAIL_FENCE_STRIPS, next_side
 from .session import PackingSession
+from .units import print_grid_in
 
 __all__ = ["PRINT_GRID_IN", "PrintedPlan", "PrintedStrip", "on_grid", "printed_plan"]
 
@@ -25,6 +26,9 @@ PRINT_GRID_IN = 0.125
 def on_grid(value_in: float, grid_in: float = PRINT_GRID_IN) -> float:
     """``value_in`` down to a multiple of ``grid_in`` (a cut the ruler measures, never wider than the fabric)."""
     return math.floor(value_in / grid_in + 1e-6) * grid_in
+
+
+_on_grid = on_grid
 
 
 @dataclass(frozen=True)
@@ -53,9 +57,15 @@ class PrintedPlan:
     crop_in: float = 0.0
 
 
-def printed_plan(session: PackingSession) -> PrintedPlan:
-    """The printed sizes of the session's current design (see the module docstring)."""
+def printed_plan(session: PackingSession, units: str | None = None) -> PrintedPlan:
+    """The printed sizes of the session's current design (see the module docstring), on the ruler grid of
+    ``units`` (the session's own by default): 1/8 in, or 0.5 cm."""
     settings, state = session.settings, session.state
+    grid = print_grid_in(units or settings.units)
+
+    def on_grid(value_in: float) -> float:
+        return _on_grid(value_in, grid)
+
     sa = settings.seam_allowance_in
     cut = [on_grid(s.cut_width_in) for s in state.strips]
     ts = [c - 2 * sa for c in cut]

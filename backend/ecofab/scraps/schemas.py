@@ -21,6 +21,7 @@ from .constants import (
     DEFAULT_MAX_OPTIONS,
     DEFAULT_START_LENGTH_IN,
     DEFAULT_TIME_BUDGET_S,
+    DEFAULT_UNITS,
     LENGTH_THRESHOLD_IN,
     MAX_BINS,
     MAX_SEAM_ALLOWANCE_IN,
@@ -28,12 +29,14 @@ from .constants import (
     MAX_STRIPS,
     MAX_TARGET_IN,
     MAX_THRESHOLD_IN,
+    METRIC_SEAM_ALLOWANCE_IN,
     MIN_START_LENGTH_IN,
     RANK_CRITERIA,
     SEAM_ALLOWANCE_IN,
 )
 from .model import Piece
 from .session import PackingError, SessionSettings
+from .units import UNITS, default_seam_allowance_in, print_grid_in
 
 SIDES = ["top", "bottom", "left", "right"]
 
@@ -275,15 +278,20 @@ class SessionBinsEdit(Schema):
 class SessionCreate(Schema):
     set_id = fields.String(required=True)
     strategy = fields.String(load_default="log-cabin", validate=validate.OneOf(STRATEGIES))
-    seam_allowance_in = fields.Float(load_default=SEAM_ALLOWANCE_IN,
-                                     validate=validate.Range(min=0, max=MAX_SEAM_ALLOWANCE_IN))
+    seam_allowance_in = fields.Float(load_default=None, allow_none=True,
+                                     validate=validate.Range(min=0, max=MAX_SEAM_ALLOWANCE_IN),
+                                     metadata={"description": "inches; default 1/4 in, or 0.75 cm with units cm"})
     threshold_in = fields.Float(load_default=LENGTH_THRESHOLD_IN, validate=validate.Range(min=0, max=MAX_THRESHOLD_IN))
     start_length_in = fields.Float(load_default=DEFAULT_START_LENGTH_IN,
                                    validate=validate.Range(min=MIN_START_LENGTH_IN, max=MAX_START_LENGTH_IN))
+    units = fields.String(load_default=DEFAULT_UNITS, validate=validate.OneOf(UNITS),
+                          metadata={"description": "in or cm: how the design's instructions print lengths"})
 
     @post_load
     def command(self, data: dict[str, Any], **_: Any) -> commands.NewSession:
         set_id = data.pop("set_id")
+        if data["seam_allowance_in"] is None:
+            data["seam_allowance_in"] = default_seam_allowance_in(data["units"])
         try:
             return commands.NewSession(set_id=set_id, settings=SessionSettings(**data))
         except PackingError as exc:
@@ -295,6 +303,13 @@ class LimitsView(Schema):
     Every value is its field's ``dump_default``: the resource is these constants."""
 
     default_seam_allowance_in = fields.Float(required=True, dump_default=SEAM_ALLOWANCE_IN)
+    metric_seam_allowance_in = fields.Float(required=True, dump_default=METRIC_SEAM_ALLOWANCE_IN,
+                                            metadata={"description": "the default with units cm (0.75 cm)"})
+    default_units = fields.String(required=True, dump_default=DEFAULT_UNITS)
+    units = fields.List(fields.String(), required=True, dump_default=list(UNITS))
+    print_grid_in = fields.Dict(keys=fields.String(), values=fields.Float(), required=True,
+                                dump_default={u: print_grid_in(u) for u in UNITS},
+                                metadata={"description": "each unit's ruler grid, inches (1/8 in, 0.5 cm)"})
     max_seam_allowance_in = fields.Float(required=True, dump_default=MAX_SEAM_ALLOWANCE_IN)
     default_threshold_in = fields.Float(required=True, dump_default=LENGTH_THRESHOLD_IN,
                                         metadata={"description": "trim allowance: how much longer a strip may be"})
@@ -318,6 +333,7 @@ class SettingsView(Schema):
     threshold_in = fields.Float(required=True)
     min_leftover_in = fields.Float(required=True)
     start_length_in = fields.Float(required=True)
+    units = fields.String(required=True, validate=validate.OneOf(UNITS))
 
 
 class SideView(Schema):
@@ -618,6 +634,14 @@ class InstructionsView(Schema):
     supplies = fields.List(fields.Nested(SupplyView), required=True)
     steps = fields.List(fields.Nested(StepView), required=True)
     finished = fields.List(fields.String(), required=True)
+    units = fields.String(required=True, validate=validate.OneOf(UNITS),
+                          metadata={"description": "the unit the lengths are written in"})
+
+
+class UnitsQuery(Schema):
+    units = fields.String(load_default=None, allow_none=True, validate=validate.OneOf(UNITS),
+                          metadata={"description": "in or cm: lengths in that unit, cut on its ruler's grid "
+                                                   "(1/8 in, 0.5 cm); default the design's own"})
 
 
 class RenderQuery(Schema):

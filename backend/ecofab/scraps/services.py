@@ -730,12 +730,13 @@ def set_trim_allowance(uow: UnitOfWork, session_id: str, command: TrimAllowance)
     return _edit_session(uow, session_id, change)
 
 
-def instructions_view(uow: UnitOfWork, session_id: str) -> InstructionsView:
-    """The sewing instructions as data, for the in-app preview (the PDF has the same steps)."""
+def instructions_view(uow: UnitOfWork, session_id: str, units: str | None = None) -> InstructionsView:
+    """The sewing instructions as data, for the in-app preview (the PDF has the same steps), in ``units`` (the
+    design's own by default)."""
     from .instructions import instruction_steps
 
     session, version = load_session(uow, session_id)
-    return InstructionsView(session_id=session_id, version=version, **instruction_steps(session))
+    return InstructionsView(session_id=session_id, version=version, **instruction_steps(session, units))
 
 
 # --- renders and the PDF -------------------------------------------------------------------------------
@@ -759,24 +760,25 @@ def _known(session: PackingSession) -> dict[str, Scrap]:
 
 #: PDFs built lately, per (session id, version): a design's PDF is asked for again (a second click, another
 #: device, the page after a reload) far more often than the design changes, and a new version is a new key
-_PDF_CACHE: OrderedDict[tuple[str, int], bytes] = OrderedDict()
+_PDF_CACHE: OrderedDict[tuple[str, int, str | None], bytes] = OrderedDict()
 _PDF_CACHE_ENTRIES = 8
 _PDF_CACHE_LOCK = threading.Lock()
 
 
-def instructions_pdf(uow: UnitOfWork, session_id: str) -> tuple[bytes, int]:
+def instructions_pdf(uow: UnitOfWork, session_id: str, units: str | None = None) -> tuple[bytes, int]:
     """Sewing instructions as PDF bytes (supplies, one section per strip, final size) and the session version they
-    are of; kept per version in this process, so only the first request after a change builds them."""
+    are of, in ``units`` (the design's own by default); kept per version and unit in this process, so only the
+    first request after a change builds them."""
     from .instructions import instructions_pdf as build
 
     with uow:
         session, version = _session(uow, session_id)
-        key = (session_id, version)
+        key = (session_id, version, units)
         with _PDF_CACHE_LOCK:
             if key in _PDF_CACHE:
                 _PDF_CACHE.move_to_end(key)
                 return _PDF_CACHE[key], version
-        pdf = build(session, image_for=_image_loader(uow))
+        pdf = build(session, image_for=_image_loader(uow), units=units)
     with _PDF_CACHE_LOCK:
         _PDF_CACHE[key] = pdf
         while len(_PDF_CACHE) > _PDF_CACHE_ENTRIES:

@@ -26,6 +26,7 @@ from .constants import (
     DEFAULT_MAX_OPTIONS,
     DEFAULT_START_LENGTH_IN,
     DEFAULT_TIME_BUDGET_S,
+    DEFAULT_UNITS,
     LENGTH_EPS_IN,
     LENGTH_THRESHOLD_IN,
     MAX_SEAM_ALLOWANCE_IN,
@@ -39,7 +40,7 @@ from .constants import (
 from .model import Piece, PlacedPiece, Scrap, StripOption
 from .option_edits import OptionEditError, StripRules, evaluate_strip
 from .strip_options import OptionRequest, OptionResult, option_waste, strip_options
-from .units import fine_in
+from .units import UNITS, fine_in
 
 __all__ = ["PackingError", "PackingSession", "PackingState", "PlacedStrip", "SessionSettings"]
 
@@ -56,8 +57,12 @@ class SessionSettings:
     min_leftover_in: float = MIN_LEFTOVER_IN
     #: Rail Fence: finished length of the first three strips (L_S)
     start_length_in: float = DEFAULT_START_LENGTH_IN
+    #: how its instructions print lengths and which ruler grid they cut on ("in" or "cm"); lengths are inches
+    units: str = DEFAULT_UNITS
 
     def __post_init__(self) -> None:
+        if self.units not in UNITS:
+            raise PackingError(f"units must be one of {', '.join(UNITS)}, not {self.units!r}")
         if self.strategy not in STRATEGIES:
             raise PackingError(f"strategy must be one of {', '.join(STRATEGIES)}, not {self.strategy!r}")
         if not 0 <= self.seam_allowance_in <= MAX_SEAM_ALLOWANCE_IN:

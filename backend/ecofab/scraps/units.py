@@ -1,8 +1,20 @@
-"""Inches the way a sewist reads them (no dependencies: the cores' messages and the renderers share it)."""
+"""Lengths the way a sewist reads them, in inches or centimetres (no dependencies: the cores' messages and the
+renderers share it). Every length is computed in inches; a unit only changes how it is printed and which ruler
+grid the printed plan cuts on (``printed.py``)."""
 
 from __future__ import annotations
 
-__all__ = ["fraction_in", "fine_in"]
+from typing import Literal
+
+__all__ = ["CM_PER_IN", "UNITS", "Units", "default_seam_allowance_in", "fine_in", "fraction_in", "grid_words",
+           "length", "print_grid_in", "seam_length"]
+
+Units = Literal["in", "cm"]
+UNITS: tuple[Units, ...] = ("in", "cm")
+CM_PER_IN = 2.54
+#: the finest marking a quilting ruler's lines show: 1/8 inch; a metric ruler's 0.5 cm (its millimetre ticks are
+#: for reading, not for cutting along)
+PRINT_GRID: dict[str, float] = {"in": 0.125, "cm": 0.5 / CM_PER_IN}
 
 
 def fraction_in(value: float, denominator: int = 8) -> str:
@@ -22,3 +34,35 @@ def fine_in(value: float, than: float) -> str:
     "reach 9 1/16", short of the 9 1/8" side" never reads as "reach 9 1/8", short of the 9 1/8" side"."""
     text = fraction_in(value)
     return fraction_in(value, 16) if text == fraction_in(than) and abs(value - than) > 1e-9 else text
+
+
+def print_grid_in(units: str) -> float:
+    """The printed plan's cutting grid, in inches: 1/8 in, or 0.5 cm."""
+    return PRINT_GRID[units]
+
+
+def length(value_in: float, units: str) -> str:
+    """A length (given in inches) as the unit's ruler reads it: ``3 3/8"``, or ``8.5 cm`` (to the 0.5 cm)."""
+    if units == "in":
+        return fraction_in(value_in)
+    halves = round(value_in * CM_PER_IN * 2)
+    return f"{halves / 2:g} cm"
+
+
+def seam_length(value_in: float, units: str) -> str:
+    """A seam allowance: ``1/4"``, or in centimetres to the millimetre and a half (``0.75 cm``): it is set on the
+    machine's foot or throat plate, not cut along a ruler line."""
+    if units == "in":
+        return fraction_in(value_in, 16) if abs(value_in * 8 - round(value_in * 8)) > 1e-6 else fraction_in(value_in)
+    return f"{round(value_in * CM_PER_IN * 20) / 20:g} cm"
+
+
+def default_seam_allowance_in(units: str) -> float:
+    """1/4 in, or 0.75 cm (held on the 1/200 in grid: ``constants.METRIC_SEAM_ALLOWANCE_IN``)."""
+    from .constants import METRIC_SEAM_ALLOWANCE_IN, SEAM_ALLOWANCE_IN
+
+    return METRIC_SEAM_ALLOWANCE_IN if units == "cm" else SEAM_ALLOWANCE_IN
+
+
+def grid_words(units: str) -> str:
+    return "1/8 inch" if units == "in" else "half centimetre"

@@ -206,3 +206,5 @@ class InstructionsView(View):
     supplies: list[dict[str, Any]]
     steps: list[dict[str, Any]]
     finished: list[str]
+    #: the unit the lengths are written in ("in" or "cm")
+    units: str = "in"
