@@ -4003,7 +4003,64 @@ export interface paths {
         };
         options?: never;
         head?: never;
-        patch?: never;
+        /**
+         * Set a BOM's board size (board_width_mm, board_height_mm) or any design's copper layers; comparisons using
+         *     it become stale.
+         */
+        patch: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    design_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "application/json": components["schemas"]["DesignEdit"];
+                };
+            };
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["Design"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
         trace?: never;
     };
     "/api/lca/designs/{design_id}/parts/{ref}": {
@@ -6691,6 +6748,15 @@ export interface components {
             };
             /** @description a stored layout (a layout job's result names it) */
             layout_id: string;
+        };
+        DesignEdit: {
+            board_height_mm?: number;
+            /** @description a BOM's board width (a board file's outline is its own) */
+            board_width_mm?: number;
+            /** @description copper layers */
+            layers?: number;
+            /** @description the design's version the edit was made for (409 if it changed since) */
+            version?: number;
         };
         DesignResult: {
             patches: components["schemas"]["PatchView"][];
