@@ -155,6 +155,8 @@ def test_a_free_ic_of_unknown_node_pays_at_its_low_end_in_the_footprint_sum():
     ("LM1117-3.3", "LM1117-5.0", True),         # output voltages of one regulator
     ("ATMEGA32U4-AU", "ATMEGA328P-AU", False),  # two chips
     ("10k", "10k", False),                      # a value is no part number
+    ("ESP32", "ESP32-C3", False),               # a model after the stem, not an ordering code
+    ("ESP32-S3", "ESP32-C3", False),
 ])
 def test_ics_of_one_part_family_cancel_by_their_stem(x, y, same):
     a = LciPart("U1", "component", x, "ic", package_norm="TQFP-32 7x7", labels=(x,))
@@ -162,6 +164,14 @@ def test_ics_of_one_part_family_cancel_by_their_stem(x, y, same):
     r = compare(inv("A", a), inv("B", b))
     assert ([c.heuristic for c in r.cancelled] == ["same family"]) is same
     assert part_stem("ATmega328P-AU") == "ATMEGA328P" and part_stem("10k") == ""
+
+
+def test_two_chips_the_known_ic_table_tells_apart_are_no_family():
+    a = LciPart("U1", "component", "XYZ123-AU", "ic", attrs={"core": "core one"}, labels=("XYZ123-AU",))
+    b = LciPart("U7", "component", "XYZ123-MU", "ic", attrs={"core": "core two"}, labels=("XYZ123-MU",))
+    assert not [c for c in compare(inv("A", a), inv("B", b)).cancelled if c.heuristic == "same family"]
+    b.attrs["core"] = "core one"
+    assert [c.heuristic for c in compare(inv("A", a), inv("B", b)).cancelled] == ["same core"]
 
 
 def test_discretes_of_one_family_in_other_packages_do_not_cancel():

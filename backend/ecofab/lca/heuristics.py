@@ -225,12 +225,25 @@ def part_stem(text: str) -> str:
     return head if len(head) >= 5 and any(c.isdigit() for c in head) and any(c.isalpha() for c in head) else ""
 
 
+_MODEL_SUFFIX = re.compile(r"^[A-Z]\d")
+
+
+def _ordering_suffix(text: str) -> bool:
+    """Is what follows the stem an ordering code (-AU, -MU, -3.3, -7-F, -QFAA, or nothing) rather than a model
+    (-C3, -S3 of ESP32-C3, ESP32-S3: a letter and a digit, which is also how a grade like -Q1 starts — left out)?"""
+    parts = _STEM_SPLIT.split(text.strip().upper(), maxsplit=1)
+    return len(parts) == 1 or not _MODEL_SUFFIX.match(parts[1])
+
+
 def _same_family(a: LciPart, b: LciPart) -> str | None:
     """Two ICs whose part numbers share a stem and differ only after it: the maker's ordering code for the package,
     temperature grade or output voltage (ATmega328P-AU / -MU, LM1117-3.3 / -5.0) — one die. Only for ICs: ACT counts
     an IC's package as one amount whatever its size, while a discrete in a larger package is more material."""
-    sa = {part_stem(x): x for x in (*a.labels, a.name) if part_stem(x)}
-    sb = {part_stem(x): x for x in (*b.labels, b.name) if part_stem(x)}
+    ca, cb = a.attrs.get("core"), b.attrs.get("core")
+    if ca and cb and _norm(str(ca)) != _norm(str(cb)):
+        return None  # the known-IC table names two chips (ESP32 and ESP32-C3 share the stem "ESP32")
+    sa = {part_stem(x): x for x in (*a.labels, a.name) if part_stem(x) and _ordering_suffix(x)}
+    sb = {part_stem(x): x for x in (*b.labels, b.name) if part_stem(x) and _ordering_suffix(x)}
     for stem in sorted(set(sa) & set(sb)):
         return (f"A's {a.id} ({sa[stem]}) and B's {b.id} ({sb[stem]}) are one part family, {stem}: the same die in "
                 f"{a.package_norm or 'one package'} and {b.package_norm or 'another'}")
