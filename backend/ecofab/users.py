@@ -127,6 +127,10 @@ def remove_user(db: Database, name: str, delete_data: bool = False, reassign_to:
     Returns ``{"removed": name, "deleted": {table: rows}, "reassigned": {table: rows}, "to": reassign_to}``.
     """
     name = name.strip().lower()
+    if name == DEFAULT_OWNER:
+        # never a user: its rows are local mode's, and `remove local --delete-data` would be all of them
+        raise ValidationFailed(f"{DEFAULT_OWNER!r} is the owner of local mode's data, not a user; nothing was removed",
+                               errors={"name": ["reserved"]})
     if delete_data and reassign_to:
         raise ValidationFailed("either delete what the user stored or hand it to another user, not both")
     with db.session() as s:

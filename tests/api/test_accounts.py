@@ -15,7 +15,7 @@ import pytest
 from ecofab import users
 from ecofab.app import create_app
 from ecofab.config import load_settings
-from ecofab.errors import Conflict, NotFound
+from ecofab.errors import Conflict, NotFound, ValidationFailed
 from ecofab.runtime import build_runtime
 from ecofab.store.migrate import upgrade
 from tests.conftest import make_settings
@@ -498,6 +498,12 @@ def test_a_name_with_things_left_under_it_is_not_given_to_a_new_user_until_they_
     assert _lists(carol) == [[], []]
     with pytest.raises(NotFound):
         users.remove_user(rt.db, "nobody", delete_data=True)
+    # local mode's rows belong to no user: they cannot be removed as one
+    with rt.db.session() as s:
+        s.add(ScrapSetRecord(id=uuid.uuid4().hex, owner="local", data={}, version=1, name="local mode's"))
+    with pytest.raises(ValidationFailed, match="local mode's data"):
+        users.remove_user(rt.db, "local", delete_data=True)
+    assert _owned(rt, "local") == {"scrap_sets": 1}
 
 
 def test_a_session_unused_for_its_lifetime_ends_and_its_row_goes(any_site):
