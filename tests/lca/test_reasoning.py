@@ -325,3 +325,19 @@ def test_each_unmatched_part_says_what_settle_this_opens():
     assert acts["U9"][1]["action"] == "rule"
     # a module's crystal is not a part of the design: a rule only
     assert [x["action"] for x in acts["M1.crystal1"]] == ["rule"]
+
+
+@pytest.mark.parametrize("package, pins", [("QFN-48 7x7", 48), ("SOT-23-5", 5), ("SOT-23", 3), ("SOIC-8", 8),
+                                           ("", 0), ("header 1x8 P2.54", 0)])
+def test_the_pins_a_package_name_says(package, pins):
+    from ecofab.lca.inventory import _package_pins
+
+    assert _package_pins(package) == pins
+
+
+def test_a_bom_ic_in_a_sot_package_without_pads_gets_its_bound():
+    # a BOM row's SOT-23-5 regulator with a body but no pads: five pins (the name's suffix), not "23-5"
+    u = Component("U2", value="LDO77", package="SOT-23-5", package_norm="SOT-23-5", pad_count=0,
+                  body_mm=(2.9, 1.6), cls="ic")
+    p = lci_of(u).get("U2")
+    assert p.estimate and p.cf[0] == pytest.approx((5 * 0.5 * 0.035 / 4) ** 2 * LOW_PER_MM2 + PKG_LOW)

@@ -260,6 +260,17 @@ def partial_lci(design: Design, db: dict[str, Any]) -> PartialLci:
     return PartialLci(design.name, parts)
 
 
+def _package_pins(package_norm: str) -> int:
+    """Pins a normalised package name says: QFN-48 → 48, SOT-23-5 → 5, SOT-23 → 3 (a SOT's number is its name, its
+    pins the suffix or three); 0 when it says none."""
+    m = re.match(r"^([A-Z]+)-(\d+)(?:-(\d+))?", package_norm.upper())
+    if not m:
+        return 0
+    if m.group(1) == "SOT":
+        return int(m.group(3)) if m.group(3) else 3
+    return int(m.group(2))
+
+
 def _ic_estimate(c: Component, db: dict[str, Any]) -> tuple[Interval, str] | None:
     """The package bound (heuristics.HEURISTICS): an IC of unknown die or node gets a wide footprint interval — its
     die no smaller than its pins' bond pads and no larger than its package body (the footprint's, or the family's
@@ -282,8 +293,7 @@ def _ic_estimate(c: Component, db: dict[str, Any]) -> tuple[Interval, str] | Non
         die = float(c.attrs["die_area_mm2"])
         lo = hi = mid = die
     else:
-        pins = c.pad_count or int((c.package_norm.split("-", 1)[1].split(" ")[0]) if re.match(
-            r"^[A-Z]+-\d+", c.package_norm) else 0)
+        pins = c.pad_count or _package_pins(c.package_norm)
         lo, _ = die_bounds(db, pins, body)
         hi = body
         mid = float(c.attrs.get("die_area_mm2") or body * 0.25)
