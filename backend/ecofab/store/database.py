@@ -39,6 +39,7 @@ class Database:
         self.url = _normalise_url(url)
         self.engine: Engine = self._make_engine(self.url)
         self._sessions = sessionmaker(self.engine, expire_on_commit=False)
+        self._parents_pools: list[object] = []
         # a forked process (gunicorn --preload, the worker pool) must never use a connection its parent opened:
         # two processes on one socket or one SQLite handle corrupt each other's state. close=False leaves the
         # parent's connections alone; the child opens its own.
@@ -47,6 +48,10 @@ class Database:
         def forget_parents_connections() -> None:
             db = ref()
             if db is not None:
+                # the parent's pool is kept, never collected here: collecting it would close its connections from
+                # this process (psycopg says goodbye on the parent's socket; SQLite unlocks and unmaps the parent's
+                # files), and a job's process forks from a worker that holds pooled connections
+                db._parents_pools.append(db.engine.pool)
                 db.engine.dispose(close=False)
 
         os.register_at_fork(after_in_child=forget_parents_connections)
