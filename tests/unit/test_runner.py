@@ -2,6 +2,7 @@
 
 import pytest
 
+from ecofab import NUMERIC_THREADS
 from ecofab.jobs import service
 from ecofab.jobs.errors import RetryableJobError
 from ecofab.jobs.registry import JobKind, JobOutput, JobRegistry
@@ -44,7 +45,7 @@ def custom_rt(tmp_path):
     def own_pid(params, progress):
         import os
 
-        return {"pid": os.getpid()}
+        return {"pid": os.getpid(), "blas_threads": os.environ.get("OPENBLAS_NUM_THREADS")}
 
     def killed(params, progress):
         import os
@@ -96,6 +97,8 @@ def test_a_supervised_job_runs_in_its_own_process_and_its_result_is_recorded(cus
                           owner=SYSTEM)
     assert job.status == "succeeded" and job.attempts == 1
     assert job.result["pid"] != os.getpid()  # not this process: the child's
+    # the child inherits the process's numeric-library setting (ecofab/__init__.py sets it once, at import)
+    assert job.result["blas_threads"] == os.environ["OPENBLAS_NUM_THREADS"] == NUMERIC_THREADS
 
 
 def test_a_supervised_job_whose_process_dies_is_tried_again_then_failed(custom_rt):
@@ -162,7 +165,8 @@ def test_a_stopped_worker_gives_its_job_back_without_using_an_attempt(custom_rt)
         # as if a worker had claimed it (attempt 2 of a re-run) and was then stopped with SIGTERM
         from ecofab.store.models import JobRecord
 
-        s.query(JobRecord).filter_by(id=job.id).update({"status": "running", "worker_id": "w1", "attempt_id": "a1", "attempts": 2})
+        s.query(JobRecord).filter_by(id=job.id).update({"status": "running", "worker_id": "w1", "attempt_id": "a1",
+                                                        "attempts": 2})
     with custom_rt.db.session() as s:
         assert JobRepository(s, SYSTEM).requeue(job.id, "a1", "re-queued: its worker was stopped",
                                               refund_attempt=True)
