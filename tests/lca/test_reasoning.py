@@ -341,3 +341,34 @@ def test_a_bom_ic_in_a_sot_package_without_pads_gets_its_bound():
                   body_mm=(2.9, 1.6), cls="ic")
     p = lci_of(u).get("U2")
     assert p.estimate and p.cf[0] == pytest.approx((5 * 0.5 * 0.035 / 4) ** 2 * LOW_PER_MM2 + PKG_LOW)
+
+
+def bom_design(rows, w, h, layers=2):
+    from ecofab.lca.designs import parse_design
+
+    db = load_factors()
+    csv = "Reference,Value,Footprint\n" + "".join(f"{r},{v},{f}\n" for r, v, f in rows)
+    d = parse_design(csv.encode(), "board.csv", Board(width_mm=w, height_mm=h, area_mm2=w * h, copper_layers=layers))
+    return partial_lci(enrich(d, db), db)
+
+
+def test_a_full_size_board_with_four_times_the_parts_is_proved_larger_than_a_small_one_of_its_family():
+    # issue 37's case: a 101.6 × 53.3 mm two-layer board with a 100-pin MCU, a USB bridge, three more ICs and 50
+    # passives against a 68.6 × 53.3 mm one with a 48-pin MCU, a regulator and 15 passives — one of them (a 1210
+    # inductor) larger than any of A's, so the passives were never covered. A's three spare ICs each pay at least
+    # their package's low end (75 g: the package bound), far more than B's leftover passives at their high ends
+    big = [("U1", "ATMEGA2560-16AU", "TQFP-100"), ("U2", "ATMEGA16U2-MU", "QFN-32"),
+           ("U3", "NCP1117ST50T3G", "SOT-223"), ("U4", "LMV358IDGKR", "VSSOP-8"), ("U5", "LP2985-33DBVR", "SOT-23-5")]
+    big += [(f"C{k}", "100n", "C_0603") for k in range(1, 25)] + [(f"R{k}", "10k", "R_0603") for k in range(1, 25)]
+    big += [(f"L{k}", "BLM", "L_0805") for k in range(1, 3)]
+    small = [("U1", "ATSAMD21G18A-AU", "TQFP-48"), ("U2", "AP2112K-3.3", "SOT-23-5")]
+    small += [(f"C{k}", "100n", "C_0402") for k in range(1, 10)] + [(f"R{k}", "10k", "R_0402") for k in range(1, 6)]
+    small += [("L1", "2.2u", "L_1210")]
+    a, b = bom_design(big, 101.6, 53.3), bom_design(small, 68.6, 53.3)
+    r = compare(a, b)
+    assert r.verdict == "A>B", r.sentence
+    d = r.a_over_b
+    assert d.cf_sums[0] >= d.cf_sums[1] and set(d.cf_x) <= {"U3", "U4", "U5", "NonICs"}
+    # the spare ICs' footprints are estimates, flagged as such
+    assert all(a.get(pid).estimate for pid in d.cf_x if pid.startswith("U"))
+    assert compare(b, a).verdict == "B>A"  # and the mirror

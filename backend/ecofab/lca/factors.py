@@ -147,6 +147,10 @@ def ic_per_mm2(db: dict[str, Any], node_nm: float | None) -> Interval:
 def package_body_range(db: dict[str, Any], package_norm: str) -> tuple[float, float, str] | None:
     """(smallest, largest) body area (mm²) of a package named only by its family and pins ("QFN-48", "SOIC-8"),
     from the family's pitches and edges (data/packages.json), with how; None when the name says too little."""
+    named = db["packages"].get("named", {}).get("bodies_mm", {}).get(package_norm.strip().upper())
+    if named:
+        area = float(named[0]) * float(named[1])
+        return area, area, f"{package_norm}: at most {named[0]:g} × {named[1]:g} mm (JEDEC-MO)"
     m = re.match(r"^([A-Z]+)-(\d+)$", package_norm.strip().upper())
     if not m:
         return None

@@ -250,7 +250,7 @@ def partial_lci(design: Design, db: dict[str, Any]) -> PartialLci:
             part.die_kg_per_mm2 = (per[0], per[2])
         if c.cls == "ic" and part.cf is None:
             part.missing = [k for k in ("die_area_mm2", "node_nm") if c.attrs.get(k) is None]
-            est = _ic_estimate(c, db)
+            est = _ic_estimate(c, db, b.area_mm2)
             if est:
                 part.cf, part.derivation = est
                 part.estimate = True
@@ -271,7 +271,7 @@ def _package_pins(package_norm: str) -> int:
     return int(m.group(2))
 
 
-def _ic_estimate(c: Component, db: dict[str, Any]) -> tuple[Interval, str] | None:
+def _ic_estimate(c: Component, db: dict[str, Any], board_area_mm2: float = 0.0) -> tuple[Interval, str] | None:
     """The package bound (heuristics.HEURISTICS): an IC of unknown die or node gets a wide footprint interval — its
     die no smaller than its pins' bond pads and no larger than its package body (the footprint's, or the family's
     largest for its pins), an unknown node over every node — so it can pay (low end) or be paid for (high end) in
@@ -284,9 +284,13 @@ def _ic_estimate(c: Component, db: dict[str, Any]) -> tuple[Interval, str] | Non
         how = f"; the package from the known-IC table ({entry['source']})"
     if body is None:
         rng = package_body_range(db, c.package_norm)
-        if rng is None:
+        if rng is not None:
+            body, how = rng[1], f"; {rng[2]}"
+        elif board_area_mm2:
+            # nothing says the package: the die is still no larger than the board (a bound, far from the die)
+            body, how = board_area_mm2, f"; no package known: at most the {board_area_mm2:.0f} mm² board"
+        else:
             return None
-        body, how = rng[1], f"; {rng[2]}"
     known_die = c.attrs.get("die_area_mm2") is not None and "die_area_mm2" not in c.inferred
     node = c.attrs.get("node_nm")
     if known_die:
