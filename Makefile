@@ -77,15 +77,16 @@ lint: $(PY_STAMP) $(NPM_STAMP) $(API_TYPES_STAMP)
 
 # four processes (pytest-xdist): many tests wait on real worker and server processes. loadgroup: a module whose
 # tests share a module-scoped fixture stays on one worker (tests/conftest.py marks it), every other test goes to
-# whichever worker is free
+# whichever worker is free. -p no:schemathesis: its pytest plugin (schemathesis and Hypothesis imported at start-up,
+# 1.3 CPU-s in each of the five processes) serves no test: the contract test runs schemathesis' command line
 test-backend: $(PY_STAMP)
-	$(BIN)/pytest --ignore=tests/browser -n 4 --dist loadgroup --durations=25 $(PYTEST_ARGS)
+	$(BIN)/pytest --ignore=tests/browser -n 4 --dist loadgroup -p no:schemathesis --durations=25 $(PYTEST_ARGS)
 
 test-frontend: $(NPM_STAMP)
 	cd frontend && npm test
 
 test-browser: $(PY_STAMP) $(DIST)
-	$(BIN)/pytest tests/browser --durations=15 $(PYTEST_ARGS)
+	$(BIN)/pytest tests/browser -p no:schemathesis --durations=15 $(PYTEST_ARGS)
 
 ## browser-deps: Debian's Chromium for the browser tests (installed when running as root)
 browser-deps:

@@ -36,8 +36,8 @@ def require_or_skip(reason: str, env_flag: str) -> None:
 
 # --- distribution over xdist workers -----------------------------------------------------------------
 
-@pytest.hookimpl(tryfirst=True)
-def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+@pytest.hookimpl(wrapper=True)
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]):
     """Under ``--dist loadgroup`` (make test-backend): the tests of a module that share a module-scoped fixture
     stay on one worker, so the fixture (a knit layout, a 20-strip design) is built once; every other test goes to
     whichever worker is free. Whole modules on one worker each (loadscope) left the 14 gallery solves, ~400 s,
@@ -50,6 +50,26 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
                      for defs in info.name2fixturedefs.values() for d in defs)
         if shared and item.get_closest_marker("xdist_group") is None:
             item.add_marker(pytest.mark.xdist_group(item.module.__name__ if item.module else item.nodeid))
+    result = yield  # xdist's own hook runs here and (3.8) tries to put the group into the node id
+    _group_ids(config, items)
+    return result
+
+
+def _group_ids(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """xdist tells its scheduler a test's group by the node id ("…::test@group"). pytest 9.2 keeps node ids
+    structured (``item._id``) while xdist 3.8 still writes the old ``item._nodeid``, which nothing reads any more
+    (pytest-xdist issue #1386), so every grouped test was scheduled alone: a module fixture was built on each
+    worker and again whenever a worker came back to its module (test_labelling's layouts four times, test_patterns'
+    patterns four times, ~6 CPU-seconds each). Until xdist writes the structured id, it is written here."""
+    if not getattr(config.option, "loadgroup", False):  # set on an xdist worker under --dist loadgroup
+        return
+    from _pytest.nodeid import NodeId
+
+    for item in items:
+        groups = sorted({str(m.args[0] if m.args else m.kwargs.get("name", "default"))
+                         for m in item.iter_markers("xdist_group")})
+        if groups and "@" not in item.nodeid.rpartition("]")[2] and hasattr(item, "_id"):
+            item._id = NodeId.parse(f"{item.nodeid}@{'_'.join(groups)}")
 
 
 # --- backends ----------------------------------------------------------------------------------------
