@@ -192,7 +192,7 @@ def throughput(env: dict[str, str], db_url: str, queue_url: str, processes: int)
                 raise RuntimeError("workers did not come up")
             time.sleep(0.1)
         t0 = time.perf_counter()
-        ids = [service.submit_job(rt, "knit", "demo", TRIVIAL).id for _ in range(N_THROUGHPUT)]
+        ids = [service.submit_job(rt, "knit", "demo", TRIVIAL, owner="local").id for _ in range(N_THROUGHPUT)]
         t_submitted = time.perf_counter() - t0
         pending = set(ids)
         while pending:
