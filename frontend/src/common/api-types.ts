@@ -4839,10 +4839,13 @@ export interface paths {
             };
             cookie?: never;
         };
-        /** The sewing instructions as data (the in-app preview; the PDF has the same steps). */
+        /** The sewing instructions as data (the in-app preview; the PDF has the same steps); ``?units=cm``. */
         get: {
             parameters: {
-                query?: never;
+                query?: {
+                    /** @description in or cm: lengths in that unit, cut on its ruler's grid (1/8 in, 0.5 cm); default the design's own */
+                    units?: "in" | "cm" | null;
+                };
                 header?: never;
                 path: {
                     session_id: string;
@@ -4862,6 +4865,15 @@ export interface paths {
                 };
                 /** @description Not Found */
                 404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
                     headers: {
                         [name: string]: unknown;
                     };
@@ -4889,10 +4901,13 @@ export interface paths {
             };
             cookie?: never;
         };
-        /** Sewing instructions: supplies, one section per strip, final size. */
+        /** Sewing instructions: supplies, one section per strip, final size; ``?units=cm`` for centimetres. */
         get: {
             parameters: {
-                query?: never;
+                query?: {
+                    /** @description in or cm: lengths in that unit, cut on its ruler's grid (1/8 in, 0.5 cm); default the design's own */
+                    units?: "in" | "cm" | null;
+                };
                 header?: never;
                 path: {
                     session_id: string;
@@ -4910,6 +4925,15 @@ export interface paths {
                 };
                 /** @description Not Found */
                 404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
                     headers: {
                         [name: string]: unknown;
                     };
@@ -6096,7 +6120,13 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        /** Add the scraps found in a photo (1-inch square in the top-left corner); 422 says what to fix. */
+        /**
+         * Add the scraps found in a photo (1-inch square in the top-left corner); 422 says what to fix.
+         * @description Optional form fields: ``square_in`` (the square's side), ``pixels_per_inch`` (the scale, replacing the
+         *     square's), ``corners`` and ``target_in`` (JSON: four corners of a target of that size, instead of the square).
+         *     The answer's ``photo`` has the scale found, each uncertain region as a warning, and whether the photo was
+         *     rectified (then the photo kept, and its outlines, are the rectified one).
+         */
         post: {
             parameters: {
                 query?: never;
@@ -6221,6 +6251,83 @@ export interface paths {
             };
         };
         put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/scraps/sets/{set_id}/photos/{photo_id}/calibration": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                set_id: string;
+                photo_id: string;
+            };
+            cookie?: never;
+        };
+        get?: never;
+        /**
+         * Correct a photo's scale (pixels per inch; null: back to the one its target gave): every scrap cut from it
+         *     is measured again at it.
+         */
+        put: {
+            parameters: {
+                query?: never;
+                header?: never;
+                path: {
+                    set_id: string;
+                    photo_id: string;
+                };
+                cookie?: never;
+            };
+            requestBody: {
+                content: {
+                    "application/json": components["schemas"]["PhotoScale"];
+                };
+            };
+            responses: {
+                /** @description OK */
+                200: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/json": components["schemas"]["Set"];
+                    };
+                };
+                /** @description Not Found */
+                404: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Conflict */
+                409: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                /** @description Unprocessable Entity */
+                422: {
+                    headers: {
+                        [name: string]: unknown;
+                    };
+                    content: {
+                        "application/problem+json": components["schemas"]["Problem"];
+                    };
+                };
+                default: components["responses"]["DEFAULT_ERROR"];
+            };
+        };
         post?: never;
         delete?: never;
         options?: never;
@@ -7115,6 +7222,11 @@ export interface components {
             steps: components["schemas"]["StepView"][];
             summary: string[];
             supplies: components["schemas"]["SupplyView"][];
+            /**
+             * @description the unit the lengths are written in
+             * @enum {string}
+             */
+            units: "in" | "cm";
             version: number;
         };
         IrregularVertex: {
@@ -7438,6 +7550,7 @@ export interface components {
             default_start_length_in: number;
             /** @description trim allowance: how much longer a strip may be */
             default_threshold_in: number;
+            default_units: string;
             /** @description the most bins an automatic sorting makes */
             max_bins: number;
             max_seam_allowance_in: number;
@@ -7447,9 +7560,16 @@ export interface components {
             /** @description a target size's largest side (the smallest is 1) */
             max_target_in: number;
             max_threshold_in: number;
+            /** @description the default with units cm (0.75 cm) */
+            metric_seam_allowance_in: number;
             min_start_length_in: number;
+            /** @description each unit's ruler grid, inches (1/8 in, 0.5 cm) */
+            print_grid_in: {
+                [key: string]: number;
+            };
             /** @description strips of a whole Rail Fence block */
             rail_fence_strips: number;
+            units: string[];
         };
         Login: {
             name: string;
@@ -7847,7 +7967,18 @@ export interface components {
             validated: boolean;
             yarn: components["schemas"]["YarnView"];
         };
+        PhotoScale: {
+            /** @description the photo's scale; null goes back to the found one */
+            pixels_per_inch: number | null;
+            /**
+             * @description the set's version it was made for: 409 if it changed since
+             * @default null
+             */
+            version?: number | null;
+        };
         PhotoSource: {
+            /** @description share of the outline's pixels that differ clearly from the background (1: stands out everywhere; lower: faint, check it) */
+            confidence?: number;
             /** @description the photo's blob id */
             photo: string;
             /** @description [[x, y], …] px */
@@ -7858,15 +7989,28 @@ export interface components {
             rect_px: number[];
         };
         PhotoView: {
+            /** @description square (the paper square found), corners (marked by the user) or given (pixels_per_inch set by the user) */
+            calibration?: string;
+            /** @description square or corners: how the found scale was found */
+            found_calibration?: string;
+            /** @description the scale the calibration target gave */
+            found_pixels_per_inch?: number;
             height_px: number;
             id: string;
             /** @description the uploaded file's name */
             name: string;
+            /** @description the scale the scraps are measured at */
             pixels_per_inch: number;
-            /** @description the 1-inch square's corners, px */
+            /** @description taken at a tilt: the kept photo is the rectified one */
+            rectified?: boolean;
+            /** @description the target's corners (TL, TR, BR, BL) in the kept photo, px */
             square: number[][];
+            /** @description the target's [width, height], inches */
+            target_in?: number[];
             /** @description [x, y, w, h] px regions that may hold a scrap no outline covers (faint against the background): look there */
             uncertain: number[][];
+            /** @description each uncertain region in words and inches */
+            warnings?: string[];
             width_px: number;
         };
         Piece: {
@@ -8283,8 +8427,11 @@ export interface components {
             } | null;
         };
         SessionCreate: {
-            /** @default 0.25 */
-            seam_allowance_in?: number;
+            /**
+             * @description inches; default 1/4 in, or 0.75 cm with units cm
+             * @default null
+             */
+            seam_allowance_in?: number | null;
             set_id: string;
             /** @default 8 */
             start_length_in?: number;
@@ -8295,6 +8442,12 @@ export interface components {
             strategy?: "log-cabin" | "courthouse-steps" | "rail-fence";
             /** @default 1 */
             threshold_in?: number;
+            /**
+             * @description in or cm: how the design's instructions print lengths
+             * @default in
+             * @enum {string}
+             */
+            units?: "in" | "cm";
         };
         SessionSummary: {
             id: string;
@@ -8358,6 +8511,8 @@ export interface components {
             /** @enum {string} */
             strategy: "log-cabin" | "courthouse-steps" | "rail-fence";
             threshold_in: number;
+            /** @enum {string} */
+            units: "in" | "cm";
         };
         SettleAction: {
             /**

@@ -51,10 +51,16 @@ export interface Allowances {
   seam_allowance_in: number
   threshold_in: number
 }
-export const createSession = (setId: string, strategy: Strategy, startLengthIn: number, allowances: Allowances) =>
+export const createSession = (
+  setId: string,
+  strategy: Strategy,
+  startLengthIn: number,
+  allowances: Allowances,
+  units: 'in' | 'cm' = 'in',
+) =>
   request<Session>('/api/scraps/sessions', {
     method: 'POST',
-    body: { set_id: setId, strategy, start_length_in: startLengthIn, ...allowances },
+    body: { set_id: setId, strategy, start_length_in: startLengthIn, ...allowances, units },
   })
 /** The automatic Rail Fence from several start lengths on a set, as a job (202): which complete the block. */
 export const requestRailFenceLengths = (setId: string, allowances: Allowances) =>
@@ -115,8 +121,9 @@ export const listSwaps = (s: Session, option: StripOption, scrapId: string, bins
 
 /** The sewing instructions as data (generated from the InstructionsView schema, as every response type). */
 export type Instructions = Schemas['InstructionsView']
-export const getInstructions = (id: string) => request<Instructions>(`${base(id)}/instructions`)
-export const instructionsPdfUrl = (id: string) => `${base(id)}/instructions.pdf`
+export const getInstructions = (id: string, units: 'in' | 'cm') =>
+  request<Instructions>(`${base(id)}/instructions?units=${units}`)
+export const instructionsPdfUrl = (id: string, units: 'in' | 'cm') => `${base(id)}/instructions.pdf?units=${units}`
 export const stepPngUrl = (id: string, step: number, version: number) => `${base(id)}/render.png?step=${step}&v=${version}`
 
 /** Start the strip-options job for the session's next side (202 with the job). */

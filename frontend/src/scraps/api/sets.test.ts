@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest'
-import { inches, moveScrap, renameBin, rgbCss } from './sets'
+import { inches, len, moveScrap, renameBin, rgbCss } from './sets'
 
 describe('inches', () => {
   it('rounds to the eighth a sewist measures, reduced', () => {
@@ -24,5 +24,15 @@ describe('bin edits', () => {
     const [b, m] = renameBin({ r: ['a'], s: ['b'] }, { warm: ['r', 's'] }, 'r', 'reds')
     expect(Object.keys(b)).toEqual(['reds', 's'])
     expect(m).toEqual({ warm: ['reds', 's'] })
+  })
+})
+
+describe('len', () => {
+  it('writes inches to the 1/8 and centimetres to the half centimetre a metric ruler marks', () => {
+    // 2.54 cm to the inch: 1 in = 2.54 cm reads 2.5 cm, 3.5 in = 8.89 cm reads 9 cm, 10 in = 25.4 cm reads 25.5 cm
+    expect(len(1, 'cm')).toBe('2.5 cm')
+    expect(len(3.5, 'cm')).toBe('9 cm')
+    expect(len(10, 'cm')).toBe('25.5 cm')
+    expect(len(3.5, 'in')).toBe('3 1/2"')
   })
 })

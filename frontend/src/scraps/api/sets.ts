@@ -30,12 +30,44 @@ export const scrapImageUrl = (setId: string, scrapId: string) => `/api/scraps/se
 export type Photo = Schemas['PhotoView']
 export type Point = [number, number]
 export const photoUrl = (setId: string, photoId: string) => `/api/scraps/sets/${setId}/photos/${photoId}`
+/** Correct a photo's scale (null: back to the one its target gave); every scrap of it is measured again. */
+export const setPhotoScale = (set: ScrapSet, photoId: string, ppi: number | null) =>
+  request<ScrapSet>(`/api/scraps/sets/${set.id}/photos/${photoId}/calibration`, {
+    method: 'PUT',
+    body: { pixels_per_inch: ppi, version: set.version },
+  })
 /** A scrap the extraction missed, by its outline (corners in photo pixels). */
 export const addOutline = (setId: string, photoId: string, polygon: Point[], name?: string) =>
   api.post<{ set: ScrapSet; added: string[] }>(`/api/scraps/sets/${setId}/photos/${photoId}/scraps`, {
     polygon,
     ...(name ? { name } : {}),
   })
+
+/** How the page writes lengths: inches or centimetres (the API's lengths are inches; the server's default unit is
+ * ``limits.default_units``). The choice is kept in this browser. */
+export type Units = 'in' | 'cm'
+const UNITS_KEY = 'scraps-units'
+let shown: Units = (() => {
+  try {
+    return localStorage.getItem(UNITS_KEY) === 'cm' ? 'cm' : 'in'
+  } catch {
+    return 'in'
+  }
+})()
+export const displayUnits = (): Units => shown
+export function setDisplayUnits(u: Units) {
+  shown = u
+  try {
+    localStorage.setItem(UNITS_KEY, u)
+  } catch {
+    // private mode: the choice lasts for this page only
+  }
+}
+/** A length given in inches, as the chosen unit's ruler reads it: 3 3/8", or 8.5 cm (to the half centimetre). */
+export function len(value: number, units: Units = shown): string {
+  if (units === 'in') return inches(value)
+  return `${Math.round(value * 2.54 * 2) / 2} cm`
+}
 
 /** Inches as a sewist reads them, to the nearest 1/8: 3 3/8". */
 export function inches(value: number): string {

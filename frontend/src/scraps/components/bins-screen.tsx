@@ -7,7 +7,7 @@ import {
   type Scrap,
   type ScrapSet,
   autoBin,
-  inches,
+  len,
   moveScrap,
   putBins,
   renameBin,
@@ -101,7 +101,7 @@ export function BinsScreen({ set, onChange }: { set: ScrapSet; onChange: (s: Scr
             <span>
               {s.name}
               <br />
-              {inches(s.width_in)} × {inches(s.height_in)}
+              {len(s.width_in)} × {len(s.height_in)}
             </span>
             <select aria-label={`Move ${s.name} to`} value={name} onChange={(e) => move(s.id, e.target.value)}>
               {Object.keys(set.bins).map((b) => (

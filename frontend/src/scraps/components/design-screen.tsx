@@ -4,7 +4,7 @@ import { ErrorBanner } from '@/common/error-banner'
 import { JobProgress } from '@/common/job-progress'
 import { RetryBanner } from '@/common/retry-banner'
 import { useJob } from '@/common/use-job'
-import { type ScrapSet, inches } from '../api/sets'
+import { type ScrapSet, displayUnits, len } from '../api/sets'
 import {
   type AutoRunResult,
   type DesignLimits,
@@ -61,12 +61,17 @@ function InchesField(props: {
   onChange: (v: number) => void
   title?: string
 }) {
+  // the field reads in the page's unit; the design keeps inches (a cm value to the hundredth: 0.75 cm)
+  const cm = displayUnits() === 'cm'
+  const k = cm ? 2.54 : 1
   return (
     <label>
       {props.label}{' '}
-      <input type="number" min={props.min} max={props.max} step={props.step} aria-label={props.name} title={props.title}
-        value={props.value} onChange={(e) => props.onChange(Number(e.target.value))} />{' '}
-      in
+      <input type="number" min={Math.round(props.min * k * 100) / 100} max={Math.round(props.max * k * 100) / 100}
+        step={cm ? 0.05 : props.step} aria-label={cm ? props.name.replace('(inches)', '(cm)') : props.name}
+        title={props.title}
+        value={Math.round(props.value * k * 100) / 100} onChange={(e) => props.onChange(Number(e.target.value) / k)} />{' '}
+      {cm ? 'cm' : 'in'}
     </label>
   )
 }
@@ -93,10 +98,21 @@ function DesignForm({ set, limits }: { set: ScrapSet; limits: DesignLimits }) {
   const [strategy, setStrategy] = useState<Strategy>('log-cabin')
   const [startLength, setStartLength] = useState(limits.default_start_length_in)
   // the quilter's own allowances, from the server's defaults (1/4 in seams, 1 in a strip may run over)
+  const units = displayUnits()
+  // a seam allowance in the page's unit system: 1/4 in, or 0.75 cm (the server's metric default)
+  const seamDefault = units === 'cm' ? limits.metric_seam_allowance_in : limits.default_seam_allowance_in
   const [allowances, setAllowances] = useState({
-    seam_allowance_in: limits.default_seam_allowance_in,
+    seam_allowance_in: seamDefault,
     threshold_in: limits.default_threshold_in,
   })
+  useEffect(() => {
+    // the unit switched: a seam allowance still at the other system's default takes this one's
+    setAllowances((a) =>
+      a.seam_allowance_in === limits.default_seam_allowance_in || a.seam_allowance_in === limits.metric_seam_allowance_in
+        ? { ...a, seam_allowance_in: seamDefault }
+        : a,
+    )
+  }, [seamDefault, limits.default_seam_allowance_in, limits.metric_seam_allowance_in])
   const [startError, setStartError] = useState<ApiError | null>(null)
   // Rail Fence: the start lengths tried on this set; the form starts from the best (a fixed 8 in left some sets'
   // blocks unfinished)
@@ -134,7 +150,7 @@ function DesignForm({ set, limits }: { set: ScrapSet; limits: DesignLimits }) {
   const start = async () => {
     setStartError(null)
     try {
-      const s = await createSession(set.id, strategy, startLength, allowances)
+      const s = await createSession(set.id, strategy, startLength, allowances, units)
       setSessions((all) => [{ id: s.id, strategy, step: 0, updated_at: '', version: s.version }, ...all])
       open(s.id)
     } catch (e) {
@@ -171,7 +187,7 @@ function DesignForm({ set, limits }: { set: ScrapSet; limits: DesignLimits }) {
               <li key={t.start_length_in}>
                 <button type="button" className="link" aria-pressed={t.start_length_in === startLength}
                   onClick={() => setStartLength(t.start_length_in)}>
-                  {inches(t.start_length_in)}
+                  {len(t.start_length_in)}
                 </button>{' '}
                 {t.complete ? 'a whole block' : `${t.strips} of ${limits.rail_fence_strips} strips`}, {t.reused_pct.toFixed(1)}% reused
                 {t.start_length_in === lengths.result!.best_in && <strong> · best</strong>}
@@ -400,7 +416,7 @@ function Workbench({
               <option value="">no target</option>
               {TARGET_PRESETS.map((t) => (
                 <option key={t.label} value={t.label}>
-                  {t.label} ({inches(t.width_in)} × {inches(t.height_in)})
+                  {t.label} ({len(t.width_in)} × {len(t.height_in)})
                 </option>
               ))}
               {session.target && !TARGET_PRESETS.some((t) => t.label === session.target!.label) && (
@@ -459,7 +475,7 @@ function Workbench({
                   ` — ${result.notes.join(' ') || 'no strip fits this side'}`}
               </p>
               <p className="muted allowances" data-testid="allowances">
-                Seam allowance {inches(sa)} · trim allowance {inches(session.settings.threshold_in)}
+                Seam allowance {len(sa)} · trim allowance {len(session.settings.threshold_in)}
               </p>
               {result && !stale && result.options.length === 0 && result.advice && (
                 <div className="notice no-option" role="status" aria-label="Why no strip fits">
@@ -474,7 +490,7 @@ function Workbench({
                         )
                       }}
                     >
-                      Allow {inches(result.advice.suggested_threshold_in)} to trim and search again
+                      Allow {len(result.advice.suggested_threshold_in)} to trim and search again
                     </button>
                   )}
                 </div>

@@ -1,7 +1,7 @@
 import { ApiError, networkProblem, problemFrom, toApiError } from '@/common/api-client'
 import { useState } from 'react'
 import { ErrorBanner } from '@/common/error-banner'
-import { inches } from '../api/sets'
+import { displayUnits, len } from '../api/sets'
 import { type Instructions, type Session, getInstructions, instructionsPdfUrl, stepPngUrl } from '../api/sessions'
 
 /** Screen 5: the sewing steps in the app (same text as the PDF) and the PDF download. */
@@ -13,7 +13,7 @@ export function InstructionsPanel({ session }: { session: Session }) {
     setLoading(true)
     setError(null)
     try {
-      setData({ version: session.version, steps: await getInstructions(session.id) })
+      setData({ version: session.version, steps: await getInstructions(session.id, displayUnits()) })
     } catch (e) {
       setError(toApiError(e))
     } finally {
@@ -29,7 +29,7 @@ export function InstructionsPanel({ session }: { session: Session }) {
     try {
       let res: Response
       try {
-        res = await fetch(instructionsPdfUrl(session.id))
+        res = await fetch(instructionsPdfUrl(session.id, displayUnits()))
       } catch (e) {
         throw new ApiError(networkProblem(e))
       }
@@ -97,7 +97,7 @@ export function InstructionsPanel({ session }: { session: Session }) {
                 ))}
                 <img
                   src={stepPngUrl(session.id, s.step, data.version)}
-                  alt={`The patchwork after step ${s.step + 1}, ${inches(s.size_after[0])} × ${inches(s.size_after[1])}`}
+                  alt={`The patchwork after step ${s.step + 1}, ${len(s.size_after[0])} × ${len(s.size_after[1])}`}
                   loading="lazy"
                 />
               </li>

@@ -1,4 +1,4 @@
-import { inches, rgbCss, scrapImageUrl } from '../api/sets'
+import { len, rgbCss, scrapImageUrl } from '../api/sets'
 import { type InventoryScrap, type Session, rootScrapId } from '../api/sessions'
 
 /** Live figures of the design: size, reused / wasted / unused area, pieces left per bin, new leftovers. */
@@ -20,7 +20,7 @@ export function MetricsPanel({
           <tr>
             <th scope="row">Size (finished)</th>
             <td data-testid="metric-size">
-              {inches(m.finished_width_in)} × {inches(m.finished_height_in)}
+              {len(m.finished_width_in)} × {len(m.finished_height_in)}
             </td>
           </tr>
           <tr>
@@ -76,7 +76,7 @@ export function MetricsPanel({
                   )}
                   <span className="scrap-name">{root?.name ?? s.name} (cut-off)</span>
                   <span className="scrap-size">
-                    {inches(s.width_in)} × {inches(s.height_in)}
+                    {len(s.width_in)} × {len(s.height_in)}
                   </span>
                 </li>
               )

@@ -1,6 +1,6 @@
 import { errorText } from '@/common/api-client'
 import { useState } from 'react'
-import { inches } from '../api/sets'
+import { len } from '../api/sets'
 import {
   type InventoryScrap,
   type Revision,
@@ -80,7 +80,7 @@ export function OptionEditor({
       <h4>Chosen strip</h4>
       <StripThumb option={option} lookup={lookup} setId={setId} pxPerIn={Math.min(30, 420 / option.length_in)} sa={sa} />
       <p className="option-facts" data-testid="chosen-facts">
-        {inches(option.thickness_in)} thick · {option.fabric_count} fabrics · {option.wasted_in2.toFixed(2)} in² wasted
+        {len(option.thickness_in)} thick · {option.fabric_count} fabrics · {option.wasted_in2.toFixed(2)} in² wasted
         {option.preview?.leftovers.length
           ? ` · ${option.preview.leftovers.length} cut-off${option.preview.leftovers.length > 1 ? 's' : ''} back to the library`
           : ''}
@@ -118,7 +118,7 @@ export function OptionEditor({
               <span className="piece-name">
                 {k + 1}. {s?.name ?? p.scrap_id}
                 {s?.directional ? ' (directional)' : ''}
-                {p.rotated ? ' — turned' : ''}: {inches(p.along_in)} × {inches(p.across_in)}
+                {p.rotated ? ' — turned' : ''}: {len(p.along_in)} × {len(p.across_in)}
               </span>
               <span className="piece-actions">
                 <button
@@ -181,7 +181,7 @@ export function OptionEditor({
                     onMouseLeave={() => onPreview(null)}
                     onClick={() => void revise({ swap: { out: swapFor, in: c.scrap.id } })}
                   >
-                    {lookup(c.scrap.id)?.name ?? c.scrap.name} {inches(c.scrap.width_in)} × {inches(c.scrap.height_in)} →{' '}
+                    {lookup(c.scrap.id)?.name ?? c.scrap.name} {len(c.scrap.width_in)} × {len(c.scrap.height_in)} →{' '}
                     {c.option.wasted_in2.toFixed(2)} in² wasted
                   </button>
                 </li>

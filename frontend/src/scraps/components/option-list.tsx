@@ -1,4 +1,4 @@
-import { inches } from '../api/sets'
+import { len } from '../api/sets'
 import { type InventoryScrap, type OptionFilters, type Session, type StripOption } from '../api/sessions'
 import { FabricRect } from './patchwork-canvas'
 
@@ -55,7 +55,7 @@ export function StripThumb({
 }
 
 export function optionLabel(o: StripOption, k: number): string {
-  return `Option ${k + 1}: ${o.fabric_count} fabric${o.fabric_count === 1 ? '' : 's'}, ${inches(o.thickness_in)} thick${o.narrow ? ' (narrow)' : ''}, ${o.wasted_in2.toFixed(1)} in² wasted`
+  return `Option ${k + 1}: ${o.fabric_count} fabric${o.fabric_count === 1 ? '' : 's'}, ${len(o.thickness_in)} thick${o.narrow ? ' (narrow)' : ''}, ${o.wasted_in2.toFixed(1)} in² wasted`
 }
 
 /** Filter and ranking controls of an options request. */
@@ -143,7 +143,7 @@ export function OptionFilterControls({
           <option value="">no fabric in particular</option>
           {session.inventory.map((s) => (
             <option key={s.id} value={s.id}>
-              {lookup(s.id)?.name ?? s.name} ({inches(s.width_in)} × {inches(s.height_in)})
+              {lookup(s.id)?.name ?? s.name} ({len(s.width_in)} × {len(s.height_in)})
             </option>
           ))}
         </select>
@@ -214,7 +214,7 @@ export function OptionList({
           >
             <StripThumb option={o} lookup={lookup} setId={setId} pxPerIn={pxPerIn} sa={sa} />
             <span className="option-facts">
-              {inches(o.thickness_in)} thick · {o.fabric_count} fabric{o.fabric_count === 1 ? '' : 's'} ·{' '}
+              {len(o.thickness_in)} thick · {o.fabric_count} fabric{o.fabric_count === 1 ? '' : 's'} ·{' '}
               {o.wasted_in2.toFixed(1)} in² wasted
               {o.narrow && (
                 <span className="narrow-flag" title="thin once sewn: fiddly to sew and press">

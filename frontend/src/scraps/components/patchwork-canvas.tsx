@@ -1,5 +1,5 @@
 import type { ReactNode } from 'react'
-import { inches, rgbCss, scrapImageUrl } from '../api/sets'
+import { len, rgbCss, scrapImageUrl } from '../api/sets'
 import {
   type InventoryScrap,
   type PlacedPiece,
@@ -129,7 +129,7 @@ export function PatchworkCanvas({
     <figure className="patchwork-canvas">
       <svg
         role="img"
-        aria-label={`Patchwork, ${inches(finishedW)} by ${inches(finishedH)} finished`}
+        aria-label={`Patchwork, ${len(finishedW)} by ${len(finishedH)} finished`}
         viewBox={vb.join(' ')}
         width={vb[2] * pxPerIn}
         height={vb[3] * pxPerIn}
@@ -193,19 +193,19 @@ export function PatchworkCanvas({
               strokeDasharray="0.4 0.2"
             />
             <text x={targetBox[0] + 0.15} y={targetBox[3] - 0.2} fontSize={0.4} fill={big ? '#2f7d4a' : '#b03a2e'}>
-              {t!.label} {inches(t!.width_in)} × {inches(t!.height_in)}
+              {t!.label} {len(t!.width_in)} × {len(t!.height_in)}
             </text>
           </g>
         )}
       </svg>
       <figcaption>
         <strong data-testid="design-size">
-          {session.placed.length ? `${inches(finishedW)} × ${inches(finishedH)}` : 'nothing sewn yet'}
+          {session.placed.length ? `${len(finishedW)} × ${len(finishedH)}` : 'nothing sewn yet'}
         </strong>{' '}
-        finished{session.placed.length ? ` (cut ${inches(m.width_in)} × ${inches(m.height_in)} with seam allowance)` : ''}
+        finished{session.placed.length ? ` (cut ${len(m.width_in)} × ${len(m.height_in)} with seam allowance)` : ''}
         {session.next_side && (
           <>
-            {' · '}next: a {inches(session.next_side.target_in)} strip for the <em>{session.next_side.side}</em> side
+            {' · '}next: a {len(session.next_side.target_in)} strip for the <em>{session.next_side.side}</em> side
           </>
         )}
         {targetBox && (

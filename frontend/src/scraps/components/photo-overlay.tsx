@@ -9,8 +9,9 @@ import {
   addOutline,
   deleteScrap,
   editScrap,
-  inches,
+  len,
   photoUrl,
+  setPhotoScale,
 } from '../api/sets'
 
 /** The last change, said in words, and how to take it back. */
@@ -42,6 +43,7 @@ export function PhotoOverlay({
   const [dragging, setDragging] = useState<number | null>(null)
   const [error, setError] = useState<ApiError | null>(null)
   const [done, setDone] = useState<Done | null>(null)
+  const [scale, setScale] = useState(String(photo.pixels_per_inch))
 
   const toPhoto = (e: PointerEvent | MouseEvent): Point => {
     const m = svg.current!.getScreenCTM()!.inverse()
@@ -50,7 +52,7 @@ export function PhotoOverlay({
   }
   const size = (s: ScrapSet, id: string) => {
     const scrap = s.scraps.find((x) => x.id === id)
-    return scrap ? `${inches(scrap.width_in)} × ${inches(scrap.height_in)}` : ''
+    return scrap ? `${len(scrap.width_in)} × ${len(scrap.height_in)}` : ''
   }
   const run = async (change: () => Promise<void>) => {
     try {
@@ -97,6 +99,29 @@ export function PhotoOverlay({
       const name = r.set.scraps.find((x) => x.id === id)?.name ?? 'the scrap'
       setDone({ text: `Added ${name}: ${size(r.set, id)}.`, undo: () => deleteScrap(set.id, id) })
     })
+
+  // the scale the quilter can check (measure the square on screen) and correct: every scrap of the photo is
+  // measured again at it
+  const rescale = (ppi: number | null) =>
+    run(async () => {
+      const before = photo.pixels_per_inch
+      const next = await setPhotoScale(set, photo.id, ppi)
+      onChange(next)
+      const now = next.photos.find((p) => p.id === photo.id)?.pixels_per_inch ?? before
+      setScale(String(now))
+      setDone({
+        text: `The photo's scale is now ${now.toFixed(1)} pixels per inch; its ${found.length} scraps were measured again.`,
+        undo: () => setPhotoScale(next, photo.id, photo.calibration === 'given' ? before : null),
+      })
+    })
+  const how =
+    photo.calibration === 'given'
+      ? `set by you (the ${photo.found_calibration === 'corners' ? 'marked corners' : 'square'} gave ${(
+          photo.found_pixels_per_inch ?? photo.pixels_per_inch
+        ).toFixed(1)})`
+      : photo.calibration === 'corners'
+        ? 'found from the corners you marked'
+        : `found from the ${photo.target_in?.[0] ?? 1}-inch square`
 
   const undo = () =>
     run(async () => {
@@ -157,14 +182,18 @@ export function PhotoOverlay({
               className="scrap-outline"
               points={(editing?.id === s.id ? editing.points : s.source!.polygon).map((p) => p.join(',')).join(' ')}
               fill="rgba(0,0,0,0.01)"
-              stroke={editing?.id === s.id ? '#ffd000' : '#3ddc84'}
+              stroke={editing?.id === s.id ? '#ffd000' : (s.source?.confidence ?? 1) < 0.9 ? '#ff8c00' : '#3ddc84'}
               strokeWidth={stroke}
               style={{ cursor: adding ? 'crosshair' : 'pointer' }}
               onClick={() =>
                 !adding && editing?.id !== s.id && setEditing({ id: s.id, points: s.source!.polygon as Point[] })
               }
             >
-              <title>{`${s.name}: click to correct its outline`}</title>
+              <title>
+                {(s.source?.confidence ?? 1) < 0.9
+                  ? `${s.name}: faint against the background (${Math.round((s.source?.confidence ?? 0) * 100)}% of it stands out): check its outline`
+                  : `${s.name}: click to correct its outline`}
+              </title>
             </polygon>
             <rect
               className="scrap-rect"
@@ -187,7 +216,7 @@ export function PhotoOverlay({
               strokeWidth={stroke / 3}
               pointerEvents="none"
             >
-              {`${inches(s.width_in)} × ${inches(s.height_in)}`}
+              {`${len(s.width_in)} × ${len(s.height_in)}`}
             </text>
             {editing?.id === s.id &&
               editing.points.map((p, k) => (
@@ -259,12 +288,43 @@ export function PhotoOverlay({
         )}
       </svg>
       {photo.uncertain.length > 0 && (
-        <p className="photo-warning" role="alert">
-          Extraction was unsure about {photo.uncertain.length === 1 ? 'one part' : `${photo.uncertain.length} parts`}{' '}
-          of this photo (orange): a scrap there may be faint against the background. If one is, add it with “Add a
-          scrap” and click its corners.
-        </p>
+        <div className="photo-warning" role="alert">
+          <p>
+            Extraction was unsure about {photo.uncertain.length === 1 ? 'one part' : `${photo.uncertain.length} parts`}{' '}
+            of this photo (orange): a scrap there may be faint against the background. If one is, add it with “Add a
+            scrap” and click its corners.
+          </p>
+          {(photo.warnings ?? []).length > 0 && (
+            <ul className="photo-warnings">
+              {photo.warnings!.map((w) => (
+                <li key={w}>{w}</li>
+              ))}
+            </ul>
+          )}
+        </div>
       )}
+      <div className="calibration" aria-label="Calibration">
+        <p className="calibration-readout">
+          Scale: <strong>{photo.pixels_per_inch.toFixed(1)} pixels per inch</strong>, {how}.
+          {photo.rectified && ' The photo was taken at a tilt: it is shown straightened by the square\'s corners.'}{' '}
+          Check it: the blue square should measure {photo.target_in?.[0] ?? 1} in on a ruler held to the screen at
+          the same scale as a scrap you know.
+        </p>
+        <label>
+          Pixels per inch{' '}
+          <input type="number" min={1} max={2000} step={0.1} aria-label="Pixels per inch" value={scale}
+            onChange={(e) => setScale(e.target.value)} />
+        </label>{' '}
+        <button type="button" disabled={!(Number(scale) >= 1 && Number(scale) <= 2000) || Number(scale) === photo.pixels_per_inch}
+          onClick={() => void rescale(Number(scale))}>
+          Set the scale
+        </button>{' '}
+        {photo.calibration === 'given' && (
+          <button type="button" className="secondary" onClick={() => void rescale(null)}>
+            Use the found scale
+          </button>
+        )}
+      </div>
       {done && (
         <p className="outline-done" role="status">
           {done.text}{' '}
@@ -323,7 +383,8 @@ export function PhotoOverlay({
       )}
       <figcaption>
         {photo.name}: {found.length} scraps found at {photo.pixels_per_inch.toFixed(1)} pixels per inch. Green:
-        outline (click to correct it); dashed white: the rectangle that will be cut; blue: the 1-inch square.
+        outline (click to correct it; orange: a faint one to check); dashed white: the rectangle that will be cut;
+        blue: the calibration square.
       </figcaption>
     </figure>
   )

@@ -5,11 +5,14 @@ import { ErrorBanner } from '@/common/error-banner'
 import {
   type ScrapSet,
   type SetSummary,
+  type Units,
+  displayUnits,
+  setDisplayUnits,
   createSet,
   deleteScrap,
   editScrap,
   getSet,
-  inches,
+  len,
   listSets,
   rgbCss,
   scrapImageUrl,
@@ -130,6 +133,12 @@ export function ScrapsScreen() {
     window.location.hash = t
     setTab(t)
   }
+  // inches or centimetres everywhere on the page (sizes, forms, instructions, PDF); kept in this browser
+  const [units, setUnits] = useState<Units>(displayUnits)
+  const chooseUnits = (u: Units) => {
+    setDisplayUnits(u)
+    setUnits(u)
+  }
 
   return (
     <>
@@ -152,7 +161,15 @@ export function ScrapsScreen() {
           </label>{' '}
           <button type="button" onClick={() => void create()}>
             Create set
-          </button>
+          </button>{' '}
+          <span className="units-toggle" role="group" aria-label="Units">
+            {(['in', 'cm'] as const).map((u) => (
+              <button key={u} type="button" className={units === u ? 'tab active' : 'tab'} aria-pressed={units === u}
+                onClick={() => chooseUnits(u)}>
+                {u === 'in' ? 'inches' : 'cm'}
+              </button>
+            ))}
+          </span>
         </div>
       </section>
       {current && (
@@ -227,7 +244,7 @@ export function ScrapsScreen() {
                 )}
                 <span className="scrap-name">{s.name}</span>
                 <span className="scrap-size">
-                  {inches(s.width_in)} × {inches(s.height_in)}
+                  {len(s.width_in)} × {len(s.height_in)}
                 </span>
                 <label className="directional">
                   <input
