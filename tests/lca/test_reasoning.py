@@ -372,3 +372,93 @@ def test_a_full_size_board_with_four_times_the_parts_is_proved_larger_than_a_sma
     # the spare ICs' footprints are estimates, flagged as such
     assert all(a.get(pid).estimate for pid in d.cf_x if pid.startswith("U"))
     assert compare(b, a).verdict == "B>A"  # and the mirror
+
+
+# --- no decision the footprints can contradict (brute force) --------------------------------------------------------
+
+def _world(seed):
+    """A random pair of inventories of boards, passives, ICs of known die and node, ICs known only by their bounds
+    and module rests, with their true footprints as functions of one scenario: a per-layer board factor, one level
+    of the ACT logic model for every chip, one package level, one passive scale (the common factors the heuristics
+    assume), and each part known only by an interval at its worst end for the claim."""
+    import random
+
+    from ecofab.lca.factors import board_cf, ic_cf, ic_estimate, ic_per_mm2, passive_cf
+
+    db = load_factors()
+    rng = random.Random(seed)
+    kinds = [f"{c} {s}" for c in ("resistor", "capacitor") for s in ("0402", "0603", "0805")]
+
+    def design(tag):
+        parts, truth = [], []
+        area, layers = rng.uniform(500, 6000), rng.choice([2, 4])
+        parts.append(board(area, layers, board_cf(db, area, layers)[0]))
+        truth.append(("board", area * layers))
+        counts = {k: rng.randint(1, 12) for k in rng.sample(kinds, rng.randint(1, 4))}
+        units = {k: passive_cf(db, k.split()[0], k.split()[1])[0] for k in counts}
+        parts.append(nonics(counts, units))
+        truth.append(("passives", sum(n * units[k][1] for k, n in counts.items())))
+        for j in range(rng.choice([0, 0, 1, 2])):
+            die, node = round(rng.uniform(1, 40), 2), rng.choice([28, 40, 90, 180])
+            p = part(f"{tag}U{j}", die_area_mm2=die, node_nm=node, cf=ic_cf(db, die, node)[0])
+            per = ic_per_mm2(db, node)
+            p.die_kg_per_mm2 = (per[0], per[2])
+            parts.append(p)
+            truth.append(("ic", die, node))
+        for j in range(rng.choice([0, 0, 0, 1])):
+            body = rng.uniform(2, 60)
+            lo = rng.uniform(0, 0.5)
+            p = part(f"{tag}E{j}", cf=ic_estimate(db, lo, body, body / 4, None)[0])
+            p.estimate = True
+            parts.append(p)
+            truth.append(("bounded", p.cf))
+        if rng.random() < 0.5:
+            hi = rng.uniform(0.0005, 0.02)
+            parts.append(LciPart(f"{tag}M.rest", "component", f"the rest of {tag}'s module", "module rest",
+                                 cf=(0.0, hi / 2, hi)))
+            truth.append(("bounded", parts[-1].cf))
+        return PartialLci(tag, parts), truth
+
+    return db, design("a"), design("b")
+
+
+def _true_total(db, truth, scenario, worst):
+    from ecofab.lca.factors import ic_per_mm2
+
+    f_board, level, pkg_level, scale = scenario
+    pkg = db["factors"]["ic"]["package_kg"][pkg_level]
+    total = 0.0
+    for item in truth:
+        if item[0] == "board":
+            total += item[1] * f_board
+        elif item[0] == "passives":
+            total += item[1] * scale
+        elif item[0] == "ic":
+            total += item[1] * ic_per_mm2(db, item[2])[("low", "central", "high").index(level)] + pkg
+        else:  # known only by its interval: at the end worst for the claim
+            total += item[1][0] if worst == "low" else item[1][2]
+    return total
+
+
+def test_no_proof_is_contradicted_by_any_scenario_of_the_factors():
+    import itertools
+
+    proofs = with_balance = 0
+    for seed in range(200):
+        db, (la, ta), (lb, tb) = _world(seed)
+        r = compare(la, lb, tolerance=0.0)
+        if r.verdict not in ("A>B", "B>A"):
+            continue
+        proofs += 1
+        d = r.a_over_b if r.verdict == "A>B" else r.b_over_a
+        with_balance += any(link["balance_kg"] for link in d.chosen_edges)
+        big, small = (ta, tb) if r.verdict == "A>B" else (tb, ta)
+        # one per-layer board factor between ACT's lowest per layer (0.41 kg/m² for 2 layers, halved) and DeltaLCA's
+        # 6.125, and every level of the other factors
+        for f, level, pkg, scale in itertools.product((0.205e-6, 1e-6, 6.125e-6), ("low", "central", "high"),
+                                                      ("low", "central", "high"), (0.5, 1.0, 2.0)):
+            scenario = (f, level, pkg, scale)
+            assert _true_total(db, big, scenario, "low") >= _true_total(db, small, scenario, "high") - 1e-12, (
+                seed, r.verdict, scenario)
+    # the check saw proofs, and proofs that rest on the balances (surpluses, pooled passives), not none
+    assert proofs >= 20 and with_balance >= 10, (proofs, with_balance)

@@ -162,6 +162,7 @@ def module_parts(c: Component, module: dict[str, Any], db: dict[str, Any]) -> li
     Ids are ``"<ref>.board"``, ``"<ref>.<chip>"``, ``"<ref>.crystal<k>"`` and ``"<ref>.rest"``.
     """
     f = db["factors"]["module"]
+    label = c.mpn or c.value or c.package
     area = c.body_area_mm2 or 0.0
     layers = int(module.get("layers") or f["layers"])
     out = []
@@ -194,7 +195,8 @@ def module_parts(c: Component, module: dict[str, Any], db: dict[str, Any]) -> li
         out.append(part)
     for k in range(int(module.get("crystals") or 0)):
         # its size is not published: only a bound, so it can be shown smaller than a crystal of known size
-        out.append(LciPart(f"{c.ref}.crystal{k + 1}", "component", f"crystal (in {c.ref})", "crystal",
+        # (named with the module: two boards' M1 of different modules must not cancel as "the same part")
+        out.append(LciPart(f"{c.ref}.crystal{k + 1}", "component", f"crystal (in {c.ref}, {label})", "crystal",
                            attrs={"body_max_mm2": f["crystal_body_max_mm2"]}, missing=["body size"],
                            derivation=f"the module's crystal: at most {f['crystal_body_max_mm2']:g} mm² "
                                       f"({f['crystal_note']})"))
@@ -202,7 +204,7 @@ def module_parts(c: Component, module: dict[str, Any], db: dict[str, Any]) -> li
     passive_high_kg = cap["capacitor"]["0402"] * cap["range"]["high"] / 1000.0
     high = (area / f["passive_area_mm2"] * passive_high_kg
             + (area / 100.0 * f["shield_kg_per_cm2_high"] if module.get("shielded") else 0.0))
-    out.append(LciPart(f"{c.ref}.rest", "component", f"the rest of {c.ref} (passives, shield)", "module rest",
+    out.append(LciPart(f"{c.ref}.rest", "component", f"the rest of {c.ref} ({label}: passives, shield)", "module rest",
                        cf=(0.0, high / 2, high),
                        derivation=(f"known only by a bound: at most one passive per {f['passive_area_mm2']:g} mm² of "
                                    f"the {area:.0f} mm² module at the 0402 capacitor's high end"
