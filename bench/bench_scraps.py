@@ -200,6 +200,52 @@ def pdf_rows() -> list[dict]:
     return rows
 
 
+def photo_rows() -> dict:
+    """Issue 39: photos composed for the test (tests/scraps/photos.py: FABSCRAP crops at known sizes on a table,
+    a calibration square, a known tilt): the scale found against the truth, scraps found, the worst size error."""
+    sys.path.insert(0, str(REPO))
+    from dataclasses import replace
+
+    from tests.scraps.photos import FOUR, compose, tilt
+    from tests.scraps.test_photo_calibration import BESIDE, BG, FAINT, _match
+
+    from ecofab.scraps.extract import extract_photo
+
+    out: dict = {"cases": []}
+
+    def case(label, photo, truth, **kw):
+        t0 = time.process_time()
+        r = extract_photo(photo.data, **kw)
+        cpu = time.process_time() - t0
+        ppi = r.calibration.pixels_per_inch
+        errs = []
+        if r.rectified is None:  # matched by where they lie
+            pairs = [(_match(r.scraps, p, ppi), p) for p in truth]
+        else:  # the rectified photo has its own frame: matched by size (the layout's sizes are all different)
+            got = sorted(r.scraps, key=lambda s: (s.width_in, s.height_in))
+            pairs = list(zip(got, sorted(truth, key=lambda p: (p.width_in, p.height_in)), strict=False))
+        for s, p in pairs:
+            if s is not None:
+                errs.append(max(abs(s.width_in / p.width_in - 1), abs(s.height_in / p.height_in - 1)))
+        row = {"case": label, "ppi": ppi, "truth_ppi": photo.ppi, "found": len(errs), "of": len(truth),
+               "worst_size_err_pct": round(100 * max(errs), 2) if errs else None, "warnings": len(r.warnings),
+               "cpu_s": round(cpu, 2)}
+        out["cases"].append(row)
+        truth_ppi = f"truth {photo.ppi:g}" if r.rectified is None else "rectified"
+        print(f"  {label:44} {ppi:7.2f} px/in ({truth_ppi}), {row['found']}/{row['of']} found, worst size "
+              f"error {row['worst_size_err_pct']} %, {row['warnings']} warnings, {row['cpu_s']} CPU s", flush=True)
+
+    four = list(FOUR)
+    four[2] = replace(four[2], mean_rgb=FAINT)
+    case("2880 px, 120 px/in, one scrap ΔE 8 (plain)", compose(four, bg_rgb=BG, seed=1), four)
+    case("the same on a grained table", compose(four, kind="pattern", bg_rgb=BG, seed=2), four)
+    for pitch, yaw in ((0, 0), (10, 0), (15, 10), (25, 5)):
+        Hm, size = tilt((2880, 2160), pitch_deg=pitch, yaw_deg=yaw)
+        photo = compose(BESIDE, square_in=5.0, homography=None if pitch == 0 else Hm, out_px=size, seed=3)
+        case(f"5-in square, tilted {pitch}° × {yaw}°", photo, BESIDE, square_in=5.0)
+    return out
+
+
 def main() -> int:
     if not DATA.is_dir():
         print(f"no scrap data at {DATA}; set ECOFAB_SCRAP_DATA")
@@ -229,10 +275,12 @@ def main() -> int:
               f"sewn hole-free ({ours['finished_area_in2']} in² finished top)")
     print("Sewing-instructions PDF with the scrap photos:")
     pdfs = pdf_rows()
+    print("Photos made for the test (scale, scraps found, size error; issue 39 goals: scale within 0.5 %, sizes 2 %):")
+    photos = photo_rows()
     out = REPO / "bench" / "results"
     out.mkdir(exist_ok=True)
     (out / "scraps.json").write_text(json.dumps({"auto": rows, "option_latency": lat, "rectpack": base,
-                                                 "pdf": pdfs}, indent=2))
+                                                 "pdf": pdfs, "photos": photos}, indent=2))
     return 0
 
 
