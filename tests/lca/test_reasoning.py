@@ -325,6 +325,12 @@ def test_each_unmatched_part_says_what_settle_this_opens():
     assert acts["U9"][1]["action"] == "rule"
     # a module's crystal is not a part of the design: a rule only
     assert [x["action"] for x in acts["M1.crystal1"]] == ["rule"]
+    # a board of unknown size: the design edit's fields (PATCH designs/<id>)
+    sizeless = LciPart("Board", "board", "Board", "board", attrs={"copper_layers": 2}, missing=["area_mm2"])
+    r = compare(a, inv("B", sizeless), claim="A>B")
+    assert r.explanations["a_over_b"][0]["settle"][0] == {"action": "values", "side": "b", "part": "Board",
+                                                         "fields": ["board_width_mm", "board_height_mm", "layers"],
+                                                         "pooled": False}
 
 
 @pytest.mark.parametrize("package, pins", [("QFN-48 7x7", 48), ("SOT-23-5", 5), ("SOT-23", 3), ("SOIC-8", 8),

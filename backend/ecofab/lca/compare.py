@@ -425,8 +425,10 @@ def _settle_actions(part: LciPart, side: str, other: str, missing: list[str]) ->
         fields = [k for k in missing if k in ("die_area_mm2", "node_nm")] if part.cls == "ic" else []
         out.append({"action": "values", "side": side, "part": part.id, "fields": fields + ["carbon_kg"],
                     "pooled": False})
-    elif part.kind == "board" and "area_mm2" in missing:
-        out.append({"action": "values", "side": side, "part": part.id, "fields": ["area_mm2"], "pooled": False})
+    elif part.kind == "board" and part.id == "Board" and "area_mm2" in missing:
+        # the design's own board: PATCH designs/<id> (DesignEdit) takes a BOM's size
+        out.append({"action": "values", "side": side, "part": part.id,
+                    "fields": ["board_width_mm", "board_height_mm", "layers"], "pooled": False})
     out.append({"action": "rule", "side": side, "part": part.id, "fields": [], "pooled": part.kind == "nonics",
                 "against": other})
     return out
