@@ -3,8 +3,6 @@
 import gzip
 import io
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +10,7 @@ import trimesh
 
 from ecofab.knit.mesh.fixtures import fixture
 from ecofab.store.owner import SYSTEM
+from tests.knit.cli_run import knit_cli
 
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "meshes"
 
@@ -65,20 +64,16 @@ def test_real_meshes_are_cleaned_and_a_non_manifold_one_is_refused_naming_the_ed
 
 
 def test_cli_writes_fixtures_and_checks_their_field(tmp_path):
-    run = [sys.executable, "-m", "ecofab.cli", "knit"]
-    out = subprocess.run([*run, "fixture", "pants", "--out", str(tmp_path)], capture_output=True, text=True,
-                         timeout=120)
+    out = knit_cli("fixture", "pants", "--out", str(tmp_path))
     assert out.returncode == 0, out.stderr
     rules = json.loads((tmp_path / "pants.rules.json").read_text())
     assert rules["rules"][0]["rule"] == "E1"
-    field = subprocess.run([*run, "field", str(tmp_path / "pants.obj"), "--rules", str(tmp_path / "pants.rules.json"),
-                            "--json"], capture_output=True, text=True, timeout=120)
+    field = knit_cli("field", str(tmp_path / "pants.obj"), "--rules", str(tmp_path / "pants.rules.json"), "--json")
     assert field.returncode == 0, field.stderr
     data = json.loads(field.stdout)
     assert data["euler_characteristic"] == -1 and data["exact"] and [s["index"] for s in data["singularities"]] == [-1]
     (tmp_path / "none.json").write_text('{"rules": []}')
-    wrong = subprocess.run([*run, "field", str(tmp_path / "pants.obj"), "--rules", str(tmp_path / "none.json")],
-                           capture_output=True, text=True, timeout=120)
+    wrong = knit_cli("field", str(tmp_path / "pants.obj"), "--rules", str(tmp_path / "none.json"))
     assert wrong.returncode != 0 and "add 1 more expansion" in wrong.stderr
 
 
@@ -104,11 +99,9 @@ def test_the_grid_endpoint_gives_the_map_seams_and_helices(client):
 
 
 def test_cli_layout_writes_the_quads_and_reports_them(tmp_path):
-    run = [sys.executable, "-m", "ecofab.cli", "knit"]
-    assert subprocess.run([*run, "fixture", "tube", "--out", str(tmp_path)], capture_output=True,
-                          timeout=120).returncode == 0
-    out = subprocess.run([*run, "layout", str(tmp_path / "tube.obj"), "--rules", str(tmp_path / "tube.rules.json"),
-                          "--grid", "2.0", "--json"], capture_output=True, text=True, timeout=300)
+    assert knit_cli("fixture", "tube", "--out", str(tmp_path)).returncode == 0
+    out = knit_cli("layout", str(tmp_path / "tube.obj"), "--rules", str(tmp_path / "tube.rules.json"), "--grid", "2.0",
+                   "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     assert data["euler_characteristic"] == 0 and data["quads"] == 160 and data["helices"] == []

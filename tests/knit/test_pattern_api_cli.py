@@ -8,8 +8,6 @@ from __future__ import annotations
 import io
 import json
 import re
-import subprocess
-import sys
 from concurrent.futures import ThreadPoolExecutor
 
 import pytest
@@ -17,6 +15,7 @@ import trimesh
 
 from ecofab.knit.mesh.fixtures import fixture
 from ecofab.store.owner import SYSTEM
+from tests.knit.cli_run import knit_cli
 from tests.knit.test_api_cli import job_result
 
 
@@ -158,18 +157,15 @@ def test_labelling_checks_run_side_by_side_with_the_answers_they_give_alone(clie
 
 
 def test_cli_label_and_pattern(tmp_path):
-    run = [sys.executable, "-m", "ecofab.cli", "knit"]
-    subprocess.run([*run, "fixture", "tube", "--out", str(tmp_path)], check=True, capture_output=True, timeout=120)
-    subprocess.run([*run, "layout", str(tmp_path / "tube.obj"), "--rules", str(tmp_path / "tube.rules.json")],
-                   capture_output=True, timeout=300)
-    label = subprocess.run([*run, "label", str(tmp_path / "tube.layout.json"), "--complete", "--json"],
-                           capture_output=True, text=True, timeout=120)
+    assert knit_cli("fixture", "tube", "--out", str(tmp_path)).returncode == 0
+    knit_cli("layout", str(tmp_path / "tube.obj"), "--rules", str(tmp_path / "tube.rules.json"))
+    label = knit_cli("label", str(tmp_path / "tube.layout.json"), "--complete", "--json")
     assert label.returncode == 0, label.stderr
     assert json.loads(label.stdout)["result"]["knittable"]
     (tmp_path / "design.json").write_text(json.dumps({"layout": "tube.layout.json", "labels": {
         "patches": [{"patch": 0, "texture": "rib-2x2"}]}}))
-    out = subprocess.run([*run, "pattern", str(tmp_path / "design.json"), "--gauge", "8x10", "--out",
-                          str(tmp_path / "out"), "--json"], capture_output=True, text=True, timeout=300)
+    out = knit_cli("pattern", str(tmp_path / "design.json"), "--gauge", "8x10", "--out", str(tmp_path / "out"),
+                   "--json")
     assert out.returncode == 0, out.stderr
     report = json.loads(out.stdout)
     assert report["validated"] and report["knitout"][0]["validated"]
@@ -178,19 +174,16 @@ def test_cli_label_and_pattern(tmp_path):
     assert (tmp_path / "out" / "pattern.pdf").read_bytes()[:5] == b"%PDF-"
     assert (tmp_path / "out" / "part-1.chart.svg").read_text().startswith("<svg")
     assert "k2, p2" in (tmp_path / "out" / "pattern.txt").read_text()
-    missing = subprocess.run([*run, "pattern", str(tmp_path / "nope.json"), "--out", str(tmp_path), "--json"],
-                             capture_output=True, text=True, timeout=120)
+    missing = knit_cli("pattern", str(tmp_path / "nope.json"), "--out", str(tmp_path), "--json")
     assert missing.returncode == 2 and "no such file" in json.loads(missing.stdout)["detail"]
 
 
 def test_cli_label_says_what_the_chosen_shaping_does_to_the_bend(tmp_path):
     # "Complete for me" on the elbow: short rows on the outside of the bend, and the command says so in words
-    run = [sys.executable, "-m", "ecofab.cli", "knit"]
-    subprocess.run([*run, "fixture", "elbow", "--out", str(tmp_path)], check=True, capture_output=True, timeout=120)
-    subprocess.run([*run, "layout", str(tmp_path / "elbow.obj"), "--rules", str(tmp_path / "elbow.rules.json")],
-                   check=True, capture_output=True, timeout=300)
-    label = subprocess.run([*run, "label", str(tmp_path / "elbow.layout.json"), "--complete"],
-                           capture_output=True, text=True, timeout=120)
+    assert knit_cli("fixture", "elbow", "--out", str(tmp_path)).returncode == 0
+    laid = knit_cli("layout", str(tmp_path / "elbow.obj"), "--rules", str(tmp_path / "elbow.rules.json"))
+    assert laid.returncode == 0, laid.stderr
+    label = knit_cli("label", str(tmp_path / "elbow.layout.json"), "--complete")
     assert label.returncode == 0, label.stderr
     assert "short-rows" in label.stdout
     assert re.search(r"bend of about \d+° becomes short rows on the outside", label.stdout), label.stdout

@@ -7,8 +7,6 @@ trimesh's watertightness, winding and pieces, χ = V − E + F."""
 import gzip
 import io
 import json
-import subprocess
-import sys
 from fractions import Fraction
 from pathlib import Path
 
@@ -21,9 +19,9 @@ from ecofab.knit.mesh.cross_field import FieldError, trivial_connection_field
 from ecofab.knit.mesh.fixtures import FIXTURES, fixture
 from ecofab.knit.mesh.rules import Singularity
 from ecofab.knit.mesh.surface import MeshError, _with_topology, load_surface, surface_from_arrays
+from tests.knit.cli_run import knit_cli
 
 MESHES = Path(__file__).resolve().parents[1] / "fixtures" / "meshes"
-CLI = [sys.executable, "-m", "ecofab.cli", "knit"]
 
 
 # --- independent checks ---------------------------------------------------------------------------------------
@@ -244,8 +242,7 @@ def test_the_cli_refuses_touching_sheets_in_one_line_and_says_what_it_repaired(t
     rules = {"rules": [{"rule": "C3", "at": [0, 0, 8], "spread_cm": 2.0}, {"rule": "C3", "at": [0, 0, 15]}]}
     (tmp_path / "rules.json").write_text(json.dumps(rules))
     for extra in ([], ["--no-repair"]):
-        out = subprocess.run([*CLI, "field", str(tmp_path / "hat.obj"), "--rules", str(tmp_path / "rules.json"),
-                              *extra], capture_output=True, text=True, timeout=120)
+        out = knit_cli("field", str(tmp_path / "hat.obj"), "--rules", str(tmp_path / "rules.json"), *extra)
         assert out.returncode == 2, out.stderr
         lines = out.stderr.strip().splitlines()
         assert len(lines) == 1 and "touch at a single point" in lines[0] and "Traceback" not in out.stderr
@@ -254,8 +251,7 @@ def test_the_cli_refuses_touching_sheets_in_one_line_and_says_what_it_repaired(t
     holed = without_fan_of(Vh, Fh, int(np.argmin(np.abs(Vh[:, 2] - 5.0) + np.abs(Vh[:, 1]))))
     (tmp_path / "holed.obj").write_bytes(obj_bytes(Vh, np.vstack([holed, holed[:1]])))
     (tmp_path / "hat.rules.json").write_text(json.dumps(hat_rules))
-    ok = subprocess.run([*CLI, "field", str(tmp_path / "holed.obj"), "--rules", str(tmp_path / "hat.rules.json"),
-                         "--json"], capture_output=True, text=True, timeout=120)
+    ok = knit_cli("field", str(tmp_path / "holed.obj"), "--rules", str(tmp_path / "hat.rules.json"), "--json")
     assert ok.returncode == 0, ok.stderr
     out = json.loads(ok.stdout)
     assert (out["euler_characteristic"], out["boundaries"]) == (1, 1) and out["exact"]
