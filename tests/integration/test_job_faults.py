@@ -83,7 +83,7 @@ def test_a_job_holding_the_gil_three_times_the_stale_bound_is_not_requeued_and_r
     assert final.result["seconds"] >= hold_s  # it really held that long, in one C call
     # one claim, one attempt: never re-queued, never run by a second worker
     assert final.attempts == 1 and final.worker_id == running.worker_id
-    record_property("oldest_heartbeat_s", round(oldest_beat, 3))  # the figure docs/api.md quotes (--junitxml)
+    record_property("oldest_heartbeat_s", round(oldest_beat, 3))  # the figure docs/api.md quotes (--junitxml, -o junit_family=xunit1)
     assert oldest_beat < STALE_AFTER_S, f"a heartbeat {oldest_beat:.1f} s old was seen"
 
 
@@ -163,7 +163,7 @@ def test_cancel_ends_a_running_job_that_never_reports_within_seconds(worker_clus
     final = wait_for(lambda: ended(rt, j.id), timeout=30, interval=0.02, what="the cancel")
     wait_for(lambda: _gone(job_process), timeout=30, interval=0.02, what="the job's process to end")
     took = time.monotonic() - asked
-    record_property("cancel_s", round(took, 3))  # the figure docs/api.md quotes (--junitxml)
+    record_property("cancel_s", round(took, 3))  # the figure docs/api.md quotes (--junitxml, -o junit_family=xunit1)
     assert final.status == "cancelled" and final.message == "cancelled on request"
     assert took < CANCEL_BOUND_S, f"cancel took {took:.2f} s"
     # the worker is free again at once

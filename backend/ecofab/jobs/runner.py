@@ -309,8 +309,13 @@ def _supervise(rt: Runtime, a: _Attempt, kind: Any) -> None:
     """Run attempt ``a`` in a forked child and watch it until it ends; stop it on cancel, past the hard limit, or
     once the attempt was handed on; record what the child could not."""
     parent = os.getpid()
-    note_r, note_w = os.pipe()
-    pid = os.fork()
+    try:
+        note_r, note_w = os.pipe()
+        pid = os.fork()
+    except OSError as exc:  # out of processes or memory: not the job's fault; another worker may have room
+        log.error("job %s: could not start its process (%s)", a.job_id, exc)
+        _retry(rt, a, f"its process could not be started ({exc})")
+        return
     if pid == 0:
         os.close(note_r)
         _child(rt, a, kind, parent, note_w)
@@ -337,8 +342,13 @@ def _watch(rt: Runtime, a: _Attempt, pid: int, note: int) -> None:
         if done:
             _ended(rt, a, status, note)
             return
-        with rt.db.session() as s:
-            state = JobRepository(s, SYSTEM).attempt_state(a.job_id)
+        try:
+            with rt.db.session() as s:
+                state = JobRepository(s, SYSTEM).attempt_state(a.job_id)
+        except Exception:  # noqa: BLE001 — a database hiccup: the job goes on; look again at the next poll
+            log.exception("job %s: could not read its state; trying again", a.job_id)
+            time.sleep(SUPERVISE_POLL_S)
+            continue
         if state is None or state[0] != "running" or state[1] != a.attempt_id:
             if state is not None and state[1] == a.attempt_id:
                 # the child recorded the end itself and is exiting: reap it

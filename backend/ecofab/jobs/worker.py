@@ -67,6 +67,8 @@ class _Heartbeat(threading.Thread):
         self.stopped = threading.Event()
         self.swept = time.monotonic()  # the consumer swept as it started
         self.looked = time.monotonic()
+        #: since when this heartbeat has reached the database without a failure (None: its last beat failed)
+        self.healthy_since: float | None = None
 
     def run(self) -> None:
         interval = self.rt.settings.heartbeat_interval_s
@@ -74,6 +76,7 @@ class _Heartbeat(threading.Thread):
             try:
                 self.beat()
             except Exception:  # a database hiccup must not kill the heartbeat for good
+                self.healthy_since = None
                 log.exception("heartbeat failed; trying again in %.1f s", interval)
 
     def beat(self) -> None:
@@ -84,7 +87,13 @@ class _Heartbeat(threading.Thread):
                 # fenced by the attempt: a worker resumed after its job was handed on beats for nothing (its
                 # supervisor sees the hand-over and stops the job's process)
                 JobRepository(s, SYSTEM).touch(running.job_id, running.attempt_id)
-        reap_stale_jobs(self.rt)
+        if self.healthy_since is None:
+            self.healthy_since = time.monotonic()
+        # reap only after a whole stale bound of beats that landed: after a database outage every worker's beats
+        # are stale at once, and the first one back would otherwise take the others (which it now ends, on its
+        # own host) for dead before they had a chance to beat again
+        if time.monotonic() - self.healthy_since >= self.rt.settings.stale_after_s:
+            reap_stale_jobs(self.rt)
         if time.monotonic() - self.looked > self.rt.settings.lost_queued_after_s / 2:
             self.looked = time.monotonic()
             requeue_lost_jobs(self.rt)
