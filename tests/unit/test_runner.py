@@ -179,3 +179,18 @@ def test_a_time_limit_turned_into_another_error_by_a_library_is_still_the_time_l
     job = service.submit_job(custom_rt, "scraps", "alarm", {}, owner="local")
     job = service.get_job(custom_rt, job.id, owner=SYSTEM)
     assert job.status == "failed" and job.error["code"] == "time_limit"
+
+
+def test_a_heartbeat_reaps_only_after_a_whole_stale_bound_of_landed_beats(custom_rt, monkeypatch):
+    import time
+
+    from ecofab.jobs.worker import WorkerIdentity, _Heartbeat
+
+    reaped = []
+    monkeypatch.setattr("ecofab.jobs.worker.reap_stale_jobs", lambda rt: reaped.append(rt))
+    beat = _Heartbeat(custom_rt, WorkerIdentity("w-reap", "host", 1, "memory"))
+    beat.beat()  # the first beat after start (or after a failed one): every other worker may still be catching up
+    assert reaped == [] and beat.healthy_since is not None
+    beat.healthy_since = time.monotonic() - custom_rt.settings.stale_after_s - 1  # beating for longer than the bound
+    beat.beat()
+    assert reaped == [custom_rt]
