@@ -83,7 +83,8 @@ def test_a_job_holding_the_gil_three_times_the_stale_bound_is_not_requeued_and_r
     assert final.result["seconds"] >= hold_s  # it really held that long, in one C call
     # one claim, one attempt: never re-queued, never run by a second worker
     assert final.attempts == 1 and final.worker_id == running.worker_id
-    record_property("oldest_heartbeat_s", round(oldest_beat, 3))  # the figure docs/api.md quotes (--junitxml, -o junit_family=xunit1)
+    # the figure docs/api.md quotes (--junitxml, -o junit_family=xunit1)
+    record_property("oldest_heartbeat_s", round(oldest_beat, 3))
     assert oldest_beat < STALE_AFTER_S, f"a heartbeat {oldest_beat:.1f} s old was seen"
 
 
