@@ -3414,7 +3414,7 @@ export interface paths {
             };
             requestBody: {
                 content: {
-                    "application/json": components["schemas"]["ComparisonEdit"];
+                    "application/json": components["schemas"]["ComparisonEdit"] & (unknown | unknown);
                 };
             };
             responses: {
@@ -4018,7 +4018,7 @@ export interface paths {
             };
             requestBody: {
                 content: {
-                    "application/json": components["schemas"]["DesignEdit"];
+                    "application/json": components["schemas"]["DesignEdit"] & (unknown | unknown);
                 };
             };
             responses: {
