@@ -16,7 +16,10 @@ from .helpers import PHOTO, validate_option
 
 @pytest.fixture(scope="module")
 def photo_scraps():
-    found = extract_photo(PHOTO.read_bytes()).scraps
+    # read at 52.2 px/in (the scale the square's contour gave before its edges were fitted: 50.8 by hand), so the
+    # four scraps are 3 % smaller and none makes a Rail Fence's 8-inch side within the 1-inch trim allowance — the
+    # case this test is about. The advice logic is checked against brute force whatever the sizes
+    found = extract_photo(PHOTO.read_bytes(), pixels_per_inch=52.2).scraps
     return [Scrap(f"s{i}", f"scrap {i + 1}", e.width_in, e.height_in, e.avg_rgb, e.dominant_rgb)
             for i, e in enumerate(found)]
 
@@ -68,7 +71,8 @@ def test_the_photo_alone_explains_its_missing_strip_and_the_suggested_trim_gives
 
 def test_the_trim_allowance_of_an_open_design_changes_and_is_bounded(client):
     set_id = client.post("/api/scraps/sets", json={"name": "photo"}).get_json()["id"]
-    added = client.post(f"/api/scraps/sets/{set_id}/photos", data={"file": (PHOTO.open("rb"), PHOTO.name)},
+    added = client.post(f"/api/scraps/sets/{set_id}/photos", data={"file": (PHOTO.open("rb"), PHOTO.name),
+                                                                   "pixels_per_inch": "52.2"},  # as photo_scraps
                         content_type="multipart/form-data")
     assert added.status_code == 201, added.get_json()
     sid = client.post("/api/scraps/sessions", json={"set_id": set_id, "strategy": "log-cabin"}).get_json()["id"]
