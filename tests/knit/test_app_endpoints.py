@@ -92,13 +92,15 @@ def test_a_design_saved_with_its_layout_job_opens_with_that_layout_after_the_mig
     was that job's JSON result. Migration 0013 copies each such layout into the layouts under the job's id and the
     design names it (``layout_id``); the layout then reads, labels and makes a pattern as a new one does. A design
     whose job is gone opens without a layout (to be meshed again)."""
+    import sqlalchemy as sa
+
     from ecofab.app import create_app
     from ecofab.knit.mesh.fixtures import fixture
     from ecofab.knit.mesh.surface import surface_from_arrays
     from ecofab.knit.services import build_grid_map
     from ecofab.runtime import build_runtime
     from ecofab.store.migrate import upgrade
-    from ecofab.store.models import JobRecord, KnitDesignRecord
+    from ecofab.store.models import utcnow
     from tests.conftest import make_settings
 
     V, F, rules = fixture("tube")
@@ -106,16 +108,21 @@ def test_a_design_saved_with_its_layout_job_opens_with_that_layout_after_the_mig
     rt = build_runtime(make_settings(tmp_path, queue_url="memory://", progress_throttle_s=0.0))
     try:
         upgrade(rt.db, "0012")
-        with rt.db.session() as s:
-            s.add(JobRecord(id="oldlayoutjob", tool="knit", kind="layout", owner="local", status="succeeded",
-                            params={"mesh_id": "m1", "grid_cm": 2.0, "rules": rules["rules"]}, result=old_result,
-                            progress=1.0, message="done", attempts=1, max_attempts=2, time_limit_s=600.0,
-                            version=3))
+        # the rows as the tables stood at 0012 (read from the database, not today's models: a column added by a
+        # later migration does not exist yet)
+        now = utcnow()
+        with rt.db.engine.begin() as conn:
+            jobs, designs = (sa.Table(t, sa.MetaData(), autoload_with=conn) for t in ("jobs", "knit_designs"))
+            conn.execute(jobs.insert().values(
+                id="oldlayoutjob", tool="knit", kind="layout", owner="local", status="succeeded",
+                params={"mesh_id": "m1", "grid_cm": 2.0, "rules": rules["rules"]}, result=old_result, progress=1.0,
+                message="done", attempts=1, max_attempts=2, time_limit_s=600.0, cancel_requested=False, version=3,
+                created_at=now, updated_at=now))
             for design_id, job in (("keeps", "oldlayoutjob"), ("lost", "a-job-long-gone"), ("never", None)):
-                s.add(KnitDesignRecord(id=design_id, owner="local", version=1, name=design_id, data={
+                conn.execute(designs.insert().values(id=design_id, owner="local", version=1, name=design_id, data={
                     "mesh_id": None, "annotations": rules, "layout_job": job,
                     "labels": {"patches": [{"patch": 0, "texture": "rib-2x2"}]}, "gauge": "8x10",
-                    "metres_per_100g": 200.0}))
+                    "metres_per_100g": 200.0}, created_at=now, updated_at=now))
         upgrade(rt.db)
         client = create_app(runtime=rt).test_client()
         design = client.get("/api/knit/saved-designs/keeps").get_json()
