@@ -9,6 +9,7 @@ import pytest
 
 from ecofab.hacks.fabhal import parse_program
 from ecofab.hacks.kinematics import Kinematics
+from ecofab.hacks.rest import maker_set, settle
 from ecofab.hacks.solve import LOOP_TOLERANCE_MM, loop_feasibility, solve
 
 from .programs import BRIDGE
@@ -72,10 +73,12 @@ def _soap(one_eyehook: bool) -> str:
 
 def test_one_eye_hook_lets_the_basket_fall_figure_4_23():
     def tilt_and_drop(text):
+        # the designed pose (the first on the target: no search for one that stands), then let go with the
+        # maker's settings held — the figure's claim is about letting go, not about what a search finds
         k = kin_of(text)
-        r = solve(k)
-        before, _ = k.poses(r.x_designed)
-        after, _ = k.poses(r.x_unfixed)  # where it hangs with nothing fixed (x is that, unless held_if_fixed)
+        x_designed = solve(k, relax=False).x
+        before, _ = k.poses(x_designed)
+        after, _ = k.poses(settle(k, x_designed, maker_set(k)).x)
         up = np.clip(before["soapbottle"][:3, 2] @ after["soapbottle"][:3, 2], -1, 1)
         return np.degrees(np.arccos(up)), before["soapbottle"][2, 3] - after["soapbottle"][2, 3]
 
