@@ -311,9 +311,10 @@ export function PhotoOverlay({
           the same scale as a scrap you know.
         </p>
         <label>
-          Pixels per inch{' '}
-          <input type="number" min={1} max={2000} step={0.1} aria-label="Pixels per inch" value={scale}
-            onChange={(e) => setScale(e.target.value)} />
+          Photo scale{' '}
+          <input type="number" min={1} max={2000} step={0.1} aria-label="Photo scale (pixels per inch)" value={scale}
+            onChange={(e) => setScale(e.target.value)} />{' '}
+          px/in
         </label>{' '}
         <button type="button" disabled={!(Number(scale) >= 1 && Number(scale) <= 2000) || Number(scale) === photo.pixels_per_inch}
           onClick={() => void rescale(Number(scale))}>
