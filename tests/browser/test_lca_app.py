@@ -86,8 +86,8 @@ def test_compare_two_boards_with_rules_edits_and_exports(desk, server, boards, c
     with capsys.disabled():
         print(f"\n[lca] two boards (120 and 26 parts), upload to verdict in the browser: {seconds:.2f} s")
     parts_b = page.get_by_role("table", name="Parts of design B")
-    expect(parts_b.locator("tr.unmatched")).to_have_count(1)
-    expect(parts_b.locator("tr.unmatched")).to_contain_text("Y1")
+    expect(parts_b.locator(".unmatched")).to_have_count(1)
+    expect(parts_b.locator(".unmatched")).to_contain_text("Y1")
     # the explanation is sentences that name each design's parts (issue 22 item 7)
     missing = page.get_by_role("region", name="What is missing")
     expect(missing).to_contain_text("B's Y1 (16MHz, crystal) is not covered.")
@@ -100,14 +100,18 @@ def test_compare_two_boards_with_rules_edits_and_exports(desk, server, boards, c
     expect(caveat).to_contain_text("B's Y1 is not matched yet")
     shot(page, "lca-1-designs.png")
 
-    # a rule that changes the verdict: the UNO's 16 MHz crystal against the Pro Micro's
-    add_rule(page, ["X801"], ["Y1"], "=", "two 16 MHz crystals")
-    add_rule(page, ["U901"], ["U2"], ">=", "an MCU against an LDO (not needed for the verdict)")
+    # a rule that changes the verdict: the UNO's MCU against the Pro Micro's crystal (the crystals themselves are
+    # no rule: B's is the larger body, so "=" or "≥" between them is left out, and the result says why)
+    add_rule(page, ["U901"], ["Y1"], ">=", "an MCU against a crystal")
+    add_rule(page, ["U701"], ["U2"], ">=", "not needed for the verdict")
     rules = page.get_by_role("table", name="Rule table")
     expect(rules.get_by_role("row")).to_have_count(2)
     expect(page.get_by_text("changed: press Update")).to_be_visible()
     run(page, "Update", "^A has the larger footprint")
-    expect(parts_b.locator("tr.unmatched")).to_have_count(0)
+    expect(parts_b.locator(".unmatched")).to_have_count(0)
+    # each rule says whether the proof used it and, if not, why
+    expect(rules.get_by_role("row").nth(0)).to_contain_text("used by the proof")
+    expect(rules.get_by_role("row").nth(1)).to_contain_text("not used (")
     shot(page, "lca-2-comparison.png")
 
     # delete the rule that mattered: the verdict goes back
@@ -131,7 +135,7 @@ def test_compare_two_boards_with_rules_edits_and_exports(desk, server, boards, c
     expect(row).to_contain_text("die_area_mm2=1.6875*")
     expect(page.get_by_text("changed: press Update")).to_be_visible()
 
-    # export: JSON with everything, and a one-page PDF
+    # export: JSON with everything, and the PDF report (several pages: its first names the comparison)
     with page.expect_download() as dl:
         page.get_by_role("link", name="Export JSON").click()
     body = json.loads(open(dl.value.path()).read())
@@ -139,7 +143,7 @@ def test_compare_two_boards_with_rules_edits_and_exports(desk, server, boards, c
     with page.expect_download() as dl:
         page.get_by_role("link", name="PDF report").click()
     pdf = pypdf.PdfReader(io.BytesIO(open(dl.value.path(), "rb").read()))
-    assert len(pdf.pages) == 1 and "DeltaLCA comparison" in pdf.pages[0].extract_text()
+    assert "DeltaLCA comparison" in pdf.pages[0].extract_text()
 
     # the state lives on the server: a reload shows the same comparison
     page.reload()
@@ -169,10 +173,10 @@ def test_the_case_study_pair_is_proved_through_the_ui_with_no_rule(desk, boards)
     run(page, "Compare", r"^A has the larger footprint — all \d+ parts of B are covered\.$")
     expect(page.get_by_role("table", name="Rule table")).to_contain_text("No rules yet.")
     parts_b = page.get_by_role("table", name="Parts of design B")
-    expect(parts_b.locator("tr.unmatched")).to_have_count(0)
+    expect(parts_b.locator(".unmatched")).to_have_count(0)
     # each line says how it was matched: the Leonardo's shield sockets against the UNO's headers by their pins
-    expect(parts_b.locator("tr[data-part=J3]")).to_contain_text("header pins at 2.54 mm")
-    expect(parts_b.locator("tr[data-part=J6]")).to_contain_text("cancelled with SPI1")
+    expect(parts_b.locator("[data-part=J3]")).to_contain_text("header pins at 2.54 mm")
+    expect(parts_b.locator("[data-part=J6]")).to_contain_text("cancelled with SPI1")
     shot(page, "lca-4-case-study.png")
 
 
@@ -198,8 +202,10 @@ def test_a_grouped_rule_takes_the_whole_group_and_the_part_editor_works_on_a_pho
     run(page, "Update", "^Undecided")
     expect(rules).to_contain_text("2 × PPTC081LFBN-RC (J3, J4)")
     parts_b = page.get_by_role("table", name="Parts of design B")
+    # the rule took both sockets, and the result says why it was left out: each of them is the larger body
+    expect(rules).to_contain_text("not used (contradicts a heuristic)")
     for ref in ("J3", "J4"):
-        expect(parts_b.locator(f"tr[data-part={ref}]")).to_contain_text("user rule")
+        expect(rules).to_contain_text(f"B's {ref}'s body")
 
     # the part editor is a dialog whose Save is on screen at 390 px; a class is edited like any other value
     page.get_by_role("button", name="Edit Y1 of design B").click()
@@ -213,7 +219,7 @@ def test_a_grouped_rule_takes_the_whole_group_and_the_part_editor_works_on_a_pho
     expect(row).to_contain_text("(left out)")
     expect(page.get_by_text("changed: press Update")).to_be_visible()
     run(page, "Update", "^Undecided")
-    expect(parts_b.locator("tr[data-part=Y1]")).to_have_count(0)
+    expect(parts_b.locator("[data-part=Y1]")).to_have_count(0)
     assert_no_sideways_scroll(page, "lca-6-phone-rules.png")
 
 

@@ -1,6 +1,7 @@
 import { mount } from '@/common/mount'
 import { ToolPage } from '@/common/tool-page'
 import { LcaApp } from './components/lca-app'
+import './lca.css'
 
 mount(
   <ToolPage tool="lca">

@@ -20,18 +20,36 @@ export type Explanation = Schemas['Explanation']
 export type Result = Schemas['Result']
 export type Comparison = Schemas['Comparison']
 export type ComparisonSummary = Schemas['ComparisonSummary']
+/** What "settle this" opens: the part editor (or the board edit) with these fields, or the rule editor. */
+export type SettleAction = Schemas['SettleAction']
+export type PartRow = Schemas['PartRow']
+export type RuleTarget = Schemas['RuleTarget']
+export type NormalisedRule = Schemas['NormalisedRule']
+export type WhereToCut = Schemas['WhereToCut']
+export type SideCounts = Schemas['SideCounts']
+/** The design edit's fields (PATCH designs/<id>): a BOM's board size, any design's copper layers. */
+export const BOARD_FIELDS = ['board_width_mm', 'board_height_mm', 'layers'] as const
+export type BoardChanges = { board_width_mm?: number; board_height_mm?: number; layers?: number }
 
 export const uploadDesign = (file: File, onProgress: (f: number) => void, board?: Record<string, string>) =>
   uploadFile<Design>('/api/lca/designs', file, onProgress, 'file', board ?? {})
 export const getDesign = (id: string) => request<Design>(`/api/lca/designs/${id}`)
 export const editPart = (id: string, ref: string, changes: Record<string, number | string | null>) =>
   request<Design>(`/api/lca/designs/${id}/parts/${encodeURIComponent(ref)}`, { method: 'PATCH', body: changes })
+/** Set a BOM's board size and/or a design's layers; the version guards against an edit made in another tab. */
+export const editDesign = (id: string, changes: BoardChanges & { version: number }) =>
+  request<Design>(`/api/lca/designs/${id}`, { method: 'PATCH', body: changes })
 export const listComparisons = () => request<ComparisonSummary[]>('/api/lca/comparisons')
-export const createComparison = (a: string, b: string, claim: string) =>
-  request<Comparison>('/api/lca/comparisons', { method: 'POST', body: { design_a: a, design_b: b, claim } })
+/** A new comparison; with no tolerance given the server's default applies (the page keeps no copy of it). */
+export const createComparison = (a: string, b: string, claim: string, tolerance?: number) =>
+  request<Comparison>('/api/lca/comparisons', {
+    method: 'POST',
+    body: { design_a: a, design_b: b, claim, ...(tolerance === undefined ? {} : { tolerance }) },
+  })
 export const getComparison = (id: string) => request<Comparison>(`/api/lca/comparisons/${id}`)
-export const setClaim = (id: string, claim: string) =>
-  request<Comparison>(`/api/lca/comparisons/${id}`, { method: 'PATCH', body: { claim } })
+/** Change the claim and/or the tolerance of the comparison at the version the page shows (409 if it changed). */
+export const editComparison = (id: string, changes: { claim?: string; tolerance?: number; version: number }) =>
+  request<Comparison>(`/api/lca/comparisons/${id}`, { method: 'PATCH', body: changes })
 export const runComparison = (id: string) => request<JobView>(`/api/lca/comparisons/${id}/run`, { method: 'POST' })
 export const addRule = (id: string, rule: Rule) =>
   request<Comparison>(`/api/lca/comparisons/${id}/rules`, { method: 'POST', body: rule })
@@ -43,6 +61,13 @@ export const exportJsonUrl = (id: string) => `/api/lca/comparisons/${id}/export.
 export const reportPdfUrl = (id: string) => `/api/lca/comparisons/${id}/report.pdf`
 
 export const kg = (v: number) => (v >= 1 ? `${v.toFixed(2)} kg` : `${(v * 1000).toFixed(v < 0.01 ? 2 : 1)} g`)
+/** A footprint interval as "central (low–high)". */
+export const kgRange = (cf: readonly number[] | null | undefined) =>
+  cf ? `${kg(cf[1])} (${kg(cf[0])}–${kg(cf[2])})` : 'unknown'
+
+/** The direction the verdict rests on (or the one asked), whose matching the page shows. */
+export const shownDirection = (result: Result) =>
+  result.verdict === 'B>A' ? result.b_over_a : (result.a_over_b ?? result.b_over_a)
 
 /** How each part of one side was matched in a direction ("why it is covered"), or undefined. */
 export function matchReasons(result: Result, side: 'a' | 'b'): Map<string, string> {
@@ -52,7 +77,7 @@ export function matchReasons(result: Result, side: 'a' | 'b'): Map<string, strin
     const other = side === 'a' ? c.b : c.a
     out.set(mine, `cancelled with ${other}: ${c.heuristic} (${c.reason})`)
   }
-  const dir = result.verdict === 'B>A' ? result.b_over_a : (result.a_over_b ?? result.b_over_a)
+  const dir = shownDirection(result)
   if (!dir) return out
   const bigger = dir.x === 'A' ? 'a' : 'b'
   for (const e of dir.chosen_edges) {
@@ -65,16 +90,29 @@ export function matchReasons(result: Result, side: 'a' | 'b'): Map<string, strin
   return out
 }
 
-/** Group parts by name for the rule builder: same-name parts are picked by quantity. */
-export function groupByName(parts: LciPart[]): { name: string; ids: string[]; cls: string }[] {
-  const groups = new Map<string, { name: string; ids: string[]; cls: string }>()
+/** A line of the rule builder: one part, or same-name parts picked by quantity; a pool is one part of many pieces. */
+export type RuleGroup = { name: string; ids: string[]; cls: string; pooled: boolean; pieces: number }
+
+/**
+ * Group parts by name for the rule builder: same-name parts are picked by quantity. Takes the result's rule
+ * targets (what cancellation left, pools included) or, before a result, the design's LCI parts.
+ */
+export function groupByName(
+  parts: { id?: string; part?: string; name: string; kind: string; cls: string; pooled?: boolean; quantity?: number }[],
+): RuleGroup[] {
+  const groups = new Map<string, RuleGroup>()
   for (const p of parts) {
+    const id = p.part ?? p.id ?? ''
     // a part number groups identical parts; "-" or "10k" would lump unrelated parts, so those stay single
     const meaningful = p.kind === 'component' && /[A-Za-z]/.test(p.name) && /[A-Za-z0-9]{4,}/.test(p.name)
-    const key = meaningful ? p.name : p.id
-    const g = groups.get(key) ?? { name: key, ids: [], cls: p.cls }
-    g.ids.push(p.id)
+    const key = meaningful ? p.name : id
+    const g = groups.get(key) ?? { name: key, ids: [], cls: p.cls, pooled: p.pooled ?? p.kind === 'nonics', pieces: 0 }
+    g.ids.push(id)
+    g.pieces += p.quantity ?? 1
     groups.set(key, g)
   }
   return [...groups.values()]
 }
+
+/** The group (its builder line) a part id belongs to. */
+export const groupOf = (groups: RuleGroup[], part: string) => groups.find((g) => g.ids.includes(part))

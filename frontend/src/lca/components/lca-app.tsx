@@ -1,6 +1,6 @@
 import { useQuery, useQueryClient } from '@tanstack/react-query'
 import { useCallback, useEffect, useRef, useState } from 'react'
-import { type ApiError, toApiError } from '@/common/api-client'
+import { ApiError, toApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
 import { JobProgress } from '@/common/job-progress'
 import { useJob } from '@/common/use-job'
@@ -12,10 +12,12 @@ import {
   getComparison,
   getDesign,
   listComparisons,
+  editComparison,
   reportPdfUrl,
   runComparison,
-  setClaim,
+  type SettleAction,
 } from '../api/lca'
+import { type SettleRequest, settleRequest } from '../model/settle'
 import { ComparisonResult, FootprintChart, RulesPanel } from './comparison-panel'
 import { DesignSlot } from './design-slot'
 
@@ -59,6 +61,13 @@ export function LcaApp() {
     [queryClient],
   )
   const [claim, setClaimState] = useState<'A>B' | 'B>A' | 'both'>('both')
+  // the size tolerance as typed; empty: the comparison's own (the server's default for a new one)
+  const [tolerance, setTolerance] = useState('')
+  const shownTolerance = comparison ? String(comparison.tolerance) : ''
+  useEffect(() => setTolerance(shownTolerance), [shownTolerance])
+  // the last "settle this" pressed: the editor it names opens (n: a press of the same button opens it again)
+  const [settle, setSettle] = useState<SettleRequest | null>(null)
+  const onSettle = (action: SettleAction) => setSettle((s) => settleRequest(action, (s?.n ?? 0) + 1))
   const [error, setError] = useState<ApiError | null>(null)
   const job = useJob()
   // once the user uploads, a slower restore of the last session must not overwrite their designs
@@ -116,14 +125,27 @@ export function LcaApp() {
   const compare = async () => {
     if (!a || !b) return
     setError(null)
+    const typed = tolerance.trim()
+    const tol = typed === '' ? undefined : Number(typed)
+    if (tol !== undefined && !Number.isFinite(tol)) {
+      setError(
+        new ApiError({ title: 'Size tolerance', status: 0, code: 'client', detail: `“${typed}” is not a number (0.1 is 10 %)` }),
+      )
+      return
+    }
     try {
       if (!comparison) {
-        const c = await createComparison(a.id, b.id, claim)
+        const c = await createComparison(a.id, b.id, claim, tol)
         localStorage.setItem(CURRENT, c.id)
         setComparison(c)
         if (c.job) job.track(c.job)
       } else {
-        if (comparison.claim !== claim) setComparison(await setClaim(comparison.id, claim))
+        const changes = {
+          ...(comparison.claim !== claim ? { claim } : {}),
+          ...(tol !== undefined && tol !== comparison.tolerance ? { tolerance: tol } : {}),
+        }
+        if (Object.keys(changes).length)
+          setComparison(await editComparison(comparison.id, { ...changes, version: comparison.version }))
         job.track(await runComparison(comparison.id))
       }
     } catch (e) {
@@ -136,8 +158,22 @@ export function LcaApp() {
     <>
       <ErrorBanner error={error} onDismiss={() => setError(null)} />
       <div className="design-pair">
-        <DesignSlot label="A" design={a} onStart={started} onDone={done} onChange={(d) => designChanged('a', d)} />
-        <DesignSlot label="B" design={b} onStart={started} onDone={done} onChange={(d) => designChanged('b', d)} />
+        <DesignSlot
+          label="A"
+          design={a}
+          onStart={started}
+          onDone={done}
+          onChange={(d) => designChanged('a', d)}
+          settle={settle?.side === 'a' && settle.open !== 'rule' ? settle : null}
+        />
+        <DesignSlot
+          label="B"
+          design={b}
+          onStart={started}
+          onDone={done}
+          onChange={(d) => designChanged('b', d)}
+          settle={settle?.side === 'b' && settle.open !== 'rule' ? settle : null}
+        />
       </div>
       {a && b && (
         <section className="card" aria-labelledby="comparison-title">
@@ -150,6 +186,19 @@ export function LcaApp() {
                 <option value="A>B">A has the larger footprint</option>
                 <option value="B>A">B has the larger footprint</option>
               </select>
+            </label>
+            <label>
+              Size tolerance{' '}
+              <input
+                aria-label="Size tolerance"
+                className="tolerance"
+                inputMode="decimal"
+                // a new comparison takes the server's default: the page shows it once the server has answered
+                placeholder="default"
+                value={tolerance}
+                onChange={(e) => setTolerance(e.target.value)}
+              />
+              <span className="muted"> (0.1 = parts within 10 % count as the same size)</span>
             </label>
             {/* a design still uploading would replace the one compared: wait for it */}
             <button type="button" onClick={() => void compare()} disabled={!!running || uploading > 0}>
@@ -173,10 +222,20 @@ export function LcaApp() {
           </div>
           <JobProgress job={job.job} />
           <ErrorBanner error={job.error} onDismiss={job.clearError} />
-          {comparison?.result && <ComparisonResult result={comparison.result} designA={a} designB={b} />}
+          {comparison?.result && (
+            <ComparisonResult result={comparison.result} designA={a} designB={b} onSettle={onSettle} />
+          )}
         </section>
       )}
-      {a && b && comparison && <RulesPanel comparison={comparison} designA={a} designB={b} onChange={setComparison} />}
+      {a && b && comparison && (
+        <RulesPanel
+          comparison={comparison}
+          designA={a}
+          designB={b}
+          onChange={setComparison}
+          settle={settle?.open === 'rule' ? settle : null}
+        />
+      )}
       {a && b && <FootprintChart designA={a} designB={b} />}
     </>
   )

@@ -22,9 +22,12 @@ export function PartEditor({
   error,
   onSave,
   onClose,
+  needed = [],
 }: {
   component: Component
   label: 'A' | 'B'
+  /** the values a verdict's "settle this" asks for: marked, and the first of them focused */
+  needed?: string[]
   saving: boolean
   error: string | null
   onSave: (changes: PartChanges) => void
@@ -38,8 +41,10 @@ export function PartEditor({
   const [cls, setCls] = useState(component.cls)
   const [problem, setProblem] = useState<string | null>(null)
   const first = useRef<HTMLSelectElement>(null)
+  const firstNeeded = useRef<HTMLInputElement>(null)
+  const firstNeededKey = EDITABLE.find(([k]) => needed.includes(k))?.[0]
   useEffect(() => {
-    first.current?.focus()
+    ;(firstNeeded.current ?? first.current)?.focus()
     const onKey = (e: KeyboardEvent) => e.key === 'Escape' && onClose()
     window.addEventListener('keydown', onKey)
     return () => window.removeEventListener('keydown', onKey)
@@ -70,6 +75,12 @@ export function PartEditor({
         <p className="muted">
           {component.mpn || component.value || 'no part number'} · {component.package_norm || component.package}
         </p>
+        {needed.length > 0 && (
+          <p className="notice" data-testid="settle-needed">
+            The verdict asks for {needed.map((k) => EDITABLE.find(([f]) => f === k)?.[1] ?? k).join(' or ')}: give
+            what you know (a datasheet, a teardown), save, and press Update.
+          </p>
+        )}
         <form
           className="part-form"
           onSubmit={(e) => {
@@ -88,9 +99,13 @@ export function PartEditor({
             </select>
           </label>
           {EDITABLE.map(([k, name]) => (
-            <label key={k}>
-              <span>{name}</span>
+            <label key={k} className={needed.includes(k) ? 'needed' : undefined}>
+              <span>
+                {name}
+                {needed.includes(k) ? ' — asked' : ''}
+              </span>
               <input
+                ref={k === firstNeededKey ? firstNeeded : undefined}
                 aria-label={`${name} of ${ref}`}
                 value={draft[k] ?? ''}
                 inputMode={k === 'core' ? 'text' : 'decimal'}
