@@ -33,3 +33,23 @@ def test_building_the_app_imports_no_tool_core_and_warming_loads_them(tmp_path):
     assert built["kinds"] >= 10  # the registry is whole: every kind is named, only its code is not loaded
     # the lazily named services really are the tool cores: loading them brings in every heavy library
     assert sorted(warmed["after_warm"]) == sorted(HEAVY)
+
+
+COMMAND_PROBE = """
+import json, sys
+from ecofab.cli import main
+codes = [main(["knit", "fixture", "tube", "--out", {out!r}]),
+         main(["knit", "layout", {out!r} + "/tube.obj", "--rules", {out!r} + "/tube.rules.json", "--json"])]
+print(json.dumps({{"codes": codes, "loaded": [m for m in ("sqlalchemy", "flask", "alembic") if m in sys.modules]}}))
+"""
+
+
+def test_a_command_that_touches_no_database_imports_no_orm_or_web_framework(tmp_path):
+    # issue 38: `ecofab knit layout` paid 0.5–0.8 CPU s for sqlalchemy.orm through the use cases' type of the unit
+    # of work, though it never opens the database
+    proc = subprocess.run([sys.executable, "-c", COMMAND_PROBE.format(out=str(tmp_path))], capture_output=True,
+                          text=True, env={"ECOFAB_DATA_DIR": str(tmp_path), "PATH": "/usr/bin:/bin"}, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    result = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert result["codes"] == [0, 0]
+    assert result["loaded"] == [], f"the knit commands imported {result['loaded']}"

@@ -7,12 +7,11 @@ from __future__ import annotations
 import io
 import time
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import FileRejected, NotFound, ValidationFailed
-from ..store.unit_of_work import UnitOfWork
 from . import pipeline
 from .mesh.cross_field import FieldError, field_index, field_singularities
 from .mesh.grid_map import GridMapError
@@ -33,6 +32,9 @@ from .views import (
     TemplateLayoutView,
     VocabularyView,
 )
+
+if TYPE_CHECKING:  # a type only: the command line's layout touches no database (the ORM costs 0.5 s to import)
+    from ..store.unit_of_work import UnitOfWork
 
 #: how a stored mesh's or layout's arrays are kept in the blob store: NumPy's .npz
 MESH_ARRAYS_TYPE = "application/x-npz"
