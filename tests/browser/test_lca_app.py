@@ -99,6 +99,13 @@ def test_compare_two_boards_with_rules_edits_and_exports(desk, server, boards, c
     expect(caveat).to_contain_text("That is not a proof")
     expect(caveat).to_contain_text("B's Y1 is not matched yet")
     shot(page, "lca-1-designs.png")
+    # settle this with values: the part editor opens on B's Y1 with the asked value marked and focused
+    missing.get_by_role("button", name="Settle B's Y1: give its known footprint (kg CO2e)").click()
+    dialog = page.get_by_role("dialog", name="Edit Y1 of design B")
+    expect(dialog.get_by_test_id("settle-needed")).to_contain_text("known footprint (kg CO2e)")
+    expect(dialog.get_by_label("known footprint (kg CO2e) of Y1")).to_be_focused()
+    dialog.get_by_role("button", name="Cancel").click()
+    expect(dialog).to_be_hidden()
 
     # a rule that changes the verdict: the UNO's MCU against the Pro Micro's crystal (the crystals themselves are
     # no rule: B's is the larger body, so "=" or "≥" between them is left out, and the result says why)

@@ -16,7 +16,7 @@ describe('settleRequest', () => {
     expect(settleRequest(board, 1).open).toBe('board')
     const ic = { action: 'values', side: 'a', part: 'U1', fields: ['die_area_mm2', 'node_nm'], pooled: false } satisfies SettleAction
     expect(settleRequest(ic, 1)).toMatchObject({ open: 'values', fields: ['die_area_mm2', 'node_nm'], against: 'b' })
-    expect(settleLabel(ic)).toBe("Settle A's U1: give its die area mm2, node nm")
+    expect(settleLabel(ic)).toBe("Settle A's U1: give its die area (mm²) or process node (nm)")
   })
 })
 

@@ -1,4 +1,5 @@
 import { BOARD_FIELDS, type Component, type SettleAction } from '../api/lca'
+import { EDITABLE } from './part-changes'
 
 /**
  * What a "settle this" press asks the page to open: the part editor with the fields to give, the board edit (a
@@ -34,7 +35,8 @@ export function settleLabel(action: SettleAction): string {
   const r = settleRequest(action, 0)
   if (r.open === 'rule') return `Settle ${who} with a rule against ${r.against.toUpperCase()}'s parts`
   if (r.open === 'board') return `Settle ${who}: give the board's size`
-  return `Settle ${who}: give its ${action.fields.map((f) => f.replace(/_/g, ' ')).join(', ')}`
+  const names = action.fields.map((f) => EDITABLE.find(([k]) => k === f)?.[1] ?? f.replace(/_/g, ' '))
+  return `Settle ${who}: give its ${names.join(' or ')}`
 }
 
 /** The component the part editor edits for an inventory part: itself, or the module a module's part belongs to. */
