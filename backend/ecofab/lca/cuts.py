@@ -58,7 +58,7 @@ def _swaps(lci: PartialLci, db: dict[str, Any]) -> list[tuple[str, list[str], In
     if board and board.attrs.get("area_mm2") and board.attrs.get("copper_layers") in FEWER_LAYERS:
         area, layers = float(board.attrs["area_mm2"]), int(board.attrs["copper_layers"])
         now, fewer = board_cf(db, area, layers)[0], board_cf(db, area, FEWER_LAYERS[layers])[0]
-        saving = tuple(max(0.0, now[k] - fewer[k]) for k in range(3))
+        saving: Interval = (max(0.0, now[0] - fewer[0]), max(0.0, now[1] - fewer[1]), max(0.0, now[2] - fewer[2]))
         if saving[1] > 0:
             out.append((f"the board in {FEWER_LAYERS[layers]} copper layer{'s' if FEWER_LAYERS[layers] > 1 else ''} "
                         f"instead of {layers}", ["Board"], saving))
@@ -71,7 +71,8 @@ def _swaps(lci: PartialLci, db: dict[str, Any]) -> list[tuple[str, list[str], In
                 continue
             small = passive_cf(db, cls, smaller)[0]
             unit = nonics.unit_cf[key]
-            saving = tuple(max(0.0, n * (unit[k] - small[k])) for k in range(3))
+            saving = (max(0.0, n * (unit[0] - small[0])), max(0.0, n * (unit[1] - small[1])),
+                      max(0.0, n * (unit[2] - small[2])))
             if saving[1] > 0:
                 out.append((f"{n} × {cls} {size} as {smaller} (the same part one size smaller)", ["NonICs"],
                             saving))

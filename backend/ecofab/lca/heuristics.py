@@ -497,18 +497,19 @@ def _pair_edges(a: LciPart, b: LciPart, tol: float) -> list[Edge]:
             if out and na is not None and nb is not None:
                 # die surplus: the larger die at the same or a more advanced node is the smaller one's footprint
                 # plus the extra area at (at least) the smaller chip's per-area low end; packages alike (ACT)
-                big, small = (a, b) if out[-1].direction > 0 else (b, a)
-                if (big.attrs["node_nm"] <= small.attrs["node_nm"] and small.die_kg_per_mm2 is not None):
-                    extra = (big.attrs["die_area_mm2"] - small.attrs["die_area_mm2"]) * small.die_kg_per_mm2[0]
+                # (names of their own: big and small are the board check's (side, part) pairs above, for mypy)
+                hi, lo = (a, b) if out[-1].direction > 0 else (b, a)
+                if (hi.attrs["node_nm"] <= lo.attrs["node_nm"] and lo.die_kg_per_mm2 is not None):
+                    extra = (hi.attrs["die_area_mm2"] - lo.attrs["die_area_mm2"]) * lo.die_kg_per_mm2[0]
                     e = out[-1]
                     out[-1] = Edge(e.a, e.b, e.direction, e.heuristic,
                                    e.reason + f"; the extra die is at least {extra * 1000:.3g} g CO2e (die surplus)",
                                    extra)
         if na is not None and nb is not None and na != nb:
             # a more advanced (smaller) node takes more process steps per area
-            x, y = (f"A's {a.id}", f"B's {b.id}") if na < nb else (f"B's {b.id}", f"A's {a.id}")
+            newer, older = (f"A's {a.id}", f"B's {b.id}") if na < nb else (f"B's {b.id}", f"A's {a.id}")
             edge(+1 if na < nb else -1, "process node",
-                 f"{x} is made at {min(na, nb):g} nm, a more advanced node than {y}'s {max(na, nb):g} nm")
+                 f"{newer} is made at {min(na, nb):g} nm, a more advanced node than {older}'s {max(na, nb):g} nm")
         return out
     sa, sb = a.body_area_mm2, b.body_area_mm2
     if a.cls == b.cls == "crystal":

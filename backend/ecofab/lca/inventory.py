@@ -70,8 +70,9 @@ def enrich(design: Design, db: dict[str, Any]) -> Design:
             c.inferred.add("die_area_mm2")
             c.sources["die_area_mm2"] = (f"inferred: body {body[0]:g} × {body[1]:g} mm × r² "
                                          f"(r = {r:g} for {family})"
-                                         + ("" if body == c.body_mm else f"; package from the known-IC table: "
-                                            f"{entry['source']}"))
+                                         # (a body other than the part's own came from the table's entry)
+                                         + ("" if body == c.body_mm or entry is None
+                                            else f"; package from the known-IC table: {entry['source']}"))
     return design
 
 
