@@ -22,6 +22,8 @@ import { ComparisonResult, FootprintChart, RulesPanel } from './comparison-panel
 import { DesignSlot } from './design-slot'
 
 const CURRENT = 'ecofab.lca.comparison'
+/** A stored result from before the counts and part rows were added has neither: it is shown only once run again. */
+const current = (r: Comparison['result']) => !!r && !!r.counts && !!r.parts && !!r.rule_targets
 /** Where a comparison lives in the query cache (server state: the rules panel, a run and a restore share it). */
 const comparisonKey = (id: string | null) => ['lca', 'comparison', id] as const
 /** Where a design lives in the query cache: an upload's or an edit's answer goes straight in. */
@@ -222,8 +224,13 @@ export function LcaApp() {
           </div>
           <JobProgress job={job.job} />
           <ErrorBanner error={job.error} onDismiss={job.clearError} />
-          {comparison?.result && (
+          {comparison?.result && current(comparison.result) && (
             <ComparisonResult result={comparison.result} designA={a} designB={b} onSettle={onSettle} />
+          )}
+          {comparison?.result && !current(comparison.result) && (
+            <p className="notice" role="status">
+              This comparison was run by an earlier version of DeltaLCA (no counts or part rows): press Update.
+            </p>
           )}
         </section>
       )}
