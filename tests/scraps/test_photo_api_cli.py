@@ -85,8 +85,10 @@ def test_a_tilted_photo_is_kept_rectified(client, empty_set):
     img = Image.open(io.BytesIO(kept.data))
     assert img.size == (view["width_px"], view["height_px"])  # the outlines' photo is the one served
     got = sorted((s["width_in"], s["height_in"]) for s in body["set"]["scraps"])
+    # the issue's 2 % (test_photo_calibration holds 1 % on its photos; this one is seen steeper at 60 px/in, where
+    # a pixel is 0.3 % of a 6-inch side and the far side is resampled from fewer pixels)
     for g, w in zip(got, sorted((p.width_in, p.height_in) for p in BESIDE), strict=True):
-        assert g == pytest.approx(w, rel=0.01)
+        assert g == pytest.approx(w, rel=0.02)
 
 
 def test_the_cli_says_the_scale_and_where_a_faint_region_is(tmp_path):

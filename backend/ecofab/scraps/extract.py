@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import cv2
 import numpy as np
@@ -605,9 +605,11 @@ def scrap_from_polygon(photo: np.ndarray, polygon: np.ndarray, ppi: float, confi
         raise ExtractionError("the outline encloses no area: give its corners in order around the scrap")
     x0, y0 = np.floor(poly.min(axis=0)).astype(int)
     x1, y1 = np.ceil(poly.max(axis=0)).astype(int) + 1
-    # the inscribed rectangle is searched on a copy at most 160 px across (the search is pure Python: 0.6 s per
-    # scrap at 400 px), then fitted to the outline at full resolution side by side, to the pixel
-    scale = min(1.0, 160.0 / max(x1 - x0, y1 - y0, 1))
+    # the inscribed rectangle is searched on a copy at most 240 px across (the search is pure Python: 0.6 s per
+    # scrap at 400 px), then fitted to the outline at full resolution side by side, to the pixel. At 160 px the
+    # fitting, greedy from a coarser start, settled 3 % of area short on the real photo's wavy-edged scrap
+    # (10.10 × 8.05 in where 400 px finds 10.41 × 8.03); at 240 px within 0.3 %
+    scale = min(1.0, 240.0 / max(x1 - x0, y1 - y0, 1))
     mw, mh = max(1, int((x1 - x0) * scale)), max(1, int((y1 - y0) * scale))
     mask = np.zeros((mh, mw), np.uint8)
     cv2.fillPoly(mask, [np.round((poly - [x0, y0]) * scale).astype(np.int32)], 1)
@@ -725,9 +727,14 @@ def extract_photo(data: bytes, *, min_scrap_in: float = 1.0, square_in: float = 
         cv2.fillPoly(inside, [np.round(poly * scale).astype(np.int32)], 1)
         confidence = float((contrast.dist[inside > 0] > contrast.t_low).mean()) if inside.any() else 0.0
         try:
-            scraps.append(scrap_from_polygon(measured, poly, ppi, confidence))
+            e = scrap_from_polygon(measured, poly, ppi, confidence)
         except ExtractionError:
             continue
+        # the rectangle is cut from the pixel-fine outline; the outline kept (drawn, dragged by its corners to
+        # correct it) is simplified to within 0.2 % of its perimeter: a few handles, not a hundred
+        c32 = np.asarray(poly, np.float32).reshape(-1, 1, 2)
+        simple = cv2.approxPolyDP(c32, 0.002 * cv2.arcLength(c32, True), True).reshape(-1, 2)
+        scraps.append(replace(e, polygon=tuple((round(float(x), 1), round(float(y), 1)) for x, y in simple)))
     if not scraps:
         raise ExtractionError(
             f"The calibration square was found ({ppi:.0f} pixels per inch) but no scrap of at least "
