@@ -71,6 +71,10 @@ class Settings:
     #: the storage sweep once it is this old (ECOFAB_UPLOAD_SWEEP_AGE); the sweep at a worker's start takes every
     #: temporary file no process holds, whatever its age (store.blobs)
     upload_sweep_age_s: float = 3600.0
+    #: the name this machine's workers go by (ECOFAB_WORKER_HOST; empty: the machine's host name). A reaper stops a
+    #: stale job's old worker only on its own host; two names on one machine make workers that must not signal each
+    #: other (the fault tests of the attempt fence, which is what protects jobs across machines)
+    worker_host: str = ""
     #: developer mode (ECOFAB_DEBUG=1): the demo job kind, the generic job route and the pages' developer panel
     debug: bool = False
     extra: Mapping[str, Any] = field(default_factory=dict)
@@ -133,6 +137,8 @@ def load_settings(overrides: Mapping[str, Any] | None = None, environ: Mapping[s
         from_env["secure_cookies"] = env["ECOFAB_SECURE_COOKIES"].strip().lower() in ("1", "true", "yes", "on")
     if env.get("ECOFAB_ALLOWED_HOSTS"):
         from_env["allowed_hosts"] = tuple(h.strip() for h in env["ECOFAB_ALLOWED_HOSTS"].split(",") if h.strip())
+    if env.get("ECOFAB_WORKER_HOST"):
+        from_env["worker_host"] = env["ECOFAB_WORKER_HOST"].strip()
     if env.get("ECOFAB_DEBUG"):
         from_env["debug"] = env["ECOFAB_DEBUG"].strip().lower() in ("1", "true", "yes", "on")
     settings = replace(settings, **from_env)

@@ -75,7 +75,7 @@ def _stop_old_worker(rt: Runtime, job: JobRecord) -> bool:
         return False
     with rt.db.session() as s:
         worker = WorkerRepository(s).get(job.worker_id)
-    if worker is None or worker.hostname != host_name() or worker.pid in (os.getpid(), os.getppid()):
+    if worker is None or worker.hostname != host_name(rt.settings) or worker.pid in (os.getpid(), os.getppid()):
         return False
     try:  # the pid is that worker's only while its command line is an ecofab one (pids are reused)
         with open(f"/proc/{worker.pid}/cmdline", "rb") as f:

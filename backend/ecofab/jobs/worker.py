@@ -23,6 +23,7 @@ from ..store.owner import SYSTEM
 from .reaper import reap_stale_jobs, requeue_lost_jobs, sweep_storage
 
 if TYPE_CHECKING:
+    from ..config import Settings
     from ..runtime import Runtime
 
 __all__ = ["WorkerIdentity", "host_name", "run_consumer", "start_worker_process"]
@@ -42,8 +43,8 @@ class WorkerIdentity:
     started_at: datetime = field(default_factory=utcnow)
 
     @classmethod
-    def new(cls, queue: str) -> WorkerIdentity:
-        host, pid = host_name(), os.getpid()
+    def new(cls, queue: str, settings: Settings) -> WorkerIdentity:
+        host, pid = host_name(settings), os.getpid()
         return cls(id=f"{host}:{pid}:{uuid.uuid4().hex[:6]}", hostname=host, pid=pid, queue=queue)
 
     def record(self) -> WorkerRecord:
@@ -51,11 +52,10 @@ class WorkerIdentity:
                             started_at=self.started_at)
 
 
-def host_name() -> str:
+def host_name(settings: Settings) -> str:
     """The name this machine's workers go by: a stale job's process is stopped by a reaper on the same host only
-    (elsewhere its pid means nothing). ``ECOFAB_WORKER_HOST`` overrides it: two workers that must not signal each
-    other on one machine (a test of the fence, which is what protects jobs across machines)."""
-    return (os.environ.get("ECOFAB_WORKER_HOST") or socket.gethostname()).replace(":", "-")
+    (elsewhere its pid means nothing). ``Settings.worker_host`` (ECOFAB_WORKER_HOST) overrides the machine's name."""
+    return (settings.worker_host or socket.gethostname()).replace(":", "-")
 
 
 class _Heartbeat(threading.Thread):
@@ -120,7 +120,7 @@ def start_worker_process(rt: Runtime) -> _Heartbeat:
     supervised child processes."""
     rt.db.engine.dispose(close=False)  # never share the parent's pooled connections after fork
     _die_with_parent()
-    identity = WorkerIdentity.new(rt.queue.url.split("?", 1)[0])
+    identity = WorkerIdentity.new(rt.queue.url.split("?", 1)[0], rt.settings)
     rt.worker_id = identity.id
     rt.supervise = True
     beat = _Heartbeat(rt, identity)
