@@ -304,17 +304,7 @@ def cancel_identical(parts_a: list[LciPart], parts_b: list[LciPart], tol: float 
 def passives_dominate(x: dict[str, int], y: dict[str, int]) -> bool:
     """Can every passive of ``y`` be matched to a distinct passive of ``x`` of the same type and at least
     its size? (Heuristic 1 extended from equal to larger sizes.) Sizes compare by chip body area."""
-    from .classify import CHIP_BODY_MM
-
-    def area(key: str) -> float | None:
-        size = key.split(" ", 1)[1]
-        if size in CHIP_BODY_MM:
-            return CHIP_BODY_MM[size][0] * CHIP_BODY_MM[size][1]
-        if size.endswith("mm") and "x" in size:
-            w, h = size[:-2].split("x")
-            return float(w) * float(h)
-        return None
-
+    area = _passive_area
     if not y:
         return False
     by_type: dict[str, list[tuple[float, int]]] = {}
@@ -342,6 +332,7 @@ def passives_dominate(x: dict[str, int], y: dict[str, int]) -> bool:
 
 
 def _passive_area(key: str) -> float | None:
+    """A passive's chip body area (mm²) from its pool key ("<type> <size>": an EIA size or "<w>x<h>mm")."""
     from .classify import CHIP_BODY_MM
 
     size = key.split(" ", 1)[1]

@@ -137,6 +137,13 @@ def delete_design(uow: UnitOfWork, design_id: str) -> None:
         uow.commit()
 
 
+def _check_version(name: str, version: int, expected: int | None) -> None:
+    """A stale tab's edit (made for a version another tab has changed since) is a 409 naming the current one."""
+    if expected is not None and expected != version:
+        raise Conflict(f"design {name} is at version {version}, not {expected}: it was changed in another tab or "
+                       "window meanwhile; reload it and make the change again", current_version=version)
+
+
 def edit_part(uow: UnitOfWork, design_id: str, ref: str, changes: dict[str, Any]) -> DesignView:
     """Set or clear LCA attributes of one component (``None`` clears); the user's values are never inferred over.
     Comparisons using the design become stale — in the same transaction as the edit."""
@@ -147,11 +154,7 @@ def edit_part(uow: UnitOfWork, design_id: str, ref: str, changes: dict[str, Any]
     def use_case() -> DesignView:
         with uow:
             design, version = _load(uow, design_id)
-            if expected is not None and expected != version:
-                # a stale tab: its edit was made for a design another tab has changed since
-                raise Conflict(f"design {design.name} is at version {version}, not {expected}: it was changed in "
-                               "another tab or window meanwhile; reload it and make the change again",
-                               current_version=version)
+            _check_version(design.name, version, expected)
             _apply_edit(design, ref, changes)
             fdb = _factors(uow)
             enrich(design, fdb)  # re-infers what the user cleared
@@ -175,10 +178,7 @@ def edit_board(uow: UnitOfWork, design_id: str, changes: dict[str, Any]) -> Desi
     def use_case() -> DesignView:
         with uow:
             design, version = _load(uow, design_id)
-            if expected is not None and expected != version:
-                raise Conflict(f"design {design.name} is at version {version}, not {expected}: it was changed in "
-                               "another tab or window meanwhile; reload it and make the change again",
-                               current_version=version)
+            _check_version(design.name, version, expected)
             b = design.board
             if "board_width_mm" in changes:
                 if design.source_format != "bom":
