@@ -466,7 +466,9 @@ def test_a_photo_and_its_outlines_reopen_after_a_reload_and_a_missed_scrap_is_ad
     expect(page.locator("circle.new-corner")).to_have_count(4)
     page.get_by_role("button", name="Save scrap").click()
     done = page.get_by_role("status").filter(has_text="Added")
-    expect(done).to_contain_text(re.compile(r'Added fabric_scraps_half\.jpg #5: 2[\d /]*" × 5[\d /]*"'))
+    # 110 × 300 photo px at the square's 50.8 px/in (measured by hand; test_extract): 2.17 × 5.9 in, the clicks
+    # mapped from the screen to within a pixel or two: 2 1/8" × 5 7/8" or 6"
+    expect(done).to_contain_text(re.compile(r'Added fabric_scraps_half\.jpg #5: 2[\d /]*" × (5 7/8|6)"'))
     expect(overlay.locator("polygon.scrap-outline")).to_have_count(5)
     expect(library.get_by_role("listitem")).to_have_count(5)
     shot(page, "1-scraps-added-by-corners.png")
@@ -483,11 +485,18 @@ def test_a_photo_and_its_outlines_reopen_after_a_reload_and_a_missed_scrap_is_ad
     expect(saved).to_contain_text("it is now")
     assert float(first.locator("rect.scrap-rect").get_attribute("width")) < float(width_before)
     saved.get_by_role("button", name="Undo").click()
-    expect(first.locator("rect.scrap-rect")).to_have_attribute("width", width_before)
+    expect(page.get_by_role("status").filter(has_text="Saved the outline of")).to_have_count(0)
 
+    def width_restored(rect) -> None:
+        # the undo puts the kept outline back and the rectangle is recomputed from it; the first rectangle was cut
+        # from the pixel-fine outline the kept one simplifies (0.2 % of its perimeter), so within 1 %, not exactly
+        page.wait_for_function("([el, w]) => Math.abs(Number(el.getAttribute('width')) - w) <= 0.01 * w",
+                               arg=[rect.element_handle(), float(width_before)], timeout=30_000)
+
+    width_restored(first.locator("rect.scrap-rect"))
     page.reload()  # and it stays as undone
     expect(page.get_by_role("img", name=re.compile("4 scraps found"))).to_be_visible()
-    expect(overlay.locator("g[data-scrap]").first.locator("rect.scrap-rect")).to_have_attribute("width", width_before)
+    width_restored(overlay.locator("g[data-scrap]").first.locator("rect.scrap-rect"))
     page.set_viewport_size({"width": 390, "height": 844})
     expect(overlay).to_be_visible()
     assert page.evaluate("() => document.documentElement.scrollWidth") <= 390
