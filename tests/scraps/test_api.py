@@ -72,6 +72,10 @@ def test_correcting_a_photo_outline_recomputes_the_scrap(client, scrap_set):
     csv_scrap = next(s for s in edited.get_json()["scraps"] if not s["source"])
     resp = client.patch(f"/api/scraps/sets/{scrap_set}/scraps/{csv_scrap['id']}", json={"polygon": half})
     assert resp.status_code == 409 and "photo" in resp.get_json()["detail"]
+    # an edit that changes nothing — an empty body, a version alone, or no body at all — is refused and says what
+    for nothing in ({"json": {}}, {"json": {"version": 1}}, {}):
+        resp = client.patch(f"/api/scraps/sets/{scrap_set}/scraps/{sid}", **nothing)
+        assert resp.status_code == 422 and "polygon" in resp.get_json()["detail"] + str(resp.get_json()), nothing
 
 
 def test_bins_are_made_edited_and_checked(client, scrap_set):

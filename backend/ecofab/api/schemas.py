@@ -110,3 +110,17 @@ class FileSchema(Schema):
     sha256 = fields.String()
     owner = fields.String()
     created_at = fields.String()
+
+
+def json_body_one_of(schema: type, *alternatives: dict) -> dict:
+    """A JSON request body of ``schema`` that must also match one of ``alternatives``: the cross-field rule its
+    ``validates_schema`` enforces (which fields must come together, or that one must be given), stated in the
+    OpenAPI document too, so a body the document calls valid is one the API accepts (OpenAPI 3.0 has no
+    dependentRequired; anyOf says it). For ``@bp.doc(requestBody=…)``."""
+    body = {"allOf": [schema, {"anyOf": list(alternatives)}]}
+    return {"required": True, "content": {"application/json": {"schema": body}}}
+
+
+def any_present(*names: str) -> dict:
+    """The JSON Schema "at least one of ``names`` is given"."""
+    return {"anyOf": [{"required": [n]} for n in names]}

@@ -14,7 +14,7 @@ from ..api.accounts import require_admin
 from ..api.context import caller, request_uow, runtime
 from ..api.jobs import job_accepted
 from ..api.problems import documents_problems
-from ..api.schemas import JobSchema
+from ..api.schemas import JobSchema, any_present, json_body_one_of
 from ..api.tool_routes import make_tool_blueprint
 from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import ValidationFailed
@@ -55,18 +55,6 @@ _MULTIPART_DESIGN = {"required": True, "content": {"multipart/form-data": {"sche
 
 def _problems(*codes: int):
     return documents_problems(bp, *codes)
-
-
-def _json_body(schema: type, *alternatives: dict) -> dict:
-    """A JSON request body of ``schema`` that must also match one of ``alternatives``: the cross-field rule its
-    ``validates_schema`` enforces (which fields must come together), stated in the document too, so a body the
-    document calls valid is one the API accepts (OpenAPI 3.0 has no dependentRequired; anyOf says it)."""
-    body = {"allOf": [schema, {"anyOf": list(alternatives)}]}
-    return {"required": True, "content": {"application/json": {"schema": body}}}
-
-
-def _present(*names: str) -> dict:
-    return {"anyOf": [{"required": [n]} for n in names]}
 
 
 # --- designs ------------------------------------------------------------------------------------------
@@ -124,8 +112,8 @@ def delete_design(design_id):
 @bp.route("/designs/<string:design_id>", methods=["PATCH"])
 @bp.arguments(DesignEdit)
 # the size comes as width and height together (layers optional), or layers alone
-@bp.doc(requestBody=_json_body(DesignEdit, {"required": ["board_width_mm", "board_height_mm"]},
-                               {"required": ["layers"], "not": _present("board_width_mm", "board_height_mm")}))
+@bp.doc(requestBody=json_body_one_of(DesignEdit, {"required": ["board_width_mm", "board_height_mm"]},
+                                     {"required": ["layers"], "not": any_present("board_width_mm", "board_height_mm")}))
 @bp.response(200, DesignSchema)
 @_problems(404, 409, 422)
 def edit_design(body, design_id):
@@ -198,7 +186,7 @@ def get_comparison(cid):
 
 @bp.route("/comparisons/<string:cid>", methods=["PATCH"])
 @bp.arguments(ComparisonEdit)
-@bp.doc(requestBody=_json_body(ComparisonEdit, {"required": ["claim"]}, {"required": ["tolerance"]}))
+@bp.doc(requestBody=json_body_one_of(ComparisonEdit, {"required": ["claim"]}, {"required": ["tolerance"]}))
 @bp.response(200, ComparisonSchema)
 @_problems(404, 409, 422)
 def edit_comparison(body, cid):

@@ -15,7 +15,7 @@ from marshmallow import ValidationError
 from ..api.context import caller, request_uow, runtime
 from ..api.jobs import job_accepted
 from ..api.problems import documents_problems
-from ..api.schemas import JobSchema
+from ..api.schemas import JobSchema, any_present, json_body_one_of
 from ..api.tool_routes import make_tool_blueprint
 from ..api.uploads import KNOWN_TYPES, accepted_upload
 from ..errors import ValidationFailed
@@ -146,7 +146,8 @@ def _photo_form(form) -> Any:  # noqa: ANN001, ANN401
     try:
         body = PhotoUploadForm().load(raw)
     except ValidationError as exc:
-        raise ValidationFailed("the photo's calibration fields are not valid", errors=exc.messages) from None
+        raise ValidationFailed("the photo's calibration fields are not valid",
+                               errors=exc.normalized_messages()) from None
     if (body["corners"] is None) != (body["target_in"] is None):
         msg = "give corners and target_in together: four corners of a target of that width and height"
         raise ValidationFailed(msg, errors={"corners": [msg]})
@@ -223,6 +224,7 @@ def add_csv(set_id):
 
 @bp.route("/sets/<string:set_id>/scraps/<string:scrap_id>", methods=["PATCH"])
 @bp.arguments(ScrapEdit)
+@bp.doc(requestBody=json_body_one_of(ScrapEdit, any_present(*ScrapEdit.CHANGES)))
 @bp.response(200, SetSchema)
 @_problems(404, 409, 422)
 def edit_scrap(body, set_id, scrap_id):

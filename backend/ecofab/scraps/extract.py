@@ -532,7 +532,8 @@ def _refine_outline(photo: np.ndarray, contour_work: np.ndarray, scale: float, b
     # square kernels: an opening with a disc rounds a scrap's corners, and a rounded corner costs its inscribed
     # rectangle a pixel or two in one direction or the other
     small = np.ones((5, 5), np.uint8)
-    m = cv2.morphologyEx(cv2.morphologyEx(m, cv2.MORPH_CLOSE, small, iterations=2), cv2.MORPH_OPEN, small)
+    m = np.asarray(cv2.morphologyEx(cv2.morphologyEx(m, cv2.MORPH_CLOSE, small, iterations=2), cv2.MORPH_OPEN,
+                                    small), dtype=np.uint8)
     cs, _ = cv2.findContours(m, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     if not cs:
         return None

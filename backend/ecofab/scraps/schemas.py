@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from marshmallow import EXCLUDE, Schema, ValidationError, fields, post_load, validate
+from marshmallow import EXCLUDE, Schema, ValidationError, fields, post_load, validate, validates_schema
 
 from ..fields import StrictBoolean
 from . import commands
@@ -229,6 +229,9 @@ class OutlineCreate(Schema):
 
 
 class ScrapEdit(Schema):
+    #: what an edit may change: it names one at least (an edit of nothing — or no body at all — is a 422)
+    CHANGES = ("name", "directional", "polygon")
+
     name = fields.String(validate=validate.Length(min=1, max=200))
     directional = StrictBoolean()
     polygon = fields.List(fields.List(fields.Float(), validate=validate.Length(equal=2)),
@@ -236,6 +239,11 @@ class ScrapEdit(Schema):
                           metadata={"description": "corrected outline, [[x, y], …] in photo pixels"})
     version = fields.Integer(load_default=None, allow_none=True, validate=validate.Range(min=1),
                              metadata={"description": "the scrap's version it was made for: 409 if it changed since"})
+
+    @validates_schema
+    def _changes_something(self, data: dict[str, Any], **_: Any) -> None:
+        if not any(k in data for k in self.CHANGES):
+            raise ValidationError(f"give the scrap's new {', '.join(self.CHANGES[:-1])} or {self.CHANGES[-1]}")
 
     @post_load
     def command(self, data: dict[str, Any], **_: Any) -> commands.EditScrap:

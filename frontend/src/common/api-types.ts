@@ -6546,7 +6546,7 @@ export interface paths {
             };
             requestBody: {
                 content: {
-                    "application/json": components["schemas"]["ScrapEdit"];
+                    "application/json": components["schemas"]["ScrapEdit"] & (unknown | unknown | unknown);
                 };
             };
             responses: {
