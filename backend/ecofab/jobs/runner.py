@@ -259,15 +259,36 @@ def _run_attempt(rt: Runtime, a: _Attempt, kind: Any) -> str | None:
 
 # -- the job in a child process, supervised --------------------------------------------------------------------
 
+#: held by a worker's heartbeat thread while it uses the database, and by the supervisor while it forks a job's
+#: process: a fork while the other thread is inside SQLite (its process-wide mutexes) or the connection pool copies
+#: a held lock into the child, which then waits on it for ever (seen under load in CI: a job's process that never
+#: wrote its first progress and ran out its 330 s)
+FORK_LOCK = threading.Lock()
+
+
+def _libc() -> Any:
+    """libc, opened once in the worker (before any fork): a dlopen in a forked child could wait on the loader's lock
+    that another thread of the parent held at the fork."""
+    global _LIBC
+    if _LIBC is None:
+        import ctypes
+
+        try:
+            _LIBC = ctypes.CDLL("libc.so.6", use_errno=True)
+        except OSError:  # not Linux
+            _LIBC = False
+    return _LIBC
+
+
+_LIBC: Any = None
+
+
 def _die_with_supervisor(supervisor_pid: int) -> None:
     """The job's process is killed when its supervisor ends, however it ends (even SIGKILL): no orphan attempt keeps
     computing, or writing, after the worker that answered for it is gone."""
-    import ctypes
-
-    try:
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
-    except OSError:  # not Linux: the reaper's fence still refuses what an orphan writes
-        pass
+    libc = _libc()
+    if libc:  # not Linux: the reaper's fence still refuses what an orphan writes
+        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
     if os.getppid() != supervisor_pid:  # the supervisor died before the line above took effect
         os._exit(1)
 
@@ -309,9 +330,11 @@ def _supervise(rt: Runtime, a: _Attempt, kind: Any) -> None:
     """Run attempt ``a`` in a forked child and watch it until it ends; stop it on cancel, past the hard limit, or
     once the attempt was handed on; record what the child could not."""
     parent = os.getpid()
+    _libc()
     try:
         note_r, note_w = os.pipe()
-        pid = os.fork()
+        with FORK_LOCK:
+            pid = os.fork()
     except OSError as exc:  # out of processes or memory: not the job's fault; another worker may have room
         log.error("job %s: could not start its process (%s)", a.job_id, exc)
         _retry(rt, a, f"its process could not be started ({exc})")

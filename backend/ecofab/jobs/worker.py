@@ -21,6 +21,7 @@ from ..store.job_repository import JobRepository, WorkerRepository
 from ..store.models import WorkerRecord, utcnow
 from ..store.owner import SYSTEM
 from .reaper import reap_stale_jobs, requeue_lost_jobs, sweep_storage
+from .runner import FORK_LOCK
 
 if TYPE_CHECKING:
     from ..config import Settings
@@ -74,7 +75,8 @@ class _Heartbeat(threading.Thread):
         interval = self.rt.settings.heartbeat_interval_s
         while not self.stopped.wait(interval):
             try:
-                self.beat()
+                with FORK_LOCK:  # no job's process is forked while this thread is in the database
+                    self.beat()
             except Exception:  # a database hiccup must not kill the heartbeat for good
                 self.healthy_since = None
                 log.exception("heartbeat failed; trying again in %.1f s", interval)
