@@ -17,6 +17,7 @@ import numpy as np
 
 from .fabhal import AssemblyProgram
 from .kinematics import Kinematics
+from .tolerances import ENV_SIDE_EPS_MM, HORIZONTAL_EPS_MM
 
 __all__ = ["BuildSheet", "FixNote", "PartLine", "Position", "Step", "View", "build_sheet", "choose_view",
            "connection_point", "has_answer", "part_labels", "verdict_words"]
@@ -261,7 +262,7 @@ def choose_view(k: Kinematics, poses: dict[str, np.ndarray]) -> View:
     env = [pid for pid, n in k.nodes.items() if n.fixed]
     pts = _world_points(k, poses, fixture or env)
     horizontal = pts[:, :2] - pts[:, :2].mean(axis=0)
-    if len(pts) > 1 and np.abs(horizontal).max() > 1e-9:
+    if len(pts) > 1 and np.abs(horizontal).max() > HORIZONTAL_EPS_MM:
         _, vecs = np.linalg.eigh(horizontal.T @ horizontal)
         look = vecs[:, 0]  # the thinnest horizontal direction (smallest eigenvalue)
     else:
@@ -270,7 +271,7 @@ def choose_view(k: Kinematics, poses: dict[str, np.ndarray]) -> View:
         env_pts = _world_points(k, poses, env)
         # the environment's primitives (where the fixture hangs from, a wall) lie beyond the fixture
         offset = (env_pts[:, :2].mean(axis=0) - pts[:, :2].mean(axis=0)) @ look
-        if offset < -1e-6:
+        if offset < -ENV_SIDE_EPS_MM:
             look = -look
     elif look[1] < 0:
         look = -look

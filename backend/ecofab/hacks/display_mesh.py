@@ -20,6 +20,10 @@ import numpy as np
 import trimesh
 
 from .primitives import Primitive
+from .tolerances import ARC_FULL_CIRCLE_EPS_DEG, MIN_CYLINDER_MM, NONZERO_DIVISOR
+
+#: glTF is in metres, the library in millimetres
+M_PER_MM = 1e-3
 
 __all__ = ["ObjectMeshError", "display_mesh", "has_shipped_mesh", "mass_properties", "mesh_arrays", "part_mesh",
            "primitive_mesh", "scene_glb", "shipped_mesh", "simplified_object_mesh"]
@@ -124,12 +128,12 @@ def _swept_arc(radius: float, wire: float, start_deg: float, end_deg: float) -> 
     A full turn is a closed torus; a partial arc gets flat end caps, so every mesh is watertight (its volume is
     the wire's).
     """
-    full = abs(end_deg - start_deg) >= 360 - 1e-9
+    full = abs(end_deg - start_deg) >= 360 - ARC_FULL_CIRCLE_EPS_DEG
     n = max(4, int(math.ceil(_ALONG * abs(end_deg - start_deg) / 360)))
     th = np.radians(np.linspace(start_deg, end_deg, n, endpoint=not full))
     ph = np.linspace(0, 2 * np.pi, _AROUND, endpoint=False)
     centre = np.stack([np.zeros_like(th), -radius * np.sin(th), -radius * np.cos(th)], axis=1)
-    outward = centre / max(radius, 1e-9)
+    outward = centre / max(radius, NONZERO_DIVISOR)
     x_axis = np.array([1.0, 0.0, 0.0])
     ring = (np.cos(ph)[None, :, None] * outward[:, None, :] + np.sin(ph)[None, :, None] * x_axis)
     verts = (centre[:, None, :] + wire * ring).reshape(-1, 3)
@@ -159,7 +163,8 @@ def primitive_mesh(prim: Primitive) -> trimesh.Trimesh:
     """The primitive's display mesh in its own (base) frame, mm."""
     s, t = prim.shape, prim.type
     if t == "Rod":
-        return trimesh.creation.cylinder(radius=s["radius"], height=max(s["length"], 1e-3), sections=_AROUND * 2)
+        return trimesh.creation.cylinder(radius=s["radius"], height=max(s["length"], MIN_CYLINDER_MM),
+                                         sections=_AROUND * 2)
     if t == "Hook":
         lo, hi = prim.ranges or (0.0, s["arc_angle"])
         return _swept_arc(s["arc_radius"], s["thickness"], lo, max(hi, lo + 1.0))
@@ -212,7 +217,8 @@ def scene_glb(placed: list[tuple[str, trimesh.Trimesh, np.ndarray]]) -> bytes:
     """A binary glTF of meshes at world poses (name, mesh in its own frame, 4×4 pose); glTF is in metres with
     y up, so the scene is scaled from mm and turned from our z-up frames."""
     scene = trimesh.Scene()
-    to_gltf = np.diag([1e-3, 1e-3, 1e-3, 1.0]) @ trimesh.transformations.rotation_matrix(-np.pi / 2, [1, 0, 0])
+    to_gltf = np.diag([M_PER_MM, M_PER_MM, M_PER_MM, 1.0]) @ trimesh.transformations.rotation_matrix(-np.pi / 2,
+                                                                                                     [1, 0, 0])
     for name, mesh, pose in placed:
         scene.add_geometry(mesh, node_name=name, geom_name=name, transform=to_gltf @ pose)
     return scene.export(file_type="glb")

@@ -15,10 +15,9 @@ from __future__ import annotations
 import numpy as np
 
 from .kinematics import Kinematics
+from .tolerances import REACH_SLACK_MM
 
 __all__ = ["quick_reject", "target_out_of_reach"]
-
-SLACK_MM = 1e-3
 
 
 def _tree_path(k: Kinematics, part: str) -> list[tuple[str, str | None, str | None]]:
@@ -103,7 +102,7 @@ def quick_reject(k: Kinematics) -> list[str]:
         for part, prims in uses.items():
             a, b = (prims + prims)[:2]
             lo, hi = _span(k, part, a, b)
-            sides.append((part, lo - SLACK_MM, hi + SLACK_MM))
+            sides.append((part, lo - REACH_SLACK_MM, hi + REACH_SLACK_MM))
         n = len(sides)
         if n < 2:
             continue
@@ -167,7 +166,7 @@ def _through_ground(k: Kinematics, e: object, pa: list[tuple[str, str | None, st
     nearest = min(float(np.linalg.norm(a - b)) for a in _fixed_points(k, r1, p1) for b in _fixed_points(k, r2, p2))
     extent = _extent(k, r1, p1) + _extent(k, r2, p2)
     need = nearest - extent
-    if need <= reach + SLACK_MM:
+    if need <= reach + REACH_SLACK_MM:
         return []
     return [f"line {e.line}: connect({e.first[0]}.{e.first[1]}, {e.second[0]}.{e.second[1]}) cannot close: "  # type: ignore[attr-defined]
             f"{r1}.{p1} and {r2}.{p2} are at least {need:.0f} mm apart and the parts between them reach at most "

@@ -17,6 +17,7 @@ from PIL import Image, ImageDraw, ImageFont
 
 from .build_sheet import BuildSheet
 from .kinematics import Kinematics
+from .tolerances import DEGENERATE_DET, DEGENERATE_NORMAL_MM2, FLAT_EDGE_PX
 
 __all__ = ["PICTURE_SIZE", "render_step_pictures"]
 
@@ -115,7 +116,7 @@ def _fragments(px: np.ndarray, depth: np.ndarray, w: int, h: int) -> tuple[np.nd
     e1x, e1y, e1z = xs[:, 1] - xs[:, 0], ys[:, 1] - ys[:, 0], depth[:, 1] - depth[:, 0]
     e2x, e2y, e2z = xs[:, 2] - xs[:, 0], ys[:, 2] - ys[:, 0], depth[:, 2] - depth[:, 0]
     det = e1x * e2y - e1y * e2x
-    det = np.where(np.abs(det) < 1e-12, 1e-12, det)
+    det = np.where(np.abs(det) < DEGENERATE_DET, DEGENERATE_DET, det)
     gx = (e1z * e2y - e2z * e1y) / det
     gy = (e2z * e1x - e1z * e2x) / det
     y_min, y_max = ys.min(1), ys.max(1)
@@ -135,7 +136,7 @@ def _fragments(px: np.ndarray, depth: np.ndarray, w: int, h: int) -> tuple[np.nd
     for i, j in ((0, 1), (1, 2), (2, 0)):
         ya, yb, xa, xb = ys[tri, i], ys[tri, j], xs[tri, i], xs[tri, j]
         crosses = (yc >= np.minimum(ya, yb)) & (yc <= np.maximum(ya, yb))
-        flat = np.abs(yb - ya) < 1e-12
+        flat = np.abs(yb - ya) < FLAT_EDGE_PX
         x_at = np.where(flat, xa, xa + (yc - ya) * (xb - xa) / np.where(flat, 1.0, yb - ya))
         x_left = np.where(crosses, np.minimum(x_left, np.where(flat, np.minimum(xa, xb), x_at)), x_left)
         x_right = np.where(crosses, np.maximum(x_right, np.where(flat, np.maximum(xa, xb), x_at)), x_right)
@@ -191,7 +192,7 @@ def render_step_pictures(sheet: BuildSheet, k: Kinematics, poses: dict[str, np.n
         t = (world @ axes.T)[f]
         n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
         norm = np.linalg.norm(n, axis=1)
-        keep = norm > 1e-12
+        keep = norm > DEGENERATE_NORMAL_MM2
         tris[pid] = t[keep]
         # flat shading by |n·l|: the meshes' windings are not all consistent, so both faces are lit alike
         shade[pid] = 0.45 + 0.55 * np.abs((n[keep] / norm[keep, None]) @ light)

@@ -12,6 +12,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from .tolerances import GIMBAL_LOCK_EPS
+
 __all__ = ["DEG", "Chain", "euler_xyz", "frame", "matrix_to_euler_xyz", "rot_x", "rot_y", "rot_z", "translation"]
 
 DEG = math.pi / 180.0
@@ -73,7 +75,7 @@ def matrix_to_euler_xyz(m: np.ndarray) -> tuple[float, float, float]:
     (b in [-90, 90])."""
     r = m[:3, :3]
     b = math.degrees(math.asin(max(-1.0, min(1.0, -r[2, 0]))))
-    if abs(r[2, 0]) < 1 - 1e-9:
+    if abs(r[2, 0]) < 1 - GIMBAL_LOCK_EPS:
         a = math.degrees(math.atan2(r[2, 1], r[2, 2]))
         c = math.degrees(math.atan2(r[1, 0], r[0, 0]))
     else:  # gimbal lock: put everything in c

@@ -18,6 +18,7 @@ from functools import lru_cache
 from typing import Any
 
 from .inventory import LciPart, nonics_cf
+from .tolerances import AREA_EPS_MM2
 
 __all__ = ["HEURISTICS", "MAX_TOLERANCE", "TOLERANCE", "Cancelled", "Conflict", "Edge", "Pool", "cancel_identical",
            "heuristic_edges", "heuristic_pools", "part_stem", "passive_match", "passives_dominate"]
@@ -322,7 +323,7 @@ def passives_dominate(x: dict[str, int], y: dict[str, int]) -> bool:
         supply = [[a, n] for a, n in have]
         for a_need, n_need in need:
             while n_need:
-                big = next((s for s in supply if s[1] > 0 and s[0] >= a_need - 1e-9), None)  # type: ignore[operator]
+                big = next((s for s in supply if s[1] > 0 and s[0] >= a_need - AREA_EPS_MM2), None)  # type: ignore[operator]
                 if big is None:
                     return False
                 take = min(big[1], n_need)
@@ -368,7 +369,7 @@ def passive_match(x: LciPart, y: LciPart) -> tuple[int, dict[str, int], dict[str
         for s in supply:
             if not n:
                 break
-            if s[0] != kind or s[3] <= 0 or s[1] < area - 1e-9:
+            if s[0] != kind or s[3] <= 0 or s[1] < area - AREA_EPS_MM2:
                 continue
             if x.unit_cf.get(s[2], (0.0, 0.0, 0.0))[0] > hi:
                 continue  # paying for it in the footprint sum costs less than spending this piece on it

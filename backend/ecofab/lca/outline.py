@@ -11,6 +11,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from .tolerances import COLLINEAR_EPS_MM2, STRAIGHT_ARC_RAD
+
 __all__ = ["arc_from_center", "arc_through", "arc_with_angle", "chain_loops", "circle", "loops_area",
            "point_in_polygon", "polygon_area"]
 
@@ -36,7 +38,7 @@ def _arc(cx: float, cy: float, r: float, a0: float, sweep: float) -> list[Point]
 def arc_with_angle(p1: Point, p2: Point, curve_deg: float) -> list[Point]:
     """EAGLE's arc: from ``p1`` to ``p2`` turning ``curve_deg`` counter-clockwise (negative: clockwise)."""
     theta = math.radians(curve_deg)
-    if abs(theta) < 1e-9:
+    if abs(theta) < STRAIGHT_ARC_RAD:
         return [p1, p2]
     (x1, y1), (x2, y2) = p1, p2
     chord = math.hypot(x2 - x1, y2 - y1)
@@ -64,7 +66,7 @@ def arc_through(start: Point, mid: Point, end: Point) -> list[Point]:
     """KiCad 6+'s arc: the circle through three points, from ``start`` via ``mid`` to ``end``."""
     (ax, ay), (bx, by), (cx_, cy_) = start, mid, end
     d = 2 * (ax * (by - cy_) + bx * (cy_ - ay) + cx_ * (ay - by))
-    if abs(d) < 1e-12:
+    if abs(d) < COLLINEAR_EPS_MM2:
         return [start, end]
     ux = ((ax * ax + ay * ay) * (by - cy_) + (bx * bx + by * by) * (cy_ - ay) + (cx_ * cx_ + cy_ * cy_) * (ay - by)) / d
     uy = ((ax * ax + ay * ay) * (cx_ - bx) + (bx * bx + by * by) * (ax - cx_) + (cx_ * cx_ + cy_ * cy_) * (bx - ax)) / d

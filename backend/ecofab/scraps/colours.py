@@ -14,6 +14,8 @@ import numpy as np
 from scipy.cluster.hierarchy import fcluster, linkage
 from scipy.spatial.distance import squareform
 
+from .tolerances import KMEANS_EPS
+
 with warnings.catch_warnings():  # colour warns at import when matplotlib is absent; harmless
     warnings.simplefilter("ignore")
     import colour
@@ -49,7 +51,7 @@ def dominant_colour(pixels: np.ndarray, k: int = 3, seed: int = 0) -> np.ndarray
     if k <= 1:
         return px.mean(axis=0).astype(np.float64)
     cv2.setRNGSeed(seed)
-    criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 50, 1e-4)
+    criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 50, KMEANS_EPS)
     _, labels, centres = cv2.kmeans(px, k, None, criteria, 3, cv2.KMEANS_PP_CENTERS)
     largest = np.bincount(labels.ravel(), minlength=k).argmax()
     return centres[largest].astype(np.float64)

@@ -31,8 +31,6 @@ MAX_TARGET_IN = 200.0
 MAX_BINS = 50
 #: a cut-off piece is kept as a new scrap when both of its sides are at least this long
 MIN_LEFTOVER_IN = 1.0
-#: lengths are compared at this resolution, so float noise never decides feasibility
-LENGTH_EPS_IN = 1e-6
 #: defaults of one option request (the REST schema, the job, the CLI and the session read these; the page asks
 #: for fewer with a shorter budget on purpose, so its list is complete within a second)
 DEFAULT_MAX_OPTIONS = 50

@@ -21,6 +21,7 @@ from PIL import Image
 
 from .colours import dominant_colour
 from .constants import CALIBRATION_SQUARE_IN
+from .tolerances import ARANGE_END_SLACK, NONZERO_DIVISOR
 
 __all__ = ["Calibration", "ExtractedScrap", "ExtractionError", "PhotoExtraction", "extract_photo",
            "largest_inscribed_rectangle", "scrap_from_polygon"]
@@ -251,7 +252,7 @@ def _contrast(work: np.ndarray, photo: np.ndarray | None = None) -> Contrast:
     dist = cv2.GaussianBlur(score, (5, 5), 0)
     border = _border(dist, band)
     spread = float(np.percentile(border, 99))
-    top = max(float(colour.max()), 1e-6)
+    top = max(float(colour.max()), NONZERO_DIVISOR)
     colour8 = np.clip(colour * (255.0 / top), 0, 255).astype(np.uint8)
     t_otsu, strong = cv2.threshold(colour8, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
     return Contrast(dist, _clean(strong), t_otsu * top / 255.0,
@@ -365,7 +366,7 @@ def _find_square(contours: Sequence[np.ndarray], work: np.ndarray) -> int | None
         if not (cx < w / 2 and cy < h / 2) or min(rw, rh) < 6:
             continue
         aspect = min(rw, rh) / max(rw, rh)
-        fill = cv2.contourArea(c) / max(rw * rh, 1e-6)
+        fill = cv2.contourArea(c) / max(rw * rh, NONZERO_DIVISOR)
         if aspect < 0.75 or fill < 0.85 or rw * rh > 0.12 * w * h:
             continue
         m = np.zeros((h, w), np.uint8)
@@ -427,7 +428,7 @@ def _refine_quad(gray: np.ndarray, quad: np.ndarray, rounds: int = 3) -> np.ndar
                 n = -n  # outwards
             r = max(3.0, 0.15 * length)
             ts = np.linspace(0.15, 0.85, 32)
-            ss = np.arange(-r, r + 1e-9, 0.25)
+            ss = np.arange(-r, r + ARANGE_END_SLACK, 0.25)
             pts = p + ts[:, None, None] * d + ss[None, :, None] * n
             prof = cv2.remap(g, pts[..., 0].astype(np.float32), pts[..., 1].astype(np.float32), cv2.INTER_LINEAR,
                              borderMode=cv2.BORDER_REPLICATE).astype(np.float64)

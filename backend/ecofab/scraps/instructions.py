@@ -25,6 +25,7 @@ from .model import Scrap
 from .printed import PrintedStrip, printed_plan
 from .render import hex_colour, patchwork_png
 from .session import PackingSession, PackingState, PlacedStrip
+from .tolerances import LENGTH_EPS_IN, NONZERO_DIVISOR
 from .units import grid_words, length, print_grid_in, seam_length
 
 __all__ = ["instruction_steps", "instructions_pdf", "piece_label"]
@@ -107,7 +108,7 @@ def _strip_diagram(strip: PlacedStrip, printed: PrintedStrip, known: dict[str, S
     (the part below is kept), and the dashed end line where the overhang comes off."""
     total = sum(p.along_in for p in strip.pieces)
     tallest = max(p.across_in for p in strip.pieces)
-    k = min(max_width / max(total, 1e-6), 1.6 * inch / max(tallest, 1e-6))
+    k = min(max_width / max(total, NONZERO_DIVISOR), 1.6 * inch / max(tallest, NONZERO_DIVISOR))
     base = 14.0  # room under the pieces for the caption, descenders included
     d = Drawing(total * k + 4, tallest * k + base + 4)
     x = 2.0
@@ -125,7 +126,7 @@ def _strip_diagram(strip: PlacedStrip, printed: PrintedStrip, known: dict[str, S
     cut = base + printed.cut_width_in * k
     d.add(Line(2, cut, x, cut, strokeColor=colors.red, strokeDashArray=[4, 3], strokeWidth=1.2))
     overhang = _overhang_in(strip, printed, sa)
-    if overhang > 1e-6:
+    if overhang > LENGTH_EPS_IN:
         end = x - overhang * k
         d.add(Line(end, base, end, cut, strokeColor=colors.red, strokeDashArray=[4, 3], strokeWidth=1.2))
     tail = "; cut off the end beyond the upright dashed line" if overhang >= 1 / 16 else ""
@@ -239,8 +240,8 @@ def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
     known = _known_scraps(session)
     final = session.state
     # the final patchwork is the largest picture: every step's is drawn at the scale that prints it at PRINT_DPI
-    px_per_in = min(PICTURE_MAX_PX_PER_IN, PRINT_DPI * min(PICTURE_W_IN / max(final.width_in, 1e-6),
-                                                            PICTURE_H_IN / max(final.height_in, 1e-6)))
+    px_per_in = min(PICTURE_MAX_PX_PER_IN, PRINT_DPI * min(PICTURE_W_IN / max(final.width_in, NONZERO_DIVISOR),
+                                                            PICTURE_H_IN / max(final.height_in, NONZERO_DIVISOR)))
     image_for = _shrunk_photos(image_for, px_per_in)  # the swatches of the supplies table read these too
     story = [Paragraph(title, styles["Title"])]
     for k, line in enumerate(data["summary"]):

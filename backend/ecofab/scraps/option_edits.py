@@ -14,9 +14,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from .constants import LENGTH_EPS_IN, MIN_LEFTOVER_IN
+from .constants import MIN_LEFTOVER_IN
 from .model import Piece, Scrap, StripOption
 from .strip_options import option_waste
+from .tolerances import AREA_TIE_IN2, LENGTH_EPS_IN
 from .units import fine_in, fraction_in
 
 __all__ = ["OptionEditError", "StripRules", "evaluate_strip", "reorder_option", "swap_candidates", "turn_piece"]
@@ -127,7 +128,7 @@ def swap_candidates(option: StripOption, scrap_id: str, available: Sequence[Scra
                     continue
                 if candidate.length_in > rules.target_in + rules.threshold_in + LENGTH_EPS_IN:
                     break  # the generator's length cap (THRESH), so a swap never offers a strip it would not
-                if best is None or candidate.wasted_in2 < best.wasted_in2 - 1e-9:
+                if best is None or candidate.wasted_in2 < best.wasted_in2 - AREA_TIE_IN2:
                     best = candidate
                 break
         if best is not None:

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 from .blocks import RAIL_FENCE_STRIPS, next_side
 from .session import PackingSession
+from .tolerances import ON_GRID_EPS
 from .units import print_grid_in
 
 __all__ = ["PRINT_GRID_IN", "PrintedPlan", "PrintedStrip", "on_grid", "printed_plan"]
@@ -25,7 +26,7 @@ PRINT_GRID_IN = 0.125
 
 def on_grid(value_in: float, grid_in: float = PRINT_GRID_IN) -> float:
     """``value_in`` down to a multiple of ``grid_in`` (a cut the ruler measures, never wider than the fabric)."""
-    return math.floor(value_in / grid_in + 1e-6) * grid_in
+    return math.floor(value_in / grid_in + ON_GRID_EPS) * grid_in
 
 
 _on_grid = on_grid

@@ -27,7 +27,6 @@ from .constants import (
     DEFAULT_START_LENGTH_IN,
     DEFAULT_TIME_BUDGET_S,
     DEFAULT_UNITS,
-    LENGTH_EPS_IN,
     LENGTH_THRESHOLD_IN,
     MAX_SEAM_ALLOWANCE_IN,
     MAX_START_LENGTH_IN,
@@ -40,6 +39,7 @@ from .constants import (
 from .model import Piece, PlacedPiece, Scrap, StripOption
 from .option_edits import OptionEditError, StripRules, evaluate_strip
 from .strip_options import OptionRequest, OptionResult, option_waste, strip_options
+from .tolerances import LENGTH_EPS_IN, SIZE_MATCH_IN
 from .units import UNITS, fine_in
 
 __all__ = ["PackingError", "PackingSession", "PackingState", "PlacedStrip", "SessionSettings"]
@@ -249,9 +249,9 @@ class PackingSession:
             src = inv[p.scrap_id]
             # a directional print may be turned by hand (the generator never turns one)
             expect = (src.height_in, src.width_in) if p.rotated else (src.width_in, src.height_in)
-            if abs(p.along_in - expect[0]) > 1e-4 or abs(p.across_in - expect[1]) > 1e-4:
+            if abs(p.along_in - expect[0]) > SIZE_MATCH_IN or abs(p.across_in - expect[1]) > SIZE_MATCH_IN:
                 raise PackingError(f"piece {p.scrap_id} does not match its scrap's size; request new options")
-        if abs(option.target_in - side.target_in) > 1e-4:
+        if abs(option.target_in - side.target_in) > SIZE_MATCH_IN:
             raise PackingError(f"this option was made for a {fine_in(option.target_in, side.target_in)} side, "
                                f"but the next side is {fine_in(side.target_in, option.target_in)}; request new options")
         pieces = _reorder(option.pieces, order)

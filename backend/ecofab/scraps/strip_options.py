@@ -32,13 +32,13 @@ from .. import mip
 from .constants import (
     DEFAULT_MAX_OPTIONS,
     DEFAULT_TIME_BUDGET_S,
-    LENGTH_EPS_IN,
     LENGTH_THRESHOLD_IN,
     MAX_THRESHOLD_IN,
     MIN_LEFTOVER_IN,
     SEAM_ALLOWANCE_IN,
 )
 from .model import Piece, Scrap, StripOption
+from .tolerances import BOUND_SLACK_IN2, LENGTH_EPS_IN, LENGTH_TIE_IN, ON_GRID_EPS
 from .units import fine_in, fraction_in
 
 # PuLP 3.3 announces its 4.0 API on every variable; the pinned 3.3 API is what this module uses
@@ -350,7 +350,7 @@ class _Branches:
         self.by_name = {e.name: e for e in edges}
         self.index = {e.name: j for j, e in enumerate(edges)}
         k = _DP_UNITS_PER_IN
-        off_grid = any(abs(e.length * k - round(e.length * k)) > 1e-6 for e in edges)
+        off_grid = any(abs(e.length * k - round(e.length * k)) > ON_GRID_EPS for e in edges)
         shortest = min(e.length for e in edges)
         # the most rounding error a strip can carry, in DP units (0 on grid data: the DP is exact)
         self.slack = math.ceil(0.5 * ((req.target_in + req.threshold_in) / shortest + 1)) if off_grid else 0
@@ -411,8 +411,8 @@ class _Branches:
         offset = sum(e.length * (e.thickness - tau) for e in forced)
         need = self.req.target_in - self.edges[i].length - sum(e.length for e in forced)
         k, slack = _DP_UNITS_PER_IN, self.slack
-        lo = math.floor(need * k + 1e-6) - slack
-        hi = math.ceil((need + self.req.threshold_in) * k - 1e-6) + slack
+        lo = math.floor(need * k + ON_GRID_EPS) - slack
+        hi = math.ceil((need + self.req.threshold_in) * k - ON_GRID_EPS) + slack
         strip = [self.edges[i], *forced]
         if lo <= 0 and not part.one_more:  # already long enough: adding pieces only lengthens the overhang
             return (offset + tau * max(0.0, -need - slack / k), strip) if hi >= 0 else (math.inf, None)
@@ -449,7 +449,7 @@ class _Branches:
             # more than it alone can be in that optimum: leaving those out makes most solves a few milliseconds
             tau = self.edges[part.branch].thickness
             base = sum(e.length * (e.thickness - tau) for e in forced)
-            free = [e for e in free if base + e.length * (e.thickness - tau) <= bound + 1e-7]
+            free = [e for e in free if base + e.length * (e.thickness - tau) <= bound + BOUND_SLACK_IN2]
         return _sub_model(part.branch, self.edges, self.req, forced=forced, free=free, one_more=part.one_more)
 
 
@@ -492,13 +492,13 @@ def near_misses(edges: Sequence[Edge], target_in: float, threshold_in: float,
             for lengths in itertools.product(*(sorted(set(by_scrap[i])) for i in combo)):
                 total = sum(lengths)
                 if total < target_in - LENGTH_EPS_IN:
-                    if best_short is None or total > best_short[0] + 1e-9:
+                    if best_short is None or total > best_short[0] + LENGTH_TIE_IN:
                         best_short = (total, combo)
                 elif total > top:
                     # a piece that could be dropped with the strip still past the side is never sewn
                     if total - min(lengths) >= target_in - LENGTH_EPS_IN:
                         continue
-                    if best_over is None or total < best_over[0] - 1e-9:
+                    if best_over is None or total < best_over[0] - LENGTH_TIE_IN:
                         best_over = (total, combo)
     name = (names or {}).get
     short = NearMiss(best_short[1], round(best_short[0], 6), round(target_in - best_short[0], 6)) if best_short \
@@ -506,7 +506,7 @@ def near_misses(edges: Sequence[Edge], target_in: float, threshold_in: float,
     over = NearMiss(best_over[1], round(best_over[0], 6), round(best_over[0] - target_in, 6)) if best_over else None
     suggested = None
     if over is not None:
-        eighths = math.ceil(over.by_in * 8 - 1e-6) / 8
+        eighths = math.ceil(over.by_in * 8 - ON_GRID_EPS) / 8
         suggested = eighths if eighths <= MAX_THRESHOLD_IN else None
 
     def said(m: NearMiss) -> str:
@@ -517,7 +517,7 @@ def near_misses(edges: Sequence[Edge], target_in: float, threshold_in: float,
     if short is not None:
         near.append(f"{said(short)} is {fine_in(short.by_in, 0)} short")
     if over is not None:  # rounded up to the 1/8 inch, as the trim allowance it needs
-        near.append(f"{said(over)} is {fraction_in(math.ceil(over.by_in * 8 - 1e-6) / 8)} over")
+        near.append(f"{said(over)} is {fraction_in(math.ceil(over.by_in * 8 - ON_GRID_EPS) / 8)} over")
     message = parts[0] + (": the nearest, " + "; ".join(near) if near else "") + "."
     if suggested is not None:
         message += f" A trim allowance of {fraction_in(suggested)} gives a strip."

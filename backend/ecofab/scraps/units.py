@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from typing import Literal
 
+from .tolerances import LENGTH_TIE_IN, ON_GRID_EPS
+
 __all__ = ["CM_PER_IN", "UNITS", "Units", "default_seam_allowance_in", "fine_in", "fraction_in", "grid_words",
            "length", "print_grid_in", "seam_length"]
 
@@ -33,7 +35,7 @@ def fine_in(value: float, than: float) -> str:
     """``value`` to the 1/8 inch, or to the 1/16 where the 1/8 would make it read the same as ``than`` — so that
     "reach 9 1/16", short of the 9 1/8" side" never reads as "reach 9 1/8", short of the 9 1/8" side"."""
     text = fraction_in(value)
-    return fraction_in(value, 16) if text == fraction_in(than) and abs(value - than) > 1e-9 else text
+    return fraction_in(value, 16) if text == fraction_in(than) and abs(value - than) > LENGTH_TIE_IN else text
 
 
 def print_grid_in(units: str) -> float:
@@ -53,7 +55,8 @@ def seam_length(value_in: float, units: str) -> str:
     """A seam allowance: ``1/4"``, or in centimetres to the millimetre and a half (``0.75 cm``): it is set on the
     machine's foot or throat plate, not cut along a ruler line."""
     if units == "in":
-        return fraction_in(value_in, 16) if abs(value_in * 8 - round(value_in * 8)) > 1e-6 else fraction_in(value_in)
+        on_eighths = abs(value_in * 8 - round(value_in * 8)) <= ON_GRID_EPS
+        return fraction_in(value_in) if on_eighths else fraction_in(value_in, 16)
     return f"{round(value_in * CM_PER_IN * 20) / 20:g} cm"
 
 
