@@ -18,7 +18,7 @@ export const TOOLS: readonly ToolInfo[] = [
     id: 'knit',
     name: 'Knit templates',
     tagline: 'From a 3D shape to a knittable pattern.',
-    description: 'Load a mesh, place knitting composition rules, and get the stitch-patch layout a pattern is made from (knitout and hand instructions next).',
+    description: 'Load a mesh, place knitting composition rules and get the stitch-patch layout, then label it and download a hand pattern (PDF) and knitout programs checked on a virtual knitting machine.',
   },
   {
     id: 'hacks',
