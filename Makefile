@@ -13,7 +13,7 @@ COMPOSE_STAMP := .venv-compose/.installed
 DIST := frontend/dist/index.html
 FRONTEND_SOURCES := $(shell find frontend/src -type f 2>/dev/null) frontend/index.html \
 	$(foreach t,lca knit hacks scraps,frontend/$(t)/index.html) \
-	frontend/vite.config.ts frontend/tsconfig.json
+	frontend/vite.config.ts frontend/tsconfig.json $(wildcard frontend/tools/api-docs/*)
 CHROMIUM ?= /usr/bin/chromium
 HOST ?= 127.0.0.1
 PORT ?= 8000

@@ -78,12 +78,13 @@ def test_every_answer_says_nosniff_no_framing_and_its_policy(client):
     assert "sandbox" in api.headers["Content-Security-Policy"]
 
 
-def test_the_api_docs_page_runs_only_its_own_inline_script(client):
+def test_the_api_docs_page_runs_only_scripts_of_its_own_origin(client):
     resp = client.get("/api/docs")
     assert resp.status_code == 200
-    scripts = re.findall(rb"<script(?![^>]*src=)[^>]*>(.*?)</script>", resp.data, re.S)
-    hashes = re.findall(r"'sha256-[^']+'", resp.headers["Content-Security-Policy"])
-    assert scripts and len(hashes) == len(scripts)
+    assert not re.findall(rb"<script(?![^>]*src=)[^>]*>(.*?)</script>", resp.data, re.S)  # no inline script
+    assert all(src.startswith(b"/") for src in re.findall(rb'<script[^>]*src="([^"]+)"', resp.data))
+    script_src = re.search(r"script-src ([^;]*)", resp.headers["Content-Security-Policy"]).group(1)
+    assert "'unsafe-inline'" not in script_src and "http" not in script_src
 
 
 @pytest.mark.parametrize("name, data, inline", [

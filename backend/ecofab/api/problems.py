@@ -13,6 +13,7 @@ from flask_smorest import Api
 from werkzeug.exceptions import HTTPException, InternalServerError
 
 from ..errors import ApiError
+from .error_pages import not_found_page, wants_page
 from .schemas import ProblemSchema
 
 __all__ = ["PROBLEM_JSON", "EcofabApi", "documents_problems", "problem_response"]
@@ -71,6 +72,8 @@ class EcofabApi(Api):
 
     def handle_http_exception(self, error: HTTPException) -> Response:
         status = error.code or 500
+        if wants_page(status):
+            return not_found_page()
         body: dict[str, Any] = {"type": "about:blank", "title": error.name, "status": status,
                                 "detail": error.description or _HINTS.get(status, ""),
                                 "code": error.name.lower().replace(" ", "_")}
@@ -118,6 +121,8 @@ def _too_large(error: HTTPException) -> tuple[str, str]:
 
 
 def _handle_api_error(error: ApiError) -> Response:
+    if wants_page(error.status):
+        return not_found_page()
     retry = error.extra.get("retry_after")
     return problem_response(error.to_problem(), {"Retry-After": str(retry)} if retry is not None else None)
 
