@@ -22,6 +22,7 @@ from ..mesh.quad_extraction import QuadMesh
 from ..mesh.rules import RuleError, check_composition, fine_fan_vertices, parse_rules, place_singularities
 from ..mesh.seams import cut_along, feature_lines, parse_seams, parse_strokes, seam_edges
 from ..mesh.surface import Surface, refined_for_grid, split_faces_around
+from ..tolerances import NORM_FLOOR
 
 __all__ = ["TemplateLayout", "TemplateError", "template_layout"]
 
@@ -95,6 +96,6 @@ def _carried(source: Surface, target: Surface, strokes: list[tuple[np.ndarray, n
             basis = np.stack([b[k] - a[k], c[k] - a[k]], axis=1)  # (3, 2)
             coef, *_ = np.linalg.lstsq(basis, dirs[k], rcond=None)
             d = np.stack([tb[k] - ta[k], tc[k] - ta[k]], axis=1) @ coef
-            new[k] = d / max(np.linalg.norm(d), 1e-300)
+            new[k] = d / max(np.linalg.norm(d), NORM_FLOOR)
         out.append((faces, new))
     return out

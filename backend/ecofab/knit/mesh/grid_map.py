@@ -26,6 +26,7 @@ import numpy as np
 from scipy.sparse import bmat, coo_matrix, csc_matrix, diags, identity
 from scipy.sparse.linalg import splu
 
+from ..tolerances import AREA_FLOOR, CONSTRAINT_RESIDUAL, INTEGRAL, KKT_REGULARISER_MAP, TRANSLATION_WEIGHT
 from .cross_field import CrossField, _transport
 from .loop_periods import LoopPeriod, loop_period, rule_loops
 from .rules import Singularity
@@ -171,77 +172,158 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
                      grid_cm: float, variations: list[tuple[Surface, CrossField]] = (),  # type: ignore[assignment]
                      feature_edges: np.ndarray | list[int] = (), close_rows: bool = True,  # type: ignore[assignment]
                      close_loops: list[list[int]] = (), turn_free: bool = True) -> GridMap:  # type: ignore[assignment]
-    """The seamless integer-grid map: see the module docstring. ``grid_cm`` is the quad size.
+    """The seamless integer-grid map of a surface from its cross field (see the module docstring).
 
-    ``variations``: other shapes of a parametric template (same triangles, vertex by vertex in correspondence),
-    each with its field (same singular vertices). They are mapped jointly (seed 4.1.5, equation E): one (u, v)
-    per vertex for all of them — the correspondence as equality constraints, solved by sharing the unknowns — and
-    one integer assignment, the energy summed over the variations; so every variation gets the same quad
-    combinatorics.
+    Parameters
+    ----------
+    surface : Surface
+        The mesh, ``V`` (n, 3) cm and ``F`` (m, 3), cut at its seams already.
+    fld : CrossField
+        The cross field on ``surface`` with exactly ``singularities``.
+    singularities : list of Singularity
+        The composition's singular vertices and their indices.
+    grid_cm : float
+        The quad size, cm (one grid unit).
+    variations : list of (Surface, CrossField), optional
+        Other shapes of a parametric template (same triangles, vertex by vertex in correspondence), each with its
+        field (same singular vertices). They are mapped jointly (seed 4.1.5, equation E): one (u, v) per vertex
+        for all of them and one integer assignment, the energy summed over the variations; so every variation
+        gets the same quad combinatorics.
+    feature_edges : (k,) int, optional
+        Edges (into ``surface.edges``) of feature lines the quads must follow: each becomes an integer iso-line
+        (a row or a column boundary runs exactly along it), like the boundary.
+    close_rows : bool, optional
+        Hold the period of the map round each rule across the rows at 0, so rows round it close (see
+        :mod:`loop_periods`); on a closed surface the field's free turn is chosen for it too.
+    close_loops : list of list of int, optional
+        More loops of faces (each next to the next) whose periods are held closed the same way — a helix found
+        in a first layout, traced on the triangles.
+    turn_free : bool, optional
+        False when strokes set the field's turn (it is then not chosen for closing rows).
 
-    ``feature_edges``: edges of feature lines the quads must follow: each becomes an integer iso-line (a row or a
-    column boundary runs exactly along it), like the boundary.
+    Returns
+    -------
+    GridMap
+        ``uv`` (n_cut, 2) grid units, ``cut_faces`` (m, 3) into it, ``to_original`` (n_cut,), the seams with
+        their transitions, fold-overs, the integer error and how the integers were rounded.
 
-    ``close_rows``: hold the period of the map round each rule across the rows at 0, so rows round it close
-    (see :mod:`loop_periods`); on a closed surface the field's free turn is chosen for it too (pass False when
-    the user's strokes set the directions). ``close_loops``: more loops of faces (each next to the next) whose
-    periods are held closed the same way — a helix found in a first layout, traced on the triangles.
-    ``turn_free``: False when strokes set the field's turn (it is then not chosen for closing rows).
+    Raises
+    ------
+    GridMapError
+        When the field is inconsistent off the cut, or a variation does not correspond to the first shape.
     """
-
     t0 = time.perf_counter()
-    theta, in_tree, mismatch = _comb(surface, fld)
     singular = {s.vertex for s in singularities}
+    cut = _cut_and_comb(surface, fld, singular)
+    shapes = _fit_shapes(surface, fld, cut, grid_cm, variations)
+    weight = _cone_weights(surface, shapes[0].area, [s.vertex for s in singularities if s.index < 0])
+    system = _map_constraints(surface, cut, singular, feature_edges)
+    solver = _MapSolver(system, *_summed_terms(shapes, weight))
+    x, _ = solver.solve({})
+    x, shapes, turn, closed_loops = _close_rows(surface, singularities, grid_cm, system, solver, shapes, weight, x,
+                                                close_loops if close_rows else None, turn_free)
+    integers = [i for grp in system.groups for i in grp]
+    fixed, y, res, rounding = _round_integers(solver, system, x, integers)
+    y, flipped_faces, stiffened = _stiffen_fold_overs(surface, cut.Fc, solver, shapes, weight, singular, fixed, y)
+    notes = [f"stiffened {stiffened} times against fold-overs"] if stiffened else []
+    if turn:
+        notes.append(f"the field turned {np.degrees(turn):.1f}° so that the rows round the rules close")
+    if closed_loops:
+        notes.append(f"rows held closed round {closed_loops} loops (rules and spirals found before)")
+    n = system.n
+    uv = np.stack([y[:n], y[n:2 * n]], axis=1)
+    for k, s in enumerate(system.seams):
+        s.translation = (float(y[2 * n + 2 * k]), float(y[2 * n + 2 * k + 1]))
+    ints = np.array([y[i] for i in integers]) if integers else np.zeros(0)
+    int_err = float(np.abs(ints - np.round(ints)).max()) if len(ints) else 0.0
+    return GridMap(uv, cut.Fc, cut.to_orig, system.seams, grid_cm, len(flipped_faces), int_err, res, rounding,
+                   solver.solves, time.perf_counter() - t0, notes=notes, flipped_faces=flipped_faces)
+
+
+@dataclass
+class _Cut:
+    """Phase 1: the field combed over a dual tree and the mesh cut to a disk along the rest. ``theta`` (m,) the
+    combed angles, ``in_tree`` and ``cut`` (E,) bool, ``mismatch`` (E,) quarter turns, ``Fc`` (m, 3) the cut
+    triangles over ``to_orig`` (n_cut,) original vertices, ``course``/``wale`` (m, 3) unit combed directions."""
+
+    theta: np.ndarray
+    in_tree: np.ndarray
+    mismatch: np.ndarray
+    cut: np.ndarray
+    Fc: np.ndarray
+    to_orig: np.ndarray
+    course: np.ndarray
+    wale: np.ndarray
+
+
+def _cut_and_comb(surface: Surface, fld: CrossField, singular: set[int]) -> _Cut:
+    theta, in_tree, mismatch = _comb(surface, fld)
     cut = cut_graph(surface, in_tree, singular)
     stray = np.flatnonzero(~cut & ~in_tree & (mismatch != 0) & ~surface.is_boundary_edge)
     if len(stray):
         raise GridMapError(f"{len(stray)} edges off the cut still turn the field: the field is not consistent")
     corner, to_orig = split_corners(surface, cut)
-    n = len(to_orig)
-    Vc = surface.V[to_orig]
-    Fc = corner
     course = np.cos(theta)[:, None] * fld.e1 + np.sin(theta)[:, None] * fld.e2
-    wale = np.cross(fld.normal, course)
-    shapes = [_FitShape.of(Vc, Fc, course, wale, grid_cm)]
+    return _Cut(theta, in_tree, mismatch, cut, corner, to_orig, course, np.cross(fld.normal, course))
+
+
+def _fit_shapes(surface: Surface, fld: CrossField, cut: _Cut, grid_cm: float,
+                variations: list[tuple[Surface, CrossField]]) -> list[_FitShape]:
+    """Phase 2: the Poisson terms of the first shape and of each variation (combed along the first's tree, which
+    must turn the same way across the seams)."""
+    shapes = [_FitShape.of(surface.V[cut.to_orig], cut.Fc, cut.course, cut.wale, grid_cm)]
     for other, ofld in variations:
         if other.F.shape != surface.F.shape or not np.array_equal(other.F, surface.F):
             raise GridMapError("template variations must have the same triangles, vertex for vertex")
-        otheta, _, omismatch = _comb(other, ofld, in_tree)
-        if (omismatch[cut] != mismatch[cut]).any():
+        otheta, _, omismatch = _comb(other, ofld, cut.in_tree)
+        if (omismatch[cut.cut] != cut.mismatch[cut.cut]).any():
             raise GridMapError("a variation's field turns differently across the seams: its singularities or "
                                "directions do not correspond to the first shape's")
         ocourse = np.cos(otheta)[:, None] * ofld.e1 + np.sin(otheta)[:, None] * ofld.e2
-        shapes.append(_FitShape.of(other.V[to_orig], Fc, ocourse, np.cross(ofld.normal, ocourse), grid_cm))
-    weight = _cone_weights(surface, shapes[0].area, [s.vertex for s in singularities if s.index < 0])
-    L, bu, bv = _summed_terms(shapes, weight)
-    # unknowns: u (n), v (n), then t (2 per seam edge)
-    seam_edges = np.flatnonzero(cut)
-    seams = [Seam(int(e), int(mismatch[e])) for e in seam_edges]
-    nt = 2 * len(seams)
+        shapes.append(_FitShape.of(other.V[cut.to_orig], cut.Fc, ocourse, np.cross(ofld.normal, ocourse), grid_cm))
+    return shapes
+
+
+@dataclass
+class _Constraints:
+    """Phase 3: the map's linear constraints over x = (u (n), v (n), t (2 per seam)): sparse rows and their right
+    sides, the integer groups in rounding order (singular vertices first — a seam's translation follows from
+    them —, then each boundary's constant, then the seam translations) and whether there is any boundary."""
+
+    n: int
+    seams: list[Seam]
+    rows: list[dict[int, float]]
+    rhs: list[float]
+    groups: list[list[int]]
+    has_boundary: bool
+
+    @property
+    def nt(self) -> int:
+        return 2 * len(self.seams)
+
+    @property
+    def nx(self) -> int:
+        return 2 * self.n + self.nt
+
+
+def _map_constraints(surface: Surface, cut: _Cut, singular: set[int],
+                     feature_edges: np.ndarray | list[int]) -> _Constraints:
+    n = len(cut.to_orig)
+    seams = [Seam(int(e), int(cut.mismatch[e])) for e in np.flatnonzero(cut.cut)]
     rows: list[dict[int, float]] = []
     rhs: list[float] = []
-
-    def uvar(c: int) -> int:
-        return c
-
-    def vvar(c: int) -> int:
-        return n + c
-
-    corner_index = {}
-    for f in range(len(surface.F)):
-        for i in range(3):
-            corner_index[(f, int(surface.F[f, i]))] = int(Fc[f, i])
+    corner_index = {(f, int(surface.F[f, i])): int(cut.Fc[f, i]) for f in range(len(surface.F)) for i in range(3)}
+    # seam transitions: X_g[comp] − Σ_j R[comp, j] X_f[j] − t[comp] = 0 at both ends of each cut edge
     for k, s in enumerate(seams):
         f, g = (int(x) for x in surface.edge_faces[s.edge])
         R = np.linalg.matrix_power(_ROT, s.rotation % 4)
         for v in surface.edges[s.edge]:
             cf, cg = corner_index[(f, int(v))], corner_index[(g, int(v))]
-            for comp in range(2):  # X_g[comp] − Σ R[comp, j] X_f[j] − t[comp] = 0
-                row = {(uvar if comp == 0 else vvar)(cg): 1.0}
+            for comp in range(2):
+                row = {comp * n + cg: 1.0}
                 for j in range(2):
                     if R[comp, j]:
-                        key = (uvar if j == 0 else vvar)(cf)
-                        row[key] = row.get(key, 0.0) - R[comp, j]
+                        row[j * n + cf] = row.get(j * n + cf, 0.0) - R[comp, j]
                 row[2 * n + 2 * k + comp] = -1.0
                 rows.append(row)
                 rhs.append(0.0)
@@ -252,119 +334,165 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
     feature[np.asarray(feature_edges, dtype=int)] = True
     iso_sides = [(int(e), int(surface.edge_faces[e].max())) for e in np.flatnonzero(surface.is_boundary_edge)]
     iso_sides += [(int(e), int(f)) for e in np.flatnonzero(feature & ~surface.is_boundary_edge)
-                  for f in (surface.edge_faces[e] if cut[e] else surface.edge_faces[e][:1])]
+                  for f in (surface.edge_faces[e] if cut.cut[e] else surface.edge_faces[e][:1])]
     for e, f in iso_sides:
         a, b = (int(x) for x in surface.edges[e])
         d = surface.V[b] - surface.V[a]
-        along_u = abs(d @ course[f]) >= abs(d @ wale[f])
-        var = vvar if along_u else uvar
-        ca, cb = corner_index[(f, a)], corner_index[(f, b)]
-        rows.append({var(ca): 1.0, var(cb): -1.0})
+        offset = n if abs(d @ cut.course[f]) >= abs(d @ cut.wale[f]) else 0  # along u: v is constant
+        ca, cb = offset + corner_index[(f, a)], offset + corner_index[(f, b)]
+        rows.append({ca: 1.0, cb: -1.0})
         rhs.append(0.0)
-        boundary_runs.append([var(ca), var(cb)])
+        boundary_runs.append([ca, cb])
     # fix the translation freedom at one vertex
-    rows.append({uvar(0): 1.0})
-    rhs.append(0.0)
-    rows.append({vvar(0): 1.0})
-    rhs.append(0.0)
-    nx = 2 * n + nt
-    C = _sparse_rows(rows, nx)
-
-    def objective(L: csc_matrix, bu: np.ndarray, bv: np.ndarray) -> tuple[csc_matrix, np.ndarray]:
-        H = bmat([[2 * L, None, None], [None, 2 * L, None], [None, None, 1e-9 * identity(max(nt, 0))]]).tocsc() \
-            if nt else bmat([[2 * L, None], [None, 2 * L]]).tocsc()
-        return H, np.concatenate([2 * bu, 2 * bv, np.zeros(nt)])
-
-    H, g = objective(L, bu, bv)  # type: ignore[assignment]
-    # rounded in this order: singular vertices first (a seam's translation follows from them), then each
-    # boundary's constant, then the seam translations
-    groups = [sorted({v for c in range(n) if to_orig[c] in singular for v in (uvar(c), vvar(c))}),
+    rows += [{0: 1.0}, {n: 1.0}]
+    rhs += [0.0, 0.0]
+    singular_corners = [c for c in range(n) if cut.to_orig[c] in singular]
+    groups = [sorted({v for c in singular_corners for v in (int(c), n + int(c))}),
               sorted({run[0] for run in boundary_runs}),
-              [2 * n + j for j in range(nt)]]
-    integers = [i for grp in groups for i in grp]
-    solves = 0
+              [2 * n + j for j in range(2 * len(seams))]]
+    return _Constraints(n, seams, rows, rhs, groups, bool(boundary_runs))
 
-    def solve(fixed: dict[int, float], g_other: np.ndarray | None = None) -> tuple[np.ndarray, float]:
-        nonlocal solves
-        solves += 1
-        extra = _sparse_rows([{i: 1.0} for i in fixed], nx)
-        A = C if not fixed else _stack(C, extra)
-        d = np.array(rhs + list(fixed.values()))
-        K = bmat([[H, A.T], [A, -1e-10 * identity(A.shape[0])]]).tocsc()
-        sol = splu(K).solve(np.concatenate([g if g_other is None else g_other, d]))
+
+class _MapSolver:
+    """The map's KKT system, min ½ xᵀHx − gᵀx subject to C x = d (and the fixed integers), solved with a small
+    negative regulariser (the constraints are dependent round every cut vertex); counts its solves."""
+
+    def __init__(self, system: _Constraints, L: csc_matrix, bu: np.ndarray, bv: np.ndarray) -> None:
+        self.system = system
+        self.solves = 0
+        self.set_energy(L, bu, bv)
+        self.rebuild()
+
+    def set_energy(self, L: csc_matrix, bu: np.ndarray, bv: np.ndarray) -> None:
+        """The energy Σ_f w_f area_f (|∇u − course/h|² + |∇v − wale/h|²) from its normal equations."""
+        self.H, self.g = self.hessian(L), self.gradient(bu, bv)
+
+    def hessian(self, L: csc_matrix) -> csc_matrix:
+        nt = self.system.nt
+        if not nt:
+            return bmat([[2 * L, None], [None, 2 * L]]).tocsc()
+        return bmat([[2 * L, None, None], [None, 2 * L, None],
+                     [None, None, TRANSLATION_WEIGHT * identity(nt)]]).tocsc()
+
+    def gradient(self, bu: np.ndarray, bv: np.ndarray) -> np.ndarray:
+        return np.concatenate([2 * bu, 2 * bv, np.zeros(self.system.nt)])
+
+    def rebuild(self) -> None:
+        """Re-read the constraint rows (after rows were added)."""
+        self.C = _sparse_rows(self.system.rows, self.system.nx)
+
+    def solve(self, fixed: dict[int, float], g: np.ndarray | None = None) -> tuple[np.ndarray, float]:
+        """The minimiser with the variables in ``fixed`` held at their values (and the energy's gradient ``g``
+        instead of the set one), and its largest constraint residual (grid units)."""
+        self.solves += 1
+        nx = self.system.nx
+        A = self.C if not fixed else _stack(self.C, _sparse_rows([{i: 1.0} for i in fixed], nx))
+        d = np.array(self.system.rhs + list(fixed.values()))
+        K = bmat([[self.H, A.T], [A, -KKT_REGULARISER_MAP * identity(A.shape[0])]]).tocsc()
+        sol = splu(K).solve(np.concatenate([self.g if g is None else g, d]))
         x = sol[:nx]
         return x, float(np.abs(A @ x - d).max()) if len(d) else 0.0
 
-    x, res = solve({})
-    turn, closed_loops = 0.0, 0
-    seam_list = [(sm.edge, sm.rotation) for sm in seams]
-    loops = rule_loops(surface, singularities, seam_list, grid_cm) if close_rows and nt else []
-    loops += [lp for lp in (loop_period(surface, fl, seam_list) for fl in close_loops) if lp is not None] \
-        if close_rows and nt else []
+
+def _close_rows(surface: Surface, singularities: list[Singularity], grid_cm: float, system: _Constraints,
+                solver: _MapSolver, shapes: list[_FitShape], weight: np.ndarray, x: np.ndarray,
+                close_loops: list[list[int]] | None,
+                turn_free: bool) -> tuple[np.ndarray, list[_FitShape], float, int]:
+    """Phase 4: the loops round the rules (and ``close_loops``) made to close — on a closed surface by turning the
+    field (its one free turn), then by holding each loop's period across its strips at 0. ``close_loops`` None:
+    not asked. Returns the continuous solution, the (turned) shapes, the turn (radians) and the loops held."""
+    n, nt, nx = system.n, system.nt, system.nx
+    if close_loops is None or not nt:
+        return x, shapes, 0.0, 0
+    seam_list = [(sm.edge, sm.rotation) for sm in system.seams]
+    loops = rule_loops(surface, singularities, seam_list, grid_cm)
+    loops += [lp for lp in (loop_period(surface, fl, seam_list) for fl in close_loops) if lp is not None]
     loops = [lp for lp in loops if np.abs(lp.coefficients).sum() > 0]
-    if loops:
-        t_of = np.arange(2 * n, nx)
-        if not boundary_runs and turn_free:
-            # a closed surface: the field's one free turn decides whether the rows round each rule close or
-            # spiral. The continuous map is linear in it, x(φ) = cos φ x(course, wale) + sin φ x(wale, −course):
-            # one more solve gives every φ; take the one that lines the loops' periods up with a grid axis
-            turned = [_FitShape(sh.G, sh.area, sh.wale, -sh.course) for sh in shapes]
-            _, tbu, tbv = _summed_terms(turned, weight)
-            xb, _ = solve({}, np.concatenate([2 * tbu, 2 * tbv, np.zeros(nt)]))
-            Ta = np.array([lp.period(x[t_of]) for lp in loops])
-            Tb = np.array([lp.period(xb[t_of]) for lp in loops])
-            phis = np.linspace(-np.pi / 4, np.pi / 4, 721)
-            T = np.cos(phis)[:, None, None] * Ta + np.sin(phis)[:, None, None] * Tb
-            across = np.array([[_across_loop(surface, lp, np.cos(p) * shapes[0].course + np.sin(p) * shapes[0].wale,
-                                             np.cos(p) * shapes[0].wale - np.sin(p) * shapes[0].course,
-                                             np.cos(p) * Ta[i] + np.sin(p) * Tb[i])
-                                for i, lp in enumerate(loops)] for p in phis[::20]]).repeat(20, axis=0)[:len(phis)]
-            miss = np.take_along_axis(T, across[:, :, None], axis=2)[:, :, 0]
-            turn = float(phis[int((miss ** 2).sum(axis=1).argmin())])
-            c, s_ = np.cos(turn), np.sin(turn)
-            shapes = [_FitShape(sh.G, sh.area, c * sh.course + s_ * sh.wale, c * sh.wale - s_ * sh.course)
-                      for sh in shapes]
-            H, g = objective(*_summed_terms(shapes, weight))  # type: ignore[assignment]
-            x = c * x + s_ * xb
-        # each loop's period across the strips that run along it is held at 0: those strips close
-        for lp in loops:
-            T = lp.period(x[t_of])
-            if np.abs(T).max() < 0.5:
-                continue  # a loop with no period (it crosses no seam that moves it)
-            minor = _across_loop(surface, lp, shapes[0].course, shapes[0].wale, T)
-            rows.append({2 * n + j: float(cf) for j, cf in enumerate(lp.coefficients[minor]) if cf})
-            rhs.append(0.0)
-            closed_loops += 1
-        C = _sparse_rows(rows, nx)
-        x, res = solve({})
+    if not loops:
+        return x, shapes, 0.0, 0
+    t_of = np.arange(2 * n, nx)
+    turn = 0.0
+    if not system.has_boundary and turn_free:
+        turn, xb = _free_turn(surface, solver, shapes, weight, loops, x, t_of)
+        c, s_ = np.cos(turn), np.sin(turn)
+        shapes = [_FitShape(sh.G, sh.area, c * sh.course + s_ * sh.wale, c * sh.wale - s_ * sh.course)
+                  for sh in shapes]
+        solver.set_energy(*_summed_terms(shapes, weight))
+        x = c * x + s_ * xb
+    # each loop's period across the strips that run along it is held at 0: those strips close
+    closed = 0
+    for lp in loops:
+        T = lp.period(x[t_of])
+        if np.abs(T).max() < 0.5:
+            continue  # a loop with no period (it crosses no seam that moves it)
+        minor = _across_loop(surface, lp, shapes[0].course, shapes[0].wale, T)
+        system.rows.append({2 * n + j: float(cf) for j, cf in enumerate(lp.coefficients[minor]) if cf})
+        system.rhs.append(0.0)
+        closed += 1
+    solver.rebuild()
+    x, _ = solver.solve({})
+    return x, shapes, turn, closed
+
+
+def _free_turn(surface: Surface, solver: _MapSolver, shapes: list[_FitShape], weight: np.ndarray,
+               loops: list[LoopPeriod], x: np.ndarray, t_of: np.ndarray) -> tuple[float, np.ndarray]:
+    """A closed surface: the field's one free turn decides whether the rows round each rule close or spiral. The
+    continuous map is linear in it, x(φ) = cos φ x(course, wale) + sin φ x(wale, −course): one more solve gives
+    every φ; the one (radians, in [−π/4, π/4]) that lines the loops' periods up with a grid axis, and the solve
+    of the quarter-turned field."""
+    turned = [_FitShape(sh.G, sh.area, sh.wale, -sh.course) for sh in shapes]
+    _, tbu, tbv = _summed_terms(turned, weight)
+    xb, _ = solver.solve({}, solver.gradient(tbu, tbv))
+    Ta = np.array([lp.period(x[t_of]) for lp in loops])
+    Tb = np.array([lp.period(xb[t_of]) for lp in loops])
+    phis = np.linspace(-np.pi / 4, np.pi / 4, 721)
+    T = np.cos(phis)[:, None, None] * Ta + np.sin(phis)[:, None, None] * Tb
+    across = np.array([[_across_loop(surface, lp, np.cos(p) * shapes[0].course + np.sin(p) * shapes[0].wale,
+                                     np.cos(p) * shapes[0].wale - np.sin(p) * shapes[0].course,
+                                     np.cos(p) * Ta[i] + np.sin(p) * Tb[i])
+                        for i, lp in enumerate(loops)] for p in phis[::20]]).repeat(20, axis=0)[:len(phis)]
+    miss = np.take_along_axis(T, across[:, :, None], axis=2)[:, :, 0]
+    return float(phis[int((miss ** 2).sum(axis=1).argmin())]), xb
+
+
+def _round_integers(solver: _MapSolver, system: _Constraints, x: np.ndarray,
+                    integers: list[int]) -> tuple[dict[int, float], np.ndarray, float, str]:
+    """Phase 5: the integer variables rounded — all at once (``direct``) when that is feasible, else group by
+    group and within a group one at a time, nearest first, keeping the system feasible (``greedy``). Returns the
+    fixed values, the solution, its residual (grid units) and how it was rounded."""
     fixed = {i: float(np.round(x[i])) for i in integers}
-    y, res = solve(fixed)
-    rounding = "direct"
-    if res > 1e-6:
-        rounding = "greedy"
-        fixed = {}
-        y = x
-        for grp in groups:
-            # the whole group at once first (one solve); one at a time only when that is not feasible
-            trial = {**fixed, **{i: float(np.round(y[i])) for i in grp}}
-            z, r = solve(trial)
-            if r <= 1e-6:
-                fixed, y = trial, z
+    y, res = solver.solve(fixed)
+    if res <= CONSTRAINT_RESIDUAL:
+        return fixed, y, res, "direct"
+    fixed, y = {}, x
+    for grp in system.groups:
+        # the whole group at once first (one solve); one at a time only when that is not feasible
+        trial = {**fixed, **{i: float(np.round(y[i])) for i in grp}}
+        z, r = solver.solve(trial)
+        if r <= CONSTRAINT_RESIDUAL:
+            fixed, y = trial, z
+            continue
+        remaining = [i for i in grp if abs(y[i] - np.round(y[i])) > INTEGRAL or i not in fixed]
+        while remaining:
+            remaining.sort(key=lambda i: abs(y[i] - np.round(y[i])))
+            i = remaining.pop(0)
+            if abs(y[i] - np.round(y[i])) < INTEGRAL:  # already integral, implied by what is fixed
                 continue
-            remaining = [i for i in grp if abs(y[i] - np.round(y[i])) > 1e-9 or i not in fixed]
-            while remaining:
-                remaining.sort(key=lambda i: abs(y[i] - np.round(y[i])))
-                i = remaining.pop(0)
-                if abs(y[i] - np.round(y[i])) < 1e-9:  # already integral, implied by what is fixed
-                    continue
-                trial = {**fixed, i: float(np.round(y[i]))}
-                z, r = solve(trial)
-                if r <= 1e-6:
-                    fixed, y = trial, z
-                # otherwise the value follows from the others: left as the system implies it
-        res = float(np.abs(C @ y - np.array(rhs)).max())
-    # fold-overs: stiffen the triangles that are distorted most and solve again with the integers kept
-    # (MIQ's local stiffening, Bommes et al. 2009 §5): the error spreads to the better-shaped neighbours
+            trial = {**fixed, i: float(np.round(y[i]))}
+            z, r = solver.solve(trial)
+            if r <= CONSTRAINT_RESIDUAL:
+                fixed, y = trial, z
+            # otherwise the value follows from the others: left as the system implies it
+    return fixed, y, float(np.abs(solver.C @ y - np.array(system.rhs)).max()), "greedy"
+
+
+def _stiffen_fold_overs(surface: Surface, Fc: np.ndarray, solver: _MapSolver, shapes: list[_FitShape],
+                        weight: np.ndarray, singular: set[int], fixed: dict[int, float],
+                        y: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
+    """Phase 6: fold-overs — the triangles distorted most stiffened and the map solved again with the integers
+    kept (MIQ's local stiffening, Bommes et al. 2009 §5): the error spreads to the better-shaped neighbours.
+    ``weight`` (m,) grows in place. Returns the best map seen, its flipped triangles and the rounds made."""
+    n = solver.system.n
     flipped_faces = _flipped(y[:n], y[n:2 * n], Fc)
     near_cone = _rings_around(surface, np.flatnonzero(np.isin(surface.F, list(singular)).any(axis=1)), 1)
     stiffened = stale = 0
@@ -379,9 +507,9 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
         grow[near_cone] = grow.max()  # a cone's fan stays as stiff as the stiffest face round it
         grow[flipped_faces] *= 2.0
         weight *= grow
-        H, g = objective(*_summed_terms(shapes, weight))  # type: ignore[assignment]
-        z, r = solve(fixed)
-        if r > 1e-6:
+        solver.set_energy(*_summed_terms(shapes, weight))
+        z, r = solver.solve(fixed)
+        if r > CONSTRAINT_RESIDUAL:
             break
         # a round may make things worse before they get better: go on from it, but keep the best map seen
         y, flipped_faces = z, _flipped(z[:n], z[n:2 * n], Fc)
@@ -390,19 +518,7 @@ def integer_grid_map(surface: Surface, fld: CrossField, singularities: list[Sing
             best = (y, flipped_faces)
         if stale >= 6:
             break
-    y, flipped_faces = best
-    notes = [f"stiffened {stiffened} times against fold-overs"] if stiffened else []
-    if turn:
-        notes.append(f"the field turned {np.degrees(turn):.1f}° so that the rows round the rules close")
-    if closed_loops:
-        notes.append(f"rows held closed round {closed_loops} loops (rules and spirals found before)")
-    uv = np.stack([y[:n], y[n:2 * n]], axis=1)
-    for k, s in enumerate(seams):
-        s.translation = (float(y[2 * n + 2 * k]), float(y[2 * n + 2 * k + 1]))
-    ints = np.array([y[i] for i in integers]) if integers else np.zeros(0)
-    int_err = float(np.abs(ints - np.round(ints)).max()) if len(ints) else 0.0
-    return GridMap(uv, Fc, to_orig, seams, grid_cm, len(flipped_faces), int_err, res, rounding, solves,
-                   time.perf_counter() - t0, notes=notes, flipped_faces=flipped_faces)
+    return best[0], best[1], stiffened
 
 
 def _cone_weights(surface: Surface, area: np.ndarray, cones: list[int], strength: float = CONE_WEIGHT) -> np.ndarray:
@@ -413,7 +529,7 @@ def _cone_weights(surface: Surface, area: np.ndarray, cones: list[int], strength
     if not cones:
         return weight
     fan = np.isin(surface.F, cones).any(axis=1)
-    weight[fan] = strength * area.mean() / np.maximum(area[fan], 1e-12)
+    weight[fan] = strength * area.mean() / np.maximum(area[fan], AREA_FLOOR)
     return weight
 
 

@@ -16,13 +16,23 @@ from typing import Any
 
 import numpy as np
 
+from ..tolerances import (
+    BARYCENTRIC_INSIDE,
+    BARYCENTRIC_ON_CORNER,
+    BARYCENTRIC_ON_EDGE,
+    DEGENERATE_DETERMINANT,
+    GRID_POINT_MERGE,
+    LENGTH_MIN,
+    WALK_NUDGE,
+    WALK_SLACK,
+)
 from .grid_map import _ROT, GridMap
 from .surface import Surface
 
 __all__ = ["QuadMesh", "extract_quads"]
 
-_EPS = 1e-9
-_NUDGE = 1e-4  # grid units
+_EPS = WALK_SLACK
+_NUDGE = WALK_NUDGE  # grid units
 _MAX_FACES_PER_STEP = 200
 
 
@@ -55,7 +65,7 @@ def _barycentric(tri: np.ndarray, p: np.ndarray) -> np.ndarray:
     px, py = float(p[0]) - ax, float(p[1]) - ay
     ux, uy, vx, vy = bx - ax, by - ay, cx - ax, cy - ay
     det = ux * vy - vx * uy
-    if abs(det) < 1e-300:
+    if abs(det) < DEGENERATE_DETERMINANT:
         return np.array([-1.0, -1.0, -1.0])
     l1 = (px * vy - vx * py) / det
     l2 = (ux * py - px * uy) / det
@@ -112,7 +122,7 @@ class _Walker:
             (x0, y0), (x1, y1), (x2, y2) = tri = self._tris[cur]
             ux, uy, vx, vy = x1 - x0, y1 - y0, x2 - x0, y2 - y0
             det = ux * vy - vx * uy
-            if abs(det) >= 1e-300:
+            if abs(det) >= DEGENERATE_DETERMINANT:
                 wx, wy = qx - x0, qy - y0
                 l1 = (wx * vy - vx * wy) / det
                 l2 = (ux * wy - wx * uy) / det
@@ -124,7 +134,7 @@ class _Walker:
                 (ex, ey), (fx, fy) = tri[i], tri[(i + 1) % 3]
                 tx, ty = fx - ex, fy - ey
                 den = sx * ty - sy * tx
-                if abs(den) < 1e-300:
+                if abs(den) < DEGENERATE_DETERMINANT:
                     continue
                 wx, wy = ex - ax, ey - ay
                 s_ = (wx * ty - wy * tx) / den
@@ -149,7 +159,7 @@ class _Walker:
 def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
     """Quads of the integer-grid map: see the module docstring."""
     w = _Walker(surface, gm)
-    scale = max(gm.grid_cm, 1e-9)
+    scale = max(gm.grid_cm, LENGTH_MIN)
     key_of: dict[tuple[Any, ...], int] = {}
     positions: list[np.ndarray] = []
     anchors: list[tuple[int, float, float]] = []
@@ -165,11 +175,11 @@ def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
             return ()
         bary = _barycentric(w.tri(f), p)
         corners = surface.F[f]
-        at = [int(corners[i]) for i in range(3) if bary[i] > 1 - 1e-6]
+        at = [int(corners[i]) for i in range(3) if bary[i] > 1 - BARYCENTRIC_ON_CORNER]
         if at:
             return (at[0],) if bverts[at[0]] else ()
         for i in range(3):
-            if abs(bary[i]) < 1e-6:  # on the edge opposite corner i
+            if abs(bary[i]) < BARYCENTRIC_ON_EDGE:  # on the edge opposite corner i
                 a, b = sorted((int(corners[(i + 1) % 3]), int(corners[(i + 2) % 3])))
                 return (a, b) if (a, b) in bedges else ()
         return ()
@@ -177,7 +187,7 @@ def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
     def vertex_id(pos: np.ndarray, f: int = -1, p: np.ndarray | None = None) -> int:
         # positions hashed on a 1/1000-grid-unit lattice; a point near a cell border finds its twin next door
         tag = side_tag(f, p) if p is not None else ()
-        k = (*np.round(pos / (1e-3 * scale)).astype(int), tag)
+        k = (*np.round(pos / (GRID_POINT_MERGE * scale)).astype(int), tag)
         if k in key_of:
             return key_of[k]
         for dx in (-1, 0, 1):
@@ -198,7 +208,7 @@ def extract_quads(surface: Surface, gm: GridMap) -> QuadMesh:
         for i in range(lo[0], hi[0] + 1):
             for j in range(lo[1], hi[1] + 1):
                 p = np.array([i, j], dtype=float)
-                if (_barycentric(tri, p) >= -1e-7).all():
+                if (_barycentric(tri, p) >= -BARYCENTRIC_INSIDE).all():
                     occurrences.append((f, p, vertex_id(w.point3d(f, p), f, p)))
     quads: set[tuple[int, ...]] = set()
     failed = 0

@@ -17,6 +17,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from ..tolerances import NORM_FLOOR, SAME_VERTEX
 from .surface import MeshError, Surface, _with_topology
 
 __all__ = ["MIN_KEPT_AREA_FRACTION", "SMALL_HOLE_AREA_FRACTION", "Defects", "defects", "holes_to_fill",
@@ -264,7 +265,7 @@ def _to_upload(V: np.ndarray, V2: np.ndarray, size: float | None = None) -> np.n
     from scipy.spatial import cKDTree
 
     size = size or float(np.ptp(V, axis=0).max()) or 1.0
-    dist, index = cKDTree(V).query(V2, distance_upper_bound=1e-6 * size)
+    dist, index = cKDTree(V).query(V2, distance_upper_bound=SAME_VERTEX * size)
     return np.where(np.isfinite(dist), index, -1).astype(np.int64)
 
 
@@ -333,7 +334,7 @@ def _separate_coincident(V: np.ndarray, F: np.ndarray) -> np.ndarray:
     towards /= np.maximum(np.bincount(F.ravel(), minlength=len(V)), 1)[:, None]
     out = V.copy()
     d = towards[twins] - V[twins]
-    out[twins] += SEPARATE * edge * d / np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-300)
+    out[twins] += SEPARATE * edge * d / np.maximum(np.linalg.norm(d, axis=1, keepdims=True), NORM_FLOOR)
     return out
 
 

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from ..tolerances import AXIS_ALONG_NORMAL, NORM_FLOOR
 from .surface import Surface
 
 __all__ = ["RULES", "RULE_TITLES", "RuleError", "RulePlacement", "Singularity", "check_composition",
@@ -181,7 +182,7 @@ def _rule_axis(p: RulePlacement, n: np.ndarray, i: int) -> tuple[np.ndarray, flo
     if p.axis is not None:
         ax = np.array(p.axis, float)
         t1 = ax - (ax @ n) * n
-        if np.linalg.norm(t1) < 1e-6 * max(np.linalg.norm(ax), 1e-300):  # type: ignore[operator]
+        if np.linalg.norm(t1) < AXIS_ALONG_NORMAL * max(np.linalg.norm(ax), NORM_FLOOR):  # type: ignore[operator]
             raise RuleError(f"rule {i + 1} ({p.rule}): its axis {list(p.axis)} is perpendicular to the "
                             "surface there; give a direction along the surface", i)
         half = 0.0 if len(RULES[p.rule][0]) == 2 else 0.5
@@ -201,4 +202,4 @@ def _vertex_normals(surface: Surface) -> np.ndarray:
     vn = np.zeros_like(V)
     for c in range(3):
         np.add.at(vn, F[:, c], fn)
-    return vn / np.maximum(np.linalg.norm(vn, axis=1, keepdims=True), 1e-300)
+    return vn / np.maximum(np.linalg.norm(vn, axis=1, keepdims=True), NORM_FLOOR)

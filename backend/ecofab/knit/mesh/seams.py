@@ -12,6 +12,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
+from ..tolerances import UNIT_DIRECTION_MIN
 from .surface import MeshError, Surface, _with_topology, split_corners
 
 __all__ = ["MAX_SEAM_POINTS", "SeamError", "apply_seams", "cut_along", "feature_lines", "parse_features", "parse_seams",
@@ -177,7 +178,7 @@ def parse_strokes(surface: Surface, rules: dict[str, Any]) -> tuple[list[tuple[n
                 d = (b - a) - ((b - a) @ n) * n  # the stroke's direction in the face's plane
                 if kind == "wale":
                     d = np.cross(n, d)  # courses run across the wales
-                if np.linalg.norm(d) > 1e-12:
+                if np.linalg.norm(d) > UNIT_DIRECTION_MIN:
                     faces.append(f)
                     dirs.append(d / np.linalg.norm(d))
         if faces:

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial import cKDTree
 
+from ..tolerances import UNIT_DIRECTION_MIN
 from .surface import Surface
 
 __all__ = ["SymmetryError", "mirror_points", "parse_symmetry", "with_symmetry"]
@@ -33,7 +34,7 @@ def parse_symmetry(data: dict[str, Any]) -> tuple[np.ndarray, np.ndarray] | None
             isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v) for v in sym[k])
         for k in ("point", "normal"))
     normal = np.array(sym["normal"], float) if ok else np.zeros(3)
-    if not ok or np.linalg.norm(normal) < 1e-12:
+    if not ok or np.linalg.norm(normal) < UNIT_DIRECTION_MIN:
         raise SymmetryError('symmetry is {"point": [x, y, z], "normal": [x, y, z]} with a non-zero normal (cm)')
     return np.array(sym["point"], float), normal / np.linalg.norm(normal)
 

@@ -24,6 +24,7 @@ from reportlab.lib.units import mm
 from reportlab.pdfgen import canvas
 from reportlab.platypus import CondPageBreak, KeepTogether, Paragraph, SimpleDocTemplate, Spacer
 
+from ..tolerances import LENGTH_MIN
 from .charts import chart_figure, chart_of, chart_windows, legend_height
 from .drawing import Figure
 from .hand_pattern import HandPattern
@@ -175,7 +176,7 @@ def _surface_figure(surface: tuple[Any, Any], width: float, height: float,
     depth = yd * math.cos(e) - V[:, 2] * math.sin(e)
     P = np.column_stack([sx, sy])
     lo, hi = P.min(axis=0), P.max(axis=0)
-    s = min((width - 10) / max(hi[0] - lo[0], 1e-9), (height - 10) / max(hi[1] - lo[1], 1e-9))
+    s = min((width - 10) / max(hi[0] - lo[0], LENGTH_MIN), (height - 10) / max(hi[1] - lo[1], LENGTH_MIN))
     fig = Figure(width, height, title="The shape")
     off = np.array([(width - (hi[0] - lo[0]) * s) / 2, (height - (hi[1] - lo[1]) * s) / 2])
     order = np.argsort(depth[F].mean(axis=1))[::-1]  # far faces first
@@ -248,7 +249,7 @@ def _rings_figure(kp: KnitPattern, width: float, height: float) -> Figure:
     ys = [0.0] + list(tops.values()) + [place[r][1] for r in place]
     lo_x, hi_x = min(xs), max(xs)
     lo_y, hi_y = min(ys) - max(radius.values()) * tilt, max(ys) + max(radius.values()) * tilt
-    s = min((width - 10) / max(hi_x - lo_x, 1e-9), (height - 10) / max(hi_y - lo_y, 1e-9))
+    s = min((width - 10) / max(hi_x - lo_x, LENGTH_MIN), (height - 10) / max(hi_y - lo_y, LENGTH_MIN))
     ox = (width - (hi_x - lo_x) * s) / 2
 
     def pt(x: float, y: float) -> tuple[float, float]:

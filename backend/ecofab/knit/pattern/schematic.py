@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from ..tolerances import DRAWING_EXTENT_MIN, ROW_SHARE_BELOW_ONE
 from .drawing import Figure, text_width, wrap_words
 from .stitches import KnitPattern
 
@@ -283,7 +284,7 @@ def _place_seams(kp: KnitPattern, pieces: list[PieceOutline], letters: list[str]
             for p, cnt in row.segments:
                 if p == patch:
                     a, back = _x_of(pos / row.count, f, run.closed)
-                    b, _ = _x_of(min((pos + cnt) / row.count, 1.0 - 1e-9), f, run.closed)
+                    b, _ = _x_of(min((pos + cnt) / row.count, 1.0 - ROW_SHARE_BELOW_ONE), f, run.closed)
                     piece.seams.append((letters[k], edge, a, b, back))
                     break
                 pos += cnt
@@ -299,14 +300,14 @@ def schematic_figure(kp: KnitPattern, width: float = 515.0, size_name: str | Non
     font = 7.0
     side_w = {p.run: _side_width(p, font) for p in pieces}
     title_h = 16.0 if size_name else 0.0
-    tallest_cm = max(max(p.tallest_cm for p in pieces), 1e-6)
+    tallest_cm = max(max(p.tallest_cm for p in pieces), DRAWING_EXTENT_MIN)
 
     def plan(per_row: int) -> tuple[float, list[list[PieceOutline]]]:
         """The scale (pt per cm) with ``per_row`` parts a row: the widest row fills the width, no part taller
         than 200 pt, and within ``max_height``."""
         rows = [pieces[i: i + per_row] for i in range(0, len(pieces), per_row)]
-        sc = min((width - sum(side_w[p.run] + _LEFT + 10 for p in row)) / max(sum(p.drawn_width_cm for p in row), 1e-6)
-                 for row in rows)
+        sc = min((width - sum(side_w[p.run] + _LEFT + 10 for p in row))
+                 / max(sum(p.drawn_width_cm for p in row), DRAWING_EXTENT_MIN) for row in rows)
         sc = max(0.5, min(sc, 200.0 / tallest_cm))
         if max_height is not None:
             while height_at(sc, rows) > max_height and sc > 0.5:

@@ -23,6 +23,7 @@ import numpy as np
 from ..defaults import DEFAULT_METRES_PER_100G
 from ..layout.labelling import LEANS, SHAPINGS, LabelResult, side_role
 from ..layout.patch_grid import PatchLayout
+from ..tolerances import LENGTH_MIN, TREND_DEADBAND
 from .textures import chart, crosses, stitch_kind
 
 __all__ = ["Gauge", "GaugeError", "KnitPattern", "Row", "Run", "StitchError", "knit_pattern", "parse_gauge"]
@@ -280,7 +281,7 @@ def _paced_counts(lengths: dict[int, list[float]]) -> dict[int, list[int]]:
                 target = max(1, int(round(g[k])))
                 if not last:
                     # the way it goes from here to the end; a step that way if the count may take it
-                    trend = int(g[-1] > g[k] + 1e-9) - int(g[-1] < g[k] - 1e-9)
+                    trend = int(g[-1] > g[k] + TREND_DEADBAND) - int(g[-1] < g[k] - TREND_DEADBAND)
                     if not allowed(c, g[k]):
                         target = min((x for x in range(int(g[k] - 1), int(g[k] + 2)) if allowed(x, g[k])),
                                      key=lambda x: (abs(x - c), -trend * x), default=target)
@@ -450,7 +451,7 @@ class _Builder:
             for side in (a, b):
                 role = side_role(side.label, self.orient[side.patch])
                 if role in ("bottom", "top"):
-                    out[(side.patch, role)] = mean / max(side.length_cm, 1e-9)
+                    out[(side.patch, role)] = mean / max(side.length_cm, LENGTH_MIN)
         return out
 
     def _skip(self, p: int, why: str, n: int) -> None:
@@ -531,7 +532,7 @@ class _Builder:
 
         def length(p: int, y: float) -> float:
             i = min(max(int(np.searchsorted(edges, y, side="right")) - 1, 0), len(edges) - 2)
-            f = (y - edges[i]) / max(edges[i + 1] - edges[i], 1e-9)
+            f = (y - edges[i]) / max(edges[i + 1] - edges[i], LENGTH_MIN)
             row = geo[p][i]
             level = run.levels[0] + i
             bottom = row["bottom"] * (self.scale.get((p, "bottom"), 1.0) if level == t[p] else 1.0)
