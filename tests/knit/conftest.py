@@ -1,20 +1,13 @@
-"""The knit tests' one piece of shared set-up: a faster ``isinstance`` against the virtual knitting machine's
-protocols on Python 3.11.
+"""The knit tests' one piece of shared set-up: the product's faster ``isinstance`` against the virtual knitting
+machine's protocols on Python 3.11 (``knitout._memoise_protocol_members``), installed before any test runs.
 
-Every machine program a test makes is run on the virtual knitting machine (knitout-interpreter), and that run was
-most of the knit suite's CPU: 72 % of it (10.5 of 14.4 s for the pants at 22x30 under cProfile) went to
-``isinstance(x, <a runtime_checkable Protocol>)``, because Python 3.11 walks the protocol's whole MRO on every
-check (``typing._get_protocol_attrs``) where Python 3.12 computes the members once, when the class is made. The
-members of a protocol class never change after it is defined, so the walk is memoised here, per class, as 3.12
-does: the same answers (a test's verdicts, loop counts and errors are unchanged), 3.2x faster machine runs
-(2.28 → 0.72 s CPU for that program)."""
+``knitout.validate_knitout`` installs it itself on its first run, so the tests that check programs through it get
+it anyway; this is for the few that run the virtual machine directly (test_textures' raw ``run_knitout``), which
+would otherwise pay Python 3.11's MRO walk on every protocol check (72 % of a run's CPU, issue 38). The memo gives
+the same answers as the walk (tests/knit/test_knitout_protocol_memo.py checks it), so no verdict changes."""
 
 from __future__ import annotations
 
-import functools
-import sys
-import typing
+from ecofab.knit.pattern.knitout import _memoise_protocol_members
 
-if sys.version_info < (3, 12) and hasattr(typing, "_get_protocol_attrs") \
-        and not hasattr(typing._get_protocol_attrs, "cache_info"):
-    typing._get_protocol_attrs = functools.cache(typing._get_protocol_attrs)  # type: ignore[attr-defined]
+_memoise_protocol_members()

@@ -41,9 +41,12 @@ here and sewn to the run it continues; the result lists those joins as machine s
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
 import time
+import typing
 import warnings
+import weakref
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -798,9 +801,42 @@ def _pieces(kp: KnitPattern) -> list[list[Run]]:
     return list(out.values())
 
 
+def _memoise_protocol_members() -> bool:
+    """Make Python 3.11's ``isinstance`` against a ``runtime_checkable`` Protocol as cheap as 3.12's; True when the
+    memo is in place (now or before).
+
+    The virtual machine checks its values against its protocols all the time, and on 3.11 each such check walks the
+    protocol's whole MRO again (``typing._get_protocol_attrs``): 72 % of a run's CPU (10.5 of 14.4 s for the pants
+    at 22x30 under cProfile). A protocol's members are fixed once its class is made — Python 3.12 computes them
+    then, once (``__protocol_attrs__``) — so the walk is memoised per class, as 3.12 does: the same answers, about
+    3x faster runs. Process-wide and idempotent; keyed weakly, so a class made at run time is not kept alive. On
+    3.12 and later there is nothing to do."""
+    walk = getattr(typing, "_get_protocol_attrs", None)
+    if sys.version_info >= (3, 12) or walk is None:
+        return False
+    if getattr(walk, "_ecofab_memo", False) or hasattr(walk, "cache_info"):  # ours, or an equivalent cache
+        return True
+    memo: weakref.WeakKeyDictionary[type, frozenset[str]] = weakref.WeakKeyDictionary()
+
+    def protocol_attrs(cls: type) -> frozenset[str]:
+        try:
+            return memo[cls]
+        except KeyError:
+            attrs = memo[cls] = frozenset(walk(cls))
+            return attrs
+        except TypeError:  # not weakly referable: no memo for it
+            return frozenset(walk(cls))
+
+    protocol_attrs._ecofab_memo = True  # type: ignore[attr-defined]
+    protocol_attrs.__wrapped__ = walk  # type: ignore[attr-defined]
+    typing._get_protocol_attrs = protocol_attrs  # type: ignore[attr-defined]
+    return True
+
+
 def validate_knitout(text: str) -> tuple[bool, str | None, int, float]:
     """Run a program on the virtual machine with its warnings as errors: (passed, the first error, loops made,
     seconds). The error names the line."""
+    _memoise_protocol_members()
     from knitout_interpreter.run_knitout import run_knitout
     from virtual_knitting_machine.knitting_machine_warnings.Knitting_Machine_Warning import Knitting_Machine_Warning
 
