@@ -20,9 +20,9 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "hacks"
 # default; where a target is not exactly reachable (toothbrush, clip lights 2 and 3, reading nook) the program
 # states what a 128-start reference search reaches and sets its tolerance above it.
 GALLERY = sorted(p.stem for p in EXAMPLES.glob("*.fabhal"))
-# the reading nook (19 parts, two loops, 65 unknowns) is held at its target only with connections fixed: our solver
-# finds no rest pose on it (gallery README), and a solve of it is 1–2 minutes — `make bench` reports it
-AT_REST = [name for name in GALLERY if name != "reading_nook"]
+# every program, the reading nook (19 parts, two loops, 65 unknowns) too: its target was moved to where its canopy
+# hangs with the chains apart (gallery README)
+AT_REST = GALLERY
 
 
 def kin_of(text):

@@ -181,3 +181,46 @@ def test_rest_poses_are_equilibria_and_stable(name):
     for _ in range(2):
         back = _resettle(k, x, rng.choice([-0.5, 0.5], len(x)), also_held=held_by_friction)
         assert _energy(k, back) >= e0 - 0.05 * total
+
+
+def test_connections_step_1_puts_in_one_place_are_set_apart_and_the_nook_then_hangs_on_its_target():
+    # the reading nook's step 1 hangs both rod chains from one point of the rod and one point of the hoop (identical
+    # chains from identical defaults): measured here from the parts' own poses, not from the parameters
+    from ecofab.hacks.rest import COINCIDENT_MM, set_apart, settle
+
+    k = Kinematics(parse_program((GALLERY / "reading_nook.fabhal").read_text()))
+    held = maker_set(k)
+    designed = solve(k, relax=False).x
+
+    def hook_gap(x: np.ndarray) -> float:
+        pose, _ = k.poses(x)
+        return float(np.linalg.norm(pose["PART_doublehook1"][:3, 3] - pose["PART_doublehook2"][:3, 3]))
+
+    def chain_end_gap(x: np.ndarray) -> float:
+        pose, _ = k.poses(x)
+        return float(np.linalg.norm(pose["PART_link3"][:3, 3] - pose["PART_link6"][:3, 3]))
+
+    assert hook_gap(designed) < COINCIDENT_MM and chain_end_gap(designed) < COINCIDENT_MM
+    apart = set_apart(k, designed, held)
+    assert apart is not None
+    # a fifth of the 1.5 m rod between the S-hooks, and the chain ends apart round the 0.8 m hoop
+    assert hook_gap(apart) > 250 and chain_end_gap(apart) > 100
+    loop, _ = k.loop_residual(apart)
+    assert np.abs(loop).max() < 1e-4
+    # let go, the canopy hangs from three points, within 30° of level (from two it turns on edge, 85° off)
+    hoop = k.poses(settle(k, apart, held).x)[0]["hoop"]
+    assert np.degrees(np.arccos(abs(hoop[2, 0]))) < 30
+    # and the search answers from there: on its target at rest, measured again from the poses
+    r = solve(k, seed=1)
+    assert r.verdict == "reached", r.message
+    pos, ang = _target_error(k, r.x)
+    assert pos <= 1.0 and ang <= 5.0
+    assert hook_gap(r.x) > 100 and chain_end_gap(r.x) > 50
+
+
+def test_a_fixture_without_connections_in_one_place_is_not_set_apart():
+    from ecofab.hacks.rest import set_apart
+
+    for name in ("demo", "soap_bottle_holder", "paper_towel_holder"):
+        k = Kinematics(parse_program((GALLERY / f"{name}.fabhal").read_text()))
+        assert set_apart(k, solve(k, relax=False).x, maker_set(k)) is None, name

@@ -21,8 +21,9 @@ import numpy as np
 
 from .kinematics import Kinematics
 
-__all__ = ["FIX_SEARCH_SETTLES", "PUSH_MM", "REST_FIT_ROUNDS", "Rest", "fix_set", "glued_by_program", "maker_set",
-           "mean_height", "rest_fit", "settle", "stable"]
+__all__ = ["APART_FRACTION", "FIX_SEARCH_SETTLES", "PUSH_MM", "REST_FIT_ROUNDS", "SETTINGS_FIT_STEPS", "Rest",
+           "fit_settings", "fix_set", "glued_by_program", "maker_set", "mean_height", "rest_fit", "rest_sensitivity",
+           "set_apart", "settle", "stable"]
 
 #: rounds (each one fit of the maker's settings and one rest pose) the fit at rest may take from one start: a
 #: work budget, not a time
@@ -42,6 +43,17 @@ PUSH_MM = 1.0
 #: a pushed fixture that settles this much lower (mean height of its parts, mm) was not at rest: well above the
 #: relaxation's own stopping tolerance (solve.RELAX_ENERGY_TOL_MM)
 SETTLE_NOISE_MM = 0.1
+#: two held connections on one host closer than this (mm along it) are in one place: no one can build that
+COINCIDENT_MM = 5.0
+#: how far ``set_apart`` spreads coincident connections: this fraction of the host's range between neighbours
+#: (a fifth of a 1.5 m curtain rod is 300 mm; round a ring, 72°)
+APART_FRACTION = 0.2
+#: Gauss–Newton steps of ``fit_settings`` (each one rest-pose sensitivity and at most SETTINGS_FIT_TRIALS
+#: let-gos): a work budget
+SETTINGS_FIT_STEPS = 12
+SETTINGS_FIT_TRIALS = 5
+#: the longest change of one setting in one step (mm of travel): beyond it the linear prediction is not trusted
+SETTINGS_STEP_MM = 30.0
 
 
 def maker_set(k: Kinematics) -> np.ndarray:
@@ -229,6 +241,201 @@ def rest_fit(k: Kinematics, rest: Rest, held: np.ndarray, tol_mm: float, tol_deg
         if c <= 0.5:  # within half the tolerance: a further round moves nothing a maker can set
             break
     return best
+
+
+def _positions_on(k: Kinematics, held: np.ndarray) -> dict[tuple[str, str], list[int]]:
+    """Held one-dimensional places by the primitive they are places on: along a rod, tube or edge (``t``) or
+    round a ring (its ``theta``), one per connection. A surface's place is two-dimensional and left out (which
+    way to spread two objects on a shelf is the maker's to say)."""
+    by_host: dict[tuple[str, str], list[int]] = {}
+    for e in k.edges:
+        for end, sl in ((e.first, e.sl_first), (e.second, e.sl_second)):
+            prim = k.nodes[end[0]].prims[end[1]]
+            if prim.type not in ("Rod", "Tube", "Edge", "Ring") or (prim.type == "Ring" and prim.variant == "Ctl"):
+                continue
+            for i in range(sl.start, sl.stop):
+                d = k.dofs[i]
+                place = d.spacing if prim.type != "Ring" else d.name == "theta"
+                if place and held[i]:
+                    by_host.setdefault(end, []).append(i)
+                    break
+    return by_host
+
+
+def set_apart(k: Kinematics, x: np.ndarray, held: np.ndarray) -> np.ndarray | None:
+    """x with held connections that share one place on one host spread apart, loops closed again; None when
+    no two are within COINCIDENT_MM.
+
+    Step 1 leaves identical chains from identical defaults identical (the reading nook's two S-hooks at one
+    point of the rod, both chain ends at one point of the hoop): a pose no one can build, and let go it hangs
+    from fewer points than it has. Neighbours are set APART_FRACTION of the host's range apart about their
+    mean, kept inside the range; the loops are closed again by gravity's unknowns and the spread places.
+    """
+    mm = _units(k)
+    out = x.copy()
+    spread: list[int] = []
+    for idx in _positions_on(k, held).values():
+        if len(idx) < 2:
+            continue
+        lo, hi = k.lo[idx[0]], k.hi[idx[0]]
+        periodic = bool(k.unbounded[idx[0]])
+        vals = out[idx]
+        gaps = np.abs(vals[:, None] - vals[None, :])
+        if periodic:
+            gaps = np.minimum(gaps, (hi - lo) - gaps)
+        close = (gaps * mm[idx[0]] < COINCIDENT_MM) & ~np.eye(len(idx), dtype=bool)
+        group = [j for j in range(len(idx)) if close[j].any()]
+        if len(group) < 2:
+            continue
+        step = APART_FRACTION * (hi - lo)
+        centre = float(vals[group].mean())
+        offsets = (np.arange(len(group)) - (len(group) - 1) / 2) * step
+        new = centre + offsets
+        if not periodic:  # keep the spread inside the host, away from its ends by half a step
+            new += max(0.0, lo + step / 2 - new.min()) - max(0.0, new.max() - (hi - step / 2))
+        for j, v in zip(group, new, strict=True):
+            out[idx[j]] = v
+            spread.append(idx[j])
+    if not spread:
+        return None
+    from .solve import _close_loops, _wrap
+
+    out = _wrap(k, out)
+    if any(e.loop for e in k.edges):
+        movable = ~held
+        movable[spread] = True
+        out = _close_loops(k, out, movable)
+    return out
+
+
+def _units(k: Kinematics) -> np.ndarray:
+    from .solve import _mm_per_unit
+
+    return _mm_per_unit(k)
+
+
+def rest_sensitivity(k: Kinematics, x: np.ndarray, held: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """How the rest pose at x moves with the maker's settings: the implicit derivative of the equilibrium.
+
+    At rest the loops are closed, L(x) = 0, and the potential's gradient along gravity's unknowns f is
+    balanced by the loops' forces, (∇E − J_Lᵀλ)_f = 0. Differentiating both in the settings h gives the linear
+    system solved here (least squares: loop rows are dependent at some poses).
+
+    Parameters
+    ----------
+    k : Kinematics
+    x : (n,) ndarray
+        A rest pose (units of each parameter: ``k.dofs``).
+    held : (n,) bool ndarray
+        The maker's settings.
+
+    Returns
+    -------
+    f : (nf,) int ndarray
+        Gravity's unknowns (those not resting on a stop of their range).
+    h : (nh,) int ndarray
+        The settings.
+    dxf_dh : (nf, nh) ndarray
+        d x[f] / d x[h], in the parameters' own units.
+    """
+    movable = [n for n, node in k.nodes.items() if not node.fixed and node.mass > 0]
+    scale = max(sum(k.nodes[n].mass for n in movable), 1.0)
+    mm = _units(k)
+    span = np.maximum(1.0, k.hi - k.lo)
+    on_stop = ~k.unbounded & ((x <= k.lo + 1e-6 * span) | (x >= k.hi - 1e-6 * span))
+    f, h = np.flatnonzero(~held & ~on_stop), np.flatnonzero(held)
+    jl = k.loop_residual(x, True)[1]
+    assert jl is not None
+    g = k.gravity(x, movable)[1] / scale
+    lam = np.linalg.lstsq(jl[:, f].T, g[f], rcond=None)[0] if len(jl) else np.zeros(0)
+
+    def balance(y: np.ndarray) -> np.ndarray:
+        jy = k.loop_residual(y, True)[1]
+        assert jy is not None
+        return ((k.gravity(y, movable)[1] / scale - jy.T @ lam) / mm)[f]
+
+    b0, cols = balance(x), np.concatenate([f, h])
+    jb = np.zeros((len(f), len(cols)))
+    for c, j in enumerate(cols):
+        y = x.copy()
+        y[j] += FD_STEP
+        jb[:, c] = (balance(y) - b0) / FD_STEP
+    nl = len(jl)
+    j_free = np.vstack([np.hstack([jl[:, f], np.zeros((nl, nl))]),
+                        np.hstack([jb[:, :len(f)], -(jl.T / mm[:, None])[f]])])
+    j_held = np.vstack([jl[:, h], jb[:, len(f):]])
+    col = np.concatenate([mm[f], np.ones(nl)])
+    return f, h, (-np.linalg.lstsq(j_free / col, j_held, rcond=1e-10)[0] / col[:, None])[:len(f)]
+
+
+def fit_settings(k: Kinematics, rest: Rest, held: np.ndarray, tol_mm: float, tol_deg: float,
+                 steps: int = SETTINGS_FIT_STEPS) -> Rest:
+    """The maker's settings moved so that the rest pose meets the target: a damped Gauss–Newton whose steps are
+    predicted through the rest pose (``rest_sensitivity``) and then let go (``settle``); a setting on an end of
+    its range that a step would push beyond it sits that step out (without it, an S-hook's swing on its stop
+    took every step). Returns the best rest pose that holds (``rest`` when no step improves).
+
+    Unlike ``_fit_at_equilibrium`` it moves only the settings, so it cannot turn what gravity leaves neutral
+    (a hook chain about the vertical); it stays well conditioned where that one's loop multipliers do not (the
+    reading nook: every Levenberg–Marquardt step rejected there, 48.7 mm -> 0.2 mm in four steps here).
+    """
+    from .kinematics import ROTATION_SCALE_MM
+
+    if k.target is None:
+        return rest
+    mm = _units(k)
+    chord = ROTATION_SCALE_MM * 2 * np.sin(np.radians(max(tol_deg, 1e-3)) / 2)
+
+    def scaled(x: np.ndarray) -> np.ndarray:
+        t = k.target_residual(x)[0]
+        return np.concatenate([t[:3] / max(tol_mm, 1e-3), t[3:] / chord])
+
+    cur = rest
+    r = scaled(cur.x)
+    cost, mu = float(r @ r), 1e-2
+    for _ in range(steps):
+        if cost <= 0.25:  # within half the tolerance
+            break
+        x = cur.x
+        f, h, dxf = rest_sensitivity(k, x, held)
+        if not len(h):
+            break
+        jt = k.target_residual(x, True)[1]
+        assert jt is not None
+        w = np.concatenate([np.full(3, 1 / max(tol_mm, 1e-3)), np.full(len(r) - 3, 1 / chord)])
+        a = (jt[:, h] + jt[:, f] @ dxf) * w[:, None] / mm[h]
+        norm = max(float(np.trace(a.T @ a)) / len(h), 1e-12)
+        improved = False
+        for _ in range(SETTINGS_FIT_TRIALS):
+            active = np.ones(len(h), dtype=bool)
+            step = np.zeros(len(h))
+            for _ in range(3):
+                step = np.zeros(len(h))
+                aa = a[:, active]
+                step[active] = -np.linalg.solve(aa.T @ aa + mu * norm * np.eye(int(active.sum())), aa.T @ r)
+                out = ~k.unbounded[h] & (((x[h] <= k.lo[h] + 1e-9) & (step < 0))
+                                         | ((x[h] >= k.hi[h] - 1e-9) & (step > 0)))
+                if not out.any():
+                    break
+                active &= ~out
+            longest = float(np.abs(step).max(initial=0.0))
+            if longest < 0.01:
+                break
+            step *= min(1.0, SETTINGS_STEP_MM / longest)
+            y = x.copy()
+            y[h] += step / mm[h]
+            y[f] += dxf @ (step / mm[h])
+            from .solve import _wrap
+
+            nxt = settle(k, _wrap(k, y), held)
+            rn = scaled(nxt.x)
+            if nxt.holds and float(rn @ rn) < cost:
+                cur, r, cost, mu, improved = nxt, rn, float(rn @ rn), max(mu / 3, 1e-6), True
+                break
+            mu *= 4
+        if not improved:
+            break
+    return cur
 
 
 def mean_height(k: Kinematics, x: np.ndarray) -> float:

@@ -26,7 +26,7 @@ from .kinematics import Kinematics
 from .limits import DEFAULT_STARTS, DEFAULT_TOLERANCE_DEG, DEFAULT_TOLERANCE_MM, ESCALATED_STARTS
 from .primitives import Dof, Primitive
 from .quick_reject import target_out_of_reach
-from .rest import Rest, fix_set, glued_by_program, maker_set, rest_fit, settle, stable
+from .rest import Rest, fit_settings, fix_set, glued_by_program, maker_set, rest_fit, set_apart, settle, stable
 from .transforms import DEG, matrix_to_euler_xyz
 
 __all__ = ["DEFAULT_STARTS", "DEFAULT_TOLERANCE_DEG", "DEFAULT_TOLERANCE_MM", "ESCALATED_STARTS",
@@ -62,6 +62,8 @@ REST_FITS = 3
 #: designed poses let go under gravity per solve, at most: a work budget (a rest pose of the reading nook, 65
 #: unknowns and two loops, is a constrained minimisation of a second or two; the hops alone let go 24)
 MAX_LET_GO = 24
+#: start numbers of the poses ``try_apart`` makes (its start's number plus this): never a sampled start's
+APART_ORDER = 30_000
 #: standard gravity, N per gram
 NEWTONS_PER_GRAM = 9.80665e-3
 
@@ -387,6 +389,7 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
     fits_allowed = 1 if screening else REST_FITS
     fitted: set[int] = set()  # starts whose maker's settings were fitted at rest
     unstable: set[int] = set()  # starts whose rest pose did not come back from a push
+    apart_tried: set[int] = set()  # starts whose coincident connections were set apart
     best_open: tuple[float, np.ndarray] | None = None
     budget = max(1, starts)
     final_budget = max(budget, escalate_to)
@@ -450,10 +453,39 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
                 f"{', '.join(fell)} fall" if fell else "a loop opens" if opened else
                 f"rests {pos:.1f} mm / {ang:.1f}° from the target" + ("" if ok or not rest_within(z) else
                                                                       ", but a push does not return")))
+            if not ok and try_apart(c):
+                return True
         if ok and (standing is None or (rest_cost(c) if relax else c.cost) <
                    (rest_cost(standing) if relax else standing.cost)):
             standing = c
         return ok
+
+    def try_apart(c: _Candidate) -> bool:
+        """A designed pose that puts two held connections in one place (identical chains from identical
+        defaults) does not hang as designed: set them apart, let go, and fit the settings through rest poses
+        (``fit_settings``); true when that rest pose is within tolerance and stands. The rest pose is then also
+        the designed one (it is on the target, loops closed)."""
+        if not has_target or c.order in apart_tried or c.order >= APART_ORDER:
+            return False
+        apart_tried.add(c.order)
+        y = set_apart(k, c.x, held)
+        if y is None:
+            return False
+        r0 = settle(k, y, held)
+        if not r0.holds:
+            return False
+        if progress:
+            progress(0.9 * units[0] / total, "setting apart hooks placed in one spot, then fitting where they sit")
+        r = fit_settings(k, r0, held, tol_mm, tol_deg)
+        _, pos, ang = _errors(k, r.x)
+        history.append(f"start {c.order + 1}: connections in one place set apart and the settings fitted at rest — "
+                       f"{pos:.2f} mm / {ang:.2f}° from the target")
+        if not r.holds or not rest_within(r.x):
+            return False
+        apart = _Candidate(r.x, pos, ang, APART_ORDER + c.order)
+        relaxed_of[apart.order] = (r.x, r.fell, not r.closed)
+        pool.append(apart)
+        return try_standing(apart)
 
     def fit_rests() -> bool:
         """The maker's settings fitted so the rest pose meets the target, from the REST_FITS designed poses
