@@ -31,7 +31,7 @@ def test_a_photo_and_its_crops_land_in_one_transaction_with_their_real_types(uow
     assert uow.committed == before + 1  # one commit for the photo, every crop and the set
     blobs = uow.tables["blobs"]
     assert blobs[out.photo["id"]].media_type == "image/png"  # a PNG photo is not stored as JPEG
-    crops = [s["image"] for s in out.set.scraps]
+    crops = [s.image for s in out.set.scraps]
     assert len(crops) == 4 and all(blobs[c].media_type == "image/png" for c in crops)
     jpeg = services.add_photo(uow, set_id, PHOTO.read_bytes(), "table.jpg")
     assert uow.tables["blobs"][jpeg.photo["id"]].media_type == "image/jpeg"

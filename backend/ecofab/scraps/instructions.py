@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Callable
-from typing import Any
+from typing import TypedDict
 
 from PIL import Image
 from reportlab import rl_config
@@ -28,7 +28,42 @@ from .session import PackingSession, PackingState, PlacedStrip
 from .tolerances import LENGTH_EPS_IN, NONZERO_DIVISOR
 from .units import grid_words, length, print_grid_in, seam_length
 
-__all__ = ["instruction_steps", "instructions_pdf", "piece_label"]
+__all__ = ["InstructionStep", "Instructions", "Supply", "instruction_steps", "instructions_pdf", "piece_label"]
+
+
+class Supply(TypedDict):
+    """A piece to cut: which scrap, at what size (as a sewist's ruler reads it), for which step, its label."""
+
+    scrap_id: str
+    name: str
+    cut_size: str
+    #: "centre" or "step N"
+    used_in: str
+    label: str
+
+
+class InstructionStep(TypedDict):
+    """One strip's step: its side, title and lines, the finished size after it (inches), its pieces' scrap ids
+    and labels in sewing order."""
+
+    step: int
+    side: str
+    title: str
+    lines: list[str]
+    size_after: list[float]
+    pieces: list[str]
+    labels: list[str]
+
+
+class Instructions(TypedDict):
+    """The sewing instructions as data: what the PDF prints and the app previews."""
+
+    summary: list[str]
+    supplies: list[Supply]
+    steps: list[InstructionStep]
+    finished: list[str]
+    #: the unit the lengths are written in ("in" or "cm")
+    units: str
 
 # image streams go into the PDF as binary: reportlab's default ASCII85 text form is a quarter larger and, without its
 # C accelerator (not in the wheels), encoded in pure Python — 17 of a 27-second build of 110 pictures
@@ -146,7 +181,7 @@ def _known_scraps(session: PackingSession) -> dict[str, Scrap]:
     return known
 
 
-def instruction_steps(session: PackingSession, units: str | None = None) -> dict[str, Any]:
+def instruction_steps(session: PackingSession, units: str | None = None) -> Instructions:
     """The instructions for the session's current state as data: what the PDF prints and the app previews.
 
     Returns ``{"summary": [str], "supplies": [{scrap_id, name, cut_size, used_in, label}], "steps": [{step, side,
@@ -174,7 +209,7 @@ def instruction_steps(session: PackingSession, units: str | None = None) -> dict
                "a ruler, an iron and ironing board, pins or clips. Sew every seam with a "
                f"{seam_length(sa, u)} seam allowance and press seams open. Every size is to the {grid_words(u)} "
                "of your ruler and follows from the ones before it: cut, sew and trim to the printed sizes."]
-    supplies = []
+    supplies: list[Supply] = []
     first = session.states[0]
     if first.placed and plan.centre_cut_in:
         c = known[first.placed[0].scrap_id]
@@ -187,7 +222,7 @@ def instruction_steps(session: PackingSession, units: str | None = None) -> dict
             supplies.append({"scrap_id": s.id, "name": s.name,
                              "cut_size": f"{ruler(p.along_in)} × {ruler(printed.cut_width_in)}",
                              "used_in": f"step {strip.step + 1}", "label": piece_label(strip.step, k)})
-    steps = []
+    steps: list[InstructionStep] = []
     for strip, printed in zip(state.strips, plan.strips, strict=True):
         strip_long = ruler(printed.side_in + 2 * sa)
         lines = [f"Cut each piece {ruler(printed.cut_width_in)} wide and sew them end to end, in this order; "

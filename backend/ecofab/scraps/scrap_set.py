@@ -3,17 +3,55 @@
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field, replace
-from typing import Any, Literal
+from typing import Any, Literal, NotRequired, TypedDict
 
 from .colours import bin_scraps
 from .model import Scrap
 
-__all__ = ["MAX_SCRAPS", "ScrapSet", "ScrapSetEditError"]
+__all__ = ["MAX_SCRAPS", "PhotoRecord", "PhotoSourceRecord", "ScrapSet", "ScrapSetEditError"]
 
 #: scraps a set may hold (a quilter's whole stash photographed is a few hundred; the options search grows with it)
 MAX_SCRAPS = 2000
 
 ColourMode = Literal["dominant", "average"]
+
+
+class PhotoSourceRecord(TypedDict):
+    """Where in which photo a scrap was cut (pixels of the kept photo)."""
+
+    #: the photo's blob id
+    photo: str
+    #: pixels per inch
+    ppi: float
+    #: the outline, [[x, y], …] px
+    polygon: list[list[float]]
+    #: the cut rectangle, [x, y, w, h] px
+    rect_px: list[int]
+    #: share of the outline's pixels that differ clearly from the background (1: stands out everywhere)
+    confidence: NotRequired[float]
+
+
+class PhotoRecord(TypedDict):
+    """A photo the set's scraps were cut from: its size, its scale and how it was found, what to check."""
+
+    #: its blob id
+    id: str
+    name: str
+    width_px: int
+    height_px: int
+    pixels_per_inch: float
+    #: the target's corners (TL, TR, BR, BL) in the kept photo, px
+    square: list[list[float]]
+    #: [x, y, w, h] px regions that may hold a scrap no outline covers
+    uncertain: list[list[int]]
+    found_pixels_per_inch: NotRequired[float]
+    #: square, corners or given
+    calibration: NotRequired[str]
+    found_calibration: NotRequired[str]
+    #: the target's [width, height], inches
+    target_in: NotRequired[list[float]]
+    rectified: NotRequired[bool]
+    warnings: NotRequired[list[str]]
 
 
 class ScrapSetEditError(ValueError):
@@ -29,11 +67,11 @@ class ScrapSet:
     #: meta-bin name -> bin names (a named union of bins, for options across bins)
     meta_bins: dict[str, list[str]] = field(default_factory=dict)
     #: scrap id -> {"photo": blob id, "ppi": float, "polygon": [[x, y], ...]} for scraps cut from photos
-    sources: dict[str, dict[str, Any]] = field(default_factory=dict)
+    sources: dict[str, PhotoSourceRecord] = field(default_factory=dict)
     next_id: int = 0
     #: photos the set's scraps were cut from, in upload order: {"id": blob id, "name", "width_px", "height_px",
     #: "pixels_per_inch", "square", "uncertain"}, so a photo and its outlines reopen after a reload
-    photos: list[dict[str, Any]] = field(default_factory=list)
+    photos: list[PhotoRecord] = field(default_factory=list)
     #: scrap id -> how many times it was edited (absent: never). An edit names the count it was made for, so
     #: edits of two different scraps of one set never conflict while a stale edit of one scrap does
     scrap_versions: dict[str, int] = field(default_factory=dict)
@@ -41,13 +79,13 @@ class ScrapSet:
     def scrap_version(self, scrap_id: str) -> int:
         return self.scrap_versions.get(scrap_id, 1)
 
-    def photo(self, photo_id: str) -> dict[str, Any]:
+    def photo(self, photo_id: str) -> PhotoRecord:
         for p in self.photos:
             if p["id"] == photo_id:
                 return p
         raise ScrapSetEditError(f"the set has no photo {photo_id}")
 
-    def add(self, scraps: list[Scrap], sources: list[dict[str, Any] | None] | None = None) -> list[Scrap]:
+    def add(self, scraps: list[Scrap], sources: list[PhotoSourceRecord | None] | None = None) -> list[Scrap]:
         """Add scraps, giving each a fresh id of this set; returns them as stored. At most MAX_SCRAPS in a set."""
         if len(self.scraps) + len(scraps) > MAX_SCRAPS:
             raise ScrapSetEditError(f"a scrap set holds at most {MAX_SCRAPS} scraps; it has {len(self.scraps)} and "

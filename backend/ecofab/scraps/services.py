@@ -11,7 +11,7 @@ import io
 import threading
 from collections import OrderedDict
 from collections.abc import Callable
-from dataclasses import asdict, replace
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -44,11 +44,12 @@ from .inventory import ScrapSetError, parse_size_csv, scrap_from_image
 from .model import Scrap, StripOption
 from .option_edits import OptionEditError, evaluate_strip, reorder_option, swap_candidates, turn_piece
 from .ranking import NEEDS_TARGET, rank_options
-from .scrap_set import ScrapSet, ScrapSetEditError
+from .scrap_set import PhotoRecord, PhotoSourceRecord, ScrapSet, ScrapSetEditError
 from .session import PackingError, PackingSession, SessionSettings
 from .units import fraction_in
 from .views import (
     AddedView,
+    AdviceView,
     AutoRunView,
     InstructionsView,
     OptionsView,
@@ -58,6 +59,7 @@ from .views import (
     SessionView,
     SetSummaryView,
     SetView,
+    SwapCandidate,
     SwapsView,
 )
 
@@ -135,7 +137,7 @@ def _edit_set(uow: UnitOfWork, set_id: str, change: Callable[[UnitOfWork, ScrapS
 
 def _append(uow: UnitOfWork, set_id: str,
             make: Callable[[UnitOfWork, ScrapSet], tuple[list[Scrap], list[Any] | None]],
-            photo: dict[str, Any] | None = None) -> AddedView:
+            photo: PhotoRecord | None = None) -> AddedView:
     """Store new scraps (``make(uow, set)`` puts their images and returns them with their sources) and add them to
     the set, in one unit of work. Appends commute, so when another upload saved first (several photos dropped at
     once) the whole use case runs again on the fresher set instead of refusing: no upload is lost."""
@@ -159,7 +161,7 @@ def _append(uow: UnitOfWork, set_id: str,
     return retry_on_conflict(use_case, "the scrap set (many uploads at once)", attempts=20)
 
 
-def _photo_of(ss: ScrapSet, source: dict[str, Any] | None) -> dict[str, Any] | None:
+def _photo_of(ss: ScrapSet, source: PhotoSourceRecord | None) -> PhotoRecord | None:
     if not source or "photo" not in source:
         return None
     try:
@@ -197,12 +199,12 @@ def add_photo(uow: UnitOfWork, set_id: str, data: bytes, filename: str,
         Image.fromarray(result.rectified).save(buf, format="JPEG", quality=92)
         kept, media_type = buf.getvalue(), "image/jpeg"
     c = result.calibration
-    photo: dict[str, Any] = {"name": filename, "width_px": result.width_px, "height_px": result.height_px,
-                             "pixels_per_inch": c.pixels_per_inch, "found_pixels_per_inch": c.pixels_per_inch,
-                             "calibration": c.method, "target_in": list(c.target_in),
-                             "found_calibration": "corners" if cal.corners else "square",
-                             "square": [list(p) for p in c.corners], "rectified": c.homography is not None,
-                             "uncertain": [list(r) for r in result.uncertain], "warnings": result.warnings}
+    photo: PhotoRecord = {"id": "", "name": filename, "width_px": result.width_px, "height_px": result.height_px,
+                          "pixels_per_inch": c.pixels_per_inch, "found_pixels_per_inch": c.pixels_per_inch,
+                          "calibration": c.method, "target_in": list(c.target_in),
+                          "found_calibration": "corners" if cal.corners else "square",
+                          "square": [list(p) for p in c.corners], "rectified": c.homography is not None,
+                          "uncertain": [list(r) for r in result.uncertain], "warnings": result.warnings}
     if c.method == "given":  # what the target alone gives, for the page to show beside the user's figure
         found = extract_photo(data, square_in=cal.square_in, corners=cal.corners, target_in=cal.target_in)
         photo["found_pixels_per_inch"] = found.calibration.pixels_per_inch
@@ -578,25 +580,10 @@ def run_options(uow: UnitOfWork, params: dict[str, Any], progress) -> OptionsVie
     ranked = rank_options(result.options, known, **rank, rescore=False)
     side = session.next_side()
     return OptionsView(session_id=params["session_id"], session_version=version, step=session.state.step,
-                       side=asdict(side) if side else None, options=[view_of(o) for o in ranked],
+                       side=side, options=[view_of(o) for o in ranked],
                        found=result.found, budget_exhausted=result.budget_exhausted,
                        seconds=round(result.seconds, 3), solver=result.solver, notes=list(result.notes),
-                       advice=_advice_view(result.advice, known))
-
-
-def _advice_view(advice: Any, known: dict[str, Scrap]) -> dict[str, Any] | None:  # noqa: ANN401
-    if advice is None:
-        return None
-
-    def miss(m: Any) -> dict[str, Any] | None:  # noqa: ANN401
-        if m is None:
-            return None
-        return {"scraps": [{"id": i, "name": known[i].name if i in known else i} for i in m.scrap_ids],
-                "length_in": m.length_in, "by_in": m.by_in}
-
-    return {"target_in": advice.target_in, "threshold_in": advice.threshold_in, "short": miss(advice.short),
-            "over": miss(advice.over), "suggested_threshold_in": advice.suggested_threshold_in,
-            "message": advice.message}
+                       advice=None if result.advice is None else AdviceView.of(result.advice, known))
 
 
 def run_auto(uow: UnitOfWork, params: dict[str, Any], progress) -> AutoRunView:  # noqa: ANN001
@@ -629,7 +616,7 @@ def run_rail_fence_lengths(uow: UnitOfWork, params: dict[str, Any], progress) ->
         from ..jobs.errors import JobInputError
 
         raise JobInputError(str(exc)) from None
-    return RailFenceLengthsView(tries=[asdict(t) for t in tries], best_in=best.settings.start_length_in)
+    return RailFenceLengthsView(tries=list(tries), best_in=best.settings.start_length_in)
 
 
 # --- hand edits of an option, target, instructions ---------------------------------------------------
@@ -687,7 +674,7 @@ def list_swaps(uow: UnitOfWork, session_id: str, command: FindSwaps) -> SwapsVie
         raise ValidationFailed(str(exc), errors={"scrap_id": [str(exc)]}) from None
     known = {s.id: s for s in session.state.inventory}
     return SwapsView(scrap_id=scrap_id, candidates=[
-        {"scrap": asdict(s), "option": OptionView.of(rank_options([o], known)[0], session)} for s, o in choices])
+        SwapCandidate(s, OptionView.of(rank_options([o], known)[0], session)) for s, o in choices])
 
 
 def set_target(uow: UnitOfWork, session_id: str, target: Target | None) -> SessionView:

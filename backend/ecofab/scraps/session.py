@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, replace
 from functools import partial
-from typing import Any
+from typing import Any, TypedDict
 
 from .blocks import RAIL_FENCE_STRIPS, STRATEGIES, Side, Strategy, next_side
 from .constants import (
@@ -42,7 +42,36 @@ from .strip_options import OptionRequest, OptionResult, option_waste, strip_opti
 from .tolerances import LENGTH_EPS_IN, SIZE_MATCH_IN
 from .units import UNITS, fine_in
 
-__all__ = ["PackingError", "PackingSession", "PackingState", "PlacedStrip", "SessionSettings"]
+__all__ = ["Metrics", "PackingError", "PackingSession", "PackingState", "PlacedStrip", "SessionSettings", "Target"]
+
+
+class Metrics(TypedDict):
+    """A session's block as it stands: its size (cut and finished, inches), strips and the area ledger (in²:
+    reused + wasted + unused = total), as shares of the total (%), and whether the block is whole."""
+
+    width_in: float
+    height_in: float
+    finished_width_in: float
+    finished_height_in: float
+    strips: int
+    total_in2: float
+    reused_in2: float
+    wasted_in2: float
+    unused_in2: float
+    reused_pct: float
+    wasted_pct: float
+    unused_pct: float
+    pieces_left: int
+    complete: bool
+    incomplete_reason: str | None
+
+
+class Target(TypedDict):
+    """What the patchwork is for and the size it is meant to reach (finished inches)."""
+
+    label: str
+    width_in: float
+    height_in: float
 
 
 class PackingError(ValueError):
@@ -131,7 +160,7 @@ class PackingSession:
         self.states: list[PackingState] = [self._initial_state()]
         self.cursor = 0
         #: what the patchwork is for, e.g. {"label": "tote bag panel", "width_in": 14, "height_in": 16}
-        self.target: dict[str, Any] | None = None
+        self.target: Target | None = None
         #: why the last automatic run stopped, in words (not stored: it describes a run, not the design)
         self.stopped_because: str | None = None
 
@@ -370,7 +399,7 @@ class PackingSession:
         kind = "round of four sides" if per_round == 4 else "pair of opposite sides"
         return False, f"the last {kind} has {n % per_round} of its {per_round} strips{waiting}"
 
-    def metrics(self) -> dict[str, Any]:
+    def metrics(self) -> Metrics:
         st = self.state
         sa = self.settings.seam_allowance_in
         unused = sum(s.area_in2 for s in st.inventory)
