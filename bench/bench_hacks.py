@@ -28,7 +28,7 @@ ORIGINAL_CPU_S = {"demo": 30.9, "toothbrush_holder": 25.4, "charger_holder": 12.
 
 
 def main() -> int:
-    from ecofab.console import stdout_to_stderr
+    from ecofab.console import native_stdout_silenced as stdout_to_stderr
     from ecofab.hacks.fabhal import parse_program
     from ecofab.hacks.kinematics import Kinematics
     from ecofab.hacks.solve import solve

@@ -434,6 +434,8 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
         """Let a designed pose within tolerance go: true when its rest pose holds (nothing falls, loops closed),
         is within tolerance of the target and is stable (and it is the best such so far)."""
         nonlocal standing
+        if relax and c.order not in relaxed_of and try_apart(c):
+            return True  # held connections in one place: set apart first (that designed pose no one can build)
         if not relax:
             ok = True
         else:
