@@ -13,9 +13,10 @@ from __future__ import annotations
 import re
 from collections import Counter
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 from .classify import CHIP_BODY_MM, passive_size
+from .documents import FootprintCategoriesDoc, FootprintDoc, LciPartDoc
 from .factors import (
     Interval,
     board_cf,
@@ -107,7 +108,7 @@ class LciPart:
         """How many pieces the part stands for (NonICs: its passives)."""
         return sum(self.passives.values()) if self.kind == "nonics" else 1
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> LciPartDoc:
         return {"id": self.id, "kind": self.kind, "name": self.name, "cls": self.cls, "attrs": self.attrs,
                 "inferred": self.inferred, "cf_kg": list(self.cf) if self.cf else None,
                 "derivation": self.derivation, "package_norm": self.package_norm,
@@ -308,7 +309,7 @@ def _ic_estimate(c: Component, db: dict[str, Any], board_area_mm2: float = 0.0) 
     return iv, derivation + how
 
 
-def footprint_estimate(design: Design, db: dict[str, Any]) -> dict[str, Any]:
+def footprint_estimate(design: Design, db: dict[str, Any]) -> FootprintDoc:
     """Absolute carbon footprint, kg CO2e (low, central, high), in total and by category.
 
     Parts without complete information still count: an IC without a node takes the legacy-node range,
@@ -353,5 +354,5 @@ def footprint_estimate(design: Design, db: dict[str, Any]) -> dict[str, Any]:
             add("other", other_cf(db, c.cls)[0])
     total = [sum(cats[k][i] for k in cats) for i in range(3)]
     return {"total_kg": [round(v, 4) for v in total],
-            "by_category_kg": {k: [round(x, 4) for x in v] for k, v in cats.items()},
+            "by_category_kg": cast(FootprintCategoriesDoc, {k: [round(x, 4) for x in v] for k, v in cats.items()}),
             "partial": partial, "factors_version": db["factors"]["version"]}

@@ -11,14 +11,15 @@ import math
 import uuid
 from collections.abc import Callable
 from dataclasses import replace
-from typing import Any
+from typing import Any, Protocol, cast
 
-from ..errors import Conflict, FileRejected, NotFound, ValidationFailed
+from ..errors import Conflict, FileRejected, NotFound, ServiceUnavailable, ValidationFailed
 from ..store.database import iso_utc
 from ..store.document_repository import StaleDocument
 from ..store.unit_of_work import UnitOfWork, retry_on_conflict
 from .compare import MAX_RULES, RuleError, compare, normalise_rules
 from .designs import parse_design
+from .documents import ComparisonDoc, JobDoc
 from .factors import FactorError, load_factors
 from .heuristics import TOLERANCE, cancel_identical
 from .inventory import PartialLci, enrich, footprint_estimate, partial_lci
@@ -252,7 +253,8 @@ def _save_comparison(uow: UnitOfWork, cid: str, version: int, data: dict[str, An
 
 
 def comparison_view(rec_id: str, version: int, a_id: str, b_id: str, data: dict[str, Any]) -> ComparisonView:
-    return ComparisonView.of(rec_id, version, a_id, b_id, data)
+    # the stored document (JSON read back) is what _save_comparison wrote: a ComparisonDoc
+    return ComparisonView.of(rec_id, version, a_id, b_id, cast(ComparisonDoc, data))
 
 
 def list_comparisons(uow: UnitOfWork) -> list[ComparisonSummaryView]:
@@ -263,15 +265,25 @@ def list_comparisons(uow: UnitOfWork) -> list[ComparisonSummaryView]:
                                       updated_at=iso_utc(r.updated_at)) for r in uow.lca_comparisons.list()]
 
 
+class JobStart(Protocol):
+    """How a use case starts its job (``jobs.service.JobOrder``): recorded in the use case's own unit of work,
+    sent to the queue once that has committed."""
+
+    def record(self, uow: UnitOfWork, params: dict[str, Any]) -> str: ...
+
+    def send_view(self, job_id: str) -> JobDoc: ...
+
+
 def create_comparison(uow: UnitOfWork, a_id: str, b_id: str, claim: str = "both",
-                      rules: list[dict[str, Any]] | None = None,
-                      start: Callable[[str], dict[str, Any]] | None = None,
+                      rules: list[dict[str, Any]] | None = None, start: JobStart | None = None,
                       tolerance: float = TOLERANCE) -> ComparisonView:
     """A comparison of two stored designs with its claim and rules, stored only if every rule fits them.
 
-    ``start(comparison_id)`` submits its job and returns the job's view. It runs after the commit — a worker must
-    find the comparison the job names — and when it fails (the queue down: 503) the comparison is deleted again,
-    so a failed create leaves nothing behind."""
+    With ``start``, the comparison and its ``compare`` job are stored in one transaction, and the job is sent to
+    the queue after that commits: a worker always finds the comparison its job names, and neither is stored
+    without the other. The queue down (503): both stay — the job failed as not queued — and the comparison is run
+    again with ``run`` once the queue is back."""
+    job_id = None
     with uow:
         _load(uow, a_id)
         _load(uow, b_id)
@@ -281,16 +293,17 @@ def create_comparison(uow: UnitOfWork, a_id: str, b_id: str, claim: str = "both"
         data = {"claim": claim, "tolerance": tolerance, "rules": named, "result": None, "last_job": None}
         rec = uow.lca_comparisons.add(data, design_a_id=a_id, design_b_id=b_id, stale=True)
         view = comparison_view(rec.id, rec.version, a_id, b_id, {**data, "stale": True})
+        if start is not None:
+            job_id = start.record(uow, {"comparison_id": rec.id})
         uow.commit()
-    if start is None:
+    if start is None or job_id is None:
         return view
     try:
-        job = start(view.id)
-    except BaseException:
-        with uow:
-            uow.lca_comparisons.delete(view.id)
-            uow.commit()
-        raise
+        job = start.send_view(job_id)
+    except ServiceUnavailable as exc:
+        raise ServiceUnavailable(f"{exc.detail} The comparison is stored (id {view.id}): run it with POST "
+                                 f"/api/lca/comparisons/{view.id}/run once the queue is back.",
+                                 comparison_id=view.id) from exc
     return replace(view, job=job)
 
 

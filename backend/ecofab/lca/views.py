@@ -1,5 +1,6 @@
 """What DeltaLCA's use cases return: typed views, one per resource (``schemas.py`` serialises them; the nested
-inventories and results are the core's ``to_dict`` documents, described field by field there).
+inventories and results are the core's JSON documents, typed in ``documents.py`` and described field by field in
+``schemas.py``).
 
 Units: lengths mm, areas mm², carbon footprints kg CO2e as [low, central, high].
 """
@@ -10,10 +11,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..views import View
+from .documents import BoardDoc, ComparisonDoc, ComponentDoc, FootprintDoc, JobDoc, LciPartDoc, ResultDoc, StoredRuleDoc
 
 __all__ = ["ComparisonSummaryView", "ComparisonView", "DesignSummaryView", "DesignView"]
-
-
 
 
 @dataclass(frozen=True)
@@ -22,14 +22,14 @@ class DesignView(View):
     version: int
     name: str
     source_format: str
-    board: dict[str, Any]
-    components: list[dict[str, Any]]
+    board: BoardDoc
+    components: list[ComponentDoc]
     warnings: list[str]
     counts_by_class: dict[str, int]
     #: the comparison's parts: Board, NonICs, the rest
-    lci: list[dict[str, Any]]
+    lci: list[LciPartDoc]
     #: the absolute estimate
-    footprint: dict[str, Any]
+    footprint: FootprintDoc
 
 
 @dataclass(frozen=True)
@@ -50,15 +50,15 @@ class ComparisonView(View):
     claim: str
     #: the comparison's size tolerance (heuristics.TOLERANCE unless set)
     tolerance: float
-    rules: list[dict[str, Any]]
-    result: dict[str, Any] | None
+    rules: list[StoredRuleDoc]
+    result: ResultDoc | None
     stale: bool
     last_job: str | None
     #: the job started for it (on create)
-    job: dict[str, Any] | None = field(default=None)
+    job: JobDoc | None = field(default=None)
 
     @classmethod
-    def of(cls, rec_id: str, version: int, design_a: str, design_b: str, data: dict[str, Any]) -> ComparisonView:
+    def of(cls, rec_id: str, version: int, design_a: str, design_b: str, data: ComparisonDoc) -> ComparisonView:
         from .heuristics import TOLERANCE
 
         return cls(id=rec_id, version=version, design_a=design_a, design_b=design_b, claim=data["claim"],
