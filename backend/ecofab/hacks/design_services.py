@@ -10,13 +10,14 @@ from ..store.database import iso_utc
 from ..store.models import utcnow
 from ..store.saved_documents import existing, summaries, versioned_save
 from ..store.unit_of_work import UnitOfWork
+from .documents import UserPartDoc
 from .library import LibraryError, load_library
 from .limits import MAX_OWNED
 from .views import HackDesignSummaryView, HackDesignView
 
 __all__ = ["MAX_OWNED", "create_design", "delete_design", "get_design", "list_designs", "save_design"]
 
-def _checked(owned: dict[str, int], parts: list[dict[str, Any]]) -> None:
+def _checked(owned: dict[str, int], parts: list[UserPartDoc]) -> None:
     """Owned counts name parts of the library or of the design's own parts; own parts are valid library parts."""
     try:
         lib = load_library(parts)
@@ -37,7 +38,7 @@ def _view(rec: Any) -> HackDesignView:
 
 
 def create_design(uow: UnitOfWork, name: str, program: str, owned: dict[str, int],
-                  parts: list[dict[str, Any]]) -> HackDesignView:
+                  parts: list[UserPartDoc]) -> HackDesignView:
     _checked(owned, parts)
     with uow:
         rec = uow.hack_designs.add({"program": program, "owned": owned, "parts": parts}, name=name[:200])
@@ -57,7 +58,7 @@ def get_design(uow: UnitOfWork, design_id: str) -> HackDesignView:
 
 
 def save_design(uow: UnitOfWork, design_id: str, version: int, name: str, program: str, owned: dict[str, int],
-                parts: list[dict[str, Any]]) -> HackDesignView:
+                parts: list[UserPartDoc]) -> HackDesignView:
     """Store a new version if the design is still at ``version`` (another tab saved meanwhile: 409, reload)."""
     _checked(owned, parts)
     data = {"program": program, "owned": owned, "parts": parts}

@@ -14,11 +14,11 @@ import functools
 import io
 import math
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import trimesh
 
+from .documents import MeshDoc
 from .primitives import Primitive
 from .tolerances import ARC_FULL_CIRCLE_EPS_DEG, MIN_CYLINDER_MM, NONZERO_DIVISOR
 
@@ -208,7 +208,7 @@ def mass_properties(primitives: dict[str, Primitive], density: float = 1.0) -> t
     return volume * density, com  # type: ignore[return-value]
 
 
-def mesh_arrays(mesh: trimesh.Trimesh) -> dict[str, Any]:
+def mesh_arrays(mesh: trimesh.Trimesh) -> MeshDoc:
     """JSON arrays for a viewer: vertices (n, 3) mm rounded to 0.01, faces (m, 3) indices."""
     return {"vertices": np.round(mesh.vertices, 2).tolist(), "faces": mesh.faces.astype(int).tolist()}
 

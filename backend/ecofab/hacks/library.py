@@ -6,6 +6,7 @@ Shipped as ``data/parts.json`` (see data/README.md for its source). User-defined
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -49,7 +50,7 @@ class PartSpec:
         return self.primitives[name]
 
 
-def part_from_dict(d: dict[str, Any]) -> PartSpec:
+def part_from_dict(d: Mapping[str, Any]) -> PartSpec:
     """A part from its JSON description (the library's own shape)."""
     try:
         name = str(d["name"])
@@ -140,7 +141,7 @@ def _shipped() -> dict[str, PartSpec]:
     return {d["name"]: part_from_dict(d) for d in _raw()}
 
 
-def load_library(user_parts: list[dict[str, Any]] | None = None) -> dict[str, PartSpec]:
+def load_library(user_parts: Sequence[Mapping[str, Any]] | None = None) -> dict[str, PartSpec]:
     """Every shipped part by class name (Hanger, DoubleHook, …), plus ``user_parts`` (JSON descriptions in the
     library's shape; mass and centre of mass default to the display mesh's) — a user part may not reuse a
     shipped name."""

@@ -7,11 +7,21 @@ Lengths mm, angles degrees, masses grams, forces newtons. Response fields every 
 
 from __future__ import annotations
 
-from marshmallow import Schema, fields, validate
+import json
+from typing import Any
+
+from marshmallow import EXCLUDE, Schema, ValidationError, fields, validate
 
 from ..fields import StrictBoolean, answer_list
 from .fabhal import MAX_PROGRAM_CHARS
-from .limits import DEFAULT_SEARCH_STARTS, DEFAULT_STARTS, MAX_OWN_MESH_FACES, MAX_OWNED, MAX_STARTS
+from .limits import (
+    DEFAULT_SEARCH_STARTS,
+    DEFAULT_STARTS,
+    MAX_OWN_MESH_FACES,
+    MAX_OWN_MESH_VERTICES,
+    MAX_OWNED,
+    MAX_STARTS,
+)
 from .solve import SHORTFALLS, VERDICTS
 
 # --- the part library -----------------------------------------------------------------------------------
@@ -73,8 +83,102 @@ class ObjectMeshSchema(Schema):
     size_mm = answer_list(fields.Float(), "bounding box size")
 
 
+# --- the user's own parts (the library's JSON shape, data/parts.json) ------------------------------------------
+
+class ShapeParams(fields.Field):
+    """A primitive's shape parameters, mm: ``{"length": 37, "radius": 5.7}``, or that object as JSON text (as the
+    shipped library writes them); loaded as the object."""
+
+    def _deserialize(self, value: Any, attr: str | None, data: Any, **kwargs: Any) -> dict[str, float]:  # noqa: ANN401
+        if isinstance(value, str):
+            try:
+                value = json.loads(value)
+            except ValueError:
+                raise ValidationError("shape parameters are an object of numbers (mm), or it as JSON") from None
+        numbers = isinstance(value, dict) and all(
+            isinstance(k, str) and isinstance(v, (int, float)) and not isinstance(v, bool) for k, v in value.items())
+        if not numbers:
+            raise ValidationError("shape parameters are an object of numbers (mm): {\"length\": 37, \"radius\": 5.7}")
+        return {k: float(v) for k, v in value.items()}
+
+    def _serialize(self, value: Any, attr: str | None, obj: Any, **kwargs: Any) -> Any:  # noqa: ANN401
+        return value
+
+
+def _vector3(description: str, **kw: Any) -> fields.List:  # noqa: ANN401
+    return fields.List(fields.Float(allow_nan=False), validate=validate.Length(equal=3),
+                       metadata={"description": description}, **kw)
+
+
+class UserPrimitiveSchema(Schema):
+    """One primitive of a user's part, at its base frame in the part frame."""
+
+    class Meta:
+        unknown = EXCLUDE
+
+    var = fields.String(required=True, validate=validate.Length(min=1, max=100),
+                        metadata={"description": "its name within the part (hook1, rod2, …)"})
+    type = fields.String(required=True, validate=validate.Length(min=1, max=40), metadata={
+        "description": "the primitive kind: Rod, Hook, Ring, Clip, Tube, Edge, Surface, Hemisphere, or a variant "
+                       "(RodCtl, HookFlex, …)"})
+    params = ShapeParams(required=True, metadata={
+        "description": "shape parameters, mm (length, radius, arc_radius, arc_angle, thickness, …), or them as JSON",
+        "oneOf": [{"type": "object", "additionalProperties": {"type": "number"}}, {"type": "string"}]})
+    pos = _vector3("base frame position, mm", required=True)
+    rot = _vector3("base frame rotation, XYZ Euler degrees", required=True)
+    is_open = fields.Boolean(allow_none=True, metadata={"description": "a connector can slide off its ends"})
+    is_open_for_connect = fields.Boolean(allow_none=True)
+    ranges = fields.List(fields.Float(), allow_none=True, validate=validate.Length(equal=2),
+                         metadata={"description": "the usable part of a hook's or ring's arc, degrees [from, to]"})
+    phi_ranges = fields.List(fields.Float(), allow_none=True, validate=validate.Length(equal=2),
+                             metadata={"description": "a flexing hook's tilt range, degrees [from, to]"})
+
+
+class UserMeshSchema(Schema):
+    """A user part's own display mesh (POST /api/hacks/object-meshes makes one from a mesh file)."""
+
+    vertices = fields.List(fields.List(fields.Float(allow_nan=False), validate=validate.Length(equal=3)),
+                           required=True, validate=validate.Length(max=MAX_OWN_MESH_VERTICES),
+                           metadata={"description": "(n, 3) mm, part frame"})
+    faces = fields.List(fields.List(fields.Integer(), validate=validate.Length(equal=3)), required=True,
+                        validate=validate.Length(min=1, max=MAX_OWN_MESH_FACES),
+                        metadata={"description": "(m, 3) vertex indices"})
+
+
+class UserPartSchema(Schema):
+    """A user's own part in the library's JSON shape (data/parts.json): its name, primitives, weight and, if
+    given, mesh volume, centre of mass and display mesh. Keys the library's files carry beside these
+    (bbox_extent, symmetry_groups) are accepted and left out."""
+
+    class Meta:
+        unknown = EXCLUDE
+
+    name = fields.String(required=True, validate=validate.Regexp(
+        r"^[A-Za-z_][A-Za-z0-9_]*$", error="\"name\" must be a name a program can call (letters, digits, _)"))
+    prims = fields.List(fields.Nested(UserPrimitiveSchema), required=True, validate=validate.Length(min=1, max=50),
+                        metadata={"description": "its primitives (at least one)"})
+    mass_mm3 = fields.Float(validate=validate.Range(min=0), metadata={
+        "description": "its volume, mm³ (default: the display mesh's)"})
+    com = _vector3("centre of mass, mm, part frame (default: the display mesh's)")
+    attach_length = fields.Float(validate=validate.Range(min=0), metadata={"description": "mm"})
+    density = fields.Float(validate=validate.Range(min=0, min_inclusive=False), metadata={
+        "description": "g/cm³, for a weight from the volume (default 1)"})
+    mass_g = fields.Float(allow_none=True, validate=validate.Range(min=0, max=1e9),
+                          metadata={"description": "its weight in grams (default: from the volume)"})
+    mesh = fields.Nested(UserMeshSchema, allow_none=True)
+    pairwise_ranges = fields.Dict(keys=fields.String(), values=fields.List(fields.Float(),
+                                                                            validate=validate.Length(equal=2)),
+                                  allow_none=True, metadata={
+                                      "description": "distance ranges between its primitives, mm, in pair order"})
+
+
+def _user_parts(description: str, **kw: Any) -> fields.List:  # noqa: ANN401
+    return fields.List(fields.Nested(UserPartSchema), validate=validate.Length(max=50),
+                       metadata={"description": description}, **kw)
+
+
 class UserPartsBody(Schema):
-    parts = fields.List(fields.Dict(), required=True, validate=validate.Length(min=1, max=50),
+    parts = fields.List(fields.Nested(UserPartSchema), required=True, validate=validate.Length(min=1, max=50),
                         metadata={"description": "parts in the library's JSON shape (name, mass_mm3, com, prims…)"})
 
 
@@ -112,8 +216,7 @@ def _bindings() -> fields.Dict:
 class ProgramBody(Schema):
     program = fields.String(required=True, validate=validate.Length(min=1, max=MAX_PROGRAM_CHARS),
                             metadata={"description": "FabHaL program text"})
-    parts = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
-                        metadata={"description": "user-defined parts (the library's JSON shape)"})
+    parts = _user_parts("user-defined parts (the library's JSON shape)", load_default=list)
     bindings = _bindings()
 
 
@@ -190,8 +293,7 @@ class SolveParams(Schema):
     bindings = _bindings()
     load_g = fields.Float(load_default=None, allow_none=True, validate=validate.Range(min=0, max=100_000),
                           metadata={"description": "the target object's weight in grams (default: the library's)"})
-    parts = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
-                        metadata={"description": "user-defined parts (the library's JSON shape)"})
+    parts = _user_parts("user-defined parts (the library's JSON shape)", load_default=list)
 
 
 class SearchParams(Schema):
@@ -315,8 +417,7 @@ class HackDesignBody(Schema):
     program = fields.String(load_default="", validate=validate.Length(max=MAX_PROGRAM_CHARS),
                             metadata={"description": "FabHaL program text (empty for a design not begun)"})
     owned = _owned("how many of each part the user owns: search uses no more")
-    parts = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
-                        metadata={"description": "the user's own parts (the library's JSON shape)"})
+    parts = _user_parts("the user's own parts (the library's JSON shape)", load_default=list)
 
 
 class HackDesignUpdate(HackDesignBody):
@@ -330,7 +431,7 @@ class HackDesignSchema(Schema):
     name = fields.String(required=True)
     program = fields.String(required=True)
     owned = fields.Dict(keys=fields.String(), values=fields.Integer(), required=True)
-    parts = fields.List(fields.Dict(), required=True)
+    parts = fields.List(fields.Nested(UserPartSchema), required=True)
     created_at = fields.String(required=True, allow_none=True)
     updated_at = fields.String(required=True, allow_none=True)
 

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import Conflict, FileRejected, NotFound, ValidationFailed
+from .documents import Severity, VariantDoc
 from .fabhal import FabHalError, parse_program
 from .kinematics import Kinematics, KinematicsError
 from .library import LibraryError, PartSpec, load_library
@@ -106,7 +107,7 @@ def check_program(text: str, closure: bool = True, parts: list[dict[str, Any]] |
             # the quick reject is a necessary condition (no side of a loop longer than the rest): it refuses;
             # the closure attempt from a few starts is not (the solve tries many more, and target-guided ones,
             # and closed a loop this check left 2.8 mm open), so what it finds is a warning
-            found = [("error", m) for m in quick_reject(k)]
+            found: list[tuple[Severity, str]] = [("error", m) for m in quick_reject(k)]
             if not found and closure:
                 found = [("warning", m + "; the solve tries more starts") for m in loop_feasibility(k)]
             for severity, message in found:
@@ -174,17 +175,17 @@ def search_programs(text: str, parameters: dict[str, list[float | str]], starts:
     how far gravity moves the target from there (mm). A variant that needs more of a part than ``owned`` says
     so and is not solved."""
     names, combos = validate_search(text, parameters)
-    variants = []
+    variants: list[VariantDoc] = []
     t0 = time.perf_counter()
     for i, combo in enumerate(combos):
         bindings = dict(zip(names, combo, strict=True))
         progress(0.02 + 0.96 * i / len(combos), f"variant {i + 1} of {len(combos)}: "
                  + ", ".join(f"{k}={v}" for k, v in bindings.items()))
-        entry: dict[str, Any] = {"parameters": bindings}
+        entry: VariantDoc = {"parameters": bindings, "success": False, "message": ""}
         try:
             program = parse_program(text, bindings=bindings)
         except FabHalError as exc:
-            entry.update(success=False, message=str(exc))
+            entry.update({"success": False, "message": str(exc)})
             variants.append(entry)
             continue
         problems = [d["message"] for d in program.diagnostics if d["severity"] == "error"]
@@ -197,18 +198,18 @@ def search_programs(text: str, parameters: dict[str, list[float | str]], starts:
             except KinematicsError as exc:
                 problems = [str(exc)]
         if problems or k is None:
-            entry.update(success=False, message=problems[0])
+            entry.update({"success": False, "message": problems[0]})
             variants.append(entry)
             continue
         # a search screens variants: each gets its ``starts`` and no escalation to ESCALATED_STARTS (a variant
         # that misses would cost 65 starts, 20–35 s, where its ranking is settled by the first few); the variant
         # a person picks is solved in full when they open it
         r = solve(k, starts=starts, escalate_to=starts, screening=True)
-        entry.update(success=r.success, verdict=r.verdict, message=r.message, designed_error_mm=r.designed_error_mm,
-                     designed_error_deg=r.designed_error_deg, target_error_mm=r.target_error_mm,
-                     target_error_deg=r.target_error_deg,
-                     max_residual_mm=r.max_residual_mm, fell_off=r.fell_off, parts=len(k.nodes), dofs=len(k.dofs),
-                     seconds=round(r.seconds, 3))
+        entry.update({"success": r.success, "verdict": r.verdict, "message": r.message,
+                      "designed_error_mm": r.designed_error_mm, "designed_error_deg": r.designed_error_deg,
+                      "target_error_mm": r.target_error_mm, "target_error_deg": r.target_error_deg,
+                      "max_residual_mm": r.max_residual_mm, "fell_off": r.fell_off, "parts": len(k.nodes),
+                      "dofs": len(k.dofs), "seconds": round(r.seconds, 3)})
         variants.append(entry)
     # solved first; then the target error at rest, where it hangs (to 0.01, so ties are ties); then the designed one
     variants.sort(key=lambda v: (not v["success"],

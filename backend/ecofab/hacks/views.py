@@ -1,5 +1,5 @@
-"""What FabHacks' use cases return: typed views (``schemas.py`` declares and serialises them). Lengths mm, angles
-degrees, masses g; 4×4 frames as nested lists."""
+"""What FabHacks' use cases return: typed views (``schemas.py`` declares and serialises them; the nested JSON
+documents are typed in ``documents.py``). Lengths mm, angles degrees, masses g; 4×4 frames as nested lists."""
 
 from __future__ import annotations
 
@@ -7,6 +7,18 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from ..views import View
+from .documents import (
+    BindingValue,
+    ConnectionDoc,
+    DiagnosticDoc,
+    EnvironmentDoc,
+    MeshDoc,
+    PlacedRefDoc,
+    PrimitiveDoc,
+    ProgramPartDoc,
+    UserPartDoc,
+    VariantDoc,
+)
 from .library import PartSpec, part_group
 from .solve import SolveResult
 
@@ -24,7 +36,7 @@ class GalleryView:
     description: str
     program: str
     #: a family's free parameters and the values worth trying (empty for a plain program)
-    parameters: dict[str, list[Any]] = field(default_factory=dict)
+    parameters: dict[str, list[BindingValue]] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -61,12 +73,12 @@ class PartView:
     mass_basis: str
     com_mm: list[float]
     attach_length_mm: float
-    primitives: list[dict[str, Any]]
-    #: its display mesh ``{"vertices": (n, 3) mm, "faces": (m, 3)}``, for one part asked for by name
-    mesh: dict[str, Any] | None = None
+    primitives: list[PrimitiveDoc]
+    #: its display mesh, for one part asked for by name
+    mesh: MeshDoc | None = None
 
     @classmethod
-    def of(cls, spec: PartSpec, has_mesh: bool, mesh: dict[str, Any] | None = None) -> PartView:
+    def of(cls, spec: PartSpec, has_mesh: bool, mesh: MeshDoc | None = None) -> PartView:
         return cls(name=spec.name, group=part_group(spec.name), has_mesh=has_mesh, mass_mm3=spec.mass,
                    mass_g=spec.mass_g, mass_basis=spec.mass_basis,
                    com_mm=list(spec.com), attach_length_mm=spec.attach_length,
@@ -85,13 +97,12 @@ class ProgramCheckView:
 
     ok: bool
     assembly: str
-    parts: list[dict[str, Any]]
-    environments: list[dict[str, Any]]
-    starts: list[dict[str, Any]]
-    connections: list[dict[str, Any]]
-    end: dict[str, Any] | None
-    #: ``{"severity": "error" | "warning", "message", "line", "col"}``
-    diagnostics: list[dict[str, Any]]
+    parts: list[ProgramPartDoc]
+    environments: list[EnvironmentDoc]
+    starts: list[PlacedRefDoc]
+    connections: list[ConnectionDoc]
+    end: PlacedRefDoc | None
+    diagnostics: list[DiagnosticDoc]
     #: parameters and loops, when the program is well formed
     dofs: int | None = None
     loops: int | None = None
@@ -103,7 +114,7 @@ class ProgramCheckView:
                 del out[name]
         return out
 
-    def first_error(self) -> dict[str, Any] | None:
+    def first_error(self) -> DiagnosticDoc | None:
         return next((d for d in self.diagnostics if d["severity"] == "error"), None)
 
 
@@ -125,8 +136,7 @@ class SolveView:
 class SearchView:
     """The ``search`` job's result: every variant, solved ones first, best first."""
 
-    #: ``{"parameters", "success", "message", …}`` per variant
-    variants: list[dict[str, Any]]
+    variants: list[VariantDoc]
     count: int
     solved: int
     seconds: float
@@ -144,7 +154,7 @@ class HackDesignView(View):
     name: str
     program: str
     owned: dict[str, int]
-    parts: list[dict[str, Any]]
+    parts: list[UserPartDoc]
     created_at: str | None
     updated_at: str | None
 
