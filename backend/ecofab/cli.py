@@ -180,13 +180,14 @@ def _first_admin(rt: Any) -> None:
     if rt.settings.mode != "accounts":
         return
     from . import users
+    from .store.owner import SYSTEM
 
-    if users.list_users(rt.db):
+    if users.list_users(rt.uow(SYSTEM)):
         return
     password = os.environ.get("ECOFAB_ADMIN_PASSWORD", "")
     name = os.environ.get("ECOFAB_ADMIN_NAME", "admin")
     if password:
-        users.add_user(rt.db, name, password, admin=True)
+        users.add_user(rt.uow(SYSTEM), name, password, admin=True)
         print(f"accounts mode: made the first admin, {name!r} (ECOFAB_ADMIN_PASSWORD)", file=sys.stderr, flush=True)
     else:
         print("accounts mode and no user yet: add one with `ecofab users add NAME --admin` (or set "
@@ -504,29 +505,31 @@ def _removed_text(out: dict[str, Any]) -> str:
 def cmd_users(args: argparse.Namespace) -> int:
     """Accounts mode's users: add, list, remove, reset a password, make, list and revoke personal API tokens."""
     from . import users
+    from .store.owner import SYSTEM
 
     rt = _runtime()
+    accounts = rt.uow(SYSTEM)  # users, tokens and sessions are nobody's rows
     try:
         from .store.migrate import upgrade
 
         upgrade(rt.db)
         if args.users_command == "add":
-            user = users.add_user(rt.db, args.name, _password(args), admin=args.admin)
+            user = users.add_user(accounts, args.name, _password(args), admin=args.admin)
             out: Any = user
             text = f"added {user['name']}{' (admin)' if user['admin'] else ''}"
         elif args.users_command == "list":
-            out = users.list_users(rt.db)
+            out = users.list_users(accounts)
             text = "\n".join(f"{u['name']}{'  admin' if u['admin'] else ''}" for u in out) or "no users yet"
         elif args.users_command == "remove":
-            out = users.remove_user(rt.db, args.name, delete_data=args.delete_data, reassign_to=args.reassign_to)
+            out = users.remove_user(accounts, args.name, delete_data=args.delete_data, reassign_to=args.reassign_to)
             text = _removed_text(out)
         elif args.users_command == "reset-password":
-            ended = users.reset_password(rt.db, args.name, _password(args))
+            ended = users.reset_password(accounts, args.name, _password(args))
             out = {"reset": args.name, **ended}
             text = (f"set a new password for {args.name}; {ended['sessions']} session(s) signed out, "
                     f"{ended['tokens']} token(s) revoked")
         elif args.users_command == "tokens":
-            out = users.list_tokens(rt.db, args.name)
+            out = users.list_tokens(accounts, args.name)
             text = "\n".join(f"{t['id']}  {t['label'] or '-'}  made {t['created_at']}  last used "
                              f"{t['last_used_at'] or 'never'}" for t in out) or f"{args.name} has no tokens"
         elif args.users_command == "revoke":
@@ -534,13 +537,13 @@ def cmd_users(args: argparse.Namespace) -> int:
                 raise ValidationFailed("name the token ids to revoke (ecofab users tokens NAME lists them), or "
                                        "--all for every token and session")
             if args.all:
-                out = {"revoked": args.name, **users.revoke_access(rt.db, args.name)}
+                out = {"revoked": args.name, **users.revoke_access(accounts, args.name)}
                 text = f"revoked {out['tokens']} token(s) and ended {out['sessions']} session(s) of {args.name}"
             else:
-                out = {"revoked": args.name, "tokens": users.revoke_tokens(rt.db, args.name, args.ids)}
+                out = {"revoked": args.name, "tokens": users.revoke_tokens(accounts, args.name, args.ids)}
                 text = f"revoked {out['tokens']} token(s) of {args.name}"
         else:
-            token = users.create_token(rt.db, args.name, args.label)
+            token = users.create_token(accounts, args.name, args.label)
             out, text = {"token": token}, token
     finally:
         rt.close()

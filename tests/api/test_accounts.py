@@ -18,6 +18,7 @@ from ecofab.config import load_settings
 from ecofab.errors import Conflict, NotFound, ValidationFailed
 from ecofab.runtime import build_runtime
 from ecofab.store.migrate import upgrade
+from ecofab.store.owner import SYSTEM
 from tests.conftest import make_settings
 from tests.lca.helpers import IOT, PRO_MICRO, board_bytes
 
@@ -31,8 +32,8 @@ PNG = (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00\x00\x01\x00\x00\x00\x01\x08
 def site(tmp_path):
     rt = build_runtime(make_settings(tmp_path, queue_url="memory://", mode="accounts", progress_throttle_s=0.0))
     upgrade(rt.db)
-    users.add_user(rt.db, "ann", PASSWORD, admin=True)
-    users.add_user(rt.db, "bob", PASSWORD)
+    users.add_user(rt.uow(SYSTEM), "ann", PASSWORD, admin=True)
+    users.add_user(rt.uow(SYSTEM), "bob", PASSWORD)
     app = create_app(runtime=rt)
     yield app, rt
     rt.close()
@@ -44,8 +45,8 @@ def any_site(tmp_path, backend):
     rt = build_runtime(make_settings(tmp_path, queue_url="memory://", mode="accounts", progress_throttle_s=0.0,
                                      database_url=backend.database_url))
     upgrade(rt.db)
-    users.add_user(rt.db, "ann", PASSWORD, admin=True)
-    users.add_user(rt.db, "bob", PASSWORD)
+    users.add_user(rt.uow(SYSTEM), "ann", PASSWORD, admin=True)
+    users.add_user(rt.uow(SYSTEM), "bob", PASSWORD)
     yield create_app(runtime=rt), rt
     rt.close()
 
@@ -119,7 +120,7 @@ def test_the_limit_is_one_for_every_web_process_on_the_database(site, tmp_path):
 
 def test_failures_count_per_name_and_address_and_an_address_has_a_far_higher_cap(site):
     _, rt = site
-    limiter = users.LoginLimiter(rt.db, per_user=3, per_address=5, window_s=100.0)
+    limiter = users.LoginLimiter(rt.uow(SYSTEM), per_user=3, per_address=5, window_s=100.0)
     a, b = "10.0.0.1", "10.0.0.2"
     for t in (1000.0, 1010.0, 1020.0):
         assert limiter.wait_s("bob", a, now=t) == 0.0
@@ -159,7 +160,7 @@ def test_a_password_change_signs_out_other_sessions_and_tokens_serve_scripts(sit
     assert made.status_code == 201 and made.get_json()["owner"] == "bob"  # no CSRF token: no browser sends it
     assert script.get("/api/lca/designs", headers={"Authorization": "Bearer ecf_wrong"}).status_code == 401
     # the CLI's token is as good as one made in the page
-    cli_token = users.create_token(rt.db, "bob", "cli")
+    cli_token = users.create_token(rt.uow(SYSTEM), "bob", "cli")
     assert script.get("/api/lca/designs", headers={"Authorization": f"Bearer {cli_token}"}).status_code == 200
 
 
@@ -315,16 +316,16 @@ def test_a_password_change_revokes_every_token_of_the_user_and_only_theirs(any_s
     app, rt = any_site
     bob, csrf = signed_in(app, "bob")
     web = bob.post("/api/auth/tokens", json={"label": "ci"}, headers=csrf).get_json()["token"]
-    cli = users.create_token(rt.db, "bob", "laptop")
-    anns = users.create_token(rt.db, "ann", "ann's")
+    cli = users.create_token(rt.uow(SYSTEM), "bob", "laptop")
+    anns = users.create_token(rt.uow(SYSTEM), "ann", "ann's")
     assert [_bearer(app, t) for t in (web, cli, anns)] == [200, 200, 200]
     assert bob.post("/api/auth/password", json={"current": PASSWORD, "new": "a much longer one"},
                     headers=csrf).status_code == 204
     assert [_bearer(app, t) for t in (web, cli, anns)] == [401, 401, 200]
     assert bob.get("/api/auth/tokens").get_json() == []  # the session that changed it stays
     # an admin's reset does the same, and ends every session too
-    again = users.create_token(rt.db, "bob", "after")
-    assert users.reset_password(rt.db, "bob", "set by the admin") == {"sessions": 1, "tokens": 1}
+    again = users.create_token(rt.uow(SYSTEM), "bob", "after")
+    assert users.reset_password(rt.uow(SYSTEM), "bob", "set by the admin") == {"sessions": 1, "tokens": 1}
     assert _bearer(app, again) == 401 and bob.get("/api/lca/designs").status_code == 401
 
 
@@ -366,8 +367,8 @@ def test_a_signed_cookie_without_a_live_session_is_worth_nothing(site):
 def _accounts_app(tmp_path, **settings):
     rt = build_runtime(make_settings(tmp_path, queue_url="memory://", mode="accounts", **settings))
     upgrade(rt.db)
-    users.add_user(rt.db, "ann", PASSWORD)
-    users.add_user(rt.db, "bob", PASSWORD)
+    users.add_user(rt.uow(SYSTEM), "ann", PASSWORD)
+    users.add_user(rt.uow(SYSTEM), "bob", PASSWORD)
     return create_app(runtime=rt), rt
 
 
@@ -453,10 +454,10 @@ def test_removing_a_user_hands_on_or_deletes_what_they_stored_and_a_new_user_of_
     had = _owned(rt, "bob")
     assert {"blobs", "scrap_sets", "lca_designs"} <= set(had)
     with pytest.raises(Conflict, match="--delete-data"):
-        users.remove_user(rt.db, "bob")  # neither said: nothing happens
+        users.remove_user(rt.uow(SYSTEM), "bob")  # neither said: nothing happens
     assert bob.get("/api/lca/designs").status_code == 200 and _owned(rt, "bob") == had
     ann_before = _owned(rt, "ann")
-    out = users.remove_user(rt.db, "bob", reassign_to="ann")
+    out = users.remove_user(rt.uow(SYSTEM), "bob", reassign_to="ann")
     assert out["reassigned"] == had and out["to"] == "ann"
     assert _owned(rt, "bob") == {}
     assert _owned(rt, "ann") == {t: ann_before.get(t, 0) + had.get(t, 0) for t in set(ann_before) | set(had)}
@@ -464,13 +465,13 @@ def test_removing_a_user_hands_on_or_deletes_what_they_stored_and_a_new_user_of_
     ann, _ = signed_in(app, "ann")
     assert "bob's" in [s["name"] for s in ann.get("/api/scraps/sets").get_json()]
     # a new bob: nothing of the old one's
-    users.add_user(rt.db, "bob", PASSWORD)
+    users.add_user(rt.uow(SYSTEM), "bob", PASSWORD)
     new_bob = _stores_things(app, "bob")
     assert [len(x) for x in _lists(new_bob)] == [1, 1]
     mine = _owned(rt, "bob")
-    out = users.remove_user(rt.db, "bob", delete_data=True)
+    out = users.remove_user(rt.uow(SYSTEM), "bob", delete_data=True)
     assert out["deleted"] == mine and _owned(rt, "bob") == {}
-    users.add_user(rt.db, "bob", PASSWORD)
+    users.add_user(rt.uow(SYSTEM), "bob", PASSWORD)
     newest, _ = signed_in(app, "bob")
     assert _lists(newest) == [[], []]
     assert "bob's" in [s["name"] for s in ann.get("/api/scraps/sets").get_json()]  # the handed-on set stays ann's
@@ -484,25 +485,25 @@ def test_a_name_with_things_left_under_it_is_not_given_to_a_new_user_until_they_
     with rt.db.session() as s:
         s.add(ScrapSetRecord(id=uuid.uuid4().hex, owner="carol", data={}, version=1, name="left over"))
     with pytest.raises(Conflict, match="earlier user"):
-        users.add_user(rt.db, "carol", PASSWORD)
+        users.add_user(rt.uow(SYSTEM), "carol", PASSWORD)
     with rt.db.session() as s:
         s.add(JobRecord(id=uuid.uuid4().hex, tool="scraps", kind="options", owner="carol", status="running",
                         time_limit_s=60.0))
     with pytest.raises(Conflict, match="queued or running"):
-        users.remove_user(rt.db, "carol", delete_data=True)  # its results would land under the name afterwards
+        users.remove_user(rt.uow(SYSTEM), "carol", delete_data=True)  # its results would land under the name afterwards
     with rt.db.session() as s:
         s.query(JobRecord).filter_by(owner="carol").update({"status": "cancelled"})
-    assert users.remove_user(rt.db, "carol", delete_data=True)["deleted"] == {"jobs": 1, "scrap_sets": 1}
-    users.add_user(rt.db, "carol", PASSWORD)
+    assert users.remove_user(rt.uow(SYSTEM), "carol", delete_data=True)["deleted"] == {"jobs": 1, "scrap_sets": 1}
+    users.add_user(rt.uow(SYSTEM), "carol", PASSWORD)
     carol, _ = signed_in(app, "carol")
     assert _lists(carol) == [[], []]
     with pytest.raises(NotFound):
-        users.remove_user(rt.db, "nobody", delete_data=True)
+        users.remove_user(rt.uow(SYSTEM), "nobody", delete_data=True)
     # local mode's rows belong to no user: they cannot be removed as one
     with rt.db.session() as s:
         s.add(ScrapSetRecord(id=uuid.uuid4().hex, owner="local", data={}, version=1, name="local mode's"))
     with pytest.raises(ValidationFailed, match="local mode's data"):
-        users.remove_user(rt.db, "local", delete_data=True)
+        users.remove_user(rt.uow(SYSTEM), "local", delete_data=True)
     assert _owned(rt, "local") == {"scrap_sets": 1}
 
 
@@ -513,7 +514,7 @@ def test_a_session_unused_for_its_lifetime_ends_and_its_row_goes(any_site):
     from ecofab.store.users import UserRepository
 
     _, rt = any_site
-    sid = users.start_session(rt.db, "bob")
+    sid = users.start_session(rt.uow(SYSTEM), "bob")
     idle = timedelta(seconds=users.SESSION_IDLE_S)
     with rt.db.session() as s:
         repo = UserRepository(s)

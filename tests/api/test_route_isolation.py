@@ -119,8 +119,9 @@ def test_health_counts_the_callers_own_jobs_and_only_an_admin_every_users(site):
     bob, bob_csrf = signed_in(app, "bob")
     carl_name = "carl"
     from ecofab import users
+    from ecofab.store.owner import SYSTEM
 
-    users.add_user(rt.db, carl_name, "correct horse battery")
+    users.add_user(rt.uow(SYSTEM), carl_name, "correct horse battery")
     carl, carl_csrf = signed_in(app, carl_name)
     for client, csrf, n in ((bob, bob_csrf, 2), (carl, carl_csrf, 1)):
         for _ in range(n):  # jobs run at submission here (memory:// queue): each ends succeeded

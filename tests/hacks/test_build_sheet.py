@@ -234,14 +234,12 @@ def test_the_sheet_of_a_finished_solve_downloads_as_a_pdf_and_unknown_or_unfinis
     assert missing.status_code == 404 and missing.mimetype == "application/problem+json"
 
     # a solve still waiting for a worker: recorded as queued, never run
-    from ecofab.store.job_repository import JobRepository
-    from ecofab.store.models import DEFAULT_OWNER, JobRecord
+    from ecofab.store.models import DEFAULT_OWNER
 
-    with rt.db.session() as s:
-        JobRepository(s, SYSTEM).add(JobRecord(id="queued-solve", tool="hacks", kind="solve", owner=DEFAULT_OWNER,
-                                       params={"program": "x"}, status="queued", progress=0.0, message="waiting",
-                                       attempts=0, max_attempts=1, time_limit_s=60, cancel_requested=False,
-                                       version=1))
+    with rt.uow(SYSTEM) as uow:
+        uow.jobs.add(job_id="queued-solve", tool="hacks", kind="solve", owner=DEFAULT_OWNER,
+                     params={"program": "x"}, max_attempts=1, time_limit_s=60, message="waiting")
+        uow.commit()
     waiting = client.get("/api/hacks/solves/queued-solve/sheet.pdf")
     assert waiting.status_code == 409 and waiting.mimetype == "application/problem+json"
     assert "queued" in waiting.get_json()["detail"]

@@ -54,15 +54,17 @@ def test_tokens_are_listed_and_revoked_and_a_password_reset_revokes_the_rest(tmp
     # --all: every token and every session, the user kept
     from ecofab import users as accounts
     from ecofab.runtime import build_runtime
+    from ecofab.store.owner import SYSTEM
     from tests.conftest import make_settings
 
     rt = build_runtime(make_settings(tmp_path))
-    sid = accounts.start_session(rt.db, "bob")
-    token = accounts.create_token(rt.db, "bob", "script")
+    sid = accounts.start_session(rt.uow(SYSTEM), "bob")
+    token = accounts.create_token(rt.uow(SYSTEM), "bob", "script")
     cut = users(tmp_path, "revoke", "bob", "--all", "--json")
     assert json.loads(cut.stdout) == {"revoked": "bob", "sessions": 1, "tokens": 1}
-    assert accounts.user_of_session(rt.db, sid) is None and accounts.user_of_token(rt.db, token) is None
-    assert accounts.get_user(rt.db, "bob") is not None
+    assert accounts.user_of_session(rt.uow(SYSTEM), sid) is None
+    assert accounts.user_of_token(rt.uow(SYSTEM), token) is None
+    assert accounts.get_user(rt.uow(SYSTEM), "bob") is not None
     rt.close()
 
 
@@ -145,16 +147,17 @@ def test_the_first_start_in_accounts_mode_makes_the_admin_from_its_secret(tmp_pa
     from ecofab.cli import _first_admin
     from ecofab.runtime import build_runtime
     from ecofab.store.migrate import upgrade
+    from ecofab.store.owner import SYSTEM
     from tests.conftest import make_settings
 
     rt = build_runtime(make_settings(tmp_path, mode="accounts"))
     upgrade(rt.db)
     try:
         _first_admin(rt)  # no secret: nothing is made, and the operator is told how
-        assert users.list_users(rt.db) == [] and "ecofab users add" in capsys.readouterr().err
+        assert users.list_users(rt.uow(SYSTEM)) == [] and "ecofab users add" in capsys.readouterr().err
         monkeypatch.setenv("ECOFAB_ADMIN_PASSWORD", "correct horse battery")
         _first_admin(rt)
         _first_admin(rt)  # a second start finds the user and changes nothing
-        assert users.list_users(rt.db) == [{"name": "admin", "admin": True}]
+        assert users.list_users(rt.uow(SYSTEM)) == [{"name": "admin", "admin": True}]
     finally:
         rt.close()

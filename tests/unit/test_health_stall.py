@@ -5,23 +5,23 @@ import uuid
 from datetime import timedelta
 
 from ecofab.jobs import service
-from ecofab.store.job_repository import JobRepository, WorkerRepository
-from ecofab.store.models import JobRecord, WorkerRecord, utcnow
+from ecofab.store.job_repository import Worker, WorkerRepository
+from ecofab.store.models import JobRecord, utcnow
 from ecofab.store.owner import SYSTEM
 
 
 def _queued(rt, owner, waited_s):
     then = utcnow() - timedelta(seconds=waited_s)
     with rt.db.session() as s:
-        JobRepository(s, SYSTEM).add(JobRecord(id=uuid.uuid4().hex, tool="lca", kind="demo", owner=owner, params={},
-                                               status="queued", time_limit_s=60, max_attempts=1, created_at=then,
-                                               updated_at=then))
+        # the row as it stood ``waited_s`` ago (the repository stamps a new job now)
+        s.add(JobRecord(id=uuid.uuid4().hex, tool="lca", kind="demo", owner=owner, params={}, status="queued",
+                        time_limit_s=60, max_attempts=1, created_at=then, updated_at=then))
 
 
 def _worker(rt, job_id=None):
     with rt.db.session() as s:
-        WorkerRepository(s).beat(WorkerRecord(id=f"w-{uuid.uuid4().hex[:6]}", hostname="h", pid=1, queue="q",
-                                              started_at=utcnow()), job_id)
+        WorkerRepository(s).beat(Worker(id=f"w-{uuid.uuid4().hex[:6]}", hostname="h", pid=1, queue="q",
+                                        started_at=utcnow()), job_id)
 
 
 def test_jobs_waiting_past_the_bound_with_an_idle_worker_are_a_degraded_service(rt):

@@ -6,7 +6,7 @@ import pytest
 from ecofab.jobs.errors import JobCancelled, JobTimeLimitExceeded
 from ecofab.jobs.progress import ProgressReporter
 from ecofab.store.job_repository import JobRepository
-from ecofab.store.models import JobRecord, utcnow
+from ecofab.store.models import utcnow
 from ecofab.store.owner import SYSTEM
 
 
@@ -23,7 +23,7 @@ def running_job(rt):
     job_id = uuid.uuid4().hex
     with rt.db.session() as s:
         repo = JobRepository(s, SYSTEM)
-        repo.add(JobRecord(id=job_id, tool="lca", kind="demo", params={}, time_limit_s=60, max_attempts=1))
+        repo.add(job_id=job_id, tool="lca", kind="demo", params={}, time_limit_s=60, max_attempts=1)
         attempt_id = repo.claim(job_id, "w1")
     assert attempt_id
     return job_id, attempt_id

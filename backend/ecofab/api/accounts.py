@@ -26,9 +26,10 @@ from marshmallow import Schema, fields, validate
 
 from .. import users
 from ..errors import ApiError, Forbidden, NotFound
-from ..store.database import Database
-from ..store.models import DEFAULT_OWNER, UserRecord
-from ..store.owner import reset_owner, set_owner
+from ..store.models import DEFAULT_OWNER
+from ..store.owner import SYSTEM, reset_owner, set_owner
+from ..store.unit_of_work import UnitOfWork
+from ..store.users import User
 from .problems import PROBLEM_JSON, problem_response
 from .schemas import ProblemSchema
 from .security import UNSAFE_METHODS
@@ -57,11 +58,16 @@ def _runtime() -> Any:
     return runtime()
 
 
-def _user_of_request(db: Database) -> tuple[UserRecord | None, bool]:
+def _accounts() -> UnitOfWork:
+    """The unit of work an accounts use case runs in: users, tokens and sessions are nobody's rows (SYSTEM)."""
+    return _runtime().uow(SYSTEM)
+
+
+def _user_of_request() -> tuple[User | None, bool]:
     """(user, by_cookie) of this request, or (None, False)."""
     auth = request.headers.get("Authorization", "")
     if auth.lower().startswith("bearer "):
-        user = users.user_of_token(db, auth[7:].strip())
+        user = users.user_of_token(_accounts(), auth[7:].strip())
         if user is None:
             raise Unauthorized("this API token is not valid (revoked, or mistyped): create one with `ecofab users "
                                "token <name>` or POST /api/auth/tokens")
@@ -73,7 +79,7 @@ def _user_of_request(db: Database) -> tuple[UserRecord | None, bool]:
         return None, False
     # the session's row, on every request: signed out, ended by a password change or its user removed, it is
     # gone, and a copy of the cookie is worth nothing
-    user = users.user_of_session(db, sid)
+    user = users.user_of_session(_accounts(), sid)
     if user is None:
         session.clear()
         return None, False
@@ -86,7 +92,7 @@ def _identify() -> None:
         g.user = None
         g.owner_token = set_owner(DEFAULT_OWNER)
         return
-    user, by_cookie = _user_of_request(rt.db)
+    user, by_cookie = _user_of_request()
     g.user = user
     if user is None:
         if _OPEN.match(request.path) or not request.path.startswith("/api/"):
@@ -158,7 +164,7 @@ class TokenSchema(TokenInfoSchema):
 
 
 def _limiter() -> users.LoginLimiter:
-    return users.LoginLimiter(_runtime().db)
+    return users.LoginLimiter(_accounts())
 
 
 def _me() -> dict[str, Any]:
@@ -188,7 +194,6 @@ def me() -> dict[str, Any]:
 def login(body: dict[str, Any]) -> Any:
     """Sign in: sets the session cookie (and the readable CSRF cookie)."""
     _accounts_only()
-    rt = _runtime()
     name = body["name"].strip().lower()
     # the client's address: the peer's, or behind declared proxies (ECOFAB_TRUSTED_PROXIES) what they forward (cut
     # to an address's length: with too many proxies declared, a client's own header text would be taken)
@@ -198,17 +203,17 @@ def login(body: dict[str, Any]) -> Any:
         seconds = int(wait) + 1
         return problem_response(TooManyAttempts(f"too many failed sign-ins; try again in {seconds} s",
                                                 retry_after=seconds).to_problem(), {"Retry-After": str(seconds)})
-    user = users.authenticate(rt.db, name, body["password"])
+    user = users.authenticate(_accounts(), name, body["password"])
     if user is None:
         _limiter().fail(name, address)
         raise Unauthorized("that name and password do not match")
     _limiter().succeeded(name, address)
     old = session.get("sid")
     if old:
-        users.end_session(rt.db, old)  # signing in again replaces the session this browser had
+        users.end_session(_accounts(), old)  # signing in again replaces the session this browser had
     session.clear()
     session.permanent = True
-    session.update(sid=users.start_session(rt.db, user.name), csrf=secrets.token_urlsafe(24))
+    session.update(sid=users.start_session(_accounts(), user.name), csrf=secrets.token_urlsafe(24))
     g.user = user
     resp = jsonify(MeSchema().dump(_me()))
     _csrf_cookie(resp, session["csrf"])
@@ -221,7 +226,7 @@ def logout() -> Any:
     """Sign out: the session ends on the server (a copy of its cookie no longer works) and the cookie is cleared."""
     sid = session.get("sid")
     if sid and _runtime().settings.mode == "accounts":
-        users.end_session(_runtime().db, sid)
+        users.end_session(_accounts(), sid)
     session.clear()
     resp = Response(status=204)
     resp.delete_cookie(CSRF_COOKIE, path="/")
@@ -237,7 +242,7 @@ def password(body: dict[str, Any]) -> Any:
     """Change your password: your other sessions end and every API token of yours is revoked; this session stays."""
     _accounts_only()
     user = g.user
-    users.change_password(_runtime().db, user.name, body["current"], body["new"], keep_session=session.get("sid"))
+    users.change_password(_accounts(), user.name, body["current"], body["new"], keep_session=session.get("sid"))
     return Response(status=204)
 
 
@@ -246,7 +251,7 @@ def password(body: dict[str, Any]) -> Any:
 def tokens() -> list[dict[str, Any]]:
     """Your personal API tokens (never the tokens themselves): id, label, when made and last used."""
     _accounts_only()
-    return users.list_tokens(_runtime().db, g.user.name)
+    return users.list_tokens(_accounts(), g.user.name)
 
 
 @bp.route("/tokens", methods=["POST"])
@@ -255,7 +260,7 @@ def tokens() -> list[dict[str, Any]]:
 def new_token(body: dict[str, Any]) -> dict[str, Any]:
     """A personal API token for scripts and the CLI (shown once)."""
     _accounts_only()
-    return users.create_token_view(_runtime().db, g.user.name, body["label"])
+    return users.create_token_view(_accounts(), g.user.name, body["label"])
 
 
 @bp.route("/tokens/<string:token_id>", methods=["DELETE"])
@@ -264,7 +269,7 @@ def new_token(body: dict[str, Any]) -> dict[str, Any]:
 def revoke_token(token_id: str) -> Any:
     """Revoke one of your tokens: a request signed with it is a 401 from now on."""
     _accounts_only()
-    users.revoke_tokens(_runtime().db, g.user.name, [token_id])
+    users.revoke_tokens(_accounts(), g.user.name, [token_id])
     return Response(status=204)
 
 

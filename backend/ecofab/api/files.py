@@ -5,11 +5,9 @@ from __future__ import annotations
 from flask import request, send_file
 from flask_smorest import Blueprint
 
-from ..errors import NotFound, PayloadTooLarge
-from ..store.blobs import BlobTooLarge
+from ..errors import PayloadTooLarge
+from ..store.blobs import BlobTooLarge, StoredFile
 from ..store.database import iso_utc
-from ..store.models import BlobRecord
-from ..store.owner import sees
 from .context import caller, runtime
 from .problems import PROBLEM_JSON
 from .schemas import FileSchema, ProblemSchema
@@ -21,7 +19,7 @@ __all__ = ["bp"]
 bp = Blueprint("files", __name__, url_prefix="/api/files", description="Uploaded files (content-addressed)")
 
 
-def _view(blob: BlobRecord) -> dict:
+def _view(blob: StoredFile) -> dict:
     return {"id": blob.id, "filename": blob.filename, "media_type": blob.media_type, "size": blob.size,
             "sha256": blob.sha256, "owner": blob.owner, "created_at": iso_utc(blob.created_at)}
 
@@ -39,22 +37,19 @@ def upload_file():
     rt, owner = runtime(), caller()
     upload, name, media_type = accepted_upload(request.files)
     try:
-        with rt.db.session() as s:
-            blob = rt.blobs.put(s, upload.stream, filename=name, media_type=media_type, owner=owner,
-                                limit=rt.settings.max_upload_bytes)
+        with rt.uow(owner) as uow:
+            blob = StoredFile.of(uow.blobs.put(upload.stream, filename=name, media_type=media_type,
+                                               limit=rt.settings.max_upload_bytes))
+            uow.commit()
     except BlobTooLarge as exc:
         raise PayloadTooLarge(f"{name} is larger than the {human_size(exc.limit)} this server accepts",
                               file=name) from None
     return _view(blob), 201, {"Location": f"/api/files/{blob.id}"}
 
 
-def _get(file_id: str) -> BlobRecord:
-    rt, owner = runtime(), caller()
-    with rt.db.session() as s:
-        blob = s.get(BlobRecord, file_id)
-    if blob is None or not sees(owner, blob.owner):  # another user's file is not found
-        raise NotFound(f"there is no file with id {file_id!r}")
-    return blob
+def _get(file_id: str) -> StoredFile:
+    with runtime().uow(caller()) as uow:  # another user's file is not found
+        return uow.blobs.load(file_id)
 
 
 @bp.route("/<string:file_id>")

@@ -15,7 +15,8 @@ from flask_smorest import Blueprint
 from ..errors import Conflict, NotFound, ServiceUnavailable
 from ..jobs import service
 from ..jobs.watch import JobWatch
-from ..store.models import TERMINAL_STATUSES, JobRecord
+from ..store.job_repository import Job
+from ..store.models import TERMINAL_STATUSES
 from .context import caller, runtime
 from .problems import PROBLEM_JSON
 from .schemas import JobSchema, JobWaitQuery, ProblemSchema
@@ -160,7 +161,7 @@ def job_events(job_id: str) -> Response:
     def follow() -> Iterator[str]:
         yield "retry: 1000\n\n"
         started = time.monotonic()
-        job: JobRecord | None = first
+        job: Job | None = first
         previous: dict[str, Any] | None = None
         while job is not None:
             view = service.job_view(job)
@@ -186,6 +187,6 @@ def job_events(job_id: str) -> Response:
     return response
 
 
-def job_accepted(job: JobRecord) -> tuple[dict, int, dict[str, str]]:
+def job_accepted(job: Job) -> tuple[dict, int, dict[str, str]]:
     """The answer to a request that queued a job: its view, 202, and where to follow it."""
     return service.job_view(job), 202, {"Location": url_for("jobs.JobResource", job_id=job.id)}

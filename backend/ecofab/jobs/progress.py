@@ -5,11 +5,14 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
-from ..store.database import Database
-from ..store.job_repository import JobRepository
 from ..store.owner import SYSTEM
+from ..store.unit_of_work import SqlUnitOfWork
 from .errors import JobCancelled, JobTimeLimitExceeded
+
+if TYPE_CHECKING:
+    from ..store.database import Database
 
 __all__ = ["ProgressReporter"]
 
@@ -50,10 +53,10 @@ class ProgressReporter:
         self._partial_written = self._partial_written or self._partial is not None
         self._last_write = now
         partial, self._partial = self._partial, None
-        with self.db.session() as s:
-            repo = JobRepository(s, SYSTEM)  # the job's own row, by id: the attempt token is the fence
-            still_ours = repo.record_progress(self.job_id, self.attempt_id, fraction, str(message)[:500], partial)
-            cancelled = repo.cancel_requested(self.job_id)
+        with SqlUnitOfWork(self.db, owner=SYSTEM) as uow:  # the job's own row, by id: the attempt is the fence
+            still_ours = uow.jobs.record_progress(self.job_id, self.attempt_id, fraction, str(message)[:500], partial)
+            cancelled = uow.jobs.cancel_requested(self.job_id)
+            uow.commit()
         self.writes += 1
         if cancelled:
             raise JobCancelled("cancelled on request")

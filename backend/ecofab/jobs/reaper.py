@@ -8,8 +8,8 @@ import signal
 from datetime import timedelta
 from typing import TYPE_CHECKING
 
-from ..store.job_repository import JobRepository, WorkerRepository
-from ..store.models import JobRecord, utcnow
+from ..store.job_repository import Job
+from ..store.models import utcnow
 from ..store.owner import SYSTEM
 
 if TYPE_CHECKING:
@@ -37,12 +37,12 @@ def reap_stale_jobs(rt: Runtime) -> dict[str, list[str]]:
     stale_after = rt.settings.stale_after_s
     cutoff = utcnow() - timedelta(seconds=stale_after)
     outcome: dict[str, list[str]] = {"requeued": [], "failed": [], "cancelled": []}
-    with rt.db.session() as s:
-        stale = JobRepository(s, SYSTEM).stale_running(cutoff)
+    with rt.uow(SYSTEM) as uow:
+        stale = uow.jobs.stale_running(cutoff)
     for job in stale:
         _stop_old_worker(rt, job)
-        with rt.db.session() as s:
-            repo = JobRepository(s, SYSTEM)
+        with rt.uow(SYSTEM) as uow:
+            repo = uow.jobs
             if job.cancel_requested:
                 if repo.fail_stale(job.id, cutoff, "cancelled", None, "cancelled (its worker had stopped)"):
                     outcome["cancelled"].append(job.id)
@@ -60,6 +60,7 @@ def reap_stale_jobs(rt: Runtime) -> dict[str, list[str]]:
                          "detail": f"last heartbeat {job.heartbeat_at}, worker {job.worker_id}"}
                 if repo.fail_stale(job.id, cutoff, "failed", error, "worker lost"):
                     outcome["failed"].append(job.id)
+            uow.commit()
     for job_id in outcome["requeued"]:
         rt.queue.enqueue(job_id)
     if any(outcome.values()):
@@ -67,14 +68,14 @@ def reap_stale_jobs(rt: Runtime) -> dict[str, list[str]]:
     return outcome
 
 
-def _stop_old_worker(rt: Runtime, job: JobRecord) -> bool:
+def _stop_old_worker(rt: Runtime, job: Job) -> bool:
     """SIGKILL the worker process that ran ``job`` if it is on this host and still there; True if one was."""
     from .worker import host_name
 
     if not job.worker_id:
         return False
-    with rt.db.session() as s:
-        worker = WorkerRepository(s).get(job.worker_id)
+    with rt.uow(SYSTEM) as uow:
+        worker = uow.workers.get(job.worker_id)
     if worker is None or worker.hostname != host_name(rt.settings) or worker.pid in (os.getpid(), os.getppid()):
         return False
     try:  # the pid is that worker's only while its command line is an ecofab one (pids are reused)
@@ -93,8 +94,8 @@ def sweep_storage(rt: Runtime) -> dict[str, int]:
     """Left-over temporary uploads and unreferenced stored files deleted (a killed upload left 11 files, 239 MB);
     run when the workers start and every few minutes by their heartbeat."""
     try:
-        with rt.db.session() as s:
-            out = rt.blobs.sweep(s)
+        with rt.uow(SYSTEM) as uow:
+            out = uow.blobs.sweep()
     except Exception:  # noqa: BLE001 — housekeeping must never stop the service
         log.exception("storage sweep failed")
         return {}
@@ -109,8 +110,8 @@ def requeue_lost_jobs(rt: Runtime) -> list[str]:
     without persistence) and no worker would ever take it. Returns their ids."""
     cutoff = utcnow() - timedelta(seconds=rt.settings.lost_queued_after_s)
     try:
-        with rt.db.session() as s:
-            waiting = [j.id for j in JobRepository(s, SYSTEM).queued_before(cutoff)]
+        with rt.uow(SYSTEM) as uow:
+            waiting = [j.id for j in uow.jobs.queued_before(cutoff)]
         if not waiting:
             return []
         in_queue = rt.queue.pending_job_ids()
@@ -120,8 +121,9 @@ def requeue_lost_jobs(rt: Runtime) -> list[str]:
     lost = [job_id for job_id in waiting if job_id not in in_queue]
     for job_id in lost:
         rt.queue.enqueue(job_id)
-        with rt.db.session() as s:  # mark it, so the next look waits another period before trying again
-            JobRepository(s, SYSTEM).note_requeued(job_id, "re-queued: its queue message was lost")
+        with rt.uow(SYSTEM) as uow:  # mark it, so the next look waits another period before trying again
+            uow.jobs.note_requeued(job_id, "re-queued: its queue message was lost")
+            uow.commit()
     if lost:
         log.warning("re-enqueued %d queued jobs whose messages were lost: %s", len(lost), lost)
     return lost

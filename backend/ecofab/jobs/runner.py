@@ -24,7 +24,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from ..errors import ApiError
-from ..store.job_repository import JobRepository
 from ..store.owner import SYSTEM
 from .errors import JobCancelled, JobError, JobInputError, JobTimeLimitExceeded, RetryableJobError
 from .progress import ProgressReporter
@@ -132,18 +131,18 @@ def execute_job(rt: Runtime, job_id: str) -> None:
     Idempotent against duplicate delivery: the claim is a conditional UPDATE, so a second
     delivery of the same id finds the job not queued and returns.
     """
-    with rt.db.session() as s:
-        repo = JobRepository(s, SYSTEM)  # a worker acts on whoever's job it was handed, by id
-        attempt_id = repo.claim(job_id, rt.worker_id)
+    with rt.uow(SYSTEM) as uow:  # a worker acts on whoever's job it was handed, by id
+        attempt_id = uow.jobs.claim(job_id, rt.worker_id)
         if attempt_id is None:
             log.info("job %s is not queued any more; skipped", job_id)
             return
-        job = repo.get(job_id)
-        if job is None:  # deleted between the claim and the read
-            log.info("job %s vanished after it was claimed; skipped", job_id)
-            return
-        attempt = _Attempt(job_id, attempt_id, job.tool, job.kind, dict(job.params or {}), job.owner, job.attempts,
-                           job.max_attempts, job.time_limit_s, time.monotonic() + job.time_limit_s)
+        job = uow.jobs.get(job_id)
+        uow.commit()
+    if job is None:  # deleted between the claim and the read
+        log.info("job %s vanished after it was claimed; skipped", job_id)
+        return
+    attempt = _Attempt(job_id, attempt_id, job.tool, job.kind, dict(job.params), job.owner, job.attempts,
+                       job.max_attempts, job.time_limit_s, time.monotonic() + job.time_limit_s)
     log.info("job %s (%s/%s) attempt %d of %d started by %s", job_id, attempt.tool, attempt.kind, attempt.attempts,
              attempt.max_attempts, rt.worker_id)
     try:
@@ -169,9 +168,11 @@ def execute_job(rt: Runtime, job_id: str) -> None:
 
 def _finish(rt: Runtime, a: _Attempt, status: str, **fields: Any) -> bool:
     """Record how attempt ``a`` ended, if it is still the job's attempt (the fence); False if refused."""
-    with rt.db.session() as s:
-        if JobRepository(s, SYSTEM).finish(a.job_id, a.attempt_id, status, **fields):
-            return True
+    with rt.uow(SYSTEM) as uow:
+        finished = uow.jobs.finish(a.job_id, a.attempt_id, status, **fields)
+        uow.commit()
+    if finished:
+        return True
     log.warning("job %s attempt %d: the write of its end (%s) was refused: the attempt was handed on or ended "
                 "meanwhile", a.job_id, a.attempts, status)
     return False
@@ -179,9 +180,9 @@ def _finish(rt: Runtime, a: _Attempt, status: str, **fields: Any) -> bool:
 
 def _hand_back(rt: Runtime, a: _Attempt) -> None:
     """The worker was stopped (not the job's fault): back to the queue, the attempt given back."""
-    with rt.db.session() as s:
-        requeued = JobRepository(s, SYSTEM).requeue(a.job_id, a.attempt_id, "re-queued: its worker was stopped",
-                                                    refund_attempt=True)
+    with rt.uow(SYSTEM) as uow:
+        requeued = uow.jobs.requeue(a.job_id, a.attempt_id, "re-queued: its worker was stopped", refund_attempt=True)
+        uow.commit()
     if requeued:
         rt.queue.enqueue(a.job_id)
 
@@ -189,8 +190,9 @@ def _hand_back(rt: Runtime, a: _Attempt) -> None:
 def _retry(rt: Runtime, a: _Attempt, reason: str) -> None:
     """A passing failure: re-queued while attempts remain, else failed."""
     if a.attempts < a.max_attempts:
-        with rt.db.session() as s:
-            requeued = JobRepository(s, SYSTEM).requeue(a.job_id, a.attempt_id, f"retrying after: {reason}")
+        with rt.uow(SYSTEM) as uow:
+            requeued = uow.jobs.requeue(a.job_id, a.attempt_id, f"retrying after: {reason}")
+            uow.commit()
         if requeued:
             rt.queue.enqueue(a.job_id)
     else:
@@ -218,17 +220,17 @@ def _run_attempt(rt: Runtime, a: _Attempt, kind: Any) -> str | None:
             json.dumps(data)  # fail here, clearly, rather than at the database driver
         except (TypeError, ValueError) as exc:
             raise JobError(f"the job's result could not be stored: it is not JSON ({exc})") from None
-        with rt.db.session() as s:
-            repo = JobRepository(s, SYSTEM)
+        with rt.uow(SYSTEM) as uow:
             names = {}
             for name, (content, media_type) in files.items():
-                blob = rt.blobs.put(s, content, filename=name, media_type=media_type, owner=a.owner)
-                repo.add_file(job_id, name, blob)
+                blob = uow.blobs.put(content, filename=name, media_type=media_type, owner=a.owner)
+                uow.jobs.add_file(job_id, name, blob.id)
                 names[name] = {"size": blob.size, "media_type": media_type}
             if names:
                 data = {**data, "files": names}
-            if not repo.finish(job_id, a.attempt_id, "succeeded", result=data, message="done", progress=1.0):
+            if not uow.jobs.finish(job_id, a.attempt_id, "succeeded", result=data, message="done", progress=1.0):
                 raise JobCancelled("this attempt was handed on before its result could be recorded (refused)")
+            uow.commit()
     except JobCancelled as exc:
         _finish(rt, a, "cancelled", message=str(exc))
     except JobTimeLimitExceeded:
@@ -366,8 +368,8 @@ def _watch(rt: Runtime, a: _Attempt, pid: int, note: int) -> None:
             _ended(rt, a, status, note)
             return
         try:
-            with rt.db.session() as s:
-                state = JobRepository(s, SYSTEM).attempt_state(a.job_id)
+            with rt.uow(SYSTEM) as uow:
+                state = uow.jobs.attempt_state(a.job_id)
         except Exception:  # noqa: BLE001 — a database hiccup: the job goes on; look again at the next poll
             log.exception("job %s: could not read its state; trying again", a.job_id)
             time.sleep(SUPERVISE_POLL_S)
@@ -412,8 +414,8 @@ def _ended(rt: Runtime, a: _Attempt, status: int | None, note: int) -> None:
     if code == EXIT_RETRY:
         _retry(rt, a, os.read(note, 4096).decode("utf-8", "replace") or "a passing failure")
         return
-    with rt.db.session() as s:
-        state = JobRepository(s, SYSTEM).attempt_state(a.job_id)
+    with rt.uow(SYSTEM) as uow:
+        state = uow.jobs.attempt_state(a.job_id)
     if state is None or state[0] != "running" or state[1] != a.attempt_id:
         return  # recorded by the child, or handed on
     how = f"signal {-code}" if code is not None and code < 0 else f"exit status {code}"
@@ -422,9 +424,10 @@ def _ended(rt: Runtime, a: _Attempt, status: int | None, note: int) -> None:
     log.error("job %s attempt %d: its process %d ended (%s) without recording an end", a.job_id, a.attempts,
               os.getpid(), how)
     if a.attempts < a.max_attempts:
-        with rt.db.session() as s:
-            requeued = JobRepository(s, SYSTEM).requeue(
-                a.job_id, a.attempt_id, f"re-queued: its process ended ({how}) on attempt {a.attempts}")
+        with rt.uow(SYSTEM) as uow:
+            requeued = uow.jobs.requeue(a.job_id, a.attempt_id,
+                                        f"re-queued: its process ended ({how}) on attempt {a.attempts}")
+            uow.commit()
         if requeued:
             rt.queue.enqueue(a.job_id)
         return

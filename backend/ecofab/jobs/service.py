@@ -1,123 +1,158 @@
-"""Use cases of the job system, shared by the REST API and the CLI."""
+"""Use cases of the job system, shared by the REST API and the CLI.
+
+Each one is a unit of work (``rt.uow(owner)``: only ``owner``'s jobs are found). A new job is recorded in the
+caller's transaction and sent to the queue only after it commits (:class:`JobOrder`), so a worker always finds
+the job — and whatever the job names, stored in the same transaction — when its message arrives.
+"""
 
 from __future__ import annotations
 
 import logging
 import time
-import uuid
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from marshmallow import ValidationError
 
 from ..errors import Conflict, NotFound, ServiceUnavailable, ValidationFailed
+from ..store.blobs import StoredFile
 from ..store.database import iso_utc
-from ..store.job_repository import JobRepository
-from ..store.models import TERMINAL_STATUSES, BlobRecord, JobRecord
+from ..store.job_repository import Job
+from ..store.models import TERMINAL_STATUSES
 from ..store.owner import SYSTEM, Owner, check_owner
+from ..store.unit_of_work import SqlUnitOfWork
 from .registry import UnknownJobKind
 
 if TYPE_CHECKING:
-    from ..runtime import Runtime
+    from collections.abc import Callable
 
-__all__ = ["cancel_job", "get_job", "health", "job_file", "job_view", "kept_job_file", "list_jobs", "submit_job"]
+    from ..runtime import Runtime
+    from ..store.database import Database
+    from ..store.unit_of_work import UnitOfWork
+
+__all__ = ["JobOrder", "cancel_job", "get_job", "health", "job_file", "job_view", "kept_job_file", "list_jobs",
+           "submit_job"]
 
 log = logging.getLogger(__name__)
 
 
-def submit_job(rt: Runtime, tool: str, kind_name: str, params: dict[str, Any] | None = None, *, owner: str,
-               time_limit_s: float | None = None) -> JobRecord:
-    """Validate ``params`` against the kind's schema, record the job as ``owner``'s, queued, and enqueue it.
+@dataclass(frozen=True)
+class JobOrder:
+    """A job of one kind for ``owner``: :meth:`record` it inside a use case's unit of work, :meth:`send` it to the
+    queue once that has committed.
 
     ``time_limit_s`` may shorten (never lengthen) the kind's own limit.
     """
-    if not isinstance(owner, str) or not owner:  # a job is always someone's: SYSTEM owns no job
-        raise TypeError(f"a job's owner is a user name, not {owner!r}")
-    try:
-        kind = rt.registry.get(tool, kind_name)
-    except UnknownJobKind as exc:
-        raise ValidationFailed(str(exc), errors={"kind": [f"must be one of: {', '.join(exc.known)}"]}) from None
-    params = dict(params or {})
-    if kind.params_schema is not None:
+
+    rt: Runtime
+    tool: str
+    kind: str
+    owner: str
+    time_limit_s: float | None = None
+
+    def record(self, uow: UnitOfWork, params: dict[str, Any] | None = None) -> str:
+        """Validate ``params`` against the kind's schema and add the job, queued, to ``uow`` (not committed: the
+        caller commits); its id."""
+        if not isinstance(self.owner, str) or not self.owner:  # a job is always someone's: SYSTEM owns no job
+            raise TypeError(f"a job's owner is a user name, not {self.owner!r}")
         try:
-            params = kind.params_schema().load(params)
-        except ValidationError as exc:
-            raise ValidationFailed(f"the parameters of a {tool}/{kind_name} job are not valid",
-                                   errors={"params": exc.messages}) from None
-    limit = kind.time_limit_s if time_limit_s is None else min(float(time_limit_s), kind.time_limit_s)
-    # a job belongs to whoever submitted it (store.owner): only they see it, and it runs as them
-    job = JobRecord(id=uuid.uuid4().hex, tool=tool, kind=kind_name, owner=owner, params=params,
-                    status="queued", progress=0.0, message="waiting for a worker", attempts=0,
-                    max_attempts=kind.max_attempts, time_limit_s=limit, cancel_requested=False, version=1)
-    with rt.db.session() as s:
-        JobRepository(s, owner).add(job)
-    try:
-        rt.queue.enqueue(job.id)
-    except Exception as exc:  # the queue's server is down: say so, and leave no orphan "queued" row
-        log.exception("could not enqueue job %s", job.id)
-        with rt.db.session() as s:
-            stored = JobRepository(s, owner).get(job.id)
-            if stored is not None and stored.status == "queued":
-                stored.status, stored.message = "failed", "could not be queued"
-                stored.error = {"code": "queue_unavailable", "message": str(exc), "detail": None}
-        raise ServiceUnavailable(f"The job queue ({rt.queue.url.split('?')[0]}) cannot be reached: {exc}. "
-                                 "Check that it is running, then submit again.") from exc
-    return get_job(rt, job.id, owner=owner)
+            kind = self.rt.registry.get(self.tool, self.kind)
+        except UnknownJobKind as exc:
+            raise ValidationFailed(str(exc), errors={"kind": [f"must be one of: {', '.join(exc.known)}"]}) from None
+        params = dict(params or {})
+        if kind.params_schema is not None:
+            try:
+                params = kind.params_schema().load(params)
+            except ValidationError as exc:
+                raise ValidationFailed(f"the parameters of a {self.tool}/{self.kind} job are not valid",
+                                       errors={"params": exc.messages}) from None
+        limit = kind.time_limit_s if self.time_limit_s is None else min(float(self.time_limit_s), kind.time_limit_s)
+        # a job belongs to whoever submitted it (store.owner): only they see it, and it runs as them
+        return uow.jobs.add(tool=self.tool, kind=self.kind, owner=self.owner, params=params,
+                            max_attempts=kind.max_attempts, time_limit_s=limit).id
+
+    def send(self, job_id: str) -> Job:
+        """Enqueue a recorded job whose transaction has committed; the job as it is now. The queue's server down:
+        the job is failed (no orphan "queued" row) and the caller hears 503."""
+        try:
+            self.rt.queue.enqueue(job_id)
+        except Exception as exc:  # the queue's server is down: say so
+            log.exception("could not enqueue job %s", job_id)
+            with self.rt.uow(self.owner) as uow:
+                uow.jobs.fail_unqueued(job_id, str(exc))
+                uow.commit()
+            raise ServiceUnavailable(f"The job queue ({self.rt.queue.url.split('?')[0]}) cannot be reached: {exc}. "
+                                     "Check that it is running, then submit again.") from exc
+        return get_job(self.rt, job_id, owner=self.owner)
+
+    def send_view(self, job_id: str) -> dict[str, Any]:
+        """:meth:`send`, answered as the job's view (``job_view``)."""
+        return job_view(self.send(job_id))
 
 
-def get_job(rt: Runtime, job_id: str, *, owner: Owner) -> JobRecord:
+def submit_job(rt: Runtime, tool: str, kind_name: str, params: dict[str, Any] | None = None, *, owner: str,
+               time_limit_s: float | None = None) -> Job:
+    """Validate ``params`` against the kind's schema, record the job as ``owner``'s, queued, and enqueue it."""
+    order = JobOrder(rt, tool, kind_name, owner, time_limit_s)
+    with rt.uow(owner) as uow:
+        job_id = order.record(uow, params)
+        uow.commit()
+    return order.send(job_id)
+
+
+def get_job(rt: Runtime, job_id: str, *, owner: Owner) -> Job:
     """The job, if ``owner`` may see it (404 otherwise, another user's job as much as a missing one)."""
-    with rt.db.session() as s:
-        job = JobRepository(s, owner).get(job_id)
-    if job is None:
-        raise NotFound(f"there is no job with id {job_id!r}")
-    return job
+    with rt.uow(owner) as uow:
+        return uow.jobs.load(job_id)
 
 
-def finished_result(db: Any, job_id: str, tool: str, kind: str, what: str, *, owner: Owner) -> dict[str, Any]:
+def _job_of(db: Database, job_id: str, owner: Owner) -> Job:
+    with SqlUnitOfWork(db, owner=owner) as uow:
+        return uow.jobs.load(job_id)
+
+
+def finished_result(db: Database, job_id: str, tool: str, kind: str, what: str, *, owner: Owner) -> dict[str, Any]:
     """The result of a succeeded job of one kind (a layout another use case builds on): 404 for no such job of that
     kind, 409 while it has no result. ``db``: the runtime's or a job context's database."""
-    with db.session() as s:
-        job = JobRepository(s, owner).get(job_id)
-    if job is None or job.tool != tool or job.kind != kind:
-        raise NotFound(f"there is no {what} job with id {job_id!r} (a {tool}.{kind} job)")
+    missing = NotFound(f"there is no {what} job with id {job_id!r} (a {tool}.{kind} job)")
+    try:
+        job = _job_of(db, job_id, owner)
+    except NotFound:
+        raise missing from None
+    if job.tool != tool or job.kind != kind:
+        raise missing
     if job.status != "succeeded" or not job.result:
         raise Conflict(f"{what} job {job_id} has no result: it is {job.status}", job_status=job.status)
     return dict(job.result)
 
 
-def job_params(db: Any, job_id: str, *, owner: Owner) -> dict[str, Any]:
+def job_params(db: Database, job_id: str, *, owner: Owner) -> dict[str, Any]:
     """The parameters a job was submitted with (404 for no such job)."""
-    with db.session() as s:
-        job = JobRepository(s, owner).get(job_id)
-    if job is None:
-        raise NotFound(f"there is no job with id {job_id!r}")
-    return dict(job.params or {})
+    return dict(_job_of(db, job_id, owner).params)
 
 
 def list_jobs(rt: Runtime, *, owner: Owner, tool: str | None = None, status: str | None = None,
-              limit: int = 50) -> list[JobRecord]:
-    with rt.db.session() as s:
-        return JobRepository(s, owner).list(tool=tool, status=status, limit=limit)
+              limit: int = 50) -> list[Job]:
+    with rt.uow(owner) as uow:
+        return uow.jobs.list(tool=tool, status=status, limit=limit)
 
 
-def cancel_job(rt: Runtime, job_id: str, *, owner: Owner) -> JobRecord:
+def cancel_job(rt: Runtime, job_id: str, *, owner: Owner) -> Job:
     """Cancel a queued job at once, or a running one within a second or so: its worker polls the flag and ends the
     job's process (a job deep in native code never reaches its next progress report)."""
-    with rt.db.session() as s:
-        repo = JobRepository(s, owner)
-        job = repo.get(job_id)
-        if job is None:
-            raise NotFound(f"there is no job with id {job_id!r}")
+    with rt.uow(owner) as uow:
+        job = uow.jobs.load(job_id)
         if job.status in TERMINAL_STATUSES:
             raise Conflict(f"job {job_id} has already ended ({job.status}); there is nothing to cancel")
-        if not repo.cancel_queued(job_id) and not repo.request_cancel(job_id):
+        if not uow.jobs.cancel_queued(job_id) and not uow.jobs.request_cancel(job_id):
             raise Conflict(f"job {job_id} ended while it was being cancelled")
+        uow.commit()
     return get_job(rt, job_id, owner=owner)
 
 
-def job_file(rt: Runtime, job_id: str, name: str, *, owner: Owner) -> BlobRecord:
-    with rt.db.session() as s:
-        files = JobRepository(s, owner).files(job_id)
+def job_file(rt: Runtime, job_id: str, name: str, *, owner: Owner) -> StoredFile:
+    with rt.uow(owner) as uow:
+        files = uow.jobs.files(job_id)
     if name not in files:
         raise NotFound(f"job {job_id} has no file named {name!r}; it has: {', '.join(files) or 'none'}")
     return files[name]
@@ -125,12 +160,12 @@ def job_file(rt: Runtime, job_id: str, name: str, *, owner: Owner) -> BlobRecord
 
 def kept_job_file(rt: Runtime, job_id: str, name: str, *, owner: Owner) -> bytes | None:
     """The bytes of a file a job produced, or None when it has none of that name (or is not ``owner``'s)."""
-    with rt.db.session() as s:
-        blob = JobRepository(s, owner).files(job_id).get(name)
+    with rt.uow(owner) as uow:
+        blob = uow.jobs.files(job_id).get(name)
     return None if blob is None else rt.blobs.path_for(blob.sha256).read_bytes()
 
 
-def job_view(job: JobRecord) -> dict[str, Any]:
+def job_view(job: Job) -> dict[str, Any]:
     """The JSON shape of a job in API answers and ``--json`` CLI output."""
     return {
         "id": job.id, "tool": job.tool, "kind": job.kind, "owner": job.owner, "params": job.params,
@@ -144,7 +179,7 @@ def job_view(job: JobRecord) -> dict[str, Any]:
 
 
 
-def _probe(check: Any) -> dict[str, Any]:
+def _probe(check: Callable[[], object]) -> dict[str, Any]:
     started = time.perf_counter()
     try:
         check()
@@ -164,7 +199,6 @@ def health(rt: Runtime, viewer: Owner | None) -> dict[str, Any]:
     from datetime import timedelta
 
     from .. import __version__
-    from ..store.job_repository import WorkerRepository
     from ..store.models import utcnow
 
     if viewer is not None:
@@ -176,19 +210,23 @@ def health(rt: Runtime, viewer: Owner | None) -> dict[str, Any]:
     # worker wedged outside a job): health must not read ok (issue 34: jobs waited 98-138 s with "ok")
     stall_after_s = max(2 * rt.settings.stale_after_s, 4 * rt.settings.heartbeat_interval_s)
     if database["ok"]:
-        from sqlalchemy.exc import SQLAlchemyError
+        from ..store.database import StorageError
 
         try:
-            with rt.db.session() as s:
-                workers = WorkerRepository(s).live_count(rt.settings.stale_after_s)
-                idle = WorkerRepository(s).idle_count(rt.settings.stale_after_s)
-                every = JobRepository(s, SYSTEM).count_by_status()
-                if viewer is not None:
-                    jobs = every if viewer is SYSTEM else JobRepository(s, viewer).count_by_status()
+            with rt.uow(SYSTEM) as uow:
+                workers = uow.workers.live_count(rt.settings.stale_after_s)
+                idle = uow.workers.idle_count(rt.settings.stale_after_s)
+                every = uow.jobs.count_by_status()
                 if idle:
                     cutoff = utcnow() - timedelta(seconds=stall_after_s)
-                    stalled = len(JobRepository(s, SYSTEM).queued_before(cutoff, limit=1000))
-        except SQLAlchemyError as exc:  # reachable, but not usable: most often a schema never created
+                    stalled = len(uow.jobs.queued_before(cutoff, limit=1000))
+            if viewer is not None:
+                if viewer is SYSTEM:
+                    jobs = every
+                else:
+                    with rt.uow(viewer) as uow:
+                        jobs = uow.jobs.count_by_status()
+        except StorageError as exc:  # reachable, but not usable: most often a schema never created
             database = {**database, "ok": False,
                         "error": f"the database answers but its tables are not usable ({type(exc).__name__}); "
                                  "run `ecofab db upgrade`"}

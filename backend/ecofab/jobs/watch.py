@@ -14,11 +14,10 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from sqlalchemy import select
-
-from ..store.job_repository import JobRepository
-from ..store.models import TERMINAL_STATUSES, JobRecord
+from ..store.job_repository import Job
+from ..store.models import TERMINAL_STATUSES
 from ..store.owner import SYSTEM
+from ..store.unit_of_work import SqlUnitOfWork
 
 __all__ = ["JobWatch", "TICK_BUSY_S", "TICK_IDLE_S"]
 
@@ -34,7 +33,7 @@ _CHUNK = 500
 
 @dataclass
 class _Entry:
-    job: JobRecord | None
+    job: Job | None
     changed: threading.Condition
     watchers: int = 0
 
@@ -57,7 +56,7 @@ class JobWatch:
     _pid: int = 0
     reads: int = 0  # queries issued by the reader (the benchmark and the tests count them)
 
-    def wait(self, job: JobRecord, after_version: int, timeout_s: float) -> JobRecord | None:
+    def wait(self, job: Job, after_version: int, timeout_s: float) -> Job | None:
         """Block until ``job`` has a version above ``after_version`` or has ended, or ``timeout_s`` passed.
 
         Returns the newest record seen (``job`` itself if nothing changed), or None once the job was deleted.
@@ -86,7 +85,7 @@ class JobWatch:
 
     # -- the reader ------------------------------------------------------------------------------------------
 
-    def _watch(self, job: JobRecord) -> _Entry:
+    def _watch(self, job: Job) -> _Entry:
         import os
 
         with self._lock:
@@ -137,18 +136,17 @@ class JobWatch:
                             entry.changed.notify_all()
             time.sleep(TICK_BUSY_S if time.monotonic() < busy_until else TICK_IDLE_S)
 
-    def _read_changed(self, known: dict[str, int]) -> dict[str, JobRecord | None]:
+    def _read_changed(self, known: dict[str, int]) -> dict[str, Job | None]:
         """The watched jobs whose version moved (their new rows) or that are gone (None)."""
         ids = list(known)
-        changed: dict[str, JobRecord | None] = {}
-        with self.db.session() as s:
+        changed: dict[str, Job | None] = {}
+        # rows by id, of jobs each watcher was allowed to open
+        with SqlUnitOfWork(self.db, owner=SYSTEM) as uow:
             for i in range(0, len(ids), _CHUNK):
                 chunk = ids[i:i + _CHUNK]
-                versions = dict(s.execute(select(JobRecord.id, JobRecord.version)
-                                          .where(JobRecord.id.in_(chunk))).all())
+                versions = uow.jobs.versions(chunk)
                 self.reads += 1
                 moved = [jid for jid in chunk if versions.get(jid) != known[jid]]
-                repo = JobRepository(s, SYSTEM)  # rows by id, of jobs each watcher was allowed to open
                 for jid in moved:
-                    changed[jid] = repo.get(jid) if jid in versions else None
+                    changed[jid] = uow.jobs.get(jid) if jid in versions else None
         return changed

@@ -17,8 +17,8 @@ from dataclasses import dataclass, field
 from datetime import datetime
 from typing import TYPE_CHECKING
 
-from ..store.job_repository import JobRepository, WorkerRepository
-from ..store.models import WorkerRecord, utcnow
+from ..store.job_repository import Worker
+from ..store.models import utcnow
 from ..store.owner import SYSTEM
 from .reaper import reap_stale_jobs, requeue_lost_jobs, sweep_storage
 from .runner import FORK_LOCK
@@ -48,9 +48,8 @@ class WorkerIdentity:
         host, pid = host_name(settings), os.getpid()
         return cls(id=f"{host}:{pid}:{uuid.uuid4().hex[:6]}", hostname=host, pid=pid, queue=queue)
 
-    def record(self) -> WorkerRecord:
-        return WorkerRecord(id=self.id, hostname=self.hostname, pid=self.pid, queue=self.queue,
-                            started_at=self.started_at)
+    def record(self) -> Worker:
+        return Worker(id=self.id, hostname=self.hostname, pid=self.pid, queue=self.queue, started_at=self.started_at)
 
 
 def host_name(settings: Settings) -> str:
@@ -83,12 +82,13 @@ class _Heartbeat(threading.Thread):
 
     def beat(self) -> None:
         running = self.rt.running
-        with self.rt.db.session() as s:
-            WorkerRepository(s).beat(self.identity.record(), running.job_id if running else None)
+        with self.rt.uow(SYSTEM) as uow:
+            uow.workers.beat(self.identity.record(), running.job_id if running else None)
             if running and running.attempt_id:
                 # fenced by the attempt: a worker resumed after its job was handed on beats for nothing (its
                 # supervisor sees the hand-over and stops the job's process)
-                JobRepository(s, SYSTEM).touch(running.job_id, running.attempt_id)
+                uow.jobs.touch(running.job_id, running.attempt_id)
+            uow.commit()
         if self.healthy_since is None:
             self.healthy_since = time.monotonic()
         # reap only after a whole stale bound of beats that landed: after a database outage every worker's beats
@@ -99,8 +99,9 @@ class _Heartbeat(threading.Thread):
         if time.monotonic() - self.looked > self.rt.settings.lost_queued_after_s / 2:
             self.looked = time.monotonic()
             requeue_lost_jobs(self.rt)
-        with self.rt.db.session() as s:
-            WorkerRepository(s).forget_dead(older_than_s=max(60.0, 20 * self.rt.settings.stale_after_s))
+        with self.rt.uow(SYSTEM) as uow:
+            uow.workers.forget_dead(older_than_s=max(60.0, 20 * self.rt.settings.stale_after_s))
+            uow.commit()
         if time.monotonic() - self.swept > SWEEP_EVERY_S:
             self.swept = time.monotonic()
             sweep_storage(self.rt)
@@ -139,8 +140,9 @@ def stop_worker_process(rt: Runtime) -> None:
     if beat is None:
         return
     beat.stopped.set()
-    with rt.db.session() as s:
-        WorkerRepository(s).remove(beat.identity.id)
+    with rt.uow(SYSTEM) as uow:
+        uow.workers.remove(beat.identity.id)
+        uow.commit()
 
 
 def run_consumer(rt: Runtime, processes: int = 1) -> None:

@@ -14,6 +14,8 @@ import tempfile
 import time
 import uuid
 from collections.abc import Iterable
+from dataclasses import dataclass
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import BinaryIO
 
@@ -21,7 +23,7 @@ from sqlalchemy.orm import Session
 
 from .models import BlobRecord
 
-__all__ = ["ORPHAN_AGE_S", "BlobStore", "BlobTooLarge"]
+__all__ = ["ORPHAN_AGE_S", "BlobStore", "BlobTooLarge", "StoredFile"]
 
 try:
     import fcntl
@@ -33,6 +35,27 @@ _CHUNK = 1 << 16
 #: bytes); younger ones may belong to an upload committing now. The default of ``Settings.upload_sweep_age_s``
 #: (ECOFAB_UPLOAD_SWEEP_AGE). A temporary upload file is told apart by its lock, not its age (see ``write_stream``)
 ORPHAN_AGE_S = 3600.0
+
+
+@dataclass(frozen=True)
+class StoredFile:
+    """A stored file's metadata (its bytes: ``BlobStore.path_for(sha256)``), detached from any transaction."""
+
+    id: str
+    sha256: str
+    size: int
+    media_type: str
+    filename: str
+    owner: str
+    created_at: datetime | None
+
+    @classmethod
+    def of(cls, record: BlobRecord) -> StoredFile:
+        created = record.created_at
+        if created is not None and created.tzinfo is None:  # SQLite: stored in UTC, read back naive
+            created = created.replace(tzinfo=UTC)
+        return cls(id=record.id, sha256=record.sha256, size=record.size, media_type=record.media_type,
+                   filename=record.filename, owner=record.owner, created_at=created)
 
 
 class BlobTooLarge(Exception):
@@ -118,10 +141,10 @@ class BlobStore:
                 out["orphans"] += 1
         return out
 
-    def open(self, record: BlobRecord) -> BinaryIO:
+    def open(self, record: BlobRecord | StoredFile) -> BinaryIO:
         return open(self.path_for(record.sha256), "rb")
 
-    def read(self, record: BlobRecord) -> bytes:
+    def read(self, record: BlobRecord | StoredFile) -> bytes:
         return self.path_for(record.sha256).read_bytes()
 
 

@@ -10,9 +10,14 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 from sqlalchemy import Engine, create_engine, event, text
+from sqlalchemy.exc import SQLAlchemyError
 from sqlalchemy.orm import Session, sessionmaker
 
-__all__ = ["Database", "as_utc", "iso_utc"]
+__all__ = ["Database", "StorageError", "as_utc", "iso_utc"]
+
+#: what the database driver raises (unreachable, a schema never created …): callers outside the store catch this
+#: name, and never import SQLAlchemy themselves (``.importlinter``: SQL stays in storage)
+StorageError = SQLAlchemyError
 
 
 def as_utc(value: datetime | None) -> datetime | None:
@@ -32,7 +37,9 @@ def _normalise_url(url: str) -> str:
 class Database:
     """One engine and its session factory.
 
-    Use ``with db.session() as s:``; the block commits on success and rolls back on error.
+    Use cases run in a unit of work (``store.unit_of_work``), which takes its sessions from :meth:`new_session`.
+    ``with db.session() as s:`` (the block commits on success and rolls back on error) is for the store itself and
+    for tests: ``make lint`` refuses a call of it anywhere else in ``backend/ecofab``.
     """
 
     def __init__(self, url: str) -> None:

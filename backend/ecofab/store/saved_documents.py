@@ -6,19 +6,12 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..errors import Conflict, NotFound
+from ..errors import Conflict
 from .database import iso_utc
 from .document_repository import StaleDocument
+from .found import existing
 
 __all__ = ["existing", "summaries", "versioned_save"]
-
-
-def existing(repo: Any, doc_id: str, what: str) -> Any:
-    """The stored document ``doc_id`` of ``repo``, or a 404 saying there is no ``what`` with that id."""
-    rec = repo.get(doc_id)
-    if rec is None:
-        raise NotFound(f"there is no {what} with id {doc_id!r}")
-    return rec
 
 
 def versioned_save(repo: Any, rec: Any, version: int, data: dict[str, Any], name: str) -> int:

@@ -11,14 +11,16 @@ from __future__ import annotations
 import random
 import time
 from collections.abc import Callable
-from typing import Any, Protocol, TypeVar
+from typing import Any, BinaryIO, Protocol, TypeVar
 
 from sqlalchemy.orm import Session
 
-from ..errors import Conflict
-from .blobs import BlobStore
+from ..errors import Conflict, NotFound
+from .blobs import BlobStore, StoredFile
 from .database import Database
 from .document_repository import ComparisonRepository, DocumentRepository, StaleDocument
+from .found import existing
+from .job_repository import JobRepository, WorkerRepository
 from .models import (
     BlobRecord,
     HackDesignRecord,
@@ -32,6 +34,7 @@ from .models import (
     ScrapSetRecord,
 )
 from .owner import Owner, check_owner, new_row_owner, sees
+from .users import LoginFailureRepository, OwnedRows, UserRepository
 
 __all__ = ["CONFLICT_ATTEMPTS", "BlobRepository", "SqlUnitOfWork", "UnitOfWork", "retry_on_conflict"]
 
@@ -47,35 +50,57 @@ class BlobRepository:
     def __init__(self, session: Session, store: BlobStore | None, owner: Owner) -> None:
         self.session, self.store, self.owner = session, store, check_owner(owner)
 
-    def put(self, data: bytes, *, filename: str, media_type: str) -> BlobRecord:
+    def _store(self) -> BlobStore:
         if self.store is None:
             raise RuntimeError("this unit of work was built without a blob store")
-        return self.store.put(self.session, data, filename=filename, media_type=media_type,
-                              owner=new_row_owner(self.owner))
+        return self.store
+
+    def put(self, data: bytes | BinaryIO, *, filename: str, media_type: str, owner: str | None = None,
+            limit: int | None = None) -> BlobRecord:
+        """Store ``data`` (bytes or a stream, at most ``limit`` bytes: ``BlobTooLarge``) as ``owner``'s (by default
+        this unit of work's owner's)."""
+        return self._store().put(self.session, data, filename=filename, media_type=media_type,
+                                 owner=new_row_owner(self.owner, owner), limit=limit)
 
     def get(self, blob_id: str) -> BlobRecord | None:
         record = self.session.get(BlobRecord, blob_id)
         return record if record is not None and sees(self.owner, record.owner) else None
 
-    def read(self, record: BlobRecord) -> bytes:
-        if self.store is None:
-            raise RuntimeError("this unit of work was built without a blob store")
-        return self.store.read(record)
+    def load(self, blob_id: str) -> StoredFile:
+        """A stored file's metadata, or a 404 (another owner's file is not found)."""
+        return StoredFile.of(existing(self, blob_id, "file"))
+
+    def read(self, record: BlobRecord | StoredFile | None) -> bytes:
+        """The bytes of a stored file (None, as ``get`` answers for a file gone or another owner's: a 404)."""
+        if record is None:
+            raise NotFound("a file this refers to is no longer stored")
+        return self._store().read(record)
+
+    def sweep(self) -> dict[str, int]:
+        """Left-over temporary uploads and files no row names, deleted (``BlobStore.sweep``)."""
+        return self._store().sweep(self.session)
 
 
 class UnitOfWork(Protocol):
     """What a use case sees: one repository per stored resource, and commit."""
 
-    lca_designs: Any
-    lca_comparisons: Any
-    lca_factor_overrides: Any
-    scrap_sets: Any
+    lca_designs: DocumentRepository[LcaDesignRecord]
+    lca_comparisons: ComparisonRepository
+    lca_factor_overrides: DocumentRepository[LcaFactorOverridesRecord]
+    scrap_sets: DocumentRepository[ScrapSetRecord]
+    #: not yet DocumentRepository[PackingSessionRecord]: scraps/services.py reads a column of a ``get`` without its
+    #: None check (``rebin``), which the type would refuse
     packing_sessions: Any
-    knit_meshes: Any
-    knit_layouts: Any
-    knit_designs: Any
-    hack_designs: Any
-    blobs: Any
+    knit_meshes: DocumentRepository[KnitMeshRecord]
+    knit_layouts: DocumentRepository[KnitLayoutRecord]
+    knit_designs: DocumentRepository[KnitDesignRecord]
+    hack_designs: DocumentRepository[HackDesignRecord]
+    blobs: BlobRepository
+    jobs: JobRepository
+    workers: WorkerRepository
+    users: UserRepository
+    login_failures: LoginFailureRepository
+    owned_rows: OwnedRows
 
     def __enter__(self) -> UnitOfWork: ...
 
@@ -112,6 +137,12 @@ class SqlUnitOfWork:
         self.knit_designs = DocumentRepository(s, KnitDesignRecord, owner)
         self.hack_designs = DocumentRepository(s, HackDesignRecord, owner)
         self.blobs = BlobRepository(s, self.blob_store, owner)
+        self.jobs = JobRepository(s, owner)
+        self.workers = WorkerRepository(s)
+        # accounts are nobody's rows: their use cases run as SYSTEM (users.py)
+        self.users = UserRepository(s)
+        self.login_failures = LoginFailureRepository(s)
+        self.owned_rows = OwnedRows(s)
         return self
 
     def __exit__(self, *exc: object) -> None:

@@ -5,14 +5,16 @@
 from __future__ import annotations
 
 import builtins
+from dataclasses import dataclass, field
 from datetime import UTC, datetime, timedelta
 
 from sqlalchemy import Table, delete, func, select, update
 from sqlalchemy.orm import Session
 
+from .found import existing
 from .models import ApiTokenRecord, Base, JobRecord, LoginFailureRecord, UserRecord, UserSessionRecord, utcnow
 
-__all__ = ["SHARED_TABLES", "LoginFailureRepository", "OwnedRows", "UserRepository"]
+__all__ = ["SHARED_TABLES", "ApiToken", "LoginFailureRepository", "OwnedRows", "User", "UserRepository"]
 
 #: tables with an owner column whose rows every user reads (the LCA factor database, which an admin changes): they
 #: belong to nobody, so removing the admin who last changed them neither deletes nor moves them
@@ -27,23 +29,59 @@ def _aware(when: datetime | None) -> datetime | None:
     return when.replace(tzinfo=UTC) if when is not None and when.tzinfo is None else when
 
 
+@dataclass(frozen=True)
+class User:
+    """A user as the use cases see one (detached from any session: safe to keep after the transaction)."""
+
+    name: str
+    is_admin: bool
+    password_hash: str = field(repr=False)
+
+    @classmethod
+    def of(cls, record: UserRecord) -> User:
+        return cls(name=record.name, is_admin=bool(record.is_admin), password_hash=record.password_hash)
+
+
+@dataclass(frozen=True)
+class ApiToken:
+    """A personal API token as stored: its SHA-256 (never the token), whose it is, its label and use."""
+
+    token_sha256: str
+    user: str
+    label: str
+    created_at: datetime | None
+    last_used_at: datetime | None
+
+    @classmethod
+    def of(cls, record: ApiTokenRecord) -> ApiToken:
+        return cls(token_sha256=record.token_sha256, user=record.user, label=record.label or "",
+                   created_at=_aware(record.created_at), last_used_at=_aware(record.last_used_at))
+
+
 class UserRepository:
+    """Users, their tokens and their browser sessions; every answer a :class:`User` or :class:`ApiToken`."""
+
     def __init__(self, session: Session) -> None:
         self.session = session
 
-    def get(self, name: str) -> UserRecord | None:
-        return self.session.get(UserRecord, name)
+    def get(self, name: str) -> User | None:
+        record = self.session.get(UserRecord, name)
+        return None if record is None else User.of(record)
 
-    def list(self) -> builtins.list[UserRecord]:
-        return list(self.session.scalars(select(UserRecord).order_by(UserRecord.name)))
+    def load(self, name: str) -> User:
+        """The user ``name``, or :class:`~ecofab.errors.NotFound`."""
+        return existing(self, name, "user", f"there is no user {name!r}")
 
-    def add(self, name: str, password_hash: str, is_admin: bool = False) -> UserRecord:
+    def list(self) -> builtins.list[User]:
+        return [User.of(r) for r in self.session.scalars(select(UserRecord).order_by(UserRecord.name))]
+
+    def add(self, name: str, password_hash: str, is_admin: bool = False) -> User:
         now = utcnow()
         user = UserRecord(name=name, password_hash=password_hash, is_admin=is_admin, created_at=now,
                           password_changed_at=now)
         self.session.add(user)
         self.session.flush()
-        return user
+        return User.of(user)
 
     def remove(self, name: str) -> bool:
         # explicit, not only ON DELETE CASCADE: a database without foreign keys enforced must not keep a token
@@ -53,20 +91,20 @@ class UserRepository:
         return self.session.execute(delete(UserRecord).where(UserRecord.name == name)).rowcount == 1  # type: ignore[attr-defined]
 
     def set_password(self, name: str, password_hash: str, at: datetime | None = None) -> None:
-        user = self.get(name)
+        user = self.session.get(UserRecord, name)
         if user is not None:
             user.password_hash = password_hash
             user.password_changed_at = at or utcnow()
 
     # --- API tokens ---
 
-    def add_token(self, token_sha256: str, user: str, label: str = "") -> ApiTokenRecord:
+    def add_token(self, token_sha256: str, user: str, label: str = "") -> ApiToken:
         record = ApiTokenRecord(token_sha256=token_sha256, user=user, label=label[:100], created_at=utcnow())
         self.session.add(record)
         self.session.flush()
-        return record
+        return ApiToken.of(record)
 
-    def user_of_token(self, token_sha256: str, now: datetime | None = None) -> UserRecord | None:
+    def user_of_token(self, token_sha256: str, now: datetime | None = None) -> User | None:
         token = self.session.get(ApiTokenRecord, token_sha256)
         if token is None:
             return None
@@ -76,9 +114,10 @@ class UserRepository:
             token.last_used_at = now
         return self.get(token.user)
 
-    def tokens(self, user: str) -> builtins.list[ApiTokenRecord]:
-        return list(self.session.scalars(select(ApiTokenRecord).where(ApiTokenRecord.user == user)
-                                         .order_by(ApiTokenRecord.created_at, ApiTokenRecord.token_sha256)))
+    def tokens(self, user: str) -> builtins.list[ApiToken]:
+        return [ApiToken.of(t) for t in self.session.scalars(
+            select(ApiTokenRecord).where(ApiTokenRecord.user == user)
+            .order_by(ApiTokenRecord.created_at, ApiTokenRecord.token_sha256))]
 
     def revoke_tokens(self, user: str, digest_prefixes: builtins.list[str] | None = None) -> int:
         """Delete ``user``'s tokens whose SHA-256 starts with one of ``digest_prefixes`` (every token: None);
@@ -94,15 +133,13 @@ class UserRepository:
 
     # --- browser sessions ---
 
-    def add_session(self, sid_sha256: str, user: str) -> UserSessionRecord:
+    def add_session(self, sid_sha256: str, user: str) -> None:
         now = utcnow()
-        record = UserSessionRecord(sid_sha256=sid_sha256, user=user, created_at=now, last_seen_at=now)
-        self.session.add(record)
+        self.session.add(UserSessionRecord(sid_sha256=sid_sha256, user=user, created_at=now, last_seen_at=now))
         self.session.flush()
-        return record
 
     def user_of_session(self, sid_sha256: str, idle_limit: timedelta, now: datetime | None = None
-                        ) -> UserRecord | None:
+                        ) -> User | None:
         """The user of a live session (None: signed out, ended, or idle longer than ``idle_limit``)."""
         record = self.session.get(UserSessionRecord, sid_sha256)
         if record is None:
