@@ -97,8 +97,9 @@ class Rest:
 
 
 def _held_slopes(k: Kinematics, x: np.ndarray, held: np.ndarray) -> dict[int, float]:
-    """Slope (height lost per mm of travel) along each held position parameter at x, after the loops take
-    their share of the load (least-squares loop forces balancing the free parameters)."""
+    """Slope (height lost per mm of travel in the direction x grows: negative downhill the other way) along each
+    held position parameter at x, after the loops take their share of the load (least-squares loop forces
+    balancing the free parameters)."""
     from .solve import _independent_loop_rows, _mm_per_unit
 
     movable = [n for n, node in k.nodes.items() if not node.fixed and node.mass > 0]
@@ -115,7 +116,17 @@ def _held_slopes(k: Kinematics, x: np.ndarray, held: np.ndarray) -> dict[int, fl
             lam = np.linalg.lstsq(jl[:, free].T, grad[free], rcond=None)[0] if free.any() else np.zeros(len(rows))
             grad = grad - jl.T @ lam
     mm = _mm_per_unit(k)
-    return {int(i): float(abs(grad[i]) / mm[i]) for i in np.flatnonzero(held) if k.dofs[i].spacing}
+    return {int(i): float(-grad[i] / mm[i]) for i in np.flatnonzero(held) if k.dofs[i].spacing}
+
+
+def _against_stop(k: Kinematics, x: np.ndarray, i: int, downhill: float) -> bool:
+    """True when x[i] rests on a stop of its range (a clamped end) and its slope ``downhill`` (height lost per
+    mm as x[i] grows) pushes it into that stop: let slide, it would not move."""
+    d = k.dofs[i]
+    if d.kind != "clamped":
+        return False
+    eps = 1e-6 * max(1.0, d.hi - d.lo)
+    return (x[i] >= d.hi - eps and downhill > 0) or (x[i] <= d.lo + eps and downhill < 0)
 
 
 def settle(k: Kinematics, x: np.ndarray, held: np.ndarray, glued: np.ndarray | None = None) -> Rest:
@@ -131,8 +142,11 @@ def settle(k: Kinematics, x: np.ndarray, held: np.ndarray, glued: np.ndarray | N
     for _ in range(3):
         z, fell = _relax(k, x, hold=held)
         closed = not has_loops or float(np.abs(k.loop_residual(z)[0]).max()) <= 20 * LOOP_TOLERANCE_MM
+        # a held place already against its stop, pushed into it, stays where it is: no second rest pose for it
+        # (the nook's turnbuckle on the end of the wall hook: every let-go of the nook was two rest poses)
         steep = [i for i, s in _held_slopes(k, z, held).items()
-                 if s > FRICTION and not by_program[i] and not (glued is not None and glued[i])]
+                 if abs(s) > FRICTION and not by_program[i] and not (glued is not None and glued[i])
+                 and not _against_stop(k, z, i, s)]
         if not steep or fell:
             return Rest(z, fell, slid, closed)
         held[steep] = False
@@ -392,7 +406,7 @@ def fit_settings(k: Kinematics, rest: Rest, held: np.ndarray, tol_mm: float, tol
 
     cur = rest
     r = scaled(cur.x)
-    cost, mu = float(r @ r), 1e-2
+    cost, mu, radius = float(r @ r), 1e-2, SETTINGS_STEP_MM
     for _ in range(steps):
         if cost <= 0.25:  # within half the tolerance
             break
@@ -421,7 +435,7 @@ def fit_settings(k: Kinematics, rest: Rest, held: np.ndarray, tol_mm: float, tol
             longest = float(np.abs(step).max(initial=0.0))
             if longest < 0.01:
                 break
-            step *= min(1.0, SETTINGS_STEP_MM / longest)
+            step *= min(1.0, radius / longest)
             y = x.copy()
             y[h] += step / mm[h]
             y[f] += dxf @ (step / mm[h])
@@ -430,9 +444,12 @@ def fit_settings(k: Kinematics, rest: Rest, held: np.ndarray, tol_mm: float, tol
             nxt = settle(k, _wrap(k, y), held)
             rn = scaled(nxt.x)
             if nxt.holds and float(rn @ rn) < cost:
-                cur, r, cost, mu, improved = nxt, rn, float(rn @ rn), max(mu / 3, 1e-6), True
+                cur, r, cost, improved = nxt, rn, float(rn @ rn), True
+                mu, radius = max(mu / 3, 1e-6), min(SETTINGS_STEP_MM, 2 * radius)
                 break
-            mu *= 4
+            # the rest pose did not follow the prediction that far: a shorter, more damped step (a larger damping
+            # alone barely shortened the nook's steps along its stiff directions: four trials alike)
+            mu, radius = mu * 4, min(radius, min(1.0, radius / longest) * longest) / 4
         if not improved:
             break
     return cur
