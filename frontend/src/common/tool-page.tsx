@@ -1,6 +1,7 @@
 import type { ReactNode } from 'react'
 import { DemoJobPanel } from './demo-job-panel'
 import { ErrorBanner } from './error-banner'
+import { ErrorBoundary } from './error-boundary'
 import { Layout } from './layout'
 import { type ToolId, toolById } from './tools'
 import { UploadWidget } from './upload-widget'
@@ -12,7 +13,8 @@ interface ToolHealth {
   job_kinds: string[]
 }
 
-/** A tool's page: its name, one line of what it does, and the tool itself. The developer panel (service status,
+/** A tool's page: its name, one line of what it does, and the tool itself (inside its own error boundary: a
+ * bug in one tool's page leaves the header and a way to try again). The developer panel (service status,
  * the demo job, an upload check) appears only when the server runs in developer mode (ECOFAB_DEBUG=1) and the
  * address asks for it (``?debug``), never on the page a user opens. */
 export function ToolPage({ tool, children }: { tool: ToolId; children: ReactNode }) {
@@ -23,7 +25,7 @@ export function ToolPage({ tool, children }: { tool: ToolId; children: ReactNode
     <Layout current={tool}>
       <h1>{info.name}</h1>
       <p className="tagline">{info.tagline}</p>
-      {children}
+      <ErrorBoundary name={info.name}>{children}</ErrorBoundary>
       {asked && data?.debug && <DeveloperPanel tool={tool} />}
     </Layout>
   )

@@ -1,5 +1,6 @@
 import { useState } from 'react'
 import { errorText, uploadFile } from './api-client'
+import { FileDrop } from './file-drop'
 
 export interface StoredFile {
   id: string
@@ -16,7 +17,7 @@ interface Row {
   error?: string
 }
 
-/** Drag-and-drop (or pick) files; each uploads with its own progress bar and its own error. */
+/** Drag-and-drop (or pick) files into the file store; each uploads with its own progress bar and its own error. */
 export function UploadWidget({
   accept,
   label = 'Drop files here, or choose them',
@@ -27,11 +28,9 @@ export function UploadWidget({
   onUploaded?: (file: StoredFile) => void
 }) {
   const [rows, setRows] = useState<Row[]>([])
-  const [over, setOver] = useState(false)
 
-  const send = (files: FileList | null) => {
-    if (!files) return
-    Array.from(files).forEach((file) => {
+  const send = (files: File[]) => {
+    files.forEach((file) => {
       const name = file.name
       setRows((r) => [...r, { name, fraction: 0 }])
       const update = (patch: Partial<Row>) => setRows((r) => r.map((row) => (row.name === name ? { ...row, ...patch } : row)))
@@ -45,23 +44,10 @@ export function UploadWidget({
   }
 
   return (
-    <div
-      className={`upload ${over ? 'upload-over' : ''}`}
-      onDragOver={(e) => {
-        e.preventDefault()
-        setOver(true)
-      }}
-      onDragLeave={() => setOver(false)}
-      onDrop={(e) => {
-        e.preventDefault()
-        setOver(false)
-        send(e.dataTransfer.files)
-      }}
-    >
-      <label>
+    <div>
+      <FileDrop multiple accept={accept} onFiles={send}>
         {label}
-        <input type="file" multiple accept={accept} onChange={(e) => send(e.target.files)} />
-      </label>
+      </FileDrop>
       <ul className="upload-rows">
         {rows.map((row) => (
           <li key={row.name}>

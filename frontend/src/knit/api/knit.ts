@@ -8,6 +8,7 @@ export type MeshSummary = Schemas['MeshSummary']
 export type MeshGeometry = Schemas['MeshGeometry']
 export type Vocabulary = Schemas['Vocabulary']
 export type RuleEntry = Schemas['KnitRuleEntry']
+export type KnitFixtureEntry = Schemas['KnitFixtureEntry']
 export type RulesCheck = Schemas['RulesCheck']
 /** A stored layout (the grid map, quads and patches); a layout job's result names it (LayoutJobResult). */
 export type KnitLayout = Schemas['KnitLayout']
@@ -18,7 +19,10 @@ export type PatternResult = Schemas['PatternResult']
 export type Materials = Schemas['MaterialsView']
 export type SizeView = Schemas['SizeView']
 export type TemplateResult = Schemas['TemplateResult']
-export type KnitDesign = Schemas['KnitDesign']
+/** A saved design, its rules document and labels as this page writes them (the schema says only "an object"). */
+export type KnitDesign = Omit<Schemas['KnitDesign'], 'annotations' | 'labels'> & { annotations: Annotations; labels: Labels }
+/** A shape of the list, made a mesh, with the composition it is meant for. */
+export type FixtureMesh = Omit<Schemas['FixtureMeshResult'], 'annotations'> & { annotations: Annotations }
 export type KnitDesignSummary = Schemas['KnitDesignSummary']
 
 /** A placed composition rule, a stroke or seam drawn on the surface, a symmetry plane (the rules document). */
@@ -63,7 +67,7 @@ export interface Labels {
 
 export const getVocabulary = () => request<Vocabulary>('/api/knit/vocabulary')
 export const createFixtureMesh = (name: string) =>
-  request<Schemas['FixtureMeshResult']>('/api/knit/fixture-meshes', { method: 'POST', body: { name } })
+  request<FixtureMesh>('/api/knit/fixture-meshes', { method: 'POST', body: { name } })
 export const uploadMesh = (file: File, scale: number, onProgress: (f: number) => void = () => {}) =>
   uploadFile<MeshSummary>('/api/knit/meshes', file, onProgress, 'file', { scale: String(scale) })
 export const getMesh = (id: string) => request<MeshSummary>(`/api/knit/meshes/${id}`)

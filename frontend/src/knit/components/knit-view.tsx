@@ -17,6 +17,13 @@ import {
 import { type Stage, createStage, fitTo } from '@/common/three-stage'
 import type { KnitLayout, MeshGeometry } from '../api/knit'
 
+/** What the view draws of a layout: its quads and which patch each is in (a stored layout, or a template's
+ * quads at one size). */
+export interface DrawnLayout {
+  quad_mesh: Pick<KnitLayout['quad_mesh'], 'vertices' | 'quads'>
+  coarse_mesh: { patches: Pick<KnitLayout['coarse_mesh']['patches'][number], 'id' | 'quads'>[] }
+}
+
 /** A point drawn over the surface as an HTML handle (a rule, its mirror image, a singularity of the layout). */
 export interface Marker {
   key: string
@@ -62,7 +69,7 @@ export function KnitView({
   namedPatches,
 }: {
   geometry: MeshGeometry | null
-  layout: KnitLayout | null
+  layout: DrawnLayout | null
   markers: Marker[]
   lines: Polyline[]
   mode: Mode

@@ -209,7 +209,23 @@ export function LabellingPanel({ layoutId, layout, labels, onLabels, textures, s
   )
 }
 
-/** A patch label without the fields left free (the server reads a missing field as free). */
-function clean(l: { patch: number } & Record<string, unknown>): PatchLabel {
-  return Object.fromEntries(Object.entries(l).filter(([, v]) => v !== undefined && v !== null)) as unknown as PatchLabel
+/** A patch label without the fields left free (the server reads a missing field as free); a value outside the
+ * vocabulary is left free too. */
+function clean(l: { patch: number; orientation?: string | null; shaping?: string | null; lean?: string | null; texture?: string | null }): PatchLabel {
+  const out: PatchLabel = { patch: l.patch }
+  const orientation = oneOf(l.orientation, ORIENTATIONS)
+  const shaping = oneOf(l.shaping, SHAPINGS)
+  const lean = oneOf(l.lean, LEANS)
+  if (orientation) out.orientation = orientation
+  if (shaping) out.shaping = shaping
+  if (lean) out.lean = lean
+  if (l.texture) out.texture = l.texture
+  return out
+}
+
+const ORIENTATIONS = ['N', 'E', 'S', 'W'] as const
+const SHAPINGS = ['none', 'incdec', 'short-rows'] as const
+const LEANS = ['even', 'left', 'right'] as const
+function oneOf<T extends string>(value: string | null | undefined, allowed: readonly T[]): T | undefined {
+  return allowed.find((a) => a === value)
 }

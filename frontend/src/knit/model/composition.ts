@@ -4,6 +4,8 @@
  * a symmetry plane mirrors each rule. Plain functions, tested on their own.
  */
 
+import type { Annotations } from '../api/knit'
+
 /** What the running budget says: "χ = 2: add 2 more contractions", or that the rules add up. */
 export function budgetMessage(chi: number, placedCodes: string[]): { ok: boolean; text: string } {
   const sum = placedCodes.reduce((s, c) => s + (c.startsWith('C') ? 1 : c.startsWith('E') ? -1 : 0), 0)
@@ -47,4 +49,21 @@ export function thinned(points: number[][], step: number): number[][] {
     if (!last || Math.hypot(p[0] - last[0], p[1] - last[1], p[2] - last[2]) >= step) out.push(p)
   }
   return out
+}
+
+/** A shape's suggested composition as the rules to place (its stitch-patch size is the size field's). */
+export function suggestedAnnotations(s: Annotations): Annotations {
+  return { rules: s.rules ?? [], strokes: s.strokes, seams: s.seams, features: s.features }
+}
+
+/** A composition on a shape scaled by ``factor``: every point (to a thousandth of a cm) and every spread with it;
+ * an axis is a direction, unchanged. */
+export function scaledAnnotations(a: Annotations, factor: number): Annotations {
+  const scaled = (p: number[]) => p.map((v) => Math.round(v * factor * 1000) / 1000)
+  return {
+    ...a,
+    rules: a.rules.map((r) => ({ ...r, at: scaled(r.at), spread_cm: r.spread_cm && r.spread_cm * factor })),
+    strokes: a.strokes?.map((s) => ({ ...s, points: s.points.map(scaled) })),
+    seams: a.seams?.map((s) => ({ ...s, points: s.points.map(scaled) })),
+  }
 }

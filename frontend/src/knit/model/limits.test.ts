@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest'
-import { boundsFrom, listBoundsFrom, numberListProblem, numberProblem, serverFieldError } from './limits'
+import { boundsFrom, defaultFrom, listBoundsFrom, numberListProblem, numberProblem, serverFieldError } from './limits'
 
 const doc = { components: { schemas: { LayoutParams: { properties: { grid_cm: { type: 'number', minimum: 0.01, maximum: 1000 } } } } } }
 
@@ -10,6 +10,20 @@ describe('boundsFrom', () => {
   it('gives none for a field or document that has none', () => {
     expect(boundsFrom(doc, 'LayoutParams', 'mesh_id')).toEqual({})
     expect(boundsFrom(undefined, 'LayoutParams', 'grid_cm')).toEqual({})
+  })
+})
+
+describe('defaultFrom', () => {
+  const withDefaults = { components: { schemas: { PatternParams: { properties: {
+    gauge: { type: 'string', default: '18x24' }, metres_per_100g: { type: 'number', default: 150 }, layout_id: { type: 'string' } } } } } }
+  it('reads a field’s default as the text a field shows', () => {
+    expect(defaultFrom(withDefaults, 'PatternParams', 'gauge')).toBe('18x24')
+    expect(defaultFrom(withDefaults, 'PatternParams', 'metres_per_100g')).toBe('150')
+  })
+  it('gives an empty text for a field, schema or document without one', () => {
+    expect(defaultFrom(withDefaults, 'PatternParams', 'layout_id')).toBe('')
+    expect(defaultFrom(withDefaults, 'LayoutParams', 'grid_cm')).toBe('')
+    expect(defaultFrom(undefined, 'PatternParams', 'gauge')).toBe('')
   })
 })
 

@@ -84,3 +84,11 @@ export function serverFieldError(problemErrors: unknown, field: string): string 
   if (Array.isArray(e)) return e.filter((x) => typeof x === 'string').join(' ') || null
   return null
 }
+
+/** ``default`` of ``schema.field`` in an OpenAPI document, as the text a field shows ('' when the document does
+ * not say): the page starts from the server's defaults, never a copy of them. */
+export function defaultFrom(doc: unknown, schema: string, field: string): string {
+  const prop = (doc as { components?: { schemas?: Record<string, { properties?: Record<string, unknown> }> } })
+    ?.components?.schemas?.[schema]?.properties?.[field] as { default?: unknown } | undefined
+  return typeof prop?.default === 'string' || typeof prop?.default === 'number' ? String(prop.default) : ''
+}

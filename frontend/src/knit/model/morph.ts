@@ -18,3 +18,16 @@ export function morphAt(sizes: number[][][], s: number): number[][] {
 export function sameTriangles(a: number[][], b: number[][]): boolean {
   return a.length === b.length && a.every((t, i) => t[0] === b[i][0] && t[1] === b[i][1] && t[2] === b[i][2])
 }
+
+/** Which size the slider shows: one of them, or between two. */
+export function morphLabel(sizes: number[], s: number): string {
+  const i = Math.floor(s), t = s - i
+  if (t < 0.01 || i >= sizes.length - 1) return `${sizes[Math.min(Math.round(s), sizes.length - 1)]} cm`
+  return `${(sizes[i] + t * (sizes[i + 1] - sizes[i])).toFixed(1)} cm (between ${sizes[i]} and ${sizes[i + 1]})`
+}
+
+/** The surface's triangles as OBJ text (to upload them again at another scale). */
+export function objText(g: { vertices: number[][]; triangles: number[][] }): string {
+  return g.vertices.map((v) => `v ${v.join(' ')}`).join('\n') + '\n' +
+    g.triangles.map((t) => `f ${t[0] + 1} ${t[1] + 1} ${t[2] + 1}`).join('\n') + '\n'
+}
