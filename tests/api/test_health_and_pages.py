@@ -35,6 +35,31 @@ def test_submitting_while_the_queue_is_down_is_503_and_leaves_no_queued_job(tmp_
     assert [j["status"] for j in client.get("/api/lca/jobs").get_json()] == ["failed"]
 
 
+def test_a_comparison_made_while_the_queue_is_down_is_kept_with_its_job_failed_and_runs_once_it_is_back(tmp_path):
+    import io
+
+    from tests.lca.helpers import IOT, PRO_MICRO, board_bytes
+
+    rt = build_runtime(make_settings(tmp_path, queue_url="redis://127.0.0.1:1/0"))
+    upgrade(rt.db)
+    client = create_app(runtime=rt).test_client()
+    a, b = (client.post("/api/lca/designs", data={"file": (io.BytesIO(board_bytes(n)), n)},
+                        content_type="multipart/form-data").get_json()["id"] for n in (IOT, PRO_MICRO))
+    resp = client.post("/api/lca/comparisons", json={"design_a": a, "design_b": b})
+    assert resp.status_code == 503 and "cannot be reached" in resp.get_json()["detail"]
+    cid = resp.get_json()["comparison_id"]
+    # the comparison and its job were one commit: both are there, the job failed as not queued, nothing deleted
+    assert client.get(f"/api/lca/comparisons/{cid}").status_code == 200
+    assert [(j["kind"], j["status"], j["params"], j["error"]["code"]) for j in client.get("/api/lca/jobs").get_json()] \
+        == [("compare", "failed", {"comparison_id": cid}, "queue_unavailable")]
+    rt.close()
+    # the queue back (the in-process one here): the comparison runs as it is, without being made again
+    back = build_runtime(make_settings(tmp_path, queue_url="memory://"))
+    rerun = create_app(runtime=back).test_client().post(f"/api/lca/comparisons/{cid}/run")
+    assert rerun.status_code == 202 and rerun.get_json()["status"] == "succeeded"
+    back.close()
+
+
 @pytest.mark.parametrize("tool", TOOLS)
 def test_each_tool_has_a_health_endpoint(client, tool):
     body = client.get(f"/api/{tool}/health").get_json()

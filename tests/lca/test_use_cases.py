@@ -39,18 +39,46 @@ def test_a_comparison_with_a_rule_that_does_not_fit_is_not_stored(uow, two):
     assert [c.id for c in services.list_comparisons(uow)] == [made.id]
 
 
-def test_a_comparison_whose_job_cannot_be_queued_is_not_left_behind(uow, two):
+class _JobStart:
+    """A stand-in for ``jobs.service.JobOrder``: records its job in the use case's unit of work (noting how many
+    commits that unit of work had made by then), and sends it with the queue up or down."""
+
+    def __init__(self, uow, queue_up=True):
+        self.uow, self.queue_up = uow, queue_up
+        self.recorded, self.sent = [], []
+
+    def record(self, uow, params):
+        assert uow is self.uow
+        self.recorded.append((params, uow.committed))
+        return f"job-{len(self.recorded)}"
+
+    def send_view(self, job_id):
+        from ecofab.errors import ServiceUnavailable
+
+        if not self.queue_up:
+            raise ServiceUnavailable("The job queue (redis://) cannot be reached")
+        self.sent.append((job_id, self.uow.committed))
+        return {"id": job_id}
+
+
+def test_a_comparison_and_its_job_are_one_commit_and_the_job_is_sent_after_it(uow, two):
+    before = uow.committed
+    start = _JobStart(uow)
+    made = services.create_comparison(uow, *two, "both", [GOOD_RULE], start=start)
+    # recorded inside the transaction (no commit yet), one commit for both, sent once that commit was made
+    assert start.recorded == [({"comparison_id": made.id}, before)] and uow.committed == before + 1
+    assert start.sent == [("job-1", before + 1)] and made.job == {"id": "job-1"}
+
+
+def test_a_comparison_whose_job_cannot_be_queued_stays_and_the_answer_says_how_to_run_it(uow, two):
     from ecofab.errors import ServiceUnavailable
 
-    def queue_down(cid):
-        assert [c.id for c in services.list_comparisons(uow)] == [cid]  # the worker will find what the job names
-        raise ServiceUnavailable("the job queue is not reachable")
-
-    with pytest.raises(ServiceUnavailable):
-        services.create_comparison(uow, *two, "both", [GOOD_RULE], start=queue_down)
-    assert services.list_comparisons(uow) == []
-    made = services.create_comparison(uow, *two, start=lambda cid: {"id": "job-1", "comparison": cid})
-    assert made.job == {"id": "job-1", "comparison": made.id}
+    start = _JobStart(uow, queue_up=False)
+    with pytest.raises(ServiceUnavailable) as refused:
+        services.create_comparison(uow, *two, "both", [GOOD_RULE], start=start)
+    [stored] = services.list_comparisons(uow)  # nothing deleted behind the caller's back
+    assert refused.value.extra["comparison_id"] == stored.id and f"/comparisons/{stored.id}/run" in refused.value.detail
+    assert len(start.recorded) == 1
 
 
 def test_a_part_edit_and_the_stale_marks_are_one_transaction(uow, two, monkeypatch):

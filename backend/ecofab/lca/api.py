@@ -153,9 +153,6 @@ def put_overrides(body):
 
 # --- comparisons --------------------------------------------------------------------------------------
 
-def _start(cid: str) -> dict:
-    job = jobs.submit_job(runtime(), "lca", "compare", {"comparison_id": cid}, owner=caller())
-    return jobs.job_view(job)
 
 
 @bp.route("/comparisons", methods=["GET"])
@@ -172,7 +169,8 @@ def list_comparisons():
 def create_comparison(body):
     """Compare two designs: stores the comparison (with any rules) and starts its job (see ``job``)."""
     comp = services.create_comparison(request_uow(), body["design_a"], body["design_b"], body["claim"],
-                                      body["rules"], start=_start, tolerance=body["tolerance"])
+                                      body["rules"], start=jobs.JobOrder(runtime(), "lca", "compare", caller()),
+                                      tolerance=body["tolerance"])
     return comp, 201, {"Location": url_for("lca.get_comparison", cid=comp.id)}
 
 
