@@ -66,6 +66,12 @@ test: setup browser-deps compose-validator
 lint: $(PY_STAMP) $(NPM_STAMP) $(API_TYPES_STAMP)
 	$(BIN)/ruff check backend tests bench
 	$(BIN)/lint-imports .importlinter
+	@# import-linter sees imports, not calls: a Database arrives as an attribute (rt.db), and calling its
+	@# auto-committing session() imports nothing. So the calls themselves are looked for: outside store/, use cases
+	@# run in a unit of work (rt.uow(owner)), which alone takes sessions from the database
+	@if grep -rnE '\.(session|new_session)\(' backend/ecofab --include='*.py' | grep -v '^backend/ecofab/store/'; then \
+		echo "a database session opened outside backend/ecofab/store/ (above): use the unit of work"; exit 1; \
+	else echo "database sessions: only in backend/ecofab/store/"; fi
 	$(BIN)/mypy --config-file mypy.ini
 	cd frontend && npx tsc --noEmit && npx eslint src
 	@# the checked-in API types must be what the OpenAPI document generates now
