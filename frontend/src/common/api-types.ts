@@ -6651,6 +6651,20 @@ export interface components {
             photo?: components["schemas"]["PhotoView"];
             set: components["schemas"]["Set"];
         };
+        Annotations: {
+            /** @description lines the rows or columns follow */
+            features?: components["schemas"]["FeatureLine"][];
+            /** @description quad size, cm */
+            grid_cm?: number | null;
+            /** @description the composition rules placed */
+            rules?: components["schemas"]["RulePlacement"][];
+            /** @description cut and sewn */
+            seams?: components["schemas"]["SeamLine"][];
+            /** @description direction strokes */
+            strokes?: components["schemas"]["KnitStroke"][];
+            /** @description the other half gets every annotation mirrored */
+            symmetry?: components["schemas"]["Symmetry"] | null;
+        };
         AutoBin: {
             /**
              * @default dominant
@@ -6849,10 +6863,7 @@ export interface components {
              * @default true
              */
             complete?: boolean;
-            /** @description {"patches": [{"patch": id, "orientation": "N"|"E"|"S"|"W", "shaping": "none"|"incdec"|"short-rows", "lean": "even"|"left"|"right", "texture": name}], "seams": [{"side": id, "seam": true|false}], "equal_counts": [[side, side]], "textures": {name: ["kp…", …]}}; every label optional */
-            labels?: {
-                [key: string]: unknown;
-            };
+            labels?: components["schemas"]["Labels"];
             /** @description a stored layout (a layout job's result names it) */
             layout_id: string;
         };
@@ -6970,6 +6981,14 @@ export interface components {
             /** @description where it slides off */
             where_mm: number[];
         };
+        FeatureLine: {
+            /** @description back to the first point (default false) */
+            closed?: boolean;
+            /** @description [[x, y, z], …] cm, on the surface */
+            points: number[][];
+            /** @description cut open too (default false) */
+            seam?: boolean;
+        };
         FieldResult: {
             boundaries: number;
             /** @description (m, 3) unit course direction per face */
@@ -7016,9 +7035,7 @@ export interface components {
         };
         FixtureMeshResult: {
             /** @description the composition the fixture is meant for */
-            annotations: {
-                [key: string]: unknown;
-            };
+            annotations: components["schemas"]["Annotations"];
             mesh: components["schemas"]["MeshSummary"];
         };
         Footprint: {
@@ -7069,29 +7086,18 @@ export interface components {
             title: string;
         };
         GridBody: {
-            /** @description [{"points": [[x, y, z], …] cm, "closed": false, "seam": false}]: lines the rows or columns follow */
-            features?: {
-                [key: string]: unknown;
-            }[];
+            /** @description lines the rows or columns follow */
+            features?: components["schemas"]["FeatureLine"][];
             /** @description quad size, cm */
             grid_cm?: number | null;
-            /** @description [{"rule": "C1"…"E6", "at": [x, y, z] cm, "spread_cm": 3, "axis": [x, y, z]}] */
-            rules?: {
-                [key: string]: unknown;
-            }[];
-            /** @description [{"points": [[x, y, z], …] cm, "closed": false}]: cut and sewn */
-            seams?: {
-                [key: string]: unknown;
-            }[];
+            /** @description the composition rules placed */
+            rules?: components["schemas"]["RulePlacement"][];
+            /** @description cut and sewn */
+            seams?: components["schemas"]["SeamLine"][];
             /** @description direction strokes */
             strokes?: components["schemas"]["KnitStroke"][];
-            /**
-             * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
-             * @default null
-             */
-            symmetry?: {
-                [key: string]: unknown;
-            } | null;
+            /** @description the other half gets every annotation mirrored */
+            symmetry?: components["schemas"]["Symmetry"] | null;
         };
         HackDesign: {
             created_at: string | null;
@@ -7100,9 +7106,7 @@ export interface components {
             owned: {
                 [key: string]: number;
             };
-            parts: {
-                [key: string]: unknown;
-            }[];
+            parts: components["schemas"]["UserPart"][];
             program: string;
             updated_at: string | null;
             version: number;
@@ -7115,9 +7119,7 @@ export interface components {
                 [key: string]: number;
             };
             /** @description the user's own parts (the library's JSON shape) */
-            parts?: {
-                [key: string]: unknown;
-            }[];
+            parts?: components["schemas"]["UserPart"][];
             /**
              * @description FabHaL program text (empty for a design not begun)
              * @default
@@ -7138,9 +7140,7 @@ export interface components {
                 [key: string]: number;
             };
             /** @description the user's own parts (the library's JSON shape) */
-            parts?: {
-                [key: string]: unknown;
-            }[];
+            parts?: components["schemas"]["UserPart"][];
             /**
              * @description FabHaL program text (empty for a design not begun)
              * @default
@@ -7271,15 +7271,11 @@ export interface components {
             message: string;
         };
         KnitDesign: {
-            annotations: {
-                [key: string]: unknown;
-            };
+            annotations: components["schemas"]["Annotations"];
             created_at: string | null;
             gauge: string;
             id: string;
-            labels: {
-                [key: string]: unknown;
-            };
+            labels: components["schemas"]["Labels"];
             layout_id: string | null;
             mesh_id: string | null;
             metres_per_100g: number;
@@ -7288,16 +7284,11 @@ export interface components {
             version: number;
         };
         KnitDesignBody: {
-            /** @description the rules document (grid_cm, rules, …) */
-            annotations?: {
-                [key: string]: unknown;
-            };
+            /** @description the rules document */
+            annotations?: components["schemas"]["Annotations"];
             /** @default 22x30 */
             gauge?: string;
-            /** @description {"patches": [{"patch": id, "orientation": "N"|"E"|"S"|"W", "shaping": "none"|"incdec"|"short-rows", "lean": "even"|"left"|"right", "texture": name}], "seams": [{"side": id, "seam": true|false}], "equal_counts": [[side, side]], "textures": {name: ["kp…", …]}}; every label optional */
-            labels?: {
-                [key: string]: unknown;
-            };
+            labels?: components["schemas"]["Labels"];
             /**
              * @description the layout made from it
              * @default null
@@ -7317,16 +7308,11 @@ export interface components {
             version: number;
         };
         KnitDesignUpdate: {
-            /** @description the rules document (grid_cm, rules, …) */
-            annotations?: {
-                [key: string]: unknown;
-            };
+            /** @description the rules document */
+            annotations?: components["schemas"]["Annotations"];
             /** @default 22x30 */
             gauge?: string;
-            /** @description {"patches": [{"patch": id, "orientation": "N"|"E"|"S"|"W", "shaping": "none"|"incdec"|"short-rows", "lean": "even"|"left"|"right", "texture": name}], "seams": [{"side": id, "seam": true|false}], "equal_counts": [[side, side]], "textures": {name: ["kp…", …]}}; every label optional */
-            labels?: {
-                [key: string]: unknown;
-            };
+            labels?: components["schemas"]["Labels"];
             /**
              * @description the layout made from it
              * @default null
@@ -7437,6 +7423,18 @@ export interface components {
             shaping_notes: string[];
             start_rows: components["schemas"]["StartRow"][];
         };
+        Labels: {
+            /** @description [side, side] pairs with equal stitch (or row) counts */
+            equal_counts?: number[][];
+            /** @description per patch */
+            patches?: components["schemas"]["PatchLabel"][];
+            /** @description per interior side */
+            seams?: components["schemas"]["SeamLabel"][];
+            /** @description name → chart rows (k / p / cable letters, right-side view, bottom row first) */
+            textures?: {
+                [key: string]: string[];
+            };
+        };
         LabelsView: {
             equal_counts: number[][];
             patches: components["schemas"]["PatchLabelView"][];
@@ -7460,30 +7458,19 @@ export interface components {
             warnings: string[];
         };
         LayoutParams: {
-            /** @description [{"points": [[x, y, z], …] cm, "closed": false, "seam": false}]: lines the rows or columns follow */
-            features?: {
-                [key: string]: unknown;
-            }[];
+            /** @description lines the rows or columns follow */
+            features?: components["schemas"]["FeatureLine"][];
             /** @description quad size, cm */
             grid_cm: number;
             mesh_id: string;
-            /** @description [{"rule": "C1"…"E6", "at": [x, y, z] cm, "spread_cm": 3, "axis": [x, y, z]}] */
-            rules?: {
-                [key: string]: unknown;
-            }[];
-            /** @description [{"points": [[x, y, z], …] cm, "closed": false}]: cut and sewn */
-            seams?: {
-                [key: string]: unknown;
-            }[];
+            /** @description the composition rules placed */
+            rules?: components["schemas"]["RulePlacement"][];
+            /** @description cut and sewn */
+            seams?: components["schemas"]["SeamLine"][];
             /** @description direction strokes */
             strokes?: components["schemas"]["KnitStroke"][];
-            /**
-             * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
-             * @default null
-             */
-            symmetry?: {
-                [key: string]: unknown;
-            } | null;
+            /** @description the other half gets every annotation mirrored */
+            symmetry?: components["schemas"]["Symmetry"] | null;
         };
         LayoutSide: {
             /** @enum {string} */
@@ -7903,6 +7890,27 @@ export interface components {
             quads: number[];
             sides: components["schemas"]["PatchSide"][];
         };
+        PatchLabel: {
+            /**
+             * @description where increases and decreases go (needs incdec)
+             * @enum {string|null}
+             */
+            lean?: "even" | "left" | "right" | null;
+            /**
+             * @description the side of the patch's grid its rows progress towards
+             * @enum {string|null}
+             */
+            orientation?: "S" | "E" | "N" | "W" | null;
+            /** @description the patch's id (PatchView.id) */
+            patch: number;
+            /**
+             * @description none, increases and decreases, or short rows
+             * @enum {string|null}
+             */
+            shaping?: "none" | "incdec" | "short-rows" | null;
+            /** @description a library texture (Vocabulary.textures) or one of textures */
+            texture?: string | null;
+        };
         PatchLabelView: {
             lean: string | null;
             orientation: string | null;
@@ -7927,10 +7935,7 @@ export interface components {
              * @default 22x30
              */
             gauge?: string;
-            /** @description {"patches": [{"patch": id, "orientation": "N"|"E"|"S"|"W", "shaping": "none"|"incdec"|"short-rows", "lean": "even"|"left"|"right", "texture": name}], "seams": [{"side": id, "seam": true|false}], "equal_counts": [[side, side]], "textures": {name: ["kp…", …]}}; every label optional */
-            labels?: {
-                [key: string]: unknown;
-            };
+            labels?: components["schemas"]["Labels"];
             /** @description a stored layout (a layout job's result names it) */
             layout_id: string;
             /**
@@ -8090,9 +8095,7 @@ export interface components {
                 [key: string]: unknown;
             };
             /** @description user-defined parts (the library's JSON shape) */
-            parts?: {
-                [key: string]: unknown;
-            }[];
+            parts?: components["schemas"]["UserPart"][];
             /** @description FabHaL program text */
             program: string;
         };
@@ -8242,6 +8245,19 @@ export interface components {
              */
             quantity?: number;
         };
+        RulePlacement: {
+            /** @description cm, a point on (or next to) the surface */
+            at: number[];
+            /** @description the direction a pair lies along (a patch's sides run along it), along the surface */
+            axis?: number[] | null;
+            /**
+             * @description C1–C3 (contractions, +1), E1–E6 (expansions, −1)
+             * @enum {string}
+             */
+            rule: "C1" | "C2" | "C3" | "E1" | "E2" | "E3" | "E4" | "E5" | "E6";
+            /** @description radius of the ring its singularities sit on (default 0: three mean edge lengths) */
+            spread_cm?: number;
+        };
         RuleState: {
             /** @description why not used (null: used) */
             reason: string | null;
@@ -8263,29 +8279,18 @@ export interface components {
             b: components["schemas"]["RuleTarget"][];
         };
         RulesBody: {
-            /** @description [{"points": [[x, y, z], …] cm, "closed": false, "seam": false}]: lines the rows or columns follow */
-            features?: {
-                [key: string]: unknown;
-            }[];
+            /** @description lines the rows or columns follow */
+            features?: components["schemas"]["FeatureLine"][];
             /** @description quad size, cm */
             grid_cm?: number | null;
-            /** @description [{"rule": "C1"…"E6", "at": [x, y, z] cm, "spread_cm": 3, "axis": [x, y, z]}] */
-            rules?: {
-                [key: string]: unknown;
-            }[];
-            /** @description [{"points": [[x, y, z], …] cm, "closed": false}]: cut and sewn */
-            seams?: {
-                [key: string]: unknown;
-            }[];
+            /** @description the composition rules placed */
+            rules?: components["schemas"]["RulePlacement"][];
+            /** @description cut and sewn */
+            seams?: components["schemas"]["SeamLine"][];
             /** @description direction strokes */
             strokes?: components["schemas"]["KnitStroke"][];
-            /**
-             * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
-             * @default null
-             */
-            symmetry?: {
-                [key: string]: unknown;
-            } | null;
+            /** @description the other half gets every annotation mirrored */
+            symmetry?: components["schemas"]["Symmetry"] | null;
         };
         RulesCheck: {
             euler_characteristic: number;
@@ -8356,9 +8361,21 @@ export interface components {
              */
             version?: number | null;
         };
+        SeamLabel: {
+            /** @description true: enforce a seam; false: forbid one */
+            seam: boolean;
+            /** @description an interior side's id (either of the pair) */
+            side: number;
+        };
         SeamLabelView: {
             seam: boolean;
             side: number;
+        };
+        SeamLine: {
+            /** @description back to the first point (default false) */
+            closed?: boolean;
+            /** @description [[x, y, z], …] cm, on the surface */
+            points: number[][];
         };
         SeamTransition: {
             quarter_turns: number;
@@ -8592,9 +8609,7 @@ export interface components {
              */
             load_g?: number | null;
             /** @description user-defined parts (the library's JSON shape) */
-            parts?: {
-                [key: string]: unknown;
-            }[];
+            parts?: components["schemas"]["UserPart"][];
             /** @description FabHaL program text */
             program: string;
             /**
@@ -8740,6 +8755,12 @@ export interface components {
             candidates: components["schemas"]["SwapCandidate"][];
             scrap_id: string;
         };
+        Symmetry: {
+            /** @description the plane's normal (not zero) */
+            normal: number[];
+            /** @description cm, on the plane */
+            point: number[];
+        };
         Target: {
             height_in: number;
             /** @default target */
@@ -8757,31 +8778,20 @@ export interface components {
             width_in: number;
         };
         TemplateBody: {
-            /** @description [{"points": [[x, y, z], …] cm, "closed": false, "seam": false}]: lines the rows or columns follow */
-            features?: {
-                [key: string]: unknown;
-            }[];
+            /** @description lines the rows or columns follow */
+            features?: components["schemas"]["FeatureLine"][];
             /** @description quad size, cm */
             grid_cm?: number | null;
             /** @description the variations: stored meshes with the same triangles */
             mesh_ids: string[];
-            /** @description [{"rule": "C1"…"E6", "at": [x, y, z] cm, "spread_cm": 3, "axis": [x, y, z]}] */
-            rules?: {
-                [key: string]: unknown;
-            }[];
-            /** @description [{"points": [[x, y, z], …] cm, "closed": false}]: cut and sewn */
-            seams?: {
-                [key: string]: unknown;
-            }[];
+            /** @description the composition rules placed */
+            rules?: components["schemas"]["RulePlacement"][];
+            /** @description cut and sewn */
+            seams?: components["schemas"]["SeamLine"][];
             /** @description direction strokes */
             strokes?: components["schemas"]["KnitStroke"][];
-            /**
-             * @description {"point": [x, y, z] cm, "normal": [x, y, z]}: the other half gets every annotation mirrored
-             * @default null
-             */
-            symmetry?: {
-                [key: string]: unknown;
-            } | null;
+            /** @description the other half gets every annotation mirrored */
+            symmetry?: components["schemas"]["Symmetry"] | null;
         };
         TemplateIrregular: {
             valence: number;
@@ -8831,11 +8841,56 @@ export interface components {
             /** @description how much longer than its side a strip may be, inches */
             threshold_in: number;
         };
+        UserMesh: {
+            /** @description (m, 3) vertex indices */
+            faces: number[][];
+            /** @description (n, 3) mm, part frame */
+            vertices: number[][];
+        };
+        UserPart: {
+            /** @description mm */
+            attach_length?: number;
+            /** @description centre of mass, mm, part frame (default: the display mesh's) */
+            com?: number[];
+            /** @description g/cm³, for a weight from the volume (default 1) */
+            density?: number;
+            /** @description its weight in grams (default: from the volume) */
+            mass_g?: number | null;
+            /** @description its volume, mm³ (default: the display mesh's) */
+            mass_mm3?: number;
+            mesh?: components["schemas"]["UserMesh"] | null;
+            name: string;
+            /** @description distance ranges between its primitives, mm, in pair order */
+            pairwise_ranges?: {
+                [key: string]: number[];
+            } | null;
+            /** @description its primitives (at least one) */
+            prims: components["schemas"]["UserPrimitive"][];
+        };
         UserPartsBody: {
             /** @description parts in the library's JSON shape (name, mass_mm3, com, prims…) */
-            parts: {
-                [key: string]: unknown;
-            }[];
+            parts: components["schemas"]["UserPart"][];
+        };
+        UserPrimitive: {
+            /** @description a connector can slide off its ends */
+            is_open?: boolean | null;
+            is_open_for_connect?: boolean | null;
+            /** @description shape parameters, mm (length, radius, arc_radius, arc_angle, thickness, …), or them as JSON */
+            params: {
+                [key: string]: number;
+            } | string;
+            /** @description a flexing hook's tilt range, degrees [from, to] */
+            phi_ranges?: number[] | null;
+            /** @description base frame position, mm */
+            pos: number[];
+            /** @description the usable part of a hook's or ring's arc, degrees [from, to] */
+            ranges?: number[] | null;
+            /** @description base frame rotation, XYZ Euler degrees */
+            rot: number[];
+            /** @description the primitive kind: Rod, Hook, Ring, Clip, Tube, Edge, Surface, Hemisphere, or a variant (RodCtl, HookFlex, …) */
+            type: string;
+            /** @description its name within the part (hook1, rod2, …) */
+            var: string;
         };
         Variant: {
             designed_error_deg?: number;

@@ -19,7 +19,7 @@ export const getConnectivity = () => request<Schemas['Connectivity']>('/api/hack
 export type HackDesign = Schemas['HackDesign']
 export type HackDesignSummary = Schemas['HackDesignSummary']
 /** A user's own part as written in a JSON file (the library's shape: name, mass_mm3, com, prims…). */
-export type UserPart = Record<string, unknown>
+export type UserPart = Schemas['UserPart']
 
 /** A family's free names bound to one variant's values (a search result previewed). */
 export type Bindings = Record<string, string | number>
