@@ -109,6 +109,10 @@ class Step:
 
 @dataclass(frozen=True)
 class BuildSheet:
+    """A solved hack's build sheet: its verdict, the parts to buy, the steps in order, the positions to set and the
+    connections to fix.
+    """
+
     title: str
     verdict: str
     message: str
@@ -150,6 +154,7 @@ VERDICT_WORDS = {"reached": "Reached", "held_if_fixed": "Held only if fixed", "s
 
 
 def verdict_words(verdict: str) -> str:
+    """A verdict as the build sheet says it ("held_if_fixed": "Held only if fixed")."""
     return VERDICT_WORDS.get(verdict) or verdict.replace("_", " ").capitalize()
 
 
@@ -349,6 +354,38 @@ def _positions(k: Kinematics, labels: dict[str, str], poses: dict[str, np.ndarra
     return out
 
 
+def _ring_position(k: Kinematics, labels: dict[str, str], poses: dict[str, np.ndarray], x: np.ndarray,
+                   edge_index: int, placed: list[int]) -> list[Position]:
+    """Where a connection fixed on a ring sits round it: the distance along the ring (mm, the way a tape laid on
+    it measures) from the first connection already on that ring. A ring has no ends to measure from, so the
+    reference is another connection; none before it, nothing is said (the picture shows the place)."""
+    from .rest import maker_set
+
+    e = k.edges[edge_index]
+    held = maker_set(k)
+    for owner, other, sl in ((e.first, e.second, e.sl_first), (e.second, e.first, e.sl_second)):
+        prim = k.nodes[owner[0]].prims[owner[1]]
+        if prim.type != "Ring" or prim.variant == "Ctl" or not held[sl.start]:
+            continue
+        for j in placed:
+            f = k.edges[j]
+            if owner not in (f.first, f.second):
+                continue
+            ref = f.second if f.first == owner else f.first
+            centre = (poses[owner[0]] @ prim.base)[:3, 3]
+            here = connection_point(k, poses, x, edge_index) - centre
+            there = connection_point(k, poses, x, j) - centre
+            radius = float(np.linalg.norm(here) + np.linalg.norm(there)) / 2
+            cos = float(here @ there) / max(float(np.linalg.norm(here) * np.linalg.norm(there)), 1e-12)
+            arc = radius * float(np.arccos(np.clip(cos, -1.0, 1.0)))
+            round_mm = 2 * np.pi * radius
+            text = (f"{_prim_phrase(k, labels, other)} at {arc:.0f} mm round {_prim_phrase(k, labels, owner)} "
+                    f"from {_prim_phrase(k, labels, ref)} ({round_mm:.0f} mm round)")
+            return [Position(text, (arc,), (f"from {_prim_phrase(k, labels, ref)}",), (round_mm,), owner, other,
+                             sl.start)]
+    return []
+
+
 def connection_point(k: Kinematics, poses: dict[str, np.ndarray], x: np.ndarray, edge_index: int) -> np.ndarray:
     """(3,) world mm: where connection ``edge_index`` is (its first primitive's connector frame at ``x``)."""
     e = k.edges[edge_index]
@@ -466,6 +503,7 @@ def build_sheet(program: AssemblyProgram, k: Kinematics, x: np.ndarray, verdict:
     fix_lines, fix_pairs = _fix_refs(list(fix or []))
     present = list(fixed_env)
     steps: list[Step] = []
+    placed: list[int] = []  # the connections of the steps so far, in order
     for i, e in enumerate(k.edges):
         number = len(steps) + 1
         if e.loop:
@@ -483,7 +521,8 @@ def build_sheet(program: AssemblyProgram, k: Kinematics, x: np.ndarray, verdict:
                 sentence = f"Open {_the(labels[adds])} to {_extension_mm(p.get('params'))} mm, then " \
                            + sentence[0].lower() + sentence[1:]
             present.append(adds)
-        positions = _positions(k, labels, poses, x, view, i, host)
+        positions = _positions(k, labels, poses, x, view, i, host) or _ring_position(k, labels, poses, x, i, placed)
+        placed.append(i)
         refs = {f"{e.first[0]}.{e.first[1]}", f"{e.second[0]}.{e.second[1]}"}
         fixes = []
         solver_says = (e.line is not None and e.line in fix_lines) or frozenset(refs) in fix_pairs

@@ -28,6 +28,8 @@ CONNECTABLE: frozenset[tuple[str, str]] = frozenset({
 
 @dataclass(frozen=True)
 class Verdict:
+    """Whether two primitives may connect, and why not in words."""
+
     ok: bool
     reason: str = ""
 
@@ -44,7 +46,20 @@ def _room(host: str, left: float, guest: str, needed: float) -> str:
 
 
 def remaining_length(host: Primitive, used: list[Primitive]) -> float:
-    """What is left of a rod / tube / edge after earlier connections used some of it (mm)."""
+    """What is left of a rod, tube or edge after earlier connections used some of it.
+
+    Parameters
+    ----------
+    host : Primitive
+        The primitive connected to.
+    used : list of Primitive
+        The primitives already connected to it.
+
+    Returns
+    -------
+    float
+        The free length, mm (never below 0).
+    """
     if host.critical_dim is None:
         return math.inf
     return host.critical_dim - sum(u.connector_dim for u in used)
@@ -52,7 +67,25 @@ def remaining_length(host: Primitive, used: list[Primitive]) -> float:
 
 def check_connection(a: Primitive, b: Primitive, part_a: str = "A", part_b: str = "B",
                      used_a: list[Primitive] | None = None, used_b: list[Primitive] | None = None) -> Verdict:
-    """May ``a`` (of ``part_a``) connect to ``b`` (of ``part_b``)? ``used_*``: primitives already connected."""
+    """Whether ``a`` (of ``part_a``) may connect to ``b`` (of ``part_b``).
+
+    Seed Table 4.2 with its dimension checks: the pair's kinds must connect, and their sizes fit (a hook's opening
+    around a rod's radius, a ring's hole, the length left on a rod).
+
+    Parameters
+    ----------
+    a, b : Primitive
+        The two primitives.
+    part_a, part_b : str
+        Their parts' names, for the message.
+    used_a, used_b : list of Primitive or None
+        The primitives already connected to each.
+
+    Returns
+    -------
+    Verdict
+        Whether they connect, and why not in words.
+    """
     used_a, used_b = used_a or [], used_b or []
     la, lb = _label(a, part_a), _label(b, part_b)
     for p, lab, used in ((a, la, used_a), (b, lb, used_b)):
@@ -186,8 +219,23 @@ def _flip(angles: tuple[float, float, float], axes: str) -> tuple[float, float, 
 
 
 def alignment(first: Primitive, second: Primitive, flip: bool = False) -> np.ndarray:
-    """A in P1·C1·A = P2·C2 (4×4). Pairs without an entry align with the identity; "flip" on a pair with no
-    flip axis is an error rather than the original's silent no-op. Constant per pair: cached."""
+    """The alignment A in P1·C1·A = P2·C2 of two connected primitives.
+
+    Pairs without an entry align with the identity; "flip" on a pair with no flip axis is an error rather than the
+    original's silent no-op. Constant per pair: cached.
+
+    Parameters
+    ----------
+    first, second : Primitive
+        The two primitives, in the connection's order.
+    flip : bool
+        The connection's flipped alignment.
+
+    Returns
+    -------
+    (4, 4) float ndarray
+        A rotation, cached per pair of kinds (shared: do not modify it).
+    """
     return _alignment(first.kind_name, second.kind_name, flip)
 
 

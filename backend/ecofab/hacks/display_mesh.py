@@ -39,12 +39,33 @@ def _shipped_arrays() -> dict[str, np.ndarray]:
 
 
 def has_shipped_mesh(part: str) -> bool:
+    """Whether the real object's mesh of a library part is shipped.
+
+    Parameters
+    ----------
+    part : str
+        A library part's name.
+
+    Returns
+    -------
+    bool
+    """
     return f"{part}.vertices" in _shipped_arrays()
 
 
 def shipped_mesh(part: str) -> trimesh.Trimesh | None:
-    """The real object's mesh of a library part (mm, part frame), or None for parts without one (user parts,
-    parametric parts)."""
+    """The real object's mesh of a library part.
+
+    Parameters
+    ----------
+    part : str
+        A library part's name.
+
+    Returns
+    -------
+    trimesh.Trimesh or None
+        The mesh in mm, part frame; None for parts without one (user parts, parametric parts).
+    """
     arrays = _shipped_arrays()
     if f"{part}.vertices" not in arrays:
         return None
@@ -54,8 +75,24 @@ def shipped_mesh(part: str) -> trimesh.Trimesh | None:
 
 def display_mesh(part: str | None, primitives: dict[str, Primitive],
                  own: tuple[np.ndarray, np.ndarray] | None = None) -> trimesh.Trimesh:
-    """What a part looks like: a user part's own mesh (``PartSpec.own_mesh``: vertices (n, 3) mm, faces (m, 3)),
-    else the real object's mesh where the library ships one, else its primitives."""
+    """What a part looks like.
+
+    A user part's own mesh, else the real object's mesh where the library ships one, else its primitives.
+
+    Parameters
+    ----------
+    part : str or None
+        The library part's name (None: none shipped).
+    primitives : dict of str to Primitive
+        Its primitives at their base frames (``PartSpec.primitives``).
+    own : tuple of ((n, 3) float ndarray, (m, 3) int ndarray) or None
+        A user part's own mesh (``PartSpec.own_mesh``): vertices, mm, and faces.
+
+    Returns
+    -------
+    trimesh.Trimesh
+        In mm, part frame.
+    """
     if own is not None:
         return trimesh.Trimesh(own[0], own[1], process=False)
     mesh = shipped_mesh(part) if part else None
@@ -160,7 +197,17 @@ def _swept_arc(radius: float, wire: float, start_deg: float, end_deg: float) -> 
 
 
 def primitive_mesh(prim: Primitive) -> trimesh.Trimesh:
-    """The primitive's display mesh in its own (base) frame, mm."""
+    """The display mesh of one primitive, generated from its shape parameters.
+
+    Parameters
+    ----------
+    prim : Primitive
+
+    Returns
+    -------
+    trimesh.Trimesh
+        In mm, in the primitive's own (base) frame.
+    """
     s, t = prim.shape, prim.type
     if t == "Rod":
         return trimesh.creation.cylinder(radius=s["radius"], height=max(s["length"], MIN_CYLINDER_MM),
@@ -190,7 +237,18 @@ def primitive_mesh(prim: Primitive) -> trimesh.Trimesh:
 
 
 def part_mesh(primitives: dict[str, Primitive]) -> trimesh.Trimesh:
-    """A part's display mesh in the part frame: its primitives (``PartSpec.primitives``) at their base frames."""
+    """A part's display mesh drawn from its primitives.
+
+    Parameters
+    ----------
+    primitives : dict of str to Primitive
+        The part's primitives at their base frames (``PartSpec.primitives``).
+
+    Returns
+    -------
+    trimesh.Trimesh
+        In mm, part frame.
+    """
     meshes = []
     for prim in primitives.values():
         m = primitive_mesh(prim)
@@ -200,8 +258,22 @@ def part_mesh(primitives: dict[str, Primitive]) -> trimesh.Trimesh:
 
 
 def mass_properties(primitives: dict[str, Primitive], density: float = 1.0) -> tuple[float, tuple[float, float, float]]:
-    """Mass (mm³ × density: the library's unit) and centre of mass (mm, part frame) of the display mesh, for
-    a user part that gives neither."""
+    """Mass and centre of mass of the display mesh drawn from the primitives, for a user part that gives neither.
+
+    Parameters
+    ----------
+    primitives : dict of str to Primitive
+        The part's primitives at their base frames.
+    density : float
+        Multiplies the volume (1: the library's unit, mm³).
+
+    Returns
+    -------
+    mass : float
+        Volume, mm³, times ``density``.
+    com : tuple of 3 float
+        Centre of mass, mm, part frame.
+    """
     mesh = part_mesh(primitives)
     volume = float(sum(abs(m.volume) for m in mesh.split(only_watertight=False))) or float(abs(mesh.volume))
     com = tuple(float(v) for v in mesh.center_mass) if mesh.is_volume else tuple(float(v) for v in mesh.centroid)
@@ -209,13 +281,36 @@ def mass_properties(primitives: dict[str, Primitive], density: float = 1.0) -> t
 
 
 def mesh_arrays(mesh: trimesh.Trimesh) -> MeshDoc:
-    """JSON arrays for a viewer: vertices (n, 3) mm rounded to 0.01, faces (m, 3) indices."""
+    """A mesh as JSON arrays for a viewer.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        In mm.
+
+    Returns
+    -------
+    MeshDoc
+        ``vertices`` (n, 3) mm rounded to 0.01, ``faces`` (m, 3) vertex indices.
+    """
     return {"vertices": np.round(mesh.vertices, 2).tolist(), "faces": mesh.faces.astype(int).tolist()}
 
 
 def scene_glb(placed: list[tuple[str, trimesh.Trimesh, np.ndarray]]) -> bytes:
-    """A binary glTF of meshes at world poses (name, mesh in its own frame, 4×4 pose); glTF is in metres with
-    y up, so the scene is scaled from mm and turned from our z-up frames."""
+    """A binary glTF of meshes at world poses.
+
+    glTF is in metres with y up, so the scene is scaled from mm and turned from our z-up frames.
+
+    Parameters
+    ----------
+    placed : list of (str, trimesh.Trimesh, (4, 4) float ndarray)
+        Each mesh's name, the mesh in its own frame (mm), and its world pose.
+
+    Returns
+    -------
+    bytes
+        The ``.glb`` file.
+    """
     scene = trimesh.Scene()
     to_gltf = np.diag([M_PER_MM, M_PER_MM, M_PER_MM, 1.0]) @ trimesh.transformations.rotation_matrix(-np.pi / 2,
                                                                                                      [1, 0, 0])

@@ -56,6 +56,8 @@ class ProgramPartDoc(TypedDict):
 
 
 class EnvironmentDoc(TypedDict):
+    """A named group of fixed parts (``members``: member name → part id)."""
+
     id: str
     members: dict[str, str]
 
@@ -66,6 +68,8 @@ class FrameDoc(TypedDict):
 
 
 class PlacedRefDoc(TypedDict):
+    """A start or the target: the primitive or part it names, its world frame, and its program line."""
+
     ref: str
     frame: FrameDoc | None
     line: int | None
@@ -73,6 +77,10 @@ class PlacedRefDoc(TypedDict):
 
 
 class ConnectionDoc(TypedDict):
+    """A connection of the program: its two ends (part.primitive), alignment, whether fixed, whether it closes a loop,
+    and its line.
+    """
+
     a: str
     b: str
     alignment: str

@@ -50,6 +50,8 @@ class Frame:
 
 @dataclass(frozen=True)
 class PrimitiveRef:
+    """A primitive of a part or environment, as a FabHaL program names it."""
+
     ref: str  # how the JSON form names it: PART.hook1, ENV.rod
 
 

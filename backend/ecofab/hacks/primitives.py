@@ -284,8 +284,23 @@ def arc_connectors(rho: np.ndarray, theta: np.ndarray, phi: np.ndarray) -> tuple
 
 def rod_connectors(length: np.ndarray, radius: np.ndarray, t: np.ndarray,
                    phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Connector frames of k rods at once: T(0, r, (t − ½)·L)·Rx(φ − 180), and their derivatives by t (per unit)
-    and by φ (per degree). Lengths mm, (k,) arrays; returns three (k, 4, 4) arrays."""
+    """Connector frames of k rods at once, T(0, r, (t − ½)·L)·Rx(φ − 180), and their derivatives.
+
+    Parameters
+    ----------
+    length, radius : (k,) float ndarray
+        The rods' length and radius, mm.
+    t : (k,) float ndarray
+        Position along each rod, 0..1 of its length.
+    phi : (k,) float ndarray
+        Angle about each rod's axis, degrees.
+
+    Returns
+    -------
+    frames, d_dt, d_dphi : (k, 4, 4) float ndarray
+        The connector frames in the rods' base frames, and their derivatives by t (per unit of t) and by φ (per
+        degree).
+    """
     a = (phi - 180.0) * DEG
     ca, sa = np.cos(a), np.sin(a)
     k = len(a)
@@ -303,13 +318,36 @@ BATCHED_KINDS = ("Surface", "Hemisphere", "Clip", "Edge", "Tube")
 
 
 def batched_kind(prim: Primitive) -> str | None:
-    """The kind :func:`batched_connectors` evaluates for this primitive (its type), or None (a centreline rod or
-    ring, which go through the chain)."""
+    """The kind :func:`batched_connectors` evaluates for a primitive.
+
+    Parameters
+    ----------
+    prim : Primitive
+        Any primitive.
+
+    Returns
+    -------
+    str or None
+        Its type (one of ``BATCHED_KINDS``), or None for a centreline rod or ring, which go through the chain.
+    """
     return prim.type if prim.type in BATCHED_KINDS else None
 
 
 def shape_arrays(kind: str, prims: list[Primitive]) -> dict[str, np.ndarray]:
-    """The shape numbers (mm) of ``prims`` (all of ``kind``) that :func:`batched_connectors` reads, as (k,) arrays."""
+    """The shape numbers of primitives of one kind that :func:`batched_connectors` reads.
+
+    Parameters
+    ----------
+    kind : str
+        One of ``BATCHED_KINDS``.
+    prims : list of k Primitive
+        All of that kind.
+
+    Returns
+    -------
+    dict of str to (k,) float ndarray
+        Each shape parameter the kind's connector uses (length, width, radius, …), mm.
+    """
     if kind == "Tube":
         return {"length": np.array([p.shape["length"] for p in prims]),
                 "rho": np.array([p.shape["inner_radius"] + (0.0 if p.variant == "Ctl" else p.shape["thickness"])
@@ -417,9 +455,34 @@ def make_primitive(kind: str, shape: dict[str, float] | str, *, name: str = "", 
                    is_open: bool | None = None, is_open_for_connect: bool | None = None,
                    ranges: tuple[float, float] | None = None,
                    phi_ranges: tuple[float, float] | None = None) -> Primitive:
-    """A primitive from a kind name ("Rod", "RodCtl", "HookFlex", …) and shape parameters (dict or JSON).
+    """A primitive from a kind name and its shape parameters.
 
     Surfaces are closed unless said otherwise; everything else is open; "open for connect" follows "open".
+
+    Parameters
+    ----------
+    kind : str
+        "Rod", "Hook", …, or a variant such as "RodCtl" or "HookFlex".
+    shape : dict of str to float, or str
+        Shape parameters, mm (length, radius, arc_radius, arc_angle, thickness, …), or that object as JSON.
+    name : str
+        Its name within its part.
+    base : (4, 4) float ndarray or None
+        Its base frame in the part frame (None: the identity).
+    is_open, is_open_for_connect : bool or None
+        Whether a connector can slide off its ends, and whether it can be connected at an open end (None: the
+        kind's default).
+    ranges, phi_ranges : (2,) float or None
+        The usable arc of a hook or ring and a flexing hook's tilt, degrees [from, to].
+
+    Returns
+    -------
+    Primitive
+
+    Raises
+    ------
+    PrimitiveError
+        For an unknown kind or shape parameters it does not take.
     """
     if isinstance(shape, str):
         shape = json.loads(shape)

@@ -1,4 +1,4 @@
-"""The geometric quick reject (seed 4.2.4; reference §7.5): can a loop close at all?
+"""The geometric quick reject (seed 4.2.4; reference §7.5): whether a loop can close at all.
 
 Each loop edge closes a cycle through the kinematic tree. Walking the cycle, every part contributes a segment
 between the two connectors it uses on the cycle, with a length interval: the library's precomputed
@@ -61,7 +61,18 @@ def _span(k: Kinematics, part: str, a: str, b: str) -> tuple[float, float]:
 
 
 def quick_reject(k: Kinematics) -> list[str]:
-    """Messages for loops that cannot close; empty when every loop may close."""
+    """The loops of an assembly that cannot close, by the triangle inequality (seed 4.2.4).
+
+    Parameters
+    ----------
+    k : Kinematics
+        The assembly.
+
+    Returns
+    -------
+    list of str
+        One message per loop that cannot close, naming its program line; empty when every loop may close.
+    """
     problems = []
     for e in k.edges:
         if not e.loop:
@@ -181,12 +192,22 @@ OUT_OF_REACH_MARGIN_MM = 100.0
 
 
 def target_out_of_reach(k: Kinematics) -> str | None:
-    """Why no pose can bring the end primitive to the target, or None when it may (or when there is no bound).
+    """Why no pose can bring the end primitive to the target, or None when it may.
 
     The end part hangs by a chain of parts from a fixed one; each moving part spans at most its library span
     between the primitive it hangs by and the one the next part (or the target) uses, and the fixed part's
     connector is no nearer the target than its sampled positions less the primitive's own extent. When the target
     is further than ``OUT_OF_REACH_FACTOR`` × the summed spans + ``OUT_OF_REACH_MARGIN_MM``, it is out of reach.
+
+    Parameters
+    ----------
+    k : Kinematics
+        The assembly, with its target.
+
+    Returns
+    -------
+    str or None
+        The distances in mm in words; None when it may be reached, or when there is no target or no bound.
     """
     if k.end is None or k.target is None:
         return None

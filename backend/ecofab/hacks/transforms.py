@@ -20,7 +20,18 @@ DEG = math.pi / 180.0
 
 
 def translation(x: float, y: float, z: float) -> np.ndarray:
-    """The 4×4 homogeneous translation by (x, y, z) mm."""
+    """The 4×4 homogeneous translation by (x, y, z).
+
+    Parameters
+    ----------
+    x, y, z : float
+        The offset, mm.
+
+    Returns
+    -------
+    (4, 4) float ndarray
+        The transform.
+    """
     m = np.eye(4)
     m[:3, 3] = (x, y, z)
     return m
@@ -35,7 +46,7 @@ def _rot(axis: int, deg: float) -> np.ndarray:
 
 
 def _drot(axis: int, deg: float) -> np.ndarray:
-    """d R_axis(deg) / d deg (radian factor included)."""
+    """The derivative d R_axis(deg) / d deg (radian factor included)."""
     c, s = math.cos(deg * DEG), math.sin(deg * DEG)
     m = np.zeros((4, 4))
     i, j = [(1, 2), (2, 0), (0, 1)][axis]
@@ -44,35 +55,102 @@ def _drot(axis: int, deg: float) -> np.ndarray:
 
 
 def rot_x(deg: float) -> np.ndarray:
-    """The 4×4 rotation by ``deg`` degrees about x."""
+    """The 4×4 rotation about x.
+
+    Parameters
+    ----------
+    deg : float
+        The angle, degrees (counter-clockwise looking down the axis).
+
+    Returns
+    -------
+    (4, 4) float ndarray
+        The transform (no translation).
+    """
     return _rot(0, deg)
 
 
 def rot_y(deg: float) -> np.ndarray:
-    """The 4×4 rotation by ``deg`` degrees about y."""
+    """The 4×4 rotation about y.
+
+    Parameters
+    ----------
+    deg : float
+        The angle, degrees (counter-clockwise looking down the axis).
+
+    Returns
+    -------
+    (4, 4) float ndarray
+        The transform (no translation).
+    """
     return _rot(1, deg)
 
 
 def rot_z(deg: float) -> np.ndarray:
-    """The 4×4 rotation by ``deg`` degrees about z."""
+    """The 4×4 rotation about z.
+
+    Parameters
+    ----------
+    deg : float
+        The angle, degrees (counter-clockwise looking down the axis).
+
+    Returns
+    -------
+    (4, 4) float ndarray
+        The transform (no translation).
+    """
     return _rot(2, deg)
 
 
 def euler_xyz(a: float, b: float, c: float) -> np.ndarray:
-    """R = Rz(c)·Ry(b)·Rx(a) as a 4×4 transform; angles in degrees."""
+    """The rotation R = Rz(c)·Ry(b)·Rx(a) as a 4×4 transform.
+
+    Parameters
+    ----------
+    a, b, c : float
+        The XYZ Euler angles, degrees.
+
+    Returns
+    -------
+    (4, 4) float ndarray
+        The transform (no translation).
+    """
     return rot_z(c) @ rot_y(b) @ rot_x(a)
 
 
 def frame(pos: Sequence[float], rot: Sequence[float]) -> np.ndarray:
-    """The 4×4 transform of a FabHaL ``Frame(pos, rot)``: position in mm, XYZ Euler angles in degrees."""
+    """The 4×4 transform of a FabHaL ``Frame(pos, rot)``.
+
+    Parameters
+    ----------
+    pos : (3,) float
+        The position, mm.
+    rot : (3,) float
+        XYZ Euler angles, degrees (:func:`euler_xyz`).
+
+    Returns
+    -------
+    (4, 4) float ndarray
+        Translation by ``pos`` after the rotation.
+    """
     m = euler_xyz(*rot)
     m[:3, 3] = pos
     return m
 
 
 def matrix_to_euler_xyz(m: np.ndarray) -> tuple[float, float, float]:
-    """XYZ Euler angles (degrees) of the rotation in ``m`` (4×4 or 3×3), the inverse of :func:`euler_xyz`
-    (b in [-90, 90])."""
+    """XYZ Euler angles of a rotation, the inverse of :func:`euler_xyz`.
+
+    Parameters
+    ----------
+    m : (4, 4) or (3, 3) float ndarray
+        A rigid transform or its rotation.
+
+    Returns
+    -------
+    tuple of 3 float
+        (a, b, c) degrees, b in [-90, 90]; in gimbal lock (|b| = 90) a is taken as 0 and the turn put in c.
+    """
     r = m[:3, :3]
     b = math.degrees(math.asin(max(-1.0, min(1.0, -r[2, 0]))))
     if abs(r[2, 0]) < 1 - GIMBAL_LOCK_EPS:

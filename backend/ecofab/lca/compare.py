@@ -66,6 +66,10 @@ class DirectionResult:
 
 @dataclass
 class ComparisonResult:
+    """A comparison's outcome: the verdict, each direction's proof, the cancelled pairs, edges and conflicts, and the
+    explanations of what is open.
+    """
+
     verdict: str  # "A>B", "B>A", "equal", "undecided"
     sentence: str
     claim: str
@@ -495,9 +499,29 @@ def _part_rows(lci: PartialLci, side: str, left: list[LciPart], cancelled: list[
 def compare(lci_a: PartialLci, lci_b: PartialLci, rules: list[dict[str, Any]] | None = None, *,
             claim: str = "both", tolerance: float = TOLERANCE, solver: str = "auto",
             db: dict[str, Any] | None = None) -> ComparisonResult:
-    """Compare two partial LCIs. ``claim``: "A>B", "B>A" or "both" (decide); ``tolerance``: the relative size
-    difference below which two parts count as the same size (default :data:`heuristics.TOLERANCE`); ``db``: the
-    factor database, for where to cut (:mod:`cuts`)."""
+    """Compare two partial LCIs: which design has the larger footprint, proven by integer programs.
+
+    Parameters
+    ----------
+    lci_a, lci_b : PartialLci
+        The two designs' parts.
+    rules : list of dict or None
+        The user's rules (``{"a": [...], "b": [...], "op", "note"}``).
+    claim : {"A>B", "B>A", "both"}
+        The claim to test; "both" decides.
+    tolerance : float
+        The relative size difference below which two parts count as the same size (default
+        :data:`heuristics.TOLERANCE`).
+    solver : str
+        The MIP solver ("auto": HiGHS).
+    db : dict or None
+        The factor database, for where to cut (:mod:`cuts`).
+
+    Returns
+    -------
+    ComparisonResult
+        The verdict, each direction's proof, the explanations of what is open, and where to cut.
+    """
     if claim not in ("A>B", "B>A", "both"):
         raise ValueError("claim must be A>B, B>A or both")
     if not 0 <= tolerance <= MAX_TOLERANCE:

@@ -81,8 +81,20 @@ def _swaps(lci: PartialLci, db: dict[str, Any]) -> list[tuple[str, list[str], In
 
 
 def where_to_cut(lci_a: PartialLci, lci_b: PartialLci, db: dict[str, Any]) -> dict[str, Any]:
-    """Top parts of each design (share of its central total, interval) and the larger design's swaps, each with
-    the central savings so far and whether they close the gap to the other design's central total."""
+    """Where to cut: the top parts of each design and the larger design's swaps.
+
+    Parameters
+    ----------
+    lci_a, lci_b : PartialLci
+    db : dict
+        The factor database (:func:`load_factors`).
+
+    Returns
+    -------
+    dict
+        ``totals_kg`` and ``dominant`` (share of the central total, interval kg CO2e) per design; the larger one,
+        the gap (kg CO2e), and its swaps, each with the central savings so far and whether they close the gap.
+    """
     dom_a, tot_a = _dominant(lci_a, db)
     dom_b, tot_b = _dominant(lci_b, db)
     larger, big, tot_big, tot_small = ("A", lci_a, tot_a, tot_b) if tot_a[1] >= tot_b[1] else ("B", lci_b, tot_b, tot_a)

@@ -36,7 +36,26 @@ def _col(header: list[str], names: tuple[str, ...]) -> int | None:
 
 
 def parse_bom(data: bytes, filename: str = "bom.csv", board: Board | None = None) -> Design:
-    """A bill of materials as a design; the board is unknown unless given."""
+    """A bill of materials as a design.
+
+    Parameters
+    ----------
+    data : bytes
+        The CSV file.
+    filename : str
+        Its name, for messages.
+    board : Board or None
+        The board (its size and layers); unknown unless given.
+
+    Returns
+    -------
+    Design
+
+    Raises
+    ------
+    DesignFileError
+        What is wrong with the file, and where.
+    """
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError:
@@ -107,7 +126,27 @@ def parse_bom(data: bytes, filename: str = "bom.csv", board: Board | None = None
 
 
 def parse_design(data: bytes, filename: str, board: Board | None = None) -> Design:
-    """Dispatch on the file name: ``.brd``, ``.kicad_pcb``, ``.csv``. Errors are :class:`DesignFileError`."""
+    """A design file of any supported kind, by its name: ``.brd``, ``.kicad_pcb`` or ``.csv``.
+
+    Parameters
+    ----------
+    data : bytes
+        The file.
+    filename : str
+        Its name (the extension picks the reader).
+    board : Board or None
+        A BOM's board (its size and layers).
+
+    Returns
+    -------
+    Design
+        Board outline and areas in mm, mm².
+
+    Raises
+    ------
+    DesignFileError
+        An unknown kind of file, or what is wrong with it.
+    """
     if len(data) > MAX_DESIGN_BYTES:
         raise DesignFileError(f"{filename}: {len(data) / 1e6:.1f} MB is larger than the {MAX_DESIGN_BYTES // 2**20} MB "
                               "a design file may be", file=filename)

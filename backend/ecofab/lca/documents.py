@@ -71,6 +71,8 @@ class LciPartDoc(TypedDict):
 
 
 class FootprintCategoriesDoc(TypedDict):
+    """A footprint by category: board, ICs, passives, everything else, each kg CO2e [low, central, high]."""
+
     board: list[float]
     ics: list[float]
     passives: list[float]

@@ -35,8 +35,25 @@ def _shipped() -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
 
 
 def load_factors(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
-    """The factor database as ``{"factors": …, "known_ics": …, "packages": …, "overrides": …}`` with overrides
-    applied (the package bounds are not overridable: they are bounds, not factors)."""
+    """The factor database with the user's overrides applied.
+
+    The package bounds are not overridable: they are bounds, not factors.
+
+    Parameters
+    ----------
+    overrides : dict or None
+        ``{"factors": {dotted path: value}, "known_ics": [...]}``.
+
+    Returns
+    -------
+    dict
+        ``{"factors": …, "known_ics": …, "packages": …, "overrides": …}``.
+
+    Raises
+    ------
+    FactorError
+        An override naming no factor, or not a finite, non-negative number where the factor is one.
+    """
     factors, known = copy.deepcopy(_shipped()[0]), copy.deepcopy(_shipped()[1])
     db = apply_overrides({"factors": factors, "known_ics": known, "overrides": {}}, overrides or {})
     db["packages"] = _shipped()[2]
@@ -44,6 +61,26 @@ def load_factors(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
 
 
 def apply_overrides(db: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    """Apply the user's overrides to the database, in place (user known-IC entries go first, so they win).
+
+    Parameters
+    ----------
+    db : dict
+        The factor database (:func:`load_factors`).
+    overrides : dict
+        ``{"factors": {dotted path: value}, "known_ics": [...]}``.
+
+    Returns
+    -------
+    dict
+        The same database, with ``overrides`` recorded.
+
+    Raises
+    ------
+    FactorError
+        An override naming no factor, not a finite, non-negative number where the factor is one, or a known-IC
+        entry without a ``match``.
+    """
     for path, value in (overrides.get("factors") or {}).items():
         node = db["factors"]
         keys = path.split(".")
@@ -70,7 +107,20 @@ def apply_overrides(db: dict[str, Any], overrides: dict[str, Any]) -> dict[str, 
 
 
 def known_ic(db: dict[str, Any], *names: str) -> dict[str, Any] | None:
-    """The first known-IC entry whose ``match`` prefixes one of ``names`` (MPN, value), case-insensitive."""
+    """The first known-IC entry whose ``match`` prefixes one of ``names``, case-insensitive.
+
+    Parameters
+    ----------
+    db : dict
+        The factor database (:func:`load_factors`).
+    *names : str
+        The part's MPN, value, ….
+
+    Returns
+    -------
+    dict or None
+        The entry (die area mm², node nm, its source), or None.
+    """
     keys = [re.sub(r"\s+", "", n).upper() for n in names if n]
     for entry in db["known_ics"]["parts"]:
         m = re.sub(r"\s+", "", str(entry["match"])).upper()
@@ -80,7 +130,22 @@ def known_ic(db: dict[str, Any], *names: str) -> dict[str, Any] | None:
 
 
 def die_ratio(db: dict[str, Any], package_norm: str) -> tuple[float, str]:
-    """(linear die/package ratio r, family) for a normalised package name."""
+    """The linear die-to-package ratio of a package family.
+
+    Parameters
+    ----------
+    db : dict
+        The factor database (:func:`load_factors`).
+    package_norm : str
+        A normalised package name ("QFN-48").
+
+    Returns
+    -------
+    ratio : float
+        Die side over package side.
+    family : str
+        The family it was taken from.
+    """
     table = db["factors"]["die_ratio"]
     family = re.split(r"[-\s]", package_norm.upper(), maxsplit=1)[0] if package_norm else ""
     return float(table["r"].get(family, table["default_r"])), family or "unknown family"
@@ -98,9 +163,25 @@ def _node_values(ic: dict[str, Any], node_nm: float) -> tuple[dict[str, float], 
 
 
 def ic_cf(db: dict[str, Any], die_area_mm2: float, node_nm: float | None) -> tuple[Interval, str]:
-    """Carbon footprint of one packaged IC, kg CO2e (low, central, high), with its derivation.
+    """The carbon footprint of one packaged IC.
 
     An unknown node takes the whole legacy range (28 nm high end, half of it low): a bound, not a guess.
+
+    Parameters
+    ----------
+    db : dict
+        The factor database (:func:`load_factors`).
+    die_area_mm2 : float
+        mm².
+    node_nm : float or None
+        The process node, nm (None: unknown).
+
+    Returns
+    -------
+    cf : (low, central, high)
+        kg CO2e.
+    derivation : str
+        How, in words.
     """
     ic = db["factors"]["ic"]
     cm2 = die_area_mm2 / 100.0
@@ -123,8 +204,23 @@ def ic_cf(db: dict[str, Any], die_area_mm2: float, node_nm: float | None) -> tup
 
 
 def ic_per_mm2(db: dict[str, Any], node_nm: float | None) -> Interval:
-    """An IC's die footprint per mm² (kg CO2e, no package), low / central / high. An unknown node spans every node:
-    its low end the legacy range's (the oldest chips), its high end the most advanced node's in ACT's table."""
+    """An IC's die footprint per mm², no package.
+
+    An unknown node spans every node: its low end the legacy range's (the oldest chips), its high end the most
+    advanced node's in ACT's table.
+
+    Parameters
+    ----------
+    db : dict
+        The factor database (:func:`load_factors`).
+    node_nm : float or None
+        nm (None: unknown).
+
+    Returns
+    -------
+    (low, central, high)
+        kg CO2e per mm².
+    """
     ic = db["factors"]["ic"]
 
     def level(values: dict[str, float], legacy: float, name: str, gpa: float) -> float:
@@ -145,8 +241,22 @@ def ic_per_mm2(db: dict[str, Any], node_nm: float | None) -> Interval:
 
 
 def package_body_range(db: dict[str, Any], package_norm: str) -> tuple[float, float, str] | None:
-    """(smallest, largest) body area (mm²) of a package named only by its family and pins ("QFN-48", "SOIC-8"),
-    from the family's pitches and edges (data/packages.json), with how; None when the name says too little."""
+    """The smallest and largest body area of a package named only by its family and pins.
+
+    From the family's pitches and edges (data/packages.json).
+
+    Parameters
+    ----------
+    db : dict
+        The factor database (:func:`load_factors`).
+    package_norm : str
+        "QFN-48", "SOIC-8", ….
+
+    Returns
+    -------
+    (float, float, str) or None
+        (smallest, largest) body area, mm², and how; None when the name says too little.
+    """
     named = db["packages"].get("named", {}).get("bodies_mm", {}).get(package_norm.strip().upper())
     if named:
         area = float(named[0]) * float(named[1])
@@ -171,8 +281,23 @@ def package_body_range(db: dict[str, Any], package_norm: str) -> tuple[float, fl
 
 
 def die_bounds(db: dict[str, Any], pins: int, body_mm2: float | None) -> tuple[float, float | None]:
-    """(smallest, largest) die area (mm²) an IC can have: no smaller than the bond pads its pins need along the
-    die's edge, no larger than its package body (None when that is not known)."""
+    """The smallest and largest die area an IC can have.
+
+    No smaller than the bond pads its pins need along the die's edge, no larger than its package body.
+
+    Parameters
+    ----------
+    db : dict
+        The factor database (:func:`load_factors`).
+    pins : int
+    body_mm2 : float or None
+        The package body's area, mm² (None: unknown).
+
+    Returns
+    -------
+    (float, float or None)
+        mm²; the largest None when the body is not known.
+    """
     pk = db["packages"]
     side = max(pins, 0) * pk["pads_per_pin_min"] * pk["bond_pad_pitch_min_mm"] / 4
     lo = side * side
@@ -181,8 +306,25 @@ def die_bounds(db: dict[str, Any], pins: int, body_mm2: float | None) -> tuple[f
 
 def ic_estimate(db: dict[str, Any], die_lo: float, die_hi: float, die_mid: float, node_nm: float | None
                 ) -> tuple[Interval, str]:
-    """A wide footprint interval (kg CO2e) for an IC whose die or node is not known: the die between its bounds,
-    an unknown node over every node, the package over its range."""
+    """A wide footprint interval for an IC whose die or node is not known.
+
+    The die between its bounds, an unknown node over every node, the package over its range.
+
+    Parameters
+    ----------
+    db : dict
+        The factor database (:func:`load_factors`).
+    die_lo, die_hi, die_mid : float
+        Die area bounds and the central value, mm².
+    node_nm : float or None
+        nm (None: unknown).
+
+    Returns
+    -------
+    cf : (low, central, high)
+        kg CO2e.
+    derivation : str
+    """
     per = ic_per_mm2(db, node_nm)
     pkg = db["factors"]["ic"]["package_kg"]
     iv = (die_lo * per[0] + pkg["low"], die_mid * per[1] + pkg["central"], die_hi * per[2] + pkg["high"])
@@ -207,7 +349,25 @@ def _passive_grams(table: dict[str, float], size: str, body_mm: tuple[float, flo
 
 def passive_cf(db: dict[str, Any], cls: str, size: str,
                body_mm: tuple[float, float] | None = None) -> tuple[Interval, str]:
-    """One resistor / capacitor / inductor / ferrite, kg CO2e."""
+    """The footprint of one resistor, capacitor, inductor or ferrite.
+
+    Parameters
+    ----------
+    db : dict
+        The factor database (:func:`load_factors`).
+    cls : str
+        "resistor", "capacitor", "inductor" or "ferrite".
+    size : str
+        The package size ("0402", …).
+    body_mm : (w, h) or None
+        The body, mm, for a size the table lacks.
+
+    Returns
+    -------
+    cf : (low, central, high)
+        kg CO2e.
+    derivation : str
+    """
     p = db["factors"]["passive_g_per_piece"]
     grams, how = _passive_grams(p[cls], size, body_mm)
     kg = grams / 1000.0
@@ -215,8 +375,25 @@ def passive_cf(db: dict[str, Any], cls: str, size: str,
 
 
 def board_cf(db: dict[str, Any], area_mm2: float, layers: int) -> tuple[Interval, str]:
-    """The bare board, kg CO2e: ACT's per-m² table (low), DeltaLCA's per-layer factor (high), their
-    geometric mean (central)."""
+    """The footprint of the bare board.
+
+    ACT's per-m² table (low), DeltaLCA's per-layer factor (high), their geometric mean (central).
+
+    Parameters
+    ----------
+    db : dict
+        The factor database (:func:`load_factors`).
+    area_mm2 : float
+        mm².
+    layers : int
+        Copper layers.
+
+    Returns
+    -------
+    cf : (low, central, high)
+        kg CO2e.
+    derivation : str
+    """
     b = db["factors"]["board"]
     m2 = area_mm2 / 1e6
     table = {int(k): v for k, v in b["low_kg_per_m2"].items()}
@@ -232,7 +409,21 @@ def board_cf(db: dict[str, Any], area_mm2: float, layers: int) -> tuple[Interval
 
 
 def other_cf(db: dict[str, Any], cls: str) -> tuple[Interval, str]:
-    """A discrete, crystal, connector or electromechanical part (absolute estimate only), kg CO2e."""
+    """The footprint of a discrete, crystal, connector or electromechanical part (absolute estimate only).
+
+    Parameters
+    ----------
+    db : dict
+        The factor database (:func:`load_factors`).
+    cls : str
+        Its class.
+
+    Returns
+    -------
+    cf : (low, central, high)
+        kg CO2e per piece.
+    derivation : str
+    """
     table = db["factors"]["other_kg_per_piece"]
     v = table.get(cls, table["unknown"])
     return (v["low"], v["central"], v["high"]), f"{cls}: a wide per-piece range (assumption)"

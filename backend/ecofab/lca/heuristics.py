@@ -107,6 +107,8 @@ class Pool:
 
 @dataclass(frozen=True)
 class Cancelled:
+    """A pair of parts cancelled as identical, with the heuristic and its reason."""
+
     a: str
     b: str
     heuristic: str
@@ -118,6 +120,8 @@ class Cancelled:
 
 @dataclass(frozen=True)
 class Conflict:
+    """A pair whose heuristic edges point both ways: both left out."""
+
     a: str
     b: str
     edges: tuple[Edge, ...]
@@ -230,8 +234,9 @@ _MODEL_SUFFIX = re.compile(r"^[A-Z]\d")
 
 
 def _ordering_suffix(text: str) -> bool:
-    """Is what follows the stem an ordering code (-AU, -MU, -3.3, -7-F, -QFAA, or nothing) rather than a model
-    (-C3, -S3 of ESP32-C3, ESP32-S3: a letter and a digit, which is also how a grade like -Q1 starts — left out)?"""
+    """Whether what follows the stem is an ordering code (-AU, -MU, -3.3, -7-F, -QFAA, or nothing) rather than a
+    model (-C3, -S3 of ESP32-C3, ESP32-S3: a letter and a digit, which is also how a grade like -Q1 starts — left
+    out)."""
     parts = _STEM_SPLIT.split(text.strip().upper(), maxsplit=1)
     return len(parts) == 1 or not _MODEL_SUFFIX.match(parts[1])
 
@@ -259,9 +264,22 @@ def _board_size(p: LciPart) -> float | None:
 
 def cancel_identical(parts_a: list[LciPart], parts_b: list[LciPart], tol: float = TOLERANCE
                      ) -> tuple[list[LciPart], list[LciPart], list[Cancelled]]:
-    """Remove the parts both designs have; returns what is left of A and of B and the cancelled pairs.
+    """Remove the parts both designs have.
 
     Passives cancel piece by piece (type and size); a NonICs part left empty on one side is cancelled.
+
+    Parameters
+    ----------
+    parts_a, parts_b : list of LciPart
+    tol : float
+        The relative size difference below which two parts count as the same size.
+
+    Returns
+    -------
+    left_a, left_b : list of LciPart
+        What is left of each.
+    cancelled : list of Cancelled
+        The cancelled pairs, with the heuristic and reason.
     """
     left_a, left_b, cancelled = list(parts_a), list(parts_b), []
     na = next((p for p in left_a if p.kind == "nonics"), None)
@@ -530,7 +548,22 @@ def _pair_edges(a: LciPart, b: LciPart, tol: float) -> list[Edge]:
 
 def heuristic_edges(parts_a: list[LciPart], parts_b: list[LciPart], tol: float = TOLERANCE
                     ) -> tuple[list[Edge], list[Conflict]]:
-    """All heuristic edges between the remaining parts, with conflicting pairs removed."""
+    """All heuristic edges "a has the larger footprint" between the remaining parts, conflicting pairs removed.
+
+    Parameters
+    ----------
+    parts_a, parts_b : list of LciPart
+        What cancellation left.
+    tol : float
+        The relative size difference below which two parts count as the same size.
+
+    Returns
+    -------
+    edges : list of Edge
+        One per direction and pair (the first reason), with its balance, kg CO2e.
+    conflicts : list of Conflict
+        Pairs whose heuristics point both ways (left out).
+    """
     edges, conflicts = [], []
     for a in parts_a:
         for b in parts_b:

@@ -38,7 +38,19 @@ USER = "user"
 
 
 def enrich(design: Design, db: dict[str, Any]) -> Design:
-    """Fill ``attrs`` of the design's parts in place (user-given values are kept) and return the design."""
+    """Fill the LCA attributes of the design's parts in place (user-given values are kept).
+
+    Parameters
+    ----------
+    design : Design
+    db : dict
+        The factor database (:func:`load_factors`).
+
+    Returns
+    -------
+    Design
+        The same design.
+    """
     for c in design.parts:
         if c.cls != "ic":
             continue
@@ -118,6 +130,8 @@ class LciPart:
 
 @dataclass
 class PartialLci:
+    """A design's partial life-cycle inventory: the parts the comparison reads."""
+
     design: str
     parts: list[LciPart]
 
@@ -143,7 +157,20 @@ def _unit_cfs(db: dict[str, Any], comps: list[Component]) -> dict[str, Interval]
 
 
 def nonics_cf(passives: dict[str, int], unit_cf: dict[str, Interval]) -> Interval:
-    """Footprint of a multiset of passives, kg CO2e (low, central, high)."""
+    """The footprint of a multiset of passives.
+
+    Parameters
+    ----------
+    passives : dict of str to int
+        Passive key ("capacitor 0402") to count.
+    unit_cf : dict of str to (low, central, high)
+        Each key's footprint per piece, kg CO2e.
+
+    Returns
+    -------
+    (low, central, high)
+        kg CO2e.
+    """
     return tuple(sum(n * unit_cf[k][i] for k, n in passives.items()) for i in range(3))  # type: ignore[return-value]
 
 
@@ -215,7 +242,20 @@ def module_parts(c: Component, module: dict[str, Any], db: dict[str, Any]) -> li
 
 
 def partial_lci(design: Design, db: dict[str, Any]) -> PartialLci:
-    """The comparison's parts of a design (call :func:`enrich` first)."""
+    """The comparison's parts of a design: the board, the passives pooled as NonICs, and the rest.
+
+    Parameters
+    ----------
+    design : Design
+        Enriched (call :func:`enrich` first).
+    db : dict
+        The factor database (:func:`load_factors`).
+
+    Returns
+    -------
+    PartialLci
+        Each part with its attributes and footprint interval, kg CO2e.
+    """
     parts: list[LciPart] = []
     b = design.board
     if b.area_mm2 > 0:
@@ -310,10 +350,23 @@ def _ic_estimate(c: Component, db: dict[str, Any], board_area_mm2: float = 0.0) 
 
 
 def footprint_estimate(design: Design, db: dict[str, Any]) -> FootprintDoc:
-    """Absolute carbon footprint, kg CO2e (low, central, high), in total and by category.
+    """The absolute carbon footprint of a design, in total and by category.
 
-    Parts without complete information still count: an IC without a node takes the legacy-node range,
-    one without a die area its package-only value; discretes and connectors take wide per-piece ranges.
+    Parts without complete information still count: an IC without a node takes the legacy-node range, one without
+    a die area its package-only value; discretes and connectors take wide per-piece ranges.
+
+    Parameters
+    ----------
+    design : Design
+        Enriched.
+    db : dict
+        The factor database (:func:`load_factors`).
+
+    Returns
+    -------
+    FootprintDoc
+        ``total_kg`` and ``by_category_kg`` as (low, central, high) kg CO2e, what it leaves out, the factors'
+        version.
     """
     cats = {k: [0.0, 0.0, 0.0] for k in ("board", "ics", "passives", "other")}
     partial = []

@@ -122,6 +122,8 @@ class Board:
 
 @dataclass
 class Design:
+    """A parsed design: the board, the components, and what reading it warned of."""
+
     name: str
     source_format: str  # "eagle", "kicad", "bom"
     board: Board

@@ -21,7 +21,18 @@ TOL_MM = 0.05  # ends closer than this are the same point (outlines drawn by han
 
 
 def polygon_area(loop: Sequence[Point]) -> float:
-    """Absolute shoelace area of a closed polygon, mm²."""
+    """The absolute shoelace area of a closed polygon.
+
+    Parameters
+    ----------
+    loop : sequence of n (x, y)
+        The corners, mm (the last joins the first).
+
+    Returns
+    -------
+    float
+        mm².
+    """
     if len(loop) < 3:
         return 0.0
     p = np.asarray(loop, dtype=float)
@@ -36,7 +47,20 @@ def _arc(cx: float, cy: float, r: float, a0: float, sweep: float) -> list[Point]
 
 
 def arc_with_angle(p1: Point, p2: Point, curve_deg: float) -> list[Point]:
-    """EAGLE's arc: from ``p1`` to ``p2`` turning ``curve_deg`` counter-clockwise (negative: clockwise)."""
+    """EAGLE's arc, flattened: from ``p1`` to ``p2`` turning ``curve_deg`` counter-clockwise.
+
+    Parameters
+    ----------
+    p1, p2 : (x, y)
+        The ends, mm.
+    curve_deg : float
+        The turn, degrees (negative: clockwise).
+
+    Returns
+    -------
+    list of (x, y)
+        The polyline from ``p1`` to ``p2``, at most 2° per step, mm; the chord alone for no turn.
+    """
     theta = math.radians(curve_deg)
     if abs(theta) < STRAIGHT_ARC_RAD:
         return [p1, p2]
@@ -54,8 +78,21 @@ def arc_with_angle(p1: Point, p2: Point, curve_deg: float) -> list[Point]:
 
 
 def arc_from_center(center: Point, start: Point, angle_deg: float) -> list[Point]:
-    """KiCad 5's arc: around ``center`` from ``start`` by ``angle_deg`` (positive clockwise on screen,
-    i.e. counter-clockwise in y-down coordinates, which is how KiCad stores them)."""
+    """KiCad 5's arc, flattened: around ``center`` from ``start`` by ``angle_deg``.
+
+    Parameters
+    ----------
+    center, start : (x, y)
+        mm.
+    angle_deg : float
+        Degrees, positive clockwise on screen (counter-clockwise in y-down coordinates, which is how KiCad stores
+        them).
+
+    Returns
+    -------
+    list of (x, y)
+        The polyline, at most 2° per step, mm.
+    """
     cx, cy = center
     r = math.hypot(start[0] - cx, start[1] - cy)
     a0 = math.atan2(start[1] - cy, start[0] - cx)
@@ -63,7 +100,18 @@ def arc_from_center(center: Point, start: Point, angle_deg: float) -> list[Point
 
 
 def arc_through(start: Point, mid: Point, end: Point) -> list[Point]:
-    """KiCad 6+'s arc: the circle through three points, from ``start`` via ``mid`` to ``end``."""
+    """KiCad 6+'s arc, flattened: the circle through three points, from ``start`` via ``mid`` to ``end``.
+
+    Parameters
+    ----------
+    start, mid, end : (x, y)
+        mm.
+
+    Returns
+    -------
+    list of (x, y)
+        The polyline, at most 2° per step, mm; the straight line ``[start, end]`` when the points are collinear.
+    """
     (ax, ay), (bx, by), (cx_, cy_) = start, mid, end
     d = 2 * (ax * (by - cy_) + bx * (cy_ - ay) + cx_ * (ay - by))
     if abs(d) < COLLINEAR_EPS_MM2:
@@ -81,6 +129,20 @@ def arc_through(start: Point, mid: Point, end: Point) -> list[Point]:
 
 
 def circle(center: Point, radius: float) -> list[Point]:
+    """A circle, flattened.
+
+    Parameters
+    ----------
+    center : (x, y)
+        mm.
+    radius : float
+        mm.
+
+    Returns
+    -------
+    list of (x, y)
+        The closed polyline, at most 2° per step, mm.
+    """
     return _arc(center[0], center[1], radius, 0.0, 2 * math.pi)
 
 
@@ -89,7 +151,23 @@ def _close(a: Point, b: Point) -> bool:
 
 
 def chain_loops(segments: Sequence[Sequence[Point]]) -> tuple[list[list[Point]], int]:
-    """Join segments end to end into closed loops; returns (loops, number of segments left open)."""
+    """Join segments end to end into closed loops.
+
+    Ends closer than ``TOL_MM`` are the same point (outlines drawn by hand rarely meet exactly); a segment may be
+    reversed to join.
+
+    Parameters
+    ----------
+    segments : sequence of polylines
+        Each a sequence of (x, y), mm.
+
+    Returns
+    -------
+    loops : list of list of (x, y)
+        The closed loops, without the repeated first point.
+    open_count : int
+        Segments (or chains of them) left open.
+    """
     pending = [list(s) for s in segments if len(s) >= 2]
     loops: list[list[Point]] = []
     open_count = 0
@@ -123,6 +201,18 @@ def chain_loops(segments: Sequence[Sequence[Point]]) -> tuple[list[list[Point]],
 
 
 def point_in_polygon(p: Point, loop: Sequence[Point]) -> bool:
+    """Whether a point is inside a polygon (even-odd rule).
+
+    Parameters
+    ----------
+    p : (x, y)
+    loop : sequence of (x, y)
+        The polygon's corners, same units.
+
+    Returns
+    -------
+    bool
+    """
     x, y = p
     inside = False
     n = len(loop)
@@ -134,7 +224,18 @@ def point_in_polygon(p: Point, loop: Sequence[Point]) -> bool:
 
 
 def loops_area(loops: Sequence[Sequence[Point]]) -> float:
-    """Area enclosed by the outer loops minus the holes (loops inside another), mm²."""
+    """The area enclosed by the outer loops minus the holes (loops inside another).
+
+    Parameters
+    ----------
+    loops : sequence of loops
+        Closed loops of (x, y), mm (:func:`chain_loops`).
+
+    Returns
+    -------
+    float
+        mm².
+    """
     order = sorted(range(len(loops)), key=lambda k: -polygon_area(loops[k]))
     total = 0.0
     for rank, k in enumerate(order):

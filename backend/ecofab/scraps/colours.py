@@ -27,20 +27,56 @@ Criterion = Literal["tone", "brightness", "colour"]
 
 
 def rgb_to_lab(rgb: np.ndarray) -> np.ndarray:
-    """sRGB in 0..1, shape (..., 3) → CIE Lab, shape (..., 3)."""
+    """Convert sRGB to CIE Lab (D65).
+
+    Parameters
+    ----------
+    rgb : (..., 3) float ndarray
+        sRGB, 0..1.
+
+    Returns
+    -------
+    (..., 3) float ndarray
+        L* (0..100), a*, b*.
+    """
     rgb = np.clip(np.asanyarray(rgb, dtype=np.float64), 0.0, 1.0)
     return colour.XYZ_to_Lab(colour.sRGB_to_XYZ(rgb))
 
 
 def rgb_to_hsv(rgb: np.ndarray) -> np.ndarray:
-    """sRGB in 0..1, shape (..., 3) → HSV in 0..1, shape (..., 3) (hue as a fraction of the circle)."""
+    """Convert sRGB to HSV.
+
+    Parameters
+    ----------
+    rgb : (..., 3) float ndarray
+        sRGB, 0..1.
+
+    Returns
+    -------
+    (..., 3) float ndarray
+        Hue as a fraction of the circle, saturation and value, all 0..1.
+    """
     return colour.RGB_to_HSV(np.clip(np.asanyarray(rgb, dtype=np.float64), 0.0, 1.0))
 
 
 def dominant_colour(pixels: np.ndarray, k: int = 3, seed: int = 0) -> np.ndarray:
-    """Centre of the largest of ``k`` k-means clusters of ``pixels`` ((n, 3) sRGB in 0..1).
+    """The centre of the largest of ``k`` k-means clusters of some pixels.
 
     Callers pass a downsampled image: a few thousand pixels give the same answer as millions.
+
+    Parameters
+    ----------
+    pixels : (n, 3) float ndarray
+        sRGB, 0..1.
+    k : int
+        Clusters (fewer when the pixels have fewer distinct colours).
+    seed : int
+        OpenCV's k-means seed (one seed, one answer).
+
+    Returns
+    -------
+    (3,) float ndarray
+        sRGB, 0..1.
     """
     import cv2
 
@@ -58,10 +94,21 @@ def dominant_colour(pixels: np.ndarray, k: int = 3, seed: int = 0) -> np.ndarray
 
 
 def distance_matrix(rgb: np.ndarray, criterion: Criterion) -> np.ndarray:
-    """Pairwise colour distances of (n, 3) sRGB colours, (n, n).
+    """Pairwise colour distances.
 
     ``tone``: circular hue difference (0..0.5); ``brightness``: |ΔV| of HSV value (0..1, not circular);
     ``colour``: CIE 1994 textile ΔE on Lab.
+
+    Parameters
+    ----------
+    rgb : (n, 3) float ndarray
+        sRGB, 0..1.
+    criterion : {"tone", "brightness", "colour"}
+
+    Returns
+    -------
+    (n, n) float ndarray
+        Symmetric, zero on the diagonal.
     """
     rgb = np.asanyarray(rgb, dtype=np.float64).reshape(-1, 3)
     if criterion == "tone":
@@ -86,7 +133,20 @@ def _clusters(dist: np.ndarray, k: int) -> np.ndarray:
 
 
 def silhouette(dist: np.ndarray, labels: np.ndarray) -> float:
-    """Mean silhouette width of a clustering given a precomputed (n, n) distance matrix."""
+    """The mean silhouette width of a clustering.
+
+    Parameters
+    ----------
+    dist : (n, n) float ndarray
+        Precomputed distances.
+    labels : (n,) int ndarray
+        The cluster of each point.
+
+    Returns
+    -------
+    float
+        In -1..1 (higher: tighter, better separated clusters).
+    """
     labels = np.asanyarray(labels)
     n = len(labels)
     scores = np.zeros(n)
@@ -101,8 +161,20 @@ def silhouette(dist: np.ndarray, labels: np.ndarray) -> float:
 
 
 def suggest_bin_count(dist: np.ndarray, k_max: int = 10) -> int:
-    """The number of bins (2..k_max) whose average-linkage clustering has the best silhouette width; ``dist`` is
-    the ``(n, n)`` symmetric matrix of colour distances between the n scraps."""
+    """The number of bins whose average-linkage clustering has the best silhouette width.
+
+    Parameters
+    ----------
+    dist : (n, n) float ndarray
+        The symmetric colour distances between the n scraps (:func:`distance_matrix`).
+    k_max : int
+        The most bins tried.
+
+    Returns
+    -------
+    int
+        In 2..k_max (fewer when there are fewer scraps).
+    """
     n = len(dist)
     if n <= 2:
         return 1
@@ -112,10 +184,25 @@ def suggest_bin_count(dist: np.ndarray, k_max: int = 10) -> int:
 
 def bin_scraps(rgb: Sequence[Sequence[float]], criterion: Criterion,
                n_bins: int | None = None) -> tuple[list[int], int]:
-    """Group colours into bins; returns (bin index per colour, bins used).
+    """Group colours into bins.
 
-    ``n_bins=None`` picks the count with :func:`suggest_bin_count`. Bins are numbered by ascending mean
-    hue / value / lightness, so "bin 0" is the reddest, darkest or darkest-Lab group respectively.
+    Bins are numbered by ascending mean hue / value / lightness, so "bin 0" is the reddest, darkest or
+    darkest-Lab group respectively.
+
+    Parameters
+    ----------
+    rgb : (n, 3) sequence of float
+        sRGB, 0..1, one colour per scrap.
+    criterion : {"tone", "brightness", "colour"}
+    n_bins : int or None
+        Bins to make; None picks the count with :func:`suggest_bin_count`.
+
+    Returns
+    -------
+    labels : list of n int
+        The bin of each colour.
+    bins : int
+        The bins used.
     """
     rgb = np.asanyarray(rgb, dtype=np.float64).reshape(-1, 3)  # type: ignore[assignment]
     n = len(rgb)

@@ -52,6 +52,8 @@ Box = tuple[int, int, int, int]
 
 @dataclass(frozen=True)
 class Calibration:
+    """A photo's scale, how it was found, and the target's corners."""
+
     pixels_per_inch: float
     #: the target's corners (TL, TR, BR, BL) in the photo the scraps are measured on, full-resolution pixels
     corners: tuple[Point, ...]
@@ -88,6 +90,8 @@ class ExtractedScrap:
 
 @dataclass(frozen=True)
 class PhotoExtraction:
+    """What a photo gave: its size, calibration, scraps, the regions to check, and the rectified photo."""
+
     width_px: int
     height_px: int
     calibration: Calibration
@@ -597,7 +601,24 @@ def _grow_rectangle(mask: np.ndarray, rect: tuple[int, int, int, int]) -> tuple[
 
 def scrap_from_polygon(photo: np.ndarray, polygon: np.ndarray, ppi: float, confidence: float = 1.0
                        ) -> ExtractedScrap:
-    """A scrap from its outline ((n, 2) full-resolution pixels) in an RGB photo at ``ppi``."""
+    """A scrap from its outline in a photo.
+
+    Parameters
+    ----------
+    photo : (h, w, 3) uint8 ndarray
+        The RGB photo, full resolution.
+    polygon : (n, 2) float ndarray
+        The outline, pixels (x, y).
+    ppi : float
+        The photo's scale, pixels per inch.
+    confidence : float
+        Share of the outline's pixels that differ clearly from the background (1: stands out everywhere).
+
+    Returns
+    -------
+    ExtractedScrap
+        Its inscribed rectangle in inches, colours, crop and outline.
+    """
     poly = np.asanyarray(polygon, dtype=np.float64).reshape(-1, 2)
     if len(poly) < 3:
         raise ExtractionError("an outline needs at least 3 points")
@@ -683,14 +704,31 @@ def extract_photo(data: bytes, *, min_scrap_in: float = 1.0, square_in: float = 
                   pixels_per_inch: float | None = None) -> PhotoExtraction:
     """Calibrate on the target and extract every scrap of a photo.
 
-    ``corners`` (four points of the uploaded photo, any order) mark a target of ``target_in`` (width, height) inches
-    instead of the paper square being searched for; ``pixels_per_inch`` replaces the scale the target gives (the
-    user's correction; the target still rectifies a tilted photo).
+    Parameters
+    ----------
+    data : bytes
+        A JPEG or PNG file.
+    min_scrap_in : float
+        A region's shortest side, inches, to be a scrap.
+    square_in : float
+        The paper square's side, inches (a larger one also rectifies a tilted photo).
+    corners : sequence of 4 (x, y) or None
+        Four corners of the uploaded photo (pixels, any order) marking a target of ``target_in`` inches, in place of
+        the paper square being searched for.
+    target_in : (width, height) float or None
+        The marked target's size, inches.
+    pixels_per_inch : float or None
+        Replaces the scale the target gives (the user's correction; the target still rectifies a tilted photo).
+
+    Returns
+    -------
+    PhotoExtraction
+        The calibration, the scraps, the regions it was unsure of, and the rectified photo when it was tilted.
 
     Raises
     ------
     ExtractionError
-        no calibration square, or no scrap, with what to change in the photo.
+        No calibration square, or no scrap, with what to change in the photo.
     """
     photo = _decode(data)
     quad0, _, size_in, method = _calibrate(photo, square_in, corners, target_in)

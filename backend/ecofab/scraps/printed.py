@@ -25,7 +25,20 @@ PRINT_GRID_IN = 0.125
 
 
 def on_grid(value_in: float, grid_in: float = PRINT_GRID_IN) -> float:
-    """``value_in`` down to a multiple of ``grid_in`` (a cut the ruler measures, never wider than the fabric)."""
+    """A length down to a multiple of the ruler's grid (a cut the ruler measures, never wider than the fabric).
+
+    Parameters
+    ----------
+    value_in : float
+        Inches.
+    grid_in : float
+        The grid step, inches.
+
+    Returns
+    -------
+    float
+        Inches.
+    """
     return math.floor(value_in / grid_in + ON_GRID_EPS) * grid_in
 
 
@@ -49,6 +62,8 @@ class PrintedStrip:
 
 @dataclass(frozen=True)
 class PrintedPlan:
+    """A design's sizes as printed: on the ruler's grid, each following from the ones before it."""
+
     #: the centre piece's cut size (Log Cabin, Courthouse Steps), or None
     centre_cut_in: tuple[float, float] | None
     strips: tuple[PrintedStrip, ...]

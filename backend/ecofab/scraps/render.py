@@ -14,6 +14,7 @@ __all__ = ["hex_colour", "patchwork_png", "patchwork_svg"]
 
 
 def hex_colour(rgb: tuple[float, float, float]) -> str:
+    """An sRGB colour (0..1 each) as ``#rrggbb``."""
     return "#" + "".join(f"{max(0, min(255, round(c * 255))):02x}" for c in rgb)
 
 

@@ -60,6 +60,8 @@ class ScrapSetEditError(ValueError):
 
 @dataclass
 class ScrapSet:
+    """A user's scrap set: its scraps, where each was cut from, colour bins and meta-bins, photos."""
+
     name: str
     scraps: list[Scrap] = field(default_factory=list)
     #: bin name -> scrap ids; every scrap is in at most one bin

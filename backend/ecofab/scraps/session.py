@@ -80,6 +80,8 @@ class PackingError(ValueError):
 
 @dataclass(frozen=True)
 class SessionSettings:
+    """A design's settings: its block, seam allowance and trim allowance (inches), units."""
+
     strategy: Strategy = "log-cabin"
     seam_allowance_in: float = SEAM_ALLOWANCE_IN
     threshold_in: float = LENGTH_THRESHOLD_IN
@@ -118,6 +120,8 @@ class PlacedStrip:
 
 @dataclass(frozen=True)
 class PackingState:
+    """One state of a design: the pieces placed, the inventory left, the strips sewn and the area ledger (in²)."""
+
     step: int
     placed: tuple[PlacedPiece, ...]
     inventory: tuple[Scrap, ...]

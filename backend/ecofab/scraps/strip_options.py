@@ -50,6 +50,8 @@ __all__ = ["Edge", "NearMiss", "NoOptionAdvice", "OptionRequest", "OptionResult"
 
 @dataclass(frozen=True)
 class Edge:
+    """One way a scrap can go into a strip: which side runs along it, full and finished sizes (inches)."""
+
     scrap_id: str
     rotated: bool  # False: the scrap's width runs along the strip
     along_full: float
@@ -94,6 +96,8 @@ class OptionRequest:
 
 @dataclass
 class OptionResult:
+    """What a strip search found: the options best first, whether the budget ran out, and advice when none fits."""
+
     options: list[StripOption]
     found: int
     budget_exhausted: bool
@@ -127,7 +131,19 @@ class NoOptionAdvice:
 
 
 def edges_of(scraps: Iterable[Scrap], sa: float) -> list[Edge]:
-    """Both edges of every scrap (one for a directional print), dropping edges with no finished size."""
+    """Both edges of every scrap (one for a directional print), dropping edges with no finished size.
+
+    Parameters
+    ----------
+    scraps : iterable of Scrap
+    sa : float
+        The seam allowance, inches.
+
+    Returns
+    -------
+    list of Edge
+        Each with its finished length along the strip and finished thickness across it, inches.
+    """
     out = []
     for s in scraps:
         for rotated in (False, True):
@@ -209,11 +225,29 @@ def build_model(edges: Sequence[Edge], req: OptionRequest) -> tuple[pulp.LpProbl
 
 def option_waste(pieces: Sequence[Piece], target_in: float, sa: float,
                  min_leftover_in: float = MIN_LEFTOVER_IN) -> tuple[float, list[tuple[str, float, float]]]:
-    """True waste of a strip, in², and the leftovers it returns: ``[(scrap id, width, height)]``.
+    """The true waste of a strip and the leftovers it returns.
 
-    Each piece is cut to the thinnest piece's full width; the cut-off goes back to the inventory when
-    both its sides are at least ``min_leftover_in``, else it is waste. The overhang past the target is
-    trimmed off the last piece by the same rule.
+    Each piece is cut to the thinnest piece's full width; the cut-off goes back to the inventory when both its sides
+    are at least ``min_leftover_in``, else it is waste. The overhang past the target is trimmed off the last piece by
+    the same rule.
+
+    Parameters
+    ----------
+    pieces : sequence of Piece
+        In sewing order; sizes full (seam allowances included), inches.
+    target_in : float
+        The finished side it is sewn to, inches.
+    sa : float
+        The seam allowance, inches.
+    min_leftover_in : float
+        The shortest side a kept cut-off has, inches.
+
+    Returns
+    -------
+    wasted : float
+        in².
+    leftovers : list of (str, float, float)
+        (scrap id, width, height in inches) of each cut-off kept.
     """
     s_min = min(p.across_in for p in pieces)
     length = sum(p.along_in - 2 * sa for p in pieces)
@@ -475,9 +509,25 @@ NEAR_MISS_PIECES = 3
 
 def near_misses(edges: Sequence[Edge], target_in: float, threshold_in: float,
                 names: dict[str, str] | None = None) -> NoOptionAdvice:
-    """The strips of up to NEAR_MISS_PIECES distinct scraps nearest to ``[target_in, target_in + threshold_in]``
-    by finished length: the longest one short of it and the shortest one past it, found by enumeration (a
-    quilter's "no option" has few scraps that fit at all), and the trim allowance that admits the one past it."""
+    """The strips nearest to fitting a side when none does.
+
+    The strips of up to NEAR_MISS_PIECES distinct scraps nearest to ``[target_in, target_in + threshold_in]`` by
+    finished length: the longest one short of it and the shortest one past it, found by enumeration (a quilter's "no
+    option" has few scraps that fit at all), and the trim allowance that admits the one past it.
+
+    Parameters
+    ----------
+    edges : sequence of Edge
+        The usable edges (:func:`edges_of`).
+    target_in, threshold_in : float
+        The side's finished length and how much longer a strip may be, inches.
+    names : dict of str to str or None
+        Scrap names by id, for the message.
+
+    Returns
+    -------
+    NoOptionAdvice
+    """
     by_scrap: dict[str, list[float]] = {}
     for e in edges:
         by_scrap.setdefault(e.scrap_id, []).append(e.length)
@@ -532,14 +582,28 @@ def strip_options(scraps: Sequence[Scrap], req: OptionRequest,
                   on_option: Callable[[StripOption], None] | None = None) -> OptionResult:
     """Up to ``req.max_options`` distinct options within ``req.time_budget_s``, best objective first.
 
-    ``on_option`` is called with each option as it is found (best first), so a caller can show the list
-    growing while the search goes on.
+    The MIP is split by which edge sets the thickness (branch i: m_i = 1, :func:`_sub_model`), and each branch's
+    space is partitioned further after every solution taken from it (:func:`_children`). Parts wait in one
+    best-first heap keyed by a lower bound (:meth:`_Branches.bound`); a part is solved with HiGHS only when its
+    bound is the least, so the options come out as the true top-k of the MIP objective, each distinct from all
+    others, when the budget allows.
 
-    The MIP is split by which edge sets the thickness (branch i: m_i = 1, :func:`_sub_model`), and each
-    branch's space is partitioned further after every solution taken from it (:func:`_children`). Parts
-    wait in one best-first heap keyed by a lower bound (:meth:`_Branches.bound`); a part is solved with
-    HiGHS only when its bound is the least, so the options come out as the true top-k of the MIP
-    objective, each distinct from all others, when the budget allows.
+    Parameters
+    ----------
+    scraps : sequence of Scrap
+        The pieces available (sizes in inches).
+    req : OptionRequest
+        The side (target length, trim allowance, seam allowance, inches), the thickness and fabric-count limits,
+        the scraps required, and the budget (options, seconds, solves).
+    on_option : callable or None
+        Called with each option as it is found (best first), so a caller can show the list growing while the
+        search goes on.
+
+    Returns
+    -------
+    OptionResult
+        The options, whether the budget ran out, the seconds taken, the solver's name, notes, and when nothing fits
+        the advice of :func:`near_misses`.
     """
     _load_kernel()
     started = time.monotonic()
