@@ -21,9 +21,11 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-from scipy.sparse import bmat, csr_matrix, diags, identity
+from scipy.sparse import bmat, coo_matrix, csr_matrix, diags, identity
+from scipy.sparse.csgraph import breadth_first_order
 from scipy.sparse.linalg import splu
 
+from ..tolerances import KKT_REGULARISER_FIELD
 from .rules import Singularity
 from .surface import Surface
 
@@ -145,25 +147,41 @@ def _vertex_fans(surface: Surface) -> list[list[tuple[int, int]]]:
 def _bfs_tree(n: int, links: list[tuple[int, int, int]], n_links: int,
               root: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Breadth-first spanning tree from ``root`` over ``links`` (node, node, link id): which links are in it, and
-    each node's parent and the link to it (−1 at the root and for nodes not reached)."""
-    adj: list[list[tuple[int, int]]] = [[] for _ in range(n)]
-    for a, b, e in links:
-        adj[a].append((b, e))
-        adj[b].append((a, e))
+    each node's parent and the link to it (−1 at the root and for nodes not reached).
+
+    Parameters
+    ----------
+    n : int
+        The number of nodes (vertices, or faces for the dual graph).
+    links : list of (int, int, int)
+        Undirected links ``(a, b, link id)``; of several between one pair, the first is the tree's.
+    n_links : int
+        The size of the link id range (``in_tree`` is indexed by link id).
+    root : int, optional
+        Where the search starts.
+
+    Returns
+    -------
+    in_tree : (n_links,) bool
+    parent : (n,) int
+    parent_link : (n,) int
+    """
     in_tree = np.zeros(n_links, dtype=bool)
     parent = -np.ones(n, dtype=int)
     parent_link = -np.ones(n, dtype=int)
-    seen = np.zeros(n, dtype=bool)
-    seen[root] = True
-    q = deque([root])
-    while q:
-        v = q.popleft()
-        for w, e in adj[v]:
-            if not seen[w]:
-                seen[w] = True
-                in_tree[e] = True
-                parent[w], parent_link[w] = v, e
-                q.append(w)
+    if not links:
+        return in_tree, parent, parent_link
+    ab = np.array([(a, b) for a, b, _ in links], dtype=int)
+    graph = coo_matrix((np.ones(len(ab)), (ab[:, 0], ab[:, 1])), shape=(n, n)).tocsr()
+    _, pred = breadth_first_order(graph, root, directed=False, return_predecessors=True)
+    link_of: dict[tuple[int, int], int] = {}
+    for a, b, e in links:
+        link_of.setdefault((min(a, b), max(a, b)), e)
+    reached = np.flatnonzero(pred >= 0)
+    parent[reached] = pred[reached]
+    parent_link[reached] = [link_of[(min(v, p), max(v, p))] for v, p in zip(reached.tolist(), pred[reached].tolist(),
+                                                                              strict=True)]
+    in_tree[parent_link[reached]] = True
     return in_tree, parent, parent_link
 
 
@@ -289,7 +307,7 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
             B = csr_matrix((soft_v, (soft_r, soft_c)), shape=(len(soft_t), m))
             W = diags(np.array(soft_w))
             H = (identity(m) + B.T @ W @ B).tocsc()
-            K = bmat([[H, Ak.T], [Ak, -1e-12 * identity(len(keep))]]).tocsc()
+            K = bmat([[H, Ak.T], [Ak, -KKT_REGULARISER_FIELD * identity(len(keep))]]).tocsc()
             rhs = np.concatenate([B.T @ (W @ np.array(soft_t)), bvec[keep]])
             x = splu(K).solve(rhs)[:m]
         if not np.isfinite(x).all():  # a singular system (a surface the checks let through): say so, never NaN

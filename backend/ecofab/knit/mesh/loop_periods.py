@@ -15,6 +15,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 
 from .cross_field import _vertex_fans
 from .rules import Singularity
@@ -136,22 +138,17 @@ def _ring(surface: Surface, fans: list[list[tuple[int, int]]], inside: list[int]
     if not len(seed):
         return None
     ef = surface.edge_faces
-    keep = np.zeros(len(F), dtype=bool)
-    stack = [int(seed[0])]
-    keep[seed[0]] = True
-    while stack:
-        f = stack.pop()
-        for e in surface.face_edges[f]:
-            for g in ef[e]:
-                if g >= 0 and region[g] and not keep[g]:
-                    keep[g] = True
-                    stack.append(int(g))
+    inner = ef[(ef >= 0).all(axis=1)]
+    inner = inner[region[inner].all(axis=1)]  # edges between two faces of the region
+    _, piece = connected_components(coo_matrix((np.ones(len(inner)), (inner[:, 0], inner[:, 1])),
+                                               shape=(len(F), len(F))), directed=False)
+    keep = region & (piece == piece[seed[0]])
     verts = np.unique(F[keep])
     if surface.is_boundary_vertex[verts].any() or avoid & set(verts.tolist()):
         return None
     # rim halfedges: edges with the region on one side only, oriented with the region on their left
     nxt, face_of = {}, {}
-    for f in np.flatnonzero(keep):  # type: ignore[assignment]
+    for f in np.flatnonzero(keep):
         for i in range(3):
             e = surface.face_edges[f, i]
             a, b = ef[e]
