@@ -147,8 +147,9 @@ def patterns(vm_matrix: bool = False) -> None:
     and gauge (issue 31), checked both ways; then the full matrix fixture × shaping × texture × gauge."""
     import statistics
 
-    from ecofab.knit.layout.labelling import ORIENTATIONS, check_labelling, complete_labelling, parse_labelling
+    from ecofab.knit.layout.labelling import ORIENTATIONS, check_labelling, complete_labelling
     from ecofab.knit.pattern.textures import TEXTURES
+    from ecofab.knit.pipeline import labelling_of
 
     def median(f) -> float:  # noqa: ANN001
         times = []
@@ -164,12 +165,12 @@ def patterns(vm_matrix: bool = False) -> None:
     print(f"{'fixture':<10} {'patches':>7} {'check':>6} {'complete':>8} {'edit':>6} {'seams':>5}  shaping (completed)")
     completed, notes = {}, {}
     for name, layout in layouts.items():
-        empty = parse_labelling({}, layout)
+        empty = labelling_of({}, layout)
         check = median(lambda layout=layout, empty=empty: check_labelling(layout, empty))
         done = complete_labelling(layout, empty)
         complete = median(lambda layout=layout, empty=empty: complete_labelling(layout, empty))
         first = done.labelling.patches[0].orientation
-        edited = parse_labelling({"patches": [{"patch": 0, "orientation": ORIENTATIONS[(first + 1) % 4]}]}, layout)
+        edited = labelling_of({"patches": [{"patch": 0, "orientation": ORIENTATIONS[(first + 1) % 4]}]}, layout)
         edit = median(lambda layout=layout, edited=edited: complete_labelling(layout, edited))
         completed[name], notes[name] = done, done.shaping_notes
         print(f"{name:<10} {len(layout.grids):>7} {check:>6.3f} {complete:>8.3f} {edit:>6.3f} {len(done.seams):>5}  "
@@ -210,7 +211,7 @@ def patterns(vm_matrix: bool = False) -> None:
                 doc = {"patches": [{"patch": g.id, "shaping": shaping, "texture": texture,
                                     **({"lean": lean} if lean else {})} for g in layout.grids]}
                 try:
-                    done = complete_labelling(layout, parse_labelling(doc, layout))
+                    done = complete_labelling(layout, labelling_of(doc, layout))
                 except Exception as exc:  # noqa: BLE001 — a labelling the solver gives up on is a failure, said
                     failures += [f"{name}, {label}, {texture}, {g}: labelling: {type(exc).__name__}: {exc}"
                                  for g in GAUGES]

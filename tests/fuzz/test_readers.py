@@ -165,10 +165,11 @@ _json_values = st.recursive(st.none() | st.booleans() | st.floats(allow_nan=True
         {"rule": st.sampled_from(["C1", "C2", "C3", "E1", "E2", "E3", "E4", "E5", "E6", "X9"]) | _json_values,
          "at": st.lists(st.floats(allow_nan=True), max_size=4) | _json_values}), max_size=4)})))
 def test_rules_documents(doc):
-    from ecofab.knit.mesh.rules import RuleError, parse_rules
+    from ecofab.knit.mesh.rules import RuleError
+    from ecofab.knit.pipeline import placements_of
 
     try:
-        parse_rules(doc if isinstance(doc, dict) else {"rules": doc})
+        placements_of(doc if isinstance(doc, dict) else {"rules": doc})
     except RuleError:
         pass
 
@@ -177,11 +178,12 @@ def test_rules_documents(doc):
 @given(st.dictionaries(st.sampled_from(["patches", "seams", "equal_counts", "textures", "other"]), _json_values,
                        max_size=5))
 def test_labels_documents(doc):
-    from ecofab.knit.layout.labelling import LabelError, parse_labelling
+    from ecofab.knit.layout.labelling import LabelError
+    from ecofab.knit.pipeline import labelling_of
 
     layout = _tiny_layout()
     try:
-        parse_labelling(doc, layout)
+        labelling_of(doc, layout)
     except LabelError:
         pass
 
@@ -219,7 +221,7 @@ def test_fabhal_programs(data):
 
 def test_a_json_rules_file_round_trips_through_the_fuzzed_reader():
     # the strategy reaches the real reader: a valid document parses
-    from ecofab.knit.mesh.rules import parse_rules
+    from ecofab.knit.pipeline import placements_of
 
-    placements, grid = parse_rules(json.loads('{"grid_cm": 2, "rules": [{"rule": "C3", "at": [0, 0, 10]}]}'))
+    placements, grid = placements_of(json.loads('{"grid_cm": 2, "rules": [{"rule": "C3", "at": [0, 0, 10]}]}'))
     assert len(placements) == 1 and grid == 2

@@ -10,6 +10,7 @@ from ecofab.knit.mesh.cross_field import field_index, trivial_connection_field
 from ecofab.knit.mesh.fixtures import fixture
 from ecofab.knit.mesh.seams import parse_strokes
 from ecofab.knit.mesh.surface import surface_from_arrays
+from ecofab.knit.schemas import read_annotations
 from ecofab.knit.services import build_grid_map
 
 
@@ -40,7 +41,7 @@ def _off_rows(surface, field, below_cm=2.0):
 
 def test_a_soft_stroke_bends_the_field_where_it_is_drawn_and_nowhere_else():
     surface = _tube()
-    soft, hard = parse_strokes(surface, {"strokes": [{"points": _slant()}]})
+    soft, hard = parse_strokes(surface, read_annotations({"strokes": [{"points": _slant()}]}))
     assert len(soft) == 1 and hard == []
     faces, wanted = soft[0]
     plain = trivial_connection_field(surface, [])
@@ -53,7 +54,7 @@ def test_a_soft_stroke_bends_the_field_where_it_is_drawn_and_nowhere_else():
 
 def test_a_hard_stroke_is_followed_exactly_and_warns_about_spirals():
     surface = _tube()
-    _, hard = parse_strokes(surface, {"strokes": [{"points": _slant(), "hard": True}]})
+    _, hard = parse_strokes(surface, read_annotations({"strokes": [{"points": _slant(), "hard": True}]}))
     faces, wanted = hard[0]
     field = trivial_connection_field(surface, [], hard_strokes=hard)
     assert np.median(_off(field, faces, wanted)) < 1.0 and field_index(surface, field) == {}
@@ -107,23 +108,31 @@ def test_a_symmetry_plane_mirrors_the_rules(client):
     slanted = {**top_only, "symmetry": {"point": [0, 0, 3], "normal": [0, 0, 1]}}
     r = client.post(f"/api/knit/meshes/{mesh['id']}/rules/check", json=slanted)
     assert r.status_code == 422 and "not symmetric" in r.get_json()["detail"]
+    # a plane of the wrong shape is refused by the schema, field by field (the normal missing, the point short)
     bad = client.post(f"/api/knit/meshes/{mesh['id']}/rules/check", json={**top_only, "symmetry": {"point": [0]}})
-    assert bad.status_code == 422 and "non-zero normal" in bad.get_json()["detail"]
+    errors = bad.get_json()["errors"]["symmetry"]
+    assert bad.status_code == 422
+    assert "non-zero normal" in errors["normal"][0] and "non-zero normal" in errors["point"][0]
+    # and a zero normal by the core, in the detail
+    flat = client.post(f"/api/knit/meshes/{mesh['id']}/rules/check",
+                       json={**top_only, "symmetry": {"point": [0, 0, 0], "normal": [0, 0, 0]}})
+    assert flat.status_code == 422 and "non-zero normal" in flat.get_json()["detail"]
 
 
 def test_a_rule_can_be_laid_along_an_axis():
     import pytest
 
-    from ecofab.knit.mesh.rules import RuleError, parse_rules, place_singularities
+    from ecofab.knit.mesh.rules import RuleError, place_singularities
+    from ecofab.knit.pipeline import placements_of
 
     V, F, _ = fixture("pants")
     surface = surface_from_arrays(V, F, "pants")
     for axis, along in (([0, 1, 0], 1), ([1, 0, 0], 0)):
-        placements, _ = parse_rules({"rules": [{"rule": "E2", "at": [0, 0, -10], "spread_cm": 2, "axis": axis}]})
+        placements, _ = placements_of({"rules": [{"rule": "E2", "at": [0, 0, -10], "spread_cm": 2, "axis": axis}]})
         a, b = (surface.V[s.vertex] for s in place_singularities(surface, placements))
         assert abs(a[along] - b[along]) > 3 and abs(a[1 - along] - b[1 - along]) < 1  # the pair lies along it
-    with pytest.raises(RuleError, match="rule 1 .*axis"):
-        parse_rules({"rules": [{"rule": "E2", "at": [0, 0, -10], "axis": [0, 0]}]})
-    placements, _ = parse_rules({"rules": [{"rule": "E2", "at": [0, 0, -10], "axis": [0, 0, 1]}]})
+    with pytest.raises(RuleError, match=r"rules\[0\]\.axis"):
+        placements_of({"rules": [{"rule": "E2", "at": [0, 0, -10], "axis": [0, 0]}]})
+    placements, _ = placements_of({"rules": [{"rule": "E2", "at": [0, 0, -10], "axis": [0, 0, 1]}]})
     with pytest.raises(RuleError, match="perpendicular to the surface"):
         place_singularities(surface, placements)

@@ -12,11 +12,12 @@ import re
 
 import pytest
 
-from ecofab.knit.layout.labelling import complete_labelling, parse_labelling
+from ecofab.knit.layout.labelling import complete_labelling
 from ecofab.knit.pattern.charts import chart_figure, chart_of, chart_svg, chart_windows
 from ecofab.knit.pattern.hand_pattern import hand_pattern
 from ecofab.knit.pattern.pattern_pdf import CHART_CELL_PT, FRAME_HEIGHT, FRAME_WIDTH, chart_window_figures
 from ecofab.knit.pattern.stitches import Gauge, knit_pattern
+from ecofab.knit.pipeline import labelling_of
 from tests.knit.test_machine_programs import _layout
 
 MM = 72 / 25.4
@@ -24,7 +25,7 @@ MM = 72 / 25.4
 
 def _kp(key: str, labels: dict | None = None, gauge: Gauge = Gauge(22, 30)):  # noqa: ANN202
     lay = _layout(key)
-    done = complete_labelling(lay, parse_labelling(labels or {}, lay))
+    done = complete_labelling(lay, labelling_of(labels or {}, lay))
     assert done.sat
     return knit_pattern(lay, done, gauge)
 

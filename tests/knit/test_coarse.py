@@ -2,6 +2,8 @@
 
 from ecofab.knit.layout.coarse_layout import coarse_layout
 from ecofab.knit.layout.templates import template_layout
+from ecofab.knit.pipeline import _coarse_document
+from ecofab.knit.schemas import read_annotations
 from tests.knit.test_quads import quads
 from tests.knit.test_templates import hats
 
@@ -13,7 +15,8 @@ def test_the_hat_is_a_flat_patch_and_four_sides():
     centre = [p for p in cm.patches if all(s["kind"] == "separatrix" for s in p.sides)]
     assert len(centre) == 1 and len(centre[0].sides) == 4  # the flat patch: four sides between its corners
     assert len(cm.patch_graph()) >= 8  # the centre meets all four, the four meet round the crown
-    assert set(cm.to_dict()) >= {"patches", "separatrices", "patch_graph", "euler_characteristic"}
+    # as a stored layout keeps it and the grid result serves it
+    assert set(_coarse_document(cm)) >= {"patches", "separatrices", "patch_graph", "euler_characteristic"}
 
 
 def test_the_tube_is_one_patch_between_two_rims_of_16_stitches():
@@ -30,7 +33,7 @@ def test_template_variations_share_the_patch_graph_and_side_counts():
     import numpy as np
 
     shapes, rules, grid = hats([0.85, 1.2])
-    layout = template_layout(shapes, rules, grid)
+    layout = template_layout(shapes, read_annotations(rules), grid)
     # the layout on each variation's own geometry
     per_size = [coarse_layout(dataclasses.replace(layout.quads, vertices=pos)) for pos in layout.positions]
     small, large = per_size

@@ -12,11 +12,12 @@ from ecofab.knit.mesh.rules import (
     Singularity,
     check_composition,
     fine_fan_vertices,
-    parse_rules,
     place_singularities,
 )
 from ecofab.knit.mesh.seams import apply_seams
 from ecofab.knit.mesh.surface import MeshError, load_surface, split_faces_around, surface_from_arrays
+from ecofab.knit.pipeline import placements_of
+from ecofab.knit.schemas import read_annotations
 
 # χ, genus, boundaries once the fixture's seams are cut (the torus's seam round its tube makes it a tube)
 TOPOLOGY = {"tube": (0, 0, 2), "hat": (1, 0, 1), "capsule": (2, 0, 0), "pants": (-1, 0, 3), "torus": (0, 0, 2),
@@ -25,8 +26,8 @@ TOPOLOGY = {"tube": (0, 0, 2), "hat": (1, 0, 1), "capsule": (2, 0, 0), "pants": 
 
 def build(name):
     V, F, rules = fixture(name)
-    surface = apply_seams(surface_from_arrays(V, F, name), rules)
-    placements, _ = parse_rules(rules)
+    surface = apply_seams(surface_from_arrays(V, F, name), read_annotations(rules))
+    placements, _ = placements_of(rules)
     return surface, placements
 
 
@@ -72,14 +73,15 @@ def test_a_wrong_index_sum_says_which_rules_to_add():
 
 def test_rules_off_the_surface_or_too_close_are_refused():
     surface, placements = build("hat")
-    far = parse_rules({"rules": [{"rule": "C3", "at": [0, 0, 30]}]})[0]
+    far = placements_of({"rules": [{"rule": "C3", "at": [0, 0, 30]}]})[0]
     with pytest.raises(RuleError, match="from the surface"):
         place_singularities(surface, far)
-    twice = parse_rules({"rules": [{"rule": "E1", "at": [0, 0, 10]}, {"rule": "E1", "at": [0, 0, 10]}]})[0]
+    twice = placements_of({"rules": [{"rule": "E1", "at": [0, 0, 10]}, {"rule": "E1", "at": [0, 0, 10]}]})[0]
     with pytest.raises(RuleError, match="too close to rule 1"):
         place_singularities(surface, twice)
-    with pytest.raises(RuleError, match="rule 1"):
-        parse_rules({"rules": [{"rule": "C9", "at": [0, 0, 0]}]})
+    with pytest.raises(RuleError, match=r"rules\[0\]\.rule: Must be one of: C1") as unknown:
+        placements_of({"rules": [{"rule": "C9", "at": [0, 0, 0]}]})
+    assert unknown.value.rule == 0
 
 
 def test_a_non_manifold_mesh_is_refused_naming_the_edge():
@@ -116,13 +118,14 @@ def test_the_uncut_torus_field_uses_its_handle_generators():
 
 def test_a_soft_stroke_turns_the_field_and_keeps_the_singularities():
     from ecofab.knit.mesh.seams import parse_strokes
+    from ecofab.knit.schemas import read_annotations
 
     surface, placements = build("capsule")
     singular = place_singularities(surface, placements)
     # a stroke slanting 30° round the capsule's middle
     t = np.linspace(0, 1.0, 12)
     pts = np.stack([5 * np.cos(t), 5 * np.sin(t), 5 * t * np.tan(np.radians(30))], axis=1).tolist()
-    strokes, _ = parse_strokes(surface, {"strokes": [{"points": pts, "direction": "course"}]})
+    strokes, _ = parse_strokes(surface, read_annotations({"strokes": [{"points": pts, "direction": "course"}]}))
     field = trivial_connection_field(surface, singular, strokes)
     assert field_index(surface, field) == {s.vertex: s.index for s in singular}
     faces, wanted = strokes[0]

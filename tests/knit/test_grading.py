@@ -12,10 +12,11 @@ import numpy as np
 import pytest
 
 from ecofab.cli import main as cli
-from ecofab.knit.layout.labelling import complete_labelling, parse_labelling
+from ecofab.knit.layout.labelling import complete_labelling
 from ecofab.knit.mesh.fixtures import fixture
 from ecofab.knit.pattern.grading import GradingError, graded_patterns, scaled_layout
 from ecofab.knit.pattern.stitches import Gauge
+from ecofab.knit.pipeline import labelling_of
 from tests.knit.test_api_cli import job_result
 
 from .test_machine_programs import _layout
@@ -36,7 +37,7 @@ def test_a_scaled_layout_is_the_same_quads_with_every_length_scaled():
 
 def test_each_size_s_largest_round_is_its_measurement_and_the_parts_are_the_same():
     lay = _layout("hat")
-    done = complete_labelling(lay, parse_labelling({}, lay))
+    done = complete_labelling(lay, labelling_of({}, lay))
     sizes = [26.0, 31.0, 36.0]
     kps = graded_patterns(lay, done, G, sizes)
     for cm, kp in zip(sizes, kps, strict=True):
@@ -57,7 +58,7 @@ def test_each_size_s_largest_round_is_its_measurement_and_the_parts_are_the_same
 ])
 def test_sizes_out_of_bounds_are_refused_in_words(sizes, why):
     lay = _layout("hat")
-    done = complete_labelling(lay, parse_labelling({}, lay))
+    done = complete_labelling(lay, labelling_of({}, lay))
     with pytest.raises(GradingError, match=why):
         graded_patterns(lay, done, G, sizes)
 

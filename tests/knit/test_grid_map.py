@@ -6,15 +6,17 @@ import pytest
 from ecofab.knit.mesh.cross_field import trivial_connection_field
 from ecofab.knit.mesh.fixtures import _cut_sphere, fixture
 from ecofab.knit.mesh.grid_map import _ROT, integer_grid_map
-from ecofab.knit.mesh.rules import fine_fan_vertices, parse_rules, place_singularities
+from ecofab.knit.mesh.rules import fine_fan_vertices, place_singularities
 from ecofab.knit.mesh.seams import apply_seams
 from ecofab.knit.mesh.surface import split_faces_around, surface_from_arrays
+from ecofab.knit.pipeline import placements_of
+from ecofab.knit.schemas import read_annotations
 
 
 def grid(name, grid_cm=None):
     V, F, rules = fixture(name)
-    surface = apply_seams(surface_from_arrays(V, F, name), rules)
-    placements, g = parse_rules(rules)
+    surface = apply_seams(surface_from_arrays(V, F, name), read_annotations(rules))
+    placements, g = placements_of(rules)
     singular = place_singularities(surface, placements)
     surface = split_faces_around(surface, fine_fan_vertices(singular))
     field = trivial_connection_field(surface, singular)
@@ -50,7 +52,7 @@ def test_fold_overs_are_located_for_the_user():
     # stitches; the map folds there and says where
     V, F = _cut_sphere(10.0, 4, np.array([[0, 0, 1.0], [0.6, 0, -0.8], [-0.6, 0, -0.8]]), 0.85)
     surface = surface_from_arrays(V, F, "narrow pants")
-    placements, _ = parse_rules({"rules": [{"rule": "E1", "at": [0, 0, -10]}]})
+    placements, _ = placements_of({"rules": [{"rule": "E1", "at": [0, 0, -10]}]})
     singular = place_singularities(surface, placements)
     surface = split_faces_around(surface, [s.vertex for s in singular])
     gm = integer_grid_map(surface, trivial_connection_field(surface, singular), singular, 2.0)
@@ -71,7 +73,7 @@ def test_the_pants_field_keeps_one_angle_to_every_opening():
 
     V, F, rules = fixture("pants")
     surface = surface_from_arrays(V, F, "pants")
-    singular = place_singularities(surface, parse_rules(rules)[0])
+    singular = place_singularities(surface, placements_of(rules)[0])
     surface = split_faces_around(surface, [s.vertex for s in singular])
     field = trivial_connection_field(surface, singular)
     assert np.abs(np.degrees(_loop_offsets(surface, field.theta, field.e1, field.e2))).max() < 1.0

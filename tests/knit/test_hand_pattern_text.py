@@ -16,12 +16,13 @@ import re
 
 import pytest
 
-from ecofab.knit.layout.labelling import complete_labelling, parse_labelling
+from ecofab.knit.layout.labelling import complete_labelling
 from ecofab.knit.layout.patch_grid import patch_layout
 from ecofab.knit.mesh.surface import load_surface, surface_from_arrays
 from ecofab.knit.pattern.grading import graded_patterns, size_name
 from ecofab.knit.pattern.hand_pattern import hand_pattern, hand_pattern_sizes, seam_letters
 from ecofab.knit.pattern.stitches import Gauge, knit_pattern
+from ecofab.knit.pipeline import labelling_of
 from ecofab.knit.services import build_grid_map
 
 from .test_hand_pattern_reader import Reader, ReadError, select_size
@@ -68,7 +69,7 @@ CASES = {
 def _kp(case: str, gauge: Gauge = G):  # noqa: ANN202
     name, labels = CASES[case]
     lay = _lay(name)
-    done = complete_labelling(lay, parse_labelling(labels, lay))
+    done = complete_labelling(lay, labelling_of(labels, lay))
     assert done.sat, done.explanation
     return knit_pattern(lay, done, gauge)
 
@@ -141,7 +142,7 @@ def test_the_cases_cover_flat_and_round_parts():
 def test_a_pattern_graded_in_three_sizes_reads_back_for_each_size(case):
     name, labels = CASES[case]
     lay = _lay(name)
-    done = complete_labelling(lay, parse_labelling(labels, lay))
+    done = complete_labelling(lay, labelling_of(labels, lay))
     base = knit_pattern(lay, done, G)
     own = max(r.count for run in base.runs for r in run.full_rows) / G.stitches_per_cm
     sizes = [round(own * k) for k in (0.85, 1.0, 1.15)]

@@ -13,13 +13,14 @@ from ecofab.knit.layout.labelling import (
     LabelError,
     check_labelling,
     complete_labelling,
-    parse_labelling,
     side_role,
 )
 from ecofab.knit.layout.patch_grid import ORIENTATIONS, patch_layout
 from ecofab.knit.mesh.fixtures import FIXTURES, fixture
 from ecofab.knit.mesh.surface import surface_from_arrays
+from ecofab.knit.pipeline import labelling_of
 from ecofab.knit.services import build_grid_map
+from ecofab.knit.views import LabelResultView
 
 
 def _layout(name):
@@ -84,15 +85,21 @@ def _knittable(layout, orientation, seamed):
     return not nx.negative_edge_cycle(g)
 
 
+def said_orientation(result):
+    """The first patch's orientation as the answer says it (S, E, N or W), as its index."""
+    return ORIENTATIONS.index(LabelResultView.of(result).to_dict()["labels"]["patches"][0]["orientation"])
+
+
 def _complete(result):
-    orientation = {p["patch"]: ORIENTATIONS.index(p["orientation"]) for p in result.to_dict()["labels"]["patches"]}
+    said = LabelResultView.of(result).to_dict()["labels"]["patches"]
+    orientation = {p["patch"]: ORIENTATIONS.index(p["orientation"]) for p in said}
     return orientation, set(result.seams)
 
 
 @pytest.mark.parametrize("name", sorted(FIXTURES))
 def test_completing_an_empty_labelling_gives_a_knittable_design(layouts, name):
     layout = layouts[name]
-    result = complete_labelling(layout, parse_labelling({}, layout))
+    result = complete_labelling(layout, labelling_of({}, layout))
     assert result.sat
     orientation, seamed = _complete(result)
     assert _knittable(layout, orientation, seamed)
@@ -112,7 +119,7 @@ def test_the_completion_has_the_fewest_seams(layouts):
             if _knittable(layout, dict(enumerate(orient)), seamed):
                 cost = sum(len(s.edges) for s in pairs if s.id in seamed)
                 best = cost if best is None else min(best, cost)
-    result = complete_labelling(layout, parse_labelling({}, layout))
+    result = complete_labelling(layout, labelling_of({}, layout))
     assert sum(len(layout.sides[s].edges) for s in result.seams) == best
 
 
@@ -128,7 +135,7 @@ def test_the_hat_completion_needs_no_more_seam_than_any_orientation_forces(layou
         forced.append(cost)
         if _knittable(layout, o, bad):
             feasible_costs.append(cost)
-    result = complete_labelling(layout, parse_labelling({}, layout))
+    result = complete_labelling(layout, labelling_of({}, layout))
     got = sum(len(layout.sides[s].edges) for s in result.seams)
     assert min(forced) <= got <= min(feasible_costs)
 
@@ -143,7 +150,7 @@ def test_validation_agrees_with_the_independent_checker_on_complete_labellings(l
         for seamed in (set(), {pairs[0].id, pairs[3].id}, {p.id for p in pairs}):
             doc = {"patches": [{"patch": p, "orientation": ORIENTATIONS[o]} for p, o in enumerate(orient)],
                    "seams": [{"side": p.id, "seam": p.id in seamed} for p in pairs]}
-            result = check_labelling(layout, parse_labelling(doc, layout))
+            result = check_labelling(layout, labelling_of(doc, layout))
             assert result.sat == _knittable(layout, dict(enumerate(orient)), seamed), (orient, seamed)
             checked += 1
     assert checked > 60
@@ -175,14 +182,14 @@ def test_a_cycle_of_patches_each_continuing_the_next_is_unsat_and_the_core_names
     doc = {"patches": [{"patch": p, "orientation": ORIENTATIONS[v]} for p, v in o.items()],
            "seams": [{"side": s, "seam": False} for s in sorted(cycle_sides)]
                     + [{"side": s, "seam": True} for s in sorted(everything - cycle_sides)]}
-    result = check_labelling(layout, parse_labelling(doc, layout))
+    result = check_labelling(layout, labelling_of(doc, layout))
     assert not result.sat
     assert set(cycle) <= set(result.patches_named)
     said = " ".join(result.explanation)
     assert "meet along side" in said and "forbade a seam" in said
     # freeing those seams again makes it knittable, and the completion cuts the cycle with a seam
     freed = {**doc, "seams": [{"side": s, "seam": True} for s in sorted(everything - cycle_sides)]}
-    completed = complete_labelling(layout, parse_labelling(freed, layout))
+    completed = complete_labelling(layout, labelling_of(freed, layout))
     assert completed.sat and set(completed.seams) & cycle_sides
 
 
@@ -190,16 +197,16 @@ def test_a_tube_is_worked_in_rounds_and_a_row_along_it_is_refused(layouts):
     layout = layouts["tube"]
     g = layout.grids[0]
     along = next(o for o in range(4) if g.wraps_along_wale(o))
-    result = check_labelling(layout, parse_labelling({"patches": [{"patch": 0, "orientation": ORIENTATIONS[along]}]},
+    result = check_labelling(layout, labelling_of({"patches": [{"patch": 0, "orientation": ORIENTATIONS[along]}]},
                                                      layout))
     assert not result.sat and "is a tube" in " ".join(result.explanation)
-    done = complete_labelling(layout, parse_labelling({}, layout))
-    assert done.sat and g.courses_closed(ORIENTATIONS.index(done.to_dict()["labels"]["patches"][0]["orientation"]))
+    done = complete_labelling(layout, labelling_of({}, layout))
+    assert done.sat and g.courses_closed(said_orientation(done))
 
 
 def test_short_rows_spread_to_patches_worked_side_by_side(layouts):
     layout = layouts["capsule"]
-    done = complete_labelling(layout, parse_labelling({}, layout))
+    done = complete_labelling(layout, labelling_of({}, layout))
     orientation, seamed = _complete(done)
     # a pair worked side by side (both row-end sides, not seamed)
     a, b = next((a, b) for a, b in layout.interior_pairs() if a.id not in seamed
@@ -207,7 +214,7 @@ def test_short_rows_spread_to_patches_worked_side_by_side(layouts):
     doc = {"patches": [{"patch": a.patch, "orientation": ORIENTATIONS[orientation[a.patch]], "shaping": "short-rows"},
                        {"patch": b.patch, "orientation": ORIENTATIONS[orientation[b.patch]], "shaping": "none"}],
            "seams": [{"side": a.id, "seam": False}]}
-    result = check_labelling(layout, parse_labelling(doc, layout))
+    result = check_labelling(layout, labelling_of(doc, layout))
     assert not result.sat and any("short rows in one need short rows" in e for e in result.explanation)
 
 
@@ -219,7 +226,7 @@ def test_labels_that_do_not_fit_the_layout_are_refused_with_where(layouts):
                        ({"seams": [{"side": 3, "seam": True}]}, "seams[0]"),  # side 3 is on the brim
                        ({"textures": {"mine": ["kkx"]}}, "texture mine")]:
         with pytest.raises(LabelError, match=where.replace("[", r"\[").replace("]", r"\]")):
-            parse_labelling(doc, layout)
+            labelling_of(doc, layout)
 
 
 def test_checks_answered_side_by_side_by_threads_agree_with_one_at_a_time(layouts):
@@ -233,7 +240,7 @@ def test_checks_answered_side_by_side_by_threads_agree_with_one_at_a_time(layout
     docs.append({"seams": [{"side": s, "seam": False} for s in pairs]})  # no seam anywhere: not knittable
 
     def answer(doc):
-        labels = parse_labelling(doc, layout)
+        labels = labelling_of(doc, layout)
         checked, completed = check_labelling(layout, labels), complete_labelling(layout, labels)
         return checked.sat, completed.sat, completed.seams
 

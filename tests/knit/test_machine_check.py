@@ -13,13 +13,14 @@ import textwrap
 
 import pytest
 
-from ecofab.knit.layout.labelling import complete_labelling, parse_labelling
+from ecofab.knit.layout.labelling import complete_labelling
 from ecofab.knit.layout.patch_grid import patch_layout
 from ecofab.knit.mesh.fixtures import fixture
 from ecofab.knit.mesh.surface import surface_from_arrays
 from ecofab.knit.pattern.knitout import knitout_programs, validate_knitout
 from ecofab.knit.pattern.machine_check import MAX_FLOAT, MAX_LOOPS, MAX_RACK, check_program
 from ecofab.knit.pattern.stitches import Gauge, knit_pattern
+from ecofab.knit.pipeline import labelling_of
 from ecofab.knit.services import build_grid_map
 
 HEAD = ";!knitout-2\n;;Machine: SWG091N2\n;;Gauge: 15\n;;Carriers: 1 2 3 4 5 6 7 8 9 10\n;;Position: Center\n"
@@ -415,7 +416,7 @@ def generated():
         V, F, rules = fixture(name)
         grid = build_grid_map(surface_from_arrays(V, F, name), rules).to_dict()
         layout = patch_layout(grid["quad_mesh"], grid["coarse_mesh"])
-        done = complete_labelling(layout, parse_labelling({}, layout))
+        done = complete_labelling(layout, labelling_of({}, layout))
         out += knitout_programs(knit_pattern(layout, done, COARSE), validate=True)
     return out
 

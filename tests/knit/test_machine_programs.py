@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-from ecofab.knit.layout.labelling import ORIENTATIONS, complete_labelling, parse_labelling
+from ecofab.knit.layout.labelling import ORIENTATIONS, complete_labelling
 from ecofab.knit.layout.patch_grid import patch_layout
 from ecofab.knit.mesh.fixtures import fixture
 from ecofab.knit.mesh.surface import load_surface, surface_from_arrays
@@ -27,6 +27,7 @@ from ecofab.knit.pattern.knitout import MAX_FLOAT, MachineLimitError, knitout_pr
 from ecofab.knit.pattern.machine_check import check_program
 from ecofab.knit.pattern.stitches import Gauge, knit_pattern
 from ecofab.knit.pattern.textures import TEXTURES
+from ecofab.knit.pipeline import labelling_of
 from ecofab.knit.services import build_grid_map
 
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "meshes"
@@ -111,7 +112,7 @@ CASES = {
 def test_every_program_passes_the_virtual_machine_and_our_check(layouts, case, gauge):
     name, labels = CASES[case]
     layout = layouts[name]
-    done = complete_labelling(layout, parse_labelling(labels, layout))
+    done = complete_labelling(layout, labelling_of(labels, layout))
     assert done.sat, done.explanation
     _programs_pass(knit_pattern(layout, done, GAUGES[gauge]))
 
@@ -122,7 +123,7 @@ def test_a_flat_textured_hat_with_a_seam_is_one_program_the_machine_knits(layout
     # passes ran the same way: "Long float greater than 20 formed between f4 and f42")
     layout = layouts["hat-wide"]
     labels = {"patches": [{**FLAT_CROWN, "texture": "rib-2x2"}], "seams": [{"side": 1, "seam": True}]}
-    done = complete_labelling(layout, parse_labelling(labels, layout))
+    done = complete_labelling(layout, labelling_of(labels, layout))
     kp = knit_pattern(layout, done, GAUGES[gauge])
     flat = [r for r in kp.runs if not r.closed]
     assert flat and max(r.rows[0].count for r in flat) > 20 or gauge == "8x10"  # wider than the old limit
@@ -134,7 +135,7 @@ def test_a_flat_textured_hat_with_a_seam_is_one_program_the_machine_knits(layout
 def test_short_rows_at_a_real_gauge_turn_inside_the_round(layouts):
     # the elbow at 22x30: short rows were entered from the round's start ("Long float … between b57 and f28")
     layout = layouts["elbow"]
-    done = complete_labelling(layout, parse_labelling({"patches": [{"patch": 0, "shaping": "short-rows"}]}, layout))
+    done = complete_labelling(layout, labelling_of({"patches": [{"patch": 0, "shaping": "short-rows"}]}, layout))
     kp = knit_pattern(layout, done, GAUGES["22x30"])
     shorts = [r for r in kp.runs[0].rows if r.short is not None]
     assert len(shorts) >= 10
@@ -145,7 +146,7 @@ def test_short_rows_at_a_real_gauge_turn_inside_the_round(layouts):
 
 def test_the_legs_join_the_body_on_the_machine(layouts):
     layout = layouts["pants"]
-    done = complete_labelling(layout, parse_labelling({}, layout))
+    done = complete_labelling(layout, labelling_of({}, layout))
     kp = knit_pattern(layout, done, GAUGES["18x24"])
     body = [r for r in kp.runs if len([p for p in r.starts.values() if p]) == 2]
     assert body, "the pants' body continues both legs"
@@ -162,7 +163,7 @@ def test_a_run_too_wide_for_the_machine_is_refused_in_words():
     V, F, rules = _scaled("tube", 2.5)
     grid = build_grid_map(surface_from_arrays(V, F, "tube"), rules).to_dict()
     layout = patch_layout(grid["quad_mesh"], grid["coarse_mesh"])
-    done = complete_labelling(layout, parse_labelling({}, layout))
+    done = complete_labelling(layout, labelling_of({}, layout))
     with pytest.raises(MachineLimitError, match=r"part 1 needs 6\d\d needles .*the machine has 540"):
         knitout_programs(knit_pattern(layout, done, Gauge(80, 30)), validate=False)
     _programs_pass(knit_pattern(layout, done, Gauge(22, 30)), vm=False)  # at worsted gauge it fits: 173 sts
@@ -189,9 +190,9 @@ def test_random_labellings_completed_by_z3_knit_on_the_machine(layouts, seed):
     twins = [s.id for s in layout.sides if s.twin is not None and s.id < s.twin]
     if twins and rng.random() < 0.5:
         doc["seams"] = [{"side": rng.choice(twins), "seam": True}]
-    done = complete_labelling(layout, parse_labelling(doc, layout))
+    done = complete_labelling(layout, labelling_of(doc, layout))
     if not done.sat:  # a contradictory choice is said so, never knit: try the patches' textures alone
-        done = complete_labelling(layout, parse_labelling(
+        done = complete_labelling(layout, labelling_of(
             {"patches": [{"patch": it["patch"], "texture": it["texture"]} for it in patches]}, layout))
     assert done.sat
     gauge = GAUGES[rng.choice(list(GAUGES))]
@@ -213,7 +214,7 @@ def test_a_real_mesh_whose_round_shifts_on_the_needles_knits(tmp_path):
                                      {"rule": "C1", "at": [0.0, 3.01, -6.69], "spread_cm": 1, "axis": [1, 0, 0]}]}
     grid = build_grid_map(surface, rules).to_dict()
     layout = patch_layout(grid["quad_mesh"], grid["coarse_mesh"])
-    done = complete_labelling(layout, parse_labelling({}, layout))
+    done = complete_labelling(layout, labelling_of({}, layout))
     kp = knit_pattern(layout, done, GAUGES["22x30"])
     counts = [r.count for r in kp.runs[0].full_rows]
     assert max(counts) - min(counts) > 20  # the round grows and shrinks: loops move between rows
@@ -225,7 +226,7 @@ def test_a_patch_longer_at_both_ends_gets_short_rows_at_both(layouts):
     # the pants' body patches are longer along their wales at both ends (towards each leg's outside): the label
     # check says "at both ends", and the pattern shapes both, not only the longer block
     layout = layouts["pants"]
-    done = complete_labelling(layout, parse_labelling({}, layout))
+    done = complete_labelling(layout, labelling_of({}, layout))
     kp = knit_pattern(layout, done, GAUGES["22x30"])
     shaped = [p for p in range(len(layout.grids))
               if any(n.startswith(f"patch {p}:") and "short rows at both ends" in n for n in done.shaping_notes)]

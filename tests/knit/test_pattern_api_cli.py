@@ -87,6 +87,7 @@ def test_a_labelling_that_cannot_be_knit_is_explained_and_its_pattern_job_says_w
     for path in ("/api/knit/designs", "/api/knit/patterns"):
         bad = client.post(path, json={"layout_id": hat_layout, "labels": {"patches": [{"patch": 42}]}})
         assert bad.status_code == 422 and "patches[0]" in bad.get_json()["detail"], path
+        assert bad.get_json()["where"] == ["labels", "patches", 0, "patch"], path  # the entry, for a program
         assert bad.mimetype == "application/problem+json"
         assert client.post(path, json={"layout_id": "nope"}).status_code == 404
     gauge = client.post("/api/knit/patterns", json={"layout_id": hat_layout, "gauge": "lots"})
@@ -139,7 +140,7 @@ def test_labelling_checks_run_side_by_side_with_the_answers_they_give_alone(clie
     with client.application.app_context():
         layout = services.load_layout(runtime().uow(SYSTEM), hat_layout)
     sides = pattern_services.design_view(layout, {}, False).sides
-    seamless = {"seams": [{"side": s["id"], "seam": False} for s in sides if s["twin"] is not None]}  # unsat
+    seamless = {"seams": [{"side": s.id, "seam": False} for s in sides if s.twin is not None]}  # unsat
     asks = [({"patches": [{"patch": p, "orientation": o}]}, complete)
             for p in range(5) for o in ("N", "E", "S", "W") for complete in (True, False)]
     asks += [({**seamless, "patches": [{"patch": p, "shaping": "incdec"}]}, True) for p in range(5)]

@@ -12,16 +12,17 @@ import re
 import pytest
 from pypdf import PdfReader
 
-from ecofab.knit.layout.labelling import complete_labelling, parse_labelling
+from ecofab.knit.layout.labelling import complete_labelling
 from ecofab.knit.pattern.hand_pattern import hand_pattern
 from ecofab.knit.pattern.pattern_pdf import face_parts, pattern_pdf
 from ecofab.knit.pattern.stitches import Gauge, knit_pattern
+from ecofab.knit.pipeline import labelling_of
 from tests.knit.test_machine_programs import _layout
 
 
 def _kp(key: str, gauge: Gauge = Gauge(22, 30)):  # noqa: ANN202
     lay = _layout(key)
-    done = complete_labelling(lay, parse_labelling({}, lay))
+    done = complete_labelling(lay, labelling_of({}, lay))
     return knit_pattern(lay, done, gauge)
 
 

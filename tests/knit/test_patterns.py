@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from ecofab.knit.layout.labelling import complete_labelling, parse_labelling
+from ecofab.knit.layout.labelling import complete_labelling
 from ecofab.knit.layout.patch_grid import patch_layout
 from ecofab.knit.mesh.fixtures import fixture
 from ecofab.knit.mesh.surface import surface_from_arrays
@@ -16,6 +16,7 @@ from ecofab.knit.pattern.hand_pattern import fold, hand_pattern, parse_row
 from ecofab.knit.pattern.knitout import knitout_programs, validate_knitout
 from ecofab.knit.pattern.machine_check import check_program
 from ecofab.knit.pattern.stitches import Gauge, StitchError, _shape, knit_pattern, parse_gauge
+from ecofab.knit.pipeline import labelling_of
 from ecofab.knit.services import build_grid_map
 
 from .test_hand_pattern_text import _check_against_graph, _read
@@ -38,7 +39,7 @@ def patterns():
         V, F, rules = fixture(name)
         grid = build_grid_map(surface_from_arrays(V, F, name), rules).to_dict()
         layout = patch_layout(grid["quad_mesh"], grid["coarse_mesh"])
-        done = complete_labelling(layout, parse_labelling(labels, layout))
+        done = complete_labelling(layout, labelling_of(labels, layout))
         assert done.sat, name
         out[name] = knit_pattern(layout, done, COARSE)
     return out
@@ -115,7 +116,7 @@ def test_textures_reach_the_stitches_and_the_machine(patterns):
     V, F, rules = fixture("tube")
     grid = build_grid_map(surface_from_arrays(V, F, "tube"), rules).to_dict()
     layout = patch_layout(grid["quad_mesh"], grid["coarse_mesh"])
-    done = complete_labelling(layout, parse_labelling({"patches": [{"patch": 0, "texture": "rib-1x1"}]}, layout))
+    done = complete_labelling(layout, labelling_of({"patches": [{"patch": 0, "texture": "rib-1x1"}]}, layout))
     kp = knit_pattern(layout, done, COARSE)
     row = kp.runs[0].full_rows[3]
     assert [kp.kind[s] for s in row.stitches][:6] == list("kpkpkp")
@@ -164,7 +165,7 @@ def test_equal_count_sides_get_equal_stitch_counts():
     V, F, rules = fixture("hat")
     grid = build_grid_map(surface_from_arrays(V, F, "hat"), rules).to_dict()
     layout = patch_layout(grid["quad_mesh"], grid["coarse_mesh"])
-    plain = complete_labelling(layout, parse_labelling({}, layout))
+    plain = complete_labelling(layout, labelling_of({}, layout))
     orient = plain.orientations()
     brim = sorted((s for s in layout.sides if s.other is None and side_role(s.label, orient[s.patch]) == "bottom"),
                   key=lambda s: s.length_cm)
@@ -172,7 +173,7 @@ def test_equal_count_sides_get_equal_stitch_counts():
     assert long.length_cm > 1.2 * short.length_cm
 
     def first_counts(labels):
-        done = complete_labelling(layout, parse_labelling(labels, layout))
+        done = complete_labelling(layout, labelling_of(labels, layout))
         kp = knit_pattern(layout, done, parse_gauge("22x30"))
         return dict(kp.runs[0].rows[0].segments)
 

@@ -8,15 +8,17 @@ from ecofab.knit.mesh.cross_field import trivial_connection_field
 from ecofab.knit.mesh.fixtures import fixture
 from ecofab.knit.mesh.grid_map import integer_grid_map
 from ecofab.knit.mesh.quad_extraction import extract_quads
-from ecofab.knit.mesh.rules import fine_fan_vertices, parse_rules, place_singularities
+from ecofab.knit.mesh.rules import fine_fan_vertices, place_singularities
 from ecofab.knit.mesh.seams import apply_seams
 from ecofab.knit.mesh.surface import split_faces_around, surface_from_arrays
+from ecofab.knit.pipeline import placements_of
+from ecofab.knit.schemas import read_annotations
 
 
 def quads(name):
     V, F, rules = fixture(name)
-    surface = apply_seams(surface_from_arrays(V, F, name), rules)
-    placements, g = parse_rules(rules)
+    surface = apply_seams(surface_from_arrays(V, F, name), read_annotations(rules))
+    placements, g = placements_of(rules)
     singular = place_singularities(surface, placements)
     surface = split_faces_around(surface, fine_fan_vertices(singular))
     gm = integer_grid_map(surface, trivial_connection_field(surface, singular), singular, g)
@@ -163,7 +165,7 @@ def test_rows_round_each_rule_are_held_closed():
     m = trimesh.creation.capsule(height=10.0, radius=5.0, count=[48, 48])
     m.merge_vertices()
     surface = surface_from_arrays(np.asarray(m.vertices), np.asarray(m.faces), "capsule")
-    placements, _ = parse_rules({"rules": [{"rule": "C3", "at": [0, 0, 10], "spread_cm": 2.5},
+    placements, _ = placements_of({"rules": [{"rule": "C3", "at": [0, 0, 10], "spread_cm": 2.5},
                                            {"rule": "C3", "at": [0, 0, -10], "spread_cm": 2.5}]})
     singular = place_singularities(surface, placements)
     field = trivial_connection_field(surface, singular)
@@ -220,7 +222,7 @@ def test_a_belt_that_drifts_round_the_capsule_is_mended():
 
     V, F, rules = fixture("capsule")
     surface = surface_from_arrays(V, F, "capsule")
-    singular = place_singularities(surface, parse_rules(rules)[0])
+    singular = place_singularities(surface, placements_of(rules)[0])
     field = trivial_connection_field(surface, singular)
     _, _, spiral = helix_free_layout(surface, field, singular, 2.5, repair=False)
     assert len(spiral) == 1

@@ -8,10 +8,11 @@ from __future__ import annotations
 import math
 import re
 
-from ecofab.knit.layout.labelling import complete_labelling, parse_labelling
+from ecofab.knit.layout.labelling import complete_labelling
 from ecofab.knit.pattern.hand_pattern import hand_pattern, seam_letters
 from ecofab.knit.pattern.schematic import piece_outlines, schematic_svg, with_inches
 from ecofab.knit.pattern.stitches import Gauge, knit_pattern
+from ecofab.knit.pipeline import labelling_of
 from tests.knit.test_api_cli import job_result
 from tests.knit.test_machine_programs import _layout
 from tests.knit.test_pattern_api_cli import hat_layout  # noqa: F401 — the fixture
@@ -21,7 +22,7 @@ G = Gauge(22, 30)  # 2.2 sts and 3 rows per cm
 
 def _kp(key: str):  # noqa: ANN202
     lay = _layout(key)
-    done = complete_labelling(lay, parse_labelling({}, lay))
+    done = complete_labelling(lay, labelling_of({}, lay))
     return knit_pattern(lay, done, G)
 
 

@@ -14,13 +14,15 @@ import numpy as np
 import pytest
 
 from ecofab.knit import schemas
-from ecofab.knit.layout.labelling import SHAPINGS, check_labelling, complete_labelling, parse_labelling
+from ecofab.knit.layout.labelling import SHAPINGS, check_labelling, complete_labelling
 from ecofab.knit.layout.patch_grid import patch_layout
 from ecofab.knit.layout.shaping import MIN_SHORT_CM, ShapingNeed, shaping_need
 from ecofab.knit.mesh.fixtures import fixture
 from ecofab.knit.mesh.surface import surface_from_arrays
 from ecofab.knit.pattern.stitches import Gauge, _patch_row, knit_pattern
+from ecofab.knit.pipeline import labelling_of
 from ecofab.knit.services import build_grid_map
+from ecofab.knit.views import LabelResultView
 
 #: the elbow's dimensions (fixtures._elbow): tube radius, bend radius, and the mesh's sections round the tube
 TUBE_A, BEND_R, AROUND = 4.0, 12.0, 24
@@ -41,7 +43,7 @@ def built():
     out = {}
     for name in ("elbow", "tube", "hat", "pants"):
         layout = _layout(name)
-        done = complete_labelling(layout, parse_labelling({}, layout))
+        done = complete_labelling(layout, labelling_of({}, layout))
         assert done.sat, name
         out[name] = (layout, done)
     return out
@@ -110,8 +112,8 @@ def test_the_completion_says_what_the_short_rows_do_to_the_bend(built):
     # the count it states is the count generated at that gauge
     kp = knit_pattern(layout, done, Gauge(22, 30))
     assert int(m.group(3)) == sum(r.short is not None for run in kp.runs for r in run.rows)
-    assert done.to_dict()["shaping_notes"] == [note]
-    assert schemas.LabelResultView().validate(done.to_dict()) == {}
+    assert LabelResultView.of(done).to_dict()["shaping_notes"] == [note]
+    assert schemas.LabelResultView().validate(LabelResultView.of(done).to_dict()) == {}
 
 
 def test_the_straight_tube_gets_no_short_rows_and_one_count(built):
@@ -140,7 +142,7 @@ def test_the_hat_shrinks_its_rounds_with_increases_and_decreases_not_short_rows(
 def test_a_users_shaping_is_kept_and_the_loss_said(built):
     layout, _ = built["elbow"]
     for shaping in ("none", "incdec"):
-        done = complete_labelling(layout, parse_labelling({"patches": [{"patch": 0, "shaping": shaping}]}, layout))
+        done = complete_labelling(layout, labelling_of({"patches": [{"patch": 0, "shaping": shaping}]}, layout))
         assert done.sat and _shaping(done, 0) == shaping
         kp = knit_pattern(layout, done, COARSE)
         assert not any(r.short is not None for run in kp.runs for r in run.rows)
@@ -148,7 +150,7 @@ def test_a_users_shaping_is_kept_and_the_loss_said(built):
         assert "bend of about" in note and "is lost" in note and f"you set its shaping to {shaping}" in note
     # and the other way: short rows the user asks for where the geometry does not need them
     hat, _ = built["hat"]
-    done = complete_labelling(hat, parse_labelling({"patches": [{"patch": 0, "shaping": "short-rows"}]}, hat))
+    done = complete_labelling(hat, labelling_of({"patches": [{"patch": 0, "shaping": "short-rows"}]}, hat))
     assert done.sat and _shaping(done, 0) == "short-rows"
 
 
@@ -158,7 +160,7 @@ def test_where_the_labels_forbid_the_short_rows_the_note_says_why(built):
     # patch 1 set to no shaping, short rows in patch 0 need a seam between them (short rows are shared across a side)
     between = sorted(s.id for s in layout.sides if {s.patch, s.other} == {0, 1} and s.id < (s.twin or -1))
     assert between
-    done = complete_labelling(layout, parse_labelling({"patches": [{"patch": 1, "shaping": "none"}]}, layout))
+    done = complete_labelling(layout, labelling_of({"patches": [{"patch": 1, "shaping": "none"}]}, layout))
     assert _shaping(done, 0) == "incdec"  # its rows still shrink: the part of its shape that is left is kept
     note = done.shaping_notes[0]
     named = re.search(r"need a seam on sides? ([\d, ]+), and the completion keeps the fewest seams", note)
@@ -166,16 +168,16 @@ def test_where_the_labels_forbid_the_short_rows_the_note_says_why(built):
     assert {int(x) for x in named.group(1).split(",")} <= set(between)
     forbid = {"patches": [{"patch": 1, "shaping": "none"}],
               "seams": [{"side": s, "seam": False} for s in between]}
-    done = complete_labelling(layout, parse_labelling(forbid, layout))
+    done = complete_labelling(layout, labelling_of(forbid, layout))
     note = done.shaping_notes[0]
     assert "short rows there contradict" in note and "you set patch 1's shaping to none" in note, note
 
 
 def test_a_label_check_says_what_the_users_shaping_does(built):
     layout, _ = built["elbow"]
-    checked = check_labelling(layout, parse_labelling({"patches": [{"patch": 0, "shaping": "short-rows"}]}, layout))
+    checked = check_labelling(layout, labelling_of({"patches": [{"patch": 0, "shaping": "short-rows"}]}, layout))
     assert checked.sat and "becomes short rows on the outside" in checked.shaping_notes[0]
-    undecided = check_labelling(layout, parse_labelling({}, layout))
+    undecided = check_labelling(layout, labelling_of({}, layout))
     assert "short rows would keep its shape" in undecided.shaping_notes[0]
     assert "bend of about" in undecided.shaping_notes[0]
 

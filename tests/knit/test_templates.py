@@ -8,8 +8,10 @@ from ecofab.knit.mesh.cross_field import trivial_connection_field
 from ecofab.knit.mesh.fixtures import fixture
 from ecofab.knit.mesh.grid_map import integer_grid_map
 from ecofab.knit.mesh.quad_extraction import extract_quads
-from ecofab.knit.mesh.rules import parse_rules, place_singularities
+from ecofab.knit.mesh.rules import place_singularities
 from ecofab.knit.mesh.surface import surface_from_arrays
+from ecofab.knit.pipeline import placements_of
+from ecofab.knit.schemas import read_annotations
 
 
 def hats(scales):
@@ -20,7 +22,7 @@ def hats(scales):
 
 def test_three_head_sizes_get_the_same_quads_on_their_own_geometry():
     shapes, rules, grid = hats([0.85, 1.0, 1.2])
-    layout = template_layout(shapes, rules, grid)
+    layout = template_layout(shapes, read_annotations(rules), grid)
     qm = layout.quads
     assert qm.euler_characteristic == 1 and len(qm.irregular) == 4
     assert layout.grid.integer_error < 1e-6 and len(layout.positions) == 3
@@ -33,7 +35,7 @@ def test_three_head_sizes_get_the_same_quads_on_their_own_geometry():
 
 def test_meshed_one_by_one_the_sizes_would_not_share_their_stitch_counts():
     shapes, rules, grid = hats([0.85, 1.2])
-    placements, _ = parse_rules(rules)
+    placements, _ = placements_of(rules)
     counts = []
     for s in shapes:
         singular = place_singularities(s, placements)
@@ -46,7 +48,7 @@ def test_variations_must_be_one_template():
     shapes, rules, grid = hats([1.0])
     V, F, _ = fixture("tube")
     with pytest.raises(TemplateError, match="same triangles"):
-        template_layout([shapes[0], surface_from_arrays(V, F)], rules, grid)
+        template_layout([shapes[0], surface_from_arrays(V, F)], read_annotations(rules), grid)
 
 
 def test_a_template_carries_its_seams_features_and_strokes_to_every_size():
@@ -60,7 +62,7 @@ def test_a_template_carries_its_seams_features_and_strokes_to_every_size():
     stroke = np.stack([5 * np.cos(t), 5 * np.sin(t), 8 + 2 * t], axis=1).tolist()
     rules = {"grid_cm": 2.0, "rules": [], "features": [{"points": ring, "closed": True}],
              "strokes": [{"points": stroke}]}
-    layout = template_layout(shapes, rules, 2.0)
+    layout = template_layout(shapes, read_annotations(rules), 2.0)
     assert layout.quads.euler_characteristic == 0 and layout.helices == 0
     for k, pos in zip((0.8, 1.0, 1.25), layout.positions, strict=True):
         heights = np.unique(pos[:, 2].round(2))

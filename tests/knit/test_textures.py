@@ -17,7 +17,7 @@ import warnings
 
 import pytest
 
-from ecofab.knit.layout.labelling import LabelError, complete_labelling, parse_labelling
+from ecofab.knit.layout.labelling import LabelError, complete_labelling
 from ecofab.knit.layout.patch_grid import patch_layout
 from ecofab.knit.mesh.surface import surface_from_arrays
 from ecofab.knit.pattern.charts import CHART_COLOURS, chart_svg
@@ -26,6 +26,7 @@ from ecofab.knit.pattern.knitout import MachineLimitError, knitout_programs, val
 from ecofab.knit.pattern.machine_check import check_program
 from ecofab.knit.pattern.stitches import Gauge, knit_pattern
 from ecofab.knit.pattern.textures import TEXTURES, TextureError, crosses, parse_chart
+from ecofab.knit.pipeline import labelling_of
 from ecofab.knit.services import build_grid_map
 from tests.knit.test_hand_pattern_text import _read
 from tests.knit.test_machine_programs import FLAT_CROWN, _scaled
@@ -135,11 +136,11 @@ def test_a_cross_is_its_letters_whole_within_the_row():
 
 def test_a_user_chart_with_cables_is_a_label_and_a_broken_cross_is_refused(layouts):
     layout = layouts["tube"]
-    ok = parse_labelling({"patches": [{"patch": 0, "texture": "mine"}], "textures": {"mine": ["pFfp", "pkkp"]}},
+    ok = labelling_of({"patches": [{"patch": 0, "texture": "mine"}], "textures": {"mine": ["pFfp", "pkkp"]}},
                          layout)
     assert ok.textures["mine"] == ("pFfp", "pkkp")
     with pytest.raises(LabelError, match="cross"):
-        parse_labelling({"textures": {"mine": ["pFFp"]}}, layout)
+        labelling_of({"textures": {"mine": ["pFFp"]}}, layout)
 
 
 # --- stitches, machine and hand on a tube and a sheet ------------------------------------------------------------
@@ -156,7 +157,7 @@ def layouts():
 
 def _pattern(layouts, name: str, labels: dict, gauge: Gauge):  # noqa: ANN001, ANN202
     layout = layouts[name]
-    done = complete_labelling(layout, parse_labelling(labels, layout))
+    done = complete_labelling(layout, labelling_of(labels, layout))
     assert done.sat, done.explanation
     return knit_pattern(layout, done, gauge)
 

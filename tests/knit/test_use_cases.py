@@ -67,7 +67,7 @@ def test_a_layout_is_stored_as_a_file_and_read_back_as_the_same_layout():
     surface = services.mesh_surface(uow, params["mesh_id"])
     made = services.make_layout(surface, {"rules": params["rules"]}, 2.0)
     stored = services.store_layout(uow, params["mesh_id"], {"rules": params["rules"]}, made)
-    assert stored.summary["quads"] == 160 and stored.summary["patches"] == 1
+    assert stored.quads == 160 and stored.patches == 1
     # the row keeps the mesh, the summary and the blob's id; the arrays are in the .npz blob, not the row
     row = uow.tables["knit_layouts"][stored.layout_id].data
     assert row["mesh_id"] == params["mesh_id"] and "quad_mesh" not in row and "document" not in row

@@ -17,7 +17,6 @@ from ..errors import ValidationFailed
 from ..jobs import service as jobs
 from ..lazy import lazy_module
 from .schemas import (
-    ANNOTATION_KEYS,
     DesignBody,
     DesignResult,
     FixtureMeshBody,
@@ -36,6 +35,8 @@ from .schemas import (
     RulesCheck,
     TemplateBody,
     VocabularySchema,
+    annotations_of,
+    labels_of,
 )
 
 if TYPE_CHECKING:
@@ -124,13 +125,13 @@ def fixture_mesh(body):
 @_problems(404, 422)
 def check_rules(body, mesh_id: str):
     """Check a composition on a mesh: the indices against χ (what to add if they do not match), placement."""
-    return services.check_rules(services.mesh_surface(request_uow(), mesh_id), body).to_dict()
+    return services.check_rules(services.mesh_surface(request_uow(), mesh_id), annotations_of(body)).to_dict()
 
 
 def _checked(mesh_id: str, body: dict) -> None:
     """What can be refused at once is a 422 now, not a failed job: an unknown mesh (404), a composition whose
     indices cannot work on it."""
-    services.require_composition(request_uow(), mesh_id, {k: body.get(k) for k in ANNOTATION_KEYS})
+    services.require_composition(request_uow(), mesh_id, annotations_of(body))
 
 
 @bp.route("/meshes/<string:mesh_id>/field", methods=["POST"])
@@ -189,7 +190,7 @@ def template(body):
     ``knit.template`` job (its result is TemplateResult)."""
     if not body.get("grid_cm"):
         raise ValidationFailed("give the quad size grid_cm", errors={"grid_cm": ["missing"]})
-    services.check_template(request_uow(), body["mesh_ids"], {k: body.get(k) for k in ANNOTATION_KEYS})
+    services.check_template(request_uow(), body["mesh_ids"], annotations_of(body))
     return job_accepted(jobs.submit_job(runtime(), "knit", "template", body, owner=caller()))
 
 
@@ -204,7 +205,7 @@ def check_design(body):
     contradicting rules in words naming patches and sides; with ``complete`` (default) finished with the fewest
     seams. Z3 on the patch graph, within a work budget (well under a second for a layout of tens of patches; a
     422 saying it is too complex when the budget runs out)."""
-    return pattern_services.stored_design_view(request_uow(), body["layout_id"], body["labels"],
+    return pattern_services.stored_design_view(request_uow(), body["layout_id"], labels_of(body["labels"]),
                                                body["complete"]).to_dict()
 
 
@@ -217,7 +218,7 @@ def start_pattern(body):
     hand instructions, knitout per part run on the virtual knitting machine, yarn. Refused at once: no such layout
     (404), labels that do not fit it, a gauge that does not read (422); a labelling that is not knittable fails the
     job, with the explanation."""
-    pattern_services.check_pattern_request(request_uow(), body["layout_id"], body["labels"], body["gauge"])
+    pattern_services.check_pattern_request(request_uow(), body["layout_id"], labels_of(body["labels"]), body["gauge"])
     return job_accepted(jobs.submit_job(runtime(), "knit", "pattern", body, owner=caller()))
 
 

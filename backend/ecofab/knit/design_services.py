@@ -4,14 +4,14 @@ browser. One use case per function, each one unit of work."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 from ..errors import NotFound, ValidationFailed
 from ..store.database import iso_utc
 from ..store.models import utcnow
 from ..store.saved_documents import existing, summaries, versioned_save
 from ..store.unit_of_work import UnitOfWork
-from .views import KnitDesignSummaryView, KnitDesignView
+from .views import KnitDesignSummaryView, KnitDesignView, LabelsDocument, RulesDocument
 
 __all__ = ["create_design", "delete_design", "get_design", "list_designs", "save_design"]
 
@@ -37,8 +37,9 @@ def _view(rec: Any, data: dict[str, Any] | None = None, version: int | None = No
     d = rec.data if data is None else data
     return KnitDesignView(id=rec.id, version=rec.version if version is None else version,
                           name=rec.name if name is None else name, mesh_id=d.get("mesh_id"),
-                          annotations=dict(d.get("annotations") or {}), layout_id=d.get("layout_id"),
-                          labels=dict(d.get("labels") or {}), gauge=d["gauge"],
+                          annotations=cast(RulesDocument, dict(d.get("annotations") or {})),
+                          layout_id=d.get("layout_id"), labels=cast(LabelsDocument, dict(d.get("labels") or {})),
+                          gauge=d["gauge"],
                           metres_per_100g=float(d["metres_per_100g"]), created_at=iso_utc(rec.created_at),
                           updated_at=updated_at or iso_utc(rec.updated_at))
 

@@ -7,12 +7,27 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .defaults import DEFAULT_GAUGE, DEFAULT_METRES_PER_100G
 from .pipeline import Layout, labelled, layout_from_document, pattern, pattern_inputs, stitch_graph
 from .refusals import translated
-from .views import DesignView, PatternView
+from .views import (
+    DesignView,
+    HandView,
+    KnitoutView,
+    LabelResultView,
+    LayoutSideView,
+    MachineSeamView,
+    PatchSummaryView,
+    PatternView,
+    RunView,
+    SizeView,
+    YarnView,
+)
+
+if TYPE_CHECKING:
+    from .pipeline import LabelsInput
 
 __all__ = ["DEFAULT_GAUGE", "chart_of_job", "check_pattern_request", "design_view", "knitout_of_job",
            "layout_of_document", "pattern_job", "pattern_of_layout", "pattern_pdf_of_job", "pattern_view",
@@ -35,7 +50,7 @@ def _layout(lay: Layout | dict[str, Any]) -> Layout:
     return lay if isinstance(lay, Layout) else layout_of_document(lay)
 
 
-def design_view(lay: Layout | dict[str, Any], labels: dict[str, Any] | None, complete: bool = True) -> DesignView:
+def design_view(lay: Layout | dict[str, Any], labels: LabelsInput, complete: bool = True) -> DesignView:
     """Check a (partial) labelling of a layout (or of a layout document) — knittable, or why not, naming patches
     and sides — and, with ``complete``, finish it with the fewest seams (Z3 within its work budget: a 422 saying
     so when it runs out)."""
@@ -43,16 +58,16 @@ def design_view(lay: Layout | dict[str, Any], labels: dict[str, Any] | None, com
     with translated():
         result = labelled(lay, labels, complete)
         patches = lay.patches
-    return DesignView(result=result.to_dict(), sides=[s.to_dict() for s in patches.sides],
-                      patches=[{"id": g.id, "quads": len(g.quads), "tube": bool(g.periodic)} for g in patches.grids])
+    return DesignView(result=LabelResultView.of(result), sides=[LayoutSideView.of(s) for s in patches.sides],
+                      patches=[PatchSummaryView.of(g) for g in patches.grids])
 
 
-def stored_design_view(uow: Any, layout_id: str, labels: dict[str, Any] | None, complete: bool = True) -> DesignView:
+def stored_design_view(uow: Any, layout_id: str, labels: LabelsInput, complete: bool = True) -> DesignView:
     """:func:`design_view` of a stored layout (404 when there is none)."""
     return design_view(_stored(uow, layout_id), labels, complete)
 
 
-def check_pattern_request(uow: Any, layout_id: str, labels: dict[str, Any] | None, gauge: str) -> None:
+def check_pattern_request(uow: Any, layout_id: str, labels: LabelsInput, gauge: str) -> None:
     """What a pattern request is refused for at once, before its job: no such layout (404), labels that do not
     fit it or a gauge that does not read (422). Milliseconds: whether the labelling is knittable is the job's
     (its first step, the Z3 completion), as is everything after it."""
@@ -61,7 +76,7 @@ def check_pattern_request(uow: Any, layout_id: str, labels: dict[str, Any] | Non
         pattern_inputs(lay, labels, gauge)
 
 
-def pattern_view(lay: Layout | dict[str, Any], labels: dict[str, Any] | None, gauge: str = DEFAULT_GAUGE,
+def pattern_view(lay: Layout | dict[str, Any], labels: LabelsInput, gauge: str = DEFAULT_GAUGE,
                  metres_per_100g: float = DEFAULT_METRES_PER_100G, validate: bool = True,
                  progress: Callable[[float, str], None] | None = None,
                  files: dict[str, tuple[bytes, str]] | None = None, sizes: list[float] | None = None
@@ -81,19 +96,16 @@ def pattern_view(lay: Layout | dict[str, Any], labels: dict[str, Any] | None, ga
         files.update(made.documents())
     kp = made.knit
     return PatternView(
-        labels=kp.labels.to_dict(), gauge=gauge, stitches=kp.stitches, runs=[r.to_dict() for r in kp.runs],
-        hand=made.hand.to_dict(),
-        knitout=[{**p.to_dict(), "text": p.text, "runs": p.runs, "machine_check": _check_view(c)}
-                 for p, c in zip(made.programs, made.checks, strict=True)],
-        validated=made.validated, checked=all(c.ok for c in made.checks), machine_seams=made.machine_seams,
-        yarn=made.yarn, sizes=made.sizes, notes=kp.notes, seconds=round(time.perf_counter() - t0, 3))
-
-
-def _check_view(c: Any) -> dict[str, Any]:
-    """Our own machine check of a program (``machine_check.ProgramCheck``) as the resource says it."""
-    return {"ok": c.ok, "summary": c.summary(), "errors": c.errors, "loops": c.loops, "passes": c.passes,
-            "longest_float": c.longest_float, "max_loops_on_needle": c.max_loops_on_needle,
-            "stitches_matched": c.stitches_matched, "stitches_expected": c.stitches_expected}
+        labels=LabelResultView.of(kp.labels), gauge=gauge, stitches=kp.stitches,
+        runs=[RunView.of(r) for r in kp.runs], hand=HandView.of(made.hand),
+        knitout=[KnitoutView.of(p, c) for p, c in zip(made.programs, made.checks, strict=True)],
+        validated=made.validated, checked=all(c.ok for c in made.checks),
+        machine_seams=[MachineSeamView(run=m["run"], continues=m["continues"]) for m in made.machine_seams],
+        yarn=YarnView.of(made.yarn),
+        sizes=[SizeView(name=z["name"], measurement_cm=z["measurement_cm"], factor=z["factor"],
+                        largest_circumference_cm=z["largest_circumference_cm"], stitches=z["stitches"],
+                        yarn=YarnView.of(z["yarn"])) for z in made.sizes],
+        notes=kp.notes, seconds=round(time.perf_counter() - t0, 3))
 
 
 def pattern_of_layout(uow: Any, params: dict[str, Any], progress: Callable[[float, str], None] | None = None,

@@ -19,7 +19,7 @@ from __future__ import annotations
 import io
 import json
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import TYPE_CHECKING, Any
@@ -32,6 +32,7 @@ from .layout.labelling import (
     Labelling,
     LabellingTooComplex,
     LabelResult,
+    LabelsRequest,
     check_labelling,
     complete_labelling,
     parse_labelling,
@@ -42,8 +43,13 @@ from .pattern.knitout import KnitoutProgram, knitout_programs
 from .pattern.machine_check import ProgramCheck, check_program
 from .pattern.materials import yarn_estimate
 from .pattern.stitches import Gauge, GaugeError, KnitPattern, StitchError, knit_pattern, parse_gauge
+from .schemas import DocumentRejected, read_annotations, read_labels
+from .tolerances import CONSTRAINT_RESIDUAL
+from .views import SingularityView
 
 if TYPE_CHECKING:
+    from .layout.coarse_layout import CoarseKnitMesh
+    from .mesh.annotations import Annotations
     from .mesh.cross_field import CrossField
     from .mesh.rules import RulePlacement, Singularity
     from .mesh.surface import Surface
@@ -81,6 +87,58 @@ def _refused(input: str, exc: Exception, **extra: Any) -> InputError:  # noqa: A
     return InputError(input, str(exc), **extra)
 
 
+if TYPE_CHECKING:
+    from typing import TypeAlias
+
+    #: a rules document as the pipeline takes it: typed, or a JSON document (a rules file, a test's) read here first
+    AnnotationsInput: TypeAlias = Annotations | Mapping[str, Any]
+    #: the labels of a layout: typed, a JSON labels document (read here first), or none
+    LabelsInput: TypeAlias = LabelsRequest | Mapping[str, Any] | None
+
+
+def annotations_in(doc: AnnotationsInput) -> Annotations:
+    """A rules document as the core's typed :class:`~.mesh.annotations.Annotations` (a JSON one read with the
+    schema: one of the wrong shape is an :class:`InputError` naming the entry, ``where`` its path)."""
+    if not isinstance(doc, Mapping):
+        return doc
+    try:
+        return read_annotations(doc)
+    except DocumentRejected as exc:
+        raise InputError(exc.input, str(exc), exc.problems, where=list(exc.where)) from None
+
+
+def placements_of(doc: AnnotationsInput) -> tuple[list[RulePlacement], float | None]:
+    """The rule placements and the grid size (cm) of a rules document (:func:`.mesh.rules.parse_rules` of it
+    read); :class:`~.mesh.rules.RuleError` for one of the wrong shape or meaning, naming the entry."""
+    from .mesh.rules import RuleError, parse_rules
+
+    try:
+        return parse_rules(annotations_in(doc))
+    except InputError as exc:
+        where = exc.extra.get("where") or []
+        raise RuleError(str(exc), where[1] if len(where) > 1 and where[0] == "rules" else None) from None
+
+
+def labelling_of(doc: LabelsInput, layout: PatchLayout) -> Labelling:
+    """A labels document read and checked against ``layout`` (:func:`.layout.labelling.parse_labelling`);
+    :class:`~.layout.labelling.LabelError` for one of the wrong shape or one that does not fit, naming the entry."""
+    try:
+        request = labels_in(doc)
+    except InputError as exc:
+        raise LabelError(str(exc), tuple(exc.extra.get("where") or ())) from None
+    return parse_labelling(request, layout)
+
+
+def labels_in(doc: LabelsInput) -> LabelsRequest:
+    """The labels as the core's typed :class:`~.layout.labelling.LabelsRequest` (see :func:`annotations_in`)."""
+    if isinstance(doc, LabelsRequest):
+        return doc
+    try:
+        return read_labels(doc)
+    except DocumentRejected as exc:
+        raise InputError("labels", str(exc), exc.problems, where=list(exc.where)) from None
+
+
 # --- layout ------------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
@@ -89,7 +147,7 @@ class Composition:
     the placements and the grid size the document gives, the problems (in knitter's terms) and — when there are
     none — the singularities placed."""
 
-    rules: dict[str, Any]
+    rules: Annotations
     surface: Surface
     placements: list[RulePlacement]
     grid_cm: float | None
@@ -97,18 +155,18 @@ class Composition:
     singularities: list[Singularity]
 
 
-def mirrored(surface: Surface, annotations: dict[str, Any]) -> dict[str, Any]:
+def mirrored(surface: Surface, annotations: AnnotationsInput) -> Annotations:
     """The annotations with their symmetry plane applied (every annotation mirrored); a plane the mesh does not
     have is refused, naming the point without a mirror image."""
     from .mesh.symmetry import SymmetryError, with_symmetry
 
     try:
-        return with_symmetry(surface, annotations)
+        return with_symmetry(surface, annotations_in(annotations))
     except SymmetryError as exc:
         raise _refused("symmetry", exc) from None
 
 
-def composition(surface: Surface, annotations: dict[str, Any]) -> Composition:
+def composition(surface: Surface, annotations: AnnotationsInput) -> Composition:
     """Check ``annotations`` on ``surface``: the index sum against χ, placement, seams, symmetry. A document that
     cannot be read is an :class:`InputError`; one that reads but does not add up lists its ``problems``."""
     from .mesh.rules import RuleError, check_composition, parse_rules, place_singularities
@@ -133,7 +191,7 @@ def composition(surface: Surface, annotations: dict[str, Any]) -> Composition:
     return Composition(rules, cut, placements, grid, problems, singular)
 
 
-def checked_composition(surface: Surface, annotations: dict[str, Any]) -> Composition:
+def checked_composition(surface: Surface, annotations: AnnotationsInput) -> Composition:
     """:func:`composition`, refused (``rules``) when it does not add up."""
     comp = composition(surface, annotations)
     if comp.problems:
@@ -141,7 +199,7 @@ def checked_composition(surface: Surface, annotations: dict[str, Any]) -> Compos
     return comp
 
 
-def directions(surface: Surface, rules: dict[str, Any]
+def directions(surface: Surface, rules: Annotations
                ) -> tuple[dict[str, list[tuple[np.ndarray, np.ndarray]]], np.ndarray, bool]:
     """The field's stroke arguments (soft strokes with the feature lines as soft strokes along them, and hard
     strokes), the feature lines' edges, and whether the user drew strokes (they, not the map, then set the turn)."""
@@ -165,7 +223,7 @@ class Field:
     field: CrossField
 
 
-def cross_field(surface: Surface, annotations: dict[str, Any]) -> Field:
+def cross_field(surface: Surface, annotations: AnnotationsInput) -> Field:
     """The cross field with exactly the composition's singularities, bent by its strokes and feature lines, on
     the surface the layout will use (refined for the annotations' ``grid_cm`` when they give one)."""
     from .mesh.cross_field import FieldError, trivial_connection_field
@@ -273,7 +331,7 @@ class Layout:
                 "warnings": list(self.warnings), "seconds": self.seconds}
 
 
-def layout(surface: Surface, annotations: dict[str, Any], grid_cm: float | None = None,
+def layout(surface: Surface, annotations: AnnotationsInput, grid_cm: float | None = None,
            progress: Progress | None = None) -> Layout:
     """Stages 1–3 and the helix check: the composition checked, the cross field with its singularities, the
     seamless integer-grid map at ``grid_cm`` (or the annotations' ``grid_cm``) with its seams, fold-overs and
@@ -310,8 +368,8 @@ def layout(surface: Surface, annotations: dict[str, Any], grid_cm: float | None 
     except (FieldError, GridMapError) as exc:
         raise _refused("mesh", exc) from None
     report(0.95, f"patch layout of {len(qm.quads)} quads, {len(helices)} helices")
-    singularities = [s.to_dict(surface.V) for s in singular]
-    coarse = coarse_layout(qm, singularities).to_dict()
+    singularities = [SingularityView.of(s, surface.V).to_dict() for s in singular]
+    coarse = _coarse_document(coarse_layout(qm, singularities))
     t4 = time.perf_counter()
     patch_of_quad = -np.ones(len(qm.quads), dtype=int)
     for p in coarse["patches"]:
@@ -324,7 +382,7 @@ def layout(surface: Surface, annotations: dict[str, Any], grid_cm: float | None 
     if qm.euler_characteristic != surface.euler_characteristic:
         warnings.append(f"the quad mesh has χ {qm.euler_characteristic}, the surface {surface.euler_characteristic}: "
                         "it has holes (see the fold-overs)")
-    if gm.integer_error > 1e-6:
+    if gm.integer_error > CONSTRAINT_RESIDUAL:
         warnings.append(f"some seams or iso-lines could not all be made whole stitches (off by up to "
                         f"{gm.integer_error:.2f}): feature lines or rules too close together for the grid; move "
                         "them apart or try a smaller grid")
@@ -356,6 +414,14 @@ def layout(surface: Surface, annotations: dict[str, Any], grid_cm: float | None 
         stage_seconds={"prepare": round(t1 - t0, 4), "field": round(t2 - t1, 4), "grid_map": round(gm.seconds, 4),
                        "quads": round(t4 - t2 - gm.seconds, 4)},
         seconds=round(time.perf_counter() - t0, 4))
+
+
+def _coarse_document(c: CoarseKnitMesh) -> dict[str, Any]:
+    """The coarse mesh as the stored layout keeps it (and the grid result serves it)."""
+    return {"patches": [{"id": p.id, "quads": p.quads, "sides": p.sides, "directions": p.directions,
+                         "area_cm2": round(p.area_cm2, 4)} for p in c.patches],
+            "separatrices": c.separatrices, "singularities": c.singularities,
+            "euler_characteristic": c.euler_characteristic, "patch_graph": sorted(c.patch_graph())}
 
 
 # --- the stored file ---------------------------------------------------------------------------------------
@@ -495,33 +561,33 @@ class Pattern:
         return out
 
 
-def pattern_inputs(lay: Layout, labels: dict[str, Any] | None, gauge: str) -> tuple[Labelling, Gauge]:
+def pattern_inputs(lay: Layout, labels: LabelsInput, gauge: str) -> tuple[Labelling, Gauge]:
     """The labels read against the layout's patches and the gauge read: what a pattern request can be refused
     for at once (milliseconds; no solver)."""
     try:
-        parsed = parse_labelling(labels, lay.patches)
+        parsed = parse_labelling(labels_in(labels), lay.patches)
     except LabelError as exc:
-        raise InputError("labels", f"labels: {exc}", [str(exc)]) from None
+        raise InputError("labels", f"labels: {exc}", [str(exc)], where=["labels", *exc.where]) from None
     try:
         return parsed, parse_gauge(gauge)
     except GaugeError as exc:
         raise _refused("gauge", exc) from None
 
 
-def labelled(lay: Layout, labels: dict[str, Any] | None, complete: bool = True) -> LabelResult:
+def labelled(lay: Layout, labels: LabelsInput, complete: bool = True) -> LabelResult:
     """The labels checked on the layout (Z3, within its work budget) and, with ``complete``, finished with the
     fewest seams; knittable or not (``sat``), with the explanation."""
     try:
-        parsed = parse_labelling(labels, lay.patches)
+        parsed = parse_labelling(labels_in(labels), lay.patches)
     except LabelError as exc:
-        raise InputError("labels", f"labels: {exc}", [str(exc)]) from None
+        raise InputError("labels", f"labels: {exc}", [str(exc)], where=["labels", *exc.where]) from None
     try:
         return complete_labelling(lay.patches, parsed) if complete else check_labelling(lay.patches, parsed)
     except LabellingTooComplex as exc:
         raise _refused("labels", exc) from None
 
 
-def stitch_graph(lay: Layout, labels: dict[str, Any] | None, gauge: str) -> KnitPattern:
+def stitch_graph(lay: Layout, labels: LabelsInput, gauge: str) -> KnitPattern:
     """The stitch graph of the layout with its labels completed, at ``gauge`` ("22x30"); refused when the
     labelling is not knittable (with the explanation) or the shaping is too steep for the gauge."""
     _, g = pattern_inputs(lay, labels, gauge)
@@ -557,7 +623,7 @@ def graded_hand_pattern(lay: Layout, kp: KnitPattern, sizes_cm: list[float], yar
     return hand, figures, kps
 
 
-def pattern(lay: Layout, labels: dict[str, Any] | None, gauge: str,
+def pattern(lay: Layout, labels: LabelsInput, gauge: str,
             yarn: float = DEFAULT_METRES_PER_100G, progress: Progress | None = None,
             validate: bool = True, sizes_cm: list[float] | None = None) -> Pattern:
     """The whole pattern of a labelled layout at ``gauge`` with a yarn of ``yarn`` metres per 100 g: the labelling

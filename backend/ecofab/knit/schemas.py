@@ -6,6 +6,7 @@ Lengths cm; response fields every answer has are ``required``, ``allow_none`` wh
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 from marshmallow import Schema, ValidationError, fields, validate, validates
@@ -27,36 +28,168 @@ ANNOTATION_KEYS = ("grid_cm", "rules", "strokes", "seams", "features", "symmetry
 #: the most points of a drawn line: the core's ``knit.mesh.seams.MAX_SEAM_POINTS`` (not imported: it brings scipy
 #: into the web process at start; a test checks the two agree)
 MAX_LINE_POINTS = 2000
+#: the composition rules' codes: the core's ``knit.mesh.rules.RULES`` (not imported, as above; a test checks them)
+RULE_CODES = ("C1", "C2", "C3", "E1", "E2", "E3", "E4", "E5", "E6")
+#: the label kinds' names: the core's ``Orientation``, ``Shaping`` and ``Lean`` (``knit.layout``; a test checks them)
+ORIENTATION_NAMES = ("S", "E", "N", "W")
+SHAPING_NAMES = ("none", "incdec", "short-rows")
+LEAN_NAMES = ("even", "left", "right")
+
+
+def _point(description: str, error: str | None = None, **kwargs: Any) -> fields.List:
+    """A point or a direction, ``[x, y, z]`` (cm): three finite numbers."""
+    return fields.List(fields.Float(), validate=validate.Length(equal=3, error=error or "give [x, y, z]"),
+                       metadata={"description": description}, **kwargs)
+
+
+def _polyline(description: str) -> fields.List:
+    return fields.List(fields.List(fields.Float(), validate=validate.Length(equal=3)), required=True,
+                       validate=validate.Length(min=2, max=MAX_LINE_POINTS,
+                                                error=f"a list of 2–{MAX_LINE_POINTS} points [x, y, z] in cm"),
+                       metadata={"description": description})
 
 
 class KnitStrokeSchema(Schema):
     """A direction stroke drawn on the surface: its shape checked here, so ``{"points": "abc"}`` is a 422 naming
     the field, not a check that says ok (or a job that fails later)."""
 
-    points = fields.List(fields.List(fields.Float(), validate=validate.Length(equal=3)), required=True,
-                         validate=validate.Length(min=2, max=MAX_LINE_POINTS),
-                         metadata={"description": "[[x, y, z], …] cm, on the surface"})
+    points = _polyline("[[x, y, z], …] cm, on the surface")
     direction = fields.String(load_default="course", validate=validate.OneOf(("course", "wale")),
                               metadata={"description": "the knitting direction along the stroke"})
     hard = StrictBoolean(load_default=False, metadata={"description": "a constraint, not a preference"})
 
 
+class RulePlacementSchema(Schema):
+    """A composition rule placed on the surface (seed Fig. 4.5)."""
+
+    rule = fields.String(required=True, validate=validate.OneOf(RULE_CODES),
+                         metadata={"description": "C1–C3 (contractions, +1), E1–E6 (expansions, −1)"})
+    at = _point("cm, a point on (or next to) the surface", required=True)
+    spread_cm = fields.Float(validate=validate.Range(min=0, error="a distance ≥ 0 in cm"),
+                             metadata={"description": "radius of the ring its singularities sit on (default 0: three "
+                                                      "mean edge lengths)"})
+    axis = _point("the direction a pair lies along (a patch's sides run along it), along the surface",
+                  allow_none=True)
+
+
+class SeamLineSchema(Schema):
+    """A seam drawn on the surface: the mesh is cut there and the pieces sewn."""
+
+    points = _polyline("[[x, y, z], …] cm, on the surface")
+    closed = StrictBoolean(metadata={"description": "back to the first point (default false)"})
+
+
+class FeatureLineSchema(SeamLineSchema):
+    """A line the rows or columns follow (a neckline, a colour change)."""
+
+    seam = StrictBoolean(metadata={"description": "cut open too (default false)"})
+
+
+#: (braces doubled: marshmallow formats its messages)
+_SYMMETRY_SHAPE = 'symmetry is {{"point": [x, y, z], "normal": [x, y, z]}} with a non-zero normal (cm)'
+
+
+class SymmetrySchema(Schema):
+    """A symmetry plane: the other half gets every annotation mirrored."""
+
+    point = _point("cm, on the plane", _SYMMETRY_SHAPE, required=True,
+                   error_messages={"required": _SYMMETRY_SHAPE})
+    normal = _point("the plane's normal (not zero)", _SYMMETRY_SHAPE, required=True,
+                    error_messages={"required": _SYMMETRY_SHAPE})
+
+
 class AnnotationsSchema(Schema):
+    """A rules document: what is placed on a surface before it is laid out. Loaded as JSON (a job's parameters
+    and a saved design keep it as sent); :func:`annotations_of` makes it the core's typed ``Annotations``."""
+
     grid_cm = fields.Float(allow_none=True, validate=validate.Range(min=0.01, max=1000),
                            metadata={"description": "quad size, cm"})
-    rules = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=200),
-                        metadata={"description": '[{"rule": "C1"…"E6", "at": [x, y, z] cm, "spread_cm": 3, '
-                                                 '"axis": [x, y, z]}]'})
-    strokes = fields.List(fields.Nested(KnitStrokeSchema), load_default=list, validate=validate.Length(max=50),
+    rules = fields.List(fields.Nested(RulePlacementSchema), validate=validate.Length(max=200),
+                        metadata={"description": "the composition rules placed"})
+    strokes = fields.List(fields.Nested(KnitStrokeSchema), validate=validate.Length(max=50),
                           metadata={"description": "direction strokes"})
-    seams = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
-                        metadata={"description": '[{"points": [[x, y, z], …] cm, "closed": false}]: cut and sewn'})
-    features = fields.List(fields.Dict(), load_default=list, validate=validate.Length(max=50),
-                           metadata={"description": '[{"points": [[x, y, z], …] cm, "closed": false, "seam": '
-                                                    'false}]: lines the rows or columns follow'})
-    symmetry = fields.Dict(allow_none=True, load_default=None,
-                           metadata={"description": '{"point": [x, y, z] cm, "normal": [x, y, z]}: the other half '
-                                                    "gets every annotation mirrored"})
+    seams = fields.List(fields.Nested(SeamLineSchema), validate=validate.Length(max=50),
+                        metadata={"description": "cut and sewn"})
+    features = fields.List(fields.Nested(FeatureLineSchema), validate=validate.Length(max=50),
+                           metadata={"description": "lines the rows or columns follow"})
+    symmetry = fields.Nested(SymmetrySchema, allow_none=True,
+                             metadata={"description": "the other half gets every annotation mirrored"})
+
+
+def _problem_paths(messages: Any, path: tuple[str | int, ...] = ()) -> list[tuple[tuple[str | int, ...], str]]:
+    """marshmallow's nested messages as (path, message) pairs, in the document's order."""
+    if isinstance(messages, dict):
+        return [pair for key, sub in messages.items()
+                for pair in _problem_paths(sub, (*path, int(key) if isinstance(key, int) else str(key)))]
+    if isinstance(messages, list) and all(isinstance(m, str) for m in messages):
+        return [(path, m) for m in messages]
+    return [pair for m in (messages if isinstance(messages, list) else [messages])
+            for pair in _problem_paths(m, path)]
+
+
+def said_where(path: tuple[str | int, ...]) -> str:
+    """A path in a document as a person reads it: ``("patches", 0, "orientation")`` → ``patches[0].orientation``."""
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else part)
+    return out
+
+
+class DocumentRejected(ValueError):
+    """A rules or labels document of the wrong shape. ``input`` is the document's top-level key at fault
+    (``rules``, ``labels`` …), ``problems`` each thing wrong as ``path: message`` and ``where`` the first one's path
+    (``("rules", 0, "at")``); ``messages`` marshmallow's, nested as the document is."""
+
+    def __init__(self, input: str, problems: list[str], where: tuple[str | int, ...],  # noqa: A002 — its name
+                 messages: Any) -> None:
+        super().__init__(problems[0])
+        self.input, self.problems, self.where, self.messages = input, problems, where, messages
+
+
+def _loaded(schema: Schema, doc: Any, what: str, prefix: tuple[str, ...] = ()) -> dict[str, Any]:
+    try:
+        return schema.load(doc if doc is not None else {})
+    except ValidationError as exc:
+        pairs = _problem_paths(exc.messages) or [((), str(exc))]
+        problems = [f"{said_where((*prefix, *path)) or what}: {m}" for path, m in pairs]
+        where = (*prefix, *pairs[0][0])
+        raise DocumentRejected(str(where[0]) if where else what, problems, where, exc.messages) from None
+
+
+def annotations_of(data: Mapping[str, Any]):  # noqa: ANN201 — the core's type, imported when called
+    """The core's typed ``Annotations`` of a rules document :class:`AnnotationsSchema` loaded (a request body, a
+    job's parameters): the defaults filled in, points as tuples."""
+    from .mesh.annotations import Annotations, DrawnLine, Stroke, StrokeDirection, SymmetryPlane
+    from .mesh.rules import RulePlacement
+
+    def pt(v: Any) -> tuple[float, float, float]:
+        return (float(v[0]), float(v[1]), float(v[2]))
+
+    def line(d: Mapping[str, Any]) -> DrawnLine:
+        return DrawnLine(tuple(pt(p) for p in d["points"]), bool(d.get("closed", False)), bool(d.get("seam", False)))
+
+    sym = data.get("symmetry")
+    return Annotations(
+        grid_cm=data.get("grid_cm"),
+        rules=tuple(RulePlacement(r["rule"], pt(r["at"]), float(r.get("spread_cm") or 0.0),
+                                  pt(r["axis"]) if r.get("axis") is not None else None)
+                    for r in data.get("rules") or ()),
+        strokes=tuple(Stroke(tuple(pt(p) for p in s["points"]), StrokeDirection(s.get("direction", "course")),
+                             bool(s.get("hard", False))) for s in data.get("strokes") or ()),
+        seams=tuple(line(d) for d in data.get("seams") or ()),
+        features=tuple(line(d) for d in data.get("features") or ()),
+        symmetry=SymmetryPlane(pt(sym["point"]), pt(sym["normal"])) if sym is not None else None)
+
+
+def read_annotations(doc: Any):  # noqa: ANN201, ANN401 — the core's type, imported when called
+    """A rules document from outside (a rules file, a stored layout's, a test's) checked in shape and made typed;
+    :class:`DocumentRejected` names the entry at fault (``rules[0].at: …``)."""
+    if not isinstance(doc, Mapping):
+        raise DocumentRejected("rules", ['a rules document is a JSON object: {"grid_cm": 2.0, "rules": [...]}'], (),
+                               {})
+    # keys a rules file may carry besides (a title, a comment) are not the core's: left out, as they always were
+    kept = {k: v for k, v in doc.items() if k in ANNOTATION_KEYS and v is not None}
+    return annotations_of(_loaded(AnnotationsSchema(), kept, "rules"))
 
 
 # --- job parameters ----------------------------------------------------------------------------------------
@@ -297,9 +430,67 @@ class TemplateResult(Schema):
 
 # --- labelling and patterns ---------------------------------------------------------------------------------
 
-_LABELS_DOC = ('{"patches": [{"patch": id, "orientation": "N"|"E"|"S"|"W", "shaping": "none"|"incdec"|'
-               '"short-rows", "lean": "even"|"left"|"right", "texture": name}], "seams": [{"side": id, "seam": '
-               'true|false}], "equal_counts": [[side, side]], "textures": {name: ["kp…", …]}}; every label optional')
+class PatchLabelSchema(Schema):
+    """One patch's labels; each one left out (or null) is for the completion to choose."""
+
+    patch = fields.Integer(required=True, strict=True, metadata={"description": "the patch's id (PatchView.id)"})
+    orientation = fields.String(allow_none=True, validate=validate.OneOf(ORIENTATION_NAMES),
+                                metadata={"description": "the side of the patch's grid its rows progress towards"})
+    shaping = fields.String(allow_none=True, validate=validate.OneOf(SHAPING_NAMES),
+                            metadata={"description": "none, increases and decreases, or short rows"})
+    lean = fields.String(allow_none=True, validate=validate.OneOf(LEAN_NAMES),
+                         metadata={"description": "where increases and decreases go (needs incdec)"})
+    texture = fields.String(allow_none=True, validate=validate.Length(min=1, max=40),
+                            metadata={"description": "a library texture (Vocabulary.textures) or one of textures"})
+
+
+class SeamLabelSchema(Schema):
+    side = fields.Integer(required=True, strict=True, metadata={"description": "an interior side's id (either of "
+                                                                              "the pair)"})
+    seam = StrictBoolean(required=True, metadata={"description": "true: enforce a seam; false: forbid one"})
+
+
+class LabelsSchema(Schema):
+    """The labels of a layout, every one optional: per patch, per interior side, equal counts and the user's own
+    textures. Loaded as JSON (a job's parameters, a saved design); :func:`labels_of` makes it the core's typed
+    ``LabelsRequest``."""
+
+    patches = fields.List(fields.Nested(PatchLabelSchema), metadata={"description": "per patch"})
+    seams = fields.List(fields.Nested(SeamLabelSchema), metadata={"description": "per interior side"})
+    equal_counts = fields.List(fields.List(fields.Integer(strict=True), validate=validate.Length(equal=2)),
+                               metadata={"description": "[side, side] pairs with equal stitch (or row) counts"})
+    textures = fields.Dict(keys=fields.String(), values=fields.List(fields.String()),
+                           metadata={"description": "name → chart rows (k / p / cable letters, right-side view, "
+                                                    "bottom row first)"})
+
+
+def labels_of(data: Mapping[str, Any] | None):  # noqa: ANN201 — the core's type, imported when called
+    """The core's typed ``LabelsRequest`` of a labels document :class:`LabelsSchema` loaded."""
+    from .layout.labelling import LabelsRequest, Lean, Orientation, PatchLabelRequest, SeamRequest, Shaping
+
+    data = data or {}
+
+    def kind(enum: Any, names: tuple[str, ...], value: str | None) -> Any:
+        return None if value is None else enum(names.index(value))
+
+    return LabelsRequest(
+        patches=tuple(PatchLabelRequest(p["patch"], kind(Orientation, ORIENTATION_NAMES, p.get("orientation")),
+                                        kind(Shaping, SHAPING_NAMES, p.get("shaping")),
+                                        kind(Lean, LEAN_NAMES, p.get("lean")), p.get("texture"))
+                      for p in data.get("patches") or ()),
+        seams=tuple(SeamRequest(x["side"], x["seam"]) for x in data.get("seams") or ()),
+        equal_counts=tuple((a, b) for a, b in data.get("equal_counts") or ()),
+        textures={str(k): tuple(v) for k, v in (data.get("textures") or {}).items()})
+
+
+def read_labels(doc: Any):  # noqa: ANN201, ANN401 — the core's type, imported when called
+    """A labels document from outside (a labels file, a stored job's, a test's) checked in shape and made typed;
+    :class:`DocumentRejected` names the entry at fault (``labels.patches[0].orientation: …``)."""
+    if doc is None:
+        doc = {}
+    if not isinstance(doc, Mapping):
+        raise DocumentRejected("labels", ["labels: the labels must be a JSON object"], ("labels",), {})
+    return labels_of(_loaded(LabelsSchema(), doc, "labels", ("labels",)))
 
 
 _LAYOUT_ID = {"description": "a stored layout (a layout job's result names it)"}
@@ -307,14 +498,14 @@ _LAYOUT_ID = {"description": "a stored layout (a layout job's result names it)"}
 
 class DesignBody(Schema):
     layout_id = fields.String(required=True, validate=validate.Length(min=1, max=64), metadata=_LAYOUT_ID)
-    labels = fields.Dict(load_default=dict, metadata={"description": _LABELS_DOC})
+    labels = fields.Nested(LabelsSchema, load_default=dict)
     complete = StrictBoolean(load_default=True,
                              metadata={"description": "finish the labelling with the fewest seams (else: check)"})
 
 
 class PatternParams(Schema):
     layout_id = fields.String(required=True, validate=validate.Length(min=1, max=64), metadata=_LAYOUT_ID)
-    labels = fields.Dict(load_default=dict, metadata={"description": _LABELS_DOC})
+    labels = fields.Nested(LabelsSchema, load_default=dict)
     gauge = fields.String(load_default=DEFAULT_GAUGE, validate=validate.Length(max=20),
                           metadata={"description": "stitches x rows per 10 cm, e.g. 22x30"})
     metres_per_100g = fields.Float(load_default=DEFAULT_METRES_PER_100G, validate=validate.Range(min=10, max=5000),
@@ -568,7 +759,8 @@ class FixtureMeshBody(Schema):
 
 class FixtureMeshResult(Schema):
     mesh = fields.Nested(MeshSummary, required=True)
-    annotations = fields.Dict(required=True, metadata={"description": "the composition the fixture is meant for"})
+    annotations = fields.Nested(AnnotationsSchema, required=True,
+                                metadata={"description": "the composition the fixture is meant for"})
 
 
 class MeshGeometry(Schema):
@@ -580,10 +772,10 @@ class MeshGeometry(Schema):
 class KnitDesignBody(Schema):
     name = fields.String(load_default="My knit", validate=validate.Length(min=1, max=200))
     mesh_id = fields.String(load_default=None, allow_none=True, validate=validate.Length(min=1, max=64))
-    annotations = fields.Dict(load_default=dict, metadata={"description": "the rules document (grid_cm, rules, …)"})
+    annotations = fields.Nested(AnnotationsSchema, load_default=dict, metadata={"description": "the rules document"})
     layout_id = fields.String(load_default=None, allow_none=True, validate=validate.Length(min=1, max=64),
                               metadata={"description": "the layout made from it"})
-    labels = fields.Dict(load_default=dict, metadata={"description": _LABELS_DOC})
+    labels = fields.Nested(LabelsSchema, load_default=dict)
     gauge = fields.String(load_default=DEFAULT_GAUGE, validate=validate.Length(max=20))
     metres_per_100g = fields.Float(load_default=DEFAULT_METRES_PER_100G, validate=validate.Range(min=10, max=5000))
 
@@ -598,9 +790,9 @@ class KnitDesignSchema(Schema):
     version = fields.Integer(required=True)
     name = fields.String(required=True)
     mesh_id = fields.String(required=True, allow_none=True)
-    annotations = fields.Dict(required=True)
+    annotations = fields.Nested(AnnotationsSchema, required=True)
     layout_id = fields.String(required=True, allow_none=True)
-    labels = fields.Dict(required=True)
+    labels = fields.Nested(LabelsSchema, required=True)
     gauge = fields.String(required=True)
     metres_per_100g = fields.Float(required=True)
     created_at = fields.String(required=True, allow_none=True)

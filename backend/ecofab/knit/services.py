@@ -7,7 +7,7 @@ from __future__ import annotations
 import io
 import time
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -21,20 +21,35 @@ from .mesh.surface import MeshError, Surface, load_surface, surface_from_arrays
 from .pipeline import Layout
 from .refusals import translated
 from .views import (
+    CoarseMeshView,
+    CoarsePatchView,
     FieldView,
+    FixtureEntryView,
     FixtureMeshView,
+    FoundSingularityView,
     GridMapView,
+    HelixView,
+    IrregularVertexView,
     LayoutMadeView,
     LayoutView,
     MeshGeometryView,
     MeshView,
+    PatchSideView,
+    QuadMeshView,
+    RuleEntryView,
     RulesCheckView,
+    RulesDocument,
+    SeamTransitionView,
+    SingularityView,
+    StageSecondsView,
+    TemplateIrregularView,
     TemplateLayoutView,
     VocabularyView,
 )
 
 if TYPE_CHECKING:  # a type only: the command line's layout touches no database (the ORM costs 0.5 s to import)
     from ..store.unit_of_work import UnitOfWork
+    from .pipeline import AnnotationsInput
 
 #: how a stored mesh's or layout's arrays are kept in the blob store: NumPy's .npz
 MESH_ARRAYS_TYPE = "application/x-npz"
@@ -63,7 +78,7 @@ def _store_surface(uow: UnitOfWork, surface: Surface, filename: str, scale: floa
         arrays = uow.blobs.put(buf.getvalue(), filename=f"{filename}.npz", media_type=MESH_ARRAYS_TYPE)
         rec = uow.knit_meshes.add({"name": filename, "scale": scale, "arrays": arrays.id,
                                    "summary": surface.summary()}, name=filename[:200])
-        view = MeshView(id=rec.id, name=filename, summary=rec.data["summary"])
+        view = MeshView.of(rec.id, filename, rec.data["summary"])
         uow.commit()
     return view
 
@@ -76,7 +91,7 @@ def create_fixture_mesh(uow: UnitOfWork, name: str) -> FixtureMeshView:
         raise NotFound(f"there is no fixture {name!r}; there are {', '.join(FIXTURES)}")
     V, F, rules = fixture(name)
     view = _store_surface(uow, surface_from_arrays(V, F, f"{name}.obj"), f"{name}.obj", 1.0)
-    return FixtureMeshView(mesh=view.to_dict(), annotations=rules)
+    return FixtureMeshView(mesh=view, annotations=cast(RulesDocument, rules))
 
 
 def mesh_geometry(uow: UnitOfWork, mesh_id: str) -> MeshGeometryView:
@@ -91,12 +106,12 @@ def vocabulary_view() -> VocabularyView:
     from .mesh.rules import RULE_TITLES, RULES
     from .pattern.textures import TEXTURES
 
-    rules = [{"code": code, "title": RULE_TITLES[code], "makes": makes,
-              "kind": "contraction" if code.startswith("C") else "expansion",
-              "singularities": [str(i) for i in indices], "index_sum": str(sum(indices))}
+    rules = [RuleEntryView(code=code, title=RULE_TITLES[code], makes=makes,
+                           kind="contraction" if code.startswith("C") else "expansion",
+                           singularities=[str(i) for i in indices], index_sum=str(sum(indices)))
              for code, (indices, makes) in RULES.items()]
     return VocabularyView(rules=rules, textures={k: list(v) for k, v in TEXTURES.items()},
-                          fixtures=[{"name": k, "title": v} for k, v in FIXTURE_TITLES.items()])
+                          fixtures=[FixtureEntryView(name=k, title=v) for k, v in FIXTURE_TITLES.items()])
 
 
 def _mesh(uow: UnitOfWork, mesh_id: str) -> Any:
@@ -109,7 +124,7 @@ def _mesh(uow: UnitOfWork, mesh_id: str) -> Any:
 def get_mesh(uow: UnitOfWork, mesh_id: str) -> MeshView:
     with uow:
         rec = _mesh(uow, mesh_id)
-        return MeshView(id=rec.id, name=rec.data["name"], summary=rec.data["summary"])
+        return MeshView.of(rec.id, rec.data["name"], rec.data["summary"])
 
 
 def mesh_surfaces(uow: UnitOfWork, mesh_ids: list[str]) -> list[Surface]:
@@ -131,16 +146,16 @@ def mesh_surface(uow: UnitOfWork, mesh_id: str) -> Surface:
     return mesh_surfaces(uow, [mesh_id])[0]
 
 
-def check_rules(surface: Surface, rules: dict[str, Any]) -> RulesCheckView:
+def check_rules(surface: Surface, rules: AnnotationsInput) -> RulesCheckView:
     """The composition's problems (index sum against χ, placement) in knitter's terms; 422 for a bad file."""
     with translated():
         comp = pipeline.composition(surface, rules)
     return RulesCheckView(ok=not comp.problems, problems=comp.problems, grid_cm=comp.grid_cm,
                           euler_characteristic=surface.euler_characteristic,
-                          singularities=[s.to_dict(comp.surface.V) for s in comp.singularities])
+                          singularities=[SingularityView.of(s, comp.surface.V) for s in comp.singularities])
 
 
-def build_field(surface: Surface, rules: dict[str, Any]) -> FieldView:
+def build_field(surface: Surface, rules: AnnotationsInput) -> FieldView:
     """Stage 1 of the pipeline: the cross field with the composition's singularities, verified, and its course
     and wale directions per face (for drawing). A composition that does not add up is a 422 saying what to add."""
     t0 = time.perf_counter()
@@ -153,16 +168,16 @@ def build_field(surface: Surface, rules: dict[str, Any]) -> FieldView:
     course, wale = field.field_vectors()
     return FieldView(
         euler_characteristic=surface.euler_characteristic, genus=surface.genus,
-        boundaries=len(surface.boundary_loops), singularities=[s.to_dict(surface.V) for s in singular],
+        boundaries=len(surface.boundary_loops), singularities=[SingularityView.of(s, surface.V) for s in singular],
         exact=found == wanted, libigl_agrees=libigl == {v: i for v, i in wanted.items() if i.denominator > 1},
-        found=[{"vertex": v, "index": float(i), "position_cm": surface.V[v].round(4).tolist()}
+        found=[FoundSingularityView(vertex=v, index=float(i), position_cm=surface.V[v].round(4).tolist())
                for v, i in sorted(found.items())],
         residual=field.residual, faces=len(surface.F), vertices=surface.V.round(4).tolist(),
         triangles=surface.F.tolist(), course=course.round(5).tolist(), wale=wale.round(5).tolist(),
         seconds=round(time.perf_counter() - t0, 4))
 
 
-def make_layout(surface: Surface, rules: dict[str, Any], grid_cm: float | None = None,
+def make_layout(surface: Surface, rules: AnnotationsInput, grid_cm: float | None = None,
                 progress: Callable[[float, str], None] | None = None) -> Layout:
     """:func:`pipeline.layout`, its refusals as 422s."""
     with translated():
@@ -171,17 +186,38 @@ def make_layout(surface: Surface, rules: dict[str, Any], grid_cm: float | None =
 
 def grid_map_view(lay: Layout) -> GridMapView:
     """A layout as the grid endpoints and GET /layouts/<id> serve it."""
+    qm, cm = lay.quad_mesh(), lay.coarse_mesh()
+    quad_mesh = QuadMeshView(
+        vertices=qm["vertices"], quads=qm["quads"], euler_characteristic=qm["euler_characteristic"],
+        irregular=[IrregularVertexView(**x) for x in qm["irregular"]], boundary_vertices=qm["boundary_vertices"],
+        notes=qm["notes"], on_triangle=qm["on_triangle"])
+    coarse_mesh = CoarseMeshView(
+        patches=[CoarsePatchView(id=int(p["id"]), quads=list(p["quads"]),
+                                 sides=[PatchSideView(vertices=list(x["vertices"]), quads_along=int(x["quads_along"]),
+                                                      kind=str(x["kind"]), closed=bool(x["closed"]))
+                                        for x in p["sides"]],
+                                 directions=p["directions"], area_cm2=float(p["area_cm2"])) for p in cm["patches"]],
+        separatrices=cm["separatrices"], patch_graph=[list(e) for e in cm["patch_graph"]],
+        singularities=[SingularityView.read(x) for x in cm["singularities"]],
+        euler_characteristic=int(cm["euler_characteristic"]))
     return GridMapView(
         euler_characteristic=lay.euler_characteristic, grid_cm=lay.grid_cm, warnings=lay.warnings,
-        singularities=lay.singularities, seams=lay.seams, seam_transitions=lay.seam_transitions,
+        singularities=[SingularityView.read(x) for x in lay.singularities], seams=lay.seams,
+        seam_transitions=[SeamTransitionView(quarter_turns=int(x["quarter_turns"]),
+                                             translation=[int(t) for t in x["translation"]])
+                          for x in lay.seam_transitions],
         flipped_triangles=lay.flipped_triangles, integer_error=lay.integer_error, rounding=lay.rounding,
-        fold_overs_cm=lay.fold_overs_cm.tolist(), solves=lay.solves, map_notes=lay.map_notes, helices=lay.helices,
+        fold_overs_cm=lay.fold_overs_cm.tolist(), solves=lay.solves, map_notes=lay.map_notes,
+        helices=[HelixView(quads=int(h["quads"]), closed=bool(h["closed"]), polyline_cm=h["polyline_cm"],
+                           suggestion=str(h["suggestion"])) for h in lay.helices],
         uv=lay.uv.tolist(), cut_faces=lay.cut_faces.tolist(), cut_to_vertex=lay.cut_to_vertex.tolist(),
-        vertices=lay.vertices.tolist(), triangles=lay.triangles.tolist(), quad_mesh=lay.quad_mesh(),
-        coarse_mesh=lay.coarse_mesh(), stage_seconds=lay.stage_seconds, seconds=lay.seconds)
+        vertices=lay.vertices.tolist(), triangles=lay.triangles.tolist(), quad_mesh=quad_mesh,
+        coarse_mesh=coarse_mesh, stage_seconds=StageSecondsView(**{k: float(lay.stage_seconds.get(k, 0.0)) for k in
+                                                                   ("prepare", "field", "grid_map", "quads")}),
+        seconds=lay.seconds)
 
 
-def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | None = None,
+def build_grid_map(surface: Surface, rules: AnnotationsInput, grid_cm: float | None = None,
                    progress: Callable[[float, str], None] | None = None) -> GridMapView:
     """Stages 1–3 and the helix check (:func:`pipeline.layout`): the field, the seamless integer-grid map at
     ``grid_cm`` (or the rules file's ``grid_cm``) with its seams, fold-overs and helices, and the quad mesh and
@@ -191,19 +227,19 @@ def build_grid_map(surface: Surface, rules: dict[str, Any], grid_cm: float | Non
 
 # --- layouts as stored resources ----------------------------------------------------------------------------
 
-def store_layout(uow: UnitOfWork, mesh_id: str, annotations: dict[str, Any], lay: Layout,
+def store_layout(uow: UnitOfWork, mesh_id: str, annotations: RulesDocument, lay: Layout,
                  layout_id: str | None = None) -> LayoutMadeView:
     """Store a layout (its arrays as a ``.npz`` blob, the row with the mesh, annotations and summary), in one
     unit of work. With ``layout_id`` (a layout job's id) it is stored once: a job run again after a lost worker
     finds the one it stored and adds none."""
     with uow:
         if layout_id is not None and (rec := uow.knit_layouts.get(layout_id)) is not None:
-            return LayoutMadeView(layout_id=rec.id, summary=rec.data["summary"])
+            return LayoutMadeView.of(rec.id, rec.data["summary"])
         name = f"layout at {lay.grid_cm:g} cm"
         arrays = uow.blobs.put(pipeline.layout_to_npz(lay), filename=f"{name}.npz", media_type=MESH_ARRAYS_TYPE)
         rec = uow.knit_layouts.add({"mesh_id": mesh_id, "grid_cm": lay.grid_cm, "annotations": annotations,
                                     "arrays": arrays.id, "summary": lay.summary()}, doc_id=layout_id, name=name)
-        view = LayoutMadeView(layout_id=rec.id, summary=rec.data["summary"])
+        view = LayoutMadeView.of(rec.id, rec.data["summary"])
         uow.commit()
     return view
 
@@ -212,7 +248,7 @@ def stored_layout(uow: UnitOfWork, layout_id: str) -> LayoutMadeView | None:
     """The layout stored under ``layout_id``, if there is one (a layout job's earlier attempt may have)."""
     with uow:
         rec = uow.knit_layouts.get(layout_id)
-        return None if rec is None else LayoutMadeView(layout_id=rec.id, summary=rec.data["summary"])
+        return None if rec is None else LayoutMadeView.of(rec.id, rec.data["summary"])
 
 
 def load_layout(uow: UnitOfWork, layout_id: str) -> Layout:
@@ -237,10 +273,10 @@ def _load_layout(uow: UnitOfWork, layout_id: str) -> tuple[Any, Layout]:
 def get_layout(uow: UnitOfWork, layout_id: str) -> LayoutView:
     """A stored layout as the grid map served it: quads, patches, the map, helices, warnings."""
     rec, lay = _load_layout(uow, layout_id)
-    return LayoutView(id=rec.id, mesh_id=rec.data.get("mesh_id"), grid=grid_map_view(lay))
+    return LayoutView(**vars(grid_map_view(lay)), id=rec.id, mesh_id=rec.data.get("mesh_id"))
 
 
-def require_composition(uow: UnitOfWork, mesh_id: str, rules: dict[str, Any]) -> None:
+def require_composition(uow: UnitOfWork, mesh_id: str, rules: AnnotationsInput) -> None:
     """What a field or layout request can be refused for at once (before its job): an unknown mesh (404), a
     composition whose indices cannot work on it (422, saying what to add)."""
     check = check_rules(mesh_surface(uow, mesh_id), rules)
@@ -248,7 +284,7 @@ def require_composition(uow: UnitOfWork, mesh_id: str, rules: dict[str, Any]) ->
         raise ValidationFailed(check.problems[0], errors={"rules": check.problems})
 
 
-def check_template(uow: UnitOfWork, mesh_ids: list[str], rules: dict[str, Any]) -> None:
+def check_template(uow: UnitOfWork, mesh_ids: list[str], rules: AnnotationsInput) -> None:
     """What a template request can be refused for at once (before its job): an unknown mesh (404), variations
     without the same triangles, a composition that cannot work on the first (422)."""
     from .layout.templates import TemplateError, check_variations
@@ -263,7 +299,7 @@ def check_template(uow: UnitOfWork, mesh_ids: list[str], rules: dict[str, Any]) 
         raise ValidationFailed(check.problems[0], errors={"rules": check.problems})
 
 
-def template_layout_view(uow: UnitOfWork, mesh_ids: list[str], rules: dict[str, Any],
+def template_layout_view(uow: UnitOfWork, mesh_ids: list[str], rules: AnnotationsInput,
                          grid_cm: float) -> TemplateLayoutView:
     """A parametric template (stored meshes with the same triangles) meshed with one quad layout: the shared
     quads and irregular vertices, and each variation's quad vertex positions."""
@@ -272,9 +308,9 @@ def template_layout_view(uow: UnitOfWork, mesh_ids: list[str], rules: dict[str, 
     t0 = time.perf_counter()
     shapes = mesh_surfaces(uow, mesh_ids)
     with translated():
-        rules = pipeline.mirrored(shapes[0], rules)
+        mirrored = pipeline.mirrored(shapes[0], rules)
     try:
-        layout = template_layout(shapes, rules, grid_cm)
+        layout = template_layout(shapes, mirrored, grid_cm)
     except RuleError as exc:
         raise ValidationFailed(str(exc), errors={"rules": [str(exc)]}, rule=exc.rule) from None
     except SeamError as exc:
@@ -284,7 +320,7 @@ def template_layout_view(uow: UnitOfWork, mesh_ids: list[str], rules: dict[str, 
     qm = layout.quads
     return TemplateLayoutView(
         variations=len(shapes), grid_cm=grid_cm, quads=qm.quads.tolist(), euler_characteristic=qm.euler_characteristic,
-        irregular=[{"vertex": v, "valence": int(qm.valence[v])} for v in qm.irregular],
+        irregular=[TemplateIrregularView(vertex=int(v), valence=int(qm.valence[v])) for v in qm.irregular],
         positions_cm=[p.round(4).tolist() for p in layout.positions], helices=layout.helices,
         seconds=round(time.perf_counter() - t0, 4))
 

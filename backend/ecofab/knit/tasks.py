@@ -4,32 +4,35 @@ parametric template. Each takes seconds to minutes, so none runs on a web thread
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 from ..jobs.registry import JobContext, JobKind, JobOutput, JobRegistry, Progress
 from ..lazy import lazy_module
-from .schemas import ANNOTATION_KEYS, FieldParams, LayoutParams, PatternParams, TemplateParams
+from .schemas import ANNOTATION_KEYS, FieldParams, LayoutParams, PatternParams, TemplateParams, annotations_of
 
 if TYPE_CHECKING:
     from . import services
+    from .views import RulesDocument
 else:  # loaded by the first request or job that needs it (issue 18: the app builds without the tool cores)
     services = lazy_module(f"{__package__}.services")
 
 __all__ = ["FieldParams", "LayoutParams", "PatternParams", "TemplateParams", "register"]
 
 
-def _annotations(params: dict) -> dict:
-    return {k: params.get(k) for k in ANNOTATION_KEYS}
+def _annotations(params: dict) -> RulesDocument:
+    """The rules document of a job's parameters (loaded by its schema), as it was sent."""
+    return cast("RulesDocument", {k: params[k] for k in ANNOTATION_KEYS if params.get(k) is not None})
 
 
 def _field(params: dict, progress: Progress, ctx: JobContext) -> dict:
     progress(0.05, "building the cross field")
-    return services.build_field(services.mesh_surface(ctx.uow(), params["mesh_id"]), _annotations(params)).to_dict()
+    return services.build_field(services.mesh_surface(ctx.uow(), params["mesh_id"]),
+                                annotations_of(_annotations(params))).to_dict()
 
 
 def _template(params: dict, progress: Progress, ctx: JobContext) -> dict:
     progress(0.05, f"meshing {len(params['mesh_ids'])} variations with one layout")
-    return services.template_layout_view(ctx.uow(), params["mesh_ids"], _annotations(params),
+    return services.template_layout_view(ctx.uow(), params["mesh_ids"], annotations_of(_annotations(params)),
                                          params["grid_cm"]).to_dict()
 
 
@@ -42,7 +45,7 @@ def _layout(params: dict, progress: Progress, ctx: JobContext) -> dict:
     annotations = _annotations(params)
     surface = services.mesh_surface(ctx.uow(), params["mesh_id"])
     # a refusal (a 422 on a request) ends the job as failed with its message: the runner does not try it again
-    layout = services.make_layout(surface, annotations, params["grid_cm"], progress)
+    layout = services.make_layout(surface, annotations_of(annotations), params["grid_cm"], progress)
     progress(0.98, "storing the layout")
     return services.store_layout(ctx.uow(), params["mesh_id"], annotations, layout, layout_id=ctx.job_id).to_dict()
 

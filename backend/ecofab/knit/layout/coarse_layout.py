@@ -1,7 +1,7 @@
 """The coarse patch layout a knitter edits (seed 4.1.5): the quad mesh cut into patches by the separatrices —
 the quad-edge lines that leave every irregular vertex straight ahead until they reach the boundary or another
 irregular vertex — with each patch's sides, the number of quads along each side, and its two grid directions.
-The quads stay inside their patch, for stitch counts. :class:`CoarseKnitMesh` is JSON-serialisable.
+The quads stay inside their patch, for stitch counts (``pipeline`` keeps it as the stored layout's ``coarse``).
 """
 
 from __future__ import annotations
@@ -10,8 +10,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 
 from ..mesh.quad_extraction import QuadMesh
+from ..tolerances import NORM_FLOOR
 
 __all__ = ["CoarseKnitMesh", "Patch", "coarse_layout"]
 
@@ -23,10 +26,6 @@ class Patch:
     sides: list[dict[str, Any]]  # {"vertices": [...], "quads_along": n, "kind": "boundary" | "separatrix"}
     directions: list[list[float]]  # two unit vectors, the patch's grid directions (course/wale to be chosen)
     area_cm2: float
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"id": self.id, "quads": self.quads, "sides": self.sides, "directions": self.directions,
-                "area_cm2": round(self.area_cm2, 4)}
 
 
 @dataclass
@@ -55,12 +54,6 @@ class CoarseKnitMesh:
             if len(qs) == 2 and owner[qs[0]] != owner[qs[1]]:
                 pairs.add((min(owner[qs[0]], owner[qs[1]]), max(owner[qs[0]], owner[qs[1]])))
         return pairs
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"vertices": self.vertices.round(4).tolist(), "quads": self.quads.tolist(),
-                "patches": [p.to_dict() for p in self.patches], "separatrices": self.separatrices,
-                "singularities": self.singularities, "euler_characteristic": self.euler_characteristic,
-                "patch_graph": sorted(self.patch_graph()), "notes": self.notes}
 
 
 def _halfedges(Q: np.ndarray) -> tuple[dict[tuple[int, int], int], dict[int, list[int]]]:
@@ -131,27 +124,13 @@ def coarse_layout(qm: QuadMesh, singularities: list[dict[str, Any]] | None = Non
         for k in range(4):
             a, b = int(quad[k]), int(quad[(k + 1) % 4])
             edge_quads.setdefault((min(a, b), max(a, b)), []).append(qi)
-    label = -np.ones(len(Q), dtype=int)
-    patches: list[Patch] = []
-    for seed in range(len(Q)):
-        if label[seed] >= 0:
-            continue
-        pid = len(patches)
-        stack, members = [seed], []
-        label[seed] = pid
-        while stack:
-            q = stack.pop()
-            members.append(q)
-            for k in range(4):
-                a, b = int(Q[q][k]), int(Q[q][(k + 1) % 4])
-                e = (min(a, b), max(a, b))
-                if e in cut_edges:
-                    continue
-                for r in edge_quads[e]:
-                    if label[r] < 0:
-                        label[r] = pid
-                        stack.append(r)
-        patches.append(_patch(pid, sorted(members), V, Q, edge_quads, cut_edges, irregular, boundary))
+    # connected components, numbered from the lowest quad up (a patch's id is the order of its first quad)
+    pairs = np.array([(qs[0], r) for e, qs in edge_quads.items() if e not in cut_edges for r in qs[1:]],
+                     dtype=int).reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(Q), len(Q)))
+    _, label = connected_components(graph, directed=False)
+    patches = [_patch(pid, np.flatnonzero(label == pid).tolist(), V, Q, edge_quads, cut_edges, irregular, boundary)
+               for pid in range(int(label.max()) + 1 if len(Q) else 0)]
     return CoarseKnitMesh(V, Q, patches, separatrices, singularities or [], qm.euler_characteristic, list(qm.notes))
 
 
@@ -203,5 +182,5 @@ def _patch(pid: int, members: list[int], V: np.ndarray, Q: np.ndarray, edge_quad
             e1, e2 = e2, e1
         d1 += e1 if e1 @ ref1 >= 0 else -e1
         d2 += e2 if e2 @ ref2 >= 0 else -e2
-    dirs = [(d / max(np.linalg.norm(d), 1e-300)).round(4).tolist() for d in (d1, d2)]  # type: ignore[operator]
+    dirs = [(d / max(np.linalg.norm(d), NORM_FLOOR)).round(4).tolist() for d in (d1, d2)]  # type: ignore[operator]
     return Patch(pid, members, sides, dirs, area)

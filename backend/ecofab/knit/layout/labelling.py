@@ -38,22 +38,52 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from enum import IntEnum
 
 import z3
 
 from ..pattern.textures import TEXTURES, TextureError, parse_chart
-from .patch_grid import ORIENTATIONS, PatchLayout, Side
+from .patch_grid import ORIENTATIONS, Orientation, PatchLayout, Side
 from .shaping import ShapingNeed, describe_shaping, shaping_need
 
-__all__ = ["LABEL_RLIMIT", "LEANS", "SHAPINGS", "LabelError", "LabelResult", "Labelling", "LabellingTooComplex",
-           "PatchLabel", "check_labelling", "complete_labelling", "parse_labelling", "side_role"]
+__all__ = ["LABEL_RLIMIT", "LEANS", "ORIENTATIONS", "SHAPINGS", "LabelError", "LabelResult", "Labelling",
+           "LabelsRequest", "LabellingTooComplex", "Lean", "Orientation", "PatchLabel", "PatchLabelRequest",
+           "SeamRequest", "Shaping", "check_labelling", "complete_labelling", "parse_labelling", "side_role"]
 
+
+
+class Shaping(IntEnum):
+    """How a patch is shaped: not at all, by increases and decreases, or by short rows (Z3 sees the integer)."""
+
+    NONE = 0
+    INCDEC = 1
+    SHORT_ROWS = 2
+
+    @property
+    def label(self) -> str:
+        """As the labels document says it: ``none``, ``incdec``, ``short-rows``."""
+        return SHAPINGS[self]
+
+
+class Lean(IntEnum):
+    """Where a patch's increases and decreases go: spread along the row, or stacked at its left or right end."""
+
+    EVEN = 0
+    LEFT = 1
+    RIGHT = 2
+
+    @property
+    def label(self) -> str:
+        """As the labels document says it: ``even``, ``left``, ``right``."""
+        return LEANS[self]
+
+
+#: the shapings' and leans' names in the labels document (index = the enum's value)
 SHAPINGS = ("none", "incdec", "short-rows")
 LEANS = ("even", "left", "right")
-_SHORT = SHAPINGS.index("short-rows")
-_INCDEC = SHAPINGS.index("incdec")
-_NONE = SHAPINGS.index("none")
+_SHORT = Shaping.SHORT_ROWS
+_INCDEC = Shaping.INCDEC
+_NONE = Shaping.NONE
 #: most labels a request may carry (patches, sides, equal-count pairs): a layout has tens of patches
 MAX_LABELS = 2000
 #: Z3's work budget for one check or completion (its deterministic resource count, ``rlimit``, not seconds: the
@@ -64,7 +94,12 @@ LABEL_RLIMIT = 5_000_000
 
 
 class LabelError(ValueError):
-    """A labels document that does not fit the layout (an unknown patch or side, a bad value)."""
+    """A labels document that does not fit the layout (an unknown patch or side, a bad value); ``where`` is the
+    entry's path in the document (``("patches", 0, "patch")``), empty when no one entry is to blame."""
+
+    def __init__(self, message: str, where: tuple[str | int, ...] = ()) -> None:
+        super().__init__(message)
+        self.where = where
 
 
 class LabellingTooComplex(ValueError):
@@ -73,15 +108,44 @@ class LabellingTooComplex(ValueError):
 
 @dataclass
 class PatchLabel:
-    orientation: int | None = None
-    shaping: int | None = None
-    lean: int | None = None
+    """One patch's labels; None is "not decided"."""
+
+    orientation: Orientation | None = None
+    shaping: Shaping | None = None
+    lean: Lean | None = None
     texture: str | None = None
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"orientation": None if self.orientation is None else ORIENTATIONS[self.orientation],
-                "shaping": None if self.shaping is None else SHAPINGS[self.shaping],
-                "lean": None if self.lean is None else LEANS[self.lean], "texture": self.texture}
+
+@dataclass(frozen=True)
+class PatchLabelRequest:
+    """The labels a labels document gives one patch (by id), its shape checked by the schema
+    (``knit.schemas.LabelsSchema``), its fit to a layout by :func:`parse_labelling`."""
+
+    patch: int
+    orientation: Orientation | None = None
+    shaping: Shaping | None = None
+    lean: Lean | None = None
+    texture: str | None = None
+
+
+@dataclass(frozen=True)
+class SeamRequest:
+    """A seam the labels document enforces (``seam``) or forbids on an interior side (either of its pair)."""
+
+    side: int
+    seam: bool
+
+
+@dataclass(frozen=True)
+class LabelsRequest:
+    """A labels document, typed: what :func:`parse_labelling` checks against a layout."""
+
+    patches: tuple[PatchLabelRequest, ...] = ()
+    seams: tuple[SeamRequest, ...] = ()
+    #: pairs of side ids with equal stitch (or row) counts
+    equal_counts: tuple[tuple[int, int], ...] = ()
+    #: the user's own textures, name → chart rows
+    textures: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
 
 @dataclass
@@ -96,73 +160,58 @@ class Labelling:
     #: the user's own textures, name → chart
     textures: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"patches": [{"patch": p, **lab.to_dict()} for p, lab in sorted(self.patches.items())],
-                "seams": [{"side": s, "seam": v} for s, v in sorted(self.seams.items())],
-                "equal_counts": [list(p) for p in self.equal_counts],
-                "textures": {k: list(v) for k, v in self.textures.items()}}
 
+def parse_labelling(doc: LabelsRequest | None, layout: PatchLayout) -> Labelling:
+    """A labels document checked against a layout: every patch and side it names must be there, every texture it
+    uses known (the library's or its own, whose charts are read here).
 
-def _pick(value: Any, allowed: tuple[str, ...], what: str) -> int | None:
-    if value is None:
-        return None
-    if value not in allowed:
-        raise LabelError(f"{what}: {value!r} is not one of {', '.join(allowed)}")
-    return allowed.index(value)
+    Parameters
+    ----------
+    doc : LabelsRequest or None
+        The labels document, typed (None: no labels).
+    layout : PatchLayout
+        The layout the labels are for.
 
+    Returns
+    -------
+    Labelling
+        A label (maybe undecided) for every patch; the seams keyed by the lower side id of each interior pair.
 
-def parse_labelling(doc: dict[str, Any] | None, layout: PatchLayout) -> Labelling:
-    """A labels document (``{"patches": [{"patch", "orientation", "shaping", "lean", "texture"}], "seams":
-    [{"side", "seam"}], "equal_counts": [[side, side]], "textures": {name: [rows]}}``) checked against ``layout``."""
-    doc = doc or {}
-    if not isinstance(doc, dict):
-        raise LabelError("the labels must be a JSON object")
-    for key in ("patches", "seams", "equal_counts"):
-        if not isinstance(doc.get(key) or [], list):
-            raise LabelError(f"{key} must be a list")
-    if not isinstance(doc.get("textures") or {}, dict):
-        raise LabelError('textures must be an object: {"name": ["kp…", …]}')
-    n_labels = sum(len(doc.get(k) or []) for k in ("patches", "seams", "equal_counts"))
+    Raises
+    ------
+    LabelError
+        Naming the entry (``where``: its path in the document, e.g. ``("patches", 0, "patch")``).
+    """
+    doc = doc or LabelsRequest()
+    n_labels = len(doc.patches) + len(doc.seams) + len(doc.equal_counts)
     if n_labels > MAX_LABELS:
         raise LabelError(f"{n_labels} labels; at most {MAX_LABELS}")
     textures: dict[str, tuple[str, ...]] = {}
-    for name, rows in (doc.get("textures") or {}).items():
+    for name, rows in doc.textures.items():
         try:
-            textures[str(name)[:40]] = parse_chart(list(rows), f"texture {name}")
-        except (TextureError, TypeError) as exc:
-            raise LabelError(str(exc)) from None
+            textures[name[:40]] = parse_chart(list(rows), f"texture {name}")
+        except TextureError as exc:
+            raise LabelError(str(exc), ("textures", name)) from None
     n_patches = len(layout.grids)
     patches = {g.id: PatchLabel() for g in layout.grids}
-    for k, item in enumerate(doc.get("patches") or []):
+    for k, item in enumerate(doc.patches):
         where = f"patches[{k}]"
-        pid = item.get("patch") if isinstance(item, dict) else None
-        if not isinstance(pid, int) or isinstance(pid, bool) or not 0 <= pid < n_patches:
-            raise LabelError(f"{where}: patch must be a patch id 0–{n_patches - 1}")
-        texture = item.get("texture")
-        if texture is not None and not isinstance(texture, str):
-            raise LabelError(f"{where}: texture is a name")
-        if texture is not None and texture not in TEXTURES and texture not in textures:
-            raise LabelError(f"{where}: no texture {texture!r}; there are {', '.join(sorted({*TEXTURES, *textures}))}")
-        patches[pid] = PatchLabel(_pick(item.get("orientation"), ORIENTATIONS, f"{where}.orientation"),
-                                  _pick(item.get("shaping"), SHAPINGS, f"{where}.shaping"),
-                                  _pick(item.get("lean"), LEANS, f"{where}.lean"), texture)
+        if not 0 <= item.patch < n_patches:
+            raise LabelError(f"{where}: patch must be a patch id 0–{n_patches - 1}", ("patches", k, "patch"))
+        if item.texture is not None and item.texture not in TEXTURES and item.texture not in textures:
+            raise LabelError(f"{where}: no texture {item.texture!r}; there are "
+                             f"{', '.join(sorted({*TEXTURES, *textures}))}", ("patches", k, "texture"))
+        patches[item.patch] = PatchLabel(item.orientation, item.shaping, item.lean, item.texture)
     seams: dict[int, bool] = {}
-    for k, item in enumerate(doc.get("seams") or []):
-        sid = item.get("side") if isinstance(item, dict) else None
-        if (not isinstance(sid, int) or isinstance(sid, bool) or not 0 <= sid < len(layout.sides)
-                or layout.sides[sid].twin is None):
-            raise LabelError(f"seams[{k}]: side must be the id of a side between two patches")
-        if not isinstance(item.get("seam"), bool):
-            raise LabelError(f"seams[{k}]: seam must be true (enforce) or false (forbid)")
-        twin = layout.sides[sid].twin
-        assert twin is not None
-        seams[min(sid, twin)] = item["seam"]
+    for k, s in enumerate(doc.seams):
+        twin = layout.sides[s.side].twin if 0 <= s.side < len(layout.sides) else None
+        if twin is None:
+            raise LabelError(f"seams[{k}]: side must be the id of a side between two patches", ("seams", k, "side"))
+        seams[min(s.side, twin)] = s.seam
     pairs = []
-    for k, pair in enumerate(doc.get("equal_counts") or []):
-        if (not isinstance(pair, list) or len(pair) != 2
-                or not all(isinstance(s, int) and not isinstance(s, bool) and 0 <= s < len(layout.sides)
-                           for s in pair)):
-            raise LabelError(f"equal_counts[{k}]: give two side ids")
+    for k, pair in enumerate(doc.equal_counts):
+        if not all(0 <= s < len(layout.sides) for s in pair):
+            raise LabelError(f"equal_counts[{k}]: give two side ids", ("equal_counts", k))
         pairs.append((pair[0], pair[1]))
     return Labelling(patches, seams, pairs, textures)
 
@@ -204,19 +253,12 @@ class LabelResult:
     def orientations(self) -> dict[int, int]:
         """Each patch's orientation in a complete labelling."""
         assert self.labelling is not None
-        out = {}
+        out: dict[int, int] = {}
         for p, lab in self.labelling.patches.items():
             if lab.orientation is None:
                 raise ValueError(f"patch {p} has no orientation: complete the labelling first")
             out[p] = lab.orientation
         return out
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"knittable": self.sat, "labels": self.labelling.to_dict() if self.labelling else None,
-                "seams": self.seams, "pieces": self.pieces,
-                "start_rows": [{"patch": p, "row": r} for p, r in sorted(self.start_rows.items())],
-                "explanation": self.explanation, "patches_named": self.patches_named,
-                "seconds": round(self.seconds, 4), "shaping_notes": self.shaping_notes}
 
 
 class _Model:
@@ -337,9 +379,9 @@ class _Model:
         patches = {}
         for g in L.grids:
             given = self.labels.patches.get(g.id) or PatchLabel()
-            patches[g.id] = PatchLabel(m.eval(self.o[g.id], model_completion=True).as_long(),
-                                       m.eval(self.sh[g.id], model_completion=True).as_long(),
-                                       m.eval(self.lean[g.id], model_completion=True).as_long(),
+            patches[g.id] = PatchLabel(Orientation(m.eval(self.o[g.id], model_completion=True).as_long()),
+                                       Shaping(m.eval(self.sh[g.id], model_completion=True).as_long()),
+                                       Lean(m.eval(self.lean[g.id], model_completion=True).as_long()),
                                        given.texture or "stockinette")
         # pieces: patches joined by sides that are not seams
         parent = {g.id: g.id for g in L.grids}

@@ -13,14 +13,28 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, field
+from enum import IntEnum
 from typing import Any
 
 import numpy as np
 
-__all__ = ["GridError", "ORIENTATIONS", "PatchGrid", "PatchLayout", "Side", "patch_layout"]
+__all__ = ["GridError", "ORIENTATIONS", "Orientation", "PatchGrid", "PatchLayout", "Side", "patch_layout"]
 
 #: side labels of a patch's own frame, and the orientations (the side rows progress towards)
-ORIENTATIONS = ("S", "E", "N", "W")
+
+
+class Orientation(IntEnum):
+    """A side of a patch's own grid, the way its rows progress (a label): south, east, north, west, counter-clockwise
+    from the first row's side; integers 0–3 so that turning is arithmetic modulo 4."""
+
+    S = 0
+    E = 1
+    N = 2
+    W = 3
+
+
+#: the orientations' names, as the labels document and the answers say them (index = value)
+ORIENTATIONS = tuple(o.name for o in Orientation)
 _STEP = {0: (0, -1), 1: (1, 0), 2: (0, 1), 3: (-1, 0)}
 
 
@@ -77,10 +91,6 @@ class Side:
     edges: list[tuple[int, int, int, int]]
     length_cm: float
     twin: int | None = None
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"id": self.id, "patch": self.patch, "facing": ORIENTATIONS[self.label], "other": self.other,
-                "twin": self.twin, "quads_along": len(self.edges), "length_cm": round(self.length_cm, 3)}
 
 
 @dataclass

@@ -11,7 +11,7 @@ extracted once and placed on each shape. Centimetres.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -23,6 +23,9 @@ from ..mesh.rules import RuleError, check_composition, fine_fan_vertices, parse_
 from ..mesh.seams import cut_along, feature_lines, parse_seams, parse_strokes, seam_edges
 from ..mesh.surface import Surface, refined_for_grid, split_faces_around
 from ..tolerances import NORM_FLOOR
+
+if TYPE_CHECKING:
+    from ..mesh.annotations import Annotations
 
 __all__ = ["TemplateLayout", "TemplateError", "template_layout"]
 
@@ -53,8 +56,8 @@ def check_variations(variations: list[Surface]) -> None:
                                 "export every size of the template from the same mesh")
 
 
-def template_layout(variations: list[Surface], rules: dict[str, Any], grid_cm: float) -> TemplateLayout:
-    """Mesh all variations with one quad layout; see the module docstring. ``rules``: a rules document — its
+def template_layout(variations: list[Surface], rules: Annotations, grid_cm: float) -> TemplateLayout:
+    """Mesh all variations with one quad layout; see the module docstring. ``rules``: the annotations — their
     rules, seams, feature lines and strokes are drawn on the first shape and carried to the others by the
     correspondence (the same edges, the same faces; a stroke's direction re-expressed in each face's own edges)."""
     check_variations(variations)

@@ -12,12 +12,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..tolerances import AXIS_ALONG_NORMAL, NORM_FLOOR
 from .surface import Surface
+
+if TYPE_CHECKING:
+    from .annotations import Annotations
 
 __all__ = ["RULES", "RULE_TITLES", "RuleError", "RulePlacement", "Singularity", "check_composition",
            "fine_fan_vertices",
@@ -60,6 +63,8 @@ class RuleError(ValueError):
 
 @dataclass(frozen=True)
 class RulePlacement:
+    """A composition rule placed on the surface: its code (``RULES``), where, how far its singularities spread."""
+
     rule: str
     at: tuple[float, float, float]  # cm, a point on (or next to) the surface
     spread_cm: float = 0.0  # radius of the ring its singularities sit on (0: the mesh's own scale)
@@ -68,49 +73,62 @@ class RulePlacement:
 
 @dataclass(frozen=True)
 class Singularity:
+    """A cross-field singularity on a mesh vertex: its index (±1/4, ±1/2, −1) and the placement it comes from."""
+
     vertex: int
     index: Fraction
     rule: int  # which placement it comes from
 
-    def to_dict(self, V: np.ndarray) -> dict[str, Any]:
-        return {"vertex": self.vertex, "index": float(self.index), "index_fraction": str(self.index),
-                "position_cm": V[self.vertex].round(4).tolist(), "rule": self.rule}
 
+def parse_rules(annotations: Annotations) -> tuple[list[RulePlacement], float | None]:
+    """Check the placements of a composition in meaning and return them with its grid size.
 
-def parse_rules(data: dict[str, Any]) -> tuple[list[RulePlacement], float | None]:
-    """The placements and grid size (cm) of a rules document; :class:`RuleError` names the bad entry."""
-    if not isinstance(data, dict):
-        raise RuleError('a rules file is a JSON object: {"grid_cm": 2.0, "rules": [...]}')
-    grid = data.get("grid_cm")
-    if grid is not None and (isinstance(grid, bool) or not isinstance(grid, (int, float)) or not 0 < grid <= 1000):
-        raise RuleError("grid_cm is the quad size in centimetres, a number above 0")
-    items = data.get("rules", [])
-    if not isinstance(items, list) or len(items) > MAX_RULES:
+    The document's shape is the schema's (``knit.schemas.AnnotationsSchema``).
+
+    Parameters
+    ----------
+    annotations : Annotations
+        The rules document, typed.
+
+    Returns
+    -------
+    placements : list of RulePlacement
+        In the document's order (a symmetry plane's mirror images after the rules placed).
+    grid_cm : float or None
+        The quad size, cm, when the document gives one.
+
+    Raises
+    ------
+    RuleError
+        Naming the entry (``rule``: its index) of an unknown rule or an axis of zero length.
+    """
+    if len(annotations.rules) > MAX_RULES:
         raise RuleError(f"rules is a list of at most {MAX_RULES} placements")
-    out = []
-    for i, item in enumerate(items):
-        where = f"rule {i + 1}"
-        if not isinstance(item, dict) or item.get("rule") not in RULES:
-            raise RuleError(f"{where}: \"rule\" is one of {', '.join(RULES)}", i)
-        at = item.get("at")
-        if not (isinstance(at, list) and len(at) == 3 and all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                                                              and np.isfinite(v) for v in at)):
-            raise RuleError(f"{where} ({item['rule']}): \"at\" is a point [x, y, z] in cm", i)
-        spread = item.get("spread_cm", 0.0)
-        if isinstance(spread, bool) or not isinstance(spread, (int, float)) or spread < 0:
-            raise RuleError(f"{where} ({item['rule']}): spread_cm is a distance ≥ 0 in cm", i)
-        axis = item.get("axis")
-        if axis is not None and not (isinstance(axis, list) and len(axis) == 3 and all(
-                isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v) for v in axis)
-                and any(axis)):
-            raise RuleError(f"{where} ({item['rule']}): \"axis\" is a direction [x, y, z] along the surface", i)
-        out.append(RulePlacement(item["rule"], (float(at[0]), float(at[1]), float(at[2])), float(spread),
-                                 tuple(float(v) for v in axis) if axis is not None else None))  # type: ignore[arg-type]
-    return out, (float(grid) if grid is not None else None)
+    for i, p in enumerate(annotations.rules):
+        if p.rule not in RULES:
+            raise RuleError(f"rule {i + 1}: \"rule\" is one of {', '.join(RULES)}", i)
+        if p.spread_cm < 0:
+            raise RuleError(f"rule {i + 1} ({p.rule}): spread_cm is a distance ≥ 0 in cm", i)
+        if p.axis is not None and not any(p.axis):
+            raise RuleError(f"rule {i + 1} ({p.rule}): \"axis\" is a direction [x, y, z] along the surface", i)
+    return list(annotations.rules), annotations.grid_cm
 
 
 def check_composition(surface: Surface, placements: list[RulePlacement]) -> list[str]:
-    """Problems with the composition as a whole, in knitter's terms (empty when the indices sum to χ)."""
+    """Say the problems of a composition as a whole, in knitter's terms.
+
+    Parameters
+    ----------
+    surface : Surface
+        The mesh (its χ, genus and boundaries).
+    placements : list of RulePlacement
+        The composition.
+
+    Returns
+    -------
+    list of str
+        Empty when the singularities' indices sum to χ; else what to add (or remove).
+    """
     total = sum((sum(RULES[p.rule][0]) for p in placements), Fraction(0))
     chi = surface.euler_characteristic
     if total == chi:
@@ -130,9 +148,29 @@ def _fmt(x: Fraction) -> str:
 
 
 def place_singularities(surface: Surface, placements: list[RulePlacement]) -> list[Singularity]:
-    """Each rule's singularities on mesh vertices: one at the nearest vertex, or n evenly round a ring of radius
-    ``spread_cm`` (default three mean edge lengths) in the tangent plane there. Refuses points off the surface,
-    singularities on the boundary, and rules so close that two singularities would share a vertex."""
+    """Place each rule's singularities on mesh vertices.
+
+    One at the nearest vertex, or n evenly round a ring of radius ``spread_cm`` (default three mean edge lengths)
+    in the tangent plane there.
+
+    Parameters
+    ----------
+    surface : Surface
+        The mesh, ``V`` (n, 3) cm.
+    placements : list of RulePlacement
+        The composition, its shape and meaning checked (:func:`parse_rules`).
+
+    Returns
+    -------
+    list of Singularity
+        In the placements' order, each rule's in order round its ring.
+
+    Raises
+    ------
+    RuleError
+        For a point more than three mean edge lengths off the surface, a singularity on the boundary, or rules so
+        close that two singularities would share a vertex (``rule``: the placement's index).
+    """
     V = surface.V
     h = surface.mean_edge_length()
     normals = _vertex_normals(surface)
@@ -174,9 +212,12 @@ def place_singularities(surface: Surface, placements: list[RulePlacement]) -> li
 
 
 def _rule_axis(p: RulePlacement, n: np.ndarray, i: int) -> tuple[np.ndarray, float]:
-    """A rule's axis at its centre (unit, in the tangent plane of normal ``n``) and where round the ring its first
-    singularity sits (in turns of 1/len): by default a pair lies across the axis and a patch's corners on the
-    diagonals; with ``axis`` given a pair lies along it (a patch's sides still run along it)."""
+    """Find a rule's axis at its centre and where round the ring its first singularity sits.
+
+    The axis is unit, in the tangent plane of normal ``n``; the start in turns of 1/len. By default a pair lies
+    across the axis and a patch's corners on the diagonals; with ``axis`` given a pair lies along it (a patch's
+    sides still run along it).
+    """
     t1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
     half = 0.5
     if p.axis is not None:
@@ -190,9 +231,21 @@ def _rule_axis(p: RulePlacement, n: np.ndarray, i: int) -> tuple[np.ndarray, flo
 
 
 def fine_fan_vertices(singularities: list[Singularity]) -> list[int]:
-    """The singular vertices whose fans are refined before the field (``surface.split_faces_around``): every
-    negative one and every half turn or more — the field turns 30° or more per edge round them on a usual fan,
-    and the map must wind 450–720° (or only 180°) round them on few triangles."""
+    """Choose the singular vertices whose fans are refined before the field (``surface.split_faces_around``).
+
+    Every negative one and every half turn or more: the field turns 30° or more per edge round them on a usual
+    fan, and the map must wind 450–720° (or only 180°) round them on few triangles.
+
+    Parameters
+    ----------
+    singularities : list of Singularity
+        The composition's, placed.
+
+    Returns
+    -------
+    list of int
+        Vertex ids.
+    """
     return [s.vertex for s in singularities if s.index < 0 or abs(s.index) >= Fraction(1, 2)]
 
 

@@ -1,12 +1,14 @@
-"""Seams (seed 4.1.5: feature lines used as seams): a line drawn on the surface along which the knitted pieces
-are sewn. The mesh is cut there, so the field and the grid map treat both sides as boundaries — rows run along
-the seam and can end there. That is how a torus (a ring) gets knit without a helix: cut once round the tube it
-is a tube. Points in cm; the line follows mesh edges (shortest paths between the vertices nearest to them).
+"""Seams (seed 4.1.5: feature lines used as seams).
+
+A seam is a line drawn on the surface along which the knitted pieces are sewn. The mesh is cut there, so the field
+and the grid map treat both sides as boundaries — rows run along the seam and can end there. That is how a torus (a
+ring) gets knit without a helix: cut once round the tube it is a tube. Points in cm; the line follows mesh edges
+(shortest paths between the vertices nearest to them).
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.sparse import coo_matrix
@@ -14,6 +16,9 @@ from scipy.sparse.csgraph import dijkstra
 
 from ..tolerances import UNIT_DIRECTION_MIN
 from .surface import MeshError, Surface, _with_topology, split_corners
+
+if TYPE_CHECKING:
+    from .annotations import Annotations
 
 __all__ = ["MAX_SEAM_POINTS", "SeamError", "apply_seams", "cut_along", "feature_lines", "parse_features", "parse_seams",
            "parse_strokes", "seam_edges"]
@@ -25,39 +30,61 @@ class SeamError(ValueError):
     """A seam that cannot be drawn (points off the surface, a line that would cut the piece apart)."""
 
 
-def parse_seams(data: dict[str, Any]) -> list[tuple[np.ndarray, bool]]:
-    """``{"seams": [{"points": [[x, y, z], …], "closed": false}]}`` → (points (k, 3), closed) per seam; feature
-    lines marked ``"seam": true`` are seams too."""
-    return [(pts, closed) for pts, closed, _ in _parse_lines(data, "seams", "seam")] + \
-        [(pts, closed) for pts, closed, seam in parse_features(data) if seam]
+def parse_seams(annotations: Annotations) -> list[tuple[np.ndarray, bool]]:
+    """Read the seams of a rules document, feature lines marked ``seam`` among them.
+
+    Parameters
+    ----------
+    annotations : Annotations
+        The rules document, typed.
+
+    Returns
+    -------
+    list of (points, closed)
+        Per seam its points, (k, 3) cm, and whether it closes back to its first point.
+    """
+    return [(np.array(line.points, float), line.closed) for line in annotations.seams] + \
+        [(pts, closed) for pts, closed, seam in parse_features(annotations) if seam]
 
 
-def parse_features(data: dict[str, Any]) -> list[tuple[np.ndarray, bool, bool]]:
-    """``{"features": [{"points": [[x, y, z], …], "closed": false, "seam": false}]}`` → (points, closed, seam)
-    per feature line: a line the rows or columns must follow (a neckline, a colour change), cut open when
-    ``seam``."""
-    return _parse_lines(data, "features", "feature line")
+def parse_features(annotations: Annotations) -> list[tuple[np.ndarray, bool, bool]]:
+    """Read the feature lines of a rules document.
+
+    Lines the rows or columns must follow (a neckline, a colour change), cut open when ``seam``.
+
+    Parameters
+    ----------
+    annotations : Annotations
+        The rules document, typed.
+
+    Returns
+    -------
+    list of (points, closed, seam)
+        Per line its points, (k, 3) cm, whether it is closed and whether it is a seam too.
+    """
+    return [(np.array(line.points, float), line.closed, line.seam) for line in annotations.features]
 
 
-def _parse_lines(data: dict[str, Any], key: str, label: str) -> list[tuple[np.ndarray, bool, bool]]:
-    out = []
-    for i, item in enumerate(data.get(key) or []):
-        pts = item.get("points") if isinstance(item, dict) else None
-        if not (isinstance(pts, list) and 2 <= len(pts) <= MAX_SEAM_POINTS and all(
-                isinstance(p, list) and len(p) == 3 and all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                                                           for v in p) for p in pts)):
-            raise SeamError(f"{label} {i + 1}: \"points\" is a list of 2–{MAX_SEAM_POINTS} points [x, y, z] in cm")
-        out.append((np.array(pts, float), bool(item.get("closed", False)), bool(item.get("seam", False))))
-    return out
+def feature_lines(surface: Surface,
+                  annotations: Annotations) -> tuple[np.ndarray, list[tuple[np.ndarray, np.ndarray]]]:
+    """Draw the feature lines of a rules document that are not seams on ``surface``.
 
+    Parameters
+    ----------
+    surface : Surface
+        The mesh, cm.
+    annotations : Annotations
+        The rules document, typed.
 
-def feature_lines(surface: Surface, data: dict[str, Any]) -> tuple[np.ndarray, list[tuple[np.ndarray, np.ndarray]]]:
-    """The feature lines of a rules document that are not seams, on ``surface``: their mesh edges, and per line
-    the faces beside it with the line's direction there (soft strokes, so the field runs along them).
-
-    Returns ``(edges (k,), [(faces (f,), directions (f, 3)), …])``."""
+    Returns
+    -------
+    edges : (k,) int
+        The lines' mesh edges, into ``surface.edges``.
+    strokes : list of (faces (f,) int, directions (f, 3) unit)
+        Per line the faces beside it with the line's direction there (soft strokes: the field runs along them).
+    """
     edges, strokes = [], []
-    features = [(pts, closed) for pts, closed, seam in parse_features(data) if not seam]
+    features = [(pts, closed) for pts, closed, seam in parse_features(annotations) if not seam]
     for i, (pts, closed) in enumerate(features):
         path = seam_edges(surface, pts, closed, i, "feature line")
         edges.append(path)
@@ -75,8 +102,33 @@ def feature_lines(surface: Surface, data: dict[str, Any]) -> tuple[np.ndarray, l
 
 
 def seam_edges(surface: Surface, points: np.ndarray, closed: bool, which: int = 0, label: str = "seam") -> np.ndarray:
-    """Edge indices ``(k,)`` into ``surface.edges`` of the mesh path through the vertices nearest to ``points``
-    (``(p, 3)`` cm; shortest paths between consecutive ones, back to the first when ``closed``)."""
+    """Find the mesh path through the vertices nearest to ``points``.
+
+    Shortest paths between consecutive ones, back to the first when ``closed``.
+
+    Parameters
+    ----------
+    surface : Surface
+        The mesh, cm.
+    points : (p, 3) float
+        The drawn line, cm.
+    closed : bool
+        Back to the first point.
+    which : int, optional
+        The line's index, for messages.
+    label : str, optional
+        What the line is, for messages.
+
+    Returns
+    -------
+    (k,) int
+        Edge indices into ``surface.edges``.
+
+    Raises
+    ------
+    SeamError
+        For a point more than three mean edge lengths off the surface, or two points no path joins.
+    """
     V, E = surface.V, surface.edges
     h = surface.mean_edge_length()
     near = []  # type: ignore[var-annotated]
@@ -109,8 +161,27 @@ def seam_edges(surface: Surface, points: np.ndarray, closed: bool, which: int = 
 
 
 def cut_along(surface: Surface, edges: np.ndarray) -> Surface:
-    """The surface cut open along ``edges`` (``(k,)`` indices into ``surface.edges``): interior edges become two
-    boundary edges; vertices on the cut are duplicated per side."""
+    """Cut the surface open along ``edges``.
+
+    Interior edges become two boundary edges; vertices on the cut are duplicated per side.
+
+    Parameters
+    ----------
+    surface : Surface
+        The mesh, cm.
+    edges : (k,) int
+        Indices into ``surface.edges``.
+
+    Returns
+    -------
+    Surface
+        The cut surface (``surface`` itself when ``edges`` is empty).
+
+    Raises
+    ------
+    SeamError
+        When the cut leaves a shape that cannot be knit, or more than one piece.
+    """
     if not len(edges):
         return surface
     cut = np.zeros(len(surface.edges), dtype=bool)
@@ -130,7 +201,7 @@ def cut_along(surface: Surface, edges: np.ndarray) -> Surface:
 
 
 def _pieces(surface: Surface) -> int:
-    """How many edge-connected pieces the surface has."""
+    """Count the surface's edge-connected pieces."""
     from scipy.sparse.csgraph import connected_components
 
     ef = surface.edge_faces[(surface.edge_faces >= 0).all(axis=1)]
@@ -138,28 +209,53 @@ def _pieces(surface: Surface) -> int:
     return int(connected_components(graph, directed=False)[0])
 
 
-def apply_seams(surface: Surface, rules: dict[str, Any]) -> Surface:
-    """The surface cut along the seams of a rules document (unchanged when it has none)."""
+def apply_seams(surface: Surface, rules: Annotations) -> Surface:
+    """Cut the surface along the seams of a rules document (unchanged when it has none).
+
+    Parameters
+    ----------
+    surface : Surface
+        The mesh, cm.
+    rules : Annotations
+        The rules document, typed.
+
+    Returns
+    -------
+    Surface
+    """
     edges = [seam_edges(surface, pts, closed, i) for i, (pts, closed) in enumerate(parse_seams(rules))]
     return cut_along(surface, np.unique(np.concatenate(edges))) if edges else surface
 
 
-def parse_strokes(surface: Surface, rules: dict[str, Any]) -> tuple[list[tuple[np.ndarray, np.ndarray]],
-                                                                   list[tuple[np.ndarray, np.ndarray]]]:
-    """Direction strokes of a rules document, ``{"strokes": [{"points": [...], "direction": "course" | "wale",
-    "hard": false}]}``: per stroke the faces under it (the polyline followed every half edge length) and the
-    course direction wanted on each (unit, (k, 3)); soft strokes first, then hard ones."""
+def parse_strokes(surface: Surface, rules: Annotations) -> tuple[list[tuple[np.ndarray, np.ndarray]],
+                                                                list[tuple[np.ndarray, np.ndarray]]]:
+    """Lay the direction strokes of a rules document on ``surface``.
+
+    Per stroke the faces under it (the polyline followed every half edge length) and the course direction wanted
+    on each; soft strokes first, then hard ones.
+
+    Parameters
+    ----------
+    surface : Surface
+        The mesh, cm.
+    rules : Annotations
+        The rules document, typed (its ``strokes``).
+
+    Returns
+    -------
+    soft, hard : list of (faces (f,) int, directions (f, 3) unit)
+
+    Raises
+    ------
+    SeamError
+        When a stroke leaves the surface (more than three mean edge lengths off it).
+    """
     soft, hard = [], []  # type: ignore[var-annotated]
     centres = surface.V[surface.F].mean(axis=1)
     h = surface.mean_edge_length()
-    for i, item in enumerate(rules.get("strokes") or []):
-        pts = item.get("points") if isinstance(item, dict) else None
-        kind = item.get("direction", "course") if isinstance(item, dict) else None
-        if kind not in ("course", "wale") or not (isinstance(pts, list) and 2 <= len(pts) <= MAX_SEAM_POINTS) or \
-                not isinstance(item.get("hard", False), bool):
-            raise SeamError(f"stroke {i + 1}: {{\"points\": [[x, y, z], …], \"direction\": \"course\" or \"wale\", "
-                            "\"hard\": false}")
-        P = np.array(pts, float)
+    for i, stroke in enumerate(rules.strokes):
+        kind = stroke.direction.value
+        P = np.array(stroke.points, float)
         faces: list[int] = []
         dirs: list[np.ndarray] = []
         for a, b in zip(P, P[1:], strict=False):
@@ -182,5 +278,5 @@ def parse_strokes(surface: Surface, rules: dict[str, Any]) -> tuple[list[tuple[n
                     faces.append(f)
                     dirs.append(d / np.linalg.norm(d))
         if faces:
-            (hard if item.get("hard", False) else soft).append((np.array(faces), np.array(dirs)))
+            (hard if stroke.hard else soft).append((np.array(faces), np.array(dirs)))
     return soft, hard

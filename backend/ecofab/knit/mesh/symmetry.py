@@ -1,18 +1,23 @@
-"""A symmetry plane (seed 4.1.5): the knitter annotates one half and the other half gets the mirror image of
-every rule, stroke, seam and feature line, so the layout comes out symmetric on a symmetric mesh. Rules file:
-``"symmetry": {"point": [x, y, z], "normal": [x, y, z]}`` (cm); an annotation lying on the plane is its own image
-and is kept once."""
+"""A symmetry plane (seed 4.1.5).
+
+The knitter annotates one half and the other half gets the mirror image of every rule, stroke, seam and feature
+line, so the layout comes out symmetric on a symmetric mesh. Rules file: ``"symmetry": {"point": [x, y, z],
+"normal": [x, y, z]}`` (cm); an annotation lying on the plane is its own image and is kept once.
+"""
 
 from __future__ import annotations
 
-import copy
-from typing import Any
+from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.spatial import cKDTree
 
 from ..tolerances import UNIT_DIRECTION_MIN
 from .surface import Surface
+
+if TYPE_CHECKING:
+    from .annotations import Annotations, Point
 
 __all__ = ["SymmetryError", "mirror_points", "parse_symmetry", "with_symmetry"]
 
@@ -24,30 +29,78 @@ class SymmetryError(ValueError):
     """A symmetry plane that is malformed or that the mesh does not have."""
 
 
-def parse_symmetry(data: dict[str, Any]) -> tuple[np.ndarray, np.ndarray] | None:
-    """The plane of a rules document as (point (3,) cm, unit normal (3,)), or None."""
-    sym = data.get("symmetry")
+def parse_symmetry(data: Annotations) -> tuple[np.ndarray, np.ndarray] | None:
+    """Read the symmetry plane of a rules document.
+
+    Parameters
+    ----------
+    data : Annotations
+        The rules document, typed.
+
+    Returns
+    -------
+    (point, normal) or None
+        A point on the plane, (3,) cm, and its unit normal, (3,); None when there is no plane.
+
+    Raises
+    ------
+    SymmetryError
+        For a normal of zero length.
+    """
+    sym = data.symmetry
     if sym is None:
         return None
-    ok = isinstance(sym, dict) and all(
-        isinstance(sym.get(k), list) and len(sym[k]) == 3 and all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v) for v in sym[k])
-        for k in ("point", "normal"))
-    normal = np.array(sym["normal"], float) if ok else np.zeros(3)
-    if not ok or np.linalg.norm(normal) < UNIT_DIRECTION_MIN:
+    normal = np.array(sym.normal, float)
+    if not np.isfinite(normal).all() or np.linalg.norm(normal) < UNIT_DIRECTION_MIN:
         raise SymmetryError('symmetry is {"point": [x, y, z], "normal": [x, y, z]} with a non-zero normal (cm)')
-    return np.array(sym["point"], float), normal / np.linalg.norm(normal)
+    return np.array(sym.point, float), normal / np.linalg.norm(normal)
 
 
 def mirror_points(points: np.ndarray, point: np.ndarray, normal: np.ndarray) -> np.ndarray:
-    """Points (k, 3) reflected in the plane through ``point`` with unit ``normal``."""
+    """Reflect points in a plane.
+
+    Parameters
+    ----------
+    points : (k, 3) float
+        Points, cm.
+    point : (3,) float
+        A point on the plane, cm.
+    normal : (3,) float
+        The plane's unit normal.
+
+    Returns
+    -------
+    (k, 3) float
+        The mirror images, cm.
+    """
     P = np.asarray(points, float)
     return P - 2.0 * ((P - point) @ normal)[:, None] * normal
 
 
-def with_symmetry(surface: Surface, data: dict[str, Any]) -> dict[str, Any]:
-    """The rules document with every annotation's mirror image added and the plane removed (so applying it again
-    changes nothing). Refuses a plane the mesh is not symmetric about, naming the farthest point."""
+def with_symmetry(surface: Surface, data: Annotations) -> Annotations:
+    """Add every annotation's mirror image to a rules document and remove its plane.
+
+    Applying it again changes nothing; an annotation lying on the plane (within half a mean edge) is its own image,
+    kept once.
+
+    Parameters
+    ----------
+    surface : Surface
+        The mesh, cm.
+    data : Annotations
+        The rules document, typed.
+
+    Returns
+    -------
+    Annotations
+        ``data`` itself when it has no plane; else without the plane and with the mirror images after the
+        originals (rules, strokes, seams, feature lines).
+
+    Raises
+    ------
+    SymmetryError
+        For a plane the mesh is not symmetric about (naming the farthest point) or a zero normal.
+    """
     plane = parse_symmetry(data)
     if plane is None:
         return data
@@ -60,32 +113,18 @@ def with_symmetry(surface: Surface, data: dict[str, Any]) -> dict[str, Any]:
         raise SymmetryError(f"the mesh is not symmetric about the plane through {np.round(point, 2).tolist()} with "
                             f"normal {np.round(normal, 3).tolist()}: the point {surface.V[worst].round(2).tolist()} cm "
                             f"has no mirror image within {gap[worst]:.2f} cm; check the plane or remove it")
-    out = {k: copy.deepcopy(v) for k, v in data.items() if k != "symmetry"}
     tol = 0.5 * h
 
-    def on_plane(P: np.ndarray) -> bool:
-        return bool((np.abs((P - point) @ normal) <= tol).all())
+    def off_plane(P: np.ndarray) -> bool:
+        return not bool((np.abs((P - point) @ normal) <= tol).all())
 
-    for i, rule in enumerate(list(out["rules"]) if isinstance(out.get("rules"), list) else []):
-        at = _points(rule.get("at") if isinstance(rule, dict) else None, single=True)
-        if at is not None and not on_plane(at):
-            out["rules"].append({**rule, "at": mirror_points(at, point, normal)[0].round(6).tolist(),
-                                 "mirror_of": i + 1})
-    for key in ("strokes", "seams", "features"):
-        for item in list(out[key]) if isinstance(out.get(key), list) else []:
-            pts = _points(item.get("points") if isinstance(item, dict) else None)
-            if pts is not None and not on_plane(pts):
-                out[key].append({**item, "points": mirror_points(pts, point, normal).round(6).tolist()})
-    return out
+    def image(points: tuple[Point, ...]) -> tuple[Point, ...]:
+        return tuple(tuple(p) for p in mirror_points(np.array(points, float), point, normal).round(6).tolist())
 
-
-def _points(value: Any, single: bool = False) -> np.ndarray | None:
-    """``value`` as points (k, 3) — one point when ``single`` — or None when it is not that shape (left for the
-    rules' own reader to refuse, naming the entry)."""
-    try:
-        P = np.array([value] if single else value, dtype=float)
-    except (TypeError, ValueError):
-        return None
-    if P.ndim != 2 or P.shape[1] != 3 or not len(P) or not np.isfinite(P).all():
-        return None
-    return P
+    rules = [*data.rules, *(replace(r, at=image((r.at,))[0]) for r in data.rules
+                            if off_plane(np.array([r.at], float)))]
+    strokes, seams, features = ([*items, *(replace(x, points=image(x.points)) for x in items
+                                           if off_plane(np.array(x.points, float)))]
+                                for items in (data.strokes, data.seams, data.features))
+    return replace(data, rules=tuple(rules), strokes=tuple(strokes), seams=tuple(seams), features=tuple(features),
+                   symmetry=None)

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..layout.labelling import LEANS
+from ..layout.labelling import Lean
 from .drawing import Figure, text_width, wrap_words
 from .stitches import KnitPattern
 from .textures import chart as texture_chart
@@ -110,7 +110,7 @@ def chart_of(kp: KnitPattern, run_id: int) -> Chart:
     run = kp.runs[run_id]
     widest = max(r.count for r in run.full_rows)
     lab = kp.labels.labelling
-    lean_of = {p: LEANS[x.lean or 0] for p, x in lab.patches.items()} if lab else {}
+    lean_of = {p: Lean(x.lean or Lean.EVEN).label for p, x in lab.patches.items()} if lab else {}
     part = run_id + 1
     cast_on = not any(src for src in run.starts.values())  # nothing worked on from a part below: a cast-on row
     rows: list[ChartRow] = []

@@ -31,7 +31,7 @@ from fractions import Fraction
 from typing import Any
 
 from ..defaults import DEFAULT_METRES_PER_100G
-from ..layout.labelling import LEANS
+from ..layout.labelling import Lean
 from .materials import Materials, gauge_line, materials
 from .sections import SECTION_KINDS, Section
 from .stitches import KnitPattern, Row, Run
@@ -114,13 +114,7 @@ class HandPattern:
     #: the parts as data (part, piece, rows …), numbered from 1 as in the text
     parts: list[dict[str, Any]] = field(default_factory=list)
     #: graded: each size's name and materials, in the order of the "(…)" numbers
-    sizes: list[dict[str, Any]] = field(default_factory=list)
-
-    def to_dict(self) -> dict[str, Any]:
-        used = used_abbreviations(self.text)
-        return {"text": self.text, "sections": [s.to_dict() for s in self.sections],
-                "materials": self.materials.to_dict(), "seam_letters": self.seam_letters, "parts": self.parts,
-                "sizes": self.sizes, "abbreviations": {a: ABBREVIATIONS[a] for a in used}}
+    sizes: list[tuple[str, Materials]] = field(default_factory=list)
 
 
 def letter(k: int) -> str:
@@ -178,7 +172,7 @@ def _where(kp: KnitPattern, run: Run, i: int) -> str:
 
 def _lean_of(kp: KnitPattern) -> dict[int, str]:
     lab = kp.labels.labelling
-    return {p: LEANS[x.lean or 0] for p, x in lab.patches.items()} if lab else {}
+    return {p: Lean(x.lean or Lean.EVEN).label for p, x in lab.patches.items()} if lab else {}
 
 
 def _tokens(kp: KnitPattern, stitches: list[int], children: dict[int, int], wrong_side: bool,
@@ -850,6 +844,6 @@ def hand_pattern_sizes(kps: list[KnitPattern], names: list[str], title: str = "K
                      used_abbreviations("\n".join(ln for m in made for s in m[0] if s.kind in ("piece", "finishing")
                                                   for ln in s.lines))]
         merged.append(Section(_merge_line([m[0][k].heading for m in made]), lines, sec.kind))
-    sizes = [{"name": n, "materials": m[1].to_dict()} for n, m in zip(names, made, strict=True)]
+    sizes = [(n, m[1]) for n, m in zip(names, made, strict=True)]
     return HandPattern(render(title, merged), merged, made[0][1], seam_letters(kps[0]), parts=made[0][2],
                        sizes=sizes)

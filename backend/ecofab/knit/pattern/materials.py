@@ -11,7 +11,7 @@ text's "73.4 g" is the API's ``grams``.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from ..defaults import DEFAULT_METRES_PER_100G
@@ -136,9 +136,6 @@ class Materials:
                 f"({self.yards} yd), {self.grams:g} g of a yarn of {self.metres_per_100g:g} m per 100 g.",
                 f"Needles: {self.needle_mm:g} mm (US {self.needle_us}), or the size that gives the gauge.",
                 *[f"Notions: {', '.join(self.notions)}."]]
-
-    def to_dict(self) -> dict[str, Any]:
-        return {**asdict(self), "yards": self.yards}
 
 
 def materials(kp: KnitPattern, metres_per_100g: float = DEFAULT_METRES_PER_100G, markers: int = 0,

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 __all__ = ["SECTION_KINDS", "Section"]
 
@@ -19,6 +18,3 @@ class Section:
     heading: str
     lines: list[str]
     kind: str
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"heading": self.heading, "lines": self.lines, "kind": self.kind}

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from ..defaults import DEFAULT_METRES_PER_100G
-from ..layout.labelling import LEANS, SHAPINGS, LabelResult, side_role
+from ..layout.labelling import LabelResult, Lean, Shaping, side_role
 from ..layout.patch_grid import PatchLayout
 from ..tolerances import LENGTH_MIN, TREND_DEADBAND
 from .textures import chart, crosses, stitch_kind
@@ -107,15 +107,6 @@ class Run:
     @property
     def full_rows(self) -> list[Row]:
         return [r for r in self.rows if r.short is None]
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"id": self.id, "part": self.id + 1, "piece": self.piece, "patches": self.patches, "closed": self.closed,
-                "levels": list(self.levels),
-                "starts": [{"patch": p, "cast_on": src is None, "from_runs": src or []}
-                           for p, src in self.starts.items()],
-                "rows": len(self.rows), "short_rows": sum(r.short is not None for r in self.rows),
-                "first_count": self.full_rows[0].count, "last_count": self.full_rows[-1].count,
-                "counts": [r.count for r in self.full_rows], "height_cm": round(self.height_cm, 2)}
 
 
 @dataclass
@@ -553,12 +544,12 @@ class _Builder:
             segments, ids = [], []
             for p in run.patches:
                 n = counts[p][k]
-                if SHAPINGS[lab[p].shaping or 0] == "none" and p in first:
+                if (lab[p].shaping or Shaping.NONE) == Shaping.NONE and p in first:
                     n = first[p]
                 first.setdefault(p, n)
                 segments.append((p, n))
                 where = f"run {run.id}, row {k + 1} (patch {p})"
-                lean = LEANS[lab[p].lean or 0] if SHAPINGS[lab[p].shaping or 0] == "incdec" else "even"
+                lean = Lean(lab[p].lean or Lean.EVEN).label if lab[p].shaping == Shaping.INCDEC else "even"
                 if p in prev:
                     shaped = _shape(prev[p], n, lean, where)
                 else:
@@ -607,7 +598,7 @@ class _Builder:
         → per row: (patch, first, last) as fractions of the segment's width."""
         plan: dict[int, list[tuple[int, float, float]]] = {}
         for p in run.patches:
-            if SHAPINGS[self.lab[p].shaping or 0] != "short-rows":
+            if self.lab[p].shaping != Shaping.SHORT_ROWS:
                 continue
             # the column heights summed up the patch; a patch whose rows of quads are not all as wide (a patch that
             # narrows towards a singularity) has each row's columns resampled across the widest row first
