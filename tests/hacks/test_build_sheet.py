@@ -266,3 +266,28 @@ def test_parts_of_one_kind_are_numbered_in_the_order_the_steps_bring_them_in():
     assert [s.text for s in sheet.steps] == ["Hang double hook 1's hook 1 on the rod.",
                                              "Hang double hook 2's hook 1 on double hook 1's hook 2."]
     assert sheet.labels["PART_a"] == "double hook 1"
+
+
+def test_a_connection_fixed_on_a_ring_is_placed_in_mm_round_it_from_the_one_before():
+    # the reading nook's hoop (arc radius 345.75 mm, wire 11.5 mm: connections sit on the circle of 334.25 mm, the
+    # connector's ρ) carries ring link 7 (gravity's, at 10°), link 3 fixed at 100° and link 6 fixed at 250°: by
+    # hand, 90° and (the shorter way) 120° of that circle from link 7 — a tape laid on the hoop measures that
+    sheet, _, k, _ = _sheet("reading_nook", x=_with(k_x0("reading_nook"), {55: 10.0, 57: 100.0, 61: 250.0}))
+    rho = 345.75 - 11.5
+    ring = [p for s in sheet.steps for p in s.positions if "round the hula hoop" in p.text]
+    assert [p.text.split(" at ")[0] for p in ring] == ["ring link 3's hook 2", "ring link 6's hook 2"]
+    assert all("from ring link 7's hook 1" in p.text for p in ring)
+    assert ring[0].mm[0] == pytest.approx(rho * np.pi / 2, abs=0.5)
+    assert ring[1].mm[0] == pytest.approx(rho * np.radians(120), abs=0.5)
+    assert ring[0].length_mm[0] == pytest.approx(2 * np.pi * rho, abs=0.5)
+
+
+def k_x0(name: str) -> np.ndarray:
+    return Kinematics(parse_program((GALLERY / f"{name}.fabhal").read_text())).x0
+
+
+def _with(x: np.ndarray, values: dict[int, float]) -> np.ndarray:
+    out = x.copy()
+    for i, v in values.items():
+        out[i] = v
+    return out
