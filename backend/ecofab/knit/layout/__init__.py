@@ -1,0 +1,1 @@
+"""The knit layout room: patches, templates and labels (see ../README)."""

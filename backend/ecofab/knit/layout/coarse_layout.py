@@ -21,6 +21,9 @@ __all__ = ["CoarseKnitMesh", "Patch", "coarse_layout"]
 
 @dataclass
 class Patch:
+    """One patch of the coarse layout: its quads, its sides (boundary or separatrix runs), its two grid directions
+    and its area (cm²)."""
+
     id: int
     quads: list[int]
     sides: list[dict[str, Any]]  # {"vertices": [...], "quads_along": n, "kind": "boundary" | "separatrix"}
@@ -30,6 +33,8 @@ class Patch:
 
 @dataclass
 class CoarseKnitMesh:
+    """The quad mesh (``vertices`` (n, 3) cm, ``quads`` (q, 4)) cut into patches by its separatrices."""
+
     vertices: np.ndarray
     quads: np.ndarray
     patches: list[Patch]

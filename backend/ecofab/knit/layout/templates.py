@@ -38,6 +38,8 @@ class TemplateError(ValueError):
 
 @dataclass
 class TemplateLayout:
+    """A template's one quad layout: the joint map, the shared quads and each variation's vertex positions."""
+
     grid: GridMap
     quads: QuadMesh
     positions: list[np.ndarray]  # per variation, the quad vertices (k, 3) cm

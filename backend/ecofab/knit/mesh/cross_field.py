@@ -49,6 +49,8 @@ class FieldError(ValueError):
 
 @dataclass
 class CrossField:
+    """A cross field on a mesh: per face an angle in the face's frame (``e1``, ``e2``, ``normal``, each (m, 3))."""
+
     theta: np.ndarray  # (m,) radians in each face's frame
     e1: np.ndarray
     e2: np.ndarray
@@ -295,7 +297,7 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
     soft_w = [BOUNDARY_STIFFNESS] * len(soft_t)
 
     def solve(rows: list[int], cols: list[int], vals: list[float], b: list[float]) -> tuple[np.ndarray, float]:
-        """min |x|² + Σ w_i (B_i x − t_i)² subject to A x = b (the first row dropped: Gauss–Bonnet implies it)."""
+        """Minimise |x|² + Σ w_i (B_i x − t_i)² subject to A x = b (the first row dropped: Gauss–Bonnet implies it)."""
         A = csr_matrix((vals, (rows, cols)), shape=(len(b), len(surface.edges)))
         bvec = np.array(b)
         keep = np.arange(1, len(b))

@@ -55,6 +55,9 @@ class Seam:
 
 @dataclass
 class GridMap:
+    """An integer-grid map: ``uv`` (n_cut, 2) grid units per cut vertex, ``cut_faces`` (m, 3) into it,
+    ``to_original`` (n_cut,) each cut vertex's mesh vertex, the seams and how the map was made."""
+
     uv: np.ndarray
     cut_faces: np.ndarray
     to_original: np.ndarray
@@ -75,6 +78,7 @@ class GridMap:
 class _FitShape:
     """One shape's Poisson terms on the cut mesh: gradient operator (3m × n, libigl), triangle areas (cm²) and
     the combed targets course/h, wale/h (m, 3) in grid units per cm."""
+
     G: csc_matrix
     area: np.ndarray
     course: np.ndarray

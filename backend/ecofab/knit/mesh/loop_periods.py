@@ -29,6 +29,8 @@ _ROT = np.array([[0.0, 1.0], [-1.0, 0.0]])  # the grid map's quarter turn (see g
 
 @dataclass
 class LoopPeriod:
+    """A loop of faces round one rule and the map's period round it, linear in the seam translations."""
+
     rule: int
     faces: list[int]  # the loop of faces walked, in order (closed: the last is next to the first)
     coefficients: np.ndarray  # (2, 2·n_seams): T = coefficients @ t

@@ -38,6 +38,8 @@ _MAX_FACES_PER_STEP = 200
 
 @dataclass
 class QuadMesh:
+    """The quads of an integer-grid map: ``vertices`` (n, 3) cm, ``quads`` (q, 4), boundary flags and valences."""
+
     vertices: np.ndarray
     quads: np.ndarray
     boundary_vertices: np.ndarray  # bool per vertex

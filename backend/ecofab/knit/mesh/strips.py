@@ -17,6 +17,8 @@ __all__ = ["Strip", "quad_helices", "strips"]
 
 @dataclass
 class Strip:
+    """A strip of quads (a row or a column of the grid), closed when it comes back to its first quad."""
+
     id: int
     quads: list[int]
     closed: bool

@@ -3,7 +3,7 @@ the right side; the row numbers as the written instructions count them (the cast
 right-side rows numbered at the right and wrong-side rows at the left when worked flat, every round at the right
 when worked in the round, short rows marked "SR" on the side they are worked from; stitch numbers along the bottom
 (stitch 1 at the right, the first one worked); a symbol per stitch in the usual chart language (Craft Yarn Council
-chart symbols: blank knit, dot purl, "/" k2tog, "\\" ssk, a stroke across a cable cross) with tints for a glance;
+chart symbols: blank knit, dot purl, "/" k2tog, a backslash ssk, a stroke across a cable cross) with tints for a glance;
 grey "no stitch" squares where the part is narrower than its widest row; the columns of one repeat of a texture
 boxed; a legend of every symbol the chart uses.
 
@@ -81,6 +81,8 @@ class ChartRow:
 
 @dataclass
 class Chart:
+    """One part's chart: a square per stitch, row by row from the bottom, with its row numbers and legend."""
+
     run: int
     part: int
     closed: bool

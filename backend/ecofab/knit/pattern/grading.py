@@ -37,6 +37,7 @@ def largest_circumference_cm(kp: KnitPattern) -> float:
 
 
 def size_name(cm: float) -> str:
+    """Name a size as the text does: its measurement, '54 cm'."""
     return f"{cm:g} cm"
 
 

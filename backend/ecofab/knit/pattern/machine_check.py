@@ -571,7 +571,7 @@ def _carrier_op(st: _State, op: str, cs: list[str], ln: int) -> None:
 
 def _stitch(st: _State, graph: _Graph, op: str, tok: list[str], label: int, ln: int, max_float: int,
             max_loops: int) -> None:
-    """knit / tuck / split / miss: move the carriers, make the loop, check floats and the stitch graph."""
+    """Knit, tuck, split or miss: move the carriers, make the loop, check floats and the stitch graph."""
     n_needles = 2 if op == "split" else 1
     if len(tok) < 2 + n_needles or tok[1] not in ("+", "-"):
         raise _Bad(f"{op} takes a direction (+ or -), {'two needles' if op == 'split' else 'a needle'} and "

@@ -38,7 +38,7 @@ MAX_STITCHES = 400_000
 
 
 class GaugeError(ValueError):
-    pass
+    """A gauge that does not read (``22x30``: stitches x rows per 10 cm)."""
 
 
 class StitchError(ValueError):
@@ -93,6 +93,8 @@ class Row:
 
 @dataclass
 class Run:
+    """A part: rows worked one after another over some patches of one piece, flat or in the round."""
+
     id: int
     piece: int
     patches: list[int]

@@ -38,7 +38,7 @@ __all__ = ["CROSS_SIDE", "MAX_CROSS", "TEXTURES", "TextureError", "chart", "cros
 
 
 class TextureError(ValueError):
-    pass
+    """A chart that cannot be knit as given (a row of the wrong width, an unknown letter, a broken cross)."""
 
 
 #: the most stitches of one half of a cross (a C8): what one cable needle holds in a hand knitter's usual cables
