@@ -4,9 +4,14 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 from marshmallow import Schema
+
+if TYPE_CHECKING:
+    from ..store.blobs import BlobStore
+    from ..store.database import Database
+    from ..store.unit_of_work import SqlUnitOfWork
 
 __all__ = ["JobContext", "JobKind", "JobOutput", "JobRegistry", "Progress", "UnknownJobKind"]
 
@@ -33,12 +38,12 @@ class JobContext:
     """Storage a job may need (kinds registered with ``with_context=True`` get it as a third argument)."""
 
     job_id: str
-    db: Any
-    blobs: Any
+    db: Database
+    blobs: BlobStore
     #: who submitted the job: what it reads and stores is theirs (``store.owner``)
     owner: str
 
-    def uow(self) -> Any:
+    def uow(self) -> SqlUnitOfWork:
         """A unit of work over this job's database and blob store, as its owner (``ecofab.store.unit_of_work``)."""
         from ..store.unit_of_work import SqlUnitOfWork
 

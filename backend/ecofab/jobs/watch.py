@@ -12,12 +12,15 @@ import logging
 import threading
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING
 
 from ..store.job_repository import Job
 from ..store.models import TERMINAL_STATUSES
 from ..store.owner import SYSTEM
 from ..store.unit_of_work import SqlUnitOfWork
+
+if TYPE_CHECKING:
+    from ..store.database import Database
 
 __all__ = ["JobWatch", "TICK_BUSY_S", "TICK_IDLE_S"]
 
@@ -48,7 +51,7 @@ class JobWatch:
         The runtime's :class:`~ecofab.store.database.Database`; the reader opens its own short sessions.
     """
 
-    db: Any
+    db: Database
     _lock: threading.Lock = field(default_factory=threading.Lock)
     _entries: dict[str, _Entry] = field(default_factory=dict)
     _wake: threading.Condition | None = None
