@@ -15,7 +15,6 @@ from typing import Literal
 
 import numpy as np
 
-from .documents import PrimitiveDoc
 from .transforms import DEG, Chain
 
 __all__ = ["BATCHED_KINDS", "PRIMITIVE_TYPES", "Dof", "DofKind", "Primitive", "PrimitiveError", "arc_connectors",
@@ -242,12 +241,6 @@ class Primitive:
             return self.chain_connector(q)
         c, d = batched_connectors(kind, shape_arrays(kind, [self]), np.asarray(q, dtype=float)[None, :])
         return c[0], d[0]
-
-    def to_dict(self) -> PrimitiveDoc:
-        return {"type": self.kind_name, "name": self.name, "shape": dict(self.shape), "is_open": self.is_open,
-                "is_open_for_connect": self.is_open_for_connect, "base": self.base.tolist(),
-                "dofs": [{"name": d.name, "lo": d.lo, "hi": d.hi, "default": d.default, "kind": d.kind,
-                          "spacing": d.spacing} for d in self.dofs()]}
 
 
 def arc_connectors(rho: np.ndarray, theta: np.ndarray, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -20,6 +20,7 @@ from .documents import (
     VariantDoc,
 )
 from .library import PartSpec, part_group
+from .primitives import Primitive
 from .solve import SolveResult
 
 __all__ = ["GalleryView", "HackDesignSummaryView", "HackDesignView", "ObjectMeshView", "PartView", "ProgramCheckView",
@@ -59,6 +60,14 @@ class ObjectMeshView:
         return asdict(self)
 
 
+def primitive_doc(p: Primitive) -> PrimitiveDoc:
+    """A library part's primitive as the library lists it: kind, shape (mm), base frame (4×4), connection DoFs."""
+    return {"type": p.kind_name, "name": p.name, "shape": dict(p.shape), "is_open": p.is_open,
+            "is_open_for_connect": p.is_open_for_connect, "base": p.base.tolist(),
+            "dofs": [{"name": d.name, "lo": d.lo, "hi": d.hi, "default": d.default, "kind": d.kind,
+                      "spacing": d.spacing} for d in p.dofs()]}
+
+
 @dataclass(frozen=True)
 class PartView:
     """A library part: its primitives (type, shape, base frame, connection DoFs), mass and centre of mass."""
@@ -82,7 +91,7 @@ class PartView:
         return cls(name=spec.name, group=part_group(spec.name), has_mesh=has_mesh, mass_mm3=spec.mass,
                    mass_g=spec.mass_g, mass_basis=spec.mass_basis,
                    com_mm=list(spec.com), attach_length_mm=spec.attach_length,
-                   primitives=[p.to_dict() for p in spec.primitives.values()], mesh=mesh)
+                   primitives=[primitive_doc(p) for p in spec.primitives.values()], mesh=mesh)
 
     def to_dict(self) -> dict[str, Any]:
         out = asdict(self)

@@ -136,6 +136,7 @@ def _load(path: str, board: str | None, overrides: str | None):  # noqa: ANN202
 
 def inventory_json(design, fdb) -> dict[str, Any]:  # noqa: ANN001
     from .inventory import footprint_estimate, partial_lci
+    from .views import lci_part_doc
 
     b = design.board
     return {"name": design.name, "format": design.source_format,
@@ -143,7 +144,7 @@ def inventory_json(design, fdb) -> dict[str, Any]:  # noqa: ANN001
                       "area_mm2": round(b.area_mm2, 3), "copper_layers": b.copper_layers,
                       "thickness_mm": b.thickness_mm},
             "components": [c.to_dict() for c in design.components], "counts_by_class": design.counts_by_class(),
-            "lci": [p.to_dict() for p in partial_lci(design, fdb).parts],
+            "lci": [lci_part_doc(p) for p in partial_lci(design, fdb).parts],
             "footprint": footprint_estimate(design, fdb), "warnings": design.warnings}
 
 

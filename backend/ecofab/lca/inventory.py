@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from typing import Any, cast
 
 from .classify import CHIP_BODY_MM, passive_size
-from .documents import FootprintCategoriesDoc, FootprintDoc, LciPartDoc
+from .documents import FootprintCategoriesDoc, FootprintDoc
 from .factors import (
     Interval,
     board_cf,
@@ -119,13 +119,6 @@ class LciPart:
     def quantity(self) -> int:
         """How many pieces the part stands for (NonICs: its passives)."""
         return sum(self.passives.values()) if self.kind == "nonics" else 1
-
-    def to_dict(self) -> LciPartDoc:
-        return {"id": self.id, "kind": self.kind, "name": self.name, "cls": self.cls, "attrs": self.attrs,
-                "inferred": self.inferred, "cf_kg": list(self.cf) if self.cf else None,
-                "derivation": self.derivation, "package_norm": self.package_norm,
-                "body_area_mm2": self.body_area_mm2, "passives": self.passives, "missing": self.missing,
-                "pads": self.pads, "estimate": self.estimate, "quantity": self.quantity}
 
 
 @dataclass

@@ -24,7 +24,7 @@ from .factors import FactorError, load_factors
 from .heuristics import TOLERANCE, cancel_identical
 from .inventory import PartialLci, enrich, footprint_estimate, partial_lci
 from .model import Board, Design, DesignFileError
-from .views import ComparisonSummaryView, ComparisonView, DesignSummaryView, DesignView
+from .views import ComparisonSummaryView, ComparisonView, DesignSummaryView, DesignView, lci_part_doc
 
 __all__ = ["add_rule", "create_comparison", "create_design", "delete_design", "delete_rule", "design_view",
            "edit_board", "edit_comparison", "edit_part", "export_comparison", "get_comparison", "get_design",
@@ -77,7 +77,7 @@ def set_overrides(uow: UnitOfWork, overrides: dict[str, Any]) -> dict[str, Any]:
 
 def design_view(design_id: str, version: int, design: Design, fdb: dict[str, Any]) -> DesignView:
     lci = partial_lci(design, fdb)
-    return DesignView(id=design_id, version=version, **design.to_dict(), lci=[p.to_dict() for p in lci.parts],
+    return DesignView(id=design_id, version=version, **design.to_dict(), lci=[lci_part_doc(p) for p in lci.parts],
                       footprint=footprint_estimate(design, fdb))
 
 

@@ -12,8 +12,18 @@ from typing import Any
 
 from ..views import View
 from .documents import BoardDoc, ComparisonDoc, ComponentDoc, FootprintDoc, JobDoc, LciPartDoc, ResultDoc, StoredRuleDoc
+from .inventory import LciPart
 
-__all__ = ["ComparisonSummaryView", "ComparisonView", "DesignSummaryView", "DesignView"]
+__all__ = ["ComparisonSummaryView", "ComparisonView", "DesignSummaryView", "DesignView", "lci_part_doc"]
+
+
+def lci_part_doc(p: LciPart) -> LciPartDoc:
+    """An inventory part as the API and the command line show it: attributes, footprint interval (kg CO2e
+    [low, central, high], None: unknown) and how it was derived."""
+    return {"id": p.id, "kind": p.kind, "name": p.name, "cls": p.cls, "attrs": p.attrs, "inferred": p.inferred,
+            "cf_kg": list(p.cf) if p.cf else None, "derivation": p.derivation, "package_norm": p.package_norm,
+            "body_area_mm2": p.body_area_mm2, "passives": p.passives, "missing": p.missing, "pads": p.pads,
+            "estimate": p.estimate, "quantity": p.quantity}
 
 
 @dataclass(frozen=True)
