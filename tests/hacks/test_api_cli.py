@@ -63,12 +63,15 @@ def test_program_search_ranks_the_variants_and_refuses_bad_parameters(client):
 
 
 def test_cli_search_prints_the_ranking():
+    # the API test's two variants (one reached, one short of its target): RingL's 'held only if fixed' variant
+    # alone cost more than these two together (11.6 against 3.7 + 5.5 CPU s) and tests the ranking no better
     run = [sys.executable, "-m", "ecofab.cli", "hacks", "search", str(EXAMPLES / "search" / "clip_lights.fabhal"),
-           "--param", "N=4", "--param", "EXT=25.135", "--param", "RING=RingXS,RingL", "--starts", "2", "--json"]
+           "--param", "N=4", "--param", "EXT=4.57,25.135", "--param", "RING=RingXS", "--starts", "2", "--json"]
     out = subprocess.run(run, capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stderr
+    assert out.returncode == 0, out.stderr  # the best variant is solved
     data = json.loads(out.stdout)
-    assert data["count"] == 2 and {v["parameters"]["RING"] for v in data["variants"]} == {"RingXS", "RingL"}
+    assert data["count"] == 2 and {v["parameters"]["EXT"] for v in data["variants"]} == {4.57, 25.135}
+    assert [v["success"] for v in data["variants"]] == [True, False]
     keys = [(not v["success"], round(v["target_error_mm"] + v["target_error_deg"], 2)) for v in data["variants"]]
     assert keys == sorted(keys)  # solved first, then the error at rest
 

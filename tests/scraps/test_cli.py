@@ -6,10 +6,13 @@ import sys
 import pypdf
 
 from ecofab.store.owner import SYSTEM
+from tests.scraps.cli_run import ecofab
 from tests.scraps.helpers import FABSCRAP, PHOTO
 
 
-def ecofab(*args, cwd=None):
+def ecofab_process(*args, cwd=None):
+    """The real command line, a process of its own: for what only a process shows (file descriptor 1 holding
+    nothing but the JSON object, whatever the solvers' C code prints)."""
     env = {k: v for k, v in os.environ.items() if not k.startswith("ECOFAB_")}
     return subprocess.run([sys.executable, "-m", "ecofab.cli", *args], capture_output=True, text=True, env=env,
                           cwd=cwd, timeout=300)
@@ -17,8 +20,8 @@ def ecofab(*args, cwd=None):
 
 def test_auto_prints_the_final_metrics_as_one_json_object_then_pdf(tmp_path):
     session = tmp_path / "session.json"
-    run = ecofab("scraps", "auto", "--set", str(FABSCRAP), "--strategy", "courthouse-steps", "--json",
-                 "--save", str(session))
+    run = ecofab_process("scraps", "auto", "--set", str(FABSCRAP), "--strategy", "courthouse-steps", "--json",
+                         "--save", str(session))
     assert run.returncode == 0, run.stderr
     out = json.loads(run.stdout)  # nothing but the JSON object on stdout (solver banners are silenced)
     for key in ("reused_pct", "wasted_pct", "unused_pct", "width_in", "height_in", "strips", "seconds"):
@@ -77,9 +80,6 @@ def test_pdf_of_a_session_stored_by_the_web_app(tmp_path):
                                                                          for i in range(12)), "sizes.csv")
     session_id = services.create_session(uow, NewSession(set_id, SessionSettings(strategy="log-cabin"))).id
     db.dispose()
-    env = {k: v for k, v in os.environ.items() if not k.startswith("ECOFAB_")}
-    run = subprocess.run([sys.executable, "-m", "ecofab.cli", "scraps", "pdf", session_id, "--json"],
-                         capture_output=True, text=True, env={**env, "ECOFAB_DATA_DIR": str(tmp_path / "var")},
-                         cwd=tmp_path, timeout=300)
+    run = ecofab("scraps", "pdf", session_id, "--json", env={"ECOFAB_DATA_DIR": str(tmp_path / "var")}, cwd=tmp_path)
     assert run.returncode == 0, run.stderr
     assert (tmp_path / json.loads(run.stdout)["pdf"]).is_file()

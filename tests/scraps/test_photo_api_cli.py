@@ -8,9 +8,9 @@ from dataclasses import replace
 
 import pytest
 
+from tests.scraps.cli_run import ecofab
 from tests.scraps.photos import FOUR, Placed, compose, tilt
 from tests.scraps.test_api import upload
-from tests.scraps.test_cli import ecofab
 from tests.scraps.test_photo_calibration import BESIDE, BG, FAINT
 
 SMALL = [Placed("1.png", 3.0, 1.0, 4.0, 3.0), Placed("0.png", 3.0, 5.0, 3.0, 2.5)]

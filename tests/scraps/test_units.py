@@ -15,8 +15,8 @@ from ecofab.scraps.instructions import instruction_steps, instructions_pdf
 from ecofab.scraps.printed import printed_plan
 from ecofab.scraps.session import PackingError, PackingSession, SessionSettings
 from ecofab.scraps.units import default_seam_allowance_in, length, seam_length
+from tests.scraps.cli_run import ecofab
 from tests.scraps.test_api import CSV, upload
-from tests.scraps.test_cli import ecofab
 from tests.scraps.test_printed_sizes import SCRAPS, SPIRAL
 
 HALF_CM_IN = 0.5 / 2.54
