@@ -8,9 +8,9 @@ Prints the figures of backend/ecofab/hacks/gallery/README.md's reading-nook para
    derivative, then let go) towards the seed's target from those — it stalls far from it; and towards a target
    that is a rest pose (one of the set-apart ones), which it reaches.
 
-The settings fit here is not in the solver: it cannot turn what gravity leaves neutral (a chain's turn about the
-vertical), which the solver's fit at equilibrium can (the demo needs that), and on the gallery it only added CPU.
-It is kept here, with the measurements, for whoever takes issue 32 on. Run: ``.venv/bin/python
+The settings fit is the solver's own since stop 52 (``rest.fit_settings``, used after ``rest.set_apart``); the
+figures are those of the gallery README's reading-nook paragraph (the seed's target, which the program no longer
+uses: it is restored here). Run: ``.venv/bin/python
 bench/study_nook_at_rest.py`` (about a minute and a half of CPU).
 """
 
@@ -23,93 +23,15 @@ import numpy as np
 
 import ecofab  # noqa: F401  (the product's thread settings)
 from ecofab.hacks.fabhal import parse_program
-from ecofab.hacks.kinematics import ROTATION_SCALE_MM, Kinematics
-from ecofab.hacks.rest import Rest, maker_set, settle, stable
-from ecofab.hacks.solve import _close_loops, _errors, _mm_per_unit, _wrap, solve
+from ecofab.hacks.kinematics import Kinematics
+from ecofab.hacks.rest import fit_settings, maker_set, settle, stable
+from ecofab.hacks.solve import _close_loops, _errors, solve
 from ecofab.hacks.transforms import matrix_to_euler_xyz
 
 NOOK = Path(__file__).resolve().parents[1] / "backend" / "ecofab" / "hacks" / "gallery" / "reading_nook.fabhal"
 SEED_FRAME = "Frame([0, -550, 940], [0, -80, 90])"
-
-
-def weights(n: int, tol_mm: float, tol_deg: float) -> np.ndarray:
-    chord = ROTATION_SCALE_MM * 2 * np.sin(np.radians(tol_deg) / 2)
-    return np.concatenate([np.full(3, 1 / tol_mm), np.full(n - 3, 1 / chord)])
-
-
-def rest_sensitivity(k: Kinematics, x: np.ndarray, held: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(f, h, dxf/dh) at rest x: the implicit derivative of the equilibrium L(x) = 0, (∇E − J_Lᵀλ)_f = 0."""
-    movable = [n for n, node in k.nodes.items() if not node.fixed and node.mass > 0]
-    scale = max(sum(k.nodes[n].mass for n in movable), 1.0)
-    mm = _mm_per_unit(k)
-    span = np.maximum(1.0, k.hi - k.lo)
-    on_stop = ~k.unbounded & ((x <= k.lo + 1e-6 * span) | (x >= k.hi - 1e-6 * span))
-    f, h = np.flatnonzero(~held & ~on_stop), np.flatnonzero(held)
-    jl = k.loop_residual(x, True)[1]
-    g = k.gravity(x, movable)[1] / scale
-    lam = np.linalg.lstsq(jl[:, f].T, g[f], rcond=None)[0]
-
-    def balance(y: np.ndarray) -> np.ndarray:
-        return ((k.gravity(y, movable)[1] / scale - k.loop_residual(y, True)[1].T @ lam) / mm)[f]
-
-    b0, cols = balance(x), np.concatenate([f, h])
-    jb = np.zeros((len(f), len(cols)))
-    for c, j in enumerate(cols):
-        y = x.copy()
-        y[j] += 1e-6
-        jb[:, c] = (balance(y) - b0) / 1e-6
-    nl = len(jl)
-    j_free = np.vstack([np.hstack([jl[:, f], np.zeros((nl, nl))]),
-                        np.hstack([jb[:, :len(f)], -(jl.T / mm[:, None])[f]])])
-    j_held = np.vstack([jl[:, h], jb[:, len(f):]])
-    col = np.concatenate([mm[f], np.ones(nl)])
-    return f, h, (-np.linalg.lstsq(j_free / col, j_held, rcond=1e-10)[0] / col[:, None])[:len(f)]
-
-
-def fit_settings(k: Kinematics, rest: Rest, held: np.ndarray, tol_mm: float, tol_deg: float,
-                 iterations: int = 12) -> Rest:
-    """Damped Gauss–Newton on the held settings; every trial is let go (settle); settings on an end of their
-    range that a step would push beyond it are left out of that step."""
-    mm = _mm_per_unit(k)
-    cur = rest
-    r = k.target_residual(cur.x)[0] * weights(6, tol_mm, tol_deg)
-    cost, mu = float(r @ r), 1e-2
-    for _ in range(iterations):
-        if cost <= 0.25:
-            break
-        x = cur.x
-        f, h, dxf = rest_sensitivity(k, x, held)
-        jt = k.target_residual(x, True)[1]
-        a = (jt[:, h] + jt[:, f] @ dxf) * weights(6, tol_mm, tol_deg)[:, None] / mm[h]
-        norm = max(float(np.trace(a.T @ a)) / len(h), 1e-12)
-        improved = False
-        for _ in range(5):
-            active = np.ones(len(h), dtype=bool)
-            for _ in range(3):
-                step = np.zeros(len(h))
-                aa = a[:, active]
-                step[active] = -np.linalg.solve(aa.T @ aa + mu * norm * np.eye(int(active.sum())), aa.T @ r)
-                out = ~k.unbounded[h] & (((x[h] <= k.lo[h] + 1e-9) & (step < 0))
-                                         | ((x[h] >= k.hi[h] - 1e-9) & (step > 0)))
-                if not out.any():
-                    break
-                active &= ~out
-            longest = float(np.abs(step).max(initial=0.0))
-            if longest < 0.01:
-                break
-            step *= min(1.0, 30.0 / longest)
-            y = x.copy()
-            y[h] += step / mm[h]
-            y[f] += dxf @ (step / mm[h])
-            nxt = settle(k, _wrap(k, y), held)
-            rn = k.target_residual(nxt.x)[0] * weights(6, tol_mm, tol_deg)
-            if nxt.holds and float(rn @ rn) < cost:
-                cur, r, cost, mu, improved = nxt, rn, float(rn @ rn), max(mu / 3, 1e-6), True
-                break
-            mu *= 4
-        if not improved:
-            break
-    return cur
+#: the program's own target since stop 52 (where the canopy hangs with its chains apart)
+PROGRAM_FRAME = "Frame([54.1, -525.9, 969.4], [106.1, -75.0, 84.2])"
 
 
 def hoop(k: Kinematics, x: np.ndarray) -> str:
@@ -122,6 +44,8 @@ def hoop(k: Kinematics, x: np.ndarray) -> str:
 def main() -> None:
     t0 = time.process_time()
     text = NOOK.read_text()
+    assert PROGRAM_FRAME in text, "the nook's target moved: update PROGRAM_FRAME"
+    text = text.replace(PROGRAM_FRAME, SEED_FRAME)  # the seed's target, which this study is about
     k = Kinematics(parse_program(text))
     held = maker_set(k)
     held[44] = False  # the turnbuckle's place on the wall hook slides to its end (slope beyond friction)
