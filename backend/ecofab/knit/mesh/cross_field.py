@@ -17,7 +17,7 @@ Arrays: per-face frames (m, 3) e1, e2, n; the field is one angle θ_f per face i
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 
 import numpy as np
@@ -228,14 +228,35 @@ def _generator_cycles(surface: Surface) -> list[list[tuple[int, int]]]:
 def trivial_connection_field(surface: Surface, singularities: list[Singularity],
                              strokes: list[tuple[np.ndarray, np.ndarray]] | None = None,
                              hard_strokes: list[tuple[np.ndarray, np.ndarray]] | None = None) -> CrossField:
-    """The cross field with exactly ``singularities`` (vertex, index) and no others, aligned to the boundary.
+    """The cross field with exactly ``singularities`` and no others, aligned to the boundary.
 
-    ``strokes`` (soft) and ``hard_strokes``: per stroke the faces under it and the course direction wanted on
-    each (unit, (k, 3)). Each constrained face is tied to a reference face (on the first boundary loop, or the
-    first stroke's) by a dual path whose holonomy must bring the field onto the stroke there — as a weighted
-    least-squares row (soft: the field bends towards the stroke as far as smoothness allows) or an exact row
-    (hard: the field runs along it). Either way the singularities stay exactly where the composition puts them;
-    on a closed surface the field's one free turn then follows the strokes."""
+    Each constrained face is tied to a reference face (on the first boundary loop, or the first stroke's) by a
+    dual path whose holonomy must bring the field onto the stroke there — as a weighted least-squares row (soft:
+    the field bends towards the stroke as far as smoothness allows) or an exact row (hard: the field runs along
+    it). Either way the singularities stay exactly where the composition puts them; on a closed surface the
+    field's one free turn then follows the strokes.
+
+    Parameters
+    ----------
+    surface : Surface
+        The mesh, ``V`` (n, 3) cm, ``F`` (m, 3); genus 0 with boundaries, or closed.
+    singularities : list of Singularity
+        (vertex, index) pairs; their indices must add up to χ.
+    strokes, hard_strokes : list of (faces (k,) int, directions (k, 3) unit), optional
+        Per stroke the faces under it and the course direction wanted on each.
+
+    Returns
+    -------
+    CrossField
+        ``theta`` (m,) radians in each face's frame ``e1``, ``e2`` (m, 3), the connection's edge angles and the
+        constraints' residual.
+
+    Raises
+    ------
+    FieldError
+        For indices that do not add up to χ, a surface with both handles and boundaries, or equations without a
+        solution.
+    """
     chi = surface.euler_characteristic
     total = sum((s.index for s in singularities), Fraction(0))
     if total != chi:
@@ -243,27 +264,106 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
     if surface.genus > 0 and surface.boundary_loops:
         raise FieldError("surfaces with both handles and boundaries are not supported yet: cut the handle with a seam")
     e1, e2, n = _frames(surface)
+    defect = _angle_defects(surface)
+    rho = _transport(surface, e1, e2)
+    fans = _vertex_fans(surface)
+    system = _connection_rows(surface, singularities, fans, defect)
+    if surface.genus > 0:
+        _handle_rows(surface, system, rho)
+    x, residual = system.solve()
+    theta = _propagate(surface, rho + x)
+    loops = surface.boundary_loops
+    strokes, hard_strokes = list(strokes or []), list(hard_strokes or [])
+    if len(loops) > 1 or strokes or hard_strokes:
+        _alignment_rows(surface, system, x, theta, e1, e2, strokes, hard_strokes)
+        x, residual = system.solve()
+        theta = _propagate(surface, rho + x)
+    theta = (_align_to_boundary(surface, theta, e1, e2) if loops
+             else _align_to_strokes(theta, e1, e2, hard_strokes or strokes) if strokes or hard_strokes
+             else _align_to_boundary(surface, theta, e1, e2))
+    if not np.isfinite(theta).all():
+        raise FieldError("the cross field came out undefined on some faces (NaN): repair the mesh")
+    return CrossField(theta, e1, e2, n, x, residual)
+
+
+def _angle_defects(surface: Surface) -> np.ndarray:
+    """Per vertex (n,) the angle defect, radians: 2π (π on the boundary) less the angles of its corners."""
     angles = _corner_angles(surface)
     angle_sum = np.zeros(len(surface.V))
     for i in range(3):
         np.add.at(angle_sum, surface.F[:, i], angles[:, i])
+    return np.where(surface.is_boundary_vertex, np.pi - angle_sum, 2 * np.pi - angle_sum)
+
+
+@dataclass
+class _ConnectionRows:
+    """The connection's equations over the edge angles x (one per mesh edge): exact rows A x = b and weighted
+    soft rows B x ≈ t (weights w), as coordinate lists that the phases append to."""
+
+    n_edges: int
+    rows: list[int] = field(default_factory=list)
+    cols: list[int] = field(default_factory=list)
+    vals: list[float] = field(default_factory=list)
+    b: list[float] = field(default_factory=list)
+    soft_r: list[int] = field(default_factory=list)
+    soft_c: list[int] = field(default_factory=list)
+    soft_v: list[float] = field(default_factory=list)
+    soft_t: list[float] = field(default_factory=list)
+    soft_w: list[float] = field(default_factory=list)
+
+    def exact(self, crossings: list[tuple[int, int]], value: float) -> None:
+        """One exact row: Σ sign · x_e over ``crossings`` (edge, sign) = ``value``."""
+        for e, sign in crossings:
+            self.rows.append(len(self.b))
+            self.cols.append(e)
+            self.vals.append(float(sign))
+        self.b.append(value)
+
+    def soft(self, crossings: list[tuple[int, int]], value: float, weight: float) -> None:
+        """One soft row: Σ sign · x_e over ``crossings`` ≈ ``value``, with ``weight``."""
+        for e, sign in crossings:
+            self.soft_r.append(len(self.soft_t))
+            self.soft_c.append(e)
+            self.soft_v.append(float(sign))
+        self.soft_t.append(value)
+        self.soft_w.append(weight)
+
+    def solve(self) -> tuple[np.ndarray, float]:
+        """Minimise |x|² + Σ w_i (B_i x − t_i)² subject to A x = b (the first row dropped: Gauss–Bonnet implies it);
+        the edge angles (E,) and the exact rows' largest residual."""
+        A = csr_matrix((self.vals, (self.rows, self.cols)), shape=(len(self.b), self.n_edges))
+        bvec = np.array(self.b)
+        keep = np.arange(1, len(self.b))
+        Ak = A[keep]
+        if not self.soft_t:
+            x = Ak.T @ splu((Ak @ Ak.T).tocsc()).solve(bvec[keep])
+        else:
+            m = self.n_edges
+            B = csr_matrix((self.soft_v, (self.soft_r, self.soft_c)), shape=(len(self.soft_t), m))
+            W = diags(np.array(self.soft_w))
+            H = (identity(m) + B.T @ W @ B).tocsc()
+            K = bmat([[H, Ak.T], [Ak, -KKT_REGULARISER_FIELD * identity(len(keep))]]).tocsc()
+            rhs = np.concatenate([B.T @ (W @ np.array(self.soft_t)), bvec[keep]])
+            x = splu(K).solve(rhs)[:m]
+        if not np.isfinite(x).all():  # a singular system (a surface the checks let through): say so, never NaN
+            raise FieldError("the cross field's equations have no solution on this surface: repair the mesh")
+        return x, float(np.abs(A @ x - bvec).max())
+
+
+def _connection_rows(surface: Surface, singularities: list[Singularity], fans: list[list[tuple[int, int]]],
+                     defect: np.ndarray) -> _ConnectionRows:
+    """Phase 1: the rows that put the singularities where they are — each interior vertex's fan turns by its
+    index less its defect, each boundary loop as a whole with its boundary — and, softly, each boundary vertex's
+    fan with the boundary there."""
     boundary = surface.is_boundary_vertex
-    defect = np.where(boundary, np.pi - angle_sum, 2 * np.pi - angle_sum)
     index = np.zeros(len(surface.V))
     for s in singularities:
         index[s.vertex] += float(s.index)
-    rho = _transport(surface, e1, e2)
-    fans = _vertex_fans(surface)
     target = 2 * np.pi * index - defect
-    rows, cols, vals, b = [], [], [], []  # type: ignore[var-annotated]
+    system = _ConnectionRows(len(surface.edges))
     for v, fan in enumerate(fans):
-        if not fan or boundary[v]:
-            continue
-        for e, sign in fan:
-            rows.append(len(b))
-            cols.append(e)
-            vals.append(sign)
-        b.append(target[v])
+        if fan and not boundary[v]:
+            system.exact(fan, target[v])
     # each boundary loop as a whole turns with its boundary (index 0): one row, the fans of all its vertices.
     # Row by row per boundary vertex forced every zigzag of a cut rim into single edges and made spurious
     # quarter singularities one ring inside it
@@ -272,114 +372,66 @@ def trivial_connection_field(surface: Surface, singularities: list[Singularity],
         for v in loop:
             for e, sign in fans[v]:
                 crossing[e] = crossing.get(e, 0) + sign  # a chord between two loop vertices cancels
-        for e, sign in crossing.items():
-            if sign:
-                rows.append(len(b))
-                cols.append(e)
-                vals.append(sign)
-        b.append(float(target[loop].sum()))
-    # with boundaries (genus 0 here) the boundary fans already fix the holonomy round every loop
-    generators = _generator_cycles(surface) if surface.genus > 0 else []
+        system.exact([(e, sign) for e, sign in crossing.items() if sign], float(target[loop].sum()))
     # softly, each boundary vertex's fan turns with the boundary there too, so that the field keeps one angle to
     # the boundary all along it (the loop row alone lets it wander ±45° along a leg opening); soft, because
     # hard rows force every zigzag of a rough rim into single edges and make spurious singularities inside it
-    soft_r: list[int] = []
-    soft_c: list[int] = []
-    soft_v: list[float] = []
-    soft_t: list[float] = []
     for loop in surface.boundary_loops:
         for v in loop:
-            for e, sign in fans[v]:
-                soft_r.append(len(soft_t))
-                soft_c.append(e)
-                soft_v.append(float(sign))
-            soft_t.append(float(-defect[v]))
-    soft_w = [BOUNDARY_STIFFNESS] * len(soft_t)
+            system.soft(fans[v], float(-defect[v]), BOUNDARY_STIFFNESS)
+    return system
 
-    def solve(rows: list[int], cols: list[int], vals: list[float], b: list[float]) -> tuple[np.ndarray, float]:
-        """Minimise |x|² + Σ w_i (B_i x − t_i)² subject to A x = b (the first row dropped: Gauss–Bonnet implies it)."""
-        A = csr_matrix((vals, (rows, cols)), shape=(len(b), len(surface.edges)))
-        bvec = np.array(b)
-        keep = np.arange(1, len(b))
-        Ak = A[keep]
-        if not soft_t:
-            x = Ak.T @ splu((Ak @ Ak.T).tocsc()).solve(bvec[keep])
-        else:
-            m = len(surface.edges)
-            B = csr_matrix((soft_v, (soft_r, soft_c)), shape=(len(soft_t), m))
-            W = diags(np.array(soft_w))
-            H = (identity(m) + B.T @ W @ B).tocsc()
-            K = bmat([[H, Ak.T], [Ak, -KKT_REGULARISER_FIELD * identity(len(keep))]]).tocsc()
-            rhs = np.concatenate([B.T @ (W @ np.array(soft_t)), bvec[keep]])
-            x = splu(K).solve(rhs)[:m]
-        if not np.isfinite(x).all():  # a singular system (a surface the checks let through): say so, never NaN
-            raise FieldError("the cross field's equations have no solution on this surface: repair the mesh")
-        return x, float(np.abs(A @ x - bvec).max())
 
-    if generators:
-        # round each handle loop: the field's holonomy is a whole number of half turns, the one nearest to that of
-        # the smoothest field without these rows (rows come back as rows; a quarter turn would bring them back
-        # as columns). Rounding the Levi-Civita holonomy of the loop as traced instead depends on which loop the
-        # tree–cotree step happened to pick — a thick tube's loops cross its rims' ±24° corners
-        x0, _ = solve(rows, cols, vals, b)  # type: ignore[arg-type]
-        for cyc in generators:
-            lc = sum(sign * rho[e] for e, sign in cyc)
-            turn = lc + sum(sign * x0[e] for e, sign in cyc)
-            target = np.round(turn / HANDLE_HOLONOMY) * HANDLE_HOLONOMY
-            rows += [len(b)] * len(cyc)
-            cols += [e for e, _ in cyc]
-            vals += [float(sign) for _, sign in cyc]  # type: ignore[misc]
-            b.append(target - lc)
-    x, residual = solve(rows, cols, vals, b)  # type: ignore[arg-type]
-    theta = _propagate(surface, rho + x)
+def _handle_rows(surface: Surface, system: _ConnectionRows, rho: np.ndarray) -> None:
+    """Phase 2 (a closed surface with handles): round each handle loop the field's holonomy is a whole number of
+    half turns, the one nearest to that of the smoothest field without these rows (rows come back as rows; a
+    quarter turn would bring them back as columns). Rounding the Levi-Civita holonomy of the loop as traced
+    instead depends on which loop the tree–cotree step happened to pick — a thick tube's loops cross its rims'
+    ±24° corners. (With boundaries, genus 0 here, the boundary fans already fix the holonomy round every loop.)"""
+    generators = _generator_cycles(surface)
+    if not generators:
+        return
+    x0, _ = system.solve()
+    for cyc in generators:
+        lc = sum(sign * rho[e] for e, sign in cyc)
+        turn = lc + sum(sign * x0[e] for e, sign in cyc)
+        system.exact(cyc, np.round(turn / HANDLE_HOLONOMY) * HANDLE_HOLONOMY - lc)
+
+
+def _alignment_rows(surface: Surface, system: _ConnectionRows, x: np.ndarray, theta: np.ndarray, e1: np.ndarray,
+                    e2: np.ndarray, strokes: list[tuple[np.ndarray, np.ndarray]],
+                    hard_strokes: list[tuple[np.ndarray, np.ndarray]]) -> None:
+    """Phase 3: the field's free angles set — to each boundary loop after the first, and to the strokes — as rows
+    on dual paths from a reference face, measured on the first field (``x``, ``theta``)."""
     loops = surface.boundary_loops
-    strokes, hard_strokes = list(strokes or []), list(hard_strokes or [])
-    if len(loops) > 1 or strokes or hard_strokes:
-        offset = _loop_offsets(surface, theta, e1, e2) if loops else np.zeros(0)
-        # the rows above make each boundary loop turn with its boundary, but leave the field's angle to each
-        # loop after the first free: the smallest x sets it at random (a leg opening 30° off its rows, which the
-        # map then folds to follow). A dual path from loop 0 to each other loop gets the holonomy that lines
-        # the loop up (its mean offset, measured on this first field, taken off)
-        for k, path in enumerate(_paths_between_loops(surface), start=1):
-            rows += [len(b)] * len(path)
-            cols += [e for e, _ in path]
-            vals += [float(sign) for _, sign in path]  # type: ignore[misc]
-            b.append(sum(sign * x[e] for e, sign in path) + (offset[k] - offset[0]))
-        # each stroke face: the path from the reference face gets the holonomy that turns the field onto it
-        constrained = [(f, d, True) for faces, dirs in hard_strokes for f, d in _sampled(faces, dirs)] + \
-                      [(f, d, False) for faces, dirs in strokes for f, d in _sampled(faces, dirs)]
-        if constrained:
-            if loops:  # the reference: a face on loop 0, which the final turn lines up with its boundary
-                root, ref_turn = int(np.flatnonzero(_faces_on_loops(surface) == 0)[0]), offset[0]
-            else:  # the first stroke's first face, which the final turn lines up with it
-                f0, d0, _ = constrained[0]
-                root, ref_turn = f0, _angle_in(d0, e1, e2, f0) - theta[f0]
-            path_to = _dual_paths_from(surface, int(root))
-            for f, d, hard in constrained:
-                path = path_to(int(f))
-                if not path:
-                    continue
-                turn = _wrap_quarter(_angle_in(d, e1, e2, f) - theta[f] - ref_turn)
-                want = sum(sign * x[e] for e, sign in path) + turn
-                if hard:
-                    rows += [len(b)] * len(path)
-                    cols += [e for e, _ in path]
-                    vals += [float(sign) for _, sign in path]  # type: ignore[misc]
-                    b.append(want)
-                else:
-                    soft_r.extend([len(soft_t)] * len(path))
-                    soft_c.extend(e for e, _ in path)
-                    soft_v.extend(float(sign) for _, sign in path)
-                    soft_t.append(want)
-                    soft_w.append(STROKE_STIFFNESS)
-        x, residual = solve(rows, cols, vals, b)  # type: ignore[arg-type]
-        theta = _propagate(surface, rho + x)
-    theta = (_align_to_boundary(surface, theta, e1, e2) if loops
-             else _align_to_strokes(theta, e1, e2, hard_strokes or strokes) if strokes or hard_strokes
-             else _align_to_boundary(surface, theta, e1, e2))
-    if not np.isfinite(theta).all():
-        raise FieldError("the cross field came out undefined on some faces (NaN): repair the mesh")
-    return CrossField(theta, e1, e2, n, x, residual)
+    offset = _loop_offsets(surface, theta, e1, e2) if loops else np.zeros(0)
+    # the rows above make each boundary loop turn with its boundary, but leave the field's angle to each loop
+    # after the first free: the smallest x sets it at random (a leg opening 30° off its rows, which the map then
+    # folds to follow). A dual path from loop 0 to each other loop gets the holonomy that lines the loop up (its
+    # mean offset, measured on this first field, taken off)
+    for k, path in enumerate(_paths_between_loops(surface), start=1):
+        system.exact(path, sum(sign * x[e] for e, sign in path) + (offset[k] - offset[0]))
+    # each stroke face: the path from the reference face gets the holonomy that turns the field onto it
+    constrained = [(f, d, True) for faces, dirs in hard_strokes for f, d in _sampled(faces, dirs)] + \
+                  [(f, d, False) for faces, dirs in strokes for f, d in _sampled(faces, dirs)]
+    if not constrained:
+        return
+    if loops:  # the reference: a face on loop 0, which the final turn lines up with its boundary
+        root, ref_turn = int(np.flatnonzero(_faces_on_loops(surface) == 0)[0]), offset[0]
+    else:  # the first stroke's first face, which the final turn lines up with it
+        f0, d0, _ = constrained[0]
+        root, ref_turn = f0, _angle_in(d0, e1, e2, f0) - theta[f0]
+    path_to = _dual_paths_from(surface, int(root))
+    for f, d, hard in constrained:
+        path = path_to(int(f))
+        if not path:
+            continue
+        turn = _wrap_quarter(_angle_in(d, e1, e2, f) - theta[f] - ref_turn)
+        want = sum(sign * x[e] for e, sign in path) + turn
+        if hard:
+            system.exact(path, want)
+        else:
+            system.soft(path, want, STROKE_STIFFNESS)
 
 
 def _sampled(faces: np.ndarray, dirs: np.ndarray, most: int = STROKE_SAMPLES) -> list[tuple[int, np.ndarray]]:

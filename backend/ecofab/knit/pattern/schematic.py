@@ -11,13 +11,16 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..tolerances import DRAWING_EXTENT_MIN, ROW_SHARE_BELOW_ONE
 from .drawing import Figure, text_width, wrap_words
 from .stitches import KnitPattern
+
+if TYPE_CHECKING:
+    from .hand_pattern import HandPattern
 
 __all__ = ["PieceOutline", "piece_outlines", "schematic_figure", "schematic_svg", "seam_letter_list",
            "with_inches"]
@@ -80,35 +83,25 @@ class PieceOutline:
         return max(abs(x) for x, _ in self.outline) * 2
 
 
-def seam_letter_list(kp: KnitPattern, hand: Any = None) -> list[str]:
-    """A letter per seam of ``kp.seams``, as the instructions letter them (``HandPattern.seam_letters`` or
-    ``hand_pattern.seam_letters(kp)``, a list per seam or a mapping from the seam's side or its index); A, B, C, …
-    in the seams' order when the text letters none."""
-    letters: Any = getattr(hand, "seam_letters", None) if hand is not None else None
-    if letters is None:
+def seam_letter_list(kp: KnitPattern, hand: HandPattern | None = None) -> list[str]:
+    """A letter per seam of ``kp.seams``, as the instructions letter them (``hand.seam_letters``, or
+    ``hand_pattern.seam_letters(kp)``: letter → what it names); A, B, C, … in the seams' order when the text does
+    not letter every seam."""
+    letters: dict[str, str] = {}
+    if hand is not None:
+        letters = hand.seam_letters
+    else:
         try:
-            from . import hand_pattern
+            from .hand_pattern import seam_letters
 
-            fn = getattr(hand_pattern, "seam_letters", None)
-            letters = fn(kp) if callable(fn) else None
+            letters = seam_letters(kp)
         except Exception:  # noqa: BLE001 — the text's letters are a nicety; the fallback letters every seam
-            letters = None
-    if isinstance(letters, dict) and letters and all(isinstance(v, str) for v in letters.values()):
-        # letter → what it names ("Seam: …", "Marker: …"): the seams' letters, in kp.seams order
-        named = [str(k) for k, v in letters.items() if v.lower().startswith("seam")]
-        if len(named) == len(kp.seams):
-            return named
-    out = []
-    for k, seam in enumerate(kp.seams):
-        got = None
-        if isinstance(letters, dict):
-            got = letters.get(seam.get("side"), letters.get(k))
-        elif isinstance(letters, (list, tuple)) and k < len(letters):
-            got = letters[k]
-        if isinstance(got, dict):
-            got = got.get("letter")
-        out.append(str(got) if got else _nth_letter(k))
-    return out
+            letters = {}
+    # letter → what it names ("Seam: …", "Marker: …"): the seams' letters, in kp.seams order
+    named = [k for k, v in letters.items() if v.lower().startswith("seam")]
+    if len(named) == len(kp.seams):
+        return named
+    return [_nth_letter(k) for k in range(len(kp.seams))]
 
 
 def _nth_letter(k: int) -> str:
@@ -238,18 +231,15 @@ _ROW_ENDS = re.compile(r"row ends at the (right|left) edge[^)]*\)? of Part (\d+)
 def _row_end_sides(kp: KnitPattern) -> dict[tuple[str, int], str]:
     """(seam letter, part) → "right"/"left": which row ends a seam joins, as the instructions' finishing says."""
     try:
-        from . import hand_pattern
+        from .hand_pattern import seam_letters
 
-        fn = getattr(hand_pattern, "seam_letters", None)
-        said = fn(kp) if callable(fn) else None
+        said = seam_letters(kp)
     except Exception:  # noqa: BLE001 — without the text's words the schematic places row-end seams by order
-        said = None
+        said = {}
     out: dict[tuple[str, int], str] = {}
-    if isinstance(said, dict):
-        for letter, words in said.items():
-            if isinstance(words, str):
-                for side, part in _ROW_ENDS.findall(words):
-                    out[(str(letter), int(part))] = side.lower()
+    for letter, words in said.items():
+        for side, part in _ROW_ENDS.findall(words):
+            out[(letter, int(part))] = side.lower()
     return out
 
 
