@@ -387,7 +387,7 @@ def _handle_rows(surface: Surface, system: _ConnectionRows, rho: np.ndarray) -> 
     half turns, the one nearest to that of the smoothest field without these rows (rows come back as rows; a
     quarter turn would bring them back as columns). Rounding the Levi-Civita holonomy of the loop as traced
     instead depends on which loop the tree–cotree step happened to pick — a thick tube's loops cross its rims'
-    ±24° corners. (With boundaries, genus 0 here, the boundary fans already fix the holonomy round every loop.)"""
+    ±24° corners. (With boundaries, genus 0 here, the boundary fans already fix the holonomy round every loop)."""
     generators = _generator_cycles(surface)
     if not generators:
         return
