@@ -84,7 +84,7 @@ a.connect(tb.rod, clip.clip)
 a.connect(tb.hemisphere, hanger.hook1)
 """
     program = parse_program(text)
-    messages = [d["message"] for d in program.diagnostics]
+    messages = [d.message for d in program.diagnostics]
     assert any("clip of clip (PlasticClip) takes one connection only" in m for m in messages)
     assert any("hemisphere" in m and "hook" in m and "do not connect" in m for m in messages)
     assert not program.ok
@@ -98,7 +98,7 @@ a.start_with(env.rod, Frame([0, 0, 0], [0, 0, 0]))
 h = DoubleHook()
 a.connect(h.hook1, env.rod)
 """
-    problem = next(d["message"] for d in parse_program(text).diagnostics if d["severity"] == "error")
+    problem = next(d.message for d in parse_program(text).diagnostics if d.severity == "error")
     assert problem.startswith("the rod (radius 30 mm) does not fit") and "rod rod" not in problem
 
 

@@ -6,16 +6,14 @@ these are what the views hold (``views.py``). Lengths mm, angles degrees, masses
 
 from __future__ import annotations
 
-from typing import Literal, NotRequired, TypedDict
+from typing import NotRequired, TypedDict
 
-__all__ = ["BindingValue", "ConnectionDoc", "DiagnosticDoc", "EnvironmentDoc", "MeshDoc", "PlacedRefDoc",
-           "PrimitiveDoc", "ProgramPartDoc", "Severity", "UserMeshDoc", "UserPartDoc", "UserPrimitiveDoc",
+__all__ = ["BindingValue", "ConnectionDoc", "EnvironmentDoc", "MeshDoc", "PlacedRefDoc",
+           "PrimitiveDoc", "ProgramPartDoc", "UserMeshDoc", "UserPartDoc", "UserPrimitiveDoc",
            "VariantDoc"]
 
 #: a program family's free name's value: a number (a turnbuckle's extension) or a part class name (a ring size)
 BindingValue = float | str
-#: how bad a diagnostic is: an error stops the program, a warning is worth a look
-Severity = Literal["error", "warning"]
 
 
 class DofDoc(TypedDict):
@@ -86,15 +84,6 @@ class ConnectionDoc(TypedDict):
     alignment: str
     is_fixed: bool
     closes_cycle: bool
-    line: int | None
-    col: int | None
-
-
-class DiagnosticDoc(TypedDict):
-    """A finding of the program check, with its line and column (None: the program as a whole)."""
-
-    severity: Severity
-    message: str
     line: int | None
     col: int | None
 

@@ -24,7 +24,7 @@ import itertools
 from dataclasses import dataclass
 from typing import Any
 
-from .fabhal import AssemblyProgram, program_from_dict, to_text
+from .fabhal import AssemblyProgram, Severity, program_from_dict, to_text
 from .library import PARAMETRIC_PARTS, load_library
 from .primitives import PRIMITIVE_TYPES
 
@@ -171,9 +171,9 @@ class Assembly:
         from .solve import solve
 
         program = self.program()
-        errors = [d for d in program.diagnostics if d["severity"] == "error"]
+        errors = [d for d in program.diagnostics if d.severity is Severity.ERROR]
         if errors:
-            raise ValueError(errors[0]["message"])
+            raise ValueError(errors[0].message)
         return solve(Kinematics(program), **options)
 
 

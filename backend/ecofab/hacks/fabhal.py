@@ -14,15 +14,16 @@ from __future__ import annotations
 import ast
 import math
 import operator
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
+from enum import StrEnum
 from typing import Any
 
 from .connectivity import check_connection
 from .library import PARAMETRIC_PARTS, LibraryError, PartSpec, load_library, resolve_part
 from .primitives import PRIMITIVE_TYPES, Primitive, PrimitiveError, make_primitive
 
-__all__ = ["END_OPTIONS", "MAX_PROGRAM_CHARS", "AssemblyProgram", "FabHalError", "parse_program", "program_from_dict",
-           "to_text"]
+__all__ = ["END_OPTIONS", "MAX_PROGRAM_CHARS", "AssemblyProgram", "Diagnostic", "FabHalError", "Severity",
+           "parse_program", "program_from_dict", "to_text"]
 
 #: the longest program text accepted (the largest gallery program is about 3 000 characters)
 MAX_PROGRAM_CHARS = 60_000
@@ -87,6 +88,24 @@ class _Assembly:
     id: str
 
 
+class Severity(StrEnum):
+    """How bad a diagnostic is: an error stops the program, a warning is worth a look."""
+
+    ERROR = "error"
+    WARNING = "warning"
+
+
+@dataclass(frozen=True)
+class Diagnostic:
+    """A finding of the program check: its severity, what is wrong in words, and where (1-based line and column;
+    None: the program as a whole)."""
+
+    severity: Severity
+    message: str
+    line: int | None = None
+    col: int | None = None
+
+
 @dataclass
 class AssemblyProgram:
     """The JSON form of an assembly: parts, environments, the start, the connections and the target."""
@@ -97,16 +116,16 @@ class AssemblyProgram:
     connections: list[dict[str, Any]] = field(default_factory=list)
     end: dict[str, Any] | None = None
     assembly: str = "assembly"
-    diagnostics: list[dict[str, Any]] = field(default_factory=list)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
         return {"assembly": self.assembly, "parts": self.parts, "environments": self.environments,
                 "starts": self.starts, "connections": self.connections, "end": self.end,
-                "diagnostics": self.diagnostics}
+                "diagnostics": [asdict(d) for d in self.diagnostics]}
 
     @property
     def ok(self) -> bool:
-        return not any(d["severity"] == "error" for d in self.diagnostics)
+        return not any(d.severity is Severity.ERROR for d in self.diagnostics)
 
 
 class _Interpreter:
@@ -127,9 +146,8 @@ class _Interpreter:
         for stmt in tree.body:
             self.stmt(stmt)
         if not self.program.starts:
-            self.program.diagnostics.append({"severity": "error", "line": None, "col": None,
-                                             "message": "the program never calls start_with: say where the hack "
-                                                        "hangs from (the environment and its frame)"})
+            self.program.diagnostics.append(Diagnostic(Severity.ERROR, "the program never calls start_with: say where "
+                                                       "the hack hangs from (the environment and its frame)"))
         return self.program
 
     def stmt(self, node: ast.stmt) -> None:
@@ -435,7 +453,7 @@ class _Interpreter:
                 **self._where(node)}
         self.program.connections.append(conn)
         if not verdict.ok:
-            self.program.diagnostics.append({"severity": "error", "message": verdict.reason, **self._where(node)})
+            self.program.diagnostics.append(Diagnostic(Severity.ERROR, verdict.reason, **self._where(node)))
         self.used.setdefault(ra, []).append(pb.prim)
         self.used.setdefault(rb, []).append(pa.prim)
         self.placed.update({self.part_key(pa), self.part_key(pb)})

@@ -10,8 +10,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import Conflict, FileRejected, NotFound, ValidationFailed
-from .documents import Severity, VariantDoc
-from .fabhal import FabHalError, parse_program
+from .documents import VariantDoc
+from .fabhal import Diagnostic, FabHalError, Severity, parse_program
 from .kinematics import Kinematics, KinematicsError
 from .library import LibraryError, PartSpec, load_library
 from .limits import DEFAULT_STARTS
@@ -97,7 +97,7 @@ def check_program(text: str, closure: bool = True, parts: list[dict[str, Any]] |
     except FabHalError as exc:
         where = {k: v for k, v in (("line", exc.line), ("column", exc.col)) if v is not None}
         raise ValidationFailed(str(exc), errors={"program": [str(exc)]}, **where) from None
-    view = ProgramCheckView(ok=program.ok, **program.to_dict())
+    view = ProgramCheckView.of(program)
     if program.ok:
         try:
             k = Kinematics(program, lib)
@@ -107,18 +107,18 @@ def check_program(text: str, closure: bool = True, parts: list[dict[str, Any]] |
             # the quick reject is a necessary condition (no side of a loop longer than the rest): it refuses;
             # the closure attempt from a few starts is not (the solve tries many more, and target-guided ones,
             # and closed a loop this check left 2.8 mm open), so what it finds is a warning
-            found: list[tuple[Severity, str]] = [("error", m) for m in quick_reject(k)]
+            found = [(Severity.ERROR, m) for m in quick_reject(k)]
             if not found and closure:
-                found = [("warning", m + "; the solve tries more starts") for m in loop_feasibility(k)]
+                found = [(Severity.WARNING, m + "; the solve tries more starts") for m in loop_feasibility(k)]
             for severity, message in found:
                 line = int(message.split(":", 1)[0].removeprefix("line ")) if message.startswith("line ") else None
                 if line is not None:  # the line is its own field: the message says it once
                     message = message.split(":", 1)[1].strip()
-                view.ok = view.ok and severity != "error"
-                view.diagnostics.append({"severity": severity, "message": message, "line": line, "col": None})
+                view.ok = view.ok and severity is not Severity.ERROR
+                view.diagnostics.append(Diagnostic(severity, message, line))
         except KinematicsError as exc:
             view.ok = False
-            view.diagnostics.append({"severity": "error", "message": str(exc), "line": None, "col": None})
+            view.diagnostics.append(Diagnostic(Severity.ERROR, str(exc)))
     return view
 
 
@@ -138,9 +138,9 @@ def solve_program(text: str, starts: int = DEFAULT_STARTS, relax: bool = True, p
     view = check_program(text, closure=False, parts=parts, bindings=bindings)
     first = view.first_error()
     if first is not None:
-        where = {"line": first["line"]} if first.get("line") else {}
-        prefix = f"line {first['line']}: " if first.get("line") else ""
-        raise ProgramRefused(prefix + first["message"], errors={"program": [first["message"]]}, **where)
+        where = {"line": first.line} if first.line else {}
+        prefix = f"line {first.line}: " if first.line else ""
+        raise ProgramRefused(prefix + first.message, errors={"program": [first.message]}, **where)
     lib = user_library(parts)
     k = Kinematics(parse_program(text, lib, bindings=bindings or None), lib)
     if load_g is not None:
@@ -188,7 +188,7 @@ def search_programs(text: str, parameters: dict[str, list[float | str]], starts:
             entry.update({"success": False, "message": str(exc)})
             variants.append(entry)
             continue
-        problems = [d["message"] for d in program.diagnostics if d["severity"] == "error"]
+        problems = [d.message for d in program.diagnostics if d.severity is Severity.ERROR]
         k = None
         if not problems:
             try:

@@ -10,7 +10,6 @@ from ..views import View
 from .documents import (
     BindingValue,
     ConnectionDoc,
-    DiagnosticDoc,
     EnvironmentDoc,
     MeshDoc,
     PlacedRefDoc,
@@ -19,6 +18,7 @@ from .documents import (
     UserPartDoc,
     VariantDoc,
 )
+from .fabhal import AssemblyProgram, Diagnostic, Severity
 from .library import PartSpec, part_group
 from .primitives import Primitive
 from .solve import SolveResult
@@ -111,7 +111,7 @@ class ProgramCheckView:
     starts: list[PlacedRefDoc]
     connections: list[ConnectionDoc]
     end: PlacedRefDoc | None
-    diagnostics: list[DiagnosticDoc]
+    diagnostics: list[Diagnostic]
     #: parameters and loops, when the program is well formed
     dofs: int | None = None
     loops: int | None = None
@@ -123,8 +123,16 @@ class ProgramCheckView:
                 del out[name]
         return out
 
-    def first_error(self) -> DiagnosticDoc | None:
-        return next((d for d in self.diagnostics if d["severity"] == "error"), None)
+    @classmethod
+    def of(cls, program: AssemblyProgram) -> ProgramCheckView:
+        """A program's JSON form and its diagnostics (the caller adds the kinematic checks')."""
+        form = program.to_dict()  # the JSON form fabhal's reader checked
+        return cls(ok=program.ok, assembly=form["assembly"], parts=form["parts"], environments=form["environments"],
+                   starts=form["starts"], connections=form["connections"], end=form["end"],
+                   diagnostics=list(program.diagnostics))
+
+    def first_error(self) -> Diagnostic | None:
+        return next((d for d in self.diagnostics if d.severity is Severity.ERROR), None)
 
 
 @dataclass(frozen=True)
