@@ -83,10 +83,13 @@ lint: $(PY_STAMP) $(NPM_STAMP) $(API_TYPES_STAMP)
 
 # four processes (pytest-xdist): many tests wait on real worker and server processes. loadgroup: a module whose
 # tests share a module-scoped fixture stays on one worker (tests/conftest.py marks it), every other test goes to
-# whichever worker is free. -p no:schemathesis: its pytest plugin (schemathesis and Hypothesis imported at start-up,
-# 1.3 CPU-s in each of the five processes) serves no test: the contract test runs schemathesis' command line
+# whichever worker is free, the longest first (tests/conftest.py orders them by tests/durations.txt, so
+# --no-loadscope-reorder: xdist's own reorder would put the groups with the most tests first, whatever they cost).
+# -p no:schemathesis: its pytest plugin (schemathesis and Hypothesis imported at start-up, 1.3 CPU-s in each of the
+# five processes) serves no test: the contract test runs schemathesis' command line
 test-backend: $(PY_STAMP)
-	$(BIN)/pytest --ignore=tests/browser -n 4 --dist loadgroup -p no:schemathesis --durations=25 $(PYTEST_ARGS)
+	$(BIN)/pytest --ignore=tests/browser -n 4 --dist loadgroup --no-loadscope-reorder -p no:schemathesis \
+		--durations=25 $(PYTEST_ARGS)
 
 test-frontend: $(NPM_STAMP)
 	cd frontend && npm test

@@ -7,6 +7,8 @@ are set (``.ci/run`` sets them); with ECOFAB_REQUIRE_SERVICES=1 a missing servic
 from __future__ import annotations
 
 import os
+import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -51,8 +53,50 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
         if shared and item.get_closest_marker("xdist_group") is None:
             item.add_marker(pytest.mark.xdist_group(item.module.__name__ if item.module else item.nodeid))
     result = yield  # xdist's own hook runs here and (3.8) tries to put the group into the node id
+    if getattr(config.option, "loadgroup", False):  # on an xdist worker under --dist loadgroup
+        _longest_first(items)
     _group_ids(config, items)
     return result
+
+
+#: the slowest tests' recent durations, as ``pytest --durations`` prints them ("12.34s call tests/…::test_x")
+DURATIONS = Path(__file__).with_name("durations.txt")
+_DURATION_LINE = re.compile(r"^\s*([0-9.]+)s\s+(?:setup|call|teardown)\s+(\S+)")
+
+
+def _known_durations() -> dict[str, float]:
+    out: dict[str, float] = {}
+    if not DURATIONS.is_file():
+        return out
+    for line in DURATIONS.read_text().splitlines():
+        m = _DURATION_LINE.match(line)
+        if m:
+            nodeid = m.group(2)
+            if nodeid.rfind("@") > nodeid.rfind("]"):  # xdist's "…::test@group" form
+                nodeid = nodeid.rpartition("@")[0]
+            out[nodeid] = out.get(nodeid, 0.0) + float(m.group(1))
+    return out
+
+
+def _longest_first(items: list[pytest.Item]) -> None:
+    """Order the collection so the longest work starts first: each xdist group (its tests' durations summed) or
+    ungrouped test by its duration in tests/durations.txt, longest first, the tests of a group together and in
+    their own order; a test not listed counts as short (0.5 s) and keeps its place among the others. xdist hands
+    the work out in this order (make test-backend passes --no-loadscope-reorder, else it would put the groups
+    with the most tests first whatever they cost), so a 100-second test no longer starts last, on one worker,
+    while the others have finished. The order changes no test's outcome: groups stay whole, and every module
+    fixture is built once per group as before."""
+    known = _known_durations()
+    if not known or len(items) < 2:
+        return
+    units: dict[str, list[pytest.Item]] = {}
+    for item in items:
+        groups = sorted({str(m.args[0] if m.args else m.kwargs.get("name", "default"))
+                         for m in item.iter_markers("xdist_group")})
+        units.setdefault("@" + "_".join(groups) if groups else item.nodeid, []).append(item)
+    cost = {key: sum(known.get(i.nodeid, 0.5) for i in members) for key, members in units.items()}
+    first = {key: n for n, key in enumerate(units)}
+    items[:] = [i for key in sorted(units, key=lambda k: (-cost[k], first[k])) for i in units[key]]
 
 
 def _group_ids(config: pytest.Config, items: list[pytest.Item]) -> None:
@@ -70,6 +114,29 @@ def _group_ids(config: pytest.Config, items: list[pytest.Item]) -> None:
                          for m in item.iter_markers("xdist_group")})
         if groups and "@" not in item.nodeid.rpartition("]")[2] and hasattr(item, "_id"):
             item._id = NodeId.parse(f"{item.nodeid}@{'_'.join(groups)}")
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None):
+    """With ECOFAB_TEST_CPU_LOG=<file>: one line per test, "CPU-s wall-s nodeid", appended (every xdist worker to
+    the same file). CPU is this process's plus its waited-for children's (a worker or server process the test
+    started and stopped), so a test that waits on a process and one that computes can be told apart — wall-clock
+    durations on a loaded machine cannot. For finding what to speed up (issue 38); no test reads it."""
+    path = os.environ.get("ECOFAB_TEST_CPU_LOG")
+    if not path:
+        return (yield)
+    import resource
+
+    def cpu() -> float:
+        own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+        return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+    c0, t0 = cpu(), time.monotonic()
+    try:
+        return (yield)
+    finally:
+        with open(path, "a") as fh:
+            fh.write(f"{cpu() - c0:.2f} {time.monotonic() - t0:.2f} {item.nodeid}\n")
 
 
 # --- backends ----------------------------------------------------------------------------------------
@@ -126,11 +193,32 @@ def make_settings(tmp_path: Path, **overrides) -> Settings:
     return load_settings({"data_dir": tmp_path / "var", "testing": True, "debug": True, **overrides}, environ={})
 
 
-@pytest.fixture
-def rt(tmp_path: Path) -> Iterator[Runtime]:
-    """A runtime whose jobs run inline, at submission (huey immediate mode)."""
-    runtime = build_runtime(make_settings(tmp_path, queue_url="memory://", progress_throttle_s=0.0))
+def _sqlite_file(settings: Settings) -> Path | None:
+    url = settings.database_url
+    return Path(url.removeprefix("sqlite:///")) if url.startswith("sqlite:///") else None
+
+
+@pytest.fixture(scope="session")
+def _migrated_sqlite(tmp_path_factory: pytest.TempPathFactory) -> Path | None:
+    """An empty database migrated to head once per test process: ``rt`` copies it instead of running every
+    migration again for each test (0.09 CPU-s a test; an up-to-date database's upgrade is 5 ms)."""
+    settings = make_settings(tmp_path_factory.mktemp("migrated"), queue_url="memory://")
+    runtime = build_runtime(settings)
     upgrade(runtime.db)
+    runtime.close()  # the engine disposed: the file is whole, nothing left in a journal
+    return _sqlite_file(settings)
+
+
+@pytest.fixture
+def rt(tmp_path: Path, _migrated_sqlite: Path | None) -> Iterator[Runtime]:
+    """A runtime whose jobs run inline, at submission (huey immediate mode), on a fresh database at head."""
+    settings = make_settings(tmp_path, queue_url="memory://", progress_throttle_s=0.0)
+    target = _sqlite_file(settings)
+    if _migrated_sqlite is not None and target is not None and not target.exists():
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(_migrated_sqlite, target)
+    runtime = build_runtime(settings)
+    upgrade(runtime.db)  # a no-op on the copy; kept so that a runtime here is never behind the migrations
     yield runtime
     runtime.close()
 

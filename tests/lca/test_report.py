@@ -37,12 +37,24 @@ def ids(client):
     return out
 
 
+#: the cases whose report is rendered and read back: every verdict, each way a claim can be asked (one direction,
+#: both, the false one), the direction not asked and the undecided's advice — rendering and reading a PDF is most
+#: of this test's CPU, and the other four cases' reports meet no check below that these do not (their verdicts
+#: are still checked)
+REPORTED = {(UNO_WIFI, LEONARDO, "A>B"), (LEONARDO, UNO_WIFI, "both"), (LEONARDO, LEONARDO, "both"),
+            (LEONARDO, MKR_FOX, "both"), (UNO_WIFI, LEONARDO, "B>A")}
+
+
 def test_every_claim_and_verdict_gives_a_pdf_with_the_verdict(client, ids):
+    assert REPORTED <= {case[:3] for case in CASES}
+    assert {verdict for *case, verdict in CASES if tuple(case) in REPORTED} == {v for *_, v in CASES}
     for a, b, claim, verdict in CASES:
         made = client.post("/api/lca/comparisons", json={"design_a": ids[a], "design_b": ids[b], "claim": claim})
         cid = made.get_json()["id"]
         result = client.get(f"/api/lca/comparisons/{cid}").get_json()["result"]
         assert result["verdict"] == verdict, (a, b, claim, result["sentence"])
+        if (a, b, claim) not in REPORTED:
+            continue
         resp = client.get(f"/api/lca/comparisons/{cid}/report.pdf")
         assert resp.status_code == 200 and resp.mimetype == "application/pdf", (a, b, claim)
         text = " ".join(text_of(resp.data).split())
