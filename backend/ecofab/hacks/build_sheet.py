@@ -141,8 +141,17 @@ class BuildSheet:
 
 
 def has_answer(result: dict[str, Any]) -> bool:
-    """Whether a solve result (``SolveResult.to_dict()``) is something to build: it succeeded, or it holds once
-    the connections it names are fixed."""
+    """Whether a solve result is something to build: it succeeded, or it holds once the connections it names are fixed.
+
+    Parameters
+    ----------
+    result : dict
+        ``SolveResult.to_dict()``.
+
+    Returns
+    -------
+    bool
+    """
     if result.get("success") or result.get("fix"):
         return True
     return str(result.get("verdict", "")).strip().lower() not in NO_ANSWER_VERDICTS and bool(result.get("verdict"))
@@ -154,7 +163,18 @@ VERDICT_WORDS = {"reached": "Reached", "held_if_fixed": "Held only if fixed", "s
 
 
 def verdict_words(verdict: str) -> str:
-    """A verdict as the build sheet says it ("held_if_fixed": "Held only if fixed")."""
+    """A verdict as the build sheet says it.
+
+    Parameters
+    ----------
+    verdict : str
+        A solve verdict ("reached", "held_if_fixed", …).
+
+    Returns
+    -------
+    str
+        "Reached", "Held only if fixed", …; an unknown verdict in words.
+    """
     return VERDICT_WORDS.get(verdict) or verdict.replace("_", " ").capitalize()
 
 
@@ -196,9 +216,22 @@ def _label_words(spec_name: str) -> str:
 
 
 def part_labels(program: AssemblyProgram, k: Kinematics) -> dict[str, str]:
-    """What the sheet calls each part: the kind in words, numbered when there are several of one kind ("double
-    hook 2", counted in the order the steps bring them in); environment parts by their name in the environment ("rod",
-    "wall"), the held object by its kind ("curtain ring")."""
+    """What the sheet calls each part.
+
+    The kind in words, numbered when there are several of one kind ("double hook 2", counted in the order the
+    steps bring them in); environment parts by their name in the environment ("rod", "wall"), the held object by its
+    kind ("curtain ring").
+
+    Parameters
+    ----------
+    program : AssemblyProgram
+    k : Kinematics
+
+    Returns
+    -------
+    dict of str to str
+        Part id to label.
+    """
     env_key = {pid: key for members in k.env_members.values() for key, pid in members.items()}
     kinds: dict[str, str] = {}
     for p in program.parts:
@@ -260,9 +293,22 @@ def _world_points(k: Kinematics, poses: dict[str, np.ndarray], ids: list[str]) -
 
 
 def choose_view(k: Kinematics, poses: dict[str, np.ndarray]) -> View:
-    """The camera the sheet is drawn from: looking at the fixture's broadest side (across its thinnest
-    horizontal direction), from the side away from the fixed environment's bulk (a wall is behind the fixture,
-    not between it and the eye), turned :data:`VIEW_AZIMUTH_DEG` and looking down :data:`VIEW_ELEVATION_DEG`."""
+    """The camera the sheet is drawn from.
+
+    Looking at the fixture's broadest side (across its thinnest horizontal direction), from the side away from the
+    fixed environment's bulk (a wall is behind the fixture, not between it and the eye), turned
+    :data:`VIEW_AZIMUTH_DEG` and looking down :data:`VIEW_ELEVATION_DEG`.
+
+    Parameters
+    ----------
+    k : Kinematics
+    poses : dict of str to (4, 4) float ndarray
+        Each part's world frame, mm.
+
+    Returns
+    -------
+    View
+    """
     fixture = [pid for pid, n in k.nodes.items() if not n.fixed]
     env = [pid for pid, n in k.nodes.items() if n.fixed]
     pts = _world_points(k, poses, fixture or env)
@@ -387,7 +433,23 @@ def _ring_position(k: Kinematics, labels: dict[str, str], poses: dict[str, np.nd
 
 
 def connection_point(k: Kinematics, poses: dict[str, np.ndarray], x: np.ndarray, edge_index: int) -> np.ndarray:
-    """(3,) world mm: where connection ``edge_index`` is (its first primitive's connector frame at ``x``)."""
+    """Where a connection is: its first primitive's connector frame at ``x``.
+
+    Parameters
+    ----------
+    k : Kinematics
+    poses : dict of str to (4, 4) float ndarray
+        Each part's world frame at ``x``, mm.
+    x : (n,) float ndarray
+        The connection parameters.
+    edge_index : int
+        The connection, an index of ``k.edges``.
+
+    Returns
+    -------
+    (3,) float ndarray
+        World position, mm.
+    """
     e = k.edges[edge_index]
     prim = k.nodes[e.first[0]].prims[e.first[1]]
     connector, _ = prim.connector(x[e.sl_first])

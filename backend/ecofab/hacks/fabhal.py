@@ -474,9 +474,27 @@ def _vec3(v: Any) -> bool:
 
 def parse_program(text: str, library: dict[str, PartSpec] | None = None,
                   bindings: dict[str, float | str] | None = None) -> AssemblyProgram:
-    """Read a FabHaL program; raises :class:`FabHalError` for what is not FabHaL, and lists connection
-    problems (pre-checks) in ``diagnostics``. ``bindings`` pre-define names (numbers, or part class names to
-    call) for program search: one text, many variants."""
+    """Read a FabHaL program.
+
+    Parameters
+    ----------
+    text : str
+        The program.
+    library : dict of str to PartSpec or None
+        The parts it may call (None: the shipped library).
+    bindings : dict of str to float or str, or None
+        Names pre-defined for program search (numbers, or part class names to call): one text, many variants.
+
+    Returns
+    -------
+    AssemblyProgram
+        Its JSON form, with connection problems (pre-checks) in ``diagnostics``.
+
+    Raises
+    ------
+    FabHalError
+        For what is not FabHaL, with the line and column.
+    """
     if len(text) > MAX_PROGRAM_CHARS:
         raise FabHalError(f"the program is longer than {MAX_PROGRAM_CHARS} characters")
     try:
@@ -511,7 +529,16 @@ def _fmt(v: Any) -> str:
 
 
 def to_text(program: AssemblyProgram | dict[str, Any]) -> str:
-    """The FabHaL text of an assembly's JSON form (parsing it gives the same JSON form back)."""
+    """The FabHaL text of an assembly's JSON form (parsing it gives the same JSON form back).
+
+    Parameters
+    ----------
+    program : AssemblyProgram or dict
+
+    Returns
+    -------
+    str
+    """
     p = program.to_dict() if isinstance(program, AssemblyProgram) else program
     a = p.get("assembly") or "assembly"
     lines = [f"{a} = Assembly()"]
@@ -543,7 +570,26 @@ def _part_line(part: dict[str, Any]) -> str:
 
 
 def program_from_dict(data: dict[str, Any], library: dict[str, PartSpec] | None = None) -> AssemblyProgram:
-    """The JSON form, checked by writing it as FabHaL and reading it again (one validator for both forms)."""
+    """An assembly from its JSON form, checked by writing it as FabHaL and reading it again.
+
+    One validator for both forms.
+
+    Parameters
+    ----------
+    data : dict
+        The JSON form (:meth:`AssemblyProgram.to_dict`).
+    library : dict of str to PartSpec or None
+        The parts it may call (None: the shipped library).
+
+    Returns
+    -------
+    AssemblyProgram
+
+    Raises
+    ------
+    FabHalError
+        A key missing, or what is not FabHaL.
+    """
     try:
         return parse_program(to_text(data), library)
     except (KeyError, TypeError) as exc:

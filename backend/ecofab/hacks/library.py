@@ -51,7 +51,25 @@ class PartSpec:
 
 
 def part_from_dict(d: Mapping[str, Any]) -> PartSpec:
-    """A part from its JSON description (the library's own shape)."""
+    """A part from its JSON description (the library's own shape, data/parts.json).
+
+    Parameters
+    ----------
+    d : mapping
+        ``name``, ``prims`` (each with ``var``, ``type``, ``params``, ``pos`` mm, ``rot`` degrees), and optionally
+        ``mass_mm3``, ``com`` (mm), ``attach_length`` (mm), ``density`` (g/cm³), ``mass_g``, ``mesh``,
+        ``pairwise_ranges``.
+
+    Returns
+    -------
+    PartSpec
+        Mass and centre of mass default to the display mesh's, the weight to the volume at the density.
+
+    Raises
+    ------
+    LibraryError
+        What is missing or wrong, naming the part.
+    """
     try:
         name = str(d["name"])
         prims = {}
@@ -142,9 +160,22 @@ def _shipped() -> dict[str, PartSpec]:
 
 
 def load_library(user_parts: Sequence[Mapping[str, Any]] | None = None) -> dict[str, PartSpec]:
-    """Every shipped part by class name (Hanger, DoubleHook, …), plus ``user_parts`` (JSON descriptions in the
-    library's shape; mass and centre of mass default to the display mesh's) — a user part may not reuse a
-    shipped name."""
+    """Every shipped part by class name (Hanger, DoubleHook, …), plus the user's own parts.
+
+    Parameters
+    ----------
+    user_parts : sequence of mapping or None
+        JSON descriptions in the library's shape (:func:`part_from_dict`).
+
+    Returns
+    -------
+    dict of str to PartSpec
+
+    Raises
+    ------
+    LibraryError
+        A user part whose name a program cannot call or that a shipped part has, or that is not a valid part.
+    """
     lib = dict(_shipped())
     for i, d in enumerate(user_parts or []):
         name = d.get("name") if isinstance(d, dict) else None
@@ -157,12 +188,26 @@ def load_library(user_parts: Sequence[Mapping[str, Any]] | None = None) -> dict[
 
 
 def param_turnbuckle(extended_length: float) -> PartSpec:
-    """An M4 turnbuckle opened to ``extended_length`` mm (0–80): a hook at each end, the second one can tilt.
+    """An M4 turnbuckle opened to ``extended_length``: a hook at each end, the second one can tilt.
 
     Geometry from the published parametric part (reference fabhacks.md, "Parametric parts"): hooks of arc radius
     5.75 mm, arc 220°, wire 1.5 mm at (±2, ±(43.5 + e/2), 0) turned [175, 90, 0] and [−5, 90, 0]. Mass and centre
     of mass as recorded for the generated mesh (1 700 mm³, at the middle); the hook-to-hook distance range is the
     recorded one shifted with the extension (81.9 + e … 95.5 + e mm).
+
+    Parameters
+    ----------
+    extended_length : float
+        mm, 0–80.
+
+    Returns
+    -------
+    PartSpec
+
+    Raises
+    ------
+    LibraryError
+        Outside 0–80 mm.
     """
     e = float(extended_length)
     if not 0.0 <= e <= 80.0:
@@ -188,7 +233,25 @@ PARAMETRIC_PARTS: dict[str, tuple[Any, dict[str, float]]] = {
 
 
 def resolve_part(library: dict[str, PartSpec], kind: str, params: dict[str, Any] | None = None) -> PartSpec:
-    """The spec of a part as a program names it: a library part, or a parametric part with its parameters."""
+    """The spec of a part as a program names it: a library part, or a parametric part with its parameters.
+
+    Parameters
+    ----------
+    library : dict of str to PartSpec
+    kind : str
+        The class a program calls ("DoubleHook", "ParamTurnbuckle").
+    params : dict or None
+        A parametric part's parameters (mm).
+
+    Returns
+    -------
+    PartSpec
+
+    Raises
+    ------
+    LibraryError
+        An unknown part or parameter, or a parameter that is not a number.
+    """
     if kind in PARAMETRIC_PARTS:
         build, defaults = PARAMETRIC_PARTS[kind]
         given = dict(params or {})
@@ -226,7 +289,18 @@ _GROUP_OF = {name: group for group, names in PART_GROUPS.items() for name in nam
 
 
 def part_group(name: str) -> str:
-    """The library group of a part by name; parametric turnbuckles are hooks, user parts are "my objects"."""
+    """The library group of a part by name.
+
+    Parameters
+    ----------
+    name : str
+
+    Returns
+    -------
+    str
+        Hooks, rods, rings, clips, baskets, environments, targets; parametric turnbuckles are hooks, user parts
+        "my objects".
+    """
     if name.startswith("ParamTurnbuckle"):
         return "hooks"
     return _GROUP_OF.get(name, "my objects")

@@ -96,7 +96,19 @@ def _step_block(step: Step, picture: bytes, st: dict[str, ParagraphStyle]) -> Ke
 
 
 def sheet_pdf(sheet: BuildSheet, pictures: list[bytes]) -> bytes:
-    """The PDF of ``sheet`` with one picture (PNG bytes, :func:`~.sheet_render.render_step_pictures`) per step."""
+    """The build sheet as a PDF.
+
+    Parameters
+    ----------
+    sheet : BuildSheet
+    pictures : list of bytes
+        One PNG per step (:func:`~.sheet_render.render_step_pictures`).
+
+    Returns
+    -------
+    bytes
+        The PDF file.
+    """
     if len(pictures) != len(sheet.steps):
         raise ValueError(f"{len(sheet.steps)} steps need as many pictures, not {len(pictures)}")
     st = _styles()

@@ -44,11 +44,21 @@ _HEADER_EAGLE = re.compile(r"^([12])X(\d{1,2})(?:[-_]?(\d+(?:\.\d+)?)MM)?(?:[-_]
 
 
 def header_grid(package: str) -> tuple[int, int, float] | None:
-    """(rows, pins per row, pitch mm) of a pin header or socket footprint, or None.
+    """The grid of a pin header or socket footprint.
 
-    Eagle's pin-head library names a 0.1-inch (2.54 mm) header "1X18" or "2X03" and other pitches with a
-    suffix ("1X04_2MM"); KiCad's names carry both ("PinHeader_2x03_P2.54mm"). Such a header is a strip of
-    identical pin positions, so its size — and, being cut from one strip, its material — grows with its pins.
+    Eagle's pin-head library names a 0.1-inch (2.54 mm) header "1X18" or "2X03" and other pitches with a suffix
+    ("1X04_2MM"); KiCad's names carry both ("PinHeader_2x03_P2.54mm"). Such a header is a strip of identical pin
+    positions, so its size — and, being cut from one strip, its material — grows with its pins.
+
+    Parameters
+    ----------
+    package : str
+        The footprint's name.
+
+    Returns
+    -------
+    (int, int, float) or None
+        (rows, pins per row, pitch in mm); None for anything else.
     """
     m = _HEADER_KICAD.search(package)
     if m:
@@ -62,19 +72,39 @@ def header_grid(package: str) -> tuple[int, int, float] | None:
 
 
 def header_body(package: str) -> tuple[float, float] | None:
-    """The housing of a pin header or socket (pins × pitch by rows × pitch, mm), or None.
+    """The housing of a pin header or socket: pins × pitch by rows × pitch.
 
-    The footprint's own geometry of such parts is often only the pads' extent (Eagle's 1X18: 46.1 × 1.4 mm,
-    for a 45.7 × 2.5 mm strip), which would make one header look a third the size of the same header drawn
-    in another library.
+    The footprint's own geometry of such parts is often only the pads' extent (Eagle's 1X18: 46.1 × 1.4 mm, for a
+    45.7 × 2.5 mm strip), which would make one header look a third the size of the same header drawn in another
+    library.
+
+    Parameters
+    ----------
+    package : str
+        The footprint's name.
+
+    Returns
+    -------
+    (float, float) or None
+        Length and width, mm; None for anything but a header.
     """
     grid = header_grid(package)
     return None if grid is None else (round(grid[1] * grid[2], 3), round(grid[0] * grid[2], 3))
 
 
 def passive_size(package: str) -> str:
-    """The imperial chip code in a package name ("0402-1005X55N" → "0402", "RESC1608X55" → "0603",
-    "C_0805_2012Metric" → "0805"), or ""."""
+    """The imperial chip code in a package name.
+
+    Parameters
+    ----------
+    package : str
+        "0402-1005X55N", "RESC1608X55", "C_0805_2012Metric", ….
+
+    Returns
+    -------
+    str
+        "0402", "0603", "0805", …, or "" when the name has none.
+    """
     name = package.upper()
     m = re.search(r"(?:RESC|CAPC|INDC|LEDC|RES|CAP|IND|DIOC)(\d{4})", name)
     if m and m.group(1) in _METRIC_TO_IMPERIAL:
@@ -94,7 +124,21 @@ _FAMILIES = ("WLCSP", "LFCSP", "TQFP", "LQFP", "VQFN", "WQFN", "UQFN", "QFN", "D
 
 
 def normalise_package(package: str, pad_count: int = 0, body_mm: tuple[float, float] | None = None) -> str:
-    """A normalised package name: "0402", "SOT-23", "SOT-23-5", "QFN-48 7x7", "TQFP-44 10x10", or ""."""
+    """A normalised package name: "0402", "SOT-23", "SOT-23-5", "QFN-48 7x7", "TQFP-44 10x10", or "".
+
+    Parameters
+    ----------
+    package : str
+        The footprint's name as the file gives it.
+    pad_count : int
+        Its pads (pins).
+    body_mm : (w, h) or None
+        Its body, mm.
+
+    Returns
+    -------
+    str
+    """
     name = package.upper().replace("_", "-")
     grid = header_grid(package)
     if grid:
@@ -136,9 +180,22 @@ def _has(text: str, *words: str) -> bool:
 
 
 def classify(c: Component, *, library: str = "", layout: bool = True) -> tuple[str, str]:
-    """(class, exclusion reason) of a component; the reason is "" for parts that stay in the inventory.
+    """A component's class and, for one left out of the inventory, why.
 
-    ``layout``: the component comes from a layout file, so a footprint without pads is not a part.
+    Parameters
+    ----------
+    c : Component
+    library : str
+        The library it comes from (a board file's).
+    layout : bool
+        The component comes from a layout file, so a footprint without pads is not a part.
+
+    Returns
+    -------
+    cls : str
+        "ic", "resistor", "capacitor", …, "unknown".
+    excluded : str
+        Why it is not a part (fiducial, test point, mounting hole, …); "" for parts that stay.
     """
     ref, value = c.ref.strip(), c.value.strip()
     pkg, lib, val = c.package.upper(), library.upper(), value.upper()

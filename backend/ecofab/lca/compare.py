@@ -128,8 +128,30 @@ def _solver(name: str) -> pulp.LpSolver:
 
 def normalise_rules(rules: list[dict[str, Any]], parts_a: list[LciPart], parts_b: list[LciPart],
                     cancelled: list[Cancelled]) -> list[dict[str, Any]]:
-    """Bind each rule's entries to concrete parts. An entry is ``{"part": id}`` or ``{"name": …, "quantity": n}``
-    (the first n parts of that name not taken by an earlier rule). Raises :class:`RuleError` naming the rule."""
+    """Bind each rule's entries to concrete parts.
+
+    An entry is ``{"part": id}`` or ``{"name": …, "quantity": n}`` (the first n parts of that name not taken by an
+    earlier rule).
+
+    Parameters
+    ----------
+    rules : list of dict
+        The user's rules.
+    parts_a, parts_b : list of LciPart
+        What cancellation left.
+    cancelled : list of Cancelled
+        The cancelled pairs (a rule naming one of their parts says so).
+
+    Returns
+    -------
+    list of dict
+        Each rule with its entries as part ids.
+
+    Raises
+    ------
+    RuleError
+        Naming the rule and the entry that binds to nothing.
+    """
     # (a NonICs part cancelled in part stays, with what is left of it: a rule may take that)
     gone_a = {c.a: c for c in cancelled if not any(p.id == c.a for p in parts_a)}
     gone_b = {c.b: c for c in cancelled if not any(p.id == c.b for p in parts_b)}
@@ -181,12 +203,31 @@ def _balance(link: Link) -> float:
 
 def solve_direction(xs: list[LciPart], ys: list[LciPart], links: list[Link],
                     x_name: str, solver: str = "auto", pools: Sequence[Pool] = ()) -> DirectionResult:
-    """The program for "X's footprint ≥ Y's". ``links``: (label, X parts used, Y parts covered, reason[, balance]);
-    a balance (kg CO2e, a lower bound on the X parts' footprint minus the Y parts') joins the footprint sum (3.4)
-    when its link is used.
+    """The integer program for "X's footprint ≥ Y's" (seed eqs. 3.1–3.4), solved.
 
-    ``pools``: parts whose sums compare (:class:`heuristics.Pool`): z_j puts X's part j into pool p, w_i
-    covers Y's part i from it, Σ m_j z_j ≥ Σ m_i w_i; a part given to a pool is used like one an edge uses."""
+    A link's balance (kg CO2e, a lower bound on the X parts' footprint minus the Y parts') joins the footprint sum
+    (3.4) when its link is used. ``pools``: z_j puts X's part j into pool p, w_i covers Y's part i from it,
+    Σ m_j z_j ≥ Σ m_i w_i; a part given to a pool is used like one an edge uses.
+
+    Parameters
+    ----------
+    xs, ys : list of LciPart
+        The two sides' parts.
+    links : list of Link
+        (label, X parts used, Y parts covered, reason[, balance]).
+    x_name : str
+        "A" or "B".
+    solver : str
+        "auto" (HiGHS) or "cbc".
+    pools : sequence of Pool
+        Parts whose sums compare (:class:`heuristics.Pool`).
+
+    Returns
+    -------
+    DirectionResult
+        What was covered, the links chosen, the footprint sums (kg CO2e), whether it is proven, the model's size and
+        the seconds taken.
+    """
     started = time.perf_counter()
     prob = pulp.LpProblem("deltalca", pulp.LpMaximize)
     y = {p.id: pulp.LpVariable(f"y_{k}", cat="Binary") for k, p in enumerate(ys)}

@@ -224,8 +224,19 @@ _STEM_SPLIT = re.compile(r"[-/#,()\s.]")
 
 @lru_cache(maxsize=65536)
 def part_stem(text: str) -> str:
-    """A part number's stem: what comes before its first separator ("ATMEGA328P" of "ATmega328P-AU", "LM1117" of
-    "LM1117-3.3"), letters and digits only, at least 5 long with both — else "" (a value like "10k" or "LDO")."""
+    """A part number's stem: what comes before its first separator, letters and digits only.
+
+    Parameters
+    ----------
+    text : str
+        An MPN or value ("ATmega328P-AU", "LM1117-3.3").
+
+    Returns
+    -------
+    str
+        "ATMEGA328P", "LM1117"; "" unless at least 5 long with both letters and digits (a value like "10k" or
+        "LDO").
+    """
     head = _norm(_STEM_SPLIT.split(text.strip(), maxsplit=1)[0])
     return head if len(head) >= 5 and any(c.isdigit() for c in head) and any(c.isalpha() for c in head) else ""
 
@@ -321,8 +332,19 @@ def cancel_identical(parts_a: list[LciPart], parts_b: list[LciPart], tol: float 
 
 
 def passives_dominate(x: dict[str, int], y: dict[str, int]) -> bool:
-    """Can every passive of ``y`` be matched to a distinct passive of ``x`` of the same type and at least
-    its size? (Heuristic 1 extended from equal to larger sizes.) Sizes compare by chip body area."""
+    """Whether every passive of ``y`` can be matched to a distinct passive of ``x`` of its type and size or larger.
+
+    Heuristic 1 extended from equal to larger sizes; sizes compare by chip body area.
+
+    Parameters
+    ----------
+    x, y : dict of str to int
+        Passive key ("capacitor 0402") to count.
+
+    Returns
+    -------
+    bool
+    """
     area = _passive_area
     if not y:
         return False
@@ -364,12 +386,26 @@ def _passive_area(key: str) -> float | None:
 
 
 def passive_match(x: LciPart, y: LciPart) -> tuple[int, dict[str, int], dict[str, int], float]:
-    """Match ``y``'s passives (NonICs) to distinct passives of ``x`` of the same type and at least their size
-    (heuristic 1), largest first, each to the smallest that fits, and only where the match pays: a B piece at its
-    high end must cost more than the A piece it takes at its low end. Returns (pieces matched, x's left, y's left,
-    balance), the balance being x's left at their low ends minus y's left at their high ends (kg CO2e): a lower
-    bound on x's passives minus y's, on the heuristic's own assumption that a larger passive of a type is the
-    larger footprint."""
+    """Match ``y``'s passives (NonICs) to distinct passives of ``x`` of the same type and at least their size.
+
+    Heuristic 1: largest first, each to the smallest that fits, and only where the match pays — a B piece at its
+    high end must cost more than the A piece it takes at its low end.
+
+    Parameters
+    ----------
+    x, y : LciPart
+        The two NonICs parts.
+
+    Returns
+    -------
+    matched : int
+        Pieces matched.
+    x_left, y_left : dict of str to int
+        The passives of each left unmatched.
+    balance : float
+        x's left at their low ends minus y's left at their high ends, kg CO2e: a lower bound on x's passives minus
+        y's, on the heuristic's own assumption that a larger passive of a type is the larger footprint.
+    """
     supply: list[list[Any]] = []  # [type, area, key, count]
     for key, n in x.passives.items():
         area = _passive_area(key)
@@ -413,7 +449,17 @@ _HEADER = re.compile(r"^header (\d+)x(\d+) P([\d.]+)$")
 
 
 def heuristic_pools(parts_a: list[LciPart], parts_b: list[LciPart]) -> list[Pool]:
-    """Pools of parts on both sides whose sums compare (see :class:`Pool`): pin headers by pitch."""
+    """Pools of parts on both sides whose sums compare (see :class:`Pool`): pin headers by pitch.
+
+    Parameters
+    ----------
+    parts_a, parts_b : list of LciPart
+        What cancellation left.
+
+    Returns
+    -------
+    list of Pool
+    """
     pools = []
     pitches: dict[str, tuple[dict[str, float], dict[str, float]]] = {}
     for side, parts in ((0, parts_a), (1, parts_b)):

@@ -176,12 +176,26 @@ def _module(c: Component, db: dict[str, Any]) -> dict[str, Any] | None:
 
 
 def module_parts(c: Component, module: dict[str, Any], db: dict[str, Any]) -> list[LciPart]:
-    """A module as the comparison's parts: its board (the footprint's body, the table's or the default layer
-    count), each chip the known-IC table lists (die from its package, like any IC) and the rest under its
-    shield: its crystals (of a bounded size) and its passives and shield, known only by an upper bound (a
-    footprint of (0, high/2, high)).
+    """A module as the comparison's parts.
 
-    Ids are ``"<ref>.board"``, ``"<ref>.<chip>"``, ``"<ref>.crystal<k>"`` and ``"<ref>.rest"``.
+    Its board (the footprint's body, the table's or the default layer count), each chip the known-IC table lists
+    (die from its package, like any IC) and the rest under its shield: its crystals (of a bounded size) and its
+    passives and shield, known only by an upper bound (a footprint of (0, high/2, high)). Ids are ``"<ref>.board"``,
+    ``"<ref>.<chip>"``, ``"<ref>.crystal<k>"`` and ``"<ref>.rest"``.
+
+    Parameters
+    ----------
+    c : Component
+        The module.
+    module : dict
+        Its known-IC table entry (its board size, layers, chips).
+    db : dict
+        The factor database.
+
+    Returns
+    -------
+    list of LciPart
+        Footprints kg CO2e.
     """
     f = db["factors"]["module"]
     label = c.mpn or c.value or c.package

@@ -114,7 +114,25 @@ def _outline(plain: Element | None, notes: list[str]) -> tuple[list[list[tuple[f
 
 
 def parse_eagle(data: bytes, filename: str = "board.brd") -> Design:
-    """Parse an EAGLE board file (version 6 or later, XML)."""
+    """Parse an EAGLE board file (version 6 or later, XML).
+
+    Parameters
+    ----------
+    data : bytes
+        The ``.brd`` file.
+    filename : str
+        Its name, for messages and the design's name.
+
+    Returns
+    -------
+    Design
+        The board's outline (mm), area (mm²) and copper layers, and every placed element as a component.
+
+    Raises
+    ------
+    DesignFileError
+        Not an EAGLE XML board, or what is wrong with it.
+    """
     if not data.lstrip().startswith(b"<"):
         raise DesignFileError(f"{filename}: not an EAGLE XML board (EAGLE 6 or later saves XML; binary files from "
                               "EAGLE 5 must be opened and saved again in a newer EAGLE)", file=filename)

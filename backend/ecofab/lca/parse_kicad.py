@@ -131,7 +131,25 @@ _NOT_READ = frozenset({"segment", "via", "arc", "zone", "net", "net_class", "gro
 
 
 def parse_kicad(data: bytes, filename: str = "board.kicad_pcb") -> Design:
-    """Parse a KiCad board file (KiCad 5 to 8)."""
+    """Parse a KiCad board file (KiCad 5 to 8).
+
+    Parameters
+    ----------
+    data : bytes
+        The ``.kicad_pcb`` file.
+    filename : str
+        Its name, for messages and the design's name.
+
+    Returns
+    -------
+    Design
+        The board's outline (mm), area (mm²) and copper layers, and every footprint as a component.
+
+    Raises
+    ------
+    DesignFileError
+        Not a KiCad board, or what is wrong with it.
+    """
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError:

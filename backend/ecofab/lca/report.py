@@ -102,7 +102,22 @@ def _proof(doc: _Doc, res: dict[str, Any], key: str, title: str) -> None:
 
 
 def comparison_pdf(export: dict[str, Any]) -> bytes:
-    """``export`` is what ``services.export_comparison`` returns."""
+    """The PDF report of a comparison.
+
+    Both boards, the verdict, the proof's pairs, the rules (used or why not), what would settle an undecided
+    result, where to cut, a per-part table per board and the sources.
+
+    Parameters
+    ----------
+    export : dict
+        What ``services.export_comparison`` returns: the comparison, both designs, the factors' version, the
+        overrides and the sources cited.
+
+    Returns
+    -------
+    bytes
+        The PDF file.
+    """
     doc = _Doc()
     a, b = export["design_a"], export["design_b"]
     comp = export["comparison"]

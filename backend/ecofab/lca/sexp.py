@@ -58,8 +58,22 @@ def _unescape(quoted: str) -> str:
 
 
 def read_sexp(text: str) -> list[Any]:
-    """The first S-expression of ``text`` as nested lists. Raises :class:`SexpError` (with the line) when a
-    parenthesis or quote is missing or something follows the expression."""
+    """The first S-expression of a text as nested lists.
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    list
+        Nested lists of :class:`Symbol`, ``str`` (quoted), ``int`` and ``float``.
+
+    Raises
+    ------
+    SexpError
+        With the line, when a parenthesis or quote is missing or something follows the expression.
+    """
     tokens = _TOKEN.findall(text)
     # a quote the pattern could not pair is skipped by findall: every quote of the text must be in a token
     if sum(t.count('"') for t in tokens if t[0] == '"') != text.count('"'):
@@ -99,12 +113,23 @@ _TOP_ITEM = re.compile(r"\n([ \t]+)\(([A-Za-z_]+)")
 
 
 def read_board(text: str, skip: frozenset[str]) -> list[Any]:
-    """The board's expression with the top-level items whose head is in ``skip`` left out (tracks, vias, zones:
-    most of a board's text, none of what an inventory reads), as ``read_sexp`` would give it otherwise.
+    """A board's expression without the top-level items that an inventory never reads.
 
     The items are found by KiCad's layout (one per line at the first child's indentation); each kept item is read
     alone, so an item cut wrongly fails to read. Anything unexpected — a file laid out otherwise, a skipped item
     whose parentheses or quotes do not balance — falls back to reading the whole text, which is never wrong.
+
+    Parameters
+    ----------
+    text : str
+        A ``.kicad_pcb`` file.
+    skip : frozenset of str
+        Heads of the top-level items to leave out (tracks, vias, zones: most of a board's text).
+
+    Returns
+    -------
+    list
+        What :func:`read_sexp` gives, less those items.
     """
     first = _TOP_ITEM.search(text)
     end = text.rstrip().rfind(")")

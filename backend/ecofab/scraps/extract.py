@@ -111,9 +111,23 @@ class PhotoExtraction:
 
 
 def largest_inscribed_rectangle(mask: np.ndarray) -> tuple[int, int, int, int]:
-    """Largest axis-aligned rectangle of True cells in a 2-D boolean mask: ``(x, y, width, height)``.
+    """The largest axis-aligned rectangle of True cells in a 2-D boolean mask.
 
     The maximal-rectangle-in-histogram method, row by row: O(rows × cols).
+
+    Parameters
+    ----------
+    mask : (rows, cols) bool ndarray
+
+    Returns
+    -------
+    (x, y, width, height) : tuple of 4 int
+        In cells; all 0 for a mask without a True cell.
+
+    Raises
+    ------
+    ValueError
+        For a mask that is not 2-D.
     """
     mask = np.asanyarray(mask, dtype=bool)
     if mask.ndim != 2:

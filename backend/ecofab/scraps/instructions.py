@@ -119,8 +119,20 @@ def _shrunk_photos(image_for: Callable[[Scrap], Image.Image | None] | None,
 
 
 def piece_label(step: int, k: int) -> str:
-    """The label a piece has in the cut list, its step's lines and its strip diagram: the step's number and the
-    piece's letter in sewing order ("3b": step 3, second piece). ``step`` is 0-based, ``k`` 0-based."""
+    """The label a piece has in the cut list, its step's lines and its strip diagram.
+
+    Parameters
+    ----------
+    step : int
+        The strip's step, 0-based.
+    k : int
+        The piece's place in sewing order, 0-based.
+
+    Returns
+    -------
+    str
+        The step's number and the piece's letter: "3b" for step 3's second piece.
+    """
     letters = "abcdefghijklmnopqrstuvwxyz"
     return f"{step + 1}{letters[k] if k < len(letters) else f'-{k + 1}'}"
 
@@ -184,9 +196,20 @@ def _known_scraps(session: PackingSession) -> dict[str, Scrap]:
 def instruction_steps(session: PackingSession, units: str | None = None) -> Instructions:
     """The instructions for the session's current state as data: what the PDF prints and the app previews.
 
-    Returns ``{"summary": [str], "supplies": [{scrap_id, name, cut_size, used_in, label}], "steps": [{step, side,
-    title, lines, size_after, pieces, labels}], "finished": [str]}``; sizes are written as a sewist measures them.
-    A piece has one label (:func:`piece_label`) in the cut list, its step's lines and its strip diagram.
+    Sizes are written as a sewist measures them; a piece has one label (:func:`piece_label`) in the cut list, its
+    step's lines and its strip diagram.
+
+    Parameters
+    ----------
+    session : PackingSession
+    units : {"in", "cm"} or None
+        How lengths are written (None: the session's own).
+
+    Returns
+    -------
+    Instructions
+        The summary, the supplies (each piece to cut), the steps (each with its lines, finished size after it in
+        inches, its pieces and labels), the finishing lines, and the units.
     """
     state = session.state
     sa = session.settings.seam_allowance_in
@@ -265,8 +288,23 @@ def instruction_steps(session: PackingSession, units: str | None = None) -> Inst
 
 def instructions_pdf(session: PackingSession, *, title: str = "Scrap patchwork",
                      image_for: Callable[[Scrap], Image.Image | None] | None = None, units: str | None = None) -> bytes:
-    """The instructions for the session's current state, as PDF bytes (one page per step), in ``units`` (the
-    session's own by default)."""
+    """The sewing instructions for the session's current state as a PDF (one page per step).
+
+    Parameters
+    ----------
+    session : PackingSession
+    title : str
+        The first page's title.
+    image_for : callable or None
+        A scrap's photo (a PIL image), drawn in place of its colour where given.
+    units : {"in", "cm"} or None
+        How lengths are printed (None: the session's own).
+
+    Returns
+    -------
+    bytes
+        The PDF file.
+    """
     styles = getSampleStyleSheet()
     u = units or session.settings.units
     data = instruction_steps(session, u)

@@ -38,8 +38,20 @@ def _calibration_images(folder: Path) -> list[Path]:
 
 
 def read_ppi(folder: Path) -> float | None:
-    """Pixels per inch of a folder of scrap images: ``scraps.json``, a README line, or a ``*_calib`` image
-    (the crop of the 1-inch square, as the published segmenter writes it: its longer side is one inch)."""
+    """The scale of a folder of scrap images.
+
+    From ``scraps.json``, a README line, or a ``*_calib`` image (the crop of the 1-inch square, as the published
+    segmenter writes it: its longer side is one inch).
+
+    Parameters
+    ----------
+    folder : Path
+
+    Returns
+    -------
+    float or None
+        Pixels per inch; None when the folder says nothing.
+    """
     meta = folder / "scraps.json"
     if meta.is_file():
         value = json.loads(meta.read_text()).get("pixels_per_inch")
@@ -70,7 +82,21 @@ def _colours(img: Image.Image) -> tuple[tuple[float, float, float], tuple[float,
 
 
 def scrap_from_image(data: bytes | Path, ppi: float, *, scrap_id: str, name: str) -> Scrap:
-    """A scrap from an already-cropped rectangular image at ``ppi`` pixels per inch."""
+    """A scrap from an already-cropped rectangular image.
+
+    Parameters
+    ----------
+    data : bytes or Path
+        The image file or its path.
+    ppi : float
+        Its scale, pixels per inch.
+    scrap_id, name : str
+
+    Returns
+    -------
+    Scrap
+        Its size in inches and its mean and dominant colours.
+    """
     if ppi <= 0:
         raise ScrapSetError("pixels per inch must be positive", file=name)
     try:
@@ -113,7 +139,23 @@ def _natural(path: Path) -> tuple:
 
 
 def load_image_folder(folder: Path, ppi: float | None = None) -> list[Scrap]:
-    """Every image in ``folder`` as a scrap; ``ppi`` defaults to what :func:`read_ppi` finds."""
+    """Every image in a folder as a scrap.
+
+    Parameters
+    ----------
+    folder : Path
+    ppi : float or None
+        Pixels per inch (None: what :func:`read_ppi` finds).
+
+    Returns
+    -------
+    list of Scrap
+
+    Raises
+    ------
+    ScrapSetError
+        No images, or no scale.
+    """
     folder = Path(folder)
     skip = set(_calibration_images(folder))
     files = sorted((p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES and p not in skip), key=_natural)
@@ -135,7 +177,25 @@ def _hex_colour(text: str, where: str, line: int) -> tuple[float, float, float]:
 
 
 def parse_size_csv(text: str | Iterable[str], where: str = "sizes.csv") -> list[Scrap]:
-    """Scraps measured by hand: CSV with columns ``name, width_in, height_in, colour`` (header required)."""
+    """Scraps measured by hand: a CSV with columns ``name, width_in, height_in, colour`` (header required).
+
+    Parameters
+    ----------
+    text : str or iterable of str
+        The CSV, or its lines.
+    where : str
+        Its name, for messages.
+
+    Returns
+    -------
+    list of Scrap
+        Sizes in inches.
+
+    Raises
+    ------
+    ScrapSetError
+        Naming the line and what is wrong.
+    """
     rows = csv.DictReader(io.StringIO(text) if isinstance(text, str) else text)
     try:
         scraps = _size_rows(rows, where)

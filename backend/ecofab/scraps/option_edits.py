@@ -39,10 +39,27 @@ class StripRules:
 
 
 def evaluate_strip(pieces: Sequence[Piece], rules: StripRules) -> StripOption:
-    """The strip ``pieces`` make, sewn in the given order, or :class:`OptionEditError`.
+    """The strip some pieces make, sewn in the given order.
 
-    The strip must reach the side, overshoot it by at most ``threshold_in`` plus what the last piece can
-    give (its overhang is trimmed off the last piece), and every piece must keep a finished thickness.
+    The strip must reach the side, overshoot it by at most ``threshold_in`` plus what the last piece can give (its
+    overhang is trimmed off the last piece), and every piece must keep a finished thickness.
+
+    Parameters
+    ----------
+    pieces : sequence of Piece
+        In sewing order, full sizes in inches.
+    rules : StripRules
+        The side's target and trim allowance, the seam allowance and the thickness limits, inches.
+
+    Returns
+    -------
+    StripOption
+        Its finished thickness and length (inches) and waste (in²).
+
+    Raises
+    ------
+    OptionEditError
+        Why the pieces make no strip for the side.
     """
     if not pieces:
         raise OptionEditError("a strip needs at least one piece")
@@ -78,8 +95,28 @@ def _index(option: StripOption, scrap_id: str) -> int:
 
 
 def reorder_option(option: StripOption, order: Sequence[str], rules: StripRules) -> StripOption:
-    """The option sewn in ``order`` (a permutation of its scrap ids). Waste can change: the overhang
-    comes off the last piece, which keeps it as a leftover only if it is large enough."""
+    """The option sewn in another order.
+
+    Waste can change: the overhang comes off the last piece, which keeps it as a leftover only if it is large
+    enough.
+
+    Parameters
+    ----------
+    option : StripOption
+    order : sequence of str
+        A permutation of its scrap ids.
+    rules : StripRules
+        The side's target and trim allowance, the seam allowance and the thickness limits, inches.
+
+    Returns
+    -------
+    StripOption
+
+    Raises
+    ------
+    OptionEditError
+        Not a permutation of its pieces, or a strip that no longer fits.
+    """
     by_id = {p.scrap_id: p for p in option.pieces}
     if sorted(order) != sorted(by_id):
         raise OptionEditError("the order must name each fabric of the strip exactly once")
@@ -89,8 +126,25 @@ def reorder_option(option: StripOption, order: Sequence[str], rules: StripRules)
 def turn_piece(option: StripOption, scrap_id: str, rules: StripRules) -> StripOption:
     """The option with one piece turned 90° (its other side runs along the strip).
 
-    Directional prints may be turned by hand: the generator never turns them, but a quilter may want
-    the print to run across a strip on purpose.
+    Directional prints may be turned by hand: the generator never turns them, but a quilter may want the print to
+    run across a strip on purpose.
+
+    Parameters
+    ----------
+    option : StripOption
+    scrap_id : str
+        The piece to turn.
+    rules : StripRules
+        The side's target and trim allowance, the seam allowance and the thickness limits, inches.
+
+    Returns
+    -------
+    StripOption
+
+    Raises
+    ------
+    OptionEditError
+        No such piece, or a strip that no longer fits.
     """
     k = _index(option, scrap_id)
     p = option.pieces[k]
@@ -102,11 +156,28 @@ def turn_piece(option: StripOption, scrap_id: str, rules: StripRules) -> StripOp
 
 def swap_candidates(option: StripOption, scrap_id: str, available: Sequence[Scrap], rules: StripRules,
                     *, limit: int = 30) -> list[tuple[Scrap, StripOption]]:
-    """Every way to replace one fabric of ``option`` by another scrap, least waste first.
+    """Every way to replace one fabric of an option by another scrap, least waste first.
 
-    The replacement takes the swapped piece's place in the sewing order; if it is then too short to be
-    last, the longest piece is moved last (the generator's rule). Directional scraps are only tried
-    upright here, as in the generator.
+    The replacement takes the swapped piece's place in the sewing order; if it is then too short to be last, the
+    longest piece is moved last (the generator's rule). Directional scraps are only tried upright here, as in the
+    generator.
+
+    Parameters
+    ----------
+    option : StripOption
+    scrap_id : str
+        The piece to replace.
+    available : sequence of Scrap
+        The scraps that may take its place.
+    rules : StripRules
+        The side's target and trim allowance, the seam allowance and the thickness limits, inches.
+    limit : int
+        The most candidates returned.
+
+    Returns
+    -------
+    list of (Scrap, StripOption)
+        Each replacement and the option it makes.
     """
     k = _index(option, scrap_id)
     others = {p.scrap_id for p in option.pieces}

@@ -74,8 +74,21 @@ class PrintedPlan:
 
 
 def printed_plan(session: PackingSession, units: str | None = None) -> PrintedPlan:
-    """The printed sizes of the session's current design (see the module docstring), on the ruler grid of
-    ``units`` (the session's own by default): 1/8 in, or 0.5 cm."""
+    """The printed sizes of the session's current design, on the ruler grid of a unit.
+
+    See the module docstring: every size is on the grid and follows from the ones before it.
+
+    Parameters
+    ----------
+    session : PackingSession
+    units : {"in", "cm"} or None
+        1/8 in, or 0.5 cm (None: the session's own).
+
+    Returns
+    -------
+    PrintedPlan
+        Inches.
+    """
     settings, state = session.settings, session.state
     grid = print_grid_in(units or settings.units)
 

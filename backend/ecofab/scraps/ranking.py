@@ -27,7 +27,20 @@ NEEDS_TARGET = "ranking by closeness to the target size needs a target size: cho
 
 
 def score_option(option: StripOption, scraps: Mapping[str, Scrap], colour_mode: str = "dominant") -> dict[str, float]:
-    """All ranking scores of one option: ``waste`` (in²) and the three contrast sums."""
+    """All ranking scores of one option.
+
+    Parameters
+    ----------
+    option : StripOption
+    scraps : mapping of str to Scrap
+        The scraps by id, for their colours.
+    colour_mode : {"dominant", "average"}
+
+    Returns
+    -------
+    dict of str to float
+        ``waste`` (in²) and the three contrast sums (tone, brightness, colour).
+    """
     ids = [p.scrap_id for p in option.pieces]
     rgb = np.array([getattr(scraps[i], f"{colour_mode}_rgb") for i in ids], dtype=np.float64)
     scores = {"waste": option.wasted_in2}
@@ -40,11 +53,26 @@ def score_option(option: StripOption, scraps: Mapping[str, Scrap], colour_mode: 
 def rank_options(options: Sequence[StripOption], scraps: Mapping[str, Scrap], *, by: RankCriterion = "waste",
                  descending: bool = False, colour_mode: str = "dominant", rescore: bool = True,
                  target_gap: Callable[[StripOption], float] | None = None) -> list[StripOption]:
-    """Options ordered by ``by`` (ties: less waste first), each with its ``scores`` filled in.
+    """Options ordered by a criterion (ties: less waste first), each with its ``scores`` filled in.
 
-    ``rescore=False`` keeps scores already on an option (re-ranking a growing list costs no colour work).
-    ``target_gap`` (the session's :meth:`~ecofab.scraps.session.PackingSession.target_gap_in`, when the design has a
-    target size) adds the ``target`` score: how far the block would be from the target after the option, inches.
+    Parameters
+    ----------
+    options : sequence of StripOption
+    scraps : mapping of str to Scrap
+        The scraps by id, for their colours.
+    by : str
+        "waste", a contrast ("tone", "brightness", "colour") or "target".
+    descending : bool
+    colour_mode : {"dominant", "average"}
+    rescore : bool
+        False keeps scores already on an option (re-ranking a growing list costs no colour work).
+    target_gap : callable or None
+        The session's :meth:`~ecofab.scraps.session.PackingSession.target_gap_in`, when the design has a target
+        size: adds the ``target`` score, how far the block would be from the target after the option, inches.
+
+    Returns
+    -------
+    list of StripOption
     """
     if by not in RANK_CRITERIA:
         raise ValueError(f"rank by one of {', '.join(RANK_CRITERIA)}, not {by!r}")

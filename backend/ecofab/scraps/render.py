@@ -14,7 +14,17 @@ __all__ = ["hex_colour", "patchwork_png", "patchwork_svg"]
 
 
 def hex_colour(rgb: tuple[float, float, float]) -> str:
-    """An sRGB colour (0..1 each) as ``#rrggbb``."""
+    """An sRGB colour as ``#rrggbb``.
+
+    Parameters
+    ----------
+    rgb : tuple of 3 float
+        sRGB, 0..1 (clipped).
+
+    Returns
+    -------
+    str
+    """
     return "#" + "".join(f"{max(0, min(255, round(c * 255))):02x}" for c in rgb)
 
 
@@ -24,7 +34,23 @@ def _origin(state: PackingState) -> tuple[float, float]:
 
 def patchwork_svg(state: PackingState, scraps: Mapping[str, Scrap], *, px_per_in: float = 20.0,
                   highlight_step: int | None = None) -> str:
-    """The finished patchwork as SVG, one rectangle per piece in its fabric's dominant colour."""
+    """The patchwork as SVG, one rectangle per piece in its fabric's dominant colour.
+
+    Parameters
+    ----------
+    state : PackingState
+    scraps : mapping of str to Scrap
+        The scraps by id, for their colours.
+    px_per_in : float
+        The drawing's scale.
+    highlight_step : int or None
+        A step whose pieces are outlined.
+
+    Returns
+    -------
+    str
+        The SVG document.
+    """
     x0, y0 = _origin(state)
     w, h = state.width_in * px_per_in, state.height_in * px_per_in
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w:.1f}" height="{h:.1f}" '
@@ -44,7 +70,24 @@ def patchwork_svg(state: PackingState, scraps: Mapping[str, Scrap], *, px_per_in
 def patchwork_png(state: PackingState, scraps: Mapping[str, Scrap], *, px_per_in: float = 20.0,
                   image_for: Callable[[Scrap], Image.Image | None] | None = None,
                   highlight_step: int | None = None) -> Image.Image:
-    """The finished patchwork as an RGB image; fabric photos are used where ``image_for`` gives them."""
+    """The patchwork as an RGB image; fabric photos are used where ``image_for`` gives them.
+
+    Parameters
+    ----------
+    state : PackingState
+    scraps : mapping of str to Scrap
+        The scraps by id, for their colours.
+    px_per_in : float
+        The picture's scale.
+    image_for : callable or None
+        A scrap's photo (a PIL image).
+    highlight_step : int or None
+        A step whose pieces are outlined.
+
+    Returns
+    -------
+    PIL.Image.Image
+    """
     x0, y0 = _origin(state)
     size = (max(1, round(state.width_in * px_per_in)), max(1, round(state.height_in * px_per_in)))
     img = Image.new("RGB", size, "white")

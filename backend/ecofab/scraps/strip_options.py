@@ -161,7 +161,17 @@ OBJECTIVE_TOLERANCE_IN2 = 0.01
 
 
 def solver(time_limit_s: float) -> pulp.LpSolver:
-    """HiGHS (in-process, via highspy) when it is installed, else PuLP's bundled CBC."""
+    """The MIP solver: HiGHS (in-process, via highspy) when it is installed, else PuLP's bundled CBC.
+
+    Parameters
+    ----------
+    time_limit_s : float
+        Seconds one solve may take.
+
+    Returns
+    -------
+    pulp.LpSolver
+    """
     # presolve costs more than it saves on these small knapsacks (measured: solves take half the time without); the
     # thread count is the process's (ecofab.mip: another count than the first solve's makes HiGHS refuse to solve)
     highs = mip.highs(msg=False, timeLimit=max(0.05, time_limit_s), gapAbs=OBJECTIVE_TOLERANCE_IN2, presolve="off")
