@@ -1,5 +1,4 @@
 import { describe, expect, it } from 'vitest'
-import type { ProgramCheck } from '../api/hacks'
 import { connectionText, connectionTree } from './connection-tree'
 
 // a rod holding a hanger by two hooks (a loop), a double hook below, and a part not connected yet
@@ -13,7 +12,7 @@ const check = {
     { a: 'PART_hanger.hook2', b: 'ENV_start.rod', closes_cycle: true },
     { a: 'PART_dh.hook1', b: 'PART_hanger.rod', closes_cycle: false },
   ],
-} as unknown as ProgramCheck
+}
 
 describe('the connection tree', () => {
   it('hangs each part under the one it connects to and marks the loop', () => {

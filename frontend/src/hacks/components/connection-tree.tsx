@@ -1,18 +1,28 @@
 import type { ProgramCheck } from '../api/hacks'
 
 type Connection = ProgramCheck['connections'][number]
+/** What the tree needs of a connection: its two ends and whether it closes a loop. */
+type TreeEdge = Pick<Connection, 'a' | 'b' | 'closes_cycle'>
 
-export interface TreeNode {
-  id: string
-  via: Connection | null // the connection that joined it to its parent
-  loop: Connection[] // connections back to parts already in the tree (they close loops)
-  children: TreeNode[]
+/** What the tree needs of a program's check: its parts, environments, starts and connections. */
+export interface TreeInput<C extends TreeEdge> {
+  parts: Pick<ProgramCheck['parts'][number], 'id'>[]
+  environments: ProgramCheck['environments']
+  starts: Pick<ProgramCheck['starts'][number], 'ref'>[]
+  connections: C[]
 }
 
-export const connectionText = (c: Connection) => `${c.a} ↔ ${c.b}`
+export interface TreeNode<C extends TreeEdge = Connection> {
+  id: string
+  via: C | null // the connection that joined it to its parent
+  loop: C[] // connections back to parts already in the tree (they close loops)
+  children: TreeNode<C>[]
+}
+
+export const connectionText = (c: Pick<Connection, 'a' | 'b'>) => `${c.a} ↔ ${c.b}`
 
 /** The assembly as a tree from where it starts: each part under the part it hangs from, loops marked. */
-export function connectionTree(check: ProgramCheck): TreeNode[] {
+export function connectionTree<C extends TreeEdge>(check: TreeInput<C>): TreeNode<C>[] {
   const owner = (ref: string) => {
     const [head, prim] = ref.split('.')
     const env = check.environments.find((e) => e.id === head)
@@ -23,9 +33,9 @@ export function connectionTree(check: ProgramCheck): TreeNode[] {
   const edges = check.connections.map((c) => ({ a: owner(c.a), b: owner(c.b), c }))
   const roots = check.starts.map((s) => owner(s.ref))
   const seen = new Set<string>()
-  const grow = (id: string, via: Connection | null): TreeNode => {
+  const grow = (id: string, via: C | null): TreeNode<C> => {
     seen.add(id)
-    const node: TreeNode = { id, via, loop: [], children: [] }
+    const node: TreeNode<C> = { id, via, loop: [], children: [] }
     for (const e of edges) {
       const other = e.a === id ? e.b : e.b === id ? e.a : null
       if (!other) continue

@@ -1,6 +1,7 @@
 import { useEffect, useMemo, useRef, useState } from 'react'
 import { toApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
+import { FileDrop } from '@/common/file-drop'
 import type { Part } from '../api/hacks'
 import { type OwnMesh, thumbnail } from './thumbnails'
 
@@ -69,15 +70,9 @@ export function LibraryPanel({
         </form>
         <p className="muted">or choose an environment below (a room, a closet, car seats) and start in it.</p>
       </details>
-      <label className="field">
+      <FileDrop className="field" accept=".json,application/json" ariaLabel="Add my own parts" onFiles={([f]) => onUserParts(f)}>
         Add my own parts (a JSON file of parts in the library's shape)
-        <input type="file" accept=".json,application/json" aria-label="Add my own parts"
-          onChange={(e) => {
-            const f = e.target.files?.[0]
-            if (f) onUserParts(f)
-            e.target.value = ''
-          }} />
-      </label>
+      </FileDrop>
       <button type="button" onClick={onTagOwnObject}>
         Tag my own object…
       </button>

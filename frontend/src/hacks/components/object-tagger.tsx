@@ -16,6 +16,7 @@ import { PLYLoader } from 'three/addons/loaders/PLYLoader.js'
 import { STLLoader } from 'three/addons/loaders/STLLoader.js'
 import { mergeVertices } from 'three/addons/utils/BufferGeometryUtils.js'
 import { errorText } from '@/common/api-client'
+import { FileDrop } from '@/common/file-drop'
 import { type UserPart, simplifyObjectMesh } from '../api/hacks'
 import { KINDS, type Kind, type Measured, asFrame, measure, neighbourhood } from '../model/measure'
 
@@ -160,13 +161,9 @@ export function ObjectTagger({ onSave, onClose }: { onSave: (part: UserPart) => 
     <section className="object-tagger" aria-label="Tag my own object">
       <h3>My own object</h3>
       <div className="tagger-row">
-        <label className="field">
+        <FileDrop className="field" accept=".obj,.stl,.ply" ariaLabel="Object mesh" onFiles={([f]) => void load(f)}>
           Mesh (OBJ, STL, PLY)
-          <input type="file" accept=".obj,.stl,.ply" aria-label="Object mesh" onChange={(e) => {
-            const f = e.target.files?.[0]
-            if (f) void load(f)
-          }} />
-        </label>
+        </FileDrop>
         <label className="field">
           its unit
           <select aria-label="Mesh unit" value={unit} onChange={(e) => setUnit(e.target.value as keyof typeof UNITS)}>

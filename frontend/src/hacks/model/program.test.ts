@@ -45,10 +45,10 @@ describe('building a program by clicking', () => {
     expect(removePart(DEMO, 'PART_hanger')).not.toMatch(/hanger/)
   })
   it('names environment members through their environment', () => {
-    const check = {
+    const check: Pick<ProgramCheck, 'environments' | 'parts'> = {
       parts: [{ id: 'rod', primitive: 'Rod' }, { id: 'PART_hanger', type: 'Hanger' }, { id: 'ring', type: 'CurtainRing' }],
       environments: [{ id: 'ENV_start', members: { rod: 'rod' } }, { id: 'ENV_end', members: { ring: 'ring' } }],
-    } as unknown as ProgramCheck
+    }
     expect(primRef(check, 'rod', 'rod')).toEqual({ ref: 'ENV_start', prim: 'rod' })
     expect(primRef(check, 'ring', 'hook')).toEqual({ ref: 'ENV_end', prim: 'hook' })
     expect(primRef(check, 'PART_hanger', 'hook2')).toEqual({ ref: 'PART_hanger', prim: 'hook2' })

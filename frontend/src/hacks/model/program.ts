@@ -134,7 +134,7 @@ export function refOf(check: ProgramCheck, partId: string): string {
 
 /** A primitive as the program names it, for a part id and one of its primitives (a lone primitive in an
  * environment is named by its member name: ENV_start.rod). */
-export function primRef(check: ProgramCheck, partId: string, prim: string): PrimRef {
+export function primRef(check: Pick<ProgramCheck, 'environments' | 'parts'>, partId: string, prim: string): PrimRef {
   for (const env of check.environments) {
     for (const [member, id] of Object.entries(env.members)) {
       if (id !== partId) continue

@@ -19,21 +19,21 @@ describe('the verdict in words', () => {
   })
 
   it('reads the connections to fix when the answer has them, and none before the solver names any', () => {
-    const before = { verdict: 'reached' } as unknown as SolveResult
+    const before: Partial<SolveResult> = { verdict: 'reached' }
     expect(fixesOf(before)).toEqual([])
-    const held = { verdict: 'held_if_fixed', fix: [{ a: 'PART_hanger.hook1', b: 'ENV_start.rod', line: 7 }] }
-    expect(fixesOf(held as unknown as SolveResult)).toEqual([{ a: 'PART_hanger.hook1', b: 'ENV_start.rod', line: 7 }])
+    const held: Partial<SolveResult> = { verdict: 'held_if_fixed', fix: [{ a: 'PART_hanger.hook1', b: 'ENV_start.rod', line: 7 }] }
+    expect(fixesOf(held)).toEqual([{ a: 'PART_hanger.hook1', b: 'ENV_start.rod', line: 7 }])
   })
 })
 
 describe('what the answer says beside the verdict', () => {
   it('reads the error left free and the symmetry note when the answer has them, and nothing otherwise', () => {
-    const bare = { verdict: 'reached' } as unknown as SolveResult
+    const bare: Partial<SolveResult> = { verdict: 'reached' }
     expect(unfixedError(bare)).toBeNull()
     expect(symmetryNote(bare)).toBeNull()
-    const held = { verdict: 'held_if_fixed', unfixed_error_mm: 0.3, unfixed_error_deg: 35.2, symmetry: ' a ring… ' }
-    expect(unfixedError(held as unknown as SolveResult)).toEqual({ mm: 0.3, deg: 35.2 })
-    expect(symmetryNote(held as unknown as SolveResult)).toBe('a ring…')
+    const held: Partial<SolveResult> = { verdict: 'held_if_fixed', unfixed_error_mm: 0.3, unfixed_error_deg: 35.2, symmetry: ' a ring… ' }
+    expect(unfixedError(held)).toEqual({ mm: 0.3, deg: 35.2 })
+    expect(symmetryNote(held)).toBe('a ring…')
   })
 })
 

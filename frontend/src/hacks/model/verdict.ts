@@ -34,24 +34,24 @@ export interface FixConnection {
 }
 
 /** The connections the answer says to fix; none when the solver does not name any (or predates ``fix``). */
-export function fixesOf(result: SolveResult): FixConnection[] {
-  const fix = (result as { fix?: unknown }).fix
+export function fixesOf(result: Partial<Pick<SolveResult, 'fix'>>): FixConnection[] {
+  const fix: unknown = result.fix
   return Array.isArray(fix) ? (fix as FixConnection[]).filter((f) => f && typeof f.a === 'string' && typeof f.b === 'string') : []
 }
 
 /** The rest error left free (every connection as the program has it), beside the fixed one, for an answer that holds
  * only if fixed; null when the answer does not carry it. */
-export function unfixedError(result: SolveResult): { mm: number; deg: number } | null {
-  const r = result as { unfixed_error_mm?: unknown; unfixed_error_deg?: unknown }
-  return typeof r.unfixed_error_mm === 'number' && typeof r.unfixed_error_deg === 'number'
-    ? { mm: r.unfixed_error_mm, deg: r.unfixed_error_deg }
+export function unfixedError(result: Partial<Pick<SolveResult, 'unfixed_error_mm' | 'unfixed_error_deg'>>): { mm: number; deg: number } | null {
+  const { unfixed_error_mm: mm, unfixed_error_deg: deg } = result
+  return typeof mm === 'number' && typeof deg === 'number'
+    ? { mm, deg }
     : null
 }
 
 /** How the turn was measured (up to the end part's symmetry: "a ring's turn about its axis is not counted"), when
  * the answer says. */
-export function symmetryNote(result: SolveResult): string | null {
-  const note = (result as { symmetry?: unknown }).symmetry
+export function symmetryNote(result: Partial<Pick<SolveResult, 'symmetry'>>): string | null {
+  const note: unknown = result.symmetry
   return typeof note === 'string' && note.trim() ? note.trim() : null
 }
 
