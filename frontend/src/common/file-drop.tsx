@@ -21,6 +21,8 @@ export function FileDrop({
   children: ReactNode
 }) {
   const [over, setOver] = useState(false)
+  // a drop zone is a block: the dashed border of an inline label wraps its text only, not the input under it
+  const zone = className.split(' ').includes('upload')
   const take = (list: FileList | null | undefined) => {
     const files = Array.from(list ?? [])
     if (files.length) onFiles(multiple ? files : files.slice(0, 1))
@@ -28,6 +30,7 @@ export function FileDrop({
   return (
     <label
       className={`${className}${over ? ' upload-over' : ''}`}
+      style={zone ? { display: 'block' } : undefined}
       onDragOver={(e) => {
         e.preventDefault()
         setOver(true)

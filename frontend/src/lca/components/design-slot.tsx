@@ -1,7 +1,9 @@
 import { errorText } from '@/common/api-client'
+import { FileDrop } from '@/common/file-drop'
 import { useMutation } from '@tanstack/react-query'
 import { useEffect, useRef, useState } from 'react'
-import { type BoardChanges, type Design, editDesign, editPart, kg, uploadDesign } from '../api/lca'
+import { type BoardChanges, type Design, editDesign, editPart, kg } from '../api/lca'
+import { useDesignUpload } from '../hooks/use-design-upload'
 import { type PartChanges } from '../model/part-changes'
 import { type SettleRequest, componentFor } from '../model/settle'
 import { PartEditor } from './part-editor'
@@ -226,28 +228,8 @@ export function DesignSlot({
   onStart?: () => void
   onDone?: () => void
 }) {
-  const [progress, setProgress] = useState<number | null>(null)
-  const [error, setError] = useState<string | null>(null)
+  const { progress, error, bom, setBom, send } = useDesignUpload(onChange, onStart, onDone)
   const [editing, setEditing] = useState<string | null>(null)
-  const [over, setOver] = useState(false)
-  const [bom, setBom] = useState({ board_width_mm: '', board_height_mm: '', layers: '2' })
-
-  const send = async (file: File | undefined) => {
-    if (!file) return
-    onStart?.()
-    setError(null)
-    setProgress(0)
-    try {
-      // a BOM has no outline: send the board size when the user gave one
-      const board = file.name.toLowerCase().endsWith('.csv') && bom.board_width_mm && bom.board_height_mm ? bom : undefined
-      onChange(await uploadDesign(file, setProgress, board))
-    } catch (e) {
-      setError(errorText(e))
-    } finally {
-      setProgress(null)
-      onDone?.()
-    }
-  }
 
   // a part edit is a mutation of the design on the server: its answer replaces the design shown (the page then
   // drops the cached comparison, which the edit made stale)
@@ -287,22 +269,9 @@ export function DesignSlot({
   return (
     <section className="card design-slot" aria-label={`Design ${label}`}>
       <h2>Design {label}{design ? `: ${design.name}` : ''}</h2>
-      <label
-        className={`upload${over ? ' upload-over' : ''}`}
-        onDragOver={(e) => {
-          e.preventDefault()
-          setOver(true)
-        }}
-        onDragLeave={() => setOver(false)}
-        onDrop={(e) => {
-          e.preventDefault()
-          setOver(false)
-          void send(e.dataTransfer.files[0])
-        }}
-      >
+      <FileDrop accept=".brd,.kicad_pcb,.csv" onFiles={([f]) => void send(f)}>
         Drop or choose design {label} (EAGLE .brd, KiCad .kicad_pcb or BOM .csv)
-        <input type="file" accept=".brd,.kicad_pcb,.csv" onChange={(e) => void send(e.target.files?.[0])} />
-      </label>
+      </FileDrop>
       <p className="bom-board">
         For a BOM CSV, the board:{' '}
         <input
@@ -321,6 +290,8 @@ export function DesignSlot({
         mm,{' '}
         <input
           aria-label={`Copper layers of design ${label}`}
+          // empty: the server's own default (the upload leaves the field out)
+          placeholder="default"
           value={bom.layers}
           onChange={(e) => setBom((b) => ({ ...b, layers: e.target.value }))}
         />{' '}

@@ -1,161 +1,22 @@
-import { useQuery, useQueryClient } from '@tanstack/react-query'
-import { useCallback, useEffect, useRef, useState } from 'react'
-import { ApiError, toApiError } from '@/common/api-client'
+import { useState } from 'react'
 import { ErrorBanner } from '@/common/error-banner'
 import { JobProgress } from '@/common/job-progress'
-import { useJob } from '@/common/use-job'
-import {
-  type Comparison,
-  type Design,
-  createComparison,
-  exportJsonUrl,
-  getComparison,
-  getDesign,
-  listComparisons,
-  editComparison,
-  reportPdfUrl,
-  runComparison,
-  type SettleAction,
-} from '../api/lca'
+import { type SettleAction, exportJsonUrl, reportPdfUrl } from '../api/lca'
+import { current, useComparison } from '../hooks/use-comparison'
 import { type SettleRequest, settleRequest } from '../model/settle'
-import { ComparisonResult, FootprintChart, RulesPanel } from './comparison-panel'
+import { ComparisonResult } from './comparison-result'
 import { DesignSlot } from './design-slot'
-
-const CURRENT = 'ecofab.lca.comparison'
-/** A stored result from before the counts and part rows were added has neither: it is shown only once run again. */
-const current = (r: Comparison['result']) => !!r && !!r.counts && !!r.parts && !!r.rule_targets
-/** Where a comparison lives in the query cache (server state: the rules panel, a run and a restore share it). */
-const comparisonKey = (id: string | null) => ['lca', 'comparison', id] as const
-/** Where a design lives in the query cache: an upload's or an edit's answer goes straight in. */
-const designKey = (id: string | null) => ['lca', 'design', id] as const
-
-/** A design shown in a slot: server state, read once and then replaced only by what the server answers. */
-function useDesign(id: string | null): Design | null {
-  const query = useQuery({
-    queryKey: designKey(id),
-    queryFn: () => getDesign(id!),
-    enabled: id !== null,
-    staleTime: Infinity,
-  })
-  return id === null ? null : (query.data ?? null)
-}
+import { FootprintChart } from './footprint-chart'
+import { RulesPanel } from './rules-panel'
 
 /** DeltaLCA: two designs, their comparison as a job, the rules, the footprint estimate and the exports. */
 export function LcaApp() {
-  const [aId, setAId] = useState<string | null>(null)
-  const [bId, setBId] = useState<string | null>(null)
-  const a = useDesign(aId)
-  const b = useDesign(bId)
-  const queryClient = useQueryClient()
-  const [comparisonId, setComparisonId] = useState<string | null>(null)
-  const comparisonQuery = useQuery({
-    queryKey: comparisonKey(comparisonId),
-    queryFn: () => getComparison(comparisonId!),
-    enabled: comparisonId !== null,
-  })
-  const comparison = comparisonId === null ? null : (comparisonQuery.data ?? null)
-  /** Show this comparison (a mutation's answer goes straight into the cache), or none. */
-  const setComparison = useCallback(
-    (c: Comparison | null) => {
-      if (c) queryClient.setQueryData(comparisonKey(c.id), c)
-      setComparisonId(c ? c.id : null)
-    },
-    [queryClient],
-  )
-  const [claim, setClaimState] = useState<'A>B' | 'B>A' | 'both'>('both')
-  // the size tolerance as typed; empty: the comparison's own (the server's default for a new one)
-  const [tolerance, setTolerance] = useState('')
-  const shownTolerance = comparison ? String(comparison.tolerance) : ''
-  useEffect(() => setTolerance(shownTolerance), [shownTolerance])
+  const { a, b, comparison, setComparison, claim, setClaim, tolerance, setTolerance, error, setError, job, running, uploading,
+    started, done, designChanged, compare } = useComparison()
   // the last "settle this" pressed: the editor it names opens (n: a press of the same button opens it again)
   const [settle, setSettle] = useState<SettleRequest | null>(null)
   const onSettle = (action: SettleAction) => setSettle((s) => settleRequest(action, (s?.n ?? 0) + 1))
-  const [error, setError] = useState<ApiError | null>(null)
-  const job = useJob()
-  // once the user uploads, a slower restore of the last session must not overwrite their designs
-  const touched = useRef(false)
-  const [uploading, setUploading] = useState(0)
-  const started = () => {
-    touched.current = true
-    setUploading((n) => n + 1)
-  }
-  const done = () => setUploading((n) => n - 1)
 
-  // reload, or another browser: reopen the remembered comparison, else the newest one
-  useEffect(() => {
-    listComparisons()
-      .then(async (all) => {
-        const id = localStorage.getItem(CURRENT)
-        const pick = all.find((c) => c.id === id) ?? all[0]
-        if (!pick) return
-        const [c, da, db] = await Promise.all([getComparison(pick.id), getDesign(pick.design_a), getDesign(pick.design_b)])
-        if (touched.current) return
-        setComparison(c)
-        setClaimState(c.claim)
-        queryClient.setQueryData(designKey(da.id), da)
-        queryClient.setQueryData(designKey(db.id), db)
-        setAId(da.id)
-        setBId(db.id)
-      })
-      .catch((e: unknown) => setError(toApiError(e)))
-  }, [setComparison, queryClient])
-
-  // when a run ends, its result is on the server: the cached comparison is out of date
-  const jobStatus = job.job?.status
-  useEffect(() => {
-    if (comparisonId && jobStatus && ['succeeded', 'failed'].includes(jobStatus)) {
-      void queryClient.invalidateQueries({ queryKey: comparisonKey(comparisonId) })
-    }
-  }, [jobStatus, comparisonId, queryClient])
-
-  const designChanged = (side: 'a' | 'b', d: Design) => {
-    touched.current = true
-    queryClient.setQueryData(designKey(d.id), d)
-    if (side === 'a') setAId(d.id)
-    else setBId(d.id)
-    // a new design (not an edit of the one compared) needs a new comparison; functional updates, because an
-    // upload's callback may be older than the comparison now shown
-    const key = side === 'a' ? 'design_a' : 'design_b'
-    setComparisonId((id) => {
-      const shown = id === null ? undefined : queryClient.getQueryData<Comparison>(comparisonKey(id))
-      return shown && shown[key] === d.id ? id : null
-    })
-    // an edit of a compared design makes the comparison stale on the server: read it again
-    if (comparison && comparison[key] === d.id) void queryClient.invalidateQueries({ queryKey: comparisonKey(comparison.id) })
-  }
-
-  const compare = async () => {
-    if (!a || !b) return
-    setError(null)
-    const typed = tolerance.trim()
-    const tol = typed === '' ? undefined : Number(typed)
-    if (tol !== undefined && !Number.isFinite(tol)) {
-      setError(
-        new ApiError({ title: 'Size tolerance', status: 0, code: 'client', detail: `“${typed}” is not a number (0.1 is 10 %)` }),
-      )
-      return
-    }
-    try {
-      if (!comparison) {
-        const c = await createComparison(a.id, b.id, claim, tol)
-        localStorage.setItem(CURRENT, c.id)
-        setComparison(c)
-        if (c.job) job.track(c.job)
-      } else {
-        const changes = {
-          ...(comparison.claim !== claim ? { claim } : {}),
-          ...(tol !== undefined && tol !== comparison.tolerance ? { tolerance: tol } : {}),
-        }
-        if (Object.keys(changes).length)
-          setComparison(await editComparison(comparison.id, { ...changes, version: comparison.version }))
-        job.track(await runComparison(comparison.id))
-      }
-    } catch (e) {
-      setError(toApiError(e))
-    }
-  }
-
-  const running = job.job && !['succeeded', 'failed', 'cancelled'].includes(job.job.status)
   return (
     <>
       <ErrorBanner error={error} onDismiss={() => setError(null)} />
@@ -183,7 +44,7 @@ export function LcaApp() {
           <div className="toolbar">
             <label>
               Claim to test{' '}
-              <select aria-label="Claim to test" value={claim} onChange={(e) => setClaimState(e.target.value as typeof claim)}>
+              <select aria-label="Claim to test" value={claim} onChange={(e) => setClaim(e.target.value as typeof claim)}>
                 <option value="both">decide for me (both directions)</option>
                 <option value="A>B">A has the larger footprint</option>
                 <option value="B>A">B has the larger footprint</option>
@@ -203,7 +64,7 @@ export function LcaApp() {
               <span className="muted"> (0.1 = parts within 10 % count as the same size)</span>
             </label>
             {/* a design still uploading would replace the one compared: wait for it */}
-            <button type="button" onClick={() => void compare()} disabled={!!running || uploading > 0}>
+            <button type="button" onClick={() => void compare()} disabled={running || uploading}>
               {comparison ? 'Update' : 'Compare'}
             </button>
             {comparison?.stale && comparison.result && (
