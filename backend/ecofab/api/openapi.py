@@ -38,6 +38,7 @@ _PAGE = """<!doctype html>
 <meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>ecofab API reference</title>
+<link rel="icon" href="data:,">
 <link rel="stylesheet" href="/api/docs-assets/swagger-ui.css">
 <link rel="stylesheet" href="/api/docs-assets/docs.css">
 </head>
@@ -47,7 +48,7 @@ _PAGE = """<!doctype html>
 <span>HTTP API reference</span>
 <a href="/api/openapi.json">openapi.json</a>
 </header>
-<main id="swagger-ui" aria-label="API reference"></main>
+<div id="swagger-ui"></div>
 <script src="/api/docs-assets/swagger-ui-bundle.js"></script>
 <script src="/api/docs-assets/docs.js"></script>
 </body>
