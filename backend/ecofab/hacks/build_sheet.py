@@ -17,7 +17,7 @@ import numpy as np
 
 from .fabhal import AssemblyProgram
 from .kinematics import Kinematics
-from .tolerances import ENV_SIDE_EPS_MM, HORIZONTAL_EPS_MM
+from .tolerances import ENV_SIDE_EPS_MM, HORIZONTAL_EPS_MM, LENGTH_PRODUCT_FLOOR_MM2
 
 __all__ = ["BuildSheet", "FixNote", "PartLine", "Position", "Step", "View", "build_sheet", "choose_view",
            "connection_point", "has_answer", "part_labels", "verdict_words"]
@@ -422,7 +422,8 @@ def _ring_position(k: Kinematics, labels: dict[str, str], poses: dict[str, np.nd
             here = connection_point(k, poses, x, edge_index) - centre
             there = connection_point(k, poses, x, j) - centre
             radius = float(np.linalg.norm(here) + np.linalg.norm(there)) / 2
-            cos = float(here @ there) / max(float(np.linalg.norm(here) * np.linalg.norm(there)), 1e-12)
+            lengths = float(np.linalg.norm(here) * np.linalg.norm(there))
+            cos = float(here @ there) / max(lengths, LENGTH_PRODUCT_FLOOR_MM2)
             arc = radius * float(np.arccos(np.clip(cos, -1.0, 1.0)))
             round_mm = 2 * np.pi * radius
             text = (f"{_prim_phrase(k, labels, other)} at {arc:.0f} mm round {_prim_phrase(k, labels, owner)} "

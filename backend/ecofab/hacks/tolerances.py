@@ -6,9 +6,10 @@ the constants here only keep float noise from deciding anything.
 """
 
 __all__ = ["ARC_FULL_CIRCLE_EPS_DEG", "BOX_STOP_EPS", "DEGENERATE_DET", "DEGENERATE_NORMAL_MM2", "DISTINCT_POSE_EPS",
-           "ENV_SIDE_EPS_MM", "FLAT_EDGE_PX", "GIMBAL_LOCK_EPS", "HORIZONTAL_EPS_MM", "LM_DAMPING_START",
-           "LM_SCALE_FLOOR", "LM_STEP_ACCEPT", "MIN_CYLINDER_MM", "MIN_TOLERANCE", "MIN_TRAVEL_MM", "NONZERO_DIVISOR",
-           "ON_STOP_FRACTION", "QR_RANK_RTOL", "REACH_SLACK_MM", "REFIT_GAIN_MM", "SLID_EPS", "WOLFE_C1"]
+           "ENV_SIDE_EPS_MM", "FLAT_EDGE_PX", "GIMBAL_LOCK_EPS", "HORIZONTAL_EPS_MM", "LENGTH_PRODUCT_FLOOR_MM2",
+           "LM_DAMPING_START", "LM_SCALE_FLOOR", "LM_STEP_ACCEPT", "MIN_CYLINDER_MM", "MIN_TOLERANCE", "MIN_TRAVEL_MM",
+           "NONZERO_DIVISOR", "ON_STOP_FRACTION", "QR_RANK_RTOL", "REACH_SLACK_MM", "REFIT_GAIN_MM", "SLID_EPS",
+           "WOLFE_C1"]
 
 # --- the core outside the solver ----------------------------------------------------------------------------
 
@@ -32,6 +33,8 @@ FLAT_EDGE_PX = 1e-12
 DEGENERATE_NORMAL_MM2 = 1e-12
 #: the least a divisor is taken to be (a ring of radius 0), so nothing divides by zero
 NONZERO_DIVISOR = 1e-9
+#: the least the product of two lengths (mm²) is taken to be when it divides: two connections at a ring's centre
+LENGTH_PRODUCT_FLOOR_MM2 = 1e-12
 
 # --- for the solver and the rest check (solve.py, rest.py: the lead switches them over) --------------------
 
