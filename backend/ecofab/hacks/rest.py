@@ -277,7 +277,7 @@ def _positions_on(k: Kinematics, held: np.ndarray) -> dict[tuple[str, str], list
 
 
 def set_apart(k: Kinematics, x: np.ndarray, held: np.ndarray) -> np.ndarray | None:
-    """x with held connections that share one place on one host spread apart, loops closed again; None when
+    """The x given, with held connections that share one place on one host spread apart, loops closed again; None when
     no two are within COINCIDENT_MM.
 
     Step 1 leaves identical chains from identical defaults identical (the reading nook's two S-hooks at one
