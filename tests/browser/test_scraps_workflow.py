@@ -231,6 +231,31 @@ def test_the_whole_workflow_from_photos_to_a_pdf(desk, tmp_path):
     expect(page.get_by_test_id("design-size")).to_have_text(size)
 
 
+# from the next click to the first option the status counts ("Searching… 3 options so far") and to the answer
+# ("12 options for the left side") after a search was seen; a list that comes whole counts as its first option too
+OPTION_TIMER = """() => {
+  const t = { asked: null, searching: false, first: null, all: null }
+  window.__optionTiming = t
+  const status = document.querySelector('[data-testid=option-status]')
+  const clicked = () => { if (t.asked === null) t.asked = performance.now() }
+  document.addEventListener('click', clicked, { capture: true, once: true })
+  const look = () => {
+    if (t.asked === null || t.all !== null) return
+    const now = performance.now(), text = status.textContent
+    if (/Searching/.test(text)) t.searching = true
+    const m = text.match(/(\\d+) options? (so far|for the)/)
+    if (t.searching && m && Number(m[1]) > 0 && t.first === null) t.first = now - t.asked
+    if (t.searching && m && m[2] === 'for the') {
+      t.all = now - t.asked
+      if (t.first === null) t.first = t.all
+      observer.disconnect()
+    }
+  }
+  const observer = new MutationObserver(look)
+  observer.observe(document.body, { subtree: true, childList: true, characterData: true })
+}"""
+
+
 def test_options_for_80_fabrics_appear_within_a_second(desk, capsys):
     page = desk
     new_set_with_csv(page, "Etsy bag", ETSY_CSV)
@@ -238,16 +263,17 @@ def test_options_for_80_fabrics_appear_within_a_second(desk, capsys):
     start_design(page, "Log Cabin")
     first_seen, complete = [], []
     for _ in range(6):
+        # the test measures (the page shows no timings): performance.now() in the page from the click to the first
+        # option listed and to the whole list, seen by a MutationObserver as the DOM changes; Playwright's expect()
+        # backs off to 1 s between checks and would quantise the figure
+        page.evaluate(OPTION_TIMER)
         page.get_by_role("button", name="Find strips").click()
         expect(page.get_by_test_id("option-status")).to_contain_text("Searching")
         wait_for_options(page)
-        # the page measures itself (performance.now() from the click to the rendered list); Playwright's
-        # expect() backs off to 1 s between checks and would quantise the figure. The figure is written one
-        # render after the list (an effect), so wait for it before reading
-        expect(page.get_by_test_id("option-status")).to_contain_text("all in")
-        status = page.get_by_test_id("option-status").inner_text()
-        first_seen.append(float(re.search(r"first in ([\d.]+) s", status).group(1)))
-        complete.append(float(re.search(r"all in ([\d.]+) s", status).group(1)))
+        page.wait_for_function("() => window.__optionTiming.all !== null")
+        timing = page.evaluate("() => window.__optionTiming")
+        first_seen.append(timing["first"] / 1000)
+        complete.append(timing["all"] / 1000)
         sew_option(page, 0)
     figures = {"fabrics": 80, "first_option_s": [round(v, 3) for v in first_seen],
                "complete_list_s": [round(v, 3) for v in complete],

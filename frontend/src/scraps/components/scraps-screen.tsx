@@ -2,6 +2,7 @@ import { errorText, toApiError } from '@/common/api-client'
 import { useEffect, useState } from 'react'
 import type { ApiError } from '@/common/api-client'
 import { ErrorBanner } from '@/common/error-banner'
+import { FileDrop } from '@/common/file-drop'
 import {
   type ScrapSet,
   type SetSummary,
@@ -82,9 +83,9 @@ export function ScrapsScreen() {
     }
   }
 
-  const send = (files: FileList | null, kind: 'photo' | 'image' | 'csv') => {
-    if (!files || !current) return
-    Array.from(files).forEach((file, n) => {
+  const send = (files: File[], kind: 'photo' | 'image' | 'csv') => {
+    if (!current) return
+    files.forEach((file, n) => {
       const key = `${Date.now()}-${n}-${file.name}`
       setUploads((u) => [{ key, name: file.name, fraction: 0 }, ...u])
       const patch = (p: Partial<Upload>) => setUploads((u) => u.map((x) => (x.key === key ? { ...x, ...p } : x)))
@@ -195,22 +196,19 @@ export function ScrapsScreen() {
         <section className="card" aria-labelledby="scraps-title" role="tabpanel" id="panel-scraps">
           <h2 id="scraps-title">Your scraps</h2>
           <div className="upload-row">
-            <label className="upload">
+            <FileDrop accept=".jpg,.jpeg,.png" multiple onFiles={(files) => send(files, 'photo')}>
               Photos of scraps (a 1-inch paper square in the top-left corner)
-              <input type="file" accept=".jpg,.jpeg,.png" multiple onChange={(e) => send(e.target.files, 'photo')} />
-            </label>
-            <label className="upload">
+            </FileDrop>
+            <FileDrop accept=".png,.jpg,.jpeg" multiple onFiles={(files) => send(files, 'image')}>
               Cropped scrap images
-              <input type="file" accept=".png,.jpg,.jpeg" multiple onChange={(e) => send(e.target.files, 'image')} />
-            </label>
+            </FileDrop>
             <label>
               at pixels per inch{' '}
               <input type="number" min={1} max={2000} value={ppi} onChange={(e) => setPpi(Number(e.target.value))} />
             </label>
-            <label className="upload">
+            <FileDrop accept=".csv" onFiles={(files) => send(files, 'csv')}>
               Sizes measured by hand (CSV: name, width_in, height_in, colour)
-              <input type="file" accept=".csv" onChange={(e) => send(e.target.files, 'csv')} />
-            </label>
+            </FileDrop>
           </div>
           <ul className="upload-rows" aria-label="Uploads">
             {uploads.map((u) => (
