@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .kinematics import Kinematics
+from .tolerances import BOX_STOP_EPS, MIN_TOLERANCE, ON_STOP_FRACTION
 
 __all__ = ["APART_FRACTION", "FIX_SEARCH_SETTLES", "PUSH_MM", "REST_FIT_ROUNDS", "SETTINGS_FIT_STEPS", "Rest",
            "fit_settings", "fix_set", "glued_by_program", "maker_set", "mean_height", "rest_fit", "rest_sensitivity",
@@ -125,7 +126,7 @@ def _against_stop(k: Kinematics, x: np.ndarray, i: int, downhill: float) -> bool
     d = k.dofs[i]
     if d.kind != "clamped":
         return False
-    eps = 1e-6 * max(1.0, d.hi - d.lo)
+    eps = ON_STOP_FRACTION * max(1.0, d.hi - d.lo)
     return (x[i] >= d.hi - eps and downhill > 0) or (x[i] <= d.lo + eps and downhill < 0)
 
 
@@ -161,8 +162,8 @@ def _target_rows(k: Kinematics, x: np.ndarray, tol_mm: float, tol_deg: float) ->
     from .kinematics import ROTATION_SCALE_MM
 
     t, _ = k.target_residual(x)
-    chord = ROTATION_SCALE_MM * 2 * np.sin(np.radians(max(tol_deg, 1e-3)) / 2)
-    return np.concatenate([t[:3] / max(tol_mm, 1e-3), t[3:] / chord])
+    chord = ROTATION_SCALE_MM * 2 * np.sin(np.radians(max(tol_deg, MIN_TOLERANCE)) / 2)
+    return np.concatenate([t[:3] / max(tol_mm, MIN_TOLERANCE), t[3:] / chord])
 
 
 def _fit_at_equilibrium(k: Kinematics, rest: Rest, held: np.ndarray, max_nfev: int = EQUILIBRIUM_NFEV
@@ -182,8 +183,8 @@ def _fit_at_equilibrium(k: Kinematics, rest: Rest, held: np.ndarray, max_nfev: i
     mm = _mm_per_unit(k)
     box = _BoxMap(k)
     x0 = rest.x
-    on_stop = np.array([d.kind != "unbounded" and (x0[i] <= d.lo + 1e-6 * max(1.0, d.hi - d.lo)
-                                                    or x0[i] >= d.hi - 1e-6 * max(1.0, d.hi - d.lo))
+    on_stop = np.array([d.kind != "unbounded" and (x0[i] <= d.lo + ON_STOP_FRACTION * max(1.0, d.hi - d.lo)
+                                                    or x0[i] >= d.hi - ON_STOP_FRACTION * max(1.0, d.hi - d.lo))
                         for i, d in enumerate(k.dofs)], dtype=bool)
     gravity_rows = ~held & ~on_stop
     has_loops = any(e.loop for e in k.edges)
@@ -356,7 +357,7 @@ def rest_sensitivity(k: Kinematics, x: np.ndarray, held: np.ndarray) -> tuple[np
     scale = max(sum(k.nodes[n].mass for n in movable), 1.0)
     mm = _units(k)
     span = np.maximum(1.0, k.hi - k.lo)
-    on_stop = ~k.unbounded & ((x <= k.lo + 1e-6 * span) | (x >= k.hi - 1e-6 * span))
+    on_stop = ~k.unbounded & ((x <= k.lo + ON_STOP_FRACTION * span) | (x >= k.hi - ON_STOP_FRACTION * span))
     f, h = np.flatnonzero(~held & ~on_stop), np.flatnonzero(held)
     jl = k.loop_residual(x, True)[1]
     assert jl is not None
@@ -398,11 +399,11 @@ def fit_settings(k: Kinematics, rest: Rest, held: np.ndarray, tol_mm: float, tol
     if k.target is None:
         return rest
     mm = _units(k)
-    chord = ROTATION_SCALE_MM * 2 * np.sin(np.radians(max(tol_deg, 1e-3)) / 2)
+    chord = ROTATION_SCALE_MM * 2 * np.sin(np.radians(max(tol_deg, MIN_TOLERANCE)) / 2)
 
     def scaled(x: np.ndarray) -> np.ndarray:
         t = k.target_residual(x)[0]
-        return np.concatenate([t[:3] / max(tol_mm, 1e-3), t[3:] / chord])
+        return np.concatenate([t[:3] / max(tol_mm, MIN_TOLERANCE), t[3:] / chord])
 
     cur = rest
     r = scaled(cur.x)
@@ -416,7 +417,7 @@ def fit_settings(k: Kinematics, rest: Rest, held: np.ndarray, tol_mm: float, tol
             break
         jt = k.target_residual(x, True)[1]
         assert jt is not None
-        w = np.concatenate([np.full(3, 1 / max(tol_mm, 1e-3)), np.full(len(r) - 3, 1 / chord)])
+        w = np.concatenate([np.full(3, 1 / max(tol_mm, MIN_TOLERANCE)), np.full(len(r) - 3, 1 / chord)])
         a = (jt[:, h] + jt[:, f] @ dxf) * w[:, None] / mm[h]
         norm = max(float(np.trace(a.T @ a)) / len(h), 1e-12)
         improved = False
@@ -427,8 +428,8 @@ def fit_settings(k: Kinematics, rest: Rest, held: np.ndarray, tol_mm: float, tol
                 step = np.zeros(len(h))
                 aa = a[:, active]
                 step[active] = -np.linalg.solve(aa.T @ aa + mu * norm * np.eye(int(active.sum())), aa.T @ r)
-                out = ~k.unbounded[h] & (((x[h] <= k.lo[h] + 1e-9) & (step < 0))
-                                         | ((x[h] >= k.hi[h] - 1e-9) & (step > 0)))
+                out = ~k.unbounded[h] & (((x[h] <= k.lo[h] + BOX_STOP_EPS) & (step < 0))
+                                         | ((x[h] >= k.hi[h] - BOX_STOP_EPS) & (step > 0)))
                 if not out.any():
                     break
                 active &= ~out

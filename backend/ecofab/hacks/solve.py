@@ -27,6 +27,19 @@ from .limits import DEFAULT_STARTS, DEFAULT_TOLERANCE_DEG, DEFAULT_TOLERANCE_MM,
 from .primitives import Dof, Primitive
 from .quick_reject import target_out_of_reach
 from .rest import Rest, fit_settings, fix_set, glued_by_program, maker_set, rest_fit, set_apart, settle, stable
+from .tolerances import (
+    BOX_STOP_EPS,
+    DISTINCT_POSE_EPS,
+    LM_DAMPING_START,
+    LM_SCALE_FLOOR,
+    LM_STEP_ACCEPT,
+    MIN_TRAVEL_MM,
+    ON_STOP_FRACTION,
+    QR_RANK_RTOL,
+    REFIT_GAIN_MM,
+    SLID_EPS,
+    WOLFE_C1,
+)
 from .transforms import DEG, matrix_to_euler_xyz
 
 __all__ = ["DEFAULT_STARTS", "DEFAULT_TOLERANCE_DEG", "DEFAULT_TOLERANCE_MM", "ESCALATED_STARTS",
@@ -193,10 +206,10 @@ def _lm(fun: Callable[[np.ndarray], np.ndarray], jac: Callable[[np.ndarray], np.
     if not len(z):
         return z
     j = np.asarray(jac(z), dtype=float)
-    scale = np.maximum(np.linalg.norm(j, axis=0), 1e-12)
+    scale = np.maximum(np.linalg.norm(j, axis=0), LM_SCALE_FLOOR)
     g = j.T @ r
     jtj = j.T @ j
-    mu = 1e-3 * float(np.max(np.diag(jtj) / scale**2, initial=1e-12))
+    mu = LM_DAMPING_START * float(np.max(np.diag(jtj) / scale**2, initial=LM_SCALE_FLOOR))
     nu = 2.0
     while nfev < max_nfev:
         if np.max(np.abs(g) / scale, initial=0.0) <= gtol * max(np.sqrt(cost), 1e-300) or cost == 0.0:
@@ -219,7 +232,7 @@ def _lm(fun: Callable[[np.ndarray], np.ndarray], jac: Callable[[np.ndarray], np.
         predicted = cost - float(np.sum((r + j @ step) ** 2))
         rho = (cost - cost_new) / predicted if predicted > 0 else -1.0
         small_step = np.linalg.norm(scale * step) <= xtol * (np.linalg.norm(scale * z) + xtol)
-        if rho > 1e-4 and np.isfinite(cost_new):
+        if rho > LM_STEP_ACCEPT and np.isfinite(cost_new):
             small_gain = cost - cost_new <= ftol * cost
             z, r, cost = z_new, r_new, cost_new
             j = np.asarray(jac(z), dtype=float)
@@ -529,7 +542,7 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
         # the few best designed poses so far (distinct ones: another basin may hang into the target's)
         chosen: list[_Candidate] = []
         for c in sorted(pool, key=lambda c: (c.cost, c.order)):
-            if all(np.abs(c.x - o.x).max() > 1e-3 for o in chosen):
+            if all(np.abs(c.x - o.x).max() > DISTINCT_POSE_EPS for o in chosen):
                 chosen.append(c)
             if len(chosen) == HANG_AND_REFIT:
                 break
@@ -538,7 +551,7 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
             y, res, pos, ang = _fitted(k, y, has_loops)
             history.append(f"start {best.order + 1} hung and refitted: loop {res:.2e} mm, target {pos:.3f} mm / "
                            f"{ang:.3f}°")
-            if res > LOOP_TOLERANCE_MM or pos + ang >= best.cost - 1e-6:
+            if res > LOOP_TOLERANCE_MM or pos + ang >= best.cost - REFIT_GAIN_MM:
                 continue
             c = _Candidate(y, pos, ang, tag + n)
             pool.append(c)
@@ -939,7 +952,7 @@ def _relax(k: Kinematics, x: np.ndarray, with_loops: bool = True,
     for _ in range(4):
         z, slopes = _relax_once(k, x, frozen, movable, with_loops)
         # only what slid there: a connector that started on its stop simply rests on it
-        held = [i for i, (slope, _) in slopes.items() if slope <= FRICTION and abs(x[i] - z[i]) > 1e-9
+        held = [i for i, (slope, _) in slopes.items() if slope <= FRICTION and abs(x[i] - z[i]) > SLID_EPS
                 and not frozen[i]]
         if not held:
             break
@@ -1052,8 +1065,8 @@ def _relax_outcome(k: Kinematics, x: np.ndarray, free: np.ndarray, y: np.ndarray
         d = k.dofs[i]
         if d.kind == "unbounded":
             continue
-        at_lo = z[i] <= d.lo + 1e-6 * max(1.0, d.hi - d.lo)
-        at_hi = z[i] >= d.hi - 1e-6 * max(1.0, d.hi - d.lo)
+        at_lo = z[i] <= d.lo + ON_STOP_FRACTION * max(1.0, d.hi - d.lo)
+        at_hi = z[i] >= d.hi - ON_STOP_FRACTION * max(1.0, d.hi - d.lo)
         if not (at_lo or at_hi):
             continue
         if d.name == "phi":
@@ -1095,7 +1108,7 @@ def _minimize_in_box(fun: Callable[[np.ndarray], tuple[float, np.ndarray]], u0: 
     last_active = np.zeros(n, dtype=bool)
     evals = 1
     while evals < max_evals:
-        on_lo, on_hi = u <= lo + 1e-9, u >= hi - 1e-9
+        on_lo, on_hi = u <= lo + BOX_STOP_EPS, u >= hi - BOX_STOP_EPS
         active = (on_lo & (g > 0)) | (on_hi & (g < 0))
         free = ~active
         if (active != last_active).any():  # another face of the box: the curvature model starts again
@@ -1113,7 +1126,7 @@ def _minimize_in_box(fun: Callable[[np.ndarray], tuple[float, np.ndarray]], u0: 
             u_new = np.clip(u + step * d, lo, hi)
             e_new, g_new = fun(u_new)
             evals += 1
-            if e_new <= e + 1e-4 * float(g @ (u_new - u)):
+            if e_new <= e + WOLFE_C1 * float(g @ (u_new - u)):
                 accepted = True
                 break
             step *= 0.5
@@ -1172,7 +1185,7 @@ def _mm_per_unit(k: Kinematics) -> np.ndarray:
     """How far (mm) each connection parameter moves its connector per unit: the solver's variable scale."""
     cached = k.__dict__.get("_mm_per_unit")
     if cached is None:
-        cached = np.array([max(_travel_mm(k.nodes[p].prims[n], d), 1e-3)
+        cached = np.array([max(_travel_mm(k.nodes[p].prims[n], d), MIN_TRAVEL_MM)
                            for d, (p, n) in ((d, k.dof_owner(i)) for i, d in enumerate(k.dofs))])
         k.__dict__["_mm_per_unit"] = cached
     return cached
@@ -1189,7 +1202,7 @@ def _independent_loop_rows(k: Kinematics, x: np.ndarray, free: np.ndarray) -> np
 
     _, r, piv = qr(j.T, pivoting=True, mode="economic")
     d = np.abs(np.diag(r))
-    rank = int((d > 1e-8 * d[0]).sum()) if len(d) and d[0] > 0 else 0
+    rank = int((d > QR_RANK_RTOL * d[0]).sum()) if len(d) and d[0] > 0 else 0
     return np.sort(piv[:rank])
 
 
