@@ -13,10 +13,10 @@ interface Health {
 /** What a newcomer brings to each tool, in the formats its upload accepts (the backend's lca, knit and scraps
  *  upload types: .brd / .kicad_pcb / .csv, .obj / .stl / .ply / .off, .jpg / .png). */
 const NEEDS: Record<ToolId, string> = {
-  lca: 'Two PCB designs as EAGLE .brd or KiCad .kicad_pcb files (or a BOM .csv with the board size), or a sample.',
+  lca: 'Two PCB designs as EAGLE .brd or KiCad .kicad_pcb files, or a BOM .csv with the board size.',
   knit: 'A 3D mesh (OBJ or STL; PLY and OFF work too), or one of the shapes offered.',
   hacks: 'Nothing: start from the gallery of published fixtures.',
-  scraps: 'A photo (JPEG or PNG) of scraps on a table with a 1-inch or larger paper square, or a sample.',
+  scraps: 'A photo (JPEG or PNG) of scraps on a table with a 1-inch or larger paper square beside them.',
 }
 
 function Hub() {
