@@ -376,6 +376,375 @@ class _Candidate:
         return self.pos + self.ang
 
 
+class _Search:
+    """One solve's search: the starts tried, the designed poses found (``pool``), the rest poses found
+    (``relaxed_of``) and the answer so far (``standing``), with the phases of ``solve`` as methods — hung starts,
+    screened samples, letting go (``try_standing``), setting apart (``try_apart``), fitting at rest
+    (``fit_rests``), hanging and refitting, hops round the best — and ``run`` the order they go in."""
+
+    def __init__(
+        self,
+        k: Kinematics,
+        *,
+        starts: int,
+        seed: int,
+        relax: bool,
+        escalate_to: int,
+        tolerance_mm: float | None,
+        tolerance_deg: float | None,
+        progress: Callable[[float, str], None] | None,
+        screening: bool,
+    ) -> None:
+        self.k, self.seed, self.relax, self.progress, self.screening = k, seed, relax, progress, screening
+        self.t0 = time.perf_counter()
+        self.tol_mm = (
+            tolerance_mm
+            if tolerance_mm is not None
+            else (self.k.tolerance_mm if self.k.tolerance_mm is not None else DEFAULT_TOLERANCE_MM)
+        )
+        self.tol_deg = (
+            tolerance_deg
+            if tolerance_deg is not None
+            else (self.k.tolerance_deg if self.k.tolerance_deg is not None else DEFAULT_TOLERANCE_DEG)
+        )
+        self.has_loops = any(e.loop for e in self.k.edges)
+        self.has_target = self.k.target is not None and self.k.end is not None
+        self.history: list[str] = []
+        self.pool: list[_Candidate] = []  # designed poses with their loops closed
+        self.relaxed_of: dict[int, tuple[np.ndarray, list[str], bool]] = {}  # start → (relaxed x, falls, loop opened)
+        self.standing: _Candidate | None = None
+        self.held = maker_set(self.k)
+        self.fits_allowed = 1 if self.screening else REST_FITS
+        self.fitted: set[int] = set()  # starts whose maker's settings were fitted at rest
+        self.unstable: set[int] = set()  # starts whose rest pose did not come back from a push
+        self.apart_tried: set[int] = set()  # starts whose coincident connections were set apart
+        self.best_open: tuple[float, np.ndarray] | None = None
+        self.budget = max(1, starts)
+        self.final_budget = max(self.budget, escalate_to)
+        # a target metres beyond what the chain can span is a verdict, not a search: one start finds the pose that
+        # says by how much it misses (the demo 2 m out of reach: 30 CPU s over 64 starts and the hops, 0.4 s so)
+        self.hopeless = target_out_of_reach(self.k) if self.has_target else None
+        if self.hopeless:
+            self.history.append(f"{self.hopeless}: one start, no escalation")
+            self.budget = self.final_budget = 1
+        self.done = 0  # starts of the sample used so far
+        self.hung: list[np.ndarray] = []
+        if len(self.k.x0):
+            # hanging the defaults under gravity first is the best start for chains (the clip lights reach their
+            # targets to 1e-6 mm from it, and from none of 8 box samples); the paper's chain initialiser does the same
+            # (each chain hung on its own, loops open; with loops, also hung with them closed)
+            x_default = np.clip(self.k.x0, self.k.lo, self.k.hi)
+            self.hung = [_relax(self.k, x_default, with_loops=False)[0]]
+            closed = _close_loops(self.k, x_default) if self.has_loops else None
+            if closed is not None and np.abs(self.k.loop_residual(closed)[0]).max() <= LOOP_TOLERANCE_MM:
+                self.hung.insert(0, _relax(self.k, closed)[0])
+        else:
+            self.budget = self.final_budget = 0
+        self.total = len(self.hung) + self.final_budget
+        self.units = [0.0]  # work done for the progress bar: a start screened counts a half, run in full one
+
+    def within(self, c: _Candidate) -> bool:
+        return not self.has_target or (c.pos <= self.tol_mm and c.ang <= self.tol_deg)
+
+    def falls(self, c: _Candidate) -> bool:
+        relaxed = self.relaxed_of.get(c.order)
+        return relaxed is not None and bool(relaxed[1] or relaxed[2])
+
+    def rest_within(self, x: np.ndarray) -> bool:
+        if not self.has_target:
+            return True
+        _, pos, ang = _errors(self.k, x)
+        return pos <= self.tol_mm and ang <= self.tol_deg
+
+    def rest_cost(self, c: _Candidate) -> float:
+        _, pos, ang = _errors(self.k, self.relaxed_of[c.order][0])
+        return pos + ang
+
+    def try_standing(self, c: _Candidate) -> bool:
+        """Let a designed pose within tolerance go: true when its rest pose holds (nothing falls, loops closed),
+        is within tolerance of the target and is stable (and it is the best such so far)."""
+        if self.relax and c.order not in self.relaxed_of and self.try_apart(c):
+            return True  # held connections in one place: set apart first (that designed pose no one can build)
+        if not self.relax:
+            ok = True
+        else:
+            if c.order not in self.relaxed_of:
+                if len(self.relaxed_of) >= MAX_LET_GO:
+                    return False  # the work budget of rest poses is spent: the verdict comes from those found
+                r = settle(self.k, c.x, self.held)
+                self.relaxed_of[c.order] = (r.x, r.fell, not r.closed)
+            z, fell, opened = self.relaxed_of[c.order]
+            ok = not fell and not opened and self.rest_within(z)
+            if ok:
+                ok = stable(self.k, Rest(z, fell), self.held, self.tol_mm, self.tol_deg, self.seed)
+                if not ok:
+                    self.unstable.add(c.order)
+            _, pos, ang = _errors(self.k, z)
+            self.history.append(
+                f"start {c.order + 1}: let go — "
+                + (
+                    f"{', '.join(fell)} fall"
+                    if fell
+                    else "a loop opens"
+                    if opened
+                    else f"rests {pos:.1f} mm / {ang:.1f}° from the target"
+                    + ("" if ok or not self.rest_within(z) else ", but a push does not return")
+                )
+            )
+            if not ok and self.try_apart(c):
+                return True
+        if ok and (
+            self.standing is None
+            or (self.rest_cost(c) if self.relax else c.cost)
+            < (self.rest_cost(self.standing) if self.relax else self.standing.cost)
+        ):
+            self.standing = c
+        return ok
+
+    def try_apart(self, c: _Candidate) -> bool:
+        """A designed pose that puts two held connections in one place (identical chains from identical
+        defaults) does not hang as designed: set them apart, let go, and fit the settings through rest poses
+        (``fit_settings``); true when that rest pose is within tolerance and stands. The rest pose is then also
+        the designed one (it is on the target, loops closed)."""
+        if not self.has_target or c.order in self.apart_tried or c.order >= APART_ORDER:
+            return False
+        self.apart_tried.add(c.order)
+        y = set_apart(self.k, c.x, self.held)
+        if y is None:
+            return False
+        r0 = settle(self.k, y, self.held)
+        if not r0.holds:
+            return False
+        if self.progress:
+            self.progress(
+                0.9 * self.units[0] / self.total, "setting apart hooks placed in one spot, then fitting where they sit"
+            )
+        r = fit_settings(self.k, r0, self.held, self.tol_mm, self.tol_deg)
+        _, pos, ang = _errors(self.k, r.x)
+        self.history.append(
+            f"start {c.order + 1}: connections in one place set apart and the settings fitted at rest — "
+            f"{pos:.2f} mm / {ang:.2f}° from the target"
+        )
+        if not r.holds or not self.rest_within(r.x):
+            return False
+        apart = _Candidate(r.x, pos, ang, APART_ORDER + c.order)
+        self.relaxed_of[apart.order] = (r.x, r.fell, not r.closed)
+        self.pool.append(apart)
+        return self.try_standing(apart)
+
+    def fit_rests(self) -> bool:
+        """The maker's settings fitted so the rest pose meets the target, from the REST_FITS designed poses
+        whose rest poses come nearest; true when one is within tolerance and stable."""
+        if not (self.relax and self.has_target) or self.hopeless:
+            return False
+        if min((c.pos for c in self.pool), default=np.inf) > HOP_MARGIN * self.tol_mm:
+            return False  # no designed pose comes near: settings cannot bring the rest pose there
+        # the designed poses nearest the target (a near miss too: the fit at rest moves it onto the target), and
+        # those let go that came to rest nearest it
+        nearest = sorted((c for c in self.pool if c.order not in self.fitted), key=lambda c: (c.cost, c.order))[
+            : self.fits_allowed
+        ]
+        for c in nearest:
+            if c.order not in self.relaxed_of:
+                r0 = settle(self.k, c.x, self.held)
+                self.relaxed_of[c.order] = (r0.x, r0.fell, not r0.closed)
+        fits = sorted(
+            (
+                c
+                for c in self.pool
+                if c.order in self.relaxed_of
+                and c.order not in self.fitted
+                and not self.relaxed_of[c.order][1]
+                and not self.relaxed_of[c.order][2]
+            ),
+            key=lambda c: (self.rest_cost(c), c.order),
+        )[: max(0, self.fits_allowed - len(self.fitted))]
+        for c in fits:
+            self.fitted.add(c.order)
+            if self.progress:
+                self.progress(
+                    0.9 * self.units[0] / self.total, "setting the hooks and clips so that it hangs on the target"
+                )
+            z, fell, opened = self.relaxed_of[c.order]
+            r = rest_fit(self.k, Rest(z, fell, closed=not opened), self.held, self.tol_mm, self.tol_deg, designed=c.x)
+            _, pos, ang = _errors(self.k, r.x)
+            self.history.append(
+                f"start {c.order + 1}: settings fitted at rest — {pos:.2f} mm / {ang:.2f}° from the target"
+            )
+            if r.holds and pos + ang < self.rest_cost(c):
+                self.relaxed_of[c.order] = (r.x, r.fell, not r.closed)
+                if self.rest_within(r.x) and self.try_standing(c):
+                    return True
+        return False
+
+    def hang_and_refit(self, tag: int) -> bool:
+        """Hang the best designed pose under gravity and fit again from there (step 2 then step 1, as the
+        paper's chain initialiser): a target placed where the object hangs — the bird feeder, the clip lights
+        — is found so. True when the refitted pose is within tolerance and stands."""
+        if not self.pool:
+            return False
+        # the few best designed poses so far (distinct ones: another basin may hang into the target's)
+        chosen: list[_Candidate] = []
+        for c in sorted(self.pool, key=lambda c: (c.cost, c.order)):
+            if all(np.abs(c.x - o.x).max() > DISTINCT_POSE_EPS for o in chosen):
+                chosen.append(c)
+            if len(chosen) == HANG_AND_REFIT:
+                break
+        for n, best in enumerate(chosen):
+            y = _fit_target(self.k, _relax(self.k, best.x)[0], max_nfev=FULL_NFEV)
+            y, res, pos, ang = _fitted(self.k, y, self.has_loops)
+            self.history.append(
+                f"start {best.order + 1} hung and refitted: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°"
+            )
+            if res > LOOP_TOLERANCE_MM or pos + ang >= best.cost - REFIT_GAIN_MM:
+                continue
+            c = _Candidate(y, pos, ang, tag + n)
+            self.pool.append(c)
+            if self.within(c) and self.try_standing(c):
+                return True
+        return False
+
+    def hop_near_the_best(self) -> None:
+        """Last resort before a verdict other than reached: starts scattered round the best designed poses
+        (a tenth of each range, seeded), each fitted in full — a rare basin next to a common one (the
+        toothbrush holder's clip turns the brush 1.6° or 5.5° from its target) is found so."""
+        rng = np.random.default_rng(self.seed + 7919)
+        span = np.where(self.k.unbounded, 360.0, self.k.hi - self.k.lo)
+        for n, base in enumerate(sorted(self.pool, key=lambda c: (c.cost, c.order))[:HOP_BASES]):
+            for m in range(HOP_STARTS):
+                x0 = _wrap(self.k, base.x + 0.1 * span * rng.uniform(-1, 1, len(base.x)))
+                y, res, pos, ang = _fitted(self.k, _fit_target(self.k, x0, max_nfev=FULL_NFEV), self.has_loops)
+                if res > LOOP_TOLERANCE_MM:
+                    continue
+                c = _Candidate(y, pos, ang, 20_000 + HOP_STARTS * n + m)
+                self.pool.append(c)
+                if self.within(c):
+                    self.history.append(f"a start near start {base.order + 1}: target {pos:.3f} mm / {ang:.3f}°")
+                    if self.try_standing(c):
+                        return
+
+    # the hung starts run in full, first; then (only if they did not stand) the sampled ones are all screened
+    # with a few evaluations and continued best screened first, while they do better than the best so far:
+    # one start in ten reaches the toothbrush holder's target, and after 20 evaluations those rank near the top
+    def queue(
+        self, candidates: list[np.ndarray], offset: int, n_sampled: int
+    ) -> Iterator[tuple[int, np.ndarray, bool]]:
+        screened: list[tuple[float, int, np.ndarray]] = []
+        for j, x0 in enumerate(candidates):
+            i = offset + j
+            if i < len(self.hung):
+                yield i, x0, False
+                continue
+            x = _fit_target(self.k, x0, max_nfev=SCREEN_NFEV)
+            _, pos, ang = _errors(self.k, x)
+            screened.append((pos + ang if self.has_target else 0.0, i, x))
+            self.units[0] += 0.5
+            if self.progress:
+                self.progress(0.9 * self.units[0] / self.total, f"trying start {i + 1} of {len(self.hung) + n_sampled}")
+        for _, i, x in sorted(screened, key=lambda e: (e[0], e[1])):
+            yield i, x, True
+
+    def run(self) -> SolveResult:
+        """The search, in order (see ``solve``)."""
+        round_no = 0
+        tried = 0
+        while True:
+            round_no += 1
+            sample = _starts(self.k, self.budget, self.seed) if self.budget else []
+            candidates = (self.hung + sample) if round_no == 1 else sample[self.done :]
+            offset = 0 if round_no == 1 else len(self.hung) + self.done
+            self.done = len(sample)
+            stop = False
+            for i, x, was_screened in self.queue(candidates, offset, self.budget):
+                tried = max(tried, i + 1)
+                self.units[0] += 0.5 if was_screened else 1.0
+                if not was_screened:
+                    x = _fit_target(self.k, x, max_nfev=POLISH_NFEV)
+                # the best so far that is not known to fall: a start that cannot beat it is dropped early
+                best_cost = min((c.cost for c in self.pool if not self.falls(c)), default=np.inf)
+                if was_screened:
+                    _, pos, ang = _errors(self.k, x)
+                    if self.has_target and pos + ang >= SCREEN_MARGIN * best_cost:
+                        self.history.append(f"start {i + 1}: screened out at {pos:.1f} mm / {ang:.1f}°")
+                        continue
+                    x = _fit_target(self.k, x, max_nfev=FULL_NFEV)
+                x, res, pos, ang = _fitted(self.k, x, self.has_loops)
+                self.history.append(f"start {i + 1}: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
+                if self.progress:
+                    far = f"; it comes within {pos:.0f} mm of the target" if self.has_target else ""
+                    self.progress(
+                        0.9 * self.units[0] / self.total, f"trying start {i + 1} of {len(self.hung) + self.budget}{far}"
+                    )
+                if res > LOOP_TOLERANCE_MM:
+                    if self.best_open is None or res < self.best_open[0]:
+                        self.best_open = (res, x)
+                    continue
+                c = _Candidate(x, pos, ang, i)
+                near = c.cost < POLISH_MARGIN * (self.tol_mm + self.tol_deg)
+                if (
+                    self.has_target
+                    and c.cost > TARGET_EXACT_MM + TARGET_EXACT_DEG
+                    and (self.within(c) or (near and c.cost < best_cost))
+                ):
+                    # polish a pose about to be relaxed (it reaches its local optimum first), or a new best that
+                    # misses by little (it may polish into tolerance); loops stay closed
+                    y, res2, pos2, ang2 = _fitted(self.k, _fit_target(self.k, x, max_nfev=POLISH_NFEV), self.has_loops)
+                    if res2 <= LOOP_TOLERANCE_MM and pos2 + ang2 < c.cost:
+                        c = _Candidate(y, pos2, ang2, i)
+                self.pool.append(c)
+                # the first designed pose within tolerance that stands under gravity is the answer
+                if self.within(c) and len(self.relaxed_of) < MAX_RELAXED * round_no and self.try_standing(c):
+                    stop = True
+                    break
+                if round_no == 1 and i == len(self.hung) - 1 and self.standing is None and self.hang_and_refit(5_000):
+                    stop = True  # the chain initialiser's answer, before any sampled start
+                    break
+            if not stop and self.pool and self.standing is None:
+                self.hang_and_refit(10_000 * round_no)
+                # every other designed pose within tolerance, best first, before more starts
+                for c in sorted(self.pool, key=lambda c: (c.cost, c.order)):
+                    if len(self.relaxed_of) >= MAX_RELAXED * round_no:
+                        break
+                    if self.within(c) and c.order not in self.relaxed_of:
+                        self.try_standing(c)
+                if self.standing is None:
+                    self.fit_rests()
+            if (
+                self.standing is None
+                and self.budget >= self.final_budget
+                and self.pool
+                and self.has_target
+                and not self.hopeless
+                and not self.screening
+                and min(c.cost for c in self.pool) < HOP_MARGIN * (self.tol_mm + self.tol_deg)
+            ):
+                self.hop_near_the_best()
+                if self.standing is None:
+                    self.fit_rests()
+            if self.standing is not None or self.budget >= self.final_budget:
+                break
+            self.history.append(
+                f"no designed pose stands on the target after {self.budget} starts: trying {self.final_budget}"
+            )
+            self.budget = self.final_budget
+        return _verdict(
+            self.k,
+            self.t0,
+            self.history,
+            self.pool,
+            self.standing,
+            self.relaxed_of,
+            self.best_open,
+            self.relax,
+            self.has_target,
+            self.has_loops,
+            self.tol_mm,
+            self.tol_deg,
+            tried,
+            self.held,
+        )
+
+
 def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: bool = True,
           escalate_to: int = ESCALATED_STARTS, tolerance_mm: float | None = None, tolerance_deg: float | None = None,
           progress: Callable[[float, str], None] | None = None, screening: bool = False) -> SolveResult:
@@ -387,287 +756,8 @@ def solve(k: Kinematics, *, starts: int = DEFAULT_STARTS, seed: int = 0, relax: 
     relaxed under gravity, best first, until one stands. When none stands — or none reaches the target —
     the search goes on to ``escalate_to`` starts before it reports a verdict other than "reached".
     """
-    t0 = time.perf_counter()
-    tol_mm = tolerance_mm if tolerance_mm is not None else (k.tolerance_mm if k.tolerance_mm is not None
-                                                             else DEFAULT_TOLERANCE_MM)
-    tol_deg = tolerance_deg if tolerance_deg is not None else (k.tolerance_deg if k.tolerance_deg is not None
-                                                               else DEFAULT_TOLERANCE_DEG)
-    has_loops = any(e.loop for e in k.edges)
-    has_target = k.target is not None and k.end is not None
-    history: list[str] = []
-    pool: list[_Candidate] = []  # designed poses with their loops closed
-    relaxed_of: dict[int, tuple[np.ndarray, list[str], bool]] = {}  # start → (relaxed x, falls, loop opened)
-    standing: _Candidate | None = None
-    held = maker_set(k)
-    fits_allowed = 1 if screening else REST_FITS
-    fitted: set[int] = set()  # starts whose maker's settings were fitted at rest
-    unstable: set[int] = set()  # starts whose rest pose did not come back from a push
-    apart_tried: set[int] = set()  # starts whose coincident connections were set apart
-    best_open: tuple[float, np.ndarray] | None = None
-    budget = max(1, starts)
-    final_budget = max(budget, escalate_to)
-    # a target metres beyond what the chain can span is a verdict, not a search: one start finds the pose that
-    # says by how much it misses (the demo 2 m out of reach: 30 CPU s over 64 starts and the hops, 0.4 s so)
-    hopeless = target_out_of_reach(k) if has_target else None
-    if hopeless:
-        history.append(f"{hopeless}: one start, no escalation")
-        budget = final_budget = 1
-    done = 0  # starts of the sample used so far
-    hung: list[np.ndarray] = []
-    if len(k.x0):
-        # hanging the defaults under gravity first is the best start for chains (the clip lights reach their
-        # targets to 1e-6 mm from it, and from none of 8 box samples); the paper's chain initialiser does the same
-        # (each chain hung on its own, loops open; with loops, also hung with them closed)
-        x_default = np.clip(k.x0, k.lo, k.hi)
-        hung = [_relax(k, x_default, with_loops=False)[0]]
-        closed = _close_loops(k, x_default) if has_loops else None
-        if closed is not None and np.abs(k.loop_residual(closed)[0]).max() <= LOOP_TOLERANCE_MM:
-            hung.insert(0, _relax(k, closed)[0])
-    else:
-        budget = final_budget = 0
-
-    def within(c: _Candidate) -> bool:
-        return not has_target or (c.pos <= tol_mm and c.ang <= tol_deg)
-
-    def falls(c: _Candidate) -> bool:
-        relaxed = relaxed_of.get(c.order)
-        return relaxed is not None and bool(relaxed[1] or relaxed[2])
-
-    def rest_within(x: np.ndarray) -> bool:
-        if not has_target:
-            return True
-        _, pos, ang = _errors(k, x)
-        return pos <= tol_mm and ang <= tol_deg
-
-    def rest_cost(c: _Candidate) -> float:
-        _, pos, ang = _errors(k, relaxed_of[c.order][0])
-        return pos + ang
-
-    def try_standing(c: _Candidate) -> bool:
-        """Let a designed pose within tolerance go: true when its rest pose holds (nothing falls, loops closed),
-        is within tolerance of the target and is stable (and it is the best such so far)."""
-        nonlocal standing
-        if relax and c.order not in relaxed_of and try_apart(c):
-            return True  # held connections in one place: set apart first (that designed pose no one can build)
-        if not relax:
-            ok = True
-        else:
-            if c.order not in relaxed_of:
-                if len(relaxed_of) >= MAX_LET_GO:
-                    return False  # the work budget of rest poses is spent: the verdict comes from those found
-                r = settle(k, c.x, held)
-                relaxed_of[c.order] = (r.x, r.fell, not r.closed)
-            z, fell, opened = relaxed_of[c.order]
-            ok = not fell and not opened and rest_within(z)
-            if ok:
-                ok = stable(k, Rest(z, fell), held, tol_mm, tol_deg, seed)
-                if not ok:
-                    unstable.add(c.order)
-            _, pos, ang = _errors(k, z)
-            history.append(f"start {c.order + 1}: let go — " + (
-                f"{', '.join(fell)} fall" if fell else "a loop opens" if opened else
-                f"rests {pos:.1f} mm / {ang:.1f}° from the target" + ("" if ok or not rest_within(z) else
-                                                                      ", but a push does not return")))
-            if not ok and try_apart(c):
-                return True
-        if ok and (standing is None or (rest_cost(c) if relax else c.cost) <
-                   (rest_cost(standing) if relax else standing.cost)):
-            standing = c
-        return ok
-
-    def try_apart(c: _Candidate) -> bool:
-        """A designed pose that puts two held connections in one place (identical chains from identical
-        defaults) does not hang as designed: set them apart, let go, and fit the settings through rest poses
-        (``fit_settings``); true when that rest pose is within tolerance and stands. The rest pose is then also
-        the designed one (it is on the target, loops closed)."""
-        if not has_target or c.order in apart_tried or c.order >= APART_ORDER:
-            return False
-        apart_tried.add(c.order)
-        y = set_apart(k, c.x, held)
-        if y is None:
-            return False
-        r0 = settle(k, y, held)
-        if not r0.holds:
-            return False
-        if progress:
-            progress(0.9 * units[0] / total, "setting apart hooks placed in one spot, then fitting where they sit")
-        r = fit_settings(k, r0, held, tol_mm, tol_deg)
-        _, pos, ang = _errors(k, r.x)
-        history.append(f"start {c.order + 1}: connections in one place set apart and the settings fitted at rest — "
-                       f"{pos:.2f} mm / {ang:.2f}° from the target")
-        if not r.holds or not rest_within(r.x):
-            return False
-        apart = _Candidate(r.x, pos, ang, APART_ORDER + c.order)
-        relaxed_of[apart.order] = (r.x, r.fell, not r.closed)
-        pool.append(apart)
-        return try_standing(apart)
-
-    def fit_rests() -> bool:
-        """The maker's settings fitted so the rest pose meets the target, from the REST_FITS designed poses
-        whose rest poses come nearest; true when one is within tolerance and stable."""
-        if not (relax and has_target) or hopeless:
-            return False
-        if min((c.pos for c in pool), default=np.inf) > HOP_MARGIN * tol_mm:
-            return False  # no designed pose comes near: settings cannot bring the rest pose there
-        # the designed poses nearest the target (a near miss too: the fit at rest moves it onto the target), and
-        # those let go that came to rest nearest it
-        nearest = sorted((c for c in pool if c.order not in fitted), key=lambda c: (c.cost, c.order))[:fits_allowed]
-        for c in nearest:
-            if c.order not in relaxed_of:
-                r0 = settle(k, c.x, held)
-                relaxed_of[c.order] = (r0.x, r0.fell, not r0.closed)
-        fits = sorted((c for c in pool if c.order in relaxed_of and c.order not in fitted
-                       and not relaxed_of[c.order][1] and not relaxed_of[c.order][2]),
-                      key=lambda c: (rest_cost(c), c.order))[:max(0, fits_allowed - len(fitted))]
-        for c in fits:
-            fitted.add(c.order)
-            if progress:
-                progress(0.9 * units[0] / total, "setting the hooks and clips so that it hangs on the target")
-            z, fell, opened = relaxed_of[c.order]
-            r = rest_fit(k, Rest(z, fell, closed=not opened), held, tol_mm, tol_deg, designed=c.x)
-            _, pos, ang = _errors(k, r.x)
-            history.append(f"start {c.order + 1}: settings fitted at rest — {pos:.2f} mm / {ang:.2f}° from the target")
-            if r.holds and pos + ang < rest_cost(c):
-                relaxed_of[c.order] = (r.x, r.fell, not r.closed)
-                if rest_within(r.x) and try_standing(c):
-                    return True
-        return False
-
-    def hang_and_refit(tag: int) -> bool:
-        """Hang the best designed pose under gravity and fit again from there (step 2 then step 1, as the
-        paper's chain initialiser): a target placed where the object hangs — the bird feeder, the clip lights
-        — is found so. True when the refitted pose is within tolerance and stands."""
-        if not pool:
-            return False
-        # the few best designed poses so far (distinct ones: another basin may hang into the target's)
-        chosen: list[_Candidate] = []
-        for c in sorted(pool, key=lambda c: (c.cost, c.order)):
-            if all(np.abs(c.x - o.x).max() > DISTINCT_POSE_EPS for o in chosen):
-                chosen.append(c)
-            if len(chosen) == HANG_AND_REFIT:
-                break
-        for n, best in enumerate(chosen):
-            y = _fit_target(k, _relax(k, best.x)[0], max_nfev=FULL_NFEV)
-            y, res, pos, ang = _fitted(k, y, has_loops)
-            history.append(f"start {best.order + 1} hung and refitted: loop {res:.2e} mm, target {pos:.3f} mm / "
-                           f"{ang:.3f}°")
-            if res > LOOP_TOLERANCE_MM or pos + ang >= best.cost - REFIT_GAIN_MM:
-                continue
-            c = _Candidate(y, pos, ang, tag + n)
-            pool.append(c)
-            if within(c) and try_standing(c):
-                return True
-        return False
-
-    def hop_near_the_best() -> None:
-        """Last resort before a verdict other than reached: starts scattered round the best designed poses
-        (a tenth of each range, seeded), each fitted in full — a rare basin next to a common one (the
-        toothbrush holder's clip turns the brush 1.6° or 5.5° from its target) is found so."""
-        rng = np.random.default_rng(seed + 7919)
-        span = np.where(k.unbounded, 360.0, k.hi - k.lo)
-        for n, base in enumerate(sorted(pool, key=lambda c: (c.cost, c.order))[:HOP_BASES]):
-            for m in range(HOP_STARTS):
-                x0 = _wrap(k, base.x + 0.1 * span * rng.uniform(-1, 1, len(base.x)))
-                y, res, pos, ang = _fitted(k, _fit_target(k, x0, max_nfev=FULL_NFEV), has_loops)
-                if res > LOOP_TOLERANCE_MM:
-                    continue
-                c = _Candidate(y, pos, ang, 20_000 + HOP_STARTS * n + m)
-                pool.append(c)
-                if within(c):
-                    history.append(f"a start near start {base.order + 1}: target {pos:.3f} mm / {ang:.3f}°")
-                    if try_standing(c):
-                        return
-
-    total = len(hung) + final_budget
-    # the hung starts run in full, first; then (only if they did not stand) the sampled ones are all screened
-    # with a few evaluations and continued best screened first, while they do better than the best so far:
-    # one start in ten reaches the toothbrush holder's target, and after 20 evaluations those rank near the top
-    def queue(candidates: list[np.ndarray], offset: int, budget: int) -> Iterator[tuple[int, np.ndarray, bool]]:
-        screened: list[tuple[float, int, np.ndarray]] = []
-        for j, x0 in enumerate(candidates):
-            i = offset + j
-            if i < len(hung):
-                yield i, x0, False
-                continue
-            x = _fit_target(k, x0, max_nfev=SCREEN_NFEV)
-            _, pos, ang = _errors(k, x)
-            screened.append((pos + ang if has_target else 0.0, i, x))
-            units[0] += 0.5
-            if progress:
-                progress(0.9 * units[0] / total, f"trying start {i + 1} of {len(hung) + budget}")
-        for _, i, x in sorted(screened, key=lambda e: (e[0], e[1])):
-            yield i, x, True
-
-    round_no = 0
-    tried = 0
-    units = [0.0]  # work done for the progress bar: a start screened counts a half, run in full one
-    while True:
-        round_no += 1
-        sample = _starts(k, budget, seed) if budget else []
-        candidates = (hung + sample) if round_no == 1 else sample[done:]
-        offset = 0 if round_no == 1 else len(hung) + done
-        done = len(sample)
-        stop = False
-        for i, x, was_screened in queue(candidates, offset, budget):
-            tried = max(tried, i + 1)
-            units[0] += 0.5 if was_screened else 1.0
-            if not was_screened:
-                x = _fit_target(k, x, max_nfev=POLISH_NFEV)
-            # the best so far that is not known to fall: a start that cannot beat it is dropped early
-            best_cost = min((c.cost for c in pool if not falls(c)), default=np.inf)
-            if was_screened:
-                _, pos, ang = _errors(k, x)
-                if has_target and pos + ang >= SCREEN_MARGIN * best_cost:
-                    history.append(f"start {i + 1}: screened out at {pos:.1f} mm / {ang:.1f}°")
-                    continue
-                x = _fit_target(k, x, max_nfev=FULL_NFEV)
-            x, res, pos, ang = _fitted(k, x, has_loops)
-            history.append(f"start {i + 1}: loop {res:.2e} mm, target {pos:.3f} mm / {ang:.3f}°")
-            if progress:
-                far = f"; it comes within {pos:.0f} mm of the target" if has_target else ""
-                progress(0.9 * units[0] / total, f"trying start {i + 1} of {len(hung) + budget}{far}")
-            if res > LOOP_TOLERANCE_MM:
-                if best_open is None or res < best_open[0]:
-                    best_open = (res, x)
-                continue
-            c = _Candidate(x, pos, ang, i)
-            near = c.cost < POLISH_MARGIN * (tol_mm + tol_deg)
-            if (has_target and c.cost > TARGET_EXACT_MM + TARGET_EXACT_DEG
-                    and (within(c) or (near and c.cost < best_cost))):
-                # polish a pose about to be relaxed (it reaches its local optimum first), or a new best that
-                # misses by little (it may polish into tolerance); loops stay closed
-                y, res2, pos2, ang2 = _fitted(k, _fit_target(k, x, max_nfev=POLISH_NFEV), has_loops)
-                if res2 <= LOOP_TOLERANCE_MM and pos2 + ang2 < c.cost:
-                    c = _Candidate(y, pos2, ang2, i)
-            pool.append(c)
-            # the first designed pose within tolerance that stands under gravity is the answer
-            if within(c) and len(relaxed_of) < MAX_RELAXED * round_no and try_standing(c):
-                stop = True
-                break
-            if round_no == 1 and i == len(hung) - 1 and standing is None and hang_and_refit(5_000):
-                stop = True  # the chain initialiser's answer, before any sampled start
-                break
-        if not stop and pool and standing is None:
-            hang_and_refit(10_000 * round_no)
-            # every other designed pose within tolerance, best first, before more starts
-            for c in sorted(pool, key=lambda c: (c.cost, c.order)):
-                if len(relaxed_of) >= MAX_RELAXED * round_no:
-                    break
-                if within(c) and c.order not in relaxed_of:
-                    try_standing(c)
-            if standing is None:
-                fit_rests()
-        if (standing is None and budget >= final_budget and pool and has_target and not hopeless and not screening
-                and min(c.cost for c in pool) < HOP_MARGIN * (tol_mm + tol_deg)):
-            hop_near_the_best()
-            if standing is None:
-                fit_rests()
-        if standing is not None or budget >= final_budget:
-            break
-        history.append(f"no designed pose stands on the target after {budget} starts: trying {final_budget}")
-        budget = final_budget
-    return _verdict(k, t0, history, pool, standing, relaxed_of, best_open, relax, has_target, has_loops,
-                    tol_mm, tol_deg, tried, held)
+    return _Search(k, starts=starts, seed=seed, relax=relax, escalate_to=escalate_to, tolerance_mm=tolerance_mm,
+                   tolerance_deg=tolerance_deg, progress=progress, screening=screening).run()
 
 
 def _verdict(k: Kinematics, t0: float, history: list[str], pool: list[_Candidate], standing: _Candidate | None,
