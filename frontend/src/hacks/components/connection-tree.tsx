@@ -105,7 +105,7 @@ export function ConnectionTree({
     </li>
   )
   return (
-    <div className="connection-tree" aria-label="Connections">
+    <div className="connection-tree" role="group" aria-label="Connections">
       <h3>Connections</h3>
       <ul>{connectionTree(check).map(render)}</ul>
     </div>

@@ -79,7 +79,7 @@ export function LibraryPanel({
       <input type="search" placeholder="Search parts (hook, ring, basket…)" aria-label="Search parts" value={query}
         onChange={(e) => setQuery(e.target.value)} />
       {part && (
-        <div className="part-detail" aria-label={`${part.name} primitives`}>
+        <div className="part-detail" role="group" aria-label={`${part.name} primitives`}>
           <h3>{part.name}</h3>
           <p className="muted">
             {part.mass_g.toFixed(0)} g · {part.primitives.length} connection point{part.primitives.length === 1 ? '' : 's'}

@@ -32,7 +32,7 @@ export function SearchPanel({
   )
   const result = search.job?.status === 'succeeded' ? search.result : undefined
   return (
-    <div className="search-panel" aria-label="Program search">
+    <div className="search-panel" role="group" aria-label="Program search">
       <h3>Program search</h3>
       <p className="muted">{entry.description}</p>
       {Object.keys(values).map((k) => (

@@ -18,7 +18,7 @@ export function SolvePanel({ solve, result, current }: { solve: Solve; result: S
   const fixes = result ? fixesOf(result) : []
   const free = result?.verdict === 'held_if_fixed' ? unfixedError(result) : null
   return (
-    <div className="hacks-solve" aria-label="Solve">
+    <div className="hacks-solve" role="group" aria-label="Solve">
       <ErrorBanner error={solve.error} />
       {job && !isFinished(job) && (
         <div className="solve-progress" role="status" aria-label="Solving">
@@ -78,7 +78,7 @@ export function SolvePanel({ solve, result, current }: { solve: Solve; result: S
 export function SolveDetails({ result, onShowLine }: { result: SolveResult; onShowLine: (line: number) => void }) {
   const fixes = fixesOf(result)
   return (
-    <div className="verdict-details" aria-label="Answer in detail">
+    <div className="verdict-details" role="group" aria-label="Answer in detail">
       <p>{result.message}</p>
       {fixes.length > 0 && (
         <>

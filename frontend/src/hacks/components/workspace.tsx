@@ -288,7 +288,7 @@ export function Workspace({
     <div className="hacks-workspace" ref={host} data-testid="workspace" data-ghost={ghostOf ?? undefined}
       data-parts={drawn.join(' ')} data-gizmo={gizmo ? `${gizmo.key} ${gizmo.mode}` : undefined}>
       {loadError && <p className="error-banner" role="alert">{loadError}</p>}
-      <div className="handles" aria-label="Primitives in the scene">
+      <div className="handles" role="group" aria-label="Primitives in the scene">
         {t && target && (() => {
           const p = target.clone().project(t.camera)
           if (p.z > 1) return null

@@ -271,7 +271,7 @@ export function KnitView({
           <button key={v} type="button" onClick={() => look(v)}>{v}</button>
         ))}
       </div>
-      <div className="knit-markers" aria-label="On the surface">
+      <div className="knit-markers" role="group" aria-label="On the surface">
         {t &&
           markers.map((m) => {
             const p = new Vector3(...m.at).applyMatrix4(t.root.matrixWorld).project(t.camera)

@@ -82,7 +82,7 @@ export function LabellingPanel({ layoutId, layout, labels, onLabels, textures, s
   const patches = answer?.patches ?? layout.coarse_mesh.patches.map((p) => ({ id: p.id, quads: p.quads.length, tube: false }))
   const result = answer?.result
   return (
-    <div className="labelling" aria-label="Labelling">
+    <div className="labelling" role="group" aria-label="Labelling">
       <h2>Labelling</h2>
       <div className="knit-toolbar">
         <button type="button" onClick={() => void complete()}>Complete for me</button>
@@ -115,7 +115,7 @@ export function LabellingPanel({ layoutId, layout, labels, onLabels, textures, s
                 {l.texture ? ` · ${l.texture}` : ''}{l.shaping ? ` · ${SHAPING[l.shaping]}` : ''}
               </button>
               {open && (
-                <div className="patch-form" aria-label={`Labels of patch ${p.id}`}>
+                <div className="patch-form" role="group" aria-label={`Labels of patch ${p.id}`}>
                   <label className="field">
                     rows progress towards
                     <select aria-label={`Orientation of patch ${p.id}`} value={l.orientation ?? ''}

@@ -42,7 +42,7 @@ export function PatternPanel({ job, gauge, onGauge, metres, onMetres, metresProb
   const bySize = ((result?.hand.sizes ?? []) as { name?: unknown; materials?: Materials }[])
     .filter((x): x is { name: string; materials: Materials } => typeof x.name === 'string' && !!x.materials)
   return (
-    <div className="pattern" aria-label="Pattern">
+    <div className="pattern" role="group" aria-label="Pattern">
       <h2>Pattern</h2>
       <div className="knit-toolbar">
         <label className="field inline">

@@ -22,6 +22,9 @@ function RuleIcon({ code }: { code: string }) {
   )
 }
 
+/** The index a rule adds: +1 for a contraction, −1 for an expansion. */
+const sign = (r: RuleEntry) => (r.kind === 'contraction' ? '+1' : '−1')
+
 /** The illustrated menu of the nine composition rules; choosing one waits for a click on the surface. */
 export function RuleMenu({ rules, chosen, onChoose }: {
   rules: RuleEntry[]
@@ -33,12 +36,12 @@ export function RuleMenu({ rules, chosen, onChoose }: {
       {rules.map((r) => (
         <li key={r.code}>
           <button type="button" className={`rule-tile rule-${r.kind}${chosen === r.code ? ' chosen' : ''}`}
-            aria-pressed={chosen === r.code} aria-label={`${r.title} (${r.code})`}
+            aria-pressed={chosen === r.code} aria-label={`${r.title} (${r.code}) ${sign(r)}`}
             title={`${r.makes}: ${r.singularities.length} × ${r.singularities[0]} (sum ${r.index_sum})`}
             onClick={() => onChoose(chosen === r.code ? null : r.code)}>
             <RuleIcon code={r.code} />
             <span className="rule-title">{r.title}</span>
-            <span className="rule-code">{r.code} · {r.kind === 'contraction' ? '+1' : '−1'}</span>
+            <span className="rule-code">({r.code}) {sign(r)}</span>
           </button>
         </li>
       ))}
