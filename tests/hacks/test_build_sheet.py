@@ -268,7 +268,7 @@ def test_parts_of_one_kind_are_numbered_in_the_order_the_steps_bring_them_in():
     assert sheet.labels["PART_a"] == "double hook 1"
 
 
-def test_a_connection_fixed_on_a_ring_is_placed_in_mm_round_it_from_the_one_before():
+def test_a_connection_fixed_on_a_ring_is_placed_in_mm_round_it_from_the_nearest_one_and_which_way():
     # the reading nook's hoop (arc radius 345.75 mm, wire 11.5 mm: connections sit on the circle of 334.25 mm, the
     # connector's ρ) carries ring link 7 (gravity's, at 10°), link 3 fixed at 100° and link 6 fixed at 250°: by
     # hand, 90° and (the shorter way) 120° of that circle from link 7 — a tape laid on the hoop measures that
@@ -279,6 +279,13 @@ def test_a_connection_fixed_on_a_ring_is_placed_in_mm_round_it_from_the_one_befo
     assert all("from ring link 7's hook 1" in p.text for p in ring)
     assert ring[0].mm[0] == pytest.approx(rho * np.pi / 2, abs=0.5)
     assert ring[1].mm[0] == pytest.approx(rho * np.radians(120), abs=0.5)
+    # from 10° to 250° the shorter way runs down through 0°, not past link 3 at 100°: the sheet says which way
+    assert ring[1].text.endswith("from ring link 7's hook 1, away from ring link 3's hook 2 (2100 mm round)")
+    # the nearest connection already on the ring is the reference: link 3 at 100°, link 6 at 130° -> 30° from link 3
+    sheet2, *_ = _sheet("reading_nook", x=_with(k_x0("reading_nook"), {55: 10.0, 57: 100.0, 61: 130.0}))
+    [_, six] = [p for s in sheet2.steps for p in s.positions if "round the hula hoop" in p.text]
+    assert "from ring link 3's hook 2, away from ring link 7's hook 1" in six.text
+    assert six.mm[0] == pytest.approx(rho * np.radians(30), abs=0.5)
     assert ring[0].length_mm[0] == pytest.approx(2 * np.pi * rho, abs=0.5)
 
 

@@ -17,7 +17,7 @@ import numpy as np
 
 from .fabhal import AssemblyProgram
 from .kinematics import Kinematics
-from .tolerances import ENV_SIDE_EPS_MM, HORIZONTAL_EPS_MM, LENGTH_PRODUCT_FLOOR_MM2
+from .tolerances import ENV_SIDE_EPS_MM, HORIZONTAL_EPS_MM
 
 __all__ = ["BuildSheet", "FixNote", "PartLine", "Position", "Step", "View", "build_sheet", "choose_view",
            "connection_point", "has_answer", "part_labels", "verdict_words"]
@@ -403,8 +403,9 @@ def _positions(k: Kinematics, labels: dict[str, str], poses: dict[str, np.ndarra
 def _ring_position(k: Kinematics, labels: dict[str, str], poses: dict[str, np.ndarray], x: np.ndarray,
                    edge_index: int, placed: list[int]) -> list[Position]:
     """Where a connection fixed on a ring sits round it: the distance along the ring (mm, the way a tape laid on
-    it measures) from the first connection already on that ring. A ring has no ends to measure from, so the
-    reference is another connection; none before it, nothing is said (the picture shows the place)."""
+    it measures) from the nearest connection already on that ring, and — when a third is on it — which way, as
+    the way that passes it or not. A ring has no ends to measure from, so the reference is another connection;
+    none before it, nothing is said (the picture shows the place)."""
     from .rest import maker_set
 
     e = k.edges[edge_index]
@@ -413,23 +414,38 @@ def _ring_position(k: Kinematics, labels: dict[str, str], poses: dict[str, np.nd
         prim = k.nodes[owner[0]].prims[owner[1]]
         if prim.type != "Ring" or prim.variant == "Ctl" or not held[sl.start]:
             continue
-        for j in placed:
-            f = k.edges[j]
-            if owner not in (f.first, f.second):
+        on_ring = [j for j in placed if owner in (k.edges[j].first, k.edges[j].second)]
+        if not on_ring:
+            continue
+        frame = poses[owner[0]] @ prim.base
+        centre, axis = frame[:3, 3], frame[:3, 0] / np.linalg.norm(frame[:3, 0])  # a ring's axis is its x
+
+        def angle(j: int, centre: np.ndarray = centre, axis: np.ndarray = axis, frame: np.ndarray = frame) -> float:
+            v = connection_point(k, poses, x, j) - centre
+            return float(np.arctan2(axis @ np.cross(frame[:3, 1], v), frame[:3, 1] @ v))
+
+        def far(j: int, owner: tuple[str, str] = owner) -> str:
+            end = k.edges[j]
+            return _prim_phrase(k, labels, end.second if end.first == owner else end.first)
+
+        here = angle(edge_index)
+        radius = float(np.linalg.norm(connection_point(k, poses, x, edge_index) - centre))
+        turn = {j: float(np.angle(np.exp(1j * (here - angle(j))))) for j in on_ring}  # signed, shorter way
+        ref = min(on_ring, key=lambda j: (abs(turn[j]), j))
+        arc = radius * abs(turn[ref])
+        way = ""
+        for j in on_ring:
+            if j == ref:
                 continue
-            ref = f.second if f.first == owner else f.first
-            centre = (poses[owner[0]] @ prim.base)[:3, 3]
-            here = connection_point(k, poses, x, edge_index) - centre
-            there = connection_point(k, poses, x, j) - centre
-            radius = float(np.linalg.norm(here) + np.linalg.norm(there)) / 2
-            lengths = float(np.linalg.norm(here) * np.linalg.norm(there))
-            cos = float(here @ there) / max(lengths, LENGTH_PRODUCT_FLOOR_MM2)
-            arc = radius * float(np.arccos(np.clip(cos, -1.0, 1.0)))
-            round_mm = 2 * np.pi * radius
-            text = (f"{_prim_phrase(k, labels, other)} at {arc:.0f} mm round {_prim_phrase(k, labels, owner)} "
-                    f"from {_prim_phrase(k, labels, ref)} ({round_mm:.0f} mm round)")
-            return [Position(text, (arc,), (f"from {_prim_phrase(k, labels, ref)}",), (round_mm,), owner, other,
-                             sl.start)]
+            # does the shorter way from ref to here pass j?
+            to_j = float(np.angle(np.exp(1j * (angle(j) - angle(ref)))))
+            passes = np.sign(to_j) == np.sign(turn[ref]) and abs(to_j) < abs(turn[ref])
+            way = f", {'past' if passes else 'away from'} {far(j)}"
+            break
+        round_mm = 2 * np.pi * radius
+        text = (f"{_prim_phrase(k, labels, other)} at {arc:.0f} mm round {_prim_phrase(k, labels, owner)} "
+                f"from {far(ref)}{way} ({round_mm:.0f} mm round)")
+        return [Position(text, (arc,), (f"from {far(ref)}",), (round_mm,), owner, other, sl.start)]
     return []
 
 
