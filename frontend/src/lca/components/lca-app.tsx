@@ -12,7 +12,7 @@ import { RulesPanel } from './rules-panel'
 /** DeltaLCA: two designs, their comparison as a job, the rules, the footprint estimate and the exports. */
 export function LcaApp() {
   const { a, b, comparison, setComparison, claim, setClaim, tolerance, setTolerance, error, setError, job, running, uploading,
-    started, done, designChanged, compare } = useComparison()
+    started, done, designChanged, compare, trySamples } = useComparison()
   // the last "settle this" pressed: the editor it names opens (n: a press of the same button opens it again)
   const [settle, setSettle] = useState<SettleRequest | null>(null)
   const onSettle = (action: SettleAction) => setSettle((s) => settleRequest(action, (s?.n ?? 0) + 1))
@@ -20,6 +20,17 @@ export function LcaApp() {
   return (
     <>
       <ErrorBanner error={error} onDismiss={() => setError(null)} />
+      {!a && !b && (
+        <section className="card try-samples" aria-labelledby="try-title">
+          <h2 id="try-title">No board files of your own yet?</h2>
+          <p>
+            Two open-hardware boards ship with ecofab: an Arduino IoT temperature sensor (A) and a SparkFun Pro Micro (B).
+          </p>
+          <button type="button" onClick={() => void trySamples()} disabled={uploading}>
+            Try it with two sample boards
+          </button>
+        </section>
+      )}
       <div className="design-pair">
         <DesignSlot
           label="A"

@@ -12,7 +12,9 @@ import {
   getDesign,
   listComparisons,
   runComparison,
+  uploadDesign,
 } from '../api/lca'
+import { SAMPLE_BOARDS, sampleFile } from '../model/samples'
 
 const CURRENT = 'ecofab.lca.comparison'
 /** A stored result from before the counts and part rows were added has neither: it is shown only once run again. */
@@ -149,9 +151,35 @@ export function useComparison() {
     }
   }
 
+  // "Try it": the two sample boards uploaded as designs A and B, then compared once both are shown
+  const [compareSamples, setCompareSamples] = useState(false)
+  const trySamples = async () => {
+    setError(null)
+    started()
+    try {
+      const files = await Promise.all(SAMPLE_BOARDS.map(sampleFile))
+      const [da, db] = await Promise.all(files.map((f) => uploadDesign(f, () => {})))
+      designChanged('a', da)
+      designChanged('b', db)
+      setCompareSamples(true)
+    } catch (e) {
+      setError(toApiError(e))
+    } finally {
+      done()
+    }
+  }
+  const samplesReady = compareSamples && !!a && !!b && !comparison && uploading === 0
+  useEffect(() => {
+    if (!samplesReady) return
+    setCompareSamples(false)
+    void compare()
+    // once, when the samples are both in place (compare reads them from this render)
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+  }, [samplesReady])
+
   const running = !!job.job && !['succeeded', 'failed', 'cancelled'].includes(job.job.status)
   return {
     a, b, comparison, setComparison, claim, setClaim: setClaimState, tolerance, setTolerance, error, setError, job,
-    running, uploading: uploading > 0, started, done, designChanged, compare,
+    running, uploading: uploading > 0, started, done, designChanged, compare, trySamples,
   }
 }
