@@ -141,6 +141,46 @@ def _yes(ok: bool | None) -> str:
     return "-" if ok is None else "yes" if ok else "NO"
 
 
+def vm_protocol_memo(layouts: dict, completed: dict, name: str = "pants", gauge: str = "22x30") -> None:  # noqa: ANN001
+    """The virtual machine's check of one program as the product runs it (``validate_knitout`` memoises Python
+    3.11's walk of a protocol's members, issue 38) and with the walk on every ``isinstance``, as before: CPU s of
+    each (the best of 2) and whether the answers are the same."""
+    import sys
+    import typing
+
+    from ecofab.knit.pattern import knitout
+    from ecofab.knit.pattern.stitches import knit_pattern, parse_gauge
+
+    if sys.version_info >= (3, 12) or name not in layouts:
+        return
+    kp = knit_pattern(layouts[name], completed[name], parse_gauge(gauge))
+    text = max((p.text for p in knitout.knitout_programs(kp, validate=False)), key=len)
+
+    def best(runs: int = 2) -> tuple[float, tuple]:
+        times, answer = [], None
+        for _ in range(runs):
+            t = time.process_time()
+            answer = knitout.validate_knitout(text)[:3]
+            times.append(time.process_time() - t)
+        return min(times), answer
+
+    knitout._memoise_protocol_members()
+    memo = typing._get_protocol_attrs
+    fast, fast_answer = best()
+    install = knitout._memoise_protocol_members
+    typing._get_protocol_attrs = memo.__wrapped__  # type: ignore[attr-defined]
+    knitout._memoise_protocol_members = lambda: False  # type: ignore[assignment]
+    try:
+        slow, slow_answer = best()
+    finally:
+        typing._get_protocol_attrs = memo
+        knitout._memoise_protocol_members = install
+    print(f"\nknit virtual machine check, {name} at {gauge} (its longest program, {text.count(chr(10))} lines): "
+          f"{fast:.2f} CPU s as the product runs it (Python 3.11's protocol members memoised), {slow:.2f} CPU s with "
+          f"the walk on every isinstance: {slow / fast:.1f}x; the same answer: "
+          f"{'yes' if fast_answer == slow_answer else 'NO'}", flush=True)
+
+
 def patterns(vm_matrix: bool = False) -> None:
     """Labelling per fixture (issue 16): Z3 validate and complete latency (median of 5), a re-check after one edit,
     the shaping "Complete for me" chose from the geometry; then the machine programs of those completions per fixture
@@ -194,6 +234,8 @@ def patterns(vm_matrix: bool = False) -> None:
                 failed.append(f"{name} {gauge}: {r['error']}")
     for line in failed:
         print(f"  FAILED {line}")
+
+    vm_protocol_memo(layouts, completed)
 
     checks = "our check and the virtual machine" if vm_matrix else "our check (the virtual machine: --vm-matrix)"
     print(f"\nknit machine matrix: every fixture × shaping (set on every patch, completed by Z3) × texture (set on "
