@@ -16,7 +16,7 @@ from tests.conftest import FIXTURES, REPO, LiveServer
 
 pytestmark = pytest.mark.browser
 
-SAMPLES = ("arduino_IoT_temp_sensor.brd", "sparkfun_Pro_Micro_v13.brd")  # design A, design B
+SAMPLES = ("arduino_UNOWiFiREV2V4.0.brd", "arduino_MKRFox1200V2.0.brd")  # design A, design B
 
 
 @pytest.fixture(scope="module")
@@ -45,12 +45,14 @@ def test_try_it_uploads_two_sample_boards_and_shows_their_verdict(browser, fresh
     )
     assert cli.returncode == 0, cli.stderr
     expected = cli.stdout.splitlines()[1]  # line 1 names A and B; line 2 is the verdict's sentence
+    # the pair is the paper's kind of case: the full-size UNO WiFi Rev2 outweighs the MKR FOX 1200 with no rule
+    assert expected.startswith("A has the larger footprint"), expected
 
     with _page(browser, fresh_server, viewport={"width": 1280, "height": 800}) as page:
         page.goto("/lca/")
         page.get_by_role("button", name="Try it with two sample boards").click()
-        expect(page.get_by_role("heading", name="Design A: arduino_IoT_temp_sensor")).to_be_visible()
-        expect(page.get_by_role("heading", name="Design B: sparkfun_Pro_Micro_v13")).to_be_visible()
+        expect(page.get_by_role("heading", name="Design A: arduino_UNOWiFiREV2V4.0")).to_be_visible()
+        expect(page.get_by_role("heading", name="Design B: arduino_MKRFox1200V2.0")).to_be_visible()
         expect(page.get_by_role("table", name="Inventory of design A")).to_be_visible()
         expect(page.get_by_role("table", name="Inventory of design B")).to_be_visible()
         # compared with no further click: the job runs and its verdict is shown

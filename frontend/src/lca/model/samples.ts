@@ -1,10 +1,10 @@
-import iotBoard from '../samples/arduino_IoT_temp_sensor.brd?url'
-import proMicroBoard from '../samples/sparkfun_Pro_Micro_v13.brd?url'
+import unoWifiBoard from '../samples/arduino_UNOWiFiREV2V4.0.brd?url'
+import mkrFoxBoard from '../samples/arduino_MKRFox1200V2.0.brd?url'
 
 /** The two sample boards the page offers a newcomer (frontend/src/lca/samples/README.md): design A, then B. */
 export const SAMPLE_BOARDS = [
-  { url: iotBoard, name: 'arduino_IoT_temp_sensor.brd' },
-  { url: proMicroBoard, name: 'sparkfun_Pro_Micro_v13.brd' },
+  { url: unoWifiBoard, name: 'arduino_UNOWiFiREV2V4.0.brd' },
+  { url: mkrFoxBoard, name: 'arduino_MKRFox1200V2.0.brd' },
 ] as const
 
 /** A sample board as the File a person would have chosen (read from the page's own bundle, never a CDN). */
