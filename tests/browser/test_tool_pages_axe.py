@@ -12,6 +12,7 @@ from playwright.sync_api import expect
 from ecofab.hacks.limits import SOLVE_TIME_LIMIT_S
 from tests.browser.axe import run_axe, summary
 from tests.browser.conftest import _page
+from tests.conftest import LiveServer
 
 pytestmark = pytest.mark.browser
 
@@ -25,6 +26,15 @@ FIRST_SCREEN = {
     "hacks": lambda page: page.get_by_label("Open from the gallery").locator("option[value=demo]"),
     "scraps": lambda page: page.get_by_label("New set name"),
 }
+
+
+@pytest.fixture(scope="module")
+def newcomer_server(tmp_path_factory):
+    """A server with a fresh data dir: the first screen a newcomer sees. On the suite's shared server DeltaLCA
+    reopens the designs an earlier test left (its tables are a later screen, not yet covered: issue 36)."""
+    s = LiveServer(tmp_path_factory.mktemp("axe-first-screens") / "var", workers=1)
+    yield s
+    s.stop()
 
 
 def _first_screen(page, tool: str) -> None:
@@ -41,16 +51,16 @@ def _first_screen(page, tool: str) -> None:
 
 @pytest.mark.parametrize("width", WIDTHS)
 @pytest.mark.parametrize("tool", FIRST_SCREEN)
-def test_the_first_screen_of_each_tool_has_no_axe_violation(browser, server, tool, width):
-    with _page(browser, server, viewport=WIDTHS[width]) as page:
+def test_the_first_screen_of_each_tool_has_no_axe_violation(browser, newcomer_server, tool, width):
+    with _page(browser, newcomer_server, viewport=WIDTHS[width]) as page:
         _first_screen(page, tool)
         violations = run_axe(page, f"{tool} first screen at {width} px")
         assert violations == [], summary(violations)
 
 
 @pytest.mark.parametrize("width", WIDTHS)
-def test_hacks_with_the_demo_solved_has_no_axe_violation(browser, server, width):
-    with _page(browser, server, viewport=WIDTHS[width]) as page:
+def test_hacks_with_the_demo_solved_has_no_axe_violation(browser, newcomer_server, width):
+    with _page(browser, newcomer_server, viewport=WIDTHS[width]) as page:
         _first_screen(page, "hacks")
         page.get_by_label("Open from the gallery").select_option("demo")
         # the demo's verdict for this program (not a dimmed one of an earlier version), or the solve's error
