@@ -15,6 +15,10 @@ from tests.conftest import LiveServer
 # examples per operation: a few in `make test` (every operation, each check: 4 took 44 s idle, 6 up to 270 s on a
 # loaded 2-core CI run); `make bench` (bench/bench_fuzz.py) runs 50
 EXAMPLES = int(os.environ.get("ECOFAB_CONTRACT_EXAMPLES", "4"))
+#: a guard against a hung run, not a speed goal: just under pytest.ini's 900 s per test, so a run that is out of
+#: time says so here. The same 4 examples took 545 s in a CI run at stop 52 (two burners; the schemas grew nested
+#: in issue 35) and ran out of a 600 s guard under heavier load
+CONTRACT_TIMEOUT_S = 850
 
 
 @pytest.fixture(scope="module")
@@ -31,5 +35,5 @@ def test_api_matches_its_openapi_document(contract_server, tmp_path):
     config = Path(__file__).with_name("schemathesis.toml")
     proc = subprocess.run([exe, "--config-file", str(config), "run", f"{contract_server.url}/api/openapi.json",
                            "--max-examples", str(EXAMPLES), "--request-timeout", "30", "--report-dir", str(tmp_path),
-                           "--no-color"], capture_output=True, text=True, timeout=600)
+                           "--no-color"], capture_output=True, text=True, timeout=CONTRACT_TIMEOUT_S)
     assert proc.returncode == 0, proc.stdout[-6000:] + proc.stderr[-2000:]
